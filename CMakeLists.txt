@@ -1,0 +1,76 @@
+cmake_minimum_required(VERSION 3.22)
+project(hot VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(HOT_BUILD_TESTS "Build the test suite" ON)
+option(HOT_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(CGAL 5.5 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+set(HOT_WARNINGS -Wall -Wextra)
+
+# Core library: flat-array geometry, energies, I/O. No CGAL here (it compiles slowly).
+file(GLOB HOT_CORE_SOURCES CONFIGURE_DEPENDS
+  src/mesh/*.cpp src/geometry/*.cpp src/energy/*.cpp src/io/*.cpp src/report/*.cpp)
+add_library(hot_core STATIC ${HOT_CORE_SOURCES})
+target_include_directories(hot_core PUBLIC include)
+target_link_libraries(hot_core PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_options(hot_core PRIVATE ${HOT_WARNINGS})
+
+# CGAL translation units, behind plain-array interfaces (include/hot/triangulation.hpp).
+file(GLOB HOT_CGAL_SOURCES CONFIGURE_DEPENDS src/triangulation/*.cpp)
+add_library(hot_cgal STATIC ${HOT_CGAL_SOURCES})
+target_include_directories(hot_cgal PUBLIC include)
+target_link_libraries(hot_cgal PUBLIC hot_core PRIVATE CGAL::CGAL)
+target_compile_options(hot_cgal PRIVATE ${HOT_WARNINGS})
+
+# Command-line tool.
+file(GLOB HOT_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+add_executable(hot ${HOT_CLI_SOURCES})
+target_link_libraries(hot PRIVATE hot_core hot_cgal CLI11::CLI11)
+target_compile_options(hot PRIVATE ${HOT_WARNINGS})
+
+if(HOT_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB HOT_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
+  foreach(src ${HOT_TEST_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_include_directories(${name} PRIVATE tests)
+    target_link_libraries(${name} PRIVATE hot_core hot_cgal GTest::gtest_main)
+    target_compile_options(${name} PRIVATE ${HOT_WARNINGS})
+    target_compile_definitions(${name} PRIVATE HOT_BINARY="$<TARGET_FILE:hot>"
+                               HOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    add_dependencies(${name} hot)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endforeach()
+endif()
+
+if(HOT_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB HOT_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+  foreach(src ${HOT_BENCH_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE hot_core hot_cgal benchmark::benchmark)
+    target_compile_options(${name} PRIVATE ${HOT_WARNINGS})
+  endforeach()
+endif()

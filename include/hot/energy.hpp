@@ -1,0 +1,58 @@
+#pragma once
+// HOT_{2,2} energies of every diagonal Hodge star, exactly as Appendix A writes them (its constants include
+// the 1/binom(d,k) diamond factor), with analytic gradients in every vertex position and weight.
+//
+// Every star's energy is one sum over the flags (i,j,k(,l)) of each top simplex of a cubic monomial in the
+// flag's signed distances (d, h(, H)) with one exponent 3 and the others 1; a star is a row of coefficients
+// over those monomials (hot22_coefficients). Linear combinations of stars are combinations of rows.
+#include <array>
+#include <span>
+#include <vector>
+
+#include "hot/mesh.hpp"
+
+namespace hot {
+
+// Coefficients of star k in dimension d over the monomials m = 0..d-1, where monomial m has exponent 3 on
+// the flag's level-m distance (level 0: d, 1: h, 2: H) and exponent 1 on the others.
+std::array<double, 3> hot22_coefficients(int dim, int star);
+
+// A weighted combination of stars: energy = sum_k star_weight[k] * (*k-HOT_{2,2}).
+struct StarMix {
+  std::array<double, 4> star_weight{};
+  static StarMix single(int k) {
+    StarMix m;
+    m.star_weight[size_t(k)] = 1.0;
+    return m;
+  }
+};
+
+struct EnergyResult {
+  double energy = 0;                 // sum over top simplices
+  std::vector<double> grad_positions;  // n * ambient_dim (empty unless requested)
+  std::vector<double> grad_weights;    // n (empty unless requested)
+};
+
+struct EnergyOptions {
+  bool grad_positions = true;
+  bool grad_weights = true;
+  bool parallel = true;  // TBB over top simplices; results are bitwise identical either way
+};
+
+// HOT_{2,2} energy of a star combination with gradients, over all top simplices of the mesh (plain
+// Appendix A sums, no boundary modification). Throws GeometryError on a degenerate top simplex.
+EnergyResult hot22_energy(const Mesh& mesh, const StarMix& mix, const EnergyOptions& options = {});
+
+// The d+1 plain energies *0..*d (entries above d are zero).
+std::array<double, 4> hot22_energies(const Mesh& mesh);
+
+// Energy density HOT / |M| with its gradient (|M| = sum of top-simplex volumes).
+EnergyResult hot22_density(const Mesh& mesh, const StarMix& mix, const EnergyOptions& options = {});
+
+// Energy of one top simplex (points: (dim+1)*ambient coordinates), with gradients (may be null):
+// grad_points (dim+1)*ambient, grad_weights dim+1. Returns NaN when degenerate.
+double hot22_simplex_energy(int dim, int ambient, const double* points, const double* weights,
+                            const std::array<double, 3>& coefficients, double* grad_points,
+                            double* grad_weights);
+
+}  // namespace hot

@@ -1,0 +1,34 @@
+#pragma once
+// Errors raised by hot. Every error names what was wrong and, for input files, the file and line.
+#include <stdexcept>
+#include <string>
+
+namespace hot {
+
+// Base class of all errors thrown by the library. what() is a complete, user-readable message.
+class Error : public std::runtime_error {
+ public:
+  explicit Error(const std::string& message) : std::runtime_error(message) {}
+};
+
+// Malformed or unreadable input. what() reads "FILE:LINE: message" (":LINE" omitted when line <= 0).
+class InputError : public Error {
+ public:
+  InputError(const std::string& file, long line, const std::string& message)
+      : Error(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + message),
+        file_(file), line_(line) {}
+  const std::string& file() const { return file_; }
+  long line() const { return line_; }
+
+ private:
+  std::string file_;
+  long line_;
+};
+
+// Geometry the algorithms refuse: degenerate or inverted simplices, NaN coordinates, ...
+class GeometryError : public Error {
+ public:
+  using Error::Error;
+};
+
+}  // namespace hot

@@ -1,0 +1,49 @@
+#pragma once
+// A simplicial mesh with vertex weights, stored as flat arrays (libigl style: no hidden state).
+//
+//   positions : n * ambient_dim doubles, vertex i at positions[ambient_dim*i + 0..ambient_dim-1]
+//   weights   : n doubles (power(x) = |x - x_i|^2 - w_i); all zero for an unweighted mesh
+//   simplices : m * (dim+1) vertex indices of the top-dimensional simplices
+//
+// dim is the intrinsic dimension of the top simplices (2: triangles, 3: tetrahedra); ambient_dim is the
+// dimension of the space the vertices live in (2 or 3). dim == 2, ambient_dim == 3 is a triangle surface
+// in R^3, whose primal-dual geometry is intrinsic (computed per triangle in its own plane).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace hot {
+
+struct Mesh {
+  int dim = 2;
+  int ambient_dim = 2;
+  std::vector<double> positions;
+  std::vector<double> weights;
+  std::vector<int> simplices;
+
+  int num_vertices() const { return ambient_dim > 0 ? int(positions.size() / size_t(ambient_dim)) : 0; }
+  int num_simplices() const { return int(simplices.size() / size_t(dim + 1)); }
+  int simplex_size() const { return dim + 1; }
+  const double* point(int i) const { return positions.data() + size_t(ambient_dim) * size_t(i); }
+  double* point(int i) { return positions.data() + size_t(ambient_dim) * size_t(i); }
+  const int* simplex(int s) const { return simplices.data() + size_t(dim + 1) * size_t(s); }
+  bool is_surface() const { return ambient_dim > dim; }
+};
+
+// What is wrong with a mesh, or an empty string when it is usable: dimensions in {2,3} with
+// dim <= ambient_dim, array sizes consistent, finite coordinates and weights, indices in range, no repeated
+// vertex within a simplex, no degenerate (zero-volume, relative to the edge lengths) simplex.
+// `source` prefixes the message (typically the file name).
+std::string mesh_problem(const Mesh& mesh);
+
+// Throws GeometryError with `source: ` + mesh_problem(mesh) when the mesh is not usable.
+void validate_mesh(const Mesh& mesh, const std::string& source = "mesh");
+
+// Number of vertices referenced by no simplex (for a regular triangulation: the hidden vertices).
+int count_unreferenced_vertices(const Mesh& mesh);
+
+// Reorients the top simplices of a full-dimensional mesh (dim == ambient_dim) so that every signed volume
+// is positive; returns how many were flipped. Surfaces are left untouched (returns 0).
+int orient_positively(Mesh& mesh);
+
+}  // namespace hot

@@ -1,0 +1,2 @@
+#include <iostream>
+int main() { std::cout << "hot\n"; return 0; }
