@@ -88,3 +88,52 @@ double signed_volume(int dim, const double* p) {
 }
 
 }  // namespace hot
+
+#include "flag_geometry.hpp"
+
+namespace hot {
+
+namespace {
+template <int D>
+void copy_distances(const detail::SimplexFlags<D>& f, SimplexDistances& out) {
+  out.dim = D;
+  for (int e = 0; e < f.E; ++e) {
+    out.edge_length[size_t(e)] = f.L[size_t(e)];
+    out.d_first[size_t(e)] = f.dp[size_t(e)];
+  }
+  if constexpr (D == 2) {
+    for (int e = 0; e < 3; ++e) out.h[0][size_t(e)] = f.eh[size_t(e)].h;
+  } else {
+    for (int a = 0; a < 4; ++a) {
+      out.H[size_t(a)] = f.fh[size_t(a)].H;
+      for (int s = 0; s < 3; ++s) out.h[size_t(a)][size_t(s)] = f.eh[size_t(3 * a + s)].h;
+    }
+  }
+}
+}  // namespace
+
+bool simplex_distances(int dim, int ambient, const double* points, const double* w, SimplexDistances& out) {
+  out = SimplexDistances{};
+  if (dim == 3) {
+    detail::SimplexFlags<3> f;
+    if (!f.compute(points, w)) return false;
+    copy_distances(f, out);
+    for (int i = 0; i < 3; ++i) out.center[size_t(i)] = points[i] + f.c[i];
+    return true;
+  }
+  detail::SimplexFlags<2> f;
+  if (ambient == 2) {
+    if (!f.compute(points, w)) return false;
+    copy_distances(f, out);
+    for (int i = 0; i < 2; ++i) out.center[size_t(i)] = points[i] + f.c[i];
+    return true;
+  }
+  detail::TriangleFrame frame;
+  if (!frame.compute(points) || !f.compute(frame.local.data(), w)) return false;
+  copy_distances(f, out);
+  const double c2[2] = {f.c[0], f.c[1]};
+  frame.to_ambient(c2, out.center.data(), true);
+  return true;
+}
+
+}  // namespace hot

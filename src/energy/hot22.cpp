@@ -1,0 +1,294 @@
+// HOT_{2,2} energies of Appendix A with analytic gradients.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "../geometry/flag_geometry.hpp"
+#include "hot/energy.hpp"
+#include "hot/error.hpp"
+
+namespace hot {
+
+std::array<double, 3> hot22_coefficients(int dim, int star) {
+  // Rows of Appendix A. Monomial m has exponent 3 on level m (0: d, 1: h, 2: H).
+  //   2D: *k = sum_flags c0 d^3 h + c1 d h^3
+  //   3D: *k = sum_flags c0 d^3 h H + c1 d h^3 H + c2 d h H^3
+  static constexpr double k2[3][3] = {{1.0 / 4, 1.0 / 12, 0}, {1.0 / 6, 1.0 / 6, 0}, {1.0 / 12, 1.0 / 4, 0}};
+  static constexpr double k3[4][3] = {{1.0 / 10, 1.0 / 20, 1.0 / 60},
+                                      {1.0 / 18, 1.0 / 12, 1.0 / 36},
+                                      {1.0 / 36, 1.0 / 12, 1.0 / 18},
+                                      {1.0 / 60, 1.0 / 20, 1.0 / 10}};
+  if (dim == 2 && star >= 0 && star <= 2) return {k2[star][0], k2[star][1], k2[star][2]};
+  if (dim == 3 && star >= 0 && star <= 3) return {k3[star][0], k3[star][1], k3[star][2]};
+  throw Error("no Hodge star *" + std::to_string(star) + " in dimension " + std::to_string(dim));
+}
+
+namespace {
+
+std::array<double, 3> mix_coefficients(int dim, const StarMix& mix) {
+  std::array<double, 3> coef{};
+  for (int k = 0; k <= dim; ++k) {
+    if (mix.star_weight[size_t(k)] == 0) continue;
+    const auto row = hot22_coefficients(dim, k);
+    for (int m = 0; m < 3; ++m) coef[size_t(m)] += mix.star_weight[size_t(k)] * row[size_t(m)];
+  }
+  return coef;
+}
+
+// Energy of one full-dimensional simplex from its flags; adjoints into gP (positions) and gw (weights).
+template <int D>
+double flag_energy(const detail::SimplexFlags<D>& f, const std::array<double, 3>& k,
+                   std::array<detail::Vec<D>, D + 1>* gP, double* gw) {
+  using V = detail::Vec<D>;
+  double energy = 0;
+  std::array<double, detail::SimplexFlags<D>::E> bar_d{}, bar_L{};  // per edge: d/d(d_p) - d/d(d_q), d/dL (+d/d(d_q))
+  V gc{};
+  if constexpr (D == 2) {
+    for (int e = 0; e < 3; ++e) {
+      const auto& g = f.eh[size_t(e)];
+      const double h = g.h, L = f.L[size_t(e)], dp = f.dp[size_t(e)], dq = L - dp;
+      const double cubes = dp * dp * dp + dq * dq * dq;
+      energy += k[0] * h * cubes + k[1] * h * h * h * L;
+      if (gP) {
+        const double bar_h = k[0] * cubes + 3 * k[1] * h * h * L;
+        const double bdp = 3 * k[0] * h * dp * dp, bdq = 3 * k[0] * h * dq * dq;
+        bar_d[size_t(e)] += bdp - bdq;
+        bar_L[size_t(e)] += k[1] * h * h * h + bdq;
+        f.adjoint_height(g, bar_h, *gP, gc);
+      }
+    }
+  } else {
+    for (int a = 0; a < 4; ++a) {
+      const auto& face = f.fh[size_t(a)];
+      const double H = face.H;
+      double bar_H = 0;
+      for (int s = 0; s < 3; ++s) {
+        const auto& g = f.eh[size_t(3 * a + s)];
+        const int e = g.edge;
+        const double h = g.h, L = f.L[size_t(e)], dp = f.dp[size_t(e)], dq = L - dp;
+        const double cubes = dp * dp * dp + dq * dq * dq;
+        energy += k[0] * H * h * cubes + k[1] * H * h * h * h * L + k[2] * H * H * H * h * L;
+        if (gP) {
+          const double bar_h = k[0] * H * cubes + 3 * k[1] * H * h * h * L + k[2] * H * H * H * L;
+          bar_H += k[0] * h * cubes + k[1] * h * h * h * L + 3 * k[2] * H * H * h * L;
+          const double bdp = 3 * k[0] * H * h * dp * dp, bdq = 3 * k[0] * H * h * dq * dq;
+          bar_d[size_t(e)] += bdp - bdq;
+          bar_L[size_t(e)] += k[1] * H * h * h * h + k[2] * H * H * H * h + bdq;
+          f.adjoint_height(g, bar_h, *gP, gc);
+        }
+      }
+      if (gP) f.adjoint_face(face, bar_H, *gP, gc);
+    }
+  }
+  if (gP) {
+    for (int e = 0; e < f.E; ++e) f.adjoint_edge(e, bar_d[size_t(e)], bar_L[size_t(e)], *gP, gc);
+    f.chain_center(gc, *gP, gw);
+  }
+  return energy;
+}
+
+}  // namespace
+
+double hot22_simplex_energy(int dim, int ambient, const double* points, const double* weights,
+                            const std::array<double, 3>& coefficients, double* grad_points,
+                            double* grad_weights) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const bool want = grad_points || grad_weights;
+  double gw_local[4];
+  double* gw = grad_weights ? grad_weights : (want ? gw_local : nullptr);
+  if (dim == 3) {
+    detail::SimplexFlags<3> f;
+    if (!f.compute(points, weights)) return nan;
+    std::array<detail::Vec3, 4> gP{};
+    const double e = flag_energy<3>(f, coefficients, want ? &gP : nullptr, gw);
+    if (grad_points)
+      for (int b = 0; b < 4; ++b)
+        for (int i = 0; i < 3; ++i) grad_points[3 * b + i] = gP[size_t(b)][i];
+    return e;
+  }
+  detail::SimplexFlags<2> f;
+  std::array<detail::Vec2, 3> gP{};
+  if (ambient == 2) {
+    if (!f.compute(points, weights)) return nan;
+    const double e = flag_energy<2>(f, coefficients, want ? &gP : nullptr, gw);
+    if (grad_points)
+      for (int b = 0; b < 3; ++b)
+        for (int i = 0; i < 2; ++i) grad_points[2 * b + i] = gP[size_t(b)][i];
+    return e;
+  }
+  // Triangle in R^3: intrinsic, computed in its own plane. The energy depends on edge lengths and weights
+  // only, so the ambient gradient is the in-plane gradient mapped back by the frame (no normal component).
+  detail::TriangleFrame frame;
+  if (!frame.compute(points) || !f.compute(frame.local.data(), weights)) return nan;
+  const double e = flag_energy<2>(f, coefficients, want ? &gP : nullptr, gw);
+  if (grad_points)
+    for (int b = 0; b < 3; ++b) {
+      const double g2[2] = {gP[size_t(b)][0], gP[size_t(b)][1]};
+      frame.to_ambient(g2, grad_points + 3 * b, false);
+    }
+  return e;
+}
+
+namespace {
+
+// Vertex -> (simplex, local slot) incidence in simplex order, so that gradient gathers are deterministic.
+struct Incidence {
+  std::vector<int> offset, entry;  // entry = (d+1)*simplex + local
+  Incidence(const Mesh& mesh) {
+    const int n = mesh.num_vertices(), s = mesh.simplex_size();
+    offset.assign(size_t(n) + 1, 0);
+    for (int v : mesh.simplices) ++offset[size_t(v) + 1];
+    for (int i = 0; i < n; ++i) offset[size_t(i) + 1] += offset[size_t(i)];
+    entry.resize(mesh.simplices.size());
+    std::vector<int> fill(offset.begin(), offset.end() - 1);
+    for (size_t j = 0; j < mesh.simplices.size(); ++j) entry[size_t(fill[size_t(mesh.simplices[j])]++)] = int(j);
+    (void)s;
+  }
+};
+
+constexpr int kChunk = 2048;  // fixed summation blocks: the total does not depend on the thread count
+
+}  // namespace
+
+EnergyResult hot22_energy(const Mesh& mesh, const StarMix& mix, const EnergyOptions& options) {
+  const int d = mesh.dim, amb = mesh.ambient_dim, s = d + 1, m = mesh.num_simplices(), n = mesh.num_vertices();
+  const auto coef = mix_coefficients(d, mix);
+  const bool want = options.grad_positions || options.grad_weights;
+  const int stride = s * (amb + 1);
+  std::vector<double> local;
+  if (want) local.resize(size_t(m) * size_t(stride));
+  const int chunks = (m + kChunk - 1) / kChunk;
+  std::vector<double> chunk_energy(size_t(chunks), 0.0);
+  std::vector<int> bad(size_t(chunks), -1);
+
+  auto body = [&](int chunk) {
+    double pts[12], w[4];
+    double sum = 0;
+    const int begin = chunk * kChunk, end = std::min(m, begin + kChunk);
+    for (int t = begin; t < end; ++t) {
+      const int* v = mesh.simplex(t);
+      for (int a = 0; a < s; ++a) {
+        std::copy_n(mesh.point(v[a]), amb, pts + a * amb);
+        w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
+      }
+      double* g = want ? local.data() + size_t(t) * size_t(stride) : nullptr;
+      const double e = hot22_simplex_energy(d, amb, pts, w, coef, g, g ? g + s * amb : nullptr);
+      if (!std::isfinite(e)) {
+        if (bad[size_t(chunk)] < 0) bad[size_t(chunk)] = t;
+        continue;
+      }
+      sum += e;
+    }
+    chunk_energy[size_t(chunk)] = sum;
+  };
+  if (options.parallel)
+    tbb::parallel_for(0, chunks, body);
+  else
+    for (int c = 0; c < chunks; ++c) body(c);
+  for (int b : bad)
+    if (b >= 0) {
+      std::ostringstream msg;
+      msg << "HOT energy: simplex " << b << " is degenerate";
+      throw GeometryError(msg.str());
+    }
+
+  EnergyResult result;
+  for (double e : chunk_energy) result.energy += e;
+  if (!want) return result;
+  const Incidence inc(mesh);
+  if (options.grad_positions) result.grad_positions.assign(size_t(n) * size_t(amb), 0.0);
+  if (options.grad_weights) result.grad_weights.assign(size_t(n), 0.0);
+  auto gather = [&](const tbb::blocked_range<int>& range) {
+    for (int i = range.begin(); i < range.end(); ++i)
+      for (int j = inc.offset[size_t(i)]; j < inc.offset[size_t(i) + 1]; ++j) {
+        const int t = inc.entry[size_t(j)] / s, a = inc.entry[size_t(j)] % s;
+        const double* g = local.data() + size_t(t) * size_t(stride);
+        if (options.grad_positions)
+          for (int c = 0; c < amb; ++c) result.grad_positions[size_t(i) * size_t(amb) + size_t(c)] += g[a * amb + c];
+        if (options.grad_weights) result.grad_weights[size_t(i)] += g[s * amb + a];
+      }
+  };
+  if (options.parallel)
+    tbb::parallel_for(tbb::blocked_range<int>(0, n, 4096), gather);
+  else
+    gather(tbb::blocked_range<int>(0, n));
+  return result;
+}
+
+std::array<double, 4> hot22_energies(const Mesh& mesh) {
+  std::array<double, 4> out{};
+  EnergyOptions opt;
+  opt.grad_positions = opt.grad_weights = false;
+  for (int k = 0; k <= mesh.dim; ++k) out[size_t(k)] = hot22_energy(mesh, StarMix::single(k), opt).energy;
+  return out;
+}
+
+}  // namespace hot
+
+namespace hot {
+
+namespace {
+// Volume of one top simplex (signed for full-dimensional meshes, area for surface triangles) and its
+// gradient in the vertex positions.
+double volume_with_gradient(int dim, int amb, const double* p, double* g) {
+  using detail::Vec3;
+  if (dim == 3) {
+    const Vec3 x0{{p[0], p[1], p[2]}}, x1{{p[3], p[4], p[5]}}, x2{{p[6], p[7], p[8]}}, x3{{p[9], p[10], p[11]}};
+    const Vec3 g1 = (1.0 / 6) * detail::cross(x2 - x0, x3 - x0), g2 = (1.0 / 6) * detail::cross(x3 - x0, x1 - x0),
+               g3 = (1.0 / 6) * detail::cross(x1 - x0, x2 - x0);
+    const Vec3 g0 = -1.0 * (g1 + g2 + g3);
+    const Vec3* gs[4] = {&g0, &g1, &g2, &g3};
+    for (int b = 0; b < 4; ++b)
+      for (int i = 0; i < 3; ++i) g[3 * b + i] = (*gs[b])[i];
+    return dot(x1 - x0, g1);
+  }
+  if (amb == 2) {
+    // A = ((x1-x0) x (x2-x0)) / 2
+    g[0] = 0.5 * (p[3] - p[5]);
+    g[1] = 0.5 * (p[4] - p[2]);
+    g[2] = 0.5 * (p[5] - p[1]);
+    g[3] = 0.5 * (p[0] - p[4]);
+    g[4] = 0.5 * (p[1] - p[3]);
+    g[5] = 0.5 * (p[2] - p[0]);
+    return 0.5 * ((p[2] - p[0]) * (p[5] - p[1]) - (p[3] - p[1]) * (p[4] - p[0]));
+  }
+  const Vec3 x0{{p[0], p[1], p[2]}}, x1{{p[3], p[4], p[5]}}, x2{{p[6], p[7], p[8]}};
+  const Vec3 nrm = detail::cross(x1 - x0, x2 - x0);
+  const double len = std::sqrt(dot(nrm, nrm));
+  const Vec3 u = (1.0 / len) * nrm;
+  // dA/dx_a = (1/2) u x (x_c - x_b) for (a, b, c) cyclic
+  const Vec3 ga[3] = {0.5 * detail::cross(u, x2 - x1), 0.5 * detail::cross(u, x0 - x2), 0.5 * detail::cross(u, x1 - x0)};
+  for (int b = 0; b < 3; ++b)
+    for (int i = 0; i < 3; ++i) g[3 * b + i] = ga[b][i];
+  return 0.5 * len;
+}
+}  // namespace
+
+EnergyResult hot22_density(const Mesh& mesh, const StarMix& mix, const EnergyOptions& options) {
+  EnergyResult r = hot22_energy(mesh, mix, options);
+  const int d = mesh.dim, amb = mesh.ambient_dim, s = d + 1, m = mesh.num_simplices();
+  std::vector<double> vol_grad(options.grad_positions ? mesh.positions.size() : 0, 0.0);
+  double volume = 0;
+  double pts[12], g[12];
+  for (int t = 0; t < m; ++t) {
+    const int* v = mesh.simplex(t);
+    for (int a = 0; a < s; ++a) std::copy_n(mesh.point(v[a]), amb, pts + a * amb);
+    volume += volume_with_gradient(d, amb, pts, g);
+    if (options.grad_positions)
+      for (int a = 0; a < s; ++a)
+        for (int c = 0; c < amb; ++c) vol_grad[size_t(v[a]) * size_t(amb) + size_t(c)] += g[a * amb + c];
+  }
+  if (!(volume > 0)) throw GeometryError("HOT density: the mesh has no positive volume");
+  const double e = r.energy;
+  r.energy = e / volume;
+  for (size_t i = 0; i < r.grad_positions.size(); ++i)
+    r.grad_positions[i] = (r.grad_positions[i] - r.energy * vol_grad[i]) / volume;
+  for (double& gw : r.grad_weights) gw /= volume;
+  return r;
+}
+
+}  // namespace hot

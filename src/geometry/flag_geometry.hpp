@@ -1,0 +1,243 @@
+#pragma once
+// Internal: the flag decomposition of one top simplex, shared by the dual volumes (src/geometry) and the
+// HOT energies (src/energy). This is the one place where the signed distances d, h, H of Appendix A are
+// computed and differentiated.
+//
+// Notation for a full-dimensional simplex with vertices x_0..x_D (D = 2 or 3), all coordinates taken
+// relative to x_0 (P_b = x_b - x_0, c = c_T - x_0):
+//   A c = r,  A = [P_1 .. P_D]^T,  r_b = (|P_b|^2 + w_0 - w_b) / 2        (equal power, Eq. 7)
+//   d of edge (p,q) from p:  d_p = (c - P_p).(P_q - P_p) / |P_q - P_p|
+//   h of edge (p,q) towards t, in the plane of (p,q,t):
+//        h = ((A.A)(B.Q) - (A.Q)(A.B)) / (|A| |A x B|),  A = P_q-P_p, B = P_t-P_p, Q = c-P_p
+//   H of face (i,j,k) towards l:  H = s (Q.(A x B)) / |A x B|, A = P_j-P_i, B = P_k-P_i, Q = c-P_i,
+//        s = sign((P_l - P_i).(A x B))
+// Because c_T projects orthogonally onto the circumcentres of all its faces, these are exactly the signed
+// distances between consecutive circumcentres of a flag. Written as functions of (positions, c) they are
+// differentiated at fixed c, then c's dependence on positions and weights is chained in through
+//   dc/dx_b = A^{-1} e_b (x_b - c)^T,  dc/dx_0 = A^{-1} 1 (c - x_0)^T,
+//   dc/dw_b = -A^{-1} e_b / 2,         dc/dw_0 = A^{-1} 1 / 2.
+#include <array>
+#include <cmath>
+
+#include "hot/geometry.hpp"
+
+namespace hot::detail {
+
+template <int D>
+struct Vec {
+  std::array<double, D> v{};
+  double& operator[](int i) { return v[size_t(i)]; }
+  double operator[](int i) const { return v[size_t(i)]; }
+  Vec& operator+=(const Vec& o) {
+    for (int i = 0; i < D; ++i) v[size_t(i)] += o[i];
+    return *this;
+  }
+  Vec& operator-=(const Vec& o) {
+    for (int i = 0; i < D; ++i) v[size_t(i)] -= o[i];
+    return *this;
+  }
+  friend Vec operator+(Vec a, const Vec& b) { return a += b; }
+  friend Vec operator-(Vec a, const Vec& b) { return a -= b; }
+  friend Vec operator*(double s, Vec a) {
+    for (int i = 0; i < D; ++i) a[i] *= s;
+    return a;
+  }
+  friend double dot(const Vec& a, const Vec& b) {
+    double s = 0;
+    for (int i = 0; i < D; ++i) s += a[i] * b[i];
+    return s;
+  }
+};
+using Vec2 = Vec<2>;
+using Vec3 = Vec<3>;
+inline Vec3 cross(const Vec3& a, const Vec3& b) {
+  return Vec3{{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
+}
+
+inline constexpr int num_edges(int D) { return D == 2 ? 3 : 6; }
+template <int D>
+constexpr const int (&edge_vertices(int e))[2] {
+  if constexpr (D == 2) return kEdgeVertices2[e];
+  else return kEdgeVertices3[e];
+}
+
+// One in-plane distance h of edge (p,q) towards t, with the partials needed for its adjoint.
+template <int D>
+struct EdgeHeight {
+  int p, q, t, edge;
+  double h;
+  // cached dot products
+  double saa, sbb, sab, saq, sbq, L, M2, M;
+};
+
+// Signed distance from a face's circumcentre to c_T (3D only).
+struct FaceHeight {
+  int i, j, k;
+  double s;  // orientation sign
+  double H, M;
+  Vec3 m;    // A x B
+};
+
+template <int D>
+struct SimplexFlags {
+  static constexpr int E = num_edges(D);
+  static constexpr int NH = D == 2 ? 3 : 12;  // number of (face, edge) heights
+  std::array<Vec<D>, D + 1> P;  // vertices relative to x_0
+  Vec<D> c;                     // circumcentre relative to x_0
+  std::array<Vec<D>, D> Ainv;   // columns of A^{-1}
+  double det = 0;               // det A = D! * signed volume
+  std::array<double, E> L{}, dp{};
+  std::array<EdgeHeight<D>, NH> eh{};
+  std::array<FaceHeight, 4> fh{};  // 3D only
+
+  // Returns false when the simplex is degenerate.
+  bool compute(const double* x, const double* w) {
+    for (int b = 0; b <= D; ++b)
+      for (int i = 0; i < D; ++i) P[size_t(b)][i] = x[b * D + i] - x[i];
+    std::array<double, D> r{};
+    for (int b = 1; b <= D; ++b)
+      r[size_t(b - 1)] = 0.5 * (dot(P[size_t(b)], P[size_t(b)]) + (w ? w[0] - w[b] : 0.0));
+    double scale = 0;
+    for (int b = 1; b <= D; ++b) scale = std::max(scale, dot(P[size_t(b)], P[size_t(b)]));
+    if constexpr (D == 2) {
+      const Vec2 &a1 = P[1], &a2 = P[2];
+      det = a1[0] * a2[1] - a1[1] * a2[0];
+      if (!(std::abs(det) > 1e-14 * scale)) return false;
+      Ainv[0] = Vec2{{a2[1] / det, -a2[0] / det}};
+      Ainv[1] = Vec2{{-a1[1] / det, a1[0] / det}};
+    } else {
+      const Vec3 &a1 = P[1], &a2 = P[2], &a3 = P[3];
+      const Vec3 c23 = cross(a2, a3);
+      det = dot(a1, c23);
+      if (!(std::abs(det) > 1e-14 * scale * std::sqrt(scale))) return false;
+      Ainv[0] = (1.0 / det) * c23;
+      Ainv[1] = (1.0 / det) * cross(a3, a1);
+      Ainv[2] = (1.0 / det) * cross(a1, a2);
+    }
+    c = Vec<D>{};
+    for (int b = 0; b < D; ++b) c += r[size_t(b)] * Ainv[size_t(b)];
+
+    for (int e = 0; e < E; ++e) {
+      const int p = edge_vertices<D>(e)[0], q = edge_vertices<D>(e)[1];
+      const Vec<D> A = P[size_t(q)] - P[size_t(p)];
+      L[size_t(e)] = std::sqrt(dot(A, A));
+      dp[size_t(e)] = dot(c - P[size_t(p)], A) / L[size_t(e)];
+    }
+    if constexpr (D == 2) {
+      for (int e = 0; e < 3; ++e) set_height(eh[size_t(e)], e, 3 - kEdgeVertices2[e][0] - kEdgeVertices2[e][1]);
+    } else {
+      for (int a = 0; a < 4; ++a) {
+        FaceHeight& f = fh[size_t(a)];
+        f.i = kFaceVertices3[a][0];
+        f.j = kFaceVertices3[a][1];
+        f.k = kFaceVertices3[a][2];
+        const Vec3 A = P[size_t(f.j)] - P[size_t(f.i)], B = P[size_t(f.k)] - P[size_t(f.i)];
+        f.m = cross(A, B);
+        f.M = std::sqrt(dot(f.m, f.m));
+        f.s = dot(P[size_t(a)] - P[size_t(f.i)], f.m) > 0 ? 1.0 : -1.0;
+        f.H = f.s * dot(c - P[size_t(f.i)], f.m) / f.M;
+        for (int s = 0; s < 3; ++s) set_height(eh[size_t(3 * a + s)], kFaceEdges3[a][s], kFaceEdgeOpposite3[a][s]);
+      }
+    }
+    return std::isfinite(c[0]);
+  }
+
+  void set_height(EdgeHeight<D>& g, int edge, int t) const {
+    g.edge = edge;
+    g.p = edge_vertices<D>(edge)[0];
+    g.q = edge_vertices<D>(edge)[1];
+    g.t = t;
+    const Vec<D> A = P[size_t(g.q)] - P[size_t(g.p)], B = P[size_t(t)] - P[size_t(g.p)], Q = c - P[size_t(g.p)];
+    g.saa = dot(A, A);
+    g.sbb = dot(B, B);
+    g.sab = dot(A, B);
+    g.saq = dot(A, Q);
+    g.sbq = dot(B, Q);
+    g.L = std::sqrt(g.saa);
+    g.M2 = g.saa * g.sbb - g.sab * g.sab;
+    g.M = std::sqrt(g.M2);
+    g.h = (g.saa * g.sbq - g.saq * g.sab) / (g.L * g.M);
+  }
+
+  // ---- adjoints: accumulate dF/dP_b (gP) and dF/dc (gc) at fixed c, for an adjoint value `bar` ----
+  void adjoint_edge(int e, double bar_d, double bar_L, std::array<Vec<D>, D + 1>& gP, Vec<D>& gc) const {
+    // F = bar_d * d_p + bar_L * L, d_p = S_aq / L, L = sqrt(S_aa).
+    const int p = edge_vertices<D>(e)[0], q = edge_vertices<D>(e)[1];
+    const Vec<D> A = P[size_t(q)] - P[size_t(p)], Q = c - P[size_t(p)];
+    const double Le = L[size_t(e)], d = dp[size_t(e)], saa = Le * Le;
+    const double s_aq = bar_d / Le;
+    const double s_aa = -bar_d * d / (2 * saa) + bar_L / (2 * Le);
+    const Vec<D> gA = s_aq * Q + (2 * s_aa) * A, gQ = s_aq * A;
+    gP[size_t(q)] += gA;
+    gc += gQ;
+    gP[size_t(p)] -= gA + gQ;
+  }
+
+  void adjoint_height(const EdgeHeight<D>& g, double bar, std::array<Vec<D>, D + 1>& gP, Vec<D>& gc) const {
+    const double LM = g.L * g.M;
+    const double s_bq = bar * g.saa / LM;
+    const double s_aq = -bar * g.sab / LM;
+    const double s_ab = bar * (-g.saq / LM + g.h * g.sab / g.M2);
+    const double s_aa = bar * (g.sbq / LM - g.h * (0.5 / g.saa + 0.5 * g.sbb / g.M2));
+    const double s_bb = bar * (-g.h * g.saa / (2 * g.M2));
+    const Vec<D> A = P[size_t(g.q)] - P[size_t(g.p)], B = P[size_t(g.t)] - P[size_t(g.p)], Q = c - P[size_t(g.p)];
+    const Vec<D> gA = (2 * s_aa) * A + s_ab * B + s_aq * Q;
+    const Vec<D> gB = (2 * s_bb) * B + s_ab * A + s_bq * Q;
+    const Vec<D> gQ = s_aq * A + s_bq * B;
+    gP[size_t(g.q)] += gA;
+    gP[size_t(g.t)] += gB;
+    gc += gQ;
+    gP[size_t(g.p)] -= gA + gB + gQ;
+  }
+
+  void adjoint_face(const FaceHeight& f, double bar, std::array<Vec<D>, D + 1>& gP, Vec<D>& gc) const
+    requires(D == 3) {
+    const Vec3 A = P[size_t(f.j)] - P[size_t(f.i)], B = P[size_t(f.k)] - P[size_t(f.i)], Q = c - P[size_t(f.i)];
+    const double saa = dot(A, A), sbb = dot(B, B), sab = dot(A, B), M2 = f.M * f.M;
+    const Vec3 gA = (bar * f.s / f.M) * cross(B, Q) - (bar * f.H / M2) * (sbb * A - sab * B);
+    const Vec3 gB = (bar * f.s / f.M) * cross(Q, A) - (bar * f.H / M2) * (saa * B - sab * A);
+    const Vec3 gQ = (bar * f.s / f.M) * f.m;
+    gP[size_t(f.j)] += gA;
+    gP[size_t(f.k)] += gB;
+    gc += gQ;
+    gP[size_t(f.i)] -= gA + gB + gQ;
+  }
+
+  // Chains dF/dc into positions and weights: gP (D+1 points) and gw (D+1 weights).
+  void chain_center(const Vec<D>& gc, std::array<Vec<D>, D + 1>& gP, double* gw) const {
+    double sum = 0;
+    for (int b = 1; b <= D; ++b) {
+      const double lambda = dot(Ainv[size_t(b - 1)], gc);
+      sum += lambda;
+      gP[size_t(b)] += lambda * (P[size_t(b)] - c);
+      if (gw) gw[b] = -0.5 * lambda;
+    }
+    gP[0] += sum * c;  // (c - P_0), P_0 = 0
+    if (gw) gw[0] = 0.5 * sum;
+  }
+};
+
+// Orthonormal frame of a triangle embedded in R^3: local 2D coordinates of its vertices.
+struct TriangleFrame {
+  Vec3 origin, e1, e2;
+  std::array<double, 6> local{};
+  bool compute(const double* x) {
+    origin = Vec3{{x[0], x[1], x[2]}};
+    const Vec3 a{{x[3] - x[0], x[4] - x[1], x[5] - x[2]}}, b{{x[6] - x[0], x[7] - x[1], x[8] - x[2]}};
+    const double la = std::sqrt(dot(a, a));
+    if (!(la > 0)) return false;
+    e1 = (1.0 / la) * a;
+    const Vec3 bp = b - dot(b, e1) * e1;
+    const double lb = std::sqrt(dot(bp, bp));
+    if (!(lb > 1e-14 * std::sqrt(dot(b, b)))) return false;
+    e2 = (1.0 / lb) * bp;
+    local = {0, 0, la, 0, dot(b, e1), lb};
+    return true;
+  }
+  // Maps a local 2D vector (or point, with add_origin) back to R^3.
+  void to_ambient(const double* v2, double* v3, bool add_origin) const {
+    for (int i = 0; i < 3; ++i) v3[i] = v2[0] * e1[i] + v2[1] * e2[i] + (add_origin ? origin[i] : 0.0);
+  }
+};
+
+}  // namespace hot::detail
