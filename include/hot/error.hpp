@@ -15,12 +15,19 @@ class Error : public std::runtime_error {
 class InputError : public Error {
  public:
   InputError(const std::string& file, long line, const std::string& message)
-      : Error(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + message),
-        file_(file), line_(line) {}
+      : Error(format(file, line, message)), file_(file), line_(line) {}
   const std::string& file() const { return file_; }
   long line() const { return line_; }
 
  private:
+  static std::string format(const std::string& file, long line, const std::string& message) {
+    std::string out;
+    out.reserve(file.size() + message.size() + 24);
+    out.append(file);
+    if (line > 0) out.append(":").append(std::to_string(line));
+    out.append(": ").append(message);
+    return out;
+  }
   std::string file_;
   long line_;
 };

@@ -89,13 +89,15 @@ Complex build_complex(const Mesh& mesh);
 //   primal_volume[k][id] : |sigma| (1 for vertices, lengths, areas; signed volume for top simplices of
 //                          full-dimensional meshes, unsigned area for surface triangles)
 //   dual_volume[k][id]   : signed |*sigma| (1 for top simplices, as dual vertices)
-//   circumcenters        : weighted circumcentre of every top simplex, ambient coords each
+//   circumcenters        : weighted circumcentre of every top simplex, ambient coords each, and its
+//                          barycentric coordinates in the simplex
 struct PrimalDual {
   int dim = 2;
   int ambient_dim = 2;
   std::array<std::vector<double>, 4> primal_volume;
   std::array<std::vector<double>, 4> dual_volume;
   std::vector<double> circumcenters;
+  std::vector<double> circumcenter_barycentric;  // (d+1) per top simplex
   double volume = 0;  // |M| = sum of top primal volumes
 };
 

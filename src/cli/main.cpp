@@ -1,2 +1,27 @@
+// hot: Hodge-optimized triangulations from the command line.
 #include <iostream>
-int main() { std::cout << "hot\n"; return 0; }
+
+#include "commands.hpp"
+#include "hot/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"hot - Hodge-optimized triangulations: regular triangulations and power diagrams whose\n"
+               "diagonal Hodge stars are as accurate as possible (Mullen et al., HOT)."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "hot 0.1.0");
+  hot::cli::add_stats_command(app);
+  hot::cli::add_triangulate_command(app);
+  hot::cli::add_convert_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const hot::Error& e) {
+    std::cerr << "hot: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "hot: internal error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

@@ -18,11 +18,19 @@ namespace {
 struct LocalDual {
   double vertex[4]{}, edge[6]{}, face[4]{};
   double center[3]{};
+  double bary[4]{};  // barycentric coordinates of the circumcentre
   double volume = 0;
 };
 
 template <int D>
 void local_dual(const detail::SimplexFlags<D>& f, LocalDual& out) {
+  // c - x_0 = sum_b mu_b P_b, i.e. mu = A^{-T} c: mu_b = (column b of A^{-1}) . c
+  double sum = 0;
+  for (int b = 1; b <= D; ++b) {
+    out.bary[b] = dot(f.Ainv[size_t(b - 1)], f.c);
+    sum += out.bary[b];
+  }
+  out.bary[0] = 1 - sum;
   if constexpr (D == 2) {
     for (int e = 0; e < 3; ++e) {
       const auto& g = f.eh[size_t(e)];
@@ -100,6 +108,7 @@ PrimalDual primal_dual_geometry(const Mesh& mesh, const Complex& cx) {
     g.dual_volume[k].assign(size_t(cx.count(k)), 0.0);
   }
   g.circumcenters.resize(size_t(m) * size_t(amb));
+  g.circumcenter_barycentric.resize(size_t(m) * size_t(s));
   const int ne = d == 2 ? 3 : 6;
   // Sequential accumulation in simplex order: deterministic.
   for (int t = 0; t < m; ++t) {
@@ -111,6 +120,7 @@ PrimalDual primal_dual_geometry(const Mesh& mesh, const Complex& cx) {
       for (int a = 0; a < 4; ++a) g.dual_volume[2][size_t(cx.top_cells[2][size_t(4 * t + a)])] += L.face[a];
     g.dual_volume[d][size_t(t)] = 1.0;
     std::copy_n(L.center, amb, g.circumcenters.begin() + size_t(t) * size_t(amb));
+    std::copy_n(L.bary, s, g.circumcenter_barycentric.begin() + size_t(t) * size_t(s));
   }
   // primal volumes
   for (int k = 0; k <= d; ++k) {

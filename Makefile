@@ -1,0 +1,37 @@
+# hot: the two set-up commands of the README are `make run` and `make test`. Both install what is missing
+# (Debian packages via apt-get), configure and build; they are idempotent.
+BUILD ?= build
+JOBS ?= 2
+HOT := ./$(BUILD)/hot
+
+.PHONY: deps configure build run test bench data clean
+
+deps:
+	@bash scripts/install-deps.sh
+
+configure: deps
+	@if [ ! -f $(BUILD)/build.ninja ]; then cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release; fi
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+# The main job, on an embedded default: a mesh of the unit disk (500 vertices) with its report.
+run: build
+	@mkdir -p out
+	$(HOT) triangulate --domain disk --vertices 500 --seed 1 --weight-noise 0.1 -o out/disk.mesh --report out/disk.json
+	$(HOT) convert out/disk.mesh out/disk.vtu
+	$(HOT) stats out/disk.mesh --json > out/disk.stats.json
+	@echo "wrote out/disk.mesh (+ out/disk.sol weights), out/disk.vtu, out/disk.json"
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+bench: build data
+	./$(BUILD)/hot22_bench
+
+# Real meshes that no one here wrote (CGAL's demo data), fetched from the Debian archive, not committed.
+data:
+	@bash scripts/fetch-test-data.sh
+
+clean:
+	rm -rf $(BUILD) out

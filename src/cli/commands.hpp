@@ -1,0 +1,13 @@
+#pragma once
+// The subcommands of `hot`. Each registers its options and a callback on the application; the callbacks
+// are thin: parse, call the library, print.
+#include <CLI/CLI.hpp>
+
+
+namespace hot::cli {
+
+void add_stats_command(CLI::App& app);
+void add_triangulate_command(CLI::App& app);
+void add_convert_command(CLI::App& app);
+
+}  // namespace hot::cli

@@ -1,0 +1,34 @@
+#include <iostream>
+
+#include "commands.hpp"
+#include "hot/io.hpp"
+#include "hot/mesh.hpp"
+#include "hot/stats.hpp"
+
+namespace hot::cli {
+
+void add_stats_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("stats", "Print the primal-dual quality of a weighted mesh: outcentred simplices,\n"
+                                          "negative dual edges, HOT_{2,2} energies of every star.");
+  struct Options {
+    std::string mesh, weights;
+    bool json = false;
+  };
+  auto opt = std::make_shared<Options>();
+  cmd->add_option("MESH", opt->mesh, "Mesh file (.mesh[+.sol], .off, .obj, .ply, .stl, .node/.ele)")->required();
+  cmd->add_option("--weights", opt->weights, "Weights file (.sol), overriding the mesh's sibling .sol");
+  cmd->add_flag("--json", opt->json, "Print exactly one JSON object on stdout");
+  cmd->callback([opt] {
+    ReadOptions ro;
+    ro.weights_file = opt->weights;
+    Mesh mesh = read_mesh(opt->mesh, ro);
+    validate_mesh(mesh, opt->mesh);
+    const MeshStats st = mesh_stats(mesh);
+    if (opt->json)
+      std::cout << to_json(st).dump(2) << "\n";
+    else
+      std::cout << to_table(st, opt->mesh);
+  });
+}
+
+}  // namespace hot::cli

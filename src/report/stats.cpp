@@ -1,0 +1,111 @@
+#include "hot/stats.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "hot/energy.hpp"
+#include "hot/geometry.hpp"
+
+namespace hot {
+
+MeshStats mesh_stats(const Mesh& mesh) {
+  validate_mesh(mesh);
+  MeshStats st;
+  st.dim = mesh.dim;
+  st.ambient_dim = mesh.ambient_dim;
+  st.vertices = mesh.num_vertices();
+  st.simplices = mesh.num_simplices();
+  st.hidden_vertices = count_unreferenced_vertices(mesh);
+  const Complex cx = build_complex(mesh);
+  const PrimalDual g = primal_dual_geometry(mesh, cx);
+  st.volume = g.volume;
+  st.nonmanifold_facets = cx.nonmanifold_facets;
+  const int s = mesh.dim + 1;
+  for (int t = 0; t < st.simplices; ++t) {
+    const double* b = g.circumcenter_barycentric.data() + size_t(s) * size_t(t);
+    if (*std::min_element(b, b + s) < -1e-12) ++st.outcentered;
+  }
+  const int f = mesh.dim - 1;
+  st.min_dual_edge = std::numeric_limits<double>::infinity();
+  for (int id = 0; id < cx.count(f); ++id) {
+    if (cx.boundary[f][size_t(id)]) {
+      ++st.boundary_facets;
+      continue;
+    }
+    ++st.interior_facets;
+    const double len = g.dual_volume[f][size_t(id)];
+    if (len < 0) ++st.negative_dual_edges;
+    st.min_dual_edge = std::min(st.min_dual_edge, len);
+  }
+  if (st.interior_facets == 0) st.min_dual_edge = 0;
+  if (!mesh.weights.empty()) {
+    st.min_weight = *std::min_element(mesh.weights.begin(), mesh.weights.end());
+    st.max_weight = *std::max_element(mesh.weights.begin(), mesh.weights.end());
+  }
+  st.hot22 = hot22_energies(mesh);
+  return st;
+}
+
+nlohmann::json to_json(const MeshStats& st) {
+  nlohmann::json hot22 = nlohmann::json::object();
+  for (int k = 0; k <= st.dim; ++k) hot22["star" + std::to_string(k)] = st.hot22[size_t(k)];
+  nlohmann::json density = nlohmann::json::object();
+  for (int k = 0; k <= st.dim; ++k)
+    density["star" + std::to_string(k)] = st.volume != 0 ? st.hot22[size_t(k)] / st.volume : 0.0;
+  return {{"dim", st.dim},
+          {"ambient_dim", st.ambient_dim},
+          {"vertices", st.vertices},
+          {"simplices", st.simplices},
+          {"hidden_vertices", st.hidden_vertices},
+          {"boundary_facets", st.boundary_facets},
+          {"nonmanifold_facets", st.nonmanifold_facets},
+          {"volume", st.volume},
+          {"outcentered", st.outcentered},
+          {"interior_facets", st.interior_facets},
+          {"negative_dual_edges", st.negative_dual_edges},
+          {"min_dual_edge", st.min_dual_edge},
+          {"min_weight", st.min_weight},
+          {"max_weight", st.max_weight},
+          {"hot22", hot22},
+          {"hot22_density", density}};
+}
+
+std::string to_table(const MeshStats& st, const std::string& title) {
+  std::ostringstream out;
+  char buf[160];
+  auto row = [&](const char* name, const std::string& value) {
+    std::snprintf(buf, sizeof buf, "  %-28s %s\n", name, value.c_str());
+    out << buf;
+  };
+  auto num = [](double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return std::string(b);
+  };
+  if (!title.empty()) out << title << "\n";
+  const char* kind = st.dim == 3 ? "tetrahedral mesh" : (st.ambient_dim == 3 ? "triangle surface in R^3" : "planar triangle mesh");
+  row("kind", kind);
+  row("vertices", std::to_string(st.vertices) + " (" + std::to_string(st.hidden_vertices) + " hidden/unreferenced)");
+  row(st.dim == 3 ? "tetrahedra" : "triangles", std::to_string(st.simplices));
+  row(st.dim == 3 ? "volume |M|" : "area |M|", num(st.volume));
+  row("boundary facets", std::to_string(st.boundary_facets));
+  if (st.nonmanifold_facets) row("NON-MANIFOLD facets", std::to_string(st.nonmanifold_facets));
+  row("weights", "[" + num(st.min_weight) + ", " + num(st.max_weight) + "]");
+  std::snprintf(buf, sizeof buf, "%d of %d (%.2f%%)", st.outcentered, st.simplices,
+                st.simplices ? 100.0 * st.outcentered / st.simplices : 0.0);
+  row("outcentered simplices", buf);
+  std::snprintf(buf, sizeof buf, "%d of %d interior", st.negative_dual_edges, st.interior_facets);
+  row("negative dual edges", buf);
+  row("min dual edge", num(st.min_dual_edge));
+  out << "  HOT_{2,2} energy            energy        density (/|M|)\n";
+  for (int k = 0; k <= st.dim; ++k) {
+    std::snprintf(buf, sizeof buf, "    star %d                    %-13.6g %-13.6g\n", k, st.hot22[size_t(k)],
+                  st.volume != 0 ? st.hot22[size_t(k)] / st.volume : 0.0);
+    out << buf;
+  }
+  return out.str();
+}
+
+}  // namespace hot
