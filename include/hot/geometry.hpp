@@ -63,6 +63,10 @@ bool simplex_distances(int dim, int ambient, const double* points, const double*
 
 // ---- whole meshes -----------------------------------------------------------------------------------
 
+// Weighted circumcentre of every top simplex (m * ambient_dim coordinates), in parallel. NaN coordinates
+// mark degenerate simplices.
+std::vector<double> weighted_circumcenters(const Mesh& mesh);
+
 // Combinatorics: every k-simplex of the mesh once, with the top simplices' references to them.
 struct Complex {
   int dim = 2;
