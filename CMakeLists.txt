@@ -34,7 +34,7 @@ target_link_libraries(hot_core PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nloh
 target_compile_options(hot_core PRIVATE ${HOT_WARNINGS})
 
 # CGAL translation units, behind plain-array interfaces (include/hot/triangulation.hpp).
-file(GLOB HOT_CGAL_SOURCES CONFIGURE_DEPENDS src/triangulation/*.cpp)
+file(GLOB HOT_CGAL_SOURCES CONFIGURE_DEPENDS src/triangulation/*.cpp src/cgal/*.cpp)
 add_library(hot_cgal STATIC ${HOT_CGAL_SOURCES})
 target_include_directories(hot_cgal PUBLIC include)
 target_link_libraries(hot_cgal PUBLIC hot_core PRIVATE CGAL::CGAL)

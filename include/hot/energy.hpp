@@ -37,7 +37,17 @@ struct EnergyOptions {
   bool grad_positions = true;
   bool grad_weights = true;
   bool parallel = true;  // TBB over top simplices; results are bitwise identical either way
+  // Boundary handling of Section 4.1 ("ghost" dual vertices): ghost_facets[s] has bit a set when the facet
+  // of top simplex s opposite its local vertex a lies on the domain boundary. The ghost dual vertex of such a
+  // facet sits at the projection of c_T onto it when c_T is on the inner side (signed distance >= 0), and on
+  // top of c_T otherwise, so the boundary dual edge has length max(H, 0) and the flags through that facet
+  // contribute nothing when H < 0. Empty: plain Appendix A sums.
+  std::span<const unsigned char> ghost_facets;
 };
+
+// ghost_facets masks (see EnergyOptions) from the neighbour array of a triangulation / complex:
+// bit a of mask[s] set when neighbors[(d+1)s + a] < 0.
+std::vector<unsigned char> boundary_facet_masks(int dim, std::span<const int> neighbors);
 
 // HOT_{2,2} energy of a star combination with gradients, over all top simplices of the mesh (plain
 // Appendix A sums, no boundary modification). Throws GeometryError on a degenerate top simplex.
@@ -50,9 +60,10 @@ std::array<double, 4> hot22_energies(const Mesh& mesh);
 EnergyResult hot22_density(const Mesh& mesh, const StarMix& mix, const EnergyOptions& options = {});
 
 // Energy of one top simplex (points: (dim+1)*ambient coordinates), with gradients (may be null):
-// grad_points (dim+1)*ambient, grad_weights dim+1. Returns NaN when degenerate.
+// grad_points (dim+1)*ambient, grad_weights dim+1. ghost_facets: bit a set when the facet opposite local
+// vertex a is a boundary facet with a ghost dual vertex (see EnergyOptions). Returns NaN when degenerate.
 double hot22_simplex_energy(int dim, int ambient, const double* points, const double* weights,
                             const std::array<double, 3>& coefficients, double* grad_points,
-                            double* grad_weights);
+                            double* grad_weights, unsigned ghost_facets = 0);
 
 }  // namespace hot

@@ -4,7 +4,7 @@
 #include "commands.hpp"
 #include "hot/error.hpp"
 #include "hot/io.hpp"
-#include "hot/sampling.hpp"
+#include "hot/domain.hpp"
 #include "hot/stats.hpp"
 #include "hot/triangulation.hpp"
 
@@ -20,8 +20,7 @@ void add_triangulate_command(CLI::App& app) {
     double weight_noise = 0;
   };
   auto opt = std::make_shared<Options>();
-  cmd->add_option("--domain", opt->domain, "disk | square (2D), ball | box (3D)")
-      ->check(CLI::IsMember({"disk", "square", "ball", "box"}))
+  cmd->add_option("--domain", opt->domain, "disk | square (2D), ball | box (3D), or a domain file")
       ->capture_default_str();
   cmd->add_option("--vertices", opt->vertices, "Number of vertices")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--seed", opt->seed, "Random seed")->capture_default_str();
@@ -33,12 +32,12 @@ void add_triangulate_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--report", opt->report, "Write the hot stats JSON of the result here");
   cmd->callback([opt] {
-    const int dim = domain_dimension(opt->domain);
-    const std::vector<double> pts = sample_domain(opt->domain, opt->vertices, opt->seed);
+    const auto domain = make_domain(opt->domain);
+    const int dim = domain->dim();
+    const std::vector<double> pts = sample_domain(*domain, opt->vertices, opt->seed);
     std::vector<double> w(size_t(opt->vertices), 0.0);
     if (opt->weight_noise > 0) {
-      const double volume = dim == 2 ? (opt->domain == "disk" ? 3.14159 : 4.0) : (opt->domain == "ball" ? 4.18879 : 8.0);
-      const double h = std::pow(volume / opt->vertices, 1.0 / dim);
+      const double h = std::pow(domain->volume() / opt->vertices, 1.0 / dim);
       std::mt19937_64 rng(opt->seed ^ 0x9e3779b97f4a7c15ULL);
       std::uniform_real_distribution<double> u(-opt->weight_noise * h * h, opt->weight_noise * h * h);
       for (double& x : w) x = u(rng);

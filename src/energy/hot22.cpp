@@ -42,7 +42,7 @@ std::array<double, 3> mix_coefficients(int dim, const StarMix& mix) {
 // Energy of one full-dimensional simplex from its flags; adjoints into gP (positions) and gw (weights).
 template <int D>
 double flag_energy(const detail::SimplexFlags<D>& f, const std::array<double, 3>& k,
-                   std::array<detail::Vec<D>, D + 1>* gP, double* gw) {
+                   std::array<detail::Vec<D>, D + 1>* gP, double* gw, unsigned ghost) {
   using V = detail::Vec<D>;
   double energy = 0;
   std::array<double, detail::SimplexFlags<D>::E> bar_d{}, bar_L{};  // per edge: d/d(d_p) - d/d(d_q), d/dL (+d/d(d_q))
@@ -50,6 +50,7 @@ double flag_energy(const detail::SimplexFlags<D>& f, const std::array<double, 3>
   if constexpr (D == 2) {
     for (int e = 0; e < 3; ++e) {
       const auto& g = f.eh[size_t(e)];
+      if ((ghost >> g.t & 1u) && g.h < 0) continue;  // ghost dual vertex on top of c_T: no contribution
       const double h = g.h, L = f.L[size_t(e)], dp = f.dp[size_t(e)], dq = L - dp;
       const double cubes = dp * dp * dp + dq * dq * dq;
       energy += k[0] * h * cubes + k[1] * h * h * h * L;
@@ -64,6 +65,7 @@ double flag_energy(const detail::SimplexFlags<D>& f, const std::array<double, 3>
   } else {
     for (int a = 0; a < 4; ++a) {
       const auto& face = f.fh[size_t(a)];
+      if ((ghost >> a & 1u) && face.H < 0) continue;  // ghost dual vertex on top of c_T: no contribution
       const double H = face.H;
       double bar_H = 0;
       for (int s = 0; s < 3; ++s) {
@@ -95,7 +97,7 @@ double flag_energy(const detail::SimplexFlags<D>& f, const std::array<double, 3>
 
 double hot22_simplex_energy(int dim, int ambient, const double* points, const double* weights,
                             const std::array<double, 3>& coefficients, double* grad_points,
-                            double* grad_weights) {
+                            double* grad_weights, unsigned ghost_facets) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const bool want = grad_points || grad_weights;
   double gw_local[4];
@@ -104,7 +106,7 @@ double hot22_simplex_energy(int dim, int ambient, const double* points, const do
     detail::SimplexFlags<3> f;
     if (!f.compute(points, weights)) return nan;
     std::array<detail::Vec3, 4> gP{};
-    const double e = flag_energy<3>(f, coefficients, want ? &gP : nullptr, gw);
+    const double e = flag_energy<3>(f, coefficients, want ? &gP : nullptr, gw, ghost_facets);
     if (grad_points)
       for (int b = 0; b < 4; ++b)
         for (int i = 0; i < 3; ++i) grad_points[3 * b + i] = gP[size_t(b)][i];
@@ -114,7 +116,7 @@ double hot22_simplex_energy(int dim, int ambient, const double* points, const do
   std::array<detail::Vec2, 3> gP{};
   if (ambient == 2) {
     if (!f.compute(points, weights)) return nan;
-    const double e = flag_energy<2>(f, coefficients, want ? &gP : nullptr, gw);
+    const double e = flag_energy<2>(f, coefficients, want ? &gP : nullptr, gw, ghost_facets);
     if (grad_points)
       for (int b = 0; b < 3; ++b)
         for (int i = 0; i < 2; ++i) grad_points[2 * b + i] = gP[size_t(b)][i];
@@ -124,7 +126,7 @@ double hot22_simplex_energy(int dim, int ambient, const double* points, const do
   // only, so the ambient gradient is the in-plane gradient mapped back by the frame (no normal component).
   detail::TriangleFrame frame;
   if (!frame.compute(points) || !f.compute(frame.local.data(), weights)) return nan;
-  const double e = flag_energy<2>(f, coefficients, want ? &gP : nullptr, gw);
+  const double e = flag_energy<2>(f, coefficients, want ? &gP : nullptr, gw, ghost_facets);
   if (grad_points)
     for (int b = 0; b < 3; ++b) {
       const double g2[2] = {gP[size_t(b)][0], gP[size_t(b)][1]};
@@ -176,7 +178,8 @@ EnergyResult hot22_energy(const Mesh& mesh, const StarMix& mix, const EnergyOpti
         w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
       }
       double* g = want ? local.data() + size_t(t) * size_t(stride) : nullptr;
-      const double e = hot22_simplex_energy(d, amb, pts, w, coef, g, g ? g + s * amb : nullptr);
+      const unsigned ghost = options.ghost_facets.empty() ? 0u : options.ghost_facets[size_t(t)];
+      const double e = hot22_simplex_energy(d, amb, pts, w, coef, g, g ? g + s * amb : nullptr, ghost);
       if (!std::isfinite(e)) {
         if (bad[size_t(chunk)] < 0) bad[size_t(chunk)] = t;
         continue;
@@ -217,6 +220,15 @@ EnergyResult hot22_energy(const Mesh& mesh, const StarMix& mix, const EnergyOpti
   else
     gather(tbb::blocked_range<int>(0, n));
   return result;
+}
+
+std::vector<unsigned char> boundary_facet_masks(int dim, std::span<const int> neighbors) {
+  const int s = dim + 1;
+  std::vector<unsigned char> mask(neighbors.size() / size_t(s), 0);
+  for (size_t t = 0; t < mask.size(); ++t)
+    for (int a = 0; a < s; ++a)
+      if (neighbors[t * size_t(s) + size_t(a)] < 0) mask[t] |= static_cast<unsigned char>(1u << a);
+  return mask;
 }
 
 std::array<double, 4> hot22_energies(const Mesh& mesh) {
