@@ -108,6 +108,11 @@ struct PrimalDual {
 // Throws GeometryError when a top simplex is degenerate.
 PrimalDual primal_dual_geometry(const Mesh& mesh, const Complex& complex);
 
+// Signed volume and centroid of the dual cell of every vertex (the union of its signed flag pieces, DEC
+// closure at the boundary), for full-dimensional meshes: volume n values, centroid n*dim coordinates
+// (unreferenced vertices: volume 0, centroid = the vertex). Used by Lloyd (CVT) iterations.
+void dual_cell_centroids(const Mesh& mesh, std::vector<double>& volume, std::vector<double>& centroid);
+
 // Diagonal Hodge star *k: (*k)_ii = |*sigma_i| / |sigma_i|, as a vector and as a sparse diagonal matrix.
 Eigen::VectorXd hodge_star_diagonal(const PrimalDual& geometry, int k);
 Eigen::SparseMatrix<double> hodge_star(const PrimalDual& geometry, int k);

@@ -191,3 +191,84 @@ Eigen::VectorXd weighted_cotan_star1(const Mesh& mesh, const Complex& cx) {
 }
 
 }  // namespace hot
+
+namespace hot {
+
+namespace {
+// First moments of the flag pieces of one simplex, added to its vertices' dual cells.
+template <int D>
+void flag_moments(const detail::SimplexFlags<D>& f, const double* x0, double* vol, double (*moment)[3]) {
+  using V = detail::Vec<D>;
+  if constexpr (D == 2) {
+    for (int e = 0; e < 3; ++e) {
+      const auto& g = f.eh[size_t(e)];
+      const double L = f.L[size_t(e)], dp = f.dp[size_t(e)];
+      const V ce = f.P[size_t(g.p)] + (dp / L) * (f.P[size_t(g.q)] - f.P[size_t(g.p)]);
+      // triangles [x_p, c_e, c_T] (area dp h / 2) and [x_q, c_e, c_T] (area dq h / 2)
+      const int ends[2] = {g.p, g.q};
+      const double areas[2] = {0.5 * dp * g.h, 0.5 * (L - dp) * g.h};
+      for (int side = 0; side < 2; ++side) {
+        const int v = ends[side];
+        const V cen = (1.0 / 3) * (f.P[size_t(v)] + ce + f.c);
+        vol[v] += areas[side];
+        for (int i = 0; i < D; ++i) moment[v][i] += areas[side] * (cen[i] + x0[i]);
+      }
+    }
+  } else {
+    for (int a = 0; a < 4; ++a) {
+      const auto& face = f.fh[size_t(a)];
+      const V cf = f.c - (face.s * face.H / face.M) * face.m;
+      for (int s = 0; s < 3; ++s) {
+        const auto& g = f.eh[size_t(3 * a + s)];
+        const double L = f.L[size_t(g.edge)], dp = f.dp[size_t(g.edge)];
+        const V ce = f.P[size_t(g.p)] + (dp / L) * (f.P[size_t(g.q)] - f.P[size_t(g.p)]);
+        const int ends[2] = {g.p, g.q};
+        const double vols[2] = {dp * g.h * face.H / 6, (L - dp) * g.h * face.H / 6};
+        for (int side = 0; side < 2; ++side) {
+          const int v = ends[side];
+          const V cen = 0.25 * (f.P[size_t(v)] + ce + cf + f.c);
+          vol[v] += vols[side];
+          for (int i = 0; i < D; ++i) moment[v][i] += vols[side] * (cen[i] + x0[i]);
+        }
+      }
+    }
+  }
+}
+}  // namespace
+
+void dual_cell_centroids(const Mesh& mesh, std::vector<double>& volume, std::vector<double>& centroid) {
+  if (mesh.dim != mesh.ambient_dim) throw Error("dual_cell_centroids: only for planar and tetrahedral meshes");
+  const int d = mesh.dim, s = d + 1, n = mesh.num_vertices(), m = mesh.num_simplices();
+  volume.assign(size_t(n), 0.0);
+  std::vector<double> moment(size_t(n) * size_t(d), 0.0);
+  for (int t = 0; t < m; ++t) {
+    double pts[12], w[4], vol[4] = {0, 0, 0, 0}, mom[4][3] = {};
+    const int* v = mesh.simplex(t);
+    for (int a = 0; a < s; ++a) {
+      std::copy_n(mesh.point(v[a]), d, pts + a * d);
+      w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
+    }
+    bool ok;
+    if (d == 2) {
+      detail::SimplexFlags<2> f;
+      ok = f.compute(pts, w);
+      if (ok) flag_moments<2>(f, pts, vol, mom);
+    } else {
+      detail::SimplexFlags<3> f;
+      ok = f.compute(pts, w);
+      if (ok) flag_moments<3>(f, pts, vol, mom);
+    }
+    if (!ok) throw GeometryError("simplex " + std::to_string(t) + " is degenerate");
+    for (int a = 0; a < s; ++a) {
+      volume[size_t(v[a])] += vol[a];
+      for (int i = 0; i < d; ++i) moment[size_t(v[a]) * size_t(d) + size_t(i)] += mom[a][i];
+    }
+  }
+  centroid.assign(size_t(n) * size_t(d), 0.0);
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < d; ++c)
+      centroid[size_t(i) * size_t(d) + size_t(c)] =
+          volume[size_t(i)] != 0 ? moment[size_t(i) * size_t(d) + size_t(c)] / volume[size_t(i)] : mesh.point(i)[c];
+}
+
+}  // namespace hot
