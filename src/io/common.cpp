@@ -1,0 +1,362 @@
+// Shared helpers of the mesh readers and writers: file access, tokenizing, number parsing and
+// formatting, index checks, mesh assembly, atomic writes.
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <system_error>
+
+#include "io_internal.hpp"
+
+#if defined(__unix__) || defined(__APPLE__)
+#include <unistd.h>
+#define HOT_IO_HAVE_FSYNC 1
+#endif
+
+namespace hot {
+namespace io_detail {
+
+namespace fs = std::filesystem;
+
+// ---- files ------------------------------------------------------------------------------------------
+
+std::string read_file_contents(const std::string& path) {
+  errno = 0;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError(path, 0, std::string("cannot open file: ") + std::strerror(errno ? errno : ENOENT));
+  std::string data;
+  char buffer[1 << 16];
+  for (;;) {
+    const size_t got = std::fread(buffer, 1, sizeof buffer, f);
+    data.append(buffer, got);
+    if (got < sizeof buffer) break;
+  }
+  const bool failed = std::ferror(f) != 0;
+  const int err = errno;
+  std::fclose(f);
+  if (failed) throw InputError(path, 0, std::string("cannot read file: ") + std::strerror(err ? err : EIO));
+  return data;
+}
+
+bool is_regular_file(const std::string& path) {
+  std::error_code ec;
+  return fs::is_regular_file(fs::path(path), ec);
+}
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+std::string with_extension(const std::string& path, const std::string& ext) {
+  return fs::path(path).replace_extension(ext).string();
+}
+
+std::string sibling_path(const std::string& path, const std::string& ext) {
+  const std::string lower = with_extension(path, ext);
+  if (is_regular_file(lower)) return lower;
+  std::string up = ext;
+  std::transform(up.begin(), up.end(), up.begin(), [](unsigned char c) { return char(std::toupper(c)); });
+  const std::string upper = with_extension(path, up);
+  if (is_regular_file(upper)) return upper;
+  return lower;
+}
+
+bool is_blank(std::string_view text) {
+  return std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isspace(c) != 0; });
+}
+
+// ---- text scanning ----------------------------------------------------------------------------------
+
+TextCursor::TextCursor(std::string_view text, char comment, long first_line)
+    : text_(text), comment_(comment), next_number_(first_line) {}
+
+bool TextCursor::read_line() {
+  if (pos_ >= text_.size()) return false;
+  size_t end = text_.find('\n', pos_);
+  if (end == std::string_view::npos) end = text_.size();
+  std::string_view line = text_.substr(pos_, end - pos_);
+  pos_ = end + 1;
+  line_ = next_number_++;
+  if (comment_) {
+    const size_t c = line.find(comment_);
+    if (c != std::string_view::npos) line = line.substr(0, c);
+  }
+  tokens_.clear();
+  index_ = 0;
+  size_t i = 0;
+  auto space = [](char ch) { return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\v' || ch == '\f' || ch == '\0'; };
+  while (i < line.size()) {
+    while (i < line.size() && space(line[i])) ++i;
+    const size_t start = i;
+    while (i < line.size() && !space(line[i])) ++i;
+    if (i > start) tokens_.push_back(line.substr(start, i - start));
+  }
+  return true;
+}
+
+bool TextCursor::next_line() {
+  while (read_line())
+    if (!tokens_.empty()) return true;
+  tokens_.clear();
+  index_ = 0;
+  return false;
+}
+
+bool TextCursor::next_token(std::string_view& token) {
+  while (index_ >= tokens_.size())
+    if (!next_line()) return false;
+  token = tokens_[index_++];
+  return true;
+}
+
+bool TextCursor::peek_token(std::string_view& token) {
+  while (index_ >= tokens_.size())
+    if (!next_line()) return false;
+  token = tokens_[index_];
+  return true;
+}
+
+// ---- numbers ----------------------------------------------------------------------------------------
+
+namespace {
+
+std::string quoted(std::string_view token) {
+  std::string t(token.substr(0, 60));
+  if (token.size() > 60) t += "...";
+  return "'" + t + "'";
+}
+
+// from_chars for a whole token; accepts a leading '+'. Returns false when it is not a number.
+bool to_double(std::string_view token, double& value, bool& out_of_range) {
+  out_of_range = false;
+  if (!token.empty() && token[0] == '+') {
+    token.remove_prefix(1);
+    if (token.empty() || token[0] == '+' || token[0] == '-') return false;
+  }
+  if (token.empty()) return false;
+  const char* first = token.data();
+  const char* last = token.data() + token.size();
+  const auto [ptr, ec] = std::from_chars(first, last, value);
+  if (ptr != last) return false;
+  if (ec == std::errc::result_out_of_range) {
+    out_of_range = true;
+    return true;
+  }
+  return ec == std::errc();
+}
+
+}  // namespace
+
+bool is_number(std::string_view token) {
+  double v;
+  bool oor;
+  return to_double(token, v, oor);
+}
+
+double parse_number(std::string_view token, const std::string& file, long line) {
+  double value = 0;
+  bool out_of_range = false;
+  if (!to_double(token, value, out_of_range)) throw InputError(file, line, "non-numeric value " + quoted(token));
+  if (out_of_range) {
+    // Underflow to a denormal or zero is harmless; overflow is not.
+    const double approx = std::strtod(std::string(token).c_str(), nullptr);
+    if (std::isinf(approx)) throw InputError(file, line, "value " + quoted(token) + " out of range");
+    value = approx;
+  }
+  return value;
+}
+
+double parse_finite(std::string_view token, const std::string& file, long line, const char* what) {
+  const double value = parse_number(token, file, line);
+  if (std::isnan(value)) throw InputError(file, line, std::string("NaN ") + what);
+  if (std::isinf(value)) throw InputError(file, line, std::string("infinite ") + what);
+  return value;
+}
+
+long long parse_integer(std::string_view token, const std::string& file, long line) {
+  std::string_view t = token;
+  if (!t.empty() && t[0] == '+') {
+    t.remove_prefix(1);
+    if (!t.empty() && t[0] == '-') throw InputError(file, line, "non-numeric value " + quoted(token));
+  }
+  long long value = 0;
+  const char* last = t.data() + t.size();
+  const auto [ptr, ec] = std::from_chars(t.data(), last, value);
+  if (!t.empty() && ptr == last && ec == std::errc()) return value;
+  if (!t.empty() && ptr == last && ec == std::errc::result_out_of_range)
+    throw InputError(file, line, "integer " + quoted(token) + " out of range");
+  if (is_number(token)) throw InputError(file, line, "expected an integer, got " + quoted(token));
+  throw InputError(file, line, "non-numeric value " + quoted(token));
+}
+
+int parse_count(std::string_view token, const std::string& file, long line, const char* what) {
+  const long long value = parse_integer(token, file, line);
+  if (value < 0) throw InputError(file, line, "negative " + std::string(what) + " count " + std::to_string(value));
+  if (value > INT_MAX)
+    throw InputError(file, line, "too many " + std::string(what) + "s (" + std::to_string(value) + ")");
+  return int(value);
+}
+
+void append_double(std::string& out, double value) {
+  char buffer[64];
+  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, ec == std::errc() ? ptr : buffer);
+}
+
+void append_int(std::string& out, long long value) {
+  char buffer[32];
+  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, ec == std::errc() ? ptr : buffer);
+}
+
+// ---- index checks -----------------------------------------------------------------------------------
+
+std::string index_range_message(long long index_in_file, int num_vertices, int base) {
+  std::string msg = "vertex index " + std::to_string(index_in_file) + " out of range ";
+  if (num_vertices <= 0) return msg + "(the file has no vertices)";
+  return msg + std::to_string(base) + ".." + std::to_string(static_cast<long long>(num_vertices) - 1 + base);
+}
+
+void PendingSimplices::add(long long index_0based, long long index_in_file, const std::string& file, long line,
+                           int base) {
+  if (index_0based < 0 || index_0based > INT_MAX - 1) {
+    // Cannot be valid whatever the vertex count; report with the vertex count unknown yet.
+    throw InputError(file, line,
+                     "vertex index " + std::to_string(index_in_file) + " out of range (indices start at " +
+                         std::to_string(base) + ")");
+  }
+  indices.push_back(int(index_0based));
+}
+
+void PendingSimplices::check(int num_vertices, const std::string& file, int base) const {
+  for (size_t i = 0; i < indices.size(); ++i)
+    if (indices[i] >= num_vertices)
+      throw InputError(file, lines[i / size_t(per)],
+                       index_range_message(static_cast<long long>(indices[i]) + base, num_vertices, base));
+}
+
+// ---- assembly ---------------------------------------------------------------------------------------
+
+Mesh assemble(std::vector<double> coords, int coord_dim, std::vector<int> simplices, int simplex_dim) {
+  Mesh mesh;
+  if (coord_dim == 3 && simplex_dim != 3) {
+    bool planar = true;
+    for (size_t i = 2; i < coords.size(); i += 3)
+      if (coords[i] != 0.0) {
+        planar = false;
+        break;
+      }
+    if (planar) {
+      const size_t n = coords.size() / 3;
+      for (size_t i = 0; i < n; ++i) {
+        coords[2 * i] = coords[3 * i];
+        coords[2 * i + 1] = coords[3 * i + 1];
+      }
+      coords.resize(2 * n);
+      coord_dim = 2;
+    }
+  }
+  mesh.ambient_dim = coord_dim;
+  mesh.dim = simplex_dim == 0 ? coord_dim : simplex_dim;
+  mesh.positions = std::move(coords);
+  mesh.simplices = std::move(simplices);
+  return mesh;
+}
+
+// ---- writers ----------------------------------------------------------------------------------------
+
+void check_writable(const std::string& path, const Mesh& mesh) {
+  auto fail = [&](const std::string& why) { throw Error("cannot write " + path + ": " + why); };
+  if (mesh.dim < 2 || mesh.dim > 3 || mesh.ambient_dim < 2 || mesh.ambient_dim > 3 || mesh.dim > mesh.ambient_dim)
+    fail("unsupported dimensions: simplices of dimension " + std::to_string(mesh.dim) + " in R^" +
+         std::to_string(mesh.ambient_dim));
+  if (mesh.positions.size() % size_t(mesh.ambient_dim) != 0)
+    fail("position array size is not a multiple of the dimension");
+  const int n = mesh.num_vertices();
+  if (!mesh.weights.empty() && mesh.weights.size() != size_t(n))
+    fail("mesh has " + std::to_string(n) + " vertices but " + std::to_string(mesh.weights.size()) + " weights");
+  if (mesh.simplices.size() % size_t(mesh.dim + 1) != 0)
+    fail("simplex array size is not a multiple of the simplex size");
+  for (size_t i = 0; i < mesh.positions.size(); ++i)
+    if (!std::isfinite(mesh.positions[i]))
+      fail("vertex " + std::to_string(i / size_t(mesh.ambient_dim)) + " has a non-finite coordinate");
+  for (size_t i = 0; i < mesh.weights.size(); ++i)
+    if (!std::isfinite(mesh.weights[i])) fail("vertex " + std::to_string(i) + " has a non-finite weight");
+  for (size_t i = 0; i < mesh.simplices.size(); ++i)
+    if (mesh.simplices[i] < 0 || mesh.simplices[i] >= n)
+      fail("simplex " + std::to_string(i / size_t(mesh.dim + 1)) + " refers to vertex " +
+           std::to_string(mesh.simplices[i]) + ", outside 0.." + std::to_string(n - 1));
+}
+
+std::vector<double> weights_or_zeros(const Mesh& mesh) {
+  if (!mesh.weights.empty()) return mesh.weights;
+  return std::vector<double>(size_t(mesh.num_vertices()), 0.0);
+}
+
+}  // namespace io_detail
+
+// ---- atomic write -----------------------------------------------------------------------------------
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  namespace fs = std::filesystem;
+  static std::atomic<unsigned long> counter{0};
+  const fs::path target(path);
+  if (target.filename().empty()) throw Error("cannot write " + path + ": not a file name");
+#if defined(HOT_IO_HAVE_FSYNC)
+  const long pid = long(::getpid());
+#else
+  const long pid = 0;
+#endif
+  fs::path temp;
+
+  auto failure = [&](const std::string& why) {
+    std::error_code ec;
+    fs::remove(temp, ec);
+    return Error("cannot write " + path + ": " + why);
+  };
+
+  // Exclusive creation: a name left over by a crashed writer is skipped, never reused.
+  std::FILE* f = nullptr;
+  for (int attempt = 0; attempt < 100 && !f; ++attempt) {
+    temp = target;
+    temp += ".tmp-" + std::to_string(pid) + "-" + std::to_string(counter.fetch_add(1));
+    errno = 0;
+    f = std::fopen(temp.string().c_str(), "wbx");
+    if (!f && errno != EEXIST) break;
+  }
+  if (!f) {
+    const int err = errno ? errno : EIO;
+    // Nothing was created: report the problem without touching anything.
+    throw Error("cannot write " + path + ": " + std::strerror(err));
+  }
+  bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
+  int err = ok ? 0 : errno;
+  if (ok && std::fflush(f) != 0) {
+    ok = false;
+    err = errno;
+  }
+#if defined(HOT_IO_HAVE_FSYNC)
+  if (ok && ::fsync(::fileno(f)) != 0) {
+    ok = false;
+    err = errno;
+  }
+#endif
+  if (std::fclose(f) != 0 && ok) {
+    ok = false;
+    err = errno;
+  }
+  if (!ok) throw failure(std::strerror(err ? err : EIO));
+  std::error_code ec;
+  fs::rename(temp, target, ec);
+  if (ec) throw failure(ec.message());
+}
+
+}  // namespace hot

@@ -1,0 +1,321 @@
+// Medit ASCII .mesh and .sol files.
+//
+// A .mesh file is a sequence of keywords, each followed by its count (on the same line or the next one)
+// and that many entries. Vertices, Triangles and Tetrahedra are read (one entry per line, the trailing
+// reference optional); every other section is skipped by skipping the numbers that follow its keyword,
+// so sections unknown to this reader are skipped correctly too. Quadrilaterals, Hexahedra, Prisms and
+// Pyramids are refused when they would be top-dimensional elements (quadrilaterals next to tetrahedra are
+// boundary faces and ignored, like triangles).
+#include <cctype>
+#include <cmath>
+#include <string>
+
+#include "io_internal.hpp"
+
+namespace hot {
+namespace io_detail {
+
+namespace {
+
+bool iequals(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i])))
+      return false;
+  return true;
+}
+
+bool is_keyword(std::string_view token) {
+  return !token.empty() && std::isalpha(static_cast<unsigned char>(token[0])) && !is_number(token);
+}
+
+std::string str(std::string_view s) { return std::string(s); }
+
+// Reads the count following a keyword.
+int read_count(TextCursor& cur, const std::string& path, std::string_view keyword, const char* what) {
+  std::string_view token;
+  const long keyword_line = cur.line();
+  if (!cur.next_token(token)) throw InputError(path, keyword_line, "file ends after '" + str(keyword) + "' (count missing)");
+  if (is_keyword(token))
+    throw InputError(path, cur.line(), "expected the " + std::string(what) + " count after '" + str(keyword) +
+                                           "', got '" + str(token) + "'");
+  return parse_count(token, path, cur.line(), what);
+}
+
+// Skips the numbers of a section whose entries are not read.
+void skip_numbers(TextCursor& cur) {
+  std::string_view token;
+  while (cur.peek_token(token) && !is_keyword(token)) cur.next_token(token);
+}
+
+// Entries of a section start on their own line.
+void expect_line_end(TextCursor& cur, const std::string& path, const char* what) {
+  if (cur.has_rest())
+    throw InputError(path, cur.line(),
+                     "unexpected '" + str(cur.tokens()[cur.consumed()]) + "' after the " + what + " count");
+}
+
+// Moves to the line of entry i of `count`; throws when the file or the section ends early.
+void next_entry(TextCursor& cur, const std::string& path, int i, int count, const char* plural, long section_line) {
+  if (!cur.next_line())
+    throw InputError(path, cur.line(),
+                     "file ends before the " + std::to_string(count) + " " + plural + " announced (line " +
+                         std::to_string(section_line) + " announces them, " + std::to_string(i) + " found)");
+  if (is_keyword(cur.tokens()[0]))
+    throw InputError(path, cur.line(),
+                     "section ends after " + std::to_string(i) + " of the " + std::to_string(count) + " " + plural +
+                         " announced, at '" + str(cur.tokens()[0]) + "'");
+}
+
+void read_elements(TextCursor& cur, const std::string& path, int count, int per, const char* plural,
+                   long section_line, PendingSimplices& out) {
+  out.per = per;
+  out.indices.reserve(size_t(count) * size_t(per));
+  out.lines.reserve(size_t(count));
+  for (int e = 0; e < count; ++e) {
+    next_entry(cur, path, e, count, plural, section_line);
+    const auto& t = cur.tokens();
+    const long line = cur.line();
+    if (t.size() < size_t(per))
+      throw InputError(path, line,
+                       "expected " + std::to_string(per) + " vertex indices, got " + std::to_string(t.size()));
+    if (t.size() > size_t(per) + 1)
+      throw InputError(path, line,
+                       "expected " + std::to_string(per) + " vertex indices and a reference, got " +
+                           std::to_string(t.size()) + " values");
+    for (int a = 0; a < per; ++a) {
+      const long long index = parse_integer(t[size_t(a)], path, line);
+      out.add(index - 1, index, path, line, 1);
+    }
+    if (t.size() == size_t(per) + 1) parse_integer(t[size_t(per)], path, line);
+    out.end_simplex(line);
+    cur.consume_line();
+  }
+}
+
+}  // namespace
+
+ReadResult read_medit(const std::string& path, const std::string& text) {
+  TextCursor cur(text, '#');
+  int dimension = 0;
+  bool have_vertices = false;
+  int n = 0;
+  std::vector<double> coords;
+  PendingSimplices triangles, tetrahedra;
+  triangles.per = 3;
+  tetrahedra.per = 4;
+  std::string unsupported_volume, unsupported_face;  // first such element kind found, with its line
+  long unsupported_volume_line = 0, unsupported_face_line = 0;
+
+  std::string_view keyword;
+  while (cur.next_token(keyword)) {
+    const long line = cur.line();
+    if (!is_keyword(keyword)) throw InputError(path, line, "expected a keyword, got '" + str(keyword) + "'");
+    if (iequals(keyword, "End")) break;
+    if (iequals(keyword, "MeshVersionFormatted")) {
+      std::string_view v;
+      if (!cur.next_token(v)) throw InputError(path, line, "file ends after 'MeshVersionFormatted'");
+      const long long version = parse_integer(v, path, cur.line());
+      if (version < 1 || version > 4)
+        throw InputError(path, cur.line(), "unsupported MeshVersionFormatted " + std::to_string(version));
+    } else if (iequals(keyword, "Dimension")) {
+      std::string_view v;
+      if (!cur.next_token(v)) throw InputError(path, line, "file ends after 'Dimension'");
+      const long long d = parse_integer(v, path, cur.line());
+      if (d != 2 && d != 3)
+        throw InputError(path, cur.line(), "unsupported Dimension " + std::to_string(d) + " (expected 2 or 3)");
+      if (dimension != 0 && dimension != d) throw InputError(path, cur.line(), "Dimension given twice");
+      dimension = int(d);
+    } else if (iequals(keyword, "Vertices")) {
+      if (dimension == 0) throw InputError(path, line, "Vertices before Dimension");
+      if (have_vertices) throw InputError(path, line, "second Vertices section");
+      n = read_count(cur, path, keyword, "vertex");
+      expect_line_end(cur, path, "vertex");
+      have_vertices = true;
+      coords.reserve(size_t(n) * size_t(dimension));
+      for (int i = 0; i < n; ++i) {
+        next_entry(cur, path, i, n, "vertices", line);
+        const auto& t = cur.tokens();
+        if (t.size() != size_t(dimension) && t.size() != size_t(dimension) + 1)
+          throw InputError(path, cur.line(),
+                           "expected " + std::to_string(dimension) + " coordinates and a reference, got " +
+                               std::to_string(t.size()) + " values");
+        for (int c = 0; c < dimension; ++c) coords.push_back(parse_finite(t[size_t(c)], path, cur.line(), "coordinate"));
+        if (t.size() == size_t(dimension) + 1) parse_number(t[size_t(dimension)], path, cur.line());
+        cur.consume_line();
+      }
+    } else if (iequals(keyword, "Triangles")) {
+      if (triangles.count() > 0) throw InputError(path, line, "second Triangles section");
+      const int m = read_count(cur, path, keyword, "triangle");
+      expect_line_end(cur, path, "triangle");
+      read_elements(cur, path, m, 3, "triangles", line, triangles);
+    } else if (iequals(keyword, "Tetrahedra")) {
+      if (tetrahedra.count() > 0) throw InputError(path, line, "second Tetrahedra section");
+      const int m = read_count(cur, path, keyword, "tetrahedron");
+      if (m > 0 && dimension == 2)
+        throw InputError(path, line, "Tetrahedra in a Dimension 2 file (tetrahedra need 3D vertices)");
+      if (m > 0 && dimension == 0) throw InputError(path, line, "Tetrahedra before Dimension");
+      expect_line_end(cur, path, "tetrahedron");
+      read_elements(cur, path, m, 4, "tetrahedra", line, tetrahedra);
+    } else if (iequals(keyword, "Identifier") || iequals(keyword, "Geometry")) {
+      // A (quoted) string, on this line or the next.
+      if (cur.has_rest())
+        cur.consume_line();
+      else
+        cur.next_line(), cur.consume_line();
+    } else {
+      const bool face = iequals(keyword, "Quadrilaterals");
+      const bool volume = iequals(keyword, "Hexahedra") || iequals(keyword, "Prisms") || iequals(keyword, "Pyramids");
+      if (face || volume) {
+        const int m = read_count(cur, path, keyword, "element");
+        if (m > 0 && face && unsupported_face.empty()) unsupported_face = str(keyword), unsupported_face_line = line;
+        if (m > 0 && volume && unsupported_volume.empty())
+          unsupported_volume = str(keyword), unsupported_volume_line = line;
+      }
+      skip_numbers(cur);
+    }
+  }
+
+  if (dimension == 0) throw InputError(path, 0, "no Dimension keyword (not a Medit mesh file?)");
+  if (!have_vertices) throw InputError(path, 0, "no Vertices section");
+  auto lower = [](std::string s) {
+    for (char& ch : s) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    return s;
+  };
+  if (!unsupported_volume.empty())
+    throw InputError(path, unsupported_volume_line,
+                     lower(unsupported_volume) + " are not supported (only triangles and tetrahedra)");
+
+  ReadResult result;
+  if (tetrahedra.count() > 0) {
+    tetrahedra.check(n, path, 1);
+    result.mesh = assemble(std::move(coords), dimension, std::move(tetrahedra.indices), 3);
+  } else {
+    if (!unsupported_face.empty())
+      throw InputError(path, unsupported_face_line,
+                       lower(unsupported_face) + " are not supported (only triangles and tetrahedra)");
+    triangles.check(n, path, 1);
+    const int simplex_dim = triangles.count() > 0 ? 2 : 0;
+    result.mesh = assemble(std::move(coords), dimension, std::move(triangles.indices), simplex_dim);
+  }
+  return result;
+}
+
+std::string format_medit(const Mesh& mesh) {
+  std::string out;
+  const int n = mesh.num_vertices(), m = mesh.num_simplices(), d = mesh.ambient_dim, s = mesh.simplex_size();
+  out.reserve(size_t(n) * size_t(d) * 24 + size_t(m) * size_t(s) * 8 + 128);
+  out += "MeshVersionFormatted 2\n\nDimension ";
+  append_int(out, d);
+  out += "\n\nVertices\n";
+  append_int(out, n);
+  out += '\n';
+  for (int i = 0; i < n; ++i) {
+    for (int c = 0; c < d; ++c) {
+      append_double(out, mesh.point(i)[c]);
+      out += ' ';
+    }
+    out += "0\n";
+  }
+  {
+    out += mesh.dim == 3 ? "\nTetrahedra\n" : "\nTriangles\n";
+    append_int(out, m);
+    out += '\n';
+    for (int t = 0; t < m; ++t) {
+      for (int a = 0; a < s; ++a) {
+        append_int(out, static_cast<long long>(mesh.simplex(t)[a]) + 1);
+        out += ' ';
+      }
+      out += "0\n";
+    }
+  }
+  out += "\nEnd\n";
+  return out;
+}
+
+std::string format_sol(const std::vector<double>& weights, int dimension) {
+  std::string out;
+  out.reserve(weights.size() * 24 + 96);
+  out += "MeshVersionFormatted 2\n\nDimension ";
+  append_int(out, dimension);
+  out += "\n\nSolAtVertices\n";
+  append_int(out, static_cast<long long>(weights.size()));
+  out += "\n1 1\n";
+  for (double w : weights) {
+    append_double(out, w);
+    out += '\n';
+  }
+  out += "\nEnd\n";
+  return out;
+}
+
+}  // namespace io_detail
+
+std::vector<double> read_weights(const std::string& path, int expected_vertices) {
+  using namespace io_detail;
+  const std::string text = read_file_contents(path);
+  if (is_blank(text)) throw InputError(path, 0, "empty file");
+  TextCursor cur(text, '#');
+  std::string_view keyword;
+  while (cur.next_token(keyword)) {
+    const long line = cur.line();
+    if (!is_keyword(keyword)) throw InputError(path, line, "expected a keyword, got '" + str(keyword) + "'");
+    if (iequals(keyword, "End")) break;
+    if (iequals(keyword, "MeshVersionFormatted") || iequals(keyword, "Dimension")) {
+      std::string_view v;
+      if (!cur.next_token(v)) throw InputError(path, line, "file ends after '" + str(keyword) + "'");
+      parse_integer(v, path, cur.line());
+      continue;
+    }
+    if (!iequals(keyword, "SolAtVertices")) {
+      skip_numbers(cur);
+      continue;
+    }
+    const int n = read_count(cur, path, keyword, "value");
+    const long count_line = cur.line();
+    std::string_view token;
+    if (!cur.next_token(token)) throw InputError(path, cur.line(), "file ends before the solution types");
+    const long long types = parse_integer(token, path, cur.line());
+    if (types != 1)
+      throw InputError(path, cur.line(),
+                       "expected one solution per vertex, got " + std::to_string(types) + " (only scalar weights are supported)");
+    if (!cur.next_token(token)) throw InputError(path, cur.line(), "file ends before the solution type");
+    const long long type = parse_integer(token, path, cur.line());
+    if (type != 1)
+      throw InputError(path, cur.line(),
+                       "solution type " + std::to_string(type) + " is not a scalar (type 1); only scalar weights are supported");
+    if (expected_vertices >= 0 && n != expected_vertices)
+      throw InputError(path, count_line,
+                       "has " + std::to_string(n) + " weights but the mesh has " + std::to_string(expected_vertices) +
+                           " vertices");
+    std::vector<double> weights;
+    weights.reserve(size_t(n));
+    for (int i = 0; i < n; ++i) {
+      if (!cur.next_token(token))
+        throw InputError(path, cur.line(), "file ends before the " + std::to_string(n) + " weights announced (" +
+                                               std::to_string(i) + " found)");
+      if (is_keyword(token))
+        throw InputError(path, cur.line(),
+                         "section ends after " + std::to_string(i) + " of the " + std::to_string(n) +
+                             " weights announced, at '" + str(token) + "'");
+      weights.push_back(parse_finite(token, path, cur.line(), "weight"));
+    }
+    return weights;
+  }
+  throw InputError(path, 0, "no SolAtVertices section");
+}
+
+namespace io_detail {
+void write_sol(const std::string& path, const std::vector<double>& weights, int dimension) {
+  for (size_t i = 0; i < weights.size(); ++i)
+    if (!std::isfinite(weights[i])) throw Error("cannot write " + path + ": weight " + std::to_string(i) + " is not finite");
+  write_file_atomically(path, format_sol(weights, dimension));
+}
+}  // namespace io_detail
+
+// The .sol records Dimension 3 (the mesh's dimension is unknown here); write_mesh records the mesh's own.
+void write_weights(const std::string& path, const std::vector<double>& weights) {
+  io_detail::write_sol(path, weights, 3);
+}
+
+}  // namespace hot
