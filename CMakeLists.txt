@@ -23,6 +23,13 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
+# CHOLMOD (SuiteSparse) ships no CMake package on Debian 12: find it by hand.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+add_library(hot_cholmod INTERFACE)
+target_include_directories(hot_cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(hot_cholmod INTERFACE ${CHOLMOD_LIBRARY})
+
 set(HOT_WARNINGS -Wall -Wextra)
 
 # Core library: flat-array geometry, energies, I/O. No CGAL here (it compiles slowly).
@@ -30,7 +37,7 @@ file(GLOB HOT_CORE_SOURCES CONFIGURE_DEPENDS
   src/mesh/*.cpp src/geometry/*.cpp src/energy/*.cpp src/io/*.cpp src/report/*.cpp src/domain/*.cpp)
 add_library(hot_core STATIC ${HOT_CORE_SOURCES})
 target_include_directories(hot_core PUBLIC include)
-target_link_libraries(hot_core PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(hot_core PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json Threads::Threads hot_cholmod)
 target_compile_options(hot_core PRIVATE ${HOT_WARNINGS})
 
 # CGAL translation units, behind plain-array interfaces (include/hot/triangulation.hpp).

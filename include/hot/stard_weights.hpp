@@ -1,0 +1,33 @@
+#pragma once
+// *d-HOT_{2,2}-optimal weights of a mesh with fixed positions and connectivity (Section 4.3, Appendix A).
+//
+// By the parallel-axis theorem  int_T |x - c_T|^2 = int_T |x - b_T|^2 + |T| |c_T(w) - b_T|^2,  and c_T is
+// affine in the weights (Eq. 7), so the *d energy is a quadratic in w: its minimiser is the least-squares
+// fit of weighted circumcentres to barycentres, one sparse symmetric positive semi-definite solve (a
+// Poisson problem; the constant weight is its null space, fixed here by keeping the mean weight).
+#include <string>
+#include <vector>
+
+#include "hot/mesh.hpp"
+
+namespace hot {
+
+struct StarDSystem;
+
+enum class SparseSolver { cholmod, eigen_ldlt };
+
+struct StarDResult {
+  std::vector<double> weights;
+  double energy_before = 0, energy_after = 0;  // *d-HOT22 (plain sums)
+  int iterations = 0;                          // local method: sweeps done
+};
+
+// Global solve. The mean of the returned weights equals the mean of mesh.weights (0 when empty).
+StarDResult stard_weights_global(const Mesh& mesh, SparseSolver solver = SparseSolver::cholmod);
+
+// Local half-step iteration: every weight moves half-way to its optimum with the others fixed,
+// w_i <- (w_i + w_i*) / 2, all in parallel (Jacobi). Stops after `iterations` sweeps or when the relative
+// energy decrease of a sweep falls below `tolerance`.
+StarDResult stard_weights_local(const Mesh& mesh, int iterations, double tolerance = 1e-12);
+
+}  // namespace hot
