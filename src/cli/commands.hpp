@@ -9,5 +9,6 @@ namespace hot::cli {
 void add_stats_command(CLI::App& app);
 void add_triangulate_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
+void add_optimize_command(CLI::App& app);
 
 }  // namespace hot::cli

@@ -1,0 +1,51 @@
+#include "progress.hpp"
+
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+
+namespace hot::cli {
+
+ProgressBar::ProgressBar(std::string label)
+    : label_(std::move(label)), enabled_(isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
+
+ProgressBar::~ProgressBar() { finish(); }
+
+void ProgressBar::update(int done, int total, const std::string& detail) {
+  if (!enabled_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (drawn_ && done < total && now - last_ < std::chrono::milliseconds(100)) return;
+  last_ = now;
+  const int width = 30;
+  const int filled = total > 0 ? int(double(width) * done / total) : 0;
+  std::string bar(size_t(filled), '#');
+  bar.resize(size_t(width), '.');
+  const double secs = std::chrono::duration<double>(now - start_).count();
+  std::fprintf(stderr, "\r%s [%s] %d/%d %s %.1fs   ", label_.c_str(), bar.c_str(), done, total, detail.c_str(), secs);
+  std::fflush(stderr);
+  drawn_ = true;
+}
+
+void ProgressBar::finish() {
+  if (enabled_ && drawn_) {
+    std::fprintf(stderr, "\n");
+    drawn_ = false;
+  }
+}
+
+namespace {
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_sigint(int) {
+  if (g_interrupted.exchange(true)) std::_Exit(130);
+}
+}  // namespace
+
+const std::atomic<bool>& install_interrupt_handler() {
+  std::signal(SIGINT, on_sigint);
+  return g_interrupted;
+}
+
+}  // namespace hot::cli
