@@ -70,6 +70,18 @@ struct RestrictedTriangulation {
 RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, const std::vector<double>& positions,
                                                          const std::vector<double>& weights);
 
+// Weights only, on a FIXED mesh (positions and connectivity kept exactly): minimises the star
+// combination's HOT_{2,2} energy (plain sums) over the weights with LBFGSpp's L-BFGS (memory 7, strong Wolfe
+// line search). The gauge (a constant added to every weight changes nothing) is fixed by keeping the mean.
+struct FixedWeightsResult {
+  std::vector<double> weights;
+  double energy_before = 0, energy_after = 0;
+  int iterations = 0;
+  double gradient_norm = 0;
+};
+FixedWeightsResult optimize_weights_fixed(const Mesh& mesh, const StarMix& mix, int max_iterations = 500,
+                                          double gradient_tolerance = 1e-10);
+
 // Runs options.method from the given vertices (dim(domain) coordinates each) and weights.
 OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> positions, std::vector<double> weights,
                              const OptimizeOptions& options);

@@ -1,0 +1,116 @@
+// The HOT optimiser (Fig. 3) and its CVT / ODT baselines.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hot/domain.hpp"
+#include "hot/geometry.hpp"
+#include "hot/optimize.hpp"
+#include "hot/stats.hpp"
+
+namespace {
+
+struct Run {
+  hot::OptimizeResult result;
+  std::unique_ptr<hot::Domain> domain;
+};
+
+Run run(const std::string& domain_name, int n, const std::string& method, hot::Variables vars, int star,
+        int iterations, int init_iterations = 5) {
+  Run r;
+  r.domain = hot::make_domain(domain_name);
+  const std::vector<double> x = hot::sample_domain(*r.domain, n, 42);
+  hot::OptimizeOptions o;
+  o.method = method;
+  o.variables = vars;
+  o.iterations = iterations;
+  o.init_iterations = init_iterations;
+  o.mix = hot::StarMix::single(star);
+  o.relative_tolerance = 1e-12;
+  r.result = hot::optimize_mesh(*r.domain, x, {}, o);
+  return r;
+}
+
+void expect_valid_output(const Run& r) {
+  const hot::Mesh& mesh = r.result.mesh;
+  ASSERT_GT(mesh.num_simplices(), 0);
+  EXPECT_EQ(hot::mesh_problem(mesh), "");  // no degenerate simplex, indices fine
+  const int d = mesh.dim, s = d + 1;
+  for (int t = 0; t < mesh.num_simplices(); ++t) {
+    double pts[12];
+    for (int a = 0; a < s; ++a) std::copy_n(mesh.point(mesh.simplex(t)[a]), d, pts + a * d);
+    EXPECT_GT(hot::signed_volume(d, pts), 0) << "inverted simplex " << t;
+  }
+  for (int i = 0; i < mesh.num_vertices(); ++i) EXPECT_TRUE(r.domain->contains(mesh.point(i))) << "vertex " << i;
+}
+
+TEST(HotOptimizer, EnergyNeverIncreasesAcrossAcceptedSteps) {
+  for (int star : {1, 2}) {
+    const Run r = run("disk", 150, "hot", hot::Variables::both, star, 25);
+    double last = r.result.history.front().energy;
+    int accepted = 0;
+    bool hot_phase = false;
+    for (const auto& rec : r.result.history) {
+      if (rec.phase != "positions" && rec.phase != "weights") continue;
+      if (!hot_phase) {
+        hot_phase = true;
+        last = rec.energy;
+      }
+      EXPECT_LE(rec.energy, last * (1 + 1e-14)) << "iteration " << rec.iteration << " " << rec.phase;
+      last = rec.energy;
+      accepted += rec.accepted;
+    }
+    EXPECT_GT(accepted, 10) << "star " << star;
+    EXPECT_LT(r.result.final_energy, r.result.initial_energy);
+    expect_valid_output(r);
+  }
+}
+
+TEST(HotOptimizer, Star0WithEqualWeightsAndPositionsGivesACentroidalVoronoiTessellation) {
+  const Run r = run("square", 120, "hot", hot::Variables::positions, 0, 300, 20);
+  const hot::Mesh& mesh = r.result.mesh;
+  std::vector<double> vol, cen;
+  hot::dual_cell_centroids(mesh, vol, cen);
+  const hot::Complex cx = hot::build_complex(mesh);
+  const double h = std::sqrt(4.0 / 120);
+  double worst = 0;
+  int interior = 0;
+  for (int i = 0; i < mesh.num_vertices(); ++i) {
+    if (cx.boundary[0][size_t(i)] || vol[size_t(i)] <= 0) continue;
+    ++interior;
+    const double dx = mesh.point(i)[0] - cen[2 * size_t(i)], dy = mesh.point(i)[1] - cen[2 * size_t(i) + 1];
+    worst = std::max(worst, std::hypot(dx, dy));
+  }
+  EXPECT_GT(interior, 40);
+  EXPECT_LT(worst, 1e-3 * h) << "an interior vertex is away from its cell centroid";
+  for (double w : mesh.weights) EXPECT_EQ(w, 0.0);
+}
+
+TEST(HotOptimizer, HotReducesOutcenteredTrianglesAgainstCvt) {
+  const Run cvt = run("disk", 200, "cvt", hot::Variables::both, 2, 30);
+  const Run both = run("disk", 200, "hot", hot::Variables::both, 2, 60, 30);
+  const auto a = hot::mesh_stats(cvt.result.mesh), b = hot::mesh_stats(both.result.mesh);
+  EXPECT_LT(b.outcentered, a.outcentered);
+  EXPECT_LT(b.hot22[2] / b.volume, a.hot22[2] / a.volume);
+  expect_valid_output(cvt);
+  expect_valid_output(both);
+}
+
+TEST(HotOptimizer, OutputsAreValidInEveryModeIn2DAnd3D) {
+  for (auto vars : {hot::Variables::weights, hot::Variables::positions, hot::Variables::both}) {
+    expect_valid_output(run("disk", 120, "hot", vars, 1, 10));
+    expect_valid_output(run("ball", 150, "hot", vars, 3, 5, 3));
+  }
+  expect_valid_output(run("box", 150, "odt", hot::Variables::both, 3, 5));
+  expect_valid_output(run("square", 150, "odt", hot::Variables::both, 2, 10));
+}
+
+TEST(HotOptimizer, ResultsAreDeterministic) {
+  const Run a = run("disk", 100, "hot", hot::Variables::both, 1, 8);
+  const Run b = run("disk", 100, "hot", hot::Variables::both, 1, 8);
+  EXPECT_EQ(a.result.mesh.positions, b.result.mesh.positions);
+  EXPECT_EQ(a.result.mesh.weights, b.result.mesh.weights);
+  EXPECT_EQ(a.result.mesh.simplices, b.result.mesh.simplices);
+}
+
+}  // namespace
