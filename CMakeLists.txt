@@ -34,7 +34,7 @@ set(HOT_WARNINGS -Wall -Wextra)
 
 # Core library: flat-array geometry, energies, I/O. No CGAL here (it compiles slowly).
 file(GLOB HOT_CORE_SOURCES CONFIGURE_DEPENDS
-  src/mesh/*.cpp src/geometry/*.cpp src/energy/*.cpp src/io/*.cpp src/report/*.cpp src/domain/*.cpp)
+  src/mesh/*.cpp src/geometry/*.cpp src/energy/*.cpp src/io/*.cpp src/report/*.cpp src/domain/*.cpp src/dec/*.cpp)
 add_library(hot_core STATIC ${HOT_CORE_SOURCES})
 target_include_directories(hot_core PUBLIC include)
 target_link_libraries(hot_core PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json Threads::Threads hot_cholmod)
