@@ -19,6 +19,8 @@
 #include "hot/energy.hpp"
 #include "hot/mesh.hpp"
 
+#include <Eigen/Sparse>
+
 namespace hot {
 
 enum class Variables { weights, positions, both };
@@ -81,6 +83,22 @@ struct FixedWeightsResult {
 };
 FixedWeightsResult optimize_weights_fixed(const Mesh& mesh, const StarMix& mix, int max_iterations = 500,
                                           double gradient_tolerance = 1e-10);
+
+// Signed dual lengths of the interior facets ((d-1)-faces with two cofaces) of a fixed mesh, with their
+// (exact: the lengths are affine in the weights) Jacobian in the weights.
+struct DualFacetLengths {
+  std::vector<int> facet;                // facet id in build_complex(mesh).cells[d-1]
+  std::vector<double> length;            // at the mesh's weights
+  Eigen::SparseMatrix<double> jacobian;  // facets x vertices
+};
+DualFacetLengths interior_dual_lengths(const Mesh& mesh);
+
+// Like optimize_weights_fixed, with the weights also keeping every interior signed dual length >= 0 where it
+// is >= 0 at the input weights (so a regular input stays regular with a valid power dual, and the count of
+// negative dual edges of a non-regular input cannot grow). Quadratic penalties of increasing stiffness, then
+// a step back along the segment from the (feasible) input weights to the first feasible point, so the
+// constraints hold exactly.
+FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix& mix, int max_iterations = 500);
 
 // Runs options.method from the given vertices (dim(domain) coordinates each) and weights.
 OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> positions, std::vector<double> weights,

@@ -10,5 +10,6 @@ void add_stats_command(CLI::App& app);
 void add_triangulate_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_optimize_command(CLI::App& app);
+void add_weights_command(CLI::App& app);
 
 }  // namespace hot::cli

@@ -1,0 +1,173 @@
+// Weight optimisation of a fixed mesh that keeps every interior dual edge non-negative.
+#include <LBFGSpp/Param.h>
+// (keep order: LBFGSpp's headers are not self-contained)
+#include <LBFGS.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "../geometry/flag_geometry.hpp"
+#include "hot/error.hpp"
+#include "hot/geometry.hpp"
+#include "hot/optimize.hpp"
+
+namespace hot {
+
+namespace {
+// For top simplex t: the signed distance from the circumcentre of its facet opposite local vertex a to c_T,
+// and its gradient in the d+1 weights (only through c_T: the facet's circumcentre is the projection).
+template <int D>
+void facet_heights(const detail::SimplexFlags<D>& f, double (*value), double (*grad)[4]) {
+  for (int a = 0; a <= D; ++a) {
+    std::array<detail::Vec<D>, D + 1> gP{};
+    detail::Vec<D> gc{};
+    if constexpr (D == 2) {
+      for (const auto& g : f.eh)
+        if (g.t == a) {
+          value[a] = g.h;
+          f.adjoint_height(g, 1.0, gP, gc);
+        }
+    } else {
+      value[a] = f.fh[size_t(a)].H;
+      f.adjoint_face(f.fh[size_t(a)], 1.0, gP, gc);
+    }
+    f.chain_center(gc, gP, grad[a]);
+  }
+}
+}  // namespace
+
+DualFacetLengths interior_dual_lengths(const Mesh& mesh) {
+  validate_mesh(mesh);
+  const Complex cx = build_complex(mesh);
+  const int d = mesh.dim, amb = mesh.ambient_dim, s = d + 1, m = mesh.num_simplices(), n = mesh.num_vertices();
+  const int fd = d - 1, nf = cx.count(fd);
+  std::vector<double> length(size_t(nf), 0.0);
+  std::vector<Eigen::Triplet<double>> trip;
+  auto facet_of = [&](int t, int a) {
+    return d == 2 ? cx.top_cells[1][size_t(3 * t + (2 - a))] : cx.top_cells[2][size_t(4 * t + a)];
+  };
+  for (int t = 0; t < m; ++t) {
+    double pts[12], w[4], value[4], grad[4][4];
+    const int* v = mesh.simplex(t);
+    for (int a = 0; a < s; ++a) {
+      std::copy_n(mesh.point(v[a]), amb, pts + a * amb);
+      w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
+    }
+    bool ok;
+    if (d == 3) {
+      detail::SimplexFlags<3> f;
+      ok = f.compute(pts, w);
+      if (ok) facet_heights<3>(f, value, grad);
+    } else {
+      detail::SimplexFlags<2> f;
+      detail::TriangleFrame frame;
+      ok = amb == 2 ? f.compute(pts, w) : (frame.compute(pts) && f.compute(frame.local.data(), w));
+      if (ok) facet_heights<2>(f, value, grad);
+    }
+    if (!ok) throw GeometryError("simplex " + std::to_string(t) + " is degenerate");
+    for (int a = 0; a < s; ++a) {
+      const int fid = facet_of(t, a);
+      length[size_t(fid)] += value[a];
+      for (int b = 0; b < s; ++b) trip.emplace_back(fid, v[b], grad[a][b]);
+    }
+  }
+  Eigen::SparseMatrix<double> all(nf, n);
+  all.setFromTriplets(trip.begin(), trip.end());
+  DualFacetLengths out;
+  std::vector<Eigen::Triplet<double>> rows;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> rm = all;
+  for (int f = 0; f < nf; ++f) {
+    if (cx.boundary[fd][size_t(f)]) continue;
+    const int r = int(out.facet.size());
+    out.facet.push_back(f);
+    out.length.push_back(length[size_t(f)]);
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(rm, f); it; ++it)
+      rows.emplace_back(r, int(it.col()), it.value());
+  }
+  out.jacobian.resize(int(out.facet.size()), n);
+  out.jacobian.setFromTriplets(rows.begin(), rows.end());
+  return out;
+}
+
+FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix& mix, int max_iterations) {
+  const int n = mesh.num_vertices();
+  Mesh work = mesh;
+  if (work.weights.empty()) work.weights.assign(size_t(n), 0.0);
+  const Eigen::VectorXd w0 = Eigen::Map<const Eigen::VectorXd>(work.weights.data(), n);
+  const DualFacetLengths dl = interior_dual_lengths(work);
+  // constraints: rows whose length is >= 0 at w0 keep it >= 0. l(w) = l0 + J (w - w0).
+  std::vector<int> rows;
+  for (int r = 0; r < int(dl.facet.size()); ++r)
+    if (dl.length[size_t(r)] >= 0) rows.push_back(r);
+  const Eigen::Map<const Eigen::VectorXd> l0(dl.length.data(), Eigen::Index(dl.length.size()));
+  double mean_edge = 0;
+  {
+    const Complex cx = build_complex(work);
+    for (int e = 0; e < cx.count(1); ++e) {
+      double l2 = 0;
+      for (int c = 0; c < work.ambient_dim; ++c) {
+        const double diff = work.point(cx.cells[1][2 * size_t(e) + 1])[c] - work.point(cx.cells[1][2 * size_t(e)])[c];
+        l2 += diff * diff;
+      }
+      mean_edge += std::sqrt(l2) / cx.count(1);
+    }
+  }
+  EnergyOptions eo;
+  eo.grad_positions = false;
+  const double e0 = hot22_energy(work, mix, eo).energy;
+  const double scale = std::abs(e0) > 0 ? 1.0 / std::abs(e0) : 1.0;
+  double mu = 1.0;
+  auto f = [&](const Eigen::VectorXd& w, Eigen::VectorXd& grad) -> double {
+    std::copy(w.data(), w.data() + n, work.weights.begin());
+    const EnergyResult r = hot22_energy(work, mix, eo);
+    grad = scale * Eigen::Map<const Eigen::VectorXd>(r.grad_weights.data(), n);
+    double e = scale * r.energy;
+    const Eigen::VectorXd l = l0 + dl.jacobian * (w - w0);
+    Eigen::VectorXd viol = Eigen::VectorXd::Zero(l.size());
+    for (int row : rows)
+      if (l(row) < 0) viol(row) = l(row) / mean_edge;
+    const double penalty = mu * viol.squaredNorm() / double(std::max<size_t>(1, rows.size()));
+    e += penalty;
+    grad += (2 * mu / double(std::max<size_t>(1, rows.size())) / mean_edge) * (dl.jacobian.transpose() * viol);
+    return e;
+  };
+  LBFGSpp::LBFGSParam<double> param;
+  param.m = 7;
+  param.epsilon = 1e-10;
+  param.epsilon_rel = 0;
+  param.past = 1;
+  param.delta = 1e-14;
+  param.max_iterations = max_iterations;
+  param.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
+  param.max_linesearch = 40;
+  Eigen::VectorXd w = w0;
+  FixedWeightsResult res;
+  for (mu = 1e2; mu <= 1e10; mu *= 100) {
+    LBFGSpp::LBFGSSolver<double, LBFGSpp::LineSearchNocedalWright> solver(param);
+    double fx;
+    Eigen::VectorXd start = w;
+    try {
+      res.iterations += solver.minimize(f, w, fx);
+    } catch (const std::runtime_error&) {
+      w = Eigen::Map<const Eigen::VectorXd>(work.weights.data(), n);
+    }
+    if (!w.allFinite()) w = start;
+  }
+  // Step back to feasibility exactly: t = max in [0,1] with l(w0 + t (w - w0)) >= 0 on every row.
+  const Eigen::VectorXd l1 = l0 + dl.jacobian * (w - w0);
+  double t = 1.0;
+  for (int row : rows)
+    if (l1(row) < 0) t = std::min(t, l0(row) / (l0(row) - l1(row)));
+  w = w0 + t * (w - w0);
+  w.array() += w0.mean() - w.mean();
+  res.weights.assign(w.data(), w.data() + n);
+  work.weights = res.weights;
+  eo.grad_weights = true;
+  const EnergyResult r = hot22_energy(work, mix, eo);
+  res.energy_before = e0;
+  res.energy_after = r.energy;
+  res.gradient_norm = Eigen::Map<const Eigen::VectorXd>(r.grad_weights.data(), n).norm();
+  return res;
+}
+
+}  // namespace hot
