@@ -2,18 +2,27 @@
 #include <filesystem>
 
 #include "../domain/analytic_domains.hpp"
+#include "../domain/polygon_domain.hpp"
 #include "hot/domain.hpp"
 #include "hot/error.hpp"
+#include "surface_domain.hpp"
 
 namespace hot {
+
+namespace {
+const char* const kDomainKinds =
+    "disk, square, ball, box, a polygon file (.poly, .xy, .txt, .csv) or a closed triangle surface file "
+    "(.off, .obj, .stl, .ply, .mesh)";
+}  // namespace
 
 std::unique_ptr<Domain> make_domain(const std::string& spec) {
   if (auto d = make_analytic_domain(spec)) return d;
   std::string ext = std::filesystem::path(spec).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (ext.empty())
-    throw Error("unknown domain '" + spec + "' (expected disk, square, ball, box, or a .poly/.xy/.off/.obj/.stl file)");
-  throw InputError(spec, 0, "domain files of type '" + ext + "' are not supported yet");
+  if (ext == ".poly" || ext == ".xy" || ext == ".txt" || ext == ".csv") return read_polygon_domain(spec);
+  if (ext == ".off" || ext == ".obj" || ext == ".stl" || ext == ".ply" || ext == ".mesh") return make_mesh_domain(spec);
+  if (ext.empty()) throw Error("unknown domain '" + spec + "' (expected " + kDomainKinds + ")");
+  throw InputError(spec, 0, "unknown domain file type '" + ext + "' (expected " + kDomainKinds + ")");
 }
 
 }  // namespace hot

@@ -1,0 +1,567 @@
+// Surface domains: the volume inside a closed, manifold, consistently oriented triangle surface in R^3.
+//
+// Inside tests go through CGAL::Side_of_triangle_mesh (ray parity with exact predicates, retried along
+// other rays at degeneracies), closest points through the same AABB tree. Boundary samples: corners and
+// sharp feature lines first (dihedral angle beyond 60 degrees), then area-weighted random points spread
+// by a few rounds of point repulsion, each followed by a projection back onto the surface.
+#include "surface_domain.hpp"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <set>
+#include <unordered_map>
+
+#include "../domain/polygon_domain.hpp"
+#include "hot/error.hpp"
+#include "hot/io.hpp"
+
+namespace hot {
+
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_3;
+using Vec = K::Vector_3;
+using SM = CGAL::Surface_mesh<Point>;
+using Side = CGAL::Side_of_triangle_mesh<SM, K>;
+using Tree = Side::AABB_tree;
+using Tri = std::array<int, 3>;
+
+std::string plural(size_t n, const char* one, const char* many) { return std::to_string(n) + " " + (n == 1 ? one : many); }
+
+// Builds a Surface_mesh whose vertex i is points[i] and face f is tris[f] (indices preserved).
+SM build_surface_mesh(const std::vector<Point>& points, const std::vector<Tri>& tris, const std::string& name) {
+  SM sm;
+  sm.reserve(SM::size_type(points.size()), SM::size_type(3 * tris.size() / 2), SM::size_type(tris.size()));
+  for (const Point& p : points) sm.add_vertex(p);
+  for (const Tri& t : tris) {
+    const SM::Face_index f =
+        sm.add_face(SM::Vertex_index(SM::size_type(t[0])), SM::Vertex_index(SM::size_type(t[1])),
+                    SM::Vertex_index(SM::size_type(t[2])));
+    if (f == SM::null_face()) throw GeometryError(name + ": the surface is not a manifold triangle mesh");
+  }
+  return sm;
+}
+
+double signed_volume(const std::vector<Point>& pts, const Tri& t) {
+  const Point &a = pts[size_t(t[0])], &b = pts[size_t(t[1])], &c = pts[size_t(t[2])];
+  return CGAL::scalar_product(a - CGAL::ORIGIN, CGAL::cross_product(b - CGAL::ORIGIN, c - CGAL::ORIGIN)) / 6.0;
+}
+
+// What validation hands to the domain: the triangles oriented outward (cavities inward), the volume.
+struct Prepared {
+  std::vector<Point> points;  // indexed like the input vertices (duplicates merged onto their first copy)
+  std::vector<Tri> tris;
+  double volume = 0;
+  int components = 0;
+};
+
+struct EdgeUse {
+  int a, b;  // a < b
+  int tri;
+  bool forward;  // the triangle runs a -> b
+};
+
+Prepared prepare(const Mesh& mesh, const std::string& name, int base) {
+  auto fail = [&](const std::string& why) -> void { throw GeometryError(name + ": " + why); };
+  auto vid = [&](int v) { return std::to_string(v + base); };
+  if (mesh.ambient_dim != 3 || (mesh.dim != 2 && mesh.dim != 3))
+    fail("expected a triangle surface or a tetrahedral mesh in R^3, got simplices of dimension " +
+         std::to_string(mesh.dim) + " in R^" + std::to_string(mesh.ambient_dim));
+  const int n = mesh.num_vertices();
+  Prepared out;
+  out.points.reserve(size_t(n));
+  for (int i = 0; i < n; ++i) {
+    const double* p = mesh.point(i);
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      fail("vertex " + vid(i) + " has a non-finite coordinate");
+    out.points.emplace_back(p[0] + 0.0, p[1] + 0.0, p[2] + 0.0);  // + 0.0: -0 becomes 0
+  }
+  const int m = mesh.num_simplices();
+  for (int s = 0; s < m; ++s)
+    for (int k = 0; k <= mesh.dim; ++k)
+      if (mesh.simplex(s)[k] < 0 || mesh.simplex(s)[k] >= n)
+        fail("simplex " + std::to_string(s) + " has a vertex index out of range");
+
+  // exactly coincident vertices are one vertex (triangle soups, STL)
+  std::vector<int> rep(static_cast<size_t>(n));
+  {
+    std::map<std::array<double, 3>, int> first;
+    for (int i = 0; i < n; ++i) {
+      const Point& p = out.points[size_t(i)];
+      rep[size_t(i)] = first.try_emplace({p.x(), p.y(), p.z()}, i).first->second;
+    }
+  }
+
+  std::vector<Tri>& tris = out.tris;
+  if (mesh.dim == 2) {
+    for (int s = 0; s < m; ++s)
+      tris.push_back({rep[size_t(mesh.simplex(s)[0])], rep[size_t(mesh.simplex(s)[1])], rep[size_t(mesh.simplex(s)[2])]});
+  } else {
+    // boundary faces of a tet mesh, oriented by the tetrahedra
+    std::map<std::array<int, 3>, std::pair<int, Tri>> faces;
+    for (int s = 0; s < m; ++s) {
+      std::array<int, 4> v;
+      for (int k = 0; k < 4; ++k) v[size_t(k)] = rep[size_t(mesh.simplex(s)[k])];
+      const auto o = CGAL::orientation(out.points[size_t(v[0])], out.points[size_t(v[1])], out.points[size_t(v[2])],
+                                       out.points[size_t(v[3])]);
+      if (o == CGAL::COPLANAR) fail("tetrahedron " + std::to_string(s) + " is degenerate (zero volume)");
+      if (o == CGAL::NEGATIVE) std::swap(v[0], v[1]);
+      const Tri fs[4] = {{v[1], v[2], v[3]}, {v[0], v[3], v[2]}, {v[0], v[1], v[3]}, {v[0], v[2], v[1]}};
+      for (const Tri& f : fs) {
+        Tri key = f;
+        std::sort(key.begin(), key.end());
+        auto [it, fresh] = faces.try_emplace(key, 1, f);
+        if (!fresh) ++it->second.first;
+      }
+    }
+    for (const auto& [key, value] : faces)
+      if (value.first == 1) tris.push_back(value.second);
+  }
+  if (tris.empty()) fail("no triangles");
+
+  for (size_t t = 0; t < tris.size(); ++t) {
+    const Tri& f = tris[t];
+    if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2])
+      fail("triangle " + std::to_string(t) + " is degenerate (vertices " + vid(f[0]) + ", " + vid(f[1]) + ", " +
+           vid(f[2]) + " are not distinct, after merging coincident vertices)");
+    if (CGAL::collinear(out.points[size_t(f[0])], out.points[size_t(f[1])], out.points[size_t(f[2])]))
+      fail("triangle " + std::to_string(t) + " (vertices " + vid(f[0]) + ", " + vid(f[1]) + ", " + vid(f[2]) +
+           ") is degenerate: zero area");
+  }
+
+  // ---- edges: manifold, closed, consistently oriented
+  std::vector<EdgeUse> uses;
+  uses.reserve(3 * tris.size());
+  for (size_t t = 0; t < tris.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int a = tris[t][size_t(k)], b = tris[t][size_t((k + 1) % 3)];
+      uses.push_back({std::min(a, b), std::max(a, b), int(t), a < b});
+    }
+  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
+    return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.tri < y.tri;
+  });
+  size_t boundary = 0;
+  const EdgeUse* first_boundary = nullptr;
+  const EdgeUse* first_inconsistent = nullptr;
+  std::vector<int> parent(tris.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x) {
+    while (parent[size_t(x)] != x) x = parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
+    return x;
+  };
+  for (size_t i = 0; i < uses.size();) {
+    size_t j = i;
+    while (j < uses.size() && uses[j].a == uses[i].a && uses[j].b == uses[i].b) ++j;
+    const size_t count = j - i;
+    if (count > 2)
+      fail("non-manifold edge between vertices " + vid(uses[i].a) + " and " + vid(uses[i].b) + ": it is in " +
+           plural(count, "triangle", "triangles") + " (at most 2 allowed)");
+    if (count == 1) {
+      if (!first_boundary) first_boundary = &uses[i];
+      ++boundary;
+    } else {
+      if (uses[i].forward == uses[i + 1].forward && !first_inconsistent) first_inconsistent = &uses[i];
+      parent[size_t(find(uses[i].tri))] = find(uses[i + 1].tri);
+    }
+    i = j;
+  }
+  if (boundary > 0)
+    fail("the surface is open: " + plural(boundary, "boundary edge", "boundary edges") + " (e.g. between vertices " +
+         vid(first_boundary->a) + " and " + vid(first_boundary->b) + "); a surface domain must be closed");
+  if (first_inconsistent)
+    fail("the surface is inconsistently oriented: both triangles at the edge between vertices " +
+         vid(first_inconsistent->a) + " and " + vid(first_inconsistent->b) +
+         " run through it in the same direction (reorient the triangles consistently)");
+
+  // ---- vertices: the triangles around each one form a single fan (link: b -> c for a triangle a b c)
+  {
+    std::vector<int> start(size_t(n) + 1, 0);
+    for (const Tri& f : tris)
+      for (int v : f) ++start[size_t(v) + 1];
+    for (int v = 0; v < n; ++v) start[size_t(v) + 1] += start[size_t(v)];
+    std::vector<std::pair<int, int>> link(start.back());
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (const Tri& f : tris)
+      for (int k = 0; k < 3; ++k)
+        link[size_t(fill[size_t(f[size_t(k)])]++)] = {f[size_t((k + 1) % 3)], f[size_t((k + 2) % 3)]};
+    for (int v = 0; v < n; ++v) {
+      auto b = link.begin() + start[size_t(v)], e = link.begin() + start[size_t(v) + 1];
+      if (b == e) continue;
+      std::sort(b, e);
+      // follow b -> c from the first link edge; a single fan visits every incident triangle
+      const int first = b->first;
+      int cur = first;
+      size_t steps = 0;
+      do {
+        const auto it = std::lower_bound(b, e, std::make_pair(cur, std::numeric_limits<int>::min()));
+        if (it == e || it->first != cur) break;  // cannot happen for a closed, oriented surface
+        cur = it->second;
+        ++steps;
+      } while (cur != first && steps <= size_t(e - b));
+      if (steps != size_t(e - b))
+        fail("non-manifold vertex " + vid(v) +
+             ": the triangles around it form several separate fans (the surface pinches there)");
+    }
+  }
+
+  // ---- self-intersections
+  {
+    const SM sm = build_surface_mesh(out.points, tris, name);
+    std::vector<std::pair<SM::Face_index, SM::Face_index>> pairs;
+    CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(pairs),
+                                                      CGAL::parameters::maximum_number(1));
+    if (!pairs.empty())
+      fail("the surface intersects itself (e.g. triangles " + std::to_string(std::min(size_t(pairs[0].first), size_t(pairs[0].second))) +
+           " and " + std::to_string(std::max(size_t(pairs[0].first), size_t(pairs[0].second))) + ")");
+  }
+
+  // ---- components: each oriented outward, then those nested in an odd number of others inward
+  std::vector<int> comp(tris.size());
+  std::map<int, int> comp_index;
+  for (size_t t = 0; t < tris.size(); ++t) comp[t] = comp_index.try_emplace(find(int(t)), int(comp_index.size())).first->second;
+  const int nc = int(comp_index.size());
+  out.components = nc;
+  std::vector<double> vol(size_t(nc), 0.0);
+  for (size_t t = 0; t < tris.size(); ++t) vol[size_t(comp[t])] += signed_volume(out.points, tris[t]);
+  std::vector<int> depth(size_t(nc), 0);
+  if (nc > 1) {
+    std::vector<std::vector<Tri>> parts(static_cast<size_t>(nc));
+    for (size_t t = 0; t < tris.size(); ++t) parts[size_t(comp[t])].push_back(tris[t]);
+    for (int d = 0; d < nc; ++d) {
+      const SM part = build_surface_mesh(out.points, parts[size_t(d)], name);
+      const Side side(part);
+      for (int c = 0; c < nc; ++c)
+        if (c != d && side(out.points[size_t(parts[size_t(c)][0][0])]) == CGAL::ON_BOUNDED_SIDE) ++depth[size_t(c)];
+    }
+  }
+  for (size_t t = 0; t < tris.size(); ++t) {
+    const int c = comp[t];
+    const bool outward = depth[size_t(c)] % 2 == 0;
+    if ((vol[size_t(c)] < 0) == outward) std::swap(tris[t][1], tris[t][2]);
+  }
+  for (int c = 0; c < nc; ++c) out.volume += (depth[size_t(c)] % 2 == 0 ? 1.0 : -1.0) * std::abs(vol[size_t(c)]);
+  if (!(out.volume > 0)) fail("the surface encloses no volume");
+  return out;
+}
+
+inline double uniform01(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
+
+class SurfaceDomain final : public Domain {
+ public:
+  SurfaceDomain(Prepared prep, std::string name)
+      : name_(std::move(name)),
+        points_(std::move(prep.points)),
+        tris_(std::move(prep.tris)),
+        volume_(prep.volume),
+        sm_(build_surface_mesh(points_, tris_, name_)),
+        tree_(faces(sm_).first, faces(sm_).second, sm_, get(CGAL::vertex_point, sm_)),
+        side_((tree_.build(), tree_), K()) {
+    tree_.accelerate_distance_queries();
+    lo_ = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+           std::numeric_limits<double>::infinity()};
+    hi_ = {-lo_[0], -lo_[1], -lo_[2]};
+    for (const Tri& t : tris_) {
+      const Point& a = points_[size_t(t[0])];
+      const Point& b = points_[size_t(t[1])];
+      const Point& c = points_[size_t(t[2])];
+      area_ += std::sqrt(CGAL::squared_area(a, b, c));
+      for (int v : t)
+        for (int i = 0; i < 3; ++i) {
+          lo_[size_t(i)] = std::min(lo_[size_t(i)], points_[size_t(v)][i]);
+          hi_[size_t(i)] = std::max(hi_[size_t(i)], points_[size_t(v)][i]);
+        }
+    }
+    tol_ = 1e-12 * std::max({hi_[0] - lo_[0], hi_[1] - lo_[1], hi_[2] - lo_[2]});
+    (void)tree_.closest_point(points_[size_t(tris_[0][0])]);  // builds the distance-query search tree now
+    find_features();
+    convex_ = prep.components == 1 && locally_convex();
+  }
+
+  int dim() const override { return 3; }
+  std::string name() const override { return name_; }
+
+  bool contains(const double* x) const override {
+    for (int i = 0; i < 3; ++i)
+      if (!(x[i] >= lo_[size_t(i)] - tol_ && x[i] <= hi_[size_t(i)] + tol_)) return false;
+    const Point p(x[0], x[1], x[2]);
+    if (side_(p) != CGAL::ON_UNBOUNDED_SIDE) return true;
+    // within the tolerance of the surface (a box query: much cheaper than a closest-point query)
+    return tree_.do_intersect(K::Iso_cuboid_3(x[0] - tol_, x[1] - tol_, x[2] - tol_, x[0] + tol_, x[1] + tol_, x[2] + tol_));
+  }
+
+  void project_to_boundary(const double* x, double* out) const override {
+    const Point q = tree_.closest_point(Point(x[0], x[1], x[2]));
+    out[0] = q.x(), out[1] = q.y(), out[2] = q.z();
+  }
+
+  double volume() const override { return volume_; }
+  double boundary_measure() const override { return area_; }
+  void bounding_box(double* lo, double* hi) const override {
+    for (int i = 0; i < 3; ++i) lo[i] = lo_[size_t(i)], hi[i] = hi_[size_t(i)];
+  }
+  bool is_convex() const override { return convex_; }
+
+  std::vector<double> sample_boundary(int count, std::mt19937_64& rng) const override {
+    std::vector<double> result;
+    if (count <= 0) return result;
+    // spacing of `count` points in a hexagonal pattern over the area
+    const double h = std::sqrt(2.0 * area_ / (std::sqrt(3.0) * count));
+    std::vector<Point> fixed = feature_samples(count, h);
+    const size_t nfree = size_t(count) - std::min(size_t(count), fixed.size());
+
+    // area-weighted random points
+    std::vector<double> cumulative(tris_.size());
+    double acc = 0;
+    for (size_t t = 0; t < tris_.size(); ++t) {
+      const Tri& f = tris_[t];
+      acc += std::sqrt(CGAL::squared_area(points_[size_t(f[0])], points_[size_t(f[1])], points_[size_t(f[2])]));
+      cumulative[t] = acc;
+    }
+    std::vector<Point> pts = fixed;
+    pts.reserve(fixed.size() + nfree);
+    for (size_t i = 0; i < nfree; ++i) {
+      const double u = uniform01(rng) * acc;
+      const size_t t = std::min(size_t(std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin()),
+                                tris_.size() - 1);
+      const double s = std::sqrt(uniform01(rng)), r = uniform01(rng);
+      const Point& a = points_[size_t(tris_[t][0])];
+      const Point& b = points_[size_t(tris_[t][1])];
+      const Point& c = points_[size_t(tris_[t][2])];
+      pts.push_back(CGAL::ORIGIN + ((1 - s) * (a - CGAL::ORIGIN) + s * (1 - r) * (b - CGAL::ORIGIN) +
+                                    s * r * (c - CGAL::ORIGIN)));
+    }
+    relax(pts, fixed.size(), h);
+    result.reserve(3 * pts.size());
+    for (const Point& p : pts) result.insert(result.end(), {p.x(), p.y(), p.z()});
+    return result;
+  }
+
+ private:
+  // Sharp edges (normals more than 60 degrees apart), chained into polylines between corners (vertices on
+  // other than two sharp edges, or where a chain turns by more than 60 degrees).
+  void find_features() {
+    std::map<std::pair<int, int>, std::vector<int>> edge_tris;
+    for (size_t t = 0; t < tris_.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const int a = tris_[t][size_t(k)], b = tris_[t][size_t((k + 1) % 3)];
+        edge_tris[std::minmax(a, b)].push_back(int(t));
+      }
+    auto normal = [&](int t) {
+      const Tri& f = tris_[size_t(t)];
+      const Vec nrm = CGAL::cross_product(points_[size_t(f[1])] - points_[size_t(f[0])],
+                                          points_[size_t(f[2])] - points_[size_t(f[0])]);
+      return nrm / std::sqrt(nrm.squared_length());
+    };
+    std::map<int, std::vector<int>> adj;  // feature graph
+    for (const auto& [e, ts] : edge_tris) {
+      if (ts.size() != 2) continue;
+      if (normal(ts[0]) * normal(ts[1]) < 0.5) {
+        adj[e.first].push_back(e.second);
+        adj[e.second].push_back(e.first);
+      }
+    }
+    std::set<int> corner_set;
+    for (const auto& [v, nb] : adj) {
+      if (nb.size() != 2) {
+        corner_set.insert(v);
+        continue;
+      }
+      const Vec d0 = points_[size_t(v)] - points_[size_t(nb[0])], d1 = points_[size_t(nb[1])] - points_[size_t(v)];
+      if (d0 * d1 < 0.5 * std::sqrt(d0.squared_length() * d1.squared_length())) corner_set.insert(v);
+    }
+    corners_.assign(corner_set.begin(), corner_set.end());
+    // chains: from every corner along each of its feature edges; then the closed loops left
+    std::set<std::pair<int, int>> used;
+    auto walk = [&](int start, int next) {
+      std::vector<int> chain{start};
+      int prev = start, cur = next;
+      used.insert(std::minmax(prev, cur));
+      while (true) {
+        chain.push_back(cur);
+        if (corner_set.count(cur) || cur == start) break;
+        const auto& nb = adj[cur];
+        const int nxt = nb[0] == prev ? nb[1] : nb[0];
+        if (used.count(std::minmax(cur, nxt))) break;
+        used.insert(std::minmax(cur, nxt));
+        prev = cur, cur = nxt;
+      }
+      chains_.push_back(std::move(chain));
+    };
+    for (int c : corners_)
+      for (int nb : adj[c])
+        if (!used.count(std::minmax(c, nb))) walk(c, nb);
+    for (const auto& [v, nb] : adj)
+      for (int w : nb)
+        if (!used.count(std::minmax(v, w))) walk(v, w);
+  }
+
+  // Corners, then points along the feature chains at spacing ~h; at most count / 2 points in all
+  // (coarser spacing along the chains, or no feature points at all, when there is not room).
+  std::vector<Point> feature_samples(int count, double h) const {
+    std::vector<Point> out;
+    const size_t budget = size_t(count) / 2;
+    if (corners_.size() > budget) return out;
+    std::vector<double> lengths;
+    double total_length = 0;
+    for (const auto& chain : chains_) {
+      double len = 0;
+      for (size_t i = 0; i + 1 < chain.size(); ++i)
+        len += std::sqrt(CGAL::squared_distance(points_[size_t(chain[i])], points_[size_t(chain[i + 1])]));
+      lengths.push_back(len);
+      total_length += len;
+    }
+    const size_t room = budget - corners_.size();
+    double spacing = h;
+    if (total_length / spacing > double(room)) spacing = room > 0 ? total_length / double(room) : 0;
+    for (int c : corners_) out.push_back(points_[size_t(c)]);
+    if (!(spacing > 0)) return out;
+    for (size_t k = 0; k < chains_.size(); ++k) {
+      const auto& chain = chains_[k];
+      const bool closed = chain.front() == chain.back() && !std::binary_search(corners_.begin(), corners_.end(), chain.front());
+      const long pieces = std::max<long>(closed ? 3 : 1, std::lround(lengths[k] / spacing));
+      // points at arc lengths j * len / pieces (j = 1 .. pieces-1; from 0 on a closed loop without corner)
+      size_t seg = 0;
+      double seg_start = 0;
+      for (long j = closed ? 0 : 1; j < pieces; ++j) {
+        const double s = lengths[k] * double(j) / double(pieces);
+        while (seg + 2 < chain.size()) {
+          const double l = std::sqrt(CGAL::squared_distance(points_[size_t(chain[seg])], points_[size_t(chain[seg + 1])]));
+          if (seg_start + l >= s) break;
+          seg_start += l, ++seg;
+        }
+        const Point& a = points_[size_t(chain[seg])];
+        const Point& b = points_[size_t(chain[seg + 1])];
+        const double l = std::sqrt(CGAL::squared_distance(a, b));
+        const double t = l > 0 ? std::clamp((s - seg_start) / l, 0.0, 1.0) : 0.0;
+        out.push_back(a + t * (b - a));
+        if (out.size() >= budget) return out;
+      }
+    }
+    return out;
+  }
+
+  // Repulsion among the points (the first `nfixed` stay), each move projected back onto the surface.
+  void relax(std::vector<Point>& pts, size_t nfixed, double h) const {
+    if (pts.size() <= nfixed || !(h > 0)) return;
+    const double R = 1.6 * h;
+    auto cell = [&](const Point& p, int i) { return static_cast<long long>(std::floor((p[i] - lo_[size_t(i)]) / R)); };
+    auto key = [](long long x, long long y, long long z) {
+      return ((x & 0x1FFFFF) << 42) | ((y & 0x1FFFFF) << 21) | (z & 0x1FFFFF);
+    };
+    std::vector<Point> next(pts.size());
+    for (int it = 0; it < 6; ++it) {
+      std::unordered_map<long long, std::vector<int>> grid;
+      grid.reserve(pts.size());
+      for (size_t i = 0; i < pts.size(); ++i) grid[key(cell(pts[i], 0), cell(pts[i], 1), cell(pts[i], 2))].push_back(int(i));
+      for (size_t i = 0; i < pts.size(); ++i) {
+        if (i < nfixed) {
+          next[i] = pts[i];
+          continue;
+        }
+        const Point& p = pts[i];
+        const long long cx = cell(p, 0), cy = cell(p, 1), cz = cell(p, 2);
+        Vec d(0, 0, 0);
+        for (long long x = cx - 1; x <= cx + 1; ++x)
+          for (long long y = cy - 1; y <= cy + 1; ++y)
+            for (long long z = cz - 1; z <= cz + 1; ++z) {
+              const auto found = grid.find(key(x, y, z));
+              if (found == grid.end()) continue;
+              for (int j : found->second) {
+                if (size_t(j) == i) continue;
+                const Vec v = p - pts[size_t(j)];
+                const double dist = std::sqrt(v.squared_length());
+                if (dist >= R || dist == 0) continue;
+                const double w = 1.0 - dist / R;
+                d = d + (w * w / dist) * v;
+              }
+            }
+        Vec step = 0.5 * h * d;
+        const double len = std::sqrt(step.squared_length());
+        if (len > 0.5 * h) step = (0.5 * h / len) * step;
+        next[i] = tree_.closest_point(p + step);
+      }
+      std::swap(pts, next);
+    }
+  }
+
+  bool locally_convex() const {
+    // every edge convex: the far vertex of the neighbouring triangle is not above the triangle's plane
+    std::map<std::pair<int, int>, int> directed;  // (a, b) -> the third vertex of the triangle running a -> b
+    for (const Tri& t : tris_)
+      for (int k = 0; k < 3; ++k) directed[{t[size_t(k)], t[size_t((k + 1) % 3)]}] = t[size_t((k + 2) % 3)];
+    for (const auto& [e, c] : directed) {
+      const auto other = directed.find({e.second, e.first});
+      if (other == directed.end()) return false;
+      if (CGAL::orientation(points_[size_t(e.first)], points_[size_t(e.second)], points_[size_t(c)],
+                            points_[size_t(other->second)]) == CGAL::POSITIVE)
+        return false;
+    }
+    return true;
+  }
+
+  std::string name_;
+  std::vector<Point> points_;
+  std::vector<Tri> tris_;
+  double volume_ = 0, area_ = 0, tol_ = 0;
+  bool convex_ = false;
+  std::array<double, 3> lo_{}, hi_{};
+  SM sm_;
+  Tree tree_;
+  Side side_;
+  std::vector<int> corners_;               // sorted vertex indices
+  std::vector<std::vector<int>> chains_;   // feature polylines (vertex indices)
+};
+
+}  // namespace
+
+std::unique_ptr<Domain> make_surface_domain(const Mesh& mesh, const std::string& name, int index_base) {
+  return std::make_unique<SurfaceDomain>(prepare(mesh, name, index_base), name);
+}
+
+std::unique_ptr<Domain> make_mesh_domain(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const int base = ext == ".obj" || ext == ".mesh" ? 1 : 0;
+  const Mesh mesh = read_mesh(path);
+  if (mesh.num_simplices() == 0) throw GeometryError(path + ": no triangles: a domain needs a closed surface");
+  if (mesh.ambient_dim == 3) return make_surface_domain(mesh, path, base);
+  if (mesh.dim != 2) throw GeometryError(path + ": unsupported mesh for a domain");
+  // a planar triangle mesh: the polygon bounded by its boundary edges
+  std::map<std::pair<int, int>, int> edges;
+  for (int t = 0; t < mesh.num_simplices(); ++t)
+    for (int k = 0; k < 3; ++k) ++edges[std::minmax(mesh.simplex(t)[k], mesh.simplex(t)[(k + 1) % 3])];
+  std::vector<int> segments;
+  for (const auto& [e, count] : edges) {
+    if (count > 2)
+      throw GeometryError(path + ": non-manifold edge between vertices " + std::to_string(e.first + base) + " and " +
+                          std::to_string(e.second + base) + ": it is in " + std::to_string(count) + " triangles");
+    if (count == 1) segments.insert(segments.end(), {e.first, e.second});
+  }
+  const LoopAssembly la = assemble_loops(mesh.num_vertices(), segments, true);
+  if (!la.ok())
+    throw GeometryError(path + ": boundary vertex " + std::to_string(la.bad_point + base) + " is on " +
+                        std::to_string(la.bad_degree) + " boundary edges: the boundary does not form simple loops");
+  std::vector<std::vector<double>> loops;
+  for (const auto& loop : la.loops) {
+    std::vector<double> flat;
+    for (int v : loop) flat.insert(flat.end(), {mesh.point(v)[0], mesh.point(v)[1]});
+    loops.push_back(std::move(flat));
+  }
+  return make_polygon_domain(std::move(loops), path);
+}
+
+}  // namespace hot
