@@ -30,7 +30,8 @@ add_library(hot_cholmod INTERFACE)
 target_include_directories(hot_cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(hot_cholmod INTERFACE ${CHOLMOD_LIBRARY})
 
-set(HOT_WARNINGS -Wall -Wextra)
+# -Wno-restrict: GCC 12 false positive on std::string concatenation (GCC bug 105651).
+set(HOT_WARNINGS -Wall -Wextra -Wno-restrict)
 
 # Core library: flat-array geometry, energies, I/O. No CGAL here (it compiles slowly).
 file(GLOB HOT_CORE_SOURCES CONFIGURE_DEPENDS

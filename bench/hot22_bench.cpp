@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   }
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
-  std::vector<double> pos(size_t(points) * 3), w(size_t(points));
+  std::vector<double> pos(static_cast<size_t>(points) * 3), w(static_cast<size_t>(points));
   const double h2 = std::pow(1.0 / points, 2.0 / 3.0);
   for (double& x : pos) x = u(rng);
   for (double& x : w) x = 0.2 * h2 * (u(rng) - 0.5);

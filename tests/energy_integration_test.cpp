@@ -114,31 +114,29 @@ TEST(AllStars, SigmaBySigmaPrimalDualQuadratureMatchesEveryStar) {
   }
 }
 
-// The same on the raw random mesh with hull slivers: agreement only to ~1e-6 relative there, because of the
-// library's accuracy loss on slivers (KnownIssue below); my reference is exact to ~1e-10 on those simplices.
+// The same on the raw random mesh with hull slivers (the in-plane heights h are computed from cross products, so
+// slivers no longer lose accuracy; see Sliver below).
 TEST(AllStars, HullSliverMeshAgreesToTheLibrarysSliverAccuracy) {
   const hot::Mesh mesh = raw_regular_2d();
   const hot_test::OwnStars own = hot_test::own_stars(mesh);
   const auto lib = hot::hot22_energies(mesh);
   EXPECT_LT(own.energy[0], 0) << "the plain *0 with DEC closure is negative on this mesh";
   for (int k = 0; k <= 2; ++k)
-    EXPECT_NEAR(lib[size_t(k)], kSabotage * own.energy[size_t(k)], 1e-5 * std::abs(own.energy[size_t(k)])) << "*" << k;
+    EXPECT_NEAR(lib[size_t(k)], kSabotage * own.energy[size_t(k)], 1e-9 * std::abs(own.energy[size_t(k)])) << "*" << k;
 }
 
-// KNOWN LIBRARY ISSUE (numerical accuracy, not a formula error). DISABLED so the suite stays green; run with
-// --gtest_also_run_disabled_tests. On a sliver triangle (angles 0.08, 179.77, 0.14 deg; weighted circumcentre
+// Formerly a known library issue (fixed: h is now computed from cross products). On a sliver triangle (angles 0.08, 179.77, 0.14 deg; weighted circumcentre
 // ~31 away), hot22_simplex_energy(*2) = 0.0159582922822 but the exact value (rational arithmetic on these
 // doubles) is 0.0159581861756: relative error 6.6e-6. Cause: src/geometry/flag_geometry.hpp, set_height(), takes
 // |A x B| as M = sqrt(saa*sbb - sab*sab) (Gram determinant), which loses ~1/sin^2(angle) relative digits
 // (h = 30.2334217870 vs exact 30.2334217891, 6.6e-11); the flag sum then cancels terms ~1e3 down to 0.016.
 // Computing M from the cross product (2D: |a0 b1 - a1 b0|; 3D: norm of cross(A, B)) gives h to 6e-16.
-// The same noise (~1e-9 absolute in the mesh energy) limits finite differences on meshes with hull slivers.
 constexpr double kSliver[9] = {0.66244306797003849, 0.95234328434580573, 0.0068387314030749257,
                                0.78713714389701528, 0.94341473037276413, 0.0055374755716767581,
                                0.85783387518289134, 0.93863260802529291, 0.0017900908349960329};
 constexpr double kSliverExactStar2 = 0.01595818617557786;
 
-TEST(KnownIssue, IndependentReferenceIsAccurateOnTheSliver) {
+TEST(Sliver, IndependentReferenceIsAccurateOnTheSliver) {
   std::vector<Vec> p;
   std::vector<double> w;
   for (int a = 0; a < 3; ++a) {
@@ -149,7 +147,7 @@ TEST(KnownIssue, IndependentReferenceIsAccurateOnTheSliver) {
               1e-9 * kSliverExactStar2);
 }
 
-TEST(KnownIssue, DISABLED_LibrarySliverTriangleEnergyIsAccurate) {
+TEST(Sliver, LibrarySliverTriangleEnergyIsAccurate) {
   double pts[6], w[3];
   for (int a = 0; a < 3; ++a) {
     pts[2 * a] = kSliver[3 * a];

@@ -10,14 +10,14 @@
 
 namespace {
 
-struct Run {
+struct OptimizedMesh {
   hot::OptimizeResult result;
   std::unique_ptr<hot::Domain> domain;
 };
 
-Run run(const std::string& domain_name, int n, const std::string& method, hot::Variables vars, int star,
+OptimizedMesh run(const std::string& domain_name, int n, const std::string& method, hot::Variables vars, int star,
         int iterations, int init_iterations = 5) {
-  Run r;
+  OptimizedMesh r;
   r.domain = hot::make_domain(domain_name);
   const std::vector<double> x = hot::sample_domain(*r.domain, n, 42);
   hot::OptimizeOptions o;
@@ -31,7 +31,7 @@ Run run(const std::string& domain_name, int n, const std::string& method, hot::V
   return r;
 }
 
-void expect_valid_output(const Run& r) {
+void expect_valid_output(const OptimizedMesh& r) {
   const hot::Mesh& mesh = r.result.mesh;
   ASSERT_GT(mesh.num_simplices(), 0);
   EXPECT_EQ(hot::mesh_problem(mesh), "");  // no degenerate simplex, indices fine
@@ -46,7 +46,7 @@ void expect_valid_output(const Run& r) {
 
 TEST(HotOptimizer, EnergyNeverIncreasesAcrossAcceptedSteps) {
   for (int star : {1, 2}) {
-    const Run r = run("disk", 150, "hot", hot::Variables::both, star, 25);
+    const OptimizedMesh r = run("disk", 150, "hot", hot::Variables::both, star, 25);
     double last = r.result.history.front().energy;
     int accepted = 0;
     bool hot_phase = false;
@@ -67,7 +67,7 @@ TEST(HotOptimizer, EnergyNeverIncreasesAcrossAcceptedSteps) {
 }
 
 TEST(HotOptimizer, Star0WithEqualWeightsAndPositionsGivesACentroidalVoronoiTessellation) {
-  const Run r = run("square", 120, "hot", hot::Variables::positions, 0, 300, 20);
+  const OptimizedMesh r = run("square", 120, "hot", hot::Variables::positions, 0, 300, 20);
   const hot::Mesh& mesh = r.result.mesh;
   std::vector<double> vol, cen;
   hot::dual_cell_centroids(mesh, vol, cen);
@@ -87,8 +87,8 @@ TEST(HotOptimizer, Star0WithEqualWeightsAndPositionsGivesACentroidalVoronoiTesse
 }
 
 TEST(HotOptimizer, HotReducesOutcenteredTrianglesAgainstCvt) {
-  const Run cvt = run("disk", 200, "cvt", hot::Variables::both, 2, 30);
-  const Run both = run("disk", 200, "hot", hot::Variables::both, 2, 60, 30);
+  const OptimizedMesh cvt = run("disk", 200, "cvt", hot::Variables::both, 2, 30);
+  const OptimizedMesh both = run("disk", 200, "hot", hot::Variables::both, 2, 60, 30);
   const auto a = hot::mesh_stats(cvt.result.mesh), b = hot::mesh_stats(both.result.mesh);
   EXPECT_LT(b.outcentered, a.outcentered);
   EXPECT_LT(b.hot22[2] / b.volume, a.hot22[2] / a.volume);
@@ -106,8 +106,8 @@ TEST(HotOptimizer, OutputsAreValidInEveryModeIn2DAnd3D) {
 }
 
 TEST(HotOptimizer, ResultsAreDeterministic) {
-  const Run a = run("disk", 100, "hot", hot::Variables::both, 1, 8);
-  const Run b = run("disk", 100, "hot", hot::Variables::both, 1, 8);
+  const OptimizedMesh a = run("disk", 100, "hot", hot::Variables::both, 1, 8);
+  const OptimizedMesh b = run("disk", 100, "hot", hot::Variables::both, 1, 8);
   EXPECT_EQ(a.result.mesh.positions, b.result.mesh.positions);
   EXPECT_EQ(a.result.mesh.weights, b.result.mesh.weights);
   EXPECT_EQ(a.result.mesh.simplices, b.result.mesh.simplices);

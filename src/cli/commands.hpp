@@ -6,6 +6,9 @@
 
 namespace hot::cli {
 
+// Creates the parent directory of an output path when missing (outputs are then written atomically).
+void make_parent_directory(const std::string& path);
+
 void add_stats_command(CLI::App& app);
 void add_triangulate_command(CLI::App& app);
 void add_convert_command(CLI::App& app);

@@ -18,6 +18,7 @@ void add_convert_command(CLI::App& app) {
   cmd->add_option("OUTPUT", opt->output, "Output mesh (.mesh+.sol, .off+.sol, .vtu, .node/.ele)")->required();
   cmd->add_option("--weights", opt->weights, "Weights file (.sol), overriding the input's sibling .sol");
   cmd->callback([opt] {
+    if (!opt->output.empty()) make_parent_directory(opt->output);
     ReadOptions ro;
     ro.weights_file = opt->weights;
     Mesh mesh = read_mesh(opt->input, ro);

@@ -1,8 +1,15 @@
 // hot: Hodge-optimized triangulations from the command line.
+#include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
 #include "hot/error.hpp"
+
+void hot::cli::make_parent_directory(const std::string& path) {
+  const auto parent = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+}
 
 int main(int argc, char** argv) {
   CLI::App app{"hot - Hodge-optimized triangulations: regular triangulations and power diagrams whose\n"

@@ -100,6 +100,9 @@ void add_optimize_command(CLI::App& app) {
   cmd->add_option("--svg", opt->svg, "2D: picture of the mesh, power diagram and outcentred triangles");
   cmd->add_flag("--quiet,-q", opt->quiet, "No table on stdout");
   cmd->callback([opt] {
+    if (!opt->output.empty()) make_parent_directory(opt->output);
+    if (!opt->svg.empty()) make_parent_directory(opt->svg);
+    if (!opt->report.empty()) make_parent_directory(opt->report);
     const auto t0 = std::chrono::steady_clock::now();
     const auto domain = make_domain(opt->domain);
     const int dim = domain->dim();

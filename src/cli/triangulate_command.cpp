@@ -32,6 +32,8 @@ void add_triangulate_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--report", opt->report, "Write the hot stats JSON of the result here");
   cmd->callback([opt] {
+    if (!opt->output.empty()) make_parent_directory(opt->output);
+    if (!opt->report.empty()) make_parent_directory(opt->report);
     const auto domain = make_domain(opt->domain);
     const int dim = domain->dim();
     const std::vector<double> pts = sample_domain(*domain, opt->vertices, opt->seed);

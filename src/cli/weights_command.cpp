@@ -66,6 +66,8 @@ void add_weights_command(CLI::App& app) {
                 "Keep every interior signed dual edge >= 0 (where it is >= 0 on input): the mesh stays regular");
   cmd->add_option("--report", opt->report, "JSON report: hot stats before and after");
   cmd->callback([opt] {
+    if (!opt->output.empty()) make_parent_directory(opt->output);
+    if (!opt->report.empty()) make_parent_directory(opt->report);
     ReadOptions ro;
     ro.weights_file = opt->weights;
     Mesh mesh = read_mesh(opt->input, ro);

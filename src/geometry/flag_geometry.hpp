@@ -154,9 +154,17 @@ struct SimplexFlags {
     g.saq = dot(A, Q);
     g.sbq = dot(B, Q);
     g.L = std::sqrt(g.saa);
-    g.M2 = g.saa * g.sbb - g.sab * g.sab;
-    g.M = std::sqrt(g.M2);
-    g.h = (g.saa * g.sbq - g.saq * g.sab) / (g.L * g.M);
+    // |A x B| and (A x B).(A x Q) from cross products, not from the Gram determinant
+    // S_aa S_bb - S_ab^2, which loses 1/sin^2(angle) in relative accuracy on slivers.
+    if constexpr (D == 2) {
+      const double ab = A[0] * B[1] - A[1] * B[0], aq = A[0] * Q[1] - A[1] * Q[0];
+      g.M = std::abs(ab);
+      g.h = (ab > 0 ? aq : -aq) / g.L;
+    } else {
+      g.M = std::sqrt(g.saa * g.sbb - g.sab * g.sab);
+      g.h = (g.saa * g.sbq - g.saq * g.sab) / (g.L * g.M);
+    }
+    g.M2 = g.M * g.M;
   }
 
   // ---- adjoints: accumulate dF/dP_b (gP) and dF/dc (gc) at fixed c, for an adjoint value `bar` ----

@@ -146,8 +146,16 @@ int reproject(const Domain& domain, const State& st, std::vector<double>& x, con
     for (int a = 0; a < s; ++a)
       for (int c = 0; c < d; ++c) b[c] += x[size_t(v[a]) * size_t(d) + size_t(c)] / s;
     const double* cc = centers.data() + size_t(t) * size_t(d);
-    if (!domain.contains(b) || !std::isfinite(cc[0]) || !domain.contains(cc))  // (c)
-      for (int a = 0; a < s; ++a) project[size_t(v[a])] = 1;
+    // (c), for the vertices of the simplex that are near the boundary (closer than half their shortest
+    // edge): a vertex deep inside is not pulled across the mesh by one bad boundary simplex.
+    if (!domain.contains(b) || !std::isfinite(cc[0]) || !domain.contains(cc))
+      for (int a = 0; a < s; ++a) {
+        const double* p = x.data() + size_t(v[a]) * size_t(d);
+        double q[3];
+        domain.project_to_boundary(p, q);
+        const double h = st.spacing[size_t(v[a])];
+        if (squared_distance(p, q, d) < 0.25 * h * h) project[size_t(v[a])] = 1;
+      }
   }
   int moved = 0;
   for (int i = 0; i < n; ++i) {
@@ -300,7 +308,7 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> x, std::v
     result.stop_reason = "iteration limit";
 
     // One step in one block. Returns the gradient norm at the start; sets accepted.
-    auto block_step = [&](bool positions, Block& blk, int iteration, bool& progress_made) -> double {
+    auto block_step = [&](bool positions, Block& blk, int iteration, bool& progress_made, bool tangential) -> double {
       std::vector<double> g;
       const double e0 = positions ? density(st, x, w, mix, true, false, &g, nullptr)
                                   : density(st, x, w, mix, false, true, nullptr, &g);
@@ -321,6 +329,43 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> x, std::v
       if (dir.dot(grad) >= 0) {
         blk.reset(nv, options.memory);
         dir = -grad;
+      }
+      // Vertices on the domain boundary whose move would leave the domain move along the boundary instead:
+      // their direction becomes (P(x + tau d) - x) / tau with P the projection onto the boundary (inward
+      // moves are left free, so vertices still move between the boundary and the interior).
+      if (positions) {
+        bool changed = false;
+        for (int i = 0; i < n; ++i) {
+          const double h = st.spacing[size_t(i)];
+          if (!std::isfinite(h) || (frz && (*frz)[size_t(i)])) continue;
+          const double* p = x.data() + size_t(i) * size_t(d);
+          double q[3], y[3];
+          domain.project_to_boundary(p, q);
+          if (squared_distance(p, q, d) > 1e-18 * h * h) continue;  // not on the boundary
+          double len = 0;
+          for (int c = 0; c < d; ++c) len += dir(i * d + c) * dir(i * d + c);
+          len = std::sqrt(len);
+          if (!(len > 0)) continue;
+          const double tau = 1e-3 * h / len;
+          for (int c = 0; c < d; ++c) y[c] = p[c] + tau * dir(i * d + c);
+          if (domain.contains(y)) {
+            if (!tangential) continue;
+            // tangential only: move along the boundary (inward moves are undone by rule (c) otherwise)
+            double yq[3];
+            domain.project_to_boundary(y, yq);
+            std::copy_n(yq, d, q);
+            for (int c = 0; c < d; ++c) dir(i * d + c) = (q[c] - p[c]) / tau;
+            changed = true;
+            continue;
+          }
+          domain.project_to_boundary(y, q);
+          for (int c = 0; c < d; ++c) dir(i * d + c) = (q[c] - p[c]) / tau;
+          changed = true;
+        }
+        if (changed && dir.dot(grad) >= 0) {
+          record(iteration, "positions", gnorm, 0, false, 0);
+          return gnorm;
+        }
       }
       // Step cap: no vertex moves more than 0.3 of its shortest edge, no weight more than 0.3 of its square.
       double cap = std::numeric_limits<double>::infinity();
@@ -373,23 +418,42 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> x, std::v
         record(iteration, positions ? "positions" : "weights", gnorm, 0, false, 0);
         return gnorm;
       }
-      // Apply the step, update the triangulation, reproject, update again.
-      std::vector<double> x_old = x, w_old = w;
-      std::copy(xv.data(), xv.data() + nv, (positions ? x : w).begin());
+      // Apply the step, update the triangulation, reproject, update again. When the update or the
+      // reprojection raises the energy, back off along the same direction (halving) a few times.
+      const std::vector<double> x_old = x, w_old = w;
       State next;
-      next.rebuild(domain, x, w);
-      int moved = 0;
-      if (positions) {
-        moved = reproject(domain, next, x, frz);
-        if (moved) next.rebuild(domain, x, w);
+      double e_new = std::numeric_limits<double>::infinity();
+      int moved = 0, attempt = 0;
+      for (; attempt < 5; ++attempt) {
+        const double t = step * std::pow(0.5, attempt);
+        x = x_old;
+        w = w_old;
+        std::vector<double>& target = positions ? x : w;
+        for (int i = 0; i < nv; ++i) target[size_t(i)] = attempt == 0 ? xv(i) : xp(i) + t * dir(i);
+        next.rebuild(domain, x, w);
+        moved = 0;
+        if (positions) {
+          moved = reproject(domain, next, x, frz);
+          if (moved) next.rebuild(domain, x, w);
+        }
+        e_new = density_or_inf(next, x, w, mix);
+        if (e_new <= energy) break;
       }
-      const double e_new = density_or_inf(next, x, w, mix);
-      if (!(e_new <= energy)) {  // rejected: the update or the reprojection raised the energy
-        x = std::move(x_old);
-        w = std::move(w_old);
+      if (!(e_new <= energy)) {  // rejected: every update raised the energy
+        x = x_old;
+        w = w_old;
         blk.reset(nv, options.memory);
         blk.last_step = 0;
         record(iteration, positions ? "positions" : "weights", gnorm, step, false, moved);
+        return gnorm;
+      }
+      if (attempt > 0) {  // the curvature pair of the line search no longer describes the step taken
+        blk.reset(nv, options.memory);
+        blk.last_step = step * std::pow(0.5, attempt);
+        st = std::move(next);
+        energy = e_new;
+        progress_made = true;
+        record(iteration, positions ? "positions" : "weights", gnorm, blk.last_step, true, moved);
         return gnorm;
       }
       const Vector svec = xv - xp, yvec = gv - grad;
@@ -415,11 +479,12 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> x, std::v
       double g2 = 0;
       bool moved_x = false, moved_w = false;
       if (do_x) {
-        const double g = block_step(true, bx, offset + it, moved_x);
+        double g = block_step(true, bx, offset + it, moved_x, false);
+        if (!moved_x && !stopped()) g = block_step(true, bx, offset + it, moved_x, true);
         g2 += g * g;
       }
       if (do_w && !stopped()) {
-        const double g = block_step(false, bw, offset + it, moved_w);
+        const double g = block_step(false, bw, offset + it, moved_w, false);
         g2 += g * g;
       }
       if (options.progress) options.progress(offset + it, offset + options.iterations, energy);
