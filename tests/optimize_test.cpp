@@ -67,21 +67,29 @@ TEST(HotOptimizer, EnergyNeverIncreasesAcrossAcceptedSteps) {
 }
 
 TEST(HotOptimizer, Star0WithEqualWeightsAndPositionsGivesACentroidalVoronoiTessellation) {
-  const OptimizedMesh r = run("square", 120, "hot", hot::Variables::positions, 0, 300, 20);
+  const OptimizedMesh r = run("square", 120, "hot", hot::Variables::positions, 0, 800, 20);
   const hot::Mesh& mesh = r.result.mesh;
   std::vector<double> vol, cen;
   hot::dual_cell_centroids(mesh, vol, cen);
   const hot::Complex cx = hot::build_complex(mesh);
   const double h = std::sqrt(4.0 / 120);
+  // Vertices of simplices with a boundary facet are excluded: there the ghost dual vertices (Section 4.1)
+  // change the energy, so its minimiser is not centroidal (the paper: other boundary conditions lead to
+  // HOT meshes that are not CVT).
+  std::vector<char> near_boundary(size_t(mesh.num_vertices()), 0);
+  for (int t = 0; t < mesh.num_simplices(); ++t)
+    for (int a = 0; a < 3; ++a)
+      if (r.result.neighbors[3 * size_t(t) + size_t(a)] < 0)
+        for (int b = 0; b < 3; ++b) near_boundary[size_t(mesh.simplex(t)[b])] = 1;
   double worst = 0;
   int interior = 0;
   for (int i = 0; i < mesh.num_vertices(); ++i) {
-    if (cx.boundary[0][size_t(i)] || vol[size_t(i)] <= 0) continue;
+    if (near_boundary[size_t(i)] || vol[size_t(i)] <= 0) continue;
     ++interior;
     const double dx = mesh.point(i)[0] - cen[2 * size_t(i)], dy = mesh.point(i)[1] - cen[2 * size_t(i) + 1];
     worst = std::max(worst, std::hypot(dx, dy));
   }
-  EXPECT_GT(interior, 40);
+  EXPECT_GT(interior, 20);
   EXPECT_LT(worst, 1e-3 * h) << "an interior vertex is away from its cell centroid";
   for (double w : mesh.weights) EXPECT_EQ(w, 0.0);
 }

@@ -23,6 +23,9 @@ class Domain {
   virtual double boundary_measure() const = 0;  // perimeter in 2D, area in 3D
   virtual void bounding_box(double* lo, double* hi) const = 0;
   virtual bool is_convex() const { return false; }
+  // Feature points the mesh must keep a vertex on (polygon corners, cube corners, surface corners):
+  // dim() coordinates each. Vertices placed there are never moved by the optimiser.
+  virtual std::vector<double> corners() const { return {}; }
   // `count` points on the boundary, spread evenly (corners / sharp features first where the domain has
   // them, so that the boundary is resolved). Deterministic for a given generator state.
   virtual std::vector<double> sample_boundary(int count, std::mt19937_64& rng) const = 0;

@@ -314,6 +314,11 @@ class SurfaceDomain final : public Domain {
     for (int i = 0; i < 3; ++i) lo[i] = lo_[size_t(i)], hi[i] = hi_[size_t(i)];
   }
   bool is_convex() const override { return convex_; }
+  std::vector<double> corners() const override {
+    std::vector<double> out;
+    for (int c : corners_) out.insert(out.end(), {points_[size_t(c)].x(), points_[size_t(c)].y(), points_[size_t(c)].z()});
+    return out;
+  }
 
   std::vector<double> sample_boundary(int count, std::mt19937_64& rng) const override {
     std::vector<double> result;

@@ -98,6 +98,12 @@ class Cube final : public Domain {
     for (int i = 0; i < D; ++i) lo[i] = -1, hi[i] = 1;
   }
   bool is_convex() const override { return true; }
+  std::vector<double> corners() const override {
+    std::vector<double> p;
+    for (int c = 0; c < (1 << D); ++c)
+      for (int i = 0; i < D; ++i) p.push_back(c >> i & 1 ? 1.0 : -1.0);
+    return p;
+  }
   std::vector<double> sample_boundary(int count, std::mt19937_64& rng) const override {
     std::vector<double> p;
     if constexpr (D == 2) {

@@ -184,6 +184,21 @@ class PolygonDomain final : public Domain {
   }
   bool is_convex() const override { return convex_; }
 
+  // Polygon vertices where the boundary turns by more than ~5 degrees.
+  std::vector<double> corners() const override {
+    std::vector<double> out;
+    for (const auto& loop : loops_)
+      for (size_t i = 0; i < loop.size(); ++i) {
+        const P& a = loop[(i + loop.size() - 1) % loop.size()];
+        const P& b = loop[i];
+        const P& c = loop[(i + 1) % loop.size()];
+        const double ux = b.x - a.x, uy = b.y - a.y, vx = c.x - b.x, vy = c.y - b.y;
+        const double cosang = (ux * vx + uy * vy) / (std::hypot(ux, uy) * std::hypot(vx, vy));
+        if (cosang < 0.996) out.insert(out.end(), {b.x, b.y});
+      }
+    return out;
+  }
+
   // Every polygon vertex first (even when that is more than `count`), then count - #vertices points at a
   // common spacing h along all loops: an edge of length L gets round(L/h - 1) points inside it.
   std::vector<double> sample_boundary(int count, std::mt19937_64&) const override {

@@ -247,9 +247,20 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> x, std::v
   OptimizeResult result;
   State st;
   st.rebuild(domain, x, w);
-  std::vector<char> frozen;
+  // Frozen vertices: those on the domain's corners (always), every boundary vertex with fix_boundary.
+  std::vector<char> frozen(size_t(n), 0);
   if (options.fix_boundary) frozen = st.boundary_vertex;
-  const std::vector<char>* frz = options.fix_boundary ? &frozen : nullptr;
+  {
+    const std::vector<double> corners = domain.corners();
+    double lo[3], hi[3];
+    domain.bounding_box(lo, hi);
+    double diag2 = 0;
+    for (int c = 0; c < d; ++c) diag2 += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+    for (size_t k = 0; k + size_t(d) <= corners.size(); k += size_t(d))
+      for (int i = 0; i < n; ++i)
+        if (squared_distance(x.data() + size_t(i) * size_t(d), corners.data() + k, d) <= 1e-24 * diag2) frozen[size_t(i)] = 1;
+  }
+  const std::vector<char>* frz = &frozen;
   auto stopped = [&] { return options.stop && options.stop->load(); };
   double energy = density(st, x, w, mix, false, false, nullptr, nullptr);
   result.initial_energy = energy;
@@ -313,6 +324,14 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> x, std::v
       const double e0 = positions ? density(st, x, w, mix, true, false, &g, nullptr)
                                   : density(st, x, w, mix, false, true, nullptr, &g);
       const int nv = int(g.size());
+      // Frozen vertices (--fix-boundary) are not variables: zero gradient.
+      auto freeze = [&](double* gv_) {
+        if (positions && frz)
+          for (int i = 0; i < n; ++i)
+            if ((*frz)[size_t(i)])
+              for (int c = 0; c < d; ++c) gv_[i * d + c] = 0;
+      };
+      freeze(g.data());
       Vector grad = Eigen::Map<Vector>(g.data(), nv);
       const double gnorm = grad.norm();
       progress_made = false;
@@ -320,52 +339,56 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> x, std::v
         record(iteration, positions ? "positions" : "weights", gnorm, 0, false, 0);
         return gnorm;
       }
-      Vector dir(nv);
-      const bool quasi_newton = options.lbfgs && blk.corrections > 0;
-      if (quasi_newton)
-        blk.bfgs.apply_Hv(grad, -1.0, dir);
-      else
-        dir = -grad;
-      if (dir.dot(grad) >= 0) {
-        blk.reset(nv, options.memory);
-        dir = -grad;
-      }
       // Vertices on the domain boundary whose move would leave the domain move along the boundary instead:
-      // their direction becomes (P(x + tau d) - x) / tau with P the projection onto the boundary (inward
-      // moves are left free, so vertices still move between the boundary and the interior).
-      if (positions) {
-        bool changed = false;
+      // a move v becomes (P(x + tau v) - x) / tau, P the projection onto the boundary. Inward moves are left
+      // free (vertices move between the boundary and the interior) unless `tangential`.
+      std::vector<char> on_boundary(size_t(n), 0);
+      if (positions)
         for (int i = 0; i < n; ++i) {
           const double h = st.spacing[size_t(i)];
           if (!std::isfinite(h) || (frz && (*frz)[size_t(i)])) continue;
           const double* p = x.data() + size_t(i) * size_t(d);
-          double q[3], y[3];
+          double q[3];
           domain.project_to_boundary(p, q);
-          if (squared_distance(p, q, d) > 1e-18 * h * h) continue;  // not on the boundary
+          on_boundary[size_t(i)] = squared_distance(p, q, d) <= 1e-18 * h * h;
+        }
+      auto boundary_moves = [&](Vector& v) {
+        if (!positions) return;
+        for (int i = 0; i < n; ++i) {
+          if (!on_boundary[size_t(i)]) continue;
+          const double* p = x.data() + size_t(i) * size_t(d);
           double len = 0;
-          for (int c = 0; c < d; ++c) len += dir(i * d + c) * dir(i * d + c);
+          for (int c = 0; c < d; ++c) len += v(i * d + c) * v(i * d + c);
           len = std::sqrt(len);
           if (!(len > 0)) continue;
-          const double tau = 1e-3 * h / len;
-          for (int c = 0; c < d; ++c) y[c] = p[c] + tau * dir(i * d + c);
-          if (domain.contains(y)) {
-            if (!tangential) continue;
-            // tangential only: move along the boundary (inward moves are undone by rule (c) otherwise)
-            double yq[3];
-            domain.project_to_boundary(y, yq);
-            std::copy_n(yq, d, q);
-            for (int c = 0; c < d; ++c) dir(i * d + c) = (q[c] - p[c]) / tau;
-            changed = true;
-            continue;
-          }
+          const double tau = 1e-3 * st.spacing[size_t(i)] / len;
+          double y[3], q[3];
+          for (int c = 0; c < d; ++c) y[c] = p[c] + tau * v(i * d + c);
+          if (domain.contains(y) && !tangential) continue;
           domain.project_to_boundary(y, q);
-          for (int c = 0; c < d; ++c) dir(i * d + c) = (q[c] - p[c]) / tau;
-          changed = true;
+          for (int c = 0; c < d; ++c) v(i * d + c) = (q[c] - p[c]) / tau;
         }
-        if (changed && dir.dot(grad) >= 0) {
-          record(iteration, "positions", gnorm, 0, false, 0);
-          return gnorm;
-        }
+      };
+      // Projected gradient: minus the steepest feasible move.
+      Vector steepest = -grad;
+      boundary_moves(steepest);
+      const Vector pgrad = -steepest;
+      const double pnorm = pgrad.norm();
+      Vector dir(nv);
+      const bool quasi_newton = options.lbfgs && blk.corrections > 0 && !tangential;
+      if (quasi_newton) {
+        blk.bfgs.apply_Hv(pgrad, -1.0, dir);
+        boundary_moves(dir);
+      } else {
+        dir = steepest;
+      }
+      if (dir.dot(grad) >= 0) {
+        blk.reset(nv, options.memory);
+        dir = steepest;
+      }
+      if (!(dir.dot(grad) < 0)) {  // no feasible descent direction: stationary for this block
+        record(iteration, positions ? "positions" : "weights", pnorm, 0, false, 0);
+        return pnorm;
       }
       // Step cap: no vertex moves more than 0.3 of its shortest edge, no weight more than 0.3 of its square.
       double cap = std::numeric_limits<double>::infinity();
@@ -403,6 +426,7 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> x, std::v
           gout = Vector::Zero(nv);
           return std::numeric_limits<double>::infinity();
         }
+        freeze(gg.data());
         gout = Eigen::Map<Vector>(gg.data(), nv);
         return e;
       };
@@ -415,8 +439,8 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> x, std::v
       if (!ok || !std::isfinite(fx) || fx > e0) {
         blk.reset(nv, options.memory);
         blk.last_step = 0;
-        record(iteration, positions ? "positions" : "weights", gnorm, 0, false, 0);
-        return gnorm;
+        record(iteration, positions ? "positions" : "weights", pnorm, 0, false, 0);
+        return pnorm;
       }
       // Apply the step, update the triangulation, reproject, update again. When the update or the
       // reprojection raises the energy, back off along the same direction (halving) a few times.
@@ -444,8 +468,8 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> x, std::v
         w = w_old;
         blk.reset(nv, options.memory);
         blk.last_step = 0;
-        record(iteration, positions ? "positions" : "weights", gnorm, step, false, moved);
-        return gnorm;
+        record(iteration, positions ? "positions" : "weights", pnorm, step, false, moved);
+        return pnorm;
       }
       if (attempt > 0) {  // the curvature pair of the line search no longer describes the step taken
         blk.reset(nv, options.memory);
@@ -453,8 +477,8 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> x, std::v
         st = std::move(next);
         energy = e_new;
         progress_made = true;
-        record(iteration, positions ? "positions" : "weights", gnorm, blk.last_step, true, moved);
-        return gnorm;
+        record(iteration, positions ? "positions" : "weights", pnorm, blk.last_step, true, moved);
+        return pnorm;
       }
       const Vector svec = xv - xp, yvec = gv - grad;
       if (svec.dot(yvec) > 1e-16 * svec.squaredNorm() * std::max(1.0, yvec.norm())) {
@@ -465,11 +489,11 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> x, std::v
       st = std::move(next);
       energy = e_new;
       progress_made = true;
-      record(iteration, positions ? "positions" : "weights", gnorm, step, true, moved);
-      return gnorm;
+      record(iteration, positions ? "positions" : "weights", pnorm, step, true, moved);
+      return pnorm;
     };
 
-    int stalls = 0;
+    int stalls = 0, tangential_until = 0;
     for (int it = 1; it <= options.iterations; ++it) {
       if (stopped()) {
         result.stop_reason = "interrupted";
@@ -479,8 +503,14 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> x, std::v
       double g2 = 0;
       bool moved_x = false, moved_w = false;
       if (do_x) {
-        double g = block_step(true, bx, offset + it, moved_x, false);
-        if (!moved_x && !stopped()) g = block_step(true, bx, offset + it, moved_x, true);
+        // Free moves first; when they are rejected (an inward move of a boundary vertex undone by the
+        // reprojection), boundary vertices move tangentially for the next 10 iterations.
+        const bool tangential = it < tangential_until;
+        double g = block_step(true, bx, offset + it, moved_x, tangential);
+        if (!moved_x && !tangential && !stopped()) {
+          tangential_until = it + 10;
+          g = block_step(true, bx, offset + it, moved_x, true);
+        }
         g2 += g * g;
       }
       if (do_w && !stopped()) {
