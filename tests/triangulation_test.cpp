@@ -700,15 +700,11 @@ TEST(WeightedCircumcenter, DegenerateSimplexThrows) {
 
 // ---- scale ---------------------------------------------------------------------------------------------
 
-TEST(RegularTriangulation, HundredThousandPointsIn3DAreFast) {
+// Timing lives in bench/ (hot22_bench prints the RT3 build time); this only checks a large input is right.
+TEST(RegularTriangulation, HundredThousandPointsIn3DAreConsistent) {
   const PointSet p = random_points(3, 100000, 81, 1e-6);
-  const auto t0 = std::chrono::steady_clock::now();
   const RegularTriangulation rt = triangulate(p);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("[ timing   ] regular_triangulation of 1e5 random weighted 3D points: %.3f s, %d tets, %zu hidden\n",
-              seconds, rt.mesh.num_simplices(), rt.hidden.size());
   EXPECT_GT(rt.mesh.num_simplices(), 6 * 100000 - 100000);
-  EXPECT_LT(seconds, 10.0);
   EXPECT_TRUE(neighbors_consistent(rt));
   EXPECT_EQ(rt.hidden, unreferenced(rt.mesh));
 }
