@@ -15,13 +15,12 @@ configure: deps
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-# The main job, on an embedded default: a mesh of the unit disk (500 vertices) with its report.
+# The main job, on an embedded default: a HOT mesh of the unit disk (500 vertices), with a picture and a report.
 run: build
 	@mkdir -p out
-	$(HOT) triangulate --domain disk --vertices 500 --seed 1 --weight-noise 0.1 -o out/disk.mesh --report out/disk.json
+	$(HOT) optimize --domain disk --vertices 500 --seed 1 -o out/disk.mesh --svg out/disk.svg --report out/disk.json
 	$(HOT) convert out/disk.mesh out/disk.vtu
-	$(HOT) stats out/disk.mesh --json > out/disk.stats.json
-	@echo "wrote out/disk.mesh (+ out/disk.sol weights), out/disk.vtu, out/disk.json"
+	@echo "wrote out/disk.mesh (+ out/disk.sol weights), out/disk.vtu, out/disk.svg, out/disk.json"
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
