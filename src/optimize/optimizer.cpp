@@ -300,7 +300,7 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> x, std::v
     result.stop_reason = stopped() ? "interrupted" : "iteration limit";
   } else if (options.method == "hot") {
     int offset = 0;
-    if (options.variables != Variables::weights && options.init_iterations > 0) {
+    if (options.init_iterations > 0) {  // in weights mode too: the positions are the baseline's
       if (options.init != "cvt" && options.init != "odt") throw Error("unknown initialisation '" + options.init + "'");
       run_baseline(options.init, options.init_iterations, 0);
       offset = options.init_iterations;
