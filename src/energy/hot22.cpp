@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 #include "../geometry/flag_geometry.hpp"
@@ -161,8 +162,10 @@ EnergyResult hot22_energy(const Mesh& mesh, const StarMix& mix, const EnergyOpti
   const auto coef = mix_coefficients(d, mix);
   const bool want = options.grad_positions || options.grad_weights;
   const int stride = s * (amb + 1);
-  std::vector<double> local;
-  if (want) local.resize(size_t(m) * size_t(stride));
+  // Per-simplex gradients, gathered per vertex below. Not value-initialised: every entry is written by the
+  // worker that owns its simplex (first touch happens in parallel, not in a serial memset).
+  std::unique_ptr<double[]> local;
+  if (want) local = std::make_unique_for_overwrite<double[]>(size_t(m) * size_t(stride));
   const int chunks = (m + kChunk - 1) / kChunk;
   std::vector<double> chunk_energy(size_t(chunks), 0.0);
   std::vector<int> bad(size_t(chunks), -1);
@@ -177,7 +180,7 @@ EnergyResult hot22_energy(const Mesh& mesh, const StarMix& mix, const EnergyOpti
         std::copy_n(mesh.point(v[a]), amb, pts + a * amb);
         w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
       }
-      double* g = want ? local.data() + size_t(t) * size_t(stride) : nullptr;
+      double* g = want ? local.get() + size_t(t) * size_t(stride) : nullptr;
       const unsigned ghost = options.ghost_facets.empty() ? 0u : options.ghost_facets[size_t(t)];
       const double e = hot22_simplex_energy(d, amb, pts, w, coef, g, g ? g + s * amb : nullptr, ghost);
       if (!std::isfinite(e)) {
@@ -209,7 +212,7 @@ EnergyResult hot22_energy(const Mesh& mesh, const StarMix& mix, const EnergyOpti
     for (int i = range.begin(); i < range.end(); ++i)
       for (int j = inc.offset[size_t(i)]; j < inc.offset[size_t(i) + 1]; ++j) {
         const int t = inc.entry[size_t(j)] / s, a = inc.entry[size_t(j)] % s;
-        const double* g = local.data() + size_t(t) * size_t(stride);
+        const double* g = local.get() + size_t(t) * size_t(stride);
         if (options.grad_positions)
           for (int c = 0; c < amb; ++c) result.grad_positions[size_t(i) * size_t(amb) + size_t(c)] += g[a * amb + c];
         if (options.grad_weights) result.grad_weights[size_t(i)] += g[s * amb + a];
