@@ -23,10 +23,29 @@ struct MeshStats {
   double min_dual_edge = 0;     // smallest signed dual length of interior (d-1)-faces
   double min_weight = 0, max_weight = 0;
   std::array<double, 4> hot22{};  // plain Appendix A sums *0..*d
+  double far_fraction = 0.005;
+  int far_circumcenters = 0;      // top simplices with |c_T - b_T| > far_fraction * bounding-box diagonal
+
+  // DEC metrics (StatsOptions::dec_metrics): Hodge-star errors of *k and (*k)^-1 on a linear and a
+  // non-linear test function, condition numbers of the Dirichlet Laplacians of primal and dual 0-forms.
+  bool has_dec = false;
+  struct StarError {
+    double l1 = 0, l2 = 0, linf = 0;                  // the paper's E_p (diamond-weighted error density)
+    double star_l1 = 0, star_l2 = 0, star_linf = 0;   // *k applied to exact primal integrals vs exact dual
+    double inv_l1 = 0, inv_l2 = 0, inv_linf = 0;      // (*k)^-1 applied to exact dual integrals vs primal
+  };
+  std::array<StarError, 4> star_error_linear{}, star_error_sine{};
+  double condition_primal = 0, condition_dual = 0;
+  bool primal_indefinite = false, dual_indefinite = false;
+};
+
+struct StatsOptions {
+  bool dec_metrics = false;
+  double far_fraction = 0.005;  // Fig. 11 of the paper uses 0.5% of the bounding-box diagonal
 };
 
 // Throws GeometryError for unusable meshes (see validate_mesh).
-MeshStats mesh_stats(const Mesh& mesh);
+MeshStats mesh_stats(const Mesh& mesh, const StatsOptions& options = {});
 
 // The JSON object of `hot stats --json` (field names are part of the interface).
 nlohmann::json to_json(const MeshStats& stats);

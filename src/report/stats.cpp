@@ -3,14 +3,18 @@
 #include <algorithm>
 #include <cstdio>
 #include <limits>
+#include <cmath>
 #include <sstream>
 
+#include "hot/error.hpp"
+
+#include "hot/dec.hpp"
 #include "hot/energy.hpp"
 #include "hot/geometry.hpp"
 
 namespace hot {
 
-MeshStats mesh_stats(const Mesh& mesh) {
+MeshStats mesh_stats(const Mesh& mesh, const StatsOptions& options) {
   validate_mesh(mesh);
   MeshStats st;
   st.dim = mesh.dim;
@@ -45,8 +49,54 @@ MeshStats mesh_stats(const Mesh& mesh) {
     st.max_weight = *std::max_element(mesh.weights.begin(), mesh.weights.end());
   }
   st.hot22 = hot22_energies(mesh);
+  st.far_fraction = options.far_fraction;
+  st.far_circumcenters = count_far_circumcenters(mesh, g, options.far_fraction);
+  if (options.dec_metrics) {
+    st.has_dec = true;
+    const ScalarField linear = linear_field({0.8, -0.5, 0.3}, 0.1), sine = sine_field();
+    for (int k = 0; k <= mesh.dim; ++k)
+      for (int which = 0; which < 2; ++which) {
+        const HodgeStarErrors e = hodge_star_errors(mesh, cx, g, k, which == 0 ? linear : sine);
+        MeshStats::StarError& out = (which == 0 ? st.star_error_linear : st.star_error_sine)[size_t(k)];
+        out = {e.star.l1, e.star.l2, e.star.linf, e.star_cochain.l1, e.star_cochain.l2, e.star_cochain.linf,
+               e.inverse_cochain.l1, e.inverse_cochain.l2, e.inverse_cochain.linf};
+      }
+    const ConditionNumber cp = primal_laplacian_condition(mesh, cx, g);
+    st.condition_primal = cp.kappa;
+    st.primal_indefinite = cp.indefinite;
+    try {
+      const ConditionNumber cd = dual_laplacian_condition(mesh, cx, g);
+      st.condition_dual = cd.kappa;
+      st.dual_indefinite = cd.indefinite;
+    } catch (const GeometryError&) {  // a zero-length dual edge: the inverse star is infinite
+      st.condition_dual = std::numeric_limits<double>::infinity();
+    }
+  }
   return st;
 }
+
+namespace {
+// JSON numbers cannot be infinite: write null for an infinite condition number.
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json dec_json(const MeshStats& st) {
+  if (!st.has_dec) return nullptr;
+  auto norms = [](const MeshStats::StarError& e) {
+    return nlohmann::json{{"l1", e.l1},           {"l2", e.l2},           {"linf", e.linf},
+                          {"star_l1", e.star_l1}, {"star_l2", e.star_l2}, {"star_linf", e.star_linf},
+                          {"inverse_l1", e.inv_l1}, {"inverse_l2", e.inv_l2}, {"inverse_linf", e.inv_linf}};
+  };
+  nlohmann::json errors = nlohmann::json::object();
+  for (int k = 0; k <= st.dim; ++k)
+    errors["star" + std::to_string(k)] = {{"linear", norms(st.star_error_linear[size_t(k)])},
+                                          {"sine", norms(st.star_error_sine[size_t(k)])}};
+  return {{"condition_primal_laplacian", number(st.condition_primal)},
+          {"primal_laplacian_indefinite", st.primal_indefinite},
+          {"condition_dual_laplacian", number(st.condition_dual)},
+          {"dual_laplacian_indefinite", st.dual_indefinite},
+          {"star_errors", errors}};
+}
+}  // namespace
 
 nlohmann::json to_json(const MeshStats& st) {
   nlohmann::json hot22 = nlohmann::json::object();
@@ -69,7 +119,10 @@ nlohmann::json to_json(const MeshStats& st) {
           {"min_weight", st.min_weight},
           {"max_weight", st.max_weight},
           {"hot22", hot22},
-          {"hot22_density", density}};
+          {"hot22_density", density},
+          {"far_fraction", st.far_fraction},
+          {"far_circumcenters", st.far_circumcenters},
+          {"dec", dec_json(st)}};
 }
 
 std::string to_table(const MeshStats& st, const std::string& title) {
@@ -99,11 +152,26 @@ std::string to_table(const MeshStats& st, const std::string& title) {
   std::snprintf(buf, sizeof buf, "%d of %d interior", st.negative_dual_edges, st.interior_facets);
   row("negative dual edges", buf);
   row("min dual edge", num(st.min_dual_edge));
+  std::snprintf(buf, sizeof buf, "%d (|c - b| > %.2g%% of the bbox diagonal)", st.far_circumcenters, 100 * st.far_fraction);
+  row("far circumcentres", buf);
+  if (st.has_dec) {
+    row("cond. primal Laplacian", num(st.condition_primal) + (st.primal_indefinite ? " (indefinite)" : ""));
+    row("cond. dual Laplacian", num(st.condition_dual) + (st.dual_indefinite ? " (indefinite)" : ""));
+  }
   out << "  HOT_{2,2} energy            energy        density (/|M|)\n";
   for (int k = 0; k <= st.dim; ++k) {
     std::snprintf(buf, sizeof buf, "    star %d                    %-13.6g %-13.6g\n", k, st.hot22[size_t(k)],
                   st.volume != 0 ? st.hot22[size_t(k)] / st.volume : 0.0);
     out << buf;
+  }
+  if (st.has_dec) {
+    out << "  Hodge-star error (E_1, E_inf)  linear f          sin(2x)cos(3y)+z\n";
+    for (int k = 0; k <= st.dim; ++k) {
+      std::snprintf(buf, sizeof buf, "    star %d                    %-9.3g %-9.3g %-9.3g %-9.3g\n", k,
+                    st.star_error_linear[size_t(k)].l1, st.star_error_linear[size_t(k)].linf,
+                    st.star_error_sine[size_t(k)].l1, st.star_error_sine[size_t(k)].linf);
+      out << buf;
+    }
   }
   return out.str();
 }
