@@ -61,6 +61,11 @@ add_executable(hot ${HOT_CLI_SOURCES})
 target_link_libraries(hot PRIVATE hot_optimize CLI11::CLI11)
 target_compile_options(hot PRIVATE ${HOT_WARNINGS})
 
+# CGAL Mesh_3 baselines (lloyd/odt/perturb/exude) for the experiments: its own target, not in `all`
+# (one Mesh_3 translation unit takes ~80 s and 3 GB to compile). Build with `cmake --build build --target hot_mesh3`.
+add_executable(hot_mesh3 EXCLUDE_FROM_ALL experiments/cgal_mesh3.cpp)
+target_link_libraries(hot_mesh3 PRIVATE CGAL::CGAL)
+
 if(HOT_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
