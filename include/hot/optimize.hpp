@@ -94,8 +94,9 @@ struct DualFacetLengths {
 DualFacetLengths interior_dual_lengths(const Mesh& mesh);
 
 // Like optimize_weights_fixed, with the weights also keeping every interior signed dual length >= 0 where it
-// is >= 0 at the input weights (so a regular input stays regular with a valid power dual, and the count of
-// negative dual edges of a non-regular input cannot grow). Quadratic penalties of increasing stiffness, then
+// is >= 0 at the input weights, and no lower than on input where it is negative (so a regular input stays
+// regular with a valid power dual, the count of negative dual edges of a non-regular input cannot grow, and
+// the energy of every star stays bounded below). Quadratic penalties of increasing stiffness, then
 // a step back along the segment from the (feasible) input weights to the first feasible point, so the
 // constraints hold exactly.
 FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix& mix, int max_iterations = 500);

@@ -103,7 +103,14 @@ void add_weights_command(CLI::App& app) {
     Mesh out = mesh;
     double energy_before = 0, energy_after = 0;
     int iterations = 0;
-    if (opt->keep_regular) {
+    bool keep_regular = opt->keep_regular;
+    if (!only_stard && !keep_regular) {
+      // With signed dual cells the energies of stars k < d are unbounded below on a fixed connectivity.
+      std::fprintf(stderr, "hot: note: stars below *%d are unbounded below on a fixed connectivity: "
+                           "optimising with --keep-regular\n", d);
+      keep_regular = true;
+    }
+    if (keep_regular) {
       auto r = optimize_weights_keep_regular(mesh, mix, opt->iterations);
       out.weights = r.weights, energy_before = r.energy_before, energy_after = r.energy_after, iterations = r.iterations;
       method += "+keep-regular";

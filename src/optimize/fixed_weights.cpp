@@ -44,7 +44,7 @@ FixedWeightsResult optimize_weights_fixed(const Mesh& mesh, const StarMix& mix, 
   FixedWeightsResult res;
   try {
     res.iterations = solver.minimize(f, w, fx);
-  } catch (const std::runtime_error&) {
+  } catch (const std::exception&) {  // LBFGSpp throws when the line search cannot improve at double precision
     // the line search cannot improve further at double precision: keep the last accepted point
     res.iterations = max_iterations;
     w = Eigen::Map<const Eigen::VectorXd>(work.weights.data(), n);

@@ -96,10 +96,14 @@ FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix
   const Eigen::VectorXd w0 = Eigen::Map<const Eigen::VectorXd>(work.weights.data(), n);
   const DualFacetLengths dl = interior_dual_lengths(work);
   // constraints: rows whose length is >= 0 at w0 keep it >= 0. l(w) = l0 + J (w - w0).
+  // Every interior dual length is constrained: l >= 0 where l0 >= 0, and l >= l0 (no more negative than on
+  // input) where l0 < 0 — so the count of negative dual edges cannot grow, and the energy stays bounded
+  // below (with signed dual cells, HOT energies of stars k < d are unbounded on a fixed connectivity).
   std::vector<int> rows;
-  for (int r = 0; r < int(dl.facet.size()); ++r)
-    if (dl.length[size_t(r)] >= 0) rows.push_back(r);
+  for (int r = 0; r < int(dl.facet.size()); ++r) rows.push_back(r);
   const Eigen::Map<const Eigen::VectorXd> l0(dl.length.data(), Eigen::Index(dl.length.size()));
+  Eigen::VectorXd floor(l0.size());
+  for (int r = 0; r < int(l0.size()); ++r) floor(r) = std::min(0.0, l0(r));
   double mean_edge = 0;
   {
     const Complex cx = build_complex(work);
@@ -125,7 +129,7 @@ FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix
     const Eigen::VectorXd l = l0 + dl.jacobian * (w - w0);
     Eigen::VectorXd viol = Eigen::VectorXd::Zero(l.size());
     for (int row : rows)
-      if (l(row) < 0) viol(row) = l(row) / mean_edge;
+      if (l(row) < floor(row)) viol(row) = (l(row) - floor(row)) / mean_edge;
     const double penalty = mu * viol.squaredNorm() / double(std::max<size_t>(1, rows.size()));
     e += penalty;
     grad += (2 * mu / double(std::max<size_t>(1, rows.size())) / mean_edge) * (dl.jacobian.transpose() * viol);
@@ -148,17 +152,32 @@ FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix
     Eigen::VectorXd start = w;
     try {
       res.iterations += solver.minimize(f, w, fx);
-    } catch (const std::runtime_error&) {
+    } catch (const std::exception&) {  // LBFGSpp throws when the line search cannot improve at double precision
       w = Eigen::Map<const Eigen::VectorXd>(work.weights.data(), n);
     }
     if (!w.allFinite()) w = start;
   }
-  // Step back to feasibility exactly: t = max in [0,1] with l(w0 + t (w - w0)) >= 0 on every row.
+  // Step back to feasibility: t = max in [0,1] with l(w0 + t (w - w0)) >= min(l0, margin) on every row,
+  // the margin keeping rounding from producing lengths like -1e-17; then check on the lengths recomputed
+  // from scratch, and shrink t while any constrained row is still negative.
+  const double margin = 1e-9 * mean_edge;
   const Eigen::VectorXd l1 = l0 + dl.jacobian * (w - w0);
   double t = 1.0;
-  for (int row : rows)
-    if (l1(row) < 0) t = std::min(t, l0(row) / (l0(row) - l1(row)));
-  w = w0 + t * (w - w0);
+  for (int row : rows) {
+    const double target = l0(row) >= 0 ? std::min(l0(row), margin) : l0(row);
+    if (l1(row) < target && l0(row) > target) t = std::min(t, (l0(row) - target) / (l0(row) - l1(row)));
+    if (l1(row) < target && l0(row) <= target) t = 0;  // already at its floor: no move along dw keeps it
+  }
+  const Eigen::VectorXd dw = w - w0;
+  for (int attempt = 0; attempt < 60; ++attempt, t *= 0.7) {
+    w = w0 + t * dw;
+    work.weights.assign(w.data(), w.data() + n);
+    const DualFacetLengths check = interior_dual_lengths(work);
+    bool ok = true;
+    for (int row : rows) ok = ok && check.length[size_t(row)] >= floor(row) - 1e-12 * mean_edge;
+    if (ok) break;
+    if (attempt == 59) w = w0;
+  }
   w.array() += w0.mean() - w.mean();
   res.weights.assign(w.data(), w.data() + n);
   work.weights = res.weights;
