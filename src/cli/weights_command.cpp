@@ -13,8 +13,9 @@
 namespace hot::cli {
 
 namespace {
-// The checks of a mesh whose dual is to be improved: every vertex used, manifold, not inverted.
-void check_input(const Mesh& mesh, const std::string& file) {
+// The checks of a mesh whose dual is to be improved: every vertex used, manifold, not inverted (a mesh whose
+// simplices are ALL negatively oriented is consistently oriented the other way: it is reoriented).
+void check_input(Mesh& mesh, const std::string& file) {
   validate_mesh(mesh, file);
   if (mesh.num_simplices() == 0) throw InputError(file, 0, "the mesh has no simplices");
   const int isolated = count_unreferenced_vertices(mesh);
@@ -34,8 +35,10 @@ void check_input(const Mesh& mesh, const std::string& file) {
         ++inverted;
       }
     }
-    // A planar mesh may be consistently oriented clockwise: that is a choice, not an inversion.
-    if (inverted == mesh.num_simplices()) return;
+    if (inverted == mesh.num_simplices()) {
+      orient_positively(mesh);
+      return;
+    }
     if (inverted)
       throw InputError(file, 0, std::to_string(inverted) + " inverted " + (mesh.dim == 3 ? "tetrahedra" : "triangles") +
                                     " (negative signed volume; the first is simplex " + std::to_string(first) + ")");

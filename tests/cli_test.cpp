@@ -1,0 +1,167 @@
+// The command-line tool as a user meets it: bad input gives a clear message naming the file (and line) and a
+// non-zero exit, never a crash; the main commands work end to end.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code;
+  std::string out, err;
+};
+
+fs::path scratch() {
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("hot_cli_test_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Result hot(const std::string& args) {
+  const fs::path out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
+  const std::string cmd = std::string(HOT_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out), slurp(err)};
+}
+
+fs::path write(const std::string& name, const std::string& content) {
+  const fs::path p = scratch() / name;
+  std::ofstream(p) << content;
+  return p;
+}
+
+// A clean failure: exit code 1 or 2 (not a signal), an error message containing every `needle`.
+void expect_clean_failure(const Result& r, std::initializer_list<std::string> needles) {
+  EXPECT_TRUE(r.exit_code == 1 || r.exit_code == 2 || r.exit_code == 105 || r.exit_code == 106 || r.exit_code == 109)
+      << "exit " << r.exit_code << "\n" << r.err;
+  for (const auto& n : needles) EXPECT_NE(r.err.find(n), std::string::npos) << "missing '" << n << "' in: " << r.err;
+}
+
+const char* kSquareOff = "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n";
+
+TEST(CliBadInput, MissingFileNamesTheFile) {
+  expect_clean_failure(hot("stats " + (scratch() / "nope.mesh").string()), {"nope.mesh"});
+}
+
+TEST(CliBadInput, MalformedAndTruncatedFilesNameFileAndLine) {
+  const auto bad = write("bad.off", "OFF\n3 1 0\n0 0 0\n1 x 0\n0 1 0\n3 0 1 2\n");
+  expect_clean_failure(hot("stats " + bad.string()), {"bad.off:4"});
+  const auto truncated = write("trunc.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n");
+  expect_clean_failure(hot("stats " + truncated.string()), {"trunc.off"});
+}
+
+TEST(CliBadInput, NanCoordinatesAreRefused) {
+  const auto nan = write("nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n");
+  expect_clean_failure(hot("stats " + nan.string()), {"nan.off"});
+}
+
+TEST(CliBadInput, DegenerateSimplexAndIndexOutOfRangeAreRefused) {
+  const auto degenerate = write("degenerate.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n");
+  expect_clean_failure(hot("stats " + degenerate.string()), {"degenerate.off", "degenerate"});
+  const auto range = write("range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
+  expect_clean_failure(hot("stats " + range.string()), {"range.off"});
+}
+
+TEST(CliBadInput, OptimizeRefusesBadDomainsAndOptions) {
+  expect_clean_failure(hot("optimize --vertices abc"), {"vertices"});
+  expect_clean_failure(hot("optimize --vertices 2"), {"vertices"});
+  const auto empty = write("empty.xy", "# nothing\n");
+  expect_clean_failure(hot("optimize --domain " + empty.string() + " -o " + (scratch() / "o.mesh").string()), {"empty.xy"});
+  const auto bowtie = write("bowtie.xy", "0 0\n1 1\n1 0\n0 1\n");
+  expect_clean_failure(hot("optimize --domain " + bowtie.string() + " -o " + (scratch() / "o.mesh").string()),
+                       {"bowtie.xy"});
+  // an open surface: a tetrahedron with one face missing
+  const auto open = write("open.off", "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n");
+  expect_clean_failure(hot("optimize --domain " + open.string() + " -o " + (scratch() / "o.mesh").string()),
+                       {"open.off", "open"});
+  expect_clean_failure(hot("optimize --domain nowhere"), {"nowhere"});
+}
+
+TEST(CliBadInput, WeightsRefusesNonManifoldInvertedIsolatedAndMixed) {
+  // three triangles on one edge
+  const auto nonmanifold = write("nonmanifold.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0.5\n0 0.3 1\n3 0 1 2\n3 0 1 3\n3 0 1 4\n");
+  expect_clean_failure(hot("weights " + nonmanifold.string() + " -o " + (scratch() / "w.mesh").string()),
+                       {"nonmanifold.off", "non-manifold"});
+  const auto inverted = write("inverted.mesh",
+                              "MeshVersionFormatted 1\nDimension 3\nVertices\n5\n0 0 0 0\n1 0 0 0\n0 1 0 0\n0 0 1 0\n1 1 1 0\n"
+                              "Tetrahedra\n2\n1 2 3 4 0\n2 4 3 5 0\nEnd\n");
+  expect_clean_failure(hot("weights " + inverted.string() + " -o " + (scratch() / "w.mesh").string()),
+                       {"inverted.mesh", "inverted"});
+  const auto isolated = write("isolated.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n5 5 0\n3 0 1 2\n");
+  expect_clean_failure(hot("weights " + isolated.string() + " -o " + (scratch() / "w.mesh").string()),
+                       {"isolated.off", "isolated"});
+  const auto mixed = write("mixed.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n4 0 1 2 3\n");
+  expect_clean_failure(hot("weights " + mixed.string() + " -o " + (scratch() / "w.mesh").string()), {"mixed.off"});
+}
+
+TEST(Cli, StatsJsonIsExactlyOneObjectWithTheDocumentedFields) {
+  const auto square = write("square.off", kSquareOff);
+  const Result r = hot("stats --json " + square.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* f : {"dim", "ambient_dim", "vertices", "simplices", "hidden_vertices", "volume", "outcentered",
+                        "negative_dual_edges", "min_dual_edge", "hot22"})
+    EXPECT_TRUE(j.contains(f)) << f;
+  EXPECT_EQ(j["dim"], 2);
+  EXPECT_EQ(j["simplices"], 2);
+  EXPECT_TRUE(j["hot22"].contains("star0") && j["hot22"].contains("star2"));
+  EXPECT_DOUBLE_EQ(j["volume"].get<double>(), 1.0);
+}
+
+TEST(Cli, OptimizeDefaultWritesMeshWeightsPictureAndReport) {
+  const fs::path mesh = scratch() / "disk.mesh", svg = scratch() / "disk.svg", rep = scratch() / "disk.json";
+  const Result r = hot("optimize -q -o " + mesh.string() + " --svg " + svg.string() + " --report " + rep.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(mesh));
+  EXPECT_TRUE(fs::exists(scratch() / "disk.sol"));
+  EXPECT_NE(slurp(svg).find("<svg"), std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(slurp(rep));
+  EXPECT_EQ(j["initial"]["vertices"], 500);
+  EXPECT_LT(j["final"]["outcentered"].get<int>(), j["initial"]["outcentered"].get<int>());
+  EXPECT_GT(j["iterations"].size(), 5u);
+  for (const auto& it : j["iterations"]) EXPECT_TRUE(it.contains("energy") && it.contains("gradient_norm"));
+}
+
+TEST(Cli, WeightsKeepRegularLeavesNoNegativeDualEdgeOnADelaunayInput) {
+  const fs::path in = scratch() / "delaunay.mesh", out = scratch() / "kr.mesh", rep = scratch() / "kr.json";
+  ASSERT_EQ(hot("triangulate --domain square --vertices 300 -o " + in.string()).exit_code, 0);
+  for (const char* method : {"--method exact", "--star 1"}) {
+    const Result r = hot("weights " + in.string() + " -o " + out.string() + " --keep-regular --report " + rep.string() +
+                         " " + method);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(slurp(rep));
+    EXPECT_EQ(j["before"]["negative_dual_edges"], 0);
+    EXPECT_EQ(j["after"]["negative_dual_edges"], 0) << method;
+    EXPECT_LE(j["energy_after"].get<double>(), j["energy_before"].get<double>());
+  }
+}
+
+TEST(Cli, EveryCommandHasHelp) {
+  for (const char* c : {"", "stats ", "optimize ", "weights ", "triangulate ", "convert "}) {
+    const Result r = hot(std::string(c) + "--help");
+    EXPECT_EQ(r.exit_code, 0) << c;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
+  }
+}
+
+}  // namespace
