@@ -163,10 +163,12 @@ FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix
   const double margin = 1e-9 * mean_edge;
   const Eigen::VectorXd l1 = l0 + dl.jacobian * (w - w0);
   double t = 1.0;
+  // Targets: margin above 0 for rows well inside (l0 >= margin), 0 for rows within the margin of it; rows that
+  // were negative may end within a relative 1e-6 below where they were (they are negative already, so the
+  // count of negative dual edges cannot grow), which absorbs the penalty's residual violation there.
   for (int row : rows) {
-    const double target = l0(row) >= 0 ? std::min(l0(row), margin) : l0(row);
-    if (l1(row) < target && l0(row) > target) t = std::min(t, (l0(row) - target) / (l0(row) - l1(row)));
-    if (l1(row) < target && l0(row) <= target) t = 0;  // already at its floor: no move along dw keeps it
+    const double target = l0(row) >= margin ? margin : (l0(row) >= 0 ? 0.0 : l0(row) - 1e-6 * mean_edge);
+    if (l1(row) < target) t = std::min(t, l0(row) > target ? (l0(row) - target) / (l0(row) - l1(row)) : 0.0);
   }
   const Eigen::VectorXd dw = w - w0;
   for (int attempt = 0; attempt < 60; ++attempt, t *= 0.7) {
@@ -174,7 +176,8 @@ FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix
     work.weights.assign(w.data(), w.data() + n);
     const DualFacetLengths check = interior_dual_lengths(work);
     bool ok = true;
-    for (int row : rows) ok = ok && check.length[size_t(row)] >= floor(row) - 1e-12 * mean_edge;
+    for (int row : rows)
+      ok = ok && check.length[size_t(row)] >= (l0(row) >= 0 ? 0.0 : l0(row) - 1e-6 * mean_edge);
     if (ok) break;
     if (attempt == 59) w = w0;
   }
