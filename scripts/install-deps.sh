@@ -3,7 +3,7 @@
 set -euo pipefail
 PKGS=(build-essential cmake ninja-build ccache pkg-config
       libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libtbb-dev
-      libsuitesparse-dev libspectra-dev liblbfgspp-dev libcli11-dev nlohmann-json3-dev
+      libsuitesparse-dev libopenblas-dev libspectra-dev liblbfgspp-dev libcli11-dev nlohmann-json3-dev
       libgtest-dev libgmock-dev libbenchmark-dev pybind11-dev)
 missing=()
 for p in "${PKGS[@]}"; do

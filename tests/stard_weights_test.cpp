@@ -65,13 +65,15 @@ TEST_P(StarDWeights, GlobalSolveIsAStationaryPointAndNoPerturbationLowersIt) {
   }
 }
 
-TEST_P(StarDWeights, CholmodAndEigenSolversAgree) {
+TEST_P(StarDWeights, CholmodEigenLdltAndConjugateGradientAgree) {
   const hot::Mesh mesh = delaunay_mesh(GetParam(), 200, 11);
   const auto a = hot::stard_weights_global(mesh, hot::SparseSolver::cholmod);
   const auto b = hot::stard_weights_global(mesh, hot::SparseSolver::eigen_ldlt);
+  const auto c = hot::stard_weights_global(mesh, hot::SparseSolver::conjugate_gradient);
   double scale = 0;
   for (double w : a.weights) scale = std::max(scale, std::abs(w));
   EXPECT_LT(max_abs_difference_up_to_constant(a.weights, b.weights), 1e-9 * scale);
+  EXPECT_LT(max_abs_difference_up_to_constant(a.weights, c.weights), 1e-9 * scale);
 }
 
 TEST_P(StarDWeights, LocalHalfStepAndLbfgsReachTheGlobalSolution) {

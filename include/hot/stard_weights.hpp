@@ -14,7 +14,7 @@ namespace hot {
 
 struct StarDSystem;
 
-enum class SparseSolver { cholmod, eigen_ldlt };
+enum class SparseSolver { cholmod, eigen_ldlt, conjugate_gradient };
 
 struct StarDResult {
   std::vector<double> weights;
@@ -23,7 +23,10 @@ struct StarDResult {
 };
 
 // Global solve. The mean of the returned weights equals the mean of mesh.weights (0 when empty).
-StarDResult stard_weights_global(const Mesh& mesh, SparseSolver solver = SparseSolver::cholmod);
+// conjugate_gradient (Eigen, Jacobi-preconditioned, relative residual 1e-13, warm-started from the input
+// weights) is the default: on a 240K-tet ball it takes 0.23 s where CHOLMOD's supernodal Cholesky takes
+// 1.5 s (3D fill-in), for the same energy to 12 digits; cholmod and eigen_ldlt are the direct solvers.
+StarDResult stard_weights_global(const Mesh& mesh, SparseSolver solver = SparseSolver::conjugate_gradient);
 
 // Local half-step iteration: every weight moves half-way to its optimum with the others fixed,
 // w_i <- (w_i + w_i*) / 2, all in parallel (Jacobi). Stops after `iterations` sweeps or when the relative

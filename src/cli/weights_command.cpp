@@ -51,7 +51,7 @@ void add_weights_command(CLI::App& app) {
                                  "Improve the dual of a given mesh by optimising its vertex weights only: vertices and\n"
                                  "connectivity are kept exactly (Section 5, 'Improving Dual Structure').");
   struct Options {
-    std::string input, output, report, weights, method, stars;
+    std::string input, output, report, weights, method, stars, solver = "cg";
     int star = -1, iterations = 500;
     bool keep_regular = false;
   };
@@ -64,6 +64,9 @@ void add_weights_command(CLI::App& app) {
   cmd->add_option("--method", opt->method,
                   "exact (*d only: one sparse solve; the default for *d) | local (*d: half-step iterations) | lbfgs")
       ->check(CLI::IsMember({"exact", "local", "lbfgs"}));
+  cmd->add_option("--solver", opt->solver, "exact: cg (Eigen conjugate gradients) | cholmod | ldlt (Eigen)")
+      ->check(CLI::IsMember({"cg", "cholmod", "ldlt"}))
+      ->capture_default_str();
   cmd->add_option("--iterations", opt->iterations, "Iteration limit of lbfgs / local")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_flag("--keep-regular", opt->keep_regular,
                 "Keep every interior signed dual edge >= 0 (where it is >= 0 on input): the mesh stays regular");
@@ -101,8 +104,8 @@ void add_weights_command(CLI::App& app) {
     std::string method = opt->method.empty() ? (only_stard ? "exact" : "lbfgs") : opt->method;
     if ((method == "exact" || method == "local") && !only_stard)
       throw Error("--method " + method + " is for *" + std::to_string(d) + " only (the star whose energy is quadratic in the weights); use --method lbfgs");
-    const auto t0 = std::chrono::steady_clock::now();
     const MeshStats before = mesh_stats(mesh);
+    const auto t0 = std::chrono::steady_clock::now();
     Mesh out = mesh;
     double energy_before = 0, energy_after = 0;
     int iterations = 0;
@@ -118,7 +121,9 @@ void add_weights_command(CLI::App& app) {
       out.weights = r.weights, energy_before = r.energy_before, energy_after = r.energy_after, iterations = r.iterations;
       method += "+keep-regular";
     } else if (method == "exact") {
-      auto r = stard_weights_global(mesh);
+      auto r = stard_weights_global(mesh, opt->solver == "cholmod" ? SparseSolver::cholmod
+                                          : opt->solver == "ldlt"  ? SparseSolver::eigen_ldlt
+                                                                   : SparseSolver::conjugate_gradient);
       out.weights = r.weights, energy_before = r.energy_before, energy_after = r.energy_after, iterations = 1;
     } else if (method == "local") {
       auto r = stard_weights_local(mesh, opt->iterations);

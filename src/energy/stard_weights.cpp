@@ -1,6 +1,7 @@
 #include "hot/stard_weights.hpp"
 
 #include <Eigen/CholmodSupport>
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <tbb/parallel_for.h>
 
@@ -136,7 +137,20 @@ StarDResult stard_weights_global(const Mesh& mesh, SparseSolver solver) {
   Eigen::SparseMatrix<double> Kr(n, n);
   Kr.setFromTriplets(red.begin(), red.end());
   Eigen::VectorXd w;
-  if (solver == SparseSolver::cholmod) {
+  if (solver == SparseSolver::conjugate_gradient) {
+    // Warm start from the input weights (pinned entries 0), Jacobi preconditioner.
+    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
+    cg.setTolerance(1e-13);
+    cg.setMaxIterations(20 * n + 100);
+    cg.compute(Kr);
+    Eigen::VectorXd guess = Eigen::VectorXd::Zero(n);
+    if (!mesh.weights.empty())
+      for (int i = 0; i < n; ++i) guess(i) = pinned[size_t(i)] ? 0.0 : mesh.weights[size_t(i)];
+    w = cg.solveWithGuess(rhs, guess);
+    if (cg.info() != Eigen::Success)
+      throw GeometryError("*d weights: conjugate gradients did not converge (relative residual " +
+                          std::to_string(cg.error()) + "); try the CHOLMOD solver");
+  } else if (solver == SparseSolver::cholmod) {
     Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> chol(Kr);
     if (chol.info() != Eigen::Success) throw GeometryError("*d weights: the system is not positive definite (CHOLMOD)");
     w = chol.solve(rhs);
