@@ -32,13 +32,41 @@ RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, c
   std::vector<int> new_id(size_t(m), -1);
   int kept = 0;
   const bool convex = domain.is_convex();
+  double lo[3], hi[3];
+  domain.bounding_box(lo, hi);
+  double diag2 = 0;
+  for (int c = 0; c < d; ++c) diag2 += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+  auto on_boundary = [&](const double* p) {
+    double q[3], dist2 = 0;
+    domain.project_to_boundary(p, q);
+    for (int c = 0; c < d; ++c) dist2 += (p[c] - q[c]) * (p[c] - q[c]);
+    return dist2 <= 1e-24 * diag2;
+  };
   for (int t = 0; t < m; ++t) {
     bool keep = true;
+    const int* v = rt.mesh.simplex(t);
     if (!convex) {
       double b[3] = {0, 0, 0};
       for (int a = 0; a < s; ++a)
-        for (int c = 0; c < d; ++c) b[c] += rt.mesh.point(rt.mesh.simplex(t)[a])[c] / s;
+        for (int c = 0; c < d; ++c) b[c] += rt.mesh.point(v[a])[c] / s;
       keep = domain.contains(b);
+    }
+    if (keep) {
+      // Flat simplices spanned by boundary points only (points projected onto a planar part of the boundary
+      // are exactly coplanar) are not part of the domain's mesh.
+      double pts[12], longest = 0;
+      for (int a = 0; a < s; ++a) std::copy_n(rt.mesh.point(v[a]), d, pts + a * d);
+      for (int a = 0; a < s; ++a)
+        for (int b = a + 1; b < s; ++b) {
+          double l2 = 0;
+          for (int c = 0; c < d; ++c) l2 += (pts[a * d + c] - pts[b * d + c]) * (pts[a * d + c] - pts[b * d + c]);
+          longest = std::max(longest, std::sqrt(l2));
+        }
+      if (std::abs(signed_volume(d, pts)) < 1e-8 * std::pow(longest, d)) {
+        bool all_on_boundary = true;
+        for (int a = 0; a < s && all_on_boundary; ++a) all_on_boundary = on_boundary(pts + a * d);
+        if (all_on_boundary) keep = false;
+      }
     }
     if (keep) new_id[size_t(t)] = kept++;
   }
@@ -137,6 +165,9 @@ int reproject(const Domain& domain, const State& st, std::vector<double>& x, con
   std::vector<char> project(size_t(n), 0);
   for (int i = 0; i < n; ++i) {
     if (st.rt.on_hull[size_t(i)]) project[size_t(i)] = 1;                // (a) unbounded power cell
+    // (a') on the boundary of the restricted mesh (holes, non-convex parts): boundary vertices lie on the
+    // boundary of the domain
+    if (st.boundary_vertex[size_t(i)]) project[size_t(i)] = 1;
     if (!domain.contains(x.data() + size_t(i) * size_t(d))) project[size_t(i)] = 1;  // (b) outside
   }
   const std::vector<double> centers = weighted_circumcenters(mesh);
