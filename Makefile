@@ -26,7 +26,8 @@ test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 bench: build data
-	./$(BUILD)/hot22_bench
+	./$(BUILD)/hot22_bench --points 1000000
+	./$(BUILD)/optimize_bench --vertices 100000
 
 # Real meshes that no one here wrote (CGAL's demo data), fetched from the Debian archive, not committed.
 data:
