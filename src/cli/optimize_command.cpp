@@ -17,28 +17,6 @@ namespace hot::cli {
 
 namespace {
 
-// "--star 1" or "--stars 0:1,2:0.5": a weighted combination of stars.
-StarMix parse_stars(const std::string& spec, int dim) {
-  StarMix mix;
-  std::stringstream ss(spec);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    const auto colon = item.find(':');
-    int k;
-    double weight = 1.0;
-    try {
-      size_t used = 0;
-      k = std::stoi(item.substr(0, colon), &used);
-      if (colon != std::string::npos) weight = std::stod(item.substr(colon + 1));
-    } catch (const std::exception&) {
-      throw Error("--stars: cannot read '" + item + "' (expected K or K:WEIGHT, e.g. 0:1,2:0.5)");
-    }
-    if (k < 0 || k > dim) throw Error("--stars: there is no star *" + std::to_string(k) + " in dimension " + std::to_string(dim));
-    mix.star_weight[size_t(k)] += weight;
-  }
-  return mix;
-}
-
 nlohmann::json history_json(const std::vector<IterationRecord>& history) {
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& r : history)

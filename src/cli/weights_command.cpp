@@ -81,24 +81,7 @@ void add_weights_command(CLI::App& app) {
     const int d = mesh.dim;
     if (opt->star > d) throw Error("--star " + std::to_string(opt->star) + ": no such star in dimension " + std::to_string(d));
     StarMix mix = StarMix::single(opt->star >= 0 ? opt->star : d);
-    if (!opt->stars.empty()) {
-      mix = StarMix{};
-      size_t pos = 0;
-      const std::string& spec = opt->stars;
-      while (pos < spec.size()) {
-        const size_t comma = std::min(spec.find(',', pos), spec.size());
-        const std::string item = spec.substr(pos, comma - pos);
-        const size_t colon = item.find(':');
-        try {
-          const int k = std::stoi(item.substr(0, colon));
-          if (k < 0 || k > d) throw Error("--stars: no star *" + std::to_string(k) + " in dimension " + std::to_string(d));
-          mix.star_weight[size_t(k)] += colon == std::string::npos ? 1.0 : std::stod(item.substr(colon + 1));
-        } catch (const std::invalid_argument&) {
-          throw Error("--stars: cannot read '" + item + "' (expected K or K:WEIGHT)");
-        }
-        pos = comma + 1;
-      }
-    }
+    if (!opt->stars.empty()) mix = parse_stars(opt->stars, d);
     bool only_stard = true;
     for (int k = 0; k < d; ++k) only_stard = only_stard && mix.star_weight[size_t(k)] == 0;
     std::string method = opt->method.empty() ? (only_stard ? "exact" : "lbfgs") : opt->method;

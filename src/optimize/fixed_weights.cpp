@@ -8,6 +8,7 @@
 
 #include "hot/error.hpp"
 #include "hot/optimize.hpp"
+#include "lbfgs_param.hpp"
 
 namespace hot {
 
@@ -28,15 +29,7 @@ FixedWeightsResult optimize_weights_fixed(const Mesh& mesh, const StarMix& mix, 
     grad = scale * Eigen::Map<const Eigen::VectorXd>(r.grad_weights.data(), n);
     return scale * r.energy;
   };
-  LBFGSpp::LBFGSParam<double> param;
-  param.m = 7;
-  param.epsilon = gradient_tolerance;
-  param.epsilon_rel = 0;
-  param.past = 1;
-  param.delta = 1e-15;
-  param.max_iterations = max_iterations;
-  param.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
-  param.max_linesearch = 40;
+  const LBFGSpp::LBFGSParam<double> param = detail::weight_lbfgs_param(max_iterations, gradient_tolerance, 1e-15);
   LBFGSpp::LBFGSSolver<double, LBFGSpp::LineSearchNocedalWright> solver(param);
   Eigen::VectorXd w = Eigen::Map<const Eigen::VectorXd>(work.weights.data(), n);
   const double mean0 = w.mean();

@@ -10,6 +10,7 @@
 #include "hot/error.hpp"
 #include "hot/geometry.hpp"
 #include "hot/optimize.hpp"
+#include "lbfgs_param.hpp"
 
 namespace hot {
 
@@ -135,15 +136,7 @@ FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix
     grad += (2 * mu / double(std::max<size_t>(1, rows.size())) / mean_edge) * (dl.jacobian.transpose() * viol);
     return e;
   };
-  LBFGSpp::LBFGSParam<double> param;
-  param.m = 7;
-  param.epsilon = 1e-10;
-  param.epsilon_rel = 0;
-  param.past = 1;
-  param.delta = 1e-14;
-  param.max_iterations = max_iterations;
-  param.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
-  param.max_linesearch = 40;
+  const LBFGSpp::LBFGSParam<double> param = detail::weight_lbfgs_param(max_iterations, 1e-10, 1e-14);
   Eigen::VectorXd w = w0;
   FixedWeightsResult res;
   for (mu = 1e2; mu <= 1e10; mu *= 100) {

@@ -1,0 +1,21 @@
+#pragma once
+// Internal: the LBFGSpp settings of hot's fixed-mesh weight solvers (memory 7 as in the paper, strong Wolfe
+// line search of Nocedal and Wright, stop on the gradient norm or a relative energy change below `delta`).
+#include <LBFGSpp/Param.h>
+
+namespace hot::detail {
+
+inline LBFGSpp::LBFGSParam<double> weight_lbfgs_param(int max_iterations, double gradient_tolerance, double delta) {
+  LBFGSpp::LBFGSParam<double> param;
+  param.m = 7;
+  param.epsilon = gradient_tolerance;
+  param.epsilon_rel = 0;
+  param.past = 1;
+  param.delta = delta;
+  param.max_iterations = max_iterations;
+  param.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
+  param.max_linesearch = 40;
+  return param;
+}
+
+}  // namespace hot::detail
