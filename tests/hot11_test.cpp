@@ -1,0 +1,511 @@
+// HOT_{1,1} energies of *0 and *d: the canonical W1 costs against nested Gauss-Legendre quadrature (and the
+// printed 3D formula of Appendix B), per-simplex energies against quasi-Monte Carlo integrals over the
+// simplex / its power cells, analytic gradients against central finite differences (2D, 3D, surfaces), and
+// the Cauchy-Schwarz bound HOT_{1,1}^2 <= |M| HOT_{2,2} on meshes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "hot/energy.hpp"
+#include "hot/error.hpp"
+#include "hot/geometry.hpp"
+#include "hot/hot11.hpp"
+
+namespace {
+
+using hot::hot11_simplex_energy;
+
+// Gauss-Legendre nodes/weights on [0,1] (Newton on P_n).
+struct GaussLegendre {
+  std::vector<double> x, w;
+  explicit GaussLegendre(int n) {
+    x.resize(size_t(n));
+    w.resize(size_t(n));
+    for (int i = 0; i < n; ++i) {
+      double z = std::cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 0;
+      for (int it = 0; it < 100; ++it) {
+        double p0 = 1, p1 = z;
+        for (int k = 2; k <= n; ++k) {
+          const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+          p0 = p1;
+          p1 = p2;
+        }
+        dp = n * (z * p1 - p0) / (z * z - 1);
+        const double dz = p1 / dp;
+        z -= dz;
+        if (std::abs(dz) < 1e-16) break;
+      }
+      x[size_t(i)] = 0.5 * (1 - z);
+      w[size_t(i)] = 1.0 / ((1 - z * z) * dp * dp);  // 2/((1-z^2)P'^2) halved for [0,1]
+    }
+  }
+};
+
+// int_0^H f(t) dt by composite Gauss-Legendre on panels graded geometrically from 0 with first width s
+// (s = distance of the integrand's complex singularities from the real axis, so every panel is resolved).
+template <class F>
+double graded(double H, double s, F f) {
+  static const GaussLegendre g(20);
+  double sum = 0, lo = 0, width = std::min(s, H);
+  while (lo < H) {
+    const double hi = std::min(H, lo + width);
+    for (size_t i = 0; i < g.x.size(); ++i) sum += (hi - lo) * g.w[i] * f(lo + (hi - lo) * g.x[i]);
+    lo = hi;
+    width = std::max(width, lo);  // panels [0,s], [s,2s], [2s,4s], ...
+  }
+  return sum;
+}
+
+// The defining integrals, nested (graded) Gauss-Legendre in the original coordinates.
+double quad_triangle(double a, double b) {
+  static const GaussLegendre g(40);
+  double s = 0;
+  for (size_t i = 0; i < g.x.size(); ++i) {
+    const double x = a * g.x[i];
+    s += a * g.w[i] * graded(b * x / a, x, [&](double y) { return std::sqrt(x * x + y * y); });
+  }
+  return s;
+}
+double quad_tet(double a, double b, double c) {
+  static const GaussLegendre g(40);
+  double s = 0;
+  for (size_t i = 0; i < g.x.size(); ++i) {
+    const double x = a * g.x[i];
+    s += a * g.w[i] * graded(b * x / a, x, [&](double y) {
+      const double r = std::sqrt(x * x + y * y);
+      return graded(c * y / b, r, [&](double z) { return std::sqrt(r * r + z * z); });
+    });
+  }
+  return s;
+}
+
+// Appendix B's printed 3D formula, with its symbol 'l' supplied by the caller.
+double printed_tet(double a, double b, double c, double l) {
+  const double R = std::sqrt(a * a + b * b + c * c), a4 = a * a * a * a;
+  return (a * b * c * R + a * b * (b * b + 3 * a * a) * std::asinh(c / std::sqrt(a * a + b * b)) +
+          3 * a4 * (std::atan(b / c) - std::atan(l * R / (a * c))) + a4 * (std::atan(c / b) - std::atan(a * c / (l * R)))) /
+         24;
+}
+
+const double kLegs[][3] = {{1, 1, 1},     {0.3, 1.7, 0.9}, {2, 0.2, 0.5},  {0.1, 0.2, 3},
+                           {5, 0.01, 0.3}, {0.02, 4, 0.1},  {0.7, 0.05, 6}, {1e-3, 1, 1}};
+
+TEST(Hot11Canonical, TriangleCostMatchesQuadrature) {
+  for (const auto& l : kLegs)
+    for (int s = 0; s < 2; ++s) {
+      const double a = l[s], b = l[s + 1];
+      EXPECT_NEAR(hot::hot11_triangle_cost(a, b), quad_triangle(a, b), 1e-11 * quad_triangle(a, b)) << a << " " << b;
+    }
+  EXPECT_EQ(hot::hot11_triangle_cost(0, 1), 0.0);
+  EXPECT_EQ(hot::hot11_triangle_cost(1, 0), 0.0);
+}
+
+TEST(Hot11Canonical, TetCostMatchesQuadrature) {
+  for (const auto& l : kLegs) {
+    const double q = quad_tet(l[0], l[1], l[2]);
+    EXPECT_NEAR(hot::hot11_tet_cost(l[0], l[1], l[2]), q, 1e-10 * q) << l[0] << " " << l[1] << " " << l[2];
+  }
+  EXPECT_EQ(hot::hot11_tet_cost(0, 1, 1), 0.0);
+  EXPECT_NEAR(hot::hot11_tet_cost(1, 0, 1), 0.0, 1e-15);
+  EXPECT_NEAR(hot::hot11_tet_cost(1, 1, 0), 0.0, 1e-15);
+}
+
+// The printed formula is right only when its 'l' is read as b; with l = sqrt(a^2+b^2) it is wrong.
+TEST(Hot11Canonical, PrintedTetFormulaHoldsWithLEqualB) {
+  double worst_hyp = 0;
+  for (const auto& l : kLegs) {
+    const double a = l[0], b = l[1], c = l[2], q = quad_tet(a, b, c);
+    EXPECT_NEAR(printed_tet(a, b, c, b), q, 1e-9 * q);
+    worst_hyp = std::max(worst_hyp, std::abs(printed_tet(a, b, c, std::sqrt(a * a + b * b)) - q) / q);
+  }
+  EXPECT_GT(worst_hyp, 1e-2);
+  std::printf("printed 3D formula with l = sqrt(a^2+b^2): worst relative error %.3g\n", worst_hyp);
+}
+
+TEST(Hot11Canonical, GradientsMatchFiniteDifferencesAndIdentities) {
+  for (const auto& l : kLegs) {
+    double g[3];
+    const double W = hot::hot11_tet_cost(l[0], l[1], l[2], g);
+    for (int i = 0; i < 3; ++i) {
+      double lp[3] = {l[0], l[1], l[2]}, lm[3] = {l[0], l[1], l[2]};
+      const double hs = 1e-6 * l[i];
+      lp[i] += hs;
+      lm[i] -= hs;
+      const double fd = (hot::hot11_tet_cost(lp[0], lp[1], lp[2]) - hot::hot11_tet_cost(lm[0], lm[1], lm[2])) / (2 * hs);
+      EXPECT_NEAR(g[i], fd, 1e-6 * std::abs(fd) + 1e-12) << i;
+    }
+    const double a = l[0], b = l[1], c = l[2], R = std::sqrt(a * a + b * b + c * c);
+    EXPECT_NEAR(g[2], a * b * (R * R + a * R + a * a) / (12 * (R + a)), 1e-12 * g[2]);
+    EXPECT_NEAR(a * g[0] + b * g[1] + c * g[2], 4 * W, 1e-12 * W);
+    double ga, gb;
+    const double W2 = hot::hot11_triangle_cost(a, b, &ga, &gb);
+    const double h = 1e-6;
+    EXPECT_NEAR(ga, (hot::hot11_triangle_cost(a * (1 + h), b) - hot::hot11_triangle_cost(a * (1 - h), b)) / (2 * h * a),
+                1e-6 * ga);
+    EXPECT_NEAR(gb, (hot::hot11_triangle_cost(a, b * (1 + h)) - hot::hot11_triangle_cost(a, b * (1 - h))) / (2 * h * b),
+                1e-6 * gb);
+    EXPECT_NEAR(a * ga + b * gb, 3 * W2, 1e-12 * W2);
+  }
+  // one zero leg: the limits of the derivatives (d/da at a = 0 is the cost of the opposite face, etc.)
+  double g[3];
+  hot::hot11_tet_cost(0, 1, 2, g);
+  const double h = 1e-7;
+  EXPECT_NEAR(g[0], hot::hot11_tet_cost(h, 1, 2) / h, 1e-5);
+  EXPECT_EQ(g[1], 0.0);
+  EXPECT_EQ(g[2], 0.0);
+}
+
+// ---- per simplex --------------------------------------------------------------------------------------
+
+void random_simplex(std::mt19937_64& rng, int dim, int amb, double* p, double* w, double weight_scale) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (;;) {
+    for (int i = 0; i < (dim + 1) * amb; ++i) p[i] = u(rng);
+    for (int a = 0; a <= dim; ++a) w[a] = weight_scale * u(rng);
+    double c[3];
+    if (hot::simplex_volume(amb, dim, p) > 0.05 && hot::weighted_circumcenter(amb, dim, p, w, c)) return;
+  }
+}
+
+double radical_inverse(unsigned long i, unsigned base) {
+  double f = 1, r = 0;
+  while (i > 0) {
+    f /= base;
+    r += f * double(i % base);
+    i /= base;
+  }
+  return r;
+}
+
+// Quasi-Monte Carlo integral over the simplex of f(x). 2D (any ambient): Halton points folded into the
+// triangle; 3D: Halton points of the bounding box kept when inside.
+template <class F>
+double qmc_simplex(int dim, int amb, const double* p, long n, F f) {
+  double sum = 0, x[3];
+  if (dim == 2) {
+    for (long i = 1; i <= n; ++i) {
+      double u = radical_inverse(ulong(i), 2), v = radical_inverse(ulong(i), 3);
+      if (u + v > 1) u = 1 - u, v = 1 - v;
+      for (int c = 0; c < amb; ++c) x[c] = p[c] + u * (p[amb + c] - p[c]) + v * (p[2 * amb + c] - p[c]);
+      sum += f(x);
+    }
+    return sum * hot::simplex_volume(amb, 2, p) / double(n);
+  }
+  double lo[3], hi[3];
+  for (int c = 0; c < 3; ++c) {
+    lo[c] = std::min({p[c], p[3 + c], p[6 + c], p[9 + c]});
+    hi[c] = std::max({p[c], p[3 + c], p[6 + c], p[9 + c]});
+  }
+  const double vol = hot::signed_volume(3, p);
+  for (long i = 1; i <= n; ++i) {
+    for (int c = 0; c < 3; ++c) x[c] = lo[c] + (hi[c] - lo[c]) * radical_inverse(ulong(i), c == 0 ? 2u : c == 1 ? 3u : 5u);
+    bool inside = true;
+    for (int a = 0; a < 4 && inside; ++a) {  // replace vertex a by x: same orientation sign
+      double q[12];
+      std::copy_n(p, 12, q);
+      std::copy_n(x, 3, q + 3 * a);
+      inside = hot::signed_volume(3, q) * vol >= 0;
+    }
+    if (inside) sum += f(x);
+  }
+  return sum * (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]) / double(n);
+}
+
+double dist(int amb, const double* x, const double* y) {
+  double s = 0;
+  for (int c = 0; c < amb; ++c) s += (x[c] - y[c]) * (x[c] - y[c]);
+  return std::sqrt(s);
+}
+
+struct Case {
+  int dim, amb;
+};
+class Hot11Simplex : public ::testing::TestWithParam<Case> {};
+
+// *d-HOT_{1,1}(T) = int_T |x - c_T|, with the circumcentre inside or outside T (signed pieces).
+TEST_P(Hot11Simplex, StarDEqualsIntegralOverTheSimplex) {
+  const auto [dim, amb] = GetParam();
+  std::mt19937_64 rng(77 + dim * 10 + amb);
+  int outside = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    double p[12], w[4], c[3], bary[4];
+    random_simplex(rng, dim, amb, p, w, trial % 3 == 0 ? 0.0 : 0.6);
+    ASSERT_TRUE(hot::weighted_circumcenter(amb, dim, p, w, c));
+    hot::weighted_circumcenter_barycentric(amb, dim, p, w, bary);
+    if (*std::min_element(bary, bary + dim + 1) < 0) ++outside;
+    const double e = hot11_simplex_energy(dim, amb, p, w, dim, nullptr, nullptr);
+    const double q = qmc_simplex(dim, amb, p, dim == 2 ? 200000 : 600000, [&](const double* x) { return dist(amb, x, c); });
+    EXPECT_NEAR(e, q, 2e-3 * q) << "trial " << trial;
+  }
+  EXPECT_GE(outside, 3);
+}
+
+// *0-HOT_{1,1}(T) = sum_i int_{T cap cell_i} |x - x_i| when every circumcentre of the flags lies in its
+// simplex (then the signed pieces are the power cells restricted to T).
+TEST_P(Hot11Simplex, StarZeroEqualsPowerCellIntegralsWhenWellCentred) {
+  const auto [dim, amb] = GetParam();
+  std::mt19937_64 rng(99 + dim * 10 + amb);
+  std::normal_distribution<double> nrm(0, 0.08);
+  // regular simplex
+  const double reg2[6] = {0, 0, 1, 0, 0.5, std::sqrt(3.0) / 2};
+  const double reg3[12] = {1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1};
+  int tested = 0;
+  for (int trial = 0; trial < 200 && tested < 6; ++trial) {
+    double p[12] = {}, w[4];
+    for (int a = 0; a <= dim; ++a) {
+      for (int k = 0; k < dim; ++k) p[a * amb + k] = (dim == 2 ? reg2[a * 2 + k] : reg3[a * 3 + k]) + nrm(rng);
+      if (amb == 3 && dim == 2) p[a * amb + 2] = 0.3 * p[a * amb] - 0.2 * p[a * amb + 1] + nrm(rng);
+      w[a] = tested % 2 ? 0.05 * nrm(rng) / 0.08 : 0.0;
+    }
+    hot::SimplexDistances sd;
+    ASSERT_TRUE(hot::simplex_distances(dim, amb, p, w, sd));
+    bool positive = true;
+    const int E = dim == 2 ? 3 : 6;
+    for (int e = 0; e < E; ++e)
+      positive = positive && sd.d_first[size_t(e)] > 0 && sd.edge_length[size_t(e)] - sd.d_first[size_t(e)] > 0;
+    for (int a = 0; a < (dim == 2 ? 1 : 4); ++a)
+      for (int s = 0; s < 3; ++s) positive = positive && sd.h[size_t(a)][size_t(s)] > 0;
+    for (int a = 0; a < (dim == 2 ? 0 : 4); ++a) positive = positive && sd.H[size_t(a)] > 0;
+    if (!positive) continue;
+    ++tested;
+    const double e = hot11_simplex_energy(dim, amb, p, w, 0, nullptr, nullptr);
+    const double q = qmc_simplex(dim, amb, p, dim == 2 ? 200000 : 600000, [&](const double* x) {
+      int best = 0;
+      double bp = 1e300;
+      for (int a = 0; a <= dim; ++a) {
+        const double r = dist(amb, x, p + a * amb), pw = r * r - w[a];
+        if (pw < bp) bp = pw, best = a;
+      }
+      return dist(amb, x, p + best * amb);
+    });
+    EXPECT_NEAR(e, q, 2e-3 * q) << "trial " << trial;
+  }
+  EXPECT_GE(tested, 4);
+}
+
+// With outcentred simplices the flag pieces [x_i, c_ij, c_ijk(, c_T)] are signed: *0-HOT_{1,1}(T) is the
+// sum over all (d+1)! flags of orientation(piece)/orientation([x_i, x_j, x_k(, x_l)]) * int_piece |x - x_i|,
+// with the circumcentres computed independently here and each piece integrated by quasi-Monte Carlo.
+TEST_P(Hot11Simplex, StarZeroEqualsSignedFlagPieceIntegrals) {
+  const auto [dim, amb] = GetParam();
+  if (amb != dim) GTEST_SKIP() << "orientations need a full-dimensional simplex";
+  std::mt19937_64 rng(555 + dim);
+  int negative = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    double p[12], w[4];
+    random_simplex(rng, dim, amb, p, w, 0.7);
+    int perm[4] = {0, 1, 2, 3};
+    double total = 0;
+    do {
+      // chain of sub-simplices x_perm[0..m] and their weighted circumcentres
+      double piece[12], flag[12];
+      for (int m = 0; m <= dim; ++m) {
+        double sub[12], sw[4];
+        for (int r = 0; r <= m; ++r) {
+          std::copy_n(p + perm[r] * amb, amb, sub + r * amb);
+          sw[r] = w[perm[r]];
+        }
+        ASSERT_TRUE(hot::weighted_circumcenter(amb, m, sub, sw, piece + m * amb));
+        std::copy_n(p + perm[m] * amb, amb, flag + m * amb);
+      }
+      const double vp = hot::signed_volume(dim, piece), vf = hot::signed_volume(dim, flag);
+      if (vp * vf < 0) ++negative;
+      // uniform points of the piece: sorted coordinates of a Halton point are barycentric increments
+      const long n = dim == 2 ? 20000 : 40000;
+      double sum = 0;
+      for (long i = 1; i <= n; ++i) {
+        double u[3] = {radical_inverse(ulong(i), 2), radical_inverse(ulong(i), 3), radical_inverse(ulong(i), 5)};
+        for (int r = 1; r < 3; ++r)  // insertion sort of the first dim coordinates
+          for (int q = r; q > 0 && q < dim && u[q - 1] > u[q]; --q) std::swap(u[q - 1], u[q]);
+        double bary[4];
+        bary[0] = u[0];
+        for (int r = 1; r < dim; ++r) bary[r] = u[r] - u[r - 1];
+        bary[dim] = 1 - u[dim - 1];
+        double x[3] = {0, 0, 0};
+        for (int r = 0; r <= dim; ++r)
+          for (int c = 0; c < amb; ++c) x[c] += bary[r] * piece[r * amb + c];
+        sum += dist(amb, x, piece);
+      }
+      total += (vp * vf < 0 ? -1.0 : 1.0) * std::abs(vp) * sum / double(n);
+    } while (std::next_permutation(perm, perm + dim + 1));
+    const double e = hot11_simplex_energy(dim, amb, p, w, 0, nullptr, nullptr);
+    EXPECT_NEAR(e, total, 2e-3 * std::abs(total) + 1e-6) << "trial " << trial;
+  }
+  EXPECT_GT(negative, 0);
+}
+
+TEST_P(Hot11Simplex, GradientsMatchCentralFiniteDifferences) {
+  const auto [dim, amb] = GetParam();
+  std::mt19937_64 rng(4321 + dim * 10 + amb);
+  const int np = (dim + 1) * amb, nw = dim + 1;
+  for (int trial = 0; trial < 30; ++trial) {
+    double p[12], w[4];
+    random_simplex(rng, dim, amb, p, w, trial % 2 ? 0.5 : 0.0);
+    for (int k : {0, dim}) {
+      double gp[12], gw[4];
+      const double e = hot11_simplex_energy(dim, amb, p, w, k, gp, gw);
+      ASSERT_TRUE(std::isfinite(e));
+      const double hstep = 1e-5;
+      for (int i = 0; i < np + nw; ++i) {
+        double* x = i < np ? &p[i] : &w[i - np];
+        const double save = *x;
+        *x = save + hstep;
+        const double ep = hot11_simplex_energy(dim, amb, p, w, k, nullptr, nullptr);
+        *x = save - hstep;
+        const double em = hot11_simplex_energy(dim, amb, p, w, k, nullptr, nullptr);
+        *x = save;
+        const double fd = (ep - em) / (2 * hstep);
+        const double an = i < np ? gp[i] : gw[i - np];
+        EXPECT_NEAR(an, fd, 1e-6 * std::max(1.0, std::abs(e))) << "star " << k << " var " << i << " trial " << trial;
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllDimensions, Hot11Simplex, ::testing::Values(Case{2, 2}, Case{3, 3}, Case{2, 3}),
+                         [](const auto& info) {
+                           return "d" + std::to_string(info.param.dim) + "_R" + std::to_string(info.param.amb);
+                         });
+
+TEST(Hot11Simplex, OtherStarsThrow) {
+  double p[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}, w[4] = {};
+  EXPECT_THROW(hot11_simplex_energy(3, 3, p, w, 1, nullptr, nullptr), hot::Error);
+  EXPECT_THROW(hot11_simplex_energy(3, 3, p, w, 2, nullptr, nullptr), hot::Error);
+  EXPECT_THROW(hot11_simplex_energy(2, 2, p, w, 1, nullptr, nullptr), hot::Error);
+  EXPECT_NO_THROW(hot11_simplex_energy(3, 3, p, w, 3, nullptr, nullptr));
+}
+
+TEST(Hot11Simplex, TimingPerTet) {
+  std::mt19937_64 rng(5);
+  std::vector<double> P, W;
+  const int n = 20000;
+  for (int t = 0; t < n; ++t) {
+    double p[12], w[4];
+    random_simplex(rng, 3, 3, p, w, 0.3);
+    P.insert(P.end(), p, p + 12);
+    W.insert(W.end(), w, w + 4);
+  }
+  for (int k : {0, 3}) {
+    double sink = 0, gp[12], gw[4];
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int t = 0; t < n; ++t) sink += hot11_simplex_energy(3, 3, &P[size_t(12 * t)], &W[size_t(4 * t)], k, gp, gw);
+    const auto t1 = std::chrono::steady_clock::now();
+    for (int t = 0; t < n; ++t) sink += hot11_simplex_energy(3, 3, &P[size_t(12 * t)], &W[size_t(4 * t)], k, nullptr, nullptr);
+    const auto t2 = std::chrono::steady_clock::now();
+    std::printf("*%d-HOT11 per tet: %.3f us with gradients, %.3f us energy only (sink %g)\n", k,
+                std::chrono::duration<double, std::micro>(t1 - t0).count() / n,
+                std::chrono::duration<double, std::micro>(t2 - t1).count() / n, sink);
+    EXPECT_TRUE(std::isfinite(sink));
+  }
+}
+
+// ---- meshes -------------------------------------------------------------------------------------------
+
+hot::Mesh jittered_grid(int dim, int n, double jitter, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-jitter, jitter);
+  hot::Mesh m;
+  m.dim = m.ambient_dim = dim;
+  const int nv = n + 1;
+  auto id = [&](int i, int j, int k) { return i + nv * (j + nv * k); };
+  for (int k = 0; k < (dim == 3 ? nv : 1); ++k)
+    for (int j = 0; j < nv; ++j)
+      for (int i = 0; i < nv; ++i) {
+        const int c[3] = {i, j, k};
+        for (int a = 0; a < dim; ++a) {
+          const bool interior = c[a] > 0 && c[a] < n;
+          m.positions.push_back((c[a] + (interior ? u(rng) : 0.0)) / n);
+        }
+        m.weights.push_back(0.0);
+      }
+  if (dim == 2) {
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const int a = id(i, j, 0), b = id(i + 1, j, 0), c = id(i + 1, j + 1, 0), d = id(i, j + 1, 0);
+        m.simplices.insert(m.simplices.end(), {a, b, c, a, c, d});
+      }
+  } else {
+    // Kuhn subdivision: 6 tets per cube along the main diagonal
+    static const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          for (const auto& pr : perms) {
+            int c[3] = {i, j, k};
+            int v[4];
+            v[0] = id(c[0], c[1], c[2]);
+            for (int s = 0; s < 3; ++s) {
+              ++c[pr[s]];
+              v[s + 1] = id(c[0], c[1], c[2]);
+            }
+            if (hot::signed_volume(3, std::vector<double>{m.point(v[0])[0], m.point(v[0])[1], m.point(v[0])[2],
+                                                          m.point(v[1])[0], m.point(v[1])[1], m.point(v[1])[2],
+                                                          m.point(v[2])[0], m.point(v[2])[1], m.point(v[2])[2],
+                                                          m.point(v[3])[0], m.point(v[3])[1], m.point(v[3])[2]}
+                                                          .data()) < 0)
+              std::swap(v[2], v[3]);
+            m.simplices.insert(m.simplices.end(), v, v + 4);
+          }
+  }
+  return m;
+}
+
+TEST(Hot11Mesh, CauchySchwarzAgainstHot22AndDeterministicGradients) {
+  for (int dim : {2, 3}) {
+    hot::Mesh m = jittered_grid(dim, dim == 2 ? 12 : 5, 0.03, 11u + unsigned(dim));
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (double& w : m.weights) w = 1e-4 * u(rng);
+    const double volume = 1.0;  // unit square / cube
+    for (int k : {0, dim}) {
+      const auto r11 = hot::hot11_energy(m, k);
+      hot::EnergyOptions serial;
+      serial.parallel = false;
+      const auto s11 = hot::hot11_energy(m, k, serial);
+      EXPECT_EQ(r11.energy, s11.energy);
+      EXPECT_EQ(r11.grad_positions, s11.grad_positions);
+      EXPECT_EQ(r11.grad_weights, s11.grad_weights);
+      hot::EnergyOptions none;
+      none.grad_positions = none.grad_weights = false;
+      const double e22 = hot::hot22_energy(m, hot::StarMix::single(k), none).energy;
+      EXPECT_GT(r11.energy, 0);
+      EXPECT_LE(r11.energy * r11.energy, volume * e22) << "dim " << dim << " star " << k;
+      // but not by much for these near-uniform meshes
+      EXPECT_GT(r11.energy * r11.energy, 0.8 * volume * e22) << "dim " << dim << " star " << k;
+      // mesh gradient = sum of per-simplex gradients (vertex 'probe' in the interior)
+      const int s = dim + 1, probe = m.num_vertices() / 2;
+      std::vector<double> g(size_t(dim), 0.0);
+      double gwp = 0;
+      for (int t = 0; t < m.num_simplices(); ++t) {
+        const int* v = m.simplex(t);
+        double p[12], w[4], gp[12], gw[4];
+        int slot = -1;
+        for (int a = 0; a < s; ++a) {
+          std::copy_n(m.point(v[a]), dim, p + a * dim);
+          w[a] = m.weights[size_t(v[a])];
+          if (v[a] == probe) slot = a;
+        }
+        const double e = hot11_simplex_energy(dim, dim, p, w, k, gp, gw);
+        if (k == dim) {  // per simplex: (int_T |x-c|)^2 <= |T| int_T |x-c|^2
+          const double e22t = hot::hot22_simplex_energy(dim, dim, p, w, hot::hot22_coefficients(dim, k), nullptr, nullptr);
+          EXPECT_LE(e * e, std::abs(hot::signed_volume(dim, p)) * e22t * (1 + 1e-12));
+        }
+        if (slot < 0) continue;
+        for (int c = 0; c < dim; ++c) g[size_t(c)] += gp[slot * dim + c];
+        gwp += gw[slot];
+      }
+      for (int c = 0; c < dim; ++c)
+        EXPECT_NEAR(r11.grad_positions[size_t(probe * dim + c)], g[size_t(c)], 1e-13 * (1 + std::abs(g[size_t(c)])));
+      EXPECT_NEAR(r11.grad_weights[size_t(probe)], gwp, 1e-13 * (1 + std::abs(gwp)));
+    }
+  }
+  hot::Mesh m = jittered_grid(3, 2, 0.0, 1);
+  EXPECT_THROW(hot::hot11_energy(m, 1), hot::Error);
+}
+
+}  // namespace
