@@ -41,7 +41,7 @@ void add_optimize_command(CLI::App& app) {
                                  "With no options: the unit disk with 500 vertices.");
   struct Options {
     std::string domain = "disk", output = "out/hot.mesh", report, svg, method = "hot", init = "cvt", variables = "both";
-    std::string stars, descent = "lbfgs";
+    std::string stars, descent = "lbfgs", init_mesh;
     int vertices = 500, iterations = 100, init_iterations = 10, star = -1;
     std::uint64_t seed = 1;
     double tolerance = 1e-7;
@@ -73,6 +73,9 @@ void add_optimize_command(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_flag("--fix-boundary", opt->fix_boundary, "Never move boundary vertices");
+  cmd->add_option("--init-mesh", opt->init_mesh,
+                  "Start from the vertices (and weights) of this mesh instead of sampling the domain\n"
+                  "(e.g. a CGAL Mesh_3 ODT mesh; combine with --init-iterations 0)");
   cmd->add_option("-o,--output", opt->output, "Output mesh: .mesh (+ .sol weights), .vtu, .node/.ele, .off")->capture_default_str();
   cmd->add_option("--report", opt->report, "JSON report: hot stats of the initial and final mesh, every iteration");
   cmd->add_option("--svg", opt->svg, "2D: picture of the mesh, power diagram and outcentred triangles");
@@ -86,16 +89,29 @@ void add_optimize_command(CLI::App& app) {
     const int dim = domain->dim();
     if (opt->star > dim) throw Error("--star " + std::to_string(opt->star) + ": no such star in dimension " + std::to_string(dim));
     if (!opt->svg.empty() && dim != 2) throw Error("--svg is for 2D domains");
-    std::vector<double> x = sample_domain(*domain, opt->vertices, opt->seed);
+    std::vector<double> x, w;
+    if (!opt->init_mesh.empty()) {
+      const Mesh start = read_mesh(opt->init_mesh);
+      if (start.ambient_dim != dim || start.dim != dim)
+        throw InputError(opt->init_mesh, 0, "--init-mesh: expected a " + std::to_string(dim) + "D mesh of the domain");
+      x = start.positions;
+      w = start.weights;
+      opt->vertices = start.num_vertices();
+    } else {
+      x = sample_domain(*domain, opt->vertices, opt->seed);
+    }
+    if (w.empty()) w.assign(size_t(opt->vertices), 0.0);
     // Spatial (Hilbert) order once: the optimiser keeps this numbering.
     {
       const std::vector<int> order = spatial_order(dim, x);
-      std::vector<double> sorted(x.size());
-      for (size_t i = 0; i < order.size(); ++i)
+      std::vector<double> sorted(x.size()), sorted_w(w.size());
+      for (size_t i = 0; i < order.size(); ++i) {
         std::copy_n(x.begin() + long(order[i]) * dim, dim, sorted.begin() + long(i) * dim);
+        sorted_w[i] = w[size_t(order[i])];
+      }
       x.swap(sorted);
+      w.swap(sorted_w);
     }
-    std::vector<double> w(size_t(opt->vertices), 0.0);
     const RestrictedTriangulation initial = restricted_regular_triangulation(*domain, x, w);
 
     OptimizeOptions o;
