@@ -380,29 +380,7 @@ TEST(Hot11Simplex, OtherStarsThrow) {
   EXPECT_NO_THROW(hot11_simplex_energy(3, 3, p, w, 3, nullptr, nullptr));
 }
 
-TEST(Hot11Simplex, TimingPerTet) {
-  std::mt19937_64 rng(5);
-  std::vector<double> P, W;
-  const int n = 20000;
-  for (int t = 0; t < n; ++t) {
-    double p[12], w[4];
-    random_simplex(rng, 3, 3, p, w, 0.3);
-    P.insert(P.end(), p, p + 12);
-    W.insert(W.end(), w, w + 4);
-  }
-  for (int k : {0, 3}) {
-    double sink = 0, gp[12], gw[4];
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int t = 0; t < n; ++t) sink += hot11_simplex_energy(3, 3, &P[size_t(12 * t)], &W[size_t(4 * t)], k, gp, gw);
-    const auto t1 = std::chrono::steady_clock::now();
-    for (int t = 0; t < n; ++t) sink += hot11_simplex_energy(3, 3, &P[size_t(12 * t)], &W[size_t(4 * t)], k, nullptr, nullptr);
-    const auto t2 = std::chrono::steady_clock::now();
-    std::printf("*%d-HOT11 per tet: %.3f us with gradients, %.3f us energy only (sink %g)\n", k,
-                std::chrono::duration<double, std::micro>(t1 - t0).count() / n,
-                std::chrono::duration<double, std::micro>(t2 - t1).count() / n, sink);
-    EXPECT_TRUE(std::isfinite(sink));
-  }
-}
+// Timing of the HOT_{1,1} kernels belongs in bench/, not in a test.
 
 // ---- meshes -------------------------------------------------------------------------------------------
 
