@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "../geometry/flag_geometry.hpp"
+#include "../mesh/vertex_incidence.hpp"
 #include "hot/energy.hpp"
 #include "hot/error.hpp"
 
@@ -138,20 +139,6 @@ double hot22_simplex_energy(int dim, int ambient, const double* points, const do
 
 namespace {
 
-// Vertex -> (simplex, local slot) incidence in simplex order, so that gradient gathers are deterministic.
-struct Incidence {
-  std::vector<int> offset, entry;  // entry = (d+1)*simplex + local
-  Incidence(const Mesh& mesh) {
-    const int n = mesh.num_vertices(), s = mesh.simplex_size();
-    offset.assign(size_t(n) + 1, 0);
-    for (int v : mesh.simplices) ++offset[size_t(v) + 1];
-    for (int i = 0; i < n; ++i) offset[size_t(i) + 1] += offset[size_t(i)];
-    entry.resize(mesh.simplices.size());
-    std::vector<int> fill(offset.begin(), offset.end() - 1);
-    for (size_t j = 0; j < mesh.simplices.size(); ++j) entry[size_t(fill[size_t(mesh.simplices[j])]++)] = int(j);
-    (void)s;
-  }
-};
 
 constexpr int kChunk = 2048;  // fixed summation blocks: the total does not depend on the thread count
 
@@ -205,7 +192,7 @@ EnergyResult hot22_energy(const Mesh& mesh, const StarMix& mix, const EnergyOpti
   EnergyResult result;
   for (double e : chunk_energy) result.energy += e;
   if (!want) return result;
-  const Incidence inc(mesh);
+  const detail::VertexIncidence inc(mesh);
   if (options.grad_positions) result.grad_positions.assign(size_t(n) * size_t(amb), 0.0);
   if (options.grad_weights) result.grad_weights.assign(size_t(n), 0.0);
   auto gather = [&](const tbb::blocked_range<int>& range) {

@@ -3,12 +3,15 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
 #include "../geometry/flag_geometry.hpp"
+#include "../mesh/vertex_incidence.hpp"
 #include "hot/energy.hpp"
 #include "hot/error.hpp"
 
@@ -113,29 +116,75 @@ StarDResult stard_weights_global(const Mesh& mesh, SparseSolver solver) {
       pinned[size_t(i)] = 1;
     }
   }
+  // Row-wise assembly straight into compressed storage (K is symmetric, so its CSR arrays are its CSC
+  // arrays): every row gathers the contributions of its vertex's simplices in simplex order — parallel over
+  // rows and deterministic, without a triplet list to sort.
+  const detail::VertexIncidence inc(mesh);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
-  std::vector<Eigen::Triplet<double>> red;
-  red.reserve(size_t(m) * size_t(s * s) + size_t(n));
-  for (int t = 0; t < m; ++t) {
-    const Affine& A = maps[size_t(t)];
-    const int* v = mesh.simplex(t);
-    for (int a = 0; a < s; ++a) {
-      if (pinned[size_t(v[a])]) continue;
-      double ra = 0;
-      for (int i = 0; i < d; ++i) ra += A.J[i][a] * A.r[i];
-      rhs(v[a]) -= A.volume * ra;
-      for (int b = 0; b < s; ++b) {
-        if (pinned[size_t(v[b])]) continue;
-        double k = 0;
-        for (int i = 0; i < d; ++i) k += A.J[i][a] * A.J[i][b];
-        red.emplace_back(v[a], v[b], A.volume * k);
+  std::vector<int> row_size(size_t(n), 1);
+  tbb::parallel_for(tbb::blocked_range<int>(0, n, 512), [&](const tbb::blocked_range<int>& range) {
+    std::vector<int> cols;
+    for (int i = range.begin(); i < range.end(); ++i) {
+      if (pinned[size_t(i)]) continue;
+      cols.clear();
+      for (int j = inc.offset[size_t(i)]; j < inc.offset[size_t(i) + 1]; ++j) {
+        const int* v = mesh.simplex(inc.entry[size_t(j)] / s);
+        for (int b = 0; b < s; ++b)
+          if (!pinned[size_t(v[b])]) cols.push_back(v[b]);
+      }
+      std::sort(cols.begin(), cols.end());
+      row_size[size_t(i)] = int(std::unique(cols.begin(), cols.end()) - cols.begin());
+    }
+  });
+  Eigen::SparseMatrix<double> Kr(n, n);
+  {
+    long nnz = 0;
+    for (int c : row_size) nnz += c;
+    Kr.resizeNonZeros(Eigen::Index(nnz));
+    int* outer = Kr.outerIndexPtr();
+    outer[0] = 0;
+    for (int i = 0; i < n; ++i) outer[i + 1] = outer[i] + row_size[size_t(i)];
+  }
+  int* outer = Kr.outerIndexPtr();
+  int* inner = Kr.innerIndexPtr();
+  double* value = Kr.valuePtr();
+  tbb::parallel_for(tbb::blocked_range<int>(0, n, 512), [&](const tbb::blocked_range<int>& range) {
+    std::vector<std::pair<int, double>> entries;
+    for (int i = range.begin(); i < range.end(); ++i) {
+      if (pinned[size_t(i)]) {
+        inner[outer[i]] = i;
+        value[outer[i]] = 1.0;
+        continue;
+      }
+      entries.clear();
+      double r = 0;
+      for (int j = inc.offset[size_t(i)]; j < inc.offset[size_t(i) + 1]; ++j) {
+        const int t = inc.entry[size_t(j)] / s, a = inc.entry[size_t(j)] % s;
+        const Affine& A = maps[size_t(t)];
+        const int* v = mesh.simplex(t);
+        double ra = 0;
+        for (int c = 0; c < d; ++c) ra += A.J[c][a] * A.r[c];
+        r -= A.volume * ra;
+        for (int b = 0; b < s; ++b) {
+          if (pinned[size_t(v[b])]) continue;
+          double k = 0;
+          for (int c = 0; c < d; ++c) k += A.J[c][a] * A.J[c][b];
+          entries.emplace_back(v[b], A.volume * k);
+        }
+      }
+      rhs(i) = r;
+      std::stable_sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+      int pos = outer[i] - 1;
+      for (size_t e = 0; e < entries.size(); ++e) {
+        if (e == 0 || entries[e].first != entries[e - 1].first) {
+          ++pos;
+          inner[pos] = entries[e].first;
+          value[pos] = 0;
+        }
+        value[pos] += entries[e].second;
       }
     }
-  }
-  for (int i = 0; i < n; ++i)
-    if (pinned[size_t(i)]) red.emplace_back(i, i, 1.0);
-  Eigen::SparseMatrix<double> Kr(n, n);
-  Kr.setFromTriplets(red.begin(), red.end());
+  });
   Eigen::VectorXd w;
   if (solver == SparseSolver::conjugate_gradient) {
     // Warm start from the input weights (pinned entries 0), Jacobi preconditioner.
