@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "../geometry/flag_geometry.hpp"
-#include "../mesh/vertex_incidence.hpp"
+#include "simplex_sum.hpp"
 #include "hot/energy.hpp"
 #include "hot/error.hpp"
 
@@ -137,79 +137,13 @@ double hot22_simplex_energy(int dim, int ambient, const double* points, const do
   return e;
 }
 
-namespace {
-
-
-constexpr int kChunk = 2048;  // fixed summation blocks: the total does not depend on the thread count
-
-}  // namespace
-
 EnergyResult hot22_energy(const Mesh& mesh, const StarMix& mix, const EnergyOptions& options) {
-  const int d = mesh.dim, amb = mesh.ambient_dim, s = d + 1, m = mesh.num_simplices(), n = mesh.num_vertices();
+  const int d = mesh.dim, amb = mesh.ambient_dim;
   const auto coef = mix_coefficients(d, mix);
-  const bool want = options.grad_positions || options.grad_weights;
-  const int stride = s * (amb + 1);
-  // Per-simplex gradients, gathered per vertex below. Not value-initialised: every entry is written by the
-  // worker that owns its simplex (first touch happens in parallel, not in a serial memset).
-  std::unique_ptr<double[]> local;
-  if (want) local = std::make_unique_for_overwrite<double[]>(size_t(m) * size_t(stride));
-  const int chunks = (m + kChunk - 1) / kChunk;
-  std::vector<double> chunk_energy(size_t(chunks), 0.0);
-  std::vector<int> bad(size_t(chunks), -1);
-
-  auto body = [&](int chunk) {
-    double pts[12], w[4];
-    double sum = 0;
-    const int begin = chunk * kChunk, end = std::min(m, begin + kChunk);
-    for (int t = begin; t < end; ++t) {
-      const int* v = mesh.simplex(t);
-      for (int a = 0; a < s; ++a) {
-        std::copy_n(mesh.point(v[a]), amb, pts + a * amb);
-        w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
-      }
-      double* g = want ? local.get() + size_t(t) * size_t(stride) : nullptr;
-      const unsigned ghost = options.ghost_facets.empty() ? 0u : options.ghost_facets[size_t(t)];
-      const double e = hot22_simplex_energy(d, amb, pts, w, coef, g, g ? g + s * amb : nullptr, ghost);
-      if (!std::isfinite(e)) {
-        if (bad[size_t(chunk)] < 0) bad[size_t(chunk)] = t;
-        continue;
-      }
-      sum += e;
-    }
-    chunk_energy[size_t(chunk)] = sum;
-  };
-  if (options.parallel)
-    tbb::parallel_for(0, chunks, body);
-  else
-    for (int c = 0; c < chunks; ++c) body(c);
-  for (int b : bad)
-    if (b >= 0) {
-      std::ostringstream msg;
-      msg << "HOT energy: simplex " << b << " is degenerate";
-      throw GeometryError(msg.str());
-    }
-
-  EnergyResult result;
-  for (double e : chunk_energy) result.energy += e;
-  if (!want) return result;
-  const detail::VertexIncidence inc(mesh);
-  if (options.grad_positions) result.grad_positions.assign(size_t(n) * size_t(amb), 0.0);
-  if (options.grad_weights) result.grad_weights.assign(size_t(n), 0.0);
-  auto gather = [&](const tbb::blocked_range<int>& range) {
-    for (int i = range.begin(); i < range.end(); ++i)
-      for (int j = inc.offset[size_t(i)]; j < inc.offset[size_t(i) + 1]; ++j) {
-        const int t = inc.entry[size_t(j)] / s, a = inc.entry[size_t(j)] % s;
-        const double* g = local.get() + size_t(t) * size_t(stride);
-        if (options.grad_positions)
-          for (int c = 0; c < amb; ++c) result.grad_positions[size_t(i) * size_t(amb) + size_t(c)] += g[a * amb + c];
-        if (options.grad_weights) result.grad_weights[size_t(i)] += g[s * amb + a];
-      }
-  };
-  if (options.parallel)
-    tbb::parallel_for(tbb::blocked_range<int>(0, n, 4096), gather);
-  else
-    gather(tbb::blocked_range<int>(0, n));
-  return result;
+  return detail::sum_over_simplices(mesh, options, "HOT energy",
+                                    [&](const double* pts, const double* w, double* gp, double* gw, unsigned ghost) {
+                                      return hot22_simplex_energy(d, amb, pts, w, coef, gp, gw, ghost);
+                                    });
 }
 
 std::vector<unsigned char> boundary_facet_masks(int dim, std::span<const int> neighbors) {
