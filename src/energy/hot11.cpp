@@ -189,40 +189,9 @@ double flag_energy11(const detail::SimplexFlags<D>& f, bool dual, std::array<det
 
 double simplex_energy11(int dim, int ambient, const double* points, const double* weights, bool dual,
                         double* grad_points, double* grad_weights, unsigned ghost_facets) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  const bool want = grad_points || grad_weights;
-  double gw_local[4];
-  double* gw = grad_weights ? grad_weights : (want ? gw_local : nullptr);
-  if (dim == 3) {
-    detail::SimplexFlags<3> f;
-    if (!f.compute(points, weights)) return nan;
-    std::array<detail::Vec3, 4> gP{};
-    const double e = flag_energy11<3>(f, dual, want ? &gP : nullptr, gw, ghost_facets);
-    if (grad_points)
-      for (int b = 0; b < 4; ++b)
-        for (int i = 0; i < 3; ++i) grad_points[3 * b + i] = gP[size_t(b)][i];
-    return e;
-  }
-  detail::SimplexFlags<2> f;
-  std::array<detail::Vec2, 3> gP{};
-  if (ambient == 2) {
-    if (!f.compute(points, weights)) return nan;
-    const double e = flag_energy11<2>(f, dual, want ? &gP : nullptr, gw, ghost_facets);
-    if (grad_points)
-      for (int b = 0; b < 3; ++b)
-        for (int i = 0; i < 2; ++i) grad_points[2 * b + i] = gP[size_t(b)][i];
-    return e;
-  }
-  // Triangle in R^3: intrinsic, in its own plane (see hot22_simplex_energy).
-  detail::TriangleFrame frame;
-  if (!frame.compute(points) || !f.compute(frame.local.data(), weights)) return nan;
-  const double e = flag_energy11<2>(f, dual, want ? &gP : nullptr, gw, ghost_facets);
-  if (grad_points)
-    for (int b = 0; b < 3; ++b) {
-      const double g2[2] = {gP[size_t(b)][0], gP[size_t(b)][1]};
-      frame.to_ambient(g2, grad_points + 3 * b, false);
-    }
-  return e;
+  return detail::evaluate_flags(dim, ambient, points, weights, grad_points, grad_weights,
+                                [&]<int D>(const detail::SimplexFlags<D>& f, std::array<detail::Vec<D>, D + 1>* gP,
+                                           double* gw) { return flag_energy11<D>(f, dual, gP, gw, ghost_facets); });
 }
 
 bool star_is_dual(int dim, int star) {

@@ -18,6 +18,7 @@
 //   dc/dw_b = -A^{-1} e_b / 2,         dc/dw_0 = A^{-1} 1 / 2.
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "hot/geometry.hpp"
 
@@ -247,5 +248,49 @@ struct TriangleFrame {
     for (int i = 0; i < 3; ++i) v3[i] = v2[0] * e1[i] + v2[1] * e2[i] + (add_origin ? origin[i] : 0.0);
   }
 };
+
+// Evaluates a flag kernel on one top simplex of any kind (tetrahedron, planar triangle, triangle in R^3 in its
+// own plane) and writes its gradients back in ambient coordinates. The kernel is called as
+// kernel(const SimplexFlags<D>&, std::array<Vec<D>, D+1>* grad_points_or_null, double* grad_weights_or_null)
+// and returns the energy. For a triangle in R^3 the energy depends on edge lengths and weights only, so the
+// ambient gradient is the in-plane gradient mapped back by the frame (no normal component).
+// Returns NaN when the simplex is degenerate.
+template <class Kernel>
+double evaluate_flags(int dim, int ambient, const double* points, const double* weights, double* grad_points,
+                      double* grad_weights, Kernel&& kernel) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const bool want = grad_points || grad_weights;
+  double gw_local[4];
+  double* gw = grad_weights ? grad_weights : (want ? gw_local : nullptr);
+  if (dim == 3) {
+    SimplexFlags<3> f;
+    if (!f.compute(points, weights)) return nan;
+    std::array<Vec3, 4> gP{};
+    const double e = kernel(f, want ? &gP : nullptr, gw);
+    if (grad_points)
+      for (int b = 0; b < 4; ++b)
+        for (int i = 0; i < 3; ++i) grad_points[3 * b + i] = gP[size_t(b)][i];
+    return e;
+  }
+  SimplexFlags<2> f;
+  std::array<Vec2, 3> gP{};
+  if (ambient == 2) {
+    if (!f.compute(points, weights)) return nan;
+    const double e = kernel(f, want ? &gP : nullptr, gw);
+    if (grad_points)
+      for (int b = 0; b < 3; ++b)
+        for (int i = 0; i < 2; ++i) grad_points[2 * b + i] = gP[size_t(b)][i];
+    return e;
+  }
+  TriangleFrame frame;
+  if (!frame.compute(points) || !f.compute(frame.local.data(), weights)) return nan;
+  const double e = kernel(f, want ? &gP : nullptr, gw);
+  if (grad_points)
+    for (int b = 0; b < 3; ++b) {
+      const double g2[2] = {gP[size_t(b)][0], gP[size_t(b)][1]};
+      frame.to_ambient(g2, grad_points + 3 * b, false);
+    }
+  return e;
+}
 
 }  // namespace hot::detail
