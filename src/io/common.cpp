@@ -217,6 +217,16 @@ void append_int(std::string& out, long long value) {
   out.append(buffer, ec == std::errc() ? ptr : buffer);
 }
 
+void append_point3(std::string& out, const double* p, int dim) {
+  for (int c = 0; c < 3; ++c) {
+    if (c) out += ' ';
+    if (c < dim)
+      append_double(out, p[c]);
+    else
+      out += '0';
+  }
+}
+
 // ---- index checks -----------------------------------------------------------------------------------
 
 std::string index_range_message(long long index_in_file, int num_vertices, int base) {

@@ -74,6 +74,8 @@ bool is_number(std::string_view token);
 // Shortest text that reads back as exactly the same double.
 void append_double(std::string& out, double value);
 void append_int(std::string& out, long long value);
+// "x y z" of a point with `dim` coordinates, padded with 0 to three (OFF and VTU always store three).
+void append_point3(std::string& out, const double* p, int dim);
 
 // ---- index checks -----------------------------------------------------------------------------------
 

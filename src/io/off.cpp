@@ -95,13 +95,7 @@ std::string format_off(const Mesh& mesh) {
   append_int(out, m);
   out += " 0\n";
   for (int i = 0; i < n; ++i) {
-    for (int c = 0; c < 3; ++c) {
-      if (c) out += ' ';
-      if (c < d)
-        append_double(out, mesh.point(i)[c]);
-      else
-        out += '0';
-    }
+    append_point3(out, mesh.point(i), d);
     out += '\n';
   }
   for (int t = 0; t < m; ++t) {

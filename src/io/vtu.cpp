@@ -70,13 +70,7 @@ std::string format_vtu(const std::string& path, const Mesh& mesh, const CellFiel
   out += "      <Points>\n        <DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">";
   for (int i = 0; i < n; ++i) {
     out += "\n          ";
-    for (int c = 0; c < 3; ++c) {
-      if (c) out += ' ';
-      if (c < d)
-        append_double(out, mesh.point(i)[c]);
-      else
-        out += '0';
-    }
+    append_point3(out, mesh.point(i), d);
   }
   out += "\n        </DataArray>\n      </Points>\n";
 
