@@ -55,10 +55,17 @@ target_include_directories(hot_optimize PUBLIC include)
 target_link_libraries(hot_optimize PUBLIC hot_core hot_cgal)
 target_compile_options(hot_optimize PRIVATE ${HOT_WARNINGS})
 
+# The paper's experiments (Section 5) with their baselines; `hot experiment NAME` runs them.
+file(GLOB HOT_EXPERIMENT_SOURCES CONFIGURE_DEPENDS src/experiments/*.cpp)
+add_library(hot_experiments STATIC ${HOT_EXPERIMENT_SOURCES})
+target_include_directories(hot_experiments PUBLIC include)
+target_link_libraries(hot_experiments PUBLIC hot_optimize)
+target_compile_options(hot_experiments PRIVATE ${HOT_WARNINGS})
+
 # Command-line tool.
 file(GLOB HOT_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(hot ${HOT_CLI_SOURCES})
-target_link_libraries(hot PRIVATE hot_optimize CLI11::CLI11)
+target_link_libraries(hot PRIVATE hot_experiments CLI11::CLI11)
 target_compile_options(hot PRIVATE ${HOT_WARNINGS})
 
 # CGAL Mesh_3 baselines (lloyd/odt/perturb/exude) for the experiments: its own target, not in `all`
@@ -75,7 +82,7 @@ if(HOT_BUILD_TESTS)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_include_directories(${name} PRIVATE tests)
-    target_link_libraries(${name} PRIVATE hot_optimize GTest::gtest_main)
+    target_link_libraries(${name} PRIVATE hot_experiments GTest::gtest_main)
     target_compile_options(${name} PRIVATE ${HOT_WARNINGS})
     target_compile_definitions(${name} PRIVATE HOT_BINARY="$<TARGET_FILE:hot>"
                                HOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -468,7 +468,7 @@ void check_mesh_gradients(const hot::Mesh& mesh0, const std::string& name) {
   for (size_t mi = 0; mi < mixes.size(); ++mi)
     for (int density = 0; density < 2; ++density) {
       auto eval = [&](const hot::Mesh& m, const hot::EnergyOptions& o) {
-        return density ? hot::hot22_density(m, mixes[mi], o) : hot::hot22_energy(m, mixes[mi], o);
+        return density ? hot::hot_density(m, mixes[mi], o) : hot::hot22_energy(m, mixes[mi], o);
       };
       const hot::EnergyResult an = eval(mesh0, {});
       ASSERT_EQ(an.grad_positions.size(), size_t(n * amb));
@@ -541,7 +541,7 @@ TEST(Gradients, SerialAndParallelEvaluationAreBitwiseIdentical) {
     if (kSabotage != 1.0) e3.grad_weights[7] = std::nextafter(e3.grad_weights[7], 1e300);  // one ulp must show
     expect_bitwise_equal(e1, e2, name + " energy parallel vs serial");
     expect_bitwise_equal(e1, e3, name + " energy parallel twice");
-    expect_bitwise_equal(hot::hot22_density(mesh, mix, par), hot::hot22_density(mesh, mix, ser),
+    expect_bitwise_equal(hot::hot_density(mesh, mix, par), hot::hot_density(mesh, mix, ser),
                          name + " density parallel vs serial");
     // the serial result itself is right (not just reproducible)
     const double own = [&] {
@@ -568,7 +568,7 @@ TEST(Invariance, RigidMotionsScalingAndWeightShifts) {
     const auto base = hot::hot22_energies(mesh);
     hot::StarMix mix;
     for (int k = 0; k <= d; ++k) mix.star_weight[size_t(k)] = 1.0;
-    const double base_density = hot::hot22_density(mesh, mix, {}).energy;
+    const double base_density = hot::hot_density(mesh, mix, {}).energy;
     // random rotation (det +1) and translation
     Eigen::MatrixXd A(amb, amb);
     for (int i = 0; i < amb * amb; ++i) A.data()[i] = g(rng);
@@ -599,8 +599,8 @@ TEST(Invariance, RigidMotionsScalingAndWeightShifts) {
           << name << " scaling *" << k;
       EXPECT_NEAR(sh[size_t(k)], kSabotage * e, 1e-9 * e) << name << " weight shift *" << k;
     }
-    EXPECT_NEAR(hot::hot22_density(moved, mix, {}).energy, kSabotage * base_density, 1e-10 * base_density) << name;
-    EXPECT_NEAR(hot::hot22_density(scaled, mix, {}).energy, kSabotage * s * s * base_density,
+    EXPECT_NEAR(hot::hot_density(moved, mix, {}).energy, kSabotage * base_density, 1e-10 * base_density) << name;
+    EXPECT_NEAR(hot::hot_density(scaled, mix, {}).energy, kSabotage * s * s * base_density,
                 1e-10 * s * s * base_density)
         << name;
   }

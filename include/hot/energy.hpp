@@ -7,6 +7,7 @@
 // over those monomials (hot22_coefficients). Linear combinations of stars are combinations of rows.
 #include <array>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "hot/mesh.hpp"
@@ -17,15 +18,25 @@ namespace hot {
 // the flag's level-m distance (level 0: d, 1: h, 2: H) and exponent 1 on the others.
 std::array<double, 3> hot22_coefficients(int dim, int star);
 
-// A weighted combination of stars: energy = sum_k star_weight[k] * (*k-HOT_{2,2}).
+// Which transport cost the HOT energy uses: HOT_{2,2} (W2, Appendix A) or HOT_{1,1} (W1, Appendix B and
+// include/hot/hot11.hpp).
+enum class HotEnergy { hot22, hot11 };
+
+// A weighted combination of stars: energy = sum_k star_weight[k] * (*k-HOT_{p,p}), p by `energy`.
 struct StarMix {
   std::array<double, 4> star_weight{};
-  static StarMix single(int k) {
+  HotEnergy energy = HotEnergy::hot22;
+  static StarMix single(int k, HotEnergy energy = HotEnergy::hot22) {
     StarMix m;
     m.star_weight[size_t(k)] = 1.0;
+    m.energy = energy;
     return m;
   }
 };
+
+// "hot22" / "hot11" (for reports and command lines); parse_hot_energy throws hot::Error on anything else.
+const char* to_string(HotEnergy energy);
+HotEnergy parse_hot_energy(const std::string& name);
 
 struct EnergyResult {
   double energy = 0;                 // sum over top simplices
@@ -50,14 +61,19 @@ struct EnergyOptions {
 std::vector<unsigned char> boundary_facet_masks(int dim, std::span<const int> neighbors);
 
 // HOT_{2,2} energy of a star combination with gradients, over all top simplices of the mesh (plain
-// Appendix A sums, no boundary modification). Throws GeometryError on a degenerate top simplex.
+// Appendix A sums, no boundary modification; mix.energy is ignored). Throws GeometryError on a degenerate
+// top simplex.
 EnergyResult hot22_energy(const Mesh& mesh, const StarMix& mix, const EnergyOptions& options = {});
+
+// The star combination's energy, HOT_{2,2} or HOT_{1,1} as mix.energy says, with gradients.
+EnergyResult hot_energy(const Mesh& mesh, const StarMix& mix, const EnergyOptions& options = {});
 
 // The d+1 plain energies *0..*d (entries above d are zero).
 std::array<double, 4> hot22_energies(const Mesh& mesh);
 
-// Energy density HOT / |M| with its gradient (|M| = sum of top-simplex volumes).
-EnergyResult hot22_density(const Mesh& mesh, const StarMix& mix, const EnergyOptions& options = {});
+// Energy density HOT / |M| (HOT_{2,2} or HOT_{1,1} as mix.energy says) with its gradient (|M| = sum of
+// top-simplex volumes).
+EnergyResult hot_density(const Mesh& mesh, const StarMix& mix, const EnergyOptions& options = {});
 
 // Energy of one top simplex (points: (dim+1)*ambient coordinates), with gradients (may be null):
 // grad_points (dim+1)*ambient, grad_weights dim+1. ghost_facets: bit a set when the facet opposite local

@@ -23,6 +23,7 @@ struct MeshStats {
   double min_dual_edge = 0;     // smallest signed dual length of interior (d-1)-faces
   double min_weight = 0, max_weight = 0;
   std::array<double, 4> hot22{};  // plain Appendix A sums *0..*d
+  std::array<double, 4> hot11{};  // HOT_{1,1} of *0..*d (include/hot/hot11.hpp); NaN when not computed
   double far_fraction = 0.005;
   int far_circumcenters = 0;      // top simplices with |c_T - b_T| > far_fraction * bounding-box diagonal
 
@@ -41,6 +42,7 @@ struct MeshStats {
 
 struct StatsOptions {
   bool dec_metrics = false;
+  bool hot11 = true;            // also the HOT_{1,1} energies of every star
   double far_fraction = 0.005;  // Fig. 11 of the paper uses 0.5% of the bounding-box diagonal
 };
 

@@ -19,5 +19,6 @@ void add_triangulate_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_optimize_command(CLI::App& app);
 void add_weights_command(CLI::App& app);
+void add_experiment_command(CLI::App& app);
 
 }  // namespace hot::cli

@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   hot::cli::add_convert_command(app);
   hot::cli::add_optimize_command(app);
   hot::cli::add_weights_command(app);
+  hot::cli::add_experiment_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

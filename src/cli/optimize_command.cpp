@@ -41,7 +41,7 @@ void add_optimize_command(CLI::App& app) {
                                  "With no options: the unit disk with 500 vertices.");
   struct Options {
     std::string domain = "disk", output = "out/hot.mesh", report, svg, method = "hot", init = "cvt", variables = "both";
-    std::string stars, descent = "lbfgs", init_mesh;
+    std::string stars, descent = "lbfgs", init_mesh, energy = "hot22";
     int vertices = 500, iterations = 100, init_iterations = 10, star = -1;
     std::uint64_t seed = 1;
     double tolerance = 1e-7;
@@ -66,6 +66,9 @@ void add_optimize_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--star", opt->star, "Hodge star k to optimise (0..d; default d)")->check(CLI::Range(0, 3));
   cmd->add_option("--stars", opt->stars, "Weighted combination of stars, e.g. 0:1,2:0.5 (overrides --star)");
+  cmd->add_option("--energy", opt->energy, "hot22 (W2, Appendix A) | hot11 (W1, Appendix B)")
+      ->check(CLI::IsMember({"hot22", "hot11"}))
+      ->capture_default_str();
   cmd->add_option("--descent", opt->descent, "lbfgs (memory 7) | gradient")
       ->check(CLI::IsMember({"lbfgs", "gradient"}))
       ->capture_default_str();
@@ -122,6 +125,7 @@ void add_optimize_command(CLI::App& app) {
     o.variables = opt->variables == "weights" ? Variables::weights
                   : opt->variables == "positions" ? Variables::positions : Variables::both;
     o.mix = opt->stars.empty() ? StarMix::single(opt->star >= 0 ? opt->star : dim) : parse_stars(opt->stars, dim);
+    o.mix.energy = parse_hot_energy(opt->energy);
     o.lbfgs = opt->descent == "lbfgs";
     o.relative_tolerance = opt->tolerance;
     o.fix_boundary = opt->fix_boundary;
@@ -153,6 +157,7 @@ void add_optimize_command(CLI::App& app) {
                             {"method", opt->method},
                             {"optimize", opt->variables},
                             {"stars", stars},
+                            {"energy", opt->energy},
                             {"initial", to_json(before)},
                             {"final", to_json(after)},
                             {"initial_energy", res.initial_energy},

@@ -24,7 +24,10 @@ void ProgressBar::update(int done, int total, const std::string& detail) {
   std::string bar(size_t(filled), '#');
   bar.resize(size_t(width), '.');
   const double secs = std::chrono::duration<double>(now - start_).count();
-  std::fprintf(stderr, "\r%s [%s] %d/%d %s %.1fs   ", label_.c_str(), bar.c_str(), done, total, detail.c_str(), secs);
+  if (total > 0)
+    std::fprintf(stderr, "\r%s [%s] %d/%d %s %.1fs   ", label_.c_str(), bar.c_str(), done, total, detail.c_str(), secs);
+  else  // open-ended: a step counter
+    std::fprintf(stderr, "\r\033[K%s step %d: %s %.1fs", label_.c_str(), done, detail.c_str(), secs);
   std::fflush(stderr);
   drawn_ = true;
 }

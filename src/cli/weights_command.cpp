@@ -51,7 +51,7 @@ void add_weights_command(CLI::App& app) {
                                  "Improve the dual of a given mesh by optimising its vertex weights only: vertices and\n"
                                  "connectivity are kept exactly (Section 5, 'Improving Dual Structure').");
   struct Options {
-    std::string input, output, report, weights, method, stars, solver = "cg";
+    std::string input, output, report, weights, method, stars, solver = "cg", energy = "hot22";
     int star = -1, iterations = 500;
     bool keep_regular = false;
   };
@@ -61,6 +61,9 @@ void add_weights_command(CLI::App& app) {
   cmd->add_option("--weights", opt->weights, "Initial weights (.sol), overriding the input's sibling .sol");
   cmd->add_option("--star", opt->star, "Hodge star k to optimise (0..d; default d)")->check(CLI::Range(0, 3));
   cmd->add_option("--stars", opt->stars, "Weighted combination of stars, e.g. 1:1,2:1 (implies --method lbfgs)");
+  cmd->add_option("--energy", opt->energy, "hot22 (W2, Appendix A) | hot11 (W1, Appendix B; implies --method lbfgs)")
+      ->check(CLI::IsMember({"hot22", "hot11"}))
+      ->capture_default_str();
   cmd->add_option("--method", opt->method,
                   "exact (*d only: one sparse solve; the default for *d) | local (*d: half-step iterations) | lbfgs")
       ->check(CLI::IsMember({"exact", "local", "lbfgs"}));
@@ -82,9 +85,14 @@ void add_weights_command(CLI::App& app) {
     if (opt->star > d) throw Error("--star " + std::to_string(opt->star) + ": no such star in dimension " + std::to_string(d));
     StarMix mix = StarMix::single(opt->star >= 0 ? opt->star : d);
     if (!opt->stars.empty()) mix = parse_stars(opt->stars, d);
+    mix.energy = parse_hot_energy(opt->energy);
     bool only_stard = true;
     for (int k = 0; k < d; ++k) only_stard = only_stard && mix.star_weight[size_t(k)] == 0;
-    std::string method = opt->method.empty() ? (only_stard ? "exact" : "lbfgs") : opt->method;
+    const bool hot22 = mix.energy == HotEnergy::hot22;
+    std::string method = opt->method.empty() ? (only_stard && hot22 ? "exact" : "lbfgs") : opt->method;
+    if ((method == "exact" || method == "local") && !hot22)
+      throw Error("--method " + method + " solves the quadratic *" + std::to_string(d) +
+                  "-HOT22 energy; use --method lbfgs with --energy hot11");
     if ((method == "exact" || method == "local") && !only_stard)
       throw Error("--method " + method + " is for *" + std::to_string(d) + " only (the star whose energy is quadratic in the weights); use --method lbfgs");
     const MeshStats before = mesh_stats(mesh);
@@ -121,7 +129,7 @@ void add_weights_command(CLI::App& app) {
     if (!opt->report.empty()) {
       nlohmann::json stars = nlohmann::json::object();
       for (int k = 0; k <= d; ++k) stars["star" + std::to_string(k)] = mix.star_weight[size_t(k)];
-      const nlohmann::json rep = {{"input", opt->input},       {"method", method},
+      const nlohmann::json rep = {{"input", opt->input},       {"method", method}, {"energy", opt->energy},
                                   {"stars", stars},            {"iterations", iterations},
                                   {"seconds", secs},           {"energy_before", energy_before},
                                   {"energy_after", energy_after}, {"before", to_json(before)},

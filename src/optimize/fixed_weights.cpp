@@ -21,11 +21,11 @@ FixedWeightsResult optimize_weights_fixed(const Mesh& mesh, const StarMix& mix, 
   eo.grad_positions = false;
   eo.grad_weights = true;
   // Scale: energies are ~ h^(d+2) |M|; normalise by the initial energy so tolerances are relative.
-  const double e0 = hot22_energy(work, mix, eo).energy;
+  const double e0 = hot_energy(work, mix, eo).energy;
   const double scale = std::abs(e0) > 0 ? 1.0 / std::abs(e0) : 1.0;
   auto f = [&](const Eigen::VectorXd& w, Eigen::VectorXd& grad) -> double {
     std::copy(w.data(), w.data() + n, work.weights.begin());
-    const EnergyResult r = hot22_energy(work, mix, eo);
+    const EnergyResult r = hot_energy(work, mix, eo);
     grad = scale * Eigen::Map<const Eigen::VectorXd>(r.grad_weights.data(), n);
     return scale * r.energy;
   };
@@ -45,7 +45,7 @@ FixedWeightsResult optimize_weights_fixed(const Mesh& mesh, const StarMix& mix, 
   w.array() += mean0 - w.mean();
   res.weights.assign(w.data(), w.data() + n);
   work.weights = res.weights;
-  EnergyResult r = hot22_energy(work, mix, eo);
+  EnergyResult r = hot_energy(work, mix, eo);
   res.energy_before = e0;
   res.energy_after = r.energy;
   res.gradient_norm = Eigen::Map<const Eigen::VectorXd>(r.grad_weights.data(), n).norm();

@@ -119,12 +119,12 @@ FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix
   }
   EnergyOptions eo;
   eo.grad_positions = false;
-  const double e0 = hot22_energy(work, mix, eo).energy;
+  const double e0 = hot_energy(work, mix, eo).energy;
   const double scale = std::abs(e0) > 0 ? 1.0 / std::abs(e0) : 1.0;
   double mu = 1.0;
   auto f = [&](const Eigen::VectorXd& w, Eigen::VectorXd& grad) -> double {
     std::copy(w.data(), w.data() + n, work.weights.begin());
-    const EnergyResult r = hot22_energy(work, mix, eo);
+    const EnergyResult r = hot_energy(work, mix, eo);
     grad = scale * Eigen::Map<const Eigen::VectorXd>(r.grad_weights.data(), n);
     double e = scale * r.energy;
     const Eigen::VectorXd l = l0 + dl.jacobian * (w - w0);
@@ -178,7 +178,7 @@ FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix
   res.weights.assign(w.data(), w.data() + n);
   work.weights = res.weights;
   eo.grad_weights = true;
-  const EnergyResult r = hot22_energy(work, mix, eo);
+  const EnergyResult r = hot_energy(work, mix, eo);
   res.energy_before = e0;
   res.energy_after = r.energy;
   res.gradient_norm = Eigen::Map<const Eigen::VectorXd>(r.grad_weights.data(), n).norm();

@@ -142,7 +142,7 @@ double density(const State& st, const std::vector<double>& x, const std::vector<
   opt.grad_positions = grad_x;
   opt.grad_weights = grad_w;
   opt.ghost_facets = st.ghost;
-  EnergyResult r = hot22_density(mesh, mix, opt);
+  EnergyResult r = hot_density(mesh, mix, opt);
   if (gx) *gx = std::move(r.grad_positions);
   if (gw) *gw = std::move(r.grad_weights);
   return r.energy;
@@ -273,7 +273,7 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> x, std::v
   StarMix mix = options.mix;
   bool any = false;
   for (int k = 0; k <= d; ++k) any = any || mix.star_weight[size_t(k)] != 0;
-  if (!any) mix = StarMix::single(d);
+  if (!any) mix = StarMix::single(d, options.mix.energy);
 
   OptimizeResult result;
   State st;

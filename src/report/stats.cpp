@@ -1,3 +1,4 @@
+#include "hot/hot11.hpp"
 #include "hot/stats.hpp"
 
 #include <algorithm>
@@ -49,6 +50,12 @@ MeshStats mesh_stats(const Mesh& mesh, const StatsOptions& options) {
     st.max_weight = *std::max_element(mesh.weights.begin(), mesh.weights.end());
   }
   st.hot22 = hot22_energies(mesh);
+  st.hot11.fill(std::numeric_limits<double>::quiet_NaN());
+  if (options.hot11) {
+    EnergyOptions eo;
+    eo.grad_positions = eo.grad_weights = false;
+    for (int k = 0; k <= mesh.dim; k += mesh.dim) st.hot11[size_t(k)] = hot11_energy(mesh, k, eo).energy;
+  }
   st.far_fraction = options.far_fraction;
   st.far_circumcenters = count_far_circumcenters(mesh, g, options.far_fraction);
   if (options.dec_metrics) {
@@ -99,6 +106,9 @@ nlohmann::json dec_json(const MeshStats& st) {
 }  // namespace
 
 nlohmann::json to_json(const MeshStats& st) {
+  nlohmann::json hot11 = nlohmann::json::object();
+  for (int k = 0; k <= st.dim; ++k)
+    hot11["star" + std::to_string(k)] = std::isfinite(st.hot11[size_t(k)]) ? nlohmann::json(st.hot11[size_t(k)]) : nlohmann::json();
   nlohmann::json hot22 = nlohmann::json::object();
   for (int k = 0; k <= st.dim; ++k) hot22["star" + std::to_string(k)] = st.hot22[size_t(k)];
   nlohmann::json density = nlohmann::json::object();
@@ -119,6 +129,7 @@ nlohmann::json to_json(const MeshStats& st) {
           {"min_weight", st.min_weight},
           {"max_weight", st.max_weight},
           {"hot22", hot22},
+          {"hot11", hot11},
           {"hot22_density", density},
           {"far_fraction", st.far_fraction},
           {"far_circumcenters", st.far_circumcenters},
@@ -158,10 +169,11 @@ std::string to_table(const MeshStats& st, const std::string& title) {
     row("cond. primal Laplacian", num(st.condition_primal) + (st.primal_indefinite ? " (indefinite)" : ""));
     row("cond. dual Laplacian", num(st.condition_dual) + (st.dual_indefinite ? " (indefinite)" : ""));
   }
-  out << "  HOT_{2,2} energy            energy        density (/|M|)\n";
+  out << "  HOT energy                  HOT_{2,2}     density (/|M|) HOT_{1,1}     density (/|M|)\n";
   for (int k = 0; k <= st.dim; ++k) {
-    std::snprintf(buf, sizeof buf, "    star %d                    %-13.6g %-13.6g\n", k, st.hot22[size_t(k)],
-                  st.volume != 0 ? st.hot22[size_t(k)] / st.volume : 0.0);
+    const double v = st.volume != 0 ? st.volume : 1.0;
+    std::snprintf(buf, sizeof buf, "    star %d                    %-13.6g %-14.6g %-13.6g %-13.6g\n", k, st.hot22[size_t(k)],
+                  st.hot22[size_t(k)] / v, st.hot11[size_t(k)], st.hot11[size_t(k)] / v);
     out << buf;
   }
   if (st.has_dec) {

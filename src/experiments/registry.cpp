@@ -1,0 +1,101 @@
+// The experiment registry and the table / JSON renderings of a result.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "hot/error.hpp"
+#include "hot/experiments.hpp"
+
+namespace hot::experiments {
+
+std::span<const Entry> registry() {
+  static const Entry entries[] = {
+      {"laplace", "Fig. 7: Laplace equation on the unit disk, L2 error vs mesh size (CVT, ODT, HOT22/HOT11 w, wx)",
+       &laplace},
+      {"sphere", "Fig. 9: ODT ball -> HOT weights / positions / both, with CGAL Mesh_3 lloyd/odt/exude baselines",
+       &sphere},
+      {"tetweights", "Fig. 11: *3 weight-only optimisation of a given ODT tet mesh (30 iterations and exact)",
+       &tetweights},
+      {"condition", "Section 5: condition numbers of primal/dual Dirichlet Laplacians, CVT vs *1-HOT22", &condition},
+      {"stars", "Section 5: L1/Linf errors of *k and (*k)^-1, CVT/ODT vs *k-HOT", &stars},
+  };
+  return entries;
+}
+
+nlohmann::ordered_json to_json(const Result& r) {
+  nlohmann::ordered_json j;
+  j["experiment"] = r.experiment;
+  j["rows"] = r.rows;
+  j["files"] = r.files;
+  j["paper"] = r.paper;
+  j["notes"] = r.notes;
+  return j;
+}
+
+namespace {
+std::string cell(const nlohmann::ordered_json& v) {
+  if (v.is_null()) return "-";
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_number_integer() || v.is_number_unsigned()) return std::to_string(v.get<long long>());
+  if (v.is_number_float()) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g", v.get<double>());
+    return buf;
+  }
+  return v.dump();
+}
+}  // namespace
+
+std::string to_table(const Result& r) {
+  std::vector<std::string> cols = r.columns;
+  if (cols.empty() && !r.rows.empty())
+    for (const auto& [k, v] : r.rows.front().items()) cols.push_back(k);
+  std::vector<std::vector<std::string>> cells;
+  std::vector<size_t> width(cols.size());
+  for (size_t c = 0; c < cols.size(); ++c) width[c] = cols[c].size();
+  for (const auto& row : r.rows) {
+    std::vector<std::string> line;
+    for (size_t c = 0; c < cols.size(); ++c) {
+      line.push_back(row.contains(cols[c]) ? cell(row[cols[c]]) : "-");
+      width[c] = std::max(width[c], line.back().size());
+    }
+    cells.push_back(std::move(line));
+  }
+  std::ostringstream out;
+  out << "experiment " << r.experiment << "\n";
+  auto emit = [&](const std::vector<std::string>& line) {
+    for (size_t c = 0; c < cols.size(); ++c) {
+      const std::string& s = line[c];
+      if (c) out << "  ";
+      if (c == 0)
+        out << s << std::string(width[c] - s.size(), ' ');
+      else
+        out << std::string(width[c] - s.size(), ' ') << s;
+    }
+    out << "\n";
+  };
+  emit(cols);
+  for (const auto& line : cells) emit(line);
+  for (const auto& n : r.notes) out << "note: " << n << "\n";
+  for (const auto& f : r.files) out << "wrote " << f << "\n";
+  return out.str();
+}
+
+std::string hot_mesh3_path(const Options& options) {
+  namespace fs = std::filesystem;
+  fs::path p = options.hot_mesh3;
+  if (p.empty()) {
+    std::error_code ec;
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    p = (ec ? fs::path(".") : self.parent_path()) / "hot_mesh3";
+  }
+  if (!fs::exists(p))
+    throw Error("the CGAL Mesh_3 baseline tool " + p.string() +
+                " is missing: build it with `cmake --build build --target hot_mesh3` (or `make experiments`)");
+  return p.string();
+}
+
+}  // namespace hot::experiments
