@@ -125,6 +125,13 @@ TEST(Cli, StatsJsonIsExactlyOneObjectWithTheDocumentedFields) {
   EXPECT_EQ(j["dim"], 2);
   EXPECT_EQ(j["simplices"], 2);
   EXPECT_TRUE(j["hot22"].contains("star0") && j["hot22"].contains("star2"));
+  ASSERT_TRUE(j.contains("hot11"));
+  for (const char* k : {"star0", "star1", "star2"}) EXPECT_TRUE(j["hot11"].contains(k)) << k;
+  // *2-HOT11 = sum_T int_T |x - c_T| and *2-HOT22 = sum_T int_T |x - c_T|^2, so by Cauchy-Schwarz
+  // (W1 <= W2) HOT11 <= sqrt(|M| HOT22).
+  const double e11 = j["hot11"]["star2"].get<double>(), e22 = j["hot22"]["star2"].get<double>();
+  EXPECT_GT(e11, 0);
+  EXPECT_LE(e11, std::sqrt(j["volume"].get<double>() * e22) * (1 + 1e-12));
   EXPECT_DOUBLE_EQ(j["volume"].get<double>(), 1.0);
 }
 
@@ -156,8 +163,24 @@ TEST(Cli, WeightsKeepRegularLeavesNoNegativeDualEdgeOnADelaunayInput) {
   }
 }
 
+TEST(Cli, Hot11EnergyOptionRunsAndIsReported) {
+  const fs::path mesh = scratch() / "h11.mesh", rep = scratch() / "h11.json", out = scratch() / "h11w.mesh";
+  Result r = hot("optimize -q --vertices 80 --iterations 5 --energy hot11 -o " + mesh.string() + " --report " + rep.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(rep))["energy"], "hot11");
+  r = hot("weights " + mesh.string() + " -o " + out.string() + " --energy hot11 --report " + rep.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(slurp(rep));
+  EXPECT_EQ(j["energy"], "hot11");
+  EXPECT_EQ(j["method"], "lbfgs");
+  EXPECT_LE(j["energy_after"].get<double>(), j["energy_before"].get<double>());
+  expect_clean_failure(hot("weights " + mesh.string() + " -o " + out.string() + " --energy hot11 --method exact"),
+                       {"hot11"});
+  expect_clean_failure(hot("optimize --energy hot33 -o " + mesh.string()), {"hot33"});
+}
+
 TEST(Cli, EveryCommandHasHelp) {
-  for (const char* c : {"", "stats ", "optimize ", "weights ", "triangulate ", "convert "}) {
+  for (const char* c : {"", "stats ", "optimize ", "weights ", "triangulate ", "convert ", "experiment "}) {
     const Result r = hot(std::string(c) + "--help");
     EXPECT_EQ(r.exit_code, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;

@@ -4,7 +4,9 @@
 #include <cmath>
 
 #include "hot/domain.hpp"
+#include "hot/error.hpp"
 #include "hot/geometry.hpp"
+#include "hot/hot11.hpp"
 #include "hot/optimize.hpp"
 #include "hot/stats.hpp"
 
@@ -16,7 +18,7 @@ struct OptimizedMesh {
 };
 
 OptimizedMesh run(const std::string& domain_name, int n, const std::string& method, hot::Variables vars, int star,
-        int iterations, int init_iterations = 5) {
+        int iterations, int init_iterations = 5, hot::HotEnergy energy = hot::HotEnergy::hot22) {
   OptimizedMesh r;
   r.domain = hot::make_domain(domain_name);
   const std::vector<double> x = hot::sample_domain(*r.domain, n, 42);
@@ -25,7 +27,7 @@ OptimizedMesh run(const std::string& domain_name, int n, const std::string& meth
   o.variables = vars;
   o.iterations = iterations;
   o.init_iterations = init_iterations;
-  o.mix = hot::StarMix::single(star);
+  o.mix = hot::StarMix::single(star, energy);
   o.relative_tolerance = 1e-12;
   r.result = hot::optimize_mesh(*r.domain, x, {}, o);
   return r;
@@ -111,6 +113,44 @@ TEST(HotOptimizer, OutputsAreValidInEveryModeIn2DAnd3D) {
   }
   expect_valid_output(run("box", 150, "odt", hot::Variables::both, 3, 5));
   expect_valid_output(run("square", 150, "odt", hot::Variables::both, 2, 10));
+}
+
+TEST(HotOptimizer, Hot11OptimisesItsOwnEnergyNotHot22) {
+  // The optimiser's energy is HOT_{1,1} when the mix says so: its recorded energies are HOT11 densities of
+  // the meshes it produced (a HOT22 run would record different numbers), and they decrease.
+  for (int star : {0, 2}) {
+    const OptimizedMesh r = run("disk", 120, "hot", hot::Variables::both, star, 15, 5, hot::HotEnergy::hot11);
+    const hot::Mesh& mesh = r.result.mesh;
+    hot::EnergyOptions eo;
+    eo.grad_positions = eo.grad_weights = false;
+    const std::vector<unsigned char> ghost = hot::boundary_facet_masks(2, r.result.neighbors);
+    eo.ghost_facets = ghost;
+    const double hot11 = hot::hot_density(mesh, hot::StarMix::single(star, hot::HotEnergy::hot11), eo).energy;
+    const double hot22 = hot::hot_density(mesh, hot::StarMix::single(star), eo).energy;
+    EXPECT_NEAR(r.result.final_energy, hot11, 1e-12 * hot11) << "star " << star;
+    EXPECT_GT(std::abs(r.result.final_energy - hot22), 1e-3 * hot22) << "star " << star;
+    EXPECT_LT(r.result.final_energy, r.result.initial_energy) << "star " << star;
+    expect_valid_output(r);
+  }
+}
+
+TEST(HotEnergyDispatch, Hot11MixIsTheWeightedSumOfItsStars) {
+  const OptimizedMesh r = run("disk", 80, "cvt", hot::Variables::both, 2, 5);
+  const hot::Mesh& mesh = r.result.mesh;
+  hot::StarMix mix;
+  mix.energy = hot::HotEnergy::hot11;
+  mix.star_weight = {0.7, 0, 1.3, 0};
+  const hot::EnergyResult sum = hot::hot_energy(mesh, mix);
+  const hot::EnergyResult e0 = hot::hot11_energy(mesh, 0), e2 = hot::hot11_energy(mesh, 2);
+  EXPECT_NEAR(sum.energy, 0.7 * e0.energy + 1.3 * e2.energy, 1e-14 * sum.energy);
+  for (size_t i = 0; i < sum.grad_weights.size(); ++i)
+    EXPECT_NEAR(sum.grad_weights[i], 0.7 * e0.grad_weights[i] + 1.3 * e2.grad_weights[i], 1e-14);
+  for (size_t i = 0; i < sum.grad_positions.size(); ++i)
+    EXPECT_NEAR(sum.grad_positions[i], 0.7 * e0.grad_positions[i] + 1.3 * e2.grad_positions[i], 1e-14);
+  mix.energy = hot::HotEnergy::hot22;
+  EXPECT_NEAR(hot::hot_energy(mesh, mix).energy, hot::hot22_energy(mesh, mix).energy, 0);
+  EXPECT_EQ(hot::parse_hot_energy("hot11"), hot::HotEnergy::hot11);
+  EXPECT_THROW(hot::parse_hot_energy("hot33"), hot::Error);
 }
 
 TEST(HotOptimizer, ResultsAreDeterministic) {
