@@ -38,6 +38,7 @@ Result sphere(const Options& options);      // Fig. 9 (+ CGAL Mesh_3 baselines)
 Result tetweights(const Options& options);  // Fig. 11
 Result condition(const Options& options);   // Section 5, condition numbers
 Result stars(const Options& options);       // Section 5, Hodge-star errors
+Result convergence(const Options& options); // Section 5, HOT11 vs HOT22 (experiment name "hot11")
 
 struct Entry {
   const char* name;

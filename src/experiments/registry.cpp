@@ -20,6 +20,8 @@ std::span<const Entry> registry() {
        &tetweights},
       {"condition", "Section 5: condition numbers of primal/dual Dirichlet Laplacians, CVT vs *1-HOT22", &condition},
       {"stars", "Section 5: L1/Linf errors of *k and (*k)^-1, CVT/ODT vs *k-HOT", &stars},
+      {"hot11", "Section 5: HOT11 vs HOT22 on the disk, iterations and time to convergence of every star",
+       &convergence},
   };
   return entries;
 }
