@@ -51,6 +51,9 @@ std::span<const Entry> registry();
 nlohmann::ordered_json to_json(const Result& result);
 // A table for people: the columns, numbers in %.4g, then the notes.
 std::string to_table(const Result& result);
+// A Markdown section for docs/results.md: the table, the paper's numbers, the notes, the plots (SVG files
+// linked relative to `relative_to`, the directory of the Markdown file).
+std::string to_markdown(const Result& result, const std::string& relative_to);
 
 // Path of the hot_mesh3 tool (options.hot_mesh3, else next to the running executable); throws hot::Error
 // naming the build command when it is missing.

@@ -1,3 +1,4 @@
+#include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
@@ -15,7 +16,7 @@ void add_experiment_command(CLI::App& app) {
                                                    "\nPrints a table (or one JSON object with --json), writes plots"
                                                    " and the JSON result under DIR/NAME/.");
   struct Options {
-    std::string name, out = "out/experiments", hot_mesh3;
+    std::string name, out = "out/experiments", hot_mesh3, markdown;
     bool quick = false, json = false;
     std::uint64_t seed = 1;
   };
@@ -26,6 +27,7 @@ void add_experiment_command(CLI::App& app) {
   cmd->add_flag("--quick", opt->quick, "Reduced version (under two minutes on 2 cores)");
   cmd->add_flag("--json", opt->json, "Print exactly one JSON object on stdout");
   cmd->add_option("--out", opt->out, "Directory of plots, meshes and NAME/result.json")->capture_default_str();
+  cmd->add_option("--markdown", opt->markdown, "Also write the result as a Markdown section (for docs/results.md)");
   cmd->add_option("--seed", opt->seed, "Random seed (results are deterministic for a given seed)")->capture_default_str();
   cmd->add_option("--hot-mesh3", opt->hot_mesh3,
                   "CGAL Mesh_3 baseline tool (default: hot_mesh3 next to hot; build it with `make experiments`)");
@@ -48,6 +50,11 @@ void add_experiment_command(CLI::App& app) {
     const std::string path = opt->out + "/" + opt->name + "/result.json";
     make_parent_directory(path);
     write_file_atomically(path, json.dump(2) + "\n");
+    if (!opt->markdown.empty()) {
+      make_parent_directory(opt->markdown);
+      const auto dir = std::filesystem::path(opt->markdown).parent_path();
+      write_file_atomically(opt->markdown, experiments::to_markdown(result, dir.empty() ? "." : dir.string()));
+    }
     if (opt->json)
       std::cout << json.dump(2) << "\n";
     else

@@ -86,6 +86,53 @@ std::string to_table(const Result& r) {
   return out.str();
 }
 
+std::string to_markdown(const Result& r, const std::string& relative_to) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> cols = r.columns;
+  if (cols.empty() && !r.rows.empty())
+    for (const auto& [k, v] : r.rows.front().items()) cols.push_back(k);
+  std::ostringstream out;
+  std::string title = r.experiment;
+  for (const auto& e : registry())
+    if (r.experiment == e.name) title += " — " + std::string(e.description);
+  out << "## " << title << "\n\n";
+  out << "`hot experiment " << r.experiment << "`\n\n";
+  out << "|";
+  for (const auto& c : cols) out << " " << c << " |";
+  out << "\n|";
+  for (size_t c = 0; c < cols.size(); ++c) out << (c ? " ---: |" : " --- |");
+  out << "\n";
+  for (const auto& row : r.rows) {
+    out << "|";
+    for (const auto& c : cols) {
+      std::string s = row.contains(c) ? cell(row[c]) : "-";
+      for (char& ch : s)
+        if (ch == '|') ch = '/';
+      out << " " << s << " |";
+    }
+    out << "\n";
+  }
+  out << "\n";
+  if (!r.paper.empty()) {
+    out << "**Paper:**\n\n";
+    for (const auto& [k, v] : r.paper.items()) out << "- " << k << ": " << (v.is_string() ? v.get<std::string>() : v.dump()) << "\n";
+    out << "\n";
+  }
+  if (!r.notes.empty()) {
+    out << "**Settings and notes:**\n\n";
+    for (const auto& n : r.notes) out << "- " << n << "\n";
+    out << "\n";
+  }
+  for (const auto& f : r.files) {
+    if (fs::path(f).extension() != ".svg") continue;
+    std::error_code ec;
+    const fs::path rel = fs::relative(fs::absolute(f), fs::absolute(relative_to), ec);
+    out << "![" << fs::path(f).stem().string() << "](" << (ec ? f : rel.string()) << ")\n";
+  }
+  out << "\n";
+  return out.str();
+}
+
 std::string hot_mesh3_path(const Options& options) {
   namespace fs = std::filesystem;
   fs::path p = options.hot_mesh3;
