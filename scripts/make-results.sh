@@ -29,11 +29,12 @@ tmp=$(mktemp)
 for n in $names; do
   echo "== hot experiment $n $FLAG" >&2
   start=$(date +%s)
-  "$B/hot" experiment "$n" $FLAG --out "$OUT" --markdown "$OUT/$n.md" >/dev/null
+  section="$(dirname "$DOC")/.$n.section.md"   # beside the document, so plot links are relative to it
+  "$B/hot" experiment "$n" $FLAG --out "$OUT" --markdown "$section" >/dev/null
   echo "   $(( $(date +%s) - start )) s" >&2
   [ -f "docs/results-commentary/$n.md" ] && { cat "docs/results-commentary/$n.md"; echo; } >> "$tmp"
-  sed "s|](results/|](results/|" "$OUT/$n.md" >> "$tmp"
-  rm -f "$OUT/$n.md"
+  cat "$section" >> "$tmp"
+  rm -f "$section"
 done
 mv "$tmp" "$DOC"
 echo "wrote $DOC" >&2
