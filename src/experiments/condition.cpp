@@ -137,6 +137,22 @@ Result condition(const Options& options) {
       }
       series.push_back(s);
     }
+    auto med = [&](int k, const char* key) {
+      const auto& v = result.rows[first_median + size_t(k)][key];
+      return v.is_number() ? v.get<double>() : NAN;
+    };
+    for (int k = 1; k < 3; ++k) {
+      char buf[600];
+      std::snprintf(buf, sizeof buf,
+                    "medians, cvt -> %s: primal %.3g -> %.3g (%+.1f%%; paper -5%%), dual interior %.3g -> %.3g, "
+                    "dual with ghosts %.3g -> %.3g (paper 254 -> 90), min dual edge %.2e -> %.2e (paper 2.0e-3 -> "
+                    "1.5e-2)",
+                    methods[k], med(0, "cond_primal"), med(k, "cond_primal"),
+                    percent_change(med(0, "cond_primal"), med(k, "cond_primal")), med(0, "cond_dual_interior"),
+                    med(k, "cond_dual_interior"), med(0, "cond_dual"), med(k, "cond_dual"), med(0, "min_dual_edge"),
+                    med(k, "min_dual_edge"));
+      result.notes.push_back(buf);
+    }
     plot::BarChartOptions bo;
     bo.title = "Dirichlet Laplacian condition numbers (median over seeds), L-shape, 200 vertices";
     bo.y_label = "condition number";

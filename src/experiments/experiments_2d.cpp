@@ -123,7 +123,7 @@ HarmonicDisk::HarmonicDisk(const std::function<double(double, double)>& g, int s
   // Drop the tail below rounding (keeps the Horner evaluation short).
   double largest = 0;
   for (const auto& c : c_) largest = std::max(largest, std::abs(c));
-  while (c_.size() > 1 && std::abs(c_.back()) < 1e-18 * largest) c_.pop_back();
+  while (c_.size() > 1 && std::abs(c_.back()) < 1e-16 * largest) c_.pop_back();
 }
 
 double HarmonicDisk::operator()(double x, double y) const {

@@ -42,10 +42,10 @@ Result laplace(const Options& options) {
                   {"error_reduction_vs_cvt", "up to 65%"},
                   {"ordering", "HOT11 slightly better than HOT22; both significantly better than CVT and ODT; "
                                "convergence rate unchanged"}};
-  const std::vector<int> sizes = options.quick ? std::vector<int>{250, 500, 1000}
+  const std::vector<int> sizes = options.quick ? std::vector<int>{250, 500, 1000, 2000}
                                                : std::vector<int>{250, 500, 1000, 2000, 4000, 8000};
-  const int baseline_iterations = options.quick ? 60 : 200;
-  const int hot_iterations = options.quick ? 40 : 200;
+  const int baseline_iterations = options.quick ? 100 : 200;
+  const int hot_iterations = options.quick ? 60 : 200;
   const auto domain = make_domain("disk");
   const std::string dir = output_dir(options, "laplace");
   const HarmonicDisk exact(fig7_boundary_data);
@@ -186,7 +186,7 @@ Result laplace(const Options& options) {
 
   // The paper's reference is a very fine mesh: how far such a solution is from the exact one.
   if (!stopped(options)) {
-    const int fine = options.quick ? 4000 : 32000;
+    const int fine = 4 * sizes.back();
     progress(options, "fine CVT mesh, n=" + std::to_string(fine));
     const MeshRun f = baseline_mesh(*domain, initial_points(*domain, fine, options.seed), "cvt", options.quick ? 20 : 40, options);
     if (!stopped(options)) {

@@ -33,7 +33,15 @@ std::string label(double v) {
     std::snprintf(buf, sizeof buf, "%.6g", std::strtod(buf, nullptr));
     return buf;
   }
+  std::snprintf(buf, sizeof buf, "%.2e", v);  // mantissa without trailing zeros: 1e-4, 2.5e-5
   std::string s = buf;
+  const size_t dot = s.find('.'), ee = s.find('e');
+  if (dot != std::string::npos && ee != std::string::npos) {
+    size_t end = ee;
+    while (end > dot + 1 && s[end - 1] == '0') --end;
+    if (end == dot + 1) --end;
+    s = s.substr(0, end) + s.substr(ee);
+  }
   const size_t e = s.find('e');
   if (e == std::string::npos) return s;
   std::string mant = s.substr(0, e), ex = s.substr(e + 1);
