@@ -224,11 +224,35 @@ Result sphere(const Options& options) {
   }
 
   char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "CGAL Mesh_3 ball: facet_angle 25, facet_size = cell_size = h, facet_distance h/10, radius-edge 3, "
-                "no perturb/exude during refinement; lloyd/odt %d iterations; seed %llu",
-                cgal_iterations, static_cast<unsigned long long>(options.seed));
-  r.notes.push_back(buf);
+  // The paper's claims are relative to the ODT start: outcentred ratios per size and start.
+  for (const auto& base : r.rows) {
+    const std::string bm = base["method"].get<std::string>();
+    if (base["part"] == "star" || base["part"] == "iterations") continue;
+    if (!(bm == "delaunay" || (bm == "hot-odt" && base["start"] == "random"))) continue;
+    const std::string start = bm == "delaunay" ? base["start"].get<std::string>() : "hot-odt";
+    double ratio[3] = {-1, -1, -1};
+    for (const auto& row : r.rows) {
+      if (row["part"] != base["part"] || row["size"] != base["size"] || row["start"] != start) continue;
+      const std::string m = row["method"].get<std::string>();
+      const int k = m == "hot-w" ? 0 : m == "hot-x" ? 1 : m == "hot-wx" ? 2 : -1;
+      if (k >= 0) ratio[k] = double(row["outcentered"].get<int>()) / std::max(1, base["outcentered"].get<int>());
+    }
+    if (ratio[0] < 0) continue;
+    std::snprintf(buf, sizeof buf,
+                  "h = %g, start %s: %d of %d tets outcentred (%.1f%%); w x%.3f, x x%.3f, wx x%.3f of it (paper "
+                  "x%.3f, x%.3f, x%.3f)",
+                  base["size"].get<double>(), start.c_str(), base["outcentered"].get<int>(), base["tetrahedra"].get<int>(),
+                  100.0 * base["outcentered"].get<int>() / std::max(1, base["tetrahedra"].get<int>()), ratio[0], ratio[1],
+                  ratio[2], 52.0 / 206, 118.0 / 206, 30.0 / 206);
+    r.notes.push_back(buf);
+  }
+  if (!tool.empty()) {
+    std::snprintf(buf, sizeof buf,
+                  "CGAL Mesh_3 ball: facet_angle 25, facet_size = cell_size = h, facet_distance h/10, radius-edge 3, "
+                  "no perturb/exude during refinement; lloyd/odt iteration limit %d (column iterations); seed %llu",
+                  cgal_iterations, static_cast<unsigned long long>(options.seed));
+    r.notes.push_back(buf);
+  }
   std::snprintf(buf, sizeof buf,
                 "HOT rows: *3-HOT22/|M| (the star whose dual vertex is the tet circumcentre: it targets outcentredness), "
                 "ghost dual vertices at the boundary, L-BFGS (M = 7), at most %d outer iterations, tolerance 1e-7, "
