@@ -28,7 +28,7 @@ MeshRun finish_run(OptimizeResult&& r, std::chrono::steady_clock::time_point t0)
   run.mesh = std::move(r.mesh);
   orient_positively(run.mesh);
   run.neighbors = std::move(r.neighbors);
-  run.iterations = int(r.history.size());
+  run.iterations = r.history.empty() ? 0 : r.history.back().iteration;  // outer iterations
   run.stop_reason = r.stop_reason;
   run.seconds = seconds_since(t0);
   return run;

@@ -30,7 +30,7 @@ struct MeshRun {
   Mesh mesh;                    // restricted regular triangulation, positively oriented
   std::vector<int> neighbors;
   double seconds = 0;           // this optimisation only
-  int iterations = 0;           // records in the optimiser history
+  int iterations = 0;           // outer iterations done (one position and one weight step each for HOT wx)
   std::string stop_reason;
 };
 

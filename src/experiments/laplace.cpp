@@ -184,6 +184,26 @@ Result laplace(const Options& options) {
     result.files.push_back(write_output(dir, "laplace_vs_cvt.svg", plot::line_plot_svg(ratios, ro)));
   }
 
+  // Summary against the paper's "up to 65% error reduction compared to CVT".
+  for (const std::string& m : method_order) {
+    if (m == "cvt" || !curves.count(m)) continue;
+    double lo = std::numeric_limits<double>::infinity(), hi = 0, mean = 0;
+    int count = 0;
+    for (const auto& row : result.rows)
+      if (row["method"] == m && row["vs_cvt"].is_number()) {
+        const double r = row["vs_cvt"].get<double>();
+        lo = std::min(lo, r);
+        hi = std::max(hi, r);
+        mean += r;
+        ++count;
+      }
+    if (!count) continue;
+    char buf[300];
+    std::snprintf(buf, sizeof buf, "%s: L2 error %.2f .. %.2f x CVT over %d sizes (mean %.2f: %+.0f%%; paper: up to -65%%)",
+                  m.c_str(), lo, hi, count, mean / count, 100 * (mean / count - 1));
+    result.notes.push_back(buf);
+  }
+
   // The paper's reference is a very fine mesh: how far such a solution is from the exact one.
   if (!stopped(options)) {
     const int fine = 4 * sizes.back();
