@@ -4,7 +4,8 @@
 //
 //   hot_mesh3 [--domain ball|FILE.off] [--size H] [--optimize none|lloyd|odt|odt+exude|lloyd+exude|exude]
 //             [--iterations N] [--seed S] -o OUT.mesh
-// Prints one JSON line: {"vertices":..,"tetrahedra":..,"seconds_mesh":..,"seconds_optimize":..}.
+// Writes OUT.mesh (Medit, vertices of the complex only) and OUT.sol (the regular triangulation's weights:
+// non-zero after exude/perturb). Prints one JSON line: {"vertices":..,"tetrahedra":..,"seconds_mesh":..,"seconds_optimize":..}.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Labeled_mesh_domain_3.h>
 #include <CGAL/Mesh_complex_3_in_triangulation_3.h>
@@ -22,6 +23,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <map>
+#include <vector>
 #include <iostream>
 #include <string>
 
@@ -47,14 +50,42 @@ int run(const Domain& domain, double size, const std::string& optimize, int iter
     CGAL::odt_optimize_mesh_3(c3t3, domain, p::max_iteration_number = iterations);
   if (optimize == "exude" || optimize == "odt+exude" || optimize == "lloyd+exude") CGAL::exude_mesh_3(c3t3);
   const auto t2 = std::chrono::steady_clock::now();
+  // Medit output with the triangulation's weights in a sibling .sol (exude_mesh_3 and perturbation change the
+  // weights of CGAL's regular triangulation: without them the mesh would be judged as if unweighted).
+  const auto& tr = c3t3.triangulation();
+  using Vh = typename Tr::Vertex_handle;
+  std::map<Vh, int> id;
+  std::vector<Vh> verts;
+  for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
+    for (int i = 0; i < 4; ++i)
+      if (id.emplace(c->vertex(i), int(verts.size())).second) verts.push_back(c->vertex(i));
   std::ofstream file(out);
-  if (!file) {
-    std::cerr << "hot_mesh3: cannot write " << out << "\n";
+  const std::string sol = out.substr(0, out.size() - (out.size() > 5 && out.substr(out.size() - 5) == ".mesh" ? 5 : 0)) + ".sol";
+  std::ofstream solf(sol);
+  if (!file || !solf) {
+    std::cerr << "hot_mesh3: cannot write " << out << " / " << sol << "\n";
     return 1;
   }
-  c3t3.output_to_medit(file);
+  file.precision(17);
+  solf.precision(17);
+  file << "MeshVersionFormatted 2\nDimension 3\nVertices\n" << verts.size() << "\n";
+  solf << "MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n" << verts.size() << "\n1 1\n";
+  bool weighted = false;
+  for (const Vh& v : verts) {
+    const auto p = tr.point(v);
+    file << p.x() << " " << p.y() << " " << p.z() << " 1\n";
+    solf << p.weight() << "\n";
+    weighted = weighted || p.weight() != 0;
+  }
+  file << "Tetrahedra\n" << c3t3.number_of_cells_in_complex() << "\n";
+  for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
+    file << id[c->vertex(0)] + 1 << " " << id[c->vertex(1)] + 1 << " " << id[c->vertex(2)] + 1 << " "
+         << id[c->vertex(3)] + 1 << " " << c3t3.subdomain_index(c) << "\n";
+  file << "End\n";
+  solf << "End\n";
+  (void)weighted;
   std::printf("{\"vertices\": %zu, \"tetrahedra\": %zu, \"seconds_mesh\": %.3f, \"seconds_optimize\": %.3f}\n",
-              c3t3.triangulation().number_of_vertices(), size_t(c3t3.number_of_cells_in_complex()),
+              verts.size(), size_t(c3t3.number_of_cells_in_complex()),
               std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count());
   return 0;
 }
