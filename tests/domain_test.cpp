@@ -408,6 +408,12 @@ TEST(MakeDomain, UnknownSpecsListTheOptions) {
   expect_error<hot::Error>([] { hot::make_domain("donut"); }, {"unknown domain 'donut'", "disk", ".poly", ".off"});
   expect_error<InputError>([] { hot::make_domain("shape.svg"); }, {"shape.svg", "'.svg'", ".xy", ".stl"});
   EXPECT_EQ(hot::make_domain("disk")->name(), "disk");
+  const auto l = hot::make_domain("lshape");
+  EXPECT_EQ(l->name(), "lshape");
+  EXPECT_NEAR(l->volume(), 0.75, 1e-15);
+  const double inside[2] = {0.25, 0.75}, notch[2] = {0.75, 0.75};
+  EXPECT_TRUE(l->contains(inside));
+  EXPECT_FALSE(l->contains(notch));
 }
 
 // ---- surfaces ------------------------------------------------------------------------------------------

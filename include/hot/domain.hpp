@@ -31,7 +31,8 @@ class Domain {
   virtual std::vector<double> sample_boundary(int count, std::mt19937_64& rng) const = 0;
 };
 
-// spec: "disk", "square", "ball", "box", or a file: .poly (Triangle polygon with holes), .xy / .txt / .csv
+// spec: "disk", "square", "lshape" ([0,1]^2 minus (1/2,1]^2, the non-convex domain of Section 5), "ball",
+// "box", or a file: .poly (Triangle polygon with holes), .xy / .txt / .csv
 // (one "x y" vertex per line: a simple polygon), .off/.obj/.stl/.ply (a closed triangle surface: the
 // volume inside). Throws hot::InputError / hot::GeometryError with a clear message for an empty or
 // self-intersecting polygon, an open or non-manifold surface, or an unreadable file.

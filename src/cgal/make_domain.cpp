@@ -11,12 +11,14 @@ namespace hot {
 
 namespace {
 const char* const kDomainKinds =
-    "disk, square, ball, box, a polygon file (.poly, .xy, .txt, .csv) or a closed triangle surface file "
+    "disk, square, lshape, ball, box, a polygon file (.poly, .xy, .txt, .csv) or a closed triangle surface file "
     "(.off, .obj, .stl, .ply, .mesh)";
 }  // namespace
 
 std::unique_ptr<Domain> make_domain(const std::string& spec) {
   if (auto d = make_analytic_domain(spec)) return d;
+  // The non-convex domain of the paper's Section 5 experiments: [0,1]^2 minus (1/2,1]^2.
+  if (spec == "lshape") return make_polygon_domain({{0, 0, 1, 0, 1, 0.5, 0.5, 0.5, 0.5, 1, 0, 1}}, "lshape");
   std::string ext = std::filesystem::path(spec).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".poly" || ext == ".xy" || ext == ".txt" || ext == ".csv") return read_polygon_domain(spec);

@@ -49,7 +49,7 @@ void add_optimize_command(CLI::App& app) {
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("--domain", opt->domain,
-                  "disk | square | ball | box, or a file: .poly / .xy (2D polygon), .off / .obj / .stl (closed surface)")
+                  "disk | square | lshape | ball | box, or a file: .poly / .xy (2D polygon), .off / .obj / .stl (closed surface)")
       ->capture_default_str();
   cmd->add_option("--vertices,-n", opt->vertices, "Number of vertices")->check(CLI::Range(4, 100000000))->capture_default_str();
   cmd->add_option("--seed", opt->seed, "Random seed (results are deterministic for a seed)")->capture_default_str();
