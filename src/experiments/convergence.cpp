@@ -4,6 +4,7 @@
 // the reason it stopped, and both energies of the result (so each mesh is judged by the other's yardstick),
 // and a picture of every mesh.
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 
 #include "hot/domain.hpp"
@@ -20,7 +21,7 @@ Result convergence(const Options& options) {
   Result result;
   result.experiment = "hot11";
   result.columns = {"star", "energy", "vertices", "iterations", "iterations_99", "seconds", "ms_per_iteration", "stop", "hot22_density", "hot11_density",
-                    "outcentered", "min_dual_edge"};
+                    "outcentered", "min_dual_edge", "rms_shift_vs_hot22"};
   const int n = options.quick ? 200 : 1000;
   const int max_iterations = options.quick ? 60 : 300;
   const double tolerance = 1e-7;
@@ -35,6 +36,10 @@ Result convergence(const Options& options) {
   cvt.iterations = 20;
   const OptimizeResult start = optimize_mesh(*domain, sample_domain(*domain, n, options.seed), {}, cvt);
 
+  // "Visually similar", measured: the RMS distance between the same vertex in the HOT11 and the HOT22 mesh of
+  // a star (both start from the same CVT mesh and keep its numbering), in units of the mean spacing.
+  const double spacing = std::sqrt(domain->volume() / n);
+  std::vector<double> hot22_positions;
   for (int star = 0; star <= 2; ++star)
     for (HotEnergy energy : {HotEnergy::hot22, HotEnergy::hot11}) {
       if (options.stop && options.stop->load()) return result;
@@ -80,12 +85,21 @@ Result convergence(const Options& options) {
         row["hot11_density"] = hot_density(r.mesh, StarMix::single(star, HotEnergy::hot11), eo).energy;
         row["outcentered"] = st.outcentered;
         row["min_dual_edge"] = st.min_dual_edge;
+        if (energy == HotEnergy::hot22) {
+          hot22_positions = r.mesh.positions;
+        } else if (hot22_positions.size() == r.mesh.positions.size()) {
+          double sum = 0;
+          for (size_t i = 0; i < hot22_positions.size(); ++i)
+            sum += (hot22_positions[i] - r.mesh.positions[i]) * (hot22_positions[i] - r.mesh.positions[i]);
+          row["rms_shift_vs_hot22"] = std::sqrt(sum / n) / spacing;
+        }
         SvgOptions so;
         so.title = label + ": " + std::to_string(iterations) + " iterations";
         const std::string svg = dir + "/star" + std::to_string(star) + "_" + to_string(energy) + ".svg";
         write_file_atomically(svg, mesh_svg(r.mesh, r.neighbors, so));
         result.files.push_back(svg);
       } catch (const Error& e) {
+        if (energy == HotEnergy::hot22) hot22_positions.clear();
         row["stop"] = std::string("not available: ") + e.what();
       }
       result.rows.push_back(row);
@@ -95,6 +109,8 @@ Result convergence(const Options& options) {
                          "weights and positions (one L-BFGS step each per iteration), stop at relative energy "
                          "decrease < 1e-7 or " + std::to_string(max_iterations) + " iterations");
   result.notes.push_back("iterations_99: first iteration that achieved 99% of the run's total energy decrease");
+  result.notes.push_back("rms_shift_vs_hot22: RMS distance between each vertex of the HOT11 mesh and the same vertex "
+                         "of the HOT22 mesh of that star, divided by the mean spacing sqrt(|M|/n)");
   result.notes.push_back("hot22_density / hot11_density: both energies (ghost boundary dual vertices) of the final "
                          "mesh of the row, divided by |M|");
   return result;
