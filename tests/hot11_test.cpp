@@ -372,12 +372,46 @@ INSTANTIATE_TEST_SUITE_P(AllDimensions, Hot11Simplex, ::testing::Values(Case{2, 
                            return "d" + std::to_string(info.param.dim) + "_R" + std::to_string(info.param.amb);
                          });
 
-TEST(Hot11Simplex, OtherStarsThrow) {
+TEST(Hot11Simplex, StarsOutsideZeroToDimThrow) {
   double p[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}, w[4] = {};
-  EXPECT_THROW(hot11_simplex_energy(3, 3, p, w, 1, nullptr, nullptr), hot::Error);
-  EXPECT_THROW(hot11_simplex_energy(3, 3, p, w, 2, nullptr, nullptr), hot::Error);
-  EXPECT_THROW(hot11_simplex_energy(2, 2, p, w, 1, nullptr, nullptr), hot::Error);
-  EXPECT_NO_THROW(hot11_simplex_energy(3, 3, p, w, 3, nullptr, nullptr));
+  EXPECT_THROW(hot11_simplex_energy(3, 3, p, w, 4, nullptr, nullptr), hot::Error);
+  EXPECT_THROW(hot11_simplex_energy(2, 2, p, w, -1, nullptr, nullptr), hot::Error);
+  for (int k = 0; k <= 3; ++k) EXPECT_NO_THROW(hot11_simplex_energy(3, 3, p, w, k, nullptr, nullptr));
+  EXPECT_NO_THROW(hot11_simplex_energy(2, 2, p, w, 1, nullptr, nullptr));
+}
+
+// Middle stars of one simplex (every sigma on the boundary, dual cells closed at the facet circumcentres):
+// analytic gradients against central finite differences, 2D, 3D and surfaces, centred and outcentred.
+TEST_P(Hot11Simplex, MiddleStarGradientsMatchCentralFiniteDifferences) {
+  const auto [dim, amb] = GetParam();
+  std::mt19937_64 rng(8765 + dim * 10 + amb);
+  const int np = (dim + 1) * amb, nw = dim + 1;
+  double worst = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    double p[12], w[4];
+    random_simplex(rng, dim, amb, p, w, trial % 2 ? 0.5 : 0.0);
+    for (int k = 1; k < dim; ++k) {
+      double gp[12], gw[4];
+      const double e = hot11_simplex_energy(dim, amb, p, w, k, gp, gw);
+      ASSERT_TRUE(std::isfinite(e));
+      // 3D: the quadrature's value is smooth only to ~1e-12 (knot structure), so a wider step
+      const double hstep = dim == 2 ? 1e-6 : 1e-5;
+      for (int i = 0; i < np + nw; ++i) {
+        double* x = i < np ? &p[i] : &w[i - np];
+        const double save = *x;
+        *x = save + hstep;
+        const double ep = hot11_simplex_energy(dim, amb, p, w, k, nullptr, nullptr);
+        *x = save - hstep;
+        const double em = hot11_simplex_energy(dim, amb, p, w, k, nullptr, nullptr);
+        *x = save;
+        const double fd = (ep - em) / (2 * hstep);
+        const double an = i < np ? gp[i] : gw[i - np];
+        worst = std::max(worst, std::abs(an - fd) / std::max(1.0, std::abs(e)));
+        EXPECT_NEAR(an, fd, 1e-7 * std::max(1.0, std::abs(e))) << "star " << k << " var " << i << " trial " << trial;
+      }
+    }
+  }
+  std::printf("middle-star simplex gradients vs FD (dim %d, R^%d): worst %.2g\n", dim, amb, worst);
 }
 
 // Timing of the HOT_{1,1} kernels belongs in bench/, not in a test.
@@ -482,8 +516,6 @@ TEST(Hot11Mesh, CauchySchwarzAgainstHot22AndDeterministicGradients) {
       EXPECT_NEAR(r11.grad_weights[size_t(probe)], gwp, 1e-13 * (1 + std::abs(gwp)));
     }
   }
-  hot::Mesh m = jittered_grid(3, 2, 0.0, 1);
-  EXPECT_THROW(hot::hot11_energy(m, 1), hot::Error);
 }
 
 }  // namespace

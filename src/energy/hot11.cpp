@@ -21,6 +21,9 @@
 #include <sstream>
 
 #include "../geometry/flag_geometry.hpp"
+#include "../mesh/vertex_incidence.hpp"
+#include "hot/geometry.hpp"
+#include "hot11_transport.hpp"
 #include "simplex_sum.hpp"
 #include "hot/error.hpp"
 #include "hot/hot11.hpp"
@@ -194,31 +197,323 @@ double simplex_energy11(int dim, int ambient, const double* points, const double
                                            double* gw) { return flag_energy11<D>(f, dual, gP, gw, ghost_facets); });
 }
 
-bool star_is_dual(int dim, int star) {
+void check_star(int dim, int star) {
   if (dim != 2 && dim != 3) throw Error("HOT_{1,1}: no simplices of dimension " + std::to_string(dim));
-  if (star == 0) return false;
-  if (star == dim) return true;
-  throw Error("HOT_{1,1}: star *" + std::to_string(star) + " in dimension " + std::to_string(dim) +
-              " is not available (only *0 and *" + std::to_string(dim) + ")");
+  if (star < 0 || star > dim)
+    throw Error("HOT_{1,1}: no star *" + std::to_string(star) + " in dimension " + std::to_string(dim));
 }
 
+// ---- middle stars: assembled per k-simplex ------------------------------------------------------------
+//
+// Phase 1 (parallel over top simplices): the legs of every top simplex (SimplexFlags, the one place where
+// d, h, H are computed). Phase 2 (parallel over k-simplices sigma): gather sigma's signed pieces from its
+// incident top simplices, E_sigma = P V W1 / binom(d,k) and dE/d(leg), written to per-(top simplex, slot)
+// adjoints (every slot belongs to exactly one sigma: no write conflicts). Phase 3 (parallel over top
+// simplices): the leg adjoints chained to positions and weights by the flag adjoints (adjoint_edge,
+// adjoint_height, adjoint_face, chain_center), then the deterministic per-vertex gather.
+//
+// Leg storage per top simplex: 2D L[3] dp[3] h[3]; 3D L[6] dp[6] h[12] H[4].
+// Adjoint slots per top simplex: 2D per edge e: 3e: d_p, 3e+1: d_q, 3e+2: h (9).
+//   3D: 2i: h_i, 2i+1: H of face(i) (i = 3a+s, the 12 face-edge heights); 24+2e: d_p, d_q of edge e (*1 primal);
+//   36+2i: d_p, d_q of edge(i) (*2 primal); 60+a: H_a (*2 dual). 64 in all.
+constexpr int kLegs2 = 9, kLegs3 = 28, kSlots2 = 9, kSlots3 = 64;
 
+struct MiddleStar {
+  const Mesh& mesh;
+  int d, amb, k, m, nk, nlegs, nslots;
+  double factor;  // 1 / binom(d, k)
+  std::vector<double> legs, bars;
+  Complex cx;
+  std::vector<int> inc_off, inc_ent;
+
+  MiddleStar(const Mesh& mesh_, int k_)
+      : mesh(mesh_), d(mesh_.dim), amb(mesh_.ambient_dim), k(k_), m(mesh_.num_simplices()) {
+    nk = d == 2 ? 3 : (k == 1 ? 6 : 4);
+    nlegs = d == 2 ? kLegs2 : kLegs3;
+    nslots = d == 2 ? kSlots2 : kSlots3;
+    factor = d == 2 ? 0.5 : 1.0 / 3;
+  }
+};
+
+template <class Body>
+void for_chunks(bool parallel, int count, int chunk, Body&& body) {
+  const int chunks = (count + chunk - 1) / chunk;
+  if (parallel)
+    tbb::parallel_for(0, chunks, [&](int c) { body(c, c * chunk, std::min(count, (c + 1) * chunk)); });
+  else
+    for (int c = 0; c < chunks; ++c) body(c, c * chunk, std::min(count, (c + 1) * chunk));
+}
+
+void load_simplex(const Mesh& mesh, int t, double* pts, double* w) {
+  const int* v = mesh.simplex(t);
+  for (int a = 0; a <= mesh.dim; ++a) {
+    std::copy_n(mesh.point(v[a]), mesh.ambient_dim, pts + a * mesh.ambient_dim);
+    w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
+  }
+}
+
+// The face-edge height slots i = 3a+s of a tet whose edge is e (two of them).
+inline int face_slots_of_edge(int e, int* out) {
+  int c = 0;
+  for (int a = 0; a < 4; ++a)
+    for (int s = 0; s < 3; ++s)
+      if (kFaceEdges3[a][s] == e) out[c++] = 3 * a + s;
+  return c;
+}
+
+EnergyResult middle_star_energy(const Mesh& mesh, int k, const EnergyOptions& options, std::vector<double>* per_cell) {
+  MiddleStar ms(mesh, k);
+  const int d = ms.d, amb = ms.amb, m = ms.m, s1 = d + 1;
+  const bool want = options.grad_positions || options.grad_weights;
+  // phase 1: legs
+  ms.legs.resize(size_t(m) * size_t(ms.nlegs));
+  std::vector<int> bad(size_t((m + 2047) / 2048 + 1), -1);
+  for_chunks(options.parallel, m, 2048, [&](int c, int begin, int end) {
+    double pts[12], w[4];
+    for (int t = begin; t < end; ++t) {
+      load_simplex(mesh, t, pts, w);
+      double* out = ms.legs.data() + size_t(t) * size_t(ms.nlegs);
+      const double ok = detail::evaluate_flags(
+          d, amb, pts, w, nullptr, nullptr,
+          [&]<int D>(const detail::SimplexFlags<D>& f, std::array<detail::Vec<D>, D + 1>*, double*) {
+            constexpr int E = detail::SimplexFlags<D>::E;
+            for (int e = 0; e < E; ++e) out[e] = f.L[size_t(e)], out[E + e] = f.dp[size_t(e)];
+            for (int i = 0; i < f.NH; ++i) out[2 * E + i] = f.eh[size_t(i)].h;
+            if constexpr (D == 3)
+              for (int a = 0; a < 4; ++a) out[24 + a] = f.fh[size_t(a)].H;
+            return 0.0;
+          });
+      if (!std::isfinite(ok) && bad[size_t(c)] < 0) bad[size_t(c)] = t;
+    }
+  });
+  for (int b : bad)
+    if (b >= 0) throw GeometryError("HOT_{1,1} energy: simplex " + std::to_string(b) + " is degenerate");
+
+  // sigma -> incidences (top simplex * nk + local), in top-simplex order
+  ms.cx = build_complex(mesh);
+  const std::vector<int>& tc = ms.cx.top_cells[size_t(k)];
+  const int nsig = ms.cx.count(k), nk = ms.nk;
+  ms.inc_off.assign(size_t(nsig) + 1, 0);
+  for (int id : tc) ++ms.inc_off[size_t(id) + 1];
+  for (int i = 0; i < nsig; ++i) ms.inc_off[size_t(i) + 1] += ms.inc_off[size_t(i)];
+  ms.inc_ent.resize(tc.size());
+  {
+    std::vector<int> fill(ms.inc_off.begin(), ms.inc_off.end() - 1);
+    for (size_t j = 0; j < tc.size(); ++j) ms.inc_ent[size_t(fill[size_t(tc[j])]++)] = int(j);
+  }
+  if (want) ms.bars.assign(size_t(m) * size_t(ms.nslots), 0.0);
+  if (per_cell) per_cell->assign(size_t(nsig), 0.0);
+
+  // phase 2: per sigma
+  constexpr int kChunk = 1024;
+  std::vector<double> chunk_energy(size_t((nsig + kChunk - 1) / kChunk), 0.0);
+  const int E = d == 2 ? 3 : 6;
+  for_chunks(options.parallel, nsig, kChunk, [&](int c, int begin, int end) {
+    detail::TransportWork work;
+    std::vector<double> xl, yl, gx, gy;
+    std::vector<double*> xs, ys;  // adjoint slot of each leg (null: not differentiated)
+    double sum = 0;
+    for (int sig = begin; sig < end; ++sig) {
+      xl.clear(), yl.clear(), xs.clear(), ys.clear();
+      for (int j = ms.inc_off[size_t(sig)]; j < ms.inc_off[size_t(sig) + 1]; ++j) {
+        const int t = ms.inc_ent[size_t(j)] / nk, loc = ms.inc_ent[size_t(j)] % nk;
+        const bool first = j == ms.inc_off[size_t(sig)];
+        const double* L = ms.legs.data() + size_t(t) * size_t(ms.nlegs);
+        const double *dp = L + E, *h = L + 2 * E, *H = L + 24;
+        double* bar = want ? ms.bars.data() + size_t(t) * size_t(ms.nslots) : nullptr;
+        const unsigned ghost = options.ghost_facets.empty() ? 0u : options.ghost_facets[size_t(t)];
+        if (d == 2) {  // edge loc: primal d_p, d_q; dual h
+          if (first) {
+            xl.push_back(dp[loc]), xs.push_back(bar ? bar + 3 * loc : nullptr);
+            xl.push_back(L[loc] - dp[loc]), xs.push_back(bar ? bar + 3 * loc + 1 : nullptr);
+          }
+          if ((ghost >> (2 - loc) & 1u) && h[loc] < 0) continue;
+          yl.push_back(h[loc]), ys.push_back(bar ? bar + 3 * loc + 2 : nullptr);
+        } else if (k == 1) {  // edge loc: primal d_p, d_q; dual right triangles (h, H) in its two faces
+          if (first) {
+            xl.push_back(dp[loc]), xs.push_back(bar ? bar + 24 + 2 * loc : nullptr);
+            xl.push_back(L[loc] - dp[loc]), xs.push_back(bar ? bar + 25 + 2 * loc : nullptr);
+          }
+          int slots[2];
+          face_slots_of_edge(loc, slots);
+          for (int i : slots) {
+            const int a = i / 3;
+            if ((ghost >> a & 1u) && H[a] < 0) continue;
+            yl.push_back(h[i]), ys.push_back(bar ? bar + 2 * i : nullptr);
+            yl.push_back(H[a]), ys.push_back(bar ? bar + 2 * i + 1 : nullptr);
+          }
+        } else {  // face loc: primal right triangles (h, d) per edge half; dual H
+          if (first)
+            for (int s = 0; s < 3; ++s) {
+              const int i = 3 * loc + s, e = kFaceEdges3[loc][s];
+              xl.push_back(h[i]), xs.push_back(bar ? bar + 2 * i : nullptr);
+              xl.push_back(dp[e]), xs.push_back(bar ? bar + 36 + 2 * i : nullptr);
+              xl.push_back(h[i]), xs.push_back(bar ? bar + 2 * i : nullptr);
+              xl.push_back(L[e] - dp[e]), xs.push_back(bar ? bar + 37 + 2 * i : nullptr);
+            }
+          if ((ghost >> loc & 1u) && H[loc] < 0) continue;
+          yl.push_back(H[loc]), ys.push_back(bar ? bar + 60 + loc : nullptr);
+        }
+      }
+      const bool tri_x = d == 3 && k == 2, tri_y = d == 3 && k == 1;
+      const detail::RadialSpan X{tri_x, xl.data(), tri_x ? int(xl.size()) / 2 : int(xl.size())};
+      const detail::RadialSpan Y{tri_y, yl.data(), tri_y ? int(yl.size()) / 2 : int(yl.size())};
+      if (want) gx.assign(xl.size(), 0.0), gy.assign(yl.size(), 0.0);
+      const double W = detail::radial_w1(X, Y, want ? gx.data() : nullptr, want ? gy.data() : nullptr, work);
+      const double P = detail::radial_total(X), V = detail::radial_total(Y);
+      const double e_sig = ms.factor * P * V * W;
+      sum += e_sig;
+      if (per_cell) (*per_cell)[size_t(sig)] = e_sig;
+      if (!want) continue;
+      // dE = factor (V W dP + P W dV + P V dW); the total of triangles is sum l0 l1 / 2
+      const double fPV = ms.factor * P * V, fVW = ms.factor * V * W, fPW = ms.factor * P * W;
+      for (size_t j = 0; j < xl.size(); ++j) {
+        const double dP = !tri_x ? 1.0 : 0.5 * xl[j ^ 1u];
+        *xs[j] += fPV * gx[j] + fVW * dP;
+      }
+      for (size_t j = 0; j < yl.size(); ++j) {
+        const double dV = !tri_y ? 1.0 : 0.5 * yl[j ^ 1u];
+        *ys[j] += fPV * gy[j] + fPW * dV;
+      }
+    }
+    chunk_energy[size_t(c)] = sum;
+  });
+  EnergyResult result;
+  for (double e : chunk_energy) result.energy += e;
+  if (!want) return result;
+
+  // phase 3: leg adjoints -> positions, weights per top simplex
+  const int stride = s1 * (amb + 1);
+  std::unique_ptr<double[]> local = std::make_unique_for_overwrite<double[]>(size_t(m) * size_t(stride));
+  for_chunks(options.parallel, m, 2048, [&](int, int begin, int end) {
+    double pts[12], w[4];
+    for (int t = begin; t < end; ++t) {
+      load_simplex(mesh, t, pts, w);
+      const double* bar = ms.bars.data() + size_t(t) * size_t(ms.nslots);
+      double* g = local.get() + size_t(t) * size_t(stride);
+      detail::evaluate_flags(
+          d, amb, pts, w, g, g + s1 * amb,
+          [&]<int D>(const detail::SimplexFlags<D>& f, std::array<detail::Vec<D>, D + 1>* gP, double* gw) {
+            detail::Vec<D> gc{};
+            if constexpr (D == 2) {
+              for (int e = 0; e < 3; ++e) {
+                f.adjoint_edge(e, bar[3 * e] - bar[3 * e + 1], bar[3 * e + 1], *gP, gc);
+                f.adjoint_height(f.eh[size_t(e)], bar[3 * e + 2], *gP, gc);
+              }
+            } else {
+              std::array<double, 6> bd{}, bL{};
+              for (int e = 0; e < 6; ++e) bd[size_t(e)] = bar[24 + 2 * e] - bar[25 + 2 * e], bL[size_t(e)] = bar[25 + 2 * e];
+              for (int a = 0; a < 4; ++a) {
+                double bH = bar[60 + a];
+                for (int s = 0; s < 3; ++s) {
+                  const int i = 3 * a + s, e = kFaceEdges3[a][s];
+                  bH += bar[2 * i + 1];
+                  bd[size_t(e)] += bar[36 + 2 * i] - bar[37 + 2 * i];
+                  bL[size_t(e)] += bar[37 + 2 * i];
+                  f.adjoint_height(f.eh[size_t(i)], bar[2 * i], *gP, gc);
+                }
+                f.adjoint_face(f.fh[size_t(a)], bH, *gP, gc);
+              }
+              for (int e = 0; e < 6; ++e) f.adjoint_edge(e, bd[size_t(e)], bL[size_t(e)], *gP, gc);
+            }
+            f.chain_center(gc, *gP, gw);
+            return 0.0;
+          });
+    }
+  });
+  const int n = mesh.num_vertices();
+  const detail::VertexIncidence inc(mesh);
+  if (options.grad_positions) result.grad_positions.assign(size_t(n) * size_t(amb), 0.0);
+  if (options.grad_weights) result.grad_weights.assign(size_t(n), 0.0);
+  auto gather = [&](const tbb::blocked_range<int>& range) {
+    for (int i = range.begin(); i < range.end(); ++i)
+      for (int j = inc.offset[size_t(i)]; j < inc.offset[size_t(i) + 1]; ++j) {
+        const int t = inc.entry[size_t(j)] / s1, a = inc.entry[size_t(j)] % s1;
+        const double* g = local.get() + size_t(t) * size_t(stride);
+        if (options.grad_positions)
+          for (int c = 0; c < amb; ++c) result.grad_positions[size_t(i) * size_t(amb) + size_t(c)] += g[a * amb + c];
+        if (options.grad_weights) result.grad_weights[size_t(i)] += g[s1 * amb + a];
+      }
+  };
+  if (options.parallel)
+    tbb::parallel_for(tbb::blocked_range<int>(0, n, 4096), gather);
+  else
+    gather(tbb::blocked_range<int>(0, n));
+  return result;
+}
+
+Mesh single_simplex_mesh(int dim, int ambient, const double* points, const double* weights) {
+  Mesh mesh;
+  mesh.dim = dim;
+  mesh.ambient_dim = ambient;
+  mesh.positions.assign(points, points + (dim + 1) * ambient);
+  mesh.weights.assign(weights, weights + dim + 1);
+  for (int a = 0; a <= dim; ++a) mesh.simplices.push_back(a);
+  return mesh;
+}
 
 }  // namespace
 
 double hot11_simplex_energy(int dim, int ambient, const double* points, const double* weights, int star,
                             double* grad_points, double* grad_weights) {
-  const bool dual = star_is_dual(dim, star);
-  return simplex_energy11(dim, ambient, points, weights, dual, grad_points, grad_weights, 0u);
+  check_star(dim, star);
+  if (star == 0 || star == dim)
+    return simplex_energy11(dim, ambient, points, weights, star == dim, grad_points, grad_weights, 0u);
+  const Mesh mesh = single_simplex_mesh(dim, ambient, points, weights);
+  EnergyOptions options;
+  options.parallel = false;
+  options.grad_positions = grad_points != nullptr;
+  options.grad_weights = grad_weights != nullptr;
+  EnergyResult r;
+  try {
+    r = middle_star_energy(mesh, star, options, nullptr);
+  } catch (const GeometryError&) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  if (grad_points) std::copy(r.grad_positions.begin(), r.grad_positions.end(), grad_points);
+  if (grad_weights) std::copy(r.grad_weights.begin(), r.grad_weights.end(), grad_weights);
+  return r.energy;
 }
 
 EnergyResult hot11_energy(const Mesh& mesh, int star, const EnergyOptions& options) {
   const int d = mesh.dim, amb = mesh.ambient_dim;
-  const bool dual = star_is_dual(d, star);
+  check_star(d, star);
+  if (star != 0 && star != d) return middle_star_energy(mesh, star, options, nullptr);
+  const bool dual = star == d;
   return detail::sum_over_simplices(mesh, options, "HOT_{1,1} energy",
                                     [&](const double* pts, const double* w, double* gp, double* gw, unsigned ghost) {
                                       return simplex_energy11(d, amb, pts, w, dual, gp, gw, ghost);
                                     });
+}
+
+std::vector<double> hot11_cell_energies(const Mesh& mesh, int star, const EnergyOptions& options) {
+  check_star(mesh.dim, star);
+  EnergyOptions o = options;
+  o.grad_positions = o.grad_weights = false;
+  std::vector<double> cells;
+  if (star != 0 && star != mesh.dim) {
+    middle_star_energy(mesh, star, o, &cells);
+    return cells;
+  }
+  throw Error("hot11_cell_energies: only the middle stars (0 < k < d) are assembled per k-simplex");
+}
+
+double hot11_radial_w1(const RadialMeasure& x, const RadialMeasure& y, double* grad_x, double* grad_y, int nodes) {
+  detail::TransportWork work;
+  const detail::RadialSpan X{x.triangles, x.legs.data(), x.triangles ? int(x.legs.size()) / 2 : int(x.legs.size())};
+  const detail::RadialSpan Y{y.triangles, y.legs.data(), y.triangles ? int(y.legs.size()) / 2 : int(y.legs.size())};
+  if (grad_x) std::fill_n(grad_x, x.legs.size(), 0.0);
+  if (grad_y) std::fill_n(grad_y, y.legs.size(), 0.0);
+  return detail::radial_w1(X, Y, grad_x, grad_y, work, nodes);
+}
+
+double hot11_radial_mass(const RadialMeasure& x, double s) {
+  const detail::RadialSpan X{x.triangles, x.legs.data(), x.triangles ? int(x.legs.size()) / 2 : int(x.legs.size())};
+  return detail::radial_mass(X, s);
+}
+
+double hot11_path_cost(double r0, double r1, double s0, double s1, double* grad) {
+  return detail::path_cost(r0, r1, s0, s1, grad);
 }
 
 }  // namespace hot

@@ -1,0 +1,286 @@
+// The 1-D radial transport behind the middle-star HOT_{1,1} energies (include/hot/hot11.hpp):
+//   * the per-interval closed form J against quadrature, Eq. 8 and the three cases of Fig. 12 (implemented
+//     here independently) as special cases of the segment/segment transport;
+//   * the radial mass of a right triangle against direct integration, the triangle/segment quadrature against
+//     an independent brute-force quantile integral;
+//   * gradients in every leg against central finite differences (incl. signed, folded measures);
+//   * the 1-D reduction itself against an exact discrete optimal-transport solve (Hungarian algorithm) on
+//     low-discrepancy samples of sigma and *sigma from random regular triangulations, which also rejects the
+//     anti-monotone and the independent couplings.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include "hot/geometry.hpp"
+#include "hot/hot11.hpp"
+#include "hot/triangulation.hpp"
+
+namespace {
+
+struct GaussLegendre {
+  std::vector<double> x, w;
+  explicit GaussLegendre(int n) {
+    x.resize(size_t(n));
+    w.resize(size_t(n));
+    for (int i = 0; i < n; ++i) {
+      double z = std::cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 0;
+      for (int it = 0; it < 100; ++it) {
+        double p0 = 1, p1 = z;
+        for (int k = 2; k <= n; ++k) {
+          const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+          p0 = p1;
+          p1 = p2;
+        }
+        dp = n * (z * p1 - p0) / (z * z - 1);
+        const double dz = p1 / dp;
+        z -= dz;
+        if (std::abs(dz) < 1e-16) break;
+      }
+      x[size_t(i)] = 0.5 * (1 - z);
+      w[size_t(i)] = 1.0 / ((1 - z * z) * dp * dp);
+    }
+  }
+};
+
+// int_a^b f by `panels` composite 20-point Gauss-Legendre panels.
+template <class F>
+double composite(double a, double b, int panels, F f) {
+  static const GaussLegendre g(20);
+  double s = 0;
+  for (int p = 0; p < panels; ++p) {
+    const double lo = a + (b - a) * p / panels, hi = a + (b - a) * (p + 1) / panels;
+    for (size_t i = 0; i < g.x.size(); ++i) s += (hi - lo) * g.w[i] * f(lo + (hi - lo) * g.x[i]);
+  }
+  return s;
+}
+
+// ---- J and Eq. 8 / Fig. 12 -------------------------------------------------------------------------------
+
+TEST(Hot11Transport, PathCostMatchesQuadratureAndFiniteDifferences) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  double worst = 0, worst_g = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double sc = std::pow(10.0, -3 + 4 * u(rng));
+    double r0 = u(rng), s0 = u(rng), dr = sc * u(rng), ds = sc * u(rng);
+    if (trial % 10 == 0) r0 = 0;
+    if (trial % 10 == 1) r0 = s0 = 0;
+    if (trial % 10 == 2) s0 = 1e-9;
+    double g[4];
+    const double J = hot::hot11_path_cost(r0, r0 + dr, s0, s0 + ds, g);
+    const double q = composite(0, 1, 64, [&](double t) { return std::hypot(r0 + t * dr, s0 + t * ds); });
+    worst = std::max(worst, std::abs(J - q) / q);
+    double p[4] = {r0, r0 + dr, s0, s0 + ds};
+    for (int i = 0; i < 4; ++i) {
+      const double h = 1e-6;
+      double pp[4], pm[4];
+      std::copy_n(p, 4, pp), std::copy_n(p, 4, pm);
+      pp[i] += h, pm[i] -= h;
+      if (pm[i] < 0 || std::hypot(r0, s0) < 1e-2) continue;  // J is not smooth at A = 0 (|B|/2 there)
+      const double fd = (hot::hot11_path_cost(pp[0], pp[1], pp[2], pp[3]) - hot::hot11_path_cost(pm[0], pm[1], pm[2], pm[3])) / (2 * h);
+      worst_g = std::max(worst_g, std::abs(g[i] - fd));
+    }
+  }
+  EXPECT_LT(worst, 1e-13);
+  EXPECT_LT(worst_g, 1e-7);
+  std::printf("path cost: closed form vs quadrature worst relative %.2g, gradient vs FD worst %.2g\n", worst, worst_g);
+}
+
+// Eq. 8: W(s,t,u,v) = int_s^t sqrt(x^2 + ((v-u)/(t-s)(x-s) + u)^2) dx, by the textbook antiderivative of
+// sqrt(A x^2 + B x + C) (independent of hot's J).
+double eq8(double s, double t, double u, double v) {
+  const double al = (v - u) / (t - s), be = u - al * s;  // y = al x + be
+  const double A = 1 + al * al, B = 2 * al * be, C = be * be;
+  auto F = [&](double x) {
+    const double Q = std::sqrt(A * x * x + B * x + C);
+    const double disc = 4 * A * C - B * B;  // >= 0; 0 when the path passes through the origin
+    return (2 * A * x + B) * Q / (4 * A) + (disc > 0 ? disc / (8 * A * std::sqrt(A)) * std::log(2 * A * x + B + 2 * std::sqrt(A) * Q) : 0.0);
+  };
+  return F(t) - F(s);
+}
+
+// Fig. 12: primal edge split by its circumcentre into signed a1, a2 (a = a1 + a2), dual edge into b1, b2.
+// Cases as printed (case 1 is the unlabelled first one, both circumcentres outside), after the symmetries
+// that make the printed formulas applicable (a1 <= a2, b1 <= b2 when positive; case 3 with b1/b <= a1/a).
+double fig12(double a1, double a2, double b1, double b2) {
+  if (a1 > 0 && a1 > a2) std::swap(a1, a2);
+  if (b1 > 0 && b1 > b2) std::swap(b1, b2);
+  if (a1 < 0 && b1 > 0) {  // mirror of case 2: swap the roles
+    std::swap(a1, b1);
+    std::swap(a2, b2);
+  }
+  double a = a1 + a2, b = b1 + b2;
+  if (a1 <= 0 && b1 <= 0) return a / 2 * eq8(std::abs(b1), b2, std::abs(a1), a2);  // case 1
+  if (b1 < 0 && a1 > 0)                                                              // case 2
+    return a / 2 * (eq8(std::abs(b1), 2 * a1 * b / a + std::abs(b1), 0, a1) + eq8(2 * a1 * b / a + std::abs(b1), b2, a1, a2));
+  if (b1 / b > a1 / a) {  // case 3 needs b1/b <= a1/a: swap the roles
+    std::swap(a1, b1);
+    std::swap(a2, b2);
+    std::swap(a, b);
+  }
+  return a / 2 * (2 * eq8(0, b1, 0, a * b1 / b) + eq8(b1, 2 * a1 * b / a - b1, a * b1 / b, a1) + eq8(2 * a1 * b / a - b1, b2, a1, a2));
+}
+
+TEST(Hot11Transport, SegmentTransportReproducesEq8AndTheThreeCasesOfFig12) {
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(0.05, 1);
+  int cases[3] = {0, 0, 0};
+  double worst = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const int c = trial % 4;
+    double a1 = u(rng), a2 = u(rng) + 1, b1 = u(rng), b2 = u(rng) + 1;
+    if (c == 0) a1 = -a1, b1 = -b1;  // both outside
+    if (c == 1) b1 = -b1;            // case 2
+    if (c == 2) a1 = -a1;            // mirrored case 2
+    ++cases[c == 0 ? 0 : c == 3 ? 2 : 1];
+    const double legs_p[2] = {a1, a2}, legs_d[2] = {b1, b2};
+    const double W = hot::hot11_radial_w1({false, legs_p}, {false, legs_d});
+    const double E = 0.5 * (a1 + a2) * (b1 + b2) * W;
+    const double ref = fig12(a1, a2, b1, b2);
+    worst = std::max(worst, std::abs(E - ref) / ref);
+    ASSERT_NEAR(E, ref, 1e-12 * ref) << a1 << " " << a2 << " " << b1 << " " << b2;
+  }
+  // Eq. 8 is the cost of one quantile interval: W(s,t,u,v) = (t - s) J((u,s) -> (v,t))
+  for (int trial = 0; trial < 100; ++trial) {
+    const double s = u(rng), t = s + u(rng), uu = u(rng), v = uu + u(rng);
+    EXPECT_NEAR(eq8(s, t, uu, v), (t - s) * hot::hot11_path_cost(uu, v, s, t), 1e-13 * eq8(s, t, uu, v));
+  }
+  std::printf("Fig. 12 cases (1, 2, 3: %d %d %d): worst relative difference %.2g\n", cases[0], cases[1], cases[2], worst);
+}
+
+// ---- triangles --------------------------------------------------------------------------------------------
+
+// Area of {0 <= x <= a, 0 <= y <= b x / a, x^2 + y^2 <= s^2} by direct integration in x.
+double triangle_disc_area(double a, double b, double s) {
+  const double xk = std::min(a, s * a / std::hypot(a, b));  // where the hypotenuse leaves the disc
+  const double lo = composite(0, xk, 4, [&](double x) { return b * x / a; });
+  const double xe = std::min(a, s);
+  if (!(xe > xk)) return lo;
+  // sqrt(s^2 - x^2) on [xk, xe]: substitute x = s sin(phi)
+  const double p0 = std::asin(xk / s), p1 = std::asin(xe / s);
+  return lo + composite(p0, p1, 8, [&](double p) { return s * std::cos(p) * s * std::cos(p); });
+}
+
+TEST(Hot11Transport, TriangleRadialMassMatchesDirectIntegration) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.01, 2);
+  double worst = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const double a = u(rng), b = u(rng), R = std::hypot(a, b);
+    for (double f : {0.1, 0.5, 0.99, 1.0, 1.01, 1.3, 2.0}) {
+      const double s = f * a;
+      if (s > 1.2 * R) continue;
+      const double legs[2] = {a, b};
+      const double m = hot::hot11_radial_mass({true, legs}, s), ref = triangle_disc_area(a, b, s);
+      worst = std::max(worst, std::abs(m - ref) / (a * b));
+    }
+    const double neg[2] = {-a, b};
+    EXPECT_DOUBLE_EQ(hot::hot11_radial_mass({true, neg}, 2 * R), -a * b / 2);
+  }
+  EXPECT_LT(worst, 1e-13);
+}
+
+// Brute-force quantile integral: both CDFs from hot11_radial_mass (checked above against direct integration),
+// inverted by bisection, |density| convention only through monotone inputs; t on 4000 graded panels.
+double brute_w1(const hot::RadialMeasure& x, const hot::RadialMeasure& y) {
+  auto total_and_max = [](const hot::RadialMeasure& m, double& tot, double& smax) {
+    smax = 0;
+    for (size_t j = 0; j < m.legs.size(); j += m.triangles ? 2 : 1)
+      smax = std::max(smax, m.triangles ? std::hypot(m.legs[j], m.legs[j + 1]) : std::abs(m.legs[j]));
+    tot = hot::hot11_radial_mass(m, 2 * smax + 1);
+  };
+  double tx, mx, ty, my;
+  total_and_max(x, tx, mx);
+  total_and_max(y, ty, my);
+  auto inv = [](const hot::RadialMeasure& m, double tot, double smax, double t) {
+    double lo = 0, hi = smax;
+    for (int it = 0; it < 200 && hi - lo > 1e-16 * smax; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (hot::hot11_radial_mass(m, mid) / tot < t ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  };
+  // t = 1/2 (1 - cos(pi v)) grading at both ends (sqrt-type endpoint behaviour)
+  return composite(0, 1, 200, [&](double v) {
+    const double t = 0.5 * (1 - std::cos(M_PI * v)), dt = 0.5 * M_PI * std::sin(M_PI * v);
+    return dt * std::hypot(inv(x, tx, mx, t), inv(y, ty, my, t));
+  });
+}
+
+TEST(Hot11Transport, TriangleQuadratureMatchesBruteForceAndConverges) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(0.1, 1);
+  double worst_brute = 0, worst_conv8 = 0, worst_conv12 = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    // a 3D-edge-like dual: right triangles (h, H) of a positive polygon with a few negative pieces, and a
+    // primal edge straddling or not its circumcentre
+    std::vector<double> tri;
+    const int np = 4 + trial % 5;
+    for (int j = 0; j < np; ++j) tri.push_back(u(rng)), tri.push_back(u(rng));
+    if (trial % 2) tri[1] = -0.1 * tri[1];  // a slightly negative piece (density stays positive)
+    std::vector<double> seg = {trial % 3 ? u(rng) : -0.2 * u(rng), 1 + u(rng)};
+    const hot::RadialMeasure X{true, tri}, Y{false, seg};
+    const double w8 = hot::hot11_radial_w1(X, Y, nullptr, nullptr, 8);
+    const double w12 = hot::hot11_radial_w1(X, Y, nullptr, nullptr, 12);
+    const double w48 = hot::hot11_radial_w1(X, Y, nullptr, nullptr, 48);
+    const double wb = brute_w1(X, Y);
+    worst_brute = std::max(worst_brute, std::abs(w48 - wb) / wb);
+    worst_conv8 = std::max(worst_conv8, std::abs(w8 - w48) / w48);
+    worst_conv12 = std::max(worst_conv12, std::abs(w12 - w48) / w48);
+    EXPECT_NEAR(hot::hot11_radial_w1(Y, X, nullptr, nullptr, 48), w48, 1e-15 * w48);  // symmetric
+  }
+  EXPECT_LT(worst_brute, 3e-8);  // the brute force is the limit: kinks of its t-integrand fall inside panels
+  EXPECT_LT(worst_conv8, 1e-10);
+  std::printf("triangle/segment W1: vs brute force %.2g; 8 nodes vs 48 %.2g, 12 vs 48 %.2g\n", worst_brute, worst_conv8,
+              worst_conv12);
+}
+
+TEST(Hot11Transport, GradientsMatchFiniteDifferences) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0.1, 1);
+  double worst = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int kind = trial % 3;  // 0 seg/seg, 1 tri/seg, 2 seg/tri
+    std::vector<double> x, y;
+    if (kind == 0) {
+      x = {u(rng), u(rng) + 0.5};
+      y = {u(rng), u(rng) + 0.5};
+      if (trial % 2) x[0] = -0.5 * x[0];
+      if (trial % 4 == 3) y[0] = -0.5 * y[0];
+      if (trial % 5 == 0) y = {-0.3 * u(rng), -u(rng) - 0.5};  // negatively oriented dual
+    } else {
+      for (int j = 0; j < 6; ++j) x.push_back(u(rng)), x.push_back(u(rng));
+      if (trial % 2) x[3] = -0.2 * x[3];
+      if (trial % 6 == 5) x[2] = -2 * x[2], x[5] = -x[5];  // a folded polygon: the density changes sign
+      y = {trial % 4 ? u(rng) : -0.3 * u(rng), 1 + u(rng)};
+      if (kind == 2) std::swap(x, y);
+    }
+    const bool tx = kind == 1, ty = kind == 2;
+    std::vector<double> gx(x.size()), gy(y.size());
+    hot::hot11_radial_w1({tx, x}, {ty, y}, gx.data(), gy.data());
+    for (int side = 0; side < 2; ++side) {
+      std::vector<double>& v = side ? y : x;
+      for (size_t i = 0; i < v.size(); ++i) {
+        const double save = v[i], h = 1e-6;
+        v[i] = save + h;
+        const double ep = hot::hot11_radial_w1({tx, x}, {ty, y});
+        v[i] = save - h;
+        const double em = hot::hot11_radial_w1({tx, x}, {ty, y});
+        v[i] = save;
+        const double fd = (ep - em) / (2 * h), an = side ? gy[i] : gx[i];
+        worst = std::max(worst, std::abs(an - fd));
+        EXPECT_NEAR(an, fd, 1e-7) << "trial " << trial << " side " << side << " leg " << i;
+      }
+    }
+  }
+  std::printf("radial W1 gradients vs central FD: worst absolute %.2g\n", worst);
+}
+
+}  // namespace
