@@ -126,7 +126,7 @@ TEST(Cli, StatsJsonIsExactlyOneObjectWithTheDocumentedFields) {
   EXPECT_EQ(j["simplices"], 2);
   EXPECT_TRUE(j["hot22"].contains("star0") && j["hot22"].contains("star2"));
   ASSERT_TRUE(j.contains("hot11"));
-  for (const char* k : {"star0", "star1", "star2"}) EXPECT_TRUE(j["hot11"].contains(k)) << k;
+  for (const char* k : {"star0", "star1", "star2"}) EXPECT_TRUE(j["hot11"][k].is_number()) << k;
   // *2-HOT11 = sum_T int_T |x - c_T| and *2-HOT22 = sum_T int_T |x - c_T|^2, so by Cauchy-Schwarz
   // (W1 <= W2) HOT11 <= sqrt(|M| HOT22).
   const double e11 = j["hot11"]["star2"].get<double>(), e22 = j["hot22"]["star2"].get<double>();

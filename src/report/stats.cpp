@@ -54,7 +54,7 @@ MeshStats mesh_stats(const Mesh& mesh, const StatsOptions& options) {
   if (options.hot11) {
     EnergyOptions eo;
     eo.grad_positions = eo.grad_weights = false;
-    for (int k = 0; k <= mesh.dim; k += mesh.dim) st.hot11[size_t(k)] = hot11_energy(mesh, k, eo).energy;
+    for (int k = 0; k <= mesh.dim; ++k) st.hot11[size_t(k)] = hot11_energy(mesh, k, eo).energy;
   }
   st.far_fraction = options.far_fraction;
   st.far_circumcenters = count_far_circumcenters(mesh, g, options.far_fraction);
