@@ -42,7 +42,7 @@ struct MeshStats {
 
 struct StatsOptions {
   bool dec_metrics = false;
-  bool hot11 = true;            // also the HOT_{1,1} energies of every star
+  bool hot11 = false;           // also the HOT_{1,1} energies of every star (3D *1/*2: ~50 us per simplex)
   double far_fraction = 0.005;  // Fig. 11 of the paper uses 0.5% of the bounding-box diagonal
 };
 

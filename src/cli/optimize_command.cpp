@@ -140,7 +140,9 @@ void add_optimize_command(CLI::App& app) {
     bar.finish();
     if (res.stop_reason == "interrupted") std::cerr << "hot: interrupted: writing the best mesh so far\n";
 
-    const MeshStats before = mesh_stats(initial.mesh), after = mesh_stats(res.mesh);
+    StatsOptions so;
+    so.hot11 = o.mix.energy == HotEnergy::hot11;  // HOT11 of every star in the report when it is optimised
+    const MeshStats before = mesh_stats(initial.mesh, so), after = mesh_stats(res.mesh, so);
     write_mesh(opt->output, res.mesh, simplex_quality_fields(res.mesh));
     if (!opt->svg.empty()) {
       SvgOptions so;

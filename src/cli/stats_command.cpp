@@ -32,6 +32,7 @@ void add_stats_command(CLI::App& app) {
     validate_mesh(mesh, opt->mesh);
     StatsOptions so;
     so.dec_metrics = opt->metrics;
+    so.hot11 = true;
     so.far_fraction = opt->far;
     const MeshStats st = mesh_stats(mesh, so);
     if (opt->json)

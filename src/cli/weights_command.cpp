@@ -95,7 +95,9 @@ void add_weights_command(CLI::App& app) {
                   "-HOT22 energy; use --method lbfgs with --energy hot11");
     if ((method == "exact" || method == "local") && !only_stard)
       throw Error("--method " + method + " is for *" + std::to_string(d) + " only (the star whose energy is quadratic in the weights); use --method lbfgs");
-    const MeshStats before = mesh_stats(mesh);
+    StatsOptions so;
+    so.hot11 = !hot22;  // the HOT11 energies of every star in the report when they are what is optimised
+    const MeshStats before = mesh_stats(mesh, so);
     const auto t0 = std::chrono::steady_clock::now();
     Mesh out = mesh;
     double energy_before = 0, energy_after = 0;
@@ -124,7 +126,7 @@ void add_weights_command(CLI::App& app) {
       out.weights = r.weights, energy_before = r.energy_before, energy_after = r.energy_after, iterations = r.iterations;
     }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const MeshStats after = mesh_stats(out);
+    const MeshStats after = mesh_stats(out, so);
     write_mesh(opt->output, out, simplex_quality_fields(out));
     if (!opt->report.empty()) {
       nlohmann::json stars = nlohmann::json::object();
