@@ -284,3 +284,248 @@ TEST(Hot11Transport, GradientsMatchFiniteDifferences) {
 }
 
 }  // namespace
+
+// ---- the 1-D reduction against discrete optimal transport ------------------------------------------------
+
+namespace {
+
+// Exact min-cost perfect matching of an n x n cost matrix (Hungarian algorithm, O(n^3), potentials form).
+double assignment_cost(const std::vector<double>& C, int n) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> u(size_t(n) + 1, 0), v(size_t(n) + 1, 0), minv(size_t(n) + 1);
+  std::vector<int> p(size_t(n) + 1, 0), way(size_t(n) + 1, 0);
+  std::vector<char> used(size_t(n) + 1);
+  for (int i = 1; i <= n; ++i) {
+    p[0] = i;
+    int j0 = 0;
+    std::fill(minv.begin(), minv.end(), inf);
+    std::fill(used.begin(), used.end(), 0);
+    do {
+      used[size_t(j0)] = 1;
+      const int i0 = p[size_t(j0)];
+      double delta = inf;
+      int j1 = 0;
+      for (int j = 1; j <= n; ++j) {
+        if (used[size_t(j)]) continue;
+        const double cur = C[size_t(i0 - 1) * size_t(n) + size_t(j - 1)] - u[size_t(i0)] - v[size_t(j)];
+        if (cur < minv[size_t(j)]) minv[size_t(j)] = cur, way[size_t(j)] = j0;
+        if (minv[size_t(j)] < delta) delta = minv[size_t(j)], j1 = j;
+      }
+      for (int j = 0; j <= n; ++j)
+        if (used[size_t(j)]) u[size_t(p[size_t(j)])] += delta, v[size_t(j)] -= delta;
+        else minv[size_t(j)] -= delta;
+      j0 = j1;
+    } while (p[size_t(j0)] != 0);
+    do {
+      const int j1 = way[size_t(j0)];
+      p[size_t(j0)] = p[size_t(j1)];
+      j0 = j1;
+    } while (j0);
+  }
+  double cost = 0;
+  for (int j = 1; j <= n; ++j) cost += C[size_t(p[size_t(j)] - 1) * size_t(n) + size_t(j - 1)];
+  return cost;
+}
+
+double radical_inverse(unsigned long i, unsigned base) {
+  double f = 1, r = 0;
+  while (i > 0) {
+    f /= base;
+    r += f * double(i % base);
+    i /= base;
+  }
+  return r;
+}
+
+using P3 = std::array<double, 3>;
+P3 lerp(const P3& a, const P3& b, double t) { return {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])}; }
+P3 sub(const P3& a, const P3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+double dot3(const P3& a, const P3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+P3 cross3(const P3& a, const P3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+double norm3(const P3& a) { return std::sqrt(dot3(a, a)); }
+
+// n equal-mass points: midpoints of a segment
+std::vector<P3> sample_segment(const P3& a, const P3& b, int n) {
+  std::vector<P3> s;
+  for (int i = 0; i < n; ++i) s.push_back(lerp(a, b, (i + 0.5) / n));
+  return s;
+}
+// n equal-mass points of a triangle: Halton (2, 3) folded into it
+std::vector<P3> sample_triangle(const P3& a, const P3& b, const P3& c, int n) {
+  std::vector<P3> s;
+  for (int i = 1; i <= n; ++i) {
+    double u = radical_inverse(ulong(i), 2), v = radical_inverse(ulong(i), 3);
+    if (u + v > 1) u = 1 - u, v = 1 - v;
+    P3 x;
+    for (int k = 0; k < 3; ++k) x[size_t(k)] = a[size_t(k)] + u * (b[size_t(k)] - a[size_t(k)]) + v * (c[size_t(k)] - a[size_t(k)]);
+    s.push_back(x);
+  }
+  return s;
+}
+// n equal-mass points of a convex polygon (vertices in order): Halton points of its bounding box in its
+// plane, kept when inside
+std::vector<P3> sample_polygon(const std::vector<P3>& poly, int n) {
+  const P3 o = poly[0];
+  P3 e1 = sub(poly[1], o);
+  const double l1 = norm3(e1);
+  for (double& x : e1) x /= l1;
+  P3 nrm{0, 0, 0};
+  for (size_t i = 1; i + 1 < poly.size(); ++i) {
+    const P3 c = cross3(sub(poly[i], o), sub(poly[i + 1], o));
+    for (int k = 0; k < 3; ++k) nrm[size_t(k)] += c[size_t(k)];
+  }
+  const double ln = norm3(nrm);
+  for (double& x : nrm) x /= ln;
+  const P3 e2 = cross3(nrm, e1);
+  std::vector<std::array<double, 2>> q;
+  double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+  for (const P3& p : poly) {
+    const std::array<double, 2> c{dot3(sub(p, o), e1), dot3(sub(p, o), e2)};
+    q.push_back(c);
+    for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], c[size_t(k)]), hi[k] = std::max(hi[k], c[size_t(k)]);
+  }
+  std::vector<P3> s;
+  for (unsigned long i = 1; int(s.size()) < n && i < 1000000ul; ++i) {
+    const double x = lo[0] + (hi[0] - lo[0]) * radical_inverse(i, 2), y = lo[1] + (hi[1] - lo[1]) * radical_inverse(i, 3);
+    int pos = 0, neg = 0;  // inside a convex polygon of either orientation: all edge tests of one sign
+    for (size_t k = 0; k < q.size(); ++k) {
+      const auto& a = q[k];
+      const auto& b = q[(k + 1) % q.size()];
+      ((b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0]) >= 0 ? pos : neg)++;
+    }
+    const bool inside = pos == 0 || neg == 0;
+    if (inside) s.push_back({o[0] + x * e1[0] + y * e2[0], o[1] + x * e1[1] + y * e2[1], o[2] + x * e1[2] + y * e2[2]});
+  }
+  return s;
+}
+
+struct Couplings {
+  double optimal, sorted_radii, anti, independent;
+};
+Couplings couplings(const std::vector<P3>& X, const std::vector<P3>& Y, const P3& c) {
+  const int n = int(X.size());
+  std::vector<double> C(size_t(n) * size_t(n));
+  double indep = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) indep += C[size_t(i) * size_t(n) + size_t(j)] = norm3(sub(X[size_t(i)], Y[size_t(j)]));
+  std::vector<double> r, s;
+  for (const P3& x : X) r.push_back(norm3(sub(x, c)));
+  for (const P3& y : Y) s.push_back(norm3(sub(y, c)));
+  std::sort(r.begin(), r.end());
+  std::sort(s.begin(), s.end());
+  double mono = 0, anti = 0;
+  for (int i = 0; i < n; ++i) mono += std::hypot(r[size_t(i)], s[size_t(i)]), anti += std::hypot(r[size_t(i)], s[size_t(n - 1 - i)]);
+  return {assignment_cost(C, n) / n, mono / n, anti / n, indep / (double(n) * n)};
+}
+
+P3 point3(const hot::Mesh& m, int v) {
+  P3 p{0, 0, 0};
+  for (int k = 0; k < m.ambient_dim; ++k) p[size_t(k)] = m.point(v)[k];
+  return p;
+}
+P3 circumcenter3(const hot::Mesh& m, const int* v, int k) {
+  double pts[12], w[4], c[3] = {0, 0, 0};
+  for (int a = 0; a <= k; ++a) {
+    for (int q = 0; q < m.ambient_dim; ++q) pts[a * m.ambient_dim + q] = m.point(v[a])[q];
+    w[a] = m.weights[size_t(v[a])];
+  }
+  EXPECT_TRUE(hot::weighted_circumcenter(m.ambient_dim, k, pts, w, c));
+  return {c[0], c[1], m.ambient_dim == 3 ? c[2] : 0.0};
+}
+
+hot::Mesh random_regular(int dim, int n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> pos, w;
+  for (int i = 0; i < n * dim; ++i) pos.push_back(u(rng));
+  for (int i = 0; i < n; ++i) w.push_back(0.02 * u(rng));
+  return hot::regular_triangulation(dim, pos, w, false).mesh;
+}
+
+}  // namespace
+
+// For interior sigma of random regular triangulations with random weights (positive dual cells, outcentred
+// simplices included): sample sigma and *sigma with N equal-mass low-discrepancy points from the geometry
+// (circumcentres from hot::weighted_circumcenter, not from the flag legs), solve the assignment problem in R^d
+// exactly, and compare: with the matching of sorted radii from c(sigma) (equal: the 1-D reduction of the
+// discrete problem), with the continuous W1 = binom(d,k) E_sigma / (|sigma| |*sigma|) from hot11_cell_energies
+// (within the sampling error), and with the anti-monotone and independent couplings (clearly worse).
+TEST(Hot11Transport, ReductionMatchesDiscreteOptimalTransport) {
+  const int N = 300;
+  struct Case {
+    int dim, k;
+  };
+  double worst_reduction = 0, worst_cont = 0, min_gap = 1e300;
+  for (const Case cs : {Case{2, 1}, Case{3, 2}, Case{3, 1}}) {
+    const hot::Mesh m = random_regular(cs.dim, cs.dim == 2 ? 30 : 40, 100u + unsigned(cs.dim * 10 + cs.k));
+    const hot::Complex cx = hot::build_complex(m);
+    const std::vector<double> E = hot::hot11_cell_energies(m, cs.k);
+    const int nk = cs.dim == 2 ? 3 : (cs.k == 1 ? 6 : 4);
+    int tested = 0;
+    for (int sig = 0; sig < cx.count(cs.k) && tested < 3; ++sig) {
+      if (cx.boundary[size_t(cs.k)][size_t(sig)]) continue;
+      const int* sv = cx.cells[size_t(cs.k)].data() + size_t(sig) * size_t(cs.k + 1);
+      const P3 c = circumcenter3(m, sv, cs.k);
+      std::vector<int> tops;
+      for (int t = 0; t < m.num_simplices(); ++t)
+        for (int l = 0; l < nk; ++l)
+          if (cx.top_cells[size_t(cs.k)][size_t(t) * size_t(nk) + size_t(l)] == sig) tops.push_back(t);
+      // primal samples and volume
+      std::vector<P3> X, Y;
+      double vol_p, vol_d;
+      if (cs.k == 1) {
+        X = sample_segment(point3(m, sv[0]), point3(m, sv[1]), N);
+        vol_p = norm3(sub(point3(m, sv[1]), point3(m, sv[0])));
+      } else {
+        X = sample_triangle(point3(m, sv[0]), point3(m, sv[1]), point3(m, sv[2]), N);
+        vol_p = 0.5 * norm3(cross3(sub(point3(m, sv[1]), point3(m, sv[0])), sub(point3(m, sv[2]), point3(m, sv[0]))));
+      }
+      // dual: the circumcentres of the incident top simplices
+      std::vector<P3> cts;
+      for (int t : tops) cts.push_back(circumcenter3(m, m.simplex(t), cs.dim));
+      if (cs.dim - cs.k == 1) {
+        ASSERT_EQ(cts.size(), 2u);
+        Y = sample_segment(cts[0], cts[1], N);
+        vol_d = norm3(sub(cts[1], cts[0]));
+      } else {  // order the (convex) dual polygon by angle around its vertex centroid
+        const P3 axis = sub(point3(m, sv[1]), point3(m, sv[0]));
+        P3 g{0, 0, 0};
+        for (const P3& q : cts)
+          for (int k = 0; k < 3; ++k) g[size_t(k)] += q[size_t(k)] / double(cts.size());
+        P3 e1 = sub(cts[0], g);
+        const P3 e2 = cross3(axis, e1);
+        std::sort(cts.begin(), cts.end(), [&](const P3& a, const P3& b) {
+          return std::atan2(dot3(sub(a, g), e2), dot3(sub(a, g), e1)) < std::atan2(dot3(sub(b, g), e2), dot3(sub(b, g), e1));
+        });
+        vol_d = 0;  // signed fan from c (which may lie outside the polygon)
+        for (size_t i = 0; i < cts.size(); ++i)
+          vol_d += 0.5 * dot3(cross3(sub(cts[i], c), sub(cts[(i + 1) % cts.size()], c)), axis) / norm3(axis);
+        vol_d = std::abs(vol_d);
+        Y = sample_polygon(cts, N);
+        ASSERT_EQ(int(Y.size()), N);
+      }
+      // keep sigma whose dual is not much larger than sigma (else every coupling costs about the same)
+      double rmax = 0, smax = 0;
+      for (const P3& x : X) rmax = std::max(rmax, norm3(sub(x, c)));
+      for (const P3& y : Y) smax = std::max(smax, norm3(sub(y, c)));
+      if (smax > 2 * rmax || rmax > 2 * smax) continue;
+      const Couplings cp = couplings(X, Y, c);
+      const double W_cont = (cs.dim == 2 ? 2.0 : 3.0) * E[size_t(sig)] / (vol_p * vol_d);
+      worst_reduction = std::max(worst_reduction, std::abs(cp.optimal - cp.sorted_radii) / cp.optimal);
+      worst_cont = std::max(worst_cont, std::abs(cp.optimal - W_cont) / W_cont);
+      min_gap = std::min({min_gap, (cp.anti - cp.optimal) / cp.optimal, (cp.independent - cp.optimal) / cp.optimal});
+      EXPECT_NEAR(cp.optimal, cp.sorted_radii, 1e-9 * cp.optimal) << "dim " << cs.dim << " star " << cs.k;
+      // sampling error: ~1e-5 for segment/segment (midpoints), ~0.3% for the Halton samples of 2-D sets
+      const double tol = cs.dim == 2 ? 1e-4 : 5e-3;
+      EXPECT_NEAR(cp.optimal, W_cont, tol * W_cont) << "dim " << cs.dim << " star " << cs.k << " sigma " << sig;
+      EXPECT_GT(cp.anti, cp.optimal * (1 + 2.4 * tol));  // beyond twice the sampling tolerance
+      EXPECT_GT(cp.independent, cp.optimal * (1 + 2.4 * tol));
+      std::printf("dim %d star %d sigma %d: discrete OT %.6f sorted radii %.6f continuous %.6f anti %.6f independent %.6f\n",
+                  cs.dim, cs.k, sig, cp.optimal, cp.sorted_radii, W_cont, cp.anti, cp.independent);
+      ++tested;
+    }
+    EXPECT_EQ(tested, 3);
+  }
+  std::printf("reduction: discrete OT vs sorted radii %.2g, vs continuous %.2g; worst other coupling +%.1f%%\n",
+              worst_reduction, worst_cont, 100 * min_gap);
+}

@@ -12,9 +12,15 @@
 //   W1 = int c(G^-1(F(s)), s) f(s) ds,   dW1 = int [c_r dG^-1(F(s)) f(s) - c_s dF(s)] ds
 //   (the second form needs no division by the density, so zeros of f are harmless). s is split at every
 //   breakpoint of F (a, R of each piece), at the zeros of its signed density and at the preimages of G's
-//   breakpoints; each piece is mapped by s = s_a + (s_b - s_a) sin^2(pi u / 2), which turns the sqrt-type
-//   endpoint behaviour (density ~ sqrt(s - a) at a triangle's first breakpoint) into an entire function of u
-//   (sqrt(s - s_a) ~ sin(pi u/2), sqrt(s_b - s) ~ cos(pi u/2)), then integrated by Gauss-Legendre.
+//   breakpoints. On each piece the integrand is analytic up to its ends except for sqrt(s - a) right after a
+//   triangle's first breakpoint a, removed by s = a + v^2 (v linear in u); everywhere else s is linear in u.
+//   Pieces are cut into Gauss-Legendre panels (10 nodes) no longer than half the distance of their start
+//   to the nearest complex singularity: the cost's branch points (|(s, y)| / |d(s, y)/ds| along the path),
+//   the previous breakpoint's sqrt(s - a'), and in v the points s = 0, -a. Measured: <= 1e-11 relative
+//   against 32 nodes on random balls incl. boundary slivers, ~1e-12 value noise across knot-structure
+//   changes (so central finite differences need steps >= 1e-5).
+// Zeros of the signed density (folded dual polygons) are found by monotone bounds on sum sign * arc angle
+// and regula falsi; |density| makes them kinks, knots of the integration.
 #include "hot11_transport.hpp"
 
 #include <algorithm>
