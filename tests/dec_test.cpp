@@ -654,6 +654,25 @@ TEST(Quadrature, GrundmannMollerIsExactUpToItsDegree) {
     }
 }
 
+TEST(Quadrature, GaussLegendreIsExactToDegree2nMinus1AndNotBeyond) {
+  for (int n : {1, 2, 5, 10, 20, 40, 64}) {
+    const hot::LineQuadrature& q = hot::gauss_legendre(n);
+    ASSERT_EQ(q.x.size(), size_t(n));
+    for (int i = 0; i + 1 < n; ++i) EXPECT_LT(q.x[size_t(i)], q.x[size_t(i) + 1]);
+    // int_0^1 x^p = 1/(p+1) for p <= 2n-1 (checked up to degree 40, beyond which pow loses the digits)
+    for (int p = 0; p <= std::min(2 * n - 1, 40); ++p) {
+      double sum = 0;
+      for (int i = 0; i < n; ++i) sum += q.w[size_t(i)] * std::pow(q.x[size_t(i)], p);
+      EXPECT_NEAR(sum, 1.0 / (p + 1), 1e-14) << "n " << n << " degree " << p;
+    }
+    if (n <= 10) {
+      double sum = 0;
+      for (int i = 0; i < n; ++i) sum += q.w[size_t(i)] * std::pow(q.x[size_t(i)], 2 * n);
+      EXPECT_GT(std::abs(sum - 1.0 / (2 * n + 1)), 1e-12) << "n " << n;
+    }
+  }
+}
+
 // ---- Hodge-star errors ----------------------------------------------------------------------------------
 
 TEST(HodgeStarErrors, FlagPiecesReproduceTheDualVolumes) {

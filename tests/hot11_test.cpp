@@ -15,6 +15,7 @@
 #include "hot/energy.hpp"
 #include "hot/error.hpp"
 #include "hot/geometry.hpp"
+#include "hot/dec.hpp"
 #include "hot/hot11.hpp"
 #include "hot/triangulation.hpp"
 
@@ -22,37 +23,13 @@ namespace {
 
 using hot::hot11_simplex_energy;
 
-// Gauss-Legendre nodes/weights on [0,1] (Newton on P_n).
-struct GaussLegendre {
-  std::vector<double> x, w;
-  explicit GaussLegendre(int n) {
-    x.resize(size_t(n));
-    w.resize(size_t(n));
-    for (int i = 0; i < n; ++i) {
-      double z = std::cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 0;
-      for (int it = 0; it < 100; ++it) {
-        double p0 = 1, p1 = z;
-        for (int k = 2; k <= n; ++k) {
-          const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-          p0 = p1;
-          p1 = p2;
-        }
-        dp = n * (z * p1 - p0) / (z * z - 1);
-        const double dz = p1 / dp;
-        z -= dz;
-        if (std::abs(dz) < 1e-16) break;
-      }
-      x[size_t(i)] = 0.5 * (1 - z);
-      w[size_t(i)] = 1.0 / ((1 - z * z) * dp * dp);  // 2/((1-z^2)P'^2) halved for [0,1]
-    }
-  }
-};
+using GaussLegendre = hot::LineQuadrature;  // hot/dec.hpp: n-point rule on [0, 1]
 
 // int_0^H f(t) dt by composite Gauss-Legendre on panels graded geometrically from 0 with first width s
 // (s = distance of the integrand's complex singularities from the real axis, so every panel is resolved).
 template <class F>
 double graded(double H, double s, F f) {
-  static const GaussLegendre g(20);
+  static const GaussLegendre& g = hot::gauss_legendre(20);
   double sum = 0, lo = 0, width = std::min(s, H);
   while (lo < H) {
     const double hi = std::min(H, lo + width);
@@ -65,7 +42,7 @@ double graded(double H, double s, F f) {
 
 // The defining integrals, nested (graded) Gauss-Legendre in the original coordinates.
 double quad_triangle(double a, double b) {
-  static const GaussLegendre g(40);
+  static const GaussLegendre& g = hot::gauss_legendre(40);
   double s = 0;
   for (size_t i = 0; i < g.x.size(); ++i) {
     const double x = a * g.x[i];
@@ -74,7 +51,7 @@ double quad_triangle(double a, double b) {
   return s;
 }
 double quad_tet(double a, double b, double c) {
-  static const GaussLegendre g(40);
+  static const GaussLegendre& g = hot::gauss_legendre(40);
   double s = 0;
   for (size_t i = 0; i < g.x.size(); ++i) {
     const double x = a * g.x[i];
@@ -788,7 +765,7 @@ TEST(Hot11Simplex, RadialRouteReproducesAppendixBClosedFormsIn2D) {
         smax = std::max(smax, br.back());
       }
       std::sort(br.begin(), br.end());
-      static const GaussLegendre g(30);
+      static const GaussLegendre& g = hot::gauss_legendre(30);
       double integral = 0;
       for (size_t i = 0; i + 1 < br.size(); ++i) {
         const double a = br[i], b = br[i + 1];

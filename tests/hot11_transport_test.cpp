@@ -19,40 +19,18 @@
 #include <vector>
 
 #include "hot/geometry.hpp"
+#include "hot/dec.hpp"
 #include "hot/hot11.hpp"
 #include "hot/triangulation.hpp"
 
 namespace {
 
-struct GaussLegendre {
-  std::vector<double> x, w;
-  explicit GaussLegendre(int n) {
-    x.resize(size_t(n));
-    w.resize(size_t(n));
-    for (int i = 0; i < n; ++i) {
-      double z = std::cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 0;
-      for (int it = 0; it < 100; ++it) {
-        double p0 = 1, p1 = z;
-        for (int k = 2; k <= n; ++k) {
-          const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-          p0 = p1;
-          p1 = p2;
-        }
-        dp = n * (z * p1 - p0) / (z * z - 1);
-        const double dz = p1 / dp;
-        z -= dz;
-        if (std::abs(dz) < 1e-16) break;
-      }
-      x[size_t(i)] = 0.5 * (1 - z);
-      w[size_t(i)] = 1.0 / ((1 - z * z) * dp * dp);
-    }
-  }
-};
+using GaussLegendre = hot::LineQuadrature;  // hot/dec.hpp: n-point rule on [0, 1]
 
 // int_a^b f by `panels` composite 20-point Gauss-Legendre panels.
 template <class F>
 double composite(double a, double b, int panels, F f) {
-  static const GaussLegendre g(20);
+  static const GaussLegendre& g = hot::gauss_legendre(20);
   double s = 0;
   for (int p = 0; p < panels; ++p) {
     const double lo = a + (b - a) * p / panels, hi = a + (b - a) * (p + 1) / panels;

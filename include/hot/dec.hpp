@@ -190,6 +190,13 @@ struct SimplexQuadrature {
 // Exact for polynomials up to that degree.
 SimplexQuadrature grundmann_moller(int n, int degree);
 
+// Gauss-Legendre rule with n points on [0, 1]: nodes ascending, weights summing to 1; exact for polynomials
+// of degree 2n-1. n is clamped to 1..64; the rules are computed once (Newton on P_n) and shared.
+struct LineQuadrature {
+  std::vector<double> x, w;
+};
+const LineQuadrature& gauss_legendre(int n);
+
 // ---- Hodge-star errors (Section 3) ------------------------------------------------------------------
 
 // The component f of a k-form along sigma (and of *form along *sigma, Eq. 4), as a function of a point

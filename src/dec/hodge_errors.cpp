@@ -104,6 +104,37 @@ bool circumcenter_small(int amb, int n, const double* pts, const double* w, doub
 
 }  // namespace
 
+const LineQuadrature& gauss_legendre(int n) {
+  static const std::vector<LineQuadrature> rules = [] {
+    std::vector<LineQuadrature> r(65);
+    for (int m = 1; m <= 64; ++m) {
+      LineQuadrature& q = r[size_t(m)];
+      q.x.resize(size_t(m));
+      q.w.resize(size_t(m));
+      for (int i = 0; i < m; ++i) {
+        double z = std::cos(M_PI * (i + 0.75) / (m + 0.5)), dp = 0;
+        for (int it = 0; it < 100; ++it) {
+          double p0 = 1, p1 = z;
+          for (int k = 2; k <= m; ++k) {
+            const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+            p0 = p1;
+            p1 = p2;
+          }
+          dp = m * (z * p1 - p0) / (z * z - 1);
+          const double dz = p1 / dp;
+          z -= dz;
+          if (std::abs(dz) < 1e-16) break;
+        }
+        // z descends with i, so x = (1 - z)/2 ascends; weights 2/((1-z^2)P'^2) halved for [0, 1].
+        q.x[size_t(i)] = 0.5 * (1 - z);
+        q.w[size_t(i)] = 1.0 / ((1 - z * z) * dp * dp);
+      }
+    }
+    return r;
+  }();
+  return rules[size_t(std::clamp(n, 1, 64))];
+}
+
 SimplexQuadrature grundmann_moller(int n, int degree) {
   if (n < 0 || n > 3) throw Error("grundmann_moller: simplex dimension " + std::to_string(n) + " not in 0..3");
   SimplexQuadrature q;

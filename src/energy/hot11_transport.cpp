@@ -22,6 +22,7 @@
 // Zeros of the signed density (folded dual polygons) are found by monotone bounds on sum sign * arc angle
 // and regula falsi; |density| makes them kinks, knots of the integration.
 #include "hot11_transport.hpp"
+#include "hot/dec.hpp"
 
 #include <algorithm>
 #include <array>
@@ -36,36 +37,8 @@ namespace {
 
 inline double sgn(double x) { return x < 0 ? -1.0 : 1.0; }
 
-struct GL {
-  std::vector<double> x, w;
-  explicit GL(int n) : x(size_t(n)), w(size_t(n)) {
-    for (int i = 0; i < n; ++i) {
-      double z = std::cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 0;
-      for (int it = 0; it < 100; ++it) {
-        double p0 = 1, p1 = z;
-        for (int k = 2; k <= n; ++k) {
-          const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-          p0 = p1;
-          p1 = p2;
-        }
-        dp = n * (z * p1 - p0) / (z * z - 1);
-        const double dz = p1 / dp;
-        z -= dz;
-        if (std::abs(dz) < 1e-16) break;
-      }
-      x[size_t(n - 1 - i)] = 0.5 * (1 - z);
-      w[size_t(n - 1 - i)] = 1.0 / ((1 - z * z) * dp * dp);
-    }
-  }
-};
-const GL& gauss(int n) {
-  static const std::array<GL*, 65> table = [] {
-    std::array<GL*, 65> t{};
-    for (int k = 1; k <= 64; ++k) t[size_t(k)] = new GL(k);
-    return t;
-  }();
-  return *table[size_t(std::clamp(n, 1, 64))];
-}
+// Gauss-Legendre rules on [0, 1] (hot/dec.hpp).
+inline const LineQuadrature& gauss(int n) { return gauss_legendre(n); }
 
 // Angle of the arc of radius s inside the right triangle (a, b) at the centre: th (s <= a),
 // th - atan(q/a) (a < s < R), 0 beyond; written without cancellation near s = R.
@@ -128,7 +101,7 @@ double path_cost(double r0, double r1, double s0, double s1, double* grad) {
       if (grad) grad[0] = grad[1] = grad[2] = grad[3] = 0;
       return 0;
     }
-    const GL& g = gauss(8);
+    const LineQuadrature& g = gauss(8);
     double J = 0, gA[2] = {0, 0}, gB[2] = {0, 0};
     for (size_t q = 0; q < g.x.size(); ++q) {
       const double u = g.x[q], pr = r0 + u * er, ps = s0 + u * es, np = std::hypot(pr, ps);
@@ -441,7 +414,7 @@ double w1_tri_seg(const RadialSpan& xs, const RadialSpan& ys, double* gx, double
     w.pa.resize(size_t(X.n));
     w.pb.resize(size_t(X.n));
   }
-  const GL& gl = gauss(nodes);
+  const LineQuadrature& gl = gauss(nodes);
   double W = 0, beta = 0;
   int m = 0;  // segment of Y
   auto evalX = [&](double s, double& dens, bool partials) {
