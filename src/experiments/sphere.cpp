@@ -264,8 +264,9 @@ Result sphere(const Options& options) {
       "ball, row `delaunay`) because CGAL's odt_optimize_mesh_3 is the ODT of Tournois et al. 2009 the paper cites; "
       "rows with start hot-odt start from hot's own ODT of as many random vertices instead");
   r.notes.push_back(
-      "seconds: the optimisation only (cgal-none: the Delaunay refinement); CGAL's exuded meshes are regular for "
-      "weights that hot_mesh3 does not write, so they are measured here with zero weights (hence negative dual edges)");
+      "seconds: the optimisation only (cgal-none: the Delaunay refinement); CGAL's exuded meshes are regular "
+      "triangulations of weighted points (sliver exudation changes the weights): hot_mesh3 writes those weights "
+      "beside the mesh (.sol) and they are measured with them");
   r.notes.push_back(
       "outcentered_interior: outcentred tets none of whose vertices is on the boundary; slivers: tets with a "
       "dihedral angle < 10 degrees");
