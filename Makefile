@@ -27,6 +27,7 @@ test: build
 
 bench: build data
 	./$(BUILD)/hot22_bench --points 1000000
+	./$(BUILD)/hot22_bench --points 20000 --repeat 1 --hot11
 	./$(BUILD)/optimize_bench --vertices 100000
 
 # The paper's experiments (hot experiment NAME), reduced runs, with the CGAL Mesh_3 baselines (own target).

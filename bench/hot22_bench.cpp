@@ -1,8 +1,10 @@
 // HOT_{2,2} energy + full gradient per tetrahedron, for every star, against two baselines measured in the
 // same run on the same points: the weighted circumcentre loop alone, and one CGAL Regular_triangulation_3
 // build. Prints a table of ns per tet and ratios (machines are shared and noisy: compare ratios).
+// --hot11 adds the HOT_{1,1} energy + gradient of every star (the middle stars are per k-simplex 1-D
+// transports, ~100x the cost of HOT_{2,2}: use it with ~2e4 points).
 //
-//   hot22_bench [--points N] [--repeat R] [--seed S]
+//   hot22_bench [--points N] [--repeat R] [--seed S] [--hot11]
 #include <tbb/global_control.h>
 
 #include <algorithm>
@@ -16,6 +18,7 @@
 
 #include "hot/energy.hpp"
 #include "hot/geometry.hpp"
+#include "hot/hot11.hpp"
 #include "hot/triangulation.hpp"
 
 namespace {
@@ -34,12 +37,14 @@ volatile double sink;
 int main(int argc, char** argv) {
   int points = 1000000, repeat = 3;
   unsigned long seed = 1;
+  bool hot11 = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--points") && i + 1 < argc) points = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seed = std::strtoul(argv[++i], nullptr, 10);
+    else if (!std::strcmp(argv[i], "--hot11")) hot11 = true;
     else {
-      std::printf("usage: %s [--points N] [--repeat R] [--seed S]\n", argv[0]);
+      std::printf("usage: %s [--points N] [--repeat R] [--seed S] [--hot11]\n", argv[0]);
       return std::strcmp(argv[i], "--help") ? 1 : 0;
     }
   }
@@ -73,6 +78,12 @@ int main(int argc, char** argv) {
     hot::EnergyOptions eonly;
     eonly.grad_positions = eonly.grad_weights = false;
     row("star3 energy only", seconds_of([&] { sink = hot::hot22_energy(mesh, hot::StarMix::single(3), eonly).energy; }, repeat));
+    if (hot11)
+      for (int k = 0; k <= 3; ++k) {
+        const double t = seconds_of([&] { sink = hot::hot11_energy(mesh, k, {}).energy; }, repeat);
+        const std::string name = "hot11 star" + std::to_string(k) + " energy + grad";
+        row(name.c_str(), t);
+      }
   }
   return 0;
 }
