@@ -22,7 +22,7 @@ run: build
 	$(HOT) convert out/disk.mesh out/disk.vtu
 	@echo "wrote out/disk.mesh (+ out/disk.sol weights), out/disk.vtu, out/disk.svg, out/disk.json"
 
-test: build
+test: build data
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 bench: build data

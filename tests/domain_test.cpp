@@ -690,7 +690,7 @@ TEST(SurfaceDomain, SamplesOnTheSurfaceWithCornersAndEdges) {
 }
 
 TEST(SurfaceDomain, Elephant) {
-  const std::string path = "/tmp/cgaldata/data/meshes/elephant.off";
+  const std::string path = HOT_SOURCE_DIR "/data/external/data/meshes/elephant.off";
   if (!fs::exists(path)) GTEST_SKIP() << path << " not available";
   const auto d = hot::make_domain(path);
   EXPECT_GT(d->volume(), 0);

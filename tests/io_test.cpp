@@ -1,4 +1,4 @@
-// Mesh I/O: round trips of every writable format, real files (when /tmp/cgaldata is present), and the
+// Mesh I/O: round trips of every writable format, real files (CGAL demo data from `make data`, when present), and the
 // errors every malformed input must give (InputError naming the file and the line).
 #include <gtest/gtest.h>
 
@@ -153,7 +153,7 @@ void expect_read_error(const std::string& file, long line, const std::string& me
   expect_input_error([&] { hot::read_mesh(file, options); }, file, line, message);
 }
 
-const char* const kCgalData = "/tmp/cgaldata";
+const char* const kCgalData = HOT_SOURCE_DIR "/data/external";
 
 // Binary helpers (little or big endian).
 template <class T>
