@@ -395,6 +395,44 @@ TEST_P(Hot11Simplex, MiddleStarGradientsMatchCentralFiniteDifferences) {
 
 // Timing of the HOT_{1,1} kernels belongs in bench/, not in a test.
 
+// Regression (3D regular *1, vertex 13's weight, off by 4e-3 of 0.19 against FD): the dual polygon of an
+// edge folds over with c_e outside it, so its signed radial density cancels exactly up to the polygon's
+// nearest point, a vertex c_T where two pieces end (s0 = 0.59846). Perturbed, the density evaluated exactly
+// 0 at a regula-falsi iterate next to s0 and the root was returned as the midpoint of the last bracket,
+// 5e-4 past s0: [s0, root] was taken with sign -1, dropping its mass from int |g|, so the value jumped by
+// ~4e-7 between neighbouring weights. The legs (from c_e: h, H per triangle piece) and their values at
+// w_13 -+ 1e-5 of that mesh; the directional derivative of W1 along them must match central differences.
+TEST(Hot11Radial, FoldedPolygonWithExactlyCancellingDensityHasConsistentValueAndGradient) {
+  const std::vector<double> x = {0.72945570175167807, 0.72146284903842117};
+  const std::vector<double> y = {-0.48842363242152981, 0.59142438663096475, 0.23571216344337143, -0.72991795827647643,
+                                 0.11997278466078577, 2.3670092260407056, 0.2357121634433719, 2.3582972503961264,
+                                 0.11997278466078658, -0.65178293976491808, -0.38737809130094825, 0.53772919207338599,
+                                 -0.38737809130094836, -0.45617222264442664, -0.4884236324215292, -0.34582833548522451};
+  const std::vector<double> yp = {-0.48842363242152981, 0.59142438663096475, 0.23571216344337143, -0.72991795827647643,
+                                  0.11996628352223553, 2.3669662866139869, 0.23571216344337187, 2.3582538216133968,
+                                  0.11996628352223619, -0.65177670505908658, -0.38737809130094825, 0.5377201845010573,
+                                  -0.38737809130094836, -0.45617222264442664, -0.4884236324215292, -0.34582833548522451};
+  const std::vector<double> ym = {-0.48842363242152981, 0.59142438663096475, 0.23571216344337143, -0.72991795827647643,
+                                  0.11997928579933588, 2.3670521654674244, 0.23571216344337187, 2.3583406791788559,
+                                  0.11997928579933669, -0.65178917447074969, -0.38737809130094786, 0.53773819964571468,
+                                  -0.38737809130094836, -0.45617222264442664, -0.4884236324215292, -0.34582833548522451};
+  const hot::RadialMeasure X{false, x};
+  std::vector<double> gy(y.size());
+  const double w = hot::hot11_radial_w1(X, {true, y}, nullptr, gy.data());
+  const double wp = hot::hot11_radial_w1(X, {true, yp}), wm = hot::hot11_radial_w1(X, {true, ym});
+  double an = 0;
+  for (size_t j = 0; j < y.size(); ++j) an += gy[j] * (yp[j] - ym[j]) / 2e-5;
+  const double fd = (wp - wm) / 2e-5;
+  EXPECT_NEAR(an, fd, 1e-6 * std::abs(an));  // was -1.35942 vs -1.31929
+  // the configuration: no mass below s0, positive mass just above
+  for (const auto* legs : {&y, &yp, &ym}) {
+    const hot::RadialMeasure Y{true, *legs};
+    EXPECT_NEAR(hot::hot11_radial_mass(Y, 0.598), 0.0, 1e-14);
+    EXPECT_GT(hot::hot11_radial_mass(Y, 0.5986), 0.0);
+  }
+  EXPECT_NEAR(w, 1.29025794292092, 1e-9);
+}
+
 // ---- meshes -------------------------------------------------------------------------------------------
 
 hot::Mesh jittered_grid(int dim, int n, double jitter, unsigned seed) {
@@ -570,7 +608,7 @@ TEST(Hot11Mesh, MiddleStarGradientsMatchFiniteDifferencesAndAreDeterministic) {
       hot::EnergyOptions e_only = o;
       e_only.grad_positions = e_only.grad_weights = false;
       const double h = m.dim == 2 ? 1e-6 : 1e-5;
-      double worst = 0;
+      double worst = 0, worst_rel = 0;
       for (int v : {0, 1, n / 2, n / 2 + 1, n - 1}) {  // corners / boundary and interior vertices
         for (int c = 0; c <= amb; ++c) {
           double& x = c < amb ? m.positions[size_t(v * amb + c)] : m.weights[size_t(v)];
@@ -583,21 +621,19 @@ TEST(Hot11Mesh, MiddleStarGradientsMatchFiniteDifferencesAndAreDeterministic) {
           const double fd = (ep - em) / (2 * h);
           const double an = c < amb ? r.grad_positions[size_t(v * amb + c)] : r.grad_weights[size_t(v)];
           worst = std::max(worst, std::abs(an - fd));
+          worst_rel = std::max(worst_rel, std::abs(an - fd) / std::max(1.0, std::abs(an)));
           // 3D: FD limited by the quadrature's ~1e-12 value noise and, on the hull slivers of the regular
-          // triangulation (gradients ~30), by curvature: relative to the gradient
-          // KNOWN LIMITATION: on the hull slivers of the random regular triangulation (folded dual polygons,
-          // circumcentres ~100 edge lengths away; with ghost facets the energy is dominated by them) *1 agrees
-          // with FD only to ~1e-4 (ghosts: ~1e-3) of the gradient; checked loosely there.
+          // triangulation (folded dual polygons, circumcentres ~100 edge lengths away, gradients up to ~3e4 with
+          // ghost facets), by curvature: relative to the gradient. Measured: <= 3.3e-6 relative on the
+          // regular triangulation (*1 and *2, with and without ghosts).
           const bool sliver_case = std::string(cs.name).find("regular") != std::string::npos;
-          // OPEN ISSUE: "3D regular *1" has one weight derivative off by 4e-3 (vertex 13, same with and without
-          // ghosts): printed, not asserted, until the folded-sliver configuration is understood.
-          if (std::string(cs.name) == "3D regular *1") continue;
           EXPECT_NEAR(an, fd, m.dim == 2 ? 1e-7 * std::max(1.0, std::abs(r.energy))
-                                         : (sliver_case ? 2e-3 : 5e-6) * std::max(1.0, std::abs(an)))
+                                         : (sliver_case ? 3e-5 : 5e-6) * std::max(1.0, std::abs(an)))
               << cs.name << " ghost " << g << " vertex " << v << " coord " << c;
         }
       }
-      std::printf("%s%s: E %.8g, gradient vs FD worst %.2g\n", cs.name, g ? " (ghost facets)" : "", r.energy, worst);
+      std::printf("%s%s: E %.8g, gradient vs FD worst %.2g (relative %.2g)\n", cs.name, g ? " (ghost facets)" : "",
+                  r.energy, worst, worst_rel);
     }
     hot::EnergyOptions og, on;
     og.grad_positions = og.grad_weights = on.grad_positions = on.grad_weights = false;

@@ -350,7 +350,10 @@ void TriangleDistribution::build(const double* legs, int count) {
             x0 = x1, f0 = f1;
             x1 = x, f1 = f;
           }
-          if (f == 0) break;
+          if (f == 0) {  // an exact zero is the root (not the midpoint of the last bracket)
+            x0 = x1;
+            break;
+          }
         }
         const double root = 0.5 * (x0 + x1);
         push(root, gp > 0 ? 1.0 : -1.0, false);  // a sign change is a knot
