@@ -421,24 +421,7 @@ EnergyResult middle_star_energy(const Mesh& mesh, int k, const EnergyOptions& op
           });
     }
   });
-  const int n = mesh.num_vertices();
-  const detail::VertexIncidence inc(mesh);
-  if (options.grad_positions) result.grad_positions.assign(size_t(n) * size_t(amb), 0.0);
-  if (options.grad_weights) result.grad_weights.assign(size_t(n), 0.0);
-  auto gather = [&](const tbb::blocked_range<int>& range) {
-    for (int i = range.begin(); i < range.end(); ++i)
-      for (int j = inc.offset[size_t(i)]; j < inc.offset[size_t(i) + 1]; ++j) {
-        const int t = inc.entry[size_t(j)] / s1, a = inc.entry[size_t(j)] % s1;
-        const double* g = local.get() + size_t(t) * size_t(stride);
-        if (options.grad_positions)
-          for (int c = 0; c < amb; ++c) result.grad_positions[size_t(i) * size_t(amb) + size_t(c)] += g[a * amb + c];
-        if (options.grad_weights) result.grad_weights[size_t(i)] += g[s1 * amb + a];
-      }
-  };
-  if (options.parallel)
-    tbb::parallel_for(tbb::blocked_range<int>(0, n, 4096), gather);
-  else
-    gather(tbb::blocked_range<int>(0, n));
+  detail::gather_simplex_gradients(mesh, local.get(), options, result);
   return result;
 }
 

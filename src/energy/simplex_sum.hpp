@@ -17,12 +17,37 @@
 
 namespace hot::detail {
 
+// Per-vertex gather of per-simplex gradients: local holds, for every top simplex t at t * stride
+// (stride = (d+1)(ambient+1)), the (d+1)*ambient position partials then the d+1 weight partials of its
+// local vertices. Summed in simplex order per vertex (bitwise deterministic, parallel over vertices).
+inline void gather_simplex_gradients(const Mesh& mesh, const double* local, const EnergyOptions& options,
+                                     EnergyResult& result) {
+  const int amb = mesh.ambient_dim, s = mesh.dim + 1, n = mesh.num_vertices(), stride = s * (amb + 1);
+  const VertexIncidence inc(mesh);
+  if (options.grad_positions) result.grad_positions.assign(size_t(n) * size_t(amb), 0.0);
+  if (options.grad_weights) result.grad_weights.assign(size_t(n), 0.0);
+  auto gather = [&](const tbb::blocked_range<int>& range) {
+    for (int i = range.begin(); i < range.end(); ++i)
+      for (int j = inc.offset[size_t(i)]; j < inc.offset[size_t(i) + 1]; ++j) {
+        const int t = inc.entry[size_t(j)] / s, a = inc.entry[size_t(j)] % s;
+        const double* g = local + size_t(t) * size_t(stride);
+        if (options.grad_positions)
+          for (int c = 0; c < amb; ++c) result.grad_positions[size_t(i) * size_t(amb) + size_t(c)] += g[a * amb + c];
+        if (options.grad_weights) result.grad_weights[size_t(i)] += g[s * amb + a];
+      }
+  };
+  if (options.parallel)
+    tbb::parallel_for(tbb::blocked_range<int>(0, n, 4096), gather);
+  else
+    gather(tbb::blocked_range<int>(0, n));
+}
+
 // simplex_energy(pts, w, grad_points or null, grad_weights or null, ghost_mask) -> energy, NaN if degenerate.
 template <class SimplexEnergy>
 EnergyResult sum_over_simplices(const Mesh& mesh, const EnergyOptions& options, const std::string& what,
                                 SimplexEnergy&& simplex_energy) {
   constexpr int kChunk = 2048;
-  const int d = mesh.dim, amb = mesh.ambient_dim, s = d + 1, m = mesh.num_simplices(), n = mesh.num_vertices();
+  const int d = mesh.dim, amb = mesh.ambient_dim, s = d + 1, m = mesh.num_simplices();
   const bool want = options.grad_positions || options.grad_weights;
   const int stride = s * (amb + 1);
   // Per-simplex gradients, gathered per vertex below. Not value-initialised: every entry is written by the
@@ -63,23 +88,7 @@ EnergyResult sum_over_simplices(const Mesh& mesh, const EnergyOptions& options, 
   EnergyResult result;
   for (double e : chunk_energy) result.energy += e;
   if (!want) return result;
-  const VertexIncidence inc(mesh);
-  if (options.grad_positions) result.grad_positions.assign(size_t(n) * size_t(amb), 0.0);
-  if (options.grad_weights) result.grad_weights.assign(size_t(n), 0.0);
-  auto gather = [&](const tbb::blocked_range<int>& range) {
-    for (int i = range.begin(); i < range.end(); ++i)
-      for (int j = inc.offset[size_t(i)]; j < inc.offset[size_t(i) + 1]; ++j) {
-        const int t = inc.entry[size_t(j)] / s, a = inc.entry[size_t(j)] % s;
-        const double* g = local.get() + size_t(t) * size_t(stride);
-        if (options.grad_positions)
-          for (int c = 0; c < amb; ++c) result.grad_positions[size_t(i) * size_t(amb) + size_t(c)] += g[a * amb + c];
-        if (options.grad_weights) result.grad_weights[size_t(i)] += g[s * amb + a];
-      }
-  };
-  if (options.parallel)
-    tbb::parallel_for(tbb::blocked_range<int>(0, n, 4096), gather);
-  else
-    gather(tbb::blocked_range<int>(0, n));
+  gather_simplex_gradients(mesh, local.get(), options, result);
   return result;
 }
 
