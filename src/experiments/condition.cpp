@@ -163,7 +163,7 @@ Result condition(const Options& options) {
 
   char buf[512];
   std::snprintf(buf, sizeof buf,
-                "domain: %s; %d vertices (seeded uniform samples, boundary at the interior spacing); %d seeds "
+                "domain: %s ([0,1]^2 \\ (1/2,1]^2, `--domain lshape`); %d vertices (seeded uniform samples, boundary at the interior spacing); %d seeds "
                 "from --seed; CVT: %d Lloyd iterations; HOT: *1-HOT22/|M| from the CVT mesh, at most %d "
                 "iterations, weights only (w) or weights and positions (wx)",
                 domain->name().c_str(), vertices, seeds, baseline_iterations, hot_iterations);

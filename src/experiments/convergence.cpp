@@ -5,8 +5,8 @@
 // and a picture of every mesh.
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 
+#include "common.hpp"
 #include "hot/domain.hpp"
 #include "hot/error.hpp"
 #include "hot/experiments.hpp"
@@ -26,11 +26,10 @@ Result convergence(const Options& options) {
   const int max_iterations = options.quick ? 60 : 300;
   const double tolerance = 1e-7;
   const auto domain = make_domain("disk");
-  const std::string dir = options.out_dir + "/hot11";
-  std::filesystem::create_directories(dir);
+  const std::string dir = output_dir(options, "hot11");
 
   // The common start: a CVT mesh (20 Lloyd iterations), zero weights.
-  if (options.progress) options.progress("CVT start, " + std::to_string(n) + " vertices");
+  progress(options, "CVT start, " + std::to_string(n) + " vertices");
   OptimizeOptions cvt;
   cvt.method = "cvt";
   cvt.iterations = 20;
@@ -42,9 +41,9 @@ Result convergence(const Options& options) {
   std::vector<double> hot22_positions;
   for (int star = 0; star <= 2; ++star)
     for (HotEnergy energy : {HotEnergy::hot22, HotEnergy::hot11}) {
-      if (options.stop && options.stop->load()) return result;
+      if (stopped(options)) return result;
       const std::string label = std::string(to_string(energy)) + " star " + std::to_string(star);
-      if (options.progress) options.progress(label);
+      progress(options, label);
       OptimizeOptions o;
       o.method = "hot";
       o.init_iterations = 0;
@@ -60,7 +59,7 @@ Result convergence(const Options& options) {
       try {
         const auto t0 = std::chrono::steady_clock::now();
         const OptimizeResult r = optimize_mesh(*domain, start.mesh.positions, start.mesh.weights, o);
-        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double secs = seconds_since(t0);
         int iterations = 0;
         for (const auto& h : r.history) iterations = std::max(iterations, h.iteration);
         EnergyOptions eo;
@@ -95,9 +94,8 @@ Result convergence(const Options& options) {
         }
         SvgOptions so;
         so.title = label + ": " + std::to_string(iterations) + " iterations";
-        const std::string svg = dir + "/star" + std::to_string(star) + "_" + to_string(energy) + ".svg";
-        write_file_atomically(svg, mesh_svg(r.mesh, r.neighbors, so));
-        result.files.push_back(svg);
+        result.files.push_back(write_output(dir, "star" + std::to_string(star) + "_" + to_string(energy) + ".svg",
+                                            mesh_svg(r.mesh, r.neighbors, so)));
       } catch (const Error& e) {
         if (energy == HotEnergy::hot22) hot22_positions.clear();
         row["stop"] = std::string("not available: ") + e.what();

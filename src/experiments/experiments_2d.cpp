@@ -8,20 +8,16 @@
 #include <limits>
 #include <numbers>
 
-#include "../domain/polygon_domain.hpp"
 #include "hot/error.hpp"
 #include "hot/geometry.hpp"
 #include "hot/io.hpp"
+#include "hot/stats.hpp"
 #include "hot/triangulation.hpp"
 
 namespace hot::experiments {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 MeshRun finish_run(OptimizeResult&& r, std::chrono::steady_clock::time_point t0) {
   MeshRun run;
@@ -35,19 +31,7 @@ MeshRun finish_run(OptimizeResult&& r, std::chrono::steady_clock::time_point t0)
 }
 }  // namespace
 
-std::unique_ptr<Domain> l_shape_domain() {
-  return make_polygon_domain({{0, 0, 1, 0, 1, 0.5, 0.5, 0.5, 0.5, 1, 0, 1}}, "L-shape [0,1]^2 \\ (1/2,1]^2");
-}
-
-std::vector<double> initial_points(const Domain& domain, int count, std::uint64_t seed) {
-  const int d = domain.dim();
-  std::vector<double> x = sample_domain(domain, count, seed);
-  const std::vector<int> order = spatial_order(d, x);
-  std::vector<double> sorted(x.size());
-  for (size_t i = 0; i < order.size(); ++i)
-    std::copy_n(x.begin() + long(order[i]) * d, d, sorted.begin() + long(i) * d);
-  return sorted;
-}
+std::unique_ptr<Domain> l_shape_domain() { return make_domain("lshape"); }
 
 MeshRun baseline_mesh(const Domain& domain, const std::vector<double>& points, const std::string& method,
                       int iterations, const Options& options) {
@@ -76,26 +60,21 @@ MeshRun hot_mesh(const Domain& domain, const Mesh& start, const StarMix& mix, Va
 }
 
 DualQuality dual_quality(const Mesh& mesh) {
+  const MeshStats st = mesh_stats(mesh);
   DualQuality q;
+  q.min_dual_edge = st.min_dual_edge;
+  q.negative_dual_edges = st.negative_dual_edges;
+  q.outcentered = st.outcentered;
+  q.hidden = st.hidden_vertices;
   const Complex cx = build_complex(mesh);
-  const PrimalDual g = primal_dual_geometry(mesh, cx);
-  const int d = mesh.dim, s = d + 1, f = d - 1;
-  for (int t = 0; t < mesh.num_simplices(); ++t) {
-    const double* b = g.circumcenter_barycentric.data() + size_t(s) * size_t(t);
-    if (*std::min_element(b, b + s) < -1e-12) ++q.outcentered;
-  }
-  q.min_dual_edge = std::numeric_limits<double>::infinity();
-  for (int id = 0; id < cx.count(f); ++id) {
-    if (cx.boundary[f][size_t(id)]) continue;
-    const double len = g.dual_volume[f][size_t(id)];
-    if (len < 0) ++q.negative_dual_edges;
-    q.min_dual_edge = std::min(q.min_dual_edge, len);
-  }
-  if (!std::isfinite(q.min_dual_edge)) q.min_dual_edge = 0;
   double total = 0;
-  for (int e = 0; e < cx.count(1); ++e) total += g.primal_volume[1][size_t(e)];
+  for (int e = 0; e < cx.count(1); ++e) {
+    const int* v = cx.cells[1].data() + 2 * size_t(e);
+    double l2 = 0;
+    for (int c = 0; c < mesh.ambient_dim; ++c) l2 += std::pow(mesh.point(v[1])[c] - mesh.point(v[0])[c], 2);
+    total += std::sqrt(l2);
+  }
   q.mean_edge = cx.count(1) ? total / cx.count(1) : 0;
-  q.hidden = count_unreferenced_vertices(mesh);
   return q;
 }
 
@@ -251,27 +230,5 @@ ConditionVariants laplacian_conditions(const Mesh& mesh) {
   }
   return out;
 }
-
-// ---- plumbing ----------------------------------------------------------------------------------------
-
-bool stopped(const Options& options) { return options.stop && options.stop->load(); }
-
-void progress(const Options& options, const std::string& what) {
-  if (options.progress) options.progress(what);
-}
-
-std::string output_dir(const Options& options, const std::string& name) {
-  const std::string dir = options.out_dir + "/" + name;
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-std::string write_output(const std::string& dir, const std::string& file, const std::string& content) {
-  const std::string path = dir + "/" + file;
-  write_file_atomically(path, content);
-  return path;
-}
-
-double percent_change(double a, double b) { return a != 0 ? 100.0 * (b - a) / a : kNaN; }
 
 }  // namespace hot::experiments

@@ -1,13 +1,14 @@
 #pragma once
 // Internal helpers of the 2D experiments (laplace, condition, stars): the test domains, mesh generation with
 // the library's optimiser (CVT / ODT baselines, HOT from a baseline mesh), the exact harmonic extension on
-// the unit disk, the Laplace error, condition-number variants, and report plumbing.
+// the unit disk, the Laplace error, condition-number variants (plumbing: common.hpp).
 #include <complex>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "common.hpp"
 #include "hot/dec.hpp"
 #include "hot/domain.hpp"
 #include "hot/experiments.hpp"
@@ -18,13 +19,9 @@ namespace hot::experiments {
 
 // ---- domains and meshes -----------------------------------------------------------------------------
 
-// The non-convex test domain of the condition and stars experiments: the L-shape [0,1]^2 minus (1/2,1]^2
-// (area 3/4, one reflex corner at (1/2,1/2)).
+// The non-convex test domain of the condition and stars experiments: make_domain("lshape"), the L-shape
+// [0,1]^2 minus (1/2,1]^2 (area 3/4, one reflex corner at (1/2,1/2)).
 std::unique_ptr<Domain> l_shape_domain();
-
-// `count` seeded sample points of the domain (boundary at the interior spacing, the rest uniform), in
-// spatial (Hilbert) order, as `hot optimize` starts.
-std::vector<double> initial_points(const Domain& domain, int count, std::uint64_t seed);
 
 struct MeshRun {
   Mesh mesh;                    // restricted regular triangulation, positively oriented
@@ -46,7 +43,7 @@ MeshRun hot_mesh(const Domain& domain, const Mesh& start, const StarMix& mix, Va
 
 // Primal-dual quality figures of a planar mesh.
 struct DualQuality {
-  double min_dual_edge = 0;   // smallest signed dual length over interior edges (as `hot stats`)
+  double min_dual_edge = 0;   // smallest signed dual length over interior edges (from mesh_stats)
   double mean_edge = 0;       // mean primal edge length (for a scale-free min dual edge)
   int negative_dual_edges = 0;
   int outcentered = 0;        // triangles whose weighted circumcentre is outside
@@ -110,16 +107,5 @@ struct ConditionVariants {
   bool primal_indefinite = false, dual_indefinite = false;
 };
 ConditionVariants laplacian_conditions(const Mesh& mesh);
-
-// ---- report plumbing --------------------------------------------------------------------------------
-
-bool stopped(const Options& options);
-void progress(const Options& options, const std::string& what);
-// options.out_dir/name/ (created).
-std::string output_dir(const Options& options, const std::string& name);
-// Writes content to dir/file and returns the path.
-std::string write_output(const std::string& dir, const std::string& file, const std::string& content);
-// Relative change (b - a) / a in percent.
-double percent_change(double a, double b);
 
 }  // namespace hot::experiments

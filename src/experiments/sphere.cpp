@@ -12,6 +12,7 @@
 #include "hot/error.hpp"
 #include "hot/experiments.hpp"
 #include "hot/experiments_3d.hpp"
+#include "common.hpp"
 #include "hot/io.hpp"
 #include "hot/optimize.hpp"
 #include "hot/stats.hpp"
@@ -21,28 +22,15 @@ namespace hot::experiments {
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 std::string size_tag(double h) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "h%g", h);
   return buf;
 }
 
-// Positions (and zero weights) in Hilbert order, as `hot optimize` does: the optimiser keeps this numbering.
-std::vector<double> spatially_sorted(const std::vector<double>& x) {
-  const std::vector<int> order = spatial_order(3, x);
-  std::vector<double> out(x.size());
-  for (size_t i = 0; i < order.size(); ++i) std::copy_n(x.begin() + long(order[i]) * 3, 3, out.begin() + long(i) * 3);
-  return out;
-}
-
 }  // namespace
 
 Result sphere(const Options& options) {
-  namespace fs = std::filesystem;
   Result r;
   r.experiment = "sphere";
   r.columns = {"part", "size", "method", "start", "star", "vertices", "tetrahedra", "outcentered", "outcentered_interior",
@@ -55,12 +43,7 @@ Result sphere(const Options& options) {
              {"hot_wx_outcentered", 30},
              {"relative", {{"w", 52.0 / 206}, {"x", 118.0 / 206}, {"wx", 30.0 / 206}}},
              {"mesh_size", "not stated (the figure suggests a few hundred vertices)"}};
-  const std::string dir = options.out_dir + "/sphere";
-  fs::create_directories(dir);
-  auto progress = [&](const std::string& what) {
-    if (options.progress) options.progress(what);
-  };
-  auto stopped = [&] { return options.stop && options.stop->load(); };
+  const std::string dir = output_dir(options, "sphere");
 
   std::string tool;
   try {
@@ -95,7 +78,7 @@ Result sphere(const Options& options) {
     if (histogram_series) histogram.push_back({method, dihedral_angles_degrees(mesh)});
   };
 
-  for (size_t run = 0; run < 1 + sweep.size() && !stopped(); ++run) {
+  for (size_t run = 0; run < 1 + sweep.size() && !stopped(options); ++run) {
     const bool main_run = run == 0;
     const double h = main_run ? main_size : sweep[run - 1];
     const std::string tag = size_tag(h);
@@ -107,8 +90,8 @@ Result sphere(const Options& options) {
       const std::vector<std::string> cgal_methods =
           main_run ? std::vector<std::string>{"none", "lloyd", "odt", "exude", "odt+exude"} : std::vector<std::string>{"odt"};
       for (const auto& m : cgal_methods) {
-        if (stopped()) break;
-        progress("sphere " + tag + ": CGAL Mesh_3 " + m);
+        if (stopped(options)) break;
+        progress(options, "sphere " + tag + ": CGAL Mesh_3 " + m);
         Mesh3Request req;
         req.size = h;
         req.optimize = m;
@@ -129,20 +112,20 @@ Result sphere(const Options& options) {
         }
       }
     }
-    if (stopped()) break;
+    if (stopped(options)) break;
 
     // ---- hot's own ODT from seeded random vertices, as many as CGAL's mesh has (or ~ h^-3 without CGAL) ----
     if (target_vertices == 0) target_vertices = std::max(50, int(485.0 * std::pow(0.2 / h, 3)));
     std::vector<double> own_odt_positions;
     if (main_run || tool.empty()) {
-      progress("sphere " + tag + ": hot ODT");
+      progress(options, "sphere " + tag + ": hot ODT");
       OptimizeOptions o;
       o.method = "odt";
       o.iterations = odt_iterations;
       o.mix = StarMix::single(3);
       o.stop = options.stop;
       const auto t0 = std::chrono::steady_clock::now();
-      const std::vector<double> x = spatially_sorted(sample_domain(*domain, target_vertices, options.seed));
+      const std::vector<double> x = initial_points(*domain, target_vertices, options.seed);
       const OptimizeResult res = optimize_mesh(*domain, x, {}, o);
       const double secs = seconds_since(t0);
       add_row(h, "hot-odt", "random", -1, res.mesh, int(res.history.size()), secs, main_run);
@@ -153,7 +136,7 @@ Result sphere(const Options& options) {
         r.files.push_back(file);
       }
     }
-    if (stopped()) break;
+    if (stopped(options)) break;
 
     // ---- HOT: *3-HOT22 in the weights, the positions, both ----
     struct Start {
@@ -165,7 +148,7 @@ Result sphere(const Options& options) {
     if (main_run || cgal_odt_positions.empty()) starts.push_back({"hot-odt", own_odt_positions});
     for (auto& s : starts) {
       snap_to_unit_sphere(s.positions);
-      s.positions = spatially_sorted(s.positions);
+      s.positions = spatially_sorted(3, s.positions);
       // The start as the optimiser sees it: the Delaunay triangulation of the vertices restricted to the
       // ball (CGAL's mesh keeps only the tetrahedra whose circumcentre is inside the ball).
       if (s.name == "cgal-odt") {
@@ -174,7 +157,7 @@ Result sphere(const Options& options) {
         add_row(h, "delaunay", s.name, -1, rt.mesh, 0, 0.0, false);
       }
       auto run_hot = [&](const std::string& label, Variables vars, int star, int iteration_limit, bool primary) {
-        progress("sphere " + tag + ": " + label + " *" + std::to_string(star) + " from " + s.name);
+        progress(options, "sphere " + tag + ": " + label + " *" + std::to_string(star) + " from " + s.name);
         OptimizeOptions o;
         o.method = "hot";
         o.init_iterations = 0;
@@ -200,18 +183,18 @@ Result sphere(const Options& options) {
           {"hot-w", Variables::weights}, {"hot-x", Variables::positions}, {"hot-wx", Variables::both}};
       const bool first_start = s.name == starts.front().name;
       for (const auto& [label, vars] : variants)
-        if (!stopped()) run_hot(label, vars, 3, hot_iterations, main_run && first_start);
+        if (!stopped(options)) run_hot(label, vars, 3, hot_iterations, main_run && first_start);
       if (main_run && first_start && !options.quick) {
         // Which star: the paper's caption says only HOT_{2,2}.
         part = "star";
         for (int star : {0, 1, 2})
           for (const auto& [label, vars] : variants)
-            if (!stopped()) run_hot(label, vars, star, hot_iterations, false);
+            if (!stopped(options)) run_hot(label, vars, star, hot_iterations, false);
         // Iteration counts: the paper does not give them.
         part = "iterations";
         for (int limit : {10, 30, 100})
           for (const auto& [label, vars] : variants)
-            if (!stopped()) run_hot(label, vars, 3, limit, false);
+            if (!stopped(options)) run_hot(label, vars, 3, limit, false);
         part = "main";
       }
     }

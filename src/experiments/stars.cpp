@@ -166,7 +166,7 @@ Result stars(const Options& options) {
 
   char buf[500];
   std::snprintf(buf, sizeof buf,
-                "domain: %s; %d vertices (samples of --seed: the table; the summary notes: %d seeds from it); CVT / ODT: %d iterations; *k-HOT22/|M| from the CVT "
+                "domain: %s ([0,1]^2 \\ (1/2,1]^2, `--domain lshape`); %d vertices (samples of --seed: the table; the summary notes: %d seeds from it); CVT / ODT: %d iterations; *k-HOT22/|M| from the CVT "
                 "mesh, at most %d iterations, a separate mesh per k (w: weights only, wx: weights and positions)",
                 domain->name().c_str(), vertices, seeds, baseline_iterations, hot_iterations);
   result.notes.push_back(buf);

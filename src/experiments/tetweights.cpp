@@ -12,6 +12,7 @@
 #include "hot/experiments.hpp"
 #include "hot/experiments_3d.hpp"
 #include "hot/geometry.hpp"
+#include "common.hpp"
 #include "hot/io.hpp"
 #include "hot/optimize.hpp"
 #include "hot/stard_weights.hpp"
@@ -20,10 +21,6 @@
 namespace hot::experiments {
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // |c_T - b_T| / bbox diagonal of every tetrahedron.
 std::vector<double> circumcenter_offsets(const Mesh& mesh) {
@@ -34,7 +31,6 @@ std::vector<double> circumcenter_offsets(const Mesh& mesh) {
 }  // namespace
 
 Result tetweights(const Options& options) {
-  namespace fs = std::filesystem;
   Result r;
   r.experiment = "tetweights";
   r.columns = {"mesh", "method", "vertices", "tetrahedra", "outcentered", "negative_dual_edges", "far_circumcenters",
@@ -49,12 +45,7 @@ Result tetweights(const Options& options) {
              {"far_fraction", 0.005},
              {"above_t1_odt", 192},
              {"above_t1_hot", 1}};
-  const std::string dir = options.out_dir + "/tetweights";
-  fs::create_directories(dir);
-  auto progress = [&](const std::string& what) {
-    if (options.progress) options.progress(what);
-  };
-  auto stopped = [&] { return options.stop && options.stop->load(); };
+  const std::string dir = output_dir(options, "tetweights");
   const int lbfgs_iterations = 30;
 
   struct Input {
@@ -64,7 +55,7 @@ Result tetweights(const Options& options) {
   const double ball_size = options.quick ? 0.12 : 0.045;  // full: ~35K vertices, ~195K tets, as the Bimba
   try {
     const std::string tool = hot_mesh3_path(options);
-    progress("tetweights: CGAL Mesh_3 ODT ball");
+    progress(options, "tetweights: CGAL Mesh_3 ODT ball");
     Mesh3Request req;
     req.size = ball_size;
     req.optimize = "odt";
@@ -92,13 +83,13 @@ Result tetweights(const Options& options) {
 
   const ScalarField linear = linear_field({0.8, -0.5, 0.3}, 0.1);
   for (const auto& in : inputs) {
-    if (stopped()) break;
+    if (stopped(options)) break;
     if (!in.missing.empty()) {
       r.rows.push_back({{"mesh", in.name}, {"method", "missing"}});
       r.notes.push_back(in.name + ": " + in.missing);
       continue;
     }
-    progress("tetweights: " + in.name + ": reading");
+    progress(options, "tetweights: " + in.name + ": reading");
     const Mesh input = read_tet_mesh(in.path);
     struct Variant {
       std::string method;
@@ -109,34 +100,34 @@ Result tetweights(const Options& options) {
     std::vector<Variant> variants;
     variants.push_back({"input", input, 0, 0.0});
     {
-      progress("tetweights: " + in.name + ": 30 L-BFGS iterations");
+      progress(options, "tetweights: " + in.name + ": 30 L-BFGS iterations");
       const auto t0 = std::chrono::steady_clock::now();
       const FixedWeightsResult res = optimize_weights_fixed(input, StarMix::single(3), lbfgs_iterations);
       Variant v{"30-iterations", input, res.iterations, seconds_since(t0)};
       v.mesh.weights = res.weights;
       variants.push_back(std::move(v));
     }
-    if (stopped()) break;
+    if (stopped(options)) break;
     {
-      progress("tetweights: " + in.name + ": 30 half-step sweeps");
+      progress(options, "tetweights: " + in.name + ": 30 half-step sweeps");
       const auto t0 = std::chrono::steady_clock::now();
       const StarDResult res = stard_weights_local(input, lbfgs_iterations, 0.0);
       Variant v{"30-local", input, res.iterations, seconds_since(t0)};
       v.mesh.weights = res.weights;
       variants.push_back(std::move(v));
     }
-    if (stopped()) break;
+    if (stopped(options)) break;
     {
-      progress("tetweights: " + in.name + ": 30 iterations keeping the mesh regular");
+      progress(options, "tetweights: " + in.name + ": 30 iterations keeping the mesh regular");
       const auto t0 = std::chrono::steady_clock::now();
       const FixedWeightsResult res = optimize_weights_keep_regular(input, StarMix::single(3), lbfgs_iterations);
       Variant v{"30-keep-regular", input, res.iterations, seconds_since(t0)};
       v.mesh.weights = res.weights;
       variants.push_back(std::move(v));
     }
-    if (stopped()) break;
+    if (stopped(options)) break;
     {
-      progress("tetweights: " + in.name + ": exact solve");
+      progress(options, "tetweights: " + in.name + ": exact solve");
       const auto t0 = std::chrono::steady_clock::now();
       const StarDResult res = stard_weights_global(input);
       Variant v{"exact", input, 1, seconds_since(t0)};
@@ -152,8 +143,8 @@ Result tetweights(const Options& options) {
     }
     const size_t first_row = r.rows.size();
     for (const auto& v : variants) {
-      if (stopped()) break;
-      progress("tetweights: " + in.name + ": measuring " + v.method);
+      if (stopped(options)) break;
+      progress(options, "tetweights: " + in.name + ": measuring " + v.method);
       nlohmann::ordered_json row;
       row["mesh"] = in.name;
       row["method"] = v.method;
