@@ -257,9 +257,11 @@ TEST(SnapToSphere, MovesOnlyNearVertices) {
 
 TEST(Histogram, OneLinePerSeries) {
   const std::string svg = hot::experiments::dihedral_histogram_svg({{"a<b", {10, 20, 70}}, {"c", {90}}}, "t & u");
-  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
-  size_t lines = 0;
-  for (size_t p = svg.find("<polyline"); p != std::string::npos; p = svg.find("<polyline", p + 1)) ++lines;
+  // a standalone SVG document: the XML declaration, then the <svg> root element on the next line
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_EQ(svg.find("<svg"), svg.find('\n') + 1);
+  size_t lines = 0;  // one curve (path) per series: markers are off
+  for (size_t p = svg.find("<path d=\"M"); p != std::string::npos; p = svg.find("<path d=\"M", p + 1)) ++lines;
   EXPECT_EQ(lines, 2u);
   EXPECT_NE(svg.find("a&lt;b"), std::string::npos);
   EXPECT_NE(svg.find("t &amp; u"), std::string::npos);

@@ -13,6 +13,7 @@
 #include "hot/experiments_3d.hpp"
 #include "hot/geometry.hpp"
 #include "hot/io.hpp"
+#include "hot/plot.hpp"
 #include "hot/stats.hpp"
 
 namespace hot::experiments {
@@ -147,74 +148,21 @@ void add_tet_quality(nlohmann::ordered_json& row, const Mesh& mesh) {
 
 std::string dihedral_histogram_svg(const std::vector<HistogramSeries>& series, const std::string& title, int bins) {
   bins = std::max(bins, 1);
-  const double W = 720, H = 420, left = 60, right = 180, top = 40, bottom = 50;
-  const double pw = W - left - right, ph = H - top - bottom;
-  std::vector<std::vector<double>> frac;
-  double ymax = 1e-9;
+  std::vector<plot::Series> curves;
   for (const auto& s : series) {
-    std::vector<double> h(size_t(bins), 0.0);
-    for (double v : s.values) {
-      if (!std::isfinite(v)) continue;
-      const int b = std::clamp(int(v / 180.0 * bins), 0, bins - 1);
-      h[size_t(b)] += 1;
-    }
-    for (double& c : h) c /= std::max<size_t>(s.values.size(), 1), ymax = std::max(ymax, c);
-    frac.push_back(std::move(h));
+    plot::Series c{s.name, std::vector<double>(size_t(bins)), std::vector<double>(size_t(bins), 0.0)};
+    for (int b = 0; b < bins; ++b) c.x[size_t(b)] = 180.0 * (b + 0.5) / bins;  // bin centres
+    for (double v : s.values)
+      if (std::isfinite(v)) c.y[size_t(std::clamp(int(v / 180.0 * bins), 0, bins - 1))] += 1;
+    for (double& f : c.y) f /= double(std::max<size_t>(s.values.size(), 1));
+    curves.push_back(std::move(c));
   }
-  static const char* colors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
-                                 "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
-  std::ostringstream o;
-  char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" font-family=\"sans-serif\" "
-                "font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
-                W, H);
-  o << buf;
-  auto escape = [](const std::string& s) {
-    std::string e;
-    for (char c : s) e += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
-    return e;
-  };
-  std::snprintf(buf, sizeof buf, "<text x=\"%g\" y=\"22\" font-size=\"14\">", left);
-  o << buf << escape(title) << "</text>\n";
-  std::snprintf(buf, sizeof buf, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"none\" stroke=\"black\"/>\n", left,
-                top, pw, ph);
-  o << buf;
-  for (int deg = 0; deg <= 180; deg += 30) {
-    const double x = left + pw * deg / 180.0;
-    std::snprintf(buf, sizeof buf,
-                  "<line x1=\"%.1f\" y1=\"%g\" x2=\"%.1f\" y2=\"%g\" stroke=\"black\"/><text x=\"%.1f\" y=\"%g\" "
-                  "text-anchor=\"middle\">%d</text>\n",
-                  x, top + ph, x, top + ph + 5, x, top + ph + 20, deg);
-    o << buf;
-  }
-  std::snprintf(buf, sizeof buf, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">dihedral angle (degrees)</text>\n",
-                left + pw / 2, H - 10);
-  o << buf;
-  for (int i = 0; i <= 4; ++i) {
-    const double y = top + ph - ph * i / 4.0;
-    std::snprintf(buf, sizeof buf, "<text x=\"%g\" y=\"%.1f\" text-anchor=\"end\">%.3f</text>\n", left - 6, y + 4,
-                  ymax * i / 4.0);
-    o << buf;
-  }
-  for (size_t s = 0; s < series.size(); ++s) {
-    const char* color = colors[s % 10];
-    o << "<polyline fill=\"none\" stroke-width=\"1.5\" stroke=\"" << color << "\" points=\"";
-    for (int b = 0; b < bins; ++b) {
-      const double x = left + pw * (b + 0.5) / bins, y = top + ph - ph * frac[s][size_t(b)] / ymax;
-      std::snprintf(buf, sizeof buf, "%.1f,%.1f ", x, y);
-      o << buf;
-    }
-    o << "\"/>\n";
-    const double ly = top + 14 + 18 * double(s);
-    std::snprintf(buf, sizeof buf,
-                  "<line x1=\"%g\" y1=\"%.1f\" x2=\"%g\" y2=\"%.1f\" stroke=\"%s\" stroke-width=\"2\"/><text x=\"%g\" "
-                  "y=\"%.1f\">",
-                  left + pw + 10, ly, left + pw + 30, ly, color, left + pw + 36, ly + 4);
-    o << buf << escape(series[s].name) << "</text>\n";
-  }
-  o << "</svg>\n";
-  return o.str();
+  plot::LinePlotOptions o;
+  o.title = title;
+  o.x_label = "dihedral angle (degrees)";
+  o.y_label = "fraction of angles";
+  o.markers = false;
+  return plot::line_plot_svg(curves, o);
 }
 
 std::string find_data_file(const std::string& relative) {
