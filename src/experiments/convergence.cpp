@@ -8,7 +8,6 @@
 
 #include "common.hpp"
 #include "hot/domain.hpp"
-#include "hot/error.hpp"
 #include "hot/experiments.hpp"
 #include "hot/io.hpp"
 #include "hot/optimize.hpp"
@@ -56,50 +55,45 @@ Result convergence(const Options& options) {
       row["star"] = star;
       row["energy"] = to_string(energy);
       row["vertices"] = n;
-      try {
-        const auto t0 = std::chrono::steady_clock::now();
-        const OptimizeResult r = optimize_mesh(*domain, start.mesh.positions, start.mesh.weights, o);
-        const double secs = seconds_since(t0);
-        int iterations = 0;
-        for (const auto& h : r.history) iterations = std::max(iterations, h.iteration);
-        EnergyOptions eo;
-        eo.grad_positions = eo.grad_weights = false;
-        const std::vector<unsigned char> ghost = boundary_facet_masks(2, r.neighbors);
-        eo.ghost_facets = ghost;
-        const MeshStats st = mesh_stats(r.mesh);
-        // Iterations to 99% of the total decrease: a convergence speed that does not depend on the tolerance.
-        int it99 = 0;
-        const double target = r.final_energy + 0.01 * (r.initial_energy - r.final_energy);
-        for (const auto& h : r.history)
-          if (h.accepted && h.energy <= target) {
-            it99 = h.iteration;
-            break;
-          }
-        row["iterations"] = iterations;
-        row["iterations_99"] = it99;
-        row["seconds"] = secs;
-        row["ms_per_iteration"] = iterations ? 1e3 * secs / iterations : 0.0;
-        row["stop"] = r.stop_reason;
-        row["hot22_density"] = hot_density(r.mesh, StarMix::single(star, HotEnergy::hot22), eo).energy;
-        row["hot11_density"] = hot_density(r.mesh, StarMix::single(star, HotEnergy::hot11), eo).energy;
-        row["outcentered"] = st.outcentered;
-        row["min_dual_edge"] = st.min_dual_edge;
-        if (energy == HotEnergy::hot22) {
-          hot22_positions = r.mesh.positions;
-        } else if (hot22_positions.size() == r.mesh.positions.size()) {
-          double sum = 0;
-          for (size_t i = 0; i < hot22_positions.size(); ++i)
-            sum += (hot22_positions[i] - r.mesh.positions[i]) * (hot22_positions[i] - r.mesh.positions[i]);
-          row["rms_shift_vs_hot22"] = std::sqrt(sum / n) / spacing;
+      const auto t0 = std::chrono::steady_clock::now();
+      const OptimizeResult r = optimize_mesh(*domain, start.mesh.positions, start.mesh.weights, o);
+      const double secs = seconds_since(t0);
+      int iterations = 0;
+      for (const auto& h : r.history) iterations = std::max(iterations, h.iteration);
+      EnergyOptions eo;
+      eo.grad_positions = eo.grad_weights = false;
+      const std::vector<unsigned char> ghost = boundary_facet_masks(2, r.neighbors);
+      eo.ghost_facets = ghost;
+      const MeshStats st = mesh_stats(r.mesh);
+      // Iterations to 99% of the total decrease: a convergence speed that does not depend on the tolerance.
+      int it99 = 0;
+      const double target = r.final_energy + 0.01 * (r.initial_energy - r.final_energy);
+      for (const auto& h : r.history)
+        if (h.accepted && h.energy <= target) {
+          it99 = h.iteration;
+          break;
         }
-        SvgOptions so;
-        so.title = label + ": " + std::to_string(iterations) + " iterations";
-        result.files.push_back(write_output(dir, "star" + std::to_string(star) + "_" + to_string(energy) + ".svg",
-                                            mesh_svg(r.mesh, r.neighbors, so)));
-      } catch (const Error& e) {
-        if (energy == HotEnergy::hot22) hot22_positions.clear();
-        row["stop"] = std::string("not available: ") + e.what();
+      row["iterations"] = iterations;
+      row["iterations_99"] = it99;
+      row["seconds"] = secs;
+      row["ms_per_iteration"] = iterations ? 1e3 * secs / iterations : 0.0;
+      row["stop"] = r.stop_reason;
+      row["hot22_density"] = hot_density(r.mesh, StarMix::single(star, HotEnergy::hot22), eo).energy;
+      row["hot11_density"] = hot_density(r.mesh, StarMix::single(star, HotEnergy::hot11), eo).energy;
+      row["outcentered"] = st.outcentered;
+      row["min_dual_edge"] = st.min_dual_edge;
+      if (energy == HotEnergy::hot22) {
+        hot22_positions = r.mesh.positions;
+      } else if (hot22_positions.size() == r.mesh.positions.size()) {
+        double sum = 0;
+        for (size_t i = 0; i < hot22_positions.size(); ++i)
+          sum += (hot22_positions[i] - r.mesh.positions[i]) * (hot22_positions[i] - r.mesh.positions[i]);
+        row["rms_shift_vs_hot22"] = std::sqrt(sum / n) / spacing;
       }
+      SvgOptions so;
+      so.title = label + ": " + std::to_string(iterations) + " iterations";
+      result.files.push_back(write_output(dir, "star" + std::to_string(star) + "_" + to_string(energy) + ".svg",
+                                          mesh_svg(r.mesh, r.neighbors, so)));
       result.rows.push_back(row);
     }
   result.paper["claim"] = "HOT11 and HOT22 meshes are visually quite similar; HOT11 is slower to converge";

@@ -37,7 +37,7 @@ MeshRun baseline_mesh(const Domain& domain, const std::vector<double>& points, c
 
 // HOT from a given mesh's vertices and weights (no baseline iterations first): `variables` of the star
 // mix's energy (HOT22 or HOT11 as mix.energy says), at most `iterations` outer iterations. Throws what
-// optimize_mesh throws (e.g. hot::Error for an energy that is not available).
+// optimize_mesh throws.
 MeshRun hot_mesh(const Domain& domain, const Mesh& start, const StarMix& mix, Variables variables, int iterations,
                  const Options& options);
 

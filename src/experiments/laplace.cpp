@@ -51,7 +51,6 @@ Result laplace(const Options& options) {
   const HarmonicDisk exact(fig7_boundary_data);
 
   std::map<std::string, std::vector<std::pair<double, double>>> curves;  // method -> (vertices, l2)
-  std::map<std::string, std::string> unavailable;                         // method -> reason
   std::vector<std::string> method_order = {"cvt", "odt"};
   for (const auto& v : kHotVariants) method_order.push_back(v.name);
   double smallest_error = std::numeric_limits<double>::infinity();
@@ -102,27 +101,8 @@ Result laplace(const Options& options) {
     }
     for (const HotVariant& v : kHotVariants) {
       if (stopped(options)) break;
-      if (unavailable.count(v.name)) {
-        nlohmann::ordered_json row;
-        row["method"] = v.name;
-        row["vertices"] = n;
-        row["status"] = "unavailable";
-        result.rows.push_back(row);
-        continue;
-      }
       progress(options, tag + v.name);
-      MeshRun run;
-      try {
-        run = hot_mesh(*domain, cvt.mesh, StarMix::single(1, v.energy), v.variables, hot_iterations, options);
-      } catch (const Error& e) {
-        unavailable[v.name] = e.what();
-        nlohmann::ordered_json row;
-        row["method"] = v.name;
-        row["vertices"] = n;
-        row["status"] = "unavailable";
-        result.rows.push_back(row);
-        continue;
-      }
+      const MeshRun run = hot_mesh(*domain, cvt.mesh, StarMix::single(1, v.energy), v.variables, hot_iterations, options);
       if (stopped(options)) break;
       add_row(v.name, run, cvt_l2);
       if (si == 0) {
@@ -249,8 +229,6 @@ Result laplace(const Options& options) {
                 "that optimisation only",
                 domain->name().c_str(), baseline_iterations, hot_iterations);
   result.notes.push_back(buf);
-  for (const auto& [m, why] : unavailable)
-    result.notes.push_back(m + ": not run (" + why + "); its rows are marked unavailable");
   return result;
 }
 
