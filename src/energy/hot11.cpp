@@ -244,14 +244,6 @@ void for_chunks(bool parallel, int count, int chunk, Body&& body) {
     for (int c = 0; c < chunks; ++c) body(c, c * chunk, std::min(count, (c + 1) * chunk));
 }
 
-void load_simplex(const Mesh& mesh, int t, double* pts, double* w) {
-  const int* v = mesh.simplex(t);
-  for (int a = 0; a <= mesh.dim; ++a) {
-    std::copy_n(mesh.point(v[a]), mesh.ambient_dim, pts + a * mesh.ambient_dim);
-    w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
-  }
-}
-
 // The face-edge height slots i = 3a+s of a tet whose edge is e (two of them).
 inline int face_slots_of_edge(int e, int* out) {
   int c = 0;
@@ -271,7 +263,7 @@ EnergyResult middle_star_energy(const Mesh& mesh, int k, const EnergyOptions& op
   for_chunks(options.parallel, m, 2048, [&](int c, int begin, int end) {
     double pts[12], w[4];
     for (int t = begin; t < end; ++t) {
-      load_simplex(mesh, t, pts, w);
+      detail::load_simplex(mesh, t, pts, w);
       double* out = ms.legs.data() + size_t(t) * size_t(ms.nlegs);
       const double ok = detail::evaluate_flags(
           d, amb, pts, w, nullptr, nullptr,
@@ -388,7 +380,7 @@ EnergyResult middle_star_energy(const Mesh& mesh, int k, const EnergyOptions& op
   for_chunks(options.parallel, m, 2048, [&](int, int begin, int end) {
     double pts[12], w[4];
     for (int t = begin; t < end; ++t) {
-      load_simplex(mesh, t, pts, w);
+      detail::load_simplex(mesh, t, pts, w);
       const double* bar = ms.bars.data() + size_t(t) * size_t(ms.nslots);
       double* g = local.get() + size_t(t) * size_t(stride);
       detail::evaluate_flags(

@@ -17,6 +17,15 @@
 
 namespace hot::detail {
 
+// The vertex coordinates ((dim+1) * ambient) and weights (dim+1; 0 without weights) of top simplex t.
+inline void load_simplex(const Mesh& mesh, int t, double* pts, double* w) {
+  const int* v = mesh.simplex(t);
+  for (int a = 0; a <= mesh.dim; ++a) {
+    std::copy_n(mesh.point(v[a]), mesh.ambient_dim, pts + a * mesh.ambient_dim);
+    w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
+  }
+}
+
 // Per-vertex gather of per-simplex gradients: local holds, for every top simplex t at t * stride
 // (stride = (d+1)(ambient+1)), the (d+1)*ambient position partials then the d+1 weight partials of its
 // local vertices. Summed in simplex order per vertex (bitwise deterministic, parallel over vertices).
@@ -62,11 +71,7 @@ EnergyResult sum_over_simplices(const Mesh& mesh, const EnergyOptions& options, 
     double sum = 0;
     const int begin = chunk * kChunk, end = std::min(m, begin + kChunk);
     for (int t = begin; t < end; ++t) {
-      const int* v = mesh.simplex(t);
-      for (int a = 0; a < s; ++a) {
-        std::copy_n(mesh.point(v[a]), amb, pts + a * amb);
-        w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
-      }
+      load_simplex(mesh, t, pts, w);
       double* g = want ? local.get() + size_t(t) * size_t(stride) : nullptr;
       const unsigned ghost = options.ghost_facets.empty() ? 0u : options.ghost_facets[size_t(t)];
       const double e = simplex_energy(pts, w, g, g ? g + s * amb : nullptr, ghost);
