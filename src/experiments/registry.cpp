@@ -49,12 +49,17 @@ std::string cell(const nlohmann::ordered_json& v) {
   }
   return v.dump();
 }
-}  // namespace
-
-std::string to_table(const Result& r) {
+// The table's columns: the result's own, else the keys of its first row.
+std::vector<std::string> columns_of(const Result& r) {
   std::vector<std::string> cols = r.columns;
   if (cols.empty() && !r.rows.empty())
     for (const auto& [k, v] : r.rows.front().items()) cols.push_back(k);
+  return cols;
+}
+}  // namespace
+
+std::string to_table(const Result& r) {
+  const std::vector<std::string> cols = columns_of(r);
   std::vector<std::vector<std::string>> cells;
   std::vector<size_t> width(cols.size());
   for (size_t c = 0; c < cols.size(); ++c) width[c] = cols[c].size();
@@ -88,9 +93,7 @@ std::string to_table(const Result& r) {
 
 std::string to_markdown(const Result& r, const std::string& relative_to) {
   namespace fs = std::filesystem;
-  std::vector<std::string> cols = r.columns;
-  if (cols.empty() && !r.rows.empty())
-    for (const auto& [k, v] : r.rows.front().items()) cols.push_back(k);
+  const std::vector<std::string> cols = columns_of(r);
   std::ostringstream out;
   std::string title = r.experiment;
   for (const auto& e : registry())
