@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
     const auto rt = hot::restricted_regular_triangulation(*domain, x, w);
     const double rebuild = now() - t0;
     hot::OptimizeOptions o;
-    o.method = "hot";
+    o.method = hot::Method::hot;
     o.init_iterations = 0;
     o.iterations = iterations;
     o.relative_tolerance = 0;

@@ -23,7 +23,8 @@ OptimizedMesh run(const std::string& domain_name, int n, const std::string& meth
   r.domain = hot::make_domain(domain_name);
   const std::vector<double> x = hot::sample_domain(*r.domain, n, 42);
   hot::OptimizeOptions o;
-  o.method = method;
+  o.method = hot::parse_method(method);
+  o.init = hot::Method::cvt;
   o.variables = vars;
   o.iterations = iterations;
   o.init_iterations = init_iterations;
@@ -53,12 +54,12 @@ TEST(HotOptimizer, EnergyNeverIncreasesAcrossAcceptedSteps) {
     int accepted = 0;
     bool hot_phase = false;
     for (const auto& rec : r.result.history) {
-      if (rec.phase != "positions" && rec.phase != "weights") continue;
+      if (rec.phase != hot::Phase::positions && rec.phase != hot::Phase::weights) continue;
       if (!hot_phase) {
         hot_phase = true;
         last = rec.energy;
       }
-      EXPECT_LE(rec.energy, last * (1 + 1e-14)) << "iteration " << rec.iteration << " " << rec.phase;
+      EXPECT_LE(rec.energy, last * (1 + 1e-14)) << "iteration " << rec.iteration << " " << hot::to_string(rec.phase);
       last = rec.energy;
       accepted += rec.accepted;
     }

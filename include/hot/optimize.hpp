@@ -25,25 +25,55 @@ namespace hot {
 
 enum class Variables { weights, positions, both };
 
+// The optimiser's methods: the two fixed-point baselines and HOT (Fig. 3).
+enum class Method { cvt, odt, hot };
+// What one iteration record is about.
+enum class Phase { cvt, odt, positions, weights };
+// Why a run ended. `converged`: the criterion of the last phase held (baselines: CGAL's average of the
+// largest relative moves; HOT: relative decrease over a window, or a vanishing gradient, or no descent
+// direction left); `iteration_limit`: the safety cap (or an explicit --iterations) was reached first.
+enum class StopReason { converged, iteration_limit, interrupted };
+
+const char* to_string(Method method);
+const char* to_string(Phase phase);
+const char* to_string(StopReason reason);
+Method parse_method(const std::string& name);  // "cvt" | "odt" | "hot"; throws hot::Error otherwise
+
+// The initialisation that works best before HOT (measured, docs/design.md "Optimiser pipeline"): ODT.
+inline constexpr Method kDefaultInit = Method::odt;
+
 struct OptimizeOptions {
-  std::string method = "hot";   // "cvt" (Lloyd), "odt" (Alliez et al. 2005), or "hot"
-  std::string init = "cvt";     // for "hot": the baseline run first, init_iterations times
-  int init_iterations = 10;
-  int iterations = 100;         // outer iterations (one position step + one weight step each for "hot")
+  Method method = Method::hot;
+  Method init = kDefaultInit;   // for hot: the baseline run first (cvt or odt)
+  // Iteration counts. A negative value means "to convergence" (with a safety cap that the bundled domains
+  // never reach: kSafetyCap). For the baselines (and the initialisation of hot), convergence is CGAL Mesh_3's
+  // criterion: the mean of the largest 1/500 of the vertex moves, relative to the local size, is below
+  // convergence_ratio; moves below freeze_ratio of the local size are not made (the vertex is frozen).
+  int init_iterations = -1;
+  int iterations = -1;          // outer iterations (one position step + one weight step each for "hot")
   Variables variables = Variables::both;
   StarMix mix;                  // energy: sum_k mix.star_weight[k] * (*k-HOT22) / |M|
   bool lbfgs = true;            // false: plain gradient descent (with the same Wolfe line search)
   int memory = 7;               // L-BFGS memory (the paper's M = 7)
-  double relative_tolerance = 1e-7;  // stop when an iteration lowers the energy by less than this, relatively
-  double gradient_tolerance = 1e-10; // stop when the gradient norm (both blocks) falls below this
+  // HOT phase: converged when the energy decreased by less than relative_tolerance per iteration, on
+  // average over the last `window` iterations, or when the gradient norm falls below gradient_tolerance.
+  double relative_tolerance = 1e-5;
+  int window = 3;
+  double gradient_tolerance = 1e-10;
+  double convergence_ratio = 0.02;  // baselines (CGAL's odt_convergence_ratio)
+  double freeze_ratio = 0.01;       // baselines (CGAL's odt_freeze_ratio)
   bool fix_boundary = false;    // never move vertices that start on the boundary (for "weights" mode this is moot)
   const std::atomic<bool>* stop = nullptr;   // set asynchronously (Ctrl-C): stop after the current step
-  std::function<void(int iteration, int total, double energy)> progress;  // called after each iteration
+  // Called after each iteration with the phase, the iteration within the phase, the phase's cap and the
+  // energy; returning false stops the run (as an interrupt: the best mesh so far is returned).
+  std::function<bool(Phase phase, int iteration, int cap, double energy)> progress;
 };
+
+inline constexpr int kSafetyCap = 2000;
 
 struct IterationRecord {
   int iteration = 0;
-  std::string phase;       // "cvt", "odt", "positions", "weights"
+  Phase phase = Phase::positions;
   double energy = 0;       // HOT density after the step (for cvt/odt: the same HOT energy, for comparison)
   double gradient_norm = 0;
   double step = 0;
@@ -51,6 +81,11 @@ struct IterationRecord {
   int simplices = 0;
   int hidden = 0;
   int reprojected = 0;
+  int moved = 0;           // baselines: vertices moved (not frozen); hot: vertices whose position changed
+  double move_ratio = 0;   // baselines: the convergence measure (mean of the largest relative moves)
+  int rebuilds = 0;        // CGAL rebuilds of the regular triangulation during this step
+  int kept = 0;            // connectivity updates certified without a rebuild during this step
+  int evaluations = 0;     // energy (+ gradient) evaluations during this step
 };
 
 struct OptimizeResult {
@@ -58,19 +93,30 @@ struct OptimizeResult {
   std::vector<int> neighbors;
   std::vector<IterationRecord> history;
   double initial_energy = 0, final_energy = 0;
-  std::string stop_reason;  // "converged (relative decrease)", "converged (gradient)", "iteration limit", "interrupted", ...
+  StopReason stop = StopReason::converged;
+  std::string stop_detail;  // e.g. "relative decrease", "gradient", "no descent direction", "moves below 0.02"
+  int rebuilds = 0, kept = 0, evaluations = 0;  // totals over the run
 };
 
 // The regular triangulation of the points restricted to the domain, with its neighbour array (-1 across
-// the restricted boundary) and the vertices whose power cell is unbounded (on the convex hull).
+// the restricted boundary) and the vertices whose power cell is unbounded (on the convex hull). `full` is
+// the whole regular triangulation (the convex hull's) that the restriction was taken from; `kept[t]` is the
+// index in `mesh` of full simplex t, or -1.
 struct RestrictedTriangulation {
   Mesh mesh;
   std::vector<int> neighbors;
   std::vector<int> hidden;
   std::vector<char> on_hull;
+  std::vector<int> full_simplices, full_neighbors, kept;
 };
 RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, const std::vector<double>& positions,
                                                          const std::vector<double>& weights);
+
+// The same triangulation after the vertices moved / the weights changed: when the connectivity of `rt.full`
+// is certified to be still the regular triangulation (include/hot/regularity.hpp) it is kept and only the
+// restriction is re-taken; otherwise CGAL rebuilds it. Returns true when it rebuilt.
+bool update_restricted_triangulation(const Domain& domain, RestrictedTriangulation& rt,
+                                     const std::vector<double>& positions, const std::vector<double>& weights);
 
 // Weights only, on a FIXED mesh (positions and connectivity kept exactly): minimises the star
 // combination's HOT_{2,2} energy (plain sums) over the weights with LBFGSpp's L-BFGS (memory 7, strong Wolfe

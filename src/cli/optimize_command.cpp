@@ -21,14 +21,19 @@ nlohmann::json history_json(const std::vector<IterationRecord>& history) {
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& r : history)
     rows.push_back({{"iteration", r.iteration},
-                    {"phase", r.phase},
+                    {"phase", to_string(r.phase)},
                     {"energy", r.energy},
                     {"gradient_norm", r.gradient_norm},
                     {"step", r.step},
                     {"accepted", r.accepted},
                     {"simplices", r.simplices},
                     {"hidden", r.hidden},
-                    {"reprojected", r.reprojected}});
+                    {"reprojected", r.reprojected},
+                    {"moved", r.moved},
+                    {"move_ratio", r.move_ratio},
+                    {"rebuilds", r.rebuilds},
+                    {"kept", r.kept},
+                    {"evaluations", r.evaluations}});
   return rows;
 }
 
@@ -40,11 +45,11 @@ void add_optimize_command(CLI::App& app) {
                                  "alternating L-BFGS steps in positions and weights minimising HOT_{2,2}/|M| (Fig. 3).\n"
                                  "With no options: the unit disk with 500 vertices.");
   struct Options {
-    std::string domain = "disk", output = "out/hot.mesh", report, svg, method = "hot", init = "cvt", variables = "both";
+    std::string domain = "disk", output = "out/hot.mesh", report, svg, method = "hot", init = to_string(kDefaultInit), variables = "both";
     std::string stars, descent = "lbfgs", init_mesh, energy = "hot22";
-    int vertices = 500, iterations = 100, init_iterations = 10, star = -1;
+    int vertices = 500, iterations = -1, init_iterations = -1, star = -1;
     std::uint64_t seed = 1;
-    double tolerance = 1e-7;
+    double tolerance = OptimizeOptions{}.relative_tolerance;
     bool fix_boundary = false, quiet = false;
   };
   auto opt = std::make_shared<Options>();
@@ -53,14 +58,16 @@ void add_optimize_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--vertices,-n", opt->vertices, "Number of vertices")->check(CLI::Range(4, 100000000))->capture_default_str();
   cmd->add_option("--seed", opt->seed, "Random seed (results are deterministic for a seed)")->capture_default_str();
-  cmd->add_option("--iterations", opt->iterations, "Iteration limit")->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--iterations", opt->iterations,
+                  "Iteration limit of the last phase (default: run to convergence, safety cap " + std::to_string(kSafetyCap) + ")")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--method", opt->method, "cvt | odt (baselines) | hot")
       ->check(CLI::IsMember({"cvt", "odt", "hot"}))
       ->capture_default_str();
   cmd->add_option("--init", opt->init, "Initialisation of hot: cvt | odt")->check(CLI::IsMember({"cvt", "odt"}))->capture_default_str();
-  cmd->add_option("--init-iterations", opt->init_iterations, "CVT/ODT iterations before hot")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  cmd->add_option("--init-iterations", opt->init_iterations,
+                  "CVT/ODT iterations before hot (default: to convergence, CGAL Mesh_3's criterion)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--optimize", opt->variables, "weights | positions | both")
       ->check(CLI::IsMember({"weights", "positions", "both"}))
       ->capture_default_str();
@@ -72,7 +79,8 @@ void add_optimize_command(CLI::App& app) {
   cmd->add_option("--descent", opt->descent, "lbfgs (memory 7) | gradient")
       ->check(CLI::IsMember({"lbfgs", "gradient"}))
       ->capture_default_str();
-  cmd->add_option("--tolerance", opt->tolerance, "Stop when an iteration lowers the energy by less than this, relatively")
+  cmd->add_option("--tolerance", opt->tolerance,
+                  "HOT phase: converged when the energy decreases by less than this per iteration, relatively, over 3 iterations")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_flag("--fix-boundary", opt->fix_boundary, "Never move boundary vertices");
@@ -118,8 +126,8 @@ void add_optimize_command(CLI::App& app) {
     const RestrictedTriangulation initial = restricted_regular_triangulation(*domain, x, w);
 
     OptimizeOptions o;
-    o.method = opt->method;
-    o.init = opt->init;
+    o.method = parse_method(opt->method);
+    o.init = parse_method(opt->init);
     o.init_iterations = opt->init_iterations;
     o.iterations = opt->iterations;
     o.variables = opt->variables == "weights" ? Variables::weights
@@ -131,14 +139,18 @@ void add_optimize_command(CLI::App& app) {
     o.fix_boundary = opt->fix_boundary;
     o.stop = &install_interrupt_handler();
     ProgressBar bar("hot optimize");
-    o.progress = [&bar](int it, int total, double energy) {
+    o.progress = [&bar](Phase phase, int it, int cap, double energy) {
       char detail[64];
-      std::snprintf(detail, sizeof detail, "E/|M| %.6g", energy);
-      bar.update(it, total, detail);
+      std::snprintf(detail, sizeof detail, "%s E/|M| %.6g", to_string(phase), energy);
+      bar.update(it, cap, detail);
+      return true;
     };
     const OptimizeResult res = optimize_mesh(*domain, x, w, o);
     bar.finish();
-    if (res.stop_reason == "interrupted") std::cerr << "hot: interrupted: writing the best mesh so far\n";
+    const bool interrupted = res.stop == StopReason::interrupted;
+    const std::string stop_reason =
+        res.stop_detail.empty() ? to_string(res.stop) : std::string(to_string(res.stop)) + " (" + res.stop_detail + ")";
+    if (interrupted) std::cerr << "hot: interrupted: writing the best mesh so far\n";
 
     StatsOptions so;
     so.hot11 = o.mix.energy == HotEnergy::hot11;  // HOT11 of every star in the report when it is optimised
@@ -164,14 +176,18 @@ void add_optimize_command(CLI::App& app) {
                             {"final", to_json(after)},
                             {"initial_energy", res.initial_energy},
                             {"final_energy", res.final_energy},
-                            {"stop_reason", res.stop_reason},
+                            {"stop_reason", stop_reason},
+                            {"stop", to_string(res.stop)},
+                            {"rebuilds", res.rebuilds},
+                            {"kept_connectivity", res.kept},
+                            {"evaluations", res.evaluations},
                             {"seconds", secs},
                             {"iterations", history_json(res.history)}};
       write_file_atomically(opt->report, rep.dump(2) + "\n");
     }
     if (!opt->quiet) {
       std::printf("%s: %s on %s, %d vertices, %zu iterations, %.2f s (%s)\n", opt->output.c_str(), opt->method.c_str(),
-                  domain->name().c_str(), opt->vertices, res.history.size(), secs, res.stop_reason.c_str());
+                  domain->name().c_str(), opt->vertices, res.history.size(), secs, stop_reason.c_str());
       std::printf("  %-24s %14s %14s\n", "", "initial", "final");
       auto row = [](const char* name, double a, double b) { std::printf("  %-24s %14.6g %14.6g\n", name, a, b); };
       row("outcentred simplices", before.outcentered, after.outcentered);
@@ -184,7 +200,7 @@ void add_optimize_command(CLI::App& app) {
       }
       row("energy (optimised)", res.initial_energy, res.final_energy);
     }
-    if (res.stop_reason == "interrupted") throw Error("interrupted (the best mesh so far was written)");
+    if (interrupted) throw Error("interrupted (the best mesh so far was written)");
   });
 }
 

@@ -30,7 +30,7 @@ Result convergence(const Options& options) {
   // The common start: a CVT mesh (20 Lloyd iterations), zero weights.
   progress(options, "CVT start, " + std::to_string(n) + " vertices");
   OptimizeOptions cvt;
-  cvt.method = "cvt";
+  cvt.method = Method::cvt;
   cvt.iterations = 20;
   const OptimizeResult start = optimize_mesh(*domain, sample_domain(*domain, n, options.seed), {}, cvt);
 
@@ -44,8 +44,9 @@ Result convergence(const Options& options) {
       const std::string label = std::string(to_string(energy)) + " star " + std::to_string(star);
       progress(options, label);
       OptimizeOptions o;
-      o.method = "hot";
+      o.method = Method::hot;
       o.init_iterations = 0;
+      o.window = 1;
       o.iterations = max_iterations;
       o.variables = Variables::both;
       o.mix = StarMix::single(star, energy);
@@ -77,7 +78,7 @@ Result convergence(const Options& options) {
       row["iterations_99"] = it99;
       row["seconds"] = secs;
       row["ms_per_iteration"] = iterations ? 1e3 * secs / iterations : 0.0;
-      row["stop"] = r.stop_reason;
+      row["stop"] = r.stop == StopReason::converged ? "converged (" + r.stop_detail + ")" : std::string(to_string(r.stop));
       row["hot22_density"] = hot_density(r.mesh, StarMix::single(star, HotEnergy::hot22), eo).energy;
       row["hot11_density"] = hot_density(r.mesh, StarMix::single(star, HotEnergy::hot11), eo).energy;
       row["outcentered"] = st.outcentered;

@@ -25,7 +25,7 @@ MeshRun finish_run(OptimizeResult&& r, std::chrono::steady_clock::time_point t0)
   orient_positively(run.mesh);
   run.neighbors = std::move(r.neighbors);
   run.iterations = r.history.empty() ? 0 : r.history.back().iteration;  // outer iterations
-  run.stop_reason = r.stop_reason;
+  run.stop_reason = r.stop == StopReason::converged ? "converged (" + r.stop_detail + ")" : to_string(r.stop);
   run.seconds = seconds_since(t0);
   return run;
 }
@@ -37,7 +37,7 @@ MeshRun baseline_mesh(const Domain& domain, const std::vector<double>& points, c
                       int iterations, const Options& options) {
   const auto t0 = std::chrono::steady_clock::now();
   OptimizeOptions o;
-  o.method = method;
+  o.method = parse_method(method);
   o.iterations = iterations;
   o.mix = StarMix::single(1);
   o.stop = options.stop;
@@ -48,8 +48,10 @@ MeshRun hot_mesh(const Domain& domain, const Mesh& start, const StarMix& mix, Va
                  const Options& options) {
   const auto t0 = std::chrono::steady_clock::now();
   OptimizeOptions o;
-  o.method = "hot";
+  o.method = Method::hot;
   o.init_iterations = 0;
+  o.relative_tolerance = 1e-7;  // the experiments' rule: per-iteration relative decrease
+  o.window = 1;
   o.iterations = iterations;
   o.variables = variables;
   o.mix = mix;

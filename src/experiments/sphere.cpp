@@ -120,7 +120,7 @@ Result sphere(const Options& options) {
     if (main_run || tool.empty()) {
       progress(options, "sphere " + tag + ": hot ODT");
       OptimizeOptions o;
-      o.method = "odt";
+      o.method = Method::odt;
       o.iterations = odt_iterations;
       o.mix = StarMix::single(3);
       o.stop = options.stop;
@@ -159,8 +159,10 @@ Result sphere(const Options& options) {
       auto run_hot = [&](const std::string& label, Variables vars, int star, int iteration_limit, bool primary) {
         progress(options, "sphere " + tag + ": " + label + " *" + std::to_string(star) + " from " + s.name);
         OptimizeOptions o;
-        o.method = "hot";
+        o.method = Method::hot;
         o.init_iterations = 0;
+        o.relative_tolerance = 1e-7;  // the experiments' rule: per-iteration relative decrease
+        o.window = 1;
         o.iterations = iteration_limit;
         o.variables = vars;
         o.mix = StarMix::single(star);

@@ -1,4 +1,6 @@
-// HOT optimisation (Fig. 3), CVT (Lloyd) and ODT iterations, boundary handling of Section 4.1.
+// The optimiser pipeline (Fig. 3 and its CVT / ODT baselines): initialisation phase of fixed-point moves,
+// then the HOT phase alternating an L-BFGS step in the positions and one in the weights. The stages are in
+// stages.cpp and restricted_triangulation.cpp (include/hot/optimize_stages.hpp); this file drives them.
 // LBFGSpp's headers are not self-contained: Param.h first.
 #include <LBFGSpp/Param.h>
 // (keep order)
@@ -13,240 +15,100 @@
 #include "hot/error.hpp"
 #include "hot/geometry.hpp"
 #include "hot/optimize.hpp"
-#include "hot/triangulation.hpp"
+#include "hot/optimize_stages.hpp"
 
 namespace hot {
 
-RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, const std::vector<double>& positions,
-                                                         const std::vector<double>& weights) {
-  const int d = domain.dim(), s = d + 1;
-  RegularTriangulation rt = regular_triangulation(d, positions, weights, /*spatial_sort=*/false);
-  RestrictedTriangulation out;
-  const int n = rt.mesh.num_vertices(), m = rt.mesh.num_simplices();
-  out.on_hull.assign(size_t(n), 0);
-  for (int t = 0; t < m; ++t)
-    for (int a = 0; a < s; ++a)
-      if (rt.neighbors[size_t(s * t + a)] < 0)
-        for (int b = 0; b < s; ++b)
-          if (b != a) out.on_hull[size_t(rt.mesh.simplex(t)[b])] = 1;
-  std::vector<int> new_id(size_t(m), -1);
-  int kept = 0;
-  const bool convex = domain.is_convex();
-  double lo[3], hi[3];
-  domain.bounding_box(lo, hi);
-  double diag2 = 0;
-  for (int c = 0; c < d; ++c) diag2 += (hi[c] - lo[c]) * (hi[c] - lo[c]);
-  auto on_boundary = [&](const double* p) {
-    double q[3], dist2 = 0;
-    domain.project_to_boundary(p, q);
-    for (int c = 0; c < d; ++c) dist2 += (p[c] - q[c]) * (p[c] - q[c]);
-    return dist2 <= 1e-24 * diag2;
-  };
-  for (int t = 0; t < m; ++t) {
-    bool keep = true;
-    const int* v = rt.mesh.simplex(t);
-    if (!convex) {
-      double b[3] = {0, 0, 0};
-      for (int a = 0; a < s; ++a)
-        for (int c = 0; c < d; ++c) b[c] += rt.mesh.point(v[a])[c] / s;
-      keep = domain.contains(b);
-    }
-    if (keep) {
-      // Flat simplices spanned by boundary points only (points projected onto a planar part of the boundary
-      // are exactly coplanar) are not part of the domain's mesh.
-      double pts[12], longest = 0;
-      for (int a = 0; a < s; ++a) std::copy_n(rt.mesh.point(v[a]), d, pts + a * d);
-      for (int a = 0; a < s; ++a)
-        for (int b = a + 1; b < s; ++b) {
-          double l2 = 0;
-          for (int c = 0; c < d; ++c) l2 += (pts[a * d + c] - pts[b * d + c]) * (pts[a * d + c] - pts[b * d + c]);
-          longest = std::max(longest, std::sqrt(l2));
-        }
-      if (std::abs(signed_volume(d, pts)) < 1e-8 * std::pow(longest, d)) {
-        bool all_on_boundary = true;
-        for (int a = 0; a < s && all_on_boundary; ++a) all_on_boundary = on_boundary(pts + a * d);
-        if (all_on_boundary) keep = false;
-      }
-    }
-    if (keep) new_id[size_t(t)] = kept++;
+const char* to_string(Method method) {
+  switch (method) {
+    case Method::cvt: return "cvt";
+    case Method::odt: return "odt";
+    case Method::hot: return "hot";
   }
-  out.mesh.dim = out.mesh.ambient_dim = d;
-  out.mesh.positions = std::move(rt.mesh.positions);
-  out.mesh.weights = std::move(rt.mesh.weights);
-  out.mesh.simplices.reserve(size_t(kept) * size_t(s));
-  out.neighbors.reserve(size_t(kept) * size_t(s));
-  for (int t = 0; t < m; ++t) {
-    if (new_id[size_t(t)] < 0) continue;
-    for (int a = 0; a < s; ++a) {
-      out.mesh.simplices.push_back(rt.mesh.simplex(t)[a]);
-      const int nb = rt.neighbors[size_t(s * t + a)];
-      out.neighbors.push_back(nb < 0 ? -1 : new_id[size_t(nb)]);
-    }
+  return "?";
+}
+const char* to_string(Phase phase) {
+  switch (phase) {
+    case Phase::cvt: return "cvt";
+    case Phase::odt: return "odt";
+    case Phase::positions: return "positions";
+    case Phase::weights: return "weights";
   }
-  std::vector<char> used(size_t(n), 0);
-  for (int v : out.mesh.simplices) used[size_t(v)] = 1;
-  for (int i = 0; i < n; ++i)
-    if (!used[size_t(i)]) out.hidden.push_back(i);
-  return out;
+  return "?";
+}
+const char* to_string(StopReason reason) {
+  switch (reason) {
+    case StopReason::converged: return "converged";
+    case StopReason::iteration_limit: return "iteration limit";
+    case StopReason::interrupted: return "interrupted";
+  }
+  return "?";
+}
+Method parse_method(const std::string& name) {
+  if (name == "cvt") return Method::cvt;
+  if (name == "odt") return Method::odt;
+  if (name == "hot") return Method::hot;
+  throw Error("unknown method '" + name + "' (expected cvt, odt or hot)");
 }
 
 namespace {
 
 using Vector = Eigen::VectorXd;
+using stages::VertexInfo;
 
-double squared_distance(const double* a, const double* b, int d) {
-  double s = 0;
-  for (int i = 0; i < d; ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
-  return s;
-}
-
-// Current mesh and everything derived from its connectivity.
+// The current mesh: connectivity and the per-vertex facts derived from it.
 struct State {
   RestrictedTriangulation rt;
-  std::vector<unsigned char> ghost;
-  std::vector<char> boundary_vertex;  // on a facet of the restricted boundary
-  std::vector<double> spacing;        // per vertex: shortest incident edge (for step caps)
+  VertexInfo info;
+  int rebuilds = 0, kept = 0;
 
-  void rebuild(const Domain& domain, const std::vector<double>& x, const std::vector<double>& w) {
+  void build(const Domain& domain, const std::vector<double>& x, const std::vector<double>& w) {
     rt = restricted_regular_triangulation(domain, x, w);
-    const Mesh& mesh = rt.mesh;
-    const int d = mesh.dim, s = d + 1, n = mesh.num_vertices();
-    ghost = boundary_facet_masks(d, rt.neighbors);
-    boundary_vertex.assign(size_t(n), 0);
-    spacing.assign(size_t(n), std::numeric_limits<double>::infinity());
-    for (int t = 0; t < mesh.num_simplices(); ++t) {
-      const int* v = mesh.simplex(t);
-      for (int a = 0; a < s; ++a) {
-        if (rt.neighbors[size_t(s * t + a)] < 0)
-          for (int b = 0; b < s; ++b)
-            if (b != a) boundary_vertex[size_t(v[b])] = 1;
-        for (int b = a + 1; b < s; ++b) {
-          const double l = std::sqrt(squared_distance(mesh.point(v[a]), mesh.point(v[b]), d));
-          spacing[size_t(v[a])] = std::min(spacing[size_t(v[a])], l);
-          spacing[size_t(v[b])] = std::min(spacing[size_t(v[b])], l);
-        }
-      }
-    }
+    info = stages::vertex_info(rt);
+    ++rebuilds;
+  }
+  // Connectivity update (kept when certified, else rebuilt); returns whether the restricted connectivity
+  // changed.
+  bool update(const Domain& domain, const std::vector<double>& x, const std::vector<double>& w) {
+    if (x == rt.mesh.positions && w == rt.mesh.weights) return false;
+    const std::vector<int> simplices = rt.mesh.simplices, neighbors = rt.neighbors;
+    if (update_restricted_triangulation(domain, rt, x, w))
+      ++rebuilds;
+    else
+      ++kept;
+    info = stages::vertex_info(rt);
+    return rt.mesh.simplices != simplices || rt.neighbors != neighbors;
   }
 };
 
-// HOT density of the state's connectivity with the given positions and weights.
-double density(const State& st, const std::vector<double>& x, const std::vector<double>& w, const StarMix& mix,
-               bool grad_x, bool grad_w, std::vector<double>* gx, std::vector<double>* gw) {
+// Energy density (and gradients in both blocks) of the state's connectivity at (x, w).
+struct Evaluation {
+  double energy = std::numeric_limits<double>::infinity();
+  std::vector<double> gx, gw;
+  bool has_gradient = false;
+};
+
+Evaluation evaluate(const State& st, const std::vector<double>& x, const std::vector<double>& w, const StarMix& mix,
+                    bool gradients) {
   Mesh mesh;
   mesh.dim = mesh.ambient_dim = st.rt.mesh.dim;
   mesh.positions = x;
   mesh.weights = w;
   mesh.simplices = st.rt.mesh.simplices;
   EnergyOptions opt;
-  opt.grad_positions = grad_x;
-  opt.grad_weights = grad_w;
-  opt.ghost_facets = st.ghost;
-  EnergyResult r = hot_density(mesh, mix, opt);
-  if (gx) *gx = std::move(r.grad_positions);
-  if (gw) *gw = std::move(r.grad_weights);
-  return r.energy;
-}
-
-double density_or_inf(const State& st, const std::vector<double>& x, const std::vector<double>& w,
-                      const StarMix& mix) {
+  opt.grad_positions = opt.grad_weights = gradients;
+  opt.ghost_facets = st.info.ghost;
+  Evaluation out;
   try {
-    const double e = density(st, x, w, mix, false, false, nullptr, nullptr);
-    return std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
+    EnergyResult r = hot_density(mesh, mix, opt);
+    if (!std::isfinite(r.energy)) return out;
+    out.energy = r.energy;
+    out.gx = std::move(r.grad_positions);
+    out.gw = std::move(r.grad_weights);
+    out.has_gradient = gradients;
   } catch (const GeometryError&) {
-    return std::numeric_limits<double>::infinity();
   }
-}
-
-// Reprojection rules (a), (b), (c) of Section 4.1 on the current state; returns how many moved.
-int reproject(const Domain& domain, const State& st, std::vector<double>& x, const std::vector<char>* frozen) {
-  const Mesh& mesh = st.rt.mesh;
-  const int d = mesh.dim, s = d + 1, n = mesh.num_vertices();
-  std::vector<char> project(size_t(n), 0);
-  for (int i = 0; i < n; ++i) {
-    if (st.rt.on_hull[size_t(i)]) project[size_t(i)] = 1;                // (a) unbounded power cell
-    // (a') on the boundary of the restricted mesh (holes, non-convex parts): boundary vertices lie on the
-    // boundary of the domain
-    if (st.boundary_vertex[size_t(i)]) project[size_t(i)] = 1;
-    if (!domain.contains(x.data() + size_t(i) * size_t(d))) project[size_t(i)] = 1;  // (b) outside
-  }
-  const std::vector<double> centers = weighted_circumcenters(mesh);
-  for (int t = 0; t < mesh.num_simplices(); ++t) {
-    const int* v = mesh.simplex(t);
-    double b[3] = {0, 0, 0};
-    for (int a = 0; a < s; ++a)
-      for (int c = 0; c < d; ++c) b[c] += x[size_t(v[a]) * size_t(d) + size_t(c)] / s;
-    const double* cc = centers.data() + size_t(t) * size_t(d);
-    // (c), for the vertices of the simplex that are near the boundary (closer than half their shortest
-    // edge): a vertex deep inside is not pulled across the mesh by one bad boundary simplex.
-    if (!domain.contains(b) || !std::isfinite(cc[0]) || !domain.contains(cc))
-      for (int a = 0; a < s; ++a) {
-        const double* p = x.data() + size_t(v[a]) * size_t(d);
-        double q[3];
-        domain.project_to_boundary(p, q);
-        const double h = st.spacing[size_t(v[a])];
-        if (squared_distance(p, q, d) < 0.25 * h * h) project[size_t(v[a])] = 1;
-      }
-  }
-  int moved = 0;
-  for (int i = 0; i < n; ++i) {
-    if (!project[size_t(i)] || (frozen && (*frozen)[size_t(i)])) continue;
-    double* p = x.data() + size_t(i) * size_t(d);
-    double q[3];
-    domain.project_to_boundary(p, q);
-    if (squared_distance(p, q, d) > 0) ++moved;
-    std::copy_n(q, d, p);
-  }
-  return moved;
-}
-
-// One Lloyd step: every vertex to the centroid of its dual cell; boundary vertices projected back.
-void lloyd_step(const Domain& domain, const State& st, std::vector<double>& x, const std::vector<char>* frozen) {
-  Mesh mesh = st.rt.mesh;
-  std::fill(mesh.weights.begin(), mesh.weights.end(), 0.0);
-  std::vector<double> vol, cen;
-  dual_cell_centroids(mesh, vol, cen);
-  const int d = mesh.dim, n = mesh.num_vertices();
-  for (int i = 0; i < n; ++i) {
-    if (vol[size_t(i)] <= 0 || (frozen && (*frozen)[size_t(i)])) continue;
-    double* p = x.data() + size_t(i) * size_t(d);
-    std::copy_n(cen.data() + size_t(i) * size_t(d), d, p);
-    if (st.boundary_vertex[size_t(i)] || !domain.contains(p)) {
-      double q[3];
-      domain.project_to_boundary(p, q);
-      std::copy_n(q, d, p);
-    }
-  }
-}
-
-// One ODT step (Alliez et al. 2005): every vertex to the volume-weighted mean of the circumcentres of its
-// simplices; boundary vertices projected back onto the boundary.
-void odt_step(const Domain& domain, const State& st, std::vector<double>& x, const std::vector<char>* frozen) {
-  Mesh mesh = st.rt.mesh;
-  std::fill(mesh.weights.begin(), mesh.weights.end(), 0.0);
-  const std::vector<double> centers = weighted_circumcenters(mesh);
-  const int d = mesh.dim, s = d + 1, n = mesh.num_vertices();
-  std::vector<double> acc(size_t(n) * size_t(d), 0.0), total(size_t(n), 0.0);
-  for (int t = 0; t < mesh.num_simplices(); ++t) {
-    const int* v = mesh.simplex(t);
-    double pts[12];
-    for (int a = 0; a < s; ++a) std::copy_n(mesh.point(v[a]), d, pts + a * d);
-    const double vol = std::abs(signed_volume(d, pts));
-    for (int a = 0; a < s; ++a) {
-      total[size_t(v[a])] += vol;
-      for (int c = 0; c < d; ++c) acc[size_t(v[a]) * size_t(d) + size_t(c)] += vol * centers[size_t(t) * size_t(d) + size_t(c)];
-    }
-  }
-  for (int i = 0; i < n; ++i) {
-    if (total[size_t(i)] <= 0 || (frozen && (*frozen)[size_t(i)])) continue;
-    double* p = x.data() + size_t(i) * size_t(d);
-    for (int c = 0; c < d; ++c) p[c] = acc[size_t(i) * size_t(d) + size_t(c)] / total[size_t(i)];
-    if (st.boundary_vertex[size_t(i)] || !domain.contains(p)) {
-      double q[3];
-      domain.project_to_boundary(p, q);
-      std::copy_n(q, d, p);
-    }
-  }
+  return out;
 }
 
 // L-BFGS (or gradient-descent) memory of one block of variables.
@@ -260,319 +122,373 @@ struct Block {
   }
 };
 
-}  // namespace
-
-OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> x, std::vector<double> w,
-                             const OptimizeOptions& options) {
-  const int d = domain.dim();
-  if (x.size() % size_t(d) != 0) throw Error("optimize_mesh: positions are not a multiple of the dimension");
-  const int n = int(x.size() / size_t(d));
-  if (n < d + 1) throw Error("optimize_mesh: need at least " + std::to_string(d + 1) + " vertices");
-  if (w.empty()) w.assign(size_t(n), 0.0);
-  if (int(w.size()) != n) throw Error("optimize_mesh: weights and positions disagree in count");
-  StarMix mix = options.mix;
-  bool any = false;
-  for (int k = 0; k <= d; ++k) any = any || mix.star_weight[size_t(k)] != 0;
-  if (!any) mix = StarMix::single(d, options.mix.energy);
-
-  OptimizeResult result;
-  State st;
-  st.rebuild(domain, x, w);
-  // Frozen vertices: those on the domain's corners (always), every boundary vertex with fix_boundary.
-  std::vector<char> frozen(size_t(n), 0);
-  if (options.fix_boundary) frozen = st.boundary_vertex;
-  {
+class Pipeline {
+ public:
+  Pipeline(const Domain& domain, const OptimizeOptions& options, std::vector<double> x, std::vector<double> w)
+      : domain_(domain), options_(options), d_(domain.dim()), x_(std::move(x)), w_(std::move(w)) {
+    if (x_.size() % size_t(d_) != 0) throw Error("optimize_mesh: positions are not a multiple of the dimension");
+    n_ = int(x_.size() / size_t(d_));
+    if (n_ < d_ + 1) throw Error("optimize_mesh: need at least " + std::to_string(d_ + 1) + " vertices");
+    if (w_.empty()) w_.assign(size_t(n_), 0.0);
+    if (int(w_.size()) != n_) throw Error("optimize_mesh: weights and positions disagree in count");
+    mix_ = options.mix;
+    bool any = false;
+    for (int k = 0; k <= d_; ++k) any = any || mix_.star_weight[size_t(k)] != 0;
+    if (!any) mix_ = StarMix::single(d_, options.mix.energy);
+    st_.build(domain_, x_, w_);
+    frozen_.assign(size_t(n_), 0);
+    if (options.fix_boundary) frozen_ = st_.info.boundary_vertex;
     const std::vector<double> corners = domain.corners();
     double lo[3], hi[3];
     domain.bounding_box(lo, hi);
     double diag2 = 0;
-    for (int c = 0; c < d; ++c) diag2 += (hi[c] - lo[c]) * (hi[c] - lo[c]);
-    for (size_t k = 0; k + size_t(d) <= corners.size(); k += size_t(d))
-      for (int i = 0; i < n; ++i)
-        if (squared_distance(x.data() + size_t(i) * size_t(d), corners.data() + k, d) <= 1e-24 * diag2) frozen[size_t(i)] = 1;
+    for (int c = 0; c < d_; ++c) diag2 += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+    for (size_t k = 0; k + size_t(d_) <= corners.size(); k += size_t(d_))
+      for (int i = 0; i < n_; ++i) {
+        double s = 0;
+        for (int c = 0; c < d_; ++c) s += (x_[size_t(i * d_ + c)] - corners[k + size_t(c)]) * (x_[size_t(i * d_ + c)] - corners[k + size_t(c)]);
+        if (s <= 1e-24 * diag2) frozen_[size_t(i)] = 1;
+      }
+    current_ = evaluate(st_, x_, w_, mix_, false);
+    ++evaluations_;
+    result_.initial_energy = current_.energy;
   }
-  const std::vector<char>* frz = &frozen;
-  auto stopped = [&] { return options.stop && options.stop->load(); };
-  double energy = density(st, x, w, mix, false, false, nullptr, nullptr);
-  result.initial_energy = energy;
-  auto record = [&](int it, const char* phase, double gnorm, double step, bool accepted, int reproj) {
+
+  OptimizeResult run() {
+    switch (options_.method) {
+      case Method::cvt:
+      case Method::odt: baseline(options_.method, options_.iterations, true); break;
+      case Method::hot:
+        if (options_.init_iterations != 0) {
+          if (options_.init == Method::hot) throw Error("the initialisation of hot is cvt or odt");
+          baseline(options_.init, options_.init_iterations, false);
+        }
+        if (!interrupted_) hot_phase();
+        break;
+    }
+    if (interrupted_) result_.stop = StopReason::interrupted;
+    result_.final_energy = current_.energy;
+    result_.rebuilds = st_.rebuilds;
+    result_.kept = st_.kept;
+    result_.evaluations = evaluations_;
+    result_.mesh = std::move(st_.rt.mesh);
+    result_.neighbors = std::move(st_.rt.neighbors);
+    return std::move(result_);
+  }
+
+ private:
+  bool stop_requested() {
+    if (options_.stop && options_.stop->load()) interrupted_ = true;
+    return interrupted_;
+  }
+  void report(Phase phase, int it, int cap) {
+    if (options_.progress && !options_.progress(phase, it, cap, current_.energy)) interrupted_ = true;
+  }
+  IterationRecord& record(Phase phase, int iteration, double gnorm, double step, bool accepted, int reprojected) {
     IterationRecord r;
-    r.iteration = it;
+    r.iteration = iteration;
     r.phase = phase;
-    r.energy = energy;
+    r.energy = current_.energy;
     r.gradient_norm = gnorm;
     r.step = step;
     r.accepted = accepted;
-    r.simplices = st.rt.mesh.num_simplices();
-    r.hidden = int(st.rt.hidden.size());
-    r.reprojected = reproj;
-    result.history.push_back(r);
-  };
+    r.simplices = st_.rt.mesh.num_simplices();
+    r.hidden = int(st_.rt.hidden.size());
+    r.reprojected = reprojected;
+    r.rebuilds = st_.rebuilds - rebuilds_mark_;
+    r.kept = st_.kept - kept_mark_;
+    r.evaluations = evaluations_ - evaluations_mark_;
+    rebuilds_mark_ = st_.rebuilds;
+    kept_mark_ = st_.kept;
+    evaluations_mark_ = evaluations_;
+    result_.history.push_back(r);
+    return result_.history.back();
+  }
 
-  // ---- baselines: Lloyd (CVT) and ODT fixed-point iterations, at zero weights ----
-  auto run_baseline = [&](const std::string& kind, int count, int offset) {
-    std::fill(w.begin(), w.end(), 0.0);
-    for (int it = 0; it < count && !stopped(); ++it) {
-      if (kind == "cvt")
-        lloyd_step(domain, st, x, frz);
-      else
-        odt_step(domain, st, x, frz);
-      st.rebuild(domain, x, w);
-      const int moved = reproject(domain, st, x, frz);
-      if (moved) st.rebuild(domain, x, w);
-      energy = density(st, x, w, mix, false, false, nullptr, nullptr);
-      record(offset + it + 1, kind.c_str(), 0, 0, true, moved);
-      if (options.progress) options.progress(offset + it + 1, offset + count, energy);
-    }
-  };
-
-  if (options.method == "cvt" || options.method == "odt") {
-    run_baseline(options.method, options.iterations, 0);
-    result.stop_reason = stopped() ? "interrupted" : "iteration limit";
-  } else if (options.method == "hot") {
-    int offset = 0;
-    if (options.init_iterations > 0) {  // in weights mode too: the positions are the baseline's
-      if (options.init != "cvt" && options.init != "odt") throw Error("unknown initialisation '" + options.init + "'");
-      run_baseline(options.init, options.init_iterations, 0);
-      offset = options.init_iterations;
-    }
-    energy = density(st, x, w, mix, false, false, nullptr, nullptr);
-    const bool do_x = options.variables != Variables::weights, do_w = options.variables != Variables::positions;
-    Block bx, bw;
-    bx.reset(n * d, options.memory);
-    bw.reset(n, options.memory);
-    LBFGSpp::LBFGSParam<double> param;
-    param.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
-    param.max_linesearch = 30;
-    param.ftol = 1e-4;
-    param.wolfe = 0.9;
-    param.m = options.memory;
-    result.stop_reason = "iteration limit";
-
-    // One step in one block. Returns the gradient norm at the start; sets accepted.
-    auto block_step = [&](bool positions, Block& blk, int iteration, bool& progress_made, bool tangential) -> double {
-      std::vector<double> g;
-      const double e0 = positions ? density(st, x, w, mix, true, false, &g, nullptr)
-                                  : density(st, x, w, mix, false, true, nullptr, &g);
-      const int nv = int(g.size());
-      // Frozen vertices (--fix-boundary) are not variables: zero gradient.
-      auto freeze = [&](double* gv_) {
-        if (positions && frz)
-          for (int i = 0; i < n; ++i)
-            if ((*frz)[size_t(i)])
-              for (int c = 0; c < d; ++c) gv_[i * d + c] = 0;
-      };
-      freeze(g.data());
-      Vector grad = Eigen::Map<Vector>(g.data(), nv);
-      const double gnorm = grad.norm();
-      progress_made = false;
-      if (!(gnorm > 0) || !std::isfinite(gnorm)) {
-        record(iteration, positions ? "positions" : "weights", gnorm, 0, false, 0);
-        return gnorm;
-      }
-      // Vertices on the domain boundary whose move would leave the domain move along the boundary instead:
-      // a move v becomes (P(x + tau v) - x) / tau, P the projection onto the boundary. Inward moves are left
-      // free (vertices move between the boundary and the interior) unless `tangential`.
-      std::vector<char> on_boundary(size_t(n), 0);
-      if (positions)
-        for (int i = 0; i < n; ++i) {
-          const double h = st.spacing[size_t(i)];
-          if (!std::isfinite(h) || (frz && (*frz)[size_t(i)])) continue;
-          const double* p = x.data() + size_t(i) * size_t(d);
-          double q[3];
-          domain.project_to_boundary(p, q);
-          on_boundary[size_t(i)] = squared_distance(p, q, d) <= 1e-18 * h * h;
-        }
-      auto boundary_moves = [&](Vector& v) {
-        if (!positions) return;
-        for (int i = 0; i < n; ++i) {
-          if (!on_boundary[size_t(i)]) continue;
-          const double* p = x.data() + size_t(i) * size_t(d);
-          double len = 0;
-          for (int c = 0; c < d; ++c) len += v(i * d + c) * v(i * d + c);
-          len = std::sqrt(len);
-          if (!(len > 0)) continue;
-          const double tau = 1e-3 * st.spacing[size_t(i)] / len;
-          double y[3], q[3];
-          for (int c = 0; c < d; ++c) y[c] = p[c] + tau * v(i * d + c);
-          if (domain.contains(y) && !tangential) continue;
-          domain.project_to_boundary(y, q);
-          for (int c = 0; c < d; ++c) v(i * d + c) = (q[c] - p[c]) / tau;
-        }
-      };
-      // Projected gradient: minus the steepest feasible move.
-      Vector steepest = -grad;
-      boundary_moves(steepest);
-      const Vector pgrad = -steepest;
-      const double pnorm = pgrad.norm();
-      Vector dir(nv);
-      const bool quasi_newton = options.lbfgs && blk.corrections > 0 && !tangential;
-      if (quasi_newton) {
-        blk.bfgs.apply_Hv(pgrad, -1.0, dir);
-        boundary_moves(dir);
-      } else {
-        dir = steepest;
-      }
-      if (dir.dot(grad) >= 0) {
-        blk.reset(nv, options.memory);
-        dir = steepest;
-      }
-      if (!(dir.dot(grad) < 0)) {  // no feasible descent direction: stationary for this block
-        record(iteration, positions ? "positions" : "weights", pnorm, 0, false, 0);
-        return pnorm;
-      }
-      // Step cap: no vertex moves more than 0.3 of its shortest edge, no weight more than 0.3 of its square.
-      double cap = std::numeric_limits<double>::infinity();
-      for (int i = 0; i < n; ++i) {
-        const double h = st.spacing[size_t(i)];
-        if (!std::isfinite(h)) continue;
-        double len = 0;
-        if (positions) {
-          for (int c = 0; c < d; ++c) len += dir(i * d + c) * dir(i * d + c);
-          len = std::sqrt(len);
-          if (len > 0) cap = std::min(cap, 0.3 * h / len);
-        } else if (std::abs(dir(i)) > 0) {
-          cap = std::min(cap, 0.3 * h * h / std::abs(dir(i)));
-        }
-      }
-      double step = quasi_newton ? 1.0 : (blk.last_step > 0 ? 2 * blk.last_step : cap);
-      step = std::min(step, cap);
-      if (!(step > 0) || !std::isfinite(step)) step = 1e-3;
-      Vector xp = positions ? Eigen::Map<Vector>(x.data(), nv) : Eigen::Map<Vector>(w.data(), nv);
-      Vector xv = xp, gv = grad;
-      double fx = e0;
-      std::vector<double> xs = x, ws = w;
-      auto f = [&](const Vector& v, Vector& gout) -> double {
-        std::vector<double>& target = positions ? xs : ws;
-        std::copy(v.data(), v.data() + nv, target.begin());
-        std::vector<double> gg;
-        double e;
-        try {
-          e = positions ? density(st, xs, ws, mix, true, false, &gg, nullptr)
-                        : density(st, xs, ws, mix, false, true, nullptr, &gg);
-        } catch (const GeometryError&) {
-          e = std::numeric_limits<double>::infinity();
-        }
-        if (!std::isfinite(e)) {
-          gout = Vector::Zero(nv);
-          return std::numeric_limits<double>::infinity();
-        }
-        freeze(gg.data());
-        gout = Eigen::Map<Vector>(gg.data(), nv);
-        return e;
-      };
-      bool ok = true;
-      try {
-        LBFGSpp::LineSearchNocedalWright<double>::LineSearch(f, fx, xv, gv, step, dir, xp, param);
-      } catch (const std::exception&) {
-        ok = false;
-      }
-      if (!ok || !std::isfinite(fx) || fx > e0) {
-        blk.reset(nv, options.memory);
-        blk.last_step = 0;
-        record(iteration, positions ? "positions" : "weights", pnorm, 0, false, 0);
-        return pnorm;
-      }
-      // Apply the step, update the triangulation, reproject, update again. When the update or the
-      // reprojection raises the energy, back off along the same direction (halving) a few times.
-      const std::vector<double> x_old = x, w_old = w;
-      State next;
-      double e_new = std::numeric_limits<double>::infinity();
-      int moved = 0, attempt = 0;
-      for (; attempt < 5; ++attempt) {
-        const double t = step * std::pow(0.5, attempt);
-        x = x_old;
-        w = w_old;
-        std::vector<double>& target = positions ? x : w;
-        for (int i = 0; i < nv; ++i) target[size_t(i)] = attempt == 0 ? xv(i) : xp(i) + t * dir(i);
-        next.rebuild(domain, x, w);
-        moved = 0;
-        if (positions) {
-          moved = reproject(domain, next, x, frz);
-          if (moved) next.rebuild(domain, x, w);
-        }
-        e_new = density_or_inf(next, x, w, mix);
-        if (e_new <= energy) break;
-      }
-      if (!(e_new <= energy)) {  // rejected: every update raised the energy
-        x = x_old;
-        w = w_old;
-        blk.reset(nv, options.memory);
-        blk.last_step = 0;
-        record(iteration, positions ? "positions" : "weights", pnorm, step, false, moved);
-        return pnorm;
-      }
-      if (attempt > 0) {  // the curvature pair of the line search no longer describes the step taken
-        blk.reset(nv, options.memory);
-        blk.last_step = step * std::pow(0.5, attempt);
-        st = std::move(next);
-        energy = e_new;
-        progress_made = true;
-        record(iteration, positions ? "positions" : "weights", pnorm, blk.last_step, true, moved);
-        return pnorm;
-      }
-      const Vector svec = xv - xp, yvec = gv - grad;
-      if (svec.dot(yvec) > 1e-16 * svec.squaredNorm() * std::max(1.0, yvec.norm())) {
-        blk.bfgs.add_correction(svec, yvec);
-        ++blk.corrections;
-      }
-      blk.last_step = step;
-      st = std::move(next);
-      energy = e_new;
-      progress_made = true;
-      record(iteration, positions ? "positions" : "weights", pnorm, step, true, moved);
-      return pnorm;
-    };
-
-    int stalls = 0, tangential_until = 0;
-    for (int it = 1; it <= options.iterations; ++it) {
-      if (stopped()) {
-        result.stop_reason = "interrupted";
+  // ---- initialisation / baselines: Lloyd (CVT) and ODT fixed-point iterations, at zero weights ----
+  void baseline(Method kind, int count, bool final_phase) {
+    std::fill(w_.begin(), w_.end(), 0.0);
+    st_.update(domain_, x_, w_);
+    const Phase phase = kind == Method::cvt ? Phase::cvt : Phase::odt;
+    const int cap = count >= 0 ? count : kSafetyCap;
+    bool converged = false;
+    for (int it = 1; it <= cap; ++it) {
+      if (stop_requested()) return;
+      const std::vector<double> targets =
+          kind == Method::cvt ? stages::lloyd_targets(st_.rt.mesh) : stages::odt_targets(st_.rt.mesh);
+      const stages::FixedPointMoves moves =
+          stages::apply_fixed_point_moves(domain_, st_.info, targets, x_, &frozen_, count >= 0 ? 0.0 : options_.freeze_ratio);
+      st_.update(domain_, x_, w_);
+      const int reprojected = stages::reproject(domain_, st_.rt, st_.info, x_, &frozen_);
+      if (reprojected) st_.update(domain_, x_, w_);
+      current_ = evaluate(st_, x_, w_, mix_, false);
+      ++evaluations_;
+      IterationRecord& r = record(phase, ++iteration_, 0, 0, true, reprojected);
+      r.moved = moves.moved;
+      r.move_ratio = moves.largest_moves;
+      report(phase, it, cap);
+      if (count < 0 && (moves.largest_moves < options_.convergence_ratio || moves.moved == 0)) {
+        converged = true;
         break;
       }
-      const double before = energy;
+    }
+    if (final_phase) {
+      result_.stop = converged ? StopReason::converged : StopReason::iteration_limit;
+      result_.stop_detail = converged ? "largest moves below the convergence ratio"
+                                      : (count >= 0 ? "iteration count" : "iteration cap");
+    }
+  }
+
+  // ---- the HOT phase ----
+  void hot_phase() {
+    const bool do_x = options_.variables != Variables::weights, do_w = options_.variables != Variables::positions;
+    bx_.reset(n_ * d_, options_.memory);
+    bw_.reset(n_, options_.memory);
+    param_.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
+    param_.max_linesearch = 30;
+    param_.ftol = 1e-4;
+    param_.wolfe = 0.9;
+    param_.m = options_.memory;
+    const int cap = options_.iterations >= 0 ? options_.iterations : kSafetyCap;
+    stages::HotConvergence convergence(options_.relative_tolerance, options_.window);
+    convergence.push(current_.energy);
+    result_.stop = StopReason::iteration_limit;
+    result_.stop_detail = "iteration cap";
+    int stalls = 0, tangential_until = 0;
+    for (int it = 1; it <= cap; ++it) {
+      if (stop_requested()) return;
       double g2 = 0;
       bool moved_x = false, moved_w = false;
       if (do_x) {
         // Free moves first; when they are rejected (an inward move of a boundary vertex undone by the
         // reprojection), boundary vertices move tangentially for the next 10 iterations.
         const bool tangential = it < tangential_until;
-        double g = block_step(true, bx, offset + it, moved_x, tangential);
-        if (!moved_x && !tangential && !stopped()) {
+        double g = block_step(true, bx_, moved_x, tangential);
+        if (!moved_x && !tangential && !stop_requested()) {
           tangential_until = it + 10;
-          g = block_step(true, bx, offset + it, moved_x, true);
+          g = block_step(true, bx_, moved_x, true);
         }
         g2 += g * g;
       }
-      if (do_w && !stopped()) {
-        const double g = block_step(false, bw, offset + it, moved_w, false);
+      if (do_w && !stop_requested()) {
+        const double g = block_step(false, bw_, moved_w, false);
         g2 += g * g;
       }
-      if (options.progress) options.progress(offset + it, offset + options.iterations, energy);
-      if (std::sqrt(g2) < options.gradient_tolerance) {
-        result.stop_reason = "converged (gradient)";
-        break;
+      report(Phase::positions, it, cap);
+      if (interrupted_) return;
+      convergence.push(current_.energy);
+      if (std::sqrt(g2) < options_.gradient_tolerance) {
+        result_.stop = StopReason::converged;
+        result_.stop_detail = "gradient";
+        return;
       }
       if (!moved_x && !moved_w) {
         if (++stalls >= 3) {
-          result.stop_reason = "converged (no acceptable step)";
-          break;
+          result_.stop = StopReason::converged;
+          result_.stop_detail = "no descent step";
+          return;
         }
         continue;
       }
       stalls = 0;
-      if (before - energy <= options.relative_tolerance * std::abs(before)) {
-        result.stop_reason = "converged (relative decrease)";
+      if (convergence.converged()) {
+        result_.stop = StopReason::converged;
+        result_.stop_detail = "relative decrease";
+        return;
+      }
+    }
+  }
+
+  // One step in one block. Returns the (projected) gradient norm at the start; sets accepted.
+  double block_step(bool positions, Block& blk, bool& accepted, bool tangential) {
+    const Phase phase = positions ? Phase::positions : Phase::weights;
+    accepted = false;
+    if (!current_.has_gradient) {
+      current_ = evaluate(st_, x_, w_, mix_, true);
+      ++evaluations_;
+    }
+    const int nv = positions ? n_ * d_ : n_;
+    if (!current_.has_gradient) {  // degenerate: no gradient at all
+      record(phase, ++iteration_, 0, 0, false, 0);
+      return 0;
+    }
+    Vector grad = Eigen::Map<const Vector>(positions ? current_.gx.data() : current_.gw.data(), nv);
+    freeze(positions, grad.data());
+    const double e0 = current_.energy;
+    if (!(grad.norm() > 0) || !std::isfinite(grad.norm())) {
+      record(phase, ++iteration_, grad.norm(), 0, false, 0);
+      return grad.norm();
+    }
+    std::vector<char> on_boundary;
+    if (positions) on_boundary = stages::vertices_on_boundary(domain_, x_, st_.info, &frozen_);
+    auto constrain = [&](Vector& v) {
+      if (positions) stages::constrain_boundary_moves(domain_, x_, st_.info, on_boundary, tangential, v.data());
+    };
+    // Projected gradient: minus the steepest feasible move.
+    Vector steepest = -grad;
+    constrain(steepest);
+    const Vector pgrad = -steepest;
+    const double pnorm = pgrad.norm();
+    Vector dir(nv);
+    const bool quasi_newton = options_.lbfgs && blk.corrections > 0 && !tangential;
+    if (quasi_newton) {
+      blk.bfgs.apply_Hv(pgrad, -1.0, dir);
+      constrain(dir);
+    } else {
+      dir = steepest;
+    }
+    if (dir.dot(grad) >= 0) {
+      blk.reset(nv, options_.memory);
+      dir = steepest;
+    }
+    if (!(dir.dot(grad) < 0)) {  // no feasible descent direction: stationary for this block
+      record(phase, ++iteration_, pnorm, 0, false, 0);
+      return pnorm;
+    }
+    double step = quasi_newton ? 1.0 : (blk.last_step > 0 ? 2 * blk.last_step : std::numeric_limits<double>::infinity());
+    step = std::min(step, stages::step_cap(positions, d_, st_.info, dir.data(), n_));
+    if (!(step > 0) || !std::isfinite(step)) step = 1e-3;
+
+    // Strong-Wolfe line search at fixed connectivity; the last evaluation is kept for reuse.
+    const Vector xp = Eigen::Map<const Vector>(positions ? x_.data() : w_.data(), nv);
+    Vector xv = xp, gv = grad;
+    double fx = e0;
+    std::vector<double> xs = x_, ws = w_;
+    Evaluation trial;
+    Vector trial_point;
+    auto f = [&](const Vector& v, Vector& gout) -> double {
+      std::copy(v.data(), v.data() + nv, (positions ? xs : ws).begin());
+      trial = evaluate(st_, xs, ws, mix_, true);
+      trial_point = v;
+      ++evaluations_;
+      if (!trial.has_gradient) {
+        gout = Vector::Zero(nv);
+        return std::numeric_limits<double>::infinity();
+      }
+      gout = Eigen::Map<const Vector>(positions ? trial.gx.data() : trial.gw.data(), nv);
+      freeze(positions, gout.data());
+      return trial.energy;
+    };
+    bool ok = true;
+    try {
+      LBFGSpp::LineSearchNocedalWright<double>::LineSearch(f, fx, xv, gv, step, dir, xp, param_);
+    } catch (const std::exception&) {
+      ok = false;
+    }
+    if (!ok || !std::isfinite(fx) || fx > e0) {
+      blk.reset(nv, options_.memory);
+      blk.last_step = 0;
+      record(phase, ++iteration_, pnorm, 0, false, 0);
+      return pnorm;
+    }
+
+    // Apply the step: connectivity update, reprojection, update again. When that raises the energy, back off
+    // along the same direction (halving, energy-only evaluations) a few times, then reject.
+    const std::vector<double> x_old = x_, w_old = w_;
+    State next;
+    Evaluation after;
+    int reprojected = 0, attempt = 0;
+    for (; attempt < 5; ++attempt) {
+      const double t = step * std::pow(0.5, attempt);
+      std::vector<double> xa = x_old, wa = w_old;
+      std::vector<double>& target = positions ? xa : wa;
+      for (int i = 0; i < nv; ++i) target[size_t(i)] = attempt == 0 ? xv(i) : xp(i) + t * dir(i);
+      next = st_;
+      bool changed = next.update(domain_, xa, wa);
+      reprojected = 0;
+      if (positions) {
+        reprojected = stages::reproject(domain_, next.rt, next.info, xa, &frozen_);
+        if (reprojected) changed = next.update(domain_, xa, wa) || changed;
+      }
+      if (attempt == 0 && !changed && reprojected == 0 && trial.has_gradient && trial_point.size() == nv &&
+          trial_point == xv) {
+        after = trial;  // same connectivity, same coordinates: the line search's last evaluation
+      } else {
+        after = evaluate(next, xa, wa, mix_, attempt == 0);
+        ++evaluations_;
+      }
+      if (after.energy <= e0) {
+        x_ = std::move(xa);
+        w_ = std::move(wa);
         break;
       }
     }
-  } else {
-    throw Error("unknown method '" + options.method + "' (expected cvt, odt or hot)");
+    if (!(after.energy <= e0)) {  // rejected: every update raised the energy
+      st_.rebuilds = next.rebuilds;
+      st_.kept = next.kept;
+      blk.reset(nv, options_.memory);
+      blk.last_step = 0;
+      record(phase, ++iteration_, pnorm, step, false, reprojected);
+      return pnorm;
+    }
+    st_ = std::move(next);
+    current_ = std::move(after);
+    accepted = true;
+    if (attempt > 0) {  // the curvature pair of the line search no longer describes the step taken
+      blk.reset(nv, options_.memory);
+      blk.last_step = step * std::pow(0.5, attempt);
+    } else {
+      if (!current_.has_gradient) {
+        current_ = evaluate(st_, x_, w_, mix_, true);
+        ++evaluations_;
+      }
+      if (current_.has_gradient) {
+        const Vector xn = Eigen::Map<const Vector>(positions ? x_.data() : w_.data(), nv);
+        Vector gn = Eigen::Map<const Vector>(positions ? current_.gx.data() : current_.gw.data(), nv);
+        freeze(positions, gn.data());
+        const Vector svec = xn - xp, yvec = gn - grad;
+        if (svec.dot(yvec) > 1e-16 * svec.squaredNorm() * std::max(1.0, yvec.norm())) {
+          blk.bfgs.add_correction(svec, yvec);
+          ++blk.corrections;
+        }
+      }
+      blk.last_step = step;
+    }
+    IterationRecord& r = record(phase, ++iteration_, pnorm, blk.last_step, true, reprojected);
+    if (positions) {
+      int moved = 0;
+      for (int i = 0; i < n_; ++i)
+        for (int c = 0; c < d_; ++c)
+          if (x_[size_t(i * d_ + c)] != x_old[size_t(i * d_ + c)]) {
+            ++moved;
+            break;
+          }
+      r.moved = moved;
+    }
+    return pnorm;
   }
-  result.final_energy = energy;
-  result.mesh = std::move(st.rt.mesh);
-  result.neighbors = std::move(st.rt.neighbors);
-  return result;
+
+  // Frozen vertices (corners, --fix-boundary) are not variables: zero gradient.
+  void freeze(bool positions, double* g) const {
+    if (!positions) return;
+    for (int i = 0; i < n_; ++i)
+      if (frozen_[size_t(i)])
+        for (int c = 0; c < d_; ++c) g[i * d_ + c] = 0;
+  }
+
+  const Domain& domain_;
+  const OptimizeOptions& options_;
+  const int d_;
+  int n_ = 0;
+  std::vector<double> x_, w_;
+  StarMix mix_;
+  State st_;
+  std::vector<char> frozen_;
+  Evaluation current_;
+  OptimizeResult result_;
+  Block bx_, bw_;
+  LBFGSpp::LBFGSParam<double> param_;
+  bool interrupted_ = false;
+  int iteration_ = 0, evaluations_ = 0;
+  int rebuilds_mark_ = 0, kept_mark_ = 0, evaluations_mark_ = 0;
+};
+
+}  // namespace
+
+OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> positions, std::vector<double> weights,
+                             const OptimizeOptions& options) {
+  Pipeline pipeline(domain, options, std::move(positions), std::move(weights));
+  return pipeline.run();
 }
 
 }  // namespace hot

@@ -1,0 +1,116 @@
+// The connectivity stage: the regular triangulation restricted to the domain, rebuilt by CGAL only when the
+// current connectivity is no longer certified regular.
+#include <algorithm>
+#include <cmath>
+
+#include "hot/geometry.hpp"
+#include "hot/optimize.hpp"
+#include "hot/regularity.hpp"
+#include "hot/triangulation.hpp"
+
+namespace hot {
+
+namespace {
+
+// Takes the restriction of rt.full_simplices / rt.full_neighbors (positions and weights already in rt.mesh).
+void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
+  const int d = domain.dim(), s = d + 1;
+  const int n = out.mesh.num_vertices(), m = int(out.full_simplices.size() / size_t(s));
+  const std::vector<double>& pos = out.mesh.positions;
+  out.on_hull.assign(size_t(n), 0);
+  for (int t = 0; t < m; ++t)
+    for (int a = 0; a < s; ++a)
+      if (out.full_neighbors[size_t(s * t + a)] < 0)
+        for (int b = 0; b < s; ++b)
+          if (b != a) out.on_hull[size_t(out.full_simplices[size_t(s * t + b)])] = 1;
+  out.kept.assign(size_t(m), -1);
+  const bool convex = domain.is_convex();
+  double lo[3], hi[3];
+  domain.bounding_box(lo, hi);
+  double diag2 = 0;
+  for (int c = 0; c < d; ++c) diag2 += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+  auto on_boundary = [&](const double* p) {
+    double q[3], dist2 = 0;
+    domain.project_to_boundary(p, q);
+    for (int c = 0; c < d; ++c) dist2 += (p[c] - q[c]) * (p[c] - q[c]);
+    return dist2 <= 1e-24 * diag2;
+  };
+  int kept = 0;
+  for (int t = 0; t < m; ++t) {
+    bool keep = true;
+    const int* v = out.full_simplices.data() + size_t(s * t);
+    if (!convex) {
+      double b[3] = {0, 0, 0};
+      for (int a = 0; a < s; ++a)
+        for (int c = 0; c < d; ++c) b[c] += pos[size_t(v[a]) * size_t(d) + size_t(c)] / s;
+      keep = domain.contains(b);
+    }
+    if (keep) {
+      // Flat simplices spanned by boundary points only (points projected onto a planar part of the boundary
+      // are exactly coplanar) are not part of the domain's mesh.
+      double pts[12], longest = 0;
+      for (int a = 0; a < s; ++a) std::copy_n(pos.data() + size_t(v[a]) * size_t(d), d, pts + a * d);
+      for (int a = 0; a < s; ++a)
+        for (int b = a + 1; b < s; ++b) {
+          double l2 = 0;
+          for (int c = 0; c < d; ++c) l2 += (pts[a * d + c] - pts[b * d + c]) * (pts[a * d + c] - pts[b * d + c]);
+          longest = std::max(longest, std::sqrt(l2));
+        }
+      if (std::abs(signed_volume(d, pts)) < 1e-8 * std::pow(longest, d)) {
+        bool all_on_boundary = true;
+        for (int a = 0; a < s && all_on_boundary; ++a) all_on_boundary = on_boundary(pts + a * d);
+        if (all_on_boundary) keep = false;
+      }
+    }
+    if (keep) out.kept[size_t(t)] = kept++;
+  }
+  out.mesh.dim = out.mesh.ambient_dim = d;
+  out.mesh.simplices.clear();
+  out.neighbors.clear();
+  out.mesh.simplices.reserve(size_t(kept) * size_t(s));
+  out.neighbors.reserve(size_t(kept) * size_t(s));
+  for (int t = 0; t < m; ++t) {
+    if (out.kept[size_t(t)] < 0) continue;
+    for (int a = 0; a < s; ++a) {
+      out.mesh.simplices.push_back(out.full_simplices[size_t(s * t + a)]);
+      const int nb = out.full_neighbors[size_t(s * t + a)];
+      out.neighbors.push_back(nb < 0 ? -1 : out.kept[size_t(nb)]);
+    }
+  }
+  std::vector<char> used(size_t(n), 0);
+  for (int v : out.mesh.simplices) used[size_t(v)] = 1;
+  out.hidden.clear();
+  for (int i = 0; i < n; ++i)
+    if (!used[size_t(i)]) out.hidden.push_back(i);
+}
+
+}  // namespace
+
+RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, const std::vector<double>& positions,
+                                                         const std::vector<double>& weights) {
+  RegularTriangulation rt = regular_triangulation(domain.dim(), positions, weights, /*spatial_sort=*/false);
+  RestrictedTriangulation out;
+  out.mesh.positions = std::move(rt.mesh.positions);
+  out.mesh.weights = std::move(rt.mesh.weights);
+  out.full_simplices = std::move(rt.mesh.simplices);
+  out.full_neighbors = std::move(rt.neighbors);
+  restrict_to_domain(domain, out);
+  return out;
+}
+
+bool update_restricted_triangulation(const Domain& domain, RestrictedTriangulation& rt,
+                                     const std::vector<double>& positions, const std::vector<double>& weights) {
+  if (positions == rt.mesh.positions && weights == rt.mesh.weights) return false;
+  const RegularityCheck check =
+      check_regular_triangulation(domain.dim(), positions, weights, rt.full_simplices, rt.full_neighbors);
+  if (!check.regular) {
+    rt = restricted_regular_triangulation(domain, positions, weights);
+    return true;
+  }
+  rt.mesh.positions = positions;
+  rt.mesh.weights = weights;
+  restrict_to_domain(domain, rt);
+  return false;
+}
+
+}  // namespace hot

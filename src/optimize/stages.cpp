@@ -1,0 +1,225 @@
+// The optimiser's stages (include/hot/optimize_stages.hpp): boundary handling of Section 4.1, step caps,
+// fixed-point moves of the baselines, convergence tests.
+#include "hot/optimize_stages.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "hot/energy.hpp"
+#include "hot/geometry.hpp"
+
+namespace hot::stages {
+
+namespace {
+double squared_distance(const double* a, const double* b, int d) {
+  double s = 0;
+  for (int i = 0; i < d; ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  return s;
+}
+}  // namespace
+
+VertexInfo vertex_info(const RestrictedTriangulation& rt) {
+  const Mesh& mesh = rt.mesh;
+  const int d = mesh.dim, s = d + 1, n = mesh.num_vertices();
+  VertexInfo info;
+  info.ghost = boundary_facet_masks(d, rt.neighbors);
+  info.boundary_vertex.assign(size_t(n), 0);
+  info.spacing.assign(size_t(n), std::numeric_limits<double>::infinity());
+  for (int t = 0; t < mesh.num_simplices(); ++t) {
+    const int* v = mesh.simplex(t);
+    for (int a = 0; a < s; ++a) {
+      if (rt.neighbors[size_t(s * t + a)] < 0)
+        for (int b = 0; b < s; ++b)
+          if (b != a) info.boundary_vertex[size_t(v[b])] = 1;
+      for (int b = a + 1; b < s; ++b) {
+        const double l = std::sqrt(squared_distance(mesh.point(v[a]), mesh.point(v[b]), d));
+        info.spacing[size_t(v[a])] = std::min(info.spacing[size_t(v[a])], l);
+        info.spacing[size_t(v[b])] = std::min(info.spacing[size_t(v[b])], l);
+      }
+    }
+  }
+  return info;
+}
+
+int reproject(const Domain& domain, const RestrictedTriangulation& rt, const VertexInfo& info, std::vector<double>& x,
+              const std::vector<char>* frozen) {
+  const Mesh& mesh = rt.mesh;
+  const int d = mesh.dim, s = d + 1, n = mesh.num_vertices();
+  std::vector<char> project(size_t(n), 0);
+  for (int i = 0; i < n; ++i) {
+    if (rt.on_hull[size_t(i)]) project[size_t(i)] = 1;  // (a) unbounded power cell
+    // (a') on the boundary of the restricted mesh (holes, non-convex parts): boundary vertices lie on the
+    // boundary of the domain
+    if (info.boundary_vertex[size_t(i)]) project[size_t(i)] = 1;
+    if (!domain.contains(x.data() + size_t(i) * size_t(d))) project[size_t(i)] = 1;  // (b) outside
+  }
+  Mesh current = mesh;
+  current.positions = x;
+  const std::vector<double> centers = weighted_circumcenters(current);
+  for (int t = 0; t < mesh.num_simplices(); ++t) {
+    const int* v = mesh.simplex(t);
+    double b[3] = {0, 0, 0};
+    for (int a = 0; a < s; ++a)
+      for (int c = 0; c < d; ++c) b[c] += x[size_t(v[a]) * size_t(d) + size_t(c)] / s;
+    const double* cc = centers.data() + size_t(t) * size_t(d);
+    // (c), for the vertices of the simplex that are near the boundary (closer than half their shortest
+    // edge): a vertex deep inside is not pulled across the mesh by one bad boundary simplex.
+    if (!domain.contains(b) || !std::isfinite(cc[0]) || !domain.contains(cc))
+      for (int a = 0; a < s; ++a) {
+        const double* p = x.data() + size_t(v[a]) * size_t(d);
+        double q[3];
+        domain.project_to_boundary(p, q);
+        const double h = info.spacing[size_t(v[a])];
+        if (squared_distance(p, q, d) < 0.25 * h * h) project[size_t(v[a])] = 1;
+      }
+  }
+  int moved = 0;
+  for (int i = 0; i < n; ++i) {
+    if (!project[size_t(i)] || (frozen && (*frozen)[size_t(i)])) continue;
+    double* p = x.data() + size_t(i) * size_t(d);
+    double q[3];
+    domain.project_to_boundary(p, q);
+    const double h = info.spacing[size_t(i)];
+    const double tol2 = std::isfinite(h) ? (kOnBoundary * h) * (kOnBoundary * h) : 0.0;
+    // Already on the boundary: left exactly as it is (a re-projection would only add round-off, and force a
+    // needless connectivity update).
+    if (domain.contains(p) && squared_distance(p, q, d) <= tol2) continue;
+    ++moved;
+    std::copy_n(q, d, p);
+  }
+  return moved;
+}
+
+std::vector<char> vertices_on_boundary(const Domain& domain, const std::vector<double>& x, const VertexInfo& info,
+                                       const std::vector<char>* frozen) {
+  const int d = domain.dim(), n = int(x.size() / size_t(d));
+  std::vector<char> on(size_t(n), 0);
+  for (int i = 0; i < n; ++i) {
+    const double h = info.spacing[size_t(i)];
+    if (!std::isfinite(h) || (frozen && (*frozen)[size_t(i)])) continue;
+    const double* p = x.data() + size_t(i) * size_t(d);
+    double q[3];
+    domain.project_to_boundary(p, q);
+    on[size_t(i)] = squared_distance(p, q, d) <= (kOnBoundary * h) * (kOnBoundary * h);
+  }
+  return on;
+}
+
+void constrain_boundary_moves(const Domain& domain, const std::vector<double>& x, const VertexInfo& info,
+                              const std::vector<char>& on_boundary, bool tangential, double* v) {
+  const int d = domain.dim(), n = int(x.size() / size_t(d));
+  for (int i = 0; i < n; ++i) {
+    if (!on_boundary[size_t(i)]) continue;
+    const double* p = x.data() + size_t(i) * size_t(d);
+    double len = 0;
+    for (int c = 0; c < d; ++c) len += v[i * d + c] * v[i * d + c];
+    len = std::sqrt(len);
+    if (!(len > 0)) continue;
+    const double tau = 1e-3 * info.spacing[size_t(i)] / len;
+    double y[3], q[3];
+    for (int c = 0; c < d; ++c) y[c] = p[c] + tau * v[i * d + c];
+    if (domain.contains(y) && !tangential) continue;
+    domain.project_to_boundary(y, q);
+    for (int c = 0; c < d; ++c) v[i * d + c] = (q[c] - p[c]) / tau;
+  }
+}
+
+double step_cap(bool positions, int dim, const VertexInfo& info, const double* dir, int n) {
+  double cap = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    const double h = info.spacing[size_t(i)];
+    if (!std::isfinite(h)) continue;
+    if (positions) {
+      double len = 0;
+      for (int c = 0; c < dim; ++c) len += dir[i * dim + c] * dir[i * dim + c];
+      len = std::sqrt(len);
+      if (len > 0) cap = std::min(cap, 0.3 * h / len);
+    } else if (std::abs(dir[i]) > 0) {
+      cap = std::min(cap, 0.3 * h * h / std::abs(dir[i]));
+    }
+  }
+  return cap;
+}
+
+std::vector<double> lloyd_targets(const Mesh& mesh) {
+  Mesh unweighted = mesh;
+  std::fill(unweighted.weights.begin(), unweighted.weights.end(), 0.0);
+  std::vector<double> vol, cen;
+  dual_cell_centroids(unweighted, vol, cen);
+  const int d = mesh.dim, n = mesh.num_vertices();
+  std::vector<double> target = mesh.positions;
+  for (int i = 0; i < n; ++i)
+    if (vol[size_t(i)] > 0) std::copy_n(cen.data() + size_t(i) * size_t(d), d, target.data() + size_t(i) * size_t(d));
+  return target;
+}
+
+std::vector<double> odt_targets(const Mesh& mesh) {
+  Mesh unweighted = mesh;
+  std::fill(unweighted.weights.begin(), unweighted.weights.end(), 0.0);
+  const std::vector<double> centers = weighted_circumcenters(unweighted);
+  const int d = mesh.dim, s = d + 1, n = mesh.num_vertices();
+  std::vector<double> acc(size_t(n) * size_t(d), 0.0), total(size_t(n), 0.0);
+  for (int t = 0; t < mesh.num_simplices(); ++t) {
+    const int* v = mesh.simplex(t);
+    double pts[12];
+    for (int a = 0; a < s; ++a) std::copy_n(mesh.point(v[a]), d, pts + a * d);
+    const double vol = std::abs(signed_volume(d, pts));
+    for (int a = 0; a < s; ++a) {
+      total[size_t(v[a])] += vol;
+      for (int c = 0; c < d; ++c) acc[size_t(v[a]) * size_t(d) + size_t(c)] += vol * centers[size_t(t) * size_t(d) + size_t(c)];
+    }
+  }
+  std::vector<double> target = mesh.positions;
+  for (int i = 0; i < n; ++i)
+    if (total[size_t(i)] > 0)
+      for (int c = 0; c < d; ++c) target[size_t(i) * size_t(d) + size_t(c)] = acc[size_t(i) * size_t(d) + size_t(c)] / total[size_t(i)];
+  return target;
+}
+
+FixedPointMoves apply_fixed_point_moves(const Domain& domain, const VertexInfo& info, const std::vector<double>& targets,
+                                        std::vector<double>& x, const std::vector<char>* frozen, double freeze_ratio) {
+  const int d = domain.dim(), n = int(x.size() / size_t(d));
+  FixedPointMoves out;
+  std::vector<double> ratios;
+  ratios.reserve(size_t(n));
+  for (int i = 0; i < n; ++i) {
+    const double h = info.spacing[size_t(i)];
+    if ((frozen && (*frozen)[size_t(i)]) || !std::isfinite(h)) continue;
+    double* p = x.data() + size_t(i) * size_t(d);
+    double q[3];
+    std::copy_n(targets.data() + size_t(i) * size_t(d), d, q);
+    if (info.boundary_vertex[size_t(i)] || !domain.contains(q)) {
+      double r[3];
+      domain.project_to_boundary(q, r);
+      std::copy_n(r, d, q);
+    }
+    const double ratio = std::sqrt(squared_distance(p, q, d)) / h;
+    if (!(ratio >= freeze_ratio)) {
+      ++out.frozen;
+      continue;
+    }
+    ratios.push_back(ratio);
+    std::copy_n(q, d, p);
+    ++out.moved;
+  }
+  // CGAL Mesh_3's convergence measure: the mean of the largest max(1, n/500) relative moves, divided by that
+  // count even when fewer vertices moved (a single moving vertex does not block convergence).
+  const size_t big = std::max<size_t>(1, size_t(n) / 500);
+  const size_t take = std::min(big, ratios.size());
+  std::partial_sort(ratios.begin(), ratios.begin() + long(take), ratios.end(), std::greater<>());
+  double sum = 0;
+  for (size_t k = 0; k < take; ++k) sum += ratios[k];
+  out.largest_moves = sum / double(big);
+  return out;
+}
+
+bool HotConvergence::converged() const {
+  const int k = int(energies_.size()) - 1;
+  if (k < window_) return false;
+  const double now = energies_[size_t(k)], before = energies_[size_t(k - window_)];
+  return before - now <= double(window_) * tolerance_ * std::abs(now);
+}
+
+}  // namespace hot::stages
