@@ -218,9 +218,9 @@ class Pipeline {
           kind == Method::cvt ? stages::lloyd_targets(st_.rt.mesh) : stages::odt_targets(st_.rt.mesh);
       const stages::FixedPointMoves moves =
           stages::apply_fixed_point_moves(domain_, st_.info, targets, x_, &frozen_, count >= 0 ? 0.0 : options_.freeze_ratio);
-      st_.update(domain_, x_, w_);
+      // Reprojection on the moved positions with the connectivity they moved in, then one update.
       const int reprojected = stages::reproject(domain_, st_.rt, st_.info, x_, &frozen_);
-      if (reprojected) st_.update(domain_, x_, w_);
+      st_.update(domain_, x_, w_);
       current_ = evaluate(st_, x_, w_, mix_, false);
       ++evaluations_;
       IterationRecord& r = record(phase, ++iteration_, 0, 0, true, reprojected);
@@ -254,24 +254,17 @@ class Pipeline {
     convergence.push(current_.energy);
     result_.stop = StopReason::iteration_limit;
     result_.stop_detail = "iteration cap";
-    int stalls = 0, tangential_until = 0;
+    int stalls = 0;
     for (int it = 1; it <= cap; ++it) {
       if (stop_requested()) return;
       double g2 = 0;
       bool moved_x = false, moved_w = false;
       if (do_x) {
-        // Free moves first; when they are rejected (an inward move of a boundary vertex undone by the
-        // reprojection), boundary vertices move tangentially for the next 10 iterations.
-        const bool tangential = it < tangential_until;
-        double g = block_step(true, bx_, moved_x, tangential);
-        if (!moved_x && !tangential && !stop_requested()) {
-          tangential_until = it + 10;
-          g = block_step(true, bx_, moved_x, true);
-        }
+        const double g = block_step(true, bx_, moved_x);
         g2 += g * g;
       }
       if (do_w && !stop_requested()) {
-        const double g = block_step(false, bw_, moved_w, false);
+        const double g = block_step(false, bw_, moved_w);
         g2 += g * g;
       }
       report(Phase::positions, it, cap);
@@ -300,7 +293,7 @@ class Pipeline {
   }
 
   // One step in one block. Returns the (projected) gradient norm at the start; sets accepted.
-  double block_step(bool positions, Block& blk, bool& accepted, bool tangential) {
+  double block_step(bool positions, Block& blk, bool& accepted) {
     const Phase phase = positions ? Phase::positions : Phase::weights;
     accepted = false;
     if (!current_.has_gradient) {
@@ -312,34 +305,48 @@ class Pipeline {
       record(phase, ++iteration_, 0, 0, false, 0);
       return 0;
     }
-    Vector grad = Eigen::Map<const Vector>(positions ? current_.gx.data() : current_.gw.data(), nv);
-    freeze(positions, grad.data());
-    const double e0 = current_.energy;
-    if (!(grad.norm() > 0) || !std::isfinite(grad.norm())) {
-      record(phase, ++iteration_, grad.norm(), 0, false, 0);
-      return grad.norm();
-    }
+    // Boundary vertices move along the boundary: their gradient is its tangential part, and every trial
+    // point puts them back onto the boundary (a projected search path), so that the reprojection after the
+    // step has nothing to undo.
     std::vector<char> on_boundary;
     if (positions) on_boundary = stages::vertices_on_boundary(domain_, x_, st_.info, &frozen_);
-    auto constrain = [&](Vector& v) {
-      if (positions) stages::constrain_boundary_moves(domain_, x_, st_.info, on_boundary, tangential, v.data());
+    auto block_gradient = [&](const Evaluation& e, const std::vector<double>& at) {
+      Vector g = Eigen::Map<const Vector>(positions ? e.gx.data() : e.gw.data(), nv);
+      freeze(positions, g.data());
+      if (positions) {
+        Vector move = -g;
+        stages::constrain_boundary_moves(domain_, at, st_.info, on_boundary, true, move.data());
+        g = -move;
+      }
+      return g;
     };
-    // Projected gradient: minus the steepest feasible move.
-    Vector steepest = -grad;
-    constrain(steepest);
-    const Vector pgrad = -steepest;
-    const double pnorm = pgrad.norm();
+    auto onto_boundary = [&](std::vector<double>& xa) {
+      if (!positions) return;
+      for (int i = 0; i < n_; ++i) {
+        if (!on_boundary[size_t(i)]) continue;
+        double q[3];
+        domain_.project_to_boundary(xa.data() + size_t(i) * size_t(d_), q);
+        std::copy_n(q, d_, xa.data() + size_t(i) * size_t(d_));
+      }
+    };
+    const Vector grad = block_gradient(current_, x_);
+    const double e0 = current_.energy;
+    const double pnorm = grad.norm();
+    if (!(pnorm > 0) || !std::isfinite(pnorm)) {
+      record(phase, ++iteration_, pnorm, 0, false, 0);
+      return pnorm;
+    }
     Vector dir(nv);
-    const bool quasi_newton = options_.lbfgs && blk.corrections > 0 && !tangential;
+    const bool quasi_newton = options_.lbfgs && blk.corrections > 0;
     if (quasi_newton) {
-      blk.bfgs.apply_Hv(pgrad, -1.0, dir);
-      constrain(dir);
+      blk.bfgs.apply_Hv(grad, -1.0, dir);
+      if (positions) stages::constrain_boundary_moves(domain_, x_, st_.info, on_boundary, true, dir.data());
     } else {
-      dir = steepest;
+      dir = -grad;
     }
     if (dir.dot(grad) >= 0) {
       blk.reset(nv, options_.memory);
-      dir = steepest;
+      dir = -grad;
     }
     if (!(dir.dot(grad) < 0)) {  // no feasible descent direction: stationary for this block
       record(phase, ++iteration_, pnorm, 0, false, 0);
@@ -349,24 +356,28 @@ class Pipeline {
     step = std::min(step, stages::step_cap(positions, d_, st_.info, dir.data(), n_));
     if (!(step > 0) || !std::isfinite(step)) step = 1e-3;
 
-    // Strong-Wolfe line search at fixed connectivity; the last evaluation is kept for reuse.
+    // Strong-Wolfe line search (Nocedal & Wright, LBFGSpp) at fixed connectivity along the projected path;
+    // it returns at its last evaluation, which is kept for reuse. (A backtracking Armijo search, energy-only
+    // while backtracking, was measured: it needs more evaluations in all, as L-BFGS loses its scaling
+    // without the curvature condition.)
     const Vector xp = Eigen::Map<const Vector>(positions ? x_.data() : w_.data(), nv);
     Vector xv = xp, gv = grad;
     double fx = e0;
     std::vector<double> xs = x_, ws = w_;
     Evaluation trial;
-    Vector trial_point;
+    std::vector<double> trial_x, trial_w;
     auto f = [&](const Vector& v, Vector& gout) -> double {
       std::copy(v.data(), v.data() + nv, (positions ? xs : ws).begin());
+      onto_boundary(xs);
       trial = evaluate(st_, xs, ws, mix_, true);
-      trial_point = v;
+      trial_x = xs;
+      trial_w = ws;
       ++evaluations_;
       if (!trial.has_gradient) {
         gout = Vector::Zero(nv);
         return std::numeric_limits<double>::infinity();
       }
-      gout = Eigen::Map<const Vector>(positions ? trial.gx.data() : trial.gw.data(), nv);
-      freeze(positions, gout.data());
+      gout = block_gradient(trial, xs);
       return trial.energy;
     };
     bool ok = true;
@@ -382,8 +393,9 @@ class Pipeline {
       return pnorm;
     }
 
-    // Apply the step: connectivity update, reprojection, update again. When that raises the energy, back off
-    // along the same direction (halving, energy-only evaluations) a few times, then reject.
+    // Apply the step: reprojection (Section 4.1) on the connectivity the line search used, then one
+    // connectivity update. When that raises the energy, back off along the same direction (halving,
+    // energy-only evaluations) a few times, then reject.
     const std::vector<double> x_old = x_, w_old = w_;
     State next;
     Evaluation after;
@@ -393,16 +405,12 @@ class Pipeline {
       std::vector<double> xa = x_old, wa = w_old;
       std::vector<double>& target = positions ? xa : wa;
       for (int i = 0; i < nv; ++i) target[size_t(i)] = attempt == 0 ? xv(i) : xp(i) + t * dir(i);
+      onto_boundary(xa);
+      reprojected = positions ? stages::reproject(domain_, st_.rt, st_.info, xa, &frozen_) : 0;
       next = st_;
-      bool changed = next.update(domain_, xa, wa);
-      reprojected = 0;
-      if (positions) {
-        reprojected = stages::reproject(domain_, next.rt, next.info, xa, &frozen_);
-        if (reprojected) changed = next.update(domain_, xa, wa) || changed;
-      }
-      if (attempt == 0 && !changed && reprojected == 0 && trial.has_gradient && trial_point.size() == nv &&
-          trial_point == xv) {
-        after = trial;  // same connectivity, same coordinates: the line search's last evaluation
+      const bool changed = next.update(domain_, xa, wa);
+      if (attempt == 0 && !changed && trial_x == xa && trial_w == wa) {
+        after = std::move(trial);  // same connectivity, same coordinates: the line search's accepted trial
       } else {
         after = evaluate(next, xa, wa, mix_, attempt == 0);
         ++evaluations_;
@@ -434,8 +442,7 @@ class Pipeline {
       }
       if (current_.has_gradient) {
         const Vector xn = Eigen::Map<const Vector>(positions ? x_.data() : w_.data(), nv);
-        Vector gn = Eigen::Map<const Vector>(positions ? current_.gx.data() : current_.gw.data(), nv);
-        freeze(positions, gn.data());
+        const Vector gn = block_gradient(current_, x_);
         const Vector svec = xn - xp, yvec = gn - grad;
         if (svec.dot(yvec) > 1e-16 * svec.squaredNorm() * std::max(1.0, yvec.norm())) {
           blk.bfgs.add_correction(svec, yvec);
