@@ -1,0 +1,232 @@
+// The optimiser's stages on their own (include/hot/optimize_stages.hpp), and the pipeline's defaults.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "hot/domain.hpp"
+#include "hot/geometry.hpp"
+#include "hot/optimize.hpp"
+#include "hot/optimize_stages.hpp"
+#include "hot/stats.hpp"
+
+namespace {
+
+using namespace hot;
+
+std::set<std::vector<int>> simplex_set(const Mesh& mesh) {
+  std::set<std::vector<int>> out;
+  for (int t = 0; t < mesh.num_simplices(); ++t) {
+    std::vector<int> v(mesh.simplex(t), mesh.simplex(t) + mesh.dim + 1);
+    std::sort(v.begin(), v.end());
+    out.insert(v);
+  }
+  return out;
+}
+
+struct Fixture {
+  std::unique_ptr<Domain> domain;
+  std::vector<double> x, w;
+  RestrictedTriangulation rt;
+  stages::VertexInfo info;
+  explicit Fixture(const std::string& name, int n = 200) {
+    domain = make_domain(name);
+    x = sample_domain(*domain, n, 5);
+    w.assign(size_t(n), 0.0);
+    rt = restricted_regular_triangulation(*domain, x, w);
+    info = stages::vertex_info(rt);
+  }
+  int dim() const { return domain->dim(); }
+  double radius(int i) const {
+    double r = 0;
+    for (int c = 0; c < dim(); ++c) r += x[size_t(i * dim() + c)] * x[size_t(i * dim() + c)];
+    return std::sqrt(r);
+  }
+};
+
+TEST(ConnectivityStage, KeptWhenCertifiedAndEqualToAFreshBuild) {
+  for (const char* name : {"disk", "ball"}) {
+    Fixture f(name);
+    // A tiny move keeps the connectivity; the kept triangulation is the one CGAL builds.
+    std::vector<double> x = f.x;
+    const double h = *std::min_element(f.info.spacing.begin(), f.info.spacing.end());
+    for (size_t i = 0; i < x.size(); ++i) x[i] += 1e-6 * h * std::sin(double(i));
+    RestrictedTriangulation rt = f.rt;
+    EXPECT_FALSE(update_restricted_triangulation(*f.domain, rt, x, f.w)) << name << ": rebuilt for a tiny move";
+    const RestrictedTriangulation fresh = restricted_regular_triangulation(*f.domain, x, f.w);
+    EXPECT_EQ(simplex_set(rt.mesh), simplex_set(fresh.mesh)) << name;
+    EXPECT_EQ(rt.mesh.positions, x);
+    // A large move rebuilds, and gives the fresh build.
+    for (size_t i = 0; i < x.size(); ++i) x[i] = f.x[i] + 0.3 * h * std::sin(3.0 * double(i));
+    EXPECT_TRUE(update_restricted_triangulation(*f.domain, rt, x, f.w)) << name;
+    EXPECT_EQ(simplex_set(rt.mesh), simplex_set(restricted_regular_triangulation(*f.domain, x, f.w).mesh)) << name;
+  }
+}
+
+TEST(ReprojectionStage, MovesOutsideVerticesOntoTheBoundaryAndLeavesBoundaryVerticesAlone) {
+  Fixture f("disk");
+  std::vector<double> x = f.x;
+  // Vertex 0 is a boundary sample (sample_domain puts boundary points first): exactly on the circle.
+  ASSERT_NEAR(f.radius(0), 1.0, 1e-15);
+  int interior = -1;
+  for (int i = 0; i < int(x.size() / 2); ++i)
+    if (f.radius(i) < 0.5) interior = i;
+  ASSERT_GE(interior, 0);
+  // Push the interior vertex outside the disk: rule (b).
+  x[size_t(2 * interior)] = 1.5;
+  x[size_t(2 * interior + 1)] = 0.0;
+  const std::vector<double> before = x;
+  const int moved = stages::reproject(*f.domain, f.rt, f.info, x, nullptr);
+  EXPECT_EQ(moved, 1);  // only the vertex outside: boundary vertices already on the circle are not "moved"
+  EXPECT_NEAR(std::hypot(x[size_t(2 * interior)], x[size_t(2 * interior + 1)]), 1.0, 1e-14);
+  for (size_t i = 0; i < x.size(); ++i)
+    if (i / 2 != size_t(interior)) {
+      EXPECT_EQ(x[i], before[i]) << "coordinate " << i;
+    }
+  // Frozen vertices never move.
+  std::vector<char> frozen(x.size() / 2, 0);
+  frozen[size_t(interior)] = 1;
+  std::vector<double> y = before;
+  EXPECT_EQ(stages::reproject(*f.domain, f.rt, f.info, y, &frozen), 0);
+  EXPECT_EQ(y, before);
+}
+
+TEST(BoundaryMoveStage, OutwardMovesBecomeTangentialInwardMovesStayFree) {
+  Fixture f("disk");
+  const std::vector<char> on = stages::vertices_on_boundary(*f.domain, f.x, f.info, nullptr);
+  ASSERT_TRUE(on[0]);
+  const int n = int(f.x.size() / 2);
+  const double px = f.x[0], py = f.x[1];  // on the unit circle: the outward normal is (px, py)
+  std::vector<double> v(size_t(2 * n), 0.0);
+  // Outward + tangential: only the tangential part survives.
+  v[0] = px - py;
+  v[1] = py + px;
+  stages::constrain_boundary_moves(*f.domain, f.x, f.info, on, false, v.data());
+  EXPECT_NEAR(v[0] * px + v[1] * py, 0.0, 1e-3 * std::hypot(v[0], v[1]));
+  EXPECT_NEAR(-v[0] * py + v[1] * px, 1.0, 1e-3);
+  // Inward: unchanged unless tangential.
+  v[0] = -px;
+  v[1] = -py;
+  stages::constrain_boundary_moves(*f.domain, f.x, f.info, on, false, v.data());
+  EXPECT_DOUBLE_EQ(v[0], -px);
+  stages::constrain_boundary_moves(*f.domain, f.x, f.info, on, true, v.data());
+  EXPECT_NEAR(std::hypot(v[0], v[1]), 0.0, 1e-3);
+}
+
+TEST(StepControlStage, NoVertexMovesMoreThanAThirdOfItsShortestEdge) {
+  Fixture f("ball");
+  const int n = int(f.x.size() / 3);
+  std::vector<double> dir(size_t(3 * n));
+  for (int i = 0; i < 3 * n; ++i) dir[size_t(i)] = std::cos(0.7 * i);
+  const double cap = stages::step_cap(true, 3, f.info, dir.data(), n);
+  double worst = 0;
+  for (int i = 0; i < n; ++i) {
+    const double len = cap * std::sqrt(dir[size_t(3 * i)] * dir[size_t(3 * i)] + dir[size_t(3 * i + 1)] * dir[size_t(3 * i + 1)] +
+                                       dir[size_t(3 * i + 2)] * dir[size_t(3 * i + 2)]);
+    worst = std::max(worst, len / f.info.spacing[size_t(i)]);
+  }
+  EXPECT_NEAR(worst, 0.3, 1e-12);
+  std::vector<double> wdir(size_t(n), 1.0);
+  const double wcap = stages::step_cap(false, 3, f.info, wdir.data(), n);
+  const double hmin = *std::min_element(f.info.spacing.begin(), f.info.spacing.end());
+  EXPECT_NEAR(wcap, 0.3 * hmin * hmin, 1e-15);
+}
+
+TEST(FixedPointStage, OdtAndLloydTargetsOfASymmetricStarAreItsCentre) {
+  // A regular hexagon around a centre vertex: by symmetry both targets of the centre are the centre; moving
+  // it off-centre, both targets pull it back towards the centre.
+  for (double offset : {0.0, 0.1}) {
+    Mesh m;
+    m.dim = m.ambient_dim = 2;
+    m.positions = {offset, 0.0};
+    for (int k = 0; k < 6; ++k) {
+      m.positions.push_back(std::cos(k * M_PI / 3));
+      m.positions.push_back(std::sin(k * M_PI / 3));
+    }
+    m.weights.assign(7, 0.0);
+    for (int k = 0; k < 6; ++k) m.simplices.insert(m.simplices.end(), {0, 1 + k, 1 + (k + 1) % 6});
+    for (const auto& targets : {stages::odt_targets(m), stages::lloyd_targets(m)}) {
+      if (offset == 0) {
+        EXPECT_NEAR(targets[0], 0.0, 1e-15);
+        EXPECT_NEAR(targets[1], 0.0, 1e-15);
+      }
+      if (offset != 0) {
+        EXPECT_LT(std::abs(targets[0]), offset);
+        EXPECT_NEAR(targets[1], 0.0, 1e-15);
+      }
+    }
+  }
+}
+
+TEST(FixedPointStage, FreezeRatioAndCgalsConvergenceMeasure) {
+  Fixture f("disk", 1000);
+  const int n = 1000;
+  std::vector<double> targets = f.x, x = f.x;
+  // Interior vertex i moves by ratio r_i = 0.003 (i % 7) + 0.0015 of its spacing (some below the freeze ratio 0.01).
+  std::vector<double> ratios;
+  for (int i = 0; i < n; ++i) {
+    if (f.info.boundary_vertex[size_t(i)]) continue;
+    const double r = (0.003 * (i % 7) + 0.0015);
+    targets[size_t(2 * i)] += r * f.info.spacing[size_t(i)];
+    if (r >= 0.01) ratios.push_back(r);
+  }
+  const stages::FixedPointMoves m = stages::apply_fixed_point_moves(*f.domain, f.info, targets, x, nullptr, 0.01);
+  EXPECT_EQ(m.moved, int(ratios.size()));
+  std::sort(ratios.rbegin(), ratios.rend());
+  const size_t big = size_t(n) / 500;
+  double sum = 0;
+  for (size_t k = 0; k < big; ++k) sum += ratios[k];
+  EXPECT_NEAR(m.largest_moves, sum / double(big), 1e-12);
+  for (int i = 0; i < n; ++i)
+    if (!f.info.boundary_vertex[size_t(i)] && (0.003 * (i % 7) + 0.0015) < 0.01) {
+      EXPECT_EQ(x[size_t(2 * i)], f.x[size_t(2 * i)]);
+    }
+}
+
+TEST(ConvergenceStage, RelativeDecreaseOverAWindow) {
+  stages::HotConvergence c(1e-3, 3);
+  c.push(1.0);
+  c.push(0.9);
+  c.push(0.89);
+  EXPECT_FALSE(c.converged());  // fewer than window iterations
+  c.push(0.8899);
+  EXPECT_FALSE(c.converged());  // 1.0 -> 0.8899 over the last 3: 12% > 3 * 0.1%
+  c.push(0.8898);
+  EXPECT_FALSE(c.converged());  // 0.9 -> 0.8898: 1.1%
+  c.push(0.8897);
+  EXPECT_TRUE(c.converged());   // 0.89 -> 0.8897: 0.034% <= 3 * 0.1%
+}
+
+TEST(Pipeline, DefaultsRunEveryPhaseToConvergence) {
+  for (const char* name : {"disk", "ball"}) {
+    const auto domain = make_domain(name);
+    const int n = domain->dim() == 2 ? 300 : 600;
+    OptimizeOptions o;  // defaults: ODT to convergence, then HOT to convergence
+    const OptimizeResult r = optimize_mesh(*domain, sample_domain(*domain, n, 3), {}, o);
+    EXPECT_EQ(r.stop, StopReason::converged) << name << ": " << r.stop_detail;
+    bool saw_odt = false, saw_hot = false;
+    for (const auto& rec : r.history) {
+      saw_odt = saw_odt || rec.phase == Phase::odt;
+      saw_hot = saw_hot || rec.phase == Phase::positions;
+    }
+    EXPECT_TRUE(saw_odt && saw_hot) << name;
+    EXPECT_LT(int(r.history.size()), 2 * kSafetyCap) << name;
+    EXPECT_GT(r.kept, 0) << name << ": the connectivity was never kept";
+    const MeshStats st = mesh_stats(r.mesh);
+    EXPECT_EQ(st.hidden_vertices, 0) << name;
+    EXPECT_LT(r.final_energy, r.initial_energy) << name;
+  }
+}
+
+TEST(Pipeline, ProgressCallbackCanStopTheRunAndTheBestMeshIsReturned) {
+  const auto domain = make_domain("disk");
+  OptimizeOptions o;
+  int calls = 0;
+  o.progress = [&](Phase, int, int, double) { return ++calls < 5; };
+  const OptimizeResult r = optimize_mesh(*domain, sample_domain(*domain, 200, 1), {}, o);
+  EXPECT_EQ(r.stop, StopReason::interrupted);
+  EXPECT_EQ(calls, 5);
+  EXPECT_GT(r.mesh.num_simplices(), 0);
+}
+
+}  // namespace
