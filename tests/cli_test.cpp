@@ -116,7 +116,7 @@ TEST(CliBadInput, WeightsRefusesNonManifoldInvertedIsolatedAndMixed) {
 
 TEST(Cli, StatsJsonIsExactlyOneObjectWithTheDocumentedFields) {
   const auto square = write("square.off", kSquareOff);
-  const Result r = hot("stats --json " + square.string());
+  const Result r = hot("stats --json --hot11 " + square.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   for (const char* f : {"dim", "ambient_dim", "vertices", "simplices", "hidden_vertices", "volume", "outcentered",

@@ -26,6 +26,7 @@ struct MeshStats {
   std::array<double, 4> hot11{};  // HOT_{1,1} of *0..*d (include/hot/hot11.hpp); NaN when not computed
   double far_fraction = 0.005;
   int far_circumcenters = 0;      // top simplices with |c_T - b_T| > far_fraction * bounding-box diagonal
+  double min_dihedral = 0, max_dihedral = 0;  // tetrahedral meshes: dihedral angle range in degrees (else 0)
 
   // DEC metrics (StatsOptions::dec_metrics): Hodge-star errors of *k and (*k)^-1 on a linear and a
   // non-linear test function, condition numbers of the Dirichlet Laplacians of primal and dual 0-forms.

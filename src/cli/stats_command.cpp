@@ -12,7 +12,7 @@ void add_stats_command(CLI::App& app) {
                                           "negative dual edges, HOT_{2,2} energies of every star.");
   struct Options {
     std::string mesh, weights;
-    bool json = false, metrics = false;
+    bool json = false, metrics = false, hot11 = false;
     double far = 0.005;
   };
   auto opt = std::make_shared<Options>();
@@ -22,6 +22,8 @@ void add_stats_command(CLI::App& app) {
   cmd->add_flag("--metrics", opt->metrics,
                 "Also DEC metrics: Hodge-star errors of every *k and (*k)^-1 (linear and non-linear test\n"
                 "functions) and condition numbers of the Dirichlet Laplacians of primal and dual 0-forms");
+  cmd->add_flag("--hot11", opt->hot11,
+                "Also HOT_{1,1} of every star (Appendix B; the 3D middle stars cost ~50 us per tetrahedron)");
   cmd->add_option("--far-fraction", opt->far, "Threshold of far circumcentres, relative to the bbox diagonal")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -32,7 +34,7 @@ void add_stats_command(CLI::App& app) {
     validate_mesh(mesh, opt->mesh);
     StatsOptions so;
     so.dec_metrics = opt->metrics;
-    so.hot11 = true;
+    so.hot11 = opt->hot11;
     so.far_fraction = opt->far;
     const MeshStats st = mesh_stats(mesh, so);
     if (opt->json)

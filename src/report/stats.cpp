@@ -1,3 +1,4 @@
+#include "hot/dihedral.hpp"
 #include "hot/hot11.hpp"
 #include "hot/stats.hpp"
 
@@ -58,6 +59,11 @@ MeshStats mesh_stats(const Mesh& mesh, const StatsOptions& options) {
   }
   st.far_fraction = options.far_fraction;
   st.far_circumcenters = count_far_circumcenters(mesh, g, options.far_fraction);
+  if (mesh.dim == 3 && mesh.ambient_dim == 3) {
+    const DihedralRange range = dihedral_range(mesh);
+    st.min_dihedral = range.min_degrees;
+    st.max_dihedral = range.max_degrees;
+  }
   if (options.dec_metrics) {
     st.has_dec = true;
     const ScalarField linear = linear_field({0.8, -0.5, 0.3}, 0.1), sine = sine_field();
@@ -133,6 +139,8 @@ nlohmann::json to_json(const MeshStats& st) {
           {"hot22_density", density},
           {"far_fraction", st.far_fraction},
           {"far_circumcenters", st.far_circumcenters},
+          {"min_dihedral", st.min_dihedral},
+          {"max_dihedral", st.max_dihedral},
           {"dec", dec_json(st)}};
 }
 
