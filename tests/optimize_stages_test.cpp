@@ -201,15 +201,16 @@ TEST(Pipeline, DefaultsRunEveryPhaseToConvergence) {
   for (const char* name : {"disk", "ball"}) {
     const auto domain = make_domain(name);
     const int n = domain->dim() == 2 ? 300 : 600;
-    OptimizeOptions o;  // defaults: ODT to convergence, then HOT to convergence
+    OptimizeOptions o;  // defaults: CVT (2D) / ODT (3D) to convergence, then HOT to convergence
     const OptimizeResult r = optimize_mesh(*domain, sample_domain(*domain, n, 3), {}, o);
     EXPECT_EQ(r.stop, StopReason::converged) << name << ": " << r.stop_detail;
-    bool saw_odt = false, saw_hot = false;
+    bool saw_init = false, saw_hot = false;
+    const Phase init = default_init(domain->dim()) == Method::cvt ? Phase::cvt : Phase::odt;
     for (const auto& rec : r.history) {
-      saw_odt = saw_odt || rec.phase == Phase::odt;
+      saw_init = saw_init || rec.phase == init;
       saw_hot = saw_hot || rec.phase == Phase::positions;
     }
-    EXPECT_TRUE(saw_odt && saw_hot) << name;
+    EXPECT_TRUE(saw_init && saw_hot) << name;
     EXPECT_LT(int(r.history.size()), 2 * kSafetyCap) << name;
     EXPECT_GT(r.kept, 0) << name << ": the connectivity was never kept";
     const MeshStats st = mesh_stats(r.mesh);

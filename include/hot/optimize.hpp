@@ -12,6 +12,7 @@
 // energy never increases across accepted steps.
 #include <atomic>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,12 +40,14 @@ const char* to_string(Phase phase);
 const char* to_string(StopReason reason);
 Method parse_method(const std::string& name);  // "cvt" | "odt" | "hot"; throws hot::Error otherwise
 
-// The initialisation that works best before HOT (measured, docs/design.md "Optimiser pipeline"): ODT.
-inline constexpr Method kDefaultInit = Method::odt;
+// The initialisation that works best before HOT, measured (docs/design.md, "Optimiser pipeline"): CVT in 2D
+// (disk, 500 vertices: *2 density x N 0.350 vs 0.361 after ODT), ODT in 3D (ball, 3K vertices: 286 vs 452
+// outcentred tetrahedra, in 60% of the time).
+inline Method default_init(int dim) { return dim == 2 ? Method::cvt : Method::odt; }
 
 struct OptimizeOptions {
   Method method = Method::hot;
-  Method init = kDefaultInit;   // for hot: the baseline run first (cvt or odt)
+  std::optional<Method> init;   // for hot: the baseline run first (cvt or odt); empty: default_init(dim)
   // Iteration counts. A negative value means "to convergence" (with a safety cap that the bundled domains
   // never reach: kSafetyCap). For the baselines (and the initialisation of hot), convergence is CGAL Mesh_3's
   // criterion: the mean of the largest 1/500 of the vertex moves, relative to the local size, is below

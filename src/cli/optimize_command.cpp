@@ -45,7 +45,7 @@ void add_optimize_command(CLI::App& app) {
                                  "alternating L-BFGS steps in positions and weights minimising HOT_{2,2}/|M| (Fig. 3).\n"
                                  "With no options: the unit disk with 500 vertices.");
   struct Options {
-    std::string domain = "disk", output = "out/hot.mesh", report, svg, method = "hot", init = to_string(kDefaultInit), variables = "both";
+    std::string domain = "disk", output = "out/hot.mesh", report, svg, method = "hot", init = "auto", variables = "both";
     std::string stars, descent = "lbfgs", init_mesh, energy = "hot22";
     int vertices = 500, iterations = -1, init_iterations = -1, star = -1;
     std::uint64_t seed = 1;
@@ -64,7 +64,9 @@ void add_optimize_command(CLI::App& app) {
   cmd->add_option("--method", opt->method, "cvt | odt (baselines) | hot")
       ->check(CLI::IsMember({"cvt", "odt", "hot"}))
       ->capture_default_str();
-  cmd->add_option("--init", opt->init, "Initialisation of hot: cvt | odt")->check(CLI::IsMember({"cvt", "odt"}))->capture_default_str();
+  cmd->add_option("--init", opt->init, "Initialisation of hot: cvt | odt | auto (cvt in 2D, odt in 3D: measured best)")
+      ->check(CLI::IsMember({"cvt", "odt", "auto"}))
+      ->capture_default_str();
   cmd->add_option("--init-iterations", opt->init_iterations,
                   "CVT/ODT iterations before hot (default: to convergence, CGAL Mesh_3's criterion)")
       ->check(CLI::NonNegativeNumber);
@@ -127,7 +129,7 @@ void add_optimize_command(CLI::App& app) {
 
     OptimizeOptions o;
     o.method = parse_method(opt->method);
-    o.init = parse_method(opt->init);
+    if (opt->init != "auto") o.init = parse_method(opt->init);
     o.init_iterations = opt->init_iterations;
     o.iterations = opt->iterations;
     o.variables = opt->variables == "weights" ? Variables::weights

@@ -160,8 +160,9 @@ class Pipeline {
       case Method::odt: baseline(options_.method, options_.iterations, true); break;
       case Method::hot:
         if (options_.init_iterations != 0) {
-          if (options_.init == Method::hot) throw Error("the initialisation of hot is cvt or odt");
-          baseline(options_.init, options_.init_iterations, false);
+          const Method init = options_.init.value_or(default_init(d_));
+          if (init == Method::hot) throw Error("the initialisation of hot is cvt or odt");
+          baseline(init, options_.init_iterations, false);
         }
         if (!interrupted_) hot_phase();
         break;
