@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS ?= 2
 HOT := ./$(BUILD)/hot
 
-.PHONY: deps configure build run test bench data experiments results clean
+.PHONY: deps configure build run test bench bench-peer data experiments results clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -29,6 +29,10 @@ bench: build data
 	./$(BUILD)/hot22_bench --points 1000000
 	./$(BUILD)/hot22_bench --points 20000 --repeat 1 --hot11
 	./$(BUILD)/optimize_bench --vertices 100000
+
+# hot optimize with its defaults against CGAL Mesh_3 refine + ODT (hot_mesh3), same run, same vertex counts.
+bench-peer: build
+	bash bench/peer_bench.sh $(BUILD)
 
 # The paper's experiments (hot experiment NAME), reduced runs, with the CGAL Mesh_3 baselines (own target).
 experiments: build data
