@@ -1,6 +1,8 @@
 // The optimiser's stages on their own (include/hot/optimize_stages.hpp), and the pipeline's defaults.
 #include <gtest/gtest.h>
 
+#include "simplex_set.hpp"
+
 #include <cmath>
 #include <set>
 
@@ -14,15 +16,7 @@ namespace {
 
 using namespace hot;
 
-std::set<std::vector<int>> simplex_set(const Mesh& mesh) {
-  std::set<std::vector<int>> out;
-  for (int t = 0; t < mesh.num_simplices(); ++t) {
-    std::vector<int> v(mesh.simplex(t), mesh.simplex(t) + mesh.dim + 1);
-    std::sort(v.begin(), v.end());
-    out.insert(v);
-  }
-  return out;
-}
+using hot::test::simplex_set;
 
 struct Fixture {
   std::unique_ptr<Domain> domain;

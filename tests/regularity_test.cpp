@@ -2,6 +2,8 @@
 // construction: whenever it certifies moved points, CGAL's rebuild is the same triangulation.
 #include <gtest/gtest.h>
 
+#include "simplex_set.hpp"
+
 #include <algorithm>
 #include <array>
 #include <random>
@@ -13,15 +15,7 @@
 
 namespace {
 
-std::set<std::vector<int>> simplex_set(const hot::Mesh& mesh) {
-  std::set<std::vector<int>> out;
-  for (int t = 0; t < mesh.num_simplices(); ++t) {
-    std::vector<int> v(mesh.simplex(t), mesh.simplex(t) + mesh.dim + 1);
-    std::sort(v.begin(), v.end());
-    out.insert(v);
-  }
-  return out;
-}
+using hot::test::simplex_set;
 
 struct Points {
   std::vector<double> x, w;
