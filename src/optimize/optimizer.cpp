@@ -401,6 +401,8 @@ class Pipeline {
     State next;
     Evaluation after;
     int reprojected = 0, attempt = 0;
+    const int base_rebuilds = st_.rebuilds, base_kept = st_.kept;
+    int attempt_rebuilds = 0, attempt_kept = 0;  // over every attempt (each starts from a copy of st_)
     for (; attempt < 5; ++attempt) {
       const double t = step * std::pow(0.5, attempt);
       std::vector<double> xa = x_old, wa = w_old;
@@ -410,6 +412,8 @@ class Pipeline {
       reprojected = positions ? stages::reproject(domain_, st_.rt, st_.info, xa, &frozen_) : 0;
       next = st_;
       const bool changed = next.update(domain_, xa, wa);
+      attempt_rebuilds += next.rebuilds - base_rebuilds;
+      attempt_kept += next.kept - base_kept;
       if (attempt == 0 && !changed && trial_x == xa && trial_w == wa) {
         after = std::move(trial);  // same connectivity, same coordinates: the line search's accepted trial
       } else {
@@ -423,14 +427,16 @@ class Pipeline {
       }
     }
     if (!(after.energy <= e0)) {  // rejected: every update raised the energy
-      st_.rebuilds = next.rebuilds;
-      st_.kept = next.kept;
+      st_.rebuilds = base_rebuilds + attempt_rebuilds;
+      st_.kept = base_kept + attempt_kept;
       blk.reset(nv, options_.memory);
       blk.last_step = 0;
       record(phase, ++iteration_, pnorm, step, false, reprojected);
       return pnorm;
     }
     st_ = std::move(next);
+    st_.rebuilds = base_rebuilds + attempt_rebuilds;
+    st_.kept = base_kept + attempt_kept;
     current_ = std::move(after);
     accepted = true;
     if (attempt > 0) {  // the curvature pair of the line search no longer describes the step taken
