@@ -42,4 +42,12 @@ std::unique_ptr<Domain> make_domain(const std::string& spec);
 // random inside (rejection sampling in the bounding box). Deterministic for a given seed.
 std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t seed);
 
+// `count` lattice-like points: boundary points spread evenly (Domain::sample_boundary) at the lattice's edge
+// length, the inside filled with a lattice at the spacing that gives the count — hexagonal in 2D, body-centred
+// cubic in 3D (the optimal quantisers' lattices, whose Delaunay simplices are well-centred) — shifted by a
+// seeded random offset, keeping half a spacing from the boundary; surplus lattice points nearest to the
+// boundary are dropped so the count is exact. Deterministic for a given seed. A better start for the
+// optimiser than random points (fewer initialisation iterations, lower final energies: docs/design.md).
+std::vector<double> lattice_sample_domain(const Domain& domain, int count, std::uint64_t seed);
+
 }  // namespace hot

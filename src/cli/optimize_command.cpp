@@ -46,7 +46,7 @@ void add_optimize_command(CLI::App& app) {
                                  "With no options: the unit disk with 500 vertices.");
   struct Options {
     std::string domain = "disk", output = "out/hot.mesh", report, svg, method = "hot", init = "auto", variables = "both";
-    std::string stars, descent = "lbfgs", init_mesh, energy = "hot22";
+    std::string stars, descent = "lbfgs", init_mesh, energy = "hot22", sampling = "lattice";
     int vertices = 500, iterations = -1, init_iterations = -1, star = -1;
     std::uint64_t seed = 1;
     double tolerance = OptimizeOptions{}.relative_tolerance;
@@ -86,6 +86,10 @@ void add_optimize_command(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_flag("--fix-boundary", opt->fix_boundary, "Never move boundary vertices");
+  cmd->add_option("--sampling", opt->sampling,
+                  "Initial vertices: lattice (hexagonal / body-centred cubic inside, even boundary samples) | random")
+      ->check(CLI::IsMember({"lattice", "random"}))
+      ->capture_default_str();
   cmd->add_option("--init-mesh", opt->init_mesh,
                   "Start from the vertices (and weights) of this mesh instead of sampling the domain\n"
                   "(e.g. a CGAL Mesh_3 ODT mesh; combine with --init-iterations 0)");
@@ -111,7 +115,8 @@ void add_optimize_command(CLI::App& app) {
       w = start.weights;
       opt->vertices = start.num_vertices();
     } else {
-      x = sample_domain(*domain, opt->vertices, opt->seed);
+      x = opt->sampling == "lattice" ? lattice_sample_domain(*domain, opt->vertices, opt->seed)
+                                     : sample_domain(*domain, opt->vertices, opt->seed);
     }
     if (w.empty()) w.assign(size_t(opt->vertices), 0.0);
     // Spatial (Hilbert) order once: the optimiser keeps this numbering.

@@ -255,14 +255,20 @@ class Pipeline {
     convergence.push(current_.energy);
     result_.stop = StopReason::iteration_limit;
     result_.stop_detail = "iteration cap";
-    int stalls = 0;
+    int stalls = 0, position_rejections = 0;
+    // Positions settle when two position steps in a row are rejected: every descent step then flips the
+    // connectivity to a higher energy (a kink of the energy of the regular triangulation), and retrying costs a
+    // rebuild per back-off. The weights then go on alone (one evaluation per step) to convergence.
+    bool positions_settled = false;
     for (int it = 1; it <= cap; ++it) {
       if (stop_requested()) return;
       double g2 = 0;
       bool moved_x = false, moved_w = false;
-      if (do_x) {
+      if (do_x && !positions_settled) {
         const double g = block_step(true, bx_, moved_x);
         g2 += g * g;
+        position_rejections = moved_x ? 0 : position_rejections + 1;
+        if (position_rejections >= 2 && do_w) positions_settled = true;
       }
       if (do_w && !stop_requested()) {
         const double g = block_step(false, bw_, moved_w);
