@@ -59,10 +59,36 @@ EnergyResult sum_over_simplices(const Mesh& mesh, const EnergyOptions& options, 
   const int d = mesh.dim, amb = mesh.ambient_dim, s = d + 1, m = mesh.num_simplices();
   const bool want = options.grad_positions || options.grad_weights;
   const int stride = s * (amb + 1);
-  // Per-simplex gradients, gathered per vertex below. Not value-initialised: every entry is written by the
-  // worker that owns its simplex (first touch happens in parallel, not in a serial memset).
-  std::unique_ptr<double[]> local;
-  if (want) local = std::make_unique_for_overwrite<double[]>(size_t(m) * size_t(stride));
+  // Per-simplex gradients, gathered per vertex below: a workspace of the calling thread, kept between calls
+  // (an optimiser evaluates the same mesh size hundreds of times; a fresh allocation costs a page fault per
+  // 4 KiB on first touch — measured 17% of the time of hot22_bench). Not value-initialised: every entry is
+  // written by the worker that owns its simplex.
+  // A thread waiting in the parallel loop below may run a task of an outer parallel loop that calls this
+  // function again: the workspace is then in use, and that call allocates its own.
+  thread_local std::unique_ptr<double[]> workspace;
+  thread_local size_t workspace_size = 0;
+  thread_local bool workspace_in_use = false;
+  const size_t needed = want ? size_t(m) * size_t(stride) : 0;
+  std::unique_ptr<double[]> own;
+  double* local_data = nullptr;
+  struct Release {
+    bool* flag;
+    ~Release() {
+      if (flag) *flag = false;
+    }
+  } release{nullptr};
+  if (want && !workspace_in_use) {
+    if (needed > workspace_size) {
+      workspace = std::make_unique_for_overwrite<double[]>(needed);
+      workspace_size = needed;
+    }
+    workspace_in_use = true;
+    release.flag = &workspace_in_use;
+    local_data = workspace.get();
+  } else if (want) {
+    own = std::make_unique_for_overwrite<double[]>(needed);
+    local_data = own.get();
+  }
   const int chunks = (m + kChunk - 1) / kChunk;
   std::vector<double> chunk_energy(size_t(chunks), 0.0);
   std::vector<int> bad(size_t(chunks), -1);
@@ -72,7 +98,7 @@ EnergyResult sum_over_simplices(const Mesh& mesh, const EnergyOptions& options, 
     const int begin = chunk * kChunk, end = std::min(m, begin + kChunk);
     for (int t = begin; t < end; ++t) {
       load_simplex(mesh, t, pts, w);
-      double* g = want ? local.get() + size_t(t) * size_t(stride) : nullptr;
+      double* g = want ? local_data + size_t(t) * size_t(stride) : nullptr;
       const unsigned ghost = options.ghost_facets.empty() ? 0u : options.ghost_facets[size_t(t)];
       const double e = simplex_energy(pts, w, g, g ? g + s * amb : nullptr, ghost);
       if (!std::isfinite(e)) {
@@ -93,7 +119,7 @@ EnergyResult sum_over_simplices(const Mesh& mesh, const EnergyOptions& options, 
   EnergyResult result;
   for (double e : chunk_energy) result.energy += e;
   if (!want) return result;
-  gather_simplex_gradients(mesh, local.get(), options, result);
+  gather_simplex_gradients(mesh, local_data, options, result);
   return result;
 }
 

@@ -67,8 +67,9 @@ template <int D>
 struct EdgeHeight {
   int p, q, t, edge;
   double h;
-  // cached dot products
+  // cached dot products, and reciprocals for the adjoint (no division there)
   double saa, sbb, sab, saq, sbq, L, M2, M;
+  double inv_LM, inv_M2, inv_saa;
 };
 
 // Signed distance from a face's circumcentre to c_T (3D only).
@@ -87,7 +88,7 @@ struct SimplexFlags {
   Vec<D> c;                     // circumcentre relative to x_0
   std::array<Vec<D>, D> Ainv;   // columns of A^{-1}
   double det = 0;               // det A = D! * signed volume
-  std::array<double, E> L{}, dp{};
+  std::array<double, E> L{}, dp{}, inv_L{};
   std::array<EdgeHeight<D>, NH> eh{};
   std::array<FaceHeight, 4> fh{};  // 3D only
 
@@ -122,7 +123,8 @@ struct SimplexFlags {
       const int p = edge_vertices<D>(e)[0], q = edge_vertices<D>(e)[1];
       const Vec<D> A = P[size_t(q)] - P[size_t(p)];
       L[size_t(e)] = std::sqrt(dot(A, A));
-      dp[size_t(e)] = dot(c - P[size_t(p)], A) / L[size_t(e)];
+      inv_L[size_t(e)] = 1.0 / L[size_t(e)];
+      dp[size_t(e)] = dot(c - P[size_t(p)], A) * inv_L[size_t(e)];
     }
     if constexpr (D == 2) {
       for (int e = 0; e < 3; ++e) set_height(eh[size_t(e)], e, 3 - kEdgeVertices2[e][0] - kEdgeVertices2[e][1]);
@@ -137,13 +139,14 @@ struct SimplexFlags {
         f.M = std::sqrt(dot(f.m, f.m));
         f.s = dot(P[size_t(a)] - P[size_t(f.i)], f.m) > 0 ? 1.0 : -1.0;
         f.H = f.s * dot(c - P[size_t(f.i)], f.m) / f.M;
-        for (int s = 0; s < 3; ++s) set_height(eh[size_t(3 * a + s)], kFaceEdges3[a][s], kFaceEdgeOpposite3[a][s]);
+        for (int s = 0; s < 3; ++s) set_height(eh[size_t(3 * a + s)], kFaceEdges3[a][s], kFaceEdgeOpposite3[a][s], f.M);
       }
     }
     return std::isfinite(c[0]);
   }
 
-  void set_height(EdgeHeight<D>& g, int edge, int t) const {
+  // face_M (3D): |A x B| of the face, twice its area, the same for its three edges.
+  void set_height(EdgeHeight<D>& g, int edge, int t, double face_M = 0) const {
     g.edge = edge;
     g.p = edge_vertices<D>(edge)[0];
     g.q = edge_vertices<D>(edge)[1];
@@ -154,7 +157,7 @@ struct SimplexFlags {
     g.sab = dot(A, B);
     g.saq = dot(A, Q);
     g.sbq = dot(B, Q);
-    g.L = std::sqrt(g.saa);
+    g.L = L[size_t(edge)];
     // |A x B| and (A x B).(A x Q) from cross products, not from the Gram determinant
     // S_aa S_bb - S_ab^2, which loses 1/sin^2(angle) in relative accuracy on slivers.
     if constexpr (D == 2) {
@@ -162,10 +165,16 @@ struct SimplexFlags {
       g.M = std::abs(ab);
       g.h = (ab > 0 ? aq : -aq) / g.L;
     } else {
+      // The Gram form of |A x B| (the face's cross-product norm face_M differs in the last bits, which the far
+      // circumcentres of outcentred tetrahedra amplify; kept until issue 14's high-precision reference decides).
+      (void)face_M;
       g.M = std::sqrt(g.saa * g.sbb - g.sab * g.sab);
-      g.h = (g.saa * g.sbq - g.saq * g.sab) / (g.L * g.M);
+      g.h = (g.saa * g.sbq - g.saq * g.sab) * inv_L[size_t(edge)] / g.M;
     }
     g.M2 = g.M * g.M;
+    g.inv_LM = inv_L[size_t(edge)] / g.M;
+    g.inv_M2 = 1.0 / g.M2;
+    g.inv_saa = inv_L[size_t(edge)] * inv_L[size_t(edge)];
   }
 
   // ---- adjoints: accumulate dF/dP_b (gP) and dF/dc (gc) at fixed c, for an adjoint value `bar` ----
@@ -173,9 +182,9 @@ struct SimplexFlags {
     // F = bar_d * d_p + bar_L * L, d_p = S_aq / L, L = sqrt(S_aa).
     const int p = edge_vertices<D>(e)[0], q = edge_vertices<D>(e)[1];
     const Vec<D> A = P[size_t(q)] - P[size_t(p)], Q = c - P[size_t(p)];
-    const double Le = L[size_t(e)], d = dp[size_t(e)], saa = Le * Le;
-    const double s_aq = bar_d / Le;
-    const double s_aa = -bar_d * d / (2 * saa) + bar_L / (2 * Le);
+    const double il = inv_L[size_t(e)], d = dp[size_t(e)];
+    const double s_aq = bar_d * il;
+    const double s_aa = 0.5 * il * (bar_L - bar_d * d * il);
     const Vec<D> gA = s_aq * Q + (2 * s_aa) * A, gQ = s_aq * A;
     gP[size_t(q)] += gA;
     gc += gQ;
@@ -183,12 +192,11 @@ struct SimplexFlags {
   }
 
   void adjoint_height(const EdgeHeight<D>& g, double bar, std::array<Vec<D>, D + 1>& gP, Vec<D>& gc) const {
-    const double LM = g.L * g.M;
-    const double s_bq = bar * g.saa / LM;
-    const double s_aq = -bar * g.sab / LM;
-    const double s_ab = bar * (-g.saq / LM + g.h * g.sab / g.M2);
-    const double s_aa = bar * (g.sbq / LM - g.h * (0.5 / g.saa + 0.5 * g.sbb / g.M2));
-    const double s_bb = bar * (-g.h * g.saa / (2 * g.M2));
+    const double s_bq = bar * g.saa * g.inv_LM;
+    const double s_aq = -bar * g.sab * g.inv_LM;
+    const double s_ab = bar * (-g.saq * g.inv_LM + g.h * g.sab * g.inv_M2);
+    const double s_aa = bar * (g.sbq * g.inv_LM - g.h * (0.5 * g.inv_saa + 0.5 * g.sbb * g.inv_M2));
+    const double s_bb = bar * (-0.5 * g.h * g.saa * g.inv_M2);
     const Vec<D> A = P[size_t(g.q)] - P[size_t(g.p)], B = P[size_t(g.t)] - P[size_t(g.p)], Q = c - P[size_t(g.p)];
     const Vec<D> gA = (2 * s_aa) * A + s_ab * B + s_aq * Q;
     const Vec<D> gB = (2 * s_bb) * B + s_ab * A + s_bq * Q;
@@ -202,10 +210,11 @@ struct SimplexFlags {
   void adjoint_face(const FaceHeight& f, double bar, std::array<Vec<D>, D + 1>& gP, Vec<D>& gc) const
     requires(D == 3) {
     const Vec3 A = P[size_t(f.j)] - P[size_t(f.i)], B = P[size_t(f.k)] - P[size_t(f.i)], Q = c - P[size_t(f.i)];
-    const double saa = dot(A, A), sbb = dot(B, B), sab = dot(A, B), M2 = f.M * f.M;
-    const Vec3 gA = (bar * f.s / f.M) * cross(B, Q) - (bar * f.H / M2) * (sbb * A - sab * B);
-    const Vec3 gB = (bar * f.s / f.M) * cross(Q, A) - (bar * f.H / M2) * (saa * B - sab * A);
-    const Vec3 gQ = (bar * f.s / f.M) * f.m;
+    const double saa = dot(A, A), sbb = dot(B, B), sab = dot(A, B), inv_M = 1.0 / f.M;
+    const double a = bar * f.s * inv_M, b = bar * f.H * inv_M * inv_M;
+    const Vec3 gA = a * cross(B, Q) - b * (sbb * A - sab * B);
+    const Vec3 gB = a * cross(Q, A) - b * (saa * B - sab * A);
+    const Vec3 gQ = a * f.m;
     gP[size_t(f.j)] += gA;
     gP[size_t(f.k)] += gB;
     gc += gQ;
