@@ -80,6 +80,9 @@ struct FaceHeight {
   Vec3 m;    // A x B
 };
 
+// Local edge id (kEdgeVertices3) of the edge between local vertices a != b of a tetrahedron.
+inline constexpr int kLocalEdge3[4][4] = {{-1, 0, 1, 2}, {0, -1, 3, 4}, {1, 3, -1, 5}, {2, 4, 5, -1}};
+
 template <int D>
 struct SimplexFlags {
   static constexpr int E = num_edges(D);
@@ -89,6 +92,10 @@ struct SimplexFlags {
   std::array<Vec<D>, D> Ainv;   // columns of A^{-1}
   double det = 0;               // det A = D! * signed volume
   std::array<double, E> L{}, dp{}, inv_L{};
+  // Per edge (p, q), p < q: |P_q - P_p|^2, (c - P_p).(P_q - P_p) and (c - P_q).(P_p - P_q): every dot product
+  // of the heights h is one of these or an edge-edge product, so they are computed once (bitwise the same
+  // values as computing them per height).
+  std::array<double, E> sq{}, qa{}, qb{};
   std::array<EdgeHeight<D>, NH> eh{};
   std::array<FaceHeight, 4> fh{};  // 3D only
 
@@ -122,9 +129,12 @@ struct SimplexFlags {
     for (int e = 0; e < E; ++e) {
       const int p = edge_vertices<D>(e)[0], q = edge_vertices<D>(e)[1];
       const Vec<D> A = P[size_t(q)] - P[size_t(p)];
-      L[size_t(e)] = std::sqrt(dot(A, A));
+      sq[size_t(e)] = dot(A, A);
+      qa[size_t(e)] = dot(c - P[size_t(p)], A);
+      qb[size_t(e)] = dot(c - P[size_t(q)], P[size_t(p)] - P[size_t(q)]);
+      L[size_t(e)] = std::sqrt(sq[size_t(e)]);
       inv_L[size_t(e)] = 1.0 / L[size_t(e)];
-      dp[size_t(e)] = dot(c - P[size_t(p)], A) * inv_L[size_t(e)];
+      dp[size_t(e)] = qa[size_t(e)] * inv_L[size_t(e)];
     }
     if constexpr (D == 2) {
       for (int e = 0; e < 3; ++e) set_height(eh[size_t(e)], e, 3 - kEdgeVertices2[e][0] - kEdgeVertices2[e][1]);
@@ -151,16 +161,27 @@ struct SimplexFlags {
     g.p = edge_vertices<D>(edge)[0];
     g.q = edge_vertices<D>(edge)[1];
     g.t = t;
-    const Vec<D> A = P[size_t(g.q)] - P[size_t(g.p)], B = P[size_t(t)] - P[size_t(g.p)], Q = c - P[size_t(g.p)];
-    g.saa = dot(A, A);
-    g.sbb = dot(B, B);
-    g.sab = dot(A, B);
-    g.saq = dot(A, Q);
-    g.sbq = dot(B, Q);
+    const Vec<D> A = P[size_t(g.q)] - P[size_t(g.p)], B = P[size_t(t)] - P[size_t(g.p)];
     g.L = L[size_t(edge)];
+    g.sab = dot(A, B);
+    if constexpr (D == 3) {
+      // the edge (p, t) of the face, from p
+      const int pt = kLocalEdge3[g.p][t];
+      g.saa = sq[size_t(edge)];
+      g.sbb = sq[size_t(pt)];
+      g.saq = qa[size_t(edge)];
+      g.sbq = g.p < t ? qa[size_t(pt)] : qb[size_t(pt)];
+    } else {
+      const Vec<D> Q = c - P[size_t(g.p)];
+      g.saa = dot(A, A);
+      g.sbb = dot(B, B);
+      g.saq = dot(A, Q);
+      g.sbq = dot(B, Q);
+    }
     // |A x B| and (A x B).(A x Q) from cross products, not from the Gram determinant
     // S_aa S_bb - S_ab^2, which loses 1/sin^2(angle) in relative accuracy on slivers.
     if constexpr (D == 2) {
+      const Vec<D> Q = c - P[size_t(g.p)];
       const double ab = A[0] * B[1] - A[1] * B[0], aq = A[0] * Q[1] - A[1] * Q[0];
       g.M = std::abs(ab);
       g.h = (ab > 0 ? aq : -aq) / g.L;
