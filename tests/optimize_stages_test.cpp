@@ -3,6 +3,7 @@
 
 #include "simplex_set.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -222,6 +223,41 @@ TEST(Pipeline, ProgressCallbackCanStopTheRunAndTheBestMeshIsReturned) {
   EXPECT_EQ(r.stop, StopReason::interrupted);
   EXPECT_EQ(calls, 5);
   EXPECT_GT(r.mesh.num_simplices(), 0);
+}
+
+}  // namespace
+
+namespace {
+
+using namespace hot;
+
+TEST(SamplingStage, LatticeSamplesHaveTheExactCountInsideTheDomainAndAreDeterministic) {
+  for (const char* name : {"disk", "square", "lshape", "ball", "box"}) {
+    const auto domain = make_domain(name);
+    const int d = domain->dim();
+    for (int n : {50, 500, 3000}) {
+      const std::vector<double> x = lattice_sample_domain(*domain, n, 7);
+      ASSERT_EQ(int(x.size()), n * d) << name << " " << n;
+      for (int i = 0; i < n; ++i) EXPECT_TRUE(domain->contains(x.data() + size_t(i * d))) << name << " vertex " << i;
+      EXPECT_EQ(x, lattice_sample_domain(*domain, n, 7)) << name;
+      EXPECT_NE(x, lattice_sample_domain(*domain, n, 8)) << name << ": the seed shifts the lattice";
+      // no two points closer than a third of the lattice spacing (a random sample has much closer pairs)
+      const double h = std::pow(domain->volume() / n, 1.0 / d);
+      const RestrictedTriangulation rt = restricted_regular_triangulation(*domain, x, std::vector<double>(size_t(n), 0.0));
+      const stages::VertexInfo info = stages::vertex_info(rt);
+      EXPECT_GT(*std::min_element(info.spacing.begin(), info.spacing.end()), h / 3) << name << " " << n;
+    }
+  }
+}
+
+TEST(SamplingStage, LatticeStartGivesLowerEnergyThanRandomOnTheDisk) {
+  // The measured reason lattice sampling is the CLI's default: same optimiser, same vertex count.
+  const auto disk = make_domain("disk");
+  OptimizeOptions o;
+  o.mix = StarMix::single(2);
+  const OptimizeResult lattice = optimize_mesh(*disk, lattice_sample_domain(*disk, 300, 1), {}, o);
+  const OptimizeResult random = optimize_mesh(*disk, sample_domain(*disk, 300, 1), {}, o);
+  EXPECT_LT(lattice.final_energy, 0.98 * random.final_energy);
 }
 
 }  // namespace
