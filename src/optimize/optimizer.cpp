@@ -407,9 +407,14 @@ class Pipeline {
     State next;
     Evaluation after;
     int reprojected = 0, attempt = 0;
+    // The step, then half and a quarter of it. Measured (ball): a 4th and 5th halving were accepted rarely and
+    // cost a rebuild each when rejected (3K: 42 -> 32 rebuilds, same mesh quality); 2 attempts stop early.
+    // Keeping the L-BFGS memory across a back-off saves 15% of the evaluations but ends 6-8% worse in
+    // outcentred tetrahedra: the memory is reset.
+    constexpr int kAttempts = 3;
     const int base_rebuilds = st_.rebuilds, base_kept = st_.kept;
     int attempt_rebuilds = 0, attempt_kept = 0;  // over every attempt (each starts from a copy of st_)
-    for (; attempt < 5; ++attempt) {
+    for (; attempt < kAttempts; ++attempt) {
       const double t = step * std::pow(0.5, attempt);
       std::vector<double> xa = x_old, wa = w_old;
       std::vector<double>& target = positions ? xa : wa;
