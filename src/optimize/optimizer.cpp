@@ -116,6 +116,9 @@ struct Block {
   LBFGSpp::BFGSMat<double> bfgs;
   int corrections = 0;
   double last_step = 0;  // for gradient descent: the previous accepted step length
+  // After a rejected step, the next one starts where the back-off stopped (so that repeated rejections keep
+  // halving instead of retrying the same steps); an accepted step lifts the limit.
+  double limit = std::numeric_limits<double>::infinity();
   void reset(int n, int m) {
     bfgs.reset(n, m);
     corrections = 0;
@@ -412,20 +415,22 @@ class Pipeline {
     // Keeping the L-BFGS memory across a back-off saves 15% of the evaluations but ends 6-8% worse in
     // outcentred tetrahedra: the memory is reset.
     constexpr int kAttempts = 3;
+    const double t0 = std::min(step, blk.limit);
     const int base_rebuilds = st_.rebuilds, base_kept = st_.kept;
     int attempt_rebuilds = 0, attempt_kept = 0;  // over every attempt (each starts from a copy of st_)
     for (; attempt < kAttempts; ++attempt) {
-      const double t = step * std::pow(0.5, attempt);
+      const double t = t0 * std::pow(0.5, attempt);
+      const bool line_search_point = attempt == 0 && t0 == step;
       std::vector<double> xa = x_old, wa = w_old;
       std::vector<double>& target = positions ? xa : wa;
-      for (int i = 0; i < nv; ++i) target[size_t(i)] = attempt == 0 ? xv(i) : xp(i) + t * dir(i);
+      for (int i = 0; i < nv; ++i) target[size_t(i)] = line_search_point ? xv(i) : xp(i) + t * dir(i);
       onto_boundary(xa);
       reprojected = positions ? stages::reproject(domain_, st_.rt, st_.info, xa, &frozen_) : 0;
       next = st_;
       const bool changed = next.update(domain_, xa, wa);
       attempt_rebuilds += next.rebuilds - base_rebuilds;
       attempt_kept += next.kept - base_kept;
-      if (attempt == 0 && !changed && trial_x == xa && trial_w == wa) {
+      if (line_search_point && !changed && trial_x == xa && trial_w == wa) {
         after = std::move(trial);  // same connectivity, same coordinates: the line search's accepted trial
       } else {
         after = evaluate(next, xa, wa, mix_, attempt == 0);
@@ -442,6 +447,10 @@ class Pipeline {
       st_.kept = base_kept + attempt_kept;
       blk.reset(nv, options_.memory);
       blk.last_step = 0;
+      // Weights only: repeated rejections there mean the step is too long for the connectivity (measured:
+      // weights-only HOT from CGAL's ODT ball stalled at its first step without this); positions settle instead
+      // (hot_phase), which measured cheaper at the same quality.
+      if (!positions) blk.limit = t0 * std::pow(0.5, kAttempts);
       record(phase, ++iteration_, pnorm, step, false, reprojected);
       return pnorm;
     }
@@ -450,9 +459,10 @@ class Pipeline {
     st_.kept = base_kept + attempt_kept;
     current_ = std::move(after);
     accepted = true;
-    if (attempt > 0) {  // the curvature pair of the line search no longer describes the step taken
+    blk.limit = std::numeric_limits<double>::infinity();
+    if (attempt > 0 || t0 != step) {  // the curvature pair of the line search no longer describes the step taken
       blk.reset(nv, options_.memory);
-      blk.last_step = step * std::pow(0.5, attempt);
+      blk.last_step = t0 * std::pow(0.5, attempt);
     } else {
       if (!current_.has_gradient) {
         current_ = evaluate(st_, x_, w_, mix_, true);

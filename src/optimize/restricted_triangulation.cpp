@@ -15,6 +15,7 @@ namespace {
 // Takes the restriction of rt.full_simplices / rt.full_neighbors (positions and weights already in rt.mesh).
 void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
   const int d = domain.dim(), s = d + 1;
+  out.mesh.dim = out.mesh.ambient_dim = d;  // before num_vertices(), which divides by ambient_dim
   const int n = out.mesh.num_vertices(), m = int(out.full_simplices.size() / size_t(s));
   const std::vector<double>& pos = out.mesh.positions;
   out.on_hull.assign(size_t(n), 0);
@@ -64,7 +65,6 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
     }
     if (keep) out.kept[size_t(t)] = kept++;
   }
-  out.mesh.dim = out.mesh.ambient_dim = d;
   out.mesh.simplices.clear();
   out.neighbors.clear();
   out.mesh.simplices.reserve(size_t(kept) * size_t(s));
