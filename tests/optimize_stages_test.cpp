@@ -261,3 +261,32 @@ TEST(SamplingStage, LatticeStartGivesLowerEnergyThanRandomOnTheDisk) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace hot;
+
+TEST(Pipeline, WeightsOnlyFromAnOdtBallKeepsImproving) {
+  // Weights-only HOT (Fig. 11's setting) from hot's own ODT ball: steps are accepted and the outcentred count
+  // drops. (The stall this guards against was seen from CGAL Mesh_3's ODT ball, whose boundary vertices are
+  // not exactly on the sphere; that mesh needs hot_mesh3, outside the test suite: bench/peer_bench.sh and the
+  // closing note measure it.)
+  const auto ball = make_domain("ball");
+  OptimizeOptions odt;
+  odt.method = Method::odt;
+  odt.iterations = 100;  // as the sphere experiment's own ODT baseline
+  const OptimizeResult start = optimize_mesh(*ball, sample_domain(*ball, 1500, 1), {}, odt);
+  OptimizeOptions w;
+  w.init_iterations = 0;
+  w.variables = Variables::weights;
+  const OptimizeResult r = optimize_mesh(*ball, start.mesh.positions, {}, w);
+  EXPECT_EQ(r.stop, StopReason::converged);
+  int accepted = 0;
+  for (const auto& rec : r.history) accepted += rec.accepted;
+  EXPECT_GT(accepted, 5);
+  const MeshStats before = mesh_stats(start.mesh), after = mesh_stats(r.mesh);
+  EXPECT_LT(after.outcentered, 0.7 * before.outcentered) << before.outcentered << " -> " << after.outcentered;
+  EXPECT_EQ(after.hidden_vertices, 0);
+}
+
+}  // namespace
