@@ -33,7 +33,9 @@ enum class Phase { cvt, odt, positions, weights };
 // Why a run ended. `converged`: the criterion of the last phase held (baselines: CGAL's average of the
 // largest relative moves; HOT: relative decrease over a window, or a vanishing gradient, or no descent
 // direction left); `iteration_limit`: the safety cap (or an explicit --iterations) was reached first.
-enum class StopReason { converged, iteration_limit, interrupted };
+// `stalled`: a baseline's convergence measure stopped improving for kStallIterations iterations (its vertices
+// oscillate) before reaching the convergence ratio.
+enum class StopReason { converged, iteration_limit, interrupted, stalled };
 
 const char* to_string(Method method);
 const char* to_string(Phase phase);
@@ -73,6 +75,7 @@ struct OptimizeOptions {
 };
 
 inline constexpr int kSafetyCap = 2000;
+inline constexpr int kStallIterations = 50;
 
 struct IterationRecord {
   int iteration = 0;

@@ -65,7 +65,7 @@ std::vector<double> odt_targets(const Mesh& mesh);
 
 // Applies fixed-point targets: each vertex moves to its target (boundary vertices, and targets outside the
 // domain, are projected back onto the boundary), except frozen vertices and vertices whose move is below
-// freeze_ratio of their spacing. Returns the moves' statistics for the convergence test.
+// freeze_ratio of their spacing; a target further than the vertex's spacing is pulled back to that distance. Returns the moves' statistics for the convergence test.
 struct FixedPointMoves {
   int moved = 0;
   int frozen = 0;            // moves below the freeze ratio

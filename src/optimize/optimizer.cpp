@@ -40,6 +40,7 @@ const char* to_string(StopReason reason) {
   switch (reason) {
     case StopReason::converged: return "converged";
     case StopReason::iteration_limit: return "iteration limit";
+    case StopReason::stalled: return "stalled";
     case StopReason::interrupted: return "interrupted";
   }
   return "?";
@@ -215,7 +216,9 @@ class Pipeline {
     st_.update(domain_, x_, w_);
     const Phase phase = kind == Method::cvt ? Phase::cvt : Phase::odt;
     const int cap = count >= 0 ? count : kSafetyCap;
-    bool converged = false;
+    bool converged = false, stalled = false;
+    double best_moves = std::numeric_limits<double>::infinity();
+    int since_best = 0;
     for (int it = 1; it <= cap; ++it) {
       if (stop_requested()) return;
       const std::vector<double> targets =
@@ -235,10 +238,20 @@ class Pipeline {
         converged = true;
         break;
       }
+      // Stalled: the convergence measure has not improved for kStallIterations iterations (vertices oscillate,
+      // e.g. between the planar faces of a box, whose sharp features are not protected yet).
+      if (moves.largest_moves < best_moves) {
+        best_moves = moves.largest_moves;
+        since_best = 0;
+      } else if (count < 0 && ++since_best >= kStallIterations) {
+        stalled = true;
+        break;
+      }
     }
     if (final_phase) {
-      result_.stop = converged ? StopReason::converged : StopReason::iteration_limit;
+      result_.stop = converged ? StopReason::converged : stalled ? StopReason::stalled : StopReason::iteration_limit;
       result_.stop_detail = converged ? "largest moves below the convergence ratio"
+                            : stalled ? "the largest moves stopped decreasing"
                                       : (count >= 0 ? "iteration count" : "iteration cap");
     }
   }

@@ -190,6 +190,12 @@ FixedPointMoves apply_fixed_point_moves(const Domain& domain, const VertexInfo& 
     double* p = x.data() + size_t(i) * size_t(d);
     double q[3];
     std::copy_n(targets.data() + size_t(i) * size_t(d), d, q);
+    // A target further than the vertex's shortest edge (the circumcentres of nearly flat simplices, which the
+    // planar faces of a box produce, are far away and their volume weights do not vanish fast enough) is
+    // pulled back to that distance: a fixed-point move never jumps across the mesh.
+    const double reach = std::sqrt(squared_distance(p, q, d));
+    if (reach > h)
+      for (int c = 0; c < d; ++c) q[c] = p[c] + (q[c] - p[c]) * (h / reach);
     if (info.boundary_vertex[size_t(i)] || !domain.contains(q)) {
       double r[3];
       domain.project_to_boundary(q, r);
