@@ -26,6 +26,7 @@ namespace hot::stages {
 struct VertexInfo {
   std::vector<char> boundary_vertex;  // on a facet of the restricted boundary
   std::vector<double> spacing;        // shortest incident edge (infinity for unreferenced vertices)
+  std::vector<double> reach;          // longest incident edge (0 for unreferenced vertices)
   std::vector<unsigned char> ghost;   // per simplex: boundary facet masks (ghost dual vertices)
 };
 VertexInfo vertex_info(const RestrictedTriangulation& rt);
@@ -65,7 +66,7 @@ std::vector<double> odt_targets(const Mesh& mesh);
 
 // Applies fixed-point targets: each vertex moves to its target (boundary vertices, and targets outside the
 // domain, are projected back onto the boundary), except frozen vertices and vertices whose move is below
-// freeze_ratio of their spacing; a target further than the vertex's spacing is pulled back to that distance. Returns the moves' statistics for the convergence test.
+// freeze_ratio of their spacing; a target further than the vertex's longest edge is pulled back to it. Returns the moves' statistics for the convergence test.
 struct FixedPointMoves {
   int moved = 0;
   int frozen = 0;            // moves below the freeze ratio

@@ -460,10 +460,11 @@ class Pipeline {
       st_.kept = base_kept + attempt_kept;
       blk.reset(nv, options_.memory);
       blk.last_step = 0;
-      // Weights only: repeated rejections there mean the step is too long for the connectivity (measured:
-      // weights-only HOT from CGAL's ODT ball stalled at its first step without this); positions settle instead
-      // (hot_phase), which measured cheaper at the same quality.
-      if (!positions) blk.limit = t0 * std::pow(0.5, kAttempts);
+      // Weights, and positions when they are the only variables: repeated rejections mean the step is too
+      // long for the connectivity (measured: weights-only HOT from CGAL's ODT ball stalled at its first step
+      // without this). With both blocks, positions settle instead (hot_phase), which measured cheaper at the
+      // same quality.
+      if (!positions || options_.variables == Variables::positions) blk.limit = t0 * std::pow(0.5, kAttempts);
       record(phase, ++iteration_, pnorm, step, false, reprojected);
       return pnorm;
     }

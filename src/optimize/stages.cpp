@@ -27,6 +27,7 @@ VertexInfo vertex_info(const RestrictedTriangulation& rt) {
   info.ghost = boundary_facet_masks(d, rt.neighbors);
   info.boundary_vertex.assign(size_t(n), 0);
   info.spacing.assign(size_t(n), std::numeric_limits<double>::infinity());
+  info.reach.assign(size_t(n), 0.0);
   for (int t = 0; t < mesh.num_simplices(); ++t) {
     const int* v = mesh.simplex(t);
     for (int a = 0; a < s; ++a) {
@@ -37,6 +38,8 @@ VertexInfo vertex_info(const RestrictedTriangulation& rt) {
         const double l = std::sqrt(squared_distance(mesh.point(v[a]), mesh.point(v[b]), d));
         info.spacing[size_t(v[a])] = std::min(info.spacing[size_t(v[a])], l);
         info.spacing[size_t(v[b])] = std::min(info.spacing[size_t(v[b])], l);
+        info.reach[size_t(v[a])] = std::max(info.reach[size_t(v[a])], l);
+        info.reach[size_t(v[b])] = std::max(info.reach[size_t(v[b])], l);
       }
     }
   }
@@ -190,12 +193,13 @@ FixedPointMoves apply_fixed_point_moves(const Domain& domain, const VertexInfo& 
     double* p = x.data() + size_t(i) * size_t(d);
     double q[3];
     std::copy_n(targets.data() + size_t(i) * size_t(d), d, q);
-    // A target further than the vertex's shortest edge (the circumcentres of nearly flat simplices, which the
-    // planar faces of a box produce, are far away and their volume weights do not vanish fast enough) is
-    // pulled back to that distance: a fixed-point move never jumps across the mesh.
-    const double reach = std::sqrt(squared_distance(p, q, d));
-    if (reach > h)
-      for (int c = 0; c < d; ++c) q[c] = p[c] + (q[c] - p[c]) * (h / reach);
+    // A target beyond the vertex's longest edge (the circumcentres of nearly flat simplices, which the planar
+    // faces of a box produce, are far away and their volume weights do not vanish fast enough) is pulled back
+    // to that distance: a fixed-point move never jumps across the mesh. (The shortest edge would be too tight
+    // a bound for random starts, whose shortest edges are arbitrarily short.)
+    const double far = std::sqrt(squared_distance(p, q, d)), reach = info.reach[size_t(i)];
+    if (far > reach && reach > 0)
+      for (int c = 0; c < d; ++c) q[c] = p[c] + (q[c] - p[c]) * (reach / far);
     if (info.boundary_vertex[size_t(i)] || !domain.contains(q)) {
       double r[3];
       domain.project_to_boundary(q, r);
