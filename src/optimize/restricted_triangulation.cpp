@@ -1,8 +1,11 @@
 // The connectivity stage: the regular triangulation restricted to the domain, rebuilt by CGAL only when the
 // current connectivity is no longer certified regular.
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <numbers>
 
+#include "hot/dihedral.hpp"
 #include "hot/geometry.hpp"
 #include "hot/optimize.hpp"
 #include "hot/regularity.hpp"
@@ -11,6 +14,8 @@
 namespace hot {
 
 namespace {
+
+constexpr double kCapDihedral = 1.0;  // degrees
 
 // Takes the restriction of rt.full_simplices / rt.full_neighbors (positions and weights already in rt.mesh).
 void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
@@ -57,7 +62,16 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
           for (int c = 0; c < d; ++c) l2 += (pts[a * d + c] - pts[b * d + c]) * (pts[a * d + c] - pts[b * d + c]);
           longest = std::max(longest, std::sqrt(l2));
         }
-      if (std::abs(signed_volume(d, pts)) < 1e-8 * std::pow(longest, d)) {
+      // Tetrahedra spanned by boundary points only that are nearly flat ("caps" of a curved boundary whose four
+      // vertices went co-circular: the HOT energy does not see them, measured down to 0.0 degrees at 80K
+      // vertices on the ball) are not part of the domain's mesh either: a dihedral angle below kCapDihedral.
+      const bool flat = std::abs(signed_volume(d, pts)) < 1e-8 * std::pow(longest, d);
+      bool cap = false;
+      if (!flat && d == 3 && std::abs(signed_volume(d, pts)) < 1e-2 * std::pow(longest, d)) {
+        const std::array<double, 6> angles = tet_dihedral_angles(pts);
+        cap = *std::min_element(angles.begin(), angles.end()) < kCapDihedral * std::numbers::pi / 180;
+      }
+      if (flat || cap) {
         bool all_on_boundary = true;
         for (int a = 0; a < s && all_on_boundary; ++a) all_on_boundary = on_boundary(pts + a * d);
         if (all_on_boundary) keep = false;
