@@ -7,6 +7,7 @@
 #include <cmath>
 #include <set>
 
+#include "hot/dihedral.hpp"
 #include "hot/domain.hpp"
 #include "hot/geometry.hpp"
 #include "hot/optimize.hpp"
@@ -287,6 +288,53 @@ TEST(Pipeline, WeightsOnlyFromAnOdtBallKeepsImproving) {
   const MeshStats before = mesh_stats(start.mesh), after = mesh_stats(r.mesh);
   EXPECT_LT(after.outcentered, 0.7 * before.outcentered) << before.outcentered << " -> " << after.outcentered;
   EXPECT_EQ(after.hidden_vertices, 0);
+}
+
+}  // namespace
+
+namespace {
+
+using namespace hot;
+
+TEST(ConnectivityStage, NearlyFlatBoundaryCapsAreNotPartOfTheMesh) {
+  // Ball samples with the north polar region replaced by four boundary points that are nearly co-circular
+  // (on the circle of latitude 0.2, one of them a little off it): the regular triangulation has a cap
+  // (a tetrahedron of the four) flatter than 1 degree but not flat; the restricted mesh does not keep it.
+  const auto ball = make_domain("ball");
+  std::vector<double> x;
+  {
+    const std::vector<double> all = sample_domain(*ball, 3000, 3);
+    for (size_t i = 0; i < all.size(); i += 3)
+      if (all[i + 2] < std::cos(0.35)) x.insert(x.end(), all.begin() + long(i), all.begin() + long(i + 3));
+    for (int k = 0; k < 4; ++k) {
+      const double theta = 0.2 + (k == 3 ? 0.003 : 0.0), phi = k * M_PI / 2 + 0.1;
+      x.insert(x.end(), {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)});
+    }
+  }
+  const int n = int(x.size() / 3);
+  // Four boundary points on one sphere only make a tetrahedron of the triangulation when their weights lift
+  // it (as HOT's weights do): zero weights elsewhere, a common positive weight on the four.
+  std::vector<double> w(size_t(n), 0.0);
+  for (int k = 1; k <= 4; ++k) w[size_t(n - k)] = 0.005;
+  const RestrictedTriangulation rt = restricted_regular_triangulation(*ball, x, w);
+  auto on_sphere = [&](int v) {
+    const double* p = x.data() + 3 * size_t(v);
+    return std::abs(std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) - 1.0) < 1e-12;
+  };
+  auto flat_cap = [&](const int* v) {
+    for (int a = 0; a < 4; ++a)
+      if (!on_sphere(v[a])) return false;
+    double pts[12];
+    for (int a = 0; a < 4; ++a) std::copy_n(x.data() + 3 * size_t(v[a]), 3, pts + 3 * a);
+    const auto angles = tet_dihedral_angles(pts);
+    return *std::min_element(angles.begin(), angles.end()) < M_PI / 180;
+  };
+  int full_caps = 0, kept_caps = 0;
+  for (size_t t = 0; t < rt.full_simplices.size() / 4; ++t) full_caps += flat_cap(rt.full_simplices.data() + 4 * t);
+  for (int t = 0; t < rt.mesh.num_simplices(); ++t) kept_caps += flat_cap(rt.mesh.simplex(t));
+  EXPECT_GT(full_caps, 0) << "the sample has no flat cap: the test would not test anything";
+  EXPECT_EQ(kept_caps, 0);
+  EXPECT_EQ(rt.hidden.size(), 0u);
 }
 
 }  // namespace
