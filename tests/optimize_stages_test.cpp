@@ -48,13 +48,13 @@ TEST(ConnectivityStage, KeptWhenCertifiedAndEqualToAFreshBuild) {
     const double h = *std::min_element(f.info.spacing.begin(), f.info.spacing.end());
     for (size_t i = 0; i < x.size(); ++i) x[i] += 1e-6 * h * std::sin(double(i));
     RestrictedTriangulation rt = f.rt;
-    EXPECT_FALSE(update_restricted_triangulation(*f.domain, rt, x, f.w)) << name << ": rebuilt for a tiny move";
+    EXPECT_FALSE(update_restricted_triangulation(*f.domain, rt, x, f.w).rebuilt) << name << ": rebuilt for a tiny move";
     const RestrictedTriangulation fresh = restricted_regular_triangulation(*f.domain, x, f.w);
     EXPECT_EQ(simplex_set(rt.mesh), simplex_set(fresh.mesh)) << name;
     EXPECT_EQ(rt.mesh.positions, x);
     // A large move rebuilds, and gives the fresh build.
     for (size_t i = 0; i < x.size(); ++i) x[i] = f.x[i] + 0.3 * h * std::sin(3.0 * double(i));
-    EXPECT_TRUE(update_restricted_triangulation(*f.domain, rt, x, f.w)) << name;
+    EXPECT_TRUE(update_restricted_triangulation(*f.domain, rt, x, f.w).rebuilt) << name;
     EXPECT_EQ(simplex_set(rt.mesh), simplex_set(restricted_regular_triangulation(*f.domain, x, f.w).mesh)) << name;
   }
 }

@@ -118,11 +118,16 @@ struct RestrictedTriangulation {
 RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, const std::vector<double>& positions,
                                                          const std::vector<double>& weights);
 
-// The same triangulation after the vertices moved / the weights changed: when the connectivity of `rt.full`
-// is certified to be still the regular triangulation (include/hot/regularity.hpp) it is kept and only the
-// restriction is re-taken; otherwise CGAL rebuilds it. Returns true when it rebuilt.
-bool update_restricted_triangulation(const Domain& domain, RestrictedTriangulation& rt,
-                                     const std::vector<double>& positions, const std::vector<double>& weights);
+// The same triangulation after the vertices moved / the weights changed: when the connectivity of the full
+// triangulation is certified to be still the regular triangulation (include/hot/regularity.hpp) it is kept
+// and only the restriction is re-taken; otherwise CGAL rebuilds it.
+struct ConnectivityUpdate {
+  bool rebuilt = false;  // CGAL rebuilt it (else: kept, or nothing to do for unchanged points)
+  bool changed = false;  // the restricted simplices or their neighbours differ from before
+};
+ConnectivityUpdate update_restricted_triangulation(const Domain& domain, RestrictedTriangulation& rt,
+                                                   const std::vector<double>& positions,
+                                                   const std::vector<double>& weights);
 
 // Weights only, on a FIXED mesh (positions and connectivity kept exactly): minimises the star
 // combination's HOT_{2,2} energy (plain sums) over the weights with LBFGSpp's L-BFGS (memory 7, strong Wolfe

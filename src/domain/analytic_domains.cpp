@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "analytic_domains.hpp"
+#include "sampling.hpp"
 #include "hot/error.hpp"
 
 namespace hot {
@@ -146,17 +147,32 @@ std::unique_ptr<Domain> make_analytic_domain(const std::string& name) {
   return nullptr;
 }
 
-std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t seed) {
+namespace detail {
+
+void check_sample_count(const Domain& domain, int count) {
+  if (count < domain.dim() + 1)
+    throw Error("need at least " + std::to_string(domain.dim() + 1) + " vertices, got " + std::to_string(count));
+}
+
+std::vector<double> boundary_samples(const Domain& domain, int count, int boundary, std::mt19937_64& rng) {
   const int dim = domain.dim();
-  if (count < dim + 1)
-    throw Error("need at least " + std::to_string(dim + 1) + " vertices, got " + std::to_string(count));
-  std::mt19937_64 rng(seed);
-  // Boundary share at the interior spacing h: 2D: n h^2 ~ A, nb h ~ P; 3D: n h^3 ~ V, nb h^2 ~ S.
-  const double n = count, V = domain.volume(), S = domain.boundary_measure();
-  int boundary = dim == 2 ? int(std::lround(S * std::sqrt(n / V))) : int(std::lround(S * std::pow(n / V, 2.0 / 3.0)));
   boundary = std::clamp(boundary, dim + 1, count / 2);
   std::vector<double> pts = domain.sample_boundary(boundary, rng);
   if (int(pts.size()) > count * dim) pts.resize(size_t(count) * size_t(dim));
+  return pts;
+}
+
+}  // namespace detail
+
+std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t seed) {
+  const int dim = domain.dim();
+  detail::check_sample_count(domain, count);
+  std::mt19937_64 rng(seed);
+  // Boundary share at the interior spacing h: 2D: n h^2 ~ A, nb h ~ P; 3D: n h^3 ~ V, nb h^2 ~ S.
+  const double n = count, V = domain.volume(), S = domain.boundary_measure();
+  const int boundary =
+      dim == 2 ? int(std::lround(S * std::sqrt(n / V))) : int(std::lround(S * std::pow(n / V, 2.0 / 3.0)));
+  std::vector<double> pts = detail::boundary_samples(domain, count, boundary, rng);
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
   const double h = dim == 2 ? std::sqrt(V / n) : std::cbrt(V / n);

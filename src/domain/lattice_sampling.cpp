@@ -6,6 +6,7 @@
 
 #include "hot/domain.hpp"
 #include "hot/error.hpp"
+#include "sampling.hpp"
 
 namespace hot {
 
@@ -61,8 +62,7 @@ LatticePoints lattice_points(const Domain& domain, double a, const double* offse
 
 std::vector<double> lattice_sample_domain(const Domain& domain, int count, std::uint64_t seed) {
   const int dim = domain.dim();
-  if (count < dim + 1)
-    throw Error("need at least " + std::to_string(dim + 1) + " vertices, got " + std::to_string(count));
+  detail::check_sample_count(domain, count);
   std::mt19937_64 rng(seed);
   const double n = count, V = domain.volume(), S = domain.boundary_measure();
   // The lattice's spacing for n points in V: hexagonal, (sqrt(3)/2) a^2 per point; BCC, a^3 / 2 per point.
@@ -70,10 +70,9 @@ std::vector<double> lattice_sample_domain(const Domain& domain, int count, std::
   // Boundary points at the lattice's edge length (2D: a; 3D: the BCC nearest-neighbour distance sqrt(3)/2 a,
   // a triangulated surface of edge l having 2 / (sqrt(3) l^2) vertices per unit area).
   const double edge = dim == 2 ? a_total : std::sqrt(3.0) / 2 * a_total;
-  int boundary = dim == 2 ? int(std::lround(S / edge)) : int(std::lround(2 * S / (std::sqrt(3.0) * edge * edge)));
-  boundary = std::clamp(boundary, dim + 1, count / 2);
-  std::vector<double> pts = domain.sample_boundary(boundary, rng);
-  if (int(pts.size()) > count * dim) pts.resize(size_t(count) * size_t(dim));
+  const int boundary =
+      dim == 2 ? int(std::lround(S / edge)) : int(std::lround(2 * S / (std::sqrt(3.0) * edge * edge)));
+  std::vector<double> pts = detail::boundary_samples(domain, count, boundary, rng);
   const long interior = long(count) - long(pts.size() / size_t(dim));
   if (interior <= 0) return pts;
   std::uniform_real_distribution<double> u(0.0, 1.0);

@@ -72,13 +72,10 @@ struct State {
   // changed.
   bool update(const Domain& domain, const std::vector<double>& x, const std::vector<double>& w) {
     if (x == rt.mesh.positions && w == rt.mesh.weights) return false;
-    const std::vector<int> simplices = rt.mesh.simplices, neighbors = rt.neighbors;
-    if (update_restricted_triangulation(domain, rt, x, w))
-      ++rebuilds;
-    else
-      ++kept;
+    const ConnectivityUpdate u = update_restricted_triangulation(domain, rt, x, w);
+    ++(u.rebuilt ? rebuilds : kept);
     info = stages::vertex_info(rt);
-    return rt.mesh.simplices != simplices || rt.neighbors != neighbors;
+    return u.changed;
   }
 };
 

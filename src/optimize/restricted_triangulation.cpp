@@ -112,19 +112,27 @@ RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, c
   return out;
 }
 
-bool update_restricted_triangulation(const Domain& domain, RestrictedTriangulation& rt,
-                                     const std::vector<double>& positions, const std::vector<double>& weights) {
-  if (positions == rt.mesh.positions && weights == rt.mesh.weights) return false;
+ConnectivityUpdate update_restricted_triangulation(const Domain& domain, RestrictedTriangulation& rt,
+                                                   const std::vector<double>& positions,
+                                                   const std::vector<double>& weights) {
+  ConnectivityUpdate out;
+  if (positions == rt.mesh.positions && weights == rt.mesh.weights) return out;
   const RegularityCheck check =
       check_regular_triangulation(domain.dim(), positions, weights, rt.full_simplices, rt.full_neighbors);
   if (!check.regular) {
+    const RestrictedTriangulation old = std::move(rt);
     rt = restricted_regular_triangulation(domain, positions, weights);
-    return true;
+    out.rebuilt = true;
+    out.changed = rt.mesh.simplices != old.mesh.simplices || rt.neighbors != old.neighbors;
+    return out;
   }
+  // Same full connectivity: the restriction changed exactly when the set of kept simplices did.
+  const std::vector<int> kept = rt.kept;
   rt.mesh.positions = positions;
   rt.mesh.weights = weights;
   restrict_to_domain(domain, rt);
-  return false;
+  out.changed = rt.kept != kept;
+  return out;
 }
 
 }  // namespace hot
