@@ -104,6 +104,10 @@ struct OptimizeResult {
   int rebuilds = 0, kept = 0, evaluations = 0;  // totals over the run
 };
 
+// The stop reason for people and reports: "converged (relative decrease)", "stalled (...)", "iteration limit",
+// "interrupted" (the detail where it says which criterion held).
+std::string describe_stop(const OptimizeResult& result);
+
 // The regular triangulation of the points restricted to the domain, with its neighbour array (-1 across
 // the restricted boundary) and the vertices whose power cell is unbounded (on the convex hull). `full` is
 // the whole regular triangulation (the convex hull's) that the restriction was taken from; `kept[t]` is the

@@ -155,8 +155,7 @@ void add_optimize_command(CLI::App& app) {
     const OptimizeResult res = optimize_mesh(*domain, x, w, o);
     bar.finish();
     const bool interrupted = res.stop == StopReason::interrupted;
-    const std::string stop_reason =
-        res.stop_detail.empty() ? to_string(res.stop) : std::string(to_string(res.stop)) + " (" + res.stop_detail + ")";
+    const std::string stop_reason = describe_stop(res);
     if (interrupted) std::cerr << "hot: interrupted: writing the best mesh so far\n";
 
     StatsOptions so;

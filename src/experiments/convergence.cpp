@@ -78,7 +78,7 @@ Result convergence(const Options& options) {
       row["iterations_99"] = it99;
       row["seconds"] = secs;
       row["ms_per_iteration"] = iterations ? 1e3 * secs / iterations : 0.0;
-      row["stop"] = r.stop == StopReason::converged ? "converged (" + r.stop_detail + ")" : std::string(to_string(r.stop));
+      row["stop"] = describe_stop(r);
       row["hot22_density"] = hot_density(r.mesh, StarMix::single(star, HotEnergy::hot22), eo).energy;
       row["hot11_density"] = hot_density(r.mesh, StarMix::single(star, HotEnergy::hot11), eo).energy;
       row["outcentered"] = st.outcentered;

@@ -25,7 +25,7 @@ MeshRun finish_run(OptimizeResult&& r, std::chrono::steady_clock::time_point t0)
   orient_positively(run.mesh);
   run.neighbors = std::move(r.neighbors);
   run.iterations = r.history.empty() ? 0 : r.history.back().iteration;  // outer iterations
-  run.stop_reason = r.stop == StopReason::converged ? "converged (" + r.stop_detail + ")" : to_string(r.stop);
+  run.stop_reason = describe_stop(r);
   run.seconds = seconds_since(t0);
   return run;
 }

@@ -131,7 +131,7 @@ struct SimplexFlags {
       const Vec<D> A = P[size_t(q)] - P[size_t(p)];
       sq[size_t(e)] = dot(A, A);
       qa[size_t(e)] = dot(c - P[size_t(p)], A);
-      qb[size_t(e)] = dot(c - P[size_t(q)], P[size_t(p)] - P[size_t(q)]);
+      if constexpr (D == 3) qb[size_t(e)] = dot(c - P[size_t(q)], P[size_t(p)] - P[size_t(q)]);
       L[size_t(e)] = std::sqrt(sq[size_t(e)]);
       inv_L[size_t(e)] = 1.0 / L[size_t(e)];
       dp[size_t(e)] = qa[size_t(e)] * inv_L[size_t(e)];
@@ -149,14 +149,13 @@ struct SimplexFlags {
         f.M = std::sqrt(dot(f.m, f.m));
         f.s = dot(P[size_t(a)] - P[size_t(f.i)], f.m) > 0 ? 1.0 : -1.0;
         f.H = f.s * dot(c - P[size_t(f.i)], f.m) / f.M;
-        for (int s = 0; s < 3; ++s) set_height(eh[size_t(3 * a + s)], kFaceEdges3[a][s], kFaceEdgeOpposite3[a][s], f.M);
+        for (int s = 0; s < 3; ++s) set_height(eh[size_t(3 * a + s)], kFaceEdges3[a][s], kFaceEdgeOpposite3[a][s]);
       }
     }
     return std::isfinite(c[0]);
   }
 
-  // face_M (3D): |A x B| of the face, twice its area, the same for its three edges.
-  void set_height(EdgeHeight<D>& g, int edge, int t, double face_M = 0) const {
+  void set_height(EdgeHeight<D>& g, int edge, int t) const {
     g.edge = edge;
     g.p = edge_vertices<D>(edge)[0];
     g.q = edge_vertices<D>(edge)[1];
@@ -186,9 +185,8 @@ struct SimplexFlags {
       g.M = std::abs(ab);
       g.h = (ab > 0 ? aq : -aq) / g.L;
     } else {
-      // The Gram form of |A x B| (the face's cross-product norm face_M differs in the last bits, which the far
+      // The Gram form of |A x B| (the face's cross-product norm differs in the last bits, which the far
       // circumcentres of outcentred tetrahedra amplify; kept until issue 14's high-precision reference decides).
-      (void)face_M;
       g.M = std::sqrt(g.saa * g.sbb - g.sab * g.sab);
       g.h = (g.saa * g.sbq - g.saq * g.sab) * inv_L[size_t(edge)] / g.M;
     }

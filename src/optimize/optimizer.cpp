@@ -45,6 +45,11 @@ const char* to_string(StopReason reason) {
   }
   return "?";
 }
+std::string describe_stop(const OptimizeResult& result) {
+  const bool detailed = result.stop == StopReason::converged || result.stop == StopReason::stalled;
+  return detailed && !result.stop_detail.empty() ? std::string(to_string(result.stop)) + " (" + result.stop_detail + ")"
+                                                 : std::string(to_string(result.stop));
+}
 Method parse_method(const std::string& name) {
   if (name == "cvt") return Method::cvt;
   if (name == "odt") return Method::odt;
