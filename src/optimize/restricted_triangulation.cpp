@@ -17,18 +17,23 @@ namespace {
 
 constexpr double kCapDihedral = 1.0;  // degrees
 
+// The vertices of the full triangulation's hull facets (they depend on its connectivity only).
+void mark_hull(int d, RestrictedTriangulation& out) {
+  const int s = d + 1, m = int(out.full_simplices.size() / size_t(s));
+  out.on_hull.assign(out.mesh.positions.size() / size_t(d), 0);
+  for (int t = 0; t < m; ++t)
+    for (int a = 0; a < s; ++a)
+      if (out.full_neighbors[size_t(s * t + a)] < 0)
+        for (int b = 0; b < s; ++b)
+          if (b != a) out.on_hull[size_t(out.full_simplices[size_t(s * t + b)])] = 1;
+}
+
 // Takes the restriction of rt.full_simplices / rt.full_neighbors (positions and weights already in rt.mesh).
 void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
   const int d = domain.dim(), s = d + 1;
   out.mesh.dim = out.mesh.ambient_dim = d;  // before num_vertices(), which divides by ambient_dim
   const int n = out.mesh.num_vertices(), m = int(out.full_simplices.size() / size_t(s));
   const std::vector<double>& pos = out.mesh.positions;
-  out.on_hull.assign(size_t(n), 0);
-  for (int t = 0; t < m; ++t)
-    for (int a = 0; a < s; ++a)
-      if (out.full_neighbors[size_t(s * t + a)] < 0)
-        for (int b = 0; b < s; ++b)
-          if (b != a) out.on_hull[size_t(out.full_simplices[size_t(s * t + b)])] = 1;
   out.kept.assign(size_t(m), -1);
   const bool convex = domain.is_convex();
   double lo[3], hi[3];
@@ -108,6 +113,7 @@ RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, c
   out.mesh.weights = std::move(rt.mesh.weights);
   out.full_simplices = std::move(rt.mesh.simplices);
   out.full_neighbors = std::move(rt.neighbors);
+  mark_hull(domain.dim(), out);
   restrict_to_domain(domain, out);
   return out;
 }
