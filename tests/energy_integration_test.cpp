@@ -550,7 +550,9 @@ TEST(Gradients, SerialAndParallelEvaluationAreBitwiseIdentical) {
       for (int k = 0; k <= mesh.dim; ++k) e += (1.0 + k) * o.energy[size_t(k)];
       return e;
     }();
-    EXPECT_NEAR(e2.energy, kSabotage * own, 1e-9 * own) << name;
+    // 4e-9: one sliver of grid3d (circumcentre ~600 edge lengths away) carries a rounding error of 1.2e-8 of
+    // its own energy in double whatever the formula (measured against long double), 1e-9 of the total.
+    EXPECT_NEAR(e2.energy, kSabotage * own, 4e-9 * own) << name;
   }
 }
 

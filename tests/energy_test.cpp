@@ -7,6 +7,7 @@
 
 #include "hot/energy.hpp"
 #include "hot/geometry.hpp"
+#include "hot/triangulation.hpp"
 
 namespace {
 
@@ -66,5 +67,56 @@ INSTANTIATE_TEST_SUITE_P(AllDimensions, SimplexGradient,
                          [](const auto& info) {
                            return "d" + std::to_string(info.param.dim) + "_R" + std::to_string(info.param.amb);
                          });
+
+}  // namespace
+
+namespace {
+
+// The mesh-level HOT_{2,2} of a tetrahedral mesh runs kLanes tetrahedra at a time; it must give, tetrahedron
+// by tetrahedron, the value of the one-simplex function: per-vertex gradients assembled from
+// hot22_simplex_energy in simplex order are bitwise the mesh gradients, and the energies agree to
+// rounding — with ghost facets, degenerate-free random weights, and a tetrahedron count that leaves a
+// partial last group.
+TEST(Hot22Lanes, MeshEnergyEqualsTheOneSimplexFunctionTetrahedronByTetrahedron) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(0, 1);
+  int partial_groups = 0;
+  for (int npts : {40, 41, 42, 43, 300}) {
+    std::vector<double> pos(size_t(npts) * 3), w(static_cast<size_t>(npts));
+    for (double& x : pos) x = u(rng);
+    for (double& x : w) x = 0.02 * (u(rng) - 0.5);
+    const hot::RegularTriangulation rt = hot::regular_triangulation(3, pos, w);
+    const hot::Mesh& mesh = rt.mesh;
+    const std::vector<unsigned char> ghost = hot::boundary_facet_masks(3, rt.neighbors);
+    hot::EnergyOptions opt;
+    opt.ghost_facets = ghost;
+    const hot::StarMix mix = hot::StarMix::single(1);
+    const auto coef = hot22_coefficients(3, 1);
+    const hot::EnergyResult r = hot::hot22_energy(mesh, mix, opt);
+    std::vector<double> gx(mesh.positions.size(), 0.0), gw(size_t(mesh.num_vertices()), 0.0);
+    double e = 0, abs_e = 0;
+    for (int t = 0; t < mesh.num_simplices(); ++t) {
+      double p[12], wt[4], g[12], h[4];
+      const int* v = mesh.simplex(t);
+      for (int a = 0; a < 4; ++a) {
+        for (int i = 0; i < 3; ++i) p[3 * a + i] = mesh.point(v[a])[i];
+        wt[a] = mesh.weights[size_t(v[a])];
+      }
+      const double et = hot22_simplex_energy(3, 3, p, wt, coef, g, h, ghost[size_t(t)]);
+      e += et;
+      abs_e += std::abs(et);
+      for (int a = 0; a < 4; ++a) {
+        for (int i = 0; i < 3; ++i) gx[size_t(v[a]) * 3 + size_t(i)] += g[3 * a + i];
+        gw[size_t(v[a])] += h[a];
+      }
+    }
+    partial_groups += mesh.num_simplices() % 4 > 0;
+    EXPECT_NEAR(r.energy, e, 1e-14 * abs_e);
+    ASSERT_EQ(r.grad_positions.size(), gx.size());
+    for (size_t i = 0; i < gx.size(); ++i) ASSERT_EQ(r.grad_positions[i], gx[i]) << "position partial " << i;
+    for (size_t i = 0; i < gw.size(); ++i) ASSERT_EQ(r.grad_weights[i], gw[i]) << "weight partial " << i;
+  }
+  EXPECT_GE(partial_groups, 2) << "too few meshes whose tetrahedra leave a partial last group";
+}
 
 }  // namespace

@@ -413,7 +413,8 @@ EnergyResult middle_star_energy(const Mesh& mesh, int k, const EnergyOptions& op
           });
     }
   });
-  detail::gather_simplex_gradients(mesh, local.get(), options, result);
+  detail::gather_simplex_gradients(mesh, local.get(), detail::SimplexMajor{(mesh.dim + 1) * (mesh.ambient_dim + 1)}, options,
+                                   result);
   return result;
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../geometry/flag_geometry.hpp"
 #include "../mesh/vertex_incidence.hpp"
 #include "hot/energy.hpp"
 #include "hot/error.hpp"
@@ -26,12 +27,26 @@ inline void load_simplex(const Mesh& mesh, int t, double* pts, double* w) {
   }
 }
 
-// Per-vertex gather of per-simplex gradients: local holds, for every top simplex t at t * stride
-// (stride = (d+1)(ambient+1)), the (d+1)*ambient position partials then the d+1 weight partials of its
-// local vertices. Summed in simplex order per vertex (bitwise deterministic, parallel over vertices).
-inline void gather_simplex_gradients(const Mesh& mesh, const double* local, const EnergyOptions& options,
-                                     EnergyResult& result) {
-  const int amb = mesh.ambient_dim, s = mesh.dim + 1, n = mesh.num_vertices(), stride = s * (amb + 1);
+// Where the per-simplex gradients are stored: simplex t's value k (its (d+1)*ambient position partials, then
+// its d+1 weight partials: k < stride) at local[index(t, k)]. One simplex after the other, or in groups
+// of kLanes simplices, value-major inside a group (as the packed kernels write them).
+struct SimplexMajor {
+  int stride;
+  size_t operator()(int t, int k) const { return size_t(t) * size_t(stride) + size_t(k); }
+};
+struct LaneMajor {
+  int stride;
+  size_t operator()(int t, int k) const {
+    return (size_t(t / kLanes) * size_t(stride) + size_t(k)) * kLanes + size_t(t % kLanes);
+  }
+};
+
+// Per-vertex gather of per-simplex gradients, summed in simplex order per vertex (bitwise deterministic,
+// parallel over vertices).
+template <class Layout>
+void gather_simplex_gradients(const Mesh& mesh, const double* local, Layout index, const EnergyOptions& options,
+                              EnergyResult& result) {
+  const int amb = mesh.ambient_dim, s = mesh.dim + 1, n = mesh.num_vertices();
   const VertexIncidence inc(mesh);
   if (options.grad_positions) result.grad_positions.assign(size_t(n) * size_t(amb), 0.0);
   if (options.grad_weights) result.grad_weights.assign(size_t(n), 0.0);
@@ -39,10 +54,10 @@ inline void gather_simplex_gradients(const Mesh& mesh, const double* local, cons
     for (int i = range.begin(); i < range.end(); ++i)
       for (int j = inc.offset[size_t(i)]; j < inc.offset[size_t(i) + 1]; ++j) {
         const int t = inc.entry[size_t(j)] / s, a = inc.entry[size_t(j)] % s;
-        const double* g = local + size_t(t) * size_t(stride);
         if (options.grad_positions)
-          for (int c = 0; c < amb; ++c) result.grad_positions[size_t(i) * size_t(amb) + size_t(c)] += g[a * amb + c];
-        if (options.grad_weights) result.grad_weights[size_t(i)] += g[s * amb + a];
+          for (int c = 0; c < amb; ++c)
+            result.grad_positions[size_t(i) * size_t(amb) + size_t(c)] += local[index(t, a * amb + c)];
+        if (options.grad_weights) result.grad_weights[size_t(i)] += local[index(t, s * amb + a)];
       }
   };
   if (options.parallel)
@@ -51,12 +66,15 @@ inline void gather_simplex_gradients(const Mesh& mesh, const double* local, cons
     gather(tbb::blocked_range<int>(0, n));
 }
 
-// simplex_energy(pts, w, grad_points or null, grad_weights or null, ghost_mask) -> energy, NaN if degenerate.
-template <class SimplexEnergy>
-EnergyResult sum_over_simplices(const Mesh& mesh, const EnergyOptions& options, const std::string& what,
-                                SimplexEnergy&& simplex_energy) {
+// The shared driver: a per-thread gradient workspace, the parallel loop over fixed chunks of top simplices,
+// the degenerate-simplex error and the gather. chunk_body(begin, end, local_or_null, bad) returns the
+// energy of simplices [begin, end), writes their gradients at local + t * stride, and sets bad to the first
+// degenerate simplex it met (left -1 when none).
+template <class Layout, class ChunkBody>
+EnergyResult sum_over_chunks(const Mesh& mesh, const EnergyOptions& options, const std::string& what,
+                             Layout layout, ChunkBody&& chunk_body) {
   constexpr int kChunk = 2048;
-  const int d = mesh.dim, amb = mesh.ambient_dim, s = d + 1, m = mesh.num_simplices();
+  const int s = mesh.dim + 1, amb = mesh.ambient_dim, m = mesh.num_simplices();
   const bool want = options.grad_positions || options.grad_weights;
   const int stride = s * (amb + 1);
   // Per-simplex gradients, gathered per vertex below: a workspace of the calling thread, kept between calls
@@ -68,7 +86,7 @@ EnergyResult sum_over_simplices(const Mesh& mesh, const EnergyOptions& options, 
   thread_local std::unique_ptr<double[]> workspace;
   thread_local size_t workspace_size = 0;
   thread_local bool workspace_in_use = false;
-  const size_t needed = want ? size_t(m) * size_t(stride) : 0;
+  const size_t needed = want ? (size_t(m) + kLanes) * size_t(stride) : 0;
   std::unique_ptr<double[]> own;
   double* local_data = nullptr;
   struct Release {
@@ -93,21 +111,8 @@ EnergyResult sum_over_simplices(const Mesh& mesh, const EnergyOptions& options, 
   std::vector<double> chunk_energy(size_t(chunks), 0.0);
   std::vector<int> bad(size_t(chunks), -1);
   auto body = [&](int chunk) {
-    double pts[12], w[4];
-    double sum = 0;
     const int begin = chunk * kChunk, end = std::min(m, begin + kChunk);
-    for (int t = begin; t < end; ++t) {
-      load_simplex(mesh, t, pts, w);
-      double* g = want ? local_data + size_t(t) * size_t(stride) : nullptr;
-      const unsigned ghost = options.ghost_facets.empty() ? 0u : options.ghost_facets[size_t(t)];
-      const double e = simplex_energy(pts, w, g, g ? g + s * amb : nullptr, ghost);
-      if (!std::isfinite(e)) {
-        if (bad[size_t(chunk)] < 0) bad[size_t(chunk)] = t;
-        continue;
-      }
-      sum += e;
-    }
-    chunk_energy[size_t(chunk)] = sum;
+    chunk_energy[size_t(chunk)] = chunk_body(begin, end, local_data, bad[size_t(chunk)]);
   };
   if (options.parallel)
     tbb::parallel_for(0, chunks, body);
@@ -119,8 +124,80 @@ EnergyResult sum_over_simplices(const Mesh& mesh, const EnergyOptions& options, 
   EnergyResult result;
   for (double e : chunk_energy) result.energy += e;
   if (!want) return result;
-  gather_simplex_gradients(mesh, local_data, options, result);
+  gather_simplex_gradients(mesh, local_data, layout, options, result);
   return result;
+}
+
+// simplex_energy(pts, w, grad_points or null, grad_weights or null, ghost_mask) -> energy, NaN if degenerate.
+template <class SimplexEnergy>
+EnergyResult sum_over_simplices(const Mesh& mesh, const EnergyOptions& options, const std::string& what,
+                                SimplexEnergy&& simplex_energy) {
+  const int s = mesh.dim + 1, amb = mesh.ambient_dim, stride = s * (amb + 1);
+  return sum_over_chunks(mesh, options, what, SimplexMajor{stride}, [&](int begin, int end, double* local, int& bad) {
+    double pts[12], w[4];
+    double sum = 0;
+    for (int t = begin; t < end; ++t) {
+      load_simplex(mesh, t, pts, w);
+      double* g = local ? local + size_t(t) * size_t(stride) : nullptr;
+      const unsigned ghost = options.ghost_facets.empty() ? 0u : options.ghost_facets[size_t(t)];
+      const double e = simplex_energy(pts, w, g, g ? g + s * amb : nullptr, ghost);
+      if (!std::isfinite(e)) {
+        if (bad < 0) bad = t;
+        continue;
+      }
+      sum += e;
+    }
+    return sum;
+  });
+}
+
+// The same sum over the tetrahedra of a 3D mesh, kLanes tetrahedra at a time (the last group padded with
+// copies of its last tetrahedron, whose results are dropped). tet_energy(flags, grad_points or null,
+// grad_weights or null, ghost) -> per-lane energies, where flags are the computed SimplexFlags<3, Lanes>
+// and ghost[a] is 1 in the lanes whose facet a is a ghost facet.
+template <class TetEnergy>
+EnergyResult sum_over_tetrahedra_in_lanes(const Mesh& mesh, const EnergyOptions& options, const std::string& what,
+                                          TetEnergy&& tet_energy) {
+  constexpr int W = kLanes, stride = 16;
+  return sum_over_chunks(mesh, options, what, LaneMajor{stride}, [&](int begin, int end, double* local, int& bad) {
+    alignas(64) double xs[12][W], ws[4][W], gs[4][W];
+    Lanes x[12], w[4], ghost[4], sum = 0;
+    for (int t0 = begin; t0 < end; t0 += W) {
+      const int n = std::min(W, end - t0);
+      for (int l = 0; l < W; ++l) {
+        const int t = t0 + std::min(l, n - 1);
+        const int* v = mesh.simplex(t);
+        const unsigned gm = options.ghost_facets.empty() ? 0u : options.ghost_facets[size_t(t)];
+        for (int a = 0; a < 4; ++a) {
+          const double* p = mesh.point(v[a]);
+          for (int i = 0; i < 3; ++i) xs[3 * a + i][l] = p[i];
+          ws[a][l] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
+          gs[a][l] = double(gm >> a & 1u);
+        }
+      }
+      for (int k = 0; k < 12; ++k) x[k].copy_from(xs[k], std::experimental::vector_aligned);
+      for (int a = 0; a < 4; ++a) {
+        w[a].copy_from(ws[a], std::experimental::vector_aligned);
+        ghost[a].copy_from(gs[a], std::experimental::vector_aligned);
+      }
+      SimplexFlags<3, Lanes> f;
+      const auto ok = f.compute(x, w);
+      std::array<Vec<3, Lanes>, 4> gP{};
+      Lanes gw[4];
+      const Lanes e = tet_energy(f, local ? &gP : nullptr, local ? gw : nullptr, ghost);
+      const auto good = ok && std::experimental::isfinite(e);
+      for (int l = 0; l < n; ++l)
+        if (!good[l] && bad < 0) bad = t0 + l;
+      sum += select(good, e, Lanes(0.0)) * (n == W ? Lanes(1.0) : Lanes([n](int l) { return l < n ? 1.0 : 0.0; }));
+      if (local) {  // LaneMajor: the group's values one after the other, kLanes tetrahedra each
+        double* g = local + size_t(t0 / W) * stride * W;
+        for (int b = 0; b < 4; ++b)
+          for (int i = 0; i < 3; ++i) gP[size_t(b)][i].copy_to(g + (3 * b + i) * W, std::experimental::element_aligned);
+        for (int b = 0; b < 4; ++b) gw[b].copy_to(g + (12 + b) * W, std::experimental::element_aligned);
+      }
+    }
+    return std::experimental::reduce(sum);
+  });
 }
 
 }  // namespace hot::detail

@@ -17,42 +17,67 @@
 //   dc/dx_b = A^{-1} e_b (x_b - c)^T,  dc/dx_0 = A^{-1} 1 (c - x_0)^T,
 //   dc/dw_b = -A^{-1} e_b / 2,         dc/dw_0 = A^{-1} 1 / 2.
 #include <array>
+#include <experimental/simd>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "hot/geometry.hpp"
 
 namespace hot::detail {
 
-template <int D>
+// Scalar helpers shared by T = double and T = Lanes (a pack of tetrahedra, below): the same expression
+// evaluates one simplex or several side by side, lane by lane with the same IEEE operations.
+// The per-component operators must inline for the packs to stay in registers (GCC's inliner otherwise gives
+// up inside the large adjoint functions: measured, 19% of the kernel spent in out-of-line operator*).
+#define HOT_INLINE [[gnu::always_inline]] inline
+template <class T>
+using MaskOf = decltype(T{} > T{});
+template <class T>
+inline constexpr bool kScalar = std::is_same_v<T, double>;
+HOT_INLINE double select(bool m, double a, double b) { return m ? a : b; }
+
+// A pack of kLanes doubles (libstdc++'s <experimental/simd>, fixed size: the compiler maps it to the widest
+// vectors the target has). Arithmetic is element-wise and IEEE, so every lane gets the value the scalar
+// code computes for its simplex.
+inline constexpr int kLanes = 4;
+using Lanes = std::experimental::fixed_size_simd<double, kLanes>;
+HOT_INLINE Lanes select(const Lanes::mask_type& m, const Lanes& a, const Lanes& b) {
+  Lanes r = b;
+  std::experimental::where(m, r) = a;
+  return r;
+}
+
+template <int D, class T = double>
 struct Vec {
-  std::array<double, D> v{};
-  double& operator[](int i) { return v[size_t(i)]; }
-  double operator[](int i) const { return v[size_t(i)]; }
-  Vec& operator+=(const Vec& o) {
+  std::array<T, D> v{};
+  HOT_INLINE T& operator[](int i) { return v[size_t(i)]; }
+  HOT_INLINE const T& operator[](int i) const { return v[size_t(i)]; }
+  HOT_INLINE Vec& operator+=(const Vec& o) {
     for (int i = 0; i < D; ++i) v[size_t(i)] += o[i];
     return *this;
   }
-  Vec& operator-=(const Vec& o) {
+  HOT_INLINE Vec& operator-=(const Vec& o) {
     for (int i = 0; i < D; ++i) v[size_t(i)] -= o[i];
     return *this;
   }
-  friend Vec operator+(Vec a, const Vec& b) { return a += b; }
-  friend Vec operator-(Vec a, const Vec& b) { return a -= b; }
-  friend Vec operator*(double s, Vec a) {
+  HOT_INLINE friend Vec operator+(Vec a, const Vec& b) { return a += b; }
+  HOT_INLINE friend Vec operator-(Vec a, const Vec& b) { return a -= b; }
+  HOT_INLINE friend Vec operator*(const T& s, Vec a) {
     for (int i = 0; i < D; ++i) a[i] *= s;
     return a;
   }
-  friend double dot(const Vec& a, const Vec& b) {
-    double s = 0;
-    for (int i = 0; i < D; ++i) s += a[i] * b[i];
+  HOT_INLINE friend T dot(const Vec& a, const Vec& b) {
+    T s = a[0] * b[0];
+    for (int i = 1; i < D; ++i) s += a[i] * b[i];
     return s;
   }
 };
 using Vec2 = Vec<2>;
 using Vec3 = Vec<3>;
-inline Vec3 cross(const Vec3& a, const Vec3& b) {
-  return Vec3{{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
+template <class T>
+HOT_INLINE Vec<3, T> cross(const Vec<3, T>& a, const Vec<3, T>& b) {
+  return Vec<3, T>{{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
 }
 
 inline constexpr int num_edges(int D) { return D == 2 ? 3 : 6; }
@@ -63,76 +88,87 @@ constexpr const int (&edge_vertices(int e))[2] {
 }
 
 // One in-plane distance h of edge (p,q) towards t, with the partials needed for its adjoint.
-template <int D>
+template <int D, class T = double>
 struct EdgeHeight {
   int p, q, t, edge;
-  double h;
+  T h;
   // cached dot products, and reciprocals for the adjoint (no division there)
-  double saa, sbb, sab, saq, sbq, L, M2, M;
-  double inv_LM, inv_M2, inv_saa;
+  T saa, sbb, sab, saq, sbq, L, M2, M;
+  T inv_LM, inv_M2, inv_saa;
 };
 
 // Signed distance from a face's circumcentre to c_T (3D only).
+template <class T = double>
 struct FaceHeight {
   int i, j, k;
-  double s;  // orientation sign
-  double H, M;
-  Vec3 m;    // A x B
+  T s;  // orientation sign
+  T H, M, inv_M;
+  Vec<3, T> m;  // A x B
 };
 
 // Local edge id (kEdgeVertices3) of the edge between local vertices a != b of a tetrahedron.
 inline constexpr int kLocalEdge3[4][4] = {{-1, 0, 1, 2}, {0, -1, 3, 4}, {1, 3, -1, 5}, {2, 4, 5, -1}};
 
-template <int D>
+// T = double: one simplex. T = Lanes: several tetrahedra at once, one per lane (compute returns a mask).
+template <int D, class T = double>
 struct SimplexFlags {
+  using V = Vec<D, T>;
+  using Mask = MaskOf<T>;
   static constexpr int E = num_edges(D);
   static constexpr int NH = D == 2 ? 3 : 12;  // number of (face, edge) heights
-  std::array<Vec<D>, D + 1> P;  // vertices relative to x_0
-  Vec<D> c;                     // circumcentre relative to x_0
-  std::array<Vec<D>, D> Ainv;   // columns of A^{-1}
-  double det = 0;               // det A = D! * signed volume
-  std::array<double, E> L{}, dp{}, inv_L{};
+  std::array<V, D + 1> P;  // vertices relative to x_0
+  V c;                     // circumcentre relative to x_0
+  std::array<V, D> Ainv;   // columns of A^{-1}
+  T det = 0;               // det A = D! * signed volume
+  std::array<T, E> L{}, dp{}, inv_L{};
   // Per edge (p, q), p < q: |P_q - P_p|^2, (c - P_p).(P_q - P_p) and (c - P_q).(P_p - P_q): every dot product
   // of the heights h is one of these or an edge-edge product, so they are computed once (bitwise the same
   // values as computing them per height).
-  std::array<double, E> sq{}, qa{}, qb{};
-  std::array<EdgeHeight<D>, NH> eh{};
-  std::array<FaceHeight, 4> fh{};  // 3D only
+  std::array<T, E> sq{}, qa{}, qb{};
+  std::array<EdgeHeight<D, T>, NH> eh{};
+  std::array<FaceHeight<T>, 4> fh{};  // 3D only
 
-  // Returns false when the simplex is degenerate.
-  bool compute(const double* x, const double* w) {
+  // False (per lane) when the simplex is degenerate. x holds (D+1)*D coordinates, w D+1 weights or null.
+  Mask compute(const T* x, const T* w) {
+    using std::abs, std::max, std::sqrt, std::isfinite;
     for (int b = 0; b <= D; ++b)
       for (int i = 0; i < D; ++i) P[size_t(b)][i] = x[b * D + i] - x[i];
-    std::array<double, D> r{};
+    std::array<T, D> r{};
     for (int b = 1; b <= D; ++b)
-      r[size_t(b - 1)] = 0.5 * (dot(P[size_t(b)], P[size_t(b)]) + (w ? w[0] - w[b] : 0.0));
-    double scale = 0;
-    for (int b = 1; b <= D; ++b) scale = std::max(scale, dot(P[size_t(b)], P[size_t(b)]));
+      r[size_t(b - 1)] = 0.5 * (dot(P[size_t(b)], P[size_t(b)]) + (w ? w[0] - w[b] : T(0.0)));
+    T scale = dot(P[1], P[1]);
+    for (int b = 2; b <= D; ++b) scale = max(scale, dot(P[size_t(b)], P[size_t(b)]));
+    Mask ok;
     if constexpr (D == 2) {
-      const Vec2 &a1 = P[1], &a2 = P[2];
+      const V &a1 = P[1], &a2 = P[2];
       det = a1[0] * a2[1] - a1[1] * a2[0];
-      if (!(std::abs(det) > 1e-14 * scale)) return false;
-      Ainv[0] = Vec2{{a2[1] / det, -a2[0] / det}};
-      Ainv[1] = Vec2{{-a1[1] / det, a1[0] / det}};
+      ok = abs(det) > 1e-14 * scale;
+      if constexpr (kScalar<T>)
+        if (!ok) return false;
+      Ainv[0] = V{{a2[1] / det, -a2[0] / det}};
+      Ainv[1] = V{{-a1[1] / det, a1[0] / det}};
     } else {
-      const Vec3 &a1 = P[1], &a2 = P[2], &a3 = P[3];
-      const Vec3 c23 = cross(a2, a3);
+      const V &a1 = P[1], &a2 = P[2], &a3 = P[3];
+      const V c23 = cross(a2, a3);
       det = dot(a1, c23);
-      if (!(std::abs(det) > 1e-14 * scale * std::sqrt(scale))) return false;
-      Ainv[0] = (1.0 / det) * c23;
-      Ainv[1] = (1.0 / det) * cross(a3, a1);
-      Ainv[2] = (1.0 / det) * cross(a1, a2);
+      ok = abs(det) > 1e-14 * scale * sqrt(scale);
+      if constexpr (kScalar<T>)
+        if (!ok) return false;
+      const T inv_det = 1.0 / det;
+      Ainv[0] = inv_det * c23;
+      Ainv[1] = inv_det * cross(a3, a1);
+      Ainv[2] = inv_det * cross(a1, a2);
     }
-    c = Vec<D>{};
-    for (int b = 0; b < D; ++b) c += r[size_t(b)] * Ainv[size_t(b)];
+    c = r[0] * Ainv[0];
+    for (int b = 1; b < D; ++b) c += r[size_t(b)] * Ainv[size_t(b)];
 
     for (int e = 0; e < E; ++e) {
       const int p = edge_vertices<D>(e)[0], q = edge_vertices<D>(e)[1];
-      const Vec<D> A = P[size_t(q)] - P[size_t(p)];
+      const V A = P[size_t(q)] - P[size_t(p)];
       sq[size_t(e)] = dot(A, A);
       qa[size_t(e)] = dot(c - P[size_t(p)], A);
       if constexpr (D == 3) qb[size_t(e)] = dot(c - P[size_t(q)], P[size_t(p)] - P[size_t(q)]);
-      L[size_t(e)] = std::sqrt(sq[size_t(e)]);
+      L[size_t(e)] = sqrt(sq[size_t(e)]);
       inv_L[size_t(e)] = 1.0 / L[size_t(e)];
       dp[size_t(e)] = qa[size_t(e)] * inv_L[size_t(e)];
     }
@@ -140,27 +176,30 @@ struct SimplexFlags {
       for (int e = 0; e < 3; ++e) set_height(eh[size_t(e)], e, 3 - kEdgeVertices2[e][0] - kEdgeVertices2[e][1]);
     } else {
       for (int a = 0; a < 4; ++a) {
-        FaceHeight& f = fh[size_t(a)];
+        FaceHeight<T>& f = fh[size_t(a)];
         f.i = kFaceVertices3[a][0];
         f.j = kFaceVertices3[a][1];
         f.k = kFaceVertices3[a][2];
-        const Vec3 A = P[size_t(f.j)] - P[size_t(f.i)], B = P[size_t(f.k)] - P[size_t(f.i)];
+        const V A = P[size_t(f.j)] - P[size_t(f.i)], B = P[size_t(f.k)] - P[size_t(f.i)];
         f.m = cross(A, B);
-        f.M = std::sqrt(dot(f.m, f.m));
-        f.s = dot(P[size_t(a)] - P[size_t(f.i)], f.m) > 0 ? 1.0 : -1.0;
-        f.H = f.s * dot(c - P[size_t(f.i)], f.m) / f.M;
-        for (int s = 0; s < 3; ++s) set_height(eh[size_t(3 * a + s)], kFaceEdges3[a][s], kFaceEdgeOpposite3[a][s]);
+        f.M = sqrt(dot(f.m, f.m));
+        f.inv_M = 1.0 / f.M;
+        f.s = select(dot(P[size_t(a)] - P[size_t(f.i)], f.m) > 0, T(1.0), T(-1.0));
+        f.H = f.s * dot(c - P[size_t(f.i)], f.m) * f.inv_M;
+        for (int s = 0; s < 3; ++s) set_height(eh[size_t(3 * a + s)], kFaceEdges3[a][s], kFaceEdgeOpposite3[a][s], a);
       }
     }
-    return std::isfinite(c[0]);
+    return ok && isfinite(c[0]);
   }
 
-  void set_height(EdgeHeight<D>& g, int edge, int t) const {
+  // face: (3D) the face (p, q, t) of the height, whose normal norm fh[face].M is already computed.
+  void set_height(EdgeHeight<D, T>& g, int edge, int t, int face = 0) const {
+    using std::abs, std::sqrt;
     g.edge = edge;
     g.p = edge_vertices<D>(edge)[0];
     g.q = edge_vertices<D>(edge)[1];
     g.t = t;
-    const Vec<D> A = P[size_t(g.q)] - P[size_t(g.p)], B = P[size_t(t)] - P[size_t(g.p)];
+    const V A = P[size_t(g.q)] - P[size_t(g.p)], B = P[size_t(t)] - P[size_t(g.p)];
     g.L = L[size_t(edge)];
     g.sab = dot(A, B);
     if constexpr (D == 3) {
@@ -171,69 +210,125 @@ struct SimplexFlags {
       g.saq = qa[size_t(edge)];
       g.sbq = g.p < t ? qa[size_t(pt)] : qb[size_t(pt)];
     } else {
-      const Vec<D> Q = c - P[size_t(g.p)];
+      const V Q = c - P[size_t(g.p)];
       g.saa = dot(A, A);
       g.sbb = dot(B, B);
       g.saq = dot(A, Q);
       g.sbq = dot(B, Q);
     }
-    // |A x B| and (A x B).(A x Q) from cross products, not from the Gram determinant
-    // S_aa S_bb - S_ab^2, which loses 1/sin^2(angle) in relative accuracy on slivers.
     if constexpr (D == 2) {
-      const Vec<D> Q = c - P[size_t(g.p)];
-      const double ab = A[0] * B[1] - A[1] * B[0], aq = A[0] * Q[1] - A[1] * Q[0];
-      g.M = std::abs(ab);
-      g.h = (ab > 0 ? aq : -aq) / g.L;
+      // |A x B| and (A x B).(A x Q) from cross products, not from the Gram determinant
+      // S_aa S_bb - S_ab^2, which loses 1/sin^2(angle) in relative accuracy on slivers.
+      const V Q = c - P[size_t(g.p)];
+      const T ab = A[0] * B[1] - A[1] * B[0], aq = A[0] * Q[1] - A[1] * Q[0];
+      g.M = abs(ab);
+      g.h = select(ab > 0, aq, -aq) / g.L;
+      g.M2 = g.M * g.M;
+      g.inv_LM = inv_L[size_t(edge)] / g.M;
+      g.inv_M2 = 1.0 / g.M2;
     } else {
-      // The Gram form of |A x B| (the face's cross-product norm differs in the last bits, which the far
-      // circumcentres of outcentred tetrahedra amplify; kept until issue 14's high-precision reference decides).
-      g.M = std::sqrt(g.saa * g.sbb - g.sab * g.sab);
-      g.h = (g.saa * g.sbq - g.saq * g.sab) * inv_L[size_t(edge)] / g.M;
+      // In 3D |A x B| is the norm of the face's normal (computed once per face, not once per height in the
+      // Gram form S_aa S_bb - S_ab^2). Measured against a long-double evaluation of the same formulas on a
+      // jittered weighted grid (tests' SerialAndParallel mesh), both forms err alike: the error sits in
+      // one sliver whose circumcentre is ~600 edge lengths away (relative 1.2e-8 on that tetrahedron with
+      // either form, 1e-9 on the total).
+      g.M = fh[size_t(face)].M;
+      const T inv_M = fh[size_t(face)].inv_M;
+      g.M2 = g.M * g.M;
+      g.inv_LM = inv_L[size_t(edge)] * inv_M;
+      g.inv_M2 = inv_M * inv_M;
+      g.h = (g.saa * g.sbq - g.saq * g.sab) * g.inv_LM;
     }
-    g.M2 = g.M * g.M;
-    g.inv_LM = inv_L[size_t(edge)] / g.M;
-    g.inv_M2 = 1.0 / g.M2;
     g.inv_saa = inv_L[size_t(edge)] * inv_L[size_t(edge)];
   }
 
   // ---- adjoints: accumulate dF/dP_b (gP) and dF/dc (gc) at fixed c, for an adjoint value `bar` ----
-  void adjoint_edge(int e, double bar_d, double bar_L, std::array<Vec<D>, D + 1>& gP, Vec<D>& gc) const {
+  void adjoint_edge(int e, const T& bar_d, const T& bar_L, std::array<V, D + 1>& gP, V& gc) const {
     // F = bar_d * d_p + bar_L * L, d_p = S_aq / L, L = sqrt(S_aa).
     const int p = edge_vertices<D>(e)[0], q = edge_vertices<D>(e)[1];
-    const Vec<D> A = P[size_t(q)] - P[size_t(p)], Q = c - P[size_t(p)];
-    const double il = inv_L[size_t(e)], d = dp[size_t(e)];
-    const double s_aq = bar_d * il;
-    const double s_aa = 0.5 * il * (bar_L - bar_d * d * il);
-    const Vec<D> gA = s_aq * Q + (2 * s_aa) * A, gQ = s_aq * A;
+    const V A = P[size_t(q)] - P[size_t(p)], Q = c - P[size_t(p)];
+    const T il = inv_L[size_t(e)], d = dp[size_t(e)];
+    const T s_aq = bar_d * il;
+    const T s_aa = 0.5 * il * (bar_L - bar_d * d * il);
+    const V gA = s_aq * Q + (2 * s_aa) * A, gQ = s_aq * A;
     gP[size_t(q)] += gA;
     gc += gQ;
     gP[size_t(p)] -= gA + gQ;
   }
 
-  void adjoint_height(const EdgeHeight<D>& g, double bar, std::array<Vec<D>, D + 1>& gP, Vec<D>& gc) const {
-    const double s_bq = bar * g.saa * g.inv_LM;
-    const double s_aq = -bar * g.sab * g.inv_LM;
-    const double s_ab = bar * (-g.saq * g.inv_LM + g.h * g.sab * g.inv_M2);
-    const double s_aa = bar * (g.sbq * g.inv_LM - g.h * (0.5 * g.inv_saa + 0.5 * g.sbb * g.inv_M2));
-    const double s_bb = bar * (-0.5 * g.h * g.saa * g.inv_M2);
-    const Vec<D> A = P[size_t(g.q)] - P[size_t(g.p)], B = P[size_t(g.t)] - P[size_t(g.p)], Q = c - P[size_t(g.p)];
-    const Vec<D> gA = (2 * s_aa) * A + s_ab * B + s_aq * Q;
-    const Vec<D> gB = (2 * s_bb) * B + s_ab * A + s_bq * Q;
-    const Vec<D> gQ = s_aq * A + s_bq * B;
+  // The partials of bar * h with respect to its five dot products S_aa, S_bb, S_ab, S_aq, S_bq.
+  struct HeightPartials {
+    T aa, bb, ab, aq, bq;
+  };
+  HOT_INLINE HeightPartials height_partials(const EdgeHeight<D, T>& g, const T& bar) const {
+    return {bar * (g.sbq * g.inv_LM - g.h * (0.5 * g.inv_saa + 0.5 * g.sbb * g.inv_M2)),
+            bar * (-0.5 * g.h * g.saa * g.inv_M2), bar * (-g.saq * g.inv_LM + g.h * g.sab * g.inv_M2),
+            -bar * g.sab * g.inv_LM, bar * g.saa * g.inv_LM};
+  }
+
+  void adjoint_height(const EdgeHeight<D, T>& g, const T& bar, std::array<V, D + 1>& gP, V& gc) const {
+    const HeightPartials s = height_partials(g, bar);
+    const V A = P[size_t(g.q)] - P[size_t(g.p)], B = P[size_t(g.t)] - P[size_t(g.p)], Q = c - P[size_t(g.p)];
+    const V gA = (2 * s.aa) * A + s.ab * B + s.aq * Q;
+    const V gB = (2 * s.bb) * B + s.ab * A + s.bq * Q;
+    const V gQ = s.aq * A + s.bq * B;
     gP[size_t(g.q)] += gA;
     gP[size_t(g.t)] += gB;
     gc += gQ;
     gP[size_t(g.p)] -= gA + gB + gQ;
   }
 
-  void adjoint_face(const FaceHeight& f, double bar, std::array<Vec<D>, D + 1>& gP, Vec<D>& gc) const
+  // The same adjoints of many heights and edges (3D), collected per dot product first: every height's
+  // dot products are the per-edge sq, qa, qb and one edge-edge product S_ab, so the vector work is done once
+  // per edge and once per height's S_ab rather than once per height (half the vector operations).
+  struct DotAdjoints {
+    std::array<T, E> sq{}, qa{}, qb{};
+    std::array<T, NH> ab{};
+  };
+  HOT_INLINE void collect_height(const EdgeHeight<D, T>& g, int height, const T& bar, DotAdjoints& s) const
     requires(D == 3) {
-    const Vec3 A = P[size_t(f.j)] - P[size_t(f.i)], B = P[size_t(f.k)] - P[size_t(f.i)], Q = c - P[size_t(f.i)];
-    const double saa = dot(A, A), sbb = dot(B, B), sab = dot(A, B), inv_M = 1.0 / f.M;
-    const double a = bar * f.s * inv_M, b = bar * f.H * inv_M * inv_M;
-    const Vec3 gA = a * cross(B, Q) - b * (sbb * A - sab * B);
-    const Vec3 gB = a * cross(Q, A) - b * (saa * B - sab * A);
-    const Vec3 gQ = a * f.m;
+    const HeightPartials h = height_partials(g, bar);
+    const int pt = kLocalEdge3[g.p][g.t];
+    s.sq[size_t(g.edge)] += h.aa;
+    s.sq[size_t(pt)] += h.bb;
+    s.qa[size_t(g.edge)] += h.aq;
+    (g.p < g.t ? s.qa : s.qb)[size_t(pt)] += h.bq;
+    s.ab[size_t(height)] += h.ab;
+  }
+  // bar_d * d_p + bar_L * L of edge e, d_p = S_aq / L, L = sqrt(S_aa), as adjoints of sq and qa.
+  HOT_INLINE void collect_edge(int e, const T& bar_d, const T& bar_L, DotAdjoints& s) const {
+    const T il = inv_L[size_t(e)];
+    s.qa[size_t(e)] += bar_d * il;
+    s.sq[size_t(e)] += 0.5 * il * (bar_L - bar_d * dp[size_t(e)] * il);
+  }
+  void apply(const DotAdjoints& s, std::array<V, D + 1>& gP, V& gc) const requires(D == 3) {
+    for (int e = 0; e < E; ++e) {
+      // sq = A.A, qa = (c - P_p).A, qb = (c - P_q).(P_p - P_q) = -(c - P_q).A
+      const int p = edge_vertices<D>(e)[0], q = edge_vertices<D>(e)[1];
+      const V A = P[size_t(q)] - P[size_t(p)], Qp = c - P[size_t(p)], Qq = c - P[size_t(q)];
+      const V gA = (2 * s.sq[size_t(e)]) * A + s.qa[size_t(e)] * Qp - s.qb[size_t(e)] * Qq;
+      const V gQp = s.qa[size_t(e)] * A, gQq = (-s.qb[size_t(e)]) * A;
+      gP[size_t(q)] += gA - gQq;
+      gP[size_t(p)] -= gA + gQp;
+      gc += gQp + gQq;
+    }
+    for (int h = 0; h < NH; ++h) {
+      const EdgeHeight<D, T>& g = eh[size_t(h)];
+      const V A = P[size_t(g.q)] - P[size_t(g.p)], B = P[size_t(g.t)] - P[size_t(g.p)];
+      gP[size_t(g.q)] += s.ab[size_t(h)] * B;
+      gP[size_t(g.t)] += s.ab[size_t(h)] * A;
+      gP[size_t(g.p)] -= s.ab[size_t(h)] * (A + B);
+    }
+  }
+
+  void adjoint_face(const FaceHeight<T>& f, const T& bar, std::array<V, D + 1>& gP, V& gc) const
+    requires(D == 3) {
+    const V A = P[size_t(f.j)] - P[size_t(f.i)], B = P[size_t(f.k)] - P[size_t(f.i)], Q = c - P[size_t(f.i)];
+    const T saa = dot(A, A), sbb = dot(B, B), sab = dot(A, B), inv_M = f.inv_M;
+    const T a = bar * f.s * inv_M, b = bar * f.H * inv_M * inv_M;
+    const V gA = a * cross(B, Q) - b * (sbb * A - sab * B);
+    const V gB = a * cross(Q, A) - b * (saa * B - sab * A);
+    const V gQ = a * f.m;
     gP[size_t(f.j)] += gA;
     gP[size_t(f.k)] += gB;
     gc += gQ;
@@ -241,10 +336,10 @@ struct SimplexFlags {
   }
 
   // Chains dF/dc into positions and weights: gP (D+1 points) and gw (D+1 weights).
-  void chain_center(const Vec<D>& gc, std::array<Vec<D>, D + 1>& gP, double* gw) const {
-    double sum = 0;
+  void chain_center(const V& gc, std::array<V, D + 1>& gP, T* gw) const {
+    T sum = 0;
     for (int b = 1; b <= D; ++b) {
-      const double lambda = dot(Ainv[size_t(b - 1)], gc);
+      const T lambda = dot(Ainv[size_t(b - 1)], gc);
       sum += lambda;
       gP[size_t(b)] += lambda * (P[size_t(b)] - c);
       if (gw) gw[b] = -0.5 * lambda;
