@@ -41,6 +41,31 @@ target_include_directories(hot_core PUBLIC include)
 target_link_libraries(hot_core PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json Threads::Threads hot_cholmod)
 target_compile_options(hot_core PRIVATE ${HOT_WARNINGS})
 
+# The packed HOT_{2,2} tetrahedron kernel, one object per instruction set, chosen at run time
+# (src/energy/isa/hot22_tetrahedra.hpp). -ffp-contract=off: every instruction set performs the same IEEE
+# operations (no FMA), so results are bitwise the same on every machine.
+set(HOT_ISAS baseline)
+set(HOT_ISA_FLAGS_baseline "")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  list(APPEND HOT_ISAS avx2 avx512)
+  set(HOT_ISA_FLAGS_avx2 -mavx2)
+  # -mfma only because Eigen's headers refuse AVX-512 without it; contraction stays off. GCC 12 warns
+  # about an uninitialised variable inside its own avx512fintrin.h (used by <experimental/simd>).
+  set(HOT_ISA_FLAGS_avx512 -mavx512f -mavx512dq -mavx512vl -mavx2 -mfma -Wno-uninitialized -Wno-maybe-uninitialized)
+endif()
+foreach(isa ${HOT_ISAS})
+  add_library(hot_isa_${isa} OBJECT src/energy/isa/hot22_tetrahedra.cpp)
+  target_include_directories(hot_isa_${isa} PRIVATE include)
+  target_link_libraries(hot_isa_${isa} PRIVATE Eigen3::Eigen)
+  target_compile_definitions(hot_isa_${isa} PRIVATE HOT_ISA=${isa})
+  target_compile_options(hot_isa_${isa} PRIVATE ${HOT_WARNINGS} -ffp-contract=off ${HOT_ISA_FLAGS_${isa}})
+  target_sources(hot_core PRIVATE $<TARGET_OBJECTS:hot_isa_${isa}>)
+  string(TOUPPER ${isa} ISA)
+  list(APPEND HOT_ISA_DEFINITIONS HOT_HAVE_${ISA})
+endforeach()
+target_sources(hot_core PRIVATE src/energy/isa/dispatch.cpp)
+set_source_files_properties(src/energy/isa/dispatch.cpp PROPERTIES COMPILE_DEFINITIONS "${HOT_ISA_DEFINITIONS}")
+
 # CGAL translation units, behind plain-array interfaces (include/hot/triangulation.hpp).
 file(GLOB HOT_CGAL_SOURCES CONFIGURE_DEPENDS src/triangulation/*.cpp src/cgal/*.cpp)
 add_library(hot_cgal STATIC ${HOT_CGAL_SOURCES})
@@ -89,6 +114,11 @@ if(HOT_BUILD_TESTS)
     add_dependencies(${name} hot)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endforeach()
+  set(HOT_ISA_OBJECTS "")
+  foreach(isa ${HOT_ISAS})
+    list(APPEND HOT_ISA_OBJECTS $<TARGET_OBJECTS:hot_isa_${isa}>)
+  endforeach()
+  add_test(NAME IsaObjects.ExportOnlyTheirOwnSymbols COMMAND sh ${CMAKE_SOURCE_DIR}/tests/scripts/isa_symbols.sh ${HOT_ISA_OBJECTS})
 endif()
 
 if(HOT_BUILD_BENCH)

@@ -61,6 +61,8 @@ int main(int argc, char** argv) {
   const int m = mesh.num_simplices();
   std::printf("points %d, tetrahedra %d, hidden %zu; CGAL RT3 build (1 thread): %.3f s = %.1f ns/tet\n\n", points, m,
               rt.hidden.size(), t_rt, 1e9 * t_rt / m);
+  std::printf("tetrahedron kernel: %s lanes (HOT_SIMD=baseline|avx2|avx512 chooses a narrower one)\n\n",
+              hot::hot22_simd_kernel().c_str());
   std::printf("%-30s %8s %12s %14s %14s\n", "kernel", "threads", "ns/tet", "x circumctr", "x RT3 build");
   for (int threads : {1, 2}) {
     tbb::global_control ctl(tbb::global_control::max_allowed_parallelism, size_t(threads));

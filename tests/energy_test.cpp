@@ -3,9 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <random>
 
 #include "hot/energy.hpp"
+#include "hot/error.hpp"
 #include "hot/geometry.hpp"
 #include "hot/triangulation.hpp"
 
@@ -79,6 +83,7 @@ namespace {
 // partial last group.
 TEST(Hot22Lanes, MeshEnergyEqualsTheOneSimplexFunctionTetrahedronByTetrahedron) {
   std::mt19937_64 rng(77);
+  std::printf("packed kernel on this machine: %s\n", hot::hot22_simd_kernel().c_str());
   std::uniform_real_distribution<double> u(0, 1);
   int partial_groups = 0;
   for (int npts : {40, 41, 42, 43, 300}) {
@@ -117,6 +122,43 @@ TEST(Hot22Lanes, MeshEnergyEqualsTheOneSimplexFunctionTetrahedronByTetrahedron) 
     for (size_t i = 0; i < gw.size(); ++i) ASSERT_EQ(r.grad_weights[i], gw[i]) << "weight partial " << i;
   }
   EXPECT_GE(partial_groups, 2) << "too few meshes whose tetrahedra leave a partial last group";
+}
+
+// Every instruction set this machine runs gives bitwise the same energy and gradients (HOT_SIMD chooses).
+TEST(Hot22Lanes, EveryInstructionSetGivesBitwiseTheSameResult) {
+  std::mt19937_64 rng(78);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<double> pos(3 * 2000), w(static_cast<size_t>(2000));
+  for (double& x : pos) x = u(rng);
+  for (double& x : w) x = 0.004 * (u(rng) - 0.5);
+  const hot::RegularTriangulation rt = hot::regular_triangulation(3, pos, w);
+  const std::vector<unsigned char> ghost = hot::boundary_facet_masks(3, rt.neighbors);
+  hot::EnergyOptions opt;
+  opt.ghost_facets = ghost;
+  hot::StarMix mix;
+  mix.star_weight = {1, 0.5, 0.25, 2};
+  const std::string best = hot::hot22_simd_kernel();
+  const hot::EnergyResult reference = hot::hot22_energy(rt.mesh, mix, opt);
+  int compared = 0;
+  for (const char* isa : {"baseline", "avx2", "avx512"}) {
+    setenv("HOT_SIMD", isa, 1);
+    hot::EnergyResult r;
+    try {
+      r = hot::hot22_energy(rt.mesh, mix, opt);
+    } catch (const hot::Error&) {  // not built here, or not on this CPU
+      continue;
+    }
+    ++compared;
+    EXPECT_EQ(r.energy, reference.energy) << isa;
+    EXPECT_EQ(r.grad_positions, reference.grad_positions) << isa;
+    EXPECT_EQ(r.grad_weights, reference.grad_weights) << isa;
+  }
+  unsetenv("HOT_SIMD");
+  EXPECT_GE(compared, 1);
+  setenv("HOT_SIMD", "no-such-isa", 1);
+  EXPECT_THROW(hot::hot22_energy(rt.mesh, mix, opt), hot::Error);
+  unsetenv("HOT_SIMD");
+  EXPECT_EQ(hot::hot22_simd_kernel(), best);
 }
 
 }  // namespace

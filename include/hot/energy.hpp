@@ -71,6 +71,11 @@ EnergyResult hot_energy(const Mesh& mesh, const StarMix& mix, const EnergyOption
 // The d+1 plain energies *0..*d (entries above d are zero).
 std::array<double, 4> hot22_energies(const Mesh& mesh);
 
+// The instruction set of the packed tetrahedron kernel that hot22_energy uses on this machine: "avx512",
+// "avx2" or "baseline" (the widest the CPU has; the environment variable HOT_SIMD chooses a narrower one).
+// Every choice gives bitwise the same results.
+std::string hot22_simd_kernel();
+
 // Energy density HOT / |M| (HOT_{2,2} or HOT_{1,1} as mix.energy says) with its gradient (|M| = sum of
 // top-simplex volumes).
 EnergyResult hot_density(const Mesh& mesh, const StarMix& mix, const EnergyOptions& options = {});

@@ -11,12 +11,14 @@
 #include <string>
 #include <vector>
 
-#include "../geometry/flag_geometry.hpp"
 #include "../mesh/vertex_incidence.hpp"
 #include "hot/energy.hpp"
 #include "hot/error.hpp"
 
 namespace hot::detail {
+
+// The widest pack of simplices a kernel evaluates at once (AVX-512: 8 doubles).
+inline constexpr int kMaxLanes = 8;
 
 // The vertex coordinates ((dim+1) * ambient) and weights (dim+1; 0 without weights) of top simplex t.
 inline void load_simplex(const Mesh& mesh, int t, double* pts, double* w) {
@@ -29,15 +31,15 @@ inline void load_simplex(const Mesh& mesh, int t, double* pts, double* w) {
 
 // Where the per-simplex gradients are stored: simplex t's value k (its (d+1)*ambient position partials, then
 // its d+1 weight partials: k < stride) at local[index(t, k)]. One simplex after the other, or in groups
-// of kLanes simplices, value-major inside a group (as the packed kernels write them).
+// of `lanes` simplices, value-major inside a group (as the packed kernels write them).
 struct SimplexMajor {
   int stride;
   size_t operator()(int t, int k) const { return size_t(t) * size_t(stride) + size_t(k); }
 };
 struct LaneMajor {
-  int stride;
+  int stride, lanes;
   size_t operator()(int t, int k) const {
-    return (size_t(t / kLanes) * size_t(stride) + size_t(k)) * kLanes + size_t(t % kLanes);
+    return (size_t(t / lanes) * size_t(stride) + size_t(k)) * size_t(lanes) + size_t(t % lanes);
   }
 };
 
@@ -45,9 +47,10 @@ struct LaneMajor {
 // parallel over vertices).
 template <class Layout>
 void gather_simplex_gradients(const Mesh& mesh, const double* local, Layout index, const EnergyOptions& options,
-                              EnergyResult& result) {
+                              EnergyResult& result, const VertexIncidence* incidence = nullptr) {
   const int amb = mesh.ambient_dim, s = mesh.dim + 1, n = mesh.num_vertices();
-  const VertexIncidence inc(mesh);
+  const VertexIncidence own = incidence ? VertexIncidence{} : VertexIncidence(mesh);
+  const VertexIncidence& inc = incidence ? *incidence : own;
   if (options.grad_positions) result.grad_positions.assign(size_t(n) * size_t(amb), 0.0);
   if (options.grad_weights) result.grad_weights.assign(size_t(n), 0.0);
   auto gather = [&](const tbb::blocked_range<int>& range) {
@@ -86,9 +89,19 @@ EnergyResult sum_over_chunks(const Mesh& mesh, const EnergyOptions& options, con
   thread_local std::unique_ptr<double[]> workspace;
   thread_local size_t workspace_size = 0;
   thread_local bool workspace_in_use = false;
-  const size_t needed = want ? (size_t(m) + kLanes) * size_t(stride) : 0;
+  // The vertex incidence of the last mesh evaluated, kept with a copy of its simplices: an optimiser
+  // evaluates the same connectivity many times, and building it costs 11 ns per tetrahedron at 2M
+  // tetrahedra, 54 at 6.7M (random writes and first-touch page faults) against 1.5 for the comparison.
+  struct IncidenceMemo {
+    std::vector<int> simplices;
+    int vertices = -1;
+    VertexIncidence incidence;
+  };
+  thread_local IncidenceMemo memo;
+  const size_t needed = want ? (size_t(m) + kMaxLanes) * size_t(stride) : 0;  // + a padded last group
   std::unique_ptr<double[]> own;
   double* local_data = nullptr;
+  const VertexIncidence* incidence = nullptr;
   struct Release {
     bool* flag;
     ~Release() {
@@ -103,6 +116,7 @@ EnergyResult sum_over_chunks(const Mesh& mesh, const EnergyOptions& options, con
     workspace_in_use = true;
     release.flag = &workspace_in_use;
     local_data = workspace.get();
+    incidence = &memo.incidence;
   } else if (want) {
     own = std::make_unique_for_overwrite<double[]>(needed);
     local_data = own.get();
@@ -124,7 +138,12 @@ EnergyResult sum_over_chunks(const Mesh& mesh, const EnergyOptions& options, con
   EnergyResult result;
   for (double e : chunk_energy) result.energy += e;
   if (!want) return result;
-  gather_simplex_gradients(mesh, local_data, layout, options, result);
+  if (incidence && (memo.vertices != mesh.num_vertices() || memo.simplices != mesh.simplices)) {
+    memo.incidence.build(mesh);
+    memo.simplices = mesh.simplices;
+    memo.vertices = mesh.num_vertices();
+  }
+  gather_simplex_gradients(mesh, local_data, layout, options, result, incidence);
   return result;
 }
 
@@ -148,55 +167,6 @@ EnergyResult sum_over_simplices(const Mesh& mesh, const EnergyOptions& options, 
       sum += e;
     }
     return sum;
-  });
-}
-
-// The same sum over the tetrahedra of a 3D mesh, kLanes tetrahedra at a time (the last group padded with
-// copies of its last tetrahedron, whose results are dropped). tet_energy(flags, grad_points or null,
-// grad_weights or null, ghost) -> per-lane energies, where flags are the computed SimplexFlags<3, Lanes>
-// and ghost[a] is 1 in the lanes whose facet a is a ghost facet.
-template <class TetEnergy>
-EnergyResult sum_over_tetrahedra_in_lanes(const Mesh& mesh, const EnergyOptions& options, const std::string& what,
-                                          TetEnergy&& tet_energy) {
-  constexpr int W = kLanes, stride = 16;
-  return sum_over_chunks(mesh, options, what, LaneMajor{stride}, [&](int begin, int end, double* local, int& bad) {
-    alignas(64) double xs[12][W], ws[4][W], gs[4][W];
-    Lanes x[12], w[4], ghost[4], sum = 0;
-    for (int t0 = begin; t0 < end; t0 += W) {
-      const int n = std::min(W, end - t0);
-      for (int l = 0; l < W; ++l) {
-        const int t = t0 + std::min(l, n - 1);
-        const int* v = mesh.simplex(t);
-        const unsigned gm = options.ghost_facets.empty() ? 0u : options.ghost_facets[size_t(t)];
-        for (int a = 0; a < 4; ++a) {
-          const double* p = mesh.point(v[a]);
-          for (int i = 0; i < 3; ++i) xs[3 * a + i][l] = p[i];
-          ws[a][l] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
-          gs[a][l] = double(gm >> a & 1u);
-        }
-      }
-      for (int k = 0; k < 12; ++k) x[k].copy_from(xs[k], std::experimental::vector_aligned);
-      for (int a = 0; a < 4; ++a) {
-        w[a].copy_from(ws[a], std::experimental::vector_aligned);
-        ghost[a].copy_from(gs[a], std::experimental::vector_aligned);
-      }
-      SimplexFlags<3, Lanes> f;
-      const auto ok = f.compute(x, w);
-      std::array<Vec<3, Lanes>, 4> gP{};
-      Lanes gw[4];
-      const Lanes e = tet_energy(f, local ? &gP : nullptr, local ? gw : nullptr, ghost);
-      const auto good = ok && std::experimental::isfinite(e);
-      for (int l = 0; l < n; ++l)
-        if (!good[l] && bad < 0) bad = t0 + l;
-      sum += select(good, e, Lanes(0.0)) * (n == W ? Lanes(1.0) : Lanes([n](int l) { return l < n ? 1.0 : 0.0; }));
-      if (local) {  // LaneMajor: the group's values one after the other, kLanes tetrahedra each
-        double* g = local + size_t(t0 / W) * stride * W;
-        for (int b = 0; b < 4; ++b)
-          for (int i = 0; i < 3; ++i) gP[size_t(b)][i].copy_to(g + (3 * b + i) * W, std::experimental::element_aligned);
-        for (int b = 0; b < 4; ++b) gw[b].copy_to(g + (12 + b) * W, std::experimental::element_aligned);
-      }
-    }
-    return std::experimental::reduce(sum);
   });
 }
 

@@ -37,11 +37,11 @@ template <class T>
 inline constexpr bool kScalar = std::is_same_v<T, double>;
 HOT_INLINE double select(bool m, double a, double b) { return m ? a : b; }
 
-// A pack of kLanes doubles (libstdc++'s <experimental/simd>, fixed size: the compiler maps it to the widest
-// vectors the target has). Arithmetic is element-wise and IEEE, so every lane gets the value the scalar
-// code computes for its simplex.
-inline constexpr int kLanes = 4;
-using Lanes = std::experimental::fixed_size_simd<double, kLanes>;
+// A pack of doubles as wide as the target's vectors (libstdc++'s <experimental/simd>, native ABI: 2 with
+// SSE2, 4 with AVX; a fixed 4 on SSE2 measured 11% slower than the native 2). Arithmetic is element-wise
+// and IEEE, so every lane gets the value the scalar code computes for its simplex.
+using Lanes = std::experimental::native_simd<double>;
+inline constexpr int kLanes = int(Lanes::size());
 HOT_INLINE Lanes select(const Lanes::mask_type& m, const Lanes& a, const Lanes& b) {
   Lanes r = b;
   std::experimental::where(m, r) = a;
