@@ -68,8 +68,11 @@ std::vector<double> lattice_sample_domain(const Domain& domain, int count, std::
   // The lattice's spacing for n points in V: hexagonal, (sqrt(3)/2) a^2 per point; BCC, a^3 / 2 per point.
   const double a_total = dim == 2 ? std::sqrt(2 * V / (std::sqrt(3.0) * n)) : std::cbrt(2 * V / n);
   // Boundary points at the lattice's edge length (2D: a; 3D: the BCC nearest-neighbour distance sqrt(3)/2 a,
-  // a triangulated surface of edge l having 2 / (sqrt(3) l^2) vertices per unit area).
-  const double edge = dim == 2 ? a_total : std::sqrt(3.0) / 2 * a_total;
+  // a triangulated surface of edge l having 2 / (sqrt(3) l^2) vertices per unit area); in 2D 1.15 times
+  // sparser, and the lattice kept 0.9 boundary spacings away (below). Measured on the disk with 500
+  // vertices, seeds 1-3 (docs/design.md): star-1 HOT density x N 0.4425 -> 0.4385, star 2 0.3322 -> 0.3297.
+  constexpr double kBoundarySpacing2 = 1.15, kBoundaryGap2 = 0.9;
+  const double edge = dim == 2 ? kBoundarySpacing2 * a_total : std::sqrt(3.0) / 2 * a_total;
   const int boundary =
       dim == 2 ? int(std::lround(S / edge)) : int(std::lround(2 * S / (std::sqrt(3.0) * edge * edge)));
   std::vector<double> pts = detail::boundary_samples(domain, count, boundary, rng);
@@ -78,18 +81,20 @@ std::vector<double> lattice_sample_domain(const Domain& domain, int count, std::
   std::uniform_real_distribution<double> u(0.0, 1.0);
   double offset[3];
   for (double& o : offset) o = u(rng);
-  constexpr double kMargin = 0.5;  // lattice points keep half a spacing from the boundary samples
+  // Lattice points keep half a spacing from the boundary samples (3D) or 0.9 boundary spacings (2D).
+  const double gap = dim == 2 ? kBoundaryGap2 * S / std::max(1, boundary) : 0.0;
+  auto margin_of = [&](double spacing) { return dim == 2 ? gap / spacing : 0.5; };
   // Spacing that gives at least `interior` lattice points: a few secant steps on the count, then shrink.
   double a = dim == 2 ? std::sqrt(2 * V / (std::sqrt(3.0) * double(interior))) : std::cbrt(2 * V / double(interior));
-  LatticePoints lp = lattice_points(domain, a, offset, kMargin);
+  LatticePoints lp = lattice_points(domain, a, offset, margin_of(a));
   for (int it = 0; it < 8 && lp.distance.size() != size_t(interior); ++it) {
     const double ratio = std::max<double>(1.0, double(lp.distance.size())) / double(interior);
     a *= std::pow(ratio, 1.0 / dim);
-    lp = lattice_points(domain, a, offset, kMargin);
+    lp = lattice_points(domain, a, offset, margin_of(a));
   }
   for (int it = 0; it < 200 && long(lp.distance.size()) < interior; ++it) {
     a *= 0.995;
-    lp = lattice_points(domain, a, offset, kMargin);
+    lp = lattice_points(domain, a, offset, margin_of(a));
   }
   if (long(lp.distance.size()) < interior)
     throw GeometryError("could not fill the inside of domain " + domain.name() + " with a lattice");

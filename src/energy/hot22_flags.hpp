@@ -41,7 +41,6 @@ T hot22_flag_energy(const SimplexFlags<D, T>& f, const std::array<double, 3>& k,
       }
     }
   } else {
-    typename SimplexFlags<D, T>::DotAdjoints dots;
     for (int a = 0; a < 4; ++a) {
       const auto& face = f.fh[size_t(a)];
       const T o = on(a, face.H);
@@ -62,17 +61,11 @@ T hot22_flag_energy(const SimplexFlags<D, T>& f, const std::array<double, 3>& k,
           const T bdp = 3 * k0 * H * h * dp * dp, bdq = 3 * k0 * H * h * dq * dq;
           bar_d[size_t(e)] += bdp - bdq;
           bar_L[size_t(e)] += k1 * H * h * h * h + k2 * H * H * H * h + bdq;
-          f.collect_height(g, 3 * a + s, bar_h, dots);
+          f.adjoint_height(g, bar_h, *gP, gc);
         }
       }
       if (gP) f.adjoint_face(face, bar_H, *gP, gc);
     }
-    if (gP) {
-      for (int e = 0; e < f.E; ++e) f.collect_edge(e, bar_d[size_t(e)], bar_L[size_t(e)], dots);
-      f.apply(dots, *gP, gc);
-      f.chain_center(gc, *gP, gw);
-    }
-    return energy;
   }
   if (gP) {
     for (int e = 0; e < f.E; ++e) f.adjoint_edge(e, bar_d[size_t(e)], bar_L[size_t(e)], *gP, gc);

@@ -278,49 +278,6 @@ struct SimplexFlags {
     gP[size_t(g.p)] -= gA + gB + gQ;
   }
 
-  // The same adjoints of many heights and edges (3D), collected per dot product first: every height's
-  // dot products are the per-edge sq, qa, qb and one edge-edge product S_ab, so the vector work is done once
-  // per edge and once per height's S_ab rather than once per height (half the vector operations).
-  struct DotAdjoints {
-    std::array<T, E> sq{}, qa{}, qb{};
-    std::array<T, NH> ab{};
-  };
-  HOT_INLINE void collect_height(const EdgeHeight<D, T>& g, int height, const T& bar, DotAdjoints& s) const
-    requires(D == 3) {
-    const HeightPartials h = height_partials(g, bar);
-    const int pt = kLocalEdge3[g.p][g.t];
-    s.sq[size_t(g.edge)] += h.aa;
-    s.sq[size_t(pt)] += h.bb;
-    s.qa[size_t(g.edge)] += h.aq;
-    (g.p < g.t ? s.qa : s.qb)[size_t(pt)] += h.bq;
-    s.ab[size_t(height)] += h.ab;
-  }
-  // bar_d * d_p + bar_L * L of edge e, d_p = S_aq / L, L = sqrt(S_aa), as adjoints of sq and qa.
-  HOT_INLINE void collect_edge(int e, const T& bar_d, const T& bar_L, DotAdjoints& s) const {
-    const T il = inv_L[size_t(e)];
-    s.qa[size_t(e)] += bar_d * il;
-    s.sq[size_t(e)] += 0.5 * il * (bar_L - bar_d * dp[size_t(e)] * il);
-  }
-  void apply(const DotAdjoints& s, std::array<V, D + 1>& gP, V& gc) const requires(D == 3) {
-    for (int e = 0; e < E; ++e) {
-      // sq = A.A, qa = (c - P_p).A, qb = (c - P_q).(P_p - P_q) = -(c - P_q).A
-      const int p = edge_vertices<D>(e)[0], q = edge_vertices<D>(e)[1];
-      const V A = P[size_t(q)] - P[size_t(p)], Qp = c - P[size_t(p)], Qq = c - P[size_t(q)];
-      const V gA = (2 * s.sq[size_t(e)]) * A + s.qa[size_t(e)] * Qp - s.qb[size_t(e)] * Qq;
-      const V gQp = s.qa[size_t(e)] * A, gQq = (-s.qb[size_t(e)]) * A;
-      gP[size_t(q)] += gA - gQq;
-      gP[size_t(p)] -= gA + gQp;
-      gc += gQp + gQq;
-    }
-    for (int h = 0; h < NH; ++h) {
-      const EdgeHeight<D, T>& g = eh[size_t(h)];
-      const V A = P[size_t(g.q)] - P[size_t(g.p)], B = P[size_t(g.t)] - P[size_t(g.p)];
-      gP[size_t(g.q)] += s.ab[size_t(h)] * B;
-      gP[size_t(g.t)] += s.ab[size_t(h)] * A;
-      gP[size_t(g.p)] -= s.ab[size_t(h)] * (A + B);
-    }
-  }
-
   void adjoint_face(const FaceHeight<T>& f, const T& bar, std::array<V, D + 1>& gP, V& gc) const
     requires(D == 3) {
     const V A = P[size_t(f.j)] - P[size_t(f.i)], B = P[size_t(f.k)] - P[size_t(f.i)], Q = c - P[size_t(f.i)];
