@@ -33,17 +33,31 @@ target_link_libraries(hot_cholmod INTERFACE ${CHOLMOD_LIBRARY})
 # -Wno-restrict: GCC 12 false positive on std::string concatenation (GCC bug 105651).
 set(HOT_WARNINGS -Wall -Wextra -Wno-restrict)
 
-# Core library: flat-array geometry, energies, I/O. No CGAL here (it compiles slowly).
-file(GLOB HOT_CORE_SOURCES CONFIGURE_DEPENDS
-  src/mesh/*.cpp src/geometry/*.cpp src/energy/*.cpp src/io/*.cpp src/report/*.cpp src/domain/*.cpp src/dec/*.cpp)
-add_library(hot_core STATIC ${HOT_CORE_SOURCES})
+# ---- Library modules: one folder = one header group (include/hot/<module>/) = one target with an alias =
+# one test executable that links only it (tests/<module>/). Explicit source lists.
+
+# hot::core — mesh, geometry and predicates, energies, DEC, I/O, analytic and polygon domains, statistics.
+# No CGAL here (it compiles slowly).
+add_library(hot_core STATIC
+  src/core/mesh/mesh.cpp
+  src/core/geometry/simplex.cpp src/core/geometry/complex.cpp src/core/geometry/primal_dual.cpp
+  src/core/geometry/regularity.cpp src/core/geometry/dihedral.cpp
+  src/core/energy/hot22.cpp src/core/energy/hot11.cpp src/core/energy/hot11_transport.cpp
+  src/core/energy/hot_energy.cpp src/core/energy/stard_weights.cpp src/core/energy/isa/dispatch.cpp
+  src/core/dec/exterior_derivative.cpp src/core/dec/laplacian.cpp src/core/dec/factorization.cpp
+  src/core/dec/condition.cpp src/core/dec/hodge_errors.cpp
+  src/core/io/io.cpp src/core/io/common.cpp src/core/io/medit.cpp src/core/io/obj.cpp src/core/io/off.cpp
+  src/core/io/ply.cpp src/core/io/stl.cpp src/core/io/tetgen.cpp src/core/io/vtu.cpp
+  src/core/domain/analytic_domains.cpp src/core/domain/polygon_domain.cpp src/core/domain/lattice_sampling.cpp
+  src/core/stats/stats.cpp src/core/stats/quality_fields.cpp)
+add_library(hot::core ALIAS hot_core)
 target_include_directories(hot_core PUBLIC include)
 target_link_libraries(hot_core PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json Threads::Threads hot_cholmod)
 target_compile_options(hot_core PRIVATE ${HOT_WARNINGS})
 
 # The packed HOT_{2,2} tetrahedron kernel, one object per instruction set, chosen at run time
-# (src/energy/isa/hot22_tetrahedra.hpp). -ffp-contract=off: every instruction set performs the same IEEE
-# operations (no FMA), so results are bitwise the same on every machine.
+# (src/core/energy/isa/hot22_tetrahedra.hpp). -ffp-contract=off: every instruction set performs the same
+# IEEE operations (no FMA), so results are bitwise the same on every machine.
 set(HOT_ISAS baseline)
 set(HOT_ISA_FLAGS_baseline "")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
@@ -53,8 +67,9 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   # about an uninitialised variable inside its own avx512fintrin.h (used by <experimental/simd>).
   set(HOT_ISA_FLAGS_avx512 -mavx512f -mavx512dq -mavx512vl -mavx2 -mfma -Wno-uninitialized -Wno-maybe-uninitialized)
 endif()
+set(HOT_ISA_DEFINITIONS "")
 foreach(isa ${HOT_ISAS})
-  add_library(hot_isa_${isa} OBJECT src/energy/isa/hot22_tetrahedra.cpp)
+  add_library(hot_isa_${isa} OBJECT src/core/energy/isa/hot22_tetrahedra.cpp)
   target_include_directories(hot_isa_${isa} PRIVATE include)
   target_link_libraries(hot_isa_${isa} PRIVATE Eigen3::Eigen)
   target_compile_definitions(hot_isa_${isa} PRIVATE HOT_ISA=${isa})
@@ -63,57 +78,84 @@ foreach(isa ${HOT_ISAS})
   string(TOUPPER ${isa} ISA)
   list(APPEND HOT_ISA_DEFINITIONS HOT_HAVE_${ISA})
 endforeach()
-target_sources(hot_core PRIVATE src/energy/isa/dispatch.cpp)
-set_source_files_properties(src/energy/isa/dispatch.cpp PROPERTIES COMPILE_DEFINITIONS "${HOT_ISA_DEFINITIONS}")
+set_source_files_properties(src/core/energy/isa/dispatch.cpp PROPERTIES COMPILE_DEFINITIONS "${HOT_ISA_DEFINITIONS}")
 
-# CGAL translation units, behind plain-array interfaces (include/hot/triangulation.hpp).
-file(GLOB HOT_CGAL_SOURCES CONFIGURE_DEPENDS src/triangulation/*.cpp src/cgal/*.cpp)
-add_library(hot_cgal STATIC ${HOT_CGAL_SOURCES})
-target_include_directories(hot_cgal PUBLIC include)
+# hot::cgal — the CGAL translation units behind plain-array interfaces: regular triangulations, surface
+# domains, make_domain.
+add_library(hot_cgal STATIC
+  src/cgal/triangulation/regular_triangulation.cpp src/cgal/triangulation/regular_triangulation_2.cpp
+  src/cgal/triangulation/regular_triangulation_3.cpp src/cgal/triangulation/spatial_order.cpp
+  src/cgal/triangulation/cgal_circumcenter.cpp src/cgal/triangulation/cgal_info.cpp
+  src/cgal/surface_domain.cpp src/cgal/make_domain.cpp)
+add_library(hot::cgal ALIAS hot_cgal)
 target_link_libraries(hot_cgal PUBLIC hot_core PRIVATE CGAL::CGAL)
 target_compile_options(hot_cgal PRIVATE ${HOT_WARNINGS})
 
-# Mesh optimisation (needs the regular triangulation): HOT, CVT, ODT, closed-form weights.
-file(GLOB HOT_OPTIMIZE_SOURCES CONFIGURE_DEPENDS src/optimize/*.cpp)
-add_library(hot_optimize STATIC ${HOT_OPTIMIZE_SOURCES})
-target_include_directories(hot_optimize PUBLIC include)
+# hot::optimize — the optimiser pipeline (HOT, CVT, ODT), the restricted regular triangulation, the weight
+# solvers.
+add_library(hot_optimize STATIC
+  src/optimize/optimizer.cpp src/optimize/stages.cpp src/optimize/restricted_triangulation.cpp
+  src/optimize/fixed_weights.cpp src/optimize/keep_regular.cpp)
+add_library(hot::optimize ALIAS hot_optimize)
 target_link_libraries(hot_optimize PUBLIC hot_core hot_cgal)
 target_compile_options(hot_optimize PRIVATE ${HOT_WARNINGS})
 
+# ---- Applications (apps/), on the public headers only.
+
+# Reporting for people: SVG pictures of 2D meshes and charts.
+add_library(hot_report STATIC apps/report/svg.cpp apps/report/plot.cpp)
+target_include_directories(hot_report PUBLIC apps)
+target_link_libraries(hot_report PUBLIC hot_core)
+target_compile_options(hot_report PRIVATE ${HOT_WARNINGS})
+
 # The paper's experiments (Section 5) with their baselines; `hot experiment NAME` runs them.
-file(GLOB HOT_EXPERIMENT_SOURCES CONFIGURE_DEPENDS src/experiments/*.cpp)
-add_library(hot_experiments STATIC ${HOT_EXPERIMENT_SOURCES})
-target_include_directories(hot_experiments PUBLIC include)
-target_link_libraries(hot_experiments PUBLIC hot_optimize)
+add_library(hot_experiments STATIC
+  apps/experiments/registry.cpp apps/experiments/common.cpp apps/experiments/experiments_2d.cpp
+  apps/experiments/condition.cpp apps/experiments/convergence.cpp apps/experiments/laplace.cpp
+  apps/experiments/stars.cpp apps/experiments/sphere.cpp apps/experiments/tetweights.cpp
+  apps/experiments/mesh3_3d.cpp)
+target_include_directories(hot_experiments PUBLIC apps)
+target_link_libraries(hot_experiments PUBLIC hot_optimize hot_report)
 target_compile_options(hot_experiments PRIVATE ${HOT_WARNINGS})
 
 # Command-line tool.
-file(GLOB HOT_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
-add_executable(hot ${HOT_CLI_SOURCES})
+add_executable(hot
+  apps/cli/main.cpp apps/cli/progress.cpp apps/cli/triangulate_command.cpp apps/cli/optimize_command.cpp
+  apps/cli/weights_command.cpp apps/cli/stats_command.cpp apps/cli/convert_command.cpp
+  apps/cli/experiment_command.cpp)
 target_link_libraries(hot PRIVATE hot_experiments CLI11::CLI11)
 target_compile_options(hot PRIVATE ${HOT_WARNINGS})
 
 # CGAL Mesh_3 baselines (lloyd/odt/perturb/exude) for the experiments: its own target, not in `all`
 # (one Mesh_3 translation unit takes ~80 s and 3 GB to compile). Build with `cmake --build build --target hot_mesh3`.
-add_executable(hot_mesh3 EXCLUDE_FROM_ALL experiments/cgal_mesh3.cpp)
+add_executable(hot_mesh3 EXCLUDE_FROM_ALL apps/mesh3/cgal_mesh3.cpp)
 target_link_libraries(hot_mesh3 PRIVATE CGAL::CGAL)
 
+# ---- Tests: one executable per module, linking only that module.
 if(HOT_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  file(GLOB HOT_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
-  foreach(src ${HOT_TEST_SOURCES})
-    get_filename_component(name ${src} NAME_WE)
-    add_executable(${name} ${src})
+  function(hot_test_executable name library)
+    add_executable(${name} ${ARGN})
     target_include_directories(${name} PRIVATE tests)
-    target_link_libraries(${name} PRIVATE hot_experiments GTest::gtest_main)
+    target_link_libraries(${name} PRIVATE ${library} GTest::gtest_main)
     target_compile_options(${name} PRIVATE ${HOT_WARNINGS})
-    target_compile_definitions(${name} PRIVATE HOT_BINARY="$<TARGET_FILE:hot>"
-                               HOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-    add_dependencies(${name} hot)
+    target_compile_definitions(${name} PRIVATE HOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
-  endforeach()
+  endfunction()
+  hot_test_executable(hot_core_tests hot::core tests/core/dec_test.cpp tests/core/io_test.cpp)
+  hot_test_executable(hot_cgal_tests hot::cgal
+    tests/cgal/triangulation_test.cpp tests/cgal/geometry_test.cpp tests/cgal/regularity_test.cpp
+    tests/cgal/energy_test.cpp tests/cgal/energy_integration_test.cpp tests/cgal/hot11_test.cpp
+    tests/cgal/hot11_transport_test.cpp tests/cgal/domain_test.cpp)
+  hot_test_executable(hot_optimize_tests hot::optimize
+    tests/optimize/optimize_test.cpp tests/optimize/optimize_stages_test.cpp tests/optimize/stard_weights_test.cpp)
+  # The applications' tests run the `hot` binary.
+  hot_test_executable(hot_apps_tests hot_experiments
+    tests/apps/cli_test.cpp tests/apps/experiments_test.cpp tests/apps/experiments3d_test.cpp)
+  target_compile_definitions(hot_apps_tests PRIVATE HOT_BINARY="$<TARGET_FILE:hot>")
+  add_dependencies(hot_apps_tests hot)
   set(HOT_ISA_OBJECTS "")
   foreach(isa ${HOT_ISAS})
     list(APPEND HOT_ISA_OBJECTS $<TARGET_OBJECTS:hot_isa_${isa}>)
@@ -123,11 +165,9 @@ endif()
 
 if(HOT_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  file(GLOB HOT_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
-  foreach(src ${HOT_BENCH_SOURCES})
-    get_filename_component(name ${src} NAME_WE)
-    add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE hot_optimize benchmark::benchmark)
+  foreach(name hot22_bench optimize_bench)
+    add_executable(${name} bench/${name}.cpp)
+    target_link_libraries(${name} PRIVATE hot::optimize benchmark::benchmark)
     target_compile_options(${name} PRIVATE ${HOT_WARNINGS})
   endforeach()
 endif()

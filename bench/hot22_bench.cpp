@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "hot/energy.hpp"
-#include "hot/geometry.hpp"
-#include "hot/hot11.hpp"
-#include "hot/triangulation.hpp"
+#include "hot/core/energy.hpp"
+#include "hot/core/geometry.hpp"
+#include "hot/core/hot11.hpp"
+#include "hot/cgal/triangulation.hpp"
 
 namespace {
 double seconds_of(auto&& f, int repeat) {

@@ -15,8 +15,9 @@
 #include <ctime>
 #include <string>
 
-#include "hot/domain.hpp"
-#include "hot/optimize.hpp"
+#include "hot/cgal/domain.hpp"
+#include "hot/core/domain.hpp"
+#include "hot/optimize/optimize.hpp"
 
 namespace {
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }

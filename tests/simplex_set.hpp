@@ -5,7 +5,7 @@
 #include <set>
 #include <vector>
 
-#include "hot/mesh.hpp"
+#include "hot/core/mesh.hpp"
 
 namespace hot::test {
 

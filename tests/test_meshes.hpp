@@ -25,8 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "hot/mesh.hpp"
-#include "hot/triangulation.hpp"
+#include "hot/core/mesh.hpp"
+#include "hot/cgal/triangulation.hpp"
 
 namespace hot_test {
 

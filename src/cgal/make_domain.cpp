@@ -1,11 +1,11 @@
 // make_domain: the factory over every kind of domain. Lives in hot_cgal because surface domains use CGAL.
 #include <filesystem>
 
-#include "../domain/analytic_domains.hpp"
-#include "../domain/polygon_domain.hpp"
-#include "hot/domain.hpp"
-#include "hot/error.hpp"
-#include "surface_domain.hpp"
+#include "hot/core/domain.hpp"
+#include "../core/domain/polygon_domain.hpp"
+#include "hot/core/domain.hpp"
+#include "hot/core/error.hpp"
+#include "hot/cgal/domain.hpp"
 
 namespace hot {
 

@@ -4,7 +4,7 @@
 // other rays at degeneracies), closest points through the same AABB tree. Boundary samples: corners and
 // sharp feature lines first (dihedral angle beyond 60 degrees), then area-weighted random points spread
 // by a few rounds of point repulsion, each followed by a projection back onto the surface.
-#include "surface_domain.hpp"
+#include "hot/cgal/domain.hpp"
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
@@ -24,9 +24,9 @@
 #include <set>
 #include <unordered_map>
 
-#include "../domain/polygon_domain.hpp"
-#include "hot/error.hpp"
-#include "hot/io.hpp"
+#include "../core/domain/polygon_domain.hpp"
+#include "hot/core/error.hpp"
+#include "hot/core/io.hpp"
 
 namespace hot {
 

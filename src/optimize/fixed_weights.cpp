@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "hot/error.hpp"
-#include "hot/optimize.hpp"
+#include "hot/core/error.hpp"
+#include "hot/optimize/optimize.hpp"
 #include "lbfgs_param.hpp"
 
 namespace hot {

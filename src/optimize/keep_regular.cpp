@@ -6,10 +6,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "../geometry/flag_geometry.hpp"
-#include "hot/error.hpp"
-#include "hot/geometry.hpp"
-#include "hot/optimize.hpp"
+#include "../core/geometry/flag_geometry.hpp"
+#include "hot/core/error.hpp"
+#include "hot/core/geometry.hpp"
+#include "hot/optimize/optimize.hpp"
 #include "lbfgs_param.hpp"
 
 namespace hot {

@@ -12,10 +12,10 @@
 #include <cmath>
 #include <limits>
 
-#include "hot/error.hpp"
-#include "hot/geometry.hpp"
-#include "hot/optimize.hpp"
-#include "hot/optimize_stages.hpp"
+#include "hot/core/error.hpp"
+#include "hot/core/geometry.hpp"
+#include "hot/optimize/optimize.hpp"
+#include "hot/optimize/stages.hpp"
 
 namespace hot {
 

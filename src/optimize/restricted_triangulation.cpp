@@ -5,11 +5,11 @@
 #include <cmath>
 #include <numbers>
 
-#include "hot/dihedral.hpp"
-#include "hot/geometry.hpp"
-#include "hot/optimize.hpp"
-#include "hot/regularity.hpp"
-#include "hot/triangulation.hpp"
+#include "hot/core/dihedral.hpp"
+#include "hot/core/geometry.hpp"
+#include "hot/optimize/optimize.hpp"
+#include "hot/core/regularity.hpp"
+#include "hot/cgal/triangulation.hpp"
 
 namespace hot {
 

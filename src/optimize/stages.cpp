@@ -1,14 +1,14 @@
 // The optimiser's stages (include/hot/optimize_stages.hpp): boundary handling of Section 4.1, step caps,
 // fixed-point moves of the baselines, convergence tests.
-#include "hot/optimize_stages.hpp"
+#include "hot/optimize/stages.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
 
-#include "hot/energy.hpp"
-#include "hot/geometry.hpp"
+#include "hot/core/energy.hpp"
+#include "hot/core/geometry.hpp"
 
 namespace hot::stages {
 

@@ -1,0 +1,214 @@
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "commands.hpp"
+#include "hot/cgal/domain.hpp"
+#include "hot/core/domain.hpp"
+#include "hot/core/error.hpp"
+#include "hot/core/io.hpp"
+#include "hot/optimize/optimize.hpp"
+#include "hot/core/stats.hpp"
+#include "report/svg.hpp"
+#include "hot/cgal/triangulation.hpp"
+#include "progress.hpp"
+
+namespace hot::cli {
+
+namespace {
+
+nlohmann::json history_json(const std::vector<IterationRecord>& history) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& r : history)
+    rows.push_back({{"iteration", r.iteration},
+                    {"phase", to_string(r.phase)},
+                    {"energy", r.energy},
+                    {"gradient_norm", r.gradient_norm},
+                    {"step", r.step},
+                    {"accepted", r.accepted},
+                    {"simplices", r.simplices},
+                    {"hidden", r.hidden},
+                    {"reprojected", r.reprojected},
+                    {"moved", r.moved},
+                    {"move_ratio", r.move_ratio},
+                    {"rebuilds", r.rebuilds},
+                    {"kept", r.kept},
+                    {"evaluations", r.evaluations}});
+  return rows;
+}
+
+}  // namespace
+
+void add_optimize_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("optimize",
+                                 "Generate a HOT mesh of a domain: seeded random vertices, a few CVT/ODT iterations, then\n"
+                                 "alternating L-BFGS steps in positions and weights minimising HOT_{2,2}/|M| (Fig. 3).\n"
+                                 "With no options: the unit disk with 500 vertices.");
+  struct Options {
+    std::string domain = "disk", output = "out/hot.mesh", report, svg, method = "hot", init = "auto", variables = "both";
+    std::string stars, descent = "lbfgs", init_mesh, energy = "hot22", sampling = "lattice";
+    int vertices = 500, iterations = -1, init_iterations = -1, star = -1;
+    std::uint64_t seed = 1;
+    double tolerance = OptimizeOptions{}.relative_tolerance;
+    bool fix_boundary = false, quiet = false;
+  };
+  auto opt = std::make_shared<Options>();
+  cmd->add_option("--domain", opt->domain,
+                  "disk | square | lshape | ball | box, or a file: .poly / .xy (2D polygon), .off / .obj / .stl (closed surface)")
+      ->capture_default_str();
+  cmd->add_option("--vertices,-n", opt->vertices, "Number of vertices")->check(CLI::Range(4, 100000000))->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "Random seed (results are deterministic for a seed)")->capture_default_str();
+  cmd->add_option("--iterations", opt->iterations,
+                  "Iteration limit of the last phase (default: run to convergence, safety cap " + std::to_string(kSafetyCap) + ")")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--method", opt->method, "cvt | odt (baselines) | hot")
+      ->check(CLI::IsMember({"cvt", "odt", "hot"}))
+      ->capture_default_str();
+  cmd->add_option("--init", opt->init, "Initialisation of hot: cvt | odt | auto (cvt in 2D, odt in 3D: measured best)")
+      ->check(CLI::IsMember({"cvt", "odt", "auto"}))
+      ->capture_default_str();
+  cmd->add_option("--init-iterations", opt->init_iterations,
+                  "CVT/ODT iterations before hot (default: to convergence, CGAL Mesh_3's criterion)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--optimize", opt->variables, "weights | positions | both")
+      ->check(CLI::IsMember({"weights", "positions", "both"}))
+      ->capture_default_str();
+  cmd->add_option("--star", opt->star, "Hodge star k to optimise (0..d; default d)")->check(CLI::Range(0, 3));
+  cmd->add_option("--stars", opt->stars, "Weighted combination of stars, e.g. 0:1,2:0.5 (overrides --star)");
+  cmd->add_option("--energy", opt->energy, "hot22 (W2, Appendix A) | hot11 (W1, Appendix B)")
+      ->check(CLI::IsMember({"hot22", "hot11"}))
+      ->capture_default_str();
+  cmd->add_option("--descent", opt->descent, "lbfgs (memory 7) | gradient")
+      ->check(CLI::IsMember({"lbfgs", "gradient"}))
+      ->capture_default_str();
+  cmd->add_option("--tolerance", opt->tolerance,
+                  "HOT phase: converged when the energy decreases by less than this per iteration, relatively, over 3 iterations")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_flag("--fix-boundary", opt->fix_boundary, "Never move boundary vertices");
+  cmd->add_option("--sampling", opt->sampling,
+                  "Initial vertices: lattice (hexagonal / body-centred cubic inside, even boundary samples) | random")
+      ->check(CLI::IsMember({"lattice", "random"}))
+      ->capture_default_str();
+  cmd->add_option("--init-mesh", opt->init_mesh,
+                  "Start from the vertices (and weights) of this mesh instead of sampling the domain\n"
+                  "(e.g. a CGAL Mesh_3 ODT mesh; combine with --init-iterations 0)");
+  cmd->add_option("-o,--output", opt->output, "Output mesh: .mesh (+ .sol weights), .vtu, .node/.ele, .off")->capture_default_str();
+  cmd->add_option("--report", opt->report, "JSON report: hot stats of the initial and final mesh, every iteration");
+  cmd->add_option("--svg", opt->svg, "2D: picture of the mesh, power diagram and outcentred triangles");
+  cmd->add_flag("--quiet,-q", opt->quiet, "No table on stdout");
+  cmd->callback([opt] {
+    if (!opt->output.empty()) make_parent_directory(opt->output);
+    if (!opt->svg.empty()) make_parent_directory(opt->svg);
+    if (!opt->report.empty()) make_parent_directory(opt->report);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto domain = make_domain(opt->domain);
+    const int dim = domain->dim();
+    if (opt->star > dim) throw Error("--star " + std::to_string(opt->star) + ": no such star in dimension " + std::to_string(dim));
+    if (!opt->svg.empty() && dim != 2) throw Error("--svg is for 2D domains");
+    std::vector<double> x, w;
+    if (!opt->init_mesh.empty()) {
+      const Mesh start = read_mesh(opt->init_mesh);
+      if (start.ambient_dim != dim || start.dim != dim)
+        throw InputError(opt->init_mesh, 0, "--init-mesh: expected a " + std::to_string(dim) + "D mesh of the domain");
+      x = start.positions;
+      w = start.weights;
+      opt->vertices = start.num_vertices();
+    } else {
+      x = opt->sampling == "lattice" ? lattice_sample_domain(*domain, opt->vertices, opt->seed)
+                                     : sample_domain(*domain, opt->vertices, opt->seed);
+    }
+    if (w.empty()) w.assign(size_t(opt->vertices), 0.0);
+    // Spatial (Hilbert) order once: the optimiser keeps this numbering.
+    {
+      const std::vector<int> order = spatial_order(dim, x);
+      std::vector<double> sorted(x.size()), sorted_w(w.size());
+      for (size_t i = 0; i < order.size(); ++i) {
+        std::copy_n(x.begin() + long(order[i]) * dim, dim, sorted.begin() + long(i) * dim);
+        sorted_w[i] = w[size_t(order[i])];
+      }
+      x.swap(sorted);
+      w.swap(sorted_w);
+    }
+    const RestrictedTriangulation initial = restricted_regular_triangulation(*domain, x, w);
+
+    OptimizeOptions o;
+    o.method = parse_method(opt->method);
+    if (opt->init != "auto") o.init = parse_method(opt->init);
+    o.init_iterations = opt->init_iterations;
+    o.iterations = opt->iterations;
+    o.variables = opt->variables == "weights" ? Variables::weights
+                  : opt->variables == "positions" ? Variables::positions : Variables::both;
+    o.mix = opt->stars.empty() ? StarMix::single(opt->star >= 0 ? opt->star : dim) : parse_stars(opt->stars, dim);
+    o.mix.energy = parse_hot_energy(opt->energy);
+    o.lbfgs = opt->descent == "lbfgs";
+    o.relative_tolerance = opt->tolerance;
+    o.fix_boundary = opt->fix_boundary;
+    o.stop = &install_interrupt_handler();
+    ProgressBar bar("hot optimize");
+    o.progress = [&bar](Phase phase, int it, int cap, double energy) {
+      char detail[64];
+      std::snprintf(detail, sizeof detail, "%s E/|M| %.6g", to_string(phase), energy);
+      bar.update(it, cap, detail);
+      return true;
+    };
+    const OptimizeResult res = optimize_mesh(*domain, x, w, o);
+    bar.finish();
+    const bool interrupted = res.stop == StopReason::interrupted;
+    const std::string stop_reason = describe_stop(res);
+    if (interrupted) std::cerr << "hot: interrupted: writing the best mesh so far\n";
+
+    StatsOptions so;
+    so.hot11 = o.mix.energy == HotEnergy::hot11;  // HOT11 of every star in the report when it is optimised
+    const MeshStats before = mesh_stats(initial.mesh, so), after = mesh_stats(res.mesh, so);
+    write_mesh(opt->output, res.mesh, simplex_quality_fields(res.mesh));
+    if (!opt->svg.empty()) {
+      SvgOptions so;
+      so.title = domain->name() + ", " + opt->method + ", " + std::to_string(opt->vertices) + " vertices";
+      write_file_atomically(opt->svg, mesh_svg(res.mesh, res.neighbors, so));
+    }
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!opt->report.empty()) {
+      nlohmann::json stars = nlohmann::json::object();
+      for (int k = 0; k <= dim; ++k) stars["star" + std::to_string(k)] = o.mix.star_weight[size_t(k)];
+      nlohmann::json rep = {{"domain", domain->name()},
+                            {"vertices", opt->vertices},
+                            {"seed", opt->seed},
+                            {"method", opt->method},
+                            {"optimize", opt->variables},
+                            {"stars", stars},
+                            {"energy", opt->energy},
+                            {"initial", to_json(before)},
+                            {"final", to_json(after)},
+                            {"initial_energy", res.initial_energy},
+                            {"final_energy", res.final_energy},
+                            {"stop_reason", stop_reason},
+                            {"stop", to_string(res.stop)},
+                            {"rebuilds", res.rebuilds},
+                            {"kept_connectivity", res.kept},
+                            {"evaluations", res.evaluations},
+                            {"seconds", secs},
+                            {"iterations", history_json(res.history)}};
+      write_file_atomically(opt->report, rep.dump(2) + "\n");
+    }
+    if (!opt->quiet) {
+      std::printf("%s: %s on %s, %d vertices, %zu iterations, %.2f s (%s)\n", opt->output.c_str(), opt->method.c_str(),
+                  domain->name().c_str(), opt->vertices, res.history.size(), secs, stop_reason.c_str());
+      std::printf("  %-24s %14s %14s\n", "", "initial", "final");
+      auto row = [](const char* name, double a, double b) { std::printf("  %-24s %14.6g %14.6g\n", name, a, b); };
+      row("outcentred simplices", before.outcentered, after.outcentered);
+      row("negative dual edges", before.negative_dual_edges, after.negative_dual_edges);
+      row("min dual edge", before.min_dual_edge, after.min_dual_edge);
+      row("hidden vertices", before.hidden_vertices, after.hidden_vertices);
+      for (int k = 0; k <= dim; ++k) {
+        const std::string name = "star" + std::to_string(k) + " HOT22 / |M|";
+        row(name.c_str(), before.hot22[size_t(k)] / before.volume, after.hot22[size_t(k)] / after.volume);
+      }
+      row("energy (optimised)", res.initial_energy, res.final_energy);
+    }
+    if (interrupted) throw Error("interrupted (the best mesh so far was written)");
+  });
+}
+
+}  // namespace hot::cli

@@ -1,0 +1,57 @@
+#include <iostream>
+#include <random>
+
+#include "commands.hpp"
+#include "hot/core/error.hpp"
+#include "hot/core/io.hpp"
+#include "hot/cgal/domain.hpp"
+#include "hot/core/domain.hpp"
+#include "hot/core/stats.hpp"
+#include "hot/cgal/triangulation.hpp"
+
+namespace hot::cli {
+
+void add_triangulate_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("triangulate",
+                                 "Sample a domain (seeded) and build the regular triangulation of the weighted points.");
+  struct Options {
+    std::string domain = "disk", output = "out/disk.mesh", report;
+    int vertices = 500;
+    std::uint64_t seed = 1;
+    double weight_noise = 0;
+  };
+  auto opt = std::make_shared<Options>();
+  cmd->add_option("--domain", opt->domain, "disk | square (2D), ball | box (3D), or a domain file")
+      ->capture_default_str();
+  cmd->add_option("--vertices", opt->vertices, "Number of vertices")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "Random seed")->capture_default_str();
+  cmd->add_option("--weight-noise", opt->weight_noise,
+                  "Random weights uniform in [-a, a] * h^2 (h: mean spacing), to get a non-Delaunay regular mesh")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("-o,--output", opt->output, "Output mesh (.mesh writes .sol weights; .vtu, .off, .node)")
+      ->capture_default_str();
+  cmd->add_option("--report", opt->report, "Write the hot stats JSON of the result here");
+  cmd->callback([opt] {
+    if (!opt->output.empty()) make_parent_directory(opt->output);
+    if (!opt->report.empty()) make_parent_directory(opt->report);
+    const auto domain = make_domain(opt->domain);
+    const int dim = domain->dim();
+    const std::vector<double> pts = sample_domain(*domain, opt->vertices, opt->seed);
+    std::vector<double> w(size_t(opt->vertices), 0.0);
+    if (opt->weight_noise > 0) {
+      const double h = std::pow(domain->volume() / opt->vertices, 1.0 / dim);
+      std::mt19937_64 rng(opt->seed ^ 0x9e3779b97f4a7c15ULL);
+      std::uniform_real_distribution<double> u(-opt->weight_noise * h * h, opt->weight_noise * h * h);
+      for (double& x : w) x = u(rng);
+    }
+    const RegularTriangulation rt = regular_triangulation(dim, pts, w);
+    if (!rt.hidden.empty()) std::cerr << "hot: " << rt.hidden.size() << " vertices are hidden by the power test\n";
+    write_mesh(opt->output, rt.mesh, simplex_quality_fields(rt.mesh));
+    const MeshStats st = mesh_stats(rt.mesh);
+    std::cout << to_table(st, opt->output);
+    if (!opt->report.empty()) write_file_atomically(opt->report, to_json(st).dump(2) + "\n");
+  });
+}
+
+}  // namespace hot::cli

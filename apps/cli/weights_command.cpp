@@ -1,0 +1,155 @@
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "commands.hpp"
+#include "hot/core/error.hpp"
+#include "hot/core/geometry.hpp"
+#include "hot/core/io.hpp"
+#include "hot/optimize/optimize.hpp"
+#include "hot/core/stard_weights.hpp"
+#include "hot/core/stats.hpp"
+
+namespace hot::cli {
+
+namespace {
+// The checks of a mesh whose dual is to be improved: every vertex used, manifold, not inverted (a mesh whose
+// simplices are ALL negatively oriented is consistently oriented the other way: it is reoriented).
+void check_input(Mesh& mesh, const std::string& file) {
+  validate_mesh(mesh, file);
+  if (mesh.num_simplices() == 0) throw InputError(file, 0, "the mesh has no simplices");
+  const int isolated = count_unreferenced_vertices(mesh);
+  if (isolated) throw InputError(file, 0, std::to_string(isolated) + " isolated vertices (referenced by no simplex): remove them first");
+  const Complex cx = build_complex(mesh);
+  if (cx.nonmanifold_facets)
+    throw InputError(file, 0, "non-manifold mesh: " + std::to_string(cx.nonmanifold_facets) +
+                                  (mesh.dim == 3 ? " triangles are" : " edges are") + " shared by more than two simplices");
+  if (mesh.dim == mesh.ambient_dim) {
+    int inverted = 0, first = -1;
+    const int s = mesh.dim + 1;
+    double pts[12];
+    for (int t = 0; t < mesh.num_simplices(); ++t) {
+      for (int a = 0; a < s; ++a) std::copy_n(mesh.point(mesh.simplex(t)[a]), mesh.dim, pts + a * mesh.dim);
+      if (signed_volume(mesh.dim, pts) < 0) {
+        if (first < 0) first = t;
+        ++inverted;
+      }
+    }
+    if (inverted == mesh.num_simplices()) {
+      orient_positively(mesh);
+      return;
+    }
+    if (inverted)
+      throw InputError(file, 0, std::to_string(inverted) + " inverted " + (mesh.dim == 3 ? "tetrahedra" : "triangles") +
+                                    " (negative signed volume; the first is simplex " + std::to_string(first) + ")");
+  }
+}
+}  // namespace
+
+void add_weights_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("weights",
+                                 "Improve the dual of a given mesh by optimising its vertex weights only: vertices and\n"
+                                 "connectivity are kept exactly (Section 5, 'Improving Dual Structure').");
+  struct Options {
+    std::string input, output, report, weights, method, stars, solver = "cg", energy = "hot22";
+    int star = -1, iterations = 500;
+    bool keep_regular = false;
+  };
+  auto opt = std::make_shared<Options>();
+  cmd->add_option("INPUT", opt->input, "Mesh: planar, tetrahedral or surface (.mesh, .off, .obj, .ply, .stl, .node/.ele)")->required();
+  cmd->add_option("-o,--output", opt->output, "Output: .mesh (+ .sol), .off (+ .sol), .vtu, .node/.ele")->required();
+  cmd->add_option("--weights", opt->weights, "Initial weights (.sol), overriding the input's sibling .sol");
+  cmd->add_option("--star", opt->star, "Hodge star k to optimise (0..d; default d)")->check(CLI::Range(0, 3));
+  cmd->add_option("--stars", opt->stars, "Weighted combination of stars, e.g. 1:1,2:1 (implies --method lbfgs)");
+  cmd->add_option("--energy", opt->energy, "hot22 (W2, Appendix A) | hot11 (W1, Appendix B; implies --method lbfgs)")
+      ->check(CLI::IsMember({"hot22", "hot11"}))
+      ->capture_default_str();
+  cmd->add_option("--method", opt->method,
+                  "exact (*d only: one sparse solve; the default for *d) | local (*d: half-step iterations) | lbfgs")
+      ->check(CLI::IsMember({"exact", "local", "lbfgs"}));
+  cmd->add_option("--solver", opt->solver, "exact: cg (Eigen conjugate gradients) | cholmod | ldlt (Eigen)")
+      ->check(CLI::IsMember({"cg", "cholmod", "ldlt"}))
+      ->capture_default_str();
+  cmd->add_option("--iterations", opt->iterations, "Iteration limit of lbfgs / local")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_flag("--keep-regular", opt->keep_regular,
+                "Keep every interior signed dual edge >= 0 (where it is >= 0 on input): the mesh stays regular");
+  cmd->add_option("--report", opt->report, "JSON report: hot stats before and after");
+  cmd->callback([opt] {
+    if (!opt->output.empty()) make_parent_directory(opt->output);
+    if (!opt->report.empty()) make_parent_directory(opt->report);
+    ReadOptions ro;
+    ro.weights_file = opt->weights;
+    Mesh mesh = read_mesh(opt->input, ro);
+    check_input(mesh, opt->input);
+    const int d = mesh.dim;
+    if (opt->star > d) throw Error("--star " + std::to_string(opt->star) + ": no such star in dimension " + std::to_string(d));
+    StarMix mix = StarMix::single(opt->star >= 0 ? opt->star : d);
+    if (!opt->stars.empty()) mix = parse_stars(opt->stars, d);
+    mix.energy = parse_hot_energy(opt->energy);
+    bool only_stard = true;
+    for (int k = 0; k < d; ++k) only_stard = only_stard && mix.star_weight[size_t(k)] == 0;
+    const bool hot22 = mix.energy == HotEnergy::hot22;
+    std::string method = opt->method.empty() ? (only_stard && hot22 ? "exact" : "lbfgs") : opt->method;
+    if ((method == "exact" || method == "local") && !hot22)
+      throw Error("--method " + method + " solves the quadratic *" + std::to_string(d) +
+                  "-HOT22 energy; use --method lbfgs with --energy hot11");
+    if ((method == "exact" || method == "local") && !only_stard)
+      throw Error("--method " + method + " is for *" + std::to_string(d) + " only (the star whose energy is quadratic in the weights); use --method lbfgs");
+    StatsOptions so;
+    so.hot11 = !hot22;  // the HOT11 energies of every star in the report when they are what is optimised
+    const MeshStats before = mesh_stats(mesh, so);
+    const auto t0 = std::chrono::steady_clock::now();
+    Mesh out = mesh;
+    double energy_before = 0, energy_after = 0;
+    int iterations = 0;
+    bool keep_regular = opt->keep_regular;
+    if (!only_stard && !keep_regular) {
+      // With signed dual cells the energies of stars k < d are unbounded below on a fixed connectivity.
+      std::fprintf(stderr, "hot: note: stars below *%d are unbounded below on a fixed connectivity: "
+                           "optimising with --keep-regular\n", d);
+      keep_regular = true;
+    }
+    if (keep_regular) {
+      auto r = optimize_weights_keep_regular(mesh, mix, opt->iterations);
+      out.weights = r.weights, energy_before = r.energy_before, energy_after = r.energy_after, iterations = r.iterations;
+      method += "+keep-regular";
+    } else if (method == "exact") {
+      auto r = stard_weights_global(mesh, opt->solver == "cholmod" ? SparseSolver::cholmod
+                                          : opt->solver == "ldlt"  ? SparseSolver::eigen_ldlt
+                                                                   : SparseSolver::conjugate_gradient);
+      out.weights = r.weights, energy_before = r.energy_before, energy_after = r.energy_after, iterations = 1;
+    } else if (method == "local") {
+      auto r = stard_weights_local(mesh, opt->iterations);
+      out.weights = r.weights, energy_before = r.energy_before, energy_after = r.energy_after, iterations = r.iterations;
+    } else {
+      auto r = optimize_weights_fixed(mesh, mix, opt->iterations);
+      out.weights = r.weights, energy_before = r.energy_before, energy_after = r.energy_after, iterations = r.iterations;
+    }
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const MeshStats after = mesh_stats(out, so);
+    write_mesh(opt->output, out, simplex_quality_fields(out));
+    if (!opt->report.empty()) {
+      nlohmann::json stars = nlohmann::json::object();
+      for (int k = 0; k <= d; ++k) stars["star" + std::to_string(k)] = mix.star_weight[size_t(k)];
+      const nlohmann::json rep = {{"input", opt->input},       {"method", method}, {"energy", opt->energy},
+                                  {"stars", stars},            {"iterations", iterations},
+                                  {"seconds", secs},           {"energy_before", energy_before},
+                                  {"energy_after", energy_after}, {"before", to_json(before)},
+                                  {"after", to_json(after)}};
+      write_file_atomically(opt->report, rep.dump(2) + "\n");
+    }
+    std::printf("%s -> %s: %s, %d iterations, %.3f s\n", opt->input.c_str(), opt->output.c_str(), method.c_str(), iterations, secs);
+    std::printf("  %-26s %14s %14s\n", "", "before", "after");
+    auto row = [](const char* name, double a, double b) { std::printf("  %-26s %14.6g %14.6g\n", name, a, b); };
+    row("outcentred simplices", before.outcentered, after.outcentered);
+    row("negative dual edges", before.negative_dual_edges, after.negative_dual_edges);
+    row("min dual edge", before.min_dual_edge, after.min_dual_edge);
+    row("optimised energy", energy_before, energy_after);
+    for (int k = 0; k <= d; ++k) {
+      const std::string name = "star" + std::to_string(k) + " HOT22";
+      row(name.c_str(), before.hot22[size_t(k)], after.hot22[size_t(k)]);
+    }
+  });
+}
+
+}  // namespace hot::cli

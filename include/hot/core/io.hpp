@@ -1,0 +1,40 @@
+#pragma once
+// Mesh input/output. Format is chosen by file extension.
+//
+// Read:  .mesh (Medit, 2D and 3D: Vertices, Triangles, Tetrahedra; a sibling X.sol with SolAtVertices,
+//         one scalar per vertex, is read as weights when present), .off (planar z==0 -> 2D, else surface),
+//         .obj, .ply (ASCII), .stl (ASCII and binary) surfaces, .node/.ele (TetGen/Triangle; weight = first
+//         vertex attribute when present).
+// Write: .mesh (+ sibling .sol holding the weights), .off (+ sibling .sol), .vtu (VTK XML unstructured grid,
+//         ASCII, point field "weight", cell fields from MeshFields), .node/.ele.
+// A tet mesh file that also lists triangles (boundary faces) is a tet mesh; the triangles are ignored.
+// Every write goes to a temporary file in the same directory, then is renamed over the target.
+// Errors: hot::InputError naming the file and line (missing file, unknown extension, malformed or truncated
+// content, non-numeric tokens, NaN/inf, index out of range, mixed element dimensions that make no mesh).
+#include <map>
+#include <string>
+#include <vector>
+
+#include "hot/core/mesh.hpp"
+
+namespace hot {
+
+struct ReadOptions {
+  std::string weights_file;  // overrides the sibling .sol when non-empty
+};
+
+Mesh read_mesh(const std::string& path, const ReadOptions& options = {});
+
+// Reads a Medit .sol file with SolAtVertices (one scalar per vertex); expects exactly n values.
+std::vector<double> read_weights(const std::string& path, int expected_vertices);
+
+// Per-simplex (cell) scalar fields written to formats that support them (.vtu), by name.
+using CellFields = std::map<std::string, std::vector<double>>;
+
+void write_mesh(const std::string& path, const Mesh& mesh, const CellFields& cell_fields = {});
+void write_weights(const std::string& path, const std::vector<double>& weights);
+
+// Writes `content` to `path` atomically (temporary file in the same directory, then rename).
+void write_file_atomically(const std::string& path, const std::string& content);
+
+}  // namespace hot

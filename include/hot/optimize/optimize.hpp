@@ -1,0 +1,169 @@
+#pragma once
+// HOT mesh optimisation (Section 4.1, Fig. 3 of the paper) and its CVT / ODT baselines.
+//
+// The mesh is the regular triangulation of (positions, weights) restricted to the domain (simplices whose
+// barycentre is inside). Each HOT iteration takes a quasi-Newton (L-BFGS, memory 7) or gradient step in the
+// positions, with a line search satisfying the strong Wolfe conditions at fixed connectivity, updates the
+// regular triangulation, then does the same in the weights (they have different units: m vs m^2). The
+// energy is HOT/|M| with ghost dual vertices at the boundary. After a position step a vertex is reprojected
+// onto the boundary when (a) its power cell is unbounded (it is on the convex hull), (b) it left the
+// domain, or (c) an adjacent simplex's circumcentre or barycentre is outside the domain. A step whose
+// energy after the update is higher than before is rejected (the L-BFGS memory is then reset), so the
+// energy never increases across accepted steps.
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hot/core/domain.hpp"
+#include "hot/core/energy.hpp"
+#include "hot/core/mesh.hpp"
+
+#include <Eigen/Sparse>
+
+namespace hot {
+
+enum class Variables { weights, positions, both };
+
+// The optimiser's methods: the two fixed-point baselines and HOT (Fig. 3).
+enum class Method { cvt, odt, hot };
+// What one iteration record is about.
+enum class Phase { cvt, odt, positions, weights };
+// Why a run ended. `converged`: the criterion of the last phase held (baselines: CGAL's average of the
+// largest relative moves; HOT: relative decrease over a window, or a vanishing gradient, or no descent
+// direction left); `iteration_limit`: the safety cap (or an explicit --iterations) was reached first.
+// `stalled`: a baseline's convergence measure stopped improving for kStallIterations iterations (its vertices
+// oscillate) before reaching the convergence ratio.
+enum class StopReason { converged, iteration_limit, interrupted, stalled };
+
+const char* to_string(Method method);
+const char* to_string(Phase phase);
+const char* to_string(StopReason reason);
+Method parse_method(const std::string& name);  // "cvt" | "odt" | "hot"; throws hot::Error otherwise
+
+// The initialisation that works best before HOT, measured (docs/design.md, "Optimiser pipeline"): CVT in 2D
+// (disk, 500 vertices: *2 density x N 0.350 vs 0.361 after ODT), ODT in 3D (ball, 3K vertices: 286 vs 452
+// outcentred tetrahedra, in 60% of the time).
+inline Method default_init(int dim) { return dim == 2 ? Method::cvt : Method::odt; }
+
+struct OptimizeOptions {
+  Method method = Method::hot;
+  std::optional<Method> init;   // for hot: the baseline run first (cvt or odt); empty: default_init(dim)
+  // Iteration counts. A negative value means "to convergence" (with a safety cap that the bundled domains
+  // never reach: kSafetyCap). For the baselines (and the initialisation of hot), convergence is CGAL Mesh_3's
+  // criterion: the mean of the largest 1/500 of the vertex moves, relative to the local size, is below
+  // convergence_ratio; moves below freeze_ratio of the local size are not made (the vertex is frozen).
+  int init_iterations = -1;
+  int iterations = -1;          // outer iterations (one position step + one weight step each for "hot")
+  Variables variables = Variables::both;
+  StarMix mix;                  // energy: sum_k mix.star_weight[k] * (*k-HOT22) / |M|
+  bool lbfgs = true;            // false: plain gradient descent (with the same Wolfe line search)
+  int memory = 7;               // L-BFGS memory (the paper's M = 7)
+  // HOT phase: converged when the energy decreased by less than relative_tolerance per iteration, on
+  // average over the last `window` iterations, or when the gradient norm falls below gradient_tolerance.
+  double relative_tolerance = 1e-5;
+  int window = 3;
+  double gradient_tolerance = 1e-10;
+  double convergence_ratio = 0.02;  // baselines (CGAL's odt_convergence_ratio)
+  double freeze_ratio = 0.01;       // baselines (CGAL's odt_freeze_ratio)
+  bool fix_boundary = false;    // never move vertices that start on the boundary (for "weights" mode this is moot)
+  const std::atomic<bool>* stop = nullptr;   // set asynchronously (Ctrl-C): stop after the current step
+  // Called after each iteration with the phase, the iteration within the phase, the phase's cap and the
+  // energy; returning false stops the run (as an interrupt: the best mesh so far is returned).
+  std::function<bool(Phase phase, int iteration, int cap, double energy)> progress;
+};
+
+inline constexpr int kSafetyCap = 2000;
+inline constexpr int kStallIterations = 50;
+
+struct IterationRecord {
+  int iteration = 0;
+  Phase phase = Phase::positions;
+  double energy = 0;       // HOT density after the step (for cvt/odt: the same HOT energy, for comparison)
+  double gradient_norm = 0;
+  double step = 0;
+  bool accepted = true;
+  int simplices = 0;
+  int hidden = 0;
+  int reprojected = 0;
+  int moved = 0;           // baselines: vertices moved (not frozen); hot: vertices whose position changed
+  double move_ratio = 0;   // baselines: the convergence measure (mean of the largest relative moves)
+  int rebuilds = 0;        // CGAL rebuilds of the regular triangulation during this step
+  int kept = 0;            // connectivity updates certified without a rebuild during this step
+  int evaluations = 0;     // energy (+ gradient) evaluations during this step
+};
+
+struct OptimizeResult {
+  Mesh mesh;                // final restricted regular triangulation (all points; hidden ones unreferenced)
+  std::vector<int> neighbors;
+  std::vector<IterationRecord> history;
+  double initial_energy = 0, final_energy = 0;
+  StopReason stop = StopReason::converged;
+  std::string stop_detail;  // e.g. "relative decrease", "gradient", "no descent direction", "moves below 0.02"
+  int rebuilds = 0, kept = 0, evaluations = 0;  // totals over the run
+};
+
+// The stop reason for people and reports: "converged (relative decrease)", "stalled (...)", "iteration limit",
+// "interrupted" (the detail where it says which criterion held).
+std::string describe_stop(const OptimizeResult& result);
+
+// The regular triangulation of the points restricted to the domain, with its neighbour array (-1 across
+// the restricted boundary) and the vertices whose power cell is unbounded (on the convex hull). `full` is
+// the whole regular triangulation (the convex hull's) that the restriction was taken from; `kept[t]` is the
+// index in `mesh` of full simplex t, or -1.
+struct RestrictedTriangulation {
+  Mesh mesh;
+  std::vector<int> neighbors;
+  std::vector<int> hidden;
+  std::vector<char> on_hull;
+  std::vector<int> full_simplices, full_neighbors, kept;
+};
+RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, const std::vector<double>& positions,
+                                                         const std::vector<double>& weights);
+
+// The same triangulation after the vertices moved / the weights changed: when the connectivity of the full
+// triangulation is certified to be still the regular triangulation (include/hot/regularity.hpp) it is kept
+// and only the restriction is re-taken; otherwise CGAL rebuilds it.
+struct ConnectivityUpdate {
+  bool rebuilt = false;  // CGAL rebuilt it (else: kept, or nothing to do for unchanged points)
+  bool changed = false;  // the restricted simplices or their neighbours differ from before
+};
+ConnectivityUpdate update_restricted_triangulation(const Domain& domain, RestrictedTriangulation& rt,
+                                                   const std::vector<double>& positions,
+                                                   const std::vector<double>& weights);
+
+// Weights only, on a FIXED mesh (positions and connectivity kept exactly): minimises the star
+// combination's HOT_{2,2} energy (plain sums) over the weights with LBFGSpp's L-BFGS (memory 7, strong Wolfe
+// line search). The gauge (a constant added to every weight changes nothing) is fixed by keeping the mean.
+struct FixedWeightsResult {
+  std::vector<double> weights;
+  double energy_before = 0, energy_after = 0;
+  int iterations = 0;
+  double gradient_norm = 0;
+};
+FixedWeightsResult optimize_weights_fixed(const Mesh& mesh, const StarMix& mix, int max_iterations = 500,
+                                          double gradient_tolerance = 1e-10);
+
+// Signed dual lengths of the interior facets ((d-1)-faces with two cofaces) of a fixed mesh, with their
+// (exact: the lengths are affine in the weights) Jacobian in the weights.
+struct DualFacetLengths {
+  std::vector<int> facet;                // facet id in build_complex(mesh).cells[d-1]
+  std::vector<double> length;            // at the mesh's weights
+  Eigen::SparseMatrix<double> jacobian;  // facets x vertices
+};
+DualFacetLengths interior_dual_lengths(const Mesh& mesh);
+
+// Like optimize_weights_fixed, with the weights also keeping every interior signed dual length >= 0 where it
+// is >= 0 at the input weights, and no lower than on input where it is negative (so a regular input stays
+// regular with a valid power dual, the count of negative dual edges of a non-regular input cannot grow, and
+// the energy of every star stays bounded below). Quadratic penalties of increasing stiffness, then
+// a step back along the segment from the (feasible) input weights to the first feasible point, so the
+// constraints hold exactly.
+FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix& mix, int max_iterations = 500);
+
+// Runs options.method from the given vertices (dim(domain) coordinates each) and weights.
+OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> positions, std::vector<double> weights,
+                             const OptimizeOptions& options);
+
+}  // namespace hot

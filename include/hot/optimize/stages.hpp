@@ -1,0 +1,91 @@
+#pragma once
+// The stages of the optimiser pipeline (optimize_mesh in hot/optimize.hpp), each usable and tested on its
+// own. In the spirit of CGAL's Mesh_global_optimizer (compute moves -> update mesh -> check convergence):
+//
+//   sampling           sample_domain (hot/domain.hpp)
+//   connectivity       restricted_regular_triangulation / update_restricted_triangulation (hot/optimize.hpp):
+//                      kept when certified regular, rebuilt by CGAL otherwise
+//   move strategies    lloyd_targets, odt_targets (fixed points), the HOT position and weight blocks
+//                      (L-BFGS directions over hot_density gradients, in optimizer.cpp)
+//   boundary moves     vertices_on_boundary + constrain_boundary_moves: boundary vertices slide
+//   step control       step_cap (no vertex moves more than 0.3 of its shortest edge, no weight more than
+//                      0.3 of its square), then a strong-Wolfe line search at fixed connectivity
+//   reprojection       reproject: the rules (a), (b), (c) of Section 4.1
+//   acceptance         a step is kept when the energy after the connectivity update and reprojection is not
+//                      higher; otherwise it is halved (energy-only evaluations) and finally rejected
+//   convergence        BaselineConvergence (CGAL's largest-moves criterion), HotConvergence (relative
+//                      decrease over a window)
+#include <vector>
+
+#include "hot/core/domain.hpp"
+#include "hot/optimize/optimize.hpp"
+
+namespace hot::stages {
+
+// Per-vertex facts of the current restricted triangulation.
+struct VertexInfo {
+  std::vector<char> boundary_vertex;  // on a facet of the restricted boundary
+  std::vector<double> spacing;        // shortest incident edge (infinity for unreferenced vertices)
+  std::vector<double> reach;          // longest incident edge (0 for unreferenced vertices)
+  std::vector<unsigned char> ghost;   // per simplex: boundary facet masks (ghost dual vertices)
+};
+VertexInfo vertex_info(const RestrictedTriangulation& rt);
+
+// Squared distance below which a point counts as on the boundary / as not moved by a projection, relative
+// to its local spacing h: (kOnBoundary * h)^2.
+inline constexpr double kOnBoundary = 1e-9;
+
+// Reprojection rules of Section 4.1 on the triangulation of the current positions x: a vertex goes onto the
+// boundary when (a) its power cell is unbounded (on the convex hull) or it is on the restricted boundary,
+// (b) it is outside the domain, (c) an adjacent simplex's circumcentre or barycentre is outside the domain
+// and the vertex is within half its shortest edge of the boundary. Frozen vertices never move. Returns
+// how many vertices moved by more than kOnBoundary of their spacing (a vertex already on the boundary
+// does not count, and is not touched).
+int reproject(const Domain& domain, const RestrictedTriangulation& rt, const VertexInfo& info, std::vector<double>& x,
+              const std::vector<char>* frozen);
+
+// Vertices on the domain boundary (within kOnBoundary of their spacing), frozen ones excluded.
+std::vector<char> vertices_on_boundary(const Domain& domain, const std::vector<double>& x, const VertexInfo& info,
+                                       const std::vector<char>* frozen);
+
+// A move v (n*dim) of boundary vertices that would leave the domain becomes a move along the boundary:
+// (P(x + tau v) - x) / tau, P the projection onto the boundary, tau a small fraction of the spacing.
+// Inward moves stay free unless `tangential`.
+void constrain_boundary_moves(const Domain& domain, const std::vector<double>& x, const VertexInfo& info,
+                              const std::vector<char>& on_boundary, bool tangential, double* v);
+
+// Largest step t along direction dir such that no vertex moves more than 0.3 of its shortest edge
+// (positions, dir n*dim) or no weight changes by more than 0.3 of its shortest edge squared (weights, dir n).
+double step_cap(bool positions, int dim, const VertexInfo& info, const double* dir, int n);
+
+// Fixed-point targets of the baselines at zero weights: Lloyd (the centroid of each vertex's dual cell)
+// and ODT (Alliez et al. 2005: the volume-weighted mean of the circumcentres of the vertex's simplices).
+// Vertices in no simplex keep their position.
+std::vector<double> lloyd_targets(const Mesh& mesh);
+std::vector<double> odt_targets(const Mesh& mesh);
+
+// Applies fixed-point targets: each vertex moves to its target (boundary vertices, and targets outside the
+// domain, are projected back onto the boundary), except frozen vertices and vertices whose move is below
+// freeze_ratio of their spacing; a target further than the vertex's longest edge is pulled back to it. Returns the moves' statistics for the convergence test.
+struct FixedPointMoves {
+  int moved = 0;
+  int frozen = 0;            // moves below the freeze ratio
+  double largest_moves = 0;  // mean of the largest max(1, n/500) relative moves (|move| / spacing)
+};
+FixedPointMoves apply_fixed_point_moves(const Domain& domain, const VertexInfo& info, const std::vector<double>& targets,
+                                        std::vector<double>& x, const std::vector<char>* frozen, double freeze_ratio);
+
+// HOT phase: converged when (E[i-window] - E[i]) <= window * tolerance * |E[i]|.
+class HotConvergence {
+ public:
+  HotConvergence(double tolerance, int window) : tolerance_(tolerance), window_(window < 1 ? 1 : window) {}
+  void push(double energy) { energies_.push_back(energy); }
+  bool converged() const;
+
+ private:
+  double tolerance_;
+  int window_;
+  std::vector<double> energies_;
+};
+
+}  // namespace hot::stages

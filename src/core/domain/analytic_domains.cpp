@@ -1,0 +1,197 @@
+// The built-in analytic domains: unit disk and ball at the origin, [-1,1]^2 square and [-1,1]^3 box.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "analytic_domains.hpp"
+#include "sampling.hpp"
+#include "hot/core/error.hpp"
+
+namespace hot {
+
+namespace {
+
+class Disk final : public Domain {
+ public:
+  int dim() const override { return 2; }
+  std::string name() const override { return "disk"; }
+  bool contains(const double* x) const override { return x[0] * x[0] + x[1] * x[1] <= 1.0 + 1e-12; }
+  void project_to_boundary(const double* x, double* out) const override {
+    const double r = std::hypot(x[0], x[1]);
+    if (r == 0) {
+      out[0] = 1, out[1] = 0;
+      return;
+    }
+    out[0] = x[0] / r, out[1] = x[1] / r;
+  }
+  double volume() const override { return std::numbers::pi; }
+  double boundary_measure() const override { return 2 * std::numbers::pi; }
+  void bounding_box(double* lo, double* hi) const override { lo[0] = lo[1] = -1, hi[0] = hi[1] = 1; }
+  bool is_convex() const override { return true; }
+  std::vector<double> sample_boundary(int count, std::mt19937_64&) const override {
+    std::vector<double> p;
+    for (int i = 0; i < count; ++i) {
+      const double a = 2 * std::numbers::pi * i / count;
+      p.insert(p.end(), {std::cos(a), std::sin(a)});
+    }
+    return p;
+  }
+};
+
+class Ball final : public Domain {
+ public:
+  int dim() const override { return 3; }
+  std::string name() const override { return "ball"; }
+  bool contains(const double* x) const override { return x[0] * x[0] + x[1] * x[1] + x[2] * x[2] <= 1.0 + 1e-12; }
+  void project_to_boundary(const double* x, double* out) const override {
+    const double r = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    if (r == 0) {
+      out[0] = 1, out[1] = out[2] = 0;
+      return;
+    }
+    for (int i = 0; i < 3; ++i) out[i] = x[i] / r;
+  }
+  double volume() const override { return 4.0 / 3.0 * std::numbers::pi; }
+  double boundary_measure() const override { return 4 * std::numbers::pi; }
+  void bounding_box(double* lo, double* hi) const override {
+    for (int i = 0; i < 3; ++i) lo[i] = -1, hi[i] = 1;
+  }
+  bool is_convex() const override { return true; }
+  std::vector<double> sample_boundary(int count, std::mt19937_64&) const override {
+    // Fibonacci points: evenly spread and deterministic.
+    std::vector<double> p;
+    const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+    for (int i = 0; i < count; ++i) {
+      const double z = 1.0 - 2.0 * (i + 0.5) / count, r = std::sqrt(1.0 - z * z), phi = golden * i;
+      p.insert(p.end(), {r * std::cos(phi), r * std::sin(phi), z});
+    }
+    return p;
+  }
+};
+
+// Axis-aligned cube [-1,1]^D.
+template <int D>
+class Cube final : public Domain {
+ public:
+  int dim() const override { return D; }
+  std::string name() const override { return D == 2 ? "square" : "box"; }
+  bool contains(const double* x) const override {
+    for (int i = 0; i < D; ++i)
+      if (std::abs(x[i]) > 1.0 + 1e-12) return false;
+    return true;
+  }
+  void project_to_boundary(const double* x, double* out) const override {
+    // outside: clamp; inside: push the coordinate closest to a face onto it
+    bool inside = true;
+    for (int i = 0; i < D; ++i) {
+      out[i] = std::clamp(x[i], -1.0, 1.0);
+      if (std::abs(x[i]) > 1.0) inside = false;
+    }
+    if (!inside) return;
+    int best = 0;
+    for (int i = 1; i < D; ++i)
+      if (std::abs(x[i]) > std::abs(x[best])) best = i;
+    out[best] = x[best] >= 0 ? 1.0 : -1.0;
+  }
+  double volume() const override { return D == 2 ? 4.0 : 8.0; }
+  double boundary_measure() const override { return D == 2 ? 8.0 : 24.0; }
+  void bounding_box(double* lo, double* hi) const override {
+    for (int i = 0; i < D; ++i) lo[i] = -1, hi[i] = 1;
+  }
+  bool is_convex() const override { return true; }
+  std::vector<double> corners() const override {
+    std::vector<double> p;
+    for (int c = 0; c < (1 << D); ++c)
+      for (int i = 0; i < D; ++i) p.push_back(c >> i & 1 ? 1.0 : -1.0);
+    return p;
+  }
+  std::vector<double> sample_boundary(int count, std::mt19937_64& rng) const override {
+    std::vector<double> p;
+    if constexpr (D == 2) {
+      const int side = std::max(1, count / 4);
+      for (int s = 0; s < 4; ++s)
+        for (int i = 0; i < side; ++i) {
+          const double t = -1.0 + 2.0 * i / side;
+          const double q[4][2] = {{t, -1}, {1, t}, {-t, 1}, {-1, -t}};
+          p.insert(p.end(), {q[s][0], q[s][1]});
+        }
+    } else {
+      // corners, then a regular grid on each face (as square as the count allows)
+      const int per_face = std::max(1, (count - 8) / 6);
+      const int g = std::max(1, int(std::lround(std::sqrt(double(per_face)))));
+      for (int c = 0; c < 8; ++c) p.insert(p.end(), {c & 1 ? 1.0 : -1.0, c & 2 ? 1.0 : -1.0, c & 4 ? 1.0 : -1.0});
+      for (int f = 0; f < 6; ++f)
+        for (int i = 0; i < g; ++i)
+          for (int j = 0; j < g; ++j) {
+            if (i == 0 && j == 0) continue;  // corners already there
+            double q[3];
+            const int axis = f / 2, u = (axis + 1) % 3, v = (axis + 2) % 3;
+            q[axis] = f % 2 ? 1.0 : -1.0;
+            q[u] = -1.0 + 2.0 * i / g;
+            q[v] = -1.0 + 2.0 * j / g;
+            p.insert(p.end(), q, q + 3);
+          }
+      (void)rng;
+    }
+    return p;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Domain> make_analytic_domain(const std::string& name) {
+  if (name == "disk") return std::make_unique<Disk>();
+  if (name == "ball") return std::make_unique<Ball>();
+  if (name == "square") return std::make_unique<Cube<2>>();
+  if (name == "box") return std::make_unique<Cube<3>>();
+  return nullptr;
+}
+
+namespace detail {
+
+void check_sample_count(const Domain& domain, int count) {
+  if (count < domain.dim() + 1)
+    throw Error("need at least " + std::to_string(domain.dim() + 1) + " vertices, got " + std::to_string(count));
+}
+
+std::vector<double> boundary_samples(const Domain& domain, int count, int boundary, std::mt19937_64& rng) {
+  const int dim = domain.dim();
+  boundary = std::clamp(boundary, dim + 1, count / 2);
+  std::vector<double> pts = domain.sample_boundary(boundary, rng);
+  if (int(pts.size()) > count * dim) pts.resize(size_t(count) * size_t(dim));
+  return pts;
+}
+
+}  // namespace detail
+
+std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t seed) {
+  const int dim = domain.dim();
+  detail::check_sample_count(domain, count);
+  std::mt19937_64 rng(seed);
+  // Boundary share at the interior spacing h: 2D: n h^2 ~ A, nb h ~ P; 3D: n h^3 ~ V, nb h^2 ~ S.
+  const double n = count, V = domain.volume(), S = domain.boundary_measure();
+  const int boundary =
+      dim == 2 ? int(std::lround(S * std::sqrt(n / V))) : int(std::lround(S * std::pow(n / V, 2.0 / 3.0)));
+  std::vector<double> pts = detail::boundary_samples(domain, count, boundary, rng);
+  double lo[3], hi[3];
+  domain.bounding_box(lo, hi);
+  const double h = dim == 2 ? std::sqrt(V / n) : std::cbrt(V / n);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  long attempts = 0;
+  while (int(pts.size()) < count * dim) {
+    if (++attempts > 1000L * count + 100000) throw GeometryError("could not sample the inside of domain " + domain.name());
+    double p[3];
+    for (int i = 0; i < dim; ++i) p[i] = lo[i] + (hi[i] - lo[i]) * u(rng);
+    if (!domain.contains(p)) continue;
+    // keep interior samples a fraction of the spacing away from the boundary
+    double q[3];
+    domain.project_to_boundary(p, q);
+    double d2 = 0;
+    for (int i = 0; i < dim; ++i) d2 += (p[i] - q[i]) * (p[i] - q[i]);
+    if (d2 < 0.09 * h * h) continue;
+    pts.insert(pts.end(), p, p + dim);
+  }
+  return pts;
+}
+
+}  // namespace hot

@@ -1,0 +1,111 @@
+// Lattice-like initial vertices (include/hot/domain.hpp, lattice_sample_domain).
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "hot/core/domain.hpp"
+#include "hot/core/error.hpp"
+#include "sampling.hpp"
+
+namespace hot {
+
+namespace {
+
+// Lattice points of spacing a (hexagonal in 2D, edge a; body-centred cubic in 3D, cube side a) inside the
+// domain and at least margin * a from its boundary; each with its distance to the boundary.
+struct LatticePoints {
+  std::vector<double> points;
+  std::vector<double> distance;
+};
+
+LatticePoints lattice_points(const Domain& domain, double a, const double* offset, double margin) {
+  const int d = domain.dim();
+  double lo[3], hi[3];
+  domain.bounding_box(lo, hi);
+  LatticePoints out;
+  auto consider = [&](const double* p) {
+    if (!domain.contains(p)) return;
+    double q[3], s = 0;
+    domain.project_to_boundary(p, q);
+    for (int c = 0; c < d; ++c) s += (p[c] - q[c]) * (p[c] - q[c]);
+    const double dist = std::sqrt(s);
+    if (dist < margin * a) return;
+    out.points.insert(out.points.end(), p, p + d);
+    out.distance.push_back(dist);
+  };
+  if (d == 2) {
+    const double dy = a * std::sqrt(3.0) / 2;
+    const long rows = long(std::ceil((hi[1] - lo[1]) / dy)) + 2, cols = long(std::ceil((hi[0] - lo[0]) / a)) + 2;
+    for (long j = -1; j < rows; ++j)
+      for (long i = -1; i < cols; ++i) {
+        const double p[2] = {lo[0] + offset[0] * a + (double(i) + (j & 1 ? 0.5 : 0.0)) * a, lo[1] + offset[1] * dy + double(j) * dy};
+        consider(p);
+      }
+  } else {
+    long count[3];
+    for (int c = 0; c < 3; ++c) count[c] = long(std::ceil((hi[c] - lo[c]) / a)) + 2;
+    for (long k = -1; k < count[2]; ++k)
+      for (long j = -1; j < count[1]; ++j)
+        for (long i = -1; i < count[0]; ++i)
+          for (int centre = 0; centre < 2; ++centre) {
+            const double h = centre ? 0.5 : 0.0;
+            const double p[3] = {lo[0] + (offset[0] + double(i) + h) * a, lo[1] + (offset[1] + double(j) + h) * a,
+                                 lo[2] + (offset[2] + double(k) + h) * a};
+            consider(p);
+          }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<double> lattice_sample_domain(const Domain& domain, int count, std::uint64_t seed) {
+  const int dim = domain.dim();
+  detail::check_sample_count(domain, count);
+  std::mt19937_64 rng(seed);
+  const double n = count, V = domain.volume(), S = domain.boundary_measure();
+  // The lattice's spacing for n points in V: hexagonal, (sqrt(3)/2) a^2 per point; BCC, a^3 / 2 per point.
+  const double a_total = dim == 2 ? std::sqrt(2 * V / (std::sqrt(3.0) * n)) : std::cbrt(2 * V / n);
+  // Boundary points at the lattice's edge length (2D: a; 3D: the BCC nearest-neighbour distance sqrt(3)/2 a,
+  // a triangulated surface of edge l having 2 / (sqrt(3) l^2) vertices per unit area); in 2D 1.15 times
+  // sparser, and the lattice kept 0.9 boundary spacings away (below). Measured on the disk with 500
+  // vertices, seeds 1-3 (docs/design.md): star-1 HOT density x N 0.4425 -> 0.4385, star 2 0.3322 -> 0.3297.
+  constexpr double kBoundarySpacing2 = 1.15, kBoundaryGap2 = 0.9;
+  const double edge = dim == 2 ? kBoundarySpacing2 * a_total : std::sqrt(3.0) / 2 * a_total;
+  const int boundary =
+      dim == 2 ? int(std::lround(S / edge)) : int(std::lround(2 * S / (std::sqrt(3.0) * edge * edge)));
+  std::vector<double> pts = detail::boundary_samples(domain, count, boundary, rng);
+  const long interior = long(count) - long(pts.size() / size_t(dim));
+  if (interior <= 0) return pts;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double offset[3];
+  for (double& o : offset) o = u(rng);
+  // Lattice points keep half a spacing from the boundary samples (3D) or 0.9 boundary spacings (2D).
+  const double gap = dim == 2 ? kBoundaryGap2 * S / std::max(1, boundary) : 0.0;
+  auto margin_of = [&](double spacing) { return dim == 2 ? gap / spacing : 0.5; };
+  // Spacing that gives at least `interior` lattice points: a few secant steps on the count, then shrink.
+  double a = dim == 2 ? std::sqrt(2 * V / (std::sqrt(3.0) * double(interior))) : std::cbrt(2 * V / double(interior));
+  LatticePoints lp = lattice_points(domain, a, offset, margin_of(a));
+  for (int it = 0; it < 8 && lp.distance.size() != size_t(interior); ++it) {
+    const double ratio = std::max<double>(1.0, double(lp.distance.size())) / double(interior);
+    a *= std::pow(ratio, 1.0 / dim);
+    lp = lattice_points(domain, a, offset, margin_of(a));
+  }
+  for (int it = 0; it < 200 && long(lp.distance.size()) < interior; ++it) {
+    a *= 0.995;
+    lp = lattice_points(domain, a, offset, margin_of(a));
+  }
+  if (long(lp.distance.size()) < interior)
+    throw GeometryError("could not fill the inside of domain " + domain.name() + " with a lattice");
+  // Surplus: drop the lattice points nearest to the boundary (the layer the boundary samples fill anyway).
+  std::vector<size_t> order(lp.distance.size());
+  std::iota(order.begin(), order.end(), size_t(0));
+  std::stable_sort(order.begin(), order.end(), [&](size_t i, size_t j) { return lp.distance[i] > lp.distance[j]; });
+  order.resize(size_t(interior));
+  std::sort(order.begin(), order.end());
+  for (size_t i : order) pts.insert(pts.end(), lp.points.begin() + long(i * size_t(dim)), lp.points.begin() + long((i + 1) * size_t(dim)));
+  return pts;
+}
+
+}  // namespace hot

@@ -1,0 +1,846 @@
+// Polygon domains: closed loops (outer boundaries and holes), inside by the even-odd rule; readers for
+// Triangle .poly files and simple-polygon vertex files (.xy / .txt / .csv).
+//
+// Predicates are exact (orientation by a floating-point filter backed by expansion arithmetic), so the
+// self-intersection test refuses every crossing or touching, however slight. Point location and
+// closest-point queries go through a uniform grid of the segments (about one segment per cell).
+#include "polygon_domain.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <utility>
+
+#include "hot/core/error.hpp"
+
+namespace hot {
+
+// ---- exact 2D predicates ------------------------------------------------------------------------------
+
+namespace geometry2d {
+
+namespace {
+
+inline void two_sum(double a, double b, double& s, double& e) {
+  s = a + b;
+  const double bv = s - a, av = s - bv;
+  e = (a - av) + (b - bv);
+}
+
+inline void two_product(double a, double b, double& p, double& e) {
+  p = a * b;
+  e = std::fma(a, b, -p);
+}
+
+// Sign of the exact sum of n doubles (Shewchuk's grow-expansion with zero elimination: the components stay
+// non-overlapping and increasing in magnitude, so the largest one carries the sign).
+int exact_sign_of_sum(const double* terms, int n) {
+  double h[32];
+  int m = 0;
+  for (int i = 0; i < n; ++i) {
+    double q = terms[i];
+    int k = 0;
+    for (int j = 0; j < m; ++j) {
+      double s, e;
+      two_sum(q, h[j], s, e);
+      q = s;
+      if (e != 0) h[k++] = e;
+    }
+    if (q != 0) h[k++] = q;
+    m = k;
+  }
+  if (m == 0) return 0;
+  return h[m - 1] > 0 ? 1 : -1;
+}
+
+inline bool in_box(const double* a, const double* b, const double* c) {
+  return std::min(a[0], b[0]) <= c[0] && c[0] <= std::max(a[0], b[0]) && std::min(a[1], b[1]) <= c[1] &&
+         c[1] <= std::max(a[1], b[1]);
+}
+
+}  // namespace
+
+int orient(const double* a, const double* b, const double* c) {
+  const double l = (b[0] - a[0]) * (c[1] - a[1]), r = (b[1] - a[1]) * (c[0] - a[0]);
+  const double det = l - r;
+  const double bound = 3.3306690738754716e-16 * (std::abs(l) + std::abs(r));
+  if (det > bound) return 1;
+  if (-det > bound) return -1;
+  // a.x b.y - a.x c.y - a.y b.x + a.y c.x + b.x c.y - b.y c.x, every product split exactly into two doubles
+  double t[12];
+  two_product(a[0], b[1], t[0], t[1]);
+  two_product(-a[0], c[1], t[2], t[3]);
+  two_product(-a[1], b[0], t[4], t[5]);
+  two_product(a[1], c[0], t[6], t[7]);
+  two_product(b[0], c[1], t[8], t[9]);
+  two_product(-b[1], c[0], t[10], t[11]);
+  return exact_sign_of_sum(t, 12);
+}
+
+bool segments_intersect(const double* p1, const double* p2, const double* q1, const double* q2) {
+  const int o1 = orient(p1, p2, q1), o2 = orient(p1, p2, q2);
+  if (o1 * o2 > 0) return false;
+  const int o3 = orient(q1, q2, p1), o4 = orient(q1, q2, p2);
+  if (o3 * o4 > 0) return false;
+  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
+  return (o1 == 0 && in_box(p1, p2, q1)) || (o2 == 0 && in_box(p1, p2, q2)) || (o3 == 0 && in_box(q1, q2, p1)) ||
+         (o4 == 0 && in_box(q1, q2, p2));
+}
+
+}  // namespace geometry2d
+
+namespace {
+
+using geometry2d::orient;
+
+struct P {
+  double x, y;
+  const double* data() const { return &x; }
+};
+static_assert(sizeof(P) == 2 * sizeof(double));
+
+std::string number_text(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string point_text(const P& p) { return "(" + number_text(p.x) + ", " + number_text(p.y) + ")"; }
+
+// Two segments a-b and b-c meeting at b overlap beyond b (fold back onto each other).
+bool folds_back(const P& a, const P& b, const P& c) {
+  if (orient(a.data(), b.data(), c.data()) != 0) return false;
+  if (a.x != b.x) return (a.x < b.x) == (c.x < b.x) && c.x != b.x;
+  return (a.y < b.y) == (c.y < b.y) && c.y != b.y;
+}
+
+// Even-odd crossing parity of a horizontal ray from p to +x against a closed loop (exact; the result for
+// a point exactly on the loop is unspecified).
+bool crosses_odd(const std::vector<P>& loop, const P& p) {
+  bool odd = false;
+  const size_t n = loop.size();
+  for (size_t i = 0; i < n; ++i) {
+    const P& a = loop[i];
+    const P& b = loop[(i + 1) % n];
+    if ((a.y > p.y) == (b.y > p.y)) continue;
+    const int o = orient(a.data(), b.data(), p.data());
+    if (b.y > a.y ? o > 0 : o < 0) odd = !odd;
+  }
+  return odd;
+}
+
+double loop_signed_area(const std::vector<P>& loop) {
+  // shoelace relative to the first vertex (less cancellation far from the origin)
+  double twice = 0;
+  const P& o = loop[0];
+  for (size_t i = 1; i + 1 < loop.size(); ++i)
+    twice += (loop[i].x - o.x) * (loop[i + 1].y - o.y) - (loop[i].y - o.y) * (loop[i + 1].x - o.x);
+  return 0.5 * twice;
+}
+
+class PolygonDomain final : public Domain {
+ public:
+  PolygonDomain(std::vector<std::vector<P>> loops, std::string name, double area, P lo, P hi)
+      : name_(std::move(name)), loops_(std::move(loops)), area_(area), lo_(lo), hi_(hi) {
+    for (const auto& loop : loops_)
+      for (size_t i = 0; i < loop.size(); ++i) {
+        const P& a = loop[i];
+        const P& b = loop[(i + 1) % loop.size()];
+        segs_.push_back({a, b});
+        perimeter_ += std::hypot(b.x - a.x, b.y - a.y);
+      }
+    tol_ = 1e-12 * std::max(hi_.x - lo_.x, hi_.y - lo_.y);
+    convex_ = loops_.size() == 1 && loop_is_convex(loops_[0]);
+    build_grid();
+  }
+
+  int dim() const override { return 2; }
+  std::string name() const override { return name_; }
+
+  bool contains(const double* x) const override {
+    const P p{x[0], x[1]};
+    if (!(p.x >= lo_.x - tol_ && p.x <= hi_.x + tol_ && p.y >= lo_.y - tol_ && p.y <= hi_.y + tol_)) return false;
+    return crossing_parity(p) || near_boundary(p);
+  }
+
+  void project_to_boundary(const double* x, double* out) const override {
+    const P q = nearest({x[0], x[1]});
+    out[0] = q.x, out[1] = q.y;
+  }
+
+  double volume() const override { return area_; }
+  double boundary_measure() const override { return perimeter_; }
+  void bounding_box(double* lo, double* hi) const override {
+    lo[0] = lo_.x, lo[1] = lo_.y, hi[0] = hi_.x, hi[1] = hi_.y;
+  }
+  bool is_convex() const override { return convex_; }
+
+  // Polygon vertices where the boundary turns by more than ~5 degrees.
+  std::vector<double> corners() const override {
+    std::vector<double> out;
+    for (const auto& loop : loops_)
+      for (size_t i = 0; i < loop.size(); ++i) {
+        const P& a = loop[(i + loop.size() - 1) % loop.size()];
+        const P& b = loop[i];
+        const P& c = loop[(i + 1) % loop.size()];
+        const double ux = b.x - a.x, uy = b.y - a.y, vx = c.x - b.x, vy = c.y - b.y;
+        const double cosang = (ux * vx + uy * vy) / (std::hypot(ux, uy) * std::hypot(vx, vy));
+        if (cosang < 0.996) out.insert(out.end(), {b.x, b.y});
+      }
+    return out;
+  }
+
+  // Every polygon vertex first (even when that is more than `count`), then count - #vertices points at a
+  // common spacing h along all loops: an edge of length L gets round(L/h - 1) points inside it.
+  std::vector<double> sample_boundary(int count, std::mt19937_64&) const override {
+    std::vector<double> pts;
+    for (const auto& loop : loops_)
+      for (const P& v : loop) pts.insert(pts.end(), {v.x, v.y});
+    const int nv = int(segs_.size());
+    const long extra = long(count) - nv;
+    if (extra <= 0) return pts;
+    std::vector<double> len(segs_.size());
+    for (size_t e = 0; e < segs_.size(); ++e)
+      len[e] = std::hypot(segs_[e].b.x - segs_[e].a.x, segs_[e].b.y - segs_[e].a.y);
+    auto inner = [&](double h) {
+      double s = 0;
+      for (double l : len) s += std::max(0.0, l / h - 1.0);
+      return s;
+    };
+    // inner(h) decreases with h; inner(P / count) >= extra, inner(P) = 0
+    double hlo = perimeter_ / double(count), hhi = perimeter_;
+    for (int it = 0; it < 100; ++it) {
+      const double mid = 0.5 * (hlo + hhi);
+      (inner(mid) > double(extra) ? hlo : hhi) = mid;
+    }
+    std::vector<long> k(len.size());
+    std::vector<double> frac(len.size());
+    long assigned = 0;
+    for (size_t e = 0; e < len.size(); ++e) {
+      const double r = std::max(0.0, len[e] / hhi - 1.0);
+      k[e] = long(std::floor(r));
+      frac[e] = r - double(k[e]);
+      assigned += k[e];
+    }
+    std::vector<size_t> order(len.size());
+    std::iota(order.begin(), order.end(), size_t(0));
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return frac[a] > frac[b]; });
+    for (size_t i = 0; assigned < extra; i = (i + 1) % order.size(), ++assigned) ++k[order[i]];
+    for (size_t e = 0; e < segs_.size(); ++e)
+      for (long j = 1; j <= k[e]; ++j) {
+        const double t = double(j) / double(k[e] + 1);
+        const Seg& s = segs_[e];
+        pts.insert(pts.end(), {s.a.x + t * (s.b.x - s.a.x), s.a.y + t * (s.b.y - s.a.y)});
+      }
+    return pts;
+  }
+
+ private:
+  struct Seg {
+    P a, b;
+  };
+
+  static bool loop_is_convex(const std::vector<P>& loop) {
+    // a simple loop whose turns all have one sign (collinear vertices allowed) is convex
+    int sign = 0;
+    const size_t n = loop.size();
+    for (size_t i = 0; i < n; ++i) {
+      const int o = orient(loop[i].data(), loop[(i + 1) % n].data(), loop[(i + 2) % n].data());
+      if (o == 0) continue;
+      if (sign == 0) sign = o;
+      if (o != sign) return false;
+    }
+    return true;
+  }
+
+  // grid cell of a coordinate, clamped (also for far-away or NaN coordinates)
+  static int cell_of(double v, double lo, double size, int n) {
+    const double t = (v - lo) / size;
+    if (!(t > 0)) return 0;
+    if (t >= double(n)) return n - 1;
+    return int(t);
+  }
+  int col(double x) const { return cell_of(x, lo_.x, cw_, nx_); }
+  int row(double y) const { return cell_of(y, lo_.y, ch_, ny_); }
+
+  void build_grid() {
+    const double W = hi_.x - lo_.x, H = hi_.y - lo_.y;
+    const double s = std::sqrt(W * H / double(segs_.size()));
+    nx_ = int(std::clamp(std::ceil(W / s), 1.0, 2048.0));
+    ny_ = int(std::clamp(std::ceil(H / s), 1.0, 2048.0));
+    cw_ = W / nx_, ch_ = H / ny_;
+    cells_.assign(size_t(nx_) * size_t(ny_), {});
+    rows_.assign(size_t(ny_), {});
+    const double px = 1e-9 * cw_, py = 1e-9 * ch_;
+    for (int k = 0; k < int(segs_.size()); ++k) {
+      const P& a = segs_[size_t(k)].a;
+      const P& b = segs_[size_t(k)].b;
+      const double ymin = std::min(a.y, b.y), ymax = std::max(a.y, b.y);
+      const double xmin = std::min(a.x, b.x), xmax = std::max(a.x, b.x);
+      for (int r = row(ymin); r <= row(ymax); ++r) rows_[size_t(r)].push_back(k);
+      for (int r = row(ymin - py); r <= row(ymax + py); ++r) {
+        double xlo = xmin, xhi = xmax;
+        if (a.y != b.y) {
+          const double y0 = std::clamp(lo_.y + r * ch_ - py, ymin, ymax);
+          const double y1 = std::clamp(lo_.y + (r + 1) * ch_ + py, ymin, ymax);
+          const double x0 = a.x + (y0 - a.y) / (b.y - a.y) * (b.x - a.x);
+          const double x1 = a.x + (y1 - a.y) / (b.y - a.y) * (b.x - a.x);
+          xlo = std::clamp(std::min(x0, x1), xmin, xmax);
+          xhi = std::clamp(std::max(x0, x1), xmin, xmax);
+        }
+        for (int c = col(xlo - px); c <= col(xhi + px); ++c) cells_[size_t(r) * size_t(nx_) + size_t(c)].push_back(k);
+      }
+    }
+  }
+
+  static P closest_on_segment(const Seg& s, const P& p) {
+    const double dx = s.b.x - s.a.x, dy = s.b.y - s.a.y;
+    const double t = std::clamp(((p.x - s.a.x) * dx + (p.y - s.a.y) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
+    if (t == 0) return s.a;
+    if (t == 1) return s.b;
+    return {s.a.x + t * dx, s.a.y + t * dy};
+  }
+
+  bool crossing_parity(const P& p) const {
+    if (p.y < lo_.y || p.y > hi_.y) return false;
+    bool odd = false;
+    for (int k : rows_[size_t(row(p.y))]) {
+      const Seg& s = segs_[size_t(k)];
+      if ((s.a.y > p.y) == (s.b.y > p.y)) continue;
+      const int o = orient(s.a.data(), s.b.data(), p.data());
+      if (s.b.y > s.a.y ? o > 0 : o < 0) odd = !odd;
+    }
+    return odd;
+  }
+
+  bool near_boundary(const P& p) const {
+    const double t2 = tol_ * tol_;
+    for (int r = row(p.y - tol_); r <= row(p.y + tol_); ++r)
+      for (int c = col(p.x - tol_); c <= col(p.x + tol_); ++c)
+        for (int k : cells_[size_t(r) * size_t(nx_) + size_t(c)]) {
+          const P q = closest_on_segment(segs_[size_t(k)], p);
+          if ((q.x - p.x) * (q.x - p.x) + (q.y - p.y) * (q.y - p.y) <= t2) return true;
+        }
+    return false;
+  }
+
+  P nearest(const P& p) const {
+    const int ci = col(p.x), cj = row(p.y);
+    const double step = std::min(cw_, ch_);
+    const int rmax = std::max({ci, nx_ - 1 - ci, cj, ny_ - 1 - cj});
+    double best = std::numeric_limits<double>::infinity();
+    P best_q = segs_[0].a;
+    auto visit = [&](int i, int j) {
+      if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return;
+      for (int k : cells_[size_t(j) * size_t(nx_) + size_t(i)]) {
+        const P q = closest_on_segment(segs_[size_t(k)], p);
+        const double d2 = (q.x - p.x) * (q.x - p.x) + (q.y - p.y) * (q.y - p.y);
+        if (d2 < best) best = d2, best_q = q;
+      }
+    };
+    for (int r = 0; r <= rmax; ++r) {
+      if (r == 0) {
+        visit(ci, cj);
+      } else {
+        for (int i = ci - r; i <= ci + r; ++i) visit(i, cj - r), visit(i, cj + r);
+        for (int j = cj - r + 1; j <= cj + r - 1; ++j) visit(ci - r, j), visit(ci + r, j);
+      }
+      // cells not visited yet are at least r cell sizes away
+      const double bound = r * step;
+      if (best <= bound * bound) break;
+    }
+    return best_q;
+  }
+
+  std::string name_;
+  std::vector<std::vector<P>> loops_;
+  std::vector<Seg> segs_;
+  double area_ = 0, perimeter_ = 0, tol_ = 0;
+  bool convex_ = false;
+  P lo_, hi_;
+  int nx_ = 1, ny_ = 1;
+  double cw_ = 1, ch_ = 1;
+  std::vector<std::vector<int>> cells_;
+  std::vector<std::vector<int>> rows_;
+};
+
+}  // namespace
+
+// ---- construction and validation ----------------------------------------------------------------------
+
+std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> flat_loops, std::string name,
+                                            const VertexNamer& namer) {
+  auto fail = [&](const std::string& why) -> void { throw GeometryError(name + ": " + why); };
+  std::vector<std::vector<P>> loops;
+  size_t total = 0;
+  for (size_t l = 0; l < flat_loops.size(); ++l) {
+    const auto& f = flat_loops[l];
+    if (f.size() % 2 != 0) fail("loop " + std::to_string(l + 1) + " has an odd number of coordinates");
+    std::vector<P> loop(f.size() / 2);
+    for (size_t i = 0; i < loop.size(); ++i) loop[i] = {f[2 * i], f[2 * i + 1]};
+    if (loop.size() > 1 && loop.back().x == loop.front().x && loop.back().y == loop.front().y) loop.pop_back();
+    total += loop.size();
+    loops.push_back(std::move(loop));
+  }
+  if (total == 0) fail("empty polygon (no vertices)");
+  const bool single = loops.size() == 1;
+  auto vname = [&](int l, int i) {
+    if (namer) return namer(l, i);
+    return "vertex " + std::to_string(i + 1) + (single ? std::string() : " of loop " + std::to_string(l + 1));
+  };
+  auto loop_name = [&](size_t l) { return single ? std::string("the polygon") : "loop " + std::to_string(l + 1); };
+
+  P lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  P hi{-lo.x, -lo.y};
+  for (size_t l = 0; l < loops.size(); ++l) {
+    const auto& loop = loops[l];
+    if (loop.size() < 3)
+      fail(loop_name(l) + " has " + std::to_string(loop.size()) + (loop.size() == 1 ? " vertex" : " vertices") +
+           " (at least 3 are needed)");
+    for (size_t i = 0; i < loop.size(); ++i) {
+      if (!std::isfinite(loop[i].x) || !std::isfinite(loop[i].y))
+        fail(vname(int(l), int(i)) + " has a non-finite coordinate");
+      lo.x = std::min(lo.x, loop[i].x), lo.y = std::min(lo.y, loop[i].y);
+      hi.x = std::max(hi.x, loop[i].x), hi.y = std::max(hi.y, loop[i].y);
+    }
+    for (size_t i = 0; i < loop.size(); ++i) {
+      const size_t j = (i + 1) % loop.size();
+      if (loop[i].x == loop[j].x && loop[i].y == loop[j].y)
+        fail("duplicate consecutive vertices: " + vname(int(l), int(i)) + " and " + vname(int(l), int(j)) +
+             " are both at " + point_text(loop[i]));
+    }
+  }
+  const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
+  std::vector<double> areas(loops.size());
+  for (size_t l = 0; l < loops.size(); ++l) {
+    const auto& loop = loops[l];
+    bool collinear = true;
+    for (size_t i = 2; i < loop.size() && collinear; ++i)
+      collinear = orient(loop[0].data(), loop[1].data(), loop[i].data()) == 0;
+    areas[l] = loop_signed_area(loop);
+    if (collinear) fail(loop_name(l) + " has zero area (its vertices are collinear)");
+  }
+
+  // Self-intersection: every pair of segments whose x-ranges overlap (sweep over sorted x-minima).
+  struct S {
+    int loop, index;
+    double xmin, xmax, ymin, ymax;
+  };
+  std::vector<S> segs;
+  for (size_t l = 0; l < loops.size(); ++l)
+    for (size_t i = 0; i < loops[l].size(); ++i) {
+      const P& a = loops[l][i];
+      const P& b = loops[l][(i + 1) % loops[l].size()];
+      segs.push_back({int(l), int(i), std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y), std::max(a.y, b.y)});
+    }
+  std::sort(segs.begin(), segs.end(), [](const S& a, const S& b) { return a.xmin < b.xmin; });
+  auto vtx = [&](int l, int i) -> const P& {
+    const auto& loop = loops[size_t(l)];
+    return loop[size_t(i) % loop.size()];
+  };
+  auto seg_text = [&](const S& s) {
+    const int n = int(loops[size_t(s.loop)].size());
+    return "the segment from " + vname(s.loop, s.index) + " " + point_text(vtx(s.loop, s.index)) + " to " +
+           vname(s.loop, (s.index + 1) % n) + " " + point_text(vtx(s.loop, s.index + 1));
+  };
+  for (size_t u = 0; u < segs.size(); ++u)
+    for (size_t v = u + 1; v < segs.size() && segs[v].xmin <= segs[u].xmax; ++v) {
+      const S& s = segs[u];
+      const S& t = segs[v];
+      if (s.ymax < t.ymin || t.ymax < s.ymin) continue;
+      bool meet;
+      if (s.loop == t.loop) {
+        const int n = int(loops[size_t(s.loop)].size());
+        if ((s.index + 1) % n == t.index) {
+          meet = folds_back(vtx(s.loop, s.index), vtx(s.loop, s.index + 1), vtx(t.loop, t.index + 1));
+        } else if ((t.index + 1) % n == s.index) {
+          meet = folds_back(vtx(t.loop, t.index), vtx(t.loop, t.index + 1), vtx(s.loop, s.index + 1));
+        } else {
+          meet = geometry2d::segments_intersect(vtx(s.loop, s.index).data(), vtx(s.loop, s.index + 1).data(),
+                                                vtx(t.loop, t.index).data(), vtx(t.loop, t.index + 1).data());
+        }
+        if (meet) {
+          const S& first = s.index < t.index ? s : t;
+          const S& second = s.index < t.index ? t : s;
+          fail((single ? std::string("the polygon") : loop_name(size_t(s.loop))) +
+               " is self-intersecting: " + seg_text(first) + " meets " + seg_text(second));
+        }
+      } else {
+        meet = geometry2d::segments_intersect(vtx(s.loop, s.index).data(), vtx(s.loop, s.index + 1).data(),
+                                              vtx(t.loop, t.index).data(), vtx(t.loop, t.index + 1).data());
+        if (meet) {
+          const S& first = s.loop < t.loop ? s : t;
+          const S& second = s.loop < t.loop ? t : s;
+          fail("loops " + std::to_string(first.loop + 1) + " and " + std::to_string(second.loop + 1) +
+               " cross or touch: " + seg_text(first) + " meets " + seg_text(second));
+        }
+      }
+    }
+
+  // A simple loop of (relatively) negligible area is degenerate all the same.
+  for (size_t l = 0; l < loops.size(); ++l)
+    if (std::abs(areas[l]) <= 1e-14 * extent * extent) fail(loop_name(l) + " has zero area");
+
+  // Even-odd area: a loop nested inside an odd number of others bounds a hole.
+  double area = 0;
+  for (size_t l = 0; l < loops.size(); ++l) {
+    int depth = 0;
+    for (size_t m = 0; m < loops.size(); ++m)
+      if (m != l && crosses_odd(loops[m], loops[l][0])) ++depth;
+    area += (depth % 2 == 0 ? 1.0 : -1.0) * std::abs(areas[l]);
+  }
+  return std::make_unique<PolygonDomain>(std::move(loops), std::move(name), area, lo, hi);
+}
+
+LoopAssembly assemble_loops(int num_points, const std::vector<int>& segments, bool skip_isolated) {
+  LoopAssembly out;
+  const int m = int(segments.size() / 2);
+  std::vector<int> degree(size_t(num_points), 0);
+  std::vector<std::array<int, 2>> incident(size_t(num_points), {-1, -1});
+  for (int s = 0; s < m; ++s)
+    for (int e = 0; e < 2; ++e) {
+      const int p = segments[size_t(2 * s + e)];
+      if (degree[size_t(p)] < 2) incident[size_t(p)][size_t(degree[size_t(p)])] = s;
+      ++degree[size_t(p)];
+    }
+  for (int p = 0; p < num_points; ++p)
+    if (degree[size_t(p)] != 2 && !(skip_isolated && degree[size_t(p)] == 0)) {
+      out.bad_point = p;
+      out.bad_degree = degree[size_t(p)];
+      return out;
+    }
+  std::vector<char> used(size_t(m), 0);
+  auto other = [&](int s, int p) { return segments[size_t(2 * s)] == p ? segments[size_t(2 * s + 1)] : segments[size_t(2 * s)]; };
+  for (int start = 0; start < num_points; ++start) {
+    if (degree[size_t(start)] == 0 || used[size_t(incident[size_t(start)][0])]) continue;
+    std::vector<int> loop{start};
+    int s = incident[size_t(start)][0];
+    int p = other(s, start);
+    used[size_t(s)] = 1;
+    while (p != start) {
+      loop.push_back(p);
+      const auto& inc = incident[size_t(p)];
+      s = inc[0] == s ? inc[1] : inc[0];
+      used[size_t(s)] = 1;
+      p = other(s, p);
+    }
+    out.loops.push_back(std::move(loop));
+  }
+  return out;
+}
+
+// ---- file readers -------------------------------------------------------------------------------------
+
+namespace {
+
+struct Line {
+  long number;
+  std::vector<std::string> tokens;
+};
+
+std::string read_text(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, 0, "cannot open file: it is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw InputError(path, 0, "cannot read file");
+  return ss.str();
+}
+
+// Lines holding tokens, split at whitespace (and at commas when `commas`), '#' comments dropped.
+std::vector<Line> tokenize(const std::string& text, bool commas) {
+  std::vector<Line> lines;
+  long number = 0;
+  size_t pos = 0;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    ++number;
+    std::string_view line(text.data() + pos, end - pos);
+    pos = end + 1;
+    if (const size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+    Line out{number, {}};
+    size_t i = 0;
+    auto sep = [&](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v' || (commas && (c == ',' || c == ';')); };
+    while (i < line.size()) {
+      while (i < line.size() && sep(line[i])) ++i;
+      size_t j = i;
+      while (j < line.size() && !sep(line[j])) ++j;
+      if (j > i) out.tokens.emplace_back(line.substr(i, j - i));
+      i = j;
+    }
+    if (!out.tokens.empty()) lines.push_back(std::move(out));
+  }
+  return lines;
+}
+
+bool parse_double_token(const std::string& token, double& value) {
+  const char* b = token.data();
+  const char* e = b + token.size();
+  if (b != e && *b == '+') ++b;
+  if (b == e) return false;
+  const auto r = std::from_chars(b, e, value);
+  return r.ec == std::errc() && r.ptr == e;
+}
+
+double parse_coordinate(const std::string& token, const std::string& file, long line) {
+  double v;
+  if (!parse_double_token(token, v)) throw InputError(file, line, "non-numeric value '" + token + "'");
+  if (std::isnan(v)) throw InputError(file, line, "NaN coordinate");
+  if (std::isinf(v)) throw InputError(file, line, "infinite coordinate");
+  return v;
+}
+
+long long parse_integer(const std::string& token, const std::string& file, long line) {
+  long long v;
+  const char* b = token.data();
+  const char* e = b + token.size();
+  if (b != e && *b == '+') ++b;
+  const auto r = std::from_chars(b, e, v);
+  if (b != e && r.ec == std::errc() && r.ptr == e) return v;
+  double d;
+  if (parse_double_token(token, d)) throw InputError(file, line, "expected an integer, got '" + token + "'");
+  throw InputError(file, line, "non-numeric value '" + token + "'");
+}
+
+int parse_count(const std::string& token, const std::string& file, long line, const char* what) {
+  const long long v = parse_integer(token, file, line);
+  if (v < 0) throw InputError(file, line, "negative " + std::string(what) + " count " + token);
+  if (v > std::numeric_limits<int>::max() / 4) throw InputError(file, line, std::string(what) + " count too large: " + token);
+  return int(v);
+}
+
+class LineCursor {
+ public:
+  LineCursor(std::vector<Line> lines, std::string file) : lines_(std::move(lines)), file_(std::move(file)) {}
+  bool done() const { return index_ >= lines_.size(); }
+  const Line& next(const std::string& what) {
+    if (done()) throw InputError(file_, lines_.empty() ? 0 : lines_.back().number, "file ends before " + what);
+    return lines_[index_++];
+  }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::vector<Line> lines_;
+  std::string file_;
+  size_t index_ = 0;
+};
+
+std::string plural(long n, const char* one, const char* many) { return std::to_string(n) + " " + (n == 1 ? one : many); }
+
+struct VertexSection {
+  std::vector<double> coords;
+  std::vector<long> lines;
+  long long base = 0;
+  std::string file;
+};
+
+// "n 2 nattr nbmarker" then n lines "id x y [attributes] [marker]"; the header must be the next line.
+VertexSection read_vertices(LineCursor& cur, const Line& header) {
+  const std::string& file = cur.file();
+  VertexSection out;
+  out.file = file;
+  const auto& h = header.tokens;
+  const int n = parse_count(h[0], file, header.number, "vertex");
+  if (h.size() > 1) {
+    const long long dim = parse_integer(h[1], file, header.number);
+    if (dim != 2)
+      throw InputError(file, header.number, "expected dimension 2, got " + h[1] + " (polygon domains are planar)");
+  }
+  for (size_t i = 2; i < std::min<size_t>(h.size(), 4); ++i) parse_count(h[i], file, header.number, i == 2 ? "attribute" : "boundary marker");
+  out.coords.reserve(size_t(n) * 2);
+  for (int i = 0; i < n; ++i) {
+    const Line& l = cur.next("the " + plural(n, "vertex", "vertices") + " announced (" + std::to_string(i) + " found)");
+    if (l.tokens.size() < 3)
+      throw InputError(file, l.number, "expected a vertex line 'number x y', got " + plural(long(l.tokens.size()), "value", "values"));
+    const long long id = parse_integer(l.tokens[0], file, l.number);
+    if (i == 0) {
+      if (id != 0 && id != 1)
+        throw InputError(file, l.number, "the first vertex number must be 0 or 1, got " + l.tokens[0]);
+      out.base = id;
+    } else if (id != out.base + i) {
+      throw InputError(file, l.number, "vertex number " + l.tokens[0] + " out of sequence (expected " +
+                                           std::to_string(out.base + i) + ")");
+    }
+    out.coords.push_back(parse_coordinate(l.tokens[1], file, l.number));
+    out.coords.push_back(parse_coordinate(l.tokens[2], file, l.number));
+    for (size_t t = 3; t < l.tokens.size(); ++t) {
+      double v;
+      if (!parse_double_token(l.tokens[t], v)) throw InputError(file, l.number, "non-numeric value '" + l.tokens[t] + "'");
+    }
+    out.lines.push_back(l.number);
+  }
+  return out;
+}
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+}  // namespace
+
+PolyFile read_poly_file(const std::string& path) {
+  const std::string text = read_text(path);
+  LineCursor cur(tokenize(text, false), path);
+  if (cur.done()) throw InputError(path, 0, "empty file");
+  const Line& header = cur.next("the vertex count");
+  VertexSection vs;
+  if (parse_count(header.tokens[0], path, header.number, "vertex") == 0) {
+    // vertices in the sibling .node file (Triangle's convention)
+    const std::string node = std::filesystem::path(path).replace_extension(".node").string();
+    LineCursor node_cur(tokenize(read_text(node), false), node);
+    if (node_cur.done()) throw InputError(node, 0, "empty file");
+    const Line& nh = node_cur.next("the vertex count");
+    vs = read_vertices(node_cur, nh);
+    // the .poly header's other fields still must say dimension 2
+    if (header.tokens.size() > 1 && parse_integer(header.tokens[1], path, header.number) != 2)
+      throw InputError(path, header.number, "expected dimension 2, got " + header.tokens[1] + " (polygon domains are planar)");
+  } else {
+    vs = read_vertices(cur, header);
+  }
+  const int n = int(vs.coords.size() / 2);
+  if (n == 0) throw InputError(vs.file, header.number, "no vertices");
+
+  const Line& sh = cur.next("the segment count");
+  const int m = parse_count(sh.tokens[0], path, sh.number, "segment");
+  if (m == 0) throw InputError(path, sh.number, "no segments: a .poly domain needs its boundary loops as segments");
+  std::vector<int> segments;
+  segments.reserve(size_t(m) * 2);
+  std::map<std::pair<int, int>, long> seen;
+  for (int s = 0; s < m; ++s) {
+    const Line& l = cur.next("the " + plural(m, "segment", "segments") + " announced (" + std::to_string(s) + " found)");
+    if (l.tokens.size() < 3)
+      throw InputError(path, l.number, "expected a segment line 'number a b', got " + plural(long(l.tokens.size()), "value", "values"));
+    parse_integer(l.tokens[0], path, l.number);
+    int ends[2];
+    for (int e = 0; e < 2; ++e) {
+      const long long v = parse_integer(l.tokens[size_t(1 + e)], path, l.number);
+      if (v < vs.base || v >= vs.base + n)
+        throw InputError(path, l.number, "vertex index " + l.tokens[size_t(1 + e)] + " out of range " +
+                                             std::to_string(vs.base) + ".." + std::to_string(vs.base + n - 1));
+      ends[e] = int(v - vs.base);
+    }
+    if (ends[0] == ends[1]) throw InputError(path, l.number, "the segment joins vertex " + l.tokens[1] + " to itself");
+    const auto key = std::minmax(ends[0], ends[1]);
+    if (auto [it, fresh] = seen.emplace(key, l.number); !fresh)
+      throw InputError(path, l.number, "the segment between vertices " + l.tokens[1] + " and " + l.tokens[2] +
+                                           " repeats the segment of line " + std::to_string(it->second));
+    segments.push_back(ends[0]);
+    segments.push_back(ends[1]);
+  }
+
+  PolyFile out;
+  if (!cur.done()) {
+    const Line& hh = cur.next("the hole count");
+    const int nh = parse_count(hh.tokens[0], path, hh.number, "hole");
+    for (int i = 0; i < nh; ++i) {
+      const Line& l = cur.next("the " + plural(nh, "hole", "holes") + " announced (" + std::to_string(i) + " found)");
+      if (l.tokens.size() < 3)
+        throw InputError(path, l.number, "expected a hole line 'number x y', got " + plural(long(l.tokens.size()), "value", "values"));
+      parse_integer(l.tokens[0], path, l.number);
+      out.holes.push_back(parse_coordinate(l.tokens[1], path, l.number));
+      out.holes.push_back(parse_coordinate(l.tokens[2], path, l.number));
+      out.hole_lines.push_back(l.number);
+    }
+    // regional attributes, if any, are ignored
+  }
+
+  const LoopAssembly la = assemble_loops(n, segments, false);
+  if (!la.ok()) {
+    const std::string on = la.bad_degree == 0 ? "on no segment" : "on " + plural(la.bad_degree, "segment", "segments");
+    throw InputError(vs.file, vs.lines[size_t(la.bad_point)],
+                     "vertex " + std::to_string(vs.base + la.bad_point) + " is " + on +
+                         ": the segments do not form closed loops (every vertex must be on exactly two)");
+  }
+  for (const auto& loop : la.loops) {
+    std::vector<double> flat;
+    std::vector<int> ids;
+    std::vector<long> lines;
+    for (int p : loop) {
+      flat.push_back(vs.coords[size_t(2 * p)]);
+      flat.push_back(vs.coords[size_t(2 * p + 1)]);
+      ids.push_back(int(vs.base + p));
+      lines.push_back(vs.lines[size_t(p)]);
+    }
+    out.loops.push_back(std::move(flat));
+    out.loop_vertices.push_back(std::move(ids));
+    out.loop_lines.push_back(std::move(lines));
+  }
+  out.vertex_file = vs.file;
+  return out;
+}
+
+std::vector<double> read_polygon_vertices(const std::string& path, std::vector<long>* lines_out) {
+  const std::string text = read_text(path);
+  std::vector<Line> lines = tokenize(text, true);
+  size_t first = 0;
+  if (lower_extension(path) == ".csv" && !lines.empty()) {
+    // a header line of column names ("x,y")
+    double v;
+    bool any_number = false;
+    for (const auto& t : lines[0].tokens) any_number = any_number || parse_double_token(t, v);
+    if (!any_number) first = 1;
+  }
+  if (lines.size() <= first) throw InputError(path, 0, "empty polygon: the file lists no vertices");
+  std::vector<double> coords;
+  for (size_t i = first; i < lines.size(); ++i) {
+    const Line& l = lines[i];
+    if (l.tokens.size() != 2) {
+      for (const auto& t : l.tokens) {
+        double v;
+        if (!parse_double_token(t, v)) throw InputError(path, l.number, "non-numeric value '" + t + "'");
+      }
+      throw InputError(path, l.number, "expected 2 coordinates 'x y' per line, got " + plural(long(l.tokens.size()), "value", "values"));
+    }
+    coords.push_back(parse_coordinate(l.tokens[0], path, l.number));
+    coords.push_back(parse_coordinate(l.tokens[1], path, l.number));
+    if (lines_out) lines_out->push_back(l.number);
+  }
+  return coords;
+}
+
+std::unique_ptr<Domain> read_polygon_domain(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".poly") {
+    PolyFile pf = read_poly_file(path);
+    VertexNamer namer = [&](int loop, int index) {
+      // vertices come from the sibling .node file when the .poly lists none
+      const std::string where = pf.vertex_file != path ? pf.vertex_file + " line " : "line ";
+      return "vertex " + std::to_string(pf.loop_vertices[size_t(loop)][size_t(index)]) + " (" + where +
+             std::to_string(pf.loop_lines[size_t(loop)][size_t(index)]) + ")";
+    };
+    auto domain = make_polygon_domain(pf.loops, path, namer);
+    for (size_t h = 0; h < pf.hole_lines.size(); ++h) {
+      const double* x = pf.holes.data() + 2 * h;
+      if (domain->contains(x))
+        throw GeometryError(path + ": hole " + std::to_string(h + 1) + " (line " + std::to_string(pf.hole_lines[h]) +
+                            ") at " + point_text({x[0], x[1]}) +
+                            " is inside the domain: a hole point must lie in a hole (outside the even-odd region)");
+    }
+    return domain;
+  }
+  if (ext == ".xy" || ext == ".txt" || ext == ".csv") {
+    std::vector<long> lines;
+    std::vector<double> coords = read_polygon_vertices(path, &lines);
+    VertexNamer namer = [&](int, int index) {
+      return "vertex " + std::to_string(index + 1) + " (line " + std::to_string(lines[size_t(index)]) + ")";
+    };
+    return make_polygon_domain({std::move(coords)}, path, namer);
+  }
+  throw InputError(path, 0, "not a polygon file (expected .poly, .xy, .txt or .csv)");
+}
+
+}  // namespace hot

@@ -1,0 +1,377 @@
+#pragma once
+// Internal: the flag decomposition of one top simplex, shared by the dual volumes (src/geometry) and the
+// HOT energies (src/energy). This is the one place where the signed distances d, h, H of Appendix A are
+// computed and differentiated.
+//
+// Notation for a full-dimensional simplex with vertices x_0..x_D (D = 2 or 3), all coordinates taken
+// relative to x_0 (P_b = x_b - x_0, c = c_T - x_0):
+//   A c = r,  A = [P_1 .. P_D]^T,  r_b = (|P_b|^2 + w_0 - w_b) / 2        (equal power, Eq. 7)
+//   d of edge (p,q) from p:  d_p = (c - P_p).(P_q - P_p) / |P_q - P_p|
+//   h of edge (p,q) towards t, in the plane of (p,q,t):
+//        h = ((A.A)(B.Q) - (A.Q)(A.B)) / (|A| |A x B|),  A = P_q-P_p, B = P_t-P_p, Q = c-P_p
+//   H of face (i,j,k) towards l:  H = s (Q.(A x B)) / |A x B|, A = P_j-P_i, B = P_k-P_i, Q = c-P_i,
+//        s = sign((P_l - P_i).(A x B))
+// Because c_T projects orthogonally onto the circumcentres of all its faces, these are exactly the signed
+// distances between consecutive circumcentres of a flag. Written as functions of (positions, c) they are
+// differentiated at fixed c, then c's dependence on positions and weights is chained in through
+//   dc/dx_b = A^{-1} e_b (x_b - c)^T,  dc/dx_0 = A^{-1} 1 (c - x_0)^T,
+//   dc/dw_b = -A^{-1} e_b / 2,         dc/dw_0 = A^{-1} 1 / 2.
+#include <array>
+#include <experimental/simd>
+#include <cmath>
+#include <limits>
+#include <type_traits>
+
+#include "hot/core/geometry.hpp"
+#include "hot/core/predicates.hpp"
+
+namespace hot::detail {
+
+// Scalar helpers shared by T = double and T = Lanes (a pack of tetrahedra, below): the same expression
+// evaluates one simplex or several side by side, lane by lane with the same IEEE operations.
+// The per-component operators must inline for the packs to stay in registers (GCC's inliner otherwise gives
+// up inside the large adjoint functions: measured, 19% of the kernel spent in out-of-line operator*).
+#define HOT_INLINE [[gnu::always_inline]] inline
+template <class T>
+using MaskOf = decltype(T{} > T{});
+template <class T>
+inline constexpr bool kScalar = std::is_same_v<T, double>;
+HOT_INLINE double select(bool m, double a, double b) { return m ? a : b; }
+
+// A pack of doubles as wide as the target's vectors (libstdc++'s <experimental/simd>, native ABI: 2 with
+// SSE2, 4 with AVX; a fixed 4 on SSE2 measured 11% slower than the native 2). Arithmetic is element-wise
+// and IEEE, so every lane gets the value the scalar code computes for its simplex.
+using Lanes = std::experimental::native_simd<double>;
+inline constexpr int kLanes = int(Lanes::size());
+HOT_INLINE Lanes select(const Lanes::mask_type& m, const Lanes& a, const Lanes& b) {
+  Lanes r = b;
+  std::experimental::where(m, r) = a;
+  return r;
+}
+
+template <int D, class T = double>
+struct Vec {
+  std::array<T, D> v{};
+  HOT_INLINE T& operator[](int i) { return v[size_t(i)]; }
+  HOT_INLINE const T& operator[](int i) const { return v[size_t(i)]; }
+  HOT_INLINE Vec& operator+=(const Vec& o) {
+    for (int i = 0; i < D; ++i) v[size_t(i)] += o[i];
+    return *this;
+  }
+  HOT_INLINE Vec& operator-=(const Vec& o) {
+    for (int i = 0; i < D; ++i) v[size_t(i)] -= o[i];
+    return *this;
+  }
+  HOT_INLINE friend Vec operator+(Vec a, const Vec& b) { return a += b; }
+  HOT_INLINE friend Vec operator-(Vec a, const Vec& b) { return a -= b; }
+  HOT_INLINE friend Vec operator*(const T& s, Vec a) {
+    for (int i = 0; i < D; ++i) a[i] *= s;
+    return a;
+  }
+  HOT_INLINE friend T dot(const Vec& a, const Vec& b) {
+    T s = a[0] * b[0];
+    for (int i = 1; i < D; ++i) s += a[i] * b[i];
+    return s;
+  }
+};
+using Vec2 = Vec<2>;
+using Vec3 = Vec<3>;
+template <class T>
+HOT_INLINE Vec<3, T> cross(const Vec<3, T>& a, const Vec<3, T>& b) {
+  return Vec<3, T>{{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
+}
+
+inline constexpr int num_edges(int D) { return D == 2 ? 3 : 6; }
+template <int D>
+constexpr const int (&edge_vertices(int e))[2] {
+  if constexpr (D == 2) return kEdgeVertices2[e];
+  else return kEdgeVertices3[e];
+}
+
+// One in-plane distance h of edge (p,q) towards t, with the partials needed for its adjoint.
+template <int D, class T = double>
+struct EdgeHeight {
+  int p, q, t, edge;
+  T h;
+  // cached dot products, and reciprocals for the adjoint (no division there)
+  T saa, sbb, sab, saq, sbq, L, M2, M;
+  T inv_LM, inv_M2, inv_saa;
+};
+
+// Signed distance from a face's circumcentre to c_T (3D only).
+template <class T = double>
+struct FaceHeight {
+  int i, j, k;
+  T s;  // orientation sign
+  T H, M, inv_M;
+  Vec<3, T> m;  // A x B
+};
+
+// Local edge id (kEdgeVertices3) of the edge between local vertices a != b of a tetrahedron.
+inline constexpr int kLocalEdge3[4][4] = {{-1, 0, 1, 2}, {0, -1, 3, 4}, {1, 3, -1, 5}, {2, 4, 5, -1}};
+
+// T = double: one simplex. T = Lanes: several tetrahedra at once, one per lane (compute returns a mask).
+template <int D, class T = double>
+struct SimplexFlags {
+  using V = Vec<D, T>;
+  using Mask = MaskOf<T>;
+  static constexpr int E = num_edges(D);
+  static constexpr int NH = D == 2 ? 3 : 12;  // number of (face, edge) heights
+  std::array<V, D + 1> P;  // vertices relative to x_0
+  V c;                     // circumcentre relative to x_0
+  std::array<V, D> Ainv;   // columns of A^{-1}
+  T det = 0;               // det A = D! * signed volume
+  std::array<T, E> L{}, dp{}, inv_L{};
+  // Per edge (p, q), p < q: |P_q - P_p|^2, (c - P_p).(P_q - P_p) and (c - P_q).(P_p - P_q): every dot product
+  // of the heights h is one of these or an edge-edge product, so they are computed once (bitwise the same
+  // values as computing them per height).
+  std::array<T, E> sq{}, qa{}, qb{};
+  std::array<EdgeHeight<D, T>, NH> eh{};
+  std::array<FaceHeight<T>, 4> fh{};  // 3D only
+
+  // False (per lane) when the simplex is degenerate. x holds (D+1)*D coordinates, w D+1 weights or null.
+  Mask compute(const T* x, const T* w) {
+    using std::abs, std::max, std::sqrt, std::isfinite;
+    for (int b = 0; b <= D; ++b)
+      for (int i = 0; i < D; ++i) P[size_t(b)][i] = x[b * D + i] - x[i];
+    std::array<T, D> r{};
+    for (int b = 1; b <= D; ++b)
+      r[size_t(b - 1)] = 0.5 * (dot(P[size_t(b)], P[size_t(b)]) + (w ? w[0] - w[b] : T(0.0)));
+    T scale = dot(P[1], P[1]);
+    for (int b = 2; b <= D; ++b) scale = max(scale, dot(P[size_t(b)], P[size_t(b)]));
+    Mask ok;
+    if constexpr (D == 2) {
+      const V &a1 = P[1], &a2 = P[2];
+      det = a1[0] * a2[1] - a1[1] * a2[0];
+      ok = abs(det) > tolerance::kDegenerate * scale;  // !is_degenerate_determinant, per lane
+      if constexpr (kScalar<T>)
+        if (!ok) return false;
+      Ainv[0] = V{{a2[1] / det, -a2[0] / det}};
+      Ainv[1] = V{{-a1[1] / det, a1[0] / det}};
+    } else {
+      const V &a1 = P[1], &a2 = P[2], &a3 = P[3];
+      const V c23 = cross(a2, a3);
+      det = dot(a1, c23);
+      ok = abs(det) > tolerance::kDegenerate * scale * sqrt(scale);  // !is_degenerate_determinant, per lane
+      if constexpr (kScalar<T>)
+        if (!ok) return false;
+      const T inv_det = 1.0 / det;
+      Ainv[0] = inv_det * c23;
+      Ainv[1] = inv_det * cross(a3, a1);
+      Ainv[2] = inv_det * cross(a1, a2);
+    }
+    c = r[0] * Ainv[0];
+    for (int b = 1; b < D; ++b) c += r[size_t(b)] * Ainv[size_t(b)];
+
+    for (int e = 0; e < E; ++e) {
+      const int p = edge_vertices<D>(e)[0], q = edge_vertices<D>(e)[1];
+      const V A = P[size_t(q)] - P[size_t(p)];
+      sq[size_t(e)] = dot(A, A);
+      qa[size_t(e)] = dot(c - P[size_t(p)], A);
+      if constexpr (D == 3) qb[size_t(e)] = dot(c - P[size_t(q)], P[size_t(p)] - P[size_t(q)]);
+      L[size_t(e)] = sqrt(sq[size_t(e)]);
+      inv_L[size_t(e)] = 1.0 / L[size_t(e)];
+      dp[size_t(e)] = qa[size_t(e)] * inv_L[size_t(e)];
+    }
+    if constexpr (D == 2) {
+      for (int e = 0; e < 3; ++e) set_height(eh[size_t(e)], e, 3 - kEdgeVertices2[e][0] - kEdgeVertices2[e][1]);
+    } else {
+      for (int a = 0; a < 4; ++a) {
+        FaceHeight<T>& f = fh[size_t(a)];
+        f.i = kFaceVertices3[a][0];
+        f.j = kFaceVertices3[a][1];
+        f.k = kFaceVertices3[a][2];
+        const V A = P[size_t(f.j)] - P[size_t(f.i)], B = P[size_t(f.k)] - P[size_t(f.i)];
+        f.m = cross(A, B);
+        f.M = sqrt(dot(f.m, f.m));
+        f.inv_M = 1.0 / f.M;
+        f.s = select(dot(P[size_t(a)] - P[size_t(f.i)], f.m) > 0, T(1.0), T(-1.0));
+        f.H = f.s * dot(c - P[size_t(f.i)], f.m) * f.inv_M;
+        for (int s = 0; s < 3; ++s) set_height(eh[size_t(3 * a + s)], kFaceEdges3[a][s], kFaceEdgeOpposite3[a][s], a);
+      }
+    }
+    return ok && isfinite(c[0]);
+  }
+
+  // face: (3D) the face (p, q, t) of the height, whose normal norm fh[face].M is already computed.
+  void set_height(EdgeHeight<D, T>& g, int edge, int t, int face = 0) const {
+    using std::abs, std::sqrt;
+    g.edge = edge;
+    g.p = edge_vertices<D>(edge)[0];
+    g.q = edge_vertices<D>(edge)[1];
+    g.t = t;
+    const V A = P[size_t(g.q)] - P[size_t(g.p)], B = P[size_t(t)] - P[size_t(g.p)];
+    g.L = L[size_t(edge)];
+    g.sab = dot(A, B);
+    if constexpr (D == 3) {
+      // the edge (p, t) of the face, from p
+      const int pt = kLocalEdge3[g.p][t];
+      g.saa = sq[size_t(edge)];
+      g.sbb = sq[size_t(pt)];
+      g.saq = qa[size_t(edge)];
+      g.sbq = g.p < t ? qa[size_t(pt)] : qb[size_t(pt)];
+    } else {
+      const V Q = c - P[size_t(g.p)];
+      g.saa = dot(A, A);
+      g.sbb = dot(B, B);
+      g.saq = dot(A, Q);
+      g.sbq = dot(B, Q);
+    }
+    if constexpr (D == 2) {
+      // |A x B| and (A x B).(A x Q) from cross products, not from the Gram determinant
+      // S_aa S_bb - S_ab^2, which loses 1/sin^2(angle) in relative accuracy on slivers.
+      const V Q = c - P[size_t(g.p)];
+      const T ab = A[0] * B[1] - A[1] * B[0], aq = A[0] * Q[1] - A[1] * Q[0];
+      g.M = abs(ab);
+      g.h = select(ab > 0, aq, -aq) / g.L;
+      g.M2 = g.M * g.M;
+      g.inv_LM = inv_L[size_t(edge)] / g.M;
+      g.inv_M2 = 1.0 / g.M2;
+    } else {
+      // In 3D |A x B| is the norm of the face's normal (computed once per face, not once per height in the
+      // Gram form S_aa S_bb - S_ab^2). Measured against a long-double evaluation of the same formulas on a
+      // jittered weighted grid (tests' SerialAndParallel mesh), both forms err alike: the error sits in
+      // one sliver whose circumcentre is ~600 edge lengths away (relative 1.2e-8 on that tetrahedron with
+      // either form, 1e-9 on the total).
+      g.M = fh[size_t(face)].M;
+      const T inv_M = fh[size_t(face)].inv_M;
+      g.M2 = g.M * g.M;
+      g.inv_LM = inv_L[size_t(edge)] * inv_M;
+      g.inv_M2 = inv_M * inv_M;
+      g.h = (g.saa * g.sbq - g.saq * g.sab) * g.inv_LM;
+    }
+    g.inv_saa = inv_L[size_t(edge)] * inv_L[size_t(edge)];
+  }
+
+  // ---- adjoints: accumulate dF/dP_b (gP) and dF/dc (gc) at fixed c, for an adjoint value `bar` ----
+  void adjoint_edge(int e, const T& bar_d, const T& bar_L, std::array<V, D + 1>& gP, V& gc) const {
+    // F = bar_d * d_p + bar_L * L, d_p = S_aq / L, L = sqrt(S_aa).
+    const int p = edge_vertices<D>(e)[0], q = edge_vertices<D>(e)[1];
+    const V A = P[size_t(q)] - P[size_t(p)], Q = c - P[size_t(p)];
+    const T il = inv_L[size_t(e)], d = dp[size_t(e)];
+    const T s_aq = bar_d * il;
+    const T s_aa = 0.5 * il * (bar_L - bar_d * d * il);
+    const V gA = s_aq * Q + (2 * s_aa) * A, gQ = s_aq * A;
+    gP[size_t(q)] += gA;
+    gc += gQ;
+    gP[size_t(p)] -= gA + gQ;
+  }
+
+  // The partials of bar * h with respect to its five dot products S_aa, S_bb, S_ab, S_aq, S_bq.
+  struct HeightPartials {
+    T aa, bb, ab, aq, bq;
+  };
+  HOT_INLINE HeightPartials height_partials(const EdgeHeight<D, T>& g, const T& bar) const {
+    return {bar * (g.sbq * g.inv_LM - g.h * (0.5 * g.inv_saa + 0.5 * g.sbb * g.inv_M2)),
+            bar * (-0.5 * g.h * g.saa * g.inv_M2), bar * (-g.saq * g.inv_LM + g.h * g.sab * g.inv_M2),
+            -bar * g.sab * g.inv_LM, bar * g.saa * g.inv_LM};
+  }
+
+  void adjoint_height(const EdgeHeight<D, T>& g, const T& bar, std::array<V, D + 1>& gP, V& gc) const {
+    const HeightPartials s = height_partials(g, bar);
+    const V A = P[size_t(g.q)] - P[size_t(g.p)], B = P[size_t(g.t)] - P[size_t(g.p)], Q = c - P[size_t(g.p)];
+    const V gA = (2 * s.aa) * A + s.ab * B + s.aq * Q;
+    const V gB = (2 * s.bb) * B + s.ab * A + s.bq * Q;
+    const V gQ = s.aq * A + s.bq * B;
+    gP[size_t(g.q)] += gA;
+    gP[size_t(g.t)] += gB;
+    gc += gQ;
+    gP[size_t(g.p)] -= gA + gB + gQ;
+  }
+
+  void adjoint_face(const FaceHeight<T>& f, const T& bar, std::array<V, D + 1>& gP, V& gc) const
+    requires(D == 3) {
+    const V A = P[size_t(f.j)] - P[size_t(f.i)], B = P[size_t(f.k)] - P[size_t(f.i)], Q = c - P[size_t(f.i)];
+    const T saa = dot(A, A), sbb = dot(B, B), sab = dot(A, B), inv_M = f.inv_M;
+    const T a = bar * f.s * inv_M, b = bar * f.H * inv_M * inv_M;
+    const V gA = a * cross(B, Q) - b * (sbb * A - sab * B);
+    const V gB = a * cross(Q, A) - b * (saa * B - sab * A);
+    const V gQ = a * f.m;
+    gP[size_t(f.j)] += gA;
+    gP[size_t(f.k)] += gB;
+    gc += gQ;
+    gP[size_t(f.i)] -= gA + gB + gQ;
+  }
+
+  // Chains dF/dc into positions and weights: gP (D+1 points) and gw (D+1 weights).
+  void chain_center(const V& gc, std::array<V, D + 1>& gP, T* gw) const {
+    T sum = 0;
+    for (int b = 1; b <= D; ++b) {
+      const T lambda = dot(Ainv[size_t(b - 1)], gc);
+      sum += lambda;
+      gP[size_t(b)] += lambda * (P[size_t(b)] - c);
+      if (gw) gw[b] = -0.5 * lambda;
+    }
+    gP[0] += sum * c;  // (c - P_0), P_0 = 0
+    if (gw) gw[0] = 0.5 * sum;
+  }
+};
+
+// Orthonormal frame of a triangle embedded in R^3: local 2D coordinates of its vertices.
+struct TriangleFrame {
+  Vec3 origin, e1, e2;
+  std::array<double, 6> local{};
+  bool compute(const double* x) {
+    origin = Vec3{{x[0], x[1], x[2]}};
+    const Vec3 a{{x[3] - x[0], x[4] - x[1], x[5] - x[2]}}, b{{x[6] - x[0], x[7] - x[1], x[8] - x[2]}};
+    const double la = std::sqrt(dot(a, a));
+    if (!(la > 0)) return false;
+    e1 = (1.0 / la) * a;
+    const Vec3 bp = b - dot(b, e1) * e1;
+    const double lb = std::sqrt(dot(bp, bp));
+    if (!(lb > tolerance::kDegenerate * std::sqrt(dot(b, b)))) return false;
+    e2 = (1.0 / lb) * bp;
+    local = {0, 0, la, 0, dot(b, e1), lb};
+    return true;
+  }
+  // Maps a local 2D vector (or point, with add_origin) back to R^3.
+  void to_ambient(const double* v2, double* v3, bool add_origin) const {
+    for (int i = 0; i < 3; ++i) v3[i] = v2[0] * e1[i] + v2[1] * e2[i] + (add_origin ? origin[i] : 0.0);
+  }
+};
+
+// Evaluates a flag kernel on one top simplex of any kind (tetrahedron, planar triangle, triangle in R^3 in its
+// own plane) and writes its gradients back in ambient coordinates. The kernel is called as
+// kernel(const SimplexFlags<D>&, std::array<Vec<D>, D+1>* grad_points_or_null, double* grad_weights_or_null)
+// and returns the energy. For a triangle in R^3 the energy depends on edge lengths and weights only, so the
+// ambient gradient is the in-plane gradient mapped back by the frame (no normal component).
+// Returns NaN when the simplex is degenerate.
+template <class Kernel>
+double evaluate_flags(int dim, int ambient, const double* points, const double* weights, double* grad_points,
+                      double* grad_weights, Kernel&& kernel) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const bool want = grad_points || grad_weights;
+  double gw_local[4];
+  double* gw = grad_weights ? grad_weights : (want ? gw_local : nullptr);
+  if (dim == 3) {
+    SimplexFlags<3> f;
+    if (!f.compute(points, weights)) return nan;
+    std::array<Vec3, 4> gP{};
+    const double e = kernel(f, want ? &gP : nullptr, gw);
+    if (grad_points)
+      for (int b = 0; b < 4; ++b)
+        for (int i = 0; i < 3; ++i) grad_points[3 * b + i] = gP[size_t(b)][i];
+    return e;
+  }
+  SimplexFlags<2> f;
+  std::array<Vec2, 3> gP{};
+  if (ambient == 2) {
+    if (!f.compute(points, weights)) return nan;
+    const double e = kernel(f, want ? &gP : nullptr, gw);
+    if (grad_points)
+      for (int b = 0; b < 3; ++b)
+        for (int i = 0; i < 2; ++i) grad_points[2 * b + i] = gP[size_t(b)][i];
+    return e;
+  }
+  TriangleFrame frame;
+  if (!frame.compute(points) || !f.compute(frame.local.data(), weights)) return nan;
+  const double e = kernel(f, want ? &gP : nullptr, gw);
+  if (grad_points)
+    for (int b = 0; b < 3; ++b) {
+      const double g2[2] = {gP[size_t(b)][0], gP[size_t(b)][1]};
+      frame.to_ambient(g2, grad_points + 3 * b, false);
+    }
+  return e;
+}
+
+}  // namespace hot::detail

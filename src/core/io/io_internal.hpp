@@ -1,0 +1,138 @@
+#pragma once
+// Shared helpers of the mesh readers and writers (not part of the public API).
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hot/core/error.hpp"
+#include "hot/core/io.hpp"
+#include "hot/core/mesh.hpp"
+
+namespace hot::io_detail {
+
+// ---- files ------------------------------------------------------------------------------------------
+
+// Whole file as bytes. Throws InputError(path, 0, "cannot open file: <strerror>") when it cannot be read.
+std::string read_file_contents(const std::string& path);
+bool is_regular_file(const std::string& path);
+// Lower-case extension including the dot (".mesh"), or "" when there is none.
+std::string lower_extension(const std::string& path);
+// `path` with its extension replaced by `ext` (which includes the dot).
+std::string with_extension(const std::string& path, const std::string& ext);
+// The sibling file `path` with extension `ext` (lower case, with the dot); when only the upper-case
+// spelling exists, that one.
+std::string sibling_path(const std::string& path, const std::string& ext);
+// True when the text holds nothing but whitespace.
+bool is_blank(std::string_view text);
+
+// ---- text scanning ----------------------------------------------------------------------------------
+
+// Walks a text line by line, splitting each line into whitespace-separated tokens; everything from the
+// comment character (when non-zero) to the end of the line is ignored, lines without tokens are skipped.
+class TextCursor {
+ public:
+  explicit TextCursor(std::string_view text, char comment = '#', long first_line = 1);
+
+  // Moves to the next line holding tokens (dropping what is left of the current one). False at the end.
+  bool next_line();
+  // Tokens of the current line and how many of them have been consumed.
+  const std::vector<std::string_view>& tokens() const { return tokens_; }
+  size_t consumed() const { return index_; }
+  bool has_rest() const { return index_ < tokens_.size(); }
+  void consume_line() { index_ = tokens_.size(); }
+  // Next token, moving over line ends. False at the end of the text.
+  bool next_token(std::string_view& token);
+  bool peek_token(std::string_view& token);
+  // Line number (1-based) of the current line; at the end of the text, of the last line.
+  long line() const { return line_; }
+
+ private:
+  bool read_line();
+  std::string_view text_;
+  size_t pos_ = 0;
+  char comment_;
+  long next_number_;
+  long line_ = 0;
+  std::vector<std::string_view> tokens_;
+  size_t index_ = 0;
+};
+
+// ---- numbers ----------------------------------------------------------------------------------------
+
+// Parses a whole token as a double; throws "non-numeric value 'tok'" otherwise. Does not check finiteness.
+double parse_number(std::string_view token, const std::string& file, long line);
+// Parses a finite double; NaN and infinities are refused as "NaN <what>" / "infinite <what>".
+double parse_finite(std::string_view token, const std::string& file, long line, const char* what);
+// Parses a whole token as an integer ("expected an integer, got '1.5'", "non-numeric value 'x'").
+long long parse_integer(std::string_view token, const std::string& file, long line);
+// A non-negative element count fitting an int ("negative vertex count -3").
+int parse_count(std::string_view token, const std::string& file, long line, const char* what);
+// True when the token can be parsed as a number (including nan/inf).
+bool is_number(std::string_view token);
+
+// Shortest text that reads back as exactly the same double.
+void append_double(std::string& out, double value);
+void append_int(std::string& out, long long value);
+// "x y z" of a point with `dim` coordinates, padded with 0 to three (OFF and VTU always store three).
+void append_point3(std::string& out, const double* p, int dim);
+
+// ---- index checks -----------------------------------------------------------------------------------
+
+// "vertex index 12 out of range 1..10" (indices shown in the file's numbering, first index `base`).
+std::string index_range_message(long long index_in_file, int num_vertices, int base);
+
+// Simplex vertex indices (0-based, as int) plus the line of every simplex, checked once the vertex count
+// is known. Indices that do not fit an int are refused at once.
+struct PendingSimplices {
+  int per = 3;
+  std::vector<int> indices;
+  std::vector<long> lines;
+  void add(long long index_0based, long long index_in_file, const std::string& file, long line, int base);
+  void end_simplex(long line) { lines.push_back(line); }
+  int count() const { return int(lines.size()); }
+  // Throws InputError at the first index outside 0..n-1.
+  void check(int num_vertices, const std::string& file, int base) const;
+};
+
+// ---- assembly ---------------------------------------------------------------------------------------
+
+// Builds a Mesh from coordinates with `coord_dim` (2 or 3) components per vertex and simplices of
+// dimension `simplex_dim` (2 triangles, 3 tetrahedra, 0 when there are none). Unless there are
+// tetrahedra, 3D coordinates whose z are all exactly zero are read as a planar (ambient 2) mesh.
+// A mesh without simplices gets dim == ambient_dim. Weights are left empty.
+Mesh assemble(std::vector<double> coords, int coord_dim, std::vector<int> simplices, int simplex_dim);
+
+// ---- readers (return weights only when the format carries them natively) ------------------------------
+
+struct ReadResult {
+  Mesh mesh;
+  bool has_weights = false;
+};
+
+ReadResult read_medit(const std::string& path, const std::string& text);
+ReadResult read_off(const std::string& path, const std::string& text);
+ReadResult read_obj(const std::string& path, const std::string& text);
+ReadResult read_ply(const std::string& path, const std::string& bytes);
+ReadResult read_stl(const std::string& path, const std::string& bytes);
+// `path` is either the .node or the .ele file; both are read (.ele optional when reading a .node).
+ReadResult read_tetgen(const std::string& path);
+
+// ---- writers ----------------------------------------------------------------------------------------
+
+// Throws hot::Error("cannot write PATH: ...") unless the mesh is structurally consistent (dimensions,
+// array sizes, finite coordinates and weights, indices in range).
+void check_writable(const std::string& path, const Mesh& mesh);
+// The weights to write: mesh.weights, or zeros when empty.
+std::vector<double> weights_or_zeros(const Mesh& mesh);
+
+std::string format_medit(const Mesh& mesh);
+std::string format_sol(const std::vector<double>& weights, int dimension);
+// write_weights recording `dimension` in the .sol header.
+void write_sol(const std::string& path, const std::vector<double>& weights, int dimension);
+std::string format_off(const Mesh& mesh);
+std::string format_node(const Mesh& mesh);
+std::string format_ele(const Mesh& mesh);
+std::string format_vtu(const std::string& path, const Mesh& mesh, const CellFields& cell_fields);
+
+}  // namespace hot::io_detail

@@ -1,0 +1,101 @@
+#include "hot/core/mesh.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "hot/core/error.hpp"
+#include "hot/core/geometry.hpp"
+
+namespace hot {
+
+std::string mesh_problem(const Mesh& mesh) {
+  std::ostringstream msg;
+  if (mesh.dim < 2 || mesh.dim > 3 || mesh.ambient_dim < 2 || mesh.ambient_dim > 3 ||
+      mesh.dim > mesh.ambient_dim) {
+    msg << "unsupported dimensions: simplices of dimension " << mesh.dim << " in R^" << mesh.ambient_dim;
+    return msg.str();
+  }
+  if (mesh.positions.size() % size_t(mesh.ambient_dim) != 0) return "position array size is not a multiple of the dimension";
+  const int n = mesh.num_vertices();
+  if (!mesh.weights.empty() && int(mesh.weights.size()) != n) {
+    msg << "mesh has " << n << " vertices but " << mesh.weights.size() << " weights";
+    return msg.str();
+  }
+  if (mesh.simplices.size() % size_t(mesh.dim + 1) != 0) return "simplex array size is not a multiple of the simplex size";
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < mesh.ambient_dim; ++c)
+      if (!std::isfinite(mesh.point(i)[c])) {
+        msg << "vertex " << i << " has a non-finite coordinate";
+        return msg.str();
+      }
+  for (size_t i = 0; i < mesh.weights.size(); ++i)
+    if (!std::isfinite(mesh.weights[i])) {
+      msg << "vertex " << i << " has a non-finite weight";
+      return msg.str();
+    }
+  const int m = mesh.num_simplices(), s = mesh.simplex_size();
+  std::vector<double> pts(size_t(s * mesh.ambient_dim));
+  for (int t = 0; t < m; ++t) {
+    const int* v = mesh.simplex(t);
+    for (int a = 0; a < s; ++a) {
+      if (v[a] < 0 || v[a] >= n) {
+        msg << "simplex " << t << " refers to vertex " << v[a] << ", outside 0.." << n - 1;
+        return msg.str();
+      }
+      for (int b = 0; b < a; ++b)
+        if (v[a] == v[b]) {
+          msg << "simplex " << t << " repeats vertex " << v[a];
+          return msg.str();
+        }
+      std::copy_n(mesh.point(v[a]), mesh.ambient_dim, pts.begin() + a * mesh.ambient_dim);
+    }
+    // Degenerate: volume tiny relative to the longest edge to the power d.
+    double longest = 0;
+    for (int a = 0; a < s; ++a)
+      for (int b = a + 1; b < s; ++b) {
+        double l2 = 0;
+        for (int c = 0; c < mesh.ambient_dim; ++c) {
+          const double diff = pts[size_t(a * mesh.ambient_dim + c)] - pts[size_t(b * mesh.ambient_dim + c)];
+          l2 += diff * diff;
+        }
+        longest = std::max(longest, std::sqrt(l2));
+      }
+    const double vol = simplex_volume(mesh.ambient_dim, mesh.dim, pts.data());
+    if (!(vol > 1e-14 * std::pow(longest, mesh.dim))) {
+      msg << "simplex " << t << " is degenerate (volume " << vol << ")";
+      return msg.str();
+    }
+  }
+  return {};
+}
+
+void validate_mesh(const Mesh& mesh, const std::string& source) {
+  const std::string problem = mesh_problem(mesh);
+  if (!problem.empty()) throw GeometryError(source + ": " + problem);
+}
+
+int count_unreferenced_vertices(const Mesh& mesh) {
+  std::vector<char> used(size_t(mesh.num_vertices()), 0);
+  for (int v : mesh.simplices)
+    if (v >= 0 && v < mesh.num_vertices()) used[size_t(v)] = 1;
+  return int(std::count(used.begin(), used.end(), 0));
+}
+
+int orient_positively(Mesh& mesh) {
+  if (mesh.ambient_dim != mesh.dim) return 0;
+  const int s = mesh.simplex_size(), d = mesh.dim;
+  int flipped = 0;
+  std::vector<double> pts(size_t(s * d));
+  for (int t = 0; t < mesh.num_simplices(); ++t) {
+    int* v = mesh.simplices.data() + size_t(s) * size_t(t);
+    for (int a = 0; a < s; ++a) std::copy_n(mesh.point(v[a]), d, pts.begin() + a * d);
+    if (signed_volume(d, pts.data()) < 0) {
+      std::swap(v[0], v[1]);
+      ++flipped;
+    }
+  }
+  return flipped;
+}
+
+}  // namespace hot

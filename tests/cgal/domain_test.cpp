@@ -1,0 +1,708 @@
+// Domains: polygons with holes (programmatic, .poly, vertex files), closed triangle surfaces, the factory.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "hot/cgal/domain.hpp"
+#include "../../src/core/domain/polygon_domain.hpp"
+#include "hot/core/domain.hpp"
+#include "hot/core/error.hpp"
+#include "hot/core/mesh.hpp"
+
+namespace fs = std::filesystem;
+using hot::Domain;
+using hot::GeometryError;
+using hot::InputError;
+
+namespace {
+
+// A fresh directory per test, removed afterwards.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() /
+            ("hot_domain_test_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name());
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  std::string write(const std::string& name, const std::string& content) const {
+    const std::string p = (path_ / name).string();
+    std::ofstream(p, std::ios::binary) << content;
+    return p;
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+std::string fixture(const std::string& name) { return std::string(HOT_SOURCE_DIR) + "/tests/data/domains/" + name; }
+
+// Runs f, expects an exception of type E whose message contains every one of `parts`; returns the message.
+template <class E>
+std::string expect_error(const std::function<void()>& f, const std::vector<std::string>& parts) {
+  try {
+    f();
+  } catch (const E& e) {
+    const std::string what = e.what();
+    for (const auto& part : parts) EXPECT_NE(what.find(part), std::string::npos) << "'" << part << "' not in: " << what;
+    return what;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "wrong exception type: " << e.what();
+    return {};
+  }
+  ADD_FAILURE() << "no exception";
+  return {};
+}
+
+bool inside(const Domain& d, double x, double y) {
+  const double p[2] = {x, y};
+  return d.contains(p);
+}
+
+std::array<double, 2> project2(const Domain& d, double x, double y) {
+  const double p[2] = {x, y};
+  std::array<double, 2> q{};
+  d.project_to_boundary(p, q.data());
+  return q;
+}
+
+// The square [0,4]^2 with the square hole [1,3]^2 (hole listed clockwise, orientation does not matter).
+std::unique_ptr<Domain> square_with_hole() {
+  return hot::make_polygon_domain({{0, 0, 4, 0, 4, 4, 0, 4}, {1, 1, 1, 3, 3, 3, 3, 1}}, "square-with-hole");
+}
+
+// ---- polygons ------------------------------------------------------------------------------------------
+
+TEST(PolygonDomain, SquareWithHoleQueries) {
+  const auto d = square_with_hole();
+  EXPECT_EQ(d->dim(), 2);
+  EXPECT_EQ(d->name(), "square-with-hole");
+  EXPECT_DOUBLE_EQ(d->volume(), 12.0);
+  EXPECT_DOUBLE_EQ(d->boundary_measure(), 24.0);
+  EXPECT_FALSE(d->is_convex());
+  double lo[2], hi[2];
+  d->bounding_box(lo, hi);
+  EXPECT_EQ(lo[0], 0);
+  EXPECT_EQ(lo[1], 0);
+  EXPECT_EQ(hi[0], 4);
+  EXPECT_EQ(hi[1], 4);
+
+  EXPECT_TRUE(inside(*d, 0.5, 0.5));
+  EXPECT_TRUE(inside(*d, 3.5, 2.0));
+  EXPECT_FALSE(inside(*d, 2.0, 2.0));   // in the hole
+  EXPECT_FALSE(inside(*d, 1.5, 2.9));   // in the hole
+  EXPECT_TRUE(inside(*d, 1.0, 2.0));    // on the hole's boundary (closed domain)
+  EXPECT_TRUE(inside(*d, 0.0, 0.0));    // outer corner
+  EXPECT_TRUE(inside(*d, 4.0, 2.0));    // outer edge
+  EXPECT_TRUE(inside(*d, 4.0 + 1e-13, 2.0));  // within the tolerance
+  EXPECT_FALSE(inside(*d, 4.0 + 1e-9, 2.0));
+  EXPECT_FALSE(inside(*d, -1.0, 2.0));
+  EXPECT_FALSE(inside(*d, 2.0, 5.0));
+  EXPECT_FALSE(inside(*d, 1.0 + 1e-9, 2.0));  // just inside the hole
+
+  auto near = [](std::array<double, 2> q, double x, double y) { return std::abs(q[0] - x) < 1e-12 && std::abs(q[1] - y) < 1e-12; };
+  EXPECT_TRUE(near(project2(*d, 0.4, 2.0), 0.0, 2.0));
+  EXPECT_TRUE(near(project2(*d, 1.9, 2.0), 1.0, 2.0));  // from inside the hole
+  EXPECT_TRUE(near(project2(*d, 2.0, 1.2), 2.0, 1.0));
+  EXPECT_TRUE(near(project2(*d, 5.0, 6.0), 4.0, 4.0));  // from outside: the corner
+  EXPECT_TRUE(near(project2(*d, -3.0, 2.5), 0.0, 2.5));
+  EXPECT_TRUE(near(project2(*d, 2.0, 2.0), 1.0, 2.0) || near(project2(*d, 2.0, 2.0), 3.0, 2.0) ||
+              near(project2(*d, 2.0, 2.0), 2.0, 1.0) || near(project2(*d, 2.0, 2.0), 2.0, 3.0));
+}
+
+TEST(PolygonDomain, ProjectionMatchesBruteForceOnAStar) {
+  // a 40-pointed star: many segments, so the grid search is exercised
+  std::vector<double> star;
+  const int k = 80;
+  for (int i = 0; i < k; ++i) {
+    const double a = 2 * std::numbers::pi * i / k, r = i % 2 ? 0.4 : 1.0;
+    star.insert(star.end(), {r * std::cos(a), r * std::sin(a)});
+  }
+  const auto d = hot::make_polygon_domain({star}, "star");
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (int t = 0; t < 500; ++t) {
+    const double p[2] = {u(rng), u(rng)};
+    double best = 1e300;
+    bool odd = false;
+    for (int i = 0; i < k; ++i) {
+      const double* a = &star[size_t(2 * i)];
+      const double* b = &star[size_t(2 * ((i + 1) % k))];
+      const double dx = b[0] - a[0], dy = b[1] - a[1];
+      const double s = std::clamp(((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
+      best = std::min(best, std::hypot(a[0] + s * dx - p[0], a[1] + s * dy - p[1]));
+      if ((a[1] > p[1]) != (b[1] > p[1]) && p[0] < a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0])) odd = !odd;
+    }
+    double q[2];
+    d->project_to_boundary(p, q);
+    EXPECT_NEAR(std::hypot(q[0] - p[0], q[1] - p[1]), best, 1e-12);
+    EXPECT_EQ(d->contains(p), odd) << p[0] << " " << p[1];
+  }
+}
+
+TEST(PolygonDomain, Convexity) {
+  EXPECT_TRUE(hot::make_polygon_domain({{0, 0, 1, 0, 1, 1, 0, 1}}, "square")->is_convex());
+  EXPECT_TRUE(hot::make_polygon_domain({{0, 0, 0, 1, 1, 1, 1, 0}}, "clockwise square")->is_convex());
+  EXPECT_TRUE(hot::make_polygon_domain({{0, 0, 0.5, 0, 1, 0, 1, 1, 0, 1}}, "collinear vertex")->is_convex());
+  EXPECT_FALSE(hot::make_polygon_domain({{0, 0, 2, 0, 2, 1, 1, 1, 1, 2, 0, 2}}, "L")->is_convex());
+  EXPECT_DOUBLE_EQ(hot::make_polygon_domain({{0, 0, 2, 0, 2, 1, 1, 1, 1, 2, 0, 2}}, "L")->volume(), 3.0);
+}
+
+TEST(PolygonDomain, SeveralPiecesAndNestedIsland) {
+  // square with a hole holding an island, plus a separate triangle: even-odd area 16 - 4 + 1 + 0.5
+  const auto d = hot::make_polygon_domain(
+      {{0, 0, 4, 0, 4, 4, 0, 4}, {1, 1, 3, 1, 3, 3, 1, 3}, {1.5, 1.5, 2.5, 1.5, 2.5, 2.5, 1.5, 2.5}, {5, 0, 6, 0, 5, 1}},
+      "pieces");
+  EXPECT_DOUBLE_EQ(d->volume(), 13.5);
+  EXPECT_TRUE(inside(*d, 2, 2));
+  EXPECT_FALSE(inside(*d, 1.2, 2));
+  EXPECT_TRUE(inside(*d, 5.2, 0.2));
+  EXPECT_FALSE(inside(*d, 4.5, 0.2));
+}
+
+TEST(PolygonDomain, SampleBoundaryPutsVerticesFirstThenEvenSpacing) {
+  const auto d = square_with_hole();
+  std::mt19937_64 rng(1);
+  const auto pts = d->sample_boundary(48, rng);
+  ASSERT_EQ(pts.size(), 96u);
+  const double corners[8][2] = {{0, 0}, {4, 0}, {4, 4}, {0, 4}, {1, 1}, {1, 3}, {3, 3}, {3, 1}};
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_EQ(pts[size_t(2 * i)], corners[i][0]);
+    EXPECT_EQ(pts[size_t(2 * i + 1)], corners[i][1]);
+  }
+  // 48 points on a perimeter of 24: spacing 0.5 everywhere, every point on the boundary
+  std::vector<std::pair<double, double>> sorted;
+  for (size_t i = 0; i < pts.size(); i += 2) {
+    const double q[2] = {pts[i], pts[i + 1]};
+    double r[2];
+    d->project_to_boundary(q, r);
+    EXPECT_NEAR(std::hypot(r[0] - q[0], r[1] - q[1]), 0.0, 1e-12);
+    // spacing: the nearest other sample is 0.5 away
+    double nearest = 1e300;
+    for (size_t j = 0; j < pts.size(); j += 2)
+      if (j != i) nearest = std::min(nearest, std::hypot(pts[j] - q[0], pts[j + 1] - q[1]));
+    EXPECT_NEAR(nearest, 0.5, 1e-12);
+  }
+  // fewer samples than vertices: the vertices all the same
+  EXPECT_EQ(d->sample_boundary(3, rng).size(), 16u);
+}
+
+TEST(PolygonDomain, SampleDomainStaysOutOfTheHoleAndKeepsTheCorners) {
+  const auto d = square_with_hole();
+  const auto pts = hot::sample_domain(*d, 400, 7);
+  ASSERT_EQ(pts.size(), 800u);
+  for (size_t i = 0; i < pts.size(); i += 2) {
+    EXPECT_TRUE(inside(*d, pts[i], pts[i + 1])) << pts[i] << " " << pts[i + 1];
+    EXPECT_FALSE(pts[i] > 1 && pts[i] < 3 && pts[i + 1] > 1 && pts[i + 1] < 3) << pts[i] << " " << pts[i + 1];
+  }
+  const double corners[8][2] = {{0, 0}, {4, 0}, {4, 4}, {0, 4}, {1, 1}, {1, 3}, {3, 3}, {3, 1}};
+  for (const auto& c : corners) {
+    bool found = false;
+    for (size_t i = 0; i < pts.size(); i += 2) found = found || (pts[i] == c[0] && pts[i + 1] == c[1]);
+    EXPECT_TRUE(found) << "corner " << c[0] << " " << c[1];
+  }
+  EXPECT_EQ(hot::sample_domain(*d, 400, 7), pts);  // deterministic
+}
+
+TEST(PolygonDomain, ProgrammaticErrors) {
+  expect_error<GeometryError>([] { hot::make_polygon_domain({}, "P"); }, {"P: ", "empty polygon"});
+  expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 1, 0}}, "P"); }, {"P: ", "2 vertices", "at least 3"});
+  expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 1, 0, 2, 0}}, "P"); }, {"zero area", "collinear"});
+  expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 1, 0, 1, 0, 0, 1}}, "P"); },
+                              {"duplicate consecutive vertices", "vertex 2 and vertex 3", "(1, 0)"});
+  expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 1, 1, 1, 0, 0, 1}}, "bowtie"); },
+                              {"bowtie: ", "self-intersecting"});
+  // a vertex touching another edge, and an edge folding back on the previous one
+  expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 2, 0, 2, 2, 1, 0, 0, 2}}, "P"); }, {"self-intersecting"});
+  expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 2, 0, 1, 0, 1, 1}}, "P"); }, {"self-intersecting"});
+  expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 2, 0, 2, 2, 0, 2}, {1, 1, 3, 1, 3, 3, 1, 3}}, "P"); },
+                              {"loops 1 and 2 cross or touch"});
+  expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 2, 0, 2, 2, 0, 2}, {0, 0, 1, 0.5, 0.5, 1}}, "P"); },
+                              {"loops 1 and 2 cross or touch"});
+  expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 1, 0, NAN, 1}}, "P"); }, {"non-finite"});
+  // a repeated closing vertex is fine
+  EXPECT_DOUBLE_EQ(hot::make_polygon_domain({{0, 0, 1, 0, 1, 1, 0, 1, 0, 0}}, "P")->volume(), 1.0);
+}
+
+TEST(PolygonDomain, NearlyCollinearButValidTriangleIsAccepted) {
+  // exact predicates: a thin but genuine triangle is not a self-intersection
+  const auto d = hot::make_polygon_domain({{0, 0, 1, 1e-9, 2, 0, 1, 1}}, "thin");
+  EXPECT_NEAR(d->volume(), 1.0 - 1e-9, 1e-15);
+  // while a vertex exactly on the opposite segment is refused
+  expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 2, 2, 1, 1, 3, 0}}, "P"); }, {"self-intersecting"});
+}
+
+TEST(PolygonDomain, ManyVerticesStayFast) {
+  // a 4096-gon with a 1024-gon hole: the O(n log n + k) sweep and the grid keep this quick
+  std::vector<double> outer, inner;
+  for (int i = 0; i < 4096; ++i) outer.insert(outer.end(), {std::cos(2 * std::numbers::pi * i / 4096), std::sin(2 * std::numbers::pi * i / 4096)});
+  for (int i = 0; i < 1024; ++i)
+    inner.insert(inner.end(), {0.3 * std::cos(2 * std::numbers::pi * i / 1024), 0.3 * std::sin(2 * std::numbers::pi * i / 1024)});
+  const auto d = hot::make_polygon_domain({outer, inner}, "ring");
+  EXPECT_NEAR(d->volume(), std::numbers::pi * (1 - 0.09), 1e-5);
+  const auto pts = hot::sample_domain(*d, 20000, 2);
+  for (size_t i = 0; i < pts.size(); i += 2) {
+    ASSERT_TRUE(inside(*d, pts[i], pts[i + 1]));
+    ASSERT_GE(std::hypot(pts[i], pts[i + 1]), 0.3 * std::cos(std::numbers::pi / 1024) - 1e-12);
+  }
+}
+
+// ---- .poly files ---------------------------------------------------------------------------------------
+
+const char* const kSquareWithHolePoly = R"(# square with a square hole, 1-based, with attributes and markers
+8 2 1 1
+1 0 0 0.5 1
+2 4 0 0.5 1
+3 4 4 0.5 1
+4 0 4 0.5 1
+5 1 1 0.5 2
+6 3 1 0.5 2
+7 3 3 0.5 2
+8 1 3 0.5 2
+8 1
+1 1 2 1
+2 2 3 1
+3 3 4 1
+4 4 1 1
+5 5 6 2   # the hole, segments out of order
+6 7 8 2
+7 6 7 2
+8 8 5 2
+1
+1 2 2
+)";
+
+TEST(PolyFile, ReadsSquareWithHole) {
+  TempDir dir;
+  const std::string path = dir.write("hole.poly", kSquareWithHolePoly);
+  const auto d = hot::make_domain(path);
+  EXPECT_EQ(d->name(), path);
+  EXPECT_EQ(d->dim(), 2);
+  EXPECT_DOUBLE_EQ(d->volume(), 12.0);
+  EXPECT_DOUBLE_EQ(d->boundary_measure(), 24.0);
+  EXPECT_TRUE(inside(*d, 0.5, 0.5));
+  EXPECT_FALSE(inside(*d, 2, 2));
+  const hot::PolyFile pf = hot::read_poly_file(path);
+  ASSERT_EQ(pf.loops.size(), 2u);
+  EXPECT_EQ(pf.loops[0].size(), 8u);
+  EXPECT_EQ(pf.loop_vertices[1].size(), 4u);
+  ASSERT_EQ(pf.holes.size(), 2u);
+  EXPECT_EQ(pf.hole_lines[0], 21);
+}
+
+TEST(PolyFile, ZeroBasedWithoutHoleSectionAndCheckedInFixture) {
+  TempDir dir;
+  const std::string path = dir.write("tri.poly", "3 2 0 0\n0 0 0\n1 1 0\n2 0 1\n3 0\n0 0 1\n1 1 2\n2 2 0\n");
+  const auto d = hot::make_domain(path);
+  EXPECT_DOUBLE_EQ(d->volume(), 0.5);
+  EXPECT_TRUE(d->is_convex());
+  // the fixture in the source tree
+  const auto f = hot::make_domain(fixture("annulus.poly"));
+  EXPECT_DOUBLE_EQ(f->volume(), 4.0 * 4.0 - 2.0 * 2.0);
+  EXPECT_FALSE(inside(*f, 0, 0));
+  EXPECT_TRUE(inside(*f, 1.5, 0));
+}
+
+TEST(PolyFile, VerticesFromTheSiblingNodeFile) {
+  TempDir dir;
+  dir.write("sq.node", "4 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n");
+  const std::string path = dir.write("sq.poly", "0 2 0 0\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n0\n");
+  EXPECT_DOUBLE_EQ(hot::make_domain(path)->volume(), 1.0);
+}
+
+TEST(PolyFile, Errors) {
+  TempDir dir;
+  // vertex 7 on three segments
+  const std::string three = dir.write("three.poly",
+                                      "9 2 0 0\n1 0 0\n2 4 0\n3 4 4\n4 0 4\n5 1 1\n6 3 1\n7 3 3\n8 1 3\n9 2 2\n"
+                                      "9 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n5 5 6\n6 6 7\n7 7 8\n8 8 5\n9 7 9\n0\n");
+  const std::string msg = expect_error<InputError>([&] { hot::make_domain(three); },
+                                                   {three + ":8:", "vertex 7 is on 3 segments: the segments do not form closed loops"});
+  // an open chain
+  const std::string open = dir.write("open.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n2 0\n1 1 2\n2 2 3\n0\n");
+  expect_error<InputError>([&] { hot::make_domain(open); }, {open + ":2:", "vertex 1 is on 1 segment"});
+  // the hole point lies inside the domain
+  std::string bad_hole = kSquareWithHolePoly;
+  bad_hole.replace(bad_hole.rfind("1 2 2"), 5, "1 0.5 0.5");
+  const std::string hole = dir.write("badhole.poly", bad_hole);
+  expect_error<GeometryError>([&] { hot::make_domain(hole); }, {hole + ": ", "hole 1 (line 21)", "inside the domain"});
+  // syntax errors, with lines
+  const std::string nonnum = dir.write("nonnum.poly", "3 2 0 0\n1 0 0\n2 1 x\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n");
+  expect_error<InputError>([&] { hot::make_domain(nonnum); }, {nonnum + ":3:", "non-numeric value 'x'"});
+  const std::string range = dir.write("range.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 4\n3 3 1\n");
+  expect_error<InputError>([&] { hot::make_domain(range); }, {range + ":7:", "vertex index 4 out of range 1..3"});
+  const std::string trunc = dir.write("trunc.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n");
+  expect_error<InputError>([&] { hot::make_domain(trunc); }, {trunc + ":6:", "file ends before the 3 segments"});
+  const std::string dim3 = dir.write("dim3.poly", "3 3 0 0\n");
+  expect_error<InputError>([&] { hot::make_domain(dim3); }, {dim3 + ":1:", "expected dimension 2"});
+  const std::string base = dir.write("base.poly", "3 2 0 0\n5 0 0\n");
+  expect_error<InputError>([&] { hot::make_domain(base); }, {base + ":2:", "first vertex number must be 0 or 1"});
+  const std::string self = dir.write("self.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 1\n2 2 3\n3 3 1\n");
+  expect_error<InputError>([&] { hot::make_domain(self); }, {self + ":6:", "joins vertex 1 to itself"});
+  const std::string empty = dir.write("empty.poly", "# nothing\n");
+  expect_error<InputError>([&] { hot::make_domain(empty); }, {empty + ": ", "empty file"});
+  // geometry from a .poly: a bow tie, named with file vertex numbers and lines
+  const std::string bow = dir.write("bow.poly", "4 2 0 0\n1 0 0\n2 1 1\n3 1 0\n4 0 1\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n");
+  expect_error<GeometryError>([&] { hot::make_domain(bow); }, {bow + ": ", "self-intersecting", "vertex 1 (line 2)"});
+  expect_error<InputError>([&] { hot::make_domain(dir.file("missing.poly")); }, {"missing.poly", "cannot open file"});
+}
+
+// ---- simple polygon files ------------------------------------------------------------------------------
+
+TEST(VertexFile, ReadsXyTxtCsv) {
+  TempDir dir;
+  const auto xy = hot::make_domain(dir.write("sq.xy", "# unit square\n0 0\n1 0\n\n1 1   # top right\n0 1\n"));
+  EXPECT_DOUBLE_EQ(xy->volume(), 1.0);
+  EXPECT_DOUBLE_EQ(xy->boundary_measure(), 4.0);
+  EXPECT_TRUE(xy->is_convex());
+  const auto txt = hot::make_domain(dir.write("closed.txt", "0 0\n2 0\n2 2\n0 2\n0 0\n"));  // first vertex repeated
+  EXPECT_DOUBLE_EQ(txt->volume(), 4.0);
+  const auto csv = hot::make_domain(dir.write("l.csv", "x,y\n0,0\n2,0\n2,1\n1,1\n1,2\n0,2\n"));
+  EXPECT_DOUBLE_EQ(csv->volume(), 3.0);
+  EXPECT_FALSE(csv->is_convex());
+  EXPECT_FALSE(inside(*csv, 1.5, 1.5));
+  const auto fix = hot::make_domain(fixture("l_shape.xy"));
+  EXPECT_DOUBLE_EQ(fix->volume(), 3.0);
+}
+
+TEST(VertexFile, Errors) {
+  TempDir dir;
+  const std::string empty = dir.write("empty.xy", "# no vertices\n\n");
+  expect_error<InputError>([&] { hot::make_domain(empty); }, {empty + ": ", "empty polygon"});
+  const std::string two = dir.write("two.xy", "0 0\n1 0\n");
+  expect_error<GeometryError>([&] { hot::make_domain(two); }, {two + ": ", "2 vertices"});
+  const std::string flat = dir.write("flat.xy", "0 0\n1 0\n2 0\n");
+  expect_error<GeometryError>([&] { hot::make_domain(flat); }, {flat + ": ", "zero area"});
+  const std::string dup = dir.write("dup.xy", "0 0\n1 0\n1 0\n1 1\n");
+  expect_error<GeometryError>([&] { hot::make_domain(dup); },
+                              {dup + ": ", "duplicate consecutive vertices", "vertex 2 (line 2) and vertex 3 (line 3)"});
+  const std::string bow = dir.write("bow.xy", "0 0\n1 1\n1 0\n0 1\n");
+  expect_error<GeometryError>([&] { hot::make_domain(bow); }, {bow + ": ", "self-intersecting"});
+  const std::string nonnum = dir.write("nonnum.txt", "0 0\n1 0\n1 abc\n0 1\n");
+  expect_error<InputError>([&] { hot::make_domain(nonnum); }, {nonnum + ":3:", "non-numeric value 'abc'"});
+  const std::string three = dir.write("three.csv", "0,0\n1,0,5\n1,1\n");
+  expect_error<InputError>([&] { hot::make_domain(three); }, {three + ":2:", "expected 2 coordinates"});
+  const std::string nan = dir.write("nan.xy", "0 0\n1 0\nnan 1\n");
+  expect_error<InputError>([&] { hot::make_domain(nan); }, {nan + ":3:", "NaN"});
+  expect_error<InputError>([&] { hot::make_domain(dir.file("missing.xy")); }, {"missing.xy", "cannot open file"});
+}
+
+TEST(MakeDomain, UnknownSpecsListTheOptions) {
+  expect_error<hot::Error>([] { hot::make_domain("donut"); }, {"unknown domain 'donut'", "disk", ".poly", ".off"});
+  expect_error<InputError>([] { hot::make_domain("shape.svg"); }, {"shape.svg", "'.svg'", ".xy", ".stl"});
+  EXPECT_EQ(hot::make_domain("disk")->name(), "disk");
+  const auto l = hot::make_domain("lshape");
+  EXPECT_EQ(l->name(), "lshape");
+  EXPECT_NEAR(l->volume(), 0.75, 1e-15);
+  const double inside[2] = {0.25, 0.75}, notch[2] = {0.75, 0.75};
+  EXPECT_TRUE(l->contains(inside));
+  EXPECT_FALSE(l->contains(notch));
+}
+
+// ---- surfaces ------------------------------------------------------------------------------------------
+
+struct Soup {
+  std::vector<std::array<double, 3>> v;
+  std::vector<std::array<int, 3>> f;
+};
+
+// Cube [lo,hi]^3 as 12 triangles oriented outward (or inward).
+Soup cube(double lo = -1, double hi = 1, bool outward = true) {
+  Soup s;
+  for (int i = 0; i < 8; ++i) s.v.push_back({i & 1 ? hi : lo, i & 2 ? hi : lo, i & 4 ? hi : lo});
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    s.f.push_back({q[0], q[1], q[2]});
+    s.f.push_back({q[0], q[2], q[3]});
+  }
+  if (!outward)
+    for (auto& t : s.f) std::swap(t[1], t[2]);
+  return s;
+}
+
+Soup merge(Soup a, const Soup& b) {
+  const int off = int(a.v.size());
+  a.v.insert(a.v.end(), b.v.begin(), b.v.end());
+  for (auto t : b.f) a.f.push_back({t[0] + off, t[1] + off, t[2] + off});
+  return a;
+}
+
+std::string off_text(const Soup& s) {
+  std::string out = "OFF\n" + std::to_string(s.v.size()) + " " + std::to_string(s.f.size()) + " 0\n";
+  for (const auto& p : s.v) out += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+  for (const auto& t : s.f) out += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+  return out;
+}
+
+hot::Mesh to_mesh(const Soup& s) {
+  hot::Mesh m;
+  m.dim = 2;
+  m.ambient_dim = 3;
+  for (const auto& p : s.v) m.positions.insert(m.positions.end(), p.begin(), p.end());
+  for (const auto& t : s.f) m.simplices.insert(m.simplices.end(), t.begin(), t.end());
+  m.weights.assign(s.v.size(), 0.0);
+  return m;
+}
+
+bool inside3(const Domain& d, double x, double y, double z) {
+  const double p[3] = {x, y, z};
+  return d.contains(p);
+}
+
+TEST(SurfaceDomain, ClosedCubeFromOff) {
+  TempDir dir;
+  const std::string path = dir.write("cube.off", off_text(cube()));
+  const auto d = hot::make_domain(path);
+  EXPECT_EQ(d->dim(), 3);
+  EXPECT_EQ(d->name(), path);
+  EXPECT_NEAR(d->volume(), 8.0, 1e-12);
+  EXPECT_NEAR(d->boundary_measure(), 24.0, 1e-12);
+  EXPECT_TRUE(d->is_convex());
+  double lo[3], hi[3];
+  d->bounding_box(lo, hi);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(lo[i], -1);
+    EXPECT_EQ(hi[i], 1);
+  }
+
+  EXPECT_TRUE(inside3(*d, 0, 0, 0));
+  EXPECT_TRUE(inside3(*d, 0.99, -0.5, 0.3));
+  EXPECT_TRUE(inside3(*d, 1, 0.2, 0.1));  // on a face
+  EXPECT_TRUE(inside3(*d, 1, 1, 1));      // a corner
+  EXPECT_TRUE(inside3(*d, 0, 0, 0.0));    // the ray from the centre runs through edges / vertices
+  EXPECT_TRUE(inside3(*d, 1 + 1e-13, 0, 0));
+  EXPECT_FALSE(inside3(*d, 1.01, 0, 0));
+  EXPECT_FALSE(inside3(*d, 0, 0, -1.5));
+  EXPECT_FALSE(inside3(*d, 3, 3, 3));
+
+  auto proj = [&](double x, double y, double z) {
+    const double p[3] = {x, y, z};
+    std::array<double, 3> q{};
+    d->project_to_boundary(p, q.data());
+    return q;
+  };
+  auto near = [](std::array<double, 3> a, double x, double y, double z) {
+    return std::abs(a[0] - x) < 1e-12 && std::abs(a[1] - y) < 1e-12 && std::abs(a[2] - z) < 1e-12;
+  };
+  EXPECT_TRUE(near(proj(0.5, 0.1, 0.2), 1, 0.1, 0.2));
+  EXPECT_TRUE(near(proj(3, 0.1, 0.2), 1, 0.1, 0.2));
+  EXPECT_TRUE(near(proj(0.1, -0.2, -0.9), 0.1, -0.2, -1));
+  EXPECT_TRUE(near(proj(5, 5, 5), 1, 1, 1));
+}
+
+TEST(SurfaceDomain, InwardCubeIsFlipped) {
+  const auto d = hot::make_surface_domain(to_mesh(cube(-1, 1, false)), "inward");
+  EXPECT_NEAR(d->volume(), 8.0, 1e-12);
+  EXPECT_TRUE(d->is_convex());
+}
+
+TEST(SurfaceDomain, CavityByEvenOdd) {
+  const auto d = hot::make_surface_domain(to_mesh(merge(cube(-2, 2), cube(-1, 1))), "shell");
+  EXPECT_NEAR(d->volume(), 64.0 - 8.0, 1e-12);
+  EXPECT_NEAR(d->boundary_measure(), 96.0 + 24.0, 1e-12);
+  EXPECT_FALSE(d->is_convex());
+  EXPECT_FALSE(inside3(*d, 0, 0, 0));
+  EXPECT_TRUE(inside3(*d, 1.5, 0, 0));
+  EXPECT_TRUE(inside3(*d, 1, 0.5, 0.5));
+  // two separate cubes
+  const auto two = hot::make_surface_domain(to_mesh(merge(cube(0, 1), cube(2, 3))), "two");
+  EXPECT_NEAR(two->volume(), 2.0, 1e-12);
+  EXPECT_FALSE(inside3(*two, 1.5, 0.5, 0.5));
+}
+
+TEST(SurfaceDomain, Errors) {
+  TempDir dir;
+  Soup open = cube();
+  open.f.pop_back();
+  const std::string open_path = dir.write("open.off", off_text(open));
+  expect_error<GeometryError>([&] { hot::make_domain(open_path); },
+                              {open_path + ": the surface is open: 3 boundary edges (e.g. between vertices"});
+
+  Soup fin = cube();
+  fin.v.push_back({0, 0, 3});
+  fin.f.push_back({0, 1, 8});  // a third triangle at the edge 0-1
+  const std::string fin_path = dir.write("fin.off", off_text(fin));
+  expect_error<GeometryError>([&] { hot::make_domain(fin_path); },
+                              {fin_path + ": non-manifold edge between vertices 0 and 1", "3 triangles"});
+
+  Soup flipped = cube();
+  std::swap(flipped.f[3][1], flipped.f[3][2]);
+  const std::string flipped_path = dir.write("flipped.off", off_text(flipped));
+  expect_error<GeometryError>([&] { hot::make_domain(flipped_path); }, {flipped_path + ": ", "inconsistently oriented"});
+
+  // two cubes sharing one corner vertex: every edge fine, the vertex pinches
+  Soup pinch = cube(0, 1);
+  const Soup other = cube(1, 2);
+  const int off = int(pinch.v.size());
+  pinch.v.insert(pinch.v.end(), other.v.begin(), other.v.end());
+  for (auto t : other.f) {
+    for (int& i : t) i = i == 0 ? 7 : i + off;  // the second cube's corner (1,1,1) is the first's vertex 7
+    pinch.f.push_back(t);
+  }
+  expect_error<GeometryError>([&] { hot::make_surface_domain(to_mesh(pinch), "pinch"); },
+                              {"pinch: non-manifold vertex 7"});
+
+  expect_error<GeometryError>([&] { hot::make_surface_domain(to_mesh(merge(cube(0, 2), cube(1, 3))), "overlap"); },
+                              {"overlap: the surface intersects itself"});
+
+  Soup degenerate = cube();
+  degenerate.v.push_back({0, 0, 0});
+  degenerate.v.push_back({0.5, 0, 0});
+  degenerate.v.push_back({1, 0, 0});
+  degenerate.f.push_back({8, 9, 10});
+  expect_error<GeometryError>([&] { hot::make_surface_domain(to_mesh(degenerate), "deg"); }, {"deg: triangle 12", "zero area"});
+
+  expect_error<InputError>([&] { hot::make_domain(dir.file("missing.off")); }, {"missing.off"});
+}
+
+TEST(SurfaceDomain, StlSoupIsWelded) {
+  TempDir dir;
+  const Soup c = cube(0, 2);
+  std::string stl = "solid cube\n";
+  for (const auto& t : c.f) {
+    stl += " facet normal 0 0 0\n  outer loop\n";
+    for (int i : t)
+      stl += "   vertex " + std::to_string(c.v[size_t(i)][0]) + " " + std::to_string(c.v[size_t(i)][1]) + " " +
+             std::to_string(c.v[size_t(i)][2]) + "\n";
+    stl += "  endloop\n endfacet\n";
+  }
+  stl += "endsolid cube\n";
+  const auto d = hot::make_domain(dir.write("cube.stl", stl));
+  EXPECT_NEAR(d->volume(), 8.0, 1e-12);
+  EXPECT_TRUE(inside3(*d, 1, 1, 1));
+}
+
+TEST(SurfaceDomain, PlyMeditAndBinaryStlCubes) {
+  TempDir dir;
+  const Soup c = cube(0, 2);
+  std::string ply = "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
+                    "element face 12\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& p : c.v) ply += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+  for (const auto& t : c.f) ply += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+  EXPECT_NEAR(hot::make_domain(dir.write("cube.ply", ply))->volume(), 8.0, 1e-12);
+
+  std::string medit = "MeshVersionFormatted 2\nDimension 3\nVertices\n8\n";
+  for (const auto& p : c.v) medit += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + " 0\n";
+  medit += "Triangles\n12\n";
+  for (const auto& t : c.f)
+    medit += std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + " 0\n";
+  medit += "End\n";
+  EXPECT_NEAR(hot::make_domain(dir.write("cube.mesh", medit))->volume(), 8.0, 1e-12);
+
+  std::string stl(80, ' ');
+  auto put = [&](const void* data, size_t n) { stl.append(static_cast<const char*>(data), n); };
+  const std::uint32_t count = 12;
+  put(&count, 4);
+  for (const auto& t : c.f) {
+    const float normal[3] = {0, 0, 0};
+    put(normal, sizeof normal);
+    for (int i : t) {
+      const float v[3] = {float(c.v[size_t(i)][0]), float(c.v[size_t(i)][1]), float(c.v[size_t(i)][2])};
+      put(v, sizeof v);
+    }
+    const std::uint16_t attr = 0;
+    put(&attr, 2);
+  }
+  EXPECT_NEAR(hot::make_domain(dir.write("binary.stl", stl))->volume(), 8.0, 1e-12);
+}
+
+TEST(SurfaceDomain, ObjMessagesUseOneBasedVertices) {
+  TempDir dir;
+  Soup open = cube();
+  open.f.pop_back();
+  std::string obj;
+  for (const auto& p : open.v) obj += "v " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+  for (const auto& t : open.f) obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+  const std::string path = dir.write("open.obj", obj);
+  const std::string msg = expect_error<GeometryError>([&] { hot::make_domain(path); }, {path + ": the surface is open"});
+  // the missing triangle of the cube is (1, 7, 5) 0-based: its edges are reported 1-based
+  EXPECT_TRUE(msg.find("vertices 2 and 6") != std::string::npos || msg.find("vertices 2 and 8") != std::string::npos ||
+              msg.find("vertices 6 and 8") != std::string::npos)
+      << msg;
+}
+
+TEST(SurfaceDomain, TetMeshAndPlanarMesh) {
+  hot::Mesh tet;
+  tet.dim = 3;
+  tet.ambient_dim = 3;
+  tet.positions = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  tet.simplices = {0, 2, 1, 3};  // negatively oriented: fine
+  const auto d = hot::make_surface_domain(tet, "tet");
+  EXPECT_NEAR(d->volume(), 1.0 / 6.0, 1e-15);
+  EXPECT_TRUE(d->is_convex());
+  EXPECT_TRUE(inside3(*d, 0.1, 0.1, 0.1));
+  EXPECT_FALSE(inside3(*d, 0.5, 0.5, 0.5));
+
+  // a planar OFF (z == 0): the polygon bounded by the mesh
+  TempDir dir;
+  const std::string path = dir.write("flat.off", "OFF\n4 2 0\n0 0 0\n2 0 0\n2 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n");
+  const auto p = hot::make_domain(path);
+  EXPECT_EQ(p->dim(), 2);
+  EXPECT_DOUBLE_EQ(p->volume(), 2.0);
+}
+
+TEST(SurfaceDomain, SamplesOnTheSurfaceWithCornersAndEdges) {
+  const auto d = hot::make_surface_domain(to_mesh(cube()), "cube");
+  std::mt19937_64 rng(5);
+  const auto pts = d->sample_boundary(600, rng);
+  ASSERT_EQ(pts.size(), 1800u);
+  // the 8 corners first
+  for (int i = 0; i < 8; ++i)
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(std::abs(pts[size_t(3 * i + c)]), 1.0);
+  int on_edges = 0;
+  double min_gap = 1e300;
+  for (size_t i = 0; i < pts.size(); i += 3) {
+    double q[3];
+    d->project_to_boundary(&pts[i], q);
+    EXPECT_NEAR(std::hypot(q[0] - pts[i], q[1] - pts[i + 1], q[2] - pts[i + 2]), 0.0, 1e-12);
+    int ones = 0;
+    for (int c = 0; c < 3; ++c) ones += std::abs(std::abs(pts[i + size_t(c)]) - 1.0) < 1e-12;
+    on_edges += ones >= 2;
+    for (size_t j = i + 3; j < pts.size(); j += 3)
+      min_gap = std::min(min_gap, std::hypot(pts[j] - pts[i], pts[j + 1] - pts[i + 1], pts[j + 2] - pts[i + 2]));
+  }
+  EXPECT_GE(on_edges, 8 + 12 * 3);  // the feature lines are sampled
+  // hexagonal spacing for 600 points on area 24 is ~0.215; relaxed samples keep clear of each other
+  EXPECT_GT(min_gap, 0.05);
+  std::mt19937_64 rng2(5);
+  EXPECT_EQ(d->sample_boundary(600, rng2), pts);  // deterministic
+  // sample_domain: all inside
+  const auto all = hot::sample_domain(*d, 1000, 11);
+  ASSERT_EQ(all.size(), 3000u);
+  for (size_t i = 0; i < all.size(); i += 3) EXPECT_TRUE(d->contains(&all[i]));
+}
+
+TEST(SurfaceDomain, Elephant) {
+  const std::string path = HOT_SOURCE_DIR "/data/external/data/meshes/elephant.off";
+  if (!fs::exists(path)) GTEST_SKIP() << path << " not available";
+  const auto d = hot::make_domain(path);
+  EXPECT_GT(d->volume(), 0);
+  EXPECT_GT(d->boundary_measure(), 0);
+  double lo[3], hi[3];
+  d->bounding_box(lo, hi);
+  const auto pts = hot::sample_domain(*d, 3000, 1);
+  ASSERT_EQ(pts.size(), 9000u);
+  for (size_t i = 0; i < pts.size(); i += 3) {
+    EXPECT_TRUE(d->contains(&pts[i])) << i / 3;
+    for (int c = 0; c < 3; ++c) EXPECT_TRUE(pts[i + size_t(c)] >= lo[c] && pts[i + size_t(c)] <= hi[c]);
+  }
+}
+
+}  // namespace
