@@ -95,7 +95,7 @@ target_compile_options(hot_cgal PRIVATE ${HOT_WARNINGS})
 # solvers.
 add_library(hot_optimize STATIC
   src/optimize/optimizer.cpp src/optimize/stages.cpp src/optimize/restricted_triangulation.cpp
-  src/optimize/fixed_weights.cpp src/optimize/keep_regular.cpp)
+  src/optimize/fixed_weights.cpp src/optimize/keep_regular.cpp src/optimize/improve_weights.cpp)
 add_library(hot::optimize ALIAS hot_optimize)
 target_link_libraries(hot_optimize PUBLIC hot_core hot_cgal)
 target_compile_options(hot_optimize PRIVATE ${HOT_WARNINGS})

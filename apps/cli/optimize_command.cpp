@@ -120,19 +120,6 @@ void add_optimize_command(CLI::App& app) {
                                      : sample_domain(*domain, opt->vertices, opt->seed);
     }
     if (w.empty()) w.assign(size_t(opt->vertices), 0.0);
-    // Spatial (Hilbert) order once: the optimiser keeps this numbering.
-    {
-      const std::vector<int> order = spatial_order(dim, x);
-      std::vector<double> sorted(x.size()), sorted_w(w.size());
-      for (size_t i = 0; i < order.size(); ++i) {
-        std::copy_n(x.begin() + long(order[i]) * dim, dim, sorted.begin() + long(i) * dim);
-        sorted_w[i] = w[size_t(order[i])];
-      }
-      x.swap(sorted);
-      w.swap(sorted_w);
-    }
-    const RestrictedTriangulation initial = restricted_regular_triangulation(*domain, x, w);
-
     OptimizeOptions o;
     o.method = parse_method(opt->method);
     if (opt->init != "auto") o.init = parse_method(opt->init);
@@ -161,7 +148,7 @@ void add_optimize_command(CLI::App& app) {
 
     StatsOptions so;
     so.hot11 = o.mix.energy == HotEnergy::hot11;  // HOT11 of every star in the report when it is optimised
-    const MeshStats before = mesh_stats(initial.mesh, so), after = mesh_stats(res.mesh, so);
+    const MeshStats before = mesh_stats(res.initial_mesh, so), after = mesh_stats(res.mesh, so);
     write_mesh(opt->output, res.mesh, simplex_quality_fields(res.mesh));
     if (!opt->svg.empty()) {
       SvgOptions so;

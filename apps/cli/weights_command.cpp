@@ -7,44 +7,11 @@
 #include "hot/core/geometry.hpp"
 #include "hot/core/io.hpp"
 #include "hot/optimize/optimize.hpp"
+#include "hot/optimize/weights.hpp"
 #include "hot/core/stard_weights.hpp"
 #include "hot/core/stats.hpp"
 
 namespace hot::cli {
-
-namespace {
-// The checks of a mesh whose dual is to be improved: every vertex used, manifold, not inverted (a mesh whose
-// simplices are ALL negatively oriented is consistently oriented the other way: it is reoriented).
-void check_input(Mesh& mesh, const std::string& file) {
-  validate_mesh(mesh, file);
-  if (mesh.num_simplices() == 0) throw InputError(file, 0, "the mesh has no simplices");
-  const int isolated = count_unreferenced_vertices(mesh);
-  if (isolated) throw InputError(file, 0, std::to_string(isolated) + " isolated vertices (referenced by no simplex): remove them first");
-  const Complex cx = build_complex(mesh);
-  if (cx.nonmanifold_facets)
-    throw InputError(file, 0, "non-manifold mesh: " + std::to_string(cx.nonmanifold_facets) +
-                                  (mesh.dim == 3 ? " triangles are" : " edges are") + " shared by more than two simplices");
-  if (mesh.dim == mesh.ambient_dim) {
-    int inverted = 0, first = -1;
-    const int s = mesh.dim + 1;
-    double pts[12];
-    for (int t = 0; t < mesh.num_simplices(); ++t) {
-      for (int a = 0; a < s; ++a) std::copy_n(mesh.point(mesh.simplex(t)[a]), mesh.dim, pts + a * mesh.dim);
-      if (signed_volume(mesh.dim, pts) < 0) {
-        if (first < 0) first = t;
-        ++inverted;
-      }
-    }
-    if (inverted == mesh.num_simplices()) {
-      orient_positively(mesh);
-      return;
-    }
-    if (inverted)
-      throw InputError(file, 0, std::to_string(inverted) + " inverted " + (mesh.dim == 3 ? "tetrahedra" : "triangles") +
-                                    " (negative signed volume; the first is simplex " + std::to_string(first) + ")");
-  }
-}
-}  // namespace
 
 void add_weights_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("weights",
@@ -80,51 +47,33 @@ void add_weights_command(CLI::App& app) {
     ReadOptions ro;
     ro.weights_file = opt->weights;
     Mesh mesh = read_mesh(opt->input, ro);
-    check_input(mesh, opt->input);
+    check_mesh_for_weights(mesh, opt->input);
     const int d = mesh.dim;
     if (opt->star > d) throw Error("--star " + std::to_string(opt->star) + ": no such star in dimension " + std::to_string(d));
-    StarMix mix = StarMix::single(opt->star >= 0 ? opt->star : d);
-    if (!opt->stars.empty()) mix = parse_stars(opt->stars, d);
-    mix.energy = parse_hot_energy(opt->energy);
-    bool only_stard = true;
-    for (int k = 0; k < d; ++k) only_stard = only_stard && mix.star_weight[size_t(k)] == 0;
-    const bool hot22 = mix.energy == HotEnergy::hot22;
-    std::string method = opt->method.empty() ? (only_stard && hot22 ? "exact" : "lbfgs") : opt->method;
-    if ((method == "exact" || method == "local") && !hot22)
-      throw Error("--method " + method + " solves the quadratic *" + std::to_string(d) +
-                  "-HOT22 energy; use --method lbfgs with --energy hot11");
-    if ((method == "exact" || method == "local") && !only_stard)
-      throw Error("--method " + method + " is for *" + std::to_string(d) + " only (the star whose energy is quadratic in the weights); use --method lbfgs");
+    WeightOptions wo;
+    wo.mix = StarMix::single(opt->star >= 0 ? opt->star : d);
+    if (!opt->stars.empty()) wo.mix = parse_stars(opt->stars, d);
+    wo.mix.energy = parse_hot_energy(opt->energy);
+    const StarMix& mix = wo.mix;
+    wo.method = parse_weight_method(opt->method);
+    wo.solver = opt->solver == "cholmod" ? SparseSolver::cholmod
+                : opt->solver == "ldlt"  ? SparseSolver::eigen_ldlt
+                                         : SparseSolver::conjugate_gradient;
+    wo.iterations = opt->iterations;
+    wo.keep_regular = opt->keep_regular;
     StatsOptions so;
-    so.hot11 = !hot22;  // the HOT11 energies of every star in the report when they are what is optimised
+    so.hot11 = mix.energy == HotEnergy::hot11;  // the HOT11 energies of every star in the report when they are what is optimised
     const MeshStats before = mesh_stats(mesh, so);
     const auto t0 = std::chrono::steady_clock::now();
-    Mesh out = mesh;
-    double energy_before = 0, energy_after = 0;
-    int iterations = 0;
-    bool keep_regular = opt->keep_regular;
-    if (!only_stard && !keep_regular) {
-      // With signed dual cells the energies of stars k < d are unbounded below on a fixed connectivity.
+    const WeightResult r = improve_weights(mesh, wo);
+    if (r.keep_regular_forced)
       std::fprintf(stderr, "hot: note: stars below *%d are unbounded below on a fixed connectivity: "
                            "optimising with --keep-regular\n", d);
-      keep_regular = true;
-    }
-    if (keep_regular) {
-      auto r = optimize_weights_keep_regular(mesh, mix, opt->iterations);
-      out.weights = r.weights, energy_before = r.energy_before, energy_after = r.energy_after, iterations = r.iterations;
-      method += "+keep-regular";
-    } else if (method == "exact") {
-      auto r = stard_weights_global(mesh, opt->solver == "cholmod" ? SparseSolver::cholmod
-                                          : opt->solver == "ldlt"  ? SparseSolver::eigen_ldlt
-                                                                   : SparseSolver::conjugate_gradient);
-      out.weights = r.weights, energy_before = r.energy_before, energy_after = r.energy_after, iterations = 1;
-    } else if (method == "local") {
-      auto r = stard_weights_local(mesh, opt->iterations);
-      out.weights = r.weights, energy_before = r.energy_before, energy_after = r.energy_after, iterations = r.iterations;
-    } else {
-      auto r = optimize_weights_fixed(mesh, mix, opt->iterations);
-      out.weights = r.weights, energy_before = r.energy_before, energy_after = r.energy_after, iterations = r.iterations;
-    }
+    Mesh out = mesh;
+    out.weights = r.weights;
+    const double energy_before = r.energy_before, energy_after = r.energy_after;
+    const int iterations = r.iterations;
+    const std::string& method = r.method;
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const MeshStats after = mesh_stats(out, so);
     write_mesh(opt->output, out, simplex_quality_fields(out));

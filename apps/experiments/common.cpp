@@ -37,10 +37,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 std::vector<double> spatially_sorted(int dim, const std::vector<double>& x) {
-  const std::vector<int> order = spatial_order(dim, x);
-  std::vector<double> sorted(x.size());
-  for (size_t i = 0; i < order.size(); ++i)
-    std::copy_n(x.begin() + long(order[i]) * dim, dim, sorted.begin() + long(i) * dim);
+  std::vector<double> sorted = x, no_weights;
+  sort_spatially(dim, sorted, no_weights);
   return sorted;
 }
 

@@ -9,11 +9,13 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 #include <limits>
 
 #include "hot/core/error.hpp"
 #include "hot/core/geometry.hpp"
+#include "hot/cgal/triangulation.hpp"
 #include "hot/optimize/optimize.hpp"
 #include "hot/optimize/stages.hpp"
 
@@ -158,6 +160,7 @@ class Pipeline {
     current_ = evaluate(st_, x_, w_, mix_, false);
     ++evaluations_;
     result_.initial_energy = current_.energy;
+    result_.initial_mesh = st_.rt.mesh;
   }
 
   OptimizeResult run() {
@@ -538,8 +541,19 @@ class Pipeline {
 
 OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> positions, std::vector<double> weights,
                              const OptimizeOptions& options) {
+  const int d = domain.dim();
+  std::vector<int> order;
+  if (options.spatial_sort && positions.size() % size_t(d) == 0 && !positions.empty() &&
+      (weights.empty() || weights.size() * size_t(d) == positions.size())) {
+    order = sort_spatially(d, positions, weights);
+  } else {
+    order.resize(positions.size() / size_t(d));
+    std::iota(order.begin(), order.end(), 0);
+  }
   Pipeline pipeline(domain, options, std::move(positions), std::move(weights));
-  return pipeline.run();
+  OptimizeResult result = pipeline.run();
+  result.original_index = std::move(order);
+  return result;
 }
 
 }  // namespace hot

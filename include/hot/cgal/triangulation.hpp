@@ -35,6 +35,10 @@ RegularTriangulation regular_triangulation(int dim, std::span<const double> posi
 // order[new] = old. dim is 2 or 3.
 std::vector<int> spatial_order(int dim, std::span<const double> positions);
 
+// Permutes positions (and weights, when not empty) into spatial_order; returns it (order[new] = old).
+// For points with distinct coordinates a second call is the identity (the order depends on the set only).
+std::vector<int> sort_spatially(int dim, std::vector<double>& positions, std::vector<double>& weights);
+
 // CGAL's own weighted circumcentre (Epick construct_weighted_circumcenter_2/3 of the regular-triangulation
 // traits) of a k-simplex, 1 <= k <= dim, given k+1 points (dim coordinates each) and weights.
 // Provided so that tests and users can compare hot's closed-form Eq. 7 against CGAL.

@@ -68,6 +68,9 @@ struct OptimizeOptions {
   double convergence_ratio = 0.02;  // baselines (CGAL's odt_convergence_ratio)
   double freeze_ratio = 0.01;       // baselines (CGAL's odt_freeze_ratio)
   bool fix_boundary = false;    // never move vertices that start on the boundary (for "weights" mode this is moot)
+  // Renumber the vertices in spatial (Hilbert) order first (result.original_index maps back): every
+  // per-simplex loop then reads nearby memory (measured: half the cost of a per-tet loop).
+  bool spatial_sort = true;
   const std::atomic<bool>* stop = nullptr;   // set asynchronously (Ctrl-C): stop after the current step
   // Called after each iteration with the phase, the iteration within the phase, the phase's cap and the
   // energy; returning false stops the run (as an interrupt: the best mesh so far is returned).
@@ -96,6 +99,10 @@ struct IterationRecord {
 
 struct OptimizeResult {
   Mesh mesh;                // final restricted regular triangulation (all points; hidden ones unreferenced)
+  Mesh initial_mesh;        // the restricted regular triangulation of the start, in the same numbering
+  // original_index[i] = the index, in the positions given to optimize_mesh, of vertex i of mesh and
+  // initial_mesh (vertices are renumbered in spatial order when options.spatial_sort).
+  std::vector<int> original_index;
   std::vector<int> neighbors;
   std::vector<IterationRecord> history;
   double initial_energy = 0, final_energy = 0;
@@ -162,7 +169,7 @@ DualFacetLengths interior_dual_lengths(const Mesh& mesh);
 // constraints hold exactly.
 FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix& mix, int max_iterations = 500);
 
-// Runs options.method from the given vertices (dim(domain) coordinates each) and weights.
+// Runs options.method from the given vertices (dim(domain) coordinates each) and weights (empty: zero).
 OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> positions, std::vector<double> weights,
                              const OptimizeOptions& options);
 

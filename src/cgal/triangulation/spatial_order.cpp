@@ -4,6 +4,7 @@
 #include <CGAL/Spatial_sort_traits_adapter_3.h>
 #include <CGAL/hilbert_sort.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <string>
@@ -62,6 +63,25 @@ std::vector<int> spatial_order(int dim, std::span<const double> positions) {
     CGAL::Spatial_sort_traits_adapter_3<K, PointMap3> traits(PointMap3{positions.data()});
     CGAL::hilbert_sort(order.begin(), order.end(), traits, CGAL::Hilbert_sort_median_policy());
   }
+  return order;
+}
+
+}  // namespace hot
+
+namespace hot {
+
+std::vector<int> sort_spatially(int dim, std::vector<double>& positions, std::vector<double>& weights) {
+  const std::vector<int> order = spatial_order(dim, positions);
+  if (!weights.empty() && weights.size() * size_t(dim) != positions.size())
+    throw GeometryError("sort_spatially: " + std::to_string(weights.size()) + " weights for " +
+                        std::to_string(positions.size() / size_t(dim)) + " points");
+  std::vector<double> x(positions.size()), w(weights.size());
+  for (size_t i = 0; i < order.size(); ++i) {
+    std::copy_n(positions.begin() + long(order[i]) * dim, dim, x.begin() + long(i) * dim);
+    if (!weights.empty()) w[i] = weights[size_t(order[i])];
+  }
+  positions.swap(x);
+  weights.swap(w);
   return order;
 }
 

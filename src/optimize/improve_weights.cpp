@@ -1,0 +1,111 @@
+// improve_weights: the choice of weight solver (include/hot/optimize/weights.hpp).
+#include <algorithm>
+
+#include "hot/core/error.hpp"
+#include "hot/core/geometry.hpp"
+#include "hot/core/io.hpp"
+#include "hot/optimize/optimize.hpp"
+#include "hot/optimize/weights.hpp"
+
+namespace hot {
+
+const char* to_string(WeightMethod method) {
+  switch (method) {
+    case WeightMethod::automatic: return "auto";
+    case WeightMethod::exact: return "exact";
+    case WeightMethod::local: return "local";
+    case WeightMethod::lbfgs: return "lbfgs";
+  }
+  return "?";
+}
+
+WeightMethod parse_weight_method(const std::string& name) {
+  if (name.empty() || name == "auto") return WeightMethod::automatic;
+  if (name == "exact") return WeightMethod::exact;
+  if (name == "local") return WeightMethod::local;
+  if (name == "lbfgs") return WeightMethod::lbfgs;
+  throw Error("unknown weight method '" + name + "' (expected auto, exact, local or lbfgs)");
+}
+
+WeightResult improve_weights(const Mesh& mesh, const WeightOptions& options) {
+  const int d = mesh.dim;
+  StarMix mix = options.mix;
+  const bool empty = std::all_of(mix.star_weight.begin(), mix.star_weight.end(), [](double c) { return c == 0; });
+  if (empty) {
+    const HotEnergy energy = mix.energy;
+    mix = StarMix::single(d);
+    mix.energy = energy;
+  }
+  for (int k = d + 1; k < int(mix.star_weight.size()); ++k)
+    if (mix.star_weight[size_t(k)] != 0)
+      throw Error("star " + std::to_string(k) + ": no such star in dimension " + std::to_string(d));
+  bool only_stard = true;
+  for (int k = 0; k < d; ++k) only_stard = only_stard && mix.star_weight[size_t(k)] == 0;
+  const bool hot22 = mix.energy == HotEnergy::hot22;
+  const WeightMethod method =
+      options.method == WeightMethod::automatic ? (only_stard && hot22 ? WeightMethod::exact : WeightMethod::lbfgs)
+                                                : options.method;
+  const std::string name = to_string(method);
+  if ((method == WeightMethod::exact || method == WeightMethod::local) && !hot22)
+    throw Error("--method " + name + " solves the quadratic *" + std::to_string(d) +
+                "-HOT22 energy; use --method lbfgs with --energy hot11");
+  if ((method == WeightMethod::exact || method == WeightMethod::local) && !only_stard)
+    throw Error("--method " + name + " is for *" + std::to_string(d) +
+                " only (the star whose energy is quadratic in the weights); use --method lbfgs");
+
+  WeightResult out;
+  out.keep_regular_forced = !only_stard && !options.keep_regular;
+  out.method = name;
+  auto take = [&out](const auto& r, int iterations) {
+    out.weights = r.weights;
+    out.energy_before = r.energy_before;
+    out.energy_after = r.energy_after;
+    out.iterations = iterations;
+  };
+  if (options.keep_regular || out.keep_regular_forced) {
+    const FixedWeightsResult r = optimize_weights_keep_regular(mesh, mix, options.iterations);
+    take(r, r.iterations);
+    out.method += "+keep-regular";
+  } else if (method == WeightMethod::exact) {
+    take(stard_weights_global(mesh, options.solver), 1);
+  } else if (method == WeightMethod::local) {
+    const StarDResult r = stard_weights_local(mesh, options.iterations);
+    take(r, r.iterations);
+  } else {
+    const FixedWeightsResult r = optimize_weights_fixed(mesh, mix, options.iterations);
+    take(r, r.iterations);
+  }
+  return out;
+}
+
+void check_mesh_for_weights(Mesh& mesh, const std::string& file) {
+  validate_mesh(mesh, file);
+  if (mesh.num_simplices() == 0) throw InputError(file, 0, "the mesh has no simplices");
+  const int isolated = count_unreferenced_vertices(mesh);
+  if (isolated)
+    throw InputError(file, 0, std::to_string(isolated) + " isolated vertices (referenced by no simplex): remove them first");
+  const Complex cx = build_complex(mesh);
+  if (cx.nonmanifold_facets)
+    throw InputError(file, 0, "non-manifold mesh: " + std::to_string(cx.nonmanifold_facets) +
+                                  (mesh.dim == 3 ? " triangles are" : " edges are") + " shared by more than two simplices");
+  if (mesh.dim != mesh.ambient_dim) return;
+  int inverted = 0, first = -1;
+  const int s = mesh.dim + 1;
+  double pts[12];
+  for (int t = 0; t < mesh.num_simplices(); ++t) {
+    for (int a = 0; a < s; ++a) std::copy_n(mesh.point(mesh.simplex(t)[a]), mesh.dim, pts + a * mesh.dim);
+    if (signed_volume(mesh.dim, pts) < 0) {
+      if (first < 0) first = t;
+      ++inverted;
+    }
+  }
+  if (inverted == mesh.num_simplices()) {
+    orient_positively(mesh);
+    return;
+  }
+  if (inverted)
+    throw InputError(file, 0, std::to_string(inverted) + " inverted " + (mesh.dim == 3 ? "tetrahedra" : "triangles") +
+                                  " (negative signed volume; the first is simplex " + std::to_string(first) + ")");
+}
+
+}  // namespace hot
