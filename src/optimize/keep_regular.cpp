@@ -50,21 +50,10 @@ DualFacetLengths interior_dual_lengths(const Mesh& mesh) {
   for (int t = 0; t < m; ++t) {
     double pts[12], w[4], value[4], grad[4][4];
     const int* v = mesh.simplex(t);
-    for (int a = 0; a < s; ++a) {
-      std::copy_n(mesh.point(v[a]), amb, pts + a * amb);
-      w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
-    }
-    bool ok;
-    if (d == 3) {
-      detail::SimplexFlags<3> f;
-      ok = f.compute(pts, w);
-      if (ok) facet_heights<3>(f, value, grad);
-    } else {
-      detail::SimplexFlags<2> f;
-      detail::TriangleFrame frame;
-      ok = amb == 2 ? f.compute(pts, w) : (frame.compute(pts) && f.compute(frame.local.data(), w));
-      if (ok) facet_heights<2>(f, value, grad);
-    }
+    detail::load_simplex(mesh, t, pts, w);
+    const bool ok = detail::visit_flags(d, amb, pts, w, [&]<int D>(const detail::SimplexFlags<D>& f, const detail::TriangleFrame*) {
+      facet_heights<D>(f, value, grad);
+    });
     if (!ok) throw GeometryError("simplex " + std::to_string(t) + " is degenerate");
     for (int a = 0; a < s; ++a) {
       const int fid = facet_of(t, a);

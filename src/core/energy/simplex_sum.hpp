@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../geometry/flag_geometry.hpp"
 #include "../mesh/vertex_incidence.hpp"
 #include "hot/core/energy.hpp"
 #include "hot/core/error.hpp"
@@ -19,15 +20,6 @@ namespace hot::detail {
 
 // The widest pack of simplices a kernel evaluates at once (AVX-512: 8 doubles).
 inline constexpr int kMaxLanes = 8;
-
-// The vertex coordinates ((dim+1) * ambient) and weights (dim+1; 0 without weights) of top simplex t.
-inline void load_simplex(const Mesh& mesh, int t, double* pts, double* w) {
-  const int* v = mesh.simplex(t);
-  for (int a = 0; a <= mesh.dim; ++a) {
-    std::copy_n(mesh.point(v[a]), mesh.ambient_dim, pts + a * mesh.ambient_dim);
-    w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
-  }
-}
 
 // Where the per-simplex gradients are stored: simplex t's value k (its (d+1)*ambient position partials, then
 // its d+1 weight partials: k < stride) at local[index(t, k)]. One simplex after the other, or in groups

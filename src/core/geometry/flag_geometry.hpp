@@ -16,6 +16,7 @@
 // differentiated at fixed c, then c's dependence on positions and weights is chained in through
 //   dc/dx_b = A^{-1} e_b (x_b - c)^T,  dc/dx_0 = A^{-1} 1 (c - x_0)^T,
 //   dc/dw_b = -A^{-1} e_b / 2,         dc/dw_0 = A^{-1} 1 / 2.
+#include <algorithm>
 #include <array>
 #include <experimental/simd>
 #include <cmath>
@@ -23,6 +24,7 @@
 #include <type_traits>
 
 #include "hot/core/geometry.hpp"
+#include "hot/core/mesh.hpp"
 #include "hot/core/predicates.hpp"
 
 namespace hot::detail {
@@ -330,8 +332,53 @@ struct TriangleFrame {
   }
 };
 
-// Evaluates a flag kernel on one top simplex of any kind (tetrahedron, planar triangle, triangle in R^3 in its
-// own plane) and writes its gradients back in ambient coordinates. The kernel is called as
+// The vertex coordinates ((dim+1) * ambient) and weights (dim+1; 0 without weights) of top simplex t.
+inline void load_simplex(const Mesh& mesh, int t, double* pts, double* w) {
+  const int* v = mesh.simplex(t);
+  for (int a = 0; a <= mesh.dim; ++a) {
+    std::copy_n(mesh.point(v[a]), mesh.ambient_dim, pts + a * mesh.ambient_dim);
+    w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
+  }
+}
+
+// The one dimension dispatch around SimplexFlags: builds the flags of one top simplex of any kind
+// (tetrahedron, planar triangle, triangle in R^3 in its own plane) and calls
+// kernel(const SimplexFlags<D>&, const TriangleFrame* frame_or_null) with D = dim; frame is the triangle's
+// frame for a triangle in R^3 (its flags are in the frame's 2D coordinates), null otherwise. Returns false
+// (kernel not called) when the simplex is degenerate.
+template <class Kernel>
+bool visit_flags(int dim, int ambient, const double* points, const double* weights, Kernel&& kernel) {
+  if (dim == 3) {
+    SimplexFlags<3> f;
+    if (!f.compute(points, weights)) return false;
+    kernel(f, static_cast<const TriangleFrame*>(nullptr));
+    return true;
+  }
+  SimplexFlags<2> f;
+  if (ambient == 2) {
+    if (!f.compute(points, weights)) return false;
+    kernel(f, static_cast<const TriangleFrame*>(nullptr));
+    return true;
+  }
+  TriangleFrame frame;
+  if (!frame.compute(points) || !f.compute(frame.local.data(), weights)) return false;
+  kernel(f, static_cast<const TriangleFrame*>(&frame));
+  return true;
+}
+
+// The weighted circumcentre of the flags, in ambient coordinates (points: the simplex's vertices).
+template <int D>
+void flag_center(const SimplexFlags<D>& f, const TriangleFrame* frame, const double* points, double* out) {
+  if (frame) {
+    const double c2[2] = {f.c[0], f.c[1]};
+    frame->to_ambient(c2, out, true);
+  } else {
+    for (int i = 0; i < D; ++i) out[i] = points[i] + f.c[i];
+  }
+}
+
+// Evaluates a flag kernel on one top simplex of any kind and writes its gradients back in ambient
+// coordinates. The kernel is called as
 // kernel(const SimplexFlags<D>&, std::array<Vec<D>, D+1>* grad_points_or_null, double* grad_weights_or_null)
 // and returns the energy. For a triangle in R^3 the energy depends on edge lengths and weights only, so the
 // ambient gradient is the in-plane gradient mapped back by the frame (no normal component).
@@ -339,38 +386,23 @@ struct TriangleFrame {
 template <class Kernel>
 double evaluate_flags(int dim, int ambient, const double* points, const double* weights, double* grad_points,
                       double* grad_weights, Kernel&& kernel) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
   const bool want = grad_points || grad_weights;
   double gw_local[4];
   double* gw = grad_weights ? grad_weights : (want ? gw_local : nullptr);
-  if (dim == 3) {
-    SimplexFlags<3> f;
-    if (!f.compute(points, weights)) return nan;
-    std::array<Vec3, 4> gP{};
-    const double e = kernel(f, want ? &gP : nullptr, gw);
-    if (grad_points)
-      for (int b = 0; b < 4; ++b)
-        for (int i = 0; i < 3; ++i) grad_points[3 * b + i] = gP[size_t(b)][i];
-    return e;
-  }
-  SimplexFlags<2> f;
-  std::array<Vec2, 3> gP{};
-  if (ambient == 2) {
-    if (!f.compute(points, weights)) return nan;
-    const double e = kernel(f, want ? &gP : nullptr, gw);
-    if (grad_points)
-      for (int b = 0; b < 3; ++b)
-        for (int i = 0; i < 2; ++i) grad_points[2 * b + i] = gP[size_t(b)][i];
-    return e;
-  }
-  TriangleFrame frame;
-  if (!frame.compute(points) || !f.compute(frame.local.data(), weights)) return nan;
-  const double e = kernel(f, want ? &gP : nullptr, gw);
-  if (grad_points)
-    for (int b = 0; b < 3; ++b) {
-      const double g2[2] = {gP[size_t(b)][0], gP[size_t(b)][1]};
-      frame.to_ambient(g2, grad_points + 3 * b, false);
+  double e = std::numeric_limits<double>::quiet_NaN();
+  visit_flags(dim, ambient, points, weights, [&]<int D>(const SimplexFlags<D>& f, const TriangleFrame* frame) {
+    std::array<Vec<D>, D + 1> gP{};
+    e = kernel(f, want ? &gP : nullptr, gw);
+    if (!grad_points) return;
+    for (int b = 0; b <= D; ++b) {
+      if (frame) {
+        const double g2[2] = {gP[size_t(b)][0], gP[size_t(b)][1]};
+        frame->to_ambient(g2, grad_points + 3 * b, false);
+      } else {
+        for (int i = 0; i < D; ++i) grad_points[D * b + i] = gP[size_t(b)][i];
+      }
     }
+  });
   return e;
 }
 

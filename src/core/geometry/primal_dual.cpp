@@ -57,26 +57,10 @@ void local_dual(const detail::SimplexFlags<D>& f, LocalDual& out) {
 }
 
 bool simplex_local_dual(int dim, int amb, const double* pts, const double* w, LocalDual& out) {
-  if (dim == 3) {
-    detail::SimplexFlags<3> f;
-    if (!f.compute(pts, w)) return false;
-    local_dual<3>(f, out);
-    for (int i = 0; i < 3; ++i) out.center[i] = pts[i] + f.c[i];
-    return true;
-  }
-  detail::SimplexFlags<2> f;
-  if (amb == 2) {
-    if (!f.compute(pts, w)) return false;
-    local_dual<2>(f, out);
-    for (int i = 0; i < 2; ++i) out.center[i] = pts[i] + f.c[i];
-    return true;
-  }
-  detail::TriangleFrame frame;
-  if (!frame.compute(pts) || !f.compute(frame.local.data(), w)) return false;
-  local_dual<2>(f, out);
-  const double c2[2] = {f.c[0], f.c[1]};
-  frame.to_ambient(c2, out.center, true);
-  return true;
+  return detail::visit_flags(dim, amb, pts, w, [&]<int D>(const detail::SimplexFlags<D>& f, const detail::TriangleFrame* frame) {
+    local_dual<D>(f, out);
+    detail::flag_center(f, frame, pts, out.center);
+  });
 }
 
 }  // namespace
@@ -244,20 +228,10 @@ void dual_cell_centroids(const Mesh& mesh, std::vector<double>& volume, std::vec
   for (int t = 0; t < m; ++t) {
     double pts[12], w[4], vol[4] = {0, 0, 0, 0}, mom[4][3] = {};
     const int* v = mesh.simplex(t);
-    for (int a = 0; a < s; ++a) {
-      std::copy_n(mesh.point(v[a]), d, pts + a * d);
-      w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
-    }
-    bool ok;
-    if (d == 2) {
-      detail::SimplexFlags<2> f;
-      ok = f.compute(pts, w);
-      if (ok) flag_moments<2>(f, pts, vol, mom);
-    } else {
-      detail::SimplexFlags<3> f;
-      ok = f.compute(pts, w);
-      if (ok) flag_moments<3>(f, pts, vol, mom);
-    }
+    detail::load_simplex(mesh, t, pts, w);
+    const bool ok = detail::visit_flags(d, d, pts, w, [&]<int D>(const detail::SimplexFlags<D>& f, const detail::TriangleFrame*) {
+      flag_moments<D>(f, pts, vol, mom);
+    });
     if (!ok) throw GeometryError("simplex " + std::to_string(t) + " is degenerate");
     for (int a = 0; a < s; ++a) {
       volume[size_t(v[a])] += vol[a];

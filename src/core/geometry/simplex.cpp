@@ -124,26 +124,10 @@ void copy_distances(const detail::SimplexFlags<D>& f, SimplexDistances& out) {
 
 bool simplex_distances(int dim, int ambient, const double* points, const double* w, SimplexDistances& out) {
   out = SimplexDistances{};
-  if (dim == 3) {
-    detail::SimplexFlags<3> f;
-    if (!f.compute(points, w)) return false;
+  return detail::visit_flags(dim, ambient, points, w, [&]<int D>(const detail::SimplexFlags<D>& f, const detail::TriangleFrame* frame) {
     copy_distances(f, out);
-    for (int i = 0; i < 3; ++i) out.center[size_t(i)] = points[i] + f.c[i];
-    return true;
-  }
-  detail::SimplexFlags<2> f;
-  if (ambient == 2) {
-    if (!f.compute(points, w)) return false;
-    copy_distances(f, out);
-    for (int i = 0; i < 2; ++i) out.center[size_t(i)] = points[i] + f.c[i];
-    return true;
-  }
-  detail::TriangleFrame frame;
-  if (!frame.compute(points) || !f.compute(frame.local.data(), w)) return false;
-  copy_distances(f, out);
-  const double c2[2] = {f.c[0], f.c[1]};
-  frame.to_ambient(c2, out.center.data(), true);
-  return true;
+    detail::flag_center(f, frame, points, out.center.data());
+  });
 }
 
 }  // namespace hot
