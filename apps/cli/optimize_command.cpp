@@ -148,8 +148,9 @@ void add_optimize_command(CLI::App& app) {
 
     StatsOptions so;
     so.hot11 = o.mix.energy == HotEnergy::hot11;  // HOT11 of every star in the report when it is optimised
-    const MeshStats before = mesh_stats(res.initial_mesh, so), after = mesh_stats(res.mesh, so);
-    write_mesh(opt->output, res.mesh, simplex_quality_fields(res.mesh));
+    MeshGeometry final_geometry(res.mesh);
+    const MeshStats before = mesh_stats(res.initial_mesh, so), after = mesh_stats(final_geometry, so);
+    write_mesh(opt->output, res.mesh, simplex_quality_fields(final_geometry));
     if (!opt->svg.empty()) {
       SvgOptions so;
       so.title = domain->name() + ", " + opt->method + ", " + std::to_string(opt->vertices) + " vertices";

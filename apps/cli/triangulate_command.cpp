@@ -47,8 +47,9 @@ void add_triangulate_command(CLI::App& app) {
     }
     const RegularTriangulation rt = regular_triangulation(dim, pts, w);
     if (!rt.hidden.empty()) std::cerr << "hot: " << rt.hidden.size() << " vertices are hidden by the power test\n";
-    write_mesh(opt->output, rt.mesh, simplex_quality_fields(rt.mesh));
-    const MeshStats st = mesh_stats(rt.mesh);
+    MeshGeometry geometry(rt.mesh);
+    write_mesh(opt->output, rt.mesh, simplex_quality_fields(geometry));
+    const MeshStats st = mesh_stats(geometry);
     std::cout << to_table(st, opt->output);
     if (!opt->report.empty()) write_file_atomically(opt->report, to_json(st).dump(2) + "\n");
   });

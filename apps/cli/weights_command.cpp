@@ -63,7 +63,8 @@ void add_weights_command(CLI::App& app) {
     wo.keep_regular = opt->keep_regular;
     StatsOptions so;
     so.hot11 = mix.energy == HotEnergy::hot11;  // the HOT11 energies of every star in the report when they are what is optimised
-    const MeshStats before = mesh_stats(mesh, so);
+    MeshGeometry geometry(mesh);  // the complex is built once, for the statistics before and after
+    const MeshStats before = mesh_stats(geometry, so);
     const auto t0 = std::chrono::steady_clock::now();
     const WeightResult r = improve_weights(mesh, wo);
     if (r.keep_regular_forced)
@@ -75,8 +76,9 @@ void add_weights_command(CLI::App& app) {
     const int iterations = r.iterations;
     const std::string& method = r.method;
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const MeshStats after = mesh_stats(out, so);
-    write_mesh(opt->output, out, simplex_quality_fields(out));
+    geometry.set_weights(out.weights);
+    const MeshStats after = mesh_stats(geometry, so);
+    write_mesh(opt->output, out, simplex_quality_fields(geometry));
     if (!opt->report.empty()) {
       nlohmann::json stars = nlohmann::json::object();
       for (int k = 0; k <= d; ++k) stars["star" + std::to_string(k)] = mix.star_weight[size_t(k)];

@@ -30,8 +30,8 @@ struct Mesh3Request {
   std::string output;             // the .mesh written
 };
 
-// The command line of a request (arguments shell-quoted).
-std::string mesh3_command(const std::string& tool, const Mesh3Request& request);
+// The argument vector of a request (argv[0] = tool); run without a shell.
+std::vector<std::string> mesh3_arguments(const std::string& tool, const Mesh3Request& request);
 
 // Runs hot_mesh3 and parses its output; throws hot::Error with the tool's output when it fails.
 Mesh3Output run_mesh3(const std::string& tool, const Mesh3Request& request);

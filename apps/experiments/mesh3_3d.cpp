@@ -1,4 +1,8 @@
 // Helpers of the 3D experiments (include/hot/experiments_3d.hpp).
+#include <cstring>
+#include <cerrno>
+#include <sys/wait.h>
+#include <spawn.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -47,11 +51,6 @@ Mesh3Output parse_mesh3_output(const std::string& text) {
 }
 
 namespace {
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 std::string number_string(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -59,23 +58,55 @@ std::string number_string(double v) {
 }
 }  // namespace
 
-std::string mesh3_command(const std::string& tool, const Mesh3Request& r) {
-  return shell_quote(tool) + " --domain " + shell_quote(r.domain) + " --size " + number_string(r.size) +
-         " --optimize " + shell_quote(r.optimize) + " --iterations " + std::to_string(r.iterations) + " --seed " +
-         std::to_string(r.seed) + " -o " + shell_quote(r.output);
+std::vector<std::string> mesh3_arguments(const std::string& tool, const Mesh3Request& r) {
+  return {tool,        "--domain",       r.domain, "--size", number_string(r.size), "--optimize", r.optimize,
+          "--iterations", std::to_string(r.iterations), "--seed", std::to_string(r.seed), "-o",   r.output};
+}
+
+// Runs argv[0] with its arguments (no shell: nothing in them is interpreted), standard output and error
+// captured together; returns the exit status (-1 when it could not start or died of a signal).
+int run_program(const std::vector<std::string>& argv, std::string& output) {
+  int fd[2];
+  if (pipe(fd) != 0) return -1;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addclose(&actions, fd[0]);
+  posix_spawn_file_actions_adddup2(&actions, fd[1], 1);
+  posix_spawn_file_actions_adddup2(&actions, fd[1], 2);
+  posix_spawn_file_actions_addclose(&actions, fd[1]);
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int spawned = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(fd[1]);
+  if (spawned != 0) {
+    close(fd[0]);
+    output = std::string("cannot start ") + argv[0] + ": " + std::strerror(spawned);
+    return -1;
+  }
+  char buf[4096];
+  ssize_t got;
+  while ((got = read(fd[0], buf, sizeof buf)) > 0 || (got < 0 && errno == EINTR))
+    if (got > 0) output.append(buf, size_t(got));
+  close(fd[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 Mesh3Output run_mesh3(const std::string& tool, const Mesh3Request& r) {
   if (r.output.empty()) throw Error("run_mesh3: no output file");
-  const std::string cmd = mesh3_command(tool, r) + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) throw Error("cannot run " + cmd);
+  const std::vector<std::string> argv = mesh3_arguments(tool, r);
   std::string text;
-  char buf[4096];
-  size_t got;
-  while ((got = std::fread(buf, 1, sizeof buf, pipe)) > 0) text.append(buf, got);
-  const int status = pclose(pipe);
-  if (status != 0) throw Error("`" + cmd + "` failed (status " + std::to_string(status) + "):\n" + text);
+  const int status = run_program(argv, text);
+  if (status != 0) {
+    std::string cmd;
+    for (const std::string& a : argv) cmd += (cmd.empty() ? "" : " ") + a;
+    throw Error("`" + cmd + "` failed (status " + std::to_string(status) + "):\n" + text);
+  }
   return parse_mesh3_output(text);
 }
 

@@ -105,8 +105,8 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
 
 }  // namespace
 
-RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, const std::vector<double>& positions,
-                                                         const std::vector<double>& weights) {
+RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, std::span<const double> positions,
+                                                         std::span<const double> weights) {
   RegularTriangulation rt = regular_triangulation(domain.dim(), positions, weights, /*spatial_sort=*/false);
   RestrictedTriangulation out;
   out.mesh.positions = std::move(rt.mesh.positions);
@@ -119,10 +119,10 @@ RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, c
 }
 
 ConnectivityUpdate update_restricted_triangulation(const Domain& domain, RestrictedTriangulation& rt,
-                                                   const std::vector<double>& positions,
-                                                   const std::vector<double>& weights) {
+                                                   std::span<const double> positions,
+                                                   std::span<const double> weights) {
   ConnectivityUpdate out;
-  if (positions == rt.mesh.positions && weights == rt.mesh.weights) return out;
+  if (std::ranges::equal(positions, rt.mesh.positions) && std::ranges::equal(weights, rt.mesh.weights)) return out;
   const RegularityCheck check =
       check_regular_triangulation(domain.dim(), positions, weights, rt.full_simplices, rt.full_neighbors);
   if (!check.regular) {
@@ -134,8 +134,8 @@ ConnectivityUpdate update_restricted_triangulation(const Domain& domain, Restric
   }
   // Same full connectivity: the restriction changed exactly when the set of kept simplices did.
   const std::vector<int> kept = rt.kept;
-  rt.mesh.positions = positions;
-  rt.mesh.weights = weights;
+  rt.mesh.positions.assign(positions.begin(), positions.end());
+  rt.mesh.weights.assign(weights.begin(), weights.end());
   restrict_to_domain(domain, rt);
   out.changed = rt.kept != kept;
   return out;

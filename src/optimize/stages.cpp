@@ -95,7 +95,7 @@ int reproject(const Domain& domain, const RestrictedTriangulation& rt, const Ver
   return moved;
 }
 
-std::vector<char> vertices_on_boundary(const Domain& domain, const std::vector<double>& x, const VertexInfo& info,
+std::vector<char> vertices_on_boundary(const Domain& domain, std::span<const double> x, const VertexInfo& info,
                                        const std::vector<char>* frozen) {
   const int d = domain.dim(), n = int(x.size() / size_t(d));
   std::vector<char> on(size_t(n), 0);
@@ -110,8 +110,8 @@ std::vector<char> vertices_on_boundary(const Domain& domain, const std::vector<d
   return on;
 }
 
-void constrain_boundary_moves(const Domain& domain, const std::vector<double>& x, const VertexInfo& info,
-                              const std::vector<char>& on_boundary, bool tangential, double* v) {
+void constrain_boundary_moves(const Domain& domain, std::span<const double> x, const VertexInfo& info,
+                              std::span<const char> on_boundary, bool tangential, double* v) {
   const int d = domain.dim(), n = int(x.size() / size_t(d));
   for (int i = 0; i < n; ++i) {
     if (!on_boundary[size_t(i)]) continue;
@@ -181,7 +181,7 @@ std::vector<double> odt_targets(const Mesh& mesh) {
   return target;
 }
 
-FixedPointMoves apply_fixed_point_moves(const Domain& domain, const VertexInfo& info, const std::vector<double>& targets,
+FixedPointMoves apply_fixed_point_moves(const Domain& domain, const VertexInfo& info, std::span<const double> targets,
                                         std::vector<double>& x, const std::vector<char>* frozen, double freeze_ratio) {
   const int d = domain.dim(), n = int(x.size() / size_t(d));
   FixedPointMoves out;

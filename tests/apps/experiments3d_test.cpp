@@ -96,15 +96,22 @@ TEST(Mesh3Output, RejectsMissingOrMalformedOutput) {
                hot::Error);
 }
 
-TEST(Mesh3Output, CommandQuotesArguments) {
+TEST(Mesh3Output, ArgumentsPassedAsTheyAre) {
   hot::experiments::Mesh3Request r;
   r.size = 0.25;
   r.optimize = "odt+exude";
-  r.output = "/tmp/it's here.mesh";
-  const std::string cmd = hot::experiments::mesh3_command("/opt/hot_mesh3", r);
-  EXPECT_NE(cmd.find("--size 0.25 "), std::string::npos) << cmd;
-  EXPECT_NE(cmd.find("--optimize 'odt+exude'"), std::string::npos) << cmd;
-  EXPECT_NE(cmd.find("-o '/tmp/it'\\''s here.mesh'"), std::string::npos) << cmd;
+  r.output = "/tmp/it's here; rm -rf x.mesh";  // no shell: nothing in an argument is interpreted
+  const std::vector<std::string> argv = hot::experiments::mesh3_arguments("/opt/hot_mesh3", r);
+  ASSERT_GE(argv.size(), 3u);
+  EXPECT_EQ(argv.front(), "/opt/hot_mesh3");
+  EXPECT_EQ(argv.back(), r.output);
+  const auto at = [&](const std::string& flag) {
+    for (size_t i = 0; i + 1 < argv.size(); ++i)
+      if (argv[i] == flag) return argv[i + 1];
+    return std::string();
+  };
+  EXPECT_EQ(at("--size"), "0.25");
+  EXPECT_EQ(at("--optimize"), "odt+exude");
 }
 
 TEST(TetQuality, CornerAndRegularTetrahedra) {

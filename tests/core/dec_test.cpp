@@ -15,6 +15,7 @@
 #include "hot/core/error.hpp"
 #include "hot/core/geometry.hpp"
 #include "hot/core/mesh.hpp"
+#include "hot/core/mesh_geometry.hpp"
 
 namespace {
 
@@ -947,3 +948,35 @@ TEST(CircumcenterPlacement, CountsFarCircumcentersOnAHandMadeMesh) {
 }
 
 }  // namespace
+
+// MeshGeometry builds each quantity once, keeps the complex across weight changes, and gives the values of
+// the flat-array functions.
+TEST(MeshGeometryCache, BuildsOnceAndKeepsTheConnectivityAcrossWeightChanges) {
+  hot::Mesh mesh;
+  mesh.dim = mesh.ambient_dim = 2;
+  mesh.positions = {0, 0, 1, 0, 0, 1, 1, 1, 0.5, 0.4};
+  mesh.simplices = {0, 1, 4, 1, 3, 4, 3, 2, 4, 2, 0, 4};
+  mesh.weights = {0, 0, 0, 0, 0.01};
+  hot::MeshGeometry geometry(mesh);
+  const hot::PrimalDual& a = geometry.primal_dual();
+  const hot::Complex& cx = geometry.complex();
+  EXPECT_EQ(geometry.complex_builds(), 1);
+  EXPECT_EQ(geometry.primal_dual_builds(), 1);
+  const hot::PrimalDual direct = hot::primal_dual_geometry(mesh, hot::build_complex(mesh));
+  EXPECT_EQ(a.dual_volume[1], direct.dual_volume[1]);
+  EXPECT_EQ(cx.cells[1], hot::build_complex(mesh).cells[1]);
+  geometry.primal_dual();
+  geometry.ghost_facets();
+  EXPECT_EQ(geometry.complex_builds(), 1);
+  EXPECT_EQ(geometry.primal_dual_builds(), 1);
+  std::vector<double> w = {0, 0.02, 0, 0, 0};
+  geometry.set_weights(w);
+  hot::Mesh changed = mesh;
+  changed.weights = w;
+  const hot::PrimalDual& b = geometry.primal_dual();
+  EXPECT_EQ(geometry.complex_builds(), 1);
+  EXPECT_EQ(geometry.primal_dual_builds(), 2);
+  EXPECT_EQ(b.dual_volume[1], hot::primal_dual_geometry(changed, hot::build_complex(changed)).dual_volume[1]);
+  EXPECT_NE(b.dual_volume[1], direct.dual_volume[1]);
+  EXPECT_THROW(geometry.set_weights({1, 2}), hot::Error);
+}

@@ -13,6 +13,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <span>
 #include <vector>
 
 #include <Eigen/Sparse>
@@ -63,8 +64,8 @@ struct DirichletSystem {
 //          fixed  per-vertex mask (n) of Dirichlet vertices; empty = the boundary vertices cx.boundary[0]
 // Vertices referenced by no top simplex are never unknowns (their solution value is g, or 0).
 DirichletSystem primal_dirichlet_system(const Mesh& mesh, const Complex& cx, const PrimalDual& geom,
-                                        const std::vector<double>& f, const std::vector<double>& g,
-                                        const std::vector<char>& fixed = {});
+                                        std::span<const double> f, std::span<const double> g,
+                                        std::span<const char> fixed = {});
 
 // Dual Poisson problem on the dual vertices (every top simplex is an unknown):
 //   S u = |T| f_T + sum over boundary facets F of T of (|F| / |*F|) g_F
@@ -73,7 +74,7 @@ DirichletSystem primal_dirichlet_system(const Mesh& mesh, const Complex& cx, con
 //             each boundary facet, i.e. at the facet's weighted circumcentre (see subsimplex_circumcenters);
 //             interior entries are ignored.
 DirichletSystem dual_dirichlet_system(const Mesh& mesh, const Complex& cx, const PrimalDual& geom,
-                                      const std::vector<double>& f, const std::vector<double>& g);
+                                      std::span<const double> f, std::span<const double> g);
 
 // What a sparse solve did.
 struct LinearSolveInfo {
@@ -127,13 +128,13 @@ struct PoissonSolution {
 // solution at free vertices, g at fixed and unreferenced vertices.
 // Example: u_exact sampled on all vertices as g, f = -Laplace(u_exact) sampled per vertex.
 PoissonSolution solve_poisson_primal(const Mesh& mesh, const Complex& cx, const PrimalDual& geom,
-                                     const std::vector<double>& f, const std::vector<double>& g,
-                                     const std::vector<char>& fixed = {});
+                                     std::span<const double> f, std::span<const double> g,
+                                     std::span<const char> fixed = {});
 
 // Solves the dual Poisson problem of dual_dirichlet_system. u has m entries: the values at the weighted
 // circumcentres c_T (geom.circumcenters).
 PoissonSolution solve_poisson_dual(const Mesh& mesh, const Complex& cx, const PrimalDual& geom,
-                                   const std::vector<double>& f, const std::vector<double>& g);
+                                   std::span<const double> f, std::span<const double> g);
 
 // Weighted circumcentre of every k-simplex of cx.cells[k] (count(k) * ambient_dim coordinates), e.g. the
 // ghost dual vertices of the boundary facets (k = d-1). Throws GeometryError on a degenerate simplex.

@@ -12,6 +12,7 @@
 // Errors: hot::InputError naming the file and line (missing file, unknown extension, malformed or truncated
 // content, non-numeric tokens, NaN/inf, index out of range, mixed element dimensions that make no mesh).
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -32,7 +33,7 @@ std::vector<double> read_weights(const std::string& path, int expected_vertices)
 using CellFields = std::map<std::string, std::vector<double>>;
 
 void write_mesh(const std::string& path, const Mesh& mesh, const CellFields& cell_fields = {});
-void write_weights(const std::string& path, const std::vector<double>& weights);
+void write_weights(const std::string& path, std::span<const double> weights);
 
 // Writes `content` to `path` atomically (temporary file in the same directory, then rename).
 void write_file_atomically(const std::string& path, const std::string& content);

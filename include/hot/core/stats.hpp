@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hot/core/mesh_geometry.hpp"
 #include "hot/core/io.hpp"
 #include "hot/core/mesh.hpp"
 
@@ -47,8 +48,10 @@ struct StatsOptions {
   double far_fraction = 0.005;  // Fig. 11 of the paper uses 0.5% of the bounding-box diagonal
 };
 
-// Throws GeometryError for unusable meshes (see validate_mesh).
+// Throws GeometryError for unusable meshes (see validate_mesh). The MeshGeometry form reuses (and keeps)
+// the complex and the primal-dual quantities of the geometry.
 MeshStats mesh_stats(const Mesh& mesh, const StatsOptions& options = {});
+MeshStats mesh_stats(MeshGeometry& geometry, const StatsOptions& options = {});
 
 // The JSON object of `hot stats --json` (field names are part of the interface).
 nlohmann::json to_json(const MeshStats& stats);
@@ -57,6 +60,7 @@ nlohmann::json to_json(const MeshStats& stats);
 // weighted circumcentre), outcentered (1 when that is < -1e-12), circumcenter_offset (|c_T - b_T| divided
 // by the bounding-box diagonal).
 CellFields simplex_quality_fields(const Mesh& mesh);
+CellFields simplex_quality_fields(MeshGeometry& geometry);
 
 // A table for people.
 std::string to_table(const MeshStats& stats, const std::string& title = "");

@@ -13,6 +13,7 @@
 #include <atomic>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -126,8 +127,8 @@ struct RestrictedTriangulation {
   std::vector<char> on_hull;
   std::vector<int> full_simplices, full_neighbors, kept;
 };
-RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, const std::vector<double>& positions,
-                                                         const std::vector<double>& weights);
+RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, std::span<const double> positions,
+                                                         std::span<const double> weights);
 
 // The same triangulation after the vertices moved / the weights changed: when the connectivity of the full
 // triangulation is certified to be still the regular triangulation (include/hot/regularity.hpp) it is kept
@@ -137,8 +138,8 @@ struct ConnectivityUpdate {
   bool changed = false;  // the restricted simplices or their neighbours differ from before
 };
 ConnectivityUpdate update_restricted_triangulation(const Domain& domain, RestrictedTriangulation& rt,
-                                                   const std::vector<double>& positions,
-                                                   const std::vector<double>& weights);
+                                                   std::span<const double> positions,
+                                                   std::span<const double> weights);
 
 // Weights only, on a FIXED mesh (positions and connectivity kept exactly): minimises the star
 // combination's HOT_{2,2} energy (plain sums) over the weights with LBFGSpp's L-BFGS (memory 7, strong Wolfe

@@ -15,6 +15,7 @@
 //                      higher; otherwise it is halved (energy-only evaluations) and finally rejected
 //   convergence        BaselineConvergence (CGAL's largest-moves criterion), HotConvergence (relative
 //                      decrease over a window)
+#include <span>
 #include <vector>
 
 #include "hot/core/domain.hpp"
@@ -45,14 +46,14 @@ int reproject(const Domain& domain, const RestrictedTriangulation& rt, const Ver
               const std::vector<char>* frozen);
 
 // Vertices on the domain boundary (within kOnBoundary of their spacing), frozen ones excluded.
-std::vector<char> vertices_on_boundary(const Domain& domain, const std::vector<double>& x, const VertexInfo& info,
+std::vector<char> vertices_on_boundary(const Domain& domain, std::span<const double> x, const VertexInfo& info,
                                        const std::vector<char>* frozen);
 
 // A move v (n*dim) of boundary vertices that would leave the domain becomes a move along the boundary:
 // (P(x + tau v) - x) / tau, P the projection onto the boundary, tau a small fraction of the spacing.
 // Inward moves stay free unless `tangential`.
-void constrain_boundary_moves(const Domain& domain, const std::vector<double>& x, const VertexInfo& info,
-                              const std::vector<char>& on_boundary, bool tangential, double* v);
+void constrain_boundary_moves(const Domain& domain, std::span<const double> x, const VertexInfo& info,
+                              std::span<const char> on_boundary, bool tangential, double* v);
 
 // Largest step t along direction dir such that no vertex moves more than 0.3 of its shortest edge
 // (positions, dir n*dim) or no weight changes by more than 0.3 of its shortest edge squared (weights, dir n).
@@ -72,7 +73,7 @@ struct FixedPointMoves {
   int frozen = 0;            // moves below the freeze ratio
   double largest_moves = 0;  // mean of the largest max(1, n/500) relative moves (|move| / spacing)
 };
-FixedPointMoves apply_fixed_point_moves(const Domain& domain, const VertexInfo& info, const std::vector<double>& targets,
+FixedPointMoves apply_fixed_point_moves(const Domain& domain, const VertexInfo& info, std::span<const double> targets,
                                         std::vector<double>& x, const std::vector<char>* frozen, double freeze_ratio);
 
 // HOT phase: converged when (E[i-window] - E[i]) <= window * tolerance * |E[i]|.

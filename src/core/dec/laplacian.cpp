@@ -64,8 +64,8 @@ SpMat dual_laplacian(const Complex& cx, const PrimalDual& geom) {
 }
 
 DirichletSystem primal_dirichlet_system(const Mesh& mesh, const Complex& cx, const PrimalDual& geom,
-                                        const std::vector<double>& f, const std::vector<double>& g,
-                                        const std::vector<char>& fixed) {
+                                        std::span<const double> f, std::span<const double> g,
+                                        std::span<const char> fixed) {
   const int n = cx.num_vertices, d = cx.dim;
   if ((!f.empty() && int(f.size()) != n) || (!g.empty() && int(g.size()) != n) ||
       (!fixed.empty() && int(fixed.size()) != n))
@@ -73,7 +73,7 @@ DirichletSystem primal_dirichlet_system(const Mesh& mesh, const Complex& cx, con
   (void)mesh;
   std::vector<char> referenced(size_t(n), 0);
   for (int v : cx.cells[size_t(d)]) referenced[size_t(v)] = 1;
-  const std::vector<char>& fix = fixed.empty() ? cx.boundary[0] : fixed;
+  const std::span<const char> fix = fixed.empty() ? std::span<const char>(cx.boundary[0]) : fixed;
   DirichletSystem sys;
   std::vector<int> index(size_t(n), -1);
   for (int i = 0; i < n; ++i)
@@ -107,7 +107,7 @@ DirichletSystem primal_dirichlet_system(const Mesh& mesh, const Complex& cx, con
 }
 
 DirichletSystem dual_dirichlet_system(const Mesh& mesh, const Complex& cx, const PrimalDual& geom,
-                                      const std::vector<double>& f, const std::vector<double>& g) {
+                                      std::span<const double> f, std::span<const double> g) {
   (void)mesh;
   const int d = cx.dim, m = cx.count(d), nf = cx.count(d - 1);
   if ((!f.empty() && int(f.size()) != m) || (!g.empty() && int(g.size()) != nf))
@@ -168,8 +168,8 @@ Eigen::VectorXd solve_symmetric(const SpMat& A, const Eigen::VectorXd& b, Linear
 }
 
 PoissonSolution solve_poisson_primal(const Mesh& mesh, const Complex& cx, const PrimalDual& geom,
-                                     const std::vector<double>& f, const std::vector<double>& g,
-                                     const std::vector<char>& fixed) {
+                                     std::span<const double> f, std::span<const double> g,
+                                     std::span<const char> fixed) {
   const DirichletSystem sys = primal_dirichlet_system(mesh, cx, geom, f, g, fixed);
   PoissonSolution sol;
   const Eigen::VectorXd x = solve_symmetric(sys.A, sys.rhs, sol.info);
@@ -181,7 +181,7 @@ PoissonSolution solve_poisson_primal(const Mesh& mesh, const Complex& cx, const 
 }
 
 PoissonSolution solve_poisson_dual(const Mesh& mesh, const Complex& cx, const PrimalDual& geom,
-                                   const std::vector<double>& f, const std::vector<double>& g) {
+                                   std::span<const double> f, std::span<const double> g) {
   const DirichletSystem sys = dual_dirichlet_system(mesh, cx, geom, f, g);
   PoissonSolution sol;
   sol.u = solve_symmetric(sys.A, sys.rhs, sol.info);

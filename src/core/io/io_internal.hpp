@@ -1,6 +1,7 @@
 #pragma once
 // Shared helpers of the mesh readers and writers (not part of the public API).
 #include <cstddef>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -127,9 +128,9 @@ void check_writable(const std::string& path, const Mesh& mesh);
 std::vector<double> weights_or_zeros(const Mesh& mesh);
 
 std::string format_medit(const Mesh& mesh);
-std::string format_sol(const std::vector<double>& weights, int dimension);
+std::string format_sol(std::span<const double> weights, int dimension);
 // write_weights recording `dimension` in the .sol header.
-void write_sol(const std::string& path, const std::vector<double>& weights, int dimension);
+void write_sol(const std::string& path, std::span<const double> weights, int dimension);
 std::string format_off(const Mesh& mesh);
 std::string format_node(const Mesh& mesh);
 std::string format_ele(const Mesh& mesh);

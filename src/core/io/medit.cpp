@@ -233,7 +233,7 @@ std::string format_medit(const Mesh& mesh) {
   return out;
 }
 
-std::string format_sol(const std::vector<double>& weights, int dimension) {
+std::string format_sol(std::span<const double> weights, int dimension) {
   std::string out;
   out.reserve(weights.size() * 24 + 96);
   out += "MeshVersionFormatted 2\n\nDimension ";
@@ -306,7 +306,7 @@ std::vector<double> read_weights(const std::string& path, int expected_vertices)
 }
 
 namespace io_detail {
-void write_sol(const std::string& path, const std::vector<double>& weights, int dimension) {
+void write_sol(const std::string& path, std::span<const double> weights, int dimension) {
   for (size_t i = 0; i < weights.size(); ++i)
     if (!std::isfinite(weights[i])) throw Error("cannot write " + path + ": weight " + std::to_string(i) + " is not finite");
   write_file_atomically(path, format_sol(weights, dimension));
@@ -314,7 +314,7 @@ void write_sol(const std::string& path, const std::vector<double>& weights, int 
 }  // namespace io_detail
 
 // The .sol records Dimension 3 (the mesh's dimension is unknown here); write_mesh records the mesh's own.
-void write_weights(const std::string& path, const std::vector<double>& weights) {
+void write_weights(const std::string& path, std::span<const double> weights) {
   io_detail::write_sol(path, weights, 3);
 }
 

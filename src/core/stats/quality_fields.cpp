@@ -9,8 +9,13 @@ namespace hot {
 
 // Per-simplex quality fields for viewers (VTU cell data).
 CellFields simplex_quality_fields(const Mesh& mesh) {
-  const Complex cx = build_complex(mesh);
-  const PrimalDual g = primal_dual_geometry(mesh, cx);
+  MeshGeometry geometry(mesh);
+  return simplex_quality_fields(geometry);
+}
+
+CellFields simplex_quality_fields(MeshGeometry& geometry) {
+  const Mesh& mesh = geometry.mesh();
+  const PrimalDual& g = geometry.primal_dual();
   const int m = mesh.num_simplices(), s = mesh.dim + 1, amb = mesh.ambient_dim;
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
   for (int i = 0; i < mesh.num_vertices(); ++i)

@@ -19,14 +19,21 @@ namespace hot {
 
 MeshStats mesh_stats(const Mesh& mesh, const StatsOptions& options) {
   validate_mesh(mesh);
+  MeshGeometry geometry(mesh);
+  return mesh_stats(geometry, options);
+}
+
+MeshStats mesh_stats(MeshGeometry& geometry, const StatsOptions& options) {
+  const Mesh& mesh = geometry.mesh();
+  validate_mesh(mesh);
   MeshStats st;
   st.dim = mesh.dim;
   st.ambient_dim = mesh.ambient_dim;
   st.vertices = mesh.num_vertices();
   st.simplices = mesh.num_simplices();
   st.hidden_vertices = count_unreferenced_vertices(mesh);
-  const Complex cx = build_complex(mesh);
-  const PrimalDual g = primal_dual_geometry(mesh, cx);
+  const Complex& cx = geometry.complex();
+  const PrimalDual& g = geometry.primal_dual();
   st.volume = g.volume;
   st.nonmanifold_facets = cx.nonmanifold_facets;
   const int s = mesh.dim + 1;
