@@ -59,7 +59,9 @@ void add_experiment_command(CLI::App& app) {
       std::cout << json.dump(2) << "\n";
     else
       std::cout << experiments::to_table(result) << "wrote " << path << "\n";
-    if (o.stop->load()) throw hot::Error("interrupted (the rows so far were written to " + path + ")");
+    if (o.stop->load())
+      throw Interrupted(interrupt_signal(), std::string("interrupted by ") + signal_name(interrupt_signal()) +
+                                                " (the rows so far were written to " + path + ")");
   });
 }
 

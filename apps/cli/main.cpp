@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "hot/core/error.hpp"
 
 void hot::cli::make_parent_directory(const std::string& path) {
@@ -49,6 +50,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const hot::cli::Interrupted& e) {
+    std::cerr << "hot: " << e.what() << "\n";
+    return 128 + e.signal;
   } catch (const hot::Error& e) {
     std::cerr << "hot: error: " << e.what() << "\n";
     return 1;

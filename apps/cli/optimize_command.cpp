@@ -99,6 +99,7 @@ void add_optimize_command(CLI::App& app) {
   cmd->add_option("--svg", opt->svg, "2D: picture of the mesh, power diagram and outcentred triangles");
   cmd->add_flag("--quiet,-q", opt->quiet, "No table on stdout");
   cmd->callback([opt] {
+    const std::atomic<bool>& stop = install_interrupt_handler();  // before the set-up: a signal then stops cleanly
     if (!opt->output.empty()) make_parent_directory(opt->output);
     if (!opt->svg.empty()) make_parent_directory(opt->svg);
     if (!opt->report.empty()) make_parent_directory(opt->report);
@@ -132,7 +133,7 @@ void add_optimize_command(CLI::App& app) {
     o.lbfgs = opt->descent == "lbfgs";
     o.relative_tolerance = opt->tolerance;
     o.fix_boundary = opt->fix_boundary;
-    o.stop = &install_interrupt_handler();
+    o.stop = &stop;
     ProgressBar bar("hot optimize");
     o.progress = [&bar](Phase phase, int it, int cap, double energy) {
       char detail[64];
@@ -144,7 +145,8 @@ void add_optimize_command(CLI::App& app) {
     bar.finish();
     const bool interrupted = res.stop == StopReason::interrupted;
     const std::string stop_reason = describe_stop(res);
-    if (interrupted) std::cerr << "hot: interrupted: writing the best mesh so far\n";
+    const int sig = interrupted ? interrupt_signal() : 0;
+    if (interrupted) std::cerr << "hot: " << signal_name(sig) << ": writing the best mesh so far\n";
 
     StatsOptions so;
     so.hot11 = o.mix.energy == HotEnergy::hot11;  // HOT11 of every star in the report when it is optimised
@@ -173,6 +175,7 @@ void add_optimize_command(CLI::App& app) {
                             {"final_energy", res.final_energy},
                             {"stop_reason", stop_reason},
                             {"stop", to_string(res.stop)},
+                            {"signal", interrupted ? signal_name(sig) : ""},
                             {"rebuilds", res.rebuilds},
                             {"kept_connectivity", res.kept},
                             {"evaluations", res.evaluations},
@@ -195,7 +198,8 @@ void add_optimize_command(CLI::App& app) {
       }
       row("energy (optimised)", res.initial_energy, res.final_energy);
     }
-    if (interrupted) throw Error("interrupted (the best mesh so far was written)");
+    if (interrupted)
+      throw Interrupted(sig, std::string("interrupted by ") + signal_name(sig) + " (the best mesh so far was written)");
   });
 }
 

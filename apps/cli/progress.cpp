@@ -1,5 +1,6 @@
 #include "progress.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -41,14 +42,31 @@ void ProgressBar::finish() {
 
 namespace {
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_sigint(int) {
-  if (g_interrupted.exchange(true)) std::_Exit(130);
+std::atomic<int> g_signal{0};
+extern "C" void on_interrupt(int sig) {
+  if (g_interrupted.exchange(true)) std::_Exit(128 + sig);
+  g_signal.store(sig);
 }
 }  // namespace
 
 const std::atomic<bool>& install_interrupt_handler() {
-  std::signal(SIGINT, on_sigint);
+  struct sigaction action {};
+  action.sa_handler = on_interrupt;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &action, nullptr);
   return g_interrupted;
+}
+
+int interrupt_signal() { return g_signal.load(); }
+
+const char* signal_name(int signal) {
+  switch (signal) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    default: return "a signal";
+  }
 }
 
 }  // namespace hot::cli

@@ -3,6 +3,7 @@
 // stop cleanly (they then write the best result so far).
 #include <atomic>
 #include <chrono>
+#include <stdexcept>
 #include <string>
 
 namespace hot::cli {
@@ -21,7 +22,19 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_, last_;
 };
 
-// Installs a SIGINT handler that sets the returned flag (a second Ctrl-C exits at once).
+// Installs handlers for SIGINT, SIGTERM and SIGHUP (a batch scheduler sends SIGTERM before it kills; a closed
+// terminal, SIGHUP) that set the returned flag: long runs then stop after the current step and write the best
+// result so far. A second signal exits at once with 128 + its number.
 const std::atomic<bool>& install_interrupt_handler();
+// The signal that set the flag (SIGINT, SIGTERM, SIGHUP), 0 when none; and its name ("SIGTERM").
+int interrupt_signal();
+const char* signal_name(int signal);
+
+// Thrown by a command that stopped on a signal after writing its result: `hot` prints the message and exits
+// with 128 + signal (130 for SIGINT, 143 for SIGTERM, 129 for SIGHUP), the shells' convention.
+struct Interrupted : std::runtime_error {
+  int signal;
+  Interrupted(int sig, const std::string& message) : std::runtime_error(message), signal(sig) {}
+};
 
 }  // namespace hot::cli

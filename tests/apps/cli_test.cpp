@@ -2,13 +2,20 @@
 // non-zero exit, never a crash; the main commands work end to end.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+#include <chrono>
 
 #include <nlohmann/json.hpp>
 
@@ -188,3 +195,49 @@ TEST(Cli, EveryCommandHasHelp) {
 }
 
 }  // namespace
+
+namespace {
+// Starts `hot ARGS...` (no shell), sends `sig` after `delay_ms`, and returns the exit code.
+int run_and_signal(const std::vector<std::string>& args, int sig, int delay_ms) {
+  std::vector<std::string> argv = {HOT_BINARY};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::vector<char*> cargv;
+  for (auto& a : argv) cargv.push_back(a.data());
+  cargv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    dup2(devnull, 1);
+    dup2(devnull, 2);
+    execv(cargv[0], cargv.data());
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+  kill(pid, sig);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
+}
+}  // namespace
+
+// SIGTERM (what a batch scheduler sends before it kills) and SIGHUP are handled like Ctrl-C: the run stops
+// after its current step, writes the best mesh, its weights and the report (which names the signal), and exits
+// with 128 + the signal's number.
+TEST(CliSignals, TermAndHupWriteTheBestMeshAndExitWith128PlusTheSignal) {
+  for (const auto& [sig, name] : {std::pair{SIGTERM, "SIGTERM"}, std::pair{SIGHUP, "SIGHUP"}, std::pair{SIGINT, "SIGINT"}}) {
+    const fs::path mesh = scratch() / (std::string("signal_") + name + ".mesh");
+    const fs::path report = scratch() / (std::string("signal_") + name + ".json");
+    fs::remove(mesh);
+    fs::remove(report);
+    const int code = run_and_signal({"optimize", "--domain", "ball", "--vertices", "20000", "-q", "-o", mesh.string(),
+                                     "--report", report.string()},
+                                    sig, 1500);
+    EXPECT_EQ(code, 128 + sig) << name;
+    ASSERT_TRUE(fs::exists(mesh)) << name;
+    EXPECT_TRUE(fs::exists(fs::path(mesh).replace_extension(".sol"))) << name;
+    ASSERT_TRUE(fs::exists(report)) << name;
+    const auto rep = nlohmann::json::parse(slurp(report));
+    EXPECT_EQ(rep["stop"], "interrupted") << name;
+    EXPECT_EQ(rep["signal"], name);
+  }
+}
