@@ -139,42 +139,18 @@ bool simplex_distances(int dim, int ambient, const double* points, const double*
 namespace hot {
 
 std::vector<double> weighted_circumcenters(const Mesh& mesh) {
-  const int d = mesh.dim, amb = mesh.ambient_dim, s = d + 1, m = mesh.num_simplices();
+  const int d = mesh.dim, amb = mesh.ambient_dim, m = mesh.num_simplices();
   std::vector<double> out(size_t(m) * size_t(amb));
   tbb::parallel_for(tbb::blocked_range<int>(0, m, 2048), [&](const tbb::blocked_range<int>& r) {
     double pts[12], w[4];
     for (int t = r.begin(); t < r.end(); ++t) {
-      const int* v = mesh.simplex(t);
-      for (int a = 0; a < s; ++a) {
-        std::copy_n(mesh.point(v[a]), amb, pts + a * amb);
-        w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
-      }
+      detail::load_simplex(mesh, t, pts, w);
       double* c = out.data() + size_t(t) * size_t(amb);
-      bool ok = false;
-      if (d == amb) {
-        // A (c - x_0) = r with rows P_b = x_b - x_0, r_b = (|P_b|^2 + w_0 - w_b)/2; Cramer's rule.
-        if (d == 2) {
-          const double a1x = pts[2] - pts[0], a1y = pts[3] - pts[1], a2x = pts[4] - pts[0], a2y = pts[5] - pts[1];
-          const double r1 = 0.5 * (a1x * a1x + a1y * a1y + w[0] - w[1]), r2 = 0.5 * (a2x * a2x + a2y * a2y + w[0] - w[2]);
-          const double det = a1x * a2y - a1y * a2x;
-          ok = det != 0;
-          c[0] = pts[0] + (r1 * a2y - r2 * a1y) / det;
-          c[1] = pts[1] + (a1x * r2 - a2x * r1) / det;
-        } else {
-          detail::Vec3 a[3];
-          double r[3];
-          for (int b = 0; b < 3; ++b) {
-            for (int i = 0; i < 3; ++i) a[b][i] = pts[3 * (b + 1) + i] - pts[i];
-            r[b] = 0.5 * (dot(a[b], a[b]) + w[0] - w[b + 1]);
-          }
-          const detail::Vec3 c23 = detail::cross(a[1], a[2]), c31 = detail::cross(a[2], a[0]), c12 = detail::cross(a[0], a[1]);
-          const double det = dot(a[0], c23);
-          ok = det != 0;
-          for (int i = 0; i < 3; ++i) c[i] = pts[i] + (r[0] * c23[i] + r[1] * c31[i] + r[2] * c12[i]) / det;
-        }
-      } else {
-        ok = weighted_circumcenter(amb, d, pts, w, c);
-      }
+      // The flags' circumcentre: the same numbers, and the same degeneracy test, as the energies and the
+      // dual volumes.
+      const bool ok = detail::visit_flags(d, amb, pts, w, [&]<int D>(const detail::SimplexFlags<D>& f, const detail::TriangleFrame* frame) {
+        detail::flag_center(f, frame, pts, c);
+      });
       if (!ok)
         for (int i = 0; i < amb; ++i) c[i] = std::numeric_limits<double>::quiet_NaN();
     }
