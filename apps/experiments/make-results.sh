@@ -5,7 +5,7 @@
 # and is placed above each generated section.
 #   QUICK=1 apps/experiments/make-results.sh   # the reduced runs, into out/results.md (does not touch docs/)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 B=${1:-build}
 bash scripts/fetch-test-data.sh >/dev/null
 cmake --build "$B" --target hot hot_mesh3

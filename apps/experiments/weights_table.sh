@@ -4,7 +4,7 @@
 # edge and far circumcentres (0.5% of the bbox diagonal) before and after, for each method.
 #   apps/experiments/weights_table.sh [BUILD_DIR]
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 B=${1:-build}
 bash scripts/fetch-test-data.sh
 cmake --build "$B" --target hot hot_mesh3 >/dev/null
