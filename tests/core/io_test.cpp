@@ -605,6 +605,9 @@ TEST_F(ObjIo, IndexOutOfRangeIsReported) {
   expect_read_error(g, 3, "relative vertex index -3 out of range");
   const std::string h = write("c.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 0 1 2\n");
   expect_read_error(h, 4, "vertex index 0 out of range");
+  // the most negative 64-bit index (its negation overflowed: undefined behaviour that UBSan reported)
+  const std::string k = write("d.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 -9223372036854775808\n");
+  expect_read_error(k, 4, "relative vertex index -9223372036854775808 out of range");
 }
 
 TEST_F(ObjIo, ShortLinesAreReported) {

@@ -35,7 +35,7 @@ ReadResult read_obj(const std::string& path, const std::string& text) {
         const long long index = parse_integer(corner, path, line);
         if (index == 0) throw InputError(path, line, "vertex index 0 out of range (indices start at 1)");
         if (index < 0) {
-          if (-index > n)
+          if (index < -static_cast<long long>(n))  // (not -index > n: -(-2^63) is not representable)
             throw InputError(path, line,
                              "relative vertex index " + std::to_string(index) + " out of range -" +
                                  std::to_string(n) + "..-1 (" + std::to_string(n) + " vertices defined so far)");
