@@ -952,6 +952,43 @@ TEST_F(ReadMesh, DirectoryIsNotAMesh) {
   expect_read_error(path("d.mesh"), 0, "cannot read file");
 }
 
+// Hostile sizes: a tiny file declaring a huge count is refused before anything is allocated for it (the
+// readers would otherwise reserve gigabytes or zero-fill them), in every reader that reads counts.
+TEST_F(ReadMesh, HugeDeclaredCountsAreRefusedBeforeAllocating) {
+  expect_read_error(write("h.off", "OFF\n2147483647 1 0\n0 0 0\n"), 2, "declares 2147483647 vertices");
+  expect_read_error(write("h2.off", "OFF\n3 500000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), 2,
+                    "declares 500000000 faces");
+  expect_read_error(write("h.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n500000000\n0 0 0 0\n"), 4,
+                    "declares 500000000 vertices");
+  expect_read_error(write("h2.mesh", "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
+                                     "Triangles\n2000000000\n1 2 3 0\n"),
+                    9, "declares 2000000000 triangles");
+  expect_read_error(write("h.node", "100000000 2 0 0\n1 0 0\n"), 1, "declares 100000000 vertices");
+  expect_read_error(write("h.ply", "ply\nformat ascii 1.0\nelement vertex 100000000\nproperty float x\n"
+                                   "property float y\nproperty float z\nelement face 0\n"
+                                   "property list uchar int vertex_indices\nend_header\n0 0 0\n"),
+                    3, "declares 100000000 vertexs");
+  expect_read_error(write("hb.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 100000000\n"
+                                    "property float x\nproperty float y\nproperty float z\nend_header\n"),
+                    3, "declares 100000000 vertexs");
+  // weights: the .sol beside a small valid mesh
+  const std::string m = write("s.mesh", "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
+                                        "Triangles\n1\n1 2 3 0\nEnd\n");
+  write("s.sol", "MeshVersionFormatted 2\nDimension 2\nSolAtVertices\n3\n1 1\n0\n");
+  hot::ReadOptions ro;
+  ro.weights_file = write("huge.sol", "MeshVersionFormatted 2\nDimension 2\nSolAtVertices\n2000000000\n1 1\n0\n");
+  EXPECT_THROW(hot::read_mesh(m, ro), hot::InputError);
+}
+
+// A character device behind a mesh file name (read for ever before) is refused, not read.
+TEST_F(ReadMesh, CharacterDevicesAreRefused) {
+  for (const char* device : {"/dev/zero", "/dev/urandom"}) {
+    const std::string link = path(std::string("device") + (device[5] == 'z' ? "0" : "1") + ".mesh");
+    fs::create_symlink(device, link);
+    expect_read_error(link, 0, "not a regular file");
+  }
+}
+
 // ---- writing ----------------------------------------------------------------------------------------------
 
 TEST_F(AtomicWrite, SuccessfulWritesLeaveNoTemporaryFileBehind) {

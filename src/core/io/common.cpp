@@ -27,6 +27,13 @@ namespace fs = std::filesystem;
 // ---- files ------------------------------------------------------------------------------------------
 
 std::string read_file_contents(const std::string& path) {
+  {
+    std::error_code ec;
+    const fs::file_status st = fs::status(fs::path(path), ec);
+    if (!ec && fs::exists(st) && !fs::is_regular_file(st))
+      throw InputError(path, 0, fs::is_directory(st) ? "cannot read file: it is a directory"
+                                                       : "cannot read file: not a regular file (a device, pipe or socket)");
+  }
   errno = 0;
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw InputError(path, 0, std::string("cannot open file: ") + std::strerror(errno ? errno : ENOENT));
@@ -42,6 +49,19 @@ std::string read_file_contents(const std::string& path) {
   std::fclose(f);
   if (failed) throw InputError(path, 0, std::string("cannot read file: ") + std::strerror(err ? err : EIO));
   return data;
+}
+
+void check_declared_count(const std::string& path, long line, long long count, const char* what, size_t min_bytes,
+                          size_t bytes_left) {
+  if (count <= 0 || min_bytes == 0) return;
+  // + a slack of 4096 records: small files (and records on the current line, which bytes_left does not count)
+  // go on to the reader's own, more precise message ("file ends before the N vertices announced (K found)").
+  constexpr unsigned long long kSlack = 4096;
+  const unsigned long long at_most = bytes_left / min_bytes + kSlack;
+  if (static_cast<unsigned long long>(count) > at_most)
+    throw InputError(path, line,
+                     "declares " + std::to_string(count) + " " + what + " but the rest of the file (" +
+                         std::to_string(bytes_left) + " bytes) holds at most " + std::to_string(at_most));
 }
 
 bool is_regular_file(const std::string& path) {

@@ -26,6 +26,13 @@ std::string with_extension(const std::string& path, const std::string& ext);
 std::string sibling_path(const std::string& path, const std::string& ext);
 // True when the text holds nothing but whitespace.
 bool is_blank(std::string_view text);
+// Refuses, before anything is allocated for them, `count` records (`what`, plural) that the rest of the file
+// cannot hold: each needs at least `min_bytes`, beyond a slack of 4096 records. The readers ask one byte per
+// record: what they allocate stays proportional to the file's size, and a merely truncated small file still
+// gets the precise "file ends before the N vertices announced (K found)". InputError(path, line, "declares N
+// vertices but the rest of the file (B bytes) holds at most M").
+void check_declared_count(const std::string& path, long line, long long count, const char* what, size_t min_bytes,
+                          size_t bytes_left);
 
 // ---- text scanning ----------------------------------------------------------------------------------
 
@@ -47,6 +54,8 @@ class TextCursor {
   bool peek_token(std::string_view& token);
   // Line number (1-based) of the current line; at the end of the text, of the last line.
   long line() const { return line_; }
+  // Bytes of the text after the current line.
+  size_t bytes_left() const { return pos_ < text_.size() ? text_.size() - pos_ : 0; }
 
  private:
   bool read_line();

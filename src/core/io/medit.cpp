@@ -70,6 +70,7 @@ void next_entry(TextCursor& cur, const std::string& path, int i, int count, cons
 void read_elements(TextCursor& cur, const std::string& path, int count, int per, const char* plural,
                    long section_line, PendingSimplices& out) {
   out.per = per;
+  check_declared_count(path, cur.line(), count, plural, 1, cur.bytes_left());
   out.indices.reserve(size_t(count) * size_t(per));
   out.lines.reserve(size_t(count));
   for (int e = 0; e < count; ++e) {
@@ -132,6 +133,7 @@ ReadResult read_medit(const std::string& path, const std::string& text) {
       n = read_count(cur, path, keyword, "vertex");
       expect_line_end(cur, path, "vertex");
       have_vertices = true;
+      check_declared_count(path, cur.line(), n, "vertices", 1, cur.bytes_left());
       coords.reserve(size_t(n) * size_t(dimension));
       for (int i = 0; i < n; ++i) {
         next_entry(cur, path, i, n, "vertices", line);
@@ -288,6 +290,7 @@ std::vector<double> read_weights(const std::string& path, int expected_vertices)
       throw InputError(path, count_line,
                        "has " + std::to_string(n) + " weights but the mesh has " + std::to_string(expected_vertices) +
                            " vertices");
+    check_declared_count(path, count_line, n, "weights", 1, cur.bytes_left());
     std::vector<double> weights;
     weights.reserve(size_t(n));
     for (int i = 0; i < n; ++i) {

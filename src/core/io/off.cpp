@@ -48,6 +48,8 @@ ReadResult read_off(const std::string& path, const std::string& text) {
   if (counts.size() - first_count > 3)
     throw InputError(path, cur.line(), "unexpected '" + str(counts[first_count + 3]) + "' after the counts");
 
+  check_declared_count(path, cur.line(), n, "vertices", 1, cur.bytes_left());
+  check_declared_count(path, cur.line(), m, "faces", 1, cur.bytes_left());
   std::vector<double> coords;
   coords.reserve(size_t(n) * 3);
   for (int i = 0; i < n; ++i) {

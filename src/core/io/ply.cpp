@@ -210,6 +210,17 @@ ReadResult read_ply(const std::string& path, const std::string& bytes) {
     }
   }
   if (vertex_element < 0) throw InputError(path, 0, "no vertex element in the PLY header");
+  // Every record needs at least a byte per property (binary) or a value and a separator (ASCII): declared
+  // counts beyond what the rest of the file holds are refused before anything is allocated.
+  {
+    const size_t left = bytes.size() > pos ? bytes.size() - pos : 0;
+    size_t used = 0;
+    for (const Element& el : elements) {
+      const size_t min_bytes = 1;  // a record takes at least one byte (bounds memory by the file's size)
+      check_declared_count(path, el.line, el.count, (el.name + "s").c_str(), min_bytes, left - std::min(left, used));
+      used += size_t(el.count) * min_bytes;
+    }
+  }
   const int n = int(elements[size_t(vertex_element)].count);
   const int coord_dim = pz >= 0 ? 3 : 2;
   std::vector<double> coords(size_t(n) * size_t(coord_dim));

@@ -37,6 +37,7 @@ ReadResult read_tetgen(const std::string& path) {
     throw InputError(node_path, cur.line(), "boundary marker count must be 0 or 1, got " + std::to_string(nmarker));
   const size_t per_line = 1 + size_t(dim) + size_t(nattr) + size_t(nmarker);
 
+  check_declared_count(node_path, cur.line(), n, "vertices", 1, cur.bytes_left());
   std::vector<double> coords;
   coords.reserve(size_t(n) * size_t(dim));
   std::vector<double> weights;
@@ -97,8 +98,9 @@ ReadResult read_tetgen(const std::string& path) {
                            std::to_string(dim) +
                            (dim == 2 ? " (expected 3 or 6)" : " (expected 4 or 10 for tetrahedra, 3 for triangles)"));
     simplex_dim = corners - 1;
-    simplices.reserve(size_t(m) * size_t(corners));
     const size_t need = 1 + size_t(nodes) + size_t(eattr);
+    check_declared_count(ele_path, ec.line(), m, "elements", 1, ec.bytes_left());
+    simplices.reserve(size_t(m) * size_t(corners));
     for (int e = 0; e < m; ++e) {
       if (!ec.next_line())
         throw InputError(ele_path, ec.line(), "file ends before the " + std::to_string(m) +
