@@ -3,6 +3,9 @@
 // are thin: parse, call the library, print.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <string>
+
 #include "hot/core/energy.hpp"
 
 
@@ -11,8 +14,24 @@ namespace hot::cli {
 // Creates the parent directory of an output path when missing (outputs are then written atomically).
 void make_parent_directory(const std::string& path);
 
-// "0:1,2:0.5" (or "1"): a weighted combination of the stars of dimension `dim`.
+// "0:1,2:0.5" (or "1"): a weighted combination of the stars of dimension `dim`. Every weight must be finite
+// and >= 0, and one > 0.
 StarMix parse_stars(const std::string& spec, int dim);
+
+// CLI11 validator: the value is a finite number (CLI11's PositiveNumber / NonNegativeNumber let NaN through).
+inline const CLI::Validator kFinite(
+    [](std::string& s) {
+      double v = 0;
+      try {
+        size_t used = 0;
+        v = std::stod(s, &used);
+        if (used != s.size()) return std::string("not a number: ") + s;
+      } catch (const std::exception&) {
+        return std::string("not a number: ") + s;
+      }
+      return std::isfinite(v) ? std::string() : std::string("not a finite number: ") + s;
+    },
+    "FINITE");
 
 void add_stats_command(CLI::App& app);
 void add_triangulate_command(CLI::App& app);

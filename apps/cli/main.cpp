@@ -1,4 +1,5 @@
 // hot: Hodge-optimized triangulations from the command line.
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -30,8 +31,14 @@ hot::StarMix hot::cli::parse_stars(const std::string& spec, int dim) {
       throw hot::Error("--stars: cannot read '" + item + "' (expected K or K:WEIGHT, e.g. 0:1,2:0.5)");
     }
     if (k < 0 || k > dim) throw hot::Error("--stars: there is no star *" + std::to_string(k) + " in dimension " + std::to_string(dim));
+    if (!std::isfinite(weight) || weight < 0)
+      throw hot::Error("--stars: the weight of *" + std::to_string(k) + " must be finite and >= 0, got '" +
+                       item.substr(colon + 1) + "'");
     mix.star_weight[size_t(k)] += weight;
   }
+  bool any = false;
+  for (double c : mix.star_weight) any = any || c > 0;
+  if (!any) throw hot::Error("--stars: no star has a positive weight in '" + spec + "'");
   return mix;
 }
 
@@ -49,7 +56,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help / --version exit 0; every usage error exits 2 (CLI11's own codes, 105-109, mean nothing to a
+    // script), as for any command-line tool.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
   } catch (const hot::cli::Interrupted& e) {
     std::cerr << "hot: " << e.what() << "\n";
     return 128 + e.signal;

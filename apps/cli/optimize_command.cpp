@@ -84,7 +84,7 @@ void add_optimize_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--tolerance", opt->tolerance,
                   "HOT phase: converged when the energy decreases by less than this per iteration, relatively, over 3 iterations")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::PositiveNumber & kFinite)
       ->capture_default_str();
   cmd->add_flag("--fix-boundary", opt->fix_boundary, "Never move boundary vertices");
   cmd->add_option("--sampling", opt->sampling,

@@ -27,7 +27,7 @@ void add_triangulate_command(CLI::App& app) {
   cmd->add_option("--seed", opt->seed, "Random seed")->capture_default_str();
   cmd->add_option("--weight-noise", opt->weight_noise,
                   "Random weights uniform in [-a, a] * h^2 (h: mean spacing), to get a non-Delaunay regular mesh")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::NonNegativeNumber & kFinite)
       ->capture_default_str();
   cmd->add_option("-o,--output", opt->output, "Output mesh (.mesh writes .sol weights; .vtu, .off, .node)")
       ->capture_default_str();

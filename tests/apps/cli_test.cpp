@@ -59,7 +59,7 @@ fs::path write(const std::string& name, const std::string& content) {
 
 // A clean failure: exit code 1 or 2 (not a signal), an error message containing every `needle`.
 void expect_clean_failure(const Result& r, std::initializer_list<std::string> needles) {
-  EXPECT_TRUE(r.exit_code == 1 || r.exit_code == 2 || r.exit_code == 105 || r.exit_code == 106 || r.exit_code == 109)
+  EXPECT_TRUE(r.exit_code == 1 || r.exit_code == 2)
       << "exit " << r.exit_code << "\n" << r.err;
   for (const auto& n : needles) EXPECT_NE(r.err.find(n), std::string::npos) << "missing '" << n << "' in: " << r.err;
 }
@@ -102,6 +102,20 @@ TEST(CliBadInput, OptimizeRefusesBadDomainsAndOptions) {
   expect_clean_failure(hot("optimize --domain " + open.string() + " -o " + (scratch() / "o.mesh").string()),
                        {"open.off", "open"});
   expect_clean_failure(hot("optimize --domain nowhere"), {"nowhere"});
+}
+
+// Option values are range-checked (NaN passed CLI11's PositiveNumber, a negative star weight made a garbage
+// mesh and exit 0), and usage errors exit 2.
+TEST(CliBadInput, OptionValuesAreRangeCheckedAndUsageErrorsExit2) {
+  const std::string out = (scratch() / "o.mesh").string();
+  expect_clean_failure(hot("optimize --stars 2:-1 -q -o " + out), {"--stars", "finite and >= 0"});
+  expect_clean_failure(hot("optimize --stars 0:nan -q -o " + out), {"--stars", "finite and >= 0"});
+  expect_clean_failure(hot("optimize --stars 0:0 -q -o " + out), {"no star has a positive weight"});
+  expect_clean_failure(hot("optimize --tolerance nan -q -o " + out), {"--tolerance"});
+  expect_clean_failure(hot("triangulate --weight-noise nan -o " + out), {"--weight-noise"});
+  EXPECT_EQ(hot("optimize --no-such-option").exit_code, 2);
+  EXPECT_EQ(hot("optimize --vertices many").exit_code, 2);
+  EXPECT_EQ(hot("optimize --help").exit_code, 0);
 }
 
 TEST(CliBadInput, WeightsRefusesNonManifoldInvertedIsolatedAndMixed) {
