@@ -22,10 +22,14 @@ inline constexpr double kOutcentered = 1e-12;
 }  // namespace tolerance
 
 // det: the determinant of the edge vectors from vertex 0 (d! times the signed volume); max_edge_squared: the
-// largest squared length of those edges; dim: 2 or 3.
-inline bool is_degenerate_determinant(double det, double max_edge_squared, int dim) {
-  const double scale = dim == 2 ? max_edge_squared : max_edge_squared * std::sqrt(max_edge_squared);
-  return !(std::abs(det) > tolerance::kDegenerate * scale);
+// largest squared length of those edges; dim: 2 or 3. T is double, or a SIMD pack of doubles (then the
+// result is a mask, one test per lane: the flag geometry's packed kernels).
+template <class T>
+inline auto is_degenerate_determinant(const T& det, const T& max_edge_squared, int dim) {
+  using std::abs, std::sqrt;
+  const T bound = dim == 2 ? tolerance::kDegenerate * max_edge_squared
+                           : tolerance::kDegenerate * max_edge_squared * sqrt(max_edge_squared);
+  return !(abs(det) > bound);
 }
 
 // The same test in Gram form for a k-simplex in any ambient dimension: gram_det = det(E^T E).

@@ -96,7 +96,7 @@ struct EdgeHeight {
   int p, q, t, edge;
   T h;
   // cached dot products, and reciprocals for the adjoint (no division there)
-  T saa, sbb, sab, saq, sbq, L, M2, M;
+  T saa, sbb, sab, saq, sbq;
   T inv_LM, inv_M2, inv_saa;
 };
 
@@ -145,7 +145,7 @@ struct SimplexFlags {
     if constexpr (D == 2) {
       const V &a1 = P[1], &a2 = P[2];
       det = a1[0] * a2[1] - a1[1] * a2[0];
-      ok = abs(det) > tolerance::kDegenerate * scale;  // !is_degenerate_determinant, per lane
+      ok = !is_degenerate_determinant(det, scale, 2);
       if constexpr (kScalar<T>)
         if (!ok) return false;
       Ainv[0] = V{{a2[1] / det, -a2[0] / det}};
@@ -154,7 +154,7 @@ struct SimplexFlags {
       const V &a1 = P[1], &a2 = P[2], &a3 = P[3];
       const V c23 = cross(a2, a3);
       det = dot(a1, c23);
-      ok = abs(det) > tolerance::kDegenerate * scale * sqrt(scale);  // !is_degenerate_determinant, per lane
+      ok = !is_degenerate_determinant(det, scale, 3);
       if constexpr (kScalar<T>)
         if (!ok) return false;
       const T inv_det = 1.0 / det;
@@ -197,13 +197,12 @@ struct SimplexFlags {
 
   // face: (3D) the face (p, q, t) of the height, whose normal norm fh[face].M is already computed.
   void set_height(EdgeHeight<D, T>& g, int edge, int t, int face = 0) const {
-    using std::abs, std::sqrt;
+    using std::abs;
     g.edge = edge;
     g.p = edge_vertices<D>(edge)[0];
     g.q = edge_vertices<D>(edge)[1];
     g.t = t;
     const V A = P[size_t(g.q)] - P[size_t(g.p)], B = P[size_t(t)] - P[size_t(g.p)];
-    g.L = L[size_t(edge)];
     g.sab = dot(A, B);
     if constexpr (D == 3) {
       // the edge (p, t) of the face, from p
@@ -224,20 +223,17 @@ struct SimplexFlags {
       // S_aa S_bb - S_ab^2, which loses 1/sin^2(angle) in relative accuracy on slivers.
       const V Q = c - P[size_t(g.p)];
       const T ab = A[0] * B[1] - A[1] * B[0], aq = A[0] * Q[1] - A[1] * Q[0];
-      g.M = abs(ab);
-      g.h = select(ab > 0, aq, -aq) / g.L;
-      g.M2 = g.M * g.M;
-      g.inv_LM = inv_L[size_t(edge)] / g.M;
-      g.inv_M2 = 1.0 / g.M2;
+      const T M = abs(ab);
+      g.h = select(ab > 0, aq, -aq) / L[size_t(edge)];
+      g.inv_LM = inv_L[size_t(edge)] / M;
+      g.inv_M2 = 1.0 / (M * M);
     } else {
       // In 3D |A x B| is the norm of the face's normal (computed once per face, not once per height in the
       // Gram form S_aa S_bb - S_ab^2). Measured against a long-double evaluation of the same formulas on a
       // jittered weighted grid (tests' SerialAndParallel mesh), both forms err alike: the error sits in
       // one sliver whose circumcentre is ~600 edge lengths away (relative 1.2e-8 on that tetrahedron with
       // either form, 1e-9 on the total).
-      g.M = fh[size_t(face)].M;
       const T inv_M = fh[size_t(face)].inv_M;
-      g.M2 = g.M * g.M;
       g.inv_LM = inv_L[size_t(edge)] * inv_M;
       g.inv_M2 = inv_M * inv_M;
       g.h = (g.saa * g.sbq - g.saq * g.sab) * g.inv_LM;
