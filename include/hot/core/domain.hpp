@@ -60,7 +60,8 @@ std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t
 // `count` lattice-like points: boundary points spread evenly (Domain::sample_boundary) at the lattice's edge
 // length, the inside filled with a lattice at the spacing that gives the count — hexagonal in 2D, body-centred
 // cubic in 3D (the optimal quantisers' lattices, whose Delaunay simplices are well-centred) — shifted by a
-// seeded random offset, keeping half a spacing from the boundary; surplus lattice points nearest to the
+// seeded random offset, kept away from the boundary (0.9 boundary spacings in 2D, where the boundary samples are
+// 1.15 lattice edges apart; half a spacing in 3D); surplus lattice points nearest to the
 // boundary are dropped so the count is exact. Deterministic for a given seed. A better start for the
 // optimiser than random points (fewer initialisation iterations, lower final energies: docs/design.md).
 std::vector<double> lattice_sample_domain(const Domain& domain, int count, std::uint64_t seed);

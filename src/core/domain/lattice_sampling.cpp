@@ -13,13 +13,13 @@ namespace hot {
 namespace {
 
 // Lattice points of spacing a (hexagonal in 2D, edge a; body-centred cubic in 3D, cube side a) inside the
-// domain and at least margin * a from its boundary; each with its distance to the boundary.
+// domain and at least `gap` from its boundary; each with its distance to the boundary.
 struct LatticePoints {
   std::vector<double> points;
   std::vector<double> distance;
 };
 
-LatticePoints lattice_points(const Domain& domain, double a, const double* offset, double margin) {
+LatticePoints lattice_points(const Domain& domain, double a, const double* offset, double gap) {
   const int d = domain.dim();
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
@@ -30,7 +30,7 @@ LatticePoints lattice_points(const Domain& domain, double a, const double* offse
     domain.project_to_boundary(p, q);
     for (int c = 0; c < d; ++c) s += (p[c] - q[c]) * (p[c] - q[c]);
     const double dist = std::sqrt(s);
-    if (dist < margin * a) return;
+    if (dist < gap) return;
     out.points.insert(out.points.end(), p, p + d);
     out.distance.push_back(dist);
   };
@@ -81,20 +81,20 @@ std::vector<double> lattice_sample_domain(const Domain& domain, int count, std::
   std::uniform_real_distribution<double> u(0.0, 1.0);
   double offset[3];
   for (double& o : offset) o = u(rng);
-  // Lattice points keep half a spacing from the boundary samples (3D) or 0.9 boundary spacings (2D).
-  const double gap = dim == 2 ? kBoundaryGap2 * S / std::max(1, boundary) : 0.0;
-  auto margin_of = [&](double spacing) { return dim == 2 ? gap / spacing : 0.5; };
+  // Lattice points keep 0.9 boundary spacings from the boundary samples (2D) or half a lattice spacing (3D).
+  const double boundary_gap = kBoundaryGap2 * S / std::max(1, boundary);
+  auto gap_of = [&](double spacing) { return dim == 2 ? boundary_gap : 0.5 * spacing; };
   // Spacing that gives at least `interior` lattice points: a few secant steps on the count, then shrink.
   double a = dim == 2 ? std::sqrt(2 * V / (std::sqrt(3.0) * double(interior))) : std::cbrt(2 * V / double(interior));
-  LatticePoints lp = lattice_points(domain, a, offset, margin_of(a));
+  LatticePoints lp = lattice_points(domain, a, offset, gap_of(a));
   for (int it = 0; it < 8 && lp.distance.size() != size_t(interior); ++it) {
     const double ratio = std::max<double>(1.0, double(lp.distance.size())) / double(interior);
     a *= std::pow(ratio, 1.0 / dim);
-    lp = lattice_points(domain, a, offset, margin_of(a));
+    lp = lattice_points(domain, a, offset, gap_of(a));
   }
   for (int it = 0; it < 200 && long(lp.distance.size()) < interior; ++it) {
     a *= 0.995;
-    lp = lattice_points(domain, a, offset, margin_of(a));
+    lp = lattice_points(domain, a, offset, gap_of(a));
   }
   if (long(lp.distance.size()) < interior)
     throw GeometryError("could not fill the inside of domain " + domain.name() + " with a lattice");
