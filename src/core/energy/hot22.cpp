@@ -1,12 +1,5 @@
 // HOT_{2,2} energies of Appendix A with analytic gradients.
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
-#include <algorithm>
-#include <cmath>
-#include <limits>
-#include <memory>
-#include <sstream>
+#include <string>
 
 #include "../geometry/flag_geometry.hpp"
 #include "hot22_flags.hpp"

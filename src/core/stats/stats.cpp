@@ -18,8 +18,7 @@
 namespace hot {
 
 MeshStats mesh_stats(const Mesh& mesh, const StatsOptions& options) {
-  validate_mesh(mesh);
-  MeshGeometry geometry(mesh);
+  MeshGeometry geometry(mesh);  // validated there
   return mesh_stats(geometry, options);
 }
 
