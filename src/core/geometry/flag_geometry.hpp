@@ -133,6 +133,15 @@ struct SimplexFlags {
 
   // False (per lane) when the simplex is degenerate. x holds (D+1)*D coordinates, w D+1 weights or null.
   Mask compute(const T* x, const T* w) {
+    const Mask ok = compute_center(x, w);
+    if constexpr (kScalar<T>)
+      if (!ok) return false;
+    compute_heights();
+    return ok;
+  }
+
+  // The first part of compute: P, A^{-1}, det and the circumcentre c only (what weighted_circumcenters needs).
+  Mask compute_center(const T* x, const T* w) {
     using std::abs, std::max, std::sqrt, std::isfinite;
     for (int b = 0; b <= D; ++b)
       for (int i = 0; i < D; ++i) P[size_t(b)][i] = x[b * D + i] - x[i];
@@ -164,7 +173,12 @@ struct SimplexFlags {
     }
     c = r[0] * Ainv[0];
     for (int b = 1; b < D; ++b) c += r[size_t(b)] * Ainv[size_t(b)];
+    return ok && isfinite(c[0]);
+  }
 
+  // The second part of compute: the per-edge values and the heights h, H, from P and c.
+  void compute_heights() {
+    using std::sqrt;
     for (int e = 0; e < E; ++e) {
       const int p = edge_vertices<D>(e)[0], q = edge_vertices<D>(e)[1];
       const V A = P[size_t(q)] - P[size_t(p)];
@@ -192,7 +206,6 @@ struct SimplexFlags {
         for (int s = 0; s < 3; ++s) set_height(eh[size_t(3 * a + s)], kFaceEdges3[a][s], kFaceEdgeOpposite3[a][s], a);
       }
     }
-    return ok && isfinite(c[0]);
   }
 
   // face: (3D) the face (p, q, t) of the height, whose normal norm fh[face].M is already computed.
@@ -341,23 +354,25 @@ inline void load_simplex(const Mesh& mesh, int t, double* pts, double* w) {
 // (tetrahedron, planar triangle, triangle in R^3 in its own plane) and calls
 // kernel(const SimplexFlags<D>&, const TriangleFrame* frame_or_null) with D = dim; frame is the triangle's
 // frame for a triangle in R^3 (its flags are in the frame's 2D coordinates), null otherwise. Returns false
-// (kernel not called) when the simplex is degenerate.
-template <class Kernel>
+// (kernel not called) when the simplex is degenerate. With kHeights = false only the circumcentre part of the
+// flags is computed (compute_center).
+template <bool kHeights = true, class Kernel>
 bool visit_flags(int dim, int ambient, const double* points, const double* weights, Kernel&& kernel) {
+  auto build = [&](auto& f, const double* x) { return kHeights ? f.compute(x, weights) : f.compute_center(x, weights); };
   if (dim == 3) {
     SimplexFlags<3> f;
-    if (!f.compute(points, weights)) return false;
+    if (!build(f, points)) return false;
     kernel(f, static_cast<const TriangleFrame*>(nullptr));
     return true;
   }
   SimplexFlags<2> f;
   if (ambient == 2) {
-    if (!f.compute(points, weights)) return false;
+    if (!build(f, points)) return false;
     kernel(f, static_cast<const TriangleFrame*>(nullptr));
     return true;
   }
   TriangleFrame frame;
-  if (!frame.compute(points) || !f.compute(frame.local.data(), weights)) return false;
+  if (!frame.compute(points) || !build(f, frame.local.data())) return false;
   kernel(f, static_cast<const TriangleFrame*>(&frame));
   return true;
 }

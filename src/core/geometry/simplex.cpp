@@ -148,7 +148,7 @@ std::vector<double> weighted_circumcenters(const Mesh& mesh) {
       double* c = out.data() + size_t(t) * size_t(amb);
       // The flags' circumcentre: the same numbers, and the same degeneracy test, as the energies and the
       // dual volumes.
-      const bool ok = detail::visit_flags(d, amb, pts, w, [&]<int D>(const detail::SimplexFlags<D>& f, const detail::TriangleFrame* frame) {
+      const bool ok = detail::visit_flags</*kHeights=*/false>(d, amb, pts, w, [&]<int D>(const detail::SimplexFlags<D>& f, const detail::TriangleFrame* frame) {
         detail::flag_center(f, frame, pts, c);
       });
       if (!ok)
