@@ -686,13 +686,8 @@ TEST(Hot11Mesh, MiddleStarsScaleAsLengthToTheDPlusOneAndAreRigidInvariant) {
 
 // The per-sigma energies add up to the mesh energy and every sigma's energy is (1/binom) |s| |*s| W1, with W1
 // from a brute-force quantile integral of the radial masses (bisection, no shared quadrature).
-TEST(Hot11Mesh, MiddleStarCellEnergiesMatchBruteForceQuantiles) {
-  for (int dim : {2, 3})
-    for (int k = 1; k < dim; ++k) {
-      hot::Mesh m = jittered_grid(dim, dim == 2 ? 4 : 2, 0.2, 9);
-      std::mt19937_64 rng(5);
-      std::uniform_real_distribution<double> u(-1, 1);
-      for (double& w : m.weights) w = 3e-3 * u(rng);
+void expect_cells_match_brute_force(const hot::Mesh& m, int dim, int k, int min_compared) {
+    {
       const auto cells = hot::hot11_cell_energies(m, k);
       hot::EnergyOptions o;
       o.grad_positions = o.grad_weights = false;
@@ -701,6 +696,8 @@ TEST(Hot11Mesh, MiddleStarCellEnergiesMatchBruteForceQuantiles) {
       EXPECT_NEAR(sum, hot::hot11_energy(m, k, o).energy, 1e-13 * std::abs(sum));
       // gather sigma's pieces independently from simplex_distances
       const hot::Complex cx = hot::build_complex(m);
+      double cx_scale = 0;  // the mesh's size: the brute force brackets radii up to 10x it
+      for (double x : m.positions) cx_scale = std::max(cx_scale, std::abs(x));
       const int nk = dim == 2 ? 3 : (k == 1 ? 6 : 4);
       std::vector<std::vector<double>> X(size_t(cx.count(k))), Y(size_t(cx.count(k)));
       for (int t = 0; t < m.num_simplices(); ++t) {
@@ -739,14 +736,14 @@ TEST(Hot11Mesh, MiddleStarCellEnergiesMatchBruteForceQuantiles) {
       for (int sig = 0; sig < cx.count(k); sig += (dim == 2 ? 1 : 3)) {
         const bool tx = dim == 3 && k == 2, ty = dim == 3 && k == 1;
         const hot::RadialMeasure xm{tx, X[size_t(sig)]}, ym{ty, Y[size_t(sig)]};
-        auto total = [](const hot::RadialMeasure& r) { return hot::hot11_radial_mass(r, 1e3); };
+        auto total = [&](const hot::RadialMeasure& r) { return hot::hot11_radial_mass(r, 1e3 * cx_scale); };
         // the brute force inverts the signed mass: only where it is monotone (a folded dual cell follows the
         // |density| convention instead, checked through the transport tests)
         bool monotone = true;
         for (const auto* r : {&xm, &ym}) {
           double prev = 0;
           for (int i = 1; i <= 400 && monotone; ++i) {
-            const double mm = hot::hot11_radial_mass(*r, 3.0 * i / 400) / total(*r);
+            const double mm = hot::hot11_radial_mass(*r, 3.0 * cx_scale * i / 400) / total(*r);
             monotone = mm >= prev - 1e-14;
             prev = mm;
           }
@@ -757,7 +754,7 @@ TEST(Hot11Mesh, MiddleStarCellEnergiesMatchBruteForceQuantiles) {
         }
         ++compared;
         auto inv = [&](const hot::RadialMeasure& r, double t) {
-          double lo = 0, hi = 10;
+          double lo = 0, hi = 10 * cx_scale;
           for (int it = 0; it < 80; ++it) {
             const double mid = 0.5 * (lo + hi);
             (hot::hot11_radial_mass(r, mid) / total(r) < t ? lo : hi) = mid;
@@ -774,10 +771,48 @@ TEST(Hot11Mesh, MiddleStarCellEnergiesMatchBruteForceQuantiles) {
         worst = std::max(worst, std::abs(cells[size_t(sig)] - ref) / std::abs(ref));
         EXPECT_NEAR(cells[size_t(sig)], ref, 1e-6 * std::abs(ref)) << "dim " << dim << " star " << k << " sigma " << sig;
       }
-      EXPECT_GT(compared, 10);
+      EXPECT_GE(compared, min_compared);
       std::printf("dim %d *%d: per-sigma energies vs brute-force quantiles worst relative %.2g (%d sigma, %d folded skipped)\n",
                   dim, k, worst, compared, folded);
     }
+}
+
+TEST(Hot11Mesh, MiddleStarCellEnergiesMatchBruteForceQuantiles) {
+  for (int dim : {2, 3})
+    for (int k = 1; k < dim; ++k) {
+      hot::Mesh m = jittered_grid(dim, dim == 2 ? 4 : 2, 0.2, 9);
+      std::mt19937_64 rng(5);
+      std::uniform_real_distribution<double> u(-1, 1);
+      for (double& w : m.weights) w = 3e-3 * u(rng);
+      expect_cells_match_brute_force(m, dim, k, 10);
+    }
+}
+
+// Issue 14: the 3D middle-star quadrature never ended on one right-angle tetrahedron (a first breakpoint of
+// a sliver flag piece merged into s = 0 gave zero-length panels). Every star now finishes, matches the brute
+// force, and scales as L^(d+1) from 1e-6 to 1e9 with the same panel work (the run time is the test's).
+TEST(Hot11Mesh, RightAngleTetTerminatesMatchesBruteForceAndIsScaleInvariant) {
+  hot::Mesh m;
+  m.dim = m.ambient_dim = 3;
+  m.positions = {0, 0, 0, 0.1, 0, 0, 0, 0.1, 0, 0, 0, 0.1};
+  m.simplices = {0, 1, 2, 3};
+  m.weights.assign(4, 0.0);
+  for (int k = 1; k < 3; ++k) expect_cells_match_brute_force(m, 3, k, 1);
+  SCOPED_TRACE("unit");
+  hot::EnergyOptions o;
+  std::array<double, 4> e1{};
+  for (int k = 0; k <= 3; ++k) e1[size_t(k)] = hot::hot11_energy(m, k, o).energy;
+  for (double lam : {1e-6, 1e-3, 10.0, 1e3, 1e6, 1e9}) {
+    SCOPED_TRACE("scale " + std::to_string(lam));
+    hot::Mesh s = m;
+    for (double& x : s.positions) x *= lam;
+    for (int k = 0; k <= 3; ++k) {
+      const auto r = hot::hot11_energy(s, k, o);
+      const double expect = std::pow(lam, 4) * e1[size_t(k)];
+      EXPECT_NEAR(r.energy, expect, 1e-10 * expect) << "scale " << lam << " star " << k;
+      for (double g : r.grad_positions) EXPECT_TRUE(std::isfinite(g));
+    }
+  }
 }
 
 // Appendix B's *0 / *d closed forms against the radial route: int_T |x - c| = int s dG(s) with G the radial

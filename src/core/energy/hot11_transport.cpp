@@ -23,6 +23,9 @@
 // and regula falsi; |density| makes them kinks, knots of the integration.
 #include "hot11_transport.hpp"
 #include "hot/core/dec.hpp"
+#include "hot/core/error.hpp"
+
+#include <string>
 
 #include <algorithm>
 #include <array>
@@ -396,6 +399,8 @@ void TriangleDistribution::build(const double* legs, int count) {
 namespace {
 
 constexpr double kGrade = 0.5;
+// Panels of one transport: graded panels grow geometrically (<= ~60 per knot interval on every mesh measured).
+constexpr long kMaxPanels = 200000;
 
 double w1_tri_seg(const RadialSpan& xs, const RadialSpan& ys, double* gx, double* gy, TransportWork& w, int nodes) {
   TriangleDistribution& X = w.tri;
@@ -419,6 +424,7 @@ double w1_tri_seg(const RadialSpan& xs, const RadialSpan& ys, double* gx, double
   }
   const LineQuadrature& gl = gauss(nodes);
   double W = 0, beta = 0;
+  long panels = 0;
   int m = 0;  // segment of Y
   auto evalX = [&](double s, double& dens, bool partials) {
     double x = 0;
@@ -503,11 +509,19 @@ double w1_tri_seg(const RadialSpan& xs, const RadialSpan& ys, double* gx, double
       // after a first breakpoint a = z_i: s = a + v^2, v linear in u (sqrt(s - a) = v is analytic); the other
       // singularities s = 0 (the cost near t = 0, atan(q/a)) and s = -a sit at v = +-i sqrt(a), +-i sqrt(2a):
       // v-panels no longer than kGrade |v0 + i sqrt(a)|
-      const bool sqrt_start = X.kink[size_t(i)];
+      // (a first breakpoint merged into s = 0, za = 0, has no separate singularity: plain s-panels graded from 0)
+      const bool sqrt_start = X.kink[size_t(i)] && za > 0;
       if (sqrt_start) {
         const double vv = std::sqrt(p0 - za), vmax = vv + kGrade * std::sqrt(vv * vv + za);
         p1 = std::min(p1, za + vmax * vmax);
       }
+      // every panel advances by at least 1e-12 of the piece (closer singularities carry no resolvable mass),
+      // and a call that would need more than kMaxPanels panels is an error, never a hang
+      p1 = std::min(hi, std::max(p1, p0 + 1e-12 * hi));
+      if (!(p1 > p0) || ++panels > kMaxPanels)
+        throw GeometryError("HOT_{1,1}: the radial transport quadrature did not converge (" +
+                            std::to_string(panels) + " panels on [" + std::to_string(lo) + ", " +
+                            std::to_string(hi) + "])");
       const double ds = p1 - p0;
       const double v0 = sqrt_start ? std::sqrt(p0 - za) : 0, v1 = sqrt_start ? std::sqrt(p1 - za) : 0;
       for (size_t q = 0; q < gl.x.size(); ++q) {
