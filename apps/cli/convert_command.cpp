@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "hot/core/stats.hpp"
 #include "hot/core/io.hpp"
 #include "hot/core/mesh.hpp"
@@ -23,7 +24,9 @@ void add_convert_command(CLI::App& app) {
     ro.weights_file = opt->weights;
     Mesh mesh = read_mesh(opt->input, ro);
     validate_mesh(mesh, opt->input);
-    write_mesh(opt->output, mesh, simplex_quality_fields(mesh));
+    const auto fields = simplex_quality_fields(mesh);
+    const OutputSection writing;
+    write_mesh(opt->output, mesh, fields);
     std::cerr << "wrote " << opt->output << "\n";
   });
 }

@@ -49,11 +49,14 @@ void add_experiment_command(CLI::App& app) {
     const auto json = experiments::to_json(result);
     const std::string path = opt->out + "/" + opt->name + "/result.json";
     make_parent_directory(path);
-    write_file_atomically(path, json.dump(2) + "\n");
-    if (!opt->markdown.empty()) {
-      make_parent_directory(opt->markdown);
-      const auto dir = std::filesystem::path(opt->markdown).parent_path();
-      write_file_atomically(opt->markdown, experiments::to_markdown(result, dir.empty() ? "." : dir.string()));
+    {
+      const OutputSection writing;
+      write_file_atomically(path, json.dump(2) + "\n");
+      if (!opt->markdown.empty()) {
+        make_parent_directory(opt->markdown);
+        const auto dir = std::filesystem::path(opt->markdown).parent_path();
+        write_file_atomically(opt->markdown, experiments::to_markdown(result, dir.empty() ? "." : dir.string()));
+      }
     }
     if (opt->json)
       std::cout << json.dump(2) << "\n";

@@ -152,13 +152,15 @@ void add_optimize_command(CLI::App& app) {
     so.hot11 = o.mix.energy == HotEnergy::hot11;  // HOT11 of every star in the report when it is optimised
     MeshGeometry final_geometry(res.mesh);
     const MeshStats before = mesh_stats(res.initial_mesh, so), after = mesh_stats(final_geometry, so);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    {
+    const OutputSection writing;  // a signal now waits until the mesh, weights, picture and report are on disk
     write_mesh(opt->output, res.mesh, simplex_quality_fields(final_geometry));
     if (!opt->svg.empty()) {
       SvgOptions so;
       so.title = domain->name() + ", " + opt->method + ", " + std::to_string(opt->vertices) + " vertices";
       write_file_atomically(opt->svg, mesh_svg(res.mesh, res.neighbors, so));
     }
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!opt->report.empty()) {
       nlohmann::json stars = nlohmann::json::object();
       for (int k = 0; k <= dim; ++k) stars["star" + std::to_string(k)] = o.mix.star_weight[size_t(k)];
@@ -183,6 +185,7 @@ void add_optimize_command(CLI::App& app) {
                             {"iterations", history_json(res.history)}};
       write_file_atomically(opt->report, rep.dump(2) + "\n");
     }
+    }
     if (!opt->quiet) {
       std::printf("%s: %s on %s, %d vertices, %zu iterations, %.2f s (%s)\n", opt->output.c_str(), opt->method.c_str(),
                   domain->name().c_str(), opt->vertices, res.history.size(), secs, stop_reason.c_str());
@@ -200,6 +203,9 @@ void add_optimize_command(CLI::App& app) {
     }
     if (interrupted)
       throw Interrupted(sig, std::string("interrupted by ") + signal_name(sig) + " (the best mesh so far was written)");
+    if (stop.load())  // the signal came after the run had finished: the finished mesh is on disk
+      throw Interrupted(interrupt_signal(), std::string("interrupted by ") + signal_name(interrupt_signal()) +
+                                                " (after the run had finished: its mesh was written)");
   });
 }
 

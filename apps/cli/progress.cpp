@@ -42,20 +42,47 @@ void ProgressBar::finish() {
 
 namespace {
 std::atomic<bool> g_interrupted{false};
-std::atomic<int> g_signal{0};
-extern "C" void on_interrupt(int sig) {
-  if (g_interrupted.exchange(true)) std::_Exit(128 + sig);
-  g_signal.store(sig);
+std::atomic<int> g_signal{0};          // the first signal
+std::atomic<int> g_count{0};           // signals received
+std::atomic<bool> g_polling{false};    // the command polls g_interrupted (install_interrupt_handler)
+std::atomic<int> g_writing{0};         // OutputSection depth
+std::atomic<int> g_exit_after_write{0};
+
+extern "C" void on_signal(int sig) {
+  const int count = g_count.fetch_add(1) + 1;
+  if (count == 1) g_signal.store(sig);
+  g_interrupted.store(true);
+  if (g_writing.load() > 0) {  // never between a temporary and its rename: exit once the outputs are complete
+    if (!g_polling.load() || count >= 2) g_exit_after_write.store(sig);
+    return;
+  }
+  if (g_polling.load() && count == 1) return;  // the command stops after its current step and writes
+  std::_Exit(128 + sig);  // nothing is being written: no temporary is open
 }
 }  // namespace
 
-const std::atomic<bool>& install_interrupt_handler() {
+void install_signal_handlers() {
   struct sigaction action {};
-  action.sa_handler = on_interrupt;
+  action.sa_handler = on_signal;
   sigemptyset(&action.sa_mask);
   action.sa_flags = SA_RESTART;
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &action, nullptr);
+}
+
+const std::atomic<bool>& install_interrupt_handler() {
+  g_polling.store(true);
   return g_interrupted;
+}
+
+OutputSection::OutputSection() { g_writing.fetch_add(1); }
+
+OutputSection::~OutputSection() {
+  if (g_writing.fetch_sub(1) == 1 && g_exit_after_write.load() != 0) {
+    const int sig = g_exit_after_write.load();
+    std::fprintf(stderr, "hot: %s during the write: the outputs are complete, exiting\n", signal_name(sig));
+    std::fflush(stderr);
+    std::_Exit(128 + sig);
+  }
 }
 
 int interrupt_signal() { return g_signal.load(); }

@@ -22,10 +22,25 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_, last_;
 };
 
-// Installs handlers for SIGINT, SIGTERM and SIGHUP (a batch scheduler sends SIGTERM before it kills; a closed
-// terminal, SIGHUP) that set the returned flag: long runs then stop after the current step and write the best
-// result so far. A second signal exits at once with 128 + its number.
+// Signals (SIGINT, SIGTERM, SIGHUP; a batch scheduler sends SIGTERM before it kills, a closed terminal
+// SIGHUP). main() installs the handlers once, for every command:
+//  - a command that polls (install_interrupt_handler: optimize, weights, experiment) stops after its current
+//    step on the first signal and writes the best result so far; a second signal exits at once;
+//  - any other command exits at once with 128 + the signal;
+//  - while an OutputSection is alive (the outputs are being written) no signal interrupts: the write is
+//    completed, then the process exits with 128 + the signal (or, for a polling command's first signal,
+//    returns normally so that the command reports it).
+void install_signal_handlers();
+// Marks the command as polling and returns the flag the first signal sets.
 const std::atomic<bool>& install_interrupt_handler();
+
+struct OutputSection {
+  OutputSection();
+  ~OutputSection();
+  OutputSection(const OutputSection&) = delete;
+  OutputSection& operator=(const OutputSection&) = delete;
+};
+
 // The signal that set the flag (SIGINT, SIGTERM, SIGHUP), 0 when none; and its name ("SIGTERM").
 int interrupt_signal();
 const char* signal_name(int signal);

@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "hot/core/io.hpp"
 #include "hot/core/mesh.hpp"
 #include "hot/core/stats.hpp"

@@ -2,6 +2,7 @@
 #include <random>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "hot/core/error.hpp"
 #include "hot/core/io.hpp"
 #include "hot/cgal/domain.hpp"
@@ -48,10 +49,14 @@ void add_triangulate_command(CLI::App& app) {
     const RegularTriangulation rt = regular_triangulation(dim, pts, w);
     if (!rt.hidden.empty()) std::cerr << "hot: " << rt.hidden.size() << " vertices are hidden by the power test\n";
     MeshGeometry geometry(rt.mesh);
-    write_mesh(opt->output, rt.mesh, simplex_quality_fields(geometry));
     const MeshStats st = mesh_stats(geometry);
+    {
+      const auto fields = simplex_quality_fields(geometry);
+      const OutputSection writing;
+      write_mesh(opt->output, rt.mesh, fields);
+      if (!opt->report.empty()) write_file_atomically(opt->report, to_json(st).dump(2) + "\n");
+    }
     std::cout << to_table(st, opt->output);
-    if (!opt->report.empty()) write_file_atomically(opt->report, to_json(st).dump(2) + "\n");
   });
 }
 

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "hot/core/error.hpp"
 #include "hot/core/geometry.hpp"
 #include "hot/core/io.hpp"
@@ -78,7 +79,10 @@ void add_weights_command(CLI::App& app) {
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     geometry.set_weights(out.weights);
     const MeshStats after = mesh_stats(geometry, so);
-    write_mesh(opt->output, out, simplex_quality_fields(geometry));
+    const auto fields = simplex_quality_fields(geometry);
+    {
+    const OutputSection writing;
+    write_mesh(opt->output, out, fields);
     if (!opt->report.empty()) {
       nlohmann::json stars = nlohmann::json::object();
       for (int k = 0; k <= d; ++k) stars["star" + std::to_string(k)] = mix.star_weight[size_t(k)];
@@ -88,6 +92,7 @@ void add_weights_command(CLI::App& app) {
                                   {"energy_after", energy_after}, {"before", to_json(before)},
                                   {"after", to_json(after)}};
       write_file_atomically(opt->report, rep.dump(2) + "\n");
+    }
     }
     std::printf("%s -> %s: %s, %d iterations, %.3f s\n", opt->input.c_str(), opt->output.c_str(), method.c_str(), iterations, secs);
     std::printf("  %-26s %14s %14s\n", "", "before", "after");

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -254,4 +255,127 @@ TEST(CliSignals, TermAndHupWriteTheBestMeshAndExitWith128PlusTheSignal) {
     EXPECT_EQ(rep["stop"], "interrupted") << name;
     EXPECT_EQ(rep["signal"], name);
   }
+}
+
+namespace {
+pid_t spawn_hot(const std::vector<std::string>& args, const std::vector<std::pair<std::string, std::string>>& env = {}) {
+  std::vector<std::string> argv = {HOT_BINARY};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::vector<char*> cargv;
+  for (auto& a : argv) cargv.push_back(a.data());
+  cargv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    dup2(devnull, 1);
+    dup2(devnull, 2);
+    for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
+    execv(cargv[0], cargv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_for(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
+}
+
+bool has_temporary(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp-") != std::string::npos) return true;
+  return false;
+}
+}  // namespace
+
+// Issue 14: a mesh and its weights are one unit. SIGTERM, SIGHUP and SIGINT at start-up, mid-iteration and
+// mid-write (once, and twice: a second signal while writing waits for the write) each leave the old pair or a
+// complete new pair that reads back (the .sol names its mesh by checksum), never a mix and no temporary, and
+// exit with 128 + the signal (at start-up the process may also die of the signal before main() runs).
+TEST(CliSignals, EveryMomentLeavesTheOldPairOrACompleteNewPair) {
+  enum Moment { startup, mid_iteration, mid_write, mid_write_twice };
+  const char* names[] = {"start-up", "mid-iteration", "mid-write", "mid-write, twice"};
+  int new_pairs = 0, old_pairs = 0;
+  for (int sig : {SIGTERM, SIGHUP, SIGINT})
+    for (Moment moment : {startup, mid_iteration, mid_write, mid_write_twice}) {
+      SCOPED_TRACE(std::string(strsignal(sig)) + ", " + names[moment]);
+      const fs::path dir = scratch() / ("pair_" + std::to_string(sig) + "_" + std::to_string(int(moment)));
+      fs::remove_all(dir);
+      fs::create_directories(dir);
+      const fs::path mesh = dir / "pair.mesh", sol = dir / "pair.sol";
+      ASSERT_EQ(hot("optimize --domain disk --vertices 300 --seed 1 -q -o " + mesh.string()).exit_code, 0);
+      const std::string old_mesh = slurp(mesh), old_sol = slurp(sol);
+      int code = 0;
+      if (moment == startup || moment == mid_iteration) {
+        const pid_t pid = spawn_hot({"optimize", "--domain", "ball", "--vertices", "20000", "-q", "-o", mesh.string()});
+        std::this_thread::sleep_for(std::chrono::milliseconds(moment == startup ? 0 : 1500));
+        kill(pid, sig);
+        code = wait_for(pid);
+      } else {
+        const pid_t pid = spawn_hot({"optimize", "--domain", "disk", "--vertices", "300", "--seed", "2", "-q", "-o",
+                                     mesh.string()},
+                                    {{"HOT_TEST_COMMIT_PAUSE_MS", "300"}});
+        const auto t0 = std::chrono::steady_clock::now();
+        while (!has_temporary(dir) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30))
+          std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        ASSERT_TRUE(has_temporary(dir));
+        kill(pid, sig);
+        if (moment == mid_write_twice) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(100));
+          kill(pid, sig);
+        }
+        code = wait_for(pid);
+      }
+      if (moment == startup)
+        EXPECT_TRUE(code == 128 + sig || code == 1000 + sig) << code;
+      else
+        EXPECT_EQ(code, 128 + sig);
+      const std::string new_mesh = slurp(mesh), new_sol = slurp(sol);
+      EXPECT_FALSE(has_temporary(dir));
+      if (new_mesh == old_mesh) {
+        EXPECT_EQ(new_sol, old_sol) << "the old mesh with new weights";
+        ++old_pairs;
+      } else {
+        EXPECT_NE(new_sol, old_sol) << "a new mesh with the old weights";
+        EXPECT_EQ(hot("stats " + mesh.string() + " --json").exit_code, 0) << "the new pair does not read back";
+        ++new_pairs;
+      }
+      if (moment == mid_iteration || moment == mid_write || moment == mid_write_twice) {
+        EXPECT_NE(new_mesh, old_mesh) << "the run was past its start: the best mesh so far is written";
+      }
+    }
+  std::printf("signals: %d old pairs kept, %d complete new pairs\n", old_pairs, new_pairs);
+}
+
+// kill -9 between the two renames (nothing can be handled) leaves the new .sol beside the old mesh: reading
+// the pair is refused with a message naming the complete temporary of the mesh; the next write of the same
+// target removes the dead process's temporaries.
+TEST(CliSignals, KillNineBetweenTheRenamesIsDetectedAndCleanedUp) {
+  const fs::path dir = scratch() / "kill9";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path mesh = dir / "pair.mesh";
+  ASSERT_EQ(hot("optimize --domain disk --vertices 300 --seed 1 -q -o " + mesh.string()).exit_code, 0);
+  const std::string old_mesh = slurp(mesh);
+  const pid_t pid = spawn_hot({"optimize", "--domain", "disk", "--vertices", "300", "--seed", "2", "-q", "-o",
+                               mesh.string()},
+                              {{"HOT_TEST_COMMIT_PAUSE_MS", "400"}});
+  // the .sol is renamed first, after one pause; the mesh after a second one: kill between them
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!has_temporary(dir) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  kill(pid, SIGKILL);
+  EXPECT_EQ(wait_for(pid), 1000 + SIGKILL);
+  ASSERT_EQ(slurp(mesh), old_mesh) << "the kill came too late to test the mix";
+  ASSERT_TRUE(has_temporary(dir));
+  const Result r = hot("stats " + mesh.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("pair.sol"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("checksum mismatch"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(".tmp-"), std::string::npos) << "names the complete temporary: " << r.err;
+  ASSERT_EQ(hot("optimize --domain disk --vertices 300 --seed 3 -q -o " + mesh.string()).exit_code, 0);
+  EXPECT_FALSE(has_temporary(dir)) << "the dead writer's temporaries are removed by the next write";
+  EXPECT_EQ(hot("stats " + mesh.string()).exit_code, 0);
 }

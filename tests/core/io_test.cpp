@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -21,6 +22,7 @@
 #include "hot/core/mesh.hpp"
 
 #if defined(__unix__) || defined(__APPLE__)
+#include <sys/wait.h>
 #include <unistd.h>
 #endif
 
@@ -1008,7 +1010,8 @@ TEST_F(AtomicWrite, WritingIntoAMissingDirectoryThrowsNamingThePath) {
     hot::write_mesh(target, planar_mesh());
     ADD_FAILURE() << "no error";
   } catch (const hot::Error& e) {
-    EXPECT_NE(std::string(e.what()).find(target), std::string::npos) << e.what();
+    // the pair's first file (the .sol, written first: io.hpp) is the one that cannot be created
+    EXPECT_NE(std::string(e.what()).find(path("no/such/dir/a.")), std::string::npos) << e.what();
   }
   EXPECT_THROW(hot::write_file_atomically(target, "x"), hot::Error);
   EXPECT_TRUE(listing().empty());
@@ -1054,3 +1057,72 @@ TEST_F(AtomicWrite, NonFiniteCoordinatesAreRefused) {
 }
 
 }  // namespace
+
+// ---- a mesh and its weights are one unit (issue 14) -------------------------------------------------------
+
+namespace {
+std::string sanitized_host() {
+  char buf[256] = {};
+  ::gethostname(buf, sizeof buf - 1);
+  std::string h(buf);
+  for (char& c : h)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return h.empty() ? "host" : h;
+}
+}  // namespace
+
+// The .sol names its mesh by checksum: the .sol of another mesh with the same vertex count beside it (a
+// re-run killed between the renames, a hand copy) is refused instead of read as silently wrong weights; the
+// same .sol given explicitly is taken; a .sol written by another tool (no checksum) is read as before. The
+// TetGen pair likewise: the .ele names its .node.
+TEST_F(AtomicWrite, MismatchedPairsAreRefusedAndExplicitOrForeignWeightsAreRead) {
+  Mesh a = planar_mesh(), b = planar_mesh();
+  b.positions[0] += 0.125;  // same vertex count, another mesh
+  for (double& w : b.weights) w += 0.01;
+  for (const char* ext : {".mesh", ".off", ".node"}) {
+    SCOPED_TRACE(ext);
+    const std::string pa = path(std::string("a") + ext), pb = path(std::string("b") + ext);
+    hot::write_mesh(pa, a);
+    hot::write_mesh(pb, b);
+    EXPECT_EQ(hot::read_mesh(pa).weights, a.weights);
+    const std::string partner = std::string(ext) == ".node" ? ".ele" : ".sol";
+    const std::string qa = path(std::string("a") + partner), qb = path(std::string("b") + partner);
+    fs::copy_file(qb, qa, fs::copy_options::overwrite_existing);
+    try {
+      hot::read_mesh(pa);
+      ADD_FAILURE() << "a mismatched pair was read";
+    } catch (const hot::InputError& e) {
+      EXPECT_EQ(e.file(), qa);
+      EXPECT_NE(std::string(e.what()).find("checksum mismatch"), std::string::npos) << e.what();
+    }
+    if (partner == ".sol") {
+      hot::ReadOptions ro;
+      ro.weights_file = qa;  // explicit: the user says these are the weights
+      EXPECT_EQ(hot::read_mesh(pa, ro).weights, b.weights);
+      hot::write_weights(qa, b.weights);  // as another tool would write it: no checksum line
+      EXPECT_EQ(hot::read_mesh(pa).weights, b.weights);
+    }
+  }
+}
+
+// Temporaries of dead writers on this host (kill -9) are removed by the next write of the same target; a
+// live process's temporary, another host's and unrelated names are left alone.
+TEST_F(AtomicWrite, StaleTemporariesOfDeadWritersAreRemoved) {
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  waitpid(child, nullptr, 0);  // a pid that no process has now
+  const std::string host = sanitized_host();
+  const std::string dead = path("a.mesh.tmp-" + host + "-" + std::to_string(child) + "-0");
+  const std::string dead_sol = path("a.sol.tmp-" + host + "-" + std::to_string(child) + "-1");
+  const std::string live = path("a.mesh.tmp-" + host + "-" + std::to_string(::getppid()) + "-0");
+  const std::string other_host = path("a.mesh.tmp-elsewhere_" + host + "-" + std::to_string(child) + "-0");
+  const std::string unrelated = path("a.mesh.tmp-notes.txt");
+  for (const auto& p : {dead, dead_sol, live, other_host, unrelated}) std::ofstream(p) << "partial";
+  hot::write_mesh(path("a.mesh"), planar_mesh());
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_FALSE(fs::exists(dead_sol));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(other_host));
+  EXPECT_TRUE(fs::exists(unrelated));
+  EXPECT_EQ(hot::read_mesh(path("a.mesh")).positions, planar_mesh().positions);
+}

@@ -8,12 +8,16 @@
 // Write: .mesh (+ sibling .sol holding the weights), .off (+ sibling .sol), .vtu (VTK XML unstructured grid,
 //         ASCII, point field "weight", cell fields from MeshFields), .node/.ele.
 // A tet mesh file that also lists triangles (boundary faces) is a tet mesh; the triangles are ignored.
-// Every write goes to a temporary file in the same directory, then is renamed over the target.
+// Every write goes to a temporary file in the same directory, then is renamed over the target; a mesh and
+// its sibling .sol (or .node and .ele) are one unit: the .sol (the .ele) is renamed first and names its mesh
+// (its .node) by an FNV-1a checksum of that file, and reading a pair whose checksum does not match is an
+// error (ReadOptions::weights_file, given explicitly, is taken as it is).
 // Errors: hot::InputError naming the file and line (missing file, unknown extension, malformed or truncated
 // content, non-numeric tokens, NaN/inf, index out of range, mixed element dimensions that make no mesh).
 #include <map>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hot/core/mesh.hpp"
@@ -37,5 +41,15 @@ void write_weights(const std::string& path, std::span<const double> weights);
 
 // Writes `content` to `path` atomically (temporary file in the same directory, then rename).
 void write_file_atomically(const std::string& path, const std::string& content);
+
+// Several files written as one unit: every temporary is written and fsync'd before the first rename, then
+// they are renamed in the order given. write_mesh uses it for a mesh and its weights: the .sol goes first
+// and records a checksum of the mesh file it belongs to, which read_mesh checks, so that a process killed
+// between the two renames leaves a pair that is refused when read, never silently mismatched weights.
+struct OutputFile {
+  std::string path;
+  std::string_view content;
+};
+void write_files_atomically(std::span<const OutputFile> files);
 
 }  // namespace hot

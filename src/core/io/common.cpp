@@ -2,6 +2,10 @@
 // formatting, index checks, mesh assembly, atomic writes.
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <thread>
+#include <vector>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -15,6 +19,8 @@
 #include "io_internal.hpp"
 
 #if defined(__unix__) || defined(__APPLE__)
+#include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 #define HOT_IO_HAVE_FSYNC 1
 #endif
@@ -331,62 +337,202 @@ std::vector<double> weights_or_zeros(const Mesh& mesh) {
   return std::vector<double>(size_t(mesh.num_vertices()), 0.0);
 }
 
+// ---- pair checksums -----------------------------------------------------------------------------------
+
+std::uint64_t content_checksum(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+std::string checksum_comment(const std::string& partner_name, std::uint64_t checksum) {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(checksum));
+  return "# hot: written with " + partner_name + " fnv1a64=" + hex + "\n";
+}
+
+bool find_checksum_comment(std::string_view text, std::uint64_t& checksum) {
+  // only the file's leading comment lines are searched (where checksum_comment puts it)
+  size_t pos = 0;
+  while (pos < text.size()) {
+    const size_t eol = std::min(text.find('\n', pos), text.size());
+    const std::string_view line = text.substr(pos, eol - pos);
+    pos = eol + 1;
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string_view::npos) continue;
+    if (line[first] != '#') return false;
+    if (line.find("# hot: written with ", first) != first) continue;
+    const size_t at = line.find(" fnv1a64=", first);
+    if (at == std::string_view::npos || at + 9 + 16 > line.size()) continue;
+    unsigned long long v = 0;
+    const auto r = std::from_chars(line.data() + at + 9, line.data() + at + 9 + 16, v, 16);
+    if (r.ec != std::errc()) continue;
+    checksum = v;
+    return true;
+  }
+  return false;
+}
+
 }  // namespace io_detail
 
-// ---- atomic write -----------------------------------------------------------------------------------
+// ---- atomic writes ----------------------------------------------------------------------------------
+//
+// A file is written to a temporary NAME.tmp-HOST-PID-N in the target's directory (created exclusively,
+// fsync'd), then renamed over the target. A group of files (a mesh and its weights) is one unit: every
+// temporary is complete before the first rename, and the renames go in the order given, so that a process
+// killed between two renames leaves a pair whose first file names the second by checksum (io.hpp: the
+// .sol names its mesh) and the mismatch is detected when the pair is read. Temporaries of dead writers on
+// this host (kill -9, power loss) are removed by the next write of the same target.
 
-void write_file_atomically(const std::string& path, const std::string& content) {
+namespace {
+
+std::string host_name() {
+#if defined(HOT_IO_HAVE_FSYNC)
+  char buf[256] = {};
+  if (::gethostname(buf, sizeof buf - 1) == 0 && buf[0]) {
+    std::string h(buf);
+    for (char& c : h)
+      if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    return h;
+  }
+#endif
+  return "host";
+}
+
+long process_id() {
+#if defined(HOT_IO_HAVE_FSYNC)
+  return long(::getpid());
+#else
+  return 0;
+#endif
+}
+
+// Removes TARGET.tmp-HOST-PID-N files of this host whose process is gone.
+void remove_stale_temporaries(const std::filesystem::path& target, const std::string& host) {
+#if defined(HOT_IO_HAVE_FSYNC)
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  const std::string prefix = target.filename().string() + ".tmp-" + host + "-";
+  fs::directory_iterator it(dir, ec), end;
+  for (; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rest = name.substr(prefix.size());  // PID-N
+    const size_t dash = rest.find('-');
+    if (dash == std::string::npos || dash == 0 || dash + 1 >= rest.size()) continue;
+    if (!std::all_of(rest.begin(), rest.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)) || c == '-'; }))
+      continue;
+    long pid = 0;
+    const auto r = std::from_chars(rest.data(), rest.data() + dash, pid);
+    if (r.ec != std::errc() || pid <= 0 || pid == process_id()) continue;
+    if (::kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to judge
+    std::error_code rm;
+    fs::remove(it->path(), rm);
+  }
+#else
+  (void)target, (void)host;
+#endif
+}
+
+// Test hook (tests/apps: signals during a write): HOT_TEST_COMMIT_PAUSE_MS=N sleeps N ms after the
+// temporaries are written and between renames, so that a test can deliver a signal mid-write.
+void commit_pause() {
+  static const long ms = [] {
+    const char* v = std::getenv("HOT_TEST_COMMIT_PAUSE_MS");
+    return v ? std::strtol(v, nullptr, 10) : 0L;
+  }();
+  if (ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+}
+
+void sync_directory(const std::filesystem::path& target) {
+#if defined(HOT_IO_HAVE_FSYNC)
+  const std::filesystem::path dir = target.parent_path().empty() ? std::filesystem::path(".") : target.parent_path();
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd >= 0) {
+    ::fsync(fd);  // best effort: the renames survive a power loss once the directory is on disk
+    ::close(fd);
+  }
+#else
+  (void)target;
+#endif
+}
+
+}  // namespace
+
+void write_files_atomically(std::span<const OutputFile> files) {
   namespace fs = std::filesystem;
   static std::atomic<unsigned long> counter{0};
-  const fs::path target(path);
-  if (target.filename().empty()) throw Error("cannot write " + path + ": not a file name");
-#if defined(HOT_IO_HAVE_FSYNC)
-  const long pid = long(::getpid());
-#else
-  const long pid = 0;
-#endif
-  fs::path temp;
-
-  auto failure = [&](const std::string& why) {
-    std::error_code ec;
-    fs::remove(temp, ec);
-    return Error("cannot write " + path + ": " + why);
+  static const std::string host = host_name();
+  const long pid = process_id();
+  std::vector<fs::path> temps;
+  temps.reserve(files.size());
+  auto remove_temps = [&] {
+    for (const fs::path& t : temps) {
+      std::error_code ec;
+      fs::remove(t, ec);
+    }
   };
 
-  // Exclusive creation: a name left over by a crashed writer is skipped, never reused.
-  std::FILE* f = nullptr;
-  for (int attempt = 0; attempt < 100 && !f; ++attempt) {
-    temp = target;
-    temp += ".tmp-" + std::to_string(pid) + "-" + std::to_string(counter.fetch_add(1));
-    errno = 0;
-    f = std::fopen(temp.string().c_str(), "wbx");
-    if (!f && errno != EEXIST) break;
-  }
-  if (!f) {
-    const int err = errno ? errno : EIO;
-    // Nothing was created: report the problem without touching anything.
-    throw Error("cannot write " + path + ": " + std::strerror(err));
-  }
-  bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
-  int err = ok ? 0 : errno;
-  if (ok && std::fflush(f) != 0) {
-    ok = false;
-    err = errno;
-  }
+  for (const OutputFile& file : files) {
+    const fs::path target(file.path);
+    if (target.filename().empty()) {
+      remove_temps();
+      throw Error("cannot write " + file.path + ": not a file name");
+    }
+    remove_stale_temporaries(target, host);
+    // Exclusive creation: a name left over by a crashed writer is skipped, never reused.
+    std::FILE* f = nullptr;
+    fs::path temp;
+    for (int attempt = 0; attempt < 100 && !f; ++attempt) {
+      temp = target;
+      temp += ".tmp-" + host + "-" + std::to_string(pid) + "-" + std::to_string(counter.fetch_add(1));
+      errno = 0;
+      f = std::fopen(temp.string().c_str(), "wbx");
+      if (!f && errno != EEXIST) break;
+    }
+    if (!f) {
+      const int err = errno ? errno : EIO;
+      remove_temps();  // nothing of this file was created; earlier temporaries go
+      throw Error("cannot write " + file.path + ": " + std::strerror(err));
+    }
+    temps.push_back(temp);
+    bool ok = std::fwrite(file.content.data(), 1, file.content.size(), f) == file.content.size();
+    int err = ok ? 0 : errno;
+    if (ok && std::fflush(f) != 0) ok = false, err = errno;
 #if defined(HOT_IO_HAVE_FSYNC)
-  if (ok && ::fsync(::fileno(f)) != 0) {
-    ok = false;
-    err = errno;
-  }
+    if (ok && ::fsync(::fileno(f)) != 0) ok = false, err = errno;
 #endif
-  if (std::fclose(f) != 0 && ok) {
-    ok = false;
-    err = errno;
+    if (std::fclose(f) != 0 && ok) ok = false, err = errno;
+    if (!ok) {
+      remove_temps();
+      throw Error("cannot write " + file.path + ": " + std::strerror(err ? err : EIO));
+    }
   }
-  if (!ok) throw failure(std::strerror(err ? err : EIO));
-  std::error_code ec;
-  fs::rename(temp, target, ec);
-  if (ec) throw failure(ec.message());
+  for (size_t i = 0; i < files.size(); ++i) {
+    commit_pause();
+    std::error_code ec;
+    fs::rename(temps[i], fs::path(files[i].path), ec);
+    if (ec) {
+      // files[0..i) are in place: a later file's rename failed (its directory vanished, ...). The checksum
+      // the earlier files carry makes the half-written unit detectable; say which files did land.
+      std::string landed;
+      for (size_t j = 0; j < i; ++j) landed += (j ? ", " : "") + files[j].path;
+      temps.erase(temps.begin(), temps.begin() + long(i));
+      remove_temps();
+      throw Error("cannot write " + files[i].path + ": " + ec.message() +
+                  (landed.empty() ? std::string() : " (already written: " + landed + ")"));
+    }
+  }
+  if (!files.empty()) sync_directory(fs::path(files.front().path));
+}
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  const OutputFile file{path, content};
+  write_files_atomically(std::span<const OutputFile>(&file, 1));
 }
 
 }  // namespace hot

@@ -3,6 +3,8 @@
 // Weights of a read mesh come from, in this order: ReadOptions::weights_file; the format itself (the
 // first .node attribute); the sibling X.sol of the mesh file when it exists; otherwise they are all zero.
 // A read mesh therefore always has one weight per vertex.
+#include <cstdint>
+#include <filesystem>
 #include <string>
 
 #include "io_internal.hpp"
@@ -21,6 +23,35 @@ bool is_readable_extension(const std::string& ext) {
 
 }  // namespace
 
+namespace io_detail {
+
+std::string file_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
+
+// A .sol (an .ele) that names another mesh file (.node) than the one beside it: why, and how to recover.
+std::string pair_mismatch_message(const std::string& mesh_path, const std::string& partner_path,
+                                  std::uint64_t recorded) {
+  namespace fs = std::filesystem;
+  std::string msg = "was written with another " + file_name(mesh_path) +
+                    " than the one beside it (checksum mismatch): the two files come from different runs (an "
+                    "interrupted write?) or the mesh was edited since";
+  // an interrupted write's complete temporary of the mesh (kill -9 between the two renames)
+  std::error_code ec;
+  const fs::path target(mesh_path);
+  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  const std::string prefix = target.filename().string() + ".tmp-";
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0 || !it->is_regular_file()) continue;
+    if (content_checksum(read_file_contents(it->path().string())) == recorded)
+      return msg + "; " + it->path().string() + " is the mesh it was written with: rename it to " + mesh_path +
+             " to complete that write";
+  }
+  if (lower_extension(partner_path) == ".sol") return msg + "; give it explicitly as the weights file to use it anyway";
+  return msg + "; write the pair again from the mesh you mean";
+}
+
+}  // namespace io_detail
+
 Mesh read_mesh(const std::string& path, const ReadOptions& options) {
   using namespace io_detail;
   const std::string ext = lower_extension(path);
@@ -31,10 +62,11 @@ Mesh read_mesh(const std::string& path, const ReadOptions& options) {
   }
 
   ReadResult result;
+  std::string content;
   if (ext == ".node" || ext == ".ele") {
     result = read_tetgen(path);
   } else {
-    const std::string content = read_file_contents(path);
+    content = read_file_contents(path);
     if (is_blank(content)) throw InputError(path, 0, "empty file");
     if (ext == ".mesh")
       result = read_medit(path, content);
@@ -54,10 +86,15 @@ Mesh read_mesh(const std::string& path, const ReadOptions& options) {
     mesh.weights = read_weights(options.weights_file, n);
   } else if (!result.has_weights) {
     const std::string sol = sibling_path(path, ".sol");
-    if (is_regular_file(sol))
-      mesh.weights = read_weights(sol, n);
-    else
+    if (is_regular_file(sol)) {
+      const std::string sol_text = read_file_contents(sol);
+      std::uint64_t recorded = 0;
+      if (find_checksum_comment(sol_text, recorded) && recorded != content_checksum(content))
+        throw InputError(sol, 0, pair_mismatch_message(path, sol, recorded));
+      mesh.weights = parse_sol(sol, sol_text, n);
+    } else {
       mesh.weights.assign(size_t(n), 0.0);
+    }
   }
   return std::move(result.mesh);
 }
@@ -71,21 +108,30 @@ void write_mesh(const std::string& path, const Mesh& mesh, const CellFields& cel
     throw Error("cannot write " + path + ": unknown mesh extension '" + ext + "' (expected " + kWritable + ")");
   check_writable(path, mesh);
 
+  // A mesh and its weights are one unit (io.hpp): the .sol, which names the mesh file by checksum, first.
+  auto write_with_sol = [&](const std::string& mesh_text) {
+    const std::string sol = sibling_path(path, ".sol");
+    const std::string sol_text = checksum_comment(file_name(path), content_checksum(mesh_text)) +
+                                 format_sol(weights_or_zeros(mesh), mesh.ambient_dim);
+    const OutputFile files[] = {{sol, sol_text}, {path, mesh_text}};
+    write_files_atomically(files);
+  };
   if (ext == ".mesh") {
-    write_file_atomically(path, format_medit(mesh));
-    write_file_atomically(sibling_path(path, ".sol"), format_sol(weights_or_zeros(mesh), mesh.ambient_dim));
+    write_with_sol(format_medit(mesh));
   } else if (ext == ".off") {
     if (mesh.dim == 3)
       throw Error("cannot write " + path + ": OFF holds triangles only, not tetrahedra (use .mesh, .vtu or .node/.ele)");
-    write_file_atomically(path, format_off(mesh));
-    write_file_atomically(sibling_path(path, ".sol"), format_sol(weights_or_zeros(mesh), mesh.ambient_dim));
+    write_with_sol(format_off(mesh));
   } else if (ext == ".vtu") {
     write_file_atomically(path, format_vtu(path, mesh, cell_fields));
   } else {
+    // the weights are the .node's attribute; the .ele names its .node and goes first
     const std::string node = ext == ".node" ? path : sibling_path(path, ".node");
     const std::string ele = ext == ".ele" ? path : sibling_path(path, ".ele");
-    write_file_atomically(node, format_node(mesh));
-    write_file_atomically(ele, format_ele(mesh));
+    const std::string node_text = format_node(mesh);
+    const std::string ele_text = checksum_comment(file_name(node), content_checksum(node_text)) + format_ele(mesh);
+    const OutputFile files[] = {{ele, ele_text}, {node, node_text}};
+    write_files_atomically(files);
   }
 }
 

@@ -2,6 +2,7 @@
 // Shared helpers of the mesh readers and writers (not part of the public API).
 #include <cstddef>
 #include <span>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -121,6 +122,8 @@ struct ReadResult {
 };
 
 ReadResult read_medit(const std::string& path, const std::string& text);
+// The SolAtVertices values of a .sol file's text (exactly expected_vertices of them when >= 0).
+std::vector<double> parse_sol(const std::string& path, const std::string& text, int expected_vertices);
 ReadResult read_off(const std::string& path, const std::string& text);
 ReadResult read_obj(const std::string& path, const std::string& text);
 ReadResult read_ply(const std::string& path, const std::string& bytes);
@@ -137,6 +140,15 @@ void check_writable(const std::string& path, const Mesh& mesh);
 std::vector<double> weights_or_zeros(const Mesh& mesh);
 
 std::string format_medit(const Mesh& mesh);
+// FNV-1a (64 bit) of a file's bytes: how a .sol (an .ele) names the mesh file (.node) it was written with.
+std::uint64_t content_checksum(std::string_view bytes);
+// The comment line that records it ("# hot: written with NAME fnv1a64=0123456789abcdef\n"), and the value
+// read back from a file's text (false when the file has none: written by another tool).
+std::string checksum_comment(const std::string& partner_name, std::uint64_t checksum);
+bool find_checksum_comment(std::string_view text, std::uint64_t& checksum);
+std::string file_name(const std::string& path);
+std::string pair_mismatch_message(const std::string& mesh_path, const std::string& partner_path,
+                                  std::uint64_t recorded);
 std::string format_sol(std::span<const double> weights, int dimension);
 // write_weights recording `dimension` in the .sol header.
 void write_sol(const std::string& path, std::span<const double> weights, int dimension);

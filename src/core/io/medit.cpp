@@ -254,8 +254,11 @@ std::string format_sol(std::span<const double> weights, int dimension) {
 }  // namespace io_detail
 
 std::vector<double> read_weights(const std::string& path, int expected_vertices) {
-  using namespace io_detail;
-  const std::string text = read_file_contents(path);
+  return io_detail::parse_sol(path, io_detail::read_file_contents(path), expected_vertices);
+}
+
+namespace io_detail {
+std::vector<double> parse_sol(const std::string& path, const std::string& text, int expected_vertices) {
   if (is_blank(text)) throw InputError(path, 0, "empty file");
   TextCursor cur(text, '#');
   std::string_view keyword;
@@ -308,7 +311,6 @@ std::vector<double> read_weights(const std::string& path, int expected_vertices)
   throw InputError(path, 0, "no SolAtVertices section");
 }
 
-namespace io_detail {
 void write_sol(const std::string& path, std::span<const double> weights, int dimension) {
   for (size_t i = 0; i < weights.size(); ++i)
     if (!std::isfinite(weights[i])) throw Error("cannot write " + path + ": weight " + std::to_string(i) + " is not finite");

@@ -80,6 +80,9 @@ ReadResult read_tetgen(const std::string& path) {
   int simplex_dim = 0;
   if (ext == ".ele" || is_regular_file(ele_path)) {
     const std::string ele_text = read_file_contents(ele_path);
+    std::uint64_t recorded = 0;  // an .ele written by hot names its .node (io.hpp)
+    if (find_checksum_comment(ele_text, recorded) && recorded != content_checksum(node_text))
+      throw InputError(ele_path, 0, pair_mismatch_message(node_path, ele_path, recorded));
     TextCursor ec(ele_text, '#');
     if (!ec.next_line()) throw InputError(ele_path, 0, "empty file");
     const auto& eh = ec.tokens();
