@@ -39,7 +39,7 @@ set(HOT_WARNINGS -Wall -Wextra -Wno-restrict)
 # hot::core — mesh, geometry and predicates, energies, DEC, I/O, analytic and polygon domains, statistics.
 # No CGAL here (it compiles slowly).
 add_library(hot_core STATIC
-  src/core/mesh/mesh.cpp
+  src/core/mesh/mesh.cpp src/core/mesh/mesh_defects.cpp
   src/core/geometry/simplex.cpp src/core/geometry/complex.cpp src/core/geometry/primal_dual.cpp
   src/core/geometry/regularity.cpp src/core/geometry/dihedral.cpp src/core/geometry/mesh_geometry.cpp
   src/core/energy/hot22.cpp src/core/energy/hot11.cpp src/core/energy/hot11_transport.cpp
@@ -144,7 +144,7 @@ if(HOT_BUILD_TESTS)
     target_compile_definitions(${name} PRIVATE HOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endfunction()
-  hot_test_executable(hot_core_tests hot::core tests/core/dec_test.cpp tests/core/io_test.cpp)
+  hot_test_executable(hot_core_tests hot::core tests/core/dec_test.cpp tests/core/io_test.cpp tests/core/mesh_defects_test.cpp)
   hot_test_executable(hot_cgal_tests hot::cgal
     tests/cgal/triangulation_test.cpp tests/cgal/geometry_test.cpp tests/cgal/regularity_test.cpp
     tests/cgal/energy_test.cpp tests/cgal/energy_integration_test.cpp tests/cgal/hot11_test.cpp

@@ -1,3 +1,5 @@
+#include <cctype>
+#include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
@@ -24,7 +26,13 @@ void add_convert_command(CLI::App& app) {
     ro.weights_file = opt->weights;
     Mesh mesh = read_mesh(opt->input, ro);
     validate_mesh(mesh, opt->input);
-    const auto fields = simplex_quality_fields(mesh);
+    if (const MeshDefects d = mesh_defects(mesh); d.any())
+      std::cerr << "hot: warning: " << opt->input << ": " << d.describe(mesh.dim) << " (written unchanged)\n";
+    // per-simplex quality only where the format carries it (.vtu): 9.6 of 13 s on 1.3M tets otherwise
+    std::string ext = std::filesystem::path(opt->output).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    const bool carries_fields = ext == ".vtu";
+    const auto fields = carries_fields ? simplex_quality_fields(mesh) : CellFields{};
     const OutputSection writing;
     write_mesh(opt->output, mesh, fields);
     std::cerr << "wrote " << opt->output << "\n";

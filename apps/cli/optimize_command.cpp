@@ -108,6 +108,7 @@ void add_optimize_command(CLI::App& app) {
     const int dim = domain->dim();
     if (opt->star > dim) throw Error("--star " + std::to_string(opt->star) + ": no such star in dimension " + std::to_string(dim));
     if (!opt->svg.empty() && dim != 2) throw Error("--svg is for 2D domains");
+    if (opt->init_mesh.empty()) check_memory_for_vertices(dim, opt->vertices);
     std::vector<double> x, w;
     if (!opt->init_mesh.empty()) {
       const Mesh start = read_mesh(opt->init_mesh);

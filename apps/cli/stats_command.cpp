@@ -38,6 +38,9 @@ void add_stats_command(CLI::App& app) {
     so.hot11 = opt->hot11;
     so.far_fraction = opt->far;
     const MeshStats st = mesh_stats(mesh, so);
+    if (st.defects.any())
+      std::cerr << "hot: warning: " << opt->mesh << " is not an embedding: " << st.defects.describe(mesh.dim)
+                << "; its volume and dual are not meaningful\n";
     if (opt->json)
       std::cout << to_json(st).dump(2) << "\n";
     else

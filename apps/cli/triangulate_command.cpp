@@ -2,6 +2,7 @@
 #include <random>
 
 #include "commands.hpp"
+#include "hot/optimize/optimize.hpp"
 #include "progress.hpp"
 #include "hot/core/error.hpp"
 #include "hot/core/io.hpp"
@@ -38,6 +39,7 @@ void add_triangulate_command(CLI::App& app) {
     if (!opt->report.empty()) make_parent_directory(opt->report);
     const auto domain = make_domain(opt->domain);
     const int dim = domain->dim();
+    check_memory_for_vertices(dim, opt->vertices);
     const std::vector<double> pts = sample_domain(*domain, opt->vertices, opt->seed);
     std::vector<double> w(size_t(opt->vertices), 0.0);
     if (opt->weight_noise > 0) {

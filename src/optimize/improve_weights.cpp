@@ -84,28 +84,15 @@ void check_mesh_for_weights(Mesh& mesh, const std::string& file) {
   const int isolated = count_unreferenced_vertices(mesh);
   if (isolated)
     throw InputError(file, 0, std::to_string(isolated) + " isolated vertices (referenced by no simplex): remove them first");
+  const MeshDefects defects = mesh_defects(mesh);
+  if (defects.any())
+    throw InputError(file, 0, "not an embedding, no dual to optimise: " + defects.describe(mesh.dim));
   const Complex cx = build_complex(mesh);
   if (cx.nonmanifold_facets)
     throw InputError(file, 0, "non-manifold mesh: " + std::to_string(cx.nonmanifold_facets) +
                                   (mesh.dim == 3 ? " triangles are" : " edges are") + " shared by more than two simplices");
-  if (mesh.dim != mesh.ambient_dim) return;
-  int inverted = 0, first = -1;
-  const int s = mesh.dim + 1;
-  double pts[12];
-  for (int t = 0; t < mesh.num_simplices(); ++t) {
-    for (int a = 0; a < s; ++a) std::copy_n(mesh.point(mesh.simplex(t)[a]), mesh.dim, pts + a * mesh.dim);
-    if (signed_volume(mesh.dim, pts) < 0) {
-      if (first < 0) first = t;
-      ++inverted;
-    }
-  }
-  if (inverted == mesh.num_simplices()) {
-    orient_positively(mesh);
-    return;
-  }
-  if (inverted)
-    throw InputError(file, 0, std::to_string(inverted) + " inverted " + (mesh.dim == 3 ? "tetrahedra" : "triangles") +
-                                  " (negative signed volume; the first is simplex " + std::to_string(first) + ")");
+  // a consistently reversed mesh (every simplex negative) is only oriented the other way
+  orient_positively(mesh);
 }
 
 }  // namespace hot

@@ -2,6 +2,9 @@
 // then the HOT phase alternating an L-BFGS step in the positions and one in the weights. The stages are in
 // stages.cpp and restricted_triangulation.cpp (include/hot/optimize_stages.hpp); this file drives them.
 // LBFGSpp's headers are not self-contained: Param.h first.
+#include <unistd.h>
+
+#include <cstdio>
 #include <LBFGSpp/Param.h>
 // (keep order)
 #include <LBFGSpp/BFGSMat.h>
@@ -554,6 +557,22 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> positions
   OptimizeResult result = pipeline.run();
   result.original_index = std::move(order);
   return result;
+}
+
+double estimated_optimize_bytes(int dim, double vertices) {
+  return (dim == 3 ? 5e3 : 2e3) * vertices + 32e6;
+}
+
+void check_memory_for_vertices(int dim, double vertices, const std::string& option) {
+  const double need = estimated_optimize_bytes(dim, vertices);
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+  if (pages <= 0 || page <= 0) return;
+  const double have = double(pages) * double(page);
+  if (need <= have) return;
+  char msg[256];
+  std::snprintf(msg, sizeof msg, "%s %.0f would need about %.1f GB of memory (~%.0f KB per vertex in %dD); this machine has %.1f GB",
+                option.c_str(), vertices, need / 1e9, (dim == 3 ? 5.0 : 2.0), dim, have / 1e9);
+  throw Error(msg);
 }
 
 }  // namespace hot

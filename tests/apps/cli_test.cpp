@@ -379,3 +379,53 @@ TEST(CliSignals, KillNineBetweenTheRenamesIsDetectedAndCleanedUp) {
   EXPECT_FALSE(has_temporary(dir)) << "the dead writer's temporaries are removed by the next write";
   EXPECT_EQ(hot("stats " + mesh.string()).exit_code, 0);
 }
+
+// Issue 14: a mesh that is no embedding (inverted, duplicated, folded, overlapping simplices) is flagged by
+// `stats` (a warning and the counts in the JSON), `convert` (a warning, written unchanged) and refused by
+// `weights` (exit 1, the defect named).
+TEST(CliInvalidMeshes, InvertedDuplicatedAndFoldedSimplicesAreFlaggedOrRefused) {
+  const std::string head = "MeshVersionFormatted 2\nDimension 2\nVertices\n4\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
+  struct Case {
+    const char* name;
+    std::string triangles;
+    const char* field;
+    const char* words;
+  };
+  const std::vector<Case> cases = {
+      {"inverted", "Triangles\n2\n1 2 3 0\n1 4 3 0\nEnd\n", "inverted", "inverted triangles"},
+      {"duplicated", "Triangles\n3\n1 2 3 0\n1 3 4 0\n3 1 2 0\nEnd\n", "duplicated", "duplicated triangles"},
+      {"folded", "Triangles\n2\n1 2 3 0\n1 2 4 0\nEnd\n", "folded_facets", "folded interior edges"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const fs::path in = write(std::string("bad_") + c.name + ".mesh", head + c.triangles);
+    const Result st = hot("stats " + in.string() + " --json");
+    EXPECT_EQ(st.exit_code, 0);
+    EXPECT_NE(st.err.find("not an embedding"), std::string::npos) << st.err;
+    EXPECT_GE(nlohmann::json::parse(st.out)[c.field].get<int>(), 1);
+    const fs::path out = scratch() / (std::string("bad_") + c.name + "_out.mesh");
+    const Result cv = hot("convert " + in.string() + " " + out.string());
+    EXPECT_EQ(cv.exit_code, 0);
+    EXPECT_NE(cv.err.find(c.words), std::string::npos) << cv.err;
+    const fs::path wout = scratch() / (std::string("bad_") + c.name + "_w.mesh");
+    const Result w = hot("weights " + in.string() + " -o " + wout.string());
+    EXPECT_EQ(w.exit_code, 1);
+    EXPECT_NE(w.err.find(in.string()), std::string::npos) << w.err;
+    EXPECT_NE(w.err.find(c.words), std::string::npos) << w.err;
+    EXPECT_FALSE(fs::exists(wout));
+  }
+}
+
+// Issue 14: a vertex count that cannot fit in memory is refused at once with the estimate, not run until the
+// kernel kills it.
+TEST(CliHostileSizes, VertexCountsBeyondTheMachinesMemoryAreRefusedWithTheEstimate) {
+  for (const char* cmd : {"optimize --domain ball --vertices 100000000 -q -o ", "triangulate --domain ball --vertices 2000000000 -o "}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Result r = hot(std::string(cmd) + (scratch() / "huge.mesh").string());
+    EXPECT_EQ(r.exit_code, 1) << cmd;
+    EXPECT_NE(r.err.find("would need about"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("GB of memory"), std::string::npos) << r.err;
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(20)) << "hang guard";
+    EXPECT_FALSE(fs::exists(scratch() / "huge.mesh"));
+  }
+}

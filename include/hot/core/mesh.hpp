@@ -42,6 +42,24 @@ void validate_mesh(const Mesh& mesh, const std::string& source = "mesh");
 // Number of vertices referenced by no simplex (for a regular triangulation: the hidden vertices).
 int count_unreferenced_vertices(const Mesh& mesh);
 
+// Defects that make a mesh no embedding of its domain (src/core/mesh/mesh_defects.cpp says how each is
+// found). inverted, folded and overlapping are measured on full-dimensional meshes only (dim ==
+// ambient_dim); duplicated on every mesh. first_*: the smallest simplex id showing it, -1 when none.
+struct MeshDefects {
+  int inverted = 0;       // negative signed volume (0 when every simplex is negative: a reversed mesh)
+  int duplicated = 0;     // the vertex set of an earlier top simplex
+  int folded_facets = 0;  // interior facets with both cofaces on the same side
+  int overlapping = 0;    // top simplices holding another's vertex or centroid strictly inside
+  int first_inverted = -1, first_duplicated = -1, first_folded = -1, first_overlapping = -1;
+  bool any() const { return inverted || duplicated || folded_facets || overlapping; }
+  // "2 inverted triangles (negative signed volume) (the first is simplex 3); ...", empty when none
+  std::string describe(int dim) const;
+};
+MeshDefects mesh_defects(const Mesh& mesh);
+struct Complex;
+// The same with the mesh's complex already built (its neighbours give the folds).
+MeshDefects mesh_defects(const Mesh& mesh, const Complex& complex);
+
 // Reorients the top simplices of a full-dimensional mesh (dim == ambient_dim) so that every signed volume
 // is positive; returns how many were flipped. Surfaces are left untouched (returns 0).
 int orient_positively(Mesh& mesh);

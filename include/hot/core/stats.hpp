@@ -17,6 +17,7 @@ struct MeshStats {
   int hidden_vertices = 0;      // vertices referenced by no simplex
   int boundary_facets = 0;      // (d-1)-faces with one coface
   int nonmanifold_facets = 0;   // (d-1)-faces with more than two cofaces
+  MeshDefects defects;          // inverted, duplicated, folded, overlapping simplices (mesh.hpp): a wrong |M| when any
   double volume = 0;            // |M|
   int outcentered = 0;          // top simplices whose weighted circumcentre has a barycentric coordinate < -1e-12
   int interior_facets = 0;

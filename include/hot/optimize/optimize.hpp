@@ -116,6 +116,13 @@ struct OptimizeResult {
 // "interrupted" (the detail where it says which criterion held).
 std::string describe_stop(const OptimizeResult& result);
 
+// Memory a run with `vertices` vertices needs, from peak RSS measured by /usr/bin/time on `hot optimize`
+// (ball 20,000 vertices: 91 MB; disk 50,000: 76 MB): ~5 KB per vertex in 3D, ~2 KB in 2D, rounded up.
+double estimated_optimize_bytes(int dim, double vertices);
+// Throws hot::Error with the estimate when it exceeds the machine's physical memory (so that a
+// `--vertices 1e9` is refused in a moment instead of running until the kernel kills it).
+void check_memory_for_vertices(int dim, double vertices, const std::string& option = "--vertices");
+
 // The regular triangulation of the points restricted to the domain, with its neighbour array (-1 across
 // the restricted boundary) and the vertices whose power cell is unbounded (on the convex hull). `full` is
 // the whole regular triangulation (the convex hull's) that the restriction was taken from; `kept[t]` is the

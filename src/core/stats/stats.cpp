@@ -35,6 +35,7 @@ MeshStats mesh_stats(MeshGeometry& geometry, const StatsOptions& options) {
   const PrimalDual& g = geometry.primal_dual();
   st.volume = g.volume;
   st.nonmanifold_facets = cx.nonmanifold_facets;
+  st.defects = mesh_defects(mesh, cx);
   const int s = mesh.dim + 1;
   for (int t = 0; t < st.simplices; ++t) {
     const double* b = g.circumcenter_barycentric.data() + size_t(s) * size_t(t);
@@ -134,6 +135,10 @@ nlohmann::json to_json(const MeshStats& st) {
           {"hidden_vertices", st.hidden_vertices},
           {"boundary_facets", st.boundary_facets},
           {"nonmanifold_facets", st.nonmanifold_facets},
+          {"inverted", st.defects.inverted},
+          {"duplicated", st.defects.duplicated},
+          {"folded_facets", st.defects.folded_facets},
+          {"overlapping", st.defects.overlapping},
           {"volume", st.volume},
           {"outcentered", st.outcentered},
           {"interior_facets", st.interior_facets},
@@ -171,6 +176,7 @@ std::string to_table(const MeshStats& st, const std::string& title) {
   row(st.dim == 3 ? "volume |M|" : "area |M|", num(st.volume));
   row("boundary facets", std::to_string(st.boundary_facets));
   if (st.nonmanifold_facets) row("NON-MANIFOLD facets", std::to_string(st.nonmanifold_facets));
+  if (st.defects.any()) row("NOT AN EMBEDDING", st.defects.describe(st.dim) + ": |M| and the dual are not meaningful");
   row("weights", "[" + num(st.min_weight) + ", " + num(st.max_weight) + "]");
   std::snprintf(buf, sizeof buf, "%d of %d (%.2f%%)", st.outcentered, st.simplices,
                 st.simplices ? 100.0 * st.outcentered / st.simplices : 0.0);
