@@ -1053,4 +1053,56 @@ TEST_F(AtomicWrite, NonFiniteCoordinatesAreRefused) {
   EXPECT_TRUE(listing().empty());
 }
 
+// ---- hostile input (issue 14: nothing lost, nothing silent) ---------------------------------------------
+
+// Counts smaller than the file: the elements beyond them were dropped without a word.
+TEST_F(ReadMesh, ContentBeyondTheDeclaredCountsIsRefused) {
+  expect_read_error(write("a.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n"), 7,
+                    "unexpected '3' after the 3 vertices and 1 faces announced");
+  hot::read_mesh(write("b.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 # colour\n\n# end\n"));  // comments are fine
+  expect_read_error(write("a.node", "2 2 0 0\n1 0 0\n2 1 0\n3 0 1\n"), 4, "unexpected '3' after the 2 vertices announced");
+  write("b.node", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n");
+  expect_read_error(write("b.ele", "1 3 0\n1 1 2 3\n2 1 3 2\n"), 3, "unexpected '2' after the 1 elements announced");
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                           "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  expect_read_error(write("a.ply", head + "0 0\n1 0\n0 1\n3 0 1 2\n3 0 2 1\n"), 13,
+                    "unexpected '3' after the last element announced");
+  hot::read_mesh(write("b.ply", head + "0 0\n1 0\n0 1\n3 0 1 2\n\n \n"));  // trailing blanks are fine
+  expect_read_error(write("c.ply", binary_ply(false, 1, false)), 0, "13 bytes after the last element announced");
+}
+
+// TetGen lines hold exactly the values their header announces: a 4-node header over 5-index lines read
+// triangles out of tetrahedra, an extra value was ignored.
+TEST_F(TetgenIo, LinesWithMoreValuesThanAnnouncedAreRefused) {
+  expect_read_error(write("a.node", "2 2 0 0\n1 0 0 5\n2 1 0\n"), 2, "expected 3 values (id, 2 coordinates, 0 attributes, 0 markers), got 4");
+  write("b.node", "4 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n");
+  expect_read_error(write("b.ele", "1 3 0\n1 1 2 3 4\n"), 2, "expected 4 values (id, 3 vertex indices, 0 attributes), got 5");
+}
+
+// A list length or index beyond what a long long holds (ASCII PLY reads integers as long long, kept as
+// doubles) was converted back to an integer: undefined behaviour (UBSan's float-cast-overflow).
+TEST_F(PlyIo, HugeListLengthsAndIndicesAreRefusedWithoutOverflow) {
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                           "element face 1\nproperty list uint int vertex_indices\nend_header\n0 0\n1 0\n0 1\n";
+  expect_read_error(write("a.ply", head + "9223372036854775807 0 1 2\n"), 12, "list length 9223372036854775808 too large");
+  expect_read_error(write("b.ply", head + "3 0 1 9223372036854775807\n"), 12, "vertex index 9223372036854775807 out of range 0..2");
+  expect_read_error(write("c.ply", head + "3 0 1 -9223372036854775808\n"), 12, "vertex index -9223372036854775808 out of range 0..2");
+}
+
+// A sibling .sol or .ele that exists but cannot be read (a directory, a device, a dangling link) is reported;
+// it was skipped (zero weights, a point set instead of the mesh).
+TEST_F(ReadMesh, SiblingsThatExistButCannotBeReadAreReported) {
+  const std::string mesh = write("a.mesh", "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
+                                           "Triangles\n1\n1 2 3 0\nEnd\n");
+  fs::create_directories(path("a.sol"));
+  expect_input_error([&] { hot::read_mesh(mesh); }, path("a.sol"), 0, "it is a directory");
+  const std::string node = write("b.node", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n");
+  fs::create_symlink("/dev/zero", path("b.ele"));
+  expect_input_error([&] { hot::read_mesh(node); }, path("b.ele"), 0, "not a regular file");
+  const std::string other = write("c.mesh", "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
+                                            "Triangles\n1\n1 2 3 0\nEnd\n");
+  fs::create_symlink("nowhere", path("c.sol"));
+  expect_input_error([&] { hot::read_mesh(other); }, path("c.sol"), 0, "cannot open file: No such file or directory");
+}
+
 }  // namespace

@@ -69,6 +69,11 @@ bool is_regular_file(const std::string& path) {
   return fs::is_regular_file(fs::path(path), ec);
 }
 
+bool path_exists(const std::string& path) {
+  std::error_code ec;
+  return fs::exists(fs::symlink_status(fs::path(path), ec));
+}
+
 std::string lower_extension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
@@ -81,11 +86,11 @@ std::string with_extension(const std::string& path, const std::string& ext) {
 
 std::string sibling_path(const std::string& path, const std::string& ext) {
   const std::string lower = with_extension(path, ext);
-  if (is_regular_file(lower)) return lower;
+  if (path_exists(lower)) return lower;
   std::string up = ext;
   std::transform(up.begin(), up.end(), up.begin(), [](unsigned char c) { return char(std::toupper(c)); });
   const std::string upper = with_extension(path, up);
-  if (is_regular_file(upper)) return upper;
+  if (path_exists(upper)) return upper;
   return lower;
 }
 

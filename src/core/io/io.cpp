@@ -21,6 +21,22 @@ bool is_readable_extension(const std::string& ext) {
 
 }  // namespace
 
+namespace io_detail {
+
+ReadResult read_mesh_bytes(const std::string& path, const std::string& bytes) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".node") return parse_tetgen(path, bytes, with_extension(path, ".ele"), nullptr);
+  if (is_blank(bytes)) throw InputError(path, 0, "empty file");
+  if (ext == ".mesh") return read_medit(path, bytes);
+  if (ext == ".off") return read_off(path, bytes);
+  if (ext == ".obj") return read_obj(path, bytes);
+  if (ext == ".ply") return read_ply(path, bytes);
+  if (ext == ".stl") return read_stl(path, bytes);
+  throw InputError(path, 0, "unknown mesh extension '" + ext + "' (expected .mesh, .off, .obj, .ply, .stl, .node)");
+}
+
+}  // namespace io_detail
+
 Mesh read_mesh(const std::string& path, const ReadOptions& options) {
   using namespace io_detail;
   const std::string ext = lower_extension(path);
@@ -30,23 +46,7 @@ Mesh read_mesh(const std::string& path, const ReadOptions& options) {
     throw InputError(path, 0, "unknown mesh extension '" + ext + "' (expected " + kReadable + ")");
   }
 
-  ReadResult result;
-  if (ext == ".node" || ext == ".ele") {
-    result = read_tetgen(path);
-  } else {
-    const std::string content = read_file_contents(path);
-    if (is_blank(content)) throw InputError(path, 0, "empty file");
-    if (ext == ".mesh")
-      result = read_medit(path, content);
-    else if (ext == ".off")
-      result = read_off(path, content);
-    else if (ext == ".obj")
-      result = read_obj(path, content);
-    else if (ext == ".ply")
-      result = read_ply(path, content);
-    else
-      result = read_stl(path, content);
-  }
+  ReadResult result = ext == ".node" || ext == ".ele" ? read_tetgen(path) : read_mesh_bytes(path, read_file_contents(path));
 
   Mesh& mesh = result.mesh;
   const int n = mesh.num_vertices();
@@ -54,7 +54,7 @@ Mesh read_mesh(const std::string& path, const ReadOptions& options) {
     mesh.weights = read_weights(options.weights_file, n);
   } else if (!result.has_weights) {
     const std::string sol = sibling_path(path, ".sol");
-    if (is_regular_file(sol))
+    if (path_exists(sol))
       mesh.weights = read_weights(sol, n);
     else
       mesh.weights.assign(size_t(n), 0.0);

@@ -17,12 +17,15 @@ namespace hot::io_detail {
 // Whole file as bytes. Throws InputError(path, 0, "cannot open file: <strerror>") when it cannot be read.
 std::string read_file_contents(const std::string& path);
 bool is_regular_file(const std::string& path);
+// True when anything is at `path` (a file, a directory, a device, a dangling symbolic link): a sibling file
+// that exists is read, and reported when it cannot be, never silently skipped.
+bool path_exists(const std::string& path);
 // Lower-case extension including the dot (".mesh"), or "" when there is none.
 std::string lower_extension(const std::string& path);
 // `path` with its extension replaced by `ext` (which includes the dot).
 std::string with_extension(const std::string& path, const std::string& ext);
 // The sibling file `path` with extension `ext` (lower case, with the dot); when only the upper-case
-// spelling exists, that one.
+// spelling exists (path_exists), that one.
 std::string sibling_path(const std::string& path, const std::string& ext);
 // True when the text holds nothing but whitespace.
 bool is_blank(std::string_view text);
@@ -127,6 +130,16 @@ ReadResult read_ply(const std::string& path, const std::string& bytes);
 ReadResult read_stl(const std::string& path, const std::string& bytes);
 // `path` is either the .node or the .ele file; both are read (.ele optional when reading a .node).
 ReadResult read_tetgen(const std::string& path);
+// The same from memory: `ele_text` null reads the .node alone (a point set). Paths only name the files in
+// messages.
+ReadResult parse_tetgen(const std::string& node_path, const std::string& node_text, const std::string& ele_path,
+                        const std::string* ele_text);
+// read_mesh's parsing without the file system: `bytes` in the format of `path`'s extension (.mesh, .off,
+// .obj, .ply, .stl, .node; not .ele, which needs its .node), no sibling files (weights only when the format
+// carries them). `path` only names the file in messages. Blank content is "empty file".
+ReadResult read_mesh_bytes(const std::string& path, const std::string& bytes);
+// read_weights from memory; expected_vertices < 0 accepts any count.
+std::vector<double> parse_sol(const std::string& path, const std::string& text, int expected_vertices);
 
 // ---- writers ----------------------------------------------------------------------------------------
 

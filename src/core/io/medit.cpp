@@ -251,11 +251,7 @@ std::string format_sol(std::span<const double> weights, int dimension) {
   return out;
 }
 
-}  // namespace io_detail
-
-std::vector<double> read_weights(const std::string& path, int expected_vertices) {
-  using namespace io_detail;
-  const std::string text = read_file_contents(path);
+std::vector<double> parse_sol(const std::string& path, const std::string& text, int expected_vertices) {
   if (is_blank(text)) throw InputError(path, 0, "empty file");
   TextCursor cur(text, '#');
   std::string_view keyword;
@@ -308,13 +304,17 @@ std::vector<double> read_weights(const std::string& path, int expected_vertices)
   throw InputError(path, 0, "no SolAtVertices section");
 }
 
-namespace io_detail {
 void write_sol(const std::string& path, std::span<const double> weights, int dimension) {
   for (size_t i = 0; i < weights.size(); ++i)
     if (!std::isfinite(weights[i])) throw Error("cannot write " + path + ": weight " + std::to_string(i) + " is not finite");
   write_file_atomically(path, format_sol(weights, dimension));
 }
+
 }  // namespace io_detail
+
+std::vector<double> read_weights(const std::string& path, int expected_vertices) {
+  return io_detail::parse_sol(path, io_detail::read_file_contents(path), expected_vertices);
+}
 
 // The .sol records Dimension 3 (the mesh's dimension is unknown here); write_mesh records the mesh's own.
 void write_weights(const std::string& path, std::span<const double> weights) {

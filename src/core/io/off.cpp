@@ -3,6 +3,7 @@
 // Header "OFF" (or a variant with C/N/ST prefixes: extra per-vertex values are ignored), counts
 // "nv nf [ne]" on the same line or the next, nv lines "x y z ...", nf lines "k i_1..i_k ..." with 0-based
 // indices. Only triangles are supported: a face with more than 3 vertices is refused (triangulate first).
+// Nothing but comments may follow the faces.
 // When every z is 0 the mesh is planar (ambient 2), else a surface in R^3. Writing a 2D mesh writes z = 0.
 #include <string>
 
@@ -82,6 +83,10 @@ ReadResult read_off(const std::string& path, const std::string& text) {
       simplices.push_back(int(index));
     }
   }
+  // Faces beyond the count would be lost: the counts must be those of the file.
+  if (cur.next_line())
+    throw InputError(path, cur.line(), "unexpected '" + str(cur.tokens()[0]) + "' after the " + std::to_string(n) +
+                                           " vertices and " + std::to_string(m) + " faces announced");
   ReadResult result;
   result.mesh = assemble(std::move(coords), 3, std::move(simplices), m > 0 ? 2 : 0);
   return result;

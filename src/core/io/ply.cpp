@@ -3,9 +3,11 @@
 // The "vertex" element must have scalar x and y properties (z optional: without it the mesh is planar),
 // of any numeric type; the "face" element a list property "vertex_indices" (or "vertex_index") with an
 // integer count and integer items. Every face must be a triangle. Other properties and elements are
-// skipped. Indices are 0-based.
+// skipped. Indices are 0-based. Nothing may follow the last element (ASCII: but whitespace).
 #include <bit>
+#include <climits>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -66,6 +68,14 @@ size_t type_size(Type t) {
 bool is_integer_type(Type t) { return t != Type::f32 && t != Type::f64; }
 
 std::string str(std::string_view s) { return std::string(s); }
+
+// An integral value read as a double, for messages (no cast beyond what a long long holds).
+std::string integer_text(double v) {
+  if (v > -9.2e18 && v < 9.2e18) return std::to_string(static_cast<long long>(v));
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.0f", v);
+  return buffer;
+}
 
 std::string plural(const std::string& element) {
   if (element == "vertex") return "vertices";
@@ -271,8 +281,12 @@ ReadResult read_ply(const std::string& path, const std::string& bytes) {
         const double count_value = value(pr.count_type, false);
         const long count_line = line;
         if (count_value < 0)
-          throw InputError(path, count_line, where() + "negative list length " + std::to_string((long long)count_value));
-        const long long count = (long long)count_value;
+          throw InputError(path, count_line, where() + "negative list length " + integer_text(count_value));
+        // (the values are read one by one: a long list runs into the end of the file, but the count must be
+        // an integer first)
+        if (count_value > double(INT_MAX))
+          throw InputError(path, count_line, where() + "list length " + integer_text(count_value) + " too large");
+        const long long count = static_cast<long long>(count_value);
         const bool indices = is_face && int(p) == pf;
         if (indices && count != 3) {
           if (count > 3)
@@ -285,13 +299,22 @@ ReadResult read_ply(const std::string& path, const std::string& bytes) {
           const double v = value(pr.type, false);
           if (!indices) continue;
           if (v < 0 || v >= n) {
-            throw InputError(path, line, where() + index_range_message((long long)v, n, 0));
+            // (v is an integer of the file's type, or an ASCII long long rounded to a double: 2^63 is the one
+            // value a long long cannot hold)
+            throw InputError(path, line, where() + index_range_message(v < 9.2e18 ? static_cast<long long>(v) : LLONG_MAX, n, 0));
           }
           simplices.push_back(int(v));
         }
       }
     }
   }
+  // Elements beyond the header's counts would be lost: nothing may follow the last one (ASCII: but blanks).
+  std::string_view rest;
+  if (ascii && cur.next_token(rest))
+    throw InputError(path, cur.line(), "unexpected '" + str(rest.substr(0, 60)) + "' after the last element announced");
+  if (!ascii && bin.position() < bytes.size())
+    throw InputError(path, 0, std::to_string(bytes.size() - bin.position()) +
+                                  " bytes after the last element announced (the header's counts do not match the file)");
   ReadResult result;
   const bool has_faces = face_element >= 0 && elements[size_t(face_element)].count > 0;
   result.mesh = assemble(std::move(coords), coord_dim, std::move(simplices), has_faces ? 2 : 0);

@@ -5,7 +5,8 @@
 // X.ele: "m nodes_per [nattr]", then m lines "id v_1..v_nodes_per [attr...]" in the node numbering.
 // In 2D an element has 3 (or 6, second order: the corners come first) nodes; in 3D 4 (or 10) nodes make
 // tetrahedra and 3 nodes make a triangle surface. Reading X.node without an X.ele gives the vertices alone
-// (a point set, dim == ambient_dim). '#' starts a comment.
+// (a point set, dim == ambient_dim). '#' starts a comment. Every line holds exactly the values its header
+// announces, and nothing but comments follows the last one.
 // Writing writes both files, 1-based, with the weight as the single vertex attribute and no markers.
 #include <string>
 
@@ -18,9 +19,17 @@ ReadResult read_tetgen(const std::string& path) {
   const std::string ext = lower_extension(path);
   const std::string node_path = ext == ".node" ? path : sibling_path(path, ".node");
   const std::string ele_path = ext == ".ele" ? path : sibling_path(path, ".ele");
-
-  // ---- .node
   const std::string node_text = read_file_contents(node_path);
+  if (ext == ".ele" || path_exists(ele_path)) {
+    const std::string ele_text = read_file_contents(ele_path);
+    return parse_tetgen(node_path, node_text, ele_path, &ele_text);
+  }
+  return parse_tetgen(node_path, node_text, ele_path, nullptr);
+}
+
+ReadResult parse_tetgen(const std::string& node_path, const std::string& node_text, const std::string& ele_path,
+                        const std::string* ele_text) {
+  // ---- .node
   TextCursor cur(node_text, '#');
   if (!cur.next_line()) throw InputError(node_path, 0, "empty file");
   const auto& h = cur.tokens();
@@ -49,7 +58,7 @@ ReadResult read_tetgen(const std::string& path) {
                                                   " vertices announced (" + std::to_string(i) + " found)");
     const auto& t = cur.tokens();
     const long line = cur.line();
-    if (t.size() < per_line)
+    if (t.size() != per_line)
       throw InputError(node_path, line,
                        "expected " + std::to_string(per_line) + " values (id, " + std::to_string(dim) +
                            " coordinates, " + std::to_string(nattr) + " attributes, " + std::to_string(nmarker) +
@@ -74,13 +83,15 @@ ReadResult read_tetgen(const std::string& path) {
     }
     if (nmarker) parse_integer(t[size_t(1 + dim + nattr)], node_path, line);
   }
+  if (cur.next_line())
+    throw InputError(node_path, cur.line(), "unexpected '" + std::string(cur.tokens()[0]) + "' after the " +
+                                                std::to_string(n) + " vertices announced");
 
   // ---- .ele
   std::vector<int> simplices;
   int simplex_dim = 0;
-  if (ext == ".ele" || is_regular_file(ele_path)) {
-    const std::string ele_text = read_file_contents(ele_path);
-    TextCursor ec(ele_text, '#');
+  if (ele_text) {
+    TextCursor ec(*ele_text, '#');
     if (!ec.next_line()) throw InputError(ele_path, 0, "empty file");
     const auto& eh = ec.tokens();
     if (eh.size() < 2 || eh.size() > 3)
@@ -107,7 +118,7 @@ ReadResult read_tetgen(const std::string& path) {
                                                   " elements announced (" + std::to_string(e) + " found)");
       const auto& t = ec.tokens();
       const long line = ec.line();
-      if (t.size() < need) {
+      if (t.size() != need) {
         if (t.size() < 1 + size_t(nodes))
           throw InputError(ele_path, line,
                            "expected " + std::to_string(nodes) + " vertex indices, got " +
@@ -125,6 +136,9 @@ ReadResult read_tetgen(const std::string& path) {
       }
       for (size_t a = size_t(1 + corners); a < need; ++a) parse_number(t[a], ele_path, line);
     }
+    if (ec.next_line())
+      throw InputError(ele_path, ec.line(), "unexpected '" + std::string(ec.tokens()[0]) + "' after the " +
+                                                std::to_string(m) + " elements announced");
   }
 
   ReadResult result;
