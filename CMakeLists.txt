@@ -153,7 +153,8 @@ if(HOT_BUILD_TESTS)
     tests/optimize/optimize_test.cpp tests/optimize/optimize_stages_test.cpp tests/optimize/stard_weights_test.cpp)
   # The applications' tests run the `hot` binary.
   hot_test_executable(hot_apps_tests hot_experiments
-    tests/apps/cli_test.cpp tests/apps/experiments_test.cpp tests/apps/experiments3d_test.cpp)
+    tests/apps/cli_test.cpp tests/apps/hostile_input_test.cpp tests/apps/experiments_test.cpp
+    tests/apps/experiments3d_test.cpp)
   target_compile_definitions(hot_apps_tests PRIVATE HOT_BINARY="$<TARGET_FILE:hot>")
   add_dependencies(hot_apps_tests hot)
   set(HOT_ISA_OBJECTS "")
