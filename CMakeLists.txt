@@ -15,6 +15,31 @@ endif()
 
 option(HOT_BUILD_TESTS "Build the test suite" ON)
 option(HOT_BUILD_BENCH "Build the benchmarks" ON)
+option(HOT_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (make sanitize)" OFF)
+option(HOT_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang only; make fuzz); implies HOT_SANITIZE" OFF)
+
+# libFuzzer: coverage instrumentation everywhere, the fuzzer's main only in the harnesses (fuzz/CMakeLists.txt);
+# the sanitizers are what turn a bad input into a finding.
+if(HOT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HOT_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  set(HOT_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
+# Sanitizers apply to every target (our code, and the header-only Eigen/CGAL/nlohmann code it instantiates);
+# the prebuilt TBB, OpenBLAS, CHOLMOD and GMP are not instrumented. Every UB finding aborts
+# (-fno-sanitize-recover). GCC's -fsanitize=undefined leaves float-cast-overflow out (a NaN or an out-of-range
+# double converted to an integer, which clang's includes): it is asked for explicitly.
+if(HOT_SANITIZE)
+  set(HOT_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    list(APPEND HOT_SANITIZE_FLAGS -fsanitize=float-cast-overflow)
+  endif()
+  add_compile_options(${HOT_SANITIZE_FLAGS})
+  add_link_options(${HOT_SANITIZE_FLAGS})
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
@@ -31,7 +56,10 @@ target_include_directories(hot_cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(hot_cholmod INTERFACE ${CHOLMOD_LIBRARY})
 
 # -Wno-restrict: GCC 12 false positive on std::string concatenation (GCC bug 105651).
-set(HOT_WARNINGS -Wall -Wextra -Wno-restrict)
+set(HOT_WARNINGS -Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND HOT_WARNINGS -Wno-restrict)
+endif()
 
 # ---- Library modules: one folder = one header group (include/hot/<module>/) = one target with an alias =
 # one test executable that links only it (tests/<module>/). Explicit source lists.
@@ -65,7 +93,10 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set(HOT_ISA_FLAGS_avx2 -mavx2)
   # -mfma only because Eigen's headers refuse AVX-512 without it; contraction stays off. GCC 12 warns
   # about an uninitialised variable inside its own avx512fintrin.h (used by <experimental/simd>).
-  set(HOT_ISA_FLAGS_avx512 -mavx512f -mavx512dq -mavx512vl -mavx2 -mfma -Wno-uninitialized -Wno-maybe-uninitialized)
+  set(HOT_ISA_FLAGS_avx512 -mavx512f -mavx512dq -mavx512vl -mavx2 -mfma -Wno-uninitialized)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    list(APPEND HOT_ISA_FLAGS_avx512 -Wno-maybe-uninitialized)
+  endif()
 endif()
 set(HOT_ISA_DEFINITIONS "")
 foreach(isa ${HOT_ISAS})
@@ -162,6 +193,10 @@ if(HOT_BUILD_TESTS)
     list(APPEND HOT_ISA_OBJECTS $<TARGET_OBJECTS:hot_isa_${isa}>)
   endforeach()
   add_test(NAME IsaObjects.ExportOnlyTheirOwnSymbols COMMAND sh ${CMAKE_SOURCE_DIR}/tests/scripts/isa_symbols.sh ${HOT_ISA_OBJECTS})
+endif()
+
+if(HOT_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(HOT_BUILD_BENCH)

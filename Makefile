@@ -4,7 +4,16 @@ BUILD ?= build
 JOBS ?= 2
 HOT := ./$(BUILD)/hot
 
-.PHONY: deps configure build run test bench bench-peer data experiments results clean
+SANITIZE_BUILD ?= build-sanitize
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+# The sanitizer runs: every finding is fatal; leaks are checked (LeakSanitizer), with the suppressions of
+# tests/sanitizers/lsan.supp (third-party libraries only).
+SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_init_order=1:detect_stack_use_after_return=1 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/lsan.supp:print_suppressions=0
+
+.PHONY: deps fuzz-deps configure build run test sanitize fuzz bench bench-peer data experiments results clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -24,6 +33,28 @@ run: build
 
 test: build data
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+# The whole test suite built with AddressSanitizer + UndefinedBehaviorSanitizer (gcc, HOT_SANITIZE=ON), in its
+# own build directory: -O2 for the run time of the optimiser tests, -g1 for file:line in the reports.
+sanitize: deps data
+	@if [ ! -f $(SANITIZE_BUILD)/build.ninja ]; then cmake -S . -B $(SANITIZE_BUILD) -G Ninja \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+	  -DHOT_SANITIZE=ON -DHOT_BUILD_BENCH=OFF; fi
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	$(SANITIZER_ENV) ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS)
+
+fuzz-deps:
+	@bash scripts/install-deps.sh --fuzz
+
+# libFuzzer harnesses of every reader and of hot stats (fuzz/), clang-14 with ASan + UBSan, each run for
+# FUZZ_SECONDS on a corpus made from tests/data/io, fuzz/seeds and CGAL's demo data; prints executions per
+# harness, fails on any finding (reproducers in $(FUZZ_BUILD)/fuzz-artifacts/).
+fuzz: fuzz-deps data
+	@if [ ! -f $(FUZZ_BUILD)/build.ninja ]; then cmake -S . -B $(FUZZ_BUILD) -G Ninja \
+	  -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+	  -DHOT_FUZZ=ON -DHOT_BUILD_TESTS=OFF -DHOT_BUILD_BENCH=OFF; fi
+	cmake --build $(FUZZ_BUILD) --target fuzzers -j $(JOBS)
+	$(SANITIZER_ENV) FUZZ_SECONDS=$(FUZZ_SECONDS) bash fuzz/run.sh $(FUZZ_BUILD)
 
 bench: build data
 	./$(BUILD)/hot22_bench --points 1000000
@@ -47,4 +78,4 @@ data:
 	@bash scripts/fetch-test-data.sh
 
 clean:
-	rm -rf $(BUILD) out
+	rm -rf $(BUILD) $(SANITIZE_BUILD) $(FUZZ_BUILD) out
