@@ -531,6 +531,7 @@ TEST(HostileInput, Off) {
     cases.push_back(variant(b, std::string("face size ") + k, f, replace_token(text, size_t(2 + n), 0, k), 3 + n));
   cases.push_back(variant(b, "face with a corner missing", f, replace_line(text, size_t(2 + n), "3 0 2"), 3 + n));
   cases.push_back(variant(b, "trailing face", f, text + "3 0 1 2\n", 3 + n + m));
+  cases.push_back(variant(b, "no vertices", f, "OFF\n0 0 0\n", kNoLine));
   cases.push_back(variant(b, "bad header", f, replace_line(text, 0, "OFFF"), 1));
   cases.push_back(variant(b, "4D header", f, replace_line(text, 0, "4OFF"), 1));
   run_cases("off", cases);
@@ -565,6 +566,9 @@ TEST(HostileInput, Obj) {
       t[1] = v + (slash == std::string::npos ? "" : t[1].substr(slash));
       cases.push_back(variant(b, "index '" + t[1] + "'", f, replace_line(text, k, untokens(t)), long(k + 1)));
     }
+  cases.push_back(variant(b, "no v line", f, "a text file, not an OBJ\nvt 0 0\n", kNoLine));
+  cases.push_back(variant(b, "binary garbage", f, std::string("\x7f\x45\x4c\x46\x02\x01\x01\0\0\0", 10) + std::string(200, '\x90'),
+                          kNoLine));
   cases.push_back(variant(b, "face with 2 corners", f, replace_line(text, f_lines[0], "f 1 2"), long(f_lines[0] + 1)));
   cases.push_back(variant(b, "face with 4 corners", f, replace_line(text, f_lines[0], "f 1 2 3 4"), long(f_lines[0] + 1)));
   run_cases("obj", cases);
@@ -741,6 +745,9 @@ void add_tetgen_cases(std::vector<Case>& cases, const std::string& node, const s
       const int count = std::stoi(h[0]);
       const int base_index = std::stoi(tokens(lines[header + 1])[0]);
       add_truncations(cases, b, file, [](size_t) { return false; }, [&](size_t k) { return k >= header; });
+      // (through the .ele as input, the truncations are enough to show that the faulty file is named; the value
+      // mutations are the same code as through the .node)
+      if (input == ele) continue;
       for (size_t token = 0; token < h.size(); ++token)
         for (const auto& v : kHugeCounts)
           if (token == 0 || v == "-1" || v == "2147483647" || v == "x")

@@ -302,6 +302,23 @@ TEST(Laplacian, AnnihilatesLinearFunctionsAtInteriorVerticesForAnyWeights2D) {
   }
 }
 
+// A point set (what a .node without .ele reads as) has no edges: its Laplacian is the zero matrix. The empty
+// Hodge-star diagonal read past the end of Eigen's arrays (heap-buffer-overflow under make sanitize; found by
+// fuzz_stats, hot stats --metrics on a point set).
+TEST(Laplacian, OfAPointSetIsZero) {
+  hot::Mesh m;
+  m.dim = m.ambient_dim = 2;
+  m.positions = {0, 0, 1, 0, 0, 1};
+  m.weights = {0, 0, 0};
+  const Bundle b(m);
+  const SpMat L = hot::primal_laplacian(b.cx, b.geom);
+  EXPECT_EQ(L.rows(), 3);
+  EXPECT_EQ(L.cols(), 3);
+  EXPECT_EQ(L.nonZeros(), 0);
+  const hot::DirichletSystem sys = hot::primal_dirichlet_system(m, b.cx, b.geom, {}, {}, {});
+  EXPECT_EQ(sys.A.rows(), 0);
+}
+
 TEST(Laplacian, AnnihilatesLinearFunctionsAtInteriorVerticesForAnyWeights3D) {
   std::mt19937_64 rng(12);
   const double h = 1.0 / 4;

@@ -1105,4 +1105,17 @@ TEST_F(ReadMesh, SiblingsThatExistButCannotBeReadAreReported) {
   expect_input_error([&] { hot::read_mesh(other); }, path("c.sol"), 0, "cannot open file: No such file or directory");
 }
 
+// A file that defines no vertex is not a mesh: an OBJ reader skips the statements it does not know, so any text
+// file named .obj read as an empty mesh (and hot convert wrote one).
+TEST_F(ReadMesh, FilesWithoutVerticesAreRefused) {
+  const std::string message = "no vertices in the file";
+  expect_read_error(write("a.obj", "this is not an OBJ file\nvt 0 0\n"), 0, message);
+  expect_read_error(write("a.off", "OFF\n0 0 0\n"), 0, message);
+  expect_read_error(write("a.mesh", "MeshVersionFormatted 2\nDimension 2\nVertices\n0\nEnd\n"), 0, message);
+  expect_read_error(write("a.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nend_header\n"),
+                    0, message);
+  expect_read_error(write("a.stl", "solid empty\nendsolid empty\n"), 0, message);
+  expect_read_error(write("a.node", "0 2 0 0\n"), 0, message);
+}
+
 }  // namespace

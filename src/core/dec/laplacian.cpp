@@ -18,6 +18,9 @@ using Triplet = Eigen::Triplet<double>;
 
 SpMat diagonal_matrix(const Eigen::VectorXd& diag) {
   SpMat D(diag.size(), diag.size());
+  // (Eigen 3.4's makeCompressed after a reserve reads past the end of an empty matrix's arrays: a point set
+  // has no edges, a mesh no interior facets)
+  if (diag.size() == 0) return D;
   D.reserve(Eigen::VectorXi::Ones(diag.size()));
   for (Eigen::Index i = 0; i < diag.size(); ++i) D.insert(i, i) = diag(i);
   D.makeCompressed();

@@ -23,16 +23,30 @@ bool is_readable_extension(const std::string& ext) {
 
 namespace io_detail {
 
+void require_vertices(const std::string& path, const Mesh& mesh) {
+  // (an OBJ reader skips every statement it does not know: any text file would read as an empty mesh)
+  if (mesh.num_vertices() == 0) throw InputError(path, 0, "no vertices in the file: nothing to read as a mesh");
+}
+
 ReadResult read_mesh_bytes(const std::string& path, const std::string& bytes) {
   const std::string ext = lower_extension(path);
   if (ext == ".node") return parse_tetgen(path, bytes, with_extension(path, ".ele"), nullptr);
   if (is_blank(bytes)) throw InputError(path, 0, "empty file");
-  if (ext == ".mesh") return read_medit(path, bytes);
-  if (ext == ".off") return read_off(path, bytes);
-  if (ext == ".obj") return read_obj(path, bytes);
-  if (ext == ".ply") return read_ply(path, bytes);
-  if (ext == ".stl") return read_stl(path, bytes);
-  throw InputError(path, 0, "unknown mesh extension '" + ext + "' (expected .mesh, .off, .obj, .ply, .stl, .node)");
+  ReadResult result;
+  if (ext == ".mesh")
+    result = read_medit(path, bytes);
+  else if (ext == ".off")
+    result = read_off(path, bytes);
+  else if (ext == ".obj")
+    result = read_obj(path, bytes);
+  else if (ext == ".ply")
+    result = read_ply(path, bytes);
+  else if (ext == ".stl")
+    result = read_stl(path, bytes);
+  else
+    throw InputError(path, 0, "unknown mesh extension '" + ext + "' (expected .mesh, .off, .obj, .ply, .stl, .node)");
+  require_vertices(path, result.mesh);
+  return result;
 }
 
 }  // namespace io_detail

@@ -134,6 +134,9 @@ ReadResult read_tetgen(const std::string& path);
 // messages.
 ReadResult parse_tetgen(const std::string& node_path, const std::string& node_text, const std::string& ele_path,
                         const std::string* ele_text);
+// Refuses a mesh without vertices ("no vertices in the file"): a file that defines none is not a mesh (the
+// readers that skip what they do not know would read any text as one).
+void require_vertices(const std::string& path, const Mesh& mesh);
 // read_mesh's parsing without the file system: `bytes` in the format of `path`'s extension (.mesh, .off,
 // .obj, .ply, .stl, .node; not .ele, which needs its .node), no sibling files (weights only when the format
 // carries them). `path` only names the file in messages. Blank content is "empty file".

@@ -143,6 +143,7 @@ ReadResult parse_tetgen(const std::string& node_path, const std::string& node_te
 
   ReadResult result;
   result.mesh = assemble(std::move(coords), int(dim), std::move(simplices), simplex_dim);
+  require_vertices(node_path, result.mesh);
   if (nattr >= 1) {
     result.mesh.weights = std::move(weights);
     result.has_weights = true;
