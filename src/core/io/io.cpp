@@ -50,6 +50,32 @@ std::string pair_mismatch_message(const std::string& mesh_path, const std::strin
   return msg + "; write the pair again from the mesh you mean";
 }
 
+void require_vertices(const std::string& path, const Mesh& mesh) {
+  // (an OBJ reader skips every statement it does not know: any text file would read as an empty mesh)
+  if (mesh.num_vertices() == 0) throw InputError(path, 0, "no vertices in the file: nothing to read as a mesh");
+}
+
+ReadResult read_mesh_bytes(const std::string& path, const std::string& bytes) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".node") return parse_tetgen(path, bytes, with_extension(path, ".ele"), nullptr);
+  if (is_blank(bytes)) throw InputError(path, 0, "empty file");
+  ReadResult result;
+  if (ext == ".mesh")
+    result = read_medit(path, bytes);
+  else if (ext == ".off")
+    result = read_off(path, bytes);
+  else if (ext == ".obj")
+    result = read_obj(path, bytes);
+  else if (ext == ".ply")
+    result = read_ply(path, bytes);
+  else if (ext == ".stl")
+    result = read_stl(path, bytes);
+  else
+    throw InputError(path, 0, "unknown mesh extension '" + ext + "' (expected .mesh, .off, .obj, .ply, .stl, .node)");
+  require_vertices(path, result.mesh);
+  return result;
+}
+
 }  // namespace io_detail
 
 Mesh read_mesh(const std::string& path, const ReadOptions& options) {
@@ -61,23 +87,13 @@ Mesh read_mesh(const std::string& path, const ReadOptions& options) {
     throw InputError(path, 0, "unknown mesh extension '" + ext + "' (expected " + kReadable + ")");
   }
 
+  std::string content;  // the mesh file's bytes: a sibling .sol names them by checksum
   ReadResult result;
-  std::string content;
   if (ext == ".node" || ext == ".ele") {
     result = read_tetgen(path);
   } else {
     content = read_file_contents(path);
-    if (is_blank(content)) throw InputError(path, 0, "empty file");
-    if (ext == ".mesh")
-      result = read_medit(path, content);
-    else if (ext == ".off")
-      result = read_off(path, content);
-    else if (ext == ".obj")
-      result = read_obj(path, content);
-    else if (ext == ".ply")
-      result = read_ply(path, content);
-    else
-      result = read_stl(path, content);
+    result = read_mesh_bytes(path, content);
   }
 
   Mesh& mesh = result.mesh;
@@ -86,7 +102,7 @@ Mesh read_mesh(const std::string& path, const ReadOptions& options) {
     mesh.weights = read_weights(options.weights_file, n);
   } else if (!result.has_weights) {
     const std::string sol = sibling_path(path, ".sol");
-    if (is_regular_file(sol)) {
+    if (path_exists(sol)) {
       const std::string sol_text = read_file_contents(sol);
       std::uint64_t recorded = 0;
       if (find_checksum_comment(sol_text, recorded) && recorded != content_checksum(content))

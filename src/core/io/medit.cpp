@@ -251,13 +251,6 @@ std::string format_sol(std::span<const double> weights, int dimension) {
   return out;
 }
 
-}  // namespace io_detail
-
-std::vector<double> read_weights(const std::string& path, int expected_vertices) {
-  return io_detail::parse_sol(path, io_detail::read_file_contents(path), expected_vertices);
-}
-
-namespace io_detail {
 std::vector<double> parse_sol(const std::string& path, const std::string& text, int expected_vertices) {
   if (is_blank(text)) throw InputError(path, 0, "empty file");
   TextCursor cur(text, '#');
@@ -316,7 +309,12 @@ void write_sol(const std::string& path, std::span<const double> weights, int dim
     if (!std::isfinite(weights[i])) throw Error("cannot write " + path + ": weight " + std::to_string(i) + " is not finite");
   write_file_atomically(path, format_sol(weights, dimension));
 }
+
 }  // namespace io_detail
+
+std::vector<double> read_weights(const std::string& path, int expected_vertices) {
+  return io_detail::parse_sol(path, io_detail::read_file_contents(path), expected_vertices);
+}
 
 // The .sol records Dimension 3 (the mesh's dimension is unknown here); write_mesh records the mesh's own.
 void write_weights(const std::string& path, std::span<const double> weights) {
