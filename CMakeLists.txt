@@ -148,7 +148,10 @@ if(HOT_BUILD_TESTS)
   hot_test_executable(hot_cgal_tests hot::cgal
     tests/cgal/triangulation_test.cpp tests/cgal/geometry_test.cpp tests/cgal/regularity_test.cpp
     tests/cgal/energy_test.cpp tests/cgal/energy_integration_test.cpp tests/cgal/hot11_test.cpp
-    tests/cgal/hot11_transport_test.cpp tests/cgal/domain_test.cpp tests/cgal/scale_invariance_test.cpp)
+    tests/cgal/hot11_transport_test.cpp tests/cgal/domain_test.cpp tests/cgal/scale_invariance_test.cpp
+    tests/cgal/precision_test.cpp)
+  # the __float128 reference of tests/cgal/precision_test.cpp (GCC's libquadmath)
+  target_link_libraries(hot_cgal_tests PRIVATE quadmath)
   hot_test_executable(hot_optimize_tests hot::optimize
     tests/optimize/optimize_test.cpp tests/optimize/optimize_stages_test.cpp tests/optimize/stard_weights_test.cpp)
   # The applications' tests run the `hot` binary.

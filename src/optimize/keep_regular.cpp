@@ -22,17 +22,18 @@ void facet_heights(const detail::SimplexFlags<D>& f, double (*value), double (*g
   for (int a = 0; a <= D; ++a) {
     std::array<detail::Vec<D>, D + 1> gP{};
     detail::Vec<D> gc{};
+    std::array<double, D + 1> gwd{};  // direct weight adjoints
     if constexpr (D == 2) {
       for (const auto& g : f.eh)
         if (g.t == a) {
           value[a] = g.h;
-          f.adjoint_height(g, 1.0, gP, gc);
+          f.adjoint_height(g, 1.0, gP, gc, gwd);
         }
     } else {
       value[a] = f.fh[size_t(a)].H;
       f.adjoint_face(f.fh[size_t(a)], 1.0, gP, gc);
     }
-    f.chain_center(gc, gP, grad[a]);
+    f.chain_center(gc, gwd, gP, grad[a]);
   }
 }
 }  // namespace

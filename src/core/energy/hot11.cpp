@@ -142,6 +142,7 @@ double flag_energy11(const detail::SimplexFlags<D>& f, bool dual, std::array<det
   double energy = 0;
   std::array<double, detail::SimplexFlags<D>::E> bar_d{}, bar_L{};  // per edge: d/d(d_p) - d/d(d_q), d/dL (+d/d(d_q))
   V gc{};
+  std::array<double, D + 1> gwd{};  // direct weight adjoints of the legs
   if constexpr (D == 2) {
     for (int e = 0; e < 3; ++e) {
       const auto& g = f.eh[size_t(e)];
@@ -155,7 +156,7 @@ double flag_energy11(const detail::SimplexFlags<D>& f, bool dual, std::array<det
       if (gP) {
         bar_d[size_t(e)] += gdp - gdq;
         bar_L[size_t(e)] += gdq;
-        f.adjoint_height(g, ghp + ghq, *gP, gc);
+        f.adjoint_height(g, ghp + ghq, *gP, gc, gwd);
       }
     }
   } else {
@@ -177,15 +178,15 @@ double flag_energy11(const detail::SimplexFlags<D>& f, bool dual, std::array<det
           bar_H += gHp + gHq;
           bar_d[size_t(e)] += gdp - gdq;
           bar_L[size_t(e)] += gdq;
-          f.adjoint_height(g, ghp + ghq, *gP, gc);
+          f.adjoint_height(g, ghp + ghq, *gP, gc, gwd);
         }
       }
       if (gP) f.adjoint_face(face, bar_H, *gP, gc);
     }
   }
   if (gP) {
-    for (int e = 0; e < f.E; ++e) f.adjoint_edge(e, bar_d[size_t(e)], bar_L[size_t(e)], *gP, gc);
-    f.chain_center(gc, *gP, gw);
+    for (int e = 0; e < f.E; ++e) f.adjoint_edge(e, bar_d[size_t(e)], bar_L[size_t(e)], *gP, gwd);
+    f.chain_center(gc, gwd, *gP, gw);
   }
   return energy;
 }
@@ -387,10 +388,11 @@ EnergyResult middle_star_energy(const Mesh& mesh, int k, const EnergyOptions& op
           d, amb, pts, w, g, g + s1 * amb,
           [&]<int D>(const detail::SimplexFlags<D>& f, std::array<detail::Vec<D>, D + 1>* gP, double* gw) {
             detail::Vec<D> gc{};
+            std::array<double, D + 1> gwd{};  // direct weight adjoints of the legs
             if constexpr (D == 2) {
               for (int e = 0; e < 3; ++e) {
-                f.adjoint_edge(e, bar[3 * e] - bar[3 * e + 1], bar[3 * e + 1], *gP, gc);
-                f.adjoint_height(f.eh[size_t(e)], bar[3 * e + 2], *gP, gc);
+                f.adjoint_edge(e, bar[3 * e] - bar[3 * e + 1], bar[3 * e + 1], *gP, gwd);
+                f.adjoint_height(f.eh[size_t(e)], bar[3 * e + 2], *gP, gc, gwd);
               }
             } else {
               std::array<double, 6> bd{}, bL{};
@@ -402,13 +404,13 @@ EnergyResult middle_star_energy(const Mesh& mesh, int k, const EnergyOptions& op
                   bH += bar[2 * i + 1];
                   bd[size_t(e)] += bar[36 + 2 * i] - bar[37 + 2 * i];
                   bL[size_t(e)] += bar[37 + 2 * i];
-                  f.adjoint_height(f.eh[size_t(i)], bar[2 * i], *gP, gc);
+                  f.adjoint_height(f.eh[size_t(i)], bar[2 * i], *gP, gc, gwd);
                 }
                 f.adjoint_face(f.fh[size_t(a)], bH, *gP, gc);
               }
-              for (int e = 0; e < 6; ++e) f.adjoint_edge(e, bd[size_t(e)], bL[size_t(e)], *gP, gc);
+              for (int e = 0; e < 6; ++e) f.adjoint_edge(e, bd[size_t(e)], bL[size_t(e)], *gP, gwd);
             }
-            f.chain_center(gc, *gP, gw);
+            f.chain_center(gc, gwd, *gP, gw);
             return 0.0;
           });
     }
