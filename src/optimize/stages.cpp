@@ -166,6 +166,7 @@ std::vector<double> odt_targets(const Mesh& mesh) {
   std::vector<double> acc(size_t(n) * size_t(d), 0.0), total(size_t(n), 0.0);
   for (int t = 0; t < mesh.num_simplices(); ++t) {
     const int* v = mesh.simplex(t);
+    if (!std::isfinite(centers[size_t(t) * size_t(d)])) continue;  // degenerate (predicates.hpp): no circumcentre
     double pts[12];
     for (int a = 0; a < s; ++a) std::copy_n(mesh.point(v[a]), d, pts + a * d);
     const double vol = std::abs(signed_volume(d, pts));

@@ -6,8 +6,8 @@
 //   degenerate:  a full-dimensional simplex with |det [x_1 - x_0 .. x_d - x_0]| <= kDegenerate * l^d, l^2
 //                the largest squared edge from x_0 — no weighted circumcentre, no energy, no dual volume.
 //                Relative to the simplex's own size (scale invariant); exactly flat and NaN simplices are
-//                degenerate. The Gram form used for k-simplices of any dimension, det(E^T E) <=
-//                kDegenerate^2 * l^(2k), is the same test (det(E^T E) = det(E)^2 when k = d).
+//                degenerate. A triangle in R^3 is tested in its own plane, an edge is degenerate when it
+//                has zero length (is_degenerate_simplex).
 //   outcentred:  the weighted circumcentre lies outside the simplex: its smallest barycentric coordinate
 //                is below -kOutcentered. A circumcentre on a facet (right triangles, cospherical points)
 //                is inside up to round-off: kOutcentered absorbs the round-off of the barycentric solve.
@@ -32,11 +32,15 @@ inline auto is_degenerate_determinant(const T& det, const T& max_edge_squared, i
   return !(abs(det) > bound);
 }
 
-// The same test in Gram form for a k-simplex in any ambient dimension: gram_det = det(E^T E).
-inline bool is_degenerate_gram(double gram_det, double max_edge_squared, int k) {
-  return !(max_edge_squared > 0) ||
-         !(std::abs(gram_det) > tolerance::kDegenerate * tolerance::kDegenerate * std::pow(max_edge_squared, k));
-}
+// The degeneracy of a k-simplex given by its k + 1 vertices (`ambient` coordinates each; 1 <= k <= ambient <= 3),
+// decided exactly as the flag geometry decides it (src/core/geometry/flag_geometry.hpp, which evaluates
+// is_degenerate_determinant above on the same numbers): a full-dimensional simplex by its determinant; a
+// triangle in R^3 by the same test in its own plane (the 2D determinant of its frame coordinates); an edge when
+// its length is zero. Every place that refuses a degenerate simplex — the energies, the circumcentres, mesh
+// validation, the statistics, the *d weights, the optimiser's stages — uses this test or the flags, so they
+// agree on every simplex (tests/optimize/degeneracy_test.cpp checks them at the threshold). NaN and infinite
+// coordinates are degenerate. Defined in src/core/geometry/simplex.cpp.
+bool is_degenerate_simplex(int k, int ambient, const double* points);
 
 // barycentric: the count = d + 1 barycentric coordinates of a top simplex's weighted circumcentre.
 inline bool is_outcentered(const double* barycentric, int count) {

@@ -391,7 +391,8 @@ struct TriangleFrame {
     e1 = (1.0 / la) * a;
     const Vec3 bp = b - dot(b, e1) * e1;
     const double lb = std::sqrt(dot(bp, bp));
-    if (!(lb > tolerance::kDegenerate * std::sqrt(dot(b, b)))) return false;
+    // (only against a division by zero: the degeneracy test is the 2D one of SimplexFlags on `local`)
+    if (!(lb > 0)) return false;
     e2 = (1.0 / lb) * bp;
     local = {0, 0, la, 0, dot(b, e1), lb};
     return true;

@@ -25,8 +25,8 @@ bool circumcenter_coordinates_fixed(int ambient, const double* p, const double* 
     }
     r(a - 1) = 0.5 * (l2 + (w ? w[0] - w[a] : 0.0));
   }
+  if (is_degenerate_simplex(K, ambient, p)) return false;
   const Eigen::Matrix<double, K, K> G = E.transpose() * E;
-  if (is_degenerate_gram(G.determinant(), G.diagonal().maxCoeff(), K)) return false;
   const Eigen::Matrix<double, K, 1> m = G.fullPivLu().solve(r);
   if (!m.allFinite()) return false;
   for (int a = 0; a < K; ++a) mu[a] = m(a);
@@ -102,6 +102,18 @@ double signed_volume(int dim, const double* p) {
 #include "flag_geometry.hpp"
 
 namespace hot {
+
+bool is_degenerate_simplex(int k, int ambient, const double* points) {
+  if (k < 1 || k > ambient || ambient > 3) return true;
+  if (k == 1) {
+    double l2 = 0;
+    for (int c = 0; c < ambient; ++c) l2 += (points[ambient + c] - points[c]) * (points[ambient + c] - points[c]);
+    return !(l2 > 0 && std::isfinite(l2));
+  }
+  // the flags' own test (their circumcentre part, without weights: the determinant does not depend on them)
+  return !detail::visit_flags</*kHeights=*/false>(k, ambient, points, nullptr,
+                                                   [](const auto&, const detail::TriangleFrame*) {});
+}
 
 namespace {
 template <int D>

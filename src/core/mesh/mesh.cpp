@@ -6,6 +6,7 @@
 
 #include "hot/core/error.hpp"
 #include "hot/core/geometry.hpp"
+#include "hot/core/predicates.hpp"
 
 namespace hot {
 
@@ -50,20 +51,9 @@ std::string mesh_problem(const Mesh& mesh) {
         }
       std::copy_n(mesh.point(v[a]), mesh.ambient_dim, pts.begin() + a * mesh.ambient_dim);
     }
-    // Degenerate: volume tiny relative to the longest edge to the power d.
-    double longest = 0;
-    for (int a = 0; a < s; ++a)
-      for (int b = a + 1; b < s; ++b) {
-        double l2 = 0;
-        for (int c = 0; c < mesh.ambient_dim; ++c) {
-          const double diff = pts[size_t(a * mesh.ambient_dim + c)] - pts[size_t(b * mesh.ambient_dim + c)];
-          l2 += diff * diff;
-        }
-        longest = std::max(longest, std::sqrt(l2));
-      }
-    const double vol = simplex_volume(mesh.ambient_dim, mesh.dim, pts.data());
-    if (!(vol > 1e-14 * std::pow(longest, mesh.dim))) {
-      msg << "simplex " << t << " is degenerate (volume " << vol << ")";
+    // predicates.hpp's test: the one the energies, the circumcentres and the optimiser make
+    if (is_degenerate_simplex(mesh.dim, mesh.ambient_dim, pts.data())) {
+      msg << "simplex " << t << " is degenerate (volume " << simplex_volume(mesh.ambient_dim, mesh.dim, pts.data()) << ")";
       return msg.str();
     }
   }
