@@ -80,7 +80,8 @@ MeshDefects mesh_defects(const Mesh& mesh, const Complex& complex) {
     for (int t = 0; t < m; ++t) {
       std::array<int, 4> key{-1, -1, -1, -1};
       std::copy_n(mesh.simplex(t), s, key.begin());
-      std::sort(key.begin(), key.begin() + s);
+      for (int i = 1; i < s; ++i)  // insertion sort of <= 4 ids (std::sort here trips gcc's -Warray-bounds)
+        for (int j = i; j > 0 && key[size_t(j - 1)] > key[size_t(j)]; --j) std::swap(key[size_t(j - 1)], key[size_t(j)]);
       keys[size_t(t)] = {key, t};
     }
     std::sort(keys.begin(), keys.end());
