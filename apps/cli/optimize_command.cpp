@@ -29,6 +29,7 @@ nlohmann::json history_json(const std::vector<IterationRecord>& history) {
                     {"accepted", r.accepted},
                     {"simplices", r.simplices},
                     {"hidden", r.hidden},
+                    {"degenerate_dropped", r.degenerate},
                     {"reprojected", r.reprojected},
                     {"moved", r.moved},
                     {"move_ratio", r.move_ratio},

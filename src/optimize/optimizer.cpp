@@ -207,6 +207,7 @@ class Pipeline {
     r.accepted = accepted;
     r.simplices = st_.rt.mesh.num_simplices();
     r.hidden = int(st_.rt.hidden.size());
+    r.degenerate = st_.rt.degenerate;
     r.reprojected = reprojected;
     r.rebuilds = st_.rebuilds - rebuilds_mark_;
     r.kept = st_.kept - kept_mark_;

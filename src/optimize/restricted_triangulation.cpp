@@ -7,6 +7,7 @@
 
 #include "hot/core/dihedral.hpp"
 #include "hot/core/geometry.hpp"
+#include "hot/core/predicates.hpp"
 #include "hot/optimize/optimize.hpp"
 #include "hot/core/regularity.hpp"
 #include "hot/cgal/triangulation.hpp"
@@ -47,6 +48,7 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
     return dist2 <= 1e-24 * diag2;
   };
   int kept = 0;
+  out.degenerate = 0;
   for (int t = 0; t < m; ++t) {
     bool keep = true;
     const int* v = out.full_simplices.data() + size_t(s * t);
@@ -80,6 +82,15 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
         bool all_on_boundary = true;
         for (int a = 0; a < s && all_on_boundary; ++a) all_on_boundary = on_boundary(pts + a * d);
         if (all_on_boundary) keep = false;
+      }
+      // Any other simplex that is degenerate by the one test of predicates.hpp (|det| <= 1e-14 l^d: no
+      // circumcentre, no energy, no dual volume) is dropped too, and counted: near-coplanar points that the
+      // exact CGAL triangulation joined (round-off of projected or nearly touching boundary points). Its
+      // zero volume leaves the domain's measure unchanged; keeping it would make every energy evaluation
+      // fail ("simplex N is degenerate") and stop the run.
+      if (keep && is_degenerate_simplex(d, d, pts)) {
+        keep = false;
+        ++out.degenerate;
       }
     }
     if (keep) out.kept[size_t(t)] = kept++;

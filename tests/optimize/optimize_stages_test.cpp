@@ -10,7 +10,10 @@
 #include "hot/core/dihedral.hpp"
 #include "hot/cgal/domain.hpp"
 #include "hot/core/domain.hpp"
+#include "hot/core/energy.hpp"
 #include "hot/core/geometry.hpp"
+#include "hot/core/mesh.hpp"
+#include "hot/core/predicates.hpp"
 #include "hot/optimize/optimize.hpp"
 #include "hot/optimize/stages.hpp"
 #include "hot/core/stats.hpp"
@@ -338,4 +341,29 @@ TEST(ConnectivityStage, NearlyFlatBoundaryCapsAreNotPartOfTheMesh) {
   EXPECT_EQ(rt.hidden.size(), 0u);
 }
 
+}  // namespace
+
+namespace {
+// A degenerate simplex of the exact regular triangulation (issue 14: "HOT energy: simplex N is degenerate"
+// stopped a run): A, B, C nearly collinear (C 1e-16 above AB), C's weight -1/4 makes the circle on AB
+// orthogonal to all three, so CGAL's regular triangulation holds the flat triangle ABC. The restriction drops
+// it (and counts it), and the energy of what is left is finite.
+TEST(ConnectivityStage, DegenerateSimplicesOfTheRegularTriangulationAreDroppedAndCounted) {
+  const auto domain = make_domain("square");
+  const std::vector<double> x = {-0.5, 0, 0.5, 0, 0, 1e-16, 0, 0.8, 0, -0.8, -0.9, -0.9, 0.9, -0.9, 0.9, 0.9, -0.9, 0.9};
+  const std::vector<double> w = {0, 0, -0.25, 0, 0, 0, 0, 0, 0};
+  RestrictedTriangulation rt = restricted_regular_triangulation(*domain, x, w);
+  int degenerate_in_full = 0;
+  for (size_t t = 0; t < rt.full_simplices.size() / 3; ++t) {
+    double p[6];
+    for (int a = 0; a < 3; ++a) std::copy_n(x.data() + 2 * rt.full_simplices[3 * t + size_t(a)], 2, p + 2 * a);
+    degenerate_in_full += is_degenerate_simplex(2, 2, p);
+  }
+  ASSERT_EQ(degenerate_in_full, 1) << "the configuration no longer makes CGAL build the flat triangle";
+  EXPECT_EQ(rt.degenerate, 1);
+  EXPECT_TRUE(rt.hidden.empty());
+  EXPECT_EQ(rt.mesh.num_simplices(), int(rt.full_simplices.size() / 3) - 1);
+  EXPECT_EQ(mesh_problem(rt.mesh), "");
+  EXPECT_TRUE(std::isfinite(hot22_energies(rt.mesh)[0]));
+}
 }  // namespace

@@ -90,6 +90,7 @@ struct IterationRecord {
   bool accepted = true;
   int simplices = 0;
   int hidden = 0;
+  int degenerate = 0;      // degenerate simplices dropped from the restricted triangulation (normally 0)
   int reprojected = 0;
   int moved = 0;           // baselines: vertices moved (not frozen); hot: vertices whose position changed
   double move_ratio = 0;   // baselines: the convergence measure (mean of the largest relative moves)
@@ -133,6 +134,9 @@ struct RestrictedTriangulation {
   std::vector<int> hidden;
   std::vector<char> on_hull;
   std::vector<int> full_simplices, full_neighbors, kept;
+  // Simplices of the restriction dropped because they are degenerate (predicates.hpp's test; not flat caps of
+  // the boundary, which are never part of the domain's mesh). Their vertices may become unreferenced.
+  int degenerate = 0;
 };
 RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, std::span<const double> positions,
                                                          std::span<const double> weights);
