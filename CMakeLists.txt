@@ -77,8 +77,19 @@ add_library(hot_core STATIC
   src/core/io/io.cpp src/core/io/common.cpp src/core/io/medit.cpp src/core/io/obj.cpp src/core/io/off.cpp
   src/core/io/ply.cpp src/core/io/stl.cpp src/core/io/tetgen.cpp src/core/io/vtu.cpp
   src/core/domain/analytic_domains.cpp src/core/domain/polygon_domain.cpp src/core/domain/lattice_sampling.cpp
-  src/core/stats/stats.cpp src/core/stats/quality_fields.cpp)
+  src/core/stats/stats.cpp src/core/stats/quality_fields.cpp
+  src/core/dual/dual_cells.cpp src/core/dual/dual_export.cpp src/core/dual/voronoi_files.cpp
+  src/core/dual/mpas_export.cpp src/core/io/vtu_writer.cpp)
 add_library(hot::core ALIAS hot_core)
+# The MPAS export of the dual (src/core/dual/mpas_export.cpp) writes netCDF: optional, on when Debian's
+# libnetcdf-dev is there (scripts/install-deps.sh installs it).
+find_package(netCDF CONFIG QUIET)
+if(netCDF_FOUND)
+  target_link_libraries(hot_core PRIVATE netCDF::netcdf)
+  target_compile_definitions(hot_core PRIVATE HOT_HAVE_NETCDF)
+endif()
+find_package(ZLIB REQUIRED)
+target_link_libraries(hot_core PRIVATE ZLIB::ZLIB)
 target_include_directories(hot_core PUBLIC include)
 target_link_libraries(hot_core PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json Threads::Threads hot_cholmod)
 target_compile_options(hot_core PRIVATE ${HOT_WARNINGS})
@@ -153,7 +164,7 @@ target_compile_options(hot_experiments PRIVATE ${HOT_WARNINGS})
 add_executable(hot
   apps/cli/main.cpp apps/cli/progress.cpp apps/cli/triangulate_command.cpp apps/cli/optimize_command.cpp
   apps/cli/weights_command.cpp apps/cli/stats_command.cpp apps/cli/convert_command.cpp
-  apps/cli/experiment_command.cpp)
+  apps/cli/experiment_command.cpp apps/cli/dual_command.cpp)
 target_link_libraries(hot PRIVATE hot_experiments CLI11::CLI11)
 target_compile_options(hot PRIVATE ${HOT_WARNINGS})
 
@@ -180,7 +191,7 @@ if(HOT_BUILD_TESTS)
     tests/cgal/triangulation_test.cpp tests/cgal/geometry_test.cpp tests/cgal/regularity_test.cpp
     tests/cgal/energy_test.cpp tests/cgal/energy_integration_test.cpp tests/cgal/hot11_test.cpp
     tests/cgal/hot11_transport_test.cpp tests/cgal/domain_test.cpp tests/cgal/scale_invariance_test.cpp
-    tests/cgal/precision_test.cpp)
+    tests/cgal/precision_test.cpp tests/cgal/dual_test.cpp)
   # the __float128 reference of tests/cgal/precision_test.cpp (GCC's libquadmath)
   target_link_libraries(hot_cgal_tests PRIVATE quadmath)
   hot_test_executable(hot_optimize_tests hot::optimize
@@ -196,6 +207,15 @@ if(HOT_BUILD_TESTS)
   foreach(isa ${HOT_ISAS})
     list(APPEND HOT_ISA_OBJECTS $<TARGET_OBJECTS:hot_isa_${isa}>)
   endforeach()
+  # hot dual's files read by VTK (python3-vtk9) and scipy's netCDF reader, with Debian's Python (not one
+  # that PATH may put first); exit 77 = a module is missing: skipped.
+  find_program(HOT_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(HOT_SYSTEM_PYTHON)
+    add_test(NAME DualFiles.ReadByVtkAndScipy
+             COMMAND ${HOT_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/tests/scripts/dual_readers.py $<TARGET_FILE:hot>
+                     ${CMAKE_BINARY_DIR}/test-dual-readers)
+    set_tests_properties(DualFiles.ReadByVtkAndScipy PROPERTIES SKIP_RETURN_CODE 77)
+  endif()
   add_test(NAME IsaObjects.ExportOnlyTheirOwnSymbols COMMAND sh ${CMAKE_SOURCE_DIR}/tests/scripts/isa_symbols.sh ${HOT_ISA_OBJECTS})
 endif()
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "hot/core/dual.hpp"
 #include "hot/core/energy.hpp"
 
 
@@ -39,5 +40,11 @@ void add_convert_command(CLI::App& app);
 void add_optimize_command(CLI::App& app);
 void add_weights_command(CLI::App& app);
 void add_experiment_command(CLI::App& app);
+void add_dual_command(CLI::App& app);
+
+// hot dual's --only (and --ascii) as export options; `--dual OUT` of optimize and weights writes everything.
+DualExportOptions parse_dual_only(const std::string& only, bool ascii);
+// "wrote ..." per file and notes (negative dual measures, no MPAS mesh) on stderr.
+void report_dual(const DualExportSummary& summary, int dim, bool mpas_asked);
 
 }  // namespace hot::cli

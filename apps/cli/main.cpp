@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   hot::cli::add_optimize_command(app);
   hot::cli::add_weights_command(app);
   hot::cli::add_experiment_command(app);
+  hot::cli::add_dual_command(app);
   hot::cli::install_signal_handlers();
   try {
     app.parse(argc, argv);

@@ -47,7 +47,7 @@ void add_optimize_command(CLI::App& app) {
                                  "alternating L-BFGS steps in positions and weights minimising HOT_{2,2}/|M| (Fig. 3).\n"
                                  "With no options: the unit disk with 500 vertices.");
   struct Options {
-    std::string domain = "disk", output = "out/hot.mesh", report, svg, method = "hot", init = "auto", variables = "both";
+    std::string domain = "disk", output = "out/hot.mesh", report, svg, dual, method = "hot", init = "auto", variables = "both";
     std::string stars, descent = "lbfgs", init_mesh, energy = "hot22", sampling = "lattice";
     int vertices = 500, iterations = -1, init_iterations = -1, star = -1;
     std::uint64_t seed = 1;
@@ -98,6 +98,7 @@ void add_optimize_command(CLI::App& app) {
   cmd->add_option("-o,--output", opt->output, "Output mesh: .mesh (+ .sol weights), .vtu, .node/.ele, .off")->capture_default_str();
   cmd->add_option("--report", opt->report, "JSON report: hot stats of the initial and final mesh, every iteration");
   cmd->add_option("--svg", opt->svg, "2D: picture of the mesh, power diagram and outcentred triangles");
+  cmd->add_option("--dual", opt->dual, "Also write the weighted dual of the result (hot dual's files, OUT.*; see hot dual --help)");
   cmd->add_flag("--quiet,-q", opt->quiet, "No table on stdout");
   cmd->callback([opt] {
     const std::atomic<bool>& stop = install_interrupt_handler();  // before the set-up: a signal then stops cleanly
@@ -158,6 +159,7 @@ void add_optimize_command(CLI::App& app) {
     {
     const OutputSection writing;  // a signal now waits until the mesh, weights, picture and report are on disk
     write_mesh(opt->output, res.mesh, simplex_quality_fields(final_geometry));
+    if (!opt->dual.empty()) report_dual(write_dual(opt->dual, res.mesh), dim, false);
     if (!opt->svg.empty()) {
       SvgOptions so;
       so.title = domain->name() + ", " + opt->method + ", " + std::to_string(opt->vertices) + " vertices";

@@ -19,7 +19,7 @@ void add_weights_command(CLI::App& app) {
                                  "Improve the dual of a given mesh by optimising its vertex weights only: vertices and\n"
                                  "connectivity are kept exactly (Section 5, 'Improving Dual Structure').");
   struct Options {
-    std::string input, output, report, weights, method, stars, solver = "cg", energy = "hot22";
+    std::string input, output, report, dual, weights, method, stars, solver = "cg", energy = "hot22";
     int star = -1, iterations = 500;
     bool keep_regular = false;
   };
@@ -42,6 +42,7 @@ void add_weights_command(CLI::App& app) {
   cmd->add_flag("--keep-regular", opt->keep_regular,
                 "Keep every interior signed dual edge >= 0 (where it is >= 0 on input): the mesh stays regular");
   cmd->add_option("--report", opt->report, "JSON report: hot stats before and after");
+  cmd->add_option("--dual", opt->dual, "Also write the weighted dual of the result (hot dual's files, OUT.*; see hot dual --help)");
   cmd->callback([opt] {
     if (!opt->output.empty()) make_parent_directory(opt->output);
     if (!opt->report.empty()) make_parent_directory(opt->report);
@@ -83,6 +84,7 @@ void add_weights_command(CLI::App& app) {
     {
     const OutputSection writing;
     write_mesh(opt->output, out, fields);
+    if (!opt->dual.empty()) report_dual(write_dual(opt->dual, out), out.dim, false);
     if (!opt->report.empty()) {
       nlohmann::json stars = nlohmann::json::object();
       for (int k = 0; k <= d; ++k) stars["star" + std::to_string(k)] = mix.star_weight[size_t(k)];

@@ -1,0 +1,141 @@
+// The power diagram in TetGen's / Triangle's `-v` file layout (dual_internal.hpp). Indices are 0-based (as
+// `tetgen -z`); values carry 17 significant digits. The weighted circumcentres are the library's; across a
+// boundary facet TetGen writes a ray (-1 and the facet's outward unit normal), and so do we: these files
+// describe the power diagram of the vertices, not the DEC-closed cells (those are in the VTU files).
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "dual_internal.hpp"
+
+namespace hot::dual_detail {
+
+namespace {
+
+void put(std::string& out, const char* fmt, double x) {
+  char buf[40];
+  const int n = std::snprintf(buf, sizeof buf, fmt, x);
+  out.append(buf, size_t(n));
+}
+void put(std::string& out, long long x) { out += std::to_string(x); }
+
+// Outward unit normal of boundary facet `f` (vertices fv, dim of them) of top simplex t.
+void outward_normal(const Mesh& mesh, int t, const int* fv, double* nrm) {
+  const int d = mesh.dim;
+  int other = -1;
+  for (int a = 0; a <= d; ++a) {
+    const int v = mesh.simplex(t)[a];
+    bool in = false;
+    for (int b = 0; b < d; ++b) in |= fv[b] == v;
+    if (!in) other = v;
+  }
+  const double* a = mesh.point(fv[0]);
+  const double* x = mesh.point(other);
+  if (d == 2) {
+    const double* b = mesh.point(fv[1]);
+    nrm[0] = b[1] - a[1];
+    nrm[1] = a[0] - b[0];
+  } else {
+    const double* b = mesh.point(fv[1]);
+    const double* c = mesh.point(fv[2]);
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    nrm[0] = u[1] * w[2] - u[2] * w[1];
+    nrm[1] = u[2] * w[0] - u[0] * w[2];
+    nrm[2] = u[0] * w[1] - u[1] * w[0];
+  }
+  double dot = 0, len = 0;
+  for (int c = 0; c < d; ++c) dot += nrm[c] * (x[c] - a[c]), len += nrm[c] * nrm[c];
+  len = std::sqrt(len);
+  const double s = (dot > 0 ? -1.0 : 1.0) / (len > 0 ? len : 1.0);
+  for (int c = 0; c < d; ++c) nrm[c] *= s;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> voronoi_files(const Mesh& mesh, const Complex& cx,
+                                                               const PrimalDual& geom, const DualCells& cells) {
+  const int d = mesh.dim, m = mesh.num_simplices();
+  std::vector<std::pair<std::string, std::string>> files;
+  // .v.node: the weighted circumcentres of the top simplices.
+  std::string node;
+  put(node, m);
+  node += "  " + std::to_string(d) + "  0  0\n";
+  for (int t = 0; t < m; ++t) {
+    put(node, t);
+    for (int c = 0; c < d; ++c) put(node, "  %.17g", geom.circumcenters[size_t(d) * size_t(t) + size_t(c)]);
+    node += '\n';
+  }
+  node += "# hot: weighted circumcentres (power-diagram vertices), one per top simplex\n";
+  files.emplace_back(".v.node", std::move(node));
+  // .v.edge: one per facet, the two top simplices, or the one and a ray.
+  const int nf = cx.count(d - 1);
+  std::string edge;
+  put(edge, nf);
+  edge += "  0\n";
+  std::vector<int> facet_tet(size_t(nf), -1);
+  for (int t = 0; t < m; ++t)
+    for (int a = 0; a <= d; ++a) {
+      const int f = d == 2 ? cx.top_cells[1][size_t(3 * t + (2 - a))] : cx.top_cells[2][size_t(4 * t + a)];
+      if (facet_tet[size_t(f)] < 0) facet_tet[size_t(f)] = t;
+    }
+  for (int f = 0; f < nf; ++f) {
+    const int p0 = cells.segments[2 * size_t(f)], p1 = cells.segments[2 * size_t(f) + 1];
+    const auto& s0 = cells.point_simplex[size_t(p0)];
+    const auto& s1 = cells.point_simplex[size_t(p1)];
+    put(edge, f);
+    if (s0[0] == d && s1[0] == d) {
+      edge += "  " + std::to_string(s0[1]) + "  " + std::to_string(s1[1]) + "\n";
+    } else {
+      const int t = s0[0] == d ? s0[1] : s1[1];
+      double nrm[3];
+      outward_normal(mesh, t, cx.cells[size_t(d - 1)].data() + size_t(d) * size_t(f), nrm);
+      edge += "  " + std::to_string(t) + "  -1";
+      for (int c = 0; c < d; ++c) put(edge, "  %.17g", nrm[c] + 0.0);  // + 0.0: no "-0"
+      edge += '\n';
+    }
+  }
+  edge += "# hot: one power-diagram edge per " + std::string(d == 2 ? "edge" : "triangle") +
+          " of the mesh; -1 and the outward unit normal: a ray across the boundary\n";
+  files.emplace_back(".v.edge", std::move(edge));
+  if (d == 3) {
+    // .v.face: one per mesh edge: its two vertices, then the v-edges around it counter-clockwise (a boundary
+    // edge: ... and -1 for the hull, as TetGen writes it).
+    const int ne = cx.count(1);
+    std::string face;
+    put(face, ne);
+    face += "  0\n";
+    for (int e = 0; e < ne; ++e) {
+      const int b = cells.polygon_triangle_offsets[size_t(e)], en = cells.polygon_triangle_offsets[size_t(e) + 1];
+      const bool boundary = cx.boundary[1][size_t(e)];
+      put(face, e);
+      face += "  " + std::to_string(cx.cells[1][2 * size_t(e)]) + "  " + std::to_string(cx.cells[1][2 * size_t(e) + 1]) +
+              "  " + std::to_string(en - b + (boundary ? 1 : 0));
+      for (int r = b; r < en; ++r) face += "  " + std::to_string(cells.polygon_triangles[size_t(r)]);
+      if (boundary) face += "  -1";
+      face += '\n';
+    }
+    face += "# hot: one power-diagram face per edge of the mesh: the cells (vertices) it separates, then its edges\n";
+    files.emplace_back(".v.face", std::move(face));
+    // .v.cell: one per vertex: the v-faces (mesh edges) around it, -1 for the hull at a boundary vertex.
+    const int n = cx.count(0);
+    std::vector<std::vector<int>> around(static_cast<size_t>(n));
+    for (int e = 0; e < ne; ++e)
+      for (int a = 0; a < 2; ++a) around[size_t(cx.cells[1][2 * size_t(e) + size_t(a)])].push_back(e);
+    std::string cell;
+    put(cell, n);
+    cell += '\n';
+    for (int v = 0; v < n; ++v) {
+      const bool boundary = cx.boundary[0][size_t(v)];
+      put(cell, v);
+      cell += "  " + std::to_string(around[size_t(v)].size() + (boundary ? 1 : 0));
+      for (int e : around[size_t(v)]) cell += "  " + std::to_string(e);
+      if (boundary) cell += "  -1";
+      cell += '\n';
+    }
+    cell += "# hot: one power cell per vertex: its faces (edges of the mesh); -1: unbounded (a boundary vertex)\n";
+    files.emplace_back(".v.cell", std::move(cell));
+  }
+  return files;
+}
+
+}  // namespace hot::dual_detail
