@@ -44,6 +44,7 @@ void add_weights_command(CLI::App& app) {
   cmd->add_option("--report", opt->report, "JSON report: hot stats before and after");
   cmd->add_option("--dual", opt->dual, "Also write the weighted dual of the result (hot dual's files, OUT.*; see hot dual --help)");
   cmd->callback([opt] {
+    const std::atomic<bool>& stop = install_interrupt_handler();  // a signal stops the solver: best weights written
     if (!opt->output.empty()) make_parent_directory(opt->output);
     if (!opt->report.empty()) make_parent_directory(opt->report);
     ReadOptions ro;
@@ -68,7 +69,16 @@ void add_weights_command(CLI::App& app) {
     MeshGeometry geometry(mesh);  // the complex is built once, for the statistics before and after
     const MeshStats before = mesh_stats(geometry, so);
     const auto t0 = std::chrono::steady_clock::now();
+    ProgressBar bar("hot weights");
+    const int cap = opt->iterations;
+    wo.progress = [&](int evaluations, double energy) {
+      char detail[64];
+      std::snprintf(detail, sizeof detail, "energy %.6g", energy);
+      bar.update(std::min(evaluations, cap), cap, std::string(detail) + ", " + std::to_string(evaluations) + " evaluations");
+      return !stop.load();
+    };
     const WeightResult r = improve_weights(mesh, wo);
+    bar.finish();
     if (r.keep_regular_forced)
       std::fprintf(stderr, "hot: note: stars below *%d are unbounded below on a fixed connectivity: "
                            "optimising with --keep-regular\n", d);
@@ -96,6 +106,9 @@ void add_weights_command(CLI::App& app) {
       write_file_atomically(opt->report, rep.dump(2) + "\n");
     }
     }
+    if (r.stopped || stop.load())
+      throw Interrupted(interrupt_signal(), std::string("interrupted by ") + signal_name(interrupt_signal()) +
+                                                " (the best weights so far were written)");
     std::printf("%s -> %s: %s, %d iterations, %.3f s\n", opt->input.c_str(), opt->output.c_str(), method.c_str(), iterations, secs);
     std::printf("  %-26s %14s %14s\n", "", "before", "after");
     auto row = [](const char* name, double a, double b) { std::printf("  %-26s %14.6g %14.6g\n", name, a, b); };

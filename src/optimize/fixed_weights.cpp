@@ -13,7 +13,7 @@
 namespace hot {
 
 FixedWeightsResult optimize_weights_fixed(const Mesh& mesh, const StarMix& mix, int max_iterations,
-                                          double gradient_tolerance) {
+                                          double gradient_tolerance, const WeightProgress& progress) {
   const int n = mesh.num_vertices();
   Mesh work = mesh;
   if (work.weights.empty()) work.weights.assign(size_t(n), 0.0);
@@ -23,10 +23,13 @@ FixedWeightsResult optimize_weights_fixed(const Mesh& mesh, const StarMix& mix, 
   // Scale: energies are ~ h^(d+2) |M|; normalise by the initial energy so tolerances are relative.
   const double e0 = hot_energy(work, mix, eo).energy;
   const double scale = std::abs(e0) > 0 ? 1.0 / std::abs(e0) : 1.0;
+  detail::BestPoint best(work.weights, e0);
   auto f = [&](const Eigen::VectorXd& w, Eigen::VectorXd& grad) -> double {
     std::copy(w.data(), w.data() + n, work.weights.begin());
     const EnergyResult r = hot_energy(work, mix, eo);
     grad = scale * Eigen::Map<const Eigen::VectorXd>(r.grad_weights.data(), n);
+    best.offer(work.weights, r.energy);
+    if (progress && !progress(++best.evaluations, r.energy)) throw detail::StopRequested{};
     return scale * r.energy;
   };
   const LBFGSpp::LBFGSParam<double> param = detail::weight_lbfgs_param(max_iterations, gradient_tolerance, 1e-15);
@@ -37,6 +40,9 @@ FixedWeightsResult optimize_weights_fixed(const Mesh& mesh, const StarMix& mix, 
   FixedWeightsResult res;
   try {
     res.iterations = solver.minimize(f, w, fx);
+  } catch (const detail::StopRequested&) {
+    res.stopped = true;
+    w = Eigen::Map<const Eigen::VectorXd>(best.weights.data(), n);
   } catch (const std::exception&) {  // LBFGSpp throws when the line search cannot improve at double precision
     // the line search cannot improve further at double precision: keep the last accepted point
     res.iterations = max_iterations;

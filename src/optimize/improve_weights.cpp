@@ -63,8 +63,9 @@ WeightResult improve_weights(const Mesh& mesh, const WeightOptions& options) {
     out.iterations = iterations;
   };
   if (options.keep_regular || out.keep_regular_forced) {
-    const FixedWeightsResult r = optimize_weights_keep_regular(mesh, mix, options.iterations);
+    const FixedWeightsResult r = optimize_weights_keep_regular(mesh, mix, options.iterations, options.progress);
     take(r, r.iterations);
+    out.stopped = r.stopped;
     out.method += "+keep-regular";
   } else if (method == WeightMethod::exact) {
     take(stard_weights_global(mesh, options.solver), 1);
@@ -72,8 +73,9 @@ WeightResult improve_weights(const Mesh& mesh, const WeightOptions& options) {
     const StarDResult r = stard_weights_local(mesh, options.iterations);
     take(r, r.iterations);
   } else {
-    const FixedWeightsResult r = optimize_weights_fixed(mesh, mix, options.iterations);
+    const FixedWeightsResult r = optimize_weights_fixed(mesh, mix, options.iterations, 1e-10, options.progress);
     take(r, r.iterations);
+    out.stopped = r.stopped;
   }
   return out;
 }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "../core/geometry/flag_geometry.hpp"
 #include "hot/core/error.hpp"
@@ -80,7 +81,8 @@ DualFacetLengths interior_dual_lengths(const Mesh& mesh) {
   return out;
 }
 
-FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix& mix, int max_iterations) {
+FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix& mix, int max_iterations,
+                                                 const WeightProgress& progress) {
   const int n = mesh.num_vertices();
   Mesh work = mesh;
   if (work.weights.empty()) work.weights.assign(size_t(n), 0.0);
@@ -112,6 +114,8 @@ FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix
   const double e0 = hot_energy(work, mix, eo).energy;
   const double scale = std::abs(e0) > 0 ? 1.0 / std::abs(e0) : 1.0;
   double mu = 1.0;
+  // the best point of the current penalty stage (for a stop: the feasibility step below then applies to it)
+  detail::BestPoint best(work.weights, std::numeric_limits<double>::infinity());
   auto f = [&](const Eigen::VectorXd& w, Eigen::VectorXd& grad) -> double {
     std::copy(w.data(), w.data() + n, work.weights.begin());
     const EnergyResult r = hot_energy(work, mix, eo);
@@ -124,17 +128,23 @@ FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix
     const double penalty = mu * viol.squaredNorm() / double(std::max<size_t>(1, rows.size()));
     e += penalty;
     grad += (2 * mu / double(std::max<size_t>(1, rows.size())) / mean_edge) * (dl.jacobian.transpose() * viol);
+    best.offer(work.weights, e);
+    if (progress && !progress(++best.evaluations, r.energy)) throw detail::StopRequested{};
     return e;
   };
   const LBFGSpp::LBFGSParam<double> param = detail::weight_lbfgs_param(max_iterations, 1e-10, 1e-14);
   Eigen::VectorXd w = w0;
   FixedWeightsResult res;
-  for (mu = 1e2; mu <= 1e10; mu *= 100) {
+  for (mu = 1e2; mu <= 1e10 && !res.stopped; mu *= 100) {
     LBFGSpp::LBFGSSolver<double, LBFGSpp::LineSearchNocedalWright> solver(param);
     double fx;
     Eigen::VectorXd start = w;
+    best.reset(w, std::numeric_limits<double>::infinity());
     try {
       res.iterations += solver.minimize(f, w, fx);
+    } catch (const detail::StopRequested&) {
+      res.stopped = true;
+      if (std::isfinite(best.energy)) w = Eigen::Map<const Eigen::VectorXd>(best.weights.data(), n);
     } catch (const std::exception&) {  // LBFGSpp throws when the line search cannot improve at double precision
       w = Eigen::Map<const Eigen::VectorXd>(work.weights.data(), n);
     }

@@ -3,7 +3,28 @@
 // line search of Nocedal and Wright, stop on the gradient norm or a relative energy change below `delta`).
 #include <LBFGSpp/Param.h>
 
+#include <vector>
+
 namespace hot::detail {
+
+// Thrown out of a solver's objective when the progress callback asks to stop (caught by the solver).
+struct StopRequested {};
+
+// The best (lowest-energy) point an objective has evaluated, and how many evaluations it made.
+struct BestPoint {
+  std::vector<double> weights;
+  double energy;
+  int evaluations = 0;
+  BestPoint(const std::vector<double>& w, double e) : weights(w), energy(e) {}
+  template <class V>
+  void reset(const V& w, double e) {
+    weights.assign(w.data(), w.data() + w.size());
+    energy = e;
+  }
+  void offer(const std::vector<double>& w, double e) {
+    if (e < energy) weights = w, energy = e;
+  }
+};
 
 inline LBFGSpp::LBFGSParam<double> weight_lbfgs_param(int max_iterations, double gradient_tolerance, double delta) {
   LBFGSpp::LBFGSParam<double> param;

@@ -160,9 +160,13 @@ struct FixedWeightsResult {
   double energy_before = 0, energy_after = 0;
   int iterations = 0;
   double gradient_norm = 0;
+  bool stopped = false;  // the progress callback asked to stop: `weights` are the best seen so far
 };
+// Called after every energy evaluation with their count and the energy; returning false stops the solver,
+// which then returns the best weights evaluated so far (for progress bars and Ctrl-C).
+using WeightProgress = std::function<bool(int evaluations, double energy)>;
 FixedWeightsResult optimize_weights_fixed(const Mesh& mesh, const StarMix& mix, int max_iterations = 500,
-                                          double gradient_tolerance = 1e-10);
+                                          double gradient_tolerance = 1e-10, const WeightProgress& progress = {});
 
 // Signed dual lengths of the interior facets ((d-1)-faces with two cofaces) of a fixed mesh, with their
 // (exact: the lengths are affine in the weights) Jacobian in the weights.
@@ -179,7 +183,8 @@ DualFacetLengths interior_dual_lengths(const Mesh& mesh);
 // the energy of every star stays bounded below). Quadratic penalties of increasing stiffness, then
 // a step back along the segment from the (feasible) input weights to the first feasible point, so the
 // constraints hold exactly.
-FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix& mix, int max_iterations = 500);
+FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix& mix, int max_iterations = 500,
+                                                 const WeightProgress& progress = {});
 
 // Runs options.method from the given vertices (dim(domain) coordinates each) and weights (empty: zero).
 OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> positions, std::vector<double> weights,

@@ -7,6 +7,7 @@
 #include "hot/core/energy.hpp"
 #include "hot/core/mesh.hpp"
 #include "hot/core/stard_weights.hpp"
+#include "hot/optimize/optimize.hpp"
 
 namespace hot {
 
@@ -28,6 +29,8 @@ struct WeightOptions {
   // Forced on when a star below *d is optimised: on a fixed connectivity, with signed dual cells, their
   // energies are unbounded below.
   bool keep_regular = false;
+  // lbfgs and keep_regular: called after every energy evaluation; false stops with the best weights so far.
+  WeightProgress progress;
 };
 
 struct WeightResult {
@@ -36,6 +39,7 @@ struct WeightResult {
   int iterations = 0;
   std::string method;                // what ran: "exact", "local", "lbfgs", "lbfgs+keep-regular"
   bool keep_regular_forced = false;  // keep_regular was switched on because a star below *d is optimised
+  bool stopped = false;              // options.progress asked to stop: the best weights so far
 };
 
 // Throws hot::Error for a method that cannot minimise the energy asked (exact/local with stars below *d
