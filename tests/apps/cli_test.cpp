@@ -202,7 +202,7 @@ TEST(Cli, Hot11EnergyOptionRunsAndIsReported) {
 }
 
 TEST(Cli, EveryCommandHasHelp) {
-  for (const char* c : {"", "stats ", "optimize ", "weights ", "triangulate ", "convert ", "experiment "}) {
+  for (const char* c : {"", "stats ", "optimize ", "weights ", "triangulate ", "convert ", "experiment ", "dual "}) {
     const Result r = hot(std::string(c) + "--help");
     EXPECT_EQ(r.exit_code, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
@@ -255,6 +255,40 @@ TEST(CliSignals, TermAndHupWriteTheBestMeshAndExitWith128PlusTheSignal) {
     EXPECT_EQ(rep["stop"], "interrupted") << name;
     EXPECT_EQ(rep["signal"], name);
   }
+}
+
+// hot weights polls too: a signal stops the L-BFGS / keep-regular solver, the best weights so far are written
+// as a complete pair, and the exit code is 128 + the signal.
+TEST(CliSignals, WeightsStopsWithTheBestWeightsSoFar) {
+  const fs::path in = scratch() / "weights_signal_in.mesh", out = scratch() / "weights_signal_out.mesh";
+  ASSERT_EQ(hot("triangulate --domain ball --vertices 30000 --seed 5 -o " + in.string()).exit_code, 0);
+  fs::remove(out);
+  const int code = run_and_signal({"weights", in.string(), "-o", out.string(), "--star", "1", "--keep-regular"}, SIGTERM, 1000);
+  EXPECT_EQ(code, 128 + SIGTERM);
+  ASSERT_TRUE(fs::exists(out));
+  const Result stats = hot("stats " + out.string() + " --json");
+  EXPECT_EQ(stats.exit_code, 0) << stats.err;  // the pair reads back (the .sol's checksum names the mesh)
+}
+
+// hot dual: every part written, bad parts refused as usage errors, and an isolated vertex is no obstacle.
+TEST(CliDual, WritesEveryPartAndRefusesUnknownParts) {
+  const fs::path mesh = scratch() / "dual_in.mesh";
+  ASSERT_EQ(hot("triangulate --domain disk --vertices 80 --seed 2 --weight-noise 0.2 -o " + mesh.string()).exit_code, 0);
+  const fs::path out = scratch() / "dual_out" / "d";
+  const Result r = hot("dual " + mesh.string() + " -o " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* suffix : {".cells.vtu", ".edges.vtu", ".primal.vtu", ".dual.json", ".star0.mtx", ".star1.mtx",
+                             ".star2.mtx", ".d0.mtx", ".d1.mtx", ".v.node", ".v.edge"})
+    EXPECT_TRUE(fs::exists(out.string() + suffix)) << suffix;
+  const Result bad = hot("dual " + mesh.string() + " -o " + out.string() + " --only vtu,nonsense");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("nonsense"), std::string::npos) << bad.err;
+  // a vertex no triangle uses: no power cell, everything else written
+  const fs::path lonely = write("dual_isolated.mesh", "MeshVersionFormatted 2\nDimension 2\nVertices\n4\n0 0 0\n1 0 0\n0 1 0\n5 5 0\nTriangles\n1\n1 2 3 0\nEnd\n");
+  const Result iso = hot("dual " + lonely.string() + " -o " + (scratch() / "dual_isolated").string() + " --only json,vtu");
+  EXPECT_EQ(iso.exit_code, 0) << iso.err;
+  const auto js = nlohmann::json::parse(slurp(scratch() / "dual_isolated.dual.json"));
+  EXPECT_EQ(js["simplices"][0]["count"], 4);
 }
 
 namespace {
