@@ -29,11 +29,11 @@ DualExportOptions parse_dual_only(const std::string& only, bool ascii) {
 }
 
 void report_dual(const DualExportSummary& s, int dim, bool mpas_asked) {
-  for (const auto& f : s.files) std::cerr << "wrote " << f << "\n";
+  for (const auto& f : s.files) notes() << "wrote " << f << "\n";
   static const char* names[] = {"power cells", "dual edges/faces", "dual faces"};
   for (int k = 0; k < dim; ++k)
     if (s.negative_dual_volumes[k] > 0)
-      std::cerr << "hot: note: " << s.negative_dual_volumes[k] << " " << (k == 0 ? names[0] : (k == dim - 1 ? "dual segments" : names[2]))
+      notes() << "hot: note: " << s.negative_dual_volumes[k] << " " << (k == 0 ? names[0] : (k == dim - 1 ? "dual segments" : names[2]))
                 << " have a negative signed measure (*" << k << " < 0)\n";
   if (mpas_asked && !s.mpas_skipped.empty()) std::cerr << "hot: note: no MPAS mesh: " << s.mpas_skipped << "\n";
 }
@@ -63,10 +63,12 @@ void add_dual_command(CLI::App& app) {
     ro.weights_file = opt->weights;
     Mesh mesh = read_mesh(opt->input, ro);
     validate_mesh(mesh, opt->input);
+    verbose_timing("read " + opt->input);
     if (const int flipped = orient_positively(mesh); flipped > 0)
-      std::cerr << "hot: note: " << flipped << " simplices reoriented to positive volume\n";
+      notes() << "hot: note: " << flipped << " simplices reoriented to positive volume\n";
     const OutputSection writing;
     report_dual(write_dual(opt->output, mesh, o), mesh.dim, o.mpas && opt->only.find("mpas") != std::string::npos);
+    verbose_timing("dual cells and files");
   });
 }
 

@@ -52,7 +52,7 @@ void add_optimize_command(CLI::App& app) {
     int vertices = 500, iterations = -1, init_iterations = -1, star = -1;
     std::uint64_t seed = 1;
     double tolerance = OptimizeOptions{}.relative_tolerance;
-    bool fix_boundary = false, quiet = false;
+    bool fix_boundary = false;
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("--domain", opt->domain,
@@ -99,7 +99,6 @@ void add_optimize_command(CLI::App& app) {
   cmd->add_option("--report", opt->report, "JSON report: hot stats of the initial and final mesh, every iteration");
   cmd->add_option("--svg", opt->svg, "2D: picture of the mesh, power diagram and outcentred triangles");
   cmd->add_option("--dual", opt->dual, "Also write the weighted dual of the result (hot dual's files, OUT.*; see hot dual --help)");
-  cmd->add_flag("--quiet,-q", opt->quiet, "No table on stdout");
   cmd->callback([opt] {
     const std::atomic<bool>& stop = install_interrupt_handler();  // before the set-up: a signal then stops cleanly
     if (!opt->output.empty()) make_parent_directory(opt->output);
@@ -142,10 +141,13 @@ void add_optimize_command(CLI::App& app) {
       char detail[64];
       std::snprintf(detail, sizeof detail, "%s E/|M| %.6g", to_string(phase), energy);
       bar.update(it, cap, detail);
+      if (verbose()) std::fprintf(stderr, "hot: iteration %d/%d %s\n", it, cap, detail);
       return true;
     };
+    verbose_timing("set-up (domain, sampling)");
     const OptimizeResult res = optimize_mesh(*domain, x, w, o);
     bar.finish();
+    verbose_timing("optimisation");
     const bool interrupted = res.stop == StopReason::interrupted;
     const std::string stop_reason = describe_stop(res);
     const int sig = interrupted ? interrupt_signal() : 0;
@@ -190,7 +192,7 @@ void add_optimize_command(CLI::App& app) {
       write_file_atomically(opt->report, rep.dump(2) + "\n");
     }
     }
-    if (!opt->quiet) {
+    if (!quiet()) {
       std::printf("%s: %s on %s, %d vertices, %zu iterations, %.2f s (%s)\n", opt->output.c_str(), opt->method.c_str(),
                   domain->name().c_str(), opt->vertices, res.history.size(), secs, stop_reason.c_str());
       std::printf("  %-24s %14s %14s\n", "", "initial", "final");

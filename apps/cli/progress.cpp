@@ -1,5 +1,7 @@
 #include "progress.hpp"
 
+#include <iostream>
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -94,6 +96,28 @@ const char* signal_name(int signal) {
     case SIGHUP: return "SIGHUP";
     default: return "a signal";
   }
+}
+
+namespace {
+Verbosity g_verbosity = Verbosity::normal;
+std::chrono::steady_clock::time_point g_last_timing = std::chrono::steady_clock::now();
+struct NullBuffer : std::streambuf {
+  int overflow(int c) override { return c; }
+};
+}  // namespace
+
+Verbosity verbosity() { return g_verbosity; }
+void set_verbosity(Verbosity v) { g_verbosity = v; }
+std::ostream& notes() {
+  static NullBuffer null_buffer;
+  static std::ostream sink(&null_buffer);
+  return quiet() ? sink : std::cerr;
+}
+void verbose_timing(const std::string& what) {
+  const auto now = std::chrono::steady_clock::now();
+  if (verbose())
+    std::cerr << "hot: " << what << ": " << std::chrono::duration<double>(now - g_last_timing).count() << " s\n";
+  g_last_timing = now;
 }
 
 }  // namespace hot::cli

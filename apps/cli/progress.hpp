@@ -3,10 +3,23 @@
 // stop cleanly (they then write the best result so far).
 #include <atomic>
 #include <chrono>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 
 namespace hot::cli {
+
+// -q / -v, given to any command (`hot optimize -q`, `hot -v stats M`): quiet prints only warnings, errors
+// and what a command was asked to print (--json); verbose adds timings and per-iteration lines on stderr.
+enum class Verbosity { quiet, normal, verbose };
+Verbosity verbosity();
+void set_verbosity(Verbosity v);
+inline bool quiet() { return verbosity() == Verbosity::quiet; }
+inline bool verbose() { return verbosity() == Verbosity::verbose; }
+// stderr for notes ("wrote X", "hot: note: ..."), or a sink under -q.
+std::ostream& notes();
+// Under -v: "hot: <what>: <seconds> s" on stderr, the seconds since the previous call (or start-up).
+void verbose_timing(const std::string& what);
 
 class ProgressBar {
  public:

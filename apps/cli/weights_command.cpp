@@ -75,6 +75,7 @@ void add_weights_command(CLI::App& app) {
       char detail[64];
       std::snprintf(detail, sizeof detail, "energy %.6g", energy);
       bar.update(std::min(evaluations, cap), cap, std::string(detail) + ", " + std::to_string(evaluations) + " evaluations");
+      if (verbose()) std::fprintf(stderr, "hot: evaluation %d: %s\n", evaluations, detail);
       return !stop.load();
     };
     const WeightResult r = improve_weights(mesh, wo);
@@ -109,6 +110,7 @@ void add_weights_command(CLI::App& app) {
     if (r.stopped || stop.load())
       throw Interrupted(interrupt_signal(), std::string("interrupted by ") + signal_name(interrupt_signal()) +
                                                 " (the best weights so far were written)");
+    if (quiet()) return;
     std::printf("%s -> %s: %s, %d iterations, %.3f s\n", opt->input.c_str(), opt->output.c_str(), method.c_str(), iterations, secs);
     std::printf("  %-26s %14s %14s\n", "", "before", "after");
     auto row = [](const char* name, double a, double b) { std::printf("  %-26s %14.6g %14.6g\n", name, a, b); };
