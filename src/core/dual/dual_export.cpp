@@ -55,7 +55,7 @@ std::string base_name(const std::string& out) {
   return out;
 }
 
-// Matrix Market, coordinate real general, 1-based, values with 17 significant digits.
+// Matrix Market, coordinate real general, 1-based, values in the shortest form that reads back exactly.
 std::string matrix_market(const Eigen::SparseMatrix<double>& a, const std::string& comment) {
   std::string out = "%%MatrixMarket matrix coordinate real general\n% " + comment + "\n";
   append_int(out, a.rows());
@@ -66,15 +66,13 @@ std::string matrix_market(const Eigen::SparseMatrix<double>& a, const std::strin
   out += '\n';
   // Row-major order of the entries (rows of the k+1-simplices / the diagonal), as readers expect to see them.
   Eigen::SparseMatrix<double, Eigen::RowMajor> r = a;
-  char buf[64];
   for (int i = 0; i < r.outerSize(); ++i)
     for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(r, i); it; ++it) {
       append_int(out, it.row() + 1);
       out += ' ';
       append_int(out, it.col() + 1);
       out += ' ';
-      const int len = std::snprintf(buf, sizeof buf, "%.17g", it.value());
-      out.append(buf, size_t(len));
+      append_double(out, it.value());
       out += '\n';
     }
   return out;

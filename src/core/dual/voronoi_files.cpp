@@ -1,9 +1,10 @@
 // The power diagram in TetGen's / Triangle's `-v` file layout (dual_internal.hpp). Indices are 0-based (as
-// `tetgen -z`); values carry 17 significant digits. The weighted circumcentres are the library's; across a
+// `tetgen -z`); values in the shortest text that reads back exactly. The weighted circumcentres are the library's; across a
 // boundary facet TetGen writes a ray (-1 and the facet's outward unit normal), and so do we: these files
 // describe the power diagram of the vertices, not the DEC-closed cells (those are in the VTU files).
 #include <cmath>
-#include <cstdio>
+#include <charconv>
+#include <initializer_list>
 #include <string>
 
 #include "dual_internal.hpp"
@@ -12,12 +13,24 @@ namespace hot::dual_detail {
 
 namespace {
 
-void put(std::string& out, const char* fmt, double x) {
-  char buf[40];
-  const int n = std::snprintf(buf, sizeof buf, fmt, x);
-  out.append(buf, size_t(n));
+// "  x": two spaces and the shortest text that reads back as x.
+void put_real(std::string& out, double x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  out += "  ";
+  out.append(buf, r.ptr);
 }
-void put(std::string& out, long long x) { out += std::to_string(x); }
+void put(std::string& out, long long x) {
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  out.append(buf, r.ptr);
+}
+void put_ints(std::string& out, std::initializer_list<long long> xs) {
+  for (long long x : xs) {
+    out += "  ";
+    put(out, x);
+  }
+}
 
 // Outward unit normal of boundary facet `f` (vertices fv, dim of them) of top simplex t.
 void outward_normal(const Mesh& mesh, int t, const int* fv, double* nrm) {
@@ -62,7 +75,7 @@ std::vector<std::pair<std::string, std::string>> voronoi_files(const Mesh& mesh,
   node += "  " + std::to_string(d) + "  0  0\n";
   for (int t = 0; t < m; ++t) {
     put(node, t);
-    for (int c = 0; c < d; ++c) put(node, "  %.17g", geom.circumcenters[size_t(d) * size_t(t) + size_t(c)]);
+    for (int c = 0; c < d; ++c) put_real(node, geom.circumcenters[size_t(d) * size_t(t) + size_t(c)]);
     node += '\n';
   }
   node += "# hot: weighted circumcentres (power-diagram vertices), one per top simplex\n";
@@ -84,13 +97,14 @@ std::vector<std::pair<std::string, std::string>> voronoi_files(const Mesh& mesh,
     const auto& s1 = cells.point_simplex[size_t(p1)];
     put(edge, f);
     if (s0[0] == d && s1[0] == d) {
-      edge += "  " + std::to_string(s0[1]) + "  " + std::to_string(s1[1]) + "\n";
+      put_ints(edge, {s0[1], s1[1]});
+      edge += '\n';
     } else {
       const int t = s0[0] == d ? s0[1] : s1[1];
       double nrm[3];
       outward_normal(mesh, t, cx.cells[size_t(d - 1)].data() + size_t(d) * size_t(f), nrm);
-      edge += "  " + std::to_string(t) + "  -1";
-      for (int c = 0; c < d; ++c) put(edge, "  %.17g", nrm[c] + 0.0);  // + 0.0: no "-0"
+      put_ints(edge, {t, -1});
+      for (int c = 0; c < d; ++c) put_real(edge, nrm[c] + 0.0);  // + 0.0: no "-0"
       edge += '\n';
     }
   }
@@ -108,9 +122,8 @@ std::vector<std::pair<std::string, std::string>> voronoi_files(const Mesh& mesh,
       const int b = cells.polygon_triangle_offsets[size_t(e)], en = cells.polygon_triangle_offsets[size_t(e) + 1];
       const bool boundary = cx.boundary[1][size_t(e)];
       put(face, e);
-      face += "  " + std::to_string(cx.cells[1][2 * size_t(e)]) + "  " + std::to_string(cx.cells[1][2 * size_t(e) + 1]) +
-              "  " + std::to_string(en - b + (boundary ? 1 : 0));
-      for (int r = b; r < en; ++r) face += "  " + std::to_string(cells.polygon_triangles[size_t(r)]);
+      put_ints(face, {cx.cells[1][2 * size_t(e)], cx.cells[1][2 * size_t(e) + 1], en - b + (boundary ? 1 : 0)});
+      for (int r = b; r < en; ++r) put_ints(face, {cells.polygon_triangles[size_t(r)]});
       if (boundary) face += "  -1";
       face += '\n';
     }
@@ -127,8 +140,8 @@ std::vector<std::pair<std::string, std::string>> voronoi_files(const Mesh& mesh,
     for (int v = 0; v < n; ++v) {
       const bool boundary = cx.boundary[0][size_t(v)];
       put(cell, v);
-      cell += "  " + std::to_string(around[size_t(v)].size() + (boundary ? 1 : 0));
-      for (int e : around[size_t(v)]) cell += "  " + std::to_string(e);
+      put_ints(cell, {(long long)around[size_t(v)].size() + (boundary ? 1 : 0)});
+      for (int e : around[size_t(v)]) put_ints(cell, {e});
       if (boundary) cell += "  -1";
       cell += '\n';
     }
