@@ -35,7 +35,7 @@ void add_convert_command(CLI::App& app) {
     const auto fields = carries_fields ? simplex_quality_fields(mesh) : CellFields{};
     const OutputSection writing;
     write_mesh(opt->output, mesh, fields);
-    std::cerr << "wrote " << opt->output << "\n";
+    notes() << "wrote " << opt->output << "\n";
   });
 }
 

@@ -49,7 +49,7 @@ void add_triangulate_command(CLI::App& app) {
       for (double& x : w) x = u(rng);
     }
     const RegularTriangulation rt = regular_triangulation(dim, pts, w);
-    if (!rt.hidden.empty()) std::cerr << "hot: " << rt.hidden.size() << " vertices are hidden by the power test\n";
+    if (!rt.hidden.empty()) notes() << "hot: " << rt.hidden.size() << " vertices are hidden by the power test\n";
     MeshGeometry geometry(rt.mesh);
     const MeshStats st = mesh_stats(geometry);
     {
@@ -58,7 +58,7 @@ void add_triangulate_command(CLI::App& app) {
       write_mesh(opt->output, rt.mesh, fields);
       if (!opt->report.empty()) write_file_atomically(opt->report, to_json(st).dump(2) + "\n");
     }
-    std::cout << to_table(st, opt->output);
+    if (!quiet()) std::cout << to_table(st, opt->output);
   });
 }
 

@@ -209,6 +209,26 @@ TEST(Cli, EveryCommandHasHelp) {
   }
 }
 
+// -q and -v are accepted by every command, before or after its name: -q drops the notes ("wrote X") and
+// tables, -v adds timings.
+TEST(Cli, EveryCommandTakesQuietAndVerbose) {
+  const fs::path mesh = scratch() / "qv.mesh";
+  ASSERT_EQ(hot("triangulate --domain disk --vertices 40 --seed 1 -o " + mesh.string()).exit_code, 0);
+  const std::string m = mesh.string(), o = (scratch() / "qv_out").string();
+  for (const std::string& args : {"triangulate --domain disk --vertices 40 --seed 1 -o " + o + ".mesh",
+                                  "convert " + m + " " + o + ".vtu", "weights " + m + " -o " + o + "_w.mesh",
+                                  "dual " + m + " -o " + o + " --only json",
+                                  "optimize --vertices 40 --iterations 2 -o " + o + "_o.mesh", "stats " + m}) {
+    const Result q = hot(args + " -q");
+    EXPECT_EQ(q.exit_code, 0) << args << ": " << q.err;
+    EXPECT_EQ(q.err.find("wrote"), std::string::npos) << args << ": " << q.err;
+    const Result v = hot("-v " + args);
+    EXPECT_EQ(v.exit_code, 0) << args << ": " << v.err;
+  }
+  const Result v = hot("dual " + m + " -o " + o + " --only json -v");
+  EXPECT_NE(v.err.find(" s\n"), std::string::npos) << v.err;  // "hot: read ...: 0.01 s"
+}
+
 }  // namespace
 
 namespace {
