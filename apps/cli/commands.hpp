@@ -14,9 +14,9 @@ namespace hot::cli {
 // Creates the parent directory of an output path when missing (outputs are then written atomically).
 void make_parent_directory(const std::string& path);
 
-// "0:1,2:0.5" (or "1"): a weighted combination of the stars of dimension `dim`. Every weight must be finite
-// and >= 0, and one > 0.
-StarMix parse_stars(const std::string& spec, int dim);
+// "0:1,2:0.5" (or "1"): a weighted combination of stars; the library's (hot/core/energy.hpp), shared with the
+// Python module.
+using hot::parse_stars;
 
 // CLI11 validator: the value is a finite number (CLI11's PositiveNumber / NonNegativeNumber let NaN through).
 inline const CLI::Validator kFinite(

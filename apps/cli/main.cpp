@@ -14,34 +14,6 @@ void hot::cli::make_parent_directory(const std::string& path) {
   if (!parent.empty()) std::filesystem::create_directories(parent, ec);
 }
 
-// "--star 1" or "--stars 0:1,2:0.5": a weighted combination of stars.
-hot::StarMix hot::cli::parse_stars(const std::string& spec, int dim) {
-  hot::StarMix mix;
-  std::stringstream ss(spec);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    const auto colon = item.find(':');
-    int k;
-    double weight = 1.0;
-    try {
-      size_t used = 0;
-      k = std::stoi(item.substr(0, colon), &used);
-      if (colon != std::string::npos) weight = std::stod(item.substr(colon + 1));
-    } catch (const std::exception&) {
-      throw hot::Error("--stars: cannot read '" + item + "' (expected K or K:WEIGHT, e.g. 0:1,2:0.5)");
-    }
-    if (k < 0 || k > dim) throw hot::Error("--stars: there is no star *" + std::to_string(k) + " in dimension " + std::to_string(dim));
-    if (!std::isfinite(weight) || weight < 0)
-      throw hot::Error("--stars: the weight of *" + std::to_string(k) + " must be finite and >= 0, got '" +
-                       item.substr(colon + 1) + "'");
-    mix.star_weight[size_t(k)] += weight;
-  }
-  bool any = false;
-  for (double c : mix.star_weight) any = any || c > 0;
-  if (!any) throw hot::Error("--stars: no star has a positive weight in '" + spec + "'");
-  return mix;
-}
-
 int main(int argc, char** argv) {
   CLI::App app{"hot - Hodge-optimized triangulations: regular triangulations and power diagrams whose\n"
                "diagonal Hodge stars are as accurate as possible (Mullen et al., HOT)."};

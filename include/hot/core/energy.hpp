@@ -38,6 +38,15 @@ struct StarMix {
 const char* to_string(HotEnergy energy);
 HotEnergy parse_hot_energy(const std::string& name);
 
+// "0:1,2:0.5" (or "1"): a weighted combination of the stars of dimension `dim` (the --stars option of the
+// command line; the stars={k: w} argument of the Python module). Every weight must be finite and >= 0, and
+// one > 0; throws hot::Error naming the offending item otherwise.
+StarMix parse_stars(const std::string& spec, int dim);
+
+// The stars to optimise or evaluate: `stars` (parse_stars) when not empty, else star `star` alone (-1: *dim).
+// Throws hot::Error "--star K: no such star in dimension D" for a star outside 0..dim.
+StarMix select_stars(int star, const std::string& stars, int dim);
+
 struct EnergyResult {
   double energy = 0;                 // sum over top simplices
   std::vector<double> grad_positions;  // n * ambient_dim (empty unless requested)

@@ -1,6 +1,7 @@
 // The dispatch between HOT_{2,2} and HOT_{1,1} star combinations, and the energy density HOT/|M|.
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "../geometry/flag_geometry.hpp"
 #include "hot/core/energy.hpp"
@@ -15,6 +16,40 @@ HotEnergy parse_hot_energy(const std::string& name) {
   if (name == "hot22") return HotEnergy::hot22;
   if (name == "hot11") return HotEnergy::hot11;
   throw Error("unknown HOT energy '" + name + "' (expected hot22 or hot11)");
+}
+
+StarMix parse_stars(const std::string& spec, int dim) {
+  StarMix mix;
+  std::stringstream ss(spec);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto colon = item.find(':');
+    int k;
+    double weight = 1.0;
+    try {
+      size_t used = 0;
+      k = std::stoi(item.substr(0, colon), &used);
+      if (colon != std::string::npos) weight = std::stod(item.substr(colon + 1));
+    } catch (const std::exception&) {
+      throw Error("--stars: cannot read '" + item + "' (expected K or K:WEIGHT, e.g. 0:1,2:0.5)");
+    }
+    if (k < 0 || k > dim) throw Error("--stars: there is no star *" + std::to_string(k) + " in dimension " + std::to_string(dim));
+    if (!std::isfinite(weight) || weight < 0)
+      throw Error("--stars: the weight of *" + std::to_string(k) + " must be finite and >= 0, got '" +
+                  item.substr(colon + 1) + "'");
+    mix.star_weight[size_t(k)] += weight;
+  }
+  bool any = false;
+  for (double c : mix.star_weight) any = any || c > 0;
+  if (!any) throw Error("--stars: no star has a positive weight in '" + spec + "'");
+  return mix;
+}
+
+StarMix select_stars(int star, const std::string& stars, int dim) {
+  if (!stars.empty()) return parse_stars(stars, dim);
+  if (star > dim || star < -1)
+    throw Error("--star " + std::to_string(star) + ": no such star in dimension " + std::to_string(dim));
+  return StarMix::single(star >= 0 ? star : dim);
 }
 
 EnergyResult hot_energy(const Mesh& mesh, const StarMix& mix, const EnergyOptions& options) {
