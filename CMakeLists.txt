@@ -19,6 +19,7 @@ endif()
 option(HOT_BUILD_TESTS "Build the test suite" ON)
 option(HOT_BUILD_BENCH "Build the benchmarks" ON)
 option(HOT_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (make sanitize)" OFF)
+option(HOT_BUILD_PYTHON "Build the Python module hot (pybind11; python/)" ON)
 option(HOT_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang only; make fuzz); implies HOT_SANITIZE" OFF)
 
 # libFuzzer: coverage instrumentation everywhere, the fuzzer's main only in the harnesses (fuzz/CMakeLists.txt);
@@ -50,6 +51,7 @@ find_package(CGAL 5.5 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+include(GNUInstallDirs)
 
 # CHOLMOD (SuiteSparse) ships no CMake package on Debian 12: find it by hand.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
@@ -82,8 +84,11 @@ add_library(hot_core STATIC
   src/core/domain/analytic_domains.cpp src/core/domain/polygon_domain.cpp src/core/domain/lattice_sampling.cpp
   src/core/stats/stats.cpp src/core/stats/quality_fields.cpp)
 add_library(hot::core ALIAS hot_core)
-target_include_directories(hot_core PUBLIC include)
-target_link_libraries(hot_core PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json Threads::Threads hot_cholmod)
+target_include_directories(hot_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# CHOLMOD: in the installed package hotConfig.cmake finds it again and defines hot::cholmod.
+target_link_libraries(hot_core PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json Threads::Threads
+                                      $<BUILD_INTERFACE:hot_cholmod> $<INSTALL_INTERFACE:hot::cholmod>)
 target_compile_options(hot_core PRIVATE ${HOT_WARNINGS})
 
 # The packed HOT_{2,2} tetrahedron kernel, one object per instruction set, chosen at run time
@@ -134,6 +139,26 @@ add_library(hot::optimize ALIAS hot_optimize)
 target_link_libraries(hot_optimize PUBLIC hot_core hot_cgal)
 target_compile_options(hot_optimize PRIVATE ${HOT_WARNINGS})
 
+# ---- The C++ package: `cmake --install build --prefix P` installs the three static libraries, the public
+# headers, the `hot` tool and P/lib/cmake/hot/hotConfig.cmake, so that a consumer's CMake project needs only
+# find_package(hot REQUIRED) and target_link_libraries(app PRIVATE hot::optimize) (examples/).
+set_target_properties(hot_core PROPERTIES EXPORT_NAME core)
+set_target_properties(hot_cgal PROPERTIES EXPORT_NAME cgal)
+set_target_properties(hot_optimize PROPERTIES EXPORT_NAME optimize)
+install(TARGETS hot_core hot_cgal hot_optimize EXPORT hotTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/hot DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT hotTargets NAMESPACE hot:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hot)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/hotConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/hotConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hot)
+# 0.x: minor versions may break the interface
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hotConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hotConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/hotConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hot)
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/hot)
+
 # ---- Applications (apps/), on the public headers only.
 
 # Reporting for people: SVG pictures of 2D meshes and charts.
@@ -155,10 +180,48 @@ target_compile_options(hot_experiments PRIVATE ${HOT_WARNINGS})
 # Command-line tool.
 add_executable(hot
   apps/cli/main.cpp apps/cli/progress.cpp apps/cli/triangulate_command.cpp apps/cli/optimize_command.cpp
-  apps/cli/weights_command.cpp apps/cli/stats_command.cpp apps/cli/convert_command.cpp
+  apps/cli/weights_command.cpp apps/cli/stats_command.cpp apps/cli/energy_command.cpp apps/cli/convert_command.cpp
   apps/cli/experiment_command.cpp)
 target_link_libraries(hot PRIVATE hot_experiments CLI11::CLI11)
 target_compile_options(hot PRIVATE ${HOT_WARNINGS})
+install(TARGETS hot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# ---- The Python module `hot` (python/): the extension hot._hot over hot::optimize, and the package's pure
+# Python part (meshio interop, hot.stats), assembled in build/python/hot (PYTHONPATH=build/python) and
+# installed by `cmake --install` into HOT_PYTHON_INSTALL_DIR (relative to the prefix; README, "Python").
+if(HOT_BUILD_PYTHON)
+  # Debian's interpreter, whose python3-numpy / -scipy / -meshio / -pytest the module and its tests use, rather
+  # than whichever python3 comes first in PATH (pyenv shims, virtualenvs): -DPython_EXECUTABLE=... overrides.
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+  pybind11_add_module(hot_python MODULE python/hot_module.cpp)
+  set_target_properties(hot_python PROPERTIES OUTPUT_NAME _hot LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python/hot)
+  target_link_libraries(hot_python PRIVATE hot_optimize)
+  target_compile_definitions(hot_python PRIVATE HOT_VERSION="${PROJECT_VERSION}")
+  target_compile_options(hot_python PRIVATE ${HOT_WARNINGS})
+  set(HOT_PYTHON_FILES python/hot/__init__.py python/hot/__init__.pyi python/hot/_hot.pyi python/hot/py.typed)
+  set(HOT_PYTHON_COPIES "")
+  foreach(f ${HOT_PYTHON_FILES})
+    get_filename_component(name ${f} NAME)
+    add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/python/hot/${name}
+                       COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/${f}
+                               ${CMAKE_CURRENT_BINARY_DIR}/python/hot/${name}
+                       DEPENDS ${f})
+    list(APPEND HOT_PYTHON_COPIES ${CMAKE_CURRENT_BINARY_DIR}/python/hot/${name})
+  endforeach()
+  add_custom_target(hot_python_package ALL DEPENDS ${HOT_PYTHON_COPIES})
+  add_dependencies(hot_python hot_python_package)
+  execute_process(COMMAND ${Python_EXECUTABLE} -c
+                          "import sys; print('lib/python%d.%d/%s-packages' % (sys.version_info[0], sys.version_info[1], 'dist' if 'dist-packages' in ' '.join(sys.path) else 'site'))"
+                  OUTPUT_VARIABLE HOT_DEFAULT_PYTHON_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(HOT_PYTHON_INSTALL_DIR ${HOT_DEFAULT_PYTHON_DIR} CACHE STRING
+      "Where cmake --install puts the Python package hot, relative to the prefix (or absolute)")
+  install(TARGETS hot_python LIBRARY DESTINATION ${HOT_PYTHON_INSTALL_DIR}/hot)
+  install(FILES ${HOT_PYTHON_FILES} DESTINATION ${HOT_PYTHON_INSTALL_DIR}/hot)
+endif()
 
 # CGAL Mesh_3 baselines (lloyd/odt/perturb/exude) for the experiments: its own target, not in `all`
 # (one Mesh_3 translation unit takes ~80 s and 3 GB to compile). Build with `cmake --build build --target hot_mesh3`.
@@ -199,6 +262,22 @@ if(HOT_BUILD_TESTS)
   foreach(isa ${HOT_ISAS})
     list(APPEND HOT_ISA_OBJECTS $<TARGET_OBJECTS:hot_isa_${isa}>)
   endforeach()
+  if(HOT_BUILD_PYTHON)
+    # tests/python: the module against the `hot` binary's JSON, DEC identities, meshio round trips, errors,
+    # the optimiser's callback and Ctrl-C; and the Python examples (examples/python).
+    add_test(NAME python.pytest
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
+    set_tests_properties(python.pytest PROPERTIES TIMEOUT 900
+                         ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}/python;HOT_BINARY=$<TARGET_FILE:hot>;HOT_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}")
+  endif()
+  # The C++ package as a user gets it: cmake --install into build/_install, then examples/ (a consumer
+  # project calling only find_package(hot REQUIRED)) configured, built and run against it, and the Python
+  # examples run against the installed module.
+  add_test(NAME package.InstallAndBuildExamples
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/package_examples.sh ${CMAKE_CURRENT_BINARY_DIR}
+                   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_COMMAND} "$<IF:$<BOOL:${HOT_BUILD_PYTHON}>,${Python_EXECUTABLE},>"
+                   "${HOT_PYTHON_INSTALL_DIR}")
+  set_tests_properties(package.InstallAndBuildExamples PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
   add_test(NAME IsaObjects.ExportOnlyTheirOwnSymbols COMMAND sh ${CMAKE_SOURCE_DIR}/tests/scripts/isa_symbols.sh ${HOT_ISA_OBJECTS})
 endif()
 

@@ -34,6 +34,7 @@ inline const CLI::Validator kFinite(
     "FINITE");
 
 void add_stats_command(CLI::App& app);
+void add_energy_command(CLI::App& app);
 void add_triangulate_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_optimize_command(CLI::App& app);

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "hot 0.1.0");
   hot::cli::add_stats_command(app);
+  hot::cli::add_energy_command(app);
   hot::cli::add_triangulate_command(app);
   hot::cli::add_convert_command(app);
   hot::cli::add_optimize_command(app);

@@ -1,0 +1,115 @@
+"""hot: Hodge-optimized triangulations (Mullen, Memari, de Goes, Desbrun) from Python.
+
+Regular (weighted Delaunay) triangulations, their power-diagram duals, the HOT energies with gradients,
+diagonal Hodge stars, exterior derivatives and Laplacians as scipy.sparse matrices, dual improvement by
+weights, and HOT mesh generation -- the same library calls as the `hot` command line (no second
+implementation). Arrays are numpy arrays; meshes are hot.Mesh objects, whose points / simplices / weights
+are views of the mesh's memory.
+
+    import numpy as np, hot
+    rng = np.random.default_rng(1)
+    tri = hot.regular_triangulation(rng.random((200, 2)), 1e-3 * rng.random(200))
+    mesh = tri.mesh
+    print(hot.stats(mesh)["outcentered"])            # the `hot stats --json` object
+    value, dx, dw = hot.energy(mesh, star=1)          # *1-HOT_{2,2} and its gradients
+    star1, d0 = hot.hodge_star(mesh, 1), hot.d(mesh, 0)
+    laplacian = d0.T @ star1 @ d0                     # == hot.primal_laplacian(mesh)
+    better = hot.improve_weights(mesh, star=2).mesh   # *2-optimal weights, same connectivity
+    result = hot.optimize("disk", vertices=300, seed=1)
+
+Errors are hot.Error (a ValueError) with the message `hot` prints after "hot: error: "; hot.InputError for
+files ("FILE:LINE: ..."), hot.GeometryError for degenerate geometry.
+"""
+from __future__ import annotations
+
+import json as _json
+import warnings as _warnings
+
+import numpy as _np
+
+from ._hot import (  # noqa: F401  (re-exported)
+    Error,
+    GeometryError,
+    InputError,
+    Mesh,
+    OptimizeResult,
+    RegularTriangulation,
+    WeightResult,
+    __version__,
+    cells,
+    d,
+    dual_laplacian,
+    dual_volumes,
+    energy,
+    hodge_star,
+    improve_weights,
+    optimize,
+    primal_laplacian,
+    primal_volumes,
+    read,
+    regular_triangulation,
+    simd_kernel,
+    weighted_circumcenters,
+    write,
+)
+from . import _hot
+
+__all__ = [
+    "Error", "GeometryError", "InputError", "Mesh", "OptimizeResult", "RegularTriangulation", "WeightResult",
+    "cells", "d", "dual_laplacian", "dual_volumes", "energy", "from_meshio", "hodge_star", "improve_weights",
+    "optimize", "primal_laplacian", "primal_volumes", "read", "regular_triangulation", "simd_kernel", "stats",
+    "to_meshio", "weighted_circumcenters", "write",
+]
+
+
+def stats(mesh: Mesh, hot11: bool = False, metrics: bool = False, far_fraction: float = 0.005) -> dict:
+    """The quality statistics of a weighted mesh: the object `hot stats --json` prints (same keys, same
+    values to the last bit: the same library function, hot::to_json, serialised and parsed).
+
+    hot11: also HOT_{1,1} of every star (`--hot11`); metrics: the DEC metrics (`--metrics`);
+    far_fraction: `--far-fraction`. A mesh that is no embedding (inverted, duplicated, folded, overlapping
+    simplices) gives a UserWarning, as `hot stats` warns on stderr.
+    """
+    text, warning = _hot._stats_json(mesh, hot11=hot11, metrics=metrics, far_fraction=far_fraction)
+    if warning:
+        _warnings.warn(warning, UserWarning, stacklevel=2)
+    return _json.loads(text)
+
+
+_MESHIO_CELLS = {3: ("triangle", 2), 4: ("tetra", 3)}
+
+
+def to_meshio(mesh: Mesh):
+    """A meshio.Mesh of the mesh: its points, one cell block ("triangle" or "tetra") and the weights as the
+    point data "weight" (what hot's own .vtu writer calls them). Every meshio format (Gmsh, XDMF, VTK, ...)
+    can then write it."""
+    import meshio
+
+    kind = "tetra" if mesh.dim == 3 else "triangle"
+    return meshio.Mesh(_np.array(mesh.points), [(kind, _np.array(mesh.simplices, dtype=_np.int64))],
+                       point_data={"weight": _np.array(mesh.weights)})
+
+
+def from_meshio(m, weights: str = "weight", validate: bool = True) -> Mesh:
+    """A hot.Mesh from a meshio.Mesh: the tetrahedra when it has any, else its triangles (other cells --
+    lines, vertices, boundary faces of a tet mesh -- are ignored, as hot's readers do). Points with an
+    all-zero z column on a triangle mesh make a planar 2D mesh (as hot's OFF reader decides). Weights: the
+    point data `weights` ("weight") when present, else zero."""
+    points = _np.asarray(m.points, dtype=_np.float64)
+    blocks = {}
+    for block in m.cells:
+        blocks.setdefault(block.type, []).append(_np.asarray(block.data))
+    if "tetra" in blocks:
+        simplices = _np.concatenate(blocks["tetra"])
+    elif "triangle" in blocks:
+        simplices = _np.concatenate(blocks["triangle"])
+    else:
+        raise Error("meshio mesh: no triangle or tetra cells (found: %s)" % (", ".join(sorted(blocks)) or "none"))
+    if points.ndim != 2 or points.shape[1] not in (2, 3):
+        raise Error("meshio mesh: expected points of shape (n, 2) or (n, 3), got %s" % (points.shape,))
+    if simplices.shape[1] == 3 and points.shape[1] == 3 and not _np.any(points[:, 2]):
+        points = points[:, :2]
+    w = m.point_data.get(weights) if weights else None
+    if w is not None:
+        w = _np.asarray(w, dtype=_np.float64).reshape(-1)
+    return Mesh(points, simplices, w, validate=validate)

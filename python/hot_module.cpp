@@ -1,0 +1,737 @@
+// The Python module `hot._hot` (re-exported by the package `hot`, python/hot/__init__.py): thin bindings
+// over the same library calls as the command line (apps/cli/*_command.cpp). No second implementation: every
+// function here converts arrays, calls hot::…, converts back. The GIL is released around every call that
+// does real work; hot::Error and its subclasses become hot.Error (a ValueError) and its subclasses, with the
+// message the CLI prints after "hot: error: ".
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Sparse>
+
+#include "hot/cgal/domain.hpp"
+#include "hot/cgal/triangulation.hpp"
+#include "hot/core/dec.hpp"
+#include "hot/core/domain.hpp"
+#include "hot/core/energy.hpp"
+#include "hot/core/error.hpp"
+#include "hot/core/geometry.hpp"
+#include "hot/core/io.hpp"
+#include "hot/core/mesh.hpp"
+#include "hot/core/mesh_geometry.hpp"
+#include "hot/core/stats.hpp"
+#include "hot/optimize/optimize.hpp"
+#include "hot/optimize/weights.hpp"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace {
+
+using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// A vector moved into a numpy array without a copy (the capsule owns it).
+template <class T>
+py::array_t<T> to_numpy(std::vector<T>&& v, std::vector<py::ssize_t> shape) {
+  auto* owned = new std::vector<T>(std::move(v));
+  py::capsule owner(owned, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+  return py::array_t<T>(shape, owned->data(), owner);
+}
+
+// A view of a mesh member: no copy, the Python Mesh object is the array's base (kept alive by it).
+template <class T>
+py::array_t<T> view(std::vector<T>& v, std::vector<py::ssize_t> shape, py::handle owner) {
+  return py::array_t<T>(shape, v.data(), owner);
+}
+
+std::string shape_string(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
+  return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+std::vector<double> points_from(const py::handle& obj, const char* name, int* columns) {
+  DoubleArray a = DoubleArray::ensure(obj);
+  if (!a) throw py::value_error(std::string(name) + ": expected an array of floats");
+  if (a.ndim() != 2 || (a.shape(1) != 2 && a.shape(1) != 3))
+    throw py::value_error(std::string(name) + ": expected shape (n, 2) or (n, 3), got " + shape_string(a));
+  *columns = int(a.shape(1));
+  return std::vector<double>(a.data(), a.data() + a.size());
+}
+
+std::vector<double> vector_from(const py::handle& obj, const char* name, py::ssize_t n) {
+  DoubleArray a = DoubleArray::ensure(obj);
+  if (!a) throw py::value_error(std::string(name) + ": expected an array of floats");
+  if (a.ndim() != 1 || a.shape(0) != n)
+    throw py::value_error(std::string(name) + ": expected shape (" + std::to_string(n) + ",), got " + shape_string(a));
+  return std::vector<double>(a.data(), a.data() + a.size());
+}
+
+std::vector<int> simplices_from(const py::handle& obj, int* columns) {
+  py::array raw = py::array::ensure(obj);
+  if (!raw) throw py::value_error("simplices: expected an array of integers");
+  if (raw.size() > 0 && !(raw.dtype().kind() == 'i' || raw.dtype().kind() == 'u'))
+    throw py::value_error("simplices: expected an integer array, got dtype " + std::string(py::str(raw.dtype())));
+  auto a = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(raw);
+  if (a.ndim() != 2 || (a.shape(1) != 3 && a.shape(1) != 4))
+    throw py::value_error("simplices: expected shape (m, 3) (triangles) or (m, 4) (tetrahedra), got " + shape_string(a));
+  *columns = int(a.shape(1));
+  std::vector<int> out(size_t(a.size()));
+  const long long* p = a.data();
+  for (size_t i = 0; i < out.size(); ++i) {
+    if (p[i] < 0 || p[i] > std::numeric_limits<int>::max())
+      throw py::value_error("simplices: vertex index " + std::to_string(p[i]) + " out of range");
+    out[i] = int(p[i]);
+  }
+  return out;
+}
+
+hot::Mesh make_mesh(const py::handle& points, const py::handle& simplices, const py::object& weights, bool validate) {
+  hot::Mesh mesh;
+  int a = 0, s = 0;
+  mesh.positions = points_from(points, "points", &a);
+  mesh.simplices = simplices_from(simplices, &s);
+  mesh.ambient_dim = a;
+  mesh.dim = s - 1;
+  const py::ssize_t n = py::ssize_t(mesh.positions.size()) / a;
+  mesh.weights = weights.is_none() ? std::vector<double>(size_t(n), 0.0) : vector_from(weights, "weights", n);
+  if (mesh.dim > mesh.ambient_dim)
+    throw py::value_error("simplices: tetrahedra need 3D points, got points of shape (" + std::to_string(n) + ", 2)");
+  if (validate) hot::validate_mesh(mesh, "mesh");
+  return mesh;
+}
+
+// Meshes read from files or returned by the library may carry no weights: all zero.
+hot::Mesh with_weights(hot::Mesh mesh) {
+  if (mesh.weights.empty()) mesh.weights.assign(size_t(mesh.num_vertices()), 0.0);
+  return mesh;
+}
+
+hot::StarMix star_mix(const std::optional<int>& star, const std::optional<std::map<int, double>>& stars,
+                      const std::string& energy, int dim) {
+  if (star && stars) throw py::value_error("give star=K or stars={K: weight, ...}, not both");
+  std::string spec;
+  if (stars) {
+    if (stars->empty()) throw hot::Error("--stars: no star has a positive weight in ''");
+    for (const auto& [k, w] : *stars) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%s%d:%.17g", spec.empty() ? "" : ",", k, w);
+      spec += buf;
+    }
+  }
+  hot::StarMix mix = hot::select_stars(star.value_or(-1), spec, dim);
+  mix.energy = hot::parse_hot_energy(energy);
+  return mix;
+}
+
+void check_k(const hot::Mesh& mesh, int k, int lo, int hi, const char* what) {
+  if (k < lo || k > hi)
+    throw py::value_error(std::string(what) + ": k = " + std::to_string(k) + " outside " + std::to_string(lo) +
+                          ".." + std::to_string(hi) + " for a mesh of dimension " + std::to_string(mesh.dim));
+}
+
+// Eigen (column-major) -> scipy.sparse.csr_matrix.
+py::object to_csr(const Eigen::SparseMatrix<double>& A) {
+  Eigen::SparseMatrix<double, Eigen::RowMajor, int> r = A;
+  r.makeCompressed();
+  const auto nnz = r.nonZeros();
+  std::vector<double> data(r.valuePtr(), r.valuePtr() + nnz);
+  std::vector<int> indices(r.innerIndexPtr(), r.innerIndexPtr() + nnz);
+  std::vector<int> indptr(r.outerIndexPtr(), r.outerIndexPtr() + r.rows() + 1);
+  py::object csr = py::module_::import("scipy.sparse").attr("csr_matrix");
+  return csr(py::make_tuple(to_numpy(std::move(data), {nnz}), to_numpy(std::move(indices), {nnz}),
+                            to_numpy(std::move(indptr), {py::ssize_t(r.rows()) + 1})),
+             "shape"_a = py::make_tuple(r.rows(), r.cols()));
+}
+
+struct Geometry {  // complex + primal-dual quantities of one mesh, for the DEC functions
+  hot::Complex cx;
+  hot::PrimalDual pd;
+};
+Geometry geometry(const hot::Mesh& mesh, bool primal_dual = true) {
+  hot::validate_mesh(mesh, "mesh");
+  Geometry g;
+  g.cx = hot::build_complex(mesh);
+  if (primal_dual) g.pd = hot::primal_dual_geometry(mesh, g.cx);
+  return g;
+}
+
+std::unique_ptr<hot::Domain> domain_from(const py::object& domain) {
+  if (py::isinstance<py::str>(domain)) {
+    const std::string spec = domain.cast<std::string>();
+    py::gil_scoped_release release;
+    return hot::make_domain(spec);
+  }
+  if (py::isinstance<hot::Mesh>(domain)) {
+    const hot::Mesh& mesh = domain.cast<const hot::Mesh&>();
+    if (mesh.ambient_dim != 3)
+      throw py::value_error("domain: a Mesh domain must be a closed triangle surface in R^3 or a tetrahedral mesh "
+                            "(for a planar region pass its boundary polygon as an (n, 2) array)");
+    py::gil_scoped_release release;
+    return hot::make_surface_domain(mesh, "mesh");
+  }
+  // A polygon: one (n, 2) array, or a list of them (the outer boundary and holes, even-odd rule).
+  std::vector<py::object> loops;
+  if (py::isinstance<py::list>(domain) || py::isinstance<py::tuple>(domain)) {
+    for (auto item : domain) loops.push_back(py::reinterpret_borrow<py::object>(item));
+    if (!loops.empty() && !py::isinstance<py::array>(loops.front()) && !py::isinstance<py::list>(loops.front()))
+      throw py::value_error("domain: expected \"disk\" | \"square\" | \"lshape\" | \"ball\" | \"box\" | a file name, "
+                            "an (n, 2) polygon array (or a list of loops), or a surface Mesh");
+    // A list of coordinate pairs is one loop, a list of arrays several.
+    if (!loops.empty() && py::array::ensure(loops.front()).ndim() == 1) loops = {domain};
+  } else {
+    loops = {domain};
+  }
+  std::vector<std::vector<double>> flat;
+  for (const auto& loop : loops) {
+    int columns = 0;
+    std::vector<double> xy = points_from(loop, "domain polygon", &columns);
+    if (columns != 2) throw py::value_error("domain polygon: expected shape (n, 2)");
+    flat.push_back(std::move(xy));
+  }
+  py::gil_scoped_release release;
+  return hot::make_polygon_domain(std::move(flat), "polygon");
+}
+
+py::dict iteration_dict(const hot::IterationRecord& r) {
+  return py::dict("iteration"_a = r.iteration, "phase"_a = hot::to_string(r.phase), "energy"_a = r.energy,
+                  "gradient_norm"_a = r.gradient_norm, "step"_a = r.step, "accepted"_a = r.accepted,
+                  "simplices"_a = r.simplices, "hidden"_a = r.hidden, "reprojected"_a = r.reprojected,
+                  "moved"_a = r.moved, "move_ratio"_a = r.move_ratio, "rebuilds"_a = r.rebuilds, "kept"_a = r.kept,
+                  "evaluations"_a = r.evaluations);
+}
+
+std::string mesh_repr(const hot::Mesh& m) {
+  const char* kind = m.dim == 3 ? "tetrahedra" : m.is_surface() ? "surface triangles" : "triangles";
+  return "<hot.Mesh: " + std::to_string(m.num_vertices()) + " vertices, " + std::to_string(m.num_simplices()) + " " +
+         kind + " in R^" + std::to_string(m.ambient_dim) + ">";
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_hot, m) {
+  m.doc() = "Hodge-optimized triangulations (bindings of the hot C++ library; see the package hot).";
+
+  // ---- errors ----
+  static py::exception<hot::Error> error(m, "Error", PyExc_ValueError);
+  static py::exception<hot::InputError> input_error(m, "InputError", error.ptr());
+  static py::exception<hot::GeometryError> geometry_error(m, "GeometryError", error.ptr());
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const hot::InputError& e) {
+      PyErr_SetString(input_error.ptr(), e.what());
+    } catch (const hot::GeometryError& e) {
+      PyErr_SetString(geometry_error.ptr(), e.what());
+    } catch (const hot::Error& e) {
+      PyErr_SetString(error.ptr(), e.what());
+    }
+  });
+  error.doc() = "Bad input or a failed computation; a ValueError. str(e) is what `hot` prints after 'hot: error: '.";
+  input_error.doc() = "Malformed or unreadable input file: 'FILE:LINE: what was expected'.";
+  geometry_error.doc() = "Geometry the algorithms refuse (degenerate or inverted simplices, NaN coordinates, ...).";
+
+  // ---- Mesh ----
+  py::class_<hot::Mesh>(m, "Mesh", R"doc(
+A simplicial mesh with vertex weights (power(x) = |x - x_i|^2 - w_i).
+
+Mesh(points, simplices, weights=None, validate=True)
+  points     float array (n, 2) or (n, 3)
+  simplices  int array (m, 3) (triangles: planar, or a surface in R^3) or (m, 4) (tetrahedra)
+  weights    float array (n,), default zero
+The arrays are copied in; the properties points, simplices and weights are numpy views of the mesh's
+own memory (no copy; writing to them changes the mesh). validate=True checks the mesh as `hot` checks
+a file (finite values, indices in range, no degenerate simplex) and raises hot.GeometryError otherwise.)doc")
+      .def(py::init([](const py::object& points, const py::object& simplices, const py::object& weights, bool validate) {
+             return make_mesh(points, simplices, weights, validate);
+           }),
+           "points"_a, "simplices"_a, "weights"_a = py::none(), "validate"_a = true)
+      .def_property(
+          "points",
+          [](py::object self) {
+            auto& mesh = self.cast<hot::Mesh&>();
+            return view(mesh.positions, {mesh.num_vertices(), mesh.ambient_dim}, self);
+          },
+          [](hot::Mesh& mesh, const py::object& value) {
+            int a = 0;
+            std::vector<double> p = points_from(value, "points", &a);
+            if (a != mesh.ambient_dim || p.size() != mesh.positions.size())
+              throw py::value_error("points: expected shape (" + std::to_string(mesh.num_vertices()) + ", " +
+                                    std::to_string(mesh.ambient_dim) + ")");
+            mesh.positions = std::move(p);
+          },
+          "Vertex coordinates, (n, ambient_dim) float64 view.")
+      .def_property(
+          "weights",
+          [](py::object self) {
+            auto& mesh = self.cast<hot::Mesh&>();
+            if (mesh.weights.empty()) mesh.weights.assign(size_t(mesh.num_vertices()), 0.0);
+            return view(mesh.weights, {mesh.num_vertices()}, self);
+          },
+          [](hot::Mesh& mesh, const py::object& value) {
+            mesh.weights = vector_from(value, "weights", mesh.num_vertices());
+          },
+          "Vertex weights, (n,) float64 view.")
+      .def_property_readonly(
+          "simplices",
+          [](py::object self) {
+            auto& mesh = self.cast<hot::Mesh&>();
+            return view(mesh.simplices, {mesh.num_simplices(), mesh.simplex_size()}, self);
+          },
+          "Top simplices, (m, dim+1) int32 view (vertex indices).")
+      .def_readonly("dim", &hot::Mesh::dim, "Intrinsic dimension of the top simplices (2 or 3).")
+      .def_readonly("ambient_dim", &hot::Mesh::ambient_dim, "Dimension of the space of the vertices (2 or 3).")
+      .def_property_readonly("num_vertices", &hot::Mesh::num_vertices)
+      .def_property_readonly("num_simplices", &hot::Mesh::num_simplices)
+      .def_property_readonly("is_surface", &hot::Mesh::is_surface, "A triangle surface in R^3.")
+      .def("copy", [](const hot::Mesh& mesh) { return hot::Mesh(mesh); }, "A deep copy.")
+      .def("__copy__", [](const hot::Mesh& mesh) { return hot::Mesh(mesh); })
+      .def("__deepcopy__", [](const hot::Mesh& mesh, py::dict) { return hot::Mesh(mesh); }, "memo"_a)
+      .def("problem", &hot::mesh_problem, "What is wrong with the mesh, or '' when it is usable.")
+      .def("orient_positively", &hot::orient_positively,
+           "Reorients the top simplices of a full-dimensional mesh so that every signed volume is positive; "
+           "returns how many were flipped (surfaces: 0).")
+      .def("__repr__", &mesh_repr);
+
+  // ---- triangulation ----
+  py::class_<hot::RegularTriangulation>(m, "RegularTriangulation",
+                                        "The result of regular_triangulation: mesh (all input points, hidden ones "
+                                        "referenced by no simplex), neighbors, hidden, original_index, new_index.")
+      .def_readonly("mesh", &hot::RegularTriangulation::mesh)
+      .def_property_readonly("neighbors", [](const hot::RegularTriangulation& t) {
+        std::vector<int> v = t.neighbors;
+        return to_numpy(std::move(v), {t.mesh.num_simplices(), t.mesh.simplex_size()});
+      }, "neighbors[s, a]: the simplex across the facet of s opposite its local vertex a, -1 on the convex hull.")
+      .def_property_readonly("hidden", [](const hot::RegularTriangulation& t) {
+        std::vector<int> v = t.hidden;
+        return to_numpy(std::move(v), {py::ssize_t(t.hidden.size())});
+      }, "Vertices (new numbering) in no simplex: hidden by the power test, or duplicates.")
+      .def_property_readonly("original_index", [](const hot::RegularTriangulation& t) {
+        std::vector<int> v = t.original_index;
+        return to_numpy(std::move(v), {py::ssize_t(v.size())});
+      }, "original_index[new] = index of that vertex in the input arrays.")
+      .def_property_readonly("new_index", [](const hot::RegularTriangulation& t) {
+        std::vector<int> v = t.new_index;
+        return to_numpy(std::move(v), {py::ssize_t(v.size())});
+      }, "new_index[original] = its index in mesh.");
+
+  m.def(
+      "regular_triangulation",
+      [](const py::object& points, const py::object& weights, bool spatial_sort) {
+        int a = 0;
+        std::vector<double> x = points_from(points, "points", &a);
+        std::vector<double> w = weights.is_none() ? std::vector<double>() : vector_from(weights, "weights", py::ssize_t(x.size()) / a);
+        py::gil_scoped_release release;
+        hot::RegularTriangulation rt = hot::regular_triangulation(a, x, w, spatial_sort);
+        rt.mesh = with_weights(std::move(rt.mesh));
+        return rt;
+      },
+      "points"_a, "weights"_a = py::none(), "spatial_sort"_a = true,
+      R"doc(The regular (weighted Delaunay) triangulation of weighted points in 2D or 3D (CGAL, exact predicates),
+as `hot triangulate` builds it. points (n, 2|3), weights (n,) (default zero). With spatial_sort the
+vertices are renumbered in Hilbert order (original_index maps back). Top simplices positively oriented.)doc");
+
+  // ---- statistics, energies ----
+  m.def(
+      "_stats_json",
+      [](const hot::Mesh& mesh, bool hot11, bool metrics, double far_fraction) {
+        std::string json, warning;
+        {
+          py::gil_scoped_release release;
+          hot::validate_mesh(mesh, "mesh");
+          hot::StatsOptions so;
+          so.hot11 = hot11;
+          so.dec_metrics = metrics;
+          so.far_fraction = far_fraction;
+          const hot::MeshStats st = hot::mesh_stats(mesh, so);
+          if (st.defects.any())
+            warning = "mesh is not an embedding: " + st.defects.describe(mesh.dim) + "; its volume and dual are not meaningful";
+          json = hot::to_json(st).dump();
+        }
+        return py::make_tuple(json, warning);
+      },
+      "mesh"_a, "hot11"_a = false, "metrics"_a = false, "far_fraction"_a = 0.005,
+      "The `hot stats --json` object as JSON text and a warning ('' when none); hot.stats parses it.");
+
+  m.def(
+      "energy",
+      [](const hot::Mesh& mesh, std::optional<int> star, std::optional<std::map<int, double>> stars,
+         const std::string& energy, bool grad, bool density) -> py::tuple {
+        const hot::StarMix mix = star_mix(star, stars, energy, mesh.dim);
+        hot::EnergyResult r;
+        {
+          py::gil_scoped_release release;
+          hot::validate_mesh(mesh, "mesh");
+          hot::EnergyOptions eo;
+          eo.grad_positions = eo.grad_weights = grad;
+          r = density ? hot::hot_density(mesh, mix, eo) : hot::hot_energy(mesh, mix, eo);
+        }
+        if (!grad) return py::make_tuple(r.energy, py::none(), py::none());
+        const py::ssize_t n = mesh.num_vertices();
+        return py::make_tuple(r.energy, to_numpy(std::move(r.grad_positions), {n, mesh.ambient_dim}),
+                              to_numpy(std::move(r.grad_weights), {n}));
+      },
+      "mesh"_a, "star"_a = py::none(), "stars"_a = py::none(), "energy"_a = "hot22", "grad"_a = true,
+      "density"_a = false,
+      R"doc(The HOT energy of a star (star=k, default d) or a weighted combination (stars={k: w, ...}) on the mesh's
+fixed connectivity: energy="hot22" (W2, Appendix A, plain sums) or "hot11" (W1, Appendix B); density=True
+divides by |M| (with the gradient of the quotient). Returns (value, dE/dpoints (n, ambient_dim),
+dE/dweights (n,)); the gradients are None when grad=False. The same call as `hot energy MESH --json --grad`.)doc");
+
+  // ---- primal-dual geometry and DEC ----
+  m.def(
+      "cells",
+      [](const hot::Mesh& mesh, int k) {
+        check_k(mesh, k, 0, mesh.dim, "cells");
+        Geometry g;
+        {
+          py::gil_scoped_release release;
+          g = geometry(mesh, false);
+        }
+        return to_numpy(std::move(g.cx.cells[size_t(k)]), {g.cx.count(k), k + 1});
+      },
+      "mesh"_a, "k"_a,
+      "The k-simplices of the mesh, (count, k+1) vertex indices (sorted for k < d; the top simplices as given): "
+      "the order of every per-k-simplex array (dual_volumes, hodge_star, d, weighted_circumcenters).");
+  m.def(
+      "weighted_circumcenters",
+      [](const hot::Mesh& mesh, std::optional<int> k_opt) {
+        const int k = k_opt.value_or(mesh.dim);
+        check_k(mesh, k, 0, mesh.dim, "weighted_circumcenters");
+        std::vector<double> c;
+        py::ssize_t count = 0;
+        {
+          py::gil_scoped_release release;
+          hot::validate_mesh(mesh, "mesh");
+          if (k == mesh.dim) {
+            c = hot::weighted_circumcenters(mesh);
+            count = mesh.num_simplices();
+          } else {
+            const hot::Complex cx = hot::build_complex(mesh);
+            c = hot::subsimplex_circumcenters(mesh, cx, k);
+            count = cx.count(k);
+          }
+        }
+        return to_numpy(std::move(c), {count, mesh.ambient_dim});
+      },
+      "mesh"_a, "k"_a = py::none(),
+      "Weighted circumcentre (Eq. 7) of every k-simplex (default: the top simplices), (count, ambient_dim), in "
+      "cells(mesh, k) order.");
+  m.def(
+      "primal_volumes",
+      [](const hot::Mesh& mesh, int k) {
+        check_k(mesh, k, 0, mesh.dim, "primal_volumes");
+        Geometry g;
+        {
+          py::gil_scoped_release release;
+          g = geometry(mesh);
+        }
+        const py::ssize_t n = py::ssize_t(g.pd.primal_volume[size_t(k)].size());
+        return to_numpy(std::move(g.pd.primal_volume[size_t(k)]), {n});
+      },
+      "mesh"_a, "k"_a, "|sigma| of every k-simplex (1 for vertices; signed for full-dimensional top simplices).");
+  m.def(
+      "dual_volumes",
+      [](const hot::Mesh& mesh, int k) {
+        check_k(mesh, k, 0, mesh.dim, "dual_volumes");
+        Geometry g;
+        {
+          py::gil_scoped_release release;
+          g = geometry(mesh);
+        }
+        const py::ssize_t n = py::ssize_t(g.pd.dual_volume[size_t(k)].size());
+        return to_numpy(std::move(g.pd.dual_volume[size_t(k)]), {n});
+      },
+      "mesh"_a, "k"_a,
+      "Signed |*sigma| of the dual cell of every k-simplex (power diagram; boundary cells closed by the "
+      "circumcentres of boundary faces, the DEC convention; 1 for top simplices).");
+  m.def(
+      "hodge_star",
+      [](const hot::Mesh& mesh, int k) {
+        check_k(mesh, k, 0, mesh.dim, "hodge_star");
+        Eigen::SparseMatrix<double> s;
+        {
+          py::gil_scoped_release release;
+          s = hot::hodge_star(geometry(mesh).pd, k);
+        }
+        return to_csr(s);
+      },
+      "mesh"_a, "k"_a, "The diagonal Hodge star *k, (*k)_ii = |*sigma_i| / |sigma_i|, as a scipy.sparse.csr_matrix.");
+  m.def(
+      "d",
+      [](const hot::Mesh& mesh, int k) {
+        check_k(mesh, k, 0, mesh.dim - 1, "d");
+        Eigen::SparseMatrix<double> s;
+        {
+          py::gil_scoped_release release;
+          s = hot::exterior_derivative(geometry(mesh, false).cx, k);
+        }
+        return to_csr(s);
+      },
+      "mesh"_a, "k"_a,
+      "The exterior derivative d_k (coboundary, entries +-1) from k- to (k+1)-cochains, (count(k+1), count(k)) "
+      "scipy.sparse.csr_matrix; d(mesh, k+1) @ d(mesh, k) == 0.");
+  m.def(
+      "primal_laplacian",
+      [](const hot::Mesh& mesh) {
+        Eigen::SparseMatrix<double> s;
+        {
+          py::gil_scoped_release release;
+          const Geometry g = geometry(mesh);
+          s = hot::primal_laplacian(g.cx, g.pd);
+        }
+        return to_csr(s);
+      },
+      "mesh"_a,
+      "Primal 0-form Laplacian d0^T *1 d0 (the weighted cotan Laplacian), n x n csr_matrix, zero row sums; its "
+      "mass matrix is hodge_star(mesh, 0).");
+  m.def(
+      "dual_laplacian",
+      [](const hot::Mesh& mesh) {
+        Eigen::SparseMatrix<double> s;
+        {
+          py::gil_scoped_release release;
+          const Geometry g = geometry(mesh);
+          s = hot::dual_laplacian(g.cx, g.pd);
+        }
+        return to_csr(s);
+      },
+      "mesh"_a,
+      "Dual 0-form Laplacian d_{d-1} (*_{d-1})^-1 d_{d-1}^T over the top simplices, with the ghost-vertex "
+      "boundary terms on the diagonal, m x m csr_matrix.");
+
+  // ---- weights ----
+  py::class_<hot::WeightResult>(m, "WeightResult", py::dynamic_attr(),
+                                "The result of improve_weights: mesh (the input mesh with the new weights), weights, "
+                                "energy_before, energy_after (of the energy optimised), iterations, method.")
+      .def_property_readonly("weights", [](const hot::WeightResult& r) {
+        std::vector<double> w = r.weights;
+        return to_numpy(std::move(w), {py::ssize_t(w.size())});
+      })
+      .def_readonly("energy_before", &hot::WeightResult::energy_before)
+      .def_readonly("energy_after", &hot::WeightResult::energy_after)
+      .def_readonly("iterations", &hot::WeightResult::iterations)
+      .def_readonly("method", &hot::WeightResult::method, "What ran: exact, local, lbfgs or lbfgs+keep-regular.")
+      .def_readonly("keep_regular_forced", &hot::WeightResult::keep_regular_forced);
+  m.def(
+      "improve_weights",
+      [](const hot::Mesh& input, std::optional<int> star, std::optional<std::map<int, double>> stars,
+         const std::string& energy, const std::string& method, bool keep_regular, int iterations,
+         const std::string& solver) {
+        hot::Mesh mesh = with_weights(input);
+        hot::WeightOptions wo;
+        wo.mix = star_mix(star, stars, energy, mesh.dim);
+        wo.method = hot::parse_weight_method(method);
+        if (solver != "cg" && solver != "cholmod" && solver != "ldlt")
+          throw py::value_error("solver: expected cg, cholmod or ldlt, got '" + solver + "'");
+        wo.solver = solver == "cholmod" ? hot::SparseSolver::cholmod
+                    : solver == "ldlt"  ? hot::SparseSolver::eigen_ldlt
+                                        : hot::SparseSolver::conjugate_gradient;
+        if (iterations <= 0) throw py::value_error("iterations: must be positive");
+        wo.iterations = iterations;
+        wo.keep_regular = keep_regular;
+        hot::WeightResult r;
+        {
+          py::gil_scoped_release release;
+          hot::check_mesh_for_weights(mesh, "mesh");
+          r = hot::improve_weights(mesh, wo);
+        }
+        if (r.keep_regular_forced) {
+          const std::string note = "stars below *" + std::to_string(mesh.dim) +
+                                   " are unbounded below on a fixed connectivity: optimising with keep_regular=True";
+          if (PyErr_WarnEx(PyExc_UserWarning, note.c_str(), 1) != 0) throw py::error_already_set();
+        }
+        mesh.weights = r.weights;
+        py::object result = py::cast(std::move(r));
+        result.attr("mesh") = py::cast(std::move(mesh));
+        return result;
+      },
+      "mesh"_a, "star"_a = py::none(), "stars"_a = py::none(), "energy"_a = "hot22", "method"_a = "auto",
+      "keep_regular"_a = false, "iterations"_a = 500, "solver"_a = "cg",
+      R"doc(Improves the dual of a given mesh by optimising its vertex weights only (vertices and connectivity kept
+exactly), as `hot weights` does: method "auto" (exact for *d-HOT_{2,2}, else lbfgs) | "exact" | "local" |
+"lbfgs"; keep_regular keeps every interior signed dual edge >= 0 (forced, with a warning, for stars below
+*d); solver (exact) "cg" | "cholmod" | "ldlt". Returns a WeightResult whose .mesh carries the new weights.)doc");
+
+  // ---- optimisation ----
+  py::class_<hot::OptimizeResult>(m, "OptimizeResult",
+                                  "The result of optimize: mesh (the best mesh of the run), initial_mesh, history, "
+                                  "stop, stop_reason, energies and counters.")
+      .def_readonly("mesh", &hot::OptimizeResult::mesh, "The final (best) restricted regular triangulation.")
+      .def_readonly("initial_mesh", &hot::OptimizeResult::initial_mesh)
+      .def_property_readonly("original_index", [](const hot::OptimizeResult& r) {
+        std::vector<int> v = r.original_index;
+        return to_numpy(std::move(v), {py::ssize_t(v.size())});
+      })
+      .def_property_readonly("neighbors", [](const hot::OptimizeResult& r) {
+        std::vector<int> v = r.neighbors;
+        return to_numpy(std::move(v), {r.mesh.num_simplices(), r.mesh.simplex_size()});
+      })
+      .def_property_readonly("history", [](const hot::OptimizeResult& r) {
+        py::list rows;
+        for (const auto& rec : r.history) rows.append(iteration_dict(rec));
+        return rows;
+      }, "One dict per iteration (the rows of the report's \"iterations\").")
+      .def_readonly("initial_energy", &hot::OptimizeResult::initial_energy)
+      .def_readonly("final_energy", &hot::OptimizeResult::final_energy)
+      .def_property_readonly("stop", [](const hot::OptimizeResult& r) { return std::string(hot::to_string(r.stop)); },
+                             "converged | iteration limit | interrupted | stalled")
+      .def_property_readonly("stop_reason", &hot::describe_stop)
+      .def_readonly("rebuilds", &hot::OptimizeResult::rebuilds)
+      .def_readonly("kept", &hot::OptimizeResult::kept)
+      .def_readonly("evaluations", &hot::OptimizeResult::evaluations)
+      .def("__repr__", [](const hot::OptimizeResult& r) {
+        return "<hot.OptimizeResult: " + mesh_repr(r.mesh) + ", " + std::to_string(r.history.size()) +
+               " iterations, " + hot::describe_stop(r) + ">";
+      });
+
+  m.def(
+      "optimize",
+      [](const py::object& domain_spec, int vertices, const std::string& method, std::optional<int> star,
+         std::optional<std::map<int, double>> stars, const std::string& energy, const std::string& variables,
+         std::uint64_t seed, std::optional<int> iterations, const std::string& init, std::optional<int> init_iterations,
+         double tolerance, const std::string& descent, const std::string& sampling, bool fix_boundary,
+         const py::object& points, const py::object& weights, const py::object& callback) {
+        const std::unique_ptr<hot::Domain> domain = domain_from(domain_spec);
+        const int dim = domain->dim();
+        hot::OptimizeOptions o;
+        o.method = hot::parse_method(method);
+        if (init != "auto") o.init = hot::parse_method(init);
+        o.init_iterations = init_iterations.value_or(-1);
+        o.iterations = iterations.value_or(-1);
+        if (variables != "weights" && variables != "positions" && variables != "both")
+          throw py::value_error("optimize: expected weights, positions or both, got '" + variables + "'");
+        o.variables = variables == "weights" ? hot::Variables::weights
+                      : variables == "positions" ? hot::Variables::positions : hot::Variables::both;
+        o.mix = star_mix(star, stars, energy, dim);
+        if (descent != "lbfgs" && descent != "gradient")
+          throw py::value_error("descent: expected lbfgs or gradient, got '" + descent + "'");
+        o.lbfgs = descent == "lbfgs";
+        if (!(tolerance > 0) || !std::isfinite(tolerance)) throw py::value_error("tolerance: must be a positive number");
+        o.relative_tolerance = tolerance;
+        o.fix_boundary = fix_boundary;
+        if (sampling != "lattice" && sampling != "random")
+          throw py::value_error("sampling: expected lattice or random, got '" + sampling + "'");
+
+        std::vector<double> x, w;
+        if (!points.is_none()) {  // like --init-mesh: start from these vertices
+          int a = 0;
+          x = points_from(points, "points", &a);
+          if (a != dim) throw py::value_error("points: expected " + std::to_string(dim) + "D points for this domain");
+          vertices = int(x.size()) / dim;
+          if (!weights.is_none()) w = vector_from(weights, "weights", vertices);
+        } else {
+          if (vertices < 4 || vertices > 100000000) throw py::value_error("vertices: expected 4 .. 100000000");
+          hot::check_memory_for_vertices(dim, vertices, "vertices");
+          py::gil_scoped_release release;
+          x = sampling == "lattice" ? hot::lattice_sample_domain(*domain, vertices, seed)
+                                    : hot::sample_domain(*domain, vertices, seed);
+        }
+        if (w.empty()) w.assign(size_t(vertices), 0.0);
+
+        // Per iteration, with the GIL: Python's pending signals (Ctrl-C) and the user's callback. Either can
+        // stop the run, which then returns the best mesh so far; an exception (KeyboardInterrupt included) is
+        // re-raised afterwards with that result attached as its `result` attribute.
+        std::optional<py::error_already_set> pending;
+        bool stopped_by_callback = false;
+        o.progress = [&](hot::Phase phase, int it, int cap, double e) {
+          py::gil_scoped_acquire acquire;
+          if (pending) return false;
+          if (PyErr_CheckSignals() != 0) {
+            pending.emplace();  // fetches the KeyboardInterrupt (or whatever the signal handler raised)
+            return false;
+          }
+          if (callback.is_none()) return true;
+          try {
+            py::object r = callback(py::dict("phase"_a = hot::to_string(phase), "iteration"_a = it, "cap"_a = cap,
+                                             "energy"_a = e));
+            if (!r.is_none() && !r.cast<bool>()) {
+              stopped_by_callback = true;
+              return false;
+            }
+          } catch (py::error_already_set& err) {
+            pending.emplace(std::move(err));
+            return false;
+          }
+          return true;
+        };
+        hot::OptimizeResult res;
+        {
+          py::gil_scoped_release release;
+          res = hot::optimize_mesh(*domain, std::move(x), std::move(w), o);
+        }
+        res.mesh = with_weights(std::move(res.mesh));
+        res.initial_mesh = with_weights(std::move(res.initial_mesh));
+        if (stopped_by_callback && res.stop == hot::StopReason::interrupted) res.stop_detail = "callback returned False";
+        if (pending) {
+          pending->value().attr("result") = py::cast(std::move(res));
+          throw std::move(*pending);
+        }
+        return res;
+      },
+      "domain"_a = "disk", "vertices"_a = 500, "method"_a = "hot", "star"_a = py::none(), "stars"_a = py::none(),
+      "energy"_a = "hot22", "optimize"_a = "both", "seed"_a = 1, "iterations"_a = py::none(), "init"_a = "auto",
+      "init_iterations"_a = py::none(), "tolerance"_a = hot::OptimizeOptions{}.relative_tolerance,
+      "descent"_a = "lbfgs", "sampling"_a = "lattice", "fix_boundary"_a = false, "points"_a = py::none(),
+      "weights"_a = py::none(), "callback"_a = py::none(),
+      R"doc(HOT mesh generation of a domain, as `hot optimize` runs it (Fig. 3): seeded samples, CVT (2D) / ODT (3D)
+initialisation, then alternating L-BFGS steps in positions and weights minimising HOT/|M| of the star(s).
+
+domain    "disk" | "square" | "lshape" | "ball" | "box" | a domain file (.poly, .xy, .off, .obj, .stl, .ply,
+          .mesh), an (n, 2) polygon array (or a list of loops: outer boundary and holes), or a closed surface
+          Mesh in R^3 (or a tetrahedral Mesh: the volume it fills)
+vertices  number of vertices (sampled from the domain with `seed`; `sampling` lattice | random), unless
+          `points` (and `weights`) give the start
+method    "hot" | "cvt" | "odt";  init "auto" | "cvt" | "odt";  optimize "both" | "positions" | "weights"
+star / stars / energy   as for energy();  iterations, init_iterations: caps (None: to convergence)
+callback  called after every iteration with {"phase", "iteration", "cap", "energy"}; returning False stops
+          the run, which returns the best mesh so far (result.stop == "interrupted").
+Ctrl-C stops the run after the current step: KeyboardInterrupt is raised with the best result so far as its
+`result` attribute. Returns an OptimizeResult.)doc");
+
+  // ---- files ----
+  m.def(
+      "read",
+      [](const std::string& path, const std::string& weights) {
+        hot::ReadOptions ro;
+        ro.weights_file = weights;
+        py::gil_scoped_release release;
+        return with_weights(hot::read_mesh(path, ro));
+      },
+      "path"_a, "weights"_a = "",
+      "Reads a mesh by extension: .mesh (Medit, weights from a sibling .sol), .off, .obj, .ply, .stl, .node/.ele "
+      "(`weights`: a .sol file overriding the sibling one). Raises hot.InputError 'FILE:LINE: ...'.");
+  m.def(
+      "write",
+      [](const hot::Mesh& mesh, const std::string& path, const std::optional<std::map<std::string, py::object>>& fields) {
+        hot::CellFields cf;
+        const bool given = fields.has_value();
+        if (given)
+          for (const auto& [name, values] : *fields) cf[name] = vector_from(values, ("field " + name).c_str(), mesh.num_simplices());
+        py::gil_scoped_release release;
+        hot::validate_mesh(mesh, "mesh");
+        std::string ext = std::filesystem::path(path).extension().string();
+        for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+        // as `hot convert`: the per-simplex quality fields where the format carries them (.vtu)
+        if (!given && ext == ".vtu") cf = hot::simplex_quality_fields(mesh);
+        hot::write_mesh(path, mesh, cf);
+      },
+      "mesh"_a, "path"_a, "fields"_a = py::none(),
+      "Writes a mesh by extension: .mesh (+ sibling .sol weights), .off (+ .sol), .vtu (point field 'weight', "
+      "cell fields: `fields` {name: (m,) array}, default the quality fields of `hot convert`), .node/.ele. "
+      "Atomic (temporary file, then rename).");
+
+  m.def("simd_kernel", &hot::hot22_simd_kernel, "The instruction set of the packed HOT_{2,2} kernel on this machine.");
+  m.attr("__version__") = HOT_VERSION;
+}
