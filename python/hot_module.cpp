@@ -90,7 +90,7 @@ std::vector<int> simplices_from(const py::handle& obj, int* columns) {
   std::vector<int> out(size_t(a.size()));
   const long long* p = a.data();
   for (size_t i = 0; i < out.size(); ++i) {
-    if (p[i] < 0 || p[i] > std::numeric_limits<int>::max())
+    if (p[i] < std::numeric_limits<int>::min() || p[i] > std::numeric_limits<int>::max())  // the rest: validate_mesh
       throw py::value_error("simplices: vertex index " + std::to_string(p[i]) + " out of range");
     out[i] = int(p[i]);
   }
@@ -179,6 +179,7 @@ std::unique_ptr<hot::Domain> domain_from(const py::object& domain) {
       throw py::value_error("domain: a Mesh domain must be a closed triangle surface in R^3 or a tetrahedral mesh "
                             "(for a planar region pass its boundary polygon as an (n, 2) array)");
     py::gil_scoped_release release;
+    hot::validate_mesh(mesh, "mesh");
     return hot::make_surface_domain(mesh, "mesh");
   }
   // A polygon: one (n, 2) array, or a list of them (the outer boundary and holes, even-odd rule).
@@ -544,6 +545,7 @@ dE/dweights (n,)); the gradients are None when grad=False. The same call as `hot
         hot::WeightResult r;
         {
           py::gil_scoped_release release;
+          hot::validate_mesh(mesh, "mesh");
           hot::check_mesh_for_weights(mesh, "mesh");
           r = hot::improve_weights(mesh, wo);
         }

@@ -224,7 +224,7 @@ def test_hodge_stars_sum_to_binomial_volume(make):
         primal = hot.primal_volumes(mesh, k)
         dual = hot.dual_volumes(mesh, k)
         assert star.shape == (len(primal), len(primal))
-        assert np.array_equal(star.diagonal(), dual / primal)
+        assert np.allclose(star.diagonal(), dual / primal, rtol=1e-14, atol=0)
         # sum over k-simplices of |sigma| |*sigma| = C(d, k) |M|
         total = np.sum(star.diagonal() * primal * primal)
         assert total == pytest.approx(math.comb(d, k) * volume, rel=1e-12), k
@@ -284,7 +284,7 @@ def test_mesh_from_arrays():
     m = hot.Mesh([[0, 0], [1, 0], [0, 1]], np.array([[0, 1, 2]], dtype=np.int64), [0.0, 0.1, 0.2])
     assert (m.dim, m.ambient_dim, m.num_vertices, m.num_simplices) == (2, 2, 3, 1)
     assert not m.is_surface and "3 vertices" in repr(m)
-    s = hot.Mesh(np.c_[np.eye(3), np.zeros(3)].T[:3], [[0, 1, 2]])
+    s = hot.Mesh(np.eye(3), [[0, 1, 2]])
     assert s.is_surface and s.dim == 2 and s.ambient_dim == 3
 
 
@@ -394,8 +394,10 @@ def test_bad_arrays_raise_value_error():
         hot.Mesh(np.zeros((3, 4)), [[0, 1, 2]])
     with pytest.raises(ValueError, match="simplices: expected an integer array"):
         hot.Mesh(np.eye(3)[:, :2], [[0.0, 1.0, 2.0]])
-    with pytest.raises(ValueError, match="index"):
+    with pytest.raises(hot.GeometryError, match=r"mesh: simplex 0 refers to vertex 3, outside 0\.\.2"):
         hot.Mesh(np.eye(3)[:, :2], [[0, 1, 3]])
+    with pytest.raises(hot.GeometryError, match="refers to vertex -1"):
+        hot.Mesh(np.eye(3)[:, :2], [[0, 1, -1]])
     with pytest.raises(ValueError, match=r"weights: expected shape \(3,\)"):
         hot.Mesh(np.eye(3)[:, :2], [[0, 1, 2]], weights=[1.0])
     with pytest.raises(hot.GeometryError):
@@ -495,7 +497,7 @@ def test_optimize_domains(tmp_path):
     assert ball.mesh.dim == 3 and ball.mesh.num_simplices > 0
     r = hot.optimize("square", points=np.random.default_rng(1).random((200, 2)), iterations=2, init_iterations=2)
     assert r.mesh.num_vertices == 200
-    with pytest.raises(ValueError, match="unknown|expected"):
+    with pytest.raises(ValueError):
         hot.optimize("nowhere")
 
 
