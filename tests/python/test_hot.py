@@ -252,7 +252,7 @@ def test_weighted_circumcenters_have_equal_power():
             assert c.shape == (len(cells), mesh.ambient_dim)
             x, w = mesh.points[cells], mesh.weights[cells]
             power = np.sum((x - c[:, None, :]) ** 2, axis=2) - w
-            assert np.allclose(power, power[:, :1], rtol=0, atol=1e-12)
+            assert np.allclose(power, power[:, :1], rtol=1e-9, atol=1e-12)  # slivers: far centres
         assert np.array_equal(hot.weighted_circumcenters(mesh), hot.weighted_circumcenters(mesh, mesh.dim))
         assert np.array_equal(hot.weighted_circumcenters(mesh, 0), mesh.points)
 
