@@ -31,5 +31,14 @@ if [ -n "$python" ]; then
     PYTHONPATH=$site "$python" "$src/examples/python/$example.py" > "$consumer/$example.py.out"
   done
   PYTHONPATH=$site "$python" "$src/examples/python/mesh_weights.py" "$consumer/tets_weights.mesh" > /dev/null
+  # the pip route (setup.py drives the same CMake; this build directory is reused, so it takes seconds),
+  # offline, into a target directory (Debian's pip refuses the system interpreter: PEP 668)
+  if "$python" -m pip --version > /dev/null 2>&1; then
+    rm -rf "$build/_pip"
+    HOT_CMAKE_BUILD_DIR=$build "$python" -m pip install --no-build-isolation --no-deps --no-index -q \
+      --target "$build/_pip" "$src" > "$build/_pip.log" 2>&1 || { cat "$build/_pip.log" >&2; exit 1; }
+    PYTHONPATH=$build/_pip "$python" -c "import hot, sys; assert hot.__file__.startswith('$build/_pip'), hot.__file__; hot.stats(hot.read('$src/tests/data/io/tets.mesh'))"
+    test -f "$build/_pip/hot/_hot.pyi" && test -f "$build/_pip/hot/py.typed"
+  fi
 fi
 echo "package and examples: ok"
