@@ -1,6 +1,8 @@
 #include <cstdio>
 #include <iostream>
 
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
 #include "hot/core/energy.hpp"
 #include "hot/core/error.hpp"
