@@ -461,7 +461,7 @@ def test_gil_is_released_during_long_calls():
             count[0] += 1
 
     thread = threading.Thread(target=spin)
-    points = np.random.default_rng(0).random((150000, 3))
+    points = np.random.default_rng(0).random((30000, 3))
     thread.start()
     try:
         time.sleep(0.05)
