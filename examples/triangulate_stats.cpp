@@ -16,7 +16,8 @@ int main(int argc, char** argv) try {
   const unsigned seed = argc > 2 ? unsigned(std::stoul(argv[2])) : 1;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<double> points(2 * size_t(n)), weights(size_t(n));
+  std::vector<double> points(2 * size_t(n));
+  std::vector<double> weights(static_cast<size_t>(n));
   for (double& x : points) x = u(rng);
   for (double& w : weights) w = 1e-3 * u(rng);  // small weights: a regular, non-Delaunay triangulation
 
