@@ -303,6 +303,17 @@ a file (finite values, indices in range, no degenerate simplex) and raises hot.G
       .def("orient_positively", &hot::orient_positively,
            "Reorients the top simplices of a full-dimensional mesh so that every signed volume is positive; "
            "returns how many were flipped (surfaces: 0).")
+      .def(py::pickle(
+          [](const hot::Mesh& mesh) {  // (points, simplices, weights), copies
+            return py::make_tuple(
+                to_numpy(std::vector<double>(mesh.positions), {mesh.num_vertices(), mesh.ambient_dim}),
+                to_numpy(std::vector<int>(mesh.simplices), {mesh.num_simplices(), mesh.simplex_size()}),
+                to_numpy(std::vector<double>(mesh.weights), {py::ssize_t(mesh.weights.size())}));
+          },
+          [](const py::tuple& state) {
+            if (state.size() != 3) throw py::value_error("Mesh: bad pickle state");
+            return make_mesh(state[0], state[1], state[2], false);
+          }))
       .def("__repr__", &mesh_repr);
 
   // ---- triangulation ----
@@ -736,4 +747,9 @@ Ctrl-C stops the run after the current step: KeyboardInterrupt is raised with th
 
   m.def("simd_kernel", &hot::hot22_simd_kernel, "The instruction set of the packed HOT_{2,2} kernel on this machine.");
   m.attr("__version__") = HOT_VERSION;
+  // The public names live in the package hot (python/hot/__init__.py re-exports them): tracebacks, reprs and
+  // pickles say hot.Mesh, hot.InputError.
+  for (const char* name : {"Error", "InputError", "GeometryError", "Mesh", "RegularTriangulation", "WeightResult",
+                           "OptimizeResult"})
+    m.attr(name).attr("__module__") = "hot";
 }

@@ -8,7 +8,7 @@ are views of the mesh's memory.
 
     import numpy as np, hot
     rng = np.random.default_rng(1)
-    tri = hot.regular_triangulation(rng.random((200, 2)), 1e-3 * rng.random(200))
+    tri = hot.regular_triangulation(rng.random((200, 2)), 1e-4 * rng.random(200))
     mesh = tri.mesh
     print(hot.stats(mesh)["outcentered"])            # the `hot stats --json` object
     value, dx, dw = hot.energy(mesh, star=1)          # *1-HOT_{2,2} and its gradients

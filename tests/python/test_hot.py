@@ -280,6 +280,17 @@ def test_mesh_properties_are_views():
     assert np.array_equal(view, np.eye(3)[:, :2])
 
 
+def test_mesh_pickles():
+    import pickle
+
+    mesh = tet_mesh()
+    back = pickle.loads(pickle.dumps(mesh))
+    assert type(back) is hot.Mesh and repr(back) == repr(mesh)
+    for name in ("points", "simplices", "weights"):
+        assert np.array_equal(getattr(back, name), getattr(mesh, name))
+    assert hot.Mesh.__module__ == "hot" and hot.InputError.__module__ == "hot"
+
+
 def test_mesh_from_arrays():
     m = hot.Mesh([[0, 0], [1, 0], [0, 1]], np.array([[0, 1, 2]], dtype=np.int64), [0.0, 0.1, 0.2])
     assert (m.dim, m.ambient_dim, m.num_vertices, m.num_simplices) == (2, 2, 3, 1)
