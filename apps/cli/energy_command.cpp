@@ -42,7 +42,20 @@ void add_energy_command(CLI::App& app) {
     eo.grad_positions = eo.grad_weights = opt->grad;
     const EnergyResult r = opt->density ? hot_density(mesh, mix, eo) : hot_energy(mesh, mix, eo);
     if (!opt->json) {
-      std::printf("%s: %s%s = %.17g\n", opt->mesh.c_str(), to_string(mix.energy), opt->density ? " / |M|" : "", r.energy);
+      std::string stars;  // "*1" or "1 *0 + 0.5 *2"
+      for (int k = 0; k <= mesh.dim; ++k) {
+        const double c = mix.star_weight[size_t(k)];
+        if (c == 0) continue;
+        char term[48];
+        if (c == 1)
+          std::snprintf(term, sizeof term, "*%d", k);
+        else
+          std::snprintf(term, sizeof term, "%g *%d", c, k);
+        stars += (stars.empty() ? "" : " + ") + std::string(term);
+      }
+      if (stars.find('+') != std::string::npos) stars = "(" + stars + ")";
+      std::printf("%s: %s-%s%s = %.17g\n", opt->mesh.c_str(), stars.c_str(), to_string(mix.energy),
+                  opt->density ? " / |M|" : "", r.energy);
       return;
     }
     nlohmann::json stars = nlohmann::json::object();
