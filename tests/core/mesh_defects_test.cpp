@@ -53,6 +53,12 @@ TEST(MeshDefects, TheUnitSquareAndItsBrokenVariants) {
     EXPECT_EQ(d.folded_facets, 0);
     EXPECT_EQ(d.inverted, 0);
   }
+  {  // a vertex that no triangle uses, inside one (a hidden vertex of a regular triangulation): no overlap
+    std::vector<double> x = kSquare;
+    x.insert(x.end(), {0.7, 0.2});
+    const auto d = hot::mesh_defects(planar(x, {0, 1, 2, 0, 2, 3}));
+    EXPECT_FALSE(d.any()) << d.describe(2);
+  }
   {  // two positive triangles on the same side of their common edge
     const auto d = hot::mesh_defects(planar({0, 0, 1, 0, 0.5, 1, 0.5, 0.5}, {0, 1, 2, 0, 1, 3}));
     EXPECT_EQ(d.folded_facets, 1);

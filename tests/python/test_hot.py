@@ -121,6 +121,19 @@ def test_energy_agrees_with_stats():
         assert hot.energy(mesh, star=k, grad=False)[0] == s["hot22"][f"star{k}"]
 
 
+def test_hidden_vertices_are_no_defect():
+    import warnings
+
+    rng = np.random.default_rng(4)
+    tri = hot.regular_triangulation(rng.random((300, 2)), 3e-3 * rng.random(300))
+    assert len(tri.hidden) > 0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no "not an embedding" warning
+        s = hot.stats(tri.mesh)
+    assert s["overlapping"] == 0 and s["hidden_vertices"] == len(tri.hidden)
+    assert np.all(np.isin(tri.hidden, tri.mesh.simplices, invert=True))
+
+
 def test_improve_weights_equal_cli(tmp_path, mesh_files):
     for path in mesh_files[:2]:
         mesh = hot.read(str(path))
