@@ -45,6 +45,13 @@ if(HOT_SANITIZE)
   add_link_options(${HOT_SANITIZE_FLAGS})
 endif()
 
+# An instrumented extension cannot be loaded into Debian's uninstrumented python3, and an installed package of
+# instrumented libraries would not link into an uninstrumented consumer: no Python module, no package test.
+if(HOT_SANITIZE AND HOT_BUILD_PYTHON)
+  message(STATUS "HOT_SANITIZE: the Python module and the package test are not built")
+  set(HOT_BUILD_PYTHON OFF)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(CGAL 5.5 REQUIRED)
@@ -274,11 +281,13 @@ if(HOT_BUILD_TESTS)
   # The C++ package as a user gets it: cmake --install into build/_install, then examples/ (a consumer
   # project calling only find_package(hot REQUIRED)) configured, built and run against it, and the Python
   # examples run against the installed module.
-  add_test(NAME package.InstallAndBuildExamples
-           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/package_examples.sh ${CMAKE_CURRENT_BINARY_DIR}
-                   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_COMMAND} "$<IF:$<BOOL:${HOT_BUILD_PYTHON}>,${Python_EXECUTABLE},>"
-                   "${HOT_PYTHON_INSTALL_DIR}")
-  set_tests_properties(package.InstallAndBuildExamples PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
+  if(NOT HOT_SANITIZE)
+    add_test(NAME package.InstallAndBuildExamples
+             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/package_examples.sh ${CMAKE_CURRENT_BINARY_DIR}
+                     ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_COMMAND} "$<IF:$<BOOL:${HOT_BUILD_PYTHON}>,${Python_EXECUTABLE},>"
+                     "${HOT_PYTHON_INSTALL_DIR}")
+    set_tests_properties(package.InstallAndBuildExamples PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
+  endif()
   add_test(NAME IsaObjects.ExportOnlyTheirOwnSymbols COMMAND sh ${CMAKE_SOURCE_DIR}/tests/scripts/isa_symbols.sh ${HOT_ISA_OBJECTS})
 endif()
 
