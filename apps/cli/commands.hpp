@@ -15,9 +15,9 @@ namespace hot::cli {
 // Creates the parent directory of an output path when missing (outputs are then written atomically).
 void make_parent_directory(const std::string& path);
 
-// "0:1,2:0.5" (or "1"): a weighted combination of the stars of dimension `dim`. Every weight must be finite
-// and >= 0, and one > 0.
-StarMix parse_stars(const std::string& spec, int dim);
+// "0:1,2:0.5" (or "1"): a weighted combination of stars; the library's (hot/core/energy.hpp), shared with the
+// Python module.
+using hot::parse_stars;
 
 // CLI11 validator: the value is a finite number (CLI11's PositiveNumber / NonNegativeNumber let NaN through).
 inline const CLI::Validator kFinite(
@@ -35,6 +35,7 @@ inline const CLI::Validator kFinite(
     "FINITE");
 
 void add_stats_command(CLI::App& app);
+void add_energy_command(CLI::App& app);
 void add_triangulate_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_optimize_command(CLI::App& app);
