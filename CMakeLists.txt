@@ -47,6 +47,7 @@ find_package(CGAL 5.5 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # CHOLMOD (SuiteSparse) ships no CMake package on Debian 12: find it by hand.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
@@ -67,7 +68,7 @@ endif()
 # hot::core — mesh, geometry and predicates, energies, DEC, I/O, analytic and polygon domains, statistics.
 # No CGAL here (it compiles slowly).
 add_library(hot_core STATIC
-  src/core/mesh/mesh.cpp src/core/mesh/mesh_defects.cpp
+  src/core/mesh/mesh.cpp src/core/mesh/mesh_defects.cpp src/core/mesh/transfer_references.cpp
   src/core/geometry/simplex.cpp src/core/geometry/complex.cpp src/core/geometry/primal_dual.cpp
   src/core/geometry/regularity.cpp src/core/geometry/dihedral.cpp src/core/geometry/mesh_geometry.cpp
   src/core/energy/hot22.cpp src/core/energy/hot11.cpp src/core/energy/hot11_transport.cpp
@@ -76,11 +77,12 @@ add_library(hot_core STATIC
   src/core/dec/condition.cpp src/core/dec/hodge_errors.cpp
   src/core/io/io.cpp src/core/io/common.cpp src/core/io/medit.cpp src/core/io/obj.cpp src/core/io/off.cpp
   src/core/io/ply.cpp src/core/io/stl.cpp src/core/io/tetgen.cpp src/core/io/vtu.cpp
+  src/core/io/vtu_writer.cpp src/core/io/vtu_reader.cpp src/core/io/gmsh.cpp
   src/core/domain/analytic_domains.cpp src/core/domain/polygon_domain.cpp src/core/domain/lattice_sampling.cpp
   src/core/stats/stats.cpp src/core/stats/quality_fields.cpp)
 add_library(hot::core ALIAS hot_core)
 target_include_directories(hot_core PUBLIC include)
-target_link_libraries(hot_core PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json Threads::Threads hot_cholmod)
+target_link_libraries(hot_core PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json Threads::Threads hot_cholmod PRIVATE ZLIB::ZLIB)
 target_compile_options(hot_core PRIVATE ${HOT_WARNINGS})
 
 # The packed HOT_{2,2} tetrahedron kernel, one object per instruction set, chosen at run time
@@ -175,7 +177,9 @@ if(HOT_BUILD_TESTS)
     target_compile_definitions(${name} PRIVATE HOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endfunction()
-  hot_test_executable(hot_core_tests hot::core tests/core/dec_test.cpp tests/core/io_test.cpp tests/core/mesh_defects_test.cpp)
+  hot_test_executable(hot_core_tests hot::core tests/core/dec_test.cpp tests/core/io_test.cpp tests/core/mesh_defects_test.cpp
+    tests/core/formats_test.cpp)
+  target_include_directories(hot_core_tests PRIVATE src/core/io)
   hot_test_executable(hot_cgal_tests hot::cgal
     tests/cgal/triangulation_test.cpp tests/cgal/geometry_test.cpp tests/cgal/regularity_test.cpp
     tests/cgal/energy_test.cpp tests/cgal/energy_integration_test.cpp tests/cgal/hot11_test.cpp

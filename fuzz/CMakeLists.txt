@@ -14,7 +14,7 @@ function(hot_fuzzer name source)
 endfunction()
 
 set(HOT_FUZZERS "")
-foreach(format mesh off obj ply stl node)
+foreach(format mesh msh vtu off obj ply stl node)
   hot_fuzzer(fuzz_${format} read_fuzzer.cpp HOT_FUZZ_FILE="fuzz.${format}")
 endforeach()
 hot_fuzzer(fuzz_sol sol_fuzzer.cpp)

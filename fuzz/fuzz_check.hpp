@@ -30,6 +30,7 @@ inline void check_mesh(const hot::Mesh& m, bool has_weights) {
     if (!std::isfinite(x)) fail("non-finite coordinate");
   for (int v : m.simplices)
     if (v < 0 || v >= n) fail("index " + std::to_string(v) + " outside 0.." + std::to_string(n - 1));
+  if (const std::string p = hot::optional_fields_problem(m); !p.empty()) fail("optional fields: " + p);
   if (has_weights) {
     if (m.weights.size() != size_t(n)) fail("weights size");
     for (double w : m.weights)

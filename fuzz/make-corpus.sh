@@ -41,7 +41,7 @@ add_file() {  # add_file FILE [VARIANTS]: into the reader harness of its extensi
   # (VARIANTS "0 6 12": also with HOT_{1,1} and with the DEC metrics; default "0")
   local f=$1 ext=${1##*.} variants=${2:-0}
   case "$ext" in
-    mesh | off | obj | ply | stl | node | sol) put "$ext" "$f" ;;
+    mesh | msh | vtu | off | obj | ply | stl | node | sol) put "$ext" "$f" ;;
     *) return 0 ;;
   esac
   local sel

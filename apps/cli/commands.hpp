@@ -7,6 +7,7 @@
 #include <string>
 
 #include "hot/core/energy.hpp"
+#include "hot/core/io.hpp"
 
 
 namespace hot::cli {
@@ -32,6 +33,26 @@ inline const CLI::Validator kFinite(
       return std::isfinite(v) ? std::string() : std::string("not a finite number: ") + s;
     },
     "FINITE");
+
+// --encoding and --msh-version of the commands that write a mesh (the library's WriteOptions).
+struct OutputEncodingOptions {
+  std::string encoding = "auto", msh_version = "4.1";
+  WriteOptions write_options() const { return WriteOptions{parse_encoding(encoding), msh_version}; }
+};
+inline void add_output_encoding_options(CLI::App* cmd, OutputEncodingOptions& o) {
+  cmd->add_option("--encoding", o.encoding,
+                  "Output encoding: auto (.vtu: ASCII up to 100000 simplices, zlib above; .msh: ASCII) | ascii |\n"
+                  "binary (.vtu raw base64, .msh binary) | zlib (.vtu compressed)")
+      ->check(CLI::IsMember({"auto", "ascii", "binary", "zlib"}))
+      ->capture_default_str();
+  cmd->add_option("--msh-version", o.msh_version, "Gmsh .msh output version: 4.1 | 2.2")
+      ->check(CLI::IsMember({"4.1", "2.2"}))
+      ->capture_default_str();
+}
+
+// "hot: note: FILE: N isolated vertices (used by no simplex) kept in place with their weights" on stderr
+// when there are any; returns their number.
+int note_isolated_vertices(const Mesh& mesh, const std::string& file);
 
 void add_stats_command(CLI::App& app);
 void add_triangulate_command(CLI::App& app);

@@ -11,14 +11,18 @@
 namespace hot::cli {
 
 void add_convert_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("convert", "Convert a mesh between formats (by extension); VTU output carries the\n"
-                                            "weights and per-simplex quality fields for ParaView.");
+  auto* cmd = app.add_subcommand("convert", "Convert a mesh between formats (by extension): weights, reference tags,\n"
+                                            "boundary faces and isolated vertices are carried where the format can\n"
+                                            "hold them (README: formats); VTU output also carries per-simplex quality\n"
+                                            "fields for ParaView.");
   struct Options {
     std::string input, output, weights;
+    OutputEncodingOptions encoding;
   };
   auto opt = std::make_shared<Options>();
-  cmd->add_option("INPUT", opt->input, "Input mesh")->required();
-  cmd->add_option("OUTPUT", opt->output, "Output mesh (.mesh+.sol, .off+.sol, .vtu, .node/.ele)")->required();
+  cmd->add_option("INPUT", opt->input, "Input mesh (.mesh[+.sol], .msh, .vtu, .off, .obj, .ply, .stl, .node/.ele)")->required();
+  cmd->add_option("OUTPUT", opt->output, "Output mesh (.mesh+.sol, .msh, .vtu, .off+.sol, .node/.ele)")->required();
+  add_output_encoding_options(cmd, opt->encoding);
   cmd->add_option("--weights", opt->weights, "Weights file (.sol), overriding the input's sibling .sol");
   cmd->callback([opt] {
     if (!opt->output.empty()) make_parent_directory(opt->output);
@@ -33,8 +37,9 @@ void add_convert_command(CLI::App& app) {
     for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
     const bool carries_fields = ext == ".vtu";
     const auto fields = carries_fields ? simplex_quality_fields(mesh) : CellFields{};
+    note_isolated_vertices(mesh, opt->input);
     const OutputSection writing;
-    write_mesh(opt->output, mesh, fields);
+    write_mesh(opt->output, mesh, fields, opt->encoding.write_options());
     std::cerr << "wrote " << opt->output << "\n";
   });
 }

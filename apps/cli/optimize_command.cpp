@@ -52,6 +52,7 @@ void add_optimize_command(CLI::App& app) {
     std::uint64_t seed = 1;
     double tolerance = OptimizeOptions{}.relative_tolerance;
     bool fix_boundary = false, quiet = false;
+    OutputEncodingOptions encoding;
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("--domain", opt->domain,
@@ -93,8 +94,12 @@ void add_optimize_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--init-mesh", opt->init_mesh,
                   "Start from the vertices (and weights) of this mesh instead of sampling the domain\n"
-                  "(e.g. a CGAL Mesh_3 ODT mesh; combine with --init-iterations 0)");
-  cmd->add_option("-o,--output", opt->output, "Output mesh: .mesh (+ .sol weights), .vtu, .node/.ele, .off")->capture_default_str();
+                  "(e.g. a CGAL Mesh_3 ODT mesh; combine with --init-iterations 0). The result has the same\n"
+                  "vertices (isolated ones included) and their refs; the connectivity is rebuilt, each simplex\n"
+                  "takes the ref of the input simplex containing its centroid, boundary faces that of the\n"
+                  "nearest input boundary face");
+  cmd->add_option("-o,--output", opt->output, "Output mesh: .mesh (+ .sol weights), .msh, .vtu, .node/.ele, .off")->capture_default_str();
+  add_output_encoding_options(cmd, opt->encoding);
   cmd->add_option("--report", opt->report, "JSON report: hot stats of the initial and final mesh, every iteration");
   cmd->add_option("--svg", opt->svg, "2D: picture of the mesh, power diagram and outcentred triangles");
   cmd->add_flag("--quiet,-q", opt->quiet, "No table on stdout");
@@ -110,10 +115,12 @@ void add_optimize_command(CLI::App& app) {
     if (!opt->svg.empty() && dim != 2) throw Error("--svg is for 2D domains");
     if (opt->init_mesh.empty()) check_memory_for_vertices(dim, opt->vertices);
     std::vector<double> x, w;
+    Mesh start;  // the --init-mesh, whose refs the result takes
     if (!opt->init_mesh.empty()) {
-      const Mesh start = read_mesh(opt->init_mesh);
+      start = read_mesh(opt->init_mesh);
       if (start.ambient_dim != dim || start.dim != dim)
         throw InputError(opt->init_mesh, 0, "--init-mesh: expected a " + std::to_string(dim) + "D mesh of the domain");
+      note_isolated_vertices(start, opt->init_mesh);
       x = start.positions;
       w = start.weights;
       opt->vertices = start.num_vertices();
@@ -156,7 +163,13 @@ void add_optimize_command(CLI::App& app) {
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     {
     const OutputSection writing;  // a signal now waits until the mesh, weights, picture and report are on disk
-    write_mesh(opt->output, res.mesh, simplex_quality_fields(final_geometry));
+    if (opt->init_mesh.empty()) {
+      write_mesh(opt->output, res.mesh, simplex_quality_fields(final_geometry), opt->encoding.write_options());
+    } else {
+      Mesh out = res.mesh;
+      transfer_references(start, out, res.original_index);
+      write_mesh(opt->output, out, simplex_quality_fields(final_geometry), opt->encoding.write_options());
+    }
     if (!opt->svg.empty()) {
       SvgOptions so;
       so.title = domain->name() + ", " + opt->method + ", " + std::to_string(opt->vertices) + " vertices";

@@ -1,5 +1,7 @@
 #include <iostream>
 
+#include "hot/core/mesh.hpp"
+
 #include "commands.hpp"
 #include "progress.hpp"
 #include "hot/core/io.hpp"
@@ -7,6 +9,14 @@
 #include "hot/core/stats.hpp"
 
 namespace hot::cli {
+
+int note_isolated_vertices(const Mesh& mesh, const std::string& file) {
+  const int isolated = count_unreferenced_vertices(mesh);
+  if (isolated > 0)
+    std::cerr << "hot: note: " << file << ": " << isolated << " isolated vert" << (isolated == 1 ? "ex" : "ices")
+              << " (used by no simplex) kept in place with " << (isolated == 1 ? "its weight" : "their weights") << "\n";
+  return isolated;
+}
 
 void add_stats_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("stats", "Print the primal-dual quality of a weighted mesh: outcentred simplices,\n"
@@ -17,7 +27,7 @@ void add_stats_command(CLI::App& app) {
     double far = 0.005;
   };
   auto opt = std::make_shared<Options>();
-  cmd->add_option("MESH", opt->mesh, "Mesh file (.mesh[+.sol], .off, .obj, .ply, .stl, .node/.ele)")->required();
+  cmd->add_option("MESH", opt->mesh, "Mesh file (.mesh[+.sol], .msh, .vtu, .off, .obj, .ply, .stl, .node/.ele)")->required();
   cmd->add_option("--weights", opt->weights, "Weights file (.sol), overriding the mesh's sibling .sol");
   cmd->add_flag("--json", opt->json, "Print exactly one JSON object on stdout");
   cmd->add_flag("--metrics", opt->metrics,
@@ -33,6 +43,7 @@ void add_stats_command(CLI::App& app) {
     ro.weights_file = opt->weights;
     Mesh mesh = read_mesh(opt->mesh, ro);
     validate_mesh(mesh, opt->mesh);
+    note_isolated_vertices(mesh, opt->mesh);
     StatsOptions so;
     so.dec_metrics = opt->metrics;
     so.hot11 = opt->hot11;

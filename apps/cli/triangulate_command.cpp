@@ -21,6 +21,7 @@ void add_triangulate_command(CLI::App& app) {
     int vertices = 500;
     std::uint64_t seed = 1;
     double weight_noise = 0;
+    OutputEncodingOptions encoding;
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("--domain", opt->domain, "disk | square (2D), ball | box (3D), or a domain file")
@@ -31,8 +32,9 @@ void add_triangulate_command(CLI::App& app) {
                   "Random weights uniform in [-a, a] * h^2 (h: mean spacing), to get a non-Delaunay regular mesh")
       ->check(CLI::NonNegativeNumber & kFinite)
       ->capture_default_str();
-  cmd->add_option("-o,--output", opt->output, "Output mesh (.mesh writes .sol weights; .vtu, .off, .node)")
+  cmd->add_option("-o,--output", opt->output, "Output mesh (.mesh writes .sol weights; .msh, .vtu, .off, .node)")
       ->capture_default_str();
+  add_output_encoding_options(cmd, opt->encoding);
   cmd->add_option("--report", opt->report, "Write the hot stats JSON of the result here");
   cmd->callback([opt] {
     if (!opt->output.empty()) make_parent_directory(opt->output);
@@ -55,7 +57,7 @@ void add_triangulate_command(CLI::App& app) {
     {
       const auto fields = simplex_quality_fields(geometry);
       const OutputSection writing;
-      write_mesh(opt->output, rt.mesh, fields);
+      write_mesh(opt->output, rt.mesh, fields, opt->encoding.write_options());
       if (!opt->report.empty()) write_file_atomically(opt->report, to_json(st).dump(2) + "\n");
     }
     std::cout << to_table(st, opt->output);

@@ -22,10 +22,14 @@ void add_weights_command(CLI::App& app) {
     std::string input, output, report, weights, method, stars, solver = "cg", energy = "hot22";
     int star = -1, iterations = 500;
     bool keep_regular = false;
+    OutputEncodingOptions encoding;
   };
   auto opt = std::make_shared<Options>();
-  cmd->add_option("INPUT", opt->input, "Mesh: planar, tetrahedral or surface (.mesh, .off, .obj, .ply, .stl, .node/.ele)")->required();
-  cmd->add_option("-o,--output", opt->output, "Output: .mesh (+ .sol), .off (+ .sol), .vtu, .node/.ele")->required();
+  cmd->add_option("INPUT", opt->input,
+                  "Mesh: planar, tetrahedral or surface (.mesh, .msh, .vtu, .off, .obj, .ply, .stl, .node/.ele); its\n"
+                  "reference tags, boundary faces and isolated vertices are written back unchanged")->required();
+  cmd->add_option("-o,--output", opt->output, "Output: .mesh (+ .sol), .msh, .vtu, .off (+ .sol), .node/.ele")->required();
+  add_output_encoding_options(cmd, opt->encoding);
   cmd->add_option("--weights", opt->weights, "Initial weights (.sol), overriding the input's sibling .sol");
   cmd->add_option("--star", opt->star, "Hodge star k to optimise (0..d; default d)")->check(CLI::Range(0, 3));
   cmd->add_option("--stars", opt->stars, "Weighted combination of stars, e.g. 1:1,2:1 (implies --method lbfgs)");
@@ -49,6 +53,7 @@ void add_weights_command(CLI::App& app) {
     ro.weights_file = opt->weights;
     Mesh mesh = read_mesh(opt->input, ro);
     check_mesh_for_weights(mesh, opt->input);
+    const int isolated = note_isolated_vertices(mesh, opt->input);
     const int d = mesh.dim;
     if (opt->star > d) throw Error("--star " + std::to_string(opt->star) + ": no such star in dimension " + std::to_string(d));
     WeightOptions wo;
@@ -82,14 +87,15 @@ void add_weights_command(CLI::App& app) {
     const auto fields = simplex_quality_fields(geometry);
     {
     const OutputSection writing;
-    write_mesh(opt->output, out, fields);
+    write_mesh(opt->output, out, fields, opt->encoding.write_options());
     if (!opt->report.empty()) {
       nlohmann::json stars = nlohmann::json::object();
       for (int k = 0; k <= d; ++k) stars["star" + std::to_string(k)] = mix.star_weight[size_t(k)];
       const nlohmann::json rep = {{"input", opt->input},       {"method", method}, {"energy", opt->energy},
                                   {"stars", stars},            {"iterations", iterations},
                                   {"seconds", secs},           {"energy_before", energy_before},
-                                  {"energy_after", energy_after}, {"before", to_json(before)},
+                                  {"energy_after", energy_after}, {"isolated_vertices", isolated},
+                                  {"before", to_json(before)},
                                   {"after", to_json(after)}};
       write_file_atomically(opt->report, rep.dump(2) + "\n");
     }

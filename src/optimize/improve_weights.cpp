@@ -27,7 +27,9 @@ WeightMethod parse_weight_method(const std::string& name) {
   throw Error("unknown weight method '" + name + "' (expected auto, exact, local or lbfgs)");
 }
 
-WeightResult improve_weights(const Mesh& mesh, const WeightOptions& options) {
+namespace {
+
+WeightResult improve_weights_of_used_vertices(const Mesh& mesh, const WeightOptions& options) {
   const int d = mesh.dim;
   StarMix mix = options.mix;
   const bool empty = std::all_of(mix.star_weight.begin(), mix.star_weight.end(), [](double c) { return c == 0; });
@@ -78,12 +80,38 @@ WeightResult improve_weights(const Mesh& mesh, const WeightOptions& options) {
   return out;
 }
 
+}  // namespace
+
+WeightResult improve_weights(const Mesh& mesh, const WeightOptions& options) {
+  if (count_unreferenced_vertices(mesh) == 0) return improve_weights_of_used_vertices(mesh, options);
+  // Isolated vertices take no part in the dual: the solvers run on the used vertices, renumbered, and the
+  // isolated ones keep their weight.
+  const int n = mesh.num_vertices(), a = mesh.ambient_dim;
+  std::vector<int> compact(size_t(n), -1), used;
+  for (int v : mesh.simplices)
+    if (compact[size_t(v)] < 0) compact[size_t(v)] = 0;
+  Mesh sub;
+  sub.dim = mesh.dim;
+  sub.ambient_dim = a;
+  for (int v = 0; v < n; ++v)
+    if (compact[size_t(v)] == 0) {
+      compact[size_t(v)] = int(used.size());
+      used.push_back(v);
+      sub.positions.insert(sub.positions.end(), mesh.point(v), mesh.point(v) + a);
+      sub.weights.push_back(mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v)]);
+    }
+  sub.simplices.reserve(mesh.simplices.size());
+  for (int v : mesh.simplices) sub.simplices.push_back(compact[size_t(v)]);
+  WeightResult r = improve_weights_of_used_vertices(sub, options);
+  std::vector<double> weights = mesh.weights.empty() ? std::vector<double>(size_t(n), 0.0) : mesh.weights;
+  for (size_t i = 0; i < used.size(); ++i) weights[size_t(used[i])] = r.weights[i];
+  r.weights = std::move(weights);
+  return r;
+}
+
 void check_mesh_for_weights(Mesh& mesh, const std::string& file) {
   validate_mesh(mesh, file);
   if (mesh.num_simplices() == 0) throw InputError(file, 0, "the mesh has no simplices");
-  const int isolated = count_unreferenced_vertices(mesh);
-  if (isolated)
-    throw InputError(file, 0, std::to_string(isolated) + " isolated vertices (referenced by no simplex): remove them first");
   const MeshDefects defects = mesh_defects(mesh);
   if (defects.any())
     throw InputError(file, 0, "not an embedding, no dual to optimise: " + defects.describe(mesh.dim));

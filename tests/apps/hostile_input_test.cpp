@@ -731,6 +731,141 @@ TEST(HostileInput, StlBinary) {
   run_cases("stl_binary", cases);
 }
 
+// ---- Gmsh .msh ------------------------------------------------------------------------------------------------
+
+// Line (0-based) of the first line equal to `what`, or npos.
+size_t find_line(const std::vector<std::string>& lines, const std::string& what, size_t from = 0) {
+  for (size_t i = from; i < lines.size(); ++i)
+    if (lines[i] == what) return i;
+  return std::string::npos;
+}
+
+void add_msh_ascii_cases(std::vector<Case>& cases, const std::string& name) {
+  const Base b = base(name);
+  const std::string f = b.input, text = b.files.at(f);
+  const std::vector<std::string> lines = split_lines(text);
+  const bool v4 = lines[1].rfind("4.1", 0) == 0;
+  const size_t nodes = find_line(lines, "$Nodes"), elements = find_line(lines, "$Elements");
+  const size_t end_nodes = find_line(lines, "$EndNodes");
+  ASSERT_NE(nodes, std::string::npos);
+  ASSERT_NE(end_nodes, std::string::npos);
+  // a cut right after a section's end (from $EndNodes on: a point set, then a mesh) leaves a valid file
+  add_truncations(cases, b, f, [&](size_t k) { return k > end_nodes && lines[k - 1].rfind("$End", 0) == 0; },
+                  [&](size_t k) { return k > nodes; });
+  // the node and element counts (2.2: the line after the section; 4.1: its first two tokens)
+  for (size_t section : {nodes, elements})
+    for (size_t token : v4 ? std::vector<size_t>{0, 1} : std::vector<size_t>{0})
+      for (const auto& v : kHugeCounts) cases.push_back(variant(b, "count " + v, f, replace_token(text, section + 1, token, v), long(section + 2)));
+  // a coordinate and a node tag of an element
+  const size_t first_coordinate = v4 ? nodes + 3 + size_t(std::stoi(tokens(lines[nodes + 2])[3])) : nodes + 2;
+  const size_t coordinate_token = v4 ? 0 : 1;
+  for (const auto& v : kBadNumbers)
+    cases.push_back(variant(b, "coordinate " + v, f, replace_token(text, first_coordinate, coordinate_token, v), long(first_coordinate + 1)));
+  const size_t first_element = v4 ? elements + 3 : elements + 2;
+  const size_t node_token = tokens(lines[first_element]).size() - 1;
+  for (const std::string& v : {"-1", "0", "999999", "9223372036854775808", "x", "1.5"})
+    cases.push_back(variant(b, "element node tag " + v, f, replace_token(text, first_element, node_token, v)));
+  if (!v4) {
+    cases.push_back(variant(b, "element type 99", f, replace_token(text, first_element, 1, "99"), long(first_element + 1)));
+    cases.push_back(variant(b, "element type 3 (quadrangle)", f, replace_token(text, first_element, 1, "3")));
+    cases.push_back(variant(b, "tag count -1", f, replace_token(text, first_element, 2, "-1"), long(first_element + 1)));
+    cases.push_back(variant(b, "tag count 2147483647", f, replace_token(text, first_element, 2, "2147483647"), long(first_element + 1)));
+  } else {
+    cases.push_back(variant(b, "block element type 99", f, replace_token(text, elements + 2, 2, "99"), long(elements + 3)));
+    cases.push_back(variant(b, "block dimension 7", f, replace_token(text, elements + 2, 0, "7"), long(elements + 3)));
+    cases.push_back(variant(b, "block count huge", f, replace_token(text, elements + 2, 3, "500000000"), long(elements + 3)));
+  }
+  cases.push_back(variant(b, "duplicate node tag", f, replace_token(text, v4 ? nodes + 4 : nodes + 3, 0, v4 ? tokens(lines[nodes + 3])[0] : "1")));
+  cases.push_back(variant(b, "version 4.0", f, replace_line(text, 1, "4.0 0 8"), 2));
+  cases.push_back(variant(b, "version x", f, replace_line(text, 1, "x 0 8"), 2));
+  cases.push_back(variant(b, "data size 4", f, replace_line(text, 1, v4 ? "4.1 0 4" : "2.2 0 4"), 2));
+  cases.push_back(variant(b, "no $EndNodes", f, remove_line(text, find_line(lines, "$EndNodes"))));
+  cases.push_back(variant(b, "no $MeshFormat", f, join(std::vector<std::string>(lines.begin() + 3, lines.end())), 1));
+  cases.push_back(variant(b, "unterminated section", f, text + "$Comments\nhello\n"));
+  cases.push_back(variant(b, "garbage after", f, text + "garbage\n", long(lines.size() + 1)));
+}
+
+TEST(HostileInput, MshAscii) {
+  std::vector<Case> cases;
+  add_msh_ascii_cases(cases, "tets.msh");
+  add_msh_ascii_cases(cases, "square22.msh");
+  run_cases("msh_ascii", cases);
+}
+
+TEST(HostileInput, MshBinary) {
+  std::vector<Case> cases;
+  for (const char* name : {"tets_bin.msh", "square22_bin.msh"}) {
+    const Base b = base(name);
+    const std::string f = b.input, bytes = b.files.at(f);
+    // a cut right after a section's end (from $EndNodes on) leaves a valid file
+    auto ends_a_section = [&](size_t cut) {
+      std::string head = bytes.substr(0, cut);
+      if (!head.empty() && head.back() == '\n') head.pop_back();
+      for (const std::string end : {"$EndNodes", "$EndElements", "$EndNodeData"})
+        if (head.size() >= end.size() && head.compare(head.size() - end.size(), end.size(), end) == 0) return true;
+      return false;
+    };
+    for (size_t cut = 1; cut < bytes.size(); cut += 3)
+      cases.push_back(variant(b, "cut at byte " + std::to_string(cut), f, bytes.substr(0, cut), kAnyLine, ends_a_section(cut)));
+    // every 8-byte (4.1) or 4-byte (2.2) word after $Nodes / $Elements replaced by a huge value or -1
+    const bool v4 = bytes.find("4.1 1 8") != std::string::npos;
+    for (const char* section : {"$Nodes\n", "$Elements\n", "$Entities\n"}) {
+      const size_t at = bytes.find(section);
+      if (at == std::string::npos) continue;
+      const size_t start = at + std::strlen(section) + (v4 ? 0 : bytes.find('\n', at + std::strlen(section)) + 1 - (at + std::strlen(section)));
+      const size_t word = v4 ? 8 : 4;
+      for (size_t w = 0; w < 10; ++w)
+        for (unsigned long long v : {0x7fffffffull, 0xffffffffull, 0xffffffffffffffffull, 500000000ull}) {
+          std::string s = bytes;
+          if (start + (w + 1) * word > s.size()) continue;
+          s.replace(start + w * word, word, word == 8 ? encode<unsigned long long>(v, false) : encode<uint32_t>(uint32_t(v), false));
+          cases.push_back(variant(b, std::string(section, std::strlen(section) - 1) + " word " + std::to_string(w) + " = " + std::to_string(v),
+                                  f, s, kAnyLine, true));
+        }
+    }
+    cases.push_back(variant(b, "big-endian marker", f,
+                            std::string(bytes).replace(bytes.find("8\n") + 2, 4, encode<int32_t>(1, true))));
+  }
+  run_cases("msh_binary", cases);
+}
+
+// ---- VTU --------------------------------------------------------------------------------------------------------
+
+TEST(HostileInput, Vtu) {
+  std::vector<Case> cases;
+  for (const char* name : {"tets.vtu", "tets_zlib.vtu"}) {
+    const Base b = base(name);
+    const std::string f = b.input, text = b.files.at(f);
+    const std::vector<std::string> lines = split_lines(text);
+    add_truncations(cases, b, f, [](size_t) { return false; }, [](size_t) { return true; });
+    for (const auto& v : kHugeCounts) {
+      std::string s = text;
+      const size_t at = s.find("NumberOfPoints=\"") + 16;
+      s.replace(at, s.find('"', at) - at, v);
+      cases.push_back(variant(b, "NumberOfPoints " + v, f, s));
+      s = text;
+      const size_t at2 = s.find("NumberOfCells=\"") + 15;
+      s.replace(at2, s.find('"', at2) - at2, v);
+      cases.push_back(variant(b, "NumberOfCells " + v, f, s));
+    }
+    // every character of the binary payloads flipped, one at a time (a few hundred)
+    const size_t body = text.find("<Points>");
+    for (size_t i = body; i < text.size(); i += 7) {
+      std::string s = text;
+      s[i] = s[i] == 'A' ? 'B' : 'A';
+      cases.push_back(variant(b, "byte " + std::to_string(i) + " changed", f, s, kAnyLine, true));
+    }
+    for (const char* attr : {"header_type=\"UInt64\"", "byte_order=\"LittleEndian\"", "format=\"binary\"", "format=\"ascii\""}) {
+      std::string s = text;
+      const size_t at = s.find(attr);
+      if (at == std::string::npos) continue;
+      s.replace(at, std::strlen(attr), "header_type=\"Int7\"");
+      cases.push_back(variant(b, std::string("attribute ") + attr + " replaced", f, s, kAnyLine, true));
+    }
+  }
+  run_cases("vtu", cases);
+}
+
 // ---- TetGen / Triangle .node + .ele -----------------------------------------------------------------------------
 
 void add_tetgen_cases(std::vector<Case>& cases, const std::string& node, const std::string& ele, bool attribute) {

@@ -919,9 +919,9 @@ TEST_F(VtuIo, CellFieldWithWrongSizeThrowsAndWritesNothing) {
   EXPECT_TRUE(listing().empty());
 }
 
-TEST_F(VtuIo, CannotBeRead) {
+TEST_F(VtuIo, IsReadBack) {
   hot::write_mesh(path("a.vtu"), tet_mesh());
-  expect_read_error(path("a.vtu"), 0, "write-only");
+  expect_same_mesh(tet_mesh(), hot::read_mesh(path("a.vtu")));
 }
 
 // ---- read_mesh in general ---------------------------------------------------------------------------------

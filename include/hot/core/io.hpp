@@ -1,13 +1,18 @@
 #pragma once
 // Mesh input/output. Format is chosen by file extension.
 //
-// Read:  .mesh (Medit, 2D and 3D: Vertices, Triangles, Tetrahedra; a sibling X.sol with SolAtVertices,
-//         one scalar per vertex, is read as weights when present), .off (planar z==0 -> 2D, else surface),
-//         .obj, .ply (ASCII), .stl (ASCII and binary) surfaces, .node/.ele (TetGen/Triangle; weight = first
-//         vertex attribute when present).
-// Write: .mesh (+ sibling .sol holding the weights), .off (+ sibling .sol), .vtu (VTK XML unstructured grid,
-//         ASCII, point field "weight", cell fields from MeshFields), .node/.ele.
-// A tet mesh file that also lists triangles (boundary faces) is a tet mesh; the triangles are ignored.
+// Read:  .mesh (Medit, 2D and 3D: Vertices, Edges, Triangles, Tetrahedra with their refs; a sibling X.sol
+//         with SolAtVertices, one scalar per vertex, is read as weights when present), .msh (Gmsh 4.1 and 2.2,
+//         ASCII and binary: triangles or tetrahedra, lower-dimensional elements as boundary faces, physical
+//         tags as refs, NodeData "weight" as weights), .vtu (VTK XML, ASCII / binary / zlib, inline or
+//         appended: triangles or tetrahedra, point array "weight", point and cell arrays "ref"), .off (planar
+//         z==0 -> 2D, else surface), .obj, .ply (ASCII), .stl (ASCII and binary) surfaces, .node/.ele
+//         (TetGen/Triangle; weight = first vertex attribute when present).
+// Write: .mesh (+ sibling .sol holding the weights), .msh (weights as NodeData "weight"), .off (+ sibling .sol),
+//         .vtu (VTK XML unstructured grid, point field "weight", cell fields from CellFields), .node/.ele.
+// A file that lists top simplices and faces one dimension lower (a tet mesh's triangles, a triangle mesh's
+// edges) is read as a mesh with boundary faces (Mesh::boundary_faces), written back by .mesh and .msh.
+// Vertices used by no simplex (isolated) are kept, in place, by every reader and writer.
 // Every write goes to a temporary file in the same directory, then is renamed over the target; a mesh and
 // its sibling .sol (or .node and .ele) are one unit: the .sol (the .ele) is renamed first and names its mesh
 // (its .node) by an FNV-1a checksum of that file, and reading a pair whose checksum does not match is an
@@ -36,7 +41,22 @@ std::vector<double> read_weights(const std::string& path, int expected_vertices)
 // Per-simplex (cell) scalar fields written to formats that support them (.vtu), by name.
 using CellFields = std::map<std::string, std::vector<double>>;
 
-void write_mesh(const std::string& path, const Mesh& mesh, const CellFields& cell_fields = {});
+// How write_mesh encodes the formats that have several encodings (.vtu, .msh; the others are ASCII).
+//   automatic : .vtu ASCII up to 100000 simplices, zlib-compressed binary above; .msh ASCII
+//   ascii     : text, doubles in the shortest form that reads back as the same value
+//   binary    : .vtu raw binary (base64, inline); .msh binary
+//   compressed: .vtu zlib-compressed binary (base64, inline); refused for .msh
+enum class Encoding { automatic, ascii, binary, compressed };
+// "auto" | "ascii" | "binary" | "zlib"; throws hot::Error otherwise.
+Encoding parse_encoding(const std::string& name);
+
+struct WriteOptions {
+  Encoding encoding = Encoding::automatic;
+  std::string msh_version = "4.1";  // "4.1" | "2.2"
+};
+
+void write_mesh(const std::string& path, const Mesh& mesh, const CellFields& cell_fields = {},
+                const WriteOptions& options = {});
 void write_weights(const std::string& path, std::span<const double> weights);
 
 // Writes `content` to `path` atomically (temporary file in the same directory, then rename).

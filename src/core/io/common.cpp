@@ -258,6 +258,13 @@ void append_point3(std::string& out, const double* p, int dim) {
   }
 }
 
+int parse_ref(std::string_view token, const std::string& file, long line) {
+  const long long value = parse_integer(token, file, line);
+  if (value < INT_MIN || value > INT_MAX)
+    throw InputError(file, line, "reference " + std::to_string(value) + " out of range (references are ints)");
+  return int(value);
+}
+
 // ---- index checks -----------------------------------------------------------------------------------
 
 std::string index_range_message(long long index_in_file, int num_vertices, int base) {
@@ -335,6 +342,7 @@ void check_writable(const std::string& path, const Mesh& mesh) {
     if (mesh.simplices[i] < 0 || mesh.simplices[i] >= n)
       fail("simplex " + std::to_string(i / size_t(mesh.dim + 1)) + " refers to vertex " +
            std::to_string(mesh.simplices[i]) + ", outside 0.." + std::to_string(n - 1));
+  if (const std::string problem = optional_fields_problem(mesh); !problem.empty()) fail(problem);
 }
 
 std::vector<double> weights_or_zeros(const Mesh& mesh) {

@@ -13,12 +13,12 @@ namespace hot {
 
 namespace {
 
-const char* const kReadable = ".mesh, .off, .obj, .ply, .stl, .node, .ele";
-const char* const kWritable = ".mesh, .off, .vtu, .node, .ele";
+const char* const kReadable = ".mesh, .msh, .vtu, .off, .obj, .ply, .stl, .node, .ele";
+const char* const kWritable = ".mesh, .msh, .vtu, .off, .node, .ele";
 
 bool is_readable_extension(const std::string& ext) {
-  return ext == ".mesh" || ext == ".off" || ext == ".obj" || ext == ".ply" || ext == ".stl" || ext == ".node" ||
-         ext == ".ele";
+  return ext == ".mesh" || ext == ".msh" || ext == ".vtu" || ext == ".off" || ext == ".obj" || ext == ".ply" ||
+         ext == ".stl" || ext == ".node" || ext == ".ele";
 }
 
 }  // namespace
@@ -62,6 +62,10 @@ ReadResult read_mesh_bytes(const std::string& path, const std::string& bytes) {
   ReadResult result;
   if (ext == ".mesh")
     result = read_medit(path, bytes);
+  else if (ext == ".msh")
+    result = read_msh(path, bytes);
+  else if (ext == ".vtu")
+    result = read_vtu(path, bytes);
   else if (ext == ".off")
     result = read_off(path, bytes);
   else if (ext == ".obj")
@@ -71,7 +75,7 @@ ReadResult read_mesh_bytes(const std::string& path, const std::string& bytes) {
   else if (ext == ".stl")
     result = read_stl(path, bytes);
   else
-    throw InputError(path, 0, "unknown mesh extension '" + ext + "' (expected .mesh, .off, .obj, .ply, .stl, .node)");
+    throw InputError(path, 0, "unknown mesh extension '" + ext + "' (expected .mesh, .msh, .vtu, .off, .obj, .ply, .stl, .node)");
   require_vertices(path, result.mesh);
   return result;
 }
@@ -82,7 +86,6 @@ Mesh read_mesh(const std::string& path, const ReadOptions& options) {
   using namespace io_detail;
   const std::string ext = lower_extension(path);
   if (!is_readable_extension(ext)) {
-    if (ext == ".vtu") throw InputError(path, 0, std::string("'.vtu' files are write-only (readable: ") + kReadable + ")");
     if (ext.empty()) throw InputError(path, 0, std::string("mesh file name has no extension (expected ") + kReadable + ")");
     throw InputError(path, 0, "unknown mesh extension '" + ext + "' (expected " + kReadable + ")");
   }
@@ -115,12 +118,20 @@ Mesh read_mesh(const std::string& path, const ReadOptions& options) {
   return std::move(result.mesh);
 }
 
-void write_mesh(const std::string& path, const Mesh& mesh, const CellFields& cell_fields) {
+Encoding parse_encoding(const std::string& name) {
+  if (name.empty() || name == "auto") return Encoding::automatic;
+  if (name == "ascii") return Encoding::ascii;
+  if (name == "binary") return Encoding::binary;
+  if (name == "zlib") return Encoding::compressed;
+  throw Error("unknown encoding '" + name + "' (expected auto, ascii, binary or zlib)");
+}
+
+void write_mesh(const std::string& path, const Mesh& mesh, const CellFields& cell_fields, const WriteOptions& options) {
   using namespace io_detail;
   const std::string ext = lower_extension(path);
   if (ext == ".obj" || ext == ".ply" || ext == ".stl")
     throw Error("cannot write " + path + ": '" + ext + "' is read-only (writable: " + kWritable + ")");
-  if (ext != ".mesh" && ext != ".off" && ext != ".vtu" && ext != ".node" && ext != ".ele")
+  if (ext != ".mesh" && ext != ".msh" && ext != ".off" && ext != ".vtu" && ext != ".node" && ext != ".ele")
     throw Error("cannot write " + path + ": unknown mesh extension '" + ext + "' (expected " + kWritable + ")");
   check_writable(path, mesh);
 
@@ -139,7 +150,11 @@ void write_mesh(const std::string& path, const Mesh& mesh, const CellFields& cel
       throw Error("cannot write " + path + ": OFF holds triangles only, not tetrahedra (use .mesh, .vtu or .node/.ele)");
     write_with_sol(format_off(mesh));
   } else if (ext == ".vtu") {
-    write_file_atomically(path, format_vtu(path, mesh, cell_fields));
+    write_file_atomically(path, format_vtu(path, mesh, cell_fields, vtu_encoding(mesh, options.encoding)));
+  } else if (ext == ".msh") {
+    if (options.encoding == Encoding::compressed)
+      throw Error("cannot write " + path + ": .msh has no compressed encoding (use ascii or binary)");
+    write_file_atomically(path, format_msh(path, mesh, options.msh_version, options.encoding == Encoding::binary));
   } else {
     // the weights are the .node's attribute; the .ele names its .node and goes first
     const std::string node = ext == ".node" ? path : sibling_path(path, ".node");

@@ -10,6 +10,7 @@
 #include "hot/core/error.hpp"
 #include "hot/core/io.hpp"
 #include "hot/core/mesh.hpp"
+#include "vtu_writer.hpp"
 
 namespace hot::io_detail {
 
@@ -102,12 +103,16 @@ struct PendingSimplices {
   int per = 3;
   std::vector<int> indices;
   std::vector<long> lines;
+  std::vector<int> refs;  // one per simplex when the reader keeps reference tags
   void add(long long index_0based, long long index_in_file, const std::string& file, long line, int base);
   void end_simplex(long line) { lines.push_back(line); }
   int count() const { return int(lines.size()); }
   // Throws InputError at the first index outside 0..n-1.
   void check(int num_vertices, const std::string& file, int base) const;
 };
+
+// A reference tag: an integer that fits an int ("reference 1e12 out of range").
+int parse_ref(std::string_view token, const std::string& file, long line);
 
 // ---- assembly ---------------------------------------------------------------------------------------
 
@@ -169,6 +174,15 @@ void write_sol(const std::string& path, std::span<const double> weights, int dim
 std::string format_off(const Mesh& mesh);
 std::string format_node(const Mesh& mesh);
 std::string format_ele(const Mesh& mesh);
-std::string format_vtu(const std::string& path, const Mesh& mesh, const CellFields& cell_fields);
+// .vtu: Encoding::automatic is ASCII up to kVtuAsciiUpTo simplices, zlib-compressed binary above.
+inline constexpr int kVtuAsciiUpTo = 100000;
+VtuEncoding vtu_encoding(const Mesh& mesh, Encoding requested);
+std::string format_vtu(const std::string& path, const Mesh& mesh, const CellFields& cell_fields, VtuEncoding encoding);
+
+// Gmsh .msh (gmsh.cpp): version 4.1 or 2.2, ASCII or binary.
+std::string format_msh(const std::string& path, const Mesh& mesh, const std::string& version, bool binary);
+ReadResult read_msh(const std::string& path, const std::string& bytes);
+// VTK XML .vtu (vtu_reader.cpp): ASCII, base64 and zlib-compressed inline or appended data.
+ReadResult read_vtu(const std::string& path, const std::string& bytes);
 
 }  // namespace hot::io_detail

@@ -5,8 +5,11 @@
 // reference optional); every other section is skipped by skipping the numbers that follow its keyword,
 // so sections unknown to this reader are skipped correctly too. Quadrilaterals, Hexahedra, Prisms and
 // Pyramids are refused when they would be top-dimensional elements (quadrilaterals next to tetrahedra are
-// boundary faces and ignored, like triangles).
+// ignored). References are kept: the vertices' (Mesh::vertex_refs), the top simplices' (simplex_refs), and
+// the faces one dimension lower — Triangles next to Tetrahedra, Edges next to Triangles — are kept as
+// Mesh::boundary_faces with their refs (Edges of a tet mesh are dropped). A missing reference reads as 0.
 #include <cctype>
+#include <climits>
 #include <cmath>
 #include <string>
 
@@ -88,7 +91,7 @@ void read_elements(TextCursor& cur, const std::string& path, int count, int per,
       const long long index = parse_integer(t[size_t(a)], path, line);
       out.add(index - 1, index, path, line, 1);
     }
-    if (t.size() == size_t(per) + 1) parse_integer(t[size_t(per)], path, line);
+    out.refs.push_back(t.size() == size_t(per) + 1 ? parse_ref(t[size_t(per)], path, line) : 0);
     out.end_simplex(line);
     cur.consume_line();
   }
@@ -102,7 +105,9 @@ ReadResult read_medit(const std::string& path, const std::string& text) {
   bool have_vertices = false;
   int n = 0;
   std::vector<double> coords;
-  PendingSimplices triangles, tetrahedra;
+  std::vector<int> vertex_refs;
+  PendingSimplices edges, triangles, tetrahedra;
+  edges.per = 2;
   triangles.per = 3;
   tetrahedra.per = 4;
   std::string unsupported_volume, unsupported_face;  // first such element kind found, with its line
@@ -135,6 +140,7 @@ ReadResult read_medit(const std::string& path, const std::string& text) {
       have_vertices = true;
       check_declared_count(path, cur.line(), n, "vertices", 1, cur.bytes_left());
       coords.reserve(size_t(n) * size_t(dimension));
+      vertex_refs.reserve(size_t(n));
       for (int i = 0; i < n; ++i) {
         next_entry(cur, path, i, n, "vertices", line);
         const auto& t = cur.tokens();
@@ -143,8 +149,33 @@ ReadResult read_medit(const std::string& path, const std::string& text) {
                            "expected " + std::to_string(dimension) + " coordinates and a reference, got " +
                                std::to_string(t.size()) + " values");
         for (int c = 0; c < dimension; ++c) coords.push_back(parse_finite(t[size_t(c)], path, cur.line(), "coordinate"));
-        if (t.size() == size_t(dimension) + 1) parse_number(t[size_t(dimension)], path, cur.line());
+        vertex_refs.push_back(t.size() == size_t(dimension) + 1 ? parse_ref(t[size_t(dimension)], path, cur.line()) : 0);
         cur.consume_line();
+      }
+    } else if (iequals(keyword, "Edges")) {
+      if (edges.count() > 0) throw InputError(path, line, "second Edges section");
+      // Medit's "v1 v2 ref" triples, read by their count whatever the line breaks (Edges were long skipped
+      // by their numbers, and files in the wild break their lines anywhere)
+      const int m = read_count(cur, path, keyword, "edge");
+      check_declared_count(path, cur.line(), m, "edges", 1, cur.bytes_left());
+      edges.indices.reserve(size_t(m) * 2);
+      for (int e = 0; e < m; ++e) {
+        long long values[3];
+        for (long long& v : values) {
+          std::string_view token;
+          if (!cur.next_token(token))
+            throw InputError(path, cur.line(), "file ends before the " + std::to_string(m) + " edges announced (line " +
+                                                   std::to_string(line) + " announces them, " + std::to_string(e) + " found)");
+          if (is_keyword(token))
+            throw InputError(path, cur.line(), "section ends after " + std::to_string(e) + " of the " + std::to_string(m) +
+                                                   " edges announced, at '" + str(token) + "'");
+          v = parse_integer(token, path, cur.line());
+        }
+        for (int a = 0; a < 2; ++a) edges.add(values[a] - 1, values[a], path, cur.line(), 1);
+        if (values[2] < INT_MIN || values[2] > INT_MAX)
+          throw InputError(path, cur.line(), "reference " + std::to_string(values[2]) + " out of range (references are ints)");
+        edges.refs.push_back(int(values[2]));
+        edges.end_simplex(cur.line());
       }
     } else if (iequals(keyword, "Triangles")) {
       if (triangles.count() > 0) throw InputError(path, line, "second Triangles section");
@@ -191,7 +222,11 @@ ReadResult read_medit(const std::string& path, const std::string& text) {
   ReadResult result;
   if (tetrahedra.count() > 0) {
     tetrahedra.check(n, path, 1);
+    triangles.check(n, path, 1);
     result.mesh = assemble(std::move(coords), dimension, std::move(tetrahedra.indices), 3);
+    result.mesh.simplex_refs = std::move(tetrahedra.refs);
+    result.mesh.boundary_faces = std::move(triangles.indices);
+    result.mesh.boundary_face_refs = std::move(triangles.refs);
   } else {
     if (!unsupported_face.empty())
       throw InputError(path, unsupported_face_line,
@@ -199,7 +234,14 @@ ReadResult read_medit(const std::string& path, const std::string& text) {
     triangles.check(n, path, 1);
     const int simplex_dim = triangles.count() > 0 ? 2 : 0;
     result.mesh = assemble(std::move(coords), dimension, std::move(triangles.indices), simplex_dim);
+    result.mesh.simplex_refs = std::move(triangles.refs);
+    if (result.mesh.dim == 2) {
+      edges.check(n, path, 1);
+      result.mesh.boundary_faces = std::move(edges.indices);
+      result.mesh.boundary_face_refs = std::move(edges.refs);
+    }
   }
+  result.mesh.vertex_refs = std::move(vertex_refs);
   return result;
 }
 
@@ -217,20 +259,27 @@ std::string format_medit(const Mesh& mesh) {
       append_double(out, mesh.point(i)[c]);
       out += ' ';
     }
-    out += "0\n";
-  }
-  {
-    out += mesh.dim == 3 ? "\nTetrahedra\n" : "\nTriangles\n";
-    append_int(out, m);
+    append_int(out, mesh.vertex_refs.empty() ? 0 : mesh.vertex_refs[size_t(i)]);
     out += '\n';
-    for (int t = 0; t < m; ++t) {
-      for (int a = 0; a < s; ++a) {
-        append_int(out, static_cast<long long>(mesh.simplex(t)[a]) + 1);
+  }
+  auto section = [&out](const char* keyword, int count, int per, const int* indices, const std::vector<int>& refs) {
+    out += keyword;
+    append_int(out, count);
+    out += '\n';
+    for (int t = 0; t < count; ++t) {
+      for (int a = 0; a < per; ++a) {
+        append_int(out, static_cast<long long>(indices[size_t(t) * size_t(per) + size_t(a)]) + 1);
         out += ' ';
       }
-      out += "0\n";
+      append_int(out, refs.empty() ? 0 : refs[size_t(t)]);
+      out += '\n';
     }
-  }
+  };
+  // lower-dimensional elements first, as Medit orders its sections
+  if (!mesh.boundary_faces.empty())
+    section(mesh.dim == 3 ? "\nTriangles\n" : "\nEdges\n", mesh.num_boundary_faces(), mesh.dim,
+            mesh.boundary_faces.data(), mesh.boundary_face_refs);
+  section(mesh.dim == 3 ? "\nTetrahedra\n" : "\nTriangles\n", m, s, mesh.simplices.data(), mesh.simplex_refs);
   out += "\nEnd\n";
   return out;
 }

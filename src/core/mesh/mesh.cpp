@@ -10,6 +10,32 @@
 
 namespace hot {
 
+std::string optional_fields_problem(const Mesh& mesh) {
+  std::ostringstream msg;
+  const int n = mesh.num_vertices(), m = mesh.num_simplices();
+  if (!mesh.vertex_refs.empty() && mesh.vertex_refs.size() != size_t(n)) {
+    msg << "mesh has " << n << " vertices but " << mesh.vertex_refs.size() << " vertex refs";
+    return msg.str();
+  }
+  if (!mesh.simplex_refs.empty() && mesh.simplex_refs.size() != size_t(m)) {
+    msg << "mesh has " << m << " simplices but " << mesh.simplex_refs.size() << " simplex refs";
+    return msg.str();
+  }
+  if (mesh.boundary_faces.size() % size_t(mesh.dim) != 0) return "boundary face array size is not a multiple of the face size";
+  const int k = mesh.num_boundary_faces();
+  if (!mesh.boundary_face_refs.empty() && mesh.boundary_face_refs.size() != size_t(k)) {
+    msg << "mesh has " << k << " boundary faces but " << mesh.boundary_face_refs.size() << " boundary face refs";
+    return msg.str();
+  }
+  for (size_t i = 0; i < mesh.boundary_faces.size(); ++i)
+    if (mesh.boundary_faces[i] < 0 || mesh.boundary_faces[i] >= n) {
+      msg << "boundary face " << i / size_t(mesh.dim) << " refers to vertex " << mesh.boundary_faces[i] << ", outside 0.."
+          << n - 1;
+      return msg.str();
+    }
+  return {};
+}
+
 std::string mesh_problem(const Mesh& mesh) {
   std::ostringstream msg;
   if (mesh.dim < 2 || mesh.dim > 3 || mesh.ambient_dim < 2 || mesh.ambient_dim > 3 ||
@@ -36,6 +62,7 @@ std::string mesh_problem(const Mesh& mesh) {
       return msg.str();
     }
   const int m = mesh.num_simplices(), s = mesh.simplex_size();
+  if (const std::string p = optional_fields_problem(mesh); !p.empty()) return p;
   std::vector<double> pts(size_t(s * mesh.ambient_dim));
   for (int t = 0; t < m; ++t) {
     const int* v = mesh.simplex(t);
@@ -70,6 +97,28 @@ int count_unreferenced_vertices(const Mesh& mesh) {
   for (int v : mesh.simplices)
     if (v >= 0 && v < mesh.num_vertices()) used[size_t(v)] = 1;
   return int(std::count(used.begin(), used.end(), 0));
+}
+
+Mesh permute_vertices(const Mesh& mesh, const std::vector<int>& order) {
+  const int n = mesh.num_vertices(), d = mesh.ambient_dim;
+  if (order.size() != size_t(n)) throw Error("permute_vertices: the order has " + std::to_string(order.size()) +
+                                             " entries for " + std::to_string(n) + " vertices");
+  std::vector<int> new_index(size_t(n), -1);
+  for (int i = 0; i < n; ++i) {
+    const int old = order[size_t(i)];
+    if (old < 0 || old >= n || new_index[size_t(old)] != -1) throw Error("permute_vertices: not a permutation");
+    new_index[size_t(old)] = i;
+  }
+  Mesh out = mesh;
+  for (int i = 0; i < n; ++i) {
+    const size_t old = size_t(order[size_t(i)]);
+    std::copy_n(mesh.positions.begin() + long(old * size_t(d)), d, out.positions.begin() + long(size_t(i) * size_t(d)));
+    if (!mesh.weights.empty()) out.weights[size_t(i)] = mesh.weights[old];
+    if (!mesh.vertex_refs.empty()) out.vertex_refs[size_t(i)] = mesh.vertex_refs[old];
+  }
+  for (int& v : out.simplices) v = new_index[size_t(v)];
+  for (int& v : out.boundary_faces) v = new_index[size_t(v)];
+  return out;
 }
 
 int orient_positively(Mesh& mesh) {
