@@ -3,6 +3,7 @@
 // against the reference tools (gmsh, meshio, VTK's own reader) when they are installed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -443,6 +444,13 @@ for f in sys.argv[1:]:
             print(' ', arr.GetName(), ' '.join(repr(float(x)) for x in vtk_to_numpy(arr).ravel()))
     if g.GetNumberOfCells() and g.GetCellType(0) == 42:
         c = g.GetCell(0); print('  polyhedron faces', c.GetNumberOfFaces(), 'points', c.GetNumberOfPoints())
+    # and written back by VTK itself: appended raw zlib (its default), inline binary, ASCII
+    if '/t' in f or '/s' in f:
+        for mode in ('appended', 'binary', 'ascii'):
+            w = vtk.vtkXMLUnstructuredGridWriter(); w.SetInputData(g); w.SetFileName(f + '.' + mode + '.vtu')
+            getattr(w, 'SetDataModeTo' + mode.capitalize())()
+            if mode == 'binary': w.SetHeaderTypeToUInt32(); w.SetCompressorTypeToNone()
+            assert w.Write() == 1
 )");
   std::string cmd = python() + " " + script;
   for (const auto& f : files) cmd += " " + path(f);
@@ -480,6 +488,28 @@ for f in sys.argv[1:]:
   EXPECT_NE(tb.find("  ref 1.0 0.0 2.0 3.0 0.0 9.0"), std::string::npos) << tb;
   EXPECT_NE(tb.find("  weight 0.0 0.0003333333333333333 -2.0 1428571428.5714285 0.125 0.75"), std::string::npos) << tb;
   EXPECT_NE(tb.find("3.141592653589793"), std::string::npos) << tb;
+  // hot reads what VTK wrote (appended raw zlib with UInt64 headers, inline uncompressed with UInt32, ASCII)
+  for (const char* kind : {"t", "s"})
+    for (int enc = 1; enc <= 3; ++enc)
+      for (const char* mode : {"appended", "binary", "ascii"}) {
+        const std::string f = path(std::string(kind) + std::to_string(enc) + ".vtu." + mode + ".vtu");
+        SCOPED_TRACE(f);
+        const Mesh expected = kind[0] == 't' ? tagged_tets() : tagged_square();
+        const Mesh got = hot::read_mesh(f);
+        if (std::string(mode) != "ascii") {
+          expect_same(expected, got, /*with_boundary=*/false);
+          continue;
+        }
+        // VTK's ASCII writer prints about 11 significant digits: the same mesh, the values close
+        EXPECT_EQ(expected.simplices, got.simplices);
+        EXPECT_EQ(expected.simplex_refs, got.simplex_refs);
+        ASSERT_EQ(expected.positions.size(), got.positions.size());
+        for (size_t i = 0; i < got.positions.size(); ++i)
+          EXPECT_NEAR(expected.positions[i], got.positions[i], 1e-9 * std::max(1.0, std::abs(expected.positions[i])));
+        ASSERT_EQ(expected.weights.size(), got.weights.size());
+        for (size_t i = 0; i < got.weights.size(); ++i)
+          EXPECT_NEAR(expected.weights[i], got.weights[i], 1e-9 * std::max(1.0, std::abs(expected.weights[i])));
+      }
   const std::string pb = block("poly_zlib.vtu");
   EXPECT_NE(pb.find(" 8 2 [42, 7] "), std::string::npos) << pb;
   EXPECT_NE(pb.find("polyhedron faces 6 points 8"), std::string::npos) << pb;
@@ -499,6 +529,17 @@ TEST_F(Formats, MeshioReadsOurMshAndVtu) {
     const std::string name = "v" + std::to_string(int(enc)) + ".vtu";
     hot::write_mesh(path(name), m, {}, hot::WriteOptions{enc, "4.1"});
     files.push_back(name);
+  }
+  // and hot reads what meshio writes (from a mesh made by gmsh: triangles and boundary lines)
+  const std::string seeds = std::string(HOT_SOURCE_DIR) + "/fuzz/seeds/";
+  for (const char* f : {"vtu/meshio_square.vtu", "vtu/meshio_square_ascii.vtu", "msh/gmsh_square_4.1.msh",
+                        "msh/gmsh_square_2.2_bin.msh"}) {
+    SCOPED_TRACE(f);
+    const Mesh s = hot::read_mesh(seeds + f);
+    EXPECT_EQ(s.dim, 2);
+    EXPECT_GT(s.num_simplices(), 4);
+    EXPECT_GT(s.num_boundary_faces(), 2);
+    EXPECT_EQ(hot::mesh_problem(s), "");
   }
   const std::string script = write("check.py", R"(
 import sys, meshio

@@ -313,7 +313,9 @@ struct VtuReader {
       if (tag.self_closing) fail(tag.begin, what + ": empty ascii DataArray");
       const size_t close = text.find("</DataArray>", tag.end);
       if (close == std::string_view::npos) fail(tag.begin, what + ": no </DataArray>");
-      TextCursor cur(text.substr(tag.end, close - tag.end), '\0', xml.line_at(tag.end));
+      // the values end at the next element (VTK writes <InformationKey> elements after them)
+      const size_t content_end = std::min(close, text.find('<', tag.end));
+      TextCursor cur(text.substr(tag.end, content_end - tag.end), '\0', xml.line_at(tag.end));
       values.reserve(total);
       std::string_view token;
       while (cur.next_token(token)) {
@@ -333,7 +335,8 @@ struct VtuReader {
       if (tag.self_closing) fail(tag.begin, what + ": empty binary DataArray");
       const size_t close = text.find("</DataArray>", tag.end);
       if (close == std::string_view::npos) fail(tag.begin, what + ": no </DataArray>");
-      Base64Stream in(text.substr(tag.end, close - tag.end));
+      const size_t content_end = std::min(close, text.find('<', tag.end));
+      Base64Stream in(text.substr(tag.end, content_end - tag.end));
       bytes = unpack(in, format, total * t.size, failer);
       xml.seek(close);
     } else if (fmt == "appended") {
