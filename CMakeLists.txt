@@ -192,7 +192,7 @@ if(HOT_BUILD_TESTS)
     tests/optimize/degeneracy_test.cpp)
   # The applications' tests run the `hot` binary.
   hot_test_executable(hot_apps_tests hot_experiments
-    tests/apps/cli_test.cpp tests/apps/hostile_input_test.cpp tests/apps/experiments_test.cpp
+    tests/apps/cli_test.cpp tests/apps/cli_formats_test.cpp tests/apps/hostile_input_test.cpp tests/apps/experiments_test.cpp
     tests/apps/experiments3d_test.cpp)
   target_compile_definitions(hot_apps_tests PRIVATE HOT_BINARY="$<TARGET_FILE:hot>")
   add_dependencies(hot_apps_tests hot)

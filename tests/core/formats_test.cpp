@@ -653,3 +653,16 @@ TEST_F(Formats, TransferReferencesByContainingSimplexAndNearestFace) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(IsolatedVertices, InsideASimplexAreNoOverlapAndAreCounted) {
+  Mesh m;
+  m.dim = m.ambient_dim = 2;
+  m.positions = {0, 0, 1, 0, 0, 1, 0.2, 0.2};  // vertex 3 inside the triangle, used by nothing
+  m.simplices = {0, 1, 2};
+  EXPECT_FALSE(hot::mesh_defects(m).any()) << hot::mesh_defects(m).describe(2);
+  EXPECT_EQ(hot::count_unreferenced_vertices(m), 1);
+}
+
+}  // namespace

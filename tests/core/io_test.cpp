@@ -928,7 +928,7 @@ TEST_F(VtuIo, IsReadBack) {
 
 TEST_F(ReadMesh, UnknownExtensionIsReported) {
   const std::string f = write("a.xyz", "1 2 3\n");
-  expect_read_error(f, 0, "unknown mesh extension '.xyz' (expected .mesh, .off, .obj, .ply, .stl, .node, .ele)");
+  expect_read_error(f, 0, "unknown mesh extension '.xyz' (expected .mesh, .msh, .vtu, .off, .obj, .ply, .stl, .node, .ele)");
 }
 
 TEST_F(ReadMesh, MissingFileIsReported) {

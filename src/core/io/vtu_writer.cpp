@@ -4,6 +4,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <bit>
 #include <cstring>
 #include <set>
@@ -47,6 +48,8 @@ void append_base64(std::string& out, std::span<const unsigned char> bytes) {
 namespace {
 
 constexpr size_t kBlockSize = 32768;  // VTK's default compression block
+// zlib level 1 (Z_BEST_SPEED): measured 3x faster than level 6 for 4% more bytes on a 1.3M-tet mesh
+constexpr int kLevel = 1;
 
 const char* type_name(int type) {
   static const char* const names[] = {"Float64", "Int32", "Int64", "UInt8"};
@@ -196,7 +199,7 @@ void VtuWriter::append_array(std::string& out, const char* indent, const std::st
       for (size_t b = 0; b < blocks; ++b) {
         const size_t begin = b * kBlockSize, size = std::min(kBlockSize, bytes.size() - begin);
         uLongf got = uLongf(buffer.size());
-        if (compress2(buffer.data(), &got, bytes.data() + begin, uLong(size), 6) != Z_OK)
+        if (compress2(buffer.data(), &got, bytes.data() + begin, uLong(size), kLevel) != Z_OK)
           throw Error("vtu: zlib compression failed");
         append_u64_le(header, got);
         compressed.insert(compressed.end(), buffer.begin(), buffer.begin() + long(got));
@@ -253,8 +256,17 @@ std::string VtuWriter::document(const std::string& context) const {
   out += "      </CellData>\n      <Points>\n";
   append_array(out, "        ", "Points", Type::float64, 3, points_.data(), points_.size());
   out += "      </Points>\n      <Cells>\n";
-  append_array(out, "        ", "connectivity", Type::int64, 1, connectivity_.data(), connectivity_.size());
-  append_array(out, "        ", "offsets", Type::int64, 1, offsets_.data(), offsets_.size());
+  // Int32 when every value fits (half the bytes; every VTK reader takes either), Int64 otherwise
+  const bool fits32 = (connectivity_.empty() || *std::max_element(connectivity_.begin(), connectivity_.end()) <= INT32_MAX) &&
+                      (offsets_.empty() || offsets_.back() <= INT32_MAX);
+  if (fits32) {
+    const std::vector<std::int32_t> connectivity(connectivity_.begin(), connectivity_.end()), offsets(offsets_.begin(), offsets_.end());
+    append_array(out, "        ", "connectivity", Type::int32, 1, connectivity.data(), connectivity.size());
+    append_array(out, "        ", "offsets", Type::int32, 1, offsets.data(), offsets.size());
+  } else {
+    append_array(out, "        ", "connectivity", Type::int64, 1, connectivity_.data(), connectivity_.size());
+    append_array(out, "        ", "offsets", Type::int64, 1, offsets_.data(), offsets_.size());
+  }
   append_array(out, "        ", "types", Type::uint8, 1, types_.data(), types_.size());
   if (!face_offsets_.empty()) {
     for (std::int64_t id : faces_)

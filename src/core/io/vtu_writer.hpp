@@ -13,11 +13,11 @@
 //   ascii   format="ascii"; doubles in the shortest text that reads back as the same value (std::to_chars).
 //   base64  format="binary", inline: base64 of [UInt64 byte count][little-endian values] (header_type="UInt64").
 //   zlib    format="binary", inline, compressor="vtkZLibDataCompressor": the values cut into 32 KiB blocks, each
-//           deflated (zlib, level 6); base64 of the UInt64 header [blocks, block size, last block size,
+//           deflated (zlib, level 1: the fastest); base64 of the UInt64 header [blocks, block size, last block size,
 //           compressed size of each block], then base64 of the compressed blocks (VTK's layout).
 // base64 is hand-written (RFC 4648, ~30 lines: too small to be worth a dependency); zlib is Debian's.
 //
-// Cells: connectivity and offsets as Int64, types as UInt8. A polyhedron (VTK_POLYHEDRON, 42) also has its
+// Cells: connectivity and offsets as Int32 when every value fits (Int64 otherwise), types as UInt8. A polyhedron (VTK_POLYHEDRON, 42) also has its
 // faces: the document then carries the `faces` array (per polyhedron: face count, then each face as its point
 // count and point ids) and `faceoffsets` (per cell: the end of its run in `faces`, -1 for other cells), the
 // layout every VTK 9 reader and ParaView read; its connectivity lists its distinct points, in first use order.

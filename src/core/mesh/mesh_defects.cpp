@@ -7,7 +7,7 @@
 // folded:      an interior facet whose two cofaces' opposite vertices lie on the same side of it (a fold, or
 //              two simplices stacked on one facet) — orientation-independent, from the geometry alone; facets
 //              with three or more cofaces are non-manifold (Complex::nonmanifold_facets), not counted here.
-// overlapping: a top simplex that contains, strictly inside, a vertex that is not one of its own or the
+// overlapping: a top simplex that contains, strictly inside, a vertex (used by some simplex) that is not one of its own or the
 //              centroid of another top simplex: a uniform grid over the points (cell ~ the mean simplex size)
 //              and a barycentric test per simplex and candidate. Overlaps that cover neither a vertex nor a
 //              centroid are not seen; folds and duplicates always are (above).
@@ -154,6 +154,9 @@ MeshDefects mesh_defects(const Mesh& mesh, const Complex& complex) {
       for (int a = 0; a < s; ++a)
         for (int c = 0; c < d; ++c) centroid[size_t(t) * size_t(d) + size_t(c)] += mesh.point(mesh.simplex(t)[a])[c] / s;
     auto point_of = [&](int p) { return p < n ? mesh.point(p) : centroid.data() + size_t(p - n) * size_t(d); };
+    // an isolated vertex (used by no simplex) inside a simplex is no overlap: it is no part of the mesh's cells
+    std::vector<char> used(static_cast<size_t>(n), 0);
+    for (int x : mesh.simplices) used[size_t(x)] = 1;
     const size_t ncells = size_t(dims[0]) * size_t(dims[1]) * size_t(dims[2]);
     std::vector<int> start(ncells + 1, 0), order(static_cast<size_t>(np));
     std::vector<size_t> cell(static_cast<size_t>(np));
@@ -198,7 +201,7 @@ MeshDefects mesh_defects(const Mesh& mesh, const Complex& complex) {
                 const double* x = point_of(p);
                 bool in_box = true;
                 for (int c = 0; c < d; ++c) in_box = in_box && x[c] > blo[c] && x[c] < bhi[c];
-                if (!in_box || p == n + t || std::find(v, v + s, p) != v + s) continue;
+                if (!in_box || p == n + t || std::find(v, v + s, p) != v + s || (p < n && !used[size_t(p)])) continue;
                 double lambda[4];
                 if (!barycentric(d, pts, x, lambda)) continue;
                 overlap = *std::min_element(lambda, lambda + s) > 1e-9;
