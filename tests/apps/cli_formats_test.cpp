@@ -188,3 +188,34 @@ TEST(CliFormats, ConvertEncodingsAndHelpNameTheNewFormats) {
 }
 
 }  // namespace
+
+namespace {
+
+// sfepy's unit_ball.mesh has one vertex no tetrahedron uses: the same in 3D, through weights, convert and stats.
+TEST(CliFormats, TetMeshWithAnIsolatedVertexKeepsItEverywhere) {
+  const fs::path dir = scratch() / "isolated3d";
+  fs::create_directories(dir);
+  const fs::path ball = dir / "ball.mesh";
+  ASSERT_EQ(run_hot("triangulate --domain ball --vertices 150 --seed 4 -o " + ball.string()).exit_code, 0);
+  hot::Mesh m = hot::read_mesh(ball.string());
+  m.positions.insert(m.positions.end(), {0.01, -0.02, 0.03});
+  m.weights.push_back(0.0);
+  if (!m.vertex_refs.empty()) m.vertex_refs.push_back(0);
+  const int n = m.num_vertices();
+  const fs::path in = dir / "in.mesh";
+  hot::write_mesh(in.string(), m);
+  const Result w = run_hot("weights " + in.string() + " -o " + (dir / "w.msh").string());
+  ASSERT_EQ(w.exit_code, 0) << w.err;
+  const hot::Mesh wm = hot::read_mesh((dir / "w.msh").string());
+  EXPECT_EQ(wm.num_vertices(), n);
+  EXPECT_EQ(wm.point(n - 1)[2], 0.03);
+  EXPECT_EQ(wm.weights.back(), 0.0);
+  for (const char* out : {"c.vtu", "c.node", "c.mesh"}) {
+    ASSERT_EQ(run_hot("convert " + (dir / "w.msh").string() + " " + (dir / out).string()).exit_code, 0) << out;
+    const Result s = run_hot("stats --json " + (dir / out).string());
+    ASSERT_EQ(s.exit_code, 0) << s.err;
+    EXPECT_EQ(nlohmann::json::parse(s.out)["vertices"], n) << out;
+  }
+}
+
+}  // namespace
