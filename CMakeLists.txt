@@ -59,6 +59,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 include(GNUInstallDirs)
+find_package(ZLIB REQUIRED)
 
 # CHOLMOD (SuiteSparse) ships no CMake package on Debian 12: find it by hand.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
@@ -79,7 +80,7 @@ endif()
 # hot::core — mesh, geometry and predicates, energies, DEC, I/O, analytic and polygon domains, statistics.
 # No CGAL here (it compiles slowly).
 add_library(hot_core STATIC
-  src/core/mesh/mesh.cpp src/core/mesh/mesh_defects.cpp
+  src/core/mesh/mesh.cpp src/core/mesh/mesh_defects.cpp src/core/mesh/transfer_references.cpp
   src/core/geometry/simplex.cpp src/core/geometry/complex.cpp src/core/geometry/primal_dual.cpp
   src/core/geometry/regularity.cpp src/core/geometry/dihedral.cpp src/core/geometry/mesh_geometry.cpp
   src/core/energy/hot22.cpp src/core/energy/hot11.cpp src/core/energy/hot11_transport.cpp
@@ -88,6 +89,7 @@ add_library(hot_core STATIC
   src/core/dec/condition.cpp src/core/dec/hodge_errors.cpp
   src/core/io/io.cpp src/core/io/common.cpp src/core/io/medit.cpp src/core/io/obj.cpp src/core/io/off.cpp
   src/core/io/ply.cpp src/core/io/stl.cpp src/core/io/tetgen.cpp src/core/io/vtu.cpp
+  src/core/io/vtu_writer.cpp src/core/io/vtu_reader.cpp src/core/io/gmsh.cpp
   src/core/domain/analytic_domains.cpp src/core/domain/polygon_domain.cpp src/core/domain/lattice_sampling.cpp
   src/core/stats/stats.cpp src/core/stats/quality_fields.cpp
   src/core/dual/dual_cells.cpp src/core/dual/dual_export.cpp src/core/dual/voronoi_files.cpp
@@ -105,7 +107,6 @@ if(netCDF_FOUND)
   target_link_libraries(hot_core PRIVATE netCDF::netcdf)
   target_compile_definitions(hot_core PRIVATE HOT_HAVE_NETCDF)
 endif()
-find_package(ZLIB REQUIRED)
 target_link_libraries(hot_core PRIVATE ZLIB::ZLIB)
 target_compile_options(hot_core PRIVATE ${HOT_WARNINGS})
 
@@ -260,7 +261,9 @@ if(HOT_BUILD_TESTS)
     target_compile_definitions(${name} PRIVATE HOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endfunction()
-  hot_test_executable(hot_core_tests hot::core tests/core/dec_test.cpp tests/core/io_test.cpp tests/core/mesh_defects_test.cpp)
+  hot_test_executable(hot_core_tests hot::core tests/core/dec_test.cpp tests/core/io_test.cpp tests/core/mesh_defects_test.cpp
+    tests/core/formats_test.cpp)
+  target_include_directories(hot_core_tests PRIVATE src/core/io)
   hot_test_executable(hot_cgal_tests hot::cgal
     tests/cgal/triangulation_test.cpp tests/cgal/geometry_test.cpp tests/cgal/regularity_test.cpp
     tests/cgal/energy_test.cpp tests/cgal/energy_integration_test.cpp tests/cgal/hot11_test.cpp
@@ -273,7 +276,7 @@ if(HOT_BUILD_TESTS)
     tests/optimize/degeneracy_test.cpp)
   # The applications' tests run the `hot` binary.
   hot_test_executable(hot_apps_tests hot_experiments
-    tests/apps/cli_test.cpp tests/apps/hostile_input_test.cpp tests/apps/experiments_test.cpp
+    tests/apps/cli_test.cpp tests/apps/cli_formats_test.cpp tests/apps/hostile_input_test.cpp tests/apps/experiments_test.cpp
     tests/apps/experiments3d_test.cpp)
   target_compile_definitions(hot_apps_tests PRIVATE HOT_BINARY="$<TARGET_FILE:hot>")
   add_dependencies(hot_apps_tests hot)

@@ -55,7 +55,7 @@ void add_dual_command(CLI::App& app) {
   cmd->add_option("-o,--output", opt->output, "Output name OUT (an extension .vtu/.json is dropped)")->required();
   cmd->add_option("--weights", opt->weights, "Weights file (.sol), overriding the mesh's sibling .sol");
   cmd->add_option("--only", opt->only, "Comma-separated parts to write: vtu,json,mtx,voronoi,mpas (default: all)");
-  cmd->add_flag("--ascii", opt->ascii, "ASCII VTU data (default: base64 binary)");
+  cmd->add_flag("--ascii", opt->ascii, "ASCII VTU data (default: zlib-compressed binary)");
   cmd->callback([opt] {
     const DualExportOptions o = parse_dual_only(opt->only, opt->ascii);
     make_parent_directory(opt->output);

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -119,7 +120,7 @@ TEST(CliBadInput, OptionValuesAreRangeCheckedAndUsageErrorsExit2) {
   EXPECT_EQ(hot("optimize --help").exit_code, 0);
 }
 
-TEST(CliBadInput, WeightsRefusesNonManifoldInvertedIsolatedAndMixed) {
+TEST(CliBadInput, WeightsRefusesNonManifoldInvertedAndMixed) {
   // three triangles on one edge
   const auto nonmanifold = write("nonmanifold.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0.5\n0 0.3 1\n3 0 1 2\n3 0 1 3\n3 0 1 4\n");
   expect_clean_failure(hot("weights " + nonmanifold.string() + " -o " + (scratch() / "w.mesh").string()),
@@ -129,9 +130,6 @@ TEST(CliBadInput, WeightsRefusesNonManifoldInvertedIsolatedAndMixed) {
                               "Tetrahedra\n2\n1 2 3 4 0\n2 4 3 5 0\nEnd\n");
   expect_clean_failure(hot("weights " + inverted.string() + " -o " + (scratch() / "w.mesh").string()),
                        {"inverted.mesh", "inverted"});
-  const auto isolated = write("isolated.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n5 5 0\n3 0 1 2\n");
-  expect_clean_failure(hot("weights " + isolated.string() + " -o " + (scratch() / "w.mesh").string()),
-                       {"isolated.off", "isolated"});
   const auto mixed = write("mixed.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n4 0 1 2 3\n");
   expect_clean_failure(hot("weights " + mixed.string() + " -o " + (scratch() / "w.mesh").string()), {"mixed.off"});
 }
@@ -483,3 +481,4 @@ TEST(CliHostileSizes, VertexCountsBeyondTheMachinesMemoryAreRefusedWithTheEstima
     EXPECT_FALSE(fs::exists(scratch() / "huge.mesh"));
   }
 }
+

@@ -919,16 +919,16 @@ TEST_F(VtuIo, CellFieldWithWrongSizeThrowsAndWritesNothing) {
   EXPECT_TRUE(listing().empty());
 }
 
-TEST_F(VtuIo, CannotBeRead) {
+TEST_F(VtuIo, IsReadBack) {
   hot::write_mesh(path("a.vtu"), tet_mesh());
-  expect_read_error(path("a.vtu"), 0, "write-only");
+  expect_same_mesh(tet_mesh(), hot::read_mesh(path("a.vtu")));
 }
 
 // ---- read_mesh in general ---------------------------------------------------------------------------------
 
 TEST_F(ReadMesh, UnknownExtensionIsReported) {
   const std::string f = write("a.xyz", "1 2 3\n");
-  expect_read_error(f, 0, "unknown mesh extension '.xyz' (expected .mesh, .off, .obj, .ply, .stl, .node, .ele)");
+  expect_read_error(f, 0, "unknown mesh extension '.xyz' (expected .mesh, .msh, .vtu, .off, .obj, .ply, .stl, .node, .ele)");
 }
 
 TEST_F(ReadMesh, MissingFileIsReported) {

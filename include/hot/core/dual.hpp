@@ -83,7 +83,7 @@ std::vector<double> simplex_circumcenters(const Mesh& mesh, const Complex& compl
 //   OUT.mpas.nc     2D planar meshes, when built with netCDF: an MPAS-style mesh with the weighted dual
 struct DualExportOptions {
   bool vtu = true, json = true, matrix_market = true, voronoi = true, mpas = true;
-  bool binary_vtu = true;  // base64 binary VTU data (false: ASCII)
+  bool binary_vtu = true;  // zlib-compressed binary VTU data (false: ASCII)
 };
 struct DualExportSummary {
   std::vector<std::string> files;  // every file written

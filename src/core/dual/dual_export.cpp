@@ -101,7 +101,7 @@ DualExportSummary write_dual(const std::string& out_name, const Mesh& input, con
   const PrimalDual geom = primal_dual_geometry(mesh, cx);
   const DualCells cells = dual_cells(mesh, cx);
   const std::string base = base_name(out_name);
-  const auto encoding = options.binary_vtu ? io_detail::VtuEncoding::base64 : io_detail::VtuEncoding::ascii;
+  const auto encoding = options.binary_vtu ? io_detail::VtuEncoding::zlib : io_detail::VtuEncoding::ascii;
 
   DualExportSummary summary;
   for (int k = 0; k < d; ++k)
