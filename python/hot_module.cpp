@@ -535,7 +535,8 @@ dE/dweights (n,)); the gradients are None when grad=False. The same call as `hot
       .def_readonly("energy_after", &hot::WeightResult::energy_after)
       .def_readonly("iterations", &hot::WeightResult::iterations)
       .def_readonly("method", &hot::WeightResult::method, "What ran: exact, local, lbfgs or lbfgs+keep-regular.")
-      .def_readonly("keep_regular_forced", &hot::WeightResult::keep_regular_forced);
+      .def_readonly("keep_regular_forced", &hot::WeightResult::keep_regular_forced)
+      .def_readonly("stopped", &hot::WeightResult::stopped, "Stopped early (Ctrl-C): the best weights so far.");
   m.def(
       "improve_weights",
       [](const hot::Mesh& input, std::optional<int> star, std::optional<std::map<int, double>> stars,
@@ -553,12 +554,31 @@ dE/dweights (n,)); the gradients are None when grad=False. The same call as `hot
         if (iterations <= 0) throw py::value_error("iterations: must be positive");
         wo.iterations = iterations;
         wo.keep_regular = keep_regular;
+        // Ctrl-C stops the L-BFGS / keep-regular solvers (checked after every energy evaluation, with the
+        // GIL): KeyboardInterrupt is raised with the best result so far as its `result` attribute.
+        std::optional<py::error_already_set> pending;
+        wo.progress = [&pending](int, double) {
+          py::gil_scoped_acquire acquire;
+          if (pending) return false;
+          if (PyErr_CheckSignals() != 0) {
+            pending.emplace();
+            return false;
+          }
+          return true;
+        };
         hot::WeightResult r;
         {
           py::gil_scoped_release release;
           hot::validate_mesh(mesh, "mesh");
           hot::check_mesh_for_weights(mesh, "mesh");
           r = hot::improve_weights(mesh, wo);
+        }
+        if (pending) {
+          mesh.weights = r.weights;
+          py::object partial = py::cast(std::move(r));
+          partial.attr("mesh") = py::cast(std::move(mesh));
+          pending->value().attr("result") = partial;
+          throw std::move(*pending);
         }
         if (r.keep_regular_forced) {
           const std::string note = "stars below *" + std::to_string(mesh.dim) +
@@ -575,7 +595,9 @@ dE/dweights (n,)); the gradients are None when grad=False. The same call as `hot
       R"doc(Improves the dual of a given mesh by optimising its vertex weights only (vertices and connectivity kept
 exactly), as `hot weights` does: method "auto" (exact for *d-HOT_{2,2}, else lbfgs) | "exact" | "local" |
 "lbfgs"; keep_regular keeps every interior signed dual edge >= 0 (forced, with a warning, for stars below
-*d); solver (exact) "cg" | "cholmod" | "ldlt". Returns a WeightResult whose .mesh carries the new weights.)doc");
+*d); solver (exact) "cg" | "cholmod" | "ldlt". Returns a WeightResult whose .mesh carries the new weights.
+Ctrl-C stops lbfgs / keep_regular after the current evaluation: KeyboardInterrupt is raised with the best
+weights so far as its `result` attribute.)doc");
 
   // ---- optimisation ----
   py::class_<hot::OptimizeResult>(m, "OptimizeResult",

@@ -763,8 +763,8 @@ void add_msh_ascii_cases(std::vector<Case>& cases, const std::string& name) {
     cases.push_back(variant(b, "coordinate " + v, f, replace_token(text, first_coordinate, coordinate_token, v), long(first_coordinate + 1)));
   const size_t first_element = v4 ? elements + 3 : elements + 2;
   const size_t node_token = tokens(lines[first_element]).size() - 1;
-  for (const std::string& v : {"-1", "0", "999999", "9223372036854775808", "x", "1.5"})
-    cases.push_back(variant(b, "element node tag " + v, f, replace_token(text, first_element, node_token, v)));
+  for (const char* v : {"-1", "0", "999999", "9223372036854775808", "x", "1.5"})
+    cases.push_back(variant(b, std::string("element node tag ") + v, f, replace_token(text, first_element, node_token, v)));
   if (!v4) {
     cases.push_back(variant(b, "element type 99", f, replace_token(text, first_element, 1, "99"), long(first_element + 1)));
     cases.push_back(variant(b, "element type 3 (quadrangle)", f, replace_token(text, first_element, 1, "3")));

@@ -476,6 +476,22 @@ def test_ctrl_c_raises_keyboard_interrupt_with_the_best_result():
     assert time.monotonic() - t0 < 60
 
 
+def test_ctrl_c_stops_improve_weights_with_the_best_weights_so_far():
+    mesh = hot.regular_triangulation(np.random.default_rng(3).random((20000, 3)), np.zeros(20000)).mesh
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t0 = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt) as e:
+            hot.improve_weights(mesh, star=1, keep_regular=True)
+    finally:
+        timer.cancel()
+    result = e.value.result
+    assert result.stopped and len(result.weights) == mesh.num_vertices
+    assert np.all(np.isfinite(result.weights))
+    assert time.monotonic() - t0 < 60
+
+
 def test_gil_is_released_during_long_calls():
     count = [0]
     done = threading.Event()
