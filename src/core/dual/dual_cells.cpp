@@ -36,6 +36,24 @@ std::string vertex_list(const int* v, int n) {
   return s;
 }
 
+// The top simplices around a sub-simplex in order, given `prev` / `next` (the neighbour across the one or the
+// other facet holding the sub-simplex, -1 on the boundary) and how many there are: from t0 back to the start of
+// an open fan, then forward to its end; or once around a closed fan from t0. Returns whether it is closed.
+// A non-manifold star shows as a chain shorter or longer than `count` (the walk is bounded by it).
+template <class Prev, class Next>
+bool walk_fan(int t0, int count, const Prev& prev, const Next& next, std::vector<int>& chain) {
+  int start = t0, steps = 0;
+  while (prev(start) >= 0 && prev(start) != t0 && steps <= count) start = prev(start), ++steps;
+  const bool closed = prev(start) == t0;
+  chain.clear();
+  int t = closed ? t0 : start;
+  do {
+    chain.push_back(t);
+    t = next(t);
+  } while (t >= 0 && t != chain.front() && int(chain.size()) <= count);
+  return closed;
+}
+
 // CSR incidence: for each key, the (top simplex, local index) pairs.
 struct Incidence {
   std::vector<int> offsets, simplex, local;
@@ -163,15 +181,7 @@ class Builder {
         // In t (v at local i): counter-clockwise from edge (v, j) to edge (v, k), j = i+1, k = i+2 (mod 3).
         auto next = [&](int t) { const int i = local_of(t, v); return cx_.neighbors[size_t(3 * t + (i + 1) % 3)]; };
         auto prev = [&](int t) { const int i = local_of(t, v); return cx_.neighbors[size_t(3 * t + (i + 2) % 3)]; };
-        int start = t0, steps = 0;
-        while (prev(start) >= 0 && prev(start) != t0 && steps <= count) start = prev(start), ++steps;
-        const bool closed = prev(start) == t0;
-        chain.clear();
-        int t = closed ? t0 : start;
-        do {
-          chain.push_back(t);
-          t = next(t);
-        } while (t >= 0 && t != chain.front() && int(chain.size()) <= count);
+        const bool closed = walk_fan(t0, count, prev, next, chain);
         if (int(chain.size()) != count)
           throw GeometryError("dual cells: the triangles around vertex " + std::to_string(v) +
                               " are not one fan (the mesh is not a manifold there)");
@@ -240,15 +250,7 @@ class Builder {
       auto prev = [&](int t) { int k, l; others(t, k, l); return cx_.neighbors[size_t(4 * t + l)]; };  // across abk
       const int count = edges.count(e);
       const int t0 = edges.simplex[size_t(edges.offsets[size_t(e)])];
-      int start = t0, steps = 0;
-      while (prev(start) >= 0 && prev(start) != t0 && steps <= count) start = prev(start), ++steps;
-      const bool closed = prev(start) == t0;
-      chain.clear();
-      int t = closed ? t0 : start;
-      do {
-        chain.push_back(t);
-        t = next(t);
-      } while (t >= 0 && t != chain.front() && int(chain.size()) <= count);
+      const bool closed = walk_fan(t0, count, prev, next, chain);
       if (int(chain.size()) != count)
         throw GeometryError("dual cells: the tetrahedra around edge " + vertex_list(ab, 2) +
                             " are not one fan (the mesh is not a manifold there)");
