@@ -67,7 +67,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (const auto& [name, values] : fields)
       if (values.size() != size_t(mesh.num_simplices())) hot_fuzz::fail("cell field " + name + " has the wrong size");
     hot::io_detail::check_writable("out.vtu", mesh);
-    (void)hot::io_detail::format_vtu("out.vtu", mesh, fields);
+    for (const auto enc : {hot::io_detail::VtuEncoding::ascii, hot::io_detail::VtuEncoding::base64, hot::io_detail::VtuEncoding::zlib})
+      (void)hot::io_detail::format_vtu("out.vtu", mesh, fields, enc);
     expect_same(mesh, hot::io_detail::read_medit("out.mesh", hot::io_detail::format_medit(mesh)).mesh, ".mesh");
     const std::string node = hot::io_detail::format_node(mesh), ele = hot::io_detail::format_ele(mesh);
     const hot::io_detail::ReadResult tetgen = hot::io_detail::parse_tetgen("out.node", node, "out.ele", &ele);
