@@ -54,6 +54,23 @@ bool walk_fan(int t0, int count, const Prev& prev, const Next& next, std::vector
   return closed;
 }
 
+// Weighted circumcentre of k-simplex `id` of the complex (k = 0: the vertex itself) into out (ambient coords);
+// false, out untouched, when it is degenerate.
+bool cell_circumcenter(const Mesh& mesh, const Complex& cx, int k, int id, double* out) {
+  const int amb = mesh.ambient_dim, per = k + 1;
+  const int* v = cx.cells[size_t(k)].data() + size_t(per) * size_t(id);
+  if (k == 0) {
+    std::copy_n(mesh.point(v[0]), amb, out);
+    return true;
+  }
+  double pts[12], w[4];
+  for (int a = 0; a < per; ++a) {
+    std::copy_n(mesh.point(v[a]), amb, pts + a * amb);
+    w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
+  }
+  return weighted_circumcenter(amb, k, pts, w, out);
+}
+
 // CSR incidence: for each key, the (top simplex, local index) pairs.
 struct Incidence {
   std::vector<int> offsets, simplex, local;
@@ -123,25 +140,14 @@ class Builder {
     for (int k = 0; k <= d_; ++k) out_.point_of[size_t(k)].assign(size_t(cx_.count(k)), -1);
     for (int t = 0; t < m_; ++t) add_point(d_, t, geom.circumcenters.data() + size_t(amb_) * size_t(t));
     for (int k = d_ - 1; k >= 0; --k) {
-      const int per = k + 1;
-      std::vector<double> pts(size_t(per) * size_t(amb_));
-      std::vector<double> w(static_cast<size_t>(per));
       double c[3];
       for (int id = 0; id < cx_.count(k); ++id) {
         if (!cx_.boundary[size_t(k)][size_t(id)]) continue;
-        const int* v = cx_.cells[size_t(k)].data() + size_t(per) * size_t(id);
-        for (int a = 0; a < per; ++a) {
-          std::copy_n(mesh_.point(v[a]), amb_, pts.data() + size_t(a) * size_t(amb_));
-          w[size_t(a)] = mesh_.weights.empty() ? 0.0 : mesh_.weights[size_t(v[a])];
-        }
-        if (k == 0) {
-          add_point(0, id, mesh_.point(v[0]));
-        } else {
-          if (!weighted_circumcenter(amb_, k, pts.data(), w.data(), c))
-            throw GeometryError("dual cells: boundary " + std::to_string(k) + "-simplex " + vertex_list(v, per) +
-                                " is degenerate");
-          add_point(k, id, c);
-        }
+        if (!cell_circumcenter(mesh_, cx_, k, id, c))
+          throw GeometryError("dual cells: boundary " + std::to_string(k) + "-simplex " +
+                              vertex_list(cx_.cells[size_t(k)].data() + size_t(k + 1) * size_t(id), k + 1) +
+                              " is degenerate");
+        add_point(k, id, c);
       }
     }
   }
@@ -354,20 +360,9 @@ DualCells dual_cells(const Mesh& mesh, const Complex& complex) {
 }
 
 std::vector<double> simplex_circumcenters(const Mesh& mesh, const Complex& complex, int k) {
-  const int amb = mesh.ambient_dim, per = k + 1, count = complex.count(k);
+  const int amb = mesh.ambient_dim, count = complex.count(k);
   std::vector<double> out(size_t(count) * size_t(amb), std::numeric_limits<double>::quiet_NaN());
-  std::vector<double> pts(size_t(per) * size_t(amb)), w(static_cast<size_t>(per));
-  for (int id = 0; id < count; ++id) {
-    const int* v = complex.cells[size_t(k)].data() + size_t(per) * size_t(id);
-    for (int a = 0; a < per; ++a) {
-      std::copy_n(mesh.point(v[a]), amb, pts.data() + size_t(a) * size_t(amb));
-      w[size_t(a)] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
-    }
-    if (k == 0)
-      std::copy_n(pts.data(), amb, out.data() + size_t(amb) * size_t(id));
-    else
-      weighted_circumcenter(amb, k, pts.data(), w.data(), out.data() + size_t(amb) * size_t(id));
-  }
+  for (int id = 0; id < count; ++id) cell_circumcenter(mesh, complex, k, id, out.data() + size_t(amb) * size_t(id));
   return out;
 }
 
