@@ -1,0 +1,41 @@
+#pragma once
+// Sizing fields: the target edge length h(x) of a graded mesh, and the densities derived from it.
+//
+//   point density      lambda(x) ∝ h(x)^-d      (vertices per unit volume: sampling, --vertices N as a total)
+//   energy density     rho(x)    =  h(x)^-(d+2) (the weight of the CVT / ODT / HOT energies: a quadratic
+//                                               transport energy at point density lambda costs ~ lambda^(-2/d)
+//                                               per unit volume, so minimising  ∫ rho lambda^(-2/d)  at fixed
+//                                               ∫ lambda = N gives lambda ∝ rho^(d/(d+2)) = h^-d;
+//                                               docs/design.md, "Sizing fields")
+//
+// Only ratios of h matter to the optimiser (the vertex count is given separately); the absolute scale of h
+// sets the count where the caller asks for it (vertices_for_size).
+#include <memory>
+#include <string>
+
+namespace hot {
+
+class SizingField {
+ public:
+  virtual ~SizingField() = default;
+  virtual int dim() const = 0;
+  // h(x) > 0 at every point of the domain's bounding box (x: dim() coordinates).
+  virtual double size(const double* x) const = 0;
+  // h(x) and its gradient (dim() values) at x.
+  virtual double size_and_gradient(const double* x, double* gradient) const = 0;
+  // For reports: "0.05", "0.02 + 0.1*sqrt(x^2+y^2)", "background mesh bg.mesh (1,234 vertices)".
+  virtual std::string description() const = 0;
+  // true when h is the same everywhere (the optimiser then uses the plain, unweighted energies).
+  virtual bool is_uniform() const { return false; }
+};
+
+// spec: a number ("0.05": uniform), an expression of x, y (and z in 3D) (e.g. "0.02 + 0.08*sqrt(x^2+y^2)"),
+// or a background mesh file "bg.mesh" with per-vertex sizes in "bg.sol" beside it (Medit SolAtVertices, one
+// scalar per vertex; P1 interpolation, nearest vertex outside the mesh). Throws hot::Error / hot::InputError
+// with what is wrong (unknown variable, syntax error with its column, a non-positive size, a missing .sol).
+std::unique_ptr<SizingField> make_sizing_field(const std::string& spec, int dim);
+
+// A uniform field of size h.
+std::unique_ptr<SizingField> make_uniform_sizing(int dim, double h);
+
+}  // namespace hot
