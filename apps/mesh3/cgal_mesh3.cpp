@@ -1,17 +1,28 @@
-// hot_mesh3: CGAL Mesh_3 tetrahedral meshes of the unit ball or of the inside of a closed OFF surface,
-// optionally optimised by CGAL's lloyd_optimize_mesh_3, odt_optimize_mesh_3, perturb_mesh_3, exude_mesh_3.
+// hot_mesh3: CGAL Mesh_3 tetrahedral meshes of the unit ball, of the cube [-1,1]^3 or of the inside of a closed
+// OFF surface, optionally with its sharp edges protected (Polyhedral_mesh_domain_with_features_3), optionally
+// optimised by CGAL's lloyd_optimize_mesh_3, odt_optimize_mesh_3, perturb_mesh_3, exude_mesh_3.
 // The baselines users have today, kept in their own target (a Mesh_3 translation unit compiles slowly).
 //
-//   hot_mesh3 [--domain ball|FILE.off] [--size H] [--optimize none|lloyd|odt|odt+exude|lloyd+exude|exude]
-//             [--iterations N] [--seed S] -o OUT.mesh
-// Writes OUT.mesh (Medit, vertices of the complex only) and OUT.sol (the regular triangulation's weights:
-// non-zero after exude/perturb). Prints one JSON line: {"vertices":..,"tetrahedra":..,"seconds_mesh":..,"seconds_optimize":..}.
+//   hot_mesh3 [--domain ball|box|FILE.off] [--size H] [--features] [--feature-angle DEG]
+//             [--optimize none|lloyd|odt|odt+exude|lloyd+exude|exude] [--iterations N] [--seed S] -o OUT.mesh
+// --features (box or OFF): detect_features(DEG) (default 60, CGAL's default) on the polyhedron and protect the
+// feature polylines with protecting balls, criteria edge_size = H: every feature edge of the surface is then a
+// chain of mesh edges, every corner a mesh vertex. --iterations 0 is CGAL's default: no limit (until convergence).
+// Writes OUT.mesh (Medit, vertices of the complex only; with --features also the feature Edges, ref = the
+// polyline, and the Corners) and OUT.sol (the regular triangulation's weights: the protecting balls' squared
+// radii, non-zero also after exude/perturb). Prints one JSON line: {"vertices":..,"tetrahedra":..,
+// "seconds_mesh":..,"seconds_optimize":..,"features":..}, with --features also "feature_polylines",
+// "feature_corners" (of the domain), "feature_edges" (of the complex), "feature_edges_lost" (complex edges that
+// are no edge of the output mesh after optimisation), "protecting_balls" (weighted vertices) and
+// "vertices_in_protecting_balls" (unweighted vertices strictly inside another vertex's protecting ball).
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Labeled_mesh_domain_3.h>
 #include <CGAL/Mesh_complex_3_in_triangulation_3.h>
 #include <CGAL/Mesh_criteria_3.h>
 #include <CGAL/Mesh_triangulation_3.h>
+#include <CGAL/Mesh_polyhedron_3.h>
 #include <CGAL/Polyhedral_mesh_domain_3.h>
+#include <CGAL/Polyhedral_mesh_domain_with_features_3.h>
 #include <CGAL/Polyhedron_3.h>
 #include <CGAL/make_mesh_3.h>
 #include <CGAL/IO/polygon_soup_io.h>
@@ -23,15 +34,40 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <map>
-#include <vector>
 #include <iostream>
+#include <iterator>
+#include <map>
+#include <set>
 #include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using FT = K::FT;
 using Point = K::Point_3;
+
+// Counts what an output iterator receives (the domain's get_curves / get_corners).
+struct Counter {
+  std::size_t* n;
+  using iterator_category = std::output_iterator_tag;
+  using value_type = void;
+  using difference_type = std::ptrdiff_t;
+  using pointer = void;
+  using reference = void;
+  Counter& operator*() { return *this; }
+  Counter& operator++() { return *this; }
+  Counter operator++(int) { return *this; }
+  template <class T>
+  Counter& operator=(const T&) {
+    ++*n;
+    return *this;
+  }
+};
+
+template <class Domain>
+constexpr bool has_features = CGAL::Mesh_3::internal::Has_features<Domain>::value;
 
 template <class Domain>
 int run(const Domain& domain, double size, const std::string& optimize, int iterations, const std::string& out) {
@@ -39,10 +75,19 @@ int run(const Domain& domain, double size, const std::string& optimize, int iter
   using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
   using Criteria = CGAL::Mesh_criteria_3<Tr>;
   namespace p = CGAL::parameters;
-  Criteria criteria(p::facet_angle = 25, p::facet_size = size, p::facet_distance = size / 10,
-                    p::cell_radius_edge_ratio = 3, p::cell_size = size);
+  constexpr bool features = has_features<Domain>;
   const auto t0 = std::chrono::steady_clock::now();
-  C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(domain, criteria, p::no_perturb(), p::no_exude());
+  C3t3 c3t3 = [&] {
+    if constexpr (features) {
+      const Criteria criteria(p::edge_size = size, p::facet_angle = 25, p::facet_size = size,
+                              p::facet_distance = size / 10, p::cell_radius_edge_ratio = 3, p::cell_size = size);
+      return CGAL::make_mesh_3<C3t3>(domain, criteria, p::features(domain), p::no_perturb(), p::no_exude());
+    } else {
+      const Criteria criteria(p::facet_angle = 25, p::facet_size = size, p::facet_distance = size / 10,
+                              p::cell_radius_edge_ratio = 3, p::cell_size = size);
+      return CGAL::make_mesh_3<C3t3>(domain, criteria, p::no_perturb(), p::no_exude());
+    }
+  }();
   const auto t1 = std::chrono::steady_clock::now();
   if (optimize == "lloyd" || optimize == "lloyd+exude")
     CGAL::lloyd_optimize_mesh_3(c3t3, domain, p::max_iteration_number = iterations);
@@ -51,7 +96,8 @@ int run(const Domain& domain, double size, const std::string& optimize, int iter
   if (optimize == "exude" || optimize == "odt+exude" || optimize == "lloyd+exude") CGAL::exude_mesh_3(c3t3);
   const auto t2 = std::chrono::steady_clock::now();
   // Medit output with the triangulation's weights in a sibling .sol (exude_mesh_3 and perturbation change the
-  // weights of CGAL's regular triangulation: without them the mesh would be judged as if unweighted).
+  // weights of CGAL's regular triangulation, and the protecting balls of features are weighted vertices: without
+  // them the mesh would be judged as if unweighted).
   const auto& tr = c3t3.triangulation();
   using Vh = typename Tr::Vertex_handle;
   std::map<Vh, int> id;
@@ -59,6 +105,44 @@ int run(const Domain& domain, double size, const std::string& optimize, int iter
   for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
     for (int i = 0; i < 4; ++i)
       if (id.emplace(c->vertex(i), int(verts.size())).second) verts.push_back(c->vertex(i));
+  // The feature edges of the complex that are edges of the output mesh (an optimiser moving vertices may flip
+  // an edge between two protecting balls away: the complex still lists it, the triangulation has it no more).
+  std::vector<std::pair<std::pair<int, int>, int>> feature_edges;
+  std::vector<int> corners;
+  std::size_t in_balls = 0, balls = 0;
+  if constexpr (features) {
+    std::set<std::pair<int, int>> mesh_edges;
+    for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j)
+          mesh_edges.emplace(std::minmax(id[c->vertex(i)], id[c->vertex(j)]));
+    for (auto e = c3t3.edges_in_complex_begin(); e != c3t3.edges_in_complex_end(); ++e) {
+      const Vh a = e->first->vertex(e->second), b = e->first->vertex(e->third);
+      const auto ia = id.find(a), ib = id.find(b);
+      if (ia == id.end() || ib == id.end()) continue;
+      const auto ab = std::minmax(ia->second, ib->second);
+      if (mesh_edges.count(ab)) feature_edges.push_back({ab, int(c3t3.curve_index(*e))});
+    }
+    for (auto v = c3t3.vertices_in_complex_begin(); v != c3t3.vertices_in_complex_end(); ++v) {
+      const auto iv = id.find(v);
+      if (iv != id.end()) corners.push_back(iv->second);
+    }
+    // Unweighted vertices strictly inside a protecting ball (ODT and Lloyd do not check the balls: CGAL's
+    // Mesh_global_optimizer has that test commented out).
+    std::vector<typename Tr::Weighted_point> wp;
+    for (const Vh& v : verts)
+      if (tr.point(v).weight() > 0) wp.push_back(tr.point(v));
+    balls = wp.size();
+    for (const Vh& v : verts) {
+      const auto q = tr.point(v);
+      if (q.weight() > 0) continue;
+      for (const auto& b : wp)
+        if (CGAL::squared_distance(q.point(), b.point()) < b.weight()) {
+          ++in_balls;
+          break;
+        }
+    }
+  }
   std::ofstream file(out);
   const std::string sol = out.substr(0, out.size() - (out.size() > 5 && out.substr(out.size() - 5) == ".mesh" ? 5 : 0)) + ".sol";
   std::ofstream solf(sol);
@@ -70,12 +154,18 @@ int run(const Domain& domain, double size, const std::string& optimize, int iter
   solf.precision(17);
   file << "MeshVersionFormatted 2\nDimension 3\nVertices\n" << verts.size() << "\n";
   solf << "MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n" << verts.size() << "\n1 1\n";
-  bool weighted = false;
   for (const Vh& v : verts) {
-    const auto p = tr.point(v);
-    file << p.x() << " " << p.y() << " " << p.z() << " 1\n";
-    solf << p.weight() << "\n";
-    weighted = weighted || p.weight() != 0;
+    const auto q = tr.point(v);
+    file << q.x() << " " << q.y() << " " << q.z() << " 1\n";
+    solf << q.weight() << "\n";
+  }
+  if (!feature_edges.empty()) {
+    file << "Edges\n" << feature_edges.size() << "\n";
+    for (const auto& [e, curve] : feature_edges) file << e.first + 1 << " " << e.second + 1 << " " << curve << "\n";
+  }
+  if (!corners.empty()) {
+    file << "Corners\n" << corners.size() << "\n";
+    for (int v : corners) file << v + 1 << "\n";
   }
   file << "Tetrahedra\n" << c3t3.number_of_cells_in_complex() << "\n";
   for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
@@ -83,21 +173,58 @@ int run(const Domain& domain, double size, const std::string& optimize, int iter
          << id[c->vertex(3)] + 1 << " " << c3t3.subdomain_index(c) << "\n";
   file << "End\n";
   solf << "End\n";
-  (void)weighted;
-  std::printf("{\"vertices\": %zu, \"tetrahedra\": %zu, \"seconds_mesh\": %.3f, \"seconds_optimize\": %.3f}\n",
+  std::printf("{\"vertices\": %zu, \"tetrahedra\": %zu, \"seconds_mesh\": %.3f, \"seconds_optimize\": %.3f, "
+              "\"features\": %s",
               verts.size(), size_t(c3t3.number_of_cells_in_complex()),
-              std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count());
+              std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(),
+              features ? "true" : "false");
+  if constexpr (features) {
+    std::size_t polylines = 0, domain_corners = 0;
+    domain.get_curves(Counter{&polylines});
+    domain.get_corners(Counter{&domain_corners});
+    std::printf(", \"feature_polylines\": %zu, \"feature_corners\": %zu, \"feature_edges\": %zu, "
+                "\"feature_edges_lost\": %zu, \"protecting_balls\": %zu, \"vertices_in_protecting_balls\": %zu",
+                polylines, domain_corners, size_t(c3t3.number_of_edges_in_complex()),
+                size_t(c3t3.number_of_edges_in_complex()) - feature_edges.size(), balls, in_balls);
+  }
+  std::printf("}\n");
   return 0;
 }
 
 FT unit_sphere(const Point& p) { return CGAL::squared_distance(p, Point(CGAL::ORIGIN)) - 1; }
+
+// The cube [-1,1]^3: 8 vertices (vertex i at (+-1, +-1, +-1), bit 0 = x, bit 1 = y, bit 2 = z), 12 triangles
+// oriented outwards (two per face, split along a diagonal: flat, so no feature at 60 degrees).
+void box_soup(std::vector<Point>& points, std::vector<std::vector<std::size_t>>& polygons) {
+  for (int i = 0; i < 8; ++i) points.emplace_back(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1);
+  const std::size_t quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  for (const auto& q : quads) {
+    polygons.push_back({q[0], q[1], q[2]});
+    polygons.push_back({q[0], q[2], q[3]});
+  }
+}
+
+template <class Polyhedron>
+bool make_polyhedron(const std::string& domain, Polyhedron& poly) {
+  std::vector<Point> points;
+  std::vector<std::vector<std::size_t>> polygons;
+  if (domain == "box") box_soup(points, polygons);
+  else if (!CGAL::IO::read_polygon_soup(domain, points, polygons)) {
+    std::cerr << "hot_mesh3: cannot read " << domain << "\n";
+    return false;
+  }
+  CGAL::Polygon_mesh_processing::orient_polygon_soup(points, polygons);
+  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, polygons, poly);
+  return true;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string domain = "ball", optimize = "none", out = "out.mesh";
-  double size = 0.1;
+  double size = 0.1, feature_angle = 60;
   int iterations = 100;
   unsigned seed = 1;
+  bool features = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -109,34 +236,43 @@ int main(int argc, char** argv) {
     };
     if (a == "--domain") domain = next();
     else if (a == "--size") size = std::stod(next());
+    else if (a == "--features") features = true;
+    else if (a == "--feature-angle") feature_angle = std::stod(next());
     else if (a == "--optimize") optimize = next();
     else if (a == "--iterations") iterations = std::stoi(next());
     else if (a == "--seed") seed = unsigned(std::stoul(next()));
     else if (a == "-o") out = next();
     else {
-      std::printf("usage: hot_mesh3 [--domain ball|FILE.off] [--size H] [--optimize none|lloyd|odt|exude|odt+exude|lloyd+exude]\n"
-                  "                 [--iterations N] [--seed S] -o OUT.mesh\n");
+      std::printf("usage: hot_mesh3 [--domain ball|box|FILE.off] [--size H] [--features] [--feature-angle DEG]\n"
+                  "                 [--optimize none|lloyd|odt|exude|odt+exude|lloyd+exude]\n"
+                  "                 [--iterations N (0: no limit)] [--seed S] -o OUT.mesh\n");
       return a == "--help" ? 0 : 1;
     }
   }
   CGAL::get_default_random() = CGAL::Random(seed);
   if (domain == "ball") {
+    if (features) {
+      std::cerr << "hot_mesh3: the ball has no features (--features needs box or FILE.off)\n";
+      return 1;
+    }
     using Domain = CGAL::Labeled_mesh_domain_3<K>;
     const Domain d = Domain::create_implicit_mesh_domain(unit_sphere, K::Sphere_3(CGAL::ORIGIN, 4.0),
                                                          CGAL::parameters::relative_error_bound = 1e-6);
     return run(d, size, optimize, iterations, out);
   }
+  if (features) {
+    using Polyhedron = CGAL::Mesh_polyhedron_3<K>::type;
+    using Domain = CGAL::Polyhedral_mesh_domain_with_features_3<K, Polyhedron>;
+    Polyhedron poly;
+    if (!make_polyhedron(domain, poly)) return 1;
+    Domain d(poly);
+    d.detect_features(feature_angle);
+    return run(d, size, optimize, iterations, out);
+  }
   using Polyhedron = CGAL::Polyhedron_3<K>;
   using Domain = CGAL::Polyhedral_mesh_domain_3<Polyhedron, K>;
-  std::vector<Point> points;
-  std::vector<std::vector<std::size_t>> polygons;
-  if (!CGAL::IO::read_polygon_soup(domain, points, polygons)) {
-    std::cerr << "hot_mesh3: cannot read " << domain << "\n";
-    return 1;
-  }
-  CGAL::Polygon_mesh_processing::orient_polygon_soup(points, polygons);
   Polyhedron poly;
-  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, polygons, poly);
+  if (!make_polyhedron(domain, poly)) return 1;
   const Domain d(poly);
   return run(d, size, optimize, iterations, out);
 }
