@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "hot/cgal/domain.hpp"
 #include "hot/core/dual.hpp"
 #include "hot/core/energy.hpp"
 #include "hot/core/io.hpp"
@@ -49,6 +50,20 @@ inline void add_output_encoding_options(CLI::App* cmd, OutputEncodingOptions& o)
   cmd->add_option("--msh-version", o.msh_version, "Gmsh .msh output version: 4.1 | 2.2")
       ->check(CLI::IsMember({"4.1", "2.2"}))
       ->capture_default_str();
+}
+
+// --feature-angle and --features of the commands that take a --domain (make_domain's FeatureOptions).
+inline void add_feature_options(CLI::App* cmd, FeatureOptions& f) {
+  cmd->add_option("--feature-angle", f.angle,
+                  "Surface domains: sharp feature edges where the normals of the two triangles differ by more than\n"
+                  "this many degrees (CGAL's detect_features default); kept as chains of mesh edges, their vertices\n"
+                  "sliding along them, corners fixed")
+      ->check(CLI::Range(0.0, 180.0))
+      ->capture_default_str();
+  cmd->add_option("--features", f.curves_file,
+                  "Surface domains: the feature polylines, instead of detecting them (CGAL's polylines format:\n"
+                  "one per line, \"n x1 y1 z1 ... xn yn zn\")")
+      ->check(CLI::ExistingFile);
 }
 
 // "hot: note: FILE: N isolated vertices (used by no simplex) kept in place with their weights" on stderr

@@ -39,6 +39,21 @@ nlohmann::json history_json(const std::vector<IterationRecord>& history) {
   return rows;
 }
 
+nlohmann::json features_json(const FeatureFidelity& f, double target_size) {
+  return {{"curves", f.curves},
+          {"corners", f.corners},
+          {"corners_kept", f.corners_kept},
+          {"curve_vertices", f.curve_vertices},
+          {"chain_edges", f.chain_edges},
+          {"missing_chain_edges", f.missing_edges},
+          {"hausdorff", f.hausdorff},
+          {"hausdorff_relative", f.diagonal > 0 ? f.hausdorff / f.diagonal : 0.0},
+          {"longest_chain_edge", f.longest_chain_edge},
+          {"longest_edge", f.longest_edge},
+          {"target_size", target_size},
+          {"longest_edge_over_target", target_size > 0 ? f.longest_edge / target_size : 0.0}};
+}
+
 }  // namespace
 
 void add_optimize_command(CLI::App& app) {
@@ -54,11 +69,13 @@ void add_optimize_command(CLI::App& app) {
     double tolerance = OptimizeOptions{}.relative_tolerance;
     bool fix_boundary = false;
     OutputEncodingOptions encoding;
+    FeatureOptions features;
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("--domain", opt->domain,
                   "disk | square | lshape | ball | box, or a file: .poly / .xy (2D polygon), .off / .obj / .stl (closed surface)")
       ->capture_default_str();
+  add_feature_options(cmd, opt->features);
   cmd->add_option("--vertices,-n", opt->vertices, "Number of vertices")->check(CLI::Range(4, 100000000))->capture_default_str();
   cmd->add_option("--seed", opt->seed, "Random seed (results are deterministic for a seed)")->capture_default_str();
   cmd->add_option("--iterations", opt->iterations,
@@ -110,7 +127,7 @@ void add_optimize_command(CLI::App& app) {
     if (!opt->svg.empty()) make_parent_directory(opt->svg);
     if (!opt->report.empty()) make_parent_directory(opt->report);
     const auto t0 = std::chrono::steady_clock::now();
-    const auto domain = make_domain(opt->domain);
+    const auto domain = make_domain(opt->domain, opt->features);
     const int dim = domain->dim();
     if (opt->star > dim) throw Error("--star " + std::to_string(opt->star) + ": no such star in dimension " + std::to_string(dim));
     if (!opt->svg.empty() && dim != 2) throw Error("--svg is for 2D domains");
@@ -163,6 +180,11 @@ void add_optimize_command(CLI::App& app) {
     StatsOptions so;
     so.hot11 = o.mix.energy == HotEnergy::hot11;  // HOT11 of every star in the report when it is optimised
     MeshGeometry final_geometry(res.mesh);
+    const FeatureFidelity features = measure_features(*domain, res.mesh);
+    // the target size of a uniform mesh of that many vertices: the nearest-neighbour distance of the lattice
+    // (hexagonal: edge a, sqrt(3)/2 a^2 per point; body-centred cubic: sqrt(3)/2 a, a^3/2 per point)
+    const double per_vertex = domain->volume() / double(opt->vertices);
+    const double target_size = dim == 2 ? std::sqrt(2 * per_vertex / std::sqrt(3.0)) : std::sqrt(3.0) / 2 * std::cbrt(2 * per_vertex);
     const MeshStats before = mesh_stats(res.initial_mesh, so), after = mesh_stats(final_geometry, so);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     {
@@ -188,6 +210,7 @@ void add_optimize_command(CLI::App& app) {
                             {"energy", opt->energy},
                             {"initial", to_json(before)},
                             {"final", to_json(after)},
+                            {"features", features_json(features, target_size)},
                             {"initial_energy", res.initial_energy},
                             {"final_energy", res.final_energy},
                             {"stop_reason", stop_reason},
@@ -215,6 +238,12 @@ void add_optimize_command(CLI::App& app) {
         row(name.c_str(), before.hot22[size_t(k)] / before.volume, after.hot22[size_t(k)] / after.volume);
       }
       row("energy (optimised)", res.initial_energy, res.final_energy);
+      if (features.curves > 0 || features.corners > 0)
+        std::printf("  features: %d/%d corners kept, %d curves, %d curve vertices, %d of %d chain edges missing, Hausdorff %.3g "
+                    "(%.2g of the diagonal); longest edge %.4g = %.2f x the target size\n",
+                    features.corners_kept, features.corners, features.curves, features.curve_vertices, features.missing_edges,
+                    features.chain_edges, features.hausdorff, features.diagonal > 0 ? features.hausdorff / features.diagonal : 0.0,
+                    features.longest_edge, target_size > 0 ? features.longest_edge / target_size : 0.0);
     }
     if (interrupted)
       throw Interrupted(sig, std::string("interrupted by ") + signal_name(sig) + " (the best mesh so far was written)");

@@ -22,6 +22,7 @@ void add_triangulate_command(CLI::App& app) {
     std::uint64_t seed = 1;
     double weight_noise = 0;
     OutputEncodingOptions encoding;
+    FeatureOptions features;
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("--domain", opt->domain, "disk | square (2D), ball | box (3D), or a domain file")
@@ -35,11 +36,12 @@ void add_triangulate_command(CLI::App& app) {
   cmd->add_option("-o,--output", opt->output, "Output mesh (.mesh writes .sol weights; .msh, .vtu, .off, .node)")
       ->capture_default_str();
   add_output_encoding_options(cmd, opt->encoding);
+  add_feature_options(cmd, opt->features);
   cmd->add_option("--report", opt->report, "Write the hot stats JSON of the result here");
   cmd->callback([opt] {
     if (!opt->output.empty()) make_parent_directory(opt->output);
     if (!opt->report.empty()) make_parent_directory(opt->report);
-    const auto domain = make_domain(opt->domain);
+    const auto domain = make_domain(opt->domain, opt->features);
     const int dim = domain->dim();
     check_memory_for_vertices(dim, opt->vertices);
     const std::vector<double> pts = sample_domain(*domain, opt->vertices, opt->seed);

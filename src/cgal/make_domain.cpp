@@ -15,14 +15,14 @@ const char* const kDomainKinds =
     "(.off, .obj, .stl, .ply, .mesh)";
 }  // namespace
 
-std::unique_ptr<Domain> make_domain(const std::string& spec) {
+std::unique_ptr<Domain> make_domain(const std::string& spec, const FeatureOptions& features) {
   if (auto d = make_analytic_domain(spec)) return d;
   // The non-convex domain of the paper's Section 5 experiments: [0,1]^2 minus (1/2,1]^2.
   if (spec == "lshape") return make_polygon_domain({{0, 0, 1, 0, 1, 0.5, 0.5, 0.5, 0.5, 1, 0, 1}}, "lshape");
   std::string ext = std::filesystem::path(spec).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".poly" || ext == ".xy" || ext == ".txt" || ext == ".csv") return read_polygon_domain(spec);
-  if (ext == ".off" || ext == ".obj" || ext == ".stl" || ext == ".ply" || ext == ".mesh") return make_mesh_domain(spec);
+  if (ext == ".off" || ext == ".obj" || ext == ".stl" || ext == ".ply" || ext == ".mesh") return make_mesh_domain(spec, features);
   if (ext.empty()) throw Error("unknown domain '" + spec + "' (expected " + kDomainKinds + ")");
   throw InputError(spec, 0, "unknown domain file type '" + ext + "' (expected " + kDomainKinds + ")");
 }

@@ -18,6 +18,8 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -262,7 +264,7 @@ inline double uniform01(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1
 
 class SurfaceDomain final : public Domain {
  public:
-  SurfaceDomain(Prepared prep, std::string name)
+  SurfaceDomain(Prepared prep, std::string name, const FeatureOptions& features)
       : name_(std::move(name)),
         points_(std::move(prep.points)),
         tris_(std::move(prep.tris)),
@@ -287,7 +289,11 @@ class SurfaceDomain final : public Domain {
     }
     tol_ = 1e-12 * std::max({hi_[0] - lo_[0], hi_[1] - lo_[1], hi_[2] - lo_[2]});
     (void)tree_.closest_point(points_[size_t(tris_[0][0])]);  // builds the distance-query search tree now
-    find_features();
+    if (!features.curves_file.empty())
+      read_features(features.curves_file);
+    else
+      find_features(features.angle);
+    find_patches();
     convex_ = prep.components == 1 && locally_convex();
   }
 
@@ -307,6 +313,17 @@ class SurfaceDomain final : public Domain {
     const Point q = tree_.closest_point(Point(x[0], x[1], x[2]));
     out[0] = q.x(), out[1] = q.y(), out[2] = q.z();
   }
+  int patch_count() const override { return int(patch_trees_.size()); }
+  int project_to_boundary_patch(const double* x, double* out) const override {
+    const auto [q, face] = tree_.closest_point_and_primitive(Point(x[0], x[1], x[2]));
+    out[0] = q.x(), out[1] = q.y(), out[2] = q.z();
+    return patch_of_tri_[size_t(face)];
+  }
+  void project_to_patch(int patch, const double* x, double* out) const override {
+    const Point q = patch_trees_[size_t(patch)]->closest_point(Point(x[0], x[1], x[2]));
+    out[0] = q.x(), out[1] = q.y(), out[2] = q.z();
+  }
+  std::vector<std::vector<double>> feature_curves() const override { return curve_points_; }
 
   double volume() const override { return volume_; }
   double boundary_measure() const override { return area_; }
@@ -314,11 +331,7 @@ class SurfaceDomain final : public Domain {
     for (int i = 0; i < 3; ++i) lo[i] = lo_[size_t(i)], hi[i] = hi_[size_t(i)];
   }
   bool is_convex() const override { return convex_; }
-  std::vector<double> corners() const override {
-    std::vector<double> out;
-    for (int c : corners_) out.insert(out.end(), {points_[size_t(c)].x(), points_[size_t(c)].y(), points_[size_t(c)].z()});
-    return out;
-  }
+  std::vector<double> corners() const override { return corner_points_; }
 
   std::vector<double> sample_boundary(int count, std::mt19937_64& rng) const override {
     std::vector<double> result;
@@ -356,9 +369,11 @@ class SurfaceDomain final : public Domain {
   }
 
  private:
-  // Sharp edges (normals more than 60 degrees apart), chained into polylines between corners (vertices on
-  // other than two sharp edges, or where a chain turns by more than 60 degrees).
-  void find_features() {
+  // Sharp edges (normals more than `angle` degrees apart: CGAL's detect_features criterion, 60 by default),
+  // chained into polylines between corners (vertices on other than two sharp edges, or where a chain turns
+  // by more than 60 degrees).
+  void find_features(double angle) {
+    const double cos_bound = std::cos(angle * std::acos(-1.0) / 180.0);
     std::map<std::pair<int, int>, std::vector<int>> edge_tris;
     for (size_t t = 0; t < tris_.size(); ++t)
       for (int k = 0; k < 3; ++k) {
@@ -374,7 +389,8 @@ class SurfaceDomain final : public Domain {
     std::map<int, std::vector<int>> adj;  // feature graph
     for (const auto& [e, ts] : edge_tris) {
       if (ts.size() != 2) continue;
-      if (normal(ts[0]) * normal(ts[1]) < 0.5) {
+      if (normal(ts[0]) * normal(ts[1]) < cos_bound) {
+        feature_edges_.insert(e);
         adj[e.first].push_back(e.second);
         adj[e.second].push_back(e.first);
       }
@@ -412,50 +428,141 @@ class SurfaceDomain final : public Domain {
     for (const auto& [v, nb] : adj)
       for (int w : nb)
         if (!used.count(std::minmax(v, w))) walk(v, w);
+    for (int c : corners_) corner_points_.insert(corner_points_.end(), {points_[size_t(c)].x(), points_[size_t(c)].y(), points_[size_t(c)].z()});
+    for (const auto& chain : chains_) {
+      std::vector<double> flat;
+      for (int v : chain) flat.insert(flat.end(), {points_[size_t(v)].x(), points_[size_t(v)].y(), points_[size_t(v)].z()});
+      curve_points_.push_back(std::move(flat));
+    }
+    curves_ = FeatureCurves(3, curve_points_);
   }
 
-  // Corners, then points along the feature chains at spacing ~h; at most count / 2 points in all
-  // (coarser spacing along the chains, or no feature points at all, when there is not room).
-  std::vector<Point> feature_samples(int count, double h) const {
-    std::vector<Point> out;
-    const size_t budget = size_t(count) / 2;
-    if (corners_.size() > budget) return out;
-    std::vector<double> lengths;
-    double total_length = 0;
-    for (const auto& chain : chains_) {
-      double len = 0;
-      for (size_t i = 0; i + 1 < chain.size(); ++i)
-        len += std::sqrt(CGAL::squared_distance(points_[size_t(chain[i])], points_[size_t(chain[i + 1])]));
-      lengths.push_back(len);
-      total_length += len;
+  // Feature polylines given in a file (CGAL's polylines format: one polyline per line, "n x1 y1 z1 ... xn yn
+  // zn"; '#' comments). Corners: the end points of open polylines and the points where polylines meet; the
+  // mesh edges along a polyline separate the patches.
+  void read_features(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw InputError(path, 0, "cannot open the feature file");
+    std::string line;
+    long lineno = 0;
+    const double diag = std::sqrt((hi_[0] - lo_[0]) * (hi_[0] - lo_[0]) + (hi_[1] - lo_[1]) * (hi_[1] - lo_[1]) +
+                                  (hi_[2] - lo_[2]) * (hi_[2] - lo_[2]));
+    const double on_tol = 1e-9 * diag;
+    while (std::getline(in, line)) {
+      ++lineno;
+      const auto hash = line.find('#');
+      if (hash != std::string::npos) line.resize(hash);
+      std::istringstream ls(line);
+      long n;
+      if (!(ls >> n)) {
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        throw InputError(path, lineno, "expected the number of points of a polyline");
+      }
+      if (n < 2 || n > 100000000) throw InputError(path, lineno, "a polyline needs at least 2 points, got " + std::to_string(n));
+      std::vector<double> flat;
+      for (long k = 0; k < 3 * n; ++k) {
+        double v;
+        if (!(ls >> v) || !std::isfinite(v))
+          throw InputError(path, lineno, "expected " + std::to_string(3 * n) + " finite coordinates, got " + std::to_string(k));
+        flat.push_back(v);
+      }
+      std::string rest;
+      if (ls >> rest) throw InputError(path, lineno, "unexpected '" + rest + "' after the polyline's points");
+      for (size_t k = 0; k < flat.size(); k += 3) {
+        double q[3];
+        project_to_boundary(&flat[k], q);
+        const double d = std::sqrt((q[0] - flat[k]) * (q[0] - flat[k]) + (q[1] - flat[k + 1]) * (q[1] - flat[k + 1]) +
+                                   (q[2] - flat[k + 2]) * (q[2] - flat[k + 2]));
+        if (d > 1e-6 * diag)
+          throw InputError(path, lineno, "point " + std::to_string(k / 3 + 1) + " is " + std::to_string(d) +
+                                             " away from the surface: feature polylines must lie on it");
+      }
+      curve_points_.push_back(std::move(flat));
     }
-    const size_t room = budget - corners_.size();
-    double spacing = h;
-    if (total_length / spacing > double(room)) spacing = room > 0 ? total_length / double(room) : 0;
-    for (int c : corners_) out.push_back(points_[size_t(c)]);
-    if (!(spacing > 0)) return out;
-    for (size_t k = 0; k < chains_.size(); ++k) {
-      const auto& chain = chains_[k];
-      const bool closed = chain.front() == chain.back() && !std::binary_search(corners_.begin(), corners_.end(), chain.front());
-      const long pieces = std::max<long>(closed ? 3 : 1, std::lround(lengths[k] / spacing));
-      // points at arc lengths j * len / pieces (j = 1 .. pieces-1; from 0 on a closed loop without corner)
-      size_t seg = 0;
-      double seg_start = 0;
-      for (long j = closed ? 0 : 1; j < pieces; ++j) {
-        const double s = lengths[k] * double(j) / double(pieces);
-        while (seg + 2 < chain.size()) {
-          const double l = std::sqrt(CGAL::squared_distance(points_[size_t(chain[seg])], points_[size_t(chain[seg + 1])]));
-          if (seg_start + l >= s) break;
-          seg_start += l, ++seg;
+    if (curve_points_.empty()) throw InputError(path, lineno, "no polylines in the feature file");
+    curves_ = FeatureCurves(3, curve_points_);
+    // corners: end points of open polylines, and points of one polyline that are points of another
+    auto add_corner = [&](const double* p) {
+      for (size_t k = 0; k < corner_points_.size(); k += 3)
+        if (std::abs(corner_points_[k] - p[0]) + std::abs(corner_points_[k + 1] - p[1]) + std::abs(corner_points_[k + 2] - p[2]) <= on_tol)
+          return;
+      corner_points_.insert(corner_points_.end(), p, p + 3);
+    };
+    for (int c = 0; c < curves_.size(); ++c) {
+      const auto& pl = curve_points_[size_t(c)];
+      if (!curves_.closed(c)) add_corner(pl.data()), add_corner(pl.data() + pl.size() - 3);
+      for (int o = 0; o < curves_.size(); ++o) {
+        if (o == c) continue;
+        for (size_t k = 0; k < pl.size(); k += 3) {
+          double q[3];
+          if (curves_.project(o, &pl[k], q) <= on_tol * on_tol) add_corner(&pl[k]);
         }
-        const Point& a = points_[size_t(chain[seg])];
-        const Point& b = points_[size_t(chain[seg + 1])];
-        const double l = std::sqrt(CGAL::squared_distance(a, b));
-        const double t = l > 0 ? std::clamp((s - seg_start) / l, 0.0, 1.0) : 0.0;
-        out.push_back(a + t * (b - a));
-        if (out.size() >= budget) return out;
       }
     }
+    // the mesh edges along the polylines
+    for (const Tri& t : tris_)
+      for (int k = 0; k < 3; ++k) {
+        const int a = t[size_t(k)], b = t[size_t((k + 1) % 3)];
+        const Point& pa = points_[size_t(a)];
+        const Point& pb = points_[size_t(b)];
+        const double xa[3] = {pa.x(), pa.y(), pa.z()}, xb[3] = {pb.x(), pb.y(), pb.z()},
+                     xm[3] = {(xa[0] + xb[0]) / 2, (xa[1] + xb[1]) / 2, (xa[2] + xb[2]) / 2};
+        for (int c = 0; c < curves_.size(); ++c) {
+          double q[3];
+          if (curves_.project(c, xa, q) <= on_tol * on_tol && curves_.project(c, xb, q) <= on_tol * on_tol &&
+              curves_.project(c, xm, q) <= on_tol * on_tol) {
+            feature_edges_.insert(std::minmax(a, b));
+            break;
+          }
+        }
+      }
+  }
+
+  // Patches: the triangles connected across edges that are not feature edges (flood fill), one AABB tree
+  // each for the projection onto a patch.
+  void find_patches() {
+    std::map<std::pair<int, int>, std::vector<int>> edge_tris;
+    for (size_t t = 0; t < tris_.size(); ++t)
+      for (int k = 0; k < 3; ++k)
+        edge_tris[std::minmax(tris_[t][size_t(k)], tris_[t][size_t((k + 1) % 3)])].push_back(int(t));
+    patch_of_tri_.assign(tris_.size(), -1);
+    int patches = 0;
+    std::vector<int> stack;
+    for (size_t seed = 0; seed < tris_.size(); ++seed) {
+      if (patch_of_tri_[seed] >= 0) continue;
+      patch_of_tri_[seed] = patches;
+      stack.assign(1, int(seed));
+      while (!stack.empty()) {
+        const int t = stack.back();
+        stack.pop_back();
+        for (int k = 0; k < 3; ++k) {
+          const auto e = std::minmax(tris_[size_t(t)][size_t(k)], tris_[size_t(t)][size_t((k + 1) % 3)]);
+          if (feature_edges_.count(e)) continue;
+          for (int o : edge_tris[e])
+            if (patch_of_tri_[size_t(o)] < 0) patch_of_tri_[size_t(o)] = patches, stack.push_back(o);
+        }
+      }
+      ++patches;
+    }
+    std::vector<std::vector<SM::Face_index>> faces_of(static_cast<size_t>(patches));
+    for (size_t t = 0; t < tris_.size(); ++t) faces_of[size_t(patch_of_tri_[t])].push_back(SM::Face_index(SM::size_type(t)));
+    for (const auto& f : faces_of) {
+      auto tree = std::make_unique<Tree>(f.begin(), f.end(), sm_, get(CGAL::vertex_point, sm_));
+      tree->accelerate_distance_queries();
+      patch_trees_.push_back(std::move(tree));
+    }
+  }
+
+  // Corners, then points along the feature curves at spacing ~h; at most count / 2 points in all
+  // (coarser spacing along the curves, or no curve points at all, when there is not room).
+  std::vector<Point> feature_samples(int count, double h) const {
+    std::vector<Point> out;
+    const size_t budget = size_t(count) / 2, ncorners = corner_points_.size() / 3;
+    if (ncorners > budget) return out;
+    for (size_t k = 0; k < corner_points_.size(); k += 3)
+      out.emplace_back(corner_points_[k], corner_points_[k + 1], corner_points_[k + 2]);
+    const std::vector<double> along = sample_feature_curves(curves_, h, long(budget - ncorners), corner_points_);
+    for (size_t k = 0; k < along.size(); k += 3) out.emplace_back(along[k], along[k + 1], along[k + 2]);
     return out;
   }
 
@@ -527,23 +634,30 @@ class SurfaceDomain final : public Domain {
   SM sm_;
   Tree tree_;
   Side side_;
-  std::vector<int> corners_;               // sorted vertex indices
-  std::vector<std::vector<int>> chains_;   // feature polylines (vertex indices)
+  std::vector<int> corners_;               // sorted vertex indices (detected features)
+  std::vector<std::vector<int>> chains_;   // feature polylines (vertex indices; detected features)
+  std::vector<double> corner_points_;      // flat x y z
+  std::vector<std::vector<double>> curve_points_;  // feature polylines, flat x y z
+  FeatureCurves curves_;
+  std::set<std::pair<int, int>> feature_edges_;  // mesh edges (a < b) along the features
+  std::vector<int> patch_of_tri_;
+  std::vector<std::unique_ptr<Tree>> patch_trees_;
 };
 
 }  // namespace
 
-std::unique_ptr<Domain> make_surface_domain(const Mesh& mesh, const std::string& name, int index_base) {
-  return std::make_unique<SurfaceDomain>(prepare(mesh, name, index_base), name);
+std::unique_ptr<Domain> make_surface_domain(const Mesh& mesh, const std::string& name, int index_base,
+                                            const FeatureOptions& features) {
+  return std::make_unique<SurfaceDomain>(prepare(mesh, name, index_base), name, features);
 }
 
-std::unique_ptr<Domain> make_mesh_domain(const std::string& path) {
+std::unique_ptr<Domain> make_mesh_domain(const std::string& path, const FeatureOptions& features) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   const int base = ext == ".obj" || ext == ".mesh" ? 1 : 0;
   const Mesh mesh = read_mesh(path);
   if (mesh.num_simplices() == 0) throw GeometryError(path + ": no triangles: a domain needs a closed surface");
-  if (mesh.ambient_dim == 3) return make_surface_domain(mesh, path, base);
+  if (mesh.ambient_dim == 3) return make_surface_domain(mesh, path, base, features);
   if (mesh.dim != 2) throw GeometryError(path + ": unsupported mesh for a domain");
   // a planar triangle mesh: the polygon bounded by its boundary edges
   std::map<std::pair<int, int>, int> edges;

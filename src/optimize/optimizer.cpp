@@ -160,6 +160,7 @@ class Pipeline {
         for (int c = 0; c < d_; ++c) s += (x_[size_t(i * d_ + c)] - corners[k + size_t(c)]) * (x_[size_t(i * d_ + c)] - corners[k + size_t(c)]);
         if (s <= 1e-24 * diag2) frozen_[size_t(i)] = 1;
       }
+    strata_ = stages::Strata(domain_, x_, st_.info, frozen_);
     current_ = evaluate(st_, x_, w_, mix_, false);
     ++evaluations_;
     result_.initial_energy = current_.energy;
@@ -233,9 +234,10 @@ class Pipeline {
       const std::vector<double> targets =
           kind == Method::cvt ? stages::lloyd_targets(st_.rt.mesh) : stages::odt_targets(st_.rt.mesh);
       const stages::FixedPointMoves moves =
-          stages::apply_fixed_point_moves(domain_, st_.info, targets, x_, &frozen_, count >= 0 ? 0.0 : options_.freeze_ratio);
+          stages::apply_fixed_point_moves(domain_, st_.info, targets, x_, &frozen_, count >= 0 ? 0.0 : options_.freeze_ratio,
+                                          &strata_);
       // Reprojection on the moved positions with the connectivity they moved in, then one update.
-      const int reprojected = stages::reproject(domain_, st_.rt, st_.info, x_, &frozen_);
+      const int reprojected = stages::reproject(domain_, st_.rt, st_.info, x_, &frozen_, &strata_);
       st_.update(domain_, x_, w_);
       current_ = evaluate(st_, x_, w_, mix_, false);
       ++evaluations_;
@@ -341,13 +343,13 @@ class Pipeline {
     // point puts them back onto the boundary (a projected search path), so that the reprojection after the
     // step has nothing to undo.
     std::vector<char> on_boundary;
-    if (positions) on_boundary = stages::vertices_on_boundary(domain_, x_, st_.info, &frozen_);
+    if (positions) on_boundary = stages::vertices_on_boundary(domain_, x_, st_.info, &frozen_, &strata_);
     auto block_gradient = [&](const Evaluation& e, const std::vector<double>& at) {
       Vector g = Eigen::Map<const Vector>(positions ? e.gx.data() : e.gw.data(), nv);
       freeze(positions, g.data());
       if (positions) {
         Vector move = -g;
-        stages::constrain_boundary_moves(domain_, at, st_.info, on_boundary, true, move.data());
+        stages::constrain_boundary_moves(domain_, at, st_.info, on_boundary, true, move.data(), &strata_);
         g = -move;
       }
       return g;
@@ -357,7 +359,7 @@ class Pipeline {
       for (int i = 0; i < n_; ++i) {
         if (!on_boundary[size_t(i)]) continue;
         double q[3];
-        domain_.project_to_boundary(xa.data() + size_t(i) * size_t(d_), q);
+        strata_.project(domain_, i, xa.data() + size_t(i) * size_t(d_), q, false);
         std::copy_n(q, d_, xa.data() + size_t(i) * size_t(d_));
       }
     };
@@ -372,7 +374,7 @@ class Pipeline {
     const bool quasi_newton = options_.lbfgs && blk.corrections > 0;
     if (quasi_newton) {
       blk.bfgs.apply_Hv(grad, -1.0, dir);
-      if (positions) stages::constrain_boundary_moves(domain_, x_, st_.info, on_boundary, true, dir.data());
+      if (positions) stages::constrain_boundary_moves(domain_, x_, st_.info, on_boundary, true, dir.data(), &strata_);
     } else {
       dir = -grad;
     }
@@ -447,7 +449,7 @@ class Pipeline {
       std::vector<double>& target = positions ? xa : wa;
       for (int i = 0; i < nv; ++i) target[size_t(i)] = line_search_point ? xv(i) : xp(i) + t * dir(i);
       onto_boundary(xa);
-      reprojected = positions ? stages::reproject(domain_, st_.rt, st_.info, xa, &frozen_) : 0;
+      reprojected = positions ? stages::reproject(domain_, st_.rt, st_.info, xa, &frozen_, &strata_) : 0;
       next = st_;
       const bool changed = next.update(domain_, xa, wa);
       attempt_rebuilds += next.rebuilds - base_rebuilds;
@@ -532,6 +534,7 @@ class Pipeline {
   StarMix mix_;
   State st_;
   std::vector<char> frozen_;
+  stages::Strata strata_;
   Evaluation current_;
   OptimizeResult result_;
   Block bx_, bw_;

@@ -46,8 +46,66 @@ VertexInfo vertex_info(const RestrictedTriangulation& rt) {
   return info;
 }
 
+Strata::Strata(const Domain& domain, std::span<const double> x, const VertexInfo& info, const std::vector<char>& frozen)
+    : curves_(domain.dim(), domain.feature_curves()) {
+  const int d = domain.dim(), n = int(x.size() / size_t(d));
+  double lo[3], hi[3];
+  domain.bounding_box(lo, hi);
+  double diag2 = 0;
+  for (int c = 0; c < d; ++c) diag2 += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+  kind_.assign(size_t(n), Stratum::interior);
+  index_.assign(size_t(n), -1);
+  for (int i = 0; i < n; ++i) {
+    if (frozen[size_t(i)]) {
+      kind_[size_t(i)] = Stratum::corner;
+      continue;
+    }
+    const double* p = x.data() + size_t(i) * size_t(d);
+    const double h = std::isfinite(info.spacing[size_t(i)]) ? info.spacing[size_t(i)] : 1e-3 * std::sqrt(diag2);
+    const double tol2 = (kOnBoundary * h) * (kOnBoundary * h);
+    double q[3];
+    const int patch = domain.project_to_boundary_patch(p, q);
+    if (squared_distance(p, q, d) > tol2) continue;
+    double d2 = 0;
+    const int curve = curves_.size() > 0 ? curves_.nearest(p, q, &d2) : -1;
+    if (curve >= 0 && d2 <= tol2) {
+      kind_[size_t(i)] = Stratum::curve;
+      index_[size_t(i)] = curve;
+    } else {
+      kind_[size_t(i)] = Stratum::patch;
+      index_[size_t(i)] = patch;
+    }
+  }
+}
+
+int Strata::count(Stratum s) const { return int(std::count(kind_.begin(), kind_.end(), s)); }
+
+void Strata::project(const Domain& domain, int i, const double* p, double* q, bool assign) {
+  const int d = domain.dim();
+  switch (kind(i)) {
+    case Stratum::corner: std::copy_n(p, d, q); return;
+    case Stratum::curve: curves_.project(index_[size_t(i)], p, q); return;
+    case Stratum::patch: domain.project_to_patch(index_[size_t(i)], p, q); return;
+    case Stratum::interior: {
+      const int patch = domain.project_to_boundary_patch(p, q);
+      if (assign && !kind_.empty()) kind_[size_t(i)] = Stratum::patch, index_[size_t(i)] = patch;
+      return;
+    }
+  }
+}
+
+namespace {
+// Projection of vertex i's point p onto its stratum, or onto the boundary without strata.
+void project_vertex(const Domain& domain, Strata* strata, int i, const double* p, double* q, bool assign) {
+  if (strata)
+    strata->project(domain, i, p, q, assign);
+  else
+    domain.project_to_boundary(p, q);
+}
+}  // namespace
+
 int reproject(const Domain& domain, const RestrictedTriangulation& rt, const VertexInfo& info, std::vector<double>& x,
-              const std::vector<char>* frozen) {
+              const std::vector<char>* frozen, Strata* strata) {
   const Mesh& mesh = rt.mesh;
   const int d = mesh.dim, s = d + 1, n = mesh.num_vertices();
   std::vector<char> project(size_t(n), 0);
@@ -80,10 +138,12 @@ int reproject(const Domain& domain, const RestrictedTriangulation& rt, const Ver
   }
   int moved = 0;
   for (int i = 0; i < n; ++i) {
+    // curve and patch vertices are always on their stratum
+    if (strata && (strata->kind(i) == Stratum::curve || strata->kind(i) == Stratum::patch)) project[size_t(i)] = 1;
     if (!project[size_t(i)] || (frozen && (*frozen)[size_t(i)])) continue;
     double* p = x.data() + size_t(i) * size_t(d);
     double q[3];
-    domain.project_to_boundary(p, q);
+    project_vertex(domain, strata, i, p, q, true);
     const double h = info.spacing[size_t(i)];
     const double tol2 = std::isfinite(h) ? (kOnBoundary * h) * (kOnBoundary * h) : 0.0;
     // Already on the boundary: left exactly as it is (a re-projection would only add round-off, and force a
@@ -96,22 +156,27 @@ int reproject(const Domain& domain, const RestrictedTriangulation& rt, const Ver
 }
 
 std::vector<char> vertices_on_boundary(const Domain& domain, std::span<const double> x, const VertexInfo& info,
-                                       const std::vector<char>* frozen) {
+                                       const std::vector<char>* frozen, Strata* strata) {
   const int d = domain.dim(), n = int(x.size() / size_t(d));
   std::vector<char> on(size_t(n), 0);
   for (int i = 0; i < n; ++i) {
     const double h = info.spacing[size_t(i)];
     if (!std::isfinite(h) || (frozen && (*frozen)[size_t(i)])) continue;
+    if (strata && (strata->kind(i) == Stratum::curve || strata->kind(i) == Stratum::patch)) {
+      on[size_t(i)] = 1;
+      continue;
+    }
     const double* p = x.data() + size_t(i) * size_t(d);
     double q[3];
     domain.project_to_boundary(p, q);
     on[size_t(i)] = squared_distance(p, q, d) <= (kOnBoundary * h) * (kOnBoundary * h);
+    if (on[size_t(i)] && strata) strata->project(domain, i, p, q, true);  // becomes a patch vertex
   }
   return on;
 }
 
 void constrain_boundary_moves(const Domain& domain, std::span<const double> x, const VertexInfo& info,
-                              std::span<const char> on_boundary, bool tangential, double* v) {
+                              std::span<const char> on_boundary, bool tangential, double* v, Strata* strata) {
   const int d = domain.dim(), n = int(x.size() / size_t(d));
   for (int i = 0; i < n; ++i) {
     if (!on_boundary[size_t(i)]) continue;
@@ -123,8 +188,9 @@ void constrain_boundary_moves(const Domain& domain, std::span<const double> x, c
     const double tau = 1e-3 * info.spacing[size_t(i)] / len;
     double y[3], q[3];
     for (int c = 0; c < d; ++c) y[c] = p[c] + tau * v[i * d + c];
-    if (domain.contains(y) && !tangential) continue;
-    domain.project_to_boundary(y, q);
+    const bool on_curve = strata && strata->kind(i) == Stratum::curve;
+    if (domain.contains(y) && !tangential && !on_curve) continue;
+    project_vertex(domain, strata, i, y, q, false);
     for (int c = 0; c < d; ++c) v[i * d + c] = (q[c] - p[c]) / tau;
   }
 }
@@ -183,7 +249,8 @@ std::vector<double> odt_targets(const Mesh& mesh) {
 }
 
 FixedPointMoves apply_fixed_point_moves(const Domain& domain, const VertexInfo& info, std::span<const double> targets,
-                                        std::vector<double>& x, const std::vector<char>* frozen, double freeze_ratio) {
+                                        std::vector<double>& x, const std::vector<char>* frozen, double freeze_ratio,
+                                        Strata* strata) {
   const int d = domain.dim(), n = int(x.size() / size_t(d));
   FixedPointMoves out;
   std::vector<double> ratios;
@@ -201,9 +268,10 @@ FixedPointMoves apply_fixed_point_moves(const Domain& domain, const VertexInfo& 
     const double far = std::sqrt(squared_distance(p, q, d)), reach = info.reach[size_t(i)];
     if (far > reach && reach > 0)
       for (int c = 0; c < d; ++c) q[c] = p[c] + (q[c] - p[c]) * (reach / far);
-    if (info.boundary_vertex[size_t(i)] || !domain.contains(q)) {
+    const bool on_stratum = strata && (strata->kind(i) == Stratum::curve || strata->kind(i) == Stratum::patch);
+    if (on_stratum || info.boundary_vertex[size_t(i)] || !domain.contains(q)) {
       double r[3];
-      domain.project_to_boundary(q, r);
+      project_vertex(domain, strata, i, q, r, true);
       std::copy_n(r, d, q);
     }
     const double ratio = std::sqrt(squared_distance(p, q, d)) / h;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "hot/core/mesh.hpp"
+
 namespace hot {
 
 class Domain {
@@ -30,7 +32,78 @@ class Domain {
   // `count` points on the boundary, spread evenly (corners / sharp features first where the domain has
   // them, so that the boundary is resolved). Deterministic for a given generator state.
   virtual std::vector<double> sample_boundary(int count, std::mt19937_64& rng) const = 0;
+
+  // ---- Strata of the boundary (sharp features) ----
+  // The boundary is split into corners (corners(): never moved), feature curves (3D only: polylines between
+  // corners, or closed loops, along sharp edges) and patches (the pieces between them: in 2D the polygon
+  // sides between corners, in 3D the faces between feature curves). The optimiser keeps every vertex on its
+  // stratum (Section 4.1's reprojection applied per stratum): a vertex on a curve slides along that curve, a
+  // vertex on a patch slides on that patch. A domain without features has one patch, its whole boundary.
+  //
+  // Feature curves as polylines, dim() coordinates per point; a closed loop repeats its first point last.
+  virtual std::vector<std::vector<double>> feature_curves() const { return {}; }
+  virtual int patch_count() const { return 1; }
+  // The closest point of the boundary to x, and the patch it is on.
+  virtual int project_to_boundary_patch(const double* x, double* out) const {
+    project_to_boundary(x, out);
+    return 0;
+  }
+  // The closest point to x of (the closure of) patch `patch`.
+  virtual void project_to_patch(int patch, const double* x, double* out) const {
+    (void)patch;
+    project_to_boundary(x, out);
+  }
 };
+
+// Feature curves (polylines in R^dim) with closest-point queries: the curve stratum of the optimiser.
+class FeatureCurves {
+ public:
+  FeatureCurves() = default;
+  FeatureCurves(int dim, std::vector<std::vector<double>> polylines);
+  int size() const { return int(polylines_.size()); }
+  int dim() const { return dim_; }
+  const std::vector<double>& polyline(int curve) const { return polylines_[size_t(curve)]; }
+  double length(int curve) const { return length_[size_t(curve)]; }
+  bool closed(int curve) const;
+  // Closest point of curve `curve` to x (out: dim values); returns the squared distance.
+  double project(int curve, const double* x, double* out) const;
+  // The curve closest to x (-1 when there are none), its closest point and the squared distance.
+  int nearest(const double* x, double* out, double* squared_distance) const;
+  // The arc-length parameter of the closest point of curve `curve` to x (0 at its first point).
+  double arc_parameter(int curve, const double* x) const;
+  // The point at arc length s along curve `curve` (clamped to [0, length]).
+  void point_at(int curve, double s, double* out) const;
+
+ private:
+  int dim_ = 0;
+  std::vector<std::vector<double>> polylines_;
+  std::vector<double> length_;
+};
+
+// How well a mesh of the domain keeps its features: every feature curve should be a chain of mesh edges
+// between the mesh vertices on it (hot optimize's report; the issue's "Hausdorff distance of the mesh's
+// feature edges to the domain's").
+struct FeatureFidelity {
+  int curves = 0;                  // feature curves of the domain
+  int corners = 0, corners_kept = 0;  // the domain's corners / those with a mesh vertex on them
+  int curve_vertices = 0;          // mesh vertices on a feature curve, corners excluded
+  int chain_edges = 0;             // consecutive pairs of mesh vertices along the curves
+  int missing_edges = 0;           // of those, the pairs that are not mesh edges
+  // Two-sided Hausdorff distance between the chains' mesh edges and the curves (over the pairs that are mesh
+  // edges; the chords of curved features are as far as their sagitta).
+  double hausdorff = 0;
+  double diagonal = 0;             // of the domain's bounding box
+  double longest_chain_edge = 0;
+  double longest_edge = 0;         // of the whole mesh
+};
+FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh);
+
+// Points along the feature curves at spacing ~h (the curves' end points, and any point on one of `corners`,
+// excluded: corners are sampled on their own; a closed loop gets at least 3 points), at most `budget` points
+// in all (coarser spacing when there is no room; none when even that does not fit). Flat, dim coordinates
+// per point.
+std::vector<double> sample_feature_curves(const FeatureCurves& curves, double h, long budget,
+                                          const std::vector<double>& corners);
 
 // The analytic domains "disk", "square", "ball", "box"; nullptr for any other name. (Every kind of domain,
 // surfaces included, through make_domain in hot/cgal/domain.hpp.)

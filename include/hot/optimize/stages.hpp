@@ -36,6 +36,32 @@ VertexInfo vertex_info(const RestrictedTriangulation& rt);
 // to its local spacing h: (kOnBoundary * h)^2.
 inline constexpr double kOnBoundary = 1e-9;
 
+// The stratum of every vertex (Domain's strata, include/hot/core/domain.hpp): a corner never moves, a curve
+// vertex slides along its feature curve, a patch vertex on its boundary patch, an interior vertex is free
+// (and becomes a patch vertex when the reprojection of Section 4.1 puts it onto the boundary). Every
+// projection of a vertex in the stages below goes onto its own stratum.
+enum class Stratum : unsigned char { corner, curve, patch, interior };
+class Strata {
+ public:
+  Strata() = default;
+  // Classifies the vertices x of `domain`: on a corner (frozen[i] set by the caller for those) / a feature
+  // curve / the boundary, within kOnBoundary of their spacing (info.spacing; for unreferenced vertices the
+  // domain's diagonal * 1e-12).
+  Strata(const Domain& domain, std::span<const double> x, const VertexInfo& info, const std::vector<char>& frozen);
+  Stratum kind(int i) const { return kind_.empty() ? Stratum::interior : kind_[size_t(i)]; }
+  int index(int i) const { return index_[size_t(i)]; }
+  int count(Stratum s) const;
+  const FeatureCurves& curves() const { return curves_; }
+  // The closest point q of vertex i's stratum to p (a corner: p itself; an interior vertex: the boundary,
+  // whose patch becomes vertex i's when `assign`).
+  void project(const Domain& domain, int i, const double* p, double* q, bool assign);
+
+ private:
+  std::vector<Stratum> kind_;
+  std::vector<int> index_;  // curve or patch
+  FeatureCurves curves_;
+};
+
 // Reprojection rules of Section 4.1 on the triangulation of the current positions x: a vertex goes onto the
 // boundary when (a) its power cell is unbounded (on the convex hull) or it is on the restricted boundary,
 // (b) it is outside the domain, (c) an adjacent simplex's circumcentre or barycentre is outside the domain
@@ -43,17 +69,20 @@ inline constexpr double kOnBoundary = 1e-9;
 // how many vertices moved by more than kOnBoundary of their spacing (a vertex already on the boundary
 // does not count, and is not touched).
 int reproject(const Domain& domain, const RestrictedTriangulation& rt, const VertexInfo& info, std::vector<double>& x,
-              const std::vector<char>* frozen);
+              const std::vector<char>* frozen, Strata* strata = nullptr);
 
 // Vertices on the domain boundary (within kOnBoundary of their spacing), frozen ones excluded.
+// With strata: the curve and patch vertices on their stratum, and interior vertices on the boundary (which
+// then become patch vertices).
 std::vector<char> vertices_on_boundary(const Domain& domain, std::span<const double> x, const VertexInfo& info,
-                                       const std::vector<char>* frozen);
+                                       const std::vector<char>* frozen, Strata* strata = nullptr);
 
 // A move v (n*dim) of boundary vertices that would leave the domain becomes a move along the boundary:
 // (P(x + tau v) - x) / tau, P the projection onto the boundary, tau a small fraction of the spacing.
-// Inward moves stay free unless `tangential`.
+// Inward moves stay free unless `tangential` (never for curve vertices). With strata, P is the projection
+// onto the vertex's stratum.
 void constrain_boundary_moves(const Domain& domain, std::span<const double> x, const VertexInfo& info,
-                              std::span<const char> on_boundary, bool tangential, double* v);
+                              std::span<const char> on_boundary, bool tangential, double* v, Strata* strata = nullptr);
 
 // Largest step t along direction dir such that no vertex moves more than 0.3 of its shortest edge
 // (positions, dir n*dim) or no weight changes by more than 0.3 of its shortest edge squared (weights, dir n).
@@ -74,7 +103,8 @@ struct FixedPointMoves {
   double largest_moves = 0;  // mean of the largest max(1, n/500) relative moves (|move| / spacing)
 };
 FixedPointMoves apply_fixed_point_moves(const Domain& domain, const VertexInfo& info, std::span<const double> targets,
-                                        std::vector<double>& x, const std::vector<char>* frozen, double freeze_ratio);
+                                        std::vector<double>& x, const std::vector<char>* frozen, double freeze_ratio,
+                                        Strata* strata = nullptr);
 
 // HOT phase: converged when (E[i-window] - E[i]) <= window * tolerance * |E[i]|.
 class HotConvergence {

@@ -80,18 +80,45 @@ class Cube final : public Domain {
       if (std::abs(x[i]) > 1.0 + 1e-12) return false;
     return true;
   }
-  void project_to_boundary(const double* x, double* out) const override {
-    // outside: clamp; inside: push the coordinate closest to a face onto it
-    bool inside = true;
+  void project_to_boundary(const double* x, double* out) const override { (void)project_to_boundary_patch(x, out); }
+  // Patch f is the face (side in 2D) x[f / 2] = (f % 2 ? 1 : -1).
+  int patch_count() const override { return 2 * D; }
+  int project_to_boundary_patch(const double* x, double* out) const override {
+    // outside: clamp (the patch: the axis that is furthest out); inside: push the coordinate closest to a
+    // face onto it
+    int best = -1;
+    double excess = 0;
     for (int i = 0; i < D; ++i) {
       out[i] = std::clamp(x[i], -1.0, 1.0);
-      if (std::abs(x[i]) > 1.0) inside = false;
+      if (std::abs(x[i]) - 1.0 > excess) excess = std::abs(x[i]) - 1.0, best = i;
     }
-    if (!inside) return;
-    int best = 0;
-    for (int i = 1; i < D; ++i)
-      if (std::abs(x[i]) > std::abs(x[best])) best = i;
-    out[best] = x[best] >= 0 ? 1.0 : -1.0;
+    if (best < 0) {
+      best = 0;
+      for (int i = 1; i < D; ++i)
+        if (std::abs(x[i]) > std::abs(x[best])) best = i;
+      out[best] = x[best] >= 0 ? 1.0 : -1.0;
+    }
+    return 2 * best + (out[best] > 0 ? 1 : 0);
+  }
+  void project_to_patch(int patch, const double* x, double* out) const override {
+    for (int i = 0; i < D; ++i) out[i] = std::clamp(x[i], -1.0, 1.0);
+    out[patch / 2] = patch % 2 ? 1.0 : -1.0;
+  }
+  std::vector<std::vector<double>> feature_curves() const override {
+    std::vector<std::vector<double>> edges;
+    if constexpr (D == 3)
+      for (int axis = 0; axis < 3; ++axis)
+        for (int signs = 0; signs < 4; ++signs) {
+          std::vector<double> e(6);
+          const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+          for (int end = 0; end < 2; ++end) {
+            e[size_t(3 * end + axis)] = end ? 1.0 : -1.0;
+            e[size_t(3 * end + u)] = signs & 1 ? 1.0 : -1.0;
+            e[size_t(3 * end + v)] = signs & 2 ? 1.0 : -1.0;
+          }
+          edges.push_back(std::move(e));
+        }
+    return edges;
   }
   double volume() const override { return D == 2 ? 4.0 : 8.0; }
   double boundary_measure() const override { return D == 2 ? 8.0 : 24.0; }
@@ -106,6 +133,7 @@ class Cube final : public Domain {
     return p;
   }
   std::vector<double> sample_boundary(int count, std::mt19937_64& rng) const override {
+    (void)rng;
     std::vector<double> p;
     if constexpr (D == 2) {
       const int side = std::max(1, count / 4);
@@ -116,22 +144,45 @@ class Cube final : public Domain {
           p.insert(p.end(), {q[s][0], q[s][1]});
         }
     } else {
-      // corners, then a regular grid on each face (as square as the count allows)
-      const int per_face = std::max(1, (count - 8) / 6);
-      const int g = std::max(1, int(std::lround(std::sqrt(double(per_face)))));
-      for (int c = 0; c < 8; ++c) p.insert(p.end(), {c & 1 ? 1.0 : -1.0, c & 2 ? 1.0 : -1.0, c & 4 ? 1.0 : -1.0});
-      for (int f = 0; f < 6; ++f)
-        for (int i = 0; i < g; ++i)
-          for (int j = 0; j < g; ++j) {
-            if (i == 0 && j == 0) continue;  // corners already there
-            double q[3];
-            const int axis = f / 2, u = (axis + 1) % 3, v = (axis + 2) % 3;
-            q[axis] = f % 2 ? 1.0 : -1.0;
-            q[u] = -1.0 + 2.0 * i / g;
-            q[v] = -1.0 + 2.0 * j / g;
-            p.insert(p.end(), q, q + 3);
+      // The 8 corners, the 12 edges at spacing h, and a hexagonal pattern of spacing h on each face, kept
+      // 0.75 h from the edges; h chosen so that the total is `count` (as near as the patterns allow).
+      auto sample = [&](double h, std::vector<double>* out) {
+        long n = 8;
+        if (out) *out = corners();
+        const long pieces = std::max(1L, std::lround(2.0 / h));
+        for (const auto& e : feature_curves())
+          for (long j = 1; j < pieces; ++j) {
+            ++n;
+            if (!out) continue;
+            const double t = double(j) / double(pieces);
+            for (int c = 0; c < 3; ++c) out->push_back(e[size_t(c)] + t * (e[size_t(3 + c)] - e[size_t(c)]));
           }
-      (void)rng;
+        const double dy = std::sqrt(3.0) / 2 * h, m = 0.75 * h;
+        const long rows = long(std::floor((1.0 - m) / dy));
+        for (int f = 0; f < 6; ++f) {
+          const int axis = f / 2, u = (axis + 1) % 3, v = (axis + 2) % 3;
+          for (long j = -rows; j <= rows; ++j) {
+            const double shift = (j & 1) ? 0.5 * h : 0.0;
+            const long lo = long(std::ceil((-(1.0 - m) - shift) / h)), hi = long(std::floor(((1.0 - m) - shift) / h));
+            for (long i = lo; i <= hi; ++i) {
+              ++n;
+              if (!out) continue;
+              double q[3];
+              q[axis] = f % 2 ? 1.0 : -1.0;
+              q[u] = double(i) * h + shift;
+              q[v] = double(j) * dy;
+              out->insert(out->end(), q, q + 3);
+            }
+          }
+        }
+        return n;
+      };
+      double lo = 1e-4, hi = 2.0;  // sample(h) decreases (roughly) as h grows
+      for (int it = 0; it < 60; ++it) {
+        const double mid = std::sqrt(lo * hi);
+        (sample(mid, nullptr) > count ? lo : hi) = mid;
+      }
+      sample(hi, &p);
     }
     return p;
   }

@@ -160,6 +160,27 @@ class PolygonDomain final : public Domain {
       }
     tol_ = 1e-12 * std::max(hi_.x - lo_.x, hi_.y - lo_.y);
     convex_ = loops_.size() == 1 && loop_is_convex(loops_[0]);
+    // patches: the sides between corners (a loop without corners is one patch)
+    size_t first = 0;
+    for (const auto& loop : loops_) {
+      const size_t n = loop.size();
+      size_t start = n;
+      for (size_t i = 0; i < n && start == n; ++i)
+        if (is_corner(loop, i)) start = i;
+      seg_patch_.resize(first + n);
+      if (start == n) {
+        for (size_t i = 0; i < n; ++i) seg_patch_[first + i] = patches_;
+        ++patches_;
+      } else {
+        for (size_t k = 0; k < n; ++k) {
+          const size_t i = (start + k) % n;
+          if (k > 0 && is_corner(loop, i)) ++patches_;
+          seg_patch_[first + i] = patches_;  // segment i runs from vertex i to vertex i + 1
+        }
+        ++patches_;
+      }
+      first += n;
+    }
     build_grid();
   }
 
@@ -176,6 +197,17 @@ class PolygonDomain final : public Domain {
     const P q = nearest({x[0], x[1]});
     out[0] = q.x, out[1] = q.y;
   }
+  int patch_count() const override { return patches_; }
+  int project_to_boundary_patch(const double* x, double* out) const override {
+    int seg = 0;
+    const P q = nearest({x[0], x[1]}, -1, &seg);
+    out[0] = q.x, out[1] = q.y;
+    return seg_patch_[size_t(seg)];
+  }
+  void project_to_patch(int patch, const double* x, double* out) const override {
+    const P q = nearest({x[0], x[1]}, patch);
+    out[0] = q.x, out[1] = q.y;
+  }
 
   double volume() const override { return area_; }
   double boundary_measure() const override { return perimeter_; }
@@ -185,17 +217,19 @@ class PolygonDomain final : public Domain {
   bool is_convex() const override { return convex_; }
 
   // Polygon vertices where the boundary turns by more than ~5 degrees.
+  static bool is_corner(const std::vector<P>& loop, size_t i) {
+    const P& a = loop[(i + loop.size() - 1) % loop.size()];
+    const P& b = loop[i];
+    const P& c = loop[(i + 1) % loop.size()];
+    const double ux = b.x - a.x, uy = b.y - a.y, vx = c.x - b.x, vy = c.y - b.y;
+    const double cosang = (ux * vx + uy * vy) / (std::hypot(ux, uy) * std::hypot(vx, vy));
+    return cosang < 0.996;
+  }
   std::vector<double> corners() const override {
     std::vector<double> out;
     for (const auto& loop : loops_)
-      for (size_t i = 0; i < loop.size(); ++i) {
-        const P& a = loop[(i + loop.size() - 1) % loop.size()];
-        const P& b = loop[i];
-        const P& c = loop[(i + 1) % loop.size()];
-        const double ux = b.x - a.x, uy = b.y - a.y, vx = c.x - b.x, vy = c.y - b.y;
-        const double cosang = (ux * vx + uy * vy) / (std::hypot(ux, uy) * std::hypot(vx, vy));
-        if (cosang < 0.996) out.insert(out.end(), {b.x, b.y});
-      }
+      for (size_t i = 0; i < loop.size(); ++i)
+        if (is_corner(loop, i)) out.insert(out.end(), {loop[i].x, loop[i].y});
     return out;
   }
 
@@ -333,18 +367,21 @@ class PolygonDomain final : public Domain {
     return false;
   }
 
-  P nearest(const P& p) const {
+  // The closest boundary point to p (only on segments of patch `patch` when patch >= 0), and its segment.
+  P nearest(const P& p, int patch = -1, int* segment = nullptr) const {
     const int ci = col(p.x), cj = row(p.y);
     const double step = std::min(cw_, ch_);
     const int rmax = std::max({ci, nx_ - 1 - ci, cj, ny_ - 1 - cj});
     double best = std::numeric_limits<double>::infinity();
     P best_q = segs_[0].a;
+    int best_seg = 0;
     auto visit = [&](int i, int j) {
       if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return;
       for (int k : cells_[size_t(j) * size_t(nx_) + size_t(i)]) {
+        if (patch >= 0 && seg_patch_[size_t(k)] != patch) continue;
         const P q = closest_on_segment(segs_[size_t(k)], p);
         const double d2 = (q.x - p.x) * (q.x - p.x) + (q.y - p.y) * (q.y - p.y);
-        if (d2 < best) best = d2, best_q = q;
+        if (d2 < best) best = d2, best_q = q, best_seg = k;
       }
     };
     for (int r = 0; r <= rmax; ++r) {
@@ -358,12 +395,15 @@ class PolygonDomain final : public Domain {
       const double bound = r * step;
       if (best <= bound * bound) break;
     }
+    if (segment) *segment = best_seg;
     return best_q;
   }
 
   std::string name_;
   std::vector<std::vector<P>> loops_;
   std::vector<Seg> segs_;
+  std::vector<int> seg_patch_;  // patch of every segment
+  int patches_ = 0;
   double area_ = 0, perimeter_ = 0, tol_ = 0;
   bool convex_ = false;
   P lo_, hi_;

@@ -1,0 +1,235 @@
+// Feature curves: polylines with closest-point queries, and their sampling at a spacing
+// (include/hot/core/domain.hpp).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <unordered_set>
+
+#include "hot/core/domain.hpp"
+#include "hot/core/error.hpp"
+
+namespace hot {
+
+namespace {
+// Closest point of segment [a, b] to x: the parameter t in [0, 1] and the squared distance.
+double closest_on_segment(int d, const double* a, const double* b, const double* x, double& t) {
+  double ab2 = 0, axab = 0;
+  for (int c = 0; c < d; ++c) {
+    ab2 += (b[c] - a[c]) * (b[c] - a[c]);
+    axab += (x[c] - a[c]) * (b[c] - a[c]);
+  }
+  t = ab2 > 0 ? std::clamp(axab / ab2, 0.0, 1.0) : 0.0;
+  double s = 0;
+  for (int c = 0; c < d; ++c) {
+    const double q = t == 1.0 ? b[c] : a[c] + t * (b[c] - a[c]);
+    s += (x[c] - q) * (x[c] - q);
+  }
+  return s;
+}
+double segment_length(int d, const double* a, const double* b) {
+  double s = 0;
+  for (int c = 0; c < d; ++c) s += (b[c] - a[c]) * (b[c] - a[c]);
+  return std::sqrt(s);
+}
+}  // namespace
+
+FeatureCurves::FeatureCurves(int dim, std::vector<std::vector<double>> polylines) : dim_(dim), polylines_(std::move(polylines)) {
+  for (const auto& p : polylines_) {
+    if (p.size() < size_t(2 * dim) || p.size() % size_t(dim) != 0)
+      throw Error("feature curve: a polyline needs at least two points of " + std::to_string(dim) + " coordinates");
+    double len = 0;
+    for (size_t k = 0; k + size_t(2 * dim) <= p.size(); k += size_t(dim)) len += segment_length(dim, &p[k], &p[k + size_t(dim)]);
+    length_.push_back(len);
+  }
+}
+
+bool FeatureCurves::closed(int curve) const {
+  const auto& p = polylines_[size_t(curve)];
+  return std::equal(p.begin(), p.begin() + dim_, p.end() - dim_);
+}
+
+double FeatureCurves::project(int curve, const double* x, double* out) const {
+  const auto& p = polylines_[size_t(curve)];
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k + size_t(2 * dim_) <= p.size(); k += size_t(dim_)) {
+    double t;
+    const double s = closest_on_segment(dim_, &p[k], &p[k + size_t(dim_)], x, t);
+    if (s < best) {
+      best = s;
+      for (int c = 0; c < dim_; ++c)
+        out[c] = t == 1.0 ? p[k + size_t(dim_ + c)] : p[k + size_t(c)] + t * (p[k + size_t(dim_ + c)] - p[k + size_t(c)]);
+    }
+  }
+  return best;
+}
+
+int FeatureCurves::nearest(const double* x, double* out, double* squared_distance) const {
+  int best_curve = -1;
+  double best = std::numeric_limits<double>::infinity(), q[3];
+  for (int c = 0; c < size(); ++c) {
+    const double s = project(c, x, q);
+    if (s < best) {
+      best = s, best_curve = c;
+      std::copy_n(q, dim_, out);
+    }
+  }
+  if (squared_distance) *squared_distance = best;
+  return best_curve;
+}
+
+double FeatureCurves::arc_parameter(int curve, const double* x) const {
+  const auto& p = polylines_[size_t(curve)];
+  double best = std::numeric_limits<double>::infinity(), arc = 0, best_arc = 0;
+  for (size_t k = 0; k + size_t(2 * dim_) <= p.size(); k += size_t(dim_)) {
+    double t;
+    const double s = closest_on_segment(dim_, &p[k], &p[k + size_t(dim_)], x, t);
+    const double l = segment_length(dim_, &p[k], &p[k + size_t(dim_)]);
+    if (s < best) best = s, best_arc = arc + t * l;
+    arc += l;
+  }
+  return best_arc;
+}
+
+void FeatureCurves::point_at(int curve, double s, double* out) const {
+  const auto& p = polylines_[size_t(curve)];
+  s = std::clamp(s, 0.0, length_[size_t(curve)]);
+  double arc = 0;
+  for (size_t k = 0; k + size_t(2 * dim_) <= p.size(); k += size_t(dim_)) {
+    const double l = segment_length(dim_, &p[k], &p[k + size_t(dim_)]);
+    if (arc + l >= s || k + size_t(3 * dim_) > p.size()) {
+      const double t = l > 0 ? std::clamp((s - arc) / l, 0.0, 1.0) : 0.0;
+      for (int c = 0; c < dim_; ++c) out[c] = p[k + size_t(c)] + t * (p[k + size_t(dim_ + c)] - p[k + size_t(c)]);
+      return;
+    }
+    arc += l;
+  }
+  std::copy_n(p.data(), dim_, out);
+}
+
+std::vector<double> sample_feature_curves(const FeatureCurves& curves, double h, long budget,
+                                          const std::vector<double>& corners) {
+  std::vector<double> out;
+  if (curves.size() == 0 || budget <= 0 || !(h > 0)) return out;
+  double total = 0;
+  for (int c = 0; c < curves.size(); ++c) total += curves.length(c);
+  // every curve gets round(L / h) pieces (closed loops at least 3 points); coarser when over budget
+  auto count = [&](double spacing) {
+    long n = 0;
+    for (int c = 0; c < curves.size(); ++c) {
+      const long pieces = std::max<long>(curves.closed(c) ? 3 : 1, std::lround(curves.length(c) / spacing));
+      n += curves.closed(c) ? pieces : pieces - 1;
+    }
+    return n;
+  };
+  double spacing = h;
+  while (count(spacing) > budget && spacing < 4 * total) spacing *= 1.1;
+  if (count(spacing) > budget) return out;
+  double q[3];
+  for (int c = 0; c < curves.size(); ++c) {
+    const bool closed = curves.closed(c);
+    const long pieces = std::max<long>(closed ? 3 : 1, std::lround(curves.length(c) / spacing));
+    for (long j = closed ? 0 : 1; j < pieces; ++j) {
+      curves.point_at(c, curves.length(c) * double(j) / double(pieces), q);
+      bool at_corner = false;  // the first point of a closed loop through a corner
+      for (size_t k = 0; k + size_t(curves.dim()) <= corners.size() && !at_corner; k += size_t(curves.dim())) {
+        double s = 0;
+        for (int i = 0; i < curves.dim(); ++i) s += (q[i] - corners[k + size_t(i)]) * (q[i] - corners[k + size_t(i)]);
+        at_corner = s <= 1e-18 * spacing * spacing;
+      }
+      if (!at_corner) out.insert(out.end(), q, q + curves.dim());
+    }
+  }
+  return out;
+}
+
+FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
+  FeatureFidelity out;
+  const int d = domain.dim(), s = mesh.dim + 1, n = mesh.num_vertices();
+  double lo[3], hi[3];
+  domain.bounding_box(lo, hi);
+  for (int c = 0; c < d; ++c) out.diagonal += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+  out.diagonal = std::sqrt(out.diagonal);
+  const double tol = 1e-9 * out.diagonal, tol2 = tol * tol;
+  std::unordered_set<long long> edges;
+  std::vector<char> used(size_t(n), 0);
+  for (int t = 0; t < mesh.num_simplices(); ++t) {
+    const int* v = mesh.simplex(t);
+    for (int a = 0; a < s; ++a) {
+      used[size_t(v[a])] = 1;
+      for (int b = a + 1; b < s; ++b) {
+        const long long i = std::min(v[a], v[b]), j = std::max(v[a], v[b]);
+        if (edges.insert(i * n + j).second)
+          out.longest_edge = std::max(out.longest_edge, segment_length(mesh.ambient_dim, mesh.point(v[a]), mesh.point(v[b])));
+      }
+    }
+  }
+  if (mesh.ambient_dim != d) return out;
+  const std::vector<double> corners = domain.corners();
+  out.corners = int(corners.size() / size_t(d));
+  // vertices on the boundary
+  std::vector<int> boundary;
+  for (int i = 0; i < n; ++i) {
+    if (!used[size_t(i)]) continue;
+    double q[3], s2 = 0;
+    domain.project_to_boundary(mesh.point(i), q);
+    for (int c = 0; c < d; ++c) s2 += (q[c] - mesh.point(i)[c]) * (q[c] - mesh.point(i)[c]);
+    if (s2 <= tol2) boundary.push_back(i);
+  }
+  std::vector<char> is_corner(size_t(n), 0);
+  for (size_t k = 0; k + size_t(d) <= corners.size(); k += size_t(d)) {
+    bool kept = false;
+    for (int i : boundary) {
+      double s2 = 0;
+      for (int c = 0; c < d; ++c) s2 += (corners[k + size_t(c)] - mesh.point(i)[c]) * (corners[k + size_t(c)] - mesh.point(i)[c]);
+      if (s2 <= tol2) kept = true, is_corner[size_t(i)] = 1;
+    }
+    out.corners_kept += kept ? 1 : 0;
+  }
+  const FeatureCurves curves(d, domain.feature_curves());
+  out.curves = curves.size();
+  std::vector<char> on_curve(size_t(n), 0);
+  for (int c = 0; c < curves.size(); ++c) {
+    std::vector<std::pair<double, int>> chain;
+    double q[3];
+    for (int i : boundary)
+      if (curves.project(c, mesh.point(i), q) <= tol2) {
+        chain.emplace_back(curves.arc_parameter(c, mesh.point(i)), i);
+        if (!is_corner[size_t(i)]) on_curve[size_t(i)] = 1;
+      }
+    std::sort(chain.begin(), chain.end());
+    const bool closed = curves.closed(c);
+    const size_t pairs = chain.size() < 2 ? 0 : (closed ? chain.size() : chain.size() - 1);
+    const auto& poly = curves.polyline(c);
+    for (size_t k = 0; k < pairs; ++k) {
+      const auto [sa, a] = chain[k];
+      const auto [sb, b] = chain[(k + 1) % chain.size()];
+      ++out.chain_edges;
+      if (!edges.count((long long)std::min(a, b) * n + std::max(a, b))) {
+        ++out.missing_edges;
+        continue;
+      }
+      const double* pa = mesh.point(a);
+      const double* pb = mesh.point(b);
+      out.longest_chain_edge = std::max(out.longest_chain_edge, segment_length(d, pa, pb));
+      // edge -> curve: points along the edge; curve -> edge: the polyline's points between the two vertices
+      for (int j = 1; j < 8; ++j) {
+        double x[3];
+        for (int i = 0; i < d; ++i) x[i] = pa[i] + (pb[i] - pa[i]) * j / 8.0;
+        out.hausdorff = std::max(out.hausdorff, std::sqrt(curves.project(c, x, q)));
+      }
+      double arc = 0;
+      for (size_t v = 0; v + size_t(d) <= poly.size(); v += size_t(d)) {
+        if (v > 0) arc += segment_length(d, &poly[v - size_t(d)], &poly[v]);
+        const bool inside = sb > sa ? (arc > sa && arc < sb) : (arc > sa || arc < sb);  // (wraps on a closed loop)
+        if (!inside) continue;
+        double t;
+        out.hausdorff = std::max(out.hausdorff, std::sqrt(closest_on_segment(d, pa, pb, &poly[v], t)));
+      }
+    }
+  }
+  out.curve_vertices = int(std::accumulate(on_curve.begin(), on_curve.end(), 0));
+  return out;
+}
+
+}  // namespace hot
