@@ -272,7 +272,7 @@ if(HOT_BUILD_TESTS)
   # the __float128 reference of tests/cgal/precision_test.cpp (GCC's libquadmath)
   target_link_libraries(hot_cgal_tests PRIVATE quadmath)
   hot_test_executable(hot_optimize_tests hot::optimize
-    tests/optimize/optimize_test.cpp tests/optimize/optimize_stages_test.cpp tests/optimize/stard_weights_test.cpp
+    tests/optimize/optimize_test.cpp tests/optimize/optimize_stages_test.cpp tests/optimize/features_test.cpp tests/optimize/stard_weights_test.cpp
     tests/optimize/degeneracy_test.cpp)
   # The applications' tests run the `hot` binary.
   hot_test_executable(hot_apps_tests hot_experiments

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <LBFGSpp/Param.h>
 // (keep order)
 #include <LBFGSpp/BFGSMat.h>
@@ -450,10 +451,16 @@ class Pipeline {
       for (int i = 0; i < nv; ++i) target[size_t(i)] = line_search_point ? xv(i) : xp(i) + t * dir(i);
       onto_boundary(xa);
       reprojected = positions ? stages::reproject(domain_, st_.rt, st_.info, xa, &frozen_, &strata_) : 0;
+      // no vertex may leave its own power cell (it could become hidden, and be lost to the mesh)
+      stages::keep_vertices_in_own_cells(st_.rt, xa, wa);
       next = st_;
       const bool changed = next.update(domain_, xa, wa);
       attempt_rebuilds += next.rebuilds - base_rebuilds;
       attempt_kept += next.kept - base_kept;
+      if (next.rt.hidden.size() > st_.rt.hidden.size()) {  // a vertex would be hidden all the same: not a step
+        after = Evaluation{};
+        continue;
+      }
       if (line_search_point && !changed && trial_x == xa && trial_w == wa) {
         after = std::move(trial);  // same connectivity, same coordinates: the line search's accepted trial
       } else {

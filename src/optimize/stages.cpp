@@ -195,6 +195,31 @@ void constrain_boundary_moves(const Domain& domain, std::span<const double> x, c
   }
 }
 
+int keep_vertices_in_own_cells(const RestrictedTriangulation& rt, std::span<const double> x, std::vector<double>& w,
+                               double margin) {
+  const int d = rt.mesh.dim, s = d + 1, m = int(rt.full_simplices.size() / size_t(s));
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(size_t(m) * size_t(s * d / 2));
+  for (int t = 0; t < m; ++t) {
+    const int* v = rt.full_simplices.data() + size_t(s * t);
+    for (int a = 0; a < s; ++a)
+      for (int b = a + 1; b < s; ++b) edges.emplace_back(std::min(v[a], v[b]), std::max(v[a], v[b]));
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::vector<char> raised(w.size(), 0);
+  for (int pass = 0; pass < 100; ++pass) {
+    bool any = false;
+    for (const auto& [i, j] : edges) {
+      const double bound = (1.0 - margin) * squared_distance(x.data() + size_t(i) * size_t(d), x.data() + size_t(j) * size_t(d), d);
+      if (w[size_t(j)] - w[size_t(i)] > bound) w[size_t(i)] = w[size_t(j)] - bound, raised[size_t(i)] = 1, any = true;
+      if (w[size_t(i)] - w[size_t(j)] > bound) w[size_t(j)] = w[size_t(i)] - bound, raised[size_t(j)] = 1, any = true;
+    }
+    if (!any) break;
+  }
+  return int(std::count(raised.begin(), raised.end(), 1));
+}
+
 double step_cap(bool positions, int dim, const VertexInfo& info, const double* dir, int n) {
   double cap = std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i) {

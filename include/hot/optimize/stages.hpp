@@ -84,6 +84,15 @@ std::vector<char> vertices_on_boundary(const Domain& domain, std::span<const dou
 void constrain_boundary_moves(const Domain& domain, std::span<const double> x, const VertexInfo& info,
                               std::span<const char> on_boundary, bool tangential, double* v, Strata* strata = nullptr);
 
+// Keeps every vertex inside its own power cell, so that none is ever hidden (a hidden vertex is lost to the
+// mesh, and with it a feature or a piece of the boundary): raises the weight w_i wherever a neighbour j in
+// rt's full regular triangulation has w_j - w_i > (1 - margin) |x_i - x_j|^2 (x_i is then outside its cell),
+// to that bound, repeated until no neighbour pair violates it (weights only rise, so this ends). Returns the
+// number of weights raised.
+inline constexpr double kOwnCellMargin = 0.1;
+int keep_vertices_in_own_cells(const RestrictedTriangulation& rt, std::span<const double> x, std::vector<double>& w,
+                               double margin = kOwnCellMargin);
+
 // Largest step t along direction dir such that no vertex moves more than 0.3 of its shortest edge
 // (positions, dir n*dim) or no weight changes by more than 0.3 of its shortest edge squared (weights, dir n).
 double step_cap(bool positions, int dim, const VertexInfo& info, const double* dir, int n);

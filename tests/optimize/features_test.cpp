@@ -1,0 +1,203 @@
+// Sharp features: the strata of the boundary (corners, feature curves, patches), the optimiser keeping
+// every vertex on its stratum through every step, and no vertex hidden (include/hot/core/domain.hpp,
+// include/hot/optimize/stages.hpp).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "hot/cgal/domain.hpp"
+#include "hot/cgal/triangulation.hpp"
+#include "hot/core/domain.hpp"
+#include "hot/core/mesh.hpp"
+#include "hot/optimize/optimize.hpp"
+#include "hot/optimize/stages.hpp"
+
+namespace {
+
+using namespace hot;
+
+double distance(const double* a, const double* b, int d) {
+  double s = 0;
+  for (int c = 0; c < d; ++c) s += (a[c] - b[c]) * (a[c] - b[c]);
+  return std::sqrt(s);
+}
+
+TEST(FeatureCurves, ProjectionArcParameterAndSamplingAlongAPolyline) {
+  // an L-shaped polyline (0,0,0) -> (1,0,0) -> (1,2,0): length 3
+  const FeatureCurves curves(3, {{0, 0, 0, 1, 0, 0, 1, 2, 0}});
+  EXPECT_DOUBLE_EQ(curves.length(0), 3.0);
+  EXPECT_FALSE(curves.closed(0));
+  double q[3];
+  const double x[3] = {2, 1, 5};
+  EXPECT_DOUBLE_EQ(curves.project(0, x, q), 1.0 + 25.0);  // closest: (1, 1, 0)
+  EXPECT_DOUBLE_EQ(q[0], 1.0);
+  EXPECT_DOUBLE_EQ(q[1], 1.0);
+  EXPECT_DOUBLE_EQ(curves.arc_parameter(0, x), 2.0);
+  curves.point_at(0, 2.5, q);
+  EXPECT_DOUBLE_EQ(q[1], 1.5);
+  // spacing 0.5: 6 pieces, 5 inner points; the end points (corners) are not sampled
+  const std::vector<double> pts = sample_feature_curves(curves, 0.5, 100, {});
+  ASSERT_EQ(pts.size(), 15u);
+  for (size_t k = 0; k < pts.size(); k += 3) EXPECT_LT(curves.project(0, &pts[k], q), 1e-30);
+  // over budget: coarser, never more than the budget
+  EXPECT_LE(sample_feature_curves(curves, 0.5, 3, {}).size(), 9u);
+}
+
+TEST(BoxStrata, TwelveEdgesSixFacesAndTheirProjections) {
+  const auto box = make_domain("box");
+  EXPECT_EQ(box->feature_curves().size(), 12u);
+  EXPECT_EQ(box->patch_count(), 6);
+  double q[3];
+  const double inside[3] = {0.2, 0.9, -0.1};
+  EXPECT_EQ(box->project_to_boundary_patch(inside, q), 3);  // y = +1
+  EXPECT_DOUBLE_EQ(q[1], 1.0);
+  // projection onto a given face stays on that face even when another face is nearer
+  box->project_to_patch(0, inside, q);  // x = -1
+  EXPECT_DOUBLE_EQ(q[0], -1.0);
+  EXPECT_DOUBLE_EQ(q[1], 0.9);
+  // the samples: 8 corners, points on the 12 edges, points inside the faces; each on exactly one stratum kind
+  std::mt19937_64 rng(1);
+  const std::vector<double> pts = box->sample_boundary(600, rng);
+  const FeatureCurves edges(3, box->feature_curves());
+  int on_edges = 0;
+  for (size_t k = 0; k < pts.size(); k += 3) {
+    double d2;
+    edges.nearest(&pts[k], q, &d2);
+    on_edges += d2 < 1e-24 ? 1 : 0;
+  }
+  EXPECT_NEAR(double(pts.size() / 3), 600.0, 60.0);
+  EXPECT_GE(on_edges, 8 + 12 * 4);  // corners and several points per edge
+}
+
+TEST(PolygonStrata, SidesBetweenCornersArePatches) {
+  const auto l = make_domain("lshape");
+  EXPECT_EQ(l->patch_count(), 6);  // six sides, six corners
+  double q[3];
+  const double x[2] = {0.45, 0.55};  // nearest side: x = 0.5 (above y = 0.5)... or y = 0.5
+  const int patch = l->project_to_boundary_patch(x, q);
+  EXPECT_GE(patch, 0);
+  // onto each side: the closest point of that side
+  for (int p = 0; p < 6; ++p) {
+    l->project_to_patch(p, x, q);
+    EXPECT_TRUE(l->contains(q));
+  }
+}
+
+// Runs the optimiser for a few iterations and checks every vertex stayed on its stratum: corners bitwise,
+// curve vertices on their curve, patch vertices on their patch.
+void expect_strata_kept(const std::string& name, int n, Method method, int iterations) {
+  SCOPED_TRACE(name);
+  const auto domain = make_domain(name);
+  const int d = domain->dim();
+  const std::vector<double> x0 = lattice_sample_domain(*domain, n, 3);
+  OptimizeOptions o;
+  o.method = method;
+  o.init_iterations = method == Method::hot ? 3 : 0;
+  o.iterations = iterations;
+  o.spatial_sort = false;
+  const OptimizeResult r = optimize_mesh(*domain, x0, {}, o);
+  ASSERT_GT(r.history.size(), 0u);
+  const RestrictedTriangulation rt = restricted_regular_triangulation(*domain, x0, std::vector<double>(size_t(n), 0.0));
+  const stages::VertexInfo info = stages::vertex_info(rt);
+  std::vector<char> frozen(size_t(n), 0);
+  const std::vector<double> corners = domain->corners();
+  for (int i = 0; i < n; ++i)
+    for (size_t k = 0; k < corners.size(); k += size_t(d))
+      if (distance(&x0[size_t(i * d)], &corners[k], d) < 1e-12) frozen[size_t(i)] = 1;
+  const stages::Strata strata(*domain, x0, info, frozen);
+  const FeatureCurves curves(d, domain->feature_curves());
+  int counted[4] = {0, 0, 0, 0}, moved_on_curve = 0;
+  for (int i = 0; i < n; ++i) {
+    const double* before = &x0[size_t(i * d)];
+    const double* after = r.mesh.point(i);
+    double q[3];
+    switch (strata.kind(i)) {
+      case stages::Stratum::corner:
+        EXPECT_TRUE(std::equal(before, before + d, after)) << "corner " << i << " moved";
+        ++counted[0];
+        break;
+      case stages::Stratum::curve:
+        EXPECT_LT(std::sqrt(curves.project(strata.index(i), after, q)), 1e-12) << "vertex " << i << " left its curve";
+        moved_on_curve += distance(before, after, d) > 1e-6 ? 1 : 0;
+        ++counted[1];
+        break;
+      case stages::Stratum::patch:
+        domain->project_to_patch(strata.index(i), after, q);
+        EXPECT_LT(distance(after, q, d), 1e-12) << "vertex " << i << " left its patch";
+        ++counted[2];
+        break;
+      case stages::Stratum::interior: ++counted[3]; break;
+    }
+  }
+  EXPECT_EQ(counted[0], int(corners.size() / size_t(d)));
+  if (d == 3) {
+    EXPECT_GT(counted[1], 0);
+    EXPECT_GT(moved_on_curve, 0) << "curve vertices did not slide at all: the test would not see them leave";
+  }
+  EXPECT_GT(counted[2], 0);
+  EXPECT_GT(counted[3], 0);
+  // and the features are chains of mesh edges, no vertex hidden
+  const FeatureFidelity f = measure_features(*domain, r.mesh);
+  EXPECT_EQ(f.corners_kept, f.corners);
+  EXPECT_EQ(f.missing_edges, 0);
+  EXPECT_LE(f.hausdorff, 1e-6 * f.diagonal);
+  EXPECT_EQ(r.history.back().hidden, 0);
+}
+
+TEST(Strata, VerticesStayOnTheirStratumThroughOdtSteps) { expect_strata_kept("box", 400, Method::odt, 5); }
+TEST(Strata, VerticesStayOnTheirStratumThroughHotSteps) { expect_strata_kept("box", 400, Method::hot, 8); }
+TEST(Strata, PolygonVerticesSlideAlongTheirSides) { expect_strata_kept("lshape", 300, Method::hot, 8); }
+
+TEST(Strata, BoxToConvergenceKeepsItsFeaturesAndHidesNoVertex) {
+  const auto box = make_domain("box");
+  OptimizeOptions o;  // the defaults: ODT, then HOT to convergence
+  const OptimizeResult r = optimize_mesh(*box, lattice_sample_domain(*box, 1000, 1), {}, o);
+  EXPECT_EQ(r.stop, StopReason::converged);
+  EXPECT_TRUE(r.mesh.num_simplices() > 0);
+  int used = 0;
+  std::vector<char> u(size_t(r.mesh.num_vertices()), 0);
+  for (int v : r.mesh.simplices) u[size_t(v)] = 1;
+  used = int(std::count(u.begin(), u.end(), 1));
+  EXPECT_EQ(used, 1000) << "hidden vertices";
+  const FeatureFidelity f = measure_features(*box, r.mesh);
+  EXPECT_EQ(f.missing_edges, 0);
+  EXPECT_EQ(f.corners_kept, 8);
+  // longest edge within 2x the target size (BCC nearest-neighbour distance for 1000 vertices in 8)
+  const double target = std::sqrt(3.0) / 2 * std::cbrt(2 * 8.0 / 1000);
+  EXPECT_LE(f.longest_edge, 2 * target);
+}
+
+TEST(OwnCells, RaisedWeightsLeaveNoVertexHidden) {
+  // random weights large enough to hide many vertices; after keep_vertices_in_own_cells on the
+  // triangulation of the unweighted points, the regular triangulation of the raised weights hides none
+  const auto ball = make_domain("ball");
+  const int n = 400;
+  const std::vector<double> x = sample_domain(*ball, n, 2);
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  std::vector<double> w(static_cast<size_t>(n));
+  for (double& wi : w) wi = u(rng);
+  const RestrictedTriangulation hidden_rt = restricted_regular_triangulation(*ball, x, w);
+  ASSERT_GT(hidden_rt.hidden.size(), 10u) << "the test needs hidden vertices to begin with";
+  const RestrictedTriangulation rt = restricted_regular_triangulation(*ball, x, std::vector<double>(size_t(n), 0.0));
+  std::vector<double> raised = w;
+  // the own-cell test is only as good as the neighbours it knows: iterate with the triangulation of the result
+  RestrictedTriangulation cur = rt;
+  for (int round = 0; round < 10; ++round) {
+    if (stages::keep_vertices_in_own_cells(cur, x, raised) == 0) break;
+    cur = restricted_regular_triangulation(*ball, x, raised);
+  }
+  EXPECT_TRUE(cur.hidden.empty()) << cur.hidden.size() << " hidden";
+  for (int i = 0; i < n; ++i) EXPECT_GE(raised[size_t(i)], w[size_t(i)]);  // weights only rise
+  // every vertex inside its own power cell: power(x_i, i) <= power(x_i, j) for every j
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      if (i == j) continue;
+      const double d2 = std::pow(distance(&x[size_t(3 * i)], &x[size_t(3 * j)], 3), 2);
+      EXPECT_LE(-raised[size_t(i)], d2 - raised[size_t(j)] + 1e-15) << i << " " << j;
+    }
+}
+
+}  // namespace
