@@ -90,7 +90,7 @@ add_library(hot_core STATIC
   src/core/io/io.cpp src/core/io/common.cpp src/core/io/medit.cpp src/core/io/obj.cpp src/core/io/off.cpp
   src/core/io/ply.cpp src/core/io/stl.cpp src/core/io/tetgen.cpp src/core/io/vtu.cpp
   src/core/io/vtu_writer.cpp src/core/io/vtu_reader.cpp src/core/io/gmsh.cpp
-  src/core/domain/analytic_domains.cpp src/core/domain/polygon_domain.cpp src/core/domain/lattice_sampling.cpp src/core/domain/feature_curves.cpp
+  src/core/domain/analytic_domains.cpp src/core/domain/polygon_domain.cpp src/core/domain/lattice_sampling.cpp src/core/domain/feature_curves.cpp src/core/domain/graded_sampling.cpp
   src/core/stats/stats.cpp src/core/stats/quality_fields.cpp
   src/core/dual/dual_cells.cpp src/core/dual/dual_export.cpp src/core/dual/voronoi_files.cpp
   src/core/dual/mpas_export.cpp src/core/io/vtu_writer.cpp)

@@ -8,6 +8,7 @@
 #include "hot/core/domain.hpp"
 #include "hot/core/error.hpp"
 #include "hot/core/io.hpp"
+#include "hot/core/sizing.hpp"
 #include "hot/optimize/optimize.hpp"
 #include "hot/core/stats.hpp"
 #include "report/svg.hpp"
@@ -37,6 +38,17 @@ nlohmann::json history_json(const std::vector<IterationRecord>& history) {
                     {"kept", r.kept},
                     {"evaluations", r.evaluations}});
   return rows;
+}
+
+nlohmann::json sizing_json(const SizingField& field, const SizingConformity& c) {
+  nlohmann::json bands = nlohmann::json::array();
+  for (const auto& b : c.bands)
+    bands.push_back({{"h_lo", b.h_lo}, {"h_hi", b.h_hi}, {"edges", b.edges}, {"median_ratio", b.median_ratio}});
+  return {{"field", field.description()},
+          {"edges", c.edges},
+          {"median_length_over_size", c.median_ratio},
+          {"worst_band_deviation", c.worst_band_deviation},
+          {"bands", bands}};
 }
 
 nlohmann::json features_json(const FeatureFidelity& f, double target_size) {
@@ -70,13 +82,19 @@ void add_optimize_command(CLI::App& app) {
     bool fix_boundary = false;
     OutputEncodingOptions encoding;
     FeatureOptions features;
+    std::string size;
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("--domain", opt->domain,
                   "disk | square | lshape | ball | box, or a file: .poly / .xy (2D polygon), .off / .obj / .stl (closed surface)")
       ->capture_default_str();
   add_feature_options(cmd, opt->features);
-  cmd->add_option("--vertices,-n", opt->vertices, "Number of vertices")->check(CLI::Range(4, 100000000))->capture_default_str();
+  cmd->add_option("--size", opt->size,
+                  "Sizing field h (target edge length): a number, an expression of x, y (z), e.g.\n"
+                  "'0.02 + 0.1*sqrt(x^2+y^2)', or a background mesh bg.mesh with per-vertex sizes in bg.sol.\n"
+                  "Sampling, CVT/ODT and the HOT energy use the densities h^-d (points) and h^-(d+2) (energy).\n"
+                  "Without --vertices the field's scale sets the vertex count; with it, the field's shape only");
+  CLI::Option* vertices_option = cmd->add_option("--vertices,-n", opt->vertices, "Number of vertices")->check(CLI::Range(4, 100000000))->capture_default_str();
   cmd->add_option("--seed", opt->seed, "Random seed (results are deterministic for a seed)")->capture_default_str();
   cmd->add_option("--iterations", opt->iterations,
                   "Iteration limit of the last phase (default: run to convergence, safety cap " + std::to_string(kSafetyCap) + ")")
@@ -121,7 +139,7 @@ void add_optimize_command(CLI::App& app) {
   cmd->add_option("--report", opt->report, "JSON report: hot stats of the initial and final mesh, every iteration");
   cmd->add_option("--svg", opt->svg, "2D: picture of the mesh, power diagram and outcentred triangles");
   cmd->add_option("--dual", opt->dual, "Also write the weighted dual of the result (hot dual's files, OUT.*; see hot dual --help)");
-  cmd->callback([opt] {
+  cmd->callback([opt, vertices_option] {
     const std::atomic<bool>& stop = install_interrupt_handler();  // before the set-up: a signal then stops cleanly
     if (!opt->output.empty()) make_parent_directory(opt->output);
     if (!opt->svg.empty()) make_parent_directory(opt->svg);
@@ -131,6 +149,18 @@ void add_optimize_command(CLI::App& app) {
     const int dim = domain->dim();
     if (opt->star > dim) throw Error("--star " + std::to_string(opt->star) + ": no such star in dimension " + std::to_string(dim));
     if (!opt->svg.empty() && dim != 2) throw Error("--svg is for 2D domains");
+    std::unique_ptr<SizingField> sizing;
+    if (!opt->size.empty()) {
+      sizing = make_sizing_field(opt->size, dim);
+      if (vertices_option->count() == 0 && opt->init_mesh.empty()) {
+        const double n = vertices_for_size(*domain, *sizing, opt->seed);
+        check_memory_for_vertices(dim, n, "--size " + opt->size);
+        if (!(n >= dim + 1)) throw Error("--size " + opt->size + " gives " + std::to_string(n) + " vertices: too coarse for the domain");
+        opt->vertices = int(std::lround(n));
+        notes() << "hot: note: --size " << opt->size << ": " << opt->vertices << " vertices\n";
+      }
+    }
+    const bool graded = sizing && !sizing->is_uniform();
     if (opt->init_mesh.empty()) check_memory_for_vertices(dim, opt->vertices);
     std::vector<double> x, w;
     Mesh start;  // the --init-mesh, whose refs the result takes
@@ -143,8 +173,10 @@ void add_optimize_command(CLI::App& app) {
       w = start.weights;
       opt->vertices = start.num_vertices();
     } else {
-      x = opt->sampling == "lattice" ? lattice_sample_domain(*domain, opt->vertices, opt->seed)
-                                     : sample_domain(*domain, opt->vertices, opt->seed);
+      // (a graded field has no lattice: its points are sampled at the density h^-d)
+      x = graded                        ? sample_domain(*domain, opt->vertices, opt->seed, *sizing)
+          : opt->sampling == "lattice" ? lattice_sample_domain(*domain, opt->vertices, opt->seed)
+                                       : sample_domain(*domain, opt->vertices, opt->seed);
     }
     if (w.empty()) w.assign(size_t(opt->vertices), 0.0);
     OptimizeOptions o;
@@ -160,6 +192,7 @@ void add_optimize_command(CLI::App& app) {
     o.relative_tolerance = opt->tolerance;
     o.fix_boundary = opt->fix_boundary;
     o.stop = &stop;
+    o.sizing = graded ? sizing.get() : nullptr;  // a uniform field weighs every simplex alike: the plain energies
     ProgressBar bar("hot optimize");
     o.progress = [&bar](Phase phase, int it, int cap, double energy) {
       char detail[64];
@@ -211,6 +244,7 @@ void add_optimize_command(CLI::App& app) {
                             {"initial", to_json(before)},
                             {"final", to_json(after)},
                             {"features", features_json(features, target_size)},
+                            {"sizing", sizing ? sizing_json(*sizing, measure_sizing(res.mesh, *sizing)) : nlohmann::json()},
                             {"initial_energy", res.initial_energy},
                             {"final_energy", res.final_energy},
                             {"stop_reason", stop_reason},
@@ -238,6 +272,12 @@ void add_optimize_command(CLI::App& app) {
         row(name.c_str(), before.hot22[size_t(k)] / before.volume, after.hot22[size_t(k)] / after.volume);
       }
       row("energy (optimised)", res.initial_energy, res.final_energy);
+      if (sizing) {
+        const SizingConformity c = measure_sizing(res.mesh, *sizing);
+        std::printf("  sizing %s: median edge length / h %.3f; in 5 bands of h:", sizing->description().c_str(), c.median_ratio);
+        for (const auto& b : c.bands) std::printf(" %.3f", b.median_ratio);
+        std::printf(" (worst band %.1f%% off)\n", 100 * c.worst_band_deviation);
+      }
       if (features.curves > 0 || features.corners > 0)
         std::printf("  features: %d/%d corners kept, %d curves, %d curve vertices, %d of %d chain edges missing, Hausdorff %.3g "
                     "(%.2g of the diagonal); longest edge %.4g = %.2f x the target size\n",

@@ -278,6 +278,15 @@ class Pipeline {
     param_.ftol = 1e-4;
     param_.wolfe = 0.9;
     param_.m = options_.memory;
+    // Protecting weights on the feature curves from the start of the HOT phase (their chains stay edges of the
+    // regular triangulation): the weights raised to them, and kept there by every step.
+    protect_ = do_w && strata_.curves().size() > 0 && !std::getenv("HOT_NO_PROTECT");
+    if (protect_) {
+      stages::keep_vertices_in_own_cells(st_.rt, x_, w_, stages::kOwnCellMargin, stages::protecting_weights(domain_, strata_, x_, w_));
+      st_.update(domain_, x_, w_);
+      current_ = evaluate(st_, x_, w_, mix_, false);
+      ++evaluations_;
+    }
     const int cap = options_.iterations >= 0 ? options_.iterations : kSafetyCap;
     stages::HotConvergence convergence(options_.relative_tolerance, options_.window);
     convergence.push(current_.energy);
@@ -383,6 +392,11 @@ class Pipeline {
       blk.reset(nv, options_.memory);
       dir = -grad;
     }
+    if (!positions && protect_) {  // weights held at their protecting bound do not go lower
+      const std::vector<double> lower = stages::protecting_weights(domain_, strata_, x_, w_);
+      for (int i = 0; i < n_; ++i)
+        if (dir(i) < 0 && w_[size_t(i)] <= lower[size_t(i)] + 1e-12 * std::abs(lower[size_t(i)])) dir(i) = 0;
+    }
     if (!(dir.dot(grad) < 0)) {  // no feasible descent direction: stationary for this block
       record(phase, ++iteration_, pnorm, 0, false, 0);
       return pnorm;
@@ -452,7 +466,9 @@ class Pipeline {
       onto_boundary(xa);
       reprojected = positions ? stages::reproject(domain_, st_.rt, st_.info, xa, &frozen_, &strata_) : 0;
       // no vertex may leave its own power cell (it could become hidden, and be lost to the mesh)
-      stages::keep_vertices_in_own_cells(st_.rt, xa, wa);
+      if (protect_) stages::keep_vertices_in_own_cells(st_.rt, xa, wa, stages::kOwnCellMargin,
+                                                       stages::protecting_weights(domain_, strata_, xa, wa));
+      else stages::keep_vertices_in_own_cells(st_.rt, xa, wa);
       next = st_;
       const bool changed = next.update(domain_, xa, wa);
       attempt_rebuilds += next.rebuilds - base_rebuilds;
@@ -542,6 +558,7 @@ class Pipeline {
   State st_;
   std::vector<char> frozen_;
   stages::Strata strata_;
+  bool protect_ = false;
   Evaluation current_;
   OptimizeResult result_;
   Block bx_, bw_;

@@ -195,8 +195,54 @@ void constrain_boundary_moves(const Domain& domain, std::span<const double> x, c
   }
 }
 
+std::vector<double> protecting_weights(const Domain& domain, const Strata& strata, std::span<const double> x,
+                                       std::span<const double> w) {
+  const int d = domain.dim(), n = int(x.size() / size_t(d));
+  std::vector<double> lower(size_t(n), -std::numeric_limits<double>::infinity());
+  const FeatureCurves& curves = strata.curves();
+  if (curves.size() == 0) return lower;
+  double mean = 0;
+  for (double wi : w) mean += wi / double(n);
+  std::vector<std::vector<std::pair<double, int>>> chains(size_t(curves.size()));
+  double lo[3], hi[3];
+  domain.bounding_box(lo, hi);
+  double diag2 = 0;
+  for (int c = 0; c < d; ++c) diag2 += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+  for (int i = 0; i < n; ++i) {
+    const double* p = x.data() + size_t(i) * size_t(d);
+    if (strata.kind(i) == Stratum::curve) {
+      chains[size_t(strata.index(i))].emplace_back(curves.arc_parameter(strata.index(i), p), i);
+    } else if (strata.kind(i) == Stratum::corner) {
+      double q[3];
+      for (int c = 0; c < curves.size(); ++c)
+        if (curves.project(c, p, q) <= 1e-24 * diag2) chains[size_t(c)].emplace_back(curves.arc_parameter(c, p), i);
+    }
+  }
+  for (int c = 0; c < curves.size(); ++c) {
+    auto& chain = chains[size_t(c)];
+    std::sort(chain.begin(), chain.end());
+    const size_t m = chain.size();
+    if (m < 2) continue;
+    const bool closed = curves.closed(c);
+    for (size_t k = 0; k < m; ++k) {
+      const int i = chain[k].second;
+      double longest = 0;
+      for (const long o : {long(k) - 1, long(k) + 1}) {
+        long j = o;
+        if (closed) j = (j + long(m)) % long(m);
+        if (j < 0 || j >= long(m) || j == long(k)) continue;
+        longest = std::max(longest, std::sqrt(squared_distance(x.data() + size_t(i) * size_t(d),
+                                                               x.data() + size_t(chain[size_t(j)].second) * size_t(d), d)));
+      }
+      const double r = 0.5 * kProtect * longest;
+      lower[size_t(i)] = std::max(lower[size_t(i)], mean + r * r);
+    }
+  }
+  return lower;
+}
+
 int keep_vertices_in_own_cells(const RestrictedTriangulation& rt, std::span<const double> x, std::vector<double>& w,
-                               double margin) {
+                               double margin, std::span<const double> lower) {
   const int d = rt.mesh.dim, s = d + 1, m = int(rt.full_simplices.size() / size_t(s));
   std::vector<std::pair<int, int>> edges;
   edges.reserve(size_t(m) * size_t(s * d / 2));
@@ -208,6 +254,8 @@ int keep_vertices_in_own_cells(const RestrictedTriangulation& rt, std::span<cons
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   std::vector<char> raised(w.size(), 0);
+  for (size_t i = 0; i < lower.size(); ++i)
+    if (w[i] < lower[i]) w[i] = lower[i], raised[i] = 1;
   for (int pass = 0; pass < 100; ++pass) {
     bool any = false;
     for (const auto& [i, j] : edges) {

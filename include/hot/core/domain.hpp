@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hot/core/mesh.hpp"
+#include "hot/core/sizing.hpp"
 
 namespace hot {
 
@@ -129,6 +130,32 @@ std::unique_ptr<Domain> read_polygon_domain(const std::string& path);
 // `count` points: boundary points at the interior spacing (count * boundary share), the rest uniformly
 // random inside (rejection sampling in the bounding box). Deterministic for a given seed.
 std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t seed);
+
+// Graded sampling for a sizing field h(x) (hot/core/sizing.hpp): point density proportional to h^-d inside,
+// h^-(d-1) on the boundary (corners always kept, boundary points thinned from Domain::sample_boundary's even
+// pattern), scaled so that the total is `count`; interior points kept 0.3 local spacings from the boundary.
+// Deterministic for a given seed.
+std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t seed, const SizingField& sizing);
+// The number of vertices a mesh of the domain at the sizing field's own scale has (the --size option without
+// --vertices): interior ∫ h^-d dx plus boundary ∫ h^-(d-1) dS, each point standing for a lattice cell (hexagonal /
+// body-centred cubic of nearest-neighbour distance h). Monte Carlo estimate, deterministic for a given seed.
+double vertices_for_size(const Domain& domain, const SizingField& sizing, std::uint64_t seed = 1);
+
+// How closely a mesh's edge lengths follow a sizing field: the ratio length / h(midpoint) of every edge, its
+// median over the mesh and in `bands` bands of equal width in log h (h ranging over the edges' midpoints), and
+// the largest relative deviation of a band's median from the overall median (0: the mesh is graded exactly
+// as the field, at whatever overall scale the vertex count gives).
+struct SizingConformity {
+  struct Band {
+    double h_lo = 0, h_hi = 0, median_ratio = 0;
+    int edges = 0;
+  };
+  int edges = 0;
+  double median_ratio = 0;
+  double worst_band_deviation = 0;
+  std::vector<Band> bands;
+};
+SizingConformity measure_sizing(const Mesh& mesh, const SizingField& sizing, int bands = 5);
 
 // `count` lattice-like points: boundary points spread evenly (Domain::sample_boundary) at the lattice's edge
 // length, the inside filled with a lattice at the spacing that gives the count — hexagonal in 2D, body-centred

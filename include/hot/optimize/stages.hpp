@@ -89,9 +89,19 @@ void constrain_boundary_moves(const Domain& domain, std::span<const double> x, c
 // rt's full regular triangulation has w_j - w_i > (1 - margin) |x_i - x_j|^2 (x_i is then outside its cell),
 // to that bound, repeated until no neighbour pair violates it (weights only rise, so this ends). Returns the
 // number of weights raised.
+// `lower` (empty, or one bound per vertex, -infinity for none): weights are first raised to these bounds.
 inline constexpr double kOwnCellMargin = 0.1;
 int keep_vertices_in_own_cells(const RestrictedTriangulation& rt, std::span<const double> x, std::vector<double>& w,
-                               double margin = kOwnCellMargin);
+                               double margin = kOwnCellMargin, std::span<const double> lower = {});
+
+// Protecting weights of the feature curves (CGAL Mesh_3's protecting balls, in the weights that HOT optimises):
+// the lower bound mean(w) + r_i^2 for every vertex on a feature curve and every corner, r_i = kProtect / 2 times
+// the longer of its two chain edges along the curve, so that the balls of consecutive vertices overlap; with
+// every other vertex kept in its own power cell (keep_vertices_in_own_cells), the chains are edges of the
+// regular triangulation. -infinity for the other vertices.
+inline constexpr double kProtect = 1.2;
+std::vector<double> protecting_weights(const Domain& domain, const Strata& strata, std::span<const double> x,
+                                       std::span<const double> w);
 
 // Largest step t along direction dir such that no vertex moves more than 0.3 of its shortest edge
 // (positions, dir n*dim) or no weight changes by more than 0.3 of its shortest edge squared (weights, dir n).

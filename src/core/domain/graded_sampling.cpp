@@ -1,0 +1,174 @@
+// Graded initial vertices for a sizing field (include/hot/core/domain.hpp: sample_domain with a SizingField,
+// vertices_for_size).
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "hot/core/domain.hpp"
+#include "hot/core/error.hpp"
+#include "sampling.hpp"
+
+namespace hot {
+
+namespace {
+
+// Integrals of the densities over the domain, by Monte Carlo: interior ∫ h^-d, boundary ∫ h^-(d-1), and the
+// smallest sizes met (for the rejection / thinning probabilities).
+struct DensityIntegrals {
+  double interior = 0, boundary = 0;
+  double h_min_inside = INFINITY, h_min_boundary = INFINITY;
+};
+
+DensityIntegrals integrate_densities(const Domain& domain, const SizingField& sizing, std::mt19937_64& rng) {
+  const int d = domain.dim();
+  double lo[3], hi[3];
+  domain.bounding_box(lo, hi);
+  DensityIntegrals out;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  constexpr int kInside = 20000;
+  double sum = 0;
+  int inside = 0;
+  for (long k = 0; inside < kInside && k < 100L * kInside; ++k) {
+    double p[3];
+    for (int c = 0; c < d; ++c) p[c] = lo[c] + (hi[c] - lo[c]) * u(rng);
+    if (!domain.contains(p)) continue;
+    const double h = sizing.size(p);
+    if (!(h > 0) || !std::isfinite(h)) throw Error("sizing field " + sizing.description() + ": size " + std::to_string(h) + " inside the domain");
+    sum += std::pow(h, -d);
+    out.h_min_inside = std::min(out.h_min_inside, h);
+    ++inside;
+  }
+  if (inside == 0) throw GeometryError("could not sample the inside of domain " + domain.name());
+  out.interior = domain.volume() * sum / inside;
+  const std::vector<double> b = domain.sample_boundary(d == 2 ? 4000 : 20000, rng);
+  double bsum = 0;
+  for (size_t k = 0; k < b.size(); k += size_t(d)) {
+    const double h = sizing.size(&b[k]);
+    bsum += std::pow(h, -(d - 1));
+    out.h_min_boundary = std::min(out.h_min_boundary, h);
+  }
+  out.boundary = domain.boundary_measure() * bsum / double(b.size() / size_t(d));
+  return out;
+}
+
+// Points per lattice cell: hexagonal (2D, edge h): 2 / (sqrt(3) h^2) per unit area; body-centred cubic (3D,
+// nearest neighbours at h = sqrt(3)/2 a, 2 points per a^3); on a boundary curve 1/h, on a boundary surface the
+// hexagonal density.
+double interior_cells(int d) { return d == 2 ? 2 / std::sqrt(3.0) : 2 * std::pow(std::sqrt(3.0) / 2, 3); }
+double boundary_cells(int d) { return d == 2 ? 1.0 : 2 / std::sqrt(3.0); }
+
+}  // namespace
+
+double vertices_for_size(const Domain& domain, const SizingField& sizing, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const DensityIntegrals I = integrate_densities(domain, sizing, rng);
+  const int d = domain.dim();
+  return interior_cells(d) * I.interior + boundary_cells(d) * I.boundary;
+}
+
+std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t seed, const SizingField& sizing) {
+  const int d = domain.dim();
+  detail::check_sample_count(domain, count);
+  std::mt19937_64 rng(seed);
+  const DensityIntegrals I = integrate_densities(domain, sizing, rng);
+  // scale t of the field (sizes t h(x)) that gives `count` points: t^-d Ai + t^-(d-1) Ab = count
+  const double Ai = interior_cells(d) * I.interior, Ab = boundary_cells(d) * I.boundary;
+  double tlo = 1e-6, thi = 1e6;
+  for (int it = 0; it < 200; ++it) {
+    const double t = std::sqrt(tlo * thi);
+    (std::pow(t, -d) * Ai + std::pow(t, -(d - 1)) * Ab > count ? tlo : thi) = t;
+  }
+  const double t = thi;
+  const long boundary_target = std::clamp(std::lround(std::pow(t, -(d - 1)) * Ab), long(d + 1), long(count / 2));
+
+  // boundary: the corners, then an even pattern at the finest boundary spacing, thinned with probability
+  // (h_min / h)^(d-1)
+  const std::vector<double> corners = domain.corners();
+  std::vector<double> pts = corners;
+  // thinning keeps a fraction mean((h_min / h)^(d-1)) = h_min^(d-1) Ib / S of the even pattern
+  const double fine_factor = I.boundary / (domain.boundary_measure() * std::pow(I.h_min_boundary, -(d - 1)));
+  const long fine = std::max(long(d + 1), std::lround(double(boundary_target) / std::max(fine_factor, 1e-6)));
+  std::vector<double> even = domain.sample_boundary(int(std::min<long>(fine, 50L * count)), rng);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (size_t k = 0; k + size_t(d) <= even.size(); k += size_t(d)) {
+    bool is_corner = false;
+    for (size_t c = 0; c + size_t(d) <= corners.size() && !is_corner; c += size_t(d)) {
+      double s = 0;
+      for (int i = 0; i < d; ++i) s += (even[k + size_t(i)] - corners[c + size_t(i)]) * (even[k + size_t(i)] - corners[c + size_t(i)]);
+      is_corner = s <= 1e-24;
+    }
+    if (is_corner) continue;
+    const double p = std::pow(I.h_min_boundary / sizing.size(&even[k]), d - 1);
+    if (u(rng) < p) pts.insert(pts.end(), even.begin() + long(k), even.begin() + long(k) + d);
+  }
+  if (long(pts.size() / size_t(d)) > count / 2) pts.resize(size_t(count / 2) * size_t(d));
+
+  // inside: rejection sampling with probability (h_min / h)^d, 0.3 local spacings from the boundary
+  double lo[3], hi[3];
+  domain.bounding_box(lo, hi);
+  long attempts = 0;
+  while (int(pts.size()) < count * d) {
+    if (++attempts > 10000L * count + 1000000) throw GeometryError("could not sample the inside of domain " + domain.name());
+    double p[3];
+    for (int i = 0; i < d; ++i) p[i] = lo[i] + (hi[i] - lo[i]) * u(rng);
+    if (!domain.contains(p)) continue;
+    const double h = sizing.size(p);
+    if (u(rng) >= std::pow(I.h_min_inside / h, d)) continue;
+    double q[3], d2 = 0;
+    domain.project_to_boundary(p, q);
+    for (int i = 0; i < d; ++i) d2 += (p[i] - q[i]) * (p[i] - q[i]);
+    if (d2 < 0.09 * t * t * h * h) continue;
+    pts.insert(pts.end(), p, p + d);
+  }
+  return pts;
+}
+
+SizingConformity measure_sizing(const Mesh& mesh, const SizingField& sizing, int bands) {
+  SizingConformity out;
+  const int s = mesh.dim + 1, amb = mesh.ambient_dim;
+  std::vector<std::pair<long long, long long>> seen;
+  std::vector<std::pair<double, double>> edges;  // (h at the midpoint, length / h)
+  std::vector<std::pair<int, int>> list;
+  for (int t = 0; t < mesh.num_simplices(); ++t) {
+    const int* v = mesh.simplex(t);
+    for (int a = 0; a < s; ++a)
+      for (int b = a + 1; b < s; ++b) list.emplace_back(std::min(v[a], v[b]), std::max(v[a], v[b]));
+  }
+  std::sort(list.begin(), list.end());
+  list.erase(std::unique(list.begin(), list.end()), list.end());
+  for (const auto& [i, j] : list) {
+    double m[3], l2 = 0;
+    for (int c = 0; c < amb; ++c) {
+      m[c] = 0.5 * (mesh.point(i)[c] + mesh.point(j)[c]);
+      l2 += (mesh.point(i)[c] - mesh.point(j)[c]) * (mesh.point(i)[c] - mesh.point(j)[c]);
+    }
+    const double h = sizing.size(m);
+    edges.emplace_back(h, std::sqrt(l2) / h);
+  }
+  if (edges.empty()) return out;
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  std::vector<double> all;
+  double hmin = INFINITY, hmax = 0;
+  for (const auto& [h, r] : edges) all.push_back(r), hmin = std::min(hmin, h), hmax = std::max(hmax, h);
+  out.median_ratio = median(all);
+  out.edges = int(edges.size());
+  // bands of equal width in log h
+  for (int k = 0; k < bands; ++k) {
+    const double a = std::exp(std::log(hmin) + (std::log(hmax) - std::log(hmin)) * k / bands);
+    const double b = std::exp(std::log(hmin) + (std::log(hmax) - std::log(hmin)) * (k + 1) / bands);
+    std::vector<double> in;
+    for (const auto& [h, r] : edges)
+      if (h >= a && (h < b || (k == bands - 1 && h <= b))) in.push_back(r);
+    SizingConformity::Band band;
+    band.h_lo = a, band.h_hi = b, band.edges = int(in.size());
+    band.median_ratio = in.empty() ? 0 : median(in);
+    if (!in.empty()) out.worst_band_deviation = std::max(out.worst_band_deviation, std::abs(band.median_ratio / out.median_ratio - 1));
+    out.bands.push_back(band);
+  }
+  return out;
+}
+
+}  // namespace hot
