@@ -92,6 +92,7 @@ add_library(hot_core STATIC
   src/core/io/vtu_writer.cpp src/core/io/vtu_reader.cpp src/core/io/gmsh.cpp
   src/core/domain/analytic_domains.cpp src/core/domain/polygon_domain.cpp src/core/domain/lattice_sampling.cpp
   src/core/stats/stats.cpp src/core/stats/quality_fields.cpp
+  src/core/sizing/sizing.cpp src/core/sizing/expression.cpp src/core/sizing/background_mesh.cpp
   src/core/dual/dual_cells.cpp src/core/dual/dual_export.cpp src/core/dual/voronoi_files.cpp
   src/core/dual/mpas_export.cpp src/core/io/vtu_writer.cpp)
 add_library(hot::core ALIAS hot_core)
@@ -262,7 +263,7 @@ if(HOT_BUILD_TESTS)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endfunction()
   hot_test_executable(hot_core_tests hot::core tests/core/dec_test.cpp tests/core/io_test.cpp tests/core/mesh_defects_test.cpp
-    tests/core/formats_test.cpp)
+    tests/core/formats_test.cpp tests/core/sizing_test.cpp)
   target_include_directories(hot_core_tests PRIVATE src/core/io)
   hot_test_executable(hot_cgal_tests hot::cgal
     tests/cgal/triangulation_test.cpp tests/cgal/geometry_test.cpp tests/cgal/regularity_test.cpp
@@ -273,7 +274,7 @@ if(HOT_BUILD_TESTS)
   target_link_libraries(hot_cgal_tests PRIVATE quadmath)
   hot_test_executable(hot_optimize_tests hot::optimize
     tests/optimize/optimize_test.cpp tests/optimize/optimize_stages_test.cpp tests/optimize/stard_weights_test.cpp
-    tests/optimize/degeneracy_test.cpp)
+    tests/optimize/degeneracy_test.cpp tests/optimize/sizing_optimize_test.cpp)
   # The applications' tests run the `hot` binary.
   hot_test_executable(hot_apps_tests hot_experiments
     tests/apps/cli_test.cpp tests/apps/cli_formats_test.cpp tests/apps/hostile_input_test.cpp tests/apps/experiments_test.cpp

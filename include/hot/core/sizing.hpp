@@ -31,11 +31,21 @@ class SizingField {
 
 // spec: a number ("0.05": uniform), an expression of x, y (and z in 3D) (e.g. "0.02 + 0.08*sqrt(x^2+y^2)"),
 // or a background mesh file "bg.mesh" with per-vertex sizes in "bg.sol" beside it (Medit SolAtVertices, one
-// scalar per vertex; P1 interpolation, nearest vertex outside the mesh). Throws hot::Error / hot::InputError
+// scalar per vertex; P1 interpolation, nearest vertex outside the mesh; any mesh file name read_mesh reads:
+// .mesh .meshb .msh .vtu .node .ele). Expressions: + - * / ^ (right associative), unary minus, parentheses,
+// numbers, x y (z), pi, e, and sqrt cbrt exp log (ln) log2 log10 sin cos tan asin acos atan sinh cosh tanh
+// abs min max pow atan2 hypot; their gradients are exact (forward-mode differentiation). An expression is
+// evaluated where it is asked: a value <= 0 or not finite there throws hot::Error naming the point (check the
+// domain's bounding-box corners and centre up front). Throws hot::Error / hot::InputError
 // with what is wrong (unknown variable, syntax error with its column, a non-positive size, a missing .sol).
 std::unique_ptr<SizingField> make_sizing_field(const std::string& spec, int dim);
 
 // A uniform field of size h.
 std::unique_ptr<SizingField> make_uniform_sizing(int dim, double h);
+
+// The energy density rho(x) = h(x)^-(d+2), d = field.dim(), and (gradient non-null: d values) its gradient
+// -(d+2) rho(x) grad h(x) / h(x). The weight of the density-weighted energies (EnergyOptions::sizing) and of
+// the Lloyd / ODT targets. Throws hot::Error where h is not positive and finite (naming the point).
+double energy_density(const SizingField& field, const double* x, double* gradient = nullptr);
 
 }  // namespace hot
