@@ -14,6 +14,8 @@
 
 namespace hot {
 
+class SizingField;  // hot/core/sizing.hpp
+
 // Coefficients of star k in dimension d over the monomials m = 0..d-1, where monomial m has exponent 3 on
 // the flag's level-m distance (level 0: d, 1: h, 2: H) and exponent 1 on the others.
 std::array<double, 3> hot22_coefficients(int dim, int star);
@@ -63,6 +65,13 @@ struct EnergyOptions {
   // top of c_T otherwise, so the boundary dual edge has length max(H, 0) and the flags through that facet
   // contribute nothing when H < 0. Empty: plain Appendix A sums.
   std::span<const unsigned char> ghost_facets;
+  // Density weighting (graded meshes, docs/design.md "Sizing fields"): when set, every energy is
+  // sum_T rho_T E_T with rho_T = rho(barycentre of T), rho = h^-(d+2) the energy density of the field
+  // (energy_density in hot/core/sizing.hpp; the field's dim() must be the ambient dimension), with exact
+  // gradients (rho_T's dependence on the positions included); the middle stars of HOT_{1,1}, assembled per
+  // k-simplex sigma, use rho at the barycentre of sigma. hot_density divides by M_rho = sum_T rho_T |T|.
+  // Null: the plain energies (bitwise as without the option).
+  const SizingField* sizing = nullptr;
 };
 
 // ghost_facets masks (see EnergyOptions) from the neighbour array of a triangulation / complex:
@@ -86,7 +95,7 @@ std::array<double, 4> hot22_energies(const Mesh& mesh);
 std::string hot22_simd_kernel();
 
 // Energy density HOT / |M| (HOT_{2,2} or HOT_{1,1} as mix.energy says) with its gradient (|M| = sum of
-// top-simplex volumes).
+// top-simplex volumes; with options.sizing, HOT_rho / M_rho, M_rho = sum_T rho_T |T|).
 EnergyResult hot_density(const Mesh& mesh, const StarMix& mix, const EnergyOptions& options = {});
 
 // Energy of one top simplex (points: (dim+1)*ambient coordinates), with gradients (may be null):

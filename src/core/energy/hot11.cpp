@@ -258,6 +258,7 @@ EnergyResult middle_star_energy(const Mesh& mesh, int k, const EnergyOptions& op
   MiddleStar ms(mesh, k);
   const int d = ms.d, amb = ms.amb, m = ms.m, s1 = d + 1;
   const bool want = options.grad_positions || options.grad_weights;
+  detail::check_sizing_dimension(mesh, options, "HOT_{1,1} energy");
   // phase 1: legs
   ms.legs.resize(size_t(m) * size_t(ms.nlegs));
   std::vector<int> bad(size_t((m + 2047) / 2048 + 1), -1);
@@ -296,6 +297,9 @@ EnergyResult middle_star_energy(const Mesh& mesh, int k, const EnergyOptions& op
   }
   if (want) ms.bars.assign(size_t(m) * size_t(ms.nslots), 0.0);
   if (per_cell) per_cell->assign(size_t(nsig), 0.0);
+  // density weighting (EnergyOptions::sizing): sigma's energy times rho at sigma's barycentre; the position
+  // gradient of that factor, E_sigma grad rho(b_sigma) / (k+1) per vertex of sigma, is added after the gather
+  std::vector<double> density_grad(options.sizing && options.grad_positions ? size_t(nsig) * size_t(amb) : 0);
 
   // phase 2: per sigma
   constexpr int kChunk = 1024;
@@ -354,12 +358,23 @@ EnergyResult middle_star_energy(const Mesh& mesh, int k, const EnergyOptions& op
       if (want) gx.assign(xl.size(), 0.0), gy.assign(yl.size(), 0.0);
       const double W = detail::radial_w1(X, Y, want ? gx.data() : nullptr, want ? gy.data() : nullptr, work);
       const double P = detail::radial_total(X), V = detail::radial_total(Y);
-      const double e_sig = ms.factor * P * V * W;
+      double factor = ms.factor;
+      if (options.sizing) {
+        double pts[12], grad_rho[3];
+        const int* cv = ms.cx.cells[size_t(k)].data() + size_t(k + 1) * size_t(sig);
+        for (int a = 0; a <= k; ++a) std::copy_n(mesh.point(cv[a]), amb, pts + a * amb);
+        const bool g = !density_grad.empty();
+        const double rho = detail::density_at_barycentre(*options.sizing, k + 1, amb, pts, g ? grad_rho : nullptr);
+        if (g)
+          for (int c = 0; c < amb; ++c) density_grad[size_t(sig) * size_t(amb) + size_t(c)] = factor * P * V * W * grad_rho[c];
+        factor *= rho;
+      }
+      const double e_sig = factor * P * V * W;
       sum += e_sig;
       if (per_cell) (*per_cell)[size_t(sig)] = e_sig;
       if (!want) continue;
       // dE = factor (V W dP + P W dV + P V dW); the total of triangles is sum l0 l1 / 2
-      const double fPV = ms.factor * P * V, fVW = ms.factor * V * W, fPW = ms.factor * P * W;
+      const double fPV = factor * P * V, fVW = factor * V * W, fPW = factor * P * W;
       for (size_t j = 0; j < xl.size(); ++j) {
         const double dP = !tri_x ? 1.0 : 0.5 * xl[j ^ 1u];
         *xs[j] += fPV * gx[j] + fVW * dP;
@@ -417,6 +432,12 @@ EnergyResult middle_star_energy(const Mesh& mesh, int k, const EnergyOptions& op
   });
   detail::gather_simplex_gradients(mesh, local.get(), detail::SimplexMajor{(mesh.dim + 1) * (mesh.ambient_dim + 1)}, options,
                                    result);
+  for (int sig = 0; sig < int(density_grad.size() / size_t(amb)); ++sig) {  // in sigma order: deterministic
+    const int* cv = ms.cx.cells[size_t(k)].data() + size_t(k + 1) * size_t(sig);
+    for (int a = 0; a <= k; ++a)
+      for (int c = 0; c < amb; ++c)
+        result.grad_positions[size_t(cv[a]) * size_t(amb) + size_t(c)] += density_grad[size_t(sig) * size_t(amb) + size_t(c)];
+  }
   return result;
 }
 

@@ -56,12 +56,14 @@ EnergyResult hot22_energy(const Mesh& mesh, const StarMix& mix, const EnergyOpti
   if (d == 3 && amb == 3) {
     const detail::Hot22TetrahedraKernel kernel = detail::hot22_tetrahedra_kernel();
     return detail::sum_over_chunks(
-        mesh, options, "HOT energy", detail::LaneMajor{16, kernel.lanes}, [&](int begin, int end, double* local, int& bad) {
-          const detail::TetrahedraChunk chunk{mesh.positions.data(),
+        mesh, options, "HOT energy", detail::LaneMajor{16, kernel.lanes},
+        [&](int begin, int end, double* local, int& bad, double* energies) {
+          detail::TetrahedraChunk chunk{mesh.positions.data(),
                                               mesh.weights.empty() ? nullptr : mesh.weights.data(),
                                               mesh.simplices.data(),
                                               options.ghost_facets.empty() ? nullptr : options.ghost_facets.data(),
                                               coef, begin, end, local};
+          chunk.energies = energies;
           return kernel.run(chunk, bad);
         });
   }

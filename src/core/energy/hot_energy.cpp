@@ -4,9 +4,11 @@
 #include <sstream>
 
 #include "../geometry/flag_geometry.hpp"
+#include "simplex_sum.hpp"
 #include "hot/core/energy.hpp"
 #include "hot/core/error.hpp"
 #include "hot/core/hot11.hpp"
+#include "hot/core/sizing.hpp"
 
 namespace hot {
 
@@ -115,12 +117,26 @@ EnergyResult hot_density(const Mesh& mesh, const StarMix& mix, const EnergyOptio
   for (int t = 0; t < m; ++t) {
     const int* v = mesh.simplex(t);
     for (int a = 0; a < s; ++a) std::copy_n(mesh.point(v[a]), amb, pts + a * amb);
-    volume += volume_with_gradient(d, amb, pts, g);
+    const double vol = volume_with_gradient(d, amb, pts, g);
+    if (!options.sizing) {
+      volume += vol;
+    } else {
+      // M_rho = sum_T rho_T |T|, the same midpoint rule as the energy (simplex_sum.hpp):
+      // dM_rho/dx_a = rho_T d|T|/dx_a + |T| grad rho(b_T) / (d+1)
+      double grad_rho[3];
+      const double rho = detail::density_at_barycentre(*options.sizing, s, amb, pts, options.grad_positions ? grad_rho : nullptr);
+      volume += rho * vol;
+      if (options.grad_positions)
+        for (int a = 0; a < s; ++a)
+          for (int c = 0; c < amb; ++c) g[a * amb + c] = rho * g[a * amb + c] + vol * grad_rho[c];
+    }
     if (options.grad_positions)
       for (int a = 0; a < s; ++a)
         for (int c = 0; c < amb; ++c) vol_grad[size_t(v[a]) * size_t(amb) + size_t(c)] += g[a * amb + c];
   }
-  if (!(volume > 0)) throw GeometryError("HOT density: the mesh has no positive volume");
+  if (!(volume > 0))
+    throw GeometryError(options.sizing ? "HOT density: the mesh has no positive density-weighted volume"
+                                       : "HOT density: the mesh has no positive volume");
   const double e = r.energy;
   r.energy = e / volume;
   for (size_t i = 0; i < r.grad_positions.size(); ++i)

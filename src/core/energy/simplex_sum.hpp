@@ -15,6 +15,7 @@
 #include "../mesh/vertex_incidence.hpp"
 #include "hot/core/energy.hpp"
 #include "hot/core/error.hpp"
+#include "hot/core/sizing.hpp"
 
 namespace hot::detail {
 
@@ -61,10 +62,59 @@ void gather_simplex_gradients(const Mesh& mesh, const double* local, Layout inde
     gather(tbb::blocked_range<int>(0, n));
 }
 
+// ---- Density weighting (EnergyOptions::sizing; docs/design.md, "Sizing fields"): the one place where the
+// weighted energy sum_T rho_T E_T and its gradient are formed. rho_T = rho(b_T), b_T the barycentre of the
+// simplex's points, so with E_T and its gradient from the plain kernel,
+//   d(rho_T E_T)/dx_a = rho_T dE_T/dx_a + E_T grad rho(b_T) / (d+1),   d(rho_T E_T)/dw_a = rho_T dE_T/dw_a.
+
+// rho at the barycentre of the `count` points pts (amb coordinates each) and, when grad is not null, the
+// gradient of that value in each one of the points (the same amb values for each: grad rho(b) / count).
+inline double density_at_barycentre(const SizingField& field, int count, int amb, const double* pts, double* grad) {
+  double b[3] = {0, 0, 0};
+  for (int a = 0; a < count; ++a)
+    for (int c = 0; c < amb; ++c) b[c] += pts[a * amb + c];
+  for (int c = 0; c < amb; ++c) b[c] /= count;
+  const double rho = energy_density(field, b, grad);
+  if (grad)
+    for (int c = 0; c < amb; ++c) grad[c] /= count;
+  return rho;
+}
+
+inline void check_sizing_dimension(const Mesh& mesh, const EnergyOptions& options, const std::string& what) {
+  if (options.sizing && options.sizing->dim() != mesh.ambient_dim)
+    throw Error(what + ": the sizing field is " + std::to_string(options.sizing->dim()) + "D but the mesh lives in R^" +
+                std::to_string(mesh.ambient_dim));
+}
+
+// The scaling pass over simplices [begin, end) whose plain energies are energies[t - begin] (non-finite:
+// degenerate, skipped) and whose plain gradients are at local[index(t, k)] (local may be null): scales them
+// to the density-weighted ones in place and returns sum_t rho_t E_t in simplex order.
+template <class Layout>
+double weight_by_density(const Mesh& mesh, const SizingField& field, Layout index, int begin, int end,
+                         const double* energies, double* local) {
+  const int s = mesh.dim + 1, amb = mesh.ambient_dim, stride = s * (amb + 1);
+  double pts[12], w[4], grad[3];
+  double sum = 0;
+  for (int t = begin; t < end; ++t) {
+    const double e = energies[t - begin];
+    if (!std::isfinite(e)) continue;
+    load_simplex(mesh, t, pts, w);
+    const double rho = density_at_barycentre(field, s, amb, pts, local ? grad : nullptr);
+    sum += rho * e;
+    if (!local) continue;
+    for (int k = 0; k < stride; ++k) local[index(t, k)] *= rho;
+    for (int a = 0; a < s; ++a)
+      for (int c = 0; c < amb; ++c) local[index(t, a * amb + c)] += e * grad[c];
+  }
+  return sum;
+}
+
 // The shared driver: a per-thread gradient workspace, the parallel loop over fixed chunks of top simplices,
 // the degenerate-simplex error and the gather. chunk_body(begin, end, local_or_null, bad) returns the
 // energy of simplices [begin, end), writes their gradients at local + t * stride, and sets bad to the first
-// degenerate simplex it met (left -1 when none).
+// degenerate simplex it met (left -1 when none). chunk_body(begin, end, local, bad, energies): energies is
+// null, or (options.sizing set) where the body writes each simplex's plain energy (energies[t - begin]), which
+// weight_by_density then turns into the density-weighted sum and gradients.
 template <class Layout, class ChunkBody>
 EnergyResult sum_over_chunks(const Mesh& mesh, const EnergyOptions& options, const std::string& what,
                              Layout layout, ChunkBody&& chunk_body) {
@@ -72,6 +122,7 @@ EnergyResult sum_over_chunks(const Mesh& mesh, const EnergyOptions& options, con
   const int s = mesh.dim + 1, amb = mesh.ambient_dim, m = mesh.num_simplices();
   const bool want = options.grad_positions || options.grad_weights;
   const int stride = s * (amb + 1);
+  check_sizing_dimension(mesh, options, what);
   // Per-simplex gradients, gathered per vertex below: a workspace of the calling thread, kept between calls
   // (an optimiser evaluates the same mesh size hundreds of times; a fresh allocation costs a page fault per
   // 4 KiB on first touch — measured 17% of the time of hot22_bench). Not value-initialised: every entry is
@@ -118,7 +169,13 @@ EnergyResult sum_over_chunks(const Mesh& mesh, const EnergyOptions& options, con
   std::vector<int> bad(size_t(chunks), -1);
   auto body = [&](int chunk) {
     const int begin = chunk * kChunk, end = std::min(m, begin + kChunk);
-    chunk_energy[size_t(chunk)] = chunk_body(begin, end, local_data, bad[size_t(chunk)]);
+    if (!options.sizing) {
+      chunk_energy[size_t(chunk)] = chunk_body(begin, end, local_data, bad[size_t(chunk)], nullptr);
+      return;
+    }
+    double energies[kChunk];
+    chunk_body(begin, end, local_data, bad[size_t(chunk)], energies);
+    chunk_energy[size_t(chunk)] = weight_by_density(mesh, *options.sizing, layout, begin, end, energies, local_data);
   };
   if (options.parallel)
     tbb::parallel_for(0, chunks, body);
@@ -144,7 +201,8 @@ template <class SimplexEnergy>
 EnergyResult sum_over_simplices(const Mesh& mesh, const EnergyOptions& options, const std::string& what,
                                 SimplexEnergy&& simplex_energy) {
   const int s = mesh.dim + 1, amb = mesh.ambient_dim, stride = s * (amb + 1);
-  return sum_over_chunks(mesh, options, what, SimplexMajor{stride}, [&](int begin, int end, double* local, int& bad) {
+  return sum_over_chunks(mesh, options, what, SimplexMajor{stride},
+                         [&](int begin, int end, double* local, int& bad, double* energies) {
     double pts[12], w[4];
     double sum = 0;
     for (int t = begin; t < end; ++t) {
@@ -152,6 +210,7 @@ EnergyResult sum_over_simplices(const Mesh& mesh, const EnergyOptions& options, 
       double* g = local ? local + size_t(t) * size_t(stride) : nullptr;
       const unsigned ghost = options.ghost_facets.empty() ? 0u : options.ghost_facets[size_t(t)];
       const double e = simplex_energy(pts, w, g, g ? g + s * amb : nullptr, ghost);
+      if (energies) energies[t - begin] = e;
       if (!std::isfinite(e)) {
         if (bad < 0) bad = t;
         continue;

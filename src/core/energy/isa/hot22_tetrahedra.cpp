@@ -50,6 +50,8 @@ double HOT_CONCAT(hot22_tetrahedra_, HOT_ISA)(const TetrahedraChunk& in, int& ba
       if (good[l]) sum += es[l];
       else if (bad < 0) bad = t0 + l;
     }
+    if (in.energies)  // per tetrahedron, for the density weighting (simplex_sum.hpp)
+      for (int l = 0; l < n; ++l) in.energies[t0 + l - in.begin] = good[l] ? es[l] : __builtin_nan("");
     if (want) {  // LaneMajor: the group's 16 values one after the other, W tetrahedra each
       double* g = in.gradients + size_t(t0 / W) * stride * W;
       for (int b = 0; b < 4; ++b)

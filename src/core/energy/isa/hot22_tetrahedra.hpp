@@ -18,6 +18,7 @@ struct TetrahedraChunk {
   std::array<double, 3> coefficients;  // the row of Appendix A (hot22_coefficients, mixed)
   int begin, end;                 // tetrahedra [begin, end), begin a multiple of the kernel's lanes
   double* gradients;              // or null: LaneMajor{16, lanes} layout (12 position then 4 weight partials)
+  double* energies = nullptr;     // or null: the energy of tetrahedron t at energies[t - begin] (NaN if degenerate)
 };
 
 // Returns the energy of the chunk; sets bad to the first degenerate tetrahedron (left alone when none).
