@@ -96,8 +96,9 @@ struct Evaluation {
   bool has_gradient = false;
 };
 
+// sizing: the density weighting of OptimizeOptions::sizing (null or uniform: the plain energy).
 Evaluation evaluate(const State& st, const std::vector<double>& x, const std::vector<double>& w, const StarMix& mix,
-                    bool gradients) {
+                    bool gradients, const SizingField* sizing) {
   Mesh mesh;
   mesh.dim = mesh.ambient_dim = st.rt.mesh.dim;
   mesh.positions = x;
@@ -106,6 +107,7 @@ Evaluation evaluate(const State& st, const std::vector<double>& x, const std::ve
   EnergyOptions opt;
   opt.grad_positions = opt.grad_weights = gradients;
   opt.ghost_facets = st.info.ghost;
+  if (sizing && !sizing->is_uniform()) opt.sizing = sizing;
   Evaluation out;
   try {
     EnergyResult r = hot_density(mesh, mix, opt);
@@ -231,7 +233,7 @@ class Pipeline {
     for (int it = 1; it <= cap; ++it) {
       if (stop_requested()) return;
       const std::vector<double> targets =
-          kind == Method::cvt ? stages::lloyd_targets(st_.rt.mesh) : stages::odt_targets(st_.rt.mesh);
+          kind == Method::cvt ? stages::lloyd_targets(st_.rt.mesh, options_.sizing) : stages::odt_targets(st_.rt.mesh, options_.sizing);
       const stages::FixedPointMoves moves =
           stages::apply_fixed_point_moves(domain_, st_.info, targets, x_, &frozen_, count >= 0 ? 0.0 : options_.freeze_ratio);
       // Reprojection on the moved positions with the connectivity they moved in, then one update.
@@ -522,6 +524,12 @@ class Pipeline {
     for (int i = 0; i < n_; ++i)
       if (frozen_[size_t(i)])
         for (int c = 0; c < d_; ++c) g[i * d_ + c] = 0;
+  }
+
+  // The pipeline's evaluations, with the run's sizing field.
+  Evaluation evaluate(const State& st, const std::vector<double>& x, const std::vector<double>& w, const StarMix& mix,
+                      bool gradients) const {
+    return hot::evaluate(st, x, w, mix, gradients, options_.sizing);
   }
 
   const Domain& domain_;

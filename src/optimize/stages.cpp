@@ -9,6 +9,7 @@
 
 #include "hot/core/energy.hpp"
 #include "hot/core/geometry.hpp"
+#include "hot/core/sizing.hpp"
 
 namespace hot::stages {
 
@@ -146,7 +147,81 @@ double step_cap(bool positions, int dim, const VertexInfo& info, const double* d
   return cap;
 }
 
-std::vector<double> lloyd_targets(const Mesh& mesh) {
+namespace {
+// rho(b_T) for a simplex of s points (d coordinates each)
+double simplex_density(const SizingField& sizing, int d, const double* pts) {
+  double b[3] = {0, 0, 0};
+  for (int a = 0; a <= d; ++a)
+    for (int c = 0; c < d; ++c) b[c] += pts[a * d + c] / (d + 1);
+  return energy_density(sizing, b);
+}
+
+// The density-weighted Lloyd targets: the dual cell of x_i is the signed union of the flag simplices
+// [x_i, c_ij(, c_ijk), c_T] of its simplices (c_ij the edge midpoint, c_ijk the face circumcentre, c_T the
+// circumcentre: zero weights); a flag's signed volume is its determinant times the sign of its vertex
+// ordering and of T's orientation (positive when c_T is inside T; the flags of T sum to |T|).
+std::vector<double> weighted_lloyd_targets(const Mesh& mesh, const SizingField& sizing) {
+  Mesh unweighted = mesh;
+  std::fill(unweighted.weights.begin(), unweighted.weights.end(), 0.0);
+  const std::vector<double> centers = weighted_circumcenters(unweighted);
+  const int d = mesh.dim, s = d + 1, n = mesh.num_vertices();
+  std::vector<double> acc(size_t(n) * size_t(d), 0.0), total(size_t(n), 0.0);
+  int perm[4] = {0, 1, 2, 3};
+  for (int t = 0; t < mesh.num_simplices(); ++t) {
+    const int* v = mesh.simplex(t);
+    const double* cT = centers.data() + size_t(t) * size_t(d);
+    if (!std::isfinite(cT[0])) continue;  // degenerate: no circumcentre (as odt_targets)
+    double pts[12];
+    for (int a = 0; a < s; ++a) std::copy_n(mesh.point(v[a]), d, pts + a * d);
+    const double orientation = signed_volume(d, pts) > 0 ? 1.0 : -1.0;
+    const double rho = simplex_density(sizing, d, pts);
+    std::sort(perm, perm + s);
+    do {
+      const double* xi = pts + perm[0] * d;
+      const double* xj = pts + perm[1] * d;
+      double flag[12];
+      std::copy_n(xi, d, flag);
+      for (int c = 0; c < d; ++c) flag[d + c] = 0.5 * (xi[c] + xj[c]);
+      if (d == 3) {  // circumcentre of the face (i, j, k): x_i + (|u|^2 (v x w) + |v|^2 (w x u)) / (2 |w|^2)
+        const double* xk = pts + perm[2] * d;
+        const double u[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+        const double q[3] = {xk[0] - xi[0], xk[1] - xi[1], xk[2] - xi[2]};
+        auto cross = [](const double* a, const double* b, double* r) {
+          r[0] = a[1] * b[2] - a[2] * b[1], r[1] = a[2] * b[0] - a[0] * b[2], r[2] = a[0] * b[1] - a[1] * b[0];
+        };
+        double w[3], qw[3], wu[3];
+        cross(u, q, w);
+        cross(q, w, qw);
+        cross(w, u, wu);
+        const double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], qq = q[0] * q[0] + q[1] * q[1] + q[2] * q[2],
+                     ww = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+        for (int c = 0; c < 3; ++c) flag[6 + c] = xi[c] + (uu * qw[c] + qq * wu[c]) / (2 * ww);
+      }
+      std::copy_n(cT, d, flag + d * d);
+      // sign of the permutation: the number of inversions
+      int inversions = 0;
+      for (int a = 0; a < s; ++a)
+        for (int b = a + 1; b < s; ++b) inversions += perm[a] > perm[b];
+      const double vol = signed_volume(d, flag) * orientation * (inversions % 2 ? -1.0 : 1.0);
+      const int i = v[perm[0]];
+      total[size_t(i)] += rho * vol;
+      for (int c = 0; c < d; ++c) {
+        double g = 0;
+        for (int a = 0; a <= d; ++a) g += flag[a * d + c];
+        acc[size_t(i) * size_t(d) + size_t(c)] += rho * vol * g / (d + 1);
+      }
+    } while (std::next_permutation(perm, perm + s));
+  }
+  std::vector<double> target = mesh.positions;
+  for (int i = 0; i < n; ++i)
+    if (total[size_t(i)] > 0)
+      for (int c = 0; c < d; ++c) target[size_t(i) * size_t(d) + size_t(c)] = acc[size_t(i) * size_t(d) + size_t(c)] / total[size_t(i)];
+  return target;
+}
+}  // namespace
+
+std::vector<double> lloyd_targets(const Mesh& mesh, const SizingField* sizing) {
+  if (sizing && !sizing->is_uniform()) return weighted_lloyd_targets(mesh, *sizing);
   Mesh unweighted = mesh;
   std::fill(unweighted.weights.begin(), unweighted.weights.end(), 0.0);
   std::vector<double> vol, cen;
@@ -158,7 +233,8 @@ std::vector<double> lloyd_targets(const Mesh& mesh) {
   return target;
 }
 
-std::vector<double> odt_targets(const Mesh& mesh) {
+std::vector<double> odt_targets(const Mesh& mesh, const SizingField* sizing) {
+  if (sizing && sizing->is_uniform()) sizing = nullptr;  // the same targets: the plain ones, bitwise
   Mesh unweighted = mesh;
   std::fill(unweighted.weights.begin(), unweighted.weights.end(), 0.0);
   const std::vector<double> centers = weighted_circumcenters(unweighted);
@@ -169,7 +245,8 @@ std::vector<double> odt_targets(const Mesh& mesh) {
     if (!std::isfinite(centers[size_t(t) * size_t(d)])) continue;  // degenerate (predicates.hpp): no circumcentre
     double pts[12];
     for (int a = 0; a < s; ++a) std::copy_n(mesh.point(v[a]), d, pts + a * d);
-    const double vol = std::abs(signed_volume(d, pts));
+    // with a sizing field the weight is rho_T |T|, rho_T = rho(b_T)
+    const double vol = std::abs(signed_volume(d, pts)) * (sizing ? simplex_density(*sizing, d, pts) : 1.0);
     for (int a = 0; a < s; ++a) {
       total[size_t(v[a])] += vol;
       for (int c = 0; c < d; ++c) acc[size_t(v[a]) * size_t(d) + size_t(c)] += vol * centers[size_t(t) * size_t(d) + size_t(c)];

@@ -59,6 +59,9 @@ struct OptimizeOptions {
   int iterations = -1;          // outer iterations (one position step + one weight step each for "hot")
   Variables variables = Variables::both;
   StarMix mix;                  // energy: sum_k mix.star_weight[k] * (*k-HOT22) / |M|
+  // Graded meshes: the energies weighted by rho = h^-(d+2) (EnergyOptions::sizing; hot_density divides by
+  // M_rho) and the Lloyd / ODT targets under the same density. Null or uniform: the plain energies. Not owned.
+  const SizingField* sizing = nullptr;
   bool lbfgs = true;            // false: plain gradient descent (with the same Wolfe line search)
   int memory = 7;               // L-BFGS memory (the paper's M = 7)
   // HOT phase: converged when the energy decreased by less than relative_tolerance per iteration, on

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "hot/core/domain.hpp"
+#include "hot/core/sizing.hpp"
 #include "hot/optimize/optimize.hpp"
 
 namespace hot::stages {
@@ -62,8 +63,13 @@ double step_cap(bool positions, int dim, const VertexInfo& info, const double* d
 // Fixed-point targets of the baselines at zero weights: Lloyd (the centroid of each vertex's dual cell)
 // and ODT (Alliez et al. 2005: the volume-weighted mean of the circumcentres of the vertex's simplices).
 // Vertices in no simplex keep their position.
-std::vector<double> lloyd_targets(const Mesh& mesh);
-std::vector<double> odt_targets(const Mesh& mesh);
+// With a (non-uniform) sizing field, under the energy density rho = h^-(d+2) at the simplices' barycentres,
+// rho_T = rho(b_T), as the density-weighted energies use it (docs/design.md, "Sizing fields"): Lloyd moves
+// to sum_T rho_T |V_i ∩ T| c(V_i ∩ T) / sum_T rho_T |V_i ∩ T| (the dual cell's signed flag pieces in each
+// simplex), ODT to sum_T rho_T |T| c_T / sum_T rho_T |T| (Chen & Xu 2004, Alliez et al. 2005 with density).
+// Null or uniform: the plain targets above, bitwise.
+std::vector<double> lloyd_targets(const Mesh& mesh, const SizingField* sizing = nullptr);
+std::vector<double> odt_targets(const Mesh& mesh, const SizingField* sizing = nullptr);
 
 // Applies fixed-point targets: each vertex moves to its target (boundary vertices, and targets outside the
 // domain, are projected back onto the boundary), except frozen vertices and vertices whose move is below
