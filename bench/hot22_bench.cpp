@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "hot/core/energy.hpp"
+#include "hot/core/sizing.hpp"
 #include "hot/core/geometry.hpp"
 #include "hot/core/hot11.hpp"
 #include "hot/cgal/triangulation.hpp"
@@ -63,6 +64,7 @@ int main(int argc, char** argv) {
               rt.hidden.size(), t_rt, 1e9 * t_rt / m);
   std::printf("tetrahedron kernel: %s lanes (HOT_SIMD=baseline|avx2|avx512 chooses a narrower one)\n\n",
               hot::hot22_simd_kernel().c_str());
+  const auto sizing = hot::make_sizing_field("0.02 + 0.05*x + 0.03*y*z", 3);
   std::printf("%-30s %8s %12s %14s %14s\n", "kernel", "threads", "ns/tet", "x circumctr", "x RT3 build");
   for (int threads : {1, 2}) {
     tbb::global_control ctl(tbb::global_control::max_allowed_parallelism, size_t(threads));
@@ -80,6 +82,11 @@ int main(int argc, char** argv) {
     hot::EnergyOptions eonly;
     eonly.grad_positions = eonly.grad_weights = false;
     row("star3 energy only", seconds_of([&] { sink = hot::hot22_energy(mesh, hot::StarMix::single(3), eonly).energy; }, repeat));
+    // the density-weighted path (EnergyOptions::sizing): an expression field, rho at every barycentre
+    hot::EnergyOptions weighted;
+    weighted.sizing = sizing.get();
+    row("star3 weighted (expression)",
+        seconds_of([&] { sink = hot::hot22_energy(mesh, hot::StarMix::single(3), weighted).energy; }, repeat));
     if (hot11)
       for (int k = 0; k <= 3; ++k) {
         const double t = seconds_of([&] { sink = hot::hot11_energy(mesh, k, {}).energy; }, repeat);

@@ -166,7 +166,6 @@ std::vector<double> weighted_lloyd_targets(const Mesh& mesh, const SizingField& 
   const std::vector<double> centers = weighted_circumcenters(unweighted);
   const int d = mesh.dim, s = d + 1, n = mesh.num_vertices();
   std::vector<double> acc(size_t(n) * size_t(d), 0.0), total(size_t(n), 0.0);
-  int perm[4] = {0, 1, 2, 3};
   for (int t = 0; t < mesh.num_simplices(); ++t) {
     const int* v = mesh.simplex(t);
     const double* cT = centers.data() + size_t(t) * size_t(d);
@@ -175,7 +174,7 @@ std::vector<double> weighted_lloyd_targets(const Mesh& mesh, const SizingField& 
     for (int a = 0; a < s; ++a) std::copy_n(mesh.point(v[a]), d, pts + a * d);
     const double orientation = signed_volume(d, pts) > 0 ? 1.0 : -1.0;
     const double rho = simplex_density(sizing, d, pts);
-    std::sort(perm, perm + s);
+    int perm[4] = {0, 1, 2, 3};
     do {
       const double* xi = pts + perm[0] * d;
       const double* xj = pts + perm[1] * d;

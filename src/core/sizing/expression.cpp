@@ -367,7 +367,10 @@ class ExpressionSizing final : public SizingField {
     }
     return h.v;
   }
-  std::string description() const override { return text_; }
+  std::string description() const override {
+    const size_t a = text_.find_first_not_of(" \t"), b = text_.find_last_not_of(" \t");
+    return a == std::string::npos ? text_ : text_.substr(a, b - a + 1);
+  }
   bool is_uniform() const override { return uniform_; }
 
  private:

@@ -70,7 +70,7 @@ std::unique_ptr<SizingField> make_sizing_field(const std::string& spec, int dim)
   }
   for (const char* ext : {".mesh", ".meshb", ".msh", ".vtu", ".node", ".ele"})
     if (ends_with_nocase(text, ext)) return detail::make_background_sizing(text, dim);
-  return detail::make_expression_sizing(text, dim);
+  return detail::make_expression_sizing(spec, dim);  // as given: its columns are the user's
 }
 
 double energy_density(const SizingField& field, const double* x, double* gradient) {
