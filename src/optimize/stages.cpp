@@ -173,7 +173,6 @@ std::vector<double> weighted_lloyd_targets(const Mesh& mesh, const SizingField& 
     double pts[12];
     for (int a = 0; a < s; ++a) std::copy_n(mesh.point(v[a]), d, pts + a * d);
     const double orientation = signed_volume(d, pts) > 0 ? 1.0 : -1.0;
-    const double rho = simplex_density(sizing, d, pts);
     int perm[4] = {0, 1, 2, 3};
     do {
       const double* xi = pts + perm[0] * d;
@@ -203,11 +202,21 @@ std::vector<double> weighted_lloyd_targets(const Mesh& mesh, const SizingField& 
         for (int b = a + 1; b < s; ++b) inversions += perm[a] > perm[b];
       const double vol = signed_volume(d, flag) * orientation * (inversions % 2 ? -1.0 : 1.0);
       const int i = v[perm[0]];
+      // exact for rho linear on the flag: int_f rho = rho(g) |f|, int_f rho x = |f| (rho(g) g + C grad rho(g)),
+      // g the flag's centroid, C its covariance sum_a (v_a - g)(v_a - g)^T / ((d+1)(d+2))
+      double g[3] = {0, 0, 0}, grad_rho[3] = {0, 0, 0};
+      for (int a = 0; a <= d; ++a)
+        for (int c = 0; c < d; ++c) g[c] += flag[a * d + c] / (d + 1);
+      const double rho = energy_density(sizing, g, grad_rho);
       total[size_t(i)] += rho * vol;
       for (int c = 0; c < d; ++c) {
-        double g = 0;
-        for (int a = 0; a <= d; ++a) g += flag[a * d + c];
-        acc[size_t(i) * size_t(d) + size_t(c)] += rho * vol * g / (d + 1);
+        double cov_grad = 0;
+        for (int r = 0; r < d; ++r) {
+          double cov = 0;
+          for (int a = 0; a <= d; ++a) cov += (flag[a * d + c] - g[c]) * (flag[a * d + r] - g[r]);
+          cov_grad += cov / ((d + 1) * (d + 2)) * grad_rho[r];
+        }
+        acc[size_t(i) * size_t(d) + size_t(c)] += vol * (rho * g[c] + cov_grad);
       }
     } while (std::next_permutation(perm, perm + s));
   }

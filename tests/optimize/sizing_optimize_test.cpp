@@ -9,6 +9,7 @@
 #include <map>
 #include <random>
 #include <set>
+#include <string>
 
 #include "hot/core/domain.hpp"
 #include "hot/core/sizing.hpp"
@@ -111,33 +112,38 @@ double edge_length_slope(const hot::Mesh& mesh, const hot::SizingField& field, c
   return (count * sxy - sx * sy) / (count * sxx - sx * sx);
 }
 
-// The must-show of the exponent: a CVT and a HOT run under h = 2 + x on the disk (sizes 1..3) end with edge
-// lengths proportional to h (slope 1 of log length against log h; with rho = h^-d it would be d/(d+2) = 0.5).
+// The must-show of the exponent: CVT and HOT runs under h = 2 + x on the disk (sizes 1..3, 600 vertices from
+// a uniform random start) end with edge lengths proportional to h: slope 1 of log(edge length) against
+// log(h). The energy density h'^-(d+2) of h' = h^(d/(d+2)) is h^-d — the weight the exponent d would give —
+// and its runs end at slope d/(d+2) = 0.5 against h.
 TEST(DensityOptimizer, EdgeLengthsFollowTheSizingField) {
   const std::unique_ptr<hot::Domain> domain = hot::make_analytic_domain("disk");
   const auto field = hot::make_sizing_field("2 + x", 2);
-  for (hot::Method method : {hot::Method::cvt, hot::Method::hot}) {
+  const auto point_density_weight = hot::make_sizing_field("(2 + x)^0.5", 2);
+  struct Run {
+    hot::Method method;
+    const hot::SizingField* sizing;
+    double expected;
+  };
+  for (const Run& run : {Run{hot::Method::cvt, field.get(), 1.0}, Run{hot::Method::hot, field.get(), 1.0},
+                         Run{hot::Method::hot, point_density_weight.get(), 0.5}, Run{hot::Method::cvt, nullptr, 0.0}}) {
     hot::OptimizeOptions o;
-    o.method = method;
+    o.method = run.method;
     o.init = hot::Method::cvt;
-    o.sizing = field.get();
+    o.sizing = run.sizing;
     o.mix = hot::StarMix::single(2);
-    if (method == hot::Method::cvt) o.iterations = 300;
-    else o.init_iterations = 300, o.iterations = 30;
+    // Lloyd grades slowly (a diffusion from the uniform start); HOT's L-BFGS converges in ~100 iterations
+    if (run.method == hot::Method::cvt) o.iterations = run.sizing ? 1500 : 100;
+    else o.init_iterations = 300, o.iterations = 300;
     const hot::OptimizeResult r = hot::optimize_mesh(*domain, hot::sample_domain(*domain, 600, 3), {}, o);
     const double before = edge_length_slope(r.initial_mesh, *field, *domain);
     const double after = edge_length_slope(r.mesh, *field, *domain);
-    std::printf("%s, h = 2 + x on the disk, 600 vertices: slope of log(edge length) vs log(h): start %.3f, end %.3f\n",
-                hot::to_string(method), before, after);
-    EXPECT_NEAR(after, 1.0, 0.15) << hot::to_string(method);
-    EXPECT_LT(std::abs(before), 0.3);
+    const std::string what = std::string(hot::to_string(run.method)) + ", " + (run.sizing ? run.sizing->description() : "no field");
+    std::printf("%-24s disk, 600 vertices: slope of log(edge length) vs log(2 + x): start %.3f, end %.3f (%s)\n",
+                what.c_str(), before, after, hot::describe_stop(r).c_str());
+    EXPECT_NEAR(after, run.expected, 0.06) << what;
+    EXPECT_LT(std::abs(before), 0.1);
   }
-  // without the field: no grading
-  hot::OptimizeOptions o;
-  o.method = hot::Method::cvt;
-  o.iterations = 100;
-  const hot::OptimizeResult r = hot::optimize_mesh(*domain, hot::sample_domain(*domain, 600, 3), {}, o);
-  EXPECT_LT(std::abs(edge_length_slope(r.mesh, *field, *domain)), 0.15);
 }
 
 }  // namespace
