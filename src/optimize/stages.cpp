@@ -159,7 +159,10 @@ double simplex_density(const SizingField& sizing, int d, const double* pts) {
 // The density-weighted Lloyd targets: the dual cell of x_i is the signed union of the flag simplices
 // [x_i, c_ij(, c_ijk), c_T] of its simplices (c_ij the edge midpoint, c_ijk the face circumcentre, c_T the
 // circumcentre: zero weights); a flag's signed volume is its determinant times the sign of its vertex
-// ordering and of T's orientation (positive when c_T is inside T; the flags of T sum to |T|).
+// ordering and of T's orientation (positive when c_T is inside T; the flags of T sum to |T|). rho is taken
+// exact to first order on each flag: rho(b_T) for all the pieces of T would shift every centroid by
+// O(l |grad rho| / rho) relative to the cell — the order of the grading itself (measured: CVT edge lengths
+// went as h^1.4 instead of h).
 std::vector<double> weighted_lloyd_targets(const Mesh& mesh, const SizingField& sizing) {
   Mesh unweighted = mesh;
   std::fill(unweighted.weights.begin(), unweighted.weights.end(), 0.0);

@@ -63,10 +63,11 @@ double step_cap(bool positions, int dim, const VertexInfo& info, const double* d
 // Fixed-point targets of the baselines at zero weights: Lloyd (the centroid of each vertex's dual cell)
 // and ODT (Alliez et al. 2005: the volume-weighted mean of the circumcentres of the vertex's simplices).
 // Vertices in no simplex keep their position.
-// With a (non-uniform) sizing field, under the energy density rho = h^-(d+2) at the simplices' barycentres,
-// rho_T = rho(b_T), as the density-weighted energies use it (docs/design.md, "Sizing fields"): Lloyd moves
-// to sum_T rho_T |V_i ∩ T| c(V_i ∩ T) / sum_T rho_T |V_i ∩ T| (the dual cell's signed flag pieces in each
-// simplex), ODT to sum_T rho_T |T| c_T / sum_T rho_T |T| (Chen & Xu 2004, Alliez et al. 2005 with density).
+// With a (non-uniform) sizing field, under the energy density rho = h^-(d+2) (docs/design.md, "Sizing
+// fields"): Lloyd moves to the rho-centroid of the dual cell, int_V rho x / int_V rho, over its signed flag
+// pieces f with a rule exact for rho linear on each (rho(g_f)|f| and |f| (rho(g_f) g_f + C_f grad rho(g_f)),
+// g_f the centroid, C_f the covariance of f); ODT to sum_T rho_T |T| c_T / sum_T rho_T |T|, rho_T = rho(b_T)
+// (exact for linear rho: rho(b_T)|T| = int_T rho) (Chen & Xu 2004, Alliez et al. 2005 with density).
 // Null or uniform: the plain targets above, bitwise.
 std::vector<double> lloyd_targets(const Mesh& mesh, const SizingField* sizing = nullptr);
 std::vector<double> odt_targets(const Mesh& mesh, const SizingField* sizing = nullptr);
