@@ -79,7 +79,7 @@ void add_optimize_command(CLI::App& app) {
     int vertices = 500, iterations = -1, init_iterations = -1, star = -1;
     std::uint64_t seed = 1;
     double tolerance = OptimizeOptions{}.relative_tolerance;
-    bool fix_boundary = false;
+    bool fix_boundary = false, protect_features = false;
     OutputEncodingOptions encoding;
     FeatureOptions features;
     std::string size;
@@ -124,6 +124,9 @@ void add_optimize_command(CLI::App& app) {
       ->check(CLI::PositiveNumber & kFinite)
       ->capture_default_str();
   cmd->add_flag("--fix-boundary", opt->fix_boundary, "Never move boundary vertices");
+  cmd->add_flag("--protect-features", opt->protect_features,
+                "Give the feature curves' vertices protecting weights (CGAL's protecting balls) through the HOT\n"
+                "phase: their chains of mesh edges cannot break, at a cost in outcentred tetrahedra");
   cmd->add_option("--sampling", opt->sampling,
                   "Initial vertices: lattice (hexagonal / body-centred cubic inside, even boundary samples) | random")
       ->check(CLI::IsMember({"lattice", "random"}))
@@ -191,6 +194,7 @@ void add_optimize_command(CLI::App& app) {
     o.lbfgs = opt->descent == "lbfgs";
     o.relative_tolerance = opt->tolerance;
     o.fix_boundary = opt->fix_boundary;
+    o.protect_features = opt->protect_features;
     o.stop = &stop;
     o.sizing = graded ? sizing.get() : nullptr;  // a uniform field weighs every simplex alike: the plain energies
     ProgressBar bar("hot optimize");

@@ -2,6 +2,7 @@
 #include <random>
 
 #include "commands.hpp"
+#include "hot/core/sizing.hpp"
 #include "hot/optimize/optimize.hpp"
 #include "progress.hpp"
 #include "hot/core/error.hpp"
@@ -23,11 +24,12 @@ void add_triangulate_command(CLI::App& app) {
     double weight_noise = 0;
     OutputEncodingOptions encoding;
     FeatureOptions features;
+    std::string size;
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("--domain", opt->domain, "disk | square (2D), ball | box (3D), or a domain file")
       ->capture_default_str();
-  cmd->add_option("--vertices", opt->vertices, "Number of vertices")->check(CLI::PositiveNumber)->capture_default_str();
+  CLI::Option* vertices_option = cmd->add_option("--vertices", opt->vertices, "Number of vertices")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--seed", opt->seed, "Random seed")->capture_default_str();
   cmd->add_option("--weight-noise", opt->weight_noise,
                   "Random weights uniform in [-a, a] * h^2 (h: mean spacing), to get a non-Delaunay regular mesh")
@@ -37,14 +39,28 @@ void add_triangulate_command(CLI::App& app) {
       ->capture_default_str();
   add_output_encoding_options(cmd, opt->encoding);
   add_feature_options(cmd, opt->features);
+  cmd->add_option("--size", opt->size,
+                  "Sizing field h: a number, an expression of x, y (z), or bg.mesh (+ bg.sol): points sampled at\n"
+                  "the density h^-d (without --vertices, the field's scale sets the count)");
   cmd->add_option("--report", opt->report, "Write the hot stats JSON of the result here");
-  cmd->callback([opt] {
+  cmd->callback([opt, vertices_option] {
     if (!opt->output.empty()) make_parent_directory(opt->output);
     if (!opt->report.empty()) make_parent_directory(opt->report);
     const auto domain = make_domain(opt->domain, opt->features);
     const int dim = domain->dim();
+    std::unique_ptr<SizingField> sizing;
+    if (!opt->size.empty()) {
+      sizing = make_sizing_field(opt->size, dim);
+      if (vertices_option->count() == 0) {
+        const double n = vertices_for_size(*domain, *sizing, opt->seed);
+        check_memory_for_vertices(dim, n, "--size " + opt->size);
+        if (!(n >= dim + 1)) throw Error("--size " + opt->size + " gives " + std::to_string(n) + " vertices: too coarse for the domain");
+        opt->vertices = int(std::lround(n));
+      }
+    }
     check_memory_for_vertices(dim, opt->vertices);
-    const std::vector<double> pts = sample_domain(*domain, opt->vertices, opt->seed);
+    const std::vector<double> pts = sizing ? sample_domain(*domain, opt->vertices, opt->seed, *sizing)
+                                           : sample_domain(*domain, opt->vertices, opt->seed);
     std::vector<double> w(size_t(opt->vertices), 0.0);
     if (opt->weight_noise > 0) {
       const double h = std::pow(domain->volume() / opt->vertices, 1.0 / dim);

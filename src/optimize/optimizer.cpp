@@ -281,8 +281,10 @@ class Pipeline {
     param_.wolfe = 0.9;
     param_.m = options_.memory;
     // Protecting weights on the feature curves from the start of the HOT phase (their chains stay edges of the
-    // regular triangulation): the weights raised to them, and kept there by every step.
-    protect_ = do_w && strata_.curves().size() > 0 && !std::getenv("HOT_NO_PROTECT");
+    // regular triangulation): the weights raised to them, and kept there by every step. Off by default:
+    // measured (2,000 vertices): fandisk's missing chain edges 3 -> 1 but outcentred tetrahedra 1,558 -> 2,465,
+    // the box's 209 -> 349 (its chains are complete either way).
+    protect_ = options_.protect_features && do_w && strata_.curves().size() > 0;
     if (protect_) {
       stages::keep_vertices_in_own_cells(st_.rt, x_, w_, stages::kOwnCellMargin, stages::protecting_weights(domain_, strata_, x_, w_));
       st_.update(domain_, x_, w_);

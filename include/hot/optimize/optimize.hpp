@@ -71,6 +71,11 @@ struct OptimizeOptions {
   double gradient_tolerance = 1e-10;
   double convergence_ratio = 0.02;  // baselines (CGAL's odt_convergence_ratio)
   double freeze_ratio = 0.01;       // baselines (CGAL's odt_freeze_ratio)
+  // Feature curves' vertices and corners keep protecting weights through the HOT phase (stages::protecting_weights:
+  // CGAL Mesh_3's protecting balls), so that the chains of mesh edges along the curves cannot break, at a
+  // cost in outcentred simplices (docs/design.md, "Sharp features"). Every vertex stays in its own power cell
+  // either way (no vertex is ever hidden).
+  bool protect_features = false;
   bool fix_boundary = false;    // never move vertices that start on the boundary (for "weights" mode this is moot)
   // Renumber the vertices in spatial (Hilbert) order first (result.original_index maps back): every
   // per-simplex loop then reads nearby memory (measured: half the cost of a per-tet loop).
