@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 #include <chrono>
+#include <cmath>
 
 #include <nlohmann/json.hpp>
 
@@ -482,3 +483,83 @@ TEST(CliHostileSizes, VertexCountsBeyondTheMachinesMemoryAreRefusedWithTheEstima
   }
 }
 
+
+namespace {
+
+// The closed surface of the cube [-1,1]^3: 8 vertices, 12 outward triangles.
+const char* kCubeOff =
+    "OFF\n8 12 0\n-1 -1 -1\n1 -1 -1\n1 1 -1\n-1 1 -1\n-1 -1 1\n1 -1 1\n1 1 1\n-1 1 1\n"
+    "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n3 2 3 7\n3 2 7 6\n3 1 2 6\n3 1 6 5\n3 0 4 7\n3 0 7 3\n";
+
+nlohmann::json optimize_report(const std::string& args, const std::string& name) {
+  const fs::path mesh = scratch() / (name + ".mesh"), rep = scratch() / (name + ".json");
+  const Result r = hot("optimize -q " + args + " -o " + mesh.string() + " --report " + rep.string());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return r.exit_code == 0 ? nlohmann::json::parse(slurp(rep)) : nlohmann::json::object();
+}
+
+}  // namespace
+
+TEST(CliFeatures, BoxKeepsEveryEdgeAsAChainAndHidesNoVertex) {
+  const nlohmann::json j = optimize_report("--domain box --vertices 600", "box_features");
+  ASSERT_TRUE(j.contains("features"));
+  const auto& f = j["features"];
+  EXPECT_EQ(f["curves"], 12);
+  EXPECT_EQ(f["corners_kept"], 8);
+  EXPECT_GT(f["chain_edges"].get<int>(), 12);
+  EXPECT_EQ(f["missing_chain_edges"], 0);
+  EXPECT_LE(f["hausdorff_relative"].get<double>(), 1e-6);
+  EXPECT_LE(f["longest_edge_over_target"].get<double>(), 2.0);
+  EXPECT_EQ(j["final"]["hidden_vertices"], 0);
+  EXPECT_EQ(j["stop"], "converged");
+}
+
+TEST(CliFeatures, SurfaceFeaturesByAngleOrByPolylineFile) {
+  const fs::path cube = write("cube.off", kCubeOff);
+  // detected at the default 60 degrees: the 12 edges
+  nlohmann::json j = optimize_report("--domain " + cube.string() + " --vertices 500", "cube_default");
+  EXPECT_EQ(j["features"]["curves"], 12);
+  EXPECT_EQ(j["features"]["missing_chain_edges"], 0);
+  EXPECT_EQ(j["final"]["hidden_vertices"], 0);
+  // a threshold above the cube's 90 degrees: no features at all
+  j = optimize_report("--domain " + cube.string() + " --vertices 500 --feature-angle 100", "cube_none");
+  EXPECT_EQ(j["features"]["curves"], 0);
+  EXPECT_EQ(j["features"]["corners"], 0);
+  // one polyline given: one curve, its two end points corners
+  const fs::path lines = write("edge.polylines.txt", "# one edge of the cube\n2 -1 -1 -1 1 -1 -1\n");
+  j = optimize_report("--domain " + cube.string() + " --vertices 500 --features " + lines.string(), "cube_file");
+  EXPECT_EQ(j["features"]["curves"], 1);
+  EXPECT_EQ(j["features"]["corners"], 2);
+  EXPECT_EQ(j["features"]["missing_chain_edges"], 0);
+  // a point off the surface, a bad count: the file and line named
+  const fs::path off = write("off.polylines.txt", "2 -1 -1 -1 1 -1 -1\n2 0 0 0 1 -1 -1\n");
+  expect_clean_failure(hot("optimize --domain " + cube.string() + " --features " + off.string() + " -o " +
+                           (scratch() / "x.mesh").string()),
+                       {"off.polylines.txt", "2", "away from the surface"});
+  const fs::path bad = write("bad.polylines.txt", "3 -1 -1 -1 1 -1 -1\n");
+  expect_clean_failure(hot("optimize --domain " + cube.string() + " --features " + bad.string() + " -o " +
+                           (scratch() / "x.mesh").string()),
+                       {"bad.polylines.txt", "1", "coordinates"});
+}
+
+TEST(CliSizing, GradedDiskFollowsTheFieldAndTheFieldSetsTheCount) {
+  const std::string field = "'0.04 + 0.08*min(1, sqrt((x-0.5)^2+y^2))'";
+  const nlohmann::json j = optimize_report("--domain disk --size " + field, "graded_disk");
+  ASSERT_TRUE(j.contains("sizing"));
+  EXPECT_GT(j["vertices"].get<int>(), 300);  // from the field's own scale
+  EXPECT_LT(j["vertices"].get<int>(), 1500);
+  EXPECT_LT(j["sizing"]["worst_band_deviation"].get<double>(), 0.15);
+  EXPECT_NEAR(j["sizing"]["median_length_over_size"].get<double>(), 1.0, 0.2);
+  // --vertices overrides the count, keeps the shape
+  const nlohmann::json k = optimize_report("--domain disk --vertices 400 --size " + field, "graded_disk_400");
+  EXPECT_EQ(k["vertices"], 400);
+  EXPECT_LT(k["sizing"]["worst_band_deviation"].get<double>(), 0.15);
+  // a uniform field: the count from the size
+  const nlohmann::json u = optimize_report("--domain square --size 0.1", "uniform_square");
+  EXPECT_NEAR(u["vertices"].get<double>(), 4 / (std::sqrt(3.0) / 2 * 0.01) + 8 / 0.1, 60.0);
+  // triangulate samples at the density too
+  EXPECT_EQ(hot("triangulate -q --domain disk --size " + field + " -o " + (scratch() / "graded_tri.mesh").string()).exit_code, 0);
+  // errors: a syntax error with its column, a non-positive size
+  expect_clean_failure(hot("optimize --domain disk --size '0.1 +* x' -o " + (scratch() / "x.mesh").string()), {"column"});
+  expect_clean_failure(hot("optimize --domain disk --size -1 -o " + (scratch() / "x.mesh").string()), {"size"});
+}
