@@ -601,6 +601,20 @@ class SurfaceDomain final : public Domain {
                 d = d + (w * w / dist) * v;
               }
             }
+        // the feature curves repel like a row of fixed points: without it, a free point between two curve
+        // samples settles on the curve itself (the two repulsions cancel along it), inside the chain edge's
+        // diametral ball, and the chain edge is no Delaunay edge (measured on fandisk: 3 missing chain edges
+        // of the initial sampling, with a free point 0.0008 from a chord's midpoint)
+        if (curves_.size() > 0) {
+          double q[3], d2 = 0;
+          const double x[3] = {p.x(), p.y(), p.z()};
+          curves_.nearest(x, q, &d2);
+          const double dist = std::sqrt(d2);
+          if (dist < R && dist > 0) {
+            const double w = 1.0 - dist / R;
+            d = d + (2 * w * w / dist) * Vec(x[0] - q[0], x[1] - q[1], x[2] - q[2]);
+          }
+        }
         Vec step = 0.5 * h * d;
         const double len = std::sqrt(step.squared_length());
         if (len > 0.5 * h) step = (0.5 * h / len) * step;

@@ -95,6 +95,16 @@ void Strata::project(const Domain& domain, int i, const double* p, double* q, bo
   }
 }
 
+int Strata::join_curve(int i, const double* p, double spacing) {
+  if (kind(i) != Stratum::patch || curves_.size() == 0 || !std::isfinite(spacing)) return -1;
+  double q[3], d2 = 0;
+  const int c = curves_.nearest(p, q, &d2);
+  if (c < 0 || d2 >= (kJoinCurve * spacing) * (kJoinCurve * spacing)) return -1;
+  kind_[size_t(i)] = Stratum::curve;
+  index_[size_t(i)] = c;
+  return c;
+}
+
 namespace {
 // Projection of vertex i's point p onto its stratum, or onto the boundary without strata.
 void project_vertex(const Domain& domain, Strata* strata, int i, const double* p, double* q, bool assign) {
@@ -139,7 +149,8 @@ int reproject(const Domain& domain, const RestrictedTriangulation& rt, const Ver
   }
   int moved = 0;
   for (int i = 0; i < n; ++i) {
-    // curve and patch vertices are always on their stratum
+    // curve and patch vertices are always on their stratum; patch vertices near a curve join it
+    if (strata && strata->kind(i) == Stratum::patch) strata->join_curve(i, x.data() + size_t(i) * size_t(d), info.spacing[size_t(i)]);
     if (strata && (strata->kind(i) == Stratum::curve || strata->kind(i) == Stratum::patch)) project[size_t(i)] = 1;
     if (!project[size_t(i)] || (frozen && (*frozen)[size_t(i)])) continue;
     double* p = x.data() + size_t(i) * size_t(d);

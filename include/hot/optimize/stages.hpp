@@ -42,6 +42,7 @@ inline constexpr double kOnBoundary = 1e-9;
 // (and becomes a patch vertex when the reprojection of Section 4.1 puts it onto the boundary). Every
 // projection of a vertex in the stages below goes onto its own stratum.
 enum class Stratum : unsigned char { corner, curve, patch, interior };
+inline constexpr double kJoinCurve = 0.3;
 class Strata {
  public:
   Strata() = default;
@@ -56,6 +57,10 @@ class Strata {
   // The closest point q of vertex i's stratum to p (a corner: p itself; an interior vertex: the boundary,
   // whose patch becomes vertex i's when `assign`).
   void project(const Domain& domain, int i, const double* p, double* q, bool assign);
+  // A patch vertex that came within kJoinCurve of its spacing of a feature curve joins that curve (returns it,
+  // or -1): it sits in a gap of the curve's chain, inside the diametral ball of a chain edge, which it would
+  // otherwise keep out of the regular triangulation.
+  int join_curve(int i, const double* p, double spacing);
 
  private:
   std::vector<Stratum> kind_;
@@ -68,7 +73,8 @@ class Strata {
 // (b) it is outside the domain, (c) an adjacent simplex's circumcentre or barycentre is outside the domain
 // and the vertex is within half its shortest edge of the boundary. Frozen vertices never move. Returns
 // how many vertices moved by more than kOnBoundary of their spacing (a vertex already on the boundary
-// does not count, and is not touched).
+// does not count, and is not touched). With strata, patch vertices near a feature curve join it first
+// (Strata::join_curve).
 int reproject(const Domain& domain, const RestrictedTriangulation& rt, const VertexInfo& info, std::vector<double>& x,
               const std::vector<char>* frozen, Strata* strata = nullptr);
 
