@@ -16,6 +16,12 @@ const char* const kDomainKinds =
 }  // namespace
 
 std::unique_ptr<Domain> make_domain(const std::string& spec, const FeatureOptions& features) {
+  std::string kind = std::filesystem::path(spec).extension().string();
+  for (char& c : kind) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const bool surface = kind == ".off" || kind == ".obj" || kind == ".stl" || kind == ".ply" || kind == ".mesh";
+  if (!features.curves_file.empty() && !surface)
+    throw Error("--features " + features.curves_file + ": feature polylines are for surface domains (.off, .obj, .stl, "
+                ".ply, .mesh); '" + spec + "' has its features built in");
   if (auto d = make_analytic_domain(spec)) return d;
   // The non-convex domain of the paper's Section 5 experiments: [0,1]^2 minus (1/2,1]^2.
   if (spec == "lshape") return make_polygon_domain({{0, 0, 1, 0, 1, 0.5, 0.5, 0.5, 0.5, 1, 0, 1}}, "lshape");
