@@ -73,6 +73,10 @@ struct State {
   RestrictedTriangulation rt;
   VertexInfo info;
   int rebuilds = 0, kept = 0;
+  // The edges of rt's full triangulation (stages::regular_edges), for the own-cell bound: valid while
+  // edges_of == rebuilds + kept (every update counts as one of the two).
+  std::vector<std::pair<int, int>> edges;
+  int edges_of = -1;
 
   void build(const Domain& domain, const std::vector<double>& x, const std::vector<double>& w) {
     rt = restricted_regular_triangulation(domain, x, w);
@@ -470,9 +474,12 @@ class Pipeline {
       onto_boundary(xa);
       reprojected = positions ? stages::reproject(domain_, st_.rt, st_.info, xa, &frozen_, &strata_) : 0;
       // no vertex may leave its own power cell (it could become hidden, and be lost to the mesh)
-      if (protect_) stages::keep_vertices_in_own_cells(st_.rt, xa, wa, stages::kOwnCellMargin,
-                                                       stages::protecting_weights(domain_, strata_, xa, wa));
-      else stages::keep_vertices_in_own_cells(st_.rt, xa, wa);
+      if (st_.edges_of != st_.rebuilds + st_.kept) {  // the edge list of the current connectivity, once
+        st_.edges = stages::regular_edges(st_.rt);
+        st_.edges_of = st_.rebuilds + st_.kept;
+      }
+      stages::keep_vertices_in_own_cells(st_.edges, d_, xa, wa, stages::kOwnCellMargin,
+                                         protect_ ? stages::protecting_weights(domain_, strata_, xa, wa) : std::vector<double>{});
       next = st_;
       const bool changed = next.update(domain_, xa, wa);
       attempt_rebuilds += next.rebuilds - base_rebuilds;

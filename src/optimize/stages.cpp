@@ -253,8 +253,7 @@ std::vector<double> protecting_weights(const Domain& domain, const Strata& strat
   return lower;
 }
 
-int keep_vertices_in_own_cells(const RestrictedTriangulation& rt, std::span<const double> x, std::vector<double>& w,
-                               double margin, std::span<const double> lower) {
+std::vector<std::pair<int, int>> regular_edges(const RestrictedTriangulation& rt) {
   const int d = rt.mesh.dim, s = d + 1, m = int(rt.full_simplices.size() / size_t(s));
   std::vector<std::pair<int, int>> edges;
   edges.reserve(size_t(m) * size_t(s * d / 2));
@@ -265,6 +264,16 @@ int keep_vertices_in_own_cells(const RestrictedTriangulation& rt, std::span<cons
   }
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
+int keep_vertices_in_own_cells(const RestrictedTriangulation& rt, std::span<const double> x, std::vector<double>& w,
+                               double margin, std::span<const double> lower) {
+  return keep_vertices_in_own_cells(regular_edges(rt), rt.mesh.dim, x, w, margin, lower);
+}
+
+int keep_vertices_in_own_cells(std::span<const std::pair<int, int>> edges, int d, std::span<const double> x,
+                               std::vector<double>& w, double margin, std::span<const double> lower) {
   std::vector<char> raised(w.size(), 0);
   for (size_t i = 0; i < lower.size(); ++i)
     if (w[i] < lower[i]) w[i] = lower[i], raised[i] = 1;

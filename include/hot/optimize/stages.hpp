@@ -100,6 +100,12 @@ void constrain_boundary_moves(const Domain& domain, std::span<const double> x, c
 inline constexpr double kOwnCellMargin = 0.1;
 int keep_vertices_in_own_cells(const RestrictedTriangulation& rt, std::span<const double> x, std::vector<double>& w,
                                double margin = kOwnCellMargin, std::span<const double> lower = {});
+// The same on the edges of rt's full triangulation listed once (regular_edges): an optimiser keeps the list
+// while the connectivity lasts (building and sorting it on every attempt measured 18% of the CPU time of a
+// 6,000-vertex ball).
+std::vector<std::pair<int, int>> regular_edges(const RestrictedTriangulation& rt);
+int keep_vertices_in_own_cells(std::span<const std::pair<int, int>> edges, int dim, std::span<const double> x,
+                               std::vector<double>& w, double margin = kOwnCellMargin, std::span<const double> lower = {});
 
 // Protecting weights of the feature curves (CGAL Mesh_3's protecting balls, in the weights that HOT optimises):
 // the lower bound mean(w) + r_i^2 for every vertex on a feature curve and every corner, r_i = kProtect / 2 times
