@@ -21,6 +21,7 @@
 #include <Eigen/Sparse>
 
 #include "hot/cgal/domain.hpp"
+#include "hot/core/sizing.hpp"
 #include "hot/cgal/triangulation.hpp"
 #include "hot/core/dec.hpp"
 #include "hot/core/domain.hpp"
@@ -167,11 +168,11 @@ Geometry geometry(const hot::Mesh& mesh, bool primal_dual = true) {
   return g;
 }
 
-std::unique_ptr<hot::Domain> domain_from(const py::object& domain) {
+std::unique_ptr<hot::Domain> domain_from(const py::object& domain, const hot::FeatureOptions& features = {}) {
   if (py::isinstance<py::str>(domain)) {
     const std::string spec = domain.cast<std::string>();
     py::gil_scoped_release release;
-    return hot::make_domain(spec);
+    return hot::make_domain(spec, features);
   }
   if (py::isinstance<hot::Mesh>(domain)) {
     const hot::Mesh& mesh = domain.cast<const hot::Mesh&>();
@@ -180,7 +181,7 @@ std::unique_ptr<hot::Domain> domain_from(const py::object& domain) {
                             "(for a planar region pass its boundary polygon as an (n, 2) array)");
     py::gil_scoped_release release;
     hot::validate_mesh(mesh, "mesh");
-    return hot::make_surface_domain(mesh, "mesh");
+    return hot::make_surface_domain(mesh, "mesh", 0, features);
   }
   // A polygon: one (n, 2) array, or a list of them (the outer boundary and holes, even-odd rule).
   std::vector<py::object> loops;
@@ -633,13 +634,32 @@ weights so far as its `result` attribute.)doc");
 
   m.def(
       "optimize",
-      [](const py::object& domain_spec, int vertices, const std::string& method, std::optional<int> star,
+      [](const py::object& domain_spec, std::optional<int> vertices_given, const std::string& method, std::optional<int> star,
          std::optional<std::map<int, double>> stars, const std::string& energy, const std::string& variables,
          std::uint64_t seed, std::optional<int> iterations, const std::string& init, std::optional<int> init_iterations,
          double tolerance, const std::string& descent, const std::string& sampling, bool fix_boundary,
-         const py::object& points, const py::object& weights, const py::object& callback) {
-        const std::unique_ptr<hot::Domain> domain = domain_from(domain_spec);
+         const py::object& points, const py::object& weights, const py::object& callback, const py::object& size,
+         double feature_angle, const std::string& features, bool protect_features) {
+        if (!(feature_angle >= 0 && feature_angle <= 180)) throw py::value_error("feature_angle: expected 0 .. 180 degrees");
+        hot::FeatureOptions fo;
+        fo.angle = feature_angle;
+        fo.curves_file = features;
+        const std::unique_ptr<hot::Domain> domain = domain_from(domain_spec, fo);
         const int dim = domain->dim();
+        // size: None, a number, or a field spec (an expression of x, y (z), or a background bg.mesh + bg.sol)
+        std::unique_ptr<hot::SizingField> sizing;
+        if (py::isinstance<py::str>(size))
+          sizing = hot::make_sizing_field(size.cast<std::string>(), dim);
+        else if (!size.is_none())
+          sizing = hot::make_uniform_sizing(dim, size.cast<double>());
+        int vertices = vertices_given.value_or(500);
+        if (sizing && !vertices_given && points.is_none()) {
+          const double n = hot::vertices_for_size(*domain, *sizing, seed);
+          hot::check_memory_for_vertices(dim, n, "size");
+          if (!(n >= dim + 1)) throw py::value_error("size: too coarse for the domain (" + std::to_string(n) + " vertices)");
+          vertices = int(std::lround(n));
+        }
+        const bool graded = sizing && !sizing->is_uniform();
         hot::OptimizeOptions o;
         o.method = hot::parse_method(method);
         if (init != "auto") o.init = hot::parse_method(init);
@@ -656,6 +676,8 @@ weights so far as its `result` attribute.)doc");
         if (!(tolerance > 0) || !std::isfinite(tolerance)) throw py::value_error("tolerance: must be a positive number");
         o.relative_tolerance = tolerance;
         o.fix_boundary = fix_boundary;
+        o.protect_features = protect_features;
+        o.sizing = graded ? sizing.get() : nullptr;
         if (sampling != "lattice" && sampling != "random")
           throw py::value_error("sampling: expected lattice or random, got '" + sampling + "'");
 
@@ -670,8 +692,9 @@ weights so far as its `result` attribute.)doc");
           if (vertices < 4 || vertices > 100000000) throw py::value_error("vertices: expected 4 .. 100000000");
           hot::check_memory_for_vertices(dim, vertices, "vertices");
           py::gil_scoped_release release;
-          x = sampling == "lattice" ? hot::lattice_sample_domain(*domain, vertices, seed)
-                                    : hot::sample_domain(*domain, vertices, seed);
+          x = graded                  ? hot::sample_domain(*domain, vertices, seed, *sizing)
+              : sampling == "lattice" ? hot::lattice_sample_domain(*domain, vertices, seed)
+                                      : hot::sample_domain(*domain, vertices, seed);
         }
         if (w.empty()) w.assign(size_t(vertices), 0.0);
 
@@ -715,11 +738,12 @@ weights so far as its `result` attribute.)doc");
         }
         return res;
       },
-      "domain"_a = "disk", "vertices"_a = 500, "method"_a = "hot", "star"_a = py::none(), "stars"_a = py::none(),
+      "domain"_a = "disk", "vertices"_a = py::none(), "method"_a = "hot", "star"_a = py::none(), "stars"_a = py::none(),
       "energy"_a = "hot22", "optimize"_a = "both", "seed"_a = 1, "iterations"_a = py::none(), "init"_a = "auto",
       "init_iterations"_a = py::none(), "tolerance"_a = hot::OptimizeOptions{}.relative_tolerance,
       "descent"_a = "lbfgs", "sampling"_a = "lattice", "fix_boundary"_a = false, "points"_a = py::none(),
-      "weights"_a = py::none(), "callback"_a = py::none(),
+      "weights"_a = py::none(), "callback"_a = py::none(), "size"_a = py::none(), "feature_angle"_a = 60.0,
+      "features"_a = "", "protect_features"_a = false,
       R"doc(HOT mesh generation of a domain, as `hot optimize` runs it (Fig. 3): seeded samples, CVT (2D) / ODT (3D)
 initialisation, then alternating L-BFGS steps in positions and weights minimising HOT/|M| of the star(s).
 
@@ -730,6 +754,10 @@ vertices  number of vertices (sampled from the domain with `seed`; `sampling` la
           `points` (and `weights`) give the start
 method    "hot" | "cvt" | "odt";  init "auto" | "cvt" | "odt";  optimize "both" | "positions" | "weights"
 star / stars / energy   as for energy();  iterations, init_iterations: caps (None: to convergence)
+size      sizing field h: a number, an expression of x, y (z) ("0.02 + 0.04*min(1, sqrt((x-0.5)^2+y^2))"), or a
+          background "bg.mesh" with sizes in "bg.sol"; without `vertices` (default 500) the field sets the count
+feature_angle, features, protect_features   sharp features of surface domains, as hot optimize's
+          --feature-angle (default 60), --features POLYLINES_FILE, --protect-features; features are always kept
 callback  called after every iteration with {"phase", "iteration", "cap", "energy"}; returning False stops
           the run, which returns the best mesh so far (result.stop == "interrupted").
 Ctrl-C stops the run after the current step: KeyboardInterrupt is raised with the best result so far as its

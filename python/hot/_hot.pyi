@@ -108,7 +108,7 @@ def improve_weights(mesh: Mesh, star: Optional[int] = None, stars: Optional[Mapp
                     energy: EnergyKind = "hot22", method: Literal["auto", "exact", "local", "lbfgs"] = "auto",
                     keep_regular: bool = False, iterations: int = 500,
                     solver: Literal["cg", "cholmod", "ldlt"] = "cg") -> WeightResult: ...
-def optimize(domain: Union[str, npt.ArrayLike, Sequence[npt.ArrayLike], Mesh] = "disk", vertices: int = 500,
+def optimize(domain: Union[str, npt.ArrayLike, Sequence[npt.ArrayLike], Mesh] = "disk", vertices: Optional[int] = None,
              method: Literal["hot", "cvt", "odt"] = "hot", star: Optional[int] = None,
              stars: Optional[Mapping[int, float]] = None, energy: EnergyKind = "hot22",
              optimize: Literal["both", "positions", "weights"] = "both", seed: int = 1,
@@ -117,7 +117,9 @@ def optimize(domain: Union[str, npt.ArrayLike, Sequence[npt.ArrayLike], Mesh] = 
              descent: Literal["lbfgs", "gradient"] = "lbfgs", sampling: Literal["lattice", "random"] = "lattice",
              fix_boundary: bool = False, points: Optional[npt.ArrayLike] = None,
              weights: Optional[npt.ArrayLike] = None,
-             callback: Optional[Callable[[dict[str, Any]], Optional[bool]]] = None) -> OptimizeResult: ...
+             callback: Optional[Callable[[dict[str, Any]], Optional[bool]]] = None,
+             size: Union[None, float, str] = None, feature_angle: float = 60.0, features: str = "",
+             protect_features: bool = False) -> OptimizeResult: ...
 def read(path: str, weights: str = "") -> Mesh: ...
 def write(mesh: Mesh, path: str, fields: Optional[Mapping[str, npt.ArrayLike]] = None) -> None: ...
 def simd_kernel() -> str: ...

@@ -541,6 +541,33 @@ def test_optimize_domains(tmp_path):
         hot.optimize("nowhere")
 
 
+def test_optimize_graded_and_features():
+    # a sizing field: the count from the field, finer edges where h is small
+    r = hot.optimize("disk", size="0.05 + 0.1*min(1, sqrt((x-0.5)^2+y^2))")
+    n = r.mesh.num_vertices
+    assert 150 < n < 1500
+    p, t = np.asarray(r.mesh.points), np.asarray(r.mesh.simplices)
+    e = np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]])
+    mid = 0.5 * (p[e[:, 0]] + p[e[:, 1]])
+    length = np.linalg.norm(p[e[:, 0]] - p[e[:, 1]], axis=1)
+    near = np.linalg.norm(mid - [0.5, 0], axis=1) < 0.2
+    far = np.linalg.norm(mid - [0.5, 0], axis=1) > 1.0
+    assert np.median(length[far]) > 2 * np.median(length[near])
+    assert hot.optimize("square", size=0.2, iterations=1, init_iterations=1).mesh.num_vertices > 100
+    assert hot.optimize("disk", vertices=300, size="0.05 + 0.1*x^2", iterations=1, init_iterations=1).mesh.num_vertices == 300
+    with pytest.raises(hot.Error):
+        hot.optimize("disk", size="0.1 +* x")
+    # features: the box keeps its corners and edges, no vertex hidden
+    b = hot.optimize("box", vertices=300)
+    used = np.unique(np.asarray(b.mesh.simplices))
+    assert len(used) == 300
+    x = np.asarray(b.mesh.points)
+    for corner in [[-1, -1, -1], [1, 1, 1]]:
+        assert np.min(np.linalg.norm(x - corner, axis=1)) < 1e-12
+    with pytest.raises(ValueError):
+        hot.optimize("box", feature_angle=200)
+
+
 def test_optimize_surface_domain_from_a_tet_mesh():
     # the volume a tetrahedral mesh fills: the box as 6 tetrahedra
     box = hot.optimize("box", vertices=150, iterations=1, init_iterations=1).mesh
