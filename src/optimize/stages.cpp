@@ -307,6 +307,23 @@ double step_cap(bool positions, int dim, const VertexInfo& info, const double* d
 }
 
 namespace {
+// The unweighted circumcentres of the top simplices (the fixed points of CVT and ODT are taken at zero weights).
+std::vector<double> unweighted_circumcenters(const Mesh& mesh) {
+  Mesh unweighted = mesh;
+  std::fill(unweighted.weights.begin(), unweighted.weights.end(), 0.0);
+  return weighted_circumcenters(unweighted);
+}
+
+// target_i = acc_i / total_i where total_i > 0, the vertex's own position elsewhere.
+std::vector<double> weighted_means(const Mesh& mesh, const std::vector<double>& acc, const std::vector<double>& total) {
+  const int d = mesh.dim;
+  std::vector<double> target = mesh.positions;
+  for (int i = 0; i < mesh.num_vertices(); ++i)
+    if (total[size_t(i)] > 0)
+      for (int c = 0; c < d; ++c) target[size_t(i) * size_t(d) + size_t(c)] = acc[size_t(i) * size_t(d) + size_t(c)] / total[size_t(i)];
+  return target;
+}
+
 // rho(b_T) for a simplex of s points (d coordinates each)
 double simplex_density(const SizingField& sizing, int d, const double* pts) {
   double b[3] = {0, 0, 0};
@@ -323,9 +340,7 @@ double simplex_density(const SizingField& sizing, int d, const double* pts) {
 // O(l |grad rho| / rho) relative to the cell — the order of the grading itself (measured: CVT edge lengths
 // went as h^1.4 instead of h).
 std::vector<double> weighted_lloyd_targets(const Mesh& mesh, const SizingField& sizing) {
-  Mesh unweighted = mesh;
-  std::fill(unweighted.weights.begin(), unweighted.weights.end(), 0.0);
-  const std::vector<double> centers = weighted_circumcenters(unweighted);
+  const std::vector<double> centers = unweighted_circumcenters(mesh);
   const int d = mesh.dim, s = d + 1, n = mesh.num_vertices();
   std::vector<double> acc(size_t(n) * size_t(d), 0.0), total(size_t(n), 0.0);
   for (int t = 0; t < mesh.num_simplices(); ++t) {
@@ -342,20 +357,11 @@ std::vector<double> weighted_lloyd_targets(const Mesh& mesh, const SizingField& 
       double flag[12];
       std::copy_n(xi, d, flag);
       for (int c = 0; c < d; ++c) flag[d + c] = 0.5 * (xi[c] + xj[c]);
-      if (d == 3) {  // circumcentre of the face (i, j, k): x_i + (|u|^2 (v x w) + |v|^2 (w x u)) / (2 |w|^2)
-        const double* xk = pts + perm[2] * d;
-        const double u[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-        const double q[3] = {xk[0] - xi[0], xk[1] - xi[1], xk[2] - xi[2]};
-        auto cross = [](const double* a, const double* b, double* r) {
-          r[0] = a[1] * b[2] - a[2] * b[1], r[1] = a[2] * b[0] - a[0] * b[2], r[2] = a[0] * b[1] - a[1] * b[0];
-        };
-        double w[3], qw[3], wu[3];
-        cross(u, q, w);
-        cross(q, w, qw);
-        cross(w, u, wu);
-        const double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], qq = q[0] * q[0] + q[1] * q[1] + q[2] * q[2],
-                     ww = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-        for (int c = 0; c < 3; ++c) flag[6 + c] = xi[c] + (uu * qw[c] + qq * wu[c]) / (2 * ww);
+      if (d == 3) {  // the circumcentre of the face (i, j, k)
+        double face[9];
+        const double zero[3] = {0, 0, 0};
+        for (int a = 0; a < 3; ++a) std::copy_n(pts + perm[a] * d, 3, face + 3 * a);
+        if (!weighted_circumcenter(3, 2, face, zero, flag + 6)) continue;  // a flat face: no flag
       }
       std::copy_n(cT, d, flag + d * d);
       // sign of the permutation: the number of inversions
@@ -382,11 +388,7 @@ std::vector<double> weighted_lloyd_targets(const Mesh& mesh, const SizingField& 
       }
     } while (std::next_permutation(perm, perm + s));
   }
-  std::vector<double> target = mesh.positions;
-  for (int i = 0; i < n; ++i)
-    if (total[size_t(i)] > 0)
-      for (int c = 0; c < d; ++c) target[size_t(i) * size_t(d) + size_t(c)] = acc[size_t(i) * size_t(d) + size_t(c)] / total[size_t(i)];
-  return target;
+  return weighted_means(mesh, acc, total);
 }
 }  // namespace
 
@@ -405,9 +407,7 @@ std::vector<double> lloyd_targets(const Mesh& mesh, const SizingField* sizing) {
 
 std::vector<double> odt_targets(const Mesh& mesh, const SizingField* sizing) {
   if (sizing && sizing->is_uniform()) sizing = nullptr;  // the same targets: the plain ones, bitwise
-  Mesh unweighted = mesh;
-  std::fill(unweighted.weights.begin(), unweighted.weights.end(), 0.0);
-  const std::vector<double> centers = weighted_circumcenters(unweighted);
+  const std::vector<double> centers = unweighted_circumcenters(mesh);
   const int d = mesh.dim, s = d + 1, n = mesh.num_vertices();
   std::vector<double> acc(size_t(n) * size_t(d), 0.0), total(size_t(n), 0.0);
   for (int t = 0; t < mesh.num_simplices(); ++t) {
@@ -422,11 +422,7 @@ std::vector<double> odt_targets(const Mesh& mesh, const SizingField* sizing) {
       for (int c = 0; c < d; ++c) acc[size_t(v[a]) * size_t(d) + size_t(c)] += vol * centers[size_t(t) * size_t(d) + size_t(c)];
     }
   }
-  std::vector<double> target = mesh.positions;
-  for (int i = 0; i < n; ++i)
-    if (total[size_t(i)] > 0)
-      for (int c = 0; c < d; ++c) target[size_t(i) * size_t(d) + size_t(c)] = acc[size_t(i) * size_t(d) + size_t(c)] / total[size_t(i)];
-  return target;
+  return weighted_means(mesh, acc, total);
 }
 
 FixedPointMoves apply_fixed_point_moves(const Domain& domain, const VertexInfo& info, std::span<const double> targets,
