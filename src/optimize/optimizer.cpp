@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <LBFGSpp/Param.h>
 // (keep order)
 #include <LBFGSpp/BFGSMat.h>

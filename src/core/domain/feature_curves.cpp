@@ -1,8 +1,6 @@
 // Feature curves: polylines with closest-point queries, and their sampling at a spacing
 // (include/hot/core/domain.hpp).
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -209,10 +207,6 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
       ++out.chain_edges;
       if (!edges.count((long long)std::min(a, b) * n + std::max(a, b))) {
         ++out.missing_edges;
-        if (std::getenv("HOT_DEBUG_FEATURES"))
-          std::fprintf(stderr, "missing chain edge curve %d: %d (%g %g %g) - %d (%g %g %g) length %g\n", c, a, mesh.point(a)[0],
-                       mesh.point(a)[1], d > 2 ? mesh.point(a)[2] : 0.0, b, mesh.point(b)[0], mesh.point(b)[1],
-                       d > 2 ? mesh.point(b)[2] : 0.0, segment_length(d, mesh.point(a), mesh.point(b)));
         continue;
       }
       const double* pa = mesh.point(a);
