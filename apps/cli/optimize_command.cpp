@@ -51,13 +51,19 @@ nlohmann::json sizing_json(const SizingField& field, const SizingConformity& c) 
           {"bands", bands}};
 }
 
-nlohmann::json features_json(const FeatureFidelity& f, double target_size) {
+nlohmann::json features_json(const FeatureFidelity& f, double target_size, const Mesh& mesh) {
+  nlohmann::json missing = nlohmann::json::array();  // where: the two vertices of each missing chain edge
+  for (const auto& m : f.missing)
+    missing.push_back({{"curve", m.curve},
+                       {"from", std::vector<double>(mesh.point(m.a), mesh.point(m.a) + mesh.ambient_dim)},
+                       {"to", std::vector<double>(mesh.point(m.b), mesh.point(m.b) + mesh.ambient_dim)}});
   return {{"curves", f.curves},
           {"corners", f.corners},
           {"corners_kept", f.corners_kept},
           {"curve_vertices", f.curve_vertices},
           {"chain_edges", f.chain_edges},
           {"missing_chain_edges", f.missing_edges},
+          {"missing", missing},
           {"hausdorff", f.hausdorff},
           {"hausdorff_relative", f.diagonal > 0 ? f.hausdorff / f.diagonal : 0.0},
           {"longest_chain_edge", f.longest_chain_edge},
@@ -182,6 +188,7 @@ void add_optimize_command(CLI::App& app) {
                                        : sample_domain(*domain, opt->vertices, opt->seed);
     }
     if (w.empty()) w.assign(size_t(opt->vertices), 0.0);
+    const double target_size = lattice_edge(*domain, opt->vertices);
     OptimizeOptions o;
     o.method = parse_method(opt->method);
     if (opt->init != "auto") o.init = parse_method(opt->init);
@@ -218,10 +225,6 @@ void add_optimize_command(CLI::App& app) {
     so.hot11 = o.mix.energy == HotEnergy::hot11;  // HOT11 of every star in the report when it is optimised
     MeshGeometry final_geometry(res.mesh);
     const FeatureFidelity features = measure_features(*domain, res.mesh);
-    // the target size of a uniform mesh of that many vertices: the nearest-neighbour distance of the lattice
-    // (hexagonal: edge a, sqrt(3)/2 a^2 per point; body-centred cubic: sqrt(3)/2 a, a^3/2 per point)
-    const double per_vertex = domain->volume() / double(opt->vertices);
-    const double target_size = dim == 2 ? std::sqrt(2 * per_vertex / std::sqrt(3.0)) : std::sqrt(3.0) / 2 * std::cbrt(2 * per_vertex);
     const MeshStats before = mesh_stats(res.initial_mesh, so), after = mesh_stats(final_geometry, so);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     {
@@ -247,7 +250,7 @@ void add_optimize_command(CLI::App& app) {
                             {"energy", opt->energy},
                             {"initial", to_json(before)},
                             {"final", to_json(after)},
-                            {"features", features_json(features, target_size)},
+                            {"features", features_json(features, target_size, res.mesh)},
                             {"sizing", sizing ? sizing_json(*sizing, measure_sizing(res.mesh, *sizing)) : nlohmann::json()},
                             {"initial_energy", res.initial_energy},
                             {"final_energy", res.final_energy},

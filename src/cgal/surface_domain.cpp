@@ -27,6 +27,7 @@
 #include <unordered_map>
 
 #include "../core/domain/polygon_domain.hpp"
+#include "../core/domain/sampling.hpp"
 #include "hot/core/error.hpp"
 #include "hot/core/io.hpp"
 
@@ -300,6 +301,14 @@ class SurfaceDomain final : public Domain {
   int dim() const override { return 3; }
   std::string name() const override { return name_; }
 
+  // A closest-point query point. CGAL's exact fallback of the filtered predicates converts it to a GMP
+  // rational, which raises SIGFPE on NaN or infinity: a non-finite point is refused with an exception.
+  Point query(const double* x) const {
+    if (!(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2])))
+      throw GeometryError(name_ + ": projection of a non-finite point onto the boundary");
+    return Point(x[0], x[1], x[2]);
+  }
+
   bool contains(const double* x) const override {
     for (int i = 0; i < 3; ++i)
       if (!(x[i] >= lo_[size_t(i)] - tol_ && x[i] <= hi_[size_t(i)] + tol_)) return false;
@@ -310,17 +319,17 @@ class SurfaceDomain final : public Domain {
   }
 
   void project_to_boundary(const double* x, double* out) const override {
-    const Point q = tree_.closest_point(Point(x[0], x[1], x[2]));
+    const Point q = tree_.closest_point(query(x));
     out[0] = q.x(), out[1] = q.y(), out[2] = q.z();
   }
   int patch_count() const override { return int(patch_trees_.size()); }
   int project_to_boundary_patch(const double* x, double* out) const override {
-    const auto [q, face] = tree_.closest_point_and_primitive(Point(x[0], x[1], x[2]));
+    const auto [q, face] = tree_.closest_point_and_primitive(query(x));
     out[0] = q.x(), out[1] = q.y(), out[2] = q.z();
     return patch_of_tri_[size_t(face)];
   }
   void project_to_patch(int patch, const double* x, double* out) const override {
-    const Point q = patch_trees_[size_t(patch)]->closest_point(Point(x[0], x[1], x[2]));
+    const Point q = patch_trees_[size_t(patch)]->closest_point(query(x));
     out[0] = q.x(), out[1] = q.y(), out[2] = q.z();
   }
   std::vector<std::vector<double>> feature_curves() const override { return curve_points_; }
@@ -349,9 +358,13 @@ class SurfaceDomain final : public Domain {
       acc += std::sqrt(CGAL::squared_area(points_[size_t(f[0])], points_[size_t(f[1])], points_[size_t(f[2])]));
       cumulative[t] = acc;
     }
-    std::vector<Point> pts = fixed;
-    pts.reserve(fixed.size() + nfree);
-    for (size_t i = 0; i < nfree; ++i) {
+    // kCandidates random candidates per point, thinned by sample elimination to nfree around the fixed feature
+    // samples: random points alone leave gaps of several spacings that the relaxation below does not close
+    // (measured on fandisk, 2,000 vertices: boundary edges of 6.4 target sizes along its fillets).
+    constexpr size_t kCandidates = 6;
+    std::vector<double> candidates;
+    candidates.reserve(3 * kCandidates * nfree);
+    for (size_t i = 0; i < kCandidates * nfree; ++i) {
       const double u = uniform01(rng) * acc;
       const size_t t = std::min(size_t(std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin()),
                                 tris_.size() - 1);
@@ -359,9 +372,17 @@ class SurfaceDomain final : public Domain {
       const Point& a = points_[size_t(tris_[t][0])];
       const Point& b = points_[size_t(tris_[t][1])];
       const Point& c = points_[size_t(tris_[t][2])];
-      pts.push_back(CGAL::ORIGIN + ((1 - s) * (a - CGAL::ORIGIN) + s * (1 - r) * (b - CGAL::ORIGIN) +
-                                    s * r * (c - CGAL::ORIGIN)));
+      const Point p = CGAL::ORIGIN + ((1 - s) * (a - CGAL::ORIGIN) + s * (1 - r) * (b - CGAL::ORIGIN) +
+                                      s * r * (c - CGAL::ORIGIN));
+      candidates.insert(candidates.end(), {p.x(), p.y(), p.z()});
     }
+    std::vector<double> fixed_flat;
+    for (const Point& p : fixed) fixed_flat.insert(fixed_flat.end(), {p.x(), p.y(), p.z()});
+    const double r_max = std::sqrt(area_ / (2 * std::sqrt(3.0) * count));
+    std::vector<Point> pts = fixed;
+    pts.reserve(fixed.size() + nfree);
+    for (int i : detail::eliminate_samples(candidates, fixed_flat, 3, int(nfree), r_max))
+      pts.emplace_back(candidates[size_t(3 * i)], candidates[size_t(3 * i + 1)], candidates[size_t(3 * i + 2)]);
     relax(pts, fixed.size(), h);
     result.reserve(3 * pts.size());
     for (const Point& p : pts) result.insert(result.end(), {p.x(), p.y(), p.z()});

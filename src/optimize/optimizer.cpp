@@ -423,6 +423,10 @@ class Pipeline {
     Evaluation trial;
     std::vector<double> trial_x, trial_w;
     auto f = [&](const Vector& v, Vector& gout) -> double {
+      if (!v.allFinite()) {  // a trial step overflowed: not a point to evaluate (nor to project)
+        gout = Vector::Zero(nv);
+        return std::numeric_limits<double>::infinity();
+      }
       std::copy(v.data(), v.data() + nv, (positions ? xs : ws).begin());
       onto_boundary(xs);
       trial = evaluate(st_, xs, ws, mix_, true);

@@ -508,6 +508,8 @@ TEST(CliFeatures, BoxKeepsEveryEdgeAsAChainAndHidesNoVertex) {
   EXPECT_EQ(f["corners_kept"], 8);
   EXPECT_GT(f["chain_edges"].get<int>(), 12);
   EXPECT_EQ(f["missing_chain_edges"], 0);
+  EXPECT_TRUE(f["missing"].is_array());
+  EXPECT_EQ(f["missing"].size(), f["missing_chain_edges"].get<size_t>());
   EXPECT_LE(f["hausdorff_relative"].get<double>(), 1e-6);
   EXPECT_LE(f["longest_edge_over_target"].get<double>(), 2.0);
   EXPECT_EQ(j["final"]["hidden_vertices"], 0);

@@ -1,12 +1,14 @@
 // Domains: polygons with holes (programmatic, .poly, vertex files), closed triangle surfaces, the factory.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <string>
@@ -16,6 +18,7 @@
 
 #include "hot/cgal/domain.hpp"
 #include "../../src/core/domain/polygon_domain.hpp"
+#include "../../src/core/domain/sampling.hpp"
 #include "hot/core/domain.hpp"
 #include "hot/core/error.hpp"
 #include "hot/core/mesh.hpp"
@@ -511,6 +514,71 @@ TEST(SurfaceDomain, InwardCubeIsFlipped) {
   const auto d = hot::make_surface_domain(to_mesh(cube(-1, 1, false)), "inward");
   EXPECT_NEAR(d->volume(), 8.0, 1e-12);
   EXPECT_TRUE(d->is_convex());
+}
+
+TEST(SurfaceDomain, NonFiniteProjectionIsRefusedNotASignal) {
+  // CGAL's exact fallback converts the query to a GMP rational, which raises SIGFPE on NaN (seen in an
+  // optimiser line search): the domain refuses a non-finite point with GeometryError instead.
+  const auto d = hot::make_surface_domain(to_mesh(cube()), "cube");
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const double bad[2][3] = {{nan, 0, 0}, {0, inf, 0}};
+  double out[3];
+  for (const auto& x : bad) {
+    EXPECT_THROW(d->project_to_boundary(x, out), hot::GeometryError);
+    EXPECT_THROW(d->project_to_boundary_patch(x, out), hot::GeometryError);
+    EXPECT_THROW(d->project_to_patch(0, x, out), hot::GeometryError);
+  }
+  const double good[3] = {0.5, 0.1, 0.2};
+  EXPECT_NO_THROW(d->project_to_patch(0, good, out));
+}
+
+// Sample elimination (detail::eliminate_samples): exactly the count asked, evenly spread (no two points close,
+// its largest empty disk well below that of the same number of random points), clear of fixed points.
+TEST(SampleElimination, ExactCountNoGapsAndRoomForTheFixedPoints) {
+  const int keep = 400, m = 6 * keep;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> candidates;
+  for (int i = 0; i < 2 * m; ++i) candidates.push_back(u(rng));
+  const double r_max = std::sqrt(1.0 / (2 * std::sqrt(3.0) * keep));
+  auto largest_gap = [](const std::vector<double>& pts) {  // over a 60 x 60 grid of the square's inside
+    double worst = 0;
+    for (int a = 1; a < 60; ++a)
+      for (int b = 1; b < 60; ++b) {
+        double best = 1e300;
+        for (size_t k = 0; k < pts.size(); k += 2)
+          best = std::min(best, std::hypot(pts[k] - a / 60.0, pts[k + 1] - b / 60.0));
+        worst = std::max(worst, best);
+      }
+    return worst;
+  };
+  const std::vector<int> kept = hot::detail::eliminate_samples(candidates, {}, 2, keep, r_max);
+  ASSERT_EQ(int(kept.size()), keep);
+  EXPECT_TRUE(std::is_sorted(kept.begin(), kept.end()));
+  std::vector<double> pts, random(candidates.begin(), candidates.begin() + 2 * keep);
+  for (int i : kept) pts.insert(pts.end(), {candidates[size_t(2 * i)], candidates[size_t(2 * i + 1)]});
+  double closest = 1e300;
+  for (size_t i = 0; i < pts.size(); i += 2)
+    for (size_t j = i + 2; j < pts.size(); j += 2) closest = std::min(closest, std::hypot(pts[i] - pts[j], pts[i + 1] - pts[j + 1]));
+  const double gap = largest_gap(pts), random_gap = largest_gap(random);
+  // (measured: closest pair 1.45 r_max, largest gap 1.8 r_max against 2.8 r_max for random points; a Python
+  // re-implementation of Yuksel's algorithm gives the same)
+  EXPECT_GT(closest, 1.2 * r_max) << "closest pair";
+  EXPECT_LT(gap, 2.0 * r_max);
+  EXPECT_LT(gap, 0.7 * random_gap) << "random points leave larger holes";
+  // fixed points along y = 0.5 (spaced 2 r_max): the kept candidates keep clear of them
+  std::vector<double> fixed;
+  for (double x = 0; x <= 1; x += 2 * r_max) fixed.insert(fixed.end(), {x, 0.5});
+  const std::vector<int> around = hot::detail::eliminate_samples(candidates, fixed, 2, keep - int(fixed.size() / 2), r_max);
+  ASSERT_EQ(around.size(), size_t(keep) - fixed.size() / 2);
+  double to_fixed = 1e300;
+  for (int i : around)
+    for (size_t k = 0; k < fixed.size(); k += 2)
+      to_fixed = std::min(to_fixed, std::hypot(candidates[size_t(2 * i)] - fixed[k], candidates[size_t(2 * i + 1)] - fixed[k + 1]));
+  EXPECT_GT(to_fixed, 0.5 * r_max);
+  // degenerate asks
+  EXPECT_EQ(hot::detail::eliminate_samples(candidates, {}, 2, m + 5, r_max).size(), size_t(m));
+  EXPECT_TRUE(hot::detail::eliminate_samples(candidates, {}, 2, 0, r_max).empty());
 }
 
 TEST(SurfaceDomain, CavityByEvenOdd) {

@@ -96,6 +96,13 @@ struct FeatureFidelity {
   double diagonal = 0;             // of the domain's bounding box
   double longest_chain_edge = 0;
   double longest_edge = 0;         // of the whole mesh
+  // The missing pairs: mesh vertices a, b consecutive along curve `curve` (arc parameters arc_a, arc_b; on a
+  // closed curve the pair may wrap past its first point, arc_b < arc_a) with no mesh edge between them.
+  struct MissingChainEdge {
+    int a, b, curve;
+    double arc_a, arc_b;
+  };
+  std::vector<MissingChainEdge> missing;
 };
 FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh);
 
@@ -136,6 +143,10 @@ std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t
 // pattern), scaled so that the total is `count`; interior points kept 0.3 local spacings from the boundary.
 // Deterministic for a given seed.
 std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t seed, const SizingField& sizing);
+// The target edge length of a uniform mesh of `vertices` vertices in the domain: the nearest-neighbour
+// distance of the lattice that puts them in its volume (hexagonal: edge a, sqrt(3)/2 a^2 per point;
+// body-centred cubic: sqrt(3)/2 a, a^3/2 per point).
+double lattice_edge(const Domain& domain, double vertices);
 // The number of vertices a mesh of the domain at the sizing field's own scale has (the --size option without
 // --vertices): interior ∫ h^-d dx plus boundary ∫ h^-(d-1) dS, each point standing for a lattice cell (hexagonal /
 // body-centred cubic of nearest-neighbour distance h). Monte Carlo estimate, deterministic for a given seed.

@@ -207,6 +207,7 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
       ++out.chain_edges;
       if (!edges.count((long long)std::min(a, b) * n + std::max(a, b))) {
         ++out.missing_edges;
+        out.missing.push_back({a, b, c, sa, sb});
         continue;
       }
       const double* pa = mesh.point(a);

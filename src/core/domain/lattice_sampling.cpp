@@ -60,6 +60,11 @@ LatticePoints lattice_points(const Domain& domain, double a, const double* offse
 
 }  // namespace
 
+double lattice_edge(const Domain& domain, double vertices) {
+  const double per_vertex = domain.volume() / vertices;
+  return domain.dim() == 2 ? std::sqrt(2 * per_vertex / std::sqrt(3.0)) : std::sqrt(3.0) / 2 * std::cbrt(2 * per_vertex);
+}
+
 std::vector<double> lattice_sample_domain(const Domain& domain, int count, std::uint64_t seed) {
   const int dim = domain.dim();
   detail::check_sample_count(domain, count);

@@ -1,0 +1,83 @@
+// Sample elimination of Poisson-disk sets (sampling.hpp, detail::eliminate_samples).
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <unordered_map>
+
+#include "sampling.hpp"
+
+namespace hot::detail {
+
+std::vector<int> eliminate_samples(const std::vector<double>& candidates, const std::vector<double>& fixed, int dim,
+                                   int keep, double r_max) {
+  const int m = int(candidates.size() / size_t(dim)), nf = int(fixed.size() / size_t(dim));
+  std::vector<int> out;
+  if (keep >= m || !(r_max > 0)) {
+    for (int i = 0; i < m; ++i) out.push_back(i);
+    return out;
+  }
+  if (keep <= 0) return out;
+  // Yuksel's parameters: alpha = 8, r_min = r_max (1 - (keep / m)^1.5) 0.65
+  const double R = 2 * r_max, r_min = r_max * (1 - std::pow(double(keep) / m, 1.5)) * 0.65;
+  auto point = [&](int k) { return k < m ? candidates.data() + size_t(k) * size_t(dim) : fixed.data() + size_t(k - m) * size_t(dim); };
+  auto cell = [&](const double* p, int c) { return static_cast<long long>(std::floor(p[c] / R)); };
+  auto key = [&](long long x, long long y, long long z) { return ((x & 0x1FFFFF) << 42) | ((y & 0x1FFFFF) << 21) | (z & 0x1FFFFF); };
+  std::unordered_map<long long, std::vector<int>> grid;
+  grid.reserve(size_t(m + nf));
+  for (int k = 0; k < m + nf; ++k) {
+    const double* p = point(k);
+    grid[key(cell(p, 0), cell(p, 1), dim == 3 ? cell(p, 2) : 0)].push_back(k);
+  }
+  auto crowding = [&](double dist) {
+    const double t = 1 - std::max(dist, 2 * r_min) / R;
+    const double t2 = t * t, t4 = t2 * t2;
+    return t4 * t4;
+  };
+  // neighbours of every candidate within R (candidates only: the fixed points' share is constant)
+  std::vector<std::vector<std::pair<int, double>>> near(static_cast<size_t>(m));
+  std::vector<double> weight(size_t(m), 0.0);
+  for (int i = 0; i < m; ++i) {
+    const double* p = point(i);
+    const long long cx = cell(p, 0), cy = cell(p, 1), cz = dim == 3 ? cell(p, 2) : 0;
+    for (long long x = cx - 1; x <= cx + 1; ++x)
+      for (long long y = cy - 1; y <= cy + 1; ++y)
+        for (long long z = cz - (dim == 3); z <= cz + (dim == 3); ++z) {
+          const auto found = grid.find(key(x, y, z));
+          if (found == grid.end()) continue;
+          for (int j : found->second) {
+            if (j == i) continue;
+            const double* q = point(j);
+            double d2 = 0;
+            for (int c = 0; c < dim; ++c) d2 += (p[c] - q[c]) * (p[c] - q[c]);
+            if (d2 >= R * R) continue;
+            const double dist = std::sqrt(d2);
+            weight[size_t(i)] += crowding(dist);
+            if (j < m) near[size_t(i)].push_back({j, dist});
+          }
+        }
+  }
+  // a max-heap with lazy deletion: an entry is current when its weight is the candidate's weight now
+  using Entry = std::pair<double, int>;
+  auto lower = [](const Entry& a, const Entry& b) { return a.first < b.first || (a.first == b.first && a.second > b.second); };
+  std::priority_queue<Entry, std::vector<Entry>, decltype(lower)> heap(lower);
+  for (int i = 0; i < m; ++i) heap.push(Entry{weight[size_t(i)], i});
+  std::vector<char> removed(size_t(m), 0);
+  int left = m;
+  while (left > keep && !heap.empty()) {
+    const auto [w, i] = heap.top();
+    heap.pop();
+    if (removed[size_t(i)] || w != weight[size_t(i)]) continue;
+    removed[size_t(i)] = 1;
+    --left;
+    for (const auto& [j, dist] : near[size_t(i)]) {
+      if (removed[size_t(j)]) continue;
+      weight[size_t(j)] -= crowding(dist);
+      heap.push(Entry{weight[size_t(j)], j});
+    }
+  }
+  for (int i = 0; i < m; ++i)
+    if (!removed[size_t(i)]) out.push_back(i);
+  return out;
+}
+
+}  // namespace hot::detail
