@@ -16,7 +16,8 @@ namespace hot::cli {
 
 void add_triangulate_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("triangulate",
-                                 "Sample a domain (seeded) and build the regular triangulation of the weighted points.");
+                                 "Sample a domain (seeded) and build the regular triangulation of the weighted points\n"
+                                 "(restricted to the domain when it is not convex).");
   struct Options {
     std::string domain = "disk", output = "out/disk.mesh", report;
     int vertices = 500;
@@ -68,14 +69,28 @@ void add_triangulate_command(CLI::App& app) {
       std::uniform_real_distribution<double> u(-opt->weight_noise * h * h, opt->weight_noise * h * h);
       for (double& x : w) x = u(rng);
     }
-    const RegularTriangulation rt = regular_triangulation(dim, pts, w);
-    if (!rt.hidden.empty()) notes() << "hot: " << rt.hidden.size() << " vertices are hidden by the power test\n";
-    MeshGeometry geometry(rt.mesh);
+    // A convex domain is the hull of its samples: the regular triangulation itself. Otherwise its restriction
+    // to the domain (the simplices whose barycentre is inside, as hot optimize meshes): the hull's simplices
+    // across holes and concavities are not part of the domain (they are flat slivers of boundary points,
+    // which the mesh would refuse as degenerate, or cover the hole of an annulus).
+    Mesh mesh;
+    std::vector<int> hidden;
+    if (domain->is_convex()) {
+      RegularTriangulation rt = regular_triangulation(dim, pts, w);
+      mesh = std::move(rt.mesh);
+      hidden = std::move(rt.hidden);
+    } else {
+      RestrictedTriangulation rt = restricted_regular_triangulation(*domain, pts, w);
+      mesh = std::move(rt.mesh);
+      hidden = std::move(rt.hidden);
+    }
+    if (!hidden.empty()) notes() << "hot: " << hidden.size() << " vertices are hidden by the power test\n";
+    MeshGeometry geometry(mesh);
     const MeshStats st = mesh_stats(geometry);
     {
       const auto fields = simplex_quality_fields(geometry);
       const OutputSection writing;
-      write_mesh(opt->output, rt.mesh, fields, opt->encoding.write_options());
+      write_mesh(opt->output, mesh, fields, opt->encoding.write_options());
       if (!opt->report.empty()) write_file_atomically(opt->report, to_json(st).dump(2) + "\n");
     }
     if (!quiet()) std::cout << to_table(st, opt->output);

@@ -500,6 +500,16 @@ nlohmann::json optimize_report(const std::string& args, const std::string& name)
 
 }  // namespace
 
+TEST(CliTriangulate, NonConvexDomainIsMeshedInsideOnly) {
+  // the annulus [-2,2]^2 minus [-1,1]^2: area 12 (the hull's triangulation covered the hole: 16)
+  const fs::path mesh = scratch() / "annulus_tri.mesh", rep = scratch() / "annulus_tri.json";
+  const std::string domain = std::string(HOT_SOURCE_DIR) + "/tests/data/domains/annulus.poly";
+  ASSERT_EQ(hot("triangulate -q --domain " + domain + " --vertices 300 -o " + mesh.string() + " --report " + rep.string()).exit_code, 0);
+  const nlohmann::json j = nlohmann::json::parse(slurp(rep));
+  EXPECT_NEAR(j["volume"].get<double>(), 12.0, 1e-9);
+  EXPECT_EQ(j["inverted"], 0);
+}
+
 TEST(CliFeatures, BoxKeepsEveryEdgeAsAChainAndHidesNoVertex) {
   const nlohmann::json j = optimize_report("--domain box --vertices 600", "box_features");
   ASSERT_TRUE(j.contains("features"));
