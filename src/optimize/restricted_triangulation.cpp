@@ -16,7 +16,8 @@ namespace hot {
 
 namespace {
 
-constexpr double kCapDihedral = 1.0;  // degrees
+constexpr double kCapDihedral = 10.0;  // degrees
+constexpr double kCapDepth = 0.1;      // of the cap's longest edge
 
 // The vertices of the full triangulation's hull facets (they depend on its connectivity only).
 void mark_hull(int d, RestrictedTriangulation& out) {
@@ -71,7 +72,12 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
         }
       // Tetrahedra spanned by boundary points only that are nearly flat ("caps" of a curved boundary whose four
       // vertices went co-circular: the HOT energy does not see them, measured down to 0.0 degrees at 80K
-      // vertices on the ball) are not part of the domain's mesh either: a dihedral angle below kCapDihedral.
+      // vertices on the ball; and caps across the convex bends of a surface below the feature angle, where
+      // points on both sides of the bend make flat tetrahedra with circumradii of 20 edge lengths) are not part
+      // of the domain's mesh either: a dihedral angle below kCapDihedral. Measured on CGAL's anchor.off and
+      // fandisk.off, 2,000 vertices, seeds 1-4 (docs/design.md "Sharp features"): with 1 degree 1,268-3,247 and
+      // 975-1,065 outcentred tetrahedra, 10 degrees 154-404 and 214-798, volumes 0.1% smaller; the ball, the
+      // box and cube.off have no cap between 1 and 10 degrees (bitwise the same meshes).
       const bool flat = std::abs(signed_volume(d, pts)) < 1e-8 * std::pow(longest, d);
       bool cap = false;
       if (!flat && d == 3 && std::abs(signed_volume(d, pts)) < 1e-2 * std::pow(longest, d)) {
@@ -81,6 +87,18 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
       if (flat || cap) {
         bool all_on_boundary = true;
         for (int a = 0; a < s && all_on_boundary; ++a) all_on_boundary = on_boundary(pts + a * d);
+        // A cap lies against the boundary: its centroid within kCapDepth of its longest edge of the boundary
+        // (between its facets and the surface they cut off). A flat tetrahedron across a thin part of the domain
+        // (two vertices on either side) has its centroid inside, half the thickness away: it is kept (dropping
+        // it would open a crack through the part).
+        if (all_on_boundary && cap) {
+          double centroid[3] = {0, 0, 0}, q[3], dist2 = 0;
+          for (int a = 0; a < s; ++a)
+            for (int c = 0; c < d; ++c) centroid[c] += pts[a * d + c] / s;
+          domain.project_to_boundary(centroid, q);
+          for (int c = 0; c < d; ++c) dist2 += (centroid[c] - q[c]) * (centroid[c] - q[c]);
+          all_on_boundary = dist2 <= kCapDepth * kCapDepth * longest * longest;
+        }
         if (all_on_boundary) keep = false;
       }
       // Any other simplex that is degenerate by the one test of predicates.hpp (|det| <= 1e-14 l^d: no

@@ -303,7 +303,8 @@ using namespace hot;
 TEST(ConnectivityStage, NearlyFlatBoundaryCapsAreNotPartOfTheMesh) {
   // Ball samples with the north polar region replaced by four boundary points that are nearly co-circular
   // (on the circle of latitude 0.2, one of them a little off it): the regular triangulation has a cap
-  // (a tetrahedron of the four) flatter than 1 degree but not flat; the restricted mesh does not keep it.
+  // (a tetrahedron of the four) flatter than 1 degree but not flat, against the sphere (its centroid 0.3% of
+  // its longest edge inside): the restricted mesh does not keep it.
   const auto ball = make_domain("ball");
   std::vector<double> x;
   {
@@ -339,6 +340,33 @@ TEST(ConnectivityStage, NearlyFlatBoundaryCapsAreNotPartOfTheMesh) {
   EXPECT_GT(full_caps, 0) << "the sample has no flat cap: the test would not test anything";
   EXPECT_EQ(kept_caps, 0);
   EXPECT_EQ(rt.hidden.size(), 0u);
+}
+
+TEST(ConnectivityStage, FlatTetrahedronAcrossThePartIsKept) {
+  // Four boundary points of the box [-1,1]^3 on two opposite faces, nearly in the plane y = 0: a flat
+  // tetrahedron (dihedral angles below the caps' 10 degrees) whose centroid is the box's centre, deep inside.
+  // Lifted by a common weight it is a simplex of the regular triangulation. It is not a cap against the
+  // boundary but a sliver across the part: the restriction keeps it (dropping it would open a crack).
+  const auto box = make_domain("box");
+  std::vector<double> x = {-1, -0.05, -0.6, -1, 0.05, 0.6, 1, 0.05, -0.6, 1, -0.05, 0.6};
+  for (int c = 0; c < 8; ++c) x.insert(x.end(), {c & 1 ? 1.0 : -1.0, c & 2 ? 1.0 : -1.0, c & 4 ? 1.0 : -1.0});
+  std::vector<double> w(x.size() / 3, 0.0);
+  for (int k = 0; k < 4; ++k) w[size_t(k)] = 2.5;
+  const RestrictedTriangulation rt = restricted_regular_triangulation(*box, x, w);
+  auto is_sliver = [](const int* v) {
+    int mine = 0;
+    for (int a = 0; a < 4; ++a) mine += v[a] < 4;
+    return mine == 4;
+  };
+  int full = 0, kept = 0;
+  for (size_t t = 0; t < rt.full_simplices.size() / 4; ++t) full += is_sliver(rt.full_simplices.data() + 4 * t);
+  for (int t = 0; t < rt.mesh.num_simplices(); ++t) kept += is_sliver(rt.mesh.simplex(t));
+  ASSERT_EQ(full, 1) << "the four points make no simplex: the test would not test anything";
+  double pts[12];
+  std::copy_n(x.data(), 12, pts);
+  const auto angles = tet_dihedral_angles(pts);
+  ASSERT_LT(*std::min_element(angles.begin(), angles.end()), 10 * M_PI / 180) << "not flat enough to be a cap";
+  EXPECT_EQ(kept, 1);
 }
 
 }  // namespace
