@@ -619,6 +619,8 @@ weights so far as its `result` attribute.)doc");
         for (const auto& rec : r.history) rows.append(iteration_dict(rec));
         return rows;
       }, "One dict per iteration (the rows of the report's \"iterations\").")
+      .def_readonly("refined_vertices", &hot::OptimizeResult::refined_vertices,
+                    "Vertices the refinement inserted (the last ones of mesh; original_index -1).")
       .def_readonly("initial_energy", &hot::OptimizeResult::initial_energy)
       .def_readonly("final_energy", &hot::OptimizeResult::final_energy)
       .def_property_readonly("stop", [](const hot::OptimizeResult& r) { return std::string(hot::to_string(r.stop)); },
@@ -639,7 +641,7 @@ weights so far as its `result` attribute.)doc");
          std::uint64_t seed, std::optional<int> iterations, const std::string& init, std::optional<int> init_iterations,
          double tolerance, const std::string& descent, const std::string& sampling, bool fix_boundary,
          const py::object& points, const py::object& weights, const py::object& callback, const py::object& size,
-         double feature_angle, const std::string& features, bool protect_features) {
+         double feature_angle, const std::string& features, bool protect_features, bool refine) {
         if (!(feature_angle >= 0 && feature_angle <= 180)) throw py::value_error("feature_angle: expected 0 .. 180 degrees");
         hot::FeatureOptions fo;
         fo.angle = feature_angle;
@@ -697,6 +699,8 @@ weights so far as its `result` attribute.)doc");
                                       : hot::sample_domain(*domain, vertices, seed);
         }
         if (w.empty()) w.assign(size_t(vertices), 0.0);
+        o.refine = refine && points.is_none();  // as hot optimize: sampled domains are refined, given points kept
+        o.target_size = graded ? hot::sizing_scale(*domain, *sizing, vertices, seed) : hot::lattice_edge(*domain, vertices);
 
         // Per iteration, with the GIL: Python's pending signals (Ctrl-C) and the user's callback. Either can
         // stop the run, which then returns the best mesh so far; an exception (KeyboardInterrupt included) is
@@ -743,7 +747,7 @@ weights so far as its `result` attribute.)doc");
       "init_iterations"_a = py::none(), "tolerance"_a = hot::OptimizeOptions{}.relative_tolerance,
       "descent"_a = "lbfgs", "sampling"_a = "lattice", "fix_boundary"_a = false, "points"_a = py::none(),
       "weights"_a = py::none(), "callback"_a = py::none(), "size"_a = py::none(), "feature_angle"_a = 60.0,
-      "features"_a = "", "protect_features"_a = false,
+      "features"_a = "", "protect_features"_a = false, "refine"_a = true,
       R"doc(HOT mesh generation of a domain, as `hot optimize` runs it (Fig. 3): seeded samples, CVT (2D) / ODT (3D)
 initialisation, then alternating L-BFGS steps in positions and weights minimising HOT/|M| of the star(s).
 
@@ -758,6 +762,9 @@ size      sizing field h: a number, an expression of x, y (z) ("0.02 + 0.04*min(
           background "bg.mesh" with sizes in "bg.sol"; without `vertices` (default 500) the field sets the count
 feature_angle, features, protect_features   sharp features of surface domains, as hot optimize's
           --feature-angle (default 60), --features POLYLINES_FILE, --protect-features; features are always kept
+refine    (sampled domains) insert vertices at the middle of missing feature chain edges and of edges longer
+          than 1.9 x the target size after the HOT phase, and optimise again (hot optimize's default; False:
+          --no-refine, exactly `vertices` vertices); result.refined_vertices counts them
 callback  called after every iteration with {"phase", "iteration", "cap", "energy"}; returning False stops
           the run, which returns the best mesh so far (result.stop == "interrupted").
 Ctrl-C stops the run after the current step: KeyboardInterrupt is raised with the best result so far as its

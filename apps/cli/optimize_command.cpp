@@ -85,7 +85,7 @@ void add_optimize_command(CLI::App& app) {
     int vertices = 500, iterations = -1, init_iterations = -1, star = -1;
     std::uint64_t seed = 1;
     double tolerance = OptimizeOptions{}.relative_tolerance;
-    bool fix_boundary = false, protect_features = false;
+    bool fix_boundary = false, protect_features = false, no_refine = false;
     OutputEncodingOptions encoding;
     FeatureOptions features;
     std::string size;
@@ -133,6 +133,10 @@ void add_optimize_command(CLI::App& app) {
   cmd->add_flag("--protect-features", opt->protect_features,
                 "Give the feature curves' vertices protecting weights (CGAL's protecting balls) through the HOT\n"
                 "phase: their chains of mesh edges cannot break, at a cost in outcentred tetrahedra");
+  cmd->add_flag("--no-refine", opt->no_refine,
+                "Keep exactly --vertices vertices. By default (method hot, sampled domains) a vertex is inserted at the\n"
+                "middle of every missing feature chain edge and of every edge longer than 1.9 x the target size after\n"
+                "the HOT phase, and the mesh is optimised again (3 rounds at most; the report's refined_vertices)");
   cmd->add_option("--sampling", opt->sampling,
                   "Initial vertices: lattice (hexagonal / body-centred cubic inside, even boundary samples) | random")
       ->check(CLI::IsMember({"lattice", "random"}))
@@ -189,7 +193,14 @@ void add_optimize_command(CLI::App& app) {
     }
     if (w.empty()) w.assign(size_t(opt->vertices), 0.0);
     const double target_size = lattice_edge(*domain, opt->vertices);
+    // the refinement's target: uniform, or the graded field scaled to the vertex count (sample_domain's scaling)
+    const double refine_target =
+        graded ? sizing_scale(*domain, *sizing, opt->vertices, opt->seed) : target_size;
     OptimizeOptions o;
+    // sampled domains are refined (missing chain edges, edges over 1.9 target sizes); an --init-mesh keeps its
+    // vertices
+    o.refine = !opt->no_refine && opt->init_mesh.empty();
+    o.target_size = refine_target;
     o.method = parse_method(opt->method);
     if (opt->init != "auto") o.init = parse_method(opt->init);
     o.init_iterations = opt->init_iterations;
@@ -260,6 +271,8 @@ void add_optimize_command(CLI::App& app) {
                             {"rebuilds", res.rebuilds},
                             {"kept_connectivity", res.kept},
                             {"evaluations", res.evaluations},
+                            {"refined_vertices", res.refined_vertices},
+                            {"refine_rounds", res.refine_rounds},
                             {"seconds", secs},
                             {"iterations", history_json(res.history)}};
       write_file_atomically(opt->report, rep.dump(2) + "\n");
@@ -268,6 +281,10 @@ void add_optimize_command(CLI::App& app) {
     if (!quiet()) {
       std::printf("%s: %s on %s, %d vertices, %zu iterations, %.2f s (%s)\n", opt->output.c_str(), opt->method.c_str(),
                   domain->name().c_str(), opt->vertices, res.history.size(), secs, stop_reason.c_str());
+      if (res.refined_vertices > 0)
+        std::printf("  refinement: %d vertices inserted in %d rounds (missing chain edges, edges over %.2g x the target "
+                    "size); %d vertices in all\n", res.refined_vertices, res.refine_rounds, o.refine_ratio,
+                    res.mesh.num_vertices());
       std::printf("  %-24s %14s %14s\n", "", "initial", "final");
       auto row = [](const char* name, double a, double b) { std::printf("  %-24s %14.6g %14.6g\n", name, a, b); };
       row("outcentred simplices", before.outcentered, after.outcentered);

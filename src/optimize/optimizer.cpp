@@ -184,6 +184,13 @@ class Pipeline {
           baseline(init, options_.init_iterations, false);
         }
         if (!interrupted_) hot_phase();
+        // (a run with an iteration cap asked for that many iterations, not for more vertices and more runs)
+        for (int round = 0; options_.refine && options_.iterations < 0 && round < options_.refine_rounds && !interrupted_;
+             ++round) {
+          if (!refine()) break;
+          ++result_.refine_rounds;
+          hot_phase();
+        }
         break;
     }
     if (interrupted_) result_.stop = StopReason::interrupted;
@@ -271,6 +278,48 @@ class Pipeline {
                             : stalled ? "the largest moves stopped decreasing"
                                       : (count >= 0 ? "iteration count" : "iteration cap");
     }
+  }
+
+  // ---- refinement: vertices inserted at the middle of missing chain edges and of too long edges ----
+  bool refine() {
+    const stages::RefinementPoints r =
+        stages::refinement_points(domain_, st_.rt.mesh, options_.sizing, options_.target_size, options_.refine_ratio);
+    const int k = int(r.points.size()) / d_;
+    if (k == 0) return false;
+    // Each new vertex's weight: the mean of its edge's, clamped so that the new vertex and every other stay
+    // inside their own power cells by the own-cell margin (w_i - w_new <= (1 - margin) |x_i - x_new|^2 and
+    // w_new - w_i <= the same): max_i (w_i - m d_i^2) <= w_new <= min_i (w_i + m d_i^2). A point for which the
+    // interval is empty is not inserted (it would hide a vertex or be hidden).
+    int added = 0;
+    const int n0 = n_;
+    for (int j = 0; j < k; ++j) {
+      const auto [a, b] = r.ends[size_t(j)];
+      const double* p = r.points.data() + size_t(j) * size_t(d_);
+      double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < n0 + added; ++i) {
+        double s2 = 0;
+        for (int c = 0; c < d_; ++c) s2 += (x_[size_t(i * d_ + c)] - p[c]) * (x_[size_t(i * d_ + c)] - p[c]);
+        const double m = (1 - stages::kOwnCellMargin) * s2;
+        lo = std::max(lo, w_[size_t(i)] - m);
+        hi = std::min(hi, w_[size_t(i)] + m);
+      }
+      if (!(lo <= hi)) continue;
+      x_.insert(x_.end(), p, p + d_);
+      w_.push_back(std::clamp(0.5 * (w_[size_t(a)] + w_[size_t(b)]), lo, hi));
+      frozen_.push_back(0);
+      ++added;
+    }
+    if (added == 0) return false;
+    n_ += added;
+    result_.refined_vertices += added;
+    st_.build(domain_, x_, w_);
+    st_.edges_of = -1;
+    // every vertex inside its own cell (a new vertex may lift a neighbour's cell over it)
+    if (stages::keep_vertices_in_own_cells(st_.rt, x_, w_, stages::kOwnCellMargin) > 0) st_.update(domain_, x_, w_);
+    strata_ = stages::Strata(domain_, x_, st_.info, frozen_);
+    current_ = evaluate(st_, x_, w_, mix_, false);
+    ++evaluations_;
+    return true;
   }
 
   // ---- the HOT phase ----
@@ -603,6 +652,7 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> positions
   }
   Pipeline pipeline(domain, options, std::move(positions), std::move(weights));
   OptimizeResult result = pipeline.run();
+  order.resize(size_t(result.mesh.num_vertices()), -1);  // the refinement's vertices: -1
   result.original_index = std::move(order);
   return result;
 }

@@ -479,3 +479,90 @@ bool HotConvergence::converged() const {
 }
 
 }  // namespace hot::stages
+
+namespace hot::stages {
+
+RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const SizingField* sizing, double target,
+                                   double ratio) {
+  RefinementPoints out;
+  const int d = domain.dim(), s = mesh.dim + 1;
+  if (mesh.ambient_dim != d || !(target > 0)) return out;
+  auto size_at = [&](const double* x) { return sizing ? target * sizing->size(x) : target; };
+  double lo[3], hi[3];
+  domain.bounding_box(lo, hi);
+  double diag = 0;
+  for (int c = 0; c < d; ++c) diag += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+  const double tol2 = 1e-18 * diag;  // on the boundary / a curve: as measure_features
+  const FeatureCurves curves(d, domain.feature_curves());
+  // skip: a point within half the local size of one already chosen (the edges of one long, thin triangle share
+  // it), or within `near` h of a vertex (a chain edge's point may come closer: the vertex next to it is what
+  // keeps the chain edge out)
+  auto add = [&](const double* p, int a, int b, double near) {
+    const double h = size_at(p);
+    for (size_t k = 0; k < out.points.size(); k += size_t(d))
+      if (squared_distance(p, out.points.data() + k, d) < 0.25 * h * h) return;
+    for (int i = 0; i < mesh.num_vertices(); ++i)
+      if (squared_distance(p, mesh.point(i), d) < near * near * h * h) return;
+    out.points.insert(out.points.end(), p, p + d);
+    out.ends.emplace_back(a, b);
+  };
+  // missing chain edges: their curve's point half way (in arc length) between the two vertices
+  const FeatureFidelity features = measure_features(domain, mesh);
+  out.missing_chain_edges = features.missing_edges;
+  for (const auto& m : features.missing) {
+    double arc = 0.5 * (m.arc_a + m.arc_b);
+    if (m.arc_b < m.arc_a) arc = std::fmod(0.5 * (m.arc_a + m.arc_b + curves.length(m.curve)), curves.length(m.curve));
+    double p[3];
+    curves.point_at(m.curve, arc, p);
+    add(p, m.a, m.b, 0.25);
+  }
+  // long edges, longest first relative to the size at their midpoints
+  std::vector<std::pair<double, std::pair<int, int>>> long_edges;
+  {
+    std::vector<std::pair<int, int>> edges;
+    edges.reserve(size_t(mesh.num_simplices()) * size_t(s * (s - 1) / 2));
+    for (int t = 0; t < mesh.num_simplices(); ++t) {
+      const int* v = mesh.simplex(t);
+      for (int a = 0; a < s; ++a)
+        for (int b = a + 1; b < s; ++b) edges.emplace_back(std::min(v[a], v[b]), std::max(v[a], v[b]));
+    }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    for (const auto& [a, b] : edges) {
+      double m[3];
+      for (int c = 0; c < d; ++c) m[c] = 0.5 * (mesh.point(a)[c] + mesh.point(b)[c]);
+      const double rel = std::sqrt(squared_distance(mesh.point(a), mesh.point(b), d)) / size_at(m);
+      if (rel > ratio) long_edges.push_back({rel, {a, b}});
+    }
+  }
+  out.long_edges = int(long_edges.size());
+  std::sort(long_edges.begin(), long_edges.end(), std::greater<>());
+  auto on_boundary = [&](const double* x) {
+    double q[3];
+    domain.project_to_boundary(x, q);
+    return squared_distance(x, q, d) <= tol2;
+  };
+  auto curve_of = [&](const double* x) {
+    double q[3], d2 = 0;
+    const int c = curves.nearest(x, q, &d2);
+    return c >= 0 && d2 <= tol2 ? c : -1;
+  };
+  for (const auto& [rel, e] : long_edges) {
+    const double *pa = mesh.point(e.first), *pb = mesh.point(e.second);
+    double m[3], q[3];
+    for (int c = 0; c < d; ++c) m[c] = 0.5 * (pa[c] + pb[c]);
+    const bool ba = on_boundary(pa), bb = on_boundary(pb);
+    const int ca = ba ? curve_of(pa) : -1, cb = bb ? curve_of(pb) : -1;
+    if (ca >= 0 && ca == cb) {
+      curves.project(ca, m, q);
+      std::copy_n(q, d, m);
+    } else if ((ba && bb) || !domain.contains(m)) {
+      domain.project_to_boundary(m, q);
+      std::copy_n(q, d, m);
+    }
+    add(m, e.first, e.second, 0.5);
+  }
+  return out;
+}
+
+}  // namespace hot::stages

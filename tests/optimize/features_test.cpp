@@ -169,6 +169,75 @@ TEST(Strata, BoxToConvergenceKeepsItsFeaturesAndHidesNoVertex) {
   EXPECT_LE(f.longest_edge, 2 * target);
 }
 
+TEST(Refinement, PointsGoOnTheirStratumAndKeepApart) {
+  // a coarse box mesh measured against half its size: every long edge gets a point, on the box edge when both
+  // ends are on one, on the boundary when both are on it, inside otherwise; no two points, and no point and a
+  // vertex, closer than half the target
+  const auto box = make_domain("box");
+  const std::vector<double> x = lattice_sample_domain(*box, 300, 1);
+  const RestrictedTriangulation rt = restricted_regular_triangulation(*box, x, std::vector<double>(x.size() / 3, 0.0));
+  const double target = 0.5 * lattice_edge(*box, 300);
+  const stages::RefinementPoints r = stages::refinement_points(*box, rt.mesh, nullptr, target, 1.9);
+  ASSERT_GT(r.long_edges, 0);
+  ASSERT_FALSE(r.points.empty());
+  ASSERT_EQ(r.ends.size() * 3, r.points.size());
+  const FeatureCurves curves(3, box->feature_curves());
+  auto on_box = [&](const double* p) { return std::abs(std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])}) - 1) < 1e-12; };
+  auto on_curve = [&](const double* p) {
+    double q[3], d2 = 0;
+    curves.nearest(p, q, &d2);
+    return d2 < 1e-24;
+  };
+  for (size_t k = 0; k < r.ends.size(); ++k) {
+    const double* p = r.points.data() + 3 * k;
+    const double *a = rt.mesh.point(r.ends[k].first), *b = rt.mesh.point(r.ends[k].second);
+    EXPECT_TRUE(box->contains(p));
+    if (on_curve(a) && on_curve(b)) {
+      double qa[3], qb[3], da = 0, db = 0;
+      if (curves.nearest(a, qa, &da) == curves.nearest(b, qb, &db)) {
+        EXPECT_TRUE(on_curve(p)) << k;
+      }
+    }
+    if (on_box(a) && on_box(b)) {
+      EXPECT_TRUE(on_box(p)) << k;
+    }
+    for (size_t j = 0; j < k; ++j) {
+      const double* q = r.points.data() + 3 * j;
+      EXPECT_GE(std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]), 0.5 * target);
+    }
+    for (int v = 0; v < rt.mesh.num_vertices(); ++v) {
+      const double* q = rt.mesh.point(v);
+      EXPECT_GE(std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]), 0.5 * target);
+    }
+  }
+  EXPECT_TRUE(stages::refinement_points(*box, rt.mesh, nullptr, 0.0, 1.9).points.empty()) << "no target: off";
+}
+
+TEST(Refinement, RefinedRunKeepsChainsAndSizeAndHidesNoVertex) {
+  // 300 vertices in the box: coarse enough that the converged HOT mesh has edges over 1.9 target sizes
+  const auto box = make_domain("box");
+  OptimizeOptions o;
+  o.refine = true;
+  o.target_size = lattice_edge(*box, 300);
+  const OptimizeResult r = optimize_mesh(*box, lattice_sample_domain(*box, 300, 1), {}, o);
+  ASSERT_GT(r.refined_vertices, 0) << "nothing to refine: the test would not test anything";
+  EXPECT_EQ(r.mesh.num_vertices(), 300 + r.refined_vertices);
+  EXPECT_EQ(int(r.original_index.size()), r.mesh.num_vertices());
+  EXPECT_EQ(r.original_index.back(), -1);
+  std::vector<char> u(size_t(r.mesh.num_vertices()), 0);
+  for (int v : r.mesh.simplices) u[size_t(v)] = 1;
+  EXPECT_EQ(int(std::count(u.begin(), u.end(), 1)), r.mesh.num_vertices()) << "hidden vertices";
+  const FeatureFidelity f = measure_features(*box, r.mesh);
+  EXPECT_EQ(f.missing_edges, 0);
+  EXPECT_EQ(f.corners_kept, 8);
+  EXPECT_LE(f.longest_edge, 2 * o.target_size);
+  // without the refinement: the same run keeps exactly its vertices
+  o.refine = false;
+  const OptimizeResult plain = optimize_mesh(*box, lattice_sample_domain(*box, 300, 1), {}, o);
+  EXPECT_EQ(plain.refined_vertices, 0);
+  EXPECT_EQ(plain.mesh.num_vertices(), 300);
+}
+
 TEST(OwnCells, RaisedWeightsLeaveNoVertexHidden) {
   // random weights large enough to hide many vertices; after keep_vertices_in_own_cells on the
   // triangulation of the unweighted points, the regular triangulation of the raised weights hides none

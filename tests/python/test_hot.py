@@ -555,12 +555,16 @@ def test_optimize_graded_and_features():
     assert np.median(length[far]) > 2 * np.median(length[near])
     assert hot.optimize("square", size=0.2, iterations=1, init_iterations=1).mesh.num_vertices > 100
     assert hot.optimize("disk", vertices=300, size="0.05 + 0.1*x^2", iterations=1, init_iterations=1).mesh.num_vertices == 300
+    # to convergence the refinement may add vertices (counted); refine=False keeps exactly `vertices`
+    r = hot.optimize("disk", vertices=300, size="0.05 + 0.1*x^2")
+    assert r.mesh.num_vertices == 300 + r.refined_vertices
+    assert hot.optimize("disk", vertices=300, size="0.05 + 0.1*x^2", refine=False).refined_vertices == 0
     with pytest.raises(hot.Error):
         hot.optimize("disk", size="0.1 +* x")
     # features: the box keeps its corners and edges, no vertex hidden
     b = hot.optimize("box", vertices=300)
     used = np.unique(np.asarray(b.mesh.simplices))
-    assert len(used) == 300
+    assert len(used) == b.mesh.num_vertices == 300 + b.refined_vertices
     x = np.asarray(b.mesh.points)
     for corner in [[-1, -1, -1], [1, 1, 1]]:
         assert np.min(np.linalg.norm(x - corner, axis=1)) < 1e-12

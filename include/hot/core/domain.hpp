@@ -151,6 +151,9 @@ double lattice_edge(const Domain& domain, double vertices);
 // --vertices): interior ∫ h^-d dx plus boundary ∫ h^-(d-1) dS, each point standing for a lattice cell (hexagonal /
 // body-centred cubic of nearest-neighbour distance h). Monte Carlo estimate, deterministic for a given seed.
 double vertices_for_size(const Domain& domain, const SizingField& sizing, std::uint64_t seed = 1);
+// The factor t of the field whose sizes t h(x) give a mesh of `count` vertices (what sample_domain scales the
+// field by; 1 at count = vertices_for_size). Same Monte Carlo estimate, deterministic for a given seed.
+double sizing_scale(const Domain& domain, const SizingField& sizing, int count, std::uint64_t seed = 1);
 
 // How closely a mesh's edge lengths follow a sizing field: the ratio length / h(midpoint) of every edge, its
 // median over the mesh and in `bands` bands of equal width in log h (h ranging over the edges' midpoints), and

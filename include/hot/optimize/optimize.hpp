@@ -76,6 +76,18 @@ struct OptimizeOptions {
   // cost in outcentred simplices (docs/design.md, "Sharp features"). Every vertex stays in its own power cell
   // either way (no vertex is ever hidden).
   bool protect_features = false;
+  // Refinement (method hot, sampled domains; stages::refinement_points): after the HOT phase a vertex goes
+  // in at the middle of every missing feature chain edge and of every edge longer than refine_ratio times the
+  // target size (target_size, or with a sizing field target_size times its h: the factor that scales the field
+  // to the vertex count; lattice_edge gives the uniform target), and the HOT phase runs again;
+  // at most refine_rounds rounds; only when the HOT phase runs to convergence (iterations < 0). The vertex
+  // count grows by the vertices inserted (result.refined_vertices).
+  // Off by default (the vertices given are the vertices wanted); hot optimize turns it on when it samples the
+  // domain itself. Measured in docs/design.md "Sharp features".
+  bool refine = false;
+  double target_size = 0;
+  double refine_ratio = 1.9;
+  int refine_rounds = 3;
   bool fix_boundary = false;    // never move vertices that start on the boundary (for "weights" mode this is moot)
   // Renumber the vertices in spatial (Hilbert) order first (result.original_index maps back): every
   // per-simplex loop then reads nearby memory (measured: half the cost of a per-tet loop).
@@ -111,7 +123,8 @@ struct OptimizeResult {
   Mesh mesh;                // final restricted regular triangulation (all points; hidden ones unreferenced)
   Mesh initial_mesh;        // the restricted regular triangulation of the start, in the same numbering
   // original_index[i] = the index, in the positions given to optimize_mesh, of vertex i of mesh and
-  // initial_mesh (vertices are renumbered in spatial order when options.spatial_sort).
+  // initial_mesh (vertices are renumbered in spatial order when options.spatial_sort); -1 for the vertices
+  // the refinement inserted (after all the others, and not in initial_mesh).
   std::vector<int> original_index;
   std::vector<int> neighbors;
   std::vector<IterationRecord> history;
@@ -119,6 +132,8 @@ struct OptimizeResult {
   StopReason stop = StopReason::converged;
   std::string stop_detail;  // e.g. "relative decrease", "gradient", "no descent direction", "moves below 0.02"
   int rebuilds = 0, kept = 0, evaluations = 0;  // totals over the run
+  int refined_vertices = 0;   // vertices inserted by the refinement (the last ones of mesh; original_index -1)
+  int refine_rounds = 0;      // refinement rounds that inserted vertices
 };
 
 // The stop reason for people and reports: "converged (relative decrease)", "stalled (...)", "iteration limit",

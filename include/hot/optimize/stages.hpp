@@ -132,6 +132,22 @@ double step_cap(bool positions, int dim, const VertexInfo& info, const double* d
 std::vector<double> lloyd_targets(const Mesh& mesh, const SizingField* sizing = nullptr);
 std::vector<double> odt_targets(const Mesh& mesh, const SizingField* sizing = nullptr);
 
+// Refinement (OptimizeOptions::refine): the points to insert so that no mesh edge is longer than `ratio` times
+// the target size and every feature curve is a chain of mesh edges. For each missing chain edge
+// (FeatureFidelity::missing) the point of its curve half way between its two vertices; for each edge longer
+// than ratio h(midpoint) (h: `target` times sizing's size, else `target`), longest first, its midpoint, put onto the
+// boundary when both end points are on it (onto their common feature curve when they share one) and onto the
+// boundary when it falls outside. A point within half the local size of one already chosen is skipped
+// (the edges of one long, thin triangle share it).
+struct RefinementPoints {
+  std::vector<double> points;  // dim coordinates each
+  std::vector<std::pair<int, int>> ends;  // the edge each point splits (its weight: their mean)
+  int long_edges = 0;          // edges over the ratio (before the skipping)
+  int missing_chain_edges = 0;
+};
+RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const SizingField* sizing, double target,
+                                   double ratio);
+
 // Applies fixed-point targets: each vertex moves to its target (boundary vertices, and targets outside the
 // domain, are projected back onto the boundary), except frozen vertices and vertices whose move is below
 // freeze_ratio of their spacing; a target further than the vertex's longest edge is pulled back to it. Returns the moves' statistics for the convergence test.

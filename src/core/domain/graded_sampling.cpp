@@ -66,19 +66,34 @@ double vertices_for_size(const Domain& domain, const SizingField& sizing, std::u
   return interior_cells(d) * I.interior + boundary_cells(d) * I.boundary;
 }
 
-std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t seed, const SizingField& sizing) {
-  const int d = domain.dim();
-  detail::check_sample_count(domain, count);
-  std::mt19937_64 rng(seed);
-  const DensityIntegrals I = integrate_densities(domain, sizing, rng);
-  // scale t of the field (sizes t h(x)) that gives `count` points: t^-d Ai + t^-(d-1) Ab = count
+namespace {
+
+// The scale t of the field (sizes t h(x)) that gives `count` points: t^-d Ai + t^-(d-1) Ab = count (bisection
+// in log t).
+double scale_for_count(int d, const DensityIntegrals& I, double count) {
   const double Ai = interior_cells(d) * I.interior, Ab = boundary_cells(d) * I.boundary;
   double tlo = 1e-6, thi = 1e6;
   for (int it = 0; it < 200; ++it) {
     const double t = std::sqrt(tlo * thi);
     (std::pow(t, -d) * Ai + std::pow(t, -(d - 1)) * Ab > count ? tlo : thi) = t;
   }
-  const double t = thi;
+  return thi;
+}
+
+}  // namespace
+
+double sizing_scale(const Domain& domain, const SizingField& sizing, int count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  return scale_for_count(domain.dim(), integrate_densities(domain, sizing, rng), count);
+}
+
+std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t seed, const SizingField& sizing) {
+  const int d = domain.dim();
+  detail::check_sample_count(domain, count);
+  std::mt19937_64 rng(seed);
+  const DensityIntegrals I = integrate_densities(domain, sizing, rng);
+  const double Ab = boundary_cells(d) * I.boundary;
+  const double t = scale_for_count(d, I, count);
   const long boundary_target = std::clamp(std::lround(std::pow(t, -(d - 1)) * Ab), long(d + 1), long(count / 2));
 
   // boundary: the corners, then an even pattern at the finest boundary spacing, thinned with probability
