@@ -485,7 +485,7 @@ namespace hot::stages {
 RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const SizingField* sizing, double target,
                                    double ratio) {
   RefinementPoints out;
-  const int d = domain.dim(), s = mesh.dim + 1;
+  const int d = domain.dim();
   if (mesh.ambient_dim != d || !(target > 0)) return out;
   auto size_at = [&](const double* x) { return sizing ? target * sizing->size(x) : target; };
   double lo[3], hi[3];
@@ -519,16 +519,7 @@ RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const
   // long edges, longest first relative to the size at their midpoints
   std::vector<std::pair<double, std::pair<int, int>>> long_edges;
   {
-    std::vector<std::pair<int, int>> edges;
-    edges.reserve(size_t(mesh.num_simplices()) * size_t(s * (s - 1) / 2));
-    for (int t = 0; t < mesh.num_simplices(); ++t) {
-      const int* v = mesh.simplex(t);
-      for (int a = 0; a < s; ++a)
-        for (int b = a + 1; b < s; ++b) edges.emplace_back(std::min(v[a], v[b]), std::max(v[a], v[b]));
-    }
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    for (const auto& [a, b] : edges) {
+    for (const auto& [a, b] : mesh_edges(mesh)) {
       double m[3];
       for (int c = 0; c < d; ++c) m[c] = 0.5 * (mesh.point(a)[c] + mesh.point(b)[c]);
       const double rel = std::sqrt(squared_distance(mesh.point(a), mesh.point(b), d)) / size_at(m);

@@ -19,6 +19,7 @@
 // in R^3, whose primal-dual geometry is intrinsic (computed per triangle in its own plane).
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hot {
@@ -62,6 +63,9 @@ void validate_mesh(const Mesh& mesh, const std::string& source = "mesh");
 // Number of vertices referenced by no simplex (for a regular triangulation: the hidden vertices; for a file
 // read: isolated vertices, which every command keeps in place with their weight).
 int count_unreferenced_vertices(const Mesh& mesh);
+
+// The edges of the top simplices, each once as (i, j) with i < j, sorted.
+std::vector<std::pair<int, int>> mesh_edges(const Mesh& mesh);
 
 // The mesh with its vertices renumbered: vertex i of the result is vertex order[i] of `mesh` (order a
 // permutation of 0..n-1). Positions, weights, vertex refs move with their vertex; simplices and boundary

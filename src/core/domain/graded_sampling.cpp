@@ -6,6 +6,7 @@
 
 #include "hot/core/domain.hpp"
 #include "hot/core/error.hpp"
+#include "hot/core/mesh.hpp"
 #include "sampling.hpp"
 
 namespace hot {
@@ -140,18 +141,9 @@ std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t
 
 SizingConformity measure_sizing(const Mesh& mesh, const SizingField& sizing, int bands) {
   SizingConformity out;
-  const int s = mesh.dim + 1, amb = mesh.ambient_dim;
-  std::vector<std::pair<long long, long long>> seen;
+  const int amb = mesh.ambient_dim;
   std::vector<std::pair<double, double>> edges;  // (h at the midpoint, length / h)
-  std::vector<std::pair<int, int>> list;
-  for (int t = 0; t < mesh.num_simplices(); ++t) {
-    const int* v = mesh.simplex(t);
-    for (int a = 0; a < s; ++a)
-      for (int b = a + 1; b < s; ++b) list.emplace_back(std::min(v[a], v[b]), std::max(v[a], v[b]));
-  }
-  std::sort(list.begin(), list.end());
-  list.erase(std::unique(list.begin(), list.end()), list.end());
-  for (const auto& [i, j] : list) {
+  for (const auto& [i, j] : mesh_edges(mesh)) {
     double m[3], l2 = 0;
     for (int c = 0; c < amb; ++c) {
       m[c] = 0.5 * (mesh.point(i)[c] + mesh.point(j)[c]);

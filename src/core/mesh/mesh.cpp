@@ -92,6 +92,20 @@ void validate_mesh(const Mesh& mesh, const std::string& source) {
   if (!problem.empty()) throw GeometryError(source + ": " + problem);
 }
 
+std::vector<std::pair<int, int>> mesh_edges(const Mesh& mesh) {
+  const int s = mesh.dim + 1;
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(size_t(mesh.num_simplices()) * size_t(s * (s - 1) / 2));
+  for (int t = 0; t < mesh.num_simplices(); ++t) {
+    const int* v = mesh.simplex(t);
+    for (int a = 0; a < s; ++a)
+      for (int b = a + 1; b < s; ++b) edges.emplace_back(std::min(v[a], v[b]), std::max(v[a], v[b]));
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
 int count_unreferenced_vertices(const Mesh& mesh) {
   std::vector<char> used(size_t(mesh.num_vertices()), 0);
   for (int v : mesh.simplices)
