@@ -314,6 +314,8 @@ class Pipeline {
     result_.refined_vertices += added;
     st_.build(domain_, x_, w_);
     st_.edges_of = -1;
+    if (options_.fix_boundary)  // the new boundary vertices stay where they were put, as the others
+      for (int i = n0; i < n_; ++i) frozen_[size_t(i)] = st_.info.boundary_vertex[size_t(i)];
     // every vertex inside its own cell (a new vertex may lift a neighbour's cell over it)
     if (stages::keep_vertices_in_own_cells(st_.rt, x_, w_, stages::kOwnCellMargin) > 0) st_.update(domain_, x_, w_);
     strata_ = stages::Strata(domain_, x_, st_.info, frozen_);
