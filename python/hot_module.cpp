@@ -684,6 +684,7 @@ weights so far as its `result` attribute.)doc");
           throw py::value_error("sampling: expected lattice or random, got '" + sampling + "'");
 
         std::vector<double> x, w;
+        double field_scale = 1;  // the graded field's scale to the vertex count (the refinement's target)
         if (!points.is_none()) {  // like --init-mesh: start from these vertices
           int a = 0;
           x = points_from(points, "points", &a);
@@ -694,13 +695,13 @@ weights so far as its `result` attribute.)doc");
           if (vertices < 4 || vertices > 100000000) throw py::value_error("vertices: expected 4 .. 100000000");
           hot::check_memory_for_vertices(dim, vertices, "vertices");
           py::gil_scoped_release release;
-          x = graded                  ? hot::sample_domain(*domain, vertices, seed, *sizing)
+          x = graded                  ? hot::sample_domain(*domain, vertices, seed, *sizing, &field_scale)
               : sampling == "lattice" ? hot::lattice_sample_domain(*domain, vertices, seed)
                                       : hot::sample_domain(*domain, vertices, seed);
         }
         if (w.empty()) w.assign(size_t(vertices), 0.0);
         o.refine = refine && points.is_none();  // as hot optimize: sampled domains are refined, given points kept
-        o.target_size = graded ? hot::sizing_scale(*domain, *sizing, vertices, seed) : hot::lattice_edge(*domain, vertices);
+        o.target_size = graded ? field_scale : hot::lattice_edge(*domain, vertices);
 
         // Per iteration, with the GIL: Python's pending signals (Ctrl-C) and the user's callback. Either can
         // stop the run, which then returns the best mesh so far; an exception (KeyboardInterrupt included) is

@@ -176,6 +176,7 @@ void add_optimize_command(CLI::App& app) {
     const bool graded = sizing && !sizing->is_uniform();
     if (opt->init_mesh.empty()) check_memory_for_vertices(dim, opt->vertices);
     std::vector<double> x, w;
+    double field_scale = 1;  // the graded field's scale to the vertex count (the refinement's target)
     Mesh start;  // the --init-mesh, whose refs the result takes
     if (!opt->init_mesh.empty()) {
       start = read_mesh(opt->init_mesh);
@@ -187,20 +188,17 @@ void add_optimize_command(CLI::App& app) {
       opt->vertices = start.num_vertices();
     } else {
       // (a graded field has no lattice: its points are sampled at the density h^-d)
-      x = graded                        ? sample_domain(*domain, opt->vertices, opt->seed, *sizing)
+      x = graded                        ? sample_domain(*domain, opt->vertices, opt->seed, *sizing, &field_scale)
           : opt->sampling == "lattice" ? lattice_sample_domain(*domain, opt->vertices, opt->seed)
                                        : sample_domain(*domain, opt->vertices, opt->seed);
     }
     if (w.empty()) w.assign(size_t(opt->vertices), 0.0);
     const double target_size = lattice_edge(*domain, opt->vertices);
-    // the refinement's target: uniform, or the graded field scaled to the vertex count (sample_domain's scaling)
-    const double refine_target =
-        graded ? sizing_scale(*domain, *sizing, opt->vertices, opt->seed) : target_size;
     OptimizeOptions o;
     // sampled domains are refined (missing chain edges, edges over 1.9 target sizes); an --init-mesh keeps its
     // vertices
     o.refine = !opt->no_refine && opt->init_mesh.empty();
-    o.target_size = refine_target;
+    o.target_size = graded ? field_scale : target_size;  // uniform, or the factor on the graded field
     o.method = parse_method(opt->method);
     if (opt->init != "auto") o.init = parse_method(opt->init);
     o.init_iterations = opt->init_iterations;

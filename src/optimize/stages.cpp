@@ -478,10 +478,6 @@ bool HotConvergence::converged() const {
   return before - now <= double(window_) * tolerance_ * std::abs(now);
 }
 
-}  // namespace hot::stages
-
-namespace hot::stages {
-
 RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const SizingField* sizing, double target,
                                    double ratio) {
   RefinementPoints out;
@@ -518,13 +514,11 @@ RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const
   }
   // long edges, longest first relative to the size at their midpoints
   std::vector<std::pair<double, std::pair<int, int>>> long_edges;
-  {
-    for (const auto& [a, b] : mesh_edges(mesh)) {
-      double m[3];
-      for (int c = 0; c < d; ++c) m[c] = 0.5 * (mesh.point(a)[c] + mesh.point(b)[c]);
-      const double rel = std::sqrt(squared_distance(mesh.point(a), mesh.point(b), d)) / size_at(m);
-      if (rel > ratio) long_edges.push_back({rel, {a, b}});
-    }
+  for (const auto& [a, b] : mesh_edges(mesh)) {
+    double m[3];
+    for (int c = 0; c < d; ++c) m[c] = 0.5 * (mesh.point(a)[c] + mesh.point(b)[c]);
+    const double rel = std::sqrt(squared_distance(mesh.point(a), mesh.point(b), d)) / size_at(m);
+    if (rel > ratio) long_edges.push_back({rel, {a, b}});
   }
   out.long_edges = int(long_edges.size());
   std::sort(long_edges.begin(), long_edges.end(), std::greater<>());

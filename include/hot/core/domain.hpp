@@ -142,7 +142,10 @@ std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t
 // h^-(d-1) on the boundary (corners always kept, boundary points thinned from Domain::sample_boundary's even
 // pattern), scaled so that the total is `count`; interior points kept 0.3 local spacings from the boundary.
 // Deterministic for a given seed.
-std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t seed, const SizingField& sizing);
+// scale (non-null): the factor t the field was scaled by (sizes t h(x); 1 when count = vertices_for_size), the
+// refinement's target (OptimizeOptions::target_size) of a graded run.
+std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t seed, const SizingField& sizing,
+                                  double* scale = nullptr);
 // The target edge length of a uniform mesh of `vertices` vertices in the domain: the nearest-neighbour
 // distance of the lattice that puts them in its volume (hexagonal: edge a, sqrt(3)/2 a^2 per point;
 // body-centred cubic: sqrt(3)/2 a, a^3/2 per point).
@@ -151,9 +154,6 @@ double lattice_edge(const Domain& domain, double vertices);
 // --vertices): interior ∫ h^-d dx plus boundary ∫ h^-(d-1) dS, each point standing for a lattice cell (hexagonal /
 // body-centred cubic of nearest-neighbour distance h). Monte Carlo estimate, deterministic for a given seed.
 double vertices_for_size(const Domain& domain, const SizingField& sizing, std::uint64_t seed = 1);
-// The factor t of the field whose sizes t h(x) give a mesh of `count` vertices (what sample_domain scales the
-// field by; 1 at count = vertices_for_size). Same Monte Carlo estimate, deterministic for a given seed.
-double sizing_scale(const Domain& domain, const SizingField& sizing, int count, std::uint64_t seed = 1);
 
 // How closely a mesh's edge lengths follow a sizing field: the ratio length / h(midpoint) of every edge, its
 // median over the mesh and in `bands` bands of equal width in log h (h ranging over the edges' midpoints), and

@@ -79,9 +79,9 @@ struct OptimizeOptions {
   // Refinement (method hot, sampled domains; stages::refinement_points): after the HOT phase a vertex goes
   // in at the middle of every missing feature chain edge and of every edge longer than refine_ratio times the
   // target size (target_size, or with a sizing field target_size times its h: the factor that scales the field
-  // to the vertex count; lattice_edge gives the uniform target), and the HOT phase runs again;
-  // at most refine_rounds rounds; only when the HOT phase runs to convergence (iterations < 0). The vertex
-  // count grows by the vertices inserted (result.refined_vertices).
+  // to the vertex count; lattice_edge gives the uniform target, sample_domain's scale output the graded one),
+  // and the HOT phase runs again; at most refine_rounds rounds; only when the HOT phase runs to convergence
+  // (iterations < 0). The vertex count grows by the vertices inserted (result.refined_vertices).
   // Off by default (the vertices given are the vertices wanted); hot optimize turns it on when it samples the
   // domain itself. Measured in docs/design.md "Sharp features".
   bool refine = false;

@@ -83,18 +83,15 @@ double scale_for_count(int d, const DensityIntegrals& I, double count) {
 
 }  // namespace
 
-double sizing_scale(const Domain& domain, const SizingField& sizing, int count, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  return scale_for_count(domain.dim(), integrate_densities(domain, sizing, rng), count);
-}
-
-std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t seed, const SizingField& sizing) {
+std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t seed, const SizingField& sizing,
+                                  double* scale) {
   const int d = domain.dim();
   detail::check_sample_count(domain, count);
   std::mt19937_64 rng(seed);
   const DensityIntegrals I = integrate_densities(domain, sizing, rng);
   const double Ab = boundary_cells(d) * I.boundary;
   const double t = scale_for_count(d, I, count);
+  if (scale) *scale = t;
   const long boundary_target = std::clamp(std::lround(std::pow(t, -(d - 1)) * Ab), long(d + 1), long(count / 2));
 
   // boundary: the corners, then an even pattern at the finest boundary spacing, thinned with probability

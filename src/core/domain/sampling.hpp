@@ -14,10 +14,6 @@ void check_sample_count(const Domain& domain, int count);
 // `boundary` points of Domain::sample_boundary, clamped to [dim + 1, count / 2] and never more than `count`.
 std::vector<double> boundary_samples(const Domain& domain, int count, int boundary, std::mt19937_64& rng);
 
-}  // namespace hot::detail
-
-namespace hot::detail {
-
 // Sample elimination (Yuksel 2015, "Sample Elimination for Generating Poisson Disk Sample Sets"): of the
 // candidate points (flat, dim coordinates each), the indices of the `keep` that stay after removing, one at a
 // time, the candidate most crowded by its neighbours within 2 r_max (candidates still in and the fixed points,
