@@ -245,6 +245,7 @@ void add_optimize_command(CLI::App& app) {
     if (!opt->svg.empty()) {
       SvgOptions so;
       so.title = domain->name() + ", " + opt->method + ", " + std::to_string(opt->vertices) + " vertices";
+      so.curves = domain->feature_curves();
       write_file_atomically(opt->svg, mesh_svg(res.mesh, res.neighbors, so));
     }
     if (!opt->report.empty()) {

@@ -61,6 +61,19 @@ std::string mesh_svg(const Mesh& mesh, const std::vector<int>& neighbors_in, con
     out << buf;
   }
   out << "</g>\n";
+  if (!opt.curves.empty()) {
+    std::snprintf(buf, sizeof buf, "<g stroke=\"#e07b00\" stroke-width=\"%.2f\" fill=\"none\" stroke-linejoin=\"round\">\n", 3 * lw);
+    out << buf;
+    for (const auto& c : opt.curves) {
+      out << "<polyline points=\"";
+      for (size_t k = 0; k + 1 < c.size(); k += 2) {
+        std::snprintf(buf, sizeof buf, "%s%.2f,%.2f", k ? " " : "", X(c[k]), Y(c[k + 1]));
+        out << buf;
+      }
+      out << "\"/>\n";
+    }
+    out << "</g>\n";
+  }
   if (opt.power_diagram) {
     std::snprintf(buf, sizeof buf, "<g stroke=\"#1f6fd1\" stroke-width=\"%.2f\" fill=\"none\">\n", 1.2 * lw);
     out << buf;

@@ -13,6 +13,9 @@ struct SvgOptions {
   bool circumcenters = true;   // dots at the weighted circumcentres (red for outcentred triangles)
   bool barycenters = false;    // small dots at the barycentres
   std::string title;
+  // Polylines drawn over the primal edges (flat x y): the domain's constraints (Domain::feature_curves), which
+  // the mesh should follow as chains of its edges.
+  std::vector<std::vector<double>> curves;
 };
 
 // SVG document of a planar triangle mesh (dim 2, ambient 2): primal edges, power diagram, weighted

@@ -48,7 +48,7 @@ VertexInfo vertex_info(const RestrictedTriangulation& rt) {
 }
 
 Strata::Strata(const Domain& domain, std::span<const double> x, const VertexInfo& info, const std::vector<char>& frozen)
-    : curves_(domain.dim(), domain.feature_curves()) {
+    : curves_(domain.dim(), domain.feature_curves()), interior_curves_(domain.interior_curve_length() > 0) {
   const int d = domain.dim(), n = int(x.size() / size_t(d));
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
@@ -64,18 +64,18 @@ Strata::Strata(const Domain& domain, std::span<const double> x, const VertexInfo
     const double* p = x.data() + size_t(i) * size_t(d);
     const double h = std::isfinite(info.spacing[size_t(i)]) ? info.spacing[size_t(i)] : 1e-3 * std::sqrt(diag2);
     const double tol2 = (kOnBoundary * h) * (kOnBoundary * h);
-    double q[3];
-    const int patch = domain.project_to_boundary_patch(p, q);
-    if (squared_distance(p, q, d) > tol2) continue;
-    double d2 = 0;
+    double q[3], d2 = 0;
+    // on a curve first: in 2D the curves are inside the domain, off the boundary
     const int curve = curves_.size() > 0 ? curves_.nearest(p, q, &d2) : -1;
     if (curve >= 0 && d2 <= tol2) {
       kind_[size_t(i)] = Stratum::curve;
       index_[size_t(i)] = curve;
-    } else {
-      kind_[size_t(i)] = Stratum::patch;
-      index_[size_t(i)] = patch;
+      continue;
     }
+    const int patch = domain.project_to_boundary_patch(p, q);
+    if (squared_distance(p, q, d) > tol2) continue;
+    kind_[size_t(i)] = Stratum::patch;
+    index_[size_t(i)] = patch;
   }
 }
 
@@ -96,7 +96,8 @@ void Strata::project(const Domain& domain, int i, const double* p, double* q, bo
 }
 
 int Strata::join_curve(int i, const double* p, double spacing) {
-  if (kind(i) != Stratum::patch || curves_.size() == 0 || !std::isfinite(spacing)) return -1;
+  const bool may_join = kind(i) == Stratum::patch || (interior_curves_ && kind(i) == Stratum::interior && !kind_.empty());
+  if (!may_join || curves_.size() == 0 || !std::isfinite(spacing)) return -1;
   double q[3], d2 = 0;
   const int c = curves_.nearest(p, q, &d2);
   if (c < 0 || d2 >= (kJoinCurve * spacing) * (kJoinCurve * spacing)) return -1;
@@ -150,7 +151,8 @@ int reproject(const Domain& domain, const RestrictedTriangulation& rt, const Ver
   int moved = 0;
   for (int i = 0; i < n; ++i) {
     // curve and patch vertices are always on their stratum; patch vertices near a curve join it
-    if (strata && strata->kind(i) == Stratum::patch) strata->join_curve(i, x.data() + size_t(i) * size_t(d), info.spacing[size_t(i)]);
+    if (strata && (strata->kind(i) == Stratum::patch || strata->kind(i) == Stratum::interior) && !(frozen && (*frozen)[size_t(i)]))
+      strata->join_curve(i, x.data() + size_t(i) * size_t(d), info.spacing[size_t(i)]);
     if (strata && (strata->kind(i) == Stratum::curve || strata->kind(i) == Stratum::patch)) project[size_t(i)] = 1;
     if (!project[size_t(i)] || (frozen && (*frozen)[size_t(i)])) continue;
     double* p = x.data() + size_t(i) * size_t(d);
@@ -537,7 +539,7 @@ RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const
     double m[3], q[3];
     for (int c = 0; c < d; ++c) m[c] = 0.5 * (pa[c] + pb[c]);
     const bool ba = on_boundary(pa), bb = on_boundary(pb);
-    const int ca = ba ? curve_of(pa) : -1, cb = bb ? curve_of(pb) : -1;
+    const int ca = curve_of(pa), cb = curve_of(pb);
     if (ca >= 0 && ca == cb) {
       curves.project(ca, m, q);
       std::copy_n(q, d, m);

@@ -526,6 +526,23 @@ TEST(CliFeatures, BoxKeepsEveryEdgeAsAChainAndHidesNoVertex) {
   EXPECT_EQ(j["stop"], "converged");
 }
 
+TEST(CliFeatures, PolyConstraintsInsideAreChainsOfMeshEdges) {
+  // a material interface across the square, a crack, an inclusion with a segment inside, a fixed point
+  const std::string domain = std::string(HOT_SOURCE_DIR) + "/tests/data/domains/interface.poly";
+  const nlohmann::json j = optimize_report("--domain " + domain + " --vertices 800", "interface");
+  ASSERT_TRUE(j.contains("features"));
+  const auto& f = j["features"];
+  EXPECT_EQ(f["curves"], 8);
+  EXPECT_EQ(f["corners"], 16);
+  EXPECT_EQ(f["corners_kept"], 16);
+  EXPECT_GT(f["curve_vertices"].get<int>(), 20);
+  EXPECT_EQ(f["missing_chain_edges"], 0);
+  EXPECT_LE(f["hausdorff_relative"].get<double>(), 1e-6);
+  EXPECT_LE(f["longest_edge_over_target"].get<double>(), 2.0);
+  EXPECT_EQ(j["final"]["hidden_vertices"], 0);
+  EXPECT_EQ(j["stop"], "converged");
+}
+
 TEST(CliFeatures, SurfaceFeaturesByAngleOrByPolylineFile) {
   const fs::path cube = write("cube.off", kCubeOff);
   // detected at the default 60 degrees: the 12 edges

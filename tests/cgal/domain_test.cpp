@@ -332,20 +332,24 @@ TEST(PolyFile, VerticesFromTheSiblingNodeFile) {
 
 TEST(PolyFile, Errors) {
   TempDir dir;
-  // vertex 7 on three segments
-  const std::string three = dir.write("three.poly",
-                                      "9 2 0 0\n1 0 0\n2 4 0\n3 4 4\n4 0 4\n5 1 1\n6 3 1\n7 3 3\n8 1 3\n9 2 2\n"
-                                      "9 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n5 5 6\n6 6 7\n7 7 8\n8 8 5\n9 7 9\n0\n");
-  const std::string msg = expect_error<InputError>([&] { hot::make_domain(three); },
-                                                   {three + ":8:", "vertex 7 is on 3 segments: the segments do not form closed loops"});
-  // an open chain
+  // an open chain encloses nothing
   const std::string open = dir.write("open.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n2 0\n1 1 2\n2 2 3\n0\n");
-  expect_error<InputError>([&] { hot::make_domain(open); }, {open + ":2:", "vertex 1 is on 1 segment"});
-  // the hole point lies inside the domain
-  std::string bad_hole = kSquareWithHolePoly;
-  bad_hole.replace(bad_hole.rfind("1 2 2"), 5, "1 0.5 0.5");
-  const std::string hole = dir.write("badhole.poly", bad_hole);
-  expect_error<GeometryError>([&] { hot::make_domain(hole); }, {hole + ": ", "hole 1 (line 21)", "inside the domain"});
+  expect_error<InputError>([&] { hot::make_domain(open); }, {open + ":5:", "the segments enclose no region"});
+  // every region holds a hole point
+  const std::string all_holes = dir.write("allholes.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n1\n1 0.2 0.2\n");
+  expect_error<InputError>([&] { hot::make_domain(all_holes); }, {all_holes + ":5:", "every region", "holds a hole point"});
+  // a hole point on a segment
+  const std::string on_seg = dir.write("onseg.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n1\n1 0.5 0\n");
+  expect_error<InputError>([&] { hot::make_domain(on_seg); }, {on_seg + ":10:", "hole 1", "lies on segment 1 (line 6)"});
+  // crossing segments: the square's diagonals
+  const std::string cross = dir.write("cross.poly", "4 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n6 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n5 1 3\n6 2 4\n");
+  expect_error<InputError>([&] { hot::make_domain(cross); }, {cross + ":12:", "segment 6 (line 12", "meets segment 5 (line 11", "other than at a shared end vertex"});
+  // a vertex on a segment it does not end
+  const std::string tee = dir.write("tee.poly", "4 2 0 0\n1 0 0\n2 2 0\n3 0 2\n4 1 0\n3 0\n1 1 2\n2 2 3\n3 3 1\n");
+  expect_error<InputError>([&] { hot::make_domain(tee); }, {tee + ":5:", "vertex 4 (1, 0) lies on segment 1 (line 7"});
+  // two triangles touching at a vertex
+  const std::string touch = dir.write("touch.poly", "5 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 2 1\n5 2 2\n6 0\n1 1 2\n2 2 3\n3 3 1\n4 3 4\n5 4 5\n6 5 3\n");
+  expect_error<InputError>([&] { hot::make_domain(touch); }, {touch + ":4:", "vertex 3 (1, 1) is on 4 boundary segments", "touch"});
   // syntax errors, with lines
   const std::string nonnum = dir.write("nonnum.poly", "3 2 0 0\n1 0 0\n2 1 x\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n");
   expect_error<InputError>([&] { hot::make_domain(nonnum); }, {nonnum + ":3:", "non-numeric value 'x'"});
@@ -361,10 +365,112 @@ TEST(PolyFile, Errors) {
   expect_error<InputError>([&] { hot::make_domain(self); }, {self + ":6:", "joins vertex 1 to itself"});
   const std::string empty = dir.write("empty.poly", "# nothing\n");
   expect_error<InputError>([&] { hot::make_domain(empty); }, {empty + ": ", "empty file"});
-  // geometry from a .poly: a bow tie, named with file vertex numbers and lines
+  // a bow tie: crossing segments, named with their lines and vertices
   const std::string bow = dir.write("bow.poly", "4 2 0 0\n1 0 0\n2 1 1\n3 1 0\n4 0 1\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n");
-  expect_error<GeometryError>([&] { hot::make_domain(bow); }, {bow + ": ", "self-intersecting", "vertex 1 (line 2)"});
+  expect_error<InputError>([&] { hot::make_domain(bow); },
+                           {bow + ":9:", "segment 3 (line 9, from vertex 3 (1, 0)", "meets segment 1 (line 7", "other than at a shared end vertex"});
   expect_error<InputError>([&] { hot::make_domain(dir.file("missing.poly")); }, {"missing.poly", "cannot open file"});
+}
+
+TEST(PolyFile, ReadAsTriangleReadsAGraph) {
+  TempDir dir;
+  // the hole point in the ring between the squares: the inner square is the domain
+  std::string ring_hole = kSquareWithHolePoly;
+  ring_hole.replace(ring_hole.rfind("1 2 2"), 5, "1 0.5 0.5");
+  const auto inner = hot::make_domain(dir.write("ringhole.poly", ring_hole));
+  EXPECT_DOUBLE_EQ(inner->volume(), 4.0);
+  EXPECT_TRUE(inside(*inner, 2, 2));
+  EXPECT_FALSE(inside(*inner, 0.5, 0.5));
+  // no hole point: the inner square is a constraint inside the whole square, and so is a segment into it;
+  // vertex 7, on three segments, is a corner
+  const std::string three = dir.write("three.poly",
+                                      "9 2 0 0\n1 0 0\n2 4 0\n3 4 4\n4 0 4\n5 1 1\n6 3 1\n7 3 3\n8 1 3\n9 2 2\n"
+                                      "9 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n5 5 6\n6 6 7\n7 7 8\n8 8 5\n9 7 9\n0\n");
+  const auto whole = hot::make_domain(three);
+  EXPECT_DOUBLE_EQ(whole->volume(), 16.0);
+  EXPECT_DOUBLE_EQ(whole->boundary_measure(), 16.0);
+  EXPECT_NEAR(whole->interior_curve_length(), 8.0 + std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(whole->feature_curves().size(), 5u);  // the inner square's 4 sides (its corners turn), the segment
+  EXPECT_EQ(whole->corners().size(), 2u * (4 + 4 + 1));  // outer corners, inner corners, the segment's free end
+  EXPECT_TRUE(inside(*whole, 2, 2));
+  // segments in a hole or outside every region are ignored (Triangle eats them), isolated vertices outside too
+  const hot::PolyFile pf = hot::read_poly_file(dir.write(
+      "dropped.poly", "6 2 0 0\n1 0 0\n2 1 0\n3 0 1\n4 5 5\n5 6 6\n6 9 9\n4 0\n1 1 2\n2 2 3\n3 3 1\n4 4 5\n0\n"));
+  EXPECT_EQ(pf.dropped_segments, 1);
+  EXPECT_TRUE(pf.features.empty());
+  ASSERT_EQ(pf.loops.size(), 1u);
+}
+
+TEST(PolyFile, ConstraintsInsideTheDomain) {
+  const auto d = hot::make_domain(fixture("interface.poly"));
+  EXPECT_DOUBLE_EQ(d->volume(), 16.0);
+  EXPECT_DOUBLE_EQ(d->boundary_measure(), 16.0);
+  // the interface (2 pieces: it turns at (2, 2.5)), the crack, the diamond's 4 sides, the segment inside it
+  const auto curves = d->feature_curves();
+  EXPECT_EQ(curves.size(), 8u);
+  const double interface = 2 * std::hypot(2.0, 0.5), crack = std::hypot(0.8, 0.4), diamond = 4 * 0.5, inner = 0.4;
+  EXPECT_NEAR(d->interior_curve_length(), interface + crack + diamond + inner, 1e-12);
+  // corners: the square's 4, the interface's two ends on the boundary and its kink, the crack's and the inner
+  // segment's ends, the diamond's 4 vertices, the fixed point (3, 1)
+  EXPECT_EQ(d->corners().size(), 2u * 16);
+  // the interface's ends on the boundary split its sides: 6 patches
+  EXPECT_EQ(d->patch_count(), 6);
+  // projections onto a constraint stay on it
+  const hot::FeatureCurves fc(2, curves);
+  double q[2], d2;
+  const double x[2] = {1.0, 2.6};
+  const int c = fc.nearest(x, q, &d2);
+  ASSERT_GE(c, 0);
+  EXPECT_NEAR(q[1], 2.0 + 0.25 * q[0], 1e-12);  // on the interface's first piece, y = 2 + x/4
+  // every sample of the strata is on the boundary, on a curve or a corner; every curve gets samples
+  std::mt19937_64 rng(1);
+  const std::vector<double> b = d->sample_boundary(200, rng);
+  std::vector<int> per_curve(curves.size(), 0);
+  for (size_t k = 0; k < b.size(); k += 2) {
+    d->project_to_boundary(&b[k], q);
+    const double db = std::hypot(q[0] - b[k], q[1] - b[k + 1]);
+    const int near = fc.nearest(&b[k], q, &d2);
+    EXPECT_TRUE(db < 1e-12 || d2 < 1e-24 || (b[k] == 3 && b[k + 1] == 1)) << b[k] << " " << b[k + 1];
+    if (d2 < 1e-24) ++per_curve[size_t(near)];
+  }
+  for (size_t k = 0; k < curves.size(); ++k) EXPECT_GE(per_curve[k], 2) << "curve " << k;
+  // interior samples keep clear of the curves
+  const std::vector<double> pts = hot::sample_domain(*d, 400, 1);
+  int close = 0;
+  for (size_t k = 0; k < pts.size(); k += 2) {
+    fc.nearest(&pts[k], q, &d2);
+    d->project_to_boundary(&pts[k], q);
+    const double db = std::hypot(q[0] - pts[k], q[1] - pts[k + 1]);
+    if (d2 > 1e-24 && db > 1e-12 && d2 < 0.01 * 0.2 * 0.2) ++close;
+  }
+  EXPECT_EQ(close, 0);
+}
+
+TEST(PolygonDomain, ConstraintErrors) {
+  const std::vector<std::vector<double>> square = {{0, 0, 4, 0, 4, 4, 0, 4}};
+  hot::PolygonFeatures outside;
+  outside.curves = {{1, 1, 5, 1}};
+  expect_error<GeometryError>([&] { hot::make_polygon_domain(square, "P", {}, outside); }, {"P: ", "feature curve 1", "outside the domain"});
+  hot::PolygonFeatures crossing;
+  crossing.curves = {{1, 1, 3, 3}, {1, 3, 3, 1}};
+  expect_error<GeometryError>([&] { hot::make_polygon_domain(square, "P", {}, crossing); }, {"P: ", "meets", "other than at a shared vertex"});
+  hot::PolygonFeatures tee;  // ends in the middle of a side, not at a polygon vertex
+  tee.curves = {{2, 2, 2, 0}};
+  expect_error<GeometryError>([&] { hot::make_polygon_domain(square, "P", {}, tee); }, {"P: ", "meets the segment of the boundary"});
+  hot::PolygonFeatures notch;  // a chord of the L-shape's notch, outside
+  notch.curves = {{2, 1, 1, 2}};
+  expect_error<GeometryError>([&] { hot::make_polygon_domain({{0, 0, 2, 0, 2, 1, 1, 1, 1, 2, 0, 2}}, "L", {}, notch); },
+                              {"L: ", "runs outside the domain"});
+  hot::PolygonFeatures point;
+  point.points = {9, 9};
+  expect_error<GeometryError>([&] { hot::make_polygon_domain(square, "P", {}, point); }, {"P: ", "fixed point 1", "outside"});
+  // a closed constraint without corners stays one closed curve
+  hot::PolygonFeatures circle;
+  for (int k = 0; k <= 100; ++k) circle.curves.resize(1), circle.curves[0].insert(circle.curves[0].end(), {2 + std::cos(2 * std::numbers::pi * (k % 100) / 100), 2 + std::sin(2 * std::numbers::pi * (k % 100) / 100)});
+  const auto d = hot::make_polygon_domain(square, "P", {}, circle);
+  ASSERT_EQ(d->feature_curves().size(), 1u);
+  EXPECT_TRUE(hot::FeatureCurves(2, d->feature_curves()).closed(0));
+  EXPECT_EQ(d->corners().size(), 8u);
 }
 
 // ---- simple polygon files ------------------------------------------------------------------------------

@@ -132,7 +132,7 @@ void expect_strata_kept(const std::string& name, int n, Method method, int itera
     }
   }
   EXPECT_EQ(counted[0], int(corners.size() / size_t(d)));
-  if (d == 3) {
+  if (curves.size() > 0) {
     EXPECT_GT(counted[1], 0);
     EXPECT_GT(moved_on_curve, 0) << "curve vertices did not slide at all: the test would not see them leave";
   }
@@ -147,6 +147,11 @@ void expect_strata_kept(const std::string& name, int n, Method method, int itera
 }
 
 TEST(Strata, VerticesStayOnTheirStratumThroughOdtSteps) { expect_strata_kept("box", 400, Method::odt, 5); }
+// 2D constraints inside the domain (.poly segments with the domain on both sides): their vertices slide along
+// them, their ends, kinks and junctions never move
+const std::string kInterface = std::string(HOT_SOURCE_DIR) + "/tests/data/domains/interface.poly";
+TEST(Strata, ConstraintVerticesInsideSlideAlongTheirCurvesThroughHotSteps) { expect_strata_kept(kInterface, 400, Method::hot, 8); }
+TEST(Strata, ConstraintVerticesInsideSlideAlongTheirCurvesThroughCvtSteps) { expect_strata_kept(kInterface, 400, Method::cvt, 5); }
 TEST(Strata, VerticesStayOnTheirStratumThroughHotSteps) { expect_strata_kept("box", 400, Method::hot, 8); }
 TEST(Strata, PolygonVerticesSlideAlongTheirSides) { expect_strata_kept("lshape", 300, Method::hot, 8); }
 

@@ -42,7 +42,13 @@ class Domain {
   // vertex on a patch slides on that patch. A domain without features has one patch, its whole boundary.
   //
   // Feature curves as polylines, dim() coordinates per point; a closed loop repeats its first point last.
+  // In 3D they lie on the boundary (sharp edges). In 2D they are constraints inside the domain (the .poly
+  // segments with the domain on both sides: material interfaces, cracks), whose vertices slide along them
+  // like boundary vertices along the boundary, and whose ends and junctions are corners.
   virtual std::vector<std::vector<double>> feature_curves() const { return {}; }
+  // Total length of the feature curves inside the domain (2D; 0 in 3D, where curves lie on the boundary).
+  // sample_boundary spreads its points over the boundary and these curves at one spacing.
+  virtual double interior_curve_length() const { return 0; }
   virtual int patch_count() const { return 1; }
   // The closest point of the boundary to x, and the patch it is on.
   virtual int project_to_boundary_patch(const double* x, double* out) const {
@@ -126,10 +132,24 @@ using VertexNamer = std::function<std::string(int loop, int index)>;
 // even-odd rule. `name` is the domain's name and the prefix of error messages. Throws GeometryError("NAME:
 // ...") for: no vertices, a loop of fewer than 3 vertices, non-finite coordinates, duplicate consecutive
 // vertices, a loop of zero area, a loop crossing or touching itself or another loop.
+//
+// `features`: constraints inside the domain (Domain::feature_curves in 2D). Each curve a polyline (flat x y;
+// closed when its last point repeats its first) inside the domain, meeting the boundary and the other curves
+// only at shared vertices; `points` are fixed points inside (isolated .poly vertices). The curves' ends,
+// their junctions, their vertices where they turn by more than ~5 degrees (as polygon corners) and their
+// contacts with the boundary become corners. Throws GeometryError for a curve outside the domain or crossing
+// the boundary or another curve.
+struct PolygonFeatures {
+  std::vector<std::vector<double>> curves;
+  std::vector<double> points;
+  bool empty() const { return curves.empty() && points.empty(); }
+};
 std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> loops, std::string name,
-                                            const VertexNamer& namer = {});
+                                            const VertexNamer& namer = {}, const PolygonFeatures& features = {});
 
-// Reads a polygon domain file: Triangle .poly (loops from segments, hole points checked), or .xy / .txt /
+// Reads a polygon domain file: Triangle .poly (a planar straight-line graph, read as Triangle reads it: the
+// regions its segments enclose, minus those holding a hole point; segments with the domain on both sides are
+// kept as constraints, PolygonFeatures), or .xy / .txt /
 // .csv (one "x y" or "x,y" vertex per line: a simple polygon). Syntax errors: InputError(path, line, ...);
 // geometry errors: GeometryError("PATH: ...").
 std::unique_ptr<Domain> read_polygon_domain(const std::string& path);

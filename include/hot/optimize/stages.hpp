@@ -59,13 +59,15 @@ class Strata {
   void project(const Domain& domain, int i, const double* p, double* q, bool assign);
   // A patch vertex that came within kJoinCurve of its spacing of a feature curve joins that curve (returns it,
   // or -1): it sits in a gap of the curve's chain, inside the diametral ball of a chain edge, which it would
-  // otherwise keep out of the regular triangulation.
+  // otherwise keep out of the regular triangulation. Where the curves are inside the domain (2D constraints),
+  // interior vertices join them the same way.
   int join_curve(int i, const double* p, double spacing);
 
  private:
   std::vector<Stratum> kind_;
   std::vector<int> index_;  // curve or patch
   FeatureCurves curves_;
+  bool interior_curves_ = false;  // the curves are inside the domain (2D), not on its boundary
 };
 
 // Reprojection rules of Section 4.1 on the triangulation of the current positions x: a vertex goes onto the

@@ -220,7 +220,7 @@ std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t
   detail::check_sample_count(domain, count);
   std::mt19937_64 rng(seed);
   // Boundary share at the interior spacing h: 2D: n h^2 ~ A, nb h ~ P; 3D: n h^3 ~ V, nb h^2 ~ S.
-  const double n = count, V = domain.volume(), S = domain.boundary_measure();
+  const double n = count, V = domain.volume(), S = detail::sampled_boundary_measure(domain);
   const int boundary =
       dim == 2 ? int(std::lround(S * std::sqrt(n / V))) : int(std::lround(S * std::pow(n / V, 2.0 / 3.0)));
   std::vector<double> pts = detail::boundary_samples(domain, count, boundary, rng);
@@ -228,18 +228,15 @@ std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t
   domain.bounding_box(lo, hi);
   const double h = dim == 2 ? std::sqrt(V / n) : std::cbrt(V / n);
   std::uniform_real_distribution<double> u(0.0, 1.0);
+  const detail::StrataClearance clearance(domain);
   long attempts = 0;
   while (int(pts.size()) < count * dim) {
     if (++attempts > 1000L * count + 100000) throw GeometryError("could not sample the inside of domain " + domain.name());
     double p[3];
     for (int i = 0; i < dim; ++i) p[i] = lo[i] + (hi[i] - lo[i]) * u(rng);
     if (!domain.contains(p)) continue;
-    // keep interior samples a fraction of the spacing away from the boundary
-    double q[3];
-    domain.project_to_boundary(p, q);
-    double d2 = 0;
-    for (int i = 0; i < dim; ++i) d2 += (p[i] - q[i]) * (p[i] - q[i]);
-    if (d2 < 0.09 * h * h) continue;
+    // keep interior samples a fraction of the spacing away from the boundary (and the curves inside)
+    if (clearance.squared(p) < 0.09 * h * h) continue;
     pts.insert(pts.end(), p, p + dim);
   }
   return pts;

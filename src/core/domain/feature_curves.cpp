@@ -167,14 +167,40 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
   if (mesh.ambient_dim != d) return out;
   const std::vector<double> corners = domain.corners();
   out.corners = int(corners.size() / size_t(d));
-  // vertices on the boundary
+  const FeatureCurves curves(d, domain.feature_curves());
+  // vertices on the boundary, or on a curve inside the domain (2D)
   std::vector<int> boundary;
+  const bool inside_curves = domain.interior_curve_length() > 0;
   for (int i = 0; i < n; ++i) {
     if (!used[size_t(i)]) continue;
     double q[3], s2 = 0;
     domain.project_to_boundary(mesh.point(i), q);
     for (int c = 0; c < d; ++c) s2 += (q[c] - mesh.point(i)[c]) * (q[c] - mesh.point(i)[c]);
+    if (inside_curves && s2 > tol2) curves.nearest(mesh.point(i), q, &s2);
     if (s2 <= tol2) boundary.push_back(i);
+  }
+  // corners inside the domain (2D fixed points, isolated .poly vertices): their vertices count too
+  std::vector<double> inner_corners;
+  for (size_t k = 0; k + size_t(d) <= corners.size(); k += size_t(d)) {
+    double q[3], s2 = 0;
+    domain.project_to_boundary(&corners[k], q);
+    for (int c = 0; c < d; ++c) s2 += (q[c] - corners[k + size_t(c)]) * (q[c] - corners[k + size_t(c)]);
+    if (s2 > tol2) inner_corners.insert(inner_corners.end(), corners.begin() + long(k), corners.begin() + long(k) + d);
+  }
+  if (!inner_corners.empty()) {
+    std::vector<char> listed(size_t(n), 0);
+    for (int i : boundary) listed[size_t(i)] = 1;
+    for (int i = 0; i < n; ++i) {
+      if (!used[size_t(i)] || listed[size_t(i)]) continue;
+      for (size_t k = 0; k + size_t(d) <= inner_corners.size(); k += size_t(d)) {
+        double s2 = 0;
+        for (int c = 0; c < d; ++c) s2 += (inner_corners[k + size_t(c)] - mesh.point(i)[c]) * (inner_corners[k + size_t(c)] - mesh.point(i)[c]);
+        if (s2 <= tol2) {
+          boundary.push_back(i);
+          break;
+        }
+      }
+    }
   }
   std::vector<char> is_corner(size_t(n), 0);
   for (size_t k = 0; k + size_t(d) <= corners.size(); k += size_t(d)) {
@@ -186,7 +212,6 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
     }
     out.corners_kept += kept ? 1 : 0;
   }
-  const FeatureCurves curves(d, domain.feature_curves());
   out.curves = curves.size();
   std::vector<char> on_curve(size_t(n), 0);
   for (int c = 0; c < curves.size(); ++c) {

@@ -48,7 +48,7 @@ DensityIntegrals integrate_densities(const Domain& domain, const SizingField& si
     bsum += std::pow(h, -(d - 1));
     out.h_min_boundary = std::min(out.h_min_boundary, h);
   }
-  out.boundary = domain.boundary_measure() * bsum / double(b.size() / size_t(d));
+  out.boundary = detail::sampled_boundary_measure(domain) * bsum / double(b.size() / size_t(d));
   return out;
 }
 
@@ -99,7 +99,7 @@ std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t
   const std::vector<double> corners = domain.corners();
   std::vector<double> pts = corners;
   // thinning keeps a fraction mean((h_min / h)^(d-1)) = h_min^(d-1) Ib / S of the even pattern
-  const double fine_factor = I.boundary / (domain.boundary_measure() * std::pow(I.h_min_boundary, -(d - 1)));
+  const double fine_factor = I.boundary / (detail::sampled_boundary_measure(domain) * std::pow(I.h_min_boundary, -(d - 1)));
   const long fine = std::max(long(d + 1), std::lround(double(boundary_target) / std::max(fine_factor, 1e-6)));
   std::vector<double> even = domain.sample_boundary(int(std::min<long>(fine, 50L * count)), rng);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -120,6 +120,7 @@ std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
   long attempts = 0;
+  const detail::StrataClearance clearance(domain);
   while (int(pts.size()) < count * d) {
     if (++attempts > 10000L * count + 1000000) throw GeometryError("could not sample the inside of domain " + domain.name());
     double p[3];
@@ -127,10 +128,7 @@ std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t
     if (!domain.contains(p)) continue;
     const double h = sizing.size(p);
     if (u(rng) >= std::pow(I.h_min_inside / h, d)) continue;
-    double q[3], d2 = 0;
-    domain.project_to_boundary(p, q);
-    for (int i = 0; i < d; ++i) d2 += (p[i] - q[i]) * (p[i] - q[i]);
-    if (d2 < 0.09 * t * t * h * h) continue;
+    if (clearance.squared(p) < 0.09 * t * t * h * h) continue;
     pts.insert(pts.end(), p, p + d);
   }
   return pts;

@@ -24,12 +24,10 @@ LatticePoints lattice_points(const Domain& domain, double a, const double* offse
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
   LatticePoints out;
+  const detail::StrataClearance clearance(domain);
   auto consider = [&](const double* p) {
     if (!domain.contains(p)) return;
-    double q[3], s = 0;
-    domain.project_to_boundary(p, q);
-    for (int c = 0; c < d; ++c) s += (p[c] - q[c]) * (p[c] - q[c]);
-    const double dist = std::sqrt(s);
+    const double dist = std::sqrt(clearance.squared(p));
     if (dist < gap) return;
     out.points.insert(out.points.end(), p, p + d);
     out.distance.push_back(dist);
@@ -69,7 +67,7 @@ std::vector<double> lattice_sample_domain(const Domain& domain, int count, std::
   const int dim = domain.dim();
   detail::check_sample_count(domain, count);
   std::mt19937_64 rng(seed);
-  const double n = count, V = domain.volume(), S = domain.boundary_measure();
+  const double n = count, V = domain.volume(), S = detail::sampled_boundary_measure(domain);
   // The lattice's spacing for n points in V: hexagonal, (sqrt(3)/2) a^2 per point; BCC, a^3 / 2 per point.
   const double a_total = dim == 2 ? std::sqrt(2 * V / (std::sqrt(3.0) * n)) : std::cbrt(2 * V / n);
   // Boundary points at the lattice's edge length (2D: a; 3D: the BCC nearest-neighbour distance sqrt(3)/2 a,

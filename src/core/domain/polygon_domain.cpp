@@ -16,6 +16,8 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
+#include <functional>
 #include <numeric>
 #include <sstream>
 #include <utility>
@@ -147,10 +149,26 @@ double loop_signed_area(const std::vector<P>& loop) {
   return 0.5 * twice;
 }
 
+// Whether a polyline turns by more than ~5 degrees at b (from a to c): a corner.
+bool turns(const P& a, const P& b, const P& c) {
+  const double ux = b.x - a.x, uy = b.y - a.y, vx = c.x - b.x, vy = c.y - b.y;
+  const double cosang = (ux * vx + uy * vy) / (std::hypot(ux, uy) * std::hypot(vx, vy));
+  return cosang < 0.996;
+}
+
 class PolygonDomain final : public Domain {
  public:
-  PolygonDomain(std::vector<std::vector<P>> loops, std::string name, double area, P lo, P hi)
-      : name_(std::move(name)), loops_(std::move(loops)), area_(area), lo_(lo), hi_(hi) {
+  // curves: the constraints inside (split at their corners); points: corners besides the loops' own (the
+  // curves' ends, junctions and kinks, their contacts with the boundary, fixed points).
+  PolygonDomain(std::vector<std::vector<P>> loops, std::string name, double area, P lo, P hi,
+                std::vector<std::vector<P>> curves = {}, std::vector<P> points = {})
+      : name_(std::move(name)), loops_(std::move(loops)), area_(area), lo_(lo), hi_(hi), curves_(std::move(curves)),
+        points_(std::move(points)) {
+    for (const auto& c : curves_)
+      for (size_t i = 0; i + 1 < c.size(); ++i) {
+        curve_segs_.push_back({c[i], c[i + 1]});
+        curve_length_ += std::hypot(c[i + 1].x - c[i].x, c[i + 1].y - c[i].y);
+      }
     for (const auto& loop : loops_)
       for (size_t i = 0; i < loop.size(); ++i) {
         const P& a = loop[i];
@@ -166,7 +184,7 @@ class PolygonDomain final : public Domain {
       const size_t n = loop.size();
       size_t start = n;
       for (size_t i = 0; i < n && start == n; ++i)
-        if (is_corner(loop, i)) start = i;
+        if (is_corner(loop, i) || is_point(loop[i])) start = i;
       seg_patch_.resize(first + n);
       if (start == n) {
         for (size_t i = 0; i < n; ++i) seg_patch_[first + i] = patches_;
@@ -174,7 +192,7 @@ class PolygonDomain final : public Domain {
       } else {
         for (size_t k = 0; k < n; ++k) {
           const size_t i = (start + k) % n;
-          if (k > 0 && is_corner(loop, i)) ++patches_;
+          if (k > 0 && (is_corner(loop, i) || is_point(loop[i]))) ++patches_;
           seg_patch_[first + i] = patches_;  // segment i runs from vertex i to vertex i + 1
         }
         ++patches_;
@@ -218,40 +236,70 @@ class PolygonDomain final : public Domain {
 
   // Polygon vertices where the boundary turns by more than ~5 degrees.
   static bool is_corner(const std::vector<P>& loop, size_t i) {
-    const P& a = loop[(i + loop.size() - 1) % loop.size()];
-    const P& b = loop[i];
-    const P& c = loop[(i + 1) % loop.size()];
-    const double ux = b.x - a.x, uy = b.y - a.y, vx = c.x - b.x, vy = c.y - b.y;
-    const double cosang = (ux * vx + uy * vy) / (std::hypot(ux, uy) * std::hypot(vx, vy));
-    return cosang < 0.996;
+    return turns(loop[(i + loop.size() - 1) % loop.size()], loop[i], loop[(i + 1) % loop.size()]);
+  }
+  bool is_point(const P& p) const {
+    for (const P& q : points_)
+      if (q.x == p.x && q.y == p.y) return true;
+    return false;
   }
   std::vector<double> corners() const override {
     std::vector<double> out;
     for (const auto& loop : loops_)
       for (size_t i = 0; i < loop.size(); ++i)
         if (is_corner(loop, i)) out.insert(out.end(), {loop[i].x, loop[i].y});
+    for (const P& q : points_) {
+      bool listed = false;  // a curve's contact with the boundary at a polygon corner
+      for (size_t k = 0; k < out.size() && !listed; k += 2) listed = out[k] == q.x && out[k + 1] == q.y;
+      if (!listed) out.insert(out.end(), {q.x, q.y});
+    }
     return out;
   }
+  std::vector<std::vector<double>> feature_curves() const override {
+    std::vector<std::vector<double>> out;
+    for (const auto& c : curves_) {
+      std::vector<double> flat;
+      for (const P& p : c) flat.insert(flat.end(), {p.x, p.y});
+      out.push_back(std::move(flat));
+    }
+    return out;
+  }
+  double interior_curve_length() const override { return curve_length_; }
 
-  // Every polygon vertex first (even when that is more than `count`), then count - #vertices points at a
-  // common spacing h along all loops: an edge of length L gets round(L/h - 1) points inside it.
+  // Every polygon vertex, curve vertex and fixed point first (even when that is more than `count`), then
+  // count - #vertices points at a common spacing h along all loops and curves: an edge of length L gets
+  // round(L/h - 1) points inside it.
   std::vector<double> sample_boundary(int count, std::mt19937_64&) const override {
     std::vector<double> pts;
     for (const auto& loop : loops_)
       for (const P& v : loop) pts.insert(pts.end(), {v.x, v.y});
-    const int nv = int(segs_.size());
-    const long extra = long(count) - nv;
+    // curve vertices not on a loop (a curve's ends on the boundary are loop vertices), and the fixed points
+    std::vector<P> extra_vertices;
+    for (const auto& c : curves_)
+      for (const P& v : c) extra_vertices.push_back(v);
+    extra_vertices.insert(extra_vertices.end(), points_.begin(), points_.end());
+    std::sort(extra_vertices.begin(), extra_vertices.end(), [](const P& a, const P& b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
+    extra_vertices.erase(std::unique(extra_vertices.begin(), extra_vertices.end(), [](const P& a, const P& b) { return a.x == b.x && a.y == b.y; }),
+                         extra_vertices.end());
+    for (const P& v : extra_vertices) {
+      double q[2];
+      project_to_boundary(v.data(), q);
+      if (!(q[0] == v.x && q[1] == v.y)) pts.insert(pts.end(), {v.x, v.y});
+    }
+    std::vector<Seg> all = segs_;
+    all.insert(all.end(), curve_segs_.begin(), curve_segs_.end());
+    const double perimeter = perimeter_ + curve_length_;
+    const long extra = long(count) - long(pts.size() / 2);
     if (extra <= 0) return pts;
-    std::vector<double> len(segs_.size());
-    for (size_t e = 0; e < segs_.size(); ++e)
-      len[e] = std::hypot(segs_[e].b.x - segs_[e].a.x, segs_[e].b.y - segs_[e].a.y);
+    std::vector<double> len(all.size());
+    for (size_t e = 0; e < all.size(); ++e) len[e] = std::hypot(all[e].b.x - all[e].a.x, all[e].b.y - all[e].a.y);
     auto inner = [&](double h) {
       double s = 0;
       for (double l : len) s += std::max(0.0, l / h - 1.0);
       return s;
     };
     // inner(h) decreases with h; inner(P / count) >= extra, inner(P) = 0
-    double hlo = perimeter_ / double(count), hhi = perimeter_;
+    double hlo = perimeter / double(count), hhi = perimeter;
     for (int it = 0; it < 100; ++it) {
       const double mid = 0.5 * (hlo + hhi);
       (inner(mid) > double(extra) ? hlo : hhi) = mid;
@@ -269,10 +317,10 @@ class PolygonDomain final : public Domain {
     std::iota(order.begin(), order.end(), size_t(0));
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return frac[a] > frac[b]; });
     for (size_t i = 0; assigned < extra; i = (i + 1) % order.size(), ++assigned) ++k[order[i]];
-    for (size_t e = 0; e < segs_.size(); ++e)
+    for (size_t e = 0; e < all.size(); ++e)
       for (long j = 1; j <= k[e]; ++j) {
         const double t = double(j) / double(k[e] + 1);
-        const Seg& s = segs_[e];
+        const Seg& s = all[e];
         pts.insert(pts.end(), {s.a.x + t * (s.b.x - s.a.x), s.a.y + t * (s.b.y - s.a.y)});
       }
     return pts;
@@ -407,6 +455,10 @@ class PolygonDomain final : public Domain {
   double area_ = 0, perimeter_ = 0, tol_ = 0;
   bool convex_ = false;
   P lo_, hi_;
+  std::vector<std::vector<P>> curves_;
+  std::vector<P> points_;
+  std::vector<Seg> curve_segs_;
+  double curve_length_ = 0;
   int nx_ = 1, ny_ = 1;
   double cw_ = 1, ch_ = 1;
   std::vector<std::vector<int>> cells_;
@@ -417,8 +469,149 @@ class PolygonDomain final : public Domain {
 
 // ---- construction and validation ----------------------------------------------------------------------
 
+namespace {
+
+// The constraints of a polygon domain, checked and split at their corners.
+struct FeatureGraph {
+  std::vector<std::vector<P>> curves;
+  std::vector<P> points;
+};
+
+FeatureGraph feature_graph(const std::vector<std::vector<P>>& loops, const PolygonFeatures& features, const Domain& domain,
+                           const std::function<void(const std::string&)>& fail) {
+  // One id per distinct point (loop vertices first), so that a curve meets the boundary or another curve
+  // exactly where they share a vertex.
+  std::map<std::pair<double, double>, int> id_of;
+  std::vector<P> pts;
+  std::vector<char> on_loop;
+  auto id = [&](const P& p, bool loop) {
+    auto [it, fresh] = id_of.emplace(std::make_pair(p.x, p.y), int(pts.size()));
+    if (fresh) pts.push_back(p), on_loop.push_back(loop ? 1 : 0);
+    return it->second;
+  };
+  struct Seg2 {
+    int a, b, curve;  // curve -1: a loop segment
+    int index;        // segment index in its curve (or loop)
+  };
+  std::vector<Seg2> segs;
+  for (size_t l = 0; l < loops.size(); ++l)
+    for (size_t i = 0; i < loops[l].size(); ++i)
+      segs.push_back({id(loops[l][i], true), id(loops[l][(i + 1) % loops[l].size()], true), -1, int(i)});
+  std::vector<std::vector<int>> curve_ids;
+  for (size_t c = 0; c < features.curves.size(); ++c) {
+    const auto& f = features.curves[c];
+    const std::string cname = "feature curve " + std::to_string(c + 1);
+    if (f.size() % 2 != 0) fail(cname + " has an odd number of coordinates");
+    if (f.size() < 4) fail(cname + " has fewer than 2 points");
+    std::vector<int> ids;
+    for (size_t i = 0; i < f.size(); i += 2) {
+      const P p{f[i], f[i + 1]};
+      if (!std::isfinite(p.x) || !std::isfinite(p.y)) fail(cname + ": point " + std::to_string(i / 2 + 1) + " has a non-finite coordinate");
+      if (!domain.contains(p.data())) fail(cname + ": point " + std::to_string(i / 2 + 1) + " " + point_text(p) + " is outside the domain");
+      ids.push_back(id(p, false));
+      if (ids.size() > 1 && ids[ids.size() - 2] == ids.back())
+        fail(cname + ": points " + std::to_string(i / 2) + " and " + std::to_string(i / 2 + 1) + " are both at " + point_text(p));
+    }
+    if (ids.size() == 3 && ids.front() == ids.back()) fail(cname + " is closed with only 2 distinct points");
+    for (size_t i = 0; i + 1 < ids.size(); ++i) segs.push_back({ids[i], ids[i + 1], int(c), int(i)});
+    curve_ids.push_back(std::move(ids));
+  }
+  std::vector<int> point_ids;
+  for (size_t k = 0; k + 1 < features.points.size(); k += 2) {
+    const P p{features.points[k], features.points[k + 1]};
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !domain.contains(p.data()))
+      fail("fixed point " + std::to_string(k / 2 + 1) + " " + point_text(p) + " is outside the domain");
+    point_ids.push_back(id(p, false));
+  }
+  auto seg_text = [&](const Seg2& s) {
+    const std::string where = s.curve < 0 ? std::string("the boundary") : "feature curve " + std::to_string(s.curve + 1);
+    return "the segment of " + where + " from " + point_text(pts[size_t(s.a)]) + " to " + point_text(pts[size_t(s.b)]);
+  };
+  // Crossings (the loops among themselves are checked already): pairs of segments whose x-ranges overlap.
+  std::vector<size_t> order(segs.size());
+  std::iota(order.begin(), order.end(), size_t(0));
+  auto xmin = [&](const Seg2& s) { return std::min(pts[size_t(s.a)].x, pts[size_t(s.b)].x); };
+  auto xmax = [&](const Seg2& s) { return std::max(pts[size_t(s.a)].x, pts[size_t(s.b)].x); };
+  std::sort(order.begin(), order.end(), [&](size_t u, size_t v) { return xmin(segs[u]) < xmin(segs[v]); });
+  for (size_t u = 0; u < order.size(); ++u)
+    for (size_t v = u + 1; v < order.size() && xmin(segs[order[v]]) <= xmax(segs[order[u]]); ++v) {
+      const Seg2& s = segs[order[u]];
+      const Seg2& t = segs[order[v]];
+      if (s.curve < 0 && t.curve < 0) continue;
+      const std::set<int> ends{s.a, s.b, t.a, t.b};
+      bool meet;
+      if (ends.size() == 2) {
+        meet = true;  // the same segment twice
+      } else if (ends.size() == 3) {
+        const int shared = (s.a == t.a || s.a == t.b) ? s.a : s.b;
+        const int so = s.a == shared ? s.b : s.a, to = t.a == shared ? t.b : t.a;
+        meet = folds_back(pts[size_t(so)], pts[size_t(shared)], pts[size_t(to)]);
+      } else {
+        meet = geometry2d::segments_intersect(pts[size_t(s.a)].data(), pts[size_t(s.b)].data(), pts[size_t(t.a)].data(),
+                                              pts[size_t(t.b)].data());
+      }
+      if (meet) fail(seg_text(s.curve >= 0 ? s : t) + " meets " + seg_text(s.curve >= 0 ? t : s) + " other than at a shared vertex");
+    }
+  // A curve segment between two boundary vertices may still run outside (across a notch): its midpoint.
+  for (const Seg2& s : segs) {
+    if (s.curve < 0) continue;
+    const P m{0.5 * (pts[size_t(s.a)].x + pts[size_t(s.b)].x), 0.5 * (pts[size_t(s.a)].y + pts[size_t(s.b)].y)};
+    if (!domain.contains(m.data())) fail(seg_text(s) + " runs outside the domain");
+  }
+  // Corners: curve vertices on other than two curve segments, on the boundary, or where the curve turns; and
+  // the fixed points.
+  std::vector<int> degree(pts.size(), 0);
+  for (const Seg2& s : segs)
+    if (s.curve >= 0) ++degree[size_t(s.a)], ++degree[size_t(s.b)];
+  std::vector<char> corner(pts.size(), 0);
+  for (size_t v = 0; v < pts.size(); ++v) corner[v] = degree[v] > 0 && (degree[v] != 2 || on_loop[v]);
+  for (const auto& ids : curve_ids) {
+    const bool closed = ids.front() == ids.back();
+    const size_t n = closed ? ids.size() - 1 : ids.size();
+    for (size_t i = 0; i < n; ++i) {
+      if (!closed && (i == 0 || i + 1 == n)) continue;
+      const int a = ids[(i + n - 1) % n], b = ids[i], c = ids[(i + 1) % n];
+      if (degree[size_t(b)] == 2 && turns(pts[size_t(a)], pts[size_t(b)], pts[size_t(c)])) corner[size_t(b)] = 1;
+    }
+  }
+  for (int p : point_ids) corner[size_t(p)] = 1;
+  FeatureGraph out;
+  for (size_t v = 0; v < pts.size(); ++v)
+    if (corner[v]) out.points.push_back(pts[v]);
+  // Curves split at their corners (a closed curve starts at its first corner, or stays one closed loop).
+  for (const auto& ids : curve_ids) {
+    const bool closed = ids.front() == ids.back();
+    const size_t n = closed ? ids.size() - 1 : ids.size();
+    size_t start = 0;
+    if (closed) {
+      start = n;
+      for (size_t i = 0; i < n && start == n; ++i)
+        if (corner[size_t(ids[i])]) start = i;
+      if (start == n) {
+        std::vector<P> loop;
+        for (size_t i = 0; i <= n; ++i) loop.push_back(pts[size_t(ids[i % n])]);
+        out.curves.push_back(std::move(loop));
+        continue;
+      }
+    }
+    const size_t steps = closed ? n : n - 1;
+    std::vector<P> piece{pts[size_t(ids[start])]};
+    for (size_t k = 1; k <= steps; ++k) {
+      const int v = ids[(start + k) % (closed ? n : ids.size())];
+      piece.push_back(pts[size_t(v)]);
+      if (corner[size_t(v)] || k == steps) {
+        out.curves.push_back(piece);
+        piece.assign(1, pts[size_t(v)]);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> flat_loops, std::string name,
-                                            const VertexNamer& namer) {
+                                            const VertexNamer& namer, const PolygonFeatures& features) {
   auto fail = [&](const std::string& why) -> void { throw GeometryError(name + ": " + why); };
   std::vector<std::vector<P>> loops;
   size_t total = 0;
@@ -538,7 +731,11 @@ std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> fla
       if (m != l && crosses_odd(loops[m], loops[l][0])) ++depth;
     area += (depth % 2 == 0 ? 1.0 : -1.0) * std::abs(areas[l]);
   }
-  return std::make_unique<PolygonDomain>(std::move(loops), std::move(name), area, lo, hi);
+  if (features.empty()) return std::make_unique<PolygonDomain>(std::move(loops), std::move(name), area, lo, hi);
+  auto domain = std::make_unique<PolygonDomain>(loops, name, area, lo, hi);  // for the inside tests
+  FeatureGraph g = feature_graph(loops, features, *domain, fail);
+  return std::make_unique<PolygonDomain>(std::move(loops), std::move(name), area, lo, hi, std::move(g.curves),
+                                         std::move(g.points));
 }
 
 LoopAssembly assemble_loops(int num_points, const std::vector<int>& segments, bool skip_isolated) {
@@ -724,6 +921,103 @@ VertexSection read_vertices(LineCursor& cur, const Line& header) {
   return out;
 }
 
+// Triangle's reading of a planar straight-line graph whose segments meet only at shared end vertices: the
+// domain is the union of the bounded faces, minus the faces holding a hole point.
+//
+// The faces come from the half-edges (half-edge h = 2s + e of segment s runs from segments[h] to
+// segments[h ^ 1]) sorted by angle around every vertex (exact predicates): following next(h), the half-edge
+// leaving h's head clockwise after h's twin, traces the boundary cycles with their face on the left. A cycle
+// of positive area is the outer boundary of a bounded face; the others (area <= 0: a component's outside, or
+// a tree's both sides) lie in the face of the smallest positive cycle of another component around them.
+struct PslgRegions {
+  std::vector<char> left_in, right_in;  // per segment: the face on its left / right is in the domain
+  std::vector<char> point_in;           // per vertex: in the domain (meaningful for vertices on no segment)
+  bool any_face = false;                // the segments enclose at least one region
+};
+
+PslgRegions pslg_regions(const std::vector<double>& xy, const std::vector<int>& segments, const std::vector<double>& holes) {
+  const int n = int(xy.size() / 2), m = int(segments.size() / 2);
+  auto pt = [&](int v) { return P{xy[size_t(2 * v)], xy[size_t(2 * v + 1)]}; };
+  auto head = [&](int h) { return segments[size_t(h ^ 1)]; };
+  std::vector<std::vector<int>> out(static_cast<size_t>(n));
+  for (int h = 0; h < 2 * m; ++h) out[size_t(segments[size_t(h)])].push_back(h);
+  std::vector<int> pos(size_t(2 * m));
+  for (int v = 0; v < n; ++v) {
+    const P o = pt(v);
+    auto half = [&](const P& q) { return (q.y > o.y || (q.y == o.y && q.x > o.x)) ? 0 : 1; };
+    std::sort(out[size_t(v)].begin(), out[size_t(v)].end(), [&](int a, int b) {
+      const P pa = pt(head(a)), pb = pt(head(b));
+      const int ha = half(pa), hb = half(pb);
+      if (ha != hb) return ha < hb;
+      return orient(o.data(), pa.data(), pb.data()) > 0;
+    });
+    for (size_t k = 0; k < out[size_t(v)].size(); ++k) pos[size_t(out[size_t(v)][k])] = int(k);
+  }
+  auto next = [&](int h) {
+    const auto& around = out[size_t(head(h))];
+    const int k = pos[size_t(h ^ 1)], deg = int(around.size());
+    return around[size_t((k + deg - 1) % deg)];
+  };
+  // connected components (union-find over the vertices)
+  std::vector<int> parent(static_cast<size_t>(n));
+  std::iota(parent.begin(), parent.end(), 0);
+  std::function<int(int)> find = [&](int v) { return parent[size_t(v)] == v ? v : parent[size_t(v)] = find(parent[size_t(v)]); };
+  for (int s = 0; s < m; ++s) parent[size_t(find(segments[size_t(2 * s)]))] = find(segments[size_t(2 * s + 1)]);
+  // cycles
+  double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()}, hi[2] = {-lo[0], -lo[1]};
+  for (int v = 0; v < n; ++v) lo[0] = std::min(lo[0], pt(v).x), lo[1] = std::min(lo[1], pt(v).y), hi[0] = std::max(hi[0], pt(v).x), hi[1] = std::max(hi[1], pt(v).y);
+  const double extent = std::max(hi[0] - lo[0], hi[1] - lo[1]);
+  std::vector<int> cycle_of(size_t(2 * m), -1);
+  std::vector<std::vector<P>> cycles;
+  std::vector<double> area;
+  std::vector<int> component;
+  for (int h0 = 0; h0 < 2 * m; ++h0) {
+    if (cycle_of[size_t(h0)] >= 0) continue;
+    std::vector<P> poly;
+    int h = h0;
+    do {
+      cycle_of[size_t(h)] = int(cycles.size());
+      poly.push_back(pt(segments[size_t(h)]));
+      h = next(h);
+    } while (h != h0);
+    area.push_back(loop_signed_area(poly));
+    component.push_back(find(segments[size_t(h0)]));
+    cycles.push_back(std::move(poly));
+  }
+  const double tiny = 1e-13 * extent * extent;  // a tree's two sides: zero area up to round-off
+  std::vector<int> positive;
+  for (size_t c = 0; c < cycles.size(); ++c)
+    if (area[c] > tiny) positive.push_back(int(c));
+  // the face (positive cycle) around point p, of a component other than `exclude`; -1: the unbounded face
+  auto face_around = [&](const P& p, int exclude) {
+    int best = -1;
+    for (int c : positive)
+      if (component[size_t(c)] != exclude && (best < 0 || area[size_t(c)] < area[size_t(best)]) && crosses_odd(cycles[size_t(c)], p))
+        best = c;
+    return best;
+  };
+  std::vector<int> face(cycles.size());
+  for (size_t c = 0; c < cycles.size(); ++c) face[c] = area[c] > tiny ? int(c) : face_around(cycles[c][0], component[c]);
+  std::vector<char> in(cycles.size(), 0);
+  for (int c : positive) in[size_t(c)] = 1;
+  for (size_t k = 0; k + 1 < holes.size(); k += 2) {
+    const int f = face_around({holes[k], holes[k + 1]}, -1);
+    if (f >= 0) in[size_t(f)] = 0;
+  }
+  PslgRegions r;
+  r.any_face = !positive.empty();
+  r.left_in.resize(size_t(m));
+  r.right_in.resize(size_t(m));
+  auto face_in = [&](int f) { return f >= 0 && in[size_t(f)]; };
+  for (int s = 0; s < m; ++s) {
+    r.left_in[size_t(s)] = face_in(face[size_t(cycle_of[size_t(2 * s)])]);
+    r.right_in[size_t(s)] = face_in(face[size_t(cycle_of[size_t(2 * s + 1)])]);
+  }
+  r.point_in.resize(size_t(n));
+  for (int v = 0; v < n; ++v) r.point_in[size_t(v)] = out[size_t(v)].empty() && face_in(face_around(pt(v), -1));
+  return r;
+}
+
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -798,12 +1092,128 @@ PolyFile read_poly_file(const std::string& path) {
     // regional attributes, if any, are ignored
   }
 
-  const LoopAssembly la = assemble_loops(n, segments, false);
-  if (!la.ok()) {
-    const std::string on = la.bad_degree == 0 ? "on no segment" : "on " + plural(la.bad_degree, "segment", "segments");
+  // No two segments may meet but at a shared vertex, and no vertex may lie on a segment it does not end.
+  std::vector<long> seg_lines;
+  {
+    seg_lines.assign(size_t(m), 0);
+    std::map<std::pair<int, int>, int> index;
+    for (int s = 0; s < m; ++s) index[std::minmax(segments[size_t(2 * s)], segments[size_t(2 * s + 1)])] = s;
+    for (const auto& [key, line] : seen) seg_lines[size_t(index[key])] = line;
+  }
+  auto pt = [&](int v) { return P{vs.coords[size_t(2 * v)], vs.coords[size_t(2 * v + 1)]}; };
+  auto vtext = [&](int v) { return "vertex " + std::to_string(vs.base + v) + " " + point_text(pt(v)); };
+  {
+    struct Box {
+      double xmin, xmax, ymin, ymax;
+      int seg;  // -1 - v: vertex v
+    };
+    std::vector<Box> boxes;
+    std::vector<int> degree(size_t(n), 0);
+    for (int s = 0; s < m; ++s) {
+      const P a = pt(segments[size_t(2 * s)]), b = pt(segments[size_t(2 * s + 1)]);
+      boxes.push_back({std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y), std::max(a.y, b.y), s});
+      ++degree[size_t(segments[size_t(2 * s)])], ++degree[size_t(segments[size_t(2 * s + 1)])];
+    }
+    for (int v = 0; v < n; ++v) boxes.push_back({pt(v).x, pt(v).x, pt(v).y, pt(v).y, -1 - v});
+    std::sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) { return a.xmin < b.xmin; });
+    auto seg_text = [&](int s) {
+      return "segment " + std::to_string(s + 1) + " (line " + std::to_string(seg_lines[size_t(s)]) + ", from " +
+             vtext(segments[size_t(2 * s)]) + " to " + vtext(segments[size_t(2 * s + 1)]) + ")";
+    };
+    for (size_t u = 0; u < boxes.size(); ++u)
+      for (size_t w = u + 1; w < boxes.size() && boxes[w].xmin <= boxes[u].xmax; ++w) {
+        const Box& A = boxes[u];
+        const Box& B = boxes[w];
+        if (A.ymax < B.ymin || B.ymax < A.ymin || (A.seg < 0 && B.seg < 0)) continue;
+        if (A.seg < 0 || B.seg < 0) {  // a vertex against a segment
+          const int v = A.seg < 0 ? -1 - A.seg : -1 - B.seg, s = A.seg < 0 ? B.seg : A.seg;
+          const int a = segments[size_t(2 * s)], b = segments[size_t(2 * s + 1)];
+          if (v == a || v == b) continue;
+          const P p = pt(v), pa = pt(a), pb = pt(b);
+          if (geometry2d::segments_intersect(pa.data(), pb.data(), p.data(), p.data()))
+            throw InputError(vs.file, vs.lines[size_t(v)],
+                             vtext(v) + " lies on " + seg_text(s) + " (segments may meet only at their end vertices)");
+          continue;
+        }
+        const int s = std::min(A.seg, B.seg), t = std::max(A.seg, B.seg);
+        const int s0 = segments[size_t(2 * s)], s1 = segments[size_t(2 * s + 1)];
+        const int t0 = segments[size_t(2 * t)], t1 = segments[size_t(2 * t + 1)];
+        bool meet;
+        if (s0 == t0 || s0 == t1 || s1 == t0 || s1 == t1) {
+          const int shared = (s0 == t0 || s0 == t1) ? s0 : s1;
+          meet = folds_back(pt(shared == s0 ? s1 : s0), pt(shared), pt(shared == t0 ? t1 : t0));
+        } else {
+          meet = geometry2d::segments_intersect(pt(s0).data(), pt(s1).data(), pt(t0).data(), pt(t1).data());
+        }
+        if (meet)
+          throw InputError(path, seg_lines[size_t(t)],
+                           seg_text(t) + " meets " + seg_text(s) + " other than at a shared end vertex");
+      }
+  }
+  for (size_t h = 0; h < out.hole_lines.size(); ++h) {
+    const P p{out.holes[2 * h], out.holes[2 * h + 1]};
+    for (int s = 0; s < m; ++s)
+      if (geometry2d::segments_intersect(pt(segments[size_t(2 * s)]).data(), pt(segments[size_t(2 * s + 1)]).data(), p.data(), p.data()))
+        throw InputError(path, out.hole_lines[h], "hole " + std::to_string(h + 1) + " at " + point_text(p) + " lies on segment " +
+                                                      std::to_string(s + 1) + " (line " + std::to_string(seg_lines[size_t(s)]) + ")");
+  }
+  const PslgRegions regions = pslg_regions(vs.coords, segments, out.holes);
+  std::vector<int> boundary, interior;
+  for (int s = 0; s < m; ++s) {
+    const bool l = regions.left_in[size_t(s)], r = regions.right_in[size_t(s)];
+    if (l && r) {
+      interior.insert(interior.end(), {segments[size_t(2 * s)], segments[size_t(2 * s + 1)]});
+    } else if (l || r) {
+      boundary.insert(boundary.end(), {segments[size_t(2 * s)], segments[size_t(2 * s + 1)]});
+    } else {
+      ++out.dropped_segments;
+    }
+  }
+  if (boundary.empty())
+    throw InputError(path, sh.number, out.hole_lines.empty() || !regions.any_face
+                                          ? "the segments enclose no region (a .poly domain is the area its segments enclose, minus its holes)"
+                                          : "every region the segments enclose holds a hole point: the domain is empty");
+  const LoopAssembly la = assemble_loops(n, boundary, true);
+  if (!la.ok())
     throw InputError(vs.file, vs.lines[size_t(la.bad_point)],
-                     "vertex " + std::to_string(vs.base + la.bad_point) + " is " + on +
-                         ": the segments do not form closed loops (every vertex must be on exactly two)");
+                     vtext(la.bad_point) + " is on " + plural(la.bad_degree, "boundary segment", "boundary segments") +
+                         ": boundary loops that touch at a vertex are not supported");
+  // The constraints: chains of interior segments between vertices on other than two of them (or on the
+  // boundary), then the closed chains left.
+  {
+    std::vector<std::vector<std::pair<int, int>>> inc(static_cast<size_t>(n));  // (other end, segment)
+    const int mi = int(interior.size() / 2);
+    for (int s = 0; s < mi; ++s) {
+      inc[size_t(interior[size_t(2 * s)])].push_back({interior[size_t(2 * s + 1)], s});
+      inc[size_t(interior[size_t(2 * s + 1)])].push_back({interior[size_t(2 * s)], s});
+    }
+    std::vector<char> on_boundary(size_t(n), 0), used(size_t(mi), 0);
+    for (int v : boundary) on_boundary[size_t(v)] = 1;
+    auto stop = [&](int v) { return inc[size_t(v)].size() != 2 || on_boundary[size_t(v)]; };
+    auto walk = [&](int start, int s0) {
+      std::vector<double> flat{pt(start).x, pt(start).y};
+      int v = start, s = s0;
+      while (true) {
+        used[size_t(s)] = 1;
+        const int a = interior[size_t(2 * s)], b = interior[size_t(2 * s + 1)];
+        v = a == v ? b : a;
+        flat.insert(flat.end(), {pt(v).x, pt(v).y});
+        if (v == start || stop(v)) break;
+        const auto& e = inc[size_t(v)];
+        s = e[0].second == s ? e[1].second : e[0].second;
+      }
+      out.features.curves.push_back(std::move(flat));
+    };
+    for (int v = 0; v < n; ++v)
+      if (!inc[size_t(v)].empty() && stop(v))
+        for (const auto& [other, s] : inc[size_t(v)])
+          if (!used[size_t(s)]) walk(v, s);
+    for (int s = 0; s < mi; ++s)
+      if (!used[size_t(s)]) walk(interior[size_t(2 * s)], s);
+    std::vector<char> touched(size_t(n), 0);
+    for (int v : segments) touched[size_t(v)] = 1;
+    for (int v = 0; v < n; ++v)
+      if (!touched[size_t(v)] && regions.point_in[size_t(v)]) out.features.points.insert(out.features.points.end(), {pt(v).x, pt(v).y});
   }
   for (const auto& loop : la.loops) {
     std::vector<double> flat;
@@ -862,15 +1272,7 @@ std::unique_ptr<Domain> read_polygon_domain(const std::string& path) {
       return "vertex " + std::to_string(pf.loop_vertices[size_t(loop)][size_t(index)]) + " (" + where +
              std::to_string(pf.loop_lines[size_t(loop)][size_t(index)]) + ")";
     };
-    auto domain = make_polygon_domain(pf.loops, path, namer);
-    for (size_t h = 0; h < pf.hole_lines.size(); ++h) {
-      const double* x = pf.holes.data() + 2 * h;
-      if (domain->contains(x))
-        throw GeometryError(path + ": hole " + std::to_string(h + 1) + " (line " + std::to_string(pf.hole_lines[h]) +
-                            ") at " + point_text({x[0], x[1]}) +
-                            " is inside the domain: a hole point must lie in a hole (outside the even-odd region)");
-    }
-    return domain;
+    return make_polygon_domain(pf.loops, path, namer, pf.features);
   }
   if (ext == ".xy" || ext == ".txt" || ext == ".csv") {
     std::vector<long> lines;

@@ -15,7 +15,9 @@ namespace hot {
 
 // make_polygon_domain, read_polygon_domain and VertexNamer: hot/core/domain.hpp.
 
-// What a .poly file holds, once its segments are assembled into loops.
+// What a .poly file holds, read as Triangle reads a planar straight-line graph: the domain is the union of
+// the regions its segments enclose, minus those holding a hole point; the segments bounding it form the
+// loops.
 struct PolyFile {
   std::vector<std::vector<double>> loops;  // flat x y per vertex, in loop order
   std::vector<std::vector<int>> loop_vertices;  // file vertex numbers of the loop vertices
@@ -23,6 +25,10 @@ struct PolyFile {
   std::string vertex_file;                      // the .poly, or its sibling .node when the .poly lists none
   std::vector<double> holes;               // flat x y per hole point
   std::vector<long> hole_lines;
+  // Segments with the domain on both sides (maximal chains between vertices on other than two of them, or
+  // closed), and vertices on no segment inside the domain: the domain's constraints.
+  PolygonFeatures features;
+  int dropped_segments = 0;  // segments with the domain on neither side (outside, or in a hole): ignored
 };
 PolyFile read_poly_file(const std::string& path);
 

@@ -1,5 +1,6 @@
 #pragma once
 // Internal: the steps shared by sample_domain (random inside) and lattice_sample_domain (lattice inside).
+#include <algorithm>
 #include <random>
 #include <string>
 #include <vector>
@@ -7,6 +8,34 @@
 #include "hot/core/domain.hpp"
 
 namespace hot::detail {
+
+// The measure Domain::sample_boundary spreads its points over: the boundary, and the curves inside the domain
+// (2D constraints).
+inline double sampled_boundary_measure(const Domain& domain) { return domain.boundary_measure() + domain.interior_curve_length(); }
+
+// Squared distance from a point to the boundary or, when nearer, to a curve inside the domain (2D): the
+// clearance interior samples keep from the strata that have samples of their own.
+class StrataClearance {
+ public:
+  explicit StrataClearance(const Domain& domain)
+      : domain_(domain), inner_(domain.dim(), domain.interior_curve_length() > 0 ? domain.feature_curves() : std::vector<std::vector<double>>{}) {}
+  double squared(const double* p) const {
+    const int d = domain_.dim();
+    double q[3], s = 0;
+    domain_.project_to_boundary(p, q);
+    for (int c = 0; c < d; ++c) s += (p[c] - q[c]) * (p[c] - q[c]);
+    if (inner_.size() > 0) {
+      double t = 0;
+      inner_.nearest(p, q, &t);
+      s = std::min(s, t);
+    }
+    return s;
+  }
+
+ private:
+  const Domain& domain_;
+  FeatureCurves inner_;
+};
 
 // Throws hot::Error when `count` is below dim + 1.
 void check_sample_count(const Domain& domain, int count);
