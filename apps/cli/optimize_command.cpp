@@ -51,7 +51,9 @@ nlohmann::json sizing_json(const SizingField& field, const SizingConformity& c) 
           {"bands", bands}};
 }
 
-nlohmann::json features_json(const FeatureFidelity& f, double target_size, const Mesh& mesh) {
+// longest_over_target: the longest edge over the target size, or for a graded mesh the largest edge length
+// over the local target (the field's scale times h at the edge's midpoint).
+nlohmann::json features_json(const FeatureFidelity& f, double target_size, double longest_over_target, const Mesh& mesh) {
   nlohmann::json missing = nlohmann::json::array();  // where: the two vertices of each missing chain edge
   for (const auto& m : f.missing)
     missing.push_back({{"curve", m.curve},
@@ -69,7 +71,7 @@ nlohmann::json features_json(const FeatureFidelity& f, double target_size, const
           {"longest_chain_edge", f.longest_chain_edge},
           {"longest_edge", f.longest_edge},
           {"target_size", target_size},
-          {"longest_edge_over_target", target_size > 0 ? f.longest_edge / target_size : 0.0}};
+          {"longest_edge_over_target", longest_over_target}};
 }
 
 }  // namespace
@@ -234,6 +236,9 @@ void add_optimize_command(CLI::App& app) {
     so.hot11 = o.mix.energy == HotEnergy::hot11;  // HOT11 of every star in the report when it is optimised
     MeshGeometry final_geometry(res.mesh);
     const FeatureFidelity features = measure_features(*domain, res.mesh);
+    const double longest_over_target = graded && field_scale > 0 ? measure_sizing(res.mesh, *sizing).max_ratio / field_scale
+                                       : target_size > 0         ? features.longest_edge / target_size
+                                                                 : 0.0;
     const MeshStats before = mesh_stats(res.initial_mesh, so), after = mesh_stats(final_geometry, so);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     {
@@ -260,7 +265,7 @@ void add_optimize_command(CLI::App& app) {
                             {"energy", opt->energy},
                             {"initial", to_json(before)},
                             {"final", to_json(after)},
-                            {"features", features_json(features, target_size, res.mesh)},
+                            {"features", features_json(features, graded ? field_scale : target_size, longest_over_target, res.mesh)},
                             {"sizing", sizing ? sizing_json(*sizing, measure_sizing(res.mesh, *sizing)) : nlohmann::json()},
                             {"initial_energy", res.initial_energy},
                             {"final_energy", res.final_energy},
@@ -303,10 +308,10 @@ void add_optimize_command(CLI::App& app) {
       }
       if (features.curves > 0 || features.corners > 0)
         std::printf("  features: %d/%d corners kept, %d curves, %d curve vertices, %d of %d chain edges missing, Hausdorff %.3g "
-                    "(%.2g of the diagonal); longest edge %.4g = %.2f x the target size\n",
+                    "(%.2g of the diagonal); longest edge %.4g; longest / target size %.2f\n",
                     features.corners_kept, features.corners, features.curves, features.curve_vertices, features.missing_edges,
                     features.chain_edges, features.hausdorff, features.diagonal > 0 ? features.hausdorff / features.diagonal : 0.0,
-                    features.longest_edge, target_size > 0 ? features.longest_edge / target_size : 0.0);
+                    features.longest_edge, longest_over_target);
     }
     if (interrupted)
       throw Interrupted(sig, std::string("interrupted by ") + signal_name(sig) + " (the best mesh so far was written)");

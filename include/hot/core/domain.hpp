@@ -186,6 +186,7 @@ struct SizingConformity {
   };
   int edges = 0;
   double median_ratio = 0;
+  double max_ratio = 0;  // the largest length / h(midpoint)
   double worst_band_deviation = 0;
   std::vector<Band> bands;
 };

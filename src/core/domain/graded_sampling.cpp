@@ -154,7 +154,7 @@ SizingConformity measure_sizing(const Mesh& mesh, const SizingField& sizing, int
   };
   std::vector<double> all;
   double hmin = INFINITY, hmax = 0;
-  for (const auto& [h, r] : edges) all.push_back(r), hmin = std::min(hmin, h), hmax = std::max(hmax, h);
+  for (const auto& [h, r] : edges) all.push_back(r), hmin = std::min(hmin, h), hmax = std::max(hmax, h), out.max_ratio = std::max(out.max_ratio, r);
   out.median_ratio = median(all);
   out.edges = int(edges.size());
   // bands of equal width in log h
