@@ -285,7 +285,21 @@ class Pipeline {
     const stages::RefinementPoints r =
         stages::refinement_points(domain_, st_.rt.mesh, options_.sizing, options_.target_size, options_.refine_ratio);
     const int k = int(r.points.size()) / d_;
-    if (k == 0) return false;
+    // A vertex that already sits where a point would go, but lets the edge pass by: a long edge's, lifted to
+    // the weight the new vertex would get (its power cell then cuts the edge); a missing chain edge's (within a
+    // quarter of the local size of the curve), moved onto the curve there, where it closes the chain.
+    int lifted = 0;
+    for (const auto& [v, a, b] : r.lifts) {
+      const double target = 0.5 * (w_[size_t(a)] + w_[size_t(b)]);
+      if (!frozen_[size_t(v)] && w_[size_t(v)] < target) w_[size_t(v)] = target, ++lifted;
+    }
+    for (size_t j = 0; j < r.snaps.size(); ++j) {
+      const int v = r.snaps[j];
+      if (frozen_[size_t(v)]) continue;
+      std::copy_n(r.snap_points.data() + j * size_t(d_), d_, x_.data() + size_t(v) * size_t(d_));
+      ++lifted;
+    }
+    if (k == 0 && lifted == 0) return false;
     // Each new vertex's weight: the mean of its edge's, clamped so that the new vertex and every other stay
     // inside their own power cells by the own-cell margin (w_i - w_new <= (1 - margin) |x_i - x_new|^2 and
     // w_new - w_i <= the same): max_i (w_i - m d_i^2) <= w_new <= min_i (w_i + m d_i^2). A point for which the
@@ -309,7 +323,7 @@ class Pipeline {
       frozen_.push_back(0);
       ++added;
     }
-    if (added == 0) return false;
+    if (added == 0 && lifted == 0) return false;
     n_ += added;
     result_.refined_vertices += added;
     st_.build(domain_, x_, w_);

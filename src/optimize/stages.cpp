@@ -495,12 +495,22 @@ RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const
   // skip: a point within half the local size of one already chosen (the edges of one long, thin triangle share
   // it), or within `near` h of a vertex (a chain edge's point may come closer: the vertex next to it is what
   // keeps the chain edge out)
-  auto add = [&](const double* p, int a, int b, double near) {
+  auto add = [&](const double* p, int a, int b, double near, bool chain) {
     const double h = size_at(p);
     for (size_t k = 0; k < out.points.size(); k += size_t(d))
       if (squared_distance(p, out.points.data() + k, d) < 0.25 * h * h) return;
     for (int i = 0; i < mesh.num_vertices(); ++i)
-      if (squared_distance(p, mesh.point(i), d) < near * near * h * h) return;
+      if (squared_distance(p, mesh.point(i), d) < near * near * h * h) {
+        if (i != a && i != b) {
+          if (chain) {
+            out.snaps.push_back(i);
+            out.snap_points.insert(out.snap_points.end(), p, p + d);
+          } else {
+            out.lifts.push_back({i, a, b});
+          }
+        }
+        return;
+      }
     out.points.insert(out.points.end(), p, p + d);
     out.ends.emplace_back(a, b);
   };
@@ -512,7 +522,7 @@ RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const
     if (m.arc_b < m.arc_a) arc = std::fmod(0.5 * (m.arc_a + m.arc_b + curves.length(m.curve)), curves.length(m.curve));
     double p[3];
     curves.point_at(m.curve, arc, p);
-    add(p, m.a, m.b, 0.25);
+    add(p, m.a, m.b, 0.25, true);
   }
   // long edges, longest first relative to the size at their midpoints
   std::vector<std::pair<double, std::pair<int, int>>> long_edges;
@@ -547,7 +557,7 @@ RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const
       domain.project_to_boundary(m, q);
       std::copy_n(q, d, m);
     }
-    add(m, e.first, e.second, 0.5);
+    add(m, e.first, e.second, 0.5, false);
   }
   return out;
 }

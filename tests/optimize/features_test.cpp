@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -216,6 +217,38 @@ TEST(Refinement, PointsGoOnTheirStratumAndKeepApart) {
     }
   }
   EXPECT_TRUE(stages::refinement_points(*box, rt.mesh, nullptr, 0.0, 1.9).points.empty()) << "no target: off";
+}
+
+TEST(Refinement, AVertexInTheWayIsLiftedOrMovedOntoTheCurve) {
+  // a long edge a-b (length 1, target 0.3) with vertex v 0.11 from its midpoint, in no triangle of its own:
+  // no point is inserted there, v is listed to be lifted to the edge's weight
+  const auto square = make_domain("square");
+  Mesh m;
+  m.dim = m.ambient_dim = 2;
+  m.positions = {-0.5, 0, 0.5, 0, 0, 0.5, 0, -0.5, 0.05, 0.1};
+  m.simplices = {0, 1, 2, 1, 0, 3};
+  stages::RefinementPoints r = stages::refinement_points(*square, m, nullptr, 0.3, 1.9);
+  ASSERT_EQ(r.lifts.size(), 1u);
+  EXPECT_EQ(r.lifts[0], (std::array<int, 3>{4, 0, 1}));
+  EXPECT_TRUE(r.snaps.empty());
+  for (size_t k = 0; k < r.points.size(); k += 2) EXPECT_GT(std::hypot(r.points[k], r.points[k + 1]), 0.15);
+  // a constraint (1,2)-(3,2) inside [0,4]^2 whose two ends are not joined: v, 0.05 from the curve's middle,
+  // is moved there rather than a vertex inserted next to it
+  PolygonFeatures features;
+  features.curves = {{1, 2, 3, 2}};
+  const auto d = make_polygon_domain({{0, 0, 4, 0, 4, 4, 0, 4}}, "P", {}, features);
+  Mesh c;
+  c.dim = c.ambient_dim = 2;
+  c.positions = {1, 2, 3, 2, 2, 2.05, 2, 3, 2, 1};
+  c.simplices = {0, 2, 3, 2, 1, 3, 0, 4, 2, 2, 4, 1};
+  r = stages::refinement_points(*d, c, nullptr, 1.0, 1.9);
+  EXPECT_EQ(r.missing_chain_edges, 1);
+  EXPECT_TRUE(r.points.empty());
+  ASSERT_EQ(r.snaps.size(), 1u);
+  EXPECT_EQ(r.snaps[0], 2);
+  ASSERT_EQ(r.snap_points.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.snap_points[0], 2.0);
+  EXPECT_DOUBLE_EQ(r.snap_points[1], 2.0);
 }
 
 TEST(Refinement, RefinedRunKeepsChainsAndSizeAndHidesNoVertex) {

@@ -15,6 +15,7 @@
 //                      higher; otherwise it is halved (energy-only evaluations) and finally rejected
 //   convergence        BaselineConvergence (CGAL's largest-moves criterion), HotConvergence (relative
 //                      decrease over a window)
+#include <array>
 #include <span>
 #include <vector>
 
@@ -144,6 +145,12 @@ std::vector<double> odt_targets(const Mesh& mesh, const SizingField* sizing = nu
 struct RefinementPoints {
   std::vector<double> points;  // dim coordinates each
   std::vector<std::pair<int, int>> ends;  // the edge each point splits (its weight: their mean)
+  // A point skipped for a vertex v already near it (not one of the edge's ends): for a long edge (a, b), {v, a,
+  // b} (the optimiser lifts w_v to the edge's mean weight: a v of lower weight is what lets the edge pass
+  // by); for a missing chain edge, v and the curve's point (the optimiser moves v there, onto the curve).
+  std::vector<std::array<int, 3>> lifts;
+  std::vector<int> snaps;
+  std::vector<double> snap_points;  // dim coordinates per snap
   int long_edges = 0;          // edges over the ratio (before the skipping)
   int missing_chain_edges = 0;
 };
