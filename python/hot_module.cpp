@@ -641,12 +641,15 @@ weights so far as its `result` attribute.)doc");
          std::uint64_t seed, std::optional<int> iterations, const std::string& init, std::optional<int> init_iterations,
          double tolerance, const std::string& descent, const std::string& sampling, bool fix_boundary,
          const py::object& points, const py::object& weights, const py::object& callback, const py::object& size,
-         double feature_angle, const std::string& features, bool protect_features, bool refine) {
+         double feature_angle, const std::string& features, bool protect_features, bool refine, const std::string& feature_fit) {
         if (!(feature_angle >= 0 && feature_angle <= 180)) throw py::value_error("feature_angle: expected 0 .. 180 degrees");
         hot::FeatureOptions fo;
         fo.angle = feature_angle;
         fo.curves_file = features;
-        const std::unique_ptr<hot::Domain> domain = domain_from(domain_spec, fo);
+        if (feature_fit == "chords") fo.fit = hot::FeatureFit::chords;
+        else if (feature_fit == "exact") fo.fit = hot::FeatureFit::exact;
+        else if (feature_fit != "auto") throw py::value_error("feature_fit: expected chords, exact or auto, got '" + feature_fit + "'");
+        std::unique_ptr<hot::Domain> domain = domain_from(domain_spec, fo);
         const int dim = domain->dim();
         // size: None, a number, or a field spec (an expression of x, y (z), or a background bg.mesh + bg.sol)
         std::unique_ptr<hot::SizingField> sizing;
@@ -661,6 +664,9 @@ weights so far as its `result` attribute.)doc");
           if (!(n >= dim + 1)) throw py::value_error("size: too coarse for the domain (" + std::to_string(n) + " vertices)");
           vertices = int(std::lround(n));
         }
+        // feature_fit="auto": exact curves when they pay at this vertex count
+        if (points.is_none() && py::isinstance<py::str>(domain_spec))
+          domain = hot::fit_features(std::move(domain), domain_spec.cast<std::string>(), fo, vertices);
         const bool graded = sizing && !sizing->is_uniform();
         hot::OptimizeOptions o;
         o.method = hot::parse_method(method);
@@ -748,7 +754,7 @@ weights so far as its `result` attribute.)doc");
       "init_iterations"_a = py::none(), "tolerance"_a = hot::OptimizeOptions{}.relative_tolerance,
       "descent"_a = "lbfgs", "sampling"_a = "lattice", "fix_boundary"_a = false, "points"_a = py::none(),
       "weights"_a = py::none(), "callback"_a = py::none(), "size"_a = py::none(), "feature_angle"_a = 60.0,
-      "features"_a = "", "protect_features"_a = false, "refine"_a = true,
+      "features"_a = "", "protect_features"_a = false, "refine"_a = true, "feature_fit"_a = "auto",
       R"doc(HOT mesh generation of a domain, as `hot optimize` runs it (Fig. 3): seeded samples, CVT (2D) / ODT (3D)
 initialisation, then alternating L-BFGS steps in positions and weights minimising HOT/|M| of the star(s).
 
@@ -763,6 +769,8 @@ size      sizing field h: a number, an expression of x, y (z) ("0.02 + 0.04*min(
           background "bg.mesh" with sizes in "bg.sol"; without `vertices` (default 500) the field sets the count
 feature_angle, features, protect_features   sharp features of surface domains, as hot optimize's
           --feature-angle (default 60), --features POLYLINES_FILE, --protect-features; features are always kept
+feature_fit  "auto" | "chords" | "exact": curved feature polylines followed by chords, or exactly (a fixed
+          vertex at every bend); auto: exact when that costs at most 1.5x the curve vertices (--feature-fit)
 refine    (sampled domains) insert vertices at the middle of missing feature chain edges and of edges longer
           than 1.9 x the target size after the HOT phase, and optimise again (hot optimize's default; False:
           --no-refine, exactly `vertices` vertices); result.refined_vertices counts them

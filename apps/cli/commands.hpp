@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <map>
 #include <string>
 
 #include "hot/cgal/domain.hpp"
@@ -64,6 +65,14 @@ inline void add_feature_options(CLI::App* cmd, FeatureOptions& f) {
                   "Surface domains: the feature polylines, instead of detecting them (CGAL's polylines format:\n"
                   "one per line, \"n x1 y1 z1 ... xn yn zn\")")
       ->check(CLI::ExistingFile);
+  static const std::map<std::string, FeatureFit> fits = {
+      {"chords", FeatureFit::chords}, {"exact", FeatureFit::exact}, {"auto", FeatureFit::automatic}};
+  cmd->add_option("--feature-fit", f.fit,
+                  "Surface domains: chords (vertices slide along curved features; the chains within the sagitta\n"
+                  "h^2/8R of them) | exact (a fixed vertex at every bend of the polylines: the chains are the\n"
+                  "polylines) | auto (exact when that costs at most 1.5x the curve vertices of the target size)")
+      ->transform(CLI::CheckedTransformer(fits, CLI::ignore_case))
+      ->default_str("auto");
 }
 
 // "hot: note: FILE: N isolated vertices (used by no simplex) kept in place with their weights" on stderr

@@ -160,7 +160,7 @@ void add_optimize_command(CLI::App& app) {
     if (!opt->svg.empty()) make_parent_directory(opt->svg);
     if (!opt->report.empty()) make_parent_directory(opt->report);
     const auto t0 = std::chrono::steady_clock::now();
-    const auto domain = make_domain(opt->domain, opt->features);
+    auto domain = make_domain(opt->domain, opt->features);
     const int dim = domain->dim();
     if (opt->star > dim) throw Error("--star " + std::to_string(opt->star) + ": no such star in dimension " + std::to_string(dim));
     if (!opt->svg.empty() && dim != 2) throw Error("--svg is for 2D domains");
@@ -175,6 +175,9 @@ void add_optimize_command(CLI::App& app) {
         notes() << "hot: note: --size " << opt->size << ": " << opt->vertices << " vertices\n";
       }
     }
+    // --feature-fit auto: exact feature curves when they pay at this vertex count (an --init-mesh keeps its own)
+    bool exact_fit = opt->features.fit == FeatureFit::exact;
+    if (opt->init_mesh.empty()) domain = fit_features(std::move(domain), opt->domain, opt->features, opt->vertices, &exact_fit);
     const bool graded = sizing && !sizing->is_uniform();
     if (opt->init_mesh.empty()) check_memory_for_vertices(dim, opt->vertices);
     std::vector<double> x, w;
@@ -266,6 +269,7 @@ void add_optimize_command(CLI::App& app) {
                             {"initial", to_json(before)},
                             {"final", to_json(after)},
                             {"features", features_json(features, graded ? field_scale : target_size, longest_over_target, res.mesh)},
+                            {"feature_fit", features.curves == 0 ? "none" : exact_fit ? "exact" : "chords"},
                             {"sizing", sizing ? sizing_json(*sizing, measure_sizing(res.mesh, *sizing)) : nlohmann::json()},
                             {"initial_energy", res.initial_energy},
                             {"final_energy", res.final_energy},

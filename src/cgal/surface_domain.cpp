@@ -294,6 +294,7 @@ class SurfaceDomain final : public Domain {
       read_features(features.curves_file);
     else
       find_features(features.angle);
+    if (features.fit == FeatureFit::exact) corners_at_bends();
     find_patches();
     convex_ = prep.components == 1 && locally_convex();
   }
@@ -539,6 +540,35 @@ class SurfaceDomain final : public Domain {
       }
   }
 
+  // FeatureFit::exact: the curves' bends become corners, the curves split there.
+  void corners_at_bends() {
+    const double diag = std::sqrt((hi_[0] - lo_[0]) * (hi_[0] - lo_[0]) + (hi_[1] - lo_[1]) * (hi_[1] - lo_[1]) +
+                                  (hi_[2] - lo_[2]) * (hi_[2] - lo_[2]));
+    std::vector<std::vector<double>> pieces;
+    for (int c = 0; c < curves_.size(); ++c) {
+      const std::vector<double>& pl = curve_points_[size_t(c)];
+      std::vector<int> cut = polyline_bends(pl, 3, 1e-7 * diag);
+      const int n = int(pl.size() / 3);
+      if (curves_.closed(c)) cut.insert(cut.begin(), 0);  // a closed loop's start becomes a corner too
+      for (int k : cut) {
+        bool listed = false;
+        for (size_t q = 0; q < corner_points_.size() && !listed; q += 3)
+          listed = corner_points_[q] == pl[size_t(3 * k)] && corner_points_[q + 1] == pl[size_t(3 * k + 1)] &&
+                   corner_points_[q + 2] == pl[size_t(3 * k + 2)];
+        if (!listed) corner_points_.insert(corner_points_.end(), pl.begin() + 3 * k, pl.begin() + 3 * k + 3);
+      }
+      cut.push_back(n - 1);
+      int from = 0;
+      for (int k : cut) {
+        if (k <= from) continue;
+        pieces.emplace_back(pl.begin() + 3 * from, pl.begin() + 3 * (k + 1));
+        from = k;
+      }
+    }
+    curve_points_ = std::move(pieces);
+    curves_ = FeatureCurves(3, curve_points_);
+  }
+
   // Patches: the triangles connected across edges that are not feature edges (flood fill), one AABB tree
   // each for the projection onto a patch.
   void find_patches() {
@@ -574,14 +604,15 @@ class SurfaceDomain final : public Domain {
     }
   }
 
-  // Corners, then points along the feature curves at spacing ~h; at most count / 2 points in all
-  // (coarser spacing along the curves, or no curve points at all, when there is not room).
+  // Corners (all of them, up to `count`: a corner without a vertex is a feature lost), then points along the
+  // feature curves at spacing ~h, within count / 2 points in all (coarser spacing along the curves, or no
+  // curve points at all, when there is not room).
   std::vector<Point> feature_samples(int count, double h) const {
     std::vector<Point> out;
     const size_t budget = size_t(count) / 2, ncorners = corner_points_.size() / 3;
-    if (ncorners > budget) return out;
-    for (size_t k = 0; k < corner_points_.size(); k += 3)
+    for (size_t k = 0; k < corner_points_.size() && out.size() < size_t(count); k += 3)
       out.emplace_back(corner_points_[k], corner_points_[k + 1], corner_points_[k + 2]);
+    if (ncorners >= budget) return out;
     const std::vector<double> along = sample_feature_curves(curves_, h, long(budget - ncorners), corner_points_);
     for (size_t k = 0; k < along.size(); k += 3) out.emplace_back(along[k], along[k + 1], along[k + 2]);
     return out;

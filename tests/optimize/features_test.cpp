@@ -46,6 +46,65 @@ TEST(FeatureCurves, ProjectionArcParameterAndSamplingAlongAPolyline) {
   EXPECT_LE(sample_feature_curves(curves, 0.5, 3, {}).size(), 9u);
 }
 
+TEST(FeatureCurves, PolylineBendsAreWhereDouglasPeuckerKeepsVertices) {
+  // an L (one bend), a straight line with collinear inner points (none), a half circle (all of them)
+  EXPECT_EQ(polyline_bends({0, 0, 0, 1, 0, 0, 1, 2, 0}, 3, 1e-9), (std::vector<int>{1}));
+  EXPECT_TRUE(polyline_bends({0, 0, 1, 0, 2, 0, 3, 0}, 2, 1e-9).empty());
+  std::vector<double> arc;
+  for (int k = 0; k <= 12; ++k) arc.insert(arc.end(), {std::cos(M_PI * k / 12), std::sin(M_PI * k / 12)});
+  EXPECT_EQ(polyline_bends(arc, 2, 1e-9).size(), 11u);
+  // a coarse tolerance keeps fewer: the arc's middle first
+  const std::vector<int> coarse = polyline_bends(arc, 2, 0.1);
+  ASSERT_FALSE(coarse.empty());
+  EXPECT_LT(coarse.size(), 11u);
+  EXPECT_NE(std::find(coarse.begin(), coarse.end(), 6), coarse.end());
+}
+
+// A closed cylinder of radius 1 and height 2 from k facets around: its two rims are sharp (90 degrees) and
+// curved, polygons of k vertices.
+Mesh cylinder(int k) {
+  Mesh m;
+  m.dim = 2, m.ambient_dim = 3;
+  for (int z = 0; z < 2; ++z)
+    for (int i = 0; i < k; ++i) m.positions.insert(m.positions.end(), {std::cos(2 * M_PI * i / k), std::sin(2 * M_PI * i / k), double(2 * z - 1)});
+  m.positions.insert(m.positions.end(), {0, 0, -1, 0, 0, 1});
+  const int bottom = 2 * k, top = 2 * k + 1;
+  for (int i = 0; i < k; ++i) {
+    const int j = (i + 1) % k;
+    m.simplices.insert(m.simplices.end(), {i, j, k + j, i, k + j, k + i, bottom, j, i, top, k + i, k + j});
+  }
+  return m;
+}
+
+TEST(ExactFeatures, EveryBendIsACornerAndTheChainsAreThePolylines) {
+  const Mesh cyl = cylinder(24);
+  FeatureOptions chords, exact;
+  chords.fit = FeatureFit::chords;
+  exact.fit = FeatureFit::exact;
+  const auto c = make_surface_domain(cyl, "cylinder", 0, chords);
+  EXPECT_EQ(c->feature_curves().size(), 2u);  // two closed rims, no corner (they turn by 15 degrees)
+  EXPECT_TRUE(c->corners().empty());
+  const auto e = make_surface_domain(cyl, "cylinder", 0, exact);
+  EXPECT_EQ(e->corners().size(), 3u * 48);  // every rim vertex
+  EXPECT_EQ(e->feature_curves().size(), 48u);  // the rims' 48 segments
+  // auto: exact once the rim's segments (0.26) are a third of the target size or more
+  EXPECT_TRUE(exact_features_pay(*c, 600));
+  EXPECT_FALSE(exact_features_pay(*c, 10));
+  // optimised, the chains are the rims exactly; with chords, within the sagitta
+  OptimizeOptions o;
+  o.refine = true;
+  o.target_size = lattice_edge(*e, 500);
+  const OptimizeResult r = optimize_mesh(*e, sample_domain(*e, 500, 1), {}, o);
+  const FeatureFidelity f = measure_features(*e, r.mesh);
+  EXPECT_EQ(f.corners_kept, 48);
+  EXPECT_EQ(f.missing_edges, 0);
+  EXPECT_LE(f.hausdorff, 1e-6 * f.diagonal);
+  EXPECT_EQ(r.history.back().hidden, 0);
+  const OptimizeResult rc = optimize_mesh(*c, sample_domain(*c, 500, 1), {}, o);
+  const FeatureFidelity fc = measure_features(*c, rc.mesh);
+  EXPECT_GT(fc.hausdorff, 1e-4 * fc.diagonal) << "chords along a 24-gon: the test would not see the difference";
+}
+
 TEST(BoxStrata, TwelveEdgesSixFacesAndTheirProjections) {
   const auto box = make_domain("box");
   EXPECT_EQ(box->feature_curves().size(), 12u);

@@ -570,6 +570,14 @@ def test_optimize_graded_and_features():
         assert np.min(np.linalg.norm(x - corner, axis=1)) < 1e-12
     with pytest.raises(ValueError):
         hot.optimize("box", feature_angle=200)
+    with pytest.raises(ValueError):
+        hot.optimize("box", feature_fit="tight")
+    assert hot.optimize("box", vertices=150, iterations=1, init_iterations=1, feature_fit="exact").mesh.num_vertices >= 150
+    # 2D constraints inside a .poly domain: the interface's kink (2, 2.5) is a vertex, fixed
+    poly = os.path.join(os.environ["HOT_SOURCE_DIR"], "tests", "data", "domains", "interface.poly")
+    c = hot.optimize(poly, vertices=400)
+    x = np.asarray(c.mesh.points)
+    assert np.min(np.linalg.norm(x - [2, 2.5], axis=1)) < 1e-12
 
 
 def test_optimize_surface_domain_from_a_tet_mesh():

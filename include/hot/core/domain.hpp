@@ -87,6 +87,11 @@ class FeatureCurves {
   std::vector<double> length_;
 };
 
+// The inner vertices of a polyline (dim coordinates per point) that Douglas-Peucker simplification at
+// `tolerance` keeps: the polyline through them and its two ends stays within `tolerance` of the original, so
+// these are where it bends. Increasing indices (of points; a closed polyline's repeated last point excluded).
+std::vector<int> polyline_bends(const std::vector<double>& polyline, int dim, double tolerance);
+
 // How well a mesh of the domain keeps its features: every feature curve should be a chain of mesh edges
 // between the mesh vertices on it (hot optimize's report; the issue's "Hausdorff distance of the mesh's
 // feature edges to the domain's").

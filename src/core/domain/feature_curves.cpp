@@ -107,6 +107,31 @@ void FeatureCurves::point_at(int curve, double s, double* out) const {
   std::copy_n(p.data(), dim_, out);
 }
 
+std::vector<int> polyline_bends(const std::vector<double>& polyline, int dim, double tolerance) {
+  const int n = int(polyline.size() / size_t(dim));
+  std::vector<int> kept;
+  if (n < 3) return kept;
+  // iterative Douglas-Peucker over index ranges [i, j]
+  std::vector<std::pair<int, int>> stack{{0, n - 1}};
+  while (!stack.empty()) {
+    const auto [i, j] = stack.back();
+    stack.pop_back();
+    double far = -1;
+    int k_far = -1;
+    for (int k = i + 1; k < j; ++k) {
+      double t;
+      const double s = closest_on_segment(dim, &polyline[size_t(i * dim)], &polyline[size_t(j * dim)], &polyline[size_t(k * dim)], t);
+      if (s > far) far = s, k_far = k;
+    }
+    if (k_far < 0 || far <= tolerance * tolerance) continue;
+    kept.push_back(k_far);
+    stack.push_back({i, k_far});
+    stack.push_back({k_far, j});
+  }
+  std::sort(kept.begin(), kept.end());
+  return kept;
+}
+
 std::vector<double> sample_feature_curves(const FeatureCurves& curves, double h, long budget,
                                           const std::vector<double>& corners) {
   std::vector<double> out;
