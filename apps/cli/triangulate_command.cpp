@@ -47,7 +47,7 @@ void add_triangulate_command(CLI::App& app) {
   cmd->callback([opt, vertices_option] {
     if (!opt->output.empty()) make_parent_directory(opt->output);
     if (!opt->report.empty()) make_parent_directory(opt->report);
-    const auto domain = make_domain(opt->domain, opt->features);
+    auto domain = make_domain(opt->domain, opt->features);
     const int dim = domain->dim();
     std::unique_ptr<SizingField> sizing;
     if (!opt->size.empty()) {
@@ -60,6 +60,7 @@ void add_triangulate_command(CLI::App& app) {
       }
     }
     check_memory_for_vertices(dim, opt->vertices);
+    domain = fit_features(std::move(domain), opt->domain, opt->features, opt->vertices);
     const std::vector<double> pts = sizing ? sample_domain(*domain, opt->vertices, opt->seed, *sizing)
                                            : sample_domain(*domain, opt->vertices, opt->seed);
     std::vector<double> w(size_t(opt->vertices), 0.0);
@@ -84,6 +85,7 @@ void add_triangulate_command(CLI::App& app) {
       mesh = std::move(rt.mesh);
       hidden = std::move(rt.hidden);
     }
+    assign_region_refs(*domain, mesh);  // the pieces between 2D constraints
     if (!hidden.empty()) notes() << "hot: " << hidden.size() << " vertices are hidden by the power test\n";
     MeshGeometry geometry(mesh);
     const MeshStats st = mesh_stats(geometry);

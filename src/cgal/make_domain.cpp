@@ -21,15 +21,19 @@ std::unique_ptr<Domain> make_domain(const std::string& spec, const FeatureOption
   std::string kind = std::filesystem::path(spec).extension().string();
   for (char& c : kind) c = char(std::tolower(static_cast<unsigned char>(c)));
   const bool surface = kind == ".off" || kind == ".obj" || kind == ".stl" || kind == ".ply" || kind == ".mesh";
-  if (!features.curves_file.empty() && !surface)
+  const bool polygon = kind == ".poly" || kind == ".xy" || kind == ".txt" || kind == ".csv" || spec == "lshape";
+  if (!features.curves_file.empty() && !surface && !polygon)
     throw Error("--features " + features.curves_file + ": feature polylines are for surface domains (.off, .obj, .stl, "
-                ".ply, .mesh); '" + spec + "' has its features built in");
+                ".ply, .mesh) and polygon domains (.poly, .xy, .txt, .csv, lshape); '" + spec + "' has its features built in");
+  // polygon domains: the polylines (2 coordinates per point) are constraints inside
+  PolygonFeatures constraints;
+  if (!features.curves_file.empty() && polygon) constraints.curves = read_polylines(features.curves_file, 2);
   if (auto d = make_analytic_domain(spec)) return d;
   // The non-convex domain of the paper's Section 5 experiments: [0,1]^2 minus (1/2,1]^2.
-  if (spec == "lshape") return make_polygon_domain({{0, 0, 1, 0, 1, 0.5, 0.5, 0.5, 0.5, 1, 0, 1}}, "lshape");
+  if (spec == "lshape") return make_polygon_domain({{0, 0, 1, 0, 1, 0.5, 0.5, 0.5, 0.5, 1, 0, 1}}, "lshape", {}, constraints);
   std::string ext = std::filesystem::path(spec).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".poly" || ext == ".xy" || ext == ".txt" || ext == ".csv") return read_polygon_domain(spec);
+  if (ext == ".poly" || ext == ".xy" || ext == ".txt" || ext == ".csv") return read_polygon_domain(spec, constraints);
   if (ext == ".off" || ext == ".obj" || ext == ".stl" || ext == ".ply" || ext == ".mesh") return make_mesh_domain(spec, features);
   if (ext.empty()) throw Error("unknown domain '" + spec + "' (expected " + kDomainKinds + ")");
   throw InputError(spec, 0, "unknown domain file type '" + ext + "' (expected " + kDomainKinds + ")");

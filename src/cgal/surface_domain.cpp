@@ -463,33 +463,14 @@ class SurfaceDomain final : public Domain {
   // zn"; '#' comments). Corners: the end points of open polylines and the points where polylines meet; the
   // mesh edges along a polyline separate the patches.
   void read_features(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw InputError(path, 0, "cannot open the feature file");
-    std::string line;
-    long lineno = 0;
+    std::vector<long> lines;
+    const std::vector<std::vector<double>> polylines = read_polylines(path, 3, &lines);
     const double diag = std::sqrt((hi_[0] - lo_[0]) * (hi_[0] - lo_[0]) + (hi_[1] - lo_[1]) * (hi_[1] - lo_[1]) +
                                   (hi_[2] - lo_[2]) * (hi_[2] - lo_[2]));
     const double on_tol = 1e-9 * diag;
-    while (std::getline(in, line)) {
-      ++lineno;
-      const auto hash = line.find('#');
-      if (hash != std::string::npos) line.resize(hash);
-      std::istringstream ls(line);
-      long n;
-      if (!(ls >> n)) {
-        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-        throw InputError(path, lineno, "expected the number of points of a polyline");
-      }
-      if (n < 2 || n > 100000000) throw InputError(path, lineno, "a polyline needs at least 2 points, got " + std::to_string(n));
-      std::vector<double> flat;
-      for (long k = 0; k < 3 * n; ++k) {
-        double v;
-        if (!(ls >> v) || !std::isfinite(v))
-          throw InputError(path, lineno, "expected " + std::to_string(3 * n) + " finite coordinates, got " + std::to_string(k));
-        flat.push_back(v);
-      }
-      std::string rest;
-      if (ls >> rest) throw InputError(path, lineno, "unexpected '" + rest + "' after the polyline's points");
+    for (size_t p = 0; p < polylines.size(); ++p) {
+      const std::vector<double>& flat = polylines[p];
+      const long lineno = lines[p];
       for (size_t k = 0; k < flat.size(); k += 3) {
         double q[3];
         project_to_boundary(&flat[k], q);
@@ -499,9 +480,8 @@ class SurfaceDomain final : public Domain {
           throw InputError(path, lineno, "point " + std::to_string(k / 3 + 1) + " is " + std::to_string(d) +
                                              " away from the surface: feature polylines must lie on it");
       }
-      curve_points_.push_back(std::move(flat));
+      curve_points_.push_back(flat);
     }
-    if (curve_points_.empty()) throw InputError(path, lineno, "no polylines in the feature file");
     curves_ = FeatureCurves(3, curve_points_);
     // corners: end points of open polylines, and points of one polyline that are points of another
     auto add_corner = [&](const double* p) {

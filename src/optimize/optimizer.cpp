@@ -668,6 +668,7 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> positions
   }
   Pipeline pipeline(domain, options, std::move(positions), std::move(weights));
   OptimizeResult result = pipeline.run();
+  assign_region_refs(domain, result.mesh);
   order.resize(size_t(result.mesh.num_vertices()), -1);  // the refinement's vertices: -1
   result.original_index = std::move(order);
   return result;

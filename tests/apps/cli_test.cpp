@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <set>
 #include <string>
 #include <thread>
 #include <utility>
@@ -541,6 +542,22 @@ TEST(CliFeatures, PolyConstraintsInsideAreChainsOfMeshEdges) {
   EXPECT_LE(f["longest_edge_over_target"].get<double>(), 2.0);
   EXPECT_EQ(j["final"]["hidden_vertices"], 0);
   EXPECT_EQ(j["stop"], "converged");
+  // the triangles carry their region as ref (Medit: the 4th number of a Triangles line): 3 regions
+  std::istringstream mesh(slurp(scratch() / "interface.mesh"));
+  std::string word;
+  while (mesh >> word && word != "Triangles") {
+  }
+  long count = 0;
+  mesh >> count;
+  std::set<int> refs;
+  for (long t = 0; t < count; ++t) {
+    long a, b, c;
+    int ref;
+    mesh >> a >> b >> c >> ref;
+    refs.insert(ref);
+  }
+  EXPECT_GT(count, 0);
+  EXPECT_EQ(refs, (std::set<int>{1, 2, 3}));
 }
 
 TEST(CliFeatures, SurfaceFeaturesByAngleOrByPolylineFile) {

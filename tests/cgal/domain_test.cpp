@@ -446,6 +446,53 @@ TEST(PolyFile, ConstraintsInsideTheDomain) {
   EXPECT_EQ(close, 0);
 }
 
+TEST(PolyFile, RegionsBetweenTheConstraintsAndRegionalAttributes) {
+  // interface.poly: the interface cuts the square in two, the diamond is a third region (the segment inside it
+  // cuts nothing)
+  const auto d = hot::make_domain(fixture("interface.poly"));
+  ASSERT_TRUE(d->has_regions());
+  const double below[2] = {2, 1}, above[2] = {2, 3.5}, diamond[2] = {1, 0.75}, below_kink[2] = {2, 2.4};
+  const int a = d->region_of(below), b = d->region_of(above), c = d->region_of(diamond);
+  EXPECT_GT(a, 0);
+  EXPECT_GT(b, 0);
+  EXPECT_GT(c, 0);
+  EXPECT_NE(a, b);
+  EXPECT_NE(a, c);
+  EXPECT_NE(b, c);
+  EXPECT_EQ(d->region_of(below_kink), a);
+  // no constraints: one region, no refs
+  EXPECT_FALSE(hot::make_domain(fixture("annulus.poly"))->has_regions());
+  // regional attributes give the refs: a square split by a diagonal, attribute 7 below it, 9 above
+  TempDir dir;
+  const std::string path = dir.write("attr.poly", "4 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n5 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n5 1 3\n0\n"
+                                                  "2\n1 0.8 0.2 7 0.01\n2 0.2 0.8 9\n");
+  const auto r = hot::make_domain(path);
+  const double lower[2] = {0.7, 0.1}, upper[2] = {0.1, 0.7};
+  EXPECT_EQ(r->region_of(lower), 7);
+  EXPECT_EQ(r->region_of(upper), 9);
+  const std::string bad = dir.write("badattr.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n0\n1\n1 0.2 0.2 1.5\n");
+  expect_error<InputError>([&] { hot::make_domain(bad); }, {bad + ":11:", "regional attribute 1.5", "integer"});
+}
+
+TEST(PolygonDomain, ConstraintsFromAPolylineFile) {
+  // --features for a polygon domain: a square inclusion inside the L-shape, 2 coordinates per point
+  TempDir dir;
+  hot::FeatureOptions f;
+  f.curves_file = dir.write("inclusion.txt", "# a square\n5 0.1 0.1 0.3 0.1 0.3 0.3 0.1 0.3 0.1 0.1\n\n");
+  const auto d = hot::make_domain("lshape", f);
+  EXPECT_EQ(d->feature_curves().size(), 4u);  // its four sides, between its corners
+  ASSERT_TRUE(d->has_regions());
+  const double in[2] = {0.2, 0.2}, out[2] = {0.8, 0.2};
+  EXPECT_NE(d->region_of(in), d->region_of(out));
+  // added to a .poly's own
+  const auto p = hot::make_domain(fixture("interface.poly"), f);
+  EXPECT_EQ(p->feature_curves().size(), 8u + 4u);
+  // errors: a file line without enough coordinates, a domain with built-in features
+  f.curves_file = dir.write("short.txt", "3 0.1 0.1 0.2 0.2 0.3\n");
+  expect_error<InputError>([&] { hot::make_domain("lshape", f); }, {"short.txt:1:", "expected 6 finite coordinates (2 per point), got 5"});
+  expect_error<hot::Error>([&] { hot::make_domain("disk", f); }, {"feature polylines are for surface domains", "polygon domains"});
+}
+
 TEST(PolygonDomain, ConstraintErrors) {
   const std::vector<std::vector<double>> square = {{0, 0, 4, 0, 4, 4, 0, 4}};
   hot::PolygonFeatures outside;

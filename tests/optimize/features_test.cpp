@@ -212,6 +212,41 @@ TEST(Strata, VerticesStayOnTheirStratumThroughOdtSteps) { expect_strata_kept("bo
 const std::string kInterface = std::string(HOT_SOURCE_DIR) + "/tests/data/domains/interface.poly";
 TEST(Strata, ConstraintVerticesInsideSlideAlongTheirCurvesThroughHotSteps) { expect_strata_kept(kInterface, 400, Method::hot, 8); }
 TEST(Strata, ConstraintVerticesInsideSlideAlongTheirCurvesThroughCvtSteps) { expect_strata_kept(kInterface, 400, Method::cvt, 5); }
+
+TEST(Regions, TrianglesTakeTheirRegionAndNoneStraddlesAConstraint) {
+  const auto d = make_domain(kInterface);
+  const OptimizeResult r = optimize_mesh(*d, sample_domain(*d, 600, 1), {}, OptimizeOptions{});
+  const Mesh& m = r.mesh;
+  ASSERT_EQ(m.simplex_refs.size(), size_t(m.num_simplices()));
+  // points near each corner of a triangle (towards its centroid) are in the triangle's region
+  int straddling = 0, counts[4] = {0, 0, 0, 0};
+  for (int t = 0; t < m.num_simplices(); ++t) {
+    const int* v = m.simplex(t);
+    const int ref = m.simplex_refs[size_t(t)];
+    ASSERT_TRUE(ref >= 1 && ref <= 3) << ref;
+    ++counts[ref];
+    double c[2] = {0, 0};
+    for (int a = 0; a < 3; ++a) c[0] += m.point(v[a])[0] / 3, c[1] += m.point(v[a])[1] / 3;
+    for (int a = 0; a < 3; ++a) {
+      const double q[2] = {0.99 * m.point(v[a])[0] + 0.01 * c[0], 0.99 * m.point(v[a])[1] + 0.01 * c[1]};
+      if (d->region_of(q) != ref) ++straddling;
+    }
+  }
+  EXPECT_EQ(straddling, 0);
+  for (int k = 1; k <= 3; ++k) EXPECT_GT(counts[k], 0);
+  // the regions' areas: the diamond 0.24, below the interface 8 + 1 (up to its kink) - 0.24, above 7
+  double area[4] = {0, 0, 0, 0};
+  for (int t = 0; t < m.num_simplices(); ++t) {
+    const int* v = m.simplex(t);
+    const double *a = m.point(v[0]), *b = m.point(v[1]), *c = m.point(v[2]);
+    area[m.simplex_refs[size_t(t)]] += 0.5 * std::abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+  }
+  std::vector<double> sorted(area + 1, area + 4);
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_NEAR(sorted[0], 0.24, 1e-9);
+  EXPECT_NEAR(sorted[1], 7.0, 1e-9);
+  EXPECT_NEAR(sorted[2], 8.76, 1e-9);
+}
 TEST(Strata, VerticesStayOnTheirStratumThroughHotSteps) { expect_strata_kept("box", 400, Method::hot, 8); }
 TEST(Strata, PolygonVerticesSlideAlongTheirSides) { expect_strata_kept("lshape", 300, Method::hot, 8); }
 

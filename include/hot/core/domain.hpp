@@ -49,6 +49,14 @@ class Domain {
   // Total length of the feature curves inside the domain (2D; 0 in 3D, where curves lie on the boundary).
   // sample_boundary spreads its points over the boundary and these curves at one spacing.
   virtual double interior_curve_length() const { return 0; }
+  // Regions, for the mesh's simplex refs (Mesh::simplex_refs; assign_region_refs): in 2D the pieces the
+  // constraints cut the domain into, numbered 1, 2, ..., or a .poly's regional attributes (0 where none is
+  // given). has_regions: whether there is more than one region or any attribute (else no refs are written).
+  virtual bool has_regions() const { return false; }
+  virtual int region_of(const double* x) const {
+    (void)x;
+    return 0;
+  }
   virtual int patch_count() const { return 1; }
   // The closest point of the boundary to x, and the patch it is on.
   virtual int project_to_boundary_patch(const double* x, double* out) const {
@@ -124,6 +132,12 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh);
 std::vector<double> sample_feature_curves(const FeatureCurves& curves, double h, long budget,
                                           const std::vector<double>& corners);
 
+// Feature polylines in CGAL's polylines format: one per line, "n x1 y1 [z1] ... xn yn [zn]" (dim coordinates
+// per point), '#' comments, blank lines skipped. Throws InputError(path, line, ...) for a bad count, a
+// missing or non-finite coordinate, or trailing values; and when the file holds no polyline.
+// lines (non-null): the line of every polyline.
+std::vector<std::vector<double>> read_polylines(const std::string& path, int dim, std::vector<long>* lines = nullptr);
+
 // The analytic domains "disk", "square", "ball", "box"; nullptr for any other name. (Every kind of domain,
 // surfaces included, through make_domain in hot/cgal/domain.hpp.)
 std::unique_ptr<Domain> make_analytic_domain(const std::string& name);
@@ -144,11 +158,18 @@ using VertexNamer = std::function<std::string(int loop, int index)>;
 // their junctions, their vertices where they turn by more than ~5 degrees (as polygon corners) and their
 // contacts with the boundary become corners. Throws GeometryError for a curve outside the domain or crossing
 // the boundary or another curve.
+// `regions`: x y ref per point: the region (piece of the domain between the curves) holding the point gets that
+// ref, the others 0 (Triangle's regional attributes); without them, the pieces are numbered 1, 2, ...
 struct PolygonFeatures {
   std::vector<std::vector<double>> curves;
   std::vector<double> points;
+  std::vector<double> regions;
   bool empty() const { return curves.empty() && points.empty(); }
 };
+
+// Sets mesh.simplex_refs to the domain's region (Domain::region_of) at every simplex's centroid, when the domain
+// has regions (else leaves the mesh as it is).
+void assign_region_refs(const Domain& domain, Mesh& mesh);
 std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> loops, std::string name,
                                             const VertexNamer& namer = {}, const PolygonFeatures& features = {});
 
@@ -157,7 +178,8 @@ std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> loo
 // kept as constraints, PolygonFeatures), or .xy / .txt /
 // .csv (one "x y" or "x,y" vertex per line: a simple polygon). Syntax errors: InputError(path, line, ...);
 // geometry errors: GeometryError("PATH: ...").
-std::unique_ptr<Domain> read_polygon_domain(const std::string& path);
+// extra: constraints added to the file's own (hot optimize --features for a polygon domain).
+std::unique_ptr<Domain> read_polygon_domain(const std::string& path, const PolygonFeatures& extra = {});
 
 // `count` points: boundary points at the interior spacing (count * boundary share), the rest uniformly
 // random inside (rejection sampling in the bounding box). Deterministic for a given seed.

@@ -2,8 +2,11 @@
 // (include/hot/core/domain.hpp).
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <numeric>
+#include <sstream>
+#include <string>
 #include <unordered_set>
 
 #include "hot/core/domain.hpp"
@@ -105,6 +108,40 @@ void FeatureCurves::point_at(int curve, double s, double* out) const {
     arc += l;
   }
   std::copy_n(p.data(), dim_, out);
+}
+
+std::vector<std::vector<double>> read_polylines(const std::string& path, int dim, std::vector<long>* lines) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open the feature file");
+  std::vector<std::vector<double>> out;
+  std::string line;
+  long lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    std::istringstream ls(line);
+    long n;
+    if (!(ls >> n)) {
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      throw InputError(path, lineno, "expected the number of points of a polyline");
+    }
+    if (n < 2 || n > 100000000) throw InputError(path, lineno, "a polyline needs at least 2 points, got " + std::to_string(n));
+    std::vector<double> flat;
+    for (long k = 0; k < dim * n; ++k) {
+      double v;
+      if (!(ls >> v) || !std::isfinite(v))
+        throw InputError(path, lineno, "expected " + std::to_string(dim * n) + " finite coordinates (" + std::to_string(dim) +
+                                           " per point), got " + std::to_string(k));
+      flat.push_back(v);
+    }
+    std::string rest;
+    if (ls >> rest) throw InputError(path, lineno, "unexpected '" + rest + "' after the polyline's points");
+    out.push_back(std::move(flat));
+    if (lines) lines->push_back(lineno);
+  }
+  if (out.empty()) throw InputError(path, lineno, "no polylines in the feature file");
+  return out;
 }
 
 std::vector<int> polyline_bends(const std::vector<double>& polyline, int dim, double tolerance) {
@@ -281,6 +318,18 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
   }
   out.curve_vertices = int(std::accumulate(on_curve.begin(), on_curve.end(), 0));
   return out;
+}
+
+void assign_region_refs(const Domain& domain, Mesh& mesh) {
+  if (!domain.has_regions() || mesh.ambient_dim != domain.dim()) return;
+  const int d = mesh.ambient_dim, s = mesh.dim + 1, m = mesh.num_simplices();
+  mesh.simplex_refs.assign(size_t(m), 0);
+  for (int t = 0; t < m; ++t) {
+    double c[3] = {0, 0, 0};
+    for (int a = 0; a < s; ++a)
+      for (int k = 0; k < d; ++k) c[k] += mesh.point(mesh.simplex(t)[a])[k] / s;
+    mesh.simplex_refs[size_t(t)] = domain.region_of(c);
+  }
 }
 
 }  // namespace hot

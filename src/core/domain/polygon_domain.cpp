@@ -156,12 +156,119 @@ bool turns(const P& a, const P& b, const P& c) {
   return cosang < 0.996;
 }
 
+// The faces of a planar straight-line graph whose segments meet only at shared end vertices. They come from
+// the half-edges (half-edge h = 2s + e of segment s runs from segments[h] to segments[h ^ 1]) sorted by angle
+// around every vertex (exact predicates): following next(h), the half-edge leaving h's head clockwise after
+// h's twin, traces the boundary cycles with their face on the left. A cycle of positive area is the outer
+// boundary of a bounded face; the others (area <= 0: a component's outside, or a tree's both sides) lie in the
+// face of the smallest positive cycle of another component around them.
+class PlanarFaces {
+ public:
+  PlanarFaces(const std::vector<double>& xy, const std::vector<int>& segments) {
+    const int n = int(xy.size() / 2), m = int(segments.size() / 2);
+    auto pt = [&](int v) { return P{xy[size_t(2 * v)], xy[size_t(2 * v + 1)]}; };
+    auto head = [&](int h) { return segments[size_t(h ^ 1)]; };
+    std::vector<std::vector<int>> out(static_cast<size_t>(n));
+    for (int h = 0; h < 2 * m; ++h) out[size_t(segments[size_t(h)])].push_back(h);
+    std::vector<int> pos(size_t(2 * m));
+    for (int v = 0; v < n; ++v) {
+      const P o = pt(v);
+      auto half = [&](const P& q) { return (q.y > o.y || (q.y == o.y && q.x > o.x)) ? 0 : 1; };
+      std::sort(out[size_t(v)].begin(), out[size_t(v)].end(), [&](int a, int b) {
+        const P pa = pt(head(a)), pb = pt(head(b));
+        const int ha = half(pa), hb = half(pb);
+        if (ha != hb) return ha < hb;
+        return orient(o.data(), pa.data(), pb.data()) > 0;
+      });
+      for (size_t k = 0; k < out[size_t(v)].size(); ++k) pos[size_t(out[size_t(v)][k])] = int(k);
+    }
+    auto next = [&](int h) {
+      const auto& around = out[size_t(head(h))];
+      const int k = pos[size_t(h ^ 1)], deg = int(around.size());
+      return around[size_t((k + deg - 1) % deg)];
+    };
+    // connected components (union-find over the vertices)
+    std::vector<int> parent(static_cast<size_t>(n));
+    std::iota(parent.begin(), parent.end(), 0);
+    std::function<int(int)> find = [&](int v) { return parent[size_t(v)] == v ? v : parent[size_t(v)] = find(parent[size_t(v)]); };
+    for (int s = 0; s < m; ++s) parent[size_t(find(segments[size_t(2 * s)]))] = find(segments[size_t(2 * s + 1)]);
+    double extent = 0;
+    if (n > 0) {
+      double lo[2] = {xy[0], xy[1]}, hi[2] = {xy[0], xy[1]};
+      for (int v = 0; v < n; ++v)
+        for (int c = 0; c < 2; ++c) lo[c] = std::min(lo[c], xy[size_t(2 * v + c)]), hi[c] = std::max(hi[c], xy[size_t(2 * v + c)]);
+      extent = std::max(hi[0] - lo[0], hi[1] - lo[1]);
+    }
+    cycle_of_.assign(size_t(2 * m), -1);
+    for (int h0 = 0; h0 < 2 * m; ++h0) {
+      if (cycle_of_[size_t(h0)] >= 0) continue;
+      std::vector<P> poly;
+      int h = h0;
+      do {
+        cycle_of_[size_t(h)] = int(cycles_.size());
+        poly.push_back(pt(segments[size_t(h)]));
+        h = next(h);
+      } while (h != h0);
+      area_.push_back(loop_signed_area(poly));
+      std::array<double, 4> box{poly[0].x, poly[0].x, poly[0].y, poly[0].y};
+      for (const P& q : poly) box = {std::min(box[0], q.x), std::max(box[1], q.x), std::min(box[2], q.y), std::max(box[3], q.y)};
+      box_.push_back(box);
+      component_.push_back(find(segments[size_t(h0)]));
+      cycles_.push_back(std::move(poly));
+    }
+    const double tiny = 1e-13 * extent * extent;  // a tree's two sides: zero area up to round-off
+    for (size_t c = 0; c < cycles_.size(); ++c)
+      if (area_[c] > tiny) bounded_.push_back(int(c));
+    face_.resize(cycles_.size());
+    for (size_t c = 0; c < cycles_.size(); ++c) face_[c] = area_[c] > tiny ? int(c) : face_around(cycles_[c][0], component_[c]);
+  }
+  int cycles() const { return int(cycles_.size()); }
+  // The bounded faces: their outer cycles, in the order the half-edges find them.
+  const std::vector<int>& bounded() const { return bounded_; }
+  // The face (outer cycle) on the left of half-edge h; -1: the unbounded face.
+  int face_left(int h) const { return face_[size_t(cycle_of_[size_t(h)])]; }
+  // The bounded face around point p (not on a segment), ignoring the cycles of component `exclude`; -1: none.
+  int face_around(const P& p, int exclude = -1) const {
+    int best = -1;
+    for (int c : bounded_) {
+      const auto& b = box_[size_t(c)];
+      if (p.x < b[0] || p.x > b[1] || p.y < b[2] || p.y > b[3]) continue;
+      if (component_[size_t(c)] != exclude && (best < 0 || area_[size_t(c)] < area_[size_t(best)]) && crosses_odd(cycles_[size_t(c)], p))
+        best = c;
+    }
+    return best;
+  }
+  // A point just inside bounded face f: off the middle of its longest side, to the left, by 1e-7 of its length.
+  P inner_point(int f) const {
+    const auto& poly = cycles_[size_t(f)];
+    size_t best = 0;
+    double longest = -1;
+    for (size_t k = 0; k < poly.size(); ++k) {
+      const P& a = poly[k];
+      const P& b = poly[(k + 1) % poly.size()];
+      const double l = std::hypot(b.x - a.x, b.y - a.y);
+      if (l > longest) longest = l, best = k;
+    }
+    const P& a = poly[best];
+    const P& b = poly[(best + 1) % poly.size()];
+    const double t = 1e-7;
+    return {0.5 * (a.x + b.x) - t * (b.y - a.y), 0.5 * (a.y + b.y) + t * (b.x - a.x)};
+  }
+
+ private:
+  std::vector<int> cycle_of_, component_, face_, bounded_;
+  std::vector<std::vector<P>> cycles_;
+  std::vector<double> area_;
+  std::vector<std::array<double, 4>> box_;
+};
+
 class PolygonDomain final : public Domain {
  public:
   // curves: the constraints inside (split at their corners); points: corners besides the loops' own (the
   // curves' ends, junctions and kinks, their contacts with the boundary, fixed points).
+  // region_points: x y ref each (a .poly's regional attributes)
   PolygonDomain(std::vector<std::vector<P>> loops, std::string name, double area, P lo, P hi,
-                std::vector<std::vector<P>> curves = {}, std::vector<P> points = {})
+                std::vector<std::vector<P>> curves = {}, std::vector<P> points = {}, std::vector<double> region_points = {})
       : name_(std::move(name)), loops_(std::move(loops)), area_(area), lo_(lo), hi_(hi), curves_(std::move(curves)),
         points_(std::move(points)) {
     for (const auto& c : curves_)
@@ -200,9 +307,16 @@ class PolygonDomain final : public Domain {
       first += n;
     }
     build_grid();
+    if (!curves_.empty() || !region_points.empty()) build_regions(region_points);
   }
 
   int dim() const override { return 2; }
+  bool has_regions() const override { return has_regions_; }
+  int region_of(const double* x) const override {
+    if (!faces_) return 0;
+    const int f = faces_->face_around({x[0], x[1]});
+    return f >= 0 ? face_ref_[size_t(f)] : 0;
+  }
   std::string name() const override { return name_; }
 
   bool contains(const double* x) const override {
@@ -344,6 +458,39 @@ class PolygonDomain final : public Domain {
     return true;
   }
 
+  // The pieces the curves cut the domain into: the faces of the graph of loops and curves that are inside,
+  // numbered 1, 2, ... in the order PlanarFaces finds them, or by the region points' refs (0 for the others).
+  void build_regions(const std::vector<double>& region_points) {
+    std::map<std::pair<double, double>, int> id_of;
+    std::vector<double> xy;
+    std::vector<int> segments;
+    auto id = [&](const P& p) {
+      auto [it, fresh] = id_of.emplace(std::make_pair(p.x, p.y), int(xy.size() / 2));
+      if (fresh) xy.insert(xy.end(), {p.x, p.y});
+      return it->second;
+    };
+    for (const auto& loop : loops_)
+      for (size_t i = 0; i < loop.size(); ++i) segments.insert(segments.end(), {id(loop[i]), id(loop[(i + 1) % loop.size()])});
+    for (const auto& c : curves_)
+      for (size_t i = 0; i + 1 < c.size(); ++i) segments.insert(segments.end(), {id(c[i]), id(c[i + 1])});
+    faces_ = std::make_unique<PlanarFaces>(xy, segments);
+    face_ref_.assign(size_t(faces_->cycles()), 0);
+    int inside = 0;
+    for (int f : faces_->bounded()) {
+      const P q = faces_->inner_point(f);
+      if (contains(q.data())) face_ref_[size_t(f)] = ++inside;
+    }
+    if (!region_points.empty()) {
+      std::vector<int> given(face_ref_.size(), 0);
+      for (size_t k = 0; k + 2 < region_points.size(); k += 3) {
+        const int f = faces_->face_around({region_points[k], region_points[k + 1]});
+        if (f >= 0 && face_ref_[size_t(f)] > 0) given[size_t(f)] = int(region_points[k + 2]);
+      }
+      face_ref_ = std::move(given);
+    }
+    has_regions_ = inside > 1 || !region_points.empty();
+  }
+
   // grid cell of a coordinate, clamped (also for far-away or NaN coordinates)
   static int cell_of(double v, double lo, double size, int n) {
     const double t = (v - lo) / size;
@@ -459,6 +606,9 @@ class PolygonDomain final : public Domain {
   std::vector<P> points_;
   std::vector<Seg> curve_segs_;
   double curve_length_ = 0;
+  std::unique_ptr<PlanarFaces> faces_;  // with curves or region points: the regions
+  std::vector<int> face_ref_;           // per cycle of faces_: the region's ref (0: not a region)
+  bool has_regions_ = false;
   int nx_ = 1, ny_ = 1;
   double cw_ = 1, ch_ = 1;
   std::vector<std::vector<int>> cells_;
@@ -731,11 +881,15 @@ std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> fla
       if (m != l && crosses_odd(loops[m], loops[l][0])) ++depth;
     area += (depth % 2 == 0 ? 1.0 : -1.0) * std::abs(areas[l]);
   }
-  if (features.empty()) return std::make_unique<PolygonDomain>(std::move(loops), std::move(name), area, lo, hi);
+  if (features.empty() && features.regions.empty()) return std::make_unique<PolygonDomain>(std::move(loops), std::move(name), area, lo, hi);
   auto domain = std::make_unique<PolygonDomain>(loops, name, area, lo, hi);  // for the inside tests
   FeatureGraph g = feature_graph(loops, features, *domain, fail);
+  if (features.regions.size() % 3 != 0) fail("region points: expected x y ref triples");
+  for (size_t k = 0; k + 2 < features.regions.size(); k += 3)
+    if (!domain->contains(&features.regions[k]))
+      fail("region point " + std::to_string(k / 3 + 1) + " " + point_text({features.regions[k], features.regions[k + 1]}) + " is outside the domain");
   return std::make_unique<PolygonDomain>(std::move(loops), std::move(name), area, lo, hi, std::move(g.curves),
-                                         std::move(g.points));
+                                         std::move(g.points), features.regions);
 }
 
 LoopAssembly assemble_loops(int num_points, const std::vector<int>& segments, bool skip_isolated) {
@@ -922,13 +1076,7 @@ VertexSection read_vertices(LineCursor& cur, const Line& header) {
 }
 
 // Triangle's reading of a planar straight-line graph whose segments meet only at shared end vertices: the
-// domain is the union of the bounded faces, minus the faces holding a hole point.
-//
-// The faces come from the half-edges (half-edge h = 2s + e of segment s runs from segments[h] to
-// segments[h ^ 1]) sorted by angle around every vertex (exact predicates): following next(h), the half-edge
-// leaving h's head clockwise after h's twin, traces the boundary cycles with their face on the left. A cycle
-// of positive area is the outer boundary of a bounded face; the others (area <= 0: a component's outside, or
-// a tree's both sides) lie in the face of the smallest positive cycle of another component around them.
+// domain is the union of the bounded faces (PlanarFaces), minus the faces holding a hole point.
 struct PslgRegions {
   std::vector<char> left_in, right_in;  // per segment: the face on its left / right is in the domain
   std::vector<char> point_in;           // per vertex: in the domain (meaningful for vertices on no segment)
@@ -937,84 +1085,26 @@ struct PslgRegions {
 
 PslgRegions pslg_regions(const std::vector<double>& xy, const std::vector<int>& segments, const std::vector<double>& holes) {
   const int n = int(xy.size() / 2), m = int(segments.size() / 2);
-  auto pt = [&](int v) { return P{xy[size_t(2 * v)], xy[size_t(2 * v + 1)]}; };
-  auto head = [&](int h) { return segments[size_t(h ^ 1)]; };
-  std::vector<std::vector<int>> out(static_cast<size_t>(n));
-  for (int h = 0; h < 2 * m; ++h) out[size_t(segments[size_t(h)])].push_back(h);
-  std::vector<int> pos(size_t(2 * m));
-  for (int v = 0; v < n; ++v) {
-    const P o = pt(v);
-    auto half = [&](const P& q) { return (q.y > o.y || (q.y == o.y && q.x > o.x)) ? 0 : 1; };
-    std::sort(out[size_t(v)].begin(), out[size_t(v)].end(), [&](int a, int b) {
-      const P pa = pt(head(a)), pb = pt(head(b));
-      const int ha = half(pa), hb = half(pb);
-      if (ha != hb) return ha < hb;
-      return orient(o.data(), pa.data(), pb.data()) > 0;
-    });
-    for (size_t k = 0; k < out[size_t(v)].size(); ++k) pos[size_t(out[size_t(v)][k])] = int(k);
-  }
-  auto next = [&](int h) {
-    const auto& around = out[size_t(head(h))];
-    const int k = pos[size_t(h ^ 1)], deg = int(around.size());
-    return around[size_t((k + deg - 1) % deg)];
-  };
-  // connected components (union-find over the vertices)
-  std::vector<int> parent(static_cast<size_t>(n));
-  std::iota(parent.begin(), parent.end(), 0);
-  std::function<int(int)> find = [&](int v) { return parent[size_t(v)] == v ? v : parent[size_t(v)] = find(parent[size_t(v)]); };
-  for (int s = 0; s < m; ++s) parent[size_t(find(segments[size_t(2 * s)]))] = find(segments[size_t(2 * s + 1)]);
-  // cycles
-  double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()}, hi[2] = {-lo[0], -lo[1]};
-  for (int v = 0; v < n; ++v) lo[0] = std::min(lo[0], pt(v).x), lo[1] = std::min(lo[1], pt(v).y), hi[0] = std::max(hi[0], pt(v).x), hi[1] = std::max(hi[1], pt(v).y);
-  const double extent = std::max(hi[0] - lo[0], hi[1] - lo[1]);
-  std::vector<int> cycle_of(size_t(2 * m), -1);
-  std::vector<std::vector<P>> cycles;
-  std::vector<double> area;
-  std::vector<int> component;
-  for (int h0 = 0; h0 < 2 * m; ++h0) {
-    if (cycle_of[size_t(h0)] >= 0) continue;
-    std::vector<P> poly;
-    int h = h0;
-    do {
-      cycle_of[size_t(h)] = int(cycles.size());
-      poly.push_back(pt(segments[size_t(h)]));
-      h = next(h);
-    } while (h != h0);
-    area.push_back(loop_signed_area(poly));
-    component.push_back(find(segments[size_t(h0)]));
-    cycles.push_back(std::move(poly));
-  }
-  const double tiny = 1e-13 * extent * extent;  // a tree's two sides: zero area up to round-off
-  std::vector<int> positive;
-  for (size_t c = 0; c < cycles.size(); ++c)
-    if (area[c] > tiny) positive.push_back(int(c));
-  // the face (positive cycle) around point p, of a component other than `exclude`; -1: the unbounded face
-  auto face_around = [&](const P& p, int exclude) {
-    int best = -1;
-    for (int c : positive)
-      if (component[size_t(c)] != exclude && (best < 0 || area[size_t(c)] < area[size_t(best)]) && crosses_odd(cycles[size_t(c)], p))
-        best = c;
-    return best;
-  };
-  std::vector<int> face(cycles.size());
-  for (size_t c = 0; c < cycles.size(); ++c) face[c] = area[c] > tiny ? int(c) : face_around(cycles[c][0], component[c]);
-  std::vector<char> in(cycles.size(), 0);
-  for (int c : positive) in[size_t(c)] = 1;
+  const PlanarFaces faces(xy, segments);
+  std::vector<char> in(size_t(faces.cycles()), 0);
+  for (int f : faces.bounded()) in[size_t(f)] = 1;
   for (size_t k = 0; k + 1 < holes.size(); k += 2) {
-    const int f = face_around({holes[k], holes[k + 1]}, -1);
+    const int f = faces.face_around({holes[k], holes[k + 1]});
     if (f >= 0) in[size_t(f)] = 0;
   }
   PslgRegions r;
-  r.any_face = !positive.empty();
+  r.any_face = !faces.bounded().empty();
   r.left_in.resize(size_t(m));
   r.right_in.resize(size_t(m));
   auto face_in = [&](int f) { return f >= 0 && in[size_t(f)]; };
   for (int s = 0; s < m; ++s) {
-    r.left_in[size_t(s)] = face_in(face[size_t(cycle_of[size_t(2 * s)])]);
-    r.right_in[size_t(s)] = face_in(face[size_t(cycle_of[size_t(2 * s + 1)])]);
+    r.left_in[size_t(s)] = face_in(faces.face_left(2 * s));
+    r.right_in[size_t(s)] = face_in(faces.face_left(2 * s + 1));
   }
+  std::vector<char> on_segment(size_t(n), 0);
+  for (int v : segments) on_segment[size_t(v)] = 1;
   r.point_in.resize(size_t(n));
-  for (int v = 0; v < n; ++v) r.point_in[size_t(v)] = out[size_t(v)].empty() && face_in(face_around(pt(v), -1));
+  for (int v = 0; v < n; ++v) r.point_in[size_t(v)] = !on_segment[size_t(v)] && face_in(faces.face_around({xy[size_t(2 * v)], xy[size_t(2 * v + 1)]}));
   return r;
 }
 
@@ -1089,7 +1179,23 @@ PolyFile read_poly_file(const std::string& path) {
       out.holes.push_back(parse_coordinate(l.tokens[2], path, l.number));
       out.hole_lines.push_back(l.number);
     }
-    // regional attributes, if any, are ignored
+    // regional attributes: the refs of the regions' triangles (maximum areas are not used)
+    if (!cur.done()) {
+      const Line& rh = cur.next("the regional attribute count");
+      const int nr = parse_count(rh.tokens[0], path, rh.number, "region");
+      for (int i = 0; i < nr; ++i) {
+        const Line& l = cur.next("the " + plural(nr, "region", "regions") + " announced (" + std::to_string(i) + " found)");
+        if (l.tokens.size() < 4)
+          throw InputError(path, l.number, "expected a region line 'number x y attribute [maximum area]', got " +
+                                               plural(long(l.tokens.size()), "value", "values"));
+        parse_integer(l.tokens[0], path, l.number);
+        const double x = parse_coordinate(l.tokens[1], path, l.number), y = parse_coordinate(l.tokens[2], path, l.number);
+        const double a = parse_coordinate(l.tokens[3], path, l.number);
+        if (a != std::round(a) || std::abs(a) > 1e9)
+          throw InputError(path, l.number, "regional attribute " + l.tokens[3] + ": expected an integer (it becomes the triangles' ref)");
+        out.features.regions.insert(out.features.regions.end(), {x, y, a});
+      }
+    }
   }
 
   // No two segments may meet but at a shared vertex, and no vertex may lie on a segment it does not end.
@@ -1262,10 +1368,13 @@ std::vector<double> read_polygon_vertices(const std::string& path, std::vector<l
   return coords;
 }
 
-std::unique_ptr<Domain> read_polygon_domain(const std::string& path) {
+std::unique_ptr<Domain> read_polygon_domain(const std::string& path, const PolygonFeatures& extra) {
   const std::string ext = lower_extension(path);
   if (ext == ".poly") {
     PolyFile pf = read_poly_file(path);
+    pf.features.curves.insert(pf.features.curves.end(), extra.curves.begin(), extra.curves.end());
+    pf.features.points.insert(pf.features.points.end(), extra.points.begin(), extra.points.end());
+    pf.features.regions.insert(pf.features.regions.end(), extra.regions.begin(), extra.regions.end());
     VertexNamer namer = [&](int loop, int index) {
       // vertices come from the sibling .node file when the .poly lists none
       const std::string where = pf.vertex_file != path ? pf.vertex_file + " line " : "line ";
@@ -1280,7 +1389,7 @@ std::unique_ptr<Domain> read_polygon_domain(const std::string& path) {
     VertexNamer namer = [&](int, int index) {
       return "vertex " + std::to_string(index + 1) + " (line " + std::to_string(lines[size_t(index)]) + ")";
     };
-    return make_polygon_domain({std::move(coords)}, path, namer);
+    return make_polygon_domain({std::move(coords)}, path, namer, extra);
   }
   throw InputError(path, 0, "not a polygon file (expected .poly, .xy, .txt or .csv)");
 }
