@@ -20,6 +20,7 @@ endforeach()
 hot_fuzzer(fuzz_sol sol_fuzzer.cpp)
 hot_fuzzer(fuzz_tetgen tetgen_fuzzer.cpp)
 hot_fuzzer(fuzz_stats stats_fuzzer.cpp)
+hot_fuzzer(fuzz_poly poly_fuzzer.cpp)
 
 # Writes a mesh in every writable format: turns the CGAL demo meshes into .mesh/.sol/.node/.ele seeds.
 add_executable(fuzz_seed_convert seed_convert.cpp)

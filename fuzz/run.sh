@@ -8,7 +8,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${1:-build-fuzz}
 EACH=${FUZZ_SECONDS:-60}
-HARNESSES=${FUZZ_HARNESSES:-"mesh msh vtu sol off obj ply stl node tetgen stats"}
+HARNESSES=${FUZZ_HARNESSES:-"mesh msh vtu sol off obj ply stl node tetgen stats poly"}
 bash fuzz/make-corpus.sh "$BUILD" || exit 1
 status=0
 summary=""

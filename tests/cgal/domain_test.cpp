@@ -357,6 +357,9 @@ TEST(PolyFile, Errors) {
   expect_error<InputError>([&] { hot::make_domain(range); }, {range + ":7:", "vertex index 4 out of range 1..3"});
   const std::string trunc = dir.write("trunc.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n");
   expect_error<InputError>([&] { hot::make_domain(trunc); }, {trunc + ":6:", "file ends before the 3 segments"});
+  // a count far beyond the file (found by fuzz_poly: it used to reserve 4.7 GB before reading a line)
+  const std::string huge = dir.write("huge.poly", "292879288 2 0 0\n1 0 0\n");
+  expect_error<InputError>([&] { hot::make_domain(huge); }, {huge + ":2:", "file ends before the 292879288 vertices announced"});
   const std::string dim3 = dir.write("dim3.poly", "3 3 0 0\n");
   expect_error<InputError>([&] { hot::make_domain(dim3); }, {dim3 + ":1:", "expected dimension 2"});
   const std::string base = dir.write("base.poly", "3 2 0 0\n5 0 0\n");

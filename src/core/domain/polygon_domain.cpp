@@ -1021,6 +1021,8 @@ class LineCursor {
     return lines_[index_++];
   }
   const std::string& file() const { return file_; }
+  // Lines not read yet: a bound on what a count announced by the file can hold (reserve no more than that).
+  size_t remaining() const { return lines_.size() - std::min(index_, lines_.size()); }
 
  private:
   std::vector<Line> lines_;
@@ -1050,7 +1052,7 @@ VertexSection read_vertices(LineCursor& cur, const Line& header) {
       throw InputError(file, header.number, "expected dimension 2, got " + h[1] + " (polygon domains are planar)");
   }
   for (size_t i = 2; i < std::min<size_t>(h.size(), 4); ++i) parse_count(h[i], file, header.number, i == 2 ? "attribute" : "boundary marker");
-  out.coords.reserve(size_t(n) * 2);
+  out.coords.reserve(std::min(size_t(n), cur.remaining()) * 2);
   for (int i = 0; i < n; ++i) {
     const Line& l = cur.next("the " + plural(n, "vertex", "vertices") + " announced (" + std::to_string(i) + " found)");
     if (l.tokens.size() < 3)
@@ -1116,8 +1118,9 @@ std::string lower_extension(const std::string& path) {
 
 }  // namespace
 
-PolyFile read_poly_file(const std::string& path) {
-  const std::string text = read_text(path);
+PolyFile read_poly_file(const std::string& path) { return parse_poly_file(path, read_text(path)); }
+
+PolyFile parse_poly_file(const std::string& path, const std::string& text) {
   LineCursor cur(tokenize(text, false), path);
   if (cur.done()) throw InputError(path, 0, "empty file");
   const Line& header = cur.next("the vertex count");
@@ -1142,7 +1145,7 @@ PolyFile read_poly_file(const std::string& path) {
   const int m = parse_count(sh.tokens[0], path, sh.number, "segment");
   if (m == 0) throw InputError(path, sh.number, "no segments: a .poly domain needs its boundary loops as segments");
   std::vector<int> segments;
-  segments.reserve(size_t(m) * 2);
+  segments.reserve(std::min(size_t(m), cur.remaining()) * 2);
   std::map<std::pair<int, int>, long> seen;
   for (int s = 0; s < m; ++s) {
     const Line& l = cur.next("the " + plural(m, "segment", "segments") + " announced (" + std::to_string(s) + " found)");

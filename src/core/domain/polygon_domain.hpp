@@ -31,6 +31,8 @@ struct PolyFile {
   int dropped_segments = 0;  // segments with the domain on neither side (outside, or in a hole): ignored
 };
 PolyFile read_poly_file(const std::string& path);
+// The same on the file's text (errors name `path`; a .poly listing no vertices still reads its sibling .node).
+PolyFile parse_poly_file(const std::string& path, const std::string& text);
 
 // Vertices of a simple polygon file (.xy / .txt / .csv), flat x y, and the line of every vertex.
 std::vector<double> read_polygon_vertices(const std::string& path, std::vector<long>* lines = nullptr);
