@@ -495,8 +495,10 @@ RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const
   // skip: a point within half the local size of one already chosen (the edges of one long, thin triangle share
   // it), or within `near` h of a vertex (a chain edge's point may come closer: the vertex next to it is what
   // keeps the chain edge out)
-  auto add = [&](const double* p, int a, int b, double near, bool chain) {
-    const double h = size_at(p);
+  // unit: the length the distances are measured in (the local size; a missing chain edge shorter than it: its
+  // own length, or its midpoint, at half its length from both ends, would always be skipped)
+  auto add = [&](const double* p, int a, int b, double near, bool chain, double unit) {
+    const double h = unit;
     for (size_t k = 0; k < out.points.size(); k += size_t(d))
       if (squared_distance(p, out.points.data() + k, d) < 0.25 * h * h) return;
     for (int i = 0; i < mesh.num_vertices(); ++i)
@@ -522,7 +524,7 @@ RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const
     if (m.arc_b < m.arc_a) arc = std::fmod(0.5 * (m.arc_a + m.arc_b + curves.length(m.curve)), curves.length(m.curve));
     double p[3];
     curves.point_at(m.curve, arc, p);
-    add(p, m.a, m.b, 0.25, true);
+    add(p, m.a, m.b, 0.25, true, std::min(size_at(p), std::sqrt(squared_distance(mesh.point(m.a), mesh.point(m.b), d))));
   }
   // long edges, longest first relative to the size at their midpoints
   std::vector<std::pair<double, std::pair<int, int>>> long_edges;
@@ -557,7 +559,7 @@ RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const
       domain.project_to_boundary(m, q);
       std::copy_n(q, d, m);
     }
-    add(m, e.first, e.second, 0.5, false);
+    add(m, e.first, e.second, 0.5, false, size_at(m));
   }
   return out;
 }

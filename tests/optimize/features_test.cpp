@@ -345,6 +345,22 @@ TEST(Refinement, AVertexInTheWayIsLiftedOrMovedOntoTheCurve) {
   EXPECT_DOUBLE_EQ(r.snap_points[1], 2.0);
 }
 
+TEST(Refinement, ShortChainEdgesOfASharpZigzagAreSplit) {
+  // crack.poly's zigzag: constraint segments of 0.02-0.03 (a tenth of the target size at 3,000 vertices) whose
+  // four corners are nearly cocircular, so one chain edge between two corners is not Delaunay; its midpoint
+  // is only 0.016 from them, which a quarter of the target size (0.02) used to skip for ever
+  const auto d = make_domain(std::string(HOT_SOURCE_DIR) + "/tests/data/domains/crack.poly");
+  OptimizeOptions o;
+  o.refine = true;
+  o.target_size = lattice_edge(*d, 3000);
+  const OptimizeResult r = optimize_mesh(*d, sample_domain(*d, 3000, 1), {}, o);
+  const FeatureFidelity f = measure_features(*d, r.mesh);
+  EXPECT_EQ(f.corners_kept, f.corners);
+  EXPECT_EQ(f.missing_edges, 0);
+  EXPECT_GT(r.refined_vertices, 0);
+  EXPECT_EQ(r.history.back().hidden, 0);
+}
+
 TEST(Refinement, RefinedRunKeepsChainsAndSizeAndHidesNoVertex) {
   // 300 vertices in the box: coarse enough that the converged HOT mesh has edges over 1.9 target sizes
   const auto box = make_domain("box");

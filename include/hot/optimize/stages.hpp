@@ -141,7 +141,10 @@ std::vector<double> odt_targets(const Mesh& mesh, const SizingField* sizing = nu
 // than ratio h(midpoint) (h: `target` times sizing's size, else `target`), longest first, its midpoint, put onto the
 // boundary when both end points are on it (onto their common feature curve when they share one) and onto the
 // boundary when it falls outside. A point within half the local size of one already chosen is skipped
-// (the edges of one long, thin triangle share it).
+// (the edges of one long, thin triangle share it), and so is one within a quarter (missing chain edges) or half
+// (long edges) of it of a vertex; for a missing chain edge shorter than the local size, its length is the
+// unit of both (its midpoint, half its length from its ends, would otherwise never go in: a sharp zigzag of
+// short constraint segments).
 struct RefinementPoints {
   std::vector<double> points;  // dim coordinates each
   std::vector<std::pair<int, int>> ends;  // the edge each point splits (its weight: their mean)
