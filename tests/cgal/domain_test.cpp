@@ -496,6 +496,26 @@ TEST(PolygonDomain, ConstraintsFromAPolylineFile) {
   expect_error<hot::Error>([&] { hot::make_domain("disk", f); }, {"feature polylines are for surface domains", "polygon domains"});
 }
 
+TEST(PolyFile, SegmentMarkersAreTheRefsOfTheEdgesAlongThem) {
+  // the square with a hole: outer segments marked 1, the hole's 2
+  TempDir dir;
+  const auto d = hot::make_domain(dir.write("hole.poly", kSquareWithHolePoly));
+  ASSERT_TRUE(d->has_edge_refs());
+  const double a[2] = {1, 0}, b[2] = {2, 0}, c[2] = {1.5, 1}, e[2] = {2.5, 1};
+  EXPECT_EQ(d->edge_ref(a, b, true), 1);
+  EXPECT_EQ(d->edge_ref(c, e, true), 2);
+  // interface.poly has no markers: boundary 1, constraints 2, any other edge none
+  const auto f = hot::make_domain(fixture("interface.poly"));
+  const double p[2] = {0.5, 2.125}, q[2] = {1.5, 2.375}, r[2] = {1.0, 1.5}, t[2] = {1.2, 1.6};
+  EXPECT_EQ(f->edge_ref(p, q, false), 2);  // along the interface y = 2 + x/4
+  EXPECT_EQ(f->edge_ref(r, t, false), -1);
+  // no constraints, no markers: no edges
+  EXPECT_FALSE(hot::make_domain("lshape")->has_edge_refs());
+  // a header announcing markers needs them on every segment line
+  const std::string bad = dir.write("nomarker.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 1\n1 1 2 5\n2 2 3\n3 3 1 5\n");
+  expect_error<InputError>([&] { hot::make_domain(bad); }, {bad + ":7:", "marker"});
+}
+
 TEST(PolygonDomain, ConstraintErrors) {
   const std::vector<std::vector<double>> square = {{0, 0, 4, 0, 4, 4, 0, 4}};
   hot::PolygonFeatures outside;

@@ -246,6 +246,17 @@ TEST(Regions, TrianglesTakeTheirRegionAndNoneStraddlesAConstraint) {
   EXPECT_NEAR(sorted[0], 0.24, 1e-9);
   EXPECT_NEAR(sorted[1], 7.0, 1e-9);
   EXPECT_NEAR(sorted[2], 8.76, 1e-9);
+  // the edges: every boundary edge (ref 1, total length the perimeter 16) and every chain edge along the
+  // constraints (ref 2, total length theirs)
+  ASSERT_EQ(m.boundary_face_refs.size(), size_t(m.num_boundary_faces()));
+  double length[3] = {0, 0, 0};
+  for (int e = 0; e < m.num_boundary_faces(); ++e) {
+    const int ref = m.boundary_face_refs[size_t(e)];
+    ASSERT_TRUE(ref == 1 || ref == 2) << ref;
+    length[ref] += distance(m.point(m.boundary_face(e)[0]), m.point(m.boundary_face(e)[1]), 2);
+  }
+  EXPECT_NEAR(length[1], 16.0, 1e-9);
+  EXPECT_NEAR(length[2], d->interior_curve_length(), 1e-9);
 }
 TEST(Strata, VerticesStayOnTheirStratumThroughHotSteps) { expect_strata_kept("box", 400, Method::hot, 8); }
 TEST(Strata, PolygonVerticesSlideAlongTheirSides) { expect_strata_kept("lshape", 300, Method::hot, 8); }

@@ -53,6 +53,15 @@ class Domain {
   // constraints cut the domain into, numbered 1, 2, ..., or a .poly's regional attributes (0 where none is
   // given). has_regions: whether there is more than one region or any attribute (else no refs are written).
   virtual bool has_regions() const { return false; }
+  // Refs of the mesh edges along the boundary and the constraints (2D; Mesh::boundary_faces): a .poly's
+  // segment markers, else 1 on the boundary and 2 on a constraint. edge_ref: the ref of mesh edge ab (a
+  // boundary edge of the mesh when `boundary`), -1 when it lies along no constraint. has_edge_refs: whether
+  // the domain gives them (constraints, regions or markers), else no edges are written.
+  virtual bool has_edge_refs() const { return false; }
+  virtual int edge_ref(const double* a, const double* b, bool boundary) const {
+    (void)a, (void)b;
+    return boundary ? 1 : -1;
+  }
   virtual int region_of(const double* x) const {
     (void)x;
     return 0;
@@ -164,11 +173,13 @@ struct PolygonFeatures {
   std::vector<std::vector<double>> curves;
   std::vector<double> points;
   std::vector<double> regions;
+  std::vector<double> segment_refs;  // x1 y1 x2 y2 ref per segment: the ref of the mesh edges along it (.poly markers)
   bool empty() const { return curves.empty() && points.empty(); }
 };
 
 // Sets mesh.simplex_refs to the domain's region (Domain::region_of) at every simplex's centroid, when the domain
-// has regions (else leaves the mesh as it is).
+// has regions; and in 2D, when the domain has edge refs, mesh.boundary_faces to the mesh's boundary edges and
+// its edges along constraints, with their Domain::edge_ref (else leaves the mesh as it is).
 void assign_region_refs(const Domain& domain, Mesh& mesh);
 std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> loops, std::string name,
                                             const VertexNamer& namer = {}, const PolygonFeatures& features = {});

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <sstream>
 #include <string>
@@ -321,14 +322,29 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
 }
 
 void assign_region_refs(const Domain& domain, Mesh& mesh) {
-  if (!domain.has_regions() || mesh.ambient_dim != domain.dim()) return;
+  if (mesh.ambient_dim != domain.dim()) return;
   const int d = mesh.ambient_dim, s = mesh.dim + 1, m = mesh.num_simplices();
-  mesh.simplex_refs.assign(size_t(m), 0);
-  for (int t = 0; t < m; ++t) {
-    double c[3] = {0, 0, 0};
-    for (int a = 0; a < s; ++a)
-      for (int k = 0; k < d; ++k) c[k] += mesh.point(mesh.simplex(t)[a])[k] / s;
-    mesh.simplex_refs[size_t(t)] = domain.region_of(c);
+  if (domain.has_regions()) {
+    mesh.simplex_refs.assign(size_t(m), 0);
+    for (int t = 0; t < m; ++t) {
+      double c[3] = {0, 0, 0};
+      for (int a = 0; a < s; ++a)
+        for (int k = 0; k < d; ++k) c[k] += mesh.point(mesh.simplex(t)[a])[k] / s;
+      mesh.simplex_refs[size_t(t)] = domain.region_of(c);
+    }
+  }
+  if (d != 2 || mesh.dim != 2 || !domain.has_edge_refs()) return;
+  // boundary edges: in one triangle; constraint edges: along a constraint
+  std::map<std::pair<int, int>, int> uses;
+  for (int t = 0; t < m; ++t)
+    for (int a = 0; a < 3; ++a) ++uses[std::minmax(mesh.simplex(t)[a], mesh.simplex(t)[(a + 1) % 3])];
+  mesh.boundary_faces.clear();
+  mesh.boundary_face_refs.clear();
+  for (const auto& [e, count] : uses) {
+    const int ref = domain.edge_ref(mesh.point(e.first), mesh.point(e.second), count == 1);
+    if (ref < 0) continue;
+    mesh.boundary_faces.insert(mesh.boundary_faces.end(), {e.first, e.second});
+    mesh.boundary_face_refs.push_back(ref);
   }
 }
 

@@ -268,9 +268,12 @@ class PolygonDomain final : public Domain {
   // curves' ends, junctions and kinks, their contacts with the boundary, fixed points).
   // region_points: x y ref each (a .poly's regional attributes)
   PolygonDomain(std::vector<std::vector<P>> loops, std::string name, double area, P lo, P hi,
-                std::vector<std::vector<P>> curves = {}, std::vector<P> points = {}, std::vector<double> region_points = {})
+                std::vector<std::vector<P>> curves = {}, std::vector<P> points = {}, std::vector<double> region_points = {},
+                const std::vector<double>& segment_refs = {})
       : name_(std::move(name)), loops_(std::move(loops)), area_(area), lo_(lo), hi_(hi), curves_(std::move(curves)),
         points_(std::move(points)) {
+    for (size_t k = 0; k + 4 < segment_refs.size(); k += 5)
+      segment_ref_[segment_key({segment_refs[k], segment_refs[k + 1]}, {segment_refs[k + 2], segment_refs[k + 3]})] = int(segment_refs[k + 4]);
     for (const auto& c : curves_)
       for (size_t i = 0; i + 1 < c.size(); ++i) {
         curve_segs_.push_back({c[i], c[i + 1]});
@@ -312,6 +315,27 @@ class PolygonDomain final : public Domain {
 
   int dim() const override { return 2; }
   bool has_regions() const override { return has_regions_; }
+  bool has_edge_refs() const override { return !curves_.empty() || !segment_ref_.empty() || has_regions_; }
+  int edge_ref(const double* a, const double* b, bool boundary) const override {
+    const P m{0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])};
+    const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
+    if (boundary) {
+      int seg = 0;
+      (void)nearest(m, -1, &seg);
+      const auto it = segment_ref_.find(segment_key(segs_[size_t(seg)].a, segs_[size_t(seg)].b));
+      return it != segment_ref_.end() ? it->second : 1;
+    }
+    // along a constraint: both ends and the midpoint on one of its segments
+    const double tol = 1e-9 * std::max({hi_.x - lo_.x, hi_.y - lo_.y, len});
+    for (const Seg& s : curve_segs_) {
+      const P pa = closest_on_segment(s, {a[0], a[1]}), pb = closest_on_segment(s, {b[0], b[1]}), pm = closest_on_segment(s, m);
+      if (std::hypot(pa.x - a[0], pa.y - a[1]) <= tol && std::hypot(pb.x - b[0], pb.y - b[1]) <= tol && std::hypot(pm.x - m.x, pm.y - m.y) <= tol) {
+        const auto it = segment_ref_.find(segment_key(s.a, s.b));
+        return it != segment_ref_.end() ? it->second : 2;
+      }
+    }
+    return -1;
+  }
   int region_of(const double* x) const override {
     if (!faces_) return 0;
     const int f = faces_->face_around({x[0], x[1]});
@@ -606,6 +630,11 @@ class PolygonDomain final : public Domain {
   std::vector<P> points_;
   std::vector<Seg> curve_segs_;
   double curve_length_ = 0;
+  static std::pair<std::pair<double, double>, std::pair<double, double>> segment_key(const P& a, const P& b) {
+    auto pa = std::make_pair(a.x, a.y), pb = std::make_pair(b.x, b.y);
+    return pa < pb ? std::make_pair(pa, pb) : std::make_pair(pb, pa);
+  }
+  std::map<std::pair<std::pair<double, double>, std::pair<double, double>>, int> segment_ref_;  // .poly markers
   std::unique_ptr<PlanarFaces> faces_;  // with curves or region points: the regions
   std::vector<int> face_ref_;           // per cycle of faces_: the region's ref (0: not a region)
   bool has_regions_ = false;
@@ -881,7 +910,8 @@ std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> fla
       if (m != l && crosses_odd(loops[m], loops[l][0])) ++depth;
     area += (depth % 2 == 0 ? 1.0 : -1.0) * std::abs(areas[l]);
   }
-  if (features.empty() && features.regions.empty()) return std::make_unique<PolygonDomain>(std::move(loops), std::move(name), area, lo, hi);
+  if (features.empty() && features.regions.empty() && features.segment_refs.empty())
+    return std::make_unique<PolygonDomain>(std::move(loops), std::move(name), area, lo, hi);
   auto domain = std::make_unique<PolygonDomain>(loops, name, area, lo, hi);  // for the inside tests
   FeatureGraph g = feature_graph(loops, features, *domain, fail);
   if (features.regions.size() % 3 != 0) fail("region points: expected x y ref triples");
@@ -889,7 +919,7 @@ std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> fla
     if (!domain->contains(&features.regions[k]))
       fail("region point " + std::to_string(k / 3 + 1) + " " + point_text({features.regions[k], features.regions[k + 1]}) + " is outside the domain");
   return std::make_unique<PolygonDomain>(std::move(loops), std::move(name), area, lo, hi, std::move(g.curves),
-                                         std::move(g.points), features.regions);
+                                         std::move(g.points), features.regions, features.segment_refs);
 }
 
 LoopAssembly assemble_loops(int num_points, const std::vector<int>& segments, bool skip_isolated) {
@@ -1147,8 +1177,17 @@ PolyFile parse_poly_file(const std::string& path, const std::string& text) {
   std::vector<int> segments;
   segments.reserve(std::min(size_t(m), cur.remaining()) * 2);
   std::map<std::pair<int, int>, long> seen;
+  // "m 1": every segment line ends with its boundary marker (the ref of the mesh edges along it)
+  const bool markers = sh.tokens.size() > 1 && parse_count(sh.tokens[1], path, sh.number, "boundary marker") > 0;
+  std::vector<int> marker_of;
   for (int s = 0; s < m; ++s) {
     const Line& l = cur.next("the " + plural(m, "segment", "segments") + " announced (" + std::to_string(s) + " found)");
+    if (markers) {
+      if (l.tokens.size() < 4) throw InputError(path, l.number, "expected a segment line 'number a b marker' (the header announces markers)");
+      const long long mk = parse_integer(l.tokens[3], path, l.number);
+      if (mk < -1000000000LL || mk > 1000000000LL) throw InputError(path, l.number, "boundary marker " + l.tokens[3] + " out of range");
+      marker_of.push_back(int(mk));
+    }
     if (l.tokens.size() < 3)
       throw InputError(path, l.number, "expected a segment line 'number a b', got " + plural(long(l.tokens.size()), "value", "values"));
     parse_integer(l.tokens[0], path, l.number);
@@ -1339,6 +1378,11 @@ PolyFile parse_poly_file(const std::string& path, const std::string& text) {
     out.loop_lines.push_back(std::move(lines));
   }
   out.vertex_file = vs.file;
+  if (markers)
+    for (int s = 0; s < m; ++s) {
+      const P a = pt(segments[size_t(2 * s)]), b = pt(segments[size_t(2 * s + 1)]);
+      out.features.segment_refs.insert(out.features.segment_refs.end(), {a.x, a.y, b.x, b.y, double(marker_of[size_t(s)])});
+    }
   return out;
 }
 
@@ -1378,6 +1422,7 @@ std::unique_ptr<Domain> read_polygon_domain(const std::string& path, const Polyg
     pf.features.curves.insert(pf.features.curves.end(), extra.curves.begin(), extra.curves.end());
     pf.features.points.insert(pf.features.points.end(), extra.points.begin(), extra.points.end());
     pf.features.regions.insert(pf.features.regions.end(), extra.regions.begin(), extra.regions.end());
+    pf.features.segment_refs.insert(pf.features.segment_refs.end(), extra.segment_refs.begin(), extra.segment_refs.end());
     VertexNamer namer = [&](int loop, int index) {
       // vertices come from the sibling .node file when the .poly lists none
       const std::string where = pf.vertex_file != path ? pf.vertex_file + " line " : "line ";
