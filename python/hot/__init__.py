@@ -43,6 +43,8 @@ from ._hot import (  # noqa: F401  (re-exported)
     energy,
     hodge_star,
     improve_weights,
+    measure_features,
+    measure_sizing,
     optimize,
     primal_laplacian,
     primal_volumes,
@@ -57,7 +59,7 @@ from . import _hot
 __all__ = [
     "Error", "GeometryError", "InputError", "Mesh", "OptimizeResult", "RegularTriangulation", "WeightResult",
     "cells", "d", "dual_laplacian", "dual_volumes", "energy", "from_meshio", "hodge_star", "improve_weights",
-    "optimize", "primal_laplacian", "primal_volumes", "read", "regular_triangulation", "simd_kernel", "stats",
+    "measure_features", "measure_sizing", "optimize", "primal_laplacian", "primal_volumes", "read", "regular_triangulation", "simd_kernel", "stats",
     "to_meshio", "weighted_circumcenters", "write",
 ]
 

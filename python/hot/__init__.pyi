@@ -6,6 +6,7 @@ from ._hot import OptimizeResult as OptimizeResult, RegularTriangulation as Regu
 from ._hot import WeightResult as WeightResult, __version__ as __version__
 from ._hot import cells as cells, d as d, dual_laplacian as dual_laplacian, dual_volumes as dual_volumes
 from ._hot import energy as energy, hodge_star as hodge_star, improve_weights as improve_weights
+from ._hot import measure_features as measure_features, measure_sizing as measure_sizing
 from ._hot import optimize as optimize, primal_laplacian as primal_laplacian, primal_volumes as primal_volumes
 from ._hot import read as read, regular_triangulation as regular_triangulation, simd_kernel as simd_kernel
 from ._hot import weighted_circumcenters as weighted_circumcenters, write as write

@@ -578,6 +578,13 @@ def test_optimize_graded_and_features():
     c = hot.optimize(poly, vertices=400)
     x = np.asarray(c.mesh.points)
     assert np.min(np.linalg.norm(x - [2, 2.5], axis=1)) < 1e-12
+    f = hot.measure_features(poly, c.mesh)
+    assert f["curves"] == 8 and f["corners_kept"] == f["corners"] == 16
+    assert f["missing_chain_edges"] == 0 and f["missing"] == []
+    assert f["hausdorff_relative"] <= 1e-6
+    s = hot.measure_sizing(r.mesh, "0.05 + 0.1*x^2")
+    assert len(s["bands"]) == 5 and 0.5 < s["median_ratio"] < 2 and s["max_ratio"] >= s["median_ratio"]
+    assert 0 <= s["worst_band_deviation"] < 1
 
 
 def test_optimize_surface_domain_from_a_tet_mesh():
