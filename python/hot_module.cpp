@@ -812,70 +812,30 @@ Ctrl-C stops the run after the current step: KeyboardInterrupt is raised with th
       "Atomic (temporary file, then rename).");
 
   m.def(
-      "measure_features",
+      "_measure_features_json",
       [](const py::object& domain_spec, const hot::Mesh& mesh, double feature_angle, const std::string& features) {
         hot::FeatureOptions fo;
         fo.angle = feature_angle;
         fo.curves_file = features;
         const std::unique_ptr<hot::Domain> domain = domain_from(domain_spec, fo);
+        py::gil_scoped_release release;
         hot::validate_mesh(mesh, "mesh");
-        hot::FeatureFidelity f;
-        {
-          py::gil_scoped_release release;
-          f = hot::measure_features(*domain, mesh);
-        }
-        py::list missing;
-        for (const auto& e : f.missing) missing.append(py::make_tuple(e.a, e.b, e.curve));
-        py::dict out;
-        out["curves"] = f.curves;
-        out["corners"] = f.corners;
-        out["corners_kept"] = f.corners_kept;
-        out["curve_vertices"] = f.curve_vertices;
-        out["chain_edges"] = f.chain_edges;
-        out["missing_chain_edges"] = f.missing_edges;
-        out["missing"] = missing;
-        out["hausdorff"] = f.hausdorff;
-        out["hausdorff_relative"] = f.diagonal > 0 ? f.hausdorff / f.diagonal : 0.0;
-        out["longest_chain_edge"] = f.longest_chain_edge;
-        out["longest_edge"] = f.longest_edge;
-        return out;
+        return hot::to_json(hot::measure_features(*domain, mesh), mesh).dump();
       },
       "domain"_a, "mesh"_a, "feature_angle"_a = 60.0, "features"_a = "",
-      R"doc(How well a mesh keeps the domain's features (hot optimize's report "features"): curves, corners and
-corners_kept, curve_vertices, chain_edges (consecutive mesh vertices along the curves), missing_chain_edges and
-missing [(a, b, curve)] (the pairs that are not mesh edges), hausdorff (two-sided, chains to curves) and
-hausdorff_relative (to the bounding-box diagonal), longest_chain_edge, longest_edge. domain: as optimize's.)doc");
+      "The report's \"features\" object as JSON text; hot.measure_features parses it.");
   m.def(
-      "measure_sizing",
+      "_measure_sizing_json",
       [](const hot::Mesh& mesh, const py::object& size, int bands) {
-        hot::validate_mesh(mesh, "mesh");
+        if (bands < 1) throw py::value_error("bands: at least 1");
         std::unique_ptr<hot::SizingField> sizing =
             py::isinstance<py::str>(size) ? hot::make_sizing_field(size.cast<std::string>(), mesh.ambient_dim)
                                           : hot::make_uniform_sizing(mesh.ambient_dim, size.cast<double>());
-        if (bands < 1) throw py::value_error("bands: at least 1");
-        hot::SizingConformity c;
-        {
-          py::gil_scoped_release release;
-          c = hot::measure_sizing(mesh, *sizing, bands);
-        }
-        py::list rows;
-        for (const auto& b : c.bands) {
-          py::dict row;
-          row["h_lo"] = b.h_lo, row["h_hi"] = b.h_hi, row["median_ratio"] = b.median_ratio, row["edges"] = b.edges;
-          rows.append(row);
-        }
-        py::dict out;
-        out["edges"] = c.edges;
-        out["median_ratio"] = c.median_ratio;
-        out["max_ratio"] = c.max_ratio;
-        out["worst_band_deviation"] = c.worst_band_deviation;
-        out["bands"] = rows;
-        return out;
+        py::gil_scoped_release release;
+        hot::validate_mesh(mesh, "mesh");
+        return hot::to_json(hot::measure_sizing(mesh, *sizing, bands), *sizing).dump();
       },
-      "mesh"_a, "size"_a, "bands"_a = 5,
-      R"doc(How closely a mesh's edge lengths follow a sizing field (hot optimize's report "sizing"): the ratio
-edge length / h(midpoint), its median and maximum, per band of equal width in log h, and the worst band's
-deviation from the overall median. size: a number or a field spec as optimize's.)doc");
+      "mesh"_a, "size"_a, "bands"_a = 5, "The report's \"sizing\" object as JSON text; hot.measure_sizing parses it.");
 
   m.def("simd_kernel", &hot::hot22_simd_kernel, "The instruction set of the packed HOT_{2,2} kernel on this machine.");
   m.attr("__version__") = HOT_VERSION;

@@ -40,38 +40,14 @@ nlohmann::json history_json(const std::vector<IterationRecord>& history) {
   return rows;
 }
 
-nlohmann::json sizing_json(const SizingField& field, const SizingConformity& c) {
-  nlohmann::json bands = nlohmann::json::array();
-  for (const auto& b : c.bands)
-    bands.push_back({{"h_lo", b.h_lo}, {"h_hi", b.h_hi}, {"edges", b.edges}, {"median_ratio", b.median_ratio}});
-  return {{"field", field.description()},
-          {"edges", c.edges},
-          {"median_length_over_size", c.median_ratio},
-          {"worst_band_deviation", c.worst_band_deviation},
-          {"bands", bands}};
-}
-
-// longest_over_target: the longest edge over the target size, or for a graded mesh the largest edge length
-// over the local target (the field's scale times h at the edge's midpoint).
+// The report's "features" (to_json), with the target size and longest_over_target: the longest edge over the
+// target size, or for a graded mesh the largest edge length over the local target (the field's scale times h
+// at the edge's midpoint).
 nlohmann::json features_json(const FeatureFidelity& f, double target_size, double longest_over_target, const Mesh& mesh) {
-  nlohmann::json missing = nlohmann::json::array();  // where: the two vertices of each missing chain edge
-  for (const auto& m : f.missing)
-    missing.push_back({{"curve", m.curve},
-                       {"from", std::vector<double>(mesh.point(m.a), mesh.point(m.a) + mesh.ambient_dim)},
-                       {"to", std::vector<double>(mesh.point(m.b), mesh.point(m.b) + mesh.ambient_dim)}});
-  return {{"curves", f.curves},
-          {"corners", f.corners},
-          {"corners_kept", f.corners_kept},
-          {"curve_vertices", f.curve_vertices},
-          {"chain_edges", f.chain_edges},
-          {"missing_chain_edges", f.missing_edges},
-          {"missing", missing},
-          {"hausdorff", f.hausdorff},
-          {"hausdorff_relative", f.diagonal > 0 ? f.hausdorff / f.diagonal : 0.0},
-          {"longest_chain_edge", f.longest_chain_edge},
-          {"longest_edge", f.longest_edge},
-          {"target_size", target_size},
-          {"longest_edge_over_target", longest_over_target}};
+  nlohmann::json j = to_json(f, mesh);
+  j["target_size"] = target_size;
+  j["longest_edge_over_target"] = longest_over_target;
+  return j;
 }
 
 }  // namespace
@@ -270,7 +246,7 @@ void add_optimize_command(CLI::App& app) {
                             {"final", to_json(after)},
                             {"features", features_json(features, graded ? field_scale : target_size, longest_over_target, res.mesh)},
                             {"feature_fit", features.curves == 0 ? "none" : exact_fit ? "exact" : "chords"},
-                            {"sizing", sizing ? sizing_json(*sizing, measure_sizing(res.mesh, *sizing)) : nlohmann::json()},
+                            {"sizing", sizing ? to_json(measure_sizing(res.mesh, *sizing), *sizing) : nlohmann::json()},
                             {"initial_energy", res.initial_energy},
                             {"final_energy", res.final_energy},
                             {"stop_reason", stop_reason},

@@ -43,8 +43,6 @@ from ._hot import (  # noqa: F401  (re-exported)
     energy,
     hodge_star,
     improve_weights,
-    measure_features,
-    measure_sizing,
     optimize,
     primal_laplacian,
     primal_volumes,
@@ -76,6 +74,25 @@ def stats(mesh: Mesh, hot11: bool = False, metrics: bool = False, far_fraction: 
     if warning:
         _warnings.warn(warning, UserWarning, stacklevel=2)
     return _json.loads(text)
+
+
+def measure_features(domain, mesh: Mesh, feature_angle: float = 60.0, features: str = "") -> dict:
+    """How well a mesh keeps the domain's features: the object hot optimize's report has as "features" (same
+    keys, the same library function): curves, corners, corners_kept, curve_vertices, chain_edges (consecutive
+    mesh vertices along the curves), missing_chain_edges and missing [{curve, a, b, from, to}] (the pairs that
+    are not mesh edges), hausdorff (two-sided, chains to curves) and hausdorff_relative (to the bounding-box
+    diagonal), longest_chain_edge, longest_edge. domain, feature_angle, features: as optimize's.
+    """
+    return _json.loads(_hot._measure_features_json(domain, mesh, feature_angle=feature_angle, features=features))
+
+
+def measure_sizing(mesh: Mesh, size, bands: int = 5) -> dict:
+    """How closely a mesh's edge lengths follow a sizing field: the object hot optimize's report has as "sizing":
+    field, edges, median_length_over_size and max_length_over_size (edge length / h at its midpoint),
+    worst_band_deviation and bands [{h_lo, h_hi, edges, median_ratio}] (bands of equal width in log h).
+    size: a number or a field spec, as optimize's.
+    """
+    return _json.loads(_hot._measure_sizing_json(mesh, size, bands=bands))
 
 
 _MESHIO_CELLS = {3: ("triangle", 2), 4: ("tetra", 3)}

@@ -583,7 +583,8 @@ def test_optimize_graded_and_features():
     assert f["missing_chain_edges"] == 0 and f["missing"] == []
     assert f["hausdorff_relative"] <= 1e-6
     s = hot.measure_sizing(r.mesh, "0.05 + 0.1*x^2")
-    assert len(s["bands"]) == 5 and 0.5 < s["median_ratio"] < 2 and s["max_ratio"] >= s["median_ratio"]
+    assert len(s["bands"]) == 5 and 0.5 < s["median_length_over_size"] < 2
+    assert s["max_length_over_size"] >= s["median_length_over_size"]
     assert 0 <= s["worst_band_deviation"] < 1
 
 

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hot/core/domain.hpp"
 #include "hot/core/mesh_geometry.hpp"
 #include "hot/core/io.hpp"
 #include "hot/core/mesh.hpp"
@@ -56,6 +57,14 @@ MeshStats mesh_stats(MeshGeometry& geometry, const StatsOptions& options = {});
 
 // The JSON object of `hot stats --json` (field names are part of the interface).
 nlohmann::json to_json(const MeshStats& stats);
+
+// The report objects of hot optimize, also Python's measure_features / measure_sizing (field names are part of
+// the interface). Features: curves, corners, corners_kept, curve_vertices, chain_edges, missing_chain_edges,
+// missing [{curve, a, b, from, to}] (the mesh vertices and their points), hausdorff, hausdorff_relative,
+// longest_chain_edge, longest_edge. Sizing: field, edges, median_length_over_size, max_length_over_size,
+// worst_band_deviation, bands [{h_lo, h_hi, edges, median_ratio}].
+nlohmann::json to_json(const FeatureFidelity& features, const Mesh& mesh);
+nlohmann::json to_json(const SizingConformity& sizing, const SizingField& field);
 
 // Per-simplex fields for viewers (VTU cell data): min_barycentric (smallest barycentric coordinate of the
 // weighted circumcentre), outcentered (1 when that is < -1e-12), circumcenter_offset (|c_T - b_T| divided

@@ -209,4 +209,37 @@ std::string to_table(const MeshStats& st, const std::string& title) {
   return out.str();
 }
 
+nlohmann::json to_json(const FeatureFidelity& f, const Mesh& mesh) {
+  nlohmann::json missing = nlohmann::json::array();  // where: the two vertices of each missing chain edge
+  for (const auto& m : f.missing)
+    missing.push_back({{"curve", m.curve},
+                       {"a", m.a},
+                       {"b", m.b},
+                       {"from", std::vector<double>(mesh.point(m.a), mesh.point(m.a) + mesh.ambient_dim)},
+                       {"to", std::vector<double>(mesh.point(m.b), mesh.point(m.b) + mesh.ambient_dim)}});
+  return {{"curves", f.curves},
+          {"corners", f.corners},
+          {"corners_kept", f.corners_kept},
+          {"curve_vertices", f.curve_vertices},
+          {"chain_edges", f.chain_edges},
+          {"missing_chain_edges", f.missing_edges},
+          {"missing", missing},
+          {"hausdorff", f.hausdorff},
+          {"hausdorff_relative", f.diagonal > 0 ? f.hausdorff / f.diagonal : 0.0},
+          {"longest_chain_edge", f.longest_chain_edge},
+          {"longest_edge", f.longest_edge}};
+}
+
+nlohmann::json to_json(const SizingConformity& c, const SizingField& field) {
+  nlohmann::json bands = nlohmann::json::array();
+  for (const auto& b : c.bands)
+    bands.push_back({{"h_lo", b.h_lo}, {"h_hi", b.h_hi}, {"edges", b.edges}, {"median_ratio", b.median_ratio}});
+  return {{"field", field.description()},
+          {"edges", c.edges},
+          {"median_length_over_size", c.median_ratio},
+          {"max_length_over_size", c.max_ratio},
+          {"worst_band_deviation", c.worst_band_deviation},
+          {"bands", bands}};
+}
+
 }  // namespace hot
