@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <numeric>
 #include <cmath>
 #include <limits>
@@ -185,11 +186,33 @@ class Pipeline {
         }
         if (!interrupted_) hot_phase();
         // (a run with an iteration cap asked for that many iterations, not for more vertices and more runs)
+        // A round is kept only if it does not make the mesh worse than before it: no more hidden vertices or
+        // missing chain edges, and no edge longer than both the longest before and the refinement's ratio (a
+        // safeguard: before refine() took a round's changes one at a time when together they made the energy
+        // jump, anchor.off at 2,000 vertices, seed 3, went from 3.05 to 8.8 target sizes and 370 to 1,471
+        // outcentred). A worse round is undone, and the refinement stops.
         for (int round = 0; options_.refine && options_.iterations < 0 && round < options_.refine_rounds && !interrupted_;
              ++round) {
+          const RefineQuality before = refine_quality();
+          const std::vector<double> x0 = x_, w0 = w_;
+          const std::vector<char> frozen0 = frozen_;
+          const int n0 = n_, refined0 = result_.refined_vertices;
           if (!refine()) break;
-          ++result_.refine_rounds;
           hot_phase();
+          const RefineQuality after = refine_quality();
+          if (!interrupted_ && (after.hidden > before.hidden || after.missing > before.missing ||
+                                after.longest > std::max(before.longest, options_.refine_ratio))) {
+            x_ = x0, w_ = w0, frozen_ = frozen0, n_ = n0;
+            result_.refined_vertices = refined0;
+            ++result_.refine_rejected;
+            st_.build(domain_, x_, w_);
+            st_.edges_of = -1;
+            strata_ = stages::Strata(domain_, x_, st_.info, frozen_);
+            current_ = evaluate(st_, x_, w_, mix_, false);
+            ++evaluations_;
+            break;
+          }
+          ++result_.refine_rounds;
         }
         break;
     }
@@ -281,51 +304,68 @@ class Pipeline {
   }
 
   // ---- refinement: vertices inserted at the middle of missing chain edges and of too long edges ----
-  bool refine() {
-    const stages::RefinementPoints r =
-        stages::refinement_points(domain_, st_.rt.mesh, options_.sizing, options_.target_size, options_.refine_ratio);
-    const int k = int(r.points.size()) / d_;
-    // A vertex that already sits where a point would go, but lets the edge pass by: a long edge's, lifted to
-    // the weight the new vertex would get (its power cell then cuts the edge); a missing chain edge's (within a
-    // quarter of the local size of the curve), moved onto the curve there, where it closes the chain.
-    int lifted = 0;
-    for (const auto& [v, a, b] : r.lifts) {
-      const double target = 0.5 * (w_[size_t(a)] + w_[size_t(b)]);
-      if (!frozen_[size_t(v)] && w_[size_t(v)] < target) w_[size_t(v)] = target, ++lifted;
-    }
-    for (size_t j = 0; j < r.snaps.size(); ++j) {
-      const int v = r.snaps[j];
-      if (frozen_[size_t(v)]) continue;
-      std::copy_n(r.snap_points.data() + j * size_t(d_), d_, x_.data() + size_t(v) * size_t(d_));
-      ++lifted;
-    }
-    if (k == 0 && lifted == 0) return false;
-    // Each new vertex's weight: the mean of its edge's, clamped so that the new vertex and every other stay
-    // inside their own power cells by the own-cell margin (w_i - w_new <= (1 - margin) |x_i - x_new|^2 and
-    // w_new - w_i <= the same): max_i (w_i - m d_i^2) <= w_new <= min_i (w_i + m d_i^2). A point for which the
-    // interval is empty is not inserted (it would hide a vertex or be hidden).
-    int added = 0;
-    const int n0 = n_;
-    for (int j = 0; j < k; ++j) {
-      const auto [a, b] = r.ends[size_t(j)];
-      const double* p = r.points.data() + size_t(j) * size_t(d_);
-      double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
-      for (int i = 0; i < n0 + added; ++i) {
-        double s2 = 0;
-        for (int c = 0; c < d_; ++c) s2 += (x_[size_t(i * d_ + c)] - p[c]) * (x_[size_t(i * d_ + c)] - p[c]);
-        const double m = (1 - stages::kOwnCellMargin) * s2;
-        lo = std::max(lo, w_[size_t(i)] - m);
-        hi = std::min(hi, w_[size_t(i)] + m);
+  struct RefineQuality {
+    int hidden = 0, missing = 0;
+    double longest = 0;  // the longest edge over its target size
+  };
+  RefineQuality refine_quality() const {
+    RefineQuality q;
+    const Mesh& mesh = st_.rt.mesh;
+    q.hidden = int(st_.rt.hidden.size());
+    q.missing = measure_features(domain_, mesh).missing_edges;
+    for (const auto& [a, b] : mesh_edges(mesh)) {
+      double m[3], l2 = 0;
+      for (int c = 0; c < d_; ++c) {
+        m[c] = 0.5 * (mesh.point(a)[c] + mesh.point(b)[c]);
+        l2 += (mesh.point(a)[c] - mesh.point(b)[c]) * (mesh.point(a)[c] - mesh.point(b)[c]);
       }
-      if (!(lo <= hi)) continue;
-      x_.insert(x_.end(), p, p + d_);
-      w_.push_back(std::clamp(0.5 * (w_[size_t(a)] + w_[size_t(b)]), lo, hi));
-      frozen_.push_back(0);
-      ++added;
+      const double target = options_.sizing ? options_.target_size * options_.sizing->size(m) : options_.target_size;
+      q.longest = std::max(q.longest, std::sqrt(l2) / target);
     }
-    if (added == 0 && lifted == 0) return false;
-    n_ += added;
-    result_.refined_vertices += added;
+    return q;
+  }
+  // One change of a refinement round: lift vertex v's weight to w, move vertex v to p, or insert p (splitting
+  // edge a-b).
+  struct RefineAction {
+    enum Kind { lift, snap, insert } kind;
+    int v = -1, a = -1, b = -1;
+    double w = 0;
+    std::array<double, 3> p{};
+  };
+  // Applies an action to x_, w_, frozen_; false when it changes nothing. An inserted vertex's weight: the mean
+  // of its edge's, clamped so that the new vertex and every other stay inside their own power cells by the
+  // own-cell margin (w_i - w_new <= (1 - margin) |x_i - x_new|^2 and w_new - w_i <= the same): max_i (w_i - m
+  // d_i^2) <= w_new <= min_i (w_i + m d_i^2). A point for which the interval is empty is not inserted (it
+  // would hide a vertex or be hidden).
+  bool apply(const RefineAction& act) {
+    if (act.kind == RefineAction::lift) {
+      if (frozen_[size_t(act.v)] || !(w_[size_t(act.v)] < act.w)) return false;
+      w_[size_t(act.v)] = act.w;
+      return true;
+    }
+    if (act.kind == RefineAction::snap) {
+      if (frozen_[size_t(act.v)]) return false;
+      std::copy_n(act.p.data(), d_, x_.data() + size_t(act.v) * size_t(d_));
+      return true;
+    }
+    const int n = int(x_.size()) / d_;
+    double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      double s2 = 0;
+      for (int c = 0; c < d_; ++c) s2 += (x_[size_t(i * d_ + c)] - act.p[size_t(c)]) * (x_[size_t(i * d_ + c)] - act.p[size_t(c)]);
+      const double m = (1 - stages::kOwnCellMargin) * s2;
+      lo = std::max(lo, w_[size_t(i)] - m);
+      hi = std::min(hi, w_[size_t(i)] + m);
+    }
+    if (!(lo <= hi)) return false;
+    x_.insert(x_.end(), act.p.begin(), act.p.begin() + d_);
+    w_.push_back(std::clamp(0.5 * (w_[size_t(act.a)] + w_[size_t(act.b)]), lo, hi));
+    frozen_.push_back(0);
+    return true;
+  }
+  // The state after a round's changes: triangulation, own cells, strata, energy (new vertices from n0 on).
+  void rebuild_after(int n0) {
+    n_ = int(x_.size()) / d_;
     st_.build(domain_, x_, w_);
     st_.edges_of = -1;
     if (options_.fix_boundary)  // the new boundary vertices stay where they were put, as the others
@@ -335,6 +375,56 @@ class Pipeline {
     strata_ = stages::Strata(domain_, x_, st_.info, frozen_);
     current_ = evaluate(st_, x_, w_, mix_, false);
     ++evaluations_;
+  }
+  // A round's changes that raise the energy more than this factor are taken one at a time instead, each kept
+  // only if the energy stays under it: one inserted point can make a simplex whose weighted circumcentre is far
+  // away (anchor.off, 2,000 vertices, seed 3: 2.6e-4 -> 1.76 at once), from which the HOT phase does not
+  // recover.
+  static constexpr double kRefineEnergyJump = 2.0;
+  bool refine() {
+    const stages::RefinementPoints r =
+        stages::refinement_points(domain_, st_.rt.mesh, options_.sizing, options_.target_size, options_.refine_ratio);
+    // A vertex that already sits where a point would go, but lets the edge pass by: a long edge's, lifted to
+    // the weight the new vertex would get (its power cell then cuts the edge); a missing chain edge's (within a
+    // quarter of the local size of the curve), moved onto the curve there, where it closes the chain.
+    std::vector<RefineAction> actions;
+    for (const auto& [v, a, b] : r.lifts) actions.push_back({RefineAction::lift, v, a, b, 0.5 * (w_[size_t(a)] + w_[size_t(b)]), {}});
+    for (size_t j = 0; j < r.snaps.size(); ++j) {
+      RefineAction act{RefineAction::snap, r.snaps[j], -1, -1, 0, {}};
+      std::copy_n(r.snap_points.data() + j * size_t(d_), d_, act.p.data());
+      actions.push_back(act);
+    }
+    for (size_t j = 0; j < r.ends.size(); ++j) {
+      RefineAction act{RefineAction::insert, -1, r.ends[j].first, r.ends[j].second, 0, {}};
+      std::copy_n(r.points.data() + j * size_t(d_), d_, act.p.data());
+      actions.push_back(act);
+    }
+    const int n0 = n_;
+    const double e0 = current_.energy;
+    const std::vector<double> x0 = x_, w0 = w_;
+    const std::vector<char> frozen0 = frozen_;
+    bool changed = false;
+    for (const RefineAction& act : actions) changed = apply(act) || changed;
+    if (!changed) return false;
+    rebuild_after(n0);
+    if (!(current_.energy <= kRefineEnergyJump * e0)) {
+      x_ = x0, w_ = w0, frozen_ = frozen0;
+      changed = false;
+      for (const RefineAction& act : actions) {
+        const std::vector<double> xs = x_, ws = w_;
+        const std::vector<char> fs = frozen_;
+        if (!apply(act)) continue;
+        rebuild_after(n0);
+        if (current_.energy <= kRefineEnergyJump * e0) {
+          changed = true;
+          continue;
+        }
+        x_ = xs, w_ = ws, frozen_ = fs;
+      }
+      rebuild_after(n0);
+      if (!changed) return false;
+    }
+    result_.refined_vertices += n_ - n0;
     return true;
   }
 

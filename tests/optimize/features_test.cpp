@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <fstream>
 #include <random>
 
 #include "hot/cgal/domain.hpp"
@@ -370,6 +371,23 @@ TEST(Refinement, ShortChainEdgesOfASharpZigzagAreSplit) {
   EXPECT_EQ(f.missing_edges, 0);
   EXPECT_GT(r.refined_vertices, 0);
   EXPECT_EQ(r.history.back().hidden, 0);
+}
+
+TEST(Refinement, ARoundThatWouldRunAwayIsTakenOneChangeAtATime) {
+  // anchor.off at 2,000 vertices, seed 3 (hot optimize's defaults): the first round's 11 changes together made
+  // the energy jump 2.6e-4 -> 1.76 and the HOT phase ended at 8.8 target sizes, 1,471 outcentred, 3 hidden
+  const std::string path = std::string(HOT_SOURCE_DIR) + "/data/external/data/meshes/anchor.off";
+  if (!std::ifstream(path)) GTEST_SKIP() << path << " not available (make data)";
+  const auto d = make_domain(path);
+  OptimizeOptions o;
+  o.refine = true;
+  o.target_size = lattice_edge(*d, 2000);
+  const OptimizeResult r = optimize_mesh(*d, lattice_sample_domain(*d, 2000, 3), {}, o);
+  const FeatureFidelity f = measure_features(*d, r.mesh);
+  EXPECT_GT(r.refined_vertices, 0);
+  EXPECT_EQ(r.history.back().hidden, 0);
+  EXPECT_EQ(f.missing_edges, 0);
+  EXPECT_LE(f.longest_edge, 2.1 * o.target_size);
 }
 
 TEST(Refinement, RefinedRunKeepsChainsAndSizeAndHidesNoVertex) {

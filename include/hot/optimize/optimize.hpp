@@ -81,7 +81,9 @@ struct OptimizeOptions {
   // target size (target_size, or with a sizing field target_size times its h: the factor that scales the field
   // to the vertex count; lattice_edge gives the uniform target, sample_domain's scale output the graded one),
   // and the HOT phase runs again; at most refine_rounds rounds; only when the HOT phase runs to convergence
-  // (iterations < 0). The vertex count grows by the vertices inserted (result.refined_vertices).
+  // (iterations < 0). The vertex count grows by the vertices inserted (result.refined_vertices). A round
+  // after which the mesh is worse (more hidden vertices or missing chain edges, an edge longer than both the
+  // longest before and refine_ratio) is undone and ends the refinement (result.refine_rejected).
   // Off by default (the vertices given are the vertices wanted); hot optimize turns it on when it samples the
   // domain itself. Measured in docs/design.md "Sharp features".
   bool refine = false;
@@ -133,7 +135,9 @@ struct OptimizeResult {
   std::string stop_detail;  // e.g. "relative decrease", "gradient", "no descent direction", "moves below 0.02"
   int rebuilds = 0, kept = 0, evaluations = 0;  // totals over the run
   int refined_vertices = 0;   // vertices inserted by the refinement (the last ones of mesh; original_index -1)
-  int refine_rounds = 0;      // refinement rounds that inserted vertices
+  int refine_rounds = 0;      // refinement rounds that inserted vertices and were kept
+  int refine_rejected = 0;    // a round that made the mesh worse (hidden vertices, missing chain edges, a longer
+                              // longest edge) and was undone: 0 or 1 (the refinement stops there)
 };
 
 // The stop reason for people and reports: "converged (relative decrease)", "stalled (...)", "iteration limit",
