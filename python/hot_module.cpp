@@ -621,6 +621,9 @@ weights so far as its `result` attribute.)doc");
       }, "One dict per iteration (the rows of the report's \"iterations\").")
       .def_readonly("refined_vertices", &hot::OptimizeResult::refined_vertices,
                     "Vertices the refinement inserted (the last ones of mesh; original_index -1).")
+      .def_readonly("refine_rounds", &hot::OptimizeResult::refine_rounds, "Refinement rounds kept.")
+      .def_readonly("refine_rejected", &hot::OptimizeResult::refine_rejected,
+                    "1 when a refinement round left the mesh worse and was undone (the refinement stopped there).")
       .def_readonly("initial_energy", &hot::OptimizeResult::initial_energy)
       .def_readonly("final_energy", &hot::OptimizeResult::final_energy)
       .def_property_readonly("stop", [](const hot::OptimizeResult& r) { return std::string(hot::to_string(r.stop)); },

@@ -257,6 +257,7 @@ void add_optimize_command(CLI::App& app) {
                             {"evaluations", res.evaluations},
                             {"refined_vertices", res.refined_vertices},
                             {"refine_rounds", res.refine_rounds},
+                            {"refine_rejected", res.refine_rejected},
                             {"seconds", secs},
                             {"iterations", history_json(res.history)}};
       write_file_atomically(opt->report, rep.dump(2) + "\n");

@@ -521,6 +521,7 @@ TEST(CliFeatures, BoxKeepsEveryEdgeAsAChainAndHidesNoVertex) {
   EXPECT_EQ(f["missing_chain_edges"], 0);
   EXPECT_TRUE(f["missing"].is_array());
   EXPECT_EQ(f["missing"].size(), f["missing_chain_edges"].get<size_t>());
+  EXPECT_TRUE(j.contains("refine_rejected"));
   EXPECT_LE(f["hausdorff_relative"].get<double>(), 1e-6);
   EXPECT_LE(f["longest_edge_over_target"].get<double>(), 2.0);
   EXPECT_EQ(j["final"]["hidden_vertices"], 0);

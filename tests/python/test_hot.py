@@ -559,6 +559,7 @@ def test_optimize_graded_and_features():
     r = hot.optimize("disk", vertices=300, size="0.05 + 0.1*x^2")
     assert r.mesh.num_vertices == 300 + r.refined_vertices
     assert hot.optimize("disk", vertices=300, size="0.05 + 0.1*x^2", refine=False).refined_vertices == 0
+    assert r.refine_rounds >= 0 and r.refine_rejected in (0, 1)
     with pytest.raises(hot.Error):
         hot.optimize("disk", size="0.1 +* x")
     # features: the box keeps its corners and edges, no vertex hidden
