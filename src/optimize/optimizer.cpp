@@ -335,8 +335,9 @@ class Pipeline {
   // Applies an action to x_, w_, frozen_; false when it changes nothing. An inserted vertex's weight: the mean
   // of its edge's, clamped so that the new vertex and every other stay inside their own power cells by the
   // own-cell margin (w_i - w_new <= (1 - margin) |x_i - x_new|^2 and w_new - w_i <= the same): max_i (w_i - m
-  // d_i^2) <= w_new <= min_i (w_i + m d_i^2). A point for which the interval is empty is not inserted (it
-  // would hide a vertex or be hidden).
+  // d_i^2) <= w_new <= min_i (w_i + m d_i^2). Where that interval is empty, the vertices that make it so from
+  // below are lifted (below); a point that a frozen vertex blocks is not inserted (it would hide a vertex or be
+  // hidden).
   bool apply(const RefineAction& act) {
     if (act.kind == RefineAction::lift) {
       if (frozen_[size_t(act.v)] || !(w_[size_t(act.v)] < act.w)) return false;
@@ -357,7 +358,23 @@ class Pipeline {
       lo = std::max(lo, w_[size_t(i)] - m);
       hi = std::min(hi, w_[size_t(i)] + m);
     }
-    if (!(lo <= hi)) return false;
+    if (!(lo <= hi)) {
+      // The interval is empty when a light vertex near p and a heavy one farther away disagree (fandisk, seed 2: a
+      // long edge of 2.24 target sizes, w -0.34 h^2 at 0.53 h against 1.23 h^2 at 1.12 h). The light ones are
+      // lifted to lo's bound, as a vertex in the way of a long edge is; frozen ones cannot be.
+      std::vector<std::pair<int, double>> lifts;
+      for (int i = 0; i < n; ++i) {
+        double s2 = 0;
+        for (int c = 0; c < d_; ++c) s2 += (x_[size_t(i * d_ + c)] - act.p[size_t(c)]) * (x_[size_t(i * d_ + c)] - act.p[size_t(c)]);
+        const double m = (1 - stages::kOwnCellMargin) * s2;
+        if (w_[size_t(i)] + m < lo) {
+          if (frozen_[size_t(i)]) return false;
+          lifts.emplace_back(i, lo - m);
+        }
+      }
+      for (const auto& [i, wi] : lifts) w_[size_t(i)] = wi;
+      hi = lo;
+    }
     x_.insert(x_.end(), act.p.begin(), act.p.begin() + d_);
     w_.push_back(std::clamp(0.5 * (w_[size_t(act.a)] + w_[size_t(act.b)]), lo, hi));
     frozen_.push_back(0);
