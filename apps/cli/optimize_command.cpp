@@ -215,9 +215,8 @@ void add_optimize_command(CLI::App& app) {
     so.hot11 = o.mix.energy == HotEnergy::hot11;  // HOT11 of every star in the report when it is optimised
     MeshGeometry final_geometry(res.mesh);
     const FeatureFidelity features = measure_features(*domain, res.mesh);
-    const double longest_over_target = graded && field_scale > 0 ? measure_sizing(res.mesh, *sizing).max_ratio / field_scale
-                                       : target_size > 0         ? features.longest_edge / target_size
-                                                                 : 0.0;
+    const double longest_over_target =
+        longest_edge_over_target(res.mesh, graded ? sizing.get() : nullptr, graded ? field_scale : target_size);
     const MeshStats before = mesh_stats(res.initial_mesh, so), after = mesh_stats(final_geometry, so);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     {

@@ -313,15 +313,7 @@ class Pipeline {
     const Mesh& mesh = st_.rt.mesh;
     q.hidden = int(st_.rt.hidden.size());
     q.missing = measure_features(domain_, mesh).missing_edges;
-    for (const auto& [a, b] : mesh_edges(mesh)) {
-      double m[3], l2 = 0;
-      for (int c = 0; c < d_; ++c) {
-        m[c] = 0.5 * (mesh.point(a)[c] + mesh.point(b)[c]);
-        l2 += (mesh.point(a)[c] - mesh.point(b)[c]) * (mesh.point(a)[c] - mesh.point(b)[c]);
-      }
-      const double target = options_.sizing ? options_.target_size * options_.sizing->size(m) : options_.target_size;
-      q.longest = std::max(q.longest, std::sqrt(l2) / target);
-    }
+    q.longest = longest_edge_over_target(mesh, options_.sizing, options_.target_size);
     return q;
   }
   // One change of a refinement round: lift vertex v's weight to w, move vertex v to p, or insert p (splitting

@@ -26,6 +26,14 @@ double distance(const double* a, const double* b, int d) {
   return std::sqrt(s);
 }
 
+// A refined run from the points x (hot optimize's refinement, the uniform target of their count).
+OptimizeResult refined_run(const Domain& domain, const std::vector<double>& x) {
+  OptimizeOptions o;
+  o.refine = true;
+  o.target_size = lattice_edge(domain, double(x.size() / size_t(domain.dim())));
+  return optimize_mesh(domain, x, {}, o);
+}
+
 TEST(FeatureCurves, ProjectionArcParameterAndSamplingAlongAPolyline) {
   // an L-shaped polyline (0,0,0) -> (1,0,0) -> (1,2,0): length 3
   const FeatureCurves curves(3, {{0, 0, 0, 1, 0, 0, 1, 2, 0}});
@@ -92,16 +100,13 @@ TEST(ExactFeatures, EveryBendIsACornerAndTheChainsAreThePolylines) {
   EXPECT_TRUE(exact_features_pay(*c, 600));
   EXPECT_FALSE(exact_features_pay(*c, 10));
   // optimised, the chains are the rims exactly; with chords, within the sagitta
-  OptimizeOptions o;
-  o.refine = true;
-  o.target_size = lattice_edge(*e, 500);
-  const OptimizeResult r = optimize_mesh(*e, sample_domain(*e, 500, 1), {}, o);
+  const OptimizeResult r = refined_run(*e, sample_domain(*e, 500, 1));
   const FeatureFidelity f = measure_features(*e, r.mesh);
   EXPECT_EQ(f.corners_kept, 48);
   EXPECT_EQ(f.missing_edges, 0);
   EXPECT_LE(f.hausdorff, 1e-6 * f.diagonal);
   EXPECT_EQ(r.history.back().hidden, 0);
-  const OptimizeResult rc = optimize_mesh(*c, sample_domain(*c, 500, 1), {}, o);
+  const OptimizeResult rc = refined_run(*c, sample_domain(*c, 500, 1));
   const FeatureFidelity fc = measure_features(*c, rc.mesh);
   EXPECT_GT(fc.hausdorff, 1e-4 * fc.diagonal) << "chords along a 24-gon: the test would not see the difference";
 }
@@ -362,10 +367,7 @@ TEST(Refinement, ShortChainEdgesOfASharpZigzagAreSplit) {
   // four corners are nearly cocircular, so one chain edge between two corners is not Delaunay; its midpoint
   // is only 0.016 from them, which a quarter of the target size (0.02) used to skip for ever
   const auto d = make_domain(std::string(HOT_SOURCE_DIR) + "/tests/data/domains/crack.poly");
-  OptimizeOptions o;
-  o.refine = true;
-  o.target_size = lattice_edge(*d, 3000);
-  const OptimizeResult r = optimize_mesh(*d, sample_domain(*d, 3000, 1), {}, o);
+  const OptimizeResult r = refined_run(*d, sample_domain(*d, 3000, 1));
   const FeatureFidelity f = measure_features(*d, r.mesh);
   EXPECT_EQ(f.corners_kept, f.corners);
   EXPECT_EQ(f.missing_edges, 0);
@@ -379,15 +381,12 @@ TEST(Refinement, ARoundThatWouldRunAwayIsTakenOneChangeAtATime) {
   const std::string path = std::string(HOT_SOURCE_DIR) + "/data/external/data/meshes/anchor.off";
   if (!std::ifstream(path)) GTEST_SKIP() << path << " not available (make data)";
   const auto d = make_domain(path);
-  OptimizeOptions o;
-  o.refine = true;
-  o.target_size = lattice_edge(*d, 2000);
-  const OptimizeResult r = optimize_mesh(*d, lattice_sample_domain(*d, 2000, 3), {}, o);
+  const OptimizeResult r = refined_run(*d, lattice_sample_domain(*d, 2000, 3));
   const FeatureFidelity f = measure_features(*d, r.mesh);
   EXPECT_GT(r.refined_vertices, 0);
   EXPECT_EQ(r.history.back().hidden, 0);
   EXPECT_EQ(f.missing_edges, 0);
-  EXPECT_LE(f.longest_edge, 2.1 * o.target_size);
+  EXPECT_LE(f.longest_edge, 2.1 * lattice_edge(*d, 2000));
 }
 
 TEST(Refinement, RefinedRunKeepsChainsAndSizeAndHidesNoVertex) {

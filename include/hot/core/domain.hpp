@@ -174,7 +174,13 @@ struct PolygonFeatures {
   std::vector<double> points;
   std::vector<double> regions;
   std::vector<double> segment_refs;  // x1 y1 x2 y2 ref per segment: the ref of the mesh edges along it (.poly markers)
-  bool empty() const { return curves.empty() && points.empty(); }
+  bool empty() const { return curves.empty() && points.empty() && regions.empty() && segment_refs.empty(); }
+  void add(const PolygonFeatures& other) {
+    curves.insert(curves.end(), other.curves.begin(), other.curves.end());
+    points.insert(points.end(), other.points.begin(), other.points.end());
+    regions.insert(regions.end(), other.regions.begin(), other.regions.end());
+    segment_refs.insert(segment_refs.end(), other.segment_refs.begin(), other.segment_refs.end());
+  }
 };
 
 // Sets mesh.simplex_refs to the domain's region (Domain::region_of) at every simplex's centroid, when the domain
@@ -229,6 +235,9 @@ struct SizingConformity {
   std::vector<Band> bands;
 };
 SizingConformity measure_sizing(const Mesh& mesh, const SizingField& sizing, int bands = 5);
+// The longest edge of the mesh over its target size: target (uniform; sizing null), or target times the field's
+// h at the edge's midpoint (graded: target is the field's scale, sample_domain's scale output).
+double longest_edge_over_target(const Mesh& mesh, const SizingField* sizing, double target);
 
 // `count` lattice-like points: boundary points spread evenly (Domain::sample_boundary) at the lattice's edge
 // length, the inside filled with a lattice at the spacing that gives the count — hexagonal in 2D, body-centred

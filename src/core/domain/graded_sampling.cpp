@@ -173,4 +173,20 @@ SizingConformity measure_sizing(const Mesh& mesh, const SizingField& sizing, int
   return out;
 }
 
+double longest_edge_over_target(const Mesh& mesh, const SizingField* sizing, double target) {
+  if (!(target > 0)) return 0;
+  const int amb = mesh.ambient_dim;
+  double longest = 0;
+  for (const auto& [i, j] : mesh_edges(mesh)) {
+    double m[3], l2 = 0;
+    for (int c = 0; c < amb; ++c) {
+      m[c] = 0.5 * (mesh.point(i)[c] + mesh.point(j)[c]);
+      l2 += (mesh.point(i)[c] - mesh.point(j)[c]) * (mesh.point(i)[c] - mesh.point(j)[c]);
+    }
+    // (length / h) / target: the same number as measure_sizing's ratio over the field's scale
+    longest = std::max(longest, (sizing ? std::sqrt(l2) / sizing->size(m) : std::sqrt(l2)) / target);
+  }
+  return longest;
+}
+
 }  // namespace hot

@@ -162,6 +162,62 @@ bool turns(const P& a, const P& b, const P& c) {
 // h's twin, traces the boundary cycles with their face on the left. A cycle of positive area is the outer
 // boundary of a bounded face; the others (area <= 0: a component's outside, or a tree's both sides) lie in the
 // face of the smallest positive cycle of another component around them.
+// One index per distinct point (exact coordinates), in the order first seen: polylines meet where they share
+// a point.
+struct PointIndex {
+  std::map<std::pair<double, double>, int> index;
+  std::vector<P> points;
+  int operator()(const P& p) {
+    auto [it, fresh] = index.emplace(std::make_pair(p.x, p.y), int(points.size()));
+    if (fresh) points.push_back(p);
+    return it->second;
+  }
+};
+
+// The first pair {s, t} of segments (pairs of point indices; a == b: a lone point) that meet other than at a
+// shared end point — crossing, touching, overlapping, repeated, or a lone point on a segment it does not end —
+// among the pairs `checked(s, t)` accepts, in the order of a sweep over their x-ranges; {-1, -1} when none.
+std::pair<int, int> first_meeting(const std::vector<P>& pts, const std::vector<std::array<int, 2>>& segs,
+                                  const std::function<bool(int, int)>& checked) {
+  struct Box {
+    double xmin, xmax, ymin, ymax;
+  };
+  std::vector<Box> box(segs.size());
+  for (size_t k = 0; k < segs.size(); ++k) {
+    const P& a = pts[size_t(segs[k][0])];
+    const P& b = pts[size_t(segs[k][1])];
+    box[k] = {std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y), std::max(a.y, b.y)};
+  }
+  std::vector<int> order(segs.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int u, int v) { return box[size_t(u)].xmin < box[size_t(v)].xmin; });
+  for (size_t u = 0; u < order.size(); ++u)
+    for (size_t v = u + 1; v < order.size() && box[size_t(order[v])].xmin <= box[size_t(order[u])].xmax; ++v) {
+      const int s = order[u], t = order[v];
+      const Box &A = box[size_t(s)], &B = box[size_t(t)];
+      if (A.ymax < B.ymin || B.ymax < A.ymin || !checked(s, t)) continue;
+      const auto [s0, s1] = segs[size_t(s)];
+      const auto [t0, t1] = segs[size_t(t)];
+      const bool lone_s = s0 == s1, lone_t = t0 == t1;
+      bool meet;
+      if (lone_s && lone_t) {
+        meet = false;
+      } else if (lone_s || lone_t) {  // a point against a segment
+        const int p = lone_s ? s0 : t0, a = lone_s ? t0 : s0, b = lone_s ? t1 : s1;
+        meet = p != a && p != b && geometry2d::segments_intersect(pts[size_t(a)].data(), pts[size_t(b)].data(), pts[size_t(p)].data(), pts[size_t(p)].data());
+      } else if (std::minmax(s0, s1) == std::minmax(t0, t1)) {
+        meet = true;  // the same segment twice
+      } else if (s0 == t0 || s0 == t1 || s1 == t0 || s1 == t1) {
+        const int shared = (s0 == t0 || s0 == t1) ? s0 : s1;
+        meet = folds_back(pts[size_t(shared == s0 ? s1 : s0)], pts[size_t(shared)], pts[size_t(shared == t0 ? t1 : t0)]);
+      } else {
+        meet = geometry2d::segments_intersect(pts[size_t(s0)].data(), pts[size_t(s1)].data(), pts[size_t(t0)].data(), pts[size_t(t1)].data());
+      }
+      if (meet) return {s, t};
+    }
+  return {-1, -1};
+}
+
 class PlanarFaces {
  public:
   PlanarFaces(const std::vector<double>& xy, const std::vector<int>& segments) {
@@ -485,18 +541,14 @@ class PolygonDomain final : public Domain {
   // The pieces the curves cut the domain into: the faces of the graph of loops and curves that are inside,
   // numbered 1, 2, ... in the order PlanarFaces finds them, or by the region points' refs (0 for the others).
   void build_regions(const std::vector<double>& region_points) {
-    std::map<std::pair<double, double>, int> id_of;
-    std::vector<double> xy;
+    PointIndex id;
     std::vector<int> segments;
-    auto id = [&](const P& p) {
-      auto [it, fresh] = id_of.emplace(std::make_pair(p.x, p.y), int(xy.size() / 2));
-      if (fresh) xy.insert(xy.end(), {p.x, p.y});
-      return it->second;
-    };
     for (const auto& loop : loops_)
       for (size_t i = 0; i < loop.size(); ++i) segments.insert(segments.end(), {id(loop[i]), id(loop[(i + 1) % loop.size()])});
     for (const auto& c : curves_)
       for (size_t i = 0; i + 1 < c.size(); ++i) segments.insert(segments.end(), {id(c[i]), id(c[i + 1])});
+    std::vector<double> xy;
+    for (const P& p : id.points) xy.insert(xy.end(), {p.x, p.y});
     faces_ = std::make_unique<PlanarFaces>(xy, segments);
     face_ref_.assign(size_t(faces_->cycles()), 0);
     int inside = 0;
@@ -658,24 +710,17 @@ struct FeatureGraph {
 
 FeatureGraph feature_graph(const std::vector<std::vector<P>>& loops, const PolygonFeatures& features, const Domain& domain,
                            const std::function<void(const std::string&)>& fail) {
-  // One id per distinct point (loop vertices first), so that a curve meets the boundary or another curve
-  // exactly where they share a vertex.
-  std::map<std::pair<double, double>, int> id_of;
-  std::vector<P> pts;
-  std::vector<char> on_loop;
-  auto id = [&](const P& p, bool loop) {
-    auto [it, fresh] = id_of.emplace(std::make_pair(p.x, p.y), int(pts.size()));
-    if (fresh) pts.push_back(p), on_loop.push_back(loop ? 1 : 0);
-    return it->second;
-  };
+  // One id per distinct point, loop vertices first (ids below `on_loop`), so that a curve meets the boundary or
+  // another curve exactly where they share a vertex.
+  PointIndex id;
+  const std::vector<P>& pts = id.points;
   struct Seg2 {
     int a, b, curve;  // curve -1: a loop segment
-    int index;        // segment index in its curve (or loop)
   };
   std::vector<Seg2> segs;
   for (size_t l = 0; l < loops.size(); ++l)
-    for (size_t i = 0; i < loops[l].size(); ++i)
-      segs.push_back({id(loops[l][i], true), id(loops[l][(i + 1) % loops[l].size()], true), -1, int(i)});
+    for (size_t i = 0; i < loops[l].size(); ++i) segs.push_back({id(loops[l][i]), id(loops[l][(i + 1) % loops[l].size()]), -1});
+  const int on_loop = int(pts.size());
   std::vector<std::vector<int>> curve_ids;
   for (size_t c = 0; c < features.curves.size(); ++c) {
     const auto& f = features.curves[c];
@@ -687,12 +732,12 @@ FeatureGraph feature_graph(const std::vector<std::vector<P>>& loops, const Polyg
       const P p{f[i], f[i + 1]};
       if (!std::isfinite(p.x) || !std::isfinite(p.y)) fail(cname + ": point " + std::to_string(i / 2 + 1) + " has a non-finite coordinate");
       if (!domain.contains(p.data())) fail(cname + ": point " + std::to_string(i / 2 + 1) + " " + point_text(p) + " is outside the domain");
-      ids.push_back(id(p, false));
+      ids.push_back(id(p));
       if (ids.size() > 1 && ids[ids.size() - 2] == ids.back())
         fail(cname + ": points " + std::to_string(i / 2) + " and " + std::to_string(i / 2 + 1) + " are both at " + point_text(p));
     }
     if (ids.size() == 3 && ids.front() == ids.back()) fail(cname + " is closed with only 2 distinct points");
-    for (size_t i = 0; i + 1 < ids.size(); ++i) segs.push_back({ids[i], ids[i + 1], int(c), int(i)});
+    for (size_t i = 0; i + 1 < ids.size(); ++i) segs.push_back({ids[i], ids[i + 1], int(c)});
     curve_ids.push_back(std::move(ids));
   }
   std::vector<int> point_ids;
@@ -700,37 +745,21 @@ FeatureGraph feature_graph(const std::vector<std::vector<P>>& loops, const Polyg
     const P p{features.points[k], features.points[k + 1]};
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !domain.contains(p.data()))
       fail("fixed point " + std::to_string(k / 2 + 1) + " " + point_text(p) + " is outside the domain");
-    point_ids.push_back(id(p, false));
+    point_ids.push_back(id(p));
   }
   auto seg_text = [&](const Seg2& s) {
     const std::string where = s.curve < 0 ? std::string("the boundary") : "feature curve " + std::to_string(s.curve + 1);
     return "the segment of " + where + " from " + point_text(pts[size_t(s.a)]) + " to " + point_text(pts[size_t(s.b)]);
   };
-  // Crossings (the loops among themselves are checked already): pairs of segments whose x-ranges overlap.
-  std::vector<size_t> order(segs.size());
-  std::iota(order.begin(), order.end(), size_t(0));
-  auto xmin = [&](const Seg2& s) { return std::min(pts[size_t(s.a)].x, pts[size_t(s.b)].x); };
-  auto xmax = [&](const Seg2& s) { return std::max(pts[size_t(s.a)].x, pts[size_t(s.b)].x); };
-  std::sort(order.begin(), order.end(), [&](size_t u, size_t v) { return xmin(segs[u]) < xmin(segs[v]); });
-  for (size_t u = 0; u < order.size(); ++u)
-    for (size_t v = u + 1; v < order.size() && xmin(segs[order[v]]) <= xmax(segs[order[u]]); ++v) {
-      const Seg2& s = segs[order[u]];
-      const Seg2& t = segs[order[v]];
-      if (s.curve < 0 && t.curve < 0) continue;
-      const std::set<int> ends{s.a, s.b, t.a, t.b};
-      bool meet;
-      if (ends.size() == 2) {
-        meet = true;  // the same segment twice
-      } else if (ends.size() == 3) {
-        const int shared = (s.a == t.a || s.a == t.b) ? s.a : s.b;
-        const int so = s.a == shared ? s.b : s.a, to = t.a == shared ? t.b : t.a;
-        meet = folds_back(pts[size_t(so)], pts[size_t(shared)], pts[size_t(to)]);
-      } else {
-        meet = geometry2d::segments_intersect(pts[size_t(s.a)].data(), pts[size_t(s.b)].data(), pts[size_t(t.a)].data(),
-                                              pts[size_t(t.b)].data());
-      }
-      if (meet) fail(seg_text(s.curve >= 0 ? s : t) + " meets " + seg_text(s.curve >= 0 ? t : s) + " other than at a shared vertex");
-    }
+  // Crossings (the loops among themselves are checked already).
+  std::vector<std::array<int, 2>> ends;
+  for (const Seg2& g : segs) ends.push_back({g.a, g.b});
+  const auto [s, t] = first_meeting(pts, ends, [&](int u, int v) { return segs[size_t(u)].curve >= 0 || segs[size_t(v)].curve >= 0; });
+  if (s >= 0) {
+    const Seg2& a = segs[size_t(s)];
+    const Seg2& b = segs[size_t(t)];
+    fail(seg_text(a.curve >= 0 ? a : b) + " meets " + seg_text(a.curve >= 0 ? b : a) + " other than at a shared vertex");
+  }
   // A curve segment between two boundary vertices may still run outside (across a notch): its midpoint.
   for (const Seg2& s : segs) {
     if (s.curve < 0) continue;
@@ -743,7 +772,7 @@ FeatureGraph feature_graph(const std::vector<std::vector<P>>& loops, const Polyg
   for (const Seg2& s : segs)
     if (s.curve >= 0) ++degree[size_t(s.a)], ++degree[size_t(s.b)];
   std::vector<char> corner(pts.size(), 0);
-  for (size_t v = 0; v < pts.size(); ++v) corner[v] = degree[v] > 0 && (degree[v] != 2 || on_loop[v]);
+  for (size_t v = 0; v < pts.size(); ++v) corner[v] = degree[v] > 0 && (degree[v] != 2 || int(v) < on_loop);
   for (const auto& ids : curve_ids) {
     const bool closed = ids.front() == ids.back();
     const size_t n = closed ? ids.size() - 1 : ids.size();
@@ -910,8 +939,7 @@ std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> fla
       if (m != l && crosses_odd(loops[m], loops[l][0])) ++depth;
     area += (depth % 2 == 0 ? 1.0 : -1.0) * std::abs(areas[l]);
   }
-  if (features.empty() && features.regions.empty() && features.segment_refs.empty())
-    return std::make_unique<PolygonDomain>(std::move(loops), std::move(name), area, lo, hi);
+  if (features.empty()) return std::make_unique<PolygonDomain>(std::move(loops), std::move(name), area, lo, hi);
   auto domain = std::make_unique<PolygonDomain>(loops, name, area, lo, hi);  // for the inside tests
   FeatureGraph g = feature_graph(loops, features, *domain, fail);
   if (features.regions.size() % 3 != 0) fail("region points: expected x y ref triples");
@@ -1251,52 +1279,25 @@ PolyFile parse_poly_file(const std::string& path, const std::string& text) {
   auto pt = [&](int v) { return P{vs.coords[size_t(2 * v)], vs.coords[size_t(2 * v + 1)]}; };
   auto vtext = [&](int v) { return "vertex " + std::to_string(vs.base + v) + " " + point_text(pt(v)); };
   {
-    struct Box {
-      double xmin, xmax, ymin, ymax;
-      int seg;  // -1 - v: vertex v
-    };
-    std::vector<Box> boxes;
-    std::vector<int> degree(size_t(n), 0);
-    for (int s = 0; s < m; ++s) {
-      const P a = pt(segments[size_t(2 * s)]), b = pt(segments[size_t(2 * s + 1)]);
-      boxes.push_back({std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y), std::max(a.y, b.y), s});
-      ++degree[size_t(segments[size_t(2 * s)])], ++degree[size_t(segments[size_t(2 * s + 1)])];
-    }
-    for (int v = 0; v < n; ++v) boxes.push_back({pt(v).x, pt(v).x, pt(v).y, pt(v).y, -1 - v});
-    std::sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) { return a.xmin < b.xmin; });
+    // the segments, then every vertex as a lone point (one lying on a segment it does not end is refused)
+    std::vector<P> points(static_cast<size_t>(n));
+    for (int v = 0; v < n; ++v) points[size_t(v)] = pt(v);
+    std::vector<std::array<int, 2>> ends;
+    for (int s = 0; s < m; ++s) ends.push_back({segments[size_t(2 * s)], segments[size_t(2 * s + 1)]});
+    for (int v = 0; v < n; ++v) ends.push_back({v, v});
     auto seg_text = [&](int s) {
       return "segment " + std::to_string(s + 1) + " (line " + std::to_string(seg_lines[size_t(s)]) + ", from " +
              vtext(segments[size_t(2 * s)]) + " to " + vtext(segments[size_t(2 * s + 1)]) + ")";
     };
-    for (size_t u = 0; u < boxes.size(); ++u)
-      for (size_t w = u + 1; w < boxes.size() && boxes[w].xmin <= boxes[u].xmax; ++w) {
-        const Box& A = boxes[u];
-        const Box& B = boxes[w];
-        if (A.ymax < B.ymin || B.ymax < A.ymin || (A.seg < 0 && B.seg < 0)) continue;
-        if (A.seg < 0 || B.seg < 0) {  // a vertex against a segment
-          const int v = A.seg < 0 ? -1 - A.seg : -1 - B.seg, s = A.seg < 0 ? B.seg : A.seg;
-          const int a = segments[size_t(2 * s)], b = segments[size_t(2 * s + 1)];
-          if (v == a || v == b) continue;
-          const P p = pt(v), pa = pt(a), pb = pt(b);
-          if (geometry2d::segments_intersect(pa.data(), pb.data(), p.data(), p.data()))
-            throw InputError(vs.file, vs.lines[size_t(v)],
-                             vtext(v) + " lies on " + seg_text(s) + " (segments may meet only at their end vertices)");
-          continue;
-        }
-        const int s = std::min(A.seg, B.seg), t = std::max(A.seg, B.seg);
-        const int s0 = segments[size_t(2 * s)], s1 = segments[size_t(2 * s + 1)];
-        const int t0 = segments[size_t(2 * t)], t1 = segments[size_t(2 * t + 1)];
-        bool meet;
-        if (s0 == t0 || s0 == t1 || s1 == t0 || s1 == t1) {
-          const int shared = (s0 == t0 || s0 == t1) ? s0 : s1;
-          meet = folds_back(pt(shared == s0 ? s1 : s0), pt(shared), pt(shared == t0 ? t1 : t0));
-        } else {
-          meet = geometry2d::segments_intersect(pt(s0).data(), pt(s1).data(), pt(t0).data(), pt(t1).data());
-        }
-        if (meet)
-          throw InputError(path, seg_lines[size_t(t)],
-                           seg_text(t) + " meets " + seg_text(s) + " other than at a shared end vertex");
-      }
+    const auto [a, b] = first_meeting(points, ends, [](int, int) { return true; });
+    if (a >= m || b >= m) {  // a vertex against a segment
+      const int v = (a >= m ? a : b) - m, s = a >= m ? b : a;
+      throw InputError(vs.file, vs.lines[size_t(v)], vtext(v) + " lies on " + seg_text(s) + " (segments may meet only at their end vertices)");
+    }
+    if (a >= 0) {
+      const int s = std::min(a, b), t = std::max(a, b);
+      throw InputError(path, seg_lines[size_t(t)], seg_text(t) + " meets " + seg_text(s) + " other than at a shared end vertex");
+    }
   }
   for (size_t h = 0; h < out.hole_lines.size(); ++h) {
     const P p{out.holes[2 * h], out.holes[2 * h + 1]};
@@ -1419,10 +1420,7 @@ std::unique_ptr<Domain> read_polygon_domain(const std::string& path, const Polyg
   const std::string ext = lower_extension(path);
   if (ext == ".poly") {
     PolyFile pf = read_poly_file(path);
-    pf.features.curves.insert(pf.features.curves.end(), extra.curves.begin(), extra.curves.end());
-    pf.features.points.insert(pf.features.points.end(), extra.points.begin(), extra.points.end());
-    pf.features.regions.insert(pf.features.regions.end(), extra.regions.begin(), extra.regions.end());
-    pf.features.segment_refs.insert(pf.features.segment_refs.end(), extra.segment_refs.begin(), extra.segment_refs.end());
+    pf.features.add(extra);
     VertexNamer namer = [&](int loop, int index) {
       // vertices come from the sibling .node file when the .poly lists none
       const std::string where = pf.vertex_file != path ? pf.vertex_file + " line " : "line ";
