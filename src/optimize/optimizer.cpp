@@ -193,17 +193,15 @@ class Pipeline {
         // outcentred). A worse round is undone, and the refinement stops.
         for (int round = 0; options_.refine && options_.iterations < 0 && round < options_.refine_rounds && !interrupted_;
              ++round) {
-          const RefineQuality before = refine_quality();
-          const std::vector<double> x0 = x_, w0 = w_;
-          const std::vector<char> frozen0 = frozen_;
-          const int n0 = n_, refined0 = result_.refined_vertices;
           if (!refine()) break;
           hot_phase();
           const RefineQuality after = refine_quality();
+          const RefineQuality& before = round_start_.quality;
           if (!interrupted_ && (after.hidden > before.hidden || after.missing > before.missing ||
                                 after.longest > std::max(before.longest, options_.refine_ratio))) {
-            x_ = x0, w_ = w0, frozen_ = frozen0, n_ = n0;
-            result_.refined_vertices = refined0;
+            x_ = std::move(round_start_.x), w_ = std::move(round_start_.w), frozen_ = std::move(round_start_.frozen);
+            n_ = round_start_.n;
+            result_.refined_vertices = round_start_.refined;
             ++result_.refine_rejected;
             st_.build(domain_, x_, w_);
             st_.edges_of = -1;
@@ -308,14 +306,23 @@ class Pipeline {
     int hidden = 0, missing = 0;
     double longest = 0;  // the longest edge over its target size
   };
-  RefineQuality refine_quality() const {
+  // missing: the mesh's missing chain edges when known (refinement_points measured them), else measured
+  RefineQuality refine_quality(int missing = -1) const {
     RefineQuality q;
     const Mesh& mesh = st_.rt.mesh;
     q.hidden = int(st_.rt.hidden.size());
-    q.missing = measure_features(domain_, mesh).missing_edges;
+    q.missing = missing >= 0 ? missing : measure_features(domain_, mesh).missing_edges;
     q.longest = longest_edge_over_target(mesh, options_.sizing, options_.target_size);
     return q;
   }
+  // The state a refinement round starts from (refine() records it when it has changes to make), to undo it.
+  struct RoundStart {
+    std::vector<double> x, w;
+    std::vector<char> frozen;
+    int n = 0, refined = 0;
+    RefineQuality quality;
+  };
+  RoundStart round_start_;
   // One change of a refinement round: lift vertex v's weight to w, move vertex v to p, or insert p (splitting
   // edge a-b).
   struct RefineAction {
@@ -408,16 +415,16 @@ class Pipeline {
       std::copy_n(r.points.data() + j * size_t(d_), d_, act.p.data());
       actions.push_back(act);
     }
+    if (actions.empty()) return false;
+    round_start_ = {x_, w_, frozen_, n_, result_.refined_vertices, refine_quality(r.missing_chain_edges)};
     const int n0 = n_;
     const double e0 = current_.energy;
-    const std::vector<double> x0 = x_, w0 = w_;
-    const std::vector<char> frozen0 = frozen_;
     bool changed = false;
     for (const RefineAction& act : actions) changed = apply(act) || changed;
     if (!changed) return false;
     rebuild_after(n0);
     if (!(current_.energy <= kRefineEnergyJump * e0)) {
-      x_ = x0, w_ = w0, frozen_ = frozen0;
+      x_ = round_start_.x, w_ = round_start_.w, frozen_ = round_start_.frozen;
       changed = false;
       for (const RefineAction& act : actions) {
         const std::vector<double> xs = x_, ws = w_;
