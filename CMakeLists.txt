@@ -154,7 +154,8 @@ target_compile_options(hot_cgal PRIVATE ${HOT_WARNINGS})
 # hot::optimize — the optimiser pipeline (HOT, CVT, ODT), the restricted regular triangulation, the weight
 # solvers.
 add_library(hot_optimize STATIC
-  src/optimize/optimizer.cpp src/optimize/stages.cpp src/optimize/restricted_triangulation.cpp
+  src/optimize/optimizer.cpp src/optimize/block_stepper.cpp src/optimize/refinement_stage.cpp
+  src/optimize/stages.cpp src/optimize/restricted_triangulation.cpp src/optimize/meshing_job.cpp
   src/optimize/fixed_weights.cpp src/optimize/keep_regular.cpp src/optimize/improve_weights.cpp)
 add_library(hot::optimize ALIAS hot_optimize)
 target_link_libraries(hot_optimize PUBLIC hot_core hot_cgal)

@@ -32,6 +32,7 @@
 #include "hot/core/mesh.hpp"
 #include "hot/core/mesh_geometry.hpp"
 #include "hot/core/stats.hpp"
+#include "hot/optimize/meshing_job.hpp"
 #include "hot/optimize/optimize.hpp"
 #include "hot/optimize/weights.hpp"
 
@@ -119,8 +120,8 @@ hot::Mesh with_weights(hot::Mesh mesh) {
   return mesh;
 }
 
-hot::StarMix star_mix(const std::optional<int>& star, const std::optional<std::map<int, double>>& stars,
-                      const std::string& energy, int dim) {
+// stars={K: weight, ...} as parse_stars's spec "K:W,..." ("" for None).
+std::string stars_spec(const std::optional<int>& star, const std::optional<std::map<int, double>>& stars) {
   if (star && stars) throw py::value_error("give star=K or stars={K: weight, ...}, not both");
   std::string spec;
   if (stars) {
@@ -131,7 +132,12 @@ hot::StarMix star_mix(const std::optional<int>& star, const std::optional<std::m
       spec += buf;
     }
   }
-  hot::StarMix mix = hot::select_stars(star.value_or(-1), spec, dim);
+  return spec;
+}
+
+hot::StarMix star_mix(const std::optional<int>& star, const std::optional<std::map<int, double>>& stars,
+                      const std::string& energy, int dim) {
+  hot::StarMix mix = hot::select_stars(star.value_or(-1), stars_spec(star, stars), dim);
   mix.energy = hot::parse_hot_energy(energy);
   return mix;
 }
@@ -218,6 +224,79 @@ std::string mesh_repr(const hot::Mesh& m) {
   const char* kind = m.dim == 3 ? "tetrahedra" : m.is_surface() ? "surface triangles" : "triangles";
   return "<hot.Mesh: " + std::to_string(m.num_vertices()) + " vertices, " + std::to_string(m.num_simplices()) + " " +
          kind + " in R^" + std::to_string(m.ambient_dim) + ">";
+}
+
+// A size given as a number, a field spec, or None: make_sizing_field's spec ("%.17g": the same double).
+std::string size_spec(const py::object& size) {
+  if (size.is_none()) return "";
+  if (py::isinstance<py::str>(size)) return size.cast<std::string>();
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", size.cast<double>());
+  return buf;
+}
+
+// hot.optimize: the meshing job (hot/optimize/meshing_job.hpp) with Python's arguments, run without the GIL;
+// per iteration, with the GIL, Python's pending signals (Ctrl-C) and the user's callback, either of which stops
+// the run with the best mesh so far (an exception, KeyboardInterrupt included, is re-raised with that result
+// as its `result` attribute).
+hot::OptimizeResult optimize(const py::object& domain, std::optional<int> vertices, const std::string& method,
+                             std::optional<int> star, std::optional<std::map<int, double>> stars,
+                             const std::string& energy, const std::string& variables, std::uint64_t seed,
+                             std::optional<int> iterations, const std::string& init, std::optional<int> init_iterations,
+                             double tolerance, const std::string& descent, const std::string& sampling,
+                             bool fix_boundary, const py::object& points, const py::object& weights,
+                             const py::object& callback, const py::object& size, double feature_angle,
+                             const std::string& features, bool protect_features, bool refine,
+                             const std::string& feature_fit) {
+  hot::JobOptions job;
+  job.features = {feature_angle, features, hot::parse_feature_fit(feature_fit)};
+  if (py::isinstance<py::str>(domain)) job.domain_spec = domain.cast<std::string>();
+  else job.domain = domain_from(domain, job.features);
+  job.size = size_spec(size);
+  job.vertices = vertices;
+  job.seed = seed;
+  job.method = method, job.init = init, job.variables = variables, job.energy = energy;
+  job.descent = descent, job.sampling = sampling;
+  job.star = star.value_or(-1);
+  job.stars = stars_spec(star, stars);
+  job.iterations = iterations.value_or(-1), job.init_iterations = init_iterations.value_or(-1);
+  job.tolerance = tolerance;
+  job.fix_boundary = fix_boundary, job.protect_features = protect_features, job.refine = refine;
+  if (!points.is_none()) {  // like --init-mesh: start from these vertices
+    job.points = points_from(points, "points", &job.points_dim);
+    if (!weights.is_none()) job.weights = vector_from(weights, "weights", py::ssize_t(job.points.size()) / job.points_dim);
+  }
+  std::optional<py::error_already_set> pending;
+  bool stopped_by_callback = false;
+  job.progress = [&](hot::Phase phase, int it, int cap, double e) {
+    py::gil_scoped_acquire acquire;
+    if (pending) return false;
+    if (PyErr_CheckSignals() != 0) {
+      pending.emplace();  // fetches the KeyboardInterrupt (or whatever the signal handler raised)
+      return false;
+    }
+    if (callback.is_none()) return true;
+    try {
+      py::object r = callback(py::dict("phase"_a = hot::to_string(phase), "iteration"_a = it, "cap"_a = cap, "energy"_a = e));
+      stopped_by_callback = !r.is_none() && !r.cast<bool>();
+    } catch (py::error_already_set& err) {
+      pending.emplace(std::move(err));
+    }
+    return !stopped_by_callback && !pending;
+  };
+  hot::OptimizeResult res;
+  {
+    py::gil_scoped_release release;
+    res = std::move(hot::mesh_domain(job).run);
+  }
+  res.mesh = with_weights(std::move(res.mesh));
+  res.initial_mesh = with_weights(std::move(res.initial_mesh));
+  if (stopped_by_callback && res.stop == hot::StopReason::interrupted) res.stop_detail = "callback returned False";
+  if (pending) {
+    pending->value().attr("result") = py::cast(std::move(res));
+    throw std::move(*pending);
+  }
+  return res;
 }
 
 }  // namespace
@@ -637,121 +716,7 @@ weights so far as its `result` attribute.)doc");
                " iterations, " + hot::describe_stop(r) + ">";
       });
 
-  m.def(
-      "optimize",
-      [](const py::object& domain_spec, std::optional<int> vertices_given, const std::string& method, std::optional<int> star,
-         std::optional<std::map<int, double>> stars, const std::string& energy, const std::string& variables,
-         std::uint64_t seed, std::optional<int> iterations, const std::string& init, std::optional<int> init_iterations,
-         double tolerance, const std::string& descent, const std::string& sampling, bool fix_boundary,
-         const py::object& points, const py::object& weights, const py::object& callback, const py::object& size,
-         double feature_angle, const std::string& features, bool protect_features, bool refine, const std::string& feature_fit) {
-        if (!(feature_angle >= 0 && feature_angle <= 180)) throw py::value_error("feature_angle: expected 0 .. 180 degrees");
-        hot::FeatureOptions fo;
-        fo.angle = feature_angle;
-        fo.curves_file = features;
-        if (feature_fit == "chords") fo.fit = hot::FeatureFit::chords;
-        else if (feature_fit == "exact") fo.fit = hot::FeatureFit::exact;
-        else if (feature_fit != "auto") throw py::value_error("feature_fit: expected chords, exact or auto, got '" + feature_fit + "'");
-        std::unique_ptr<hot::Domain> domain = domain_from(domain_spec, fo);
-        const int dim = domain->dim();
-        // size: None, a number, or a field spec (an expression of x, y (z), or a background bg.mesh + bg.sol)
-        std::unique_ptr<hot::SizingField> sizing;
-        if (py::isinstance<py::str>(size))
-          sizing = hot::make_sizing_field(size.cast<std::string>(), dim);
-        else if (!size.is_none())
-          sizing = hot::make_uniform_sizing(dim, size.cast<double>());
-        int vertices = vertices_given.value_or(500);
-        if (sizing && !vertices_given && points.is_none()) {
-          const double n = hot::vertices_for_size(*domain, *sizing, seed);
-          hot::check_memory_for_vertices(dim, n, "size");
-          if (!(n >= dim + 1)) throw py::value_error("size: too coarse for the domain (" + std::to_string(n) + " vertices)");
-          vertices = int(std::lround(n));
-        }
-        // feature_fit="auto": exact curves when they pay at this vertex count
-        if (points.is_none() && py::isinstance<py::str>(domain_spec))
-          domain = hot::fit_features(std::move(domain), domain_spec.cast<std::string>(), fo, vertices);
-        const bool graded = sizing && !sizing->is_uniform();
-        hot::OptimizeOptions o;
-        o.method = hot::parse_method(method);
-        if (init != "auto") o.init = hot::parse_method(init);
-        o.init_iterations = init_iterations.value_or(-1);
-        o.iterations = iterations.value_or(-1);
-        if (variables != "weights" && variables != "positions" && variables != "both")
-          throw py::value_error("optimize: expected weights, positions or both, got '" + variables + "'");
-        o.variables = variables == "weights" ? hot::Variables::weights
-                      : variables == "positions" ? hot::Variables::positions : hot::Variables::both;
-        o.mix = star_mix(star, stars, energy, dim);
-        if (descent != "lbfgs" && descent != "gradient")
-          throw py::value_error("descent: expected lbfgs or gradient, got '" + descent + "'");
-        o.lbfgs = descent == "lbfgs";
-        if (!(tolerance > 0) || !std::isfinite(tolerance)) throw py::value_error("tolerance: must be a positive number");
-        o.relative_tolerance = tolerance;
-        o.fix_boundary = fix_boundary;
-        o.protect_features = protect_features;
-        o.sizing = graded ? sizing.get() : nullptr;
-        if (sampling != "lattice" && sampling != "random")
-          throw py::value_error("sampling: expected lattice or random, got '" + sampling + "'");
-
-        std::vector<double> x, w;
-        double field_scale = 1;  // the graded field's scale to the vertex count (the refinement's target)
-        if (!points.is_none()) {  // like --init-mesh: start from these vertices
-          int a = 0;
-          x = points_from(points, "points", &a);
-          if (a != dim) throw py::value_error("points: expected " + std::to_string(dim) + "D points for this domain");
-          vertices = int(x.size()) / dim;
-          if (!weights.is_none()) w = vector_from(weights, "weights", vertices);
-        } else {
-          if (vertices < 4 || vertices > 100000000) throw py::value_error("vertices: expected 4 .. 100000000");
-          hot::check_memory_for_vertices(dim, vertices, "vertices");
-          py::gil_scoped_release release;
-          x = graded                  ? hot::sample_domain(*domain, vertices, seed, *sizing, &field_scale)
-              : sampling == "lattice" ? hot::lattice_sample_domain(*domain, vertices, seed)
-                                      : hot::sample_domain(*domain, vertices, seed);
-        }
-        if (w.empty()) w.assign(size_t(vertices), 0.0);
-        o.refine = refine && points.is_none();  // as hot optimize: sampled domains are refined, given points kept
-        o.target_size = graded ? field_scale : hot::lattice_edge(*domain, vertices);
-
-        // Per iteration, with the GIL: Python's pending signals (Ctrl-C) and the user's callback. Either can
-        // stop the run, which then returns the best mesh so far; an exception (KeyboardInterrupt included) is
-        // re-raised afterwards with that result attached as its `result` attribute.
-        std::optional<py::error_already_set> pending;
-        bool stopped_by_callback = false;
-        o.progress = [&](hot::Phase phase, int it, int cap, double e) {
-          py::gil_scoped_acquire acquire;
-          if (pending) return false;
-          if (PyErr_CheckSignals() != 0) {
-            pending.emplace();  // fetches the KeyboardInterrupt (or whatever the signal handler raised)
-            return false;
-          }
-          if (callback.is_none()) return true;
-          try {
-            py::object r = callback(py::dict("phase"_a = hot::to_string(phase), "iteration"_a = it, "cap"_a = cap,
-                                             "energy"_a = e));
-            if (!r.is_none() && !r.cast<bool>()) {
-              stopped_by_callback = true;
-              return false;
-            }
-          } catch (py::error_already_set& err) {
-            pending.emplace(std::move(err));
-            return false;
-          }
-          return true;
-        };
-        hot::OptimizeResult res;
-        {
-          py::gil_scoped_release release;
-          res = hot::optimize_mesh(*domain, std::move(x), std::move(w), o);
-        }
-        res.mesh = with_weights(std::move(res.mesh));
-        res.initial_mesh = with_weights(std::move(res.initial_mesh));
-        if (stopped_by_callback && res.stop == hot::StopReason::interrupted) res.stop_detail = "callback returned False";
-        if (pending) {
-          pending->value().attr("result") = py::cast(std::move(res));
-          throw std::move(*pending);
-        }
-        return res;
-      },
+  m.def("optimize", &optimize,
       "domain"_a = "disk", "vertices"_a = py::none(), "method"_a = "hot", "star"_a = py::none(), "stars"_a = py::none(),
       "energy"_a = "hot22", "optimize"_a = "both", "seed"_a = 1, "iterations"_a = py::none(), "init"_a = "auto",
       "init_iterations"_a = py::none(), "tolerance"_a = hot::OptimizeOptions{}.relative_tolerance,

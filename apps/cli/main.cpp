@@ -44,6 +44,9 @@ int main(int argc, char** argv) {
   } catch (const hot::cli::Interrupted& e) {
     std::cerr << "hot: " << e.what() << "\n";
     return 128 + e.signal;
+  } catch (const hot::OptionError& e) {  // a bad option value: a usage error
+    std::cerr << "hot: error: " << e.what() << "\n";
+    return 2;
   } catch (const hot::Error& e) {
     std::cerr << "hot: error: " << e.what() << "\n";
     return 1;

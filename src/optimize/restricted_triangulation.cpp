@@ -40,13 +40,12 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
   const bool convex = domain.is_convex();
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
-  double diag2 = 0;
-  for (int c = 0; c < d; ++c) diag2 += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+  const double diag2 = squared_diagonal(lo, hi, d);
   auto on_boundary = [&](const double* p) {
     double q[3], dist2 = 0;
     domain.project_to_boundary(p, q);
     for (int c = 0; c < d; ++c) dist2 += (p[c] - q[c]) * (p[c] - q[c]);
-    return dist2 <= 1e-24 * diag2;
+    return coincide(dist2, diag2);
   };
   int kept = 0;
   out.degenerate = 0;

@@ -1,4 +1,4 @@
-// The optimiser's stages (include/hot/optimize_stages.hpp): boundary handling of Section 4.1, step caps,
+// The optimiser's stages (include/hot/optimize/stages.hpp): boundary handling of Section 4.1, step caps,
 // fixed-point moves of the baselines, convergence tests.
 #include "hot/optimize/stages.hpp"
 
@@ -9,6 +9,7 @@
 
 #include "hot/core/energy.hpp"
 #include "hot/core/geometry.hpp"
+#include "hot/core/predicates.hpp"
 #include "hot/core/sizing.hpp"
 
 namespace hot::stages {
@@ -220,8 +221,7 @@ std::vector<double> protecting_weights(const Domain& domain, const Strata& strat
   std::vector<std::vector<std::pair<double, int>>> chains(size_t(curves.size()));
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
-  double diag2 = 0;
-  for (int c = 0; c < d; ++c) diag2 += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+  const double diag2 = squared_diagonal(lo, hi, d);
   for (int i = 0; i < n; ++i) {
     const double* p = x.data() + size_t(i) * size_t(d);
     if (strata.kind(i) == Stratum::curve) {
@@ -229,7 +229,7 @@ std::vector<double> protecting_weights(const Domain& domain, const Strata& strat
     } else if (strata.kind(i) == Stratum::corner) {
       double q[3];
       for (int c = 0; c < curves.size(); ++c)
-        if (curves.project(c, p, q) <= 1e-24 * diag2) chains[size_t(c)].emplace_back(curves.arc_parameter(c, p), i);
+        if (coincide(curves.project(c, p, q), diag2)) chains[size_t(c)].emplace_back(curves.arc_parameter(c, p), i);
     }
   }
   for (int c = 0; c < curves.size(); ++c) {

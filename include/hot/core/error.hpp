@@ -32,6 +32,13 @@ class InputError : public Error {
   long line_;
 };
 
+// A request's option out of range or not one of its choices (a usage error: `hot` exits with 2, as for an
+// option it cannot parse). what() names the option: "method: expected cvt, odt or hot, got 'x'".
+class OptionError : public Error {
+ public:
+  using Error::Error;
+};
+
 // Geometry the algorithms refuse: degenerate or inverted simplices, NaN coordinates, ...
 class GeometryError : public Error {
  public:

@@ -19,7 +19,20 @@ namespace hot {
 namespace tolerance {
 inline constexpr double kDegenerate = 1e-14;
 inline constexpr double kOutcentered = 1e-12;
+// Two points of a domain coincide (a vertex on a corner, a point on the boundary, a corner on a feature curve)
+// when their squared distance is at most kCoincident2 times the squared diagonal of the domain's bounding box:
+// 1e-12 of the diagonal, relative to the domain's size.
+inline constexpr double kCoincident2 = 1e-24;
 }  // namespace tolerance
+
+// The squared diagonal of the box [lo, hi] in `dim` dimensions (Domain::bounding_box's).
+inline double squared_diagonal(const double* lo, const double* hi, int dim) {
+  double diag2 = 0;
+  for (int c = 0; c < dim; ++c) diag2 += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+  return diag2;
+}
+// Whether a squared distance makes two points of a domain of squared diagonal diag2 coincide.
+inline bool coincide(double distance2, double diag2) { return distance2 <= tolerance::kCoincident2 * diag2; }
 
 // det: the determinant of the edge vectors from vertex 0 (d! times the signed volume); max_edge_squared: the
 // largest squared length of those edges; dim: 2 or 3. T is double, or a SIMD pack of doubles (then the

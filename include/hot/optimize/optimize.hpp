@@ -38,6 +38,7 @@ enum class Phase { cvt, odt, positions, weights };
 // oscillate) before reaching the convergence ratio.
 enum class StopReason { converged, iteration_limit, interrupted, stalled };
 
+const char* to_string(Variables variables);
 const char* to_string(Method method);
 const char* to_string(Phase phase);
 const char* to_string(StopReason reason);
@@ -58,7 +59,7 @@ struct OptimizeOptions {
   int init_iterations = -1;
   int iterations = -1;          // outer iterations (one position step + one weight step each for "hot")
   Variables variables = Variables::both;
-  StarMix mix;                  // energy: sum_k mix.star_weight[k] * (*k-HOT22) / |M|
+  StarMix mix;                  // energy: sum_k mix.star_weight[k] * (*k-HOT22) / |M| (all zero: select_stars's *d)
   // Graded meshes: the energies weighted by rho = h^-(d+2) (EnergyOptions::sizing; hot_density divides by
   // M_rho) and the Lloyd / ODT targets under the same density. Null or uniform: the plain energies. Not owned.
   const SizingField* sizing = nullptr;

@@ -1,0 +1,280 @@
+// The meshing job (hot/optimize/meshing_job.hpp): a user's request parsed, checked and run, and its report.
+#include "hot/optimize/meshing_job.hpp"
+
+#include <chrono>
+#include <ctime>
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "hot/core/error.hpp"
+#include "hot/core/io.hpp"
+
+namespace hot {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Wall and CPU time since the last lap, recorded as a stage.
+class StageClock {
+ public:
+  void lap(std::vector<StageTime>& stages, const char* name) {
+    const Clock::time_point wall = Clock::now();
+    const std::clock_t cpu = std::clock();
+    stages.push_back({name, std::chrono::duration<double>(wall - wall_).count(), double(cpu - cpu_) / CLOCKS_PER_SEC});
+    wall_ = wall, cpu_ = cpu;
+  }
+
+ private:
+  Clock::time_point wall_ = Clock::now();
+  std::clock_t cpu_ = std::clock();
+};
+
+[[noreturn]] void bad_choice(const char* option, const std::string& value, const char* choices) {
+  throw OptionError(std::string(option) + ": expected " + choices + ", got '" + value + "'");
+}
+
+// The scalar options' ranges (the string options are checked by their parsers).
+void check_ranges(const JobOptions& o) {
+  if (o.vertices && (*o.vertices < 4 || *o.vertices > 100000000))
+    throw OptionError("vertices: expected 4 .. 100000000, got " + std::to_string(*o.vertices));
+  if (!(o.tolerance > 0) || !std::isfinite(o.tolerance)) throw OptionError("tolerance: must be a positive finite number");
+  if (o.iterations < -1) throw OptionError("iterations: must be >= 0 (or -1: to convergence)");
+  if (o.init_iterations < -1) throw OptionError("init_iterations: must be >= 0 (or -1: to convergence)");
+  if (!(o.features.angle >= 0 && o.features.angle <= 180)) throw OptionError("feature_angle: expected 0 .. 180 degrees");
+  if (!o.init_mesh.empty() && !o.points.empty()) throw OptionError("give a start mesh or start points, not both");
+  parse_method(o.method);
+  if (o.init != "auto") parse_init(o.init, 3);
+  parse_variables(o.variables);
+  parse_hot_energy(o.energy);
+  parse_descent(o.descent);
+  parse_sampling(o.sampling);
+}
+
+// The options of optimize_mesh that come straight from the request (the rest depend on the domain and the
+// start: mesh_domain).
+OptimizeOptions parsed_options(const JobOptions& o, int dim) {
+  OptimizeOptions oo;
+  oo.method = parse_method(o.method);
+  if (o.init != "auto") oo.init = parse_init(o.init, dim);
+  oo.init_iterations = o.init_iterations;
+  oo.iterations = o.iterations;
+  oo.variables = parse_variables(o.variables);
+  oo.mix = select_stars(o.star, o.stars, dim);
+  oo.mix.energy = parse_hot_energy(o.energy);
+  oo.lbfgs = parse_descent(o.descent);
+  oo.relative_tolerance = o.tolerance;
+  oo.fix_boundary = o.fix_boundary;
+  oo.protect_features = o.protect_features;
+  oo.stop = o.stop;
+  oo.progress = o.progress;
+  return oo;
+}
+
+void note(const JobOptions& o, const std::string& text) {
+  if (o.note) o.note(text);
+}
+
+// The size field, and the vertex count it sets when none is given and the domain is sampled.
+std::unique_ptr<SizingField> size_field(const JobOptions& o, const Domain& domain, bool sampled, int& vertices) {
+  if (o.size.empty()) return nullptr;
+  const int dim = domain.dim();
+  std::unique_ptr<SizingField> sizing = make_sizing_field(o.size, dim);
+  if (!o.vertices && sampled) {
+    const double n = vertices_for_size(domain, *sizing, o.seed);
+    check_memory_for_vertices(dim, n, "size " + o.size);
+    if (!(n >= dim + 1)) throw Error("size " + o.size + " gives " + std::to_string(n) + " vertices: too coarse for the domain");
+    vertices = int(std::lround(n));
+    note(o, "size " + o.size + ": " + std::to_string(vertices) + " vertices");
+  }
+  return sizing;
+}
+
+// The start mesh of JobOptions::init_mesh, checked against the domain.
+Mesh read_start_mesh(const JobOptions& o, int dim) {
+  Mesh start = read_mesh(o.init_mesh);
+  if (start.ambient_dim != dim || start.dim != dim)
+    throw InputError(o.init_mesh, 0, "start mesh: expected a " + std::to_string(dim) + "D mesh of the domain");
+  const int isolated = count_unreferenced_vertices(start);
+  if (isolated > 0)
+    note(o, o.init_mesh + ": " + std::to_string(isolated) + (isolated == 1 ? " isolated vertex" : " isolated vertices") +
+                " (used by no simplex) kept in place with " + (isolated == 1 ? "its weight" : "their weights"));
+  return start;
+}
+
+// The vertices to start from: the start mesh's, the given points, or samples of the domain (a graded field
+// has no lattice: its points are sampled at the density h^-d; field_scale: the field's factor to the count).
+void start_vertices(const JobOptions& o, const Domain& domain, const SizingField* graded, const Mesh* start,
+                    int& vertices, std::vector<double>& x, std::vector<double>& w, double& field_scale) {
+  const int dim = domain.dim();
+  if (start) {
+    x = start->positions, w = start->weights;
+    vertices = start->num_vertices();
+  } else if (!o.points.empty()) {
+    if (o.points_dim != dim || o.points.size() % size_t(dim) != 0)
+      throw OptionError("points: expected " + std::to_string(dim) + "D points for this domain");
+    x = o.points, w = o.weights;
+    vertices = int(x.size() / size_t(dim));
+    if (!w.empty() && w.size() != size_t(vertices)) throw OptionError("weights: expected one per point");
+  } else {
+    check_memory_for_vertices(dim, vertices, "vertices");
+    x = graded                   ? sample_domain(domain, vertices, o.seed, *graded, &field_scale)
+        : parse_sampling(o.sampling) ? lattice_sample_domain(domain, vertices, o.seed)
+                                     : sample_domain(domain, vertices, o.seed);
+  }
+  if (w.empty()) w.assign(size_t(vertices), 0.0);
+}
+
+nlohmann::json history_json(const std::vector<IterationRecord>& history) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& r : history)
+    rows.push_back({{"iteration", r.iteration},
+                    {"phase", to_string(r.phase)},
+                    {"energy", r.energy},
+                    {"gradient_norm", r.gradient_norm},
+                    {"step", r.step},
+                    {"accepted", r.accepted},
+                    {"simplices", r.simplices},
+                    {"hidden", r.hidden},
+                    {"degenerate_dropped", r.degenerate},
+                    {"reprojected", r.reprojected},
+                    {"moved", r.moved},
+                    {"move_ratio", r.move_ratio},
+                    {"rebuilds", r.rebuilds},
+                    {"kept", r.kept},
+                    {"evaluations", r.evaluations}});
+  return rows;
+}
+
+}  // namespace
+
+const char* to_string(Variables variables) {
+  switch (variables) {
+    case Variables::weights: return "weights";
+    case Variables::positions: return "positions";
+    case Variables::both: return "both";
+  }
+  return "?";
+}
+
+Variables parse_variables(const std::string& name) {
+  if (name == "weights") return Variables::weights;
+  if (name == "positions") return Variables::positions;
+  if (name == "both") return Variables::both;
+  bad_choice("optimize", name, "weights, positions or both");
+}
+
+Method parse_init(const std::string& name, int dim) {
+  if (name == "auto") return default_init(dim);
+  if (name == "cvt") return Method::cvt;
+  if (name == "odt") return Method::odt;
+  bad_choice("init", name, "cvt, odt or auto");
+}
+
+bool parse_descent(const std::string& name) {
+  if (name == "lbfgs") return true;
+  if (name == "gradient") return false;
+  bad_choice("descent", name, "lbfgs or gradient");
+}
+
+bool parse_sampling(const std::string& name) {
+  if (name == "lattice") return true;
+  if (name == "random") return false;
+  bad_choice("sampling", name, "lattice or random");
+}
+
+FeatureFit parse_feature_fit(const std::string& name) {
+  if (name == "chords") return FeatureFit::chords;
+  if (name == "exact") return FeatureFit::exact;
+  if (name == "auto") return FeatureFit::automatic;
+  bad_choice("feature_fit", name, "chords, exact or auto");
+}
+
+JobResult mesh_domain(const JobOptions& o) {
+  StageClock clock;
+  check_ranges(o);
+  JobResult r;
+  std::unique_ptr<Domain> made = o.domain ? nullptr : make_domain(o.domain_spec, o.features);
+  const Domain& given = o.domain ? *o.domain : *made;
+  const int dim = given.dim();
+  if (o.check_domain) o.check_domain(given);
+  r.options = parsed_options(o, dim);
+  const bool sampled = o.init_mesh.empty() && o.points.empty();
+  r.vertices = o.vertices.value_or(500);
+  r.sizing = size_field(o, given, sampled, r.vertices);
+  // FeatureFit::automatic: exact feature curves when they pay at this vertex count (a given start keeps its own)
+  r.exact_fit = o.features.fit == FeatureFit::exact;
+  if (made && sampled) made = fit_features(std::move(made), o.domain_spec, o.features, r.vertices, &r.exact_fit);
+  r.domain = made ? std::shared_ptr<const Domain>(std::move(made)) : o.domain;
+  const Domain& domain = *r.domain;
+  r.graded = r.sizing && !r.sizing->is_uniform();
+  Mesh start;  // the start mesh, whose refs the result takes
+  if (!o.init_mesh.empty()) start = read_start_mesh(o, dim);
+  std::vector<double> x, w;
+  double field_scale = 1;
+  start_vertices(o, domain, r.graded ? r.sizing.get() : nullptr, o.init_mesh.empty() ? nullptr : &start, r.vertices, x,
+                 w, field_scale);
+  r.target_size = r.graded ? field_scale : lattice_edge(domain, r.vertices);
+  // sampled domains are refined (missing chain edges, edges over 1.9 target sizes); a given start keeps its
+  // vertices
+  r.options.refine = o.refine && sampled;
+  r.options.target_size = r.target_size;
+  r.options.sizing = r.graded ? r.sizing.get() : nullptr;  // a uniform field weighs every simplex alike
+  clock.lap(r.stages, "set-up (domain, sampling)");
+  r.run = optimize_mesh(domain, std::move(x), std::move(w), r.options);
+  if (!o.init_mesh.empty()) transfer_references(start, r.run.mesh, r.run.original_index);
+  clock.lap(r.stages, "optimisation");
+  return r;
+}
+
+JobSummary summarize(const JobResult& r) {
+  JobSummary s;
+  StatsOptions so;
+  so.hot11 = r.options.mix.energy == HotEnergy::hot11;  // HOT11 of every star when it is what was optimised
+  s.geometry = std::make_unique<MeshGeometry>(r.run.mesh);
+  s.features = measure_features(*r.domain, r.run.mesh);
+  s.longest_over_target = longest_edge_over_target(r.run.mesh, r.graded ? r.sizing.get() : nullptr, r.target_size);
+  s.initial = mesh_stats(r.run.initial_mesh, so);
+  s.final = mesh_stats(*s.geometry, so);
+  if (r.sizing) s.sizing = measure_sizing(r.run.mesh, *r.sizing);
+  return s;
+}
+
+nlohmann::json job_report(const JobOptions& o, const JobResult& r, const JobSummary& s, double seconds) {
+  const int dim = r.domain->dim();
+  nlohmann::json stars = nlohmann::json::object();
+  for (int k = 0; k <= dim; ++k) stars["star" + std::to_string(k)] = r.options.mix.star_weight[size_t(k)];
+  // the features, with the target size and the longest edge over it (graded: over the local target)
+  nlohmann::json features = to_json(s.features, r.run.mesh);
+  features["target_size"] = r.target_size;
+  features["longest_edge_over_target"] = s.longest_over_target;
+  const OptimizeResult& run = r.run;
+  return {{"domain", r.domain->name()},
+          {"vertices", r.vertices},
+          {"seed", o.seed},
+          {"method", to_string(r.options.method)},
+          {"optimize", to_string(r.options.variables)},
+          {"stars", stars},
+          {"energy", to_string(r.options.mix.energy)},
+          {"initial", to_json(s.initial)},
+          {"final", to_json(s.final)},
+          {"features", features},
+          {"feature_fit", s.features.curves == 0 ? "none" : r.exact_fit ? "exact" : "chords"},
+          {"sizing", s.sizing ? to_json(*s.sizing, *r.sizing) : nlohmann::json()},
+          {"initial_energy", run.initial_energy},
+          {"final_energy", run.final_energy},
+          {"stop_reason", describe_stop(run)},
+          {"stop", to_string(run.stop)},
+          {"signal", ""},
+          {"rebuilds", run.rebuilds},
+          {"kept_connectivity", run.kept},
+          {"evaluations", run.evaluations},
+          {"refined_vertices", run.refined_vertices},
+          {"refine_rounds", run.refine_rounds},
+          {"refine_rejected", run.refine_rejected},
+          {"seconds", seconds},
+          {"iterations", history_json(run.history)}};
+}
+
+}  // namespace hot
