@@ -276,7 +276,7 @@ if(HOT_BUILD_TESTS)
   target_link_libraries(hot_cgal_tests PRIVATE quadmath)
   hot_test_executable(hot_optimize_tests hot::optimize
     tests/optimize/optimize_test.cpp tests/optimize/optimize_stages_test.cpp tests/optimize/features_test.cpp tests/optimize/stard_weights_test.cpp
-    tests/optimize/degeneracy_test.cpp tests/optimize/sizing_optimize_test.cpp)
+    tests/optimize/degeneracy_test.cpp tests/optimize/sizing_optimize_test.cpp tests/optimize/meshing_job_test.cpp)
   # The applications' tests run the `hot` binary.
   hot_test_executable(hot_apps_tests hot_experiments
     tests/apps/cli_test.cpp tests/apps/cli_formats_test.cpp tests/apps/hostile_input_test.cpp tests/apps/experiments_test.cpp

@@ -299,12 +299,8 @@ hot::OptimizeResult optimize(const py::object& domain, std::optional<int> vertic
   return res;
 }
 
-}  // namespace
-
-PYBIND11_MODULE(_hot, m) {
-  m.doc() = "Hodge-optimized triangulations (bindings of the hot C++ library; see the package hot).";
-
-  // ---- errors ----
+// ---- errors ----
+void register_errors(py::module_& m) {
   static py::exception<hot::Error> error(m, "Error", PyExc_ValueError);
   static py::exception<hot::InputError> input_error(m, "InputError", error.ptr());
   static py::exception<hot::GeometryError> geometry_error(m, "GeometryError", error.ptr());
@@ -322,8 +318,10 @@ PYBIND11_MODULE(_hot, m) {
   error.doc() = "Bad input or a failed computation; a ValueError. str(e) is what `hot` prints after 'hot: error: '.";
   input_error.doc() = "Malformed or unreadable input file: 'FILE:LINE: what was expected'.";
   geometry_error.doc() = "Geometry the algorithms refuse (degenerate or inverted simplices, NaN coordinates, ...).";
+}
 
-  // ---- Mesh ----
+// ---- Mesh ----
+void register_mesh(py::module_& m) {
   py::class_<hot::Mesh>(m, "Mesh", R"doc(
 A simplicial mesh with vertex weights (power(x) = |x - x_i|^2 - w_i).
 
@@ -395,8 +393,10 @@ a file (finite values, indices in range, no degenerate simplex) and raises hot.G
             return make_mesh(state[0], state[1], state[2], false);
           }))
       .def("__repr__", &mesh_repr);
+}
 
-  // ---- triangulation ----
+// ---- triangulation ----
+void register_triangulation(py::module_& m) {
   py::class_<hot::RegularTriangulation>(m, "RegularTriangulation",
                                         "The result of regular_triangulation: mesh (all input points, hidden ones "
                                         "referenced by no simplex), neighbors, hidden, original_index, new_index.")
@@ -433,8 +433,10 @@ a file (finite values, indices in range, no degenerate simplex) and raises hot.G
       R"doc(The regular (weighted Delaunay) triangulation of weighted points in 2D or 3D (CGAL, exact predicates),
 as `hot triangulate` builds it. points (n, 2|3), weights (n,) (default zero). With spatial_sort the
 vertices are renumbered in Hilbert order (original_index maps back). Top simplices positively oriented.)doc");
+}
 
-  // ---- statistics, energies ----
+// ---- statistics, energies ----
+void register_statistics_and_energies(py::module_& m) {
   m.def(
       "_stats_json",
       [](const hot::Mesh& mesh, bool hot11, bool metrics, double far_fraction) {
@@ -480,8 +482,10 @@ vertices are renumbered in Hilbert order (original_index maps back). Top simplic
 fixed connectivity: energy="hot22" (W2, Appendix A, plain sums) or "hot11" (W1, Appendix B); density=True
 divides by |M| (with the gradient of the quotient). Returns (value, dE/dpoints (n, ambient_dim),
 dE/dweights (n,)); the gradients are None when grad=False. The same call as `hot energy MESH --json --grad`.)doc");
+}
 
-  // ---- primal-dual geometry and DEC ----
+// ---- primal-dual geometry: circumcentres, volumes, dual measures ----
+void register_primal_dual_geometry(py::module_& m) {
   m.def(
       "cells",
       [](const hot::Mesh& mesh, int k) {
@@ -548,6 +552,10 @@ dE/dweights (n,)); the gradients are None when grad=False. The same call as `hot
       "mesh"_a, "k"_a,
       "Signed |*sigma| of the dual cell of every k-simplex (power diagram; boundary cells closed by the "
       "circumcentres of boundary faces, the DEC convention; 1 for top simplices).");
+}
+
+// ---- DEC: exterior derivatives, Hodge stars, Laplacians ----
+void register_dec(py::module_& m) {
   m.def(
       "hodge_star",
       [](const hot::Mesh& mesh, int k) {
@@ -602,8 +610,10 @@ dE/dweights (n,)); the gradients are None when grad=False. The same call as `hot
       "mesh"_a,
       "Dual 0-form Laplacian d_{d-1} (*_{d-1})^-1 d_{d-1}^T over the top simplices, with the ghost-vertex "
       "boundary terms on the diagonal, m x m csr_matrix.");
+}
 
-  // ---- weights ----
+// ---- weights ----
+void register_weights(py::module_& m) {
   py::class_<hot::WeightResult>(m, "WeightResult", py::dynamic_attr(),
                                 "The result of improve_weights: mesh (the input mesh with the new weights), weights, "
                                 "energy_before, energy_after (of the energy optimised), iterations, method.")
@@ -678,8 +688,10 @@ exactly), as `hot weights` does: method "auto" (exact for *d-HOT_{2,2}, else lbf
 *d); solver (exact) "cg" | "cholmod" | "ldlt". Returns a WeightResult whose .mesh carries the new weights.
 Ctrl-C stops lbfgs / keep_regular after the current evaluation: KeyboardInterrupt is raised with the best
 weights so far as its `result` attribute.)doc");
+}
 
-  // ---- optimisation ----
+// ---- optimisation ----
+void register_optimisation(py::module_& m) {
   py::class_<hot::OptimizeResult>(m, "OptimizeResult",
                                   "The result of optimize: mesh (the best mesh of the run), initial_mesh, history, "
                                   "stop, stop_reason, energies and counters.")
@@ -746,8 +758,10 @@ callback  called after every iteration with {"phase", "iteration", "cap", "energ
           the run, which returns the best mesh so far (result.stop == "interrupted").
 Ctrl-C stops the run after the current step: KeyboardInterrupt is raised with the best result so far as its
 `result` attribute. Returns an OptimizeResult.)doc");
+}
 
-  // ---- files ----
+// ---- files ----
+void register_files(py::module_& m) {
   m.def(
       "read",
       [](const std::string& path, const std::string& weights) {
@@ -804,7 +818,22 @@ Ctrl-C stops the run after the current step: KeyboardInterrupt is raised with th
         return hot::to_json(hot::measure_sizing(mesh, *sizing, bands), *sizing).dump();
       },
       "mesh"_a, "size"_a, "bands"_a = 5, "The report's \"sizing\" object as JSON text; hot.measure_sizing parses it.");
+}
 
+}  // namespace
+
+PYBIND11_MODULE(_hot, m) {
+  m.doc() = "Hodge-optimized triangulations (bindings of the hot C++ library; see the package hot).";
+
+  register_errors(m);
+  register_mesh(m);
+  register_triangulation(m);
+  register_statistics_and_energies(m);
+  register_primal_dual_geometry(m);
+  register_dec(m);
+  register_weights(m);
+  register_optimisation(m);
+  register_files(m);
   m.def("simd_kernel", &hot::hot22_simd_kernel, "The instruction set of the packed HOT_{2,2} kernel on this machine.");
   m.attr("__version__") = HOT_VERSION;
   // The public names live in the package hot (python/hot/__init__.py re-exports them): tracebacks, reprs and

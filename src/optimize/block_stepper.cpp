@@ -214,7 +214,7 @@ StepOutcome BlockStepper::step(PipelineState& s, const LBFGSpp::LBFGSParam<doubl
 // ---- positions ----
 
 void PositionStepper::begin(PipelineState& s) {
-  on_boundary_ = stages::vertices_on_boundary(s.domain, s.vertices.x, s.mesh.info, &s.vertices.frozen, &s.strata);
+  on_boundary_ = stages::vertices_on_boundary(s.domain, s.vertices.x, s.mesh.info, s.vertices.frozen, &s.strata);
 }
 
 // Frozen vertices (corners, --fix-boundary) are not variables: zero gradient; boundary vertices: its part along
@@ -225,16 +225,17 @@ void PositionStepper::project_gradient(PipelineState& s, const std::vector<doubl
     if (s.vertices.frozen[size_t(i)])
       for (int c = 0; c < d; ++c) g[i * d + c] = 0;
   Vector move = -g;
-  stages::constrain_boundary_moves(s.domain, at, s.mesh.info, on_boundary_, true, move.data(), &s.strata);
+  stages::constrain_boundary_moves(s.domain, at, s.mesh.info, on_boundary_, true, {move.data(), size_t(move.size())}, &s.strata);
   g = -move;
 }
 
 void PositionStepper::constrain_quasi_newton(PipelineState& s, Vector& dir) {
-  stages::constrain_boundary_moves(s.domain, s.vertices.x, s.mesh.info, on_boundary_, true, dir.data(), &s.strata);
+  stages::constrain_boundary_moves(s.domain, s.vertices.x, s.mesh.info, on_boundary_, true, {dir.data(), size_t(dir.size())},
+                                   &s.strata);
 }
 
 double PositionStepper::step_cap(const PipelineState& s, const Vector& dir) const {
-  return stages::step_cap(true, s.dim(), s.mesh.info, dir.data(), s.count());
+  return stages::step_cap(true, s.dim(), s.mesh.info, {dir.data(), size_t(dir.size())}, s.count());
 }
 
 void PositionStepper::onto_constraints(PipelineState& s, std::vector<double>& x) {
@@ -248,7 +249,7 @@ void PositionStepper::onto_constraints(PipelineState& s, std::vector<double>& x)
 }
 
 int PositionStepper::reproject(PipelineState& s, std::vector<double>& x) {
-  return stages::reproject(s.domain, s.mesh.rt, s.mesh.info, x, &s.vertices.frozen, &s.strata);
+  return stages::reproject(s.domain, s.mesh.rt, s.mesh.info, x, s.vertices.frozen, &s.strata);
 }
 
 bool PositionStepper::limit_after_rejection(const PipelineState& s) const {
@@ -277,7 +278,7 @@ void WeightStepper::limit_direction(PipelineState& s, Vector& dir) {
 }
 
 double WeightStepper::step_cap(const PipelineState& s, const Vector& dir) const {
-  return stages::step_cap(false, s.dim(), s.mesh.info, dir.data(), s.count());
+  return stages::step_cap(false, s.dim(), s.mesh.info, {dir.data(), size_t(dir.size())}, s.count());
 }
 
 }  // namespace hot::pipeline

@@ -81,6 +81,57 @@ DualFacetLengths interior_dual_lengths(const Mesh& mesh) {
   return out;
 }
 
+namespace {
+
+// The mean edge length of a mesh (the unit of the dual lengths' violations).
+double mean_edge_length(const Mesh& mesh) {
+  double mean_edge = 0;
+  const Complex cx = build_complex(mesh);
+  for (int e = 0; e < cx.count(1); ++e) {
+    double l2 = 0;
+    for (int c = 0; c < mesh.ambient_dim; ++c) {
+      const double diff = mesh.point(cx.cells[1][2 * size_t(e) + 1])[c] - mesh.point(cx.cells[1][2 * size_t(e)])[c];
+      l2 += diff * diff;
+    }
+    mean_edge += std::sqrt(l2) / cx.count(1);
+  }
+  return mean_edge;
+}
+
+// The step back to feasibility from w0 (feasible) towards w: t = max in [0,1] with l(w0 + t (w - w0)) >= min(l0,
+// margin) on every row, the margin keeping rounding from producing lengths like -1e-17; then a check on the
+// lengths recomputed from scratch, shrinking t while any constrained row is still negative. Returns the point
+// (w0 when none is found in 60 shrinkings); work's weights are changed.
+Eigen::VectorXd step_back_to_feasibility(Mesh& work, const DualFacetLengths& dl, const Eigen::VectorXd& w0,
+                                         Eigen::VectorXd w, double mean_edge) {
+  const int n = work.num_vertices();
+  const Eigen::Map<const Eigen::VectorXd> l0(dl.length.data(), Eigen::Index(dl.length.size()));
+  const double margin = 1e-9 * mean_edge;
+  const Eigen::VectorXd l1 = l0 + dl.jacobian * (w - w0);
+  double t = 1.0;
+  // Targets: margin above 0 for rows well inside (l0 >= margin), 0 for rows within the margin of it; rows that
+  // were negative may end within a relative 1e-6 below where they were (they are negative already, so the
+  // count of negative dual edges cannot grow), which absorbs the penalty's residual violation there.
+  for (int row = 0; row < int(l0.size()); ++row) {
+    const double target = l0(row) >= margin ? margin : (l0(row) >= 0 ? 0.0 : l0(row) - 1e-6 * mean_edge);
+    if (l1(row) < target) t = std::min(t, l0(row) > target ? (l0(row) - target) / (l0(row) - l1(row)) : 0.0);
+  }
+  const Eigen::VectorXd dw = w - w0;
+  for (int attempt = 0; attempt < 60; ++attempt, t *= 0.7) {
+    w = w0 + t * dw;
+    work.weights.assign(w.data(), w.data() + n);
+    const DualFacetLengths check = interior_dual_lengths(work);
+    bool ok = true;
+    for (int row = 0; row < int(l0.size()); ++row)
+      ok = ok && check.length[size_t(row)] >= (l0(row) >= 0 ? 0.0 : l0(row) - 1e-6 * mean_edge);
+    if (ok) break;
+    if (attempt == 59) w = w0;
+  }
+  return w;
+}
+
+}  // namespace
+
 FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix& mix, int max_iterations,
                                                  const WeightProgress& progress) {
   const int n = mesh.num_vertices();
@@ -97,18 +148,7 @@ FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix
   const Eigen::Map<const Eigen::VectorXd> l0(dl.length.data(), Eigen::Index(dl.length.size()));
   Eigen::VectorXd floor(l0.size());
   for (int r = 0; r < int(l0.size()); ++r) floor(r) = std::min(0.0, l0(r));
-  double mean_edge = 0;
-  {
-    const Complex cx = build_complex(work);
-    for (int e = 0; e < cx.count(1); ++e) {
-      double l2 = 0;
-      for (int c = 0; c < work.ambient_dim; ++c) {
-        const double diff = work.point(cx.cells[1][2 * size_t(e) + 1])[c] - work.point(cx.cells[1][2 * size_t(e)])[c];
-        l2 += diff * diff;
-      }
-      mean_edge += std::sqrt(l2) / cx.count(1);
-    }
-  }
+  const double mean_edge = mean_edge_length(work);
   EnergyOptions eo;
   eo.grad_positions = false;
   const double e0 = hot_energy(work, mix, eo).energy;
@@ -150,30 +190,7 @@ FixedWeightsResult optimize_weights_keep_regular(const Mesh& mesh, const StarMix
     }
     if (!w.allFinite()) w = start;
   }
-  // Step back to feasibility: t = max in [0,1] with l(w0 + t (w - w0)) >= min(l0, margin) on every row,
-  // the margin keeping rounding from producing lengths like -1e-17; then check on the lengths recomputed
-  // from scratch, and shrink t while any constrained row is still negative.
-  const double margin = 1e-9 * mean_edge;
-  const Eigen::VectorXd l1 = l0 + dl.jacobian * (w - w0);
-  double t = 1.0;
-  // Targets: margin above 0 for rows well inside (l0 >= margin), 0 for rows within the margin of it; rows that
-  // were negative may end within a relative 1e-6 below where they were (they are negative already, so the
-  // count of negative dual edges cannot grow), which absorbs the penalty's residual violation there.
-  for (int row : rows) {
-    const double target = l0(row) >= margin ? margin : (l0(row) >= 0 ? 0.0 : l0(row) - 1e-6 * mean_edge);
-    if (l1(row) < target) t = std::min(t, l0(row) > target ? (l0(row) - target) / (l0(row) - l1(row)) : 0.0);
-  }
-  const Eigen::VectorXd dw = w - w0;
-  for (int attempt = 0; attempt < 60; ++attempt, t *= 0.7) {
-    w = w0 + t * dw;
-    work.weights.assign(w.data(), w.data() + n);
-    const DualFacetLengths check = interior_dual_lengths(work);
-    bool ok = true;
-    for (int row : rows)
-      ok = ok && check.length[size_t(row)] >= (l0(row) >= 0 ? 0.0 : l0(row) - 1e-6 * mean_edge);
-    if (ok) break;
-    if (attempt == 59) w = w0;
-  }
+  w = step_back_to_feasibility(work, dl, w0, w, mean_edge);
   w.array() += w0.mean() - w.mean();
   res.weights.assign(w.data(), w.data() + n);
   work.weights = res.weights;

@@ -247,12 +247,12 @@ class Pipeline {
       const std::vector<double> targets = kind == Method::cvt ? stages::lloyd_targets(mesh, options_.sizing)
                                                               : stages::odt_targets(mesh, options_.sizing);
       const stages::FixedPointMoves moves =
-          stages::apply_fixed_point_moves(s_.domain, s_.mesh.info, targets, x, &s_.vertices.frozen,
+          stages::apply_fixed_point_moves(s_.domain, s_.mesh.info, targets, x, s_.vertices.frozen,
                                           count >= 0 ? 0.0 : options_.freeze_ratio, &s_.strata);
       // Reprojection on the moved positions with the connectivity they moved in, then one update.
       StepOutcome step;
       step.accepted = true;
-      step.reprojected = stages::reproject(s_.domain, s_.mesh.rt, s_.mesh.info, x, &s_.vertices.frozen, &s_.strata);
+      step.reprojected = stages::reproject(s_.domain, s_.mesh.rt, s_.mesh.info, x, s_.vertices.frozen, &s_.strata);
       step.moved = moves.moved;
       s_.mesh.update(s_.domain, x, s_.vertices.w);
       s_.reevaluate();

@@ -30,88 +30,61 @@ void mark_hull(int d, RestrictedTriangulation& out) {
           if (b != a) out.on_hull[size_t(out.full_simplices[size_t(s * t + b)])] = 1;
 }
 
-// Takes the restriction of rt.full_simplices / rt.full_neighbors (positions and weights already in rt.mesh).
-void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
+// Whether a simplex (its d + 1 points, pts) is spanned by boundary points only and flat, or a cap against the
+// boundary: then it is not part of the domain's mesh. diag2: the domain's squared diagonal.
+bool flat_against_boundary(const Domain& domain, const double* pts, double diag2) {
   const int d = domain.dim(), s = d + 1;
-  out.mesh.dim = out.mesh.ambient_dim = d;  // before num_vertices(), which divides by ambient_dim
-  const int n = out.mesh.num_vertices(), m = int(out.full_simplices.size() / size_t(s));
-  const std::vector<double>& pos = out.mesh.positions;
-  out.kept.assign(size_t(m), -1);
-  const bool convex = domain.is_convex();
-  double lo[3], hi[3];
-  domain.bounding_box(lo, hi);
-  const double diag2 = squared_diagonal(lo, hi, d);
+  // Flat simplices spanned by boundary points only (points projected onto a planar part of the boundary are
+  // exactly coplanar) are not part of the domain's mesh.
+  double longest = 0;
+  for (int a = 0; a < s; ++a)
+    for (int b = a + 1; b < s; ++b) {
+      double l2 = 0;
+      for (int c = 0; c < d; ++c) l2 += (pts[a * d + c] - pts[b * d + c]) * (pts[a * d + c] - pts[b * d + c]);
+      longest = std::max(longest, std::sqrt(l2));
+    }
+  // Tetrahedra spanned by boundary points only that are nearly flat ("caps" of a curved boundary whose four
+  // vertices went co-circular: the HOT energy does not see them, measured down to 0.0 degrees at 80K
+  // vertices on the ball; and caps across the convex bends of a surface below the feature angle, where
+  // points on both sides of the bend make flat tetrahedra with circumradii of 20 edge lengths) are not part
+  // of the domain's mesh either: a dihedral angle below kCapDihedral. Measured on CGAL's anchor.off and
+  // fandisk.off, 2,000 vertices, seeds 1-4 (docs/design.md "Sharp features"): with 1 degree 1,268-3,247 and
+  // 975-1,065 outcentred tetrahedra, 10 degrees 154-404 and 214-798, volumes 0.1% smaller; the ball, the
+  // box and cube.off have no cap between 1 and 10 degrees (bitwise the same meshes).
+  const bool flat = std::abs(signed_volume(d, pts)) < 1e-8 * std::pow(longest, d);
+  bool cap = false;
+  if (!flat && d == 3 && std::abs(signed_volume(d, pts)) < 1e-2 * std::pow(longest, d)) {
+    const std::array<double, 6> angles = tet_dihedral_angles(pts);
+    cap = *std::min_element(angles.begin(), angles.end()) < kCapDihedral * std::numbers::pi / 180;
+  }
+  if (!flat && !cap) return false;
   auto on_boundary = [&](const double* p) {
     double q[3], dist2 = 0;
     domain.project_to_boundary(p, q);
     for (int c = 0; c < d; ++c) dist2 += (p[c] - q[c]) * (p[c] - q[c]);
     return coincide(dist2, diag2);
   };
-  int kept = 0;
-  out.degenerate = 0;
-  for (int t = 0; t < m; ++t) {
-    bool keep = true;
-    const int* v = out.full_simplices.data() + size_t(s * t);
-    if (!convex) {
-      double b[3] = {0, 0, 0};
-      for (int a = 0; a < s; ++a)
-        for (int c = 0; c < d; ++c) b[c] += pos[size_t(v[a]) * size_t(d) + size_t(c)] / s;
-      keep = domain.contains(b);
-    }
-    if (keep) {
-      // Flat simplices spanned by boundary points only (points projected onto a planar part of the boundary
-      // are exactly coplanar) are not part of the domain's mesh.
-      double pts[12], longest = 0;
-      for (int a = 0; a < s; ++a) std::copy_n(pos.data() + size_t(v[a]) * size_t(d), d, pts + a * d);
-      for (int a = 0; a < s; ++a)
-        for (int b = a + 1; b < s; ++b) {
-          double l2 = 0;
-          for (int c = 0; c < d; ++c) l2 += (pts[a * d + c] - pts[b * d + c]) * (pts[a * d + c] - pts[b * d + c]);
-          longest = std::max(longest, std::sqrt(l2));
-        }
-      // Tetrahedra spanned by boundary points only that are nearly flat ("caps" of a curved boundary whose four
-      // vertices went co-circular: the HOT energy does not see them, measured down to 0.0 degrees at 80K
-      // vertices on the ball; and caps across the convex bends of a surface below the feature angle, where
-      // points on both sides of the bend make flat tetrahedra with circumradii of 20 edge lengths) are not part
-      // of the domain's mesh either: a dihedral angle below kCapDihedral. Measured on CGAL's anchor.off and
-      // fandisk.off, 2,000 vertices, seeds 1-4 (docs/design.md "Sharp features"): with 1 degree 1,268-3,247 and
-      // 975-1,065 outcentred tetrahedra, 10 degrees 154-404 and 214-798, volumes 0.1% smaller; the ball, the
-      // box and cube.off have no cap between 1 and 10 degrees (bitwise the same meshes).
-      const bool flat = std::abs(signed_volume(d, pts)) < 1e-8 * std::pow(longest, d);
-      bool cap = false;
-      if (!flat && d == 3 && std::abs(signed_volume(d, pts)) < 1e-2 * std::pow(longest, d)) {
-        const std::array<double, 6> angles = tet_dihedral_angles(pts);
-        cap = *std::min_element(angles.begin(), angles.end()) < kCapDihedral * std::numbers::pi / 180;
-      }
-      if (flat || cap) {
-        bool all_on_boundary = true;
-        for (int a = 0; a < s && all_on_boundary; ++a) all_on_boundary = on_boundary(pts + a * d);
-        // A cap lies against the boundary: its centroid within kCapDepth of its longest edge of the boundary
-        // (between its facets and the surface they cut off). A flat tetrahedron across a thin part of the domain
-        // (two vertices on either side) has its centroid inside, half the thickness away: it is kept (dropping
-        // it would open a crack through the part).
-        if (all_on_boundary && cap) {
-          double centroid[3] = {0, 0, 0}, q[3], dist2 = 0;
-          for (int a = 0; a < s; ++a)
-            for (int c = 0; c < d; ++c) centroid[c] += pts[a * d + c] / s;
-          domain.project_to_boundary(centroid, q);
-          for (int c = 0; c < d; ++c) dist2 += (centroid[c] - q[c]) * (centroid[c] - q[c]);
-          all_on_boundary = dist2 <= kCapDepth * kCapDepth * longest * longest;
-        }
-        if (all_on_boundary) keep = false;
-      }
-      // Any other simplex that is degenerate by the one test of predicates.hpp (|det| <= 1e-14 l^d: no
-      // circumcentre, no energy, no dual volume) is dropped too, and counted: near-coplanar points that the
-      // exact CGAL triangulation joined (round-off of projected or nearly touching boundary points). Its
-      // zero volume leaves the domain's measure unchanged; keeping it would make every energy evaluation
-      // fail ("simplex N is degenerate") and stop the run.
-      if (keep && is_degenerate_simplex(d, d, pts)) {
-        keep = false;
-        ++out.degenerate;
-      }
-    }
-    if (keep) out.kept[size_t(t)] = kept++;
+  bool all_on_boundary = true;
+  for (int a = 0; a < s && all_on_boundary; ++a) all_on_boundary = on_boundary(pts + a * d);
+  // A cap lies against the boundary: its centroid within kCapDepth of its longest edge of the boundary
+  // (between its facets and the surface they cut off). A flat tetrahedron across a thin part of the domain
+  // (two vertices on either side) has its centroid inside, half the thickness away: it is kept (dropping
+  // it would open a crack through the part).
+  if (all_on_boundary && cap) {
+    double centroid[3] = {0, 0, 0}, q[3], dist2 = 0;
+    for (int a = 0; a < s; ++a)
+      for (int c = 0; c < d; ++c) centroid[c] += pts[a * d + c] / s;
+    domain.project_to_boundary(centroid, q);
+    for (int c = 0; c < d; ++c) dist2 += (centroid[c] - q[c]) * (centroid[c] - q[c]);
+    all_on_boundary = dist2 <= kCapDepth * kCapDepth * longest * longest;
   }
+  return all_on_boundary;
+}
+
+// The simplices of out.full_simplices with out.kept[t] >= 0 (numbered by it) into out.mesh, their neighbours
+// (-1 across the restricted boundary) and the vertices in none of them (hidden).
+void take_kept_simplices(RestrictedTriangulation& out, int kept) {
+  const int s = out.mesh.dim + 1, n = out.mesh.num_vertices(), m = int(out.kept.size());
   out.mesh.simplices.clear();
   out.neighbors.clear();
   out.mesh.simplices.reserve(size_t(kept) * size_t(s));
@@ -129,6 +102,47 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
   out.hidden.clear();
   for (int i = 0; i < n; ++i)
     if (!used[size_t(i)]) out.hidden.push_back(i);
+}
+
+// Takes the restriction of rt.full_simplices / rt.full_neighbors (positions and weights already in rt.mesh).
+void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
+  const int d = domain.dim(), s = d + 1;
+  out.mesh.dim = out.mesh.ambient_dim = d;  // before num_vertices(), which divides by ambient_dim
+  const int m = int(out.full_simplices.size() / size_t(s));
+  const std::vector<double>& pos = out.mesh.positions;
+  out.kept.assign(size_t(m), -1);
+  const bool convex = domain.is_convex();
+  double lo[3], hi[3];
+  domain.bounding_box(lo, hi);
+  const double diag2 = squared_diagonal(lo, hi, d);
+  int kept = 0;
+  out.degenerate = 0;
+  for (int t = 0; t < m; ++t) {
+    bool keep = true;
+    const int* v = out.full_simplices.data() + size_t(s * t);
+    if (!convex) {
+      double b[3] = {0, 0, 0};
+      for (int a = 0; a < s; ++a)
+        for (int c = 0; c < d; ++c) b[c] += pos[size_t(v[a]) * size_t(d) + size_t(c)] / s;
+      keep = domain.contains(b);
+    }
+    if (keep) {
+      double pts[12];
+      for (int a = 0; a < s; ++a) std::copy_n(pos.data() + size_t(v[a]) * size_t(d), d, pts + a * d);
+      if (flat_against_boundary(domain, pts, diag2)) keep = false;
+      // Any other simplex that is degenerate by the one test of predicates.hpp (|det| <= 1e-14 l^d: no
+      // circumcentre, no energy, no dual volume) is dropped too, and counted: near-coplanar points that the
+      // exact CGAL triangulation joined (round-off of projected or nearly touching boundary points). Its
+      // zero volume leaves the domain's measure unchanged; keeping it would make every energy evaluation
+      // fail ("simplex N is degenerate") and stop the run.
+      if (keep && is_degenerate_simplex(d, d, pts)) {
+        keep = false;
+        ++out.degenerate;
+      }
+    }
+    if (keep) out.kept[size_t(t)] = kept++;
+  }
+  take_kept_simplices(out, kept);
 }
 
 }  // namespace

@@ -15,6 +15,12 @@
 namespace hot::stages {
 
 namespace {
+// Whether vertex i is frozen (`frozen` empty: none is).
+bool is_frozen(std::span<const char> frozen, int i) { return !frozen.empty() && frozen[size_t(i)]; }
+}  // namespace
+
+
+namespace {
 double squared_distance(const double* a, const double* b, int d) {
   double s = 0;
   for (int i = 0; i < d; ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
@@ -48,7 +54,7 @@ VertexInfo vertex_info(const RestrictedTriangulation& rt) {
   return info;
 }
 
-Strata::Strata(const Domain& domain, std::span<const double> x, const VertexInfo& info, const std::vector<char>& frozen)
+Strata::Strata(const Domain& domain, std::span<const double> x, const VertexInfo& info, std::span<const char> frozen)
     : curves_(domain.dim(), domain.feature_curves()), interior_curves_(domain.interior_curve_length() > 0) {
   const int d = domain.dim(), n = int(x.size() / size_t(d));
   double lo[3], hi[3];
@@ -118,7 +124,7 @@ void project_vertex(const Domain& domain, Strata* strata, int i, const double* p
 }  // namespace
 
 int reproject(const Domain& domain, const RestrictedTriangulation& rt, const VertexInfo& info, std::vector<double>& x,
-              const std::vector<char>* frozen, Strata* strata) {
+              std::span<const char> frozen, Strata* strata) {
   const Mesh& mesh = rt.mesh;
   const int d = mesh.dim, s = d + 1, n = mesh.num_vertices();
   std::vector<char> project(size_t(n), 0);
@@ -152,10 +158,10 @@ int reproject(const Domain& domain, const RestrictedTriangulation& rt, const Ver
   int moved = 0;
   for (int i = 0; i < n; ++i) {
     // curve and patch vertices are always on their stratum; patch vertices near a curve join it
-    if (strata && (strata->kind(i) == Stratum::patch || strata->kind(i) == Stratum::interior) && !(frozen && (*frozen)[size_t(i)]))
+    if (strata && (strata->kind(i) == Stratum::patch || strata->kind(i) == Stratum::interior) && !is_frozen(frozen, i))
       strata->join_curve(i, x.data() + size_t(i) * size_t(d), info.spacing[size_t(i)]);
     if (strata && (strata->kind(i) == Stratum::curve || strata->kind(i) == Stratum::patch)) project[size_t(i)] = 1;
-    if (!project[size_t(i)] || (frozen && (*frozen)[size_t(i)])) continue;
+    if (!project[size_t(i)] || is_frozen(frozen, i)) continue;
     double* p = x.data() + size_t(i) * size_t(d);
     double q[3];
     project_vertex(domain, strata, i, p, q, true);
@@ -171,12 +177,12 @@ int reproject(const Domain& domain, const RestrictedTriangulation& rt, const Ver
 }
 
 std::vector<char> vertices_on_boundary(const Domain& domain, std::span<const double> x, const VertexInfo& info,
-                                       const std::vector<char>* frozen, Strata* strata) {
+                                       std::span<const char> frozen, Strata* strata) {
   const int d = domain.dim(), n = int(x.size() / size_t(d));
   std::vector<char> on(size_t(n), 0);
   for (int i = 0; i < n; ++i) {
     const double h = info.spacing[size_t(i)];
-    if (!std::isfinite(h) || (frozen && (*frozen)[size_t(i)])) continue;
+    if (!std::isfinite(h) || is_frozen(frozen, i)) continue;
     if (strata && (strata->kind(i) == Stratum::curve || strata->kind(i) == Stratum::patch)) {
       on[size_t(i)] = 1;
       continue;
@@ -191,7 +197,7 @@ std::vector<char> vertices_on_boundary(const Domain& domain, std::span<const dou
 }
 
 void constrain_boundary_moves(const Domain& domain, std::span<const double> x, const VertexInfo& info,
-                              std::span<const char> on_boundary, bool tangential, double* v, Strata* strata) {
+                              std::span<const char> on_boundary, bool tangential, std::span<double> v, Strata* strata) {
   const int d = domain.dim(), n = int(x.size() / size_t(d));
   for (int i = 0; i < n; ++i) {
     if (!on_boundary[size_t(i)]) continue;
@@ -291,7 +297,7 @@ int keep_vertices_in_own_cells(std::span<const std::pair<int, int>> edges, int d
   return int(std::count(raised.begin(), raised.end(), 1));
 }
 
-double step_cap(bool positions, int dim, const VertexInfo& info, const double* dir, int n) {
+double step_cap(bool positions, int dim, const VertexInfo& info, std::span<const double> dir, int n) {
   double cap = std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i) {
     const double h = info.spacing[size_t(i)];
@@ -428,7 +434,7 @@ std::vector<double> odt_targets(const Mesh& mesh, const SizingField* sizing) {
 }
 
 FixedPointMoves apply_fixed_point_moves(const Domain& domain, const VertexInfo& info, std::span<const double> targets,
-                                        std::vector<double>& x, const std::vector<char>* frozen, double freeze_ratio,
+                                        std::vector<double>& x, std::span<const char> frozen, double freeze_ratio,
                                         Strata* strata) {
   const int d = domain.dim(), n = int(x.size() / size_t(d));
   FixedPointMoves out;
@@ -436,7 +442,7 @@ FixedPointMoves apply_fixed_point_moves(const Domain& domain, const VertexInfo& 
   ratios.reserve(size_t(n));
   for (int i = 0; i < n; ++i) {
     const double h = info.spacing[size_t(i)];
-    if ((frozen && (*frozen)[size_t(i)]) || !std::isfinite(h)) continue;
+    if (is_frozen(frozen, i) || !std::isfinite(h)) continue;
     double* p = x.data() + size_t(i) * size_t(d);
     double q[3];
     std::copy_n(targets.data() + size_t(i) * size_t(d), d, q);
@@ -479,6 +485,25 @@ bool HotConvergence::converged() const {
   const double now = energies_[size_t(k)], before = energies_[size_t(k - window_)];
   return before - now <= double(window_) * tolerance_ * std::abs(now);
 }
+
+namespace {
+
+// The edges longer than `ratio` times the size at their midpoints (size_at), longest relative to it first.
+template <class SizeAt>
+std::vector<std::pair<double, std::pair<int, int>>> edges_over(const Mesh& mesh, const SizeAt& size_at, double ratio) {
+  const int d = mesh.ambient_dim;
+  std::vector<std::pair<double, std::pair<int, int>>> long_edges;
+  for (const auto& [a, b] : mesh_edges(mesh)) {
+    double m[3];
+    for (int c = 0; c < d; ++c) m[c] = 0.5 * (mesh.point(a)[c] + mesh.point(b)[c]);
+    const double rel = std::sqrt(squared_distance(mesh.point(a), mesh.point(b), d)) / size_at(m);
+    if (rel > ratio) long_edges.push_back({rel, {a, b}});
+  }
+  std::sort(long_edges.begin(), long_edges.end(), std::greater<>());
+  return long_edges;
+}
+
+}  // namespace
 
 RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const SizingField* sizing, double target,
                                    double ratio) {
@@ -526,16 +551,8 @@ RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const
     curves.point_at(m.curve, arc, p);
     add(p, m.a, m.b, 0.25, true, std::min(size_at(p), std::sqrt(squared_distance(mesh.point(m.a), mesh.point(m.b), d))));
   }
-  // long edges, longest first relative to the size at their midpoints
-  std::vector<std::pair<double, std::pair<int, int>>> long_edges;
-  for (const auto& [a, b] : mesh_edges(mesh)) {
-    double m[3];
-    for (int c = 0; c < d; ++c) m[c] = 0.5 * (mesh.point(a)[c] + mesh.point(b)[c]);
-    const double rel = std::sqrt(squared_distance(mesh.point(a), mesh.point(b), d)) / size_at(m);
-    if (rel > ratio) long_edges.push_back({rel, {a, b}});
-  }
+  const std::vector<std::pair<double, std::pair<int, int>>> long_edges = edges_over(mesh, size_at, ratio);
   out.long_edges = int(long_edges.size());
-  std::sort(long_edges.begin(), long_edges.end(), std::greater<>());
   auto on_boundary = [&](const double* x) {
     double q[3];
     domain.project_to_boundary(x, q);

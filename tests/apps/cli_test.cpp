@@ -115,7 +115,7 @@ TEST(CliBadInput, OptionValuesAreRangeCheckedAndUsageErrorsExit2) {
   expect_clean_failure(hot("optimize --stars 2:-1 -q -o " + out), {"--stars", "finite and >= 0"});
   expect_clean_failure(hot("optimize --stars 0:nan -q -o " + out), {"--stars", "finite and >= 0"});
   expect_clean_failure(hot("optimize --stars 0:0 -q -o " + out), {"no star has a positive weight"});
-  expect_clean_failure(hot("optimize --tolerance nan -q -o " + out), {"--tolerance"});
+  expect_clean_failure(hot("optimize --tolerance nan -q -o " + out), {"tolerance"});
   expect_clean_failure(hot("triangulate --weight-noise nan -o " + out), {"--weight-noise"});
   EXPECT_EQ(hot("optimize --no-such-option").exit_code, 2);
   EXPECT_EQ(hot("optimize --vertices many").exit_code, 2);

@@ -141,7 +141,7 @@ TEST(Degeneracy, ReprojectionAgreesAtTheThreshold) {
     hot::stages::VertexInfo info = hot::stages::vertex_info(rt);
     info.boundary_vertex.assign(4, 0);  // as if the tetrahedron were inside a mesh: only rule (c) is left
     std::vector<double> x = rt.mesh.positions;
-    EXPECT_EQ(hot::stages::reproject(*box, rt, info, x, nullptr) > 0, degenerate);
+    EXPECT_EQ(hot::stages::reproject(*box, rt, info, x, {}) > 0, degenerate);
   }
 }
 

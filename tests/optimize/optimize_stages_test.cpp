@@ -76,7 +76,7 @@ TEST(ReprojectionStage, MovesOutsideVerticesOntoTheBoundaryAndLeavesBoundaryVert
   x[size_t(2 * interior)] = 1.5;
   x[size_t(2 * interior + 1)] = 0.0;
   const std::vector<double> before = x;
-  const int moved = stages::reproject(*f.domain, f.rt, f.info, x, nullptr);
+  const int moved = stages::reproject(*f.domain, f.rt, f.info, x, {});
   EXPECT_EQ(moved, 1);  // only the vertex outside: boundary vertices already on the circle are not "moved"
   EXPECT_NEAR(std::hypot(x[size_t(2 * interior)], x[size_t(2 * interior + 1)]), 1.0, 1e-14);
   for (size_t i = 0; i < x.size(); ++i)
@@ -87,13 +87,13 @@ TEST(ReprojectionStage, MovesOutsideVerticesOntoTheBoundaryAndLeavesBoundaryVert
   std::vector<char> frozen(x.size() / 2, 0);
   frozen[size_t(interior)] = 1;
   std::vector<double> y = before;
-  EXPECT_EQ(stages::reproject(*f.domain, f.rt, f.info, y, &frozen), 0);
+  EXPECT_EQ(stages::reproject(*f.domain, f.rt, f.info, y, frozen), 0);
   EXPECT_EQ(y, before);
 }
 
 TEST(BoundaryMoveStage, OutwardMovesBecomeTangentialInwardMovesStayFree) {
   Fixture f("disk");
-  const std::vector<char> on = stages::vertices_on_boundary(*f.domain, f.x, f.info, nullptr);
+  const std::vector<char> on = stages::vertices_on_boundary(*f.domain, f.x, f.info, {});
   ASSERT_TRUE(on[0]);
   const int n = int(f.x.size() / 2);
   const double px = f.x[0], py = f.x[1];  // on the unit circle: the outward normal is (px, py)
@@ -101,15 +101,15 @@ TEST(BoundaryMoveStage, OutwardMovesBecomeTangentialInwardMovesStayFree) {
   // Outward + tangential: only the tangential part survives.
   v[0] = px - py;
   v[1] = py + px;
-  stages::constrain_boundary_moves(*f.domain, f.x, f.info, on, false, v.data());
+  stages::constrain_boundary_moves(*f.domain, f.x, f.info, on, false, v);
   EXPECT_NEAR(v[0] * px + v[1] * py, 0.0, 1e-3 * std::hypot(v[0], v[1]));
   EXPECT_NEAR(-v[0] * py + v[1] * px, 1.0, 1e-3);
   // Inward: unchanged unless tangential.
   v[0] = -px;
   v[1] = -py;
-  stages::constrain_boundary_moves(*f.domain, f.x, f.info, on, false, v.data());
+  stages::constrain_boundary_moves(*f.domain, f.x, f.info, on, false, v);
   EXPECT_DOUBLE_EQ(v[0], -px);
-  stages::constrain_boundary_moves(*f.domain, f.x, f.info, on, true, v.data());
+  stages::constrain_boundary_moves(*f.domain, f.x, f.info, on, true, v);
   EXPECT_NEAR(std::hypot(v[0], v[1]), 0.0, 1e-3);
 }
 
@@ -118,7 +118,7 @@ TEST(StepControlStage, NoVertexMovesMoreThanAThirdOfItsShortestEdge) {
   const int n = int(f.x.size() / 3);
   std::vector<double> dir(size_t(3 * n));
   for (int i = 0; i < 3 * n; ++i) dir[size_t(i)] = std::cos(0.7 * i);
-  const double cap = stages::step_cap(true, 3, f.info, dir.data(), n);
+  const double cap = stages::step_cap(true, 3, f.info, dir, n);
   double worst = 0;
   for (int i = 0; i < n; ++i) {
     const double len = cap * std::sqrt(dir[size_t(3 * i)] * dir[size_t(3 * i)] + dir[size_t(3 * i + 1)] * dir[size_t(3 * i + 1)] +
@@ -127,7 +127,7 @@ TEST(StepControlStage, NoVertexMovesMoreThanAThirdOfItsShortestEdge) {
   }
   EXPECT_NEAR(worst, 0.3, 1e-12);
   std::vector<double> wdir(size_t(n), 1.0);
-  const double wcap = stages::step_cap(false, 3, f.info, wdir.data(), n);
+  const double wcap = stages::step_cap(false, 3, f.info, wdir, n);
   const double hmin = *std::min_element(f.info.spacing.begin(), f.info.spacing.end());
   EXPECT_NEAR(wcap, 0.3 * hmin * hmin, 1e-15);
 }
@@ -170,7 +170,7 @@ TEST(FixedPointStage, FreezeRatioAndCgalsConvergenceMeasure) {
     targets[size_t(2 * i)] += r * f.info.spacing[size_t(i)];
     if (r >= 0.01) ratios.push_back(r);
   }
-  const stages::FixedPointMoves m = stages::apply_fixed_point_moves(*f.domain, f.info, targets, x, nullptr, 0.01);
+  const stages::FixedPointMoves m = stages::apply_fixed_point_moves(*f.domain, f.info, targets, x, {}, 0.01);
   EXPECT_EQ(m.moved, int(ratios.size()));
   std::sort(ratios.rbegin(), ratios.rend());
   const size_t big = size_t(n) / 500;

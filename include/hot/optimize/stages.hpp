@@ -50,7 +50,7 @@ class Strata {
   // Classifies the vertices x of `domain`: on a corner (frozen[i] set by the caller for those) / a feature
   // curve / the boundary, within kOnBoundary of their spacing (info.spacing; for unreferenced vertices the
   // domain's diagonal * 1e-12).
-  Strata(const Domain& domain, std::span<const double> x, const VertexInfo& info, const std::vector<char>& frozen);
+  Strata(const Domain& domain, std::span<const double> x, const VertexInfo& info, std::span<const char> frozen);
   Stratum kind(int i) const { return kind_.empty() ? Stratum::interior : kind_[size_t(i)]; }
   int index(int i) const { return index_[size_t(i)]; }
   int count(Stratum s) const;
@@ -79,20 +79,20 @@ class Strata {
 // does not count, and is not touched). With strata, patch vertices near a feature curve join it first
 // (Strata::join_curve).
 int reproject(const Domain& domain, const RestrictedTriangulation& rt, const VertexInfo& info, std::vector<double>& x,
-              const std::vector<char>* frozen, Strata* strata = nullptr);
+              std::span<const char> frozen, Strata* strata = nullptr);
 
 // Vertices on the domain boundary (within kOnBoundary of their spacing), frozen ones excluded.
 // With strata: the curve and patch vertices on their stratum, and interior vertices on the boundary (which
 // then become patch vertices).
 std::vector<char> vertices_on_boundary(const Domain& domain, std::span<const double> x, const VertexInfo& info,
-                                       const std::vector<char>* frozen, Strata* strata = nullptr);
+                                       std::span<const char> frozen, Strata* strata = nullptr);
 
 // A move v (n*dim) of boundary vertices that would leave the domain becomes a move along the boundary:
 // (P(x + tau v) - x) / tau, P the projection onto the boundary, tau a small fraction of the spacing.
 // Inward moves stay free unless `tangential` (never for curve vertices). With strata, P is the projection
 // onto the vertex's stratum.
 void constrain_boundary_moves(const Domain& domain, std::span<const double> x, const VertexInfo& info,
-                              std::span<const char> on_boundary, bool tangential, double* v, Strata* strata = nullptr);
+                              std::span<const char> on_boundary, bool tangential, std::span<double> v, Strata* strata = nullptr);
 
 // Keeps every vertex inside its own power cell, so that none is ever hidden (a hidden vertex is lost to the
 // mesh, and with it a feature or a piece of the boundary): raises the weight w_i wherever a neighbour j in
@@ -121,7 +121,7 @@ std::vector<double> protecting_weights(const Domain& domain, const Strata& strat
 
 // Largest step t along direction dir such that no vertex moves more than 0.3 of its shortest edge
 // (positions, dir n*dim) or no weight changes by more than 0.3 of its shortest edge squared (weights, dir n).
-double step_cap(bool positions, int dim, const VertexInfo& info, const double* dir, int n);
+double step_cap(bool positions, int dim, const VertexInfo& info, std::span<const double> dir, int n);
 
 // Fixed-point targets of the baselines at zero weights: Lloyd (the centroid of each vertex's dual cell)
 // and ODT (Alliez et al. 2005: the volume-weighted mean of the circumcentres of the vertex's simplices).
@@ -169,7 +169,7 @@ struct FixedPointMoves {
   double largest_moves = 0;  // mean of the largest max(1, n/500) relative moves (|move| / spacing)
 };
 FixedPointMoves apply_fixed_point_moves(const Domain& domain, const VertexInfo& info, std::span<const double> targets,
-                                        std::vector<double>& x, const std::vector<char>* frozen, double freeze_ratio,
+                                        std::vector<double>& x, std::span<const char> frozen, double freeze_ratio,
                                         Strata* strata = nullptr);
 
 // HOT phase: converged when (E[i-window] - E[i]) <= window * tolerance * |E[i]|.

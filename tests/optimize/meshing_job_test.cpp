@@ -1,0 +1,161 @@
+// The meshing job (hot/optimize/meshing_job.hpp): the request checked option by option, and the run it makes
+// the same as the stages composed by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <string>
+
+#include "hot/cgal/domain.hpp"
+#include "hot/core/domain.hpp"
+#include "hot/core/error.hpp"
+#include "hot/core/io.hpp"
+#include "hot/optimize/meshing_job.hpp"
+
+namespace {
+
+// A small, fast request: the disk, 120 vertices, few iterations.
+hot::JobOptions small_disk() {
+  hot::JobOptions o;
+  o.vertices = 120;
+  o.iterations = 4;
+  o.init_iterations = 3;
+  return o;
+}
+
+// The message of the OptionError a request throws ("" when it throws none or another error).
+std::string option_error(const std::function<void(hot::JobOptions&)>& change) {
+  hot::JobOptions o = small_disk();
+  change(o);
+  try {
+    hot::mesh_domain(o);
+  } catch (const hot::OptionError& e) {
+    return e.what();
+  } catch (const std::exception&) {
+    return "";
+  }
+  return "";
+}
+
+TEST(MeshingJob, EveryOptionIsCheckedAndNamedInItsError) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::pair<std::function<void(hot::JobOptions&)>, const char*> cases[] = {
+      {[](hot::JobOptions& o) { o.method = "lloyd"; }, "method: expected cvt, odt or hot, got 'lloyd'"},
+      {[](hot::JobOptions& o) { o.init = "hot"; }, "init: expected cvt, odt or auto, got 'hot'"},
+      {[](hot::JobOptions& o) { o.variables = "all"; }, "optimize: expected weights, positions or both, got 'all'"},
+      {[](hot::JobOptions& o) { o.descent = "newton"; }, "descent: expected lbfgs or gradient, got 'newton'"},
+      {[](hot::JobOptions& o) { o.sampling = "grid"; }, "sampling: expected lattice or random, got 'grid'"},
+      {[](hot::JobOptions& o) { o.vertices = 3; }, "vertices: expected 4 .. 100000000, got 3"},
+      {[nan](hot::JobOptions& o) { o.tolerance = nan; }, "tolerance: must be a positive finite number"},
+      {[](hot::JobOptions& o) { o.tolerance = 0; }, "tolerance: must be a positive finite number"},
+      {[](hot::JobOptions& o) { o.iterations = -2; }, "iterations: must be >= 0"},
+      {[](hot::JobOptions& o) { o.init_iterations = -5; }, "init_iterations: must be >= 0"},
+      {[](hot::JobOptions& o) { o.features.angle = 200; }, "feature_angle: expected 0 .. 180 degrees"},
+      {[](hot::JobOptions& o) { o.points = {0, 0, 1, 0, 0, 1, 1, 1}, o.points_dim = 3; }, "points: expected 2D points"},
+  };
+  for (const auto& [change, message] : cases)
+    EXPECT_NE(option_error(change).find(message), std::string::npos) << message << " / got: " << option_error(change);
+  EXPECT_THROW(hot::parse_feature_fit("tight"), hot::OptionError);
+  EXPECT_EQ(hot::parse_feature_fit("exact"), hot::FeatureFit::exact);
+  // a star the domain's dimension does not have
+  hot::JobOptions o = small_disk();
+  o.star = 3;
+  EXPECT_THROW(hot::mesh_domain(o), hot::Error);
+  o.star = -1;
+  o.energy = "hot33";
+  EXPECT_THROW(hot::mesh_domain(o), hot::Error);
+}
+
+// The job is the composition of the stages: the same samples and optimize_mesh options give the same mesh, to
+// the bit.
+TEST(MeshingJob, RunsTheStagesAsComposedByHand) {
+  const hot::JobResult r = hot::mesh_domain(small_disk());
+  const std::unique_ptr<hot::Domain> disk = hot::make_domain("disk");
+  hot::OptimizeOptions oo;
+  oo.iterations = 4;
+  oo.init_iterations = 3;
+  oo.mix = hot::StarMix::single(2);
+  oo.refine = true;
+  oo.target_size = hot::lattice_edge(*disk, 120);
+  const hot::OptimizeResult direct = hot::optimize_mesh(*disk, hot::lattice_sample_domain(*disk, 120, 1), {}, oo);
+  EXPECT_EQ(r.run.mesh.positions, direct.mesh.positions);
+  EXPECT_EQ(r.run.mesh.weights, direct.mesh.weights);
+  EXPECT_EQ(r.run.mesh.simplices, direct.mesh.simplices);
+  EXPECT_EQ(r.vertices, 120);
+  EXPECT_EQ(r.target_size, oo.target_size);
+  ASSERT_EQ(r.stages.size(), 2u);
+  for (const hot::StageTime& t : r.stages) EXPECT_GE(t.wall, 0) << t.stage;
+}
+
+TEST(MeshingJob, SizeSetsTheVertexCountAndSaysSo) {
+  hot::JobOptions o;
+  o.size = "0.2";
+  o.iterations = 2;
+  o.init_iterations = 2;
+  std::string note;
+  o.note = [&](const std::string& text) { note = text; };
+  const hot::JobResult r = hot::mesh_domain(o);
+  const double expected = hot::vertices_for_size(*hot::make_domain("disk"), *hot::make_sizing_field("0.2", 2), 1);
+  EXPECT_EQ(r.vertices, int(std::lround(expected)));
+  EXPECT_EQ(note, "size 0.2: " + std::to_string(r.vertices) + " vertices");
+  o.size = "40";
+  EXPECT_THROW(hot::mesh_domain(o), hot::Error);  // too coarse for the disk
+}
+
+TEST(MeshingJob, ChecksTheDomainBeforeSampling) {
+  hot::JobOptions o = small_disk();
+  o.domain_spec = "ball";
+  int calls = 0;
+  o.check_domain = [&](const hot::Domain& d) {
+    ++calls;
+    if (d.dim() != 2) throw hot::Error("2D only");
+  };
+  EXPECT_THROW(hot::mesh_domain(o), hot::Error);
+  EXPECT_EQ(calls, 1);
+}
+
+TEST(MeshingJob, AStartMeshKeepsItsVerticesAndMustFitTheDomain) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "hot_meshing_job_test";
+  std::filesystem::create_directories(dir);
+  const hot::JobResult first = hot::mesh_domain(small_disk());
+  const std::string start = (dir / "start.mesh").string();
+  hot::write_mesh(start, first.run.mesh);
+  hot::JobOptions o = small_disk();
+  o.init_mesh = start;
+  o.init_iterations = 0;
+  const hot::JobResult again = hot::mesh_domain(o);
+  EXPECT_EQ(again.run.mesh.num_vertices(), first.run.mesh.num_vertices());
+  EXPECT_EQ(again.run.refined_vertices, 0);  // a given start is not refined
+  o.domain_spec = "ball";
+  try {
+    hot::mesh_domain(o);
+    ADD_FAILURE() << "a 2D start mesh for the ball";
+  } catch (const hot::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected a 3D mesh of the domain"), std::string::npos) << e.what();
+  }
+  o.points = {0, 0, 0.5, 0, 0, 0.5, 0.2, 0.2};
+  EXPECT_THROW(hot::mesh_domain(o), hot::OptionError);  // a start mesh and start points
+}
+
+TEST(MeshingJob, TheReportNamesWhatRan) {
+  hot::JobOptions o = small_disk();
+  o.stars = "1:1,2:0.5";
+  const hot::JobResult r = hot::mesh_domain(o);
+  const hot::JobSummary s = hot::summarize(r);
+  const nlohmann::json rep = hot::job_report(o, r, s, 1.5);
+  EXPECT_EQ(rep["domain"], r.domain->name());
+  EXPECT_EQ(rep["vertices"], 120);
+  EXPECT_EQ(rep["method"], "hot");
+  EXPECT_EQ(rep["optimize"], "both");
+  EXPECT_EQ(rep["energy"], "hot22");
+  EXPECT_EQ(rep["stars"]["star1"], 1.0);
+  EXPECT_EQ(rep["stars"]["star2"], 0.5);
+  EXPECT_EQ(rep["seconds"], 1.5);
+  EXPECT_EQ(rep["final"]["vertices"], r.run.mesh.num_vertices());
+  EXPECT_EQ(rep["iterations"].size(), r.run.history.size());
+  EXPECT_EQ(rep["stop"], hot::to_string(r.run.stop));
+}
+
+}  // namespace
