@@ -163,14 +163,18 @@ void add_optimize_command(CLI::App& app) {
     };
     const JobResult r = mesh_domain(job);
     bar.finish();
-    for (const StageTime& t : r.stages)
-      if (verbose()) std::fprintf(stderr, "hot: %s: %.3f s (CPU %.3f s)\n", t.stage.c_str(), t.wall, t.cpu);
     const bool interrupted = r.run.stop == StopReason::interrupted;
     const int sig = interrupted ? interrupt_signal() : 0;
     if (interrupted) std::cerr << "hot: " << signal_name(sig) << ": writing the best mesh so far\n";
     const JobSummary s = summarize(r);
+    if (verbose())
+      for (const StageTime& t : r.stages) std::fprintf(stderr, "hot: %s: %.3f s (CPU %.3f s)\n", t.stage.c_str(), t.wall, t.cpu);
+    if (verbose()) std::fprintf(stderr, "hot: statistics: %.3f s (CPU %.3f s)\n", s.time.wall, s.time.cpu);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_outputs(job, opt->out, r, s, secs, sig);
+    if (verbose())
+      std::fprintf(stderr, "hot: output: %.3f s\n",
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - secs);
     if (!quiet()) print_summary(job, r, s, opt->out.mesh, secs);
     if (interrupted)
       throw Interrupted(sig, std::string("interrupted by ") + signal_name(sig) + " (the best mesh so far was written)");

@@ -27,6 +27,7 @@
 #include <unordered_map>
 
 #include "../core/domain/polygon_domain.hpp"
+#include "surface_grid.hpp"
 #include "../core/domain/sampling.hpp"
 #include "hot/core/error.hpp"
 #include "hot/core/io.hpp"
@@ -290,6 +291,7 @@ class SurfaceDomain final : public Domain {
     }
     tol_ = 1e-12 * std::max({hi_[0] - lo_[0], hi_[1] - lo_[1], hi_[2] - lo_[2]});
     (void)tree_.closest_point(points_[size_t(tris_[0][0])]);  // builds the distance-query search tree now
+    build_grid();
     if (!features.curves_file.empty())
       read_features(features.curves_file);
     else
@@ -313,6 +315,13 @@ class SurfaceDomain final : public Domain {
   bool contains(const double* x) const override {
     for (int i = 0; i < 3; ++i)
       if (!(x[i] >= lo_[size_t(i)] - tol_ && x[i] <= hi_[size_t(i)] + tol_)) return false;
+    const int side = grid_.side(x);  // away from the surface: the region's answer
+    if (side >= 0) return side == 1;
+    return exactly_contains(x);
+  }
+  double boundary_distance_lower_bound(const double* x) const override { return grid_.distance_lower_bound(x); }
+  // contains() by ray shooting alone (the grid's regions are classified by it).
+  bool exactly_contains(const double* x) const {
     const Point p(x[0], x[1], x[2]);
     if (side_(p) != CGAL::ON_UNBOUNDED_SIDE) return true;
     // within the tolerance of the surface (a box query: much cheaper than a closest-point query)
@@ -551,6 +560,19 @@ class SurfaceDomain final : public Domain {
 
   // Patches: the triangles connected across edges that are not feature edges (flood fill), one AABB tree
   // each for the projection onto a patch.
+  // The inside/outside regions and distances of the grid (surface_grid.hpp): about 2M cells, 4 MB.
+  static constexpr long kGridCells = 1L << 21;
+  void build_grid() {
+    std::vector<double> pts;
+    pts.reserve(points_.size() * 3);
+    for (const Point& p : points_) pts.insert(pts.end(), {p.x(), p.y(), p.z()});
+    std::vector<int> tris;
+    tris.reserve(tris_.size() * 3);
+    for (const Tri& t : tris_) tris.insert(tris.end(), t.begin(), t.end());
+    grid_ = detail::SurfaceGrid(pts, tris, lo_.data(), hi_.data(), tol_, kGridCells,
+                                [this](const double* x) { return exactly_contains(x); });
+  }
+
   void find_patches() {
     std::map<std::pair<int, int>, std::vector<int>> edge_tris;
     for (size_t t = 0; t < tris_.size(); ++t)
@@ -674,6 +696,7 @@ class SurfaceDomain final : public Domain {
   std::string name_;
   std::vector<Point> points_;
   std::vector<Tri> tris_;
+  detail::SurfaceGrid grid_;
   double volume_ = 0, area_ = 0, tol_ = 0;
   bool convex_ = false;
   std::array<double, 3> lo_{}, hi_{};

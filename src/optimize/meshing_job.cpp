@@ -9,27 +9,13 @@
 
 #include "hot/core/error.hpp"
 #include "hot/core/io.hpp"
+#include "stage_clock.hpp"
 
 namespace hot {
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// Wall and CPU time since the last lap, recorded as a stage.
-class StageClock {
- public:
-  void lap(std::vector<StageTime>& stages, const char* name) {
-    const Clock::time_point wall = Clock::now();
-    const std::clock_t cpu = std::clock();
-    stages.push_back({name, std::chrono::duration<double>(wall - wall_).count(), double(cpu - cpu_) / CLOCKS_PER_SEC});
-    wall_ = wall, cpu_ = cpu;
-  }
-
- private:
-  Clock::time_point wall_ = Clock::now();
-  std::clock_t cpu_ = std::clock();
-};
 
 [[noreturn]] void bad_choice(const char* option, const std::string& value, const char* choices) {
   throw OptionError(std::string(option) + ": expected " + choices + ", got '" + value + "'");
@@ -147,6 +133,14 @@ nlohmann::json history_json(const std::vector<IterationRecord>& history) {
   return rows;
 }
 
+// Every stage's wall and CPU seconds, the statistics last.
+nlohmann::json stages_json(const JobResult& r, const JobSummary& s) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const StageTime& t : r.stages) rows.push_back({{"stage", t.stage}, {"wall", t.wall}, {"cpu", t.cpu}});
+  rows.push_back({{"stage", s.time.stage}, {"wall", s.time.wall}, {"cpu", s.time.cpu}});
+  return rows;
+}
+
 }  // namespace
 
 const char* to_string(Variables variables) {
@@ -192,7 +186,7 @@ FeatureFit parse_feature_fit(const std::string& name) {
 }
 
 JobResult mesh_domain(const JobOptions& o) {
-  StageClock clock;
+  detail::StageClock clock;
   check_ranges(o);
   JobResult r;
   std::unique_ptr<Domain> made = o.domain ? nullptr : make_domain(o.domain_spec, o.features);
@@ -207,6 +201,7 @@ JobResult mesh_domain(const JobOptions& o) {
   r.exact_fit = o.features.fit == FeatureFit::exact;
   if (made && sampled) made = fit_features(std::move(made), o.domain_spec, o.features, r.vertices, &r.exact_fit);
   r.domain = made ? std::shared_ptr<const Domain>(std::move(made)) : o.domain;
+  clock.lap(r.stages, "domain");
   const Domain& domain = *r.domain;
   r.graded = r.sizing && !r.sizing->is_uniform();
   Mesh start;  // the start mesh, whose refs the result takes
@@ -221,14 +216,16 @@ JobResult mesh_domain(const JobOptions& o) {
   r.options.refine = o.refine && sampled;
   r.options.target_size = r.target_size;
   r.options.sizing = r.graded ? r.sizing.get() : nullptr;  // a uniform field weighs every simplex alike
-  clock.lap(r.stages, "set-up (domain, sampling)");
+  clock.lap(r.stages, o.init_mesh.empty() && o.points.empty() ? "sampling" : "start mesh");
   r.run = optimize_mesh(domain, std::move(x), std::move(w), r.options);
   if (!o.init_mesh.empty()) transfer_references(start, r.run.mesh, r.run.original_index);
-  clock.lap(r.stages, "optimisation");
+  clock.lap("optimisation");  // its stages are the run's
+  r.stages.insert(r.stages.end(), r.run.stages.begin(), r.run.stages.end());
   return r;
 }
 
 JobSummary summarize(const JobResult& r) {
+  detail::StageClock clock;
   JobSummary s;
   StatsOptions so;
   so.hot11 = r.options.mix.energy == HotEnergy::hot11;  // HOT11 of every star when it is what was optimised
@@ -238,6 +235,7 @@ JobSummary summarize(const JobResult& r) {
   s.initial = mesh_stats(r.run.initial_mesh, so);
   s.final = mesh_stats(*s.geometry, so);
   if (r.sizing) s.sizing = measure_sizing(r.run.mesh, *r.sizing);
+  s.time = clock.lap("statistics");
   return s;
 }
 
@@ -274,6 +272,7 @@ nlohmann::json job_report(const JobOptions& o, const JobResult& r, const JobSumm
           {"refine_rounds", run.refine_rounds},
           {"refine_rejected", run.refine_rejected},
           {"seconds", seconds},
+          {"stages", stages_json(r, s)},
           {"iterations", history_json(run.history)}};
 }
 

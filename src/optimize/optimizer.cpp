@@ -20,6 +20,7 @@
 #include "hot/optimize/stages.hpp"
 #include "pipeline_state.hpp"
 #include "refinement_stage.hpp"
+#include "stage_clock.hpp"
 
 namespace hot {
 
@@ -170,20 +171,27 @@ class Pipeline {
       : s_(initial_state(domain, options, std::move(x), std::move(w))), options_(options) {
     result_.initial_energy = s_.current.energy;
     result_.initial_mesh = s_.mesh.rt.mesh;
+    clock_.lap(result_.stages, "start");
   }
 
   OptimizeResult run() {
     switch (options_.method) {
       case Method::cvt:
-      case Method::odt: baseline(options_.method, options_.iterations, true); break;
+      case Method::odt:
+        baseline(options_.method, options_.iterations, true);
+        clock_.lap(result_.stages, to_string(options_.method));
+        break;
       case Method::hot:
         if (options_.init_iterations != 0) {
           const Method init = options_.init.value_or(default_init(s_.dim()));
           if (init == Method::hot) throw Error("the initialisation of hot is cvt or odt");
           baseline(init, options_.init_iterations, false);
+          clock_.lap(result_.stages, to_string(init));
         }
         if (!interrupted_) hot_phase();
+        clock_.lap(result_.stages, "hot");
         refinement();
+        clock_.lap(result_.stages, "refinement");
         break;
     }
     if (interrupted_) result_.stop = StopReason::interrupted;
@@ -445,6 +453,7 @@ class Pipeline {
     return changed;
   }
 
+  detail::StageClock clock_;  // first: it times the start
   PipelineState s_;
   const OptimizeOptions& options_;
   OptimizeResult result_;

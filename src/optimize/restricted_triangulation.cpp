@@ -30,9 +30,33 @@ void mark_hull(int d, RestrictedTriangulation& out) {
           if (b != a) out.on_hull[size_t(out.full_simplices[size_t(s * t + b)])] = 1;
 }
 
-// Whether a simplex (its d + 1 points, pts) is spanned by boundary points only and flat, or a cap against the
-// boundary: then it is not part of the domain's mesh. diag2: the domain's squared diagonal.
-bool flat_against_boundary(const Domain& domain, const double* pts, double diag2) {
+// Whether each vertex is on the domain's boundary (coincide with its closest point there), asked once per vertex:
+// -1 not asked yet.
+struct OnBoundary {
+  const Domain& domain;
+  std::span<const double> positions;
+  double diag2;
+  std::vector<signed char> known;
+  bool operator()(int v) {
+    signed char& k = known[size_t(v)];
+    if (k < 0) {
+      const int d = domain.dim();
+      const double* p = positions.data() + size_t(v) * size_t(d);
+      const double far = domain.boundary_distance_lower_bound(p);
+      double q[3], dist2 = 0;
+      if (coincide(far * far, diag2)) {
+        domain.project_to_boundary(p, q);
+        for (int c = 0; c < d; ++c) dist2 += (p[c] - q[c]) * (p[c] - q[c]);
+      }
+      k = coincide(far * far, diag2) && coincide(dist2, diag2) ? 1 : 0;
+    }
+    return k == 1;
+  }
+};
+
+// Whether a simplex (its d + 1 points, pts; vertices v) is spanned by boundary points only and flat, or a cap
+// against the boundary: then it is not part of the domain's mesh.
+bool flat_against_boundary(const Domain& domain, const double* pts, const int* v, OnBoundary& on_boundary) {
   const int d = domain.dim(), s = d + 1;
   // Flat simplices spanned by boundary points only (points projected onto a planar part of the boundary are
   // exactly coplanar) are not part of the domain's mesh.
@@ -58,14 +82,8 @@ bool flat_against_boundary(const Domain& domain, const double* pts, double diag2
     cap = *std::min_element(angles.begin(), angles.end()) < kCapDihedral * std::numbers::pi / 180;
   }
   if (!flat && !cap) return false;
-  auto on_boundary = [&](const double* p) {
-    double q[3], dist2 = 0;
-    domain.project_to_boundary(p, q);
-    for (int c = 0; c < d; ++c) dist2 += (p[c] - q[c]) * (p[c] - q[c]);
-    return coincide(dist2, diag2);
-  };
   bool all_on_boundary = true;
-  for (int a = 0; a < s && all_on_boundary; ++a) all_on_boundary = on_boundary(pts + a * d);
+  for (int a = 0; a < s && all_on_boundary; ++a) all_on_boundary = on_boundary(v[a]);
   // A cap lies against the boundary: its centroid within kCapDepth of its longest edge of the boundary
   // (between its facets and the surface they cut off). A flat tetrahedron across a thin part of the domain
   // (two vertices on either side) has its centroid inside, half the thickness away: it is kept (dropping
@@ -74,6 +92,7 @@ bool flat_against_boundary(const Domain& domain, const double* pts, double diag2
     double centroid[3] = {0, 0, 0}, q[3], dist2 = 0;
     for (int a = 0; a < s; ++a)
       for (int c = 0; c < d; ++c) centroid[c] += pts[a * d + c] / s;
+    if (domain.boundary_distance_lower_bound(centroid) > kCapDepth * longest) return false;
     domain.project_to_boundary(centroid, q);
     for (int c = 0; c < d; ++c) dist2 += (centroid[c] - q[c]) * (centroid[c] - q[c]);
     all_on_boundary = dist2 <= kCapDepth * kCapDepth * longest * longest;
@@ -108,13 +127,13 @@ void take_kept_simplices(RestrictedTriangulation& out, int kept) {
 void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
   const int d = domain.dim(), s = d + 1;
   out.mesh.dim = out.mesh.ambient_dim = d;  // before num_vertices(), which divides by ambient_dim
-  const int m = int(out.full_simplices.size() / size_t(s));
+  const int n = out.mesh.num_vertices(), m = int(out.full_simplices.size() / size_t(s));
   const std::vector<double>& pos = out.mesh.positions;
   out.kept.assign(size_t(m), -1);
   const bool convex = domain.is_convex();
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
-  const double diag2 = squared_diagonal(lo, hi, d);
+  OnBoundary on_boundary{domain, pos, squared_diagonal(lo, hi, d), std::vector<signed char>(size_t(n), -1)};
   int kept = 0;
   out.degenerate = 0;
   for (int t = 0; t < m; ++t) {
@@ -129,7 +148,7 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
     if (keep) {
       double pts[12];
       for (int a = 0; a < s; ++a) std::copy_n(pos.data() + size_t(v[a]) * size_t(d), d, pts + a * d);
-      if (flat_against_boundary(domain, pts, diag2)) keep = false;
+      if (flat_against_boundary(domain, pts, v, on_boundary)) keep = false;
       // Any other simplex that is degenerate by the one test of predicates.hpp (|det| <= 1e-14 l^d: no
       // circumcentre, no energy, no dual volume) is dropped too, and counted: near-coplanar points that the
       // exact CGAL triangulation joined (round-off of projected or nearly touching boundary points). Its

@@ -71,9 +71,11 @@ Strata::Strata(const Domain& domain, std::span<const double> x, const VertexInfo
     const double* p = x.data() + size_t(i) * size_t(d);
     const double h = std::isfinite(info.spacing[size_t(i)]) ? info.spacing[size_t(i)] : 1e-3 * std::sqrt(diag2);
     const double tol2 = (kOnBoundary * h) * (kOnBoundary * h);
+    const double far = domain.boundary_distance_lower_bound(p);
+    if (far * far > tol2) continue;  // away from the boundary and its curves: interior
     double q[3], d2 = 0;
     // on a curve first: in 2D the curves are inside the domain, off the boundary
-    const int curve = curves_.size() > 0 ? curves_.nearest(p, q, &d2) : -1;
+    const int curve = curves_.size() > 0 ? curves_.nearest(p, q, &d2, tol2) : -1;
     if (curve >= 0 && d2 <= tol2) {
       kind_[size_t(i)] = Stratum::curve;
       index_[size_t(i)] = curve;
@@ -106,8 +108,9 @@ int Strata::join_curve(int i, const double* p, double spacing) {
   const bool may_join = kind(i) == Stratum::patch || (interior_curves_ && kind(i) == Stratum::interior && !kind_.empty());
   if (!may_join || curves_.size() == 0 || !std::isfinite(spacing)) return -1;
   double q[3], d2 = 0;
-  const int c = curves_.nearest(p, q, &d2);
-  if (c < 0 || d2 >= (kJoinCurve * spacing) * (kJoinCurve * spacing)) return -1;
+  const double join2 = (kJoinCurve * spacing) * (kJoinCurve * spacing);
+  const int c = curves_.nearest(p, q, &d2, join2);
+  if (c < 0 || d2 >= join2) return -1;
   kind_[size_t(i)] = Stratum::curve;
   index_[size_t(i)] = c;
   return c;
@@ -149,9 +152,10 @@ int reproject(const Domain& domain, const RestrictedTriangulation& rt, const Ver
     if (!domain.contains(b) || !std::isfinite(cc[0]) || !domain.contains(cc))
       for (int a = 0; a < s; ++a) {
         const double* p = x.data() + size_t(v[a]) * size_t(d);
+        const double h = info.spacing[size_t(v[a])];
+        if (project[size_t(v[a])] || domain.boundary_distance_lower_bound(p) >= 0.5 * h) continue;  // decided already
         double q[3];
         domain.project_to_boundary(p, q);
-        const double h = info.spacing[size_t(v[a])];
         if (squared_distance(p, q, d) < 0.25 * h * h) project[size_t(v[a])] = 1;
       }
   }
@@ -188,6 +192,7 @@ std::vector<char> vertices_on_boundary(const Domain& domain, std::span<const dou
       continue;
     }
     const double* p = x.data() + size_t(i) * size_t(d);
+    if (domain.boundary_distance_lower_bound(p) > kOnBoundary * h) continue;  // away from the boundary
     double q[3];
     domain.project_to_boundary(p, q);
     on[size_t(i)] = squared_distance(p, q, d) <= (kOnBoundary * h) * (kOnBoundary * h);
@@ -560,7 +565,7 @@ RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const
   };
   auto curve_of = [&](const double* x) {
     double q[3], d2 = 0;
-    const int c = curves.nearest(x, q, &d2);
+    const int c = curves.nearest(x, q, &d2, tol2);
     return c >= 0 && d2 <= tol2 ? c : -1;
   };
   for (const auto& [rel, e] : long_edges) {

@@ -4,6 +4,7 @@
 // hot/cgal/domain.hpp (make_mesh_domain, and make_domain over every kind).
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -23,6 +24,13 @@ class Domain {
   virtual bool contains(const double* x) const = 0;
   // Closest point of the boundary to x (x may be inside or outside).
   virtual void project_to_boundary(const double* x, double* out) const = 0;
+  // A lower bound of the distance from x to the boundary (and so to every feature curve on it), for the
+  // queries that only ask whether a point is near the boundary: 0 when the domain does not know one (and for
+  // the 2D constraints inside polygon domains, which it does not bound). Surface domains answer from a grid.
+  virtual double boundary_distance_lower_bound(const double* x) const {
+    (void)x;
+    return 0;
+  }
   virtual double volume() const = 0;            // area in 2D
   virtual double boundary_measure() const = 0;  // perimeter in 2D, area in 3D
   virtual void bounding_box(double* lo, double* hi) const = 0;
@@ -91,17 +99,24 @@ class FeatureCurves {
   bool closed(int curve) const;
   // Closest point of curve `curve` to x (out: dim values); returns the squared distance.
   double project(int curve, const double* x, double* out) const;
-  // The curve closest to x (-1 when there are none), its closest point and the squared distance.
-  int nearest(const double* x, double* out, double* squared_distance) const;
+  // The curve closest to x (-1 when there are none), its closest point and the squared distance; the first
+  // curve, and its first segment, among equally close ones (a uniform grid of the segments finds them). With
+  // within2: -1 as well when no curve is within that squared distance (a query that only asks for a near curve
+  // stops there).
+  int nearest(const double* x, double* out, double* squared_distance,
+              double within2 = std::numeric_limits<double>::infinity()) const;
   // The arc-length parameter of the closest point of curve `curve` to x (0 at its first point).
   double arc_parameter(int curve, const double* x) const;
   // The point at arc length s along curve `curve` (clamped to [0, length]).
   void point_at(int curve, double s, double* out) const;
 
  private:
+  struct SegmentGrid;
+  int nearest_by_scan(const double* x, double* out, double* squared_distance) const;
   int dim_ = 0;
   std::vector<std::vector<double>> polylines_;
   std::vector<double> length_;
+  std::shared_ptr<const SegmentGrid> grid_;  // shared by copies (it only depends on the polylines)
 };
 
 // The inner vertices of a polyline (dim coordinates per point) that Douglas-Peucker simplification at

@@ -71,11 +71,6 @@ struct JobOptions {
   std::function<void(const Domain& domain)> check_domain;
 };
 
-// The time a stage of the job took: wall and CPU seconds (CPU: every thread of the process).
-struct StageTime {
-  std::string stage;
-  double wall = 0, cpu = 0;
-};
 
 // What ran and what came out.
 struct JobResult {
@@ -87,7 +82,8 @@ struct JobResult {
   bool graded = false;                      // a non-uniform size field
   bool exact_fit = false;                   // the feature curves are exact (FeatureFit)
   double target_size = 0;                   // the target edge length (graded: the field's factor)
-  std::vector<StageTime> stages;            // set-up (domain, sampling), optimisation
+  // domain, sampling, then optimize_mesh's stages (OptimizeResult::stages)
+  std::vector<StageTime> stages;
 };
 
 // The measurements of a result for people and reports: the statistics of the start and of the result, how
@@ -98,6 +94,7 @@ struct JobSummary {
   FeatureFidelity features;
   double longest_over_target = 0;           // longest_edge_over_target, with the field when graded
   std::optional<SizingConformity> sizing;   // with a size field
+  StageTime time;                           // of the measurements ("statistics")
 };
 
 // Parses, checks and runs the request. Throws hot::Error (with the option's name) for a bad value, and

@@ -122,6 +122,12 @@ struct IterationRecord {
   int evaluations = 0;     // energy (+ gradient) evaluations during this step
 };
 
+// The time a stage took: wall and CPU seconds (CPU: every thread of the process, std::clock).
+struct StageTime {
+  std::string stage;
+  double wall = 0, cpu = 0;
+};
+
 struct OptimizeResult {
   Mesh mesh;                // final restricted regular triangulation (all points; hidden ones unreferenced)
   Mesh initial_mesh;        // the restricted regular triangulation of the start, in the same numbering
@@ -139,6 +145,9 @@ struct OptimizeResult {
   int refine_rounds = 0;      // refinement rounds that inserted vertices and were kept
   int refine_rejected = 0;    // a round that made the mesh worse (hidden vertices, missing chain edges, a longer
                               // longest edge) and was undone: 0 or 1 (the refinement stops there)
+  // The run's stages and their times: "start" (the triangulation of the given vertices), the baseline or
+  // initialisation ("cvt" / "odt"), "hot" (the HOT phase), "refinement" (its rounds, their HOT phases included).
+  std::vector<StageTime> stages;
 };
 
 // The stop reason for people and reports: "converged (relative decrease)", "stalled (...)", "iteration limit",

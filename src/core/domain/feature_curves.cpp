@@ -38,6 +38,55 @@ double segment_length(int d, const double* a, const double* b) {
 }
 }  // namespace
 
+// The segments of the curves in a uniform grid of cubic cells (each segment in every cell its bounding box
+// meets), for nearest(): the cells around a point, ring by ring, until no farther cell can hold a closer segment.
+struct FeatureCurves::SegmentGrid {
+  int dim = 0;
+  double lo[3] = {0, 0, 0}, cell = 1;
+  long n[3] = {1, 1, 1};
+  std::vector<long> start;                   // per cell, into items (CSR)
+  std::vector<std::pair<int, int>> items;    // (curve, first coordinate of the segment's first point)
+
+  SegmentGrid(int d, const std::vector<std::vector<double>>& polylines) : dim(d) {
+    double hi[3] = {0, 0, 0}, total = 0;
+    long segments = 0;
+    for (int c = 0; c < 3; ++c) lo[c] = c < d ? std::numeric_limits<double>::infinity() : 0, hi[c] = c < d ? -lo[c] : 0;
+    for (const auto& p : polylines)
+      for (size_t k = 0; k < p.size(); k += size_t(d)) {
+        for (int c = 0; c < d; ++c) lo[c] = std::min(lo[c], p[k + size_t(c)]), hi[c] = std::max(hi[c], p[k + size_t(c)]);
+        if (k + size_t(2 * d) <= p.size()) total += segment_length(d, &p[k], &p[k + size_t(d)]), ++segments;
+      }
+    double extent = 0;
+    for (int c = 0; c < d; ++c) extent = std::max(extent, hi[c] - lo[c]);
+    cell = std::max({total / double(std::max(1L, segments)), extent / 256, 1e-300});
+    for (int c = 0; c < d; ++c) n[c] = std::max(1L, long(std::floor((hi[c] - lo[c]) / cell)) + 1);
+    std::vector<std::vector<std::pair<int, int>>> buckets(size_t(n[0] * n[1] * n[2]));
+    for (int curve = 0; curve < int(polylines.size()); ++curve) {
+      const auto& p = polylines[size_t(curve)];
+      for (size_t k = 0; k + size_t(2 * d) <= p.size(); k += size_t(d)) {
+        long i0[3] = {0, 0, 0}, i1[3] = {0, 0, 0};
+        for (int c = 0; c < d; ++c) {
+          i0[c] = index(c, std::min(p[k + size_t(c)], p[k + size_t(d + c)]));
+          i1[c] = index(c, std::max(p[k + size_t(c)], p[k + size_t(d + c)]));
+        }
+        for (long z = i0[2]; z <= i1[2]; ++z)
+          for (long y = i0[1]; y <= i1[1]; ++y)
+            for (long x = i0[0]; x <= i1[0]; ++x) buckets[size_t((z * n[1] + y) * n[0] + x)].emplace_back(curve, int(k));
+      }
+    }
+    start.assign(buckets.size() + 1, 0);
+    for (size_t b = 0; b < buckets.size(); ++b) start[b + 1] = start[b] + long(buckets[b].size());
+    items.reserve(size_t(start.back()));
+    for (const auto& b : buckets) items.insert(items.end(), b.begin(), b.end());
+  }
+  long index(int c, double v) const { return std::clamp(long(std::floor((v - lo[c]) / cell)), 0L, n[c] - 1); }
+  bool inside(const double* x) const {
+    for (int c = 0; c < dim; ++c)
+      if (!(x[c] >= lo[c] && x[c] <= lo[c] + double(n[c]) * cell)) return false;
+    return true;
+  }
+};
+
 FeatureCurves::FeatureCurves(int dim, std::vector<std::vector<double>> polylines) : dim_(dim), polylines_(std::move(polylines)) {
   for (const auto& p : polylines_) {
     if (p.size() < size_t(2 * dim) || p.size() % size_t(dim) != 0)
@@ -46,6 +95,7 @@ FeatureCurves::FeatureCurves(int dim, std::vector<std::vector<double>> polylines
     for (size_t k = 0; k + size_t(2 * dim) <= p.size(); k += size_t(dim)) len += segment_length(dim, &p[k], &p[k + size_t(dim)]);
     length_.push_back(len);
   }
+  if (!polylines_.empty()) grid_ = std::make_shared<const SegmentGrid>(dim, polylines_);
 }
 
 bool FeatureCurves::closed(int curve) const {
@@ -68,7 +118,52 @@ double FeatureCurves::project(int curve, const double* x, double* out) const {
   return best;
 }
 
-int FeatureCurves::nearest(const double* x, double* out, double* squared_distance) const {
+int FeatureCurves::nearest(const double* x, double* out, double* squared_distance, double within2) const {
+  if (!grid_ || !grid_->inside(x)) {
+    double d2 = 0;
+    const int c = nearest_by_scan(x, out, &d2);
+    if (squared_distance) *squared_distance = d2;
+    return d2 <= within2 ? c : -1;
+  }
+  const SegmentGrid& g = *grid_;
+  long at[3] = {0, 0, 0};
+  for (int c = 0; c < dim_; ++c) at[c] = g.index(c, x[c]);
+  // the closest segment, the first (curve, segment) among equally close ones, as the scan finds it
+  double best = std::numeric_limits<double>::infinity();
+  std::pair<int, int> best_item{-1, -1};
+  const long rings = std::max({g.n[0], g.n[1], g.n[2]});
+  for (long r = 0; r <= rings; ++r) {
+    // every segment not seen yet is at least (r - 1) cells away from x
+    const double unseen = double(r - 1) * g.cell;
+    if (r >= 2 && (unseen > std::sqrt(best) * (1 + 1e-12) || unseen * unseen > within2 * (1 + 1e-12))) break;
+    long lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    for (int c = 0; c < dim_; ++c) lo[c] = std::max(0L, at[c] - r), hi[c] = std::min(g.n[c] - 1, at[c] + r);
+    for (long z = lo[2]; z <= hi[2]; ++z)
+      for (long y = lo[1]; y <= hi[1]; ++y)
+        for (long xi = lo[0]; xi <= hi[0]; ++xi) {
+          const long ring = std::max({std::abs(xi - at[0]), std::abs(y - at[1]), std::abs(z - at[2])});
+          if (ring != r) continue;
+          const long cell = (z * g.n[1] + y) * g.n[0] + xi;
+          for (long k = g.start[size_t(cell)]; k < g.start[size_t(cell) + 1]; ++k) {
+            const auto item = g.items[size_t(k)];
+            const auto& p = polylines_[size_t(item.first)];
+            double t;
+            const double s = closest_on_segment(dim_, &p[size_t(item.second)], &p[size_t(item.second + dim_)], x, t);
+            if (s < best || (s == best && item < best_item)) {
+              best = s, best_item = item;
+              for (int c = 0; c < dim_; ++c) {
+                const size_t a = size_t(item.second + c), b = size_t(item.second + dim_ + c);
+                out[c] = t == 1.0 ? p[b] : p[a] + t * (p[b] - p[a]);
+              }
+            }
+          }
+        }
+  }
+  if (squared_distance) *squared_distance = best;
+  return best <= within2 ? best_item.first : -1;
+}
+
+int FeatureCurves::nearest_by_scan(const double* x, double* out, double* squared_distance) const {
   int best_curve = -1;
   double best = std::numeric_limits<double>::infinity(), q[3];
   for (int c = 0; c < size(); ++c) {
