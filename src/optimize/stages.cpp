@@ -132,11 +132,13 @@ int reproject(const Domain& domain, const RestrictedTriangulation& rt, const Ver
   const int d = mesh.dim, s = d + 1, n = mesh.num_vertices();
   std::vector<char> project(size_t(n), 0);
   for (int i = 0; i < n; ++i) {
+    // curve and patch vertices are always put back onto their stratum (below)
+    if (strata && (strata->kind(i) == Stratum::curve || strata->kind(i) == Stratum::patch)) project[size_t(i)] = 1;
     if (rt.on_hull[size_t(i)]) project[size_t(i)] = 1;  // (a) unbounded power cell
     // (a') on the boundary of the restricted mesh (holes, non-convex parts): boundary vertices lie on the
     // boundary of the domain
     if (info.boundary_vertex[size_t(i)]) project[size_t(i)] = 1;
-    if (!domain.contains(x.data() + size_t(i) * size_t(d))) project[size_t(i)] = 1;  // (b) outside
+    if (!project[size_t(i)] && !domain.contains(x.data() + size_t(i) * size_t(d))) project[size_t(i)] = 1;  // (b) outside
   }
   Mesh current = mesh;
   current.positions = x;
@@ -173,7 +175,7 @@ int reproject(const Domain& domain, const RestrictedTriangulation& rt, const Ver
     const double tol2 = std::isfinite(h) ? (kOnBoundary * h) * (kOnBoundary * h) : 0.0;
     // Already on the boundary: left exactly as it is (a re-projection would only add round-off, and force a
     // needless connectivity update).
-    if (domain.contains(p) && squared_distance(p, q, d) <= tol2) continue;
+    if (squared_distance(p, q, d) <= tol2 && domain.contains(p)) continue;
     ++moved;
     std::copy_n(q, d, p);
   }
