@@ -141,35 +141,23 @@ ScalarField sine_field() {
   return [](const double* x) { return std::sin(2 * x[0]) * std::cos(3 * x[1]) + x[2]; };
 }
 
-HodgeStarErrors hodge_star_errors(const Mesh& mesh, const Complex& cx, const PrimalDual& geom, int k,
-                                  const ScalarField& f, const HodgeStarErrorOptions& options) {
-  const int d = std::clamp(mesh.dim, 2, 3), amb = std::clamp(mesh.ambient_dim, 2, 3), s = d + 1, m = mesh.num_simplices();
-  if (d != mesh.dim || amb != mesh.ambient_dim) throw Error("hodge_star_errors: meshes of dimension 2 or 3 only");
-  if (k < 0 || k > d) throw Error("hodge_star_errors: no star *" + std::to_string(k) + " in dimension " + std::to_string(d));
-  if (!f) throw Error("hodge_star_errors: empty field");
-  const int nk = cx.count(k), piece_dim = d - k;
-  const SimplexQuadrature qp = grundmann_moller(k, options.quadrature_degree);
-  const SimplexQuadrature qd = grundmann_moller(piece_dim, options.quadrature_degree);
+namespace {
 
-  HodgeStarErrors out;
-  out.k = k;
-  out.primal_integral.assign(size_t(nk), 0.0);
-  out.dual_integral.assign(size_t(nk), 0.0);
-  out.dual_volume.assign(size_t(nk), 0.0);
-  out.density.assign(size_t(nk), 0.0);
-  out.diamond.assign(size_t(nk), 0.0);
-
-  // ---- primal means: quadrature over sigma itself
+// ---- primal means: quadrature over sigma itself
+void primal_integrals(const Mesh& mesh, const Complex& cx, const PrimalDual& geom, int k, const SimplexQuadrature& qp,
+                      const ScalarField& f, HodgeStarErrors& out) {
+  const int amb = mesh.ambient_dim, nk = cx.count(k);
   tbb::parallel_for(0, nk, [&](int id) {
     const int* v = cx.cells[size_t(k)].data() + size_t(k + 1) * size_t(id);
     const double* pts[4];
     for (int a = 0; a <= k; ++a) pts[a] = mesh.point(v[a]);
     out.primal_integral[size_t(id)] = geom.primal_volume[size_t(k)][size_t(id)] * simplex_mean(qp, amb, pts, f);
   });
+}
 
-  // ---- dual integrals: flag pieces [c_{M_0}, c_{M_1}, .., c_{M_{d-k}} = c_T], M_0 = sigma, one per ordering
-  // of the vertices of T not in sigma; legs are the signed distances between consecutive circumcentres.
-  // Local k-subsimplices of a top simplex as vertex masks, in the local order of cx.top_cells[k].
+// Local k-subsimplices of a top simplex as vertex masks, in the local order of cx.top_cells[k].
+std::vector<unsigned> local_masks_of(int d, int k) {
+  const int s = d + 1;
   std::vector<unsigned> local_masks;
   if (k == 0) {
     for (int a = 0; a < s; ++a) local_masks.push_back(1u << a);
@@ -183,62 +171,90 @@ HodgeStarErrors hodge_star_errors(const Mesh& mesh, const Complex& cx, const Pri
   } else {  // d == 3, k == 2: face a is opposite local vertex a
     for (int a = 0; a < 4; ++a) local_masks.push_back(15u & ~(1u << a));
   }
+  return local_masks;
+}
+
+// One top simplex: its vertices P, weights w and the circumcentre C[mask] of every vertex subset.
+struct TopSimplexCentres {
+  double P[4][3] = {}, w[4];
+  double C[16][3] = {};
+};
+
+// Loads top simplex t; false when a circumcentre is not defined (a degenerate subset).
+bool load_centres(const Mesh& mesh, int t, TopSimplexCentres& T) {
+  const int s = mesh.dim + 1, amb = mesh.ambient_dim;
+  const int* v = mesh.simplex(t);
+  for (int a = 0; a < s; ++a) {
+    std::copy_n(mesh.point(v[a]), amb, T.P[a]);
+    T.w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
+  }
+  // circumcentre of every vertex subset (mask) of T
+  for (unsigned mask = 1; mask < (1u << s); ++mask) {
+    double pts[12], ws[4];
+    int n = 0;
+    for (int a = 0; a < 4; ++a)
+      if (a < s && (mask & (1u << a))) {
+        for (int c = 0; c < amb; ++c) pts[n * amb + c] = T.P[a][c];
+        ws[n++] = T.w[a];
+      }
+    if (!circumcenter_small(amb, n - 1, pts, ws, T.C[mask])) return false;
+  }
+  return true;
+}
+
+// The integral of f and the signed volume of the part of sigma's dual cell inside T: its flag pieces
+// [c_sigma, .., c_T], one per ordering of the vertices of T not in sigma.
+void dual_piece_integral(const TopSimplexCentres& T, int s, int amb, unsigned sigma, double inv_fact,
+                         const SimplexQuadrature& qd, const ScalarField& f, double& integral, double& volume) {
+  const auto& C = T.C;
+  const auto& P = T.P;
+  int rest[4], nr = 0, anchor = 0;
+  for (int a = 0; a < s; ++a) {
+    if (!(sigma & (1u << a))) rest[nr++] = a;
+    else anchor = a;
+  }
+  integral = 0, volume = 0;
+  do {
+    unsigned mask = sigma;
+    const double* corners[4] = {C[mask]};
+    double vol = inv_fact;
+    for (int j = 0; j < nr; ++j) {
+      const unsigned next = mask | (1u << rest[j]);
+      double diff[3] = {0, 0, 0}, len2 = 0, dir = 0;
+      for (int c = 0; c < amb; ++c) {
+        diff[c] = C[next][c] - C[mask][c];
+        len2 += diff[c] * diff[c];
+        dir += diff[c] * (P[rest[j]][c] - P[anchor][c]);
+      }
+      vol *= (dir < 0 ? -1.0 : 1.0) * std::sqrt(len2);
+      mask = next;
+      corners[j + 1] = C[mask];
+    }
+    volume += vol;
+    if (vol != 0) integral += vol * simplex_mean(qd, amb, corners, f);
+  } while (std::next_permutation(rest, rest + nr));
+}
+
+// ---- dual integrals: flag pieces [c_{M_0}, c_{M_1}, .., c_{M_{d-k}} = c_T], M_0 = sigma, one per ordering
+// of the vertices of T not in sigma; legs are the signed distances between consecutive circumcentres.
+void dual_integrals(const Mesh& mesh, const Complex& cx, int k, const SimplexQuadrature& qd, const ScalarField& f,
+                    HodgeStarErrors& out) {
+  const int d = mesh.dim, amb = mesh.ambient_dim, s = d + 1, m = mesh.num_simplices(), piece_dim = d - k;
+  const std::vector<unsigned> local_masks = local_masks_of(d, k);
   const int nloc = int(local_masks.size());
   std::vector<double> local_integral(size_t(m) * size_t(nloc), 0.0), local_volume(size_t(m) * size_t(nloc), 0.0);
   std::vector<char> ok(size_t(m), 1);
   const double inv_fact = 1.0 / factorial(piece_dim);
   tbb::parallel_for(0, m, [&](int t) {
-    const int* v = mesh.simplex(t);
-    double P[4][3] = {}, w[4];
-    for (int a = 0; a < s; ++a) {
-      std::copy_n(mesh.point(v[a]), amb, P[a]);
-      w[a] = mesh.weights.empty() ? 0.0 : mesh.weights[size_t(v[a])];
+    TopSimplexCentres T;
+    if (!load_centres(mesh, t, T)) {
+      ok[size_t(t)] = 0;
+      return;
     }
-    // circumcentre of every vertex subset (mask) of T
-    double C[16][3] = {};
-    for (unsigned mask = 1; mask < (1u << s); ++mask) {
-      double pts[12], ws[4];
-      int n = 0;
-      for (int a = 0; a < 4; ++a)
-        if (a < s && (mask & (1u << a))) {
-          for (int c = 0; c < amb; ++c) pts[n * amb + c] = P[a][c];
-          ws[n++] = w[a];
-        }
-      if (!circumcenter_small(amb, n - 1, pts, ws, C[mask])) {
-        ok[size_t(t)] = 0;
-        return;
-      }
-    }
-    for (int l = 0; l < nloc; ++l) {
-      const unsigned sigma = local_masks[size_t(l)];
-      int rest[4], nr = 0, anchor = 0;
-      for (int a = 0; a < s; ++a) {
-        if (!(sigma & (1u << a))) rest[nr++] = a;
-        else anchor = a;
-      }
-      double integral = 0, volume = 0;
-      do {
-        unsigned mask = sigma;
-        const double* corners[4] = {C[mask]};
-        double vol = inv_fact;
-        for (int j = 0; j < nr; ++j) {
-          const unsigned next = mask | (1u << rest[j]);
-          double diff[3] = {0, 0, 0}, len2 = 0, dir = 0;
-          for (int c = 0; c < amb; ++c) {
-            diff[c] = C[next][c] - C[mask][c];
-            len2 += diff[c] * diff[c];
-            dir += diff[c] * (P[rest[j]][c] - P[anchor][c]);
-          }
-          vol *= (dir < 0 ? -1.0 : 1.0) * std::sqrt(len2);
-          mask = next;
-          corners[j + 1] = C[mask];
-        }
-        volume += vol;
-        if (vol != 0) integral += vol * simplex_mean(qd, amb, corners, f);
-      } while (std::next_permutation(rest, rest + nr));
-      local_integral[size_t(t) * size_t(nloc) + size_t(l)] = integral;
-      local_volume[size_t(t) * size_t(nloc) + size_t(l)] = volume;
-    }
+    for (int l = 0; l < nloc; ++l)
+      dual_piece_integral(T, s, amb, local_masks[size_t(l)], inv_fact, qd, f,
+                          local_integral[size_t(t) * size_t(nloc) + size_t(l)],
+                          local_volume[size_t(t) * size_t(nloc) + size_t(l)]);
   });
   for (int t = 0; t < m; ++t)
     if (!ok[size_t(t)]) throw GeometryError("simplex " + std::to_string(t) + " is degenerate");
@@ -249,8 +265,12 @@ HodgeStarErrors hodge_star_errors(const Mesh& mesh, const Complex& cx, const Pri
       out.dual_integral[size_t(id)] += local_integral[size_t(t) * size_t(nloc) + size_t(l)];
       out.dual_volume[size_t(id)] += local_volume[size_t(t) * size_t(nloc) + size_t(l)];
     }
+}
 
-  // ---- densities and norms
+// ---- densities and norms
+void densities_and_norms(const Mesh& mesh, const Complex& cx, const PrimalDual& geom, int k,
+                         const HodgeStarErrorOptions& options, HodgeStarErrors& out) {
+  const int d = mesh.dim, nk = cx.count(k), piece_dim = d - k;
   const double tiny = 1e-12 * std::pow(bounding_box_diagonal(mesh), piece_dim);
   const double bin = binomial(d, k);
   double star_l2 = 0, a_l2 = 0, b_l2 = 0;
@@ -281,6 +301,30 @@ HodgeStarErrors hodge_star_errors(const Mesh& mesh, const Complex& cx, const Pri
   out.star.l2 = std::sqrt(star_l2);
   out.star_cochain.l2 = std::sqrt(a_l2);
   out.inverse_cochain.l2 = std::sqrt(b_l2);
+}
+
+}  // namespace
+
+HodgeStarErrors hodge_star_errors(const Mesh& mesh, const Complex& cx, const PrimalDual& geom, int k,
+                                  const ScalarField& f, const HodgeStarErrorOptions& options) {
+  const int d = std::clamp(mesh.dim, 2, 3), amb = std::clamp(mesh.ambient_dim, 2, 3);
+  if (d != mesh.dim || amb != mesh.ambient_dim) throw Error("hodge_star_errors: meshes of dimension 2 or 3 only");
+  if (k < 0 || k > d) throw Error("hodge_star_errors: no star *" + std::to_string(k) + " in dimension " + std::to_string(d));
+  if (!f) throw Error("hodge_star_errors: empty field");
+  const int nk = cx.count(k), piece_dim = d - k;
+  const SimplexQuadrature qp = grundmann_moller(k, options.quadrature_degree);
+  const SimplexQuadrature qd = grundmann_moller(piece_dim, options.quadrature_degree);
+
+  HodgeStarErrors out;
+  out.k = k;
+  out.primal_integral.assign(size_t(nk), 0.0);
+  out.dual_integral.assign(size_t(nk), 0.0);
+  out.dual_volume.assign(size_t(nk), 0.0);
+  out.density.assign(size_t(nk), 0.0);
+  out.diamond.assign(size_t(nk), 0.0);
+  primal_integrals(mesh, cx, geom, k, qp, f, out);
+  dual_integrals(mesh, cx, k, qd, f, out);
+  densities_and_norms(mesh, cx, geom, k, options, out);
   return out;
 }
 

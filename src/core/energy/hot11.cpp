@@ -254,12 +254,10 @@ inline int face_slots_of_edge(int e, int* out) {
   return c;
 }
 
-EnergyResult middle_star_energy(const Mesh& mesh, int k, const EnergyOptions& options, std::vector<double>* per_cell) {
-  MiddleStar ms(mesh, k);
-  const int d = ms.d, amb = ms.amb, m = ms.m, s1 = d + 1;
-  const bool want = options.grad_positions || options.grad_weights;
-  detail::check_sizing_dimension(mesh, options, "HOT_{1,1} energy");
-  // phase 1: legs
+// Phase 1: the legs of every top simplex (the leg storage above); a degenerate simplex is an error.
+void compute_legs(MiddleStar& ms, const EnergyOptions& options) {
+  const Mesh& mesh = ms.mesh;
+  const int d = ms.d, amb = ms.amb, m = ms.m;
   ms.legs.resize(size_t(m) * size_t(ms.nlegs));
   std::vector<int> bad(size_t((m + 2047) / 2048 + 1), -1);
   for_chunks(options.parallel, m, 2048, [&](int c, int begin, int end) {
@@ -282,11 +280,13 @@ EnergyResult middle_star_energy(const Mesh& mesh, int k, const EnergyOptions& op
   });
   for (int b : bad)
     if (b >= 0) throw GeometryError("HOT_{1,1} energy: simplex " + std::to_string(b) + " is degenerate");
+}
 
-  // sigma -> incidences (top simplex * nk + local), in top-simplex order
-  ms.cx = build_complex(mesh);
-  const std::vector<int>& tc = ms.cx.top_cells[size_t(k)];
-  const int nsig = ms.cx.count(k), nk = ms.nk;
+// The complex, and sigma -> incidences (top simplex * nk + local), in top-simplex order.
+void index_incidences(MiddleStar& ms) {
+  ms.cx = build_complex(ms.mesh);
+  const std::vector<int>& tc = ms.cx.top_cells[size_t(ms.k)];
+  const int nsig = ms.cx.count(ms.k);
   ms.inc_off.assign(size_t(nsig) + 1, 0);
   for (int id : tc) ++ms.inc_off[size_t(id) + 1];
   for (int i = 0; i < nsig; ++i) ms.inc_off[size_t(i) + 1] += ms.inc_off[size_t(i)];
@@ -295,102 +295,188 @@ EnergyResult middle_star_energy(const Mesh& mesh, int k, const EnergyOptions& op
     std::vector<int> fill(ms.inc_off.begin(), ms.inc_off.end() - 1);
     for (size_t j = 0; j < tc.size(); ++j) ms.inc_ent[size_t(fill[size_t(tc[j])]++)] = int(j);
   }
-  if (want) ms.bars.assign(size_t(m) * size_t(ms.nslots), 0.0);
-  if (per_cell) per_cell->assign(size_t(nsig), 0.0);
-  // density weighting (EnergyOptions::sizing): sigma's energy times rho at sigma's barycentre; the position
-  // gradient of that factor, E_sigma grad rho(b_sigma) / (k+1) per vertex of sigma, is added after the gather
-  std::vector<double> density_grad(options.sizing && options.grad_positions ? size_t(nsig) * size_t(amb) : 0);
+}
 
-  // phase 2: per sigma
+// The signed pieces of one k-simplex sigma: primal legs xl, dual legs yl, the adjoint slot of each leg (xs,
+// ys; null: not differentiated) and, with gradients, dW1 / d(leg) (gx, gy).
+struct SigmaPieces {
+  std::vector<double> xl, yl, gx, gy;
+  std::vector<double*> xs, ys;
+  void clear() { xl.clear(), yl.clear(), xs.clear(), ys.clear(); }
+};
+
+// The legs of one top simplex, as phase 1 stored them, and its adjoint slots (null without gradients).
+struct TopLegs {
+  const double *L, *dp, *h, *H;
+  double* bar;
+  unsigned ghost;
+};
+
+// 2D, edge loc: primal d_p, d_q (from its first top simplex); dual h.
+void gather_edge_pieces_2d(const TopLegs& t, int loc, bool first, SigmaPieces& p) {
+  const double *L = t.L, *dp = t.dp, *h = t.h;
+  double* bar = t.bar;
+  if (first) {
+    p.xl.push_back(dp[loc]), p.xs.push_back(bar ? bar + 3 * loc : nullptr);
+    p.xl.push_back(L[loc] - dp[loc]), p.xs.push_back(bar ? bar + 3 * loc + 1 : nullptr);
+  }
+  if ((t.ghost >> (2 - loc) & 1u) && h[loc] < 0) return;
+  p.yl.push_back(h[loc]), p.ys.push_back(bar ? bar + 3 * loc + 2 : nullptr);
+}
+
+// 3D, edge loc: primal d_p, d_q; dual right triangles (h, H) in its two faces.
+void gather_edge_pieces_3d(const TopLegs& t, int loc, bool first, SigmaPieces& p) {
+  const double *L = t.L, *dp = t.dp, *h = t.h, *H = t.H;
+  double* bar = t.bar;
+  if (first) {
+    p.xl.push_back(dp[loc]), p.xs.push_back(bar ? bar + 24 + 2 * loc : nullptr);
+    p.xl.push_back(L[loc] - dp[loc]), p.xs.push_back(bar ? bar + 25 + 2 * loc : nullptr);
+  }
+  int slots[2];
+  face_slots_of_edge(loc, slots);
+  for (int i : slots) {
+    const int a = i / 3;
+    if ((t.ghost >> a & 1u) && H[a] < 0) continue;
+    p.yl.push_back(h[i]), p.ys.push_back(bar ? bar + 2 * i : nullptr);
+    p.yl.push_back(H[a]), p.ys.push_back(bar ? bar + 2 * i + 1 : nullptr);
+  }
+}
+
+// 3D, face loc: primal right triangles (h, d) per edge half; dual H.
+void gather_face_pieces_3d(const TopLegs& t, int loc, bool first, SigmaPieces& p) {
+  const double *L = t.L, *dp = t.dp, *h = t.h, *H = t.H;
+  double* bar = t.bar;
+  if (first)
+    for (int s = 0; s < 3; ++s) {
+      const int i = 3 * loc + s, e = kFaceEdges3[loc][s];
+      p.xl.push_back(h[i]), p.xs.push_back(bar ? bar + 2 * i : nullptr);
+      p.xl.push_back(dp[e]), p.xs.push_back(bar ? bar + 36 + 2 * i : nullptr);
+      p.xl.push_back(h[i]), p.xs.push_back(bar ? bar + 2 * i : nullptr);
+      p.xl.push_back(L[e] - dp[e]), p.xs.push_back(bar ? bar + 37 + 2 * i : nullptr);
+    }
+  if ((t.ghost >> loc & 1u) && H[loc] < 0) return;
+  p.yl.push_back(H[loc]), p.ys.push_back(bar ? bar + 60 + loc : nullptr);
+}
+
+// sigma's signed pieces from its incident top simplices.
+void gather_pieces(MiddleStar& ms, const EnergyOptions& options, bool want, int sig, SigmaPieces& p) {
+  const int d = ms.d, k = ms.k, nk = ms.nk;
+  const int E = d == 2 ? 3 : 6;
+  p.clear();
+  for (int j = ms.inc_off[size_t(sig)]; j < ms.inc_off[size_t(sig) + 1]; ++j) {
+    const int t = ms.inc_ent[size_t(j)] / nk, loc = ms.inc_ent[size_t(j)] % nk;
+    const bool first = j == ms.inc_off[size_t(sig)];
+    const double* L = ms.legs.data() + size_t(t) * size_t(ms.nlegs);
+    const TopLegs legs{L, L + E, L + 2 * E, L + 24,
+                       want ? ms.bars.data() + size_t(t) * size_t(ms.nslots) : nullptr,
+                       options.ghost_facets.empty() ? 0u : options.ghost_facets[size_t(t)]};
+    if (d == 2)
+      gather_edge_pieces_2d(legs, loc, first, p);
+    else if (k == 1)
+      gather_edge_pieces_3d(legs, loc, first, p);
+    else
+      gather_face_pieces_3d(legs, loc, first, p);
+  }
+}
+
+// E_sigma = factor P V W1 of sigma's gathered pieces (factor: 1 / binom(d,k), times the density at sigma's
+// barycentre with a sizing field, whose gradient goes to density_grad); with gradients, dE/d(leg) added to
+// the legs' adjoint slots.
+double sigma_energy(const MiddleStar& ms, const EnergyOptions& options, bool want, int sig, SigmaPieces& p,
+                    detail::TransportWork& work, std::vector<double>& density_grad) {
+  const Mesh& mesh = ms.mesh;
+  const int d = ms.d, amb = ms.amb, k = ms.k;
+  const bool tri_x = d == 3 && k == 2, tri_y = d == 3 && k == 1;
+  const detail::RadialSpan X{tri_x, p.xl.data(), tri_x ? int(p.xl.size()) / 2 : int(p.xl.size())};
+  const detail::RadialSpan Y{tri_y, p.yl.data(), tri_y ? int(p.yl.size()) / 2 : int(p.yl.size())};
+  if (want) p.gx.assign(p.xl.size(), 0.0), p.gy.assign(p.yl.size(), 0.0);
+  const double W = detail::radial_w1(X, Y, want ? p.gx.data() : nullptr, want ? p.gy.data() : nullptr, work);
+  const double P = detail::radial_total(X), V = detail::radial_total(Y);
+  double factor = ms.factor;
+  if (options.sizing) {
+    double pts[12], grad_rho[3];
+    const int* cv = ms.cx.cells[size_t(k)].data() + size_t(k + 1) * size_t(sig);
+    for (int a = 0; a <= k; ++a) std::copy_n(mesh.point(cv[a]), amb, pts + a * amb);
+    const bool g = !density_grad.empty();
+    const double rho = detail::density_at_barycentre(*options.sizing, k + 1, amb, pts, g ? grad_rho : nullptr);
+    if (g)
+      for (int c = 0; c < amb; ++c) density_grad[size_t(sig) * size_t(amb) + size_t(c)] = factor * P * V * W * grad_rho[c];
+    factor *= rho;
+  }
+  const double e_sig = factor * P * V * W;
+  if (!want) return e_sig;
+  // dE = factor (V W dP + P W dV + P V dW); the total of triangles is sum l0 l1 / 2
+  const double fPV = factor * P * V, fVW = factor * V * W, fPW = factor * P * W;
+  for (size_t j = 0; j < p.xl.size(); ++j) {
+    const double dP = !tri_x ? 1.0 : 0.5 * p.xl[j ^ 1u];
+    *p.xs[j] += fPV * p.gx[j] + fVW * dP;
+  }
+  for (size_t j = 0; j < p.yl.size(); ++j) {
+    const double dV = !tri_y ? 1.0 : 0.5 * p.yl[j ^ 1u];
+    *p.ys[j] += fPV * p.gy[j] + fPW * dV;
+  }
+  return e_sig;
+}
+
+// Phase 2: the energy of every sigma (into per_cell when given), summed per chunk of sigmas in order, then
+// over the chunks in order; with gradients, the leg adjoints of every top simplex (ms.bars).
+double sum_sigma_energies(MiddleStar& ms, const EnergyOptions& options, bool want, std::vector<double>* per_cell,
+                          std::vector<double>& density_grad) {
+  const int nsig = ms.cx.count(ms.k);
   constexpr int kChunk = 1024;
   std::vector<double> chunk_energy(size_t((nsig + kChunk - 1) / kChunk), 0.0);
-  const int E = d == 2 ? 3 : 6;
   for_chunks(options.parallel, nsig, kChunk, [&](int c, int begin, int end) {
     detail::TransportWork work;
-    std::vector<double> xl, yl, gx, gy;
-    std::vector<double*> xs, ys;  // adjoint slot of each leg (null: not differentiated)
+    SigmaPieces pieces;
     double sum = 0;
     for (int sig = begin; sig < end; ++sig) {
-      xl.clear(), yl.clear(), xs.clear(), ys.clear();
-      for (int j = ms.inc_off[size_t(sig)]; j < ms.inc_off[size_t(sig) + 1]; ++j) {
-        const int t = ms.inc_ent[size_t(j)] / nk, loc = ms.inc_ent[size_t(j)] % nk;
-        const bool first = j == ms.inc_off[size_t(sig)];
-        const double* L = ms.legs.data() + size_t(t) * size_t(ms.nlegs);
-        const double *dp = L + E, *h = L + 2 * E, *H = L + 24;
-        double* bar = want ? ms.bars.data() + size_t(t) * size_t(ms.nslots) : nullptr;
-        const unsigned ghost = options.ghost_facets.empty() ? 0u : options.ghost_facets[size_t(t)];
-        if (d == 2) {  // edge loc: primal d_p, d_q; dual h
-          if (first) {
-            xl.push_back(dp[loc]), xs.push_back(bar ? bar + 3 * loc : nullptr);
-            xl.push_back(L[loc] - dp[loc]), xs.push_back(bar ? bar + 3 * loc + 1 : nullptr);
-          }
-          if ((ghost >> (2 - loc) & 1u) && h[loc] < 0) continue;
-          yl.push_back(h[loc]), ys.push_back(bar ? bar + 3 * loc + 2 : nullptr);
-        } else if (k == 1) {  // edge loc: primal d_p, d_q; dual right triangles (h, H) in its two faces
-          if (first) {
-            xl.push_back(dp[loc]), xs.push_back(bar ? bar + 24 + 2 * loc : nullptr);
-            xl.push_back(L[loc] - dp[loc]), xs.push_back(bar ? bar + 25 + 2 * loc : nullptr);
-          }
-          int slots[2];
-          face_slots_of_edge(loc, slots);
-          for (int i : slots) {
-            const int a = i / 3;
-            if ((ghost >> a & 1u) && H[a] < 0) continue;
-            yl.push_back(h[i]), ys.push_back(bar ? bar + 2 * i : nullptr);
-            yl.push_back(H[a]), ys.push_back(bar ? bar + 2 * i + 1 : nullptr);
-          }
-        } else {  // face loc: primal right triangles (h, d) per edge half; dual H
-          if (first)
-            for (int s = 0; s < 3; ++s) {
-              const int i = 3 * loc + s, e = kFaceEdges3[loc][s];
-              xl.push_back(h[i]), xs.push_back(bar ? bar + 2 * i : nullptr);
-              xl.push_back(dp[e]), xs.push_back(bar ? bar + 36 + 2 * i : nullptr);
-              xl.push_back(h[i]), xs.push_back(bar ? bar + 2 * i : nullptr);
-              xl.push_back(L[e] - dp[e]), xs.push_back(bar ? bar + 37 + 2 * i : nullptr);
-            }
-          if ((ghost >> loc & 1u) && H[loc] < 0) continue;
-          yl.push_back(H[loc]), ys.push_back(bar ? bar + 60 + loc : nullptr);
-        }
-      }
-      const bool tri_x = d == 3 && k == 2, tri_y = d == 3 && k == 1;
-      const detail::RadialSpan X{tri_x, xl.data(), tri_x ? int(xl.size()) / 2 : int(xl.size())};
-      const detail::RadialSpan Y{tri_y, yl.data(), tri_y ? int(yl.size()) / 2 : int(yl.size())};
-      if (want) gx.assign(xl.size(), 0.0), gy.assign(yl.size(), 0.0);
-      const double W = detail::radial_w1(X, Y, want ? gx.data() : nullptr, want ? gy.data() : nullptr, work);
-      const double P = detail::radial_total(X), V = detail::radial_total(Y);
-      double factor = ms.factor;
-      if (options.sizing) {
-        double pts[12], grad_rho[3];
-        const int* cv = ms.cx.cells[size_t(k)].data() + size_t(k + 1) * size_t(sig);
-        for (int a = 0; a <= k; ++a) std::copy_n(mesh.point(cv[a]), amb, pts + a * amb);
-        const bool g = !density_grad.empty();
-        const double rho = detail::density_at_barycentre(*options.sizing, k + 1, amb, pts, g ? grad_rho : nullptr);
-        if (g)
-          for (int c = 0; c < amb; ++c) density_grad[size_t(sig) * size_t(amb) + size_t(c)] = factor * P * V * W * grad_rho[c];
-        factor *= rho;
-      }
-      const double e_sig = factor * P * V * W;
+      gather_pieces(ms, options, want, sig, pieces);
+      const double e_sig = sigma_energy(ms, options, want, sig, pieces, work, density_grad);
       sum += e_sig;
       if (per_cell) (*per_cell)[size_t(sig)] = e_sig;
-      if (!want) continue;
-      // dE = factor (V W dP + P W dV + P V dW); the total of triangles is sum l0 l1 / 2
-      const double fPV = factor * P * V, fVW = factor * V * W, fPW = factor * P * W;
-      for (size_t j = 0; j < xl.size(); ++j) {
-        const double dP = !tri_x ? 1.0 : 0.5 * xl[j ^ 1u];
-        *xs[j] += fPV * gx[j] + fVW * dP;
-      }
-      for (size_t j = 0; j < yl.size(); ++j) {
-        const double dV = !tri_y ? 1.0 : 0.5 * yl[j ^ 1u];
-        *ys[j] += fPV * gy[j] + fPW * dV;
-      }
     }
     chunk_energy[size_t(c)] = sum;
   });
-  EnergyResult result;
-  for (double e : chunk_energy) result.energy += e;
-  if (!want) return result;
+  double energy = 0;
+  for (double e : chunk_energy) energy += e;
+  return energy;
+}
 
-  // phase 3: leg adjoints -> positions, weights per top simplex
+// The leg adjoints bar of one top simplex (the slots above) chained to its positions and weights by the flag
+// adjoints.
+template <int D>
+void chain_leg_adjoints(const detail::SimplexFlags<D>& f, const double* bar, std::array<detail::Vec<D>, D + 1>* gP,
+                        double* gw) {
+  detail::Vec<D> gc{};
+  std::array<double, D + 1> gwd{};  // direct weight adjoints of the legs
+  if constexpr (D == 2) {
+    for (int e = 0; e < 3; ++e) {
+      f.adjoint_edge(e, bar[3 * e] - bar[3 * e + 1], bar[3 * e + 1], *gP, gwd);
+      f.adjoint_height(f.eh[size_t(e)], bar[3 * e + 2], *gP, gc, gwd);
+    }
+  } else {
+    std::array<double, 6> bd{}, bL{};
+    for (int e = 0; e < 6; ++e) bd[size_t(e)] = bar[24 + 2 * e] - bar[25 + 2 * e], bL[size_t(e)] = bar[25 + 2 * e];
+    for (int a = 0; a < 4; ++a) {
+      double bH = bar[60 + a];
+      for (int s = 0; s < 3; ++s) {
+        const int i = 3 * a + s, e = kFaceEdges3[a][s];
+        bH += bar[2 * i + 1];
+        bd[size_t(e)] += bar[36 + 2 * i] - bar[37 + 2 * i];
+        bL[size_t(e)] += bar[37 + 2 * i];
+        f.adjoint_height(f.eh[size_t(i)], bar[2 * i], *gP, gc, gwd);
+      }
+      f.adjoint_face(f.fh[size_t(a)], bH, *gP, gc);
+    }
+    for (int e = 0; e < 6; ++e) f.adjoint_edge(e, bd[size_t(e)], bL[size_t(e)], *gP, gwd);
+  }
+  f.chain_center(gc, gwd, *gP, gw);
+}
+
+// Phase 3: leg adjoints -> positions, weights per top simplex, then the deterministic per-vertex gather.
+void gather_gradients(const MiddleStar& ms, const EnergyOptions& options, EnergyResult& result) {
+  const Mesh& mesh = ms.mesh;
+  const int d = ms.d, amb = ms.amb, m = ms.m, s1 = d + 1;
   const int stride = s1 * (amb + 1);
   std::unique_ptr<double[]> local = std::make_unique_for_overwrite<double[]>(size_t(m) * size_t(stride));
   for_chunks(options.parallel, m, 2048, [&](int, int begin, int end) {
@@ -402,42 +488,44 @@ EnergyResult middle_star_energy(const Mesh& mesh, int k, const EnergyOptions& op
       detail::evaluate_flags(
           d, amb, pts, w, g, g + s1 * amb,
           [&]<int D>(const detail::SimplexFlags<D>& f, std::array<detail::Vec<D>, D + 1>* gP, double* gw) {
-            detail::Vec<D> gc{};
-            std::array<double, D + 1> gwd{};  // direct weight adjoints of the legs
-            if constexpr (D == 2) {
-              for (int e = 0; e < 3; ++e) {
-                f.adjoint_edge(e, bar[3 * e] - bar[3 * e + 1], bar[3 * e + 1], *gP, gwd);
-                f.adjoint_height(f.eh[size_t(e)], bar[3 * e + 2], *gP, gc, gwd);
-              }
-            } else {
-              std::array<double, 6> bd{}, bL{};
-              for (int e = 0; e < 6; ++e) bd[size_t(e)] = bar[24 + 2 * e] - bar[25 + 2 * e], bL[size_t(e)] = bar[25 + 2 * e];
-              for (int a = 0; a < 4; ++a) {
-                double bH = bar[60 + a];
-                for (int s = 0; s < 3; ++s) {
-                  const int i = 3 * a + s, e = kFaceEdges3[a][s];
-                  bH += bar[2 * i + 1];
-                  bd[size_t(e)] += bar[36 + 2 * i] - bar[37 + 2 * i];
-                  bL[size_t(e)] += bar[37 + 2 * i];
-                  f.adjoint_height(f.eh[size_t(i)], bar[2 * i], *gP, gc, gwd);
-                }
-                f.adjoint_face(f.fh[size_t(a)], bH, *gP, gc);
-              }
-              for (int e = 0; e < 6; ++e) f.adjoint_edge(e, bd[size_t(e)], bL[size_t(e)], *gP, gwd);
-            }
-            f.chain_center(gc, gwd, *gP, gw);
+            chain_leg_adjoints<D>(f, bar, gP, gw);
             return 0.0;
           });
     }
   });
   detail::gather_simplex_gradients(mesh, local.get(), detail::SimplexMajor{(mesh.dim + 1) * (mesh.ambient_dim + 1)}, options,
                                    result);
+}
+
+// The position gradient of the density factor, E_sigma grad rho(b_sigma) / (k+1) per vertex of sigma
+// (density_grad), added in sigma order: deterministic.
+void add_density_gradient(const MiddleStar& ms, const std::vector<double>& density_grad, EnergyResult& result) {
+  const int k = ms.k, amb = ms.amb;
   for (int sig = 0; sig < int(density_grad.size() / size_t(amb)); ++sig) {  // in sigma order: deterministic
     const int* cv = ms.cx.cells[size_t(k)].data() + size_t(k + 1) * size_t(sig);
     for (int a = 0; a <= k; ++a)
       for (int c = 0; c < amb; ++c)
         result.grad_positions[size_t(cv[a]) * size_t(amb) + size_t(c)] += density_grad[size_t(sig) * size_t(amb) + size_t(c)];
   }
+}
+
+EnergyResult middle_star_energy(const Mesh& mesh, int k, const EnergyOptions& options, std::vector<double>* per_cell) {
+  MiddleStar ms(mesh, k);
+  const bool want = options.grad_positions || options.grad_weights;
+  detail::check_sizing_dimension(mesh, options, "HOT_{1,1} energy");
+  compute_legs(ms, options);
+  index_incidences(ms);
+  const int nsig = ms.cx.count(k);
+  if (want) ms.bars.assign(size_t(ms.m) * size_t(ms.nslots), 0.0);
+  if (per_cell) per_cell->assign(size_t(nsig), 0.0);
+  // density weighting (EnergyOptions::sizing): sigma's energy times rho at sigma's barycentre; the position
+  // gradient of that factor, E_sigma grad rho(b_sigma) / (k+1) per vertex of sigma, is added after the gather
+  std::vector<double> density_grad(options.sizing && options.grad_positions ? size_t(nsig) * size_t(ms.amb) : 0);
+  EnergyResult result;
+  result.energy = sum_sigma_energies(ms, options, want, per_cell, density_grad);
+  if (!want) return result;
+  gather_gradients(ms, options, result);
+  add_density_gradient(ms, density_grad, result);
   return result;
 }
 

@@ -259,12 +259,13 @@ double w1_seg_seg(const RadialSpan& xs, const RadialSpan& ys, double* gx, double
 
 // ---- triangle distributions ---------------------------------------------------------------------------
 
-void TriangleDistribution::build(const double* legs, int count) {
-  n = count;
-  for (auto* v : {&a, &b, &th, &R, &sa, &sb, &sg}) v->resize(size_t(n));
-  double smax = 0, ref = 0;
-  bool mixed = false;
-  for (int j = 0; j < n; ++j) {
+namespace {
+
+// The pieces' unsigned legs, angles, hypotenuses and signs; smax: the largest hypotenuse of a piece with
+// mass, ref: the sign of the first such piece, mixed: pieces with mass of both signs.
+void load_pieces(TriangleDistribution& d, const double* legs, double& smax, double& ref, bool& mixed) {
+  auto &a = d.a, &b = d.b, &th = d.th, &R = d.R, &sa = d.sa, &sb = d.sb, &sg = d.sg;
+  for (int j = 0; j < d.n; ++j) {
     const double l0 = legs[2 * j], l1 = legs[2 * j + 1];
     a[size_t(j)] = std::abs(l0);
     b[size_t(j)] = std::abs(l1);
@@ -279,121 +280,163 @@ void TriangleDistribution::build(const double* legs, int count) {
       if (sg[size_t(j)] != ref) mixed = true;
     }
   }
-  // breakpoints
+}
+
+// d.tmp: 0 and the breakpoints a, R of every piece with mass, sorted, those within `merge` of the previous
+// one dropped.
+void merged_breakpoints(TriangleDistribution& d, double merge) {
+  auto& tmp = d.tmp;
   tmp.clear();
   tmp.push_back(0);
-  for (int j = 0; j < n; ++j)
-    if (b[size_t(j)] > 0 && a[size_t(j)] > 0) tmp.push_back(a[size_t(j)]), tmp.push_back(R[size_t(j)]);
-  // Breakpoints closer than 1e-12 smax are one: pieces that end at the same point (the two flags of a tet
-  // through one face, the two halves of an edge) give equal values up to rounding, and a separate knot 1 ulp
-  // away would only cost a cascade of graded panels.
+  for (int j = 0; j < d.n; ++j)
+    if (d.b[size_t(j)] > 0 && d.a[size_t(j)] > 0) tmp.push_back(d.a[size_t(j)]), tmp.push_back(d.R[size_t(j)]);
   std::sort(tmp.begin(), tmp.end());
-  const double merge = 1e-12 * smax;
   tmp.erase(std::unique(tmp.begin(), tmp.end(), [&](double p, double q) { return q - p <= merge; }), tmp.end());
-  z.clear();
-  sign.clear();
-  z.push_back(0);
-  // Knots: every breakpoint (the density has a kink there) and every sign change of the density.
+}
+
+// The knots z and the sign of the density after each knot, appended left to right: every breakpoint (the
+// density has a kink there) and every sign change of the density.
+struct KnotBuilder {
+  TriangleDistribution& d;
   bool internal_end = false;  // z.back() was added by the sign scan, not a breakpoint: mergeable
-  auto push = [&](double end, double sgn_, bool internal) {
-    if (!(end > z.back())) return;
-    if (internal_end && sign.back() == sgn_) {
-      z.back() = end;
+
+  void push(double end, double sgn_, bool internal) {
+    if (!(end > d.z.back())) return;
+    if (internal_end && d.sign.back() == sgn_) {
+      d.z.back() = end;
     } else {
-      sign.push_back(sgn_);
-      z.push_back(end);
+      d.sign.push_back(sgn_);
+      d.z.push_back(end);
     }
     internal_end = internal;
-  };
+  }
+  // The arc angles at radius s of the positive pieces (sp) and of the negative ones (sm).
+  void sums(double s, double& sp, double& sm) const {
+    sp = sm = 0;
+    for (int j = 0; j < d.n; ++j) {
+      if (!(d.a[size_t(j)] > 0 && d.b[size_t(j)] > 0)) continue;
+      const double phi = arc_angle(d.a[size_t(j)], d.b[size_t(j)], d.th[size_t(j)], d.R[size_t(j)], s);
+      (d.sg[size_t(j)] > 0 ? sp : sm) += phi;
+    }
+  }
+  double gs(double s) const {
+    double sp, sm;
+    sums(s, sp, sm);
+    return sp - sm;
+  }
+  // The one root of g/s in [p, q], where it changes sign (gp, gq): Illinois (regula falsi).
+  double root(double p, double q, double gp, double gq) const {
+    double x0 = p, x1 = q, f0 = gp, f1 = gq;
+    for (int it = 0; it < 80 && std::abs(x1 - x0) > 1e-15 * q; ++it) {
+      const double x = x1 - f1 * (x1 - x0) / (f1 - f0), f = gs(x);
+      if ((f > 0) == (f1 > 0)) {
+        x1 = x, f1 = f;
+        f0 *= 0.5;
+      } else {
+        x0 = x1, f0 = f1;
+        x1 = x, f1 = f;
+      }
+      if (f == 0) {  // an exact zero is the root (not the midpoint of the last bracket)
+        x0 = x1;
+        break;
+      }
+    }
+    return 0.5 * (x0 + x1);
+  }
+  // Signs of the density g(s) = s sum_j sg_j phi_j(s), phi_j non-increasing: on [p, q] g/s lies between
+  // S+(q) - S-(p) and S+(p) - S-(q). Bisect (at most 6 levels) until a bound decides; an undecided leaf
+  // with a sign change holds one root (Illinois), otherwise it takes its midpoint's sign. Exactly
+  // cancelling pieces (a face seen from an outside circumcentre has no density up to its nearest point)
+  // never certify: a density below 1e-12 of the pieces' own at three points counts as zero.
+  void scan(double p, double q, double spp, double smp, double spq, double smq, int depth) {
+    const double lo = spq - smp, hi = spp - smq;
+    if (lo >= 0 && hi <= 0) return push(q, 0.0, true);
+    if (lo >= 0) return push(q, 1.0, true);
+    if (hi <= 0) return push(q, -1.0, true);
+    const double m = 0.5 * (p + q);
+    double spm, smm;
+    sums(m, spm, smm);
+    const double gp = spp - smp, gm = spm - smm, gq = spq - smq;
+    const double scale = 1e-12 * std::max({spp + smp, spm + smm, spq + smq});
+    if (std::abs(gp) <= scale && std::abs(gm) <= scale && std::abs(gq) <= scale) return push(q, 0.0, true);
+    if (depth < 6) {
+      scan(p, m, spp, smp, spm, smm, depth + 1);
+      scan(m, q, spm, smm, spq, smq, depth + 1);
+      return;
+    }
+    if ((gp < 0 && gq > 0) || (gp > 0 && gq < 0)) {  // one root: Illinois (regula falsi)
+      push(root(p, q, gp, gq), gp > 0 ? 1.0 : -1.0, false);  // a sign change is a knot
+      return push(q, gq > 0 ? 1.0 : -1.0, true);
+    }
+    return push(q, gm >= 0 ? 1.0 : -1.0, true);
+  }
+};
+
+// d.z, d.sign from the merged breakpoints d.tmp: one sign ref when the pieces do not mix signs, else the
+// sign scan of every breakpoint interval.
+void signed_knots(TriangleDistribution& d, double ref, bool mixed) {
+  const auto& tmp = d.tmp;
+  d.z.clear();
+  d.sign.clear();
+  d.z.push_back(0);
+  KnotBuilder knots{d};
   if (!mixed) {
-    for (size_t i = 1; i < tmp.size(); ++i) push(tmp[i], ref, false);
+    for (size_t i = 1; i < tmp.size(); ++i) knots.push(tmp[i], ref, false);
   } else {
-    // Signs of the density g(s) = s sum_j sg_j phi_j(s), phi_j non-increasing: on [p, q] g/s lies between
-    // S+(q) - S-(p) and S+(p) - S-(q). Bisect (at most 6 levels) until a bound decides; an undecided leaf
-    // with a sign change holds one root (Illinois), otherwise it takes its midpoint's sign. Exactly
-    // cancelling pieces (a face seen from an outside circumcentre has no density up to its nearest point)
-    // never certify: a density below 1e-12 of the pieces' own at three points counts as zero.
-    auto sums = [&](double s, double& sp, double& sm) {
-      sp = sm = 0;
-      for (int j = 0; j < n; ++j) {
-        if (!(a[size_t(j)] > 0 && b[size_t(j)] > 0)) continue;
-        const double phi = arc_angle(a[size_t(j)], b[size_t(j)], th[size_t(j)], R[size_t(j)], s);
-        (sg[size_t(j)] > 0 ? sp : sm) += phi;
-      }
-    };
-    auto gs = [&](double s) {
-      double sp, sm;
-      sums(s, sp, sm);
-      return sp - sm;
-    };
-    auto scan = [&](auto&& self, double p, double q, double spp, double smp, double spq, double smq, int depth) -> void {
-      const double lo = spq - smp, hi = spp - smq;
-      if (lo >= 0 && hi <= 0) return push(q, 0.0, true);
-      if (lo >= 0) return push(q, 1.0, true);
-      if (hi <= 0) return push(q, -1.0, true);
-      const double m = 0.5 * (p + q);
-      double spm, smm;
-      sums(m, spm, smm);
-      const double gp = spp - smp, gm = spm - smm, gq = spq - smq;
-      const double scale = 1e-12 * std::max({spp + smp, spm + smm, spq + smq});
-      if (std::abs(gp) <= scale && std::abs(gm) <= scale && std::abs(gq) <= scale) return push(q, 0.0, true);
-      if (depth < 6) {
-        self(self, p, m, spp, smp, spm, smm, depth + 1);
-        self(self, m, q, spm, smm, spq, smq, depth + 1);
-        return;
-      }
-      if ((gp < 0 && gq > 0) || (gp > 0 && gq < 0)) {  // one root: Illinois (regula falsi)
-        double x0 = p, x1 = q, f0 = gp, f1 = gq;
-        for (int it = 0; it < 80 && std::abs(x1 - x0) > 1e-15 * q; ++it) {
-          const double x = x1 - f1 * (x1 - x0) / (f1 - f0), f = gs(x);
-          if ((f > 0) == (f1 > 0)) {
-            x1 = x, f1 = f;
-            f0 *= 0.5;
-          } else {
-            x0 = x1, f0 = f1;
-            x1 = x, f1 = f;
-          }
-          if (f == 0) {  // an exact zero is the root (not the midpoint of the last bracket)
-            x0 = x1;
-            break;
-          }
-        }
-        const double root = 0.5 * (x0 + x1);
-        push(root, gp > 0 ? 1.0 : -1.0, false);  // a sign change is a knot
-        return push(q, gq > 0 ? 1.0 : -1.0, true);
-      }
-      return push(q, gm >= 0 ? 1.0 : -1.0, true);
-    };
     double spp, smp;
-    sums(0, spp, smp);
+    knots.sums(0, spp, smp);
     for (size_t i = 1; i < tmp.size(); ++i) {
       double spq, smq;
-      sums(tmp[i], spq, smq);
-      scan(scan, tmp[i - 1], tmp[i], spp, smp, spq, smq, 0);
-      internal_end = false;  // the breakpoint stays
+      knots.sums(tmp[i], spq, smq);
+      knots.scan(tmp[i - 1], tmp[i], spp, smp, spq, smq, 0);
+      knots.internal_end = false;  // the breakpoint stays
       spp = spq, smp = smq;
     }
   }
-  // X and int |g| at the knots; kink[i]: z_i is a first breakpoint a_j (density ~ sqrt(s - a_j) after it)
+}
+
+// X and int |g| at the knots; kink[i]: z_i is a first breakpoint a_j (density ~ sqrt(s - a_j) after it)
+void knot_masses(TriangleDistribution& d, double merge) {
+  const auto &a = d.a, &b = d.b, &z = d.z;
+  auto& tmp = d.tmp;
   const size_t K = z.size();
-  kink.assign(K, 0);
+  d.kink.assign(K, 0);
   tmp.clear();
-  for (int j = 0; j < n; ++j)
+  for (int j = 0; j < d.n; ++j)
     if (b[size_t(j)] > 0 && a[size_t(j)] > 0) tmp.push_back(a[size_t(j)]);
   std::sort(tmp.begin(), tmp.end());
   for (size_t i = 0; i < K; ++i) {
     const auto it = std::lower_bound(tmp.begin(), tmp.end(), z[i] - merge);
-    kink[i] = it != tmp.end() && *it <= z[i] + merge;
+    d.kink[i] = it != tmp.end() && *it <= z[i] + merge;
   }
-  X.assign(K, 0.0);
-  H.assign(K, 0.0);
+  d.X.assign(K, 0.0);
+  d.H.assign(K, 0.0);
   for (size_t i = 1; i < K; ++i) {
     double x = 0, dens;
-    for (int j = 0; j < n; ++j) x += sg[size_t(j)] * tri_eval(a[size_t(j)], b[size_t(j)], th[size_t(j)], R[size_t(j)], z[i], dens, nullptr, nullptr);
-    X[i] = x;
-    H[i] = H[i - 1] + std::max(0.0, sign[i - 1] * (X[i] - X[i - 1]));
+    for (int j = 0; j < d.n; ++j)
+      x += d.sg[size_t(j)] * tri_eval(a[size_t(j)], b[size_t(j)], d.th[size_t(j)], d.R[size_t(j)], z[i], dens, nullptr, nullptr);
+    d.X[i] = x;
+    d.H[i] = d.H[i - 1] + std::max(0.0, d.sign[i - 1] * (d.X[i] - d.X[i - 1]));
   }
-  N = H[K - 1];
+  d.N = d.H[K - 1];
+}
+
+}  // namespace
+
+void TriangleDistribution::build(const double* legs, int count) {
+  n = count;
+  for (auto* v : {&a, &b, &th, &R, &sa, &sb, &sg}) v->resize(size_t(n));
+  double smax = 0, ref = 0;
+  bool mixed = false;
+  load_pieces(*this, legs, smax, ref, mixed);
+  // breakpoints
+  // Breakpoints closer than 1e-12 smax are one: pieces that end at the same point (the two flags of a tet
+  // through one face, the two halves of an edge) give equal values up to rounding, and a separate knot 1 ulp
+  // away would only cost a cascade of graded panels.
+  const double merge = 1e-12 * smax;
+  merged_breakpoints(*this, merge);
+  signed_knots(*this, ref, mixed);
+  knot_masses(*this, merge);
 }
 
 namespace {
@@ -402,31 +445,40 @@ constexpr double kGrade = 0.5;
 // Panels of one transport: graded panels grow geometrically (<= ~60 per knot interval on every mesh measured).
 constexpr long kMaxPanels = 200000;
 
-double w1_tri_seg(const RadialSpan& xs, const RadialSpan& ys, double* gx, double* gy, TransportWork& w, int nodes) {
-  TriangleDistribution& X = w.tri;
-  SegmentDistribution& Y = w.seg[1];
-  X.build(xs.legs, xs.count);
-  Y.build(ys.legs, ys.count);
-  const bool grad = gx || gy;
-  const int K = int(X.z.size()) - 1;  // sign segments
-  if (!(X.N > 0)) {  // the triangle side has no mass: a Dirac at the centre, W1 = mean of G^-1
-    double W = 0;
-    for (int k = 0; k < Y.n; ++k) W += (Y.T[size_t(k) + 1] - Y.T[size_t(k)]) * 0.5 * (Y.y[size_t(k)] + Y.y[size_t(k) + 1]);
-    return W;
-  }
-  const double N = X.N;
-  if (grad) {
-    w.acc0.assign(size_t(Y.n), 0.0);
-    w.acc1.assign(size_t(Y.n), 0.0);
-    w.acc2.assign(size_t(K) + 1, 0.0);  // sum of kappa per sign segment
-    w.pa.resize(size_t(X.n));
-    w.pb.resize(size_t(X.n));
-  }
-  const LineQuadrature& gl = gauss(nodes);
+// W1 between a triangle distribution X (integrated in its variable s, t = F(s)) and a segment distribution Y,
+// and the leg adjoints (the file's header); one knot segment of X at a time, cut at the preimages of Y's
+// breakpoints into pieces [lo, hi] on which Y's quantile is linear, each piece into graded Gauss-Legendre
+// panels.
+struct TriSegTransport {
+  const TriangleDistribution& X;
+  const SegmentDistribution& Y;
+  TransportWork& w;
+  double *gx, *gy;
+  const bool grad;
+  const int K;  // sign segments
+  double N = 0;
+  const LineQuadrature& gl;
   double W = 0, beta = 0;
   long panels = 0;
   int m = 0;  // segment of Y
-  auto evalX = [&](double s, double& dens, bool partials) {
+
+  // One piece [lo, hi] of knot segment i, inside segment m of Y (levels lvl_lo .. lvl_hi).
+  struct Piece {
+    int i;
+    double si, za, Xa, Ha;
+    double lo, hi, lvl_lo, lvl_hi;
+    double prev_kink;  // the last first-breakpoint a_j below the knot segment (-1: none)
+    double gym, yslope;
+    double dy0 = 0;  // dy/ds at the panel start
+    bool sqrt_start;
+  };
+
+  TriSegTransport(TransportWork& work, double* gx_, double* gy_, int nodes)
+      : X(work.tri), Y(work.seg[1]), w(work), gx(gx_), gy(gy_), grad(gx_ || gy_), K(int(work.tri.z.size()) - 1),
+        gl(gauss(nodes)) {}
+
+  // X(s) and its density at s; partials: dA/da, dA/db of every piece into w.pa, w.pb.
+  double evalX(double s, double& dens, bool partials) {
     double x = 0;
     dens = 0;
     for (int j = 0; j < X.n; ++j) {
@@ -438,125 +490,149 @@ double w1_tri_seg(const RadialSpan& xs, const RadialSpan& ys, double* gx, double
       if (partials) w.pa[size_t(j)] = Aa, w.pb[size_t(j)] = Ab;
     }
     return x;
-  };
-  double prev_kink = -1;  // the last first-breakpoint a_j below the current knot segment (-1: none)
-  for (int i = 0; i < K; ++i) {
-    if (i > 0 && X.kink[size_t(i) - 1]) prev_kink = X.z[size_t(i) - 1];
+  }
+
+  // preimage of Y's breakpoint level: safeguarded Newton on H(s) = level N in [lo, zb]
+  double level_preimage(const Piece& p, double zb, double lvl_end) {
+    const double target = p.lvl_hi * N;
+    double L = p.lo, U = zb, s = p.lo + (zb - p.lo) * (p.lvl_hi - p.lvl_lo) / (lvl_end - p.lvl_lo);
+    for (int it = 0; it < 100; ++it) {
+      double dens;
+      const double f = p.Ha + p.si * (evalX(s, dens, false) - p.Xa) - target;
+      if (f > 0) U = s; else L = s;
+      const double fp = p.si * dens;
+      double sn = fp > 0 ? s - f / fp : 0.5 * (L + U);
+      if (!(sn > L && sn < U)) sn = 0.5 * (L + U);
+      if (std::abs(sn - s) <= 1e-16 * zb || U - L <= 1e-16 * zb) {
+        s = sn;
+        break;
+      }
+      s = sn;
+    }
+    return s;
+  }
+
+  double y_at(Piece& p, double sp) {  // the quantile of Y matched to s, and dy/ds there
+    double dens;
+    const double tt = std::clamp((p.Ha + p.si * (evalX(sp, dens, false) - p.Xa)) / N, p.lvl_lo, p.lvl_hi);
+    p.dy0 = p.yslope * p.si * dens / N;
+    return Y.inverse(m, tt);
+  }
+
+  // The end of the panel that starts at p0 (y0 = y(p0)).
+  double panel_end(Piece& p, double p0, double y0) {
+    const double hi = p.hi, za = p.za, prev_kink = p.prev_kink;
+    // The cost sqrt(s^2 + y^2) has branch points near s = +-i y: panels no longer than half the distance of
+    // their start p = (p0, y(p0)) from the origin, divided by the path's speed. A path starting at the origin (y ~ k s^2) is analytic out to
+    // |s| ~ 1/k: its first panel ends where the chord slope y/s reaches 1/2.
+    // (along a steep path the branch points come closer: |p| / |dp/ds|)
+    double rho = std::hypot(p0, y0) / std::hypot(1.0, p.dy0), p1;
+    if (prev_kink >= 0) rho = std::min(rho, p0 - prev_kink);
+    rho = std::max(rho, 1e-12 * hi);  // closer singularities carry no mass worth resolving; ensures progress
+    if (p0 == 0 && y0 == 0 && prev_kink < 0) {
+      double w = hi;
+      for (int it = 0; it < 40 && y_at(p, w) > 0.5 * w; ++it) w *= 0.5;
+      p1 = w;
+      rho = w / kGrade;
+    } else {
+      p1 = std::min(hi, p0 + kGrade * rho);
+    }
+    if (hi - p1 < 0.25 * kGrade * rho) p1 = hi;
+    // the path may steepen inside the panel (y ~ (s - a)^{3/2} after a kink, then fast): check at its end
+    for (int it = 0; it < 40 && p1 > p0; ++it) {
+      const double y1 = y_at(p, p1), r1 = std::hypot(p1, y1) / std::hypot(1.0, p.dy0);
+      if (p1 - p0 <= 2 * kGrade * std::max(r1, 1e-12 * hi)) break;
+      p1 = p0 + 0.5 * (p1 - p0);
+    }
+    // after a first breakpoint a = z_i: s = a + v^2, v linear in u (sqrt(s - a) = v is analytic); the other
+    // singularities s = 0 (the cost near t = 0, atan(q/a)) and s = -a sit at v = +-i sqrt(a), +-i sqrt(2a):
+    // v-panels no longer than kGrade |v0 + i sqrt(a)|
+    // (a first breakpoint merged into s = 0, za = 0, has no separate singularity: plain s-panels graded from 0)
+    if (p.sqrt_start) {
+      const double vv = std::sqrt(p0 - za), vmax = vv + kGrade * std::sqrt(vv * vv + za);
+      p1 = std::min(p1, za + vmax * vmax);
+    }
+    // every panel advances by at least 1e-12 of the piece (closer singularities carry no resolvable mass),
+    // and a call that would need more than kMaxPanels panels is an error, never a hang
+    p1 = std::min(hi, std::max(p1, p0 + 1e-12 * hi));
+    if (!(p1 > p0) || ++panels > kMaxPanels)
+      throw GeometryError("HOT_{1,1}: the radial transport quadrature did not converge (" +
+                          std::to_string(panels) + " panels on [" + std::to_string(p.lo) + ", " +
+                          std::to_string(hi) + "])");
+    return p1;
+  }
+
+  // The Gauss-Legendre nodes of the panel [p0, p1]: W, and with gradients the adjoints.
+  void integrate_panel(const Piece& p, double p0, double p1) {
+    const double si = p.si, za = p.za;
+    const bool sqrt_start = p.sqrt_start;
+    const double ds = p1 - p0;
+    const double v0 = sqrt_start ? std::sqrt(p0 - za) : 0, v1 = sqrt_start ? std::sqrt(p1 - za) : 0;
+    for (size_t q = 0; q < gl.x.size(); ++q) {
+      const double u = gl.x[q];
+      const double v = v0 + (v1 - v0) * u;
+      const double s = sqrt_start ? za + v * v : p0 + ds * u;
+      const double wq = sqrt_start ? gl.w[q] * (v1 - v0) * 2 * v : gl.w[q] * ds;
+      double dens;
+      const double x = evalX(s, dens, grad);
+      const double t = std::clamp((p.Ha + si * (x - p.Xa)) / N, p.lvl_lo, p.lvl_hi), xhat = si * dens / N;
+      const double y = Y.inverse(m, t), c = std::hypot(y, s);
+      W += wq * c * xhat;
+      if (grad && c > 0) {
+        const double kappa = -wq * (s / c) / N;
+        for (int j = 0; gx && j < X.n; ++j) {
+          gx[2 * j] += kappa * si * X.sb[size_t(j)] * w.pa[size_t(j)];
+          gx[2 * j + 1] += kappa * si * X.sa[size_t(j)] * w.pb[size_t(j)];
+        }
+        w.acc2[size_t(p.i)] += kappa;
+        beta += kappa * t;
+        if (p.gym > 0) {
+          const double coef = wq * xhat * (y / c) / p.gym;
+          w.acc0[size_t(m)] += coef;
+          w.acc1[size_t(m)] += coef * t;
+        }
+      }
+    }
+  }
+
+  // Gauss-Legendre panels on [lo, hi], graded so that every panel is no longer than the distance of its
+  // start to the nearest complex singularity of the integrand: the branch points s = +-i y of the cost
+  // sqrt(y^2 + s^2) and s = -a of the triangles' sqrt(s^2 - a^2) (a <= s), i.e. |(p, y(lo))| >= p.
+  void integrate_piece(Piece& p) {
+    double y0 = y_at(p, p.lo);
+    for (double p0 = p.lo; p0 < p.hi;) {
+      const double p1 = panel_end(p, p0, y0);
+      integrate_panel(p, p0, p1);
+      p0 = p1;
+      if (p0 < p.hi) y0 = y_at(p, p0);
+    }
+  }
+
+  // Knot segment i of X (sign si), cut at the preimages of Y's breakpoint levels.
+  void integrate_knot_segment(int i, double prev_kink) {
     const double si = X.sign[size_t(i)];
-    if (si == 0 || !(X.H[size_t(i) + 1] > X.H[size_t(i)])) continue;
     const double za = X.z[size_t(i)], zb = X.z[size_t(i) + 1], Xa = X.X[size_t(i)], Ha = X.H[size_t(i)];
     double lo = za, lvl_lo = Ha / N;
     const double lvl_end = X.H[size_t(i) + 1] / N;
     while (lvl_lo < lvl_end) {
       m = seg_at(Y, m, lvl_lo);
-      double hi = zb, lvl_hi = lvl_end;
+      Piece p{i, si, za, Xa, Ha, lo, zb, lvl_lo, lvl_end, prev_kink, 0.0, 0.0, 0.0, false};
       if (Y.T[size_t(m) + 1] < lvl_end && m + 1 < Y.n) {
-        // preimage of Y's breakpoint level: safeguarded Newton on H(s) = level N in [lo, zb]
-        lvl_hi = Y.T[size_t(m) + 1];
-        const double target = lvl_hi * N;
-        double L = lo, U = zb, s = lo + (zb - lo) * (lvl_hi - lvl_lo) / (lvl_end - lvl_lo);
-        for (int it = 0; it < 100; ++it) {
-          double dens;
-          const double f = Ha + si * (evalX(s, dens, false) - Xa) - target;
-          if (f > 0) U = s; else L = s;
-          const double fp = si * dens;
-          double sn = fp > 0 ? s - f / fp : 0.5 * (L + U);
-          if (!(sn > L && sn < U)) sn = 0.5 * (L + U);
-          if (std::abs(sn - s) <= 1e-16 * zb || U - L <= 1e-16 * zb) {
-            s = sn;
-            break;
-          }
-          s = sn;
-        }
-        hi = s;
+        p.lvl_hi = Y.T[size_t(m) + 1];
+        p.hi = level_preimage(p, zb, lvl_end);
       }
-      // Gauss-Legendre panels on [lo, hi], graded so that every panel is no longer than the distance of its
-      // start to the nearest complex singularity of the integrand: the branch points s = +-i y of the cost
-      // sqrt(y^2 + s^2) and s = -a of the triangles' sqrt(s^2 - a^2) (a <= s), i.e. |(p, y(lo))| >= p.
-      const double gym = std::abs(Y.g[size_t(m)]);
-      const double gym_ = std::abs(Y.g[size_t(m)]), yslope = gym_ > 0 ? Y.N / gym_ : 0.0;  // dy/dt
-      double dy0 = 0;  // dy/ds at the panel start
-      auto y_at = [&](double sp) {  // the quantile of Y matched to s, and dy/ds there
-        double dens;
-        const double tt = std::clamp((Ha + si * (evalX(sp, dens, false) - Xa)) / N, lvl_lo, lvl_hi);
-        dy0 = yslope * si * dens / N;
-        return Y.inverse(m, tt);
-      };
-      double y0 = y_at(lo);
-      for (double p0 = lo; p0 < hi;) {
-      // The cost sqrt(s^2 + y^2) has branch points near s = +-i y: panels no longer than half the distance of
-      // their start p = (p0, y(p0)) from the origin, divided by the path's speed. A path starting at the origin (y ~ k s^2) is analytic out to
-      // |s| ~ 1/k: its first panel ends where the chord slope y/s reaches 1/2.
-      // (along a steep path the branch points come closer: |p| / |dp/ds|)
-      double rho = std::hypot(p0, y0) / std::hypot(1.0, dy0), p1;
-      if (prev_kink >= 0) rho = std::min(rho, p0 - prev_kink);
-      rho = std::max(rho, 1e-12 * hi);  // closer singularities carry no mass worth resolving; ensures progress
-      if (p0 == 0 && y0 == 0 && prev_kink < 0) {
-        double w = hi;
-        for (int it = 0; it < 40 && y_at(w) > 0.5 * w; ++it) w *= 0.5;
-        p1 = w;
-        rho = w / kGrade;
-      } else {
-        p1 = std::min(hi, p0 + kGrade * rho);
-      }
-      if (hi - p1 < 0.25 * kGrade * rho) p1 = hi;
-      // the path may steepen inside the panel (y ~ (s - a)^{3/2} after a kink, then fast): check at its end
-      for (int it = 0; it < 40 && p1 > p0; ++it) {
-        const double y1 = y_at(p1), r1 = std::hypot(p1, y1) / std::hypot(1.0, dy0);
-        if (p1 - p0 <= 2 * kGrade * std::max(r1, 1e-12 * hi)) break;
-        p1 = p0 + 0.5 * (p1 - p0);
-      }
-      // after a first breakpoint a = z_i: s = a + v^2, v linear in u (sqrt(s - a) = v is analytic); the other
-      // singularities s = 0 (the cost near t = 0, atan(q/a)) and s = -a sit at v = +-i sqrt(a), +-i sqrt(2a):
-      // v-panels no longer than kGrade |v0 + i sqrt(a)|
-      // (a first breakpoint merged into s = 0, za = 0, has no separate singularity: plain s-panels graded from 0)
-      const bool sqrt_start = X.kink[size_t(i)] && za > 0;
-      if (sqrt_start) {
-        const double vv = std::sqrt(p0 - za), vmax = vv + kGrade * std::sqrt(vv * vv + za);
-        p1 = std::min(p1, za + vmax * vmax);
-      }
-      // every panel advances by at least 1e-12 of the piece (closer singularities carry no resolvable mass),
-      // and a call that would need more than kMaxPanels panels is an error, never a hang
-      p1 = std::min(hi, std::max(p1, p0 + 1e-12 * hi));
-      if (!(p1 > p0) || ++panels > kMaxPanels)
-        throw GeometryError("HOT_{1,1}: the radial transport quadrature did not converge (" +
-                            std::to_string(panels) + " panels on [" + std::to_string(lo) + ", " +
-                            std::to_string(hi) + "])");
-      const double ds = p1 - p0;
-      const double v0 = sqrt_start ? std::sqrt(p0 - za) : 0, v1 = sqrt_start ? std::sqrt(p1 - za) : 0;
-      for (size_t q = 0; q < gl.x.size(); ++q) {
-        const double u = gl.x[q];
-        const double v = v0 + (v1 - v0) * u;
-        const double s = sqrt_start ? za + v * v : p0 + ds * u;
-        const double wq = sqrt_start ? gl.w[q] * (v1 - v0) * 2 * v : gl.w[q] * ds;
-        double dens;
-        const double x = evalX(s, dens, grad);
-        const double t = std::clamp((Ha + si * (x - Xa)) / N, lvl_lo, lvl_hi), xhat = si * dens / N;
-        const double y = Y.inverse(m, t), c = std::hypot(y, s);
-        W += wq * c * xhat;
-        if (grad && c > 0) {
-          const double kappa = -wq * (s / c) / N;
-          for (int j = 0; gx && j < X.n; ++j) {
-            gx[2 * j] += kappa * si * X.sb[size_t(j)] * w.pa[size_t(j)];
-            gx[2 * j + 1] += kappa * si * X.sa[size_t(j)] * w.pb[size_t(j)];
-          }
-          w.acc2[size_t(i)] += kappa;
-          beta += kappa * t;
-          if (gym > 0) {
-            const double coef = wq * xhat * (y / c) / gym;
-            w.acc0[size_t(m)] += coef;
-            w.acc1[size_t(m)] += coef * t;
-          }
-        }
-      }
-      p0 = p1;
-      if (p0 < hi) y0 = y_at(p0);
-      }
-      lo = hi;
-      lvl_lo = lvl_hi;
+      p.gym = std::abs(Y.g[size_t(m)]);
+      const double gym_ = std::abs(Y.g[size_t(m)]);
+      p.yslope = gym_ > 0 ? Y.N / gym_ : 0.0;  // dy/dt
+      p.sqrt_start = X.kink[size_t(i)] && za > 0;
+      integrate_piece(p);
+      lo = p.hi;
+      lvl_lo = p.lvl_hi;
     }
   }
-  if (grad) {
+
+  // The terms of the gradient outside the panels: the sign changes of the density and N.
+  void add_knot_gradients(const RadialSpan& ys) {
     // sign changes of the density at knot q: dH(s)/dtheta += (sign_q-1 - sign_q) dX(z_q)/dtheta for s past z_q
     std::vector<double>& suffix = w.acc2;
     for (int i = K - 1; i >= 0; --i) suffix[size_t(i)] += suffix[size_t(i) + 1];
@@ -579,7 +655,39 @@ double w1_tri_seg(const RadialSpan& xs, const RadialSpan& ys, double* gx, double
     }
     if (gy) scatter_segments(Y, w.acc0.data(), w.acc1.data(), gy, ys.count);
   }
-  return W;
+
+  double run(const RadialSpan& ys) {
+    N = X.N;
+    if (grad) {
+      w.acc0.assign(size_t(Y.n), 0.0);
+      w.acc1.assign(size_t(Y.n), 0.0);
+      w.acc2.assign(size_t(K) + 1, 0.0);  // sum of kappa per sign segment
+      w.pa.resize(size_t(X.n));
+      w.pb.resize(size_t(X.n));
+    }
+    double prev_kink = -1;  // the last first-breakpoint a_j below the current knot segment (-1: none)
+    for (int i = 0; i < K; ++i) {
+      if (i > 0 && X.kink[size_t(i) - 1]) prev_kink = X.z[size_t(i) - 1];
+      const double si = X.sign[size_t(i)];
+      if (si == 0 || !(X.H[size_t(i) + 1] > X.H[size_t(i)])) continue;
+      integrate_knot_segment(i, prev_kink);
+    }
+    if (grad) add_knot_gradients(ys);
+    return W;
+  }
+};
+
+double w1_tri_seg(const RadialSpan& xs, const RadialSpan& ys, double* gx, double* gy, TransportWork& w, int nodes) {
+  TriangleDistribution& X = w.tri;
+  SegmentDistribution& Y = w.seg[1];
+  X.build(xs.legs, xs.count);
+  Y.build(ys.legs, ys.count);
+  if (!(X.N > 0)) {  // the triangle side has no mass: a Dirac at the centre, W1 = mean of G^-1
+    double W = 0;
+    for (int k = 0; k < Y.n; ++k) W += (Y.T[size_t(k) + 1] - Y.T[size_t(k)]) * 0.5 * (Y.y[size_t(k)] + Y.y[size_t(k) + 1]);
+    return W;
+  }
+  return TriSegTransport(w, gx, gy, nodes).run(ys);
 }
 
 }  // namespace

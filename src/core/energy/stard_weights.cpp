@@ -81,14 +81,18 @@ double stard_energy(const Mesh& mesh) {
 
 }  // namespace
 
-StarDResult stard_weights_global(const Mesh& mesh, SparseSolver solver) {
-  const int d = mesh.dim, s = d + 1, n = mesh.num_vertices(), m = mesh.num_simplices();
-  StarDResult res;
-  res.energy_before = stard_energy(mesh);
-  const std::vector<Affine> maps = affine_maps(mesh);
-  // Normal equations  K w = -g,  K = sum_T |T| J^T J,  g = sum_T |T| J^T r.  K 1 = 0 on every connected
-  // component (a constant added to all weights does not move any circumcentre): pin the first vertex of
-  // each component to 0 (drop its row and column, unit diagonal), solve, then restore the mean below.
+namespace {
+
+// The connected components of the mesh's vertices (comp: a representative vertex, -1 for an unreferenced
+// vertex) and the vertices whose weight the solve does not change (pinned: the first vertex of every
+// component, and the unreferenced ones).
+struct Components {
+  std::vector<int> comp;
+  std::vector<char> pinned;
+};
+
+Components pin_one_vertex_per_component(const Mesh& mesh) {
+  const int s = mesh.dim + 1, n = mesh.num_vertices(), m = mesh.num_simplices();
   std::vector<int> parent(static_cast<size_t>(n));
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int x) {
@@ -116,11 +120,13 @@ StarDResult stard_weights_global(const Mesh& mesh, SparseSolver solver) {
       pinned[size_t(i)] = 1;
     }
   }
-  // Row-wise assembly straight into compressed storage (K is symmetric, so its CSR arrays are its CSC
-  // arrays): every row gathers the contributions of its vertex's simplices in simplex order — parallel over
-  // rows and deterministic, without a triplet list to sort.
-  const detail::VertexIncidence inc(mesh);
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+  return {std::move(comp), std::move(pinned)};
+}
+
+// The number of entries of every row of K: the distinct unpinned vertices of the row's simplices (1, the
+// unit diagonal, for a pinned row).
+std::vector<int> row_sizes(const Mesh& mesh, const detail::VertexIncidence& inc, const std::vector<char>& pinned) {
+  const int s = mesh.dim + 1, n = mesh.num_vertices();
   std::vector<int> row_size(size_t(n), 1);
   tbb::parallel_for(tbb::blocked_range<int>(0, n, 512), [&](const tbb::blocked_range<int>& range) {
     std::vector<int> cols;
@@ -136,6 +142,18 @@ StarDResult stard_weights_global(const Mesh& mesh, SparseSolver solver) {
       row_size[size_t(i)] = int(std::unique(cols.begin(), cols.end()) - cols.begin());
     }
   });
+  return row_size;
+}
+
+// Row-wise assembly straight into compressed storage (K is symmetric, so its CSR arrays are its CSC
+// arrays): every row gathers the contributions of its vertex's simplices in simplex order — parallel over
+// rows and deterministic, without a triplet list to sort. rhs = -g.
+Eigen::SparseMatrix<double> assemble_normal_equations(const Mesh& mesh, const std::vector<Affine>& maps,
+                                                      const std::vector<char>& pinned, Eigen::VectorXd& rhs) {
+  const int d = mesh.dim, s = d + 1, n = mesh.num_vertices();
+  const detail::VertexIncidence inc(mesh);
+  rhs = Eigen::VectorXd::Zero(n);
+  const std::vector<int> row_size = row_sizes(mesh, inc, pinned);
   Eigen::SparseMatrix<double> Kr(n, n);
   {
     long nnz = 0;
@@ -185,6 +203,14 @@ StarDResult stard_weights_global(const Mesh& mesh, SparseSolver solver) {
       }
     }
   });
+  return Kr;
+}
+
+// K w = rhs by the chosen solver.
+Eigen::VectorXd solve_normal_equations(const Mesh& mesh, const Eigen::SparseMatrix<double>& Kr,
+                                       const Eigen::VectorXd& rhs, const std::vector<char>& pinned,
+                                       SparseSolver solver) {
+  const int n = mesh.num_vertices();
   Eigen::VectorXd w;
   if (solver == SparseSolver::conjugate_gradient) {
     // Warm start from the input weights (pinned entries 0), Jacobi preconditioner.
@@ -208,7 +234,12 @@ StarDResult stard_weights_global(const Mesh& mesh, SparseSolver solver) {
     if (ldlt.info() != Eigen::Success) throw GeometryError("*d weights: factorisation failed (Eigen LDLT)");
     w = ldlt.solve(rhs);
   }
-  // Gauge: per component, shift so that the mean equals the input's mean on that component.
+  return w;
+}
+
+// Gauge: per component, shift so that the mean equals the input's mean on that component.
+std::vector<double> restore_component_means(const Mesh& mesh, const std::vector<int>& comp, const Eigen::VectorXd& w) {
+  const int n = mesh.num_vertices();
   std::vector<double> in_sum(size_t(n), 0.0), out_sum(size_t(n), 0.0), count(size_t(n), 0.0);
   for (int i = 0; i < n; ++i) {
     const int c = comp[size_t(i)];
@@ -217,12 +248,29 @@ StarDResult stard_weights_global(const Mesh& mesh, SparseSolver solver) {
     out_sum[size_t(c)] += w(i);
     count[size_t(c)] += 1;
   }
-  res.weights.resize(size_t(n));
+  std::vector<double> weights(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     const int c = comp[size_t(i)];
-    res.weights[size_t(i)] = c < 0 ? (mesh.weights.empty() ? 0.0 : mesh.weights[size_t(i)])
-                                   : w(i) + (in_sum[size_t(c)] - out_sum[size_t(c)]) / count[size_t(c)];
+    weights[size_t(i)] = c < 0 ? (mesh.weights.empty() ? 0.0 : mesh.weights[size_t(i)])
+                               : w(i) + (in_sum[size_t(c)] - out_sum[size_t(c)]) / count[size_t(c)];
   }
+  return weights;
+}
+
+}  // namespace
+
+StarDResult stard_weights_global(const Mesh& mesh, SparseSolver solver) {
+  StarDResult res;
+  res.energy_before = stard_energy(mesh);
+  const std::vector<Affine> maps = affine_maps(mesh);
+  // Normal equations  K w = -g,  K = sum_T |T| J^T J,  g = sum_T |T| J^T r.  K 1 = 0 on every connected
+  // component (a constant added to all weights does not move any circumcentre): pin the first vertex of
+  // each component to 0 (drop its row and column, unit diagonal), solve, then restore the mean below.
+  const Components components = pin_one_vertex_per_component(mesh);
+  Eigen::VectorXd rhs;
+  const Eigen::SparseMatrix<double> Kr = assemble_normal_equations(mesh, maps, components.pinned, rhs);
+  const Eigen::VectorXd w = solve_normal_equations(mesh, Kr, rhs, components.pinned, solver);
+  res.weights = restore_component_means(mesh, components.comp, w);
   Mesh out = mesh;
   out.weights = res.weights;
   res.energy_after = stard_energy(out);
