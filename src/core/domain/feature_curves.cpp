@@ -206,16 +206,20 @@ std::vector<double> sample_feature_curves(const FeatureCurves& curves, double h,
   return out;
 }
 
-FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
-  FeatureFidelity out;
-  const int d = domain.dim(), s = mesh.dim + 1, n = mesh.num_vertices();
-  double lo[3], hi[3];
-  domain.bounding_box(lo, hi);
-  for (int c = 0; c < d; ++c) out.diagonal += (hi[c] - lo[c]) * (hi[c] - lo[c]);
-  out.diagonal = std::sqrt(out.diagonal);
-  const double tol = 1e-9 * out.diagonal, tol2 = tol * tol;
+namespace {
+
+// The mesh's edges (i * n + j, i < j), the vertices some simplex uses, and the longest edge into out.
+struct MeshEdges {
   std::unordered_set<long long> edges;
-  std::vector<char> used(size_t(n), 0);
+  std::vector<char> used;
+};
+
+MeshEdges mesh_edges(const Mesh& mesh, FeatureFidelity& out) {
+  const int s = mesh.dim + 1, n = mesh.num_vertices();
+  MeshEdges me;
+  std::unordered_set<long long>& edges = me.edges;
+  std::vector<char>& used = me.used;
+  used.assign(size_t(n), 0);
   for (int t = 0; t < mesh.num_simplices(); ++t) {
     const int* v = mesh.simplex(t);
     for (int a = 0; a < s; ++a) {
@@ -227,11 +231,13 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
       }
     }
   }
-  if (mesh.ambient_dim != d) return out;
-  const std::vector<double> corners = domain.corners();
-  out.corners = int(corners.size() / size_t(d));
-  const FeatureCurves curves(d, domain.feature_curves());
-  // vertices on the boundary, or on a curve inside the domain (2D)
+  return me;
+}
+
+// vertices on the boundary, or on a curve inside the domain (2D)
+std::vector<int> boundary_vertices(const Domain& domain, const Mesh& mesh, const std::vector<char>& used,
+                                   const FeatureCurves& curves, double tol2) {
+  const int d = domain.dim(), n = mesh.num_vertices();
   std::vector<int> boundary;
   const bool inside_curves = domain.interior_curve_length() > 0;
   for (int i = 0; i < n; ++i) {
@@ -242,7 +248,13 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
     if (inside_curves && s2 > tol2) curves.nearest(mesh.point(i), q, &s2);
     if (s2 <= tol2) boundary.push_back(i);
   }
-  // corners inside the domain (2D fixed points, isolated .poly vertices): their vertices count too
+  return boundary;
+}
+
+// corners inside the domain (2D fixed points, isolated .poly vertices): their vertices count too
+void add_inner_corner_vertices(const Domain& domain, const Mesh& mesh, const std::vector<char>& used,
+                               const std::vector<double>& corners, double tol2, std::vector<int>& boundary) {
+  const int d = domain.dim(), n = mesh.num_vertices();
   std::vector<double> inner_corners;
   for (size_t k = 0; k + size_t(d) <= corners.size(); k += size_t(d)) {
     double q[3], s2 = 0;
@@ -250,22 +262,26 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
     for (int c = 0; c < d; ++c) s2 += (q[c] - corners[k + size_t(c)]) * (q[c] - corners[k + size_t(c)]);
     if (s2 > tol2) inner_corners.insert(inner_corners.end(), corners.begin() + long(k), corners.begin() + long(k) + d);
   }
-  if (!inner_corners.empty()) {
-    std::vector<char> listed(size_t(n), 0);
-    for (int i : boundary) listed[size_t(i)] = 1;
-    for (int i = 0; i < n; ++i) {
-      if (!used[size_t(i)] || listed[size_t(i)]) continue;
-      for (size_t k = 0; k + size_t(d) <= inner_corners.size(); k += size_t(d)) {
-        double s2 = 0;
-        for (int c = 0; c < d; ++c) s2 += (inner_corners[k + size_t(c)] - mesh.point(i)[c]) * (inner_corners[k + size_t(c)] - mesh.point(i)[c]);
-        if (s2 <= tol2) {
-          boundary.push_back(i);
-          break;
-        }
+  if (inner_corners.empty()) return;
+  std::vector<char> listed(size_t(n), 0);
+  for (int i : boundary) listed[size_t(i)] = 1;
+  for (int i = 0; i < n; ++i) {
+    if (!used[size_t(i)] || listed[size_t(i)]) continue;
+    for (size_t k = 0; k + size_t(d) <= inner_corners.size(); k += size_t(d)) {
+      double s2 = 0;
+      for (int c = 0; c < d; ++c) s2 += (inner_corners[k + size_t(c)] - mesh.point(i)[c]) * (inner_corners[k + size_t(c)] - mesh.point(i)[c]);
+      if (s2 <= tol2) {
+        boundary.push_back(i);
+        break;
       }
     }
   }
-  std::vector<char> is_corner(size_t(n), 0);
+}
+
+// The boundary vertices on a corner (is_corner), and the corners with a vertex on them (out.corners_kept).
+std::vector<char> corner_vertices(const Mesh& mesh, int d, const std::vector<double>& corners,
+                                  const std::vector<int>& boundary, double tol2, FeatureFidelity& out) {
+  std::vector<char> is_corner(size_t(mesh.num_vertices()), 0);
   for (size_t k = 0; k + size_t(d) <= corners.size(); k += size_t(d)) {
     bool kept = false;
     for (int i : boundary) {
@@ -275,48 +291,84 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
     }
     out.corners_kept += kept ? 1 : 0;
   }
+  return is_corner;
+}
+
+// The Hausdorff distance between the mesh edge pa-pb and the part of curve c between arc parameters sa, sb
+// into out.hausdorff.
+// edge -> curve: points along the edge; curve -> edge: the polyline's points between the two vertices
+void chain_edge_hausdorff(const FeatureCurves& curves, int c, int d, const double* pa, const double* pb, double sa,
+                          double sb, FeatureFidelity& out) {
+  const auto& poly = curves.polyline(c);
+  double q[3];
+  for (int j = 1; j < 8; ++j) {
+    double x[3];
+    for (int i = 0; i < d; ++i) x[i] = pa[i] + (pb[i] - pa[i]) * j / 8.0;
+    out.hausdorff = std::max(out.hausdorff, std::sqrt(curves.project(c, x, q)));
+  }
+  double arc = 0;
+  for (size_t v = 0; v + size_t(d) <= poly.size(); v += size_t(d)) {
+    if (v > 0) arc += segment_length(d, &poly[v - size_t(d)], &poly[v]);
+    const bool inside = sb > sa ? (arc > sa && arc < sb) : (arc > sa || arc < sb);  // (wraps on a closed loop)
+    if (!inside) continue;
+    double t;
+    out.hausdorff = std::max(out.hausdorff, std::sqrt(closest_on_segment(d, pa, pb, &poly[v], t)));
+  }
+}
+
+// Curve c: the boundary vertices on it in arc order (on_curve), and every consecutive pair as a chain edge,
+// missing or measured.
+void measure_chain(const FeatureCurves& curves, int c, const Mesh& mesh, const std::unordered_set<long long>& edges,
+                   const std::vector<int>& boundary, const std::vector<char>& is_corner, double tol2,
+                   std::vector<char>& on_curve, FeatureFidelity& out) {
+  const int d = curves.dim(), n = mesh.num_vertices();
+  std::vector<std::pair<double, int>> chain;
+  double q[3];
+  for (int i : boundary)
+    if (curves.project(c, mesh.point(i), q) <= tol2) {
+      chain.emplace_back(curves.arc_parameter(c, mesh.point(i)), i);
+      if (!is_corner[size_t(i)]) on_curve[size_t(i)] = 1;
+    }
+  std::sort(chain.begin(), chain.end());
+  const bool closed = curves.closed(c);
+  const size_t pairs = chain.size() < 2 ? 0 : (closed ? chain.size() : chain.size() - 1);
+  for (size_t k = 0; k < pairs; ++k) {
+    const auto [sa, a] = chain[k];
+    const auto [sb, b] = chain[(k + 1) % chain.size()];
+    ++out.chain_edges;
+    if (!edges.count((long long)std::min(a, b) * n + std::max(a, b))) {
+      ++out.missing_edges;
+      out.missing.push_back({a, b, c, sa, sb});
+      continue;
+    }
+    const double* pa = mesh.point(a);
+    const double* pb = mesh.point(b);
+    out.longest_chain_edge = std::max(out.longest_chain_edge, segment_length(d, pa, pb));
+    chain_edge_hausdorff(curves, c, d, pa, pb, sa, sb, out);
+  }
+}
+
+}  // namespace
+
+FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
+  FeatureFidelity out;
+  const int d = domain.dim(), n = mesh.num_vertices();
+  double lo[3], hi[3];
+  domain.bounding_box(lo, hi);
+  for (int c = 0; c < d; ++c) out.diagonal += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+  out.diagonal = std::sqrt(out.diagonal);
+  const double tol = 1e-9 * out.diagonal, tol2 = tol * tol;
+  const MeshEdges me = mesh_edges(mesh, out);
+  if (mesh.ambient_dim != d) return out;
+  const std::vector<double> corners = domain.corners();
+  out.corners = int(corners.size() / size_t(d));
+  const FeatureCurves curves(d, domain.feature_curves());
+  std::vector<int> boundary = boundary_vertices(domain, mesh, me.used, curves, tol2);
+  add_inner_corner_vertices(domain, mesh, me.used, corners, tol2, boundary);
+  const std::vector<char> is_corner = corner_vertices(mesh, d, corners, boundary, tol2, out);
   out.curves = curves.size();
   std::vector<char> on_curve(size_t(n), 0);
-  for (int c = 0; c < curves.size(); ++c) {
-    std::vector<std::pair<double, int>> chain;
-    double q[3];
-    for (int i : boundary)
-      if (curves.project(c, mesh.point(i), q) <= tol2) {
-        chain.emplace_back(curves.arc_parameter(c, mesh.point(i)), i);
-        if (!is_corner[size_t(i)]) on_curve[size_t(i)] = 1;
-      }
-    std::sort(chain.begin(), chain.end());
-    const bool closed = curves.closed(c);
-    const size_t pairs = chain.size() < 2 ? 0 : (closed ? chain.size() : chain.size() - 1);
-    const auto& poly = curves.polyline(c);
-    for (size_t k = 0; k < pairs; ++k) {
-      const auto [sa, a] = chain[k];
-      const auto [sb, b] = chain[(k + 1) % chain.size()];
-      ++out.chain_edges;
-      if (!edges.count((long long)std::min(a, b) * n + std::max(a, b))) {
-        ++out.missing_edges;
-        out.missing.push_back({a, b, c, sa, sb});
-        continue;
-      }
-      const double* pa = mesh.point(a);
-      const double* pb = mesh.point(b);
-      out.longest_chain_edge = std::max(out.longest_chain_edge, segment_length(d, pa, pb));
-      // edge -> curve: points along the edge; curve -> edge: the polyline's points between the two vertices
-      for (int j = 1; j < 8; ++j) {
-        double x[3];
-        for (int i = 0; i < d; ++i) x[i] = pa[i] + (pb[i] - pa[i]) * j / 8.0;
-        out.hausdorff = std::max(out.hausdorff, std::sqrt(curves.project(c, x, q)));
-      }
-      double arc = 0;
-      for (size_t v = 0; v + size_t(d) <= poly.size(); v += size_t(d)) {
-        if (v > 0) arc += segment_length(d, &poly[v - size_t(d)], &poly[v]);
-        const bool inside = sb > sa ? (arc > sa && arc < sb) : (arc > sa || arc < sb);  // (wraps on a closed loop)
-        if (!inside) continue;
-        double t;
-        out.hausdorff = std::max(out.hausdorff, std::sqrt(closest_on_segment(d, pa, pb, &poly[v], t)));
-      }
-    }
-  }
+  for (int c = 0; c < curves.size(); ++c) measure_chain(curves, c, mesh, me.edges, boundary, is_corner, tol2, on_curve, out);
   out.curve_vertices = int(std::accumulate(on_curve.begin(), on_curve.end(), 0));
   return out;
 }

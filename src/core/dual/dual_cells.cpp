@@ -208,13 +208,20 @@ class Builder {
 
   // ---- 3D ----
   void build_3d() {
-    const int nf = cx_.count(2), ne = cx_.count(1), n = cx_.count(0);
-    // Dual segments of the triangles: [c(back), c(front)], front: the tetrahedron on the side of
-    // (b - a) x (c - a).
+    std::vector<int> face_tet;  // a (the) tetrahedron of each face, for the boundary
+    dual_segments_3d(face_tet);
+    dual_polygons_3d();
+    power_cells_3d(face_tet);
+  }
+
+  // Dual segments of the triangles: [c(back), c(front)], front: the tetrahedron on the side of
+  // (b - a) x (c - a).
+  void dual_segments_3d(std::vector<int>& face_tet) {
+    const int nf = cx_.count(2);
     Incidence faces;
     faces.build(nf, m_, 4, cx_.top_cells[2]);
     out_.segments.assign(size_t(2) * size_t(nf), -1);
-    std::vector<int> face_tet(size_t(nf), -1);  // a (the) tetrahedron of each face, for the boundary
+    face_tet.assign(size_t(nf), -1);  // a (the) tetrahedron of each face, for the boundary
     for (int f = 0; f < nf; ++f) {
       const int* abc = cx_.cells[2].data() + 3 * size_t(f);
       int front = -1, back = -1;
@@ -230,8 +237,26 @@ class Builder {
       out_.segments[2 * size_t(f)] = back >= 0 ? top(back) : point(2, f);
       out_.segments[2 * size_t(f) + 1] = front >= 0 ? top(front) : point(2, f);
     }
-    // Dual polygons of the edges: the tetrahedra around ab counter-clockwise about b - a, closed at a
-    // boundary edge by its two boundary triangles' circumcentres and its own.
+  }
+
+  // Local (k, l) of the other two vertices of t with (a, b, k, l) an even permutation of t's order:
+  // counter-clockwise about b - a from face abk to face abl.
+  void others(const int* ab, int t, int& k, int& l) const {
+    const int ia = local_of(t, ab[0]), ib = local_of(t, ab[1]);
+    int rest[2], r = 0;
+    for (int a = 0; a < 4; ++a)
+      if (a != ia && a != ib) rest[r++] = a;
+    const int p[4] = {ia, ib, rest[0], rest[1]};
+    if (even_permutation(p, 4))
+      k = rest[0], l = rest[1];
+    else
+      k = rest[1], l = rest[0];
+  }
+
+  // Dual polygons of the edges: the tetrahedra around ab counter-clockwise about b - a, closed at a
+  // boundary edge by its two boundary triangles' circumcentres and its own.
+  void dual_polygons_3d() {
+    const int ne = cx_.count(1);
     Incidence edges;
     edges.build(ne, m_, 6, cx_.top_cells[1]);
     out_.polygon_offsets.assign(1, 0);
@@ -239,54 +264,56 @@ class Builder {
     std::vector<int> chain;
     for (int e = 0; e < ne; ++e) {
       const int* ab = cx_.cells[1].data() + 2 * size_t(e);
-      // Local (k, l) of the other two vertices of t with (a, b, k, l) an even permutation of t's order:
-      // counter-clockwise about b - a from face abk to face abl.
-      auto others = [&](int t, int& k, int& l) {
-        const int ia = local_of(t, ab[0]), ib = local_of(t, ab[1]);
-        int rest[2], r = 0;
-        for (int a = 0; a < 4; ++a)
-          if (a != ia && a != ib) rest[r++] = a;
-        const int p[4] = {ia, ib, rest[0], rest[1]};
-        if (even_permutation(p, 4))
-          k = rest[0], l = rest[1];
-        else
-          k = rest[1], l = rest[0];
-      };
-      auto next = [&](int t) { int k, l; others(t, k, l); return cx_.neighbors[size_t(4 * t + k)]; };  // across abl
-      auto prev = [&](int t) { int k, l; others(t, k, l); return cx_.neighbors[size_t(4 * t + l)]; };  // across abk
+      auto next = [&](int t) { int k, l; others(ab, t, k, l); return cx_.neighbors[size_t(4 * t + k)]; };  // across abl
+      auto prev = [&](int t) { int k, l; others(ab, t, k, l); return cx_.neighbors[size_t(4 * t + l)]; };  // across abk
       const int count = edges.count(e);
       const int t0 = edges.simplex[size_t(edges.offsets[size_t(e)])];
       const bool closed = walk_fan(t0, count, prev, next, chain);
       if (int(chain.size()) != count)
         throw GeometryError("dual cells: the tetrahedra around edge " + vertex_list(ab, 2) +
                             " are not one fan (the mesh is not a manifold there)");
-      if (!closed) {
-        int k, l;
-        others(chain.front(), k, l);
-        out_.polygon_points.push_back(point(2, cx_.top_cells[2][size_t(4 * chain.front() + l)]));  // face abk
-        out_.polygon_triangles.push_back(cx_.top_cells[2][size_t(4 * chain.front() + l)]);
-      }
-      for (int c : chain) {
-        out_.polygon_points.push_back(top(c));
-        int k, l;
-        others(c, k, l);
-        out_.polygon_triangles.push_back(cx_.top_cells[2][size_t(4 * c + k)]);  // face abl, towards the next
-      }
-      out_.polygon_triangle_offsets.push_back(int(out_.polygon_triangles.size()));
-      if (!closed) {
-        int k, l;
-        others(chain.back(), k, l);
-        out_.polygon_points.push_back(point(2, cx_.top_cells[2][size_t(4 * chain.back() + k)]));  // face abl
-        out_.polygon_points.push_back(point(1, e));
-      }
-      out_.polygon_offsets.push_back(int(out_.polygon_points.size()));
+      add_edge_polygon(e, ab, chain, closed);
     }
-    // Power cells: the polygons of the edges at v, outward (reversed when v is the edge's second vertex),
-    // and at a boundary vertex the quadrilaterals [v, c(vp), c(f), c(vq)] of its boundary triangles f.
-    std::vector<int> vertex_edges_offsets(size_t(n) + 1, 0);
+  }
+
+  // The polygon of edge e = ab from its fan of tetrahedra (chain), and the triangles between them.
+  void add_edge_polygon(int e, const int* ab, const std::vector<int>& chain, bool closed) {
+    if (!closed) {
+      int k, l;
+      others(ab, chain.front(), k, l);
+      out_.polygon_points.push_back(point(2, cx_.top_cells[2][size_t(4 * chain.front() + l)]));  // face abk
+      out_.polygon_triangles.push_back(cx_.top_cells[2][size_t(4 * chain.front() + l)]);
+    }
+    for (int c : chain) {
+      out_.polygon_points.push_back(top(c));
+      int k, l;
+      others(ab, c, k, l);
+      out_.polygon_triangles.push_back(cx_.top_cells[2][size_t(4 * c + k)]);  // face abl, towards the next
+    }
+    out_.polygon_triangle_offsets.push_back(int(out_.polygon_triangles.size()));
+    if (!closed) {
+      int k, l;
+      others(ab, chain.back(), k, l);
+      out_.polygon_points.push_back(point(2, cx_.top_cells[2][size_t(4 * chain.back() + k)]));  // face abl
+      out_.polygon_points.push_back(point(1, e));
+    }
+    out_.polygon_offsets.push_back(int(out_.polygon_points.size()));
+  }
+
+  // Per vertex (CSR): its edges, and its boundary triangles.
+  struct VertexStars {
+    std::vector<int> edges_offsets, edges, boundary_faces_offsets, boundary_faces;
+  };
+
+  VertexStars vertex_stars() const {
+    const int nf = cx_.count(2), ne = cx_.count(1), n = cx_.count(0);
+    VertexStars st;
+    std::vector<int>& vertex_edges_offsets = st.edges_offsets;
+    std::vector<int>& boundary_faces_offsets = st.boundary_faces_offsets;
+    vertex_edges_offsets.assign(size_t(n) + 1, 0);
     for (int e = 0; e < ne; ++e)
       for (int a = 0; a < 2; ++a) ++vertex_edges_offsets[size_t(cx_.cells[1][2 * size_t(e) + size_t(a)]) + 1];
-    std::vector<int> boundary_faces_offsets(size_t(n) + 1, 0);
+    boundary_faces_offsets.assign(size_t(n) + 1, 0);
     for (int f = 0; f < nf; ++f)
       if (cx_.boundary[2][size_t(f)])
         for (int a = 0; a < 3; ++a) ++boundary_faces_offsets[size_t(cx_.cells[2][3 * size_t(f) + size_t(a)]) + 1];
@@ -294,30 +321,39 @@ class Builder {
       vertex_edges_offsets[size_t(v) + 1] += vertex_edges_offsets[size_t(v)];
       boundary_faces_offsets[size_t(v) + 1] += boundary_faces_offsets[size_t(v)];
     }
-    std::vector<int> vertex_edges(size_t(vertex_edges_offsets.back())), boundary_faces(size_t(boundary_faces_offsets.back()));
+    st.edges.resize(size_t(vertex_edges_offsets.back()));
+    st.boundary_faces.resize(size_t(boundary_faces_offsets.back()));
     {
       std::vector<int> fill(vertex_edges_offsets.begin(), vertex_edges_offsets.end() - 1);
       for (int e = 0; e < ne; ++e)
         for (int a = 0; a < 2; ++a) {
           const int v = cx_.cells[1][2 * size_t(e) + size_t(a)];
-          vertex_edges[size_t(fill[size_t(v)]++)] = e;
+          st.edges[size_t(fill[size_t(v)]++)] = e;
         }
       std::vector<int> fillf(boundary_faces_offsets.begin(), boundary_faces_offsets.end() - 1);
       for (int f = 0; f < nf; ++f)
         if (cx_.boundary[2][size_t(f)])
           for (int a = 0; a < 3; ++a) {
             const int v = cx_.cells[2][3 * size_t(f) + size_t(a)];
-            boundary_faces[size_t(fillf[size_t(v)]++)] = f;
+            st.boundary_faces[size_t(fillf[size_t(v)]++)] = f;
           }
     }
+    return st;
+  }
+
+  // Power cells: the polygons of the edges at v, outward (reversed when v is the edge's second vertex),
+  // and at a boundary vertex the quadrilaterals [v, c(vp), c(f), c(vq)] of its boundary triangles f.
+  void power_cells_3d(const std::vector<int>& face_tet) {
+    const int n = cx_.count(0);
+    const VertexStars st = vertex_stars();
     out_.cell_offsets.assign(1, 0);
     for (int v = 0; v < n; ++v) {
-      const int e0 = vertex_edges_offsets[size_t(v)], e1 = vertex_edges_offsets[size_t(v) + 1];
-      const int f0 = boundary_faces_offsets[size_t(v)], f1 = boundary_faces_offsets[size_t(v) + 1];
+      const int e0 = st.edges_offsets[size_t(v)], e1 = st.edges_offsets[size_t(v) + 1];
+      const int f0 = st.boundary_faces_offsets[size_t(v)], f1 = st.boundary_faces_offsets[size_t(v) + 1];
       if (e1 > e0) {
         out_.cell_points.push_back(e1 - e0 + f1 - f0);
         for (int r = e0; r < e1; ++r) {
-          const int e = vertex_edges[size_t(r)];
+          const int e = st.edges[size_t(r)];
           const int p0 = out_.polygon_offsets[size_t(e)], p1 = out_.polygon_offsets[size_t(e) + 1];
           out_.cell_points.push_back(p1 - p0);
           if (cx_.cells[1][2 * size_t(e)] == v)
@@ -325,25 +361,28 @@ class Builder {
           else
             for (int p = p1 - 1; p >= p0; --p) out_.cell_points.push_back(out_.polygon_points[size_t(p)]);
         }
-        for (int r = f0; r < f1; ++r) {
-          const int f = boundary_faces[size_t(r)], t = face_tet[size_t(f)];
-          const int* fv = cx_.cells[2].data() + 3 * size_t(f);
-          int p = -1, q = -1;
-          for (int a = 0; a < 3; ++a)
-            if (fv[a] != v) (p < 0 ? p : q) = fv[a];
-          const int iv = local_of(t, v), ip = local_of(t, p), iq = local_of(t, q), ix = 6 - iv - ip - iq;
-          const int perm[4] = {iv, ip, iq, ix};
-          if (even_permutation(perm, 4)) std::swap(p, q);  // (p - v) x (q - v) must point away from x
-          const int lp = local_edge(3, iv, local_of(t, p)), lq = local_edge(3, iv, local_of(t, q));
-          out_.cell_points.push_back(4);
-          out_.cell_points.push_back(point(0, v));
-          out_.cell_points.push_back(point(1, cx_.top_cells[1][size_t(6 * t + lp)]));
-          out_.cell_points.push_back(point(2, f));
-          out_.cell_points.push_back(point(1, cx_.top_cells[1][size_t(6 * t + lq)]));
-        }
+        for (int r = f0; r < f1; ++r) add_boundary_quadrilateral(v, st.boundary_faces[size_t(r)], face_tet);
       }
       out_.cell_offsets.push_back(int64_t(out_.cell_points.size()));
     }
+  }
+
+  // The quadrilateral [v, c(vp), c(f), c(vq)] of boundary triangle f at v, facing out of its tetrahedron.
+  void add_boundary_quadrilateral(int v, int f, const std::vector<int>& face_tet) {
+    const int t = face_tet[size_t(f)];
+    const int* fv = cx_.cells[2].data() + 3 * size_t(f);
+    int p = -1, q = -1;
+    for (int a = 0; a < 3; ++a)
+      if (fv[a] != v) (p < 0 ? p : q) = fv[a];
+    const int iv = local_of(t, v), ip = local_of(t, p), iq = local_of(t, q), ix = 6 - iv - ip - iq;
+    const int perm[4] = {iv, ip, iq, ix};
+    if (even_permutation(perm, 4)) std::swap(p, q);  // (p - v) x (q - v) must point away from x
+    const int lp = local_edge(3, iv, local_of(t, p)), lq = local_edge(3, iv, local_of(t, q));
+    out_.cell_points.push_back(4);
+    out_.cell_points.push_back(point(0, v));
+    out_.cell_points.push_back(point(1, cx_.top_cells[1][size_t(6 * t + lp)]));
+    out_.cell_points.push_back(point(2, f));
+    out_.cell_points.push_back(point(1, cx_.top_cells[1][size_t(6 * t + lq)]));
   }
 };
 
