@@ -188,22 +188,33 @@ target_include_directories(hot_report PUBLIC apps)
 target_link_libraries(hot_report PUBLIC hot_core)
 target_compile_options(hot_report PRIVATE ${HOT_WARNINGS})
 
-# The paper's experiments (Section 5) with their baselines; `hot experiment NAME` runs them.
-add_library(hot_experiments STATIC
+# Progress bar, signal handling and -q / -v of the command-line tools (`hot`, hot_experiments).
+add_library(hot_cli_progress STATIC apps/cli/progress.cpp)
+target_include_directories(hot_cli_progress PUBLIC apps)
+target_compile_options(hot_cli_progress PRIVATE ${HOT_WARNINGS})
+
+# The paper's experiments (Section 5) with their baselines: a library (tests/apps unit-test its helpers) and
+# the executable hot_experiments NAME. Not installed: like hot_mesh3 (the CGAL Mesh_3 baselines two of them
+# run, itself outside `all`) it reproduces docs/results.md from this source tree (make experiments / results,
+# CGAL's demo data in data/external); the installed package is the library and the `hot` tool.
+add_library(hot_experiments_lib STATIC
   apps/experiments/registry.cpp apps/experiments/common.cpp apps/experiments/experiments_2d.cpp
   apps/experiments/condition.cpp apps/experiments/convergence.cpp apps/experiments/laplace.cpp
   apps/experiments/stars.cpp apps/experiments/sphere.cpp apps/experiments/tetweights.cpp
   apps/experiments/mesh3_3d.cpp)
-target_include_directories(hot_experiments PUBLIC apps)
-target_link_libraries(hot_experiments PUBLIC hot_optimize hot_report)
+target_include_directories(hot_experiments_lib PUBLIC apps)
+target_link_libraries(hot_experiments_lib PUBLIC hot_optimize hot_report)
+target_compile_options(hot_experiments_lib PRIVATE ${HOT_WARNINGS})
+add_executable(hot_experiments apps/experiments/main.cpp)
+target_link_libraries(hot_experiments PRIVATE hot_experiments_lib hot_cli_progress CLI11::CLI11)
 target_compile_options(hot_experiments PRIVATE ${HOT_WARNINGS})
 
 # Command-line tool.
 add_executable(hot
-  apps/cli/main.cpp apps/cli/progress.cpp apps/cli/triangulate_command.cpp apps/cli/optimize_command.cpp
+  apps/cli/main.cpp apps/cli/triangulate_command.cpp apps/cli/optimize_command.cpp
   apps/cli/weights_command.cpp apps/cli/stats_command.cpp apps/cli/energy_command.cpp apps/cli/convert_command.cpp
-  apps/cli/experiment_command.cpp apps/cli/dual_command.cpp)
-target_link_libraries(hot PRIVATE hot_experiments CLI11::CLI11)
+  apps/cli/dual_command.cpp)
+target_link_libraries(hot PRIVATE hot_optimize hot_report hot_cli_progress CLI11::CLI11)
 target_compile_options(hot PRIVATE ${HOT_WARNINGS})
 install(TARGETS hot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -276,12 +287,13 @@ if(HOT_BUILD_TESTS)
   hot_test_executable(hot_optimize_tests hot::optimize
     tests/optimize/optimize_test.cpp tests/optimize/optimize_stages_test.cpp tests/optimize/features_test.cpp tests/optimize/stard_weights_test.cpp
     tests/optimize/degeneracy_test.cpp tests/optimize/sizing_optimize_test.cpp)
-  # The applications' tests run the `hot` binary.
-  hot_test_executable(hot_apps_tests hot_experiments
+  # The applications' tests run the `hot` and hot_experiments binaries.
+  hot_test_executable(hot_apps_tests hot_experiments_lib
     tests/apps/cli_test.cpp tests/apps/cli_formats_test.cpp tests/apps/hostile_input_test.cpp tests/apps/experiments_test.cpp
     tests/apps/experiments3d_test.cpp)
-  target_compile_definitions(hot_apps_tests PRIVATE HOT_BINARY="$<TARGET_FILE:hot>")
-  add_dependencies(hot_apps_tests hot)
+  target_compile_definitions(hot_apps_tests PRIVATE HOT_BINARY="$<TARGET_FILE:hot>"
+                                                    HOT_EXPERIMENTS_BINARY="$<TARGET_FILE:hot_experiments>")
+  add_dependencies(hot_apps_tests hot hot_experiments)
   set(HOT_ISA_OBJECTS "")
   foreach(isa ${HOT_ISAS})
     list(APPEND HOT_ISA_OBJECTS $<TARGET_OBJECTS:hot_isa_${isa}>)

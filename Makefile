@@ -65,7 +65,7 @@ bench: build data
 bench-peer: build
 	bash bench/peer_bench.sh $(BUILD)
 
-# The paper's experiments (hot experiment NAME), reduced runs, with the CGAL Mesh_3 baselines (own target).
+# The paper's experiments (build/hot_experiments NAME), reduced runs, with the CGAL Mesh_3 baselines (own target).
 experiments: build data
 	QUICK=1 bash apps/experiments/make-results.sh $(BUILD)
 

@@ -86,7 +86,6 @@ void add_triangulate_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_optimize_command(CLI::App& app);
 void add_weights_command(CLI::App& app);
-void add_experiment_command(CLI::App& app);
 void add_dual_command(CLI::App& app);
 
 // hot dual's --only (and --ascii) as export options; `--dual OUT` of optimize and weights writes everything.

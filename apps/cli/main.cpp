@@ -31,7 +31,6 @@ int main(int argc, char** argv) {
   hot::cli::add_convert_command(app);
   hot::cli::add_optimize_command(app);
   hot::cli::add_weights_command(app);
-  hot::cli::add_experiment_command(app);
   hot::cli::add_dual_command(app);
   hot::cli::install_signal_handlers();
   try {

@@ -1,6 +1,7 @@
 #pragma once
 // A progress bar on stderr, drawn only when stderr is a terminal; and Ctrl-C handling that asks long runs to
-// stop cleanly (they then write the best result so far).
+// stop cleanly (they then write the best result so far). Shared by `hot` and hot_experiments (the library
+// hot_cli_progress).
 #include <atomic>
 #include <chrono>
 #include <ostream>
@@ -37,8 +38,8 @@ class ProgressBar {
 
 // Signals (SIGINT, SIGTERM, SIGHUP; a batch scheduler sends SIGTERM before it kills, a closed terminal
 // SIGHUP). main() installs the handlers once, for every command:
-//  - a command that polls (install_interrupt_handler: optimize, weights, experiment) stops after its current
-//    step on the first signal and writes the best result so far; a second signal exits at once;
+//  - a command that polls (install_interrupt_handler: optimize, weights, hot_experiments) stops after its
+//    current step on the first signal and writes the best result so far; a second signal exits at once;
 //  - any other command exits at once with 128 + the signal;
 //  - while an OutputSection is alive (the outputs are being written) no signal interrupts: the write is
 //    completed, then the process exits with 128 + the signal (or, for a polling command's first signal,

@@ -1,6 +1,6 @@
 #pragma once
 // The paper's experiments (Section 5) as runnable functions, side by side with the baselines users have today
-// (CVT, ODT, CGAL Mesh_3's lloyd/odt/exude). `hot experiment NAME` is a thin layer over these.
+// (CVT, ODT, CGAL Mesh_3's lloyd/odt/exude). `hot_experiments NAME` (main.cpp) is a thin layer over these.
 //
 // Each experiment returns rows (one JSON object per method and size, columns in a fixed order), writes its
 // plots (SVG) and meshes under options.out_dir, and records the paper's numbers it is compared with.

@@ -99,7 +99,7 @@ std::string to_markdown(const Result& r, const std::string& relative_to) {
   for (const auto& e : registry())
     if (r.experiment == e.name) title += " — " + std::string(e.description);
   out << "## " << title << "\n\n";
-  out << "`hot experiment " << r.experiment << "`\n\n";
+  out << "`hot_experiments " << r.experiment << "`\n\n";
   out << "|";
   for (const auto& c : cols) out << " " << c << " |";
   out << "\n|";

@@ -202,11 +202,19 @@ TEST(Cli, Hot11EnergyOptionRunsAndIsReported) {
 }
 
 TEST(Cli, EveryCommandHasHelp) {
-  for (const char* c : {"", "stats ", "optimize ", "weights ", "triangulate ", "convert ", "experiment ", "dual "}) {
+  for (const char* c : {"", "stats ", "optimize ", "weights ", "triangulate ", "convert ", "energy ", "dual "}) {
     const Result r = hot(std::string(c) + "--help");
     EXPECT_EQ(r.exit_code, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
   }
+}
+
+// The paper's experiments are their own executable (hot_experiments, tests/apps/experiments_test.cpp), not
+// a command of the installed tool.
+TEST(Cli, HasNoExperimentCommand) {
+  const Result r = hot("experiment condition --quick");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(hot("--help").out.find("experiment"), std::string::npos);
 }
 
 // -q and -v are accepted by every command, before or after its name: -q drops the notes ("wrote X") and

@@ -1,9 +1,12 @@
 // The 2D experiments (laplace, condition, stars), their helpers and the SVG plot writer.
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -12,6 +15,7 @@
 #include <numbers>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -229,7 +233,7 @@ TEST(Experiments, StarsQuickStar2HotBeatsCvt) {
 
 TEST(Experiments, ConditionQuickCliJson) {
   const fs::path out = scratch() / "cli", json = scratch() / "condition.json";
-  const std::string cmd = std::string(HOT_BINARY) + " experiment condition --quick --json --out " + out.string() +
+  const std::string cmd = std::string(HOT_EXPERIMENTS_BINARY) + " condition --quick --json --out " + out.string() +
                           " >" + json.string() + " 2>/dev/null </dev/null";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
@@ -247,4 +251,52 @@ TEST(Experiments, ConditionQuickCliJson) {
   EXPECT_GT(wx["min_dual_edge"].get<double>(), cvt["min_dual_edge"].get<double>());
   EXPECT_TRUE(fs::exists(out / "condition" / "result.json"));
   EXPECT_TRUE(fs::exists(out / "condition" / "condition.svg"));
+}
+
+// ---- the executable ---------------------------------------------------------------------------------------
+
+// hot_experiments --help names every experiment, one per line ("  NAME: ..."; make-results.sh reads them); an
+// unknown name is a usage error.
+TEST(ExperimentsCli, HelpListsEveryExperiment) {
+  const fs::path out = scratch() / "help.txt";
+  const std::string bin = HOT_EXPERIMENTS_BINARY;
+  int status = std::system((bin + " --help >" + out.string() + " 2>&1 </dev/null").c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  std::ifstream in(out);
+  std::stringstream help;
+  help << in.rdbuf();
+  EXPECT_NE(help.str().find("Usage"), std::string::npos) << help.str();
+  for (const auto& e : registry())
+    EXPECT_NE(help.str().find(std::string("\n  ") + e.name + ": "), std::string::npos) << e.name << "\n" << help.str();
+  status = std::system((bin + " nosuch >/dev/null 2>&1 </dev/null").c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2);
+}
+
+// A signal stops a run after its current step, as for hot optimize: the rows so far are written to
+// NAME/result.json, and the exit code is 128 + the signal.
+TEST(ExperimentsCli, SigtermWritesTheRowsSoFarAndExitsWith128PlusTheSignal) {
+  const fs::path out = scratch() / "signal";
+  fs::remove_all(out);
+  std::vector<std::string> argv = {HOT_EXPERIMENTS_BINARY, "laplace", "--quick", "--json", "--out", out.string()};
+  std::vector<char*> cargv;
+  for (auto& a : argv) cargv.push_back(a.data());
+  cargv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    dup2(devnull, 1);
+    dup2(devnull, 2);
+    execv(cargv[0], cargv.data());
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  std::ifstream in(out / "laplace" / "result.json");
+  ASSERT_TRUE(in.good());
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["experiment"], "laplace");
 }
