@@ -194,9 +194,9 @@ target_include_directories(hot_cli_progress PUBLIC apps)
 target_compile_options(hot_cli_progress PRIVATE ${HOT_WARNINGS})
 
 # The paper's experiments (Section 5) with their baselines: a library (tests/apps unit-test its helpers) and
-# the executable hot_experiments NAME. Not installed: like hot_mesh3 (the CGAL Mesh_3 baselines two of them
-# run, itself outside `all`) it reproduces docs/results.md from this source tree (make experiments / results,
-# CGAL's demo data in data/external); the installed package is the library and the `hot` tool.
+# the executable hot_experiments NAME. Not installed, like hot_mesh3 (the CGAL Mesh_3 baselines that sphere
+# and tetweights run): it reproduces docs/results.md from this source tree (make experiments / results; CGAL's
+# demo data in data/external). The installed package is the library and the `hot` tool.
 add_library(hot_experiments_lib STATIC
   apps/experiments/registry.cpp apps/experiments/common.cpp apps/experiments/experiments_2d.cpp
   apps/experiments/condition.cpp apps/experiments/convergence.cpp apps/experiments/laplace.cpp
