@@ -287,10 +287,11 @@ if(HOT_BUILD_TESTS)
   hot_test_executable(hot_optimize_tests hot::optimize
     tests/optimize/optimize_test.cpp tests/optimize/optimize_stages_test.cpp tests/optimize/features_test.cpp tests/optimize/stard_weights_test.cpp
     tests/optimize/degeneracy_test.cpp tests/optimize/sizing_optimize_test.cpp)
-  # The applications' tests run the `hot` and hot_experiments binaries.
+  # The applications' tests run the `hot` binary.
   hot_test_executable(hot_apps_tests hot_experiments_lib
     tests/apps/cli_test.cpp tests/apps/cli_formats_test.cpp tests/apps/hostile_input_test.cpp tests/apps/experiments_test.cpp
     tests/apps/experiments3d_test.cpp)
+  # ... and hot_experiments (tests/apps/experiments_test.cpp).
   target_compile_definitions(hot_apps_tests PRIVATE HOT_BINARY="$<TARGET_FILE:hot>"
                                                     HOT_EXPERIMENTS_BINARY="$<TARGET_FILE:hot_experiments>")
   add_dependencies(hot_apps_tests hot hot_experiments)
