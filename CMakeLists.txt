@@ -146,7 +146,8 @@ add_library(hot_cgal STATIC
   src/cgal/triangulation/regular_triangulation.cpp src/cgal/triangulation/regular_triangulation_2.cpp
   src/cgal/triangulation/regular_triangulation_3.cpp src/cgal/triangulation/spatial_order.cpp
   src/cgal/triangulation/cgal_circumcenter.cpp src/cgal/triangulation/cgal_info.cpp
-  src/cgal/surface_domain.cpp src/cgal/surface_grid.cpp src/cgal/make_domain.cpp)
+  src/cgal/surface_domain.cpp src/cgal/surface_grid.cpp src/cgal/surface_regions.cpp
+  src/cgal/make_domain.cpp)
 add_library(hot::cgal ALIAS hot_cgal)
 target_link_libraries(hot_cgal PUBLIC hot_core PRIVATE CGAL::CGAL)
 target_compile_options(hot_cgal PRIVATE ${HOT_WARNINGS})

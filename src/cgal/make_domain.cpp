@@ -14,17 +14,18 @@ namespace hot {
 namespace {
 const char* const kDomainKinds =
     "disk, square, lshape, ball, box, a polygon file (.poly, .xy, .txt, .csv) or a closed triangle surface file "
-    "(.off, .obj, .stl, .ply, .mesh)";
+    "(.off, .obj, .stl, .ply, .mesh, .msh, .vtu)";
 }  // namespace
 
 std::unique_ptr<Domain> make_domain(const std::string& spec, const FeatureOptions& features) {
   std::string kind = std::filesystem::path(spec).extension().string();
   for (char& c : kind) c = char(std::tolower(static_cast<unsigned char>(c)));
-  const bool surface = kind == ".off" || kind == ".obj" || kind == ".stl" || kind == ".ply" || kind == ".mesh";
+  const bool surface = kind == ".off" || kind == ".obj" || kind == ".stl" || kind == ".ply" || kind == ".mesh" ||
+                       kind == ".msh" || kind == ".vtu";
   const bool polygon = kind == ".poly" || kind == ".xy" || kind == ".txt" || kind == ".csv" || spec == "lshape";
   if (!features.curves_file.empty() && !surface && !polygon)
     throw Error("--features " + features.curves_file + ": feature polylines are for surface domains (.off, .obj, .stl, "
-                ".ply, .mesh) and polygon domains (.poly, .xy, .txt, .csv, lshape); '" + spec + "' has its features built in");
+                ".ply, .mesh, .msh, .vtu) and polygon domains (.poly, .xy, .txt, .csv, lshape); '" + spec + "' has its features built in");
   // polygon domains: the polylines (2 coordinates per point) are constraints inside
   PolygonFeatures constraints;
   if (!features.curves_file.empty() && polygon) constraints.curves = read_polylines(features.curves_file, 2);
@@ -34,7 +35,7 @@ std::unique_ptr<Domain> make_domain(const std::string& spec, const FeatureOption
   std::string ext = std::filesystem::path(spec).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".poly" || ext == ".xy" || ext == ".txt" || ext == ".csv") return read_polygon_domain(spec, constraints);
-  if (ext == ".off" || ext == ".obj" || ext == ".stl" || ext == ".ply" || ext == ".mesh") return make_mesh_domain(spec, features);
+  if (surface) return make_mesh_domain(spec, features);
   if (ext.empty()) throw Error("unknown domain '" + spec + "' (expected " + kDomainKinds + ")");
   throw InputError(spec, 0, "unknown domain file type '" + ext + "' (expected " + kDomainKinds + ")");
 }

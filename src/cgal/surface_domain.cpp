@@ -10,7 +10,6 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
@@ -28,6 +27,7 @@
 
 #include "../core/domain/polygon_domain.hpp"
 #include "surface_grid.hpp"
+#include "surface_regions.hpp"
 #include "../core/domain/sampling.hpp"
 #include "hot/core/error.hpp"
 #include "hot/core/io.hpp"
@@ -65,12 +65,21 @@ double signed_volume(const std::vector<Point>& pts, const Tri& t) {
   return CGAL::scalar_product(a - CGAL::ORIGIN, CGAL::cross_product(b - CGAL::ORIGIN, c - CGAL::ORIGIN)) / 6.0;
 }
 
-// What validation hands to the domain: the triangles oriented outward (cavities inward), the volume.
+// What validation hands to the domain: the boundary triangles oriented outward (cavities inward), the volume;
+// the triangles between two volumes of the domain (interfaces, e.g. a Gmsh fragment's shared face); for every
+// boundary triangle its input ref (the patch it belongs to: an STL solid, a Gmsh physical surface, a Medit ref;
+// empty when the input has none) and the volume it bounds (1, 2, ...: the regions of the domain); notes for
+// people (what was repaired).
 struct Prepared {
   std::vector<Point> points;  // indexed like the input vertices (duplicates merged onto their first copy)
   std::vector<Tri> tris;
+  std::vector<int> refs, volume_of;
+  std::vector<Tri> interfaces;
+  std::vector<std::array<int, 2>> interface_volumes;  // the volumes on its front and back
+  int volumes = 0;
   double volume = 0;
   int components = 0;
+  std::vector<std::string> notes;
 };
 
 struct EdgeUse {
@@ -98,12 +107,14 @@ class SurfacePreparation {
   Prepared run() {
     load_points();
     collect_triangles(coincident_vertices());
+    drop_repeated_triangles();
     check_triangles();
+    check_self_intersections();
+    orient_by_regions(detail::surface_regions(out_.points, out_.tris, name_, base_));
     TriangleComponents components(out_.tris.size());
     check_edges(components);
     check_vertex_fans();
-    check_self_intersections();
-    orient_components(components);
+    measure_volume(components);
     return std::move(out_);
   }
 
@@ -157,6 +168,7 @@ class SurfacePreparation {
     if (mesh.dim == 2) {
       for (int s = 0; s < m; ++s)
         tris.push_back({rep[size_t(mesh.simplex(s)[0])], rep[size_t(mesh.simplex(s)[1])], rep[size_t(mesh.simplex(s)[2])]});
+      if (mesh.simplex_refs.size() == size_t(m)) out_.refs = mesh.simplex_refs;
     } else {
       // boundary faces of a tet mesh, oriented by the tetrahedra
       std::map<std::array<int, 3>, std::pair<int, Tri>> faces;
@@ -179,6 +191,36 @@ class SurfacePreparation {
         if (value.first == 1) tris.push_back(value.second);
     }
     if (tris.empty()) fail("no triangles");
+  }
+
+  // Triangles that welding left with a repeated vertex (zero-length edges: nothing to bound), and second copies
+  // of a triangle, are dropped, as CGAL's repair_polygon_soup does; said in a note.
+  void drop_repeated_triangles() {
+    std::vector<Tri>& tris = out_.tris;
+    std::map<Tri, size_t> seen;
+    std::vector<Tri> kept;
+    std::vector<int> kept_refs;
+    size_t needles = 0, copies = 0;
+    for (size_t t = 0; t < tris.size(); ++t) {
+      const Tri& f = tris[t];
+      if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) {
+        ++needles;
+        continue;
+      }
+      Tri key = f;
+      std::sort(key.begin(), key.end());
+      if (!seen.try_emplace(key, t).second) {
+        ++copies;
+        continue;
+      }
+      kept.push_back(f);
+      if (!out_.refs.empty()) kept_refs.push_back(out_.refs[t]);
+    }
+    if (needles + copies == 0) return;
+    tris = std::move(kept);
+    if (!out_.refs.empty()) out_.refs = std::move(kept_refs);
+    out_.notes.push_back("dropped " + plural(needles, "triangle", "triangles") + " with a repeated vertex and " +
+                         plural(copies, "repeated triangle", "repeated triangles"));
   }
 
   // Every triangle has three distinct, non-collinear vertices.
@@ -269,20 +311,55 @@ class SurfacePreparation {
     }
   }
 
-  // ---- self-intersections
+  // ---- self-intersections, of the whole soup (before the regions, which assume none)
   void check_self_intersections() const {
-    const SM sm = build_surface_mesh(out_.points, out_.tris, name_);
-    std::vector<std::pair<SM::Face_index, SM::Face_index>> pairs;
-    CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(pairs),
-                                                      CGAL::parameters::maximum_number(1));
-    if (!pairs.empty())
-      fail("the surface intersects itself (e.g. triangles " + std::to_string(std::min(size_t(pairs[0].first), size_t(pairs[0].second))) +
-           " and " + std::to_string(std::max(size_t(pairs[0].first), size_t(pairs[0].second))) + ")");
+    const std::pair<int, int> pair = detail::first_self_intersection(out_.points, out_.tris);
+    if (pair.first >= 0)
+      fail("the surface intersects itself (e.g. triangles " + std::to_string(pair.first) + " and " +
+           std::to_string(pair.second) + ")");
   }
 
-  // ---- components: each oriented outward, then those nested in an odd number of others inward
-  void orient_components(TriangleComponents& components) {
-    std::vector<Tri>& tris = out_.tris;
+  // ---- orientation from the regions the triangles bound: each boundary triangle's front faces out of the domain
+  // (regions of odd depth: surface_regions.hpp), so cavities face inwards; triangles between two volumes of the
+  // domain are interfaces. A note says how many triangles were turned.
+  void orient_by_regions(const detail::SurfaceRegions& regions) {
+    std::vector<Tri> boundary;
+    std::vector<int> refs, volume_of;
+    std::vector<int> volume_index(size_t(regions.count) + 1, 0);
+    for (int r = 1; r <= regions.count; ++r)
+      if (regions.in_domain(r)) volume_index[size_t(r)] = ++out_.volumes;
+    size_t turned = 0;
+    for (size_t t = 0; t < out_.tris.size(); ++t) {
+      Tri f = out_.tris[t];
+      const auto [front_region, back_region] = regions.sides[t];
+      const bool front_in = regions.in_domain(front_region), back_in = regions.in_domain(back_region);
+      if (front_in && back_in) {
+        out_.interfaces.push_back(f);
+        out_.interface_volumes.push_back({volume_index[size_t(front_region)], volume_index[size_t(back_region)]});
+        continue;
+      }
+      if (!front_in && !back_in) continue;  // between two cavities, or a cavity and the outside
+      if (front_in) std::swap(f[1], f[2]), ++turned;
+      boundary.push_back(f);
+      volume_of.push_back(volume_index[size_t(front_in ? front_region : back_region)]);
+      if (!out_.refs.empty()) refs.push_back(out_.refs[t]);
+    }
+    if (boundary.empty()) fail("the surface encloses no volume");
+    out_.tris = std::move(boundary);
+    out_.refs = std::move(refs);
+    out_.volume_of = std::move(volume_of);
+    if (turned > 0)
+      out_.notes.push_back("oriented " + plural(turned, "triangle", "triangles") +
+                           " the other way round, so that every boundary triangle faces out of the volume");
+    if (out_.volumes > 1)
+      out_.notes.push_back(std::to_string(out_.volumes) + " volumes, " +
+                           plural(out_.interfaces.size(), "triangle", "triangles") + " between them");
+  }
+
+  // The volume inside: per connected component of the boundary, the signed volume of its cones from the origin
+  // (outer components positive, cavities negative).
+  void measure_volume(TriangleComponents& components) {
+    const std::vector<Tri>& tris = out_.tris;
     std::vector<int> comp(tris.size());
     std::map<int, int> comp_index;
     for (size_t t = 0; t < tris.size(); ++t)
@@ -291,31 +368,8 @@ class SurfacePreparation {
     out_.components = nc;
     std::vector<double> vol(size_t(nc), 0.0);
     for (size_t t = 0; t < tris.size(); ++t) vol[size_t(comp[t])] += signed_volume(out_.points, tris[t]);
-    const std::vector<int> depth = nesting_depths(comp, nc);
-    for (size_t t = 0; t < tris.size(); ++t) {
-      const int c = comp[t];
-      const bool outward = depth[size_t(c)] % 2 == 0;
-      if ((vol[size_t(c)] < 0) == outward) std::swap(tris[t][1], tris[t][2]);
-    }
-    for (int c = 0; c < nc; ++c) out_.volume += (depth[size_t(c)] % 2 == 0 ? 1.0 : -1.0) * std::abs(vol[size_t(c)]);
+    for (int c = 0; c < nc; ++c) out_.volume += vol[size_t(c)];
     if (!(out_.volume > 0)) fail("the surface encloses no volume");
-  }
-
-  // The number of other components each component lies inside.
-  std::vector<int> nesting_depths(const std::vector<int>& comp, int nc) const {
-    const std::vector<Tri>& tris = out_.tris;
-    std::vector<int> depth(size_t(nc), 0);
-    if (nc > 1) {
-      std::vector<std::vector<Tri>> parts(static_cast<size_t>(nc));
-      for (size_t t = 0; t < tris.size(); ++t) parts[size_t(comp[t])].push_back(tris[t]);
-      for (int d = 0; d < nc; ++d) {
-        const SM part = build_surface_mesh(out_.points, parts[size_t(d)], name_);
-        const Side side(part);
-        for (int c = 0; c < nc; ++c)
-          if (c != d && side(out_.points[size_t(parts[size_t(c)][0][0])]) == CGAL::ON_BOUNDED_SIDE) ++depth[size_t(c)];
-      }
-    }
-    return depth;
   }
 };
 
@@ -329,6 +383,12 @@ class SurfaceDomain final : public Domain {
       : name_(std::move(name)),
         points_(std::move(prep.points)),
         tris_(std::move(prep.tris)),
+        refs_(std::move(prep.refs)),
+        volume_of_(std::move(prep.volume_of)),
+        interfaces_(std::move(prep.interfaces)),
+        interface_volumes_(std::move(prep.interface_volumes)),
+        notes_(std::move(prep.notes)),
+        volumes_(prep.volumes),
         volume_(prep.volume),
         sm_(build_surface_mesh(points_, tris_, name_)),
         tree_(faces(sm_).first, faces(sm_).second, sm_, get(CGAL::vertex_point, sm_)),
@@ -358,6 +418,7 @@ class SurfaceDomain final : public Domain {
     if (features.fit == FeatureFit::exact) corners_at_bends();
     find_patches();
     convex_ = prep.components == 1 && locally_convex();
+    if (volumes_ > 1) build_volume_tests();
   }
 
   int dim() const override { return 3; }
@@ -402,6 +463,21 @@ class SurfaceDomain final : public Domain {
     out[0] = q.x(), out[1] = q.y(), out[2] = q.z();
   }
   std::vector<std::vector<double>> feature_curves() const override { return curve_points_; }
+  // The volumes (regions of the domain) as refs of the tetrahedra, and the patches' refs for the boundary faces.
+  bool has_regions() const override { return true; }
+  int region_of(const double* x) const override {
+    if (volumes_ <= 1) return 1;
+    const Point p = query(x);
+    for (size_t v = 0; v < volume_sides_.size(); ++v)
+      if ((*volume_sides_[v])(p) != CGAL::ON_UNBOUNDED_SIDE) return int(v) + 1;
+    return 0;
+  }
+  bool has_face_refs() const override { return true; }
+  int face_ref(const double* x) const override {
+    double q[3];
+    return patch_ref_[size_t(project_to_boundary_patch(x, q))];
+  }
+  std::vector<std::string> notes() const override { return notes_; }
 
   double volume() const override { return volume_; }
   double boundary_measure() const override { return area_; }
@@ -477,9 +553,11 @@ class SurfaceDomain final : public Domain {
       return nrm / std::sqrt(nrm.squared_length());
     };
     std::map<int, std::vector<int>> adj;  // feature graph
+    // sharp edges, and the edges between patches of different input refs (CAD faces, physical surfaces)
+    auto different_refs = [&](int t0, int t1) { return !refs_.empty() && refs_[size_t(t0)] != refs_[size_t(t1)]; };
     for (const auto& [e, ts] : edge_tris) {
       if (ts.size() != 2) continue;
-      if (normal(ts[0]) * normal(ts[1]) < cos_bound) {
+      if (different_refs(ts[0], ts[1]) || normal(ts[0]) * normal(ts[1]) < cos_bound) {
         feature_edges_.insert(e);
         adj[e.first].push_back(e.second);
         adj[e.second].push_back(e.first);
@@ -656,6 +734,10 @@ class SurfaceDomain final : public Domain {
       }
       ++patches;
     }
+    patch_ref_.assign(size_t(patches), 0);
+    for (int p = 0; p < patches; ++p) patch_ref_[size_t(p)] = p + 1;
+    if (!refs_.empty())  // a patch's input ref: that of its first triangle (a patch spans one ref but for --features)
+      for (size_t t = tris_.size(); t-- > 0;) patch_ref_[size_t(patch_of_tri_[t])] = refs_[t];
     std::vector<std::vector<SM::Face_index>> faces_of(static_cast<size_t>(patches));
     for (size_t t = 0; t < tris_.size(); ++t) faces_of[size_t(patch_of_tri_[t])].push_back(SM::Face_index(SM::size_type(t)));
     for (const auto& f : faces_of) {
@@ -755,7 +837,31 @@ class SurfaceDomain final : public Domain {
   std::string name_;
   std::vector<Point> points_;
   std::vector<Tri> tris_;
+  std::vector<int> refs_, volume_of_;  // per triangle: its input ref (or none), the volume it bounds
+  std::vector<Tri> interfaces_;        // triangles between two volumes
+  std::vector<std::array<int, 2>> interface_volumes_;
+  std::vector<std::string> notes_;
+  int volumes_ = 1;
+  // One inside test per volume when there are several (its boundary triangles and interfaces, facing out).
+  void build_volume_tests() {
+    for (int v = 1; v <= volumes_; ++v) {
+      std::vector<Tri> faces;
+      for (size_t t = 0; t < tris_.size(); ++t)
+        if (volume_of_[t] == v) faces.push_back(tris_[t]);
+      for (size_t t = 0; t < interfaces_.size(); ++t) {
+        Tri f = interfaces_[t];
+        if (interface_volumes_[t][0] == v) std::swap(f[1], f[2]);  // its front faced v: turned to face out of it
+        if (interface_volumes_[t][0] == v || interface_volumes_[t][1] == v) faces.push_back(f);
+      }
+      volume_meshes_.push_back(std::make_unique<SM>(build_surface_mesh(points_, faces, name_ + " (volume " + std::to_string(v) + ")")));
+      volume_sides_.push_back(std::make_unique<Side>(*volume_meshes_.back(), K()));
+    }
+  }
+
   detail::SurfaceGrid grid_;
+  std::vector<int> patch_ref_;
+  std::vector<std::unique_ptr<SM>> volume_meshes_;
+  std::vector<std::unique_ptr<Side>> volume_sides_;
   double volume_ = 0, area_ = 0, tol_ = 0;
   bool convex_ = false;
   std::array<double, 3> lo_{}, hi_{};

@@ -192,6 +192,7 @@ JobResult mesh_domain(const JobOptions& o) {
   std::unique_ptr<Domain> made = o.domain ? nullptr : make_domain(o.domain_spec, o.features);
   const Domain& given = o.domain ? *o.domain : *made;
   const int dim = given.dim();
+  for (const std::string& text : given.notes()) note(o, given.name() + ": " + text);
   if (o.check_domain) o.check_domain(given);
   r.options = parsed_options(o, dim);
   const bool sampled = o.init_mesh.empty() && o.points.empty();

@@ -616,6 +616,13 @@ Soup cube(double lo = -1, double hi = 1, bool outward = true) {
   return s;
 }
 
+// The box [x0, x1] x [y0, y1] x [z0, z1], as cube() orders it.
+Soup box(double x0, double x1, double y0, double y1, double z0, double z1) {
+  Soup s = cube(0, 1);
+  for (auto& v : s.v) v = {v[0] == 0 ? x0 : x1, v[1] == 0 ? y0 : y1, v[2] == 0 ? z0 : z1};
+  return s;
+}
+
 Soup merge(Soup a, const Soup& b) {
   const int off = int(a.v.size());
   a.v.insert(a.v.end(), b.v.begin(), b.v.end());
@@ -757,6 +764,43 @@ TEST(SampleElimination, ExactCountNoGapsAndRoomForTheFixedPoints) {
   EXPECT_TRUE(hot::detail::eliminate_samples(candidates, {}, 2, 0, r_max).empty());
 }
 
+// A soup with triangles facing either way is oriented by the regions it bounds, and says so.
+TEST(SurfaceDomain, MixedOrientationsAreTurnedOutward) {
+  Soup flipped = cube();
+  std::swap(flipped.f[3][1], flipped.f[3][2]);
+  std::swap(flipped.f[8][1], flipped.f[8][2]);
+  const auto d = hot::make_surface_domain(to_mesh(flipped), "flipped");
+  EXPECT_NEAR(d->volume(), 8.0, 1e-12);
+  EXPECT_TRUE(inside3(*d, 0.5, 0.5, 0.5));
+  EXPECT_FALSE(inside3(*d, 1.5, 0, 0));
+  ASSERT_EQ(d->notes().size(), 1u);
+  EXPECT_NE(d->notes()[0].find("oriented 2 triangles the other way round"), std::string::npos) << d->notes()[0];
+  // all inward: the same domain
+  const auto inward = hot::make_surface_domain(to_mesh(cube(-1, 1, false)), "inward");
+  EXPECT_NEAR(inward->volume(), 8.0, 1e-12);
+}
+
+// Two boxes sharing a face (a Gmsh fragment; here the face twice, once from each box: one copy is dropped) are
+// two volumes: the tetrahedra's refs, one inside test each.
+TEST(SurfaceDomain, TouchingVolumesAreRegions) {
+  const Soup two = merge(box(0, 1, 0, 1, 0, 1), box(1, 3, 0, 1, 0, 1));
+  const auto d = hot::make_surface_domain(to_mesh(two), "two");
+  EXPECT_NEAR(d->volume(), 3.0, 1e-12);
+  EXPECT_NEAR(d->boundary_measure(), 2 * 3.0 + 2 * 3.0 + 2 * 1.0, 1e-12);  // the shared face is inside
+  EXPECT_TRUE(d->has_regions());
+  const double a[3] = {0.5, 0.5, 0.5}, b[3] = {2.5, 0.5, 0.5}, out[3] = {4, 0.5, 0.5};
+  EXPECT_EQ(d->region_of(a), 1);
+  EXPECT_EQ(d->region_of(b), 2);
+  EXPECT_EQ(d->region_of(out), 0);
+  EXPECT_TRUE(inside3(*d, 1.0, 0.5, 0.5));  // on the shared face: inside the domain
+  bool said = false;
+  for (const std::string& note : d->notes()) said = said || note.find("2 volumes") != std::string::npos;
+  EXPECT_TRUE(said);
+  // a single volume: every tetrahedron in volume 1
+  const auto one = hot::make_surface_domain(to_mesh(cube()), "one");
+  EXPECT_EQ(one->region_of(a), 1);
+}
+
 TEST(SurfaceDomain, CavityByEvenOdd) {
   const auto d = hot::make_surface_domain(to_mesh(merge(cube(-2, 2), cube(-1, 1))), "shell");
   EXPECT_NEAR(d->volume(), 64.0 - 8.0, 1e-12);
@@ -780,16 +824,15 @@ TEST(SurfaceDomain, Errors) {
                               {open_path + ": the surface is open: 3 boundary edges (e.g. between vertices"});
 
   Soup fin = cube();
-  fin.v.push_back({0, 0, 3});
-  fin.f.push_back({0, 1, 8});  // a third triangle at the edge 0-1
+  fin.v.push_back({0, -3, -3});
+  fin.f.push_back({0, 1, 8});  // a third triangle at the edge 0-1: a flap, open at its other two edges
   const std::string fin_path = dir.write("fin.off", off_text(fin));
-  expect_error<GeometryError>([&] { hot::make_domain(fin_path); },
-                              {fin_path + ": non-manifold edge between vertices 0 and 1", "3 triangles"});
+  expect_error<GeometryError>([&] { hot::make_domain(fin_path); }, {fin_path + ": the surface is open: 2 boundary edges"});
 
-  Soup flipped = cube();
-  std::swap(flipped.f[3][1], flipped.f[3][2]);
-  const std::string flipped_path = dir.write("flipped.off", off_text(flipped));
-  expect_error<GeometryError>([&] { hot::make_domain(flipped_path); }, {flipped_path + ": ", "inconsistently oriented"});
+  // two boxes touching along an edge only: the volume's boundary has four triangles at it
+  Soup edge = merge(box(0, 1, 0, 1, 0, 1), box(1, 2, 1, 2, 0, 1));
+  expect_error<GeometryError>([&] { hot::make_surface_domain(to_mesh(edge), "edge"); },
+                              {"edge: non-manifold edge between vertices", "4 triangles"});
 
   // two cubes sharing one corner vertex: every edge fine, the vertex pinches
   Soup pinch = cube(0, 1);

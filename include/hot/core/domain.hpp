@@ -74,6 +74,16 @@ class Domain {
     (void)x;
     return 0;
   }
+  // Refs of the boundary faces (3D; Mesh::boundary_faces): the ref of the boundary patch closest to x (a surface
+  // domain's patch: its input ref, an STL solid's number, a Gmsh physical surface's tag, a Medit ref, else the
+  // patch's number from 1). has_face_refs: whether the domain gives them (else no boundary faces are written).
+  virtual bool has_face_refs() const { return false; }
+  virtual int face_ref(const double* x) const {
+    (void)x;
+    return 1;
+  }
+  // What making the domain repaired or decided, for people (e.g. "oriented 12 triangles the other way round").
+  virtual std::vector<std::string> notes() const { return {}; }
   virtual int patch_count() const { return 1; }
   // The closest point of the boundary to x, and the patch it is on.
   virtual int project_to_boundary_patch(const double* x, double* out) const {
@@ -199,8 +209,10 @@ struct PolygonFeatures {
 };
 
 // Sets mesh.simplex_refs to the domain's region (Domain::region_of) at every simplex's centroid, when the domain
-// has regions; and in 2D, when the domain has edge refs, mesh.boundary_faces to the mesh's boundary edges and
-// its edges along constraints, with their Domain::edge_ref (else leaves the mesh as it is).
+// has regions; in 2D, when the domain has edge refs, mesh.boundary_faces to the mesh's boundary edges and its
+// edges along constraints, with their Domain::edge_ref; in 3D, when the domain has face refs, to the mesh's
+// boundary triangles (oriented outward) and the triangles between tetrahedra of different refs, with their
+// Domain::face_ref (else leaves the mesh as it is).
 void assign_region_refs(const Domain& domain, Mesh& mesh);
 std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> loops, std::string name,
                                             const VertexNamer& namer = {}, const PolygonFeatures& features = {});

@@ -1,6 +1,7 @@
 // Feature curves: polylines with closest-point queries, and their sampling at a spacing
 // (include/hot/core/domain.hpp).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -11,6 +12,7 @@
 #include <unordered_set>
 
 #include "hot/core/domain.hpp"
+#include "hot/core/geometry.hpp"
 #include "hot/core/error.hpp"
 
 namespace hot {
@@ -468,6 +470,46 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
   return out;
 }
 
+namespace {
+
+// The boundary triangles of a tetrahedral mesh (facets of one tetrahedron, oriented outward) and the triangles
+// between tetrahedra of different refs (interfaces, once each), as mesh.boundary_faces with the domain's face
+// refs (face_ref at their centroids), in the order of their sorted vertices.
+void assign_face_refs(const Domain& domain, Mesh& mesh) {
+  const int m = mesh.num_simplices();
+  std::map<std::array<int, 3>, std::pair<std::array<int, 3>, int>> facets;  // sorted -> (outward, tets seen)
+  std::map<std::array<int, 3>, int> first_tet;
+  for (int t = 0; t < m; ++t) {
+    const int* v = mesh.simplex(t);
+    double pts[12];
+    for (int a = 0; a < 4; ++a) std::copy_n(mesh.point(v[a]), 3, pts + 3 * a);
+    const bool positive = signed_volume(3, pts) > 0;
+    const std::array<std::array<int, 3>, 4> faces = {{{v[1], v[2], v[3]}, {v[0], v[3], v[2]}, {v[0], v[1], v[3]}, {v[0], v[2], v[1]}}};
+    for (std::array<int, 3> f : faces) {
+      if (!positive) std::swap(f[1], f[2]);
+      std::array<int, 3> key = f;
+      std::sort(key.begin(), key.end());
+      auto [it, fresh] = facets.try_emplace(key, f, 0);
+      ++it->second.second;
+      if (fresh) first_tet[key] = t;
+      else if (!mesh.simplex_refs.empty() && mesh.simplex_refs[size_t(first_tet[key])] != mesh.simplex_refs[size_t(t)])
+        it->second.second = -1;  // an interface: kept whatever else is seen
+    }
+  }
+  mesh.boundary_faces.clear();
+  mesh.boundary_face_refs.clear();
+  for (const auto& [key, value] : facets) {
+    if (value.second != 1 && value.second != -1) continue;
+    double c[3] = {0, 0, 0};
+    for (int v : value.first)
+      for (int k = 0; k < 3; ++k) c[k] += mesh.point(v)[k] / 3;
+    mesh.boundary_faces.insert(mesh.boundary_faces.end(), value.first.begin(), value.first.end());
+    mesh.boundary_face_refs.push_back(domain.face_ref(c));
+  }
+}
+
+}  // namespace
+
 void assign_region_refs(const Domain& domain, Mesh& mesh) {
   if (mesh.ambient_dim != domain.dim()) return;
   const int d = mesh.ambient_dim, s = mesh.dim + 1, m = mesh.num_simplices();
@@ -480,6 +522,7 @@ void assign_region_refs(const Domain& domain, Mesh& mesh) {
       mesh.simplex_refs[size_t(t)] = domain.region_of(c);
     }
   }
+  if (d == 3 && mesh.dim == 3 && domain.has_face_refs()) return assign_face_refs(domain, mesh);
   if (d != 2 || mesh.dim != 2 || !domain.has_edge_refs()) return;
   // boundary edges: in one triangle; constraint edges: along a constraint
   std::map<std::pair<int, int>, int> uses;
