@@ -1,8 +1,10 @@
 // Stereolithography .stl (read only), ASCII or binary.
 //
-// A file is binary when its size is exactly 84 + 50 * (the triangle count stored at byte 80); otherwise
-// it must be ASCII ("solid ... facet normal ... outer loop vertex x y z (x3) endloop endfacet ... endsolid",
-// possibly several solids one after the other). Corners with exactly the same coordinates (compared as
+// A file is binary when its size is exactly 84 + 50 * (the triangle count stored at byte 80), or when it is
+// several such blocks one after the other (Gmsh's binary STL with one solid per surface); otherwise it must be
+// ASCII ("solid ... facet normal ... outer loop vertex x y z (x3) endloop endfacet ... endsolid", possibly
+// several solids one after the other). With several solids (or blocks), each triangle's ref (Mesh::simplex_refs)
+// is the number of its solid, from 1: the patches of a surface domain. Corners with exactly the same coordinates (compared as
 // doubles, so 0 and -0 are the same) are merged into one vertex, in order of first appearance. Triangles
 // that become degenerate by the merge are kept; hot::validate_mesh reports them.
 #include <array>
@@ -49,19 +51,43 @@ class VertexMerger {
 
 std::string str(std::string_view s) { return std::string(s); }
 
-ReadResult finish(VertexMerger& merger, std::vector<int> simplices) {
+// The mesh of the merged corners; with several solids, each triangle's ref is its solid's number (from 1).
+ReadResult finish(VertexMerger& merger, std::vector<int> simplices, std::vector<int> solid_of) {
   ReadResult result;
   const int simplex_dim = simplices.empty() ? 0 : 2;
   result.mesh = assemble(std::move(merger.coords()), 3, std::move(simplices), simplex_dim);
+  if (!solid_of.empty() && solid_of.back() > 1) result.mesh.simplex_refs = std::move(solid_of);
   return result;
 }
 
-ReadResult read_binary(const std::string& path, const std::string& bytes, uint32_t count) {
+// The triangle counts of binary STL blocks filling the file exactly: one block, or (Gmsh's binary STL with one
+// solid per surface) several complete blocks one after the other, each with its own header; empty otherwise.
+std::vector<uint32_t> binary_blocks(const std::string& bytes) {
+  std::vector<uint32_t> counts;
+  uint64_t at = 0;
+  while (at + 84 <= bytes.size()) {
+    uint32_t count;
+    std::memcpy(&count, bytes.data() + at + 80, 4);
+    if constexpr (std::endian::native == std::endian::big) count = __builtin_bswap32(count);
+    at += 84 + 50 * uint64_t(count);
+    counts.push_back(count);
+  }
+  if (at != bytes.size()) counts.clear();
+  return counts;
+}
+
+ReadResult read_binary(const std::string& path, const std::string& bytes, const std::vector<uint32_t>& blocks) {
   VertexMerger merger;
-  std::vector<int> simplices;
-  simplices.reserve(size_t(count) * 3);
-  for (uint32_t t = 0; t < count; ++t) {
-    const char* record = bytes.data() + 84 + size_t(t) * 50;
+  std::vector<int> simplices, solid_of;
+  uint64_t total = 0;
+  for (uint32_t c : blocks) total += c;
+  simplices.reserve(size_t(total) * 3);
+  uint64_t block_start = 0;
+  uint32_t t = 0;  // the triangle's number in the file
+  for (size_t b = 0; b < blocks.size(); ++b, block_start += 84 + 50 * uint64_t(blocks[b - 1]))
+    for (uint32_t k = 0; k < blocks[b]; ++k, ++t) {
+    const char* record = bytes.data() + block_start + 84 + size_t(k) * 50;
+    solid_of.push_back(int(b) + 1);
     for (int corner = 0; corner < 3; ++corner) {
       std::array<double, 3> p;
       for (int c = 0; c < 3; ++c) {
@@ -79,7 +105,7 @@ ReadResult read_binary(const std::string& path, const std::string& bytes, uint32
       simplices.push_back(merger.add(p));
     }
   }
-  return finish(merger, std::move(simplices));
+  return finish(merger, std::move(simplices), std::move(solid_of));
 }
 
 ReadResult read_ascii(const std::string& path, const std::string& text) {
@@ -92,11 +118,12 @@ ReadResult read_ascii(const std::string& path, const std::string& text) {
     if (token != word)
       throw InputError(path, cur.line(), std::string("expected '") + word + "', got '" + str(token) + "'");
   };
-  bool any_solid = false;
+  int solids = 0;
+  std::vector<int> solid_of;
   while (cur.next_token(token)) {
     if (token != "solid")
       throw InputError(path, cur.line(), "expected 'solid', got '" + str(token) + "'");
-    any_solid = true;
+    ++solids;
     cur.consume_line();  // the solid's name
     for (;;) {
       if (!cur.next_token(token)) throw InputError(path, cur.line(), "file ends before 'endsolid'");
@@ -132,21 +159,17 @@ ReadResult read_ascii(const std::string& path, const std::string& text) {
       if (corners != 3)
         throw InputError(path, cur.line(), "expected 3 vertices in the facet, got " + std::to_string(corners));
       expect("endfacet");
+      solid_of.push_back(solids);
     }
   }
-  if (!any_solid) throw InputError(path, 0, "empty file");
-  return finish(merger, std::move(simplices));
+  if (solids == 0) throw InputError(path, 0, "empty file");
+  return finish(merger, std::move(simplices), std::move(solid_of));
 }
 
 }  // namespace
 
 ReadResult read_stl(const std::string& path, const std::string& bytes) {
-  if (bytes.size() >= 84) {
-    uint32_t count;
-    std::memcpy(&count, bytes.data() + 80, 4);
-    if constexpr (std::endian::native == std::endian::big) count = __builtin_bswap32(count);
-    if (bytes.size() == 84 + 50 * uint64_t(count)) return read_binary(path, bytes, count);
-  }
+  if (const std::vector<uint32_t> blocks = binary_blocks(bytes); !blocks.empty()) return read_binary(path, bytes, blocks);
   // ASCII files start with "solid"; anything else is a (damaged) binary file.
   size_t start = 0;
   while (start < bytes.size() && std::strchr(" \t\r\n", bytes[start]) && bytes[start] != 0) ++start;
