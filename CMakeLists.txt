@@ -93,7 +93,7 @@ add_library(hot_core STATIC
   src/core/domain/analytic_domains.cpp src/core/domain/polygon_domain.cpp src/core/domain/lattice_sampling.cpp src/core/domain/feature_curves.cpp src/core/domain/graded_sampling.cpp
   src/core/domain/sample_elimination.cpp
   src/core/stats/stats.cpp src/core/stats/quality_fields.cpp
-  src/core/sizing/sizing.cpp src/core/sizing/expression.cpp src/core/sizing/background_mesh.cpp
+  src/core/sizing/sizing.cpp src/core/sizing/expression.cpp src/core/sizing/background_mesh.cpp src/core/sizing/point_sizing.cpp
   src/core/dual/dual_cells.cpp src/core/dual/dual_export.cpp src/core/dual/voronoi_files.cpp
   src/core/dual/mpas_export.cpp src/core/io/vtu_writer.cpp)
 add_library(hot::core ALIAS hot_core)

@@ -54,6 +54,10 @@ void add_options(CLI::App* cmd, JobOptions& job, Outputs& out, int& vertices) {
   cmd->add_flag("--protect-features", job.protect_features,
                 "Give the feature curves' vertices protecting weights (CGAL's protecting balls) through the HOT\n"
                 "phase: their chains of mesh edges cannot break, at a cost in outcentred tetrahedra");
+  cmd->add_flag("!--no-thin-features", job.thin_features,
+                "Surface domains: no automatic sizing of walls, plates and strips thinner than the target edge (by\n"
+                "default they get their thickness as the size there, down to 0.2 x the target, and the vertex count\n"
+                "grows by what they need: the report's thin_features)");
   cmd->add_flag("!--no-refine", job.refine,
                 "Keep exactly --vertices vertices. By default (method hot, sampled domains) a vertex is inserted at the\n"
                 "middle of every missing feature chain edge and of every edge longer than 1.9 x the target size after\n"

@@ -478,6 +478,13 @@ class SurfaceDomain final : public Domain {
     return patch_ref_[size_t(project_to_boundary_patch(x, q))];
   }
   std::vector<std::string> notes() const override { return notes_; }
+  std::vector<double> thin_feature_sizes(double h) const override {
+    std::vector<double> out;
+    if (!(h > 0)) return out;
+    wall_thicknesses(h, out);
+    strip_widths(h, out);
+    return out;
+  }
 
   double volume() const override { return volume_; }
   double boundary_measure() const override { return area_; }
@@ -842,6 +849,115 @@ class SurfaceDomain final : public Domain {
   std::vector<std::array<int, 2>> interface_volumes_;
   std::vector<std::string> notes_;
   int volumes_ = 1;
+  // ---- thin features (thin_feature_sizes) ----
+  // Points in the cells of a uniform hash grid of cell `h`, to find the samples within h of a point.
+  struct SampleGrid {
+    double lo[3], h;
+    std::unordered_map<long long, std::vector<int>> cells;
+    long long key(const double* p) const {
+      long long k = 0;
+      for (int c = 0; c < 3; ++c) k = k * 2097152 + (long long)std::floor((p[c] - lo[c]) / h) + 1048576;
+      return k;
+    }
+    template <class Visit>
+    void around(const double* p, const Visit& visit) const {
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const double q[3] = {p[0] + dx * h, p[1] + dy * h, p[2] + dz * h};
+            const auto it = cells.find(key(q));
+            if (it != cells.end())
+              for (int i : it->second) visit(i);
+          }
+    }
+  };
+  // Points on every boundary triangle at spacing about h / 3 (a barycentric lattice), each with the triangle's
+  // outward unit normal.
+  void surface_samples(double h, std::vector<std::array<double, 6>>& samples) const {
+    const double s = h / 3;
+    for (const Tri& t : tris_) {
+      const Point &a = points_[size_t(t[0])], &b = points_[size_t(t[1])], &c = points_[size_t(t[2])];
+      Vec n = CGAL::cross_product(b - a, c - a);
+      n = n / std::sqrt(n.squared_length());
+      const double longest = std::sqrt(std::max({CGAL::squared_distance(a, b), CGAL::squared_distance(b, c),
+                                                  CGAL::squared_distance(c, a)}));
+      const int m = std::max(1, int(std::ceil(longest / s)));
+      for (int i = 0; i <= m; ++i)
+        for (int j = 0; i + j <= m; ++j) {
+          const Point p = a + (b - a) * (double(i) / m) + (c - a) * (double(j) / m);
+          samples.push_back({p.x(), p.y(), p.z(), n.x(), n.y(), n.z()});
+        }
+    }
+  }
+  // Walls and plates thinner than h: at each surface sample, the nearest other sample whose direction from it is
+  // within 30 degrees of its inward normal and of the other's outward normal (the opposite face; never a face
+  // across a convex edge, nor across the outside).
+  void wall_thicknesses(double h, std::vector<double>& out) const {
+    std::vector<std::array<double, 6>> samples;
+    surface_samples(h, samples);
+    SampleGrid grid{{lo_[0], lo_[1], lo_[2]}, h, {}};
+    for (size_t i = 0; i < samples.size(); ++i) grid.cells[grid.key(samples[i].data())].push_back(int(i));
+    const double cos30 = std::sqrt(3.0) / 2;
+    for (const auto& x : samples) {
+      double best = h;
+      grid.around(x.data(), [&](int j) {
+        const auto& q = samples[size_t(j)];
+        const double d[3] = {q[0] - x[0], q[1] - x[1], q[2] - x[2]};
+        const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        if (!(len > 1e-9 * h) || len >= best) return;
+        const double into = -(d[0] * x[3] + d[1] * x[4] + d[2] * x[5]) / len, out_of = (d[0] * q[3] + d[1] * q[4] + d[2] * q[5]) / len;
+        if (into > cos30 && out_of > cos30) best = len;
+      });
+      if (best < h) out.insert(out.end(), {x[0], x[1], x[2], best});
+    }
+  }
+  // Strips narrower than h between feature curves that share no corner (a narrow chamfer or fillet): at points
+  // along each curve (spacing h / 3), the distance to the nearest point of such a curve.
+  void strip_widths(double h, std::vector<double>& out) const {
+    const int nc = curves_.size();
+    if (nc < 2) return;
+    // the corners at each curve's ends
+    std::vector<std::array<int, 2>> ends(size_t(nc), {-1, -1});
+    auto corner_at = [&](const double* p) {
+      for (size_t k = 0; k < corner_points_.size(); k += 3)
+        if (corner_points_[k] == p[0] && corner_points_[k + 1] == p[1] && corner_points_[k + 2] == p[2]) return int(k / 3);
+      return -1;
+    };
+    for (int c = 0; c < nc; ++c) {
+      const std::vector<double>& pl = curve_points_[size_t(c)];
+      ends[size_t(c)] = {corner_at(pl.data()), corner_at(pl.data() + pl.size() - 3)};
+    }
+    auto share_corner = [&](int c, int d) {
+      for (int a : ends[size_t(c)])
+        for (int b : ends[size_t(d)])
+          if (a >= 0 && a == b) return true;
+      return false;
+    };
+    std::vector<std::array<double, 4>> samples;  // x, y, z, curve
+    for (int c = 0; c < nc; ++c) {
+      const double len = curves_.length(c);
+      const int m = std::max(1, int(std::ceil(len / (h / 3))));
+      for (int k = 0; k <= m; ++k) {
+        double p[3];
+        curves_.point_at(c, len * k / m, p);
+        samples.push_back({p[0], p[1], p[2], double(c)});
+      }
+    }
+    SampleGrid grid{{lo_[0], lo_[1], lo_[2]}, h, {}};
+    for (size_t i = 0; i < samples.size(); ++i) grid.cells[grid.key(samples[i].data())].push_back(int(i));
+    for (const auto& x : samples) {
+      double best = h;
+      const int cx = int(x[3]);
+      grid.around(x.data(), [&](int j) {
+        const auto& q = samples[size_t(j)];
+        const int cq = int(q[3]);
+        if (cq == cx || share_corner(cx, cq)) return;
+        best = std::min(best, std::sqrt((q[0] - x[0]) * (q[0] - x[0]) + (q[1] - x[1]) * (q[1] - x[1]) + (q[2] - x[2]) * (q[2] - x[2])));
+      });
+      if (best < h) out.insert(out.end(), {x[0], x[1], x[2], best});
+    }
+  }
+
   // One inside test per volume when there are several (its boundary triangles and interfaces, facing out).
   void build_volume_tests() {
     for (int v = 1; v <= volumes_; ++v) {

@@ -2,6 +2,7 @@
 #include "hot/optimize/meshing_job.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 #include <cmath>
 #include <string>
@@ -75,6 +76,46 @@ std::unique_ptr<SizingField> size_field(const JobOptions& o, const Domain& domai
     note(o, "size " + o.size + ": " + std::to_string(vertices) + " vertices");
   }
   return sizing;
+}
+
+// Thin features (JobOptions::thin_features): the sizes of the domain's features thinner than the target edge of a
+// uniform mesh of r.vertices vertices, spread with a bounded gradation, as the size field (the smaller of it and
+// the user's); the vertex count from the field when it sets the count, else the count asked for plus what the
+// thin features add (the field's count against the uniform one).
+void size_thin_features(const JobOptions& o, const Domain& domain, JobResult& r) {
+  const double h = lattice_edge(domain, r.vertices);
+  const std::vector<double> samples = domain.thin_feature_sizes(h);
+  if (samples.empty()) return;
+  const int dim = domain.dim();
+  std::vector<double> points, sizes;
+  ThinFeatures thin{int(samples.size() / 4), h, h, 0};
+  for (size_t k = 0; k + 4 <= samples.size(); k += 4) {
+    points.insert(points.end(), samples.begin() + long(k), samples.begin() + long(k) + 3);
+    sizes.push_back(std::max(samples[k + 3], kThinFloor * h));
+    thin.smallest = std::min(thin.smallest, samples[k + 3]);
+  }
+  double lo[3], hi[3];
+  domain.bounding_box(lo, hi);
+  std::unique_ptr<SizingField> field =
+      make_point_size_field(dim, lo, hi, points, sizes, h, kThinGradation, kThinFloor * h / 2);
+  const double uniform = vertices_for_size(domain, *make_uniform_sizing(dim, h), o.seed);
+  const double with_thin = vertices_for_size(domain, *field, o.seed);
+  // A few thin spots are left to the lattice start and the refinement (a graded start has no lattice: on fandisk
+  // and anchor at 2,000 vertices, 527 and 16 points thinner than h would add 4 and 1 vertices, and the graded
+  // start gave 511 / 1,065 outcentred tetrahedra against 216 / 172 from the lattice).
+  if (with_thin < (1 + kThinMinGain) * uniform) return;
+  if (r.sizing) field = make_min_sizing(std::move(r.sizing), std::move(field));
+  r.sizing = std::move(field);
+  const int before = r.vertices;
+  if (!o.vertices && !o.size.empty()) r.vertices = int(std::lround(vertices_for_size(domain, *r.sizing, o.seed)));
+  else r.vertices = int(std::lround(double(r.vertices) * with_thin / uniform));
+  check_memory_for_vertices(dim, r.vertices, "vertices (with the thin features)");
+  thin.added_vertices = r.vertices - before;
+  r.thin = thin;
+  char text[200];
+  std::snprintf(text, sizeof text, "%d points on features thinner than the target edge %.4g (down to %.3g): sized to "
+                "them, %d vertices in all (%+d)", thin.points, h, thin.smallest, r.vertices, thin.added_vertices);
+  note(o, text);
 }
 
 // The start mesh of JobOptions::init_mesh, checked against the domain.
@@ -204,6 +245,7 @@ JobResult mesh_domain(const JobOptions& o) {
   r.domain = made ? std::shared_ptr<const Domain>(std::move(made)) : o.domain;
   clock.lap(r.stages, "domain");
   const Domain& domain = *r.domain;
+  if (o.thin_features && sampled) size_thin_features(o, domain, r);
   r.graded = r.sizing && !r.sizing->is_uniform();
   Mesh start;  // the start mesh, whose refs the result takes
   if (!o.init_mesh.empty()) start = read_start_mesh(o, dim);
@@ -261,6 +303,12 @@ nlohmann::json job_report(const JobOptions& o, const JobResult& r, const JobSumm
           {"features", features},
           {"feature_fit", s.features.curves == 0 ? "none" : r.exact_fit ? "exact" : "chords"},
           {"sizing", s.sizing ? to_json(*s.sizing, *r.sizing) : nlohmann::json()},
+          {"thin_features", r.thin ? nlohmann::json{{"points", r.thin->points},
+                                                    {"smallest", r.thin->smallest},
+                                                    {"target", r.thin->target},
+                                                    {"floor", kThinFloor * r.thin->target},
+                                                    {"added_vertices", r.thin->added_vertices}}
+                                   : nlohmann::json()},
           {"initial_energy", run.initial_energy},
           {"final_energy", run.final_energy},
           {"stop_reason", describe_stop(run)},

@@ -84,6 +84,14 @@ class Domain {
   }
   // What making the domain repaired or decided, for people (e.g. "oriented 12 triangles the other way round").
   virtual std::vector<std::string> notes() const { return {}; }
+  // The features thinner than h (surface domains; the local feature size where it is below h), as (x, y, z,
+  // size) per sample point: the thickness of a wall or plate at its surface (the distance to the opposite surface
+  // along a direction within 30 degrees of both inward normals), and the width of a strip between two feature
+  // curves that share no corner (a chamfer or fillet narrower than h). Empty when there are none.
+  virtual std::vector<double> thin_feature_sizes(double h) const {
+    (void)h;
+    return {};
+  }
   virtual int patch_count() const { return 1; }
   // The closest point of the boundary to x, and the patch it is on.
   virtual int project_to_boundary_patch(const double* x, double* out) const {

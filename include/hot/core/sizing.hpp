@@ -11,6 +11,7 @@
 // Only ratios of h matter to the optimiser (the vertex count is given separately); the absolute scale of h
 // sets the count where the caller asks for it (vertices_for_size).
 #include <memory>
+#include <span>
 #include <string>
 
 namespace hot {
@@ -42,6 +43,17 @@ std::unique_ptr<SizingField> make_sizing_field(const std::string& spec, int dim)
 
 // A uniform field of size h.
 std::unique_ptr<SizingField> make_uniform_sizing(int dim, double h);
+
+// Sizes given at points (dim coordinates each; sizes[i] at point i), spread with a bounded gradation:
+// h(x) = min(h_max, min_i (sizes[i] + gradation |x - p_i|)) on the nodes of a grid of cubic cells of side
+// `cell` over [lo, hi] (coarsened to at most max_nodes nodes; the propagation between nodes follows the grid's
+// edges and diagonals), trilinear in each cell. The automatic sizing of thin features (Domain::thin_feature_sizes).
+std::unique_ptr<SizingField> make_point_size_field(int dim, const double* lo, const double* hi, std::span<const double> points,
+                                                   std::span<const double> sizes, double h_max, double gradation,
+                                                   double cell, long max_nodes = 4000000);
+
+// min(a(x), b(x)), with the gradient of the smaller.
+std::unique_ptr<SizingField> make_min_sizing(std::unique_ptr<SizingField> a, std::unique_ptr<SizingField> b);
 
 // The energy density rho(x) = h(x)^-(d+2), d = field.dim(), and (gradient non-null: d values) its gradient
 // -(d+2) rho(x) grad h(x) / h(x). The weight of the density-weighted energies (EnergyOptions::sizing) and of

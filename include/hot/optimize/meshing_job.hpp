@@ -55,6 +55,11 @@ struct JobOptions {
   bool fix_boundary = false;
   bool protect_features = false;
   bool refine = true;              // sampled domains only: a given start keeps its vertices
+  // Sampled surface domains: walls, plates and strips thinner than the target edge get their local thickness as
+  // the size there (Domain::thin_feature_sizes; down to a fifth of the target, growing away from them by
+  // kThinGradation), on top of `size`, when they need at least kThinMinGain more vertices; the vertex count grows by
+  // what they need (JobResult::thin).
+  bool thin_features = true;
   // A start instead of sampling the domain: the vertices (and weights) of the mesh in this file, whose refs the
   // result then takes (transfer_references) ...
   std::string init_mesh;
@@ -72,6 +77,17 @@ struct JobOptions {
 };
 
 
+// The automatic sizing of thin features (JobOptions::thin_features).
+inline constexpr double kThinGradation = 0.3;  // h grows by 0.3 of the distance from a thin feature
+inline constexpr double kThinFloor = 0.2;      // and is never below 0.2 of the target edge
+inline constexpr double kThinMinGain = 0.02;   // applied when it needs 2% more vertices than a uniform mesh
+struct ThinFeatures {
+  int points = 0;             // sample points thinner than the target edge
+  double smallest = 0;        // their smallest size (before the floor)
+  double target = 0;          // the target edge they were measured against
+  int added_vertices = 0;     // the vertices the sizing added to the count asked for
+};
+
 // What ran and what came out.
 struct JobResult {
   std::shared_ptr<const Domain> domain;     // as meshed (feature curves fitted for the vertex count)
@@ -82,6 +98,7 @@ struct JobResult {
   bool graded = false;                      // a non-uniform size field
   bool exact_fit = false;                   // the feature curves are exact (FeatureFit)
   double target_size = 0;                   // the target edge length (graded: the field's factor)
+  std::optional<ThinFeatures> thin;         // when the domain has features thinner than the target edge
   // domain, sampling, then optimize_mesh's stages (OptimizeResult::stages)
   std::vector<StageTime> stages;
 };

@@ -1,0 +1,160 @@
+// Sizes given at scattered points, spread with a bounded gradation (make_point_size_field), and the smaller of
+// two fields (make_min_sizing): the automatic sizing of thin features (include/hot/core/sizing.hpp).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "hot/core/error.hpp"
+#include "hot/core/sizing.hpp"
+
+namespace hot {
+
+namespace {
+
+// h on the nodes of a regular grid (cubic cells of side `cell` from lo), trilinear in each cell.
+class GridSizing final : public SizingField {
+ public:
+  GridSizing(int dim, const double* lo, long* n, double cell, std::vector<double> h, std::string what)
+      : dim_(dim), cell_(cell), h_(std::move(h)), what_(std::move(what)) {
+    for (int c = 0; c < 3; ++c) lo_[c] = c < dim ? lo[c] : 0, n_[c] = c < dim ? n[c] : 1;
+  }
+  int dim() const override { return dim_; }
+  double size(const double* x) const override {
+    double g[3];
+    return size_and_gradient(x, g);
+  }
+  double size_and_gradient(const double* x, double* gradient) const override {
+    long i[3] = {0, 0, 0};
+    double t[3] = {0, 0, 0};
+    for (int c = 0; c < dim_; ++c) {
+      // nodes 0 .. n - 1; outside the grid: the nearest cell, extrapolated
+      const double u = (x[c] - lo_[c]) / cell_;
+      i[c] = std::clamp(long(std::floor(u)), 0L, std::max(0L, n_[c] - 2));
+      t[c] = n_[c] > 1 ? std::clamp(u - double(i[c]), 0.0, 1.0) : 0.0;
+    }
+    double value = 0, grad[3] = {0, 0, 0};
+    const int corners = 1 << dim_;
+    for (int k = 0; k < corners; ++k) {
+      long idx[3];
+      double w = 1, dw[3] = {1, 1, 1};
+      for (int c = 0; c < dim_; ++c) {
+        const int bit = (k >> c) & 1;
+        idx[c] = std::min(i[c] + bit, n_[c] - 1);
+        const double f = bit ? t[c] : 1 - t[c];
+        for (int e = 0; e < dim_; ++e) dw[e] *= e == c ? (bit ? 1.0 : -1.0) / cell_ : f;
+        w *= f;
+      }
+      for (int c = dim_; c < 3; ++c) idx[c] = 0;
+      const double hv = h_[size_t((idx[2] * n_[1] + idx[1]) * n_[0] + idx[0])];
+      value += w * hv;
+      for (int e = 0; e < dim_; ++e) grad[e] += dw[e] * hv;
+    }
+    for (int e = 0; e < dim_; ++e) gradient[e] = grad[e];
+    return value;
+  }
+  std::string description() const override { return what_; }
+
+ private:
+  int dim_;
+  double lo_[3] = {0, 0, 0}, cell_;
+  long n_[3] = {1, 1, 1};
+  std::vector<double> h_;
+  std::string what_;
+};
+
+// The smaller of two fields (ties: the first's gradient).
+class MinSizing final : public SizingField {
+ public:
+  MinSizing(std::unique_ptr<SizingField> a, std::unique_ptr<SizingField> b) : a_(std::move(a)), b_(std::move(b)) {}
+  int dim() const override { return a_->dim(); }
+  double size(const double* x) const override { return std::min(a_->size(x), b_->size(x)); }
+  double size_and_gradient(const double* x, double* gradient) const override {
+    double ga[3], gb[3];
+    const double ha = a_->size_and_gradient(x, ga), hb = b_->size_and_gradient(x, gb);
+    const double* g = ha <= hb ? ga : gb;
+    for (int c = 0; c < dim(); ++c) gradient[c] = g[c];
+    return std::min(ha, hb);
+  }
+  std::string description() const override { return "min(" + a_->description() + ", " + b_->description() + ")"; }
+
+ private:
+  std::unique_ptr<SizingField> a_, b_;
+};
+
+// Chamfer sweeps of h(node) = min(h(node), h(neighbour) + gradation * |node - neighbour|) over the 3^d - 1
+// neighbours, forward and backward until nothing changes: the cone bound propagated through the grid.
+void spread(std::vector<double>& h, const long* n, int dim, double step) {
+  std::vector<std::array<long, 3>> offsets;
+  for (long dz = dim == 3 ? -1 : 0; dz <= (dim == 3 ? 1 : 0); ++dz)
+    for (long dy = -1; dy <= 1; ++dy)
+      for (long dx = -1; dx <= 1; ++dx)
+        if (dx || dy || dz) offsets.push_back({dx, dy, dz});
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int pass = 0; pass < 2; ++pass) {
+      const long total = n[0] * n[1] * n[2];
+      for (long k = 0; k < total; ++k) {
+        const long cell = pass == 0 ? k : total - 1 - k;
+        const long x = cell % n[0], y = (cell / n[0]) % n[1], z = cell / (n[0] * n[1]);
+        double best = h[size_t(cell)];
+        for (const auto& o : offsets) {
+          const long qx = x + o[0], qy = y + o[1], qz = z + o[2];
+          if (qx < 0 || qy < 0 || qz < 0 || qx >= n[0] || qy >= n[1] || qz >= n[2]) continue;
+          const double len = std::sqrt(double(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]));
+          best = std::min(best, h[size_t((qz * n[1] + qy) * n[0] + qx)] + step * len);
+        }
+        if (best < h[size_t(cell)]) h[size_t(cell)] = best, changed = true;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<SizingField> make_point_size_field(int dim, const double* lo, const double* hi, std::span<const double> points,
+                                                   std::span<const double> sizes, double h_max, double gradation,
+                                                   double cell, long max_nodes) {
+  if (dim != 2 && dim != 3) throw Error("point size field: dimension " + std::to_string(dim));
+  if (!(h_max > 0) || !(gradation > 0) || !(cell > 0)) throw Error("point size field: sizes and cell must be positive");
+  double extent[3] = {0, 0, 0}, volume = 1;
+  for (int c = 0; c < dim; ++c) extent[c] = std::max(hi[c] - lo[c], cell), volume *= extent[c] / cell + 1;
+  if (volume > double(max_nodes)) cell *= std::pow(volume / double(max_nodes), 1.0 / dim);
+  long n[3] = {1, 1, 1};
+  for (int c = 0; c < dim; ++c) n[c] = long(std::ceil(extent[c] / cell)) + 1;
+  std::vector<double> h(size_t(n[0] * n[1] * n[2]), h_max);
+  // each point bounds the nodes of its cell exactly (cone h_i + g |node - p_i|); the sweeps spread it
+  const size_t count = sizes.size();
+  for (size_t i = 0; i < count; ++i) {
+    const double* p = points.data() + i * size_t(dim);
+    long base[3] = {0, 0, 0};
+    for (int c = 0; c < dim; ++c) base[c] = std::clamp(long(std::floor((p[c] - lo[c]) / cell)), 0L, std::max(0L, n[c] - 2));
+    for (int k = 0; k < (1 << dim); ++k) {
+      long idx[3] = {0, 0, 0};
+      double d2 = 0;
+      for (int c = 0; c < dim; ++c) {
+        idx[c] = std::min(base[c] + ((k >> c) & 1), n[c] - 1);
+        const double dx = lo[c] + double(idx[c]) * cell - p[c];
+        d2 += dx * dx;
+      }
+      double& node = h[size_t((idx[2] * n[1] + idx[1]) * n[0] + idx[0])];
+      node = std::min(node, std::max(sizes[i], 0.0) + gradation * std::sqrt(d2));
+    }
+  }
+  spread(h, n, dim, gradation * cell);
+  double smallest = h_max;
+  for (double v : h) smallest = std::min(smallest, v);
+  char what[160];
+  std::snprintf(what, sizeof what, "thin features (%zu points, %.3g .. %.3g, gradation %.2g)", count, smallest, h_max,
+                gradation);
+  return std::make_unique<GridSizing>(dim, lo, n, cell, std::move(h), what);
+}
+
+std::unique_ptr<SizingField> make_min_sizing(std::unique_ptr<SizingField> a, std::unique_ptr<SizingField> b) {
+  return std::make_unique<MinSizing>(std::move(a), std::move(b));
+}
+
+}  // namespace hot
