@@ -77,8 +77,8 @@ endif()
 # ---- Library modules: one folder = one header group (include/hot/<module>/) = one target with an alias =
 # one test executable that links only it (tests/<module>/). Explicit source lists.
 
-# hot::core — mesh, geometry and predicates, energies, DEC, I/O, analytic and polygon domains, statistics.
-# No CGAL here (it compiles slowly).
+# hot::core — mesh, geometry and predicates, energies, DEC, analytic and polygon domains, sizing fields,
+# statistics, the dual cells. No CGAL here (it compiles slowly), and no file I/O (hot::io).
 add_library(hot_core STATIC
   src/core/mesh/mesh.cpp src/core/mesh/mesh_defects.cpp src/core/mesh/transfer_references.cpp
   src/core/geometry/simplex.cpp src/core/geometry/complex.cpp src/core/geometry/primal_dual.cpp
@@ -87,29 +87,17 @@ add_library(hot_core STATIC
   src/core/energy/hot_energy.cpp src/core/energy/stard_weights.cpp src/core/energy/isa/dispatch.cpp
   src/core/dec/exterior_derivative.cpp src/core/dec/laplacian.cpp src/core/dec/factorization.cpp
   src/core/dec/condition.cpp src/core/dec/hodge_errors.cpp
-  src/core/io/io.cpp src/core/io/common.cpp src/core/io/medit.cpp src/core/io/obj.cpp src/core/io/off.cpp
-  src/core/io/ply.cpp src/core/io/stl.cpp src/core/io/tetgen.cpp src/core/io/vtu.cpp
-  src/core/io/vtu_writer.cpp src/core/io/vtu_reader.cpp src/core/io/gmsh.cpp
-  src/core/domain/analytic_domains.cpp src/core/domain/polygon_domain.cpp src/core/domain/lattice_sampling.cpp src/core/domain/feature_curves.cpp src/core/domain/graded_sampling.cpp
-  src/core/domain/sample_elimination.cpp
+  src/core/domain/analytic_domains.cpp src/core/domain/polygon_domain.cpp src/core/domain/lattice_sampling.cpp
+  src/core/domain/feature_curves.cpp src/core/domain/graded_sampling.cpp src/core/domain/sample_elimination.cpp
   src/core/stats/stats.cpp src/core/stats/quality_fields.cpp
   src/core/sizing/sizing.cpp src/core/sizing/expression.cpp src/core/sizing/background_mesh.cpp
-  src/core/dual/dual_cells.cpp src/core/dual/dual_export.cpp src/core/dual/voronoi_files.cpp
-  src/core/dual/mpas_export.cpp src/core/io/vtu_writer.cpp)
+  src/core/dual/dual_cells.cpp)
 add_library(hot::core ALIAS hot_core)
 target_include_directories(hot_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # CHOLMOD: in the installed package hotConfig.cmake finds it again and defines hot::cholmod.
 target_link_libraries(hot_core PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json Threads::Threads
                                       $<BUILD_INTERFACE:hot_cholmod> $<INSTALL_INTERFACE:hot::cholmod>)
-# The MPAS export of the dual (src/core/dual/mpas_export.cpp) writes netCDF: optional, on when Debian's
-# libnetcdf-dev is there (scripts/install-deps.sh installs it).
-find_package(netCDF CONFIG QUIET)
-if(netCDF_FOUND)
-  target_link_libraries(hot_core PRIVATE netCDF::netcdf)
-  target_compile_definitions(hot_core PRIVATE HOT_HAVE_NETCDF)
-endif()
-target_link_libraries(hot_core PRIVATE ZLIB::ZLIB)
 target_compile_options(hot_core PRIVATE ${HOT_WARNINGS})
 
 # The packed HOT_{2,2} tetrahedron kernel, one object per instruction set, chosen at run time
@@ -140,6 +128,23 @@ foreach(isa ${HOT_ISAS})
 endforeach()
 set_source_files_properties(src/core/energy/isa/dispatch.cpp PROPERTIES COMPILE_DEFINITIONS "${HOT_ISA_DEFINITIONS}")
 
+# hot::io — every reader and writer: the mesh formats, the polygon domain files (.poly, .xy), feature polylines,
+# background meshes (--size bg.mesh) and the dual's files, on one set of parsing helpers (src/io/io_internal.hpp).
+add_library(hot_io STATIC
+  src/io/io.cpp src/io/common.cpp src/io/medit.cpp src/io/obj.cpp src/io/off.cpp src/io/ply.cpp src/io/stl.cpp
+  src/io/tetgen.cpp src/io/vtu.cpp src/io/vtu_writer.cpp src/io/vtu_reader.cpp src/io/gmsh.cpp
+  src/io/sizing_field.cpp src/io/dual_export.cpp src/io/voronoi_files.cpp src/io/mpas_export.cpp)
+add_library(hot::io ALIAS hot_io)
+target_link_libraries(hot_io PUBLIC hot_core PRIVATE ZLIB::ZLIB)
+# The MPAS export of the dual (src/io/mpas_export.cpp) writes netCDF: optional, on when Debian's libnetcdf-dev
+# is there (scripts/install-deps.sh installs it).
+find_package(netCDF CONFIG QUIET)
+if(netCDF_FOUND)
+  target_link_libraries(hot_io PRIVATE netCDF::netcdf)
+  target_compile_definitions(hot_io PRIVATE HOT_HAVE_NETCDF)
+endif()
+target_compile_options(hot_io PRIVATE ${HOT_WARNINGS})
+
 # hot::cgal — the CGAL translation units behind plain-array interfaces: regular triangulations, surface
 # domains, make_domain.
 add_library(hot_cgal STATIC
@@ -148,7 +153,7 @@ add_library(hot_cgal STATIC
   src/cgal/triangulation/cgal_circumcenter.cpp src/cgal/triangulation/cgal_info.cpp
   src/cgal/surface_domain.cpp src/cgal/make_domain.cpp)
 add_library(hot::cgal ALIAS hot_cgal)
-target_link_libraries(hot_cgal PUBLIC hot_core PRIVATE CGAL::CGAL)
+target_link_libraries(hot_cgal PUBLIC hot_core hot_io PRIVATE CGAL::CGAL)
 target_compile_options(hot_cgal PRIVATE ${HOT_WARNINGS})
 
 # hot::optimize — the optimiser pipeline (HOT, CVT, ODT), the restricted regular triangulation, the weight
@@ -157,16 +162,17 @@ add_library(hot_optimize STATIC
   src/optimize/optimizer.cpp src/optimize/stages.cpp src/optimize/restricted_triangulation.cpp
   src/optimize/fixed_weights.cpp src/optimize/keep_regular.cpp src/optimize/improve_weights.cpp)
 add_library(hot::optimize ALIAS hot_optimize)
-target_link_libraries(hot_optimize PUBLIC hot_core hot_cgal)
+target_link_libraries(hot_optimize PUBLIC hot_core hot_io hot_cgal)
 target_compile_options(hot_optimize PRIVATE ${HOT_WARNINGS})
 
-# ---- The C++ package: `cmake --install build --prefix P` installs the three static libraries, the public
+# ---- The C++ package: `cmake --install build --prefix P` installs the four static libraries, the public
 # headers, the `hot` tool and P/lib/cmake/hot/hotConfig.cmake, so that a consumer's CMake project needs only
 # find_package(hot REQUIRED) and target_link_libraries(app PRIVATE hot::optimize) (examples/).
 set_target_properties(hot_core PROPERTIES EXPORT_NAME core)
+set_target_properties(hot_io PROPERTIES EXPORT_NAME io)
 set_target_properties(hot_cgal PROPERTIES EXPORT_NAME cgal)
 set_target_properties(hot_optimize PROPERTIES EXPORT_NAME optimize)
-install(TARGETS hot_core hot_cgal hot_optimize EXPORT hotTargets
+install(TARGETS hot_core hot_io hot_cgal hot_optimize EXPORT hotTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/hot DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
@@ -263,9 +269,10 @@ if(HOT_BUILD_TESTS)
     target_compile_definitions(${name} PRIVATE HOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endfunction()
-  hot_test_executable(hot_core_tests hot::core tests/core/dec_test.cpp tests/core/io_test.cpp tests/core/mesh_defects_test.cpp
-    tests/core/formats_test.cpp tests/core/sizing_test.cpp)
-  target_include_directories(hot_core_tests PRIVATE src/core/io)
+  hot_test_executable(hot_core_tests hot::core tests/core/dec_test.cpp tests/core/mesh_defects_test.cpp
+    tests/core/sizing_test.cpp)
+  hot_test_executable(hot_io_tests hot::io tests/io/io_test.cpp tests/io/formats_test.cpp tests/io/sizing_files_test.cpp)
+  target_include_directories(hot_io_tests PRIVATE src/io)
   hot_test_executable(hot_cgal_tests hot::cgal
     tests/cgal/triangulation_test.cpp tests/cgal/geometry_test.cpp tests/cgal/regularity_test.cpp
     tests/cgal/energy_test.cpp tests/cgal/energy_integration_test.cpp tests/cgal/hot11_test.cpp

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "hot/core/energy.hpp"
-#include "hot/core/sizing.hpp"
+#include "hot/io/sizing.hpp"
 #include "hot/core/geometry.hpp"
 #include "hot/core/hot11.hpp"
 #include "hot/cgal/triangulation.hpp"

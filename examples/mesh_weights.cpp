@@ -6,7 +6,7 @@
 
 #include <hot/core/energy.hpp>
 #include <hot/core/error.hpp>
-#include <hot/core/io.hpp>
+#include <hot/io/io.hpp>
 #include <hot/core/stats.hpp>
 #include <hot/optimize/weights.hpp>
 

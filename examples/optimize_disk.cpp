@@ -7,7 +7,7 @@
 #include <hot/cgal/domain.hpp>
 #include <hot/core/domain.hpp>
 #include <hot/core/error.hpp>
-#include <hot/core/io.hpp>
+#include <hot/io/io.hpp>
 #include <hot/core/stats.hpp>
 #include <hot/optimize/optimize.hpp>
 

@@ -4,7 +4,7 @@
 #include <exception>
 #include <string>
 
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/core/mesh.hpp"
 
 int main(int argc, char** argv) {

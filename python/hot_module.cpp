@@ -21,14 +21,14 @@
 #include <Eigen/Sparse>
 
 #include "hot/cgal/domain.hpp"
-#include "hot/core/sizing.hpp"
+#include "hot/io/sizing.hpp"
 #include "hot/cgal/triangulation.hpp"
 #include "hot/core/dec.hpp"
 #include "hot/core/domain.hpp"
 #include "hot/core/energy.hpp"
 #include "hot/core/error.hpp"
 #include "hot/core/geometry.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/core/mesh.hpp"
 #include "hot/core/mesh_geometry.hpp"
 #include "hot/core/stats.hpp"

@@ -8,9 +8,9 @@
 #include <string>
 
 #include "hot/cgal/domain.hpp"
-#include "hot/core/dual.hpp"
+#include "hot/io/dual.hpp"
 #include "hot/core/energy.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 
 
 namespace hot::cli {

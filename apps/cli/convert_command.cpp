@@ -5,7 +5,7 @@
 #include "commands.hpp"
 #include "progress.hpp"
 #include "hot/core/stats.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/core/mesh.hpp"
 
 namespace hot::cli {

@@ -3,9 +3,9 @@
 
 #include "commands.hpp"
 #include "progress.hpp"
-#include "hot/core/dual.hpp"
+#include "hot/io/dual.hpp"
 #include "hot/core/error.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/core/mesh.hpp"
 
 namespace hot::cli {

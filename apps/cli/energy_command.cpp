@@ -6,7 +6,7 @@
 #include "commands.hpp"
 #include "hot/core/energy.hpp"
 #include "hot/core/error.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/core/mesh.hpp"
 
 namespace hot::cli {

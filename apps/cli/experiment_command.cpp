@@ -4,7 +4,7 @@
 #include "commands.hpp"
 #include "hot/core/error.hpp"
 #include "experiments/experiments.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "progress.hpp"
 
 namespace hot::cli {

@@ -4,7 +4,7 @@
 
 #include "commands.hpp"
 #include "progress.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/core/mesh.hpp"
 #include "hot/core/stats.hpp"
 

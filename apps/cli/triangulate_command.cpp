@@ -2,11 +2,11 @@
 #include <random>
 
 #include "commands.hpp"
-#include "hot/core/sizing.hpp"
+#include "hot/io/sizing.hpp"
 #include "hot/optimize/optimize.hpp"
 #include "progress.hpp"
 #include "hot/core/error.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/cgal/domain.hpp"
 #include "hot/core/domain.hpp"
 #include "hot/core/stats.hpp"

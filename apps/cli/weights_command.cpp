@@ -6,7 +6,7 @@
 #include "progress.hpp"
 #include "hot/core/error.hpp"
 #include "hot/core/geometry.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/optimize/optimize.hpp"
 #include "hot/optimize/weights.hpp"
 #include "hot/core/stard_weights.hpp"

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <limits>
 
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/cgal/triangulation.hpp"
 
 namespace hot::experiments {

@@ -7,7 +7,7 @@
 
 #include "experiments_2d.hpp"
 #include "hot/core/error.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "report/plot.hpp"
 #include "report/svg.hpp"
 

@@ -10,7 +10,7 @@
 #include "hot/cgal/domain.hpp"
 #include "hot/core/domain.hpp"
 #include "experiments/experiments.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/optimize/optimize.hpp"
 #include "hot/core/stats.hpp"
 #include "report/svg.hpp"

@@ -10,7 +10,7 @@
 
 #include "hot/core/error.hpp"
 #include "hot/core/geometry.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/core/stats.hpp"
 #include "hot/cgal/triangulation.hpp"
 

@@ -17,7 +17,7 @@
 #include "hot/core/error.hpp"
 #include "experiments/experiments_3d.hpp"
 #include "hot/core/geometry.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "report/plot.hpp"
 #include "hot/core/stats.hpp"
 

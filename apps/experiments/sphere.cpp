@@ -14,7 +14,7 @@
 #include "experiments/experiments.hpp"
 #include "experiments/experiments_3d.hpp"
 #include "common.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/optimize/optimize.hpp"
 #include "hot/core/stats.hpp"
 #include "hot/cgal/triangulation.hpp"

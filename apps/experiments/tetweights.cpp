@@ -13,7 +13,7 @@
 #include "experiments/experiments_3d.hpp"
 #include "hot/core/geometry.hpp"
 #include "common.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/optimize/optimize.hpp"
 #include "hot/core/stard_weights.hpp"
 #include "hot/core/stats.hpp"

@@ -29,7 +29,7 @@
 #include "../core/domain/polygon_domain.hpp"
 #include "../core/domain/sampling.hpp"
 #include "hot/core/error.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 
 namespace hot {
 

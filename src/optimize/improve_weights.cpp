@@ -3,7 +3,7 @@
 
 #include "hot/core/error.hpp"
 #include "hot/core/geometry.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/optimize/optimize.hpp"
 #include "hot/optimize/weights.hpp"
 

@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/core/mesh.hpp"
 
 namespace {

@@ -13,7 +13,7 @@
 #include "hot/core/dihedral.hpp"
 #include "hot/core/error.hpp"
 #include "experiments/experiments_3d.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/cgal/triangulation.hpp"
 
 namespace {

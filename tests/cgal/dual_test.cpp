@@ -16,6 +16,7 @@
 
 #include "hot/core/dec.hpp"
 #include "hot/core/dual.hpp"
+#include "hot/io/dual.hpp"
 #include "hot/core/error.hpp"
 #include "hot/core/geometry.hpp"
 #include "hot/core/mesh.hpp"

@@ -1,6 +1,7 @@
 // Sizing fields (include/hot/core/sizing.hpp) and the density-weighted energies (EnergyOptions::sizing):
 //   * the expression parser: values, exact gradients against central differences, errors with columns;
-//   * the background mesh: a linear field reproduced exactly, the nearest vertex outside, .sol errors;
+//   * the background mesh (arrays): a linear field reproduced, the nearest vertex outside, its checks (the files:
+//     tests/io/sizing_files_test.cpp);
 //   * the weighted energies: gradients in positions and weights against central differences (2D, 3D, every
 //     star, ghost facets, HOT_{2,2} and HOT_{1,1}, hot_density), against an independent quadrature of
 //     int rho |x - c|^2 over the signed flag pieces (second-order convergence of the midpoint rule), a
@@ -84,14 +85,14 @@ TEST(SizingExpression, EvaluatesArithmeticFunctionsAndConstants) {
       {"  0.02 + 0.08 * sqrt( x^2 + y^2 )  ", 0.6, 0.8, 0.1},
   };
   for (const Case& c : cases) {
-    const auto f = hot::make_sizing_field(c.text, 2);
+    const auto f = hot::make_analytic_sizing(c.text, 2);
     EXPECT_NEAR(size_at(*f, c.x, c.y), c.expected, 1e-13 * std::abs(c.expected)) << c.text;
   }
-  EXPECT_TRUE(hot::make_sizing_field("0.05", 2)->is_uniform());
-  EXPECT_TRUE(hot::make_sizing_field("2*0.05 + pi", 2)->is_uniform());
-  EXPECT_FALSE(hot::make_sizing_field("0.05 + 0*x", 2)->is_uniform());
-  EXPECT_EQ(hot::make_sizing_field("0.02 + 0.1*x", 2)->description(), "0.02 + 0.1*x");
-  const auto f3 = hot::make_sizing_field("1 + x + 2*y + 3*z", 3);
+  EXPECT_TRUE(hot::make_analytic_sizing("0.05", 2)->is_uniform());
+  EXPECT_TRUE(hot::make_analytic_sizing("2*0.05 + pi", 2)->is_uniform());
+  EXPECT_FALSE(hot::make_analytic_sizing("0.05 + 0*x", 2)->is_uniform());
+  EXPECT_EQ(hot::make_analytic_sizing("0.02 + 0.1*x", 2)->description(), "0.02 + 0.1*x");
+  const auto f3 = hot::make_analytic_sizing("1 + x + 2*y + 3*z", 3);
   EXPECT_DOUBLE_EQ(size_at(*f3, 1, 1, 1), 7);
 }
 
@@ -110,7 +111,7 @@ TEST(SizingExpression, GradientsAreExactAgainstCentralDifferences) {
   std::uniform_real_distribution<double> u(-0.9, 0.9);
   double worst = 0;
   for (const char* text : expressions2) {
-    const auto f = hot::make_sizing_field(text, 2);
+    const auto f = hot::make_analytic_sizing(text, 2);
     for (int trial = 0; trial < 20; ++trial) {
       double p[2] = {u(rng), u(rng)}, g[2];
       f->size_and_gradient(p, g);
@@ -128,7 +129,7 @@ TEST(SizingExpression, GradientsAreExactAgainstCentralDifferences) {
       }
     }
   }
-  const auto f3 = hot::make_sizing_field("0.1 + x^2 + sin(y*z) + exp(z)/(2 + y)", 3);
+  const auto f3 = hot::make_analytic_sizing("0.1 + x^2 + sin(y*z) + exp(z)/(2 + y)", 3);
   for (int trial = 0; trial < 20; ++trial) {
     double p[3] = {u(rng), u(rng), u(rng)}, g[3];
     f3->size_and_gradient(p, g);
@@ -144,13 +145,13 @@ TEST(SizingExpression, GradientsAreExactAgainstCentralDifferences) {
   }
   std::printf("sizing expressions: worst gradient vs central difference (h = 1e-6): %.2e\n", worst);
   // exactly the analytic value, not an approximation
-  const auto f = hot::make_sizing_field("1 + x^3*y", 2);
+  const auto f = hot::make_analytic_sizing("1 + x^3*y", 2);
   double p[2] = {0.5, 3}, g[2];
   f->size_and_gradient(p, g);
   EXPECT_EQ(g[0], 3 * 0.25 * 3);
   EXPECT_EQ(g[1], 0.125);
   // a flat direction through a singular derivative: sqrt at the origin has a zero, finite gradient
-  const auto cone = hot::make_sizing_field("0.02 + 0.08*sqrt(x^2 + y^2)", 2);
+  const auto cone = hot::make_analytic_sizing("0.02 + 0.08*sqrt(x^2 + y^2)", 2);
   double o[2] = {0, 0};
   EXPECT_DOUBLE_EQ(cone->size_and_gradient(o, g), 0.02);
   EXPECT_EQ(g[0], 0.0);
@@ -179,33 +180,33 @@ TEST(SizingExpression, SyntaxErrorsNameTheColumnAndWhatWasExpected) {
       {"", "empty"},
   };
   for (const Case& c : cases) {
-    const std::string message = error_of([&] { hot::make_sizing_field(c.text, 2); });
+    const std::string message = error_of([&] { hot::make_analytic_sizing(c.text, 2); });
     EXPECT_NE(message.find(c.expected), std::string::npos) << "'" << c.text << "': " << message;
     if (*c.text) {
       EXPECT_NE(message.find(std::string("'") + c.text + "'"), std::string::npos) << message;
     }
   }
-  EXPECT_NO_THROW(hot::make_sizing_field("0.1 + z", 3));
-  EXPECT_NE(error_of([] { hot::make_sizing_field(std::string(500, '(') + "1" + std::string(500, ')'), 2); })
+  EXPECT_NO_THROW(hot::make_analytic_sizing("0.1 + z", 3));
+  EXPECT_NE(error_of([] { hot::make_analytic_sizing(std::string(500, '(') + "1" + std::string(500, ')'), 2); })
                 .find("nested too deeply"),
             std::string::npos);
-  EXPECT_NE(error_of([] { hot::make_sizing_field("-0.05", 2); }).find("positive"), std::string::npos);
-  EXPECT_NE(error_of([] { hot::make_sizing_field("0", 2); }).find("positive"), std::string::npos);
-  EXPECT_NE(error_of([] { hot::make_sizing_field("0.1", 4); }).find("dimension 4"), std::string::npos);
+  EXPECT_NE(error_of([] { hot::make_analytic_sizing("-0.05", 2); }).find("positive"), std::string::npos);
+  EXPECT_NE(error_of([] { hot::make_analytic_sizing("0", 2); }).find("positive"), std::string::npos);
+  EXPECT_NE(error_of([] { hot::make_analytic_sizing("0.1", 4); }).find("dimension 4"), std::string::npos);
 }
 
 TEST(SizingExpression, NonPositiveOrNonFiniteValuesThrowNamingThePoint) {
-  const auto f = hot::make_sizing_field("x - 0.5", 2);
+  const auto f = hot::make_analytic_sizing("x - 0.5", 2);
   EXPECT_DOUBLE_EQ(size_at(*f, 1, 0), 0.5);
   const std::string message = error_of([&] { size_at(*f, 0.25, -1); });
   EXPECT_NE(message.find("at (0.25, -1)"), std::string::npos) << message;
   EXPECT_NE(message.find("positive and finite"), std::string::npos) << message;
-  EXPECT_NE(error_of([&] { size_at(*hot::make_sizing_field("1/x", 2), 0, 0); }).find("at (0, 0)"), std::string::npos);
-  EXPECT_NE(error_of([&] { size_at(*hot::make_sizing_field("log(x)", 2), -1, 0); }).find("at (-1, 0)"), std::string::npos);
+  EXPECT_NE(error_of([&] { size_at(*hot::make_analytic_sizing("1/x", 2), 0, 0); }).find("at (0, 0)"), std::string::npos);
+  EXPECT_NE(error_of([&] { size_at(*hot::make_analytic_sizing("log(x)", 2), -1, 0); }).find("at (-1, 0)"), std::string::npos);
   // a constant expression is checked when it is made
-  EXPECT_NE(error_of([] { hot::make_sizing_field("1 - 2", 2); }).find("positive"), std::string::npos);
+  EXPECT_NE(error_of([] { hot::make_analytic_sizing("1 - 2", 2); }).find("positive"), std::string::npos);
   // the energy density: h^-(d+2) and its gradient
-  const auto g = hot::make_sizing_field("0.5 + x", 3);
+  const auto g = hot::make_analytic_sizing("0.5 + x", 3);
   const double p[3] = {0.5, 0, 0};
   double grad[3];
   EXPECT_DOUBLE_EQ(hot::energy_density(*g, p, grad), 1.0);
@@ -213,159 +214,43 @@ TEST(SizingExpression, NonPositiveOrNonFiniteValuesThrowNamingThePoint) {
   EXPECT_EQ(grad[1], 0.0);
 }
 
-// ---- background meshes -------------------------------------------------------------------------------
+// ---- background meshes (arrays; the files: tests/io/sizing_files_test.cpp) -----------------------------
 
-class BackgroundMesh : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hot-sizing-" + std::to_string(::getpid()) + "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  void write(const std::string& name, const std::string& text) const { std::ofstream(path(name)) << text; }
-  // A jittered n x n grid of [0,1]^2 (2D) or a Kuhn-subdivided n^3 grid (3D) as a Medit file, with sizes
-  // size(x) at the vertices.
-  std::string write_grid(const std::string& name, int dim, int n, const std::function<double(const double*)>& size) {
-    std::string mesh = "MeshVersionFormatted 2\nDimension " + std::to_string(dim) + "\nVertices\n";
-    std::vector<std::array<double, 3>> pts;
-    const int m = n + 1;
-    for (int k = 0; k < (dim == 3 ? m : 1); ++k)
-      for (int j = 0; j < m; ++j)
-        for (int i = 0; i < m; ++i) pts.push_back({double(i) / n, double(j) / n, double(k) / n});
-    mesh += std::to_string(pts.size()) + "\n";
-    char buf[128];
-    for (const auto& p : pts) {
-      if (dim == 2) std::snprintf(buf, sizeof buf, "%.17g %.17g 0\n", p[0], p[1]);
-      else std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g 0\n", p[0], p[1], p[2]);
-      mesh += buf;
+// A 2 x 2 grid of [0,1]^2 in triangles, sizes 1 + x + 2y at its vertices.
+hot::Mesh background_grid() {
+  hot::Mesh mesh;
+  mesh.dim = mesh.ambient_dim = 2;
+  for (int j = 0; j <= 2; ++j)
+    for (int i = 0; i <= 2; ++i) mesh.positions.insert(mesh.positions.end(), {i / 2.0, j / 2.0});
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i) {
+      const int v = i + 3 * j;
+      mesh.simplices.insert(mesh.simplices.end(), {v, v + 1, v + 4, v, v + 4, v + 3});
     }
-    std::vector<std::array<int, 4>> cells;
-    auto id = [&](int i, int j, int k) { return 1 + i + m * (j + m * k); };
-    if (dim == 2) {
-      for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-          cells.push_back({id(i, j, 0), id(i + 1, j, 0), id(i + 1, j + 1, 0), 0});
-          cells.push_back({id(i, j, 0), id(i + 1, j + 1, 0), id(i, j + 1, 0), 0});
-        }
-      mesh += "Triangles\n" + std::to_string(cells.size()) + "\n";
-      for (const auto& c : cells) mesh += std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]) + " 0\n";
-    } else {
-      const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-      for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j)
-          for (int i = 0; i < n; ++i)
-            for (const auto& pm : perms) {
-              int c[3] = {i, j, k};
-              std::array<int, 4> tet{};
-              tet[0] = id(c[0], c[1], c[2]);
-              for (int s = 0; s < 3; ++s) {
-                ++c[pm[s]];
-                tet[size_t(s) + 1] = id(c[0], c[1], c[2]);
-              }
-              cells.push_back(tet);
-            }
-      mesh += "Tetrahedra\n" + std::to_string(cells.size()) + "\n";
-      for (const auto& c : cells)
-        mesh += std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]) + " " + std::to_string(c[3]) + " 0\n";
-    }
-    mesh += "End\n";
-    write(name + ".mesh", mesh);
-    std::string sol = "MeshVersionFormatted 2\nDimension " + std::to_string(dim) + "\nSolAtVertices\n" +
-                      std::to_string(pts.size()) + "\n1 1\n";
-    for (const auto& p : pts) {
-      std::snprintf(buf, sizeof buf, "%.17g\n", size(p.data()));
-      sol += buf;
-    }
-    write(name + ".sol", sol + "End\n");
-    return path(name + ".mesh");
-  }
-  fs::path dir_;
-};
-
-TEST_F(BackgroundMesh, ReproducesALinearFieldExactlyAndItsGradient) {
-  for (int dim : {2, 3}) {
-    auto linear = [](const double* p) { return 1 + 2 * p[0] + 3 * p[1] + (p[2] != 0 ? 0.5 * p[2] : 0.0); };
-    const std::string file = write_grid("bg" + std::to_string(dim), dim, dim == 2 ? 7 : 4, linear);
-    const auto f = hot::make_sizing_field(file, dim);
-    EXPECT_NE(f->description().find("background mesh"), std::string::npos);
-    EXPECT_NE(f->description().find(dim == 2 ? "(64 vertices)" : "(125 vertices)"), std::string::npos) << f->description();
-    std::mt19937_64 rng(11);
-    std::uniform_real_distribution<double> u(0, 1);
-    for (int trial = 0; trial < 200; ++trial) {
-      double p[3] = {u(rng), u(rng), dim == 3 ? u(rng) : 0.0}, g[3];
-      const double h = f->size_and_gradient(p, g);
-      EXPECT_NEAR(h, 1 + 2 * p[0] + 3 * p[1] + 0.5 * p[2], 1e-13);
-      EXPECT_NEAR(g[0], 2, 1e-12);
-      EXPECT_NEAR(g[1], 3, 1e-12);
-      if (dim == 3) {
-        EXPECT_NEAR(g[2], 0.5, 1e-12);
-      }
-    }
-  }
+  return mesh;
 }
 
-TEST_F(BackgroundMesh, OutsideTheMeshTakesTheNearestVertexSize) {
-  auto field = [](const double* p) { return 1 + p[0] + 10 * p[1]; };
-  const std::string file = write_grid("bg", 2, 4, field);
-  const auto f = hot::make_sizing_field(file, 2);
+TEST(BackgroundSizing, InterpolatesTheSizesAtTheVerticesAndChecksThem) {
+  const hot::Mesh mesh = background_grid();
+  std::vector<double> sizes;
+  for (size_t v = 0; v < 9; ++v) sizes.push_back(1 + mesh.positions[2 * v] + 2 * mesh.positions[2 * v + 1]);
+  const auto f = hot::make_background_sizing(mesh, sizes, 2, "grid");
+  EXPECT_EQ(f->description(), "background mesh grid (9 vertices)");
   double g[2];
-  const double far[2] = {3.0, 0.3};  // nearest vertex (1, 0.25)
-  EXPECT_DOUBLE_EQ(f->size_and_gradient(far, g), 1 + 1 + 2.5);
-  EXPECT_EQ(g[0], 0.0);
-  EXPECT_EQ(g[1], 0.0);
-  const double below[2] = {0.52, -0.4};  // nearest vertex (0.5, 0)
-  EXPECT_DOUBLE_EQ(f->size(below), 1.5);
-  const double corner[2] = {-5, 7};  // nearest vertex (0, 1)
-  EXPECT_DOUBLE_EQ(f->size(corner), 11);
-  // against a brute-force nearest vertex
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(-2, 3);
-  for (int trial = 0; trial < 300; ++trial) {
-    double p[2] = {u(rng), u(rng)};
-    if (p[0] >= 0 && p[0] <= 1 && p[1] >= 0 && p[1] <= 1) continue;
-    double best = 1e300, expected = 0;
-    for (int j = 0; j <= 4; ++j)
-      for (int i = 0; i <= 4; ++i) {
-        const double q[2] = {i / 4.0, j / 4.0};
-        const double d2 = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]);
-        if (d2 < best) best = d2, expected = field(q);
-      }
-    EXPECT_DOUBLE_EQ(f->size(p), expected) << p[0] << ", " << p[1];
-  }
-}
-
-TEST_F(BackgroundMesh, SolErrorsNameTheFileAndLine) {
-  const std::string file = write_grid("bg", 2, 1, [](const double*) { return 1.0; });  // 4 vertices
-  const std::string sol = path("bg.sol");
-  auto message = [&](const std::string& text) {
-    write("bg.sol", text);
-    return error_of([&] { hot::make_sizing_field(file, 2); });
-  };
-  std::string m = message("MeshVersionFormatted 2\nDimension 2\nSolAtVertices\n3\n1 1\n1\n1\n1\nEnd\n");
-  EXPECT_NE(m.find(sol + ":4: has 3 sizes but the background mesh has 4 vertices"), std::string::npos) << m;
-  m = message("MeshVersionFormatted 2\nDimension 2\nSolAtVertices\n4\n1 1\n1\n-1\n1\n1\nEnd\n");
-  EXPECT_NE(m.find(sol + ":7: the size of vertex 2 is -1: sizes must be positive and finite"), std::string::npos) << m;
-  m = message("MeshVersionFormatted 2\nDimension 2\nSolAtVertices\n4\n1 1\n1\n1\nnan\n1\nEnd\n");
-  EXPECT_NE(m.find(sol + ":8: the size of vertex 3 is nan"), std::string::npos) << m;
-  m = message("MeshVersionFormatted 2\nDimension 2\nSolAtVertices\n4\n1 1\n1\nabc\n1\n1\nEnd\n");
-  EXPECT_NE(m.find(sol + ":7: expected the size of vertex 2, got 'abc'"), std::string::npos) << m;
-  m = message("MeshVersionFormatted 2\nDimension 2\nSolAtVertices\n4\n1 2\n1 1 1 1 1 1 1 1\nEnd\n");
-  EXPECT_NE(m.find("expected one scalar per vertex"), std::string::npos) << m;
-  m = message("MeshVersionFormatted 2\nDimension 2\nSolAtVertices\n4\n1 1\n1\n1\n");
-  EXPECT_NE(m.find(sol + ":7: file ends before all the sizes announced"), std::string::npos) << m;
-  m = message("MeshVersionFormatted 2\nDimension 2\nEnd\n");
-  EXPECT_NE(m.find("no SolAtVertices section"), std::string::npos) << m;
-  fs::remove(sol);
-  m = error_of([&] { hot::make_sizing_field(file, 2); });
-  EXPECT_NE(m.find(sol), std::string::npos) << m;
-  EXPECT_NE(m.find("cannot open the sizes"), std::string::npos) << m;
-  m = error_of([&] { hot::make_sizing_field(path("missing.mesh"), 2); });
-  EXPECT_NE(m.find("missing"), std::string::npos) << m;
-  write_grid("bg", 2, 1, [](const double*) { return 1.0; });
-  m = error_of([&] { hot::make_sizing_field(file, 3); });
-  EXPECT_NE(m.find("3D domain"), std::string::npos) << m;
+  const double p[2] = {0.3, 0.7};
+  EXPECT_NEAR(f->size_and_gradient(p, g), 1 + 0.3 + 1.4, 1e-14);
+  EXPECT_NEAR(g[0], 1, 1e-14);
+  EXPECT_NEAR(g[1], 2, 1e-14);
+  const double far[2] = {5, 0.5};  // nearest vertex (1, 0.5)
+  EXPECT_DOUBLE_EQ(f->size(far), 3);
+  EXPECT_NE(error_of([&] { hot::make_background_sizing(mesh, {1, 2}, 2, "grid"); }).find("2 sizes for 9 vertices"), std::string::npos);
+  sizes[4] = 0;
+  EXPECT_NE(error_of([&] { hot::make_background_sizing(mesh, sizes, 2, "grid"); }).find("the size of vertex 5"), std::string::npos);
+  EXPECT_NE(error_of([&] { hot::make_background_sizing(mesh, sizes, 3, "grid"); }).find("3D domain"), std::string::npos);
+  hot::Mesh flat = mesh;
+  flat.simplices = {0, 1, 2};  // collinear
+  sizes[4] = 1;
+  EXPECT_NE(error_of([&] { hot::make_background_sizing(flat, sizes, 2, "grid"); }).find("degenerate"), std::string::npos);
 }
 
 // ---- meshes for the energies ----------------------------------------------------------------------------
@@ -456,7 +341,7 @@ TEST(DensityWeightedEnergy, GradientsMatchCentralDifferencesForEveryStarWithGhos
   for (int dim : {2, 3}) {
     const hot::Mesh mesh = grid_mesh(dim, dim == 2 ? 4 : 2, 0.2, 0.05, 7 + dim);
     const auto ghost = ghost_masks(mesh);
-    const auto field = hot::make_sizing_field(dim == 2 ? "0.3 + 0.5*x + 0.2*y^2" : "0.3 + 0.5*x + 0.2*y^2 + 0.3*z*x", dim);
+    const auto field = hot::make_analytic_sizing(dim == 2 ? "0.3 + 0.5*x + 0.2*y^2" : "0.3 + 0.5*x + 0.2*y^2 + 0.3*z*x", dim);
     for (hot::HotEnergy energy : {hot::HotEnergy::hot22, hot::HotEnergy::hot11}) {
       for (int k = 0; k <= dim; ++k) {
         for (bool density : {false, true}) {
@@ -482,7 +367,7 @@ TEST(DensityWeightedEnergy, GradientsMatchCentralDifferencesForEveryStarWithGhos
 TEST(DensityWeightedEnergy, DependsOnTheFieldAndEqualsTheSumOfWeightedSimplexEnergies) {
   for (int dim : {2, 3}) {
     const hot::Mesh mesh = grid_mesh(dim, dim == 2 ? 6 : 3, 0.2, 0.05, 3);
-    const auto field = hot::make_sizing_field("0.3 + 0.5*x + 0.2*y^2", dim);
+    const auto field = hot::make_analytic_sizing("0.3 + 0.5*x + 0.2*y^2", dim);
     for (int k = 0; k <= dim; ++k) {
       hot::EnergyOptions o;
       o.sizing = field.get();
@@ -525,7 +410,7 @@ TEST(DensityWeightedEnergy, UniformFieldGivesThePlainEnergyTimesHToTheMinusDPlus
     const auto ghost = ghost_masks(mesh);
     const double factor = dim == 2 ? 16 : 32;
     for (const std::string spec : {"0.5", "0.25 + 0.25 + 0*x"}) {
-      const auto field = hot::make_sizing_field(spec, dim);
+      const auto field = hot::make_analytic_sizing(spec, dim);
       for (hot::HotEnergy energy : {hot::HotEnergy::hot22, hot::HotEnergy::hot11}) {
         hot::StarMix mix;
         mix.energy = energy;
@@ -557,7 +442,7 @@ TEST(DensityWeightedEnergy, UniformFieldGivesThePlainEnergyTimesHToTheMinusDPlus
 TEST(DensityWeightedEnergy, EveryInstructionSetGivesBitwiseTheSameWeightedResult) {
   const hot::Mesh mesh = grid_mesh(3, 5, 0.25, 0.05, 9);  // 750 tetrahedra: a partial last group
   const auto ghost = ghost_masks(mesh);
-  const auto field = hot::make_sizing_field("0.3 + 0.5*x + 0.2*y^2 + 0.1*sin(3*z)", 3);
+  const auto field = hot::make_analytic_sizing("0.3 + 0.5*x + 0.2*y^2 + 0.1*sin(3*z)", 3);
   hot::EnergyOptions opt;
   opt.ghost_facets = ghost;
   opt.sizing = field.get();
@@ -589,11 +474,11 @@ TEST(DensityWeightedEnergy, EveryInstructionSetGivesBitwiseTheSameWeightedResult
 
 TEST(DensityWeightedEnergy, ErrorsOfTheFieldReachTheCaller) {
   const hot::Mesh mesh = grid_mesh(2, 3, 0.1, 0, 1);
-  const auto wrong_dim = hot::make_sizing_field("0.1 + x", 3);
+  const auto wrong_dim = hot::make_analytic_sizing("0.1 + x", 3);
   hot::EnergyOptions o;
   o.sizing = wrong_dim.get();
   EXPECT_NE(error_of([&] { hot::hot22_energy(mesh, hot::StarMix::single(1), o); }).find("sizing field is 3D"), std::string::npos);
-  const auto negative = hot::make_sizing_field("x - 0.5", 2);
+  const auto negative = hot::make_analytic_sizing("x - 0.5", 2);
   o.sizing = negative.get();
   EXPECT_NE(error_of([&] { hot::hot22_energy(mesh, hot::StarMix::single(1), o); }).find("positive and finite"), std::string::npos);
 }
@@ -722,8 +607,8 @@ hot::Mesh red_refine(const hot::Mesh& in) {
 }
 
 TEST(DensityWeightedEnergy, MidpointRuleConvergesAtSecondOrderToTheIntegral) {
-  const auto field2 = hot::make_sizing_field("0.3 + 0.5*x + 0.2*y^2", 2);
-  const auto field3 = hot::make_sizing_field("0.3 + 0.5*x + 0.2*y^2 + 0.2*z", 3);
+  const auto field2 = hot::make_analytic_sizing("0.3 + 0.5*x + 0.2*y^2", 2);
+  const auto field3 = hot::make_analytic_sizing("0.3 + 0.5*x + 0.2*y^2 + 0.2*z", 3);
   for (int dim : {2, 3}) {
     const hot::SizingField& field = dim == 2 ? *field2 : *field3;
     auto rho = [&](const Eigen::Vector3d& y) { return hot::energy_density(field, y.data()); };

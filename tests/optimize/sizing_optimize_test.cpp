@@ -12,7 +12,7 @@
 #include <string>
 
 #include "hot/core/domain.hpp"
-#include "hot/core/sizing.hpp"
+#include "hot/io/sizing.hpp"
 #include "hot/optimize/optimize.hpp"
 #include "hot/optimize/stages.hpp"
 

@@ -18,6 +18,7 @@
 // dimension of the space the vertices live in (2 or 3). dim == 2, ambient_dim == 3 is a triangle surface
 // in R^3, whose primal-dual geometry is intrinsic (computed per triangle in its own plane).
 #include <cstddef>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -45,6 +46,10 @@ struct Mesh {
   int num_boundary_faces() const { return dim > 0 ? int(boundary_faces.size() / size_t(dim)) : 0; }
   const int* boundary_face(int f) const { return boundary_faces.data() + size_t(dim) * size_t(f); }
 };
+
+// Per-simplex (cell) scalar fields, by name: what the formats that carry them write (.vtu; write_mesh,
+// hot/io/io.hpp), e.g. the quality fields of simplex_quality_fields (hot/core/stats.hpp).
+using CellFields = std::map<std::string, std::vector<double>>;
 
 // What is wrong with a mesh, or an empty string when it is usable: dimensions in {2,3} with
 // dim <= ambient_dim, array sizes consistent, finite coordinates and weights, indices in range, no repeated

@@ -12,6 +12,9 @@
 // sets the count where the caller asks for it (vertices_for_size).
 #include <memory>
 #include <string>
+#include <vector>
+
+#include "hot/core/mesh.hpp"
 
 namespace hot {
 
@@ -29,16 +32,23 @@ class SizingField {
   virtual bool is_uniform() const { return false; }
 };
 
-// spec: a number ("0.05": uniform), an expression of x, y (and z in 3D) (e.g. "0.02 + 0.08*sqrt(x^2+y^2)"),
-// or a background mesh file "bg.mesh" with per-vertex sizes in "bg.sol" beside it (Medit SolAtVertices, one
-// scalar per vertex; P1 interpolation, nearest vertex outside the mesh; any mesh file name read_mesh reads:
-// .mesh .meshb .msh .vtu .node .ele). Expressions: + - * / ^ (right associative), unary minus, parentheses,
-// numbers, x y (z), pi, e, and sqrt cbrt exp log (ln) log2 log10 sin cos tan asin acos atan sinh cosh tanh
-// abs min max pow atan2 hypot; their gradients are exact (forward-mode differentiation). An expression is
-// evaluated where it is asked: a value <= 0 or not finite there throws hot::Error naming the point (check the
-// domain's bounding-box corners and centre up front). Throws hot::Error / hot::InputError
-// with what is wrong (unknown variable, syntax error with its column, a non-positive size, a missing .sol).
-std::unique_ptr<SizingField> make_sizing_field(const std::string& spec, int dim);
+// spec: a number ("0.05": uniform) or an expression of x, y (and z in 3D) (e.g. "0.02 + 0.08*sqrt(x^2+y^2)").
+// Expressions: + - * / ^ (right associative), unary minus, parentheses, numbers, x y (z), pi, e, and sqrt cbrt
+// exp log (ln) log2 log10 sin cos tan asin acos atan sinh cosh tanh abs min max pow atan2 hypot; their
+// gradients are exact (forward-mode differentiation). An expression is evaluated where it is asked: a value
+// <= 0 or not finite there throws hot::Error naming the point (check the domain's bounding-box corners and
+// centre up front). Throws hot::Error with what is wrong (unknown variable, syntax error with its column, a
+// non-positive size). (A background mesh file as the spec: make_sizing_field, hot/io/sizing.hpp.)
+std::unique_ptr<SizingField> make_analytic_sizing(const std::string& spec, int dim);
+
+// Sizes given at the vertices of a background mesh (triangles in the plane for dim 2, tetrahedra for dim 3),
+// one per vertex, interpolated linearly (P1) in the simplex that contains the point; the nearest vertex's size
+// outside the mesh. `name` names the mesh in the description ("background mesh NAME (1,234 vertices)") and
+// in errors: InputError(name, 0, ...) for a mesh of another dimension, without simplices, or with a degenerate
+// simplex; hot::Error when the sizes are not one positive finite value per vertex. (Read from files: a mesh
+// and the .sol beside it, read_background_sizing, hot/io/sizing.hpp.)
+std::unique_ptr<SizingField> make_background_sizing(const Mesh& mesh, std::vector<double> sizes, int dim,
+                                                    const std::string& name);
 
 // A uniform field of size h.
 std::unique_ptr<SizingField> make_uniform_sizing(int dim, double h);

@@ -7,7 +7,6 @@
 
 #include "hot/core/domain.hpp"
 #include "hot/core/mesh_geometry.hpp"
-#include "hot/core/io.hpp"
 #include "hot/core/mesh.hpp"
 
 namespace hot {

@@ -1,109 +1,20 @@
-// Sizing fields on a background mesh: per-vertex sizes (a Medit .sol beside the mesh, SolAtVertices, one
-// scalar per vertex), interpolated linearly (P1) in the simplex that contains the point, and the nearest
+// Sizing fields on a background mesh: per-vertex sizes (read from the Medit .sol beside the mesh by hot::io,
+// read_background_sizing), interpolated linearly (P1) in the simplex that contains the point, and the nearest
 // vertex's size outside the mesh. Point location: a uniform grid of buckets over the mesh's bounding box,
 // each bucket listing the simplices whose bounding boxes meet it; the nearest vertex: a second grid of the
 // vertices searched in rings of buckets. Flat arrays only (no CGAL in hot::core).
 #include <algorithm>
-#include <cctype>
-#include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "hot/core/error.hpp"
-#include "hot/core/io.hpp"
-#include "../io/io_internal.hpp"
-#include "sizing_internal.hpp"
+#include "hot/core/sizing.hpp"
 
 namespace hot::detail {
 
 namespace {
-
-std::string sibling_sol(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  const size_t dot = path.find_last_of('.');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path + ".sol";
-  return path.substr(0, dot) + ".sol";
-}
-
-bool iequals(const std::string& a, const char* b) {
-  const std::string bs(b);
-  if (a.size() != bs.size()) return false;
-  for (size_t i = 0; i < a.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(bs[i]))) return false;
-  return true;
-}
-
-// The sizes of a Medit .sol file: MeshVersionFormatted / Dimension / SolAtVertices N, "1 1" (one scalar
-// field), N values, End; '#' starts a comment. Every size must be finite and > 0.
-std::vector<double> read_sizes(const std::string& path, int expected_vertices) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open the sizes of the background mesh (a .sol file beside it is needed)");
-  struct Token {
-    std::string text;
-    long line;
-  };
-  std::vector<Token> tokens;
-  std::string line;
-  for (long number = 1; std::getline(in, line); ++number) {
-    const size_t hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    std::istringstream words(line);
-    std::string w;
-    while (words >> w) tokens.push_back({w, number});
-  }
-  size_t i = 0;
-  auto next = [&](const char* what) -> const Token& {
-    if (i >= tokens.size())
-      throw InputError(path, tokens.empty() ? 0 : tokens.back().line, std::string("file ends before ") + what);
-    return tokens[i++];
-  };
-  auto integer = [&](const Token& t, const char* what) {
-    long long v = 0;
-    const auto [ptr, ec] = std::from_chars(t.text.data(), t.text.data() + t.text.size(), v);
-    if (ec != std::errc() || ptr != t.text.data() + t.text.size())
-      throw InputError(path, t.line, std::string("expected ") + what + ", got '" + t.text + "'");
-    return v;
-  };
-  while (i < tokens.size()) {
-    const Token& key = tokens[i++];
-    if (iequals(key.text, "End")) break;
-    if (iequals(key.text, "MeshVersionFormatted") || iequals(key.text, "Dimension")) {
-      integer(next("the value of the keyword"), "an integer after the keyword");
-      continue;
-    }
-    if (!iequals(key.text, "SolAtVertices"))
-      throw InputError(path, key.line, "expected MeshVersionFormatted, Dimension, SolAtVertices or End, got '" + key.text + "'");
-    const Token& count = next("the number of sizes");
-    const long long n = integer(count, "the number of sizes");
-    const long long fields = integer(next("the number of fields"), "the number of fields per vertex");
-    const Token& type_token = next("the field type");
-    const long long type = integer(type_token, "the field type");
-    if (fields != 1 || type != 1)
-      throw InputError(path, type_token.line, "expected one scalar per vertex (\"1 1\"), got " + std::to_string(fields) +
-                                                  " field(s) of type " + std::to_string(type));
-    if (n != expected_vertices)
-      throw InputError(path, count.line, "has " + std::to_string(n) + " sizes but the background mesh has " +
-                                             std::to_string(expected_vertices) + " vertices");
-    std::vector<double> sizes(static_cast<size_t>(n));
-    for (long long k = 0; k < n; ++k) {
-      const Token& t = next("all the sizes announced");
-      double v = 0;
-      const auto [ptr, ec] = std::from_chars(t.text.data(), t.text.data() + t.text.size(), v);
-      if (ec != std::errc() || ptr != t.text.data() + t.text.size())
-        throw InputError(path, t.line, "expected the size of vertex " + std::to_string(k + 1) + ", got '" + t.text + "'");
-      if (!std::isfinite(v) || !(v > 0))
-        throw InputError(path, t.line, "the size of vertex " + std::to_string(k + 1) + " is " + t.text +
-                                           ": sizes must be positive and finite");
-      sizes[size_t(k)] = v;
-    }
-    return sizes;
-  }
-  throw InputError(path, 0, "no SolAtVertices section (the sizes of the background mesh)");
-}
 
 // "1,234"
 std::string with_commas(long long n) {
@@ -166,34 +77,23 @@ struct BucketGrid {
 
 class BackgroundMeshSizing final : public SizingField {
  public:
-  BackgroundMeshSizing(const std::string& path, int dim) : path_(path), dim_(dim) {
-    const std::string sol = sibling_sol(path);
-    // the mesh first (read_mesh also reads the .sol, as weights: it is given the .sol explicitly so that no
-    // checksum of the pair is asked for; its values are read again below, as sizes, with their own messages)
-    Mesh mesh;
-    if (!std::ifstream(path)) mesh = read_mesh(path);  // throws the reader's own "cannot open" error
-    {
-      std::ifstream probe(sol);
-      if (!probe)
-        throw InputError(sol, 0, "cannot open the sizes of the background mesh " + path +
-                                     " (expected a Medit .sol, SolAtVertices, one size per vertex, beside it)");
-    }
-    try {
-      ReadOptions options;
-      options.weights_file = sol;
-      mesh = read_mesh(path, options);
-    } catch (const InputError& e) {
-      if (e.file() != sol) throw;
-      mesh = read_mesh_without_sol(path);
-    }
+  BackgroundMeshSizing(const Mesh& mesh, std::vector<double> sizes, int dim, const std::string& name)
+      : path_(name), dim_(dim) {
     if (mesh.dim != dim || mesh.ambient_dim != dim)
-      throw InputError(path, 0, "background mesh of dimension " + std::to_string(mesh.dim) + " in R^" +
-                                    std::to_string(mesh.ambient_dim) + ", but the sizes are asked for a " +
-                                    std::to_string(dim) + "D domain (expected " + (dim == 2 ? "triangles in the plane" : "tetrahedra") + ")");
-    if (mesh.num_simplices() == 0) throw InputError(path, 0, "the background mesh has no " + std::string(dim == 2 ? "triangles" : "tetrahedra"));
+      throw InputError(path_, 0, "background mesh of dimension " + std::to_string(mesh.dim) + " in R^" +
+                                     std::to_string(mesh.ambient_dim) + ", but the sizes are asked for a " +
+                                     std::to_string(dim) + "D domain (expected " + (dim == 2 ? "triangles in the plane" : "tetrahedra") + ")");
+    if (mesh.num_simplices() == 0) throw InputError(path_, 0, "the background mesh has no " + std::string(dim == 2 ? "triangles" : "tetrahedra"));
+    if (sizes.size() != size_t(mesh.num_vertices()))
+      throw Error("background mesh " + path_ + ": " + std::to_string(sizes.size()) + " sizes for " +
+                  std::to_string(mesh.num_vertices()) + " vertices");
+    for (size_t v = 0; v < sizes.size(); ++v)
+      if (!std::isfinite(sizes[v]) || !(sizes[v] > 0))
+        throw Error("background mesh " + path_ + ": the size of vertex " + std::to_string(v + 1) + " is " +
+                    std::to_string(sizes[v]) + ": sizes must be positive and finite");
     positions_ = mesh.positions;
     simplices_ = mesh.simplices;
-    sizes_ = read_sizes(sol, mesh.num_vertices());
+    sizes_ = std::move(sizes);
     build();
   }
   int dim() const override { return dim_; }
@@ -230,15 +130,6 @@ class BackgroundMeshSizing final : public SizingField {
   }
 
  private:
-  // The mesh alone, its .sol not read (when read_mesh refused the .sol, whose problem read_sizes then reports
-  // in terms of sizes).
-  static Mesh read_mesh_without_sol(const std::string& path) {
-    const std::string ext = path.size() >= 5 ? path.substr(path.size() - 5) : "";
-    if (iequals(ext, ".node") || (path.size() >= 4 && iequals(path.substr(path.size() - 4), ".ele")))
-      return io_detail::read_tetgen(path).mesh;
-    return io_detail::read_mesh_bytes(path, io_detail::read_file_contents(path)).mesh;
-  }
-
   void barycentric(int t, const double* x, double* lambda) const {
     const int d = dim_;
     const double* p0 = &positions_[size_t(d) * size_t(simplices_[size_t((d + 1) * t)])];
@@ -354,8 +245,13 @@ class BackgroundMeshSizing final : public SizingField {
 
 }  // namespace
 
-std::unique_ptr<SizingField> make_background_sizing(const std::string& path, int dim) {
-  return std::make_unique<BackgroundMeshSizing>(path, dim);
+}  // namespace hot::detail
+
+namespace hot {
+
+std::unique_ptr<SizingField> make_background_sizing(const Mesh& mesh, std::vector<double> sizes, int dim,
+                                                    const std::string& name) {
+  return std::make_unique<detail::BackgroundMeshSizing>(mesh, std::move(sizes), dim, name);
 }
 
-}  // namespace hot::detail
+}  // namespace hot

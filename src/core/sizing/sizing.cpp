@@ -1,4 +1,5 @@
-// make_sizing_field: a number, a background mesh file or an expression; the uniform field; the energy density.
+// make_analytic_sizing: a number or an expression; the uniform field; the energy density. (A background mesh
+// file as the spec: make_sizing_field in hot::io.)
 #include "hot/core/sizing.hpp"
 
 #include <cctype>
@@ -42,14 +43,6 @@ std::string trim(const std::string& s) {
   return s.substr(a, b - a);
 }
 
-bool ends_with_nocase(const std::string& s, const char* tail) {
-  const std::string t(tail);
-  if (s.size() < t.size()) return false;
-  for (size_t i = 0; i < t.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(s[s.size() - t.size() + i])) != t[i]) return false;
-  return true;
-}
-
 }  // namespace
 
 std::unique_ptr<SizingField> make_uniform_sizing(int dim, double h) {
@@ -59,7 +52,7 @@ std::unique_ptr<SizingField> make_uniform_sizing(int dim, double h) {
   return std::make_unique<UniformSizing>(dim, h);
 }
 
-std::unique_ptr<SizingField> make_sizing_field(const std::string& spec, int dim) {
+std::unique_ptr<SizingField> make_analytic_sizing(const std::string& spec, int dim) {
   if (dim != 2 && dim != 3) throw Error("sizing field: dimension " + std::to_string(dim) + " (expected 2 or 3)");
   const std::string text = trim(spec);
   double h = 0;
@@ -68,8 +61,6 @@ std::unique_ptr<SizingField> make_sizing_field(const std::string& spec, int dim)
     if (!std::isfinite(h) || !(h > 0)) throw Error("size '" + text + "': a uniform size must be positive and finite");
     return make_uniform_sizing(dim, h);
   }
-  for (const char* ext : {".mesh", ".meshb", ".msh", ".vtu", ".node", ".ele"})
-    if (ends_with_nocase(text, ext)) return detail::make_background_sizing(text, dim);
   return detail::make_expression_sizing(spec, dim);  // as given: its columns are the user's
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Internal: the kinds of sizing field behind make_sizing_field (include/hot/core/sizing.hpp).
+// Internal: the analytic sizing fields behind make_analytic_sizing (include/hot/core/sizing.hpp).
 #include <memory>
 #include <string>
 
@@ -10,10 +10,6 @@ namespace hot::detail {
 // An analytic expression of x, y (z in 3D), parsed once (expression.cpp). Throws hot::Error naming the
 // column of a syntax error, an unknown name or a wrong argument count.
 std::unique_ptr<SizingField> make_expression_sizing(const std::string& text, int dim);
-
-// A background mesh `path` (any format read_mesh reads) with per-vertex sizes in the .sol beside it
-// (background_mesh.cpp).
-std::unique_ptr<SizingField> make_background_sizing(const std::string& path, int dim);
 
 // "(0.25, -1, 3)": a point for error messages.
 std::string format_point(const double* x, int dim);

@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "../io/vtu_writer.hpp"
-#include "dual_internal.hpp"
+#include "vtu_writer.hpp"
+#include "dual_files.hpp"
 #include "hot/core/dec.hpp"
-#include "hot/core/dual.hpp"
+#include "hot/io/dual.hpp"
 #include "hot/core/error.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 
 namespace hot {
 

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "hot/core/error.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/core/mesh.hpp"
 
 #if defined(__unix__) || defined(__APPLE__)

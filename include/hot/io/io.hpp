@@ -19,7 +19,6 @@
 // error (ReadOptions::weights_file, given explicitly, is taken as it is).
 // Errors: hot::InputError naming the file and line (missing file, unknown extension, malformed or truncated
 // content, non-numeric tokens, NaN/inf, index out of range, mixed element dimensions that make no mesh).
-#include <map>
 #include <span>
 #include <string>
 #include <string_view>
@@ -37,9 +36,6 @@ Mesh read_mesh(const std::string& path, const ReadOptions& options = {});
 
 // Reads a Medit .sol file with SolAtVertices (one scalar per vertex); expects exactly n values.
 std::vector<double> read_weights(const std::string& path, int expected_vertices);
-
-// Per-simplex (cell) scalar fields written to formats that support them (.vtu), by name.
-using CellFields = std::map<std::string, std::vector<double>>;
 
 // How write_mesh encodes the formats that have several encodings (.vtu, .msh; the others are ASCII).
 //   automatic : .vtu ASCII up to 100000 simplices, zlib-compressed binary above; .msh ASCII

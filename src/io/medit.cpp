@@ -300,7 +300,56 @@ std::string format_sol(std::span<const double> weights, int dimension) {
   return out;
 }
 
-std::vector<double> parse_sol(const std::string& path, const std::string& text, int expected_vertices) {
+namespace {
+
+// The values of a SolAtVertices section, its count already read (on line count_line).
+std::vector<double> read_sol_values(TextCursor& cur, const std::string& path, int n, long count_line,
+                                    int expected_vertices, const SolValues& what) {
+  std::string_view token;
+  if (!cur.next_token(token)) throw InputError(path, cur.line(), "file ends before the solution types");
+  const long long types = parse_integer(token, path, cur.line());
+  if (types != 1)
+    throw InputError(path, cur.line(),
+                     "expected one solution per vertex, got " + std::to_string(types) + " (only scalar " + what.plural +
+                         " are supported)");
+  if (!cur.next_token(token)) throw InputError(path, cur.line(), "file ends before the solution type");
+  const long long type = parse_integer(token, path, cur.line());
+  if (type != 1)
+    throw InputError(path, cur.line(),
+                     "solution type " + std::to_string(type) + " is not a scalar (type 1); only scalar " + what.plural +
+                         " are supported");
+  if (expected_vertices >= 0 && n != expected_vertices)
+    throw InputError(path, count_line,
+                     "has " + std::to_string(n) + " " + what.plural + " but " + what.mesh + " has " +
+                         std::to_string(expected_vertices) + " vertices");
+  check_declared_count(path, count_line, n, what.plural, 1, cur.bytes_left());
+  std::vector<double> values;
+  values.reserve(size_t(n));
+  for (int i = 0; i < n; ++i) {
+    if (!cur.next_token(token))
+      throw InputError(path, cur.line(), "file ends before the " + std::to_string(n) + " " + what.plural +
+                                             " announced (" + std::to_string(i) + " found)");
+    if (is_keyword(token))
+      throw InputError(path, cur.line(),
+                       "section ends after " + std::to_string(i) + " of the " + std::to_string(n) + " " + what.plural +
+                           " announced, at '" + str(token) + "'");
+    if (!what.positive) {
+      values.push_back(parse_finite(token, path, cur.line(), what.singular));
+      continue;
+    }
+    const double v = parse_number(token, path, cur.line());
+    if (!std::isfinite(v) || !(v > 0))
+      throw InputError(path, cur.line(), std::string("the ") + what.singular + " of vertex " + std::to_string(i + 1) +
+                                             " is " + str(token) + ": " + what.plural + " must be positive and finite");
+    values.push_back(v);
+  }
+  return values;
+}
+
+}  // namespace
+
+std::vector<double> parse_sol(const std::string& path, const std::string& text, int expected_vertices,
+                              const SolValues& what) {
   if (is_blank(text)) throw InputError(path, 0, "empty file");
   TextCursor cur(text, '#');
   std::string_view keyword;
@@ -319,38 +368,10 @@ std::vector<double> parse_sol(const std::string& path, const std::string& text, 
       continue;
     }
     const int n = read_count(cur, path, keyword, "value");
-    const long count_line = cur.line();
-    std::string_view token;
-    if (!cur.next_token(token)) throw InputError(path, cur.line(), "file ends before the solution types");
-    const long long types = parse_integer(token, path, cur.line());
-    if (types != 1)
-      throw InputError(path, cur.line(),
-                       "expected one solution per vertex, got " + std::to_string(types) + " (only scalar weights are supported)");
-    if (!cur.next_token(token)) throw InputError(path, cur.line(), "file ends before the solution type");
-    const long long type = parse_integer(token, path, cur.line());
-    if (type != 1)
-      throw InputError(path, cur.line(),
-                       "solution type " + std::to_string(type) + " is not a scalar (type 1); only scalar weights are supported");
-    if (expected_vertices >= 0 && n != expected_vertices)
-      throw InputError(path, count_line,
-                       "has " + std::to_string(n) + " weights but the mesh has " + std::to_string(expected_vertices) +
-                           " vertices");
-    check_declared_count(path, count_line, n, "weights", 1, cur.bytes_left());
-    std::vector<double> weights;
-    weights.reserve(size_t(n));
-    for (int i = 0; i < n; ++i) {
-      if (!cur.next_token(token))
-        throw InputError(path, cur.line(), "file ends before the " + std::to_string(n) + " weights announced (" +
-                                               std::to_string(i) + " found)");
-      if (is_keyword(token))
-        throw InputError(path, cur.line(),
-                         "section ends after " + std::to_string(i) + " of the " + std::to_string(n) +
-                             " weights announced, at '" + str(token) + "'");
-      weights.push_back(parse_finite(token, path, cur.line(), "weight"));
-    }
-    return weights;
+    return read_sol_values(cur, path, n, cur.line(), expected_vertices, what);
   }
-  throw InputError(path, 0, "no SolAtVertices section");
+  throw InputError(path, 0, std::string("no SolAtVertices section") +
+                                (what.positive ? std::string(" (the ") + what.plural + " of " + what.mesh + ")" : ""));
 }
 
 void write_sol(const std::string& path, std::span<const double> weights, int dimension) {

@@ -82,22 +82,27 @@ ReadResult read_mesh_bytes(const std::string& path, const std::string& bytes) {
 
 }  // namespace io_detail
 
-Mesh read_mesh(const std::string& path, const ReadOptions& options) {
-  using namespace io_detail;
+namespace io_detail {
+
+ReadResult read_mesh_file(const std::string& path, std::string* content) {
   const std::string ext = lower_extension(path);
   if (!is_readable_extension(ext)) {
     if (ext.empty()) throw InputError(path, 0, std::string("mesh file name has no extension (expected ") + kReadable + ")");
     throw InputError(path, 0, "unknown mesh extension '" + ext + "' (expected " + kReadable + ")");
   }
+  if (ext == ".node" || ext == ".ele") return read_tetgen(path);
+  std::string bytes = read_file_contents(path);
+  ReadResult result = read_mesh_bytes(path, bytes);
+  if (content) *content = std::move(bytes);
+  return result;
+}
 
+}  // namespace io_detail
+
+Mesh read_mesh(const std::string& path, const ReadOptions& options) {
+  using namespace io_detail;
   std::string content;  // the mesh file's bytes: a sibling .sol names them by checksum
-  ReadResult result;
-  if (ext == ".node" || ext == ".ele") {
-    result = read_tetgen(path);
-  } else {
-    content = read_file_contents(path);
-    result = read_mesh_bytes(path, content);
-  }
+  ReadResult result = read_mesh_file(path, &content);
 
   Mesh& mesh = result.mesh;
   const int n = mesh.num_vertices();

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "hot/core/error.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/core/mesh.hpp"
 #include "vtu_writer.hpp"
 
@@ -147,8 +147,23 @@ void require_vertices(const std::string& path, const Mesh& mesh);
 // .obj, .ply, .stl, .node; not .ele, which needs its .node), no sibling files (weights only when the format
 // carries them). `path` only names the file in messages. Blank content is "empty file".
 ReadResult read_mesh_bytes(const std::string& path, const std::string& bytes);
+// What the values of a .sol are, for its messages: the weights of a mesh (read_weights: any finite value), or
+// the sizes of a background mesh (read_background_sizing: positive and finite).
+struct SolValues {
+  const char* plural;    // "weights"
+  const char* singular;  // "weight"
+  const char* mesh;      // "the mesh"
+  bool positive;         // every value > 0 (and finite)
+};
+inline constexpr SolValues kSolWeights{"weights", "weight", "the mesh", false};
+inline constexpr SolValues kSolSizes{"sizes", "size", "the background mesh", true};
+// read_mesh without the weights of a sibling .sol: the mesh file's format dispatch (read_mesh's extension
+// checks and messages), weights only when the format carries them. content (non-null): the file's bytes
+// (left empty for .node / .ele).
+ReadResult read_mesh_file(const std::string& path, std::string* content = nullptr);
 // read_weights from memory; expected_vertices < 0 accepts any count.
-std::vector<double> parse_sol(const std::string& path, const std::string& text, int expected_vertices);
+std::vector<double> parse_sol(const std::string& path, const std::string& text, int expected_vertices,
+                              const SolValues& values = kSolWeights);
 
 // ---- writers ----------------------------------------------------------------------------------------
 

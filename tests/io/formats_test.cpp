@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "hot/core/error.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/core/mesh.hpp"
 #include "io_internal.hpp"
 #include "vtu_writer.hpp"

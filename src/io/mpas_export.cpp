@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "dual_internal.hpp"
+#include "dual_files.hpp"
 #include "hot/core/error.hpp"
 
 #ifdef HOT_HAVE_NETCDF

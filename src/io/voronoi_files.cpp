@@ -7,7 +7,7 @@
 #include <initializer_list>
 #include <string>
 
-#include "dual_internal.hpp"
+#include "dual_files.hpp"
 
 namespace hot::dual_detail {
 

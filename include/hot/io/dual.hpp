@@ -1,0 +1,39 @@
+#pragma once
+// The files of the weighted dual of a mesh (the cells: hot/core/dual.hpp; docs/dual.md says what every file
+// holds), all written atomically, as one unit.
+#include <string>
+#include <vector>
+
+#include "hot/core/dual.hpp"
+#include "hot/core/mesh.hpp"
+
+namespace hot {
+
+// Which files write_dual writes, from one output name OUT (the extension is dropped):
+//   OUT.cells.vtu   power cells (polyhedra / polygons): vertex_id, dual_volume, star0, weight, boundary
+//   OUT.edges.vtu   dual segments of the (d-1)-simplices: primal_id, primal vertices, dual_length,
+//                   primal_volume, star(d-1)
+//   OUT.faces.vtu   3D: dual polygons of the edges: primal_id, primal vertices, dual_area, primal_length, star1
+//   OUT.primal.vtu  the primal mesh with per-simplex circumcentre, dual volume and star (cell data), weights
+//   OUT.dual.json   every k-simplex: vertices, circumcentre, primal and signed dual volume, Hodge star,
+//                   boundary flag (the layout in docs/dual.md)
+//   OUT.starK.mtx   the diagonal Hodge stars *0..*d, OUT.dK.mtx the exterior derivatives d0..d(d-1)
+//                   (Matrix Market, rows/columns in the order of the JSON's simplices)
+//   OUT.v.node, OUT.v.edge (+ OUT.v.face, OUT.v.cell in 3D): the power diagram in TetGen's `-v` (Triangle's
+//                   `-v` in 2D) layout, with rays on the boundary
+//   OUT.mpas.nc     2D planar meshes, when built with netCDF: an MPAS-style mesh with the weighted dual
+struct DualExportOptions {
+  bool vtu = true, json = true, matrix_market = true, voronoi = true, mpas = true;
+  bool binary_vtu = true;  // zlib-compressed binary VTU data (false: ASCII)
+};
+struct DualExportSummary {
+  std::vector<std::string> files;  // every file written
+  int negative_dual_volumes[4] = {0, 0, 0, 0};
+  std::string mpas_skipped;  // why no MPAS file was written, when asked and none was
+};
+DualExportSummary write_dual(const std::string& out, const Mesh& mesh, const DualExportOptions& options = {});
+
+// Whether the library was built with netCDF (the MPAS export).
+bool has_mpas_export();
+
+}  // namespace hot
