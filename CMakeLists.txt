@@ -87,7 +87,8 @@ add_library(hot_core STATIC
   src/core/energy/hot_energy.cpp src/core/energy/stard_weights.cpp src/core/energy/isa/dispatch.cpp
   src/core/dec/exterior_derivative.cpp src/core/dec/laplacian.cpp src/core/dec/factorization.cpp
   src/core/dec/condition.cpp src/core/dec/hodge_errors.cpp
-  src/core/domain/analytic_domains.cpp src/core/domain/polygon_domain.cpp src/core/domain/lattice_sampling.cpp
+  src/core/domain/analytic_domains.cpp src/core/domain/exact_predicates_2d.cpp src/core/domain/planar_faces.cpp
+  src/core/domain/polygon_domain.cpp src/core/domain/lattice_sampling.cpp
   src/core/domain/feature_curves.cpp src/core/domain/graded_sampling.cpp src/core/domain/sample_elimination.cpp
   src/core/stats/stats.cpp src/core/stats/quality_fields.cpp
   src/core/sizing/sizing.cpp src/core/sizing/expression.cpp src/core/sizing/background_mesh.cpp
@@ -133,7 +134,7 @@ set_source_files_properties(src/core/energy/isa/dispatch.cpp PROPERTIES COMPILE_
 add_library(hot_io STATIC
   src/io/io.cpp src/io/common.cpp src/io/medit.cpp src/io/obj.cpp src/io/off.cpp src/io/ply.cpp src/io/stl.cpp
   src/io/tetgen.cpp src/io/vtu.cpp src/io/vtu_writer.cpp src/io/vtu_reader.cpp src/io/gmsh.cpp
-  src/io/sizing_field.cpp src/io/dual_export.cpp src/io/voronoi_files.cpp src/io/mpas_export.cpp)
+  src/io/poly.cpp src/io/polylines.cpp src/io/sizing_field.cpp src/io/dual_export.cpp src/io/voronoi_files.cpp src/io/mpas_export.cpp)
 add_library(hot::io ALIAS hot_io)
 target_link_libraries(hot_io PUBLIC hot_core PRIVATE ZLIB::ZLIB)
 # The MPAS export of the dual (src/io/mpas_export.cpp) writes netCDF: optional, on when Debian's libnetcdf-dev
@@ -271,7 +272,8 @@ if(HOT_BUILD_TESTS)
   endfunction()
   hot_test_executable(hot_core_tests hot::core tests/core/dec_test.cpp tests/core/mesh_defects_test.cpp
     tests/core/sizing_test.cpp)
-  hot_test_executable(hot_io_tests hot::io tests/io/io_test.cpp tests/io/formats_test.cpp tests/io/sizing_files_test.cpp)
+  hot_test_executable(hot_io_tests hot::io tests/io/io_test.cpp tests/io/formats_test.cpp tests/io/sizing_files_test.cpp
+    tests/io/domain_files_test.cpp)
   target_include_directories(hot_io_tests PRIVATE src/io)
   hot_test_executable(hot_cgal_tests hot::cgal
     tests/cgal/triangulation_test.cpp tests/cgal/geometry_test.cpp tests/cgal/regularity_test.cpp

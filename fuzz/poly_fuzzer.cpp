@@ -8,9 +8,9 @@
 #include <random>
 #include <string>
 
-#include "../src/core/domain/polygon_domain.hpp"
 #include "fuzz_check.hpp"
 #include "hot/core/domain.hpp"
+#include "poly.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string file = "fuzz.poly";

@@ -3,11 +3,10 @@
 #include <cmath>
 #include <filesystem>
 
-#include "hot/core/domain.hpp"
-#include "../core/domain/polygon_domain.hpp"
+#include "hot/cgal/domain.hpp"
 #include "hot/core/domain.hpp"
 #include "hot/core/error.hpp"
-#include "hot/cgal/domain.hpp"
+#include "hot/io/domain.hpp"
 
 namespace hot {
 

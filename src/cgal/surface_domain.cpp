@@ -26,9 +26,10 @@
 #include <set>
 #include <unordered_map>
 
-#include "../core/domain/polygon_domain.hpp"
+#include "../core/domain/planar_faces.hpp"
 #include "../core/domain/sampling.hpp"
 #include "hot/core/error.hpp"
+#include "hot/io/domain.hpp"
 #include "hot/io/io.hpp"
 
 namespace hot {
@@ -78,129 +79,160 @@ struct EdgeUse {
   bool forward;  // the triangle runs a -> b
 };
 
-Prepared prepare(const Mesh& mesh, const std::string& name, int base) {
-  auto fail = [&](const std::string& why) -> void { throw GeometryError(name + ": " + why); };
-  auto vid = [&](int v) { return std::to_string(v + base); };
-  if (mesh.ambient_dim != 3 || (mesh.dim != 2 && mesh.dim != 3))
-    fail("expected a triangle surface or a tetrahedral mesh in R^3, got simplices of dimension " +
-         std::to_string(mesh.dim) + " in R^" + std::to_string(mesh.ambient_dim));
-  const int n = mesh.num_vertices();
-  Prepared out;
-  out.points.reserve(size_t(n));
-  for (int i = 0; i < n; ++i) {
-    const double* p = mesh.point(i);
-    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-      fail("vertex " + vid(i) + " has a non-finite coordinate");
-    out.points.emplace_back(p[0] + 0.0, p[1] + 0.0, p[2] + 0.0);  // + 0.0: -0 becomes 0
-  }
-  const int m = mesh.num_simplices();
-  for (int s = 0; s < m; ++s)
-    for (int k = 0; k <= mesh.dim; ++k)
-      if (mesh.simplex(s)[k] < 0 || mesh.simplex(s)[k] >= n)
-        fail("simplex " + std::to_string(s) + " has a vertex index out of range");
+// The checks of prepare(), one per step; every failure is GeometryError("NAME: ...").
+class SurfacePreparation {
+ public:
+  SurfacePreparation(const Mesh& mesh, const std::string& name, int base) : mesh_(mesh), name_(name), base_(base) {}
 
-  // exactly coincident vertices are one vertex (triangle soups, STL)
-  std::vector<int> rep(static_cast<size_t>(n));
-  {
+  Prepared run() {
+    check_mesh();
+    const std::vector<int> rep = merged_vertices();
+    triangles(rep);
+    check_triangles();
+    const std::vector<int> component = check_edges();
+    check_vertex_fans();
+    check_self_intersections();
+    orient_components(component);
+    return std::move(out_);
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& why) const { throw GeometryError(name_ + ": " + why); }
+  std::string vid(int v) const { return std::to_string(v + base_); }
+
+  void check_mesh() {
+    if (mesh_.ambient_dim != 3 || (mesh_.dim != 2 && mesh_.dim != 3))
+      fail("expected a triangle surface or a tetrahedral mesh in R^3, got simplices of dimension " +
+           std::to_string(mesh_.dim) + " in R^" + std::to_string(mesh_.ambient_dim));
+    const int n = mesh_.num_vertices();
+    out_.points.reserve(size_t(n));
+    for (int i = 0; i < n; ++i) {
+      const double* p = mesh_.point(i);
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) fail("vertex " + vid(i) + " has a non-finite coordinate");
+      out_.points.emplace_back(p[0] + 0.0, p[1] + 0.0, p[2] + 0.0);  // + 0.0: -0 becomes 0
+    }
+    const int m = mesh_.num_simplices();
+    for (int s = 0; s < m; ++s)
+      for (int k = 0; k <= mesh_.dim; ++k)
+        if (mesh_.simplex(s)[k] < 0 || mesh_.simplex(s)[k] >= n) fail("simplex " + std::to_string(s) + " has a vertex index out of range");
+  }
+
+  // Exactly coincident vertices are one vertex (triangle soups, STL): the first copy of every vertex.
+  std::vector<int> merged_vertices() const {
+    const int n = mesh_.num_vertices();
+    std::vector<int> rep(static_cast<size_t>(n));
     std::map<std::array<double, 3>, int> first;
     for (int i = 0; i < n; ++i) {
-      const Point& p = out.points[size_t(i)];
+      const Point& p = out_.points[size_t(i)];
       rep[size_t(i)] = first.try_emplace({p.x(), p.y(), p.z()}, i).first->second;
     }
+    return rep;
   }
 
-  std::vector<Tri>& tris = out.tris;
-  if (mesh.dim == 2) {
-    for (int s = 0; s < m; ++s)
-      tris.push_back({rep[size_t(mesh.simplex(s)[0])], rep[size_t(mesh.simplex(s)[1])], rep[size_t(mesh.simplex(s)[2])]});
-  } else {
-    // boundary faces of a tet mesh, oriented by the tetrahedra
-    std::map<std::array<int, 3>, std::pair<int, Tri>> faces;
-    for (int s = 0; s < m; ++s) {
-      std::array<int, 4> v;
-      for (int k = 0; k < 4; ++k) v[size_t(k)] = rep[size_t(mesh.simplex(s)[k])];
-      const auto o = CGAL::orientation(out.points[size_t(v[0])], out.points[size_t(v[1])], out.points[size_t(v[2])],
-                                       out.points[size_t(v[3])]);
-      if (o == CGAL::COPLANAR) fail("tetrahedron " + std::to_string(s) + " is degenerate (zero volume)");
-      if (o == CGAL::NEGATIVE) std::swap(v[0], v[1]);
-      const Tri fs[4] = {{v[1], v[2], v[3]}, {v[0], v[3], v[2]}, {v[0], v[1], v[3]}, {v[0], v[2], v[1]}};
-      for (const Tri& f : fs) {
-        Tri key = f;
-        std::sort(key.begin(), key.end());
-        auto [it, fresh] = faces.try_emplace(key, 1, f);
-        if (!fresh) ++it->second.first;
-      }
-    }
-    for (const auto& [key, value] : faces)
-      if (value.first == 1) tris.push_back(value.second);
-  }
-  if (tris.empty()) fail("no triangles");
-
-  for (size_t t = 0; t < tris.size(); ++t) {
-    const Tri& f = tris[t];
-    if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2])
-      fail("triangle " + std::to_string(t) + " is degenerate (vertices " + vid(f[0]) + ", " + vid(f[1]) + ", " +
-           vid(f[2]) + " are not distinct, after merging coincident vertices)");
-    if (CGAL::collinear(out.points[size_t(f[0])], out.points[size_t(f[1])], out.points[size_t(f[2])]))
-      fail("triangle " + std::to_string(t) + " (vertices " + vid(f[0]) + ", " + vid(f[1]) + ", " + vid(f[2]) +
-           ") is degenerate: zero area");
-  }
-
-  // ---- edges: manifold, closed, consistently oriented
-  std::vector<EdgeUse> uses;
-  uses.reserve(3 * tris.size());
-  for (size_t t = 0; t < tris.size(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      const int a = tris[t][size_t(k)], b = tris[t][size_t((k + 1) % 3)];
-      uses.push_back({std::min(a, b), std::max(a, b), int(t), a < b});
-    }
-  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
-    return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.tri < y.tri;
-  });
-  size_t boundary = 0;
-  const EdgeUse* first_boundary = nullptr;
-  const EdgeUse* first_inconsistent = nullptr;
-  std::vector<int> parent(tris.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int x) {
-    while (parent[size_t(x)] != x) x = parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
-    return x;
-  };
-  for (size_t i = 0; i < uses.size();) {
-    size_t j = i;
-    while (j < uses.size() && uses[j].a == uses[i].a && uses[j].b == uses[i].b) ++j;
-    const size_t count = j - i;
-    if (count > 2)
-      fail("non-manifold edge between vertices " + vid(uses[i].a) + " and " + vid(uses[i].b) + ": it is in " +
-           plural(count, "triangle", "triangles") + " (at most 2 allowed)");
-    if (count == 1) {
-      if (!first_boundary) first_boundary = &uses[i];
-      ++boundary;
+  // The triangles: the mesh's own, or the boundary faces of a tet mesh, oriented by the tetrahedra.
+  void triangles(const std::vector<int>& rep) {
+    const int m = mesh_.num_simplices();
+    std::vector<Tri>& tris = out_.tris;
+    if (mesh_.dim == 2) {
+      for (int s = 0; s < m; ++s)
+        tris.push_back({rep[size_t(mesh_.simplex(s)[0])], rep[size_t(mesh_.simplex(s)[1])], rep[size_t(mesh_.simplex(s)[2])]});
     } else {
-      if (uses[i].forward == uses[i + 1].forward && !first_inconsistent) first_inconsistent = &uses[i];
-      parent[size_t(find(uses[i].tri))] = find(uses[i + 1].tri);
+      std::map<std::array<int, 3>, std::pair<int, Tri>> faces;
+      for (int s = 0; s < m; ++s) {
+        std::array<int, 4> v;
+        for (int k = 0; k < 4; ++k) v[size_t(k)] = rep[size_t(mesh_.simplex(s)[k])];
+        const auto o = CGAL::orientation(out_.points[size_t(v[0])], out_.points[size_t(v[1])], out_.points[size_t(v[2])],
+                                         out_.points[size_t(v[3])]);
+        if (o == CGAL::COPLANAR) fail("tetrahedron " + std::to_string(s) + " is degenerate (zero volume)");
+        if (o == CGAL::NEGATIVE) std::swap(v[0], v[1]);
+        const Tri fs[4] = {{v[1], v[2], v[3]}, {v[0], v[3], v[2]}, {v[0], v[1], v[3]}, {v[0], v[2], v[1]}};
+        for (const Tri& f : fs) {
+          Tri key = f;
+          std::sort(key.begin(), key.end());
+          auto [it, fresh] = faces.try_emplace(key, 1, f);
+          if (!fresh) ++it->second.first;
+        }
+      }
+      for (const auto& [key, value] : faces)
+        if (value.first == 1) tris.push_back(value.second);
     }
-    i = j;
+    if (tris.empty()) fail("no triangles");
   }
-  if (boundary > 0)
-    fail("the surface is open: " + plural(boundary, "boundary edge", "boundary edges") + " (e.g. between vertices " +
-         vid(first_boundary->a) + " and " + vid(first_boundary->b) + "); a surface domain must be closed");
-  if (first_inconsistent)
-    fail("the surface is inconsistently oriented: both triangles at the edge between vertices " +
-         vid(first_inconsistent->a) + " and " + vid(first_inconsistent->b) +
-         " run through it in the same direction (reorient the triangles consistently)");
 
-  // ---- vertices: the triangles around each one form a single fan (link: b -> c for a triangle a b c)
-  {
+  void check_triangles() const {
+    const std::vector<Tri>& tris = out_.tris;
+    for (size_t t = 0; t < tris.size(); ++t) {
+      const Tri& f = tris[t];
+      if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2])
+        fail("triangle " + std::to_string(t) + " is degenerate (vertices " + vid(f[0]) + ", " + vid(f[1]) + ", " + vid(f[2]) +
+             " are not distinct, after merging coincident vertices)");
+      if (CGAL::collinear(out_.points[size_t(f[0])], out_.points[size_t(f[1])], out_.points[size_t(f[2])]))
+        fail("triangle " + std::to_string(t) + " (vertices " + vid(f[0]) + ", " + vid(f[1]) + ", " + vid(f[2]) +
+             ") is degenerate: zero area");
+    }
+  }
+
+  // Edges: manifold, closed, consistently oriented. Returns the connected component (a representative
+  // triangle) of every triangle.
+  std::vector<int> check_edges() const {
+    const std::vector<Tri>& tris = out_.tris;
+    std::vector<EdgeUse> uses;
+    uses.reserve(3 * tris.size());
+    for (size_t t = 0; t < tris.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const int a = tris[t][size_t(k)], b = tris[t][size_t((k + 1) % 3)];
+        uses.push_back({std::min(a, b), std::max(a, b), int(t), a < b});
+      }
+    std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
+      return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.tri < y.tri;
+    });
+    size_t boundary = 0;
+    const EdgeUse* first_boundary = nullptr;
+    const EdgeUse* first_inconsistent = nullptr;
+    std::vector<int> parent(tris.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int x) {
+      while (parent[size_t(x)] != x) x = parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
+      return x;
+    };
+    for (size_t i = 0; i < uses.size();) {
+      size_t j = i;
+      while (j < uses.size() && uses[j].a == uses[i].a && uses[j].b == uses[i].b) ++j;
+      const size_t count = j - i;
+      if (count > 2)
+        fail("non-manifold edge between vertices " + vid(uses[i].a) + " and " + vid(uses[i].b) + ": it is in " +
+             plural(count, "triangle", "triangles") + " (at most 2 allowed)");
+      if (count == 1) {
+        if (!first_boundary) first_boundary = &uses[i];
+        ++boundary;
+      } else {
+        if (uses[i].forward == uses[i + 1].forward && !first_inconsistent) first_inconsistent = &uses[i];
+        parent[size_t(find(uses[i].tri))] = find(uses[i + 1].tri);
+      }
+      i = j;
+    }
+    if (boundary > 0)
+      fail("the surface is open: " + plural(boundary, "boundary edge", "boundary edges") + " (e.g. between vertices " +
+           vid(first_boundary->a) + " and " + vid(first_boundary->b) + "); a surface domain must be closed");
+    if (first_inconsistent)
+      fail("the surface is inconsistently oriented: both triangles at the edge between vertices " + vid(first_inconsistent->a) +
+           " and " + vid(first_inconsistent->b) + " run through it in the same direction (reorient the triangles consistently)");
+    std::vector<int> root(tris.size());
+    for (size_t t = 0; t < tris.size(); ++t) root[t] = find(int(t));
+    return root;
+  }
+
+  // Vertices: the triangles around each one form a single fan (link: b -> c for a triangle a b c).
+  void check_vertex_fans() const {
+    const int n = mesh_.num_vertices();
     std::vector<int> start(size_t(n) + 1, 0);
-    for (const Tri& f : tris)
+    for (const Tri& f : out_.tris)
       for (int v : f) ++start[size_t(v) + 1];
     for (int v = 0; v < n; ++v) start[size_t(v) + 1] += start[size_t(v)];
     std::vector<std::pair<int, int>> link(start.back());
     std::vector<int> fill(start.begin(), start.end() - 1);
-    for (const Tri& f : tris)
-      for (int k = 0; k < 3; ++k)
-        link[size_t(fill[size_t(f[size_t(k)])]++)] = {f[size_t((k + 1) % 3)], f[size_t((k + 2) % 3)]};
+    for (const Tri& f : out_.tris)
+      for (int k = 0; k < 3; ++k) link[size_t(fill[size_t(f[size_t(k)])]++)] = {f[size_t((k + 1) % 3)], f[size_t((k + 2) % 3)]};
     for (int v = 0; v < n; ++v) {
       auto b = link.begin() + start[size_t(v)], e = link.begin() + start[size_t(v) + 1];
       if (b == e) continue;
@@ -216,50 +248,56 @@ Prepared prepare(const Mesh& mesh, const std::string& name, int base) {
         ++steps;
       } while (cur != first && steps <= size_t(e - b));
       if (steps != size_t(e - b))
-        fail("non-manifold vertex " + vid(v) +
-             ": the triangles around it form several separate fans (the surface pinches there)");
+        fail("non-manifold vertex " + vid(v) + ": the triangles around it form several separate fans (the surface pinches there)");
     }
   }
 
-  // ---- self-intersections
-  {
-    const SM sm = build_surface_mesh(out.points, tris, name);
+  void check_self_intersections() const {
+    const SM sm = build_surface_mesh(out_.points, out_.tris, name_);
     std::vector<std::pair<SM::Face_index, SM::Face_index>> pairs;
-    CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(pairs),
-                                                      CGAL::parameters::maximum_number(1));
+    CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(pairs), CGAL::parameters::maximum_number(1));
     if (!pairs.empty())
       fail("the surface intersects itself (e.g. triangles " + std::to_string(std::min(size_t(pairs[0].first), size_t(pairs[0].second))) +
            " and " + std::to_string(std::max(size_t(pairs[0].first), size_t(pairs[0].second))) + ")");
   }
 
-  // ---- components: each oriented outward, then those nested in an odd number of others inward
-  std::vector<int> comp(tris.size());
-  std::map<int, int> comp_index;
-  for (size_t t = 0; t < tris.size(); ++t) comp[t] = comp_index.try_emplace(find(int(t)), int(comp_index.size())).first->second;
-  const int nc = int(comp_index.size());
-  out.components = nc;
-  std::vector<double> vol(size_t(nc), 0.0);
-  for (size_t t = 0; t < tris.size(); ++t) vol[size_t(comp[t])] += signed_volume(out.points, tris[t]);
-  std::vector<int> depth(size_t(nc), 0);
-  if (nc > 1) {
-    std::vector<std::vector<Tri>> parts(static_cast<size_t>(nc));
-    for (size_t t = 0; t < tris.size(); ++t) parts[size_t(comp[t])].push_back(tris[t]);
-    for (int d = 0; d < nc; ++d) {
-      const SM part = build_surface_mesh(out.points, parts[size_t(d)], name);
-      const Side side(part);
-      for (int c = 0; c < nc; ++c)
-        if (c != d && side(out.points[size_t(parts[size_t(c)][0][0])]) == CGAL::ON_BOUNDED_SIDE) ++depth[size_t(c)];
+  // Components: each oriented outward, then those nested in an odd number of others inward; the volume.
+  void orient_components(const std::vector<int>& root) {
+    std::vector<Tri>& tris = out_.tris;
+    std::vector<int> comp(tris.size());
+    std::map<int, int> comp_index;
+    for (size_t t = 0; t < tris.size(); ++t) comp[t] = comp_index.try_emplace(root[t], int(comp_index.size())).first->second;
+    const int nc = int(comp_index.size());
+    out_.components = nc;
+    std::vector<double> vol(size_t(nc), 0.0);
+    for (size_t t = 0; t < tris.size(); ++t) vol[size_t(comp[t])] += signed_volume(out_.points, tris[t]);
+    std::vector<int> depth(size_t(nc), 0);
+    if (nc > 1) {
+      std::vector<std::vector<Tri>> parts(static_cast<size_t>(nc));
+      for (size_t t = 0; t < tris.size(); ++t) parts[size_t(comp[t])].push_back(tris[t]);
+      for (int d = 0; d < nc; ++d) {
+        const SM part = build_surface_mesh(out_.points, parts[size_t(d)], name_);
+        const Side side(part);
+        for (int c = 0; c < nc; ++c)
+          if (c != d && side(out_.points[size_t(parts[size_t(c)][0][0])]) == CGAL::ON_BOUNDED_SIDE) ++depth[size_t(c)];
+      }
     }
+    for (size_t t = 0; t < tris.size(); ++t) {
+      const int c = comp[t];
+      const bool outward = depth[size_t(c)] % 2 == 0;
+      if ((vol[size_t(c)] < 0) == outward) std::swap(tris[t][1], tris[t][2]);
+    }
+    for (int c = 0; c < nc; ++c) out_.volume += (depth[size_t(c)] % 2 == 0 ? 1.0 : -1.0) * std::abs(vol[size_t(c)]);
+    if (!(out_.volume > 0)) fail("the surface encloses no volume");
   }
-  for (size_t t = 0; t < tris.size(); ++t) {
-    const int c = comp[t];
-    const bool outward = depth[size_t(c)] % 2 == 0;
-    if ((vol[size_t(c)] < 0) == outward) std::swap(tris[t][1], tris[t][2]);
-  }
-  for (int c = 0; c < nc; ++c) out.volume += (depth[size_t(c)] % 2 == 0 ? 1.0 : -1.0) * std::abs(vol[size_t(c)]);
-  if (!(out.volume > 0)) fail("the surface encloses no volume");
-  return out;
-}
+
+  const Mesh& mesh_;
+  const std::string& name_;
+  int base_;
+  Prepared out_;
+};
+
+Prepared prepare(const Mesh& mesh, const std::string& name, int base) { return SurfacePreparation(mesh, name, base).run(); }
 
 inline double uniform01(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
 

@@ -106,8 +106,8 @@ bool is_blank(std::string_view text) {
 
 // ---- text scanning ----------------------------------------------------------------------------------
 
-TextCursor::TextCursor(std::string_view text, char comment, long first_line)
-    : text_(text), comment_(comment), next_number_(first_line) {}
+TextCursor::TextCursor(std::string_view text, char comment, long first_line, std::string_view separators)
+    : text_(text), comment_(comment), separators_(separators), next_number_(first_line) {}
 
 bool TextCursor::read_line() {
   if (pos_ >= text_.size()) return false;
@@ -123,7 +123,10 @@ bool TextCursor::read_line() {
   tokens_.clear();
   index_ = 0;
   size_t i = 0;
-  auto space = [](char ch) { return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\v' || ch == '\f' || ch == '\0'; };
+  auto space = [this](char ch) {
+    return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\v' || ch == '\f' || ch == '\0' ||
+           (!separators_.empty() && separators_.find(ch) != std::string_view::npos);
+  };
   while (i < line.size()) {
     while (i < line.size() && space(line[i])) ++i;
     const size_t start = i;
@@ -231,8 +234,11 @@ long long parse_integer(std::string_view token, const std::string& file, long li
 int parse_count(std::string_view token, const std::string& file, long line, const char* what) {
   const long long value = parse_integer(token, file, line);
   if (value < 0) throw InputError(file, line, "negative " + std::string(what) + " count " + std::to_string(value));
-  if (value > INT_MAX)
-    throw InputError(file, line, "too many " + std::string(what) + "s (" + std::to_string(value) + ")");
+  if (value > INT_MAX) {
+    const std::string w(what);
+    const std::string plural = w == "vertex" ? "vertices" : w == "tetrahedron" ? "tetrahedra" : w + "s";
+    throw InputError(file, line, "too many " + plural + " (" + std::to_string(value) + ")");
+  }
   return int(value);
 }
 

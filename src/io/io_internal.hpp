@@ -41,11 +41,13 @@ void check_declared_count(const std::string& path, long line, long long count, c
 
 // ---- text scanning ----------------------------------------------------------------------------------
 
-// Walks a text line by line, splitting each line into whitespace-separated tokens; everything from the
-// comment character (when non-zero) to the end of the line is ignored, lines without tokens are skipped.
+// Walks a text line by line, splitting each line into whitespace-separated tokens (and at the characters of
+// `separators` too: ",;" for the .xy / .csv vertex files); everything from the comment character (when
+// non-zero) to the end of the line is ignored, lines without tokens are skipped. The one tokenizer of every
+// text reader of hot::io.
 class TextCursor {
  public:
-  explicit TextCursor(std::string_view text, char comment = '#', long first_line = 1);
+  explicit TextCursor(std::string_view text, char comment = '#', long first_line = 1, std::string_view separators = {});
 
   // Moves to the next line holding tokens (dropping what is left of the current one). False at the end.
   bool next_line();
@@ -67,6 +69,7 @@ class TextCursor {
   std::string_view text_;
   size_t pos_ = 0;
   char comment_;
+  std::string_view separators_;
   long next_number_;
   long line_ = 0;
   std::vector<std::string_view> tokens_;
@@ -81,7 +84,7 @@ double parse_number(std::string_view token, const std::string& file, long line);
 double parse_finite(std::string_view token, const std::string& file, long line, const char* what);
 // Parses a whole token as an integer ("expected an integer, got '1.5'", "non-numeric value 'x'").
 long long parse_integer(std::string_view token, const std::string& file, long line);
-// A non-negative element count fitting an int ("negative vertex count -3").
+// A non-negative element count fitting an int ("negative vertex count -3", "too many vertices (3000000000)").
 int parse_count(std::string_view token, const std::string& file, long line, const char* what);
 // True when the token can be parsed as a number (including nan/inf).
 bool is_number(std::string_view token);

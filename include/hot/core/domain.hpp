@@ -1,7 +1,8 @@
 #pragma once
-// Domains to mesh: analytic (disk, square, ball, box) and polygons with holes (Triangle .poly, or a file of
-// vertex coordinates for a simple polygon). The inside of closed triangle surfaces in R^3 needs CGAL:
-// hot/cgal/domain.hpp (make_mesh_domain, and make_domain over every kind).
+// Domains to mesh: analytic (disk, square, ball, box) and polygons with holes, from arrays. Their files
+// (Triangle .poly, a file of vertex coordinates for a simple polygon, feature polylines): hot/io/domain.hpp.
+// The inside of closed triangle surfaces in R^3 needs CGAL: hot/cgal/domain.hpp (make_mesh_domain, and
+// make_domain over every kind).
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -141,12 +142,6 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh);
 std::vector<double> sample_feature_curves(const FeatureCurves& curves, double h, long budget,
                                           const std::vector<double>& corners);
 
-// Feature polylines in CGAL's polylines format: one per line, "n x1 y1 [z1] ... xn yn [zn]" (dim coordinates
-// per point), '#' comments, blank lines skipped. Throws InputError(path, line, ...) for a bad count, a
-// missing or non-finite coordinate, or trailing values; and when the file holds no polyline.
-// lines (non-null): the line of every polyline.
-std::vector<std::vector<double>> read_polylines(const std::string& path, int dim, std::vector<long>* lines = nullptr);
-
 // The analytic domains "disk", "square", "ball", "box"; nullptr for any other name. (Every kind of domain,
 // surfaces included, through make_domain in hot/cgal/domain.hpp.)
 std::unique_ptr<Domain> make_analytic_domain(const std::string& name);
@@ -189,14 +184,6 @@ struct PolygonFeatures {
 void assign_region_refs(const Domain& domain, Mesh& mesh);
 std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> loops, std::string name,
                                             const VertexNamer& namer = {}, const PolygonFeatures& features = {});
-
-// Reads a polygon domain file: Triangle .poly (a planar straight-line graph, read as Triangle reads it: the
-// regions its segments enclose, minus those holding a hole point; segments with the domain on both sides are
-// kept as constraints, PolygonFeatures), or .xy / .txt /
-// .csv (one "x y" or "x,y" vertex per line: a simple polygon). Syntax errors: InputError(path, line, ...);
-// geometry errors: GeometryError("PATH: ...").
-// extra: constraints added to the file's own (hot optimize --features for a polygon domain).
-std::unique_ptr<Domain> read_polygon_domain(const std::string& path, const PolygonFeatures& extra = {});
 
 // `count` points: boundary points at the interior spacing (count * boundary share), the rest uniformly
 // random inside (rejection sampling in the bounding box). Deterministic for a given seed.

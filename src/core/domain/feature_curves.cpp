@@ -2,11 +2,9 @@
 // (include/hot/core/domain.hpp).
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <numeric>
-#include <sstream>
 #include <string>
 #include <unordered_set>
 
@@ -111,40 +109,6 @@ void FeatureCurves::point_at(int curve, double s, double* out) const {
   std::copy_n(p.data(), dim_, out);
 }
 
-std::vector<std::vector<double>> read_polylines(const std::string& path, int dim, std::vector<long>* lines) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open the feature file");
-  std::vector<std::vector<double>> out;
-  std::string line;
-  long lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    std::istringstream ls(line);
-    long n;
-    if (!(ls >> n)) {
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      throw InputError(path, lineno, "expected the number of points of a polyline");
-    }
-    if (n < 2 || n > 100000000) throw InputError(path, lineno, "a polyline needs at least 2 points, got " + std::to_string(n));
-    std::vector<double> flat;
-    for (long k = 0; k < dim * n; ++k) {
-      double v;
-      if (!(ls >> v) || !std::isfinite(v))
-        throw InputError(path, lineno, "expected " + std::to_string(dim * n) + " finite coordinates (" + std::to_string(dim) +
-                                           " per point), got " + std::to_string(k));
-      flat.push_back(v);
-    }
-    std::string rest;
-    if (ls >> rest) throw InputError(path, lineno, "unexpected '" + rest + "' after the polyline's points");
-    out.push_back(std::move(flat));
-    if (lines) lines->push_back(lineno);
-  }
-  if (out.empty()) throw InputError(path, lineno, "no polylines in the feature file");
-  return out;
-}
-
 std::vector<int> polyline_bends(const std::vector<double>& polyline, int dim, double tolerance) {
   const int n = int(polyline.size() / size_t(dim));
   std::vector<int> kept;
@@ -206,16 +170,13 @@ std::vector<double> sample_feature_curves(const FeatureCurves& curves, double h,
   return out;
 }
 
-FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
-  FeatureFidelity out;
-  const int d = domain.dim(), s = mesh.dim + 1, n = mesh.num_vertices();
-  double lo[3], hi[3];
-  domain.bounding_box(lo, hi);
-  for (int c = 0; c < d; ++c) out.diagonal += (hi[c] - lo[c]) * (hi[c] - lo[c]);
-  out.diagonal = std::sqrt(out.diagonal);
-  const double tol = 1e-9 * out.diagonal, tol2 = tol * tol;
+namespace {
+
+// The mesh's edges (i * n + j, i < j), the vertices simplices use, and the longest edge.
+std::unordered_set<long long> mesh_edges(const Mesh& mesh, std::vector<char>& used, double& longest) {
+  const int s = mesh.dim + 1, n = mesh.num_vertices();
   std::unordered_set<long long> edges;
-  std::vector<char> used(size_t(n), 0);
+  used.assign(size_t(n), 0);
   for (int t = 0; t < mesh.num_simplices(); ++t) {
     const int* v = mesh.simplex(t);
     for (int a = 0; a < s; ++a) {
@@ -223,15 +184,24 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
       for (int b = a + 1; b < s; ++b) {
         const long long i = std::min(v[a], v[b]), j = std::max(v[a], v[b]);
         if (edges.insert(i * n + j).second)
-          out.longest_edge = std::max(out.longest_edge, segment_length(mesh.ambient_dim, mesh.point(v[a]), mesh.point(v[b])));
+          longest = std::max(longest, segment_length(mesh.ambient_dim, mesh.point(v[a]), mesh.point(v[b])));
       }
     }
   }
-  if (mesh.ambient_dim != d) return out;
-  const std::vector<double> corners = domain.corners();
-  out.corners = int(corners.size() / size_t(d));
-  const FeatureCurves curves(d, domain.feature_curves());
-  // vertices on the boundary, or on a curve inside the domain (2D)
+  return edges;
+}
+
+double squared_distance(int d, const double* a, const double* b) {
+  double s2 = 0;
+  for (int c = 0; c < d; ++c) s2 += (a[c] - b[c]) * (a[c] - b[c]);
+  return s2;
+}
+
+// The used mesh vertices on the boundary or on a curve inside the domain (2D), then those on a corner inside the
+// domain (2D fixed points, isolated .poly vertices).
+std::vector<int> feature_vertices(const Domain& domain, const Mesh& mesh, const FeatureCurves& curves,
+                                  const std::vector<double>& corners, const std::vector<char>& used, double tol2) {
+  const int d = domain.dim(), n = mesh.num_vertices();
   std::vector<int> boundary;
   const bool inside_curves = domain.interior_curve_length() > 0;
   for (int i = 0; i < n; ++i) {
@@ -242,81 +212,99 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
     if (inside_curves && s2 > tol2) curves.nearest(mesh.point(i), q, &s2);
     if (s2 <= tol2) boundary.push_back(i);
   }
-  // corners inside the domain (2D fixed points, isolated .poly vertices): their vertices count too
   std::vector<double> inner_corners;
   for (size_t k = 0; k + size_t(d) <= corners.size(); k += size_t(d)) {
-    double q[3], s2 = 0;
+    double q[3];
     domain.project_to_boundary(&corners[k], q);
-    for (int c = 0; c < d; ++c) s2 += (q[c] - corners[k + size_t(c)]) * (q[c] - corners[k + size_t(c)]);
-    if (s2 > tol2) inner_corners.insert(inner_corners.end(), corners.begin() + long(k), corners.begin() + long(k) + d);
+    if (squared_distance(d, q, &corners[k]) > tol2) inner_corners.insert(inner_corners.end(), corners.begin() + long(k), corners.begin() + long(k) + d);
   }
-  if (!inner_corners.empty()) {
-    std::vector<char> listed(size_t(n), 0);
-    for (int i : boundary) listed[size_t(i)] = 1;
-    for (int i = 0; i < n; ++i) {
-      if (!used[size_t(i)] || listed[size_t(i)]) continue;
-      for (size_t k = 0; k + size_t(d) <= inner_corners.size(); k += size_t(d)) {
-        double s2 = 0;
-        for (int c = 0; c < d; ++c) s2 += (inner_corners[k + size_t(c)] - mesh.point(i)[c]) * (inner_corners[k + size_t(c)] - mesh.point(i)[c]);
-        if (s2 <= tol2) {
-          boundary.push_back(i);
-          break;
-        }
+  if (inner_corners.empty()) return boundary;
+  std::vector<char> listed(size_t(n), 0);
+  for (int i : boundary) listed[size_t(i)] = 1;
+  for (int i = 0; i < n; ++i) {
+    if (!used[size_t(i)] || listed[size_t(i)]) continue;
+    for (size_t k = 0; k + size_t(d) <= inner_corners.size(); k += size_t(d))
+      if (squared_distance(d, &inner_corners[k], mesh.point(i)) <= tol2) {
+        boundary.push_back(i);
+        break;
       }
+  }
+  return boundary;
+}
+
+// The chain of mesh vertices along curve c (out.missing: the consecutive pairs that are no mesh edge) and the
+// Hausdorff distance between its mesh edges and the curve.
+void measure_chain(const FeatureCurves& curves, int c, const Mesh& mesh, const std::vector<int>& boundary,
+                   const std::vector<char>& is_corner, const std::unordered_set<long long>& edges, double tol2,
+                   std::vector<char>& on_curve, FeatureFidelity& out) {
+  const int d = curves.dim(), n = mesh.num_vertices();
+  std::vector<std::pair<double, int>> chain;
+  double q[3];
+  for (int i : boundary)
+    if (curves.project(c, mesh.point(i), q) <= tol2) {
+      chain.emplace_back(curves.arc_parameter(c, mesh.point(i)), i);
+      if (!is_corner[size_t(i)]) on_curve[size_t(i)] = 1;
+    }
+  std::sort(chain.begin(), chain.end());
+  const bool closed = curves.closed(c);
+  const size_t pairs = chain.size() < 2 ? 0 : (closed ? chain.size() : chain.size() - 1);
+  const auto& poly = curves.polyline(c);
+  for (size_t k = 0; k < pairs; ++k) {
+    const auto [sa, a] = chain[k];
+    const auto [sb, b] = chain[(k + 1) % chain.size()];
+    ++out.chain_edges;
+    if (!edges.count((long long)std::min(a, b) * n + std::max(a, b))) {
+      ++out.missing_edges;
+      out.missing.push_back({a, b, c, sa, sb});
+      continue;
+    }
+    const double* pa = mesh.point(a);
+    const double* pb = mesh.point(b);
+    out.longest_chain_edge = std::max(out.longest_chain_edge, segment_length(d, pa, pb));
+    // edge -> curve: points along the edge; curve -> edge: the polyline's points between the two vertices
+    for (int j = 1; j < 8; ++j) {
+      double x[3];
+      for (int i = 0; i < d; ++i) x[i] = pa[i] + (pb[i] - pa[i]) * j / 8.0;
+      out.hausdorff = std::max(out.hausdorff, std::sqrt(curves.project(c, x, q)));
+    }
+    double arc = 0;
+    for (size_t v = 0; v + size_t(d) <= poly.size(); v += size_t(d)) {
+      if (v > 0) arc += segment_length(d, &poly[v - size_t(d)], &poly[v]);
+      const bool inside = sb > sa ? (arc > sa && arc < sb) : (arc > sa || arc < sb);  // (wraps on a closed loop)
+      if (!inside) continue;
+      double t;
+      out.hausdorff = std::max(out.hausdorff, std::sqrt(closest_on_segment(d, pa, pb, &poly[v], t)));
     }
   }
+}
+
+}  // namespace
+
+FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
+  FeatureFidelity out;
+  const int d = domain.dim(), n = mesh.num_vertices();
+  double lo[3], hi[3];
+  domain.bounding_box(lo, hi);
+  for (int c = 0; c < d; ++c) out.diagonal += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+  out.diagonal = std::sqrt(out.diagonal);
+  const double tol = 1e-9 * out.diagonal, tol2 = tol * tol;
+  std::vector<char> used;
+  const std::unordered_set<long long> edges = mesh_edges(mesh, used, out.longest_edge);
+  if (mesh.ambient_dim != d) return out;
+  const std::vector<double> corners = domain.corners();
+  out.corners = int(corners.size() / size_t(d));
+  const FeatureCurves curves(d, domain.feature_curves());
+  const std::vector<int> boundary = feature_vertices(domain, mesh, curves, corners, used, tol2);
   std::vector<char> is_corner(size_t(n), 0);
   for (size_t k = 0; k + size_t(d) <= corners.size(); k += size_t(d)) {
     bool kept = false;
-    for (int i : boundary) {
-      double s2 = 0;
-      for (int c = 0; c < d; ++c) s2 += (corners[k + size_t(c)] - mesh.point(i)[c]) * (corners[k + size_t(c)] - mesh.point(i)[c]);
-      if (s2 <= tol2) kept = true, is_corner[size_t(i)] = 1;
-    }
+    for (int i : boundary)
+      if (squared_distance(d, &corners[k], mesh.point(i)) <= tol2) kept = true, is_corner[size_t(i)] = 1;
     out.corners_kept += kept ? 1 : 0;
   }
   out.curves = curves.size();
   std::vector<char> on_curve(size_t(n), 0);
-  for (int c = 0; c < curves.size(); ++c) {
-    std::vector<std::pair<double, int>> chain;
-    double q[3];
-    for (int i : boundary)
-      if (curves.project(c, mesh.point(i), q) <= tol2) {
-        chain.emplace_back(curves.arc_parameter(c, mesh.point(i)), i);
-        if (!is_corner[size_t(i)]) on_curve[size_t(i)] = 1;
-      }
-    std::sort(chain.begin(), chain.end());
-    const bool closed = curves.closed(c);
-    const size_t pairs = chain.size() < 2 ? 0 : (closed ? chain.size() : chain.size() - 1);
-    const auto& poly = curves.polyline(c);
-    for (size_t k = 0; k < pairs; ++k) {
-      const auto [sa, a] = chain[k];
-      const auto [sb, b] = chain[(k + 1) % chain.size()];
-      ++out.chain_edges;
-      if (!edges.count((long long)std::min(a, b) * n + std::max(a, b))) {
-        ++out.missing_edges;
-        out.missing.push_back({a, b, c, sa, sb});
-        continue;
-      }
-      const double* pa = mesh.point(a);
-      const double* pb = mesh.point(b);
-      out.longest_chain_edge = std::max(out.longest_chain_edge, segment_length(d, pa, pb));
-      // edge -> curve: points along the edge; curve -> edge: the polyline's points between the two vertices
-      for (int j = 1; j < 8; ++j) {
-        double x[3];
-        for (int i = 0; i < d; ++i) x[i] = pa[i] + (pb[i] - pa[i]) * j / 8.0;
-        out.hausdorff = std::max(out.hausdorff, std::sqrt(curves.project(c, x, q)));
-      }
-      double arc = 0;
-      for (size_t v = 0; v + size_t(d) <= poly.size(); v += size_t(d)) {
-        if (v > 0) arc += segment_length(d, &poly[v - size_t(d)], &poly[v]);
-        const bool inside = sb > sa ? (arc > sa && arc < sb) : (arc > sa || arc < sb);  // (wraps on a closed loop)
-        if (!inside) continue;
-        double t;
-        out.hausdorff = std::max(out.hausdorff, std::sqrt(closest_on_segment(d, pa, pb, &poly[v], t)));
-      }
-    }
-  }
+  for (int c = 0; c < curves.size(); ++c) measure_chain(curves, c, mesh, boundary, is_corner, edges, tol2, on_curve, out);
   out.curve_vertices = int(std::accumulate(on_curve.begin(), on_curve.end(), 0));
   return out;
 }
