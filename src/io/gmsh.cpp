@@ -508,35 +508,45 @@ struct MshReader {
     return assemble_mesh();
   }
 
-  ReadResult assemble_mesh() {
-    const int n = int(node_tags.size());
-    // node tag -> index: a dense table when the tags are compact, a hash map otherwise
+  // Node tag -> index: a dense table when the tags are compact, a hash map otherwise.
+  struct NodeIndex {
+    bool dense = true;
     long long max_tag = 0;
-    for (long long t : node_tags) {
-      if (t < 1) throw InputError(path, 0, "node tag " + std::to_string(t) + " (node tags are positive)");
-      max_tag = std::max(max_tag, t);
-    }
-    const bool dense = max_tag <= 4LL * n + 1024;
     std::vector<int> table;
     std::unordered_map<long long, int> map;
+    int operator()(long long t) const {
+      if (dense) return t >= 0 && t <= max_tag ? table[size_t(t)] : -1;
+      const auto it = map.find(t);
+      return it == map.end() ? -1 : it->second;
+    }
+  };
+
+  NodeIndex node_index() const {
+    const int n = int(node_tags.size());
+    NodeIndex index;
+    for (long long t : node_tags) {
+      if (t < 1) throw InputError(path, 0, "node tag " + std::to_string(t) + " (node tags are positive)");
+      index.max_tag = std::max(index.max_tag, t);
+    }
+    index.dense = index.max_tag <= 4LL * n + 1024;
     auto duplicate = [&](long long t) { throw InputError(path, 0, "node tag " + std::to_string(t) + " defined twice"); };
-    if (dense) {
-      table.assign(size_t(max_tag + 1), -1);
+    if (index.dense) {
+      index.table.assign(size_t(index.max_tag + 1), -1);
       for (int i = 0; i < n; ++i) {
-        int& slot = table[size_t(node_tags[size_t(i)])];
+        int& slot = index.table[size_t(node_tags[size_t(i)])];
         if (slot != -1) duplicate(node_tags[size_t(i)]);
         slot = i;
       }
     } else {
-      map.reserve(size_t(n));
+      index.map.reserve(size_t(n));
       for (int i = 0; i < n; ++i)
-        if (!map.emplace(node_tags[size_t(i)], i).second) duplicate(node_tags[size_t(i)]);
+        if (!index.map.emplace(node_tags[size_t(i)], i).second) duplicate(node_tags[size_t(i)]);
     }
-    auto index_of = [&](long long t) -> int {
-      if (dense) return t >= 0 && t <= max_tag ? table[size_t(t)] : -1;
-      const auto it = map.find(t);
-      return it == map.end() ? -1 : it->second;
-    };
+    return index;
+  }
+
+  // The top dimension of the elements; unsupported element types of it (or of its faces) are refused.
+  int top_dimension() const {
     int top = 0;
     for (int d = 1; d <= 3; ++d)
       if (!by_dim[d].refs.empty() || unsupported_type[d]) top = d;
@@ -552,31 +562,23 @@ struct MshReader {
     if (top == 1)
       throw InputError(path, cur.line_at(by_dim[1].positions.empty() ? 0 : by_dim[1].positions[0]),
                        "only lines: no triangles or tetrahedra");
-    auto indices = [&](ElementsOfDim& e, int per) {
-      std::vector<int> out(e.tags.size());
-      for (size_t i = 0; i < e.tags.size(); ++i) {
-        const int v = index_of(e.tags[i]);
-        if (v < 0)
- throw InputError(path, cur.line_at(e.positions[i / size_t(per)]), "node tag " + std::to_string(e.tags[i]) + " is not defined in $Nodes");
-        out[i] = v;
-      }
-      return out;
-    };
-    ReadResult result;
-    std::vector<int> simplices, faces;
-    if (top >= 2) {
-      simplices = indices(by_dim[top], top + 1);
-      faces = indices(by_dim[top - 1], top);
+    return top;
+  }
+
+  std::vector<int> indices(const ElementsOfDim& e, int per, const NodeIndex& index_of) const {
+    std::vector<int> out(e.tags.size());
+    for (size_t i = 0; i < e.tags.size(); ++i) {
+      const int v = index_of(e.tags[i]);
+      if (v < 0)
+        throw InputError(path, cur.line_at(e.positions[i / size_t(per)]), "node tag " + std::to_string(e.tags[i]) + " is not defined in $Nodes");
+      out[i] = v;
     }
-    result.mesh = assemble(std::move(coords), 3, std::move(simplices), top >= 2 ? top : 0);
-    Mesh& mesh = result.mesh;
-    if (top >= 2) {
-      mesh.simplex_refs = std::move(by_dim[top].refs);
-      if (mesh.dim == top) {
-        mesh.boundary_faces = std::move(faces);
-        mesh.boundary_face_refs = std::move(by_dim[top - 1].refs);
-      }
-    }
+    return out;
+  }
+
+  // The $NodeData "weight" and "ref" values, at their nodes.
+  void node_data_values(Mesh& mesh, const NodeIndex& index_of, ReadResult& result) const {
+    const int n = int(node_tags.size());
     auto scatter = [&](const std::vector<std::pair<long long, double>>& data, const char* what, auto&& store) {
       for (const auto& [node, value] : data) {
         const int v = index_of(node);
@@ -597,6 +599,27 @@ struct MshReader {
         mesh.vertex_refs[size_t(v)] = int(r);
       });
     }
+  }
+
+  ReadResult assemble_mesh() {
+    const NodeIndex index_of = node_index();
+    const int top = top_dimension();
+    ReadResult result;
+    std::vector<int> simplices, faces;
+    if (top >= 2) {
+      simplices = indices(by_dim[top], top + 1, index_of);
+      faces = indices(by_dim[top - 1], top, index_of);
+    }
+    result.mesh = assemble(std::move(coords), 3, std::move(simplices), top >= 2 ? top : 0);
+    Mesh& mesh = result.mesh;
+    if (top >= 2) {
+      mesh.simplex_refs = std::move(by_dim[top].refs);
+      if (mesh.dim == top) {
+        mesh.boundary_faces = std::move(faces);
+        mesh.boundary_face_refs = std::move(by_dim[top - 1].refs);
+      }
+    }
+    node_data_values(mesh, index_of, result);
     return result;
   }
 };
@@ -694,17 +717,200 @@ void node_data(MshOut& out, const char* name, int n, const std::vector<double>& 
 
 ReadResult read_msh(const std::string& path, const std::string& bytes) { return MshReader(path, bytes).read(); }
 
+namespace {
+
+// What the sections of a .msh are written from: the mesh, its elements grouped into entities by ref.
+struct MshContent {
+  const Mesh& mesh;
+  int n, m, k, d, s;
+  int top_type, face_type;
+  Entities top, face;
+  std::vector<int> top_refs;  // entity 1 of the top dimension holds the nodes: at least one
+  void point3(int i, double* p) const {
+    for (int c = 0; c < 3; ++c) p[c] = c < mesh.ambient_dim ? mesh.point(i)[c] : 0.0;
+  }
+};
+
+// Bounding boxes of the entities (of their elements' nodes; of every node for an entity without any).
+std::vector<double> entity_boxes(const MshContent& w, const Entities& e, size_t count_entities, const int* indices, int per, int count) {
+  std::vector<double> box(count_entities * 6);
+  std::vector<char> seen(count_entities, 0);
+  double p[3];
+  auto include = [&](size_t ent) {
+    for (int c = 0; c < 3; ++c) {
+      if (!seen[ent] || p[c] < box[ent * 6 + size_t(c)]) box[ent * 6 + size_t(c)] = p[c];
+      if (!seen[ent] || p[c] > box[ent * 6 + 3 + size_t(c)]) box[ent * 6 + 3 + size_t(c)] = p[c];
+    }
+    seen[ent] = 1;
+  };
+  for (int t = 0; t < count; ++t) {
+    const size_t ent = size_t(e.entity_of[size_t(t)] - 1);
+    for (int a = 0; a < per; ++a) {
+      w.point3(indices[size_t(t) * size_t(per) + size_t(a)], p);
+      include(ent);
+    }
+  }
+  for (size_t ent = 0; ent < count_entities; ++ent)
+    if (!seen[ent])
+      for (int i = 0; i < w.n; ++i) {
+        w.point3(i, p);
+        include(ent);
+      }
+  return box;
+}
+
+void v4_entities(MshOut& out, const MshContent& w) {
+  const std::vector<double> top_box = entity_boxes(w, w.top, w.top_refs.size(), w.mesh.simplices.data(), w.s, w.m);
+  const std::vector<double> face_box = entity_boxes(w, w.face, w.face.refs.size(), w.mesh.boundary_faces.data(), w.d, w.k);
+  out.line("$Entities");
+  long long counts[4] = {0, 0, 0, 0};
+  counts[w.d] = (long long)w.top_refs.size();
+  counts[w.d - 1] = (long long)w.face.refs.size();
+  for (int c = 0; c < 4; ++c) out.size(counts[c], c == 3);
+  auto entity = [&](int tag, const double* box, int ref) {
+    out.tag(tag);
+    for (int c = 0; c < 6; ++c) out.real(box[c]);
+    out.size(ref != 0 ? 1 : 0);
+    if (ref != 0) out.tag(ref);
+    out.size(0, true);
+  };
+  for (size_t e = 0; e < w.face.refs.size(); ++e) entity(int(e) + 1, &face_box[6 * e], w.face.refs[e]);
+  for (size_t e = 0; e < w.top_refs.size(); ++e) entity(int(e) + 1, &top_box[6 * e], w.top_refs[e]);
+  out.end_binary();
+  out.line("$EndEntities");
+}
+
+void v4_nodes(MshOut& out, const MshContent& w) {
+  const int n = w.n;
+  out.line("$Nodes");
+  out.size(n > 0 ? 1 : 0);
+  out.size(n);
+  out.size(n > 0 ? 1 : 0);
+  out.size(n, true);
+  if (n > 0) {
+    out.tag(w.d);
+    out.tag(1);
+    out.tag(0);
+    out.size(n, true);
+    for (int i = 0; i < n; ++i) out.size(i + 1, true);
+    double p[3];
+    for (int i = 0; i < n; ++i) {
+      w.point3(i, p);
+      out.real(p[0]), out.real(p[1]), out.real(p[2], true);
+    }
+  }
+  out.end_binary();
+  out.line("$EndNodes");
+}
+
+// Blocks: runs of consecutive elements of one entity, faces first.
+void v4_elements(MshOut& out, const MshContent& w) {
+  struct Block {
+    int dim, entity, type, per;
+    const int* indices;
+    int first, count;
+  };
+  std::vector<Block> blocks;
+  auto runs = [&](const Entities& e, int dim, int type, int per, const int* indices, int count) {
+    for (int t = 0; t < count;) {
+      int u = t;
+      while (u < count && e.entity_of[size_t(u)] == e.entity_of[size_t(t)]) ++u;
+      blocks.push_back({dim, e.entity_of[size_t(t)], type, per, indices, t, u - t});
+      t = u;
+    }
+  };
+  runs(w.face, w.d - 1, w.face_type, w.d, w.mesh.boundary_faces.data(), w.k);
+  runs(w.top, w.d, w.top_type, w.s, w.mesh.simplices.data(), w.m);
+  out.line("$Elements");
+  out.size((long long)blocks.size());
+  out.size((long long)w.m + w.k);
+  out.size(w.m + w.k > 0 ? 1 : 0);
+  out.size((long long)w.m + w.k, true);
+  long long element = 1;
+  for (const Block& b : blocks) {
+    out.tag(b.dim);
+    out.tag(b.entity);
+    out.tag(b.type);
+    out.size(b.count, true);
+    for (int t = b.first; t < b.first + b.count; ++t) {
+      out.size(element++);
+      for (int a = 0; a < b.per; ++a) out.size(b.indices[size_t(t) * size_t(b.per) + size_t(a)] + 1, a + 1 == b.per);
+    }
+  }
+  out.end_binary();
+  out.line("$EndElements");
+}
+
+void v2_nodes(MshOut& out, const MshContent& w) {
+  out.line("$Nodes");
+  append_int(out.text, w.n);
+  out.text += '\n';
+  double p[3];
+  for (int i = 0; i < w.n; ++i) {
+    w.point3(i, p);
+    out.tag(i + 1);
+    out.real(p[0]), out.real(p[1]), out.real(p[2], true);
+  }
+  out.end_binary();
+  out.line("$EndNodes");
+}
+
+// Elements of one kind (faces or top simplices), numbered from `element` on.
+void v2_element_group(MshOut& out, const Entities& e, const std::vector<int>& refs, int type, int per, const int* indices,
+                      int count, long long& element) {
+  const bool binary = out.binary();
+  if (binary && count > 0) {
+    out.put(std::int32_t(type));
+    out.put(std::int32_t(count));
+    out.put(std::int32_t(2));
+  }
+  for (int t = 0; t < count; ++t) {
+    if (binary) {
+      out.put(std::int32_t(element++));
+      out.put(std::int32_t(refs.empty() ? 0 : refs[size_t(t)]));
+      out.put(std::int32_t(e.entity_of[size_t(t)]));
+      for (int a = 0; a < per; ++a) out.put(std::int32_t(indices[size_t(t) * size_t(per) + size_t(a)] + 1));
+      continue;
+    }
+    append_int(out.text, element++);
+    out.text += ' ';
+    append_int(out.text, type);
+    out.text += " 2 ";
+    append_int(out.text, refs.empty() ? 0 : refs[size_t(t)]);
+    out.text += ' ';
+    append_int(out.text, e.entity_of[size_t(t)]);
+    for (int a = 0; a < per; ++a) {
+      out.text += ' ';
+      append_int(out.text, indices[size_t(t) * size_t(per) + size_t(a)] + 1);
+    }
+    out.text += '\n';
+  }
+}
+
+void v2_elements(MshOut& out, const MshContent& w) {
+  out.line("$Elements");
+  append_int(out.text, (long long)w.m + w.k);
+  out.text += '\n';
+  long long element = 1;
+  v2_element_group(out, w.face, w.mesh.boundary_face_refs, w.face_type, w.d, w.mesh.boundary_faces.data(), w.k, element);
+  v2_element_group(out, w.top, w.mesh.simplex_refs, w.top_type, w.s, w.mesh.simplices.data(), w.m, element);
+  out.end_binary();
+  out.line("$EndElements");
+}
+
+}  // namespace
+
 std::string format_msh(const std::string& path, const Mesh& mesh, const std::string& version, bool binary) {
   if (version != "4.1" && version != "2.2")
     throw Error("cannot write " + path + ": MSH version '" + version + "' (expected 4.1 or 2.2)");
   const bool v4 = version == "4.1";
   const int n = mesh.num_vertices(), m = mesh.num_simplices(), k = mesh.num_boundary_faces();
-  const int d = mesh.dim, s = mesh.simplex_size();
+  const int d = mesh.dim;
   if (n > INT_MAX - 1 || (long long)m + k > INT_MAX - 1) throw Error("cannot write " + path + ": too many elements for .msh");
-  const int top_type = d == 3 ? 4 : 2, face_type = d == 3 ? 2 : 1;
-  const Entities top = group_by_ref(mesh.simplex_refs, m), face = group_by_ref(mesh.boundary_face_refs, k);
-  std::vector<int> top_refs = top.refs;
-  if (top_refs.empty()) top_refs.push_back(0);  // entity 1 of the top dimension holds the nodes
+  MshContent w{mesh, n, m, k, d, mesh.simplex_size(), d == 3 ? 4 : 2, d == 3 ? 2 : 1,
+               group_by_ref(mesh.simplex_refs, m), group_by_ref(mesh.boundary_face_refs, k), {}};
+  w.top_refs = w.top.refs;
+  if (w.top_refs.empty()) w.top_refs.push_back(0);  // entity 1 of the top dimension holds the nodes
 
   MshOut out(binary);
   out.text.reserve(size_t(n) * (binary ? 36 : 64) + size_t(m + k) * (binary ? 40 : 40) + 1024);
@@ -715,161 +921,13 @@ std::string format_msh(const std::string& path, const Mesh& mesh, const std::str
     out.text += '\n';
   }
   out.line("$EndMeshFormat");
-
-  auto point3 = [&](int i, double* p) {
-    for (int c = 0; c < 3; ++c) p[c] = c < mesh.ambient_dim ? mesh.point(i)[c] : 0.0;
-  };
   if (v4) {
-    // bounding boxes of the entities (of their elements' nodes; of every node for an entity without any)
-    auto boxes = [&](const Entities& e, size_t count_entities, const int* indices, int per, int count) {
-      std::vector<double> box(count_entities * 6);
-      std::vector<char> seen(count_entities, 0);
-      double p[3];
-      for (int t = 0; t < count; ++t) {
-        const size_t ent = size_t(e.entity_of[size_t(t)] - 1);
-        for (int a = 0; a < per; ++a) {
-          point3(indices[size_t(t) * size_t(per) + size_t(a)], p);
-          for (int c = 0; c < 3; ++c) {
-            if (!seen[ent] || p[c] < box[ent * 6 + size_t(c)]) box[ent * 6 + size_t(c)] = p[c];
-            if (!seen[ent] || p[c] > box[ent * 6 + 3 + size_t(c)]) box[ent * 6 + 3 + size_t(c)] = p[c];
-          }
-          seen[ent] = 1;
-        }
-      }
-      for (size_t ent = 0; ent < count_entities; ++ent)
-        if (!seen[ent])
-          for (int i = 0; i < n; ++i) {
-            point3(i, p);
-            for (int c = 0; c < 3; ++c) {
-              if (!seen[ent] || p[c] < box[ent * 6 + size_t(c)]) box[ent * 6 + size_t(c)] = p[c];
-              if (!seen[ent] || p[c] > box[ent * 6 + 3 + size_t(c)]) box[ent * 6 + 3 + size_t(c)] = p[c];
-            }
-            seen[ent] = 1;
-          }
-      return box;
-    };
-    const std::vector<double> top_box = boxes(top, top_refs.size(), mesh.simplices.data(), s, m);
-    const std::vector<double> face_box = boxes(face, face.refs.size(), mesh.boundary_faces.data(), d, k);
-    out.line("$Entities");
-    long long counts[4] = {0, 0, 0, 0};
-    counts[d] = (long long)top_refs.size();
-    counts[d - 1] = (long long)face.refs.size();
-    for (int c = 0; c < 4; ++c) out.size(counts[c], c == 3);
-    auto entity = [&](int tag, const double* box, int ref) {
-      out.tag(tag);
-      for (int c = 0; c < 6; ++c) out.real(box[c]);
-      out.size(ref != 0 ? 1 : 0);
-      if (ref != 0) out.tag(ref);
-      out.size(0, true);
-    };
-    for (size_t e = 0; e < face.refs.size(); ++e) entity(int(e) + 1, &face_box[6 * e], face.refs[e]);
-    for (size_t e = 0; e < top_refs.size(); ++e) entity(int(e) + 1, &top_box[6 * e], top_refs[e]);
-    out.end_binary();
-    out.line("$EndEntities");
-
-    out.line("$Nodes");
-    out.size(n > 0 ? 1 : 0);
-    out.size(n);
-    out.size(n > 0 ? 1 : 0);
-    out.size(n, true);
-    if (n > 0) {
-      out.tag(d);
-      out.tag(1);
-      out.tag(0);
-      out.size(n, true);
-      for (int i = 0; i < n; ++i) out.size(i + 1, true);
-      double p[3];
-      for (int i = 0; i < n; ++i) {
-        point3(i, p);
-        out.real(p[0]), out.real(p[1]), out.real(p[2], true);
-      }
-    }
-    out.end_binary();
-    out.line("$EndNodes");
-
-    // blocks: runs of consecutive elements of one entity, faces first
-    struct Block {
-      int dim, entity, type, per;
-      const int* indices;
-      int first, count;
-    };
-    std::vector<Block> blocks;
-    auto runs = [&](const Entities& e, int dim, int type, int per, const int* indices, int count) {
-      for (int t = 0; t < count;) {
-        int u = t;
-        while (u < count && e.entity_of[size_t(u)] == e.entity_of[size_t(t)]) ++u;
-        blocks.push_back({dim, e.entity_of[size_t(t)], type, per, indices, t, u - t});
-        t = u;
-      }
-    };
-    runs(face, d - 1, face_type, d, mesh.boundary_faces.data(), k);
-    runs(top, d, top_type, s, mesh.simplices.data(), m);
-    out.line("$Elements");
-    out.size((long long)blocks.size());
-    out.size((long long)m + k);
-    out.size(m + k > 0 ? 1 : 0);
-    out.size((long long)m + k, true);
-    long long element = 1;
-    for (const Block& b : blocks) {
-      out.tag(b.dim);
-      out.tag(b.entity);
-      out.tag(b.type);
-      out.size(b.count, true);
-      for (int t = b.first; t < b.first + b.count; ++t) {
-        out.size(element++);
-        for (int a = 0; a < b.per; ++a) out.size(b.indices[size_t(t) * size_t(b.per) + size_t(a)] + 1, a + 1 == b.per);
-      }
-    }
-    out.end_binary();
-    out.line("$EndElements");
+    v4_entities(out, w);
+    v4_nodes(out, w);
+    v4_elements(out, w);
   } else {
-    out.line("$Nodes");
-    append_int(out.text, n);
-    out.text += '\n';
-    double p[3];
-    for (int i = 0; i < n; ++i) {
-      point3(i, p);
-      out.tag(i + 1);
-      out.real(p[0]), out.real(p[1]), out.real(p[2], true);
-    }
-    out.end_binary();
-    out.line("$EndNodes");
-    out.line("$Elements");
-    append_int(out.text, (long long)m + k);
-    out.text += '\n';
-    long long element = 1;
-    auto write = [&](const Entities& e, const std::vector<int>& refs, int type, int per, const int* indices, int count) {
-      if (binary && count > 0) {
-        out.put(std::int32_t(type));
-        out.put(std::int32_t(count));
-        out.put(std::int32_t(2));
-      }
-      for (int t = 0; t < count; ++t) {
-        if (binary) {
-          out.put(std::int32_t(element++));
-          out.put(std::int32_t(refs.empty() ? 0 : refs[size_t(t)]));
-          out.put(std::int32_t(e.entity_of[size_t(t)]));
-          for (int a = 0; a < per; ++a) out.put(std::int32_t(indices[size_t(t) * size_t(per) + size_t(a)] + 1));
-        } else {
-          append_int(out.text, element++);
-          out.text += ' ';
-          append_int(out.text, type);
-          out.text += " 2 ";
-          append_int(out.text, refs.empty() ? 0 : refs[size_t(t)]);
-          out.text += ' ';
-          append_int(out.text, e.entity_of[size_t(t)]);
-          for (int a = 0; a < per; ++a) {
-            out.text += ' ';
-            append_int(out.text, indices[size_t(t) * size_t(per) + size_t(a)] + 1);
-          }
-          out.text += '\n';
-        }
-      }
-    };
-    write(face, mesh.boundary_face_refs, face_type, d, mesh.boundary_faces.data(), k);
-    write(top, mesh.simplex_refs, top_type, s, mesh.simplices.data(), m);
-    out.end_binary();
-    out.line("$EndElements");
+    v2_nodes(out, w);
+    v2_elements(out, w);
   }
   node_data(out, "weight", n, weights_or_zeros(mesh));
   if (std::any_of(mesh.vertex_refs.begin(), mesh.vertex_refs.end(), [](int r) { return r != 0; }))

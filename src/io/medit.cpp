@@ -99,151 +99,189 @@ void read_elements(TextCursor& cur, const std::string& path, int count, int per,
 
 }  // namespace
 
-ReadResult read_medit(const std::string& path, const std::string& text) {
-  TextCursor cur(text, '#');
-  int dimension = 0;
-  bool have_vertices = false;
-  int n = 0;
-  std::vector<double> coords;
-  std::vector<int> vertex_refs;
-  PendingSimplices edges, triangles, tetrahedra;
-  edges.per = 2;
-  triangles.per = 3;
-  tetrahedra.per = 4;
-  std::string unsupported_volume, unsupported_face;  // first such element kind found, with its line
-  long unsupported_volume_line = 0, unsupported_face_line = 0;
+namespace {
 
-  std::string_view keyword;
-  while (cur.next_token(keyword)) {
-    const long line = cur.line();
-    if (!is_keyword(keyword)) throw InputError(path, line, "expected a keyword, got '" + str(keyword) + "'");
-    if (iequals(keyword, "End")) break;
+std::string lower(std::string s) {
+  for (char& ch : s) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  return s;
+}
+
+// The sections of a .mesh file, keyword by keyword, then the mesh they make.
+class MeditReader {
+ public:
+  MeditReader(const std::string& path, const std::string& text) : path_(path), cur_(text, '#') {
+    edges_.per = 2;
+    triangles_.per = 3;
+    tetrahedra_.per = 4;
+  }
+
+  ReadResult read() {
+    std::string_view keyword;
+    while (cur_.next_token(keyword)) {
+      const long line = cur_.line();
+      if (!is_keyword(keyword)) throw InputError(path_, line, "expected a keyword, got '" + str(keyword) + "'");
+      if (iequals(keyword, "End")) break;
+      section(keyword, line);
+    }
+    if (dimension_ == 0) throw InputError(path_, 0, "no Dimension keyword (not a Medit mesh file?)");
+    if (!have_vertices_) throw InputError(path_, 0, "no Vertices section");
+    if (!unsupported_volume_.empty())
+      throw InputError(path_, unsupported_volume_line_,
+                       lower(unsupported_volume_) + " are not supported (only triangles and tetrahedra)");
+    return assemble_mesh();
+  }
+
+ private:
+  void section(std::string_view keyword, long line) {
     if (iequals(keyword, "MeshVersionFormatted")) {
-      std::string_view v;
-      if (!cur.next_token(v)) throw InputError(path, line, "file ends after 'MeshVersionFormatted'");
-      const long long version = parse_integer(v, path, cur.line());
+      const long long version = keyword_value("MeshVersionFormatted", line);
       if (version < 1 || version > 4)
-        throw InputError(path, cur.line(), "unsupported MeshVersionFormatted " + std::to_string(version));
+        throw InputError(path_, cur_.line(), "unsupported MeshVersionFormatted " + std::to_string(version));
     } else if (iequals(keyword, "Dimension")) {
-      std::string_view v;
-      if (!cur.next_token(v)) throw InputError(path, line, "file ends after 'Dimension'");
-      const long long d = parse_integer(v, path, cur.line());
+      const long long d = keyword_value("Dimension", line);
       if (d != 2 && d != 3)
-        throw InputError(path, cur.line(), "unsupported Dimension " + std::to_string(d) + " (expected 2 or 3)");
-      if (dimension != 0 && dimension != d) throw InputError(path, cur.line(), "Dimension given twice");
-      dimension = int(d);
+        throw InputError(path_, cur_.line(), "unsupported Dimension " + std::to_string(d) + " (expected 2 or 3)");
+      if (dimension_ != 0 && dimension_ != d) throw InputError(path_, cur_.line(), "Dimension given twice");
+      dimension_ = int(d);
     } else if (iequals(keyword, "Vertices")) {
-      if (dimension == 0) throw InputError(path, line, "Vertices before Dimension");
-      if (have_vertices) throw InputError(path, line, "second Vertices section");
-      n = read_count(cur, path, keyword, "vertex");
-      expect_line_end(cur, path, "vertex");
-      have_vertices = true;
-      check_declared_count(path, cur.line(), n, "vertices", 1, cur.bytes_left());
-      coords.reserve(size_t(n) * size_t(dimension));
-      vertex_refs.reserve(size_t(n));
-      for (int i = 0; i < n; ++i) {
-        next_entry(cur, path, i, n, "vertices", line);
-        const auto& t = cur.tokens();
-        if (t.size() != size_t(dimension) && t.size() != size_t(dimension) + 1)
-          throw InputError(path, cur.line(),
-                           "expected " + std::to_string(dimension) + " coordinates and a reference, got " +
-                               std::to_string(t.size()) + " values");
-        for (int c = 0; c < dimension; ++c) coords.push_back(parse_finite(t[size_t(c)], path, cur.line(), "coordinate"));
-        vertex_refs.push_back(t.size() == size_t(dimension) + 1 ? parse_ref(t[size_t(dimension)], path, cur.line()) : 0);
-        cur.consume_line();
-      }
+      read_vertices(keyword, line);
     } else if (iequals(keyword, "Edges")) {
-      if (edges.count() > 0) throw InputError(path, line, "second Edges section");
-      // Medit's "v1 v2 ref" triples, read by their count whatever the line breaks (Edges were long skipped
-      // by their numbers, and files in the wild break their lines anywhere)
-      const int m = read_count(cur, path, keyword, "edge");
-      check_declared_count(path, cur.line(), m, "edges", 1, cur.bytes_left());
-      edges.indices.reserve(size_t(m) * 2);
-      for (int e = 0; e < m; ++e) {
-        long long values[3];
-        for (long long& v : values) {
-          std::string_view token;
-          if (!cur.next_token(token))
-            throw InputError(path, cur.line(), "file ends before the " + std::to_string(m) + " edges announced (line " +
-                                                   std::to_string(line) + " announces them, " + std::to_string(e) + " found)");
-          if (is_keyword(token))
-            throw InputError(path, cur.line(), "section ends after " + std::to_string(e) + " of the " + std::to_string(m) +
-                                                   " edges announced, at '" + str(token) + "'");
-          v = parse_integer(token, path, cur.line());
-        }
-        for (int a = 0; a < 2; ++a) edges.add(values[a] - 1, values[a], path, cur.line(), 1);
-        if (values[2] < INT_MIN || values[2] > INT_MAX)
-          throw InputError(path, cur.line(), "reference " + std::to_string(values[2]) + " out of range (references are ints)");
-        edges.refs.push_back(int(values[2]));
-        edges.end_simplex(cur.line());
-      }
+      read_edges(keyword, line);
     } else if (iequals(keyword, "Triangles")) {
-      if (triangles.count() > 0) throw InputError(path, line, "second Triangles section");
-      const int m = read_count(cur, path, keyword, "triangle");
-      expect_line_end(cur, path, "triangle");
-      read_elements(cur, path, m, 3, "triangles", line, triangles);
+      if (triangles_.count() > 0) throw InputError(path_, line, "second Triangles section");
+      const int m = read_count(cur_, path_, keyword, "triangle");
+      expect_line_end(cur_, path_, "triangle");
+      read_elements(cur_, path_, m, 3, "triangles", line, triangles_);
     } else if (iequals(keyword, "Tetrahedra")) {
-      if (tetrahedra.count() > 0) throw InputError(path, line, "second Tetrahedra section");
-      const int m = read_count(cur, path, keyword, "tetrahedron");
-      if (m > 0 && dimension == 2)
-        throw InputError(path, line, "Tetrahedra in a Dimension 2 file (tetrahedra need 3D vertices)");
-      if (m > 0 && dimension == 0) throw InputError(path, line, "Tetrahedra before Dimension");
-      expect_line_end(cur, path, "tetrahedron");
-      read_elements(cur, path, m, 4, "tetrahedra", line, tetrahedra);
+      if (tetrahedra_.count() > 0) throw InputError(path_, line, "second Tetrahedra section");
+      const int m = read_count(cur_, path_, keyword, "tetrahedron");
+      if (m > 0 && dimension_ == 2)
+        throw InputError(path_, line, "Tetrahedra in a Dimension 2 file (tetrahedra need 3D vertices)");
+      if (m > 0 && dimension_ == 0) throw InputError(path_, line, "Tetrahedra before Dimension");
+      expect_line_end(cur_, path_, "tetrahedron");
+      read_elements(cur_, path_, m, 4, "tetrahedra", line, tetrahedra_);
     } else if (iequals(keyword, "Identifier") || iequals(keyword, "Geometry")) {
       // A (quoted) string, on this line or the next.
-      if (cur.has_rest())
-        cur.consume_line();
+      if (cur_.has_rest())
+        cur_.consume_line();
       else
-        cur.next_line(), cur.consume_line();
+        cur_.next_line(), cur_.consume_line();
     } else {
-      const bool face = iequals(keyword, "Quadrilaterals");
-      const bool volume = iequals(keyword, "Hexahedra") || iequals(keyword, "Prisms") || iequals(keyword, "Pyramids");
-      if (face || volume) {
-        const int m = read_count(cur, path, keyword, "element");
-        if (m > 0 && face && unsupported_face.empty()) unsupported_face = str(keyword), unsupported_face_line = line;
-        if (m > 0 && volume && unsupported_volume.empty())
-          unsupported_volume = str(keyword), unsupported_volume_line = line;
+      other_section(keyword, line);
+    }
+  }
+
+  // The integer after MeshVersionFormatted or Dimension (`name`).
+  long long keyword_value(const char* name, long line) {
+    std::string_view v;
+    if (!cur_.next_token(v)) throw InputError(path_, line, std::string("file ends after '") + name + "'");
+    return parse_integer(v, path_, cur_.line());
+  }
+
+  void read_vertices(std::string_view keyword, long line) {
+    if (dimension_ == 0) throw InputError(path_, line, "Vertices before Dimension");
+    if (have_vertices_) throw InputError(path_, line, "second Vertices section");
+    n_ = read_count(cur_, path_, keyword, "vertex");
+    expect_line_end(cur_, path_, "vertex");
+    have_vertices_ = true;
+    check_declared_count(path_, cur_.line(), n_, "vertices", 1, cur_.bytes_left());
+    coords_.reserve(size_t(n_) * size_t(dimension_));
+    vertex_refs_.reserve(size_t(n_));
+    for (int i = 0; i < n_; ++i) {
+      next_entry(cur_, path_, i, n_, "vertices", line);
+      const auto& t = cur_.tokens();
+      if (t.size() != size_t(dimension_) && t.size() != size_t(dimension_) + 1)
+        throw InputError(path_, cur_.line(),
+                         "expected " + std::to_string(dimension_) + " coordinates and a reference, got " +
+                             std::to_string(t.size()) + " values");
+      for (int c = 0; c < dimension_; ++c) coords_.push_back(parse_finite(t[size_t(c)], path_, cur_.line(), "coordinate"));
+      vertex_refs_.push_back(t.size() == size_t(dimension_) + 1 ? parse_ref(t[size_t(dimension_)], path_, cur_.line()) : 0);
+      cur_.consume_line();
+    }
+  }
+
+  // Medit's "v1 v2 ref" triples, read by their count whatever the line breaks (Edges were long skipped by their
+  // numbers, and files in the wild break their lines anywhere).
+  void read_edges(std::string_view keyword, long line) {
+    if (edges_.count() > 0) throw InputError(path_, line, "second Edges section");
+    const int m = read_count(cur_, path_, keyword, "edge");
+    check_declared_count(path_, cur_.line(), m, "edges", 1, cur_.bytes_left());
+    edges_.indices.reserve(size_t(m) * 2);
+    for (int e = 0; e < m; ++e) {
+      long long values[3];
+      for (long long& v : values) {
+        std::string_view token;
+        if (!cur_.next_token(token))
+          throw InputError(path_, cur_.line(), "file ends before the " + std::to_string(m) + " edges announced (line " +
+                                                   std::to_string(line) + " announces them, " + std::to_string(e) + " found)");
+        if (is_keyword(token))
+          throw InputError(path_, cur_.line(), "section ends after " + std::to_string(e) + " of the " + std::to_string(m) +
+                                                   " edges announced, at '" + str(token) + "'");
+        v = parse_integer(token, path_, cur_.line());
       }
-      skip_numbers(cur);
+      for (int a = 0; a < 2; ++a) edges_.add(values[a] - 1, values[a], path_, cur_.line(), 1);
+      if (values[2] < INT_MIN || values[2] > INT_MAX)
+        throw InputError(path_, cur_.line(), "reference " + std::to_string(values[2]) + " out of range (references are ints)");
+      edges_.refs.push_back(int(values[2]));
+      edges_.end_simplex(cur_.line());
     }
   }
 
-  if (dimension == 0) throw InputError(path, 0, "no Dimension keyword (not a Medit mesh file?)");
-  if (!have_vertices) throw InputError(path, 0, "no Vertices section");
-  auto lower = [](std::string s) {
-    for (char& ch : s) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-    return s;
-  };
-  if (!unsupported_volume.empty())
-    throw InputError(path, unsupported_volume_line,
-                     lower(unsupported_volume) + " are not supported (only triangles and tetrahedra)");
-
-  ReadResult result;
-  if (tetrahedra.count() > 0) {
-    tetrahedra.check(n, path, 1);
-    triangles.check(n, path, 1);
-    result.mesh = assemble(std::move(coords), dimension, std::move(tetrahedra.indices), 3);
-    result.mesh.simplex_refs = std::move(tetrahedra.refs);
-    result.mesh.boundary_faces = std::move(triangles.indices);
-    result.mesh.boundary_face_refs = std::move(triangles.refs);
-  } else {
-    if (!unsupported_face.empty())
-      throw InputError(path, unsupported_face_line,
-                       lower(unsupported_face) + " are not supported (only triangles and tetrahedra)");
-    triangles.check(n, path, 1);
-    const int simplex_dim = triangles.count() > 0 ? 2 : 0;
-    result.mesh = assemble(std::move(coords), dimension, std::move(triangles.indices), simplex_dim);
-    result.mesh.simplex_refs = std::move(triangles.refs);
-    if (result.mesh.dim == 2) {
-      edges.check(n, path, 1);
-      result.mesh.boundary_faces = std::move(edges.indices);
-      result.mesh.boundary_face_refs = std::move(edges.refs);
+  // A section this reader skips; quadrilaterals and volume elements other than tetrahedra are remembered (they
+  // are refused when they would be top-dimensional).
+  void other_section(std::string_view keyword, long line) {
+    const bool face = iequals(keyword, "Quadrilaterals");
+    const bool volume = iequals(keyword, "Hexahedra") || iequals(keyword, "Prisms") || iequals(keyword, "Pyramids");
+    if (face || volume) {
+      const int m = read_count(cur_, path_, keyword, "element");
+      if (m > 0 && face && unsupported_face_.empty()) unsupported_face_ = str(keyword), unsupported_face_line_ = line;
+      if (m > 0 && volume && unsupported_volume_.empty()) unsupported_volume_ = str(keyword), unsupported_volume_line_ = line;
     }
+    skip_numbers(cur_);
   }
-  result.mesh.vertex_refs = std::move(vertex_refs);
-  return result;
-}
+
+  ReadResult assemble_mesh() {
+    ReadResult result;
+    if (tetrahedra_.count() > 0) {
+      tetrahedra_.check(n_, path_, 1);
+      triangles_.check(n_, path_, 1);
+      result.mesh = assemble(std::move(coords_), dimension_, std::move(tetrahedra_.indices), 3);
+      result.mesh.simplex_refs = std::move(tetrahedra_.refs);
+      result.mesh.boundary_faces = std::move(triangles_.indices);
+      result.mesh.boundary_face_refs = std::move(triangles_.refs);
+    } else {
+      if (!unsupported_face_.empty())
+        throw InputError(path_, unsupported_face_line_,
+                         lower(unsupported_face_) + " are not supported (only triangles and tetrahedra)");
+      triangles_.check(n_, path_, 1);
+      const int simplex_dim = triangles_.count() > 0 ? 2 : 0;
+      result.mesh = assemble(std::move(coords_), dimension_, std::move(triangles_.indices), simplex_dim);
+      result.mesh.simplex_refs = std::move(triangles_.refs);
+      if (result.mesh.dim == 2) {
+        edges_.check(n_, path_, 1);
+        result.mesh.boundary_faces = std::move(edges_.indices);
+        result.mesh.boundary_face_refs = std::move(edges_.refs);
+      }
+    }
+    result.mesh.vertex_refs = std::move(vertex_refs_);
+    return result;
+  }
+
+  const std::string& path_;
+  TextCursor cur_;
+  int dimension_ = 0;
+  bool have_vertices_ = false;
+  int n_ = 0;
+  std::vector<double> coords_;
+  std::vector<int> vertex_refs_;
+  PendingSimplices edges_, triangles_, tetrahedra_;
+  std::string unsupported_volume_, unsupported_face_;  // first such element kind found, with its line
+  long unsupported_volume_line_ = 0, unsupported_face_line_ = 0;
+};
+
+}  // namespace
+
+ReadResult read_medit(const std::string& path, const std::string& text) { return MeditReader(path, text).read(); }
 
 std::string format_medit(const Mesh& mesh) {
   std::string out;

@@ -62,117 +62,138 @@ double polygon_area(const std::vector<const double*>& p) {
 
 }  // namespace
 
-std::string mpas_file(const Mesh& mesh, const Complex& cx, const PrimalDual& geom, const DualCells& cells) {
-  const int n = cx.count(0), ne = cx.count(1), m = cx.count(2);
-  const std::vector<double> edge_center = simplex_circumcenters(mesh, cx, 1);
-  // Edge of each triangle at each local edge, and the edge joining two vertices (through the triangles).
-  auto tri_edge = [&](int t, int a, int b) {  // local vertices a, b of t
+namespace {
+
+// The edge of triangle t between its local vertices a and b, and the local index of vertex v in t.
+struct TriangleEdges {
+  const Mesh& mesh;
+  const Complex& cx;
+  int edge(int t, int a, int b) const {
     const int lo = std::min(a, b), hi = std::max(a, b);
     const int le = lo == 0 ? hi - 1 : 2;
     return cx.top_cells[1][size_t(3 * t + le)];
-  };
-  auto local_of = [&](int t, int v) {
+  }
+  int local(int t, int v) const {
     for (int a = 0; a < 3; ++a)
       if (mesh.simplex(t)[a] == v) return a;
     return -1;
-  };
+  }
+};
 
-  // ---- edges ----
-  std::vector<int> cells_on_edge(size_t(2) * size_t(ne)), vertices_on_edge(size_t(2) * size_t(ne));
-  std::vector<double> dc(static_cast<size_t>(ne)), dv(static_cast<size_t>(ne)), angle(static_cast<size_t>(ne));
+// The MPAS mesh: connectivity (1-based, 0 = none) and metrics, per MPAS edge, vertex (our triangles) and cell
+// (our vertices).
+struct MpasMesh {
+  int n = 0, ne = 0, m = 0, max_edges = 0;
+  std::vector<double> edge_center;
+  std::vector<int> cells_on_edge, vertices_on_edge;
+  std::vector<double> dc, dv, angle;
+  std::vector<int> cells_on_vertex, edges_on_vertex;
+  std::vector<double> kites;
+  std::vector<std::vector<int>> edges_on_cell, vertices_on_cell, cells_on_cell;  // edges_on_cell 0-based
+  std::vector<int> n_edges_on_edge, edges_on_edge;
+  std::vector<double> weights_on_edge;
+};
+
+void mpas_edges(const Mesh& mesh, const Complex& cx, const PrimalDual& geom, const DualCells& cells, MpasMesh& out) {
+  const int ne = out.ne;
+  out.cells_on_edge.resize(size_t(2) * size_t(ne)), out.vertices_on_edge.resize(size_t(2) * size_t(ne));
+  out.dc.resize(size_t(ne)), out.dv.resize(size_t(ne)), out.angle.resize(size_t(ne));
   for (int e = 0; e < ne; ++e) {
     int a = cx.cells[1][2 * size_t(e)], b = cx.cells[1][2 * size_t(e) + 1];
     const auto& s0 = cells.point_simplex[size_t(cells.segments[2 * size_t(e)])];      // right of a -> b
     const auto& s1 = cells.point_simplex[size_t(cells.segments[2 * size_t(e) + 1])];  // left of a -> b
     int right = s0[0] == 2 ? s0[1] + 1 : 0, left = s1[0] == 2 ? s1[1] + 1 : 0;
     if (right == 0) std::swap(a, b), right = left, left = 0;  // vertex 1 present, as MPAS-Tools orients them
-    cells_on_edge[2 * size_t(e)] = a + 1;
-    cells_on_edge[2 * size_t(e) + 1] = b + 1;
-    vertices_on_edge[2 * size_t(e)] = right;
-    vertices_on_edge[2 * size_t(e) + 1] = left;
-    dc[size_t(e)] = geom.primal_volume[1][size_t(e)];
-    dv[size_t(e)] = geom.dual_volume[1][size_t(e)];
+    out.cells_on_edge[2 * size_t(e)] = a + 1;
+    out.cells_on_edge[2 * size_t(e) + 1] = b + 1;
+    out.vertices_on_edge[2 * size_t(e)] = right;
+    out.vertices_on_edge[2 * size_t(e) + 1] = left;
+    out.dc[size_t(e)] = geom.primal_volume[1][size_t(e)];
+    out.dv[size_t(e)] = geom.dual_volume[1][size_t(e)];
     const double* pa = mesh.point(a);
     const double* pb = mesh.point(b);
-    angle[size_t(e)] = std::atan2(pb[1] - pa[1], pb[0] - pa[0]);
+    out.angle[size_t(e)] = std::atan2(pb[1] - pa[1], pb[0] - pa[0]);
   }
+}
 
-  // ---- MPAS vertices (our triangles) ----
-  std::vector<int> cells_on_vertex(size_t(3) * size_t(m)), edges_on_vertex(size_t(3) * size_t(m));
-  std::vector<double> kites(size_t(3) * size_t(m));
+// MPAS vertices (our triangles): their cells, edges and kite areas.
+void mpas_vertices(const Mesh& mesh, const PrimalDual& geom, const TriangleEdges& te, MpasMesh& out) {
+  const int m = out.m;
+  out.cells_on_vertex.resize(size_t(3) * size_t(m)), out.edges_on_vertex.resize(size_t(3) * size_t(m));
+  out.kites.resize(size_t(3) * size_t(m));
   for (int t = 0; t < m; ++t) {
     const int* v = mesh.simplex(t);
     const double* ct = geom.circumcenters.data() + 2 * size_t(t);
     for (int j = 0; j < 3; ++j) {
       const int prev = (j + 2) % 3, next = (j + 1) % 3;
-      const int e_in = tri_edge(t, prev, j), e_out = tri_edge(t, j, next);
-      cells_on_vertex[3 * size_t(t) + size_t(j)] = v[j] + 1;
-      edges_on_vertex[3 * size_t(t) + size_t(j)] = e_in + 1;
-      kites[3 * size_t(t) + size_t(j)] =
-          polygon_area({ct, edge_center.data() + 2 * size_t(e_in), mesh.point(v[j]), edge_center.data() + 2 * size_t(e_out)});
+      const int e_in = te.edge(t, prev, j), e_out = te.edge(t, j, next);
+      out.cells_on_vertex[3 * size_t(t) + size_t(j)] = v[j] + 1;
+      out.edges_on_vertex[3 * size_t(t) + size_t(j)] = e_in + 1;
+      out.kites[3 * size_t(t) + size_t(j)] = polygon_area(
+          {ct, out.edge_center.data() + 2 * size_t(e_in), mesh.point(v[j]), out.edge_center.data() + 2 * size_t(e_out)});
     }
   }
+}
 
-  // ---- MPAS cells (our vertices): edges counter-clockwise, from the power cell's point sequence ----
-  std::vector<std::vector<int>> edges_on_cell(static_cast<size_t>(n)), vertices_on_cell(static_cast<size_t>(n)), cells_on_cell(static_cast<size_t>(n));
-  int max_edges = 0;
-  for (int v = 0; v < n; ++v) {
-    const int64_t b = cells.cell_offsets[size_t(v)], en = cells.cell_offsets[size_t(v) + 1];
-    std::vector<int> tris;
-    int first_edge = -1, last_edge = -1;
-    for (int64_t p = b; p < en; ++p) {
-      const auto& s = cells.point_simplex[size_t(cells.cell_points[size_t(p)])];
-      if (s[0] == 2) tris.push_back(s[1]);
-      else if (s[0] == 1) (first_edge < 0 ? first_edge : last_edge) = s[1];
-    }
-    if (tris.empty()) continue;  // an isolated vertex: a cell without edges
-    const bool boundary = first_edge >= 0;
-    auto shared = [&](int t0, int t1) {  // the edge at v of both triangles
-      const int i0 = local_of(t0, v);
-      for (int o : {(i0 + 1) % 3, (i0 + 2) % 3}) {
-        const int e = tri_edge(t0, i0, o);
-        const int i1 = local_of(t1, v);
-        for (int o1 : {(i1 + 1) % 3, (i1 + 2) % 3})
-          if (tri_edge(t1, i1, o1) == e) return e;
-      }
-      throw GeometryError("MPAS export: the triangles around vertex " + std::to_string(v) + " are not a fan");
-    };
-    auto& E = edges_on_cell[size_t(v)];
-    auto& V = vertices_on_cell[size_t(v)];
-    const int r = int(tris.size());
-    if (boundary) {
-      E.push_back(first_edge);
-      for (int j = 0; j + 1 < r; ++j) E.push_back(shared(tris[size_t(j)], tris[size_t(j) + 1]));
-      E.push_back(last_edge);
-      for (int t : tris) V.push_back(t + 1);
-      V.push_back(0);
-    } else {
-      for (int j = 0; j < r; ++j) E.push_back(shared(tris[size_t((j + r - 1) % r)], tris[size_t(j)]));
-      for (int t : tris) V.push_back(t + 1);
-    }
-    for (int e : E) {
-      const int a = cx.cells[1][2 * size_t(e)], c = cx.cells[1][2 * size_t(e) + 1];
-      cells_on_cell[size_t(v)].push_back((a == v ? c : a) + 1);
-    }
-    max_edges = std::max(max_edges, int(E.size()));
+// MPAS cell v (our vertex v): its edges counter-clockwise, from the power cell's point sequence, the vertices
+// between them and the cells across them.
+void mpas_cell(int v, const Complex& cx, const DualCells& cells, const TriangleEdges& te, MpasMesh& out) {
+  const int64_t b = cells.cell_offsets[size_t(v)], en = cells.cell_offsets[size_t(v) + 1];
+  std::vector<int> tris;
+  int first_edge = -1, last_edge = -1;
+  for (int64_t p = b; p < en; ++p) {
+    const auto& s = cells.point_simplex[size_t(cells.cell_points[size_t(p)])];
+    if (s[0] == 2) tris.push_back(s[1]);
+    else if (s[0] == 1) (first_edge < 0 ? first_edge : last_edge) = s[1];
   }
-  if (max_edges == 0) throw GeometryError("MPAS export: the mesh has no edges");
+  if (tris.empty()) return;  // an isolated vertex: a cell without edges
+  auto shared = [&](int t0, int t1) {  // the edge at v of both triangles
+    const int i0 = te.local(t0, v);
+    for (int o : {(i0 + 1) % 3, (i0 + 2) % 3}) {
+      const int e = te.edge(t0, i0, o);
+      const int i1 = te.local(t1, v);
+      for (int o1 : {(i1 + 1) % 3, (i1 + 2) % 3})
+        if (te.edge(t1, i1, o1) == e) return e;
+    }
+    throw GeometryError("MPAS export: the triangles around vertex " + std::to_string(v) + " are not a fan");
+  };
+  auto& E = out.edges_on_cell[size_t(v)];
+  auto& V = out.vertices_on_cell[size_t(v)];
+  const int r = int(tris.size());
+  if (first_edge >= 0) {  // a boundary vertex
+    E.push_back(first_edge);
+    for (int j = 0; j + 1 < r; ++j) E.push_back(shared(tris[size_t(j)], tris[size_t(j) + 1]));
+    E.push_back(last_edge);
+    for (int t : tris) V.push_back(t + 1);
+    V.push_back(0);
+  } else {
+    for (int j = 0; j < r; ++j) E.push_back(shared(tris[size_t((j + r - 1) % r)], tris[size_t(j)]));
+    for (int t : tris) V.push_back(t + 1);
+  }
+  for (int e : E) {
+    const int a = cx.cells[1][2 * size_t(e)], c = cx.cells[1][2 * size_t(e) + 1];
+    out.cells_on_cell[size_t(v)].push_back((a == v ? c : a) + 1);
+  }
+  out.max_edges = std::max(out.max_edges, int(E.size()));
+}
 
-  // ---- TRiSK: edgesOnEdge, weightsOnEdge ----
-  const int max_edges2 = 2 * max_edges;
-  std::vector<int> n_edges_on_edge(size_t(ne), 0), edges_on_edge(size_t(ne) * size_t(max_edges2), 0);
-  std::vector<double> weights_on_edge(size_t(ne) * size_t(max_edges2), 0.0);
+// TRiSK: edgesOnEdge, weightsOnEdge.
+void trisk(const PrimalDual& geom, MpasMesh& out) {
+  const int ne = out.ne, max_edges2 = 2 * out.max_edges;
+  out.n_edges_on_edge.assign(size_t(ne), 0);
+  out.edges_on_edge.assign(size_t(ne) * size_t(max_edges2), 0);
+  out.weights_on_edge.assign(size_t(ne) * size_t(max_edges2), 0.0);
   auto kite_of = [&](int tri1, int cell) {  // 1-based triangle, 0-based cell
     for (int j = 0; j < 3; ++j)
-      if (cells_on_vertex[3 * size_t(tri1 - 1) + size_t(j)] == cell + 1) return kites[3 * size_t(tri1 - 1) + size_t(j)];
+      if (out.cells_on_vertex[3 * size_t(tri1 - 1) + size_t(j)] == cell + 1) return out.kites[3 * size_t(tri1 - 1) + size_t(j)];
     return 0.0;
   };
   for (int e = 0; e < ne; ++e) {
     int count = 0;
     for (int side = 0; side < 2; ++side) {
-      const int c = cells_on_edge[2 * size_t(e) + size_t(side)] - 1;
-      const auto& E = edges_on_cell[size_t(c)];
-      const auto& V = vertices_on_cell[size_t(c)];
+      const int c = out.cells_on_edge[2 * size_t(e) + size_t(side)] - 1;
+      const auto& E = out.edges_on_cell[size_t(c)];
+      const auto& V = out.vertices_on_cell[size_t(c)];
       const int q = int(E.size());
       const int i0 = int(std::find(E.begin(), E.end(), e) - E.begin());
       double R = 0;
@@ -180,131 +201,167 @@ std::string mpas_file(const Mesh& mesh, const Complex& cx, const PrimalDual& geo
         const int idx = (i0 + s) % q, e2 = E[size_t(idx)];
         const int shared_vertex = V[size_t((idx + q - 1) % q)];
         if (shared_vertex > 0) R += kite_of(shared_vertex, c) / geom.dual_volume[0][size_t(c)];
-        const bool first = cells_on_edge[2 * size_t(e2)] == c + 1;
+        const bool first = out.cells_on_edge[2 * size_t(e2)] == c + 1;
         const double sign = side == 0 ? (first ? 1.0 : -1.0) : (first ? -1.0 : 1.0);
-        edges_on_edge[size_t(e) * size_t(max_edges2) + size_t(count)] = e2 + 1;
-        weights_on_edge[size_t(e) * size_t(max_edges2) + size_t(count)] = sign * (0.5 - R) * dv[size_t(e2)] / dc[size_t(e)];
+        out.edges_on_edge[size_t(e) * size_t(max_edges2) + size_t(count)] = e2 + 1;
+        out.weights_on_edge[size_t(e) * size_t(max_edges2) + size_t(count)] = sign * (0.5 - R) * out.dv[size_t(e2)] / out.dc[size_t(e)];
         ++count;
       }
     }
-    n_edges_on_edge[size_t(e)] = count;
+    out.n_edges_on_edge[size_t(e)] = count;
+  }
+}
+
+MpasMesh mpas_mesh(const Mesh& mesh, const Complex& cx, const PrimalDual& geom, const DualCells& cells) {
+  MpasMesh out;
+  out.n = cx.count(0), out.ne = cx.count(1), out.m = cx.count(2);
+  out.edge_center = simplex_circumcenters(mesh, cx, 1);
+  const TriangleEdges te{mesh, cx};
+  mpas_edges(mesh, cx, geom, cells, out);
+  mpas_vertices(mesh, geom, te, out);
+  out.edges_on_cell.resize(size_t(out.n)), out.vertices_on_cell.resize(size_t(out.n)), out.cells_on_cell.resize(size_t(out.n));
+  for (int v = 0; v < out.n; ++v) mpas_cell(v, cx, cells, te, out);
+  if (out.max_edges == 0) throw GeometryError("MPAS export: the mesh has no edges");
+  trisk(geom, out);
+  return out;
+}
+
+// A netCDF file written in memory: dimensions and global attributes, variables defined with their data, then
+// written and closed into bytes.
+class NetcdfMemoryFile {
+ public:
+  NetcdfMemoryFile() { check(nc_create_mem("hot.mpas.nc", NC_64BIT_OFFSET, 1 << 20, &nc_), "create"); }
+  ~NetcdfMemoryFile() {
+    if (open_) {
+      NC_memio mem{};
+      if (nc_close_memio(nc_, &mem) == NC_NOERR) std::free(mem.memory);
+    }
+  }
+  int dim(const char* name, size_t size) {
+    int id = 0;
+    check(nc_def_dim(nc_, name, size, &id), name);
+    return id;
+  }
+  void text(const char* name, const std::string& value) {
+    check(nc_put_att_text(nc_, NC_GLOBAL, name, value.size(), value.c_str()), name);
+  }
+  void real_att(const char* name, double value) { check(nc_put_att_double(nc_, NC_GLOBAL, name, NC_DOUBLE, 1, &value), name); }
+  void def(const char* name, std::initializer_list<int> dims, const double* data) { define(name, dims, data, true); }
+  void def(const char* name, std::initializer_list<int> dims, const int* data) { define(name, dims, data, false); }
+  std::string bytes() {
+    check(nc_enddef(nc_), "enddef");
+    for (const Var& v : vars_)
+      check(v.real ? nc_put_var_double(nc_, v.id, static_cast<const double*>(v.data))
+                   : nc_put_var_int(nc_, v.id, static_cast<const int*>(v.data)),
+            "write");
+    NC_memio mem{};
+    open_ = false;
+    check(nc_close_memio(nc_, &mem), "close");
+    std::string out(static_cast<const char*>(mem.memory), mem.size);
+    std::free(mem.memory);
+    return out;
   }
 
-  // ---- write ----
-  int nc = 0;
-  check(nc_create_mem("hot.mpas.nc", NC_64BIT_OFFSET, 1 << 20, &nc), "create");
-  struct Closer {
-    int id;
-    bool open = true;
-    ~Closer() {
-      if (open) {
-        NC_memio mem{};
-        if (nc_close_memio(id, &mem) == NC_NOERR) std::free(mem.memory);
-      }
-    }
-  } closer{nc};
-  int dCells, dEdges, dVertices, dMax, dMax2, dTwo, dDeg;
-  check(nc_def_dim(nc, "nCells", size_t(n), &dCells), "nCells");
-  check(nc_def_dim(nc, "nEdges", size_t(ne), &dEdges), "nEdges");
-  check(nc_def_dim(nc, "nVertices", size_t(m), &dVertices), "nVertices");
-  check(nc_def_dim(nc, "maxEdges", size_t(max_edges), &dMax), "maxEdges");
-  check(nc_def_dim(nc, "maxEdges2", size_t(max_edges2), &dMax2), "maxEdges2");
-  check(nc_def_dim(nc, "TWO", 2, &dTwo), "TWO");
-  check(nc_def_dim(nc, "vertexDegree", 3, &dDeg), "vertexDegree");
-  auto text = [&](const char* name, const std::string& value) {
-    check(nc_put_att_text(nc, NC_GLOBAL, name, value.size(), value.c_str()), name);
-  };
-  auto real_att = [&](const char* name, double value) { check(nc_put_att_double(nc, NC_GLOBAL, name, NC_DOUBLE, 1, &value), name); };
-  text("on_a_sphere", "NO");
-  real_att("sphere_radius", 0.0);
-  text("is_periodic", "NO");
-  real_att("x_period", 0.0);
-  real_att("y_period", 0.0);
-  text("mesh_spec", "1.0");
-  text("Conventions", "MPAS");
-  text("source", "hot: the weighted dual (power diagram of the vertex weights), DEC-closed at the boundary");
+ private:
   struct Var {
     int id;
     const void* data;
     bool real;
   };
-  std::vector<Var> vars;
-  auto def = [&](const char* name, std::initializer_list<int> dims, const void* data, bool real) {
+  void define(const char* name, std::initializer_list<int> dims, const void* data, bool real) {
     int id = 0;
     std::vector<int> d(dims);
-    check(nc_def_var(nc, name, real ? NC_DOUBLE : NC_INT, int(d.size()), d.data(), &id), name);
-    vars.push_back({id, data, real});
-  };
-  // cell, edge, vertex coordinates
-  std::vector<double> xc(static_cast<size_t>(n)), yc(static_cast<size_t>(n)), zc(size_t(n), 0.0), xe(static_cast<size_t>(ne)), ye(static_cast<size_t>(ne)), ze(size_t(ne), 0.0);
-  std::vector<double> xv(static_cast<size_t>(m)), yv(static_cast<size_t>(m)), zv(size_t(m), 0.0);
-  for (int v = 0; v < n; ++v) xc[size_t(v)] = mesh.point(v)[0], yc[size_t(v)] = mesh.point(v)[1];
-  for (int e = 0; e < ne; ++e) xe[size_t(e)] = edge_center[2 * size_t(e)], ye[size_t(e)] = edge_center[2 * size_t(e) + 1];
-  for (int t = 0; t < m; ++t) xv[size_t(t)] = geom.circumcenters[2 * size_t(t)], yv[size_t(t)] = geom.circumcenters[2 * size_t(t) + 1];
-  std::vector<int> id_cell(static_cast<size_t>(n)), id_edge(static_cast<size_t>(ne)), id_vertex(static_cast<size_t>(m));
-  for (int i = 0; i < n; ++i) id_cell[size_t(i)] = i + 1;
-  for (int i = 0; i < ne; ++i) id_edge[size_t(i)] = i + 1;
-  for (int i = 0; i < m; ++i) id_vertex[size_t(i)] = i + 1;
-  std::vector<int> n_edges_on_cell(static_cast<size_t>(n)), eoc(size_t(n) * size_t(max_edges), 0), voc(eoc.size(), 0), coc(eoc.size(), 0);
+    check(nc_def_var(nc_, name, real ? NC_DOUBLE : NC_INT, int(d.size()), d.data(), &id), name);
+    vars_.push_back({id, data, real});
+  }
+  int nc_ = 0;
+  bool open_ = true;
+  std::vector<Var> vars_;
+};
+
+// The per-element arrays the file holds beside MpasMesh's: coordinates, ids, the cells' padded tables.
+struct MpasArrays {
+  std::vector<double> xc, yc, zc, xe, ye, ze, xv, yv, zv;
+  std::vector<int> id_cell, id_edge, id_vertex, n_edges_on_cell, eoc, voc, coc;
+  std::vector<double> area_cell, area_triangle, density, weight;
+};
+
+MpasArrays mpas_arrays(const Mesh& mesh, const PrimalDual& geom, const MpasMesh& mp) {
+  const int n = mp.n, ne = mp.ne, m = mp.m;
+  MpasArrays a;
+  a.xc.resize(size_t(n)), a.yc.resize(size_t(n)), a.zc.assign(size_t(n), 0.0);
+  a.xe.resize(size_t(ne)), a.ye.resize(size_t(ne)), a.ze.assign(size_t(ne), 0.0);
+  a.xv.resize(size_t(m)), a.yv.resize(size_t(m)), a.zv.assign(size_t(m), 0.0);
+  for (int v = 0; v < n; ++v) a.xc[size_t(v)] = mesh.point(v)[0], a.yc[size_t(v)] = mesh.point(v)[1];
+  for (int e = 0; e < ne; ++e) a.xe[size_t(e)] = mp.edge_center[2 * size_t(e)], a.ye[size_t(e)] = mp.edge_center[2 * size_t(e) + 1];
+  for (int t = 0; t < m; ++t) a.xv[size_t(t)] = geom.circumcenters[2 * size_t(t)], a.yv[size_t(t)] = geom.circumcenters[2 * size_t(t) + 1];
+  a.id_cell.resize(size_t(n)), a.id_edge.resize(size_t(ne)), a.id_vertex.resize(size_t(m));
+  for (int i = 0; i < n; ++i) a.id_cell[size_t(i)] = i + 1;
+  for (int i = 0; i < ne; ++i) a.id_edge[size_t(i)] = i + 1;
+  for (int i = 0; i < m; ++i) a.id_vertex[size_t(i)] = i + 1;
+  const size_t me = size_t(mp.max_edges);
+  a.n_edges_on_cell.resize(size_t(n)), a.eoc.assign(size_t(n) * me, 0), a.voc.assign(a.eoc.size(), 0), a.coc.assign(a.eoc.size(), 0);
   for (int v = 0; v < n; ++v) {
-    n_edges_on_cell[size_t(v)] = int(edges_on_cell[size_t(v)].size());
-    for (size_t j = 0; j < edges_on_cell[size_t(v)].size(); ++j) {
-      eoc[size_t(v) * size_t(max_edges) + j] = edges_on_cell[size_t(v)][j] + 1;
-      voc[size_t(v) * size_t(max_edges) + j] = vertices_on_cell[size_t(v)][j];
-      coc[size_t(v) * size_t(max_edges) + j] = cells_on_cell[size_t(v)][j];
+    a.n_edges_on_cell[size_t(v)] = int(mp.edges_on_cell[size_t(v)].size());
+    for (size_t j = 0; j < mp.edges_on_cell[size_t(v)].size(); ++j) {
+      a.eoc[size_t(v) * me + j] = mp.edges_on_cell[size_t(v)][j] + 1;
+      a.voc[size_t(v) * me + j] = mp.vertices_on_cell[size_t(v)][j];
+      a.coc[size_t(v) * me + j] = mp.cells_on_cell[size_t(v)][j];
     }
   }
-  std::vector<double> area_cell(geom.dual_volume[0]), area_triangle(geom.primal_volume[2]);
-  std::vector<double> density(size_t(n), 1.0), weight(size_t(n), 0.0);
-  if (!mesh.weights.empty()) weight = mesh.weights;
-  def("xCell", {dCells}, xc.data(), true);
-  def("yCell", {dCells}, yc.data(), true);
-  def("zCell", {dCells}, zc.data(), true);
-  def("latCell", {dCells}, zc.data(), true);
-  def("lonCell", {dCells}, zc.data(), true);
-  def("xEdge", {dEdges}, xe.data(), true);
-  def("yEdge", {dEdges}, ye.data(), true);
-  def("zEdge", {dEdges}, ze.data(), true);
-  def("latEdge", {dEdges}, ze.data(), true);
-  def("lonEdge", {dEdges}, ze.data(), true);
-  def("xVertex", {dVertices}, xv.data(), true);
-  def("yVertex", {dVertices}, yv.data(), true);
-  def("zVertex", {dVertices}, zv.data(), true);
-  def("latVertex", {dVertices}, zv.data(), true);
-  def("lonVertex", {dVertices}, zv.data(), true);
-  def("indexToCellID", {dCells}, id_cell.data(), false);
-  def("indexToEdgeID", {dEdges}, id_edge.data(), false);
-  def("indexToVertexID", {dVertices}, id_vertex.data(), false);
-  def("nEdgesOnCell", {dCells}, n_edges_on_cell.data(), false);
-  def("edgesOnCell", {dCells, dMax}, eoc.data(), false);
-  def("verticesOnCell", {dCells, dMax}, voc.data(), false);
-  def("cellsOnCell", {dCells, dMax}, coc.data(), false);
-  def("cellsOnEdge", {dEdges, dTwo}, cells_on_edge.data(), false);
-  def("verticesOnEdge", {dEdges, dTwo}, vertices_on_edge.data(), false);
-  def("nEdgesOnEdge", {dEdges}, n_edges_on_edge.data(), false);
-  def("edgesOnEdge", {dEdges, dMax2}, edges_on_edge.data(), false);
-  def("weightsOnEdge", {dEdges, dMax2}, weights_on_edge.data(), true);
-  def("cellsOnVertex", {dVertices, dDeg}, cells_on_vertex.data(), false);
-  def("edgesOnVertex", {dVertices, dDeg}, edges_on_vertex.data(), false);
-  def("kiteAreasOnVertex", {dVertices, dDeg}, kites.data(), true);
-  def("dcEdge", {dEdges}, dc.data(), true);
-  def("dvEdge", {dEdges}, dv.data(), true);
-  def("angleEdge", {dEdges}, angle.data(), true);
-  def("areaCell", {dCells}, area_cell.data(), true);
-  def("areaTriangle", {dVertices}, area_triangle.data(), true);
-  def("meshDensity", {dCells}, density.data(), true);
-  def("weightCell", {dCells}, weight.data(), true);  // hot's vertex weights (power(x) = |x - x_i|^2 - w_i)
-  check(nc_enddef(nc), "enddef");
-  for (const Var& v : vars)
-    check(v.real ? nc_put_var_double(nc, v.id, static_cast<const double*>(v.data))
-                 : nc_put_var_int(nc, v.id, static_cast<const int*>(v.data)),
-          "write");
-  NC_memio mem{};
-  closer.open = false;
-  check(nc_close_memio(nc, &mem), "close");
-  std::string bytes(static_cast<const char*>(mem.memory), mem.size);
-  std::free(mem.memory);
-  return bytes;
+  a.area_cell = geom.dual_volume[0], a.area_triangle = geom.primal_volume[2];
+  a.density.assign(size_t(n), 1.0), a.weight.assign(size_t(n), 0.0);
+  if (!mesh.weights.empty()) a.weight = mesh.weights;
+  return a;
+}
+
+std::string netcdf_bytes(const MpasMesh& mp, const MpasArrays& a) {
+  NetcdfMemoryFile nc;
+  const int dCells = nc.dim("nCells", size_t(mp.n)), dEdges = nc.dim("nEdges", size_t(mp.ne)),
+            dVertices = nc.dim("nVertices", size_t(mp.m)), dMax = nc.dim("maxEdges", size_t(mp.max_edges)),
+            dMax2 = nc.dim("maxEdges2", size_t(2 * mp.max_edges)), dTwo = nc.dim("TWO", 2), dDeg = nc.dim("vertexDegree", 3);
+  nc.text("on_a_sphere", "NO");
+  nc.real_att("sphere_radius", 0.0);
+  nc.text("is_periodic", "NO");
+  nc.real_att("x_period", 0.0);
+  nc.real_att("y_period", 0.0);
+  nc.text("mesh_spec", "1.0");
+  nc.text("Conventions", "MPAS");
+  nc.text("source", "hot: the weighted dual (power diagram of the vertex weights), DEC-closed at the boundary");
+  nc.def("xCell", {dCells}, a.xc.data()), nc.def("yCell", {dCells}, a.yc.data()), nc.def("zCell", {dCells}, a.zc.data());
+  nc.def("latCell", {dCells}, a.zc.data()), nc.def("lonCell", {dCells}, a.zc.data());
+  nc.def("xEdge", {dEdges}, a.xe.data()), nc.def("yEdge", {dEdges}, a.ye.data()), nc.def("zEdge", {dEdges}, a.ze.data());
+  nc.def("latEdge", {dEdges}, a.ze.data()), nc.def("lonEdge", {dEdges}, a.ze.data());
+  nc.def("xVertex", {dVertices}, a.xv.data()), nc.def("yVertex", {dVertices}, a.yv.data()), nc.def("zVertex", {dVertices}, a.zv.data());
+  nc.def("latVertex", {dVertices}, a.zv.data()), nc.def("lonVertex", {dVertices}, a.zv.data());
+  nc.def("indexToCellID", {dCells}, a.id_cell.data());
+  nc.def("indexToEdgeID", {dEdges}, a.id_edge.data());
+  nc.def("indexToVertexID", {dVertices}, a.id_vertex.data());
+  nc.def("nEdgesOnCell", {dCells}, a.n_edges_on_cell.data());
+  nc.def("edgesOnCell", {dCells, dMax}, a.eoc.data());
+  nc.def("verticesOnCell", {dCells, dMax}, a.voc.data());
+  nc.def("cellsOnCell", {dCells, dMax}, a.coc.data());
+  nc.def("cellsOnEdge", {dEdges, dTwo}, mp.cells_on_edge.data());
+  nc.def("verticesOnEdge", {dEdges, dTwo}, mp.vertices_on_edge.data());
+  nc.def("nEdgesOnEdge", {dEdges}, mp.n_edges_on_edge.data());
+  nc.def("edgesOnEdge", {dEdges, dMax2}, mp.edges_on_edge.data());
+  nc.def("weightsOnEdge", {dEdges, dMax2}, mp.weights_on_edge.data());
+  nc.def("cellsOnVertex", {dVertices, dDeg}, mp.cells_on_vertex.data());
+  nc.def("edgesOnVertex", {dVertices, dDeg}, mp.edges_on_vertex.data());
+  nc.def("kiteAreasOnVertex", {dVertices, dDeg}, mp.kites.data());
+  nc.def("dcEdge", {dEdges}, mp.dc.data()), nc.def("dvEdge", {dEdges}, mp.dv.data()), nc.def("angleEdge", {dEdges}, mp.angle.data());
+  nc.def("areaCell", {dCells}, a.area_cell.data());
+  nc.def("areaTriangle", {dVertices}, a.area_triangle.data());
+  nc.def("meshDensity", {dCells}, a.density.data());
+  nc.def("weightCell", {dCells}, a.weight.data());  // hot's vertex weights (power(x) = |x - x_i|^2 - w_i)
+  return nc.bytes();
+}
+
+}  // namespace
+
+std::string mpas_file(const Mesh& mesh, const Complex& cx, const PrimalDual& geom, const DualCells& cells) {
+  const MpasMesh mp = mpas_mesh(mesh, cx, geom, cells);
+  return netcdf_bytes(mp, mpas_arrays(mesh, geom, mp));
 }
 #endif
 

@@ -120,17 +120,80 @@ class BinaryReader {
   bool big_;
 };
 
-}  // namespace
+enum class Format { ascii, little, big };
 
-ReadResult read_ply(const std::string& path, const std::string& bytes) {
-  // ---- header
+// The header of a .ply: its format, elements and properties, up to end_header.
+struct PlyHeader {
+  Format format = Format::ascii;
+  bool have_format = false;
+  std::vector<Element> elements;
+  size_t body = 0;       // the first byte after end_header's line
+  long last_line = 0;    // end_header's line
+};
+
+void format_line(const std::string& path, const std::vector<std::string_view>& t, long line_number, PlyHeader& h) {
+  if (t.size() < 3) throw InputError(path, line_number, "incomplete format line");
+  if (t[1] == "ascii")
+    h.format = Format::ascii;
+  else if (t[1] == "binary_little_endian")
+    h.format = Format::little;
+  else if (t[1] == "binary_big_endian")
+    h.format = Format::big;
+  else
+    throw InputError(path, line_number, "unknown PLY format '" + str(t[1]) + "'");
+  if (t[2] != "1.0") throw InputError(path, line_number, "unsupported PLY version '" + str(t[2]) + "'");
+  h.have_format = true;
+}
+
+void property_line(const std::string& path, const std::vector<std::string_view>& t, long line_number, PlyHeader& h) {
+  if (h.elements.empty()) throw InputError(path, line_number, "property before any element");
+  Property p;
+  if (t.size() == 5 && t[1] == "list") {
+    p.list = true;
+    if (!parse_type(t[2], p.count_type) || !is_integer_type(p.count_type))
+      throw InputError(path, line_number, "invalid list count type '" + str(t[2]) + "'");
+    if (!parse_type(t[3], p.type)) throw InputError(path, line_number, "unknown property type '" + str(t[3]) + "'");
+    p.name = str(t[4]);
+  } else if (t.size() == 3 && t[1] != "list") {
+    if (!parse_type(t[1], p.type)) throw InputError(path, line_number, "unknown property type '" + str(t[1]) + "'");
+    p.name = str(t[2]);
+  } else {
+    throw InputError(path, line_number, "expected 'property TYPE NAME' or 'property list COUNT_TYPE TYPE NAME'");
+  }
+  h.elements.back().props.push_back(std::move(p));
+}
+
+// One header line (tokens t); true at end_header.
+bool header_line(const std::string& path, const std::vector<std::string_view>& t, long line_number, PlyHeader& h) {
+  if (line_number == 1) {
+    if (t.size() != 1 || t[0] != "ply") throw InputError(path, 1, "expected the 'ply' header");
+    return false;
+  }
+  if (t.empty() || t[0] == "comment" || t[0] == "obj_info") return false;
+  if (t[0] == "end_header") return true;
+  if (t[0] == "format") {
+    format_line(path, t, line_number, h);
+  } else if (t[0] == "element") {
+    if (t.size() != 3) throw InputError(path, line_number, "expected 'element NAME COUNT'");
+    Element e;
+    e.name = str(t[1]);
+    e.count = parse_count(t[2], path, line_number, "element");
+    e.line = line_number;
+    h.elements.push_back(std::move(e));
+  } else if (t[0] == "property") {
+    property_line(path, t, line_number, h);
+  } else {
+    throw InputError(path, line_number, "unknown PLY header line '" + str(t[0]) + "'");
+  }
+  return false;
+}
+
+PlyHeader read_header(const std::string& path, const std::string& bytes) {
+  PlyHeader h;
   size_t pos = 0;
   long line_number = 0;
   bool ended = false;
-  enum class Format { ascii, little, big } format = Format::ascii;
-  bool have_format = false;
-  std::vector<Element> elements;
-  while (pos < bytes.size()) {
+  while (pos < bytes.size() && !ended) {
     size_t end = bytes.find('\n', pos);
     if (end == std::string::npos) end = bytes.size();
     std::string_view raw(bytes.data() + pos, end - pos);
@@ -138,187 +201,182 @@ ReadResult read_ply(const std::string& path, const std::string& bytes) {
     ++line_number;
     TextCursor line_cursor(raw, 0, line_number);
     line_cursor.next_line();
-    const auto& t = line_cursor.tokens();
-    if (line_number == 1) {
-      if (t.size() != 1 || t[0] != "ply") throw InputError(path, 1, "expected the 'ply' header");
-      continue;
-    }
-    if (t.empty()) continue;
-    if (t[0] == "end_header") {
-      ended = true;
-      break;
-    }
-    if (t[0] == "comment" || t[0] == "obj_info") continue;
-    if (t[0] == "format") {
-      if (t.size() < 3) throw InputError(path, line_number, "incomplete format line");
-      if (t[1] == "ascii")
-        format = Format::ascii;
-      else if (t[1] == "binary_little_endian")
-        format = Format::little;
-      else if (t[1] == "binary_big_endian")
-        format = Format::big;
-      else
-        throw InputError(path, line_number, "unknown PLY format '" + str(t[1]) + "'");
-      if (t[2] != "1.0") throw InputError(path, line_number, "unsupported PLY version '" + str(t[2]) + "'");
-      have_format = true;
-    } else if (t[0] == "element") {
-      if (t.size() != 3) throw InputError(path, line_number, "expected 'element NAME COUNT'");
-      Element e;
-      e.name = str(t[1]);
-      e.count = parse_count(t[2], path, line_number, "element");
-      e.line = line_number;
-      elements.push_back(std::move(e));
-    } else if (t[0] == "property") {
-      if (elements.empty()) throw InputError(path, line_number, "property before any element");
-      Property p;
-      if (t.size() == 5 && t[1] == "list") {
-        p.list = true;
-        if (!parse_type(t[2], p.count_type) || !is_integer_type(p.count_type))
-          throw InputError(path, line_number, "invalid list count type '" + str(t[2]) + "'");
-        if (!parse_type(t[3], p.type)) throw InputError(path, line_number, "unknown property type '" + str(t[3]) + "'");
-        p.name = str(t[4]);
-      } else if (t.size() == 3 && t[1] != "list") {
-        if (!parse_type(t[1], p.type)) throw InputError(path, line_number, "unknown property type '" + str(t[1]) + "'");
-        p.name = str(t[2]);
-      } else {
-        throw InputError(path, line_number, "expected 'property TYPE NAME' or 'property list COUNT_TYPE TYPE NAME'");
-      }
-      elements.back().props.push_back(std::move(p));
-    } else {
-      throw InputError(path, line_number, "unknown PLY header line '" + str(t[0]) + "'");
-    }
+    ended = header_line(path, line_cursor.tokens(), line_number, h);
   }
   if (!ended) throw InputError(path, line_number, "file ends before 'end_header'");
-  if (!have_format) throw InputError(path, 0, "no format line in the PLY header");
+  if (!h.have_format) throw InputError(path, 0, "no format line in the PLY header");
+  h.body = pos;
+  h.last_line = line_number;
+  return h;
+}
 
-  // ---- which properties matter
+// Which elements and properties matter: the vertex element's x, y (z), the face element's index list.
+struct PlyLayout {
   int vertex_element = -1, face_element = -1;
   int px = -1, py = -1, pz = -1, pf = -1;
+};
+
+PlyLayout layout(const std::string& path, const std::vector<Element>& elements) {
+  PlyLayout l;
   for (size_t e = 0; e < elements.size(); ++e) {
     const Element& el = elements[e];
-    if (el.name == "vertex" && vertex_element < 0) {
-      vertex_element = int(e);
+    if (el.name == "vertex" && l.vertex_element < 0) {
+      l.vertex_element = int(e);
       for (size_t p = 0; p < el.props.size(); ++p) {
         const Property& pr = el.props[p];
-        int* slot = pr.name == "x" ? &px : pr.name == "y" ? &py : pr.name == "z" ? &pz : nullptr;
+        int* slot = pr.name == "x" ? &l.px : pr.name == "y" ? &l.py : pr.name == "z" ? &l.pz : nullptr;
         if (!slot) continue;
         if (pr.list) throw InputError(path, el.line, "vertex property '" + pr.name + "' is a list");
         *slot = int(p);
       }
-      if (px < 0 || py < 0) throw InputError(path, el.line, "the vertex element has no x and y properties");
-    } else if (el.name == "face" && face_element < 0) {
-      face_element = int(e);
+      if (l.px < 0 || l.py < 0) throw InputError(path, el.line, "the vertex element has no x and y properties");
+    } else if (el.name == "face" && l.face_element < 0) {
+      l.face_element = int(e);
       for (size_t p = 0; p < el.props.size(); ++p)
         if (el.props[p].list && (el.props[p].name == "vertex_indices" || el.props[p].name == "vertex_index")) {
-          pf = int(p);
+          l.pf = int(p);
           break;
         }
-      if (pf < 0 && el.count > 0)
-        throw InputError(path, el.line, "the face element has no vertex_indices list property");
-      if (pf >= 0 && !is_integer_type(el.props[size_t(pf)].type))
+      if (l.pf < 0 && el.count > 0) throw InputError(path, el.line, "the face element has no vertex_indices list property");
+      if (l.pf >= 0 && !is_integer_type(el.props[size_t(l.pf)].type))
         throw InputError(path, el.line, "face vertex indices must have an integer type");
     }
   }
-  if (vertex_element < 0) throw InputError(path, 0, "no vertex element in the PLY header");
-  // Every record needs at least a byte per property (binary) or a value and a separator (ASCII): declared
-  // counts beyond what the rest of the file holds are refused before anything is allocated.
-  {
-    const size_t left = bytes.size() > pos ? bytes.size() - pos : 0;
-    size_t used = 0;
-    for (const Element& el : elements) {
-      const size_t min_bytes = 1;  // a record takes at least one byte (bounds memory by the file's size)
-      check_declared_count(path, el.line, el.count, (el.name + "s").c_str(), min_bytes, left - std::min(left, used));
-      used += size_t(el.count) * min_bytes;
-    }
-  }
-  const int n = int(elements[size_t(vertex_element)].count);
-  const int coord_dim = pz >= 0 ? 3 : 2;
-  std::vector<double> coords(size_t(n) * size_t(coord_dim));
-  std::vector<int> simplices;
+  if (l.vertex_element < 0) throw InputError(path, 0, "no vertex element in the PLY header");
+  return l;
+}
 
-  // ---- body
-  const bool ascii = format == Format::ascii;
-  TextCursor cur(std::string_view(bytes).substr(std::min(pos, bytes.size())), 0, line_number + 1);
-  BinaryReader bin(bytes, std::min(pos, bytes.size()), format == Format::big);
-  for (size_t e = 0; e < elements.size(); ++e) {
-    const Element& el = elements[e];
-    const bool is_vertex = int(e) == vertex_element, is_face = int(e) == face_element;
-    auto truncated = [&](long long found) {
-      return InputError(path, ascii ? cur.line() : 0,
-                        "file ends before the " + std::to_string(el.count) + " " + plural(el.name) + " announced (" +
-                            std::to_string(found) + " found)");
-    };
-    for (long long k = 0; k < el.count; ++k) {
-      for (size_t p = 0; p < el.props.size(); ++p) {
-        const Property& pr = el.props[p];
-        // Binary files have no lines: name the element instead.
-        auto where = [&]() { return ascii ? std::string() : el.name + " " + std::to_string(k) + ": "; };
-        long line = 0;
-        // Reads one value of type t; integers are checked to be integers.
-        auto value = [&](Type t, bool finite_coordinate) -> double {
-          if (ascii) {
-            std::string_view token;
-            if (!cur.next_token(token)) throw truncated(k);
-            line = cur.line();
-            if (is_integer_type(t)) return double(parse_integer(token, path, line));
-            return finite_coordinate ? parse_finite(token, path, line, "coordinate") : parse_number(token, path, line);
-          }
-          double v = 0;
-          if (!bin.read(t, v)) throw truncated(k);
-          if (finite_coordinate && !std::isfinite(v))
-            throw InputError(path, 0, where() + (std::isnan(v) ? "NaN coordinate" : "infinite coordinate"));
-          return v;
-        };
-        if (!pr.list) {
-          const bool coordinate = is_vertex && (int(p) == px || int(p) == py || int(p) == pz);
-          const double v = value(pr.type, coordinate);
-          if (coordinate) {
-            const int c = int(p) == px ? 0 : int(p) == py ? 1 : 2;
-            coords[size_t(k) * size_t(coord_dim) + size_t(c)] = v;
-          }
-          continue;
-        }
-        const double count_value = value(pr.count_type, false);
-        const long count_line = line;
-        if (count_value < 0)
-          throw InputError(path, count_line, where() + "negative list length " + integer_text(count_value));
-        // (the values are read one by one: a long list runs into the end of the file, but the count must be
-        // an integer first)
-        if (count_value > double(INT_MAX))
-          throw InputError(path, count_line, where() + "list length " + integer_text(count_value) + " too large");
-        const long long count = static_cast<long long>(count_value);
-        const bool indices = is_face && int(p) == pf;
-        if (indices && count != 3) {
-          if (count > 3)
-            throw InputError(path, count_line,
-                             where() + "face with " + std::to_string(count) +
-                                 " vertices: only triangles are supported (triangulate the mesh first)");
-          throw InputError(path, count_line, where() + "face with " + std::to_string(count) + " vertices (expected 3)");
-        }
-        for (long long a = 0; a < count; ++a) {
-          const double v = value(pr.type, false);
-          if (!indices) continue;
-          if (v < 0 || v >= n) {
-            // (v is an integer of the file's type, or an ASCII long long rounded to a double: 2^63 is the one
-            // value a long long cannot hold)
-            throw InputError(path, line, where() + index_range_message(v < 9.2e18 ? static_cast<long long>(v) : LLONG_MAX, n, 0));
-          }
-          simplices.push_back(int(v));
-        }
+// The body of a .ply: every element's records, ASCII (tokens, with lines) or binary (no lines: messages name
+// the element and record instead).
+class PlyBody {
+ public:
+  PlyBody(const std::string& path, const std::string& bytes, const PlyHeader& h, const PlyLayout& l)
+      : path_(path), bytes_(bytes), h_(h), l_(l), ascii_(h.format == Format::ascii),
+        cur_(std::string_view(bytes).substr(std::min(h.body, bytes.size())), 0, h.last_line + 1),
+        bin_(bytes, std::min(h.body, bytes.size()), h.format == Format::big) {
+    n_ = int(h.elements[size_t(l.vertex_element)].count);
+    coord_dim_ = l.pz >= 0 ? 3 : 2;
+    coords_.assign(size_t(n_) * size_t(coord_dim_), 0.0);
+  }
+
+  ReadResult read() {
+    for (size_t e = 0; e < h_.elements.size(); ++e)
+      for (long long k = 0; k < h_.elements[e].count; ++k) record(int(e), k);
+    // Elements beyond the header's counts would be lost: nothing may follow the last one (ASCII: but blanks).
+    std::string_view rest;
+    if (ascii_ && cur_.next_token(rest))
+      throw InputError(path_, cur_.line(), "unexpected '" + str(rest.substr(0, 60)) + "' after the last element announced");
+    if (!ascii_ && bin_.position() < bytes_.size())
+      throw InputError(path_, 0, std::to_string(bytes_.size() - bin_.position()) +
+                                     " bytes after the last element announced (the header's counts do not match the file)");
+    ReadResult result;
+    const bool has_faces = l_.face_element >= 0 && h_.elements[size_t(l_.face_element)].count > 0;
+    result.mesh = assemble(std::move(coords_), coord_dim_, std::move(simplices_), has_faces ? 2 : 0);
+    return result;
+  }
+
+ private:
+  // Record k of element e.
+  void record(int e, long long k) {
+    const Element& el = h_.elements[size_t(e)];
+    const bool is_vertex = e == l_.vertex_element;
+    for (size_t p = 0; p < el.props.size(); ++p) {
+      const Property& pr = el.props[p];
+      if (pr.list) {
+        list(el, k, pr, e == l_.face_element && int(p) == l_.pf);
+        continue;
+      }
+      const bool coordinate = is_vertex && (int(p) == l_.px || int(p) == l_.py || int(p) == l_.pz);
+      const double v = value(el, k, pr.type, coordinate);
+      if (coordinate) {
+        const int c = int(p) == l_.px ? 0 : int(p) == l_.py ? 1 : 2;
+        coords_[size_t(k) * size_t(coord_dim_) + size_t(c)] = v;
       }
     }
   }
-  // Elements beyond the header's counts would be lost: nothing may follow the last one (ASCII: but blanks).
-  std::string_view rest;
-  if (ascii && cur.next_token(rest))
-    throw InputError(path, cur.line(), "unexpected '" + str(rest.substr(0, 60)) + "' after the last element announced");
-  if (!ascii && bin.position() < bytes.size())
-    throw InputError(path, 0, std::to_string(bytes.size() - bin.position()) +
-                                  " bytes after the last element announced (the header's counts do not match the file)");
-  ReadResult result;
-  const bool has_faces = face_element >= 0 && elements[size_t(face_element)].count > 0;
-  result.mesh = assemble(std::move(coords), coord_dim, std::move(simplices), has_faces ? 2 : 0);
-  return result;
+
+  // Binary files have no lines: name the element instead.
+  std::string where(const Element& el, long long k) const { return ascii_ ? std::string() : el.name + " " + std::to_string(k) + ": "; }
+
+  InputError truncated(const Element& el, long long found) const {
+    return InputError(path_, ascii_ ? cur_.line() : 0,
+                      "file ends before the " + std::to_string(el.count) + " " + plural(el.name) + " announced (" +
+                          std::to_string(found) + " found)");
+  }
+
+  // Reads one value of type t; integers are checked to be integers.
+  double value(const Element& el, long long k, Type t, bool finite_coordinate) {
+    if (ascii_) {
+      std::string_view token;
+      if (!cur_.next_token(token)) throw truncated(el, k);
+      line_ = cur_.line();
+      if (is_integer_type(t)) return double(parse_integer(token, path_, line_));
+      return finite_coordinate ? parse_finite(token, path_, line_, "coordinate") : parse_number(token, path_, line_);
+    }
+    double v = 0;
+    if (!bin_.read(t, v)) throw truncated(el, k);
+    if (finite_coordinate && !std::isfinite(v))
+      throw InputError(path_, 0, where(el, k) + (std::isnan(v) ? "NaN coordinate" : "infinite coordinate"));
+    return v;
+  }
+
+  // A list property of record k; `indices`: the face's vertex indices.
+  void list(const Element& el, long long k, const Property& pr, bool indices) {
+    const double count_value = value(el, k, pr.count_type, false);
+    const long count_line = line_;
+    if (count_value < 0) throw InputError(path_, count_line, where(el, k) + "negative list length " + integer_text(count_value));
+    // (the values are read one by one: a long list runs into the end of the file, but the count must be an
+    // integer first)
+    if (count_value > double(INT_MAX))
+      throw InputError(path_, count_line, where(el, k) + "list length " + integer_text(count_value) + " too large");
+    const long long count = static_cast<long long>(count_value);
+    if (indices && count != 3) {
+      if (count > 3)
+        throw InputError(path_, count_line,
+                         where(el, k) + "face with " + std::to_string(count) +
+                             " vertices: only triangles are supported (triangulate the mesh first)");
+      throw InputError(path_, count_line, where(el, k) + "face with " + std::to_string(count) + " vertices (expected 3)");
+    }
+    for (long long a = 0; a < count; ++a) {
+      const double v = value(el, k, pr.type, false);
+      if (!indices) continue;
+      if (v < 0 || v >= n_) {
+        // (v is an integer of the file's type, or an ASCII long long rounded to a double: 2^63 is the one value
+        // a long long cannot hold)
+        throw InputError(path_, line_, where(el, k) + index_range_message(v < 9.2e18 ? static_cast<long long>(v) : LLONG_MAX, n_, 0));
+      }
+      simplices_.push_back(int(v));
+    }
+  }
+
+  const std::string& path_;
+  const std::string& bytes_;
+  const PlyHeader& h_;
+  const PlyLayout& l_;
+  bool ascii_;
+  TextCursor cur_;
+  BinaryReader bin_;
+  int n_ = 0, coord_dim_ = 2;
+  long line_ = 0;  // of the last ASCII value read
+  std::vector<double> coords_;
+  std::vector<int> simplices_;
+};
+
+}  // namespace
+
+ReadResult read_ply(const std::string& path, const std::string& bytes) {
+  const PlyHeader header = read_header(path, bytes);
+  const PlyLayout l = layout(path, header.elements);
+  // Every record needs at least a byte per property (binary) or a value and a separator (ASCII): declared
+  // counts beyond what the rest of the file holds are refused before anything is allocated.
+  const size_t left = bytes.size() > header.body ? bytes.size() - header.body : 0;
+  size_t used = 0;
+  for (const Element& el : header.elements) {
+    const size_t min_bytes = 1;  // a record takes at least one byte (bounds memory by the file's size)
+    check_declared_count(path, el.line, el.count, (el.name + "s").c_str(), min_bytes, left - std::min(left, used));
+    used += size_t(el.count) * min_bytes;
+  }
+  return PlyBody(path, bytes, header, l).read();
 }
 
 }  // namespace io_detail

@@ -63,13 +63,9 @@ void outward_normal(const Mesh& mesh, int t, const int* fv, double* nrm) {
   for (int c = 0; c < d; ++c) nrm[c] *= s;
 }
 
-}  // namespace
-
-std::vector<std::pair<std::string, std::string>> voronoi_files(const Mesh& mesh, const Complex& cx,
-                                                               const PrimalDual& geom, const DualCells& cells) {
+// .v.node: the weighted circumcentres of the top simplices.
+std::string v_node(const Mesh& mesh, const PrimalDual& geom) {
   const int d = mesh.dim, m = mesh.num_simplices();
-  std::vector<std::pair<std::string, std::string>> files;
-  // .v.node: the weighted circumcentres of the top simplices.
   std::string node;
   put(node, m);
   node += "  " + std::to_string(d) + "  0  0\n";
@@ -79,18 +75,15 @@ std::vector<std::pair<std::string, std::string>> voronoi_files(const Mesh& mesh,
     node += '\n';
   }
   node += "# hot: weighted circumcentres (power-diagram vertices), one per top simplex\n";
-  files.emplace_back(".v.node", std::move(node));
-  // .v.edge: one per facet, the two top simplices, or the one and a ray.
-  const int nf = cx.count(d - 1);
+  return node;
+}
+
+// .v.edge: one per facet, the two top simplices, or the one and a ray.
+std::string v_edge(const Mesh& mesh, const Complex& cx, const DualCells& cells) {
+  const int d = mesh.dim, nf = cx.count(d - 1);
   std::string edge;
   put(edge, nf);
   edge += "  0\n";
-  std::vector<int> facet_tet(size_t(nf), -1);
-  for (int t = 0; t < m; ++t)
-    for (int a = 0; a <= d; ++a) {
-      const int f = d == 2 ? cx.top_cells[1][size_t(3 * t + (2 - a))] : cx.top_cells[2][size_t(4 * t + a)];
-      if (facet_tet[size_t(f)] < 0) facet_tet[size_t(f)] = t;
-    }
   for (int f = 0; f < nf; ++f) {
     const int p0 = cells.segments[2 * size_t(f)], p1 = cells.segments[2 * size_t(f) + 1];
     const auto& s0 = cells.point_simplex[size_t(p0)];
@@ -110,43 +103,60 @@ std::vector<std::pair<std::string, std::string>> voronoi_files(const Mesh& mesh,
   }
   edge += "# hot: one power-diagram edge per " + std::string(d == 2 ? "edge" : "triangle") +
           " of the mesh; -1 and the outward unit normal: a ray across the boundary\n";
-  files.emplace_back(".v.edge", std::move(edge));
-  if (d == 3) {
-    // .v.face: one per mesh edge: its two vertices, then the v-edges around it counter-clockwise (a boundary
-    // edge: ... and -1 for the hull, as TetGen writes it).
-    const int ne = cx.count(1);
-    std::string face;
-    put(face, ne);
-    face += "  0\n";
-    for (int e = 0; e < ne; ++e) {
-      const int b = cells.polygon_triangle_offsets[size_t(e)], en = cells.polygon_triangle_offsets[size_t(e) + 1];
-      const bool boundary = cx.boundary[1][size_t(e)];
-      put(face, e);
-      put_ints(face, {cx.cells[1][2 * size_t(e)], cx.cells[1][2 * size_t(e) + 1], en - b + (boundary ? 1 : 0)});
-      for (int r = b; r < en; ++r) put_ints(face, {cells.polygon_triangles[size_t(r)]});
-      if (boundary) face += "  -1";
-      face += '\n';
-    }
-    face += "# hot: one power-diagram face per edge of the mesh: the cells (vertices) it separates, then its edges\n";
-    files.emplace_back(".v.face", std::move(face));
-    // .v.cell: one per vertex: the v-faces (mesh edges) around it, -1 for the hull at a boundary vertex.
-    const int n = cx.count(0);
-    std::vector<std::vector<int>> around(static_cast<size_t>(n));
-    for (int e = 0; e < ne; ++e)
-      for (int a = 0; a < 2; ++a) around[size_t(cx.cells[1][2 * size_t(e) + size_t(a)])].push_back(e);
-    std::string cell;
-    put(cell, n);
+  return edge;
+}
+
+// .v.face (3D): one per mesh edge: its two vertices, then the v-edges around it counter-clockwise (a boundary
+// edge: ... and -1 for the hull, as TetGen writes it).
+std::string v_face(const Complex& cx, const DualCells& cells) {
+  const int ne = cx.count(1);
+  std::string face;
+  put(face, ne);
+  face += "  0\n";
+  for (int e = 0; e < ne; ++e) {
+    const int b = cells.polygon_triangle_offsets[size_t(e)], en = cells.polygon_triangle_offsets[size_t(e) + 1];
+    const bool boundary = cx.boundary[1][size_t(e)];
+    put(face, e);
+    put_ints(face, {cx.cells[1][2 * size_t(e)], cx.cells[1][2 * size_t(e) + 1], en - b + (boundary ? 1 : 0)});
+    for (int r = b; r < en; ++r) put_ints(face, {cells.polygon_triangles[size_t(r)]});
+    if (boundary) face += "  -1";
+    face += '\n';
+  }
+  face += "# hot: one power-diagram face per edge of the mesh: the cells (vertices) it separates, then its edges\n";
+  return face;
+}
+
+// .v.cell (3D): one per vertex: the v-faces (mesh edges) around it, -1 for the hull at a boundary vertex.
+std::string v_cell(const Complex& cx) {
+  const int n = cx.count(0), ne = cx.count(1);
+  std::vector<std::vector<int>> around(static_cast<size_t>(n));
+  for (int e = 0; e < ne; ++e)
+    for (int a = 0; a < 2; ++a) around[size_t(cx.cells[1][2 * size_t(e) + size_t(a)])].push_back(e);
+  std::string cell;
+  put(cell, n);
+  cell += '\n';
+  for (int v = 0; v < n; ++v) {
+    const bool boundary = cx.boundary[0][size_t(v)];
+    put(cell, v);
+    put_ints(cell, {(long long)around[size_t(v)].size() + (boundary ? 1 : 0)});
+    for (int e : around[size_t(v)]) put_ints(cell, {e});
+    if (boundary) cell += "  -1";
     cell += '\n';
-    for (int v = 0; v < n; ++v) {
-      const bool boundary = cx.boundary[0][size_t(v)];
-      put(cell, v);
-      put_ints(cell, {(long long)around[size_t(v)].size() + (boundary ? 1 : 0)});
-      for (int e : around[size_t(v)]) put_ints(cell, {e});
-      if (boundary) cell += "  -1";
-      cell += '\n';
-    }
-    cell += "# hot: one power cell per vertex: its faces (edges of the mesh); -1: unbounded (a boundary vertex)\n";
-    files.emplace_back(".v.cell", std::move(cell));
+  }
+  cell += "# hot: one power cell per vertex: its faces (edges of the mesh); -1: unbounded (a boundary vertex)\n";
+  return cell;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> voronoi_files(const Mesh& mesh, const Complex& cx,
+                                                               const PrimalDual& geom, const DualCells& cells) {
+  std::vector<std::pair<std::string, std::string>> files;
+  files.emplace_back(".v.node", v_node(mesh, geom));
+  files.emplace_back(".v.edge", v_edge(mesh, cx, cells));
+  if (mesh.dim == 3) {
+    files.emplace_back(".v.face", v_face(cx, cells));
+    files.emplace_back(".v.cell", v_cell(cx));
   }
   return files;
 }

@@ -308,55 +308,62 @@ struct VtuReader {
     // the count is checked against the file's size before anything is allocated
     const size_t available = text.size() - std::min(text.size(), tag.end);
     check_declared_count(path, xml.line_at(tag.begin), (long long)total, "values", format.zlib && fmt != "ascii" ? 0 : 1, available);
+    if (fmt == "ascii") return ascii_values(tag, total, t, what);
+    return binary_values(tag, fmt, total, t, what);
+  }
+
+  // The text of an inline DataArray: from its tag to the next element (VTK writes <InformationKey> elements
+  // after the values); the scanner moves to its </DataArray>.
+  std::string_view inline_content(const Tag& tag, const std::string& what, const char* kind) {
+    if (tag.self_closing) fail(tag.begin, what + ": empty " + kind + " DataArray");
+    const size_t close = text.find("</DataArray>", tag.end);
+    if (close == std::string_view::npos) fail(tag.begin, what + ": no </DataArray>");
+    const size_t content_end = std::min(close, text.find('<', tag.end));
+    xml.seek(close);
+    return text.substr(tag.end, content_end - tag.end);
+  }
+
+  std::vector<double> ascii_values(const Tag& tag, size_t total, const ArrayType& t, const std::string& what) {
+    const std::string_view content = inline_content(tag, what, "ascii");
+    TextCursor cur(content, '\0', xml.line_at(tag.end));
     std::vector<double> values;
-    if (fmt == "ascii") {
-      if (tag.self_closing) fail(tag.begin, what + ": empty ascii DataArray");
-      const size_t close = text.find("</DataArray>", tag.end);
-      if (close == std::string_view::npos) fail(tag.begin, what + ": no </DataArray>");
-      // the values end at the next element (VTK writes <InformationKey> elements after them)
-      const size_t content_end = std::min(close, text.find('<', tag.end));
-      TextCursor cur(text.substr(tag.end, content_end - tag.end), '\0', xml.line_at(tag.end));
-      values.reserve(total);
-      std::string_view token;
-      while (cur.next_token(token)) {
-        if (values.size() == total)
-          throw InputError(path, cur.line(), what + ": more than the " + std::to_string(total) + " values expected");
-        values.push_back(t.is_float ? parse_finite(token, path, cur.line(), what.c_str())
-                                    : double(parse_integer(token, path, cur.line())));
-      }
-      if (values.size() != total)
-        fail(tag.begin, what + ": " + std::to_string(values.size()) + " values, expected " + std::to_string(total));
-      xml.seek(close);
-      return values;
+    values.reserve(total);
+    std::string_view token;
+    while (cur.next_token(token)) {
+      if (values.size() == total)
+        throw InputError(path, cur.line(), what + ": more than the " + std::to_string(total) + " values expected");
+      values.push_back(t.is_float ? parse_finite(token, path, cur.line(), what.c_str()) : double(parse_integer(token, path, cur.line())));
     }
+    if (values.size() != total)
+      fail(tag.begin, what + ": " + std::to_string(values.size()) + " values, expected " + std::to_string(total));
+    return values;
+  }
+
+  // The bytes of a binary (inline base64) or appended (raw or base64) DataArray.
+  std::string array_bytes(const Tag& tag, const std::string& fmt, size_t size, const std::string& what) {
     auto failer = [&](const std::string& why) { fail(tag.begin, what + ": " + why); };
-    std::string bytes;
     if (fmt == "binary") {
-      if (tag.self_closing) fail(tag.begin, what + ": empty binary DataArray");
-      const size_t close = text.find("</DataArray>", tag.end);
-      if (close == std::string_view::npos) fail(tag.begin, what + ": no </DataArray>");
-      const size_t content_end = std::min(close, text.find('<', tag.end));
-      Base64Stream in(text.substr(tag.end, content_end - tag.end));
-      bytes = unpack(in, format, total * t.size, failer);
-      xml.seek(close);
-    } else if (fmt == "appended") {
-      if (appended_start == std::string_view::npos) fail(tag.begin, what + ": appended DataArray but no <AppendedData>");
-      const auto off = tag.attributes.find("offset");
-      if (off == tag.attributes.end()) fail(tag.begin, what + ": appended DataArray without an offset");
-      const long long offset = parse_integer(off->second, path, xml.line_at(tag.begin));
-      if (offset < 0 || size_t(offset) > text.size() - appended_start) fail(tag.begin, what + ": offset " + off->second + " beyond the appended data");
-      const std::string_view data = text.substr(appended_start + size_t(offset));
-      if (appended_base64) {
-        Base64Stream in(data);
-        bytes = unpack(in, format, total * t.size, failer);
-      } else {
-        RawStream in(data);
-        bytes = unpack(in, format, total * t.size, failer);
-      }
-    } else {
-      fail(tag.begin, what + ": unknown DataArray format '" + clip(fmt) + "'");
+      Base64Stream in(inline_content(tag, what, "binary"));
+      return unpack(in, format, size, failer);
     }
-    values.resize(total);
+    if (fmt != "appended") fail(tag.begin, what + ": unknown DataArray format '" + clip(fmt) + "'");
+    if (appended_start == std::string_view::npos) fail(tag.begin, what + ": appended DataArray but no <AppendedData>");
+    const auto off = tag.attributes.find("offset");
+    if (off == tag.attributes.end()) fail(tag.begin, what + ": appended DataArray without an offset");
+    const long long offset = parse_integer(off->second, path, xml.line_at(tag.begin));
+    if (offset < 0 || size_t(offset) > text.size() - appended_start) fail(tag.begin, what + ": offset " + off->second + " beyond the appended data");
+    const std::string_view data = text.substr(appended_start + size_t(offset));
+    if (appended_base64) {
+      Base64Stream in(data);
+      return unpack(in, format, size, failer);
+    }
+    RawStream in(data);
+    return unpack(in, format, size, failer);
+  }
+
+  std::vector<double> binary_values(const Tag& tag, const std::string& fmt, size_t total, const ArrayType& t, const std::string& what) {
+    const std::string bytes = array_bytes(tag, fmt, total * t.size, what);
+    std::vector<double> values(total);
     for (size_t i = 0; i < total; ++i) {
       const char* p = bytes.data() + i * t.size;
       const std::uint64_t u = load_uint(p, t.size, format.big_endian);
@@ -382,7 +389,16 @@ struct VtuReader {
     return values;
   }
 
-  ReadResult read() {
+  // What read() collects from the file's elements.
+  struct Arrays {
+    bool vtk_file = false, piece = false, have_weights = false;
+    long long n = -1, m = -1;
+    size_t piece_pos = 0;
+    std::string section;
+    std::vector<double> points, connectivity, offsets, types, weights, vertex_refs, cell_refs;
+  };
+
+  void find_appended_data() {
     // <AppendedData> first: appended arrays point into it
     if (const size_t at = text.find("<AppendedData"); at != std::string_view::npos) {
       xml.seek(at);
@@ -394,108 +410,123 @@ struct VtuReader {
       appended_start = underscore + 1;
       xml.seek(0);
     }
+  }
+
+  void vtk_file_tag(const Tag& tag, Arrays& a) {
+    a.vtk_file = true;
+    const auto& at = tag.attributes;
+    if (!at.count("type") || at.at("type") != "UnstructuredGrid")
+      fail(tag.begin, "VTKFile of type '" + clip(at.count("type") ? at.at("type") : "") + "' (expected UnstructuredGrid)");
+    format.big_endian = at.count("byte_order") && at.at("byte_order") == "BigEndian";
+    if (at.count("header_type")) {
+      const std::string& h = at.at("header_type");
+      if (h == "UInt32") format.header_size = 4;
+      else if (h == "UInt64") format.header_size = 8;
+      else fail(tag.begin, "header_type '" + clip(h) + "' (expected UInt32 or UInt64)");
+    } else {
+      format.header_size = 4;  // VTK file version 0.1
+    }
+    if (at.count("compressor")) {
+      const std::string& c = at.at("compressor");
+      if (c == "vtkZLibDataCompressor") format.zlib = true;
+      else if (!c.empty()) fail(tag.begin, "compressor '" + clip(c) + "' is not supported (only vtkZLibDataCompressor)");
+    }
+  }
+
+  void piece_tag(const Tag& tag, Arrays& a) {
+    if (!a.vtk_file) fail(tag.begin, "<Piece> outside <VTKFile>");
+    if (a.piece) fail(tag.begin, "more than one <Piece> (only single-piece files are read)");
+    a.piece = true;
+    a.piece_pos = tag.begin;
+    auto count = [&](const char* key) {
+      if (!tag.attributes.count(key)) fail(tag.begin, std::string("<Piece> without ") + key);
+      const long long v = parse_integer(tag.attributes.at(key), path, xml.line_at(tag.begin));
+      if (v < 0 || v > INT_MAX) fail(tag.begin, std::string(key) + " " + tag.attributes.at(key) + " out of range");
+      return v;
+    };
+    a.n = count("NumberOfPoints");
+    a.m = count("NumberOfCells");
+  }
+
+  // A DataArray of <Cells>: connectivity (its length is the last offset: offsets are read first), offsets, types.
+  void cells_array(const Tag& tag, const std::string& name, Arrays& a) {
+    if (name == "connectivity") {
+      if (a.offsets.empty() && a.m > 0) {
+        const size_t here = xml.pos();
+        Tag other;
+        bool found = false;
+        while (xml.next(other))
+          if (other.name == "DataArray" && other.attributes.count("Name") && other.attributes.at("Name") == "offsets") {
+            a.offsets = read_array(other, size_t(a.m), 1, "offsets");
+            found = true;
+            break;
+          } else if (other.name == "/Cells") {
+            break;
+          }
+        if (!found) fail(tag.begin, "<Cells> without an offsets array");
+        xml.seek(here);
+      }
+      const double total = a.offsets.empty() ? 0 : a.offsets.back();
+      if (total < 0 || total > double(INT_MAX)) fail(tag.begin, "connectivity of " + std::to_string(total) + " entries");
+      a.connectivity = read_array(tag, size_t(total), 1, "connectivity");
+    } else if (name == "offsets") {
+      if (a.offsets.empty()) a.offsets = read_array(tag, size_t(a.m), 1, "offsets");
+      else skip_array(tag);
+    } else if (name == "types") {
+      a.types = read_array(tag, size_t(a.m), 1, "types");
+    } else {
+      skip_array(tag);
+    }
+  }
+
+  void data_array(const Tag& tag, Arrays& a) {
+    const std::string name = tag.attributes.count("Name") ? tag.attributes.at("Name") : "";
+    if (a.section == "Points") {
+      a.points = read_array(tag, size_t(a.n), 3, "Points");
+    } else if (a.section == "Cells") {
+      cells_array(tag, name, a);
+    } else if (a.section == "PointData" && name == "weight") {
+      a.weights = read_array(tag, size_t(a.n), 1, "point array 'weight'");
+      a.have_weights = true;
+    } else if (a.section == "PointData" && name == "ref") {
+      a.vertex_refs = read_array(tag, size_t(a.n), 1, "point array 'ref'");
+    } else if (a.section == "CellData" && name == "ref") {
+      a.cell_refs = read_array(tag, size_t(a.m), 1, "cell array 'ref'");
+    } else {
+      skip_array(tag);
+    }
+  }
+
+  ReadResult read() {
+    find_appended_data();
     Tag tag;
-    bool vtk_file = false, piece = false;
-    long long n = -1, m = -1;
-    std::string section;
-    std::vector<double> points, connectivity, offsets, types, weights, vertex_refs, cell_refs;
-    bool have_weights = false;
-    size_t piece_pos = 0;
+    Arrays a;
     while (xml.next(tag)) {
       if (appended_start != std::string_view::npos && tag.begin >= appended_start) break;
       if (tag.name == "VTKFile") {
-        vtk_file = true;
-        const auto& a = tag.attributes;
-        if (!a.count("type") || a.at("type") != "UnstructuredGrid")
-          fail(tag.begin, "VTKFile of type '" + clip(a.count("type") ? a.at("type") : "") + "' (expected UnstructuredGrid)");
-        format.big_endian = a.count("byte_order") && a.at("byte_order") == "BigEndian";
-        if (a.count("header_type")) {
-          const std::string& h = a.at("header_type");
-          if (h == "UInt32") format.header_size = 4;
-          else if (h == "UInt64") format.header_size = 8;
-          else fail(tag.begin, "header_type '" + clip(h) + "' (expected UInt32 or UInt64)");
-        } else {
-          format.header_size = 4;  // VTK file version 0.1
-        }
-        if (a.count("compressor")) {
-          const std::string& c = a.at("compressor");
-          if (c == "vtkZLibDataCompressor") format.zlib = true;
-          else if (!c.empty()) fail(tag.begin, "compressor '" + clip(c) + "' is not supported (only vtkZLibDataCompressor)");
-        }
+        vtk_file_tag(tag, a);
       } else if (tag.name == "Piece") {
-        if (!vtk_file) fail(tag.begin, "<Piece> outside <VTKFile>");
-        if (piece) fail(tag.begin, "more than one <Piece> (only single-piece files are read)");
-        piece = true;
-        piece_pos = tag.begin;
-        auto count = [&](const char* key) {
-          if (!tag.attributes.count(key)) fail(tag.begin, std::string("<Piece> without ") + key);
-          const long long v = parse_integer(tag.attributes.at(key), path, xml.line_at(tag.begin));
-          if (v < 0 || v > INT_MAX) fail(tag.begin, std::string(key) + " " + tag.attributes.at(key) + " out of range");
-          return v;
-        };
-        n = count("NumberOfPoints");
-        m = count("NumberOfCells");
+        piece_tag(tag, a);
       } else if (tag.name == "PointData" || tag.name == "CellData" || tag.name == "Points" || tag.name == "Cells") {
-        if (!piece) fail(tag.begin, "<" + tag.name + "> outside <Piece>");
-        if (!tag.self_closing) section = tag.name;
+        if (!a.piece) fail(tag.begin, "<" + tag.name + "> outside <Piece>");
+        if (!tag.self_closing) a.section = tag.name;
       } else if (tag.name == "/PointData" || tag.name == "/CellData" || tag.name == "/Points" || tag.name == "/Cells") {
-        section.clear();
+        a.section.clear();
       } else if (tag.name == "DataArray") {
-        const std::string name = tag.attributes.count("Name") ? tag.attributes.at("Name") : "";
-        if (section == "Points") {
-          points = read_array(tag, size_t(n), 3, "Points");
-        } else if (section == "Cells") {
-          if (name == "connectivity") {
-            if (offsets.empty() && m > 0) {
-              // its length is the last offset: read offsets first
-              const size_t here = xml.pos();
-              Tag other;
-              bool found = false;
-              while (xml.next(other))
-                if (other.name == "DataArray" && other.attributes.count("Name") && other.attributes.at("Name") == "offsets") {
-                  offsets = read_array(other, size_t(m), 1, "offsets");
-                  found = true;
-                  break;
-                } else if (other.name == "/Cells") {
-                  break;
-                }
-              if (!found) fail(tag.begin, "<Cells> without an offsets array");
-              xml.seek(here);
-            }
-            const double total = offsets.empty() ? 0 : offsets.back();
-            if (total < 0 || total > double(INT_MAX)) fail(tag.begin, "connectivity of " + std::to_string(total) + " entries");
-            connectivity = read_array(tag, size_t(total), 1, "connectivity");
-          } else if (name == "offsets") {
-            if (offsets.empty()) offsets = read_array(tag, size_t(m), 1, "offsets");
-            else skip_array(tag);
-          } else if (name == "types") {
-            types = read_array(tag, size_t(m), 1, "types");
-          } else {
-            skip_array(tag);
-          }
-        } else if (section == "PointData" && name == "weight") {
-          weights = read_array(tag, size_t(n), 1, "point array 'weight'");
-          have_weights = true;
-        } else if (section == "PointData" && name == "ref") {
-          vertex_refs = read_array(tag, size_t(n), 1, "point array 'ref'");
-        } else if (section == "CellData" && name == "ref") {
-          cell_refs = read_array(tag, size_t(m), 1, "cell array 'ref'");
-        } else {
-          skip_array(tag);
-        }
+        data_array(tag, a);
       }
     }
-    if (!vtk_file) throw InputError(path, 0, "no <VTKFile> element (not a VTK XML file?)");
+    if (!a.vtk_file) throw InputError(path, 0, "no <VTKFile> element (not a VTK XML file?)");
     {
       const size_t close = text.rfind("</VTKFile>");
       if (close == std::string_view::npos || !is_blank(text.substr(close + 10)))
         throw InputError(path, xml.line_at(text.size()), "file ends before </VTKFile> (truncated?)");
     }
-    if (!piece) throw InputError(path, 0, "no <Piece> element");
-    if (points.size() != size_t(n) * 3) fail(piece_pos, "no Points array");
-    if (m > 0 && (types.empty() || offsets.empty())) fail(piece_pos, "<Cells> without types or offsets");
-    return assemble_cells(size_t(n), size_t(m), std::move(points), connectivity, offsets, types, have_weights,
-                          std::move(weights), vertex_refs, cell_refs, piece_pos);
+    if (!a.piece) throw InputError(path, 0, "no <Piece> element");
+    if (a.points.size() != size_t(a.n) * 3) fail(a.piece_pos, "no Points array");
+    if (a.m > 0 && (a.types.empty() || a.offsets.empty())) fail(a.piece_pos, "<Cells> without types or offsets");
+    return assemble_cells(size_t(a.n), size_t(a.m), std::move(a.points), a.connectivity, a.offsets, a.types, a.have_weights,
+                          std::move(a.weights), a.vertex_refs, a.cell_refs, a.piece_pos);
   }
 
   void skip_array(const Tag& tag) {
