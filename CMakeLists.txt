@@ -273,7 +273,7 @@ if(HOT_BUILD_TESTS)
   hot_test_executable(hot_core_tests hot::core tests/core/dec_test.cpp tests/core/mesh_defects_test.cpp
     tests/core/sizing_test.cpp)
   hot_test_executable(hot_io_tests hot::io tests/io/io_test.cpp tests/io/formats_test.cpp tests/io/sizing_files_test.cpp
-    tests/io/domain_files_test.cpp)
+    tests/io/domain_files_test.cpp tests/io/dual_files_test.cpp)
   target_include_directories(hot_io_tests PRIVATE src/io)
   hot_test_executable(hot_cgal_tests hot::cgal
     tests/cgal/triangulation_test.cpp tests/cgal/geometry_test.cpp tests/cgal/regularity_test.cpp
