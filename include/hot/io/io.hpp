@@ -1,5 +1,6 @@
 #pragma once
-// Mesh input/output. Format is chosen by file extension.
+// Mesh input/output (hot::io; the module's other files: domain.hpp — .poly, .xy, feature polylines —,
+// sizing.hpp — background meshes —, dual.hpp — the dual's files). Format is chosen by file extension.
 //
 // Read:  .mesh (Medit, 2D and 3D: Vertices, Edges, Triangles, Tetrahedra with their refs; a sibling X.sol
 //         with SolAtVertices, one scalar per vertex, is read as weights when present), .msh (Gmsh 4.1 and 2.2,
