@@ -6,7 +6,9 @@
 
 #include "commands.hpp"
 #include "hot/core/error.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
+#include "hot/io/sizing.hpp"
+#include "hot/optimize/optimize.hpp"
 #include "hot/core/stats.hpp"
 #include "hot/optimize/meshing_job.hpp"
 #include "progress.hpp"

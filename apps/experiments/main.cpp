@@ -13,7 +13,7 @@
 #include "cli/progress.hpp"
 #include "experiments/experiments.hpp"
 #include "hot/core/error.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 
 namespace hot::experiments {
 

@@ -8,7 +8,8 @@
 #include <utility>
 
 #include "hot/core/error.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
+#include "hot/io/sizing.hpp"
 
 namespace hot {
 

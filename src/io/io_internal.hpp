@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "hot/core/error.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
 #include "hot/core/mesh.hpp"
 #include "vtu_writer.hpp"
 
@@ -41,11 +41,13 @@ void check_declared_count(const std::string& path, long line, long long count, c
 
 // ---- text scanning ----------------------------------------------------------------------------------
 
-// Walks a text line by line, splitting each line into whitespace-separated tokens; everything from the
-// comment character (when non-zero) to the end of the line is ignored, lines without tokens are skipped.
+// Walks a text line by line, splitting each line into whitespace-separated tokens (and at the characters of
+// `separators` too: ",;" for the .xy / .csv vertex files); everything from the comment character (when
+// non-zero) to the end of the line is ignored, lines without tokens are skipped. The one tokenizer of every
+// text reader of hot::io.
 class TextCursor {
  public:
-  explicit TextCursor(std::string_view text, char comment = '#', long first_line = 1);
+  explicit TextCursor(std::string_view text, char comment = '#', long first_line = 1, std::string_view separators = {});
 
   // Moves to the next line holding tokens (dropping what is left of the current one). False at the end.
   bool next_line();
@@ -67,6 +69,7 @@ class TextCursor {
   std::string_view text_;
   size_t pos_ = 0;
   char comment_;
+  std::string_view separators_;
   long next_number_;
   long line_ = 0;
   std::vector<std::string_view> tokens_;
@@ -81,7 +84,7 @@ double parse_number(std::string_view token, const std::string& file, long line);
 double parse_finite(std::string_view token, const std::string& file, long line, const char* what);
 // Parses a whole token as an integer ("expected an integer, got '1.5'", "non-numeric value 'x'").
 long long parse_integer(std::string_view token, const std::string& file, long line);
-// A non-negative element count fitting an int ("negative vertex count -3").
+// A non-negative element count fitting an int ("negative vertex count -3", "too many vertices (3000000000)").
 int parse_count(std::string_view token, const std::string& file, long line, const char* what);
 // True when the token can be parsed as a number (including nan/inf).
 bool is_number(std::string_view token);
@@ -147,8 +150,23 @@ void require_vertices(const std::string& path, const Mesh& mesh);
 // .obj, .ply, .stl, .node; not .ele, which needs its .node), no sibling files (weights only when the format
 // carries them). `path` only names the file in messages. Blank content is "empty file".
 ReadResult read_mesh_bytes(const std::string& path, const std::string& bytes);
+// What the values of a .sol are, for its messages: the weights of a mesh (read_weights: any finite value), or
+// the sizes of a background mesh (read_background_sizing: positive and finite).
+struct SolValues {
+  const char* plural;    // "weights"
+  const char* singular;  // "weight"
+  const char* mesh;      // "the mesh"
+  bool positive;         // every value > 0 (and finite)
+};
+inline constexpr SolValues kSolWeights{"weights", "weight", "the mesh", false};
+inline constexpr SolValues kSolSizes{"sizes", "size", "the background mesh", true};
+// read_mesh without the weights of a sibling .sol: the mesh file's format dispatch (read_mesh's extension
+// checks and messages), weights only when the format carries them. content (non-null): the file's bytes
+// (left empty for .node / .ele).
+ReadResult read_mesh_file(const std::string& path, std::string* content = nullptr);
 // read_weights from memory; expected_vertices < 0 accepts any count.
-std::vector<double> parse_sol(const std::string& path, const std::string& text, int expected_vertices);
+std::vector<double> parse_sol(const std::string& path, const std::string& text, int expected_vertices,
+                              const SolValues& values = kSolWeights);
 
 // ---- writers ----------------------------------------------------------------------------------------
 
