@@ -25,12 +25,13 @@
 #include <set>
 #include <unordered_map>
 
-#include "../core/domain/polygon_domain.hpp"
+#include "../core/domain/planar_faces.hpp"
 #include "surface_grid.hpp"
 #include "surface_regions.hpp"
 #include "../core/domain/sampling.hpp"
 #include "hot/core/error.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/domain.hpp"
+#include "hot/io/io.hpp"
 
 namespace hot {
 
@@ -283,14 +284,13 @@ class SurfacePreparation {
     const std::vector<Tri>& tris = out_.tris;
     const int n = mesh_.num_vertices();
     std::vector<int> start(size_t(n) + 1, 0);
-    for (const Tri& f : tris)
+    for (const Tri& f : out_.tris)
       for (int v : f) ++start[size_t(v) + 1];
     for (int v = 0; v < n; ++v) start[size_t(v) + 1] += start[size_t(v)];
     std::vector<std::pair<int, int>> link(start.back());
     std::vector<int> fill(start.begin(), start.end() - 1);
-    for (const Tri& f : tris)
-      for (int k = 0; k < 3; ++k)
-        link[size_t(fill[size_t(f[size_t(k)])]++)] = {f[size_t((k + 1) % 3)], f[size_t((k + 2) % 3)]};
+    for (const Tri& f : out_.tris)
+      for (int k = 0; k < 3; ++k) link[size_t(fill[size_t(f[size_t(k)])]++)] = {f[size_t((k + 1) % 3)], f[size_t((k + 2) % 3)]};
     for (int v = 0; v < n; ++v) {
       auto b = link.begin() + start[size_t(v)], e = link.begin() + start[size_t(v) + 1];
       if (b == e) continue;
@@ -306,8 +306,7 @@ class SurfacePreparation {
         ++steps;
       } while (cur != first && steps <= size_t(e - b));
       if (steps != size_t(e - b))
-        fail("non-manifold vertex " + vid(v) +
-             ": the triangles around it form several separate fans (the surface pinches there)");
+        fail("non-manifold vertex " + vid(v) + ": the triangles around it form several separate fans (the surface pinches there)");
     }
   }
 

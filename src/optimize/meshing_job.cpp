@@ -9,7 +9,8 @@
 #include <utility>
 
 #include "hot/core/error.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
+#include "hot/io/sizing.hpp"
 #include "stage_clock.hpp"
 
 namespace hot {

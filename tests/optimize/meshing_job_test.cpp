@@ -11,7 +11,8 @@
 #include "hot/cgal/domain.hpp"
 #include "hot/core/domain.hpp"
 #include "hot/core/error.hpp"
-#include "hot/core/io.hpp"
+#include "hot/io/io.hpp"
+#include "hot/io/sizing.hpp"
 #include "hot/optimize/meshing_job.hpp"
 
 namespace {
