@@ -77,10 +77,13 @@ struct Prepared {
   std::vector<int> refs, volume_of;
   std::vector<Tri> interfaces;
   std::vector<std::array<int, 2>> interface_volumes;  // the volumes on its front and back
+  std::vector<int> interface_refs;                    // their input refs (0 without)
   int volumes = 0;
   double volume = 0;
   int components = 0;
   std::vector<std::string> notes;
+  std::map<std::pair<int, int>, std::string> names;   // the input's ref names (Gmsh physical groups)
+  std::map<int, std::vector<int>> face_volumes;       // the physical volumes each surface ref bounds
 };
 
 struct EdgeUse {
@@ -170,6 +173,8 @@ class SurfacePreparation {
       for (int s = 0; s < m; ++s)
         tris.push_back({rep[size_t(mesh.simplex(s)[0])], rep[size_t(mesh.simplex(s)[1])], rep[size_t(mesh.simplex(s)[2])]});
       if (mesh.simplex_refs.size() == size_t(m)) out_.refs = mesh.simplex_refs;
+      out_.names = mesh.ref_names;
+      out_.face_volumes = mesh.face_volumes;
     } else {
       // boundary faces of a tet mesh, oriented by the tetrahedra
       std::map<std::array<int, 3>, std::pair<int, Tri>> faces;
@@ -281,7 +286,6 @@ class SurfacePreparation {
 
   // ---- vertices: the triangles around each one form a single fan (link: b -> c for a triangle a b c)
   void check_vertex_fans() const {
-    const std::vector<Tri>& tris = out_.tris;
     const int n = mesh_.num_vertices();
     std::vector<int> start(size_t(n) + 1, 0);
     for (const Tri& f : out_.tris)
@@ -335,6 +339,7 @@ class SurfacePreparation {
       if (front_in && back_in) {
         out_.interfaces.push_back(f);
         out_.interface_volumes.push_back({volume_index[size_t(front_region)], volume_index[size_t(back_region)]});
+        out_.interface_refs.push_back(out_.refs.empty() ? 0 : out_.refs[t]);
         continue;
       }
       if (!front_in && !back_in) continue;  // between two cavities, or a cavity and the outside
@@ -386,7 +391,9 @@ class SurfaceDomain final : public Domain {
         volume_of_(std::move(prep.volume_of)),
         interfaces_(std::move(prep.interfaces)),
         interface_volumes_(std::move(prep.interface_volumes)),
+        interface_refs_(std::move(prep.interface_refs)),
         notes_(std::move(prep.notes)),
+        names_(std::move(prep.names)),
         volumes_(prep.volumes),
         volume_(prep.volume),
         sm_(build_surface_mesh(points_, tris_, name_)),
@@ -418,6 +425,7 @@ class SurfaceDomain final : public Domain {
     find_patches();
     convex_ = prep.components == 1 && locally_convex();
     if (volumes_ > 1) build_volume_tests();
+    name_volumes(prep.face_volumes);
   }
 
   int dim() const override { return 3; }
@@ -465,13 +473,35 @@ class SurfaceDomain final : public Domain {
   // The volumes (regions of the domain) as refs of the tetrahedra, and the patches' refs for the boundary faces.
   bool has_regions() const override { return true; }
   int region_of(const double* x) const override {
-    if (volumes_ <= 1) return 1;
+    if (volumes_ <= 1) return volume_ref_[1];
     const Point p = query(x);
     for (size_t v = 0; v < volume_sides_.size(); ++v)
-      if ((*volume_sides_[v])(p) != CGAL::ON_UNBOUNDED_SIDE) return int(v) + 1;
+      if ((*volume_sides_[v])(p) != CGAL::ON_UNBOUNDED_SIDE) return volume_ref_[v + 1];
     return 0;
   }
+  std::map<std::pair<int, int>, std::string> ref_names() const override {
+    std::map<std::pair<int, int>, std::string> out;
+    for (const auto& [key, name] : names_) {
+      const bool face = key.first == 2 && (std::find(patch_ref_.begin(), patch_ref_.end(), key.second) != patch_ref_.end() ||
+                                           std::find(interface_refs_.begin(), interface_refs_.end(), key.second) != interface_refs_.end());
+      const bool volume = key.first == 3 && std::find(volume_ref_.begin() + 1, volume_ref_.end(), key.second) != volume_ref_.end();
+      if (face || volume) out[key] = name;
+    }
+    return out;
+  }
   bool has_face_refs() const override { return true; }
+  // The input ref of the nearest triangle between two volumes (0 without refs: a ref of its own, after the patches).
+  int interface_ref(const double* x) const override {
+    const Point p = query(x);
+    double best = std::numeric_limits<double>::infinity();
+    int ref = 0;
+    for (size_t t = 0; t < interfaces_.size(); ++t) {
+      const Tri& f = interfaces_[t];
+      const double d2 = CGAL::squared_distance(p, K::Triangle_3(points_[size_t(f[0])], points_[size_t(f[1])], points_[size_t(f[2])]));
+      if (d2 < best) best = d2, ref = interface_refs_[t];
+    }
+    return ref != 0 ? ref : int(patch_ref_.size()) + 1;
+  }
   int face_ref(const double* x) const override {
     double q[3];
     return patch_ref_[size_t(project_to_boundary_patch(x, q))];
@@ -846,8 +876,11 @@ class SurfaceDomain final : public Domain {
   std::vector<int> refs_, volume_of_;  // per triangle: its input ref (or none), the volume it bounds
   std::vector<Tri> interfaces_;        // triangles between two volumes
   std::vector<std::array<int, 2>> interface_volumes_;
+  std::vector<int> interface_refs_;
   std::vector<std::string> notes_;
+  std::map<std::pair<int, int>, std::string> names_;
   int volumes_ = 1;
+  std::vector<int> volume_ref_;  // per volume (from 1): its ref, the physical volume's tag where the input has them
   // ---- thin features (thin_feature_sizes) ----
   // Points in the cells of a uniform hash grid of cell `h`, to find the samples within h of a point.
   struct SampleGrid {
@@ -955,6 +988,23 @@ class SurfaceDomain final : public Domain {
       });
       if (best < h) out.insert(out.end(), {x[0], x[1], x[2], best});
     }
+  }
+
+  // Each volume's ref: the physical volume of a Gmsh surface mesh that its triangles' physical surface bounds alone
+  // (face_volumes), else its number; numbers throughout when two volumes would get one ref.
+  void name_volumes(const std::map<int, std::vector<int>>& face_volumes) {
+    volume_ref_.assign(size_t(volumes_) + 1, 0);
+    for (int v = 1; v <= volumes_; ++v) volume_ref_[size_t(v)] = v;
+    if (face_volumes.empty() || refs_.empty()) return;
+    std::vector<int> tag(size_t(volumes_) + 1, 0);
+    for (size_t t = 0; t < tris_.size(); ++t) {
+      const auto it = face_volumes.find(refs_[t]);
+      if (it != face_volumes.end() && it->second.size() == 1 && tag[size_t(volume_of_[t])] == 0)
+        tag[size_t(volume_of_[t])] = it->second[0];
+    }
+    std::set<int> distinct(tag.begin() + 1, tag.end());
+    if (distinct.count(0) || int(distinct.size()) != volumes_) return;
+    volume_ref_ = tag;
   }
 
   // One inside test per volume when there are several (its boundary triangles and interfaces, facing out).

@@ -14,7 +14,8 @@
 // Write: nodes tagged 1..n in one block of the top-dimensional entity 1; the boundary faces, then the
 // simplices, tagged consecutively from 1, in the mesh's order; one entity per distinct ref and dimension (in
 // order of first use), whose physical tag is the ref (no physical tag for ref 0); $NodeData "weight" always,
-// "ref" when some vertex ref is not 0. ASCII doubles are written in the shortest form that reads back as the
+// "ref" when some vertex ref is not 0; $PhysicalNames for the names of the refs written (Mesh::ref_names), read
+// back too. ASCII doubles are written in the shortest form that reads back as the
 // same value (std::to_chars), so a write -> read -> write cycle gives the same bytes in every variant.
 #include <algorithm>
 #include <bit>
@@ -221,6 +222,8 @@ struct MshReader {
   std::vector<double> coords;                // 3 per node
   std::vector<long long> node_tags;          // per node, in the file's order
   std::map<std::pair<int, long long>, int> entity_ref;  // (dim, entity tag) -> first physical tag
+  std::vector<std::pair<int, long long>> volume_surfaces;  // (volume's physical tag, bounding surface entity)
+  std::map<std::pair<int, int>, std::string> names;      // $PhysicalNames
   ElementsOfDim by_dim[4];
   int unsupported_type[4] = {0, 0, 0, 0};  // per dim: the first element type that is not read
   size_t unsupported_pos[4] = {0, 0, 0, 0};
@@ -285,10 +288,39 @@ struct MshReader {
         entity_ref.emplace(std::make_pair(d, tag), first);
         if (d > 0) {
           const long long bounding = size_count("bounding entity", binary ? 4 : 1);
-          for (long long b = 0; b < bounding; ++b) this->tag("a bounding entity tag");
+          for (long long b = 0; b < bounding; ++b) {
+            const long long bound = this->tag("a bounding entity tag");
+            if (d == 3 && first != 0) volume_surfaces.emplace_back(first, bound < 0 ? -bound : bound);
+          }
         }
       }
     cur.expect_end("Entities");
+  }
+
+  // "$PhysicalNames": count, then per name its dimension, physical tag and quoted name (ASCII in every file).
+  void read_physical_names() {
+    cur.set_section("$PhysicalNames");
+    const long long n = cur.count("physical name", 6);
+    for (long long k = 0; k < n; ++k) {
+      const long long dim = cur.integer("a physical name's dimension");
+      const long long tag = cur.integer("a physical tag");
+      if (dim < 0 || dim > 3) cur.fail("physical name of dimension " + std::to_string(dim) + " (expected 0 .. 3)");
+      if (tag < INT_MIN || tag > INT_MAX) cur.fail("physical tag " + std::to_string(tag) + " out of range");
+      names[{int(dim), int(tag)}] = cur.quoted("a physical name");
+    }
+    cur.expect_end("PhysicalNames");
+  }
+
+  // The physical volumes each physical surface bounds (from the volumes' bounding surface entities).
+  std::map<int, std::vector<int>> face_volumes() const {
+    std::map<int, std::vector<int>> out;
+    for (const auto& [volume, surface] : volume_surfaces) {
+      const auto it = entity_ref.find({2, surface});
+      if (it == entity_ref.end() || it->second == 0) continue;
+      std::vector<int>& v = out[it->second];
+      if (std::find(v.begin(), v.end(), volume) == v.end()) v.push_back(volume);
+    }
+    return out;
   }
 
   void read_nodes() {
@@ -490,6 +522,8 @@ struct MshReader {
         read_format();
       } else if (name == "Entities" && v4) {
         read_entities();
+      } else if (name == "PhysicalNames") {
+        read_physical_names();
       } else if (name == "Nodes") {
         read_nodes();
       } else if (name == "Elements") {
@@ -620,6 +654,8 @@ struct MshReader {
       }
     }
     node_data_values(mesh, index_of, result);
+    mesh.ref_names = names;
+    mesh.face_volumes = face_volumes();
     return result;
   }
 };
@@ -898,6 +934,24 @@ void v2_elements(MshOut& out, const MshContent& w) {
   out.line("$EndElements");
 }
 
+// "$PhysicalNames": the names (Mesh::ref_names) of the refs the elements carry, in the order of (dimension, ref);
+// ASCII in every file, as Gmsh writes it.
+void physical_names(MshOut& out, const MshContent& w) {
+  std::vector<std::pair<std::pair<int, int>, std::string>> used;
+  for (const auto& [key, name] : w.mesh.ref_names) {
+    const std::vector<int>& refs = key.first == w.d ? w.top.refs : key.first == w.d - 1 ? w.face.refs : std::vector<int>{};
+    if (key.second != 0 && std::find(refs.begin(), refs.end(), key.second) != refs.end()) used.push_back({key, name});
+  }
+  if (used.empty()) return;
+  std::string text = "$PhysicalNames\n" + std::to_string(used.size()) + "\n";
+  for (const auto& [key, name] : used) {
+    std::string quoted;
+    for (char c : name) quoted += c == '"' ? '\'' : c;  // a quote would end the name
+    text += std::to_string(key.first) + " " + std::to_string(key.second) + " \"" + quoted + "\"\n";
+  }
+  out.text += text + "$EndPhysicalNames\n";
+}
+
 }  // namespace
 
 std::string format_msh(const std::string& path, const Mesh& mesh, const std::string& version, bool binary) {
@@ -921,6 +975,7 @@ std::string format_msh(const std::string& path, const Mesh& mesh, const std::str
     out.text += '\n';
   }
   out.line("$EndMeshFormat");
+  physical_names(out, w);
   if (v4) {
     v4_entities(out, w);
     v4_nodes(out, w);

@@ -620,6 +620,43 @@ gmsh.finalize()
   }
 }
 
+// A Gmsh surface mesh of two volumes with named physical groups: the names and the volumes each physical surface
+// bounds are read, the names written back (and read by Gmsh itself).
+TEST_F(Formats, MshPhysicalNamesAndTheVolumesASurfaceBounds) {
+  if (run("gmsh --version >/dev/null 2>&1") != 0) GTEST_SKIP() << "gmsh not installed";
+  const std::string geo = write("two.geo",
+                                "SetFactory(\"OpenCASCADE\");\nBox(1) = {0, 0, 0, 1, 1, 1};\nBox(2) = {1, 0, 0, 1, 1, 1};\n"
+                                "BooleanFragments{ Volume{1, 2}; Delete; }{}\ne = 1e-3;\n"
+                                "s() = Surface In BoundingBox{1 - e, -e, -e, 1 + e, 1 + e, 1 + e};\n"
+                                "l() = Surface In BoundingBox{-e, -e, -e, 1 + e, 1 + e, 1 + e}; l() -= s();\n"
+                                "r() = Surface In BoundingBox{1 - e, -e, -e, 2 + e, 1 + e, 1 + e}; r() -= s();\n"
+                                "Physical Surface(\"left\", 11) = l();\nPhysical Surface(\"shared\", 12) = s();\n"
+                                "Physical Surface(\"right\", 13) = r();\n"
+                                "Physical Volume(\"a\", 21) = Volume In BoundingBox{-e, -e, -e, 1 + e, 1 + e, 1 + e};\n"
+                                "Physical Volume(\"b\", 22) = Volume In BoundingBox{1 - e, -e, -e, 2 + e, 1 + e, 1 + e};\n"
+                                "Mesh.MeshSizeMax = 0.5;\n");
+  ASSERT_EQ(run("gmsh -2 " + geo + " -format msh41 -o " + path("two.msh") + " > " + path("gmsh.log") + " 2>&1"), 0)
+      << slurp(path("gmsh.log"));
+  const Mesh m = hot::read_mesh(path("two.msh"));
+  EXPECT_EQ(m.dim, 2);
+  EXPECT_EQ(m.ref_names.at({2, 11}), "left");
+  EXPECT_EQ(m.ref_names.at({2, 12}), "shared");
+  EXPECT_EQ(m.ref_names.at({3, 22}), "b");
+  // which surfaces bound which volumes (the surface tags of the fragment: whatever Gmsh numbered; by the groups)
+  ASSERT_EQ(m.face_volumes.count(12), 1u);
+  EXPECT_EQ(m.face_volumes.at(12).size(), 2u);  // the shared face bounds both
+  for (int ref : {11, 13}) {
+    ASSERT_EQ(m.face_volumes.count(ref), 1u) << ref;
+    EXPECT_EQ(m.face_volumes.at(ref).size(), 1u) << ref;
+  }
+  hot::write_mesh(path("back.msh"), m);
+  const Mesh r = hot::read_mesh(path("back.msh"));
+  for (const auto& [key, name] : m.ref_names) {
+    if (key.first == 2) EXPECT_EQ(r.ref_names.at(key), name);
+  }
+  EXPECT_NE(slurp(path("back.msh")).find("$PhysicalNames"), std::string::npos);
+}
+
 // ---- reference transfer --------------------------------------------------------------------------------
 
 TEST_F(Formats, TransferReferencesByContainingSimplexAndNearestFace) {

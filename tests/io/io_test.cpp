@@ -755,6 +755,24 @@ TEST_F(StlIo, BinaryIsReadAndIdenticalCornersAreMerged) {
   EXPECT_EQ(m.simplices, (std::vector<int>{0, 1, 2, 0, 2, 3}));
 }
 
+// Several solids (Gmsh: one per CAD face) number the triangles' refs; a single solid gives none.
+TEST_F(StlIo, SolidsNumberTheTrianglesRefs) {
+  const std::string facet = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\n";
+  const std::string other = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\n";
+  const Mesh two = hot::read_mesh(write("two.stl", "solid a\n" + facet + "endsolid a\nsolid b\n" + other + other + "endsolid b\n"));
+  EXPECT_EQ(two.simplex_refs, (std::vector<int>{1, 2, 2}));
+  const Mesh one = hot::read_mesh(write("one.stl", "solid a\n" + facet + other + "endsolid a\n"));
+  EXPECT_TRUE(one.simplex_refs.empty());
+  // binary: complete blocks one after the other (Gmsh's binary STL with one solid per surface), a block a solid
+  const Mesh blocks = hot::read_mesh(write("blocks.stl", binary_stl(2, 2) + binary_stl(1, 1) + binary_stl(2, 2)));
+  EXPECT_EQ(blocks.num_simplices(), 5);
+  EXPECT_EQ(blocks.num_vertices(), 4);
+  EXPECT_EQ(blocks.simplex_refs, (std::vector<int>{1, 1, 2, 3, 3}));
+  EXPECT_TRUE(hot::read_mesh(write("single.stl", binary_stl(2, 2))).simplex_refs.empty());
+  // a truncated second block is no block
+  expect_read_error(write("cut.stl", binary_stl(2, 2) + binary_stl(2, 1)), 0, "binary STL announces 2 triangles");
+}
+
 TEST_F(StlIo, TruncatedBinaryIsReported) {
   const std::string f = write("a.stl", binary_stl(2, 1));
   expect_read_error(f, 0, "file ends before the 2 triangles announced");

@@ -86,8 +86,14 @@ TEST(MeshingJob, RunsTheStagesAsComposedByHand) {
   EXPECT_EQ(r.run.mesh.simplices, direct.mesh.simplices);
   EXPECT_EQ(r.vertices, 120);
   EXPECT_EQ(r.target_size, oo.target_size);
-  ASSERT_EQ(r.stages.size(), 2u);
-  for (const hot::StageTime& t : r.stages) EXPECT_GE(t.wall, 0) << t.stage;
+  // the job's stages, then the run's
+  std::vector<std::string> names;
+  for (const hot::StageTime& t : r.stages) {
+    names.push_back(t.stage);
+    EXPECT_GE(t.wall, 0) << t.stage;
+    EXPECT_GE(t.cpu, 0) << t.stage;
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"domain", "sampling", "start", "cvt", "hot", "refinement"}));
 }
 
 TEST(MeshingJob, SizeSetsTheVertexCountAndSaysSo) {

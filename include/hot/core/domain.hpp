@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -83,6 +84,11 @@ class Domain {
     (void)x;
     return 1;
   }
+  // The ref of a triangle between two regions at x (the interface's input ref).
+  virtual int interface_ref(const double* x) const { return face_ref(x); }
+  // The names of the refs it gives (Mesh::ref_names: (2, face ref) and (3, region) -> name), where the input named
+  // them (Gmsh physical groups).
+  virtual std::map<std::pair<int, int>, std::string> ref_names() const { return {}; }
   // What making the domain repaired or decided, for people (e.g. "oriented 12 triangles the other way round").
   virtual std::vector<std::string> notes() const { return {}; }
   // The features thinner than h (surface domains; the local feature size where it is below h), as (x, y, z,

@@ -11,6 +11,7 @@
 //   boundary_faces     : k * dim vertex indices of lower-dimensional elements listed by the file: the
 //                        triangles of a tet mesh, the edges of a triangle mesh (boundary or interface faces)
 //   boundary_face_refs : k reference tags of those faces (empty, or one per face)
+//   ref_names          : names of refs (Gmsh $PhysicalNames), face_volumes: the volumes a surface ref bounds
 // They do not enter any computation; an operation that renumbers vertices permutes vertex_refs and
 // renumbers boundary_faces with them.
 //
@@ -35,6 +36,11 @@ struct Mesh {
   std::vector<int> simplex_refs;        // m or empty
   std::vector<int> boundary_faces;      // k * dim indices
   std::vector<int> boundary_face_refs;  // k or empty
+  // Names of refs, where the format has them (Gmsh's $PhysicalNames): (dimension of the elements, ref) -> name.
+  std::map<std::pair<int, int>, std::string> ref_names;
+  // A Gmsh surface mesh of volumes ($Entities): the physical volumes each physical surface bounds (so that the
+  // volumes a surface domain's regions are can be named after them).
+  std::map<int, std::vector<int>> face_volumes;
 
   int num_vertices() const { return ambient_dim > 0 ? int(positions.size() / size_t(ambient_dim)) : 0; }
   int num_simplices() const { return int(simplices.size() / size_t(dim + 1)); }

@@ -468,7 +468,7 @@ void assign_face_refs(const Domain& domain, Mesh& mesh) {
     for (int v : value.first)
       for (int k = 0; k < 3; ++k) c[k] += mesh.point(v)[k] / 3;
     mesh.boundary_faces.insert(mesh.boundary_faces.end(), value.first.begin(), value.first.end());
-    mesh.boundary_face_refs.push_back(domain.face_ref(c));
+    mesh.boundary_face_refs.push_back(value.second == -1 ? domain.interface_ref(c) : domain.face_ref(c));
   }
 }
 
@@ -486,7 +486,10 @@ void assign_region_refs(const Domain& domain, Mesh& mesh) {
       mesh.simplex_refs[size_t(t)] = domain.region_of(c);
     }
   }
-  if (d == 3 && mesh.dim == 3 && domain.has_face_refs()) return assign_face_refs(domain, mesh);
+  if (d == 3 && mesh.dim == 3 && domain.has_face_refs()) {
+    mesh.ref_names = domain.ref_names();
+    return assign_face_refs(domain, mesh);
+  }
   if (d != 2 || mesh.dim != 2 || !domain.has_edge_refs()) return;
   // boundary edges: in one triangle; constraint edges: along a constraint
   std::map<std::pair<int, int>, int> uses;
