@@ -1,26 +1,36 @@
 // hot_mesh3: CGAL Mesh_3 tetrahedral meshes of the unit ball, of the cube [-1,1]^3 or of the inside of a closed
-// OFF surface, optionally with its sharp edges protected (Polyhedral_mesh_domain_with_features_3), optionally
-// optimised by CGAL's lloyd_optimize_mesh_3, odt_optimize_mesh_3, perturb_mesh_3, exude_mesh_3.
+// OFF surface, optionally with its sharp edges protected (Polyhedral_mesh_domain_with_features_3), or of a
+// polyhedral complex (several subdomains: Polyhedral_complex_mesh_domain_3), optionally optimised by CGAL's
+// lloyd_optimize_mesh_3, odt_optimize_mesh_3, perturb_mesh_3, exude_mesh_3.
 // The baselines users have today, kept in their own target (a Mesh_3 translation unit compiles slowly).
 //
-//   hot_mesh3 [--domain ball|box|FILE.off] [--size H] [--features] [--feature-angle DEG]
-//             [--optimize none|lloyd|odt|odt+exude|lloyd+exude|exude] [--iterations N] [--seed S] -o OUT.mesh
+//   hot_mesh3 [--domain ball|box|FILE.off|PATCHES] [--complex] [--size H] [--features] [--feature-angle DEG]
+//             [--edge-size-ratio R] [--optimize none|lloyd|odt|odt+exude|lloyd+exude|exude] [--iterations N]
+//             [--seed S] -o OUT.mesh
 // --features (box or OFF): detect_features(DEG) (default 60, CGAL's default) on the polyhedron and protect the
-// feature polylines with protecting balls, criteria edge_size = H: every feature edge of the surface is then a
-// chain of mesh edges, every corner a mesh vertex. --iterations 0 is CGAL's default: no limit (until convergence).
+// feature polylines with protecting balls, criteria edge_size = R H (R default 1; CGAL's
+// mesh_polyhedral_domain_with_features.cpp uses R = 0.5): every feature edge of the surface is then a chain of
+// mesh edges, every corner a mesh vertex. --iterations 0 is CGAL's default: no limit (until convergence).
+// --complex: --domain is a list of patches, one line "FILE.off FIRST SECOND" each (FILE relative to the list's
+// folder, '#' starts a comment): open or closed triangle surfaces, FIRST the subdomain behind the triangles'
+// normals, SECOND the one in front, 0 outside (CGAL's mesh_polyhedral_complex.cpp); detect_features(DEG) then
+// protects the sharp edges and the patches' borders (always on: --features is implied). Tetrahedra are written
+// with their subdomain as ref.
 // Writes OUT.mesh (Medit, vertices of the complex only; with --features also the feature Edges, ref = the
 // polyline, and the Corners) and OUT.sol (the regular triangulation's weights: the protecting balls' squared
 // radii, non-zero also after exude/perturb). Prints one JSON line: {"vertices":..,"tetrahedra":..,
 // "seconds_mesh":..,"seconds_optimize":..,"features":..}, with --features also "feature_polylines",
 // "feature_corners" (of the domain), "feature_edges" (of the complex), "feature_edges_lost" (complex edges that
 // are no edge of the output mesh after optimisation), "protecting_balls" (weighted vertices) and
-// "vertices_in_protecting_balls" (unweighted vertices strictly inside another vertex's protecting ball).
+// "vertices_in_protecting_balls" (unweighted vertices strictly inside another vertex's protecting ball); always
+// "subdomains" and "surface_patches" (distinct indices of the complex's tetrahedra and boundary facets).
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Labeled_mesh_domain_3.h>
 #include <CGAL/Mesh_complex_3_in_triangulation_3.h>
 #include <CGAL/Mesh_criteria_3.h>
 #include <CGAL/Mesh_triangulation_3.h>
 #include <CGAL/Mesh_polyhedron_3.h>
+#include <CGAL/Polyhedral_complex_mesh_domain_3.h>
 #include <CGAL/Polyhedral_mesh_domain_3.h>
 #include <CGAL/Polyhedral_mesh_domain_with_features_3.h>
 #include <CGAL/Polyhedron_3.h>
@@ -33,11 +43,13 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <iterator>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -70,7 +82,8 @@ template <class Domain>
 constexpr bool has_features = CGAL::Mesh_3::internal::Has_features<Domain>::value;
 
 template <class Domain>
-int run(const Domain& domain, double size, const std::string& optimize, int iterations, const std::string& out) {
+int run(const Domain& domain, double size, double edge_ratio, const std::string& optimize, int iterations,
+        const std::string& out) {
   using Tr = typename CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
   using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
   using Criteria = CGAL::Mesh_criteria_3<Tr>;
@@ -79,7 +92,7 @@ int run(const Domain& domain, double size, const std::string& optimize, int iter
   const auto t0 = std::chrono::steady_clock::now();
   C3t3 c3t3 = [&] {
     if constexpr (features) {
-      const Criteria criteria(p::edge_size = size, p::facet_angle = 25, p::facet_size = size,
+      const Criteria criteria(p::edge_size = edge_ratio * size, p::facet_angle = 25, p::facet_size = size,
                               p::facet_distance = size / 10, p::cell_radius_edge_ratio = 3, p::cell_size = size);
       return CGAL::make_mesh_3<C3t3>(domain, criteria, p::features(domain), p::no_perturb(), p::no_exude());
     } else {
@@ -173,11 +186,17 @@ int run(const Domain& domain, double size, const std::string& optimize, int iter
          << id[c->vertex(3)] + 1 << " " << c3t3.subdomain_index(c) << "\n";
   file << "End\n";
   solf << "End\n";
+  std::set<int> subdomains;
+  for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
+    subdomains.insert(int(c3t3.subdomain_index(c)));
+  std::set<typename C3t3::Surface_patch_index> patches;
+  for (auto f = c3t3.facets_in_complex_begin(); f != c3t3.facets_in_complex_end(); ++f)
+    patches.insert(c3t3.surface_patch_index(*f));
   std::printf("{\"vertices\": %zu, \"tetrahedra\": %zu, \"seconds_mesh\": %.3f, \"seconds_optimize\": %.3f, "
-              "\"features\": %s",
+              "\"features\": %s, \"subdomains\": %zu, \"surface_patches\": %zu",
               verts.size(), size_t(c3t3.number_of_cells_in_complex()),
               std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(),
-              features ? "true" : "false");
+              features ? "true" : "false", subdomains.size(), patches.size());
   if constexpr (features) {
     std::size_t polylines = 0, domain_corners = 0;
     domain.get_curves(Counter{&polylines});
@@ -217,14 +236,55 @@ bool make_polyhedron(const std::string& domain, Polyhedron& poly) {
   CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, polygons, poly);
   return true;
 }
+
+// The patches of a polyhedral complex: "FILE.off FIRST SECOND" per line. A patch's orientation is what tells
+// FIRST from SECOND: it is read as it is (no orient_polygon_soup, which may flip a whole patch).
+template <class Polyhedron>
+bool read_complex(const std::string& list, std::vector<Polyhedron>& patches, std::vector<std::pair<int, int>>& sides) {
+  std::ifstream in(list);
+  if (!in) {
+    std::cerr << "hot_mesh3: cannot read " << list << "\n";
+    return false;
+  }
+  const std::filesystem::path dir = std::filesystem::path(list).parent_path();
+  std::string line;
+  for (int lineno = 1; std::getline(in, line); ++lineno) {
+    line = line.substr(0, line.find('#'));
+    std::istringstream words(line);
+    std::string file;
+    int first = 0, second = 0;
+    if (!(words >> file)) continue;
+    if (!(words >> first >> second) || first < 0 || second < 0 || first == second) {
+      std::cerr << "hot_mesh3: " << list << ":" << lineno << ": expected FILE.off FIRST SECOND (two different subdomain indices >= 0)\n";
+      return false;
+    }
+    const std::string path = std::filesystem::path(file).is_absolute() ? file : (dir / file).string();
+    std::vector<Point> points;
+    std::vector<std::vector<std::size_t>> polygons;
+    Polyhedron poly;
+    if (!CGAL::IO::read_polygon_soup(path, points, polygons) ||
+        !CGAL::Polygon_mesh_processing::is_polygon_soup_a_polygon_mesh(polygons)) {
+      std::cerr << "hot_mesh3: " << list << ":" << lineno << ": cannot read " << path << " as an oriented triangle surface\n";
+      return false;
+    }
+    CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, polygons, poly);
+    patches.push_back(std::move(poly));
+    sides.emplace_back(first, second);
+  }
+  if (patches.empty()) {
+    std::cerr << "hot_mesh3: " << list << ": no patches\n";
+    return false;
+  }
+  return true;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string domain = "ball", optimize = "none", out = "out.mesh";
-  double size = 0.1, feature_angle = 60;
+  double size = 0.1, feature_angle = 60, edge_ratio = 1;
   int iterations = 100;
   unsigned seed = 1;
-  bool features = false;
+  bool features = false, complex = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -237,13 +297,16 @@ int main(int argc, char** argv) {
     if (a == "--domain") domain = next();
     else if (a == "--size") size = std::stod(next());
     else if (a == "--features") features = true;
+    else if (a == "--complex") complex = true;
+    else if (a == "--edge-size-ratio") edge_ratio = std::stod(next());
     else if (a == "--feature-angle") feature_angle = std::stod(next());
     else if (a == "--optimize") optimize = next();
     else if (a == "--iterations") iterations = std::stoi(next());
     else if (a == "--seed") seed = unsigned(std::stoul(next()));
     else if (a == "-o") out = next();
     else {
-      std::printf("usage: hot_mesh3 [--domain ball|box|FILE.off] [--size H] [--features] [--feature-angle DEG]\n"
+      std::printf("usage: hot_mesh3 [--domain ball|box|FILE.off|PATCHES] [--complex] [--size H] [--features]\n"
+                  "                 [--feature-angle DEG] [--edge-size-ratio R]\n"
                   "                 [--optimize none|lloyd|odt|exude|odt+exude|lloyd+exude]\n"
                   "                 [--iterations N (0: no limit)] [--seed S] -o OUT.mesh\n");
       return a == "--help" ? 0 : 1;
@@ -258,7 +321,17 @@ int main(int argc, char** argv) {
     using Domain = CGAL::Labeled_mesh_domain_3<K>;
     const Domain d = Domain::create_implicit_mesh_domain(unit_sphere, K::Sphere_3(CGAL::ORIGIN, 4.0),
                                                          CGAL::parameters::relative_error_bound = 1e-6);
-    return run(d, size, optimize, iterations, out);
+    return run(d, size, edge_ratio, optimize, iterations, out);
+  }
+  if (complex) {
+    using Polyhedron = CGAL::Mesh_polyhedron_3<K>::type;
+    using Domain = CGAL::Polyhedral_complex_mesh_domain_3<K, Polyhedron>;
+    std::vector<Polyhedron> patches;
+    std::vector<std::pair<int, int>> sides;
+    if (!read_complex(domain, patches, sides)) return 1;
+    Domain d(patches.begin(), patches.end(), sides.begin(), sides.end());
+    d.detect_features(feature_angle);  // the patches' borders too
+    return run(d, size, edge_ratio, optimize, iterations, out);
   }
   if (features) {
     using Polyhedron = CGAL::Mesh_polyhedron_3<K>::type;
@@ -267,12 +340,12 @@ int main(int argc, char** argv) {
     if (!make_polyhedron(domain, poly)) return 1;
     Domain d(poly);
     d.detect_features(feature_angle);
-    return run(d, size, optimize, iterations, out);
+    return run(d, size, edge_ratio, optimize, iterations, out);
   }
   using Polyhedron = CGAL::Polyhedron_3<K>;
   using Domain = CGAL::Polyhedral_mesh_domain_3<Polyhedron, K>;
   Polyhedron poly;
   if (!make_polyhedron(domain, poly)) return 1;
   const Domain d(poly);
-  return run(d, size, optimize, iterations, out);
+  return run(d, size, edge_ratio, optimize, iterations, out);
 }
