@@ -8,6 +8,7 @@
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Side_of_triangle_mesh.h>
@@ -44,6 +45,8 @@ using SM = CGAL::Surface_mesh<Point>;
 using Side = CGAL::Side_of_triangle_mesh<SM, K>;
 using Tree = Side::AABB_tree;
 using Tri = std::array<int, 3>;
+using Triangles = std::vector<K::Triangle_3>;
+using TriangleTree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>>>;
 
 std::string plural(size_t n, const char* one, const char* many) { return std::to_string(n) + " " + (n == 1 ? one : many); }
 
@@ -425,6 +428,10 @@ class SurfaceDomain final : public Domain {
     find_patches();
     convex_ = prep.components == 1 && locally_convex();
     if (volumes_ > 1) build_volume_tests();
+    if (!interfaces_.empty()) {
+      boundary_and_interfaces_ = tris_;
+      boundary_and_interfaces_.insert(boundary_and_interfaces_.end(), interfaces_.begin(), interfaces_.end());
+    }
     name_volumes(prep.face_volumes);
   }
 
@@ -459,15 +466,26 @@ class SurfaceDomain final : public Domain {
     const Point q = tree_.closest_point(query(x));
     out[0] = q.x(), out[1] = q.y(), out[2] = q.z();
   }
-  int patch_count() const override { return int(patch_trees_.size()); }
+  int patch_count() const override { return int(patch_trees_.size() + interface_patches_.size()); }
   int project_to_boundary_patch(const double* x, double* out) const override {
     const auto [q, face] = tree_.closest_point_and_primitive(query(x));
     out[0] = q.x(), out[1] = q.y(), out[2] = q.z();
     return patch_of_tri_[size_t(face)];
   }
   void project_to_patch(int patch, const double* x, double* out) const override {
-    const Point q = patch_trees_[size_t(patch)]->closest_point(query(x));
+    const size_t boundary = patch_trees_.size();
+    const Point q = size_t(patch) < boundary ? patch_trees_[size_t(patch)]->closest_point(query(x))
+                                             : interface_patches_[size_t(patch) - boundary].tree->closest_point(query(x));
     out[0] = q.x(), out[1] = q.y(), out[2] = q.z();
+  }
+  double interface_area() const override { return interface_area_; }
+  int nearest_interface(const double* x, double within2, double* q) const override {
+    if (!interface_tree_) return -1;
+    const auto [p, it] = interface_tree_->closest_point_and_primitive(query(x));
+    const double d2 = CGAL::squared_distance(p, Point(x[0], x[1], x[2]));
+    if (d2 > within2) return -1;
+    q[0] = p.x(), q[1] = p.y(), q[2] = p.z();
+    return interface_patch_of_[size_t(it - interface_triangles_.begin())];
   }
   std::vector<std::vector<double>> feature_curves() const override { return curve_points_; }
   // The volumes (regions of the domain) as refs of the tetrahedra, and the patches' refs for the boundary faces.
@@ -492,15 +510,9 @@ class SurfaceDomain final : public Domain {
   bool has_face_refs() const override { return true; }
   // The input ref of the nearest triangle between two volumes (0 without refs: a ref of its own, after the patches).
   int interface_ref(const double* x) const override {
-    const Point p = query(x);
-    double best = std::numeric_limits<double>::infinity();
-    int ref = 0;
-    for (size_t t = 0; t < interfaces_.size(); ++t) {
-      const Tri& f = interfaces_[t];
-      const double d2 = CGAL::squared_distance(p, K::Triangle_3(points_[size_t(f[0])], points_[size_t(f[1])], points_[size_t(f[2])]));
-      if (d2 < best) best = d2, ref = interface_refs_[t];
-    }
-    return ref != 0 ? ref : int(patch_ref_.size()) + 1;
+    double q[3];
+    const int patch = nearest_interface(x, std::numeric_limits<double>::infinity(), q);
+    return patch >= 0 ? patch_ref_[size_t(patch)] : face_ref(x);
   }
   int face_ref(const double* x) const override {
     double q[3];
@@ -526,16 +538,18 @@ class SurfaceDomain final : public Domain {
   std::vector<double> sample_boundary(int count, std::mt19937_64& rng) const override {
     std::vector<double> result;
     if (count <= 0) return result;
-    // spacing of `count` points in a hexagonal pattern over the area
-    const double h = std::sqrt(2.0 * area_ / (std::sqrt(3.0) * count));
+    // spacing of `count` points in a hexagonal pattern over the area (the interfaces' included)
+    const double h = std::sqrt(2.0 * (area_ + interface_area_) / (std::sqrt(3.0) * count));
     std::vector<Point> fixed = feature_samples(count, h);
     const size_t nfree = size_t(count) - std::min(size_t(count), fixed.size());
 
     // area-weighted random points
-    std::vector<double> cumulative(tris_.size());
+    // (the boundary's triangles, then the interfaces')
+    const std::vector<Tri>& sampled = interfaces_.empty() ? tris_ : boundary_and_interfaces_;
+    std::vector<double> cumulative(sampled.size());
     double acc = 0;
-    for (size_t t = 0; t < tris_.size(); ++t) {
-      const Tri& f = tris_[t];
+    for (size_t t = 0; t < sampled.size(); ++t) {
+      const Tri& f = sampled[t];
       acc += std::sqrt(CGAL::squared_area(points_[size_t(f[0])], points_[size_t(f[1])], points_[size_t(f[2])]));
       cumulative[t] = acc;
     }
@@ -544,27 +558,33 @@ class SurfaceDomain final : public Domain {
     // (measured on fandisk, 2,000 vertices: boundary edges of 6.4 target sizes along its fillets).
     constexpr size_t kCandidates = 6;
     std::vector<double> candidates;
+    std::vector<char> candidate_on_interface;
     candidates.reserve(3 * kCandidates * nfree);
     for (size_t i = 0; i < kCandidates * nfree; ++i) {
       const double u = uniform01(rng) * acc;
       const size_t t = std::min(size_t(std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin()),
-                                tris_.size() - 1);
+                                sampled.size() - 1);
       const double s = std::sqrt(uniform01(rng)), r = uniform01(rng);
-      const Point& a = points_[size_t(tris_[t][0])];
-      const Point& b = points_[size_t(tris_[t][1])];
-      const Point& c = points_[size_t(tris_[t][2])];
+      const Point& a = points_[size_t(sampled[t][0])];
+      const Point& b = points_[size_t(sampled[t][1])];
+      const Point& c = points_[size_t(sampled[t][2])];
       const Point p = CGAL::ORIGIN + ((1 - s) * (a - CGAL::ORIGIN) + s * (1 - r) * (b - CGAL::ORIGIN) +
                                       s * r * (c - CGAL::ORIGIN));
       candidates.insert(candidates.end(), {p.x(), p.y(), p.z()});
+      if (!interfaces_.empty()) candidate_on_interface.push_back(t >= tris_.size());
     }
     std::vector<double> fixed_flat;
     for (const Point& p : fixed) fixed_flat.insert(fixed_flat.end(), {p.x(), p.y(), p.z()});
-    const double r_max = std::sqrt(area_ / (2 * std::sqrt(3.0) * count));
-    std::vector<Point> pts = fixed;
+    const double r_max = std::sqrt((area_ + interface_area_) / (2 * std::sqrt(3.0) * count));
+    std::vector<Point> pts = fixed, inside;  // inside: the points on interfaces
     pts.reserve(fixed.size() + nfree);
-    for (int i : detail::eliminate_samples(candidates, fixed_flat, 3, int(nfree), r_max))
-      pts.emplace_back(candidates[size_t(3 * i)], candidates[size_t(3 * i + 1)], candidates[size_t(3 * i + 2)]);
-    relax(pts, fixed.size(), h);
+    for (int i : detail::eliminate_samples(candidates, fixed_flat, 3, int(nfree), r_max)) {
+      const Point p(candidates[size_t(3 * i)], candidates[size_t(3 * i + 1)], candidates[size_t(3 * i + 2)]);
+      (size_t(i) < candidate_on_interface.size() && candidate_on_interface[size_t(i)] ? inside : pts).push_back(p);
+    }
+    relax(pts, fixed.size(), h, [&](const Point& p) { return tree_.closest_point(p); });
+    if (!inside.empty()) relax(inside, 0, h, [&](const Point& p) { return interface_tree_->closest_point(p); });
+    pts.insert(pts.end(), inside.begin(), inside.end());
     result.reserve(3 * pts.size());
     for (const Point& p : pts) result.insert(result.end(), {p.x(), p.y(), p.z()});
     return result;
@@ -589,11 +609,15 @@ class SurfaceDomain final : public Domain {
       return nrm / std::sqrt(nrm.squared_length());
     };
     std::map<int, std::vector<int>> adj;  // feature graph
-    // sharp edges, and the edges between patches of different input refs (CAD faces, physical surfaces)
+    // sharp edges, the edges between patches of different input refs (CAD faces, physical surfaces), and those
+    // where an interface between two volumes meets the boundary
     auto different_refs = [&](int t0, int t1) { return !refs_.empty() && refs_[size_t(t0)] != refs_[size_t(t1)]; };
+    std::set<std::pair<int, int>> interface_edges;
+    for (const Tri& f : interfaces_)
+      for (int k = 0; k < 3; ++k) interface_edges.insert(std::minmax(f[size_t(k)], f[size_t((k + 1) % 3)]));
     for (const auto& [e, ts] : edge_tris) {
       if (ts.size() != 2) continue;
-      if (different_refs(ts[0], ts[1]) || normal(ts[0]) * normal(ts[1]) < cos_bound) {
+      if (different_refs(ts[0], ts[1]) || interface_edges.count(e) || normal(ts[0]) * normal(ts[1]) < cos_bound) {
         feature_edges_.insert(e);
         adj[e.first].push_back(e.second);
         adj[e.second].push_back(e.first);
@@ -740,8 +764,9 @@ class SurfaceDomain final : public Domain {
     pts.reserve(points_.size() * 3);
     for (const Point& p : points_) pts.insert(pts.end(), {p.x(), p.y(), p.z()});
     std::vector<int> tris;
-    tris.reserve(tris_.size() * 3);
+    tris.reserve((tris_.size() + interfaces_.size()) * 3);
     for (const Tri& t : tris_) tris.insert(tris.end(), t.begin(), t.end());
+    for (const Tri& t : interfaces_) tris.insert(tris.end(), t.begin(), t.end());  // their distances too
     grid_ = detail::SurfaceGrid(pts, tris, lo_.data(), hi_.data(), tol_, kGridCells,
                                 [this](const double* x) { return exactly_contains(x); });
   }
@@ -781,6 +806,60 @@ class SurfaceDomain final : public Domain {
       tree->accelerate_distance_queries();
       patch_trees_.push_back(std::move(tree));
     }
+    find_interface_patches();
+  }
+
+  // The interfaces' patches (numbered after the boundary's): the interface triangles connected across edges
+  // that no other triangle shares, of one input ref; an AABB tree each, and one over them all.
+  struct InterfacePatch {
+    Triangles triangles;
+    std::unique_ptr<TriangleTree> tree;
+  };
+  void find_interface_patches() {
+    if (interfaces_.empty()) return;
+    std::map<std::pair<int, int>, std::vector<int>> edge_tris;
+    for (size_t t = 0; t < interfaces_.size(); ++t)
+      for (int k = 0; k < 3; ++k) edge_tris[std::minmax(interfaces_[t][size_t(k)], interfaces_[t][size_t((k + 1) % 3)])].push_back(int(t));
+    std::vector<int> local(interfaces_.size(), -1);
+    int count = 0;
+    for (size_t seed = 0; seed < interfaces_.size(); ++seed) {
+      if (local[seed] >= 0) continue;
+      local[seed] = count;
+      std::vector<int> stack{int(seed)};
+      while (!stack.empty()) {
+        const int t = stack.back();
+        stack.pop_back();
+        for (int k = 0; k < 3; ++k) {
+          const auto& across = edge_tris[std::minmax(interfaces_[size_t(t)][size_t(k)], interfaces_[size_t(t)][size_t((k + 1) % 3)])];
+          if (across.size() != 2) continue;
+          for (int o : across)
+            if (local[size_t(o)] < 0 && interface_refs_[size_t(o)] == interface_refs_[size_t(t)])
+              local[size_t(o)] = count, stack.push_back(o);
+        }
+      }
+      ++count;
+    }
+    interface_patches_.resize(size_t(count));
+    const int first = int(patch_trees_.size());
+    for (size_t t = 0; t < interfaces_.size(); ++t) {
+      const Tri& f = interfaces_[t];
+      const K::Triangle_3 tri(points_[size_t(f[0])], points_[size_t(f[1])], points_[size_t(f[2])]);
+      interface_patches_[size_t(local[t])].triangles.push_back(tri);
+      interface_triangles_.push_back(tri);
+      interface_patch_of_.push_back(first + local[t]);
+      interface_area_ += std::sqrt(tri.squared_area());
+    }
+    for (int k = 0; k < count; ++k) {
+      InterfacePatch& ip = interface_patches_[size_t(k)];
+      ip.tree = std::make_unique<TriangleTree>(ip.triangles.begin(), ip.triangles.end());
+      ip.tree->accelerate_distance_queries();
+      int ref = 0;
+      for (size_t t = 0; t < interfaces_.size(); ++t)
+        if (local[t] == k) ref = interface_refs_[t];
+      patch_ref_.push_back(ref != 0 ? ref : first + k + 1);
+    }
+    interface_tree_ = std::make_unique<TriangleTree>(interface_triangles_.begin(), interface_triangles_.end());
+    interface_tree_->accelerate_distance_queries();
   }
 
   // Corners (all of them, up to `count`: a corner without a vertex is a feature lost), then points along the
@@ -798,7 +877,8 @@ class SurfaceDomain final : public Domain {
   }
 
   // Repulsion among the points (the first `nfixed` stay), each move projected back onto the surface.
-  void relax(std::vector<Point>& pts, size_t nfixed, double h) const {
+  template <class Onto>
+  void relax(std::vector<Point>& pts, size_t nfixed, double h, const Onto& onto) const {
     if (pts.size() <= nfixed || !(h > 0)) return;
     const double R = 1.6 * h;
     auto cell = [&](const Point& p, int i) { return static_cast<long long>(std::floor((p[i] - lo_[size_t(i)]) / R)); };
@@ -839,9 +919,9 @@ class SurfaceDomain final : public Domain {
         if (curves_.size() > 0) {
           double q[3], d2 = 0;
           const double x[3] = {p.x(), p.y(), p.z()};
-          curves_.nearest(x, q, &d2);
+          const int near = curves_.nearest(x, q, &d2, R * R);
           const double dist = std::sqrt(d2);
-          if (dist < R && dist > 0) {
+          if (near >= 0 && dist < R && dist > 0) {
             const double w = 1.0 - dist / R;
             d = d + (2 * w * w / dist) * Vec(x[0] - q[0], x[1] - q[1], x[2] - q[2]);
           }
@@ -849,7 +929,7 @@ class SurfaceDomain final : public Domain {
         Vec step = 0.5 * h * d;
         const double len = std::sqrt(step.squared_length());
         if (len > 0.5 * h) step = (0.5 * h / len) * step;
-        next[i] = tree_.closest_point(p + step);
+        next[i] = onto(p + step);
       }
       std::swap(pts, next);
     }
@@ -875,6 +955,7 @@ class SurfaceDomain final : public Domain {
   std::vector<Tri> tris_;
   std::vector<int> refs_, volume_of_;  // per triangle: its input ref (or none), the volume it bounds
   std::vector<Tri> interfaces_;        // triangles between two volumes
+  std::vector<Tri> boundary_and_interfaces_;  // (sampled together; empty without interfaces)
   std::vector<std::array<int, 2>> interface_volumes_;
   std::vector<int> interface_refs_;
   std::vector<std::string> notes_;
@@ -1041,6 +1122,11 @@ class SurfaceDomain final : public Domain {
   std::set<std::pair<int, int>> feature_edges_;  // mesh edges (a < b) along the features
   std::vector<int> patch_of_tri_;
   std::vector<std::unique_ptr<Tree>> patch_trees_;
+  std::vector<InterfacePatch> interface_patches_;
+  Triangles interface_triangles_;
+  std::vector<int> interface_patch_of_;  // per interface triangle: its patch
+  std::unique_ptr<TriangleTree> interface_tree_;
+  double interface_area_ = 0;
 };
 
 }  // namespace

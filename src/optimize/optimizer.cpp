@@ -373,15 +373,20 @@ class Pipeline {
     }
   }
   struct RefineQuality {
-    int hidden = 0, missing = 0;
+    int hidden = 0, missing = 0;  // missing: chain edges, and faces between two volumes off their interface
     double longest = 0;  // the longest edge over its target size
   };
-  // missing: the mesh's missing chain edges when known (refinement_points measured them), else measured
+  // missing: the mesh's missing chain edges and faces off an interface when known (refinement_points measured
+  // them), else measured
   RefineQuality refine_quality(int missing = -1) const {
     RefineQuality q;
     const Mesh& mesh = s_.mesh.rt.mesh;
     q.hidden = int(s_.mesh.rt.hidden.size());
-    q.missing = missing >= 0 ? missing : measure_features(s_.domain, mesh).missing_edges;
+    if (missing < 0) {
+      const FeatureFidelity f = measure_features(s_.domain, mesh);
+      missing = f.missing_edges + int(f.off_interface.size());
+    }
+    q.missing = missing;
     q.longest = longest_edge_over_target(mesh, options_.sizing, options_.target_size);
     return q;
   }
@@ -423,7 +428,8 @@ class Pipeline {
                                                                  options_.target_size, options_.refine_ratio);
     const std::vector<pipeline::RefineAction> actions = pipeline::refine_actions(r, s_.vertices);
     if (actions.empty()) return false;
-    round_start_ = {s_.vertices.snapshot(), result_.refined_vertices, refine_quality(r.missing_chain_edges)};
+    round_start_ = {s_.vertices.snapshot(), result_.refined_vertices,
+                    refine_quality(r.missing_chain_edges + r.off_interface_faces)};
     const int n0 = s_.count();
     const double e0 = s_.current.energy;
     bool changed = false;

@@ -55,7 +55,9 @@ VertexInfo vertex_info(const RestrictedTriangulation& rt) {
 }
 
 Strata::Strata(const Domain& domain, std::span<const double> x, const VertexInfo& info, std::span<const char> frozen)
-    : curves_(domain.dim(), domain.feature_curves()), interior_curves_(domain.interior_curve_length() > 0) {
+    : curves_(domain.dim(), domain.feature_curves()),
+      interior_curves_(domain.interior_curve_length() > 0),
+      interfaces_(domain.interface_area() > 0) {
   const int d = domain.dim(), n = int(x.size() / size_t(d));
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
@@ -81,6 +83,13 @@ Strata::Strata(const Domain& domain, std::span<const double> x, const VertexInfo
       index_[size_t(i)] = curve;
       continue;
     }
+    // on an interface between two volumes (3D): a patch vertex of it
+    const int interface = interfaces_ ? domain.nearest_interface(p, tol2, q) : -1;
+    if (interface >= 0) {
+      kind_[size_t(i)] = Stratum::patch;
+      index_[size_t(i)] = interface;
+      continue;
+    }
     const int patch = domain.project_to_boundary_patch(p, q);
     if (squared_distance(p, q, d) > tol2) continue;
     kind_[size_t(i)] = Stratum::patch;
@@ -102,6 +111,16 @@ void Strata::project(const Domain& domain, int i, const double* p, double* q, bo
       return;
     }
   }
+}
+
+int Strata::join_interface(const Domain& domain, int i, const double* p, double spacing) {
+  if (!interfaces_ || kind(i) != Stratum::interior || kind_.empty() || !std::isfinite(spacing)) return -1;
+  double q[3];
+  const int patch = domain.nearest_interface(p, (kJoinCurve * spacing) * (kJoinCurve * spacing), q);
+  if (patch < 0) return -1;
+  kind_[size_t(i)] = Stratum::patch;
+  index_[size_t(i)] = patch;
+  return patch;
 }
 
 int Strata::join_curve(int i, const double* p, double spacing) {
@@ -164,8 +183,10 @@ int reproject(const Domain& domain, const RestrictedTriangulation& rt, const Ver
   int moved = 0;
   for (int i = 0; i < n; ++i) {
     // curve and patch vertices are always on their stratum; patch vertices near a curve join it
-    if (strata && (strata->kind(i) == Stratum::patch || strata->kind(i) == Stratum::interior) && !is_frozen(frozen, i))
+    if (strata && (strata->kind(i) == Stratum::patch || strata->kind(i) == Stratum::interior) && !is_frozen(frozen, i)) {
       strata->join_curve(i, x.data() + size_t(i) * size_t(d), info.spacing[size_t(i)]);
+      strata->join_interface(domain, i, x.data() + size_t(i) * size_t(d), info.spacing[size_t(i)]);
+    }
     if (strata && (strata->kind(i) == Stratum::curve || strata->kind(i) == Stratum::patch)) project[size_t(i)] = 1;
     if (!project[size_t(i)] || is_frozen(frozen, i)) continue;
     double* p = x.data() + size_t(i) * size_t(d);
@@ -558,6 +579,16 @@ RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const
     curves.point_at(m.curve, arc, p);
     add(p, m.a, m.b, 0.25, true, std::min(size_at(p), std::sqrt(squared_distance(mesh.point(m.a), mesh.point(m.b), d))));
   }
+  // faces between two volumes off their interface: the interface's point nearest the face's centroid (a vertex
+  // near it is moved there instead, as for a chain edge)
+  for (const auto& f : features.off_interface) {
+    double c[3] = {0, 0, 0}, q[3];
+    for (int v : f.v)
+      for (int k = 0; k < d; ++k) c[k] += mesh.point(v)[k] / 3;
+    if (domain.nearest_interface(c, std::numeric_limits<double>::infinity(), q) < 0) continue;
+    add(q, f.v[0], f.v[1], 0.25, true, size_at(q));
+  }
+  out.off_interface_faces = int(features.off_interface.size());
   const std::vector<std::pair<double, std::pair<int, int>>> long_edges = edges_over(mesh, size_at, ratio);
   out.long_edges = int(long_edges.size());
   auto on_boundary = [&](const double* x) {

@@ -3,6 +3,7 @@
 // (Triangle .poly, a file of vertex coordinates for a simple polygon, feature polylines): hot/io/domain.hpp.
 // The inside of closed triangle surfaces in R^3 needs CGAL: hot/cgal/domain.hpp (make_mesh_domain, and
 // make_domain over every kind).
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -86,6 +87,16 @@ class Domain {
   }
   // The ref of a triangle between two regions at x (the interface's input ref).
   virtual int interface_ref(const double* x) const { return face_ref(x); }
+  // Interfaces (3D surface domains of several volumes: the surfaces between two of them, inside the domain). They
+  // are patches too, numbered after the boundary's (patch_count() counts both, project_to_patch projects onto
+  // either): the optimiser keeps vertices on them as on the boundary, and the mesh conforms to them.
+  // interface_area: their total area (sampled with the boundary); nearest_interface: the patch of the interface
+  // point closest to x and that point (q), or -1 when there is none within sqrt(within2).
+  virtual double interface_area() const { return 0; }
+  virtual int nearest_interface(const double* x, double within2, double* q) const {
+    (void)x, (void)within2, (void)q;
+    return -1;
+  }
   // The names of the refs it gives (Mesh::ref_names: (2, face ref) and (3, region) -> name), where the input named
   // them (Gmsh physical groups).
   virtual std::map<std::pair<int, int>, std::string> ref_names() const { return {}; }
@@ -171,6 +182,16 @@ struct FeatureFidelity {
     double arc_a, arc_b;
   };
   std::vector<MissingChainEdge> missing;
+  // Interfaces between volumes (3D, Domain::interface_area): their area, the area of the mesh's triangles between
+  // tetrahedra of different volumes (region_of at their centroids), and those of these triangles that are off the
+  // interface (a vertex farther than 1e-9 of the diagonal from it: the mesh does not conform there), each with a
+  // tetrahedron on either side.
+  double interface_area = 0, interface_mesh_area = 0;
+  struct OffInterfaceFace {
+    std::array<int, 3> v;
+    int tet_a, tet_b;
+  };
+  std::vector<OffInterfaceFace> off_interface;
 };
 FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh);
 

@@ -17,6 +17,8 @@ struct MeshStats {
   int hidden_vertices = 0;      // vertices referenced by no simplex
   int boundary_facets = 0;      // (d-1)-faces with one coface
   int nonmanifold_facets = 0;   // (d-1)-faces with more than two cofaces
+  int boundary_patches = 0;     // distinct non-zero refs of the boundary faces (Mesh::boundary_face_refs)
+  int subdomains = 1;           // distinct refs of the top simplices (1 without refs)
   MeshDefects defects;          // inverted, duplicated, folded, overlapping simplices (mesh.hpp): a wrong |M| when any
   double volume = 0;            // |M|
   int outcentered = 0;          // top simplices whose weighted circumcentre has a barycentric coordinate < -1e-12

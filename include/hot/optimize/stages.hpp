@@ -63,12 +63,16 @@ class Strata {
   // otherwise keep out of the regular triangulation. Where the curves are inside the domain (2D constraints),
   // interior vertices join them the same way.
   int join_curve(int i, const double* p, double spacing);
+  // An interior vertex that came within kJoinCurve of its spacing of an interface between two volumes (3D)
+  // joins it as a patch vertex (returns the patch, or -1): so the mesh conforms to the interface.
+  int join_interface(const Domain& domain, int i, const double* p, double spacing);
 
  private:
   std::vector<Stratum> kind_;
   std::vector<int> index_;  // curve or patch
   FeatureCurves curves_;
   bool interior_curves_ = false;  // the curves are inside the domain (2D), not on its boundary
+  bool interfaces_ = false;       // the domain has interfaces between volumes (3D)
 };
 
 // Reprojection rules of Section 4.1 on the triangulation of the current positions x: a vertex goes onto the
@@ -156,6 +160,7 @@ struct RefinementPoints {
   std::vector<double> snap_points;  // dim coordinates per snap
   int long_edges = 0;          // edges over the ratio (before the skipping)
   int missing_chain_edges = 0;
+  int off_interface_faces = 0;  // faces between two volumes off their interface (FeatureFidelity::off_interface)
 };
 RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const SizingField* sizing, double target,
                                    double ratio);

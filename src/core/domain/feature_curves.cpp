@@ -411,6 +411,48 @@ void measure_chain(const FeatureCurves& curves, int c, const Mesh& mesh, const s
 
 }  // namespace
 
+namespace {
+
+// The triangles between tetrahedra of different volumes: their area, and those off the domain's interfaces.
+void measure_interfaces(const Domain& domain, const Mesh& mesh, double tol2, FeatureFidelity& out) {
+  const int m = mesh.num_simplices();
+  out.interface_area = domain.interface_area();
+  std::vector<int> region(static_cast<size_t>(m));
+  for (int t = 0; t < m; ++t) {
+    double c[3] = {0, 0, 0};
+    for (int a = 0; a < 4; ++a)
+      for (int k = 0; k < 3; ++k) c[k] += mesh.point(mesh.simplex(t)[a])[k] / 4;
+    region[size_t(t)] = domain.region_of(c);
+  }
+  std::map<std::array<int, 3>, int> first;
+  std::vector<signed char> on(size_t(mesh.num_vertices()), -1);
+  auto on_interface = [&](int v) {
+    if (on[size_t(v)] < 0) {
+      double q[3];
+      on[size_t(v)] = domain.nearest_interface(mesh.point(v), tol2, q) >= 0 ? 1 : 0;
+    }
+    return on[size_t(v)] == 1;
+  };
+  for (int t = 0; t < m; ++t) {
+    const int* v = mesh.simplex(t);
+    for (int skip = 0; skip < 4; ++skip) {
+      std::array<int, 3> f;
+      for (int a = 0, k = 0; a < 4; ++a)
+        if (a != skip) f[size_t(k++)] = v[a];
+      std::sort(f.begin(), f.end());
+      const auto [it, fresh] = first.try_emplace(f, t);
+      if (fresh || region[size_t(it->second)] == region[size_t(t)]) continue;
+      const double *a = mesh.point(f[0]), *b = mesh.point(f[1]), *c = mesh.point(f[2]);
+      const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+      const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+      out.interface_mesh_area += 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      if (!on_interface(f[0]) || !on_interface(f[1]) || !on_interface(f[2])) out.off_interface.push_back({f, it->second, t});
+    }
+  }
+}
+
+}  // namespace
+
 FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
   FeatureFidelity out;
   const int d = domain.dim(), n = mesh.num_vertices();
@@ -431,6 +473,7 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
   std::vector<char> on_curve(size_t(n), 0);
   for (int c = 0; c < curves.size(); ++c) measure_chain(curves, c, mesh, me.edges, boundary, is_corner, tol2, on_curve, out);
   out.curve_vertices = int(std::accumulate(on_curve.begin(), on_curve.end(), 0));
+  if (d == 3 && mesh.dim == 3 && domain.interface_area() > 0) measure_interfaces(domain, mesh, tol2, out);
   return out;
 }
 

@@ -13,13 +13,16 @@ namespace hot {
 namespace {
 
 // Lattice points of spacing a (hexagonal in 2D, edge a; body-centred cubic in 3D, cube side a) inside the
-// domain and at least `gap` from its boundary; each with its distance to the boundary.
+// domain and at least `gap` from its boundary; each with its distance to the boundary (`distances`; else only
+// the points, the distance measured only where the domain's lower bound of it does not clear the gap: the
+// searches for the spacing count points).
 struct LatticePoints {
   std::vector<double> points;
   std::vector<double> distance;
+  size_t size() const { return points.size(); }
 };
 
-LatticePoints lattice_points(const Domain& domain, double a, const double* offset, double gap) {
+LatticePoints lattice_points(const Domain& domain, double a, const double* offset, double gap, bool distances) {
   const int d = domain.dim();
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
@@ -27,10 +30,18 @@ LatticePoints lattice_points(const Domain& domain, double a, const double* offse
   const detail::StrataClearance clearance(domain);
   auto consider = [&](const double* p) {
     if (!domain.contains(p)) return;
+    if (!distances && domain.interior_curve_length() == 0 && domain.boundary_distance_lower_bound(p) >= gap) {
+      out.points.push_back(p[0]);  // counted (one coordinate: the count is all the search needs)
+      return;
+    }
     const double dist = std::sqrt(clearance.squared(p));
     if (dist < gap) return;
-    out.points.insert(out.points.end(), p, p + d);
-    out.distance.push_back(dist);
+    if (distances) {
+      out.points.insert(out.points.end(), p, p + d);
+      out.distance.push_back(dist);
+    } else {
+      out.points.push_back(p[0]);
+    }
   };
   if (d == 2) {
     const double dy = a * std::sqrt(3.0) / 2;
@@ -89,18 +100,19 @@ std::vector<double> lattice_sample_domain(const Domain& domain, int count, std::
   auto gap_of = [&](double spacing) { return dim == 2 ? boundary_gap : 0.5 * spacing; };
   // Spacing that gives at least `interior` lattice points: a few secant steps on the count, then shrink.
   double a = dim == 2 ? std::sqrt(2 * V / (std::sqrt(3.0) * double(interior))) : std::cbrt(2 * V / double(interior));
-  LatticePoints lp = lattice_points(domain, a, offset, gap_of(a));
-  for (int it = 0; it < 8 && lp.distance.size() != size_t(interior); ++it) {
-    const double ratio = std::max<double>(1.0, double(lp.distance.size())) / double(interior);
+  size_t found = lattice_points(domain, a, offset, gap_of(a), false).size();
+  for (int it = 0; it < 8 && found != size_t(interior); ++it) {
+    const double ratio = std::max<double>(1.0, double(found)) / double(interior);
     a *= std::pow(ratio, 1.0 / dim);
-    lp = lattice_points(domain, a, offset, gap_of(a));
+    found = lattice_points(domain, a, offset, gap_of(a), false).size();
   }
-  for (int it = 0; it < 200 && long(lp.distance.size()) < interior; ++it) {
+  for (int it = 0; it < 200 && long(found) < interior; ++it) {
     a *= 0.995;
-    lp = lattice_points(domain, a, offset, gap_of(a));
+    found = lattice_points(domain, a, offset, gap_of(a), false).size();
   }
-  if (long(lp.distance.size()) < interior)
+  if (long(found) < interior)
     throw GeometryError("could not fill the inside of domain " + domain.name() + " with a lattice");
+  const LatticePoints lp = lattice_points(domain, a, offset, gap_of(a), true);
   // Surplus: drop the lattice points nearest to the boundary (the layer the boundary samples fill anyway).
   std::vector<size_t> order(lp.distance.size());
   std::iota(order.begin(), order.end(), size_t(0));

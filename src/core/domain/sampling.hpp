@@ -10,11 +10,13 @@
 namespace hot::detail {
 
 // The measure Domain::sample_boundary spreads its points over: the boundary, and the curves inside the domain
-// (2D constraints).
-inline double sampled_boundary_measure(const Domain& domain) { return domain.boundary_measure() + domain.interior_curve_length(); }
+// (2D constraints) or the interfaces between its volumes (3D).
+inline double sampled_boundary_measure(const Domain& domain) {
+  return domain.boundary_measure() + domain.interior_curve_length() + domain.interface_area();
+}
 
-// Squared distance from a point to the boundary or, when nearer, to a curve inside the domain (2D): the
-// clearance interior samples keep from the strata that have samples of their own.
+// Squared distance from a point to the boundary or, when nearer, to a curve inside the domain (2D) or an
+// interface (3D): the clearance interior samples keep from the strata that have samples of their own.
 class StrataClearance {
  public:
   explicit StrataClearance(const Domain& domain)
@@ -29,12 +31,18 @@ class StrataClearance {
       inner_.nearest(p, q, &t);
       s = std::min(s, t);
     }
+    if (interfaces_ && domain_.nearest_interface(p, s, q) >= 0) {
+      double t = 0;
+      for (int c = 0; c < d; ++c) t += (p[c] - q[c]) * (p[c] - q[c]);
+      s = std::min(s, t);
+    }
     return s;
   }
 
  private:
   const Domain& domain_;
   FeatureCurves inner_;
+  bool interfaces_ = domain_.interface_area() > 0;
 };
 
 // Throws hot::Error when `count` is below dim + 1.

@@ -4,6 +4,7 @@
 #include "hot/core/stats.hpp"
 
 #include <algorithm>
+#include <set>
 #include <cstdio>
 #include <limits>
 #include <cmath>
@@ -31,6 +32,12 @@ MeshStats mesh_stats(MeshGeometry& geometry, const StatsOptions& options) {
   st.vertices = mesh.num_vertices();
   st.simplices = mesh.num_simplices();
   st.hidden_vertices = count_unreferenced_vertices(mesh);
+  {  // the boundary patches and subdomains the refs name (a mesh without refs: one subdomain, no patch)
+    std::set<int> patches(mesh.boundary_face_refs.begin(), mesh.boundary_face_refs.end()), volumes(mesh.simplex_refs.begin(), mesh.simplex_refs.end());
+    patches.erase(0);
+    st.boundary_patches = int(patches.size());
+    st.subdomains = std::max(1, int(volumes.size()));
+  }
   const Complex& cx = geometry.complex();
   const PrimalDual& g = geometry.primal_dual();
   st.volume = g.volume;
@@ -134,6 +141,8 @@ nlohmann::json to_json(const MeshStats& st) {
           {"simplices", st.simplices},
           {"hidden_vertices", st.hidden_vertices},
           {"boundary_facets", st.boundary_facets},
+          {"boundary_patches", st.boundary_patches},
+          {"subdomains", st.subdomains},
           {"nonmanifold_facets", st.nonmanifold_facets},
           {"inverted", st.defects.inverted},
           {"duplicated", st.defects.duplicated},
@@ -175,6 +184,7 @@ std::string to_table(const MeshStats& st, const std::string& title) {
   row(st.dim == 3 ? "tetrahedra" : "triangles", std::to_string(st.simplices));
   row(st.dim == 3 ? "volume |M|" : "area |M|", num(st.volume));
   row("boundary facets", std::to_string(st.boundary_facets));
+  row("boundary patches / subdomains", std::to_string(st.boundary_patches) + " / " + std::to_string(st.subdomains));
   if (st.nonmanifold_facets) row("NON-MANIFOLD facets", std::to_string(st.nonmanifold_facets));
   if (st.defects.any()) row("NOT AN EMBEDDING", st.defects.describe(st.dim) + ": |M| and the dual are not meaningful");
   row("weights", "[" + num(st.min_weight) + ", " + num(st.max_weight) + "]");
@@ -217,7 +227,7 @@ nlohmann::json to_json(const FeatureFidelity& f, const Mesh& mesh) {
                        {"b", m.b},
                        {"from", std::vector<double>(mesh.point(m.a), mesh.point(m.a) + mesh.ambient_dim)},
                        {"to", std::vector<double>(mesh.point(m.b), mesh.point(m.b) + mesh.ambient_dim)}});
-  return {{"curves", f.curves},
+  nlohmann::json j = {{"curves", f.curves},
           {"corners", f.corners},
           {"corners_kept", f.corners_kept},
           {"curve_vertices", f.curve_vertices},
@@ -228,6 +238,11 @@ nlohmann::json to_json(const FeatureFidelity& f, const Mesh& mesh) {
           {"hausdorff_relative", f.diagonal > 0 ? f.hausdorff / f.diagonal : 0.0},
           {"longest_chain_edge", f.longest_chain_edge},
           {"longest_edge", f.longest_edge}};
+  if (f.interface_area > 0)  // a domain of several volumes: how well the mesh conforms to their interfaces
+    j["interfaces"] = {{"area", f.interface_area},
+                       {"mesh_area", f.interface_mesh_area},
+                       {"faces_off", int(f.off_interface.size())}};
+  return j;
 }
 
 nlohmann::json to_json(const SizingConformity& c, const SizingField& field) {
