@@ -373,7 +373,7 @@ std::string checksum_comment(const std::string& partner_name, std::uint64_t chec
   return "# hot: written with " + partner_name + " fnv1a64=" + hex + "\n";
 }
 
-bool find_checksum_comment(std::string_view text, std::uint64_t& checksum) {
+bool find_checksum_comment(std::string_view text, std::uint64_t& checksum, std::string* partner) {
   // only the file's leading comment lines are searched (where checksum_comment puts it)
   size_t pos = 0;
   while (pos < text.size()) {
@@ -390,6 +390,8 @@ bool find_checksum_comment(std::string_view text, std::uint64_t& checksum) {
     const auto r = std::from_chars(line.data() + at + 9, line.data() + at + 9 + 16, v, 16);
     if (r.ec != std::errc()) continue;
     checksum = v;
+    const size_t name = first + 20;  // after "# hot: written with "
+    if (partner) *partner = std::string(line.substr(name, at > name ? at - name : 0));
     return true;
   }
   return false;

@@ -1,7 +1,9 @@
 // read_mesh / write_mesh: format dispatch by (case-insensitive) extension, and weights.
 //
 // Weights of a read mesh come from, in this order: ReadOptions::weights_file; the format itself (the
-// first .node attribute); the sibling X.sol of the mesh file when it exists; otherwise they are all zero.
+// first .node attribute, msh $NodeData, vtu point data); the sibling X.sol of the mesh file when it exists and
+// is not one that hot wrote with another file of the same stem (X.mesh's, beside the X.stl it was made from);
+// otherwise they are all zero.
 // A read mesh therefore always has one weight per vertex.
 #include <cstdint>
 #include <filesystem>
@@ -109,11 +111,23 @@ Mesh read_mesh(const std::string& path, const ReadOptions& options) {
   if (!options.weights_file.empty()) {
     mesh.weights = read_weights(options.weights_file, n);
   } else if (!result.has_weights) {
+    // A sibling .sol that hot wrote with another file of the same stem (the part.sol of part.mesh beside the
+    // part.stl it was meshed from) is not this file's: zero weights. One written with this file's name but
+    // another content is the other half of an interrupted write (or an edited file), one naming a file of another
+    // stem was renamed or copied: both refused.
     const std::string sol = sibling_path(path, ".sol");
-    if (path_exists(sol)) {
-      const std::string sol_text = read_file_contents(sol);
-      std::uint64_t recorded = 0;
-      if (find_checksum_comment(sol_text, recorded) && recorded != content_checksum(content))
+    std::string sol_text, partner;
+    std::uint64_t recorded = 0;
+    bool ours = path_exists(sol);
+    if (ours) {
+      sol_text = read_file_contents(sol);
+      // another file of the same stem: its .sol; any other name (a renamed or copied .sol): checked, and refused
+      const bool named = find_checksum_comment(sol_text, recorded, &partner);
+      ours = !named || std::filesystem::path(partner).stem() != std::filesystem::path(path).stem() ||
+             partner == file_name(path);
+    }
+    if (ours) {
+      if (!partner.empty() && recorded != content_checksum(content))
         throw InputError(sol, 0, pair_mismatch_message(path, sol, recorded));
       mesh.weights = parse_sol(sol, sol_text, n);
     } else {

@@ -182,7 +182,8 @@ std::uint64_t content_checksum(std::string_view bytes);
 // The comment line that records it ("# hot: written with NAME fnv1a64=0123456789abcdef\n"), and the value
 // read back from a file's text (false when the file has none: written by another tool).
 std::string checksum_comment(const std::string& partner_name, std::uint64_t checksum);
-bool find_checksum_comment(std::string_view text, std::uint64_t& checksum);
+// partner (non-null): the file name the comment records (the mesh file the .sol was written with).
+bool find_checksum_comment(std::string_view text, std::uint64_t& checksum, std::string* partner = nullptr);
 std::string file_name(const std::string& path);
 std::string pair_mismatch_message(const std::string& mesh_path, const std::string& partner_path,
                                   std::uint64_t recorded);

@@ -652,7 +652,9 @@ TEST_F(Formats, MshPhysicalNamesAndTheVolumesASurfaceBounds) {
   hot::write_mesh(path("back.msh"), m);
   const Mesh r = hot::read_mesh(path("back.msh"));
   for (const auto& [key, name] : m.ref_names) {
-    if (key.first == 2) EXPECT_EQ(r.ref_names.at(key), name);
+    if (key.first == 2) {
+      EXPECT_EQ(r.ref_names.at(key), name);
+    }
   }
   EXPECT_NE(slurp(path("back.msh")).find("$PhysicalNames"), std::string::npos);
 }

@@ -773,6 +773,21 @@ TEST_F(StlIo, SolidsNumberTheTrianglesRefs) {
   expect_read_error(write("cut.stl", binary_stl(2, 2) + binary_stl(2, 1)), 0, "binary STL announces 2 triangles");
 }
 
+// part.sol is part.mesh's (hot wrote it with that name): not the weights of the part.stl or part.off beside it.
+TEST_F(StlIo, ASiblingSolOfAnotherFileIsNotItsWeights) {
+  Mesh weighted = hot::read_mesh(write("part.stl", "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                                                   "vertex 1 1 0\nendloop\nendfacet\nendsolid a\n"));
+  weighted.weights = {0.5, -0.25, 1};
+  hot::write_mesh(path("part.mesh"), weighted);  // and part.sol, naming part.mesh
+  ASSERT_TRUE(fs::exists(path("part.sol")));
+  const Mesh again = hot::read_mesh(path("part.stl"));
+  EXPECT_EQ(again.weights, (std::vector<double>{0, 0, 0}));
+  EXPECT_EQ(hot::read_mesh(path("part.mesh")).weights, weighted.weights);
+  hot::write_mesh(path("part.off"), weighted);  // part.sol now names part.off
+  EXPECT_EQ(hot::read_mesh(path("part.off")).weights, weighted.weights);
+  EXPECT_EQ(hot::read_mesh(path("part.stl")).weights, (std::vector<double>{0, 0, 0}));
+}
+
 TEST_F(StlIo, TruncatedBinaryIsReported) {
   const std::string f = write("a.stl", binary_stl(2, 1));
   expect_read_error(f, 0, "file ends before the 2 triangles announced");
