@@ -73,7 +73,7 @@ std::unique_ptr<Domain> fit_features(std::unique_ptr<Domain> domain, const std::
                                      double vertices, bool* exact) {
   const bool rebuild = features.fit == FeatureFit::automatic && exact_features_pay(*domain, vertices);
   if (exact) *exact = features.fit == FeatureFit::exact || rebuild;
-  if (!rebuild) return domain;
+  if (!rebuild || domain->refit_features_exactly()) return domain;
   FeatureOptions e = features;
   e.fit = FeatureFit::exact;
   return make_domain(spec, e);

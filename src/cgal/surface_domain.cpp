@@ -519,6 +519,11 @@ class SurfaceDomain final : public Domain {
     return patch_ref_[size_t(project_to_boundary_patch(x, q))];
   }
   std::vector<std::string> notes() const override { return notes_; }
+  // as the constructor does with FeatureFit::exact (the patches come from the feature edges, which it keeps)
+  bool refit_features_exactly() override {
+    corners_at_bends();
+    return true;
+  }
   std::vector<double> thin_feature_sizes(double h) const override {
     std::vector<double> out;
     if (!(h > 0)) return out;

@@ -100,6 +100,9 @@ class Domain {
   // The names of the refs it gives (Mesh::ref_names: (2, face ref) and (3, region) -> name), where the input named
   // them (Gmsh physical groups).
   virtual std::map<std::pair<int, int>, std::string> ref_names() const { return {}; }
+  // FeatureFit::exact after the fact (fit_features): a domain that can make every bend of its feature curves a
+  // corner in place does (true), as if built with it; else false and the caller builds it again.
+  virtual bool refit_features_exactly() { return false; }
   // What making the domain repaired or decided, for people (e.g. "oriented 12 triangles the other way round").
   virtual std::vector<std::string> notes() const { return {}; }
   // The features thinner than h (surface domains; the local feature size where it is below h), as (x, y, z,
