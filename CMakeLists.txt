@@ -283,18 +283,22 @@ if(HOT_BUILD_TESTS)
     target_compile_definitions(${name} PRIVATE HOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endfunction()
+  # Tests of core code on meshes made without CGAL (tests/test_meshes.hpp: jittered grids, gift-wrapped regular
+  # triangulations).
   hot_test_executable(hot_core_tests hot::core tests/core/dec_test.cpp tests/core/mesh_defects_test.cpp
-    tests/core/sizing_test.cpp)
+    tests/core/sizing_test.cpp tests/core/geometry_test.cpp tests/core/regularity_test.cpp tests/core/energy_test.cpp
+    tests/core/energy_integration_test.cpp tests/core/hot11_test.cpp tests/core/hot11_transport_test.cpp
+    tests/core/scale_invariance_test.cpp tests/core/precision_test.cpp tests/core/dual_test.cpp)
+  # the __float128 reference of tests/core/precision_test.cpp (GCC's libquadmath)
+  target_link_libraries(hot_core_tests PRIVATE quadmath)
   hot_test_executable(hot_io_tests hot::io tests/io/io_test.cpp tests/io/formats_test.cpp tests/io/sizing_files_test.cpp
     tests/io/domain_files_test.cpp tests/io/dual_files_test.cpp)
   target_include_directories(hot_io_tests PRIVATE src/io)
+  # What needs CGAL: its regular triangulations and circumcentres (and the core tests' references against
+  # them), the surface domains, make_domain.
   hot_test_executable(hot_cgal_tests hot::cgal
-    tests/cgal/triangulation_test.cpp tests/cgal/geometry_test.cpp tests/cgal/regularity_test.cpp
-    tests/cgal/energy_test.cpp tests/cgal/energy_integration_test.cpp tests/cgal/hot11_test.cpp
-    tests/cgal/hot11_transport_test.cpp tests/cgal/domain_test.cpp tests/cgal/scale_invariance_test.cpp
-    tests/cgal/precision_test.cpp tests/cgal/dual_test.cpp)
-  # the __float128 reference of tests/cgal/precision_test.cpp (GCC's libquadmath)
-  target_link_libraries(hot_cgal_tests PRIVATE quadmath)
+    tests/cgal/triangulation_test.cpp tests/cgal/regularity_test.cpp tests/cgal/reference_test.cpp
+    tests/cgal/domain_test.cpp)
   hot_test_executable(hot_optimize_tests hot::optimize
     tests/optimize/optimize_test.cpp tests/optimize/optimize_stages_test.cpp tests/optimize/features_test.cpp tests/optimize/stard_weights_test.cpp
     tests/optimize/degeneracy_test.cpp tests/optimize/sizing_optimize_test.cpp tests/optimize/meshing_job_test.cpp)

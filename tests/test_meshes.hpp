@@ -1,16 +1,20 @@
 #pragma once
-// Independent helpers for the numerical-verification tests (geometry_test, energy_integration_test).
+// Independent helpers for the numerical-verification tests (tests/core/: geometry, energies, dual cells,
+// precision, ...). Core only: Eigen and hot::Mesh, no CGAL, so that the tests of core code link only hot::core.
 //
 // Nothing here calls into hot's src/ internals or reuses its formulas:
 //   * weighted circumcentres come from an n x n Eigen solve in ABSOLUTE ambient coordinates (equal-power rows
 //     plus rows pinning c to the affine hull through an orthogonal complement from a full QR);
 //   * signed distances between consecutive circumcentres are measured geometrically (projection of
 //     c_up - c_low onto the unit direction of the new vertex orthogonal to the lower face);
-//   * integrals use a Grundmann-Moller simplex rule (self-tested in geometry_test);
+//   * integrals use a Grundmann-Moller simplex rule (self-tested in tests/core/geometry_test.cpp);
 //   * regular triangulations are built by gift wrapping on the lifted points and validated globally
 //     (every other point has power >= the orthosphere's power, hull facets have all points on one side);
+//     tests/cgal/reference_test.cpp checks that they are CGAL's;
 //   * the HOT_{2,2} energies are re-assembled sigma by sigma from the primal simplices and the dual cells
-//     built from the circumcentres, as in the definition (1/binom(d,k)) [|*s| int_s + |s| int_{*s}].
+//     built from the circumcentres, as in the definition (1/binom(d,k)) [|*s| int_s + |s| int_{*s}];
+//   * meshes that are not regular (any simplicial mesh with weights is valid input for the energies): jittered
+//     grids of the unit square (random diagonals) and cube (the 6 Kuhn tetrahedra of every cube), bumpy surfaces.
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -22,11 +26,11 @@
 #include <queue>
 #include <random>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "hot/core/mesh.hpp"
-#include "hot/cgal/triangulation.hpp"
 
 namespace hot_test {
 
@@ -134,6 +138,43 @@ inline Vec barycentric(const std::vector<Vec>& p, const Vec& x) {
   bary(0) = 1 - mu.sum();
   bary.tail(k) = mu;
   return bary;
+}
+
+// A weighted k-simplex of R^amb: (k+1) points, flat, and their weights; sub() is the face of the given local
+// vertices.
+struct Simplex {
+  int amb = 2, k = 2;
+  std::vector<double> flat;  // (k+1) * amb
+  std::vector<double> w;
+  std::vector<Vec> pts() const {
+    std::vector<Vec> p;
+    for (int a = 0; a <= k; ++a) p.push_back(Eigen::Map<const Vec>(flat.data() + a * amb, amb));
+    return p;
+  }
+  Simplex sub(const std::vector<int>& local) const {
+    Simplex s;
+    s.amb = amb;
+    s.k = int(local.size()) - 1;
+    for (int a : local) {
+      s.flat.insert(s.flat.end(), flat.begin() + a * amb, flat.begin() + (a + 1) * amb);
+      s.w.push_back(w[size_t(a)]);
+    }
+    return s;
+  }
+};
+
+// A random k-simplex in R^amb, not too flat, with weights of magnitude weight_scale (circumcentres then
+// often fall outside the simplex).
+inline Simplex random_simplex(std::mt19937_64& rng, int amb, int k, double weight_scale) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (;;) {
+    Simplex s;
+    s.amb = amb;
+    s.k = k;
+    for (int i = 0; i < (k + 1) * amb; ++i) s.flat.push_back(u(rng));
+    for (int a = 0; a <= k; ++a) s.w.push_back(weight_scale * u(rng));
+    if (measure(s.pts()) > 0.05) return s;
+  }
 }
 
 // ---- quadrature ---------------------------------------------------------------------------------------
@@ -574,14 +615,16 @@ inline RegularResult gift_wrap_regular(int dim, const std::vector<double>& posit
   return res;
 }
 
-// hot::regular_triangulation (CGAL) in the input numbering; validate with regularity_problem() in the tests, and
-// tests/geometry_test.cpp checks that it agrees with gift_wrap_regular().
-inline RegularResult cgal_regular(int dim, const std::vector<double>& positions, const std::vector<double>& weights) {
-  RegularResult res;
-  hot::RegularTriangulation rt = hot::regular_triangulation(dim, positions, weights, /*spatial_sort=*/false);
-  res.mesh = std::move(rt.mesh);
-  if (res.mesh.weights.empty()) res.mesh.weights.assign(positions.size() / size_t(dim), 0.0);
-  res.hidden = rt.hidden;
+// The regular triangulation of weighted points (dim 2 or 3) in the input numbering, by gift wrapping, checked:
+// it throws unless the wrapping met no near-tie and the mesh passes regularity_problem() (the definition, every
+// simplex against every point). The same simplices as CGAL's (tests/cgal/reference_test.cpp).
+inline RegularResult regular(int dim, const std::vector<double>& positions, const std::vector<double>& weights) {
+  RegularResult res = gift_wrap_regular(dim, positions, weights);
+  if (res.mesh.num_simplices() == 0) throw std::runtime_error("gift wrapping found no first simplex");
+  if (res.ambiguous > 0)
+    throw std::runtime_error("gift wrapping met " + std::to_string(res.ambiguous) + " near-cospherical ties");
+  const std::string problem = regularity_problem(res.mesh);
+  if (!problem.empty()) throw std::runtime_error("gift wrapping gave a mesh that is not regular: " + problem);
   return res;
 }
 
@@ -595,7 +638,7 @@ inline void random_points(std::mt19937_64& rng, int dim, int n, double lo, doubl
   }
 }
 
-// A random weighted regular triangulation of n points in the unit square/cube, weights uniform in
+// A random weighted regular triangulation (checked, see regular()) of n points in the unit square/cube, weights uniform in
 // [0, weight_factor * h^2] (h = n^(-1/dim) the mean spacing): with weight_factor ~ 1 many simplices are
 // outcentred and a few points may be hidden.
 inline RegularResult random_regular(int dim, int n, unsigned seed, double weight_factor) {
@@ -603,7 +646,7 @@ inline RegularResult random_regular(int dim, int n, unsigned seed, double weight
   std::vector<double> pos, w;
   const double h = std::pow(double(n), -1.0 / dim);
   random_points(rng, dim, n, 0.0, 1.0, 0.0, weight_factor * h * h, pos, w);
-  return cgal_regular(dim, pos, w);
+  return regular(dim, pos, w);
 }
 
 // Points of a "framed" domain: zero-weight points on the boundary of the unit square / cube (a lattice of
@@ -630,14 +673,14 @@ inline void framed_points(std::mt19937_64& rng, int dim, int per_side, double ji
   random_points(rng, dim, n_interior, margin, 1 - margin, wlo, whi, pos, w);
 }
 
-// A random weighted regular triangulation of a framed unit square / cube: n interior points (spacing h =
+// A random weighted regular triangulation (checked) of a framed unit square / cube: n interior points (spacing h =
 // n^(-1/dim)) with weights uniform in [0, weight_factor * h^2], boundary lattice of spacing ~h.
 inline RegularResult framed_random_regular(int dim, int n, unsigned seed, double weight_factor) {
   std::mt19937_64 rng(seed);
   std::vector<double> pos, w;
   const double h = std::pow(double(n), -1.0 / dim);
   framed_points(rng, dim, std::max(2, int(std::lround(1 / h))), 0.2, n, 0.35 * h, 0.0, weight_factor * h * h, pos, w);
-  return cgal_regular(dim, pos, w);
+  return regular(dim, pos, w);
 }
 
 // ---- hand-made (generally non-regular) meshes -------------------------------------------------------
@@ -681,7 +724,9 @@ inline hot::Mesh perturbed_grid_2d(int nx, int ny, double jitter, double weight_
   return m;
 }
 
-// n^3 grid of the unit cube, interior vertices jittered, each cube cut into the 6 Kuhn tetrahedra.
+// n^3 grid of the unit cube, interior vertices jittered by up to jitter * spacing, each cube cut into the 6 Kuhn
+// (Freudenthal) tetrahedra around its main diagonal, positively oriented; weights uniform in
+// [-weight_amp, weight_amp] * spacing^2.
 inline hot::Mesh perturbed_grid_3d(int n, double jitter, double weight_amp, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);

@@ -1,5 +1,7 @@
-// The floating-point regularity certificate (include/hot/regularity.hpp), checked against CGAL's exact
-// construction: whenever it certifies moved points, CGAL's rebuild is the same triangulation.
+// The floating-point regularity certificate (include/hot/core/regularity.hpp), checked against CGAL's exact
+// construction: CGAL's triangulations are certified, and whenever it certifies moved points, CGAL's rebuild is
+// the same triangulation. (Its failure reports and the ties of a grid, on meshes made without CGAL:
+// tests/core/regularity_test.cpp.)
 #include <gtest/gtest.h>
 
 #include "simplex_set.hpp"
@@ -78,73 +80,6 @@ TEST_P(Regularity, CertifiedMovesGiveExactlyCgalsRebuildAndLargeMovesAreCaught) 
   }
   EXPECT_GT(certified, 4);  // tiny moves keep the connectivity
   EXPECT_GT(refused, 4);    // large moves flip something, and it is seen
-}
-
-TEST_P(Regularity, EachFailureKindIsReported) {
-  const int dim = GetParam();
-  const Points p = random_points(dim, 200, 3, 0.0);
-  const hot::RegularTriangulation rt = hot::regular_triangulation(dim, p.x, p.w, false);
-  ASSERT_TRUE(check(dim, p.x, p.w, rt).regular);
-  // An interior vertex with a huge negative weight would be hidden: the facets around it are not regular.
-  {
-    std::vector<double> w = p.w;
-    int interior = -1;
-    for (int i = 0; i < 200 && interior < 0; ++i) {
-      bool inside = true;
-      for (int c = 0; c < dim; ++c) inside = inside && p.x[size_t(i * dim + c)] > 0.3 && p.x[size_t(i * dim + c)] < 0.7;
-      if (inside) interior = i;
-    }
-    ASSERT_GE(interior, 0);
-    w[size_t(interior)] = -1.0;
-    const hot::RegularityCheck c = check(dim, p.x, w, rt);
-    EXPECT_FALSE(c.regular);
-    EXPECT_GT(c.non_regular, 0);
-  }
-  // A vertex pushed far outside: its simplices invert or the hull is no longer convex.
-  {
-    std::vector<double> x = p.x;
-    const int t = 0;
-    const int v = rt.mesh.simplex(t)[0];
-    for (int c = 0; c < dim; ++c) x[size_t(v * dim + c)] = 10.0;
-    const hot::RegularityCheck c = check(dim, x, p.w, rt);
-    EXPECT_FALSE(c.regular);
-    EXPECT_GT(c.inverted + c.non_convex + c.non_regular, 0);
-  }
-  // A hull vertex pulled inwards makes a hull ridge non-convex.
-  {
-    std::vector<double> x = p.x;
-    int hull_vertex = -1;
-    for (int t = 0; t < rt.mesh.num_simplices() && hull_vertex < 0; ++t)
-      for (int a = 0; a <= dim; ++a)
-        if (rt.neighbors[size_t(t * (dim + 1) + a)] < 0) hull_vertex = rt.mesh.simplex(t)[(a + 1) % (dim + 1)];
-    ASSERT_GE(hull_vertex, 0);
-    for (int c = 0; c < dim; ++c) x[size_t(hull_vertex * dim + c)] = 0.5 + 0.9 * (x[size_t(hull_vertex * dim + c)] - 0.5);
-    const hot::RegularityCheck c = check(dim, x, p.w, rt);
-    EXPECT_FALSE(c.regular);
-  }
-}
-
-TEST_P(Regularity, CosphericalGridIsNotCertified) {
-  // A grid has co-spherical (co-circular) points: every choice of diagonal is a tie, which the strict
-  // certificate refuses (the caller rebuilds with exact predicates).
-  const int dim = GetParam();
-  std::vector<double> x;
-  const int k = 4;
-  for (int i = 0; i < k; ++i)
-    for (int j = 0; j < k; ++j)
-      if (dim == 2) {
-        x.push_back(i);
-        x.push_back(j);
-      } else {
-        for (int l = 0; l < k; ++l) {
-          x.push_back(i);
-          x.push_back(j);
-          x.push_back(l);
-        }
-      }
-  const std::vector<double> w(x.size() / size_t(dim), 0.0);
-  const hot::RegularTriangulation rt = hot::regular_triangulation(dim, x, w, false);
-  EXPECT_FALSE(check(dim, x, w, rt).regular);
 }
 
 INSTANTIATE_TEST_SUITE_P(Dims, Regularity, ::testing::Values(2, 3));

@@ -1,6 +1,6 @@
 // The dual's files (include/hot/io/dual.hpp, write_dual) read back: the Matrix Market stars and exterior
 // derivatives bitwise, the TetGen `-v` Voronoi files consistent with the mesh's complex. (The cells themselves
-// against independent geometry, and the VTU/netCDF files through VTK and scipy: tests/cgal/dual_test.cpp,
+// against independent geometry, and the VTU/netCDF files through VTK and scipy: tests/core/dual_test.cpp,
 // tests/scripts/dual_readers.py.)
 #include <gtest/gtest.h>
 
@@ -10,7 +10,6 @@
 #include <array>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -22,43 +21,13 @@
 #include "hot/core/geometry.hpp"
 #include "hot/core/mesh.hpp"
 #include "hot/io/dual.hpp"
+#include "test_meshes.hpp"
 
 namespace {
 
 using hot::Complex;
 using hot::Mesh;
 using hot::PrimalDual;
-
-// An n^3 grid of the unit cube, interior vertices jittered by up to `jitter` spacings, each cube cut into the
-// 6 Kuhn tetrahedra; weights uniform in [-weight, weight] spacings^2.
-Mesh kuhn_grid(int n, double jitter, double weight, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-1, 1);
-  Mesh m;
-  m.dim = m.ambient_dim = 3;
-  const double h = 1.0 / n;
-  for (int k = 0; k <= n; ++k)
-    for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i) {
-        const bool inner = i > 0 && i < n && j > 0 && j < n && k > 0 && k < n;
-        for (int c : {i, j, k}) m.positions.push_back(c * h + (inner ? jitter * h * u(rng) : 0.0));
-        m.weights.push_back(weight * h * h * u(rng));
-      }
-  auto id = [&](int i, int j, int k) { return (k * (n + 1) + j) * (n + 1) + i; };
-  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i)
-        for (const auto& p : perms) {
-          int c[3] = {i, j, k};
-          m.simplices.push_back(id(c[0], c[1], c[2]));
-          for (int step = 0; step < 3; ++step) {
-            ++c[p[step]];
-            m.simplices.push_back(id(c[0], c[1], c[2]));
-          }
-        }
-  return m;
-}
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -89,7 +58,7 @@ std::vector<std::tuple<int, int, double>> read_mtx(const std::string& path) {
 }
 
 TEST(DualExport, MatrixMarketStarsAndDerivativesReadBackExactly) {
-  Mesh m = kuhn_grid(4, 0.25, 0.05, 3);
+  Mesh m = hot_test::perturbed_grid_3d(4, 0.25, 0.05, 3);  // the 6 Kuhn tetrahedra of every cube, jittered
   hot::orient_positively(m);
   const auto dir = std::filesystem::temp_directory_path() / ("hot_dual_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
@@ -123,7 +92,7 @@ TEST(DualExport, MatrixMarketStarsAndDerivativesReadBackExactly) {
 }
 
 TEST(DualExport, TetGenVoronoiFilesAreConsistent) {
-  Mesh m = kuhn_grid(3, 0.25, 0.05, 4);
+  Mesh m = hot_test::perturbed_grid_3d(3, 0.25, 0.05, 4);
   hot::orient_positively(m);
   const auto dir = std::filesystem::temp_directory_path() / ("hot_dual_tetgen_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);

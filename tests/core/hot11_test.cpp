@@ -17,7 +17,7 @@
 #include "hot/core/geometry.hpp"
 #include "hot/core/dec.hpp"
 #include "hot/core/hot11.hpp"
-#include "hot/cgal/triangulation.hpp"
+#include "test_meshes.hpp"
 
 namespace {
 
@@ -585,7 +585,7 @@ TEST(Hot11Mesh, MiddleStarGradientsMatchFiniteDifferencesAndAreDeterministic) {
     std::vector<double> pos, wts;
     for (int i = 0; i < 3 * 24; ++i) pos.push_back(u(rng));
     for (int i = 0; i < 24; ++i) wts.push_back(0.01 * u(rng));
-    const hot::Mesh rt = hot::regular_triangulation(3, pos, wts, false).mesh;
+    const hot::Mesh rt = hot_test::regular(3, pos, wts).mesh;  // gift wrapping (checked)
     cases.push_back({rt, 1, "3D regular *1"});
     cases.push_back({rt, 2, "3D regular *2"});
   }

@@ -21,7 +21,7 @@
 #include "hot/core/geometry.hpp"
 #include "hot/core/dec.hpp"
 #include "hot/core/hot11.hpp"
-#include "hot/cgal/triangulation.hpp"
+#include "test_meshes.hpp"
 
 namespace {
 
@@ -417,7 +417,7 @@ hot::Mesh random_regular(int dim, int n, unsigned seed) {
   std::vector<double> pos, w;
   for (int i = 0; i < n * dim; ++i) pos.push_back(u(rng));
   for (int i = 0; i < n; ++i) w.push_back(0.02 * u(rng));
-  return hot::regular_triangulation(dim, pos, w, false).mesh;
+  return hot_test::regular(dim, pos, w).mesh;  // gift wrapping (checked)
 }
 
 }  // namespace

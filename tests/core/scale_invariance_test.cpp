@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "hot/cgal/triangulation.hpp"
 #include "hot/core/stats.hpp"
+#include "test_meshes.hpp"
 
 namespace {
 
@@ -20,7 +20,7 @@ hot::Mesh random_regular(int dim, int n, double weight_scale, unsigned seed) {
   std::vector<double> x(size_t(n) * size_t(dim)), w(static_cast<size_t>(n));
   for (double& v : x) v = u(rng);
   for (double& v : w) v = weight_scale * u(rng);
-  return hot::regular_triangulation(dim, x, w).mesh;
+  return hot_test::regular(dim, x, w).mesh;  // gift wrapping (checked: tests/test_meshes.hpp)
 }
 
 TEST(ScaleInvariance, CountsAndEnergiesFromOneMillionthToOneBillion) {

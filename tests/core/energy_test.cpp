@@ -11,7 +11,7 @@
 #include "hot/core/energy.hpp"
 #include "hot/core/error.hpp"
 #include "hot/core/geometry.hpp"
-#include "hot/cgal/triangulation.hpp"
+#include "test_meshes.hpp"
 
 namespace {
 
@@ -76,6 +76,19 @@ INSTANTIATE_TEST_SUITE_P(AllDimensions, SimplexGradient,
 
 namespace {
 
+// The regular triangulation of random weighted points (gift wrapping, checked: tests/test_meshes.hpp) and the
+// neighbours of its simplices (-1 on the hull).
+struct Triangulation {
+  hot::Mesh mesh;
+  std::vector<int> neighbors;
+};
+
+Triangulation regular_triangulation(int dim, const std::vector<double>& pos, const std::vector<double>& w) {
+  hot::Mesh mesh = hot_test::regular(dim, pos, w).mesh;
+  std::vector<int> neighbors = hot::build_complex(mesh).neighbors;
+  return {std::move(mesh), std::move(neighbors)};
+}
+
 // The mesh-level HOT_{2,2} of a tetrahedral mesh runs kLanes tetrahedra at a time; it must give, tetrahedron
 // by tetrahedron, the value of the one-simplex function: per-vertex gradients assembled from
 // hot22_simplex_energy in simplex order are bitwise the mesh gradients, and the energies agree to
@@ -90,7 +103,7 @@ TEST(Hot22Lanes, MeshEnergyEqualsTheOneSimplexFunctionTetrahedronByTetrahedron) 
     std::vector<double> pos(size_t(npts) * 3), w(static_cast<size_t>(npts));
     for (double& x : pos) x = u(rng);
     for (double& x : w) x = 0.02 * (u(rng) - 0.5);
-    const hot::RegularTriangulation rt = hot::regular_triangulation(3, pos, w);
+    const Triangulation rt = regular_triangulation(3, pos, w);
     const hot::Mesh& mesh = rt.mesh;
     const std::vector<unsigned char> ghost = hot::boundary_facet_masks(3, rt.neighbors);
     hot::EnergyOptions opt;
@@ -131,7 +144,7 @@ TEST(Hot22Lanes, EveryInstructionSetGivesBitwiseTheSameResult) {
   std::vector<double> pos(3 * 2000), w(static_cast<size_t>(2000));
   for (double& x : pos) x = u(rng);
   for (double& x : w) x = 0.004 * (u(rng) - 0.5);
-  const hot::RegularTriangulation rt = hot::regular_triangulation(3, pos, w);
+  const Triangulation rt = regular_triangulation(3, pos, w);
   const std::vector<unsigned char> ghost = hot::boundary_facet_masks(3, rt.neighbors);
   hot::EnergyOptions opt;
   opt.ghost_facets = ghost;

@@ -1,8 +1,8 @@
-// Independent verification of hot's primal-dual geometry (include/hot/geometry.hpp) against first
+// Independent verification of hot's primal-dual geometry (include/hot/core/geometry.hpp) against first
 // principles: equal powers, orthogonal projections, the closed forms of Appendix A, the flag
 // decomposition, the diamond identity sum |s||*s| = binom(d,k)|M|, cotangents, Euler characteristics and
 // power cells clipped half-plane by half-plane. Reference values come from tests/test_meshes.hpp (own Eigen
-// solves and quadrature), never from hot's src/geometry internals.
+// solves, quadrature and gift-wrapped regular triangulations), never from hot's src/core/geometry internals.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,53 +11,19 @@
 #include <set>
 
 #include "hot/core/geometry.hpp"
-#include "hot/cgal/triangulation.hpp"
 #include "test_meshes.hpp"
 
 namespace {
 
+using hot_test::Simplex;
 using hot_test::Vec;
 using hot_test::binom;
+using hot_test::random_simplex;
 
 // Set to a value other than 1 to check that the tests below can fail (each multiplies its expectation).
 constexpr double kSabotage = 1.0;
 // The same for the combinatorial tests: added to expected counts.
 constexpr int kSabotageCount = 0;
-
-struct Simplex {
-  int amb = 2, k = 2;
-  std::vector<double> flat;  // (k+1) * amb
-  std::vector<double> w;
-  std::vector<Vec> pts() const {
-    std::vector<Vec> p;
-    for (int a = 0; a <= k; ++a) p.push_back(Eigen::Map<const Vec>(flat.data() + a * amb, amb));
-    return p;
-  }
-  Simplex sub(const std::vector<int>& local) const {
-    Simplex s;
-    s.amb = amb;
-    s.k = int(local.size()) - 1;
-    for (int a : local) {
-      s.flat.insert(s.flat.end(), flat.begin() + a * amb, flat.begin() + (a + 1) * amb);
-      s.w.push_back(w[size_t(a)]);
-    }
-    return s;
-  }
-};
-
-// A random k-simplex in R^amb, not too flat, with weights of magnitude weight_scale (circumcentres then
-// often fall outside the simplex).
-Simplex random_simplex(std::mt19937_64& rng, int amb, int k, double weight_scale) {
-  std::uniform_real_distribution<double> u(-1, 1);
-  for (;;) {
-    Simplex s;
-    s.amb = amb;
-    s.k = k;
-    for (int i = 0; i < (k + 1) * amb; ++i) s.flat.push_back(u(rng));
-    for (int a = 0; a <= k; ++a) s.w.push_back(weight_scale * u(rng));
-    if (hot_test::measure(s.pts()) > 0.05) return s;
-  }
-}
 
 Vec lib_center(const Simplex& s) {
   Vec c(s.amb);
@@ -106,8 +72,9 @@ TEST(Quadrature, GrundmannMollerIsExactForMonomialsUpToItsDegree) {
 }
 
 // ---------------------------------------------------------------------------------------------------
-// 1. Weighted circumcentres: equal power, in the affine hull, equal to an independent solve and to CGAL,
-//    and projecting orthogonally onto the circumcentres of their faces (Fig. 4).
+// 1. Weighted circumcentres: equal power, in the affine hull, equal to an independent solve (and to CGAL's
+//    construction: tests/cgal/reference_test.cpp), and projecting orthogonally onto the circumcentres of their
+//    faces (Fig. 4).
 
 struct CenterCase {
   int amb, k;
@@ -138,10 +105,6 @@ TEST_P(WeightedCircumcenter, HasEqualPowerToEveryVertexAndMatchesIndependentSolv
     std::vector<double> lb(size_t(k) + 1);
     ASSERT_TRUE(hot::weighted_circumcenter_barycentric(amb, k, s.flat.data(), s.w.data(), lb.data()));
     for (int a = 0; a <= k; ++a) EXPECT_NEAR(lb[size_t(a)], bary(a), 1e-10 * std::sqrt(scale));
-    // CGAL's construction (dim = amb; a triangle in R^3 is a 2-simplex of the 3D kernel)
-    Vec cg(amb);
-    hot::cgal_weighted_circumcenter(amb, k, s.flat.data(), s.w.data(), cg.data());
-    EXPECT_LT((cg - c).norm(), 1e-9 * std::sqrt(scale)) << "trial " << trial;
   }
 }
 
@@ -293,7 +256,8 @@ TEST(Distances3D, MatchGeometricDistancesAndFlagVolumesSumToTheTet) {
 }
 
 // ---------------------------------------------------------------------------------------------------
-// Meshes used below.
+// Meshes used below: regular triangulations of random weighted points (gift wrapping, tests/test_meshes.hpp,
+// checked against the definition here and against CGAL in tests/cgal/reference_test.cpp) and non-regular ones.
 
 struct NamedMesh {
   std::string name;
@@ -337,46 +301,6 @@ std::map<std::vector<int>, int> cell_index(const hot::Complex& cx, int k) {
     idx[v] = i;
   }
   return idx;
-}
-
-// The test meshes come from hot::regular_triangulation (CGAL); an independent gift-wrapping construction on
-// the lifted points gives the same simplices and hidden points, and both pass the global regularity check.
-TEST(Generators, GiftWrappingAndCgalRegularTriangulationsAgree) {
-  struct Input {
-    int dim, n;
-    unsigned seed;
-    bool framed;
-  };
-  for (const auto& [dim, n, seed, framed] :
-       std::vector<Input>{{2, 150, 61, false}, {3, 90, 62, false}, {2, 150, 63, true}, {3, 120, 64, true}}) {
-    std::mt19937_64 rng(seed);
-    std::vector<double> pos, w;
-    const double h = std::pow(double(n), -1.0 / dim);
-    if (framed) {
-      hot_test::framed_points(rng, dim, int(std::lround(1 / h)), 0.2, n, 0.35 * h, 0.0, 1.5 * h * h, pos, w);
-    } else {
-      hot_test::random_points(rng, dim, n, 0, 1, 0, 1.5 * h * h, pos, w);
-    }
-    const auto a = hot_test::gift_wrap_regular(dim, pos, w), b = hot_test::cgal_regular(dim, pos, w);
-    EXPECT_EQ(a.ambiguous, 0);
-    EXPECT_EQ(hot_test::regularity_problem(a.mesh), "");
-    EXPECT_EQ(hot_test::regularity_problem(b.mesh), "");
-    auto simplex_set = [&](const hot::Mesh& m) {
-      std::set<std::vector<int>> out;
-      for (int t = 0; t < m.num_simplices(); ++t) {
-        std::vector<int> v(m.simplex(t), m.simplex(t) + dim + 1);
-        std::sort(v.begin(), v.end());
-        out.insert(v);
-      }
-      return out;
-    };
-    auto sa = simplex_set(a.mesh);
-    if (kSabotageCount) sa.erase(sa.begin());
-    EXPECT_EQ(sa, simplex_set(b.mesh)) << "dim " << dim << " seed " << seed;
-    EXPECT_EQ(a.hidden, b.hidden) << "dim " << dim << " seed " << seed;
-    std::printf("  dim %d framed %d: %d points, %d simplices, %zu hidden\n", dim, int(framed), int(pos.size()) / dim,
-                b.mesh.num_simplices(), b.hidden.size());
-  }
 }
 
 // ---------------------------------------------------------------------------------------------------

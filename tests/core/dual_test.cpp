@@ -182,6 +182,7 @@ TEST(DualCells, RandomWeightedRegularTriangulationsIn2DAnd3D) {
   for (int dim : {2, 3})
     for (unsigned seed : {1u, 2u}) {
       // weight factor 1: many outcentred simplices, negative dual edges, folded cells, a few hidden vertices
+      // (gift wrapping, checked: tests/test_meshes.hpp)
       Mesh m = hot_test::random_regular(dim, dim == 2 ? 300 : 200, seed, 1.0).mesh;
       hot::orient_positively(m);
       expect_cells_match_flag_sums(m, "random regular dim " + std::to_string(dim) + " seed " + std::to_string(seed));

@@ -349,7 +349,7 @@ hot::Mesh boundary_layer_mesh(int dim, unsigned seed) {
   const double margin = dim == 2 ? 0.06 : 0.14;
   const double h = (1 - 2 * margin) * std::pow(double(interior), -1.0 / dim);
   hot_test::framed_points(rng, dim, dim == 2 ? 40 : 8, 0.15, interior, margin, -0.5 * h * h, 0.5 * h * h, pos, w);
-  auto r = hot_test::cgal_regular(dim, pos, w);
+  auto r = hot_test::regular(dim, pos, w);
   EXPECT_EQ(hot_test::regularity_problem(r.mesh), "");
   return r.mesh;
 }

@@ -31,7 +31,6 @@
 #include <type_traits>
 #include <vector>
 
-#include "hot/cgal/triangulation.hpp"
 #include "hot/core/energy.hpp"
 #include "hot/core/geometry.hpp"
 #include "test_meshes.hpp"
@@ -551,7 +550,7 @@ bool report() {
 // ---- the meshes ---------------------------------------------------------------------------------------
 
 // Random points in the unit square / cube with weights uniform in [-amp h^2, amp h^2] (h the mean spacing),
-// CGAL's regular triangulation; hidden points are dropped from the mesh (they are in no simplex).
+// their regular triangulation (gift wrapping, checked: tests/test_meshes.hpp); hidden points are in no simplex.
 hot::Mesh random_weighted_regular(int dim, int n, double amp, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0, 1), uw(-1, 1);
@@ -559,7 +558,7 @@ hot::Mesh random_weighted_regular(int dim, int n, double amp, unsigned seed) {
   std::vector<double> pos(size_t(n) * size_t(dim)), w(static_cast<size_t>(n));
   for (double& x : pos) x = u(rng);
   for (double& x : w) x = amp * h * h * uw(rng);
-  return hot::regular_triangulation(dim, pos, w).mesh;
+  return hot_test::regular(dim, pos, w).mesh;
 }
 
 // copies of each shape (dim+1 points of R^dim, unit size), each rotated at random, scaled to `size`, placed at a
