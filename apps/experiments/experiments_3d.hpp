@@ -53,7 +53,7 @@ int snap_to_unit_sphere(std::vector<double>& positions, double tolerance = 1e-5)
 void add_tet_quality(nlohmann::ordered_json& row, const Mesh& mesh);
 
 // Histogram of dihedral angles (degrees, 0..180 in `bins` bins) per named series, as an SVG line plot
-// (hot/plot.hpp; fraction of angles per bin, one curve per series).
+// (report/plot.hpp; fraction of angles per bin, one curve per series).
 struct HistogramSeries {
   std::string name;
   std::vector<double> values;

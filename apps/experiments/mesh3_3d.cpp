@@ -1,4 +1,4 @@
-// Helpers of the 3D experiments (include/hot/experiments_3d.hpp).
+// Helpers of the 3D experiments (apps/experiments/experiments_3d.hpp).
 #include <cstring>
 #include <cerrno>
 #include <sys/wait.h>

@@ -1,4 +1,4 @@
-// SVG line plots and grouped bar charts (include/hot/plot.hpp).
+// SVG line plots and grouped bar charts (apps/report/plot.hpp).
 #include "report/plot.hpp"
 
 #include <algorithm>

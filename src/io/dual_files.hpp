@@ -1,5 +1,5 @@
 #pragma once
-// Internal to src/core/dual: the writers that write_dual (dual_export.cpp) assembles.
+// Internal to src/io: the writers of the dual's files that write_dual (dual_export.cpp) assembles.
 #include <string>
 #include <utility>
 #include <vector>

@@ -1,4 +1,4 @@
-// Tests of the regular-triangulation wrapper (include/hot/triangulation.hpp) and of the agreement of
+// Tests of the regular-triangulation wrapper (include/hot/cgal/triangulation.hpp) and of the agreement of
 // hot's closed-form weighted circumcentre with CGAL's construction.
 #include <gtest/gtest.h>
 

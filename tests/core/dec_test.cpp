@@ -1,4 +1,4 @@
-// Weighted DEC (include/hot/dec.hpp): exterior derivatives, Laplacians, Poisson solves and their
+// Weighted DEC (include/hot/core/dec.hpp): exterior derivatives, Laplacians, Poisson solves and their
 // convergence, condition numbers, Hodge-star error metrics and circumcentre counts. Meshes are built here
 // by hand (structured and perturbed), independent of the regular-triangulation code.
 #include <gtest/gtest.h>

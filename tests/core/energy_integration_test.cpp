@@ -1,4 +1,4 @@
-// Independent verification of the HOT_{2,2} energies (include/hot/energy.hpp) by integration:
+// Independent verification of the HOT_{2,2} energies (include/hot/core/energy.hpp) by integration:
 //   *d     : second moments of the top simplices about their own circumcentres (Grundmann-Moller);
 //   *0     : Monte Carlo over power cells (stratified, with a computed standard error);
 //   every k: sigma by sigma, (1/binom(d,k)) [|*s| int_s |x-c_s|^2 + |s| int_{*s} |y-c_s|^2] with the dual cells
@@ -127,7 +127,7 @@ TEST(AllStars, HullSliverMeshAgreesToTheLibrarysSliverAccuracy) {
 
 // Formerly a known library issue (fixed: h is now computed from cross products). On a sliver triangle (angles 0.08, 179.77, 0.14 deg; weighted circumcentre
 // ~31 away), hot22_simplex_energy(*2) = 0.0159582922822 but the exact value (rational arithmetic on these
-// doubles) is 0.0159581861756: relative error 6.6e-6. Cause: src/geometry/flag_geometry.hpp, set_height(), takes
+// doubles) is 0.0159581861756: relative error 6.6e-6. Cause: src/core/geometry/flag_geometry.hpp, set_height(), takes
 // |A x B| as M = sqrt(saa*sbb - sab*sab) (Gram determinant), which loses ~1/sin^2(angle) relative digits
 // (h = 30.2334217870 vs exact 30.2334217891, 6.6e-11); the flag sum then cancels terms ~1e3 down to 0.016.
 // Computing M from the cross product (2D: |a0 b1 - a1 b0|; 3D: norm of cross(A, B)) gives h to 6e-16.

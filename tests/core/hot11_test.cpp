@@ -23,7 +23,7 @@ namespace {
 
 using hot::hot11_simplex_energy;
 
-using GaussLegendre = hot::LineQuadrature;  // hot/dec.hpp: n-point rule on [0, 1]
+using GaussLegendre = hot::LineQuadrature;  // hot/core/dec.hpp: n-point rule on [0, 1]
 
 // int_0^H f(t) dt by composite Gauss-Legendre on panels graded geometrically from 0 with first width s
 // (s = distance of the integrand's complex singularities from the real axis, so every panel is resolved).

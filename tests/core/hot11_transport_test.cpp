@@ -1,4 +1,4 @@
-// The 1-D radial transport behind the middle-star HOT_{1,1} energies (include/hot/hot11.hpp):
+// The 1-D radial transport behind the middle-star HOT_{1,1} energies (include/hot/core/hot11.hpp):
 //   * the per-interval closed form J against quadrature, Eq. 8 and the three cases of Fig. 12 (implemented
 //     here independently) as special cases of the segment/segment transport;
 //   * the radial mass of a right triangle against direct integration, the triangle/segment quadrature against
@@ -25,7 +25,7 @@
 
 namespace {
 
-using GaussLegendre = hot::LineQuadrature;  // hot/dec.hpp: n-point rule on [0, 1]
+using GaussLegendre = hot::LineQuadrature;  // hot/core/dec.hpp: n-point rule on [0, 1]
 
 // int_a^b f by `panels` composite 20-point Gauss-Legendre panels.
 template <class F>

@@ -1,5 +1,5 @@
 #!/bin/sh
-# The per-instruction-set kernel objects (src/energy/isa/) must not define any code symbol that another
+# The per-instruction-set kernel objects (src/core/energy/isa/) must not define any code symbol that another
 # translation unit may also define (an inline function of a shared header): the linker could then hand the
 # AVX copy to a baseline caller, which would die with SIGILL on a CPU without AVX. Every weak code symbol
 # of an AVX object must carry its own vector type (_VecBuiltin<32>, _VecBltnBtmsk<64>).

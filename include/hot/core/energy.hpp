@@ -21,7 +21,7 @@ class SizingField;  // hot/core/sizing.hpp
 std::array<double, 3> hot22_coefficients(int dim, int star);
 
 // Which transport cost the HOT energy uses: HOT_{2,2} (W2, Appendix A) or HOT_{1,1} (W1, Appendix B and
-// include/hot/hot11.hpp).
+// include/hot/core/hot11.hpp).
 enum class HotEnergy { hot22, hot11 };
 
 // A weighted combination of stars: energy = sum_k star_weight[k] * (*k-HOT_{p,p}), p by `energy`.

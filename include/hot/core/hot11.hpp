@@ -57,7 +57,7 @@ double hot11_triangle_cost(double a, double b, double* dw_da = nullptr, double* 
 // grad[3] = (dW/da, dW/db, dW/dc) (may be null). Closed form (l = sqrt(a^2+b^2), R = sqrt(a^2+b^2+c^2)):
 //   W = [abcR + ab(3a^2+b^2) asinh(c/l)]/24 + (a^4/12) [atan(ac/(bR)) - atan(c/b)]
 // (Appendix B's printed form with its 'l' inside the arctangents read as b; reading it as sqrt(a^2+b^2) is
-// wrong, see tests/hot11_test.cpp).
+// wrong, see tests/core/hot11_test.cpp).
 double hot11_tet_cost(double a, double b, double c, double* grad = nullptr);
 
 // HOT_{1,1} energy of one top simplex (points: (dim+1)*ambient coordinates), with gradients (may be null):

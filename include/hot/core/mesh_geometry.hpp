@@ -5,7 +5,7 @@
 //
 // What depends on what: the complex and the ghost-facet masks on the connectivity only; the primal-dual
 // quantities (volumes, dual volumes, weighted circumcentres) also on the positions and weights. Changing the
-// weights or the positions (set_weights, set_positions) keeps the former and drops the latter.
+// weights (set_weights) keeps the former and drops the latter.
 // Not thread-safe: one MeshGeometry per thread, or require everything before sharing it read-only.
 #include <memory>
 #include <vector>
@@ -30,7 +30,6 @@ class MeshGeometry {
   const std::vector<unsigned char>& ghost_facets();
 
   void set_weights(std::vector<double> weights);
-  void set_positions(std::vector<double> positions);
 
   // How many times each quantity was built (for tests and reports).
   int complex_builds() const { return complex_builds_; }

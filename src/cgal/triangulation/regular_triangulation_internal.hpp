@@ -1,6 +1,6 @@
 #pragma once
 // Internal interface between the CGAL translation units (regular_triangulation_2/3.cpp) and the
-// CGAL-free driver (regular_triangulation.cpp). Not installed; include only from src/triangulation/.
+// CGAL-free driver (regular_triangulation.cpp). Not installed; include only from src/cgal/triangulation/.
 #include <span>
 #include <vector>
 

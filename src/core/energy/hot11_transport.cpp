@@ -1,4 +1,4 @@
-// The 1-D radial transport of the middle-star HOT_{1,1} energies (include/hot/hot11.hpp).
+// The 1-D radial transport of the middle-star HOT_{1,1} energies (include/hot/core/hot11.hpp).
 //
 // Both radial distributions are taken with the |density| convention: F(s) = int_0^s |g| / int |g|, g the
 // signed radial density of the signed pieces. W1 = int_0^1 sqrt(F^-1(t)^2 + G^-1(t)^2) dt.
@@ -40,7 +40,7 @@ namespace {
 
 inline double sgn(double x) { return x < 0 ? -1.0 : 1.0; }
 
-// Gauss-Legendre rules on [0, 1] (hot/dec.hpp).
+// Gauss-Legendre rules on [0, 1] (hot/core/dec.hpp).
 inline const LineQuadrature& gauss(int n) { return gauss_legendre(n); }
 
 // Angle of the arc of radius s inside the right triangle (a, b) at the centre: th (s <= a),

@@ -1,5 +1,5 @@
 #pragma once
-// Internal: the 1-D radial transport behind the middle-star HOT_{1,1} energies (see include/hot/hot11.hpp for
+// Internal: the 1-D radial transport behind the middle-star HOT_{1,1} energies (see include/hot/core/hot11.hpp for
 // the definitions and the signed-measure convention).
 //
 // A radial measure is a signed sum of pieces seen from one centre c:

@@ -15,7 +15,7 @@
 //   sum_a M_a X_a^3 = sum_a M_a G_a,   G_a = 3 eta_a v_a (v_a + eta_a) + eta_a^3 - v_a |n_a x (c_T - b)|^2,
 // (v^3 = v |u|^2 - v |n x u|^2 and sum_a M_a v_a |u|^2 = 0), in which nothing of size |c_T|^3 is left. A ghost
 // facet switched off keeps its -M_a v_a |u|^2 (the other facets' share of the identity). Measured against a
-// __float128 evaluation, tests/cgal/precision_test.cpp; the table is in docs/design.md.
+// __float128 evaluation, tests/core/precision_test.cpp; the table is in docs/design.md.
 #include <array>
 
 #include "../geometry/flag_geometry.hpp"

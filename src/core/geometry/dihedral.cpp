@@ -1,4 +1,4 @@
-// Dihedral angles of tetrahedra (include/hot/dihedral.hpp).
+// Dihedral angles of tetrahedra (include/hot/core/dihedral.hpp).
 #include "hot/core/dihedral.hpp"
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 #pragma once
-// Internal: the flag decomposition of one top simplex, shared by the dual volumes (src/geometry) and the
-// HOT energies (src/energy). This is the one place where the signed distances d, h, H of Appendix A are
+// Internal: the flag decomposition of one top simplex, shared by the dual volumes (src/core/geometry) and the
+// HOT energies (src/core/energy). This is the one place where the signed distances d, h, H of Appendix A are
 // computed and differentiated.
 //
 // Notation for a full-dimensional simplex with vertices x_0..x_D (D = 2 or 3), all coordinates taken
@@ -170,7 +170,7 @@ struct SimplexFlags {
   // and q, c_T included: computed so, the legs d (and the in-face heights h in 3D) are functions of the edge
   // vectors and weights only. Projecting c_T instead cancels terms of size |c_T| |e| down to |e|^2: on
   // outcentred simplices, whose c_T is far away, that lost up to 1e3 times the accuracy of a pivoted float64
-  // evaluation (tests/cgal/precision_test.cpp, docs/design.md).
+  // evaluation (tests/core/precision_test.cpp, docs/design.md).
   std::array<T, E> sq{}, qa{}, qb{};
   std::array<EdgeHeight<D, T>, NH> eh{};
   std::array<FaceHeight<T>, 4> fh{};  // 3D only
@@ -218,7 +218,7 @@ struct SimplexFlags {
     }
     // c by Gaussian elimination with partial pivoting, not by Cramer's rule c = A^{-1} r from the columns
     // above: on slivers Cramer's rule loses ~1/(relative thickness) more than a pivoted solve (measured 1e3x
-    // at thickness 1e-4, tests/cgal/precision_test.cpp). A^{-1} stays for the adjoint and the barycentric
+    // at thickness 1e-4, tests/core/precision_test.cpp). A^{-1} stays for the adjoint and the barycentric
     // coordinates, whose accuracy matched a pivoted float64 evaluation.
     std::array<V, D> rows;
     for (int b = 0; b < D; ++b) rows[size_t(b)] = P[size_t(b + 1)];

@@ -38,12 +38,4 @@ void MeshGeometry::set_weights(std::vector<double> weights) {
   primal_dual_.reset();
 }
 
-void MeshGeometry::set_positions(std::vector<double> positions) {
-  if (positions.size() != mesh_.positions.size())
-    throw Error("MeshGeometry::set_positions: " + std::to_string(positions.size()) + " coordinates, expected " +
-                std::to_string(mesh_.positions.size()));
-  mesh_.positions = std::move(positions);
-  primal_dual_.reset();
-}
-
 }  // namespace hot

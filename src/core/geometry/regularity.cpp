@@ -1,5 +1,5 @@
 // Floating-point certificate that a triangulation is the regular triangulation of its vertices
-// (see include/hot/regularity.hpp).
+// (see include/hot/core/regularity.hpp).
 #include "hot/core/regularity.hpp"
 
 #include <tbb/blocked_range.h>
