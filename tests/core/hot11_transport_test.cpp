@@ -1,4 +1,4 @@
-// The 1-D radial transport behind the middle-star HOT_{1,1} energies (include/hot/hot11.hpp):
+// The 1-D radial transport behind the middle-star HOT_{1,1} energies (include/hot/core/hot11.hpp):
 //   * the per-interval closed form J against quadrature, Eq. 8 and the three cases of Fig. 12 (implemented
 //     here independently) as special cases of the segment/segment transport;
 //   * the radial mass of a right triangle against direct integration, the triangle/segment quadrature against
@@ -21,11 +21,11 @@
 #include "hot/core/geometry.hpp"
 #include "hot/core/dec.hpp"
 #include "hot/core/hot11.hpp"
-#include "hot/cgal/triangulation.hpp"
+#include "test_meshes.hpp"
 
 namespace {
 
-using GaussLegendre = hot::LineQuadrature;  // hot/dec.hpp: n-point rule on [0, 1]
+using GaussLegendre = hot::LineQuadrature;  // hot/core/dec.hpp: n-point rule on [0, 1]
 
 // int_a^b f by `panels` composite 20-point Gauss-Legendre panels.
 template <class F>
@@ -417,7 +417,7 @@ hot::Mesh random_regular(int dim, int n, unsigned seed) {
   std::vector<double> pos, w;
   for (int i = 0; i < n * dim; ++i) pos.push_back(u(rng));
   for (int i = 0; i < n; ++i) w.push_back(0.02 * u(rng));
-  return hot::regular_triangulation(dim, pos, w, false).mesh;
+  return hot_test::regular(dim, pos, w).mesh;  // gift wrapping (checked)
 }
 
 }  // namespace
