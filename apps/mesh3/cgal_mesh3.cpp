@@ -81,17 +81,16 @@ struct Counter {
 template <class Domain>
 constexpr bool has_features = CGAL::Mesh_3::internal::Has_features<Domain>::value;
 
-template <class Domain>
-int run(const Domain& domain, double size, double edge_ratio, const std::string& optimize, int iterations,
-        const std::string& out) {
-  using Tr = typename CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
-  using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
-  using Criteria = CGAL::Mesh_criteria_3<Tr>;
+// CGAL's refinement with the criteria of its examples (features: protecting balls of edge_ratio * size), then
+// the optimiser; the seconds of each.
+template <class C3t3, class Domain>
+C3t3 mesh_and_optimize(const Domain& domain, double size, double edge_ratio, const std::string& optimize,
+                       int iterations, double seconds[2]) {
+  using Criteria = CGAL::Mesh_criteria_3<typename C3t3::Triangulation>;
   namespace p = CGAL::parameters;
-  constexpr bool features = has_features<Domain>;
   const auto t0 = std::chrono::steady_clock::now();
   C3t3 c3t3 = [&] {
-    if constexpr (features) {
+    if constexpr (has_features<Domain>) {
       const Criteria criteria(p::edge_size = edge_ratio * size, p::facet_angle = 25, p::facet_size = size,
                               p::facet_distance = size / 10, p::cell_radius_edge_ratio = 3, p::cell_size = size);
       return CGAL::make_mesh_3<C3t3>(domain, criteria, p::features(domain), p::no_perturb(), p::no_exude());
@@ -108,22 +107,31 @@ int run(const Domain& domain, double size, double edge_ratio, const std::string&
     CGAL::odt_optimize_mesh_3(c3t3, domain, p::max_iteration_number = iterations);
   if (optimize == "exude" || optimize == "odt+exude" || optimize == "lloyd+exude") CGAL::exude_mesh_3(c3t3);
   const auto t2 = std::chrono::steady_clock::now();
-  // Medit output with the triangulation's weights in a sibling .sol (exude_mesh_3 and perturbation change the
-  // weights of CGAL's regular triangulation, and the protecting balls of features are weighted vertices: without
-  // them the mesh would be judged as if unweighted).
-  const auto& tr = c3t3.triangulation();
-  using Vh = typename Tr::Vertex_handle;
+  seconds[0] = std::chrono::duration<double>(t1 - t0).count();
+  seconds[1] = std::chrono::duration<double>(t2 - t1).count();
+  return c3t3;
+}
+
+// The output mesh's vertices (numbered in the order the complex's cells meet them) and, with features, the
+// complex's feature edges that are edges of the mesh (an optimiser moving vertices may flip an edge between two
+// protecting balls away: the complex still lists it, the triangulation has it no more), its corners, the
+// protecting balls and the unweighted vertices strictly inside one (ODT and Lloyd do not check the balls:
+// CGAL's Mesh_global_optimizer has that test commented out).
+template <class C3t3>
+struct Output {
+  using Vh = typename C3t3::Triangulation::Vertex_handle;
   std::map<Vh, int> id;
   std::vector<Vh> verts;
-  for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
-    for (int i = 0; i < 4; ++i)
-      if (id.emplace(c->vertex(i), int(verts.size())).second) verts.push_back(c->vertex(i));
-  // The feature edges of the complex that are edges of the output mesh (an optimiser moving vertices may flip
-  // an edge between two protecting balls away: the complex still lists it, the triangulation has it no more).
   std::vector<std::pair<std::pair<int, int>, int>> feature_edges;
   std::vector<int> corners;
   std::size_t in_balls = 0, balls = 0;
-  if constexpr (features) {
+
+  explicit Output(const C3t3& c3t3) {
+    for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
+      for (int i = 0; i < 4; ++i)
+        if (id.emplace(c->vertex(i), int(verts.size())).second) verts.push_back(c->vertex(i));
+  }
+  void add_features(const C3t3& c3t3) {
     std::set<std::pair<int, int>> mesh_edges;
     for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
       for (int i = 0; i < 4; ++i)
@@ -140,9 +148,8 @@ int run(const Domain& domain, double size, double edge_ratio, const std::string&
       const auto iv = id.find(v);
       if (iv != id.end()) corners.push_back(iv->second);
     }
-    // Unweighted vertices strictly inside a protecting ball (ODT and Lloyd do not check the balls: CGAL's
-    // Mesh_global_optimizer has that test commented out).
-    std::vector<typename Tr::Weighted_point> wp;
+    const auto& tr = c3t3.triangulation();
+    std::vector<typename C3t3::Triangulation::Weighted_point> wp;
     for (const Vh& v : verts)
       if (tr.point(v).weight() > 0) wp.push_back(tr.point(v));
     balls = wp.size();
@@ -156,36 +163,51 @@ int run(const Domain& domain, double size, double edge_ratio, const std::string&
         }
     }
   }
+};
+
+// Medit output with the triangulation's weights in a sibling .sol (exude_mesh_3 and perturbation change the
+// weights of CGAL's regular triangulation, and the protecting balls of features are weighted vertices: without
+// them the mesh would be judged as if unweighted).
+template <class C3t3>
+bool write_medit(const C3t3& c3t3, Output<C3t3>& o, const std::string& out) {
   std::ofstream file(out);
   const std::string sol = out.substr(0, out.size() - (out.size() > 5 && out.substr(out.size() - 5) == ".mesh" ? 5 : 0)) + ".sol";
   std::ofstream solf(sol);
   if (!file || !solf) {
     std::cerr << "hot_mesh3: cannot write " << out << " / " << sol << "\n";
-    return 1;
+    return false;
   }
+  const auto& tr = c3t3.triangulation();
   file.precision(17);
   solf.precision(17);
-  file << "MeshVersionFormatted 2\nDimension 3\nVertices\n" << verts.size() << "\n";
-  solf << "MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n" << verts.size() << "\n1 1\n";
-  for (const Vh& v : verts) {
+  file << "MeshVersionFormatted 2\nDimension 3\nVertices\n" << o.verts.size() << "\n";
+  solf << "MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n" << o.verts.size() << "\n1 1\n";
+  for (const auto& v : o.verts) {
     const auto q = tr.point(v);
     file << q.x() << " " << q.y() << " " << q.z() << " 1\n";
     solf << q.weight() << "\n";
   }
-  if (!feature_edges.empty()) {
-    file << "Edges\n" << feature_edges.size() << "\n";
-    for (const auto& [e, curve] : feature_edges) file << e.first + 1 << " " << e.second + 1 << " " << curve << "\n";
+  if (!o.feature_edges.empty()) {
+    file << "Edges\n" << o.feature_edges.size() << "\n";
+    for (const auto& [e, curve] : o.feature_edges) file << e.first + 1 << " " << e.second + 1 << " " << curve << "\n";
   }
-  if (!corners.empty()) {
-    file << "Corners\n" << corners.size() << "\n";
-    for (int v : corners) file << v + 1 << "\n";
+  if (!o.corners.empty()) {
+    file << "Corners\n" << o.corners.size() << "\n";
+    for (int v : o.corners) file << v + 1 << "\n";
   }
   file << "Tetrahedra\n" << c3t3.number_of_cells_in_complex() << "\n";
   for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
-    file << id[c->vertex(0)] + 1 << " " << id[c->vertex(1)] + 1 << " " << id[c->vertex(2)] + 1 << " "
-         << id[c->vertex(3)] + 1 << " " << c3t3.subdomain_index(c) << "\n";
+    file << o.id[c->vertex(0)] + 1 << " " << o.id[c->vertex(1)] + 1 << " " << o.id[c->vertex(2)] + 1 << " "
+         << o.id[c->vertex(3)] + 1 << " " << c3t3.subdomain_index(c) << "\n";
   file << "End\n";
   solf << "End\n";
+  return true;
+}
+
+// The JSON line on standard output.
+template <class C3t3, class Domain>
+void print_report(const C3t3& c3t3, const Domain& domain, const Output<C3t3>& o, const double seconds[2]) {
+  constexpr bool features = has_features<Domain>;
   std::set<int> subdomains;
   for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
     subdomains.insert(int(c3t3.subdomain_index(c)));
@@ -194,8 +216,7 @@ int run(const Domain& domain, double size, double edge_ratio, const std::string&
     patches.insert(c3t3.surface_patch_index(*f));
   std::printf("{\"vertices\": %zu, \"tetrahedra\": %zu, \"seconds_mesh\": %.3f, \"seconds_optimize\": %.3f, "
               "\"features\": %s, \"subdomains\": %zu, \"surface_patches\": %zu",
-              verts.size(), size_t(c3t3.number_of_cells_in_complex()),
-              std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(),
+              o.verts.size(), size_t(c3t3.number_of_cells_in_complex()), seconds[0], seconds[1],
               features ? "true" : "false", subdomains.size(), patches.size());
   if constexpr (features) {
     std::size_t polylines = 0, domain_corners = 0;
@@ -204,9 +225,22 @@ int run(const Domain& domain, double size, double edge_ratio, const std::string&
     std::printf(", \"feature_polylines\": %zu, \"feature_corners\": %zu, \"feature_edges\": %zu, "
                 "\"feature_edges_lost\": %zu, \"protecting_balls\": %zu, \"vertices_in_protecting_balls\": %zu",
                 polylines, domain_corners, size_t(c3t3.number_of_edges_in_complex()),
-                size_t(c3t3.number_of_edges_in_complex()) - feature_edges.size(), balls, in_balls);
+                size_t(c3t3.number_of_edges_in_complex()) - o.feature_edges.size(), o.balls, o.in_balls);
   }
   std::printf("}\n");
+}
+
+template <class Domain>
+int run(const Domain& domain, double size, double edge_ratio, const std::string& optimize, int iterations,
+        const std::string& out) {
+  using Tr = typename CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
+  using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
+  double seconds[2];
+  const C3t3 c3t3 = mesh_and_optimize<C3t3>(domain, size, edge_ratio, optimize, iterations, seconds);
+  Output<C3t3> o(c3t3);
+  if constexpr (has_features<Domain>) o.add_features(c3t3);
+  if (!write_medit(c3t3, o, out)) return 1;
+  print_report(c3t3, domain, o, seconds);
   return 0;
 }
 

@@ -531,26 +531,16 @@ std::vector<std::pair<double, std::pair<int, int>>> edges_over(const Mesh& mesh,
   return long_edges;
 }
 
-}  // namespace
-
-RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const SizingField* sizing, double target,
-                                   double ratio) {
-  RefinementPoints out;
-  const int d = domain.dim();
-  if (mesh.ambient_dim != d || !(target > 0)) return out;
-  auto size_at = [&](const double* x) { return sizing ? target * sizing->size(x) : target; };
-  double lo[3], hi[3];
-  domain.bounding_box(lo, hi);
-  double diag = 0;
-  for (int c = 0; c < d; ++c) diag += (hi[c] - lo[c]) * (hi[c] - lo[c]);
-  const double tol2 = 1e-18 * diag;  // on the boundary / a curve: as measure_features
-  const FeatureCurves curves(d, domain.feature_curves());
-  // skip: a point within half the local size of one already chosen (the edges of one long, thin triangle share
-  // it), or within `near` h of a vertex (a chain edge's point may come closer: the vertex next to it is what
-  // keeps the chain edge out)
-  // unit: the length the distances are measured in (the local size; a missing chain edge shorter than it: its
-  // own length, or its midpoint, at half its length from both ends, would always be skipped)
-  auto add = [&](const double* p, int a, int b, double near, bool chain, double unit) {
+// Collects the refinement's points: skips a point within half the local size of one already chosen (the edges
+// of one long, thin triangle share it), or within `near` h of a vertex (a chain edge's point may come closer:
+// the vertex next to it is what keeps the chain edge out), which is snapped there (chain) or lifted instead.
+// unit: the length the distances are measured in (the local size; a missing chain edge shorter than it: its
+// own length, or its midpoint, at half its length from both ends, would always be skipped)
+struct PointCollector {
+  const Mesh& mesh;
+  int d;
+  RefinementPoints& out;
+  void add(const double* p, int a, int b, double near, bool chain, double unit) {
     const double h = unit;
     for (size_t k = 0; k < out.points.size(); k += size_t(d))
       if (squared_distance(p, out.points.data() + k, d) < 0.25 * h * h) return;
@@ -568,29 +558,16 @@ RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const
       }
     out.points.insert(out.points.end(), p, p + d);
     out.ends.emplace_back(a, b);
-  };
-  // missing chain edges: their curve's point half way (in arc length) between the two vertices
-  const FeatureFidelity features = measure_features(domain, mesh);
-  out.missing_chain_edges = features.missing_edges;
-  for (const auto& m : features.missing) {
-    double arc = 0.5 * (m.arc_a + m.arc_b);
-    if (m.arc_b < m.arc_a) arc = std::fmod(0.5 * (m.arc_a + m.arc_b + curves.length(m.curve)), curves.length(m.curve));
-    double p[3];
-    curves.point_at(m.curve, arc, p);
-    add(p, m.a, m.b, 0.25, true, std::min(size_at(p), std::sqrt(squared_distance(mesh.point(m.a), mesh.point(m.b), d))));
   }
-  // faces between two volumes off their interface: the interface's point nearest the face's centroid (a vertex
-  // near it is moved there instead, as for a chain edge)
-  for (const auto& f : features.off_interface) {
-    double c[3] = {0, 0, 0}, q[3];
-    for (int v : f.v)
-      for (int k = 0; k < d; ++k) c[k] += mesh.point(v)[k] / 3;
-    if (domain.nearest_interface(c, std::numeric_limits<double>::infinity(), q) < 0) continue;
-    add(q, f.v[0], f.v[1], 0.25, true, size_at(q));
-  }
-  out.off_interface_faces = int(features.off_interface.size());
-  const std::vector<std::pair<double, std::pair<int, int>>> long_edges = edges_over(mesh, size_at, ratio);
-  out.long_edges = int(long_edges.size());
+};
+
+// The long edges' points: the midpoint, on the curve both ends are on, or on the boundary when both ends are
+// on it or the midpoint is outside.
+template <class SizeAt>
+void add_long_edge_points(const Domain& domain, const Mesh& mesh, const FeatureCurves& curves, double tol2,
+                          const std::vector<std::pair<double, std::pair<int, int>>>& long_edges,
+                          const SizeAt& size_at, PointCollector& collect) {
+  const int d = domain.dim();
   auto on_boundary = [&](const double* x) {
     double q[3];
     domain.project_to_boundary(x, q);
@@ -614,8 +591,49 @@ RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const
       domain.project_to_boundary(m, q);
       std::copy_n(q, d, m);
     }
-    add(m, e.first, e.second, 0.5, false, size_at(m));
+    collect.add(m, e.first, e.second, 0.5, false, size_at(m));
   }
+}
+
+}  // namespace
+
+RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const SizingField* sizing, double target,
+                                   double ratio) {
+  RefinementPoints out;
+  const int d = domain.dim();
+  if (mesh.ambient_dim != d || !(target > 0)) return out;
+  auto size_at = [&](const double* x) { return sizing ? target * sizing->size(x) : target; };
+  double lo[3], hi[3];
+  domain.bounding_box(lo, hi);
+  double diag = 0;
+  for (int c = 0; c < d; ++c) diag += (hi[c] - lo[c]) * (hi[c] - lo[c]);
+  const double tol2 = 1e-18 * diag;  // on the boundary / a curve: as measure_features
+  const FeatureCurves curves(d, domain.feature_curves());
+  PointCollector collect{mesh, d, out};
+  // missing chain edges: their curve's point half way (in arc length) between the two vertices
+  const FeatureFidelity features = measure_features(domain, mesh);
+  out.missing_chain_edges = features.missing_edges;
+  for (const auto& m : features.missing) {
+    double arc = 0.5 * (m.arc_a + m.arc_b);
+    if (m.arc_b < m.arc_a) arc = std::fmod(0.5 * (m.arc_a + m.arc_b + curves.length(m.curve)), curves.length(m.curve));
+    double p[3];
+    curves.point_at(m.curve, arc, p);
+    collect.add(p, m.a, m.b, 0.25, true,
+                std::min(size_at(p), std::sqrt(squared_distance(mesh.point(m.a), mesh.point(m.b), d))));
+  }
+  // faces between two volumes off their interface: the interface's point nearest the face's centroid (a vertex
+  // near it is moved there instead, as for a chain edge)
+  for (const auto& f : features.off_interface) {
+    double c[3] = {0, 0, 0}, q[3];
+    for (int v : f.v)
+      for (int k = 0; k < d; ++k) c[k] += mesh.point(v)[k] / 3;
+    if (domain.nearest_interface(c, std::numeric_limits<double>::infinity(), q) < 0) continue;
+    collect.add(q, f.v[0], f.v[1], 0.25, true, size_at(q));
+  }
+  out.off_interface_faces = int(features.off_interface.size());
+  const std::vector<std::pair<double, std::pair<int, int>>> long_edges = edges_over(mesh, size_at, ratio);
+  out.long_edges = int(long_edges.size());
+  add_long_edge_points(domain, mesh, curves, tol2, long_edges, size_at, collect);
   return out;
 }
 
