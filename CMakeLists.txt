@@ -342,6 +342,8 @@ if(HOT_BUILD_TESTS)
     set_tests_properties(package.InstallAndBuildExamples PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
   endif()
   add_test(NAME IsaObjects.ExportOnlyTheirOwnSymbols COMMAND sh ${CMAKE_SOURCE_DIR}/tests/scripts/isa_symbols.sh ${HOT_ISA_OBJECTS})
+  # The house style (.clang-format): every C++ file follows it (scripts/check-format.sh --fix reformats).
+  add_test(NAME Style.ClangFormat COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-format.sh)
 endif()
 
 if(HOT_FUZZ)

@@ -40,10 +40,14 @@ int main(int argc, char** argv) {
   unsigned long seed = 1;
   bool hot11 = false;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--points") && i + 1 < argc) points = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seed = std::strtoul(argv[++i], nullptr, 10);
-    else if (!std::strcmp(argv[i], "--hot11")) hot11 = true;
+    if (!std::strcmp(argv[i], "--points") && i + 1 < argc)
+      points = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc)
+      repeat = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc)
+      seed = std::strtoul(argv[++i], nullptr, 10);
+    else if (!std::strcmp(argv[i], "--hot11"))
+      hot11 = true;
     else {
       std::printf("usage: %s [--points N] [--repeat R] [--seed S] [--hot11]\n", argv[0]);
       return std::strcmp(argv[i], "--help") ? 1 : 0;
@@ -81,7 +85,8 @@ int main(int argc, char** argv) {
     }
     hot::EnergyOptions eonly;
     eonly.grad_positions = eonly.grad_weights = false;
-    row("star3 energy only", seconds_of([&] { sink = hot::hot22_energy(mesh, hot::StarMix::single(3), eonly).energy; }, repeat));
+    row("star3 energy only",
+        seconds_of([&] { sink = hot::hot22_energy(mesh, hot::StarMix::single(3), eonly).energy; }, repeat));
     // the density-weighted path (EnergyOptions::sizing): an expression field, rho at every barycentre
     hot::EnergyOptions weighted;
     weighted.sizing = sizing.get();

@@ -27,8 +27,10 @@ double cpu() { return double(std::clock()) / CLOCKS_PER_SEC; }
 int main(int argc, char** argv) {
   int vertices = 100000, iterations = 3;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--vertices") && i + 1 < argc) vertices = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--iterations") && i + 1 < argc) iterations = std::atoi(argv[++i]);
+    if (!std::strcmp(argv[i], "--vertices") && i + 1 < argc)
+      vertices = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--iterations") && i + 1 < argc)
+      iterations = std::atoi(argv[++i]);
     else {
       std::printf("usage: %s [--vertices N] [--iterations K]\n", argv[0]);
       return std::strcmp(argv[i], "--help") ? 1 : 0;
@@ -61,8 +63,8 @@ int main(int argc, char** argv) {
       const auto res = hot::optimize_mesh(*domain, x, w, o);
       const double per_iteration = (now() - t0) / iterations, per_iteration_cpu = (cpu() - c0) / iterations;
       std::printf("%-6s %-9s %9d %11d %12.3f %12.3f %14.3f %14.3f %8.1f %8.1f\n", name, start, vertices,
-                  rt.mesh.num_simplices(), rebuild, rebuild_cpu, per_iteration, per_iteration_cpu, per_iteration / rebuild,
-                  per_iteration_cpu / rebuild_cpu);
+                  rt.mesh.num_simplices(), rebuild, rebuild_cpu, per_iteration, per_iteration_cpu,
+                  per_iteration / rebuild, per_iteration_cpu / rebuild_cpu);
       (void)res;
     }
   }

@@ -46,7 +46,8 @@ inline void check_error(const hot::InputError& e, const std::string& file, std::
   if (e.file() != file || what.rfind(file, 0) != 0) fail("error does not name the file: " + what);
   if (e.line() < 0) fail("negative line: " + what);
   const long lines = long(std::count(input.begin(), input.end(), '\n')) + 1;
-  if (e.line() > lines) fail("line " + std::to_string(e.line()) + " beyond the input's " + std::to_string(lines) + ": " + what);
+  if (e.line() > lines)
+    fail("line " + std::to_string(e.line()) + " beyond the input's " + std::to_string(lines) + ": " + what);
   const std::string prefix = file + (e.line() > 0 ? ":" + std::to_string(e.line()) : std::string()) + ": ";
   if (what.size() <= prefix.size() || what.rfind(prefix, 0) != 0) fail("malformed message: " + what);
 }

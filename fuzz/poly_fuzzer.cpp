@@ -38,7 +38,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     d->project_to_boundary(centre, q);
     if (!std::isfinite(q[0]) || !std::isfinite(q[1])) hot_fuzz::fail("non-finite projection");
   } catch (const hot::GeometryError& e) {
-    if (std::string(e.what()).rfind(file + ": ", 0) != 0) hot_fuzz::fail("geometry error does not name the domain: " + std::string(e.what()));
+    if (std::string(e.what()).rfind(file + ": ", 0) != 0)
+      hot_fuzz::fail("geometry error does not name the domain: " + std::string(e.what()));
   }
   return 0;
 }

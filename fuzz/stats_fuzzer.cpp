@@ -41,8 +41,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       const size_t split = bytes.find('\0');
       const std::string node = bytes.substr(0, split);
       const std::string ele = split == std::string::npos ? std::string() : bytes.substr(split + 1);
-      mesh = hot::io_detail::parse_tetgen("fuzz.node", node, "fuzz.ele", split == std::string::npos ? nullptr : &ele)
-                 .mesh;
+      mesh =
+          hot::io_detail::parse_tetgen("fuzz.node", node, "fuzz.ele", split == std::string::npos ? nullptr : &ele).mesh;
     } else {
       mesh = hot::io_detail::read_mesh_bytes(file, bytes).mesh;
     }
@@ -67,7 +67,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (const auto& [name, values] : fields)
       if (values.size() != size_t(mesh.num_simplices())) hot_fuzz::fail("cell field " + name + " has the wrong size");
     hot::io_detail::check_writable("out.vtu", mesh);
-    for (const auto enc : {hot::io_detail::VtuEncoding::ascii, hot::io_detail::VtuEncoding::base64, hot::io_detail::VtuEncoding::zlib})
+    for (const auto enc :
+         {hot::io_detail::VtuEncoding::ascii, hot::io_detail::VtuEncoding::base64, hot::io_detail::VtuEncoding::zlib})
       (void)hot::io_detail::format_vtu("out.vtu", mesh, fields, enc);
     expect_same(mesh, hot::io_detail::read_medit("out.mesh", hot::io_detail::format_medit(mesh)).mesh, ".mesh");
     const std::string node = hot::io_detail::format_node(mesh), ele = hot::io_detail::format_ele(mesh);

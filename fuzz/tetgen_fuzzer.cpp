@@ -12,8 +12,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string node = bytes.substr(0, split);
   const std::string ele = split == std::string::npos ? std::string() : bytes.substr(split + 1);
   try {
-    hot_fuzz::check_read(hot::io_detail::parse_tetgen("fuzz.node", node, "fuzz.ele",
-                                                      split == std::string::npos ? nullptr : &ele));
+    hot_fuzz::check_read(
+        hot::io_detail::parse_tetgen("fuzz.node", node, "fuzz.ele", split == std::string::npos ? nullptr : &ele));
   } catch (const hot::InputError& e) {
     hot_fuzz::check_error(e, e.file(), e.file() == "fuzz.node" ? node : ele);
     if (e.file() != "fuzz.node" && e.file() != "fuzz.ele") hot_fuzz::fail("error names " + e.file());

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -87,7 +88,8 @@ std::vector<int> simplices_from(const py::handle& obj, int* columns) {
     throw py::value_error("simplices: expected an integer array, got dtype " + std::string(py::str(raw.dtype())));
   auto a = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(raw);
   if (a.ndim() != 2 || (a.shape(1) != 3 && a.shape(1) != 4))
-    throw py::value_error("simplices: expected shape (m, 3) (triangles) or (m, 4) (tetrahedra), got " + shape_string(a));
+    throw py::value_error("simplices: expected shape (m, 3) (triangles) or (m, 4) (tetrahedra), got " +
+                          shape_string(a));
   *columns = int(a.shape(1));
   std::vector<int> out(size_t(a.size()));
   const long long* p = a.data();
@@ -144,8 +146,8 @@ hot::StarMix star_mix(const std::optional<int>& star, const std::optional<std::m
 
 void check_k(const hot::Mesh& mesh, int k, int lo, int hi, const char* what) {
   if (k < lo || k > hi)
-    throw py::value_error(std::string(what) + ": k = " + std::to_string(k) + " outside " + std::to_string(lo) +
-                          ".." + std::to_string(hi) + " for a mesh of dimension " + std::to_string(mesh.dim));
+    throw py::value_error(std::string(what) + ": k = " + std::to_string(k) + " outside " + std::to_string(lo) + ".." +
+                          std::to_string(hi) + " for a mesh of dimension " + std::to_string(mesh.dim));
 }
 
 // Eigen (column-major) -> scipy.sparse.csr_matrix.
@@ -183,8 +185,9 @@ std::unique_ptr<hot::Domain> domain_from(const py::object& domain, const hot::Fe
   if (py::isinstance<hot::Mesh>(domain)) {
     const hot::Mesh& mesh = domain.cast<const hot::Mesh&>();
     if (mesh.ambient_dim != 3)
-      throw py::value_error("domain: a Mesh domain must be a closed triangle surface in R^3 or a tetrahedral mesh "
-                            "(for a planar region pass its boundary polygon as an (n, 2) array)");
+      throw py::value_error(
+          "domain: a Mesh domain must be a closed triangle surface in R^3 or a tetrahedral mesh "
+          "(for a planar region pass its boundary polygon as an (n, 2) array)");
     py::gil_scoped_release release;
     hot::validate_mesh(mesh, "mesh");
     return hot::make_surface_domain(mesh, "mesh", 0, features);
@@ -194,8 +197,9 @@ std::unique_ptr<hot::Domain> domain_from(const py::object& domain, const hot::Fe
   if (py::isinstance<py::list>(domain) || py::isinstance<py::tuple>(domain)) {
     for (auto item : domain) loops.push_back(py::reinterpret_borrow<py::object>(item));
     if (!loops.empty() && !py::isinstance<py::array>(loops.front()) && !py::isinstance<py::list>(loops.front()))
-      throw py::value_error("domain: expected \"disk\" | \"square\" | \"lshape\" | \"ball\" | \"box\" | a file name, "
-                            "an (n, 2) polygon array (or a list of loops), or a surface Mesh");
+      throw py::value_error(
+          "domain: expected \"disk\" | \"square\" | \"lshape\" | \"ball\" | \"box\" | a file name, "
+          "an (n, 2) polygon array (or a list of loops), or a surface Mesh");
     // A list of coordinate pairs is one loop, a list of arrays several.
     if (!loops.empty() && py::array::ensure(loops.front()).ndim() == 1) loops = {domain};
   } else {
@@ -235,6 +239,30 @@ std::string size_spec(const py::object& size) {
   return buf;
 }
 
+// The job's progress callback: with the GIL, Python's pending signals (Ctrl-C) and the user's callback; either
+// stops the run (false), the exception kept in `pending`, a callback's False in `stopped_by_callback`.
+std::function<bool(hot::Phase, int, int, double)> python_progress(const py::object& callback,
+                                                                  std::optional<py::error_already_set>& pending,
+                                                                  bool& stopped_by_callback) {
+  return [&callback, &pending, &stopped_by_callback](hot::Phase phase, int it, int cap, double e) {
+    py::gil_scoped_acquire acquire;
+    if (pending) return false;
+    if (PyErr_CheckSignals() != 0) {
+      pending.emplace();  // fetches the KeyboardInterrupt (or whatever the signal handler raised)
+      return false;
+    }
+    if (callback.is_none()) return true;
+    try {
+      py::object r =
+          callback(py::dict("phase"_a = hot::to_string(phase), "iteration"_a = it, "cap"_a = cap, "energy"_a = e));
+      stopped_by_callback = !r.is_none() && !r.cast<bool>();
+    } catch (py::error_already_set& err) {
+      pending.emplace(std::move(err));
+    }
+    return !stopped_by_callback && !pending;
+  };
+}
+
 // hot.optimize: the meshing job (hot/optimize/meshing_job.hpp) with Python's arguments, run without the GIL;
 // per iteration, with the GIL, Python's pending signals (Ctrl-C) and the user's callback, either of which stops
 // the run with the best mesh so far (an exception, KeyboardInterrupt included, is re-raised with that result
@@ -250,8 +278,10 @@ hot::OptimizeResult optimize(const py::object& domain, std::optional<int> vertic
                              const std::string& feature_fit) {
   hot::JobOptions job;
   job.features = {feature_angle, features, hot::parse_feature_fit(feature_fit)};
-  if (py::isinstance<py::str>(domain)) job.domain_spec = domain.cast<std::string>();
-  else job.domain = domain_from(domain, job.features);
+  if (py::isinstance<py::str>(domain))
+    job.domain_spec = domain.cast<std::string>();
+  else
+    job.domain = domain_from(domain, job.features);
   job.size = size_spec(size);
   job.vertices = vertices;
   job.seed = seed;
@@ -264,26 +294,12 @@ hot::OptimizeResult optimize(const py::object& domain, std::optional<int> vertic
   job.fix_boundary = fix_boundary, job.protect_features = protect_features, job.refine = refine;
   if (!points.is_none()) {  // like --init-mesh: start from these vertices
     job.points = points_from(points, "points", &job.points_dim);
-    if (!weights.is_none()) job.weights = vector_from(weights, "weights", py::ssize_t(job.points.size()) / job.points_dim);
+    if (!weights.is_none())
+      job.weights = vector_from(weights, "weights", py::ssize_t(job.points.size()) / job.points_dim);
   }
   std::optional<py::error_already_set> pending;
   bool stopped_by_callback = false;
-  job.progress = [&](hot::Phase phase, int it, int cap, double e) {
-    py::gil_scoped_acquire acquire;
-    if (pending) return false;
-    if (PyErr_CheckSignals() != 0) {
-      pending.emplace();  // fetches the KeyboardInterrupt (or whatever the signal handler raised)
-      return false;
-    }
-    if (callback.is_none()) return true;
-    try {
-      py::object r = callback(py::dict("phase"_a = hot::to_string(phase), "iteration"_a = it, "cap"_a = cap, "energy"_a = e));
-      stopped_by_callback = !r.is_none() && !r.cast<bool>();
-    } catch (py::error_already_set& err) {
-      pending.emplace(std::move(err));
-    }
-    return !stopped_by_callback && !pending;
-  };
+  job.progress = python_progress(callback, pending, stopped_by_callback);
   hot::OptimizeResult res;
   {
     py::gil_scoped_release release;
@@ -332,9 +348,8 @@ Mesh(points, simplices, weights=None, validate=True)
 The arrays are copied in; the properties points, simplices and weights are numpy views of the mesh's
 own memory (no copy; writing to them changes the mesh). validate=True checks the mesh as `hot` checks
 a file (finite values, indices in range, no degenerate simplex) and raises hot.GeometryError otherwise.)doc")
-      .def(py::init([](const py::object& points, const py::object& simplices, const py::object& weights, bool validate) {
-             return make_mesh(points, simplices, weights, validate);
-           }),
+      .def(py::init([](const py::object& points, const py::object& simplices, const py::object& weights,
+                       bool validate) { return make_mesh(points, simplices, weights, validate); }),
            "points"_a, "simplices"_a, "weights"_a = py::none(), "validate"_a = true)
       .def_property(
           "points",
@@ -374,9 +389,11 @@ a file (finite values, indices in range, no degenerate simplex) and raises hot.G
       .def_property_readonly("num_vertices", &hot::Mesh::num_vertices)
       .def_property_readonly("num_simplices", &hot::Mesh::num_simplices)
       .def_property_readonly("is_surface", &hot::Mesh::is_surface, "A triangle surface in R^3.")
-      .def("copy", [](const hot::Mesh& mesh) { return hot::Mesh(mesh); }, "A deep copy.")
+      .def(
+          "copy", [](const hot::Mesh& mesh) { return hot::Mesh(mesh); }, "A deep copy.")
       .def("__copy__", [](const hot::Mesh& mesh) { return hot::Mesh(mesh); })
-      .def("__deepcopy__", [](const hot::Mesh& mesh, py::dict) { return hot::Mesh(mesh); }, "memo"_a)
+      .def(
+          "__deepcopy__", [](const hot::Mesh& mesh, py::dict) { return hot::Mesh(mesh); }, "memo"_a)
       .def("problem", &hot::mesh_problem, "What is wrong with the mesh, or '' when it is usable.")
       .def("orient_positively", &hot::orient_positively,
            "Reorients the top simplices of a full-dimensional mesh so that every signed volume is positive; "
@@ -401,29 +418,42 @@ void register_triangulation(py::module_& m) {
                                         "The result of regular_triangulation: mesh (all input points, hidden ones "
                                         "referenced by no simplex), neighbors, hidden, original_index, new_index.")
       .def_readonly("mesh", &hot::RegularTriangulation::mesh)
-      .def_property_readonly("neighbors", [](const hot::RegularTriangulation& t) {
-        std::vector<int> v = t.neighbors;
-        return to_numpy(std::move(v), {t.mesh.num_simplices(), t.mesh.simplex_size()});
-      }, "neighbors[s, a]: the simplex across the facet of s opposite its local vertex a, -1 on the convex hull.")
-      .def_property_readonly("hidden", [](const hot::RegularTriangulation& t) {
-        std::vector<int> v = t.hidden;
-        return to_numpy(std::move(v), {py::ssize_t(t.hidden.size())});
-      }, "Vertices (new numbering) in no simplex: hidden by the power test, or duplicates.")
-      .def_property_readonly("original_index", [](const hot::RegularTriangulation& t) {
-        std::vector<int> v = t.original_index;
-        return to_numpy(std::move(v), {py::ssize_t(v.size())});
-      }, "original_index[new] = index of that vertex in the input arrays.")
-      .def_property_readonly("new_index", [](const hot::RegularTriangulation& t) {
-        std::vector<int> v = t.new_index;
-        return to_numpy(std::move(v), {py::ssize_t(v.size())});
-      }, "new_index[original] = its index in mesh.");
+      .def_property_readonly(
+          "neighbors",
+          [](const hot::RegularTriangulation& t) {
+            std::vector<int> v = t.neighbors;
+            return to_numpy(std::move(v), {t.mesh.num_simplices(), t.mesh.simplex_size()});
+          },
+          "neighbors[s, a]: the simplex across the facet of s opposite its local vertex a, -1 on the convex hull.")
+      .def_property_readonly(
+          "hidden",
+          [](const hot::RegularTriangulation& t) {
+            std::vector<int> v = t.hidden;
+            return to_numpy(std::move(v), {py::ssize_t(t.hidden.size())});
+          },
+          "Vertices (new numbering) in no simplex: hidden by the power test, or duplicates.")
+      .def_property_readonly(
+          "original_index",
+          [](const hot::RegularTriangulation& t) {
+            std::vector<int> v = t.original_index;
+            return to_numpy(std::move(v), {py::ssize_t(v.size())});
+          },
+          "original_index[new] = index of that vertex in the input arrays.")
+      .def_property_readonly(
+          "new_index",
+          [](const hot::RegularTriangulation& t) {
+            std::vector<int> v = t.new_index;
+            return to_numpy(std::move(v), {py::ssize_t(v.size())});
+          },
+          "new_index[original] = its index in mesh.");
 
   m.def(
       "regular_triangulation",
       [](const py::object& points, const py::object& weights, bool spatial_sort) {
         int a = 0;
         std::vector<double> x = points_from(points, "points", &a);
-        std::vector<double> w = weights.is_none() ? std::vector<double>() : vector_from(weights, "weights", py::ssize_t(x.size()) / a);
+        std::vector<double> w =
+            weights.is_none() ? std::vector<double>() : vector_from(weights, "weights", py::ssize_t(x.size()) / a);
         py::gil_scoped_release release;
         hot::RegularTriangulation rt = hot::regular_triangulation(a, x, w, spatial_sort);
         rt.mesh = with_weights(std::move(rt.mesh));
@@ -450,7 +480,8 @@ void register_statistics_and_energies(py::module_& m) {
           so.far_fraction = far_fraction;
           const hot::MeshStats st = hot::mesh_stats(mesh, so);
           if (st.defects.any())
-            warning = "mesh is not an embedding: " + st.defects.describe(mesh.dim) + "; its volume and dual are not meaningful";
+            warning = "mesh is not an embedding: " + st.defects.describe(mesh.dim) +
+                      "; its volume and dual are not meaningful";
           json = hot::to_json(st).dump();
         }
         return py::make_tuple(json, warning);
@@ -617,10 +648,11 @@ void register_weights(py::module_& m) {
   py::class_<hot::WeightResult>(m, "WeightResult", py::dynamic_attr(),
                                 "The result of improve_weights: mesh (the input mesh with the new weights), weights, "
                                 "energy_before, energy_after (of the energy optimised), iterations, method.")
-      .def_property_readonly("weights", [](const hot::WeightResult& r) {
-        std::vector<double> w = r.weights;
-        return to_numpy(std::move(w), {py::ssize_t(w.size())});
-      })
+      .def_property_readonly("weights",
+                             [](const hot::WeightResult& r) {
+                               std::vector<double> w = r.weights;
+                               return to_numpy(std::move(w), {py::ssize_t(w.size())});
+                             })
       .def_readonly("energy_before", &hot::WeightResult::energy_before)
       .def_readonly("energy_after", &hot::WeightResult::energy_after)
       .def_readonly("iterations", &hot::WeightResult::iterations)
@@ -697,19 +729,24 @@ void register_optimisation(py::module_& m) {
                                   "stop, stop_reason, energies and counters.")
       .def_readonly("mesh", &hot::OptimizeResult::mesh, "The final (best) restricted regular triangulation.")
       .def_readonly("initial_mesh", &hot::OptimizeResult::initial_mesh)
-      .def_property_readonly("original_index", [](const hot::OptimizeResult& r) {
-        std::vector<int> v = r.original_index;
-        return to_numpy(std::move(v), {py::ssize_t(v.size())});
-      })
-      .def_property_readonly("neighbors", [](const hot::OptimizeResult& r) {
-        std::vector<int> v = r.neighbors;
-        return to_numpy(std::move(v), {r.mesh.num_simplices(), r.mesh.simplex_size()});
-      })
-      .def_property_readonly("history", [](const hot::OptimizeResult& r) {
-        py::list rows;
-        for (const auto& rec : r.history) rows.append(iteration_dict(rec));
-        return rows;
-      }, "One dict per iteration (the rows of the report's \"iterations\").")
+      .def_property_readonly("original_index",
+                             [](const hot::OptimizeResult& r) {
+                               std::vector<int> v = r.original_index;
+                               return to_numpy(std::move(v), {py::ssize_t(v.size())});
+                             })
+      .def_property_readonly("neighbors",
+                             [](const hot::OptimizeResult& r) {
+                               std::vector<int> v = r.neighbors;
+                               return to_numpy(std::move(v), {r.mesh.num_simplices(), r.mesh.simplex_size()});
+                             })
+      .def_property_readonly(
+          "history",
+          [](const hot::OptimizeResult& r) {
+            py::list rows;
+            for (const auto& rec : r.history) rows.append(iteration_dict(rec));
+            return rows;
+          },
+          "One dict per iteration (the rows of the report's \"iterations\").")
       .def_readonly("refined_vertices", &hot::OptimizeResult::refined_vertices,
                     "Vertices the refinement inserted (the last ones of mesh; original_index -1).")
       .def_readonly("refine_rounds", &hot::OptimizeResult::refine_rounds, "Refinement rounds kept.")
@@ -717,25 +754,26 @@ void register_optimisation(py::module_& m) {
                     "1 when a refinement round left the mesh worse and was undone (the refinement stopped there).")
       .def_readonly("initial_energy", &hot::OptimizeResult::initial_energy)
       .def_readonly("final_energy", &hot::OptimizeResult::final_energy)
-      .def_property_readonly("stop", [](const hot::OptimizeResult& r) { return std::string(hot::to_string(r.stop)); },
-                             "converged | iteration limit | interrupted | stalled")
+      .def_property_readonly(
+          "stop", [](const hot::OptimizeResult& r) { return std::string(hot::to_string(r.stop)); },
+          "converged | iteration limit | interrupted | stalled")
       .def_property_readonly("stop_reason", &hot::describe_stop)
       .def_readonly("rebuilds", &hot::OptimizeResult::rebuilds)
       .def_readonly("kept", &hot::OptimizeResult::kept)
       .def_readonly("evaluations", &hot::OptimizeResult::evaluations)
       .def("__repr__", [](const hot::OptimizeResult& r) {
-        return "<hot.OptimizeResult: " + mesh_repr(r.mesh) + ", " + std::to_string(r.history.size()) +
-               " iterations, " + hot::describe_stop(r) + ">";
+        return "<hot.OptimizeResult: " + mesh_repr(r.mesh) + ", " + std::to_string(r.history.size()) + " iterations, " +
+               hot::describe_stop(r) + ">";
       });
 
-  m.def("optimize", &optimize,
-      "domain"_a = "disk", "vertices"_a = py::none(), "method"_a = "hot", "star"_a = py::none(), "stars"_a = py::none(),
-      "energy"_a = "hot22", "optimize"_a = "both", "seed"_a = 1, "iterations"_a = py::none(), "init"_a = "auto",
-      "init_iterations"_a = py::none(), "tolerance"_a = hot::OptimizeOptions{}.relative_tolerance,
-      "descent"_a = "lbfgs", "sampling"_a = "lattice", "fix_boundary"_a = false, "points"_a = py::none(),
-      "weights"_a = py::none(), "callback"_a = py::none(), "size"_a = py::none(), "feature_angle"_a = 60.0,
-      "features"_a = "", "protect_features"_a = false, "refine"_a = true, "feature_fit"_a = "auto",
-      R"doc(HOT mesh generation of a domain, as `hot optimize` runs it (Fig. 3): seeded samples, CVT (2D) / ODT (3D)
+  m.def("optimize", &optimize, "domain"_a = "disk", "vertices"_a = py::none(), "method"_a = "hot",
+        "star"_a = py::none(), "stars"_a = py::none(), "energy"_a = "hot22", "optimize"_a = "both", "seed"_a = 1,
+        "iterations"_a = py::none(), "init"_a = "auto", "init_iterations"_a = py::none(),
+        "tolerance"_a = hot::OptimizeOptions{}.relative_tolerance, "descent"_a = "lbfgs", "sampling"_a = "lattice",
+        "fix_boundary"_a = false, "points"_a = py::none(), "weights"_a = py::none(), "callback"_a = py::none(),
+        "size"_a = py::none(), "feature_angle"_a = 60.0, "features"_a = "", "protect_features"_a = false,
+        "refine"_a = true, "feature_fit"_a = "auto",
+        R"doc(HOT mesh generation of a domain, as `hot optimize` runs it (Fig. 3): seeded samples, CVT (2D) / ODT (3D)
 initialisation, then alternating L-BFGS steps in positions and weights minimising HOT/|M| of the star(s).
 
 domain    "disk" | "square" | "lshape" | "ball" | "box" | a domain file (.poly, .xy, .off, .obj, .stl, .ply,
@@ -775,11 +813,13 @@ void register_files(py::module_& m) {
       "(`weights`: a .sol file overriding the sibling one). Raises hot.InputError 'FILE:LINE: ...'.");
   m.def(
       "write",
-      [](const hot::Mesh& mesh, const std::string& path, const std::optional<std::map<std::string, py::object>>& fields) {
+      [](const hot::Mesh& mesh, const std::string& path,
+         const std::optional<std::map<std::string, py::object>>& fields) {
         hot::CellFields cf;
         const bool given = fields.has_value();
         if (given)
-          for (const auto& [name, values] : *fields) cf[name] = vector_from(values, ("field " + name).c_str(), mesh.num_simplices());
+          for (const auto& [name, values] : *fields)
+            cf[name] = vector_from(values, ("field " + name).c_str(), mesh.num_simplices());
         py::gil_scoped_release release;
         hot::validate_mesh(mesh, "mesh");
         std::string ext = std::filesystem::path(path).extension().string();
@@ -838,7 +878,7 @@ PYBIND11_MODULE(_hot, m) {
   m.attr("__version__") = HOT_VERSION;
   // The public names live in the package hot (python/hot/__init__.py re-exports them): tracebacks, reprs and
   // pickles say hot.Mesh, hot.InputError.
-  for (const char* name : {"Error", "InputError", "GeometryError", "Mesh", "RegularTriangulation", "WeightResult",
-                           "OptimizeResult"})
+  for (const char* name :
+       {"Error", "InputError", "GeometryError", "Mesh", "RegularTriangulation", "WeightResult", "OptimizeResult"})
     m.attr(name).attr("__module__") = "hot";
 }

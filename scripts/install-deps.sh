@@ -8,9 +8,10 @@ PKGS=(build-essential cmake ninja-build ccache pkg-config
       libsuitesparse-dev libopenblas-dev libspectra-dev liblbfgspp-dev libcli11-dev nlohmann-json3-dev
       libgtest-dev libgmock-dev libbenchmark-dev pybind11-dev zlib1g-dev libnetcdf-dev
       python3-dev python3-pybind11 python3-numpy python3-scipy python3-pytest python3-meshio python3-vtk9
-      python3-setuptools python3-wheel python3-pip gmsh python3-gmsh)
+      python3-setuptools python3-wheel python3-pip gmsh python3-gmsh clang-format)
 # python3-*: the Python module and its pytest suite; python3-vtk9 / python3-meshio / gmsh read what we write
-# (and make .msh inputs) in the tests, as users' tools would; libnetcdf-dev: the MPAS-style dual mesh.
+# (and make .msh inputs) in the tests, as users' tools would; libnetcdf-dev: the MPAS-style dual mesh;
+# clang-format (14): the house style's check (scripts/check-format.sh, ctest's Style.ClangFormat).
 # libclang-rt-14-dev holds libclang_rt.fuzzer-x86_64.a (and clang's ASan/UBSan runtimes); it is only a
 # Recommends of clang-14, which --no-install-recommends leaves out.
 FUZZ_PKGS=(clang-14 libclang-rt-14-dev)

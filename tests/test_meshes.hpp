@@ -302,8 +302,8 @@ struct OwnStars {
   Faces faces;
   std::array<std::vector<double>, 4> primal, primal_int, dual, dual_int;
   std::array<double, 4> energy{};
-  std::vector<Vec> top_center;     // own circumcentre of every top simplex
-  int outcentred = 0;              // top simplices whose circumcentre has a barycentric coordinate < -1e-9
+  std::vector<Vec> top_center;          // own circumcentre of every top simplex
+  int outcentred = 0;                   // top simplices whose circumcentre has a barycentric coordinate < -1e-9
   double max_orthogonality_defect = 0;  // max | |prod offsets| / m! - |piece| |: the chains are orthogonal
 };
 
@@ -638,9 +638,9 @@ inline void random_points(std::mt19937_64& rng, int dim, int n, double lo, doubl
   }
 }
 
-// A random weighted regular triangulation (checked, see regular()) of n points in the unit square/cube, weights uniform in
-// [0, weight_factor * h^2] (h = n^(-1/dim) the mean spacing): with weight_factor ~ 1 many simplices are
-// outcentred and a few points may be hidden.
+// A random weighted regular triangulation (checked, see regular()) of n points in the unit square/cube, weights uniform
+// in [0, weight_factor * h^2] (h = n^(-1/dim) the mean spacing): with weight_factor ~ 1 many simplices are outcentred
+// and a few points may be hidden.
 inline RegularResult random_regular(int dim, int n, unsigned seed, double weight_factor) {
   std::mt19937_64 rng(seed);
   std::vector<double> pos, w;

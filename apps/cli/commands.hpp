@@ -12,7 +12,6 @@
 #include "hot/core/energy.hpp"
 #include "hot/io/io.hpp"
 
-
 namespace hot::cli {
 
 // Creates the parent directory of an output path when missing (outputs are then written atomically).
@@ -61,10 +60,11 @@ inline void add_feature_options(CLI::App* cmd, FeatureOptions& f) {
                   "sliding along them, corners fixed")
       ->check(CLI::Range(0.0, 180.0))
       ->capture_default_str();
-  cmd->add_option("--features", f.curves_file,
-                  "Surface domains: the feature polylines, instead of detecting them (CGAL's polylines format:\n"
-                  "one per line, \"n x1 y1 z1 ... xn yn zn\"). Polygon domains: constraints inside, \"n x1 y1 ... xn yn\"\n"
-                  "(kept as chains of mesh edges, the regions between them numbered in the triangles' refs)")
+  cmd->add_option(
+         "--features", f.curves_file,
+         "Surface domains: the feature polylines, instead of detecting them (CGAL's polylines format:\n"
+         "one per line, \"n x1 y1 z1 ... xn yn zn\"). Polygon domains: constraints inside, \"n x1 y1 ... xn yn\"\n"
+         "(kept as chains of mesh edges, the regions between them numbered in the triangles' refs)")
       ->check(CLI::ExistingFile);
   static const std::map<std::string, FeatureFit> fits = {
       {"chords", FeatureFit::chords}, {"exact", FeatureFit::exact}, {"auto", FeatureFit::automatic}};

@@ -11,16 +11,18 @@
 namespace hot::cli {
 
 void add_convert_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("convert", "Convert a mesh between formats (by extension): weights, reference tags,\n"
-                                            "boundary faces and isolated vertices are carried where the format can\n"
-                                            "hold them (README: formats); VTU output also carries per-simplex quality\n"
-                                            "fields for ParaView.");
+  auto* cmd = app.add_subcommand("convert",
+                                 "Convert a mesh between formats (by extension): weights, reference tags,\n"
+                                 "boundary faces and isolated vertices are carried where the format can\n"
+                                 "hold them (README: formats); VTU output also carries per-simplex quality\n"
+                                 "fields for ParaView.");
   struct Options {
     std::string input, output, weights;
     OutputEncodingOptions encoding;
   };
   auto opt = std::make_shared<Options>();
-  cmd->add_option("INPUT", opt->input, "Input mesh (.mesh[+.sol], .msh, .vtu, .off, .obj, .ply, .stl, .node/.ele)")->required();
+  cmd->add_option("INPUT", opt->input, "Input mesh (.mesh[+.sol], .msh, .vtu, .off, .obj, .ply, .stl, .node/.ele)")
+      ->required();
   cmd->add_option("OUTPUT", opt->output, "Output mesh (.mesh+.sol, .msh, .vtu, .off+.sol, .node/.ele)")->required();
   add_output_encoding_options(cmd, opt->encoding);
   cmd->add_option("--weights", opt->weights, "Weights file (.sol), overriding the input's sibling .sol");

@@ -18,12 +18,18 @@ DualExportOptions parse_dual_only(const std::string& only, bool ascii) {
   std::stringstream ss(only);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    if (item == "vtu") o.vtu = true;
-    else if (item == "json") o.json = true;
-    else if (item == "mtx") o.matrix_market = true;
-    else if (item == "voronoi") o.voronoi = true;
-    else if (item == "mpas") o.mpas = true;
-    else throw CLI::ValidationError("--only", "unknown part '" + item + "' (expected vtu, json, mtx, voronoi, mpas)");
+    if (item == "vtu")
+      o.vtu = true;
+    else if (item == "json")
+      o.json = true;
+    else if (item == "mtx")
+      o.matrix_market = true;
+    else if (item == "voronoi")
+      o.voronoi = true;
+    else if (item == "mpas")
+      o.mpas = true;
+    else
+      throw CLI::ValidationError("--only", "unknown part '" + item + "' (expected vtu, json, mtx, voronoi, mpas)");
   }
   return o;
 }
@@ -33,8 +39,9 @@ void report_dual(const DualExportSummary& s, int dim, bool mpas_asked) {
   static const char* names[] = {"power cells", "dual edges/faces", "dual faces"};
   for (int k = 0; k < dim; ++k)
     if (s.negative_dual_volumes[k] > 0)
-      notes() << "hot: note: " << s.negative_dual_volumes[k] << " " << (k == 0 ? names[0] : (k == dim - 1 ? "dual segments" : names[2]))
-                << " have a negative signed measure (*" << k << " < 0)\n";
+      notes() << "hot: note: " << s.negative_dual_volumes[k] << " "
+              << (k == 0 ? names[0] : (k == dim - 1 ? "dual segments" : names[2]))
+              << " have a negative signed measure (*" << k << " < 0)\n";
   if (mpas_asked && !s.mpas_skipped.empty()) std::cerr << "hot: note: no MPAS mesh: " << s.mpas_skipped << "\n";
 }
 
@@ -51,7 +58,8 @@ void add_dual_command(CLI::App& app) {
     bool ascii = false;
   };
   auto opt = std::make_shared<Options>();
-  cmd->add_option("MESH", opt->input, "Mesh file (any format hot reads; weights from its .sol or --weights)")->required();
+  cmd->add_option("MESH", opt->input, "Mesh file (any format hot reads; weights from its .sol or --weights)")
+      ->required();
   cmd->add_option("-o,--output", opt->output, "Output name OUT (an extension .vtu/.json is dropped)")->required();
   cmd->add_option("--weights", opt->weights, "Weights file (.sol), overriding the mesh's sibling .sol");
   cmd->add_option("--only", opt->only, "Comma-separated parts to write: vtu,json,mtx,voronoi,mpas (default: all)");

@@ -12,8 +12,10 @@
 namespace hot::cli {
 
 void add_energy_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("energy", "Evaluate the HOT energy of a star combination on a given mesh (plain Appendix A\n"
-                                           "sums, or the density HOT/|M|), optionally with its gradient in every position and weight.");
+  auto* cmd =
+      app.add_subcommand("energy",
+                         "Evaluate the HOT energy of a star combination on a given mesh (plain Appendix A\n"
+                         "sums, or the density HOT/|M|), optionally with its gradient in every position and weight.");
   struct Options {
     std::string mesh, weights, stars, energy = "hot22";
     int star = -1;
@@ -60,7 +62,8 @@ void add_energy_command(CLI::App& app) {
     }
     nlohmann::json stars = nlohmann::json::object();
     for (int k = 0; k <= mesh.dim; ++k) stars["star" + std::to_string(k)] = mix.star_weight[size_t(k)];
-    nlohmann::json out = {{"energy", r.energy}, {"kind", to_string(mix.energy)}, {"density", opt->density}, {"stars", stars}};
+    nlohmann::json out = {
+        {"energy", r.energy}, {"kind", to_string(mix.energy)}, {"density", opt->density}, {"stars", stars}};
     if (opt->grad) {
       nlohmann::json gx = nlohmann::json::array();
       const size_t a = size_t(mesh.ambient_dim);

@@ -15,14 +15,17 @@ void hot::cli::make_parent_directory(const std::string& path) {
 }
 
 int main(int argc, char** argv) {
-  CLI::App app{"hot - Hodge-optimized triangulations: regular triangulations and power diagrams whose\n"
-               "diagonal Hodge stars are as accurate as possible (Mullen et al., HOT)."};
+  CLI::App app{
+      "hot - Hodge-optimized triangulations: regular triangulations and power diagrams whose\n"
+      "diagonal Hodge stars are as accurate as possible (Mullen et al., HOT)."};
   app.require_subcommand(1);
   // -q / -v for every command, before or after its name (the subcommands fall through to these)
-  app.add_flag_callback("-q,--quiet", [] { hot::cli::set_verbosity(hot::cli::Verbosity::quiet); },
-                        "Only warnings, errors and what was asked for (no tables, no 'wrote' notes)");
-  app.add_flag_callback("-v,--verbose", [] { hot::cli::set_verbosity(hot::cli::Verbosity::verbose); },
-                        "Also timings of each phase and per-iteration lines (stderr)");
+  app.add_flag_callback(
+      "-q,--quiet", [] { hot::cli::set_verbosity(hot::cli::Verbosity::quiet); },
+      "Only warnings, errors and what was asked for (no tables, no 'wrote' notes)");
+  app.add_flag_callback(
+      "-v,--verbose", [] { hot::cli::set_verbosity(hot::cli::Verbosity::verbose); },
+      "Also timings of each phase and per-iteration lines (stderr)");
   app.fallthrough();
   app.set_version_flag("--version", "hot 0.1.0");
   hot::cli::add_stats_command(app);

@@ -26,9 +26,11 @@ struct Outputs {
 
 // The options, as a table: each writes one field of the job or of the outputs.
 void add_options(CLI::App* cmd, JobOptions& job, Outputs& out, int& vertices) {
-  cmd->add_option("--domain", job.domain_spec,
-                  "disk | square | lshape | ball | box, or a file: .poly / .xy (2D polygon), .off / .obj / .stl / .ply / "
-                  ".mesh (closed surface)")->capture_default_str();
+  cmd->add_option(
+         "--domain", job.domain_spec,
+         "disk | square | lshape | ball | box, or a file: .poly / .xy (2D polygon), .off / .obj / .stl / .ply / "
+         ".mesh (closed surface)")
+      ->capture_default_str();
   add_feature_options(cmd, job.features);
   cmd->add_option("--size", job.size,
                   "Sizing field h (target edge length): a number, an expression of x, y (z), e.g.\n"
@@ -37,8 +39,9 @@ void add_options(CLI::App* cmd, JobOptions& job, Outputs& out, int& vertices) {
                   "Without --vertices the field's scale sets the vertex count; with it, the field's shape only");
   cmd->add_option("--vertices,-n", vertices, "Number of vertices (default 500, or the --size field's)");
   cmd->add_option("--seed", job.seed, "Random seed (results are deterministic for a seed)")->capture_default_str();
-  cmd->add_option("--iterations", job.iterations,
-                  "Iteration limit of the last phase (default: run to convergence, safety cap " + std::to_string(kSafetyCap) + ")");
+  cmd->add_option(
+      "--iterations", job.iterations,
+      "Iteration limit of the last phase (default: run to convergence, safety cap " + std::to_string(kSafetyCap) + ")");
   cmd->add_option("--method", job.method, "cvt | odt (baselines) | hot")->capture_default_str();
   cmd->add_option("--init", job.init, "Initialisation of hot: cvt | odt | auto (cvt in 2D, odt in 3D: measured best)")
       ->capture_default_str();
@@ -50,7 +53,8 @@ void add_options(CLI::App* cmd, JobOptions& job, Outputs& out, int& vertices) {
   cmd->add_option("--energy", job.energy, "hot22 (W2, Appendix A) | hot11 (W1, Appendix B)")->capture_default_str();
   cmd->add_option("--descent", job.descent, "lbfgs (memory 7) | gradient")->capture_default_str();
   cmd->add_option("--tolerance", job.tolerance,
-                  "HOT phase: converged when the energy decreases by less than this per iteration, relatively, over 3 iterations")
+                  "HOT phase: converged when the energy decreases by less than this per iteration, relatively, over 3 "
+                  "iterations")
       ->capture_default_str();
   cmd->add_flag("--fix-boundary", job.fix_boundary, "Never move boundary vertices");
   cmd->add_flag("--protect-features", job.protect_features,
@@ -60,10 +64,11 @@ void add_options(CLI::App* cmd, JobOptions& job, Outputs& out, int& vertices) {
                 "Surface domains: no automatic sizing of walls, plates and strips thinner than the target edge (by\n"
                 "default they get their thickness as the size there, down to 0.2 x the target, and the vertex count\n"
                 "grows by what they need: the report's thin_features)");
-  cmd->add_flag("!--no-refine", job.refine,
-                "Keep exactly --vertices vertices. By default (method hot, sampled domains) a vertex is inserted at the\n"
-                "middle of every missing feature chain edge and of every edge longer than 1.9 x the target size after\n"
-                "the HOT phase, and the mesh is optimised again (3 rounds at most; the report's refined_vertices)");
+  cmd->add_flag(
+      "!--no-refine", job.refine,
+      "Keep exactly --vertices vertices. By default (method hot, sampled domains) a vertex is inserted at the\n"
+      "middle of every missing feature chain edge and of every edge longer than 1.9 x the target size after\n"
+      "the HOT phase, and the mesh is optimised again (3 rounds at most; the report's refined_vertices)");
   cmd->add_option("--sampling", job.sampling,
                   "Initial vertices: lattice (hexagonal / body-centred cubic inside, even boundary samples) | random")
       ->capture_default_str();
@@ -73,22 +78,26 @@ void add_options(CLI::App* cmd, JobOptions& job, Outputs& out, int& vertices) {
                   "vertices (isolated ones included) and their refs; the connectivity is rebuilt, each simplex\n"
                   "takes the ref of the input simplex containing its centroid, boundary faces that of the\n"
                   "nearest input boundary face");
-  cmd->add_option("-o,--output", out.mesh, "Output mesh: .mesh (+ .sol weights), .msh, .vtu, .node/.ele, .off")->capture_default_str();
+  cmd->add_option("-o,--output", out.mesh, "Output mesh: .mesh (+ .sol weights), .msh, .vtu, .node/.ele, .off")
+      ->capture_default_str();
   add_output_encoding_options(cmd, out.encoding);
   cmd->add_option("--report", out.report, "JSON report: hot stats of the initial and final mesh, every iteration");
   cmd->add_option("--svg", out.svg, "2D: picture of the mesh, power diagram and outcentred triangles");
-  cmd->add_option("--dual", out.dual, "Also write the weighted dual of the result (hot dual's files, OUT.*; see hot dual --help)");
+  cmd->add_option("--dual", out.dual,
+                  "Also write the weighted dual of the result (hot dual's files, OUT.*; see hot dual --help)");
 }
 
 // The table for people: the run, the refinement, the quality before and after, sizing and features.
-void print_summary(const JobOptions& job, const JobResult& r, const JobSummary& s, const std::string& output, double secs) {
+void print_summary(const JobOptions& job, const JobResult& r, const JobSummary& s, const std::string& output,
+                   double secs) {
   const OptimizeResult& res = r.run;
   std::printf("%s: %s on %s, %d vertices, %zu iterations, %.2f s (%s)\n", output.c_str(), job.method.c_str(),
               r.domain->name().c_str(), r.vertices, res.history.size(), secs, describe_stop(res).c_str());
   if (res.refined_vertices > 0)
-    std::printf("  refinement: %d vertices inserted in %d rounds (missing chain edges, edges over %.2g x the target "
-                "size); %d vertices in all\n", res.refined_vertices, res.refine_rounds, r.options.refine_ratio,
-                res.mesh.num_vertices());
+    std::printf(
+        "  refinement: %d vertices inserted in %d rounds (missing chain edges, edges over %.2g x the target "
+        "size); %d vertices in all\n",
+        res.refined_vertices, res.refine_rounds, r.options.refine_ratio, res.mesh.num_vertices());
   std::printf("  %-24s %14s %14s\n", "", "initial", "final");
   auto row = [](const char* name, double a, double b) { std::printf("  %-24s %14.6g %14.6g\n", name, a, b); };
   const MeshStats &before = s.initial, &after = s.final;
@@ -109,10 +118,11 @@ void print_summary(const JobOptions& job, const JobResult& r, const JobSummary& 
   }
   const FeatureFidelity& f = s.features;
   if (f.curves > 0 || f.corners > 0)
-    std::printf("  features: %d/%d corners kept, %d curves, %d curve vertices, %d of %d chain edges missing, Hausdorff %.3g "
-                "(%.2g of the diagonal); longest edge %.4g; longest / target size %.2f\n",
-                f.corners_kept, f.corners, f.curves, f.curve_vertices, f.missing_edges, f.chain_edges, f.hausdorff,
-                f.diagonal > 0 ? f.hausdorff / f.diagonal : 0.0, f.longest_edge, s.longest_over_target);
+    std::printf(
+        "  features: %d/%d corners kept, %d curves, %d curve vertices, %d of %d chain edges missing, Hausdorff %.3g "
+        "(%.2g of the diagonal); longest edge %.4g; longest / target size %.2f\n",
+        f.corners_kept, f.corners, f.curves, f.curve_vertices, f.missing_edges, f.chain_edges, f.hausdorff,
+        f.diagonal > 0 ? f.hausdorff / f.diagonal : 0.0, f.longest_edge, s.longest_over_target);
 }
 
 // The mesh, its dual, the picture and the report, atomically; a signal waits until they are on disk.
@@ -136,10 +146,11 @@ void write_outputs(const JobOptions& job, const Outputs& out, const JobResult& r
 }  // namespace
 
 void add_optimize_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("optimize",
-                                 "Generate a HOT mesh of a domain: seeded random vertices, a few CVT/ODT iterations, then\n"
-                                 "alternating L-BFGS steps in positions and weights minimising HOT_{2,2}/|M| (Fig. 3).\n"
-                                 "With no options: the unit disk with 500 vertices.");
+  auto* cmd =
+      app.add_subcommand("optimize",
+                         "Generate a HOT mesh of a domain: seeded random vertices, a few CVT/ODT iterations, then\n"
+                         "alternating L-BFGS steps in positions and weights minimising HOT_{2,2}/|M| (Fig. 3).\n"
+                         "With no options: the unit disk with 500 vertices.");
   struct Options {
     JobOptions job;
     Outputs out;
@@ -174,7 +185,8 @@ void add_optimize_command(CLI::App& app) {
     if (interrupted) std::cerr << "hot: " << signal_name(sig) << ": writing the best mesh so far\n";
     const JobSummary s = summarize(r);
     if (verbose())
-      for (const StageTime& t : r.stages) std::fprintf(stderr, "hot: %s: %.3f s (CPU %.3f s)\n", t.stage.c_str(), t.wall, t.cpu);
+      for (const StageTime& t : r.stages)
+        std::fprintf(stderr, "hot: %s: %.3f s (CPU %.3f s)\n", t.stage.c_str(), t.wall, t.cpu);
     if (verbose()) std::fprintf(stderr, "hot: statistics: %.3f s (CPU %.3f s)\n", s.time.wall, s.time.cpu);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_outputs(job, opt->out, r, s, secs, sig);

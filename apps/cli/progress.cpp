@@ -12,7 +12,9 @@
 namespace hot::cli {
 
 ProgressBar::ProgressBar(std::string label)
-    : label_(std::move(label)), enabled_(isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()),
+    : label_(std::move(label)),
+      enabled_(isatty(STDERR_FILENO) != 0),
+      start_(std::chrono::steady_clock::now()),
       last_(start_) {}
 
 ProgressBar::~ProgressBar() { finish(); }
@@ -44,10 +46,10 @@ void ProgressBar::finish() {
 
 namespace {
 std::atomic<bool> g_interrupted{false};
-std::atomic<int> g_signal{0};          // the first signal
-std::atomic<int> g_count{0};           // signals received
-std::atomic<bool> g_polling{false};    // the command polls g_interrupted (install_interrupt_handler)
-std::atomic<int> g_writing{0};         // OutputSection depth
+std::atomic<int> g_signal{0};        // the first signal
+std::atomic<int> g_count{0};         // signals received
+std::atomic<bool> g_polling{false};  // the command polls g_interrupted (install_interrupt_handler)
+std::atomic<int> g_writing{0};       // OutputSection depth
 std::atomic<int> g_exit_after_write{0};
 
 extern "C" void on_signal(int sig) {
@@ -59,7 +61,7 @@ extern "C" void on_signal(int sig) {
     return;
   }
   if (g_polling.load() && count == 1) return;  // the command stops after its current step and writes
-  std::_Exit(128 + sig);  // nothing is being written: no temporary is open
+  std::_Exit(128 + sig);                       // nothing is being written: no temporary is open
 }
 }  // namespace
 

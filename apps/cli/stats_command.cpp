@@ -14,20 +14,23 @@ int note_isolated_vertices(const Mesh& mesh, const std::string& file) {
   const int isolated = count_unreferenced_vertices(mesh);
   if (isolated > 0)
     std::cerr << "hot: note: " << file << ": " << isolated << " isolated vert" << (isolated == 1 ? "ex" : "ices")
-              << " (used by no simplex) kept in place with " << (isolated == 1 ? "its weight" : "their weights") << "\n";
+              << " (used by no simplex) kept in place with " << (isolated == 1 ? "its weight" : "their weights")
+              << "\n";
   return isolated;
 }
 
 void add_stats_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("stats", "Print the primal-dual quality of a weighted mesh: outcentred simplices,\n"
-                                          "negative dual edges, HOT_{2,2} energies of every star.");
+  auto* cmd = app.add_subcommand("stats",
+                                 "Print the primal-dual quality of a weighted mesh: outcentred simplices,\n"
+                                 "negative dual edges, HOT_{2,2} energies of every star.");
   struct Options {
     std::string mesh, weights;
     bool json = false, metrics = false, hot11 = false;
     double far = 0.005;
   };
   auto opt = std::make_shared<Options>();
-  cmd->add_option("MESH", opt->mesh, "Mesh file (.mesh[+.sol], .msh, .vtu, .off, .obj, .ply, .stl, .node/.ele)")->required();
+  cmd->add_option("MESH", opt->mesh, "Mesh file (.mesh[+.sol], .msh, .vtu, .off, .obj, .ply, .stl, .node/.ele)")
+      ->required();
   cmd->add_option("--weights", opt->weights, "Weights file (.sol), overriding the mesh's sibling .sol");
   cmd->add_flag("--json", opt->json, "Print exactly one JSON object on stdout");
   cmd->add_flag("--metrics", opt->metrics,

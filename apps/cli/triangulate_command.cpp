@@ -30,7 +30,9 @@ struct TriangulateCommandOptions {
 CLI::Option* declare_triangulate_options(CLI::App* cmd, TriangulateCommandOptions& opt) {
   cmd->add_option("--domain", opt.domain, "disk | square (2D), ball | box (3D), or a domain file")
       ->capture_default_str();
-  CLI::Option* vertices_option = cmd->add_option("--vertices", opt.vertices, "Number of vertices")->check(CLI::PositiveNumber)->capture_default_str();
+  CLI::Option* vertices_option = cmd->add_option("--vertices", opt.vertices, "Number of vertices")
+                                     ->check(CLI::PositiveNumber)
+                                     ->capture_default_str();
   cmd->add_option("--seed", opt.seed, "Random seed")->capture_default_str();
   cmd->add_option("--weight-noise", opt.weight_noise,
                   "Random weights uniform in [-a, a] * h^2 (h: mean spacing), to get a non-Delaunay regular mesh")
@@ -90,14 +92,15 @@ void run_triangulate(TriangulateCommandOptions& opt, const CLI::Option* vertices
     if (vertices_option->count() == 0) {
       const double n = vertices_for_size(*domain, *sizing, opt.seed);
       check_memory_for_vertices(dim, n, "--size " + opt.size);
-      if (!(n >= dim + 1)) throw Error("--size " + opt.size + " gives " + std::to_string(n) + " vertices: too coarse for the domain");
+      if (!(n >= dim + 1))
+        throw Error("--size " + opt.size + " gives " + std::to_string(n) + " vertices: too coarse for the domain");
       opt.vertices = int(std::lround(n));
     }
   }
   check_memory_for_vertices(dim, opt.vertices);
   domain = fit_features(std::move(domain), opt.domain, opt.features, opt.vertices);
-  const std::vector<double> pts = sizing ? sample_domain(*domain, opt.vertices, opt.seed, *sizing)
-                                         : sample_domain(*domain, opt.vertices, opt.seed);
+  const std::vector<double> pts =
+      sizing ? sample_domain(*domain, opt.vertices, opt.seed, *sizing) : sample_domain(*domain, opt.vertices, opt.seed);
   const std::vector<double> w = noise_weights(opt, *domain);
   std::vector<int> hidden;
   Mesh mesh = triangulate_domain(*domain, pts, w, hidden);

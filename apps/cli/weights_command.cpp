@@ -27,8 +27,10 @@ struct WeightsCommandOptions {
 void declare_weights_options(CLI::App* cmd, WeightsCommandOptions& opt) {
   cmd->add_option("INPUT", opt.input,
                   "Mesh: planar, tetrahedral or surface (.mesh, .msh, .vtu, .off, .obj, .ply, .stl, .node/.ele); its\n"
-                  "reference tags, boundary faces and isolated vertices are written back unchanged")->required();
-  cmd->add_option("-o,--output", opt.output, "Output: .mesh (+ .sol), .msh, .vtu, .off (+ .sol), .node/.ele")->required();
+                  "reference tags, boundary faces and isolated vertices are written back unchanged")
+      ->required();
+  cmd->add_option("-o,--output", opt.output, "Output: .mesh (+ .sol), .msh, .vtu, .off (+ .sol), .node/.ele")
+      ->required();
   add_output_encoding_options(cmd, opt.encoding);
   cmd->add_option("--weights", opt.weights, "Initial weights (.sol), overriding the input's sibling .sol");
   cmd->add_option("--star", opt.star, "Hodge star k to optimise (0..d; default d)")->check(CLI::Range(0, 3));
@@ -42,11 +44,14 @@ void declare_weights_options(CLI::App* cmd, WeightsCommandOptions& opt) {
   cmd->add_option("--solver", opt.solver, "exact: cg (Eigen conjugate gradients) | cholmod | ldlt (Eigen)")
       ->check(CLI::IsMember({"cg", "cholmod", "ldlt"}))
       ->capture_default_str();
-  cmd->add_option("--iterations", opt.iterations, "Iteration limit of lbfgs / local")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--iterations", opt.iterations, "Iteration limit of lbfgs / local")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_flag("--keep-regular", opt.keep_regular,
                 "Keep every interior signed dual edge >= 0 (where it is >= 0 on input): the mesh stays regular");
   cmd->add_option("--report", opt.report, "JSON report: hot stats before and after");
-  cmd->add_option("--dual", opt.dual, "Also write the weighted dual of the result (hot dual's files, OUT.*; see hot dual --help)");
+  cmd->add_option("--dual", opt.dual,
+                  "Also write the weighted dual of the result (hot dual's files, OUT.*; see hot dual --help)");
 }
 
 // The library's weight options from the command line, for a mesh of dimension d.
@@ -75,10 +80,15 @@ void write_weights_outputs(const WeightsCommandOptions& opt, const Mesh& out, co
   if (!opt.report.empty()) {
     nlohmann::json stars = nlohmann::json::object();
     for (int k = 0; k <= d; ++k) stars["star" + std::to_string(k)] = mix.star_weight[size_t(k)];
-    const nlohmann::json rep = {{"input", opt.input},       {"method", r.method}, {"energy", opt.energy},
-                                {"stars", stars},           {"iterations", r.iterations},
-                                {"seconds", secs},          {"energy_before", r.energy_before},
-                                {"energy_after", r.energy_after}, {"isolated_vertices", isolated},
+    const nlohmann::json rep = {{"input", opt.input},
+                                {"method", r.method},
+                                {"energy", opt.energy},
+                                {"stars", stars},
+                                {"iterations", r.iterations},
+                                {"seconds", secs},
+                                {"energy_before", r.energy_before},
+                                {"energy_after", r.energy_after},
+                                {"isolated_vertices", isolated},
                                 {"before", to_json(before)},
                                 {"after", to_json(after)}};
     write_file_atomically(opt.report, rep.dump(2) + "\n");
@@ -112,12 +122,14 @@ void run_weights(const WeightsCommandOptions& opt) {
   check_mesh_for_weights(mesh, opt.input);
   const int isolated = note_isolated_vertices(mesh, opt.input);
   const int d = mesh.dim;
-  if (opt.star > d) throw Error("--star " + std::to_string(opt.star) + ": no such star in dimension " + std::to_string(d));
+  if (opt.star > d)
+    throw Error("--star " + std::to_string(opt.star) + ": no such star in dimension " + std::to_string(d));
   WeightOptions wo = weight_options(opt, d);
   const StarMix& mix = wo.mix;
   StatsOptions so;
-  so.hot11 = mix.energy == HotEnergy::hot11;  // the HOT11 energies of every star in the report when they are what is optimised
-  MeshGeometry geometry(mesh);  // the complex is built once, for the statistics before and after
+  so.hot11 =
+      mix.energy == HotEnergy::hot11;  // the HOT11 energies of every star in the report when they are what is optimised
+  MeshGeometry geometry(mesh);         // the complex is built once, for the statistics before and after
   const MeshStats before = mesh_stats(geometry, so);
   const auto t0 = std::chrono::steady_clock::now();
   ProgressBar bar("hot weights");
@@ -125,15 +137,18 @@ void run_weights(const WeightsCommandOptions& opt) {
   wo.progress = [&](int evaluations, double energy) {
     char detail[64];
     std::snprintf(detail, sizeof detail, "energy %.6g", energy);
-    bar.update(std::min(evaluations, cap), cap, std::string(detail) + ", " + std::to_string(evaluations) + " evaluations");
+    bar.update(std::min(evaluations, cap), cap,
+               std::string(detail) + ", " + std::to_string(evaluations) + " evaluations");
     if (verbose()) std::fprintf(stderr, "hot: evaluation %d: %s\n", evaluations, detail);
     return !stop.load();
   };
   const WeightResult r = improve_weights(mesh, wo);
   bar.finish();
   if (r.keep_regular_forced)
-    std::fprintf(stderr, "hot: note: stars below *%d are unbounded below on a fixed connectivity: "
-                         "optimising with --keep-regular\n", d);
+    std::fprintf(stderr,
+                 "hot: note: stars below *%d are unbounded below on a fixed connectivity: "
+                 "optimising with --keep-regular\n",
+                 d);
   Mesh out = mesh;
   out.weights = r.weights;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -151,9 +166,10 @@ void run_weights(const WeightsCommandOptions& opt) {
 }  // namespace
 
 void add_weights_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("weights",
-                                 "Improve the dual of a given mesh by optimising its vertex weights only: vertices and\n"
-                                 "connectivity are kept exactly (Section 5, 'Improving Dual Structure').");
+  auto* cmd =
+      app.add_subcommand("weights",
+                         "Improve the dual of a given mesh by optimising its vertex weights only: vertices and\n"
+                         "connectivity are kept exactly (Section 5, 'Improving Dual Structure').");
   auto opt = std::make_shared<WeightsCommandOptions>();
   declare_weights_options(cmd, *opt);
   cmd->callback([opt] { run_weights(*opt); });

@@ -23,9 +23,9 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
 }
 
-const char* const kMetrics[] = {"cond_primal",      "cond_primal_mass",      "cond_dual",
-                                "cond_dual_mass",   "cond_dual_interior",    "cond_dual_interior_mass",
-                                "min_dual_edge",    "min_dual_edge_rel",     "outcentred"};
+const char* const kMetrics[] = {"cond_primal",    "cond_primal_mass",   "cond_dual",
+                                "cond_dual_mass", "cond_dual_interior", "cond_dual_interior_mass",
+                                "min_dual_edge",  "min_dual_edge_rel",  "outcentred"};
 
 }  // namespace
 
@@ -68,9 +68,18 @@ class ConditionExperiment {
         domain_(l_shape_domain()),
         dir_(output_dir(options, "condition")) {
     result_.experiment = "condition";
-    result_.columns = {"method",           "seed",          "vertices",          "cond_primal",
-                       "cond_primal_mass", "cond_dual",     "cond_dual_mass",    "cond_dual_interior",
-                       "cond_dual_interior_mass", "min_dual_edge", "min_dual_edge_rel", "outcentred"};
+    result_.columns = {"method",
+                       "seed",
+                       "vertices",
+                       "cond_primal",
+                       "cond_primal_mass",
+                       "cond_dual",
+                       "cond_dual_mass",
+                       "cond_dual_interior",
+                       "cond_dual_interior_mass",
+                       "min_dual_edge",
+                       "min_dual_edge_rel",
+                       "outcentred"};
     result_.paper = {{"vertices", 200},
                      {"domain", "non-convex 2D test domain (inset of Section 5; not reproduced exactly)"},
                      {"cond_primal_reduction_percent", 5},
@@ -106,7 +115,8 @@ class ConditionExperiment {
     const int vertices = kVertices;
     const std::uint64_t seed = options_.seed + std::uint64_t(s);
     progress(options_, "seed " + std::to_string(seed) + ": cvt");
-    const MeshRun cvt = baseline_mesh(*domain_, initial_points(*domain_, vertices, seed), "cvt", baseline_iterations_, options_);
+    const MeshRun cvt =
+        baseline_mesh(*domain_, initial_points(*domain_, vertices, seed), "cvt", baseline_iterations_, options_);
     if (stopped(options_)) return;
     std::vector<const Mesh*> meshes = {&cvt.mesh};
     progress(options_, "seed " + std::to_string(seed) + ": *1-HOT22 weights");
@@ -155,10 +165,10 @@ class ConditionExperiment {
   // The medians against the paper's numbers as notes, and a bar chart of the median condition numbers.
   void add_median_notes_and_chart() {
     // A bar chart of the median condition numbers.
-    std::vector<std::string> cats = {"primal", "primal *0-scaled", "dual", "dual |T|-scaled", "dual interior",
-                                     "dual int. |T|-scaled"};
-    const char* keys[] = {"cond_primal", "cond_primal_mass", "cond_dual", "cond_dual_mass", "cond_dual_interior",
-                          "cond_dual_interior_mass"};
+    std::vector<std::string> cats = {"primal",          "primal *0-scaled", "dual",
+                                     "dual |T|-scaled", "dual interior",    "dual int. |T|-scaled"};
+    const char* keys[] = {"cond_primal",    "cond_primal_mass",   "cond_dual",
+                          "cond_dual_mass", "cond_dual_interior", "cond_dual_interior_mass"};
     std::vector<plot::Series> series;
     const size_t first_median = result_.rows.size() - 3;
     for (int k = 0; k < 3; ++k) {
@@ -197,7 +207,8 @@ class ConditionExperiment {
   void add_setting_notes() {
     char buf[512];
     std::snprintf(buf, sizeof buf,
-                  "domain: %s ([0,1]^2 \\ (1/2,1]^2, `--domain lshape`); %d vertices (seeded uniform samples, boundary at the interior spacing); %d seeds "
+                  "domain: %s ([0,1]^2 \\ (1/2,1]^2, `--domain lshape`); %d vertices (seeded uniform samples, boundary "
+                  "at the interior spacing); %d seeds "
                   "from --seed; CVT: %d Lloyd iterations; HOT: *1-HOT22/|M| from the CVT mesh, at most %d "
                   "iterations, weights only (w) or weights and positions (wx)",
                   domain_->name().c_str(), kVertices, seeds_, baseline_iterations_, hot_iterations_);

@@ -42,8 +42,19 @@ class ConvergenceExperiment {
         dir_(output_dir(options, "hot11")),
         spacing_(std::sqrt(domain_->volume() / n_)) {
     result_.experiment = "hot11";
-    result_.columns = {"star", "energy", "vertices", "iterations", "iterations_99", "seconds", "ms_per_iteration", "stop", "hot22_density", "hot11_density",
-                       "outcentered", "min_dual_edge", "rms_shift_vs_hot22"};
+    result_.columns = {"star",
+                       "energy",
+                       "vertices",
+                       "iterations",
+                       "iterations_99",
+                       "seconds",
+                       "ms_per_iteration",
+                       "stop",
+                       "hot22_density",
+                       "hot11_density",
+                       "outcentered",
+                       "min_dual_edge",
+                       "rms_shift_vs_hot22"};
   }
 
   Result run() {
@@ -130,14 +141,18 @@ class ConvergenceExperiment {
   void add_notes() {
     const int n = n_;
     result_.paper["claim"] = "HOT11 and HOT22 meshes are visually quite similar; HOT11 is slower to converge";
-    result_.notes.push_back("unit disk, " + std::to_string(n) + " vertices, common start: 20 Lloyd iterations; "
+    result_.notes.push_back("unit disk, " + std::to_string(n) +
+                            " vertices, common start: 20 Lloyd iterations; "
                             "weights and positions (one L-BFGS step each per iteration), stop at relative energy "
-                            "decrease < 1e-7 or " + std::to_string(max_iterations_) + " iterations");
+                            "decrease < 1e-7 or " +
+                            std::to_string(max_iterations_) + " iterations");
     result_.notes.push_back("iterations_99: first iteration that achieved 99% of the run's total energy decrease");
-    result_.notes.push_back("rms_shift_vs_hot22: RMS distance between each vertex of the HOT11 mesh and the same vertex "
-                            "of the HOT22 mesh of that star, divided by the mean spacing sqrt(|M|/n)");
-    result_.notes.push_back("hot22_density / hot11_density: both energies (ghost boundary dual vertices) of the final "
-                            "mesh of the row, divided by |M|");
+    result_.notes.push_back(
+        "rms_shift_vs_hot22: RMS distance between each vertex of the HOT11 mesh and the same vertex "
+        "of the HOT22 mesh of that star, divided by the mean spacing sqrt(|M|/n)");
+    result_.notes.push_back(
+        "hot22_density / hot11_density: both energies (ghost boundary dual vertices) of the final "
+        "mesh of the row, divided by |M|");
   }
 };
 

@@ -16,29 +16,29 @@
 namespace hot::experiments {
 
 struct Options {
-  bool quick = false;                  // reduced run: under two minutes on 2 cores
+  bool quick = false;                       // reduced run: under two minutes on 2 cores
   std::string out_dir = "out/experiments";  // plots and meshes go to out_dir/<experiment>/
-  std::uint64_t seed = 1;              // every random choice derives from it (deterministic results)
-  std::string hot_mesh3;               // CGAL Mesh_3 baseline tool; empty: next to the running executable
-  const std::atomic<bool>* stop = nullptr;   // Ctrl-C: finish the current step, return the rows so far
+  std::uint64_t seed = 1;                   // every random choice derives from it (deterministic results)
+  std::string hot_mesh3;                    // CGAL Mesh_3 baseline tool; empty: next to the running executable
+  const std::atomic<bool>* stop = nullptr;  // Ctrl-C: finish the current step, return the rows so far
   std::function<void(const std::string& what)> progress;  // called as steps start (may be empty)
 };
 
 struct Result {
   std::string experiment;
-  std::vector<std::string> columns;        // table column order (keys of the rows)
+  std::vector<std::string> columns;  // table column order (keys of the rows)
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  std::vector<std::string> files;          // plots / meshes written
+  std::vector<std::string> files;                                   // plots / meshes written
   nlohmann::ordered_json paper = nlohmann::ordered_json::object();  // the paper's numbers compared with
-  std::vector<std::string> notes;          // one line each: settings, deviations from the paper
+  std::vector<std::string> notes;  // one line each: settings, deviations from the paper
 };
 
-Result laplace(const Options& options);     // Fig. 7
-Result sphere(const Options& options);      // Fig. 9 (+ CGAL Mesh_3 baselines)
-Result tetweights(const Options& options);  // Fig. 11
-Result condition(const Options& options);   // Section 5, condition numbers
-Result stars(const Options& options);       // Section 5, Hodge-star errors
-Result convergence(const Options& options); // Section 5, HOT11 vs HOT22 (experiment name "hot11")
+Result laplace(const Options& options);      // Fig. 7
+Result sphere(const Options& options);       // Fig. 9 (+ CGAL Mesh_3 baselines)
+Result tetweights(const Options& options);   // Fig. 11
+Result condition(const Options& options);    // Section 5, condition numbers
+Result stars(const Options& options);        // Section 5, Hodge-star errors
+Result convergence(const Options& options);  // Section 5, HOT11 vs HOT22 (experiment name "hot11")
 
 struct Entry {
   const char* name;

@@ -41,7 +41,8 @@ MeshRun baseline_mesh(const Domain& domain, const std::vector<double>& points, c
   o.iterations = iterations;
   o.mix = StarMix::single(1);
   o.stop = options.stop;
-  return finish_run(optimize_mesh(domain, points, std::vector<double>(points.size() / size_t(domain.dim()), 0.0), o), t0);
+  return finish_run(optimize_mesh(domain, points, std::vector<double>(points.size() / size_t(domain.dim()), 0.0), o),
+                    t0);
 }
 
 MeshRun hot_mesh(const Domain& domain, const Mesh& start, const StarMix& mix, Variables variables, int iterations,

@@ -25,10 +25,10 @@ namespace hot::experiments {
 std::unique_ptr<Domain> l_shape_domain();
 
 struct MeshRun {
-  Mesh mesh;                    // restricted regular triangulation, positively oriented
+  Mesh mesh;  // restricted regular triangulation, positively oriented
   std::vector<int> neighbors;
-  double seconds = 0;           // this optimisation only
-  int iterations = 0;           // outer iterations done (one position and one weight step each for HOT wx)
+  double seconds = 0;  // this optimisation only
+  int iterations = 0;  // outer iterations done (one position and one weight step each for HOT wx)
   std::string stop_reason;
 };
 
@@ -44,11 +44,11 @@ MeshRun hot_mesh(const Domain& domain, const Mesh& start, const StarMix& mix, Va
 
 // Primal-dual quality figures of a planar mesh.
 struct DualQuality {
-  double min_dual_edge = 0;   // smallest signed dual length over interior edges (from mesh_stats)
-  double mean_edge = 0;       // mean primal edge length (for a scale-free min dual edge)
+  double min_dual_edge = 0;  // smallest signed dual length over interior edges (from mesh_stats)
+  double mean_edge = 0;      // mean primal edge length (for a scale-free min dual edge)
   int negative_dual_edges = 0;
-  int outcentered = 0;        // triangles whose weighted circumcentre is outside
-  int hidden = 0;             // vertices referenced by no triangle
+  int outcentered = 0;  // triangles whose weighted circumcentre is outside
+  int hidden = 0;       // vertices referenced by no triangle
 };
 DualQuality dual_quality(const Mesh& mesh);
 
@@ -82,7 +82,7 @@ class HarmonicDisk {
 struct LaplaceError {
   double l2 = 0, l2_star0 = 0, linf = 0;
   int unknowns = 0;
-  int negative_star1 = 0;   // edges with a negative weighted cotan weight
+  int negative_star1 = 0;  // edges with a negative weighted cotan weight
   bool spd = false;
   double residual = 0;
 };
@@ -103,8 +103,7 @@ LaplaceError laplace_disk_error(const Mesh& mesh, const std::function<double(dou
 //   dual_interior_mass the same, mass-scaled by |T|
 // NaN when the matrix is not available (a zero dual length, a non-positive mass).
 struct ConditionVariants {
-  double primal = 0, primal_mass = 0, dual_ghost = 0, dual_ghost_mass = 0, dual_interior = 0,
-         dual_interior_mass = 0;
+  double primal = 0, primal_mass = 0, dual_ghost = 0, dual_ghost_mass = 0, dual_interior = 0, dual_interior_mass = 0;
   bool primal_indefinite = false, dual_indefinite = false;
 };
 ConditionVariants laplacian_conditions(const Mesh& mesh);

@@ -27,7 +27,7 @@ struct Mesh3Request {
   std::string optimize = "none";  // none | lloyd | odt | exude | odt+exude | lloyd+exude
   int iterations = 100;           // lloyd / odt iteration limit
   std::uint64_t seed = 1;
-  std::string output;             // the .mesh written
+  std::string output;  // the .mesh written
 };
 
 // The argument vector of a request (argv[0] = tool); run without a shell.
@@ -58,8 +58,7 @@ struct HistogramSeries {
   std::string name;
   std::vector<double> values;
 };
-std::string dihedral_histogram_svg(const std::vector<HistogramSeries>& series, const std::string& title,
-                                   int bins = 36);
+std::string dihedral_histogram_svg(const std::vector<HistogramSeries>& series, const std::string& title, int bins = 36);
 
 // A directory holding data/external (the CGAL demo data fetched by `make data`): the current directory when
 // it has one, else the parent of the running executable's directory (the source tree of a build dir).

@@ -29,7 +29,9 @@ const HotVariant kHotVariants[] = {{"hot22-w", HotEnergy::hot22, Variables::weig
                                    {"hot11-w", HotEnergy::hot11, Variables::weights},
                                    {"hot11-wx", HotEnergy::hot11, Variables::both}};
 
-nlohmann::ordered_json number(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); }
+nlohmann::ordered_json number(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
+}
 
 }  // namespace
 
@@ -40,19 +42,21 @@ class LaplaceExperiment {
  public:
   explicit LaplaceExperiment(const Options& options)
       : options_(options),
-        sizes_(options.quick ? std::vector<int>{250, 500, 1000, 2000} : std::vector<int>{250, 500, 1000, 2000, 4000, 8000}),
+        sizes_(options.quick ? std::vector<int>{250, 500, 1000, 2000}
+                             : std::vector<int>{250, 500, 1000, 2000, 4000, 8000}),
         baseline_iterations_(options.quick ? 100 : 200),
         hot_iterations_(options.quick ? 60 : 200),
         domain_(make_domain("disk")),
         dir_(output_dir(options, "laplace")),
         exact_(fig7_boundary_data) {
     result_.experiment = "laplace";
-    result_.columns = {"method",        "vertices",       "l2_error",    "linf_error", "vs_cvt",
-                       "min_dual_edge", "negative_star1", "outcentred",  "iterations", "seconds", "status"};
+    result_.columns = {"method",         "vertices",   "l2_error",   "linf_error", "vs_cvt", "min_dual_edge",
+                       "negative_star1", "outcentred", "iterations", "seconds",    "status"};
     result_.paper = {{"figure", 7},
                      {"error_reduction_vs_cvt", "up to 65%"},
-                     {"ordering", "HOT11 slightly better than HOT22; both significantly better than CVT and ODT; "
-                                  "convergence rate unchanged"}};
+                     {"ordering",
+                      "HOT11 slightly better than HOT22; both significantly better than CVT and ODT; "
+                      "convergence rate unchanged"}};
     for (const auto& v : kHotVariants) method_order_.push_back(v.name);
   }
 
@@ -123,19 +127,21 @@ class LaplaceExperiment {
     if (si == 0) {
       SvgOptions so;
       so.title = "CVT, unit disk, " + std::to_string(n) + " vertices";
-      result_.files.push_back(write_output(dir_, "mesh_cvt_" + std::to_string(n) + ".svg", mesh_svg(cvt.mesh, cvt.neighbors, so)));
+      result_.files.push_back(
+          write_output(dir_, "mesh_cvt_" + std::to_string(n) + ".svg", mesh_svg(cvt.mesh, cvt.neighbors, so)));
     }
     for (const HotVariant& v : kHotVariants) {
       if (stopped(options_)) break;
       progress(options_, tag + v.name);
-      const MeshRun run = hot_mesh(*domain_, cvt.mesh, StarMix::single(1, v.energy), v.variables, hot_iterations_, options_);
+      const MeshRun run =
+          hot_mesh(*domain_, cvt.mesh, StarMix::single(1, v.energy), v.variables, hot_iterations_, options_);
       if (stopped(options_)) break;
       add_row(v.name, run, cvt_l2);
       if (si == 0) {
         SvgOptions so;
         so.title = std::string(v.name) + ", unit disk, " + std::to_string(n) + " vertices";
-        result_.files.push_back(
-            write_output(dir_, std::string("mesh_") + v.name + "_" + std::to_string(n) + ".svg", mesh_svg(run.mesh, run.neighbors, so)));
+        result_.files.push_back(write_output(dir_, std::string("mesh_") + v.name + "_" + std::to_string(n) + ".svg",
+                                             mesh_svg(run.mesh, run.neighbors, so)));
       }
       if (si + 1 == sizes_.size() && v.variables == Variables::both && v.energy == HotEnergy::hot22) {
         write_mesh(dir_ + "/mesh_" + v.name + "_" + std::to_string(n) + ".mesh", run.mesh);
@@ -207,8 +213,9 @@ class LaplaceExperiment {
         }
       if (!count) continue;
       char buf[300];
-      std::snprintf(buf, sizeof buf, "%s: L2 error %.2f .. %.2f x CVT over %d sizes (mean %.2f: %+.0f%%; paper: up to -65%%)",
-                    m.c_str(), lo, hi, count, mean / count, 100 * (mean / count - 1));
+      std::snprintf(buf, sizeof buf,
+                    "%s: L2 error %.2f .. %.2f x CVT over %d sizes (mean %.2f: %+.0f%%; paper: up to -65%%)", m.c_str(),
+                    lo, hi, count, mean / count, 100 * (mean / count - 1));
       result_.notes.push_back(buf);
     }
   }
@@ -218,7 +225,8 @@ class LaplaceExperiment {
     if (stopped(options_)) return;
     const int fine = 4 * sizes_.back();
     progress(options_, "fine CVT mesh, n=" + std::to_string(fine));
-    const MeshRun f = baseline_mesh(*domain_, initial_points(*domain_, fine, options_.seed), "cvt", options_.quick ? 20 : 40, options_);
+    const MeshRun f = baseline_mesh(*domain_, initial_points(*domain_, fine, options_.seed), "cvt",
+                                    options_.quick ? 20 : 40, options_);
     if (stopped(options_)) return;
     const LaplaceError e = laplace_disk_error(f.mesh, fig7_boundary_data, exact_);
     char buf[400];
@@ -234,7 +242,8 @@ class LaplaceExperiment {
     double worst = 0;
     for (int j = 0; j < 1000; ++j) {
       const double t = 2 * std::numbers::pi * (j + 0.37) / 1000;
-      worst = std::max(worst, std::abs(exact_(std::cos(t), std::sin(t)) - fig7_boundary_data(std::cos(t), std::sin(t))));
+      worst =
+          std::max(worst, std::abs(exact_(std::cos(t), std::sin(t)) - fig7_boundary_data(std::cos(t), std::sin(t))));
     }
     char buf[400];
     std::snprintf(buf, sizeof buf,

@@ -43,12 +43,14 @@ void declare_options(CLI::App& app, CommandOptions& opt) {
   app.add_option("--out", opt.out, "Directory of plots, meshes and NAME/result.json")->capture_default_str();
   app.add_option("--markdown", opt.markdown, "Also write the result as a Markdown section (for docs/results.md)");
   app.add_option("--seed", opt.seed, "Random seed (results are deterministic for a given seed)")->capture_default_str();
-  app.add_option("--hot-mesh3", opt.hot_mesh3,
-                 "CGAL Mesh_3 baseline tool (default: hot_mesh3 next to hot_experiments; build it with `make experiments`)");
+  app.add_option(
+      "--hot-mesh3", opt.hot_mesh3,
+      "CGAL Mesh_3 baseline tool (default: hot_mesh3 next to hot_experiments; build it with `make experiments`)");
   // -q / -v as for every `hot` command
-  app.add_flag_callback("-q,--quiet", [] { cli::set_verbosity(cli::Verbosity::quiet); },
-                        "Only warnings, errors and what was asked for");
-  app.add_flag_callback("-v,--verbose", [] { cli::set_verbosity(cli::Verbosity::verbose); }, "Also timings (stderr)");
+  app.add_flag_callback(
+      "-q,--quiet", [] { cli::set_verbosity(cli::Verbosity::quiet); }, "Only warnings, errors and what was asked for");
+  app.add_flag_callback(
+      "-v,--verbose", [] { cli::set_verbosity(cli::Verbosity::verbose); }, "Also timings (stderr)");
   app.set_version_flag("--version", "hot_experiments 0.1.0");
 }
 

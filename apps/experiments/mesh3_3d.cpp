@@ -39,7 +39,8 @@ Mesh3Output parse_mesh3_output(const std::string& text) {
   }
   Mesh3Output out;
   auto number = [&](const char* key) -> const nlohmann::json& {
-    if (!j.contains(key) || !j[key].is_number()) throw Error(std::string("hot_mesh3 output lacks a numeric \"") + key + "\": " + last);
+    if (!j.contains(key) || !j[key].is_number())
+      throw Error(std::string("hot_mesh3 output lacks a numeric \"") + key + "\": " + last);
     return j[key];
   };
   out.vertices = number("vertices").get<int>();
@@ -59,8 +60,19 @@ std::string number_string(double v) {
 }  // namespace
 
 std::vector<std::string> mesh3_arguments(const std::string& tool, const Mesh3Request& r) {
-  return {tool,        "--domain",       r.domain, "--size", number_string(r.size), "--optimize", r.optimize,
-          "--iterations", std::to_string(r.iterations), "--seed", std::to_string(r.seed), "-o",   r.output};
+  return {tool,
+          "--domain",
+          r.domain,
+          "--size",
+          number_string(r.size),
+          "--optimize",
+          r.optimize,
+          "--iterations",
+          std::to_string(r.iterations),
+          "--seed",
+          std::to_string(r.seed),
+          "-o",
+          r.output};
 }
 
 // Runs argv[0] with its arguments (no shell: nothing in them is interpreted), standard output and error

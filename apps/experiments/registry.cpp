@@ -118,7 +118,8 @@ std::string to_markdown(const Result& r, const std::string& relative_to) {
   out << "\n";
   if (!r.paper.empty()) {
     out << "**Paper:**\n\n";
-    for (const auto& [k, v] : r.paper.items()) out << "- " << k << ": " << (v.is_string() ? v.get<std::string>() : v.dump()) << "\n";
+    for (const auto& [k, v] : r.paper.items())
+      out << "- " << k << ": " << (v.is_string() ? v.get<std::string>() : v.dump()) << "\n";
     out << "\n";
   }
   if (!r.notes.empty()) {

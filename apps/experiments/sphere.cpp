@@ -51,9 +51,23 @@ class SphereExperiment {
         hot_iterations_(options.quick ? 200 : 500),
         odt_iterations_(options.quick ? 50 : 100) {
     r_.experiment = "sphere";
-    r_.columns = {"part", "size", "method", "start", "star", "vertices", "tetrahedra", "outcentered", "outcentered_interior",
-                  "negative_dual_edges", "min_dual_edge", "far_circumcenters", "min_dihedral", "max_dihedral",
-                  "slivers", "iterations", "seconds"};
+    r_.columns = {"part",
+                  "size",
+                  "method",
+                  "start",
+                  "star",
+                  "vertices",
+                  "tetrahedra",
+                  "outcentered",
+                  "outcentered_interior",
+                  "negative_dual_edges",
+                  "min_dual_edge",
+                  "far_circumcenters",
+                  "min_dihedral",
+                  "max_dihedral",
+                  "slivers",
+                  "iterations",
+                  "seconds"};
     r_.paper = {{"figure", "9"},
                 {"odt_outcentered", 206},
                 {"hot_w_outcentered", 52},
@@ -75,7 +89,8 @@ class SphereExperiment {
     for (size_t run = 0; run < 1 + sweep_.size() && !stopped(options_); ++run) run_size(run);
     if (!histogram_.empty()) {
       const std::string file = dir_ + "/dihedral_histogram.svg";
-      write_file_atomically(file, dihedral_histogram_svg(histogram_, "Dihedral angles, unit ball, h = " + std::to_string(kMainSize).substr(0, 4)));
+      write_file_atomically(file, dihedral_histogram_svg(histogram_, "Dihedral angles, unit ball, h = " +
+                                                                         std::to_string(kMainSize).substr(0, 4)));
       r_.files.push_back(file);
     }
     add_ratio_notes();
@@ -86,7 +101,8 @@ class SphereExperiment {
  private:
   // The main size (all rows), then (full run) a sweep of sizes with the ODT start and the three HOT variants.
   static constexpr double kMainSize = 0.2;  // 485 vertices, ~2100 tets: about the paper's mesh (206 outcentred at ~12%)
-  static constexpr int kCgalIterations = 100;  // CGAL's default max_iteration_number is 0 (= until converged); fixed here
+  static constexpr int kCgalIterations =
+      100;  // CGAL's default max_iteration_number is 0 (= until converged); fixed here
   const Options& options_;
   const std::vector<double> sweep_;
   const int hot_iterations_;
@@ -138,7 +154,8 @@ class SphereExperiment {
   void cgal_baselines(double h, const std::string& tag, bool main_run, std::vector<double>& cgal_odt_positions,
                       int& target_vertices) {
     const std::vector<std::string> cgal_methods =
-        main_run ? std::vector<std::string>{"none", "lloyd", "odt", "exude", "odt+exude"} : std::vector<std::string>{"odt"};
+        main_run ? std::vector<std::string>{"none", "lloyd", "odt", "exude", "odt+exude"}
+                 : std::vector<std::string>{"odt"};
     for (const auto& m : cgal_methods) {
       if (stopped(options_)) break;
       progress(options_, "sphere " + tag + ": CGAL Mesh_3 " + m);
@@ -153,8 +170,9 @@ class SphereExperiment {
       const Mesh3Output out = run_mesh3(tool_, req);
       const Mesh mesh = read_tet_mesh(req.output);
       const bool optimised = m != "none";
-      add_row(h, "cgal-" + m, m == "none" ? "-" : "cgal-none", -1, mesh, optimised && m != "exude" ? kCgalIterations : 0,
-              optimised ? out.seconds_optimize : out.seconds_mesh, main_run);
+      add_row(h, "cgal-" + m, m == "none" ? "-" : "cgal-none", -1, mesh,
+              optimised && m != "exude" ? kCgalIterations : 0, optimised ? out.seconds_optimize : out.seconds_mesh,
+              main_run);
       if (main_run) r_.files.push_back(req.output);
       if (m == "odt") {
         cgal_odt_positions = mesh.positions;
@@ -260,9 +278,10 @@ class SphereExperiment {
       std::snprintf(buf, sizeof buf,
                     "h = %g, start %s: %d of %d tets outcentred (%.1f%%); w x%.3f, x x%.3f, wx x%.3f of it (paper "
                     "x%.3f, x%.3f, x%.3f)",
-                    base["size"].get<double>(), start.c_str(), base["outcentered"].get<int>(), base["tetrahedra"].get<int>(),
-                    100.0 * base["outcentered"].get<int>() / std::max(1, base["tetrahedra"].get<int>()), ratio[0], ratio[1],
-                    ratio[2], 52.0 / 206, 118.0 / 206, 30.0 / 206);
+                    base["size"].get<double>(), start.c_str(), base["outcentered"].get<int>(),
+                    base["tetrahedra"].get<int>(),
+                    100.0 * base["outcentered"].get<int>() / std::max(1, base["tetrahedra"].get<int>()), ratio[0],
+                    ratio[1], ratio[2], 52.0 / 206, 118.0 / 206, 30.0 / 206);
       r_.notes.push_back(buf);
     }
   }
@@ -276,11 +295,12 @@ class SphereExperiment {
                     kCgalIterations, static_cast<unsigned long long>(options_.seed));
       r_.notes.push_back(buf);
     }
-    std::snprintf(buf, sizeof buf,
-                  "HOT rows: *3-HOT22/|M| (the star whose dual vertex is the tet circumcentre: it targets outcentredness), "
-                  "ghost dual vertices at the boundary, L-BFGS (M = 7), at most %d outer iterations, tolerance 1e-7, "
-                  "from zero weights, no CVT/ODT initialisation",
-                  hot_iterations_);
+    std::snprintf(
+        buf, sizeof buf,
+        "HOT rows: *3-HOT22/|M| (the star whose dual vertex is the tet circumcentre: it targets outcentredness), "
+        "ghost dual vertices at the boundary, L-BFGS (M = 7), at most %d outer iterations, tolerance 1e-7, "
+        "from zero weights, no CVT/ODT initialisation",
+        hot_iterations_);
     r_.notes.push_back(buf);
     r_.notes.push_back(
         "start: the HOT rows start from CGAL's ODT mesh (its vertices, re-triangulated: Delaunay restricted to the "

@@ -59,11 +59,11 @@ class StarsExperiment {
         dir_(output_dir(options, "stars")),
         seeds_(options.quick ? 1 : 5) {
     result_.experiment = "stars";
-    result_.columns = {"star",          "field",          "method",       "star_l1",     "star_linf",
-                       "inv_l1",        "inv_linf",       "star_l1_vs_cvt", "star_linf_vs_cvt", "inv_l1_vs_cvt",
-                       "inv_linf_vs_cvt"};
-    result_.paper = {{"claim", "*k-HOT: 5% to 35% lower L1 and Linf errors of *k and (*k)^-1, linear and "
-                               "non-linear functions, 2D non-convex domains, even without full convergence"},
+    result_.columns = {"star",     "field",          "method",           "star_l1",       "star_linf",      "inv_l1",
+                       "inv_linf", "star_l1_vs_cvt", "star_linf_vs_cvt", "inv_l1_vs_cvt", "inv_linf_vs_cvt"};
+    result_.paper = {{"claim",
+                      "*k-HOT: 5% to 35% lower L1 and Linf errors of *k and (*k)^-1, linear and "
+                      "non-linear functions, 2D non-convex domains, even without full convergence"},
                      {"improvement_percent_min", 5},
                      {"improvement_percent_max", 35}};
   }
@@ -72,10 +72,12 @@ class StarsExperiment {
     for (int si = 0; si < seeds_ && !stopped(options_); ++si) run_seed(si);
     if (!categories_.empty()) {
       plot::BarChartOptions bo;
-      bo.title = "L1 error of *k and (*k)^-1 relative to CVT (1 = CVT), L-shape, " + std::to_string(vertices_) + " vertices";
+      bo.title =
+          "L1 error of *k and (*k)^-1 relative to CVT (1 = CVT), L-shape, " + std::to_string(vertices_) + " vertices";
       bo.y_label = "L1 error / L1 error of CVT";
       bo.width = 1000;
-      result_.files.push_back(write_output(dir_, "stars_l1_vs_cvt.svg", plot::bar_chart_svg(categories_, {bar_odt_, bar_w_, bar_wx_}, bo)));
+      result_.files.push_back(
+          write_output(dir_, "stars_l1_vs_cvt.svg", plot::bar_chart_svg(categories_, {bar_odt_, bar_w_, bar_wx_}, bo)));
     }
     add_summary_notes();
     add_setting_notes();
@@ -121,8 +123,10 @@ class StarsExperiment {
     if (stopped(options_)) return;
     if (table) {
       SvgOptions so;
-      so.title = "*" + std::to_string(k) + "-HOT22 (weights and positions), L-shape, " + std::to_string(vertices_) + " vertices";
-      result_.files.push_back(write_output(dir_, "mesh_star" + std::to_string(k) + "_hot22-wx.svg", mesh_svg(wx.mesh, wx.neighbors, so)));
+      so.title = "*" + std::to_string(k) + "-HOT22 (weights and positions), L-shape, " + std::to_string(vertices_) +
+                 " vertices";
+      result_.files.push_back(
+          write_output(dir_, "mesh_star" + std::to_string(k) + "_hot22-wx.svg", mesh_svg(wx.mesh, wx.neighbors, so)));
     }
     const NamedRun meshes[] = {{"cvt", &cvt}, {"odt", &odt}, {"hot22-w", &w}, {"hot22-wx", &wx}};
     for (const Field& field : fields_) {
@@ -189,7 +193,8 @@ class StarsExperiment {
   void add_summary_notes() {
     for (const char* method : {"hot22-wx", "hot22-w", "odt"}) {
       if (!changes_.count(method)) continue;
-      std::string line = std::string(method) + " vs CVT over " + std::to_string(seeds_) + " seed(s), 2 fields, 4 norms:";
+      std::string line =
+          std::string(method) + " vs CVT over " + std::to_string(seeds_) + " seed(s), 2 fields, 4 norms:";
       for (int k = 0; k <= 2; ++k) {
         std::vector<double> c = changes_[method][size_t(k)];
         if (c.empty()) continue;
@@ -208,7 +213,8 @@ class StarsExperiment {
   void add_setting_notes() {
     char buf[500];
     std::snprintf(buf, sizeof buf,
-                  "domain: %s ([0,1]^2 \\ (1/2,1]^2, `--domain lshape`); %d vertices (samples of --seed: the table; the summary notes: %d seeds from it); CVT / ODT: %d iterations; *k-HOT22/|M| from the CVT "
+                  "domain: %s ([0,1]^2 \\ (1/2,1]^2, `--domain lshape`); %d vertices (samples of --seed: the table; "
+                  "the summary notes: %d seeds from it); CVT / ODT: %d iterations; *k-HOT22/|M| from the CVT "
                   "mesh, at most %d iterations, a separate mesh per k (w: weights only, wx: weights and positions)",
                   domain_->name().c_str(), vertices_, seeds_, baseline_iterations_, hot_iterations_);
     result_.notes.push_back(buf);

@@ -50,8 +50,21 @@ class TetweightsExperiment {
  public:
   explicit TetweightsExperiment(const Options& options) : options_(options) {
     r_.experiment = "tetweights";
-    r_.columns = {"mesh", "method", "vertices", "tetrahedra", "outcentered", "negative_dual_edges", "far_circumcenters",
-                  "above_t1", "max_offset", "min_dual_edge", "star3_l1", "star3_l2", "energy_star3", "iterations", "seconds"};
+    r_.columns = {"mesh",
+                  "method",
+                  "vertices",
+                  "tetrahedra",
+                  "outcentered",
+                  "negative_dual_edges",
+                  "far_circumcenters",
+                  "above_t1",
+                  "max_offset",
+                  "min_dual_edge",
+                  "star3_l1",
+                  "star3_l2",
+                  "energy_star3",
+                  "iterations",
+                  "seconds"};
     r_.paper = {{"figure", "11"},
                 {"mesh", "Bimba con Nastrino ODT mesh, 195K tets / 36K vertices (not available to us)"},
                 {"iterations", 30},
@@ -106,8 +119,9 @@ class TetweightsExperiment {
       req.output = dir_ + "/" + name + ".mesh";
       const Mesh3Output out = run_mesh3(tool, req);
       char note[256];
-      std::snprintf(note, sizeof note, "%s: CGAL Mesh_3 refinement %.2f s + odt_optimize_mesh_3 (100 iterations) %.2f s",
-                    name, out.seconds_mesh, out.seconds_optimize);
+      std::snprintf(note, sizeof note,
+                    "%s: CGAL Mesh_3 refinement %.2f s + odt_optimize_mesh_3 (100 iterations) %.2f s", name,
+                    out.seconds_mesh, out.seconds_optimize);
       r_.notes.push_back(note);
       inputs.push_back({name, req.output, ""});
     } catch (const Error& e) {

@@ -135,8 +135,7 @@ struct Output {
     std::set<std::pair<int, int>> mesh_edges;
     for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
       for (int i = 0; i < 4; ++i)
-        for (int j = i + 1; j < 4; ++j)
-          mesh_edges.emplace(std::minmax(id[c->vertex(i)], id[c->vertex(j)]));
+        for (int j = i + 1; j < 4; ++j) mesh_edges.emplace(std::minmax(id[c->vertex(i)], id[c->vertex(j)]));
     for (auto e = c3t3.edges_in_complex_begin(); e != c3t3.edges_in_complex_end(); ++e) {
       const Vh a = e->first->vertex(e->second), b = e->first->vertex(e->third);
       const auto ia = id.find(a), ib = id.find(b);
@@ -171,7 +170,8 @@ struct Output {
 template <class C3t3>
 bool write_medit(const C3t3& c3t3, Output<C3t3>& o, const std::string& out) {
   std::ofstream file(out);
-  const std::string sol = out.substr(0, out.size() - (out.size() > 5 && out.substr(out.size() - 5) == ".mesh" ? 5 : 0)) + ".sol";
+  const std::string sol =
+      out.substr(0, out.size() - (out.size() > 5 && out.substr(out.size() - 5) == ".mesh" ? 5 : 0)) + ".sol";
   std::ofstream solf(sol);
   if (!file || !solf) {
     std::cerr << "hot_mesh3: cannot write " << out << " / " << sol << "\n";
@@ -214,18 +214,20 @@ void print_report(const C3t3& c3t3, const Domain& domain, const Output<C3t3>& o,
   std::set<typename C3t3::Surface_patch_index> patches;
   for (auto f = c3t3.facets_in_complex_begin(); f != c3t3.facets_in_complex_end(); ++f)
     patches.insert(c3t3.surface_patch_index(*f));
-  std::printf("{\"vertices\": %zu, \"tetrahedra\": %zu, \"seconds_mesh\": %.3f, \"seconds_optimize\": %.3f, "
-              "\"features\": %s, \"subdomains\": %zu, \"surface_patches\": %zu",
-              o.verts.size(), size_t(c3t3.number_of_cells_in_complex()), seconds[0], seconds[1],
-              features ? "true" : "false", subdomains.size(), patches.size());
+  std::printf(
+      "{\"vertices\": %zu, \"tetrahedra\": %zu, \"seconds_mesh\": %.3f, \"seconds_optimize\": %.3f, "
+      "\"features\": %s, \"subdomains\": %zu, \"surface_patches\": %zu",
+      o.verts.size(), size_t(c3t3.number_of_cells_in_complex()), seconds[0], seconds[1], features ? "true" : "false",
+      subdomains.size(), patches.size());
   if constexpr (features) {
     std::size_t polylines = 0, domain_corners = 0;
     domain.get_curves(Counter{&polylines});
     domain.get_corners(Counter{&domain_corners});
-    std::printf(", \"feature_polylines\": %zu, \"feature_corners\": %zu, \"feature_edges\": %zu, "
-                "\"feature_edges_lost\": %zu, \"protecting_balls\": %zu, \"vertices_in_protecting_balls\": %zu",
-                polylines, domain_corners, size_t(c3t3.number_of_edges_in_complex()),
-                size_t(c3t3.number_of_edges_in_complex()) - o.feature_edges.size(), o.balls, o.in_balls);
+    std::printf(
+        ", \"feature_polylines\": %zu, \"feature_corners\": %zu, \"feature_edges\": %zu, "
+        "\"feature_edges_lost\": %zu, \"protecting_balls\": %zu, \"vertices_in_protecting_balls\": %zu",
+        polylines, domain_corners, size_t(c3t3.number_of_edges_in_complex()),
+        size_t(c3t3.number_of_edges_in_complex()) - o.feature_edges.size(), o.balls, o.in_balls);
   }
   std::printf("}\n");
 }
@@ -261,7 +263,8 @@ template <class Polyhedron>
 bool make_polyhedron(const std::string& domain, Polyhedron& poly) {
   std::vector<Point> points;
   std::vector<std::vector<std::size_t>> polygons;
-  if (domain == "box") box_soup(points, polygons);
+  if (domain == "box")
+    box_soup(points, polygons);
   else if (!CGAL::IO::read_polygon_soup(domain, points, polygons)) {
     std::cerr << "hot_mesh3: cannot read " << domain << "\n";
     return false;
@@ -289,7 +292,8 @@ bool read_complex(const std::string& list, std::vector<Polyhedron>& patches, std
     int first = 0, second = 0;
     if (!(words >> file)) continue;
     if (!(words >> first >> second) || first < 0 || second < 0 || first == second) {
-      std::cerr << "hot_mesh3: " << list << ":" << lineno << ": expected FILE.off FIRST SECOND (two different subdomain indices >= 0)\n";
+      std::cerr << "hot_mesh3: " << list << ":" << lineno
+                << ": expected FILE.off FIRST SECOND (two different subdomain indices >= 0)\n";
       return false;
     }
     const std::string path = std::filesystem::path(file).is_absolute() ? file : (dir / file).string();
@@ -298,7 +302,8 @@ bool read_complex(const std::string& list, std::vector<Polyhedron>& patches, std
     Polyhedron poly;
     if (!CGAL::IO::read_polygon_soup(path, points, polygons) ||
         !CGAL::Polygon_mesh_processing::is_polygon_soup_a_polygon_mesh(polygons)) {
-      std::cerr << "hot_mesh3: " << list << ":" << lineno << ": cannot read " << path << " as an oriented triangle surface\n";
+      std::cerr << "hot_mesh3: " << list << ":" << lineno << ": cannot read " << path
+                << " as an oriented triangle surface\n";
       return false;
     }
     CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, polygons, poly);
@@ -313,12 +318,16 @@ bool read_complex(const std::string& list, std::vector<Polyhedron>& patches, std
 }
 }  // namespace
 
-int main(int argc, char** argv) {
+struct Args {
   std::string domain = "ball", optimize = "none", out = "out.mesh";
   double size = 0.1, feature_angle = 60, edge_ratio = 1;
   int iterations = 100;
   unsigned seed = 1;
   bool features = false, complex = false;
+};
+
+// The command line; -1: go on, else the exit code (usage printed).
+int parse_args(int argc, char** argv, Args& r) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -328,24 +337,42 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--domain") domain = next();
-    else if (a == "--size") size = std::stod(next());
-    else if (a == "--features") features = true;
-    else if (a == "--complex") complex = true;
-    else if (a == "--edge-size-ratio") edge_ratio = std::stod(next());
-    else if (a == "--feature-angle") feature_angle = std::stod(next());
-    else if (a == "--optimize") optimize = next();
-    else if (a == "--iterations") iterations = std::stoi(next());
-    else if (a == "--seed") seed = unsigned(std::stoul(next()));
-    else if (a == "-o") out = next();
+    if (a == "--domain")
+      r.domain = next();
+    else if (a == "--size")
+      r.size = std::stod(next());
+    else if (a == "--features")
+      r.features = true;
+    else if (a == "--complex")
+      r.complex = true;
+    else if (a == "--edge-size-ratio")
+      r.edge_ratio = std::stod(next());
+    else if (a == "--feature-angle")
+      r.feature_angle = std::stod(next());
+    else if (a == "--optimize")
+      r.optimize = next();
+    else if (a == "--iterations")
+      r.iterations = std::stoi(next());
+    else if (a == "--seed")
+      r.seed = unsigned(std::stoul(next()));
+    else if (a == "-o")
+      r.out = next();
     else {
-      std::printf("usage: hot_mesh3 [--domain ball|box|FILE.off|PATCHES] [--complex] [--size H] [--features]\n"
-                  "                 [--feature-angle DEG] [--edge-size-ratio R]\n"
-                  "                 [--optimize none|lloyd|odt|exude|odt+exude|lloyd+exude]\n"
-                  "                 [--iterations N (0: no limit)] [--seed S] -o OUT.mesh\n");
+      std::printf(
+          "usage: hot_mesh3 [--domain ball|box|FILE.off|PATCHES] [--complex] [--size H] [--features]\n"
+          "                 [--feature-angle DEG] [--edge-size-ratio R]\n"
+          "                 [--optimize none|lloyd|odt|exude|odt+exude|lloyd+exude]\n"
+          "                 [--iterations N (0: no limit)] [--seed S] -o OUT.mesh\n");
       return a == "--help" ? 0 : 1;
     }
   }
+  return -1;
+}
+
+int main(int argc, char** argv) {
+  Args args;
+  if (const int code = parse_args(argc, argv, args); code >= 0) return code;
+  const auto& [domain, optimize, out, size, feature_angle, edge_ratio, iterations, seed, features, complex] = args;
   CGAL::get_default_random() = CGAL::Random(seed);
   if (domain == "ball") {
     if (features) {

@@ -313,8 +313,8 @@ std::string line_plot_svg(const std::vector<Series>& series, const LinePlotOptio
   std::ostringstream o;
   o << header(W, H);
   axes(o, &ax, ay, x0, x1, y0, y1, options.title, options.x_label, options.y_label, W);
-  o << "<defs><clipPath id=\"plot-area\"><rect x=\"" << num(x0) << "\" y=\"" << num(y0) << "\" width=\""
-    << num(x1 - x0) << "\" height=\"" << num(y1 - y0) << "\"/></clipPath></defs>\n";
+  o << "<defs><clipPath id=\"plot-area\"><rect x=\"" << num(x0) << "\" y=\"" << num(y0) << "\" width=\"" << num(x1 - x0)
+    << "\" height=\"" << num(y1 - y0) << "\"/></clipPath></defs>\n";
   o << "<g clip-path=\"url(#plot-area)\">\n";
   for (size_t si = 0; si < series.size(); ++si) {
     const Series& s = series[si];

@@ -29,7 +29,8 @@ Frame frame_of(const Mesh& mesh, double size_px) {
   for (int v : mesh.simplices) used[size_t(v)] = 1;
   for (int i = 0; i < n; ++i)
     if (used[size_t(i)])
-      for (int c = 0; c < 2; ++c) f.lo[c] = std::min(f.lo[c], mesh.point(i)[c]), f.hi[c] = std::max(f.hi[c], mesh.point(i)[c]);
+      for (int c = 0; c < 2; ++c)
+        f.lo[c] = std::min(f.lo[c], mesh.point(i)[c]), f.hi[c] = std::max(f.hi[c], mesh.point(i)[c]);
   const double span = std::max(f.hi[0] - f.lo[0], f.hi[1] - f.lo[1]), margin = 0.04 * span;
   f.margin = margin;
   f.scale = size_px / (span + 2 * margin);
@@ -48,8 +49,8 @@ int draw_outcentred(std::ostringstream& out, const Mesh& mesh, const PrimalDual&
     ++outcentered;
     const int* v = mesh.simplex(t);
     std::snprintf(buf, sizeof buf, "<polygon points=\"%.2f,%.2f %.2f,%.2f %.2f,%.2f\"/>\n", f.X(mesh.point(v[0])[0]),
-                  f.Y(mesh.point(v[0])[1]), f.X(mesh.point(v[1])[0]), f.Y(mesh.point(v[1])[1]), f.X(mesh.point(v[2])[0]),
-                  f.Y(mesh.point(v[2])[1]));
+                  f.Y(mesh.point(v[0])[1]), f.X(mesh.point(v[1])[0]), f.Y(mesh.point(v[1])[1]),
+                  f.X(mesh.point(v[2])[0]), f.Y(mesh.point(v[2])[1]));
     out << buf;
   }
   out << "</g>\n";
@@ -64,7 +65,8 @@ void draw_edges(std::ostringstream& out, const Mesh& mesh, const Complex& cx, co
   for (int e = 0; e < cx.count(1); ++e) {
     const double* a = mesh.point(cx.cells[1][2 * size_t(e)]);
     const double* b = mesh.point(cx.cells[1][2 * size_t(e) + 1]);
-    std::snprintf(buf, sizeof buf, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\"/>\n", f.X(a[0]), f.Y(a[1]), f.X(b[0]), f.Y(b[1]));
+    std::snprintf(buf, sizeof buf, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\"/>\n", f.X(a[0]), f.Y(a[1]),
+                  f.X(b[0]), f.Y(b[1]));
     out << buf;
   }
   out << "</g>\n";
@@ -73,7 +75,8 @@ void draw_edges(std::ostringstream& out, const Mesh& mesh, const Complex& cx, co
 // the polylines of SvgOptions::curves, over the edges
 void draw_curves(std::ostringstream& out, const std::vector<std::vector<double>>& curves, const Frame& f, double lw) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "<g stroke=\"#e07b00\" stroke-width=\"%.2f\" fill=\"none\" stroke-linejoin=\"round\">\n", 3 * lw);
+  std::snprintf(buf, sizeof buf,
+                "<g stroke=\"#e07b00\" stroke-width=\"%.2f\" fill=\"none\" stroke-linejoin=\"round\">\n", 3 * lw);
   out << buf;
   for (const auto& c : curves) {
     out << "<polyline points=\"";
@@ -109,8 +112,8 @@ void draw_power_diagram(std::ostringstream& out, const Mesh& mesh, const std::ve
         const double s = ((c0[0] - p[0]) * ex + (c0[1] - p[1]) * ey) / l2;
         c1[0] = p[0] + s * ex, c1[1] = p[1] + s * ey;
       }
-      std::snprintf(buf, sizeof buf, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\"/>\n", f.X(c0[0]), f.Y(c0[1]),
-                    f.X(c1[0]), f.Y(c1[1]));
+      std::snprintf(buf, sizeof buf, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\"/>\n", f.X(c0[0]),
+                    f.Y(c0[1]), f.X(c1[0]), f.Y(c1[1]));
       out << buf;
     }
   out << "</g>\n";
@@ -171,7 +174,8 @@ std::string mesh_svg(const Mesh& mesh, const std::vector<int>& neighbors_in, con
   if (opt.circumcenters) draw_circumcenters(out, mesh, g, cc, f, r);
   if (!opt.title.empty()) {
     std::snprintf(buf, sizeof buf,
-                  "<text x=\"8\" y=\"%.1f\" font-family=\"sans-serif\" font-size=\"16\">%s (%d of %d triangles outcentred)</text>\n",
+                  "<text x=\"8\" y=\"%.1f\" font-family=\"sans-serif\" font-size=\"16\">%s (%d of %d triangles "
+                  "outcentred)</text>\n",
                   height + 20, opt.title.c_str(), outcentered, m);
     out << buf;
   }

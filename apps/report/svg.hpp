@@ -8,10 +8,10 @@
 namespace hot {
 
 struct SvgOptions {
-  double size_px = 900;        // width of the picture
-  bool power_diagram = true;   // dual edges between weighted circumcentres (closed at the boundary by c_e)
-  bool circumcenters = true;   // dots at the weighted circumcentres (red for outcentred triangles)
-  bool barycenters = false;    // small dots at the barycentres
+  double size_px = 900;       // width of the picture
+  bool power_diagram = true;  // dual edges between weighted circumcentres (closed at the boundary by c_e)
+  bool circumcenters = true;  // dots at the weighted circumcentres (red for outcentred triangles)
+  bool barycenters = false;   // small dots at the barycentres
   std::string title;
   // Polylines drawn over the primal edges (flat x y): the domain's constraints (Domain::feature_curves), which
   // the mesh should follow as chains of its edges.

@@ -48,7 +48,9 @@ using Tri = std::array<int, 3>;
 using Triangles = std::vector<K::Triangle_3>;
 using TriangleTree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>>>;
 
-std::string plural(size_t n, const char* one, const char* many) { return std::to_string(n) + " " + (n == 1 ? one : many); }
+std::string plural(size_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
 
 // Builds a Surface_mesh whose vertex i is points[i] and face f is tris[f] (indices preserved).
 SM build_surface_mesh(const std::vector<Point>& points, const std::vector<Tri>& tris, const std::string& name) {
@@ -56,9 +58,8 @@ SM build_surface_mesh(const std::vector<Point>& points, const std::vector<Tri>& 
   sm.reserve(SM::size_type(points.size()), SM::size_type(3 * tris.size() / 2), SM::size_type(tris.size()));
   for (const Point& p : points) sm.add_vertex(p);
   for (const Tri& t : tris) {
-    const SM::Face_index f =
-        sm.add_face(SM::Vertex_index(SM::size_type(t[0])), SM::Vertex_index(SM::size_type(t[1])),
-                    SM::Vertex_index(SM::size_type(t[2])));
+    const SM::Face_index f = sm.add_face(SM::Vertex_index(SM::size_type(t[0])), SM::Vertex_index(SM::size_type(t[1])),
+                                         SM::Vertex_index(SM::size_type(t[2])));
     if (f == SM::null_face()) throw GeometryError(name + ": the surface is not a manifold triangle mesh");
   }
   return sm;
@@ -85,8 +86,8 @@ struct Prepared {
   double volume = 0;
   int components = 0;
   std::vector<std::string> notes;
-  std::map<std::pair<int, int>, std::string> names;   // the input's ref names (Gmsh physical groups)
-  std::map<int, std::vector<int>> face_volumes;       // the physical volumes each surface ref bounds
+  std::map<std::pair<int, int>, std::string> names;  // the input's ref names (Gmsh physical groups)
+  std::map<int, std::vector<int>> face_volumes;      // the physical volumes each surface ref bounds
 };
 
 struct EdgeUse {
@@ -174,7 +175,8 @@ class SurfacePreparation {
     std::vector<Tri>& tris = out_.tris;
     if (mesh.dim == 2) {
       for (int s = 0; s < m; ++s)
-        tris.push_back({rep[size_t(mesh.simplex(s)[0])], rep[size_t(mesh.simplex(s)[1])], rep[size_t(mesh.simplex(s)[2])]});
+        tris.push_back(
+            {rep[size_t(mesh.simplex(s)[0])], rep[size_t(mesh.simplex(s)[1])], rep[size_t(mesh.simplex(s)[2])]});
       if (mesh.simplex_refs.size() == size_t(m)) out_.refs = mesh.simplex_refs;
       out_.names = mesh.ref_names;
       out_.face_volumes = mesh.face_volumes;
@@ -184,8 +186,8 @@ class SurfacePreparation {
       for (int s = 0; s < m; ++s) {
         std::array<int, 4> v;
         for (int k = 0; k < 4; ++k) v[size_t(k)] = rep[size_t(mesh.simplex(s)[k])];
-        const auto o = CGAL::orientation(out_.points[size_t(v[0])], out_.points[size_t(v[1])], out_.points[size_t(v[2])],
-                                         out_.points[size_t(v[3])]);
+        const auto o = CGAL::orientation(out_.points[size_t(v[0])], out_.points[size_t(v[1])],
+                                         out_.points[size_t(v[2])], out_.points[size_t(v[3])]);
         if (o == CGAL::COPLANAR) fail("tetrahedron " + std::to_string(s) + " is degenerate (zero volume)");
         if (o == CGAL::NEGATIVE) std::swap(v[0], v[1]);
         const Tri fs[4] = {{v[1], v[2], v[3]}, {v[0], v[3], v[2]}, {v[0], v[1], v[3]}, {v[0], v[2], v[1]}};
@@ -297,7 +299,8 @@ class SurfacePreparation {
     std::vector<std::pair<int, int>> link(start.back());
     std::vector<int> fill(start.begin(), start.end() - 1);
     for (const Tri& f : out_.tris)
-      for (int k = 0; k < 3; ++k) link[size_t(fill[size_t(f[size_t(k)])]++)] = {f[size_t((k + 1) % 3)], f[size_t((k + 2) % 3)]};
+      for (int k = 0; k < 3; ++k)
+        link[size_t(fill[size_t(f[size_t(k)])]++)] = {f[size_t((k + 1) % 3)], f[size_t((k + 2) % 3)]};
     for (int v = 0; v < n; ++v) {
       auto b = link.begin() + start[size_t(v)], e = link.begin() + start[size_t(v) + 1];
       if (b == e) continue;
@@ -313,7 +316,8 @@ class SurfacePreparation {
         ++steps;
       } while (cur != first && steps <= size_t(e - b));
       if (steps != size_t(e - b))
-        fail("non-manifold vertex " + vid(v) + ": the triangles around it form several separate fans (the surface pinches there)");
+        fail("non-manifold vertex " + vid(v) +
+             ": the triangles around it form several separate fans (the surface pinches there)");
     }
   }
 
@@ -380,7 +384,9 @@ class SurfacePreparation {
   }
 };
 
-Prepared prepare(const Mesh& mesh, const std::string& name, int base) { return SurfacePreparation(mesh, name, base).run(); }
+Prepared prepare(const Mesh& mesh, const std::string& name, int base) {
+  return SurfacePreparation(mesh, name, base).run();
+}
 
 inline double uniform01(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
 
@@ -459,7 +465,8 @@ class SurfaceDomain final : public Domain {
     const Point p(x[0], x[1], x[2]);
     if (side_(p) != CGAL::ON_UNBOUNDED_SIDE) return true;
     // within the tolerance of the surface (a box query: much cheaper than a closest-point query)
-    return tree_.do_intersect(K::Iso_cuboid_3(x[0] - tol_, x[1] - tol_, x[2] - tol_, x[0] + tol_, x[1] + tol_, x[2] + tol_));
+    return tree_.do_intersect(
+        K::Iso_cuboid_3(x[0] - tol_, x[1] - tol_, x[2] - tol_, x[0] + tol_, x[1] + tol_, x[2] + tol_));
   }
 
   void project_to_boundary(const double* x, double* out) const override {
@@ -474,8 +481,9 @@ class SurfaceDomain final : public Domain {
   }
   void project_to_patch(int patch, const double* x, double* out) const override {
     const size_t boundary = patch_trees_.size();
-    const Point q = size_t(patch) < boundary ? patch_trees_[size_t(patch)]->closest_point(query(x))
-                                             : interface_patches_[size_t(patch) - boundary].tree->closest_point(query(x));
+    const Point q = size_t(patch) < boundary
+                        ? patch_trees_[size_t(patch)]->closest_point(query(x))
+                        : interface_patches_[size_t(patch) - boundary].tree->closest_point(query(x));
     out[0] = q.x(), out[1] = q.y(), out[2] = q.z();
   }
   double interface_area() const override { return interface_area_; }
@@ -500,9 +508,12 @@ class SurfaceDomain final : public Domain {
   std::map<std::pair<int, int>, std::string> ref_names() const override {
     std::map<std::pair<int, int>, std::string> out;
     for (const auto& [key, name] : names_) {
-      const bool face = key.first == 2 && (std::find(patch_ref_.begin(), patch_ref_.end(), key.second) != patch_ref_.end() ||
-                                           std::find(interface_refs_.begin(), interface_refs_.end(), key.second) != interface_refs_.end());
-      const bool volume = key.first == 3 && std::find(volume_ref_.begin() + 1, volume_ref_.end(), key.second) != volume_ref_.end();
+      const bool face =
+          key.first == 2 &&
+          (std::find(patch_ref_.begin(), patch_ref_.end(), key.second) != patch_ref_.end() ||
+           std::find(interface_refs_.begin(), interface_refs_.end(), key.second) != interface_refs_.end());
+      const bool volume =
+          key.first == 3 && std::find(volume_ref_.begin() + 1, volume_ref_.end(), key.second) != volume_ref_.end();
       if (face || volume) out[key] = name;
     }
     return out;
@@ -573,8 +584,8 @@ class SurfaceDomain final : public Domain {
       const Point& a = points_[size_t(sampled[t][0])];
       const Point& b = points_[size_t(sampled[t][1])];
       const Point& c = points_[size_t(sampled[t][2])];
-      const Point p = CGAL::ORIGIN + ((1 - s) * (a - CGAL::ORIGIN) + s * (1 - r) * (b - CGAL::ORIGIN) +
-                                      s * r * (c - CGAL::ORIGIN));
+      const Point p =
+          CGAL::ORIGIN + ((1 - s) * (a - CGAL::ORIGIN) + s * (1 - r) * (b - CGAL::ORIGIN) + s * r * (c - CGAL::ORIGIN));
       candidates.insert(candidates.end(), {p.x(), p.y(), p.z()});
       if (!interfaces_.empty()) candidate_on_interface.push_back(t >= tris_.size());
     }
@@ -661,10 +672,13 @@ class SurfaceDomain final : public Domain {
     for (const auto& [v, nb] : adj)
       for (int w : nb)
         if (!used.count(std::minmax(v, w))) walk(v, w);
-    for (int c : corners_) corner_points_.insert(corner_points_.end(), {points_[size_t(c)].x(), points_[size_t(c)].y(), points_[size_t(c)].z()});
+    for (int c : corners_)
+      corner_points_.insert(corner_points_.end(),
+                            {points_[size_t(c)].x(), points_[size_t(c)].y(), points_[size_t(c)].z()});
     for (const auto& chain : chains_) {
       std::vector<double> flat;
-      for (int v : chain) flat.insert(flat.end(), {points_[size_t(v)].x(), points_[size_t(v)].y(), points_[size_t(v)].z()});
+      for (int v : chain)
+        flat.insert(flat.end(), {points_[size_t(v)].x(), points_[size_t(v)].y(), points_[size_t(v)].z()});
       curve_points_.push_back(std::move(flat));
     }
     curves_ = FeatureCurves(3, curve_points_);
@@ -688,8 +702,9 @@ class SurfaceDomain final : public Domain {
         const double d = std::sqrt((q[0] - flat[k]) * (q[0] - flat[k]) + (q[1] - flat[k + 1]) * (q[1] - flat[k + 1]) +
                                    (q[2] - flat[k + 2]) * (q[2] - flat[k + 2]));
         if (d > 1e-6 * diag)
-          throw InputError(path, lineno, "point " + std::to_string(k / 3 + 1) + " is " + std::to_string(d) +
-                                             " away from the surface: feature polylines must lie on it");
+          throw InputError(path, lineno,
+                           "point " + std::to_string(k / 3 + 1) + " is " + std::to_string(d) +
+                               " away from the surface: feature polylines must lie on it");
       }
       curve_points_.push_back(flat);
     }
@@ -697,7 +712,9 @@ class SurfaceDomain final : public Domain {
     // corners: end points of open polylines, and points of one polyline that are points of another
     auto add_corner = [&](const double* p) {
       for (size_t k = 0; k < corner_points_.size(); k += 3)
-        if (std::abs(corner_points_[k] - p[0]) + std::abs(corner_points_[k + 1] - p[1]) + std::abs(corner_points_[k + 2] - p[2]) <= on_tol)
+        if (std::abs(corner_points_[k] - p[0]) + std::abs(corner_points_[k + 1] - p[1]) +
+                std::abs(corner_points_[k + 2] - p[2]) <=
+            on_tol)
           return;
       corner_points_.insert(corner_points_.end(), p, p + 3);
     };
@@ -805,7 +822,8 @@ class SurfaceDomain final : public Domain {
     if (!refs_.empty())  // a patch's input ref: that of its first triangle (a patch spans one ref but for --features)
       for (size_t t = tris_.size(); t-- > 0;) patch_ref_[size_t(patch_of_tri_[t])] = refs_[t];
     std::vector<std::vector<SM::Face_index>> faces_of(static_cast<size_t>(patches));
-    for (size_t t = 0; t < tris_.size(); ++t) faces_of[size_t(patch_of_tri_[t])].push_back(SM::Face_index(SM::size_type(t)));
+    for (size_t t = 0; t < tris_.size(); ++t)
+      faces_of[size_t(patch_of_tri_[t])].push_back(SM::Face_index(SM::size_type(t)));
     for (const auto& f : faces_of) {
       auto tree = std::make_unique<Tree>(f.begin(), f.end(), sm_, get(CGAL::vertex_point, sm_));
       tree->accelerate_distance_queries();
@@ -824,7 +842,8 @@ class SurfaceDomain final : public Domain {
     if (interfaces_.empty()) return;
     std::map<std::pair<int, int>, std::vector<int>> edge_tris;
     for (size_t t = 0; t < interfaces_.size(); ++t)
-      for (int k = 0; k < 3; ++k) edge_tris[std::minmax(interfaces_[t][size_t(k)], interfaces_[t][size_t((k + 1) % 3)])].push_back(int(t));
+      for (int k = 0; k < 3; ++k)
+        edge_tris[std::minmax(interfaces_[t][size_t(k)], interfaces_[t][size_t((k + 1) % 3)])].push_back(int(t));
     std::vector<int> local(interfaces_.size(), -1);
     int count = 0;
     for (size_t seed = 0; seed < interfaces_.size(); ++seed) {
@@ -835,7 +854,8 @@ class SurfaceDomain final : public Domain {
         const int t = stack.back();
         stack.pop_back();
         for (int k = 0; k < 3; ++k) {
-          const auto& across = edge_tris[std::minmax(interfaces_[size_t(t)][size_t(k)], interfaces_[size_t(t)][size_t((k + 1) % 3)])];
+          const auto& across =
+              edge_tris[std::minmax(interfaces_[size_t(t)][size_t(k)], interfaces_[size_t(t)][size_t((k + 1) % 3)])];
           if (across.size() != 2) continue;
           for (int o : across)
             if (local[size_t(o)] < 0 && interface_refs_[size_t(o)] == interface_refs_[size_t(t)])
@@ -894,7 +914,8 @@ class SurfaceDomain final : public Domain {
     for (int it = 0; it < 6; ++it) {
       std::unordered_map<long long, std::vector<int>> grid;
       grid.reserve(pts.size());
-      for (size_t i = 0; i < pts.size(); ++i) grid[key(cell(pts[i], 0), cell(pts[i], 1), cell(pts[i], 2))].push_back(int(i));
+      for (size_t i = 0; i < pts.size(); ++i)
+        grid[key(cell(pts[i], 0), cell(pts[i], 1), cell(pts[i], 2))].push_back(int(i));
       for (size_t i = 0; i < pts.size(); ++i) {
         if (i < nfixed) {
           next[i] = pts[i];
@@ -958,8 +979,8 @@ class SurfaceDomain final : public Domain {
   std::string name_;
   std::vector<Point> points_;
   std::vector<Tri> tris_;
-  std::vector<int> refs_, volume_of_;  // per triangle: its input ref (or none), the volume it bounds
-  std::vector<Tri> interfaces_;        // triangles between two volumes
+  std::vector<int> refs_, volume_of_;         // per triangle: its input ref (or none), the volume it bounds
+  std::vector<Tri> interfaces_;               // triangles between two volumes
   std::vector<Tri> boundary_and_interfaces_;  // (sampled together; empty without interfaces)
   std::vector<std::array<int, 2>> interface_volumes_;
   std::vector<int> interface_refs_;
@@ -997,8 +1018,8 @@ class SurfaceDomain final : public Domain {
       const Point &a = points_[size_t(t[0])], &b = points_[size_t(t[1])], &c = points_[size_t(t[2])];
       Vec n = CGAL::cross_product(b - a, c - a);
       n = n / std::sqrt(n.squared_length());
-      const double longest = std::sqrt(std::max({CGAL::squared_distance(a, b), CGAL::squared_distance(b, c),
-                                                  CGAL::squared_distance(c, a)}));
+      const double longest = std::sqrt(
+          std::max({CGAL::squared_distance(a, b), CGAL::squared_distance(b, c), CGAL::squared_distance(c, a)}));
       const int m = std::max(1, int(std::ceil(longest / s)));
       for (int i = 0; i <= m; ++i)
         for (int j = 0; i + j <= m; ++j) {
@@ -1023,7 +1044,8 @@ class SurfaceDomain final : public Domain {
         const double d[3] = {q[0] - x[0], q[1] - x[1], q[2] - x[2]};
         const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
         if (!(len > 1e-9 * h) || len >= best) return;
-        const double into = -(d[0] * x[3] + d[1] * x[4] + d[2] * x[5]) / len, out_of = (d[0] * q[3] + d[1] * q[4] + d[2] * q[5]) / len;
+        const double into = -(d[0] * x[3] + d[1] * x[4] + d[2] * x[5]) / len,
+                     out_of = (d[0] * q[3] + d[1] * q[4] + d[2] * q[5]) / len;
         if (into > cos30 && out_of > cos30) best = len;
       });
       if (best < h) out.insert(out.end(), {x[0], x[1], x[2], best});
@@ -1038,7 +1060,8 @@ class SurfaceDomain final : public Domain {
     std::vector<std::array<int, 2>> ends(size_t(nc), {-1, -1});
     auto corner_at = [&](const double* p) {
       for (size_t k = 0; k < corner_points_.size(); k += 3)
-        if (corner_points_[k] == p[0] && corner_points_[k + 1] == p[1] && corner_points_[k + 2] == p[2]) return int(k / 3);
+        if (corner_points_[k] == p[0] && corner_points_[k + 1] == p[1] && corner_points_[k + 2] == p[2])
+          return int(k / 3);
       return -1;
     };
     for (int c = 0; c < nc; ++c) {
@@ -1070,7 +1093,8 @@ class SurfaceDomain final : public Domain {
         const auto& q = samples[size_t(j)];
         const int cq = int(q[3]);
         if (cq == cx || share_corner(cx, cq)) return;
-        best = std::min(best, std::sqrt((q[0] - x[0]) * (q[0] - x[0]) + (q[1] - x[1]) * (q[1] - x[1]) + (q[2] - x[2]) * (q[2] - x[2])));
+        best = std::min(best, std::sqrt((q[0] - x[0]) * (q[0] - x[0]) + (q[1] - x[1]) * (q[1] - x[1]) +
+                                        (q[2] - x[2]) * (q[2] - x[2])));
       });
       if (best < h) out.insert(out.end(), {x[0], x[1], x[2], best});
     }
@@ -1104,7 +1128,8 @@ class SurfaceDomain final : public Domain {
         if (interface_volumes_[t][0] == v) std::swap(f[1], f[2]);  // its front faced v: turned to face out of it
         if (interface_volumes_[t][0] == v || interface_volumes_[t][1] == v) faces.push_back(f);
       }
-      volume_meshes_.push_back(std::make_unique<SM>(build_surface_mesh(points_, faces, name_ + " (volume " + std::to_string(v) + ")")));
+      volume_meshes_.push_back(
+          std::make_unique<SM>(build_surface_mesh(points_, faces, name_ + " (volume " + std::to_string(v) + ")")));
       volume_sides_.push_back(std::make_unique<Side>(*volume_meshes_.back(), K()));
     }
   }
@@ -1119,9 +1144,9 @@ class SurfaceDomain final : public Domain {
   SM sm_;
   Tree tree_;
   Side side_;
-  std::vector<int> corners_;               // sorted vertex indices (detected features)
-  std::vector<std::vector<int>> chains_;   // feature polylines (vertex indices; detected features)
-  std::vector<double> corner_points_;      // flat x y z
+  std::vector<int> corners_;                       // sorted vertex indices (detected features)
+  std::vector<std::vector<int>> chains_;           // feature polylines (vertex indices; detected features)
+  std::vector<double> corner_points_;              // flat x y z
   std::vector<std::vector<double>> curve_points_;  // feature polylines, flat x y z
   FeatureCurves curves_;
   std::set<std::pair<int, int>> feature_edges_;  // mesh edges (a < b) along the features

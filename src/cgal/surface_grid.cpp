@@ -81,7 +81,8 @@ void SurfaceGrid::mark_surface(const std::vector<double>& points, const std::vec
     // the plane's normal and its dominant axis k (columns along the other two axes u, w)
     double e1[3], e2[3], nrm[3];
     for (int c = 0; c < 3; ++c) e1[c] = v[1][size_t(c)] - v[0][size_t(c)], e2[c] = v[2][size_t(c)] - v[0][size_t(c)];
-    nrm[0] = e1[1] * e2[2] - e1[2] * e2[1], nrm[1] = e1[2] * e2[0] - e1[0] * e2[2], nrm[2] = e1[0] * e2[1] - e1[1] * e2[0];
+    nrm[0] = e1[1] * e2[2] - e1[2] * e2[1], nrm[1] = e1[2] * e2[0] - e1[0] * e2[2],
+    nrm[2] = e1[0] * e2[1] - e1[1] * e2[0];
     int k = 0;
     for (int c = 1; c < 3; ++c)
       if (std::abs(nrm[c]) > std::abs(nrm[k])) k = c;
@@ -93,8 +94,10 @@ void SurfaceGrid::mark_surface(const std::vector<double>& points, const std::vec
         if (!steep) {  // the plane's k over the column's rectangle (grown), as a range of cells
           double kmin = std::numeric_limits<double>::infinity(), kmax = -kmin;
           for (int corner = 0; corner < 4; ++corner) {
-            const double pu = lo_[u] + double(iu + (corner & 1)) * cell_, pw = lo_[w] + double(iw + (corner >> 1)) * cell_;
-            const double pk = v[0][size_t(k)] - (nrm[u] * (pu - v[0][size_t(u)]) + nrm[w] * (pw - v[0][size_t(w)])) / nrm[k];
+            const double pu = lo_[u] + double(iu + (corner & 1)) * cell_,
+                         pw = lo_[w] + double(iw + (corner >> 1)) * cell_;
+            const double pk =
+                v[0][size_t(k)] - (nrm[u] * (pu - v[0][size_t(u)]) + nrm[w] * (pw - v[0][size_t(w)])) / nrm[k];
             kmin = std::min(kmin, pk), kmax = std::max(kmax, pk);
           }
           const double slack = grow + 1e-9 * cell_;
@@ -108,7 +111,8 @@ void SurfaceGrid::mark_surface(const std::vector<double>& points, const std::vec
           if (state_[cell] == surface) continue;
           const CGAL::Bbox_3 box(lo_[0] + double(idx[0]) * cell_ - grow, lo_[1] + double(idx[1]) * cell_ - grow,
                                  lo_[2] + double(idx[2]) * cell_ - grow, lo_[0] + double(idx[0] + 1) * cell_ + grow,
-                                 lo_[1] + double(idx[1] + 1) * cell_ + grow, lo_[2] + double(idx[2] + 1) * cell_ + grow);
+                                 lo_[1] + double(idx[1] + 1) * cell_ + grow,
+                                 lo_[2] + double(idx[2] + 1) * cell_ + grow);
           if (CGAL::do_intersect(tri, box)) state_[cell] = surface, ++surface_cells_;
         }
       }

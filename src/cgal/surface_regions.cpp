@@ -20,7 +20,7 @@ using Point = K::Point_3;
 using Tri = std::array<int, 3>;
 
 struct EdgeUse {
-  int a, b;      // a < b
+  int a, b;  // a < b
   int tri;
   bool forward;  // the triangle runs a -> b
 };
@@ -51,7 +51,8 @@ class RegionBuilder {
     out.count = regions_;
     out.sides.resize(tris_.size());
     for (size_t t = 0; t < tris_.size(); ++t) {
-      out.sides[t] = {region_of_shell_[size_t(sides_.find(front(int(t))))], region_of_shell_[size_t(sides_.find(back(int(t))))]};
+      out.sides[t] = {region_of_shell_[size_t(sides_.find(front(int(t))))],
+                      region_of_shell_[size_t(sides_.find(back(int(t))))]};
       if (out.sides[t][0] == out.sides[t][1])
         fail("triangle " + std::to_string(t) + " (vertices " + vid(tris_[t][0]) + ", " + vid(tris_[t][1]) + ", " +
              vid(tris_[t][2]) + ") has the same region on both sides: a face inside a volume");
@@ -159,8 +160,8 @@ class RegionBuilder {
       const size_t next = (k + 1) % keyed.size();
       const bool same_half = keyed[k].first == keyed[next].first && next != 0;
       const bool coplanar = same_half && (keyed[k].first == 0 || keyed[k].first == 2 ||
-                                          CGAL::orientation(a, b, p(third(keyed[k].second)), p(third(keyed[next].second))) ==
-                                              CGAL::COPLANAR);
+                                          CGAL::orientation(a, b, p(third(keyed[k].second)),
+                                                            p(third(keyed[next].second))) == CGAL::COPLANAR);
       if (coplanar)
         fail("triangles " + std::to_string(keyed[k].second.tri) + " and " + std::to_string(keyed[next].second.tri) +
              " overlap along the edge between vertices " + vid(around[0].a) + " and " + vid(around[0].b));
@@ -182,8 +183,10 @@ class RegionBuilder {
     for (size_t s = 0; s < nsides; ++s) {
       const int root = sides_.find(int(s));
       if (root != int(s)) continue;
-      if (shell_volume[s] < 0) region_of_shell_[s] = ++regions_, negative.push_back(int(s));
-      else positive.push_back(int(s));
+      if (shell_volume[s] < 0)
+        region_of_shell_[s] = ++regions_, negative.push_back(int(s));
+      else
+        positive.push_back(int(s));
     }
     // the regions must be numbered by their first triangle: roots are not the smallest sides
     renumber_by_first_side(negative);
@@ -244,7 +247,8 @@ class RegionBuilder {
       double w = 0;
       for (size_t s = 0; s < region_of_shell_.size(); ++s)
         if (sides_.find(int(s)) == other) w += solid_angle(int(s), q);
-      if (w < -2 * std::acos(-1.0)) best = region_of_shell_[size_t(other)], best_volume = std::abs(shell_volume[size_t(other)]);
+      if (w < -2 * std::acos(-1.0))
+        best = region_of_shell_[size_t(other)], best_volume = std::abs(shell_volume[size_t(other)]);
     }
     return best;
   }

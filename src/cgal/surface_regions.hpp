@@ -32,8 +32,8 @@ struct SurfaceRegions {
 // Throws GeometryError("NAME: ...") for an edge of one triangle only (an open surface), triangles that overlap
 // along an edge (coplanar, on the same side of it) and a triangle with the same region on both sides (a face
 // inside a volume); vertex numbers from `base` in the messages.
-SurfaceRegions surface_regions(const std::vector<CGAL::Epick::Point_3>& points, const std::vector<std::array<int, 3>>& tris,
-                               const std::string& name, int base);
+SurfaceRegions surface_regions(const std::vector<CGAL::Epick::Point_3>& points,
+                               const std::vector<std::array<int, 3>>& tris, const std::string& name, int base);
 
 // The first pair of triangles (smallest first index, then second) of a soup that meet other than in the vertices
 // and edges they share (exact predicates; CGAL's box intersection for the candidates), or (-1, -1). Triangles

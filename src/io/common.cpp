@@ -37,8 +37,9 @@ std::string read_file_contents(const std::string& path) {
     std::error_code ec;
     const fs::file_status st = fs::status(fs::path(path), ec);
     if (!ec && fs::exists(st) && !fs::is_regular_file(st))
-      throw InputError(path, 0, fs::is_directory(st) ? "cannot read file: it is a directory"
-                                                       : "cannot read file: not a regular file (a device, pipe or socket)");
+      throw InputError(path, 0,
+                       fs::is_directory(st) ? "cannot read file: it is a directory"
+                                            : "cannot read file: not a regular file (a device, pipe or socket)");
   }
   errno = 0;
   std::FILE* f = std::fopen(path.c_str(), "rb");
@@ -445,7 +446,8 @@ void remove_stale_temporaries(const std::filesystem::path& target, const std::st
     const std::string rest = name.substr(prefix.size());  // PID-N
     const size_t dash = rest.find('-');
     if (dash == std::string::npos || dash == 0 || dash + 1 >= rest.size()) continue;
-    if (!std::all_of(rest.begin(), rest.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)) || c == '-'; }))
+    if (!std::all_of(rest.begin(), rest.end(),
+                     [](char c) { return std::isdigit(static_cast<unsigned char>(c)) || c == '-'; }))
       continue;
     long pid = 0;
     const auto r = std::from_chars(rest.data(), rest.data() + dash, pid);

@@ -275,7 +275,8 @@ DualExportSummary write_dual(const std::string& out_name, const Mesh& input, con
   const PrimalDual geom = primal_dual_geometry(mesh, cx);
   const DualCells cells = dual_cells(mesh, cx);
   const std::string base = base_name(out_name);
-  DualParts parts{mesh, cx, geom, cells, {}, options.binary_vtu ? io_detail::VtuEncoding::zlib : io_detail::VtuEncoding::ascii};
+  DualParts parts{mesh,  cx, geom,
+                  cells, {}, options.binary_vtu ? io_detail::VtuEncoding::zlib : io_detail::VtuEncoding::ascii};
   for (int k = 0; k <= d; ++k) parts.star[size_t(k)] = hodge_star_diagonal(geom, k);
 
   DualExportSummary summary;
@@ -297,7 +298,8 @@ DualExportSummary write_dual(const std::string& out_name, const Mesh& input, con
   if (options.json) add(base + ".dual.json", dual_json(parts));
   if (options.matrix_market) matrix_market_files(parts, base, add);
   if (options.voronoi && amb == d) {
-    for (auto& [name, content] : dual_detail::voronoi_files(mesh, cx, geom, cells)) add(base + name, std::move(content));
+    for (auto& [name, content] : dual_detail::voronoi_files(mesh, cx, geom, cells))
+      add(base + name, std::move(content));
   }
   if (options.mpas) {
     if (d != 2 || amb != 2)

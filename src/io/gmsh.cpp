@@ -45,15 +45,38 @@ struct ElementType {
 
 // Gmsh's element types 1..31, 92, 93 (the node count and dimension of each), for skipping what is not read.
 bool element_type(long long type, ElementType& out) {
-  static const ElementType table[] = {
-      {0, 0, ""},           {2, 1, "line"},          {3, 2, "triangle"},     {4, 2, "quadrangle"},
-      {4, 3, "tetrahedron"}, {8, 3, "hexahedron"},   {6, 3, "prism"},        {5, 3, "pyramid"},
-      {3, 1, "3-node line"}, {6, 2, "6-node triangle"}, {9, 2, "9-node quadrangle"}, {10, 3, "10-node tetrahedron"},
-      {27, 3, "27-node hexahedron"}, {18, 3, "18-node prism"}, {14, 3, "14-node pyramid"}, {1, 0, "point"},
-      {8, 2, "8-node quadrangle"}, {20, 3, "20-node hexahedron"}, {15, 3, "15-node prism"}, {13, 3, "13-node pyramid"},
-      {9, 2, "9-node triangle"}, {10, 2, "10-node triangle"}, {12, 2, "12-node triangle"}, {15, 2, "15-node triangle"},
-      {15, 2, "15-node triangle"}, {21, 2, "21-node triangle"}, {4, 1, "4-node line"}, {5, 1, "5-node line"},
-      {6, 1, "6-node line"}, {20, 3, "20-node tetrahedron"}, {35, 3, "35-node tetrahedron"}, {56, 3, "56-node tetrahedron"}};
+  static const ElementType table[] = {{0, 0, ""},
+                                      {2, 1, "line"},
+                                      {3, 2, "triangle"},
+                                      {4, 2, "quadrangle"},
+                                      {4, 3, "tetrahedron"},
+                                      {8, 3, "hexahedron"},
+                                      {6, 3, "prism"},
+                                      {5, 3, "pyramid"},
+                                      {3, 1, "3-node line"},
+                                      {6, 2, "6-node triangle"},
+                                      {9, 2, "9-node quadrangle"},
+                                      {10, 3, "10-node tetrahedron"},
+                                      {27, 3, "27-node hexahedron"},
+                                      {18, 3, "18-node prism"},
+                                      {14, 3, "14-node pyramid"},
+                                      {1, 0, "point"},
+                                      {8, 2, "8-node quadrangle"},
+                                      {20, 3, "20-node hexahedron"},
+                                      {15, 3, "15-node prism"},
+                                      {13, 3, "13-node pyramid"},
+                                      {9, 2, "9-node triangle"},
+                                      {10, 2, "10-node triangle"},
+                                      {12, 2, "12-node triangle"},
+                                      {15, 2, "15-node triangle"},
+                                      {15, 2, "15-node triangle"},
+                                      {21, 2, "21-node triangle"},
+                                      {4, 1, "4-node line"},
+                                      {5, 1, "5-node line"},
+                                      {6, 1, "6-node line"},
+                                      {20, 3, "20-node tetrahedron"},
+                                      {35, 3, "35-node tetrahedron"},
+                                      {56, 3, "56-node tetrahedron"}};
   if (type >= 1 && type <= 31) {
     out = table[type];
     return true;
@@ -219,11 +242,11 @@ struct MshReader {
   const std::string& path;
   MshCursor cur;
   bool v4 = true, binary = false;
-  std::vector<double> coords;                // 3 per node
-  std::vector<long long> node_tags;          // per node, in the file's order
-  std::map<std::pair<int, long long>, int> entity_ref;  // (dim, entity tag) -> first physical tag
+  std::vector<double> coords;                              // 3 per node
+  std::vector<long long> node_tags;                        // per node, in the file's order
+  std::map<std::pair<int, long long>, int> entity_ref;     // (dim, entity tag) -> first physical tag
   std::vector<std::pair<int, long long>> volume_surfaces;  // (volume's physical tag, bounding surface entity)
-  std::map<std::pair<int, int>, std::string> names;      // $PhysicalNames
+  std::map<std::pair<int, int>, std::string> names;        // $PhysicalNames
   ElementsOfDim by_dim[4];
   int unsupported_type[4] = {0, 0, 0, 0};  // per dim: the first element type that is not read
   size_t unsupported_pos[4] = {0, 0, 0, 0};
@@ -252,11 +275,13 @@ struct MshReader {
     else if (version == "2.2" || version == "2.1" || version == "2" || version == "2.0")
       v4 = false;
     else if (version.substr(0, 1) == "4")
-      cur.fail("MSH version " + std::string(version) + " is not supported (4.1 and 2.2 are; re-save with gmsh -format msh41)");
+      cur.fail("MSH version " + std::string(version) +
+               " is not supported (4.1 and 2.2 are; re-save with gmsh -format msh41)");
     else
       cur.fail("MSH version '" + std::string(version.substr(0, 20)) + "' is not supported (4.1 and 2.2 are)");
     const long long file_type = cur.integer("the file type (0 ASCII, 1 binary)");
-    if (file_type != 0 && file_type != 1) cur.fail("file type " + std::to_string(file_type) + " (expected 0 ASCII or 1 binary)");
+    if (file_type != 0 && file_type != 1)
+      cur.fail("file type " + std::to_string(file_type) + " (expected 0 ASCII or 1 binary)");
     binary = file_type == 1;
     const long long data_size = cur.integer("the data size");
     if (data_size != 8) cur.fail("data size " + std::to_string(data_size) + " (only 8, a 64-bit size_t, is supported)");
@@ -277,7 +302,8 @@ struct MshReader {
     for (int d = 0; d < 4; ++d)
       for (long long e = 0; e < counts[d]; ++e) {
         const long long tag = this->tag("an entity tag");
-        for (int c = 0; c < (d == 0 ? 3 : 6); ++c) binary ? cur.binary_real("a bounding box coordinate") : cur.real("a bounding box coordinate");
+        for (int c = 0; c < (d == 0 ? 3 : 6); ++c)
+          binary ? cur.binary_real("a bounding box coordinate") : cur.real("a bounding box coordinate");
         const long long physicals = size_count("physical tag", binary ? 4 : 1);
         int first = 0;
         for (long long p = 0; p < physicals; ++p) {
@@ -350,14 +376,17 @@ struct MshReader {
     coords.reserve(size_t(n) * 3);
     for (long long b = 0; b < blocks; ++b) {
       const long long entity_dim = tag("the entity dimension");
-      if (entity_dim < 0 || entity_dim > 3) cur.fail("entity dimension " + std::to_string(entity_dim) + " (expected 0..3)");
+      if (entity_dim < 0 || entity_dim > 3)
+        cur.fail("entity dimension " + std::to_string(entity_dim) + " (expected 0..3)");
       tag("the entity tag");
       const long long parametric = tag("the parametric flag");
-      if (parametric != 0 && parametric != 1) cur.fail("parametric flag " + std::to_string(parametric) + " (expected 0 or 1)");
+      if (parametric != 0 && parametric != 1)
+        cur.fail("parametric flag " + std::to_string(parametric) + " (expected 0 or 1)");
       const long long count = size_count("node", binary ? 32 : 8);
       if ((long long)node_tags.size() + count > n)
         cur.fail("node blocks hold more than the " + std::to_string(n) + " nodes announced");
-      for (long long i = 0; i < count; ++i) node_tags.push_back(binary ? size_value("a node tag") : cur.integer("a node tag"));
+      for (long long i = 0; i < count; ++i)
+        node_tags.push_back(binary ? size_value("a node tag") : cur.integer("a node tag"));
       const int per = 3 + (parametric ? int(entity_dim) : 0);
       for (long long i = 0; i < count; ++i)
         for (int c = 0; c < per; ++c) {
@@ -374,7 +403,8 @@ struct MshReader {
                    long long entity, size_t pos, const long long* nodes) {
     const int dim = et.dim;
     ElementsOfDim& e = by_dim[dim];
-    const bool simplex = (dim == 0 && type == 15) || (dim == 1 && type == 1) || (dim == 2 && type == 2) || (dim == 3 && type == 4);
+    const bool simplex =
+        (dim == 0 && type == 15) || (dim == 1 && type == 1) || (dim == 2 && type == 2) || (dim == 3 && type == 4);
     if (!simplex) {
       if (unsupported_type[dim] == 0) unsupported_type[dim] = int(type), unsupported_pos[dim] = pos;
       return;
@@ -386,7 +416,8 @@ struct MshReader {
       const auto it = entity_ref.find({dim, entity});
       ref = it == entity_ref.end() ? 0 : it->second;
     } else {
-      if (first_tag_or_ref < INT_MIN || first_tag_or_ref > INT_MAX) cur.fail("physical tag " + std::to_string(first_tag_or_ref) + " out of range");
+      if (first_tag_or_ref < INT_MIN || first_tag_or_ref > INT_MAX)
+        cur.fail("physical tag " + std::to_string(first_tag_or_ref) + " out of range");
       ref = int(first_tag_or_ref);
     }
     e.refs.push_back(ref);
@@ -395,55 +426,8 @@ struct MshReader {
 
   void read_elements() {
     cur.set_section("$Elements");
+    if (!v4) return read_elements_v2();
     long long nodes[125];
-    if (!v4) {
-      const long long m = cur.count("element", binary ? 12 : 8);
-      if (binary) {
-        cur.end_of_line();
-        long long done = 0;
-        while (done < m) {
-          const long long type = cur.binary<std::int32_t>("an element type");
-          ElementType et;
-          if (!element_type(type, et)) cur.fail("unknown element type " + std::to_string(type));
-          const long long count = cur.checked_count(cur.binary<std::int32_t>("an element count"), "element", 4);
-          const long long ntags = cur.binary<std::int32_t>("a tag count");
-          if (ntags < 0 || ntags > 1000) cur.fail("tag count " + std::to_string(ntags) + " (expected 0..1000)");
-          if (done + count > m) cur.fail("element blocks hold more than the " + std::to_string(m) + " elements announced");
-          cur.checked_count(count, "element", size_t(4 * (1 + ntags + et.nodes)));
-          for (long long i = 0; i < count; ++i) {
-            cur.binary<std::int32_t>("an element tag");
-            const size_t pos = cur.mark();
-            long long physical = 0;
-            for (long long t = 0; t < ntags; ++t) {
-              const long long v = cur.binary<std::int32_t>("an element tag");
-              if (t == 0) physical = v;
-            }
-            for (int a = 0; a < et.nodes; ++a) nodes[a] = cur.binary<std::int32_t>("a node tag");
-            add_element(type, et, physical, false, 0, pos, nodes);
-          }
-          done += count;
-        }
-      } else {
-        for (long long i = 0; i < m; ++i) {
-          cur.integer("an element tag");
-          const size_t pos = cur.mark();
-          const long long type = cur.integer("an element type");
-          ElementType et;
-          if (!element_type(type, et)) cur.fail("unknown element type " + std::to_string(type));
-          const long long ntags = cur.integer("the tag count");
-          if (ntags < 0 || ntags > 1000) cur.fail("tag count " + std::to_string(ntags) + " (expected 0..1000)");
-          long long physical = 0;
-          for (long long t = 0; t < ntags; ++t) {
-            const long long v = cur.integer("an element tag");
-            if (t == 0) physical = v;
-          }
-          for (int a = 0; a < et.nodes; ++a) nodes[a] = cur.integer("a node tag");
-          add_element(type, et, physical, false, 0, pos, nodes);
-        }
-      }
-      cur.expect_end("Elements");
-      return;
-    }
     if (binary) cur.end_of_line();
     const long long blocks = size_count("element block", binary ? 20 : 4);
     const long long m = size_count("element", binary ? 16 : 4);
@@ -452,13 +436,15 @@ struct MshReader {
     long long done = 0;
     for (long long b = 0; b < blocks; ++b) {
       const long long entity_dim = tag("the entity dimension");
-      if (entity_dim < 0 || entity_dim > 3) cur.fail("entity dimension " + std::to_string(entity_dim) + " (expected 0..3)");
+      if (entity_dim < 0 || entity_dim > 3)
+        cur.fail("entity dimension " + std::to_string(entity_dim) + " (expected 0..3)");
       const long long entity = tag("the entity tag");
       const long long type = tag("the element type");
       ElementType et;
       if (!element_type(type, et)) cur.fail("unknown element type " + std::to_string(type));
       if (et.dim != entity_dim)
-        cur.fail("element type " + std::to_string(type) + " (" + et.name + ") in a block of dimension " + std::to_string(entity_dim));
+        cur.fail("element type " + std::to_string(type) + " (" + et.name + ") in a block of dimension " +
+                 std::to_string(entity_dim));
       const long long count = size_count("element", binary ? size_t(8 * (1 + et.nodes)) : size_t(2 * (1 + et.nodes)));
       if (done + count > m) cur.fail("element blocks hold more than the " + std::to_string(m) + " elements announced");
       for (long long i = 0; i < count; ++i) {
@@ -469,7 +455,59 @@ struct MshReader {
       }
       done += count;
     }
-    if (done != m) cur.fail("element blocks hold " + std::to_string(done) + " elements, " + std::to_string(m) + " announced");
+    if (done != m)
+      cur.fail("element blocks hold " + std::to_string(done) + " elements, " + std::to_string(m) + " announced");
+    cur.expect_end("Elements");
+  }
+
+  // MSH 2: the elements one by one (ASCII) or in blocks of one type (binary), the first tag physical.
+  void read_elements_v2() {
+    long long nodes[125];
+    const long long m = cur.count("element", binary ? 12 : 8);
+    if (binary) {
+      cur.end_of_line();
+      long long done = 0;
+      while (done < m) {
+        const long long type = cur.binary<std::int32_t>("an element type");
+        ElementType et;
+        if (!element_type(type, et)) cur.fail("unknown element type " + std::to_string(type));
+        const long long count = cur.checked_count(cur.binary<std::int32_t>("an element count"), "element", 4);
+        const long long ntags = cur.binary<std::int32_t>("a tag count");
+        if (ntags < 0 || ntags > 1000) cur.fail("tag count " + std::to_string(ntags) + " (expected 0..1000)");
+        if (done + count > m)
+          cur.fail("element blocks hold more than the " + std::to_string(m) + " elements announced");
+        cur.checked_count(count, "element", size_t(4 * (1 + ntags + et.nodes)));
+        for (long long i = 0; i < count; ++i) {
+          cur.binary<std::int32_t>("an element tag");
+          const size_t pos = cur.mark();
+          long long physical = 0;
+          for (long long t = 0; t < ntags; ++t) {
+            const long long v = cur.binary<std::int32_t>("an element tag");
+            if (t == 0) physical = v;
+          }
+          for (int a = 0; a < et.nodes; ++a) nodes[a] = cur.binary<std::int32_t>("a node tag");
+          add_element(type, et, physical, false, 0, pos, nodes);
+        }
+        done += count;
+      }
+    } else {
+      for (long long i = 0; i < m; ++i) {
+        cur.integer("an element tag");
+        const size_t pos = cur.mark();
+        const long long type = cur.integer("an element type");
+        ElementType et;
+        if (!element_type(type, et)) cur.fail("unknown element type " + std::to_string(type));
+        const long long ntags = cur.integer("the tag count");
+        if (ntags < 0 || ntags > 1000) cur.fail("tag count " + std::to_string(ntags) + " (expected 0..1000)");
+        long long physical = 0;
+        for (long long t = 0; t < ntags; ++t) {
+          const long long v = cur.integer("an element tag");
+          if (t == 0) physical = v;
+        }
+        for (int a = 0; a < et.nodes; ++a) nodes[a] = cur.integer("a node tag");
+        add_element(type, et, physical, false, 0, pos, nodes);
+      }
+    }
     cur.expect_end("Elements");
   }
 
@@ -563,7 +601,9 @@ struct MshReader {
       index.max_tag = std::max(index.max_tag, t);
     }
     index.dense = index.max_tag <= 4LL * n + 1024;
-    auto duplicate = [&](long long t) { throw InputError(path, 0, "node tag " + std::to_string(t) + " defined twice"); };
+    auto duplicate = [&](long long t) {
+      throw InputError(path, 0, "node tag " + std::to_string(t) + " defined twice");
+    };
     if (index.dense) {
       index.table.assign(size_t(index.max_tag + 1), -1);
       for (int i = 0; i < n; ++i) {
@@ -586,9 +626,10 @@ struct MshReader {
       if (!by_dim[d].refs.empty() || unsupported_type[d]) top = d;
     ElementType et;
     if (unsupported_type[top] && element_type(unsupported_type[top], et))
-      throw InputError(path, cur.line_at(unsupported_pos[top]),
-                       "element type " + std::to_string(unsupported_type[top]) + " (" + et.name +
-                           ") is not supported: only 3-node triangles and 4-node tetrahedra (and their faces) are read");
+      throw InputError(
+          path, cur.line_at(unsupported_pos[top]),
+          "element type " + std::to_string(unsupported_type[top]) + " (" + et.name +
+              ") is not supported: only 3-node triangles and 4-node tetrahedra (and their faces) are read");
     if (top >= 2 && unsupported_type[top - 1] && element_type(unsupported_type[top - 1], et))
       throw InputError(path, cur.line_at(unsupported_pos[top - 1]),
                        "element type " + std::to_string(unsupported_type[top - 1]) + " (" + et.name +
@@ -604,7 +645,8 @@ struct MshReader {
     for (size_t i = 0; i < e.tags.size(); ++i) {
       const int v = index_of(e.tags[i]);
       if (v < 0)
-        throw InputError(path, cur.line_at(e.positions[i / size_t(per)]), "node tag " + std::to_string(e.tags[i]) + " is not defined in $Nodes");
+        throw InputError(path, cur.line_at(e.positions[i / size_t(per)]),
+                         "node tag " + std::to_string(e.tags[i]) + " is not defined in $Nodes");
       out[i] = v;
     }
     return out;
@@ -616,7 +658,10 @@ struct MshReader {
     auto scatter = [&](const std::vector<std::pair<long long, double>>& data, const char* what, auto&& store) {
       for (const auto& [node, value] : data) {
         const int v = index_of(node);
-        if (v < 0) throw InputError(path, 0, std::string("$NodeData \"") + what + "\" names node tag " + std::to_string(node) + ", not in $Nodes");
+        if (v < 0)
+          throw InputError(
+              path, 0,
+              std::string("$NodeData \"") + what + "\" names node tag " + std::to_string(node) + ", not in $Nodes");
         store(v, value);
       }
     };
@@ -768,7 +813,8 @@ struct MshContent {
 };
 
 // Bounding boxes of the entities (of their elements' nodes; of every node for an entity without any).
-std::vector<double> entity_boxes(const MshContent& w, const Entities& e, size_t count_entities, const int* indices, int per, int count) {
+std::vector<double> entity_boxes(const MshContent& w, const Entities& e, size_t count_entities, const int* indices,
+                                 int per, int count) {
   std::vector<double> box(count_entities * 6);
   std::vector<char> seen(count_entities, 0);
   double p[3];
@@ -797,7 +843,8 @@ std::vector<double> entity_boxes(const MshContent& w, const Entities& e, size_t 
 
 void v4_entities(MshOut& out, const MshContent& w) {
   const std::vector<double> top_box = entity_boxes(w, w.top, w.top_refs.size(), w.mesh.simplices.data(), w.s, w.m);
-  const std::vector<double> face_box = entity_boxes(w, w.face, w.face.refs.size(), w.mesh.boundary_faces.data(), w.d, w.k);
+  const std::vector<double> face_box =
+      entity_boxes(w, w.face, w.face.refs.size(), w.mesh.boundary_faces.data(), w.d, w.k);
   out.line("$Entities");
   long long counts[4] = {0, 0, 0, 0};
   counts[w.d] = (long long)w.top_refs.size();
@@ -892,8 +939,8 @@ void v2_nodes(MshOut& out, const MshContent& w) {
 }
 
 // Elements of one kind (faces or top simplices), numbered from `element` on.
-void v2_element_group(MshOut& out, const Entities& e, const std::vector<int>& refs, int type, int per, const int* indices,
-                      int count, long long& element) {
+void v2_element_group(MshOut& out, const Entities& e, const std::vector<int>& refs, int type, int per,
+                      const int* indices, int count, long long& element) {
   const bool binary = out.binary();
   if (binary && count > 0) {
     out.put(std::int32_t(type));
@@ -928,7 +975,8 @@ void v2_elements(MshOut& out, const MshContent& w) {
   append_int(out.text, (long long)w.m + w.k);
   out.text += '\n';
   long long element = 1;
-  v2_element_group(out, w.face, w.mesh.boundary_face_refs, w.face_type, w.d, w.mesh.boundary_faces.data(), w.k, element);
+  v2_element_group(out, w.face, w.mesh.boundary_face_refs, w.face_type, w.d, w.mesh.boundary_faces.data(), w.k,
+                   element);
   v2_element_group(out, w.top, w.mesh.simplex_refs, w.top_type, w.s, w.mesh.simplices.data(), w.m, element);
   out.end_binary();
   out.line("$EndElements");
@@ -939,7 +987,9 @@ void v2_elements(MshOut& out, const MshContent& w) {
 void physical_names(MshOut& out, const MshContent& w) {
   std::vector<std::pair<std::pair<int, int>, std::string>> used;
   for (const auto& [key, name] : w.mesh.ref_names) {
-    const std::vector<int>& refs = key.first == w.d ? w.top.refs : key.first == w.d - 1 ? w.face.refs : std::vector<int>{};
+    const std::vector<int>& refs = key.first == w.d       ? w.top.refs
+                                   : key.first == w.d - 1 ? w.face.refs
+                                                          : std::vector<int>{};
     if (key.second != 0 && std::find(refs.begin(), refs.end(), key.second) != refs.end()) used.push_back({key, name});
   }
   if (used.empty()) return;
@@ -960,9 +1010,19 @@ std::string format_msh(const std::string& path, const Mesh& mesh, const std::str
   const bool v4 = version == "4.1";
   const int n = mesh.num_vertices(), m = mesh.num_simplices(), k = mesh.num_boundary_faces();
   const int d = mesh.dim;
-  if (n > INT_MAX - 1 || (long long)m + k > INT_MAX - 1) throw Error("cannot write " + path + ": too many elements for .msh");
-  MshContent w{mesh, n, m, k, d, mesh.simplex_size(), d == 3 ? 4 : 2, d == 3 ? 2 : 1,
-               group_by_ref(mesh.simplex_refs, m), group_by_ref(mesh.boundary_face_refs, k), {}};
+  if (n > INT_MAX - 1 || (long long)m + k > INT_MAX - 1)
+    throw Error("cannot write " + path + ": too many elements for .msh");
+  MshContent w{mesh,
+               n,
+               m,
+               k,
+               d,
+               mesh.simplex_size(),
+               d == 3 ? 4 : 2,
+               d == 3 ? 2 : 1,
+               group_by_ref(mesh.simplex_refs, m),
+               group_by_ref(mesh.boundary_face_refs, k),
+               {}};
   w.top_refs = w.top.refs;
   if (w.top_refs.empty()) w.top_refs.push_back(0);  // entity 1 of the top dimension holds the nodes
 

@@ -77,7 +77,8 @@ ReadResult read_mesh_bytes(const std::string& path, const std::string& bytes) {
   else if (ext == ".stl")
     result = read_stl(path, bytes);
   else
-    throw InputError(path, 0, "unknown mesh extension '" + ext + "' (expected .mesh, .msh, .vtu, .off, .obj, .ply, .stl, .node)");
+    throw InputError(
+        path, 0, "unknown mesh extension '" + ext + "' (expected .mesh, .msh, .vtu, .off, .obj, .ply, .stl, .node)");
   require_vertices(path, result.mesh);
   return result;
 }
@@ -89,7 +90,8 @@ namespace io_detail {
 ReadResult read_mesh_file(const std::string& path, std::string* content) {
   const std::string ext = lower_extension(path);
   if (!is_readable_extension(ext)) {
-    if (ext.empty()) throw InputError(path, 0, std::string("mesh file name has no extension (expected ") + kReadable + ")");
+    if (ext.empty())
+      throw InputError(path, 0, std::string("mesh file name has no extension (expected ") + kReadable + ")");
     throw InputError(path, 0, "unknown mesh extension '" + ext + "' (expected " + kReadable + ")");
   }
   if (ext == ".node" || ext == ".ele") return read_tetgen(path);
@@ -166,7 +168,8 @@ void write_mesh(const std::string& path, const Mesh& mesh, const CellFields& cel
     write_with_sol(format_medit(mesh));
   } else if (ext == ".off") {
     if (mesh.dim == 3)
-      throw Error("cannot write " + path + ": OFF holds triangles only, not tetrahedra (use .mesh, .vtu or .node/.ele)");
+      throw Error("cannot write " + path +
+                  ": OFF holds triangles only, not tetrahedra (use .mesh, .vtu or .node/.ele)");
     write_with_sol(format_off(mesh));
   } else if (ext == ".vtu") {
     write_file_atomically(path, format_vtu(path, mesh, cell_fields, vtu_encoding(mesh, options.encoding)));

@@ -23,8 +23,7 @@ namespace {
 bool iequals(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
   for (size_t i = 0; i < a.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
+    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
   return true;
 }
 
@@ -38,10 +37,12 @@ std::string str(std::string_view s) { return std::string(s); }
 int read_count(TextCursor& cur, const std::string& path, std::string_view keyword, const char* what) {
   std::string_view token;
   const long keyword_line = cur.line();
-  if (!cur.next_token(token)) throw InputError(path, keyword_line, "file ends after '" + str(keyword) + "' (count missing)");
+  if (!cur.next_token(token))
+    throw InputError(path, keyword_line, "file ends after '" + str(keyword) + "' (count missing)");
   if (is_keyword(token))
-    throw InputError(path, cur.line(), "expected the " + std::string(what) + " count after '" + str(keyword) +
-                                           "', got '" + str(token) + "'");
+    throw InputError(
+        path, cur.line(),
+        "expected the " + std::string(what) + " count after '" + str(keyword) + "', got '" + str(token) + "'");
   return parse_count(token, path, cur.line(), what);
 }
 
@@ -70,8 +71,8 @@ void next_entry(TextCursor& cur, const std::string& path, int i, int count, cons
                          " announced, at '" + str(cur.tokens()[0]) + "'");
 }
 
-void read_elements(TextCursor& cur, const std::string& path, int count, int per, const char* plural,
-                   long section_line, PendingSimplices& out) {
+void read_elements(TextCursor& cur, const std::string& path, int count, int per, const char* plural, long section_line,
+                   PendingSimplices& out) {
   out.per = per;
   check_declared_count(path, cur.line(), count, plural, 1, cur.bytes_left());
   out.indices.reserve(size_t(count) * size_t(per));
@@ -194,8 +195,10 @@ class MeditReader {
         throw InputError(path_, cur_.line(),
                          "expected " + std::to_string(dimension_) + " coordinates and a reference, got " +
                              std::to_string(t.size()) + " values");
-      for (int c = 0; c < dimension_; ++c) coords_.push_back(parse_finite(t[size_t(c)], path_, cur_.line(), "coordinate"));
-      vertex_refs_.push_back(t.size() == size_t(dimension_) + 1 ? parse_ref(t[size_t(dimension_)], path_, cur_.line()) : 0);
+      for (int c = 0; c < dimension_; ++c)
+        coords_.push_back(parse_finite(t[size_t(c)], path_, cur_.line(), "coordinate"));
+      vertex_refs_.push_back(t.size() == size_t(dimension_) + 1 ? parse_ref(t[size_t(dimension_)], path_, cur_.line())
+                                                                : 0);
       cur_.consume_line();
     }
   }
@@ -212,16 +215,19 @@ class MeditReader {
       for (long long& v : values) {
         std::string_view token;
         if (!cur_.next_token(token))
-          throw InputError(path_, cur_.line(), "file ends before the " + std::to_string(m) + " edges announced (line " +
-                                                   std::to_string(line) + " announces them, " + std::to_string(e) + " found)");
+          throw InputError(path_, cur_.line(),
+                           "file ends before the " + std::to_string(m) + " edges announced (line " +
+                               std::to_string(line) + " announces them, " + std::to_string(e) + " found)");
         if (is_keyword(token))
-          throw InputError(path_, cur_.line(), "section ends after " + std::to_string(e) + " of the " + std::to_string(m) +
-                                                   " edges announced, at '" + str(token) + "'");
+          throw InputError(path_, cur_.line(),
+                           "section ends after " + std::to_string(e) + " of the " + std::to_string(m) +
+                               " edges announced, at '" + str(token) + "'");
         v = parse_integer(token, path_, cur_.line());
       }
       for (int a = 0; a < 2; ++a) edges_.add(values[a] - 1, values[a], path_, cur_.line(), 1);
       if (values[2] < INT_MIN || values[2] > INT_MAX)
-        throw InputError(path_, cur_.line(), "reference " + std::to_string(values[2]) + " out of range (references are ints)");
+        throw InputError(path_, cur_.line(),
+                         "reference " + std::to_string(values[2]) + " out of range (references are ints)");
       edges_.refs.push_back(int(values[2]));
       edges_.end_simplex(cur_.line());
     }
@@ -235,7 +241,8 @@ class MeditReader {
     if (face || volume) {
       const int m = read_count(cur_, path_, keyword, "element");
       if (m > 0 && face && unsupported_face_.empty()) unsupported_face_ = str(keyword), unsupported_face_line_ = line;
-      if (m > 0 && volume && unsupported_volume_.empty()) unsupported_volume_ = str(keyword), unsupported_volume_line_ = line;
+      if (m > 0 && volume && unsupported_volume_.empty())
+        unsupported_volume_ = str(keyword), unsupported_volume_line_ = line;
     }
     skip_numbers(cur_);
   }
@@ -365,8 +372,9 @@ std::vector<double> read_sol_values(TextCursor& cur, const std::string& path, in
   values.reserve(size_t(n));
   for (int i = 0; i < n; ++i) {
     if (!cur.next_token(token))
-      throw InputError(path, cur.line(), "file ends before the " + std::to_string(n) + " " + what.plural +
-                                             " announced (" + std::to_string(i) + " found)");
+      throw InputError(path, cur.line(),
+                       "file ends before the " + std::to_string(n) + " " + what.plural + " announced (" +
+                           std::to_string(i) + " found)");
     if (is_keyword(token))
       throw InputError(path, cur.line(),
                        "section ends after " + std::to_string(i) + " of the " + std::to_string(n) + " " + what.plural +
@@ -377,8 +385,9 @@ std::vector<double> read_sol_values(TextCursor& cur, const std::string& path, in
     }
     const double v = parse_number(token, path, cur.line());
     if (!std::isfinite(v) || !(v > 0))
-      throw InputError(path, cur.line(), std::string("the ") + what.singular + " of vertex " + std::to_string(i + 1) +
-                                             " is " + str(token) + ": " + what.plural + " must be positive and finite");
+      throw InputError(path, cur.line(),
+                       std::string("the ") + what.singular + " of vertex " + std::to_string(i + 1) + " is " +
+                           str(token) + ": " + what.plural + " must be positive and finite");
     values.push_back(v);
   }
   return values;
@@ -408,13 +417,15 @@ std::vector<double> parse_sol(const std::string& path, const std::string& text, 
     const int n = read_count(cur, path, keyword, "value");
     return read_sol_values(cur, path, n, cur.line(), expected_vertices, what);
   }
-  throw InputError(path, 0, std::string("no SolAtVertices section") +
-                                (what.positive ? std::string(" (the ") + what.plural + " of " + what.mesh + ")" : ""));
+  throw InputError(path, 0,
+                   std::string("no SolAtVertices section") +
+                       (what.positive ? std::string(" (the ") + what.plural + " of " + what.mesh + ")" : ""));
 }
 
 void write_sol(const std::string& path, std::span<const double> weights, int dimension) {
   for (size_t i = 0; i < weights.size(); ++i)
-    if (!std::isfinite(weights[i])) throw Error("cannot write " + path + ": weight " + std::to_string(i) + " is not finite");
+    if (!std::isfinite(weights[i]))
+      throw Error("cannot write " + path + ": weight " + std::to_string(i) + " is not finite");
   write_file_atomically(path, format_sol(weights, dimension));
 }
 
@@ -425,8 +436,6 @@ std::vector<double> read_weights(const std::string& path, int expected_vertices)
 }
 
 // The .sol records Dimension 3 (the mesh's dimension is unknown here); write_mesh records the mesh's own.
-void write_weights(const std::string& path, std::span<const double> weights) {
-  io_detail::write_sol(path, weights, 3);
-}
+void write_weights(const std::string& path, std::span<const double> weights) { io_detail::write_sol(path, weights, 3); }
 
 }  // namespace hot

@@ -89,7 +89,7 @@ struct MpasMesh {
   std::vector<double> dc, dv, angle;
   std::vector<int> cells_on_vertex, edges_on_vertex;
   std::vector<double> kites;
-  std::vector<std::vector<int>> edges_on_cell, vertices_on_cell, cells_on_cell;  // edges_on_cell 0-based
+  std::vector<std::vector<int> > edges_on_cell, vertices_on_cell, cells_on_cell;  // edges_on_cell 0-based
   std::vector<int> n_edges_on_edge, edges_on_edge;
   std::vector<double> weights_on_edge;
 };
@@ -129,8 +129,9 @@ void mpas_vertices(const Mesh& mesh, const PrimalDual& geom, const TriangleEdges
       const int e_in = te.edge(t, prev, j), e_out = te.edge(t, j, next);
       out.cells_on_vertex[3 * size_t(t) + size_t(j)] = v[j] + 1;
       out.edges_on_vertex[3 * size_t(t) + size_t(j)] = e_in + 1;
-      out.kites[3 * size_t(t) + size_t(j)] = polygon_area(
-          {ct, out.edge_center.data() + 2 * size_t(e_in), mesh.point(v[j]), out.edge_center.data() + 2 * size_t(e_out)});
+      out.kites[3 * size_t(t) + size_t(j)] =
+          polygon_area({ct, out.edge_center.data() + 2 * size_t(e_in), mesh.point(v[j]),
+                        out.edge_center.data() + 2 * size_t(e_out)});
     }
   }
 }
@@ -143,10 +144,12 @@ void mpas_cell(int v, const Complex& cx, const DualCells& cells, const TriangleE
   int first_edge = -1, last_edge = -1;
   for (int64_t p = b; p < en; ++p) {
     const auto& s = cells.point_simplex[size_t(cells.cell_points[size_t(p)])];
-    if (s[0] == 2) tris.push_back(s[1]);
-    else if (s[0] == 1) (first_edge < 0 ? first_edge : last_edge) = s[1];
+    if (s[0] == 2)
+      tris.push_back(s[1]);
+    else if (s[0] == 1)
+      (first_edge < 0 ? first_edge : last_edge) = s[1];
   }
-  if (tris.empty()) return;  // an isolated vertex: a cell without edges
+  if (tris.empty()) return;            // an isolated vertex: a cell without edges
   auto shared = [&](int t0, int t1) {  // the edge at v of both triangles
     const int i0 = te.local(t0, v);
     for (int o : {(i0 + 1) % 3, (i0 + 2) % 3}) {
@@ -185,7 +188,8 @@ void trisk(const PrimalDual& geom, MpasMesh& out) {
   out.weights_on_edge.assign(size_t(ne) * size_t(max_edges2), 0.0);
   auto kite_of = [&](int tri1, int cell) {  // 1-based triangle, 0-based cell
     for (int j = 0; j < 3; ++j)
-      if (out.cells_on_vertex[3 * size_t(tri1 - 1) + size_t(j)] == cell + 1) return out.kites[3 * size_t(tri1 - 1) + size_t(j)];
+      if (out.cells_on_vertex[3 * size_t(tri1 - 1) + size_t(j)] == cell + 1)
+        return out.kites[3 * size_t(tri1 - 1) + size_t(j)];
     return 0.0;
   };
   for (int e = 0; e < ne; ++e) {
@@ -204,7 +208,8 @@ void trisk(const PrimalDual& geom, MpasMesh& out) {
         const bool first = out.cells_on_edge[2 * size_t(e2)] == c + 1;
         const double sign = side == 0 ? (first ? 1.0 : -1.0) : (first ? -1.0 : 1.0);
         out.edges_on_edge[size_t(e) * size_t(max_edges2) + size_t(count)] = e2 + 1;
-        out.weights_on_edge[size_t(e) * size_t(max_edges2) + size_t(count)] = sign * (0.5 - R) * out.dv[size_t(e2)] / out.dc[size_t(e)];
+        out.weights_on_edge[size_t(e) * size_t(max_edges2) + size_t(count)] =
+            sign * (0.5 - R) * out.dv[size_t(e2)] / out.dc[size_t(e)];
         ++count;
       }
     }
@@ -219,7 +224,8 @@ MpasMesh mpas_mesh(const Mesh& mesh, const Complex& cx, const PrimalDual& geom, 
   const TriangleEdges te{mesh, cx};
   mpas_edges(mesh, cx, geom, cells, out);
   mpas_vertices(mesh, geom, te, out);
-  out.edges_on_cell.resize(size_t(out.n)), out.vertices_on_cell.resize(size_t(out.n)), out.cells_on_cell.resize(size_t(out.n));
+  out.edges_on_cell.resize(size_t(out.n)), out.vertices_on_cell.resize(size_t(out.n)),
+      out.cells_on_cell.resize(size_t(out.n));
   for (int v = 0; v < out.n; ++v) mpas_cell(v, cx, cells, te, out);
   if (out.max_edges == 0) throw GeometryError("MPAS export: the mesh has no edges");
   trisk(geom, out);
@@ -245,7 +251,9 @@ class NetcdfMemoryFile {
   void text(const char* name, const std::string& value) {
     check(nc_put_att_text(nc_, NC_GLOBAL, name, value.size(), value.c_str()), name);
   }
-  void real_att(const char* name, double value) { check(nc_put_att_double(nc_, NC_GLOBAL, name, NC_DOUBLE, 1, &value), name); }
+  void real_att(const char* name, double value) {
+    check(nc_put_att_double(nc_, NC_GLOBAL, name, NC_DOUBLE, 1, &value), name);
+  }
   void def(const char* name, std::initializer_list<int> dims, const double* data) { define(name, dims, data, true); }
   void def(const char* name, std::initializer_list<int> dims, const int* data) { define(name, dims, data, false); }
   std::string bytes() {
@@ -293,14 +301,17 @@ MpasArrays mpas_arrays(const Mesh& mesh, const PrimalDual& geom, const MpasMesh&
   a.xe.resize(size_t(ne)), a.ye.resize(size_t(ne)), a.ze.assign(size_t(ne), 0.0);
   a.xv.resize(size_t(m)), a.yv.resize(size_t(m)), a.zv.assign(size_t(m), 0.0);
   for (int v = 0; v < n; ++v) a.xc[size_t(v)] = mesh.point(v)[0], a.yc[size_t(v)] = mesh.point(v)[1];
-  for (int e = 0; e < ne; ++e) a.xe[size_t(e)] = mp.edge_center[2 * size_t(e)], a.ye[size_t(e)] = mp.edge_center[2 * size_t(e) + 1];
-  for (int t = 0; t < m; ++t) a.xv[size_t(t)] = geom.circumcenters[2 * size_t(t)], a.yv[size_t(t)] = geom.circumcenters[2 * size_t(t) + 1];
+  for (int e = 0; e < ne; ++e)
+    a.xe[size_t(e)] = mp.edge_center[2 * size_t(e)], a.ye[size_t(e)] = mp.edge_center[2 * size_t(e) + 1];
+  for (int t = 0; t < m; ++t)
+    a.xv[size_t(t)] = geom.circumcenters[2 * size_t(t)], a.yv[size_t(t)] = geom.circumcenters[2 * size_t(t) + 1];
   a.id_cell.resize(size_t(n)), a.id_edge.resize(size_t(ne)), a.id_vertex.resize(size_t(m));
   for (int i = 0; i < n; ++i) a.id_cell[size_t(i)] = i + 1;
   for (int i = 0; i < ne; ++i) a.id_edge[size_t(i)] = i + 1;
   for (int i = 0; i < m; ++i) a.id_vertex[size_t(i)] = i + 1;
   const size_t me = size_t(mp.max_edges);
-  a.n_edges_on_cell.resize(size_t(n)), a.eoc.assign(size_t(n) * me, 0), a.voc.assign(a.eoc.size(), 0), a.coc.assign(a.eoc.size(), 0);
+  a.n_edges_on_cell.resize(size_t(n)), a.eoc.assign(size_t(n) * me, 0), a.voc.assign(a.eoc.size(), 0),
+      a.coc.assign(a.eoc.size(), 0);
   for (int v = 0; v < n; ++v) {
     a.n_edges_on_cell[size_t(v)] = int(mp.edges_on_cell[size_t(v)].size());
     for (size_t j = 0; j < mp.edges_on_cell[size_t(v)].size(); ++j) {
@@ -319,7 +330,8 @@ std::string netcdf_bytes(const MpasMesh& mp, const MpasArrays& a) {
   NetcdfMemoryFile nc;
   const int dCells = nc.dim("nCells", size_t(mp.n)), dEdges = nc.dim("nEdges", size_t(mp.ne)),
             dVertices = nc.dim("nVertices", size_t(mp.m)), dMax = nc.dim("maxEdges", size_t(mp.max_edges)),
-            dMax2 = nc.dim("maxEdges2", size_t(2 * mp.max_edges)), dTwo = nc.dim("TWO", 2), dDeg = nc.dim("vertexDegree", 3);
+            dMax2 = nc.dim("maxEdges2", size_t(2 * mp.max_edges)), dTwo = nc.dim("TWO", 2),
+            dDeg = nc.dim("vertexDegree", 3);
   nc.text("on_a_sphere", "NO");
   nc.real_att("sphere_radius", 0.0);
   nc.text("is_periodic", "NO");
@@ -328,11 +340,14 @@ std::string netcdf_bytes(const MpasMesh& mp, const MpasArrays& a) {
   nc.text("mesh_spec", "1.0");
   nc.text("Conventions", "MPAS");
   nc.text("source", "hot: the weighted dual (power diagram of the vertex weights), DEC-closed at the boundary");
-  nc.def("xCell", {dCells}, a.xc.data()), nc.def("yCell", {dCells}, a.yc.data()), nc.def("zCell", {dCells}, a.zc.data());
+  nc.def("xCell", {dCells}, a.xc.data()), nc.def("yCell", {dCells}, a.yc.data()),
+      nc.def("zCell", {dCells}, a.zc.data());
   nc.def("latCell", {dCells}, a.zc.data()), nc.def("lonCell", {dCells}, a.zc.data());
-  nc.def("xEdge", {dEdges}, a.xe.data()), nc.def("yEdge", {dEdges}, a.ye.data()), nc.def("zEdge", {dEdges}, a.ze.data());
+  nc.def("xEdge", {dEdges}, a.xe.data()), nc.def("yEdge", {dEdges}, a.ye.data()),
+      nc.def("zEdge", {dEdges}, a.ze.data());
   nc.def("latEdge", {dEdges}, a.ze.data()), nc.def("lonEdge", {dEdges}, a.ze.data());
-  nc.def("xVertex", {dVertices}, a.xv.data()), nc.def("yVertex", {dVertices}, a.yv.data()), nc.def("zVertex", {dVertices}, a.zv.data());
+  nc.def("xVertex", {dVertices}, a.xv.data()), nc.def("yVertex", {dVertices}, a.yv.data()),
+      nc.def("zVertex", {dVertices}, a.zv.data());
   nc.def("latVertex", {dVertices}, a.zv.data()), nc.def("lonVertex", {dVertices}, a.zv.data());
   nc.def("indexToCellID", {dCells}, a.id_cell.data());
   nc.def("indexToEdgeID", {dEdges}, a.id_edge.data());
@@ -349,7 +364,8 @@ std::string netcdf_bytes(const MpasMesh& mp, const MpasArrays& a) {
   nc.def("cellsOnVertex", {dVertices, dDeg}, mp.cells_on_vertex.data());
   nc.def("edgesOnVertex", {dVertices, dDeg}, mp.edges_on_vertex.data());
   nc.def("kiteAreasOnVertex", {dVertices, dDeg}, mp.kites.data());
-  nc.def("dcEdge", {dEdges}, mp.dc.data()), nc.def("dvEdge", {dEdges}, mp.dv.data()), nc.def("angleEdge", {dEdges}, mp.angle.data());
+  nc.def("dcEdge", {dEdges}, mp.dc.data()), nc.def("dvEdge", {dEdges}, mp.dv.data()),
+      nc.def("angleEdge", {dEdges}, mp.angle.data());
   nc.def("areaCell", {dCells}, a.area_cell.data());
   nc.def("areaTriangle", {dVertices}, a.area_triangle.data());
   nc.def("meshDensity", {dCells}, a.density.data());

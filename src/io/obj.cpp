@@ -37,8 +37,8 @@ ReadResult read_obj(const std::string& path, const std::string& text) {
         if (index < 0) {
           if (index < -static_cast<long long>(n))  // (not -index > n: -(-2^63) is not representable)
             throw InputError(path, line,
-                             "relative vertex index " + std::to_string(index) + " out of range -" +
-                                 std::to_string(n) + "..-1 (" + std::to_string(n) + " vertices defined so far)");
+                             "relative vertex index " + std::to_string(index) + " out of range -" + std::to_string(n) +
+                                 "..-1 (" + std::to_string(n) + " vertices defined so far)");
           faces.add(n + index, index, path, line, 1);
         } else {
           faces.add(index - 1, index, path, line, 1);

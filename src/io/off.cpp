@@ -41,8 +41,9 @@ ReadResult read_off(const std::string& path, const std::string& text) {
   }
   const auto& counts = cur.tokens();
   if (counts.size() - first_count < 2)
-    throw InputError(path, cur.line(), "expected the vertex and face counts, got " +
-                                           std::to_string(counts.size() - first_count) + " values");
+    throw InputError(
+        path, cur.line(),
+        "expected the vertex and face counts, got " + std::to_string(counts.size() - first_count) + " values");
   const int n = parse_count(counts[first_count], path, cur.line(), "vertex");
   const int m = parse_count(counts[first_count + 1], path, cur.line(), "face");
   if (counts.size() - first_count > 2) parse_count(counts[first_count + 2], path, cur.line(), "edge");
@@ -55,25 +56,26 @@ ReadResult read_off(const std::string& path, const std::string& text) {
   coords.reserve(size_t(n) * 3);
   for (int i = 0; i < n; ++i) {
     if (!cur.next_line())
-      throw InputError(path, cur.line(), "file ends before the " + std::to_string(n) + " vertices announced (" +
-                                             std::to_string(i) + " found)");
+      throw InputError(
+          path, cur.line(),
+          "file ends before the " + std::to_string(n) + " vertices announced (" + std::to_string(i) + " found)");
     const auto& t = cur.tokens();
-    if (t.size() < 3)
-      throw InputError(path, cur.line(), "expected 3 coordinates, got " + std::to_string(t.size()));
+    if (t.size() < 3) throw InputError(path, cur.line(), "expected 3 coordinates, got " + std::to_string(t.size()));
     for (int c = 0; c < 3; ++c) coords.push_back(parse_finite(t[size_t(c)], path, cur.line(), "coordinate"));
   }
   std::vector<int> simplices;
   simplices.reserve(size_t(m) * 3);
   for (int f = 0; f < m; ++f) {
     if (!cur.next_line())
-      throw InputError(path, cur.line(), "file ends before the " + std::to_string(m) + " faces announced (" +
-                                             std::to_string(f) + " found)");
+      throw InputError(
+          path, cur.line(),
+          "file ends before the " + std::to_string(m) + " faces announced (" + std::to_string(f) + " found)");
     const auto& t = cur.tokens();
     const long long k = parse_integer(t[0], path, cur.line());
     if (k > 3)
-      throw InputError(path, cur.line(),
-                       "face with " + std::to_string(k) +
-                           " vertices: only triangles are supported (triangulate the mesh first)");
+      throw InputError(
+          path, cur.line(),
+          "face with " + std::to_string(k) + " vertices: only triangles are supported (triangulate the mesh first)");
     if (k < 3) throw InputError(path, cur.line(), "face with " + std::to_string(k) + " vertices (expected 3)");
     if (t.size() < 4)
       throw InputError(path, cur.line(), "expected 3 vertex indices, got " + std::to_string(t.size() - 1));
@@ -85,8 +87,9 @@ ReadResult read_off(const std::string& path, const std::string& text) {
   }
   // Faces beyond the count would be lost: the counts must be those of the file.
   if (cur.next_line())
-    throw InputError(path, cur.line(), "unexpected '" + str(cur.tokens()[0]) + "' after the " + std::to_string(n) +
-                                           " vertices and " + std::to_string(m) + " faces announced");
+    throw InputError(path, cur.line(),
+                     "unexpected '" + str(cur.tokens()[0]) + "' after the " + std::to_string(n) + " vertices and " +
+                         std::to_string(m) + " faces announced");
   ReadResult result;
   result.mesh = assemble(std::move(coords), 3, std::move(simplices), m > 0 ? 2 : 0);
   return result;

@@ -40,8 +40,8 @@ bool parse_type(std::string_view s, Type& t) {
     const char* a;
     const char* b;
     Type t;
-  } table[] = {{"char", "int8", Type::i8},     {"uchar", "uint8", Type::u8},     {"short", "int16", Type::i16},
-               {"ushort", "uint16", Type::u16}, {"int", "int32", Type::i32},      {"uint", "uint32", Type::u32},
+  } table[] = {{"char", "int8", Type::i8},      {"uchar", "uint8", Type::u8},    {"short", "int16", Type::i16},
+               {"ushort", "uint16", Type::u16}, {"int", "int32", Type::i32},     {"uint", "uint32", Type::u32},
                {"float", "float32", Type::f32}, {"double", "float64", Type::f64}};
   for (const auto& e : table)
     if (s == e.a || s == e.b) {
@@ -127,8 +127,8 @@ struct PlyHeader {
   Format format = Format::ascii;
   bool have_format = false;
   std::vector<Element> elements;
-  size_t body = 0;       // the first byte after end_header's line
-  long last_line = 0;    // end_header's line
+  size_t body = 0;     // the first byte after end_header's line
+  long last_line = 0;  // end_header's line
 };
 
 void format_line(const std::string& path, const std::vector<std::string_view>& t, long line_number, PlyHeader& h) {
@@ -237,7 +237,8 @@ PlyLayout layout(const std::string& path, const std::vector<Element>& elements) 
           l.pf = int(p);
           break;
         }
-      if (l.pf < 0 && el.count > 0) throw InputError(path, el.line, "the face element has no vertex_indices list property");
+      if (l.pf < 0 && el.count > 0)
+        throw InputError(path, el.line, "the face element has no vertex_indices list property");
       if (l.pf >= 0 && !is_integer_type(el.props[size_t(l.pf)].type))
         throw InputError(path, el.line, "face vertex indices must have an integer type");
     }
@@ -251,7 +252,11 @@ PlyLayout layout(const std::string& path, const std::vector<Element>& elements) 
 class PlyBody {
  public:
   PlyBody(const std::string& path, const std::string& bytes, const PlyHeader& h, const PlyLayout& l)
-      : path_(path), bytes_(bytes), h_(h), l_(l), ascii_(h.format == Format::ascii),
+      : path_(path),
+        bytes_(bytes),
+        h_(h),
+        l_(l),
+        ascii_(h.format == Format::ascii),
         cur_(std::string_view(bytes).substr(std::min(h.body, bytes.size())), 0, h.last_line + 1),
         bin_(bytes, std::min(h.body, bytes.size()), h.format == Format::big) {
     n_ = int(h.elements[size_t(l.vertex_element)].count);
@@ -265,10 +270,12 @@ class PlyBody {
     // Elements beyond the header's counts would be lost: nothing may follow the last one (ASCII: but blanks).
     std::string_view rest;
     if (ascii_ && cur_.next_token(rest))
-      throw InputError(path_, cur_.line(), "unexpected '" + str(rest.substr(0, 60)) + "' after the last element announced");
+      throw InputError(path_, cur_.line(),
+                       "unexpected '" + str(rest.substr(0, 60)) + "' after the last element announced");
     if (!ascii_ && bin_.position() < bytes_.size())
-      throw InputError(path_, 0, std::to_string(bytes_.size() - bin_.position()) +
-                                     " bytes after the last element announced (the header's counts do not match the file)");
+      throw InputError(path_, 0,
+                       std::to_string(bytes_.size() - bin_.position()) +
+                           " bytes after the last element announced (the header's counts do not match the file)");
     ReadResult result;
     const bool has_faces = l_.face_element >= 0 && h_.elements[size_t(l_.face_element)].count > 0;
     result.mesh = assemble(std::move(coords_), coord_dim_, std::move(simplices_), has_faces ? 2 : 0);
@@ -296,7 +303,9 @@ class PlyBody {
   }
 
   // Binary files have no lines: name the element instead.
-  std::string where(const Element& el, long long k) const { return ascii_ ? std::string() : el.name + " " + std::to_string(k) + ": "; }
+  std::string where(const Element& el, long long k) const {
+    return ascii_ ? std::string() : el.name + " " + std::to_string(k) + ": ";
+  }
 
   InputError truncated(const Element& el, long long found) const {
     return InputError(path_, ascii_ ? cur_.line() : 0,
@@ -324,7 +333,8 @@ class PlyBody {
   void list(const Element& el, long long k, const Property& pr, bool indices) {
     const double count_value = value(el, k, pr.count_type, false);
     const long count_line = line_;
-    if (count_value < 0) throw InputError(path_, count_line, where(el, k) + "negative list length " + integer_text(count_value));
+    if (count_value < 0)
+      throw InputError(path_, count_line, where(el, k) + "negative list length " + integer_text(count_value));
     // (the values are read one by one: a long list runs into the end of the file, but the count must be an
     // integer first)
     if (count_value > double(INT_MAX))
@@ -335,7 +345,8 @@ class PlyBody {
         throw InputError(path_, count_line,
                          where(el, k) + "face with " + std::to_string(count) +
                              " vertices: only triangles are supported (triangulate the mesh first)");
-      throw InputError(path_, count_line, where(el, k) + "face with " + std::to_string(count) + " vertices (expected 3)");
+      throw InputError(path_, count_line,
+                       where(el, k) + "face with " + std::to_string(count) + " vertices (expected 3)");
     }
     for (long long a = 0; a < count; ++a) {
       const double v = value(el, k, pr.type, false);
@@ -343,7 +354,8 @@ class PlyBody {
       if (v < 0 || v >= n_) {
         // (v is an integer of the file's type, or an ASCII long long rounded to a double: 2^63 is the one value
         // a long long cannot hold)
-        throw InputError(path_, line_, where(el, k) + index_range_message(v < 9.2e18 ? static_cast<long long>(v) : LLONG_MAX, n_, 0));
+        throw InputError(path_, line_,
+                         where(el, k) + index_range_message(v < 9.2e18 ? static_cast<long long>(v) : LLONG_MAX, n_, 0));
       }
       simplices_.push_back(int(v));
     }

@@ -28,7 +28,9 @@ using geometry2d::point_text;
 using P = geometry2d::Point2;
 using Tokens = std::vector<std::string_view>;
 
-std::string plural(long n, const char* one, const char* many) { return std::to_string(n) + " " + (n == 1 ? one : many); }
+std::string plural(long n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
 std::string str(std::string_view s) { return std::string(s); }
 
 // The lines of a Triangle file that hold tokens, one at a time. At the end of the file, "file ends before ..."
@@ -44,8 +46,8 @@ class Lines {
     last_ = cur_.line();
     return cur_.tokens();
   }
-  long line() const { return last_; }                        // of the line next() returned
-  size_t bytes_left() const { return cur_.bytes_left(); }   // after that line
+  long line() const { return last_; }                      // of the line next() returned
+  size_t bytes_left() const { return cur_.bytes_left(); }  // after that line
   const std::string& file() const { return file_; }
 
  private:
@@ -74,13 +76,15 @@ struct VertexSection {
 void read_vertex(const Tokens& t, long line, int i, VertexSection& out) {
   const std::string& file = out.file;
   if (t.size() < 3)
-    throw InputError(file, line, "expected a vertex line 'number x y', got " + plural(long(t.size()), "value", "values"));
+    throw InputError(file, line,
+                     "expected a vertex line 'number x y', got " + plural(long(t.size()), "value", "values"));
   const long long id = parse_integer(t[0], file, line);
   if (i == 0) {
     if (id != 0 && id != 1) throw InputError(file, line, "the first vertex number must be 0 or 1, got " + str(t[0]));
     out.base = id;
   } else if (id != out.base + i) {
-    throw InputError(file, line, "vertex number " + str(t[0]) + " out of sequence (expected " + std::to_string(out.base + i) + ")");
+    throw InputError(file, line,
+                     "vertex number " + str(t[0]) + " out of sequence (expected " + std::to_string(out.base + i) + ")");
   }
   out.coords.push_back(parse_finite(t[1], file, line, "coordinate"));
   out.coords.push_back(parse_finite(t[2], file, line, "coordinate"));
@@ -97,7 +101,8 @@ VertexSection read_vertices(Lines& in, const Tokens& h) {
   const int n = parse_count(h[0], file, hl, "vertex");
   if (h.size() > 1 && parse_integer(h[1], file, hl) != 2)
     throw InputError(file, hl, "expected dimension 2, got " + str(h[1]) + " (polygon domains are planar)");
-  for (size_t i = 2; i < std::min<size_t>(h.size(), 4); ++i) parse_count(h[i], file, hl, i == 2 ? "attribute" : "boundary marker");
+  for (size_t i = 2; i < std::min<size_t>(h.size(), 4); ++i)
+    parse_count(h[i], file, hl, i == 2 ? "attribute" : "boundary marker");
   check_declared_count(file, hl, n, "vertices", 1, in.bytes_left());
   out.coords.reserve(size_t(n) * 2);
   for (int i = 0; i < n; ++i) {
@@ -117,7 +122,8 @@ VertexSection sibling_node_vertices(const std::string& path, const Tokens& heade
   const Tokens nh = node_in.next("the vertex count");
   VertexSection vs = read_vertices(node_in, nh);
   if (header.size() > 1 && parse_integer(header[1], path, header_line) != 2)
-    throw InputError(path, header_line, "expected dimension 2, got " + str(header[1]) + " (polygon domains are planar)");
+    throw InputError(path, header_line,
+                     "expected dimension 2, got " + str(header[1]) + " (polygon domains are planar)");
   return vs;
 }
 
@@ -136,13 +142,16 @@ struct SegmentSection {
 void read_segment(const Tokens& t, long line, const VertexSection& vs, const std::string& path, SegmentSection& out,
                   std::map<std::pair<int, int>, long>& seen) {
   if (out.has_markers) {
-    if (t.size() < 4) throw InputError(path, line, "expected a segment line 'number a b marker' (the header announces markers)");
+    if (t.size() < 4)
+      throw InputError(path, line, "expected a segment line 'number a b marker' (the header announces markers)");
     const long long mk = parse_integer(t[3], path, line);
-    if (mk < -1000000000LL || mk > 1000000000LL) throw InputError(path, line, "boundary marker " + str(t[3]) + " out of range");
+    if (mk < -1000000000LL || mk > 1000000000LL)
+      throw InputError(path, line, "boundary marker " + str(t[3]) + " out of range");
     out.markers.push_back(int(mk));
   }
   if (t.size() < 3)
-    throw InputError(path, line, "expected a segment line 'number a b', got " + plural(long(t.size()), "value", "values"));
+    throw InputError(path, line,
+                     "expected a segment line 'number a b', got " + plural(long(t.size()), "value", "values"));
   parse_integer(t[0], path, line);
   const int n = vs.count();
   int ends[2];
@@ -153,8 +162,9 @@ void read_segment(const Tokens& t, long line, const VertexSection& vs, const std
   }
   if (ends[0] == ends[1]) throw InputError(path, line, "the segment joins vertex " + str(t[1]) + " to itself");
   if (auto [it, fresh] = seen.emplace(std::minmax(ends[0], ends[1]), line); !fresh)
-    throw InputError(path, line, "the segment between vertices " + str(t[1]) + " and " + str(t[2]) +
-                                     " repeats the segment of line " + std::to_string(it->second));
+    throw InputError(path, line,
+                     "the segment between vertices " + str(t[1]) + " and " + str(t[2]) +
+                         " repeats the segment of line " + std::to_string(it->second));
   out.ends.insert(out.ends.end(), {ends[0], ends[1]});
   out.lines.push_back(line);
 }
@@ -165,14 +175,16 @@ SegmentSection read_segments(Lines& in, const VertexSection& vs) {
   const Tokens sh = in.next("the segment count");
   out.header_line = in.line();
   const int m = parse_count(sh[0], path, out.header_line, "segment");
-  if (m == 0) throw InputError(path, out.header_line, "no segments: a .poly domain needs its boundary loops as segments");
+  if (m == 0)
+    throw InputError(path, out.header_line, "no segments: a .poly domain needs its boundary loops as segments");
   // "m 1": every segment line ends with its boundary marker (the ref of the mesh edges along it)
   out.has_markers = sh.size() > 1 && parse_count(sh[1], path, out.header_line, "boundary marker") > 0;
   check_declared_count(path, out.header_line, m, "segments", 1, in.bytes_left());
   out.ends.reserve(size_t(m) * 2);
   std::map<std::pair<int, int>, long> seen;
   for (int s = 0; s < m; ++s) {
-    const Tokens t = in.next("the " + plural(m, "segment", "segments") + " announced (" + std::to_string(s) + " found)");
+    const Tokens t =
+        in.next("the " + plural(m, "segment", "segments") + " announced (" + std::to_string(s) + " found)");
     read_segment(t, in.line(), vs, path, out, seen);
   }
   return out;
@@ -188,7 +200,8 @@ void read_holes(Lines& in, PolyFile& out) {
     const Tokens t = in.next("the " + plural(nh, "hole", "holes") + " announced (" + std::to_string(i) + " found)");
     const long line = in.line();
     if (t.size() < 3)
-      throw InputError(path, line, "expected a hole line 'number x y', got " + plural(long(t.size()), "value", "values"));
+      throw InputError(path, line,
+                       "expected a hole line 'number x y', got " + plural(long(t.size()), "value", "values"));
     parse_integer(t[0], path, line);
     out.holes.push_back(parse_finite(t[1], path, line, "coordinate"));
     out.holes.push_back(parse_finite(t[2], path, line, "coordinate"));
@@ -207,13 +220,15 @@ void read_regions(Lines& in, PolyFile& out) {
     const Tokens t = in.next("the " + plural(nr, "region", "regions") + " announced (" + std::to_string(i) + " found)");
     const long line = in.line();
     if (t.size() < 4)
-      throw InputError(path, line, "expected a region line 'number x y attribute [maximum area]', got " +
-                                       plural(long(t.size()), "value", "values"));
+      throw InputError(path, line,
+                       "expected a region line 'number x y attribute [maximum area]', got " +
+                           plural(long(t.size()), "value", "values"));
     parse_integer(t[0], path, line);
     const double x = parse_finite(t[1], path, line, "coordinate"), y = parse_finite(t[2], path, line, "coordinate");
     const double a = parse_finite(t[3], path, line, "coordinate");
     if (a != std::round(a) || std::abs(a) > 1e9)
-      throw InputError(path, line, "regional attribute " + str(t[3]) + ": expected an integer (it becomes the triangles' ref)");
+      throw InputError(path, line,
+                       "regional attribute " + str(t[3]) + ": expected an integer (it becomes the triangles' ref)");
     out.features.regions.insert(out.features.regions.end(), {x, y, a});
   }
 }
@@ -235,18 +250,22 @@ void check_graph(const VertexSection& vs, const SegmentSection& ss, const PolyFi
   const auto [a, b] = geometry2d::first_meeting(points, ends, [](int, int) { return true; });
   if (a >= m || b >= m) {  // a vertex against a segment
     const int v = (a >= m ? a : b) - m, s = a >= m ? b : a;
-    throw InputError(vs.file, vs.lines[size_t(v)], vs.text(v) + " lies on " + seg_text(s) + " (segments may meet only at their end vertices)");
+    throw InputError(vs.file, vs.lines[size_t(v)],
+                     vs.text(v) + " lies on " + seg_text(s) + " (segments may meet only at their end vertices)");
   }
   if (a >= 0) {
     const int s = std::min(a, b), t = std::max(a, b);
-    throw InputError(path, ss.lines[size_t(t)], seg_text(t) + " meets " + seg_text(s) + " other than at a shared end vertex");
+    throw InputError(path, ss.lines[size_t(t)],
+                     seg_text(t) + " meets " + seg_text(s) + " other than at a shared end vertex");
   }
   for (size_t h = 0; h < pf.hole_lines.size(); ++h) {
     const P p{pf.holes[2 * h], pf.holes[2 * h + 1]};
     for (int s = 0; s < m; ++s)
-      if (geometry2d::segments_intersect(vs.point(ss.ends[size_t(2 * s)]).data(), vs.point(ss.ends[size_t(2 * s + 1)]).data(), p.data(), p.data()))
-        throw InputError(path, pf.hole_lines[h], "hole " + std::to_string(h + 1) + " at " + point_text(p) + " lies on segment " +
-                                                     std::to_string(s + 1) + " (line " + std::to_string(ss.lines[size_t(s)]) + ")");
+      if (geometry2d::segments_intersect(vs.point(ss.ends[size_t(2 * s)]).data(),
+                                         vs.point(ss.ends[size_t(2 * s + 1)]).data(), p.data(), p.data()))
+        throw InputError(path, pf.hole_lines[h],
+                         "hole " + std::to_string(h + 1) + " at " + point_text(p) + " lies on segment " +
+                             std::to_string(s + 1) + " (line " + std::to_string(ss.lines[size_t(s)]) + ")");
   }
 }
 
@@ -258,7 +277,8 @@ struct PslgRegions {
   bool any_face = false;                // the segments enclose at least one region
 };
 
-PslgRegions pslg_regions(const std::vector<double>& xy, const std::vector<int>& segments, const std::vector<double>& holes) {
+PslgRegions pslg_regions(const std::vector<double>& xy, const std::vector<int>& segments,
+                         const std::vector<double>& holes) {
   const int n = int(xy.size() / 2), m = int(segments.size() / 2);
   const PlanarFaces faces(xy, segments);
   std::vector<char> in(size_t(faces.cycles()), 0);
@@ -279,7 +299,9 @@ PslgRegions pslg_regions(const std::vector<double>& xy, const std::vector<int>& 
   std::vector<char> on_segment(size_t(n), 0);
   for (int v : segments) on_segment[size_t(v)] = 1;
   r.point_in.resize(size_t(n));
-  for (int v = 0; v < n; ++v) r.point_in[size_t(v)] = !on_segment[size_t(v)] && face_in(faces.face_around({xy[size_t(2 * v)], xy[size_t(2 * v + 1)]}));
+  for (int v = 0; v < n; ++v)
+    r.point_in[size_t(v)] =
+        !on_segment[size_t(v)] && face_in(faces.face_around({xy[size_t(2 * v)], xy[size_t(2 * v + 1)]}));
   return r;
 }
 
@@ -320,7 +342,8 @@ void constraint_chains(const VertexSection& vs, const std::vector<int>& boundary
   std::vector<char> touched(size_t(n), 0);
   for (int v : all_segments) touched[size_t(v)] = 1;
   for (int v = 0; v < n; ++v)
-    if (!touched[size_t(v)] && regions.point_in[size_t(v)]) out.features.points.insert(out.features.points.end(), {vs.point(v).x, vs.point(v).y});
+    if (!touched[size_t(v)] && regions.point_in[size_t(v)])
+      out.features.points.insert(out.features.points.end(), {vs.point(v).x, vs.point(v).y});
 }
 
 // The segments split by the sides the domain is on: the boundary (one side), the constraints (both), and the
@@ -332,18 +355,24 @@ void interpret_graph(const VertexSection& vs, const SegmentSection& ss, const st
   for (int s = 0; s < m; ++s) {
     const bool l = regions.left_in[size_t(s)], r = regions.right_in[size_t(s)];
     const std::array<int, 2> e{ss.ends[size_t(2 * s)], ss.ends[size_t(2 * s + 1)]};
-    if (l && r) interior.insert(interior.end(), e.begin(), e.end());
-    else if (l || r) boundary.insert(boundary.end(), e.begin(), e.end());
-    else ++out.dropped_segments;
+    if (l && r)
+      interior.insert(interior.end(), e.begin(), e.end());
+    else if (l || r)
+      boundary.insert(boundary.end(), e.begin(), e.end());
+    else
+      ++out.dropped_segments;
   }
   if (boundary.empty())
-    throw InputError(path, ss.header_line, out.hole_lines.empty() || !regions.any_face
-                                               ? "the segments enclose no region (a .poly domain is the area its segments enclose, minus its holes)"
-                                               : "every region the segments enclose holds a hole point: the domain is empty");
+    throw InputError(
+        path, ss.header_line,
+        out.hole_lines.empty() || !regions.any_face
+            ? "the segments enclose no region (a .poly domain is the area its segments enclose, minus its holes)"
+            : "every region the segments enclose holds a hole point: the domain is empty");
   const LoopAssembly la = assemble_loops(vs.count(), boundary, true);
   if (!la.ok())
     throw InputError(vs.file, vs.lines[size_t(la.bad_point)],
-                     vs.text(la.bad_point) + " is on " + plural(la.bad_degree, "boundary segment", "boundary segments") +
+                     vs.text(la.bad_point) + " is on " +
+                         plural(la.bad_degree, "boundary segment", "boundary segments") +
                          ": boundary loops that touch at a vertex are not supported");
   constraint_chains(vs, boundary, interior, ss.ends, regions, out);
   for (const auto& loop : la.loops) {
@@ -387,12 +416,14 @@ PolyFile parse_poly_file(const std::string& path, const std::string& text) {
   if (ss.has_markers)
     for (int s = 0; s < ss.count(); ++s) {
       const P a = vs.point(ss.ends[size_t(2 * s)]), b = vs.point(ss.ends[size_t(2 * s + 1)]);
-      out.features.segment_refs.insert(out.features.segment_refs.end(), {a.x, a.y, b.x, b.y, double(ss.markers[size_t(s)])});
+      out.features.segment_refs.insert(out.features.segment_refs.end(),
+                                       {a.x, a.y, b.x, b.y, double(ss.markers[size_t(s)])});
     }
   return out;
 }
 
-std::vector<double> parse_polygon_vertices(const std::string& path, const std::string& text, std::vector<long>* lines_out) {
+std::vector<double> parse_polygon_vertices(const std::string& path, const std::string& text,
+                                           std::vector<long>* lines_out) {
   TextCursor cur(text, '#', 1, ",;");
   bool any = cur.next_line();
   if (any && lower_extension(path) == ".csv" &&
@@ -405,7 +436,8 @@ std::vector<double> parse_polygon_vertices(const std::string& path, const std::s
     const long line = cur.line();
     if (t.size() != 2) {
       for (std::string_view token : t) parse_number(token, path, line);
-      throw InputError(path, line, "expected 2 coordinates 'x y' per line, got " + plural(long(t.size()), "value", "values"));
+      throw InputError(path, line,
+                       "expected 2 coordinates 'x y' per line, got " + plural(long(t.size()), "value", "values"));
     }
     coords.push_back(parse_finite(t[0], path, line, "coordinate"));
     coords.push_back(parse_finite(t[1], path, line, "coordinate"));

@@ -13,11 +13,11 @@ namespace hot {
 // the regions its segments enclose, minus those holding a hole point; the segments bounding it form the
 // loops.
 struct PolyFile {
-  std::vector<std::vector<double>> loops;  // flat x y per vertex, in loop order
+  std::vector<std::vector<double>> loops;       // flat x y per vertex, in loop order
   std::vector<std::vector<int>> loop_vertices;  // file vertex numbers of the loop vertices
   std::vector<std::vector<long>> loop_lines;    // lines of the loop vertices, in vertex_file
   std::string vertex_file;                      // the .poly, or its sibling .node when the .poly lists none
-  std::vector<double> holes;               // flat x y per hole point
+  std::vector<double> holes;                    // flat x y per hole point
   std::vector<long> hole_lines;
   // Segments with the domain on both sides (maximal chains between vertices on other than two of them, or
   // closed), and vertices on no segment inside the domain: the domain's constraints.

@@ -30,10 +30,12 @@ std::vector<double> read_polyline(const std::vector<std::string_view>& t, const 
   flat.reserve(need);
   for (size_t k = 0; k < need; ++k) flat.push_back(parse_finite(t[1 + k], path, line, "coordinate"));
   if (!fits)
-    throw InputError(path, line, "expected " + coordinate_count(n, dim) + " finite coordinates (" + std::to_string(dim) +
-                                     " per point), got " + std::to_string(rest));
+    throw InputError(path, line,
+                     "expected " + coordinate_count(n, dim) + " finite coordinates (" + std::to_string(dim) +
+                         " per point), got " + std::to_string(rest));
   if (rest > need)
-    throw InputError(path, line, "unexpected '" + std::string(t[1 + need].substr(0, 60)) + "' after the polyline's points");
+    throw InputError(path, line,
+                     "unexpected '" + std::string(t[1 + need].substr(0, 60)) + "' after the polyline's points");
   return flat;
 }
 

@@ -36,8 +36,9 @@ std::unique_ptr<SizingField> read_background_sizing(const std::string& path, int
   if (!is_regular_file(path)) (void)read_mesh_file(path);
   const std::string sol = with_extension(path, ".sol");
   if (!is_regular_file(sol))
-    throw InputError(sol, 0, "cannot open the sizes of the background mesh " + path +
-                                 " (expected a Medit .sol, SolAtVertices, one size per vertex, beside it)");
+    throw InputError(sol, 0,
+                     "cannot open the sizes of the background mesh " + path +
+                         " (expected a Medit .sol, SolAtVertices, one size per vertex, beside it)");
   Mesh mesh = read_mesh_file(path).mesh;
   std::vector<double> sizes = parse_sol(sol, read_file_contents(sol), mesh.num_vertices(), kSolSizes);
   return make_background_sizing(mesh, std::move(sizes), dim, path);

@@ -4,8 +4,8 @@
 // several such blocks one after the other (Gmsh's binary STL with one solid per surface); otherwise it must be
 // ASCII ("solid ... facet normal ... outer loop vertex x y z (x3) endloop endfacet ... endsolid", possibly
 // several solids one after the other). With several solids (or blocks), each triangle's ref (Mesh::simplex_refs)
-// is the number of its solid, from 1: the patches of a surface domain. Corners with exactly the same coordinates (compared as
-// doubles, so 0 and -0 are the same) are merged into one vertex, in order of first appearance. Triangles
+// is the number of its solid, from 1: the patches of a surface domain. Corners with exactly the same coordinates
+// (compared as doubles, so 0 and -0 are the same) are merged into one vertex, in order of first appearance. Triangles
 // that become degenerate by the merge are kept; hot::validate_mesh reports them.
 #include <array>
 #include <bit>
@@ -86,25 +86,25 @@ ReadResult read_binary(const std::string& path, const std::string& bytes, const 
   uint32_t t = 0;  // the triangle's number in the file
   for (size_t b = 0; b < blocks.size(); ++b, block_start += 84 + 50 * uint64_t(blocks[b - 1]))
     for (uint32_t k = 0; k < blocks[b]; ++k, ++t) {
-    const char* record = bytes.data() + block_start + 84 + size_t(k) * 50;
-    solid_of.push_back(int(b) + 1);
-    for (int corner = 0; corner < 3; ++corner) {
-      std::array<double, 3> p;
-      for (int c = 0; c < 3; ++c) {
-        uint32_t bits;
-        std::memcpy(&bits, record + 12 + 12 * corner + 4 * c, 4);
-        if constexpr (std::endian::native == std::endian::big) bits = __builtin_bswap32(bits);
-        float value;
-        std::memcpy(&value, &bits, 4);
-        if (!std::isfinite(value))
-          throw InputError(path, 0,
-                           "triangle " + std::to_string(t) + ": " +
-                               (std::isnan(value) ? "NaN coordinate" : "infinite coordinate"));
-        p[size_t(c)] = double(value);
+      const char* record = bytes.data() + block_start + 84 + size_t(k) * 50;
+      solid_of.push_back(int(b) + 1);
+      for (int corner = 0; corner < 3; ++corner) {
+        std::array<double, 3> p;
+        for (int c = 0; c < 3; ++c) {
+          uint32_t bits;
+          std::memcpy(&bits, record + 12 + 12 * corner + 4 * c, 4);
+          if constexpr (std::endian::native == std::endian::big) bits = __builtin_bswap32(bits);
+          float value;
+          std::memcpy(&value, &bits, 4);
+          if (!std::isfinite(value))
+            throw InputError(path, 0,
+                             "triangle " + std::to_string(t) + ": " +
+                                 (std::isnan(value) ? "NaN coordinate" : "infinite coordinate"));
+          p[size_t(c)] = double(value);
+        }
+        simplices.push_back(merger.add(p));
       }
-      simplices.push_back(merger.add(p));
     }
-  }
   return finish(merger, std::move(simplices), std::move(solid_of));
 }
 
@@ -121,8 +121,7 @@ ReadResult read_ascii(const std::string& path, const std::string& text) {
   int solids = 0;
   std::vector<int> solid_of;
   while (cur.next_token(token)) {
-    if (token != "solid")
-      throw InputError(path, cur.line(), "expected 'solid', got '" + str(token) + "'");
+    if (token != "solid") throw InputError(path, cur.line(), "expected 'solid', got '" + str(token) + "'");
     ++solids;
     cur.consume_line();  // the solid's name
     for (;;) {
@@ -169,14 +168,16 @@ ReadResult read_ascii(const std::string& path, const std::string& text) {
 }  // namespace
 
 ReadResult read_stl(const std::string& path, const std::string& bytes) {
-  if (const std::vector<uint32_t> blocks = binary_blocks(bytes); !blocks.empty()) return read_binary(path, bytes, blocks);
+  if (const std::vector<uint32_t> blocks = binary_blocks(bytes); !blocks.empty())
+    return read_binary(path, bytes, blocks);
   // ASCII files start with "solid"; anything else is a (damaged) binary file.
   size_t start = 0;
   while (start < bytes.size() && std::strchr(" \t\r\n", bytes[start]) && bytes[start] != 0) ++start;
   const bool ascii = bytes.compare(start, 5, "solid") == 0 &&
                      std::memchr(bytes.data(), 0, std::min<size_t>(bytes.size(), 84)) == nullptr;
   if (ascii) return read_ascii(path, bytes);
-  if (bytes.size() < 84) throw InputError(path, 0, "file too short for a binary STL (" + std::to_string(bytes.size()) + " bytes)");
+  if (bytes.size() < 84)
+    throw InputError(path, 0, "file too short for a binary STL (" + std::to_string(bytes.size()) + " bytes)");
   uint32_t count;
   std::memcpy(&count, bytes.data() + 80, 4);
   if constexpr (std::endian::native == std::endian::big) count = __builtin_bswap32(count);

@@ -48,7 +48,8 @@ void read_node_line(const TextCursor& cur, const std::string& node_path, int i, 
                          std::to_string(t.size()));
   const long long id = parse_integer(t[0], node_path, line);
   if (i == 0) {
-    if (id != 0 && id != 1) throw InputError(node_path, line, "the first vertex id must be 0 or 1, got " + std::to_string(id));
+    if (id != 0 && id != 1)
+      throw InputError(node_path, line, "the first vertex id must be 0 or 1, got " + std::to_string(id));
     out.base = int(id);
   } else if (id != static_cast<long long>(i) + out.base) {
     throw InputError(node_path, line,
@@ -70,8 +71,9 @@ NodeFile parse_node(const std::string& node_path, const std::string& node_text) 
   TextCursor cur(node_text, '#');
   if (!cur.next_line()) throw InputError(node_path, 0, "empty file");
   const auto& h = cur.tokens();
-  if (h.size() > 4) throw InputError(node_path, cur.line(), "expected 'count dimension attributes markers', got " +
-                                                                std::to_string(h.size()) + " values");
+  if (h.size() > 4)
+    throw InputError(node_path, cur.line(),
+                     "expected 'count dimension attributes markers', got " + std::to_string(h.size()) + " values");
   if (h.size() < 2) throw InputError(node_path, cur.line(), "expected 'count dimension attributes markers'");
   NodeFile out;
   out.n = parse_count(h[0], node_path, cur.line(), "vertex");
@@ -88,22 +90,26 @@ NodeFile parse_node(const std::string& node_path, const std::string& node_text) 
   if (out.nattr >= 1) out.weights.reserve(size_t(out.n));
   for (int i = 0; i < out.n; ++i) {
     if (!cur.next_line())
-      throw InputError(node_path, cur.line(), "file ends before the " + std::to_string(out.n) +
-                                                  " vertices announced (" + std::to_string(i) + " found)");
+      throw InputError(
+          node_path, cur.line(),
+          "file ends before the " + std::to_string(out.n) + " vertices announced (" + std::to_string(i) + " found)");
     read_node_line(cur, node_path, i, nmarker, out);
   }
   if (cur.next_line())
-    throw InputError(node_path, cur.line(), "unexpected '" + std::string(cur.tokens()[0]) + "' after the " +
-                                                std::to_string(out.n) + " vertices announced");
+    throw InputError(
+        node_path, cur.line(),
+        "unexpected '" + std::string(cur.tokens()[0]) + "' after the " + std::to_string(out.n) + " vertices announced");
   return out;
 }
 
 // The corners of every element of an .ele (0-based), and their dimension (simplex_dim).
-std::vector<int> parse_ele(const std::string& ele_path, const std::string& ele_text, const NodeFile& node, int& simplex_dim) {
+std::vector<int> parse_ele(const std::string& ele_path, const std::string& ele_text, const NodeFile& node,
+                           int& simplex_dim) {
   TextCursor ec(ele_text, '#');
   if (!ec.next_line()) throw InputError(ele_path, 0, "empty file");
   const auto& eh = ec.tokens();
-  if (eh.size() < 2 || eh.size() > 3) throw InputError(ele_path, ec.line(), "expected 'count nodes_per_element attributes'");
+  if (eh.size() < 2 || eh.size() > 3)
+    throw InputError(ele_path, ec.line(), "expected 'count nodes_per_element attributes'");
   const int m = parse_count(eh[0], ele_path, ec.line(), "element");
   const long long nodes = parse_integer(eh[1], ele_path, ec.line());
   const int eattr = eh.size() > 2 ? parse_count(eh[2], ele_path, ec.line(), "attribute") : 0;
@@ -123,28 +129,33 @@ std::vector<int> parse_ele(const std::string& ele_path, const std::string& ele_t
   simplices.reserve(size_t(m) * size_t(corners));
   for (int e = 0; e < m; ++e) {
     if (!ec.next_line())
-      throw InputError(ele_path, ec.line(), "file ends before the " + std::to_string(m) + " elements announced (" +
-                                                std::to_string(e) + " found)");
+      throw InputError(
+          ele_path, ec.line(),
+          "file ends before the " + std::to_string(m) + " elements announced (" + std::to_string(e) + " found)");
     const auto& t = ec.tokens();
     const long line = ec.line();
     if (t.size() != need) {
       if (t.size() < 1 + size_t(nodes))
-        throw InputError(ele_path, line, "expected " + std::to_string(nodes) + " vertex indices, got " + std::to_string(t.size() - 1));
+        throw InputError(ele_path, line,
+                         "expected " + std::to_string(nodes) + " vertex indices, got " + std::to_string(t.size() - 1));
       throw InputError(ele_path, line,
-                       "expected " + std::to_string(need) + " values (id, " + std::to_string(nodes) + " vertex indices, " +
-                           std::to_string(eattr) + " attributes), got " + std::to_string(t.size()));
+                       "expected " + std::to_string(need) + " values (id, " + std::to_string(nodes) +
+                           " vertex indices, " + std::to_string(eattr) + " attributes), got " +
+                           std::to_string(t.size()));
     }
     parse_integer(t[0], ele_path, line);
     for (int a = 0; a < corners; ++a) {
       const long long index = parse_integer(t[size_t(1 + a)], ele_path, line);
-      if (index < node.base || index - node.base >= node.n) throw InputError(ele_path, line, index_range_message(index, node.n, node.base));
+      if (index < node.base || index - node.base >= node.n)
+        throw InputError(ele_path, line, index_range_message(index, node.n, node.base));
       simplices.push_back(int(index - node.base));
     }
     for (size_t a = size_t(1 + corners); a < need; ++a) parse_number(t[a], ele_path, line);
   }
   if (ec.next_line())
-    throw InputError(ele_path, ec.line(), "unexpected '" + std::string(ec.tokens()[0]) + "' after the " +
-                                              std::to_string(m) + " elements announced");
+    throw InputError(
+        ele_path, ec.line(),
+        "unexpected '" + std::string(ec.tokens()[0]) + "' after the " + std::to_string(m) + " elements announced");
   return simplices;
 }
 

@@ -1,6 +1,6 @@
 // The power diagram in TetGen's / Triangle's `-v` file layout (dual_files.hpp). Indices are 0-based (as
-// `tetgen -z`); values in the shortest text that reads back exactly. The weighted circumcentres are the library's; across a
-// boundary facet TetGen writes a ray (-1 and the facet's outward unit normal), and so do we: these files
+// `tetgen -z`); values in the shortest text that reads back exactly. The weighted circumcentres are the library's;
+// across a boundary facet TetGen writes a ray (-1 and the facet's outward unit normal), and so do we: these files
 // describe the power diagram of the vertices, not the DEC-closed cells (those are in the VTU files).
 #include <cmath>
 #include <charconv>

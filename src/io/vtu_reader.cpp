@@ -73,7 +73,9 @@ class XmlScanner {
       tag = Tag{};
       tag.begin = lt;
       size_t i = lt + 1;
-      auto name_char = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '/' || c == ':' || c == '-'; };
+      auto name_char = [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '/' || c == ':' || c == '-';
+      };
       while (i < text_.size() && name_char(text_[i])) ++i;
       tag.name = std::string(text_.substr(lt + 1, i - lt - 1));
       if (tag.name.empty()) fail(lt, "malformed XML: '<' not followed by a tag name");
@@ -90,13 +92,17 @@ class XmlScanner {
           break;
         }
         const size_t a = i;
-        while (i < text_.size() && text_[i] != '=' && text_[i] != '>' && !std::isspace(static_cast<unsigned char>(text_[i]))) ++i;
+        while (i < text_.size() && text_[i] != '=' && text_[i] != '>' &&
+               !std::isspace(static_cast<unsigned char>(text_[i])))
+          ++i;
         const std::string key(text_.substr(a, i - a));
         while (i < text_.size() && std::isspace(static_cast<unsigned char>(text_[i]))) ++i;
-        if (i >= text_.size() || text_[i] != '=') fail(a, "malformed XML attribute '" + clip(key) + "' in <" + tag.name + ">");
+        if (i >= text_.size() || text_[i] != '=')
+          fail(a, "malformed XML attribute '" + clip(key) + "' in <" + tag.name + ">");
         ++i;
         while (i < text_.size() && std::isspace(static_cast<unsigned char>(text_[i]))) ++i;
-        if (i >= text_.size() || (text_[i] != '"' && text_[i] != '\'')) fail(a, "unquoted XML attribute '" + clip(key) + "'");
+        if (i >= text_.size() || (text_[i] != '"' && text_[i] != '\''))
+          fail(a, "unquoted XML attribute '" + clip(key) + "'");
         const char q = text_[i];
         const size_t close = text_.find(q, i + 1);
         if (close == std::string_view::npos) fail(a, "unterminated XML attribute '" + clip(key) + "'");
@@ -145,11 +151,16 @@ class Base64Stream {
       const char c = text_[pos_++];
       if (std::isspace(static_cast<unsigned char>(c))) continue;
       int v;
-      if (c >= 'A' && c <= 'Z') v = c - 'A';
-      else if (c >= 'a' && c <= 'z') v = c - 'a' + 26;
-      else if (c >= '0' && c <= '9') v = c - '0' + 52;
-      else if (c == '+') v = 62;
-      else if (c == '/') v = 63;
+      if (c >= 'A' && c <= 'Z')
+        v = c - 'A';
+      else if (c >= 'a' && c <= 'z')
+        v = c - 'a' + 26;
+      else if (c >= '0' && c <= '9')
+        v = c - '0' + 52;
+      else if (c == '+')
+        v = 62;
+      else if (c == '/')
+        v = 63;
       else if (c == '=' && got >= 2) {
         ++pad;
         continue;
@@ -212,7 +223,8 @@ std::string unpack(Stream& in, const Format& f, size_t expected, const std::func
     const std::uint64_t size = word(0);
     if (size != expected)
       fail("binary data of " + std::to_string(size) + " bytes, expected " + std::to_string(expected));
-    if (size > in.chars_left()) fail("binary data announces " + std::to_string(size) + " bytes but the file holds fewer");
+    if (size > in.chars_left())
+      fail("binary data announces " + std::to_string(size) + " bytes but the file holds fewer");
     std::string data;
     data.reserve(size_t(size));
     if (!in.read(size_t(size), data)) fail("binary data ends before the " + std::to_string(size) + " bytes announced");
@@ -220,7 +232,8 @@ std::string unpack(Stream& in, const Format& f, size_t expected, const std::func
   }
   if (!in.read(3 * f.header_size, head)) fail("compressed data ends in its header");
   const std::uint64_t blocks = word(0), block_size = word(1), last_size = word(2);
-  if (blocks > in.chars_left() / f.header_size + 1) fail("compressed data announces " + std::to_string(blocks) + " blocks but the file holds fewer");
+  if (blocks > in.chars_left() / f.header_size + 1)
+    fail("compressed data announces " + std::to_string(blocks) + " blocks but the file holds fewer");
   const std::uint64_t total = blocks == 0 ? 0 : (blocks - 1) * block_size + (last_size == 0 ? block_size : last_size);
   if (block_size > (1u << 30) || total != expected)
     fail("compressed data of " + std::to_string(total) + " bytes, expected " + std::to_string(expected));
@@ -228,7 +241,8 @@ std::string unpack(Stream& in, const Format& f, size_t expected, const std::func
   std::vector<std::uint64_t> sizes(static_cast<size_t>(blocks));
   std::uint64_t compressed_total = 0;
   for (size_t b = 0; b < blocks; ++b) compressed_total += sizes[b] = word(3 + b);
-  if (compressed_total > in.chars_left()) fail("compressed data announces " + std::to_string(compressed_total) + " bytes but the file holds fewer");
+  if (compressed_total > in.chars_left())
+    fail("compressed data announces " + std::to_string(compressed_total) + " bytes but the file holds fewer");
   if (total > compressed_total * 1032 + 64) fail("compressed data inflates beyond deflate's limit (corrupt sizes)");
   std::string data(size_t(total), '\0'), block;
   size_t at = 0;
@@ -252,9 +266,10 @@ struct ArrayType {
 };
 bool array_type(const std::string& name, ArrayType& t) {
   static const std::map<std::string, ArrayType> types = {
-      {"Float32", {4, true, true}}, {"Float64", {8, true, true}}, {"Int8", {1, false, true}},  {"UInt8", {1, false, false}},
-      {"Int16", {2, false, true}},  {"UInt16", {2, false, false}}, {"Int32", {4, false, true}}, {"UInt32", {4, false, false}},
-      {"Int64", {8, false, true}},  {"UInt64", {8, false, false}}, {"Float", {4, true, true}},  {"Double", {8, true, true}}};
+      {"Float32", {4, true, true}},  {"Float64", {8, true, true}},  {"Int8", {1, false, true}},
+      {"UInt8", {1, false, false}},  {"Int16", {2, false, true}},   {"UInt16", {2, false, false}},
+      {"Int32", {4, false, true}},   {"UInt32", {4, false, false}}, {"Int64", {8, false, true}},
+      {"UInt64", {8, false, false}}, {"Float", {4, true, true}},    {"Double", {8, true, true}}};
   const auto it = types.find(name);
   if (it == types.end()) return false;
   t = it->second;
@@ -268,11 +283,45 @@ struct Values {
 
 int cell_dim(long long type) {
   switch (type) {
-    case 1: case 2: return 0;
-    case 3: case 4: case 21: case 35: case 68: return 1;
-    case 5: case 6: case 7: case 8: case 9: case 22: case 23: case 28: case 30: case 31: case 32: case 69: case 70: return 2;
-    case 10: case 11: case 12: case 13: case 14: case 15: case 16: case 24: case 25: case 26: case 27: case 29:
-    case 33: case 34: case 42: case 71: case 72: case 73: case 74: return 3;
+    case 1:
+    case 2: return 0;
+    case 3:
+    case 4:
+    case 21:
+    case 35:
+    case 68: return 1;
+    case 5:
+    case 6:
+    case 7:
+    case 8:
+    case 9:
+    case 22:
+    case 23:
+    case 28:
+    case 30:
+    case 31:
+    case 32:
+    case 69:
+    case 70: return 2;
+    case 10:
+    case 11:
+    case 12:
+    case 13:
+    case 14:
+    case 15:
+    case 16:
+    case 24:
+    case 25:
+    case 26:
+    case 27:
+    case 29:
+    case 33:
+    case 34:
+    case 42:
+    case 71:
+    case 72:
+    case 73:
+    case 74: return 3;
     default: return -1;
   }
 }
@@ -294,7 +343,8 @@ struct VtuReader {
     ArrayType t;
     const auto type_it = tag.attributes.find("type");
     if (type_it == tag.attributes.end()) fail(tag.begin, what + ": DataArray without a type");
-    if (!array_type(type_it->second, t)) fail(tag.begin, what + ": unsupported DataArray type '" + clip(type_it->second) + "'");
+    if (!array_type(type_it->second, t))
+      fail(tag.begin, what + ": unsupported DataArray type '" + clip(type_it->second) + "'");
     int comps = 1;
     if (const auto c = tag.attributes.find("NumberOfComponents"); c != tag.attributes.end()) {
       const long long v = parse_integer(c->second, path, xml.line_at(tag.begin));
@@ -307,7 +357,8 @@ struct VtuReader {
     const size_t total = count * size_t(comps);
     // the count is checked against the file's size before anything is allocated
     const size_t available = text.size() - std::min(text.size(), tag.end);
-    check_declared_count(path, xml.line_at(tag.begin), (long long)total, "values", format.zlib && fmt != "ascii" ? 0 : 1, available);
+    check_declared_count(path, xml.line_at(tag.begin), (long long)total, "values",
+                         format.zlib && fmt != "ascii" ? 0 : 1, available);
     if (fmt == "ascii") return ascii_values(tag, total, t, what);
     return binary_values(tag, fmt, total, t, what);
   }
@@ -332,7 +383,8 @@ struct VtuReader {
     while (cur.next_token(token)) {
       if (values.size() == total)
         throw InputError(path, cur.line(), what + ": more than the " + std::to_string(total) + " values expected");
-      values.push_back(t.is_float ? parse_finite(token, path, cur.line(), what.c_str()) : double(parse_integer(token, path, cur.line())));
+      values.push_back(t.is_float ? parse_finite(token, path, cur.line(), what.c_str())
+                                  : double(parse_integer(token, path, cur.line())));
     }
     if (values.size() != total)
       fail(tag.begin, what + ": " + std::to_string(values.size()) + " values, expected " + std::to_string(total));
@@ -351,7 +403,8 @@ struct VtuReader {
     const auto off = tag.attributes.find("offset");
     if (off == tag.attributes.end()) fail(tag.begin, what + ": appended DataArray without an offset");
     const long long offset = parse_integer(off->second, path, xml.line_at(tag.begin));
-    if (offset < 0 || size_t(offset) > text.size() - appended_start) fail(tag.begin, what + ": offset " + off->second + " beyond the appended data");
+    if (offset < 0 || size_t(offset) > text.size() - appended_start)
+      fail(tag.begin, what + ": offset " + off->second + " beyond the appended data");
     const std::string_view data = text.substr(appended_start + size_t(offset));
     if (appended_base64) {
       Base64Stream in(data);
@@ -361,7 +414,8 @@ struct VtuReader {
     return unpack(in, format, size, failer);
   }
 
-  std::vector<double> binary_values(const Tag& tag, const std::string& fmt, size_t total, const ArrayType& t, const std::string& what) {
+  std::vector<double> binary_values(const Tag& tag, const std::string& fmt, size_t total, const ArrayType& t,
+                                    const std::string& what) {
     const std::string bytes = array_bytes(tag, fmt, total * t.size, what);
     std::vector<double> values(total);
     for (size_t i = 0; i < total; ++i) {
@@ -416,20 +470,26 @@ struct VtuReader {
     a.vtk_file = true;
     const auto& at = tag.attributes;
     if (!at.count("type") || at.at("type") != "UnstructuredGrid")
-      fail(tag.begin, "VTKFile of type '" + clip(at.count("type") ? at.at("type") : "") + "' (expected UnstructuredGrid)");
+      fail(tag.begin,
+           "VTKFile of type '" + clip(at.count("type") ? at.at("type") : "") + "' (expected UnstructuredGrid)");
     format.big_endian = at.count("byte_order") && at.at("byte_order") == "BigEndian";
     if (at.count("header_type")) {
       const std::string& h = at.at("header_type");
-      if (h == "UInt32") format.header_size = 4;
-      else if (h == "UInt64") format.header_size = 8;
-      else fail(tag.begin, "header_type '" + clip(h) + "' (expected UInt32 or UInt64)");
+      if (h == "UInt32")
+        format.header_size = 4;
+      else if (h == "UInt64")
+        format.header_size = 8;
+      else
+        fail(tag.begin, "header_type '" + clip(h) + "' (expected UInt32 or UInt64)");
     } else {
       format.header_size = 4;  // VTK file version 0.1
     }
     if (at.count("compressor")) {
       const std::string& c = at.at("compressor");
-      if (c == "vtkZLibDataCompressor") format.zlib = true;
-      else if (!c.empty()) fail(tag.begin, "compressor '" + clip(c) + "' is not supported (only vtkZLibDataCompressor)");
+      if (c == "vtkZLibDataCompressor")
+        format.zlib = true;
+      else if (!c.empty())
+        fail(tag.begin, "compressor '" + clip(c) + "' is not supported (only vtkZLibDataCompressor)");
     }
   }
 
@@ -467,11 +527,14 @@ struct VtuReader {
         xml.seek(here);
       }
       const double total = a.offsets.empty() ? 0 : a.offsets.back();
-      if (total < 0 || total > double(INT_MAX)) fail(tag.begin, "connectivity of " + std::to_string(total) + " entries");
+      if (total < 0 || total > double(INT_MAX))
+        fail(tag.begin, "connectivity of " + std::to_string(total) + " entries");
       a.connectivity = read_array(tag, size_t(total), 1, "connectivity");
     } else if (name == "offsets") {
-      if (a.offsets.empty()) a.offsets = read_array(tag, size_t(a.m), 1, "offsets");
-      else skip_array(tag);
+      if (a.offsets.empty())
+        a.offsets = read_array(tag, size_t(a.m), 1, "offsets");
+      else
+        skip_array(tag);
     } else if (name == "types") {
       a.types = read_array(tag, size_t(a.m), 1, "types");
     } else {
@@ -525,8 +588,8 @@ struct VtuReader {
     if (!a.piece) throw InputError(path, 0, "no <Piece> element");
     if (a.points.size() != size_t(a.n) * 3) fail(a.piece_pos, "no Points array");
     if (a.m > 0 && (a.types.empty() || a.offsets.empty())) fail(a.piece_pos, "<Cells> without types or offsets");
-    return assemble_cells(size_t(a.n), size_t(a.m), std::move(a.points), a.connectivity, a.offsets, a.types, a.have_weights,
-                          std::move(a.weights), a.vertex_refs, a.cell_refs, a.piece_pos);
+    return assemble_cells(size_t(a.n), size_t(a.m), std::move(a.points), a.connectivity, a.offsets, a.types,
+                          a.have_weights, std::move(a.weights), a.vertex_refs, a.cell_refs, a.piece_pos);
   }
 
   void skip_array(const Tag& tag) {
@@ -543,12 +606,14 @@ struct VtuReader {
     int top = 0;
     for (size_t c = 0; c < m; ++c) {
       const int d = cell_dim((long long)types[c]);
-      if (d < 0) fail(pos, "cell " + std::to_string(c) + " has unknown VTK cell type " + std::to_string((long long)types[c]));
+      if (d < 0)
+        fail(pos, "cell " + std::to_string(c) + " has unknown VTK cell type " + std::to_string((long long)types[c]));
       top = std::max(top, d);
     }
     if (m > 0 && top < 2) fail(pos, "no triangles or tetrahedra (cells of dimension " + std::to_string(top) + " only)");
     auto as_int = [&](double v, const char* what) {
-      if (v != std::floor(v) || v < INT_MIN || v > INT_MAX) fail(pos, std::string(what) + " " + std::to_string(v) + " is not an int");
+      if (v != std::floor(v) || v < INT_MIN || v > INT_MAX)
+        fail(pos, std::string(what) + " " + std::to_string(v) + " is not an int");
       return int(v);
     };
     std::vector<int> simplices, faces, simplex_refs, face_refs;
@@ -567,12 +632,14 @@ struct VtuReader {
         fail(pos, "cell " + std::to_string(c) + " has VTK cell type " + std::to_string(type) +
                       ": only triangles (5) and tetrahedra (10), and their faces, are read");
       if (count != size_t(d + 1))
-        fail(pos, "cell " + std::to_string(c) + " of type " + std::to_string(type) + " has " + std::to_string(count) + " points");
+        fail(pos, "cell " + std::to_string(c) + " of type " + std::to_string(type) + " has " + std::to_string(count) +
+                      " points");
       std::vector<int>& out = d == top ? simplices : faces;
       for (size_t a = 0; a < count; ++a) {
         const int v = as_int(connectivity[first + a], "point id");
         if (v < 0 || size_t(v) >= n)
-          fail(pos, "cell " + std::to_string(c) + " refers to point " + std::to_string(v) + ", outside 0.." + std::to_string(long(n) - 1));
+          fail(pos, "cell " + std::to_string(c) + " refers to point " + std::to_string(v) + ", outside 0.." +
+                        std::to_string(long(n) - 1));
         out.push_back(v);
       }
       if (!cell_refs.empty()) (d == top ? simplex_refs : face_refs).push_back(as_int(cell_refs[c], "cell ref"));

@@ -65,7 +65,8 @@ std::vector<unsigned char> little_endian_bytes(const void* data, size_t count, s
   std::vector<unsigned char> bytes(count * size);
   if (!bytes.empty()) std::memcpy(bytes.data(), data, bytes.size());
   if constexpr (std::endian::native == std::endian::big)
-    for (size_t i = 0; i < bytes.size(); i += size) std::reverse(bytes.begin() + long(i), bytes.begin() + long(i + size));
+    for (size_t i = 0; i < bytes.size(); i += size)
+      std::reverse(bytes.begin() + long(i), bytes.begin() + long(i + size));
   return bytes;
 }
 
@@ -132,14 +133,14 @@ void VtuWriter::add_polyhedron(std::span<const std::vector<std::int64_t>> faces)
   face_offsets_.push_back(std::int64_t(faces_.size()));
 }
 
-#define HOT_VTU_ADD(where, ctype, member, tag)                                                        \
-  void VtuWriter::add_##where##_data(std::string name, std::vector<ctype> values, int components) {   \
-    Array a;                                                                                          \
-    a.name = std::move(name);                                                                         \
-    a.type = Type::tag;                                                                               \
-    a.components = components;                                                                        \
-    a.member = std::move(values);                                                                     \
-    where##_data_.push_back(std::move(a));                                                            \
+#define HOT_VTU_ADD(where, ctype, member, tag)                                                      \
+  void VtuWriter::add_##where##_data(std::string name, std::vector<ctype> values, int components) { \
+    Array a;                                                                                        \
+    a.name = std::move(name);                                                                       \
+    a.type = Type::tag;                                                                             \
+    a.components = components;                                                                      \
+    a.member = std::move(values);                                                                   \
+    where##_data_.push_back(std::move(a));                                                          \
   }
 HOT_VTU_ADD(point, double, f64, float64)
 HOT_VTU_ADD(point, std::int32_t, i32, int32)
@@ -149,8 +150,8 @@ HOT_VTU_ADD(cell, std::int32_t, i32, int32)
 HOT_VTU_ADD(cell, std::int64_t, i64, int64)
 #undef HOT_VTU_ADD
 
-void VtuWriter::append_array(std::string& out, const char* indent, const std::string& name, Type type,
-                             int components, const void* data, size_t count) const {
+void VtuWriter::append_array(std::string& out, const char* indent, const std::string& name, Type type, int components,
+                             const void* data, size_t count) const {
   const int t = int(type);
   out += indent;
   out += "<DataArray type=\"";
@@ -235,7 +236,8 @@ std::string VtuWriter::document(const std::string& context) const {
   const size_t n = points_.size() / 3, m = types_.size();
   for (std::int64_t id : connectivity_)
     if (id < 0 || std::uint64_t(id) >= n)
-      throw Error(context + ": a cell refers to point " + std::to_string(id) + ", outside 0.." + std::to_string(std::int64_t(n) - 1));
+      throw Error(context + ": a cell refers to point " + std::to_string(id) + ", outside 0.." +
+                  std::to_string(std::int64_t(n) - 1));
   std::string out;
   const size_t per_value = encoding_ == VtuEncoding::ascii ? 20 : 12;
   size_t values = points_.size() + connectivity_.size() + offsets_.size() + faces_.size() + face_offsets_.size();
@@ -257,10 +259,12 @@ std::string VtuWriter::document(const std::string& context) const {
   append_array(out, "        ", "Points", Type::float64, 3, points_.data(), points_.size());
   out += "      </Points>\n      <Cells>\n";
   // Int32 when every value fits (half the bytes; every VTK reader takes either), Int64 otherwise
-  const bool fits32 = (connectivity_.empty() || *std::max_element(connectivity_.begin(), connectivity_.end()) <= INT32_MAX) &&
-                      (offsets_.empty() || offsets_.back() <= INT32_MAX);
+  const bool fits32 =
+      (connectivity_.empty() || *std::max_element(connectivity_.begin(), connectivity_.end()) <= INT32_MAX) &&
+      (offsets_.empty() || offsets_.back() <= INT32_MAX);
   if (fits32) {
-    const std::vector<std::int32_t> connectivity(connectivity_.begin(), connectivity_.end()), offsets(offsets_.begin(), offsets_.end());
+    const std::vector<std::int32_t> connectivity(connectivity_.begin(), connectivity_.end()),
+        offsets(offsets_.begin(), offsets_.end());
     append_array(out, "        ", "connectivity", Type::int32, 1, connectivity.data(), connectivity.size());
     append_array(out, "        ", "offsets", Type::int32, 1, offsets.data(), offsets.size());
   } else {

@@ -17,10 +17,11 @@
 //           compressed size of each block], then base64 of the compressed blocks (VTK's layout).
 // base64 is hand-written (RFC 4648, ~30 lines: too small to be worth a dependency); zlib is Debian's.
 //
-// Cells: connectivity and offsets as Int32 when every value fits (Int64 otherwise), types as UInt8. A polyhedron (VTK_POLYHEDRON, 42) also has its
-// faces: the document then carries the `faces` array (per polyhedron: face count, then each face as its point
-// count and point ids) and `faceoffsets` (per cell: the end of its run in `faces`, -1 for other cells), the
-// layout every VTK 9 reader and ParaView read; its connectivity lists its distinct points, in first use order.
+// Cells: connectivity and offsets as Int32 when every value fits (Int64 otherwise), types as UInt8. A polyhedron
+// (VTK_POLYHEDRON, 42) also has its faces: the document then carries the `faces` array (per polyhedron: face count,
+// then each face as its point count and point ids) and `faceoffsets` (per cell: the end of its run in `faces`, -1 for
+// other cells), the layout every VTK 9 reader and ParaView read; its connectivity lists its distinct points, in first
+// use order.
 #include <cstdint>
 #include <span>
 #include <string>
@@ -39,8 +40,7 @@ void append_base64(std::string& out, std::span<const unsigned char> bytes);
 class VtuWriter {
  public:
   // VTK cell types used by hot
-  static constexpr std::uint8_t kVertex = 1, kLine = 3, kTriangle = 5, kPolygon = 7, kTetra = 10,
-                                kPolyhedron = 42;
+  static constexpr std::uint8_t kVertex = 1, kLine = 3, kTriangle = 5, kPolygon = 7, kTetra = 10, kPolyhedron = 42;
 
   explicit VtuWriter(VtuEncoding encoding = VtuEncoding::ascii) : encoding_(encoding) {}
 

@@ -18,9 +18,9 @@ constexpr int kAttempts = 3;
 
 // The line search's last point and evaluation (kept for reuse when the step ends there).
 struct BlockStepper::LineSearch {
-  double e0 = 0;      // the energy at the start
-  Vector xp, xv;      // the block's values at the start and at the line search's end
-  Evaluation trial;   // the line search's last evaluation, at (trial_x, trial_w)
+  double e0 = 0;     // the energy at the start
+  Vector xp, xv;     // the block's values at the start and at the line search's end
+  Evaluation trial;  // the line search's last evaluation, at (trial_x, trial_w)
   std::vector<double> trial_x, trial_w;
 };
 
@@ -117,9 +117,9 @@ int BlockStepper::accept(PipelineState& s, const Vector& dir, double step, doubl
     onto_constraints(s, xa);
     out.reprojected = reproject(s, xa);
     // no vertex may leave its own power cell (it could become hidden, and be lost to the mesh)
-    stages::keep_vertices_in_own_cells(s.mesh.regular_edges(), s.dim(), xa, wa, stages::kOwnCellMargin,
-                                       s.protect ? stages::protecting_weights(s.domain, s.strata, xa, wa)
-                                                 : std::vector<double>{});
+    stages::keep_vertices_in_own_cells(
+        s.mesh.regular_edges(), s.dim(), xa, wa, stages::kOwnCellMargin,
+        s.protect ? stages::protecting_weights(s.domain, s.strata, xa, wa) : std::vector<double>{});
     next = s.mesh;
     const bool changed = next.update(s.domain, xa, wa);
     attempt_rebuilds += next.rebuilds - base_rebuilds;
@@ -225,13 +225,14 @@ void PositionStepper::project_gradient(PipelineState& s, const std::vector<doubl
     if (s.vertices.frozen[size_t(i)])
       for (int c = 0; c < d; ++c) g[i * d + c] = 0;
   Vector move = -g;
-  stages::constrain_boundary_moves(s.domain, at, s.mesh.info, on_boundary_, true, {move.data(), size_t(move.size())}, &s.strata);
+  stages::constrain_boundary_moves(s.domain, at, s.mesh.info, on_boundary_, true, {move.data(), size_t(move.size())},
+                                   &s.strata);
   g = -move;
 }
 
 void PositionStepper::constrain_quasi_newton(PipelineState& s, Vector& dir) {
-  stages::constrain_boundary_moves(s.domain, s.vertices.x, s.mesh.info, on_boundary_, true, {dir.data(), size_t(dir.size())},
-                                   &s.strata);
+  stages::constrain_boundary_moves(s.domain, s.vertices.x, s.mesh.info, on_boundary_, true,
+                                   {dir.data(), size_t(dir.size())}, &s.strata);
 }
 
 double PositionStepper::step_cap(const PipelineState& s, const Vector& dir) const {

@@ -24,8 +24,8 @@ struct StepOutcome {
   double gradient_norm = 0;  // of the (projected) gradient at the start
   double step = 0;           // the step length taken (0: none tried)
   bool accepted = false;
-  int reprojected = 0;       // positions: vertices put back onto the boundary
-  int moved = 0;             // positions: vertices whose position changed
+  int reprojected = 0;  // positions: vertices put back onto the boundary
+  int moved = 0;        // positions: vertices whose position changed
 };
 
 class BlockStepper {
@@ -61,8 +61,8 @@ class BlockStepper {
   struct LineSearch;
   Vector gradient(PipelineState& s, const Evaluation& e, const std::vector<double>& at);
   Vector direction(PipelineState& s, const Vector& grad, bool& quasi_newton);
-  bool line_search(PipelineState& s, const LBFGSpp::LBFGSParam<double>& param, const Vector& grad,
-                   const Vector& dir, double& step, LineSearch& ls);
+  bool line_search(PipelineState& s, const LBFGSpp::LBFGSParam<double>& param, const Vector& grad, const Vector& dir,
+                   double& step, LineSearch& ls);
   int accept(PipelineState& s, const Vector& dir, double step, double t0, LineSearch& ls,
              const std::vector<double>& x_old, const std::vector<double>& w_old, StepOutcome& out);
   void learn(PipelineState& s, const Vector& grad, const Vector& xp, double step, int attempt, double t0);

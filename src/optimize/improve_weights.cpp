@@ -44,9 +44,9 @@ WeightResult improve_weights_of_used_vertices(const Mesh& mesh, const WeightOpti
   bool only_stard = true;
   for (int k = 0; k < d; ++k) only_stard = only_stard && mix.star_weight[size_t(k)] == 0;
   const bool hot22 = mix.energy == HotEnergy::hot22;
-  const WeightMethod method =
-      options.method == WeightMethod::automatic ? (only_stard && hot22 ? WeightMethod::exact : WeightMethod::lbfgs)
-                                                : options.method;
+  const WeightMethod method = options.method == WeightMethod::automatic
+                                  ? (only_stard && hot22 ? WeightMethod::exact : WeightMethod::lbfgs)
+                                  : options.method;
   const std::string name = to_string(method);
   if ((method == WeightMethod::exact || method == WeightMethod::local) && !hot22)
     throw Error("--method " + name + " solves the quadratic *" + std::to_string(d) +
@@ -115,12 +115,12 @@ void check_mesh_for_weights(Mesh& mesh, const std::string& file) {
   validate_mesh(mesh, file);
   if (mesh.num_simplices() == 0) throw InputError(file, 0, "the mesh has no simplices");
   const MeshDefects defects = mesh_defects(mesh);
-  if (defects.any())
-    throw InputError(file, 0, "not an embedding, no dual to optimise: " + defects.describe(mesh.dim));
+  if (defects.any()) throw InputError(file, 0, "not an embedding, no dual to optimise: " + defects.describe(mesh.dim));
   const Complex cx = build_complex(mesh);
   if (cx.nonmanifold_facets)
-    throw InputError(file, 0, "non-manifold mesh: " + std::to_string(cx.nonmanifold_facets) +
-                                  (mesh.dim == 3 ? " triangles are" : " edges are") + " shared by more than two simplices");
+    throw InputError(file, 0,
+                     "non-manifold mesh: " + std::to_string(cx.nonmanifold_facets) +
+                         (mesh.dim == 3 ? " triangles are" : " edges are") + " shared by more than two simplices");
   // a consistently reversed mesh (every simplex negative) is only oriented the other way
   orient_positively(mesh);
 }

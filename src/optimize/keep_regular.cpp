@@ -19,7 +19,7 @@ namespace {
 // For top simplex t: the signed distance from the circumcentre of its facet opposite local vertex a to c_T,
 // and its gradient in the d+1 weights (only through c_T: the facet's circumcentre is the projection).
 template <int D>
-void facet_heights(const detail::SimplexFlags<D>& f, double (*value), double (*grad)[4]) {
+void facet_heights(const detail::SimplexFlags<D>& f, double(*value), double (*grad)[4]) {
   for (int a = 0; a <= D; ++a) {
     std::array<detail::Vec<D>, D + 1> gP{};
     detail::Vec<D> gc{};
@@ -53,9 +53,10 @@ DualFacetLengths interior_dual_lengths(const Mesh& mesh) {
     double pts[12], w[4], value[4], grad[4][4];
     const int* v = mesh.simplex(t);
     detail::load_simplex(mesh, t, pts, w);
-    const bool ok = detail::visit_flags(d, amb, pts, w, [&]<int D>(const detail::SimplexFlags<D>& f, const detail::TriangleFrame*) {
-      facet_heights<D>(f, value, grad);
-    });
+    const bool ok =
+        detail::visit_flags(d, amb, pts, w, [&]<int D>(const detail::SimplexFlags<D>& f, const detail::TriangleFrame*) {
+          facet_heights<D>(f, value, grad);
+        });
     if (!ok) throw GeometryError("simplex " + std::to_string(t) + " is degenerate");
     for (int a = 0; a < s; ++a) {
       const int fid = facet_of(t, a);

@@ -27,10 +27,12 @@ using Clock = std::chrono::steady_clock;
 void check_ranges(const JobOptions& o) {
   if (o.vertices && (*o.vertices < 4 || *o.vertices > 100000000))
     throw OptionError("vertices: expected 4 .. 100000000, got " + std::to_string(*o.vertices));
-  if (!(o.tolerance > 0) || !std::isfinite(o.tolerance)) throw OptionError("tolerance: must be a positive finite number");
+  if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
+    throw OptionError("tolerance: must be a positive finite number");
   if (o.iterations < -1) throw OptionError("iterations: must be >= 0 (or -1: to convergence)");
   if (o.init_iterations < -1) throw OptionError("init_iterations: must be >= 0 (or -1: to convergence)");
-  if (!(o.features.angle >= 0 && o.features.angle <= 180)) throw OptionError("feature_angle: expected 0 .. 180 degrees");
+  if (!(o.features.angle >= 0 && o.features.angle <= 180))
+    throw OptionError("feature_angle: expected 0 .. 180 degrees");
   if (!o.init_mesh.empty() && !o.points.empty()) throw OptionError("give a start mesh or start points, not both");
   parse_method(o.method);
   if (o.init != "auto") parse_init(o.init, 3);
@@ -72,7 +74,8 @@ std::unique_ptr<SizingField> size_field(const JobOptions& o, const Domain& domai
   if (!o.vertices && sampled) {
     const double n = vertices_for_size(domain, *sizing, o.seed);
     check_memory_for_vertices(dim, n, "size " + o.size);
-    if (!(n >= dim + 1)) throw Error("size " + o.size + " gives " + std::to_string(n) + " vertices: too coarse for the domain");
+    if (!(n >= dim + 1))
+      throw Error("size " + o.size + " gives " + std::to_string(n) + " vertices: too coarse for the domain");
     vertices = int(std::lround(n));
     note(o, "size " + o.size + ": " + std::to_string(vertices) + " vertices");
   }
@@ -108,14 +111,18 @@ void size_thin_features(const JobOptions& o, const Domain& domain, JobResult& r)
   if (r.sizing) field = make_min_sizing(std::move(r.sizing), std::move(field));
   r.sizing = std::move(field);
   const int before = r.vertices;
-  if (!o.vertices && !o.size.empty()) r.vertices = int(std::lround(vertices_for_size(domain, *r.sizing, o.seed)));
-  else r.vertices = int(std::lround(double(r.vertices) * with_thin / uniform));
+  if (!o.vertices && !o.size.empty())
+    r.vertices = int(std::lround(vertices_for_size(domain, *r.sizing, o.seed)));
+  else
+    r.vertices = int(std::lround(double(r.vertices) * with_thin / uniform));
   check_memory_for_vertices(dim, r.vertices, "vertices (with the thin features)");
   thin.added_vertices = r.vertices - before;
   r.thin = thin;
   char text[200];
-  std::snprintf(text, sizeof text, "%d points on features thinner than the target edge %.4g (down to %.3g): sized to "
-                "them, %d vertices in all (%+d)", thin.points, h, thin.smallest, r.vertices, thin.added_vertices);
+  std::snprintf(text, sizeof text,
+                "%d points on features thinner than the target edge %.4g (down to %.3g): sized to "
+                "them, %d vertices in all (%+d)",
+                thin.points, h, thin.smallest, r.vertices, thin.added_vertices);
   note(o, text);
 }
 
@@ -126,7 +133,8 @@ Mesh read_start_mesh(const JobOptions& o, int dim) {
     throw InputError(o.init_mesh, 0, "start mesh: expected a " + std::to_string(dim) + "D mesh of the domain");
   const int isolated = count_unreferenced_vertices(start);
   if (isolated > 0)
-    note(o, o.init_mesh + ": " + std::to_string(isolated) + (isolated == 1 ? " isolated vertex" : " isolated vertices") +
+    note(o, o.init_mesh + ": " + std::to_string(isolated) +
+                (isolated == 1 ? " isolated vertex" : " isolated vertices") +
                 " (used by no simplex) kept in place with " + (isolated == 1 ? "its weight" : "their weights"));
   return start;
 }
@@ -147,7 +155,7 @@ void start_vertices(const JobOptions& o, const Domain& domain, const SizingField
     if (!w.empty() && w.size() != size_t(vertices)) throw OptionError("weights: expected one per point");
   } else {
     check_memory_for_vertices(dim, vertices, "vertices");
-    x = graded                   ? sample_domain(domain, vertices, o.seed, *graded, &field_scale)
+    x = graded                       ? sample_domain(domain, vertices, o.seed, *graded, &field_scale)
         : parse_sampling(o.sampling) ? lattice_sample_domain(domain, vertices, o.seed)
                                      : sample_domain(domain, vertices, o.seed);
   }
@@ -302,7 +310,9 @@ nlohmann::json job_report(const JobOptions& o, const JobResult& r, const JobSumm
           {"initial", to_json(s.initial)},
           {"final", to_json(s.final)},
           {"features", features},
-          {"feature_fit", s.features.curves == 0 ? "none" : r.exact_fit ? "exact" : "chords"},
+          {"feature_fit", s.features.curves == 0 ? "none"
+                          : r.exact_fit          ? "exact"
+                                                 : "chords"},
           {"sizing", s.sizing ? to_json(*s.sizing, *r.sizing) : nlohmann::json()},
           {"thin_features", r.thin ? nlohmann::json{{"points", r.thin->points},
                                                     {"smallest", r.thin->smallest},

@@ -130,7 +130,8 @@ std::vector<char> frozen_vertices(const Domain& domain, const std::vector<double
   for (size_t k = 0; k + size_t(d) <= corners.size(); k += size_t(d))
     for (int i = 0; i < n; ++i) {
       double s = 0;
-      for (int c = 0; c < d; ++c) s += (x[size_t(i * d + c)] - corners[k + size_t(c)]) * (x[size_t(i * d + c)] - corners[k + size_t(c)]);
+      for (int c = 0; c < d; ++c)
+        s += (x[size_t(i * d + c)] - corners[k + size_t(c)]) * (x[size_t(i * d + c)] - corners[k + size_t(c)]);
       if (coincide(s, diag2)) frozen[size_t(i)] = 1;
     }
   return frozen;
@@ -159,6 +160,33 @@ PipelineState initial_state(const Domain& domain, const OptimizeOptions& options
   s.classify();
   s.reevaluate();
   return s;
+}
+
+// An iteration's record of the state after its step (the counters since the last record are the driver's).
+IterationRecord iteration_record(const PipelineState& s, Phase phase, const StepOutcome& step) {
+  IterationRecord r;
+  r.phase = phase;
+  r.energy = s.current.energy;
+  r.gradient_norm = step.gradient_norm;
+  r.step = step.step;
+  r.accepted = step.accepted;
+  r.simplices = s.mesh.rt.mesh.num_simplices();
+  r.hidden = int(s.mesh.rt.hidden.size());
+  r.degenerate = s.mesh.rt.degenerate;
+  r.reprojected = step.reprojected;
+  r.moved = step.moved;
+  return r;
+}
+
+// The HOT phase's L-BFGS: a strong-Wolfe backtracking line search, at most 30 trials, memory m.
+LBFGSpp::LBFGSParam<double> hot_phase_param(int memory) {
+  LBFGSpp::LBFGSParam<double> param;
+  param.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
+  param.max_linesearch = 30;
+  param.ftol = 1e-4;
+  param.wolfe = 0.9;
+  param.m = memory;
+  return param;
 }
 
 // The driver (Fig. 3): the baseline or initialisation phase of fixed-point moves, then the HOT phase alternating a
@@ -213,18 +241,8 @@ class Pipeline {
     if (options_.progress && !options_.progress(phase, it, cap, s_.current.energy)) interrupted_ = true;
   }
   IterationRecord& record(Phase phase, const StepOutcome& step) {
-    IterationRecord r;
+    IterationRecord r = iteration_record(s_, phase, step);
     r.iteration = ++iteration_;
-    r.phase = phase;
-    r.energy = s_.current.energy;
-    r.gradient_norm = step.gradient_norm;
-    r.step = step.step;
-    r.accepted = step.accepted;
-    r.simplices = s_.mesh.rt.mesh.num_simplices();
-    r.hidden = int(s_.mesh.rt.hidden.size());
-    r.degenerate = s_.mesh.rt.degenerate;
-    r.reprojected = step.reprojected;
-    r.moved = step.moved;
     r.rebuilds = s_.mesh.rebuilds - rebuilds_mark_;
     r.kept = s_.mesh.kept - kept_mark_;
     r.evaluations = s_.evaluations - evaluations_mark_;
@@ -281,9 +299,12 @@ class Pipeline {
       }
     }
     if (!final_phase) return;
-    if (converged) stop(StopReason::converged, "largest moves below the convergence ratio");
-    else if (stalled) stop(StopReason::stalled, "the largest moves stopped decreasing");
-    else stop(StopReason::iteration_limit, count >= 0 ? "iteration count" : "iteration cap");
+    if (converged)
+      stop(StopReason::converged, "largest moves below the convergence ratio");
+    else if (stalled)
+      stop(StopReason::stalled, "the largest moves stopped decreasing");
+    else
+      stop(StopReason::iteration_limit, count >= 0 ? "iteration count" : "iteration cap");
   }
 
   // ---- the HOT phase ----
@@ -291,11 +312,7 @@ class Pipeline {
     const bool do_x = options_.variables != Variables::weights, do_w = options_.variables != Variables::positions;
     positions_.reset(s_);
     weights_.reset(s_);
-    param_.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
-    param_.max_linesearch = 30;
-    param_.ftol = 1e-4;
-    param_.wolfe = 0.9;
-    param_.m = options_.memory;
+    param_ = hot_phase_param(options_.memory);
     protect_features(do_w);
     const int cap = options_.iterations >= 0 ? options_.iterations : kSafetyCap;
     stages::HotConvergence convergence(options_.relative_tolerance, options_.window);
@@ -374,7 +391,7 @@ class Pipeline {
   }
   struct RefineQuality {
     int hidden = 0, missing = 0;  // missing: chain edges, and faces between two volumes off their interface
-    double longest = 0;  // the longest edge over its target size
+    double longest = 0;           // the longest edge over its target size
   };
   // missing: the mesh's missing chain edges and faces off an interface when known (refinement_points measured
   // them), else measured
@@ -492,9 +509,7 @@ OptimizeResult optimize_mesh(const Domain& domain, std::vector<double> positions
   return result;
 }
 
-double estimated_optimize_bytes(int dim, double vertices) {
-  return (dim == 3 ? 5e3 : 2e3) * vertices + 32e6;
-}
+double estimated_optimize_bytes(int dim, double vertices) { return (dim == 3 ? 5e3 : 2e3) * vertices + 32e6; }
 
 void check_memory_for_vertices(int dim, double vertices, const std::string& option) {
   const double need = estimated_optimize_bytes(dim, vertices);
@@ -503,7 +518,8 @@ void check_memory_for_vertices(int dim, double vertices, const std::string& opti
   const double have = double(pages) * double(page);
   if (need <= have) return;
   char msg[256];
-  std::snprintf(msg, sizeof msg, "%s %.0f would need about %.1f GB of memory (~%.0f KB per vertex in %dD); this machine has %.1f GB",
+  std::snprintf(msg, sizeof msg,
+                "%s %.0f would need about %.1f GB of memory (~%.0f KB per vertex in %dD); this machine has %.1f GB",
                 option.c_str(), vertices, need / 1e9, (dim == 3 ? 5.0 : 2.0), dim, have / 1e9);
   throw Error(msg);
 }

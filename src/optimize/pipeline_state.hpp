@@ -25,9 +25,7 @@ struct VertexState {
     std::vector<char> frozen;
   };
   Snapshot snapshot() const { return {x, w, frozen}; }
-  void restore(Snapshot s) {
-    x = std::move(s.x), w = std::move(s.w), frozen = std::move(s.frozen);
-  }
+  void restore(Snapshot s) { x = std::move(s.x), w = std::move(s.w), frozen = std::move(s.frozen); }
 };
 
 // The current mesh: connectivity and the per-vertex facts derived from it, with the counts of CGAL rebuilds and

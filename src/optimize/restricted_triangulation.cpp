@@ -180,8 +180,7 @@ RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, s
 }
 
 ConnectivityUpdate update_restricted_triangulation(const Domain& domain, RestrictedTriangulation& rt,
-                                                   std::span<const double> positions,
-                                                   std::span<const double> weights) {
+                                                   std::span<const double> positions, std::span<const double> weights) {
   ConnectivityUpdate out;
   if (std::ranges::equal(positions, rt.mesh.positions) && std::ranges::equal(weights, rt.mesh.weights)) return out;
   const RegularityCheck check =

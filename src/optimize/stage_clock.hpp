@@ -15,7 +15,8 @@ class StageClock {
   StageTime lap(std::string name) {
     const std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();
     const std::clock_t cpu = std::clock();
-    StageTime t{std::move(name), std::chrono::duration<double>(wall - wall_).count(), double(cpu - cpu_) / CLOCKS_PER_SEC};
+    StageTime t{std::move(name), std::chrono::duration<double>(wall - wall_).count(),
+                double(cpu - cpu_) / CLOCKS_PER_SEC};
     wall_ = wall, cpu_ = cpu;
     return t;
   }

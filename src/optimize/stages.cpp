@@ -19,7 +19,6 @@ namespace {
 bool is_frozen(std::span<const char> frozen, int i) { return !frozen.empty() && frozen[size_t(i)]; }
 }  // namespace
 
-
 namespace {
 double squared_distance(const double* a, const double* b, int d) {
   double s = 0;
@@ -124,7 +123,8 @@ int Strata::join_interface(const Domain& domain, int i, const double* p, double 
 }
 
 int Strata::join_curve(int i, const double* p, double spacing) {
-  const bool may_join = kind(i) == Stratum::patch || (interior_curves_ && kind(i) == Stratum::interior && !kind_.empty());
+  const bool may_join =
+      kind(i) == Stratum::patch || (interior_curves_ && kind(i) == Stratum::interior && !kind_.empty());
   if (!may_join || curves_.size() == 0 || !std::isfinite(spacing)) return -1;
   double q[3], d2 = 0;
   const double join2 = (kJoinCurve * spacing) * (kJoinCurve * spacing);
@@ -157,7 +157,8 @@ int reproject(const Domain& domain, const RestrictedTriangulation& rt, const Ver
     // (a') on the boundary of the restricted mesh (holes, non-convex parts): boundary vertices lie on the
     // boundary of the domain
     if (info.boundary_vertex[size_t(i)]) project[size_t(i)] = 1;
-    if (!project[size_t(i)] && !domain.contains(x.data() + size_t(i) * size_t(d))) project[size_t(i)] = 1;  // (b) outside
+    if (!project[size_t(i)] && !domain.contains(x.data() + size_t(i) * size_t(d)))
+      project[size_t(i)] = 1;  // (b) outside
   }
   Mesh current = mesh;
   current.positions = x;
@@ -183,7 +184,8 @@ int reproject(const Domain& domain, const RestrictedTriangulation& rt, const Ver
   int moved = 0;
   for (int i = 0; i < n; ++i) {
     // curve and patch vertices are always on their stratum; patch vertices near a curve join it
-    if (strata && (strata->kind(i) == Stratum::patch || strata->kind(i) == Stratum::interior) && !is_frozen(frozen, i)) {
+    if (strata && (strata->kind(i) == Stratum::patch || strata->kind(i) == Stratum::interior) &&
+        !is_frozen(frozen, i)) {
       strata->join_curve(i, x.data() + size_t(i) * size_t(d), info.spacing[size_t(i)]);
       strata->join_interface(domain, i, x.data() + size_t(i) * size_t(d), info.spacing[size_t(i)]);
     }
@@ -279,8 +281,9 @@ std::vector<double> protecting_weights(const Domain& domain, const Strata& strat
         long j = o;
         if (closed) j = (j + long(m)) % long(m);
         if (j < 0 || j >= long(m) || j == long(k)) continue;
-        longest = std::max(longest, std::sqrt(squared_distance(x.data() + size_t(i) * size_t(d),
-                                                               x.data() + size_t(chain[size_t(j)].second) * size_t(d), d)));
+        longest =
+            std::max(longest, std::sqrt(squared_distance(x.data() + size_t(i) * size_t(d),
+                                                         x.data() + size_t(chain[size_t(j)].second) * size_t(d), d)));
       }
       const double r = 0.5 * kProtect * longest;
       lower[size_t(i)] = std::max(lower[size_t(i)], mean + r * r);
@@ -316,7 +319,8 @@ int keep_vertices_in_own_cells(std::span<const std::pair<int, int>> edges, int d
   for (int pass = 0; pass < 100; ++pass) {
     bool any = false;
     for (const auto& [i, j] : edges) {
-      const double bound = (1.0 - margin) * squared_distance(x.data() + size_t(i) * size_t(d), x.data() + size_t(j) * size_t(d), d);
+      const double bound =
+          (1.0 - margin) * squared_distance(x.data() + size_t(i) * size_t(d), x.data() + size_t(j) * size_t(d), d);
       if (w[size_t(j)] - w[size_t(i)] > bound) w[size_t(i)] = w[size_t(j)] - bound, raised[size_t(i)] = 1, any = true;
       if (w[size_t(i)] - w[size_t(j)] > bound) w[size_t(j)] = w[size_t(i)] - bound, raised[size_t(j)] = 1, any = true;
     }
@@ -356,7 +360,8 @@ std::vector<double> weighted_means(const Mesh& mesh, const std::vector<double>& 
   std::vector<double> target = mesh.positions;
   for (int i = 0; i < mesh.num_vertices(); ++i)
     if (total[size_t(i)] > 0)
-      for (int c = 0; c < d; ++c) target[size_t(i) * size_t(d) + size_t(c)] = acc[size_t(i) * size_t(d) + size_t(c)] / total[size_t(i)];
+      for (int c = 0; c < d; ++c)
+        target[size_t(i) * size_t(d) + size_t(c)] = acc[size_t(i) * size_t(d) + size_t(c)] / total[size_t(i)];
   return target;
 }
 
@@ -455,7 +460,8 @@ std::vector<double> odt_targets(const Mesh& mesh, const SizingField* sizing) {
     const double vol = std::abs(signed_volume(d, pts)) * (sizing ? simplex_density(*sizing, d, pts) : 1.0);
     for (int a = 0; a < s; ++a) {
       total[size_t(v[a])] += vol;
-      for (int c = 0; c < d; ++c) acc[size_t(v[a]) * size_t(d) + size_t(c)] += vol * centers[size_t(t) * size_t(d) + size_t(c)];
+      for (int c = 0; c < d; ++c)
+        acc[size_t(v[a]) * size_t(d) + size_t(c)] += vol * centers[size_t(t) * size_t(d) + size_t(c)];
     }
   }
   return weighted_means(mesh, acc, total);
@@ -565,8 +571,8 @@ struct PointCollector {
 // on it or the midpoint is outside.
 template <class SizeAt>
 void add_long_edge_points(const Domain& domain, const Mesh& mesh, const FeatureCurves& curves, double tol2,
-                          const std::vector<std::pair<double, std::pair<int, int>>>& long_edges,
-                          const SizeAt& size_at, PointCollector& collect) {
+                          const std::vector<std::pair<double, std::pair<int, int>>>& long_edges, const SizeAt& size_at,
+                          PointCollector& collect) {
   const int d = domain.dim();
   auto on_boundary = [&](const double* x) {
     double q[3];

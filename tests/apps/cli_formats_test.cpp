@@ -44,7 +44,8 @@ std::string slurp(const fs::path& p) {
 
 Result run_hot(const std::string& args) {
   const fs::path out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
-  const std::string cmd = std::string(HOT_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const std::string cmd =
+      std::string(HOT_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out), slurp(err)};
 }
@@ -96,7 +97,8 @@ TEST(CliFormats, IsolatedVerticesGoThroughWeightsConvertStatsAndOptimize) {
   const fs::path in = dir / "in.mesh";
   hot::write_mesh(in.string(), m);
 
-  const Result w = run_hot("weights " + in.string() + " -o " + (dir / "w.mesh").string() + " --report " + (dir / "w.json").string());
+  const Result w =
+      run_hot("weights " + in.string() + " -o " + (dir / "w.mesh").string() + " --report " + (dir / "w.json").string());
   ASSERT_EQ(w.exit_code, 0) << w.err;
   EXPECT_NE(w.err.find("1 isolated vertex"), std::string::npos) << w.err;
   const hot::Mesh wm = hot::read_mesh((dir / "w.mesh").string());
@@ -119,7 +121,8 @@ TEST(CliFormats, IsolatedVerticesGoThroughWeightsConvertStatsAndOptimize) {
   }
 
   const fs::path opt = dir / "opt.mesh";
-  const Result o = run_hot("optimize --domain square --init-mesh " + in.string() + " --iterations 2 --init-iterations 0 -q -o " + opt.string());
+  const Result o = run_hot("optimize --domain square --init-mesh " + in.string() +
+                           " --iterations 2 --init-iterations 0 -q -o " + opt.string());
   ASSERT_EQ(o.exit_code, 0) << o.err;
   const hot::Mesh om = hot::read_mesh(opt.string());
   EXPECT_EQ(om.num_vertices(), n);

@@ -50,7 +50,8 @@ std::string slurp(const fs::path& p) {
 
 Result hot(const std::string& args) {
   const fs::path out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
-  const std::string cmd = std::string(HOT_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const std::string cmd =
+      std::string(HOT_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out), slurp(err)};
 }
@@ -63,8 +64,7 @@ fs::path write(const std::string& name, const std::string& content) {
 
 // A clean failure: exit code 1 or 2 (not a signal), an error message containing every `needle`.
 void expect_clean_failure(const Result& r, std::initializer_list<std::string> needles) {
-  EXPECT_TRUE(r.exit_code == 1 || r.exit_code == 2)
-      << "exit " << r.exit_code << "\n" << r.err;
+  EXPECT_TRUE(r.exit_code == 1 || r.exit_code == 2) << "exit " << r.exit_code << "\n" << r.err;
   for (const auto& n : needles) EXPECT_NE(r.err.find(n), std::string::npos) << "missing '" << n << "' in: " << r.err;
 }
 
@@ -97,7 +97,8 @@ TEST(CliBadInput, OptimizeRefusesBadDomainsAndOptions) {
   expect_clean_failure(hot("optimize --vertices abc"), {"vertices"});
   expect_clean_failure(hot("optimize --vertices 2"), {"vertices"});
   const auto empty = write("empty.xy", "# nothing\n");
-  expect_clean_failure(hot("optimize --domain " + empty.string() + " -o " + (scratch() / "o.mesh").string()), {"empty.xy"});
+  expect_clean_failure(hot("optimize --domain " + empty.string() + " -o " + (scratch() / "o.mesh").string()),
+                       {"empty.xy"});
   const auto bowtie = write("bowtie.xy", "0 0\n1 1\n1 0\n0 1\n");
   expect_clean_failure(hot("optimize --domain " + bowtie.string() + " -o " + (scratch() / "o.mesh").string()),
                        {"bowtie.xy"});
@@ -124,12 +125,14 @@ TEST(CliBadInput, OptionValuesAreRangeCheckedAndUsageErrorsExit2) {
 
 TEST(CliBadInput, WeightsRefusesNonManifoldInvertedAndMixed) {
   // three triangles on one edge
-  const auto nonmanifold = write("nonmanifold.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0.5\n0 0.3 1\n3 0 1 2\n3 0 1 3\n3 0 1 4\n");
+  const auto nonmanifold =
+      write("nonmanifold.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0.5\n0 0.3 1\n3 0 1 2\n3 0 1 3\n3 0 1 4\n");
   expect_clean_failure(hot("weights " + nonmanifold.string() + " -o " + (scratch() / "w.mesh").string()),
                        {"nonmanifold.off", "non-manifold"});
-  const auto inverted = write("inverted.mesh",
-                              "MeshVersionFormatted 1\nDimension 3\nVertices\n5\n0 0 0 0\n1 0 0 0\n0 1 0 0\n0 0 1 0\n1 1 1 0\n"
-                              "Tetrahedra\n2\n1 2 3 4 0\n2 4 3 5 0\nEnd\n");
+  const auto inverted =
+      write("inverted.mesh",
+            "MeshVersionFormatted 1\nDimension 3\nVertices\n5\n0 0 0 0\n1 0 0 0\n0 1 0 0\n0 0 1 0\n1 1 1 0\n"
+            "Tetrahedra\n2\n1 2 3 4 0\n2 4 3 5 0\nEnd\n");
   expect_clean_failure(hot("weights " + inverted.string() + " -o " + (scratch() / "w.mesh").string()),
                        {"inverted.mesh", "inverted"});
   const auto mixed = write("mixed.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n4 0 1 2 3\n");
@@ -187,7 +190,8 @@ TEST(Cli, WeightsKeepRegularLeavesNoNegativeDualEdgeOnADelaunayInput) {
 
 TEST(Cli, Hot11EnergyOptionRunsAndIsReported) {
   const fs::path mesh = scratch() / "h11.mesh", rep = scratch() / "h11.json", out = scratch() / "h11w.mesh";
-  Result r = hot("optimize -q --vertices 80 --iterations 5 --energy hot11 -o " + mesh.string() + " --report " + rep.string());
+  Result r =
+      hot("optimize -q --vertices 80 --iterations 5 --energy hot11 -o " + mesh.string() + " --report " + rep.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(slurp(rep))["energy"], "hot11");
   r = hot("weights " + mesh.string() + " -o " + out.string() + " --energy hot11 --report " + rep.string());
@@ -223,10 +227,10 @@ TEST(Cli, EveryCommandTakesQuietAndVerbose) {
   const fs::path mesh = scratch() / "qv.mesh";
   ASSERT_EQ(hot("triangulate --domain disk --vertices 40 --seed 1 -o " + mesh.string()).exit_code, 0);
   const std::string m = mesh.string(), o = (scratch() / "qv_out").string();
-  for (const std::string& args : {"triangulate --domain disk --vertices 40 --seed 1 -o " + o + ".mesh",
-                                  "convert " + m + " " + o + ".vtu", "weights " + m + " -o " + o + "_w.mesh",
-                                  "dual " + m + " -o " + o + " --only json",
-                                  "optimize --vertices 40 --iterations 2 -o " + o + "_o.mesh", "stats " + m}) {
+  for (const std::string& args :
+       {"triangulate --domain disk --vertices 40 --seed 1 -o " + o + ".mesh", "convert " + m + " " + o + ".vtu",
+        "weights " + m + " -o " + o + "_w.mesh", "dual " + m + " -o " + o + " --only json",
+        "optimize --vertices 40 --iterations 2 -o " + o + "_o.mesh", "stats " + m}) {
     const Result q = hot(args + " -q");
     EXPECT_EQ(q.exit_code, 0) << args << ": " << q.err;
     EXPECT_EQ(q.err.find("wrote"), std::string::npos) << args << ": " << q.err;
@@ -267,14 +271,15 @@ int run_and_signal(const std::vector<std::string>& args, int sig, int delay_ms) 
 // after its current step, writes the best mesh, its weights and the report (which names the signal), and exits
 // with 128 + the signal's number.
 TEST(CliSignals, TermAndHupWriteTheBestMeshAndExitWith128PlusTheSignal) {
-  for (const auto& [sig, name] : {std::pair{SIGTERM, "SIGTERM"}, std::pair{SIGHUP, "SIGHUP"}, std::pair{SIGINT, "SIGINT"}}) {
+  for (const auto& [sig, name] :
+       {std::pair{SIGTERM, "SIGTERM"}, std::pair{SIGHUP, "SIGHUP"}, std::pair{SIGINT, "SIGINT"}}) {
     const fs::path mesh = scratch() / (std::string("signal_") + name + ".mesh");
     const fs::path report = scratch() / (std::string("signal_") + name + ".json");
     fs::remove(mesh);
     fs::remove(report);
-    const int code = run_and_signal({"optimize", "--domain", "ball", "--vertices", "20000", "-q", "-o", mesh.string(),
-                                     "--report", report.string()},
-                                    sig, 1500);
+    const int code = run_and_signal(
+        {"optimize", "--domain", "ball", "--vertices", "20000", "-q", "-o", mesh.string(), "--report", report.string()},
+        sig, 1500);
     EXPECT_EQ(code, 128 + sig) << name;
     ASSERT_TRUE(fs::exists(mesh)) << name;
     EXPECT_TRUE(fs::exists(fs::path(mesh).replace_extension(".sol"))) << name;
@@ -291,7 +296,8 @@ TEST(CliSignals, WeightsStopsWithTheBestWeightsSoFar) {
   const fs::path in = scratch() / "weights_signal_in.mesh", out = scratch() / "weights_signal_out.mesh";
   ASSERT_EQ(hot("triangulate --domain ball --vertices 30000 --seed 5 -o " + in.string()).exit_code, 0);
   fs::remove(out);
-  const int code = run_and_signal({"weights", in.string(), "-o", out.string(), "--star", "1", "--keep-regular"}, SIGTERM, 1000);
+  const int code =
+      run_and_signal({"weights", in.string(), "-o", out.string(), "--star", "1", "--keep-regular"}, SIGTERM, 1000);
   EXPECT_EQ(code, 128 + SIGTERM);
   ASSERT_TRUE(fs::exists(out));
   const Result stats = hot("stats " + out.string() + " --json");
@@ -301,7 +307,8 @@ TEST(CliSignals, WeightsStopsWithTheBestWeightsSoFar) {
 // hot dual: every part written, bad parts refused as usage errors, and an isolated vertex is no obstacle.
 TEST(CliDual, WritesEveryPartAndRefusesUnknownParts) {
   const fs::path mesh = scratch() / "dual_in.mesh";
-  ASSERT_EQ(hot("triangulate --domain disk --vertices 80 --seed 2 --weight-noise 0.2 -o " + mesh.string()).exit_code, 0);
+  ASSERT_EQ(hot("triangulate --domain disk --vertices 80 --seed 2 --weight-noise 0.2 -o " + mesh.string()).exit_code,
+            0);
   const fs::path out = scratch() / "dual_out" / "d";
   const Result r = hot("dual " + mesh.string() + " -o " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -312,15 +319,19 @@ TEST(CliDual, WritesEveryPartAndRefusesUnknownParts) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("nonsense"), std::string::npos) << bad.err;
   // a vertex no triangle uses: no power cell, everything else written
-  const fs::path lonely = write("dual_isolated.mesh", "MeshVersionFormatted 2\nDimension 2\nVertices\n4\n0 0 0\n1 0 0\n0 1 0\n5 5 0\nTriangles\n1\n1 2 3 0\nEnd\n");
-  const Result iso = hot("dual " + lonely.string() + " -o " + (scratch() / "dual_isolated").string() + " --only json,vtu");
+  const fs::path lonely = write(
+      "dual_isolated.mesh",
+      "MeshVersionFormatted 2\nDimension 2\nVertices\n4\n0 0 0\n1 0 0\n0 1 0\n5 5 0\nTriangles\n1\n1 2 3 0\nEnd\n");
+  const Result iso =
+      hot("dual " + lonely.string() + " -o " + (scratch() / "dual_isolated").string() + " --only json,vtu");
   EXPECT_EQ(iso.exit_code, 0) << iso.err;
   const auto js = nlohmann::json::parse(slurp(scratch() / "dual_isolated.dual.json"));
   EXPECT_EQ(js["simplices"][0]["count"], 4);
 }
 
 namespace {
-pid_t spawn_hot(const std::vector<std::string>& args, const std::vector<std::pair<std::string, std::string>>& env = {}) {
+pid_t spawn_hot(const std::vector<std::string>& args,
+                const std::vector<std::pair<std::string, std::string>>& env = {}) {
   std::vector<std::string> argv = {HOT_BINARY};
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> cargv;
@@ -375,9 +386,9 @@ TEST(CliSignals, EveryMomentLeavesTheOldPairOrACompleteNewPair) {
         kill(pid, sig);
         code = wait_for(pid);
       } else {
-        const pid_t pid = spawn_hot({"optimize", "--domain", "disk", "--vertices", "300", "--seed", "2", "-q", "-o",
-                                     mesh.string()},
-                                    {{"HOT_TEST_COMMIT_PAUSE_MS", "300"}});
+        const pid_t pid =
+            spawn_hot({"optimize", "--domain", "disk", "--vertices", "300", "--seed", "2", "-q", "-o", mesh.string()},
+                      {{"HOT_TEST_COMMIT_PAUSE_MS", "300"}});
         const auto t0 = std::chrono::steady_clock::now();
         while (!has_temporary(dir) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30))
           std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -420,9 +431,9 @@ TEST(CliSignals, KillNineBetweenTheRenamesIsDetectedAndCleanedUp) {
   const fs::path mesh = dir / "pair.mesh";
   ASSERT_EQ(hot("optimize --domain disk --vertices 300 --seed 1 -q -o " + mesh.string()).exit_code, 0);
   const std::string old_mesh = slurp(mesh);
-  const pid_t pid = spawn_hot({"optimize", "--domain", "disk", "--vertices", "300", "--seed", "2", "-q", "-o",
-                               mesh.string()},
-                              {{"HOT_TEST_COMMIT_PAUSE_MS", "400"}});
+  const pid_t pid =
+      spawn_hot({"optimize", "--domain", "disk", "--vertices", "300", "--seed", "2", "-q", "-o", mesh.string()},
+                {{"HOT_TEST_COMMIT_PAUSE_MS", "400"}});
   // the .sol is renamed first, after one pause; the mesh after a second one: kill between them
   const auto t0 = std::chrono::steady_clock::now();
   while (!has_temporary(dir) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30))
@@ -481,7 +492,8 @@ TEST(CliInvalidMeshes, InvertedDuplicatedAndFoldedSimplicesAreFlaggedOrRefused) 
 // Issue 14: a vertex count that cannot fit in memory is refused at once with the estimate, not run until the
 // kernel kills it.
 TEST(CliHostileSizes, VertexCountsBeyondTheMachinesMemoryAreRefusedWithTheEstimate) {
-  for (const char* cmd : {"optimize --domain ball --vertices 100000000 -q -o ", "triangulate --domain ball --vertices 2000000000 -o "}) {
+  for (const char* cmd :
+       {"optimize --domain ball --vertices 100000000 -q -o ", "triangulate --domain ball --vertices 2000000000 -o "}) {
     const auto t0 = std::chrono::steady_clock::now();
     const Result r = hot(std::string(cmd) + (scratch() / "huge.mesh").string());
     EXPECT_EQ(r.exit_code, 1) << cmd;
@@ -491,7 +503,6 @@ TEST(CliHostileSizes, VertexCountsBeyondTheMachinesMemoryAreRefusedWithTheEstima
     EXPECT_FALSE(fs::exists(scratch() / "huge.mesh"));
   }
 }
-
 
 namespace {
 
@@ -513,7 +524,10 @@ TEST(CliTriangulate, NonConvexDomainIsMeshedInsideOnly) {
   // the annulus [-2,2]^2 minus [-1,1]^2: area 12 (the hull's triangulation covered the hole: 16)
   const fs::path mesh = scratch() / "annulus_tri.mesh", rep = scratch() / "annulus_tri.json";
   const std::string domain = std::string(HOT_SOURCE_DIR) + "/tests/data/domains/annulus.poly";
-  ASSERT_EQ(hot("triangulate -q --domain " + domain + " --vertices 300 -o " + mesh.string() + " --report " + rep.string()).exit_code, 0);
+  ASSERT_EQ(
+      hot("triangulate -q --domain " + domain + " --vertices 300 -o " + mesh.string() + " --report " + rep.string())
+          .exit_code,
+      0);
   const nlohmann::json j = nlohmann::json::parse(slurp(rep));
   EXPECT_NEAR(j["volume"].get<double>(), 12.0, 1e-9);
   EXPECT_EQ(j["inverted"], 0);
@@ -591,8 +605,9 @@ TEST(CliFeatures, SurfaceFeaturesByAngleOrByPolylineFile) {
   expect_clean_failure(hot("optimize --domain " + cube.string() + " --features " + off.string() + " -o " +
                            (scratch() / "x.mesh").string()),
                        {"off.polylines.txt", "2", "away from the surface"});
-  expect_clean_failure(hot("optimize --domain box --features " + lines.string() + " -o " + (scratch() / "x.mesh").string()),
-                       {"--features", "surface domains"});
+  expect_clean_failure(
+      hot("optimize --domain box --features " + lines.string() + " -o " + (scratch() / "x.mesh").string()),
+      {"--features", "surface domains"});
   const fs::path bad = write("bad.polylines.txt", "3 -1 -1 -1 1 -1 -1\n");
   expect_clean_failure(hot("optimize --domain " + cube.string() + " --features " + bad.string() + " -o " +
                            (scratch() / "x.mesh").string()),
@@ -615,8 +630,11 @@ TEST(CliSizing, GradedDiskFollowsTheFieldAndTheFieldSetsTheCount) {
   const nlohmann::json u = optimize_report("--domain square --size 0.1", "uniform_square");
   EXPECT_NEAR(u["vertices"].get<double>(), 4 / (std::sqrt(3.0) / 2 * 0.01) + 8 / 0.1, 60.0);
   // triangulate samples at the density too
-  EXPECT_EQ(hot("triangulate -q --domain disk --size " + field + " -o " + (scratch() / "graded_tri.mesh").string()).exit_code, 0);
+  EXPECT_EQ(
+      hot("triangulate -q --domain disk --size " + field + " -o " + (scratch() / "graded_tri.mesh").string()).exit_code,
+      0);
   // errors: a syntax error with its column, a non-positive size
-  expect_clean_failure(hot("optimize --domain disk --size '0.1 +* x' -o " + (scratch() / "x.mesh").string()), {"column"});
+  expect_clean_failure(hot("optimize --domain disk --size '0.1 +* x' -o " + (scratch() / "x.mesh").string()),
+                       {"column"});
   expect_clean_failure(hot("optimize --domain disk --size -1 -o " + (scratch() / "x.mesh").string()), {"size"});
 }

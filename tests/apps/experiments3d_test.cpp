@@ -92,8 +92,9 @@ TEST(Mesh3Output, RejectsMissingOrMalformedOutput) {
   EXPECT_THROW(parse_mesh3_output("usage: hot_mesh3 ...\n"), hot::Error);
   EXPECT_THROW(parse_mesh3_output("{\"vertices\": 485, \"tetrahedra\": \n"), hot::Error);
   EXPECT_THROW(parse_mesh3_output("{\"vertices\": 485, \"tetrahedra\": 2113, \"seconds_mesh\": 0.1}\n"), hot::Error);
-  EXPECT_THROW(parse_mesh3_output("{\"vertices\": \"many\", \"tetrahedra\": 1, \"seconds_mesh\": 0, \"seconds_optimize\": 0}"),
-               hot::Error);
+  EXPECT_THROW(
+      parse_mesh3_output("{\"vertices\": \"many\", \"tetrahedra\": 1, \"seconds_mesh\": 0, \"seconds_optimize\": 0}"),
+      hot::Error);
 }
 
 TEST(Mesh3Output, ArgumentsPassedAsTheyAre) {
@@ -131,9 +132,9 @@ TEST(TetQuality, CornerAndRegularTetrahedra) {
   // Column order is the documented one.
   std::vector<std::string> keys;
   for (const auto& [k, v] : row.items()) keys.push_back(k);
-  const std::vector<std::string> expected = {"vertices",          "tetrahedra",   "outcentered",  "outcentered_interior",
-                                             "negative_dual_edges", "min_dual_edge", "far_circumcenters",
-                                             "min_dihedral",      "max_dihedral", "slivers"};
+  const std::vector<std::string> expected = {
+      "vertices",      "tetrahedra",        "outcentered",  "outcentered_interior", "negative_dual_edges",
+      "min_dual_edge", "far_circumcenters", "min_dihedral", "max_dihedral",         "slivers"};
   EXPECT_EQ(keys, expected);
 
   nlohmann::ordered_json reg;
@@ -149,7 +150,8 @@ double min_barycentric_of_circumcenter(const double* p) {
   double A[3][3], b[3];
   for (int a = 1; a < 4; ++a) {
     double n0 = 0, na = 0;
-    for (int c = 0; c < 3; ++c) A[a - 1][c] = 2 * (p[3 * a + c] - p[c]), n0 += p[c] * p[c], na += p[3 * a + c] * p[3 * a + c];
+    for (int c = 0; c < 3; ++c)
+      A[a - 1][c] = 2 * (p[3 * a + c] - p[c]), n0 += p[c] * p[c], na += p[3 * a + c] * p[3 * a + c];
     b[a - 1] = na - n0;
   }
   auto det3 = [](const double M[3][3]) {

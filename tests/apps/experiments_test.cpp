@@ -187,8 +187,8 @@ TEST(Plot, LinearAxesAndBarChart) {
   const std::string line = plot::line_plot_svg({plot::Series{"s", {0, 1, 2}, {-1, 0.5, 3}}});
   EXPECT_TRUE(well_formed(line));
   EXPECT_NE(line.find(">0<"), std::string::npos);
-  const std::string bars = plot::bar_chart_svg({"a", "b", "c"}, {plot::Series{"one", {}, {1, 2, NAN}},
-                                                                 plot::Series{"two", {}, {3, 0.5, 4}}});
+  const std::string bars = plot::bar_chart_svg(
+      {"a", "b", "c"}, {plot::Series{"one", {}, {1, 2, NAN}}, plot::Series{"two", {}, {3, 0.5, 4}}});
   EXPECT_TRUE(well_formed(bars));
   EXPECT_EQ(count(bars, "<title>"), 5);  // one per finite value
   EXPECT_THROW(plot::bar_chart_svg({}, {}), Error);
@@ -204,7 +204,8 @@ TEST(Experiments, LaplaceQuickHotBeatsCvtAndWritesPlots) {
   ASSERT_FALSE(r.rows.empty());
   std::map<std::string, std::map<int, double>> err;
   for (const auto& row : r.rows)
-    if (row["l2_error"].is_number()) err[row["method"].get<std::string>()][row["vertices"].get<int>()] = row["l2_error"];
+    if (row["l2_error"].is_number())
+      err[row["method"].get<std::string>()][row["vertices"].get<int>()] = row["l2_error"];
   ASSERT_EQ(err["cvt"].size(), err["hot22-wx"].size());
   for (const auto& [n, e] : err["cvt"]) {
     ASSERT_TRUE(err["hot22-wx"].count(n)) << n;

@@ -100,7 +100,8 @@ Run run_hot(const std::vector<std::string>& args, const fs::path& dir, const std
   std::string asan_options;
   if (kAsan) {
     const char* old = std::getenv("ASAN_OPTIONS");
-    asan_options = std::string(old ? old : "") + (old && *old ? ":" : "") + "hard_rss_limit_mb=" + std::to_string(kMaxRssMb);
+    asan_options =
+        std::string(old ? old : "") + (old && *old ? ":" : "") + "hard_rss_limit_mb=" + std::to_string(kMaxRssMb);
   }
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -200,7 +201,8 @@ std::string check(const Case& c, const Run& r, const fs::path& dir, const std::s
     const auto it = c.files.find(name);
     const long lines = it == c.files.end() ? 0 : count_lines(it->second);
     if (line > std::max(lines, 1L))
-      return where + "line " + std::to_string(line) + " beyond the file's " + std::to_string(lines) + " lines: " + r.err;
+      return where + "line " + std::to_string(line) + " beyond the file's " + std::to_string(lines) +
+             " lines: " + r.err;
   }
   std::error_code ec;
   if (command == "convert" && !fs::is_empty(dir / "out", ec))
@@ -304,9 +306,10 @@ std::string insert_line(const std::string& text, size_t before, const std::strin
   return join(lines);
 }
 
-const std::vector<std::string> kHugeCounts = {"2147483647", "2147483648", "500000000", "-1",
-                                              "99999999999999999999", "1.5", "1e3", "x"};
-const std::vector<std::string> kBadNumbers = {"nan", "NaN", "-nan", "inf", "-inf", "Infinity", "1e999", "-1e400", "0x1p99999", "1,5", "z"};
+const std::vector<std::string> kHugeCounts = {"2147483647",           "2147483648", "500000000", "-1",
+                                              "99999999999999999999", "1.5",        "1e3",       "x"};
+const std::vector<std::string> kBadNumbers = {"nan",   "NaN",    "-nan",      "inf", "-inf", "Infinity",
+                                              "1e999", "-1e400", "0x1p99999", "1,5", "z"};
 const std::vector<std::string> kBadIndicesCommon = {"-1", "2147483648", "9223372036854775808", "x", "1.5", "1e1"};
 
 // A base: one valid input (and its siblings) read from tests/data/io/.
@@ -346,8 +349,8 @@ void add_truncations(std::vector<Case>& cases, const Base& b, const std::string&
     const std::string& l = lines[k];
     if (data_line(k) && l.size() >= 2) {
       // in the middle of the line, at a token boundary or inside one
-      cases.push_back(variant(b, "cut inside line " + std::to_string(k + 1), file, join(lines, k) + l.substr(0, l.size() / 2),
-                              kAnyLine));
+      cases.push_back(variant(b, "cut inside line " + std::to_string(k + 1), file,
+                              join(lines, k) + l.substr(0, l.size() / 2), kAnyLine));
     }
   }
 }
@@ -436,8 +439,8 @@ void add_medit_cases(std::vector<Case>& cases, const std::string& mesh, const st
   {
     std::vector<std::string> t = tokens(lines[vs.first]);
     cases.push_back(variant(b, "vertex with one value", mesh, replace_line(text, vs.first, t[0]), long(vs.first + 1)));
-    cases.push_back(variant(b, "vertex with too many values", mesh, replace_line(text, vs.first, lines[vs.first] + " 0 0"),
-                            long(vs.first + 1)));
+    cases.push_back(variant(b, "vertex with too many values", mesh,
+                            replace_line(text, vs.first, lines[vs.first] + " 0 0"), long(vs.first + 1)));
   }
 
   // Bad indices, on every element and every corner of the first one.
@@ -449,8 +452,8 @@ void add_medit_cases(std::vector<Case>& cases, const std::string& mesh, const st
   for (size_t e = 0; e < es.entries; ++e)
     for (const auto& v : bad)
       if (e == 0 || v == "0" || v == std::to_string(n + 1))
-        cases.push_back(variant(b, elements + " index " + v, mesh, replace_token(text, es.first + e, size_t(per - 1), v),
-                                long(es.first + e + 1)));
+        cases.push_back(variant(b, elements + " index " + v, mesh,
+                                replace_token(text, es.first + e, size_t(per - 1), v), long(es.first + e + 1)));
   for (int a = 0; a < per; ++a)
     cases.push_back(variant(b, elements + " corner " + std::to_string(a) + " = n + 1", mesh,
                             replace_token(text, es.first, size_t(a), std::to_string(n + 1)), long(es.first + 1)));
@@ -458,9 +461,10 @@ void add_medit_cases(std::vector<Case>& cases, const std::string& mesh, const st
   {
     std::vector<std::string> t = tokens(lines[es.first]);
     cases.push_back(variant(b, "element with a corner missing", mesh,
-                            replace_line(text, es.first, untokens({t.begin(), t.begin() + per - 1})), long(es.first + 1)));
-    cases.push_back(variant(b, "element with extra values", mesh, replace_line(text, es.first, lines[es.first] + " 1 1"),
+                            replace_line(text, es.first, untokens({t.begin(), t.begin() + per - 1})),
                             long(es.first + 1)));
+    cases.push_back(variant(b, "element with extra values", mesh,
+                            replace_line(text, es.first, lines[es.first] + " 1 1"), long(es.first + 1)));
   }
   // Other headers.
   for (size_t k = 0; k < lines.size(); ++k)
@@ -468,7 +472,8 @@ void add_medit_cases(std::vector<Case>& cases, const std::string& mesh, const st
       for (const char* d : {"Dimension 4", "Dimension -1", "Dimension x"})
         cases.push_back(variant(b, d, mesh, replace_line(text, k, d), long(k + 1)));
   if (dim == 2)
-    cases.push_back(variant(b, "tetrahedra in 2D", mesh, insert_line(text, lines.size() - 1, "Tetrahedra\n1\n1 2 3 4 0")));
+    cases.push_back(
+        variant(b, "tetrahedra in 2D", mesh, insert_line(text, lines.size() - 1, "Tetrahedra\n1\n1 2 3 4 0")));
 
   // The sibling .sol: every truncation, counts, NaN / Inf weights, types.
   const std::string sol_text = b.files.at(sol);
@@ -482,13 +487,15 @@ void add_medit_cases(std::vector<Case>& cases, const std::string& mesh, const st
       cases, b, sol, [&](size_t k) { return k >= ss.first + ss.entries; },
       [&](size_t k) { return k >= ss.first && k + 1 < ss.first + ss.entries; });
   for (const auto& v : kHugeCounts)
-    cases.push_back(variant(b, "SolAtVertices count " + v, sol, replace_token(sol_text, ss.count_line, 0, v), long(ss.count_line + 1)));
+    cases.push_back(variant(b, "SolAtVertices count " + v, sol, replace_token(sol_text, ss.count_line, 0, v),
+                            long(ss.count_line + 1)));
   for (int delta : {-1, 1})
     cases.push_back(variant(b, "SolAtVertices count off by " + std::to_string(delta), sol,
                             replace_token(sol_text, ss.count_line, 0, std::to_string(long(ss.entries) + delta)),
                             long(ss.count_line + 1)));
   for (size_t i = 0; i < ss.entries; ++i)
-    cases.push_back(variant(b, "nan weight", sol, replace_token(sol_text, ss.first + i, 0, i % 2 ? "-inf" : "nan"), long(ss.first + i + 1)));
+    cases.push_back(variant(b, "nan weight", sol, replace_token(sol_text, ss.first + i, 0, i % 2 ? "-inf" : "nan"),
+                            long(ss.first + i + 1)));
   for (const auto& v : kBadNumbers)
     cases.push_back(variant(b, "weight " + v, sol, replace_token(sol_text, ss.first, 0, v), long(ss.first + 1)));
   for (const char* types : {"1 2", "2 1 1", "0 1", "-1 1"})
@@ -511,14 +518,17 @@ TEST(HostileInput, Off) {
   const std::vector<std::string> lines = split_lines(text);
   const int n = std::stoi(tokens(lines[1])[0]), m = std::stoi(tokens(lines[1])[1]);
   std::vector<Case> cases;
-  add_truncations(cases, b, f, [](size_t) { return false; }, [](size_t k) { return k >= 1; });
+  add_truncations(
+      cases, b, f, [](size_t) { return false; }, [](size_t k) { return k >= 1; });
   for (int which = 0; which < 2; ++which) {
-    for (const auto& v : kHugeCounts) cases.push_back(variant(b, "count " + v, f, replace_token(text, 1, size_t(which), v), 2));
+    for (const auto& v : kHugeCounts)
+      cases.push_back(variant(b, "count " + v, f, replace_token(text, 1, size_t(which), v), 2));
     for (int delta : {-1, 1})
       cases.push_back(variant(b, "count off by " + std::to_string(delta), f,
                               replace_token(text, 1, size_t(which), std::to_string((which ? m : n) + delta))));
   }
-  for (int i = 0; i < n; ++i) cases.push_back(variant(b, "nan coordinate", f, replace_token(text, size_t(2 + i), 2, "nan"), 3 + i));
+  for (int i = 0; i < n; ++i)
+    cases.push_back(variant(b, "nan coordinate", f, replace_token(text, size_t(2 + i), 2, "nan"), 3 + i));
   for (const auto& v : kBadNumbers) cases.push_back(variant(b, "coordinate " + v, f, replace_token(text, 2, 0, v), 3));
   cases.push_back(variant(b, "vertex with 2 coordinates", f, replace_line(text, 2, "0 0"), 3));
   std::vector<std::string> bad = kBadIndicesCommon;
@@ -552,13 +562,18 @@ TEST(HostileInput, Obj) {
   const int n = int(v_lines.size());
   std::vector<Case> cases;
   // No counts: every cut at a line end is a valid, smaller OBJ; a cut inside a v or f line is not.
-  add_truncations(cases, b, f, [](size_t) { return true; }, [&](size_t k) { return kind(k) == "v" || kind(k) == "f"; });
-  for (size_t k : v_lines) cases.push_back(variant(b, "nan coordinate", f, replace_token(text, k, 3, "nan"), long(k + 1)));
-  for (const auto& v : kBadNumbers) cases.push_back(variant(b, "coordinate " + v, f, replace_token(text, v_lines[0], 1, v), long(v_lines[0] + 1)));
-  cases.push_back(variant(b, "vertex with 2 coordinates", f, replace_line(text, v_lines[0], "v 0 0"), long(v_lines[0] + 1)));
+  add_truncations(
+      cases, b, f, [](size_t) { return true; }, [&](size_t k) { return kind(k) == "v" || kind(k) == "f"; });
+  for (size_t k : v_lines)
+    cases.push_back(variant(b, "nan coordinate", f, replace_token(text, k, 3, "nan"), long(k + 1)));
+  for (const auto& v : kBadNumbers)
+    cases.push_back(variant(b, "coordinate " + v, f, replace_token(text, v_lines[0], 1, v), long(v_lines[0] + 1)));
+  cases.push_back(
+      variant(b, "vertex with 2 coordinates", f, replace_line(text, v_lines[0], "v 0 0"), long(v_lines[0] + 1)));
   // (-1 is the last vertex defined so far: a valid OBJ index)
-  std::vector<std::string> bad = {"2147483648", "9223372036854775808", "x", "1.5", "1e1", "0", std::to_string(n + 1),
-                                  std::to_string(-n - 1), "-9223372036854775808"};
+  std::vector<std::string> bad = {
+      "2147483648",           "9223372036854775808", "x", "1.5", "1e1", "0", std::to_string(n + 1),
+      std::to_string(-n - 1), "-9223372036854775808"};
   for (size_t k : f_lines)
     for (const auto& v : bad) {
       std::vector<std::string> t = tokens(lines[k]);
@@ -567,10 +582,11 @@ TEST(HostileInput, Obj) {
       cases.push_back(variant(b, "index '" + t[1] + "'", f, replace_line(text, k, untokens(t)), long(k + 1)));
     }
   cases.push_back(variant(b, "no v line", f, "a text file, not an OBJ\nvt 0 0\n", kNoLine));
-  cases.push_back(variant(b, "binary garbage", f, std::string("\x7f\x45\x4c\x46\x02\x01\x01\0\0\0", 10) + std::string(200, '\x90'),
-                          kNoLine));
+  cases.push_back(variant(b, "binary garbage", f,
+                          std::string("\x7f\x45\x4c\x46\x02\x01\x01\0\0\0", 10) + std::string(200, '\x90'), kNoLine));
   cases.push_back(variant(b, "face with 2 corners", f, replace_line(text, f_lines[0], "f 1 2"), long(f_lines[0] + 1)));
-  cases.push_back(variant(b, "face with 4 corners", f, replace_line(text, f_lines[0], "f 1 2 3 4"), long(f_lines[0] + 1)));
+  cases.push_back(
+      variant(b, "face with 4 corners", f, replace_line(text, f_lines[0], "f 1 2 3 4"), long(f_lines[0] + 1)));
   run_cases("obj", cases);
 }
 
@@ -590,27 +606,35 @@ TEST(HostileInput, PlyAscii) {
   const int n = std::stoi(tokens(lines[vertex_line])[2]), m = std::stoi(tokens(lines[face_line])[2]);
   const size_t first_vertex = end_header + 1, first_face = first_vertex + size_t(n);
   std::vector<Case> cases;
-  add_truncations(cases, b, f, [](size_t) { return false; }, [&](size_t k) { return k > end_header; });
+  add_truncations(
+      cases, b, f, [](size_t) { return false; }, [&](size_t k) { return k > end_header; });
   for (size_t line : {vertex_line, face_line}) {
-    for (const auto& v : kHugeCounts) cases.push_back(variant(b, "count " + v, f, replace_token(text, line, 2, v), long(line + 1)));
+    for (const auto& v : kHugeCounts)
+      cases.push_back(variant(b, "count " + v, f, replace_token(text, line, 2, v), long(line + 1)));
     for (int delta : {-1, 1})
       cases.push_back(variant(b, "count off by " + std::to_string(delta), f,
                               replace_token(text, line, 2, std::to_string((line == vertex_line ? n : m) + delta))));
   }
   for (int i = 0; i < n; ++i)
-    cases.push_back(variant(b, "nan coordinate", f, replace_token(text, first_vertex + size_t(i), 2, "nan"), long(first_vertex + size_t(i) + 1)));
-  for (const auto& v : kBadNumbers) cases.push_back(variant(b, "coordinate " + v, f, replace_token(text, first_vertex, 0, v), long(first_vertex + 1)));
+    cases.push_back(variant(b, "nan coordinate", f, replace_token(text, first_vertex + size_t(i), 2, "nan"),
+                            long(first_vertex + size_t(i) + 1)));
+  for (const auto& v : kBadNumbers)
+    cases.push_back(variant(b, "coordinate " + v, f, replace_token(text, first_vertex, 0, v), long(first_vertex + 1)));
   std::vector<std::string> bad = kBadIndicesCommon;
   bad.push_back(std::to_string(n));
   for (int e = 0; e < m; ++e)
     for (const auto& v : bad)
       if (e == 0 || v == std::to_string(n))
-        cases.push_back(variant(b, "index " + v, f, replace_token(text, first_face + size_t(e), 3, v), long(first_face + size_t(e) + 1)));
+        cases.push_back(variant(b, "index " + v, f, replace_token(text, first_face + size_t(e), 3, v),
+                                long(first_face + size_t(e) + 1)));
   for (const char* k : {"4", "2", "0", "-1", "99999999999999999999", "9223372036854775807"})
-    cases.push_back(variant(b, std::string("face size ") + k, f, replace_token(text, first_face, 0, k), long(first_face + 1)));
+    cases.push_back(
+        variant(b, std::string("face size ") + k, f, replace_token(text, first_face, 0, k), long(first_face + 1)));
   cases.push_back(variant(b, "trailing values", f, text + "0 1\n", long(lines.size() + 1)));
-  cases.push_back(variant(b, "no x", f, replace_line(text, vertex_line + 1, "property float w"), long(vertex_line + 1)));
-  cases.push_back(variant(b, "float indices", f, replace_line(text, face_line + 1, "property list uchar float vertex_indices"),
+  cases.push_back(
+      variant(b, "no x", f, replace_line(text, vertex_line + 1, "property float w"), long(vertex_line + 1)));
+  cases.push_back(variant(b, "float indices", f,
+                          replace_line(text, face_line + 1, "property list uchar float vertex_indices"),
                           long(face_line + 1)));
   cases.push_back(variant(b, "bad format", f, replace_line(text, 1, "format ascii 2.0"), 2));
   cases.push_back(variant(b, "middle endian", f, replace_line(text, 1, "format binary_middle_endian 1.0"), 2));
@@ -652,7 +676,8 @@ TEST(HostileInput, PlyBinary) {
     for (size_t k = 0; k < header_lines.size(); ++k)
       cases.push_back(variant(b, "cut after header line " + std::to_string(k), f, join(header_lines, k)));
     for (size_t cut = 0; cut < p.body.size(); cut += 5)
-      cases.push_back(variant(b, "cut at body byte " + std::to_string(cut), f, p.header + p.body.substr(0, cut), kNoLine));
+      cases.push_back(
+          variant(b, "cut at body byte " + std::to_string(cut), f, p.header + p.body.substr(0, cut), kNoLine));
     cases.push_back(variant(b, "one byte too many", f, bytes + "\n", kNoLine));
     size_t vertex_line = 0;
     for (size_t k = 0; k < header_lines.size(); ++k)
@@ -667,13 +692,15 @@ TEST(HostileInput, PlyBinary) {
       for (double v : bad_doubles) {
         std::string body = p.body;
         body.replace(i * vertex_size + 8 * (i % 3), 8, encode(v, p.big));
-        cases.push_back(variant(b, "non-finite coordinate of vertex " + std::to_string(i), f, p.header + body, kNoLine));
+        cases.push_back(
+            variant(b, "non-finite coordinate of vertex " + std::to_string(i), f, p.header + body, kNoLine));
       }
     for (size_t e = 0; e < m; ++e)
       for (int32_t v : {-1, int32_t(n), INT32_MAX, INT32_MIN}) {
         std::string body = p.body;
         body.replace(n * vertex_size + e * face_size + 1 + 4 * (e % 3), 4, encode(v, p.big));
-        cases.push_back(variant(b, "index " + std::to_string(v) + " in face " + std::to_string(e), f, p.header + body, kNoLine));
+        cases.push_back(
+            variant(b, "index " + std::to_string(v) + " in face " + std::to_string(e), f, p.header + body, kNoLine));
       }
     for (unsigned char k : {0, 2, 4, 255}) {
       std::string body = p.body;
@@ -695,9 +722,13 @@ TEST(HostileInput, StlAscii) {
     if (lines[k].rfind("vertex", 0) == 0) vertex_lines.push_back(k);
   std::vector<Case> cases;
   // (a cut inside the last line, "endsolid NAME", may only shorten the name)
-  add_truncations(cases, b, f, [](size_t) { return false; }, [&](size_t k) { return k > 0 && k + 1 < lines.size(); });
-  for (size_t k : vertex_lines) cases.push_back(variant(b, "nan coordinate", f, replace_token(text, k, 3, "nan"), long(k + 1)));
-  for (const auto& v : kBadNumbers) cases.push_back(variant(b, "coordinate " + v, f, replace_token(text, vertex_lines[0], 1, v), long(vertex_lines[0] + 1)));
+  add_truncations(
+      cases, b, f, [](size_t) { return false; }, [&](size_t k) { return k > 0 && k + 1 < lines.size(); });
+  for (size_t k : vertex_lines)
+    cases.push_back(variant(b, "nan coordinate", f, replace_token(text, k, 3, "nan"), long(k + 1)));
+  for (const auto& v : kBadNumbers)
+    cases.push_back(
+        variant(b, "coordinate " + v, f, replace_token(text, vertex_lines[0], 1, v), long(vertex_lines[0] + 1)));
   cases.push_back(variant(b, "vertex with 2 coordinates", f, replace_line(text, vertex_lines[0], "vertex 0 0")));
   cases.push_back(variant(b, "facet with 2 vertices", f, remove_line(text, vertex_lines[0])));
   cases.push_back(variant(b, "facet with 4 vertices", f, insert_line(text, vertex_lines[0], lines[vertex_lines[0]]),
@@ -714,7 +745,8 @@ TEST(HostileInput, StlBinary) {
   std::vector<Case> cases;
   for (size_t cut = 0; cut < bytes.size(); cut += 5)
     if (cut > 0) cases.push_back(variant(b, "cut at byte " + std::to_string(cut), f, bytes.substr(0, cut), kNoLine));
-  for (size_t extra : {1, 49, 51}) cases.push_back(variant(b, "extra bytes " + std::to_string(extra), f, bytes + std::string(extra, '\0'), kNoLine));
+  for (size_t extra : {1, 49, 51})
+    cases.push_back(variant(b, "extra bytes " + std::to_string(extra), f, bytes + std::string(extra, '\0'), kNoLine));
   for (uint32_t count : {0u, 3u, 5u, 500000000u, 0x7fffffffu, 0xffffffffu}) {
     std::string s = bytes;
     s.replace(80, 4, encode(count, false));
@@ -750,32 +782,42 @@ void add_msh_ascii_cases(std::vector<Case>& cases, const std::string& name) {
   ASSERT_NE(nodes, std::string::npos);
   ASSERT_NE(end_nodes, std::string::npos);
   // a cut right after a section's end (from $EndNodes on: a point set, then a mesh) leaves a valid file
-  add_truncations(cases, b, f, [&](size_t k) { return k > end_nodes && lines[k - 1].rfind("$End", 0) == 0; },
-                  [&](size_t k) { return k > nodes; });
+  add_truncations(
+      cases, b, f, [&](size_t k) { return k > end_nodes && lines[k - 1].rfind("$End", 0) == 0; },
+      [&](size_t k) { return k > nodes; });
   // the node and element counts (2.2: the line after the section; 4.1: its first two tokens)
   for (size_t section : {nodes, elements})
     for (size_t token : v4 ? std::vector<size_t>{0, 1} : std::vector<size_t>{0})
-      for (const auto& v : kHugeCounts) cases.push_back(variant(b, "count " + v, f, replace_token(text, section + 1, token, v), long(section + 2)));
+      for (const auto& v : kHugeCounts)
+        cases.push_back(variant(b, "count " + v, f, replace_token(text, section + 1, token, v), long(section + 2)));
   // a coordinate and a node tag of an element
   const size_t first_coordinate = v4 ? nodes + 3 + size_t(std::stoi(tokens(lines[nodes + 2])[3])) : nodes + 2;
   const size_t coordinate_token = v4 ? 0 : 1;
   for (const auto& v : kBadNumbers)
-    cases.push_back(variant(b, "coordinate " + v, f, replace_token(text, first_coordinate, coordinate_token, v), long(first_coordinate + 1)));
+    cases.push_back(variant(b, "coordinate " + v, f, replace_token(text, first_coordinate, coordinate_token, v),
+                            long(first_coordinate + 1)));
   const size_t first_element = v4 ? elements + 3 : elements + 2;
   const size_t node_token = tokens(lines[first_element]).size() - 1;
   for (const char* v : {"-1", "0", "999999", "9223372036854775808", "x", "1.5"})
-    cases.push_back(variant(b, std::string("element node tag ") + v, f, replace_token(text, first_element, node_token, v)));
+    cases.push_back(
+        variant(b, std::string("element node tag ") + v, f, replace_token(text, first_element, node_token, v)));
   if (!v4) {
-    cases.push_back(variant(b, "element type 99", f, replace_token(text, first_element, 1, "99"), long(first_element + 1)));
+    cases.push_back(
+        variant(b, "element type 99", f, replace_token(text, first_element, 1, "99"), long(first_element + 1)));
     cases.push_back(variant(b, "element type 3 (quadrangle)", f, replace_token(text, first_element, 1, "3")));
-    cases.push_back(variant(b, "tag count -1", f, replace_token(text, first_element, 2, "-1"), long(first_element + 1)));
-    cases.push_back(variant(b, "tag count 2147483647", f, replace_token(text, first_element, 2, "2147483647"), long(first_element + 1)));
+    cases.push_back(
+        variant(b, "tag count -1", f, replace_token(text, first_element, 2, "-1"), long(first_element + 1)));
+    cases.push_back(variant(b, "tag count 2147483647", f, replace_token(text, first_element, 2, "2147483647"),
+                            long(first_element + 1)));
   } else {
-    cases.push_back(variant(b, "block element type 99", f, replace_token(text, elements + 2, 2, "99"), long(elements + 3)));
+    cases.push_back(
+        variant(b, "block element type 99", f, replace_token(text, elements + 2, 2, "99"), long(elements + 3)));
     cases.push_back(variant(b, "block dimension 7", f, replace_token(text, elements + 2, 0, "7"), long(elements + 3)));
-    cases.push_back(variant(b, "block count huge", f, replace_token(text, elements + 2, 3, "500000000"), long(elements + 3)));
+    cases.push_back(
+        variant(b, "block count huge", f, replace_token(text, elements + 2, 3, "500000000"), long(elements + 3)));
   }
-  cases.push_back(variant(b, "duplicate node tag", f, replace_token(text, v4 ? nodes + 4 : nodes + 3, 0, v4 ? tokens(lines[nodes + 3])[0] : "1")));
+  cases.push_back(variant(b, "duplicate node tag", f,
+                          replace_token(text, v4 ? nodes + 4 : nodes + 3, 0, v4 ? tokens(lines[nodes + 3])[0] : "1")));
   cases.push_back(variant(b, "version 4.0", f, replace_line(text, 1, "4.0 0 8"), 2));
   cases.push_back(variant(b, "version x", f, replace_line(text, 1, "x 0 8"), 2));
   cases.push_back(variant(b, "data size 4", f, replace_line(text, 1, v4 ? "4.1 0 4" : "2.2 0 4"), 2));
@@ -806,21 +848,26 @@ TEST(HostileInput, MshBinary) {
       return false;
     };
     for (size_t cut = 1; cut < bytes.size(); cut += 3)
-      cases.push_back(variant(b, "cut at byte " + std::to_string(cut), f, bytes.substr(0, cut), kAnyLine, ends_a_section(cut)));
+      cases.push_back(
+          variant(b, "cut at byte " + std::to_string(cut), f, bytes.substr(0, cut), kAnyLine, ends_a_section(cut)));
     // every 8-byte (4.1) or 4-byte (2.2) word after $Nodes / $Elements replaced by a huge value or -1
     const bool v4 = bytes.find("4.1 1 8") != std::string::npos;
     for (const char* section : {"$Nodes\n", "$Elements\n", "$Entities\n"}) {
       const size_t at = bytes.find(section);
       if (at == std::string::npos) continue;
-      const size_t start = at + std::strlen(section) + (v4 ? 0 : bytes.find('\n', at + std::strlen(section)) + 1 - (at + std::strlen(section)));
+      const size_t start = at + std::strlen(section) +
+                           (v4 ? 0 : bytes.find('\n', at + std::strlen(section)) + 1 - (at + std::strlen(section)));
       const size_t word = v4 ? 8 : 4;
       for (size_t w = 0; w < 10; ++w)
         for (unsigned long long v : {0x7fffffffull, 0xffffffffull, 0xffffffffffffffffull, 500000000ull}) {
           std::string s = bytes;
           if (start + (w + 1) * word > s.size()) continue;
-          s.replace(start + w * word, word, word == 8 ? encode<unsigned long long>(v, false) : encode<uint32_t>(uint32_t(v), false));
-          cases.push_back(variant(b, std::string(section, std::strlen(section) - 1) + " word " + std::to_string(w) + " = " + std::to_string(v),
-                                  f, s, kAnyLine, true));
+          s.replace(start + w * word, word,
+                    word == 8 ? encode<unsigned long long>(v, false) : encode<uint32_t>(uint32_t(v), false));
+          cases.push_back(variant(
+              b,
+              std::string(section, std::strlen(section) - 1) + " word " + std::to_string(w) + " = " + std::to_string(v),
+              f, s, kAnyLine, true));
         }
     }
     cases.push_back(variant(b, "big-endian marker", f,
@@ -837,7 +884,8 @@ TEST(HostileInput, Vtu) {
     const Base b = base(name);
     const std::string f = b.input, text = b.files.at(f);
     const std::vector<std::string> lines = split_lines(text);
-    add_truncations(cases, b, f, [](size_t) { return false; }, [](size_t) { return true; });
+    add_truncations(
+        cases, b, f, [](size_t) { return false; }, [](size_t) { return true; });
     for (const auto& v : kHugeCounts) {
       std::string s = text;
       const size_t at = s.find("NumberOfPoints=\"") + 16;
@@ -855,7 +903,8 @@ TEST(HostileInput, Vtu) {
       s[i] = s[i] == 'A' ? 'B' : 'A';
       cases.push_back(variant(b, "byte " + std::to_string(i) + " changed", f, s, kAnyLine, true));
     }
-    for (const char* attr : {"header_type=\"UInt64\"", "byte_order=\"LittleEndian\"", "format=\"binary\"", "format=\"ascii\""}) {
+    for (const char* attr :
+         {"header_type=\"UInt64\"", "byte_order=\"LittleEndian\"", "format=\"binary\"", "format=\"ascii\""}) {
       std::string s = text;
       const size_t at = s.find(attr);
       if (at == std::string::npos) continue;
@@ -879,7 +928,8 @@ void add_tetgen_cases(std::vector<Case>& cases, const std::string& node, const s
       const std::vector<std::string> h = tokens(lines[header]);
       const int count = std::stoi(h[0]);
       const int base_index = std::stoi(tokens(lines[header + 1])[0]);
-      add_truncations(cases, b, file, [](size_t) { return false; }, [&](size_t k) { return k >= header; });
+      add_truncations(
+          cases, b, file, [](size_t) { return false; }, [&](size_t k) { return k >= header; });
       // (through the .ele as input, the truncations are enough to show that the faulty file is named; the value
       // mutations are the same code as through the .node)
       if (input == ele) continue;
@@ -887,28 +937,33 @@ void add_tetgen_cases(std::vector<Case>& cases, const std::string& node, const s
         for (const auto& v : kHugeCounts)
           if (token == 0 || v == "-1" || v == "2147483647" || v == "x")
             cases.push_back(variant(b, "header value " + std::to_string(token) + " = " + v, file,
-                                    replace_token(text, header, token, v), v == "2147483647" && token > 0 ? kAnyLine : long(header + 1)));
+                                    replace_token(text, header, token, v),
+                                    v == "2147483647" && token > 0 ? kAnyLine : long(header + 1)));
       for (int delta : {-1, 1})
         cases.push_back(variant(b, "count off by " + std::to_string(delta), file,
                                 replace_token(text, header, 0, std::to_string(count + delta))));
-      cases.push_back(variant(b, "header dimension/nodes 5", file, replace_token(text, header, 1, "5"), long(header + 1)));
+      cases.push_back(
+          variant(b, "header dimension/nodes 5", file, replace_token(text, header, 1, "5"), long(header + 1)));
       cases.push_back(variant(b, "first line with an extra value", file,
                               replace_line(text, header + 1, lines[header + 1] + " 7"), long(header + 2)));
       const std::vector<std::string> first = tokens(lines[header + 1]);
       cases.push_back(variant(b, "first line with a value missing", file,
-                              replace_line(text, header + 1, untokens({first.begin(), first.end() - 1})), long(header + 2)));
+                              replace_line(text, header + 1, untokens({first.begin(), first.end() - 1})),
+                              long(header + 2)));
       cases.push_back(variant(b, "id out of sequence", file, replace_token(text, header + 2, 0, "7"),
                               file == node ? long(header + 3) : kAnyLine, file == ele));
       if (file == node) {
         const int dim = std::stoi(h[1]);
         for (int i = 0; i < count; ++i)
-          cases.push_back(variant(b, "nan coordinate", file, replace_token(text, header + 1 + size_t(i), size_t(dim), "nan"),
+          cases.push_back(variant(b, "nan coordinate", file,
+                                  replace_token(text, header + 1 + size_t(i), size_t(dim), "nan"),
                                   long(header + 2 + size_t(i))));
         for (const auto& v : kBadNumbers)
           cases.push_back(variant(b, "coordinate " + v, file, replace_token(text, header + 1, 1, v), long(header + 2)));
         if (attribute)
           for (const auto& v : kBadNumbers)
-            cases.push_back(variant(b, "weight " + v, file, replace_token(text, header + 1, size_t(dim + 1), v), long(header + 2)));
+            cases.push_back(
+                variant(b, "weight " + v, file, replace_token(text, header + 1, size_t(dim + 1), v), long(header + 2)));
       } else {
         std::vector<std::string> bad = kBadIndicesCommon;
         bad.push_back(std::to_string(base_index - 1));

@@ -109,18 +109,20 @@ TEST(PolygonDomain, SquareWithHoleQueries) {
 
   EXPECT_TRUE(inside(*d, 0.5, 0.5));
   EXPECT_TRUE(inside(*d, 3.5, 2.0));
-  EXPECT_FALSE(inside(*d, 2.0, 2.0));   // in the hole
-  EXPECT_FALSE(inside(*d, 1.5, 2.9));   // in the hole
-  EXPECT_TRUE(inside(*d, 1.0, 2.0));    // on the hole's boundary (closed domain)
-  EXPECT_TRUE(inside(*d, 0.0, 0.0));    // outer corner
-  EXPECT_TRUE(inside(*d, 4.0, 2.0));    // outer edge
+  EXPECT_FALSE(inside(*d, 2.0, 2.0));         // in the hole
+  EXPECT_FALSE(inside(*d, 1.5, 2.9));         // in the hole
+  EXPECT_TRUE(inside(*d, 1.0, 2.0));          // on the hole's boundary (closed domain)
+  EXPECT_TRUE(inside(*d, 0.0, 0.0));          // outer corner
+  EXPECT_TRUE(inside(*d, 4.0, 2.0));          // outer edge
   EXPECT_TRUE(inside(*d, 4.0 + 1e-13, 2.0));  // within the tolerance
   EXPECT_FALSE(inside(*d, 4.0 + 1e-9, 2.0));
   EXPECT_FALSE(inside(*d, -1.0, 2.0));
   EXPECT_FALSE(inside(*d, 2.0, 5.0));
   EXPECT_FALSE(inside(*d, 1.0 + 1e-9, 2.0));  // just inside the hole
 
-  auto near = [](std::array<double, 2> q, double x, double y) { return std::abs(q[0] - x) < 1e-12 && std::abs(q[1] - y) < 1e-12; };
+  auto near = [](std::array<double, 2> q, double x, double y) {
+    return std::abs(q[0] - x) < 1e-12 && std::abs(q[1] - y) < 1e-12;
+  };
   EXPECT_TRUE(near(project2(*d, 0.4, 2.0), 0.0, 2.0));
   EXPECT_TRUE(near(project2(*d, 1.9, 2.0), 1.0, 2.0));  // from inside the hole
   EXPECT_TRUE(near(project2(*d, 2.0, 1.2), 2.0, 1.0));
@@ -170,9 +172,11 @@ TEST(PolygonDomain, Convexity) {
 
 TEST(PolygonDomain, SeveralPiecesAndNestedIsland) {
   // square with a hole holding an island, plus a separate triangle: even-odd area 16 - 4 + 1 + 0.5
-  const auto d = hot::make_polygon_domain(
-      {{0, 0, 4, 0, 4, 4, 0, 4}, {1, 1, 3, 1, 3, 3, 1, 3}, {1.5, 1.5, 2.5, 1.5, 2.5, 2.5, 1.5, 2.5}, {5, 0, 6, 0, 5, 1}},
-      "pieces");
+  const auto d = hot::make_polygon_domain({{0, 0, 4, 0, 4, 4, 0, 4},
+                                           {1, 1, 3, 1, 3, 3, 1, 3},
+                                           {1.5, 1.5, 2.5, 1.5, 2.5, 2.5, 1.5, 2.5},
+                                           {5, 0, 6, 0, 5, 1}},
+                                          "pieces");
   EXPECT_DOUBLE_EQ(d->volume(), 13.5);
   EXPECT_TRUE(inside(*d, 2, 2));
   EXPECT_FALSE(inside(*d, 1.2, 2));
@@ -226,19 +230,39 @@ TEST(PolygonDomain, SampleDomainStaysOutOfTheHoleAndKeepsTheCorners) {
 
 TEST(PolygonDomain, ProgrammaticErrors) {
   expect_error<GeometryError>([] { hot::make_polygon_domain({}, "P"); }, {"P: ", "empty polygon"});
-  expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 1, 0}}, "P"); }, {"P: ", "2 vertices", "at least 3"});
+  expect_error<GeometryError>(
+      [] {
+        hot::make_polygon_domain({{0, 0, 1, 0}}, "P");
+      },
+      {"P: ", "2 vertices", "at least 3"});
   expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 1, 0, 2, 0}}, "P"); }, {"zero area", "collinear"});
-  expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 1, 0, 1, 0, 0, 1}}, "P"); },
-                              {"duplicate consecutive vertices", "vertex 2 and vertex 3", "(1, 0)"});
-  expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 1, 1, 1, 0, 0, 1}}, "bowtie"); },
-                              {"bowtie: ", "self-intersecting"});
+  expect_error<GeometryError>(
+      [] {
+        hot::make_polygon_domain({{0, 0, 1, 0, 1, 0, 0, 1}}, "P");
+      },
+      {"duplicate consecutive vertices", "vertex 2 and vertex 3", "(1, 0)"});
+  expect_error<GeometryError>(
+      [] {
+        hot::make_polygon_domain({{0, 0, 1, 1, 1, 0, 0, 1}}, "bowtie");
+      },
+      {"bowtie: ", "self-intersecting"});
   // a vertex touching another edge, and an edge folding back on the previous one
-  expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 2, 0, 2, 2, 1, 0, 0, 2}}, "P"); }, {"self-intersecting"});
+  expect_error<GeometryError>(
+      [] {
+        hot::make_polygon_domain({{0, 0, 2, 0, 2, 2, 1, 0, 0, 2}}, "P");
+      },
+      {"self-intersecting"});
   expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 2, 0, 1, 0, 1, 1}}, "P"); }, {"self-intersecting"});
-  expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 2, 0, 2, 2, 0, 2}, {1, 1, 3, 1, 3, 3, 1, 3}}, "P"); },
-                              {"loops 1 and 2 cross or touch"});
-  expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 2, 0, 2, 2, 0, 2}, {0, 0, 1, 0.5, 0.5, 1}}, "P"); },
-                              {"loops 1 and 2 cross or touch"});
+  expect_error<GeometryError>(
+      [] {
+        hot::make_polygon_domain({{0, 0, 2, 0, 2, 2, 0, 2}, {1, 1, 3, 1, 3, 3, 1, 3}}, "P");
+      },
+      {"loops 1 and 2 cross or touch"});
+  expect_error<GeometryError>(
+      [] {
+        hot::make_polygon_domain({{0, 0, 2, 0, 2, 2, 0, 2}, {0, 0, 1, 0.5, 0.5, 1}}, "P");
+      },
+      {"loops 1 and 2 cross or touch"});
   expect_error<GeometryError>([] { hot::make_polygon_domain({{0, 0, 1, 0, NAN, 1}}, "P"); }, {"non-finite"});
   // a repeated closing vertex is fine
   EXPECT_DOUBLE_EQ(hot::make_polygon_domain({{0, 0, 1, 0, 1, 1, 0, 1, 0, 0}}, "P")->volume(), 1.0);
@@ -255,9 +279,11 @@ TEST(PolygonDomain, NearlyCollinearButValidTriangleIsAccepted) {
 TEST(PolygonDomain, ManyVerticesStayFast) {
   // a 4096-gon with a 1024-gon hole: the O(n log n + k) sweep and the grid keep this quick
   std::vector<double> outer, inner;
-  for (int i = 0; i < 4096; ++i) outer.insert(outer.end(), {std::cos(2 * std::numbers::pi * i / 4096), std::sin(2 * std::numbers::pi * i / 4096)});
+  for (int i = 0; i < 4096; ++i)
+    outer.insert(outer.end(), {std::cos(2 * std::numbers::pi * i / 4096), std::sin(2 * std::numbers::pi * i / 4096)});
   for (int i = 0; i < 1024; ++i)
-    inner.insert(inner.end(), {0.3 * std::cos(2 * std::numbers::pi * i / 1024), 0.3 * std::sin(2 * std::numbers::pi * i / 1024)});
+    inner.insert(inner.end(),
+                 {0.3 * std::cos(2 * std::numbers::pi * i / 1024), 0.3 * std::sin(2 * std::numbers::pi * i / 1024)});
   const auto d = hot::make_polygon_domain({outer, inner}, "ring");
   EXPECT_NEAR(d->volume(), std::numbers::pi * (1 - 0.09), 1e-5);
   const auto pts = hot::sample_domain(*d, 20000, 2);
@@ -282,31 +308,43 @@ TEST(PolygonDomain, ConstraintsFromAPolylineFile) {
   EXPECT_EQ(p->feature_curves().size(), 8u + 4u);
   // errors: a file line without enough coordinates, a domain with built-in features
   f.curves_file = dir.write("short.txt", "3 0.1 0.1 0.2 0.2 0.3\n");
-  expect_error<InputError>([&] { hot::make_domain("lshape", f); }, {"short.txt:1:", "expected 6 finite coordinates (2 per point), got 5"});
-  expect_error<hot::Error>([&] { hot::make_domain("disk", f); }, {"feature polylines are for surface domains", "polygon domains"});
+  expect_error<InputError>([&] { hot::make_domain("lshape", f); },
+                           {"short.txt:1:", "expected 6 finite coordinates (2 per point), got 5"});
+  expect_error<hot::Error>([&] { hot::make_domain("disk", f); },
+                           {"feature polylines are for surface domains", "polygon domains"});
 }
 
 TEST(PolygonDomain, ConstraintErrors) {
   const std::vector<std::vector<double>> square = {{0, 0, 4, 0, 4, 4, 0, 4}};
   hot::PolygonFeatures outside;
   outside.curves = {{1, 1, 5, 1}};
-  expect_error<GeometryError>([&] { hot::make_polygon_domain(square, "P", {}, outside); }, {"P: ", "feature curve 1", "outside the domain"});
+  expect_error<GeometryError>([&] { hot::make_polygon_domain(square, "P", {}, outside); },
+                              {"P: ", "feature curve 1", "outside the domain"});
   hot::PolygonFeatures crossing;
   crossing.curves = {{1, 1, 3, 3}, {1, 3, 3, 1}};
-  expect_error<GeometryError>([&] { hot::make_polygon_domain(square, "P", {}, crossing); }, {"P: ", "meets", "other than at a shared vertex"});
+  expect_error<GeometryError>([&] { hot::make_polygon_domain(square, "P", {}, crossing); },
+                              {"P: ", "meets", "other than at a shared vertex"});
   hot::PolygonFeatures tee;  // ends in the middle of a side, not at a polygon vertex
   tee.curves = {{2, 2, 2, 0}};
-  expect_error<GeometryError>([&] { hot::make_polygon_domain(square, "P", {}, tee); }, {"P: ", "meets the segment of the boundary"});
+  expect_error<GeometryError>([&] { hot::make_polygon_domain(square, "P", {}, tee); },
+                              {"P: ", "meets the segment of the boundary"});
   hot::PolygonFeatures notch;  // a chord of the L-shape's notch, outside
   notch.curves = {{2, 1, 1, 2}};
-  expect_error<GeometryError>([&] { hot::make_polygon_domain({{0, 0, 2, 0, 2, 1, 1, 1, 1, 2, 0, 2}}, "L", {}, notch); },
-                              {"L: ", "runs outside the domain"});
+  expect_error<GeometryError>(
+      [&] {
+        hot::make_polygon_domain({{0, 0, 2, 0, 2, 1, 1, 1, 1, 2, 0, 2}}, "L", {}, notch);
+      },
+      {"L: ", "runs outside the domain"});
   hot::PolygonFeatures point;
   point.points = {9, 9};
-  expect_error<GeometryError>([&] { hot::make_polygon_domain(square, "P", {}, point); }, {"P: ", "fixed point 1", "outside"});
+  expect_error<GeometryError>([&] { hot::make_polygon_domain(square, "P", {}, point); },
+                              {"P: ", "fixed point 1", "outside"});
   // a closed constraint without corners stays one closed curve
   hot::PolygonFeatures circle;
-  for (int k = 0; k <= 100; ++k) circle.curves.resize(1), circle.curves[0].insert(circle.curves[0].end(), {2 + std::cos(2 * std::numbers::pi * (k % 100) / 100), 2 + std::sin(2 * std::numbers::pi * (k % 100) / 100)});
+  for (int k = 0; k <= 100; ++k)
+    circle.curves.resize(1),
+        circle.curves[0].insert(circle.curves[0].end(), {2 + std::cos(2 * std::numbers::pi * (k % 100) / 100),
+                                                         2 + std::sin(2 * std::numbers::pi * (k % 100) / 100)});
   const auto d = hot::make_polygon_domain(square, "P", {}, circle);
   ASSERT_EQ(d->feature_curves().size(), 1u);
   EXPECT_TRUE(hot::FeatureCurves(2, d->feature_curves()).closed(0));
@@ -362,8 +400,10 @@ Soup merge(Soup a, const Soup& b) {
 
 std::string off_text(const Soup& s) {
   std::string out = "OFF\n" + std::to_string(s.v.size()) + " " + std::to_string(s.f.size()) + " 0\n";
-  for (const auto& p : s.v) out += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
-  for (const auto& t : s.f) out += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+  for (const auto& p : s.v)
+    out += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+  for (const auto& t : s.f)
+    out += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
   return out;
 }
 
@@ -472,7 +512,8 @@ TEST(SampleElimination, ExactCountNoGapsAndRoomForTheFixedPoints) {
   for (int i : kept) pts.insert(pts.end(), {candidates[size_t(2 * i)], candidates[size_t(2 * i + 1)]});
   double closest = 1e300;
   for (size_t i = 0; i < pts.size(); i += 2)
-    for (size_t j = i + 2; j < pts.size(); j += 2) closest = std::min(closest, std::hypot(pts[i] - pts[j], pts[i + 1] - pts[j + 1]));
+    for (size_t j = i + 2; j < pts.size(); j += 2)
+      closest = std::min(closest, std::hypot(pts[i] - pts[j], pts[i + 1] - pts[j + 1]));
   const double gap = largest_gap(pts), random_gap = largest_gap(random);
   // (measured: closest pair 1.45 r_max, largest gap 1.8 r_max against 2.8 r_max for random points; a Python
   // re-implementation of Yuksel's algorithm gives the same)
@@ -482,12 +523,14 @@ TEST(SampleElimination, ExactCountNoGapsAndRoomForTheFixedPoints) {
   // fixed points along y = 0.5 (spaced 2 r_max): the kept candidates keep clear of them
   std::vector<double> fixed;
   for (double x = 0; x <= 1; x += 2 * r_max) fixed.insert(fixed.end(), {x, 0.5});
-  const std::vector<int> around = hot::detail::eliminate_samples(candidates, fixed, 2, keep - int(fixed.size() / 2), r_max);
+  const std::vector<int> around =
+      hot::detail::eliminate_samples(candidates, fixed, 2, keep - int(fixed.size() / 2), r_max);
   ASSERT_EQ(around.size(), size_t(keep) - fixed.size() / 2);
   double to_fixed = 1e300;
   for (int i : around)
     for (size_t k = 0; k < fixed.size(); k += 2)
-      to_fixed = std::min(to_fixed, std::hypot(candidates[size_t(2 * i)] - fixed[k], candidates[size_t(2 * i + 1)] - fixed[k + 1]));
+      to_fixed = std::min(
+          to_fixed, std::hypot(candidates[size_t(2 * i)] - fixed[k], candidates[size_t(2 * i + 1)] - fixed[k + 1]));
   EXPECT_GT(to_fixed, 0.5 * r_max);
   // degenerate asks
   EXPECT_EQ(hot::detail::eliminate_samples(candidates, {}, 2, m + 5, r_max).size(), size_t(m));
@@ -557,7 +600,8 @@ TEST(SurfaceDomain, Errors) {
   fin.v.push_back({0, -3, -3});
   fin.f.push_back({0, 1, 8});  // a third triangle at the edge 0-1: a flap, open at its other two edges
   const std::string fin_path = dir.write("fin.off", off_text(fin));
-  expect_error<GeometryError>([&] { hot::make_domain(fin_path); }, {fin_path + ": the surface is open: 2 boundary edges"});
+  expect_error<GeometryError>([&] { hot::make_domain(fin_path); },
+                              {fin_path + ": the surface is open: 2 boundary edges"});
 
   // two boxes touching along an edge only: the volume's boundary has four triangles at it
   Soup edge = merge(box(0, 1, 0, 1, 0, 1), box(1, 2, 1, 2, 0, 1));
@@ -584,7 +628,8 @@ TEST(SurfaceDomain, Errors) {
   degenerate.v.push_back({0.5, 0, 0});
   degenerate.v.push_back({1, 0, 0});
   degenerate.f.push_back({8, 9, 10});
-  expect_error<GeometryError>([&] { hot::make_surface_domain(to_mesh(degenerate), "deg"); }, {"deg: triangle 12", "zero area"});
+  expect_error<GeometryError>([&] { hot::make_surface_domain(to_mesh(degenerate), "deg"); },
+                              {"deg: triangle 12", "zero area"});
 
   expect_error<InputError>([&] { hot::make_domain(dir.file("missing.off")); }, {"missing.off"});
 }
@@ -609,14 +654,18 @@ TEST(SurfaceDomain, StlSoupIsWelded) {
 TEST(SurfaceDomain, PlyMeditAndBinaryStlCubes) {
   TempDir dir;
   const Soup c = cube(0, 2);
-  std::string ply = "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
-                    "element face 12\nproperty list uchar int vertex_indices\nend_header\n";
-  for (const auto& p : c.v) ply += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
-  for (const auto& t : c.f) ply += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+  std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 12\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& p : c.v)
+    ply += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+  for (const auto& t : c.f)
+    ply += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
   EXPECT_NEAR(hot::make_domain(dir.write("cube.ply", ply))->volume(), 8.0, 1e-12);
 
   std::string medit = "MeshVersionFormatted 2\nDimension 3\nVertices\n8\n";
-  for (const auto& p : c.v) medit += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + " 0\n";
+  for (const auto& p : c.v)
+    medit += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + " 0\n";
   medit += "Triangles\n12\n";
   for (const auto& t : c.f)
     medit += std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + " 0\n";
@@ -645,10 +694,13 @@ TEST(SurfaceDomain, ObjMessagesUseOneBasedVertices) {
   Soup open = cube();
   open.f.pop_back();
   std::string obj;
-  for (const auto& p : open.v) obj += "v " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
-  for (const auto& t : open.f) obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+  for (const auto& p : open.v)
+    obj += "v " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+  for (const auto& t : open.f)
+    obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
   const std::string path = dir.write("open.obj", obj);
-  const std::string msg = expect_error<GeometryError>([&] { hot::make_domain(path); }, {path + ": the surface is open"});
+  const std::string msg =
+      expect_error<GeometryError>([&] { hot::make_domain(path); }, {path + ": the surface is open"});
   // the missing triangle of the cube is (1, 7, 5) 0-based: its edges are reported 1-based
   EXPECT_TRUE(msg.find("vertices 2 and 6") != std::string::npos || msg.find("vertices 2 and 8") != std::string::npos ||
               msg.find("vertices 6 and 8") != std::string::npos)

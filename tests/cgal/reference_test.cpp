@@ -24,7 +24,8 @@ constexpr int kSabotageCount = 0;
 constexpr double kSabotage = 1.0;
 
 // hot::regular_triangulation (CGAL) in the input numbering (no spatial sort), as a hot_test::RegularResult.
-hot_test::RegularResult cgal_regular(int dim, const std::vector<double>& positions, const std::vector<double>& weights) {
+hot_test::RegularResult cgal_regular(int dim, const std::vector<double>& positions,
+                                     const std::vector<double>& weights) {
   hot_test::RegularResult res;
   hot::RegularTriangulation rt = hot::regular_triangulation(dim, positions, weights, /*spatial_sort=*/false);
   res.mesh = std::move(rt.mesh);

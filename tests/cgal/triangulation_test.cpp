@@ -53,8 +53,7 @@ double orient(int dim, const double* a, const double* b, const double* c, const 
   const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
   const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
   const double w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
-  return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
-         u[2] * (v[0] * w[1] - v[1] * w[0]);
+  return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]);
 }
 
 double simplex_orient(const hot::Mesh& m, int s) {
@@ -163,12 +162,12 @@ long euler_characteristic(const RegularTriangulation& rt) {
     const auto nb = [&](const Entry& e) { return rt.neighbors[std::size_t(k) * std::size_t(e.s) + std::size_t(e.a)]; };
     if (j - i == 1) {
       if (nb(all[i]) != -1)
-        return ::testing::AssertionFailure() << "facet of simplex " << all[i].s << " used once but neighbour "
-                                             << nb(all[i]);
+        return ::testing::AssertionFailure()
+               << "facet of simplex " << all[i].s << " used once but neighbour " << nb(all[i]);
     } else if (j - i == 2) {
       if (nb(all[i]) != all[i + 1].s || nb(all[i + 1]) != all[i].s)
-        return ::testing::AssertionFailure() << "shared facet of " << all[i].s << ", " << all[i + 1].s
-                                             << " not recorded as neighbours";
+        return ::testing::AssertionFailure()
+               << "shared facet of " << all[i].s << ", " << all[i + 1].s << " not recorded as neighbours";
     } else {
       return ::testing::AssertionFailure() << "facet shared by " << (j - i) << " simplices";
     }
@@ -223,10 +222,9 @@ long euler_characteristic(const RegularTriangulation& rt) {
       if (std::find(v, v + k, x) != v + k) continue;
       const double px = power(d, c, m.point(x), m.weights[std::size_t(x)]);
       if (px < p0 - tol * (1 + r0 + power(d, c, m.point(x), 0.0)))
-        return ::testing::AssertionFailure() << "vertex " << x << " (hidden: "
-                                             << std::binary_search(rt.hidden.begin(), rt.hidden.end(), x)
-                                             << ") is inside the power sphere of simplex " << s << ": "
-                                             << px << " < " << p0;
+        return ::testing::AssertionFailure()
+               << "vertex " << x << " (hidden: " << std::binary_search(rt.hidden.begin(), rt.hidden.end(), x)
+               << ") is inside the power sphere of simplex " << s << ": " << px << " < " << p0;
     }
   }
   return ::testing::AssertionSuccess();
@@ -238,7 +236,8 @@ double mean_consecutive_distance(int dim, const std::vector<double>& positions) 
   for (std::size_t i = 0; i + 1 < n; ++i) {
     double d2 = 0;
     for (int c = 0; c < dim; ++c) {
-      const double t = positions[std::size_t(dim) * (i + 1) + std::size_t(c)] - positions[std::size_t(dim) * i + std::size_t(c)];
+      const double t =
+          positions[std::size_t(dim) * (i + 1) + std::size_t(c)] - positions[std::size_t(dim) * i + std::size_t(c)];
       d2 += t * t;
     }
     sum += std::sqrt(d2);
@@ -395,7 +394,8 @@ TEST_P(RegularTriangulationDim, ExactDuplicatesAreReportedAsHidden) {
   // smaller weight (the copy must be the hidden one) and of point 20 with a larger weight (the original
   // must be hidden). The weight differences are far below the squared point spacing.
   auto copy_point = [&](int i, double w) {
-    for (int c = 0; c < dim; ++c) p.positions.push_back(original.positions[std::size_t(dim) * std::size_t(i) + std::size_t(c)]);
+    for (int c = 0; c < dim; ++c)
+      p.positions.push_back(original.positions[std::size_t(dim) * std::size_t(i) + std::size_t(c)]);
     p.weights.push_back(w);
   };
   copy_point(3, 0.0);

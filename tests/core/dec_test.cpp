@@ -25,7 +25,8 @@ struct Bundle {
   hot::Mesh mesh;
   hot::Complex cx;
   hot::PrimalDual geom;
-  explicit Bundle(hot::Mesh m) : mesh(std::move(m)), cx(hot::build_complex(mesh)), geom(hot::primal_dual_geometry(mesh, cx)) {}
+  explicit Bundle(hot::Mesh m)
+      : mesh(std::move(m)), cx(hot::build_complex(mesh)), geom(hot::primal_dual_geometry(mesh, cx)) {}
 };
 
 // ---- meshes ---------------------------------------------------------------------------------------------
@@ -59,9 +60,12 @@ hot::Mesh acute_square(int N) {
     size_t ia = 0, ib = 0;
     while (ia + 1 < A.size() || ib + 1 < B.size()) {
       bool take_a;
-      if (ia + 1 >= A.size()) take_a = false;
-      else if (ib + 1 >= B.size()) take_a = true;
-      else take_a = dist(A[ia + 1], B[ib]) <= dist(A[ia], B[ib + 1]);
+      if (ia + 1 >= A.size())
+        take_a = false;
+      else if (ib + 1 >= B.size())
+        take_a = true;
+      else
+        take_a = dist(A[ia + 1], B[ib]) <= dist(A[ia], B[ib + 1]);
       if (take_a) {
         m.simplices.insert(m.simplices.end(), {A[ia], A[ia + 1], B[ib]});
         ++ia;
@@ -421,7 +425,8 @@ Convergence run_convergence(const Problem& pb, Variant v, bool dual) {
     const int m = b.mesh.num_simplices(), nf = b.cx.count(1);
     const std::vector<double> cf = hot::subsimplex_circumcenters(b.mesh, b.cx, 1);
     std::vector<double> fd(static_cast<size_t>(m)), gd(static_cast<size_t>(nf));
-    for (int t = 0; t < m; ++t) fd[size_t(t)] = pb.f(b.geom.circumcenters[size_t(2 * t)], b.geom.circumcenters[size_t(2 * t + 1)]);
+    for (int t = 0; t < m; ++t)
+      fd[size_t(t)] = pb.f(b.geom.circumcenters[size_t(2 * t)], b.geom.circumcenters[size_t(2 * t + 1)]);
     for (int e = 0; e < nf; ++e) gd[size_t(e)] = pb.u(cf[size_t(2 * e)], cf[size_t(2 * e + 1)]);
     const hot::PoissonSolution ds = hot::solve_poisson_dual(b.mesh, b.cx, b.geom, fd, gd);
     EXPECT_TRUE(ds.info.success);
@@ -581,7 +586,8 @@ TEST(Poisson, LaplaceBeltramiOnAClosedSphereWithOnePinnedVertex) {
     }
   }
   const double p = fitted_order(hs, errs);
-  std::printf("  sphere Laplace-Beltrami L2 errors %.3e %.3e %.3e %.3e  order %.3f\n", errs[0], errs[1], errs[2], errs[3], p);
+  std::printf("  sphere Laplace-Beltrami L2 errors %.3e %.3e %.3e %.3e  order %.3f\n", errs[0], errs[1], errs[2],
+              errs[3], p);
   EXPECT_GT(p, 1.8);
 }
 
@@ -610,7 +616,8 @@ TEST(ConditionNumber, SpectraMatchesDenseEigenSolver) {
   const double h = 1.0 / 9;
   hot::Mesh m = acute_square(9);  // ~110 vertices, ~180 triangles
   const Bundle plain(m);
-  expect_condition_matches_dense(hot::primal_dirichlet_system(plain.mesh, plain.cx, plain.geom, {}, {}).A, "primal L_II");
+  expect_condition_matches_dense(hot::primal_dirichlet_system(plain.mesh, plain.cx, plain.geom, {}, {}).A,
+                                 "primal L_II");
   expect_condition_matches_dense(hot::dual_dirichlet_system(plain.mesh, plain.cx, plain.geom, {}, {}).A, "dual S");
   perturb_positions(m, 0.1 * h, rng);
   random_weights(m, 0.1 * h * h, rng);
@@ -623,14 +630,16 @@ TEST(ConditionNumber, SpectraMatchesDenseEigenSolver) {
   perturb_positions(mild, 0.02 * h, rng);
   random_weights(mild, 0.02 * h * h, rng);
   const Bundle mb(mild);
-  expect_condition_matches_dense(hot::dual_dirichlet_system(mb.mesh, mb.cx, mb.geom, {}, {}).A, "dual S, mildly perturbed + weights");
+  expect_condition_matches_dense(hot::dual_dirichlet_system(mb.mesh, mb.cx, mb.geom, {}, {}).A,
+                                 "dual S, mildly perturbed + weights");
   random_weights(m, 4 * h * h, rng);
   const Bundle wild(m);
   expect_condition_matches_dense(hot::primal_dirichlet_system(wild.mesh, wild.cx, wild.geom, {}, {}).A,
                                  "primal L_II, large weights");
   // 3D, and the convenience wrappers (dense path for tiny matrices agrees as well)
   const Bundle cube(kuhn_cube(5));
-  expect_condition_matches_dense(hot::primal_dirichlet_system(cube.mesh, cube.cx, cube.geom, {}, {}).A, "primal L_II 3D");
+  expect_condition_matches_dense(hot::primal_dirichlet_system(cube.mesh, cube.cx, cube.geom, {}, {}).A,
+                                 "primal L_II 3D");
   const hot::ConditionNumber w = hot::primal_laplacian_condition(cube.mesh, cube.cx, cube.geom);
   EXPECT_EQ(w.size, 64);
   // Kuhn grid interior = 7-point stencil: kappa = (1 + cos(pi/N)) / (1 - cos(pi/N)), N = 5
@@ -638,8 +647,8 @@ TEST(ConditionNumber, SpectraMatchesDenseEigenSolver) {
   const Bundle tiny(acute_square(3));
   const hot::ConditionNumber dn = hot::dual_laplacian_condition(tiny.mesh, tiny.cx, tiny.geom);
   EXPECT_EQ(dn.method, "dense");
-  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(
-                                 dense(hot::dual_laplacian(tiny.cx, tiny.geom))).eigenvalues();
+  const Eigen::VectorXd ev =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(dense(hot::dual_laplacian(tiny.cx, tiny.geom))).eigenvalues();
   EXPECT_NEAR(dn.kappa, ev.maxCoeff() / ev.minCoeff(), 1e-9 * dn.kappa);
 }
 
@@ -667,7 +676,8 @@ TEST(Quadrature, GrundmannMollerIsExactUpToItsDegree) {
           }
       // and not exact one degree higher (x^(degree+1))
       double mean = 0;
-      for (int p = 0; p < q.size(); ++p) mean += q.weights[size_t(p)] * std::pow(q.barycentric[size_t(p * (n + 1) + 1)], degree + 1);
+      for (int p = 0; p < q.size(); ++p)
+        mean += q.weights[size_t(p)] * std::pow(q.barycentric[size_t(p * (n + 1) + 1)], degree + 1);
       EXPECT_GT(std::abs(mean - factorial(n) * factorial(degree + 1) / factorial(n + degree + 1)), 1e-8);
     }
 }
@@ -929,7 +939,9 @@ TEST(HodgeStarErrors, AgreeWithMonteCarloOnBodyCentredCubicTetrahedra3D) {
     if (!b.cx.boundary[0][size_t(v)]) {
       EXPECT_NEAR(b.geom.dual_volume[0][size_t(v)], 0.5, 1e-12);  // truncated octahedra
     }
-  const hot::ScalarField f = [](const double* x) { return std::sin(0.9 * x[0]) * std::cos(0.7 * x[1]) + 0.3 * x[2] * x[2]; };
+  const hot::ScalarField f = [](const double* x) {
+    return std::sin(0.9 * x[0]) * std::cos(0.7 * x[1]) + 0.3 * x[2] * x[2];
+  };
   monte_carlo_check(b, f, 1500000, true, rng);
 }
 
@@ -941,20 +953,21 @@ TEST(CircumcenterPlacement, CountsFarCircumcentersOnAHandMadeMesh) {
   hot::Mesh m;
   m.dim = m.ambient_dim = 2;
   m.positions = {0, 0, 1, 0, 0.5, std::sqrt(3.0) / 2,  // equilateral
-                 3, 0, 4, 0, 3, 1,                       // right isosceles
-                 5, 0, 7, 0, 6, 0.2};                    // obtuse
+                 3, 0, 4, 0, 3,   1,                   // right isosceles
+                 5, 0, 7, 0, 6,   0.2};                // obtuse
   m.simplices = {0, 1, 2, 3, 4, 5, 6, 7, 8};
   m.weights.assign(9, 0.0);
   const double diag = std::hypot(7.0, 1.0);
   const Bundle b(m);
-  EXPECT_EQ(hot::count_far_circumcenters(b.mesh, b.geom, 1e-12), 2);          // equilateral: distance 0
-  EXPECT_EQ(hot::count_far_circumcenters(b.mesh, b.geom, 0.2 / diag), 2);     // sqrt(2)/6 = 0.2357
+  EXPECT_EQ(hot::count_far_circumcenters(b.mesh, b.geom, 1e-12), 2);       // equilateral: distance 0
+  EXPECT_EQ(hot::count_far_circumcenters(b.mesh, b.geom, 0.2 / diag), 2);  // sqrt(2)/6 = 0.2357
   EXPECT_EQ(hot::count_far_circumcenters(b.mesh, b.geom, 0.25 / diag), 1);
-  EXPECT_EQ(hot::count_far_circumcenters(b.mesh, b.geom, 2.4 / diag), 1);     // 2.4667
+  EXPECT_EQ(hot::count_far_circumcenters(b.mesh, b.geom, 2.4 / diag), 1);  // 2.4667
   EXPECT_EQ(hot::count_far_circumcenters(b.mesh, b.geom, 2.5 / diag), 0);
-  EXPECT_EQ(hot::count_far_circumcenters(b.mesh, b.geom), 2);                 // Fig. 11 threshold 0.5%
+  EXPECT_EQ(hot::count_far_circumcenters(b.mesh, b.geom), 2);  // Fig. 11 threshold 0.5%
   // Weights w_i = |b - x_i|^2 put the weighted circumcentre of the right triangle on its barycentre.
-  for (int i = 3; i < 6; ++i) m.weights[size_t(i)] = std::pow(m.point(i)[0] - 10.0 / 3, 2) + std::pow(m.point(i)[1] - 1.0 / 3, 2);
+  for (int i = 3; i < 6; ++i)
+    m.weights[size_t(i)] = std::pow(m.point(i)[0] - 10.0 / 3, 2) + std::pow(m.point(i)[1] - 1.0 / 3, 2);
   const Bundle w(m);
   EXPECT_EQ(hot::count_far_circumcenters(w.mesh, w.geom, 1e-9), 1);
   // 3D: BCC disphenoids are all centred, perturbed Kuhn cubes are not.

@@ -30,7 +30,9 @@ std::array<double, 3> sub(const double* a, const double* b, int n) {
 std::array<double, 3> cross(const std::array<double, 3>& a, const std::array<double, 3>& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
-double dot(const std::array<double, 3>& a, const std::array<double, 3>& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+double dot(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
 // Vector area of a polygon (3D points; 2D points padded with 0).
 std::array<double, 3> vector_area(const DualCells& c, const int* ids, int count) {
@@ -52,7 +54,8 @@ void expect_cells_match_flag_sums(const Mesh& mesh, const std::string& what) {
   const int d = mesh.dim, amb = mesh.ambient_dim;
   double scale = 0;
   for (double x : g.primal_volume[size_t(d)]) scale = std::max(scale, std::abs(x));
-  const double tol_len = 1e-11 * std::pow(scale, 1.0 / d), tol_area = 1e-11 * std::pow(scale, 2.0 / d), tol_vol = 1e-11 * scale;
+  const double tol_len = 1e-11 * std::pow(scale, 1.0 / d), tol_area = 1e-11 * std::pow(scale, 2.0 / d),
+               tol_vol = 1e-11 * scale;
   // dual segments of (d-1)-simplices: signed length along the DEC orientation
   for (int f = 0; f < cx.count(d - 1); ++f) {
     const int* v = cx.cells[size_t(d - 1)].data() + size_t(d) * size_t(f);
@@ -67,9 +70,11 @@ void expect_cells_match_flag_sums(const Mesh& mesh, const std::string& what) {
       continue;  // surfaces: the segment bends at the edge (two triangle planes); checked through the cells
     }
     const double len = dot(seg, dir) / std::sqrt(dot(dir, dir));
-    ASSERT_NEAR(len, g.dual_volume[size_t(d - 1)][size_t(f)], tol_len + 1e-12 * std::abs(len)) << what << ": dual segment " << f;
+    ASSERT_NEAR(len, g.dual_volume[size_t(d - 1)][size_t(f)], tol_len + 1e-12 * std::abs(len))
+        << what << ": dual segment " << f;
     // and it is a segment along that direction (orthogonal to the primal simplex)
-    EXPECT_NEAR(std::sqrt(dot(seg, seg)), std::abs(len), tol_len + 1e-12 * std::abs(len)) << what << ": segment " << f << " not orthogonal";
+    EXPECT_NEAR(std::sqrt(dot(seg, seg)), std::abs(len), tol_len + 1e-12 * std::abs(len))
+        << what << ": segment " << f << " not orthogonal";
   }
   // 3D: dual polygons of the edges, signed area about the edge
   if (d == 3)
@@ -77,8 +82,10 @@ void expect_cells_match_flag_sums(const Mesh& mesh, const std::string& what) {
       const int* v = cx.cells[1].data() + 2 * size_t(e);
       const auto axis = sub(mesh.point(v[1]), mesh.point(v[0]), 3);
       const int b = cells.polygon_offsets[size_t(e)], n = cells.polygon_offsets[size_t(e) + 1] - b;
-      const double area = dot(vector_area(cells, cells.polygon_points.data() + b, n), axis) / std::sqrt(dot(axis, axis));
-      ASSERT_NEAR(area, g.dual_volume[1][size_t(e)], tol_area + 1e-12 * std::abs(area)) << what << ": dual polygon " << e;
+      const double area =
+          dot(vector_area(cells, cells.polygon_points.data() + b, n), axis) / std::sqrt(dot(axis, axis));
+      ASSERT_NEAR(area, g.dual_volume[1][size_t(e)], tol_area + 1e-12 * std::abs(area))
+          << what << ": dual polygon " << e;
     }
   // power cells
   double total = 0;
@@ -106,12 +113,14 @@ void expect_cells_match_flag_sums(const Mesh& mesh, const std::string& what) {
           const double* q = P(cells, ids[i]);
           const double* r = P(cells, ids[i + 1]);
           measure += (o[0] * (q[1] * r[2] - q[2] * r[1]) - o[1] * (q[0] * r[2] - q[2] * r[0]) +
-                      o[2] * (q[0] * r[1] - q[1] * r[0])) / 6;
+                      o[2] * (q[0] * r[1] - q[1] * r[0])) /
+                     6;
         }
         p += np;
       }
     }
-    ASSERT_NEAR(measure, g.dual_volume[0][size_t(v)], tol_vol + 1e-12 * std::abs(measure)) << what << ": power cell " << v;
+    ASSERT_NEAR(measure, g.dual_volume[0][size_t(v)], tol_vol + 1e-12 * std::abs(measure))
+        << what << ": power cell " << v;
     total += measure;
   }
   if (amb == d) {
@@ -135,7 +144,8 @@ TEST(DualCells, TwoTrianglesByHand) {
   const PrimalDual g = hot::primal_dual_geometry(m, cx);
   // The power cell of the corner (0,0): c(e01) = (0.5,0), the two circumcentres (0.5,0.5), c(e03) = (0,0.5), v.
   std::vector<std::array<double, 2>> cell;
-  for (int64_t p = c.cell_offsets[0]; p < c.cell_offsets[1]; ++p) cell.push_back({P(c, c.cell_points[size_t(p)])[0], P(c, c.cell_points[size_t(p)])[1]});
+  for (int64_t p = c.cell_offsets[0]; p < c.cell_offsets[1]; ++p)
+    cell.push_back({P(c, c.cell_points[size_t(p)])[0], P(c, c.cell_points[size_t(p)])[1]});
   const std::vector<std::array<double, 2>> expected = {{0.5, 0}, {0.5, 0.5}, {0.5, 0.5}, {0, 0.5}, {0, 0}};
   EXPECT_EQ(cell, expected);
   for (int v = 0; v < 4; ++v) EXPECT_DOUBLE_EQ(g.dual_volume[0][size_t(v)], 0.25);
@@ -165,7 +175,8 @@ TEST(DualCells, TwoTetrahedraByHand) {
   // the shared face 1-2-3
   int shared = -1;
   for (int f = 0; f < cx.count(2); ++f)
-    if (cx.cells[2][3 * size_t(f)] == 1 && cx.cells[2][3 * size_t(f) + 1] == 2 && cx.cells[2][3 * size_t(f) + 2] == 3) shared = f;
+    if (cx.cells[2][3 * size_t(f)] == 1 && cx.cells[2][3 * size_t(f) + 1] == 2 && cx.cells[2][3 * size_t(f) + 2] == 3)
+      shared = f;
   ASSERT_GE(shared, 0);
   EXPECT_NEAR(g.dual_volume[2][size_t(shared)], 0.0, 1e-15);
   EXPECT_EQ(cx.boundary[2][size_t(shared)], 0);
@@ -204,6 +215,5 @@ TEST(DualCells, NonManifoldMeshIsRefused) {
     EXPECT_NE(std::string(e.what()).find("vertex 0"), std::string::npos) << e.what();
   }
 }
-
 
 }  // namespace

@@ -95,8 +95,7 @@ TEST(AllStars, SigmaBySigmaPrimalDualQuadratureMatchesEveryStar) {
     const auto lib = hot::hot22_energies(mesh);
     for (int k = 0; k <= mesh.dim; ++k) {
       EXPECT_GT(own.energy[size_t(k)], 0) << name;
-      EXPECT_NEAR(lib[size_t(k)], kSabotage * own.energy[size_t(k)], 1e-9 * own.energy[size_t(k)])
-          << name << " *" << k;
+      EXPECT_NEAR(lib[size_t(k)], kSabotage * own.energy[size_t(k)], 1e-9 * own.energy[size_t(k)]) << name << " *" << k;
     }
     // the whole diamond: sum_k binom(d,k) *k = sum over simplices of |*s| int_s + |s| int_{*s}
     (void)regular;
@@ -125,12 +124,13 @@ TEST(AllStars, HullSliverMeshAgreesToTheLibrarysSliverAccuracy) {
     EXPECT_NEAR(lib[size_t(k)], kSabotage * own.energy[size_t(k)], 1e-9 * std::abs(own.energy[size_t(k)])) << "*" << k;
 }
 
-// Formerly a known library issue (fixed: h is now computed from cross products). On a sliver triangle (angles 0.08, 179.77, 0.14 deg; weighted circumcentre
-// ~31 away), hot22_simplex_energy(*2) = 0.0159582922822 but the exact value (rational arithmetic on these
-// doubles) is 0.0159581861756: relative error 6.6e-6. Cause: src/core/geometry/flag_geometry.hpp, set_height(), takes
-// |A x B| as M = sqrt(saa*sbb - sab*sab) (Gram determinant), which loses ~1/sin^2(angle) relative digits
-// (h = 30.2334217870 vs exact 30.2334217891, 6.6e-11); the flag sum then cancels terms ~1e3 down to 0.016.
-// Computing M from the cross product (2D: |a0 b1 - a1 b0|; 3D: norm of cross(A, B)) gives h to 6e-16.
+// Formerly a known library issue (fixed: h is now computed from cross products). On a sliver triangle (angles 0.08,
+// 179.77, 0.14 deg; weighted circumcentre ~31 away), hot22_simplex_energy(*2) = 0.0159582922822 but the exact value
+// (rational arithmetic on these doubles) is 0.0159581861756: relative error 6.6e-6. Cause:
+// src/core/geometry/flag_geometry.hpp, set_height(), takes |A x B| as M = sqrt(saa*sbb - sab*sab) (Gram determinant),
+// which loses ~1/sin^2(angle) relative digits (h = 30.2334217870 vs exact 30.2334217891, 6.6e-11); the flag sum then
+// cancels terms ~1e3 down to 0.016. Computing M from the cross product (2D: |a0 b1 - a1 b0|; 3D: norm of cross(A, B))
+// gives h to 6e-16.
 constexpr double kSliver[9] = {0.66244306797003849, 0.95234328434580573, 0.0068387314030749257,
                                0.78713714389701528, 0.94341473037276413, 0.0055374755716767581,
                                0.85783387518289134, 0.93863260802529291, 0.0017900908349960329};
@@ -278,8 +278,8 @@ void expect_mc_match(double got, double mc, double se, double total, const std::
   const double diff = std::abs(got - mc);
   EXPECT_LT(diff, 5 * se) << what << ": library " << got << " vs Monte Carlo " << mc << " (se " << se << ")";
   EXPECT_LT(diff, 0.01 * total) << what;
-  std::printf("  %-40s library %.10g  MC %.10g  diff/se %.2f  se/total %.2e\n", what.c_str(), got, mc,
-              diff / se, se / total);
+  std::printf("  %-40s library %.10g  MC %.10g  diff/se %.2f  se/total %.2e\n", what.c_str(), got, mc, diff / se,
+              se / total);
 }
 
 // (a) Any weights, any boundary: the power cells of INTERIOR vertices are exactly their dual cells; Monte

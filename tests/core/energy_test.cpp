@@ -59,15 +59,14 @@ TEST_P(SimplexGradient, MatchesCentralFiniteDifferencesForEveryStar) {
         const double fd = (ep - em) / (2 * hstep);
         const double an = i < np ? gp[i] : gw[i - np];
         const double scale = std::max(1.0, std::abs(e));
-        EXPECT_NEAR(an, fd, 1e-6 * scale) << "dim " << dim << " amb " << amb << " star " << k << " var " << i
-                                          << " trial " << trial;
+        EXPECT_NEAR(an, fd, 1e-6 * scale)
+            << "dim " << dim << " amb " << amb << " star " << k << " var " << i << " trial " << trial;
       }
     }
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllDimensions, SimplexGradient,
-                         ::testing::Values(Case{2, 2}, Case{3, 3}, Case{2, 3}),
+INSTANTIATE_TEST_SUITE_P(AllDimensions, SimplexGradient, ::testing::Values(Case{2, 2}, Case{3, 3}, Case{2, 3}),
                          [](const auto& info) {
                            return "d" + std::to_string(info.param.dim) + "_R" + std::to_string(info.param.amb);
                          });

@@ -15,10 +15,10 @@
 
 namespace {
 
-using hot_test::Simplex;
-using hot_test::Vec;
 using hot_test::binom;
 using hot_test::random_simplex;
+using hot_test::Simplex;
+using hot_test::Vec;
 
 // Set to a value other than 1 to check that the tests below can fail (each multiplies its expectation).
 constexpr double kSabotage = 1.0;
@@ -53,12 +53,15 @@ TEST(Quadrature, GrundmannMollerIsExactForMonomialsUpToItsDegree) {
             total += a;
           }
           expected /= hot_test::factorial(n + total);
-          const double got = hot_test::integrate(p, [&](const Vec& x) {
-            const Vec b = hot_test::barycentric(p, x);
-            double v = 1;
-            for (int a = 0; a <= n; ++a) v *= std::pow(b(a), alpha[size_t(a)]);
-            return v;
-          }, s);
+          const double got = hot_test::integrate(
+              p,
+              [&](const Vec& x) {
+                const Vec b = hot_test::barycentric(p, x);
+                double v = 1;
+                for (int a = 0; a <= n; ++a) v *= std::pow(b(a), alpha[size_t(a)]);
+                return v;
+              },
+              s);
           EXPECT_NEAR(got, kSabotage * expected, 1e-12 * vol) << "n " << n << " s " << s << " degree " << total;
           return;
         }
@@ -402,7 +405,8 @@ TEST(Cotan, WeightedCotanFormulaEqualsTheDualOverPrimalRatio) {
       for (int a = 0; a < 3; ++a) {
         const int i = v[a], j = v[(a + 1) % 3], k = v[(a + 2) % 3];
         const Vec xi = hot_test::vertex(mesh, i), xj = hot_test::vertex(mesh, j), xk = hot_test::vertex(mesh, k);
-        const double wi = hot_test::weight_of(mesh, i), wj = hot_test::weight_of(mesh, j), wk = hot_test::weight_of(mesh, k);
+        const double wi = hot_test::weight_of(mesh, i), wj = hot_test::weight_of(mesh, j),
+                     wk = hot_test::weight_of(mesh, k);
         const double L = (xj - xi).norm();
         const double h = cot_at(xk, xi, xj) * L / 2 + (cot_at(xi, xj, xk) * wj + cot_at(xj, xk, xi) * wi) / (2 * L) -
                          wk * L / (4 * area);
@@ -459,7 +463,8 @@ void check_complex_against_own_enumeration(const hot::Mesh& mesh, const std::str
     ASSERT_EQ(int(cx.boundary[size_t(k)].size()), cx.count(k));
     for (int i = 0; i < cx.count(k); ++i) {
       std::vector<int> v(cx.cells[size_t(k)].begin() + (k + 1) * i, cx.cells[size_t(k)].begin() + (k + 1) * (i + 1));
-      EXPECT_EQ(bool(cx.boundary[size_t(k)][size_t(i)]), bd[size_t(k)].count(v) > 0) << name << " k " << k << " id " << i;
+      EXPECT_EQ(bool(cx.boundary[size_t(k)][size_t(i)]), bd[size_t(k)].count(v) > 0)
+          << name << " k " << k << " id " << i;
     }
   }
   // the boundary of a disk is a cycle (V_b = E_b); of a ball, a sphere (V_b - E_b + F_b = 2)

@@ -56,9 +56,9 @@ double quad_tet(double a, double b, double c) {
   for (size_t i = 0; i < g.x.size(); ++i) {
     const double x = a * g.x[i];
     s += a * g.w[i] * graded(b * x / a, x, [&](double y) {
-      const double r = std::sqrt(x * x + y * y);
-      return graded(c * y / b, r, [&](double z) { return std::sqrt(r * r + z * z); });
-    });
+           const double r = std::sqrt(x * x + y * y);
+           return graded(c * y / b, r, [&](double z) { return std::sqrt(r * r + z * z); });
+         });
   }
   return s;
 }
@@ -67,11 +67,12 @@ double quad_tet(double a, double b, double c) {
 double printed_tet(double a, double b, double c, double l) {
   const double R = std::sqrt(a * a + b * b + c * c), a4 = a * a * a * a;
   return (a * b * c * R + a * b * (b * b + 3 * a * a) * std::asinh(c / std::sqrt(a * a + b * b)) +
-          3 * a4 * (std::atan(b / c) - std::atan(l * R / (a * c))) + a4 * (std::atan(c / b) - std::atan(a * c / (l * R)))) /
+          3 * a4 * (std::atan(b / c) - std::atan(l * R / (a * c))) +
+          a4 * (std::atan(c / b) - std::atan(a * c / (l * R)))) /
          24;
 }
 
-const double kLegs[][3] = {{1, 1, 1},     {0.3, 1.7, 0.9}, {2, 0.2, 0.5},  {0.1, 0.2, 3},
+const double kLegs[][3] = {{1, 1, 1},      {0.3, 1.7, 0.9}, {2, 0.2, 0.5},  {0.1, 0.2, 3},
                            {5, 0.01, 0.3}, {0.02, 4, 0.1},  {0.7, 0.05, 6}, {1e-3, 1, 1}};
 
 TEST(Hot11Canonical, TriangleCostMatchesQuadrature) {
@@ -115,7 +116,8 @@ TEST(Hot11Canonical, GradientsMatchFiniteDifferencesAndIdentities) {
       const double hs = 1e-6 * l[i];
       lp[i] += hs;
       lm[i] -= hs;
-      const double fd = (hot::hot11_tet_cost(lp[0], lp[1], lp[2]) - hot::hot11_tet_cost(lm[0], lm[1], lm[2])) / (2 * hs);
+      const double fd =
+          (hot::hot11_tet_cost(lp[0], lp[1], lp[2]) - hot::hot11_tet_cost(lm[0], lm[1], lm[2])) / (2 * hs);
       EXPECT_NEAR(g[i], fd, 1e-6 * std::abs(fd) + 1e-12) << i;
     }
     const double a = l[0], b = l[1], c = l[2], R = std::sqrt(a * a + b * b + c * c);
@@ -182,7 +184,8 @@ double qmc_simplex(int dim, int amb, const double* p, long n, F f) {
   }
   const double vol = hot::signed_volume(3, p);
   for (long i = 1; i <= n; ++i) {
-    for (int c = 0; c < 3; ++c) x[c] = lo[c] + (hi[c] - lo[c]) * radical_inverse(ulong(i), c == 0 ? 2u : c == 1 ? 3u : 5u);
+    for (int c = 0; c < 3; ++c)
+      x[c] = lo[c] + (hi[c] - lo[c]) * radical_inverse(ulong(i), c == 0 ? 2u : c == 1 ? 3u : 5u);
     bool inside = true;
     for (int a = 0; a < 4 && inside; ++a) {  // replace vertex a by x: same orientation sign
       double q[12];
@@ -218,7 +221,8 @@ TEST_P(Hot11Simplex, StarDEqualsIntegralOverTheSimplex) {
     hot::weighted_circumcenter_barycentric(amb, dim, p, w, bary);
     if (*std::min_element(bary, bary + dim + 1) < 0) ++outside;
     const double e = hot11_simplex_energy(dim, amb, p, w, dim, nullptr, nullptr);
-    const double q = qmc_simplex(dim, amb, p, dim == 2 ? 200000 : 600000, [&](const double* x) { return dist(amb, x, c); });
+    const double q =
+        qmc_simplex(dim, amb, p, dim == 2 ? 200000 : 600000, [&](const double* x) { return dist(amb, x, c); });
     EXPECT_NEAR(e, q, 2e-3 * q) << "trial " << trial;
   }
   EXPECT_GE(outside, 3);
@@ -404,18 +408,21 @@ TEST_P(Hot11Simplex, MiddleStarGradientsMatchCentralFiniteDifferences) {
 // w_13 -+ 1e-5 of that mesh; the directional derivative of W1 along them must match central differences.
 TEST(Hot11Radial, FoldedPolygonWithExactlyCancellingDensityHasConsistentValueAndGradient) {
   const std::vector<double> x = {0.72945570175167807, 0.72146284903842117};
-  const std::vector<double> y = {-0.48842363242152981, 0.59142438663096475, 0.23571216344337143, -0.72991795827647643,
-                                 0.11997278466078577, 2.3670092260407056, 0.2357121634433719, 2.3582972503961264,
-                                 0.11997278466078658, -0.65178293976491808, -0.38737809130094825, 0.53772919207338599,
-                                 -0.38737809130094836, -0.45617222264442664, -0.4884236324215292, -0.34582833548522451};
-  const std::vector<double> yp = {-0.48842363242152981, 0.59142438663096475, 0.23571216344337143, -0.72991795827647643,
-                                  0.11996628352223553, 2.3669662866139869, 0.23571216344337187, 2.3582538216133968,
-                                  0.11996628352223619, -0.65177670505908658, -0.38737809130094825, 0.5377201845010573,
-                                  -0.38737809130094836, -0.45617222264442664, -0.4884236324215292, -0.34582833548522451};
-  const std::vector<double> ym = {-0.48842363242152981, 0.59142438663096475, 0.23571216344337143, -0.72991795827647643,
-                                  0.11997928579933588, 2.3670521654674244, 0.23571216344337187, 2.3583406791788559,
-                                  0.11997928579933669, -0.65178917447074969, -0.38737809130094786, 0.53773819964571468,
-                                  -0.38737809130094836, -0.45617222264442664, -0.4884236324215292, -0.34582833548522451};
+  const std::vector<double> y = {
+      -0.48842363242152981, 0.59142438663096475,  0.23571216344337143,  -0.72991795827647643,
+      0.11997278466078577,  2.3670092260407056,   0.2357121634433719,   2.3582972503961264,
+      0.11997278466078658,  -0.65178293976491808, -0.38737809130094825, 0.53772919207338599,
+      -0.38737809130094836, -0.45617222264442664, -0.4884236324215292,  -0.34582833548522451};
+  const std::vector<double> yp = {
+      -0.48842363242152981, 0.59142438663096475,  0.23571216344337143,  -0.72991795827647643,
+      0.11996628352223553,  2.3669662866139869,   0.23571216344337187,  2.3582538216133968,
+      0.11996628352223619,  -0.65177670505908658, -0.38737809130094825, 0.5377201845010573,
+      -0.38737809130094836, -0.45617222264442664, -0.4884236324215292,  -0.34582833548522451};
+  const std::vector<double> ym = {
+      -0.48842363242152981, 0.59142438663096475,  0.23571216344337143,  -0.72991795827647643,
+      0.11997928579933588,  2.3670521654674244,   0.23571216344337187,  2.3583406791788559,
+      0.11997928579933669,  -0.65178917447074969, -0.38737809130094786, 0.53773819964571468,
+      -0.38737809130094836, -0.45617222264442664, -0.4884236324215292,  -0.34582833548522451};
   const hot::RadialMeasure X{false, x};
   std::vector<double> gy(y.size());
   const double w = hot::hot11_radial_w1(X, {true, y}, nullptr, gy.data());
@@ -472,11 +479,11 @@ hot::Mesh jittered_grid(int dim, int n, double jitter, unsigned seed) {
               ++c[pr[s]];
               v[s + 1] = id(c[0], c[1], c[2]);
             }
-            if (hot::signed_volume(3, std::vector<double>{m.point(v[0])[0], m.point(v[0])[1], m.point(v[0])[2],
-                                                          m.point(v[1])[0], m.point(v[1])[1], m.point(v[1])[2],
-                                                          m.point(v[2])[0], m.point(v[2])[1], m.point(v[2])[2],
-                                                          m.point(v[3])[0], m.point(v[3])[1], m.point(v[3])[2]}
-                                                          .data()) < 0)
+            if (hot::signed_volume(
+                    3, std::vector<double>{m.point(v[0])[0], m.point(v[0])[1], m.point(v[0])[2], m.point(v[1])[0],
+                                           m.point(v[1])[1], m.point(v[1])[2], m.point(v[2])[0], m.point(v[2])[1],
+                                           m.point(v[2])[2], m.point(v[3])[0], m.point(v[3])[1], m.point(v[3])[2]}
+                           .data()) < 0)
               std::swap(v[2], v[3]);
             m.simplices.insert(m.simplices.end(), v, v + 4);
           }
@@ -521,7 +528,8 @@ TEST(Hot11Mesh, CauchySchwarzAgainstHot22AndDeterministicGradients) {
         }
         const double e = hot11_simplex_energy(dim, dim, p, w, k, gp, gw);
         if (k == dim) {  // per simplex: (int_T |x-c|)^2 <= |T| int_T |x-c|^2
-          const double e22t = hot::hot22_simplex_energy(dim, dim, p, w, hot::hot22_coefficients(dim, k), nullptr, nullptr);
+          const double e22t =
+              hot::hot22_simplex_energy(dim, dim, p, w, hot::hot22_coefficients(dim, k), nullptr, nullptr);
           EXPECT_LE(e * e, std::abs(hot::signed_volume(dim, p)) * e22t * (1 + 1e-12));
         }
         if (slot < 0) continue;
@@ -534,7 +542,6 @@ TEST(Hot11Mesh, CauchySchwarzAgainstHot22AndDeterministicGradients) {
     }
   }
 }
-
 
 // ---- middle stars on meshes -----------------------------------------------------------------------------
 
@@ -627,8 +634,9 @@ TEST(Hot11Mesh, MiddleStarGradientsMatchFiniteDifferencesAndAreDeterministic) {
           // ghost facets), by curvature: relative to the gradient. Measured: <= 3.3e-6 relative on the
           // regular triangulation (*1 and *2, with and without ghosts).
           const bool sliver_case = std::string(cs.name).find("regular") != std::string::npos;
-          EXPECT_NEAR(an, fd, m.dim == 2 ? 1e-7 * std::max(1.0, std::abs(r.energy))
-                                         : (sliver_case ? 3e-5 : 5e-6) * std::max(1.0, std::abs(an)))
+          EXPECT_NEAR(an, fd,
+                      m.dim == 2 ? 1e-7 * std::max(1.0, std::abs(r.energy))
+                                 : (sliver_case ? 3e-5 : 5e-6) * std::max(1.0, std::abs(an)))
               << cs.name << " ghost " << g << " vertex " << v << " coord " << c;
         }
       }
@@ -687,94 +695,95 @@ TEST(Hot11Mesh, MiddleStarsScaleAsLengthToTheDPlusOneAndAreRigidInvariant) {
 // The per-sigma energies add up to the mesh energy and every sigma's energy is (1/binom) |s| |*s| W1, with W1
 // from a brute-force quantile integral of the radial masses (bisection, no shared quadrature).
 void expect_cells_match_brute_force(const hot::Mesh& m, int dim, int k, int min_compared) {
-    {
-      const auto cells = hot::hot11_cell_energies(m, k);
-      hot::EnergyOptions o;
-      o.grad_positions = o.grad_weights = false;
-      double sum = 0;
-      for (double c : cells) sum += c;
-      EXPECT_NEAR(sum, hot::hot11_energy(m, k, o).energy, 1e-13 * std::abs(sum));
-      // gather sigma's pieces independently from simplex_distances
-      const hot::Complex cx = hot::build_complex(m);
-      double cx_scale = 0;  // the mesh's size: the brute force brackets radii up to 10x it
-      for (double x : m.positions) cx_scale = std::max(cx_scale, std::abs(x));
-      const int nk = dim == 2 ? 3 : (k == 1 ? 6 : 4);
-      std::vector<std::vector<double>> X(size_t(cx.count(k))), Y(size_t(cx.count(k)));
-      for (int t = 0; t < m.num_simplices(); ++t) {
-        double p[12], w[4];
-        for (int a = 0; a <= dim; ++a) {
-          std::copy_n(m.point(m.simplex(t)[a]), dim, p + a * dim);
-          w[a] = m.weights[size_t(m.simplex(t)[a])];
-        }
-        hot::SimplexDistances sd;
-        ASSERT_TRUE(hot::simplex_distances(dim, dim, p, w, sd));
-        for (int l = 0; l < nk; ++l) {
-          const int sig = cx.top_cells[size_t(k)][size_t(t * nk + l)];
-          auto& x = X[size_t(sig)];
-          auto& y = Y[size_t(sig)];
-          if (dim == 2) {
-            if (x.empty()) x = {sd.d_first[size_t(l)], sd.edge_length[size_t(l)] - sd.d_first[size_t(l)]};
-            y.push_back(sd.h[0][size_t(l)]);
-          } else if (k == 1) {
-            if (x.empty()) x = {sd.d_first[size_t(l)], sd.edge_length[size_t(l)] - sd.d_first[size_t(l)]};
-            for (int a = 0; a < 4; ++a)
-              for (int s = 0; s < 3; ++s)
-                if (hot::kFaceEdges3[a][s] == l) y.insert(y.end(), {sd.h[size_t(a)][size_t(s)], sd.H[size_t(a)]});
-          } else {
-            if (x.empty())
-              for (int s = 0; s < 3; ++s) {
-                const int e = hot::kFaceEdges3[l][s];
-                const double hh = sd.h[size_t(l)][size_t(s)];
-                x.insert(x.end(), {hh, sd.d_first[size_t(e)], hh, sd.edge_length[size_t(e)] - sd.d_first[size_t(e)]});
-              }
-            y.push_back(sd.H[size_t(l)]);
-          }
+  {
+    const auto cells = hot::hot11_cell_energies(m, k);
+    hot::EnergyOptions o;
+    o.grad_positions = o.grad_weights = false;
+    double sum = 0;
+    for (double c : cells) sum += c;
+    EXPECT_NEAR(sum, hot::hot11_energy(m, k, o).energy, 1e-13 * std::abs(sum));
+    // gather sigma's pieces independently from simplex_distances
+    const hot::Complex cx = hot::build_complex(m);
+    double cx_scale = 0;  // the mesh's size: the brute force brackets radii up to 10x it
+    for (double x : m.positions) cx_scale = std::max(cx_scale, std::abs(x));
+    const int nk = dim == 2 ? 3 : (k == 1 ? 6 : 4);
+    std::vector<std::vector<double>> X(size_t(cx.count(k))), Y(size_t(cx.count(k)));
+    for (int t = 0; t < m.num_simplices(); ++t) {
+      double p[12], w[4];
+      for (int a = 0; a <= dim; ++a) {
+        std::copy_n(m.point(m.simplex(t)[a]), dim, p + a * dim);
+        w[a] = m.weights[size_t(m.simplex(t)[a])];
+      }
+      hot::SimplexDistances sd;
+      ASSERT_TRUE(hot::simplex_distances(dim, dim, p, w, sd));
+      for (int l = 0; l < nk; ++l) {
+        const int sig = cx.top_cells[size_t(k)][size_t(t * nk + l)];
+        auto& x = X[size_t(sig)];
+        auto& y = Y[size_t(sig)];
+        if (dim == 2) {
+          if (x.empty()) x = {sd.d_first[size_t(l)], sd.edge_length[size_t(l)] - sd.d_first[size_t(l)]};
+          y.push_back(sd.h[0][size_t(l)]);
+        } else if (k == 1) {
+          if (x.empty()) x = {sd.d_first[size_t(l)], sd.edge_length[size_t(l)] - sd.d_first[size_t(l)]};
+          for (int a = 0; a < 4; ++a)
+            for (int s = 0; s < 3; ++s)
+              if (hot::kFaceEdges3[a][s] == l) y.insert(y.end(), {sd.h[size_t(a)][size_t(s)], sd.H[size_t(a)]});
+        } else {
+          if (x.empty())
+            for (int s = 0; s < 3; ++s) {
+              const int e = hot::kFaceEdges3[l][s];
+              const double hh = sd.h[size_t(l)][size_t(s)];
+              x.insert(x.end(), {hh, sd.d_first[size_t(e)], hh, sd.edge_length[size_t(e)] - sd.d_first[size_t(e)]});
+            }
+          y.push_back(sd.H[size_t(l)]);
         }
       }
-      double worst = 0;
-      int folded = 0, compared = 0;
-      for (int sig = 0; sig < cx.count(k); sig += (dim == 2 ? 1 : 3)) {
-        const bool tx = dim == 3 && k == 2, ty = dim == 3 && k == 1;
-        const hot::RadialMeasure xm{tx, X[size_t(sig)]}, ym{ty, Y[size_t(sig)]};
-        auto total = [&](const hot::RadialMeasure& r) { return hot::hot11_radial_mass(r, 1e3 * cx_scale); };
-        // the brute force inverts the signed mass: only where it is monotone (a folded dual cell follows the
-        // |density| convention instead, checked through the transport tests)
-        bool monotone = true;
-        for (const auto* r : {&xm, &ym}) {
-          double prev = 0;
-          for (int i = 1; i <= 400 && monotone; ++i) {
-            const double mm = hot::hot11_radial_mass(*r, 3.0 * cx_scale * i / 400) / total(*r);
-            monotone = mm >= prev - 1e-14;
-            prev = mm;
-          }
-        }
-        if (!monotone) {
-          ++folded;
-          continue;
-        }
-        ++compared;
-        auto inv = [&](const hot::RadialMeasure& r, double t) {
-          double lo = 0, hi = 10 * cx_scale;
-          for (int it = 0; it < 80; ++it) {
-            const double mid = 0.5 * (lo + hi);
-            (hot::hot11_radial_mass(r, mid) / total(r) < t ? lo : hi) = mid;
-          }
-          return 0.5 * (lo + hi);
-        };
-        double W = 0;
-        const int nt = 2000;
-        for (int i = 0; i < nt; ++i) {  // t = (1 - cos(pi v))/2 grading
-          const double v = (i + 0.5) / nt, t = 0.5 * (1 - std::cos(M_PI * v)), dt = 0.5 * M_PI * std::sin(M_PI * v) / nt;
-          W += dt * std::hypot(inv(xm, t), inv(ym, t));
-        }
-        const double ref = total(xm) * total(ym) * W / (dim == 2 ? 2.0 : 3.0);
-        worst = std::max(worst, std::abs(cells[size_t(sig)] - ref) / std::abs(ref));
-        EXPECT_NEAR(cells[size_t(sig)], ref, 1e-6 * std::abs(ref)) << "dim " << dim << " star " << k << " sigma " << sig;
-      }
-      EXPECT_GE(compared, min_compared);
-      std::printf("dim %d *%d: per-sigma energies vs brute-force quantiles worst relative %.2g (%d sigma, %d folded skipped)\n",
-                  dim, k, worst, compared, folded);
     }
+    double worst = 0;
+    int folded = 0, compared = 0;
+    for (int sig = 0; sig < cx.count(k); sig += (dim == 2 ? 1 : 3)) {
+      const bool tx = dim == 3 && k == 2, ty = dim == 3 && k == 1;
+      const hot::RadialMeasure xm{tx, X[size_t(sig)]}, ym{ty, Y[size_t(sig)]};
+      auto total = [&](const hot::RadialMeasure& r) { return hot::hot11_radial_mass(r, 1e3 * cx_scale); };
+      // the brute force inverts the signed mass: only where it is monotone (a folded dual cell follows the
+      // |density| convention instead, checked through the transport tests)
+      bool monotone = true;
+      for (const auto* r : {&xm, &ym}) {
+        double prev = 0;
+        for (int i = 1; i <= 400 && monotone; ++i) {
+          const double mm = hot::hot11_radial_mass(*r, 3.0 * cx_scale * i / 400) / total(*r);
+          monotone = mm >= prev - 1e-14;
+          prev = mm;
+        }
+      }
+      if (!monotone) {
+        ++folded;
+        continue;
+      }
+      ++compared;
+      auto inv = [&](const hot::RadialMeasure& r, double t) {
+        double lo = 0, hi = 10 * cx_scale;
+        for (int it = 0; it < 80; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (hot::hot11_radial_mass(r, mid) / total(r) < t ? lo : hi) = mid;
+        }
+        return 0.5 * (lo + hi);
+      };
+      double W = 0;
+      const int nt = 2000;
+      for (int i = 0; i < nt; ++i) {  // t = (1 - cos(pi v))/2 grading
+        const double v = (i + 0.5) / nt, t = 0.5 * (1 - std::cos(M_PI * v)), dt = 0.5 * M_PI * std::sin(M_PI * v) / nt;
+        W += dt * std::hypot(inv(xm, t), inv(ym, t));
+      }
+      const double ref = total(xm) * total(ym) * W / (dim == 2 ? 2.0 : 3.0);
+      worst = std::max(worst, std::abs(cells[size_t(sig)] - ref) / std::abs(ref));
+      EXPECT_NEAR(cells[size_t(sig)], ref, 1e-6 * std::abs(ref)) << "dim " << dim << " star " << k << " sigma " << sig;
+    }
+    EXPECT_GE(compared, min_compared);
+    std::printf(
+        "dim %d *%d: per-sigma energies vs brute-force quantiles worst relative %.2g (%d sigma, %d folded skipped)\n",
+        dim, k, worst, compared, folded);
+  }
 }
 
 TEST(Hot11Mesh, MiddleStarCellEnergiesMatchBruteForceQuantiles) {

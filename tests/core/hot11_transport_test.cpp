@@ -62,7 +62,9 @@ TEST(Hot11Transport, PathCostMatchesQuadratureAndFiniteDifferences) {
       std::copy_n(p, 4, pp), std::copy_n(p, 4, pm);
       pp[i] += h, pm[i] -= h;
       if (pm[i] < 0 || std::hypot(r0, s0) < 1e-2) continue;  // J is not smooth at A = 0 (|B|/2 there)
-      const double fd = (hot::hot11_path_cost(pp[0], pp[1], pp[2], pp[3]) - hot::hot11_path_cost(pm[0], pm[1], pm[2], pm[3])) / (2 * h);
+      const double fd =
+          (hot::hot11_path_cost(pp[0], pp[1], pp[2], pp[3]) - hot::hot11_path_cost(pm[0], pm[1], pm[2], pm[3])) /
+          (2 * h);
       worst_g = std::max(worst_g, std::abs(g[i] - fd));
     }
   }
@@ -79,7 +81,8 @@ double eq8(double s, double t, double u, double v) {
   auto F = [&](double x) {
     const double Q = std::sqrt(A * x * x + B * x + C);
     const double disc = 4 * A * C - B * B;  // >= 0; 0 when the path passes through the origin
-    return (2 * A * x + B) * Q / (4 * A) + (disc > 0 ? disc / (8 * A * std::sqrt(A)) * std::log(2 * A * x + B + 2 * std::sqrt(A) * Q) : 0.0);
+    return (2 * A * x + B) * Q / (4 * A) +
+           (disc > 0 ? disc / (8 * A * std::sqrt(A)) * std::log(2 * A * x + B + 2 * std::sqrt(A) * Q) : 0.0);
   };
   return F(t) - F(s);
 }
@@ -96,14 +99,17 @@ double fig12(double a1, double a2, double b1, double b2) {
   }
   double a = a1 + a2, b = b1 + b2;
   if (a1 <= 0 && b1 <= 0) return a / 2 * eq8(std::abs(b1), b2, std::abs(a1), a2);  // case 1
-  if (b1 < 0 && a1 > 0)                                                              // case 2
-    return a / 2 * (eq8(std::abs(b1), 2 * a1 * b / a + std::abs(b1), 0, a1) + eq8(2 * a1 * b / a + std::abs(b1), b2, a1, a2));
+  if (b1 < 0 && a1 > 0)                                                            // case 2
+    return a / 2 *
+           (eq8(std::abs(b1), 2 * a1 * b / a + std::abs(b1), 0, a1) + eq8(2 * a1 * b / a + std::abs(b1), b2, a1, a2));
   if (b1 / b > a1 / a) {  // case 3 needs b1/b <= a1/a: swap the roles
     std::swap(a1, b1);
     std::swap(a2, b2);
     std::swap(a, b);
   }
-  return a / 2 * (2 * eq8(0, b1, 0, a * b1 / b) + eq8(b1, 2 * a1 * b / a - b1, a * b1 / b, a1) + eq8(2 * a1 * b / a - b1, b2, a1, a2));
+  return a / 2 *
+         (2 * eq8(0, b1, 0, a * b1 / b) + eq8(b1, 2 * a1 * b / a - b1, a * b1 / b, a1) +
+          eq8(2 * a1 * b / a - b1, b2, a1, a2));
 }
 
 TEST(Hot11Transport, SegmentTransportReproducesEq8AndTheThreeCasesOfFig12) {
@@ -130,7 +136,8 @@ TEST(Hot11Transport, SegmentTransportReproducesEq8AndTheThreeCasesOfFig12) {
     const double s = u(rng), t = s + u(rng), uu = u(rng), v = uu + u(rng);
     EXPECT_NEAR(eq8(s, t, uu, v), (t - s) * hot::hot11_path_cost(uu, v, s, t), 1e-13 * eq8(s, t, uu, v));
   }
-  std::printf("Fig. 12 cases (1, 2, 3: %d %d %d): worst relative difference %.2g\n", cases[0], cases[1], cases[2], worst);
+  std::printf("Fig. 12 cases (1, 2, 3: %d %d %d): worst relative difference %.2g\n", cases[0], cases[1], cases[2],
+              worst);
 }
 
 // ---- triangles --------------------------------------------------------------------------------------------
@@ -290,8 +297,10 @@ double assignment_cost(const std::vector<double>& C, int n) {
         if (minv[size_t(j)] < delta) delta = minv[size_t(j)], j1 = j;
       }
       for (int j = 0; j <= n; ++j)
-        if (used[size_t(j)]) u[size_t(p[size_t(j)])] += delta, v[size_t(j)] -= delta;
-        else minv[size_t(j)] -= delta;
+        if (used[size_t(j)])
+          u[size_t(p[size_t(j)])] += delta, v[size_t(j)] -= delta;
+        else
+          minv[size_t(j)] -= delta;
       j0 = j1;
     } while (p[size_t(j0)] != 0);
     do {
@@ -316,10 +325,14 @@ double radical_inverse(unsigned long i, unsigned base) {
 }
 
 using P3 = std::array<double, 3>;
-P3 lerp(const P3& a, const P3& b, double t) { return {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])}; }
+P3 lerp(const P3& a, const P3& b, double t) {
+  return {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
+}
 P3 sub(const P3& a, const P3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 double dot3(const P3& a, const P3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-P3 cross3(const P3& a, const P3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+P3 cross3(const P3& a, const P3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
 double norm3(const P3& a) { return std::sqrt(dot3(a, a)); }
 
 // n equal-mass points: midpoints of a segment
@@ -335,7 +348,8 @@ std::vector<P3> sample_triangle(const P3& a, const P3& b, const P3& c, int n) {
     double u = radical_inverse(ulong(i), 2), v = radical_inverse(ulong(i), 3);
     if (u + v > 1) u = 1 - u, v = 1 - v;
     P3 x;
-    for (int k = 0; k < 3; ++k) x[size_t(k)] = a[size_t(k)] + u * (b[size_t(k)] - a[size_t(k)]) + v * (c[size_t(k)] - a[size_t(k)]);
+    for (int k = 0; k < 3; ++k)
+      x[size_t(k)] = a[size_t(k)] + u * (b[size_t(k)] - a[size_t(k)]) + v * (c[size_t(k)] - a[size_t(k)]);
     s.push_back(x);
   }
   return s;
@@ -364,7 +378,8 @@ std::vector<P3> sample_polygon(const std::vector<P3>& poly, int n) {
   }
   std::vector<P3> s;
   for (unsigned long i = 1; int(s.size()) < n && i < 1000000ul; ++i) {
-    const double x = lo[0] + (hi[0] - lo[0]) * radical_inverse(i, 2), y = lo[1] + (hi[1] - lo[1]) * radical_inverse(i, 3);
+    const double x = lo[0] + (hi[0] - lo[0]) * radical_inverse(i, 2),
+                 y = lo[1] + (hi[1] - lo[1]) * radical_inverse(i, 3);
     int pos = 0, neg = 0;  // inside a convex polygon of either orientation: all edge tests of one sign
     for (size_t k = 0; k < q.size(); ++k) {
       const auto& a = q[k];
@@ -392,7 +407,8 @@ Couplings couplings(const std::vector<P3>& X, const std::vector<P3>& Y, const P3
   std::sort(r.begin(), r.end());
   std::sort(s.begin(), s.end());
   double mono = 0, anti = 0;
-  for (int i = 0; i < n; ++i) mono += std::hypot(r[size_t(i)], s[size_t(i)]), anti += std::hypot(r[size_t(i)], s[size_t(n - 1 - i)]);
+  for (int i = 0; i < n; ++i)
+    mono += std::hypot(r[size_t(i)], s[size_t(i)]), anti += std::hypot(r[size_t(i)], s[size_t(n - 1 - i)]);
   return {assignment_cost(C, n) / n, mono / n, anti / n, indep / (double(n) * n)};
 }
 
@@ -473,7 +489,8 @@ TEST(Hot11Transport, ReductionMatchesDiscreteOptimalTransport) {
         P3 e1 = sub(cts[0], g);
         const P3 e2 = cross3(axis, e1);
         std::sort(cts.begin(), cts.end(), [&](const P3& a, const P3& b) {
-          return std::atan2(dot3(sub(a, g), e2), dot3(sub(a, g), e1)) < std::atan2(dot3(sub(b, g), e2), dot3(sub(b, g), e1));
+          return std::atan2(dot3(sub(a, g), e2), dot3(sub(a, g), e1)) <
+                 std::atan2(dot3(sub(b, g), e2), dot3(sub(b, g), e1));
         });
         vol_d = 0;  // signed fan from c (which may lie outside the polygon)
         for (size_t i = 0; i < cts.size(); ++i)
@@ -498,8 +515,9 @@ TEST(Hot11Transport, ReductionMatchesDiscreteOptimalTransport) {
       EXPECT_NEAR(cp.optimal, W_cont, tol * W_cont) << "dim " << cs.dim << " star " << cs.k << " sigma " << sig;
       EXPECT_GT(cp.anti, cp.optimal * (1 + 2.4 * tol));  // beyond twice the sampling tolerance
       EXPECT_GT(cp.independent, cp.optimal * (1 + 2.4 * tol));
-      std::printf("dim %d star %d sigma %d: discrete OT %.6f sorted radii %.6f continuous %.6f anti %.6f independent %.6f\n",
-                  cs.dim, cs.k, sig, cp.optimal, cp.sorted_radii, W_cont, cp.anti, cp.independent);
+      std::printf(
+          "dim %d star %d sigma %d: discrete OT %.6f sorted radii %.6f continuous %.6f anti %.6f independent %.6f\n",
+          cs.dim, cs.k, sig, cp.optimal, cp.sorted_radii, W_cont, cp.anti, cp.independent);
       ++tested;
     }
     EXPECT_EQ(tested, 3);

@@ -105,8 +105,10 @@ using Scalar = typename ScalarOf<T>::type;
 
 template <class T>
 Scalar<T> value(const T& x) {
-  if constexpr (std::is_same_v<T, Scalar<T>>) return x;
-  else return x.v;
+  if constexpr (std::is_same_v<T, Scalar<T>>)
+    return x;
+  else
+    return x.v;
 }
 template <class S>
 S abs_of(S x) {
@@ -328,9 +330,9 @@ Reference<D, T> reference(const std::array<Pt<D, T>, D + 1>& x, const std::array
         for (auto& c : n) c = -c;
       const T H = dotp<3>(sub<3>(ct, cf[l]), n);
       for (int s = 0; s < 4; ++s)
-        out.star[size_t(s)] += inverse<T>(kPaper3[s][0]) *
-                               (inverse<T>(kPaper3[s][1]) * H * H * H * h * d + inverse<T>(kPaper3[s][2]) * H * h * h * h * d +
-                                inverse<T>(kPaper3[s][3]) * H * h * d * d * d);
+        out.star[size_t(s)] += inverse<T>(kPaper3[s][0]) * (inverse<T>(kPaper3[s][1]) * H * H * H * h * d +
+                                                            inverse<T>(kPaper3[s][2]) * H * h * h * h * d +
+                                                            inverse<T>(kPaper3[s][3]) * H * h * d * d * d);
     }
   } while (std::next_permutation(p.begin(), p.end()));
   out.center = axpy<D>(T(1.0), ct, x[0]);
@@ -422,13 +424,16 @@ Evaluation evaluate_reference(const hot::Mesh& mesh, bool gradients) {
       record(r);
       for (int k = 0; k <= D; ++k)
         for (int a = 0; a <= D; ++a) {
-          for (int i = 0; i < D; ++i) gx[size_t(k)][size_t(v[a]) * D + size_t(i)] += r.star[size_t(k)].d[size_t(a * D + i)];
+          for (int i = 0; i < D; ++i)
+            gx[size_t(k)][size_t(v[a]) * D + size_t(i)] += r.star[size_t(k)].d[size_t(a * D + i)];
           gw[size_t(k)][size_t(v[a])] += r.star[size_t(k)].d[size_t((D + 1) * D + a)];
         }
     }
   };
-  if (d == 2) run.template operator()<2>();
-  else run.template operator()<3>();
+  if (d == 2)
+    run.template operator()<2>();
+  else
+    run.template operator()<3>();
   for (int k = 0; k <= d; ++k) {
     ev.energy[size_t(k)] = double(total[size_t(k)]);
     if (!gradients) continue;
@@ -467,8 +472,8 @@ Evaluation evaluate_library(const hot::Mesh& mesh, bool gradients) {
 // ---- errors against the reference ---------------------------------------------------------------------
 
 struct Errors {
-  std::array<double, 4> total{};     // |E - E_ref| / |E_ref| per star
-  std::array<double, 4> simplex{};   // sum_T |E_T - E_ref,T| / sum_T |E_ref,T| per star
+  std::array<double, 4> total{};             // |E - E_ref| / |E_ref| per star
+  std::array<double, 4> simplex{};           // sum_T |E_T - E_ref,T| / sum_T |E_ref,T| per star
   std::array<double, 4> grad_x{}, grad_w{};  // |g - g_ref|_2 / |g_ref|_2 per star
   double center_mean = 0, center_max = 0;    // |c - c_ref| / |c_ref - x_0| over the top simplices
 };
@@ -524,7 +529,8 @@ Comparison compare(const std::string& name, const hot::Mesh& mesh, bool gradient
   const Evaluation ours = evaluate_library(mesh, gradients);
   EXPECT_EQ(ref.bad, 0) << name;
   EXPECT_EQ(lu.bad, 0) << name;
-  return {name, mesh.num_simplices(), ref.outcentred, errors(mesh, ours, ref, gradients), errors(mesh, lu, ref, gradients)};
+  return {name, mesh.num_simplices(), ref.outcentred, errors(mesh, ours, ref, gradients),
+          errors(mesh, lu, ref, gradients)};
 }
 
 void print(const Comparison& c, int dim, bool gradients) {
@@ -594,14 +600,14 @@ hot::Mesh shape_set(int dim, const std::vector<std::vector<double>>& shapes, int
 // the opposite facet), with relative thickness eps.
 hot::Mesh bad_tetrahedra(double eps, unsigned seed) {
   const std::vector<std::vector<double>> shapes{
-      {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, eps},              // sliver
-      {0, 0, 0, 1, 0, 0, 1, eps, 0, 1, 0, eps},            // needle
-      {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.3, 0.3, eps},          // cap
+      {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, eps},                 // sliver
+      {0, 0, 0, 1, 0, 0, 1, eps, 0, 1, 0, eps},               // needle
+      {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.3, 0.3, eps},             // cap
       {0, 0, 0, 1, 0, 0, 0.5, eps, 0, 0.5, 0.2 * eps, eps}};  // wedge: needle and cap at once
   return shape_set(3, shapes, 100, 0.05, 0.3, seed);
 }
 hot::Mesh bad_triangles(double eps, unsigned seed) {
-  const std::vector<std::vector<double>> shapes{{0, 0, 1, 0, 1, eps},      // needle (one short edge)
+  const std::vector<std::vector<double>> shapes{{0, 0, 1, 0, 1, eps},     // needle (one short edge)
                                                 {0, 0, 1, 0, 0.5, eps}};  // cap (an angle near 180 degrees)
   return shape_set(2, shapes, 200, 0.05, 0.3, seed);
 }

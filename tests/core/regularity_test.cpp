@@ -87,7 +87,8 @@ TEST_P(Regularity, EachFailureKindIsReported) {
       for (int a = 0; a <= dim; ++a)
         if (rt.neighbors[size_t(t * (dim + 1) + a)] < 0) hull_vertex = rt.mesh.simplex(t)[(a + 1) % (dim + 1)];
     ASSERT_GE(hull_vertex, 0);
-    for (int c = 0; c < dim; ++c) x[size_t(hull_vertex * dim + c)] = 0.5 + 0.9 * (x[size_t(hull_vertex * dim + c)] - 0.5);
+    for (int c = 0; c < dim; ++c)
+      x[size_t(hull_vertex * dim + c)] = 0.5 + 0.9 * (x[size_t(hull_vertex * dim + c)] - 0.5);
     const hot::RegularityCheck c = check(dim, x, p.w, rt);
     EXPECT_FALSE(c.regular);
   }

@@ -62,7 +62,7 @@ TEST(SizingExpression, EvaluatesArithmeticFunctionsAndConstants) {
       {"0.05", 0, 0, 0.05},
       {"1 + 2*3", 0, 0, 7},
       {"(1 + 2)*3", 0, 0, 9},
-      {"2^3^2", 0, 0, 512},  // right associative
+      {"2^3^2", 0, 0, 512},   // right associative
       {"10 - x^2", 3, 0, 1},  // ^ binds tighter than unary minus: -x^2 = -(x^2)
       {"2 + -x", -1, 0, 3},
       {"x^-1", 4, 0, 0.25},
@@ -125,7 +125,8 @@ TEST(SizingExpression, GradientsAreExactAgainstCentralDifferences) {
         const double fd = (hp - hm) / (2 * eps);
         const double err = std::abs(fd - g[c]) / std::max(1.0, std::abs(g[c]));
         worst = std::max(worst, err);
-        EXPECT_LT(err, 1e-8) << text << " d/d" << "xy"[c] << " at (" << p[0] << ", " << p[1] << "): " << g[c] << " vs " << fd;
+        EXPECT_LT(err, 1e-8) << text << " d/d"
+                             << "xy"[c] << " at (" << p[0] << ", " << p[1] << "): " << g[c] << " vs " << fd;
       }
     }
   }
@@ -187,8 +188,9 @@ TEST(SizingExpression, SyntaxErrorsNameTheColumnAndWhatWasExpected) {
     }
   }
   EXPECT_NO_THROW(hot::make_analytic_sizing("0.1 + z", 3));
-  EXPECT_NE(error_of([] { hot::make_analytic_sizing(std::string(500, '(') + "1" + std::string(500, ')'), 2); })
-                .find("nested too deeply"),
+  EXPECT_NE(error_of([] {
+              hot::make_analytic_sizing(std::string(500, '(') + "1" + std::string(500, ')'), 2);
+            }).find("nested too deeply"),
             std::string::npos);
   EXPECT_NE(error_of([] { hot::make_analytic_sizing("-0.05", 2); }).find("positive"), std::string::npos);
   EXPECT_NE(error_of([] { hot::make_analytic_sizing("0", 2); }).find("positive"), std::string::npos);
@@ -201,8 +203,10 @@ TEST(SizingExpression, NonPositiveOrNonFiniteValuesThrowNamingThePoint) {
   const std::string message = error_of([&] { size_at(*f, 0.25, -1); });
   EXPECT_NE(message.find("at (0.25, -1)"), std::string::npos) << message;
   EXPECT_NE(message.find("positive and finite"), std::string::npos) << message;
-  EXPECT_NE(error_of([&] { size_at(*hot::make_analytic_sizing("1/x", 2), 0, 0); }).find("at (0, 0)"), std::string::npos);
-  EXPECT_NE(error_of([&] { size_at(*hot::make_analytic_sizing("log(x)", 2), -1, 0); }).find("at (-1, 0)"), std::string::npos);
+  EXPECT_NE(error_of([&] { size_at(*hot::make_analytic_sizing("1/x", 2), 0, 0); }).find("at (0, 0)"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { size_at(*hot::make_analytic_sizing("log(x)", 2), -1, 0); }).find("at (-1, 0)"),
+            std::string::npos);
   // a constant expression is checked when it is made
   EXPECT_NE(error_of([] { hot::make_analytic_sizing("1 - 2", 2); }).find("positive"), std::string::npos);
   // the energy density: h^-(d+2) and its gradient
@@ -243,14 +247,20 @@ TEST(BackgroundSizing, InterpolatesTheSizesAtTheVerticesAndChecksThem) {
   EXPECT_NEAR(g[1], 2, 1e-14);
   const double far[2] = {5, 0.5};  // nearest vertex (1, 0.5)
   EXPECT_DOUBLE_EQ(f->size(far), 3);
-  EXPECT_NE(error_of([&] { hot::make_background_sizing(mesh, {1, 2}, 2, "grid"); }).find("2 sizes for 9 vertices"), std::string::npos);
+  EXPECT_NE(error_of([&] {
+              hot::make_background_sizing(mesh, {1, 2}, 2, "grid");
+            }).find("2 sizes for 9 vertices"),
+            std::string::npos);
   sizes[4] = 0;
-  EXPECT_NE(error_of([&] { hot::make_background_sizing(mesh, sizes, 2, "grid"); }).find("the size of vertex 5"), std::string::npos);
-  EXPECT_NE(error_of([&] { hot::make_background_sizing(mesh, sizes, 3, "grid"); }).find("3D domain"), std::string::npos);
+  EXPECT_NE(error_of([&] { hot::make_background_sizing(mesh, sizes, 2, "grid"); }).find("the size of vertex 5"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { hot::make_background_sizing(mesh, sizes, 3, "grid"); }).find("3D domain"),
+            std::string::npos);
   hot::Mesh flat = mesh;
   flat.simplices = {0, 1, 2};  // collinear
   sizes[4] = 1;
-  EXPECT_NE(error_of([&] { hot::make_background_sizing(flat, sizes, 2, "grid"); }).find("degenerate"), std::string::npos);
+  EXPECT_NE(error_of([&] { hot::make_background_sizing(flat, sizes, 2, "grid"); }).find("degenerate"),
+            std::string::npos);
 }
 
 // ---- meshes for the energies ----------------------------------------------------------------------------
@@ -330,7 +340,8 @@ double check_gradients(hot::Mesh mesh, const std::function<hot::EnergyResult(con
     worst = std::max(worst, err);
     EXPECT_LT(err, tolerance) << what << " " << name << ": analytic " << analytic << " fd " << fd;
   };
-  for (size_t i = 0; i < mesh.positions.size(); ++i) probe(mesh.positions[i], r.grad_positions[i], "x" + std::to_string(i));
+  for (size_t i = 0; i < mesh.positions.size(); ++i)
+    probe(mesh.positions[i], r.grad_positions[i], "x" + std::to_string(i));
   for (size_t i = 0; i < mesh.weights.size(); ++i) probe(mesh.weights[i], r.grad_weights[i], "w" + std::to_string(i));
   return worst;
 }
@@ -341,7 +352,8 @@ TEST(DensityWeightedEnergy, GradientsMatchCentralDifferencesForEveryStarWithGhos
   for (int dim : {2, 3}) {
     const hot::Mesh mesh = grid_mesh(dim, dim == 2 ? 4 : 2, 0.2, 0.05, 7 + dim);
     const auto ghost = ghost_masks(mesh);
-    const auto field = hot::make_analytic_sizing(dim == 2 ? "0.3 + 0.5*x + 0.2*y^2" : "0.3 + 0.5*x + 0.2*y^2 + 0.3*z*x", dim);
+    const auto field =
+        hot::make_analytic_sizing(dim == 2 ? "0.3 + 0.5*x + 0.2*y^2" : "0.3 + 0.5*x + 0.2*y^2 + 0.3*z*x", dim);
     for (hot::HotEnergy energy : {hot::HotEnergy::hot22, hot::HotEnergy::hot11}) {
       for (int k = 0; k <= dim; ++k) {
         for (bool density : {false, true}) {
@@ -387,7 +399,8 @@ TEST(DensityWeightedEnergy, DependsOnTheFieldAndEqualsTheSumOfWeightedSimplexEne
         const double rho = hot::energy_density(*field, b, grho);
         e += rho * et, abs_e += std::abs(rho * et);
         for (int a = 0; a < s; ++a) {
-          for (int c = 0; c < dim; ++c) gx[size_t(mesh.simplex(t)[a] * dim + c)] += rho * g[a * dim + c] + et * grho[c] / s;
+          for (int c = 0; c < dim; ++c)
+            gx[size_t(mesh.simplex(t)[a] * dim + c)] += rho * g[a * dim + c] + et * grho[c] / s;
           gw[size_t(mesh.simplex(t)[a])] += rho * h[a];
         }
       }
@@ -432,7 +445,8 @@ TEST(DensityWeightedEnergy, UniformFieldGivesThePlainEnergyTimesHToTheMinusDPlus
         const hot::EnergyResult d_weighted = hot::hot_density(mesh, mix, weighted_options);
         EXPECT_EQ(d_weighted.energy, d_plain.energy) << what;
         for (size_t i = 0; i < d_plain.grad_positions.size(); ++i)
-          ASSERT_NEAR(d_weighted.grad_positions[i], d_plain.grad_positions[i], 1e-15 * std::abs(d_plain.energy)) << what;
+          ASSERT_NEAR(d_weighted.grad_positions[i], d_plain.grad_positions[i], 1e-15 * std::abs(d_plain.energy))
+              << what;
       }
     }
   }
@@ -477,10 +491,12 @@ TEST(DensityWeightedEnergy, ErrorsOfTheFieldReachTheCaller) {
   const auto wrong_dim = hot::make_analytic_sizing("0.1 + x", 3);
   hot::EnergyOptions o;
   o.sizing = wrong_dim.get();
-  EXPECT_NE(error_of([&] { hot::hot22_energy(mesh, hot::StarMix::single(1), o); }).find("sizing field is 3D"), std::string::npos);
+  EXPECT_NE(error_of([&] { hot::hot22_energy(mesh, hot::StarMix::single(1), o); }).find("sizing field is 3D"),
+            std::string::npos);
   const auto negative = hot::make_analytic_sizing("x - 0.5", 2);
   o.sizing = negative.get();
-  EXPECT_NE(error_of([&] { hot::hot22_energy(mesh, hot::StarMix::single(1), o); }).find("positive and finite"), std::string::npos);
+  EXPECT_NE(error_of([&] { hot::hot22_energy(mesh, hot::StarMix::single(1), o); }).find("positive and finite"),
+            std::string::npos);
 }
 
 // ---- (b) against an independent quadrature --------------------------------------------------------------
@@ -509,8 +525,8 @@ void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
 
 // int over the simplex v[0..d] (signed: times the sign of its orientation) of f, by the collapsed (Duffy)
 // tensor Gauss-Legendre rule with q points per direction.
-double simplex_integral(int d, const std::vector<Eigen::Vector3d>& v, const std::function<double(const Eigen::Vector3d&)>& f,
-                        int q) {
+double simplex_integral(int d, const std::vector<Eigen::Vector3d>& v,
+                        const std::function<double(const Eigen::Vector3d&)>& f, int q) {
   static std::vector<double> gx, gw;
   static int cached = 0;
   if (cached != q) gauss_legendre(q, gx, gw), cached = q;
@@ -531,7 +547,8 @@ double simplex_integral(int d, const std::vector<Eigen::Vector3d>& v, const std:
     for (int j = 0; j < q; ++j)
       for (int k = 0; k < q; ++k) {
         const double s = gx[size_t(i)], t = gx[size_t(j)] * (1 - s), r = gx[size_t(k)] * (1 - s - t);
-        sum += gw[size_t(i)] * gw[size_t(j)] * gw[size_t(k)] * (1 - s) * (1 - s - t) * f(v[0] + s * e1 + t * e2 + r * e3);
+        sum +=
+            gw[size_t(i)] * gw[size_t(j)] * gw[size_t(k)] * (1 - s) * (1 - s - t) * f(v[0] + s * e1 + t * e2 + r * e3);
       }
   return sum * det;
 }
@@ -552,7 +569,8 @@ Eigen::Vector3d circumcentre(const std::vector<Eigen::Vector3d>& p) {
 
 // Reference for *0 (sum over the dual cells of int rho |x - x_i|^2) and *d (sum over T of int_T rho |x - c_T|^2)
 // of an unweighted mesh, over the signed flag simplices [x_i, c_ij (, c_ijk), c_T].
-double reference_energy(const hot::Mesh& mesh, int star, const std::function<double(const Eigen::Vector3d&)>& rho, int q) {
+double reference_energy(const hot::Mesh& mesh, int star, const std::function<double(const Eigen::Vector3d&)>& rho,
+                        int q) {
   const int d = mesh.dim, s = d + 1;
   double total = 0;
   for (int t = 0; t < mesh.num_simplices(); ++t) {
@@ -561,7 +579,8 @@ double reference_energy(const hot::Mesh& mesh, int star, const std::function<dou
       for (int c = 0; c < d; ++c) x[size_t(a)][c] = mesh.point(mesh.simplex(t)[a])[c];
     const Eigen::Vector3d cT = circumcentre(x);
     if (star == d) {
-      total += simplex_integral(d, x, [&](const Eigen::Vector3d& y) { return rho(y) * (y - cT).squaredNorm(); }, q);
+      total += simplex_integral(
+          d, x, [&](const Eigen::Vector3d& y) { return rho(y) * (y - cT).squaredNorm(); }, q);
       continue;
     }
     int perm[4] = {0, 1, 2, 3};
@@ -576,7 +595,8 @@ double reference_energy(const hot::Mesh& mesh, int star, const std::function<dou
       flag.push_back(cT);
       const Eigen::Vector3d xi = x[size_t(perm[0])];
       total += (inversions % 2 ? -1.0 : 1.0) *
-               simplex_integral(d, flag, [&](const Eigen::Vector3d& y) { return rho(y) * (y - xi).squaredNorm(); }, q);
+               simplex_integral(
+                   d, flag, [&](const Eigen::Vector3d& y) { return rho(y) * (y - xi).squaredNorm(); }, q);
     } while (std::next_permutation(perm, perm + s));
   }
   return total;
@@ -626,7 +646,9 @@ TEST(DensityWeightedEnergy, MidpointRuleConvergesAtSecondOrderToTheIntegral) {
         const double weighted = hot::hot22_energy(mesh, hot::StarMix::single(star), o).energy;
         // the reference itself, with rho = 1, is the plain energy
         if (level == 0) {
-          EXPECT_NEAR(reference_energy(mesh, star, [](const Eigen::Vector3d&) { return 1.0; }, 4), plain, 1e-12 * plain);
+          EXPECT_NEAR(reference_energy(
+                          mesh, star, [](const Eigen::Vector3d&) { return 1.0; }, 4),
+                      plain, 1e-12 * plain);
         }
         const double exact = reference_energy(mesh, star, rho, dim == 2 ? 10 : 6);
         errors.push_back(std::abs(weighted - exact) / exact);
@@ -652,7 +674,8 @@ TEST(DensityWeightedEnergy, MidpointRuleConvergesAtSecondOrderToTheIntegral) {
       o.grad_positions = o.grad_weights = false;
       o.sizing = field2.get();
       const double weighted = hot::hot22_energy(mesh, hot::StarMix::single(star), o).energy;
-      const double exact = reference_energy(mesh, star, [&](const Eigen::Vector3d& y) { return hot::energy_density(*field2, y.data()); }, 10);
+      const double exact = reference_energy(
+          mesh, star, [&](const Eigen::Vector3d& y) { return hot::energy_density(*field2, y.data()); }, 10);
       errors.push_back(std::abs(weighted - exact) / exact);
       char buf[96];
       std::snprintf(buf, sizeof buf, "  %d: %.3e", mesh.num_simplices(), errors.back());

@@ -144,52 +144,71 @@ TEST(PolyFile, Errors) {
   const std::string open = dir.write("open.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n2 0\n1 1 2\n2 2 3\n0\n");
   expect_error<InputError>([&] { hot::read_polygon_domain(open); }, {open + ":5:", "the segments enclose no region"});
   // every region holds a hole point
-  const std::string all_holes = dir.write("allholes.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n1\n1 0.2 0.2\n");
-  expect_error<InputError>([&] { hot::read_polygon_domain(all_holes); }, {all_holes + ":5:", "every region", "holds a hole point"});
+  const std::string all_holes =
+      dir.write("allholes.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n1\n1 0.2 0.2\n");
+  expect_error<InputError>([&] { hot::read_polygon_domain(all_holes); },
+                           {all_holes + ":5:", "every region", "holds a hole point"});
   // a hole point on a segment
-  const std::string on_seg = dir.write("onseg.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n1\n1 0.5 0\n");
-  expect_error<InputError>([&] { hot::read_polygon_domain(on_seg); }, {on_seg + ":10:", "hole 1", "lies on segment 1 (line 6)"});
+  const std::string on_seg =
+      dir.write("onseg.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n1\n1 0.5 0\n");
+  expect_error<InputError>([&] { hot::read_polygon_domain(on_seg); },
+                           {on_seg + ":10:", "hole 1", "lies on segment 1 (line 6)"});
   // crossing segments: the square's diagonals
-  const std::string cross = dir.write("cross.poly", "4 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n6 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n5 1 3\n6 2 4\n");
-  expect_error<InputError>([&] { hot::read_polygon_domain(cross); }, {cross + ":12:", "segment 6 (line 12", "meets segment 5 (line 11", "other than at a shared end vertex"});
+  const std::string cross =
+      dir.write("cross.poly", "4 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n6 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n5 1 3\n6 2 4\n");
+  expect_error<InputError>(
+      [&] { hot::read_polygon_domain(cross); },
+      {cross + ":12:", "segment 6 (line 12", "meets segment 5 (line 11", "other than at a shared end vertex"});
   // a vertex on a segment it does not end
   const std::string tee = dir.write("tee.poly", "4 2 0 0\n1 0 0\n2 2 0\n3 0 2\n4 1 0\n3 0\n1 1 2\n2 2 3\n3 3 1\n");
-  expect_error<InputError>([&] { hot::read_polygon_domain(tee); }, {tee + ":5:", "vertex 4 (1, 0) lies on segment 1 (line 7"});
+  expect_error<InputError>([&] { hot::read_polygon_domain(tee); },
+                           {tee + ":5:", "vertex 4 (1, 0) lies on segment 1 (line 7"});
   // two triangles touching at a vertex
-  const std::string touch = dir.write("touch.poly", "5 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 2 1\n5 2 2\n6 0\n1 1 2\n2 2 3\n3 3 1\n4 3 4\n5 4 5\n6 5 3\n");
-  expect_error<InputError>([&] { hot::read_polygon_domain(touch); }, {touch + ":4:", "vertex 3 (1, 1) is on 4 boundary segments", "touch"});
+  const std::string touch = dir.write(
+      "touch.poly", "5 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 2 1\n5 2 2\n6 0\n1 1 2\n2 2 3\n3 3 1\n4 3 4\n5 4 5\n6 5 3\n");
+  expect_error<InputError>([&] { hot::read_polygon_domain(touch); },
+                           {touch + ":4:", "vertex 3 (1, 1) is on 4 boundary segments", "touch"});
   // syntax errors, with lines
   const std::string nonnum = dir.write("nonnum.poly", "3 2 0 0\n1 0 0\n2 1 x\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n");
   expect_error<InputError>([&] { hot::read_polygon_domain(nonnum); }, {nonnum + ":3:", "non-numeric value 'x'"});
   const std::string range = dir.write("range.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 4\n3 3 1\n");
-  expect_error<InputError>([&] { hot::read_polygon_domain(range); }, {range + ":7:", "vertex index 4 out of range 1..3"});
+  expect_error<InputError>([&] { hot::read_polygon_domain(range); },
+                           {range + ":7:", "vertex index 4 out of range 1..3"});
   const std::string trunc = dir.write("trunc.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n");
-  expect_error<InputError>([&] { hot::read_polygon_domain(trunc); }, {trunc + ":6:", "file ends before the 3 segments"});
+  expect_error<InputError>([&] { hot::read_polygon_domain(trunc); },
+                           {trunc + ":6:", "file ends before the 3 segments"});
   // a count far beyond the file (found by fuzz_poly: it used to reserve 4.7 GB before reading a line): refused
   // before anything is allocated, as every reader of hot::io refuses one (check_declared_count)
   const std::string huge = dir.write("huge.poly", "292879288 2 0 0\n1 0 0\n");
-  expect_error<InputError>([&] { hot::read_polygon_domain(huge); },
-                           {huge + ":1:", "declares 292879288 vertices but the rest of the file (6 bytes) holds at most 4102"});
+  expect_error<InputError>(
+      [&] { hot::read_polygon_domain(huge); },
+      {huge + ":1:", "declares 292879288 vertices but the rest of the file (6 bytes) holds at most 4102"});
   const std::string many = dir.write("many.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n2000000000 0\n1 1 2\n");
   expect_error<InputError>([&] { hot::read_polygon_domain(many); }, {many + ":5:", "declares 2000000000 segments"});
   // a directory is refused as such
   fs::create_directories(dir.file("folder.poly"));
-  expect_error<InputError>([&] { hot::read_polygon_domain(dir.file("folder.poly")); }, {"folder.poly", "it is a directory"});
+  expect_error<InputError>([&] { hot::read_polygon_domain(dir.file("folder.poly")); },
+                           {"folder.poly", "it is a directory"});
   fs::create_directories(dir.file("folder.xy"));
-  expect_error<InputError>([&] { hot::read_polygon_domain(dir.file("folder.xy")); }, {"folder.xy", "it is a directory"});
+  expect_error<InputError>([&] { hot::read_polygon_domain(dir.file("folder.xy")); },
+                           {"folder.xy", "it is a directory"});
   const std::string dim3 = dir.write("dim3.poly", "3 3 0 0\n");
   expect_error<InputError>([&] { hot::read_polygon_domain(dim3); }, {dim3 + ":1:", "expected dimension 2"});
   const std::string base = dir.write("base.poly", "3 2 0 0\n5 0 0\n");
-  expect_error<InputError>([&] { hot::read_polygon_domain(base); }, {base + ":2:", "first vertex number must be 0 or 1"});
+  expect_error<InputError>([&] { hot::read_polygon_domain(base); },
+                           {base + ":2:", "first vertex number must be 0 or 1"});
   const std::string self = dir.write("self.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 1\n2 2 3\n3 3 1\n");
   expect_error<InputError>([&] { hot::read_polygon_domain(self); }, {self + ":6:", "joins vertex 1 to itself"});
   const std::string empty = dir.write("empty.poly", "# nothing\n");
   expect_error<InputError>([&] { hot::read_polygon_domain(empty); }, {empty + ": ", "empty file"});
   // a bow tie: crossing segments, named with their lines and vertices
-  const std::string bow = dir.write("bow.poly", "4 2 0 0\n1 0 0\n2 1 1\n3 1 0\n4 0 1\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n");
+  const std::string bow =
+      dir.write("bow.poly", "4 2 0 0\n1 0 0\n2 1 1\n3 1 0\n4 0 1\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n");
   expect_error<InputError>([&] { hot::read_polygon_domain(bow); },
-                           {bow + ":9:", "segment 3 (line 9, from vertex 3 (1, 0)", "meets segment 1 (line 7", "other than at a shared end vertex"});
-  expect_error<InputError>([&] { hot::read_polygon_domain(dir.file("missing.poly")); }, {"missing.poly", "cannot open file"});
+                           {bow + ":9:", "segment 3 (line 9, from vertex 3 (1, 0)", "meets segment 1 (line 7",
+                            "other than at a shared end vertex"});
+  expect_error<InputError>([&] { hot::read_polygon_domain(dir.file("missing.poly")); },
+                           {"missing.poly", "cannot open file"});
 }
 
 TEST(PolyFile, ReadAsTriangleReadsAGraph) {
@@ -210,7 +229,7 @@ TEST(PolyFile, ReadAsTriangleReadsAGraph) {
   EXPECT_DOUBLE_EQ(whole->volume(), 16.0);
   EXPECT_DOUBLE_EQ(whole->boundary_measure(), 16.0);
   EXPECT_NEAR(whole->interior_curve_length(), 8.0 + std::sqrt(2.0), 1e-12);
-  EXPECT_EQ(whole->feature_curves().size(), 5u);  // the inner square's 4 sides (its corners turn), the segment
+  EXPECT_EQ(whole->feature_curves().size(), 5u);         // the inner square's 4 sides (its corners turn), the segment
   EXPECT_EQ(whole->corners().size(), 2u * (4 + 4 + 1));  // outer corners, inner corners, the segment's free end
   EXPECT_TRUE(inside(*whole, 2, 2));
   // segments in a hole or outside every region are ignored (Triangle eats them), isolated vertices outside too
@@ -284,13 +303,15 @@ TEST(PolyFile, RegionsBetweenTheConstraintsAndRegionalAttributes) {
   EXPECT_FALSE(hot::read_polygon_domain(fixture("annulus.poly"))->has_regions());
   // regional attributes give the refs: a square split by a diagonal, attribute 7 below it, 9 above
   TempDir dir;
-  const std::string path = dir.write("attr.poly", "4 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n5 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n5 1 3\n0\n"
-                                                  "2\n1 0.8 0.2 7 0.01\n2 0.2 0.8 9\n");
+  const std::string path = dir.write("attr.poly",
+                                     "4 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n5 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n5 1 3\n0\n"
+                                     "2\n1 0.8 0.2 7 0.01\n2 0.2 0.8 9\n");
   const auto r = hot::read_polygon_domain(path);
   const double lower[2] = {0.7, 0.1}, upper[2] = {0.1, 0.7};
   EXPECT_EQ(r->region_of(lower), 7);
   EXPECT_EQ(r->region_of(upper), 9);
-  const std::string bad = dir.write("badattr.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n0\n1\n1 0.2 0.2 1.5\n");
+  const std::string bad =
+      dir.write("badattr.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n0\n1\n1 0.2 0.2 1.5\n");
   expect_error<InputError>([&] { hot::read_polygon_domain(bad); }, {bad + ":11:", "regional attribute 1.5", "integer"});
 }
 
@@ -322,7 +343,8 @@ TEST(VertexFile, ReadsXyTxtCsv) {
   EXPECT_DOUBLE_EQ(xy->volume(), 1.0);
   EXPECT_DOUBLE_EQ(xy->boundary_measure(), 4.0);
   EXPECT_TRUE(xy->is_convex());
-  const auto txt = hot::read_polygon_domain(dir.write("closed.txt", "0 0\n2 0\n2 2\n0 2\n0 0\n"));  // first vertex repeated
+  const auto txt =
+      hot::read_polygon_domain(dir.write("closed.txt", "0 0\n2 0\n2 2\n0 2\n0 0\n"));  // first vertex repeated
   EXPECT_DOUBLE_EQ(txt->volume(), 4.0);
   const auto csv = hot::read_polygon_domain(dir.write("l.csv", "x,y\n0,0\n2,0\n2,1\n1,1\n1,2\n0,2\n"));
   EXPECT_DOUBLE_EQ(csv->volume(), 3.0);
@@ -341,8 +363,8 @@ TEST(VertexFile, Errors) {
   const std::string flat = dir.write("flat.xy", "0 0\n1 0\n2 0\n");
   expect_error<GeometryError>([&] { hot::read_polygon_domain(flat); }, {flat + ": ", "zero area"});
   const std::string dup = dir.write("dup.xy", "0 0\n1 0\n1 0\n1 1\n");
-  expect_error<GeometryError>([&] { hot::read_polygon_domain(dup); },
-                              {dup + ": ", "duplicate consecutive vertices", "vertex 2 (line 2) and vertex 3 (line 3)"});
+  expect_error<GeometryError>([&] { hot::read_polygon_domain(dup); }, {dup + ": ", "duplicate consecutive vertices",
+                                                                       "vertex 2 (line 2) and vertex 3 (line 3)"});
   const std::string bow = dir.write("bow.xy", "0 0\n1 1\n1 0\n0 1\n");
   expect_error<GeometryError>([&] { hot::read_polygon_domain(bow); }, {bow + ": ", "self-intersecting"});
   const std::string nonnum = dir.write("nonnum.txt", "0 0\n1 0\n1 abc\n0 1\n");
@@ -351,7 +373,8 @@ TEST(VertexFile, Errors) {
   expect_error<InputError>([&] { hot::read_polygon_domain(three); }, {three + ":2:", "expected 2 coordinates"});
   const std::string nan = dir.write("nan.xy", "0 0\n1 0\nnan 1\n");
   expect_error<InputError>([&] { hot::read_polygon_domain(nan); }, {nan + ":3:", "NaN"});
-  expect_error<InputError>([&] { hot::read_polygon_domain(dir.file("missing.xy")); }, {"missing.xy", "cannot open file"});
+  expect_error<InputError>([&] { hot::read_polygon_domain(dir.file("missing.xy")); },
+                           {"missing.xy", "cannot open file"});
 }
 
 TEST(Polylines, ReadsOnePolylinePerLineWithTheirLines) {
@@ -376,11 +399,14 @@ TEST(Polylines, Errors) {
   error("count.txt", "x 0 0 1 1\n", {"count.txt:1:", "non-numeric value 'x'"});
   error("real.txt", "2.5 0 0 1 1\n", {"real.txt:1:", "expected an integer, got '2.5'"});
   error("nan.txt", "2 0 0 nan 1\n", {"nan.txt:1:", "NaN coordinate"});
-  error("huge.txt", "9223372036854775807 0 0\n", {"huge.txt:1:", "expected 9223372036854775807 x 2 finite coordinates"});
+  error("huge.txt", "9223372036854775807 0 0\n",
+        {"huge.txt:1:", "expected 9223372036854775807 x 2 finite coordinates"});
   error("empty.txt", "# nothing\n\n", {"empty.txt:2:", "no polylines in the feature file"});
-  expect_error<InputError>([&] { hot::read_polylines(dir.file("missing.txt"), 2); }, {"missing.txt", "cannot open file"});
+  expect_error<InputError>([&] { hot::read_polylines(dir.file("missing.txt"), 2); },
+                           {"missing.txt", "cannot open file"});
   fs::create_directories(dir.file("folder.txt"));
-  expect_error<InputError>([&] { hot::read_polylines(dir.file("folder.txt"), 2); }, {"folder.txt", "it is a directory"});
+  expect_error<InputError>([&] { hot::read_polylines(dir.file("folder.txt"), 2); },
+                           {"folder.txt", "it is a directory"});
 }
 
 }  // namespace

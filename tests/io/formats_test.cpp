@@ -33,8 +33,8 @@ Mesh tagged_tets() {
   Mesh m;
   m.dim = 3;
   m.ambient_dim = 3;
-  m.positions = {0.0, 0.0, 0.0, 1.0 / 3.0, 0.0, 1e-12, 0.0, std::sqrt(2.0), 0.0, 0.0, 0.0, std::numbers::pi,
-                 0.2, 0.2, -0.7, 5.0, 5.0, 5.0};
+  m.positions = {0.0, 0.0, 0.0,  1.0 / 3.0, 0.0, 1e-12, 0.0, std::sqrt(2.0), 0.0, 0.0, 0.0, std::numbers::pi,
+                 0.2, 0.2, -0.7, 5.0,       5.0, 5.0};
   m.weights = {0.0, 1e-3 / 3.0, -2.0, 1e10 / 7.0, 0.125, 0.75};
   m.simplices = {0, 1, 2, 3, 0, 2, 1, 4};
   m.vertex_refs = {1, 0, 2, 3, 0, 9};
@@ -85,7 +85,8 @@ class Formats : public ::testing::Test {
  protected:
   void SetUp() override {
     static int counter = 0;
-    dir_ = fs::temp_directory_path() / ("hot_formats_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    dir_ = fs::temp_directory_path() /
+           ("hot_formats_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -138,8 +139,9 @@ TEST_F(Formats, MeditWithoutRefsReadsZerosAndTetMeshEdgesAreDropped) {
   EXPECT_EQ(m.simplex_refs, (std::vector<int>{42}));
   EXPECT_EQ(m.boundary_faces, (std::vector<int>{0, 1, 2}));
   EXPECT_EQ(m.boundary_face_refs, (std::vector<int>{0}));
-  const std::string g = write("b.mesh", "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
-                                        "Triangles\n1\n1 2 3 99999999999\nEnd\n");
+  const std::string g = write("b.mesh",
+                              "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
+                              "Triangles\n1\n1 2 3 99999999999\nEnd\n");
   expect_read_error(g, "reference 99999999999 out of range");
 }
 
@@ -179,8 +181,10 @@ struct MshVariant {
   const char* version;
   hot::Encoding encoding;
 };
-const MshVariant kMshVariants[] = {
-    {"4.1", hot::Encoding::ascii}, {"4.1", hot::Encoding::binary}, {"2.2", hot::Encoding::ascii}, {"2.2", hot::Encoding::binary}};
+const MshVariant kMshVariants[] = {{"4.1", hot::Encoding::ascii},
+                                   {"4.1", hot::Encoding::binary},
+                                   {"2.2", hot::Encoding::ascii},
+                                   {"2.2", hot::Encoding::binary}};
 
 TEST_F(Formats, MshRoundTripsAreBitwiseAndValueExactInEveryVariant) {
   for (const MshVariant& v : kMshVariants)
@@ -226,11 +230,12 @@ TEST_F(Formats, MshWithoutRefsOrBoundaryAndASurface) {
 
 TEST_F(Formats, MshNonContiguousNodeTagsPhysicalTagsAndSkippedElements) {
   // 2.2: tags 10, 20, 30, 1000000; a point element and lines are skipped next to tetrahedra
-  const std::string f22 = write("a.msh",
-                                "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$PhysicalNames\n1\n3 7 \"solid\"\n$EndPhysicalNames\n"
-                                "$Nodes\n4\n10 0 0 0\n20 1 0 0\n30 0 1 0\n1000000 0 0 1\n$EndNodes\n"
-                                "$Elements\n4\n1 15 2 0 1 10\n2 1 2 0 1 10 20\n3 2 2 3 1 10 20 30\n4 4 2 7 1 10 20 30 1000000\n"
-                                "$EndElements\n");
+  const std::string f22 =
+      write("a.msh",
+            "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$PhysicalNames\n1\n3 7 \"solid\"\n$EndPhysicalNames\n"
+            "$Nodes\n4\n10 0 0 0\n20 1 0 0\n30 0 1 0\n1000000 0 0 1\n$EndNodes\n"
+            "$Elements\n4\n1 15 2 0 1 10\n2 1 2 0 1 10 20\n3 2 2 3 1 10 20 30\n4 4 2 7 1 10 20 30 1000000\n"
+            "$EndElements\n");
   Mesh m = hot::read_mesh(f22);
   EXPECT_EQ(m.num_vertices(), 4);
   EXPECT_EQ(m.simplices, (std::vector<int>{0, 1, 2, 3}));
@@ -239,12 +244,13 @@ TEST_F(Formats, MshNonContiguousNodeTagsPhysicalTagsAndSkippedElements) {
   EXPECT_EQ(m.boundary_face_refs, (std::vector<int>{3}));
   EXPECT_EQ(m.weights, (std::vector<double>{0, 0, 0, 0}));
   // 4.1: physical tags through $Entities, parametric nodes, two node blocks
-  const std::string f41 = write("b.msh",
-                                "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Entities\n0 0 1 1\n"
-                                "4 0 0 0 1 1 0 1 5 0\n9 0 0 0 1 1 1 2 8 6 0\n$EndEntities\n"
-                                "$Nodes\n2 4 3 40\n2 4 1 3\n3\n7\n40\n0 0 0 0.5 0.5\n1 0 0 0 0\n0 1 0 1 1\n3 9 0 1\n5\n0 0 1\n$EndNodes\n"
-                                "$Elements\n2 2 1 2\n2 4 2 1\n1 3 7 40\n3 9 4 1\n2 3 7 40 5\n$EndElements\n"
-                                "$NodeData\n1\n\"weight\"\n1\n0.0\n3\n0\n1\n2\n7 0.25\n5 -1\n$EndNodeData\n");
+  const std::string f41 =
+      write("b.msh",
+            "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Entities\n0 0 1 1\n"
+            "4 0 0 0 1 1 0 1 5 0\n9 0 0 0 1 1 1 2 8 6 0\n$EndEntities\n"
+            "$Nodes\n2 4 3 40\n2 4 1 3\n3\n7\n40\n0 0 0 0.5 0.5\n1 0 0 0 0\n0 1 0 1 1\n3 9 0 1\n5\n0 0 1\n$EndNodes\n"
+            "$Elements\n2 2 1 2\n2 4 2 1\n1 3 7 40\n3 9 4 1\n2 3 7 40 5\n$EndElements\n"
+            "$NodeData\n1\n\"weight\"\n1\n0.0\n3\n0\n1\n2\n7 0.25\n5 -1\n$EndNodeData\n");
   m = hot::read_mesh(f41);
   EXPECT_EQ(m.num_vertices(), 4);
   EXPECT_EQ(m.simplices, (std::vector<int>{0, 1, 2, 3}));
@@ -256,13 +262,19 @@ TEST_F(Formats, MshNonContiguousNodeTagsPhysicalTagsAndSkippedElements) {
 
 TEST_F(Formats, MshErrorsNameFileAndLine) {
   const std::string head = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n";
-  expect_read_error(write("a.msh", "$MeshFormat\n4.0 0 8\n$EndMeshFormat\n"), "a.msh:2: MSH version 4.0 is not supported");
+  expect_read_error(write("a.msh", "$MeshFormat\n4.0 0 8\n$EndMeshFormat\n"),
+                    "a.msh:2: MSH version 4.0 is not supported");
   expect_read_error(write("b.msh", head + "$Nodes\n3\n1 0 0 0\n2 1 0 0\n$EndNodes\n"), "b.msh:8: $Nodes ends early");
-  expect_read_error(write("c.msh", head + "$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n$Elements\n1\n1 3 2 0 1 1 2 3 4\n$EndElements\n"),
-                    "c.msh:12: element type 3 (quadrangle) is not supported");
-  expect_read_error(write("d.msh", head + "$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n$Elements\n1\n1 2 2 0 1 1 2 9\n$EndElements\n"),
-                    "d.msh:12: node tag 9 is not defined in $Nodes");
-  expect_read_error(write("e.msh", head + "$Nodes\n500000000\n1 0 0 0\n$EndNodes\n"), "e.msh:5: declares 500000000 node");
+  expect_read_error(
+      write("c.msh",
+            head + "$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n$Elements\n1\n1 3 2 0 1 1 2 3 4\n$EndElements\n"),
+      "c.msh:12: element type 3 (quadrangle) is not supported");
+  expect_read_error(
+      write("d.msh",
+            head + "$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n$Elements\n1\n1 2 2 0 1 1 2 9\n$EndElements\n"),
+      "d.msh:12: node tag 9 is not defined in $Nodes");
+  expect_read_error(write("e.msh", head + "$Nodes\n500000000\n1 0 0 0\n$EndNodes\n"),
+                    "e.msh:5: declares 500000000 node");
   expect_read_error(write("f.msh", head + "$Nodes\n2\n1 0 0 0\n1 1 0 0\n$EndNodes\n"), "node tag 1 defined twice");
   expect_read_error(write("g.msh", "$Nodes\n1\n1 0 0 0\n$EndNodes\n"), "g.msh:1: expected $MeshFormat first");
   expect_read_error(write("h.msh", head + "$Nodes\n1\n1 nan 0 0\n$EndNodes\n"), "h.msh:6: NaN coordinate");
@@ -334,11 +346,13 @@ TEST_F(Formats, VtuAppendedRawAndUInt32HeadersAndFloat32) {
   const std::string xml =
       "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
       "<UnstructuredGrid><Piece NumberOfPoints=\"3\" NumberOfCells=\"1\"><PointData></PointData><CellData></CellData>\n"
-      "<Points><DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"appended\" offset=\"" + std::to_string(points_at) +
-      "\"/></Points>\n<Cells><DataArray type=\"Int32\" Name=\"connectivity\" format=\"appended\" offset=\"" + std::to_string(conn_at) +
-      "\"/>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"appended\" offset=\"" + std::to_string(off_at) +
-      "\"/>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"appended\" offset=\"" + std::to_string(types_at) +
-      "\"/></Cells></Piece></UnstructuredGrid>\n<AppendedData encoding=\"raw\">\n_" + data + "\n</AppendedData>\n</VTKFile>\n";
+      "<Points><DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"appended\" offset=\"" +
+      std::to_string(points_at) +
+      "\"/></Points>\n<Cells><DataArray type=\"Int32\" Name=\"connectivity\" format=\"appended\" offset=\"" +
+      std::to_string(conn_at) + "\"/>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"appended\" offset=\"" +
+      std::to_string(off_at) + "\"/>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"appended\" offset=\"" +
+      std::to_string(types_at) + "\"/></Cells></Piece></UnstructuredGrid>\n<AppendedData encoding=\"raw\">\n_" + data +
+      "\n</AppendedData>\n</VTKFile>\n";
   const Mesh m = hot::read_mesh(write("raw.vtu", xml));
   EXPECT_EQ(m.dim, 2);
   EXPECT_EQ(m.ambient_dim, 2);
@@ -376,7 +390,8 @@ TEST_F(Formats, VtuWriterPolyhedronAndPolygonCells) {
   const std::vector<double> pts = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1};
   VtuWriter w(hot::io_detail::VtuEncoding::ascii);
   w.set_points(pts, 3);
-  const std::vector<std::vector<std::int64_t>> faces = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  const std::vector<std::vector<std::int64_t>> faces = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                                                        {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
   w.add_polygon(std::vector<std::int64_t>{0, 1, 2, 3});
   w.add_polyhedron(faces);
   w.add_cell(VtuWriter::kTriangle, std::vector<std::int64_t>{4, 5, 6});
@@ -415,11 +430,13 @@ TEST_F(Formats, VtkReadsEveryVtuWeWriteWithTheSameArrays) {
                       hot::WriteOptions{enc, "4.1"});
       files.push_back(name);
     }
-  for (auto enc : {hot::io_detail::VtuEncoding::ascii, hot::io_detail::VtuEncoding::base64, hot::io_detail::VtuEncoding::zlib}) {
+  for (auto enc :
+       {hot::io_detail::VtuEncoding::ascii, hot::io_detail::VtuEncoding::base64, hot::io_detail::VtuEncoding::zlib}) {
     VtuWriter w(enc);
     const std::vector<double> pts = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1};
     w.set_points(pts, 3);
-    w.add_polyhedron(std::vector<std::vector<std::int64_t>>{{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}});
+    w.add_polyhedron(std::vector<std::vector<std::int64_t>>{
+        {0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}});
     w.add_polygon(std::vector<std::int64_t>{0, 1, 2, 3});
     w.add_cell_data("volume", std::vector<double>{1.0, 1.0 / 3.0});
     w.add_point_data("id", std::vector<std::int64_t>{0, 1, 2, 3, 4, 5, 6, 7});
@@ -461,7 +478,8 @@ for f in sys.argv[1:]:
     const size_t at = out.find(path(file) + " ");
     EXPECT_NE(at, std::string::npos) << file << "\n" << out;
     const size_t next = out.find("\n/", at + 1);
-    std::string b = out.substr(at + path(file).size(), next == std::string::npos ? std::string::npos : next - at - path(file).size());
+    std::string b = out.substr(at + path(file).size(),
+                               next == std::string::npos ? std::string::npos : next - at - path(file).size());
     while (!b.empty() && b.back() == '\n') b.pop_back();
     return b;
   };
@@ -517,7 +535,8 @@ for f in sys.argv[1:]:
 }
 
 TEST_F(Formats, MeshioReadsOurMshAndVtu) {
-  if (!python_has("meshio")) GTEST_SKIP() << "python3 -c 'import meshio' fails (Debian python3-meshio): meshio check skipped";
+  if (!python_has("meshio"))
+    GTEST_SKIP() << "python3 -c 'import meshio' fails (Debian python3-meshio): meshio check skipped";
   const Mesh m = tagged_tets();
   std::vector<std::string> files;
   for (const MshVariant& v : kMshVariants) {
@@ -564,13 +583,15 @@ for f in sys.argv[1:]:
 TEST_F(Formats, MeshesWrittenByGmshAreRead) {
   const bool cli = run("gmsh --version >/dev/null 2>&1") == 0, api = python_has("gmsh");
   if (!cli && !api) GTEST_SKIP() << "neither gmsh nor python3-gmsh installed: gmsh check skipped";
-  const std::string geo = write("box.geo",
-                                "SetFactory(\"OpenCASCADE\");\nBox(1) = {0, 0, 0, 1, 2, 3};\n"
-                                "Physical Volume(7) = {1};\nPhysical Surface(3) = {1, 2};\nPhysical Surface(4) = {3, 4, 5, 6};\n"
-                                "Mesh.MeshSizeMax = 0.7;\n");
+  const std::string geo =
+      write("box.geo",
+            "SetFactory(\"OpenCASCADE\");\nBox(1) = {0, 0, 0, 1, 2, 3};\n"
+            "Physical Volume(7) = {1};\nPhysical Surface(3) = {1, 2};\nPhysical Surface(4) = {3, 4, 5, 6};\n"
+            "Mesh.MeshSizeMax = 0.7;\n");
   std::vector<std::string> files;
   if (cli) {
-    ASSERT_EQ(run("gmsh -3 " + geo + " -format msh41 -bin -o " + path("b41.msh") + " > " + path("gmsh.log") + " 2>&1"), 0)
+    ASSERT_EQ(run("gmsh -3 " + geo + " -format msh41 -bin -o " + path("b41.msh") + " > " + path("gmsh.log") + " 2>&1"),
+              0)
         << slurp(path("gmsh.log"));
     ASSERT_EQ(run("gmsh -3 " + geo + " -format msh22 -o " + path("a22.msh") + " > " + path("gmsh.log") + " 2>&1"), 0)
         << slurp(path("gmsh.log"));
@@ -624,17 +645,18 @@ gmsh.finalize()
 // bounds are read, the names written back (and read by Gmsh itself).
 TEST_F(Formats, MshPhysicalNamesAndTheVolumesASurfaceBounds) {
   if (run("gmsh --version >/dev/null 2>&1") != 0) GTEST_SKIP() << "gmsh not installed";
-  const std::string geo = write("two.geo",
-                                "SetFactory(\"OpenCASCADE\");\nBox(1) = {0, 0, 0, 1, 1, 1};\nBox(2) = {1, 0, 0, 1, 1, 1};\n"
-                                "BooleanFragments{ Volume{1, 2}; Delete; }{}\ne = 1e-3;\n"
-                                "s() = Surface In BoundingBox{1 - e, -e, -e, 1 + e, 1 + e, 1 + e};\n"
-                                "l() = Surface In BoundingBox{-e, -e, -e, 1 + e, 1 + e, 1 + e}; l() -= s();\n"
-                                "r() = Surface In BoundingBox{1 - e, -e, -e, 2 + e, 1 + e, 1 + e}; r() -= s();\n"
-                                "Physical Surface(\"left\", 11) = l();\nPhysical Surface(\"shared\", 12) = s();\n"
-                                "Physical Surface(\"right\", 13) = r();\n"
-                                "Physical Volume(\"a\", 21) = Volume In BoundingBox{-e, -e, -e, 1 + e, 1 + e, 1 + e};\n"
-                                "Physical Volume(\"b\", 22) = Volume In BoundingBox{1 - e, -e, -e, 2 + e, 1 + e, 1 + e};\n"
-                                "Mesh.MeshSizeMax = 0.5;\n");
+  const std::string geo =
+      write("two.geo",
+            "SetFactory(\"OpenCASCADE\");\nBox(1) = {0, 0, 0, 1, 1, 1};\nBox(2) = {1, 0, 0, 1, 1, 1};\n"
+            "BooleanFragments{ Volume{1, 2}; Delete; }{}\ne = 1e-3;\n"
+            "s() = Surface In BoundingBox{1 - e, -e, -e, 1 + e, 1 + e, 1 + e};\n"
+            "l() = Surface In BoundingBox{-e, -e, -e, 1 + e, 1 + e, 1 + e}; l() -= s();\n"
+            "r() = Surface In BoundingBox{1 - e, -e, -e, 2 + e, 1 + e, 1 + e}; r() -= s();\n"
+            "Physical Surface(\"left\", 11) = l();\nPhysical Surface(\"shared\", 12) = s();\n"
+            "Physical Surface(\"right\", 13) = r();\n"
+            "Physical Volume(\"a\", 21) = Volume In BoundingBox{-e, -e, -e, 1 + e, 1 + e, 1 + e};\n"
+            "Physical Volume(\"b\", 22) = Volume In BoundingBox{1 - e, -e, -e, 2 + e, 1 + e, 1 + e};\n"
+            "Mesh.MeshSizeMax = 0.5;\n");
   ASSERT_EQ(run("gmsh -2 " + geo + " -format msh41 -o " + path("two.msh") + " > " + path("gmsh.log") + " 2>&1"), 0)
       << slurp(path("gmsh.log"));
   const Mesh m = hot::read_mesh(path("two.msh"));

@@ -50,7 +50,8 @@ Mesh tet_mesh() {
   Mesh m;
   m.dim = 3;
   m.ambient_dim = 3;
-  m.positions = {0.0, 0.0, 0.0, 1.0 / 3.0, 0.0, 1e-12, 0.0, std::sqrt(2.0), 0.0, 0.0, 0.0, std::numbers::pi, 0.2, 0.2, -0.7};
+  m.positions = {0.0, 0.0, 0.0, 1.0 / 3.0,        0.0, 1e-12, 0.0, std::sqrt(2.0),
+                 0.0, 0.0, 0.0, std::numbers::pi, 0.2, 0.2,   -0.7};
   m.weights = {0.0, 1e-3 / 3.0, -2.0, 1e10 / 7.0, 0.125};
   m.simplices = {0, 1, 2, 3, 0, 2, 1, 4};
   return m;
@@ -97,9 +98,8 @@ class IoFixture : public ::testing::Test {
 #else
     const long pid = 0;
 #endif
-    dir_ = fs::temp_directory_path() /
-           ("hot_io_test_" + std::to_string(pid) + "_" + std::to_string(counter++) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("hot_io_test_" + std::to_string(pid) + "_" + std::to_string(counter++) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -215,8 +215,9 @@ TEST_F(MeditIo, MeshWithoutWeightsWritesZeroWeightsAndReadsThemBack) {
 }
 
 TEST_F(MeditIo, WithoutSolTheWeightsAreZero) {
-  const std::string f = write("a.mesh", "MeshVersionFormatted 1\nDimension 2\nVertices\n3\n0 0 1\n1 0 1\n0 1 1\n"
-                                        "Triangles\n1\n1 2 3 0\nEnd\n");
+  const std::string f = write("a.mesh",
+                              "MeshVersionFormatted 1\nDimension 2\nVertices\n3\n0 0 1\n1 0 1\n0 1 1\n"
+                              "Triangles\n1\n1 2 3 0\nEnd\n");
   const Mesh m = hot::read_mesh(f);
   EXPECT_EQ(m.weights, std::vector<double>(3, 0.0));
 }
@@ -266,8 +267,9 @@ TEST_F(MeditIo, EdgesCornersRidgesRequiredAndUnknownSectionsAreSkippedByTheirCou
 }
 
 TEST_F(MeditIo, ThreeDimensionalTrianglesWithNonZeroZAreASurface) {
-  const std::string f = write("a.mesh", "MeshVersionFormatted 1\nDimension 3\nVertices\n3\n0 0 0 0\n1 0 0 0\n0 1 1 0\n"
-                                        "Triangles\n1\n1 2 3 0\nEnd\n");
+  const std::string f = write("a.mesh",
+                              "MeshVersionFormatted 1\nDimension 3\nVertices\n3\n0 0 0 0\n1 0 0 0\n0 1 1 0\n"
+                              "Triangles\n1\n1 2 3 0\nEnd\n");
   const Mesh m = hot::read_mesh(f);
   EXPECT_EQ(m.dim, 2);
   EXPECT_EQ(m.ambient_dim, 3);
@@ -275,8 +277,9 @@ TEST_F(MeditIo, ThreeDimensionalTrianglesWithNonZeroZAreASurface) {
 }
 
 TEST_F(MeditIo, ThreeDimensionalTrianglesWithAllZZeroArePlanar) {
-  const std::string f = write("a.mesh", "MeshVersionFormatted 1\nDimension 3\nVertices\n3\n0 0 0 0\n1 0 -0 0\n0.5 1 0 0\n"
-                                        "Triangles\n1\n1 2 3 0\nEnd\n");
+  const std::string f = write("a.mesh",
+                              "MeshVersionFormatted 1\nDimension 3\nVertices\n3\n0 0 0 0\n1 0 -0 0\n0.5 1 0 0\n"
+                              "Triangles\n1\n1 2 3 0\nEnd\n");
   const Mesh m = hot::read_mesh(f);
   EXPECT_EQ(m.dim, 2);
   EXPECT_EQ(m.ambient_dim, 2);
@@ -285,8 +288,9 @@ TEST_F(MeditIo, ThreeDimensionalTrianglesWithAllZZeroArePlanar) {
 
 TEST_F(MeditIo, TetMeshWithBoundaryTrianglesIsATetMesh) {
   // All z = 0 would make a triangle mesh planar; tetrahedra keep it 3D.
-  const std::string f = write("a.mesh", "MeshVersionFormatted 1\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n0 1 0 0\n"
-                                        "0 0 1 0\nTriangles\n2\n1 2 3 0\n1 2 4 0\nTetrahedra\n1\n1 2 3 4 0\nEnd\n");
+  const std::string f = write("a.mesh",
+                              "MeshVersionFormatted 1\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n0 1 0 0\n"
+                              "0 0 1 0\nTriangles\n2\n1 2 3 0\n1 2 4 0\nTetrahedra\n1\n1 2 3 4 0\nEnd\n");
   const Mesh m = hot::read_mesh(f);
   EXPECT_EQ(m.dim, 3);
   EXPECT_EQ(m.ambient_dim, 3);
@@ -319,8 +323,9 @@ TEST_F(MeditIo, NonNumericValueIsReportedWithItsLine) {
 }
 
 TEST_F(MeditIo, TriangleWithTwoIndicesIsReported) {
-  const std::string f = write("a.mesh", "MeshVersionFormatted 1\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
-                                        "Triangles\n1\n1 2\nEnd\n");
+  const std::string f = write("a.mesh",
+                              "MeshVersionFormatted 1\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
+                              "Triangles\n1\n1 2\nEnd\n");
   expect_read_error(f, 10, "expected 3 vertex indices, got 2");
 }
 
@@ -333,8 +338,9 @@ TEST_F(MeditIo, IndexOutOfRangeIsReportedOneBased) {
 }
 
 TEST_F(MeditIo, IndexZeroIsOutOfRange) {
-  const std::string f = write("a.mesh", "MeshVersionFormatted 1\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
-                                        "Triangles\n1\n0 1 2 0\nEnd\n");
+  const std::string f = write("a.mesh",
+                              "MeshVersionFormatted 1\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
+                              "Triangles\n1\n0 1 2 0\nEnd\n");
   expect_read_error(f, 10, "vertex index 0 out of range");
 }
 
@@ -344,14 +350,16 @@ TEST_F(MeditIo, TruncatedVerticesAreReported) {
 }
 
 TEST_F(MeditIo, VertexSectionEndingEarlyIsReported) {
-  const std::string f = write("a.mesh", "MeshVersionFormatted 1\nDimension 2\nVertices\n4\n0 0 0\n1 0 0\n0 1 0\n"
-                                        "Triangles\n1\n1 2 3 0\nEnd\n");
+  const std::string f = write("a.mesh",
+                              "MeshVersionFormatted 1\nDimension 2\nVertices\n4\n0 0 0\n1 0 0\n0 1 0\n"
+                              "Triangles\n1\n1 2 3 0\nEnd\n");
   expect_read_error(f, 8, "section ends after 3 of the 4 vertices announced");
 }
 
 TEST_F(MeditIo, TruncatedTetrahedraAreReported) {
-  const std::string f = write("a.mesh", "MeshVersionFormatted 1\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n0 1 0 0\n"
-                                        "0 0 1 0\nTetrahedra\n3\n1 2 3 4 0\n");
+  const std::string f = write("a.mesh",
+                              "MeshVersionFormatted 1\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n0 1 0 0\n"
+                              "0 0 1 0\nTetrahedra\n3\n1 2 3 4 0\n");
   expect_read_error(f, 11, "file ends before the 3 tetrahedra announced");
 }
 
@@ -370,20 +378,23 @@ TEST_F(MeditIo, NaNAndInfiniteCoordinatesAreRefusedWithTheirLine) {
 }
 
 TEST_F(MeditIo, TetrahedraInDimension2AreRefused) {
-  const std::string f = write("a.mesh", "MeshVersionFormatted 1\nDimension 2\nVertices\n4\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n"
-                                        "Tetrahedra\n1\n1 2 3 4 0\nEnd\n");
+  const std::string f = write("a.mesh",
+                              "MeshVersionFormatted 1\nDimension 2\nVertices\n4\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n"
+                              "Tetrahedra\n1\n1 2 3 4 0\nEnd\n");
   expect_read_error(f, 9, "Tetrahedra in a Dimension 2 file");
 }
 
 TEST_F(MeditIo, QuadrilateralsAsTopElementsAreRefused) {
-  const std::string f = write("a.mesh", "MeshVersionFormatted 1\nDimension 2\nVertices\n4\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n"
-                                        "Triangles\n1\n1 2 3 0\nQuadrilaterals\n1\n1 2 4 3 0\nEnd\n");
+  const std::string f = write("a.mesh",
+                              "MeshVersionFormatted 1\nDimension 2\nVertices\n4\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n"
+                              "Triangles\n1\n1 2 3 0\nQuadrilaterals\n1\n1 2 4 3 0\nEnd\n");
   expect_read_error(f, 12, "quadrilaterals are not supported");
 }
 
 TEST_F(MeditIo, HexahedraAreRefused) {
-  const std::string f = write("a.mesh", "MeshVersionFormatted 1\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n0 1 0 0\n"
-                                        "0 0 1 0\nTetrahedra\n1\n1 2 3 4 0\nHexahedra\n1\n1 2 3 4 1 2 3 4 0\nEnd\n");
+  const std::string f = write("a.mesh",
+                              "MeshVersionFormatted 1\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n0 1 0 0\n"
+                              "0 0 1 0\nTetrahedra\n1\n1 2 3 4 0\nHexahedra\n1\n1 2 3 4 1 2 3 4 0\nEnd\n");
   expect_read_error(f, 12, "hexahedra are not supported");
 }
 
@@ -412,14 +423,16 @@ TEST_F(MeditIo, GarbageFileIsReported) {
 // ---- .sol weights ---------------------------------------------------------------------------------------
 
 TEST_F(SolIo, SiblingSolIsReadAsWeights) {
-  write("a.mesh", "MeshVersionFormatted 1\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\nTriangles\n1\n1 2 3 0\nEnd\n");
+  write("a.mesh",
+        "MeshVersionFormatted 1\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\nTriangles\n1\n1 2 3 0\nEnd\n");
   write("a.sol", "MeshVersionFormatted 1\n# comment\nDimension 2\nSolAtVertices\n3\n1 1\n0.5\n-0.25\n1e-3\nEnd\n");
   const Mesh m = hot::read_mesh(path("a.mesh"));
   EXPECT_EQ(m.weights, (std::vector<double>{0.5, -0.25, 1e-3}));
 }
 
 TEST_F(SolIo, WeightsFileOptionOverridesTheSibling) {
-  write("a.mesh", "MeshVersionFormatted 1\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\nTriangles\n1\n1 2 3 0\nEnd\n");
+  write("a.mesh",
+        "MeshVersionFormatted 1\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\nTriangles\n1\n1 2 3 0\nEnd\n");
   write("a.sol", "MeshVersionFormatted 1\nDimension 2\nSolAtVertices\n3\n1 1\n1\n2\n3\nEnd\n");
   write("other.sol", "MeshVersionFormatted 1\nDimension 2\nSolAtVertices 3 1 1 7 8 9 End\n");
   hot::ReadOptions options;
@@ -435,7 +448,8 @@ TEST_F(SolIo, WeightsFileOptionOverridesTheSibling) {
 }
 
 TEST_F(SolIo, WeightCountDifferentFromVertexCountIsRefused) {
-  write("a.mesh", "MeshVersionFormatted 1\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\nTriangles\n1\n1 2 3 0\nEnd\n");
+  write("a.mesh",
+        "MeshVersionFormatted 1\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\nTriangles\n1\n1 2 3 0\nEnd\n");
   const std::string sol = write("a.sol", "MeshVersionFormatted 1\nDimension 2\nSolAtVertices\n2\n1 1\n1\n2\nEnd\n");
   SCOPED_TRACE("sibling");
   expect_input_error([&] { hot::read_mesh(path("a.mesh")); }, sol, 4, "has 2 weights but the mesh has 3 vertices");
@@ -499,8 +513,9 @@ TEST_F(OffIo, TetrahedraCannotBeWritten) {
 }
 
 TEST_F(OffIo, CountsOnTheHeaderLineCommentsAndColoursAreAccepted) {
-  const std::string f = write("a.off", "# leading comment\nOFF 4 2 0\n\n0 0 0\n1 0 0 # c\n1 1 0 255 0 0\n0 1 0\n"
-                                       "3 0 1 2\n3 0 2 3 255 255 0\n");
+  const std::string f = write("a.off",
+                              "# leading comment\nOFF 4 2 0\n\n0 0 0\n1 0 0 # c\n1 1 0 255 0 0\n0 1 0\n"
+                              "3 0 1 2\n3 0 2 3 255 255 0\n");
   const Mesh m = hot::read_mesh(f);
   EXPECT_EQ(m.ambient_dim, 2);
   EXPECT_EQ(m.num_vertices(), 4);
@@ -702,7 +717,8 @@ TEST_F(PlyIo, AsciiErrorsGiveTheLine) {
   expect_read_error(write("a.ply", head + "0 0 0\n1 zz 0\n0 1 0\n3 0 1 2\n"), 11, "non-numeric value 'zz'");
   expect_read_error(write("b.ply", head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"), 13, "vertex index 3 out of range 0..2");
   expect_read_error(write("c.ply", head + "0 0 0\n1 0 0\n0 nan 0\n3 0 1 2\n"), 12, "NaN coordinate");
-  expect_read_error(write("d.ply", head + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n"), 13, "file ends before the 1 faces announced");
+  expect_read_error(write("d.ply", head + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n"), 13,
+                    "file ends before the 1 faces announced");
   expect_read_error(write("e.ply", "plyx\n"), 1, "expected the 'ply' header");
 }
 
@@ -757,9 +773,12 @@ TEST_F(StlIo, BinaryIsReadAndIdenticalCornersAreMerged) {
 
 // Several solids (Gmsh: one per CAD face) number the triangles' refs; a single solid gives none.
 TEST_F(StlIo, SolidsNumberTheTrianglesRefs) {
-  const std::string facet = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\n";
-  const std::string other = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\n";
-  const Mesh two = hot::read_mesh(write("two.stl", "solid a\n" + facet + "endsolid a\nsolid b\n" + other + other + "endsolid b\n"));
+  const std::string facet =
+      "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\n";
+  const std::string other =
+      "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\n";
+  const Mesh two =
+      hot::read_mesh(write("two.stl", "solid a\n" + facet + "endsolid a\nsolid b\n" + other + other + "endsolid b\n"));
   EXPECT_EQ(two.simplex_refs, (std::vector<int>{1, 2, 2}));
   const Mesh one = hot::read_mesh(write("one.stl", "solid a\n" + facet + other + "endsolid a\n"));
   EXPECT_TRUE(one.simplex_refs.empty());
@@ -775,8 +794,9 @@ TEST_F(StlIo, SolidsNumberTheTrianglesRefs) {
 
 // part.sol is part.mesh's (hot wrote it with that name): not the weights of the part.stl or part.off beside it.
 TEST_F(StlIo, ASiblingSolOfAnotherFileIsNotItsWeights) {
-  Mesh weighted = hot::read_mesh(write("part.stl", "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
-                                                   "vertex 1 1 0\nendloop\nendfacet\nendsolid a\n"));
+  Mesh weighted = hot::read_mesh(write("part.stl",
+                                       "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                                       "vertex 1 1 0\nendloop\nendfacet\nendsolid a\n"));
   weighted.weights = {0.5, -0.25, 1};
   hot::write_mesh(path("part.mesh"), weighted);  // and part.sol, naming part.mesh
   ASSERT_TRUE(fs::exists(path("part.sol")));
@@ -796,8 +816,9 @@ TEST_F(StlIo, TruncatedBinaryIsReported) {
 TEST_F(StlIo, TruncatedAsciiIsReported) {
   const std::string f = write("a.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n");
   expect_read_error(f, 5, "file ends before 'endloop'");
-  const std::string g = write("b.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\n"
-                                       "endfacet\nendsolid\n");
+  const std::string g = write("b.stl",
+                              "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\n"
+                              "endfacet\nendsolid\n");
   expect_read_error(g, 6, "expected 3 vertices in the facet, got 2");
 }
 
@@ -868,7 +889,8 @@ TEST_F(TetgenIo, EleWithoutNodeIsReported) {
 
 TEST_F(TetgenIo, IndexOutOfRangeIsReportedInTheNodeNumbering) {
   std::string node = "10 2 0 0\n";
-  for (int i = 1; i <= 10; ++i) node += std::to_string(i) + " " + std::to_string(i) + " " + std::to_string(i * i) + "\n";
+  for (int i = 1; i <= 10; ++i)
+    node += std::to_string(i) + " " + std::to_string(i) + " " + std::to_string(i * i) + "\n";
   write("a.node", node);
   const std::string ele = write("a.ele", "2 3 0\n1 1 2 3\n2 1 12 3\n");
   expect_read_error(ele, 3, "vertex index 12 out of range 1..10");
@@ -961,7 +983,8 @@ TEST_F(VtuIo, IsReadBack) {
 
 TEST_F(ReadMesh, UnknownExtensionIsReported) {
   const std::string f = write("a.xyz", "1 2 3\n");
-  expect_read_error(f, 0, "unknown mesh extension '.xyz' (expected .mesh, .msh, .vtu, .off, .obj, .ply, .stl, .node, .ele)");
+  expect_read_error(f, 0,
+                    "unknown mesh extension '.xyz' (expected .mesh, .msh, .vtu, .off, .obj, .ply, .stl, .node, .ele)");
 }
 
 TEST_F(ReadMesh, MissingFileIsReported) {
@@ -995,20 +1018,24 @@ TEST_F(ReadMesh, HugeDeclaredCountsAreRefusedBeforeAllocating) {
                     "declares 500000000 faces");
   expect_read_error(write("h.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n500000000\n0 0 0 0\n"), 4,
                     "declares 500000000 vertices");
-  expect_read_error(write("h2.mesh", "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
-                                     "Triangles\n2000000000\n1 2 3 0\n"),
+  expect_read_error(write("h2.mesh",
+                          "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
+                          "Triangles\n2000000000\n1 2 3 0\n"),
                     9, "declares 2000000000 triangles");
   expect_read_error(write("h.node", "100000000 2 0 0\n1 0 0\n"), 1, "declares 100000000 vertices");
-  expect_read_error(write("h.ply", "ply\nformat ascii 1.0\nelement vertex 100000000\nproperty float x\n"
-                                   "property float y\nproperty float z\nelement face 0\n"
-                                   "property list uchar int vertex_indices\nend_header\n0 0 0\n"),
+  expect_read_error(write("h.ply",
+                          "ply\nformat ascii 1.0\nelement vertex 100000000\nproperty float x\n"
+                          "property float y\nproperty float z\nelement face 0\n"
+                          "property list uchar int vertex_indices\nend_header\n0 0 0\n"),
                     3, "declares 100000000 vertexs");
-  expect_read_error(write("hb.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 100000000\n"
-                                    "property float x\nproperty float y\nproperty float z\nend_header\n"),
+  expect_read_error(write("hb.ply",
+                          "ply\nformat binary_little_endian 1.0\nelement vertex 100000000\n"
+                          "property float x\nproperty float y\nproperty float z\nend_header\n"),
                     3, "declares 100000000 vertexs");
   // weights: the .sol beside a small valid mesh
-  const std::string m = write("s.mesh", "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
-                                        "Triangles\n1\n1 2 3 0\nEnd\n");
+  const std::string m = write("s.mesh",
+                              "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
+                              "Triangles\n1\n1 2 3 0\nEnd\n");
   write("s.sol", "MeshVersionFormatted 2\nDimension 2\nSolAtVertices\n3\n1 1\n0\n");
   hot::ReadOptions ro;
   ro.weights_file = write("huge.sol", "MeshVersionFormatted 2\nDimension 2\nSolAtVertices\n2000000000\n1 1\n0\n");
@@ -1096,11 +1123,13 @@ TEST_F(ReadMesh, ContentBeyondTheDeclaredCountsIsRefused) {
   expect_read_error(write("a.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n"), 7,
                     "unexpected '3' after the 3 vertices and 1 faces announced");
   hot::read_mesh(write("b.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 # colour\n\n# end\n"));  // comments are fine
-  expect_read_error(write("a.node", "2 2 0 0\n1 0 0\n2 1 0\n3 0 1\n"), 4, "unexpected '3' after the 2 vertices announced");
+  expect_read_error(write("a.node", "2 2 0 0\n1 0 0\n2 1 0\n3 0 1\n"), 4,
+                    "unexpected '3' after the 2 vertices announced");
   write("b.node", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n");
   expect_read_error(write("b.ele", "1 3 0\n1 1 2 3\n2 1 3 2\n"), 3, "unexpected '2' after the 1 elements announced");
-  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-                           "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
   expect_read_error(write("a.ply", head + "0 0\n1 0\n0 1\n3 0 1 2\n3 0 2 1\n"), 13,
                     "unexpected '3' after the last element announced");
   hot::read_mesh(write("b.ply", head + "0 0\n1 0\n0 1\n3 0 1 2\n\n \n"));  // trailing blanks are fine
@@ -1110,33 +1139,41 @@ TEST_F(ReadMesh, ContentBeyondTheDeclaredCountsIsRefused) {
 // TetGen lines hold exactly the values their header announces: a 4-node header over 5-index lines read
 // triangles out of tetrahedra, an extra value was ignored.
 TEST_F(TetgenIo, LinesWithMoreValuesThanAnnouncedAreRefused) {
-  expect_read_error(write("a.node", "2 2 0 0\n1 0 0 5\n2 1 0\n"), 2, "expected 3 values (id, 2 coordinates, 0 attributes, 0 markers), got 4");
+  expect_read_error(write("a.node", "2 2 0 0\n1 0 0 5\n2 1 0\n"), 2,
+                    "expected 3 values (id, 2 coordinates, 0 attributes, 0 markers), got 4");
   write("b.node", "4 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n");
-  expect_read_error(write("b.ele", "1 3 0\n1 1 2 3 4\n"), 2, "expected 4 values (id, 3 vertex indices, 0 attributes), got 5");
+  expect_read_error(write("b.ele", "1 3 0\n1 1 2 3 4\n"), 2,
+                    "expected 4 values (id, 3 vertex indices, 0 attributes), got 5");
 }
 
 // A list length or index beyond what a long long holds (ASCII PLY reads integers as long long, kept as
 // doubles) was converted back to an integer: undefined behaviour (UBSan's float-cast-overflow).
 TEST_F(PlyIo, HugeListLengthsAndIndicesAreRefusedWithoutOverflow) {
-  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-                           "element face 1\nproperty list uint int vertex_indices\nend_header\n0 0\n1 0\n0 1\n";
-  expect_read_error(write("a.ply", head + "9223372036854775807 0 1 2\n"), 12, "list length 9223372036854775808 too large");
-  expect_read_error(write("b.ply", head + "3 0 1 9223372036854775807\n"), 12, "vertex index 9223372036854775807 out of range 0..2");
-  expect_read_error(write("c.ply", head + "3 0 1 -9223372036854775808\n"), 12, "vertex index -9223372036854775808 out of range 0..2");
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "element face 1\nproperty list uint int vertex_indices\nend_header\n0 0\n1 0\n0 1\n";
+  expect_read_error(write("a.ply", head + "9223372036854775807 0 1 2\n"), 12,
+                    "list length 9223372036854775808 too large");
+  expect_read_error(write("b.ply", head + "3 0 1 9223372036854775807\n"), 12,
+                    "vertex index 9223372036854775807 out of range 0..2");
+  expect_read_error(write("c.ply", head + "3 0 1 -9223372036854775808\n"), 12,
+                    "vertex index -9223372036854775808 out of range 0..2");
 }
 
 // A sibling .sol or .ele that exists but cannot be read (a directory, a device, a dangling link) is reported;
 // it was skipped (zero weights, a point set instead of the mesh).
 TEST_F(ReadMesh, SiblingsThatExistButCannotBeReadAreReported) {
-  const std::string mesh = write("a.mesh", "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
-                                           "Triangles\n1\n1 2 3 0\nEnd\n");
+  const std::string mesh = write("a.mesh",
+                                 "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
+                                 "Triangles\n1\n1 2 3 0\nEnd\n");
   fs::create_directories(path("a.sol"));
   expect_input_error([&] { hot::read_mesh(mesh); }, path("a.sol"), 0, "it is a directory");
   const std::string node = write("b.node", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n");
   fs::create_symlink("/dev/zero", path("b.ele"));
   expect_input_error([&] { hot::read_mesh(node); }, path("b.ele"), 0, "not a regular file");
-  const std::string other = write("c.mesh", "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
-                                            "Triangles\n1\n1 2 3 0\nEnd\n");
+  const std::string other = write("c.mesh",
+                                  "MeshVersionFormatted 2\nDimension 2\nVertices\n3\n0 0 0\n1 0 0\n0 1 0\n"
+                                  "Triangles\n1\n1 2 3 0\nEnd\n");
   fs::create_symlink("nowhere", path("c.sol"));
   expect_input_error([&] { hot::read_mesh(other); }, path("c.sol"), 0, "cannot open file: No such file or directory");
 }
@@ -1148,8 +1185,9 @@ TEST_F(ReadMesh, FilesWithoutVerticesAreRefused) {
   expect_read_error(write("a.obj", "this is not an OBJ file\nvt 0 0\n"), 0, message);
   expect_read_error(write("a.off", "OFF\n0 0 0\n"), 0, message);
   expect_read_error(write("a.mesh", "MeshVersionFormatted 2\nDimension 2\nVertices\n0\nEnd\n"), 0, message);
-  expect_read_error(write("a.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nend_header\n"),
-                    0, message);
+  expect_read_error(
+      write("a.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nend_header\n"), 0,
+      message);
   expect_read_error(write("a.stl", "solid empty\nendsolid empty\n"), 0, message);
   expect_read_error(write("a.node", "0 2 0 0\n"), 0, message);
 }

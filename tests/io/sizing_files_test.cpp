@@ -35,8 +35,8 @@ std::string error_of(const std::function<void()>& f) {
 class BackgroundMesh : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hot-sizing-" + std::to_string(::getpid()) + "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("hot-sizing-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -54,8 +54,10 @@ class BackgroundMesh : public ::testing::Test {
     mesh += std::to_string(pts.size()) + "\n";
     char buf[128];
     for (const auto& p : pts) {
-      if (dim == 2) std::snprintf(buf, sizeof buf, "%.17g %.17g 0\n", p[0], p[1]);
-      else std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g 0\n", p[0], p[1], p[2]);
+      if (dim == 2)
+        std::snprintf(buf, sizeof buf, "%.17g %.17g 0\n", p[0], p[1]);
+      else
+        std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g 0\n", p[0], p[1], p[2]);
       mesh += buf;
     }
     std::vector<std::array<int, 4>> cells;
@@ -67,7 +69,8 @@ class BackgroundMesh : public ::testing::Test {
           cells.push_back({id(i, j, 0), id(i + 1, j + 1, 0), id(i, j + 1, 0), 0});
         }
       mesh += "Triangles\n" + std::to_string(cells.size()) + "\n";
-      for (const auto& c : cells) mesh += std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]) + " 0\n";
+      for (const auto& c : cells)
+        mesh += std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]) + " 0\n";
     } else {
       const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
       for (int k = 0; k < n; ++k)
@@ -85,7 +88,8 @@ class BackgroundMesh : public ::testing::Test {
             }
       mesh += "Tetrahedra\n" + std::to_string(cells.size()) + "\n";
       for (const auto& c : cells)
-        mesh += std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]) + " " + std::to_string(c[3]) + " 0\n";
+        mesh += std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]) + " " +
+                std::to_string(c[3]) + " 0\n";
     }
     mesh += "End\n";
     write(name + ".mesh", mesh);
@@ -107,7 +111,8 @@ TEST_F(BackgroundMesh, ReproducesALinearFieldExactlyAndItsGradient) {
     const std::string file = write_grid("bg" + std::to_string(dim), dim, dim == 2 ? 7 : 4, linear);
     const auto f = hot::make_sizing_field(file, dim);
     EXPECT_NE(f->description().find("background mesh"), std::string::npos);
-    EXPECT_NE(f->description().find(dim == 2 ? "(64 vertices)" : "(125 vertices)"), std::string::npos) << f->description();
+    EXPECT_NE(f->description().find(dim == 2 ? "(64 vertices)" : "(125 vertices)"), std::string::npos)
+        << f->description();
     std::mt19937_64 rng(11);
     std::uniform_real_distribution<double> u(0, 1);
     for (int trial = 0; trial < 200; ++trial) {
@@ -171,7 +176,9 @@ TEST_F(BackgroundMesh, SolErrorsNameTheFileAndLine) {
   m = message("MeshVersionFormatted 2\nDimension 2\nSolAtVertices\n4\n1 1\n1\n1x\n1\n1\nEnd\n");
   EXPECT_NE(m.find(sol + ":7: non-numeric value '1x'"), std::string::npos) << m;
   m = message("MeshVersionFormatted 2\nDimension 2\nSolAtVertices\n4\n1 2\n1 1 1 1 1 1 1 1\nEnd\n");
-  EXPECT_NE(m.find(sol + ":5: solution type 2 is not a scalar (type 1); only scalar sizes are supported"), std::string::npos) << m;
+  EXPECT_NE(m.find(sol + ":5: solution type 2 is not a scalar (type 1); only scalar sizes are supported"),
+            std::string::npos)
+      << m;
   m = message("MeshVersionFormatted 2\nDimension 2\nSolAtVertices\n4\n1 1\n1\n1\n");
   EXPECT_NE(m.find(sol + ":7: file ends before the 4 sizes announced (2 found)"), std::string::npos) << m;
   m = message("MeshVersionFormatted 2\nDimension 2\nEnd\n");

@@ -41,7 +41,8 @@ hot::Mesh thin_triangle(double z, int ambient) {
   hot::Mesh m;
   m.dim = 2;
   m.ambient_dim = ambient;
-  m.positions = ambient == 2 ? std::vector<double>{0, 0, 1, 0, 0.375, z} : std::vector<double>{0, 0, 0, 1, 0, 0, 0.375, z, 0};
+  m.positions =
+      ambient == 2 ? std::vector<double>{0, 0, 1, 0, 0.375, z} : std::vector<double>{0, 0, 0, 1, 0, 0, 0.375, z, 0};
   m.weights = {0, 0, -0.234375};
   m.simplices = {0, 1, 2};
   return m;
@@ -75,13 +76,16 @@ void expect_all_agree(const hot::Mesh& mesh, bool degenerate, const std::string&
   for (int k = 0; k <= d; ++k) {
     const auto coef = hot::hot22_coefficients(d, k);
     EXPECT_EQ(!std::isfinite(hot::hot22_simplex_energy(d, amb, p, w, coef, nullptr, nullptr)), degenerate) << "*" << k;
-    EXPECT_EQ(!std::isfinite(hot::hot11_simplex_energy(d, amb, p, w, k, nullptr, nullptr)), degenerate) << "HOT11 *" << k;
+    EXPECT_EQ(!std::isfinite(hot::hot11_simplex_energy(d, amb, p, w, k, nullptr, nullptr)), degenerate)
+        << "HOT11 *" << k;
     EXPECT_EQ(throws([&] { hot::hot11_energy(mesh, k); }), degenerate) << "hot11_energy *" << k;
   }
   // the mesh sums (the packed kernels in 3D: every instruction set this machine runs)
   for (const char* isa : {"baseline", "avx2", "avx512", ""}) {
-    if (*isa) setenv("HOT_SIMD", isa, 1);
-    else unsetenv("HOT_SIMD");
+    if (*isa)
+      setenv("HOT_SIMD", isa, 1);
+    else
+      unsetenv("HOT_SIMD");
     bool ran = true, threw = false;
     try {
       hot::hot22_energy(mesh, hot::StarMix::single(d), {});
@@ -124,7 +128,8 @@ TEST(Degeneracy, EveryDecisionAgreesAtTheThreshold) {
     hot::Mesh m = thin_tetrahedron(z3 * (1 + 1e-3 * i));
     for (size_t c = 0; c < m.positions.size(); ++c) m.positions[c] = m.positions[c] * 0.7 - 0.1;
     for (double& w : m.weights) w *= 0.49;
-    expect_all_agree(m, hot::is_degenerate_simplex(3, 3, m.positions.data()), "shifted tetrahedron " + std::to_string(i));
+    expect_all_agree(m, hot::is_degenerate_simplex(3, 3, m.positions.data()),
+                     "shifted tetrahedron " + std::to_string(i));
   }
 }
 
@@ -133,7 +138,8 @@ TEST(Degeneracy, EveryDecisionAgreesAtTheThreshold) {
 TEST(Degeneracy, ReprojectionAgreesAtTheThreshold) {
   const auto box = hot::make_analytic_domain("box");
   for (bool degenerate : {true, false}) {
-    const double z = degenerate ? hot::tolerance::kDegenerate / 2 : std::nextafter(hot::tolerance::kDegenerate / 2, 1.0);
+    const double z =
+        degenerate ? hot::tolerance::kDegenerate / 2 : std::nextafter(hot::tolerance::kDegenerate / 2, 1.0);
     hot::RestrictedTriangulation rt;
     rt.mesh = thin_tetrahedron(z);
     rt.neighbors.assign(4, -1);

@@ -75,7 +75,9 @@ Mesh cylinder(int k) {
   Mesh m;
   m.dim = 2, m.ambient_dim = 3;
   for (int z = 0; z < 2; ++z)
-    for (int i = 0; i < k; ++i) m.positions.insert(m.positions.end(), {std::cos(2 * M_PI * i / k), std::sin(2 * M_PI * i / k), double(2 * z - 1)});
+    for (int i = 0; i < k; ++i)
+      m.positions.insert(m.positions.end(),
+                         {std::cos(2 * M_PI * i / k), std::sin(2 * M_PI * i / k), double(2 * z - 1)});
   m.positions.insert(m.positions.end(), {0, 0, -1, 0, 0, 1});
   const int bottom = 2 * k, top = 2 * k + 1;
   for (int i = 0; i < k; ++i) {
@@ -94,7 +96,7 @@ TEST(ExactFeatures, EveryBendIsACornerAndTheChainsAreThePolylines) {
   EXPECT_EQ(c->feature_curves().size(), 2u);  // two closed rims, no corner (they turn by 15 degrees)
   EXPECT_TRUE(c->corners().empty());
   const auto e = make_surface_domain(cyl, "cylinder", 0, exact);
-  EXPECT_EQ(e->corners().size(), 3u * 48);  // every rim vertex
+  EXPECT_EQ(e->corners().size(), 3u * 48);     // every rim vertex
   EXPECT_EQ(e->feature_curves().size(), 48u);  // the rims' 48 segments
   // auto: exact once the rim's segments (0.26) are a third of the target size or more
   EXPECT_TRUE(exact_features_pay(*c, 600));
@@ -216,8 +218,12 @@ TEST(Strata, VerticesStayOnTheirStratumThroughOdtSteps) { expect_strata_kept("bo
 // 2D constraints inside the domain (.poly segments with the domain on both sides): their vertices slide along
 // them, their ends, kinks and junctions never move
 const std::string kInterface = std::string(HOT_SOURCE_DIR) + "/tests/data/domains/interface.poly";
-TEST(Strata, ConstraintVerticesInsideSlideAlongTheirCurvesThroughHotSteps) { expect_strata_kept(kInterface, 400, Method::hot, 8); }
-TEST(Strata, ConstraintVerticesInsideSlideAlongTheirCurvesThroughCvtSteps) { expect_strata_kept(kInterface, 400, Method::cvt, 5); }
+TEST(Strata, ConstraintVerticesInsideSlideAlongTheirCurvesThroughHotSteps) {
+  expect_strata_kept(kInterface, 400, Method::hot, 8);
+}
+TEST(Strata, ConstraintVerticesInsideSlideAlongTheirCurvesThroughCvtSteps) {
+  expect_strata_kept(kInterface, 400, Method::cvt, 5);
+}
 
 TEST(Regions, TrianglesTakeTheirRegionAndNoneStraddlesAConstraint) {
   const auto d = make_domain(kInterface);
@@ -299,7 +305,9 @@ TEST(Refinement, PointsGoOnTheirStratumAndKeepApart) {
   ASSERT_FALSE(r.points.empty());
   ASSERT_EQ(r.ends.size() * 3, r.points.size());
   const FeatureCurves curves(3, box->feature_curves());
-  auto on_box = [&](const double* p) { return std::abs(std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])}) - 1) < 1e-12; };
+  auto on_box = [&](const double* p) {
+    return std::abs(std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])}) - 1) < 1e-12;
+  };
   auto on_curve = [&](const double* p) {
     double q[3], d2 = 0;
     curves.nearest(p, q, &d2);

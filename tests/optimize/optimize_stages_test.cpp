@@ -121,8 +121,9 @@ TEST(StepControlStage, NoVertexMovesMoreThanAThirdOfItsShortestEdge) {
   const double cap = stages::step_cap(true, 3, f.info, dir, n);
   double worst = 0;
   for (int i = 0; i < n; ++i) {
-    const double len = cap * std::sqrt(dir[size_t(3 * i)] * dir[size_t(3 * i)] + dir[size_t(3 * i + 1)] * dir[size_t(3 * i + 1)] +
-                                       dir[size_t(3 * i + 2)] * dir[size_t(3 * i + 2)]);
+    const double len =
+        cap * std::sqrt(dir[size_t(3 * i)] * dir[size_t(3 * i)] + dir[size_t(3 * i + 1)] * dir[size_t(3 * i + 1)] +
+                        dir[size_t(3 * i + 2)] * dir[size_t(3 * i + 2)]);
     worst = std::max(worst, len / f.info.spacing[size_t(i)]);
   }
   EXPECT_NEAR(worst, 0.3, 1e-12);
@@ -194,7 +195,7 @@ TEST(ConvergenceStage, RelativeDecreaseOverAWindow) {
   c.push(0.8898);
   EXPECT_FALSE(c.converged());  // 0.9 -> 0.8898: 1.1%
   c.push(0.8897);
-  EXPECT_TRUE(c.converged());   // 0.89 -> 0.8897: 0.034% <= 3 * 0.1%
+  EXPECT_TRUE(c.converged());  // 0.89 -> 0.8897: 0.034% <= 3 * 0.1%
 }
 
 TEST(Pipeline, DefaultsRunEveryPhaseToConvergence) {
@@ -248,7 +249,8 @@ TEST(SamplingStage, LatticeSamplesHaveTheExactCountInsideTheDomainAndAreDetermin
       EXPECT_NE(x, lattice_sample_domain(*domain, n, 8)) << name << ": the seed shifts the lattice";
       // no two points closer than a third of the lattice spacing (a random sample has much closer pairs)
       const double h = std::pow(domain->volume() / n, 1.0 / d);
-      const RestrictedTriangulation rt = restricted_regular_triangulation(*domain, x, std::vector<double>(size_t(n), 0.0));
+      const RestrictedTriangulation rt =
+          restricted_regular_triangulation(*domain, x, std::vector<double>(size_t(n), 0.0));
       const stages::VertexInfo info = stages::vertex_info(rt);
       EXPECT_GT(*std::min_element(info.spacing.begin(), info.spacing.end()), h / 3) << name << " " << n;
     }
@@ -378,7 +380,8 @@ namespace {
 // it (and counts it), and the energy of what is left is finite.
 TEST(ConnectivityStage, DegenerateSimplicesOfTheRegularTriangulationAreDroppedAndCounted) {
   const auto domain = make_domain("square");
-  const std::vector<double> x = {-0.5, 0, 0.5, 0, 0, 1e-16, 0, 0.8, 0, -0.8, -0.9, -0.9, 0.9, -0.9, 0.9, 0.9, -0.9, 0.9};
+  const std::vector<double> x = {-0.5, 0,    0.5,  0,   0,    1e-16, 0,   0.8,  0,
+                                 -0.8, -0.9, -0.9, 0.9, -0.9, 0.9,   0.9, -0.9, 0.9};
   const std::vector<double> w = {0, 0, -0.25, 0, 0, 0, 0, 0, 0};
   RestrictedTriangulation rt = restricted_regular_triangulation(*domain, x, w);
   int degenerate_in_full = 0;

@@ -19,7 +19,7 @@ struct OptimizedMesh {
 };
 
 OptimizedMesh run(const std::string& domain_name, int n, const std::string& method, hot::Variables vars, int star,
-        int iterations, int init_iterations = 5, hot::HotEnergy energy = hot::HotEnergy::hot22) {
+                  int iterations, int init_iterations = 5, hot::HotEnergy energy = hot::HotEnergy::hot22) {
   OptimizedMesh r;
   r.domain = hot::make_domain(domain_name);
   const std::vector<double> x = hot::sample_domain(*r.domain, n, 42);

@@ -35,7 +35,8 @@ hot::Mesh grid(int dim, int n) {
   if (dim == 2) {
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i)
-        for (int v : {id(i, j, 0), id(i + 1, j, 0), id(i + 1, j + 1, 0), id(i, j, 0), id(i + 1, j + 1, 0), id(i, j + 1, 0)})
+        for (int v :
+             {id(i, j, 0), id(i + 1, j, 0), id(i + 1, j + 1, 0), id(i, j, 0), id(i + 1, j + 1, 0), id(i, j + 1, 0)})
           mesh.simplices.push_back(v);
   } else {
     const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
@@ -65,7 +66,8 @@ TEST(DensityTargets, LloydAndOdtMoveVerticesTowardTheDenseRegion) {
       const std::vector<double> graded =
           lloyd ? hot::stages::lloyd_targets(mesh, field.get()) : hot::stages::odt_targets(mesh, field.get());
       // a uniform field: the plain targets, bitwise
-      EXPECT_EQ(lloyd ? hot::stages::lloyd_targets(mesh, uniform.get()) : hot::stages::odt_targets(mesh, uniform.get()), plain);
+      EXPECT_EQ(lloyd ? hot::stages::lloyd_targets(mesh, uniform.get()) : hot::stages::odt_targets(mesh, uniform.get()),
+                plain);
       int interior = 0, toward = 0;
       double mean_move = 0;
       for (int i = 0; i < mesh.num_vertices(); ++i) {
@@ -79,7 +81,8 @@ TEST(DensityTargets, LloydAndOdtMoveVerticesTowardTheDenseRegion) {
         toward += move < -1e-6 / n;
         mean_move += move * n / interior;
       }
-      EXPECT_EQ(toward, interior) << dim << "D " << (lloyd ? "Lloyd" : "ODT") << ": not every vertex moved toward x = 0";
+      EXPECT_EQ(toward, interior) << dim << "D " << (lloyd ? "Lloyd" : "ODT")
+                                  << ": not every vertex moved toward x = 0";
       std::printf("%dD %s targets with h = 0.05 + 0.3x: mean move in x %.3f spacings\n", dim, lloyd ? "Lloyd" : "ODT",
                   mean_move);
     }
@@ -133,12 +136,15 @@ TEST(DensityOptimizer, EdgeLengthsFollowTheSizingField) {
     o.sizing = run.sizing;
     o.mix = hot::StarMix::single(2);
     // Lloyd grades slowly (a diffusion from the uniform start); HOT's L-BFGS converges in ~100 iterations
-    if (run.method == hot::Method::cvt) o.iterations = run.sizing ? 1500 : 100;
-    else o.init_iterations = 300, o.iterations = 300;
+    if (run.method == hot::Method::cvt)
+      o.iterations = run.sizing ? 1500 : 100;
+    else
+      o.init_iterations = 300, o.iterations = 300;
     const hot::OptimizeResult r = hot::optimize_mesh(*domain, hot::sample_domain(*domain, 600, 3), {}, o);
     const double before = edge_length_slope(r.initial_mesh, *field, *domain);
     const double after = edge_length_slope(r.mesh, *field, *domain);
-    const std::string what = std::string(hot::to_string(run.method)) + ", " + (run.sizing ? run.sizing->description() : "no field");
+    const std::string what =
+        std::string(hot::to_string(run.method)) + ", " + (run.sizing ? run.sizing->description() : "no field");
     std::printf("%-24s disk, 600 vertices: slope of log(edge length) vs log(2 + x): start %.3f, end %.3f (%s)\n",
                 what.c_str(), before, after, hot::describe_stop(r).c_str());
     EXPECT_NEAR(after, run.expected, 0.06) << what;

@@ -38,8 +38,8 @@ inline constexpr double kExactGap = 1.0 / 3.0;
 bool exact_features_pay(const Domain& domain, double vertices);
 // FeatureFit::automatic resolved for a mesh of `vertices` vertices: `domain` (built by make_domain(spec,
 // features)) itself, or rebuilt with exact curves when they pay. exact (non-null): whether the curves are exact.
-std::unique_ptr<Domain> fit_features(std::unique_ptr<Domain> domain, const std::string& spec, const FeatureOptions& features,
-                                     double vertices, bool* exact = nullptr);
+std::unique_ptr<Domain> fit_features(std::unique_ptr<Domain> domain, const std::string& spec,
+                                     const FeatureOptions& features, double vertices, bool* exact = nullptr);
 
 // The volume inside a closed triangle surface in R^3 (mesh.dim == 2, ambient_dim == 3), or the volume a
 // tetrahedral mesh fills (its boundary triangles are used). Exactly coincident vertices are merged. The

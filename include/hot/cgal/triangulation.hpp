@@ -28,8 +28,8 @@ struct RegularTriangulation {
 // dim is 2 or 3. positions holds n*dim coordinates, weights n values (empty span: all zero).
 // Throws hot::GeometryError for NaN/inf input, fewer than dim+1 points, or points that are all
 // collinear (2D) / coplanar (3D) so that no top simplex exists.
-RegularTriangulation regular_triangulation(int dim, std::span<const double> positions,
-                                           std::span<const double> weights, bool spatial_sort = true);
+RegularTriangulation regular_triangulation(int dim, std::span<const double> positions, std::span<const double> weights,
+                                           bool spatial_sort = true);
 
 // A permutation of 0..n-1 that sorts the points along a Hilbert curve (CGAL::hilbert_sort);
 // order[new] = old. dim is 2 or 3.

@@ -53,8 +53,8 @@ Eigen::SparseMatrix<double> dual_laplacian(const Complex& cx, const PrimalDual& 
 struct DirichletSystem {
   Eigen::SparseMatrix<double> A;  // symmetric (full storage)
   Eigen::VectorXd rhs;
-  std::vector<int> unknowns;      // global index (vertex or top simplex) of every unknown
-  int negative_stars = 0;         // entries of the star used (*1 primal, *_{d-1} dual) that are < 0
+  std::vector<int> unknowns;  // global index (vertex or top simplex) of every unknown
+  int negative_stars = 0;     // entries of the star used (*1 primal, *_{d-1} dual) that are < 0
 };
 
 // Primal Poisson problem -Laplace(u) = f with u = g on the fixed vertices:
@@ -78,14 +78,14 @@ DirichletSystem dual_dirichlet_system(const Mesh& mesh, const Complex& cx, const
 
 // What a sparse solve did.
 struct LinearSolveInfo {
-  std::string solver;          // "cholmod-llt", "cholmod-ldlt" or "sparse-lu"
-  bool spd = false;            // the supernodal Cholesky factorisation succeeded: the matrix is SPD
-  bool indefinite = false;     // !spd: negative (or zero) pivots; typically from negative star entries
-  int negative_pivots = -1;    // 0 for LL^T; negative entries of D for LDL^T (the inertia); -1 for LU
-  int negative_stars = 0;      // copied from DirichletSystem
+  std::string solver;        // "cholmod-llt", "cholmod-ldlt" or "sparse-lu"
+  bool spd = false;          // the supernodal Cholesky factorisation succeeded: the matrix is SPD
+  bool indefinite = false;   // !spd: negative (or zero) pivots; typically from negative star entries
+  int negative_pivots = -1;  // 0 for LL^T; negative entries of D for LDL^T (the inertia); -1 for LU
+  int negative_stars = 0;    // copied from DirichletSystem
   int unknowns = 0;
   double relative_residual = 0;  // |A x - b| / |b| (absolute when b = 0)
-  bool success = false;        // a factorisation succeeded and the residual is < 1e-8
+  bool success = false;          // a factorisation succeeded and the residual is < 1e-8
 };
 
 // One factorisation of a symmetric sparse matrix (full storage; the lower triangle is read), chosen by what
@@ -99,8 +99,8 @@ class SymmetricFactorization {
   SymmetricFactorization(const SymmetricFactorization&) = delete;
   SymmetricFactorization& operator=(const SymmetricFactorization&) = delete;
 
-  bool ok() const { return ok_; }                  // a factorisation succeeded
-  bool spd() const { return spd_; }                // the Cholesky one
+  bool ok() const { return ok_; }                           // a factorisation succeeded
+  bool spd() const { return spd_; }                         // the Cholesky one
   int negative_pivots() const { return negative_pivots_; }  // 0 when SPD, -1 unknown (LU or failure)
   const std::string& method() const { return method_; }
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;  // NaN when !ok()
@@ -116,8 +116,7 @@ class SymmetricFactorization {
 
 // Solves a symmetric sparse system with SymmetricFactorization; when the LDL^T solution leaves a relative
 // residual >= 1e-8, SparseLU is tried as well.
-Eigen::VectorXd solve_symmetric(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b,
-                                LinearSolveInfo& info);
+Eigen::VectorXd solve_symmetric(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b, LinearSolveInfo& info);
 
 struct PoissonSolution {
   Eigen::VectorXd u;  // per vertex (primal) or per top simplex (dual)
@@ -143,21 +142,21 @@ std::vector<double> subsimplex_circumcenters(const Mesh& mesh, const Complex& cx
 // ---- condition numbers ------------------------------------------------------------------------------
 
 struct ConditionNumber {
-  double kappa = 0;         // |lambda|max / |lambda|min (= lambda_max / lambda_min when SPD); inf if singular
-  double lambda_max = 0;    // eigenvalue of largest magnitude (signed)
-  double lambda_min = 0;    // eigenvalue of smallest magnitude (signed)
-  bool indefinite = false;  // some eigenvalue < 0 (from the LDL^T inertia and the two eigenvalues' signs)
+  double kappa = 0;              // |lambda|max / |lambda|min (= lambda_max / lambda_min when SPD); inf if singular
+  double lambda_max = 0;         // eigenvalue of largest magnitude (signed)
+  double lambda_min = 0;         // eigenvalue of smallest magnitude (signed)
+  bool indefinite = false;       // some eigenvalue < 0 (from the LDL^T inertia and the two eigenvalues' signs)
   int negative_eigenvalues = 0;  // inertia of the LDL^T factorisation (Sylvester), -1 when it failed
-  bool converged = true;    // both eigenvalue iterations converged
+  bool converged = true;         // both eigenvalue iterations converged
   int size = 0;
-  std::string method;       // "spectra" or "dense" (small matrices)
+  std::string method;  // "spectra" or "dense" (small matrices)
 };
 
 struct ConditionOptions {
-  int dense_below = 32;     // matrices smaller than this use Eigen::SelfAdjointEigenSolver
+  int dense_below = 32;  // matrices smaller than this use Eigen::SelfAdjointEigenSolver
   int max_iterations = 5000;
   double tolerance = 1e-10;
-  int ncv = 40;             // Lanczos basis size (clamped to the matrix size)
+  int ncv = 40;  // Lanczos basis size (clamped to the matrix size)
 };
 
 // Condition number of a symmetric sparse matrix: the largest-magnitude eigenvalue from

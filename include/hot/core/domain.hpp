@@ -167,17 +167,17 @@ std::vector<int> polyline_bends(const std::vector<double>& polyline, int dim, do
 // between the mesh vertices on it (hot optimize's report; the issue's "Hausdorff distance of the mesh's
 // feature edges to the domain's").
 struct FeatureFidelity {
-  int curves = 0;                  // feature curves of the domain
+  int curves = 0;                     // feature curves of the domain
   int corners = 0, corners_kept = 0;  // the domain's corners / those with a mesh vertex on them
-  int curve_vertices = 0;          // mesh vertices on a feature curve, corners excluded
-  int chain_edges = 0;             // consecutive pairs of mesh vertices along the curves
-  int missing_edges = 0;           // of those, the pairs that are not mesh edges
+  int curve_vertices = 0;             // mesh vertices on a feature curve, corners excluded
+  int chain_edges = 0;                // consecutive pairs of mesh vertices along the curves
+  int missing_edges = 0;              // of those, the pairs that are not mesh edges
   // Two-sided Hausdorff distance between the chains' mesh edges and the curves (over the pairs that are mesh
   // edges; the chords of curved features are as far as their sagitta).
   double hausdorff = 0;
-  double diagonal = 0;             // of the domain's bounding box
+  double diagonal = 0;  // of the domain's bounding box
   double longest_chain_edge = 0;
-  double longest_edge = 0;         // of the whole mesh
+  double longest_edge = 0;  // of the whole mesh
   // The missing pairs: mesh vertices a, b consecutive along curve `curve` (arc parameters arc_a, arc_b; on a
   // closed curve the pair may wrap past its first point, arc_b < arc_a) with no mesh edge between them.
   struct MissingChainEdge {

@@ -50,7 +50,7 @@ StarMix parse_stars(const std::string& spec, int dim);
 StarMix select_stars(int star, const std::string& stars, int dim);
 
 struct EnergyResult {
-  double energy = 0;                 // sum over top simplices
+  double energy = 0;                   // sum over top simplices
   std::vector<double> grad_positions;  // n * ambient_dim (empty unless requested)
   std::vector<double> grad_weights;    // n (empty unless requested)
 };
@@ -102,7 +102,7 @@ EnergyResult hot_density(const Mesh& mesh, const StarMix& mix, const EnergyOptio
 // grad_points (dim+1)*ambient, grad_weights dim+1. ghost_facets: bit a set when the facet opposite local
 // vertex a is a boundary facet with a ghost dual vertex (see EnergyOptions). Returns NaN when degenerate.
 double hot22_simplex_energy(int dim, int ambient, const double* points, const double* weights,
-                            const std::array<double, 3>& coefficients, double* grad_points,
-                            double* grad_weights, unsigned ghost_facets = 0);
+                            const std::array<double, 3>& coefficients, double* grad_points, double* grad_weights,
+                            unsigned ghost_facets = 0);
 
 }  // namespace hot

@@ -27,8 +27,7 @@ namespace hot {
 bool weighted_circumcenter(int ambient, int k, const double* points, const double* w, double* out);
 
 // Barycentric coordinates (k+1 values) of the weighted circumcentre of the k-simplex.
-bool weighted_circumcenter_barycentric(int ambient, int k, const double* points, const double* w,
-                                       double* bary);
+bool weighted_circumcenter_barycentric(int ambient, int k, const double* points, const double* w, double* bary);
 
 // Unsigned k-volume of a k-simplex in R^ambient (length, area, volume).
 double simplex_volume(int ambient, int k, const double* points);
@@ -49,13 +48,13 @@ inline constexpr int kFaceEdgeOpposite3[4][3] = {{3, 2, 1}, {3, 2, 0}, {3, 1, 0}
 // Signed distances of Appendix A for one top simplex, grouped by the sub-simplices they belong to.
 struct SimplexDistances {
   int dim = 2;
-  std::array<double, 3> center{};          // weighted circumcentre of the top simplex (ambient coords)
-  std::array<double, 6> edge_length{};     // |e| per local edge
-  std::array<double, 6> d_first{};         // d from the edge's first local vertex (d_second = |e| - d_first)
+  std::array<double, 3> center{};       // weighted circumcentre of the top simplex (ambient coords)
+  std::array<double, 6> edge_length{};  // |e| per local edge
+  std::array<double, 6> d_first{};      // d from the edge's first local vertex (d_second = |e| - d_first)
   // h: 2D, per local edge e: signed distance from c_e to c_T towards the opposite vertex.
   //    3D, per face a and its edge slot s (kFaceEdges3[a][s]): from c_e to c_face towards the opposite vertex.
   std::array<std::array<double, 3>, 4> h{};
-  std::array<double, 4> H{};               // 3D, per face a: from c_face to c_T towards local vertex a
+  std::array<double, 4> H{};  // 3D, per face a: from c_face to c_T towards local vertex a
 };
 
 // All signed distances of one top simplex (dim 2 or 3, ambient >= dim). Returns false when degenerate.
@@ -102,7 +101,7 @@ struct PrimalDual {
   std::array<std::vector<double>, 4> dual_volume;
   std::vector<double> circumcenters;
   std::vector<double> circumcenter_barycentric;  // (d+1) per top simplex
-  double volume = 0;  // |M| = sum of top primal volumes
+  double volume = 0;                             // |M| = sum of top primal volumes
 };
 
 // Throws GeometryError when a top simplex is degenerate.

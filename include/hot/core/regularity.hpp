@@ -23,10 +23,10 @@ inline constexpr double kRegularityMargin = 1e-10;
 
 struct RegularityCheck {
   bool regular = false;
-  int inverted = 0;        // top simplices not strictly positively oriented
-  int non_convex = 0;      // hull ridges not strictly convex
-  int non_regular = 0;     // interior facets failing the strict power test (each counted once)
-  int unreferenced = 0;    // vertices in no simplex
+  int inverted = 0;      // top simplices not strictly positively oriented
+  int non_convex = 0;    // hull ridges not strictly convex
+  int non_regular = 0;   // interior facets failing the strict power test (each counted once)
+  int unreferenced = 0;  // vertices in no simplex
 };
 
 // dim 2 or 3; positions n*dim, weights n (empty: zero), simplices m*(dim+1), neighbors m*(dim+1) as

@@ -58,9 +58,10 @@ std::unique_ptr<SizingField> make_uniform_sizing(int dim, double h);
 // h(x) = min(h_max, min_i (sizes[i] + gradation |x - p_i|)) on the nodes of a grid of cubic cells of side
 // `cell` over [lo, hi] (coarsened to at most max_nodes nodes; the propagation between nodes follows the grid's
 // edges and diagonals), trilinear in each cell. The automatic sizing of thin features (Domain::thin_feature_sizes).
-std::unique_ptr<SizingField> make_point_size_field(int dim, const double* lo, const double* hi, std::span<const double> points,
-                                                   std::span<const double> sizes, double h_max, double gradation,
-                                                   double cell, long max_nodes = 4000000);
+std::unique_ptr<SizingField> make_point_size_field(int dim, const double* lo, const double* hi,
+                                                   std::span<const double> points, std::span<const double> sizes,
+                                                   double h_max, double gradation, double cell,
+                                                   long max_nodes = 4000000);
 
 // min(a(x), b(x)), with the gradient of the smaller.
 std::unique_ptr<SizingField> make_min_sizing(std::unique_ptr<SizingField> a, std::unique_ptr<SizingField> b);

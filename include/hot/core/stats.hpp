@@ -14,14 +14,14 @@ namespace hot {
 struct MeshStats {
   int dim = 0, ambient_dim = 0;
   int vertices = 0, simplices = 0;
-  int hidden_vertices = 0;      // vertices referenced by no simplex
-  int boundary_facets = 0;      // (d-1)-faces with one coface
-  int nonmanifold_facets = 0;   // (d-1)-faces with more than two cofaces
-  int boundary_patches = 0;     // distinct non-zero refs of the boundary faces (Mesh::boundary_face_refs)
-  int subdomains = 1;           // distinct refs of the top simplices (1 without refs)
-  MeshDefects defects;          // inverted, duplicated, folded, overlapping simplices (mesh.hpp): a wrong |M| when any
-  double volume = 0;            // |M|
-  int outcentered = 0;          // top simplices whose weighted circumcentre has a barycentric coordinate < -1e-12
+  int hidden_vertices = 0;     // vertices referenced by no simplex
+  int boundary_facets = 0;     // (d-1)-faces with one coface
+  int nonmanifold_facets = 0;  // (d-1)-faces with more than two cofaces
+  int boundary_patches = 0;    // distinct non-zero refs of the boundary faces (Mesh::boundary_face_refs)
+  int subdomains = 1;          // distinct refs of the top simplices (1 without refs)
+  MeshDefects defects;         // inverted, duplicated, folded, overlapping simplices (mesh.hpp): a wrong |M| when any
+  double volume = 0;           // |M|
+  int outcentered = 0;         // top simplices whose weighted circumcentre has a barycentric coordinate < -1e-12
   int interior_facets = 0;
   int negative_dual_edges = 0;  // interior (d-1)-faces with signed dual length < 0
   double min_dual_edge = 0;     // smallest signed dual length of interior (d-1)-faces
@@ -29,16 +29,16 @@ struct MeshStats {
   std::array<double, 4> hot22{};  // plain Appendix A sums *0..*d
   std::array<double, 4> hot11{};  // HOT_{1,1} of *0..*d (include/hot/hot11.hpp); NaN when not computed
   double far_fraction = 0.005;
-  int far_circumcenters = 0;      // top simplices with |c_T - b_T| > far_fraction * bounding-box diagonal
+  int far_circumcenters = 0;                  // top simplices with |c_T - b_T| > far_fraction * bounding-box diagonal
   double min_dihedral = 0, max_dihedral = 0;  // tetrahedral meshes: dihedral angle range in degrees (else 0)
 
   // DEC metrics (StatsOptions::dec_metrics): Hodge-star errors of *k and (*k)^-1 on a linear and a
   // non-linear test function, condition numbers of the Dirichlet Laplacians of primal and dual 0-forms.
   bool has_dec = false;
   struct StarError {
-    double l1 = 0, l2 = 0, linf = 0;                  // the paper's E_p (diamond-weighted error density)
-    double star_l1 = 0, star_l2 = 0, star_linf = 0;   // *k applied to exact primal integrals vs exact dual
-    double inv_l1 = 0, inv_l2 = 0, inv_linf = 0;      // (*k)^-1 applied to exact dual integrals vs primal
+    double l1 = 0, l2 = 0, linf = 0;                 // the paper's E_p (diamond-weighted error density)
+    double star_l1 = 0, star_l2 = 0, star_linf = 0;  // *k applied to exact primal integrals vs exact dual
+    double inv_l1 = 0, inv_l2 = 0, inv_linf = 0;     // (*k)^-1 applied to exact dual integrals vs primal
   };
   std::array<StarError, 4> star_error_linear{}, star_error_sine{};
   double condition_primal = 0, condition_dual = 0;

@@ -41,20 +41,20 @@ struct JobOptions {
   // The vertex count; empty: 500, or the size field's own count when `size` is given.
   std::optional<int> vertices;
   std::uint64_t seed = 1;
-  std::string method = "hot";      // cvt | odt | hot
-  std::string init = "auto";       // cvt | odt | auto (default_init)
-  std::string variables = "both";  // weights | positions | both
-  int star = -1;                   // -1: *d
-  std::string stars;               // "0:1,2:0.5" (parse_stars); overrides star
-  std::string energy = "hot22";    // hot22 | hot11
-  std::string descent = "lbfgs";   // lbfgs | gradient
+  std::string method = "hot";        // cvt | odt | hot
+  std::string init = "auto";         // cvt | odt | auto (default_init)
+  std::string variables = "both";    // weights | positions | both
+  int star = -1;                     // -1: *d
+  std::string stars;                 // "0:1,2:0.5" (parse_stars); overrides star
+  std::string energy = "hot22";      // hot22 | hot11
+  std::string descent = "lbfgs";     // lbfgs | gradient
   std::string sampling = "lattice";  // lattice | random
-  int iterations = -1;             // the last phase's limit; -1: to convergence
-  int init_iterations = -1;        // the initialisation's; -1: to convergence
+  int iterations = -1;               // the last phase's limit; -1: to convergence
+  int init_iterations = -1;          // the initialisation's; -1: to convergence
   double tolerance = OptimizeOptions{}.relative_tolerance;
   bool fix_boundary = false;
   bool protect_features = false;
-  bool refine = true;              // sampled domains only: a given start keeps its vertices
+  bool refine = true;  // sampled domains only: a given start keeps its vertices
   // Sampled surface domains: walls, plates and strips thinner than the target edge get their local thickness as
   // the size there (Domain::thin_feature_sizes; down to a fifth of the target, growing away from them by
   // kThinGradation), on top of `size`, when they need at least kThinMinGain more vertices; the vertex count grows by
@@ -76,29 +76,28 @@ struct JobOptions {
   std::function<void(const Domain& domain)> check_domain;
 };
 
-
 // The automatic sizing of thin features (JobOptions::thin_features).
 inline constexpr double kThinGradation = 0.3;  // h grows by 0.3 of the distance from a thin feature
 inline constexpr double kThinFloor = 0.2;      // and is never below 0.2 of the target edge
 inline constexpr double kThinMinGain = 0.02;   // applied when it needs 2% more vertices than a uniform mesh
 struct ThinFeatures {
-  int points = 0;             // sample points thinner than the target edge
-  double smallest = 0;        // their smallest size (before the floor)
-  double target = 0;          // the target edge they were measured against
-  int added_vertices = 0;     // the vertices the sizing added to the count asked for
+  int points = 0;          // sample points thinner than the target edge
+  double smallest = 0;     // their smallest size (before the floor)
+  double target = 0;       // the target edge they were measured against
+  int added_vertices = 0;  // the vertices the sizing added to the count asked for
 };
 
 // What ran and what came out.
 struct JobResult {
-  std::shared_ptr<const Domain> domain;     // as meshed (feature curves fitted for the vertex count)
-  std::unique_ptr<SizingField> sizing;      // the size field, null without one
-  OptimizeOptions options;                  // the options optimize_mesh ran with (options.sizing: sizing, when graded)
-  OptimizeResult run;                       // its result; run.mesh carries the start mesh's refs when there was one
-  int vertices = 0;                         // the vertex count asked for (run.mesh adds the refinement's)
-  bool graded = false;                      // a non-uniform size field
-  bool exact_fit = false;                   // the feature curves are exact (FeatureFit)
-  double target_size = 0;                   // the target edge length (graded: the field's factor)
-  std::optional<ThinFeatures> thin;         // when the domain has features thinner than the target edge
+  std::shared_ptr<const Domain> domain;  // as meshed (feature curves fitted for the vertex count)
+  std::unique_ptr<SizingField> sizing;   // the size field, null without one
+  OptimizeOptions options;               // the options optimize_mesh ran with (options.sizing: sizing, when graded)
+  OptimizeResult run;                    // its result; run.mesh carries the start mesh's refs when there was one
+  int vertices = 0;                      // the vertex count asked for (run.mesh adds the refinement's)
+  bool graded = false;                   // a non-uniform size field
+  bool exact_fit = false;                // the feature curves are exact (FeatureFit)
+  double target_size = 0;                // the target edge length (graded: the field's factor)
+  std::optional<ThinFeatures> thin;      // when the domain has features thinner than the target edge
   // domain, sampling, then optimize_mesh's stages (OptimizeResult::stages)
   std::vector<StageTime> stages;
 };
@@ -106,12 +105,12 @@ struct JobResult {
 // The measurements of a result for people and reports: the statistics of the start and of the result, how
 // well the features were kept and how well the size field was followed.
 struct JobSummary {
-  std::unique_ptr<MeshGeometry> geometry;   // of the result (for its quality fields: simplex_quality_fields)
+  std::unique_ptr<MeshGeometry> geometry;  // of the result (for its quality fields: simplex_quality_fields)
   MeshStats initial, final;
   FeatureFidelity features;
-  double longest_over_target = 0;           // longest_edge_over_target, with the field when graded
-  std::optional<SizingConformity> sizing;   // with a size field
-  StageTime time;                           // of the measurements ("statistics")
+  double longest_over_target = 0;          // longest_edge_over_target, with the field when graded
+  std::optional<SizingConformity> sizing;  // with a size field
+  StageTime time;                          // of the measurements ("statistics")
 };
 
 // Parses, checks and runs the request. Throws hot::Error (with the option's name) for a bad value, and

@@ -51,20 +51,20 @@ inline Method default_init(int dim) { return dim == 2 ? Method::cvt : Method::od
 
 struct OptimizeOptions {
   Method method = Method::hot;
-  std::optional<Method> init;   // for hot: the baseline run first (cvt or odt); empty: default_init(dim)
+  std::optional<Method> init;  // for hot: the baseline run first (cvt or odt); empty: default_init(dim)
   // Iteration counts. A negative value means "to convergence" (with a safety cap that the bundled domains
   // never reach: kSafetyCap). For the baselines (and the initialisation of hot), convergence is CGAL Mesh_3's
   // criterion: the mean of the largest 1/500 of the vertex moves, relative to the local size, is below
   // convergence_ratio; moves below freeze_ratio of the local size are not made (the vertex is frozen).
   int init_iterations = -1;
-  int iterations = -1;          // outer iterations (one position step + one weight step each for "hot")
+  int iterations = -1;  // outer iterations (one position step + one weight step each for "hot")
   Variables variables = Variables::both;
-  StarMix mix;                  // energy: sum_k mix.star_weight[k] * (*k-HOT22) / |M| (all zero: select_stars's *d)
+  StarMix mix;  // energy: sum_k mix.star_weight[k] * (*k-HOT22) / |M| (all zero: select_stars's *d)
   // Graded meshes: the energies weighted by rho = h^-(d+2) (EnergyOptions::sizing; hot_density divides by
   // M_rho) and the Lloyd / ODT targets under the same density. Null or uniform: the plain energies. Not owned.
   const SizingField* sizing = nullptr;
-  bool lbfgs = true;            // false: plain gradient descent (with the same Wolfe line search)
-  int memory = 7;               // L-BFGS memory (the paper's M = 7)
+  bool lbfgs = true;  // false: plain gradient descent (with the same Wolfe line search)
+  int memory = 7;     // L-BFGS memory (the paper's M = 7)
   // HOT phase: converged when the energy decreased by less than relative_tolerance per iteration, on
   // average over the last `window` iterations, or when the gradient norm falls below gradient_tolerance.
   double relative_tolerance = 1e-5;
@@ -91,11 +91,11 @@ struct OptimizeOptions {
   double target_size = 0;
   double refine_ratio = 1.9;
   int refine_rounds = 3;
-  bool fix_boundary = false;    // never move vertices that start on the boundary (for "weights" mode this is moot)
+  bool fix_boundary = false;  // never move vertices that start on the boundary (for "weights" mode this is moot)
   // Renumber the vertices in spatial (Hilbert) order first (result.original_index maps back): every
   // per-simplex loop then reads nearby memory (measured: half the cost of a per-tet loop).
   bool spatial_sort = true;
-  const std::atomic<bool>* stop = nullptr;   // set asynchronously (Ctrl-C): stop after the current step
+  const std::atomic<bool>* stop = nullptr;  // set asynchronously (Ctrl-C): stop after the current step
   // Called after each iteration with the phase, the iteration within the phase, the phase's cap and the
   // energy; returning false stops the run (as an interrupt: the best mesh so far is returned).
   std::function<bool(Phase phase, int iteration, int cap, double energy)> progress;
@@ -107,19 +107,19 @@ inline constexpr int kStallIterations = 50;
 struct IterationRecord {
   int iteration = 0;
   Phase phase = Phase::positions;
-  double energy = 0;       // HOT density after the step (for cvt/odt: the same HOT energy, for comparison)
+  double energy = 0;  // HOT density after the step (for cvt/odt: the same HOT energy, for comparison)
   double gradient_norm = 0;
   double step = 0;
   bool accepted = true;
   int simplices = 0;
   int hidden = 0;
-  int degenerate = 0;      // degenerate simplices dropped from the restricted triangulation (normally 0)
+  int degenerate = 0;  // degenerate simplices dropped from the restricted triangulation (normally 0)
   int reprojected = 0;
-  int moved = 0;           // baselines: vertices moved (not frozen); hot: vertices whose position changed
-  double move_ratio = 0;   // baselines: the convergence measure (mean of the largest relative moves)
-  int rebuilds = 0;        // CGAL rebuilds of the regular triangulation during this step
-  int kept = 0;            // connectivity updates certified without a rebuild during this step
-  int evaluations = 0;     // energy (+ gradient) evaluations during this step
+  int moved = 0;          // baselines: vertices moved (not frozen); hot: vertices whose position changed
+  double move_ratio = 0;  // baselines: the convergence measure (mean of the largest relative moves)
+  int rebuilds = 0;       // CGAL rebuilds of the regular triangulation during this step
+  int kept = 0;           // connectivity updates certified without a rebuild during this step
+  int evaluations = 0;    // energy (+ gradient) evaluations during this step
 };
 
 // The time a stage took: wall and CPU seconds (CPU: every thread of the process, std::clock).
@@ -129,8 +129,8 @@ struct StageTime {
 };
 
 struct OptimizeResult {
-  Mesh mesh;                // final restricted regular triangulation (all points; hidden ones unreferenced)
-  Mesh initial_mesh;        // the restricted regular triangulation of the start, in the same numbering
+  Mesh mesh;          // final restricted regular triangulation (all points; hidden ones unreferenced)
+  Mesh initial_mesh;  // the restricted regular triangulation of the start, in the same numbering
   // original_index[i] = the index, in the positions given to optimize_mesh, of vertex i of mesh and
   // initial_mesh (vertices are renumbered in spatial order when options.spatial_sort); -1 for the vertices
   // the refinement inserted (after all the others, and not in initial_mesh).
@@ -141,10 +141,10 @@ struct OptimizeResult {
   StopReason stop = StopReason::converged;
   std::string stop_detail;  // e.g. "relative decrease", "gradient", "no descent direction", "moves below 0.02"
   int rebuilds = 0, kept = 0, evaluations = 0;  // totals over the run
-  int refined_vertices = 0;   // vertices inserted by the refinement (the last ones of mesh; original_index -1)
-  int refine_rounds = 0;      // refinement rounds that inserted vertices and were kept
-  int refine_rejected = 0;    // a round that made the mesh worse (hidden vertices, missing chain edges, a longer
-                              // longest edge) and was undone: 0 or 1 (the refinement stops there)
+  int refined_vertices = 0;  // vertices inserted by the refinement (the last ones of mesh; original_index -1)
+  int refine_rounds = 0;     // refinement rounds that inserted vertices and were kept
+  int refine_rejected = 0;   // a round that made the mesh worse (hidden vertices, missing chain edges, a longer
+                             // longest edge) and was undone: 0 or 1 (the refinement stops there)
   // The run's stages and their times: "start" (the triangulation of the given vertices), the baseline or
   // initialisation ("cvt" / "odt"), "hot" (the HOT phase), "refinement" (its rounds, their HOT phases included).
   std::vector<StageTime> stages;
@@ -186,8 +186,7 @@ struct ConnectivityUpdate {
   bool changed = false;  // the restricted simplices or their neighbours differ from before
 };
 ConnectivityUpdate update_restricted_triangulation(const Domain& domain, RestrictedTriangulation& rt,
-                                                   std::span<const double> positions,
-                                                   std::span<const double> weights);
+                                                   std::span<const double> positions, std::span<const double> weights);
 
 // Weights only, on a FIXED mesh (positions and connectivity kept exactly): minimises the star
 // combination's HOT_{2,2} energy (plain sums) over the weights with LBFGSpp's L-BFGS (memory 7, strong Wolfe

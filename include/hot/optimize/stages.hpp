@@ -96,7 +96,8 @@ std::vector<char> vertices_on_boundary(const Domain& domain, std::span<const dou
 // Inward moves stay free unless `tangential` (never for curve vertices). With strata, P is the projection
 // onto the vertex's stratum.
 void constrain_boundary_moves(const Domain& domain, std::span<const double> x, const VertexInfo& info,
-                              std::span<const char> on_boundary, bool tangential, std::span<double> v, Strata* strata = nullptr);
+                              std::span<const char> on_boundary, bool tangential, std::span<double> v,
+                              Strata* strata = nullptr);
 
 // Keeps every vertex inside its own power cell, so that none is ever hidden (a hidden vertex is lost to the
 // mesh, and with it a feature or a piece of the boundary): raises the weight w_i wherever a neighbour j in
@@ -112,7 +113,8 @@ int keep_vertices_in_own_cells(const RestrictedTriangulation& rt, std::span<cons
 // 6,000-vertex ball).
 std::vector<std::pair<int, int>> regular_edges(const RestrictedTriangulation& rt);
 int keep_vertices_in_own_cells(std::span<const std::pair<int, int>> edges, int dim, std::span<const double> x,
-                               std::vector<double>& w, double margin = kOwnCellMargin, std::span<const double> lower = {});
+                               std::vector<double>& w, double margin = kOwnCellMargin,
+                               std::span<const double> lower = {});
 
 // Protecting weights of the feature curves (CGAL Mesh_3's protecting balls, in the weights that HOT optimises):
 // the lower bound mean(w) + r_i^2 for every vertex on a feature curve and every corner, r_i = kProtect / 2 times
@@ -150,7 +152,7 @@ std::vector<double> odt_targets(const Mesh& mesh, const SizingField* sizing = nu
 // unit of both (its midpoint, half its length from its ends, would otherwise never go in: a sharp zigzag of
 // short constraint segments).
 struct RefinementPoints {
-  std::vector<double> points;  // dim coordinates each
+  std::vector<double> points;             // dim coordinates each
   std::vector<std::pair<int, int>> ends;  // the edge each point splits (its weight: their mean)
   // A point skipped for a vertex v already near it (not one of the edge's ends): for a long edge (a, b), {v, a,
   // b} (the optimiser lifts w_v to the edge's mean weight: a v of lower weight is what lets the edge pass
@@ -158,7 +160,7 @@ struct RefinementPoints {
   std::vector<std::array<int, 3>> lifts;
   std::vector<int> snaps;
   std::vector<double> snap_points;  // dim coordinates per snap
-  int long_edges = 0;          // edges over the ratio (before the skipping)
+  int long_edges = 0;               // edges over the ratio (before the skipping)
   int missing_chain_edges = 0;
   int off_interface_faces = 0;  // faces between two volumes off their interface (FeatureFidelity::off_interface)
 };
@@ -167,7 +169,8 @@ RefinementPoints refinement_points(const Domain& domain, const Mesh& mesh, const
 
 // Applies fixed-point targets: each vertex moves to its target (boundary vertices, and targets outside the
 // domain, are projected back onto the boundary), except frozen vertices and vertices whose move is below
-// freeze_ratio of their spacing; a target further than the vertex's longest edge is pulled back to it. Returns the moves' statistics for the convergence test.
+// freeze_ratio of their spacing; a target further than the vertex's longest edge is pulled back to it. Returns the
+// moves' statistics for the convergence test.
 struct FixedPointMoves {
   int moved = 0;
   int frozen = 0;            // moves below the freeze ratio

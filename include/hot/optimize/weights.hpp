@@ -47,8 +47,9 @@ struct WeightResult {
 // Isolated vertices (used by no simplex) keep their weight: the solvers see the used vertices only.
 WeightResult improve_weights(const Mesh& mesh, const WeightOptions& options);
 
-// The checks of a mesh whose dual is to be improved (file names the input in the errors): manifold, at least one simplex, not inverted. A mesh whose simplices are ALL negatively oriented
-// is consistently oriented the other way: it is reoriented in place. Throws hot::InputError otherwise.
+// The checks of a mesh whose dual is to be improved (file names the input in the errors): manifold, at least one
+// simplex, not inverted. A mesh whose simplices are ALL negatively oriented is consistently oriented the other way: it
+// is reoriented in place. Throws hot::InputError otherwise.
 void check_mesh_for_weights(Mesh& mesh, const std::string& file);
 
 }  // namespace hot

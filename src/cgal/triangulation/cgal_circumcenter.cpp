@@ -46,8 +46,7 @@ void cgal_weighted_circumcenter(int dim, int k, const double* points, const doub
       if (kernel.collinear_3_object()(wp[0].point(), wp[1].point(), wp[2].point())) degenerate(dim, k);
       c = construct(wp[0], wp[1], wp[2]);
     } else {
-      if (kernel.coplanar_3_object()(wp[0].point(), wp[1].point(), wp[2].point(), wp[3].point()))
-        degenerate(dim, k);
+      if (kernel.coplanar_3_object()(wp[0].point(), wp[1].point(), wp[2].point(), wp[3].point())) degenerate(dim, k);
       c = construct(wp[0], wp[1], wp[2], wp[3]);
     }
     out[0] = c.x();
@@ -57,8 +56,7 @@ void cgal_weighted_circumcenter(int dim, int k, const double* points, const doub
   }
   // dim == 2, k == 2.
   K::Weighted_point_2 wp[3];
-  for (int i = 0; i < 3; ++i)
-    wp[i] = K::Weighted_point_2(K::Point_2(points[2 * i], points[2 * i + 1]), weights[i]);
+  for (int i = 0; i < 3; ++i) wp[i] = K::Weighted_point_2(K::Point_2(points[2 * i], points[2 * i + 1]), weights[i]);
   if (kernel.collinear_2_object()(wp[0].point(), wp[1].point(), wp[2].point())) degenerate(dim, k);
   const K::Point_2 c = kernel.construct_weighted_circumcenter_2_object()(wp[0], wp[1], wp[2]);
   out[0] = c.x();

@@ -62,8 +62,7 @@ void canonicalize(int dim, std::vector<int>& simplices, std::vector<int>& neighb
 }
 
 // Applies a permutation of the simplices (order[new] = old) out of place, renumbering neighbour references.
-void permute_simplices(int k, const std::vector<int>& order, std::vector<int>& simplices,
-                       std::vector<int>& neighbors) {
+void permute_simplices(int k, const std::vector<int>& order, std::vector<int>& simplices, std::vector<int>& neighbors) {
   const std::size_t m = order.size();
   std::vector<int> rank(m);  // rank[old] = new
   for (std::size_t s = 0; s < m; ++s) rank[std::size_t(order[s])] = int(s);
@@ -138,18 +137,16 @@ void sort_simplices(int dim, int num_vertices, std::vector<int>& simplices, std:
 
 }  // namespace
 
-RegularTriangulation regular_triangulation(int dim, std::span<const double> positions,
-                                           std::span<const double> weights, bool spatial_sort) {
+RegularTriangulation regular_triangulation(int dim, std::span<const double> positions, std::span<const double> weights,
+                                           bool spatial_sort) {
   const std::string where = "regular_triangulation: ";
-  if (dim != 2 && dim != 3)
-    throw GeometryError(where + "dimension must be 2 or 3, got " + std::to_string(dim));
+  if (dim != 2 && dim != 3) throw GeometryError(where + "dimension must be 2 or 3, got " + std::to_string(dim));
   if (positions.size() % std::size_t(dim) != 0)
-    throw GeometryError(where + std::to_string(positions.size()) +
-                        " coordinates is not a multiple of the dimension " + std::to_string(dim));
+    throw GeometryError(where + std::to_string(positions.size()) + " coordinates is not a multiple of the dimension " +
+                        std::to_string(dim));
   const std::size_t n = positions.size() / std::size_t(dim);
   if (!weights.empty() && weights.size() != n)
-    throw GeometryError(where + std::to_string(weights.size()) + " weights for " + std::to_string(n) +
-                        " points");
+    throw GeometryError(where + std::to_string(weights.size()) + " weights for " + std::to_string(n) + " points");
   if (n > std::size_t(std::numeric_limits<int>::max()))
     throw GeometryError(where + "too many points (" + std::to_string(n) + ")");
   for (std::size_t i = 0; i < positions.size(); ++i)
@@ -163,8 +160,8 @@ RegularTriangulation regular_triangulation(int dim, std::span<const double> posi
       throw GeometryError(where + "point " + std::to_string(i) + " has a non-finite weight (" +
                           std::to_string(weights[i]) + ")");
   if (n < std::size_t(dim) + 1)
-    throw GeometryError(where + "need at least " + std::to_string(dim + 1) + " points in " +
-                        std::to_string(dim) + "D, got " + std::to_string(n));
+    throw GeometryError(where + "need at least " + std::to_string(dim + 1) + " points in " + std::to_string(dim) +
+                        "D, got " + std::to_string(n));
 
   RegularTriangulation rt;
   if (spatial_sort) {
@@ -194,8 +191,8 @@ RegularTriangulation regular_triangulation(int dim, std::span<const double> posi
                        : raw.cgal_dimension == 1 ? "are collinear"
                                                  : "are coplanar";
     throw GeometryError(where + "all " + std::to_string(n) + " points " + what + " (their affine hull has dimension " +
-                        std::to_string(std::max(raw.cgal_dimension, 0)) + " < " + std::to_string(dim) +
-                        "): no " + (dim == 2 ? "triangle" : "tetrahedron") + " can be formed");
+                        std::to_string(std::max(raw.cgal_dimension, 0)) + " < " + std::to_string(dim) + "): no " +
+                        (dim == 2 ? "triangle" : "tetrahedron") + " can be formed");
   }
 
   canonicalize(dim, raw.simplices, raw.neighbors);

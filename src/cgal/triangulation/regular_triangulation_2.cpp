@@ -29,8 +29,7 @@ using Point = K::Point_2;
 
 }  // namespace
 
-RawTriangulation cgal_regular_triangulation_2(std::span<const double> positions,
-                                              std::span<const double> weights) {
+RawTriangulation cgal_regular_triangulation_2(std::span<const double> positions, std::span<const double> weights) {
   const std::size_t n = weights.size();
   // Range insertion with info (the input is read through an iterator, not copied first): CGAL spatially
   // sorts (BRIO + Hilbert) the points internally. Hidden points and duplicates do not become (non-hidden)
@@ -82,8 +81,8 @@ RawTriangulation cgal_regular_triangulation_2(std::span<const double> positions,
       nb[a] = f->neighbor(a)->info();  // CGAL: neighbor(a) is opposite vertex(a), as in hot
     }
     // CGAL's finite faces are counterclockwise; verify with the exact predicate and repair if not.
-    if (orientation(f->vertex(0)->point().point(), f->vertex(1)->point().point(),
-                    f->vertex(2)->point().point()) == CGAL::NEGATIVE) {
+    if (orientation(f->vertex(0)->point().point(), f->vertex(1)->point().point(), f->vertex(2)->point().point()) ==
+        CGAL::NEGATIVE) {
       std::swap(v[0], v[1]);
       std::swap(nb[0], nb[1]);
     }

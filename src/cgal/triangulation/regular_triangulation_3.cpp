@@ -24,7 +24,8 @@ using Vb = CGAL::Triangulation_vertex_base_with_info_3<int, K, CGAL::Regular_tri
 // Hidden points are not needed (the caller finds them as unreferenced vertices): discard them, which
 // saves a std::list per cell.
 using Cb = CGAL::Triangulation_cell_base_with_info_3<
-    int, K, CGAL::Regular_triangulation_cell_base_3<K, CGAL::Triangulation_cell_base_3<K>, CGAL::Discard_hidden_points>>;
+    int, K,
+    CGAL::Regular_triangulation_cell_base_3<K, CGAL::Triangulation_cell_base_3<K>, CGAL::Discard_hidden_points>>;
 using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
 using RT = CGAL::Regular_triangulation_3<K, Tds>;
 using Weighted_point = K::Weighted_point_3;
@@ -32,8 +33,7 @@ using Point = K::Point_3;
 
 }  // namespace
 
-RawTriangulation cgal_regular_triangulation_3(std::span<const double> positions,
-                                              std::span<const double> weights) {
+RawTriangulation cgal_regular_triangulation_3(std::span<const double> positions, std::span<const double> weights) {
   const std::size_t n = weights.size();
   // Range insertion with info (the input is read through an iterator, not copied first): CGAL spatially
   // sorts (BRIO + Hilbert) the points internally. Hidden points and duplicates do not become vertices;
@@ -85,8 +85,8 @@ RawTriangulation cgal_regular_triangulation_3(std::span<const double> positions,
       nb[a] = c->neighbor(a)->info();  // CGAL: neighbor(a) is opposite vertex(a), as in hot
     }
     // CGAL's finite cells are positively oriented; verify with the exact predicate and repair if not.
-    if (orientation(c->vertex(0)->point().point(), c->vertex(1)->point().point(),
-                    c->vertex(2)->point().point(), c->vertex(3)->point().point()) == CGAL::NEGATIVE) {
+    if (orientation(c->vertex(0)->point().point(), c->vertex(1)->point().point(), c->vertex(2)->point().point(),
+                    c->vertex(3)->point().point()) == CGAL::NEGATIVE) {
       std::swap(v[0], v[1]);
       std::swap(nb[0], nb[1]);
     }

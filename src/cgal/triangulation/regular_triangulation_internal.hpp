@@ -8,18 +8,16 @@ namespace hot::detail {
 
 // The finite top simplices of a regular triangulation, as computed by CGAL.
 struct RawTriangulation {
-  int cgal_dimension = 0;        // CGAL's dimension() after insertion (< dim: degenerate input)
+  int cgal_dimension = 0;  // CGAL's dimension() after insertion (< dim: degenerate input)
   // (dim+1) per simplex, vertex = index of the input point; positive orientation. Grouped by ascending
   // smallest vertex (the caller relies on it only for speed).
   std::vector<int> simplices;
-  std::vector<int> neighbors;    // (dim+1) per simplex, opposite-vertex convention, -1 on the convex hull
+  std::vector<int> neighbors;  // (dim+1) per simplex, opposite-vertex convention, -1 on the convex hull
 };
 
 // positions: n*2 (n*3) finite coordinates; weights: n finite values. Vertex i is input point i.
 // When cgal_dimension < dim on return, simplices/neighbors are empty.
-RawTriangulation cgal_regular_triangulation_2(std::span<const double> positions,
-                                              std::span<const double> weights);
-RawTriangulation cgal_regular_triangulation_3(std::span<const double> positions,
-                                              std::span<const double> weights);
+RawTriangulation cgal_regular_triangulation_2(std::span<const double> positions, std::span<const double> weights);
+RawTriangulation cgal_regular_triangulation_3(std::span<const double> positions, std::span<const double> weights);
 
 }  // namespace hot::detail

@@ -41,8 +41,7 @@ struct PointMap3 {
 }  // namespace
 
 std::vector<int> spatial_order(int dim, std::span<const double> positions) {
-  if (dim != 2 && dim != 3)
-    throw GeometryError("spatial_order: dimension must be 2 or 3, got " + std::to_string(dim));
+  if (dim != 2 && dim != 3) throw GeometryError("spatial_order: dimension must be 2 or 3, got " + std::to_string(dim));
   if (positions.size() % std::size_t(dim) != 0)
     throw GeometryError("spatial_order: " + std::to_string(positions.size()) +
                         " coordinates is not a multiple of the dimension " + std::to_string(dim));

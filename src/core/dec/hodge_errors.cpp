@@ -210,8 +210,10 @@ void dual_piece_integral(const TopSimplexCentres& T, int s, int amb, unsigned si
   const auto& P = T.P;
   int rest[4], nr = 0, anchor = 0;
   for (int a = 0; a < s; ++a) {
-    if (!(sigma & (1u << a))) rest[nr++] = a;
-    else anchor = a;
+    if (!(sigma & (1u << a)))
+      rest[nr++] = a;
+    else
+      anchor = a;
   }
   integral = 0, volume = 0;
   do {
@@ -309,7 +311,8 @@ HodgeStarErrors hodge_star_errors(const Mesh& mesh, const Complex& cx, const Pri
                                   const ScalarField& f, const HodgeStarErrorOptions& options) {
   const int d = std::clamp(mesh.dim, 2, 3), amb = std::clamp(mesh.ambient_dim, 2, 3);
   if (d != mesh.dim || amb != mesh.ambient_dim) throw Error("hodge_star_errors: meshes of dimension 2 or 3 only");
-  if (k < 0 || k > d) throw Error("hodge_star_errors: no star *" + std::to_string(k) + " in dimension " + std::to_string(d));
+  if (k < 0 || k > d)
+    throw Error("hodge_star_errors: no star *" + std::to_string(k) + " in dimension " + std::to_string(d));
   if (!f) throw Error("hodge_star_errors: empty field");
   const int nk = cx.count(k), piece_dim = d - k;
   const SimplexQuadrature qp = grundmann_moller(k, options.quadrature_degree);

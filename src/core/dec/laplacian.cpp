@@ -98,11 +98,14 @@ DirichletSystem primal_dirichlet_system(const Mesh& mesh, const Complex& cx, con
       const int i = int(it.row()), ii = index[size_t(i)];
       if (ii < 0) continue;
       const int jj = index[size_t(j)];
-      if (jj >= 0) trip.emplace_back(ii, jj, it.value());
-      else if (!g.empty()) sys.rhs(ii) -= it.value() * g[size_t(j)];
+      if (jj >= 0)
+        trip.emplace_back(ii, jj, it.value());
+      else if (!g.empty())
+        sys.rhs(ii) -= it.value() * g[size_t(j)];
     }
   if (!f.empty())
-    for (int ii = 0; ii < nu; ++ii) sys.rhs(ii) += star0(sys.unknowns[size_t(ii)]) * f[size_t(sys.unknowns[size_t(ii)])];
+    for (int ii = 0; ii < nu; ++ii)
+      sys.rhs(ii) += star0(sys.unknowns[size_t(ii)]) * f[size_t(sys.unknowns[size_t(ii)])];
   sys.A.resize(nu, nu);
   sys.A.setFromTriplets(trip.begin(), trip.end());
   sys.A.makeCompressed();
@@ -207,8 +210,7 @@ std::vector<double> subsimplex_circumcenters(const Mesh& mesh, const Complex& cx
     ok[size_t(id)] = weighted_circumcenter(amb, k, pts, w, out.data() + size_t(id) * size_t(amb));
   });
   for (int id = 0; id < nk; ++id)
-    if (!ok[size_t(id)])
-      throw GeometryError(std::to_string(k) + "-simplex " + std::to_string(id) + " is degenerate");
+    if (!ok[size_t(id)]) throw GeometryError(std::to_string(k) + "-simplex " + std::to_string(id) + " is degenerate");
   return out;
 }
 

@@ -231,7 +231,8 @@ std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t
   const detail::StrataClearance clearance(domain);
   long attempts = 0;
   while (int(pts.size()) < count * dim) {
-    if (++attempts > 1000L * count + 100000) throw GeometryError("could not sample the inside of domain " + domain.name());
+    if (++attempts > 1000L * count + 100000)
+      throw GeometryError("could not sample the inside of domain " + domain.name());
     double p[3];
     for (int i = 0; i < dim; ++i) p[i] = lo[i] + (hi[i] - lo[i]) * u(rng);
     if (!domain.contains(p)) continue;

@@ -63,14 +63,16 @@ bool segments_meet(const std::vector<Point2>& pts, const std::array<int, 2>& s, 
   if (lone_s || lone_t) {  // a point against a segment
     const int p = lone_s ? s0 : t0, a = lone_s ? t0 : s0, b = lone_s ? t1 : s1;
     return p != a && p != b &&
-           segments_intersect(pts[size_t(a)].data(), pts[size_t(b)].data(), pts[size_t(p)].data(), pts[size_t(p)].data());
+           segments_intersect(pts[size_t(a)].data(), pts[size_t(b)].data(), pts[size_t(p)].data(),
+                              pts[size_t(p)].data());
   }
   if (std::minmax(s0, s1) == std::minmax(t0, t1)) return true;  // the same segment twice
   if (s0 == t0 || s0 == t1 || s1 == t0 || s1 == t1) {
     const int shared = (s0 == t0 || s0 == t1) ? s0 : s1;
     return folds_back(pts[size_t(shared == s0 ? s1 : s0)], pts[size_t(shared)], pts[size_t(shared == t0 ? t1 : t0)]);
   }
-  return segments_intersect(pts[size_t(s0)].data(), pts[size_t(s1)].data(), pts[size_t(t0)].data(), pts[size_t(t1)].data());
+  return segments_intersect(pts[size_t(s0)].data(), pts[size_t(s1)].data(), pts[size_t(t0)].data(),
+                            pts[size_t(t1)].data());
 }
 
 }  // namespace

@@ -44,8 +44,8 @@ struct FeatureCurves::SegmentGrid {
   int dim = 0;
   double lo[3] = {0, 0, 0}, cell = 1;
   long n[3] = {1, 1, 1};
-  std::vector<long> start;                   // per cell, into items (CSR)
-  std::vector<std::pair<int, int>> items;    // (curve, first coordinate of the segment's first point)
+  std::vector<long> start;                 // per cell, into items (CSR)
+  std::vector<std::pair<int, int>> items;  // (curve, first coordinate of the segment's first point)
 
   SegmentGrid(int d, const std::vector<std::vector<double>>& polylines) : dim(d) {
     double hi[3] = {0, 0, 0}, total = 0;
@@ -53,7 +53,8 @@ struct FeatureCurves::SegmentGrid {
     for (int c = 0; c < 3; ++c) lo[c] = c < d ? std::numeric_limits<double>::infinity() : 0, hi[c] = c < d ? -lo[c] : 0;
     for (const auto& p : polylines)
       for (size_t k = 0; k < p.size(); k += size_t(d)) {
-        for (int c = 0; c < d; ++c) lo[c] = std::min(lo[c], p[k + size_t(c)]), hi[c] = std::max(hi[c], p[k + size_t(c)]);
+        for (int c = 0; c < d; ++c)
+          lo[c] = std::min(lo[c], p[k + size_t(c)]), hi[c] = std::max(hi[c], p[k + size_t(c)]);
         if (k + size_t(2 * d) <= p.size()) total += segment_length(d, &p[k], &p[k + size_t(d)]), ++segments;
       }
     double extent = 0;
@@ -71,7 +72,8 @@ struct FeatureCurves::SegmentGrid {
         }
         for (long z = i0[2]; z <= i1[2]; ++z)
           for (long y = i0[1]; y <= i1[1]; ++y)
-            for (long x = i0[0]; x <= i1[0]; ++x) buckets[size_t((z * n[1] + y) * n[0] + x)].emplace_back(curve, int(k));
+            for (long x = i0[0]; x <= i1[0]; ++x)
+              buckets[size_t((z * n[1] + y) * n[0] + x)].emplace_back(curve, int(k));
       }
     }
     start.assign(buckets.size() + 1, 0);
@@ -87,12 +89,14 @@ struct FeatureCurves::SegmentGrid {
   }
 };
 
-FeatureCurves::FeatureCurves(int dim, std::vector<std::vector<double>> polylines) : dim_(dim), polylines_(std::move(polylines)) {
+FeatureCurves::FeatureCurves(int dim, std::vector<std::vector<double>> polylines)
+    : dim_(dim), polylines_(std::move(polylines)) {
   for (const auto& p : polylines_) {
     if (p.size() < size_t(2 * dim) || p.size() % size_t(dim) != 0)
       throw Error("feature curve: a polyline needs at least two points of " + std::to_string(dim) + " coordinates");
     double len = 0;
-    for (size_t k = 0; k + size_t(2 * dim) <= p.size(); k += size_t(dim)) len += segment_length(dim, &p[k], &p[k + size_t(dim)]);
+    for (size_t k = 0; k + size_t(2 * dim) <= p.size(); k += size_t(dim))
+      len += segment_length(dim, &p[k], &p[k + size_t(dim)]);
     length_.push_back(len);
   }
   if (!polylines_.empty()) grid_ = std::make_shared<const SegmentGrid>(dim, polylines_);
@@ -112,7 +116,8 @@ double FeatureCurves::project(int curve, const double* x, double* out) const {
     if (s < best) {
       best = s;
       for (int c = 0; c < dim_; ++c)
-        out[c] = t == 1.0 ? p[k + size_t(dim_ + c)] : p[k + size_t(c)] + t * (p[k + size_t(dim_ + c)] - p[k + size_t(c)]);
+        out[c] =
+            t == 1.0 ? p[k + size_t(dim_ + c)] : p[k + size_t(c)] + t * (p[k + size_t(dim_ + c)] - p[k + size_t(c)]);
     }
   }
   return best;
@@ -219,7 +224,8 @@ std::vector<int> polyline_bends(const std::vector<double>& polyline, int dim, do
     int k_far = -1;
     for (int k = i + 1; k < j; ++k) {
       double t;
-      const double s = closest_on_segment(dim, &polyline[size_t(i * dim)], &polyline[size_t(j * dim)], &polyline[size_t(k * dim)], t);
+      const double s = closest_on_segment(dim, &polyline[size_t(i * dim)], &polyline[size_t(j * dim)],
+                                          &polyline[size_t(k * dim)], t);
       if (s > far) far = s, k_far = k;
     }
     if (k_far < 0 || far <= tolerance * tolerance) continue;
@@ -288,7 +294,8 @@ MeshEdges mesh_edges(const Mesh& mesh, FeatureFidelity& out) {
       for (int b = a + 1; b < s; ++b) {
         const long long i = std::min(v[a], v[b]), j = std::max(v[a], v[b]);
         if (edges.insert(i * n + j).second)
-          out.longest_edge = std::max(out.longest_edge, segment_length(mesh.ambient_dim, mesh.point(v[a]), mesh.point(v[b])));
+          out.longest_edge =
+              std::max(out.longest_edge, segment_length(mesh.ambient_dim, mesh.point(v[a]), mesh.point(v[b])));
       }
     }
   }
@@ -330,7 +337,8 @@ void add_inner_corner_vertices(const Domain& domain, const Mesh& mesh, const std
     if (!used[size_t(i)] || listed[size_t(i)]) continue;
     for (size_t k = 0; k + size_t(d) <= inner_corners.size(); k += size_t(d)) {
       double s2 = 0;
-      for (int c = 0; c < d; ++c) s2 += (inner_corners[k + size_t(c)] - mesh.point(i)[c]) * (inner_corners[k + size_t(c)] - mesh.point(i)[c]);
+      for (int c = 0; c < d; ++c)
+        s2 += (inner_corners[k + size_t(c)] - mesh.point(i)[c]) * (inner_corners[k + size_t(c)] - mesh.point(i)[c]);
       if (s2 <= tol2) {
         boundary.push_back(i);
         break;
@@ -347,7 +355,8 @@ std::vector<char> corner_vertices(const Mesh& mesh, int d, const std::vector<dou
     bool kept = false;
     for (int i : boundary) {
       double s2 = 0;
-      for (int c = 0; c < d; ++c) s2 += (corners[k + size_t(c)] - mesh.point(i)[c]) * (corners[k + size_t(c)] - mesh.point(i)[c]);
+      for (int c = 0; c < d; ++c)
+        s2 += (corners[k + size_t(c)] - mesh.point(i)[c]) * (corners[k + size_t(c)] - mesh.point(i)[c]);
       if (s2 <= tol2) kept = true, is_corner[size_t(i)] = 1;
     }
     out.corners_kept += kept ? 1 : 0;
@@ -446,7 +455,8 @@ void measure_interfaces(const Domain& domain, const Mesh& mesh, double tol2, Fea
       const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
       const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
       out.interface_mesh_area += 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      if (!on_interface(f[0]) || !on_interface(f[1]) || !on_interface(f[2])) out.off_interface.push_back({f, it->second, t});
+      if (!on_interface(f[0]) || !on_interface(f[1]) || !on_interface(f[2]))
+        out.off_interface.push_back({f, it->second, t});
     }
   }
 }
@@ -471,7 +481,8 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh) {
   const std::vector<char> is_corner = corner_vertices(mesh, d, corners, boundary, tol2, out);
   out.curves = curves.size();
   std::vector<char> on_curve(size_t(n), 0);
-  for (int c = 0; c < curves.size(); ++c) measure_chain(curves, c, mesh, me.edges, boundary, is_corner, tol2, on_curve, out);
+  for (int c = 0; c < curves.size(); ++c)
+    measure_chain(curves, c, mesh, me.edges, boundary, is_corner, tol2, on_curve, out);
   out.curve_vertices = int(std::accumulate(on_curve.begin(), on_curve.end(), 0));
   if (d == 3 && mesh.dim == 3 && domain.interface_area() > 0) measure_interfaces(domain, mesh, tol2, out);
   return out;
@@ -491,14 +502,16 @@ void assign_face_refs(const Domain& domain, Mesh& mesh) {
     double pts[12];
     for (int a = 0; a < 4; ++a) std::copy_n(mesh.point(v[a]), 3, pts + 3 * a);
     const bool positive = signed_volume(3, pts) > 0;
-    const std::array<std::array<int, 3>, 4> faces = {{{v[1], v[2], v[3]}, {v[0], v[3], v[2]}, {v[0], v[1], v[3]}, {v[0], v[2], v[1]}}};
+    const std::array<std::array<int, 3>, 4> faces = {
+        {{v[1], v[2], v[3]}, {v[0], v[3], v[2]}, {v[0], v[1], v[3]}, {v[0], v[2], v[1]}}};
     for (std::array<int, 3> f : faces) {
       if (!positive) std::swap(f[1], f[2]);
       std::array<int, 3> key = f;
       std::sort(key.begin(), key.end());
       auto [it, fresh] = facets.try_emplace(key, f, 0);
       ++it->second.second;
-      if (fresh) first_tet[key] = t;
+      if (fresh)
+        first_tet[key] = t;
       else if (!mesh.simplex_refs.empty() && mesh.simplex_refs[size_t(first_tet[key])] != mesh.simplex_refs[size_t(t)])
         it->second.second = -1;  // an interface: kept whatever else is seen
     }

@@ -34,7 +34,8 @@ DensityIntegrals integrate_densities(const Domain& domain, const SizingField& si
     for (int c = 0; c < d; ++c) p[c] = lo[c] + (hi[c] - lo[c]) * u(rng);
     if (!domain.contains(p)) continue;
     const double h = sizing.size(p);
-    if (!(h > 0) || !std::isfinite(h)) throw Error("sizing field " + sizing.description() + ": size " + std::to_string(h) + " inside the domain");
+    if (!(h > 0) || !std::isfinite(h))
+      throw Error("sizing field " + sizing.description() + ": size " + std::to_string(h) + " inside the domain");
     sum += std::pow(h, -d);
     out.h_min_inside = std::min(out.h_min_inside, h);
     ++inside;
@@ -99,7 +100,8 @@ std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t
   const std::vector<double> corners = domain.corners();
   std::vector<double> pts = corners;
   // thinning keeps a fraction mean((h_min / h)^(d-1)) = h_min^(d-1) Ib / S of the even pattern
-  const double fine_factor = I.boundary / (detail::sampled_boundary_measure(domain) * std::pow(I.h_min_boundary, -(d - 1)));
+  const double fine_factor =
+      I.boundary / (detail::sampled_boundary_measure(domain) * std::pow(I.h_min_boundary, -(d - 1)));
   const long fine = std::max(long(d + 1), std::lround(double(boundary_target) / std::max(fine_factor, 1e-6)));
   std::vector<double> even = domain.sample_boundary(int(std::min<long>(fine, 50L * count)), rng);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -107,7 +109,8 @@ std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t
     bool is_corner = false;
     for (size_t c = 0; c + size_t(d) <= corners.size() && !is_corner; c += size_t(d)) {
       double s = 0;
-      for (int i = 0; i < d; ++i) s += (even[k + size_t(i)] - corners[c + size_t(i)]) * (even[k + size_t(i)] - corners[c + size_t(i)]);
+      for (int i = 0; i < d; ++i)
+        s += (even[k + size_t(i)] - corners[c + size_t(i)]) * (even[k + size_t(i)] - corners[c + size_t(i)]);
       is_corner = s <= 1e-24;
     }
     if (is_corner) continue;
@@ -122,7 +125,8 @@ std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t
   long attempts = 0;
   const detail::StrataClearance clearance(domain);
   while (int(pts.size()) < count * d) {
-    if (++attempts > 10000L * count + 1000000) throw GeometryError("could not sample the inside of domain " + domain.name());
+    if (++attempts > 10000L * count + 1000000)
+      throw GeometryError("could not sample the inside of domain " + domain.name());
     double p[3];
     for (int i = 0; i < d; ++i) p[i] = lo[i] + (hi[i] - lo[i]) * u(rng);
     if (!domain.contains(p)) continue;
@@ -154,7 +158,8 @@ SizingConformity measure_sizing(const Mesh& mesh, const SizingField& sizing, int
   };
   std::vector<double> all;
   double hmin = INFINITY, hmax = 0;
-  for (const auto& [h, r] : edges) all.push_back(r), hmin = std::min(hmin, h), hmax = std::max(hmax, h), out.max_ratio = std::max(out.max_ratio, r);
+  for (const auto& [h, r] : edges)
+    all.push_back(r), hmin = std::min(hmin, h), hmax = std::max(hmax, h), out.max_ratio = std::max(out.max_ratio, r);
   out.median_ratio = median(all);
   out.edges = int(edges.size());
   // bands of equal width in log h
@@ -167,7 +172,8 @@ SizingConformity measure_sizing(const Mesh& mesh, const SizingField& sizing, int
     SizingConformity::Band band;
     band.h_lo = a, band.h_hi = b, band.edges = int(in.size());
     band.median_ratio = in.empty() ? 0 : median(in);
-    if (!in.empty()) out.worst_band_deviation = std::max(out.worst_band_deviation, std::abs(band.median_ratio / out.median_ratio - 1));
+    if (!in.empty())
+      out.worst_band_deviation = std::max(out.worst_band_deviation, std::abs(band.median_ratio / out.median_ratio - 1));
     out.bands.push_back(band);
   }
   return out;

@@ -48,7 +48,8 @@ LatticePoints lattice_points(const Domain& domain, double a, const double* offse
     const long rows = long(std::ceil((hi[1] - lo[1]) / dy)) + 2, cols = long(std::ceil((hi[0] - lo[0]) / a)) + 2;
     for (long j = -1; j < rows; ++j)
       for (long i = -1; i < cols; ++i) {
-        const double p[2] = {lo[0] + offset[0] * a + (double(i) + (j & 1 ? 0.5 : 0.0)) * a, lo[1] + offset[1] * dy + double(j) * dy};
+        const double p[2] = {lo[0] + offset[0] * a + (double(i) + (j & 1 ? 0.5 : 0.0)) * a,
+                             lo[1] + offset[1] * dy + double(j) * dy};
         consider(p);
       }
   } else {
@@ -71,7 +72,8 @@ LatticePoints lattice_points(const Domain& domain, double a, const double* offse
 
 double lattice_edge(const Domain& domain, double vertices) {
   const double per_vertex = domain.volume() / vertices;
-  return domain.dim() == 2 ? std::sqrt(2 * per_vertex / std::sqrt(3.0)) : std::sqrt(3.0) / 2 * std::cbrt(2 * per_vertex);
+  return domain.dim() == 2 ? std::sqrt(2 * per_vertex / std::sqrt(3.0))
+                           : std::sqrt(3.0) / 2 * std::cbrt(2 * per_vertex);
 }
 
 std::vector<double> lattice_sample_domain(const Domain& domain, int count, std::uint64_t seed) {
@@ -87,8 +89,7 @@ std::vector<double> lattice_sample_domain(const Domain& domain, int count, std::
   // vertices, seeds 1-3 (docs/design.md): star-1 HOT density x N 0.4425 -> 0.4385, star 2 0.3322 -> 0.3297.
   constexpr double kBoundarySpacing2 = 1.15, kBoundaryGap2 = 0.9;
   const double edge = dim == 2 ? kBoundarySpacing2 * a_total : std::sqrt(3.0) / 2 * a_total;
-  const int boundary =
-      dim == 2 ? int(std::lround(S / edge)) : int(std::lround(2 * S / (std::sqrt(3.0) * edge * edge)));
+  const int boundary = dim == 2 ? int(std::lround(S / edge)) : int(std::lround(2 * S / (std::sqrt(3.0) * edge * edge)));
   std::vector<double> pts = detail::boundary_samples(domain, count, boundary, rng);
   const long interior = long(count) - long(pts.size() / size_t(dim));
   if (interior <= 0) return pts;
@@ -119,7 +120,8 @@ std::vector<double> lattice_sample_domain(const Domain& domain, int count, std::
   std::stable_sort(order.begin(), order.end(), [&](size_t i, size_t j) { return lp.distance[i] > lp.distance[j]; });
   order.resize(size_t(interior));
   std::sort(order.begin(), order.end());
-  for (size_t i : order) pts.insert(pts.end(), lp.points.begin() + long(i * size_t(dim)), lp.points.begin() + long((i + 1) * size_t(dim)));
+  for (size_t i : order)
+    pts.insert(pts.end(), lp.points.begin() + long(i * size_t(dim)), lp.points.begin() + long((i + 1) * size_t(dim)));
   return pts;
 }
 

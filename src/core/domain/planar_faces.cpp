@@ -49,8 +49,11 @@ std::vector<std::vector<int>> half_edges_around(const std::vector<double>& xy, c
 std::vector<int> components(int n, const std::vector<int>& segments) {
   std::vector<int> parent(static_cast<size_t>(n));
   std::iota(parent.begin(), parent.end(), 0);
-  std::function<int(int)> find = [&](int v) { return parent[size_t(v)] == v ? v : parent[size_t(v)] = find(parent[size_t(v)]); };
-  for (size_t s = 0; 2 * s + 1 < segments.size(); ++s) parent[size_t(find(segments[2 * s]))] = find(segments[2 * s + 1]);
+  std::function<int(int)> find = [&](int v) {
+    return parent[size_t(v)] == v ? v : parent[size_t(v)] = find(parent[size_t(v)]);
+  };
+  for (size_t s = 0; 2 * s + 1 < segments.size(); ++s)
+    parent[size_t(find(segments[2 * s]))] = find(segments[2 * s + 1]);
   for (int v = 0; v < n; ++v) parent[size_t(v)] = find(v);
   return parent;
 }
@@ -73,7 +76,8 @@ PlanarFaces::PlanarFaces(const std::vector<double>& xy, const std::vector<int>& 
   for (size_t c = 0; c < cycles_.size(); ++c)
     if (area_[c] > tiny) bounded_.push_back(int(c));
   face_.resize(cycles_.size());
-  for (size_t c = 0; c < cycles_.size(); ++c) face_[c] = area_[c] > tiny ? int(c) : face_around(cycles_[c][0], component_[c]);
+  for (size_t c = 0; c < cycles_.size(); ++c)
+    face_[c] = area_[c] > tiny ? int(c) : face_around(cycles_[c][0], component_[c]);
 }
 
 void PlanarFaces::trace_cycles(const std::vector<double>& xy, const std::vector<int>& segments) {
@@ -98,7 +102,8 @@ void PlanarFaces::trace_cycles(const std::vector<double>& xy, const std::vector<
     } while (h != h0);
     area_.push_back(loop_signed_area(poly));
     std::array<double, 4> box{poly[0].x, poly[0].x, poly[0].y, poly[0].y};
-    for (const P& q : poly) box = {std::min(box[0], q.x), std::max(box[1], q.x), std::min(box[2], q.y), std::max(box[3], q.y)};
+    for (const P& q : poly)
+      box = {std::min(box[0], q.x), std::max(box[1], q.x), std::min(box[2], q.y), std::max(box[3], q.y)};
     box_.push_back(box);
     component_.push_back(component[size_t(segments[size_t(h0)])]);
     cycles_.push_back(std::move(poly));
@@ -151,7 +156,9 @@ LoopAssembly assemble_loops(int num_points, const std::vector<int>& segments, bo
       return out;
     }
   std::vector<char> used(size_t(m), 0);
-  auto other = [&](int s, int p) { return segments[size_t(2 * s)] == p ? segments[size_t(2 * s + 1)] : segments[size_t(2 * s)]; };
+  auto other = [&](int s, int p) {
+    return segments[size_t(2 * s)] == p ? segments[size_t(2 * s + 1)] : segments[size_t(2 * s)];
+  };
   for (int start = 0; start < num_points; ++start) {
     if (degree[size_t(start)] == 0 || used[size_t(incident[size_t(start)][0])]) continue;
     std::vector<int> loop{start};

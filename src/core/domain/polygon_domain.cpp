@@ -42,12 +42,18 @@ class PolygonDomain final : public Domain {
   // curves' ends, junctions and kinks, their contacts with the boundary, fixed points).
   // region_points: x y ref each (a .poly's regional attributes)
   PolygonDomain(std::vector<std::vector<P>> loops, std::string name, double area, P lo, P hi,
-                std::vector<std::vector<P>> curves = {}, std::vector<P> points = {}, std::vector<double> region_points = {},
-                const std::vector<double>& segment_refs = {})
-      : name_(std::move(name)), loops_(std::move(loops)), area_(area), lo_(lo), hi_(hi), curves_(std::move(curves)),
+                std::vector<std::vector<P>> curves = {}, std::vector<P> points = {},
+                std::vector<double> region_points = {}, const std::vector<double>& segment_refs = {})
+      : name_(std::move(name)),
+        loops_(std::move(loops)),
+        area_(area),
+        lo_(lo),
+        hi_(hi),
+        curves_(std::move(curves)),
         points_(std::move(points)) {
     for (size_t k = 0; k + 4 < segment_refs.size(); k += 5)
-      segment_ref_[segment_key({segment_refs[k], segment_refs[k + 1]}, {segment_refs[k + 2], segment_refs[k + 3]})] = int(segment_refs[k + 4]);
+      segment_ref_[segment_key({segment_refs[k], segment_refs[k + 1]}, {segment_refs[k + 2], segment_refs[k + 3]})] =
+          int(segment_refs[k + 4]);
     for (const auto& c : curves_)
       for (size_t i = 0; i + 1 < c.size(); ++i) {
         curve_segs_.push_back({c[i], c[i + 1]});
@@ -102,8 +108,10 @@ class PolygonDomain final : public Domain {
     // along a constraint: both ends and the midpoint on one of its segments
     const double tol = 1e-9 * std::max({hi_.x - lo_.x, hi_.y - lo_.y, len});
     for (const Seg& s : curve_segs_) {
-      const P pa = closest_on_segment(s, {a[0], a[1]}), pb = closest_on_segment(s, {b[0], b[1]}), pm = closest_on_segment(s, m);
-      if (std::hypot(pa.x - a[0], pa.y - a[1]) <= tol && std::hypot(pb.x - b[0], pb.y - b[1]) <= tol && std::hypot(pm.x - m.x, pm.y - m.y) <= tol) {
+      const P pa = closest_on_segment(s, {a[0], a[1]}), pb = closest_on_segment(s, {b[0], b[1]}),
+              pm = closest_on_segment(s, m);
+      if (std::hypot(pa.x - a[0], pa.y - a[1]) <= tol && std::hypot(pb.x - b[0], pb.y - b[1]) <= tol &&
+          std::hypot(pm.x - m.x, pm.y - m.y) <= tol) {
         const auto it = segment_ref_.find(segment_key(s.a, s.b));
         return it != segment_ref_.end() ? it->second : 2;
       }
@@ -190,8 +198,10 @@ class PolygonDomain final : public Domain {
     for (const auto& c : curves_)
       for (const P& v : c) extra_vertices.push_back(v);
     extra_vertices.insert(extra_vertices.end(), points_.begin(), points_.end());
-    std::sort(extra_vertices.begin(), extra_vertices.end(), [](const P& a, const P& b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
-    extra_vertices.erase(std::unique(extra_vertices.begin(), extra_vertices.end(), [](const P& a, const P& b) { return a.x == b.x && a.y == b.y; }),
+    std::sort(extra_vertices.begin(), extra_vertices.end(),
+              [](const P& a, const P& b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
+    extra_vertices.erase(std::unique(extra_vertices.begin(), extra_vertices.end(),
+                                     [](const P& a, const P& b) { return a.x == b.x && a.y == b.y; }),
                          extra_vertices.end());
     for (const P& v : extra_vertices) {
       double q[2];
@@ -262,7 +272,8 @@ class PolygonDomain final : public Domain {
     PointIndex id;
     std::vector<int> segments;
     for (const auto& loop : loops_)
-      for (size_t i = 0; i < loop.size(); ++i) segments.insert(segments.end(), {id(loop[i]), id(loop[(i + 1) % loop.size()])});
+      for (size_t i = 0; i < loop.size(); ++i)
+        segments.insert(segments.end(), {id(loop[i]), id(loop[(i + 1) % loop.size()])});
     for (const auto& c : curves_)
       for (size_t i = 0; i + 1 < c.size(); ++i) segments.insert(segments.end(), {id(c[i]), id(c[i + 1])});
     std::vector<double> xy;
@@ -441,31 +452,37 @@ struct ConstraintGraph {
   std::vector<int> point_ids;
   const std::vector<P>& pts() const { return id.points; }
   std::string seg_text(const Seg& s) const {
-    const std::string where = s.curve < 0 ? std::string("the boundary") : "feature curve " + std::to_string(s.curve + 1);
-    return "the segment of " + where + " from " + point_text(pts()[size_t(s.a)]) + " to " + point_text(pts()[size_t(s.b)]);
+    const std::string where =
+        s.curve < 0 ? std::string("the boundary") : "feature curve " + std::to_string(s.curve + 1);
+    return "the segment of " + where + " from " + point_text(pts()[size_t(s.a)]) + " to " +
+           point_text(pts()[size_t(s.b)]);
   }
 };
 
 // Feature curve c's points, each inside the domain and distinct from the one before: their ids.
-std::vector<int> curve_points(ConstraintGraph& g, const std::vector<double>& f, size_t c, const Domain& domain, const Fail& fail) {
+std::vector<int> curve_points(ConstraintGraph& g, const std::vector<double>& f, size_t c, const Domain& domain,
+                              const Fail& fail) {
   const std::string cname = "feature curve " + std::to_string(c + 1);
   if (f.size() % 2 != 0) fail(cname + " has an odd number of coordinates");
   if (f.size() < 4) fail(cname + " has fewer than 2 points");
   std::vector<int> ids;
   for (size_t i = 0; i < f.size(); i += 2) {
     const P p{f[i], f[i + 1]};
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) fail(cname + ": point " + std::to_string(i / 2 + 1) + " has a non-finite coordinate");
-    if (!domain.contains(p.data())) fail(cname + ": point " + std::to_string(i / 2 + 1) + " " + point_text(p) + " is outside the domain");
+    if (!std::isfinite(p.x) || !std::isfinite(p.y))
+      fail(cname + ": point " + std::to_string(i / 2 + 1) + " has a non-finite coordinate");
+    if (!domain.contains(p.data()))
+      fail(cname + ": point " + std::to_string(i / 2 + 1) + " " + point_text(p) + " is outside the domain");
     ids.push_back(g.id(p));
     if (ids.size() > 1 && ids[ids.size() - 2] == ids.back())
-      fail(cname + ": points " + std::to_string(i / 2) + " and " + std::to_string(i / 2 + 1) + " are both at " + point_text(p));
+      fail(cname + ": points " + std::to_string(i / 2) + " and " + std::to_string(i / 2 + 1) + " are both at " +
+           point_text(p));
   }
   if (ids.size() == 3 && ids.front() == ids.back()) fail(cname + " is closed with only 2 distinct points");
   return ids;
 }
 
-ConstraintGraph constraint_graph(const std::vector<std::vector<P>>& loops, const PolygonFeatures& features, const Domain& domain,
-                                 const Fail& fail) {
+ConstraintGraph constraint_graph(const std::vector<std::vector<P>>& loops, const PolygonFeatures& features,
+                                 const Domain& domain, const Fail& fail) {
   ConstraintGraph g;
   for (size_t l = 0; l < loops.size(); ++l)
     for (size_t i = 0; i < loops[l].size(); ++i)
@@ -490,13 +507,13 @@ ConstraintGraph constraint_graph(const std::vector<std::vector<P>>& loops, const
 void check_crossings(const ConstraintGraph& g, const Domain& domain, const Fail& fail) {
   std::vector<std::array<int, 2>> ends;
   for (const auto& s : g.segs) ends.push_back({s.a, s.b});
-  const auto [s, t] = geometry2d::first_meeting(g.pts(), ends, [&](int u, int v) {
-    return g.segs[size_t(u)].curve >= 0 || g.segs[size_t(v)].curve >= 0;
-  });
+  const auto [s, t] = geometry2d::first_meeting(
+      g.pts(), ends, [&](int u, int v) { return g.segs[size_t(u)].curve >= 0 || g.segs[size_t(v)].curve >= 0; });
   if (s >= 0) {
     const auto& a = g.segs[size_t(s)];
     const auto& b = g.segs[size_t(t)];
-    fail(g.seg_text(a.curve >= 0 ? a : b) + " meets " + g.seg_text(a.curve >= 0 ? b : a) + " other than at a shared vertex");
+    fail(g.seg_text(a.curve >= 0 ? a : b) + " meets " + g.seg_text(a.curve >= 0 ? b : a) +
+         " other than at a shared vertex");
   }
   const std::vector<P>& pts = g.pts();
   for (const auto& seg : g.segs) {
@@ -564,8 +581,8 @@ FeatureGraph split_at_corners(const ConstraintGraph& g, const std::vector<char>&
   return out;
 }
 
-FeatureGraph feature_graph(const std::vector<std::vector<P>>& loops, const PolygonFeatures& features, const Domain& domain,
-                           const Fail& fail) {
+FeatureGraph feature_graph(const std::vector<std::vector<P>>& loops, const PolygonFeatures& features,
+                           const Domain& domain, const Fail& fail) {
   const ConstraintGraph g = constraint_graph(loops, features, domain, fail);
   check_crossings(g, domain, fail);
   return split_at_corners(g, corners_of(g));
@@ -609,15 +626,16 @@ void check_vertices(const std::vector<std::vector<P>>& loops, const LoopNames& n
       fail(names.loop(l) + " has " + std::to_string(loop.size()) + (loop.size() == 1 ? " vertex" : " vertices") +
            " (at least 3 are needed)");
     for (size_t i = 0; i < loop.size(); ++i) {
-      if (!std::isfinite(loop[i].x) || !std::isfinite(loop[i].y)) fail(names.vertex(int(l), int(i)) + " has a non-finite coordinate");
+      if (!std::isfinite(loop[i].x) || !std::isfinite(loop[i].y))
+        fail(names.vertex(int(l), int(i)) + " has a non-finite coordinate");
       lo.x = std::min(lo.x, loop[i].x), lo.y = std::min(lo.y, loop[i].y);
       hi.x = std::max(hi.x, loop[i].x), hi.y = std::max(hi.y, loop[i].y);
     }
     for (size_t i = 0; i < loop.size(); ++i) {
       const size_t j = (i + 1) % loop.size();
       if (loop[i].x == loop[j].x && loop[i].y == loop[j].y)
-        fail("duplicate consecutive vertices: " + names.vertex(int(l), int(i)) + " and " + names.vertex(int(l), int(j)) +
-             " are both at " + point_text(loop[i]));
+        fail("duplicate consecutive vertices: " + names.vertex(int(l), int(i)) + " and " +
+             names.vertex(int(l), int(j)) + " are both at " + point_text(loop[i]));
     }
   }
 }
@@ -628,7 +646,8 @@ std::vector<double> loop_areas(const std::vector<std::vector<P>>& loops, const L
   for (size_t l = 0; l < loops.size(); ++l) {
     const auto& loop = loops[l];
     bool collinear = true;
-    for (size_t i = 2; i < loop.size() && collinear; ++i) collinear = orient(loop[0].data(), loop[1].data(), loop[i].data()) == 0;
+    for (size_t i = 2; i < loop.size() && collinear; ++i)
+      collinear = orient(loop[0].data(), loop[1].data(), loop[i].data()) == 0;
     areas[l] = loop_signed_area(loop);
     if (collinear) fail(names.loop(l) + " has zero area (its vertices are collinear)");
   }
@@ -647,7 +666,8 @@ class LoopSweep {
       for (size_t i = 0; i < loops_[l].size(); ++i) {
         const P& a = loops_[l][i];
         const P& b = loops_[l][(i + 1) % loops_[l].size()];
-        segs.push_back({int(l), int(i), std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y), std::max(a.y, b.y)});
+        segs.push_back(
+            {int(l), int(i), std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y), std::max(a.y, b.y)});
       }
     std::sort(segs.begin(), segs.end(), [](const S& a, const S& b) { return a.xmin < b.xmin; });
     for (size_t u = 0; u < segs.size(); ++u)
@@ -655,8 +675,10 @@ class LoopSweep {
         const S& s = segs[u];
         const S& t = segs[v];
         if (s.ymax < t.ymin || t.ymax < s.ymin) continue;
-        if (s.loop == t.loop) same_loop(s, t);
-        else other_loops(s, t);
+        if (s.loop == t.loop)
+          same_loop(s, t);
+        else
+          other_loops(s, t);
       }
   }
 
@@ -690,15 +712,15 @@ class LoopSweep {
     if (!meet) return;
     const S& first = s.index < t.index ? s : t;
     const S& second = s.index < t.index ? t : s;
-    fail_((names_.single ? std::string("the polygon") : names_.loop(size_t(s.loop))) + " is self-intersecting: " +
-          seg_text(first) + " meets " + seg_text(second));
+    fail_((names_.single ? std::string("the polygon") : names_.loop(size_t(s.loop))) +
+          " is self-intersecting: " + seg_text(first) + " meets " + seg_text(second));
   }
   void other_loops(const S& s, const S& t) const {
     if (!intersect(s, t)) return;
     const S& first = s.loop < t.loop ? s : t;
     const S& second = s.loop < t.loop ? t : s;
-    fail_("loops " + std::to_string(first.loop + 1) + " and " + std::to_string(second.loop + 1) + " cross or touch: " +
-          seg_text(first) + " meets " + seg_text(second));
+    fail_("loops " + std::to_string(first.loop + 1) + " and " + std::to_string(second.loop + 1) +
+          " cross or touch: " + seg_text(first) + " meets " + seg_text(second));
   }
   const std::vector<std::vector<P>>& loops_;
   const LoopNames& names_;
@@ -739,7 +761,8 @@ std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> fla
   if (features.regions.size() % 3 != 0) fail("region points: expected x y ref triples");
   for (size_t k = 0; k + 2 < features.regions.size(); k += 3)
     if (!domain->contains(&features.regions[k]))
-      fail("region point " + std::to_string(k / 3 + 1) + " " + point_text({features.regions[k], features.regions[k + 1]}) + " is outside the domain");
+      fail("region point " + std::to_string(k / 3 + 1) + " " +
+           point_text({features.regions[k], features.regions[k + 1]}) + " is outside the domain");
   return std::make_unique<PolygonDomain>(std::move(loops), std::move(name), area, lo, hi, std::move(g.curves),
                                          std::move(g.points), features.regions, features.segment_refs);
 }

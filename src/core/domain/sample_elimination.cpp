@@ -19,9 +19,13 @@ std::vector<int> eliminate_samples(const std::vector<double>& candidates, const 
   if (keep <= 0) return out;
   // Yuksel's parameters: alpha = 8, r_min = r_max (1 - (keep / m)^1.5) 0.65
   const double R = 2 * r_max, r_min = r_max * (1 - std::pow(double(keep) / m, 1.5)) * 0.65;
-  auto point = [&](int k) { return k < m ? candidates.data() + size_t(k) * size_t(dim) : fixed.data() + size_t(k - m) * size_t(dim); };
+  auto point = [&](int k) {
+    return k < m ? candidates.data() + size_t(k) * size_t(dim) : fixed.data() + size_t(k - m) * size_t(dim);
+  };
   auto cell = [&](const double* p, int c) { return static_cast<long long>(std::floor(p[c] / R)); };
-  auto key = [&](long long x, long long y, long long z) { return ((x & 0x1FFFFF) << 42) | ((y & 0x1FFFFF) << 21) | (z & 0x1FFFFF); };
+  auto key = [&](long long x, long long y, long long z) {
+    return ((x & 0x1FFFFF) << 42) | ((y & 0x1FFFFF) << 21) | (z & 0x1FFFFF);
+  };
   std::unordered_map<long long, std::vector<int>> grid;
   grid.reserve(size_t(m + nf));
   for (int k = 0; k < m + nf; ++k) {
@@ -58,7 +62,9 @@ std::vector<int> eliminate_samples(const std::vector<double>& candidates, const 
   }
   // a max-heap with lazy deletion: an entry is current when its weight is the candidate's weight now
   using Entry = std::pair<double, int>;
-  auto lower = [](const Entry& a, const Entry& b) { return a.first < b.first || (a.first == b.first && a.second > b.second); };
+  auto lower = [](const Entry& a, const Entry& b) {
+    return a.first < b.first || (a.first == b.first && a.second > b.second);
+  };
   std::priority_queue<Entry, std::vector<Entry>, decltype(lower)> heap(lower);
   for (int i = 0; i < m; ++i) heap.push(Entry{weight[size_t(i)], i});
   std::vector<char> removed(size_t(m), 0);

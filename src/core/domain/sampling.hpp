@@ -20,7 +20,9 @@ inline double sampled_boundary_measure(const Domain& domain) {
 class StrataClearance {
  public:
   explicit StrataClearance(const Domain& domain)
-      : domain_(domain), inner_(domain.dim(), domain.interior_curve_length() > 0 ? domain.feature_curves() : std::vector<std::vector<double>>{}) {}
+      : domain_(domain),
+        inner_(domain.dim(),
+               domain.interior_curve_length() > 0 ? domain.feature_curves() : std::vector<std::vector<double>>{}) {}
   double squared(const double* p) const {
     const int d = domain_.dim();
     double q[3], s = 0;

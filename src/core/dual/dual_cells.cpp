@@ -185,20 +185,28 @@ class Builder {
       if (count > 0) {
         const int t0 = around.simplex[size_t(around.offsets[size_t(v)])];
         // In t (v at local i): counter-clockwise from edge (v, j) to edge (v, k), j = i+1, k = i+2 (mod 3).
-        auto next = [&](int t) { const int i = local_of(t, v); return cx_.neighbors[size_t(3 * t + (i + 1) % 3)]; };
-        auto prev = [&](int t) { const int i = local_of(t, v); return cx_.neighbors[size_t(3 * t + (i + 2) % 3)]; };
+        auto next = [&](int t) {
+          const int i = local_of(t, v);
+          return cx_.neighbors[size_t(3 * t + (i + 1) % 3)];
+        };
+        auto prev = [&](int t) {
+          const int i = local_of(t, v);
+          return cx_.neighbors[size_t(3 * t + (i + 2) % 3)];
+        };
         const bool closed = walk_fan(t0, count, prev, next, chain);
         if (int(chain.size()) != count)
           throw GeometryError("dual cells: the triangles around vertex " + std::to_string(v) +
                               " are not one fan (the mesh is not a manifold there)");
         if (!closed) {
           const int i = local_of(chain.front(), v);
-          out_.cell_points.push_back(point(1, cx_.top_cells[1][size_t(3 * chain.front() + local_edge(2, i, (i + 1) % 3))]));
+          out_.cell_points.push_back(
+              point(1, cx_.top_cells[1][size_t(3 * chain.front() + local_edge(2, i, (i + 1) % 3))]));
         }
         for (int c : chain) out_.cell_points.push_back(top(c));
         if (!closed) {
           const int i = local_of(chain.back(), v);
-          out_.cell_points.push_back(point(1, cx_.top_cells[1][size_t(3 * chain.back() + local_edge(2, i, (i + 2) % 3))]));
+          out_.cell_points.push_back(
+              point(1, cx_.top_cells[1][size_t(3 * chain.back() + local_edge(2, i, (i + 2) % 3))]));
           out_.cell_points.push_back(point(0, v));
         }
       }
@@ -264,8 +272,16 @@ class Builder {
     std::vector<int> chain;
     for (int e = 0; e < ne; ++e) {
       const int* ab = cx_.cells[1].data() + 2 * size_t(e);
-      auto next = [&](int t) { int k, l; others(ab, t, k, l); return cx_.neighbors[size_t(4 * t + k)]; };  // across abl
-      auto prev = [&](int t) { int k, l; others(ab, t, k, l); return cx_.neighbors[size_t(4 * t + l)]; };  // across abk
+      auto next = [&](int t) {
+        int k, l;
+        others(ab, t, k, l);
+        return cx_.neighbors[size_t(4 * t + k)];
+      };  // across abl
+      auto prev = [&](int t) {
+        int k, l;
+        others(ab, t, k, l);
+        return cx_.neighbors[size_t(4 * t + l)];
+      };  // across abk
       const int count = edges.count(e);
       const int t0 = edges.simplex[size_t(edges.offsets[size_t(e)])];
       const bool closed = walk_fan(t0, count, prev, next, chain);

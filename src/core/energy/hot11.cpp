@@ -367,7 +367,10 @@ void gather_pieces(MiddleStar& ms, const EnergyOptions& options, bool want, int 
     const int t = ms.inc_ent[size_t(j)] / nk, loc = ms.inc_ent[size_t(j)] % nk;
     const bool first = j == ms.inc_off[size_t(sig)];
     const double* L = ms.legs.data() + size_t(t) * size_t(ms.nlegs);
-    const TopLegs legs{L, L + E, L + 2 * E, L + 24,
+    const TopLegs legs{L,
+                       L + E,
+                       L + 2 * E,
+                       L + 24,
                        want ? ms.bars.data() + size_t(t) * size_t(ms.nslots) : nullptr,
                        options.ghost_facets.empty() ? 0u : options.ghost_facets[size_t(t)]};
     if (d == 2)
@@ -400,7 +403,8 @@ double sigma_energy(const MiddleStar& ms, const EnergyOptions& options, bool wan
     const bool g = !density_grad.empty();
     const double rho = detail::density_at_barycentre(*options.sizing, k + 1, amb, pts, g ? grad_rho : nullptr);
     if (g)
-      for (int c = 0; c < amb; ++c) density_grad[size_t(sig) * size_t(amb) + size_t(c)] = factor * P * V * W * grad_rho[c];
+      for (int c = 0; c < amb; ++c)
+        density_grad[size_t(sig) * size_t(amb) + size_t(c)] = factor * P * V * W * grad_rho[c];
     factor *= rho;
   }
   const double e_sig = factor * P * V * W;
@@ -493,8 +497,8 @@ void gather_gradients(const MiddleStar& ms, const EnergyOptions& options, Energy
           });
     }
   });
-  detail::gather_simplex_gradients(mesh, local.get(), detail::SimplexMajor{(mesh.dim + 1) * (mesh.ambient_dim + 1)}, options,
-                                   result);
+  detail::gather_simplex_gradients(mesh, local.get(), detail::SimplexMajor{(mesh.dim + 1) * (mesh.ambient_dim + 1)},
+                                   options, result);
 }
 
 // The position gradient of the density factor, E_sigma grad rho(b_sigma) / (k+1) per vertex of sigma
@@ -505,7 +509,8 @@ void add_density_gradient(const MiddleStar& ms, const std::vector<double>& densi
     const int* cv = ms.cx.cells[size_t(k)].data() + size_t(k + 1) * size_t(sig);
     for (int a = 0; a <= k; ++a)
       for (int c = 0; c < amb; ++c)
-        result.grad_positions[size_t(cv[a]) * size_t(amb) + size_t(c)] += density_grad[size_t(sig) * size_t(amb) + size_t(c)];
+        result.grad_positions[size_t(cv[a]) * size_t(amb) + size_t(c)] +=
+            density_grad[size_t(sig) * size_t(amb) + size_t(c)];
   }
 }
 

@@ -166,7 +166,8 @@ void SegmentDistribution::build(const double* legs, int count) {
   }
   double acc = 0;
   for (int k = n - 1; k >= 0; --k) g[size_t(k)] = acc += sgn(legs[order[size_t(k)]]);
-  for (int k = 0; k < n; ++k) T[size_t(k) + 1] = T[size_t(k)] + std::abs(g[size_t(k)]) * (y[size_t(k) + 1] - y[size_t(k)]);
+  for (int k = 0; k < n; ++k)
+    T[size_t(k) + 1] = T[size_t(k)] + std::abs(g[size_t(k)]) * (y[size_t(k) + 1] - y[size_t(k)]);
   N = T[size_t(n)];
   for (int i = 1; i <= n; ++i) {
     const double after = i < n ? std::abs(g[size_t(i)]) : 0.0;
@@ -201,8 +202,7 @@ inline int seg_at(const SegmentDistribution& d, int k, double t) {
 
 // Leg adjoints of a segment distribution from per-segment accumulators: d(quantile at level t in segment k)
 // /d(leg j) = -delta_j ([pos_j <= k] - t) / |g_k|; acc0[k] = sum bar/|g_k|, acc1[k] = sum bar t/|g_k|.
-void scatter_segments(const SegmentDistribution& d, const double* acc0, const double* acc1, double* grad,
-                      int count) {
+void scatter_segments(const SegmentDistribution& d, const double* acc0, const double* acc1, double* grad, int count) {
   // prefix over k >= pos_j of acc0, total of acc1
   double tot1 = 0;
   for (int k = 0; k < d.n; ++k) tot1 += acc1[k];
@@ -364,7 +364,7 @@ struct KnotBuilder {
       scan(m, q, spm, smm, spq, smq, depth + 1);
       return;
     }
-    if ((gp < 0 && gq > 0) || (gp > 0 && gq < 0)) {  // one root: Illinois (regula falsi)
+    if ((gp < 0 && gq > 0) || (gp > 0 && gq < 0)) {          // one root: Illinois (regula falsi)
       push(root(p, q, gp, gq), gp > 0 ? 1.0 : -1.0, false);  // a sign change is a knot
       return push(q, gq > 0 ? 1.0 : -1.0, true);
     }
@@ -414,7 +414,8 @@ void knot_masses(TriangleDistribution& d, double merge) {
   for (size_t i = 1; i < K; ++i) {
     double x = 0, dens;
     for (int j = 0; j < d.n; ++j)
-      x += d.sg[size_t(j)] * tri_eval(a[size_t(j)], b[size_t(j)], d.th[size_t(j)], d.R[size_t(j)], z[i], dens, nullptr, nullptr);
+      x += d.sg[size_t(j)] *
+           tri_eval(a[size_t(j)], b[size_t(j)], d.th[size_t(j)], d.R[size_t(j)], z[i], dens, nullptr, nullptr);
     d.X[i] = x;
     d.H[i] = d.H[i - 1] + std::max(0.0, d.sign[i - 1] * (d.X[i] - d.X[i - 1]));
   }
@@ -474,7 +475,13 @@ struct TriSegTransport {
   };
 
   TriSegTransport(TransportWork& work, double* gx_, double* gy_, int nodes)
-      : X(work.tri), Y(work.seg[1]), w(work), gx(gx_), gy(gy_), grad(gx_ || gy_), K(int(work.tri.z.size()) - 1),
+      : X(work.tri),
+        Y(work.seg[1]),
+        w(work),
+        gx(gx_),
+        gy(gy_),
+        grad(gx_ || gy_),
+        K(int(work.tri.z.size()) - 1),
         gl(gauss(nodes)) {}
 
   // X(s) and its density at s; partials: dA/da, dA/db of every piece into w.pa, w.pb.
@@ -499,7 +506,10 @@ struct TriSegTransport {
     for (int it = 0; it < 100; ++it) {
       double dens;
       const double f = p.Ha + p.si * (evalX(s, dens, false) - p.Xa) - target;
-      if (f > 0) U = s; else L = s;
+      if (f > 0)
+        U = s;
+      else
+        L = s;
       const double fp = p.si * dens;
       double sn = fp > 0 ? s - f / fp : 0.5 * (L + U);
       if (!(sn > L && sn < U)) sn = 0.5 * (L + U);
@@ -523,9 +533,9 @@ struct TriSegTransport {
   double panel_end(Piece& p, double p0, double y0) {
     const double hi = p.hi, za = p.za, prev_kink = p.prev_kink;
     // The cost sqrt(s^2 + y^2) has branch points near s = +-i y: panels no longer than half the distance of
-    // their start p = (p0, y(p0)) from the origin, divided by the path's speed. A path starting at the origin (y ~ k s^2) is analytic out to
-    // |s| ~ 1/k: its first panel ends where the chord slope y/s reaches 1/2.
-    // (along a steep path the branch points come closer: |p| / |dp/ds|)
+    // their start p = (p0, y(p0)) from the origin, divided by the path's speed. A path starting at the origin (y ~ k
+    // s^2) is analytic out to |s| ~ 1/k: its first panel ends where the chord slope y/s reaches 1/2. (along a steep
+    // path the branch points come closer: |p| / |dp/ds|)
     double rho = std::hypot(p0, y0) / std::hypot(1.0, p.dy0), p1;
     if (prev_kink >= 0) rho = std::min(rho, p0 - prev_kink);
     rho = std::max(rho, 1e-12 * hi);  // closer singularities carry no mass worth resolving; ensures progress
@@ -556,9 +566,8 @@ struct TriSegTransport {
     // and a call that would need more than kMaxPanels panels is an error, never a hang
     p1 = std::min(hi, std::max(p1, p0 + 1e-12 * hi));
     if (!(p1 > p0) || ++panels > kMaxPanels)
-      throw GeometryError("HOT_{1,1}: the radial transport quadrature did not converge (" +
-                          std::to_string(panels) + " panels on [" + std::to_string(p.lo) + ", " +
-                          std::to_string(hi) + "])");
+      throw GeometryError("HOT_{1,1}: the radial transport quadrature did not converge (" + std::to_string(panels) +
+                          " panels on [" + std::to_string(p.lo) + ", " + std::to_string(hi) + "])");
     return p1;
   }
 
@@ -684,7 +693,8 @@ double w1_tri_seg(const RadialSpan& xs, const RadialSpan& ys, double* gx, double
   Y.build(ys.legs, ys.count);
   if (!(X.N > 0)) {  // the triangle side has no mass: a Dirac at the centre, W1 = mean of G^-1
     double W = 0;
-    for (int k = 0; k < Y.n; ++k) W += (Y.T[size_t(k) + 1] - Y.T[size_t(k)]) * 0.5 * (Y.y[size_t(k)] + Y.y[size_t(k) + 1]);
+    for (int k = 0; k < Y.n; ++k)
+      W += (Y.T[size_t(k) + 1] - Y.T[size_t(k)]) * 0.5 * (Y.y[size_t(k)] + Y.y[size_t(k) + 1]);
     return W;
   }
   return TriSegTransport(w, gx, gy, nodes).run(ys);

@@ -32,11 +32,11 @@ double path_cost(double r0, double r1, double s0, double s1, double* grad);
 // Reusable scratch (one per thread): no allocation per call once warm.
 struct SegmentDistribution {
   int n = 0;
-  std::vector<double> y, g, T;      // knots y_0 = 0 <= y_1 <= ... <= y_n, density g_k on [y_k, y_k+1], levels T_k
-  std::vector<int> pos;             // pos[j]: knot index of leg j's end (1..n)
-  std::vector<double> delta;        // d(int |g|)/d(leg j) across its end: sgn(l_j)(|g_pos-1| - |g_pos|)
+  std::vector<double> y, g, T;  // knots y_0 = 0 <= y_1 <= ... <= y_n, density g_k on [y_k, y_k+1], levels T_k
+  std::vector<int> pos;         // pos[j]: knot index of leg j's end (1..n)
+  std::vector<double> delta;    // d(int |g|)/d(leg j) across its end: sgn(l_j)(|g_pos-1| - |g_pos|)
   std::vector<int> order;
-  double N = 0;                     // int |g|
+  double N = 0;  // int |g|
   void build(const double* legs, int count);
   double inverse(int k, double t) const;
 };

@@ -39,15 +39,15 @@ std::array<double, 3> mix_coefficients(int dim, const StarMix& mix) {
 }  // namespace
 
 double hot22_simplex_energy(int dim, int ambient, const double* points, const double* weights,
-                            const std::array<double, 3>& coefficients, double* grad_points,
-                            double* grad_weights, unsigned ghost_facets) {
-  return detail::evaluate_flags(dim, ambient, points, weights, grad_points, grad_weights,
-                                [&]<int D>(const detail::SimplexFlags<D>& f, std::array<detail::Vec<D>, D + 1>* gP,
-                                           double* gw) {
-                                  const double ghost[4] = {double(ghost_facets & 1u), double(ghost_facets >> 1 & 1u),
-                                                           double(ghost_facets >> 2 & 1u), double(ghost_facets >> 3 & 1u)};
-                                  return detail::hot22_flag_energy<D, double>(f, coefficients, gP, gw, ghost);
-                                });
+                            const std::array<double, 3>& coefficients, double* grad_points, double* grad_weights,
+                            unsigned ghost_facets) {
+  return detail::evaluate_flags(
+      dim, ambient, points, weights, grad_points, grad_weights,
+      [&]<int D>(const detail::SimplexFlags<D>& f, std::array<detail::Vec<D>, D + 1>* gP, double* gw) {
+        const double ghost[4] = {double(ghost_facets & 1u), double(ghost_facets >> 1 & 1u),
+                                 double(ghost_facets >> 2 & 1u), double(ghost_facets >> 3 & 1u)};
+        return detail::hot22_flag_energy<D, double>(f, coefficients, gP, gw, ghost);
+      });
 }
 
 EnergyResult hot22_energy(const Mesh& mesh, const StarMix& mix, const EnergyOptions& options) {
@@ -55,17 +55,20 @@ EnergyResult hot22_energy(const Mesh& mesh, const StarMix& mix, const EnergyOpti
   const auto coef = mix_coefficients(d, mix);
   if (d == 3 && amb == 3) {
     const detail::Hot22TetrahedraKernel kernel = detail::hot22_tetrahedra_kernel();
-    return detail::sum_over_chunks(
-        mesh, options, "HOT energy", detail::LaneMajor{16, kernel.lanes},
-        [&](int begin, int end, double* local, int& bad, double* energies) {
-          detail::TetrahedraChunk chunk{mesh.positions.data(),
-                                              mesh.weights.empty() ? nullptr : mesh.weights.data(),
-                                              mesh.simplices.data(),
-                                              options.ghost_facets.empty() ? nullptr : options.ghost_facets.data(),
-                                              coef, begin, end, local};
-          chunk.energies = energies;
-          return kernel.run(chunk, bad);
-        });
+    return detail::sum_over_chunks(mesh, options, "HOT energy", detail::LaneMajor{16, kernel.lanes},
+                                   [&](int begin, int end, double* local, int& bad, double* energies) {
+                                     detail::TetrahedraChunk chunk{
+                                         mesh.positions.data(),
+                                         mesh.weights.empty() ? nullptr : mesh.weights.data(),
+                                         mesh.simplices.data(),
+                                         options.ghost_facets.empty() ? nullptr : options.ghost_facets.data(),
+                                         coef,
+                                         begin,
+                                         end,
+                                         local};
+                                     chunk.energies = energies;
+                                     return kernel.run(chunk, bad);
+                                   });
   }
   return detail::sum_over_simplices(mesh, options, "HOT energy",
                                     [&](const double* pts, const double* w, double* gp, double* gw, unsigned ghost) {

@@ -106,7 +106,7 @@ T edge_flags_energy(const SimplexFlags<2, T>& f, int e, const std::array<double,
 template <class T>
 T face_flags_energy(const SimplexFlags<3, T>& f, int a, const std::array<double, 3>& k, const BarycentreFrame<3, T>& fr,
                     const T* ghost, std::array<Vec<3, T>, 4>* gP, Hot22Adjoints<3, T>& acc) {
-  const Vec<3, T> &b = fr.b, &u = fr.u;
+  const Vec<3, T>&b = fr.b, &u = fr.u;
   const T &uu = fr.uu, &k_top = fr.k_top;
   const auto& face = f.fh[size_t(a)];
   const T o = ghost_factor(ghost, a, face.H);
@@ -174,8 +174,8 @@ void chain_adjoints(const SimplexFlags<D, T>& f, const BarycentreFrame<D, T>& fr
 // edge opposite vertex a) is a ghost facet: a dual vertex there lies on c_T's side only when the height is
 // positive, and contributes nothing otherwise.
 template <int D, class T>
-T hot22_flag_energy(const SimplexFlags<D, T>& f, const std::array<double, 3>& k,
-              std::array<Vec<D, T>, D + 1>* gP, T* gw, const T* ghost) {
+T hot22_flag_energy(const SimplexFlags<D, T>& f, const std::array<double, 3>& k, std::array<Vec<D, T>, D + 1>* gP,
+                    T* gw, const T* ghost) {
   T energy = 0;
   Hot22Adjoints<D, T> acc;
   const BarycentreFrame<D, T> fr = barycentre_frame(f, k);

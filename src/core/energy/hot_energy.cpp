@@ -35,7 +35,8 @@ StarMix parse_stars(const std::string& spec, int dim) {
     } catch (const std::exception&) {
       throw Error("--stars: cannot read '" + item + "' (expected K or K:WEIGHT, e.g. 0:1,2:0.5)");
     }
-    if (k < 0 || k > dim) throw Error("--stars: there is no star *" + std::to_string(k) + " in dimension " + std::to_string(dim));
+    if (k < 0 || k > dim)
+      throw Error("--stars: there is no star *" + std::to_string(k) + " in dimension " + std::to_string(dim));
     if (!std::isfinite(weight) || weight < 0)
       throw Error("--stars: the weight of *" + std::to_string(k) + " must be finite and >= 0, got '" +
                   item.substr(colon + 1) + "'");
@@ -101,7 +102,8 @@ double volume_with_gradient(int dim, int amb, const double* p, double* g) {
   const double len = std::sqrt(dot(nrm, nrm));
   const Vec3 u = (1.0 / len) * nrm;
   // dA/dx_a = (1/2) u x (x_c - x_b) for (a, b, c) cyclic
-  const Vec3 ga[3] = {0.5 * detail::cross(u, x2 - x1), 0.5 * detail::cross(u, x0 - x2), 0.5 * detail::cross(u, x1 - x0)};
+  const Vec3 ga[3] = {0.5 * detail::cross(u, x2 - x1), 0.5 * detail::cross(u, x0 - x2),
+                      0.5 * detail::cross(u, x1 - x0)};
   for (int b = 0; b < 3; ++b)
     for (int i = 0; i < 3; ++i) g[3 * b + i] = ga[b][i];
   return 0.5 * len;
@@ -124,7 +126,8 @@ EnergyResult hot_density(const Mesh& mesh, const StarMix& mix, const EnergyOptio
       // M_rho = sum_T rho_T |T|, the same midpoint rule as the energy (simplex_sum.hpp):
       // dM_rho/dx_a = rho_T d|T|/dx_a + |T| grad rho(b_T) / (d+1)
       double grad_rho[3];
-      const double rho = detail::density_at_barycentre(*options.sizing, s, amb, pts, options.grad_positions ? grad_rho : nullptr);
+      const double rho =
+          detail::density_at_barycentre(*options.sizing, s, amb, pts, options.grad_positions ? grad_rho : nullptr);
       volume += rho * vol;
       if (options.grad_positions)
         for (int a = 0; a < s; ++a)

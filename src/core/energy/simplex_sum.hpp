@@ -116,8 +116,8 @@ double weight_by_density(const Mesh& mesh, const SizingField& field, Layout inde
 // null, or (options.sizing set) where the body writes each simplex's plain energy (energies[t - begin]), which
 // weight_by_density then turns into the density-weighted sum and gradients.
 template <class Layout, class ChunkBody>
-EnergyResult sum_over_chunks(const Mesh& mesh, const EnergyOptions& options, const std::string& what,
-                             Layout layout, ChunkBody&& chunk_body) {
+EnergyResult sum_over_chunks(const Mesh& mesh, const EnergyOptions& options, const std::string& what, Layout layout,
+                             ChunkBody&& chunk_body) {
   constexpr int kChunk = 2048;
   const int s = mesh.dim + 1, amb = mesh.ambient_dim, m = mesh.num_simplices();
   const bool want = options.grad_positions || options.grad_weights;
@@ -203,22 +203,22 @@ EnergyResult sum_over_simplices(const Mesh& mesh, const EnergyOptions& options, 
   const int s = mesh.dim + 1, amb = mesh.ambient_dim, stride = s * (amb + 1);
   return sum_over_chunks(mesh, options, what, SimplexMajor{stride},
                          [&](int begin, int end, double* local, int& bad, double* energies) {
-    double pts[12], w[4];
-    double sum = 0;
-    for (int t = begin; t < end; ++t) {
-      load_simplex(mesh, t, pts, w);
-      double* g = local ? local + size_t(t) * size_t(stride) : nullptr;
-      const unsigned ghost = options.ghost_facets.empty() ? 0u : options.ghost_facets[size_t(t)];
-      const double e = simplex_energy(pts, w, g, g ? g + s * amb : nullptr, ghost);
-      if (energies) energies[t - begin] = e;
-      if (!std::isfinite(e)) {
-        if (bad < 0) bad = t;
-        continue;
-      }
-      sum += e;
-    }
-    return sum;
-  });
+                           double pts[12], w[4];
+                           double sum = 0;
+                           for (int t = begin; t < end; ++t) {
+                             load_simplex(mesh, t, pts, w);
+                             double* g = local ? local + size_t(t) * size_t(stride) : nullptr;
+                             const unsigned ghost = options.ghost_facets.empty() ? 0u : options.ghost_facets[size_t(t)];
+                             const double e = simplex_energy(pts, w, g, g ? g + s * amb : nullptr, ghost);
+                             if (energies) energies[t - begin] = e;
+                             if (!std::isfinite(e)) {
+                               if (bad < 0) bad = t;
+                               continue;
+                             }
+                             sum += e;
+                           }
+                           return sum;
+                         });
 }
 
 }  // namespace hot::detail

@@ -90,8 +90,10 @@ HOT_INLINE Vec<3, T> cross(const Vec<3, T>& a, const Vec<3, T>& b) {
 inline constexpr int num_edges(int D) { return D == 2 ? 3 : 6; }
 template <int D>
 constexpr const int (&edge_vertices(int e))[2] {
-  if constexpr (D == 2) return kEdgeVertices2[e];
-  else return kEdgeVertices3[e];
+  if constexpr (D == 2)
+    return kEdgeVertices2[e];
+  else
+    return kEdgeVertices3[e];
 }
 
 // One in-plane distance h of edge (p,q) towards t, with the partials needed for its adjoint.
@@ -135,7 +137,8 @@ HOT_INLINE Vec<D, T> solve_partial_pivoting(std::array<Vec<D, T>, D> R, std::arr
     rb = select(m, y, rb);
   };
   for (int k = 0; k < D - 1; ++k) {
-    for (int i = k + 1; i < D; ++i) swap_where(abs(R[size_t(i)][k]) > abs(R[size_t(k)][k]), R[size_t(k)], r[size_t(k)], R[size_t(i)], r[size_t(i)]);
+    for (int i = k + 1; i < D; ++i)
+      swap_where(abs(R[size_t(i)][k]) > abs(R[size_t(k)][k]), R[size_t(k)], r[size_t(k)], R[size_t(i)], r[size_t(i)]);
     for (int i = k + 1; i < D; ++i) {
       const T l = R[size_t(i)][k] / R[size_t(k)][k];
       for (int j = k + 1; j < D; ++j) R[size_t(i)][j] -= l * R[size_t(k)][j];
@@ -158,11 +161,11 @@ struct SimplexFlags {
   using Mask = MaskOf<T>;
   static constexpr int E = num_edges(D);
   static constexpr int NH = D == 2 ? 3 : 12;  // number of (face, edge) heights
-  std::array<V, D + 1> P;  // vertices relative to x_0
-  std::array<T, D + 1> wt{};  // weights (0 without)
-  V c;                     // circumcentre relative to x_0
-  std::array<V, D> Ainv;   // columns of A^{-1}
-  T det = 0;               // det A = D! * signed volume
+  std::array<V, D + 1> P;                     // vertices relative to x_0
+  std::array<T, D + 1> wt{};                  // weights (0 without)
+  V c;                                        // circumcentre relative to x_0
+  std::array<V, D> Ainv;                      // columns of A^{-1}
+  T det = 0;                                  // det A = D! * signed volume
   std::array<T, E> L{}, dp{}, inv_L{};
   // Per edge (p, q), p < q: |P_q - P_p|^2, (c - P_p).(P_q - P_p) and (c - P_q).(P_p - P_q): every dot product
   // of the heights h is one of these or an edge-edge product, so they are computed once. The last two are
@@ -349,8 +352,7 @@ struct SimplexFlags {
     }
   }
 
-  void adjoint_face(const FaceHeight<T>& f, const T& bar, std::array<V, D + 1>& gP, V& gc) const
-    requires(D == 3) {
+  void adjoint_face(const FaceHeight<T>& f, const T& bar, std::array<V, D + 1>& gP, V& gc) const requires(D == 3) {
     // H = s (Q.m) / M; M's partials from cross products as in adjoint_height
     const V A = P[size_t(f.j)] - P[size_t(f.i)], B = P[size_t(f.k)] - P[size_t(f.i)], Q = c - P[size_t(f.i)];
     const T inv_M = f.inv_M;
@@ -420,7 +422,9 @@ inline void load_simplex(const Mesh& mesh, int t, double* pts, double* w) {
 // flags is computed (compute_center).
 template <bool kHeights = true, class Kernel>
 bool visit_flags(int dim, int ambient, const double* points, const double* weights, Kernel&& kernel) {
-  auto build = [&](auto& f, const double* x) { return kHeights ? f.compute(x, weights) : f.compute_center(x, weights); };
+  auto build = [&](auto& f, const double* x) {
+    return kHeights ? f.compute(x, weights) : f.compute_center(x, weights);
+  };
   if (dim == 3) {
     SimplexFlags<3> f;
     if (!build(f, points)) return false;

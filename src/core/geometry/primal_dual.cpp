@@ -35,20 +35,20 @@ void local_dual(const detail::SimplexFlags<D>& f, LocalDual& out) {
     for (int e = 0; e < 3; ++e) {
       const auto& g = f.eh[size_t(e)];
       const double dp = f.dp[size_t(e)], dq = f.L[size_t(e)] - dp;
-      out.edge[e] += g.h;                      // dual edge piece [c_e, c_T]
-      out.vertex[g.p] += 0.5 * dp * g.h;       // triangles [x_p, c_e, c_T]
+      out.edge[e] += g.h;                 // dual edge piece [c_e, c_T]
+      out.vertex[g.p] += 0.5 * dp * g.h;  // triangles [x_p, c_e, c_T]
       out.vertex[g.q] += 0.5 * dq * g.h;
     }
     out.volume = 0.5 * f.det;
   } else {
     for (int a = 0; a < 4; ++a) {
       const double H = f.fh[size_t(a)].H;
-      out.face[a] += H;                        // dual edge piece [c_F, c_T]
+      out.face[a] += H;  // dual edge piece [c_F, c_T]
       for (int s = 0; s < 3; ++s) {
         const auto& g = f.eh[size_t(3 * a + s)];
         const double dp = f.dp[size_t(g.edge)], dq = f.L[size_t(g.edge)] - dp;
-        out.edge[g.edge] += 0.5 * g.h * H;     // triangle [c_e, c_F, c_T]
-        out.vertex[g.p] += dp * g.h * H / 6;   // tetrahedra [x_p, c_e, c_F, c_T]
+        out.edge[g.edge] += 0.5 * g.h * H;    // triangle [c_e, c_F, c_T]
+        out.vertex[g.p] += dp * g.h * H / 6;  // tetrahedra [x_p, c_e, c_F, c_T]
         out.vertex[g.q] += dq * g.h * H / 6;
       }
     }
@@ -57,10 +57,11 @@ void local_dual(const detail::SimplexFlags<D>& f, LocalDual& out) {
 }
 
 bool simplex_local_dual(int dim, int amb, const double* pts, const double* w, LocalDual& out) {
-  return detail::visit_flags(dim, amb, pts, w, [&]<int D>(const detail::SimplexFlags<D>& f, const detail::TriangleFrame* frame) {
-    local_dual<D>(f, out);
-    detail::flag_center(f, frame, pts, out.center);
-  });
+  return detail::visit_flags(dim, amb, pts, w,
+                             [&]<int D>(const detail::SimplexFlags<D>& f, const detail::TriangleFrame* frame) {
+                               local_dual<D>(f, out);
+                               detail::flag_center(f, frame, pts, out.center);
+                             });
 }
 
 }  // namespace
@@ -117,8 +118,7 @@ PrimalDual primal_dual_geometry(const Mesh& mesh, const Complex& cx) {
       }
       const int* v = cx.cells[k].data() + size_t(k + 1) * size_t(id);
       for (int a = 0; a <= k; ++a) std::copy_n(mesh.point(v[a]), amb, pts + a * amb);
-      g.primal_volume[k][size_t(id)] =
-          (k == d && amb == d) ? signed_volume(d, pts) : simplex_volume(amb, k, pts);
+      g.primal_volume[k][size_t(id)] = (k == d && amb == d) ? signed_volume(d, pts) : simplex_volume(amb, k, pts);
     }
   }
   for (double v : g.primal_volume[d]) g.volume += v;
@@ -162,13 +162,15 @@ Eigen::VectorXd weighted_cotan_star1(const Mesh& mesh, const Complex& cx) {
   for (int t = 0; t < mesh.num_simplices(); ++t) {
     const int* v = mesh.simplex(t);
     for (int e = 0; e < 3; ++e) {
-      const int i = v[kEdgeVertices2[e][0]], j = v[kEdgeVertices2[e][1]], k = v[3 - kEdgeVertices2[e][0] - kEdgeVertices2[e][1]];
+      const int i = v[kEdgeVertices2[e][0]], j = v[kEdgeVertices2[e][1]],
+                k = v[3 - kEdgeVertices2[e][0] - kEdgeVertices2[e][1]];
       double eij[3];
       vec(i, j, eij);
       const double l2 = eij[0] * eij[0] + eij[1] * eij[1] + eij[2] * eij[2];
       // (1/2) [cot a_k + (w_i - w_k) cot a_j / |e|^2 + (w_j - w_k) cot a_i / |e|^2]
       star(cx.top_cells[1][size_t(3 * t + e)]) +=
-          0.5 * (cot_at(k, i, j) + ((weight(i) - weight(k)) * cot_at(j, k, i) + (weight(j) - weight(k)) * cot_at(i, j, k)) / l2);
+          0.5 * (cot_at(k, i, j) +
+                 ((weight(i) - weight(k)) * cot_at(j, k, i) + (weight(j) - weight(k)) * cot_at(i, j, k)) / l2);
     }
   }
   return star;
@@ -229,9 +231,10 @@ void dual_cell_centroids(const Mesh& mesh, std::vector<double>& volume, std::vec
     double pts[12], w[4], vol[4] = {0, 0, 0, 0}, mom[4][3] = {};
     const int* v = mesh.simplex(t);
     detail::load_simplex(mesh, t, pts, w);
-    const bool ok = detail::visit_flags(d, d, pts, w, [&]<int D>(const detail::SimplexFlags<D>& f, const detail::TriangleFrame*) {
-      flag_moments<D>(f, pts, vol, mom);
-    });
+    const bool ok =
+        detail::visit_flags(d, d, pts, w, [&]<int D>(const detail::SimplexFlags<D>& f, const detail::TriangleFrame*) {
+          flag_moments<D>(f, pts, vol, mom);
+        });
     if (!ok) throw GeometryError("simplex " + std::to_string(t) + " is degenerate");
     for (int a = 0; a < s; ++a) {
       volume[size_t(v[a])] += vol[a];

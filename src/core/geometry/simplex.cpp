@@ -58,8 +58,7 @@ bool weighted_circumcenter(int ambient, int k, const double* points, const doubl
   return true;
 }
 
-bool weighted_circumcenter_barycentric(int ambient, int k, const double* points, const double* w,
-                                       double* bary) {
+bool weighted_circumcenter_barycentric(int ambient, int k, const double* points, const double* w, double* bary) {
   if (k == 0) {
     bary[0] = 1;
     return true;
@@ -94,7 +93,8 @@ double signed_volume(int dim, const double* p) {
   const double b[3] = {p[6] - p[0], p[7] - p[1], p[8] - p[2]};
   const double c[3] = {p[9] - p[0], p[10] - p[1], p[11] - p[2]};
   return (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
-          a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0;
+          a[2] * (b[0] * c[1] - b[1] * c[0])) /
+         6.0;
 }
 
 }  // namespace hot
@@ -112,7 +112,7 @@ bool is_degenerate_simplex(int k, int ambient, const double* points) {
   }
   // the flags' own test (their circumcentre part, without weights: the determinant does not depend on them)
   return !detail::visit_flags</*kHeights=*/false>(k, ambient, points, nullptr,
-                                                   [](const auto&, const detail::TriangleFrame*) {});
+                                                  [](const auto&, const detail::TriangleFrame*) {});
 }
 
 namespace {
@@ -136,10 +136,11 @@ void copy_distances(const detail::SimplexFlags<D>& f, SimplexDistances& out) {
 
 bool simplex_distances(int dim, int ambient, const double* points, const double* w, SimplexDistances& out) {
   out = SimplexDistances{};
-  return detail::visit_flags(dim, ambient, points, w, [&]<int D>(const detail::SimplexFlags<D>& f, const detail::TriangleFrame* frame) {
-    copy_distances(f, out);
-    detail::flag_center(f, frame, points, out.center.data());
-  });
+  return detail::visit_flags(dim, ambient, points, w,
+                             [&]<int D>(const detail::SimplexFlags<D>& f, const detail::TriangleFrame* frame) {
+                               copy_distances(f, out);
+                               detail::flag_center(f, frame, points, out.center.data());
+                             });
 }
 
 }  // namespace hot
@@ -160,9 +161,10 @@ std::vector<double> weighted_circumcenters(const Mesh& mesh) {
       double* c = out.data() + size_t(t) * size_t(amb);
       // The flags' circumcentre: the same numbers, and the same degeneracy test, as the energies and the
       // dual volumes.
-      const bool ok = detail::visit_flags</*kHeights=*/false>(d, amb, pts, w, [&]<int D>(const detail::SimplexFlags<D>& f, const detail::TriangleFrame* frame) {
-        detail::flag_center(f, frame, pts, c);
-      });
+      const bool ok = detail::visit_flags</*kHeights=*/false>(
+          d, amb, pts, w, [&]<int D>(const detail::SimplexFlags<D>& f, const detail::TriangleFrame* frame) {
+            detail::flag_center(f, frame, pts, c);
+          });
       if (!ok)
         for (int i = 0; i < amb; ++i) c[i] = std::numeric_limits<double>::quiet_NaN();
     }

@@ -21,7 +21,8 @@ std::string optional_fields_problem(const Mesh& mesh) {
     msg << "mesh has " << m << " simplices but " << mesh.simplex_refs.size() << " simplex refs";
     return msg.str();
   }
-  if (mesh.boundary_faces.size() % size_t(mesh.dim) != 0) return "boundary face array size is not a multiple of the face size";
+  if (mesh.boundary_faces.size() % size_t(mesh.dim) != 0)
+    return "boundary face array size is not a multiple of the face size";
   const int k = mesh.num_boundary_faces();
   if (!mesh.boundary_face_refs.empty() && mesh.boundary_face_refs.size() != size_t(k)) {
     msg << "mesh has " << k << " boundary faces but " << mesh.boundary_face_refs.size() << " boundary face refs";
@@ -29,8 +30,8 @@ std::string optional_fields_problem(const Mesh& mesh) {
   }
   for (size_t i = 0; i < mesh.boundary_faces.size(); ++i)
     if (mesh.boundary_faces[i] < 0 || mesh.boundary_faces[i] >= n) {
-      msg << "boundary face " << i / size_t(mesh.dim) << " refers to vertex " << mesh.boundary_faces[i] << ", outside 0.."
-          << n - 1;
+      msg << "boundary face " << i / size_t(mesh.dim) << " refers to vertex " << mesh.boundary_faces[i]
+          << ", outside 0.." << n - 1;
       return msg.str();
     }
   return {};
@@ -38,18 +39,19 @@ std::string optional_fields_problem(const Mesh& mesh) {
 
 std::string mesh_problem(const Mesh& mesh) {
   std::ostringstream msg;
-  if (mesh.dim < 2 || mesh.dim > 3 || mesh.ambient_dim < 2 || mesh.ambient_dim > 3 ||
-      mesh.dim > mesh.ambient_dim) {
+  if (mesh.dim < 2 || mesh.dim > 3 || mesh.ambient_dim < 2 || mesh.ambient_dim > 3 || mesh.dim > mesh.ambient_dim) {
     msg << "unsupported dimensions: simplices of dimension " << mesh.dim << " in R^" << mesh.ambient_dim;
     return msg.str();
   }
-  if (mesh.positions.size() % size_t(mesh.ambient_dim) != 0) return "position array size is not a multiple of the dimension";
+  if (mesh.positions.size() % size_t(mesh.ambient_dim) != 0)
+    return "position array size is not a multiple of the dimension";
   const int n = mesh.num_vertices();
   if (!mesh.weights.empty() && int(mesh.weights.size()) != n) {
     msg << "mesh has " << n << " vertices but " << mesh.weights.size() << " weights";
     return msg.str();
   }
-  if (mesh.simplices.size() % size_t(mesh.dim + 1) != 0) return "simplex array size is not a multiple of the simplex size";
+  if (mesh.simplices.size() % size_t(mesh.dim + 1) != 0)
+    return "simplex array size is not a multiple of the simplex size";
   for (int i = 0; i < n; ++i)
     for (int c = 0; c < mesh.ambient_dim; ++c)
       if (!std::isfinite(mesh.point(i)[c])) {
@@ -80,7 +82,8 @@ std::string mesh_problem(const Mesh& mesh) {
     }
     // predicates.hpp's test: the one the energies, the circumcentres and the optimiser make
     if (is_degenerate_simplex(mesh.dim, mesh.ambient_dim, pts.data())) {
-      msg << "simplex " << t << " is degenerate (volume " << simplex_volume(mesh.ambient_dim, mesh.dim, pts.data()) << ")";
+      msg << "simplex " << t << " is degenerate (volume " << simplex_volume(mesh.ambient_dim, mesh.dim, pts.data())
+          << ")";
       return msg.str();
     }
   }
@@ -115,8 +118,9 @@ int count_unreferenced_vertices(const Mesh& mesh) {
 
 Mesh permute_vertices(const Mesh& mesh, const std::vector<int>& order) {
   const int n = mesh.num_vertices(), d = mesh.ambient_dim;
-  if (order.size() != size_t(n)) throw Error("permute_vertices: the order has " + std::to_string(order.size()) +
-                                             " entries for " + std::to_string(n) + " vertices");
+  if (order.size() != size_t(n))
+    throw Error("permute_vertices: the order has " + std::to_string(order.size()) + " entries for " +
+                std::to_string(n) + " vertices");
   std::vector<int> new_index(size_t(n), -1);
   for (int i = 0; i < n; ++i) {
     const int old = order[size_t(i)];

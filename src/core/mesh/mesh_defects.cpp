@@ -147,7 +147,11 @@ struct CandidateGrid {
   std::vector<int> start, order;
 
   explicit CandidateGrid(const Mesh& mesh_)
-      : mesh(mesh_), d(mesh_.dim), s(mesh_.simplex_size()), n(mesh_.num_vertices()), m(mesh_.num_simplices()),
+      : mesh(mesh_),
+        d(mesh_.dim),
+        s(mesh_.simplex_size()),
+        n(mesh_.num_vertices()),
+        m(mesh_.num_simplices()),
         np(n + m) {}
   int cell_of(const double* x, int c) const { return std::clamp(int((x[c] - lo[c]) / h), 0, dims[c] - 1); }
   const double* point_of(int p) const { return p < n ? mesh.point(p) : centroid.data() + size_t(p - n) * size_t(d); }
@@ -166,7 +170,8 @@ struct CandidateGrid {
     centroid.assign(size_t(m) * size_t(d), 0.0);
     for (int t = 0; t < m; ++t)
       for (int a = 0; a < s; ++a)
-        for (int c = 0; c < d; ++c) centroid[size_t(t) * size_t(d) + size_t(c)] += mesh.point(mesh.simplex(t)[a])[c] / s;
+        for (int c = 0; c < d; ++c)
+          centroid[size_t(t) * size_t(d) + size_t(c)] += mesh.point(mesh.simplex(t)[a])[c] / s;
     used.assign(static_cast<size_t>(n), 0);
     for (const int v : mesh.simplices)
       if (v >= 0 && v < n) used[size_t(v)] = 1;
@@ -241,7 +246,8 @@ void count_overlapping(const Mesh& mesh, MeshDefects& out) {
   });
   found.combine_each([&](const std::pair<int, int>& f) {
     out.overlapping += f.first;
-    if (f.first > 0 && (out.first_overlapping < 0 || f.second < out.first_overlapping)) out.first_overlapping = f.second;
+    if (f.first > 0 && (out.first_overlapping < 0 || f.second < out.first_overlapping))
+      out.first_overlapping = f.second;
   });
 }
 

@@ -23,7 +23,9 @@ class Grid {
     lo_.fill(std::numeric_limits<double>::max());
     hi_.fill(-std::numeric_limits<double>::max());
     for (size_t i = 0; i + size_t(d) <= coords.size(); i += size_t(d))
-      for (int c = 0; c < d; ++c) lo_[size_t(c)] = std::min(lo_[size_t(c)], coords[i + size_t(c)]), hi_[size_t(c)] = std::max(hi_[size_t(c)], coords[i + size_t(c)]);
+      for (int c = 0; c < d; ++c)
+        lo_[size_t(c)] = std::min(lo_[size_t(c)], coords[i + size_t(c)]),
+        hi_[size_t(c)] = std::max(hi_[size_t(c)], coords[i + size_t(c)]);
     double volume = 1;
     for (int c = 0; c < d; ++c) volume *= std::max(hi_[size_t(c)] - lo_[size_t(c)], 1e-300);
     const double cell = std::pow(volume / double(std::max<size_t>(items, 1)), 1.0 / d);
@@ -38,7 +40,9 @@ class Grid {
   int coord(int c, double x) const {
     return std::clamp(int(std::floor((x - lo_[size_t(c)]) / step_[size_t(c)])), 0, size_[size_t(c)] - 1);
   }
-  size_t index(int i, int j, int k) const { return (size_t(k) * size_t(size_[1]) + size_t(j)) * size_t(size_[0]) + size_t(i); }
+  size_t index(int i, int j, int k) const {
+    return (size_t(k) * size_t(size_[1]) + size_t(j)) * size_t(size_[0]) + size_t(i);
+  }
   // Lists `item` in every cell of the box [lo, hi].
   void insert_box(int item, const double* lo, const double* hi) {
     int a[3] = {0, 0, 0}, b[3] = {0, 0, 0};
@@ -90,7 +94,8 @@ std::vector<double> centroids(const Mesh& mesh, const int* ids, int per, int cou
   std::vector<double> out(size_t(count) * size_t(a), 0.0);
   for (int t = 0; t < count; ++t)
     for (int v = 0; v < per; ++v)
-      for (int c = 0; c < a; ++c) out[size_t(t) * size_t(a) + size_t(c)] += mesh.point(ids[size_t(t) * size_t(per) + size_t(v)])[c] / per;
+      for (int c = 0; c < a; ++c)
+        out[size_t(t) * size_t(a) + size_t(c)] += mesh.point(ids[size_t(t) * size_t(per) + size_t(v)])[c] / per;
   return out;
 }
 
@@ -129,15 +134,18 @@ bool contains(const Mesh& mesh, const int* v, const double* p) {
     lambda[0] = (rhs[0] * m[1][1] - m[0][1] * rhs[1]) / det;
     lambda[1] = (m[0][0] * rhs[1] - rhs[0] * m[1][0]) / det;
   } else {
-    const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+    const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                       m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
                        m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
     if (det == 0) return false;
     for (int k = 0; k < 3; ++k) {
       double mk[3][3];
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) mk[r][c] = c == k ? rhs[r] : m[r][c];
-      lambda[k] = (mk[0][0] * (mk[1][1] * mk[2][2] - mk[1][2] * mk[2][1]) - mk[0][1] * (mk[1][0] * mk[2][2] - mk[1][2] * mk[2][0]) +
-                   mk[0][2] * (mk[1][0] * mk[2][1] - mk[1][1] * mk[2][0])) / det;
+      lambda[k] = (mk[0][0] * (mk[1][1] * mk[2][2] - mk[1][2] * mk[2][1]) -
+                   mk[0][1] * (mk[1][0] * mk[2][2] - mk[1][2] * mk[2][0]) +
+                   mk[0][2] * (mk[1][0] * mk[2][1] - mk[1][1] * mk[2][0])) /
+                  det;
     }
   }
   double sum = 0;
@@ -172,16 +180,16 @@ std::vector<int> boundary_facets(const Mesh& mesh) {
       }
       facets.push_back({key, t, f});
     }
-  std::sort(facets.begin(), facets.end(), [](const Facet& x, const Facet& y) {
-    return x.key != y.key ? x.key < y.key : x.simplex < y.simplex;
-  });
+  std::sort(facets.begin(), facets.end(),
+            [](const Facet& x, const Facet& y) { return x.key != y.key ? x.key < y.key : x.simplex < y.simplex; });
   std::vector<int> out;
   for (size_t i = 0; i < facets.size();) {
     size_t j = i;
     while (j < facets.size() && facets[j].key == facets[i].key) ++j;
     if (j - i == 1)
       for (int a = 0; a < d; ++a)
-        out.push_back(mesh.simplex(facets[i].simplex)[d == 3 ? tet_faces[facets[i].face][a] : tri_edges[facets[i].face][a]]);
+        out.push_back(
+            mesh.simplex(facets[i].simplex)[d == 3 ? tet_faces[facets[i].face][a] : tri_edges[facets[i].face][a]]);
     i = j;
   }
   return out;
@@ -194,7 +202,8 @@ void transfer_references(const Mesh& from, Mesh& to, const std::vector<int>& ver
     throw Error("transfer_references: meshes of different dimensions");
   const int a = to.ambient_dim;
   if (!from.vertex_refs.empty()) {
-    if (vertex_origin.size() != size_t(to.num_vertices())) throw Error("transfer_references: vertex_origin has the wrong size");
+    if (vertex_origin.size() != size_t(to.num_vertices()))
+      throw Error("transfer_references: vertex_origin has the wrong size");
     to.vertex_refs.resize(size_t(to.num_vertices()));
     for (size_t i = 0; i < vertex_origin.size(); ++i) {
       const int o = vertex_origin[i];
@@ -242,7 +251,8 @@ void transfer_references(const Mesh& from, Mesh& to, const std::vector<int>& ver
     to.boundary_face_refs.assign(size_t(k), 0);
     for (int f = 0; f < k; ++f) {
       const int near = nearest(grid, a, c0, &c1[size_t(f) * size_t(a)]);
-      if (near >= 0 && !from.boundary_face_refs.empty()) to.boundary_face_refs[size_t(f)] = from.boundary_face_refs[size_t(near)];
+      if (near >= 0 && !from.boundary_face_refs.empty())
+        to.boundary_face_refs[size_t(f)] = from.boundary_face_refs[size_t(near)];
     }
     if (from.boundary_face_refs.empty()) to.boundary_face_refs.clear();
   }

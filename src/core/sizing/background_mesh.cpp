@@ -67,8 +67,10 @@ struct BucketGrid {
           for (k[1] = klo[1]; k[1] <= khi[1]; ++k[1])
             for (k[0] = klo[0]; k[0] <= khi[0]; ++k[0]) {
               const int b = index(k);
-              if (pass == 0) ++offset[size_t(b) + 1];
-              else entry[size_t(cursor[size_t(b)]++)] = t;
+              if (pass == 0)
+                ++offset[size_t(b) + 1];
+              else
+                entry[size_t(cursor[size_t(b)]++)] = t;
             }
       }
     }
@@ -80,10 +82,12 @@ class BackgroundMeshSizing final : public SizingField {
   BackgroundMeshSizing(const Mesh& mesh, std::vector<double> sizes, int dim, const std::string& name)
       : path_(name), dim_(dim) {
     if (mesh.dim != dim || mesh.ambient_dim != dim)
-      throw InputError(path_, 0, "background mesh of dimension " + std::to_string(mesh.dim) + " in R^" +
-                                     std::to_string(mesh.ambient_dim) + ", but the sizes are asked for a " +
-                                     std::to_string(dim) + "D domain (expected " + (dim == 2 ? "triangles in the plane" : "tetrahedra") + ")");
-    if (mesh.num_simplices() == 0) throw InputError(path_, 0, "the background mesh has no " + std::string(dim == 2 ? "triangles" : "tetrahedra"));
+      throw InputError(path_, 0,
+                       "background mesh of dimension " + std::to_string(mesh.dim) + " in R^" +
+                           std::to_string(mesh.ambient_dim) + ", but the sizes are asked for a " + std::to_string(dim) +
+                           "D domain (expected " + (dim == 2 ? "triangles in the plane" : "tetrahedra") + ")");
+    if (mesh.num_simplices() == 0)
+      throw InputError(path_, 0, "the background mesh has no " + std::string(dim == 2 ? "triangles" : "tetrahedra"));
     if (sizes.size() != size_t(mesh.num_vertices()))
       throw Error("background mesh " + path_ + ": " + std::to_string(sizes.size()) + " sizes for " +
                   std::to_string(mesh.num_vertices()) + " vertices");
@@ -167,7 +171,8 @@ class BackgroundMeshSizing final : public SizingField {
             for (int j = vertex_grid_.offset[size_t(b)]; j < vertex_grid_.offset[size_t(b) + 1]; ++j) {
               const int v = vertex_grid_.entry[size_t(j)];
               double dist = 0;
-              for (int c = 0; c < d; ++c) dist += (x[c] - positions_[size_t(d * v + c)]) * (x[c] - positions_[size_t(d * v + c)]);
+              for (int c = 0; c < d; ++c)
+                dist += (x[c] - positions_[size_t(d * v + c)]) * (x[c] - positions_[size_t(d * v + c)]);
               if (dist < best || (dist == best && v < best_vertex)) best = dist, best_vertex = v;
             }
           }

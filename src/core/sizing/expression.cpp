@@ -59,21 +59,42 @@ inline void chain2(Dual& r, const Dual& a, double fa, const Dual& b, double fb) 
 }
 inline bool constant(const Dual& a) { return a.g[0] == 0 && a.g[1] == 0 && a.g[2] == 0; }
 
+// clang-format off: one line per arity
 enum class Fn {
-  sqrt, cbrt, exp, log, log2, log10, sin, cos, tan, asin, acos, atan, sinh, cosh, tanh, abs,  // one argument
-  min, max, pow, atan2, hypot                                                              // two arguments
+  sqrt,
+  cbrt,
+  exp,
+  log,
+  log2,
+  log10,
+  sin,
+  cos,
+  tan,
+  asin,
+  acos,
+  atan,
+  sinh,
+  cosh,
+  tanh,
+  abs,  // one argument
+  min,
+  max,
+  pow,
+  atan2,
+  hypot  // two arguments
 };
+// clang-format on
 struct FnName {
   const char* name;
   Fn fn;
   int args;
 };
 constexpr FnName kFunctions[] = {
-    {"sqrt", Fn::sqrt, 1},   {"cbrt", Fn::cbrt, 1}, {"exp", Fn::exp, 1},     {"log", Fn::log, 1},
-    {"ln", Fn::log, 1},      {"log2", Fn::log2, 1}, {"log10", Fn::log10, 1}, {"sin", Fn::sin, 1},
-    {"cos", Fn::cos, 1},     {"tan", Fn::tan, 1},   {"asin", Fn::asin, 1},   {"acos", Fn::acos, 1},
-    {"atan", Fn::atan, 1},   {"sinh", Fn::sinh, 1}, {"cosh", Fn::cosh, 1},   {"tanh", Fn::tanh, 1},
-    {"abs", Fn::abs, 1},     {"min", Fn::min, 2},   {"max", Fn::max, 2},     {"pow", Fn::pow, 2},
+    {"sqrt", Fn::sqrt, 1},   {"cbrt", Fn::cbrt, 1},  {"exp", Fn::exp, 1},     {"log", Fn::log, 1},
+    {"ln", Fn::log, 1},      {"log2", Fn::log2, 1},  {"log10", Fn::log10, 1}, {"sin", Fn::sin, 1},
+    {"cos", Fn::cos, 1},     {"tan", Fn::tan, 1},    {"asin", Fn::asin, 1},   {"acos", Fn::acos, 1},
+    {"atan", Fn::atan, 1},   {"sinh", Fn::sinh, 1},  {"cosh", Fn::cosh, 1},   {"tanh", Fn::tanh, 1},
+    {"abs", Fn::abs, 1},     {"min", Fn::min, 2},    {"max", Fn::max, 2},     {"pow", Fn::pow, 2},
     {"atan2", Fn::atan2, 2}, {"hypot", Fn::hypot, 2}};
 
 Dual apply(Fn fn, const Dual& a) {
@@ -145,12 +166,14 @@ class Parser {
 
   std::vector<Op> parse() {
     skip_space();
-    if (pos_ == text_.size()) fail(pos_, "the expression is empty (expected a number or an expression of x, y" +
-                                             std::string(dim_ == 3 ? ", z" : "") + ")");
+    if (pos_ == text_.size())
+      fail(pos_, "the expression is empty (expected a number or an expression of x, y" +
+                     std::string(dim_ == 3 ? ", z" : "") + ")");
     expr();
     skip_space();
     if (pos_ != text_.size())
-      fail(pos_, "unexpected '" + std::string(1, text_[pos_]) + "' after a complete expression (expected an operator + - * / ^)");
+      fail(pos_, "unexpected '" + std::string(1, text_[pos_]) +
+                     "' after a complete expression (expected an operator + - * / ^)");
     return std::move(program_);
   }
 
@@ -177,24 +200,33 @@ class Parser {
   void expr() {
     term();
     for (;;) {
-      if (accept('+')) term(), emit(OpKind::add);
-      else if (accept('-')) term(), emit(OpKind::sub);
-      else return;
+      if (accept('+'))
+        term(), emit(OpKind::add);
+      else if (accept('-'))
+        term(), emit(OpKind::sub);
+      else
+        return;
     }
   }
   void term() {
     unary();
     for (;;) {
-      if (accept('*')) unary(), emit(OpKind::mul);
-      else if (accept('/')) unary(), emit(OpKind::div);
-      else return;
+      if (accept('*'))
+        unary(), emit(OpKind::mul);
+      else if (accept('/'))
+        unary(), emit(OpKind::div);
+      else
+        return;
     }
   }
   void unary() {
     if (++depth_ > kMaxDepth) fail(pos_, "the expression is nested too deeply");
-    if (accept('-')) unary(), emit(OpKind::neg);
-    else if (accept('+')) unary();
-    else power();
+    if (accept('-'))
+      unary(), emit(OpKind::neg);
+    else if (accept('+'))
+      unary();
+    else
+      power();
     --depth_;
   }
   void power() {
@@ -211,7 +243,8 @@ class Parser {
       if (++depth_ > kMaxDepth) fail(start, "the expression is nested too deeply");
       expr();
       --depth_;
-      if (!accept(')')) fail(pos_, "expected ')' to close the '(' at column " + std::to_string(start + 1) + ", got " + found());
+      if (!accept(')'))
+        fail(pos_, "expected ')' to close the '(' at column " + std::to_string(start + 1) + ", got " + found());
       return;
     }
     if ((c >= '0' && c <= '9') || c == '.') return number();
@@ -261,9 +294,10 @@ class Parser {
     for (const FnName& g : kFunctions)
       if (id == g.name) f = &g;
     if (!f)
-      fail(start, "unknown function '" + id +
-                      "' (expected one of sqrt cbrt exp log ln log2 log10 sin cos tan asin acos atan sinh cosh tanh abs "
-                      "min max pow atan2 hypot)");
+      fail(start,
+           "unknown function '" + id +
+               "' (expected one of sqrt cbrt exp log ln log2 log10 sin cos tan asin acos atan sinh cosh tanh abs "
+               "min max pow atan2 hypot)");
     const size_t open = pos_;
     ++pos_;  // '('
     if (++depth_ > kMaxDepth) fail(open, "the expression is nested too deeply");
@@ -299,8 +333,8 @@ class ExpressionSizing final : public SizingField {
     int depth = 0;
     for (const Op& op : program_) {
       depth += op.kind == OpKind::constant || op.kind == OpKind::variable ? 1
-               : op.kind == OpKind::neg || op.kind == OpKind::fn1       ? 0
-                                                                         : -1;
+               : op.kind == OpKind::neg || op.kind == OpKind::fn1         ? 0
+                                                                          : -1;
       stack_size_ = std::max(stack_size_, depth);
     }
     if (uniform_) {  // a constant: check it once

@@ -115,9 +115,9 @@ void spread(std::vector<double>& h, const long* n, int dim, double step) {
 
 }  // namespace
 
-std::unique_ptr<SizingField> make_point_size_field(int dim, const double* lo, const double* hi, std::span<const double> points,
-                                                   std::span<const double> sizes, double h_max, double gradation,
-                                                   double cell, long max_nodes) {
+std::unique_ptr<SizingField> make_point_size_field(int dim, const double* lo, const double* hi,
+                                                   std::span<const double> points, std::span<const double> sizes,
+                                                   double h_max, double gradation, double cell, long max_nodes) {
   if (dim != 2 && dim != 3) throw Error("point size field: dimension " + std::to_string(dim));
   if (!(h_max > 0) || !(gradation > 0) || !(cell > 0)) throw Error("point size field: sizes and cell must be positive");
   double extent[3] = {0, 0, 0}, volume = 1;
@@ -131,7 +131,8 @@ std::unique_ptr<SizingField> make_point_size_field(int dim, const double* lo, co
   for (size_t i = 0; i < count; ++i) {
     const double* p = points.data() + i * size_t(dim);
     long base[3] = {0, 0, 0};
-    for (int c = 0; c < dim; ++c) base[c] = std::clamp(long(std::floor((p[c] - lo[c]) / cell)), 0L, std::max(0L, n[c] - 2));
+    for (int c = 0; c < dim; ++c)
+      base[c] = std::clamp(long(std::floor((p[c] - lo[c]) / cell)), 0L, std::max(0L, n[c] - 2));
     for (int k = 0; k < (1 << dim); ++k) {
       long idx[3] = {0, 0, 0};
       double d2 = 0;

@@ -23,6 +23,37 @@ MeshStats mesh_stats(const Mesh& mesh, const StatsOptions& options) {
   return mesh_stats(geometry, options);
 }
 
+// The DEC metrics of StatsOptions::dec_metrics: the Hodge stars' errors on a linear and a sine field, the
+// condition numbers of the primal and dual Laplacians.
+static void add_dec_metrics(MeshStats& st, const Mesh& mesh, const Complex& cx, const PrimalDual& g) {
+  st.has_dec = true;
+  const ScalarField linear = linear_field({0.8, -0.5, 0.3}, 0.1), sine = sine_field();
+  for (int k = 0; k <= mesh.dim; ++k)
+    for (int which = 0; which < 2; ++which) {
+      const HodgeStarErrors e = hodge_star_errors(mesh, cx, g, k, which == 0 ? linear : sine);
+      MeshStats::StarError& out = (which == 0 ? st.star_error_linear : st.star_error_sine)[size_t(k)];
+      out = {e.star.l1,
+             e.star.l2,
+             e.star.linf,
+             e.star_cochain.l1,
+             e.star_cochain.l2,
+             e.star_cochain.linf,
+             e.inverse_cochain.l1,
+             e.inverse_cochain.l2,
+             e.inverse_cochain.linf};
+    }
+  const ConditionNumber cp = primal_laplacian_condition(mesh, cx, g);
+  st.condition_primal = cp.kappa;
+  st.primal_indefinite = cp.indefinite;
+  try {
+    const ConditionNumber cd = dual_laplacian_condition(mesh, cx, g);
+    st.condition_dual = cd.kappa;
+    st.dual_indefinite = cd.indefinite;
+  } catch (const GeometryError&) {  // a zero-length dual edge: the inverse star is infinite
+    st.condition_dual = std::numeric_limits<double>::infinity();
+  }
+}
+
 MeshStats mesh_stats(MeshGeometry& geometry, const StatsOptions& options) {
   const Mesh& mesh = geometry.mesh();
   validate_mesh(mesh);
@@ -33,7 +64,8 @@ MeshStats mesh_stats(MeshGeometry& geometry, const StatsOptions& options) {
   st.simplices = mesh.num_simplices();
   st.hidden_vertices = count_unreferenced_vertices(mesh);
   {  // the boundary patches and subdomains the refs name (a mesh without refs: one subdomain, no patch)
-    std::set<int> patches(mesh.boundary_face_refs.begin(), mesh.boundary_face_refs.end()), volumes(mesh.simplex_refs.begin(), mesh.simplex_refs.end());
+    std::set<int> patches(mesh.boundary_face_refs.begin(), mesh.boundary_face_refs.end()),
+        volumes(mesh.simplex_refs.begin(), mesh.simplex_refs.end());
     patches.erase(0);
     st.boundary_patches = int(patches.size());
     st.subdomains = std::max(1, int(volumes.size()));
@@ -79,27 +111,7 @@ MeshStats mesh_stats(MeshGeometry& geometry, const StatsOptions& options) {
     st.min_dihedral = range.min_degrees;
     st.max_dihedral = range.max_degrees;
   }
-  if (options.dec_metrics) {
-    st.has_dec = true;
-    const ScalarField linear = linear_field({0.8, -0.5, 0.3}, 0.1), sine = sine_field();
-    for (int k = 0; k <= mesh.dim; ++k)
-      for (int which = 0; which < 2; ++which) {
-        const HodgeStarErrors e = hodge_star_errors(mesh, cx, g, k, which == 0 ? linear : sine);
-        MeshStats::StarError& out = (which == 0 ? st.star_error_linear : st.star_error_sine)[size_t(k)];
-        out = {e.star.l1, e.star.l2, e.star.linf, e.star_cochain.l1, e.star_cochain.l2, e.star_cochain.linf,
-               e.inverse_cochain.l1, e.inverse_cochain.l2, e.inverse_cochain.linf};
-      }
-    const ConditionNumber cp = primal_laplacian_condition(mesh, cx, g);
-    st.condition_primal = cp.kappa;
-    st.primal_indefinite = cp.indefinite;
-    try {
-      const ConditionNumber cd = dual_laplacian_condition(mesh, cx, g);
-      st.condition_dual = cd.kappa;
-      st.dual_indefinite = cd.indefinite;
-    } catch (const GeometryError&) {  // a zero-length dual edge: the inverse star is infinite
-      st.condition_dual = std::numeric_limits<double>::infinity();
-    }
-  }
+  if (options.dec_metrics) add_dec_metrics(st, mesh, cx, g);
   return st;
 }
 
@@ -110,9 +122,15 @@ nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : 
 nlohmann::json dec_json(const MeshStats& st) {
   if (!st.has_dec) return nullptr;
   auto norms = [](const MeshStats::StarError& e) {
-    return nlohmann::json{{"l1", e.l1},           {"l2", e.l2},           {"linf", e.linf},
-                          {"star_l1", e.star_l1}, {"star_l2", e.star_l2}, {"star_linf", e.star_linf},
-                          {"inverse_l1", e.inv_l1}, {"inverse_l2", e.inv_l2}, {"inverse_linf", e.inv_linf}};
+    return nlohmann::json{{"l1", e.l1},
+                          {"l2", e.l2},
+                          {"linf", e.linf},
+                          {"star_l1", e.star_l1},
+                          {"star_l2", e.star_l2},
+                          {"star_linf", e.star_linf},
+                          {"inverse_l1", e.inv_l1},
+                          {"inverse_l2", e.inv_l2},
+                          {"inverse_linf", e.inv_linf}};
   };
   nlohmann::json errors = nlohmann::json::object();
   for (int k = 0; k <= st.dim; ++k)
@@ -129,7 +147,8 @@ nlohmann::json dec_json(const MeshStats& st) {
 nlohmann::json to_json(const MeshStats& st) {
   nlohmann::json hot11 = nlohmann::json::object();
   for (int k = 0; k <= st.dim; ++k)
-    hot11["star" + std::to_string(k)] = std::isfinite(st.hot11[size_t(k)]) ? nlohmann::json(st.hot11[size_t(k)]) : nlohmann::json();
+    hot11["star" + std::to_string(k)] =
+        std::isfinite(st.hot11[size_t(k)]) ? nlohmann::json(st.hot11[size_t(k)]) : nlohmann::json();
   nlohmann::json hot22 = nlohmann::json::object();
   for (int k = 0; k <= st.dim; ++k) hot22["star" + std::to_string(k)] = st.hot22[size_t(k)];
   nlohmann::json density = nlohmann::json::object();
@@ -178,7 +197,8 @@ std::string to_table(const MeshStats& st, const std::string& title) {
     return std::string(b);
   };
   if (!title.empty()) out << title << "\n";
-  const char* kind = st.dim == 3 ? "tetrahedral mesh" : (st.ambient_dim == 3 ? "triangle surface in R^3" : "planar triangle mesh");
+  const char* kind =
+      st.dim == 3 ? "tetrahedral mesh" : (st.ambient_dim == 3 ? "triangle surface in R^3" : "planar triangle mesh");
   row("kind", kind);
   row("vertices", std::to_string(st.vertices) + " (" + std::to_string(st.hidden_vertices) + " hidden/unreferenced)");
   row(st.dim == 3 ? "tetrahedra" : "triangles", std::to_string(st.simplices));
@@ -194,7 +214,8 @@ std::string to_table(const MeshStats& st, const std::string& title) {
   std::snprintf(buf, sizeof buf, "%d of %d interior", st.negative_dual_edges, st.interior_facets);
   row("negative dual edges", buf);
   row("min dual edge", num(st.min_dual_edge));
-  std::snprintf(buf, sizeof buf, "%d (|c - b| > %.2g%% of the bbox diagonal)", st.far_circumcenters, 100 * st.far_fraction);
+  std::snprintf(buf, sizeof buf, "%d (|c - b| > %.2g%% of the bbox diagonal)", st.far_circumcenters,
+                100 * st.far_fraction);
   row("far circumcentres", buf);
   if (st.has_dec) {
     row("cond. primal Laplacian", num(st.condition_primal) + (st.primal_indefinite ? " (indefinite)" : ""));
@@ -203,8 +224,8 @@ std::string to_table(const MeshStats& st, const std::string& title) {
   out << "  HOT energy                  HOT_{2,2}     density (/|M|) HOT_{1,1}     density (/|M|)\n";
   for (int k = 0; k <= st.dim; ++k) {
     const double v = st.volume != 0 ? st.volume : 1.0;
-    std::snprintf(buf, sizeof buf, "    star %d                    %-13.6g %-14.6g %-13.6g %-13.6g\n", k, st.hot22[size_t(k)],
-                  st.hot22[size_t(k)] / v, st.hot11[size_t(k)], st.hot11[size_t(k)] / v);
+    std::snprintf(buf, sizeof buf, "    star %d                    %-13.6g %-14.6g %-13.6g %-13.6g\n", k,
+                  st.hot22[size_t(k)], st.hot22[size_t(k)] / v, st.hot11[size_t(k)], st.hot11[size_t(k)] / v);
     out << buf;
   }
   if (st.has_dec) {
@@ -228,20 +249,19 @@ nlohmann::json to_json(const FeatureFidelity& f, const Mesh& mesh) {
                        {"from", std::vector<double>(mesh.point(m.a), mesh.point(m.a) + mesh.ambient_dim)},
                        {"to", std::vector<double>(mesh.point(m.b), mesh.point(m.b) + mesh.ambient_dim)}});
   nlohmann::json j = {{"curves", f.curves},
-          {"corners", f.corners},
-          {"corners_kept", f.corners_kept},
-          {"curve_vertices", f.curve_vertices},
-          {"chain_edges", f.chain_edges},
-          {"missing_chain_edges", f.missing_edges},
-          {"missing", missing},
-          {"hausdorff", f.hausdorff},
-          {"hausdorff_relative", f.diagonal > 0 ? f.hausdorff / f.diagonal : 0.0},
-          {"longest_chain_edge", f.longest_chain_edge},
-          {"longest_edge", f.longest_edge}};
+                      {"corners", f.corners},
+                      {"corners_kept", f.corners_kept},
+                      {"curve_vertices", f.curve_vertices},
+                      {"chain_edges", f.chain_edges},
+                      {"missing_chain_edges", f.missing_edges},
+                      {"missing", missing},
+                      {"hausdorff", f.hausdorff},
+                      {"hausdorff_relative", f.diagonal > 0 ? f.hausdorff / f.diagonal : 0.0},
+                      {"longest_chain_edge", f.longest_chain_edge},
+                      {"longest_edge", f.longest_edge}};
   if (f.interface_area > 0)  // a domain of several volumes: how well the mesh conforms to their interfaces
-    j["interfaces"] = {{"area", f.interface_area},
-                       {"mesh_area", f.interface_mesh_area},
-                       {"faces_off", int(f.off_interface.size())}};
+    j["interfaces"] = {
+        {"area", f.interface_area}, {"mesh_area", f.interface_mesh_area}, {"faces_off", int(f.off_interface.size())}};
   return j;
 }
 

@@ -47,8 +47,10 @@ double HOT_CONCAT(hot22_tetrahedra_, HOT_ISA)(const TetrahedraChunk& in, int& ba
     const auto good = ok && stdx::isfinite(e);
     e.copy_to(es, stdx::vector_aligned);
     for (int l = 0; l < n; ++l) {  // in tetrahedron order, as the one-simplex loop sums
-      if (good[l]) sum += es[l];
-      else if (bad < 0) bad = t0 + l;
+      if (good[l])
+        sum += es[l];
+      else if (bad < 0)
+        bad = t0 + l;
     }
     if (in.energies)  // per tetrahedron, for the density weighting (simplex_sum.hpp)
       for (int l = 0; l < n; ++l) in.energies[t0 + l - in.begin] = good[l] ? es[l] : __builtin_nan("");

@@ -11,14 +11,14 @@
 namespace hot::detail {
 
 struct TetrahedraChunk {
-  const double* positions;        // 3 per vertex
-  const double* weights;          // 1 per vertex, or null (all zero)
-  const int* tetrahedra;          // 4 per tetrahedron
-  const unsigned char* ghost;     // per tetrahedron, bit a = facet a is a ghost facet; or null
+  const double* positions;             // 3 per vertex
+  const double* weights;               // 1 per vertex, or null (all zero)
+  const int* tetrahedra;               // 4 per tetrahedron
+  const unsigned char* ghost;          // per tetrahedron, bit a = facet a is a ghost facet; or null
   std::array<double, 3> coefficients;  // the row of Appendix A (hot22_coefficients, mixed)
-  int begin, end;                 // tetrahedra [begin, end), begin a multiple of the kernel's lanes
-  double* gradients;              // or null: LaneMajor{16, lanes} layout (12 position then 4 weight partials)
-  double* energies = nullptr;     // or null: the energy of tetrahedron t at energies[t - begin] (NaN if degenerate)
+  int begin, end;                      // tetrahedra [begin, end), begin a multiple of the kernel's lanes
+  double* gradients;                   // or null: LaneMajor{16, lanes} layout (12 position then 4 weight partials)
+  double* energies = nullptr;  // or null: the energy of tetrahedron t at energies[t - begin] (NaN if degenerate)
 };
 
 // Returns the energy of the chunk; sets bad to the first degenerate tetrahedron (left alone when none).
