@@ -102,8 +102,10 @@ void size_thin_features(const JobOptions& o, const Domain& domain, JobResult& r)
   domain.bounding_box(lo, hi);
   std::unique_ptr<SizingField> field =
       make_point_size_field(dim, lo, hi, points, sizes, h, kThinGradation, kThinFloor * h / 2);
-  const double uniform = vertices_for_size(domain, *make_uniform_sizing(dim, h), o.seed);
-  const double with_thin = vertices_for_size(domain, *field, o.seed);
+  const std::unique_ptr<SizingField> flat = make_uniform_sizing(dim, h);
+  const SizingField* both[] = {flat.get(), field.get()};
+  const std::vector<double> counts = vertices_for_sizes(domain, both, o.seed);
+  const double uniform = counts[0], with_thin = counts[1];
   // A few thin spots are left to the lattice start and the refinement (a graded start has no lattice: on fandisk
   // and anchor at 2,000 vertices, 527 and 16 points thinner than h would add 4 and 1 vertices, and the graded
   // start gave 511 / 1,065 outcentred tetrahedra against 216 / 172 from the lattice).

@@ -11,6 +11,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <span>
 #include <vector>
 
 #include "hot/core/mesh.hpp"
@@ -270,6 +271,10 @@ double lattice_edge(const Domain& domain, double vertices);
 // --vertices): interior ∫ h^-d dx plus boundary ∫ h^-(d-1) dS, each point standing for a lattice cell (hexagonal /
 // body-centred cubic of nearest-neighbour distance h). Monte Carlo estimate, deterministic for a given seed.
 double vertices_for_size(const Domain& domain, const SizingField& sizing, std::uint64_t seed = 1);
+// vertices_for_size of several fields on one set of sample points (each the same number as alone, at the cost of
+// one).
+std::vector<double> vertices_for_sizes(const Domain& domain, std::span<const SizingField* const> fields,
+                                       std::uint64_t seed = 1);
 
 // How closely a mesh's edge lengths follow a sizing field: the ratio length / h(midpoint) of every edge, its
 // median over the mesh and in `bands` bands of equal width in log h (h ranging over the edges' midpoints), and

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <span>
+#include <vector>
 
 #include "hot/core/domain.hpp"
 #include "hot/core/error.hpp"
@@ -20,37 +22,48 @@ struct DensityIntegrals {
   double h_min_inside = INFINITY, h_min_boundary = INFINITY;
 };
 
-DensityIntegrals integrate_densities(const Domain& domain, const SizingField& sizing, std::mt19937_64& rng) {
+// One set of sample points for several fields (the same points, hence the same estimate, as one field alone).
+std::vector<DensityIntegrals> integrate_densities(const Domain& domain, std::span<const SizingField* const> fields,
+                                                  std::mt19937_64& rng) {
   const int d = domain.dim();
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
-  DensityIntegrals out;
+  std::vector<DensityIntegrals> out(fields.size());
   std::uniform_real_distribution<double> u(0.0, 1.0);
   constexpr int kInside = 20000;
-  double sum = 0;
+  std::vector<double> sum(fields.size(), 0.0);
   int inside = 0;
   for (long k = 0; inside < kInside && k < 100L * kInside; ++k) {
     double p[3];
     for (int c = 0; c < d; ++c) p[c] = lo[c] + (hi[c] - lo[c]) * u(rng);
     if (!domain.contains(p)) continue;
-    const double h = sizing.size(p);
-    if (!(h > 0) || !std::isfinite(h))
-      throw Error("sizing field " + sizing.description() + ": size " + std::to_string(h) + " inside the domain");
-    sum += std::pow(h, -d);
-    out.h_min_inside = std::min(out.h_min_inside, h);
+    for (size_t f = 0; f < fields.size(); ++f) {
+      const double h = fields[f]->size(p);
+      if (!(h > 0) || !std::isfinite(h))
+        throw Error("sizing field " + fields[f]->description() + ": size " + std::to_string(h) + " inside the domain");
+      sum[f] += std::pow(h, -d);
+      out[f].h_min_inside = std::min(out[f].h_min_inside, h);
+    }
     ++inside;
   }
   if (inside == 0) throw GeometryError("could not sample the inside of domain " + domain.name());
-  out.interior = domain.volume() * sum / inside;
   const std::vector<double> b = domain.sample_boundary(d == 2 ? 4000 : 20000, rng);
-  double bsum = 0;
-  for (size_t k = 0; k < b.size(); k += size_t(d)) {
-    const double h = sizing.size(&b[k]);
-    bsum += std::pow(h, -(d - 1));
-    out.h_min_boundary = std::min(out.h_min_boundary, h);
+  for (size_t f = 0; f < fields.size(); ++f) {
+    out[f].interior = domain.volume() * sum[f] / inside;
+    double bsum = 0;
+    for (size_t k = 0; k < b.size(); k += size_t(d)) {
+      const double h = fields[f]->size(&b[k]);
+      bsum += std::pow(h, -(d - 1));
+      out[f].h_min_boundary = std::min(out[f].h_min_boundary, h);
+    }
+    out[f].boundary = detail::sampled_boundary_measure(domain) * bsum / double(b.size() / size_t(d));
   }
-  out.boundary = detail::sampled_boundary_measure(domain) * bsum / double(b.size() / size_t(d));
   return out;
+}
+
+DensityIntegrals integrate_densities(const Domain& domain, const SizingField& sizing, std::mt19937_64& rng) {
+  const SizingField* one[] = {&sizing};
+  return integrate_densities(domain, one, rng)[0];
 }
 
 // Points per lattice cell: hexagonal (2D, edge h): 2 / (sqrt(3) h^2) per unit area; body-centred cubic (3D,
@@ -62,10 +75,18 @@ double boundary_cells(int d) { return d == 2 ? 1.0 : 2 / std::sqrt(3.0); }
 }  // namespace
 
 double vertices_for_size(const Domain& domain, const SizingField& sizing, std::uint64_t seed) {
+  const SizingField* one[] = {&sizing};
+  return vertices_for_sizes(domain, one, seed)[0];
+}
+
+std::vector<double> vertices_for_sizes(const Domain& domain, std::span<const SizingField* const> fields,
+                                       std::uint64_t seed) {
   std::mt19937_64 rng(seed);
-  const DensityIntegrals I = integrate_densities(domain, sizing, rng);
   const int d = domain.dim();
-  return interior_cells(d) * I.interior + boundary_cells(d) * I.boundary;
+  std::vector<double> out;
+  for (const DensityIntegrals& I : integrate_densities(domain, fields, rng))
+    out.push_back(interior_cells(d) * I.interior + boundary_cells(d) * I.boundary);
+  return out;
 }
 
 namespace {

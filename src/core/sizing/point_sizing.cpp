@@ -85,31 +85,40 @@ class MinSizing final : public SizingField {
   std::unique_ptr<SizingField> a_, b_;
 };
 
-// Chamfer sweeps of h(node) = min(h(node), h(neighbour) + gradation * |node - neighbour|) over the 3^d - 1
-// neighbours, forward and backward until nothing changes: the cone bound propagated through the grid.
+// Chamfer sweeps of h(node) = min(h(node), h(neighbour) + gradation * |node - neighbour|), the forward sweep over
+// the 3^d - 1 neighbours before a node, the backward one over those after it, until nothing changes: the cone
+// bound propagated through the grid. (The sweeps only ever lower a node to a neighbour's bound, and rounding is
+// monotone: any order of them ends at the same values, the largest that satisfy every bound.)
 void spread(std::vector<double>& h, const long* n, int dim, double step) {
-  std::vector<std::array<long, 3>> offsets;
+  struct Offset {
+    long dx, dy, dz;
+    double cost;
+  };
+  std::vector<Offset> before, after;  // in memory order: z, then y, then x
   for (long dz = dim == 3 ? -1 : 0; dz <= (dim == 3 ? 1 : 0); ++dz)
     for (long dy = -1; dy <= 1; ++dy)
-      for (long dx = -1; dx <= 1; ++dx)
-        if (dx || dy || dz) offsets.push_back({dx, dy, dz});
+      for (long dx = -1; dx <= 1; ++dx) {
+        if (!dx && !dy && !dz) continue;
+        const Offset o{dx, dy, dz, step * std::sqrt(double(dx * dx + dy * dy + dz * dz))};
+        (dz < 0 || (dz == 0 && (dy < 0 || (dy == 0 && dx < 0))) ? before : after).push_back(o);
+      }
+  const long total = n[0] * n[1] * n[2];
+  auto relax = [&](long cell, const std::vector<Offset>& offsets) {
+    const long x = cell % n[0], y = (cell / n[0]) % n[1], z = cell / (n[0] * n[1]);
+    double best = h[size_t(cell)];
+    for (const Offset& o : offsets) {
+      const long qx = x + o.dx, qy = y + o.dy, qz = z + o.dz;
+      if (qx < 0 || qy < 0 || qz < 0 || qx >= n[0] || qy >= n[1] || qz >= n[2]) continue;
+      best = std::min(best, h[size_t((qz * n[1] + qy) * n[0] + qx)] + o.cost);
+    }
+    if (!(best < h[size_t(cell)])) return false;
+    h[size_t(cell)] = best;
+    return true;
+  };
   for (bool changed = true; changed;) {
     changed = false;
-    for (int pass = 0; pass < 2; ++pass) {
-      const long total = n[0] * n[1] * n[2];
-      for (long k = 0; k < total; ++k) {
-        const long cell = pass == 0 ? k : total - 1 - k;
-        const long x = cell % n[0], y = (cell / n[0]) % n[1], z = cell / (n[0] * n[1]);
-        double best = h[size_t(cell)];
-        for (const auto& o : offsets) {
-          const long qx = x + o[0], qy = y + o[1], qz = z + o[2];
-          if (qx < 0 || qy < 0 || qz < 0 || qx >= n[0] || qy >= n[1] || qz >= n[2]) continue;
-          const double len = std::sqrt(double(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]));
-          best = std::min(best, h[size_t((qz * n[1] + qy) * n[0] + qx)] + step * len);
-        }
-        if (best < h[size_t(cell)]) h[size_t(cell)] = best, changed = true;
-      }
-    }
+    for (long cell = 0; cell < total; ++cell) changed = relax(cell, before) || changed;
+    for (long cell = total - 1; cell >= 0; --cell) changed = relax(cell, after) || changed;
   }
 }
 
