@@ -143,18 +143,24 @@ std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t
   // inside: rejection sampling with probability (h_min / h)^d, 0.3 local spacings from the boundary
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
-  long attempts = 0;
+  long attempts = 0, since_last = 0;
   const detail::StrataClearance clearance(domain);
+  // the clearance halved whenever kStalled points in a row were refused (a wall thinner than 0.6 local spacings
+  // has no point that far from both sides), dropped after four halvings
+  constexpr long kStalled = 2000000;
+  double clear2 = 0.09;  // the clearance squared, in local spacings
   while (int(pts.size()) < count * d) {
     if (++attempts > 10000L * count + 1000000)
       throw GeometryError("could not sample the inside of domain " + domain.name());
+    if (++since_last > kStalled && clear2 > 0) clear2 = clear2 > 0.09 / 256 ? clear2 / 4 : 0, since_last = 0;
     double p[3];
     for (int i = 0; i < d; ++i) p[i] = lo[i] + (hi[i] - lo[i]) * u(rng);
     if (!domain.contains(p)) continue;
     const double h = sizing.size(p);
     if (u(rng) >= std::pow(I.h_min_inside / h, d)) continue;
-    if (clearance.squared(p) < 0.09 * t * t * h * h) continue;
+    if (clear2 > 0 && clearance.squared(p) < clear2 * t * t * h * h) continue;
     pts.insert(pts.end(), p, p + d);
+    since_last = 0;
   }
   return pts;
 }
