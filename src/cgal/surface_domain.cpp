@@ -539,7 +539,6 @@ class SurfaceDomain final : public Domain {
     std::vector<double> out;
     if (!(h > 0)) return out;
     wall_thicknesses(h, out);
-    strip_widths(h, out);
     return out;
   }
 
@@ -1047,54 +1046,6 @@ class SurfaceDomain final : public Domain {
         const double into = -(d[0] * x[3] + d[1] * x[4] + d[2] * x[5]) / len,
                      out_of = (d[0] * q[3] + d[1] * q[4] + d[2] * q[5]) / len;
         if (into > cos30 && out_of > cos30) best = len;
-      });
-      if (best < h) out.insert(out.end(), {x[0], x[1], x[2], best});
-    }
-  }
-  // Strips narrower than h between feature curves that share no corner (a narrow chamfer or fillet): at points
-  // along each curve (spacing h / 3), the distance to the nearest point of such a curve.
-  void strip_widths(double h, std::vector<double>& out) const {
-    const int nc = curves_.size();
-    if (nc < 2) return;
-    // the corners at each curve's ends
-    std::vector<std::array<int, 2>> ends(size_t(nc), {-1, -1});
-    auto corner_at = [&](const double* p) {
-      for (size_t k = 0; k < corner_points_.size(); k += 3)
-        if (corner_points_[k] == p[0] && corner_points_[k + 1] == p[1] && corner_points_[k + 2] == p[2])
-          return int(k / 3);
-      return -1;
-    };
-    for (int c = 0; c < nc; ++c) {
-      const std::vector<double>& pl = curve_points_[size_t(c)];
-      ends[size_t(c)] = {corner_at(pl.data()), corner_at(pl.data() + pl.size() - 3)};
-    }
-    auto share_corner = [&](int c, int d) {
-      for (int a : ends[size_t(c)])
-        for (int b : ends[size_t(d)])
-          if (a >= 0 && a == b) return true;
-      return false;
-    };
-    std::vector<std::array<double, 4>> samples;  // x, y, z, curve
-    for (int c = 0; c < nc; ++c) {
-      const double len = curves_.length(c);
-      const int m = std::max(1, int(std::ceil(len / (h / 3))));
-      for (int k = 0; k <= m; ++k) {
-        double p[3];
-        curves_.point_at(c, len * k / m, p);
-        samples.push_back({p[0], p[1], p[2], double(c)});
-      }
-    }
-    SampleGrid grid{{lo_[0], lo_[1], lo_[2]}, h, {}};
-    for (size_t i = 0; i < samples.size(); ++i) grid.cells[grid.key(samples[i].data())].push_back(int(i));
-    for (const auto& x : samples) {
-      double best = h;
-      const int cx = int(x[3]);
-      grid.around(x.data(), [&](int j) {
-        const auto& q = samples[size_t(j)];
-        const int cq = int(q[3]);
-        if (cq == cx || share_corner(cx, cq)) return;
-        best = std::min(best, std::sqrt((q[0] - x[0]) * (q[0] - x[0]) + (q[1] - x[1]) * (q[1] - x[1]) +
-                                        (q[2] - x[2]) * (q[2] - x[2])));
       });
       if (best < h) out.insert(out.end(), {x[0], x[1], x[2], best});
     }

@@ -463,6 +463,30 @@ TEST(SurfaceDomain, ClosedCubeFromOff) {
   EXPECT_TRUE(near(proj(5, 5, 5), 1, 1, 1));
 }
 
+// Thin features: a 10 x 10 x 0.5 slab is a wall 0.5 thick wherever h is above that (on its two large faces;
+// across its width, 10, it is not thin), the samples' sizes the thickness (the opposite sample is at most 30
+// degrees off the normal: up to 0.5 / cos 30); a 2-cube is thin only for h > 2, and never across its convex
+// edges (a sample's neighbour on the adjacent face is not "opposite").
+TEST(SurfaceDomain, ThinFeatureSizesAreTheWallThickness) {
+  const auto slab = hot::make_surface_domain(to_mesh(box(0, 10, 0, 10, 0, 0.5)), "slab");
+  const std::vector<double> thin = slab->thin_feature_sizes(2.0);
+  ASSERT_FALSE(thin.empty());
+  ASSERT_EQ(thin.size() % 4, 0u);
+  int on_large_faces = 0;
+  for (size_t k = 0; k < thin.size(); k += 4) {
+    EXPECT_GE(thin[k + 3], 0.5 - 1e-12);
+    EXPECT_LE(thin[k + 3], 0.5 / std::cos(M_PI / 6) + 1e-12);
+    on_large_faces += thin[k + 2] == 0 || thin[k + 2] == 0.5;
+  }
+  EXPECT_GT(on_large_faces, int(thin.size() / 4) * 9 / 10);
+  EXPECT_TRUE(slab->thin_feature_sizes(0.4).empty());  // thicker than h everywhere
+  const auto cube2 = hot::make_surface_domain(to_mesh(cube()), "cube");
+  EXPECT_TRUE(cube2->thin_feature_sizes(1.5).empty());
+  const std::vector<double> across = cube2->thin_feature_sizes(3.0);
+  ASSERT_FALSE(across.empty());
+  for (size_t k = 0; k < across.size(); k += 4) EXPECT_GE(across[k + 3], 2.0 - 1e-12);
+}
+
 TEST(SurfaceDomain, InwardCubeIsFlipped) {
   const auto d = hot::make_surface_domain(to_mesh(cube(-1, 1, false)), "inward");
   EXPECT_NEAR(d->volume(), 8.0, 1e-12);

@@ -687,4 +687,55 @@ TEST(DensityWeightedEnergy, MidpointRuleConvergesAtSecondOrderToTheIntegral) {
   }
 }
 
+// The thin features' field (make_point_size_field) against the cone bound it spreads, computed here directly:
+// h(x) = min(h_max, min_i (s_i + g |x - p_i|)). The grid's propagation along edges and diagonals may only
+// overestimate the Euclidean cones (by at most ~8% of the distance for 26 neighbours) and the trilinear cells
+// blur it by a cell's slope; it never goes below the bound by more than that, and its gradient is the cell's.
+TEST(PointSizeField, FollowsTheGradedConesOfItsPointsAndCapsAtHMax) {
+  const double lo[3] = {0, 0, 0}, hi[3] = {10, 6, 4};
+  const std::vector<double> points = {2, 3, 2, 7.5, 1, 3.2, 9, 5, 0.5};
+  const std::vector<double> sizes = {0.1, 0.4, 0.25};
+  const double h_max = 1.5, g = 0.3, cell = 0.1;
+  const auto field = hot::make_point_size_field(3, lo, hi, points, sizes, h_max, g, cell);
+  // stretch: the grid paths' length over the straight one (26 neighbours: at most 1.128), slack: the way from
+  // a point to its cell's nodes
+  auto bound = [&](const double* x, double stretch, double slack) {
+    double b = h_max;
+    for (size_t i = 0; i < sizes.size(); ++i) {
+      double d2 = 0;
+      for (int c = 0; c < 3; ++c) d2 += (x[c] - points[3 * i + size_t(c)]) * (x[c] - points[3 * i + size_t(c)]);
+      b = std::min(b, sizes[i] + g * (stretch * std::sqrt(d2) + slack));
+    }
+    return b;
+  };
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double blur = g * cell * std::sqrt(3.0);
+  int graded = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const double x[3] = {hi[0] * u(rng), hi[1] * u(rng), hi[2] * u(rng)};
+    const double h = field->size(x), b = bound(x, 1, 0);
+    EXPECT_GE(h, b - blur) << x[0] << " " << x[1] << " " << x[2];
+    EXPECT_LE(h, bound(x, 1.13, 2 * std::sqrt(3.0) * cell) + blur) << x[0] << " " << x[1] << " " << x[2];
+    EXPECT_LE(h, h_max + 1e-12);
+    graded += b < h_max;
+  }
+  EXPECT_GT(graded, 400);                    // the cones cover a good part of the box
+  for (size_t i = 0; i < sizes.size(); ++i)  // at a point: its size, within a cell's slope
+    EXPECT_NEAR(field->size(&points[3 * i]), sizes[i], blur) << i;
+  // the gradient: central differences inside a cell, and no steeper than the gradation (plus rounding)
+  const double x[3] = {3.03, 3.04, 2.05}, e = 1e-6;
+  double grad[3];
+  field->size_and_gradient(x, grad);
+  double norm = 0;
+  for (int c = 0; c < 3; ++c) {
+    double xp[3] = {x[0], x[1], x[2]}, xm[3] = {x[0], x[1], x[2]};
+    xp[c] += e, xm[c] -= e;
+    EXPECT_NEAR(grad[c], (field->size(xp) - field->size(xm)) / (2 * e), 1e-6) << c;
+    norm += grad[c] * grad[c];
+  }
+  EXPECT_LE(std::sqrt(norm), g * std::sqrt(3.0) + 1e-9);
+  EXPECT_GT(std::sqrt(norm), 0.5 * g);  // on the first point's cone, 1.4 away from it
+}
+
 }  // namespace

@@ -108,8 +108,9 @@ class Domain {
   virtual std::vector<std::string> notes() const { return {}; }
   // The features thinner than h (surface domains; the local feature size where it is below h), as (x, y, z,
   // size) per sample point: the thickness of a wall or plate at its surface (the distance to the opposite surface
-  // along a direction within 30 degrees of both inward normals), and the width of a strip between two feature
-  // curves that share no corner (a chamfer or fillet narrower than h). Empty when there are none.
+  // along a direction within 30 degrees of both inward normals). Empty when there are none. (Not the width of a
+  // strip between two feature curves, a chamfer or fillet narrower than h: sized as a wall, it made the meshes
+  // worse on every part measured, docs/design.md; the feature curves and the refinement keep such strips.)
   virtual std::vector<double> thin_feature_sizes(double h) const {
     (void)h;
     return {};
