@@ -257,6 +257,28 @@ TEST(SamplingStage, LatticeSamplesHaveTheExactCountInsideTheDomainAndAreDetermin
   }
 }
 
+// A domain thinner than the lattice's spacing (a plate 0.4 thick at 2,000 vertices, spacing about 1.4) holds
+// almost no lattice point 0.5 spacings from both faces: the lattice sampler gives the random samples instead,
+// the exact count inside, at once (it used to search ever finer lattices).
+TEST(SamplingStage, ADomainThinnerThanTheLatticeGetsTheRandomSamples) {
+  Mesh plate;  // [0, 40] x [0, 30] x [0, 0.4], 12 triangles oriented outward
+  plate.dim = 2, plate.ambient_dim = 3;
+  for (int i = 0; i < 8; ++i)
+    plate.positions.insert(plate.positions.end(), {i & 1 ? 40.0 : 0.0, i & 2 ? 30.0 : 0.0, i & 4 ? 0.4 : 0.0});
+  plate.simplices = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
+                     2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
+  plate.weights.assign(8, 0.0);
+  const auto domain = make_surface_domain(plate, "plate");
+  const int n = 2000;
+  const std::vector<double> x = lattice_sample_domain(*domain, n, 3);
+  ASSERT_EQ(int(x.size()), 3 * n);
+  for (int i = 0; i < n; ++i) EXPECT_TRUE(domain->contains(x.data() + size_t(3 * i))) << i;
+  EXPECT_EQ(x, sample_domain(*domain, n, 3));
+  // a fat box is still a lattice
+  const auto box = make_domain("box");
+  EXPECT_NE(lattice_sample_domain(*box, n, 3), sample_domain(*box, n, 3));
+}
+
 TEST(SamplingStage, LatticeStartGivesLowerEnergyThanRandomOnTheDisk) {
   // The measured reason lattice sampling is the CLI's default: same optimiser, same vertex count.
   const auto disk = make_domain("disk");

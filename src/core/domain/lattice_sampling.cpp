@@ -102,17 +102,22 @@ std::vector<double> lattice_sample_domain(const Domain& domain, int count, std::
   // Spacing that gives at least `interior` lattice points: a few secant steps on the count, then shrink.
   double a = dim == 2 ? std::sqrt(2 * V / (std::sqrt(3.0) * double(interior))) : std::cbrt(2 * V / double(interior));
   size_t found = lattice_points(domain, a, offset, gap_of(a), false).size();
+  // Under a quarter of the points at the spacing that would hold them all: the domain is thinner than a few
+  // spacings (a plate holds no layer of lattice points until the spacing fits into its thickness, and the
+  // searches below would then try ever finer lattices, each dearer), where a lattice is no start: the random
+  // samples of sample_domain instead (a 1.5 mm plate at 4,286 vertices: 53 -> 0.7 s of sampling, 367 -> 324
+  // outcentred tetrahedra after HOT, 95 -> 35 s CPU in all). Likewise when the searches end with too few.
+  if (4 * long(found) < interior) return sample_domain(domain, count, seed);
   for (int it = 0; it < 8 && found != size_t(interior); ++it) {
     const double ratio = std::max<double>(1.0, double(found)) / double(interior);
     a *= std::pow(ratio, 1.0 / dim);
     found = lattice_points(domain, a, offset, gap_of(a), false).size();
   }
-  for (int it = 0; it < 200 && long(found) < interior; ++it) {
+  for (int it = 0; it < 20 && long(found) < interior; ++it) {
     a *= 0.995;
     found = lattice_points(domain, a, offset, gap_of(a), false).size();
   }
-  if (long(found) < interior)
-    throw GeometryError("could not fill the inside of domain " + domain.name() + " with a lattice");
+  if (long(found) < interior) return sample_domain(domain, count, seed);
   const LatticePoints lp = lattice_points(domain, a, offset, gap_of(a), true);
   // Surplus: drop the lattice points nearest to the boundary (the layer the boundary samples fill anyway).
   std::vector<size_t> order(lp.distance.size());
