@@ -29,7 +29,7 @@ void add_options(CLI::App* cmd, JobOptions& job, Outputs& out, int& vertices) {
   cmd->add_option(
          "--domain", job.domain_spec,
          "disk | square | lshape | ball | box, or a file: .poly / .xy (2D polygon), .off / .obj / .stl / .ply / "
-         ".mesh (closed surface)")
+         ".mesh / .msh / .vtu (closed surfaces: one or several volumes, patches from STL solids or physical groups)")
       ->capture_default_str();
   add_feature_options(cmd, job.features);
   cmd->add_option("--size", job.size,
@@ -61,9 +61,9 @@ void add_options(CLI::App* cmd, JobOptions& job, Outputs& out, int& vertices) {
                 "Give the feature curves' vertices protecting weights (CGAL's protecting balls) through the HOT\n"
                 "phase: their chains of mesh edges cannot break, at a cost in outcentred tetrahedra");
   cmd->add_flag("!--no-thin-features", job.thin_features,
-                "Surface domains: no automatic sizing of walls, plates and strips thinner than the target edge (by\n"
-                "default they get their thickness as the size there, down to 0.2 x the target, and the vertex count\n"
-                "grows by what they need: the report's thin_features)");
+                "Surface domains: no automatic sizing of walls and plates thinner than the target edge (by default\n"
+                "they get their thickness as the size there, down to 0.2 x the target, and the vertex count grows by\n"
+                "what they need: the report's thin_features)");
   cmd->add_flag(
       "!--no-refine", job.refine,
       "Keep exactly --vertices vertices. By default (method hot, sampled domains) a vertex is inserted at the\n"

@@ -55,7 +55,7 @@ struct JobOptions {
   bool fix_boundary = false;
   bool protect_features = false;
   bool refine = true;  // sampled domains only: a given start keeps its vertices
-  // Sampled surface domains: walls, plates and strips thinner than the target edge get their local thickness as
+  // Sampled surface domains: walls and plates thinner than the target edge get their local thickness as
   // the size there (Domain::thin_feature_sizes; down to a fifth of the target, growing away from them by
   // kThinGradation), on top of `size`, when they need at least kThinMinGain more vertices; the vertex count grows by
   // what they need (JobResult::thin).
