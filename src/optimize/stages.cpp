@@ -293,17 +293,7 @@ std::vector<double> protecting_weights(const Domain& domain, const Strata& strat
 }
 
 std::vector<std::pair<int, int>> regular_edges(const RestrictedTriangulation& rt) {
-  const int d = rt.mesh.dim, s = d + 1, m = int(rt.full_simplices.size() / size_t(s));
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(size_t(m) * size_t(s * d / 2));
-  for (int t = 0; t < m; ++t) {
-    const int* v = rt.full_simplices.data() + size_t(s * t);
-    for (int a = 0; a < s; ++a)
-      for (int b = a + 1; b < s; ++b) edges.emplace_back(std::min(v[a], v[b]), std::max(v[a], v[b]));
-  }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  return edges;
+  return simplex_edges(rt.full_simplices, rt.mesh.dim + 1);
 }
 
 int keep_vertices_in_own_cells(const RestrictedTriangulation& rt, std::span<const double> x, std::vector<double>& w,

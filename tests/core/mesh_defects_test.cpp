@@ -3,6 +3,10 @@
 // tetrahedral pair likewise; clean grids at any scale report nothing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
+#include <set>
+#include <utility>
 #include <vector>
 
 #include "hot/core/mesh.hpp"
@@ -103,6 +107,41 @@ TEST(MeshDefects, CleanGridsAtEveryScaleHaveNone) {
     m.weights.assign(size_t((n + 1) * (n + 1)), 0.0);
     EXPECT_FALSE(hot::mesh_defects(m).any()) << scale << ": " << hot::mesh_defects(m).describe(2);
   }
+}
+
+// simplex_edges (mesh_edges, the optimiser's regular_edges) against a std::set of every simplex's pairs: sorted,
+// each once, for triangles and tetrahedra over random indices with repeats, unused vertices and a negative index.
+using EdgeList = std::vector<std::pair<int, int>>;
+
+TEST(MeshEdges, SortedAndEachOnceAsASetOfThePairsHasThem) {
+  std::mt19937 rng(11);
+  for (int s : {3, 4}) {
+    for (int n : {1, 7, 200}) {
+      std::vector<int> simplices;
+      std::uniform_int_distribution<int> pick(0, n + 5);  // vertices above n - 1 and below n + 6: some unused
+      for (int t = 0; t < 300; ++t)
+        for (int a = 0; a < s; ++a) simplices.push_back(pick(rng));
+      std::set<std::pair<int, int>> reference;
+      for (size_t t = 0; t < simplices.size(); t += size_t(s))
+        for (int a = 0; a < s; ++a)
+          for (int b = a + 1; b < s; ++b) {
+            const int u = simplices[t + size_t(a)], v = simplices[t + size_t(b)];
+            reference.insert({std::min(u, v), std::max(u, v)});
+          }
+      const EdgeList edges = hot::simplex_edges(simplices, s);
+      EXPECT_EQ(edges, EdgeList(reference.begin(), reference.end())) << s << " " << n;
+      simplices[1] = -1;  // not a mesh's index: still every pair, sorted
+      reference.clear();
+      for (size_t t = 0; t < simplices.size(); t += size_t(s))
+        for (int a = 0; a < s; ++a)
+          for (int b = a + 1; b < s; ++b) {
+            const int u = simplices[t + size_t(a)], v = simplices[t + size_t(b)];
+            reference.insert({std::min(u, v), std::max(u, v)});
+          }
+      EXPECT_EQ(hot::simplex_edges(simplices, s), EdgeList(reference.begin(), reference.end()));
+    }
+  }
+  EXPECT_TRUE(hot::simplex_edges({}, 4).empty());
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include <map>
 #include <string>
 #include <utility>
+#include <span>
 #include <vector>
 
 namespace hot {
@@ -77,6 +78,9 @@ int count_unreferenced_vertices(const Mesh& mesh);
 
 // The edges of the top simplices, each once as (i, j) with i < j, sorted.
 std::vector<std::pair<int, int>> mesh_edges(const Mesh& mesh);
+// The same of any simplices (`vertices_per_simplex` indices each, all >= 0): the edges as (a < b), sorted, each
+// once. A counting sort by the first vertex, then each vertex's few neighbours sorted.
+std::vector<std::pair<int, int>> simplex_edges(std::span<const int> simplices, int vertices_per_simplex);
 
 // The mesh with its vertices renumbered: vertex i of the result is vertex order[i] of `mesh` (order a
 // permutation of 0..n-1). Positions, weights, vertex refs move with their vertex; simplices and boundary

@@ -95,17 +95,45 @@ void validate_mesh(const Mesh& mesh, const std::string& source) {
   if (!problem.empty()) throw GeometryError(source + ": " + problem);
 }
 
-std::vector<std::pair<int, int>> mesh_edges(const Mesh& mesh) {
-  const int s = mesh.dim + 1;
+std::vector<std::pair<int, int>> mesh_edges(const Mesh& mesh) { return simplex_edges(mesh.simplices, mesh.dim + 1); }
+
+std::vector<std::pair<int, int>> simplex_edges(std::span<const int> simplices, int vertices_per_simplex) {
+  const size_t s = size_t(vertices_per_simplex);
   std::vector<std::pair<int, int>> edges;
-  edges.reserve(size_t(mesh.num_simplices()) * size_t(s * (s - 1) / 2));
-  for (int t = 0; t < mesh.num_simplices(); ++t) {
-    const int* v = mesh.simplex(t);
-    for (int a = 0; a < s; ++a)
-      for (int b = a + 1; b < s; ++b) edges.emplace_back(std::min(v[a], v[b]), std::max(v[a], v[b]));
+  if (s < 2 || simplices.empty()) return edges;
+  const auto [lowest, highest] = std::minmax_element(simplices.begin(), simplices.end());
+  if (*lowest < 0) {  // not a mesh's indices (never from hot's own meshes): sorted the plain way
+    for (size_t t = 0; t + s <= simplices.size(); t += s)
+      for (size_t a = 0; a < s; ++a)
+        for (size_t b = a + 1; b < s; ++b)
+          edges.emplace_back(std::min(simplices[t + a], simplices[t + b]),
+                             std::max(simplices[t + a], simplices[t + b]));
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    return edges;
   }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  const int n = *highest + 1;
+  // every edge (a < b) under a: counts, offsets, then the b's
+  std::vector<size_t> start(size_t(n) + 1, 0);
+  for (size_t t = 0; t + s <= simplices.size(); t += s)
+    for (size_t a = 0; a < s; ++a)
+      for (size_t b = a + 1; b < s; ++b) ++start[size_t(std::min(simplices[t + a], simplices[t + b])) + 1];
+  for (size_t i = 0; i < size_t(n); ++i) start[i + 1] += start[i];
+  std::vector<int> other(start[size_t(n)]);
+  std::vector<size_t> fill(start.begin(), start.end() - 1);
+  for (size_t t = 0; t + s <= simplices.size(); t += s)
+    for (size_t a = 0; a < s; ++a)
+      for (size_t b = a + 1; b < s; ++b) {
+        const int u = simplices[t + a], v = simplices[t + b];
+        other[fill[size_t(std::min(u, v))]++] = std::max(u, v);
+      }
+  edges.reserve(other.size() / 2);
+  for (int a = 0; a < n; ++a) {
+    const auto first = other.begin() + long(start[size_t(a)]), last = other.begin() + long(start[size_t(a) + 1]);
+    std::sort(first, last);
+    for (auto it = first; it != last; ++it)
+      if (it == first || *it != *(it - 1)) edges.emplace_back(a, *it);
+  }
   return edges;
 }
 
