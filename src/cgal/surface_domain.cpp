@@ -1041,7 +1041,11 @@ class SurfaceDomain final : public Domain {
       grid.around(x.data(), [&](int j) {
         const auto& q = samples[size_t(j)];
         const double d[3] = {q[0] - x[0], q[1] - x[1], q[2] - x[2]};
-        const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        // cheap refusals first (a sample not behind this one's surface, or certainly farther than the best)
+        if (d[0] * x[3] + d[1] * x[4] + d[2] * x[5] >= 0) return;
+        const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        if (d2 > best * best * (1 + 1e-12)) return;
+        const double len = std::sqrt(d2);
         if (!(len > 1e-9 * h) || len >= best) return;
         const double into = -(d[0] * x[3] + d[1] * x[4] + d[2] * x[5]) / len,
                      out_of = (d[0] * q[3] + d[1] * q[4] + d[2] * q[5]) / len;
