@@ -344,6 +344,9 @@ if(HOT_BUILD_TESTS)
   add_test(NAME IsaObjects.ExportOnlyTheirOwnSymbols COMMAND sh ${CMAKE_SOURCE_DIR}/tests/scripts/isa_symbols.sh ${HOT_ISA_OBJECTS})
   # The house style (.clang-format): every C++ file follows it (scripts/check-format.sh --fix reformats).
   add_test(NAME Style.ClangFormat COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-format.sh)
+  # ... and no function of the library, the applications or the Python module is over 80 lines (tables aside).
+  add_test(NAME Style.FunctionLengths COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/function_lengths.py --limit 80
+                                              ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/apps ${CMAKE_SOURCE_DIR}/python)
 endif()
 
 if(HOT_FUZZ)
