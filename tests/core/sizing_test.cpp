@@ -29,6 +29,7 @@
 
 #include "hot/core/energy.hpp"
 #include "hot/core/error.hpp"
+#include "test_support.hpp"
 #include "hot/core/geometry.hpp"
 #include "hot/core/hot11.hpp"
 #include "hot/core/sizing.hpp"
@@ -42,14 +43,7 @@ double size_at(const hot::SizingField& f, double x, double y, double z = 0) {
   return f.size(p);
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const hot::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using hot_test::error_of;
 
 // ---- the expression parser ----------------------------------------------------------------------------
 

@@ -16,6 +16,7 @@
 
 #include "hot/core/domain.hpp"
 #include "hot/core/error.hpp"
+#include "test_support.hpp"
 #include "hot/io/domain.hpp"
 #include "poly.hpp"
 
@@ -26,49 +27,11 @@ using hot::InputError;
 
 namespace {
 
-// A fresh directory per test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("hot_domain_test_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string write(const std::string& name, const std::string& content) const {
-    const std::string p = (path_ / name).string();
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using hot_test::TempDir;
 
 std::string fixture(const std::string& name) { return std::string(HOT_SOURCE_DIR) + "/tests/data/domains/" + name; }
 
-// Runs f, expects an exception of type E whose message contains every one of `parts`; returns the message.
-template <class E>
-std::string expect_error(const std::function<void()>& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-  } catch (const E& e) {
-    const std::string what = e.what();
-    for (const auto& part : parts) EXPECT_NE(what.find(part), std::string::npos) << "'" << part << "' not in: " << what;
-    return what;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "no exception";
-  return {};
-}
+using hot_test::expect_error;
 
 bool inside(const Domain& d, double x, double y) {
   const double p[2] = {x, y};

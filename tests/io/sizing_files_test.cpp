@@ -15,20 +15,14 @@
 #include <vector>
 
 #include "hot/core/error.hpp"
+#include "test_support.hpp"
 #include "hot/io/sizing.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const hot::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using hot_test::error_of;
 
 // ---- background meshes -------------------------------------------------------------------------------
 
