@@ -34,6 +34,24 @@
 
 namespace hot_test {
 
+// n random points in the unit square / cube (dim x n) with weights uniform in +-weight_scale/2 times the squared
+// spacing (1/n)^(2/dim) (the regularity tests, core and CGAL).
+struct Points {
+  std::vector<double> x, w;
+};
+
+inline Points random_points(int dim, int n, unsigned seed, double weight_scale) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  Points p;
+  p.x.resize(size_t(dim * n));
+  for (double& v : p.x) v = u(rng);
+  p.w.resize(size_t(n));
+  const double h2 = std::pow(1.0 / n, 2.0 / dim);
+  for (double& v : p.w) v = weight_scale * h2 * (u(rng) - 0.5);
+  return p;
+}
+
 using Vec = Eigen::VectorXd;
 using Mat = Eigen::MatrixXd;
 

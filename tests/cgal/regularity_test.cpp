@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "simplex_set.hpp"
+#include "test_meshes.hpp"
 
 #include <algorithm>
 #include <array>
@@ -19,21 +20,8 @@ namespace {
 
 using hot::test::simplex_set;
 
-struct Points {
-  std::vector<double> x, w;
-};
-
-Points random_points(int dim, int n, unsigned seed, double weight_scale) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  Points p;
-  p.x.resize(size_t(dim * n));
-  for (double& v : p.x) v = u(rng);
-  p.w.resize(size_t(n));
-  const double h2 = std::pow(1.0 / n, 2.0 / dim);
-  for (double& v : p.w) v = weight_scale * h2 * (u(rng) - 0.5);
-  return p;
-}
+using hot_test::Points;
+using hot_test::random_points;
 
 hot::RegularityCheck check(int dim, const std::vector<double>& x, const std::vector<double>& w,
                            const hot::RegularTriangulation& rt) {

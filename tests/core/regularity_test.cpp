@@ -14,21 +14,8 @@
 
 namespace {
 
-struct Points {
-  std::vector<double> x, w;
-};
-
-Points random_points(int dim, int n, unsigned seed, double weight_scale) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  Points p;
-  p.x.resize(size_t(dim * n));
-  for (double& v : p.x) v = u(rng);
-  p.w.resize(size_t(n));
-  const double h2 = std::pow(1.0 / n, 2.0 / dim);
-  for (double& v : p.w) v = weight_scale * h2 * (u(rng) - 0.5);
-  return p;
-}
+using hot_test::Points;
+using hot_test::random_points;
 
 // A triangulation and the neighbours of its simplices (-1 on the hull), as hot::regular_triangulation returns
 // them.
