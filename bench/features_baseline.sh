@@ -21,6 +21,7 @@ data=${DATA:-data/external/data/meshes}
 out_dir=${OUT_DIR:-$build/features_baseline}
 hot=${HOT:-$build/hot}
 py=python3
+here_bench=$(cd "$(dirname "$0")" && pwd)  # bench/: size_search.py
 [ -x /usr/bin/python3 ] && py=/usr/bin/python3
 [ -x "$build/hot_mesh3" ] || cmake --build "$build" --target hot_mesh3 -j1 >/dev/null
 mkdir -p "$out_dir"
@@ -30,37 +31,12 @@ trap 'rm -rf "$tmp"' EXIT
 json() { "$py" -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
 
 # The bounding-box diagonal of an OFF file (the first size tried is a fifteenth of it).
-off_diagonal() {
-  "$py" - "$1" <<'EOF'
-import sys
-tok = []
-for line in open(sys.argv[1]):
-    line = line.split('#')[0].split()
-    tok += line
-    if len(tok) > 4 and len(tok) >= 4 + 3 * int(tok[1]): break
-assert tok[0].endswith('OFF'), sys.argv[1] + ': not an OFF file'
-nv = int(tok[1])
-xs = [[float(tok[4 + 3 * i + k]) for i in range(nv)] for k in range(3)]
-print(sum((max(x) - min(x)) ** 2 for x in xs) ** 0.5)
-EOF
-}
+off_diagonal() { "$py" "$here_bench/size_search.py" diagonal "$1"; }
 
 # The next size: bisection in log(size) between the sizes known to give too many (lo) and too few (hi)
 # vertices, at the log-log secant point when it falls in the middle 80% of the bracket; outside a bracket,
 # the power law vertices ~ size^-3.
-next_size() {  # size n lo n_lo hi n_hi target
-  "$py" - "$@" <<'EOF'
-import math, sys
-s, n, lo, nlo, hi, nhi, t = map(float, sys.argv[1:])
-if lo > 0 and hi > 0:
-    a, b = math.log(lo), math.log(hi)
-    x = a + (math.log(t) - math.log(nlo)) * (b - a) / (math.log(nhi) - math.log(nlo)) if nhi != nlo else (a + b) / 2
-    x = min(max(x, a + 0.1 * (b - a)), a + 0.9 * (b - a))
-    print('%.6g' % math.exp(x))
-else:
-    print('%.6g' % (s * min(max((n / t) ** (1 / 3), 0.5), 2.0)))
-EOF
-}
+next_size() { "$py" "$here_bench/size_search.py" next "$@"; }  # size n lo n_lo hi n_hi target
 
 longest_edge() {
   "$py" - "$1" <<'EOF'

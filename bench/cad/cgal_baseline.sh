@@ -36,6 +36,7 @@ out_dir=${OUT_DIR:-$build/cad_baseline}
 ratio=${EDGE_RATIO:-1}
 seed=${SEED:-1}
 py=python3
+here_bench=$(cd "$(dirname "$0")/.." && pwd)  # bench/: size_search.py
 [ -x /usr/bin/python3 ] && py=/usr/bin/python3
 [ -x "$mesh3" ] || cmake --build "$build" --target hot_mesh3 -j1 >/dev/null
 mkdir -p "$out_dir"
@@ -45,41 +46,12 @@ trap 'rm -rf "$tmp"' EXIT
 json() { "$py" -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
 
 # The bounding-box diagonal of an OFF file, or of all the patches of a .complex list.
-diagonal() {
-  "$py" - "$1" <<'EOF'
-import os, sys
-def points(path):
-    tok = []
-    for line in open(path):
-        tok += line.split('#')[0].split()
-        if len(tok) > 4 and len(tok) >= 4 + 3 * int(tok[1]): break
-    assert tok[0].endswith('OFF'), path + ': not an OFF file'
-    return [[float(tok[4 + 3 * i + k]) for k in range(3)] for i in range(int(tok[1]))]
-f = sys.argv[1]
-files = [f]
-if f.endswith('.complex'):
-    files = [os.path.join(os.path.dirname(f), l.split('#')[0].split()[0]) for l in open(f) if l.split('#')[0].split()]
-p = [q for g in files for q in points(g)]
-print(sum((max(q[k] for q in p) - min(q[k] for q in p)) ** 2 for k in range(3)) ** 0.5)
-EOF
-}
+diagonal() { "$py" "$here_bench/size_search.py" diagonal "$1"; }
 
 # The next size (as bench/features_baseline.sh): bisection in log(size) between the sizes known to give too
 # many (lo) and too few (hi) vertices, at the log-log secant point when it falls in the middle 80% of the
 # bracket; outside a bracket, the power law vertices ~ size^-3.
-next_size() {  # size n lo n_lo hi n_hi target
-  "$py" - "$@" <<'EOF'
-import math, sys
-s, n, lo, nlo, hi, nhi, t = map(float, sys.argv[1:])
-if lo > 0 and hi > 0:
-    a, b = math.log(lo), math.log(hi)
-    x = a + (math.log(t) - math.log(nlo)) * (b - a) / (math.log(nhi) - math.log(nlo)) if nhi != nlo else (a + b) / 2
-    x = min(max(x, a + 0.1 * (b - a)), a + 0.9 * (b - a))
-    print('%.6g' % math.exp(x))
-else:
-    print('%.6g' % (s * min(max((n / t) ** (1 / 3), 0.5), 2.0)))
-EOF
-}
+next_size() { "$py" "$here_bench/size_search.py" next "$@"; }  # size n lo n_lo hi n_hi target
 
 printf "%-16s %9s %8s %8s %9s %8s %8s\n" surface size vertices tets polylines cpu_s odt_s   # vertices*: not within 3%
 status=0
