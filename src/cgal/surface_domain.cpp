@@ -455,7 +455,7 @@ class SurfaceDomain final : public Domain {
   bool contains(const double* x) const override {
     for (int i = 0; i < 3; ++i)
       if (!(x[i] >= lo_[size_t(i)] - tol_ && x[i] <= hi_[size_t(i)] + tol_)) return false;
-    const int side = grid_.side(x);  // away from the surface: the region's answer
+    const int side = grid_.side_near(x);  // the region's answer, or the nearby triangles'
     if (side >= 0) return side == 1;
     return exactly_contains(x);
   }
@@ -788,7 +788,7 @@ class SurfaceDomain final : public Domain {
     tris.reserve((tris_.size() + interfaces_.size()) * 3);
     for (const Tri& t : tris_) tris.insert(tris.end(), t.begin(), t.end());
     for (const Tri& t : interfaces_) tris.insert(tris.end(), t.begin(), t.end());  // their distances too
-    grid_ = detail::SurfaceGrid(pts, tris, lo_.data(), hi_.data(), tol_, kGridCells,
+    grid_ = detail::SurfaceGrid(pts, tris, int(tris_.size()), lo_.data(), hi_.data(), tol_, kGridCells,
                                 [this](const double* x) { return exactly_contains(x); });
   }
 

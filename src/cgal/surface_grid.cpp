@@ -15,9 +15,10 @@ namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 }  // namespace
 
-SurfaceGrid::SurfaceGrid(const std::vector<double>& points, const std::vector<int>& triangles, const double* lo,
-                         const double* hi, double tolerance, long max_cells,
-                         const std::function<bool(const double*)>& inside) {
+SurfaceGrid::SurfaceGrid(const std::vector<double>& points, const std::vector<int>& triangles, int bounding,
+                         const double* lo, const double* hi, double tolerance, long max_cells,
+                         const std::function<bool(const double*)>& inside)
+    : tolerance_(tolerance) {
   // cubic cells over the box grown by a few tolerances, about max_cells of them (at least one per axis)
   const double margin = 4 * tolerance;
   double ext[3], largest = 0;
@@ -30,7 +31,7 @@ SurfaceGrid::SurfaceGrid(const std::vector<double>& points, const std::vector<in
   cell_ = std::max(std::cbrt(ext[0] * ext[1] * ext[2] / double(max_cells)), largest / 1024);
   for (int c = 0; c < 3; ++c) n_[c] = std::max(1L, long(std::ceil(ext[c] / cell_)));
   state_.assign(size_t(n_[0] * n_[1] * n_[2]), unknown);
-  mark_surface(points, triangles, 2 * tolerance);
+  mark_surface(points, triangles, bounding, 2 * tolerance);
   classify_regions(inside);
   distances_to_surface();
 }
@@ -63,12 +64,18 @@ double SurfaceGrid::distance_lower_bound(const double* x) const {
 
 // Surface cells: those that a triangle, grown by `grow`, touches (CGAL's exact triangle-box test on the cell grown
 // by `grow`). Per triangle, only the cells of its bounding box near its plane are tested: along the axis of the
-// plane's largest normal component, the range of the plane over each column of cells.
-void SurfaceGrid::mark_surface(const std::vector<double>& points, const std::vector<int>& triangles, double grow) {
+// plane's largest normal component, the range of the plane over each column of cells. The bounding triangles
+// are listed in every cell they touch.
+void SurfaceGrid::mark_surface(const std::vector<double>& points, const std::vector<int>& triangles, int bounding,
+                               double grow) {
+  std::vector<std::pair<long, int>> touches;  // (cell, bounding triangle)
   for (size_t t = 0; t + 3 <= triangles.size(); t += 3) {
+    const bool listed = long(t / 3) < long(bounding);
     std::array<std::array<double, 3>, 3> v;
     for (int a = 0; a < 3; ++a)
       for (int c = 0; c < 3; ++c) v[size_t(a)][size_t(c)] = points[size_t(triangles[t + size_t(a)]) * 3 + size_t(c)];
+    if (listed)
+      for (int a = 0; a < 3; ++a) points_.insert(points_.end(), v[size_t(a)].begin(), v[size_t(a)].end());
     const K::Triangle_3 tri(K::Point_3(v[0][0], v[0][1], v[0][2]), K::Point_3(v[1][0], v[1][1], v[1][2]),
                             K::Point_3(v[2][0], v[2][1], v[2][2]));
     long i0[3], i1[3];
@@ -108,15 +115,89 @@ void SurfaceGrid::mark_surface(const std::vector<double>& points, const std::vec
           long idx[3];
           idx[u] = iu, idx[w] = iw, idx[k] = ik;
           const size_t cell = size_t((idx[2] * n_[1] + idx[1]) * n_[0] + idx[0]);
-          if (state_[cell] == surface) continue;
+          if (state_[cell] == surface && !listed) continue;
           const CGAL::Bbox_3 box(lo_[0] + double(idx[0]) * cell_ - grow, lo_[1] + double(idx[1]) * cell_ - grow,
                                  lo_[2] + double(idx[2]) * cell_ - grow, lo_[0] + double(idx[0] + 1) * cell_ + grow,
                                  lo_[1] + double(idx[1] + 1) * cell_ + grow,
                                  lo_[2] + double(idx[2] + 1) * cell_ + grow);
-          if (CGAL::do_intersect(tri, box)) state_[cell] = surface, ++surface_cells_;
+          if (!CGAL::do_intersect(tri, box)) continue;
+          if (state_[cell] != surface) state_[cell] = surface, ++surface_cells_;
+          if (listed) touches.emplace_back(long(cell), int(t / 3));
         }
       }
   }
+  std::sort(touches.begin(), touches.end());
+  list_start_.assign(state_.size() + 1, 0);
+  for (const auto& [cell, tri] : touches) ++list_start_[size_t(cell) + 1];
+  for (size_t c = 0; c < state_.size(); ++c) list_start_[c + 1] += list_start_[c];
+  list_.resize(touches.size());
+  for (size_t i = 0; i < touches.size(); ++i) list_[i] = touches[i].second;
+}
+
+int SurfaceGrid::side_near(const double* x) const {
+  const long k = cell_of(x);
+  if (k < 0) return -1;
+  const std::uint8_t s = state_[size_t(k)];
+  if (s == inside || s == outside) return s == inside ? 1 : 0;
+  // within the tolerance (a box) of a bounding triangle: inside, as the exact query counts it; such a triangle
+  // touches this cell grown by twice the tolerance, so it is listed here
+  const K::Iso_cuboid_3 box(x[0] - tolerance_, x[1] - tolerance_, x[2] - tolerance_, x[0] + tolerance_,
+                            x[1] + tolerance_, x[2] + tolerance_);
+  for (long i = list_start_[size_t(k)]; i < list_start_[size_t(k) + 1]; ++i) {
+    const double* v = points_.data() + size_t(list_[size_t(i)]) * 9;
+    // the box misses the triangle's plane (with room for round-off): no exact test needed
+    const double e1[3] = {v[3] - v[0], v[4] - v[1], v[5] - v[2]}, e2[3] = {v[6] - v[0], v[7] - v[1], v[8] - v[2]};
+    const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    const double r[3] = {x[0] - v[0], x[1] - v[1], x[2] - v[2]};
+    const double n1 = std::abs(n[0]) + std::abs(n[1]) + std::abs(n[2]);
+    const double r1 = std::abs(r[0]) + std::abs(r[1]) + std::abs(r[2]);
+    if (std::abs(n[0] * r[0] + n[1] * r[1] + n[2] * r[2]) > 2 * tolerance_ * n1 + 1e-9 * n1 * (r1 + tolerance_))
+      continue;
+    if (CGAL::do_intersect(
+            K::Triangle_3(K::Point_3(v[0], v[1], v[2]), K::Point_3(v[3], v[4], v[5]), K::Point_3(v[6], v[7], v[8])),
+            box))
+      return 1;
+  }
+  return crossings_parity(x, k);
+}
+
+// Along +x from x to the centre (in x) of the first cell that is not a surface cell: that cell's side, flipped by
+// every bounding triangle the segment crosses (all listed in the cells it runs through); -1 when a crossing is
+// degenerate (the segment through a triangle's edge or vertex, or in its plane) or no such cell is in the row.
+int SurfaceGrid::crossings_parity(const double* x, long cell) const {
+  const long row_end = (cell / n_[0] + 1) * n_[0];
+  long far = cell + 1;
+  while (far < row_end && state_[size_t(far)] == surface) ++far;
+  if (far >= row_end) return -1;
+  const double yx = lo_[0] + (double(far % n_[0]) + 0.5) * cell_;
+  const K::Point_3 p(x[0], x[1], x[2]), q(yx, x[1], x[2]);
+  const double y[3] = {yx, x[1], x[2]};
+  if (cell_of(y) != far) return -1;
+  std::vector<int> seen;
+  for (long c = cell; c < far; ++c)
+    seen.insert(seen.end(), list_.begin() + list_start_[size_t(c)], list_.begin() + list_start_[size_t(c) + 1]);
+  std::sort(seen.begin(), seen.end());
+  seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+  bool flip = false;
+  for (const int t : seen) {
+    const double* v = points_.data() + size_t(t) * 9;
+    const K::Point_3 a(v[0], v[1], v[2]), b(v[3], v[4], v[5]), c(v[6], v[7], v[8]);
+    const CGAL::Orientation op = CGAL::orientation(a, b, c, p), oq = CGAL::orientation(a, b, c, q);
+    if (op == CGAL::COPLANAR || oq == CGAL::COPLANAR) return -1;  // an end point in the triangle's plane
+    if (op == oq) continue;                                       // both on one side
+    const CGAL::Orientation e0 = CGAL::orientation(p, q, a, b), e1 = CGAL::orientation(p, q, b, c),
+                            e2 = CGAL::orientation(p, q, c, a);
+    if (e0 == CGAL::COPLANAR || e1 == CGAL::COPLANAR || e2 == CGAL::COPLANAR) {
+      // through an edge or a vertex, unless the line clearly misses the triangle
+      if ((e0 == CGAL::POSITIVE || e1 == CGAL::POSITIVE || e2 == CGAL::POSITIVE) &&
+          (e0 == CGAL::NEGATIVE || e1 == CGAL::NEGATIVE || e2 == CGAL::NEGATIVE))
+        continue;
+      return -1;
+    }
+    if (e0 == e1 && e1 == e2) flip = !flip;
+  }
+  const int far_side = state_[size_t(far)] == inside ? 1 : 0;
+  return flip ? 1 - far_side : far_side;
 }
 
 // The connected regions of the other cells (face-adjacent cells that the surface does not touch: no surface

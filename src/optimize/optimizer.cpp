@@ -223,6 +223,11 @@ class Pipeline {
         break;
     }
     if (interrupted_) result_.stop = StopReason::interrupted;
+    // The mesh handed out is the exact restriction of the regular triangulation of the final vertices.
+    if (!s_.mesh.rt.exact) {
+      s_.mesh.build(s_.domain, s_.vertices.x, s_.vertices.w);
+      s_.reevaluate();
+    }
     result_.final_energy = s_.current.energy;
     result_.rebuilds = s_.mesh.rebuilds;
     result_.kept = s_.mesh.kept;

@@ -54,19 +54,30 @@ struct OnBoundary {
   }
 };
 
+constexpr double kFlat = 1e-8;  // |signed volume| below kFlat (longest edge)^d: a flat simplex
+
+double longest_edge(int d, const double* pts) {
+  double longest = 0;
+  for (int a = 0; a <= d; ++a)
+    for (int b = a + 1; b <= d; ++b) {
+      double l2 = 0;
+      for (int c = 0; c < d; ++c) l2 += (pts[a * d + c] - pts[b * d + c]) * (pts[a * d + c] - pts[b * d + c]);
+      longest = std::max(longest, std::sqrt(l2));
+    }
+  return longest;
+}
+
+bool is_flat(int d, const double* pts) {
+  return std::abs(signed_volume(d, pts)) < kFlat * std::pow(longest_edge(d, pts), d);
+}
+
 // Whether a simplex (its d + 1 points, pts; vertices v) is spanned by boundary points only and flat, or a cap
 // against the boundary: then it is not part of the domain's mesh.
 bool flat_against_boundary(const Domain& domain, const double* pts, const int* v, OnBoundary& on_boundary) {
   const int d = domain.dim(), s = d + 1;
   // Flat simplices spanned by boundary points only (points projected onto a planar part of the boundary are
   // exactly coplanar) are not part of the domain's mesh.
-  double longest = 0;
-  for (int a = 0; a < s; ++a)
-    for (int b = a + 1; b < s; ++b) {
-      double l2 = 0;
-      for (int c = 0; c < d; ++c) l2 += (pts[a * d + c] - pts[b * d + c]) * (pts[a * d + c] - pts[b * d + c]);
-      longest = std::max(longest, std::sqrt(l2));
-    }
+  const double longest = longest_edge(d, pts);
   // Tetrahedra spanned by boundary points only that are nearly flat ("caps" of a curved boundary whose four
   // vertices went co-circular: the HOT energy does not see them, measured down to 0.0 degrees at 80K
   // vertices on the ball; and caps across the convex bends of a surface below the feature angle, where
@@ -75,7 +86,7 @@ bool flat_against_boundary(const Domain& domain, const double* pts, const int* v
   // fandisk.off, 2,000 vertices, seeds 1-4 (docs/design.md "Sharp features"): with 1 degree 1,268-3,247 and
   // 975-1,065 outcentred tetrahedra, 10 degrees 154-404 and 214-798, volumes 0.1% smaller; the ball, the
   // box and cube.off have no cap between 1 and 10 degrees (bitwise the same meshes).
-  const bool flat = std::abs(signed_volume(d, pts)) < 1e-8 * std::pow(longest, d);
+  const bool flat = std::abs(signed_volume(d, pts)) < kFlat * std::pow(longest, d);
   bool cap = false;
   if (!flat && d == 3 && std::abs(signed_volume(d, pts)) < 1e-2 * std::pow(longest, d)) {
     const std::array<double, 6> angles = tet_dihedral_angles(pts);
@@ -130,6 +141,7 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
   const int n = out.mesh.num_vertices(), m = int(out.full_simplices.size() / size_t(s));
   const std::vector<double>& pos = out.mesh.positions;
   out.kept.assign(size_t(m), -1);
+  out.inside.assign(size_t(m), 0);
   const bool convex = domain.is_convex();
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
@@ -148,6 +160,7 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
     if (keep) {
       double pts[12];
       for (int a = 0; a < s; ++a) std::copy_n(pos.data() + size_t(v[a]) * size_t(d), d, pts + a * d);
+      out.inside[size_t(t)] = !is_flat(d, pts);
       if (flat_against_boundary(domain, pts, v, on_boundary)) keep = false;
       // Any other simplex that is degenerate by the one test of predicates.hpp (|det| <= 1e-14 l^d: no
       // circumcentre, no energy, no dual volume) is dropped too, and counted: near-coplanar points that the
@@ -162,6 +175,37 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
     if (keep) out.kept[size_t(t)] = kept++;
   }
   take_kept_simplices(out, kept);
+}
+
+// The simplices of the full triangulation with mask[t] set, and their neighbours among them (-1 elsewhere).
+std::pair<std::vector<int>, std::vector<int>> sub_complex(const RestrictedTriangulation& rt,
+                                                          const std::vector<char>& mask) {
+  const int s = rt.mesh.dim + 1, m = int(mask.size());
+  std::vector<int> index(size_t(m), -1), simplices, neighbors;
+  int k = 0;
+  for (int t = 0; t < m; ++t)
+    if (mask[size_t(t)]) index[size_t(t)] = k++;
+  simplices.reserve(size_t(k) * size_t(s));
+  neighbors.reserve(size_t(k) * size_t(s));
+  for (int t = 0; t < m; ++t) {
+    if (!mask[size_t(t)]) continue;
+    for (int a = 0; a < s; ++a) {
+      simplices.push_back(rt.full_simplices[size_t(s * t + a)]);
+      const int nb = rt.full_neighbors[size_t(s * t + a)];
+      neighbors.push_back(nb < 0 ? -1 : index[size_t(nb)]);
+    }
+  }
+  return {std::move(simplices), std::move(neighbors)};
+}
+
+// Whether the inside simplices of `moved` (rt's full connectivity at new positions / weights) may stand for
+// the regular triangulation there: no simplex entered the inside (the outside simplices are stale), and they
+// are locally regular among themselves.
+bool locally_regular_inside(const RestrictedTriangulation& rt, const RestrictedTriangulation& moved) {
+  for (size_t t = 0; t < rt.inside.size(); ++t)
+    if (moved.inside[t] && !rt.inside[t]) return false;
+  const auto [simplices, neighbors] = sub_complex(moved, moved.inside);
+  return check_locally_regular(moved.mesh.dim, moved.mesh.positions, moved.mesh.weights, simplices, neighbors).regular;
 }
 
 }  // namespace
@@ -183,21 +227,33 @@ ConnectivityUpdate update_restricted_triangulation(const Domain& domain, Restric
                                                    std::span<const double> positions, std::span<const double> weights) {
   ConnectivityUpdate out;
   if (std::ranges::equal(positions, rt.mesh.positions) && std::ranges::equal(weights, rt.mesh.weights)) return out;
-  const RegularityCheck check =
-      check_regular_triangulation(domain.dim(), positions, weights, rt.full_simplices, rt.full_neighbors);
-  if (!check.regular) {
-    const RestrictedTriangulation old = std::move(rt);
-    rt = restricted_regular_triangulation(domain, positions, weights);
-    out.rebuilt = true;
-    out.changed = rt.mesh.simplices != old.mesh.simplices || rt.neighbors != old.neighbors;
+  const bool exact =
+      rt.exact &&
+      check_regular_triangulation(domain.dim(), positions, weights, rt.full_simplices, rt.full_neighbors).regular;
+  if (exact) {  // the same full connectivity: the restriction changed exactly when the set of kept simplices did
+    const std::vector<int> kept = rt.kept;
+    rt.mesh.positions.assign(positions.begin(), positions.end());
+    rt.mesh.weights.assign(weights.begin(), weights.end());
+    restrict_to_domain(domain, rt);
+    out.changed = rt.kept != kept;
     return out;
   }
-  // Same full connectivity: the restriction changed exactly when the set of kept simplices did.
-  const std::vector<int> kept = rt.kept;
-  rt.mesh.positions.assign(positions.begin(), positions.end());
-  rt.mesh.weights.assign(weights.begin(), weights.end());
-  restrict_to_domain(domain, rt);
-  out.changed = rt.kept != kept;
+  if (!domain.is_convex()) {  // the simplices inside the domain alone, while they are locally regular
+    RestrictedTriangulation moved = rt;
+    moved.mesh.positions.assign(positions.begin(), positions.end());
+    moved.mesh.weights.assign(weights.begin(), weights.end());
+    restrict_to_domain(domain, moved);
+    if (locally_regular_inside(rt, moved)) {
+      out.changed = moved.kept != rt.kept;
+      rt = std::move(moved);
+      rt.exact = false;
+      return out;
+    }
+  }
+  const RestrictedTriangulation old = std::move(rt);
+  rt = restricted_regular_triangulation(domain, positions, weights);
+  out.rebuilt = true;
+  out.changed = rt.mesh.simplices != old.mesh.simplices || rt.neighbors != old.neighbors;
   return out;
 }
 

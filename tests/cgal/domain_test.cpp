@@ -575,6 +575,94 @@ TEST(SurfaceDomain, CavityByEvenOdd) {
   EXPECT_FALSE(inside3(*two, 1.5, 0.5, 0.5));
 }
 
+// The winding number of a closed triangle soup about p (Van Oosterom & Strackee's solid angles): 1 inside a
+// closed outward surface, 0 outside (2 inside two nested ones); an independent inside test, without rays or a
+// grid.
+double winding_number(const Soup& s, const double* p) {
+  double sum = 0;
+  for (const auto& t : s.f) {
+    double a[3], b[3], c[3];
+    for (int k = 0; k < 3; ++k)
+      a[k] = s.v[size_t(t[0])][size_t(k)] - p[k], b[k] = s.v[size_t(t[1])][size_t(k)] - p[k],
+      c[k] = s.v[size_t(t[2])][size_t(k)] - p[k];
+    const auto dot = [](const double* u, const double* v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; };
+    const double la = std::sqrt(dot(a, a)), lb = std::sqrt(dot(b, b)), lc = std::sqrt(dot(c, c));
+    const double det =
+        a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
+    sum += 2 * std::atan2(det, la * lb * lc + dot(a, b) * lc + dot(b, c) * la + dot(c, a) * lb);
+  }
+  return sum / (4 * std::numbers::pi);
+}
+
+// An oblique rotation, so that no face of a box is parallel to the domain's grid.
+Soup rotated(Soup s) {
+  const double a = 0.37, b = 0.91, c = 1.23;
+  const double R[3][3] = {
+      {std::cos(a) * std::cos(b), std::cos(a) * std::sin(b) * std::sin(c) - std::sin(a) * std::cos(c),
+       std::cos(a) * std::sin(b) * std::cos(c) + std::sin(a) * std::sin(c)},
+      {std::sin(a) * std::cos(b), std::sin(a) * std::sin(b) * std::sin(c) + std::cos(a) * std::cos(c),
+       std::sin(a) * std::sin(b) * std::cos(c) - std::cos(a) * std::sin(c)},
+      {-std::sin(b), std::cos(b) * std::sin(c), std::cos(b) * std::cos(c)}};
+  for (auto& v : s.v) {
+    const std::array<double, 3> p = v;
+    for (int i = 0; i < 3; ++i) v[size_t(i)] = R[i][0] * p[0] + R[i][1] * p[1] + R[i][2] * p[2];
+  }
+  return s;
+}
+
+// contains() near the surface (where the grid's surface cells answer from the triangles near the point, or the
+// exact ray query) agrees with the winding number: points on random triangles, pushed off by 1e-7 to 3e-2 of
+// the diagonal, in and out. The soups: a rotated shell (cube with a cubic cavity), two rotated touching boxes
+// (the shared face an interface inside the domain), and CGAL's elephant when the demo data is there.
+TEST(SurfaceDomain, ContainsAgreesWithTheWindingNumberNearTheSurface) {
+  std::vector<std::pair<std::string, Soup>> soups = {
+      {"shell", rotated(merge(cube(-2, 2), cube(-1, 1)))},
+      {"touching", rotated(merge(box(0, 1, 0, 1, 0, 1), box(1, 3, 0, 1, 0, 1)))}};
+  const std::string elephant = HOT_SOURCE_DIR "/data/external/data/meshes/elephant.off";
+  if (fs::exists(elephant)) {  // a plain triangle OFF
+    std::ifstream in(elephant);
+    std::string magic;
+    size_t nv = 0, nf = 0, ne = 0;
+    in >> magic >> nv >> nf >> ne;
+    Soup s;
+    s.v.resize(nv);
+    for (auto& p : s.v) in >> p[0] >> p[1] >> p[2];
+    for (size_t i = 0, k = 0; i < nf && in >> k; ++i)
+      s.f.push_back({}), in >> s.f.back()[0] >> s.f.back()[1] >> s.f.back()[2];
+    if (in) soups.emplace_back("elephant", s);
+  }
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (const auto& [name, soup] : soups) {
+    const auto d = hot::make_surface_domain(to_mesh(soup), name);
+    double lo[3], hi[3];
+    d->bounding_box(lo, hi);
+    const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                  (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    int wrong = 0, in = 0;
+    const int count = 20000;
+    for (int k = 0; k < count; ++k) {
+      const auto& t = soup.f[size_t(rng() % soup.f.size())];
+      double r = u(rng), q = u(rng);
+      if (r + q > 1) r = 1 - r, q = 1 - q;
+      double dir[3] = {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
+      const double len = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+      const double off = diag * std::pow(10.0, -7 + 5.5 * u(rng));
+      double p[3];
+      for (int c = 0; c < 3; ++c)
+        p[c] = soup.v[size_t(t[0])][size_t(c)] +
+               r * (soup.v[size_t(t[1])][size_t(c)] - soup.v[size_t(t[0])][size_t(c)]) +
+               q * (soup.v[size_t(t[2])][size_t(c)] - soup.v[size_t(t[0])][size_t(c)]) + off * dir[c] / len;
+      const bool expected = std::lround(winding_number(soup, p)) % 2 != 0;  // even-odd, as the domain nests
+      in += expected;
+      if (d->contains(p) != expected) ++wrong;
+    }
+    EXPECT_EQ(wrong, 0) << name << ": " << wrong << " of " << count << " points";
+    EXPECT_GT(in, count / 5) << name;  // both sides are tested
+    EXPECT_LT(in, count * 4 / 5) << name;
+  }
+}
+
 TEST(SurfaceDomain, Errors) {
   TempDir dir;
   Soup open = cube();

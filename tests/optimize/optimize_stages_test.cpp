@@ -14,6 +14,7 @@
 #include "hot/core/geometry.hpp"
 #include "hot/core/mesh.hpp"
 #include "hot/core/predicates.hpp"
+#include "hot/core/regularity.hpp"
 #include "hot/optimize/optimize.hpp"
 #include "hot/optimize/stages.hpp"
 #include "hot/core/stats.hpp"
@@ -61,6 +62,68 @@ TEST(ConnectivityStage, KeptWhenCertifiedAndEqualToAFreshBuild) {
     EXPECT_TRUE(update_restricted_triangulation(*f.domain, rt, x, f.w).rebuilt) << name;
     EXPECT_EQ(simplex_set(rt.mesh), simplex_set(restricted_regular_triangulation(*f.domain, x, f.w).mesh)) << name;
   }
+}
+
+// A cube [-2, 2]^3 with a cubic cavity [-1, 1]^3, turned obliquely: a non-convex surface domain with planar faces
+// (whose coplanar boundary points make flat simplices outside the domain: the full triangulation is never
+// certified there).
+std::unique_ptr<Domain> shell_domain() {
+  Mesh m;
+  m.dim = 2;
+  m.ambient_dim = 3;
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  const double a = 0.37, b = 0.91;
+  for (const double r : {2.0, 1.0}) {
+    const int base = int(m.positions.size() / 3);
+    for (int i = 0; i < 8; ++i) {
+      const double p[3] = {i & 1 ? r : -r, i & 2 ? r : -r, i & 4 ? r : -r};
+      const double q[3] = {std::cos(a) * p[0] - std::sin(a) * p[1], std::sin(a) * p[0] + std::cos(a) * p[1], p[2]};
+      m.positions.insert(m.positions.end(),
+                         {q[0], std::cos(b) * q[1] - std::sin(b) * q[2], std::sin(b) * q[1] + std::cos(b) * q[2]});
+    }
+    for (const auto& f : quads)
+      m.simplices.insert(m.simplices.end(),
+                         {base + f[0], base + f[1], base + f[2], base + f[0], base + f[2], base + f[3]});
+  }
+  m.weights.assign(16, 0.0);
+  return make_surface_domain(m, "shell");
+}
+
+// On a non-convex domain a small move keeps the restricted simplices (locally regular among themselves), and
+// they are those of a fresh build; a large move rebuilds; and what optimize_mesh hands out is the restriction
+// of the regular triangulation of its final vertices.
+TEST(ConnectivityStage, KeptLocallyOnANonConvexDomainAndEqualToAFreshBuild) {
+  const auto domain = shell_domain();
+  ASSERT_FALSE(domain->is_convex());
+  const std::vector<double> x0 = sample_domain(*domain, 600, 3);
+  const std::vector<double> w(x0.size() / 3, 0.0);
+  RestrictedTriangulation rt = restricted_regular_triangulation(*domain, x0, w);
+  EXPECT_FALSE(check_regular_triangulation(3, x0, w, rt.full_simplices, rt.full_neighbors).regular);
+  // tiny changes of the weights, and of the interior vertices' positions (boundary vertices stay on their
+  // planes, as the optimiser's reprojection keeps them)
+  std::vector<double> x = x0, w1 = w;
+  for (size_t i = 0; i < w1.size(); ++i) {
+    w1[i] = 1e-9 * std::sin(double(i));
+    if (domain->boundary_distance_lower_bound(&x[3 * i]) > 0.01)
+      for (int c = 0; c < 3; ++c) x[3 * i + size_t(c)] += 1e-7 * std::cos(double(3 * i + size_t(c)));
+  }
+  EXPECT_FALSE(update_restricted_triangulation(*domain, rt, x, w1).rebuilt);
+  EXPECT_FALSE(rt.exact);
+  EXPECT_EQ(simplex_set(rt.mesh), simplex_set(restricted_regular_triangulation(*domain, x, w1).mesh));
+  EXPECT_EQ(rt.mesh.positions, x);
+  for (size_t i = 0; i < x.size(); ++i) x[i] = x0[i] + 0.1 * std::sin(3.0 * double(i));
+  EXPECT_TRUE(update_restricted_triangulation(*domain, rt, x, w).rebuilt);
+  EXPECT_TRUE(rt.exact);
+  EXPECT_EQ(simplex_set(rt.mesh), simplex_set(restricted_regular_triangulation(*domain, x, w).mesh));
+
+  OptimizeOptions o;
+  o.iterations = 6;
+  o.init_iterations = 4;
+  o.refine = false;
+  const OptimizeResult r = optimize_mesh(*domain, x0, {}, o);
+  EXPECT_GT(r.kept, 0);
+  EXPECT_EQ(simplex_set(r.mesh),
+            simplex_set(restricted_regular_triangulation(*domain, r.mesh.positions, r.mesh.weights).mesh));
 }
 
 TEST(ReprojectionStage, MovesOutsideVerticesOntoTheBoundaryAndLeavesBoundaryVerticesAlone) {

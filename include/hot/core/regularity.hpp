@@ -35,4 +35,11 @@ struct RegularityCheck {
 RegularityCheck check_regular_triangulation(int dim, std::span<const double> positions, std::span<const double> weights,
                                             std::span<const int> simplices, std::span<const int> neighbors);
 
+// The same tests on a sub-complex (neighbors -1 across its boundary) without the hull test: every simplex
+// strictly positively oriented, every interior facet strictly locally regular, no vertex unreferenced. This is
+// NOT a certificate of regularity when the sub-complex is not convex (a vertex across a concave part of its
+// boundary may lie inside an orthosphere); `regular` says that these tests passed.
+RegularityCheck check_locally_regular(int dim, std::span<const double> positions, std::span<const double> weights,
+                                      std::span<const int> simplices, std::span<const int> neighbors);
+
 }  // namespace hot

@@ -171,16 +171,27 @@ struct RestrictedTriangulation {
   std::vector<int> hidden;
   std::vector<char> on_hull;
   std::vector<int> full_simplices, full_neighbors, kept;
+  // Per simplex of the full triangulation: its centroid in the domain and not flat (the restriction and the caps
+  // against the boundary).
+  std::vector<char> inside;
   // Simplices of the restriction dropped because they are degenerate (predicates.hpp's test; not flat caps of
   // the boundary, which are never part of the domain's mesh). Their vertices may become unreferenced.
   int degenerate = 0;
+  // Whether the restriction is exactly that of the regular triangulation of mesh's vertices (CGAL's, or kept
+  // under the certificate). False after update_restricted_triangulation kept only the restricted simplices as
+  // locally regular (a non-convex domain): full_simplices outside the restriction are then stale.
+  bool exact = true;
 };
 RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, std::span<const double> positions,
                                                          std::span<const double> weights);
 
 // The same triangulation after the vertices moved / the weights changed: when the connectivity of the full
 // triangulation is certified to be still the regular triangulation (include/hot/regularity.hpp) it is kept
-// and only the restriction is re-taken; otherwise CGAL rebuilds it.
+// and only the restriction is re-taken; otherwise CGAL rebuilds it. On a non-convex domain the full
+// triangulation is almost never certified (flat simplices of coplanar boundary points outside the domain
+// flip at any move), so there the restricted simplices alone are kept while they are locally regular
+// (check_locally_regular), those that stopped being part of the domain's mesh dropped, and rt.exact is false:
+// the caller rebuilds (restricted_regular_triangulation) before it hands the mesh out.
 struct ConnectivityUpdate {
   bool rebuilt = false;  // CGAL rebuilt it (else: kept, or nothing to do for unchanged points)
   bool changed = false;  // the restricted simplices or their neighbours differ from before

@@ -24,6 +24,7 @@ template <int D>
 struct Checker {
   std::span<const double> x, w;
   std::span<const int> simplices, neighbors;
+  bool hull_test = true;  // false: a sub-complex, its boundary facets not tested
   static constexpr int S = D + 1;
 
   const double* point(int v) const { return x.data() + size_t(v) * D; }
@@ -178,7 +179,7 @@ struct Checker {
         for (int b = 0; b < S; ++b)
           if (local_index(v, u[b]) < 0) opposite = u[b];
         if (opposite < 0 || !outside_orthosphere(v, opposite)) ++out.non_regular;
-      } else {
+      } else if (hull_test) {
         for (int omit = 0; omit < S; ++omit) {
           if (omit == a) continue;
           const int s = adjacent_hull_vertex(t, a, omit);
@@ -192,8 +193,8 @@ struct Checker {
 
 template <int D>
 RegularityCheck run(std::span<const double> x, std::span<const double> w, std::span<const int> simplices,
-                    std::span<const int> neighbors) {
-  const Checker<D> checker{x, w, simplices, neighbors};
+                    std::span<const int> neighbors, bool hull_test) {
+  const Checker<D> checker{x, w, simplices, neighbors, hull_test};
   const int m = int(simplices.size() / size_t(D + 1)), n = int(x.size() / size_t(D));
   const Counts c = tbb::parallel_reduce(
       tbb::blocked_range<int>(0, m, 1024), Counts{},
@@ -218,8 +219,16 @@ RegularityCheck run(std::span<const double> x, std::span<const double> w, std::s
 RegularityCheck check_regular_triangulation(int dim, std::span<const double> positions, std::span<const double> weights,
                                             std::span<const int> simplices, std::span<const int> neighbors) {
   if (neighbors.size() != simplices.size()) return {};
-  if (dim == 2) return run<2>(positions, weights, simplices, neighbors);
-  if (dim == 3) return run<3>(positions, weights, simplices, neighbors);
+  if (dim == 2) return run<2>(positions, weights, simplices, neighbors, true);
+  if (dim == 3) return run<3>(positions, weights, simplices, neighbors, true);
+  return {};
+}
+
+RegularityCheck check_locally_regular(int dim, std::span<const double> positions, std::span<const double> weights,
+                                      std::span<const int> simplices, std::span<const int> neighbors) {
+  if (neighbors.size() != simplices.size()) return {};
+  if (dim == 2) return run<2>(positions, weights, simplices, neighbors, false);
+  if (dim == 3) return run<3>(positions, weights, simplices, neighbors, false);
   return {};
 }
 
