@@ -4,7 +4,7 @@
 # run the three programs, and run the Python examples against the installed module.
 #   package_examples.sh BUILD_DIR SOURCE_DIR CMAKE [PYTHON PYTHON_INSTALL_DIR]
 set -eu
-build=$1 src=$2 cmake=$3 python=${4:-} pydir=${5:-}
+build=$(cd "$1" && pwd) src=$(cd "$2" && pwd) cmake=$3 python=${4:-} pydir=${5:-}
 prefix=$build/_install
 consumer=$build/_examples
 rm -rf "$prefix" "$consumer"
@@ -35,8 +35,13 @@ if [ -n "$python" ]; then
   # offline, into a target directory (Debian's pip refuses the system interpreter: PEP 668)
   if "$python" -m pip --version > /dev/null 2>&1; then
     rm -rf "$build/_pip"
-    HOT_CMAKE_BUILD_DIR=$build "$python" -m pip install --no-build-isolation --no-deps --no-index -q \
-      --target "$build/_pip" "$src" > "$build/_pip.log" 2>&1 || { cat "$build/_pip.log" >&2; exit 1; }
+    # the README's line as printed, DIR replaced (pip: the pip of this python)
+    line=$(grep -o '`pip install [^`]*`' "$src/README.md" | head -n 1 | tr -d '`')
+    case $line in *" --target DIR ."*) ;; *) echo "README: no 'pip install ... --target DIR .' line" >&2; exit 1 ;; esac
+    args=$(printf '%s\n' "${line#pip }" | sed "s| DIR | $build/_pip |")
+    # shellcheck disable=SC2086
+    (cd "$src" && HOT_CMAKE_BUILD_DIR=$build "$python" -m pip $args) > "$build/_pip.log" 2>&1 ||
+      { cat "$build/_pip.log" >&2; exit 1; }
     PYTHONPATH=$build/_pip "$python" -c "import hot, sys; assert hot.__file__.startswith('$build/_pip'), hot.__file__; hot.stats(hot.read('$src/tests/data/io/tets.mesh'))"
     test -f "$build/_pip/hot/_hot.pyi" && test -f "$build/_pip/hot/py.typed"
   fi
