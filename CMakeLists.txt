@@ -92,7 +92,7 @@ add_library(hot_core STATIC
   src/core/domain/feature_curves.cpp src/core/domain/graded_sampling.cpp src/core/domain/sample_elimination.cpp
   src/core/stats/stats.cpp src/core/stats/quality_fields.cpp
   src/core/sizing/sizing.cpp src/core/sizing/expression.cpp src/core/sizing/background_mesh.cpp src/core/sizing/point_sizing.cpp
-  src/core/dual/dual_cells.cpp)
+  src/core/dual/dual_cells.cpp src/core/parallel/threads.cpp)
 add_library(hot::core ALIAS hot_core)
 target_include_directories(hot_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -287,6 +287,7 @@ if(HOT_BUILD_TESTS)
   # triangulations).
   hot_test_executable(hot_core_tests hot::core tests/core/dec_test.cpp tests/core/mesh_defects_test.cpp
     tests/core/sizing_test.cpp tests/core/geometry_test.cpp tests/core/regularity_test.cpp tests/core/energy_test.cpp
+    tests/core/threads_test.cpp
     tests/core/energy_integration_test.cpp tests/core/hot11_test.cpp tests/core/hot11_transport_test.cpp
     tests/core/scale_invariance_test.cpp tests/core/precision_test.cpp tests/core/dual_test.cpp)
   # the __float128 reference of tests/core/precision_test.cpp (GCC's libquadmath)

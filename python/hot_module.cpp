@@ -28,6 +28,7 @@
 #include "hot/core/domain.hpp"
 #include "hot/core/energy.hpp"
 #include "hot/core/error.hpp"
+#include "hot/core/threads.hpp"
 #include "hot/core/geometry.hpp"
 #include "hot/io/io.hpp"
 #include "hot/core/mesh.hpp"
@@ -875,6 +876,11 @@ PYBIND11_MODULE(_hot, m) {
   register_optimisation(m);
   register_files(m);
   m.def("simd_kernel", &hot::hot22_simd_kernel, "The instruction set of the packed HOT_{2,2} kernel on this machine.");
+  m.def("set_threads", &hot::set_threads, py::arg("n"),
+        "At most n threads for hot's parallel loops from now on (0: every core). HOT_THREADS in the environment "
+        "sets it when the module is imported. Results do not depend on it.");
+  m.def("threads", &hot::threads, "The current limit of threads for hot's parallel loops.");
+  hot::threads_from_environment();
   m.attr("__version__") = HOT_VERSION;
   // The public names live in the package hot (python/hot/__init__.py re-exports them): tracebacks, reprs and
   // pickles say hot.Mesh, hot.InputError.

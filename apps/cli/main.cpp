@@ -7,12 +7,26 @@
 #include "commands.hpp"
 #include "progress.hpp"
 #include "hot/core/error.hpp"
+#include "hot/core/threads.hpp"
 
 void hot::cli::make_parent_directory(const std::string& path) {
   const auto parent = std::filesystem::path(path).parent_path();
   std::error_code ec;
   if (!parent.empty()) std::filesystem::create_directories(parent, ec);
 }
+
+namespace {
+// --threads N, read before CLI11 parses (the commands run inside the parse); CLI11's check says the same.
+int parse_threads(const std::string& text) {
+  try {
+    size_t end = 0;
+    const int n = std::stoi(text, &end);
+    if (end == text.size() && n >= 0) return n;
+  } catch (const std::exception&) {
+  }
+  throw hot::OptionError("--threads: expected a non-negative integer (0: every core), got '" + text + "'");
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -26,6 +40,11 @@ int main(int argc, char** argv) {
   app.add_flag_callback(
       "-v,--verbose", [] { hot::cli::set_verbosity(hot::cli::Verbosity::verbose); },
       "Also timings of each phase and per-iteration lines (stderr)");
+  // --threads for every command; applied before any command runs (the commands run inside parse), HOT_THREADS
+  // first so that the option wins
+  app.add_option("--threads", "Threads for the parallel loops (default: HOT_THREADS, else every core)")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("N");
   app.fallthrough();
   app.set_version_flag("--version", "hot 0.1.0");
   hot::cli::add_stats_command(app);
@@ -35,8 +54,17 @@ int main(int argc, char** argv) {
   hot::cli::add_optimize_command(app);
   hot::cli::add_weights_command(app);
   hot::cli::add_dual_command(app);
+  for (CLI::App* command : app.get_subcommands({}))  // in every command's --help too
+    command->add_option("--threads", "Threads for the parallel loops (default: HOT_THREADS, else every core)")
+        ->check(CLI::NonNegativeNumber)
+        ->type_name("N");
   hot::cli::install_signal_handlers();
   try {
+    hot::threads_from_environment();
+    for (int i = 1; i + 1 < argc; ++i)
+      if (std::string(argv[i]) == "--threads") hot::set_threads(parse_threads(argv[i + 1]));
+    for (int i = 1; i < argc; ++i)
+      if (std::string(argv[i]).rfind("--threads=", 0) == 0) hot::set_threads(parse_threads(argv[i] + 10));
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help / --version exit 0; every usage error exits 2 (CLI11's own codes, 105-109, mean nothing to a

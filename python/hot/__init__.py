@@ -48,7 +48,9 @@ from ._hot import (  # noqa: F401  (re-exported)
     primal_volumes,
     read,
     regular_triangulation,
+    set_threads,
     simd_kernel,
+    threads,
     weighted_circumcenters,
     write,
 )
@@ -57,7 +59,7 @@ from . import _hot
 __all__ = [
     "Error", "GeometryError", "InputError", "Mesh", "OptimizeResult", "RegularTriangulation", "WeightResult",
     "cells", "d", "dual_laplacian", "dual_volumes", "energy", "from_meshio", "hodge_star", "improve_weights",
-    "measure_features", "measure_sizing", "optimize", "primal_laplacian", "primal_volumes", "read", "regular_triangulation", "simd_kernel", "stats",
+    "measure_features", "measure_sizing", "optimize", "primal_laplacian", "primal_volumes", "read", "regular_triangulation", "set_threads", "simd_kernel", "stats", "threads",
     "to_meshio", "weighted_circumcenters", "write",
 ]
 

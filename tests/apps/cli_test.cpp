@@ -74,6 +74,24 @@ TEST(CliBadInput, MissingFileNamesTheFile) {
   expect_clean_failure(hot("stats " + (scratch() / "nope.mesh").string()), {"nope.mesh"});
 }
 
+// --threads on every command, before or after its name, and HOT_THREADS: the same mesh on 1 and 2 threads;
+// malformed counts are usage errors.
+TEST(CliThreads, EveryCommandTakesThreadsAndTheMeshDoesNotDependOnThem) {
+  const fs::path one = scratch() / "threads1.mesh", two = scratch() / "threads2.mesh";
+  ASSERT_EQ(hot("--threads 1 optimize --domain disk --vertices 200 -q -o " + one.string()).exit_code, 0);
+  ASSERT_EQ(hot("optimize --domain disk --vertices 200 -q --threads=2 -o " + two.string()).exit_code, 0);
+  EXPECT_EQ(slurp(one), slurp(two));
+  for (const char* command : {"stats", "energy", "triangulate", "convert", "optimize", "weights", "dual"})
+    EXPECT_NE(hot(std::string(command) + " --help").out.find("--threads"), std::string::npos) << command;
+  expect_clean_failure(hot("stats " + one.string() + " --threads x"), {"--threads"});
+  expect_clean_failure(hot("--threads -3 stats " + one.string()), {"--threads"});
+  const int status = std::system(("HOT_THREADS=zero " + std::string(HOT_BINARY) + " stats " + one.string() +
+                                  " >/dev/null 2>" + (scratch() / "env.err").string())
+                                     .c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_NE(slurp(scratch() / "env.err").find("HOT_THREADS"), std::string::npos);
+}
+
 TEST(CliBadInput, MalformedAndTruncatedFilesNameFileAndLine) {
   const auto bad = write("bad.off", "OFF\n3 1 0\n0 0 0\n1 x 0\n0 1 0\n3 0 1 2\n");
   expect_clean_failure(hot("stats " + bad.string()), {"bad.off:4"});

@@ -605,3 +605,19 @@ def test_python_examples_run(example):
     p = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
     assert p.stdout.strip()
+
+
+def test_threads_limit_and_environment():
+    hot.set_threads(1)
+    assert hot.threads() == 1
+    hot.set_threads(0)
+    assert hot.threads() >= 1
+    with pytest.raises(ValueError):
+        hot.set_threads(-1)
+    code = "import hot; print(hot.threads())"
+    env = dict(os.environ, HOT_THREADS="1")
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "1"
+    env["HOT_THREADS"] = "many"
+    bad = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert bad.returncode != 0 and "HOT_THREADS" in bad.stderr
