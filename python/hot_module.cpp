@@ -242,10 +242,10 @@ std::string size_spec(const py::object& size) {
 
 // The job's progress callback: with the GIL, Python's pending signals (Ctrl-C) and the user's callback; either
 // stops the run (false), the exception kept in `pending`, a callback's False in `stopped_by_callback`.
-std::function<bool(hot::Phase, int, int, double)> python_progress(const py::object& callback,
-                                                                  std::optional<py::error_already_set>& pending,
-                                                                  bool& stopped_by_callback) {
-  return [&callback, &pending, &stopped_by_callback](hot::Phase phase, int it, int cap, double e) {
+std::function<bool(const hot::Progress&)> python_progress(const py::object& callback,
+                                                          std::optional<py::error_already_set>& pending,
+                                                          bool& stopped_by_callback) {
+  return [&callback, &pending, &stopped_by_callback](const hot::Progress& p) {
     py::gil_scoped_acquire acquire;
     if (pending) return false;
     if (PyErr_CheckSignals() != 0) {
@@ -254,8 +254,9 @@ std::function<bool(hot::Phase, int, int, double)> python_progress(const py::obje
     }
     if (callback.is_none()) return true;
     try {
-      py::object r =
-          callback(py::dict("phase"_a = hot::to_string(phase), "iteration"_a = it, "cap"_a = cap, "energy"_a = e));
+      py::object r = callback(py::dict(
+          "phase"_a = hot::to_string(p.phase), "iteration"_a = p.iteration, "phase_iteration"_a = p.phase_iteration,
+          "energy"_a = p.energy, "measure"_a = p.measure_name, "value"_a = p.measure, "threshold"_a = p.threshold));
       stopped_by_callback = !r.is_none() && !r.cast<bool>();
     } catch (py::error_already_set& err) {
       pending.emplace(std::move(err));
@@ -793,8 +794,11 @@ feature_fit  "auto" | "chords" | "exact": curved feature polylines followed by c
 refine    (sampled domains) insert vertices at the middle of missing feature chain edges and of edges longer
           than 1.9 x the target size after the HOT phase, and optimise again (hot optimize's default; False:
           --no-refine, exactly `vertices` vertices); result.refined_vertices counts them
-callback  called after every iteration with {"phase", "iteration", "cap", "energy"}; returning False stops
-          the run, which returns the best mesh so far (result.stop == "interrupted").
+callback  called after every step (weight steps included) with {"phase", "iteration" (numbered through the
+          whole run, as result.history), "phase_iteration", "energy", "measure" (the phase's convergence
+          measure: "largest moves" or "relative decrease"), "value", "threshold" (the phase ends when value
+          falls below it)}; returning False stops the run, which returns the best mesh so far
+          (result.stop == "interrupted").
 Ctrl-C stops the run after the current step: KeyboardInterrupt is raised with the best result so far as its
 `result` attribute. Returns an OptimizeResult.)doc");
 }

@@ -1,5 +1,6 @@
 // hot optimize: the command line of the meshing job (hot/optimize/meshing_job.hpp). It parses the options
 // into JobOptions, runs mesh_domain and prints and writes what came out; every check is the job's.
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -171,11 +172,16 @@ void add_optimize_command(CLI::App& app) {
       if (!opt->out.svg.empty() && domain.dim() != 2) throw Error("--svg is for 2D domains");
     };
     ProgressBar bar("hot optimize");
-    job.progress = [&bar](Phase phase, int it, int cap, double energy) {
-      char detail[64];
-      std::snprintf(detail, sizeof detail, "%s E/|M| %.6g", to_string(phase), energy);
-      bar.update(it, cap, detail);
-      if (verbose()) std::fprintf(stderr, "hot: iteration %d/%d %s\n", it, cap, detail);
+    job.progress = [&bar](const Progress& p) {
+      // no total (the runs end on convergence): the phase, and its measure against the threshold that ends it
+      char detail[160];
+      if (std::isfinite(p.measure))
+        std::snprintf(detail, sizeof detail, "%s %d, %s %.3g (stops below %.3g), E/|M| %.6g", to_string(p.phase),
+                      p.phase_iteration, p.measure_name, p.measure, p.threshold, p.energy);
+      else
+        std::snprintf(detail, sizeof detail, "%s %d, E/|M| %.6g", to_string(p.phase), p.phase_iteration, p.energy);
+      bar.update(p.iteration, 0, detail);
+      if (verbose()) std::fprintf(stderr, "hot: step %d: %s\n", p.iteration, detail);
       return true;
     };
     const JobResult r = mesh_domain(job);

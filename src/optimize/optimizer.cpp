@@ -242,8 +242,19 @@ class Pipeline {
     if (options_.stop && options_.stop->load()) interrupted_ = true;
     return interrupted_;
   }
-  void report(Phase phase, int it, int cap) {
-    if (options_.progress && !options_.progress(phase, it, cap, s_.current.energy)) interrupted_ = true;
+  // After every step: the progress callback, told the step's phase, its number within the phase, and the phase's
+  // convergence measure against its threshold.
+  void report(Phase phase, int phase_iteration, const char* measure_name, double measure, double threshold) {
+    if (!options_.progress) return;
+    Progress p;
+    p.phase = phase;
+    p.iteration = iteration_;
+    p.phase_iteration = phase_iteration;
+    p.energy = s_.current.energy;
+    p.measure_name = measure_name;
+    p.measure = measure;
+    p.threshold = threshold;
+    if (!options_.progress(p)) interrupted_ = true;
   }
   IterationRecord& record(Phase phase, const StepOutcome& step) {
     IterationRecord r = iteration_record(s_, phase, step);
@@ -288,7 +299,7 @@ class Pipeline {
       s_.mesh.update(s_.domain, x, s_.vertices.w);
       s_.reevaluate();
       record(phase, step).move_ratio = moves.largest_moves;
-      report(phase, it, cap);
+      report(phase, it, "largest moves", moves.largest_moves, options_.convergence_ratio);
       if (count < 0 && (moves.largest_moves < options_.convergence_ratio || moves.moved == 0)) {
         converged = true;
         break;
@@ -335,6 +346,8 @@ class Pipeline {
       if (do_x && !positions_settled) {
         const StepOutcome step = positions_.step(s_, param_);
         record(Phase::positions, step);
+        report(Phase::positions, it, "relative decrease", convergence.measure(), options_.relative_tolerance);
+        if (interrupted_) return;
         g2 += step.gradient_norm * step.gradient_norm;
         moved_x = step.accepted;
         position_rejections = moved_x ? 0 : position_rejections + 1;
@@ -346,9 +359,9 @@ class Pipeline {
         g2 += step.gradient_norm * step.gradient_norm;
         moved_w = step.accepted;
       }
-      report(Phase::positions, it, cap);
-      if (interrupted_) return;
       convergence.push(s_.current.energy);
+      if (do_w) report(Phase::weights, it, "relative decrease", convergence.measure(), options_.relative_tolerance);
+      if (interrupted_) return;
       if (std::sqrt(g2) < options_.gradient_tolerance) return stop(StopReason::converged, "gradient");
       if (!moved_x && !moved_w) {
         if (++stalls >= 3) return stop(StopReason::converged, "no descent step");

@@ -503,6 +503,13 @@ FixedPointMoves apply_fixed_point_moves(const Domain& domain, const VertexInfo& 
   return out;
 }
 
+double HotConvergence::measure() const {
+  const int k = int(energies_.size()) - 1;
+  if (k < window_) return std::numeric_limits<double>::infinity();
+  const double now = energies_[size_t(k)], before = energies_[size_t(k - window_)];
+  return (before - now) / (double(window_) * std::abs(now));
+}
+
 bool HotConvergence::converged() const {
   const int k = int(energies_.size()) - 1;
   if (k < window_) return false;

@@ -287,11 +287,40 @@ TEST(Pipeline, ProgressCallbackCanStopTheRunAndTheBestMeshIsReturned) {
   const auto domain = make_domain("disk");
   OptimizeOptions o;
   int calls = 0;
-  o.progress = [&](Phase, int, int, double) { return ++calls < 5; };
+  o.progress = [&](const Progress&) { return ++calls < 5; };
   const OptimizeResult r = optimize_mesh(*domain, sample_domain(*domain, 200, 1), {}, o);
   EXPECT_EQ(r.stop, StopReason::interrupted);
   EXPECT_EQ(calls, 5);
   EXPECT_GT(r.mesh.num_simplices(), 0);
+}
+
+// The callback is told every step, numbered as the history numbers them, with each phase's measure and
+// threshold; the last HOT report's measure is below the tolerance when the run converged by relative decrease.
+TEST(Pipeline, ProgressSeesEveryStepWithItsMeasure) {
+  const auto domain = make_domain("disk");
+  OptimizeOptions o;
+  o.refine = false;
+  std::vector<Progress> seen;
+  o.progress = [&](const Progress& p) {
+    seen.push_back(p);
+    return true;
+  };
+  const OptimizeResult r = optimize_mesh(*domain, sample_domain(*domain, 300, 1), {}, o);
+  ASSERT_EQ(seen.size(), r.history.size());
+  for (size_t i = 0; i < seen.size(); ++i) {
+    EXPECT_EQ(seen[i].iteration, r.history[i].iteration);
+    EXPECT_EQ(seen[i].phase, r.history[i].phase);
+    EXPECT_TRUE(std::isfinite(seen[i].energy));
+  }
+  EXPECT_EQ(seen.front().phase, Phase::cvt);
+  EXPECT_STREQ(seen.front().measure_name, "largest moves");
+  EXPECT_EQ(seen.front().threshold, o.convergence_ratio);
+  EXPECT_EQ(seen.back().phase, Phase::weights);
+  EXPECT_STREQ(seen.back().measure_name, "relative decrease");
+  EXPECT_EQ(seen.back().threshold, o.relative_tolerance);
+  if (r.stop_detail == "relative decrease") {
+    EXPECT_LE(seen.back().measure, o.relative_tolerance);
+  }
 }
 
 }  // namespace

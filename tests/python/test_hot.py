@@ -443,7 +443,8 @@ def test_callback_returning_false_stops_with_the_best_mesh():
         return len(calls) < 3
 
     r = hot.optimize("disk", vertices=150, seed=2, callback=callback)
-    assert len(calls) == 3 and {"phase", "iteration", "cap", "energy"} <= set(calls[0])
+    keys = {"phase", "iteration", "phase_iteration", "energy", "measure", "value", "threshold"}
+    assert len(calls) == 3 and keys <= set(calls[0])
     assert r.stop == "interrupted"
     assert r.mesh.num_simplices > 0
     s = hot.stats(r.mesh)
@@ -621,3 +622,15 @@ def test_threads_limit_and_environment():
     env["HOT_THREADS"] = "many"
     bad = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
     assert bad.returncode != 0 and "HOT_THREADS" in bad.stderr
+
+
+def test_readme_callback_snippet_stops_at_step_50():
+    # the README's line, as printed there: the count is global, so the run stops after 50 steps
+    readme = (Path(os.environ.get("HOT_SOURCE_DIR", Path(__file__).parents[2])) / "README.md").read_text()
+    line = next(l for l in readme.splitlines() if l.startswith("result = hot.optimize(") and "callback" in l)
+    scope = {"hot": hot}
+    exec(line.split("  #")[0], scope)
+    result = scope["result"]
+    assert result.stop == "interrupted"
+    assert len(result.history) == 50
+    assert [h["iteration"] for h in result.history] == list(range(1, 51))

@@ -69,7 +69,7 @@ struct JobOptions {
   int points_dim = 0;
   const std::atomic<bool>* stop = nullptr;  // OptimizeOptions::stop
   // OptimizeOptions::progress, and a note for people ("size 0.05: 1234 vertices").
-  std::function<bool(Phase phase, int iteration, int cap, double energy)> progress;
+  std::function<bool(const Progress& progress)> progress;
   std::function<void(const std::string& note)> note;
   // Called with the domain as soon as it is made, before anything is sampled: a front end's own checks (a
   // picture that only 2D meshes have).

@@ -38,6 +38,20 @@ enum class Phase { cvt, odt, positions, weights };
 // oscillate) before reaching the convergence ratio.
 enum class StopReason { converged, iteration_limit, interrupted, stalled };
 
+// What OptimizeOptions::progress is told after every step: the step (numbered through the whole run, as the
+// history's records are), its phase and its number within that phase's run, the energy, and the phase's
+// convergence measure with the threshold that ends it (baselines: CGAL's largest moves, below the convergence
+// ratio; HOT: the relative decrease per iteration over the window, below the tolerance; infinity while the
+// window fills).
+struct Progress {
+  Phase phase = Phase::odt;
+  int iteration = 0;
+  int phase_iteration = 0;
+  double energy = 0;
+  const char* measure_name = "";
+  double measure = 0, threshold = 0;
+};
+
 const char* to_string(Variables variables);
 const char* to_string(Method method);
 const char* to_string(Phase phase);
@@ -96,9 +110,9 @@ struct OptimizeOptions {
   // per-simplex loop then reads nearby memory (measured: half the cost of a per-tet loop).
   bool spatial_sort = true;
   const std::atomic<bool>* stop = nullptr;  // set asynchronously (Ctrl-C): stop after the current step
-  // Called after each iteration with the phase, the iteration within the phase, the phase's cap and the
-  // energy; returning false stops the run (as an interrupt: the best mesh so far is returned).
-  std::function<bool(Phase phase, int iteration, int cap, double energy)> progress;
+  // Called after every step (Progress); returning false stops the run (as an interrupt: the best mesh so far is
+  // returned).
+  std::function<bool(const Progress& progress)> progress;
 };
 
 inline constexpr int kSafetyCap = 2000;

@@ -186,6 +186,9 @@ class HotConvergence {
   HotConvergence(double tolerance, int window) : tolerance_(tolerance), window_(window < 1 ? 1 : window) {}
   void push(double energy) { energies_.push_back(energy); }
   bool converged() const;
+  // The relative decrease per iteration over the window, (E[k - window] - E[k]) / (window |E[k]|): converged()
+  // is measure() <= tolerance; infinity while the window fills.
+  double measure() const;
 
  private:
   double tolerance_;
