@@ -1207,6 +1207,51 @@ std::string sanitized_host() {
 }
 }  // namespace
 
+// Every reader with a foreign X.sol beside it (written for X.mesh, another mesh with the same vertex count, as
+// `hot convert X.msh X.mesh` leaves it): the .sol belongs to the .mesh of its stem only, so X.msh, X.vtu,
+// X.node, X.obj, X.ply, X.stl and X.off read as they would without it, and reading them again after the
+// convert works.
+TEST_F(AtomicWrite, EveryOtherFormatIgnoresAForeignSolBesideIt) {
+  Mesh own = planar_mesh(), other = planar_mesh();
+  for (double& w : own.weights) w = 0.25;
+  other.positions[0] += 0.125;
+  for (double& w : other.weights) w = -1;
+  const std::string tri = "0 0 0\n1 0 0\n0 1 0\n";
+  const std::vector<std::pair<std::string, std::string>> texts = {
+      {"obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
+      {"ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 1\nproperty list uchar int vertex_indices\nend_header\n" +
+           tri + "3 0 1 2\n"},
+      {"stl",
+       "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\n"
+       "endfacet\nendsolid a\n"},
+      {"off", "OFF\n3 1 0\n0 0 1\n1 0 1\n0 1 1\n3 0 1 2\n"}};
+  for (const char* ext : {"msh", "vtu", "node"}) {
+    SCOPED_TRACE(ext);
+    const std::string stem = std::string("w_") + ext, file = path(stem + "." + ext);
+    hot::write_mesh(file, own);
+    const Mesh before = hot::read_mesh(file);
+    hot::write_mesh(path(stem + ".mesh"), other);  // stem.sol: other's weights, naming stem.mesh
+    ASSERT_TRUE(fs::exists(path(stem + ".sol")));
+    const Mesh after = hot::read_mesh(file);
+    EXPECT_EQ(after.weights, before.weights);
+    EXPECT_EQ(after.positions, before.positions);
+  }
+  for (const auto& [ext, text] : texts) {
+    SCOPED_TRACE(ext);
+    const std::string stem = "t_" + ext, file = write(stem + "." + ext, text);
+    const Mesh before = hot::read_mesh(file);
+    Mesh three = hot::read_mesh(file);
+    three.positions[0] += 0.5;
+    three.weights.assign(3, 7.0);
+    hot::write_mesh(path(stem + ".mesh"), three);
+    const Mesh after = hot::read_mesh(file);
+    EXPECT_EQ(after.weights, before.weights);
+    EXPECT_EQ(after.positions, before.positions);
+  }
+}
+
 // The .sol names its mesh by checksum: the .sol of another mesh with the same vertex count beside it (a
 // re-run killed between the renames, a hand copy) is refused instead of read as silently wrong weights; the
 // same .sol given explicitly is taken; a .sol written by another tool (no checksum) is read as before. The
