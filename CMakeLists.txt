@@ -137,6 +137,7 @@ add_library(hot_io STATIC
   src/io/poly.cpp src/io/polylines.cpp src/io/sizing_field.cpp src/io/dual_export.cpp src/io/voronoi_files.cpp src/io/mpas_export.cpp)
 add_library(hot::io ALIAS hot_io)
 target_link_libraries(hot_io PUBLIC hot_core PRIVATE ZLIB::ZLIB)
+target_compile_definitions(hot_io PRIVATE HOT_VERSION="${PROJECT_VERSION}")  # MPAS files name it
 # The MPAS export of the dual (src/io/mpas_export.cpp) writes netCDF: optional, on when Debian's libnetcdf-dev
 # is there (scripts/install-deps.sh installs it).
 find_package(netCDF CONFIG QUIET)

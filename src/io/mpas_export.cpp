@@ -14,7 +14,10 @@
 // commit it with the other files atomically.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -254,8 +257,14 @@ class NetcdfMemoryFile {
   void real_att(const char* name, double value) {
     check(nc_put_att_double(nc_, NC_GLOBAL, name, NC_DOUBLE, 1, &value), name);
   }
+  // A variable with its data, long_name and units (MPAS's mesh files carry both on every field).
   void def(const char* name, std::initializer_list<int> dims, const double* data) { define(name, dims, data, true); }
   void def(const char* name, std::initializer_list<int> dims, const int* data) { define(name, dims, data, false); }
+  void describe(const char* long_name, const char* units) {
+    const int id = vars_.back().id;
+    check(nc_put_att_text(nc_, id, "long_name", std::strlen(long_name), long_name), long_name);
+    check(nc_put_att_text(nc_, id, "units", std::strlen(units), units), units);
+  }
   std::string bytes() {
     check(nc_enddef(nc_), "enddef");
     for (const Var& v : vars_)
@@ -294,6 +303,24 @@ struct MpasArrays {
   std::vector<double> area_cell, area_triangle, density, weight;
 };
 
+// MPAS's meshDensity: the density rho whose SCVT has spacing h ~ rho^(-1/4) (MPAS-Tools' convention), largest 1.
+// h at a cell: the mean length of its primal edges (dcEdge: whole edges at the boundary too, unlike the cells'
+// clipped areas).
+std::vector<double> mesh_density(const MpasMesh& mp) {
+  std::vector<double> sum(size_t(mp.n), 0.0), count(size_t(mp.n), 0.0), rho(size_t(mp.n), 1.0);
+  for (int e = 0; e < mp.ne; ++e)
+    for (int k = 0; k < 2; ++k) {
+      const int c = mp.cells_on_edge[2 * size_t(e) + size_t(k)] - 1;
+      if (c >= 0) sum[size_t(c)] += mp.dc[size_t(e)], count[size_t(c)] += 1;
+    }
+  double finest = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < mp.n; ++c)
+    if (count[size_t(c)] > 0) finest = std::min(finest, sum[size_t(c)] / count[size_t(c)]);
+  for (int c = 0; c < mp.n; ++c)
+    if (count[size_t(c)] > 0) rho[size_t(c)] = std::pow(finest / (sum[size_t(c)] / count[size_t(c)]), 4);
+  return rho;
+}
+
 MpasArrays mpas_arrays(const Mesh& mesh, const PrimalDual& geom, const MpasMesh& mp) {
   const int n = mp.n, ne = mp.ne, m = mp.m;
   MpasArrays a;
@@ -321,9 +348,25 @@ MpasArrays mpas_arrays(const Mesh& mesh, const PrimalDual& geom, const MpasMesh&
     }
   }
   a.area_cell = geom.dual_volume[0], a.area_triangle = geom.primal_volume[2];
-  a.density.assign(size_t(n), 1.0), a.weight.assign(size_t(n), 0.0);
+  a.density = mesh_density(mp), a.weight.assign(size_t(n), 0.0);
   if (!mesh.weights.empty()) a.weight = mesh.weights;
   return a;
+}
+
+// MPAS's file_id: a short identifier of the mesh (its cells' coordinates and connectivity, FNV-1a), the same
+// for the same mesh, so that the file is reproducible.
+std::string file_id(const MpasMesh& mp, const MpasArrays& a) {
+  std::uint64_t h = 1469598103934665603ULL;
+  const auto mix = [&h](const void* data, size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ULL;
+  };
+  mix(a.xc.data(), a.xc.size() * sizeof(double)), mix(a.yc.data(), a.yc.size() * sizeof(double));
+  mix(mp.cells_on_edge.data(), mp.cells_on_edge.size() * sizeof(int));
+  static const char* digits = "0123456789abcdefghijklmnopqrstuvwxyz";
+  std::string id;
+  for (int i = 0; i < 10; ++i, h /= 36) id += digits[h % 36];
+  return id;
 }
 
 std::string netcdf_bytes(const MpasMesh& mp, const MpasArrays& a) {
@@ -340,36 +383,67 @@ std::string netcdf_bytes(const MpasMesh& mp, const MpasArrays& a) {
   nc.text("mesh_spec", "1.0");
   nc.text("Conventions", "MPAS");
   nc.text("source", "hot: the weighted dual (power diagram of the vertex weights), DEC-closed at the boundary");
-  nc.def("xCell", {dCells}, a.xc.data()), nc.def("yCell", {dCells}, a.yc.data()),
-      nc.def("zCell", {dCells}, a.zc.data());
-  nc.def("latCell", {dCells}, a.zc.data()), nc.def("lonCell", {dCells}, a.zc.data());
-  nc.def("xEdge", {dEdges}, a.xe.data()), nc.def("yEdge", {dEdges}, a.ye.data()),
-      nc.def("zEdge", {dEdges}, a.ze.data());
-  nc.def("latEdge", {dEdges}, a.ze.data()), nc.def("lonEdge", {dEdges}, a.ze.data());
-  nc.def("xVertex", {dVertices}, a.xv.data()), nc.def("yVertex", {dVertices}, a.yv.data()),
-      nc.def("zVertex", {dVertices}, a.zv.data());
-  nc.def("latVertex", {dVertices}, a.zv.data()), nc.def("lonVertex", {dVertices}, a.zv.data());
-  nc.def("indexToCellID", {dCells}, a.id_cell.data());
-  nc.def("indexToEdgeID", {dEdges}, a.id_edge.data());
-  nc.def("indexToVertexID", {dVertices}, a.id_vertex.data());
-  nc.def("nEdgesOnCell", {dCells}, a.n_edges_on_cell.data());
-  nc.def("edgesOnCell", {dCells, dMax}, a.eoc.data());
-  nc.def("verticesOnCell", {dCells, dMax}, a.voc.data());
-  nc.def("cellsOnCell", {dCells, dMax}, a.coc.data());
-  nc.def("cellsOnEdge", {dEdges, dTwo}, mp.cells_on_edge.data());
-  nc.def("verticesOnEdge", {dEdges, dTwo}, mp.vertices_on_edge.data());
-  nc.def("nEdgesOnEdge", {dEdges}, mp.n_edges_on_edge.data());
-  nc.def("edgesOnEdge", {dEdges, dMax2}, mp.edges_on_edge.data());
-  nc.def("weightsOnEdge", {dEdges, dMax2}, mp.weights_on_edge.data());
-  nc.def("cellsOnVertex", {dVertices, dDeg}, mp.cells_on_vertex.data());
-  nc.def("edgesOnVertex", {dVertices, dDeg}, mp.edges_on_vertex.data());
-  nc.def("kiteAreasOnVertex", {dVertices, dDeg}, mp.kites.data());
-  nc.def("dcEdge", {dEdges}, mp.dc.data()), nc.def("dvEdge", {dEdges}, mp.dv.data()),
-      nc.def("angleEdge", {dEdges}, mp.angle.data());
-  nc.def("areaCell", {dCells}, a.area_cell.data());
-  nc.def("areaTriangle", {dVertices}, a.area_triangle.data());
-  nc.def("meshDensity", {dCells}, a.density.data());
-  nc.def("weightCell", {dCells}, a.weight.data());  // hot's vertex weights (power(x) = |x - x_i|^2 - w_i)
+  nc.text("file_id", file_id(mp, a));
+  nc.text("history",
+          "hot " HOT_VERSION " dual: the weighted dual of a " + std::to_string(mp.n) + "-vertex triangulation");
+  // lengths in the mesh's own unit, taken as metres (MPAS's planar convention)
+  const auto cell = [&](const char* name, const double* data, const char* long_name, const char* units) {
+    nc.def(name, {dCells}, data), nc.describe(long_name, units);
+  };
+  const auto edge = [&](const char* name, const double* data, const char* long_name, const char* units) {
+    nc.def(name, {dEdges}, data), nc.describe(long_name, units);
+  };
+  const auto vertex = [&](const char* name, const double* data, const char* long_name, const char* units) {
+    nc.def(name, {dVertices}, data), nc.describe(long_name, units);
+  };
+  cell("xCell", a.xc.data(), "x coordinate of the cell's generator (hot's vertex)", "m");
+  cell("yCell", a.yc.data(), "y coordinate of the cell's generator", "m");
+  cell("zCell", a.zc.data(), "z coordinate of the cell's generator (0: planar)", "m");
+  cell("latCell", a.zc.data(), "latitude of the cell (0: planar)", "radians");
+  cell("lonCell", a.zc.data(), "longitude of the cell (0: planar)", "radians");
+  edge("xEdge", a.xe.data(), "x coordinate of the edge's point (its primal and dual edges' crossing)", "m");
+  edge("yEdge", a.ye.data(), "y coordinate of the edge's point", "m");
+  edge("zEdge", a.ze.data(), "z coordinate of the edge's point (0: planar)", "m");
+  edge("latEdge", a.ze.data(), "latitude of the edge (0: planar)", "radians");
+  edge("lonEdge", a.ze.data(), "longitude of the edge (0: planar)", "radians");
+  vertex("xVertex", a.xv.data(), "x coordinate of the dual vertex (the triangle's weighted circumcentre)", "m");
+  vertex("yVertex", a.yv.data(), "y coordinate of the dual vertex", "m");
+  vertex("zVertex", a.zv.data(), "z coordinate of the dual vertex (0: planar)", "m");
+  vertex("latVertex", a.zv.data(), "latitude of the dual vertex (0: planar)", "radians");
+  vertex("lonVertex", a.zv.data(), "longitude of the dual vertex (0: planar)", "radians");
+  nc.def("indexToCellID", {dCells}, a.id_cell.data()), nc.describe("global id of each cell", "unitless");
+  nc.def("indexToEdgeID", {dEdges}, a.id_edge.data()), nc.describe("global id of each edge", "unitless");
+  nc.def("indexToVertexID", {dVertices}, a.id_vertex.data()), nc.describe("global id of each vertex", "unitless");
+  nc.def("nEdgesOnCell", {dCells}, a.n_edges_on_cell.data()), nc.describe("number of edges of each cell", "unitless");
+  nc.def("edgesOnCell", {dCells, dMax}, a.eoc.data()),
+      nc.describe("edges of each cell, counterclockwise (0: none)", "unitless");
+  nc.def("verticesOnCell", {dCells, dMax}, a.voc.data()),
+      nc.describe("dual vertices of each cell, counterclockwise (0: none)", "unitless");
+  nc.def("cellsOnCell", {dCells, dMax}, a.coc.data()),
+      nc.describe("cells across each cell's edges (0: the boundary)", "unitless");
+  nc.def("cellsOnEdge", {dEdges, dTwo}, mp.cells_on_edge.data()), nc.describe("the edge's two cells", "unitless");
+  nc.def("verticesOnEdge", {dEdges, dTwo}, mp.vertices_on_edge.data()),
+      nc.describe("the edge's two dual vertices (0: the boundary)", "unitless");
+  nc.def("nEdgesOnEdge", {dEdges}, mp.n_edges_on_edge.data()),
+      nc.describe("number of edges in the edge's TRiSK stencil", "unitless");
+  nc.def("edgesOnEdge", {dEdges, dMax2}, mp.edges_on_edge.data()),
+      nc.describe("edges of the edge's TRiSK stencil", "unitless");
+  nc.def("weightsOnEdge", {dEdges, dMax2}, mp.weights_on_edge.data()),
+      nc.describe("TRiSK weights of the edge's stencil (tangential from normal velocities)", "unitless");
+  nc.def("cellsOnVertex", {dVertices, dDeg}, mp.cells_on_vertex.data()),
+      nc.describe("the triangle's three cells", "unitless");
+  nc.def("edgesOnVertex", {dVertices, dDeg}, mp.edges_on_vertex.data()),
+      nc.describe("the triangle's three edges", "unitless");
+  nc.def("kiteAreasOnVertex", {dVertices, dDeg}, mp.kites.data()),
+      nc.describe("area of the triangle's part in each of its cells", "m^2");
+  edge("dcEdge", mp.dc.data(), "distance between the edge's two cell generators (primal edge length)", "m");
+  edge("dvEdge", mp.dv.data(), "signed length of the dual edge (power diagram)", "m");
+  edge("angleEdge", mp.angle.data(), "angle of the edge's normal (cell 1 to 2) from the x axis", "radians");
+  cell("areaCell", a.area_cell.data(), "area of the cell (power cell clipped to the domain)", "m^2");
+  vertex("areaTriangle", a.area_triangle.data(), "area of the primal triangle", "m^2");
+  cell("meshDensity", a.density.data(),
+       "relative density: local spacing ~ meshDensity^(-1/4) (mean dcEdge of the cell), largest 1", "unitless");
+  cell("weightCell", a.weight.data(), "hot's vertex weight: power(x) = |x - x_i|^2 - w_i", "m^2");
   return nc.bytes();
 }
 

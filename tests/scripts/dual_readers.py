@@ -104,6 +104,21 @@ for dim, domain in ((2, "disk"), (3, "ball")):
             with netcdf_file(nc_path, "r", mmap=False) as nc:
                 v = {k: nc.variables[k][:].copy() for k in nc.variables}
                 check(nc.on_a_sphere == b"NO", "MPAS: on_a_sphere = NO")
+                undescribed = [k for k, var in nc.variables.items() if not (hasattr(var, "units") and hasattr(var, "long_name"))]
+                check(not undescribed, f"MPAS: units and long_name on every variable (not on {undescribed})")
+                check(len(nc.file_id) == 10 and nc.history.startswith(b"hot "), "MPAS: file_id and history")
+            density = v["meshDensity"]
+            check(density.max() == 1.0 and density.min() > 0, "MPAS: meshDensity in (0, 1], largest 1")
+            # meshDensity from the mean dcEdge h of each cell: rho = (h_min / h)^4
+            h = np.zeros(len(density)); cnt = np.zeros(len(density))
+            for ed in range(len(v["dcEdge"])):
+                for c in v["cellsOnEdge"][ed]:
+                    if c > 0:
+                        h[c - 1] += v["dcEdge"][ed]; cnt[c - 1] += 1
+            has = cnt > 0  # a hidden vertex's cell has no edges: density 1
+            h = h[has] / cnt[has]
+            check(np.allclose(density[has], (h.min() / h) ** 4, rtol=1e-12) and np.all(density[~has] == 1),
+                  "MPAS: meshDensity = (h_min / h)^4")
             kites = v["kiteAreasOnVertex"]
             check(np.allclose(kites.sum(axis=1), v["areaTriangle"], rtol=1e-12, atol=1e-15), "MPAS: kites sum to areaTriangle")
             check(abs(v["areaCell"].sum() - js["volume"]) < 1e-12, "MPAS: areaCell sums to |M|")
