@@ -2,6 +2,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <new>
 #include <sstream>
 
 #include "commands.hpp"
@@ -74,6 +75,9 @@ int main(int argc, char** argv) {
   } catch (const hot::cli::Interrupted& e) {
     std::cerr << "hot: " << e.what() << "\n";
     return 128 + e.signal;
+  } catch (const std::bad_alloc&) {  // not a usage error: the machine ran out of memory
+    std::cerr << "hot: error: out of memory\n";
+    return 1;
   } catch (const hot::OptionError& e) {  // a bad option value: a usage error
     std::cerr << "hot: error: " << e.what() << "\n";
     return 2;

@@ -37,7 +37,8 @@ class ProgressBar {
 };
 
 // Signals (SIGINT, SIGTERM, SIGHUP; a batch scheduler sends SIGTERM before it kills, a closed terminal
-// SIGHUP). main() installs the handlers once, for every command:
+// SIGHUP). main() installs the handlers once, for every command, except for a signal the process inherited as
+// ignored (nohup's SIGHUP, a shell's trap '' INT), which stays ignored:
 //  - a command that polls (install_interrupt_handler: optimize, weights, hot_experiments) stops after its
 //    current step on the first signal and writes the best result so far; a second signal exits at once;
 //  - any other command exits at once with 128 + the signal;

@@ -2,6 +2,7 @@
 // then the HOT phase alternating an L-BFGS step in the positions and one in the weights, then the refinement.
 // The stages are in stages.cpp and restricted_triangulation.cpp (include/hot/optimize/stages.hpp), the HOT
 // steps in block_stepper.cpp, the refinement's changes in refinement_stage.cpp; this file drives them.
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -533,12 +534,17 @@ void check_memory_for_vertices(int dim, double vertices, const std::string& opti
   const double need = estimated_optimize_bytes(dim, vertices);
   const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
   if (pages <= 0 || page <= 0) return;
-  const double have = double(pages) * double(page);
+  double have = double(pages) * double(page);
+  // the address-space limit (ulimit -v, a batch system's memory limit) when it is lower
+  struct rlimit limit {};
+  const bool limited =
+      ::getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY && double(limit.rlim_cur) < have;
+  if (limited) have = double(limit.rlim_cur);
   if (need <= have) return;
   char msg[256];
-  std::snprintf(msg, sizeof msg,
-                "%s %.0f would need about %.1f GB of memory (~%.0f KB per vertex in %dD); this machine has %.1f GB",
-                option.c_str(), vertices, need / 1e9, (dim == 3 ? 5.0 : 2.0), dim, have / 1e9);
+  std::snprintf(msg, sizeof msg, "%s %.0f would need about %.1f GB of memory (~%.0f KB per vertex in %dD); %s %.1f GB",
+                option.c_str(), vertices, need / 1e9, (dim == 3 ? 5.0 : 2.0), dim,
+                limited ? "the process may use (ulimit -v)" : "this machine has", have / 1e9);
   throw Error(msg);
 }
 

@@ -56,6 +56,15 @@ Result hot(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out), slurp(err)};
 }
 
+// hot ARGS under `ulimit -v KB`.
+Result hot_with_limit(const std::string& args, long kb) {
+  const fs::path out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
+  const std::string cmd = "ulimit -v " + std::to_string(kb) + "; " + std::string(HOT_BINARY) + " " + args + " >" +
+                          out.string() + " 2>" + err.string() + " </dev/null";
+  const int status = std::system(("sh -c '" + cmd + "'").c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out), slurp(err)};
+}
+
 fs::path write(const std::string& name, const std::string& content) {
   const fs::path p = scratch() / name;
   std::ofstream(p) << content;
@@ -262,8 +271,9 @@ TEST(Cli, EveryCommandTakesQuietAndVerbose) {
 }  // namespace
 
 namespace {
-// Starts `hot ARGS...` (no shell), sends `sig` after `delay_ms`, and returns the exit code.
-int run_and_signal(const std::vector<std::string>& args, int sig, int delay_ms) {
+// Starts `hot ARGS...` (no shell), sends `sig` after `delay_ms`, and returns the exit code; `ignored`: the child
+// starts with that signal ignored (as nohup and trap '' leave it).
+int run_and_signal(const std::vector<std::string>& args, int sig, int delay_ms, int ignored = 0) {
   std::vector<std::string> argv = {HOT_BINARY};
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> cargv;
@@ -274,6 +284,7 @@ int run_and_signal(const std::vector<std::string>& args, int sig, int delay_ms) 
     const int devnull = ::open("/dev/null", O_WRONLY);
     dup2(devnull, 1);
     dup2(devnull, 2);
+    if (ignored != 0) ::signal(ignored, SIG_IGN);
     execv(cargv[0], cargv.data());
     _exit(127);
   }
@@ -306,6 +317,28 @@ TEST(CliSignals, TermAndHupWriteTheBestMeshAndExitWith128PlusTheSignal) {
     EXPECT_EQ(rep["stop"], "interrupted") << name;
     EXPECT_EQ(rep["signal"], name);
   }
+}
+
+// A signal the process inherits as ignored (nohup's SIGHUP, trap '' INT) stays ignored: the run completes.
+TEST(CliSignals, AnInheritedIgnoredSignalStaysIgnored) {
+  for (const int sig : {SIGHUP, SIGINT}) {
+    const fs::path mesh = scratch() / ("ignored_" + std::to_string(sig) + ".mesh");
+    fs::remove(mesh);
+    const int code = run_and_signal({"optimize", "--domain", "disk", "--vertices", "3000", "-q", "-o", mesh.string()},
+                                    sig, 300, sig);
+    EXPECT_EQ(code, 0) << sig;
+    EXPECT_TRUE(fs::exists(mesh)) << sig;
+  }
+}
+
+// More vertices than the address-space limit allows (ulimit -v) are refused up front, with the estimate and the
+// limit, exit 1.
+TEST(CliMemory, TheAddressSpaceLimitIsPartOfTheEstimate) {
+  const fs::path mesh = scratch() / "too_many.mesh";
+  const Result r = hot_with_limit("triangulate --domain ball --vertices 1000000 --seed 1 -o " + mesh.string(), 1500000);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("ulimit -v"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(mesh));
 }
 
 // hot weights polls too: a signal stops the L-BFGS / keep-regular solver, the best weights so far are written
