@@ -500,6 +500,12 @@ void write_files_atomically(std::span<const OutputFile> files) {
     }
   };
 
+  // Every target checked before anything is written: a directory in the way of one file (-o dir.mesh onto an
+  // existing directory) must not leave the others of the unit written.
+  for (const OutputFile& file : files) {
+    std::error_code ec;
+    if (fs::is_directory(fs::path(file.path), ec)) throw Error("cannot write " + file.path + ": it is a directory");
+  }
   for (const OutputFile& file : files) {
     const fs::path target(file.path);
     if (target.filename().empty()) {

@@ -1211,6 +1211,19 @@ std::string sanitized_host() {
 // `hot convert X.msh X.mesh` leaves it): the .sol belongs to the .mesh of its stem only, so X.msh, X.vtu,
 // X.node, X.obj, X.ply, X.stl and X.off read as they would without it, and reading them again after the
 // convert works.
+// -o onto an existing directory: refused before anything of the unit is written (no stray .sol beside it).
+TEST_F(AtomicWrite, ADirectoryInTheWayWritesNothing) {
+  fs::create_directories(path("d.mesh"));
+  try {
+    hot::write_mesh(path("d.mesh"), planar_mesh());
+    ADD_FAILURE() << "wrote onto a directory";
+  } catch (const hot::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(path("d.sol")));
+  EXPECT_TRUE(fs::is_directory(path("d.mesh")));
+}
+
 TEST_F(AtomicWrite, EveryOtherFormatIgnoresAForeignSolBesideIt) {
   Mesh own = planar_mesh(), other = planar_mesh();
   for (double& w : own.weights) w = 0.25;
