@@ -18,8 +18,10 @@ int main(int argc, char** argv) try {
 
   hot::OptimizeOptions options;  // method hot, both positions and weights, *d
   options.mix = hot::StarMix::single(domain->dim());
-  options.progress = [](hot::Phase phase, int iteration, int, double energy) {
-    if (iteration % 10 == 0) std::fprintf(stderr, "  %s %3d  E/|M| = %.6g\n", hot::to_string(phase), iteration, energy);
+  options.progress = [](const hot::Progress& p) {  // after every step
+    if (p.iteration % 10 == 0)
+      std::fprintf(stderr, "  %3d %s %3d  E/|M| = %.6g  %s %.3g (stops below %.3g)\n", p.iteration,
+                   hot::to_string(p.phase), p.phase_iteration, p.energy, p.measure_name, p.measure, p.threshold);
     return true;  // false would stop the run (the best mesh so far is returned)
   };
   const hot::OptimizeResult r = hot::optimize_mesh(*domain, points, {}, options);
