@@ -102,6 +102,55 @@ std::vector<int> simplices_from(const py::handle& obj, int* columns) {
   return out;
 }
 
+// Integers of an array of `columns` columns (0: one dimension), any number of rows; an empty array or None: none.
+std::vector<int> ints_from(const py::handle& obj, const char* name, int columns) {
+  if (obj.is_none()) return {};
+  py::array raw = py::array::ensure(obj);
+  if (!raw) throw py::value_error(std::string(name) + ": expected an array of integers");
+  if (raw.size() == 0) return {};
+  if (!(raw.dtype().kind() == 'i' || raw.dtype().kind() == 'u'))
+    throw py::value_error(std::string(name) + ": expected an integer array, got dtype " +
+                          std::string(py::str(raw.dtype())));
+  auto a = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(raw);
+  if (columns == 0 ? a.ndim() != 1 : a.ndim() != 2 || a.shape(1) != columns)
+    throw py::value_error(std::string(name) + ": expected shape " +
+                          (columns == 0 ? std::string("(k,)") : "(k, " + std::to_string(columns) + ")") + ", got " +
+                          shape_string(a));
+  std::vector<int> out(size_t(a.size()));
+  for (size_t i = 0; i < out.size(); ++i) {
+    const long long v = a.data()[i];
+    if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+      throw py::value_error(std::string(name) + ": " + std::to_string(v) + " out of range");
+    out[i] = int(v);
+  }
+  return out;
+}
+
+// A property of one of the mesh's optional integer arrays (refs, boundary faces): a view, (0,) when absent; set
+// from an array of the right size (checked with the mesh's own rules) or None / an empty array to remove it.
+template <class Class>
+void int_array_property(Class& cls, const char* name, std::vector<int> hot::Mesh::*field,
+                        py::ssize_t (*rows)(const hot::Mesh&), int (*columns)(const hot::Mesh&), const char* doc) {
+  cls.def_property(
+      name,
+      [field, rows, columns](py::object self) {
+        auto& mesh = self.cast<hot::Mesh&>();
+        std::vector<int>& v = mesh.*field;
+        const int c = columns(mesh);
+        const py::ssize_t r = v.empty() ? 0 : rows(mesh);
+        if (c == 0) return view(v, {r}, self);
+        return view(v, {r, c}, self);
+      },
+      [field, columns, name](hot::Mesh& mesh, const py::object& value) {
+        hot::Mesh trial = mesh;
+        trial.*field = ints_from(value, name, columns(mesh));
+        const std::string problem = hot::optional_fields_problem(trial);
+        if (!problem.empty()) throw py::value_error(std::string(name) + ": " + problem);
+        mesh = std::move(trial);
+      },
+      doc);
+}
+
 hot::Mesh make_mesh(const py::handle& points, const py::handle& simplices, const py::object& weights, bool validate) {
   hot::Mesh mesh;
   int a = 0, s = 0;
@@ -338,9 +387,57 @@ void register_errors(py::module_& m) {
   geometry_error.doc() = "Geometry the algorithms refuse (degenerate or inverted simplices, NaN coordinates, ...).";
 }
 
+// Pickling: (points, simplices, weights, vertex refs, simplex refs, boundary faces, boundary refs), copies; a
+// 3-tuple (before the refs) is read too.
+py::tuple mesh_state(const hot::Mesh& mesh) {
+  const auto ints = [](const std::vector<int>& v) { return to_numpy(std::vector<int>(v), {py::ssize_t(v.size())}); };
+  return py::make_tuple(to_numpy(std::vector<double>(mesh.positions), {mesh.num_vertices(), mesh.ambient_dim}),
+                        to_numpy(std::vector<int>(mesh.simplices), {mesh.num_simplices(), mesh.simplex_size()}),
+                        to_numpy(std::vector<double>(mesh.weights), {py::ssize_t(mesh.weights.size())}),
+                        ints(mesh.vertex_refs), ints(mesh.simplex_refs), ints(mesh.boundary_faces),
+                        ints(mesh.boundary_face_refs));
+}
+
+hot::Mesh mesh_from_state(const py::tuple& state) {
+  if (state.size() != 3 && state.size() != 7) throw py::value_error("Mesh: bad pickle state");
+  hot::Mesh mesh = make_mesh(state[0], state[1], state[2], false);
+  if (state.size() == 7) {
+    mesh.vertex_refs = ints_from(state[3], "vertex_refs", 0);
+    mesh.simplex_refs = ints_from(state[4], "simplex_refs", 0);
+    mesh.boundary_faces = ints_from(state[5], "boundary_faces", 0);
+    mesh.boundary_face_refs = ints_from(state[6], "boundary_refs", 0);
+  }
+  return mesh;
+}
+
+// The mesh's refs and boundary faces as properties (int_array_property).
+template <class Class>
+void register_mesh_refs(Class& mesh_class) {
+  int_array_property(
+      mesh_class, "vertex_refs", &hot::Mesh::vertex_refs,
+      [](const hot::Mesh& x) { return py::ssize_t(x.num_vertices()); }, [](const hot::Mesh&) { return 0; },
+      "Vertex refs (Medit), (n,) int32 view; (0,) when the mesh has none.");
+  int_array_property(
+      mesh_class, "simplex_refs", &hot::Mesh::simplex_refs,
+      [](const hot::Mesh& x) { return py::ssize_t(x.num_simplices()); }, [](const hot::Mesh&) { return 0; },
+      "Refs of the top simplices (subdomains: Medit refs, Gmsh physical volumes / surfaces), (m,) int32 view; (0,) "
+      "when the mesh has none.");
+  int_array_property(
+      mesh_class, "boundary_faces", &hot::Mesh::boundary_faces,
+      [](const hot::Mesh& x) { return py::ssize_t(x.num_boundary_faces()); }, [](const hot::Mesh& x) { return x.dim; },
+      "Faces one dimension lower (a tet mesh's boundary and interface triangles, a triangle mesh's boundary "
+      "edges), (k, dim) int32 view of vertex indices; (0, dim) when the mesh lists none.");
+  int_array_property(
+      mesh_class, "boundary_refs", &hot::Mesh::boundary_face_refs,
+      [](const hot::Mesh& x) { return py::ssize_t(x.num_boundary_faces()); }, [](const hot::Mesh&) { return 0; },
+      "Refs of the boundary faces (boundary patches: Gmsh physical surfaces, the patch between feature curves), "
+      "(k,) int32 view; (0,) when absent.");
+}
+
 // ---- Mesh ----
 void register_mesh(py::module_& m) {
-  py::class_<hot::Mesh>(m, "Mesh", R"doc(
+  auto mesh_class =
+      py::class_<hot::Mesh>(m, "Mesh", R"doc(
 A simplicial mesh with vertex weights (power(x) = |x - x_i|^2 - w_i).
 
 Mesh(points, simplices, weights=None, validate=True)
@@ -350,68 +447,59 @@ Mesh(points, simplices, weights=None, validate=True)
 The arrays are copied in; the properties points, simplices and weights are numpy views of the mesh's
 own memory (no copy; writing to them changes the mesh). validate=True checks the mesh as `hot` checks
 a file (finite values, indices in range, no degenerate simplex) and raises hot.GeometryError otherwise.)doc")
-      .def(py::init([](const py::object& points, const py::object& simplices, const py::object& weights,
-                       bool validate) { return make_mesh(points, simplices, weights, validate); }),
-           "points"_a, "simplices"_a, "weights"_a = py::none(), "validate"_a = true)
-      .def_property(
-          "points",
-          [](py::object self) {
-            auto& mesh = self.cast<hot::Mesh&>();
-            return view(mesh.positions, {mesh.num_vertices(), mesh.ambient_dim}, self);
-          },
-          [](hot::Mesh& mesh, const py::object& value) {
-            int a = 0;
-            std::vector<double> p = points_from(value, "points", &a);
-            if (a != mesh.ambient_dim || p.size() != mesh.positions.size())
-              throw py::value_error("points: expected shape (" + std::to_string(mesh.num_vertices()) + ", " +
-                                    std::to_string(mesh.ambient_dim) + ")");
-            mesh.positions = std::move(p);
-          },
-          "Vertex coordinates, (n, ambient_dim) float64 view.")
-      .def_property(
-          "weights",
-          [](py::object self) {
-            auto& mesh = self.cast<hot::Mesh&>();
-            if (mesh.weights.empty()) mesh.weights.assign(size_t(mesh.num_vertices()), 0.0);
-            return view(mesh.weights, {mesh.num_vertices()}, self);
-          },
-          [](hot::Mesh& mesh, const py::object& value) {
-            mesh.weights = vector_from(value, "weights", mesh.num_vertices());
-          },
-          "Vertex weights, (n,) float64 view.")
-      .def_property_readonly(
-          "simplices",
-          [](py::object self) {
-            auto& mesh = self.cast<hot::Mesh&>();
-            return view(mesh.simplices, {mesh.num_simplices(), mesh.simplex_size()}, self);
-          },
-          "Top simplices, (m, dim+1) int32 view (vertex indices).")
-      .def_readonly("dim", &hot::Mesh::dim, "Intrinsic dimension of the top simplices (2 or 3).")
-      .def_readonly("ambient_dim", &hot::Mesh::ambient_dim, "Dimension of the space of the vertices (2 or 3).")
-      .def_property_readonly("num_vertices", &hot::Mesh::num_vertices)
-      .def_property_readonly("num_simplices", &hot::Mesh::num_simplices)
-      .def_property_readonly("is_surface", &hot::Mesh::is_surface, "A triangle surface in R^3.")
-      .def(
-          "copy", [](const hot::Mesh& mesh) { return hot::Mesh(mesh); }, "A deep copy.")
-      .def("__copy__", [](const hot::Mesh& mesh) { return hot::Mesh(mesh); })
-      .def(
-          "__deepcopy__", [](const hot::Mesh& mesh, py::dict) { return hot::Mesh(mesh); }, "memo"_a)
-      .def("problem", &hot::mesh_problem, "What is wrong with the mesh, or '' when it is usable.")
-      .def("orient_positively", &hot::orient_positively,
-           "Reorients the top simplices of a full-dimensional mesh so that every signed volume is positive; "
-           "returns how many were flipped (surfaces: 0).")
-      .def(py::pickle(
-          [](const hot::Mesh& mesh) {  // (points, simplices, weights), copies
-            return py::make_tuple(
-                to_numpy(std::vector<double>(mesh.positions), {mesh.num_vertices(), mesh.ambient_dim}),
-                to_numpy(std::vector<int>(mesh.simplices), {mesh.num_simplices(), mesh.simplex_size()}),
-                to_numpy(std::vector<double>(mesh.weights), {py::ssize_t(mesh.weights.size())}));
-          },
-          [](const py::tuple& state) {
-            if (state.size() != 3) throw py::value_error("Mesh: bad pickle state");
-            return make_mesh(state[0], state[1], state[2], false);
-          }))
-      .def("__repr__", &mesh_repr);
+          .def(py::init([](const py::object& points, const py::object& simplices, const py::object& weights,
+                           bool validate) { return make_mesh(points, simplices, weights, validate); }),
+               "points"_a, "simplices"_a, "weights"_a = py::none(), "validate"_a = true)
+          .def_property(
+              "points",
+              [](py::object self) {
+                auto& mesh = self.cast<hot::Mesh&>();
+                return view(mesh.positions, {mesh.num_vertices(), mesh.ambient_dim}, self);
+              },
+              [](hot::Mesh& mesh, const py::object& value) {
+                int a = 0;
+                std::vector<double> p = points_from(value, "points", &a);
+                if (a != mesh.ambient_dim || p.size() != mesh.positions.size())
+                  throw py::value_error("points: expected shape (" + std::to_string(mesh.num_vertices()) + ", " +
+                                        std::to_string(mesh.ambient_dim) + ")");
+                mesh.positions = std::move(p);
+              },
+              "Vertex coordinates, (n, ambient_dim) float64 view.")
+          .def_property(
+              "weights",
+              [](py::object self) {
+                auto& mesh = self.cast<hot::Mesh&>();
+                if (mesh.weights.empty()) mesh.weights.assign(size_t(mesh.num_vertices()), 0.0);
+                return view(mesh.weights, {mesh.num_vertices()}, self);
+              },
+              [](hot::Mesh& mesh, const py::object& value) {
+                mesh.weights = vector_from(value, "weights", mesh.num_vertices());
+              },
+              "Vertex weights, (n,) float64 view.")
+          .def_property_readonly(
+              "simplices",
+              [](py::object self) {
+                auto& mesh = self.cast<hot::Mesh&>();
+                return view(mesh.simplices, {mesh.num_simplices(), mesh.simplex_size()}, self);
+              },
+              "Top simplices, (m, dim+1) int32 view (vertex indices).")
+          .def_readonly("dim", &hot::Mesh::dim, "Intrinsic dimension of the top simplices (2 or 3).")
+          .def_readonly("ambient_dim", &hot::Mesh::ambient_dim, "Dimension of the space of the vertices (2 or 3).")
+          .def_property_readonly("num_vertices", &hot::Mesh::num_vertices)
+          .def_property_readonly("num_simplices", &hot::Mesh::num_simplices)
+          .def_property_readonly("is_surface", &hot::Mesh::is_surface, "A triangle surface in R^3.")
+          .def(
+              "copy", [](const hot::Mesh& mesh) { return hot::Mesh(mesh); }, "A deep copy.")
+          .def("__copy__", [](const hot::Mesh& mesh) { return hot::Mesh(mesh); })
+          .def(
+              "__deepcopy__", [](const hot::Mesh& mesh, py::dict) { return hot::Mesh(mesh); }, "memo"_a)
+          .def("problem", &hot::mesh_problem, "What is wrong with the mesh, or '' when it is usable.")
+          .def("orient_positively", &hot::orient_positively,
+               "Reorients the top simplices of a full-dimensional mesh so that every signed volume is positive; "
+               "returns how many were flipped (surfaces: 0).")
+          .def(py::pickle(&mesh_state, &mesh_from_state))
+          .def("__repr__", &mesh_repr);
+  register_mesh_refs(mesh_class);
 }
 
 // ---- triangulation ----

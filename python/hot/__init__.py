@@ -102,13 +102,22 @@ _MESHIO_CELLS = {3: ("triangle", 2), 4: ("tetra", 3)}
 
 def to_meshio(mesh: Mesh):
     """A meshio.Mesh of the mesh: its points, one cell block ("triangle" or "tetra") and the weights as the
-    point data "weight" (what hot's own .vtu writer calls them). Every meshio format (Gmsh, XDMF, VTK, ...)
-    can then write it."""
+    point data "weight" (what hot's own .vtu writer calls them); the boundary faces as a second block
+    ("triangle" of a tet mesh, "line" of a triangle mesh) and the refs as the cell data "ref" when the mesh
+    has them. Every meshio format (Gmsh, XDMF, VTK, ...) can then write it."""
     import meshio
 
     kind = "tetra" if mesh.dim == 3 else "triangle"
-    return meshio.Mesh(_np.array(mesh.points), [(kind, _np.array(mesh.simplices, dtype=_np.int64))],
-                       point_data={"weight": _np.array(mesh.weights)})
+    cells = [(kind, _np.array(mesh.simplices, dtype=_np.int64))]
+    refs = [_np.array(mesh.simplex_refs, dtype=_np.int64) if len(mesh.simplex_refs) else
+            _np.zeros(mesh.num_simplices, dtype=_np.int64)]
+    if len(mesh.boundary_faces):
+        cells.append(("triangle" if mesh.dim == 3 else "line", _np.array(mesh.boundary_faces, dtype=_np.int64)))
+        refs.append(_np.array(mesh.boundary_refs, dtype=_np.int64) if len(mesh.boundary_refs) else
+                    _np.zeros(len(mesh.boundary_faces), dtype=_np.int64))
+    has_refs = len(mesh.simplex_refs) or len(mesh.boundary_refs)
+    return meshio.Mesh(_np.array(mesh.points), cells, point_data={"weight": _np.array(mesh.weights)},
+                       cell_data={"ref": refs} if has_refs else None)
 
 
 def from_meshio(m, weights: str = "weight", validate: bool = True) -> Mesh:
@@ -133,4 +142,21 @@ def from_meshio(m, weights: str = "weight", validate: bool = True) -> Mesh:
     w = m.point_data.get(weights) if weights else None
     if w is not None:
         w = _np.asarray(w, dtype=_np.float64).reshape(-1)
-    return Mesh(points, simplices, w, validate=validate)
+    mesh = Mesh(points, simplices, w, validate=validate)
+    # refs ("ref", meshio's "gmsh:physical" or "medit:ref" cell data) and the faces one dimension lower
+    top, face = ("tetra", "triangle") if "tetra" in blocks else ("triangle", "line")
+    name = next((k for k in ("ref", "gmsh:physical", "medit:ref") if k in m.cell_data), None)
+    def block_refs(kind):
+        if name is None:
+            return None
+        parts = [_np.asarray(d).reshape(-1) for b, d in zip(m.cells, m.cell_data[name]) if b.type == kind]
+        return _np.concatenate(parts).astype(_np.int64) if parts else None
+    r = block_refs(top)
+    if r is not None and len(r) == mesh.num_simplices:
+        mesh.simplex_refs = r
+    if face in blocks:
+        mesh.boundary_faces = _np.concatenate(blocks[face]).astype(_np.int64)
+        fr = block_refs(face)
+        if fr is not None and len(fr) == len(mesh.boundary_faces):
+            mesh.boundary_refs = fr
+    return mesh

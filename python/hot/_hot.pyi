@@ -18,6 +18,10 @@ class Mesh:
     weights: npt.NDArray[np.float64]
     @property
     def simplices(self) -> npt.NDArray[np.int32]: ...
+    vertex_refs: npt.NDArray[np.int32]
+    simplex_refs: npt.NDArray[np.int32]
+    boundary_faces: npt.NDArray[np.int32]
+    boundary_refs: npt.NDArray[np.int32]
     @property
     def dim(self) -> int: ...
     @property

@@ -1046,3 +1046,25 @@ TEST(HostileInput, EmptyFilesDirectoriesAndDevices) {
 }
 
 }  // namespace
+
+namespace {
+
+// A square plus 10^6 copies of one interior point (issue 28: the graph check's sweep paired every copy with every
+// other, 14.7 s at 10^5): read and meshed well inside the hang guard, every copy one vertex of the domain.
+TEST(HostileInput, PolyWithAMillionCopiesOfOnePointIsNotQuadratic) {
+  const fs::path poly = scratch() / "copies.poly", mesh = scratch() / "copies.mesh";
+  {
+    std::ofstream out(poly);
+    const int copies = 1000000;
+    out << 4 + copies << " 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n";
+    for (int i = 0; i < copies; ++i) out << 5 + i << " 0.5 0.5\n";
+    out << "4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n0\n";
+  }
+  const auto r = run_hot({"optimize", "--domain", poly.string(), "--vertices", "200", "-q", "-o", mesh.string()},
+                         scratch(), "copies");
+  EXPECT_FALSE(r.hung) << "killed after " << kHangGuardSeconds << " s";
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(mesh));
+}
+
+}  // namespace

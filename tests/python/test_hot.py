@@ -634,3 +634,39 @@ def test_readme_callback_snippet_stops_at_step_50():
     assert result.stop == "interrupted"
     assert len(result.history) == 50
     assert [h["iteration"] for h in result.history] == list(range(1, 51))
+
+
+def _box_surface():
+    pts = np.array([[x, y, z] for z in (0.0, 1.0) for y in (0.0, 1.0) for x in (0.0, 2.0)])
+    quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+    tris = [t for q in quads for t in ((q[0], q[1], q[2]), (q[0], q[2], q[3]))]
+    return hot.Mesh(pts, np.array(tris))
+
+
+def test_refs_and_boundary_faces_are_exposed_written_and_read_back(tmp_path):
+    r = hot.optimize(_box_surface(), vertices=300, seed=1)
+    m = r.mesh
+    assert m.boundary_faces.shape[1] == 3 and len(m.boundary_faces) > 0
+    assert len(m.boundary_refs) == len(m.boundary_faces)
+    assert len(set(m.boundary_refs.tolist())) == 6  # one ref per face of the box
+    assert len(m.simplex_refs) == m.num_simplices and set(m.simplex_refs.tolist()) == {1}
+    # the views are the mesh's memory, the setters check sizes
+    with pytest.raises(ValueError):
+        m.boundary_refs = np.zeros(3, dtype=np.int32)
+    for ext in ("mesh", "msh"):  # the formats that carry boundary faces (io.hpp)
+        path = str(tmp_path / f"box.{ext}")
+        hot.write(m, path)
+        back = hot.read(path)
+        assert np.array_equal(back.simplex_refs, m.simplex_refs), ext
+        key = lambda f, r: sorted(zip(map(tuple, np.sort(f, axis=1).tolist()), r.tolist()))
+        assert key(back.boundary_faces, back.boundary_refs) == key(m.boundary_faces, m.boundary_refs), ext
+    # meshio and pickle carry them
+    via = hot.from_meshio(hot.to_meshio(m))
+    assert np.array_equal(via.simplex_refs, m.simplex_refs)
+    assert np.array_equal(via.boundary_faces, m.boundary_faces) and np.array_equal(via.boundary_refs, m.boundary_refs)
+    import pickle
+    again = pickle.loads(pickle.dumps(m))
+    assert np.array_equal(again.boundary_refs, m.boundary_refs) and np.array_equal(again.simplex_refs, m.simplex_refs)
+    # removing them
+    m.boundary_refs = None
+    assert len(m.boundary_refs) == 0

@@ -137,13 +137,22 @@ std::pair<int, int> first_meeting(const std::vector<Point2>& pts, const std::vec
   std::vector<int> order(segs.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int u, int v) { return box[size_t(u)].xmin < box[size_t(v)].xmin; });
-  for (size_t u = 0; u < order.size(); ++u)
-    for (size_t v = u + 1; v < order.size() && box[size_t(order[v])].xmin <= box[size_t(order[u])].xmax; ++v) {
+  // Two lone points never meet: from a lone point the sweep jumps to the next segment (next_segment[i]: the first
+  // position >= i holding one), so that many points at one x (copies of a point) cost no pairs among themselves.
+  const auto lone = [&](int k) { return segs[size_t(k)][0] == segs[size_t(k)][1]; };
+  std::vector<size_t> next_segment(order.size() + 1, order.size());
+  for (size_t i = order.size(); i-- > 0;) next_segment[i] = lone(order[i]) ? next_segment[i + 1] : i;
+  for (size_t u = 0; u < order.size(); ++u) {
+    const bool u_lone = lone(order[u]);
+    for (size_t v = u_lone ? next_segment[u + 1] : u + 1;
+         v < order.size() && box[size_t(order[v])].xmin <= box[size_t(order[u])].xmax;
+         v = u_lone ? next_segment[v + 1] : v + 1) {
       const int s = order[u], t = order[v];
       const Box &A = box[size_t(s)], &B = box[size_t(t)];
       if (A.ymax < B.ymin || B.ymax < A.ymin || !checked(s, t)) continue;
       if (segments_meet(pts, segs[size_t(s)], segs[size_t(t)])) return {s, t};
     }
+  }
   return {-1, -1};
 }
 
