@@ -29,6 +29,7 @@
 #include "hot/core/energy.hpp"
 #include "hot/core/error.hpp"
 #include "hot/core/threads.hpp"
+#include "hot/io/dual.hpp"
 #include "hot/core/geometry.hpp"
 #include "hot/io/io.hpp"
 #include "hot/core/mesh.hpp"
@@ -892,6 +893,39 @@ Ctrl-C stops the run after the current step: KeyboardInterrupt is raised with th
 }
 
 // ---- files ----
+// The dual's files (hot/io/dual.hpp), as `hot dual` writes them.
+void register_dual_files(py::module_& m) {
+  m.def(
+      "write_dual",
+      [](const hot::Mesh& mesh, const std::string& out, const std::optional<std::vector<std::string>>& only,
+         bool ascii) {
+        std::string parts;
+        for (const std::string& p : only.value_or(std::vector<std::string>{})) parts += (parts.empty() ? "" : ",") + p;
+        const hot::DualExportOptions o = hot::parse_dual_parts(parts, ascii);
+        hot::DualExportSummary s;
+        {
+          py::gil_scoped_release release;
+          s = hot::write_dual(out, mesh, o);
+        }
+        py::list negative;
+        for (int k = 0; k < mesh.dim; ++k) negative.append(s.negative_dual_volumes[k]);
+        return py::dict("files"_a = s.files, "negative_dual_volumes"_a = negative, "mpas_skipped"_a = s.mpas_skipped);
+      },
+      "mesh"_a, "out"_a, "only"_a = py::none(), "ascii"_a = false,
+      "Writes the weighted dual's files as `hot dual MESH -o OUT` does (OUT.cells.vtu, OUT.edges.vtu, OUT.faces.vtu, "
+      "OUT.primal.vtu, OUT.dual.json, OUT.starK.mtx / OUT.dK.mtx, the power diagram OUT.v.*, OUT.mpas.nc; `only`: "
+      "a list of 'vtu', 'json', 'mtx', 'voronoi', 'mpas'), atomically as one unit. Returns {'files', "
+      "'negative_dual_volumes' (per k < dim), 'mpas_skipped' (why no MPAS file, or '')}.");
+  m.def(
+      "write_mpas",
+      [](const hot::Mesh& mesh, const std::string& path) {
+        py::gil_scoped_release release;
+        hot::write_mpas(path, mesh);
+      },
+      "mesh"_a, "path"_a,
+      "Writes the MPAS mesh file (netCDF) of a planar triangle mesh's weighted dual at `path` (docs/dual.md).");
+}
+
 void register_files(py::module_& m) {
   m.def(
       "read",
@@ -926,6 +960,7 @@ void register_files(py::module_& m) {
       "cell fields: `fields` {name: (m,) array}, default the quality fields of `hot convert`), .node/.ele. "
       "Atomic (temporary file, then rename).");
 
+  register_dual_files(m);
   m.def(
       "_measure_features_json",
       [](const py::object& domain_spec, const hot::Mesh& mesh, double feature_angle, const std::string& features) {

@@ -11,27 +11,11 @@
 namespace hot::cli {
 
 DualExportOptions parse_dual_only(const std::string& only, bool ascii) {
-  DualExportOptions o;
-  o.binary_vtu = !ascii;
-  if (only.empty()) return o;
-  o.vtu = o.json = o.matrix_market = o.voronoi = o.mpas = false;
-  std::stringstream ss(only);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (item == "vtu")
-      o.vtu = true;
-    else if (item == "json")
-      o.json = true;
-    else if (item == "mtx")
-      o.matrix_market = true;
-    else if (item == "voronoi")
-      o.voronoi = true;
-    else if (item == "mpas")
-      o.mpas = true;
-    else
-      throw CLI::ValidationError("--only", "unknown part '" + item + "' (expected vtu, json, mtx, voronoi, mpas)");
+  try {
+    return parse_dual_parts(only, ascii);
+  } catch (const OptionError& e) {
+    throw CLI::ValidationError("--only", e.what());
   }
-  return o;
 }
 
 void report_dual(const DualExportSummary& s, int dim, bool mpas_asked) {

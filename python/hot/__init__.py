@@ -53,6 +53,8 @@ from ._hot import (  # noqa: F401  (re-exported)
     threads,
     weighted_circumcenters,
     write,
+    write_dual,
+    write_mpas,
 )
 from . import _hot
 
@@ -60,7 +62,7 @@ __all__ = [
     "Error", "GeometryError", "InputError", "Mesh", "OptimizeResult", "RegularTriangulation", "WeightResult",
     "cells", "d", "dual_laplacian", "dual_volumes", "energy", "from_meshio", "hodge_star", "improve_weights",
     "measure_features", "measure_sizing", "optimize", "primal_laplacian", "primal_volumes", "read", "regular_triangulation", "set_threads", "simd_kernel", "stats", "threads",
-    "to_meshio", "weighted_circumcenters", "write",
+    "to_meshio", "weighted_circumcenters", "write", "write_dual", "write_mpas",
 ]
 
 

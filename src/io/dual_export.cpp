@@ -317,4 +317,42 @@ DualExportSummary write_dual(const std::string& out_name, const Mesh& input, con
   return summary;
 }
 
+DualExportOptions parse_dual_parts(const std::string& only, bool ascii) {
+  DualExportOptions o;
+  o.binary_vtu = !ascii;
+  if (only.empty()) return o;
+  o.vtu = o.json = o.matrix_market = o.voronoi = o.mpas = false;
+  size_t start = 0;
+  while (start <= only.size()) {
+    const size_t comma = std::min(only.find(',', start), only.size());
+    const std::string item = only.substr(start, comma - start);
+    if (item == "vtu")
+      o.vtu = true;
+    else if (item == "json")
+      o.json = true;
+    else if (item == "mtx")
+      o.matrix_market = true;
+    else if (item == "voronoi")
+      o.voronoi = true;
+    else if (item == "mpas")
+      o.mpas = true;
+    else
+      throw OptionError("unknown part '" + item + "' (expected vtu, json, mtx, voronoi, mpas)");
+    start = comma + 1;
+  }
+  return o;
+}
+
+void write_mpas(const std::string& path, const Mesh& input) {
+  validate_mesh(input, "mpas");
+  if (input.dim != 2 || input.ambient_dim != 2) throw GeometryError("the MPAS mesh is for planar triangle meshes");
+  if (!has_mpas_export()) throw Error("hot was built without netCDF (libnetcdf-dev): no MPAS export");
+  Mesh mesh = input;
+  orient_positively(mesh);
+  const Complex cx = build_complex(mesh);
+  const PrimalDual geom = primal_dual_geometry(mesh, cx);
+  const DualCells cells = dual_cells(mesh, cx);
+  write_file_atomically(path, dual_detail::mpas_file(mesh, cx, geom, cells));
+}
+
 }  // namespace hot

@@ -239,7 +239,9 @@ MpasMesh mpas_mesh(const Mesh& mesh, const Complex& cx, const PrimalDual& geom, 
 // written and closed into bytes.
 class NetcdfMemoryFile {
  public:
-  NetcdfMemoryFile() { check(nc_create_mem("hot.mpas.nc", NC_64BIT_OFFSET, 1 << 20, &nc_), "create"); }
+  // a small initial buffer: nc_close_memio hands back the whole buffer, and 1 MiB left the bytes past the data
+  // uninitialised (files of ~170 KB padded to 1 MiB, different bytes on every run)
+  NetcdfMemoryFile() { check(nc_create_mem("hot.mpas.nc", NC_64BIT_OFFSET, 4096, &nc_), "create"); }
   ~NetcdfMemoryFile() {
     if (open_) {
       NC_memio mem{};

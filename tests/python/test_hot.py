@@ -670,3 +670,29 @@ def test_refs_and_boundary_faces_are_exposed_written_and_read_back(tmp_path):
     # removing them
     m.boundary_refs = None
     assert len(m.boundary_refs) == 0
+
+
+def test_write_dual_and_write_mpas_write_what_hot_dual_writes(tmp_path):
+    mesh = hot.optimize("disk", vertices=150, seed=3).mesh
+    hot.write(mesh, str(tmp_path / "d.mesh"))
+    cli = subprocess.run([os.environ["HOT_BINARY"], "dual", str(tmp_path / "d.mesh"), "-o", str(tmp_path / "cli"),
+                          "-q"], capture_output=True, text=True)
+    assert cli.returncode == 0, cli.stderr
+    s = hot.write_dual(mesh, str(tmp_path / "py"))
+    assert s["mpas_skipped"] in ("", "hot was built without netCDF (libnetcdf-dev)")
+    assert len(s["files"]) > 5 and len(s["negative_dual_volumes"]) == 2
+    for f in s["files"]:
+        twin = tmp_path / Path(f).name.replace("py.", "cli.", 1)
+        if f.endswith(".json"):
+            continue  # names its input
+        assert Path(f).read_bytes() == twin.read_bytes(), f
+    only = hot.write_dual(mesh, str(tmp_path / "only"), only=["json", "mtx"])
+    assert all(f.endswith((".json", ".mtx")) for f in only["files"])
+    with pytest.raises(ValueError, match="unknown part"):
+        hot.write_dual(mesh, str(tmp_path / "bad"), only=["cells"])
+    if not s["mpas_skipped"]:
+        hot.write_mpas(mesh, str(tmp_path / "grid.nc"))
+        assert (tmp_path / "grid.nc").read_bytes() == (tmp_path / "py.mpas.nc").read_bytes()
+        ball = hot.optimize("ball", vertices=100, seed=1, iterations=1, init_iterations=1).mesh
+        with pytest.raises(ValueError, match="planar"):
+            hot.write_mpas(ball, str(tmp_path / "ball.nc"))

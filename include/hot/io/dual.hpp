@@ -33,6 +33,14 @@ struct DualExportSummary {
 };
 DualExportSummary write_dual(const std::string& out, const Mesh& mesh, const DualExportOptions& options = {});
 
+// The parts to write from a comma-separated list ("vtu,json,mtx,voronoi,mpas"; empty: all), as `hot dual --only`
+// and Python's write_dual take them; OptionError naming an unknown part.
+DualExportOptions parse_dual_parts(const std::string& only, bool ascii = false);
+
+// The MPAS mesh file alone, at `path` (atomic): a planar triangle mesh's weighted dual (what OUT.mpas.nc holds).
+// GeometryError for any other mesh; Error when hot was built without netCDF.
+void write_mpas(const std::string& path, const Mesh& mesh);
+
 // Whether the library was built with netCDF (the MPAS export).
 bool has_mpas_export();
 
