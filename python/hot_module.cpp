@@ -734,6 +734,73 @@ void register_dec(py::module_& m) {
       "boundary terms on the diagonal, m x m csr_matrix.");
 }
 
+// ---- hot.Geometry: the DEC quantities of one mesh, built once (hot::MeshGeometry) ----
+void register_geometry_class(py::module_& m) {
+  using hot::MeshGeometry;
+  const auto k_of = [](MeshGeometry& g, int k, int hi, const char* what) {
+    check_k(g.mesh(), k, 0, hi < 0 ? g.mesh().dim : hi, what);
+  };
+  py::class_<MeshGeometry>(m, "Geometry", R"doc(
+Geometry(mesh): the complex and the primal-dual quantities of a mesh, built on first use and kept, so that
+repeated DEC calls (hodge_star, d, the Laplacians, volumes) do not rebuild them as the module functions do.
+The mesh is copied in (a later change to the original is not seen).)doc")
+      .def(py::init([](const hot::Mesh& mesh) {
+             hot::validate_mesh(mesh, "mesh");
+             return std::make_unique<MeshGeometry>(mesh);
+           }),
+           "mesh"_a)
+      .def_property_readonly(
+          "mesh", [](MeshGeometry& g) { return g.mesh(); }, "A copy of the mesh.")
+      .def(
+          "cells",
+          [k_of](MeshGeometry& g, int k) {
+            k_of(g, k, -1, "cells");
+            const hot::Complex& cx = g.complex();
+            return to_numpy(std::vector<int>(cx.cells[size_t(k)]), {cx.count(k), k + 1});
+          },
+          "k"_a, "As hot.cells(mesh, k).")
+      .def(
+          "primal_volumes",
+          [k_of](MeshGeometry& g, int k) {
+            k_of(g, k, -1, "primal_volumes");
+            const std::vector<double>& v = g.primal_dual().primal_volume[size_t(k)];
+            return to_numpy(std::vector<double>(v), {py::ssize_t(v.size())});
+          },
+          "k"_a, "As hot.primal_volumes(mesh, k).")
+      .def(
+          "dual_volumes",
+          [k_of](MeshGeometry& g, int k) {
+            k_of(g, k, -1, "dual_volumes");
+            const std::vector<double>& v = g.primal_dual().dual_volume[size_t(k)];
+            return to_numpy(std::vector<double>(v), {py::ssize_t(v.size())});
+          },
+          "k"_a, "As hot.dual_volumes(mesh, k).")
+      .def(
+          "hodge_star",
+          [k_of](MeshGeometry& g, int k) {
+            k_of(g, k, -1, "hodge_star");
+            return to_csr(hot::hodge_star(g.primal_dual(), k));
+          },
+          "k"_a, "As hot.hodge_star(mesh, k).")
+      .def(
+          "d",
+          [k_of](MeshGeometry& g, int k) {
+            k_of(g, k, g.mesh().dim - 1, "d");
+            return to_csr(hot::exterior_derivative(g.complex(), k));
+          },
+          "k"_a, "As hot.d(mesh, k).")
+      .def(
+          "primal_laplacian",
+          [](MeshGeometry& g) { return to_csr(hot::primal_laplacian(g.complex(), g.primal_dual())); },
+          "As hot.primal_laplacian(mesh).")
+      .def(
+          "dual_laplacian", [](MeshGeometry& g) { return to_csr(hot::dual_laplacian(g.complex(), g.primal_dual())); },
+          "As hot.dual_laplacian(mesh).")
+      .def_property_readonly(
+          "builds", [](const MeshGeometry& g) { return py::make_tuple(g.complex_builds(), g.primal_dual_builds()); },
+          "(complex builds, primal-dual builds) so far: 1 each after any number of calls.");
+}
+
 // ---- weights ----
 void register_weights(py::module_& m) {
   py::class_<hot::WeightResult>(m, "WeightResult", py::dynamic_attr(),
@@ -999,6 +1066,7 @@ PYBIND11_MODULE(_hot, m) {
   register_statistics_and_energies(m);
   register_primal_dual_geometry(m);
   register_dec(m);
+  register_geometry_class(m);
   register_weights(m);
   register_optimisation(m);
   register_files(m);
@@ -1011,7 +1079,7 @@ PYBIND11_MODULE(_hot, m) {
   m.attr("__version__") = HOT_VERSION;
   // The public names live in the package hot (python/hot/__init__.py re-exports them): tracebacks, reprs and
   // pickles say hot.Mesh, hot.InputError.
-  for (const char* name :
-       {"Error", "InputError", "GeometryError", "Mesh", "RegularTriangulation", "WeightResult", "OptimizeResult"})
+  for (const char* name : {"Error", "InputError", "GeometryError", "Mesh", "Geometry", "RegularTriangulation",
+                           "WeightResult", "OptimizeResult"})
     m.attr(name).attr("__module__") = "hot";
 }

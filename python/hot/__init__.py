@@ -29,6 +29,7 @@ import numpy as _np
 
 from ._hot import (  # noqa: F401  (re-exported)
     Error,
+    Geometry,
     GeometryError,
     InputError,
     Mesh,
@@ -59,7 +60,7 @@ from ._hot import (  # noqa: F401  (re-exported)
 from . import _hot
 
 __all__ = [
-    "Error", "GeometryError", "InputError", "Mesh", "OptimizeResult", "RegularTriangulation", "WeightResult",
+    "Error", "Geometry", "GeometryError", "InputError", "Mesh", "OptimizeResult", "RegularTriangulation", "WeightResult",
     "cells", "d", "dual_laplacian", "dual_volumes", "energy", "from_meshio", "hodge_star", "improve_weights",
     "measure_features", "measure_sizing", "optimize", "primal_laplacian", "primal_volumes", "read", "regular_triangulation", "set_threads", "simd_kernel", "stats", "threads",
     "to_meshio", "weighted_circumcenters", "write", "write_dual", "write_mpas",

@@ -696,3 +696,21 @@ def test_write_dual_and_write_mpas_write_what_hot_dual_writes(tmp_path):
         ball = hot.optimize("ball", vertices=100, seed=1, iterations=1, init_iterations=1).mesh
         with pytest.raises(ValueError, match="planar"):
             hot.write_mpas(ball, str(tmp_path / "ball.nc"))
+
+
+def test_geometry_keeps_the_complex_and_gives_the_module_functions_results():
+    for mesh in (hot.optimize("disk", vertices=200, seed=2).mesh,
+                 hot.regular_triangulation(np.random.default_rng(4).random((300, 3)), np.zeros(300)).mesh):
+        g = hot.Geometry(mesh)
+        for k in range(mesh.dim + 1):
+            assert np.array_equal(g.cells(k), hot.cells(mesh, k))
+            assert np.array_equal(g.primal_volumes(k), hot.primal_volumes(mesh, k))
+            assert np.array_equal(g.dual_volumes(k), hot.dual_volumes(mesh, k))
+            assert (g.hodge_star(k) != hot.hodge_star(mesh, k)).nnz == 0
+        for k in range(mesh.dim):
+            assert (g.d(k) != hot.d(mesh, k)).nnz == 0
+        assert (g.primal_laplacian() != hot.primal_laplacian(mesh)).nnz == 0
+        assert (g.dual_laplacian() != hot.dual_laplacian(mesh)).nnz == 0
+        assert g.builds == (1, 1)  # every call above from one complex and one primal-dual build
+        with pytest.raises(ValueError):
+            g.hodge_star(mesh.dim + 1)
