@@ -33,6 +33,7 @@
 #include "hot/core/geometry.hpp"
 #include "hot/io/io.hpp"
 #include "hot/core/mesh.hpp"
+#include "hot/core/dual.hpp"
 #include "hot/core/mesh_geometry.hpp"
 #include "hot/core/stats.hpp"
 #include "hot/optimize/meshing_job.hpp"
@@ -734,6 +735,42 @@ void register_dec(py::module_& m) {
       "boundary terms on the diagonal, m x m csr_matrix.");
 }
 
+// ---- hot.dual: the dual cells as arrays (hot/core/dual.hpp) ----
+void register_dual_cells(py::module_& m) {
+  m.def(
+      "dual",
+      [](const hot::Mesh& input) {
+        hot::DualCells c;
+        {
+          py::gil_scoped_release release;
+          hot::validate_mesh(input, "mesh");
+          hot::Mesh mesh = input;
+          hot::orient_positively(mesh);  // the cells' orientation is read off positively oriented simplices
+          c = hot::dual_cells(mesh, hot::build_complex(mesh));
+        }
+        const py::ssize_t np_ = c.num_points();
+        std::vector<int> point_simplex;
+        for (const auto& [k, id] : c.point_simplex) point_simplex.insert(point_simplex.end(), {k, id});
+        const py::ssize_t ns = py::ssize_t(c.segments.size() / 2);
+        return py::dict(
+            "points"_a = to_numpy(std::move(c.points), {np_, c.ambient_dim}),
+            "point_simplex"_a = to_numpy(std::move(point_simplex), {np_, 2}),
+            "segments"_a = to_numpy(std::move(c.segments), {ns, 2}),
+            "polygon_offsets"_a =
+                to_numpy(std::vector<int>(c.polygon_offsets), {py::ssize_t(c.polygon_offsets.size())}),
+            "polygon_points"_a = to_numpy(std::vector<int>(c.polygon_points), {py::ssize_t(c.polygon_points.size())}),
+            "cell_offsets"_a = to_numpy(std::vector<int64_t>(c.cell_offsets), {py::ssize_t(c.cell_offsets.size())}),
+            "cell_points"_a = to_numpy(std::vector<int>(c.cell_points), {py::ssize_t(c.cell_points.size())}));
+      },
+      "mesh"_a, R"doc(The weighted dual of the mesh as explicit cells (docs/dual.md; the files: write_dual), a dict of
+arrays: points (P, ambient_dim: the weighted circumcentres of the top simplices, of the boundary k-simplices,
+and the boundary vertices themselves), point_simplex (P, 2: (k, id) of the simplex each point is the centre of,
+id in cells(mesh, k) order), segments (one per (d-1)-simplex, 2 point indices, oriented as the Hodge star),
+polygon_offsets / polygon_points (3D: the polygon dual to each edge, counter-clockwise about it), cell_offsets /
+cell_points (the cell of each vertex: 2D a polygon, counter-clockwise; 3D a polyhedron in VTK's face-stream
+layout, faces outward). Their signed measures are dual_volumes(mesh, k).)doc");
+}
+
 // ---- hot.Geometry: the DEC quantities of one mesh, built once (hot::MeshGeometry) ----
 void register_geometry_class(py::module_& m) {
   using hot::MeshGeometry;
@@ -1003,8 +1040,11 @@ void register_files(py::module_& m) {
         return with_weights(hot::read_mesh(path, ro));
       },
       "path"_a, "weights"_a = "",
-      "Reads a mesh by extension: .mesh (Medit, weights from a sibling .sol), .off, .obj, .ply, .stl, .node/.ele "
-      "(`weights`: a .sol file overriding the sibling one). Raises hot.InputError 'FILE:LINE: ...'.");
+      "Reads a mesh by extension: .mesh (Medit, weights from a sibling .sol), .msh (Gmsh 4.1 / 2.2, ASCII or binary: "
+      "physical tags as refs, NodeData 'weight'), .vtu (VTK XML: point data 'weight', cell data 'ref'), .off, .obj, "
+      ".ply, .stl (ASCII, several solids, or binary), .node/.ele (`weights`: a .sol file overriding the sibling one). "
+      "Refs and boundary faces come with the mesh (Mesh.simplex_refs, Mesh.boundary_faces). Raises hot.InputError "
+      "'FILE:LINE: ...'.");
   m.def(
       "write",
       [](const hot::Mesh& mesh, const std::string& path,
@@ -1023,9 +1063,9 @@ void register_files(py::module_& m) {
         hot::write_mesh(path, mesh, cf);
       },
       "mesh"_a, "path"_a, "fields"_a = py::none(),
-      "Writes a mesh by extension: .mesh (+ sibling .sol weights), .off (+ .sol), .vtu (point field 'weight', "
-      "cell fields: `fields` {name: (m,) array}, default the quality fields of `hot convert`), .node/.ele. "
-      "Atomic (temporary file, then rename).");
+      "Writes a mesh by extension: .mesh (+ sibling .sol weights), .msh (NodeData 'weight', refs as physical "
+      "groups with their names), .off (+ .sol), .vtu (point field 'weight', cell fields: `fields` {name: (m,) "
+      "array}, default the quality fields of `hot convert`), .node/.ele. Atomic (temporary file, then rename).");
 
   register_dual_files(m);
   m.def(
@@ -1067,6 +1107,7 @@ PYBIND11_MODULE(_hot, m) {
   register_primal_dual_geometry(m);
   register_dec(m);
   register_geometry_class(m);
+  register_dual_cells(m);
   register_weights(m);
   register_optimisation(m);
   register_files(m);

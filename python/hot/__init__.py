@@ -39,6 +39,7 @@ from ._hot import (  # noqa: F401  (re-exported)
     __version__,
     cells,
     d,
+    dual,
     dual_laplacian,
     dual_volumes,
     energy,
@@ -61,7 +62,7 @@ from . import _hot
 
 __all__ = [
     "Error", "Geometry", "GeometryError", "InputError", "Mesh", "OptimizeResult", "RegularTriangulation", "WeightResult",
-    "cells", "d", "dual_laplacian", "dual_volumes", "energy", "from_meshio", "hodge_star", "improve_weights",
+    "cells", "d", "dual", "dual_laplacian", "dual_volumes", "energy", "from_meshio", "hodge_star", "improve_weights",
     "measure_features", "measure_sizing", "optimize", "primal_laplacian", "primal_volumes", "read", "regular_triangulation", "set_threads", "simd_kernel", "stats", "threads",
     "to_meshio", "weighted_circumcenters", "write", "write_dual", "write_mpas",
 ]

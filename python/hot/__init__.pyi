@@ -10,7 +10,7 @@ from ._hot import optimize as optimize, primal_laplacian as primal_laplacian, pr
 from ._hot import read as read, regular_triangulation as regular_triangulation, simd_kernel as simd_kernel
 from ._hot import weighted_circumcenters as weighted_circumcenters, write as write
 from ._hot import set_threads as set_threads, threads as threads
-from ._hot import write_dual as write_dual, write_mpas as write_mpas, Geometry as Geometry
+from ._hot import write_dual as write_dual, write_mpas as write_mpas, Geometry as Geometry, dual as dual
 
 def stats(mesh: Mesh, hot11: bool = False, metrics: bool = False, far_fraction: float = 0.005) -> dict[str, Any]: ...
 def measure_features(domain: Any, mesh: Mesh, feature_angle: float = 60.0, features: str = "") -> dict[str, Any]: ...

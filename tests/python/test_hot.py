@@ -714,3 +714,30 @@ def test_geometry_keeps_the_complex_and_gives_the_module_functions_results():
         assert g.builds == (1, 1)  # every call above from one complex and one primal-dual build
         with pytest.raises(ValueError):
             g.hodge_star(mesh.dim + 1)
+
+
+def test_dual_cells_as_arrays_have_the_dual_volumes():
+    # 2D: the shoelace area of every vertex's polygon is its dual_volume (*0's numerator); the dual segment of
+    # every edge has the signed dual length (independent of the flag sums the library uses)
+    mesh = hot.optimize("disk", vertices=200, seed=5).mesh
+    c = hot.dual(mesh)
+    pts, off, cp = c["points"], c["cell_offsets"], c["cell_points"]
+    area = []
+    for v in range(mesh.num_vertices):
+        poly = pts[cp[off[v]:off[v + 1]]]
+        x, y = poly[:, 0], poly[:, 1]
+        area.append(0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+    assert np.allclose(area, hot.dual_volumes(mesh, 0), rtol=1e-10, atol=1e-14)
+    seg = pts[c["segments"]]
+    edges = hot.cells(mesh, 1)
+    p = mesh.points
+    t = p[edges[:, 1]] - p[edges[:, 0]]
+    jt = np.stack([-t[:, 1], t[:, 0]], axis=1) / np.linalg.norm(t, axis=1)[:, None]
+    signed = np.sum((seg[:, 1] - seg[:, 0]) * jt, axis=1)
+    assert np.allclose(signed, hot.dual_volumes(mesh, 1), rtol=1e-9, atol=1e-13)
+    assert c["point_simplex"].shape == (len(pts), 2)
+    # 3D: polyhedra in face-stream layout, one per vertex, as many polygons as edges
+    ball = hot.optimize("ball", vertices=150, seed=1, iterations=2, init_iterations=2).mesh
+    c3 = hot.dual(ball)
+    assert len(c3["cell_offsets"]) == ball.num_vertices + 1
+    assert len(c3["polygon_offsets"]) == len(hot.cells(ball, 1)) + 1
