@@ -264,8 +264,12 @@ std::unique_ptr<hot::Domain> domain_from(const py::object& domain, const hot::Fe
     if (columns != 2) throw py::value_error("domain polygon: expected shape (n, 2)");
     flat.push_back(std::move(xy));
   }
+  // one loop: its vertices named by their row, from 0 as numpy and hot.Mesh's messages count (several loops keep
+  // the library's "vertex K of loop L", both from 1, as the loop messages count them)
+  hot::VertexNamer rows;
+  if (flat.size() == 1) rows = [](int, int index) { return "vertex " + std::to_string(index); };
   py::gil_scoped_release release;
-  return hot::make_polygon_domain(std::move(flat), "polygon");
+  return hot::make_polygon_domain(std::move(flat), "polygon", rows);
 }
 
 py::dict iteration_dict(const hot::IterationRecord& r) {

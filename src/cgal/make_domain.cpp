@@ -23,7 +23,7 @@ std::unique_ptr<Domain> make_domain(const std::string& spec, const FeatureOption
                        kind == ".msh" || kind == ".vtu";
   const bool polygon = kind == ".poly" || kind == ".xy" || kind == ".txt" || kind == ".csv" || spec == "lshape";
   if (!features.curves_file.empty() && !surface && !polygon)
-    throw Error("--features " + features.curves_file +
+    throw Error("features " + features.curves_file +
                 ": feature polylines are for surface domains (.off, .obj, .stl, "
                 ".ply, .mesh, .msh, .vtu) and polygon domains (.poly, .xy, .txt, .csv, lshape); '" +
                 spec + "' has its features built in");

@@ -49,10 +49,10 @@ WeightResult improve_weights_of_used_vertices(const Mesh& mesh, const WeightOpti
                                   : options.method;
   const std::string name = to_string(method);
   if ((method == WeightMethod::exact || method == WeightMethod::local) && !hot22)
-    throw Error("--method " + name + " solves the quadratic *" + std::to_string(d) +
+    throw Error("method " + name + " solves the quadratic *" + std::to_string(d) +
                 "-HOT22 energy; use --method lbfgs with --energy hot11");
   if ((method == WeightMethod::exact || method == WeightMethod::local) && !only_stard)
-    throw Error("--method " + name + " is for *" + std::to_string(d) +
+    throw Error("method " + name + " is for *" + std::to_string(d) +
                 " only (the star whose energy is quadratic in the weights); use --method lbfgs");
 
   WeightResult out;

@@ -140,8 +140,8 @@ TEST(CliBadInput, OptimizeRefusesBadDomainsAndOptions) {
 // mesh and exit 0), and usage errors exit 2.
 TEST(CliBadInput, OptionValuesAreRangeCheckedAndUsageErrorsExit2) {
   const std::string out = (scratch() / "o.mesh").string();
-  expect_clean_failure(hot("optimize --stars 2:-1 -q -o " + out), {"--stars", "finite and >= 0"});
-  expect_clean_failure(hot("optimize --stars 0:nan -q -o " + out), {"--stars", "finite and >= 0"});
+  expect_clean_failure(hot("optimize --stars 2:-1 -q -o " + out), {"stars:", "finite and >= 0"});
+  expect_clean_failure(hot("optimize --stars 0:nan -q -o " + out), {"stars:", "finite and >= 0"});
   expect_clean_failure(hot("optimize --stars 0:0 -q -o " + out), {"no star has a positive weight"});
   expect_clean_failure(hot("optimize --tolerance nan -q -o " + out), {"tolerance"});
   expect_clean_failure(hot("triangulate --weight-noise nan -o " + out), {"--weight-noise"});

@@ -741,3 +741,12 @@ def test_dual_cells_as_arrays_have_the_dual_volumes():
     c3 = hot.dual(ball)
     assert len(c3["cell_offsets"]) == ball.num_vertices + 1
     assert len(c3["polygon_offsets"]) == len(hot.cells(ball, 1)) + 1
+
+
+def test_messages_use_the_python_names():
+    # library messages name the argument, not a command-line flag, and a polygon's vertices by their row (from 0)
+    mesh = hot.optimize("disk", vertices=100, seed=1).mesh
+    with pytest.raises(ValueError, match=r"^star 5: no such star in dimension 2"):
+        hot.energy(mesh, star=5)
+    with pytest.raises(hot.GeometryError, match=r"from vertex 0 \(0, 0\) to vertex 1 \(1, 1\)"):
+        hot.optimize(np.array([[0, 0], [1, 1], [1, 0], [0, 1.0]]), vertices=50)

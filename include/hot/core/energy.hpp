@@ -46,7 +46,7 @@ HotEnergy parse_hot_energy(const std::string& name);
 StarMix parse_stars(const std::string& spec, int dim);
 
 // The stars to optimise or evaluate: `stars` (parse_stars) when not empty, else star `star` alone (-1: *dim).
-// Throws hot::Error "--star K: no such star in dimension D" for a star outside 0..dim.
+// Throws hot::Error "star K: no such star in dimension D" for a star outside 0..dim.
 StarMix select_stars(int star, const std::string& stars, int dim);
 
 struct EnergyResult {

@@ -33,25 +33,25 @@ StarMix parse_stars(const std::string& spec, int dim) {
       k = std::stoi(item.substr(0, colon), &used);
       if (colon != std::string::npos) weight = std::stod(item.substr(colon + 1));
     } catch (const std::exception&) {
-      throw Error("--stars: cannot read '" + item + "' (expected K or K:WEIGHT, e.g. 0:1,2:0.5)");
+      throw Error("stars: cannot read '" + item + "' (expected K or K:WEIGHT, e.g. 0:1,2:0.5)");
     }
     if (k < 0 || k > dim)
-      throw Error("--stars: there is no star *" + std::to_string(k) + " in dimension " + std::to_string(dim));
+      throw Error("stars: there is no star *" + std::to_string(k) + " in dimension " + std::to_string(dim));
     if (!std::isfinite(weight) || weight < 0)
-      throw Error("--stars: the weight of *" + std::to_string(k) + " must be finite and >= 0, got '" +
+      throw Error("stars: the weight of *" + std::to_string(k) + " must be finite and >= 0, got '" +
                   item.substr(colon + 1) + "'");
     mix.star_weight[size_t(k)] += weight;
   }
   bool any = false;
   for (double c : mix.star_weight) any = any || c > 0;
-  if (!any) throw Error("--stars: no star has a positive weight in '" + spec + "'");
+  if (!any) throw Error("stars: no star has a positive weight in '" + spec + "'");
   return mix;
 }
 
 StarMix select_stars(int star, const std::string& stars, int dim) {
   if (!stars.empty()) return parse_stars(stars, dim);
   if (star > dim || star < -1)
-    throw Error("--star " + std::to_string(star) + ": no such star in dimension " + std::to_string(dim));
+    throw Error("star " + std::to_string(star) + ": no such star in dimension " + std::to_string(dim));
   return StarMix::single(star >= 0 ? star : dim);
 }
 
