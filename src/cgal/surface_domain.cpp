@@ -424,6 +424,8 @@ class SurfaceDomain final : public Domain {
         }
     }
     tol_ = 1e-12 * std::max({hi_[0] - lo_[0], hi_[1] - lo_[1], hi_[2] - lo_[2]});
+    if (const std::string why = domain_extent_problem(1e12 * tol_); !why.empty())
+      throw GeometryError(name_ + ": " + why);
     (void)tree_.closest_point(points_[size_t(tris_[0][0])]);  // builds the distance-query search tree now
     build_grid();
     if (!features.curves_file.empty())

@@ -404,6 +404,14 @@ PolyFile parse_poly_file(const std::string& path, const std::string& text) {
                                ? sibling_node_vertices(path, header, header_line)
                                : read_vertices(in, header);
   if (vs.count() == 0) throw InputError(vs.file, header_line, "no vertices");
+  {  // a domain too large or too small for doubles, refused before any area is computed
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+    for (int v = 0; v < vs.count(); ++v)
+      for (int c = 0; c < 2; ++c)
+        lo[c] = std::min(lo[c], vs.coords[size_t(2 * v + c)]), hi[c] = std::max(hi[c], vs.coords[size_t(2 * v + c)]);
+    const std::string why = domain_extent_problem(std::max(hi[0] - lo[0], hi[1] - lo[1]));
+    if (!why.empty()) throw InputError(vs.file, header_line, why);
+  }
   const SegmentSection ss = read_segments(in, vs);
   PolyFile out;
   if (!in.done()) {

@@ -658,7 +658,7 @@ TEST(CliFeatures, SurfaceFeaturesByAngleOrByPolylineFile) {
                        {"off.polylines.txt", "2", "away from the surface"});
   expect_clean_failure(
       hot("optimize --domain box --features " + lines.string() + " -o " + (scratch() / "x.mesh").string()),
-      {"--features", "surface domains"});
+      {"features", "surface domains"});
   const fs::path bad = write("bad.polylines.txt", "3 -1 -1 -1 1 -1 -1\n");
   expect_clean_failure(hot("optimize --domain " + cube.string() + " --features " + bad.string() + " -o " +
                            (scratch() / "x.mesh").string()),

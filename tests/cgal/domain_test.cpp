@@ -12,6 +12,7 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -383,6 +384,29 @@ hot::Mesh to_mesh(const Soup& s) {
 bool inside3(const Domain& d, double x, double y, double z) {
   const double p[3] = {x, y, z};
   return d.contains(p);
+}
+
+// Domains too large or too small for doubles are refused by their size, not by a consequence of it (an area that
+// overflowed to "no region", an energy that overflowed to "simplex 0 is degenerate"): squares of side 1e300,
+// 1e150 and 1e-300 (.poly and arrays) and a cube of side 1e80; sides 1e-12 and 1e12 are meshed.
+TEST(PolygonDomain, DomainsBeyondDoublesAreRefusedBySize) {
+  for (const double s : {1e300, 1e150, 1e-300, 1e-60}) {
+    expect_error<GeometryError>(
+        [s] {
+          hot::make_polygon_domain({{0, 0, s, 0, s, s, 0, s}}, "P");
+        },
+        {"P: ", "the domain spans", "1e-50 to 1e+50 across"});
+    TempDir dir;
+    std::ostringstream poly;
+    poly.precision(17);
+    poly << "4 2 0 0\n1 0 0\n2 " << s << " 0\n3 " << s << " " << s << "\n4 0 " << s
+         << "\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n0\n";
+    const std::string path = dir.write("big.poly", poly.str());
+    expect_error<InputError>([&] { hot::make_domain(path); }, {"big.poly:1", "the domain spans"});
+  }
+  for (const double s : {1e-12, 1e12}) EXPECT_NO_THROW(hot::make_polygon_domain({{0, 0, s, 0, s, s, 0, s}}, "P")) << s;
+  expect_error<GeometryError>([] { hot::make_surface_domain(to_mesh(cube(0, 1e80)), "C"); },
+                              {"C: ", "the domain spans"});
 }
 
 TEST(SurfaceDomain, ClosedCubeFromOff) {

@@ -211,6 +211,12 @@ std::vector<double> sample_feature_curves(const FeatureCurves& curves, double h,
 // surfaces included, through make_domain in hot/cgal/domain.hpp.)
 std::unique_ptr<Domain> make_analytic_domain(const std::string& name);
 
+// The sizes of domain hot meshes: its bounding box's largest side between kSmallestDomain and kLargestDomain
+// (the HOT energies grow as the fifth power of lengths: beyond these, squares and energies leave a double's
+// range). domain_extent_problem: why a domain of that extent is refused, or "" when it is within them.
+inline constexpr double kSmallestDomain = 1e-50, kLargestDomain = 1e50;
+std::string domain_extent_problem(double extent);
+
 // Names a vertex in error messages: (loop index, vertex index in the loop) -> e.g. "vertex 7 (line 12)".
 // When empty, vertices are named "vertex K" (single loop) or "vertex K of loop L", 1-based.
 using VertexNamer = std::function<std::string(int loop, int index)>;

@@ -5,6 +5,7 @@
 // Predicates are exact (exact_predicates_2d.hpp), so the self-intersection test refuses every crossing or
 // touching, however slight. Point location and closest-point queries go through a uniform grid of the segments
 // (about one segment per cell).
+#include <cstdio>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -741,6 +742,16 @@ double even_odd_area(const std::vector<std::vector<P>>& loops, const std::vector
 
 }  // namespace
 
+std::string domain_extent_problem(double extent) {
+  if (extent >= kSmallestDomain && extent <= kLargestDomain) return {};
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "the domain spans %.3g: hot meshes domains %g to %g across (squared lengths and "
+                "the HOT energies, fifth powers of lengths, leave a double's range beyond)",
+                extent, kSmallestDomain, kLargestDomain);
+  return text;
+}
+
 std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> flat_loops, std::string name,
                                             const VertexNamer& namer, const PolygonFeatures& features) {
   const Fail fail = [&](const std::string& why) -> void { throw GeometryError(name + ": " + why); };
@@ -749,6 +760,7 @@ std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> fla
   P lo, hi;
   check_vertices(loops, names, fail, lo, hi);
   const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
+  if (const std::string why = domain_extent_problem(extent); !why.empty()) fail(why);
   const std::vector<double> areas = loop_areas(loops, names, fail);
   LoopSweep(loops, names, fail).run();
   // A simple loop of (relatively) negligible area is degenerate all the same.
