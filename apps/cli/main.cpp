@@ -13,7 +13,11 @@
 void hot::cli::make_parent_directory(const std::string& path) {
   const auto parent = std::filesystem::path(path).parent_path();
   std::error_code ec;
-  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  if (parent.empty() || std::filesystem::is_directory(parent, ec)) return;
+  std::filesystem::create_directories(parent, ec);
+  // the reason the folder cannot be made (read-only file system, a file in the way), not the write's later
+  // "No such file or directory"
+  if (ec) throw hot::Error("cannot create the directory " + parent.string() + " for " + path + ": " + ec.message());
 }
 
 namespace {

@@ -83,6 +83,14 @@ TEST(CliBadInput, MissingFileNamesTheFile) {
   expect_clean_failure(hot("stats " + (scratch() / "nope.mesh").string()), {"nope.mesh"});
 }
 
+// An output folder that cannot be made is named with the reason (a file in the way here; a read-only file system
+// likewise), before anything is computed.
+TEST(CliBadInput, AnOutputFolderThatCannotBeMadeIsNamedWithTheReason) {
+  const fs::path blocker = write("blocker", "a file, not a folder\n");
+  const Result r = hot("optimize --domain disk --vertices 100 -q -o " + (blocker / "sub" / "x.mesh").string());
+  expect_clean_failure(r, {"cannot create the directory", "blocker", "Not a directory"});
+}
+
 // --threads on every command, before or after its name, and HOT_THREADS: the same mesh on 1 and 2 threads;
 // malformed counts are usage errors.
 TEST(CliThreads, EveryCommandTakesThreadsAndTheMeshDoesNotDependOnThem) {
