@@ -67,17 +67,27 @@ double longest_edge(int d, const double* pts) {
   return longest;
 }
 
-bool is_flat(int d, const double* pts) {
-  return std::abs(signed_volume(d, pts)) < kFlat * std::pow(longest_edge(d, pts), d);
+// The measures of a simplex (its d + 1 points) the restriction decides on, computed once per simplex.
+struct SimplexShape {
+  double longest = 0, volume = 0;  // longest edge, |signed volume|
+  bool flat = false;               // volume below kFlat longest^d
+};
+SimplexShape shape_of(int d, const double* pts) {
+  SimplexShape s;
+  s.longest = longest_edge(d, pts);
+  s.volume = std::abs(signed_volume(d, pts));
+  s.flat = s.volume < kFlat * std::pow(s.longest, d);
+  return s;
 }
 
 // Whether a simplex (its d + 1 points, pts; vertices v) is spanned by boundary points only and flat, or a cap
 // against the boundary: then it is not part of the domain's mesh.
-bool flat_against_boundary(const Domain& domain, const double* pts, const int* v, OnBoundary& on_boundary) {
+bool flat_against_boundary(const Domain& domain, const double* pts, const SimplexShape& shape, const int* v,
+                           OnBoundary& on_boundary) {
   const int d = domain.dim(), s = d + 1;
   // Flat simplices spanned by boundary points only (points projected onto a planar part of the boundary are
   // exactly coplanar) are not part of the domain's mesh.
-  const double longest = longest_edge(d, pts);
+  const double longest = shape.longest;
   // Tetrahedra spanned by boundary points only that are nearly flat ("caps" of a curved boundary whose four
   // vertices went co-circular: the HOT energy does not see them, measured down to 0.0 degrees at 80K
   // vertices on the ball; and caps across the convex bends of a surface below the feature angle, where
@@ -86,9 +96,9 @@ bool flat_against_boundary(const Domain& domain, const double* pts, const int* v
   // fandisk.off, 2,000 vertices, seeds 1-4 (docs/design.md "Sharp features"): with 1 degree 1,268-3,247 and
   // 975-1,065 outcentred tetrahedra, 10 degrees 154-404 and 214-798, volumes 0.1% smaller; the ball, the
   // box and cube.off have no cap between 1 and 10 degrees (bitwise the same meshes).
-  const bool flat = std::abs(signed_volume(d, pts)) < kFlat * std::pow(longest, d);
+  const bool flat = shape.flat;
   bool cap = false;
-  if (!flat && d == 3 && std::abs(signed_volume(d, pts)) < 1e-2 * std::pow(longest, d)) {
+  if (!flat && d == 3 && shape.volume < 1e-2 * std::pow(longest, d)) {
     const std::array<double, 6> angles = tet_dihedral_angles(pts);
     cap = *std::min_element(angles.begin(), angles.end()) < kCapDihedral * std::numbers::pi / 180;
   }
@@ -111,22 +121,30 @@ bool flat_against_boundary(const Domain& domain, const double* pts, const int* v
   return all_on_boundary;
 }
 
+// The simplices t of rt's full triangulation with number[t] >= 0 (numbered by it, in the order of t; count of
+// them), and their neighbours among them (-1 elsewhere).
+void gather_simplices(const RestrictedTriangulation& rt, const std::vector<int>& number, int count,
+                      std::vector<int>& simplices, std::vector<int>& neighbors) {
+  const int s = rt.mesh.dim + 1, m = int(number.size());
+  simplices.clear();
+  neighbors.clear();
+  simplices.reserve(size_t(count) * size_t(s));
+  neighbors.reserve(size_t(count) * size_t(s));
+  for (int t = 0; t < m; ++t) {
+    if (number[size_t(t)] < 0) continue;
+    for (int a = 0; a < s; ++a) {
+      simplices.push_back(rt.full_simplices[size_t(s * t + a)]);
+      const int nb = rt.full_neighbors[size_t(s * t + a)];
+      neighbors.push_back(nb < 0 ? -1 : number[size_t(nb)]);
+    }
+  }
+}
+
 // The simplices of out.full_simplices with out.kept[t] >= 0 (numbered by it) into out.mesh, their neighbours
 // (-1 across the restricted boundary) and the vertices in none of them (hidden).
 void take_kept_simplices(RestrictedTriangulation& out, int kept) {
-  const int s = out.mesh.dim + 1, n = out.mesh.num_vertices(), m = int(out.kept.size());
-  out.mesh.simplices.clear();
-  out.neighbors.clear();
-  out.mesh.simplices.reserve(size_t(kept) * size_t(s));
-  out.neighbors.reserve(size_t(kept) * size_t(s));
-  for (int t = 0; t < m; ++t) {
-    if (out.kept[size_t(t)] < 0) continue;
-    for (int a = 0; a < s; ++a) {
-      out.mesh.simplices.push_back(out.full_simplices[size_t(s * t + a)]);
-      const int nb = out.full_neighbors[size_t(s * t + a)];
-      out.neighbors.push_back(nb < 0 ? -1 : out.kept[size_t(nb)]);
-    }
-  }
+  const int n = out.mesh.num_vertices();
+  gather_simplices(out, out.kept, kept, out.mesh.simplices, out.neighbors);
   std::vector<char> used(size_t(n), 0);
   for (int v : out.mesh.simplices) used[size_t(v)] = 1;
   out.hidden.clear();
@@ -160,8 +178,9 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
     if (keep) {
       double pts[12];
       for (int a = 0; a < s; ++a) std::copy_n(pos.data() + size_t(v[a]) * size_t(d), d, pts + a * d);
-      out.inside[size_t(t)] = !is_flat(d, pts);
-      if (flat_against_boundary(domain, pts, v, on_boundary)) keep = false;
+      const SimplexShape shape = shape_of(d, pts);
+      out.inside[size_t(t)] = !shape.flat;
+      if (flat_against_boundary(domain, pts, shape, v, on_boundary)) keep = false;
       // Any other simplex that is degenerate by the one test of predicates.hpp (|det| <= 1e-14 l^d: no
       // circumcentre, no energy, no dual volume) is dropped too, and counted: near-coplanar points that the
       // exact CGAL triangulation joined (round-off of projected or nearly touching boundary points). Its
@@ -177,34 +196,18 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
   take_kept_simplices(out, kept);
 }
 
-// The simplices of the full triangulation with mask[t] set, and their neighbours among them (-1 elsewhere).
-std::pair<std::vector<int>, std::vector<int>> sub_complex(const RestrictedTriangulation& rt,
-                                                          const std::vector<char>& mask) {
-  const int s = rt.mesh.dim + 1, m = int(mask.size());
-  std::vector<int> index(size_t(m), -1), simplices, neighbors;
-  int k = 0;
-  for (int t = 0; t < m; ++t)
-    if (mask[size_t(t)]) index[size_t(t)] = k++;
-  simplices.reserve(size_t(k) * size_t(s));
-  neighbors.reserve(size_t(k) * size_t(s));
-  for (int t = 0; t < m; ++t) {
-    if (!mask[size_t(t)]) continue;
-    for (int a = 0; a < s; ++a) {
-      simplices.push_back(rt.full_simplices[size_t(s * t + a)]);
-      const int nb = rt.full_neighbors[size_t(s * t + a)];
-      neighbors.push_back(nb < 0 ? -1 : index[size_t(nb)]);
-    }
-  }
-  return {std::move(simplices), std::move(neighbors)};
-}
-
 // Whether the inside simplices of `moved` (rt's full connectivity at new positions / weights) may stand for
 // the regular triangulation there: no simplex entered the inside (the outside simplices are stale), and they
 // are locally regular among themselves.
 bool locally_regular_inside(const RestrictedTriangulation& rt, const RestrictedTriangulation& moved) {
-  for (size_t t = 0; t < rt.inside.size(); ++t)
+  std::vector<int> number(moved.inside.size(), -1);
+  int count = 0;
+  for (size_t t = 0; t < rt.inside.size(); ++t) {
     if (moved.inside[t] && !rt.inside[t]) return false;
-  const auto [simplices, neighbors] = sub_complex(moved, moved.inside);
+    if (moved.inside[t]) number[t] = count++;
+  }
+  std::vector<int> simplices, neighbors;
+  gather_simplices(moved, number, count, simplices, neighbors);
   return check_locally_regular(moved.mesh.dim, moved.mesh.positions, moved.mesh.weights, simplices, neighbors).regular;
 }
 
