@@ -20,19 +20,6 @@ void hot::cli::make_parent_directory(const std::string& path) {
   if (ec) throw hot::Error("cannot create the directory " + parent.string() + " for " + path + ": " + ec.message());
 }
 
-namespace {
-// --threads N, read before CLI11 parses (the commands run inside the parse); CLI11's check says the same.
-int parse_threads(const std::string& text) {
-  try {
-    size_t end = 0;
-    const int n = std::stoi(text, &end);
-    if (end == text.size() && n >= 0) return n;
-  } catch (const std::exception&) {
-  }
-  throw hot::OptionError("--threads: expected a non-negative integer (0: every core), got '" + text + "'");
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{
       "hot - Hodge-optimized triangulations: regular triangulations and power diagrams whose\n"
@@ -65,11 +52,13 @@ int main(int argc, char** argv) {
         ->type_name("N");
   hot::cli::install_signal_handlers();
   try {
+    // --threads N, read before CLI11 parses (the commands run inside the parse); CLI11's check says the same
     hot::threads_from_environment();
     for (int i = 1; i + 1 < argc; ++i)
-      if (std::string(argv[i]) == "--threads") hot::set_threads(parse_threads(argv[i + 1]));
+      if (std::string(argv[i]) == "--threads") hot::set_threads(hot::parse_thread_count(argv[i + 1], "--threads"));
     for (int i = 1; i < argc; ++i)
-      if (std::string(argv[i]).rfind("--threads=", 0) == 0) hot::set_threads(parse_threads(argv[i] + 10));
+      if (std::string(argv[i]).rfind("--threads=", 0) == 0)
+        hot::set_threads(hot::parse_thread_count(argv[i] + 10, "--threads"));
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help / --version exit 0; every usage error exits 2 (CLI11's own codes, 105-109, mean nothing to a

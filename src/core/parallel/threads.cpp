@@ -26,16 +26,17 @@ void set_threads(int n) {
 
 int threads() { return int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)); }
 
+int parse_thread_count(const std::string& text, const std::string& source) {
+  char* end = nullptr;
+  const long n = text.empty() ? -1 : std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || n < 0 || n > 1 << 20)
+    throw OptionError(source + ": expected a non-negative integer (0: every core), got '" + text + "'");
+  return int(n);
+}
+
 int threads_from_environment() {
   const char* value = std::getenv("HOT_THREADS");
-  if (value && *value) {
-    char* end = nullptr;
-    const long n = std::strtol(value, &end, 10);
-    if (*end != '\0' || n < 0 || n > 1 << 20)
-      throw OptionError(std::string("HOT_THREADS: expected a non-negative integer (0: every core), got '") + value +
-                        "'");
-    set_threads(int(n));
-  }
+  if (value && *value) set_threads(parse_thread_count(value, "HOT_THREADS"));
   return threads();
 }
 
