@@ -1011,34 +1011,22 @@ class SurfaceDomain final : public Domain {
           }
     }
   };
-  // Points on every boundary triangle at spacing at most h / 3, each with the triangle's outward unit normal:
-  // rows parallel to its longest edge, as many as its height needs (a needle triangle of a CAD export gets one
-  // or two rows, not a lattice as dense across as along: anchor.off 241,611 -> 30,951 samples).
+  // Points on every boundary triangle at spacing about h / 3 (a barycentric lattice), each with the triangle's
+  // outward unit normal.
   void surface_samples(double h, std::vector<std::array<double, 6>>& samples) const {
     const double s = h / 3;
     for (const Tri& t : tris_) {
-      const Point* v[3] = {&points_[size_t(t[0])], &points_[size_t(t[1])], &points_[size_t(t[2])]};
-      Vec n = CGAL::cross_product(*v[1] - *v[0], *v[2] - *v[0]);
-      const double twice_area = std::sqrt(n.squared_length());
-      n = n / twice_area;
-      int k = 0;  // the longest edge runs from v[k] to v[k + 1]
-      double longest2 = 0;
-      for (int e = 0; e < 3; ++e) {
-        const double l2 = CGAL::squared_distance(*v[e], *v[(e + 1) % 3]);
-        if (l2 > longest2) longest2 = l2, k = e;
-      }
-      const Point &a = *v[k], &b = *v[(k + 1) % 3], &c = *v[(k + 2) % 3];
-      const double longest = std::sqrt(longest2), height = twice_area / longest;
-      const int along = std::max(1, int(std::ceil(longest / s))), rows = std::max(1, int(std::ceil(height / s)));
-      for (int r = 0; r <= rows; ++r) {
-        const double up = double(r) / rows;  // towards c
-        const Point from = a + (c - a) * up, to = b + (c - b) * up;
-        const int m = int(std::ceil(along * (1 - up) - 1e-9));
-        for (int j = 0; j <= m; ++j) {
-          const Point p = m == 0 ? from : from + (to - from) * (double(j) / m);
+      const Point &a = points_[size_t(t[0])], &b = points_[size_t(t[1])], &c = points_[size_t(t[2])];
+      Vec n = CGAL::cross_product(b - a, c - a);
+      n = n / std::sqrt(n.squared_length());
+      const double longest = std::sqrt(
+          std::max({CGAL::squared_distance(a, b), CGAL::squared_distance(b, c), CGAL::squared_distance(c, a)}));
+      const int m = std::max(1, int(std::ceil(longest / s)));
+      for (int i = 0; i <= m; ++i)
+        for (int j = 0; i + j <= m; ++j) {
+          const Point p = a + (b - a) * (double(i) / m) + (c - a) * (double(j) / m);
           samples.push_back({p.x(), p.y(), p.z(), n.x(), n.y(), n.z()});
         }
-      }
     }
   }
   // Walls and plates thinner than h: at each surface sample, the nearest other sample whose direction from it is
