@@ -1011,14 +1011,66 @@ class SurfaceDomain final : public Domain {
           }
     }
   };
-  // Points on every boundary triangle at spacing about h / 3 (a barycentric lattice), each with the triangle's
+  // Per boundary triangle: whether another boundary triangle faces it within h — its unit normals at more than
+  // 120 degrees (n . m < -1/2) and their bounding boxes, the first grown by h, overlapping. A wall sample's
+  // partner lies on such a triangle: the direction between them is within 30 degrees of both the inward normal
+  // of the one and the outward normal of the other, so the normals are more than 120 degrees apart, and it is
+  // closer than h. (Candidates by a hash grid of cell h over the triangles' boxes.)
+  std::vector<char> facing_within(double h, const std::vector<Vec>& normals) const {
+    const size_t count = tris_.size();
+    std::vector<std::array<double, 6>> box(count);
+    for (size_t t = 0; t < count; ++t) {
+      const CGAL::Bbox_3 b = points_[size_t(tris_[t][0])].bbox() + points_[size_t(tris_[t][1])].bbox() +
+                             points_[size_t(tris_[t][2])].bbox();
+      box[t] = {b.xmin(), b.ymin(), b.zmin(), b.xmax(), b.ymax(), b.zmax()};
+    }
+    auto cell = [&](double v, int c) { return long(std::floor((v - lo_[size_t(c)]) / h)); };
+    std::unordered_map<long long, std::vector<int>> grid;
+    auto key = [](long x, long y, long z) { return (x * 2097152LL + y) * 2097152LL + z; };
+    auto for_cells = [&](const std::array<double, 6>& b, double grow, const auto& visit) {
+      for (long x = cell(b[0] - grow, 0); x <= cell(b[3] + grow, 0); ++x)
+        for (long y = cell(b[1] - grow, 1); y <= cell(b[4] + grow, 1); ++y)
+          for (long z = cell(b[2] - grow, 2); z <= cell(b[5] + grow, 2); ++z) visit(key(x, y, z));
+    };
+    for (size_t t = 0; t < count; ++t) for_cells(box[t], 0, [&](long long k) { grid[k].push_back(int(t)); });
+    std::vector<char> facing(count, 0);
+    std::vector<size_t> seen(count, size_t(-1));
+    const double reach = h * (1 + 1e-6);
+    for (size_t t = 0; t < count; ++t)
+      for_cells(box[t], reach, [&](long long k) {
+        const auto it = grid.find(k);
+        if (it == grid.end()) return;
+        for (int u : it->second) {
+          if (seen[size_t(u)] == t) continue;
+          seen[size_t(u)] = t;
+          const auto& a = box[t];
+          const auto& b = box[size_t(u)];
+          bool near = true;  // (margins for the rounding of the samples and of the angle tests)
+          for (int c = 0; c < 3; ++c)
+            near = near && a[size_t(c)] - reach <= b[size_t(c) + 3] && b[size_t(c)] <= a[size_t(c) + 3] + reach;
+          if (near && normals[t] * normals[size_t(u)] < -0.49) facing[t] = facing[size_t(u)] = 1;
+        }
+      });
+    return facing;
+  }
+  // Points on every boundary triangle that another faces within h (facing_within: no other triangle's samples
+  // can be a wall sample's partner) at spacing about h / 3 (a barycentric lattice), each with the triangle's
   // outward unit normal.
   void surface_samples(double h, std::vector<std::array<double, 6>>& samples) const {
     const double s = h / 3;
+    std::vector<Vec> normals;
+    normals.reserve(tris_.size());
     for (const Tri& t : tris_) {
       const Point &a = points_[size_t(t[0])], &b = points_[size_t(t[1])], &c = points_[size_t(t[2])];
-      Vec n = CGAL::cross_product(b - a, c - a);
-      n = n / std::sqrt(n.squared_length());
+      const Vec n = CGAL::cross_product(b - a, c - a);
+      normals.push_back(n / std::sqrt(n.squared_length()));
+    }
+    const std::vector<char> facing = facing_within(h, normals);
+    for (size_t k = 0; k < tris_.size(); ++k) {
+      if (!facing[k]) continue;
+      const Tri& t = tris_[k];
+      const Point &a = points_[size_t(t[0])], &b = points_[size_t(t[1])], &c = points_[size_t(t[2])];
+      const Vec& n = normals[k];
       const double longest = std::sqrt(
           std::max({CGAL::squared_distance(a, b), CGAL::squared_distance(b, c), CGAL::squared_distance(c, a)}));
       const int m = std::max(1, int(std::ceil(longest / s)));

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <queue>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hot/core/error.hpp"
@@ -85,40 +87,42 @@ class MinSizing final : public SizingField {
   std::unique_ptr<SizingField> a_, b_;
 };
 
-// Chamfer sweeps of h(node) = min(h(node), h(neighbour) + gradation * |node - neighbour|), the forward sweep over
-// the 3^d - 1 neighbours before a node, the backward one over those after it, until nothing changes: the cone
-// bound propagated through the grid. (The sweeps only ever lower a node to a neighbour's bound, and rounding is
-// monotone: any order of them ends at the same values, the largest that satisfy every bound.)
-void spread(std::vector<double>& h, const long* n, int dim, double step) {
+// h(node) = min(h(node), h(neighbour) + gradation * |node - neighbour|) over the 3^d - 1 neighbours, until nothing
+// changes: the cone bound propagated through the grid, the smallest sum along a path of grid edges and diagonals
+// from a node its point set. By Dijkstra's order from the nodes the points lowered (a node below h_max is reached
+// only through nodes below h_max, so the nodes never lowered are never visited); the sums along a path are
+// rounded the same whatever the order, and rounding is monotone, so the values are those of any order of
+// relaxations (the chamfer sweeps over the whole grid before: 0.4 s on a part's 4,000,000 nodes).
+void spread(std::vector<double>& h, const long* n, int dim, double step, double h_max) {
   struct Offset {
     long dx, dy, dz;
     double cost;
   };
-  std::vector<Offset> before, after;  // in memory order: z, then y, then x
+  std::vector<Offset> offsets;
   for (long dz = dim == 3 ? -1 : 0; dz <= (dim == 3 ? 1 : 0); ++dz)
     for (long dy = -1; dy <= 1; ++dy)
-      for (long dx = -1; dx <= 1; ++dx) {
-        if (!dx && !dy && !dz) continue;
-        const Offset o{dx, dy, dz, step * std::sqrt(double(dx * dx + dy * dy + dz * dz))};
-        (dz < 0 || (dz == 0 && (dy < 0 || (dy == 0 && dx < 0))) ? before : after).push_back(o);
-      }
+      for (long dx = -1; dx <= 1; ++dx)
+        if (dx || dy || dz) offsets.push_back({dx, dy, dz, step * std::sqrt(double(dx * dx + dy * dy + dz * dz))});
+  using Entry = std::pair<double, long>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
   const long total = n[0] * n[1] * n[2];
-  auto relax = [&](long cell, const std::vector<Offset>& offsets) {
+  for (long cell = 0; cell < total; ++cell)
+    if (h[size_t(cell)] < h_max) queue.push({h[size_t(cell)], cell});
+  while (!queue.empty()) {
+    const auto [value, cell] = queue.top();
+    queue.pop();
+    if (value > h[size_t(cell)]) continue;  // lowered again since it was queued
     const long x = cell % n[0], y = (cell / n[0]) % n[1], z = cell / (n[0] * n[1]);
-    double best = h[size_t(cell)];
     for (const Offset& o : offsets) {
       const long qx = x + o.dx, qy = y + o.dy, qz = z + o.dz;
       if (qx < 0 || qy < 0 || qz < 0 || qx >= n[0] || qy >= n[1] || qz >= n[2]) continue;
-      best = std::min(best, h[size_t((qz * n[1] + qy) * n[0] + qx)] + o.cost);
+      const long q = (qz * n[1] + qy) * n[0] + qx;
+      const double lowered = value + o.cost;
+      if (lowered < h[size_t(q)]) {
+        h[size_t(q)] = lowered;
+        queue.push({lowered, q});
+      }
     }
-    if (!(best < h[size_t(cell)])) return false;
-    h[size_t(cell)] = best;
-    return true;
-  };
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (long cell = 0; cell < total; ++cell) changed = relax(cell, before) || changed;
-    for (long cell = total - 1; cell >= 0; --cell) changed = relax(cell, after) || changed;
   }
 }
 
@@ -154,7 +158,7 @@ std::unique_ptr<SizingField> make_point_size_field(int dim, const double* lo, co
       node = std::min(node, std::max(sizes[i], 0.0) + gradation * std::sqrt(d2));
     }
   }
-  spread(h, n, dim, gradation * cell);
+  spread(h, n, dim, gradation * cell, h_max);
   double smallest = h_max;
   for (double v : h) smallest = std::min(smallest, v);
   char what[160];
