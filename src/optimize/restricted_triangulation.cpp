@@ -36,7 +36,7 @@ struct OnBoundary {
   const Domain& domain;
   std::span<const double> positions;
   double diag2;
-  std::vector<signed char> known;
+  std::vector<signed char>& known;
   bool operator()(int v) {
     signed char& k = known[size_t(v)];
     if (k < 0) {
@@ -163,17 +163,23 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
   const bool convex = domain.is_convex();
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
-  OnBoundary on_boundary{domain, pos, squared_diagonal(lo, hi, d), std::vector<signed char>(size_t(n), -1)};
+  if (out.on_boundary.size() != size_t(n)) out.on_boundary.assign(size_t(n), -1);
+  if (out.centroid_in.size() != size_t(m)) out.centroid_in.assign(size_t(m), -1);
+  OnBoundary on_boundary{domain, pos, squared_diagonal(lo, hi, d), out.on_boundary};
   int kept = 0;
   out.degenerate = 0;
   for (int t = 0; t < m; ++t) {
     bool keep = true;
     const int* v = out.full_simplices.data() + size_t(s * t);
     if (!convex) {
-      double b[3] = {0, 0, 0};
-      for (int a = 0; a < s; ++a)
-        for (int c = 0; c < d; ++c) b[c] += pos[size_t(v[a]) * size_t(d) + size_t(c)] / s;
-      keep = domain.contains(b);
+      signed char& in = out.centroid_in[size_t(t)];
+      if (in < 0) {
+        double b[3] = {0, 0, 0};
+        for (int a = 0; a < s; ++a)
+          for (int c = 0; c < d; ++c) b[c] += pos[size_t(v[a]) * size_t(d) + size_t(c)] / s;
+        in = domain.contains(b) ? 1 : 0;
+      }
+      keep = in == 1;
     }
     if (keep) {
       double pts[12];
@@ -213,10 +219,14 @@ bool locally_regular_inside(const RestrictedTriangulation& rt, const RestrictedT
 
 }  // namespace
 
-RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, std::span<const double> positions,
-                                                         std::span<const double> weights) {
+namespace {
+
+// The full triangulation of CGAL and its restriction; on_boundary: the vertices' boundary statuses when known.
+RestrictedTriangulation rebuild(const Domain& domain, std::span<const double> positions,
+                                std::span<const double> weights, std::vector<signed char> on_boundary) {
   RegularTriangulation rt = regular_triangulation(domain.dim(), positions, weights, /*spatial_sort=*/false);
   RestrictedTriangulation out;
+  out.on_boundary = std::move(on_boundary);
   out.mesh.positions = std::move(rt.mesh.positions);
   out.mesh.weights = std::move(rt.mesh.weights);
   out.full_simplices = std::move(rt.mesh.simplices);
@@ -226,10 +236,40 @@ RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, s
   return out;
 }
 
+// The answers of rt's restriction that hold at the new positions: those of the vertices that did not move, and
+// of the full simplices none of whose vertices moved.
+void keep_answers_at_unmoved(int d, RestrictedTriangulation& rt, std::span<const double> positions) {
+  const int s = d + 1, n = int(positions.size() / size_t(d));
+  std::vector<char> moved(size_t(n), 1);
+  if (rt.mesh.positions.size() == positions.size())
+    for (int i = 0; i < n; ++i)
+      moved[size_t(i)] = !std::equal(positions.begin() + long(i) * d, positions.begin() + long(i + 1) * d,
+                                     rt.mesh.positions.begin() + long(i) * d);
+  rt.on_boundary.resize(size_t(n), -1);
+  for (int i = 0; i < n; ++i)
+    if (moved[size_t(i)]) rt.on_boundary[size_t(i)] = -1;
+  const size_t m = rt.full_simplices.size() / size_t(s);
+  rt.centroid_in.resize(m, -1);
+  for (size_t t = 0; t < m; ++t)
+    for (int a = 0; a < s; ++a)
+      if (moved[size_t(rt.full_simplices[t * size_t(s) + size_t(a)])]) {
+        rt.centroid_in[t] = -1;
+        break;
+      }
+}
+
+}  // namespace
+
+RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, std::span<const double> positions,
+                                                         std::span<const double> weights) {
+  return rebuild(domain, positions, weights, {});
+}
+
 ConnectivityUpdate update_restricted_triangulation(const Domain& domain, RestrictedTriangulation& rt,
                                                    std::span<const double> positions, std::span<const double> weights) {
   ConnectivityUpdate out;
   if (std::ranges::equal(positions, rt.mesh.positions) && std::ranges::equal(weights, rt.mesh.weights)) return out;
+  keep_answers_at_unmoved(domain.dim(), rt, positions);
   const bool exact =
       rt.exact &&
       check_regular_triangulation(domain.dim(), positions, weights, rt.full_simplices, rt.full_neighbors).regular;
@@ -241,6 +281,7 @@ ConnectivityUpdate update_restricted_triangulation(const Domain& domain, Restric
     out.changed = rt.kept != kept;
     return out;
   }
+  std::vector<signed char> on_boundary = rt.on_boundary;
   if (!domain.is_convex()) {  // the simplices inside the domain alone, while they are locally regular
     RestrictedTriangulation moved = rt;
     moved.mesh.positions.assign(positions.begin(), positions.end());
@@ -252,9 +293,10 @@ ConnectivityUpdate update_restricted_triangulation(const Domain& domain, Restric
       rt.exact = false;
       return out;
     }
+    on_boundary = std::move(moved.on_boundary);
   }
   const RestrictedTriangulation old = std::move(rt);
-  rt = restricted_regular_triangulation(domain, positions, weights);
+  rt = rebuild(domain, positions, weights, std::move(on_boundary));
   out.rebuilt = true;
   out.changed = rt.mesh.simplices != old.mesh.simplices || rt.neighbors != old.neighbors;
   return out;
