@@ -192,7 +192,10 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
       // exact CGAL triangulation joined (round-off of projected or nearly touching boundary points). Its
       // zero volume leaves the domain's measure unchanged; keeping it would make every energy evaluation
       // fail ("simplex N is degenerate") and stop the run.
-      if (keep && is_degenerate_simplex(d, d, pts)) {
+      // (A simplex far above the threshold, 1e-6 of its longest edge^d against 1e-14, is not degenerate by it:
+      // the test is skipped there, its pivoted circumcentre solve a sixth of the restriction's time.)
+      const bool well_above = std::isfinite(shape.volume) && shape.volume > 1e-6 * std::pow(shape.longest, d);
+      if (keep && !well_above && is_degenerate_simplex(d, d, pts)) {
         keep = false;
         ++out.degenerate;
       }
