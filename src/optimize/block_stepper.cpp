@@ -29,7 +29,14 @@ void BlockStepper::forget(int nv, int memory) {
   corrections_ = 0;
 }
 
-void BlockStepper::reset(const PipelineState& s) { forget(size(s), s.options.memory); }
+// A fresh start (a HOT phase's, the refinement's after the first): no curvature pairs, and no step length or limit
+// of the phase before — its last quasi-Newton step (1) doubled was a steepest-descent step 100-1,000 times too
+// short after the refinement's vertices, and the line search took 8-11 evaluations to grow it.
+void BlockStepper::reset(const PipelineState& s) {
+  forget(size(s), s.options.memory);
+  last_step_ = 0;
+  limit_ = kInfinity;
+}
 
 Vector BlockStepper::gradient(PipelineState& s, const Evaluation& e, const std::vector<double>& at) {
   Vector g = Eigen::Map<const Vector>(gradient_values(e).data(), size(s));
