@@ -153,6 +153,7 @@ add_library(hot_cgal STATIC
   src/cgal/triangulation/regular_triangulation.cpp src/cgal/triangulation/regular_triangulation_2.cpp
   src/cgal/triangulation/regular_triangulation_3.cpp src/cgal/triangulation/spatial_order.cpp
   src/cgal/triangulation/cgal_circumcenter.cpp src/cgal/triangulation/cgal_info.cpp
+  src/cgal/triangulation/exude_3.cpp
   src/cgal/surface_domain.cpp src/cgal/surface_grid.cpp src/cgal/surface_regions.cpp
   src/cgal/make_domain.cpp)
 add_library(hot::cgal ALIAS hot_cgal)
@@ -300,7 +301,7 @@ if(HOT_BUILD_TESTS)
   # them), the surface domains, make_domain.
   hot_test_executable(hot_cgal_tests hot::cgal
     tests/cgal/triangulation_test.cpp tests/cgal/regularity_test.cpp tests/cgal/reference_test.cpp
-    tests/cgal/domain_test.cpp)
+    tests/cgal/domain_test.cpp tests/cgal/exude_test.cpp)
   hot_test_executable(hot_optimize_tests hot::optimize
     tests/optimize/optimize_test.cpp tests/optimize/optimize_stages_test.cpp tests/optimize/features_test.cpp tests/optimize/stard_weights_test.cpp
     tests/optimize/degeneracy_test.cpp tests/optimize/sizing_optimize_test.cpp tests/optimize/meshing_job_test.cpp)

@@ -70,6 +70,11 @@ void add_options(CLI::App* cmd, JobOptions& job, Outputs& out, int& vertices) {
       "Keep exactly --vertices vertices. By default (method hot, sampled domains) a vertex is inserted at the\n"
       "middle of every missing feature chain edge and of every edge longer than 1.9 x the target size after\n"
       "the HOT phase, and the mesh is optimised again (3 rounds at most; the report's refined_vertices)");
+  cmd->add_option("--exude", job.exude_degrees,
+                  "3D: after the optimisation, exude the tetrahedra with a dihedral angle below this many degrees by\n"
+                  "weights (sliver exudation, as CGAL's exude_mesh_3), where that raises the smallest angle around\n"
+                  "them without more outcentred tetrahedra; 0: off (the report's exudation)")
+      ->capture_default_str();
   cmd->add_option("--sampling", job.sampling,
                   "Initial vertices: lattice (hexagonal / body-centred cubic inside, even boundary samples) | random")
       ->capture_default_str();

@@ -57,6 +57,7 @@ OptimizeOptions parsed_options(const JobOptions& o, int dim) {
   oo.relative_tolerance = o.tolerance;
   oo.fix_boundary = o.fix_boundary;
   oo.protect_features = o.protect_features;
+  oo.sliver_degrees = o.exude_degrees;
   oo.stop = o.stop;
   oo.progress = o.progress;
   return oo;
@@ -333,6 +334,13 @@ nlohmann::json job_report(const JobOptions& o, const JobResult& r, const JobSumm
           {"refined_vertices", run.refined_vertices},
           {"refine_rounds", run.refine_rounds},
           {"refine_rejected", run.refine_rejected},
+          {"exudation",
+           {{"below_degrees", r.options.sliver_degrees},
+            {"slivers_before", run.exude.slivers_before},
+            {"slivers_after", run.exude.slivers_after},
+            {"vertices_reweighted", run.exude.pumped},
+            {"min_dihedral_before", run.exude.min_dihedral_before},
+            {"min_dihedral_after", run.exude.min_dihedral_after}}},
           {"seconds", seconds},
           {"stages", stages_json(r, s)},
           {"iterations", history_json(run.history)}};

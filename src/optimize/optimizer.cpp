@@ -221,6 +221,10 @@ class Pipeline {
         clock_.lap(result_.stages, "hot");
         refinement();
         clock_.lap(result_.stages, "refinement");
+        if (options_.sliver_degrees > 0 && s_.dim() == 3 && !interrupted_) {
+          exude();
+          clock_.lap(result_.stages, "exudation");
+        }
         break;
     }
     if (interrupted_) result_.stop = StopReason::interrupted;
@@ -383,6 +387,28 @@ class Pipeline {
     stages::keep_vertices_in_own_cells(s_.mesh.rt, s_.vertices.x, s_.vertices.w, stages::kOwnCellMargin,
                                        stages::protecting_weights(s_.domain, s_.strata, s_.vertices.x, s_.vertices.w));
     s_.mesh.update(s_.domain, s_.vertices.x, s_.vertices.w);
+    s_.reevaluate();
+  }
+
+  // ---- sliver exudation by weights (exude_slivers), then the restriction of the result ----
+  void exude() {
+    const int n = s_.count();
+    std::vector<char> movable(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) movable[size_t(i)] = !s_.vertices.frozen[size_t(i)];
+    const Domain& domain = s_.domain;
+    SimplexJudge judge(domain, s_.vertices.x);
+    const std::vector<double>& x = s_.vertices.x;
+    const auto label = [&](const int* v) {
+      if (!judge.kept(v)) return 0;
+      double c[3] = {0, 0, 0};
+      for (int a = 0; a < 4; ++a)
+        for (int k = 0; k < 3; ++k) c[k] += x[3 * size_t(v[a]) + size_t(k)] / 4;
+      return std::max(1, domain.region_of(c));
+    };
+    result_.exude = exude_slivers(s_.vertices.x, s_.vertices.w, movable, label, options_.sliver_degrees,
+                                  options_.sliver_degrees / 2);
+    if (result_.exude.pumped == 0) return;
+    s_.mesh.build(s_.domain, s_.vertices.x, s_.vertices.w);
     s_.reevaluate();
   }
 

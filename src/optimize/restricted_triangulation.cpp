@@ -152,6 +152,44 @@ void take_kept_simplices(RestrictedTriangulation& out, int kept) {
     if (!used[size_t(i)]) out.hidden.push_back(i);
 }
 
+// What the restriction makes of one simplex of the full triangulation (vertices v, positions pos): in the domain
+// (its centroid: centroid_in caches the answer, -1 not asked; every simplex of a convex domain) and not flat
+// (`inside`), and part of the domain's mesh (`kept`): inside the domain, not flat or a cap against the boundary
+// (flat_against_boundary), and not degenerate by predicates.hpp's test (`degenerate`: dropped and counted).
+struct SimplexVerdict {
+  bool inside = false, kept = false, degenerate = false;
+};
+SimplexVerdict judge_simplex(const Domain& domain, std::span<const double> pos, const int* v, bool convex,
+                             signed char& centroid_in, OnBoundary& on_boundary) {
+  const int d = domain.dim(), s = d + 1;
+  SimplexVerdict out;
+  if (!convex) {
+    if (centroid_in < 0) {
+      double b[3] = {0, 0, 0};
+      for (int a = 0; a < s; ++a)
+        for (int c = 0; c < d; ++c) b[c] += pos[size_t(v[a]) * size_t(d) + size_t(c)] / s;
+      centroid_in = domain.contains(b) ? 1 : 0;
+    }
+    if (centroid_in != 1) return out;
+  }
+  double pts[12];
+  for (int a = 0; a < s; ++a) std::copy_n(pos.data() + size_t(v[a]) * size_t(d), d, pts + a * d);
+  const SimplexShape shape = shape_of(d, pts);
+  out.inside = !shape.flat;
+  if (flat_against_boundary(domain, pts, shape, v, on_boundary)) return out;
+  // Any other simplex that is degenerate by the one test of predicates.hpp (|det| <= 1e-14 l^d: no
+  // circumcentre, no energy, no dual volume) is dropped too, and counted: near-coplanar points that the
+  // exact CGAL triangulation joined (round-off of projected or nearly touching boundary points). Its
+  // zero volume leaves the domain's measure unchanged; keeping it would make every energy evaluation
+  // fail ("simplex N is degenerate") and stop the run.
+  // (A simplex far above the threshold, 1e-6 of its longest edge^d against 1e-14, is not degenerate by it:
+  // the test is skipped there, its pivoted circumcentre solve a sixth of the restriction's time.)
+  const bool well_above = std::isfinite(shape.volume) && shape.volume > 1e-6 * std::pow(shape.longest, d);
+  out.degenerate = !well_above && is_degenerate_simplex(d, d, pts);
+  out.kept = !out.degenerate;
+  return out;
+}
+
 // Takes the restriction of rt.full_simplices / rt.full_neighbors (positions and weights already in rt.mesh).
 void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
   const int d = domain.dim(), s = d + 1;
@@ -169,38 +207,11 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
   int kept = 0;
   out.degenerate = 0;
   for (int t = 0; t < m; ++t) {
-    bool keep = true;
     const int* v = out.full_simplices.data() + size_t(s * t);
-    if (!convex) {
-      signed char& in = out.centroid_in[size_t(t)];
-      if (in < 0) {
-        double b[3] = {0, 0, 0};
-        for (int a = 0; a < s; ++a)
-          for (int c = 0; c < d; ++c) b[c] += pos[size_t(v[a]) * size_t(d) + size_t(c)] / s;
-        in = domain.contains(b) ? 1 : 0;
-      }
-      keep = in == 1;
-    }
-    if (keep) {
-      double pts[12];
-      for (int a = 0; a < s; ++a) std::copy_n(pos.data() + size_t(v[a]) * size_t(d), d, pts + a * d);
-      const SimplexShape shape = shape_of(d, pts);
-      out.inside[size_t(t)] = !shape.flat;
-      if (flat_against_boundary(domain, pts, shape, v, on_boundary)) keep = false;
-      // Any other simplex that is degenerate by the one test of predicates.hpp (|det| <= 1e-14 l^d: no
-      // circumcentre, no energy, no dual volume) is dropped too, and counted: near-coplanar points that the
-      // exact CGAL triangulation joined (round-off of projected or nearly touching boundary points). Its
-      // zero volume leaves the domain's measure unchanged; keeping it would make every energy evaluation
-      // fail ("simplex N is degenerate") and stop the run.
-      // (A simplex far above the threshold, 1e-6 of its longest edge^d against 1e-14, is not degenerate by it:
-      // the test is skipped there, its pivoted circumcentre solve a sixth of the restriction's time.)
-      const bool well_above = std::isfinite(shape.volume) && shape.volume > 1e-6 * std::pow(shape.longest, d);
-      if (keep && !well_above && is_degenerate_simplex(d, d, pts)) {
-        keep = false;
-        ++out.degenerate;
-      }
-    }
-    if (keep) out.kept[size_t(t)] = kept++;
+    const SimplexVerdict verdict = judge_simplex(domain, pos, v, convex, out.centroid_in[size_t(t)], on_boundary);
+    out.inside[size_t(t)] = verdict.inside;
+    out.degenerate += verdict.degenerate;
+    if (verdict.kept) out.kept[size_t(t)] = kept++;
   }
   take_kept_simplices(out, kept);
 }
@@ -262,6 +273,17 @@ void keep_answers_at_unmoved(int d, RestrictedTriangulation& rt, std::span<const
 }
 
 }  // namespace
+
+SimplexJudge::SimplexJudge(const Domain& domain, std::span<const double> positions)
+    : domain_(domain), positions_(positions), on_boundary_(positions.size() / size_t(domain.dim()), -1) {}
+
+bool SimplexJudge::kept(const int* vertices) {
+  double lo[3], hi[3];
+  domain_.bounding_box(lo, hi);
+  OnBoundary on_boundary{domain_, positions_, squared_diagonal(lo, hi, domain_.dim()), on_boundary_};
+  signed char centroid_in = -1;
+  return judge_simplex(domain_, positions_, vertices, domain_.is_convex(), centroid_in, on_boundary).kept;
+}
 
 RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, std::span<const double> positions,
                                                          std::span<const double> weights) {

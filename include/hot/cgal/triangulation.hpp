@@ -2,6 +2,7 @@
 // Regular (weighted Delaunay) triangulations in 2D and 3D, computed with CGAL's
 // Regular_triangulation_2/3 on Epick (exact predicates). CGAL stays inside src/triangulation/*.cpp;
 // this interface is plain arrays.
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -43,5 +44,25 @@ std::vector<int> sort_spatially(int dim, std::vector<double>& positions, std::ve
 // traits) of a k-simplex, 1 <= k <= dim, given k+1 points (dim coordinates each) and weights.
 // Provided so that tests and users can compare hot's closed-form Eq. 7 against CGAL.
 void cgal_weighted_circumcenter(int dim, int k, const double* points, const double* weights, double* out);
+
+// Sliver exudation by weights (Cheng, Dey, Edelsbrunner, Facello and Teng 2000; CGAL's exude_mesh_3 does it for
+// Mesh_3): in the regular triangulation of `positions` (3D, n points) with `weights`, each sliver — a tetrahedron
+// of the domain's mesh with a dihedral angle below sliver_degrees — from the thinnest, tries weights of each of its
+// movable vertices (up to +60% and down to -15% of the sliver's longest edge squared) by CGAL's insert and remove,
+// and keeps the one that lifts the smallest dihedral angle of the tetrahedra that change most (those that are not
+// in both triangulations, and the vertex's own, whose weighted circumcentres move), with no more outcentred
+// tetrahedra among them, no vertex hidden and the same facets between tetrahedra of different labels (the
+// boundary and the interfaces conform as before) — or, for a sliver below hard_degrees, with at most 4 more
+// outcentred tetrahedra when the angle there grows by half. Three passes over the slivers left. weights is
+// updated in place. label(4 vertex indices): 0 for a tetrahedron that is not part of the domain's mesh
+// (SimplexJudge's test), else its region (any positive value).
+struct ExudeResult {
+  int slivers_before = 0, slivers_after = 0;               // tetrahedra below sliver_degrees in the domain
+  int pumped = 0;                                          // vertices whose weight changed
+  double min_dihedral_before = 0, min_dihedral_after = 0;  // degrees (sliver_degrees when there is none)
+};
+ExudeResult exude_slivers(std::span<const double> positions, std::vector<double>& weights,
+                          std::span<const char> movable, const std::function<int(const int*)>& label,
+                          double sliver_degrees, double hard_degrees = 0);
 
 }  // namespace hot

@@ -19,6 +19,7 @@
 
 #include "hot/core/domain.hpp"
 #include "hot/core/energy.hpp"
+#include "hot/cgal/triangulation.hpp"
 #include "hot/core/mesh.hpp"
 
 #include <Eigen/Sparse>
@@ -105,6 +106,11 @@ struct OptimizeOptions {
   double target_size = 0;
   double refine_ratio = 1.9;
   int refine_rounds = 3;
+  // Sliver exudation (method hot, 3D; exude_slivers in include/hot/cgal/triangulation.hpp): after the HOT phase
+  // and the refinement, the tetrahedra with a dihedral angle below sliver_degrees are exuded by weights where
+  // that raises the smallest angle around them without more outcentred tetrahedra, or below half the bound with
+  // at most 4 more where the angles end above it (result.exude). 0: off.
+  double sliver_degrees = 0;
   bool fix_boundary = false;  // never move vertices that start on the boundary (for "weights" mode this is moot)
   // Renumber the vertices in spatial (Hilbert) order first (result.original_index maps back): every
   // per-simplex loop then reads nearby memory (measured: half the cost of a per-tet loop).
@@ -159,6 +165,7 @@ struct OptimizeResult {
   int refine_rounds = 0;     // refinement rounds that inserted vertices and were kept
   int refine_rejected = 0;   // a round that made the mesh worse (hidden vertices, missing chain edges, a longer
                              // longest edge) and was undone: 0 or 1 (the refinement stops there)
+  ExudeResult exude;         // the sliver exudation (OptimizeOptions::sliver_degrees; zeros when off)
   // The run's stages and their times: "start" (the triangulation of the given vertices), the baseline or
   // initialisation ("cvt" / "odt"), "hot" (the HOT phase), "refinement" (its rounds, their HOT phases included).
   std::vector<StageTime> stages;
@@ -202,6 +209,21 @@ struct RestrictedTriangulation {
 };
 RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, std::span<const double> positions,
                                                          std::span<const double> weights);
+
+// The restriction's test of one simplex (restricted_regular_triangulation applies it to every simplex of the full
+// triangulation): whether the simplex of these vertices (indices into positions) is part of the domain's mesh —
+// its centroid in the domain, not flat or a cap against the boundary, not degenerate. The vertices' boundary
+// statuses are kept between calls (positions must not change).
+class SimplexJudge {
+ public:
+  SimplexJudge(const Domain& domain, std::span<const double> positions);
+  bool kept(const int* vertices);
+
+ private:
+  const Domain& domain_;
+  std::span<const double> positions_;
+  std::vector<signed char> on_boundary_;
+};
 
 // The same triangulation after the vertices moved / the weights changed: when the connectivity of the full
 // triangulation is certified to be still the regular triangulation (include/hot/regularity.hpp) it is kept

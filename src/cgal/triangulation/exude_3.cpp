@@ -1,0 +1,393 @@
+// Sliver exudation by weights (include/hot/cgal/triangulation.hpp, exude_slivers): CGAL's dynamic
+// Regular_triangulation_3 (remove / insert of one weighted vertex) behind the plain-array interface.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Regular_triangulation_3.h>
+#include <CGAL/Regular_triangulation_cell_base_3.h>
+#include <CGAL/Regular_triangulation_vertex_base_3.h>
+#include <CGAL/Triangulation_cell_base_3.h>
+#include <CGAL/Triangulation_data_structure_3.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <set>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "hot/cgal/triangulation.hpp"
+#include "hot/core/dihedral.hpp"
+#include "hot/core/error.hpp"
+
+namespace hot {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb = CGAL::Triangulation_vertex_base_with_info_3<int, K, CGAL::Regular_triangulation_vertex_base_3<K>>;
+using Cb = CGAL::Regular_triangulation_cell_base_3<K, CGAL::Triangulation_cell_base_3<K>, CGAL::Discard_hidden_points>;
+using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
+using RT = CGAL::Regular_triangulation_3<K, Tds>;
+using Vertex = RT::Vertex_handle;
+using Cell = RT::Cell_handle;
+using Weighted_point = K::Weighted_point_3;
+using Point = K::Point_3;
+using Key = std::array<int, 4>;
+
+struct KeyHash {
+  size_t operator()(const Key& k) const {
+    size_t h = 0;
+    for (int v : k) h = h * 0x9E3779B97F4A7C15ULL + size_t(unsigned(v));
+    return h;
+  }
+};
+
+// The cells around a set of vertices as the restriction will see them: each counted cell (in the domain, not a
+// cap) with its smallest dihedral angle (degrees) and whether it is outcentred, and the facets between cells of
+// different labels (3 vertices, 2 labels).
+struct CellQuality {
+  double min_dihedral = 0;
+  bool outcentred = false;
+};
+struct LocalQuality {
+  std::map<Key, CellQuality> cells;
+  std::vector<std::array<int, 5>> interfaces;
+};
+
+class Exuder {
+ public:
+  Exuder(std::span<const double> x, std::vector<double>& w, const std::function<int(const int*)>& label)
+      : x_(x), w_(w), label_(label), handle_(w.size()) {
+    std::vector<std::pair<Weighted_point, int>> points;
+    for (size_t i = 0; i < w.size(); ++i) points.push_back({weighted(int(i), w[i]), int(i)});
+    rt_.insert(points.begin(), points.end());
+    for (auto v : rt_.finite_vertex_handles()) handle_[size_t(v->info())] = v;
+  }
+
+  Weighted_point weighted(int i, double weight) const {
+    const double* p = x_.data() + 3 * size_t(i);
+    return Weighted_point(Point(p[0], p[1], p[2]), weight);
+  }
+  bool ready() const { return rt_.dimension() == 3; }
+  size_t vertices() const { return rt_.number_of_vertices(); }
+
+  // The label of a cell (0: not part of the domain's mesh, infinite cells included; positions never change:
+  // cached by its vertices).
+  int label(Cell c) {
+    if (rt_.is_infinite(c)) return 0;
+    Key key;
+    for (int a = 0; a < 4; ++a) key[size_t(a)] = c->vertex(a)->info();
+    std::sort(key.begin(), key.end());
+    const auto it = labels_.find(key);
+    if (it != labels_.end()) return it->second;
+    const int l = label_(key.data());
+    labels_.emplace(key, l);
+    return l;
+  }
+
+  // The cells incident to the vertices `around`, measured (finite cells of a label other than 0).
+  LocalQuality measure(const std::set<int>& around) {
+    LocalQuality q;
+    std::set<Cell> cells;
+    for (int i : around) {
+      if (handle_[size_t(i)] == Vertex()) continue;
+      std::vector<Cell> incident;
+      rt_.incident_cells(handle_[size_t(i)], std::back_inserter(incident));
+      cells.insert(incident.begin(), incident.end());
+    }
+    std::set<std::array<int, 5>> facets;
+    for (Cell c : cells) {
+      const int l = label(c);
+      for (int a = 0; a < 4; ++a) {
+        const int m = label(c->neighbor(a));
+        if (m == l) continue;
+        std::array<int, 5> f{};
+        int k = 0;
+        bool inside = true;
+        for (int b = 0; b < 4; ++b)
+          if (b != a) {
+            if (rt_.is_infinite(c->vertex(b))) inside = false;
+            else f[size_t(k++)] = c->vertex(b)->info();
+          }
+        if (!inside) continue;
+        bool all_around = true;
+        for (int j = 0; j < 3; ++j) all_around = all_around && around.count(f[size_t(j)]);
+        if (!all_around) continue;
+        std::sort(f.begin(), f.begin() + 3);
+        f[3] = std::min(l, m), f[4] = std::max(l, m);
+        facets.insert(f);
+      }
+      if (l == 0) continue;
+      double pts[12], weights[4];
+      for (int a = 0; a < 4; ++a) {
+        const int v = c->vertex(a)->info();
+        std::copy_n(x_.data() + 3 * size_t(v), 3, pts + 3 * a);
+        weights[a] = w_[size_t(v)];
+      }
+      const std::array<double, 6> angles = tet_dihedral_angles(pts);
+      const double smallest = *std::min_element(angles.begin(), angles.end()) * 180 / std::numbers::pi;
+      Key key;
+      for (int a = 0; a < 4; ++a) key[size_t(a)] = c->vertex(a)->info();
+      std::sort(key.begin(), key.end());
+      q.cells[key] = CellQuality{smallest, outcentred(pts, weights) == 1};
+    }
+    q.interfaces.assign(facets.begin(), facets.end());
+    return q;
+  }
+
+  // The vertex and its neighbours.
+  void ring(int i, std::set<int>& out) {
+    out.insert(i);
+    std::vector<Vertex> adjacent;
+    rt_.finite_adjacent_vertices(handle_[size_t(i)], std::back_inserter(adjacent));
+    for (Vertex v : adjacent) out.insert(v->info());
+  }
+
+  // Vertex i at weight `weight`; false (and the triangulation as it was) when that would hide a vertex. A heavier
+  // weight: the weighted point's conflict zone is checked first (a vertex all of whose cells are in it would be
+  // hidden), then it is inserted (it hides the vertex at its old weight); a lighter one: the vertex is removed and
+  // inserted again (only it can be hidden: its neighbours' cells grow).
+  bool set_weight(int i, double weight) {
+    const size_t before = rt_.number_of_vertices();
+    const Vertex old = handle_[size_t(i)];
+    const Weighted_point p = weighted(i, weight);
+    Vertex v;
+    if (weight > w_[size_t(i)]) {
+      if (would_hide_a_neighbour(old, p)) return false;
+      v = rt_.insert(p, old->cell());
+    } else {
+      rt_.remove(old);
+      v = rt_.insert(p);
+      if (v == Vertex()) {  // hidden itself: back as it was
+        const Vertex back = rt_.insert(weighted(i, w_[size_t(i)]));
+        back->info() = i;
+        handle_[size_t(i)] = back;
+        if (rt_.number_of_vertices() != before) rebuild();
+        return false;
+      }
+    }
+    if (v == Vertex() || rt_.number_of_vertices() != before) {  // (not expected: a safeguard)
+      rebuild();
+      return false;
+    }
+    v->info() = i;
+    handle_[size_t(i)] = v;
+    w_[size_t(i)] = weight;
+    return true;
+  }
+
+  bool would_hide_a_neighbour(Vertex v, const Weighted_point& p) {
+    std::vector<Cell> conflicts;
+    rt_.find_conflicts(p, v->cell(), CGAL::Emptyset_iterator(), std::back_inserter(conflicts));
+    const std::set<Cell> zone(conflicts.begin(), conflicts.end());
+    std::set<Vertex> seen;
+    for (Cell c : conflicts)
+      for (int a = 0; a < 4; ++a) {
+        const Vertex u = c->vertex(a);
+        if (u == v || rt_.is_infinite(u) || !seen.insert(u).second) continue;
+        std::vector<Cell> incident;
+        rt_.incident_cells(u, std::back_inserter(incident));
+        if (std::all_of(incident.begin(), incident.end(), [&](Cell d) { return zone.count(d) > 0; })) return true;
+      }
+    return false;
+  }
+
+  void rebuild() {
+    rt_.clear();
+    std::vector<std::pair<Weighted_point, int>> points;
+    for (size_t j = 0; j < w_.size(); ++j) points.push_back({weighted(int(j), w_[j]), int(j)});
+    rt_.insert(points.begin(), points.end());
+    std::fill(handle_.begin(), handle_.end(), Vertex());
+    for (auto v : rt_.finite_vertex_handles()) handle_[size_t(v->info())] = v;
+  }
+
+  // The finite cells of a label other than 0 with a dihedral angle below `degrees`, as their vertex keys, the
+  // thinnest first.
+  std::vector<std::pair<double, Key>> slivers(double degrees) {
+    std::vector<std::pair<double, Key>> out;
+    for (Cell c : rt_.finite_cell_handles()) {
+      double pts[12];
+      Key key;
+      for (int a = 0; a < 4; ++a) {
+        key[size_t(a)] = c->vertex(a)->info();
+        std::copy_n(x_.data() + 3 * size_t(key[size_t(a)]), 3, pts + 3 * a);
+      }
+      const std::array<double, 6> angles = tet_dihedral_angles(pts);
+      const double smallest = *std::min_element(angles.begin(), angles.end()) * 180 / std::numbers::pi;
+      if (smallest >= degrees || label(c) == 0) continue;
+      std::sort(key.begin(), key.end());
+      out.push_back({smallest, key});
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+  // Whether the cell of these four vertices is still in the triangulation.
+  bool has_cell(const Key& key) {
+    Cell c;
+    int i0, i1, i2, i3;
+    for (int v : key)
+      if (handle_[size_t(v)] == Vertex()) return false;
+    return rt_.is_cell(handle_[size_t(key[0])], handle_[size_t(key[1])], handle_[size_t(key[2])],
+                       handle_[size_t(key[3])], c, i0, i1, i2, i3);
+  }
+
+  double shortest_edge(int i) {
+    std::vector<Vertex> adjacent;
+    rt_.finite_adjacent_vertices(handle_[size_t(i)], std::back_inserter(adjacent));
+    double best = std::numeric_limits<double>::infinity();
+    const double* p = x_.data() + 3 * size_t(i);
+    for (Vertex v : adjacent) {
+      const double* q = x_.data() + 3 * size_t(v->info());
+      best = std::min(best, (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+    }
+    return best;
+  }
+
+ private:
+  // Whether the weighted circumcentre of a tetrahedron is outside it (a barycentric coordinate below -1e-12, the
+  // statistics' test).
+  static int outcentred(const double* pts, const double* weights) {
+    double A[3][3], r[3];
+    for (int b = 0; b < 3; ++b) {
+      double s = 0;
+      for (int k = 0; k < 3; ++k) {
+        A[b][k] = pts[3 * (b + 1) + k] - pts[k];
+        s += A[b][k] * A[b][k];
+      }
+      r[b] = 0.5 * (s + weights[0] - weights[b + 1]);
+    }
+    const double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
+                       A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+                       A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+    if (!(std::abs(det) > 0)) return 1;
+    // c (relative to p0) solves A c = r (Cramer); its barycentric coordinates l_b (b = 1..3) solve E l = c with
+    // E's columns the edges A[b], l_0 = 1 - sum.
+    auto det3 = [](const double* a, const double* b, const double* c) {
+      return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
+    };
+    const double col0[3] = {A[0][0], A[1][0], A[2][0]}, col1[3] = {A[0][1], A[1][1], A[2][1]},
+                 col2[3] = {A[0][2], A[1][2], A[2][2]};
+    const double c[3] = {det3(r, col1, col2) / det3(col0, col1, col2), det3(col0, r, col2) / det3(col0, col1, col2),
+                         det3(col0, col1, r) / det3(col0, col1, col2)};
+    // barycentric: c = sum_b l_b A[b] (rows A[b] are the edge vectors)
+    const double e0[3] = {A[0][0], A[0][1], A[0][2]}, e1[3] = {A[1][0], A[1][1], A[1][2]},
+                 e2[3] = {A[2][0], A[2][1], A[2][2]};
+    const double D = det3(e0, e1, e2);
+    const double l1 = det3(c, e1, e2) / D, l2 = det3(e0, c, e2) / D, l3 = det3(e0, e1, c) / D;
+    const double l0 = 1 - l1 - l2 - l3;
+    return std::min({l0, l1, l2, l3}) < -1e-12 ? 1 : 0;
+  }
+
+  std::span<const double> x_;
+  std::vector<double>& w_;
+  const std::function<int(const int*)>& label_;
+  RT rt_;
+  std::vector<Vertex> handle_;
+  std::unordered_map<Key, int, KeyHash> labels_;
+};
+
+// The smallest dihedral angle and the outcentred count of the counted cells of `in` that changed with the weight
+// of vertex v: those `other` does not have, and v's (their weighted circumcentres moved).
+std::pair<double, int> only_in(const LocalQuality& in, const LocalQuality& other, int v) {
+  double smallest = std::numeric_limits<double>::infinity();
+  int outcentred = 0;
+  for (const auto& [key, q] : in.cells)
+    if (std::find(key.begin(), key.end(), v) != key.end() || !other.cells.count(key)) {
+      smallest = std::min(smallest, q.min_dihedral);
+      outcentred += q.outcentred;
+    }
+  return {smallest, outcentred};
+}
+
+// The change from `before` to `after` of vertex v's weight (the cells they do not share and v's): its
+// smallest angle gained, or -1 when it is no better (an angle lost, more outcentred, another boundary or
+// interface).
+// A sliver below hard_degrees may cost up to kHardCost more outcentred tetrahedra when the change lifts the
+// angles there above hard_degrees (a FEM user takes a few outcentred tetrahedra before a sliver).
+constexpr int kHardCost = 4;
+double gain(const LocalQuality& after, const LocalQuality& before, int v, double hard_degrees) {
+  const auto [added, added_outcentred] = only_in(after, before, v);
+  const auto [removed, removed_outcentred] = only_in(before, after, v);
+  if (after.interfaces != before.interfaces) return -1;
+  if (!std::isfinite(removed) || !(added > removed + 1e-9)) return -1;
+  const int cost = added_outcentred - removed_outcentred;
+  if (cost > 0 && !(removed < hard_degrees && added >= 1.5 * removed && cost <= kHardCost)) return -1;
+  // (among the changes that pass, the one that lifts the angle most, then the one with fewer outcentred)
+  return std::min(added, 90.0) - removed - 1e-3 * cost;
+}
+
+}  // namespace
+
+ExudeResult exude_slivers(std::span<const double> positions, std::vector<double>& weights,
+                          std::span<const char> movable, const std::function<int(const int*)>& label,
+                          double sliver_degrees, double hard_degrees) {
+  ExudeResult out;
+  const size_t n = weights.size();
+  if (positions.size() != 3 * n || movable.size() != n)
+    throw Error("exude_slivers: expected 3 coordinates and a movable flag per weight");
+  Exuder ex(positions, weights, label);
+  if (!ex.ready()) return out;
+  const std::vector<std::pair<double, Key>> slivers = ex.slivers(sliver_degrees);
+  out.slivers_before = int(slivers.size());
+  out.min_dihedral_before = slivers.empty() ? sliver_degrees : slivers.front().first;
+  // Relative weight changes tried per vertex, times its shortest edge squared (pumping first, as CGAL's exuder).
+  constexpr double kTrials[] = {0.01, 0.02, 0.035, 0.05, 0.075, 0.1,   0.15,  0.2,  0.3,
+                                0.45, 0.6,  -0.01, -0.02, -0.035, -0.05, -0.075, -0.1, -0.15};
+  constexpr int kPasses = 3;  // over the slivers left, while some vertex changed
+  std::vector<std::pair<double, Key>> left = slivers;
+  std::set<int> reweighted;
+  for (int pass = 0; pass < kPasses && !left.empty(); ++pass) {
+    int changed = 0;
+    for (const auto& [angle, key] : left) {
+      if (!ex.has_cell(key)) continue;  // gone with an earlier change
+      int best_vertex = -1;
+      double best_weight = 0, best_gain = 0;
+      // the weights tried: in units of the sliver's longest edge squared (a vertex's shortest edge was too small
+      // a unit: at 20,000 vertices the worst slivers stayed through every trial)
+      double longest2 = 0;
+      for (int a = 0; a < 4; ++a)
+        for (int b = a + 1; b < 4; ++b) {
+          double d2 = 0;
+          for (int k = 0; k < 3; ++k) {
+            const double e = positions[3 * size_t(key[size_t(a)]) + size_t(k)] - positions[3 * size_t(key[size_t(b)]) + size_t(k)];
+            d2 += e * e;
+          }
+          longest2 = std::max(longest2, d2);
+        }
+      for (int v : key) {
+        if (!movable[size_t(v)]) continue;
+        const double w0 = weights[size_t(v)], l2 = longest2;
+        for (double t : kTrials) {
+          std::set<int> around;
+          ex.ring(v, around);
+          if (!ex.set_weight(v, w0 + t * l2)) continue;
+          if (ex.has_cell(key)) {  // the sliver is still there (its angles are the same): no gain
+            ex.set_weight(v, w0);
+            continue;
+          }
+          ex.ring(v, around);
+          const LocalQuality after = ex.measure(around);
+          ex.set_weight(v, w0);
+          const double g = gain(after, ex.measure(around), v, hard_degrees);
+          if (g > best_gain) best_vertex = v, best_weight = w0 + t * l2, best_gain = g;
+        }
+      }
+      if (best_vertex >= 0 && ex.set_weight(best_vertex, best_weight)) {
+        ++changed;
+        reweighted.insert(best_vertex);
+      }
+    }
+    left = ex.slivers(sliver_degrees);
+    if (changed == 0) break;
+  }
+  out.pumped = int(reweighted.size());
+  out.slivers_after = int(left.size());
+  out.min_dihedral_after = left.empty() ? sliver_degrees : left.front().first;
+  return out;
+}
+
+}  // namespace hot
