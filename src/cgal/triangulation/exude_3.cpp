@@ -109,8 +109,10 @@ class Exuder {
         bool inside = true;
         for (int b = 0; b < 4; ++b)
           if (b != a) {
-            if (rt_.is_infinite(c->vertex(b))) inside = false;
-            else f[size_t(k++)] = c->vertex(b)->info();
+            if (rt_.is_infinite(c->vertex(b)))
+              inside = false;
+            else
+              f[size_t(k++)] = c->vertex(b)->info();
           }
         if (!inside) continue;
         bool all_around = true;
@@ -242,7 +244,8 @@ class Exuder {
     const double* p = x_.data() + 3 * size_t(i);
     for (Vertex v : adjacent) {
       const double* q = x_.data() + 3 * size_t(v->info());
-      best = std::min(best, (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+      best =
+          std::min(best, (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
     }
     return best;
   }
@@ -267,7 +270,8 @@ class Exuder {
     // c (relative to p0) solves A c = r (Cramer); its barycentric coordinates l_b (b = 1..3) solve E l = c with
     // E's columns the edges A[b], l_0 = 1 - sum.
     auto det3 = [](const double* a, const double* b, const double* c) {
-      return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
+      return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+             a[2] * (b[0] * c[1] - b[1] * c[0]);
     };
     const double col0[3] = {A[0][0], A[1][0], A[2][0]}, col1[3] = {A[0][1], A[1][1], A[2][1]},
                  col2[3] = {A[0][2], A[1][2], A[2][2]};
@@ -335,7 +339,7 @@ ExudeResult exude_slivers(std::span<const double> positions, std::vector<double>
   out.slivers_before = int(slivers.size());
   out.min_dihedral_before = slivers.empty() ? sliver_degrees : slivers.front().first;
   // Relative weight changes tried per vertex, times its shortest edge squared (pumping first, as CGAL's exuder).
-  constexpr double kTrials[] = {0.01, 0.02, 0.035, 0.05, 0.075, 0.1,   0.15,  0.2,  0.3,
+  constexpr double kTrials[] = {0.01, 0.02, 0.035, 0.05,  0.075,  0.1,   0.15,   0.2,  0.3,
                                 0.45, 0.6,  -0.01, -0.02, -0.035, -0.05, -0.075, -0.1, -0.15};
   constexpr int kPasses = 3;  // over the slivers left, while some vertex changed
   std::vector<std::pair<double, Key>> left = slivers;
@@ -353,7 +357,8 @@ ExudeResult exude_slivers(std::span<const double> positions, std::vector<double>
         for (int b = a + 1; b < 4; ++b) {
           double d2 = 0;
           for (int k = 0; k < 3; ++k) {
-            const double e = positions[3 * size_t(key[size_t(a)]) + size_t(k)] - positions[3 * size_t(key[size_t(b)]) + size_t(k)];
+            const double e =
+                positions[3 * size_t(key[size_t(a)]) + size_t(k)] - positions[3 * size_t(key[size_t(b)]) + size_t(k)];
             d2 += e * e;
           }
           longest2 = std::max(longest2, d2);
