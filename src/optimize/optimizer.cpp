@@ -393,8 +393,12 @@ class Pipeline {
   // ---- sliver exudation by weights (exude_slivers), then the restriction of the result ----
   void exude() {
     const int n = s_.count();
-    std::vector<char> movable(static_cast<size_t>(n));
-    for (int i = 0; i < n; ++i) movable[size_t(i)] = !s_.vertices.frozen[size_t(i)];
+    std::vector<char> movable(static_cast<size_t>(n)), free(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      movable[size_t(i)] = !s_.vertices.frozen[size_t(i)];
+      free[size_t(i)] = movable[size_t(i)] && options_.variables != Variables::weights &&
+                        s_.strata.kind(i) == stages::Stratum::interior && !s_.mesh.info.boundary_vertex[size_t(i)];
+    }
     const Domain& domain = s_.domain;
     SimplexJudge judge(domain, s_.vertices.x);
     const std::vector<double>& x = s_.vertices.x;
@@ -405,9 +409,9 @@ class Pipeline {
         for (int k = 0; k < 3; ++k) c[k] += x[3 * size_t(v[a]) + size_t(k)] / 4;
       return std::max(1, domain.region_of(c));
     };
-    result_.exude = exude_slivers(s_.vertices.x, s_.vertices.w, movable, label, options_.sliver_degrees,
+    result_.exude = exude_slivers(s_.vertices.x, s_.vertices.w, movable, free, label, options_.sliver_degrees,
                                   options_.sliver_degrees / 2);
-    if (result_.exude.pumped == 0) return;
+    if (result_.exude.pumped == 0 && result_.exude.moved == 0) return;
     s_.mesh.build(s_.domain, s_.vertices.x, s_.vertices.w);
     s_.reevaluate();
   }

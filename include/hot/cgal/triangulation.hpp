@@ -53,16 +53,20 @@ void cgal_weighted_circumcenter(int dim, int k, const double* points, const doub
 // in both triangulations, and the vertex's own, whose weighted circumcentres move), with no more outcentred
 // tetrahedra among them, no vertex hidden and the same facets between tetrahedra of different labels (the
 // boundary and the interfaces conform as before) — or, for a sliver below hard_degrees, with at most 4 more
-// outcentred tetrahedra when the angle there grows by half. Three passes over the slivers left. weights is
-// updated in place. label(4 vertex indices): 0 for a tetrahedron that is not part of the domain's mesh
-// (SimplexJudge's test), else its region (any positive value).
+// outcentred tetrahedra when the angle there grows by half. Three passes over the slivers left; then, for the
+// slivers still left, moves of their free vertices (`free`, empty: none; interior vertices, which the domain's mesh
+// does not constrain) along the normal of the opposite face by 3-22% of the longest edge, kept by the same test,
+// and the weights again. weights and positions are updated in place (label must read positions). label(4 vertex
+// indices): 0 for a tetrahedron that is not part of the domain's mesh (SimplexJudge's test), else its region (any
+// positive value).
 struct ExudeResult {
   int slivers_before = 0, slivers_after = 0;               // tetrahedra below sliver_degrees in the domain
   int pumped = 0;                                          // vertices whose weight changed
+  int moved = 0;                                           // free vertices moved
   double min_dihedral_before = 0, min_dihedral_after = 0;  // degrees (sliver_degrees when there is none)
 };
-ExudeResult exude_slivers(std::span<const double> positions, std::vector<double>& weights,
-                          std::span<const char> movable, const std::function<int(const int*)>& label,
+ExudeResult exude_slivers(std::vector<double>& positions, std::vector<double>& weights, std::span<const char> movable,
+                          std::span<const char> free, const std::function<int(const int*)>& label,
                           double sliver_degrees, double hard_degrees = 0);
 
 }  // namespace hot

@@ -59,7 +59,7 @@ struct LocalQuality {
 
 class Exuder {
  public:
-  Exuder(std::span<const double> x, std::vector<double>& w, const std::function<int(const int*)>& label)
+  Exuder(std::vector<double>& x, std::vector<double>& w, const std::function<int(const int*)>& label)
       : x_(x), w_(w), label_(label), handle_(w.size()) {
     std::vector<std::pair<Weighted_point, int>> points;
     for (size_t i = 0; i < w.size(); ++i) points.push_back({weighted(int(i), w[i]), int(i)});
@@ -181,20 +181,75 @@ class Exuder {
     return true;
   }
 
-  bool would_hide_a_neighbour(Vertex v, const Weighted_point& p) {
+  // Vertex i moved to p (its weight kept); false (and the triangulation as it was) when it would be hidden there or
+  // hide another. The labels of the cells around it are forgotten before and after (they depend on its position).
+  bool move_to(int i, const double* p) {
+    const size_t before = rt_.number_of_vertices();
+    forget_labels_around(i);
+    const double old[3] = {x_[3 * size_t(i)], x_[3 * size_t(i) + 1], x_[3 * size_t(i) + 2]};
+    rt_.remove(handle_[size_t(i)]);
+    std::copy_n(p, 3, x_.begin() + 3 * long(i));
+    const Weighted_point q = weighted(i, w_[size_t(i)]);
+    Vertex v;
+    if (!would_hide_a_neighbour_at(q)) v = rt_.insert(q);
+    if (v == Vertex() || rt_.number_of_vertices() != before) {
+      std::copy_n(old, 3, x_.begin() + 3 * long(i));
+      if (v == Vertex() && rt_.number_of_vertices() == before - 1) {
+        v = rt_.insert(weighted(i, w_[size_t(i)]));
+        v->info() = i;
+        handle_[size_t(i)] = v;
+      } else {
+        rebuild();
+      }
+      return false;
+    }
+    v->info() = i;
+    handle_[size_t(i)] = v;
+    forget_labels_around(i);
+    return true;
+  }
+
+  void forget_labels_around(int i) {
+    std::vector<Cell> incident;
+    rt_.incident_cells(handle_[size_t(i)], std::back_inserter(incident));
+    for (Cell c : incident) {
+      if (rt_.is_infinite(c)) continue;
+      Key key;
+      for (int a = 0; a < 4; ++a) key[size_t(a)] = c->vertex(a)->info();
+      std::sort(key.begin(), key.end());
+      labels_.erase(key);
+    }
+  }
+
+  // Whether inserting p would hide a vertex (all of whose cells are in p's conflict zone).
+  bool would_hide_a_neighbour_at(const Weighted_point& p) {
+    const Cell c = rt_.locate(p);
     std::vector<Cell> conflicts;
-    rt_.find_conflicts(p, v->cell(), CGAL::Emptyset_iterator(), std::back_inserter(conflicts));
+    rt_.find_conflicts(p, c, CGAL::Emptyset_iterator(), std::back_inserter(conflicts));
+    return hides(conflicts, Vertex());
+  }
+
+  bool hides(const std::vector<Cell>& conflicts, Vertex except) {
     const std::set<Cell> zone(conflicts.begin(), conflicts.end());
     std::set<Vertex> seen;
     for (Cell c : conflicts)
       for (int a = 0; a < 4; ++a) {
         const Vertex u = c->vertex(a);
-        if (u == v || rt_.is_infinite(u) || !seen.insert(u).second) continue;
+        if (u == except || rt_.is_infinite(u) || !seen.insert(u).second) continue;
         std::vector<Cell> incident;
         rt_.incident_cells(u, std::back_inserter(incident));
         if (std::all_of(incident.begin(), incident.end(), [&](Cell d) { return zone.count(d) > 0; })) return true;
       }
     return false;
+  }
+
+  const double* position(int i) const { return x_.data() + 3 * size_t(i); }
+  std::span<const double> positions() const { return x_; }
+
+  bool would_hide_a_neighbour(Vertex v, const Weighted_point& p) {
+    std::vector<Cell> conflicts;
+    rt_.find_conflicts(p, v->cell(), CGAL::Emptyset_iterator(), std::back_inserter(conflicts));
+    return hides(conflicts, v);
   }
 
   void rebuild() {
@@ -286,7 +341,7 @@ class Exuder {
     return std::min({l0, l1, l2, l3}) < -1e-12 ? 1 : 0;
   }
 
-  std::span<const double> x_;
+  std::vector<double>& x_;
   std::vector<double>& w_;
   const std::function<int(const int*)>& label_;
   RT rt_;
@@ -324,72 +379,135 @@ double gain(const LocalQuality& after, const LocalQuality& before, int v, double
   return std::min(added, 90.0) - removed - 1e-3 * cost;
 }
 
+// The sliver's longest edge squared (the unit of the weights and moves tried).
+double longest_edge2(std::span<const double> x, const Key& key) {
+  double longest2 = 0;
+  for (int a = 0; a < 4; ++a)
+    for (int b = a + 1; b < 4; ++b) {
+      double d2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double e = x[3 * size_t(key[size_t(a)]) + size_t(k)] - x[3 * size_t(key[size_t(b)]) + size_t(k)];
+        d2 += e * e;
+      }
+      longest2 = std::max(longest2, d2);
+    }
+  return longest2;
+}
+
+// One change of a sliver's vertex v tried: `apply` makes it (false: it could not), `undo` takes it back; its gain
+// (gain(); for a weight, -1 when the sliver is still there: its angles are the same; a move changes them).
+template <class Apply, class Undo>
+double try_change(Exuder& ex, const Key& key, int v, double hard_degrees, bool moves, const Apply& apply,
+                  const Undo& undo) {
+  std::set<int> around;
+  ex.ring(v, around);
+  if (!apply()) return -1;
+  if (!moves && ex.has_cell(key)) {  // the sliver is still there (a weight leaves its angles as they were)
+    undo();
+    return -1;
+  }
+  ex.ring(v, around);
+  const LocalQuality after = ex.measure(around);
+  undo();
+  return gain(after, ex.measure(around), v, hard_degrees);
+}
+
+// Relative weight changes tried per vertex, times the sliver's longest edge squared (pumping first, as CGAL's
+// exuder); and moves of its free vertices along the normal of the opposite face, times the longest edge (CGAL's
+// perturber moves vertices too where weights cannot help: the 20,000-vertex parts' worst slivers).
+constexpr double kWeightTrials[] = {0.01, 0.02, 0.035, 0.05,  0.075,  0.1,   0.15,   0.2,  0.3,
+                                    0.45, 0.6,  -0.01, -0.02, -0.035, -0.05, -0.075, -0.1, -0.15};
+constexpr double kMoveTrials[] = {0.03, 0.06, 0.1, 0.15, 0.22, -0.03, -0.06, -0.1};
+
+// The best weight for one of the sliver's movable vertices, applied; whether one was.
+bool reweigh(Exuder& ex, const Key& key, std::vector<double>& w, std::span<const char> movable, double hard_degrees,
+             std::set<int>& changed) {
+  int best_vertex = -1;
+  double best_weight = 0, best_gain = 0;
+  const double l2 = longest_edge2(ex.positions(), key);
+  for (int v : key) {
+    if (!movable[size_t(v)]) continue;
+    const double w0 = w[size_t(v)];
+    for (double t : kWeightTrials) {
+      const double g = try_change(
+          ex, key, v, hard_degrees, false, [&] { return ex.set_weight(v, w0 + t * l2); },
+          [&] { ex.set_weight(v, w0); });
+      if (g > best_gain) best_vertex = v, best_weight = w0 + t * l2, best_gain = g;
+    }
+  }
+  if (best_vertex < 0 || !ex.set_weight(best_vertex, best_weight)) return false;
+  changed.insert(best_vertex);
+  return true;
+}
+
+// The best move of one of the sliver's free vertices, applied; whether one was.
+bool perturb(Exuder& ex, const Key& key, std::span<const char> free, double hard_degrees, std::set<int>& changed) {
+  int best_vertex = -1;
+  double best_gain = 0, best_to[3] = {0, 0, 0};
+  const double l = std::sqrt(longest_edge2(ex.positions(), key));
+  for (int a = 0; a < 4; ++a) {
+    const int v = key[size_t(a)];
+    if (!free[size_t(v)]) continue;
+    // the unit normal of the opposite face, towards v
+    const double* p = ex.position(v);
+    const double *f0 = ex.position(key[size_t((a + 1) % 4)]), *f1 = ex.position(key[size_t((a + 2) % 4)]),
+                 *f2 = ex.position(key[size_t((a + 3) % 4)]);
+    const double e1[3] = {f1[0] - f0[0], f1[1] - f0[1], f1[2] - f0[2]},
+                 e2[3] = {f2[0] - f0[0], f2[1] - f0[1], f2[2] - f0[2]};
+    double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(len > 0)) continue;
+    const double side = (p[0] - f0[0]) * n[0] + (p[1] - f0[1]) * n[1] + (p[2] - f0[2]) * n[2];
+    for (double& c : n) c *= (side < 0 ? -1 : 1) / len;
+    const double from[3] = {p[0], p[1], p[2]};
+    for (double t : kMoveTrials) {
+      const double to[3] = {from[0] + t * l * n[0], from[1] + t * l * n[1], from[2] + t * l * n[2]};
+      const double g = try_change(
+          ex, key, v, hard_degrees, true, [&] { return ex.move_to(v, to); }, [&] { ex.move_to(v, from); });
+      if (g > best_gain) best_vertex = v, best_gain = g, std::copy_n(to, 3, best_to);
+    }
+  }
+  if (best_vertex < 0 || !ex.move_to(best_vertex, best_to)) return false;
+  changed.insert(best_vertex);
+  return true;
+}
+
 }  // namespace
 
-ExudeResult exude_slivers(std::span<const double> positions, std::vector<double>& weights,
-                          std::span<const char> movable, const std::function<int(const int*)>& label,
+ExudeResult exude_slivers(std::vector<double>& positions, std::vector<double>& weights, std::span<const char> movable,
+                          std::span<const char> free, const std::function<int(const int*)>& label,
                           double sliver_degrees, double hard_degrees) {
   ExudeResult out;
   const size_t n = weights.size();
-  if (positions.size() != 3 * n || movable.size() != n)
-    throw Error("exude_slivers: expected 3 coordinates and a movable flag per weight");
+  if (positions.size() != 3 * n || movable.size() != n || (!free.empty() && free.size() != n))
+    throw Error("exude_slivers: expected 3 coordinates, a movable and a free flag per weight");
   Exuder ex(positions, weights, label);
   if (!ex.ready()) return out;
-  const std::vector<std::pair<double, Key>> slivers = ex.slivers(sliver_degrees);
-  out.slivers_before = int(slivers.size());
-  out.min_dihedral_before = slivers.empty() ? sliver_degrees : slivers.front().first;
-  // Relative weight changes tried per vertex, times its shortest edge squared (pumping first, as CGAL's exuder).
-  constexpr double kTrials[] = {0.01, 0.02, 0.035, 0.05,  0.075,  0.1,   0.15,   0.2,  0.3,
-                                0.45, 0.6,  -0.01, -0.02, -0.035, -0.05, -0.075, -0.1, -0.15};
-  constexpr int kPasses = 3;  // over the slivers left, while some vertex changed
-  std::vector<std::pair<double, Key>> left = slivers;
-  std::set<int> reweighted;
-  for (int pass = 0; pass < kPasses && !left.empty(); ++pass) {
-    int changed = 0;
-    for (const auto& [angle, key] : left) {
-      if (!ex.has_cell(key)) continue;  // gone with an earlier change
-      int best_vertex = -1;
-      double best_weight = 0, best_gain = 0;
-      // the weights tried: in units of the sliver's longest edge squared (a vertex's shortest edge was too small
-      // a unit: at 20,000 vertices the worst slivers stayed through every trial)
-      double longest2 = 0;
-      for (int a = 0; a < 4; ++a)
-        for (int b = a + 1; b < 4; ++b) {
-          double d2 = 0;
-          for (int k = 0; k < 3; ++k) {
-            const double e =
-                positions[3 * size_t(key[size_t(a)]) + size_t(k)] - positions[3 * size_t(key[size_t(b)]) + size_t(k)];
-            d2 += e * e;
-          }
-          longest2 = std::max(longest2, d2);
-        }
-      for (int v : key) {
-        if (!movable[size_t(v)]) continue;
-        const double w0 = weights[size_t(v)], l2 = longest2;
-        for (double t : kTrials) {
-          std::set<int> around;
-          ex.ring(v, around);
-          if (!ex.set_weight(v, w0 + t * l2)) continue;
-          if (ex.has_cell(key)) {  // the sliver is still there (its angles are the same): no gain
-            ex.set_weight(v, w0);
-            continue;
-          }
-          ex.ring(v, around);
-          const LocalQuality after = ex.measure(around);
-          ex.set_weight(v, w0);
-          const double g = gain(after, ex.measure(around), v, hard_degrees);
-          if (g > best_gain) best_vertex = v, best_weight = w0 + t * l2, best_gain = g;
-        }
-      }
-      if (best_vertex >= 0 && ex.set_weight(best_vertex, best_weight)) {
-        ++changed;
-        reweighted.insert(best_vertex);
-      }
+  std::vector<std::pair<double, Key>> left = ex.slivers(sliver_degrees);
+  out.slivers_before = int(left.size());
+  out.min_dihedral_before = left.empty() ? sliver_degrees : left.front().first;
+  std::set<int> reweighted, moved;
+  // passes over the slivers left, while some vertex changed: weights, then (with free vertices) moves and weights
+  constexpr int kPasses = 3;
+  auto weight_passes = [&] {
+    for (int pass = 0; pass < kPasses && !left.empty(); ++pass) {
+      int changed = 0;
+      for (const auto& [angle, key] : left)
+        if (ex.has_cell(key)) changed += reweigh(ex, key, weights, movable, hard_degrees, reweighted);
+      left = ex.slivers(sliver_degrees);
+      if (changed == 0) break;
     }
+  };
+  weight_passes();
+  if (!free.empty() && !left.empty()) {
+    int changed = 0;
+    for (const auto& [angle, key] : left)
+      if (ex.has_cell(key)) changed += perturb(ex, key, free, hard_degrees, moved);
     left = ex.slivers(sliver_degrees);
-    if (changed == 0) break;
+    if (changed > 0) weight_passes();
   }
   out.pumped = int(reweighted.size());
+  out.moved = int(moved.size());
   out.slivers_after = int(left.size());
   out.min_dihedral_after = left.empty() ? sliver_degrees : left.front().first;
   return out;
