@@ -340,6 +340,7 @@ nlohmann::json job_report(const JobOptions& o, const JobResult& r, const JobSumm
             {"slivers_after", run.exude.slivers_after},
             {"vertices_reweighted", run.exude.pumped},
             {"vertices_moved", run.exude.moved},
+            {"undone", run.exude.undone},
             {"min_dihedral_before", run.exude.min_dihedral_before},
             {"min_dihedral_after", run.exude.min_dihedral_after}}},
           {"seconds", seconds},

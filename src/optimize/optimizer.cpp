@@ -393,9 +393,13 @@ class Pipeline {
   // ---- sliver exudation by weights (exude_slivers), then the restriction of the result ----
   void exude() {
     const int n = s_.count();
-    std::vector<char> movable(static_cast<size_t>(n)), free(static_cast<size_t>(n));
+    std::vector<char> movable(static_cast<size_t>(n)), free(static_cast<size_t>(n)),
+        on_boundary(static_cast<size_t>(n)), on_feature(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i) {
       movable[size_t(i)] = !s_.vertices.frozen[size_t(i)];
+      on_boundary[size_t(i)] = s_.mesh.info.boundary_vertex[size_t(i)];
+      on_feature[size_t(i)] =
+          s_.strata.kind(i) == stages::Stratum::curve || s_.strata.kind(i) == stages::Stratum::corner;
       free[size_t(i)] = movable[size_t(i)] && options_.variables != Variables::weights &&
                         s_.strata.kind(i) == stages::Stratum::interior && !s_.mesh.info.boundary_vertex[size_t(i)];
     }
@@ -409,11 +413,22 @@ class Pipeline {
         for (int k = 0; k < 3; ++k) c[k] += x[3 * size_t(v[a]) + size_t(k)] / 4;
       return std::max(1, domain.region_of(c));
     };
-    result_.exude = exude_slivers(s_.vertices.x, s_.vertices.w, movable, free, label, options_.sliver_degrees,
-                                  options_.sliver_degrees / 2);
+    const RefineQuality before = refine_quality();
+    const std::vector<double> x0 = s_.vertices.x, w0 = s_.vertices.w;
+    result_.exude = exude_slivers(s_.vertices.x, s_.vertices.w, movable, free, on_boundary, on_feature, label,
+                                  options_.sliver_degrees, options_.sliver_degrees / 2);
     if (result_.exude.pumped == 0 && result_.exude.moved == 0) return;
     s_.mesh.build(s_.domain, s_.vertices.x, s_.vertices.w);
     s_.reevaluate();
+    // (a safeguard: the boundary's facets may flip among boundary vertices; a chain edge lost with them, or a
+    // vertex hidden, undoes the exudation)
+    const RefineQuality after = refine_quality();
+    if (after.missing > before.missing || after.hidden > before.hidden) {
+      s_.vertices.x = x0, s_.vertices.w = w0;
+      s_.mesh.build(s_.domain, s_.vertices.x, s_.vertices.w);
+      s_.reevaluate();
+      result_.exude.undone = true;
+    }
   }
 
   // ---- refinement: vertices inserted at the middle of missing chain edges and of too long edges ----

@@ -60,13 +60,18 @@ void cgal_weighted_circumcenter(int dim, int k, const double* points, const doub
 // indices): 0 for a tetrahedron that is not part of the domain's mesh (SimplexJudge's test), else its region (any
 // positive value).
 struct ExudeResult {
-  int slivers_before = 0, slivers_after = 0;               // tetrahedra below sliver_degrees in the domain
-  int pumped = 0;                                          // vertices whose weight changed
-  int moved = 0;                                           // free vertices moved
+  int slivers_before = 0, slivers_after = 0;  // tetrahedra below sliver_degrees in the domain
+  int pumped = 0;                             // vertices whose weight changed
+  int moved = 0;                              // free vertices moved
+  bool undone = false;  // set by the optimiser when the exuded mesh lost a chain edge and it took it back
   double min_dihedral_before = 0, min_dihedral_after = 0;  // degrees (sliver_degrees when there is none)
 };
+// on_boundary (empty: none): the boundary vertices, among which the boundary's facets may be retriangulated (a cap
+// flipped); every other facet between labels stays. on_feature (empty: none): the feature curves' vertices, every
+// edge between two of them stays.
 ExudeResult exude_slivers(std::vector<double>& positions, std::vector<double>& weights, std::span<const char> movable,
-                          std::span<const char> free, const std::function<int(const int*)>& label,
+                          std::span<const char> free, std::span<const char> on_boundary,
+                          std::span<const char> on_feature, const std::function<int(const int*)>& label,
                           double sliver_degrees, double hard_degrees = 0);
 
 }  // namespace hot

@@ -55,12 +55,15 @@ struct CellQuality {
 struct LocalQuality {
   std::map<Key, CellQuality> cells;
   std::vector<std::array<int, 5>> interfaces;
+  std::set<std::pair<int, int>> feature_edges;  // edges of counted cells between two feature vertices
+  std::set<int> referenced;                     // vertices of counted cells
 };
 
 class Exuder {
  public:
-  Exuder(std::vector<double>& x, std::vector<double>& w, const std::function<int(const int*)>& label)
-      : x_(x), w_(w), label_(label), handle_(w.size()) {
+  Exuder(std::vector<double>& x, std::vector<double>& w, std::span<const char> on_boundary,
+         std::span<const char> on_feature, const std::function<int(const int*)>& label)
+      : x_(x), w_(w), on_boundary_(on_boundary), on_feature_(on_feature), label_(label), handle_(w.size()) {
     std::vector<std::pair<Weighted_point, int>> points;
     for (size_t i = 0; i < w.size(); ++i) points.push_back({weighted(int(i), w[i]), int(i)});
     rt_.insert(points.begin(), points.end());
@@ -135,6 +138,13 @@ class Exuder {
       for (int a = 0; a < 4; ++a) key[size_t(a)] = c->vertex(a)->info();
       std::sort(key.begin(), key.end());
       q.cells[key] = CellQuality{smallest, outcentred(pts, weights) == 1};
+      q.referenced.insert(key.begin(), key.end());
+      if (!on_feature_.empty())
+        for (int a = 0; a < 4; ++a)
+          for (int b = a + 1; b < 4; ++b)
+            if (on_feature_[size_t(key[size_t(a)])] && on_feature_[size_t(key[size_t(b)])] &&
+                around.count(key[size_t(a)]) && around.count(key[size_t(b)]))
+              q.feature_edges.insert({key[size_t(a)], key[size_t(b)]});
     }
     q.interfaces.assign(facets.begin(), facets.end());
     return q;
@@ -245,6 +255,7 @@ class Exuder {
 
   const double* position(int i) const { return x_.data() + 3 * size_t(i); }
   std::span<const double> positions() const { return x_; }
+  std::span<const char> on_boundary() const { return on_boundary_; }
 
   bool would_hide_a_neighbour(Vertex v, const Weighted_point& p) {
     std::vector<Cell> conflicts;
@@ -343,6 +354,7 @@ class Exuder {
 
   std::vector<double>& x_;
   std::vector<double>& w_;
+  std::span<const char> on_boundary_, on_feature_;
   const std::function<int(const int*)>& label_;
   RT rt_;
   std::vector<Vertex> handle_;
@@ -368,10 +380,33 @@ std::pair<double, int> only_in(const LocalQuality& in, const LocalQuality& other
 // A sliver below hard_degrees may cost up to kHardCost more outcentred tetrahedra when the change lifts the
 // angles there above hard_degrees (a FEM user takes a few outcentred tetrahedra before a sliver).
 constexpr int kHardCost = 4;
-double gain(const LocalQuality& after, const LocalQuality& before, int v, double hard_degrees) {
+// Whether the facets between tetrahedra of different labels changed only where the boundary may: facets of the
+// domain's boundary (labels 0 and another) spanned by boundary vertices alone (a cap or a flat tetrahedron of them
+// flipped: the surface is retriangulated on the same vertices); interfaces (two other labels) never.
+bool boundary_kept(const LocalQuality& after, const LocalQuality& before, std::span<const char> on_boundary) {
+  if (after.interfaces == before.interfaces) return true;
+  if (on_boundary.empty()) return false;
+  std::vector<std::array<int, 5>> changed;
+  std::set_symmetric_difference(after.interfaces.begin(), after.interfaces.end(), before.interfaces.begin(),
+                                before.interfaces.end(), std::back_inserter(changed));
+  for (const auto& f : changed)
+    if (f[3] != 0 || !on_boundary[size_t(f[0])] || !on_boundary[size_t(f[1])] || !on_boundary[size_t(f[2])])
+      return false;
+  return true;
+}
+
+double gain(const LocalQuality& after, const LocalQuality& before, int v, double hard_degrees,
+            std::span<const char> on_boundary) {
+  if (!boundary_kept(after, before, on_boundary)) return -1;
+  // (no edge between feature vertices lost: the feature curves' chains of edges stay; no vertex left out of the
+  // domain's mesh: a boundary vertex all of whose tetrahedra became caps would be hidden in it)
+  if (!std::includes(after.feature_edges.begin(), after.feature_edges.end(), before.feature_edges.begin(),
+                     before.feature_edges.end()) ||
+      !std::includes(after.referenced.begin(), after.referenced.end(), before.referenced.begin(),
+                     before.referenced.end()))
+    return -1;
   const auto [added, added_outcentred] = only_in(after, before, v);
   const auto [removed, removed_outcentred] = only_in(before, after, v);
-  if (after.interfaces != before.interfaces) return -1;
   if (!std::isfinite(removed) || !(added > removed + 1e-9)) return -1;
   const int cost = added_outcentred - removed_outcentred;
   if (cost > 0 && !(removed < hard_degrees && added >= 1.5 * removed && cost <= kHardCost)) return -1;
@@ -399,6 +434,7 @@ double longest_edge2(std::span<const double> x, const Key& key) {
 template <class Apply, class Undo>
 double try_change(Exuder& ex, const Key& key, int v, double hard_degrees, bool moves, const Apply& apply,
                   const Undo& undo) {
+  const std::span<const char> on_boundary = ex.on_boundary();
   std::set<int> around;
   ex.ring(v, around);
   if (!apply()) return -1;
@@ -409,7 +445,7 @@ double try_change(Exuder& ex, const Key& key, int v, double hard_degrees, bool m
   ex.ring(v, around);
   const LocalQuality after = ex.measure(around);
   undo();
-  return gain(after, ex.measure(around), v, hard_degrees);
+  return gain(after, ex.measure(around), v, hard_degrees, on_boundary);
 }
 
 // Relative weight changes tried per vertex, times the sliver's longest edge squared (pumping first, as CGAL's
@@ -475,13 +511,16 @@ bool perturb(Exuder& ex, const Key& key, std::span<const char> free, double hard
 }  // namespace
 
 ExudeResult exude_slivers(std::vector<double>& positions, std::vector<double>& weights, std::span<const char> movable,
-                          std::span<const char> free, const std::function<int(const int*)>& label,
+                          std::span<const char> free, std::span<const char> on_boundary,
+                          std::span<const char> on_feature, const std::function<int(const int*)>& label,
                           double sliver_degrees, double hard_degrees) {
   ExudeResult out;
   const size_t n = weights.size();
-  if (positions.size() != 3 * n || movable.size() != n || (!free.empty() && free.size() != n))
-    throw Error("exude_slivers: expected 3 coordinates, a movable and a free flag per weight");
-  Exuder ex(positions, weights, label);
+  auto fits = [n](std::span<const char> flags) { return flags.empty() || flags.size() == n; };
+  if (positions.size() != 3 * n || movable.size() != n || !fits(free) || !fits(on_boundary) || !fits(on_feature))
+    throw Error(
+        "exude_slivers: expected 3 coordinates and a movable, free, on-boundary and on-feature flag per weight");
+  Exuder ex(positions, weights, on_boundary, on_feature, label);
   if (!ex.ready()) return out;
   std::vector<std::pair<double, Key>> left = ex.slivers(sliver_degrees);
   out.slivers_before = int(left.size());
