@@ -400,8 +400,11 @@ class Pipeline {
       on_boundary[size_t(i)] = s_.mesh.info.boundary_vertex[size_t(i)];
       on_feature[size_t(i)] =
           s_.strata.kind(i) == stages::Stratum::curve || s_.strata.kind(i) == stages::Stratum::corner;
+      // interior vertices, and vertices on a boundary patch or interface (put back onto it by `onto`)
+      const stages::Stratum kind = s_.strata.kind(i);
       free[size_t(i)] = movable[size_t(i)] && options_.variables != Variables::weights &&
-                        s_.strata.kind(i) == stages::Stratum::interior && !s_.mesh.info.boundary_vertex[size_t(i)];
+                        (kind == stages::Stratum::patch ||
+                         (kind == stages::Stratum::interior && !s_.mesh.info.boundary_vertex[size_t(i)]));
     }
     const Domain& domain = s_.domain;
     SimplexJudge judge(domain, s_.vertices.x);
@@ -415,7 +418,13 @@ class Pipeline {
     };
     const RefineQuality before = refine_quality();
     const std::vector<double> x0 = s_.vertices.x, w0 = s_.vertices.w;
-    result_.exude = exude_slivers(s_.vertices.x, s_.vertices.w, movable, free, on_boundary, on_feature, label,
+    const auto onto = [this](int i, const double* p, double* q) {
+      if (s_.strata.kind(i) == stages::Stratum::patch)
+        s_.strata.project(s_.domain, i, p, q, false);
+      else
+        std::copy_n(p, 3, q);
+    };
+    result_.exude = exude_slivers(s_.vertices.x, s_.vertices.w, {movable, free, on_boundary, on_feature, onto, label},
                                   options_.sliver_degrees, options_.sliver_degrees / 2);
     if (result_.exude.pumped == 0 && result_.exude.moved == 0) return;
     s_.mesh.build(s_.domain, s_.vertices.x, s_.vertices.w);

@@ -95,7 +95,7 @@ TEST(ExudeSlivers, RaisesTheSmallestAngleWithoutMoreOutcentredOrAnotherBoundary)
 
   std::vector<double> exuded = w;
   const std::vector<char> movable(n, 1);
-  const hot::ExudeResult r = hot::exude_slivers(x, exuded, movable, {}, {}, {}, label_of(x), 10);
+  const hot::ExudeResult r = hot::exude_slivers(x, exuded, {movable, {}, {}, {}, {}, label_of(x)}, 10);
   const Census after = census(x, exuded, 10);
 
   EXPECT_GT(r.pumped, 0);
@@ -121,13 +121,14 @@ TEST(ExudeSlivers, LeavesFixedVerticesAndAMeshWithoutSliversAlone) {
   for (double& v : x) v = u(rng);
   std::vector<double> exuded = w;
   const std::vector<char> frozen(n, 0);
-  const hot::ExudeResult r = hot::exude_slivers(x, exuded, frozen, {}, {}, {}, label_of(x), 10);
+  const hot::ExudeResult r = hot::exude_slivers(x, exuded, {frozen, {}, {}, {}, {}, label_of(x)}, 10);
   EXPECT_EQ(r.pumped, 0);
   EXPECT_EQ(exuded, w);
   // a bound below every angle: nothing to do
   const Census c = census(x, w, 0);
+  const std::vector<char> all(n, 1);
   const hot::ExudeResult none =
-      hot::exude_slivers(x, exuded, std::vector<char>(n, 1), {}, {}, {}, label_of(x), c.min_dihedral * 0.999);
+      hot::exude_slivers(x, exuded, {all, {}, {}, {}, {}, label_of(x)}, c.min_dihedral * 0.999);
   EXPECT_EQ(none.slivers_before, 0);
   EXPECT_EQ(none.pumped, 0);
   EXPECT_EQ(exuded, w);

@@ -54,8 +54,8 @@ void cgal_weighted_circumcenter(int dim, int k, const double* points, const doub
 // tetrahedra among them, no vertex hidden and the same facets between tetrahedra of different labels (the
 // boundary and the interfaces conform as before) — or, for a sliver below hard_degrees, with at most 4 more
 // outcentred tetrahedra when the angle there grows by half. Three passes over the slivers left; then, for the
-// slivers still left, moves of their free vertices (`free`, empty: none; interior vertices, which the domain's mesh
-// does not constrain) along the normal of the opposite face by 3-22% of the longest edge, kept by the same test,
+// slivers still left, moves of their free vertices along the normal of the opposite face by 3-22% of the longest
+// edge (put back onto their boundary patch by `onto`), kept by the same test,
 // and the weights again. weights and positions are updated in place (label must read positions). label(4 vertex
 // indices): 0 for a tetrahedron that is not part of the domain's mesh (SimplexJudge's test), else its region (any
 // positive value).
@@ -66,12 +66,17 @@ struct ExudeResult {
   bool undone = false;  // set by the optimiser when the exuded mesh lost a chain edge and it took it back
   double min_dihedral_before = 0, min_dihedral_after = 0;  // degrees (sliver_degrees when there is none)
 };
-// on_boundary (empty: none): the boundary vertices, among which the boundary's facets may be retriangulated (a cap
-// flipped); every other facet between labels stays. on_feature (empty: none): the feature curves' vertices, every
-// edge between two of them stays.
-ExudeResult exude_slivers(std::vector<double>& positions, std::vector<double>& weights, std::span<const char> movable,
-                          std::span<const char> free, std::span<const char> on_boundary,
-                          std::span<const char> on_feature, const std::function<int(const int*)>& label,
+// What may change and what must stay (per vertex flags: n values, or empty for none).
+struct ExudeConstraints {
+  std::span<const char> movable;      // the weight may change
+  std::span<const char> free;         // the position may move (then onto, if given, puts it back on its constraint)
+  std::span<const char> on_boundary;  // boundary vertices: the boundary's facets among them may flip; no other
+                                      // facet between labels changes
+  std::span<const char> on_feature;   // feature curves' vertices: no edge between two of them is lost
+  std::function<void(int vertex, const double* p, double* out)> onto;  // a free vertex's position p onto its patch
+  std::function<int(const int* vertices)> label;                       // see above
+};
+ExudeResult exude_slivers(std::vector<double>& positions, std::vector<double>& weights, const ExudeConstraints& c,
                           double sliver_degrees, double hard_degrees = 0);
 
 }  // namespace hot

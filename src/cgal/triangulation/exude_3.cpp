@@ -477,7 +477,9 @@ bool reweigh(Exuder& ex, const Key& key, std::vector<double>& w, std::span<const
 }
 
 // The best move of one of the sliver's free vertices, applied; whether one was.
-bool perturb(Exuder& ex, const Key& key, std::span<const char> free, double hard_degrees, std::set<int>& changed) {
+bool perturb(Exuder& ex, const Key& key, std::span<const char> free,
+             const std::function<void(int, const double*, double*)>& onto, double hard_degrees,
+             std::set<int>& changed) {
   int best_vertex = -1;
   double best_gain = 0, best_to[3] = {0, 0, 0};
   const double l = std::sqrt(longest_edge2(ex.positions(), key));
@@ -497,7 +499,12 @@ bool perturb(Exuder& ex, const Key& key, std::span<const char> free, double hard
     for (double& c : n) c *= (side < 0 ? -1 : 1) / len;
     const double from[3] = {p[0], p[1], p[2]};
     for (double t : kMoveTrials) {
-      const double to[3] = {from[0] + t * l * n[0], from[1] + t * l * n[1], from[2] + t * l * n[2]};
+      double to[3] = {from[0] + t * l * n[0], from[1] + t * l * n[1], from[2] + t * l * n[2]};
+      if (onto) {
+        double q[3];
+        onto(v, to, q);
+        std::copy_n(q, 3, to);
+      }
       const double g = try_change(
           ex, key, v, hard_degrees, true, [&] { return ex.move_to(v, to); }, [&] { ex.move_to(v, from); });
       if (g > best_gain) best_vertex = v, best_gain = g, std::copy_n(to, 3, best_to);
@@ -510,17 +517,18 @@ bool perturb(Exuder& ex, const Key& key, std::span<const char> free, double hard
 
 }  // namespace
 
-ExudeResult exude_slivers(std::vector<double>& positions, std::vector<double>& weights, std::span<const char> movable,
-                          std::span<const char> free, std::span<const char> on_boundary,
-                          std::span<const char> on_feature, const std::function<int(const int*)>& label,
+ExudeResult exude_slivers(std::vector<double>& positions, std::vector<double>& weights, const ExudeConstraints& c,
                           double sliver_degrees, double hard_degrees) {
   ExudeResult out;
   const size_t n = weights.size();
   auto fits = [n](std::span<const char> flags) { return flags.empty() || flags.size() == n; };
-  if (positions.size() != 3 * n || movable.size() != n || !fits(free) || !fits(on_boundary) || !fits(on_feature))
+  if (positions.size() != 3 * n || c.movable.size() != n || !fits(c.free) || !fits(c.on_boundary) ||
+      !fits(c.on_feature) || !c.label)
     throw Error(
-        "exude_slivers: expected 3 coordinates and a movable, free, on-boundary and on-feature flag per weight");
-  Exuder ex(positions, weights, on_boundary, on_feature, label);
+        "exude_slivers: expected 3 coordinates, a movable flag (free, on-boundary, on-feature flags: none or "
+        "one) per weight and a label");
+  const std::span<const char> movable = c.movable, free = c.free;
+  Exuder ex(positions, weights, c.on_boundary, c.on_feature, c.label);
   if (!ex.ready()) return out;
   std::vector<std::pair<double, Key>> left = ex.slivers(sliver_degrees);
   out.slivers_before = int(left.size());
@@ -541,7 +549,7 @@ ExudeResult exude_slivers(std::vector<double>& positions, std::vector<double>& w
   if (!free.empty() && !left.empty()) {
     int changed = 0;
     for (const auto& [angle, key] : left)
-      if (ex.has_cell(key)) changed += perturb(ex, key, free, hard_degrees, moved);
+      if (ex.has_cell(key)) changed += perturb(ex, key, free, c.onto, hard_degrees, moved);
     left = ex.slivers(sliver_degrees);
     if (changed > 0) weight_passes();
   }
