@@ -332,7 +332,7 @@ hot::OptimizeResult optimize(const py::object& domain, std::optional<int> vertic
                              bool fix_boundary, const py::object& points, const py::object& weights,
                              const py::object& callback, const py::object& size, double feature_angle,
                              const std::string& features, bool protect_features, bool refine,
-                             const std::string& feature_fit) {
+                             const std::string& feature_fit, double exude) {
   hot::JobOptions job;
   job.features = {feature_angle, features, hot::parse_feature_fit(feature_fit)};
   if (py::isinstance<py::str>(domain))
@@ -349,6 +349,7 @@ hot::OptimizeResult optimize(const py::object& domain, std::optional<int> vertic
   job.iterations = iterations.value_or(-1), job.init_iterations = init_iterations.value_or(-1);
   job.tolerance = tolerance;
   job.fix_boundary = fix_boundary, job.protect_features = protect_features, job.refine = refine;
+  job.exude_degrees = exude;
   if (!points.is_none()) {  // like --init-mesh: start from these vertices
     job.points = points_from(points, "points", &job.points_dim);
     if (!weights.is_none())
@@ -922,7 +923,7 @@ weights so far as its `result` attribute.)doc");
 }
 
 // ---- optimisation ----
-void register_optimisation(py::module_& m) {
+void register_optimize_result(py::module_& m) {
   py::class_<hot::OptimizeResult>(m, "OptimizeResult",
                                   "The result of optimize: mesh (the best mesh of the run), initial_mesh, history, "
                                   "stop, stop_reason, energies and counters.")
@@ -960,10 +961,26 @@ void register_optimisation(py::module_& m) {
       .def_readonly("rebuilds", &hot::OptimizeResult::rebuilds)
       .def_readonly("kept", &hot::OptimizeResult::kept)
       .def_readonly("evaluations", &hot::OptimizeResult::evaluations)
+      .def_property_readonly(
+          "exudation",
+          [](const hot::OptimizeResult& r) {
+            py::dict d;
+            d["slivers_before"] = r.exude.slivers_before, d["slivers_after"] = r.exude.slivers_after;
+            d["vertices_reweighted"] = r.exude.pumped, d["vertices_moved"] = r.exude.moved;
+            d["min_dihedral_before"] = r.exude.min_dihedral_before;
+            d["min_dihedral_after"] = r.exude.min_dihedral_after, d["undone"] = r.exude.undone;
+            return d;
+          },
+          "the sliver exudation (3D): slivers below the bound before / after, vertices reweighted / moved, the "
+          "smallest dihedral angle before / after (degrees; the bound when there is none)")
       .def("__repr__", [](const hot::OptimizeResult& r) {
         return "<hot.OptimizeResult: " + mesh_repr(r.mesh) + ", " + std::to_string(r.history.size()) + " iterations, " +
                hot::describe_stop(r) + ">";
       });
+}
+
+void register_optimisation(py::module_& m) {
+  register_optimize_result(m);
 
   m.def("optimize", &optimize, "domain"_a = "disk", "vertices"_a = py::none(), "method"_a = "hot",
         "star"_a = py::none(), "stars"_a = py::none(), "energy"_a = "hot22", "optimize"_a = "both", "seed"_a = 1,
@@ -971,7 +988,7 @@ void register_optimisation(py::module_& m) {
         "tolerance"_a = hot::OptimizeOptions{}.relative_tolerance, "descent"_a = "lbfgs", "sampling"_a = "lattice",
         "fix_boundary"_a = false, "points"_a = py::none(), "weights"_a = py::none(), "callback"_a = py::none(),
         "size"_a = py::none(), "feature_angle"_a = 60.0, "features"_a = "", "protect_features"_a = false,
-        "refine"_a = true, "feature_fit"_a = "auto",
+        "refine"_a = true, "feature_fit"_a = "auto", "exude"_a = hot::JobOptions{}.exude_degrees,
         R"doc(HOT mesh generation of a domain, as `hot optimize` runs it (Fig. 3): seeded samples, CVT (2D) / ODT (3D)
 initialisation, then alternating L-BFGS steps in positions and weights minimising HOT/|M| of the star(s).
 
@@ -991,6 +1008,9 @@ feature_fit  "auto" | "chords" | "exact": curved feature polylines followed by c
 refine    (sampled domains) insert vertices at the middle of missing feature chain edges and of edges longer
           than 1.9 x the target size after the HOT phase, and optimise again (hot optimize's default; False:
           --no-refine, exactly `vertices` vertices); result.refined_vertices counts them
+exude     (3D) exude the tetrahedra with a dihedral angle below this many degrees after the optimisation, by
+          weights and small moves, where no tetrahedron around them becomes outcentred (hot optimize's --exude,
+          default 10; 0: off); result.exudation says what it did
 callback  called after every step (weight steps included) with {"phase", "iteration" (numbered through the
           whole run, as result.history), "phase_iteration", "energy", "measure" (the phase's convergence
           measure: "largest moves" or "relative decrease"), "value", "threshold" (the phase ends when value

@@ -72,8 +72,9 @@ void add_options(CLI::App* cmd, JobOptions& job, Outputs& out, int& vertices) {
       "the HOT phase, and the mesh is optimised again (3 rounds at most; the report's refined_vertices)");
   cmd->add_option("--exude", job.exude_degrees,
                   "3D: after the optimisation, exude the tetrahedra with a dihedral angle below this many degrees by\n"
-                  "weights (sliver exudation, as CGAL's exude_mesh_3), where that raises the smallest angle around\n"
-                  "them without more outcentred tetrahedra; 0: off (the report's exudation)")
+                  "weights and small moves (sliver exudation and perturbation, as CGAL's exude_mesh_3 and\n"
+                  "perturb_mesh_3; surface vertices move along their surface), where that raises the smallest angle\n"
+                  "around them without more outcentred tetrahedra; 0 .. 60, 0: off (the report's exudation)")
       ->capture_default_str();
   cmd->add_option("--sampling", job.sampling,
                   "Initial vertices: lattice (hexagonal / body-centred cubic inside, even boundary samples) | random")

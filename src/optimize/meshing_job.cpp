@@ -33,6 +33,11 @@ void check_ranges(const JobOptions& o) {
   if (o.init_iterations < -1) throw OptionError("init_iterations: must be >= 0 (or -1: to convergence)");
   if (!(o.features.angle >= 0 && o.features.angle <= 180))
     throw OptionError("feature_angle: expected 0 .. 180 degrees");
+  if (!(o.exude_degrees >= 0 && o.exude_degrees <= 60)) {
+    char got[40];
+    std::snprintf(got, sizeof got, "%g", o.exude_degrees);
+    throw OptionError(std::string("exude: expected 0 (off) .. 60 degrees, got ") + got);
+  }
   if (!o.init_mesh.empty() && !o.points.empty()) throw OptionError("give a start mesh or start points, not both");
   parse_method(o.method);
   if (o.init != "auto") parse_init(o.init, 3);

@@ -54,6 +54,8 @@ TEST(MeshingJob, EveryOptionIsCheckedAndNamedInItsError) {
       {[](hot::JobOptions& o) { o.iterations = -2; }, "iterations: must be >= 0"},
       {[](hot::JobOptions& o) { o.init_iterations = -5; }, "init_iterations: must be >= 0"},
       {[](hot::JobOptions& o) { o.features.angle = 200; }, "feature_angle: expected 0 .. 180 degrees"},
+      {[](hot::JobOptions& o) { o.exude_degrees = -1; }, "exude: expected 0 (off) .. 60 degrees"},
+      {[nan](hot::JobOptions& o) { o.exude_degrees = nan; }, "exude: expected 0 (off) .. 60 degrees"},
       {[](hot::JobOptions& o) { o.points = {0, 0, 1, 0, 0, 1, 1, 1}, o.points_dim = 3; }, "points: expected 2D points"},
   };
   for (const auto& [change, message] : cases)

@@ -542,6 +542,18 @@ def test_optimize_domains(tmp_path):
         hot.optimize("nowhere")
 
 
+
+def test_optimize_exudes_slivers_in_3d_and_exude_0_turns_it_off():
+    on = hot.optimize("ball", vertices=400)
+    off = hot.optimize("ball", vertices=400, exude=0)
+    e = on.exudation
+    assert off.exudation["slivers_before"] == 0 and off.exudation["vertices_reweighted"] == 0
+    assert e["min_dihedral_after"] >= e["min_dihedral_before"]
+    assert e["slivers_after"] <= e["slivers_before"]
+    assert hot.stats(on.mesh)["outcentered"] <= hot.stats(off.mesh)["outcentered"]
+    with pytest.raises(ValueError):
+        hot.optimize("ball", vertices=100, exude=-1)
+
 def test_optimize_graded_and_features():
     # a sizing field: the count from the field, finer edges where h is small
     r = hot.optimize("disk", size="0.05 + 0.1*min(1, sqrt((x-0.5)^2+y^2))")
