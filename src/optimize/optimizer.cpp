@@ -403,7 +403,7 @@ class Pipeline {
       // interior vertices, and vertices on a boundary patch or interface (put back onto it by `onto`)
       const stages::Stratum kind = s_.strata.kind(i);
       free[size_t(i)] = movable[size_t(i)] && options_.variables != Variables::weights &&
-                        (kind == stages::Stratum::patch ||
+                        (kind == stages::Stratum::patch || kind == stages::Stratum::curve ||
                          (kind == stages::Stratum::interior && !s_.mesh.info.boundary_vertex[size_t(i)]));
     }
     const Domain& domain = s_.domain;
@@ -419,7 +419,7 @@ class Pipeline {
     const RefineQuality before = refine_quality();
     const std::vector<double> x0 = s_.vertices.x, w0 = s_.vertices.w;
     const auto onto = [this](int i, const double* p, double* q) {
-      if (s_.strata.kind(i) == stages::Stratum::patch)
+      if (s_.strata.kind(i) == stages::Stratum::patch || s_.strata.kind(i) == stages::Stratum::curve)
         s_.strata.project(s_.domain, i, p, q, false);
       else
         std::copy_n(p, 3, q);
