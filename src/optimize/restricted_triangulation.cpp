@@ -275,12 +275,14 @@ void keep_answers_at_unmoved(int d, RestrictedTriangulation& rt, std::span<const
 }  // namespace
 
 SimplexJudge::SimplexJudge(const Domain& domain, std::span<const double> positions)
-    : domain_(domain), positions_(positions), on_boundary_(positions.size() / size_t(domain.dim()), -1) {}
+    : domain_(domain), positions_(positions), on_boundary_(positions.size() / size_t(domain.dim()), -1) {
+  double lo[3], hi[3];
+  domain.bounding_box(lo, hi);
+  diag2_ = squared_diagonal(lo, hi, domain.dim());
+}
 
 bool SimplexJudge::kept(const int* vertices) {
-  double lo[3], hi[3];
-  domain_.bounding_box(lo, hi);
-  OnBoundary on_boundary{domain_, positions_, squared_diagonal(lo, hi, domain_.dim()), on_boundary_};
+  OnBoundary on_boundary{domain_, positions_, diag2_, on_boundary_};
   signed char centroid_in = -1;
   return judge_simplex(domain_, positions_, vertices, domain_.is_convex(), centroid_in, on_boundary).kept;
 }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <numbers>
 #include <random>
@@ -33,6 +34,15 @@ std::function<int(const int*)> label_of(const std::vector<double>& x) {
       for (int k = 0; k < 3; ++k) c[k] += x[3 * size_t(v[a]) + size_t(k)] / 4;
     return box_label(c);
   };
+}
+
+// n points uniformly at random in the unit cube.
+std::vector<double> random_points(int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> x(3 * size_t(n));
+  for (double& v : x) v = u(rng);
+  return x;
 }
 
 struct Census {
@@ -84,11 +94,9 @@ Census census(const std::vector<double>& x, const std::vector<double>& w, double
 
 TEST(ExudeSlivers, RaisesTheSmallestAngleWithoutMoreOutcentredOrAnotherBoundary) {
   // random points: a Delaunay triangulation full of slivers
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   const int n = 400;
-  std::vector<double> x(3 * n), w(n, 0.0);
-  for (double& v : x) v = u(rng);
+  std::vector<double> x = random_points(n, 7);
+  const std::vector<double> w(n, 0.0);
   const Census before = census(x, w, 10);
   ASSERT_GT(before.below, 20);
   ASSERT_LT(before.min_dihedral, 2.0);
@@ -114,11 +122,9 @@ TEST(ExudeSlivers, RaisesTheSmallestAngleWithoutMoreOutcentredOrAnotherBoundary)
 }
 
 TEST(ExudeSlivers, LeavesFixedVerticesAndAMeshWithoutSliversAlone) {
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   const int n = 300;
-  std::vector<double> x(3 * n), w(n, 0.0);
-  for (double& v : x) v = u(rng);
+  std::vector<double> x = random_points(n, 3);
+  const std::vector<double> w(n, 0.0);
   std::vector<double> exuded = w;
   const std::vector<char> frozen(n, 0);
   const hot::ExudeResult r = hot::exude_slivers(x, exuded, {frozen, {}, {}, {}, {}, label_of(x)}, 10);

@@ -22,6 +22,8 @@
 #include "hot/cgal/triangulation.hpp"
 #include "hot/core/dihedral.hpp"
 #include "hot/core/error.hpp"
+#include "hot/core/geometry.hpp"
+#include "hot/core/predicates.hpp"
 
 namespace hot {
 namespace {
@@ -64,10 +66,7 @@ class Exuder {
   Exuder(std::vector<double>& x, std::vector<double>& w, std::span<const char> on_boundary,
          std::span<const char> on_feature, const std::function<int(const int*)>& label)
       : x_(x), w_(w), on_boundary_(on_boundary), on_feature_(on_feature), label_(label), handle_(w.size()) {
-    std::vector<std::pair<Weighted_point, int>> points;
-    for (size_t i = 0; i < w.size(); ++i) points.push_back({weighted(int(i), w[i]), int(i)});
-    rt_.insert(points.begin(), points.end());
-    for (auto v : rt_.finite_vertex_handles()) handle_[size_t(v->info())] = v;
+    rebuild();
   }
 
   Weighted_point weighted(int i, double weight) const {
@@ -75,15 +74,12 @@ class Exuder {
     return Weighted_point(Point(p[0], p[1], p[2]), weight);
   }
   bool ready() const { return rt_.dimension() == 3; }
-  size_t vertices() const { return rt_.number_of_vertices(); }
 
   // The label of a cell (0: not part of the domain's mesh, infinite cells included; positions never change:
   // cached by its vertices).
   int label(Cell c) {
     if (rt_.is_infinite(c)) return 0;
-    Key key;
-    for (int a = 0; a < 4; ++a) key[size_t(a)] = c->vertex(a)->info();
-    std::sort(key.begin(), key.end());
+    const Key key = key_of(c);
     const auto it = labels_.find(key);
     if (it != labels_.end()) return it->second;
     const int l = label_(key.data());
@@ -132,12 +128,8 @@ class Exuder {
         std::copy_n(x_.data() + 3 * size_t(v), 3, pts + 3 * a);
         weights[a] = w_[size_t(v)];
       }
-      const std::array<double, 6> angles = tet_dihedral_angles(pts);
-      const double smallest = *std::min_element(angles.begin(), angles.end()) * 180 / std::numbers::pi;
-      Key key;
-      for (int a = 0; a < 4; ++a) key[size_t(a)] = c->vertex(a)->info();
-      std::sort(key.begin(), key.end());
-      q.cells[key] = CellQuality{smallest, outcentred(pts, weights) == 1};
+      const Key key = key_of(c);
+      q.cells[key] = CellQuality{smallest_angle(pts), outcentred(pts, weights)};
       q.referenced.insert(key.begin(), key.end());
       if (!on_feature_.empty())
         for (int a = 0; a < 4; ++a)
@@ -223,11 +215,7 @@ class Exuder {
     std::vector<Cell> incident;
     rt_.incident_cells(handle_[size_t(i)], std::back_inserter(incident));
     for (Cell c : incident) {
-      if (rt_.is_infinite(c)) continue;
-      Key key;
-      for (int a = 0; a < 4; ++a) key[size_t(a)] = c->vertex(a)->info();
-      std::sort(key.begin(), key.end());
-      labels_.erase(key);
+      if (!rt_.is_infinite(c)) labels_.erase(key_of(c));
     }
   }
 
@@ -278,16 +266,10 @@ class Exuder {
     std::vector<std::pair<double, Key>> out;
     for (Cell c : rt_.finite_cell_handles()) {
       double pts[12];
-      Key key;
-      for (int a = 0; a < 4; ++a) {
-        key[size_t(a)] = c->vertex(a)->info();
-        std::copy_n(x_.data() + 3 * size_t(key[size_t(a)]), 3, pts + 3 * a);
-      }
-      const std::array<double, 6> angles = tet_dihedral_angles(pts);
-      const double smallest = *std::min_element(angles.begin(), angles.end()) * 180 / std::numbers::pi;
+      for (int a = 0; a < 4; ++a) std::copy_n(x_.data() + 3 * size_t(c->vertex(a)->info()), 3, pts + 3 * a);
+      const double smallest = smallest_angle(pts);
       if (smallest >= degrees || label(c) == 0) continue;
-      std::sort(key.begin(), key.end());
-      out.push_back({smallest, key});
+      out.push_back({smallest, key_of(c)});
     }
     std::sort(out.begin(), out.end());
     return out;
@@ -303,53 +285,24 @@ class Exuder {
                        handle_[size_t(key[3])], c, i0, i1, i2, i3);
   }
 
-  double shortest_edge(int i) {
-    std::vector<Vertex> adjacent;
-    rt_.finite_adjacent_vertices(handle_[size_t(i)], std::back_inserter(adjacent));
-    double best = std::numeric_limits<double>::infinity();
-    const double* p = x_.data() + 3 * size_t(i);
-    for (Vertex v : adjacent) {
-      const double* q = x_.data() + 3 * size_t(v->info());
-      best =
-          std::min(best, (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
-    }
-    return best;
-  }
-
  private:
-  // Whether the weighted circumcentre of a tetrahedron is outside it (a barycentric coordinate below -1e-12, the
-  // statistics' test).
-  static int outcentred(const double* pts, const double* weights) {
-    double A[3][3], r[3];
-    for (int b = 0; b < 3; ++b) {
-      double s = 0;
-      for (int k = 0; k < 3; ++k) {
-        A[b][k] = pts[3 * (b + 1) + k] - pts[k];
-        s += A[b][k] * A[b][k];
-      }
-      r[b] = 0.5 * (s + weights[0] - weights[b + 1]);
-    }
-    const double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
-                       A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
-                       A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
-    if (!(std::abs(det) > 0)) return 1;
-    // c (relative to p0) solves A c = r (Cramer); its barycentric coordinates l_b (b = 1..3) solve E l = c with
-    // E's columns the edges A[b], l_0 = 1 - sum.
-    auto det3 = [](const double* a, const double* b, const double* c) {
-      return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
-             a[2] * (b[0] * c[1] - b[1] * c[0]);
-    };
-    const double col0[3] = {A[0][0], A[1][0], A[2][0]}, col1[3] = {A[0][1], A[1][1], A[2][1]},
-                 col2[3] = {A[0][2], A[1][2], A[2][2]};
-    const double c[3] = {det3(r, col1, col2) / det3(col0, col1, col2), det3(col0, r, col2) / det3(col0, col1, col2),
-                         det3(col0, col1, r) / det3(col0, col1, col2)};
-    // barycentric: c = sum_b l_b A[b] (rows A[b] are the edge vectors)
-    const double e0[3] = {A[0][0], A[0][1], A[0][2]}, e1[3] = {A[1][0], A[1][1], A[1][2]},
-                 e2[3] = {A[2][0], A[2][1], A[2][2]};
-    const double D = det3(e0, e1, e2);
-    const double l1 = det3(c, e1, e2) / D, l2 = det3(e0, c, e2) / D, l3 = det3(e0, e1, c) / D;
-    const double l0 = 1 - l1 - l2 - l3;
-    return std::min({l0, l1, l2, l3}) < -1e-12 ? 1 : 0;
+  // A cell's vertices in increasing order (the key of the caches and of the qualities).
+  static Key key_of(Cell c) {
+    Key key;
+    for (int a = 0; a < 4; ++a) key[size_t(a)] = c->vertex(a)->info();
+    std::sort(key.begin(), key.end());
+    return key;
+  }
+  // The smallest dihedral angle of a tetrahedron (4 points), in degrees.
+  static double smallest_angle(const double* pts) {
+    const std::array<double, 6> angles = tet_dihedral_angles(pts);
+    return *std::min_element(angles.begin(), angles.end()) * 180 / std::numbers::pi;
+  }
+  // Whether the weighted circumcentre of a tetrahedron is outside it: the statistics' own test (Eq. 7's
+  // barycentric coordinates and is_outcentered), so that "no more outcentred" is what hot stats counts.
+  static bool outcentred(const double* pts, const double* weights) {
+    double bary[4];
+    return !weighted_circumcenter_barycentric(3, 3, pts, weights, bary) || is_outcentered(bary, 4);
   }
 
   std::vector<double>& x_;
