@@ -552,6 +552,13 @@ class SurfaceDomain final : public Domain {
   bool is_convex() const override { return convex_; }
   std::vector<double> corners() const override { return corner_points_; }
 
+  // Independent points, uniform in area over the boundary and the interfaces (sample_boundary's surface): the
+  // Monte Carlo sample of the sizing integrals, without sample_boundary's elimination and relaxation (0.6 s of
+  // fandisk's 1.1 s sampling at 3,000 vertices, for points no integral needs even).
+  std::vector<double> random_boundary_points(int count, std::mt19937_64& rng) const override {
+    return area_weighted_points(size_t(std::max(count, 0)), rng, nullptr);
+  }
+
   std::vector<double> sample_boundary(int count, std::mt19937_64& rng) const override {
     std::vector<double> result;
     if (count <= 0) return result;
@@ -560,36 +567,12 @@ class SurfaceDomain final : public Domain {
     std::vector<Point> fixed = feature_samples(count, h);
     const size_t nfree = size_t(count) - std::min(size_t(count), fixed.size());
 
-    // area-weighted random points
-    // (the boundary's triangles, then the interfaces')
-    const std::vector<Tri>& sampled = interfaces_.empty() ? tris_ : boundary_and_interfaces_;
-    std::vector<double> cumulative(sampled.size());
-    double acc = 0;
-    for (size_t t = 0; t < sampled.size(); ++t) {
-      const Tri& f = sampled[t];
-      acc += std::sqrt(CGAL::squared_area(points_[size_t(f[0])], points_[size_t(f[1])], points_[size_t(f[2])]));
-      cumulative[t] = acc;
-    }
     // kCandidates random candidates per point, thinned by sample elimination to nfree around the fixed feature
     // samples: random points alone leave gaps of several spacings that the relaxation below does not close
     // (measured on fandisk, 2,000 vertices: boundary edges of 6.4 target sizes along its fillets).
     constexpr size_t kCandidates = 6;
-    std::vector<double> candidates;
     std::vector<char> candidate_on_interface;
-    candidates.reserve(3 * kCandidates * nfree);
-    for (size_t i = 0; i < kCandidates * nfree; ++i) {
-      const double u = uniform01(rng) * acc;
-      const size_t t = std::min(size_t(std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin()),
-                                sampled.size() - 1);
-      const double s = std::sqrt(uniform01(rng)), r = uniform01(rng);
-      const Point& a = points_[size_t(sampled[t][0])];
-      const Point& b = points_[size_t(sampled[t][1])];
-      const Point& c = points_[size_t(sampled[t][2])];
-      const Point p =
-          CGAL::ORIGIN + ((1 - s) * (a - CGAL::ORIGIN) + s * (1 - r) * (b - CGAL::ORIGIN) + s * r * (c - CGAL::ORIGIN));
-      candidates.insert(candidates.end(), {p.x(), p.y(), p.z()});
-      if (!interfaces_.empty()) candidate_on_interface.push_back(t >= tris_.size());
-    }
+    const std::vector<double> candidates = area_weighted_points(kCandidates * nfree, rng, &candidate_on_interface);
     std::vector<double> fixed_flat;
     for (const Point& p : fixed) fixed_flat.insert(fixed_flat.end(), {p.x(), p.y(), p.z()});
     const double r_max = std::sqrt((area_ + interface_area_) / (2 * std::sqrt(3.0) * count));
@@ -608,6 +591,35 @@ class SurfaceDomain final : public Domain {
   }
 
  private:
+  // `count` area-weighted random points (3 coordinates each) on the boundary's triangles, then the interfaces';
+  // on_interface (when given): whether each is on an interface.
+  std::vector<double> area_weighted_points(size_t count, std::mt19937_64& rng, std::vector<char>* on_interface) const {
+    const std::vector<Tri>& sampled = interfaces_.empty() ? tris_ : boundary_and_interfaces_;
+    std::vector<double> cumulative(sampled.size());
+    double acc = 0;
+    for (size_t t = 0; t < sampled.size(); ++t) {
+      const Tri& f = sampled[t];
+      acc += std::sqrt(CGAL::squared_area(points_[size_t(f[0])], points_[size_t(f[1])], points_[size_t(f[2])]));
+      cumulative[t] = acc;
+    }
+    std::vector<double> out;
+    out.reserve(3 * count);
+    for (size_t i = 0; i < count; ++i) {
+      const double u = uniform01(rng) * acc;
+      const size_t t = std::min(size_t(std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin()),
+                                sampled.size() - 1);
+      const double s = std::sqrt(uniform01(rng)), r = uniform01(rng);
+      const Point& a = points_[size_t(sampled[t][0])];
+      const Point& b = points_[size_t(sampled[t][1])];
+      const Point& c = points_[size_t(sampled[t][2])];
+      const Point p =
+          CGAL::ORIGIN + ((1 - s) * (a - CGAL::ORIGIN) + s * (1 - r) * (b - CGAL::ORIGIN) + s * r * (c - CGAL::ORIGIN));
+      out.insert(out.end(), {p.x(), p.y(), p.z()});
+      if (on_interface && !interfaces_.empty()) on_interface->push_back(t >= tris_.size());
+    }
+    return out;
+  }
+
   // Sharp edges (normals more than `angle` degrees apart: CGAL's detect_features criterion, 60 by default),
   // chained into polylines between corners (vertices on other than two sharp edges, or where a chain turns
   // by more than 60 degrees).

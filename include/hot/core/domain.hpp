@@ -45,6 +45,11 @@ class Domain {
   // `count` points on the boundary, spread evenly (corners / sharp features first where the domain has
   // them, so that the boundary is resolved). Deterministic for a given generator state.
   virtual std::vector<double> sample_boundary(int count, std::mt19937_64& rng) const = 0;
+  // `count` independent random points on what sample_boundary samples, uniform in its measure (the Monte Carlo
+  // sample of boundary integrals, vertices_for_size). By default sample_boundary's points.
+  virtual std::vector<double> random_boundary_points(int count, std::mt19937_64& rng) const {
+    return sample_boundary(count, rng);
+  }
 
   // ---- Strata of the boundary (sharp features) ----
   // The boundary is split into corners (corners(): never moved), feature curves (3D only: polylines between

@@ -47,7 +47,7 @@ std::vector<DensityIntegrals> integrate_densities(const Domain& domain, std::spa
     ++inside;
   }
   if (inside == 0) throw GeometryError("could not sample the inside of domain " + domain.name());
-  const std::vector<double> b = domain.sample_boundary(d == 2 ? 4000 : 20000, rng);
+  const std::vector<double> b = domain.random_boundary_points(d == 2 ? 4000 : 20000, rng);
   for (size_t f = 0; f < fields.size(); ++f) {
     out[f].interior = domain.volume() * sum[f] / inside;
     double bsum = 0;
