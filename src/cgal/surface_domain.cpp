@@ -149,6 +149,16 @@ class SurfacePreparation {
         fail("vertex " + vid(i) + " has a non-finite coordinate");
       out_.points.emplace_back(p[0] + 0.0, p[1] + 0.0, p[2] + 0.0);  // + 0.0: -0 becomes 0
     }
+    // a domain too large, too small or too far from the origin for doubles, refused before anything is measured
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, largest = 0;
+    for (const Point& q : out_.points)
+      for (int c = 0; c < 3; ++c) {
+        lo[c] = std::min(lo[c], q[c]), hi[c] = std::max(hi[c], q[c]);
+        largest = std::max(largest, std::abs(q[c]));
+      }
+    if (const std::string why = domain_extent_problem(std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}), largest);
+        n > 0 && !why.empty())
+      fail(why);
     const int m = mesh.num_simplices();
     for (int s = 0; s < m; ++s)
       for (int k = 0; k <= mesh.dim; ++k)

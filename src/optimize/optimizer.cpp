@@ -127,13 +127,13 @@ std::vector<char> frozen_vertices(const Domain& domain, const std::vector<double
   const std::vector<double> corners = domain.corners();
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
-  const double diag2 = squared_diagonal(lo, hi, d);
+  const double bound2 = coincidence_bound2(lo, hi, d);
   for (size_t k = 0; k + size_t(d) <= corners.size(); k += size_t(d))
     for (int i = 0; i < n; ++i) {
       double s = 0;
       for (int c = 0; c < d; ++c)
         s += (x[size_t(i * d + c)] - corners[k + size_t(c)]) * (x[size_t(i * d + c)] - corners[k + size_t(c)]);
-      if (coincide(s, diag2)) frozen[size_t(i)] = 1;
+      if (coincide(s, bound2)) frozen[size_t(i)] = 1;
     }
   return frozen;
 }

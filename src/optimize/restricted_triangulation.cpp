@@ -35,7 +35,7 @@ void mark_hull(int d, RestrictedTriangulation& out) {
 struct OnBoundary {
   const Domain& domain;
   std::span<const double> positions;
-  double diag2;
+  double bound2;  // coincidence_bound2 of the domain's box
   std::vector<signed char>& known;
   bool operator()(int v) {
     signed char& k = known[size_t(v)];
@@ -44,11 +44,11 @@ struct OnBoundary {
       const double* p = positions.data() + size_t(v) * size_t(d);
       const double far = domain.boundary_distance_lower_bound(p);
       double q[3], dist2 = 0;
-      if (coincide(far * far, diag2)) {
+      if (coincide(far * far, bound2)) {
         domain.project_to_boundary(p, q);
         for (int c = 0; c < d; ++c) dist2 += (p[c] - q[c]) * (p[c] - q[c]);
       }
-      k = coincide(far * far, diag2) && coincide(dist2, diag2) ? 1 : 0;
+      k = coincide(far * far, bound2) && coincide(dist2, bound2) ? 1 : 0;
     }
     return k == 1;
   }
@@ -203,7 +203,7 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
   domain.bounding_box(lo, hi);
   if (out.on_boundary.size() != size_t(n)) out.on_boundary.assign(size_t(n), -1);
   if (out.centroid_in.size() != size_t(m)) out.centroid_in.assign(size_t(m), -1);
-  OnBoundary on_boundary{domain, pos, squared_diagonal(lo, hi, d), out.on_boundary};
+  OnBoundary on_boundary{domain, pos, coincidence_bound2(lo, hi, d), out.on_boundary};
   int kept = 0;
   out.degenerate = 0;
   for (int t = 0; t < m; ++t) {
@@ -278,11 +278,11 @@ SimplexJudge::SimplexJudge(const Domain& domain, std::span<const double> positio
     : domain_(domain), positions_(positions), on_boundary_(positions.size() / size_t(domain.dim()), -1) {
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
-  diag2_ = squared_diagonal(lo, hi, domain.dim());
+  bound2_ = coincidence_bound2(lo, hi, domain.dim());
 }
 
 bool SimplexJudge::kept(const int* vertices) {
-  OnBoundary on_boundary{domain_, positions_, diag2_, on_boundary_};
+  OnBoundary on_boundary{domain_, positions_, bound2_, on_boundary_};
   signed char centroid_in = -1;
   return judge_simplex(domain_, positions_, vertices, domain_.is_convex(), centroid_in, on_boundary).kept;
 }

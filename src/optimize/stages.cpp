@@ -257,7 +257,7 @@ std::vector<double> protecting_weights(const Domain& domain, const Strata& strat
   std::vector<std::vector<std::pair<double, int>>> chains(size_t(curves.size()));
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
-  const double diag2 = squared_diagonal(lo, hi, d);
+  const double bound2 = coincidence_bound2(lo, hi, d);
   for (int i = 0; i < n; ++i) {
     const double* p = x.data() + size_t(i) * size_t(d);
     if (strata.kind(i) == Stratum::curve) {
@@ -265,7 +265,7 @@ std::vector<double> protecting_weights(const Domain& domain, const Strata& strat
     } else if (strata.kind(i) == Stratum::corner) {
       double q[3];
       for (int c = 0; c < curves.size(); ++c)
-        if (coincide(curves.project(c, p, q), diag2)) chains[size_t(c)].emplace_back(curves.arc_parameter(c, p), i);
+        if (coincide(curves.project(c, p, q), bound2)) chains[size_t(c)].emplace_back(curves.arc_parameter(c, p), i);
     }
   }
   for (int c = 0; c < curves.size(); ++c) {

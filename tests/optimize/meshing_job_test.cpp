@@ -168,3 +168,89 @@ TEST(MeshingJob, TheReportNamesWhatRan) {
 }
 
 }  // namespace
+
+namespace {
+
+// The unit cube's surface scaled by `side` and moved by `offset` (each coordinate), as a triangle mesh.
+hot::Mesh cube_surface(double side, double offset) {
+  hot::Mesh m;
+  m.dim = 2;
+  m.ambient_dim = 3;
+  for (int x = 0; x < 2; ++x)
+    for (int y = 0; y < 2; ++y)
+      for (int z = 0; z < 2; ++z)
+        m.positions.insert(m.positions.end(), {offset + side * x, offset + side * y, offset + side * z});
+  m.simplices = {0, 1, 3, 0, 3, 2, 4, 6, 7, 4, 7, 5, 0, 4, 5, 0, 5, 1,
+                 2, 3, 7, 2, 7, 6, 0, 2, 6, 0, 6, 4, 1, 5, 7, 1, 7, 3};
+  return m;
+}
+
+struct Outcome {
+  int vertices = 0, outcentered = 0, corners_kept = 0, missing = 0, hidden = 0;
+};
+Outcome mesh_cube(double side, double offset) {
+  hot::JobOptions o;
+  o.domain = hot::make_surface_domain(cube_surface(side, offset), "cube");
+  o.vertices = 400;
+  const hot::JobResult r = hot::mesh_domain(o);
+  const hot::JobSummary s = hot::summarize(r);
+  return {r.run.mesh.num_vertices(), s.final.outcentered, s.features.corners_kept, s.features.missing_edges,
+          s.final.hidden_vertices};
+}
+
+Outcome mesh_square(double side, double offset) {
+  hot::JobOptions o;
+  o.domain = hot::make_polygon_domain(
+      {{offset, offset, offset + side, offset, offset + side, offset + side, offset, offset + side}}, "square");
+  o.vertices = 400;
+  const hot::JobResult r = hot::mesh_domain(o);
+  const hot::JobSummary s = hot::summarize(r);
+  return {r.run.mesh.num_vertices(), s.final.outcentered, s.features.corners_kept, s.features.missing_edges,
+          s.final.hidden_vertices};
+}
+
+}  // namespace
+
+// The same in 2D: a square from 1e-12 to 1e12 across, up to 1e4 of its size from the origin.
+TEST(MeshingJob, TheSameSquareAtEveryScaleAndFarFromTheOrigin) {
+  const Outcome unit = mesh_square(1, 0);
+  EXPECT_EQ(unit.corners_kept, 4);
+  const std::pair<double, double> cases[] = {{1e-12, 0}, {1e12, 0}, {1e-3, 10.0}, {1, 9876.54321}};
+  for (const auto& [side, offset] : cases) {
+    const Outcome o = mesh_square(side, offset);
+    const std::string what = "side " + std::to_string(side) + " at " + std::to_string(offset);
+    EXPECT_EQ(o.vertices, unit.vertices) << what;
+    EXPECT_EQ(o.corners_kept, 4) << what;
+    EXPECT_EQ(o.hidden, 0) << what;
+    EXPECT_LE(std::abs(o.outcentered - unit.outcentered), std::max(2.0, 0.02 * unit.outcentered)) << what;
+  }
+  EXPECT_THROW(mesh_square(1e-3, 1000), hot::Error);
+}
+
+// The same cube from 1e-12 to 1e12 across, at the origin and up to 1e4 of its size from it (at coordinates that
+// are not exact in binary): the same vertex count, corners and chains, no hidden vertex, outcentred tetrahedra
+// within 2% (or 2) of the unit cube's. A cube of side 1e-3 at (10, 10, 10) had 1,879 outcentred for 77, and flat
+// tetrahedra on its faces: its diagonal's 1e-12, the coincidence tolerance, was one unit in the last place of 10.
+// Beyond kFarthestDomain of its size from the origin it is refused, saying so.
+TEST(MeshingJob, TheSameCubeAtEveryScaleAndFarFromTheOrigin) {
+  const Outcome unit = mesh_cube(1, 0);
+  EXPECT_EQ(unit.corners_kept, 8);
+  EXPECT_EQ(unit.missing, 0);
+  EXPECT_EQ(unit.hidden, 0);
+  const std::pair<double, double> cases[] = {{1e-12, 0}, {1e12, 0}, {1e-3, 10.0}, {1, 9876.54321}, {1e-6, 1.23456e-2}};
+  for (const auto& [side, offset] : cases) {
+    const Outcome o = mesh_cube(side, offset);
+    const std::string what = "side " + std::to_string(side) + " at " + std::to_string(offset);
+    EXPECT_EQ(o.vertices, unit.vertices) << what;
+    EXPECT_EQ(o.corners_kept, 8) << what;
+    EXPECT_EQ(o.missing, 0) << what;
+    EXPECT_EQ(o.hidden, 0) << what;
+    EXPECT_LE(std::abs(o.outcentered - unit.outcentered), std::max(2.0, 0.02 * unit.outcentered)) << what;
+  }
+  try {
+    mesh_cube(1e-3, 1000);
+    ADD_FAILURE() << "a cube 1e6 of its size from the origin was meshed";
+  } catch (const hot::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("from the origin"), std::string::npos) << e.what();
+  }
+}

@@ -13,6 +13,7 @@
 //                is inside up to round-off: kOutcentered absorbs the round-off of the barycentric solve.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace hot {
 
@@ -23,6 +24,8 @@ inline constexpr double kOutcentered = 1e-12;
 // when their squared distance is at most kCoincident2 times the squared diagonal of the domain's bounding box:
 // 1e-12 of the diagonal, relative to the domain's size.
 inline constexpr double kCoincident2 = 1e-24;
+// ... and within the round-off of the coordinates: this many units in the last place of the largest.
+inline constexpr double kRoundoffUlps = 64;
 }  // namespace tolerance
 
 // The squared diagonal of the box [lo, hi] in `dim` dimensions (Domain::bounding_box's).
@@ -31,8 +34,20 @@ inline double squared_diagonal(const double* lo, const double* hi, int dim) {
   for (int c = 0; c < dim; ++c) diag2 += (hi[c] - lo[c]) * (hi[c] - lo[c]);
   return diag2;
 }
-// Whether a squared distance makes two points of a domain of squared diagonal diag2 coincide.
-inline bool coincide(double distance2, double diag2) { return distance2 <= tolerance::kCoincident2 * diag2; }
+// The squared distance within which two points of a domain whose bounding box is [lo, hi] coincide:
+// kCoincident2 of its squared diagonal, and never less than the round-off of its coordinates (kRoundoffUlps units
+// in the last place of the largest, squared). A part far from the origin against its size is in the second case:
+// a cube of side 1e-3 at (10, 10, 10), whose diagonal's 1e-12 is one unit in the last place of 10, saw the
+// round-off of its boundary points' projections as distances off the boundary, and kept 160 flat tetrahedra on
+// its faces (1,879 outcentred against 77 at the origin).
+inline double coincidence_bound2(const double* lo, const double* hi, int dim) {
+  double largest = 0;
+  for (int c = 0; c < dim; ++c) largest = std::max({largest, std::abs(lo[c]), std::abs(hi[c])});
+  const double roundoff = tolerance::kRoundoffUlps * std::numeric_limits<double>::epsilon() * largest;
+  return std::max(tolerance::kCoincident2 * squared_diagonal(lo, hi, dim), roundoff * roundoff);
+}
+// Whether a squared distance makes two points coincide, against a coincidence_bound2.
+inline bool coincide(double distance2, double bound2) { return distance2 <= bound2; }
 
 // det: the determinant of the edge vectors from vertex 0 (d! times the signed volume); max_edge_squared: the
 // largest squared length of those edges; dim: 2 or 3. T is double, or a SIMD pack of doubles (then the

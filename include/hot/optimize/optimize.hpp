@@ -223,7 +223,7 @@ class SimplexJudge {
   const Domain& domain_;
   std::span<const double> positions_;
   std::vector<signed char> on_boundary_;
-  double diag2_ = 0;  // the domain's squared diagonal (the boundary test's scale)
+  double bound2_ = 0;  // the boundary test's coincidence_bound2
 };
 
 // The same triangulation after the vertices moved / the weights changed: when the connectivity of the full

@@ -742,9 +742,17 @@ double even_odd_area(const std::vector<std::vector<P>>& loops, const std::vector
 
 }  // namespace
 
-std::string domain_extent_problem(double extent) {
-  if (extent >= kSmallestDomain && extent <= kLargestDomain) return {};
-  char text[200];
+std::string domain_extent_problem(double extent, double largest_coordinate) {
+  char text[300];
+  if (extent >= kSmallestDomain && extent <= kLargestDomain) {
+    if (!(largest_coordinate > kFarthestDomain * extent)) return {};
+    std::snprintf(text, sizeof text,
+                  "the domain spans %.3g at coordinates up to %.6g, %.3g times its size from the origin: hot "
+                  "meshes domains up to %g times their size from it (beyond, a double's 16 digits keep too few "
+                  "across the domain); translate it nearer the origin",
+                  extent, largest_coordinate, largest_coordinate / extent, kFarthestDomain);
+    return text;
+  }
   std::snprintf(text, sizeof text,
                 "the domain spans %.3g: hot meshes domains %g to %g across (squared lengths and "
                 "the HOT energies, fifth powers of lengths, leave a double's range beyond)",
@@ -760,7 +768,8 @@ std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> fla
   P lo, hi;
   check_vertices(loops, names, fail, lo, hi);
   const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
-  if (const std::string why = domain_extent_problem(extent); !why.empty()) fail(why);
+  const double largest = std::max({std::abs(lo.x), std::abs(lo.y), std::abs(hi.x), std::abs(hi.y)});
+  if (const std::string why = domain_extent_problem(extent, largest); !why.empty()) fail(why);
   const std::vector<double> areas = loop_areas(loops, names, fail);
   LoopSweep(loops, names, fail).run();
   // A simple loop of (relatively) negligible area is degenerate all the same.
