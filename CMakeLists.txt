@@ -89,7 +89,7 @@ add_library(hot_core STATIC
   src/core/dec/condition.cpp src/core/dec/hodge_errors.cpp
   src/core/domain/analytic_domains.cpp src/core/domain/exact_predicates_2d.cpp src/core/domain/planar_faces.cpp
   src/core/domain/polygon_domain.cpp src/core/domain/lattice_sampling.cpp
-  src/core/domain/feature_curves.cpp src/core/domain/graded_sampling.cpp src/core/domain/sample_elimination.cpp
+  src/core/domain/feature_curves.cpp src/core/domain/mesh_fit.cpp src/core/domain/graded_sampling.cpp src/core/domain/sample_elimination.cpp
   src/core/stats/stats.cpp src/core/stats/quality_fields.cpp
   src/core/sizing/sizing.cpp src/core/sizing/expression.cpp src/core/sizing/background_mesh.cpp src/core/sizing/point_sizing.cpp
   src/core/dual/dual_cells.cpp src/core/parallel/threads.cpp)

@@ -65,9 +65,10 @@ SM build_surface_mesh(const std::vector<Point>& points, const std::vector<Tri>& 
   return sm;
 }
 
-double signed_volume(const std::vector<Point>& pts, const Tri& t) {
+// The signed volume of the cone of triangle t from apex.
+double signed_volume(const std::vector<Point>& pts, const Tri& t, const Point& apex) {
   const Point &a = pts[size_t(t[0])], &b = pts[size_t(t[1])], &c = pts[size_t(t[2])];
-  return CGAL::scalar_product(a - CGAL::ORIGIN, CGAL::cross_product(b - CGAL::ORIGIN, c - CGAL::ORIGIN)) / 6.0;
+  return CGAL::scalar_product(a - apex, CGAL::cross_product(b - apex, c - apex)) / 6.0;
 }
 
 // What validation hands to the domain: the boundary triangles oriented outward (cavities inward), the volume;
@@ -377,8 +378,9 @@ class SurfacePreparation {
                            plural(out_.interfaces.size(), "triangle", "triangles") + " between them");
   }
 
-  // The volume inside: per connected component of the boundary, the signed volume of its cones from the origin
-  // (outer components positive, cavities negative).
+  // The volume inside: per connected component of the boundary, the signed volume of its cones from the centre of
+  // the bounding box (outer components positive, cavities negative). (Cones from the origin lost digits far from
+  // it: a cube of side 1e-3 at (10, 10, 10) measured 9.9988e-10.)
   void measure_volume(TriangleComponents& components) {
     const std::vector<Tri>& tris = out_.tris;
     std::vector<int> comp(tris.size());
@@ -387,8 +389,12 @@ class SurfacePreparation {
       comp[t] = comp_index.try_emplace(components.find(int(t)), int(comp_index.size())).first->second;
     const int nc = int(comp_index.size());
     out_.components = nc;
+    CGAL::Bbox_3 box;
+    for (const Tri& t : tris)
+      for (int v : t) box += out_.points[size_t(v)].bbox();
+    const Point apex((box.xmin() + box.xmax()) / 2, (box.ymin() + box.ymax()) / 2, (box.zmin() + box.zmax()) / 2);
     std::vector<double> vol(size_t(nc), 0.0);
-    for (size_t t = 0; t < tris.size(); ++t) vol[size_t(comp[t])] += signed_volume(out_.points, tris[t]);
+    for (size_t t = 0; t < tris.size(); ++t) vol[size_t(comp[t])] += signed_volume(out_.points, tris[t], apex);
     for (int c = 0; c < nc; ++c) out_.volume += vol[size_t(c)];
     if (!(out_.volume > 0)) fail("the surface encloses no volume");
   }

@@ -281,6 +281,14 @@ JobResult mesh_domain(const JobOptions& o) {
   if (!o.init_mesh.empty()) transfer_references(start, r.run.mesh, r.run.original_index);
   clock.lap("optimisation");  // its stages are the run's
   r.stages.insert(r.stages.end(), r.run.stages.begin(), r.run.stages.end());
+  // The output checked against the domain (no hidden vertex where the job placed the vertices); an interrupted
+  // run's best mesh is written as it is.
+  if (r.run.stop != StopReason::interrupted) {
+    if (const std::string why = mesh_misfit(domain, r.run.mesh, sampled); !why.empty())
+      throw Error("the mesh made of " + domain.name() + " failed its check: " + why +
+                  " (a bug: please report it with the command)");
+    clock.lap(r.stages, "check");
+  }
   return r;
 }
 

@@ -95,7 +95,7 @@ TEST(MeshingJob, RunsTheStagesAsComposedByHand) {
     EXPECT_GE(t.wall, 0) << t.stage;
     EXPECT_GE(t.cpu, 0) << t.stage;
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"domain", "sampling", "start", "cvt", "hot", "refinement"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"domain", "sampling", "start", "cvt", "hot", "refinement", "check"}));
 }
 
 TEST(MeshingJob, SizeSetsTheVertexCountAndSaysSo) {
@@ -252,5 +252,52 @@ TEST(MeshingJob, TheSameCubeAtEveryScaleAndFarFromTheOrigin) {
     ADD_FAILURE() << "a cube 1e6 of its size from the origin was meshed";
   } catch (const hot::Error& e) {
     EXPECT_NE(std::string(e.what()).find("from the origin"), std::string::npos) << e.what();
+  }
+}
+
+// The job's check of its own output passes on its meshes and fails, naming what is wrong, on a mesh with a
+// hole, a simplex outside the domain, a hidden vertex, overlapping simplices.
+TEST(MeshingJob, TheOutputCheckFindsWhatIsWrong) {
+  for (const char* name : {"square", "ball"}) {
+    hot::JobOptions o;
+    o.domain_spec = name;
+    o.vertices = 300;
+    const hot::JobResult r = hot::mesh_domain(o);
+    const hot::Domain& domain = *r.domain;
+    const hot::Mesh& good = r.run.mesh;
+    EXPECT_EQ(hot::mesh_misfit(domain, good, true), "") << name;
+    const int d = good.dim, s = d + 1;
+    // the simplex nearest the centre removed: a hole
+    int centre = 0;
+    double best = INFINITY;
+    for (int t = 0; t < good.num_simplices(); ++t) {
+      double r2 = 0;
+      for (int k = 0; k < d; ++k) {
+        double c = 0;
+        for (int a = 0; a < s; ++a) c += good.point(good.simplex(t)[a])[k] / s;
+        r2 += c * c;
+      }
+      if (r2 < best) best = r2, centre = t;
+    }
+    hot::Mesh holed = good;
+    holed.simplices.erase(holed.simplices.begin() + long(s * centre), holed.simplices.begin() + long(s * centre + s));
+    EXPECT_NE(hot::mesh_misfit(domain, holed, false).find("hole"), std::string::npos) << name;
+    // every vertex moved out by 10%: simplices outside
+    hot::Mesh grown = good;
+    for (double& x : grown.positions) x *= 1.1;
+    EXPECT_NE(hot::mesh_misfit(domain, grown, true).find("outside"), std::string::npos) << name;
+    // a vertex in no simplex
+    hot::Mesh extra = good;
+    for (int k = 0; k < d; ++k) extra.positions.push_back(0.0);
+    extra.weights.push_back(0.0);
+    EXPECT_NE(hot::mesh_misfit(domain, extra, true).find("hidden"), std::string::npos) << name;
+    EXPECT_EQ(hot::mesh_misfit(domain, extra, false), "") << name;
+    // a simplex twice (overlapping simplices, the boundary unchanged): more than the domain's measure, where the
+    // boundary is polyhedral (the ball's chords allow more than one simplex's measure)
+    hot::Mesh twice = good;
+    twice.simplices.insert(twice.simplices.end(), good.simplices.begin(), good.simplices.begin() + s);
+    if (std::string(name) == "square") {
+      EXPECT_NE(hot::mesh_misfit(domain, twice, true).find("is not the domain's"), std::string::npos);
+    }
   }
 }

@@ -205,6 +205,14 @@ struct FeatureFidelity {
 };
 FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh);
 
+// Whether a mesh of the domain is one (the meshing job's check of its own output): every simplex of positive
+// measure with its centroid inside (or within round-off of the boundary), its measure the domain's within what the
+// boundary's facets leave out or add (each facet's measure times twice its centroid's distance to the boundary:
+// the chords of a curved boundary, a cut corner; plus 1e-9 of the domain's measure), no facet of its boundary
+// further from the domain's boundary than its longest edge (a hole), and, when no_hidden, every vertex in a
+// simplex. Returns what is wrong ("" when nothing is), naming the first simplex or vertex at fault.
+std::string mesh_misfit(const Domain& domain, const Mesh& mesh, bool no_hidden);
+
 // Points along the feature curves at spacing ~h (the curves' end points, and any point on one of `corners`,
 // excluded: corners are sampled on their own; a closed loop gets at least 3 points), at most `budget` points
 // in all (coarser spacing when there is no room; none when even that does not fit). Flat, dim coordinates

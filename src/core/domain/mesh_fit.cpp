@@ -1,0 +1,122 @@
+// The meshing job's check of its own output (hot/core/domain.hpp: mesh_misfit).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "hot/core/domain.hpp"
+#include "hot/core/geometry.hpp"
+#include "hot/core/mesh.hpp"
+#include "hot/core/predicates.hpp"
+
+namespace hot {
+
+namespace {
+
+double squared_distance(const double* a, const double* b, int d) {
+  double s = 0;
+  for (int c = 0; c < d; ++c) s += (a[c] - b[c]) * (a[c] - b[c]);
+  return s;
+}
+
+std::string format(const char* pattern, double a, double b = 0, double c = 0) {
+  char text[300];
+  std::snprintf(text, sizeof text, pattern, a, b, c);
+  return text;
+}
+
+// The facets of the mesh's boundary: the faces (d vertices each) in one simplex only.
+std::vector<std::vector<int>> boundary_facets(const Mesh& mesh) {
+  const int d = mesh.dim, s = d + 1;
+  std::vector<std::vector<int>> faces;
+  faces.reserve(size_t(mesh.num_simplices()) * size_t(s));
+  for (int t = 0; t < mesh.num_simplices(); ++t)
+    for (int skip = 0; skip < s; ++skip) {
+      std::vector<int> f;
+      for (int a = 0; a < s; ++a)
+        if (a != skip) f.push_back(mesh.simplex(t)[a]);
+      std::sort(f.begin(), f.end());
+      faces.push_back(std::move(f));
+    }
+  std::sort(faces.begin(), faces.end());
+  std::vector<std::vector<int>> once;
+  for (size_t k = 0; k < faces.size();) {
+    size_t e = k + 1;
+    while (e < faces.size() && faces[e] == faces[k]) ++e;
+    if (e - k == 1) once.push_back(faces[k]);
+    k = e;
+  }
+  return once;
+}
+
+// The measure of a facet (d points of dimension d: a segment's length, a triangle's area).
+double facet_measure(int d, const double* p) {
+  if (d == 2) return std::sqrt(squared_distance(p, p + 2, 2));
+  const double u[3] = {p[3] - p[0], p[4] - p[1], p[5] - p[2]}, v[3] = {p[6] - p[0], p[7] - p[1], p[8] - p[2]};
+  const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  return 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
+
+}  // namespace
+
+std::string mesh_misfit(const Domain& domain, const Mesh& mesh, bool no_hidden) {
+  const int d = domain.dim(), s = d + 1;
+  if (mesh.dim != d || mesh.ambient_dim != d) return "the mesh is not of the domain's dimension";
+  if (mesh.num_simplices() == 0) return "the mesh has no simplex";
+  double lo[3], hi[3];
+  domain.bounding_box(lo, hi);
+  const double near = std::sqrt(coincidence_bound2(lo, hi, d));
+  const auto on_boundary = [&](const double* p) {
+    double q[3];
+    domain.project_to_boundary(p, q);
+    return squared_distance(p, q, d) <= 4 * near * near;
+  };
+  double measure = 0;
+  std::vector<char> used(size_t(mesh.num_vertices()), 0);
+  for (int t = 0; t < mesh.num_simplices(); ++t) {
+    double pts[12], c[3] = {0, 0, 0};
+    for (int a = 0; a < s; ++a) {
+      used[size_t(mesh.simplex(t)[a])] = 1;
+      std::copy_n(mesh.point(mesh.simplex(t)[a]), d, pts + a * d);
+      for (int k = 0; k < d; ++k) c[k] += pts[a * d + k] / s;
+    }
+    const double v = std::abs(signed_volume(d, pts));
+    if (!(v > 0) || !std::isfinite(v)) return "simplex " + std::to_string(t) + " has measure " + format("%g", v);
+    if (!domain.contains(c) && !on_boundary(c))
+      return "simplex " + std::to_string(t) + " lies outside the domain (its centroid " +
+             format(d == 2 ? "(%.17g, %.17g)" : "(%.17g, %.17g, %.17g)", c[0], c[1], c[2]) + ")";
+    measure += v;
+  }
+  if (no_hidden)
+    for (int i = 0; i < mesh.num_vertices(); ++i)
+      if (!used[size_t(i)]) return "vertex " + std::to_string(i) + " is in no simplex (hidden)";
+  // what the boundary's facets may leave out of the domain or add to it
+  double allowed = 1e-9 * domain.volume();
+  for (const std::vector<int>& f : boundary_facets(mesh)) {
+    double pts[9], c[3] = {0, 0, 0}, q[3];
+    for (int a = 0; a < d; ++a) {
+      std::copy_n(mesh.point(f[size_t(a)]), d, pts + a * d);
+      for (int k = 0; k < d; ++k) c[k] += pts[a * d + k] / d;
+    }
+    domain.project_to_boundary(c, q);
+    const double off = std::sqrt(squared_distance(c, q, d));
+    double longest = 0;
+    for (int a = 0; a < d; ++a)
+      for (int b = a + 1; b < d; ++b) longest = std::max(longest, squared_distance(pts + a * d, pts + b * d, d));
+    // a chord of a curved boundary, or a facet across a cut corner, is nearer the boundary than its longest edge;
+    // a facet further off bounds a hole
+    if (off > std::sqrt(longest) + 2 * near)
+      return "the mesh's boundary has a facet " + format("%.3g", off) +
+             " from the domain's boundary, more than its longest edge (a hole in the mesh), at " +
+             format(d == 2 ? "(%.17g, %.17g)" : "(%.17g, %.17g, %.17g)", c[0], c[1], c[2]);
+    allowed += facet_measure(d, pts) * 2 * off;
+  }
+  if (std::abs(measure - domain.volume()) > allowed)
+    return format(d == 2 ? "the mesh's area %.17g is not the domain's %.17g (within %.3g)"
+                         : "the mesh's volume %.17g is not the domain's %.17g (within %.3g)",
+                  measure, domain.volume(), allowed);
+  return {};
+}
+
+}  // namespace hot
