@@ -104,6 +104,10 @@ void run_triangulate(TriangulateCommandOptions& opt, const CLI::Option* vertices
   const std::vector<double> w = noise_weights(opt, *domain);
   std::vector<int> hidden;
   Mesh mesh = triangulate_domain(*domain, pts, w, hidden);
+  // checked against the domain before it is written (hidden vertices are the power test's, and said)
+  if (const std::string why = mesh_misfit(*domain, mesh, false); !why.empty())
+    throw Error("the mesh made of " + domain->name() + " failed its check: " + why +
+                " (a bug: please report it with the command)");
   assign_region_refs(*domain, mesh);  // the pieces between 2D constraints
   if (!hidden.empty()) notes() << "hot: " << hidden.size() << " vertices are hidden by the power test\n";
   MeshGeometry geometry(mesh);
