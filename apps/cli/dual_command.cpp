@@ -58,9 +58,15 @@ void add_dual_command(CLI::App& app) {
     verbose_timing("read " + opt->input);
     if (const int flipped = orient_positively(mesh); flipped > 0)
       notes() << "hot: note: " << flipped << " simplices reoriented to positive volume\n";
-    const OutputSection writing;
-    report_dual(write_dual(opt->output, mesh, o), mesh.dim, o.mpas && opt->only.find("mpas") != std::string::npos);
-    verbose_timing("dual cells and files");
+    // computed first (a signal stops it at once), then written as one unit that no signal interrupts
+    const DualExport e = make_dual_export(opt->output, mesh, o);
+    verbose_timing("dual cells");
+    {
+      const OutputSection writing;
+      write_dual_export(e);
+    }
+    report_dual(e.summary, mesh.dim, o.mpas && opt->only.find("mpas") != std::string::npos);
+    verbose_timing("files");
   });
 }
 

@@ -113,7 +113,6 @@ void print_weights_table(const WeightsCommandOptions& opt, const WeightResult& r
 }
 
 void run_weights(const WeightsCommandOptions& opt) {
-  const std::atomic<bool>& stop = install_interrupt_handler();  // a signal stops the solver: best weights written
   if (!opt.output.empty()) make_parent_directory(opt.output);
   if (!opt.report.empty()) make_parent_directory(opt.report);
   ReadOptions ro;
@@ -132,6 +131,8 @@ void run_weights(const WeightsCommandOptions& opt) {
   MeshGeometry geometry(mesh);         // the complex is built once, for the statistics before and after
   const MeshStats before = mesh_stats(geometry, so);
   const auto t0 = std::chrono::steady_clock::now();
+  // From here a signal stops the solver and the best weights are written; before, it exits at once (nothing to write).
+  const std::atomic<bool>& stop = install_interrupt_handler();
   ProgressBar bar("hot weights");
   const int cap = opt.iterations;
   wo.progress = [&](int evaluations, double energy) {

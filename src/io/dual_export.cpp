@@ -266,7 +266,7 @@ void matrix_market_files(const DualParts& p, const std::string& base, const AddF
 
 }  // namespace
 
-DualExportSummary write_dual(const std::string& out_name, const Mesh& input, const DualExportOptions& options) {
+DualExport make_dual_export(const std::string& out_name, const Mesh& input, const DualExportOptions& options) {
   validate_mesh(input, "dual");
   Mesh mesh = input;
   orient_positively(mesh);  // the cells' orientation is read off positively oriented simplices
@@ -310,11 +310,20 @@ DualExportSummary write_dual(const std::string& out_name, const Mesh& input, con
       add(base + ".mpas.nc", dual_detail::mpas_file(mesh, cx, geom, cells));
   }
 
+  summary.files = std::move(names);
+  return {std::move(summary), std::move(contents)};
+}
+
+void write_dual_export(const DualExport& e) {
   std::vector<OutputFile> files;
-  for (size_t i = 0; i < names.size(); ++i) files.push_back({names[i], contents[i]});
+  for (size_t i = 0; i < e.contents.size(); ++i) files.push_back({e.summary.files[i], e.contents[i]});
   write_files_atomically(files);
-  summary.files = names;
-  return summary;
+}
+
+DualExportSummary write_dual(const std::string& out_name, const Mesh& mesh, const DualExportOptions& options) {
+  const DualExport e = make_dual_export(out_name, mesh, options);
+  write_dual_export(e);
+  return e.summary;
 }
 
 DualExportOptions parse_dual_parts(const std::string& only, bool ascii) {

@@ -72,8 +72,9 @@ WeightResult improve_weights_of_used_vertices(const Mesh& mesh, const WeightOpti
   } else if (method == WeightMethod::exact) {
     take(stard_weights_global(mesh, options.solver), 1);
   } else if (method == WeightMethod::local) {
-    const StarDResult r = stard_weights_local(mesh, options.iterations);
+    const StarDResult r = stard_weights_local(mesh, options.iterations, 1e-12, options.progress);
     take(r, r.iterations);
+    out.stopped = r.stopped;
   } else {
     const FixedWeightsResult r = optimize_weights_fixed(mesh, mix, options.iterations, 1e-10, options.progress);
     take(r, r.iterations);

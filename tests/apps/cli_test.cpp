@@ -281,7 +281,8 @@ TEST(Cli, EveryCommandTakesQuietAndVerbose) {
 namespace {
 // Starts `hot ARGS...` (no shell), sends `sig` after `delay_ms`, and returns the exit code; `ignored`: the child
 // starts with that signal ignored (as nohup and trap '' leave it).
-int run_and_signal(const std::vector<std::string>& args, int sig, int delay_ms, int ignored = 0) {
+int run_and_signal(const std::vector<std::string>& args, int sig, int delay_ms, int ignored = 0,
+                   double* seconds_after = nullptr) {
   std::vector<std::string> argv = {HOT_BINARY};
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> cargv;
@@ -298,8 +299,47 @@ int run_and_signal(const std::vector<std::string>& args, int sig, int delay_ms, 
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
   kill(pid, sig);
+  const auto sent = std::chrono::steady_clock::now();
   int status = 0;
   waitpid(pid, &status, 0);
+  if (seconds_after) *seconds_after = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
+}
+// Starts `hot ARGS...`, waits until its standard error has printed `marker`, sends `sig`, and returns the exit
+// code (-1 when the child ended without printing it).
+int run_and_signal_after(const std::vector<std::string>& args, const std::string& marker, int sig) {
+  std::vector<std::string> argv = {HOT_BINARY};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::vector<char*> cargv;
+  for (auto& a : argv) cargv.push_back(a.data());
+  cargv.push_back(nullptr);
+  int fds[2];
+  if (pipe(fds) != 0) return -2;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    dup2(devnull, 1);
+    dup2(fds[1], 2);
+    ::close(fds[0]);
+    execv(cargv[0], cargv.data());
+    _exit(127);
+  }
+  ::close(fds[1]);
+  std::string seen;
+  char buf[4096];
+  bool found = false;
+  for (ssize_t got; !found && (got = ::read(fds[0], buf, sizeof buf)) > 0;) {
+    seen.append(buf, size_t(got));
+    found = seen.find(marker) != std::string::npos;
+  }
+  if (found) kill(pid, sig);
+  // drain, so that the child never blocks on a full pipe
+  while (::read(fds[0], buf, sizeof buf) > 0) {
+  }
+  ::close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!found) return -1;
   return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
 }
 }  // namespace
@@ -350,17 +390,38 @@ TEST(CliMemory, TheAddressSpaceLimitIsPartOfTheEstimate) {
 }
 
 // hot weights polls too: a signal stops the L-BFGS / keep-regular solver, the best weights so far are written
-// as a complete pair, and the exit code is 128 + the signal.
+// as a complete pair, and the exit code is 128 + the signal. (Sent once the solver has started, -v's evaluation
+// lines: before it starts, a signal exits at once with nothing written.)
 TEST(CliSignals, WeightsStopsWithTheBestWeightsSoFar) {
   const fs::path in = scratch() / "weights_signal_in.mesh", out = scratch() / "weights_signal_out.mesh";
   ASSERT_EQ(hot("triangulate --domain ball --vertices 30000 --seed 5 -o " + in.string()).exit_code, 0);
   fs::remove(out);
   const int code =
-      run_and_signal({"weights", in.string(), "-o", out.string(), "--star", "1", "--keep-regular"}, SIGTERM, 1000);
+      run_and_signal_after({"weights", in.string(), "-o", out.string(), "--star", "1", "--keep-regular", "-v"},
+                           "hot: evaluation 3:", SIGTERM);
   EXPECT_EQ(code, 128 + SIGTERM);
   ASSERT_TRUE(fs::exists(out));
   const Result stats = hot("stats " + out.string() + " --json");
   EXPECT_EQ(stats.exit_code, 0) << stats.err;  // the pair reads back (the .sol's checksum names the mesh)
+}
+
+// Issue 28, item 4: hot dual computed its whole dual inside the section that no signal interrupts (a 6 s run
+// ignored SIGTERM to its end), and hot weights --method local ran its sweeps to the end: both stop within a
+// second now, in every phase (reading, statistics, solver, dual cells).
+TEST(CliSignals, DualAndLocalWeightsStopWithinASecond) {
+  const fs::path in = scratch() / "signal_big.mesh", out = scratch() / "signal_big_out.mesh";
+  ASSERT_EQ(hot("triangulate --domain ball --vertices 60000 --seed 3 -o " + in.string()).exit_code, 0);
+  for (const int delay : {300, 1500, 3000}) {
+    double after = 0;
+    int code =
+        run_and_signal({"dual", in.string(), "-o", (scratch() / "signal_dual").string()}, SIGTERM, delay, 0, &after);
+    EXPECT_EQ(code, 128 + SIGTERM) << "dual, signal at " << delay << " ms";
+    EXPECT_LT(after, 1.0) << "dual, signal at " << delay << " ms";
+    code = run_and_signal({"weights", in.string(), "--method", "local", "--iterations", "100000", "-o", out.string()},
+                          SIGTERM, delay, 0, &after);
+    EXPECT_EQ(code, 128 + SIGTERM) << "weights --method local, signal at " << delay << " ms";
+    EXPECT_LT(after, 1.0) << "weights --method local, signal at " << delay << " ms";
+  }
 }
 
 // hot dual: every part written, bad parts refused as usage errors, and an isolated vertex is no obstacle.

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <functional>
+
 #include "hot/core/mesh.hpp"
 
 namespace hot {
@@ -20,6 +22,7 @@ struct StarDResult {
   std::vector<double> weights;
   double energy_before = 0, energy_after = 0;  // *d-HOT22 (plain sums)
   int iterations = 0;                          // local method: sweeps done
+  bool stopped = false;                        // local method: `progress` asked to stop (the weights so far)
 };
 
 // Global solve. The mean of the returned weights equals the mean of mesh.weights (0 when empty).
@@ -30,7 +33,9 @@ StarDResult stard_weights_global(const Mesh& mesh, SparseSolver solver = SparseS
 
 // Local half-step iteration: every weight moves half-way to its optimum with the others fixed,
 // w_i <- (w_i + w_i*) / 2, all in parallel (Jacobi). Stops after `iterations` sweeps or when the relative
-// energy decrease of a sweep falls below `tolerance`.
-StarDResult stard_weights_local(const Mesh& mesh, int iterations, double tolerance = 1e-12);
+// energy decrease of a sweep falls below `tolerance`, or when progress (called after every sweep with the sweeps done
+// and the energy) returns false.
+StarDResult stard_weights_local(const Mesh& mesh, int iterations, double tolerance = 1e-12,
+                                const std::function<bool(int sweeps, double energy)>& progress = {});
 
 }  // namespace hot

@@ -32,6 +32,15 @@ struct DualExportSummary {
   std::string mpas_skipped;  // why no MPAS file was written, when asked and none was
 };
 DualExportSummary write_dual(const std::string& out, const Mesh& mesh, const DualExportOptions& options = {});
+// write_dual in two steps: the files' contents, computed and nothing written (make_dual_export), then all of
+// them written atomically, as one unit (write_dual_export): a front end guards the second step alone against
+// signals (hot dual), so that a signal during the computation stops it at once.
+struct DualExport {
+  DualExportSummary summary;          // summary.files: the files' paths
+  std::vector<std::string> contents;  // one per file
+};
+DualExport make_dual_export(const std::string& out, const Mesh& mesh, const DualExportOptions& options = {});
+void write_dual_export(const DualExport& e);
 
 // The parts to write from a comma-separated list ("vtu,json,mtx,voronoi,mpas"; empty: all), as `hot dual --only`
 // and Python's write_dual take them; OptionError naming an unknown part.

@@ -29,7 +29,8 @@ struct WeightOptions {
   // Forced on when a star below *d is optimised: on a fixed connectivity, with signed dual cells, their
   // energies are unbounded below.
   bool keep_regular = false;
-  // lbfgs and keep_regular: called after every energy evaluation; false stops with the best weights so far.
+  // lbfgs and keep_regular: called after every energy evaluation, local after every sweep; false stops with the
+  // best weights so far (exact: one solve, not called).
   WeightProgress progress;
 };
 

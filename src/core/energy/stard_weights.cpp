@@ -277,7 +277,8 @@ StarDResult stard_weights_global(const Mesh& mesh, SparseSolver solver) {
   return res;
 }
 
-StarDResult stard_weights_local(const Mesh& mesh, int iterations, double tolerance) {
+StarDResult stard_weights_local(const Mesh& mesh, int iterations, double tolerance,
+                                const std::function<bool(int sweeps, double energy)>& progress) {
   const int d = mesh.dim, s = d + 1, n = mesh.num_vertices(), m = mesh.num_simplices();
   StarDResult res;
   res.energy_before = stard_energy(mesh);
@@ -322,6 +323,10 @@ StarDResult stard_weights_local(const Mesh& mesh, int iterations, double toleran
       break;
     }
     prev = now;
+    if (progress && !progress(res.iterations, now)) {
+      res.stopped = true;
+      break;
+    }
   }
   res.weights = std::move(w);
   res.energy_after = prev;
