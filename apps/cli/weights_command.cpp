@@ -1,4 +1,5 @@
 #include <chrono>
+#include <optional>
 #include <cstdio>
 #include <iostream>
 
@@ -74,9 +75,15 @@ void write_weights_outputs(const WeightsCommandOptions& opt, const Mesh& out, co
                            const WeightResult& r, const StarMix& mix, double secs, int isolated,
                            const MeshStats& before, const MeshStats& after) {
   const int d = out.dim;
+  // the dual computed before the section that no signal interrupts (hot dual's order)
+  const std::optional<DualExport> dual =
+      opt.dual.empty() ? std::nullopt : std::optional<DualExport>(make_dual_export(opt.dual, out));
   const OutputSection writing;
   write_mesh(opt.output, out, fields, opt.encoding.write_options());
-  if (!opt.dual.empty()) report_dual(write_dual(opt.dual, out), out.dim, false);
+  if (dual) {
+    write_dual_export(*dual);
+    report_dual(dual->summary, out.dim, false);
+  }
   if (!opt.report.empty()) {
     nlohmann::json stars = nlohmann::json::object();
     for (int k = 0; k <= d; ++k) stars["star" + std::to_string(k)] = mix.star_weight[size_t(k)];
@@ -154,10 +161,13 @@ void run_weights(const WeightsCommandOptions& opt) {
   out.weights = r.weights;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   geometry.set_weights(out.weights);
-  const MeshStats after = mesh_stats(geometry, so);
+  // stopped by a signal: the statistics after only for a report (the table is not printed), so that the best
+  // weights are written at once
+  const bool interrupted = r.stopped || stop.load();
+  const MeshStats after = interrupted && opt.report.empty() ? MeshStats{} : mesh_stats(geometry, so);
   const auto fields = simplex_quality_fields(geometry);
   write_weights_outputs(opt, out, fields, r, mix, secs, isolated, before, after);
-  if (r.stopped || stop.load())
+  if (interrupted)
     throw Interrupted(interrupt_signal(), std::string("interrupted by ") + signal_name(interrupt_signal()) +
                                               " (the best weights so far were written)");
   if (quiet()) return;
