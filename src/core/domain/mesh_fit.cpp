@@ -1,8 +1,10 @@
 // The meshing job's check of its own output (hot/core/domain.hpp: mesh_misfit).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hot/core/domain.hpp"
@@ -26,21 +28,25 @@ std::string format(const char* pattern, double a, double b = 0, double c = 0) {
   return text;
 }
 
-// The facets of the mesh's boundary: the faces (d vertices each) in one simplex only.
-std::vector<std::vector<int>> boundary_facets(const Mesh& mesh) {
+// The facets of the mesh's boundary: the faces (d vertices each, sorted; -1 pads a 2D edge) in one simplex only.
+std::vector<std::array<int, 3>> boundary_facets(const Mesh& mesh) {
   const int d = mesh.dim, s = d + 1;
-  std::vector<std::vector<int>> faces;
+  std::vector<std::array<int, 3>> faces;
   faces.reserve(size_t(mesh.num_simplices()) * size_t(s));
   for (int t = 0; t < mesh.num_simplices(); ++t)
     for (int skip = 0; skip < s; ++skip) {
-      std::vector<int> f;
+      std::array<int, 3> f = {-1, -1, -1};
+      int k = 0;
       for (int a = 0; a < s; ++a)
-        if (a != skip) f.push_back(mesh.simplex(t)[a]);
-      std::sort(f.begin(), f.end());
-      faces.push_back(std::move(f));
+        if (a != skip) f[size_t(k++)] = mesh.simplex(t)[a];
+      // sorted by hand: std::sort on the array's first d entries trips GCC 12's -Warray-bounds
+      if (f[0] > f[1]) std::swap(f[0], f[1]);
+      if (d == 3 && f[1] > f[2]) std::swap(f[1], f[2]);
+      if (d == 3 && f[0] > f[1]) std::swap(f[0], f[1]);
+      faces.push_back(f);
     }
   std::sort(faces.begin(), faces.end());
-  std::vector<std::vector<int>> once;
+  std::vector<std::array<int, 3>> once;
   for (size_t k = 0; k < faces.size();) {
     size_t e = k + 1;
     while (e < faces.size() && faces[e] == faces[k]) ++e;
@@ -93,7 +99,7 @@ std::string mesh_misfit(const Domain& domain, const Mesh& mesh, bool no_hidden) 
       if (!used[size_t(i)]) return "vertex " + std::to_string(i) + " is in no simplex (hidden)";
   // what the boundary's facets may leave out of the domain or add to it
   double allowed = 1e-9 * domain.volume();
-  for (const std::vector<int>& f : boundary_facets(mesh)) {
+  for (const std::array<int, 3>& f : boundary_facets(mesh)) {
     double pts[9], c[3] = {0, 0, 0}, q[3];
     for (int a = 0; a < d; ++a) {
       std::copy_n(mesh.point(f[size_t(a)]), d, pts + a * d);
