@@ -150,21 +150,18 @@ class SurfacePreparation {
         fail("vertex " + vid(i) + " has a non-finite coordinate");
       out_.points.emplace_back(p[0] + 0.0, p[1] + 0.0, p[2] + 0.0);  // + 0.0: -0 becomes 0
     }
-    // a domain too large, too small or too far from the origin for doubles, refused before anything is measured
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, largest = 0;
-    for (const Point& q : out_.points)
-      for (int c = 0; c < 3; ++c) {
-        lo[c] = std::min(lo[c], q[c]), hi[c] = std::max(hi[c], q[c]);
-        largest = std::max(largest, std::abs(q[c]));
-      }
-    if (const std::string why = domain_extent_problem(std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}), largest);
-        n > 0 && !why.empty())
-      fail(why);
     const int m = mesh.num_simplices();
     for (int s = 0; s < m; ++s)
       for (int k = 0; k <= mesh.dim; ++k)
         if (mesh.simplex(s)[k] < 0 || mesh.simplex(s)[k] >= n)
           fail("simplex " + std::to_string(s) + " has a vertex index out of range");
+    // a domain too large, too small or too far from the origin for doubles (the box of the simplices' vertices,
+    // the surface's), refused before anything is measured
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (const int v : mesh.simplices)
+      for (int c = 0; c < 3; ++c)
+        lo[c] = std::min(lo[c], out_.points[size_t(v)][c]), hi[c] = std::max(hi[c], out_.points[size_t(v)][c]);
+    if (const std::string why = domain_extent_problem(lo, hi, 3); m > 0 && !why.empty()) fail(why);
   }
 
   // exactly coincident vertices are one vertex (triangle soups, STL): rep[i], the first copy of vertex i
@@ -439,9 +436,8 @@ class SurfaceDomain final : public Domain {
           hi_[size_t(i)] = std::max(hi_[size_t(i)], points_[size_t(v)][i]);
         }
     }
+    // (the box's extent and distance from the origin were checked when the points were loaded)
     tol_ = 1e-12 * std::max({hi_[0] - lo_[0], hi_[1] - lo_[1], hi_[2] - lo_[2]});
-    if (const std::string why = domain_extent_problem(1e12 * tol_); !why.empty())
-      throw GeometryError(name_ + ": " + why);
     (void)tree_.closest_point(points_[size_t(tris_[0][0])]);  // builds the distance-query search tree now
     build_grid();
     if (!features.curves_file.empty())

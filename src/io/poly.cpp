@@ -409,8 +409,7 @@ PolyFile parse_poly_file(const std::string& path, const std::string& text) {
     for (int v = 0; v < vs.count(); ++v)
       for (int c = 0; c < 2; ++c)
         lo[c] = std::min(lo[c], vs.coords[size_t(2 * v + c)]), hi[c] = std::max(hi[c], vs.coords[size_t(2 * v + c)]);
-    const double largest = std::max({std::abs(lo[0]), std::abs(lo[1]), std::abs(hi[0]), std::abs(hi[1])});
-    const std::string why = domain_extent_problem(std::max(hi[0] - lo[0], hi[1] - lo[1]), largest);
+    const std::string why = domain_extent_problem(lo, hi, 2);
     if (!why.empty()) throw InputError(vs.file, header_line, why);
   }
   const SegmentSection ss = read_segments(in, vs);

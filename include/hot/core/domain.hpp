@@ -228,10 +228,10 @@ std::unique_ptr<Domain> make_analytic_domain(const std::string& name);
 // (the HOT energies grow as the fifth power of lengths: beyond these, squares and energies leave a double's
 // range), and no further from the origin than kFarthestDomain times that side (its largest coordinate, in
 // absolute value: beyond, its coordinates keep too few digits across it — a cube of side 1e-3 at 1,000 lost its
-// volume to round-off, at 10,000 its mesh ran away). domain_extent_problem: why a domain of that extent and
-// largest coordinate is refused, or "" when it is within them.
+// volume to round-off, at 10,000 its mesh ran away). domain_extent_problem: why a domain whose bounding box is
+// [lo, hi] (dim coordinates each) is refused, or "" when it is within them.
 inline constexpr double kSmallestDomain = 1e-50, kLargestDomain = 1e50, kFarthestDomain = 1e5;
-std::string domain_extent_problem(double extent, double largest_coordinate = 0);
+std::string domain_extent_problem(const double* lo, const double* hi, int dim);
 
 // Names a vertex in error messages: (loop index, vertex index in the loop) -> e.g. "vertex 7 (line 12)".
 // When empty, vertices are named "vertex K" (single loop) or "vertex K of loop L", 1-based.

@@ -742,7 +742,12 @@ double even_odd_area(const std::vector<std::vector<P>>& loops, const std::vector
 
 }  // namespace
 
-std::string domain_extent_problem(double extent, double largest_coordinate) {
+std::string domain_extent_problem(const double* lo, const double* hi, int dim) {
+  double extent = 0, largest_coordinate = 0;
+  for (int c = 0; c < dim; ++c) {
+    extent = std::max(extent, hi[c] - lo[c]);
+    largest_coordinate = std::max({largest_coordinate, std::abs(lo[c]), std::abs(hi[c])});
+  }
   char text[300];
   if (extent >= kSmallestDomain && extent <= kLargestDomain) {
     if (!(largest_coordinate > kFarthestDomain * extent)) return {};
@@ -768,8 +773,8 @@ std::unique_ptr<Domain> make_polygon_domain(std::vector<std::vector<double>> fla
   P lo, hi;
   check_vertices(loops, names, fail, lo, hi);
   const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
-  const double largest = std::max({std::abs(lo.x), std::abs(lo.y), std::abs(hi.x), std::abs(hi.y)});
-  if (const std::string why = domain_extent_problem(extent, largest); !why.empty()) fail(why);
+  const double box_lo[2] = {lo.x, lo.y}, box_hi[2] = {hi.x, hi.y};
+  if (const std::string why = domain_extent_problem(box_lo, box_hi, 2); !why.empty()) fail(why);
   const std::vector<double> areas = loop_areas(loops, names, fail);
   LoopSweep(loops, names, fail).run();
   // A simple loop of (relatively) negligible area is degenerate all the same.
