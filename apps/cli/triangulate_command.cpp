@@ -105,9 +105,7 @@ void run_triangulate(TriangulateCommandOptions& opt, const CLI::Option* vertices
   std::vector<int> hidden;
   Mesh mesh = triangulate_domain(*domain, pts, w, hidden);
   // checked against the domain before it is written (hidden vertices are the power test's, and said)
-  if (const std::string why = mesh_misfit(*domain, mesh, false); !why.empty())
-    throw Error("the mesh made of " + domain->name() + " failed its check: " + why +
-                " (a bug: please report it with the command)");
+  check_mesh_fits(*domain, mesh, false);
   assign_region_refs(*domain, mesh);  // the pieces between 2D constraints
   if (!hidden.empty()) notes() << "hot: " << hidden.size() << " vertices are hidden by the power test\n";
   MeshGeometry geometry(mesh);

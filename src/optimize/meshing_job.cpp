@@ -284,9 +284,7 @@ JobResult mesh_domain(const JobOptions& o) {
   // The output checked against the domain (no hidden vertex where the job placed the vertices); an interrupted
   // run's best mesh is written as it is.
   if (r.run.stop != StopReason::interrupted) {
-    if (const std::string why = mesh_misfit(domain, r.run.mesh, sampled); !why.empty())
-      throw Error("the mesh made of " + domain.name() + " failed its check: " + why +
-                  " (a bug: please report it with the command)");
+    check_mesh_fits(domain, r.run.mesh, sampled);
     clock.lap(r.stages, "check");
   }
   return r;

@@ -19,14 +19,6 @@ namespace {
 bool is_frozen(std::span<const char> frozen, int i) { return !frozen.empty() && frozen[size_t(i)]; }
 }  // namespace
 
-namespace {
-double squared_distance(const double* a, const double* b, int d) {
-  double s = 0;
-  for (int i = 0; i < d; ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
-  return s;
-}
-}  // namespace
-
 VertexInfo vertex_info(const RestrictedTriangulation& rt) {
   const Mesh& mesh = rt.mesh;
   const int d = mesh.dim, s = d + 1, n = mesh.num_vertices();

@@ -212,6 +212,8 @@ FeatureFidelity measure_features(const Domain& domain, const Mesh& mesh);
 // further from the domain's boundary than its longest edge (a hole), and, when no_hidden, every vertex in a
 // simplex. Returns what is wrong ("" when nothing is), naming the first simplex or vertex at fault.
 std::string mesh_misfit(const Domain& domain, const Mesh& mesh, bool no_hidden);
+// The same as a check before a mesh is written: throws hot::Error ("the mesh made of D failed its check: ...").
+void check_mesh_fits(const Domain& domain, const Mesh& mesh, bool no_hidden);
 
 // Points along the feature curves at spacing ~h (the curves' end points, and any point on one of `corners`,
 // excluded: corners are sampled on their own; a closed loop gets at least 3 points), at most `budget` points

@@ -21,6 +21,13 @@ namespace hot {
 
 // ---- single simplices -------------------------------------------------------------------------------
 
+// |a - b|^2 of two points of `dim` coordinates.
+inline double squared_distance(const double* a, const double* b, int dim) {
+  double s = 0;
+  for (int c = 0; c < dim; ++c) s += (a[c] - b[c]) * (a[c] - b[c]);
+  return s;
+}
+
 // Weighted circumcentre (Eq. 7) of the k-simplex with vertices points[0..k] (each `ambient` coordinates) and
 // weights w[0..k]: the point of the simplex's affine hull with equal power to all its vertices.
 // Writes `ambient` coordinates to out. Returns false (out untouched) when the simplex is degenerate.

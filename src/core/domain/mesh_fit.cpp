@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hot/core/domain.hpp"
+#include "hot/core/error.hpp"
 #include "hot/core/geometry.hpp"
 #include "hot/core/mesh.hpp"
 #include "hot/core/predicates.hpp"
@@ -15,12 +16,6 @@
 namespace hot {
 
 namespace {
-
-double squared_distance(const double* a, const double* b, int d) {
-  double s = 0;
-  for (int c = 0; c < d; ++c) s += (a[c] - b[c]) * (a[c] - b[c]);
-  return s;
-}
 
 std::string format(const char* pattern, double a, double b = 0, double c = 0) {
   char text[300];
@@ -54,14 +49,6 @@ std::vector<std::array<int, 3>> boundary_facets(const Mesh& mesh) {
     k = e;
   }
   return once;
-}
-
-// The measure of a facet (d points of dimension d: a segment's length, a triangle's area).
-double facet_measure(int d, const double* p) {
-  if (d == 2) return std::sqrt(squared_distance(p, p + 2, 2));
-  const double u[3] = {p[3] - p[0], p[4] - p[1], p[5] - p[2]}, v[3] = {p[6] - p[0], p[7] - p[1], p[8] - p[2]};
-  const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-  return 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
 }
 
 }  // namespace
@@ -116,13 +103,19 @@ std::string mesh_misfit(const Domain& domain, const Mesh& mesh, bool no_hidden) 
       return "the mesh's boundary has a facet " + format("%.3g", off) +
              " from the domain's boundary, more than its longest edge (a hole in the mesh), at " +
              format(d == 2 ? "(%.17g, %.17g)" : "(%.17g, %.17g, %.17g)", c[0], c[1], c[2]);
-    allowed += facet_measure(d, pts) * 2 * off;
+    allowed += simplex_volume(d, d - 1, pts) * 2 * off;
   }
   if (std::abs(measure - domain.volume()) > allowed)
     return format(d == 2 ? "the mesh's area %.17g is not the domain's %.17g (within %.3g)"
                          : "the mesh's volume %.17g is not the domain's %.17g (within %.3g)",
                   measure, domain.volume(), allowed);
   return {};
+}
+
+void check_mesh_fits(const Domain& domain, const Mesh& mesh, bool no_hidden) {
+  if (const std::string why = mesh_misfit(domain, mesh, no_hidden); !why.empty())
+    throw Error("the mesh made of " + domain.name() + " failed its check: " + why +
+                " (a bug: please report it with the command)");
 }
 
 }  // namespace hot
