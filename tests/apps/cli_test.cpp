@@ -279,10 +279,10 @@ TEST(Cli, EveryCommandTakesQuietAndVerbose) {
 }  // namespace
 
 namespace {
-// Starts `hot ARGS...` (no shell), sends `sig` after `delay_ms`, and returns the exit code; `ignored`: the child
-// starts with that signal ignored (as nohup and trap '' leave it).
-int run_and_signal(const std::vector<std::string>& args, int sig, int delay_ms, int ignored = 0,
-                   double* seconds_after = nullptr) {
+// Starts `hot ARGS...` (no shell) with `env` set: standard output to /dev/null, standard error to `stderr_fd`
+// (-1: /dev/null); `ignored`: the child starts with that signal ignored (as nohup and trap '' leave it).
+pid_t spawn_hot(const std::vector<std::string>& args, const std::vector<std::pair<std::string, std::string>>& env = {},
+                int stderr_fd = -1, int ignored = 0) {
   std::vector<std::string> argv = {HOT_BINARY};
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> cargv;
@@ -292,38 +292,41 @@ int run_and_signal(const std::vector<std::string>& args, int sig, int delay_ms, 
   if (pid == 0) {
     const int devnull = ::open("/dev/null", O_WRONLY);
     dup2(devnull, 1);
-    dup2(devnull, 2);
+    dup2(stderr_fd >= 0 ? stderr_fd : devnull, 2);
+    for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
     if (ignored != 0) ::signal(ignored, SIG_IGN);
     execv(cargv[0], cargv.data());
     _exit(127);
   }
+  return pid;
+}
+
+// The exit code of a spawned hot (1000 + the signal when a signal ended it).
+int wait_for(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
+}
+
+// Starts `hot ARGS...`, sends `sig` after `delay_ms`, and returns the exit code; `ignored`: as spawn_hot's;
+// seconds_after: the time from the signal to the exit.
+int run_and_signal(const std::vector<std::string>& args, int sig, int delay_ms, int ignored = 0,
+                   double* seconds_after = nullptr) {
+  const pid_t pid = spawn_hot(args, {}, -1, ignored);
   std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
   kill(pid, sig);
   const auto sent = std::chrono::steady_clock::now();
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const int code = wait_for(pid);
   if (seconds_after) *seconds_after = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
+  return code;
 }
+
 // Starts `hot ARGS...`, waits until its standard error has printed `marker`, sends `sig`, and returns the exit
 // code (-1 when the child ended without printing it).
 int run_and_signal_after(const std::vector<std::string>& args, const std::string& marker, int sig) {
-  std::vector<std::string> argv = {HOT_BINARY};
-  argv.insert(argv.end(), args.begin(), args.end());
-  std::vector<char*> cargv;
-  for (auto& a : argv) cargv.push_back(a.data());
-  cargv.push_back(nullptr);
   int fds[2];
-  if (pipe(fds) != 0) return -2;
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    dup2(devnull, 1);
-    dup2(fds[1], 2);
-    ::close(fds[0]);
-    execv(cargv[0], cargv.data());
-    _exit(127);
-  }
+  if (pipe2(fds, O_CLOEXEC) != 0) return -2;
+  const pid_t pid = spawn_hot(args, {}, fds[1]);
   ::close(fds[1]);
   std::string seen;
   char buf[4096];
@@ -337,10 +340,8 @@ int run_and_signal_after(const std::vector<std::string>& args, const std::string
   while (::read(fds[0], buf, sizeof buf) > 0) {
   }
   ::close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!found) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
+  const int code = wait_for(pid);
+  return found ? code : -1;
 }
 }  // namespace
 
@@ -450,31 +451,6 @@ TEST(CliDual, WritesEveryPartAndRefusesUnknownParts) {
 }
 
 namespace {
-pid_t spawn_hot(const std::vector<std::string>& args,
-                const std::vector<std::pair<std::string, std::string>>& env = {}) {
-  std::vector<std::string> argv = {HOT_BINARY};
-  argv.insert(argv.end(), args.begin(), args.end());
-  std::vector<char*> cargv;
-  for (auto& a : argv) cargv.push_back(a.data());
-  cargv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    dup2(devnull, 1);
-    dup2(devnull, 2);
-    for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
-    execv(cargv[0], cargv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-int wait_for(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
-}
-
 bool has_temporary(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().filename().string().find(".tmp-") != std::string::npos) return true;

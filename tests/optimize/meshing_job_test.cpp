@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 
 #include "hot/cgal/domain.hpp"
@@ -188,25 +189,31 @@ hot::Mesh cube_surface(double side, double offset) {
 struct Outcome {
   int vertices = 0, outcentered = 0, corners_kept = 0, missing = 0, hidden = 0;
 };
-Outcome mesh_cube(double side, double offset) {
+// The domain meshed with 400 vertices by the job's defaults, and what came out.
+Outcome mesh_outcome(std::shared_ptr<const hot::Domain> domain) {
   hot::JobOptions o;
-  o.domain = hot::make_surface_domain(cube_surface(side, offset), "cube");
+  o.domain = std::move(domain);
   o.vertices = 400;
   const hot::JobResult r = hot::mesh_domain(o);
   const hot::JobSummary s = hot::summarize(r);
   return {r.run.mesh.num_vertices(), s.final.outcentered, s.features.corners_kept, s.features.missing_edges,
           s.final.hidden_vertices};
 }
-
+Outcome mesh_cube(double side, double offset) {
+  return mesh_outcome(hot::make_surface_domain(cube_surface(side, offset), "cube"));
+}
 Outcome mesh_square(double side, double offset) {
-  hot::JobOptions o;
-  o.domain = hot::make_polygon_domain(
-      {{offset, offset, offset + side, offset, offset + side, offset + side, offset, offset + side}}, "square");
-  o.vertices = 400;
-  const hot::JobResult r = hot::mesh_domain(o);
-  const hot::JobSummary s = hot::summarize(r);
-  return {r.run.mesh.num_vertices(), s.final.outcentered, s.features.corners_kept, s.features.missing_edges,
-          s.final.hidden_vertices};
+  return mesh_outcome(hot::make_polygon_domain(
+      {{offset, offset, offset + side, offset, offset + side, offset + side, offset, offset + side}}, "square"));
+}
+
+// A scaled or moved copy's outcome against the unit one's: the same vertex count and corners, no hidden vertex,
+// outcentred within 2% (or 2).
+void expect_like_unit(const Outcome& o, const Outcome& unit, int corners, const std::string& what) {
+  EXPECT_EQ(o.vertices, unit.vertices) << what;
+  EXPECT_EQ(o.corners_kept, corners) << what;
+  EXPECT_EQ(o.hidden, 0) << what;
+  EXPECT_LE(std::abs(o.outcentered - unit.outcentered), std::max(2.0, 0.02 * unit.outcentered)) << what;
 }
 
 }  // namespace
@@ -217,12 +224,8 @@ TEST(MeshingJob, TheSameSquareAtEveryScaleAndFarFromTheOrigin) {
   EXPECT_EQ(unit.corners_kept, 4);
   const std::pair<double, double> cases[] = {{1e-12, 0}, {1e12, 0}, {1e-3, 10.0}, {1, 9876.54321}};
   for (const auto& [side, offset] : cases) {
-    const Outcome o = mesh_square(side, offset);
-    const std::string what = "side " + std::to_string(side) + " at " + std::to_string(offset);
-    EXPECT_EQ(o.vertices, unit.vertices) << what;
-    EXPECT_EQ(o.corners_kept, 4) << what;
-    EXPECT_EQ(o.hidden, 0) << what;
-    EXPECT_LE(std::abs(o.outcentered - unit.outcentered), std::max(2.0, 0.02 * unit.outcentered)) << what;
+    expect_like_unit(mesh_square(side, offset), unit, 4,
+                     "side " + std::to_string(side) + " at " + std::to_string(offset));
   }
   EXPECT_THROW(mesh_square(1e-3, 1000), hot::Error);
 }
@@ -241,11 +244,8 @@ TEST(MeshingJob, TheSameCubeAtEveryScaleAndFarFromTheOrigin) {
   for (const auto& [side, offset] : cases) {
     const Outcome o = mesh_cube(side, offset);
     const std::string what = "side " + std::to_string(side) + " at " + std::to_string(offset);
-    EXPECT_EQ(o.vertices, unit.vertices) << what;
-    EXPECT_EQ(o.corners_kept, 8) << what;
+    expect_like_unit(o, unit, 8, what);
     EXPECT_EQ(o.missing, 0) << what;
-    EXPECT_EQ(o.hidden, 0) << what;
-    EXPECT_LE(std::abs(o.outcentered - unit.outcentered), std::max(2.0, 0.02 * unit.outcentered)) << what;
   }
   try {
     mesh_cube(1e-3, 1000);

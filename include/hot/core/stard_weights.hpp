@@ -5,10 +5,9 @@
 // affine in the weights (Eq. 7), so the *d energy is a quadratic in w: its minimiser is the least-squares
 // fit of weighted circumcentres to barycentres, one sparse symmetric positive semi-definite solve (a
 // Poisson problem; the constant weight is its null space, fixed here by keeping the mean weight).
+#include <functional>
 #include <string>
 #include <vector>
-
-#include <functional>
 
 #include "hot/core/mesh.hpp"
 
