@@ -129,12 +129,8 @@ std::vector<char> frozen_vertices(const Domain& domain, const std::vector<double
   domain.bounding_box(lo, hi);
   const double bound2 = coincidence_bound2(lo, hi, d);
   for (size_t k = 0; k + size_t(d) <= corners.size(); k += size_t(d))
-    for (int i = 0; i < n; ++i) {
-      double s = 0;
-      for (int c = 0; c < d; ++c)
-        s += (x[size_t(i * d + c)] - corners[k + size_t(c)]) * (x[size_t(i * d + c)] - corners[k + size_t(c)]);
-      if (coincide(s, bound2)) frozen[size_t(i)] = 1;
-    }
+    for (int i = 0; i < n; ++i)
+      if (coincide(squared_distance(x.data() + size_t(i * d), corners.data() + k, d), bound2)) frozen[size_t(i)] = 1;
   return frozen;
 }
 
@@ -396,12 +392,11 @@ class Pipeline {
     std::vector<char> movable(static_cast<size_t>(n)), free(static_cast<size_t>(n)),
         on_boundary(static_cast<size_t>(n)), on_feature(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i) {
+      const stages::Stratum kind = s_.strata.kind(i);
       movable[size_t(i)] = !s_.vertices.frozen[size_t(i)];
       on_boundary[size_t(i)] = s_.mesh.info.boundary_vertex[size_t(i)];
-      on_feature[size_t(i)] =
-          s_.strata.kind(i) == stages::Stratum::curve || s_.strata.kind(i) == stages::Stratum::corner;
-      // interior vertices, and vertices on a boundary patch or interface (put back onto it by `onto`)
-      const stages::Stratum kind = s_.strata.kind(i);
+      on_feature[size_t(i)] = kind == stages::Stratum::curve || kind == stages::Stratum::corner;
+      // interior vertices, and vertices on a boundary patch, curve or interface (put back onto it by `onto`)
       free[size_t(i)] = movable[size_t(i)] && options_.variables != Variables::weights &&
                         (kind == stages::Stratum::patch || kind == stages::Stratum::curve ||
                          (kind == stages::Stratum::interior && !s_.mesh.info.boundary_vertex[size_t(i)]));
