@@ -173,7 +173,8 @@ int SurfaceGrid::crossings_parity(const double* x, long cell) const {
   const K::Point_3 p(x[0], x[1], x[2]), q(yx, x[1], x[2]);
   const double y[3] = {yx, x[1], x[2]};
   if (cell_of(y) != far) return -1;
-  std::vector<int> seen;
+  thread_local std::vector<int> seen;  // (one allocation per thread, not per query)
+  seen.clear();
   for (long c = cell; c < far; ++c)
     seen.insert(seen.end(), list_.begin() + list_start_[size_t(c)], list_.begin() + list_start_[size_t(c) + 1]);
   std::sort(seen.begin(), seen.end());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "hot/core/dihedral.hpp"
@@ -70,13 +71,16 @@ double longest_edge(int d, const double* pts) {
 // The measures of a simplex (its d + 1 points) the restriction decides on, computed once per simplex.
 struct SimplexShape {
   double longest = 0, volume = 0;  // longest edge, |signed volume|
+  double longest_d = 0;            // longest^d (by products: std::pow was 2.5% of a CAD part's run)
   bool flat = false;               // volume below kFlat longest^d
 };
 SimplexShape shape_of(int d, const double* pts) {
   SimplexShape s;
   s.longest = longest_edge(d, pts);
   s.volume = std::abs(signed_volume(d, pts));
-  s.flat = s.volume < kFlat * std::pow(s.longest, d);
+  s.longest_d = s.longest;
+  for (int k = 1; k < d; ++k) s.longest_d *= s.longest;
+  s.flat = s.volume < kFlat * s.longest_d;
   return s;
 }
 
@@ -98,7 +102,7 @@ bool flat_against_boundary(const Domain& domain, const double* pts, const Simple
   // box and cube.off have no cap between 1 and 10 degrees (bitwise the same meshes).
   const bool flat = shape.flat;
   bool cap = false;
-  if (!flat && d == 3 && shape.volume < 1e-2 * std::pow(longest, d)) {
+  if (!flat && d == 3 && shape.volume < 1e-2 * shape.longest_d) {
     const std::array<double, 6> angles = tet_dihedral_angles(pts);
     cap = *std::min_element(angles.begin(), angles.end()) < kCapDihedral * std::numbers::pi / 180;
   }
@@ -184,7 +188,7 @@ SimplexVerdict judge_simplex(const Domain& domain, std::span<const double> pos, 
   // fail ("simplex N is degenerate") and stop the run.
   // (A simplex far above the threshold, 1e-6 of its longest edge^d against 1e-14, is not degenerate by it:
   // the test is skipped there, its pivoted circumcentre solve a sixth of the restriction's time.)
-  const bool well_above = std::isfinite(shape.volume) && shape.volume > 1e-6 * std::pow(shape.longest, d);
+  const bool well_above = std::isfinite(shape.volume) && shape.volume > 1e-6 * shape.longest_d;
   out.degenerate = !well_above && is_degenerate_simplex(d, d, pts);
   out.kept = !out.degenerate;
   return out;
@@ -235,9 +239,47 @@ bool locally_regular_inside(const RestrictedTriangulation& rt, const RestrictedT
 
 namespace {
 
-// The full triangulation of CGAL and its restriction; on_boundary: the vertices' boundary statuses when known.
+// The answers of `from` (a restriction at the same positions) whether a simplex's centroid is in the domain,
+// given to the same simplices of `to` (the same vertices): most simplices of a rebuild were there before it, and
+// their tests were a third of a non-convex restriction's time.
+void transfer_centroid_answers(int d, const RestrictedTriangulation& from, RestrictedTriangulation& to) {
+  const int s = d + 1, n = int(from.mesh.positions.size() / size_t(d));
+  const size_t m_from = from.centroid_in.size(), m_to = to.full_simplices.size() / size_t(s);
+  to.centroid_in.assign(m_to, -1);
+  if (m_from * size_t(s) != from.full_simplices.size()) return;
+  const auto sorted = [s](const int* v) {
+    std::array<int, 4> k;  // (a triangle's padded by a vertex past every other)
+    k.fill(std::numeric_limits<int>::max());
+    std::copy_n(v, s, k.begin());
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  // the answered simplices of `from` by their smallest vertex (CSR)
+  std::vector<int> start(size_t(n) + 1, 0), order;
+  for (size_t t = 0; t < m_from; ++t)
+    if (from.centroid_in[t] >= 0) ++start[size_t(sorted(from.full_simplices.data() + t * size_t(s))[0]) + 1];
+  for (int i = 0; i < n; ++i) start[size_t(i) + 1] += start[size_t(i)];
+  order.resize(size_t(start[size_t(n)]));
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (size_t t = 0; t < m_from; ++t)
+    if (from.centroid_in[t] >= 0)
+      order[size_t(fill[size_t(sorted(from.full_simplices.data() + t * size_t(s))[0])]++)] = int(t);
+  for (size_t t = 0; t < m_to; ++t) {
+    const std::array<int, 4> key = sorted(to.full_simplices.data() + t * size_t(s));
+    if (key[0] < 0 || key[0] >= n) continue;
+    for (int j = start[size_t(key[0])]; j < start[size_t(key[0]) + 1]; ++j)
+      if (sorted(from.full_simplices.data() + size_t(order[size_t(j)]) * size_t(s)) == key) {
+        to.centroid_in[t] = from.centroid_in[size_t(order[size_t(j)])];
+        break;
+      }
+  }
+}
+
+// The full triangulation of CGAL and its restriction; on_boundary: the vertices' boundary statuses when known;
+// answers: a restriction at the same positions whose centroid tests hold (or null).
 RestrictedTriangulation rebuild(const Domain& domain, std::span<const double> positions,
-                                std::span<const double> weights, std::vector<signed char> on_boundary) {
+                                std::span<const double> weights, std::vector<signed char> on_boundary,
+                                const RestrictedTriangulation* answers = nullptr) {
   RegularTriangulation rt = regular_triangulation(domain.dim(), positions, weights, /*spatial_sort=*/false);
   RestrictedTriangulation out;
   out.on_boundary = std::move(on_boundary);
@@ -246,6 +288,7 @@ RestrictedTriangulation rebuild(const Domain& domain, std::span<const double> po
   out.full_simplices = std::move(rt.mesh.simplices);
   out.full_neighbors = std::move(rt.neighbors);
   mark_hull(domain.dim(), out);
+  if (answers) transfer_centroid_answers(domain.dim(), *answers, out);
   restrict_to_domain(domain, out);
   return out;
 }
@@ -309,8 +352,9 @@ ConnectivityUpdate update_restricted_triangulation(const Domain& domain, Restric
     return out;
   }
   std::vector<signed char> on_boundary = rt.on_boundary;
-  if (!domain.is_convex()) {  // the simplices inside the domain alone, while they are locally regular
-    RestrictedTriangulation moved = rt;
+  RestrictedTriangulation moved;  // (non-convex) rt's connectivity restricted at the new positions
+  if (!domain.is_convex()) {      // the simplices inside the domain alone, while they are locally regular
+    moved = rt;
     moved.mesh.positions.assign(positions.begin(), positions.end());
     moved.mesh.weights.assign(weights.begin(), weights.end());
     restrict_to_domain(domain, moved);
@@ -320,10 +364,10 @@ ConnectivityUpdate update_restricted_triangulation(const Domain& domain, Restric
       rt.exact = false;
       return out;
     }
-    on_boundary = std::move(moved.on_boundary);
+    on_boundary = moved.on_boundary;
   }
   const RestrictedTriangulation old = std::move(rt);
-  rt = rebuild(domain, positions, weights, std::move(on_boundary));
+  rt = rebuild(domain, positions, weights, std::move(on_boundary), domain.is_convex() ? nullptr : &moved);
   out.rebuilt = true;
   out.changed = rt.mesh.simplices != old.mesh.simplices || rt.neighbors != old.neighbors;
   return out;

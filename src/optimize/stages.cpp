@@ -56,6 +56,8 @@ Strata::Strata(const Domain& domain, std::span<const double> x, const VertexInfo
   for (int c = 0; c < d; ++c) diag2 += (hi[c] - lo[c]) * (hi[c] - lo[c]);
   kind_.assign(size_t(n), Stratum::interior);
   index_.assign(size_t(n), -1);
+  memo_.assign(size_t(n), {});
+  memo_next_.assign(size_t(n), 0);
   for (int i = 0; i < n; ++i) {
     if (frozen[size_t(i)]) {
       kind_[size_t(i)] = Stratum::corner;
@@ -92,16 +94,33 @@ int Strata::count(Stratum s) const { return int(std::count(kind_.begin(), kind_.
 
 void Strata::project(const Domain& domain, int i, const double* p, double* q, bool assign) {
   const int d = domain.dim();
-  switch (kind(i)) {
-    case Stratum::corner: std::copy_n(p, d, q); return;
-    case Stratum::curve: curves_.project(index_[size_t(i)], p, q); return;
-    case Stratum::patch: domain.project_to_patch(index_[size_t(i)], p, q); return;
-    case Stratum::interior: {
-      const int patch = domain.project_to_boundary_patch(p, q);
-      if (assign && !kind_.empty()) kind_[size_t(i)] = Stratum::patch, index_[size_t(i)] = patch;
-      return;
+  const Stratum k = kind(i);
+  if (k == Stratum::corner) return void(std::copy_n(p, d, q));
+  // the same stratum and point as one of the last two projections: its answer
+  std::array<Projection, 2>* memo = size_t(i) < memo_.size() ? &memo_[size_t(i)] : nullptr;
+  const Projection* known = nullptr;
+  if (memo)
+    for (const Projection& m : *memo)
+      if (m.kind == k && m.index == index_[size_t(i)] && std::equal(p, p + d, m.p)) known = &m;
+  int patch = -1;
+  if (known) {
+    std::copy_n(known->q, d, q);
+    patch = known->patch;
+  } else {
+    switch (k) {
+      case Stratum::curve: curves_.project(index_[size_t(i)], p, q); break;
+      case Stratum::patch: domain.project_to_patch(index_[size_t(i)], p, q); break;
+      default: patch = domain.project_to_boundary_patch(p, q); break;
+    }
+    if (memo) {
+      Projection& m = (*memo)[size_t(memo_next_[size_t(i)])];
+      memo_next_[size_t(i)] ^= 1;
+      m.kind = k, m.index = index_[size_t(i)], m.patch = patch;
+      std::copy_n(p, d, m.p);
+      std::copy_n(q, d, m.q);
     }
   }
+  if (k == Stratum::interior && assign && !kind_.empty()) kind_[size_t(i)] = Stratum::patch, index_[size_t(i)] = patch;
 }
 
 int Strata::join_interface(const Domain& domain, int i, const double* p, double spacing) {
@@ -152,11 +171,18 @@ int reproject(const Domain& domain, const RestrictedTriangulation& rt, const Ver
     if (!project[size_t(i)] && !domain.contains(x.data() + size_t(i) * size_t(d)))
       project[size_t(i)] = 1;  // (b) outside
   }
+  // (c) can move only the vertices not decided yet and near the boundary: a simplex with none of them is not
+  // asked (the domain's tests have no side effect; project[] only grows)
+  std::vector<char> near(size_t(n), 0);
+  for (int i = 0; i < n; ++i)
+    near[size_t(i)] = !project[size_t(i)] && domain.boundary_distance_lower_bound(x.data() + size_t(i) * size_t(d)) <
+                                                 0.5 * info.spacing[size_t(i)];
   Mesh current = mesh;
   current.positions = x;
   const std::vector<double> centers = weighted_circumcenters(current);
   for (int t = 0; t < mesh.num_simplices(); ++t) {
     const int* v = mesh.simplex(t);
+    if (std::none_of(v, v + s, [&](int a) { return near[size_t(a)]; })) continue;
     double b[3] = {0, 0, 0};
     for (int a = 0; a < s; ++a)
       for (int c = 0; c < d; ++c) b[c] += x[size_t(v[a]) * size_t(d) + size_t(c)] / s;

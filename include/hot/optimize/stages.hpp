@@ -70,6 +70,17 @@ class Strata {
  private:
   std::vector<Stratum> kind_;
   std::vector<int> index_;  // curve or patch
+  // The last two projections of each vertex (its stratum, the point and its closest point; an interior
+  // vertex's patch): a projection is a pure function of them, and most points are projected again unchanged
+  // (an ODT iteration moves a few vertices; a vertex's target and its position alternate). Measured: fandisk
+  // at 3,000 vertices spends 8% of its run in the projections of vertices that did not move.
+  struct Projection {
+    double p[3] = {0, 0, 0}, q[3] = {0, 0, 0};
+    Stratum kind = Stratum::corner;  // (no projection is memoised for a corner: none yet)
+    int index = -1, patch = -1;
+  };
+  std::vector<std::array<Projection, 2>> memo_;
+  std::vector<char> memo_next_;  // the slot the next new projection of the vertex takes
   FeatureCurves curves_;
   bool interior_curves_ = false;  // the curves are inside the domain (2D), not on its boundary
   bool interfaces_ = false;       // the domain has interfaces between volumes (3D)
