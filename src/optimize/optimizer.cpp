@@ -186,6 +186,39 @@ LBFGSpp::LBFGSParam<double> hot_phase_param(int memory) {
   return param;
 }
 
+// A baseline's positions after its last two iterations (and the vertices' strata then), to see a 2-cycle: every
+// vertex back, within kCycleTolerance of its spacing, on the same stratum where it was two iterations before,
+// and some vertex elsewhere one iteration before (a fixed-point map then alternates between the two for good).
+// Measured at 3,000 vertices: the filleted block's 16 and the two-volume part's 18 oscillating vertices
+// repeat their places to 1e-14 from iteration 40 and 45 on, until the stall ends the ODT 27 and 74 iterations
+// later.
+class CycleWatch {
+ public:
+  static constexpr double kCycleTolerance = 1e-9;
+  // Whether x (the positions after this iteration, s's strata and spacings) closes a 2-cycle; records x.
+  bool closed(const PipelineState& s, const std::vector<double>& x) {
+    const int n = s.count(), d = s.dim();
+    std::vector<int> strata(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i)
+      strata[size_t(i)] =
+          s.strata.kind(i) == stages::Stratum::interior ? -1 : int(s.strata.kind(i)) + 4 * s.strata.index(i);
+    bool back = x.size() == back2_.size() && strata == strata2_ && x != back1_;
+    for (int i = 0; i < n && back; ++i) {
+      const double h = s.mesh.info.spacing[size_t(i)], tol = std::isfinite(h) ? kCycleTolerance * h : 0.0;
+      back = squared_distance(x.data() + size_t(i) * size_t(d), back2_.data() + size_t(i) * size_t(d), d) <= tol * tol;
+    }
+    back2_ = std::move(back1_), strata2_ = std::move(strata1_);
+    back1_ = x, strata1_ = std::move(strata);
+    return back;
+  }
+  // The positions one iteration before the last recorded.
+  const std::vector<double>& previous() const { return back2_; }
+
+ private:
+  std::vector<double> back1_, back2_;
+  std::vector<int> strata1_, strata2_;
+};
+
 // The driver (Fig. 3): the baseline or initialisation phase of fixed-point moves, then the HOT phase alternating a
 // step in the positions and one in the weights, then the refinement rounds; it owns the iteration records, the
 // stop requests and the convergence tests, the stages (stages.hpp, block_stepper.hpp, refinement_stage.hpp) do
@@ -281,9 +314,10 @@ class Pipeline {
     s_.mesh.update(s_.domain, x, s_.vertices.w);
     const Phase phase = kind == Method::cvt ? Phase::cvt : Phase::odt;
     const int cap = count >= 0 ? count : kSafetyCap;
-    bool converged = false, stalled = false;
+    bool converged = false, stalled = false, cycled = false;
     double best_moves = std::numeric_limits<double>::infinity();
     int since_best = 0;
+    CycleWatch cycle;
     for (int it = 1; it <= cap; ++it) {
       if (stop_requested()) return;
       const Mesh& mesh = s_.mesh.rt.mesh;
@@ -314,10 +348,23 @@ class Pipeline {
         stalled = true;
         break;
       }
+      // In a 2-cycle the iterations would only alternate between two meshes until the stall: they end now, on
+      // the one the stall would have ended on.
+      if (count < 0 && cycle.closed(s_, x)) {
+        if ((kStallIterations - since_best) % 2 == 1) {
+          x = cycle.previous();
+          s_.mesh.update(s_.domain, x, s_.vertices.w);
+          s_.reevaluate();
+        }
+        stalled = cycled = true;
+        break;
+      }
     }
     if (!final_phase) return;
     if (converged)
       stop(StopReason::converged, "largest moves below the convergence ratio");
+    else if (cycled)
+      stop(StopReason::stalled, "the vertices that still moved alternated between two places");
     else if (stalled)
       stop(StopReason::stalled, "the largest moves stopped decreasing");
     else

@@ -157,24 +157,24 @@ void take_kept_simplices(RestrictedTriangulation& out, int kept) {
 }
 
 // What the restriction makes of one simplex of the full triangulation (vertices v, positions pos): in the domain
-// (its centroid: centroid_in caches the answer, -1 not asked; every simplex of a convex domain) and not flat
-// (`inside`), and part of the domain's mesh (`kept`): inside the domain, not flat or a cap against the boundary
-// (flat_against_boundary), and not degenerate by predicates.hpp's test (`degenerate`: dropped and counted).
+// (its centroid; every simplex of a convex domain) and not flat (`inside`), and part of the domain's mesh
+// (`kept`): inside the domain, not flat or a cap against the boundary (flat_against_boundary), and not degenerate
+// by predicates.hpp's test (`degenerate`: dropped and counted). A function of the vertices' positions alone
+// (RestrictedTriangulation::verdicts keeps it, as encode() makes it).
 struct SimplexVerdict {
   bool inside = false, kept = false, degenerate = false;
+  signed char encode() const { return static_cast<signed char>(inside | kept << 1 | degenerate << 2); }
+  static SimplexVerdict decode(signed char c) { return {(c & 1) != 0, (c & 2) != 0, (c & 4) != 0}; }
 };
 SimplexVerdict judge_simplex(const Domain& domain, std::span<const double> pos, const int* v, bool convex,
-                             signed char& centroid_in, OnBoundary& on_boundary) {
+                             OnBoundary& on_boundary) {
   const int d = domain.dim(), s = d + 1;
   SimplexVerdict out;
   if (!convex) {
-    if (centroid_in < 0) {
-      double b[3] = {0, 0, 0};
-      for (int a = 0; a < s; ++a)
-        for (int c = 0; c < d; ++c) b[c] += pos[size_t(v[a]) * size_t(d) + size_t(c)] / s;
-      centroid_in = domain.contains(b) ? 1 : 0;
-    }
-    if (centroid_in != 1) return out;
+    double b[3] = {0, 0, 0};
+    for (int a = 0; a < s; ++a)
+      for (int c = 0; c < d; ++c) b[c] += pos[size_t(v[a]) * size_t(d) + size_t(c)] / s;
+    if (!domain.contains(b)) return out;
   }
   double pts[12];
   for (int a = 0; a < s; ++a) std::copy_n(pos.data() + size_t(v[a]) * size_t(d), d, pts + a * d);
@@ -206,13 +206,16 @@ void restrict_to_domain(const Domain& domain, RestrictedTriangulation& out) {
   double lo[3], hi[3];
   domain.bounding_box(lo, hi);
   if (out.on_boundary.size() != size_t(n)) out.on_boundary.assign(size_t(n), -1);
-  if (out.centroid_in.size() != size_t(m)) out.centroid_in.assign(size_t(m), -1);
+  if (out.verdicts.size() != size_t(m)) out.verdicts.assign(size_t(m), -1);
   OnBoundary on_boundary{domain, pos, coincidence_bound2(lo, hi, d), out.on_boundary};
   int kept = 0;
   out.degenerate = 0;
   for (int t = 0; t < m; ++t) {
     const int* v = out.full_simplices.data() + size_t(s * t);
-    const SimplexVerdict verdict = judge_simplex(domain, pos, v, convex, out.centroid_in[size_t(t)], on_boundary);
+    signed char& known = out.verdicts[size_t(t)];
+    const SimplexVerdict verdict =
+        known >= 0 ? SimplexVerdict::decode(known) : judge_simplex(domain, pos, v, convex, on_boundary);
+    known = verdict.encode();
     out.inside[size_t(t)] = verdict.inside;
     out.degenerate += verdict.degenerate;
     if (verdict.kept) out.kept[size_t(t)] = kept++;
@@ -239,13 +242,13 @@ bool locally_regular_inside(const RestrictedTriangulation& rt, const RestrictedT
 
 namespace {
 
-// The answers of `from` (a restriction at the same positions) whether a simplex's centroid is in the domain,
-// given to the same simplices of `to` (the same vertices): most simplices of a rebuild were there before it, and
-// their tests were a third of a non-convex restriction's time.
-void transfer_centroid_answers(int d, const RestrictedTriangulation& from, RestrictedTriangulation& to) {
+// The verdicts of `from` (a restriction at the same positions), given to the same simplices of `to` (the same
+// vertices): most simplices of a rebuild were there before it, and their tests were a third of a non-convex
+// restriction's time (the centroids in the domain; the caps' projections on curved parts).
+void transfer_verdicts(int d, const RestrictedTriangulation& from, RestrictedTriangulation& to) {
   const int s = d + 1, n = int(from.mesh.positions.size() / size_t(d));
-  const size_t m_from = from.centroid_in.size(), m_to = to.full_simplices.size() / size_t(s);
-  to.centroid_in.assign(m_to, -1);
+  const size_t m_from = from.verdicts.size(), m_to = to.full_simplices.size() / size_t(s);
+  to.verdicts.assign(m_to, -1);
   if (m_from * size_t(s) != from.full_simplices.size()) return;
   const auto sorted = [s](const int* v) {
     std::array<int, 4> k;  // (a triangle's padded by a vertex past every other)
@@ -257,26 +260,26 @@ void transfer_centroid_answers(int d, const RestrictedTriangulation& from, Restr
   // the answered simplices of `from` by their smallest vertex (CSR)
   std::vector<int> start(size_t(n) + 1, 0), order;
   for (size_t t = 0; t < m_from; ++t)
-    if (from.centroid_in[t] >= 0) ++start[size_t(sorted(from.full_simplices.data() + t * size_t(s))[0]) + 1];
+    if (from.verdicts[t] >= 0) ++start[size_t(sorted(from.full_simplices.data() + t * size_t(s))[0]) + 1];
   for (int i = 0; i < n; ++i) start[size_t(i) + 1] += start[size_t(i)];
   order.resize(size_t(start[size_t(n)]));
   std::vector<int> fill(start.begin(), start.end() - 1);
   for (size_t t = 0; t < m_from; ++t)
-    if (from.centroid_in[t] >= 0)
+    if (from.verdicts[t] >= 0)
       order[size_t(fill[size_t(sorted(from.full_simplices.data() + t * size_t(s))[0])]++)] = int(t);
   for (size_t t = 0; t < m_to; ++t) {
     const std::array<int, 4> key = sorted(to.full_simplices.data() + t * size_t(s));
     if (key[0] < 0 || key[0] >= n) continue;
     for (int j = start[size_t(key[0])]; j < start[size_t(key[0]) + 1]; ++j)
       if (sorted(from.full_simplices.data() + size_t(order[size_t(j)]) * size_t(s)) == key) {
-        to.centroid_in[t] = from.centroid_in[size_t(order[size_t(j)])];
+        to.verdicts[t] = from.verdicts[size_t(order[size_t(j)])];
         break;
       }
   }
 }
 
 // The full triangulation of CGAL and its restriction; on_boundary: the vertices' boundary statuses when known;
-// answers: a restriction at the same positions whose centroid tests hold (or null).
+// answers: a restriction at the same positions whose verdicts hold (or null).
 RestrictedTriangulation rebuild(const Domain& domain, std::span<const double> positions,
                                 std::span<const double> weights, std::vector<signed char> on_boundary,
                                 const RestrictedTriangulation* answers = nullptr) {
@@ -288,7 +291,7 @@ RestrictedTriangulation rebuild(const Domain& domain, std::span<const double> po
   out.full_simplices = std::move(rt.mesh.simplices);
   out.full_neighbors = std::move(rt.neighbors);
   mark_hull(domain.dim(), out);
-  if (answers) transfer_centroid_answers(domain.dim(), *answers, out);
+  if (answers) transfer_verdicts(domain.dim(), *answers, out);
   restrict_to_domain(domain, out);
   return out;
 }
@@ -306,11 +309,11 @@ void keep_answers_at_unmoved(int d, RestrictedTriangulation& rt, std::span<const
   for (int i = 0; i < n; ++i)
     if (moved[size_t(i)]) rt.on_boundary[size_t(i)] = -1;
   const size_t m = rt.full_simplices.size() / size_t(s);
-  rt.centroid_in.resize(m, -1);
+  rt.verdicts.resize(m, -1);
   for (size_t t = 0; t < m; ++t)
     for (int a = 0; a < s; ++a)
       if (moved[size_t(rt.full_simplices[t * size_t(s) + size_t(a)])]) {
-        rt.centroid_in[t] = -1;
+        rt.verdicts[t] = -1;
         break;
       }
 }
@@ -326,8 +329,7 @@ SimplexJudge::SimplexJudge(const Domain& domain, std::span<const double> positio
 
 bool SimplexJudge::kept(const int* vertices) {
   OnBoundary on_boundary{domain_, positions_, bound2_, on_boundary_};
-  signed char centroid_in = -1;
-  return judge_simplex(domain_, positions_, vertices, domain_.is_convex(), centroid_in, on_boundary).kept;
+  return judge_simplex(domain_, positions_, vertices, domain_.is_convex(), on_boundary).kept;
 }
 
 RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, std::span<const double> positions,
@@ -367,7 +369,7 @@ ConnectivityUpdate update_restricted_triangulation(const Domain& domain, Restric
     on_boundary = moved.on_boundary;
   }
   const RestrictedTriangulation old = std::move(rt);
-  rt = rebuild(domain, positions, weights, std::move(on_boundary), domain.is_convex() ? nullptr : &moved);
+  rt = rebuild(domain, positions, weights, std::move(on_boundary), domain.is_convex() ? &old : &moved);
   out.rebuilt = true;
   out.changed = rt.mesh.simplices != old.mesh.simplices || rt.neighbors != old.neighbors;
   return out;

@@ -195,10 +195,10 @@ struct RestrictedTriangulation {
   // Per simplex of the full triangulation: its centroid in the domain and not flat (the restriction and the caps
   // against the boundary).
   std::vector<char> inside;
-  // What the restriction asked the domain, kept for the next update at the positions that did not change (the
-  // answers depend on the positions alone; -1: not asked): per vertex whether it is on the boundary, per simplex
-  // of the full triangulation whether its centroid is in the domain.
-  std::vector<signed char> on_boundary, centroid_in;
+  // What the restriction found, kept for the next update at the positions that did not change (the answers
+  // depend on the positions alone; -1: not asked): per vertex whether it is on the boundary, per simplex of the
+  // full triangulation its verdict (in the domain, kept, degenerate: restricted_triangulation.cpp).
+  std::vector<signed char> on_boundary, verdicts;
   // Simplices of the restriction dropped because they are degenerate (predicates.hpp's test; not flat caps of
   // the boundary, which are never part of the domain's mesh). Their vertices may become unreferenced.
   int degenerate = 0;
