@@ -54,12 +54,25 @@ struct CellQuality {
   double min_dihedral = 0;
   bool outcentred = false;
 };
+// (sorted vectors: the sets and maps these were cost 40% of the exudation)
 struct LocalQuality {
-  std::map<Key, CellQuality> cells;
-  std::vector<std::array<int, 5>> interfaces;
-  std::set<std::pair<int, int>> feature_edges;  // edges of counted cells between two feature vertices
-  std::set<int> referenced;                     // vertices of counted cells
+  std::vector<std::pair<Key, CellQuality>> cells;      // by key
+  std::vector<std::array<int, 5>> interfaces;          // sorted
+  std::vector<std::pair<int, int>> feature_edges;      // sorted: edges of counted cells between feature vertices
+  std::vector<int> referenced;                         // sorted: vertices of counted cells
+  bool has(const Key& key) const {
+    const auto it = std::lower_bound(cells.begin(), cells.end(), key,
+                                     [](const std::pair<Key, CellQuality>& c, const Key& k) { return c.first < k; });
+    return it != cells.end() && it->first == key;
+  }
 };
+
+// Sorts a vector and drops its repeats.
+template <class T>
+void sort_unique(std::vector<T>& v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+}
 
 class Exuder {
  public:
@@ -88,16 +101,17 @@ class Exuder {
   }
 
   // The cells incident to the vertices `around`, measured (finite cells of a label other than 0).
-  LocalQuality measure(const std::set<int>& around) {
+  // around: sorted.
+  LocalQuality measure(const std::vector<int>& around) {
     LocalQuality q;
-    std::set<Cell> cells;
+    const auto near = [&around](int v) { return std::binary_search(around.begin(), around.end(), v); };
+    std::vector<Cell> cells;
     for (int i : around) {
       if (handle_[size_t(i)] == Vertex()) continue;
-      std::vector<Cell> incident;
-      rt_.incident_cells(handle_[size_t(i)], std::back_inserter(incident));
-      cells.insert(incident.begin(), incident.end());
+      rt_.incident_cells(handle_[size_t(i)], std::back_inserter(cells));
     }
-    std::set<std::array<int, 5>> facets;
+    sort_unique(cells);
+    std::vector<std::array<int, 5>> facets;
     for (Cell c : cells) {
       const int l = label(c);
       for (int a = 0; a < 4; ++a) {
@@ -115,11 +129,11 @@ class Exuder {
           }
         if (!inside) continue;
         bool all_around = true;
-        for (int j = 0; j < 3; ++j) all_around = all_around && around.count(f[size_t(j)]);
+        for (int j = 0; j < 3; ++j) all_around = all_around && near(f[size_t(j)]);
         if (!all_around) continue;
         std::sort(f.begin(), f.begin() + 3);
         f[3] = std::min(l, m), f[4] = std::max(l, m);
-        facets.insert(f);
+        facets.push_back(f);
       }
       if (l == 0) continue;
       double pts[12], weights[4];
@@ -129,25 +143,31 @@ class Exuder {
         weights[a] = w_[size_t(v)];
       }
       const Key key = key_of(c);
-      q.cells[key] = CellQuality{smallest_angle(pts), outcentred(pts, weights)};
-      q.referenced.insert(key.begin(), key.end());
+      q.cells.emplace_back(key, quality(key, pts, weights));
+      q.referenced.insert(q.referenced.end(), key.begin(), key.end());
       if (!on_feature_.empty())
         for (int a = 0; a < 4; ++a)
           for (int b = a + 1; b < 4; ++b)
-            if (on_feature_[size_t(key[size_t(a)])] && on_feature_[size_t(key[size_t(b)])] &&
-                around.count(key[size_t(a)]) && around.count(key[size_t(b)]))
-              q.feature_edges.insert({key[size_t(a)], key[size_t(b)]});
+            if (on_feature_[size_t(key[size_t(a)])] && on_feature_[size_t(key[size_t(b)])] && near(key[size_t(a)]) &&
+                near(key[size_t(b)]))
+              q.feature_edges.emplace_back(key[size_t(a)], key[size_t(b)]);
     }
-    q.interfaces.assign(facets.begin(), facets.end());
+    std::sort(q.cells.begin(), q.cells.end(),
+              [](const std::pair<Key, CellQuality>& a, const std::pair<Key, CellQuality>& b) { return a.first < b.first; });
+    sort_unique(facets);
+    q.interfaces = std::move(facets);
+    sort_unique(q.feature_edges);
+    sort_unique(q.referenced);
     return q;
   }
 
-  // The vertex and its neighbours.
-  void ring(int i, std::set<int>& out) {
-    out.insert(i);
+  // The vertex and its neighbours, added to `out` (sorted).
+  void ring(int i, std::vector<int>& out) {
+    out.push_back(i);
     std::vector<Vertex> adjacent;
     rt_.finite_adjacent_vertices(handle_[size_t(i)], std::back_inserter(adjacent));
-    for (Vertex v : adjacent) out.insert(v->info());
+    for (Vertex v : adjacent) out.push_back(v->info());
+    sort_unique(out);
   }
 
   // Vertex i at weight `weight`; false (and the triangulation as it was) when that would hide a vertex. A heavier
@@ -286,6 +306,19 @@ class Exuder {
   }
 
  private:
+  // The quality of the cell `key` at its points and weights (cached: most cells are measured before and after
+  // every change tried, and unchanged).
+  CellQuality quality(const Key& key, const double* pts, const double* weights) {
+    CachedQuality& cached = qualities_[key];
+    if (!(cached.known && std::equal(pts, pts + 12, cached.pts) && std::equal(weights, weights + 4, cached.weights))) {
+      std::copy_n(pts, 12, cached.pts);
+      std::copy_n(weights, 4, cached.weights);
+      cached.quality = CellQuality{smallest_angle(pts), outcentred(pts, weights)};
+      cached.known = true;
+    }
+    return cached.quality;
+  }
+
   // A cell's vertices in increasing order (the key of the caches and of the qualities).
   static Key key_of(Cell c) {
     Key key;
@@ -312,6 +345,12 @@ class Exuder {
   RT rt_;
   std::vector<Vertex> handle_;
   std::unordered_map<Key, int, KeyHash> labels_;
+  struct CachedQuality {
+    double pts[12], weights[4];
+    CellQuality quality;
+    bool known = false;
+  };
+  std::unordered_map<Key, CachedQuality, KeyHash> qualities_;
 };
 
 // The smallest dihedral angle and the outcentred count of the counted cells of `in` that changed with the weight
@@ -320,7 +359,7 @@ std::pair<double, int> only_in(const LocalQuality& in, const LocalQuality& other
   double smallest = std::numeric_limits<double>::infinity();
   int outcentred = 0;
   for (const auto& [key, q] : in.cells)
-    if (std::find(key.begin(), key.end(), v) != key.end() || !other.cells.count(key)) {
+    if (std::find(key.begin(), key.end(), v) != key.end() || !other.has(key)) {
       smallest = std::min(smallest, q.min_dihedral);
       outcentred += q.outcentred;
     }
@@ -388,7 +427,7 @@ template <class Apply, class Undo>
 double try_change(Exuder& ex, const Key& key, int v, double hard_degrees, bool moves, const Apply& apply,
                   const Undo& undo) {
   const std::span<const char> on_boundary = ex.on_boundary();
-  std::set<int> around;
+  std::vector<int> around;
   ex.ring(v, around);
   if (!apply()) return -1;
   if (!moves && ex.has_cell(key)) {  // the sliver is still there (a weight leaves its angles as they were)
