@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace hot::detail {
 
@@ -161,21 +162,33 @@ int SurfaceGrid::side_near(const double* x) const {
   return crossings_parity(x, k);
 }
 
-// Along +x from x to the centre (in x) of the first cell that is not a surface cell: that cell's side, flipped by
-// every bounding triangle the segment crosses (all listed in the cells it runs through); -1 when a crossing is
-// degenerate (the segment through a triangle's edge or vertex, or in its plane) or no such cell is in the row.
+// Along the axis direction (of the six) that meets the fewest listed triangles, from x to the centre of the first
+// cell that is not a surface cell: that cell's side, flipped by every bounding triangle the segment crosses (all
+// listed in the cells it runs through); -1 when a crossing is degenerate (the segment through a triangle's edge or
+// vertex, or in its plane) or no such cell is in the row. (Along +x alone, a point in a wall parallel to x ran
+// through the wall's length: crossings were 11% of a bracket's run.)
 int SurfaceGrid::crossings_parity(const double* x, long cell) const {
-  const long row_end = (cell / n_[0] + 1) * n_[0];
-  long far = cell + 1;
-  while (far < row_end && state_[size_t(far)] == surface) ++far;
-  if (far >= row_end) return -1;
-  const double yx = lo_[0] + (double(far % n_[0]) + 0.5) * cell_;
-  const K::Point_3 p(x[0], x[1], x[2]), q(yx, x[1], x[2]);
-  const double y[3] = {yx, x[1], x[2]};
+  const long at[3] = {cell % n_[0], (cell / n_[0]) % n_[1], cell / (n_[0] * n_[1])};
+  const long stride[3] = {1, n_[0], n_[0] * n_[1]};
+  const auto listed = [this](long c) { return list_start_[size_t(c) + 1] - list_start_[size_t(c)]; };
+  int axis = -1;
+  long sign = 0, far = -1, far_at = -1, fewest = std::numeric_limits<long>::max();
+  for (int a = 0; a < 3; ++a)
+    for (const long dir : {1L, -1L}) {
+      long i = at[a] + dir, c = cell + dir * stride[a], count = listed(cell);
+      while (i >= 0 && i < n_[a] && state_[size_t(c)] == surface && count < fewest)
+        count += listed(c), i += dir, c += dir * stride[a];
+      if (i < 0 || i >= n_[a] || state_[size_t(c)] == surface || count >= fewest) continue;
+      axis = a, sign = dir, far = c, far_at = i, fewest = count;
+    }
+  if (axis < 0) return -1;
+  double y[3] = {x[0], x[1], x[2]};
+  y[axis] = lo_[axis] + (double(far_at) + 0.5) * cell_;
+  const K::Point_3 p(x[0], x[1], x[2]), q(y[0], y[1], y[2]);
   if (cell_of(y) != far) return -1;
   thread_local std::vector<int> seen;  // (one allocation per thread, not per query)
   seen.clear();
-  for (long c = cell; c < far; ++c)
+  for (long c = cell; c != far; c += sign * stride[axis])
     seen.insert(seen.end(), list_.begin() + list_start_[size_t(c)], list_.begin() + list_start_[size_t(c) + 1]);
   std::sort(seen.begin(), seen.end());
   seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
