@@ -350,7 +350,7 @@ class Pipeline {
       }
       // In a 2-cycle the iterations would only alternate between two meshes until the stall: they end now, on
       // the one the stall would have ended on.
-      if (count < 0 && cycle.closed(s_, x)) {
+      if (count < 0 && options_.end_at_cycles && cycle.closed(s_, x)) {
         if ((kStallIterations - since_best) % 2 == 1) {
           x = cycle.previous();
           s_.mesh.update(s_.domain, x, s_.vertices.w);

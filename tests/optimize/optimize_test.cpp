@@ -1,7 +1,12 @@
 // The HOT optimiser (Fig. 3) and its CVT / ODT baselines.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
 
 #include "hot/cgal/domain.hpp"
 #include "hot/core/domain.hpp"
@@ -164,3 +169,35 @@ TEST(HotOptimizer, ResultsAreDeterministic) {
 }
 
 }  // namespace
+
+// A CAD part whose ODT ends in a 2-cycle (bench/cad/filleted_block.geo, surface made by Gmsh as
+// bench/cad/make-parts.sh makes it; 500 vertices: a few vertices on its fillets alternate between two places):
+// ended at the cycle, the ODT gives the mesh it gives when the cycle runs on until the stall, in fewer iterations.
+TEST(OdtBaseline, EndsAtATwoCycleOnTheMeshTheStallEndsOn) {
+  if (std::system("command -v gmsh > /dev/null 2>&1") != 0) GTEST_SKIP() << "gmsh is not installed";
+  const std::string stl = testing::TempDir() + "/hot_filleted_block.stl";
+  const std::string gmsh = "gmsh " + std::string(HOT_SOURCE_DIR) +
+                           "/bench/cad/filleted_block.geo -2 -clcurv 24 -clmax 1.94 -v 0 -format stl "
+                           "-string 'Mesh.StlOneSolidPerSurface=1;' -o " +
+                           stl + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(gmsh.c_str()), 0);
+  const auto domain = hot::make_domain(stl);
+  const std::vector<double> x = hot::lattice_sample_domain(*domain, 500, 1);
+  const std::vector<double> w(x.size() / 3, 0.0);
+  hot::OptimizeOptions o;
+  o.method = hot::Method::odt;
+  const hot::OptimizeResult cycled = hot::optimize_mesh(*domain, x, w, o);
+  o.end_at_cycles = false;
+  const hot::OptimizeResult stalled = hot::optimize_mesh(*domain, x, w, o);
+  std::remove(stl.c_str());
+  EXPECT_NE(cycled.stop_detail.find("alternated between two places"), std::string::npos) << cycled.stop_detail;
+  EXPECT_EQ(stalled.stop_detail, "the largest moves stopped decreasing");
+  EXPECT_LT(cycled.history.size() + 10, stalled.history.size());
+  ASSERT_EQ(cycled.mesh.positions.size(), stalled.mesh.positions.size());
+  const double h = hot::lattice_edge(*domain, 500);
+  double farthest = 0;
+  for (size_t i = 0; i < cycled.mesh.positions.size(); ++i)
+    farthest = std::max(farthest, std::abs(cycled.mesh.positions[i] - stalled.mesh.positions[i]));
+  EXPECT_LT(farthest, 1e-6 * h);
+  EXPECT_EQ(cycled.mesh.simplices, stalled.mesh.simplices);
+}

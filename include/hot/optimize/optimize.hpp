@@ -87,6 +87,9 @@ struct OptimizeOptions {
   double gradient_tolerance = 1e-10;
   double convergence_ratio = 0.02;  // baselines (CGAL's odt_convergence_ratio)
   double freeze_ratio = 0.01;       // baselines (CGAL's odt_freeze_ratio)
+  // Baselines to convergence: a 2-cycle (every vertex back within 1e-9 of its spacing where it was two
+  // iterations before) ends them on the mesh the stall would end on; false: they alternate until the stall.
+  bool end_at_cycles = true;
   // Feature curves' vertices and corners keep protecting weights through the HOT phase (stages::protecting_weights:
   // CGAL Mesh_3's protecting balls), so that the chains of mesh edges along the curves cannot break, at a
   // cost in outcentred simplices (docs/design.md, "Sharp features"). Every vertex stays in its own power cell

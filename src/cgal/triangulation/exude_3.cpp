@@ -56,10 +56,10 @@ struct CellQuality {
 };
 // (sorted vectors: the sets and maps these were cost 40% of the exudation)
 struct LocalQuality {
-  std::vector<std::pair<Key, CellQuality>> cells;      // by key
-  std::vector<std::array<int, 5>> interfaces;          // sorted
-  std::vector<std::pair<int, int>> feature_edges;      // sorted: edges of counted cells between feature vertices
-  std::vector<int> referenced;                         // sorted: vertices of counted cells
+  std::vector<std::pair<Key, CellQuality>> cells;  // by key
+  std::vector<std::array<int, 5>> interfaces;      // sorted
+  std::vector<std::pair<int, int>> feature_edges;  // sorted: edges of counted cells between feature vertices
+  std::vector<int> referenced;                     // sorted: vertices of counted cells
   bool has(const Key& key) const {
     const auto it = std::lower_bound(cells.begin(), cells.end(), key,
                                      [](const std::pair<Key, CellQuality>& c, const Key& k) { return c.first < k; });
@@ -152,8 +152,9 @@ class Exuder {
                 near(key[size_t(b)]))
               q.feature_edges.emplace_back(key[size_t(a)], key[size_t(b)]);
     }
-    std::sort(q.cells.begin(), q.cells.end(),
-              [](const std::pair<Key, CellQuality>& a, const std::pair<Key, CellQuality>& b) { return a.first < b.first; });
+    std::sort(
+        q.cells.begin(), q.cells.end(),
+        [](const std::pair<Key, CellQuality>& a, const std::pair<Key, CellQuality>& b) { return a.first < b.first; });
     sort_unique(facets);
     q.interfaces = std::move(facets);
     sort_unique(q.feature_edges);
