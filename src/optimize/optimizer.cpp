@@ -466,8 +466,20 @@ class Pipeline {
       else
         std::copy_n(p, 3, q);
     };
-    result_.exude = exude_slivers(s_.vertices.x, s_.vertices.w, {movable, free, on_boundary, on_feature, onto, label},
-                                  options_.sliver_degrees, options_.sliver_degrees / 2);
+    // no edge longer than the longest before or the refinement's ratio (in target sizes: a flip or a move made
+    // edges of 2.01 target sizes on the ribbed bracket and the bent pipe at 20,000 vertices)
+    const double bound = std::max(before.longest, options_.refine_ratio) * options_.target_size;
+    const SizingField* sizing = options_.sizing;
+    const auto too_long = [bound, sizing](const double* a, const double* b) {
+      const double m[3] = {0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])};
+      const double length = std::sqrt(squared_distance(a, b, 3));
+      return (sizing ? length / sizing->size(m) : length) > bound;
+    };
+    result_.exude = exude_slivers(
+        s_.vertices.x, s_.vertices.w,
+        {movable, free, on_boundary, on_feature, onto, label,
+         options_.target_size > 0 ? std::function<bool(const double*, const double*)>(too_long) : nullptr},
+        options_.sliver_degrees, options_.sliver_degrees / 2);
     if (result_.exude.pumped == 0 && result_.exude.moved == 0) return;
     s_.mesh.build(s_.domain, s_.vertices.x, s_.vertices.w);
     s_.reevaluate();
@@ -488,7 +500,12 @@ class Pipeline {
   // chain edges, and no edge longer than both the longest before and the refinement's ratio (a safeguard: before
   // refine() took a round's changes one at a time when together they made the energy jump, anchor.off at 2,000
   // vertices, seed 3, went from 3.05 to 8.8 target sizes and 370 to 1,471 outcentred). A worse round is undone,
-  // and the refinement stops.
+  // and the refinement stops. The longest edge is compared give or take kRefineLongestSlack (thin_plate at 20,000
+  // vertices: the round that mended its last 2 missing chain edges took the longest edge from 1.915 to 1.9151
+  // target sizes and was undone). (Going on from a worse round instead, to the best state of the rounds, was
+  // measured on thin_plate at 3,000 vertices: each round lost as many chain edges as it mended, 0 -> 3 -> 2 -> 3,
+  // three times the refinement's time for the same mesh.)
+  static constexpr double kRefineLongestSlack = 1e-3;
   void refinement() {
     for (int round = 0; options_.refine && options_.iterations < 0 && round < options_.refine_rounds && !interrupted_;
          ++round) {
@@ -496,8 +513,9 @@ class Pipeline {
       hot_phase();
       const RefineQuality after = refine_quality();
       const RefineQuality& before = round_start_.quality;
-      if (!interrupted_ && (after.hidden > before.hidden || after.missing > before.missing ||
-                            after.longest > std::max(before.longest, options_.refine_ratio))) {
+      if (!interrupted_ &&
+          (after.hidden > before.hidden || after.missing > before.missing ||
+           after.longest > std::max(before.longest * (1 + kRefineLongestSlack), options_.refine_ratio))) {
         undo_round();
         break;
       }

@@ -103,7 +103,7 @@ TEST(ExudeSlivers, RaisesTheSmallestAngleWithoutMoreOutcentredOrAnotherBoundary)
 
   std::vector<double> exuded = w;
   const std::vector<char> movable(n, 1);
-  const hot::ExudeResult r = hot::exude_slivers(x, exuded, {movable, {}, {}, {}, {}, label_of(x)}, 10);
+  const hot::ExudeResult r = hot::exude_slivers(x, exuded, {movable, {}, {}, {}, {}, label_of(x), {}}, 10);
   const Census after = census(x, exuded, 10);
 
   EXPECT_GT(r.pumped, 0);
@@ -127,17 +127,60 @@ TEST(ExudeSlivers, LeavesFixedVerticesAndAMeshWithoutSliversAlone) {
   const std::vector<double> w(n, 0.0);
   std::vector<double> exuded = w;
   const std::vector<char> frozen(n, 0);
-  const hot::ExudeResult r = hot::exude_slivers(x, exuded, {frozen, {}, {}, {}, {}, label_of(x)}, 10);
+  const hot::ExudeResult r = hot::exude_slivers(x, exuded, {frozen, {}, {}, {}, {}, label_of(x), {}}, 10);
   EXPECT_EQ(r.pumped, 0);
   EXPECT_EQ(exuded, w);
   // a bound below every angle: nothing to do
   const Census c = census(x, w, 0);
   const std::vector<char> all(n, 1);
   const hot::ExudeResult none =
-      hot::exude_slivers(x, exuded, {all, {}, {}, {}, {}, label_of(x)}, c.min_dihedral * 0.999);
+      hot::exude_slivers(x, exuded, {all, {}, {}, {}, {}, label_of(x), {}}, c.min_dihedral * 0.999);
   EXPECT_EQ(none.slivers_before, 0);
   EXPECT_EQ(none.pumped, 0);
   EXPECT_EQ(exuded, w);
 }
 
 }  // namespace
+
+// The domain's cells (regular triangulation of x, w) with an edge longer than `length`.
+int cells_with_an_edge_over(const std::vector<double>& x, const std::vector<double>& w, double length) {
+  const hot::RegularTriangulation rt = hot::regular_triangulation(3, x, w, /*spatial_sort=*/false);
+  int count = 0;
+  for (int t = 0; t < rt.mesh.num_simplices(); ++t) {
+    const int* v = rt.mesh.simplex(t);
+    double centroid[3] = {0, 0, 0}, longest2 = 0;
+    for (int a = 0; a < 4; ++a)
+      for (int k = 0; k < 3; ++k) centroid[k] += rt.mesh.point(v[a])[k] / 4;
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b)
+        longest2 = std::max(longest2, hot::squared_distance(rt.mesh.point(v[a]), rt.mesh.point(v[b]), 3));
+    count += box_label(centroid) && longest2 > length * length;
+  }
+  return count;
+}
+
+// With too_long, no change makes more of the domain's cells with a too long edge; without it, the same
+// exudation does (so the bound is what holds them back).
+TEST(ExudeSlivers, MakesNoMoreCellsWithAnEdgeTooLong) {
+  const int n = 400;
+  std::vector<double> x = random_points(n, 7);
+  const std::vector<double> w(n, 0.0);
+  const std::vector<char> movable(n, 1);
+  std::vector<double> free_weights = w;
+  hot::exude_slivers(x, free_weights, {movable, {}, {}, {}, {}, label_of(x), {}}, 10);
+  // an edge length over which the unbounded exudation makes more cells than there were
+  double length = 0;
+  int before = 0;
+  for (double l = 0.1; l < 0.6 && length == 0; l += 0.02)
+    if (cells_with_an_edge_over(x, free_weights, l) > (before = cells_with_an_edge_over(x, w, l))) length = l;
+  ASSERT_GT(length, 0);
+  std::vector<double> bounded_weights = w;
+  const auto too_long = [length](const double* a, const double* b) {
+    return hot::squared_distance(a, b, 3) > length * length;
+  };
+  const hot::ExudeResult r =
+      hot::exude_slivers(x, bounded_weights, {movable, {}, {}, {}, {}, label_of(x), too_long}, 10);
+  EXPECT_GT(r.pumped, 0);
+  EXPECT_GT(cells_with_an_edge_over(x, free_weights, length), before);
+  EXPECT_LE(cells_with_an_edge_over(x, bounded_weights, length), before);
+}

@@ -75,6 +75,9 @@ struct ExudeConstraints {
   std::span<const char> on_feature;   // feature curves' vertices: no edge between two of them is lost
   std::function<void(int vertex, const double* p, double* out)> onto;  // a free vertex's position p onto its patch
   std::function<int(const int* vertices)> label;                       // see above
+  // Optional: whether the edge between two points is too long; no change makes more tetrahedra with such an edge
+  // (the meshing job: over its longest edge before, or the refinement's ratio, in target sizes).
+  std::function<bool(const double* a, const double* b)> too_long;
 };
 ExudeResult exude_slivers(std::vector<double>& positions, std::vector<double>& weights, const ExudeConstraints& c,
                           double sliver_degrees, double hard_degrees = 0);

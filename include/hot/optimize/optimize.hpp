@@ -102,7 +102,7 @@ struct OptimizeOptions {
   // and the HOT phase runs again; at most refine_rounds rounds; only when the HOT phase runs to convergence
   // (iterations < 0). The vertex count grows by the vertices inserted (result.refined_vertices). A round
   // after which the mesh is worse (more hidden vertices or missing chain edges, an edge longer than both the
-  // longest before and refine_ratio) is undone and ends the refinement (result.refine_rejected).
+  // longest before, give or take 0.1%, and refine_ratio) is undone and ends the refinement (result.refine_rejected).
   // Off by default (the vertices given are the vertices wanted); hot optimize turns it on when it samples the
   // domain itself. Measured in docs/design.md "Sharp features".
   bool refine = false;

@@ -53,6 +53,7 @@ struct KeyHash {
 struct CellQuality {
   double min_dihedral = 0;
   bool outcentred = false;
+  bool long_edge = false;  // an edge too long (ExudeConstraints::too_long)
 };
 // (sorted vectors: the sets and maps these were cost 40% of the exudation)
 struct LocalQuality {
@@ -77,8 +78,15 @@ void sort_unique(std::vector<T>& v) {
 class Exuder {
  public:
   Exuder(std::vector<double>& x, std::vector<double>& w, std::span<const char> on_boundary,
-         std::span<const char> on_feature, const std::function<int(const int*)>& label)
-      : x_(x), w_(w), on_boundary_(on_boundary), on_feature_(on_feature), label_(label), handle_(w.size()) {
+         std::span<const char> on_feature, const std::function<int(const int*)>& label,
+         const std::function<bool(const double*, const double*)>& too_long)
+      : x_(x),
+        w_(w),
+        on_boundary_(on_boundary),
+        on_feature_(on_feature),
+        label_(label),
+        too_long_(too_long),
+        handle_(w.size()) {
     rebuild();
   }
 
@@ -314,7 +322,10 @@ class Exuder {
     if (!(cached.known && std::equal(pts, pts + 12, cached.pts) && std::equal(weights, weights + 4, cached.weights))) {
       std::copy_n(pts, 12, cached.pts);
       std::copy_n(weights, 4, cached.weights);
-      cached.quality = CellQuality{smallest_angle(pts), outcentred(pts, weights)};
+      bool long_edge = false;
+      for (int a = 0; a < 4 && too_long_ && !long_edge; ++a)
+        for (int b = a + 1; b < 4 && !long_edge; ++b) long_edge = too_long_(pts + 3 * a, pts + 3 * b);
+      cached.quality = CellQuality{smallest_angle(pts), outcentred(pts, weights), long_edge};
       cached.known = true;
     }
     return cached.quality;
@@ -343,6 +354,7 @@ class Exuder {
   std::vector<double>& w_;
   std::span<const char> on_boundary_, on_feature_;
   const std::function<int(const int*)>& label_;
+  const std::function<bool(const double*, const double*)>& too_long_;
   RT rt_;
   std::vector<Vertex> handle_;
   std::unordered_map<Key, int, KeyHash> labels_;
@@ -356,15 +368,20 @@ class Exuder {
 
 // The smallest dihedral angle and the outcentred count of the counted cells of `in` that changed with the weight
 // of vertex v: those `other` does not have, and v's (their weighted circumcentres moved).
-std::pair<double, int> only_in(const LocalQuality& in, const LocalQuality& other, int v) {
+// (and how many of them have an edge too long)
+struct ChangedCells {
   double smallest = std::numeric_limits<double>::infinity();
-  int outcentred = 0;
+  int outcentred = 0, long_edges = 0;
+};
+ChangedCells only_in(const LocalQuality& in, const LocalQuality& other, int v) {
+  ChangedCells out;
   for (const auto& [key, q] : in.cells)
     if (std::find(key.begin(), key.end(), v) != key.end() || !other.has(key)) {
-      smallest = std::min(smallest, q.min_dihedral);
-      outcentred += q.outcentred;
+      out.smallest = std::min(out.smallest, q.min_dihedral);
+      out.outcentred += q.outcentred;
+      out.long_edges += q.long_edge;
     }
-  return {smallest, outcentred};
+  return out;
 }
 
 // The change from `before` to `after` of vertex v's weight (the cells they do not share and v's): its
@@ -398,8 +415,9 @@ double gain(const LocalQuality& after, const LocalQuality& before, int v, double
       !std::includes(after.referenced.begin(), after.referenced.end(), before.referenced.begin(),
                      before.referenced.end()))
     return -1;
-  const auto [added, added_outcentred] = only_in(after, before, v);
-  const auto [removed, removed_outcentred] = only_in(before, after, v);
+  const auto [added, added_outcentred, added_long] = only_in(after, before, v);
+  const auto [removed, removed_outcentred, removed_long] = only_in(before, after, v);
+  if (added_long > removed_long) return -1;  // (no more cells with an edge too long)
   if (!std::isfinite(removed) || !(added > removed + 1e-9)) return -1;
   const int cost = added_outcentred - removed_outcentred;
   if (cost > 0 && !(removed < hard_degrees && added >= 1.5 * removed && cost <= kHardCost)) return -1;
@@ -521,7 +539,7 @@ ExudeResult exude_slivers(std::vector<double>& positions, std::vector<double>& w
         "exude_slivers: expected 3 coordinates, a movable flag (free, on-boundary, on-feature flags: none or "
         "one) per weight and a label");
   const std::span<const char> movable = c.movable, free = c.free;
-  Exuder ex(positions, weights, c.on_boundary, c.on_feature, c.label);
+  Exuder ex(positions, weights, c.on_boundary, c.on_feature, c.label, c.too_long);
   if (!ex.ready()) return out;
   std::vector<std::pair<double, Key>> left = ex.slivers(sliver_degrees);
   out.slivers_before = int(left.size());
