@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A user's own CAD part (issue 23): hot against CGAL Mesh_3 on CAD-like parts made with Gmsh's OpenCASCADE
 # kernel (bench/cad/*.geo: an L-bracket, a flange, a thin plate, a chamfered box, a bent pipe, the CSG part, a
-# filleted block, a two-volume fragment, a gear, a ribbed bracket), exported as users export them
+# filleted block, a two-volume fragment, a gear, a ribbed bracket, a pillow block), exported as users export them
 # (bench/cad/make-parts.sh: PART.stl ASCII with one solid per CAD face, PART-binary.stl, PART-binary-solids.stl,
 # PART.msh, and PART.off / PART.complex for CGAL), plus CGAL's fandisk.off and anchor.off when DATA has them.
 # Per part:
