@@ -590,21 +590,50 @@ class Pipeline {
     result_.refined_vertices += s_.count() - n0;
     return true;
   }
-  // The round's actions from its start, each kept only while the energy stays under the jump bound; false when
-  // none was.
+  // An insertion's point moved to t of the way along its edge, onto what the midpoint was on: the curve of both
+  // ends, else the boundary when the midpoint was put on it (anchor.off at 2,918 vertices: the midpoint of its
+  // longest edge, 2.36 target sizes, made the energy jump x6,750 at any weight; a third of the way did not).
+  pipeline::RefineAction along_edge(const pipeline::RefineAction& act, double t) {
+    const int d = s_.dim();
+    const double *pa = s_.vertices.x.data() + size_t(act.a) * size_t(d),
+                 *pb = s_.vertices.x.data() + size_t(act.b) * size_t(d);
+    pipeline::RefineAction out = act;
+    double straight[3], q[3];
+    bool projected = false;
+    for (int c = 0; c < d; ++c) {
+      straight[c] = 0.5 * (pa[c] + pb[c]);
+      projected = projected || straight[c] != act.p[size_t(c)];
+      out.p[size_t(c)] = pa[c] + t * (pb[c] - pa[c]);
+    }
+    const stages::Stratum ka = s_.strata.kind(act.a), kb = s_.strata.kind(act.b);
+    if (ka == stages::Stratum::curve && kb == stages::Stratum::curve &&
+        s_.strata.index(act.a) == s_.strata.index(act.b))
+      s_.strata.curves().project(s_.strata.index(act.a), out.p.data(), q);
+    else if (projected)
+      s_.domain.project_to_boundary(out.p.data(), q);
+    else
+      return out;
+    std::copy_n(q, d, out.p.data());
+    return out;
+  }
+  // The round's actions from its start, each kept only while the energy stays under the jump bound (an insertion
+  // tried a third of the way along its edge too); false when none was.
   bool refine_one_at_a_time(const std::vector<pipeline::RefineAction>& actions, int n0, double e0) {
     s_.vertices.restore(pipeline::VertexState::Snapshot(round_start_.vertices));
     bool changed = false;
-    for (const pipeline::RefineAction& act : actions) {
-      pipeline::VertexState::Snapshot before = s_.vertices.snapshot();
-      if (!pipeline::apply(act, s_.vertices)) continue;
-      rebuild_after(n0);
-      if (s_.current.energy <= kRefineEnergyJump * e0) {
-        changed = true;
-        continue;
+    for (const pipeline::RefineAction& given : actions)
+      for (const double t : {0.5, 1.0 / 3, 2.0 / 3}) {  // an insertion that jumps: a third of the way instead
+        if (t != 0.5 && given.kind != pipeline::RefineAction::insert) break;
+        const pipeline::RefineAction act = t == 0.5 ? given : along_edge(given, t);
+        pipeline::VertexState::Snapshot before = s_.vertices.snapshot();
+        if (!pipeline::apply(act, s_.vertices)) break;
+        rebuild_after(n0);
+        if (s_.current.energy <= kRefineEnergyJump * e0) {
+          changed = true;
+          break;
+        }
+        s_.vertices.restore(std::move(before));
       }
-      s_.vertices.restore(std::move(before));
-    }
     rebuild_after(n0);
     return changed;
   }

@@ -397,6 +397,19 @@ TEST(Refinement, ARoundThatWouldRunAwayIsTakenOneChangeAtATime) {
   EXPECT_LE(f.longest_edge, 2.1 * lattice_edge(*d, 2000));
 }
 
+TEST(Refinement, AnInsertionThatJumpsIsTriedAThirdOfTheWayAlongItsEdge) {
+  // anchor.off at 2,918 vertices (hot optimize's defaults, seed 1): the midpoint of its longest edge (2.36 target
+  // sizes) made the energy jump x6,750 at any weight, both rounds refused it, and the edge stayed
+  const std::string path = std::string(HOT_SOURCE_DIR) + "/data/external/data/meshes/anchor.off";
+  if (!std::ifstream(path)) GTEST_SKIP() << path << " not available (make data)";
+  const auto d = make_domain(path);
+  const OptimizeResult r = refined_run(*d, lattice_sample_domain(*d, 2918, 1));
+  const FeatureFidelity f = measure_features(*d, r.mesh);
+  EXPECT_EQ(r.history.back().hidden, 0);
+  EXPECT_EQ(f.missing_edges, 0);
+  EXPECT_LE(f.longest_edge, 2 * lattice_edge(*d, 2918));
+}
+
 TEST(Refinement, RefinedRunKeepsChainsAndSizeAndHidesNoVertex) {
   // 300 vertices in the box: coarse enough that the converged HOT mesh has edges over 1.9 target sizes
   const auto box = make_domain("box");
