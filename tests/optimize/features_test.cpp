@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <random>
 
@@ -383,31 +384,30 @@ TEST(Refinement, ShortChainEdgesOfASharpZigzagAreSplit) {
   EXPECT_EQ(r.history.back().hidden, 0);
 }
 
-TEST(Refinement, ARoundThatWouldRunAwayIsTakenOneChangeAtATime) {
-  // anchor.off at 2,000 vertices, seed 3 (hot optimize's defaults): the first round's 11 changes together made
-  // the energy jump 2.6e-4 -> 1.76 and the HOT phase ended at 8.8 target sizes, 1,471 outcentred, 3 hidden
+// anchor.off (make data) refined from `vertices` lattice points (seed): no hidden vertex, no missing chain edge,
+// the longest edge at most `longest` target sizes, and some vertices inserted.
+void expect_refined_anchor(int vertices, std::uint64_t seed, double longest) {
   const std::string path = std::string(HOT_SOURCE_DIR) + "/data/external/data/meshes/anchor.off";
   if (!std::ifstream(path)) GTEST_SKIP() << path << " not available (make data)";
   const auto d = make_domain(path);
-  const OptimizeResult r = refined_run(*d, lattice_sample_domain(*d, 2000, 3));
+  const OptimizeResult r = refined_run(*d, lattice_sample_domain(*d, vertices, seed));
   const FeatureFidelity f = measure_features(*d, r.mesh);
   EXPECT_GT(r.refined_vertices, 0);
   EXPECT_EQ(r.history.back().hidden, 0);
   EXPECT_EQ(f.missing_edges, 0);
-  EXPECT_LE(f.longest_edge, 2.1 * lattice_edge(*d, 2000));
+  EXPECT_LE(f.longest_edge, longest * lattice_edge(*d, vertices));
+}
+
+TEST(Refinement, ARoundThatWouldRunAwayIsTakenOneChangeAtATime) {
+  // anchor.off at 2,000 vertices, seed 3 (hot optimize's defaults): the first round's 11 changes together made
+  // the energy jump 2.6e-4 -> 1.76 and the HOT phase ended at 8.8 target sizes, 1,471 outcentred, 3 hidden
+  expect_refined_anchor(2000, 3, 2.1);
 }
 
 TEST(Refinement, AnInsertionThatJumpsIsTriedAThirdOfTheWayAlongItsEdge) {
   // anchor.off at 2,918 vertices (hot optimize's defaults, seed 1): the midpoint of its longest edge (2.36 target
   // sizes) made the energy jump x6,750 at any weight, both rounds refused it, and the edge stayed
-  const std::string path = std::string(HOT_SOURCE_DIR) + "/data/external/data/meshes/anchor.off";
-  if (!std::ifstream(path)) GTEST_SKIP() << path << " not available (make data)";
-  const auto d = make_domain(path);
-  const OptimizeResult r = refined_run(*d, lattice_sample_domain(*d, 2918, 1));
-  const FeatureFidelity f = measure_features(*d, r.mesh);
-  EXPECT_EQ(r.history.back().hidden, 0);
-  EXPECT_EQ(f.missing_edges, 0);
-  EXPECT_LE(f.longest_edge, 2 * lattice_edge(*d, 2918));
+  expect_refined_anchor(2918, 1, 2.0);
 }
 
 TEST(Refinement, RefinedRunKeepsChainsAndSizeAndHidesNoVertex) {
