@@ -257,22 +257,25 @@ void transfer_verdicts(int d, const RestrictedTriangulation& from, RestrictedTri
     std::sort(k.begin(), k.end());
     return k;
   };
-  // the answered simplices of `from` by their smallest vertex (CSR)
-  std::vector<int> start(size_t(n) + 1, 0), order;
+  // the answered simplices of `from` (their sorted vertices, each sorted once) by their smallest vertex (CSR)
+  std::vector<std::array<int, 4>> keys;
+  std::vector<signed char> answers;
   for (size_t t = 0; t < m_from; ++t)
-    if (from.verdicts[t] >= 0) ++start[size_t(sorted(from.full_simplices.data() + t * size_t(s))[0]) + 1];
+    if (from.verdicts[t] >= 0) {
+      keys.push_back(sorted(from.full_simplices.data() + t * size_t(s)));
+      answers.push_back(from.verdicts[t]);
+    }
+  std::vector<int> start(size_t(n) + 1, 0), order(keys.size());
+  for (const std::array<int, 4>& k : keys) ++start[size_t(k[0]) + 1];
   for (int i = 0; i < n; ++i) start[size_t(i) + 1] += start[size_t(i)];
-  order.resize(size_t(start[size_t(n)]));
   std::vector<int> fill(start.begin(), start.end() - 1);
-  for (size_t t = 0; t < m_from; ++t)
-    if (from.verdicts[t] >= 0)
-      order[size_t(fill[size_t(sorted(from.full_simplices.data() + t * size_t(s))[0])]++)] = int(t);
+  for (size_t j = 0; j < keys.size(); ++j) order[size_t(fill[size_t(keys[j][0])]++)] = int(j);
   for (size_t t = 0; t < m_to; ++t) {
     const std::array<int, 4> key = sorted(to.full_simplices.data() + t * size_t(s));
     if (key[0] < 0 || key[0] >= n) continue;
     for (int j = start[size_t(key[0])]; j < start[size_t(key[0]) + 1]; ++j)
-      if (sorted(from.full_simplices.data() + size_t(order[size_t(j)]) * size_t(s)) == key) {
-        to.verdicts[t] = from.verdicts[size_t(order[size_t(j)])];
+      if (keys[size_t(order[size_t(j)])] == key) {
+        to.verdicts[t] = answers[size_t(order[size_t(j)])];
         break;
       }
   }
