@@ -500,6 +500,14 @@ class SurfaceDomain final : public Domain {
                         : interface_patches_[size_t(patch) - boundary].tree->closest_point(query(x));
     out[0] = q.x(), out[1] = q.y(), out[2] = q.z();
   }
+  void project_to_patch_from(int patch, const double* x, const double* near, double* out) const override {
+    const size_t boundary = patch_trees_.size();
+    const Point hint(near[0], near[1], near[2]);
+    const Point q = size_t(patch) < boundary
+                        ? patch_trees_[size_t(patch)]->closest_point(query(x), hint)
+                        : interface_patches_[size_t(patch) - boundary].tree->closest_point(query(x), hint);
+    out[0] = q.x(), out[1] = q.y(), out[2] = q.z();
+  }
   double interface_area() const override { return interface_area_; }
   int nearest_interface(const double* x, double within2, double* q) const override {
     if (!interface_tree_) return -1;

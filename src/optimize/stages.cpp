@@ -109,7 +109,19 @@ void Strata::project(const Domain& domain, int i, const double* p, double* q, bo
   } else {
     switch (k) {
       case Stratum::curve: curves_.project(index_[size_t(i)], p, q); break;
-      case Stratum::patch: domain.project_to_patch(index_[size_t(i)], p, q); break;
+      case Stratum::patch: {
+        const Projection* near = nullptr;  // the latest projection onto the same patch
+        if (memo)
+          for (int slot : {memo_next_[size_t(i)] ^ 1, int(memo_next_[size_t(i)])}) {
+            const Projection& m = (*memo)[size_t(slot)];
+            if (!near && m.kind == k && m.index == index_[size_t(i)]) near = &m;
+          }
+        if (near)
+          domain.project_to_patch_from(index_[size_t(i)], p, near->q, q);
+        else
+          domain.project_to_patch(index_[size_t(i)], p, q);
+        break;
+      }
       default: patch = domain.project_to_boundary_patch(p, q); break;
     }
     if (memo) {

@@ -874,3 +874,40 @@ TEST(SurfaceDomain, Elephant) {
 }
 
 }  // namespace
+
+namespace {
+
+// project_to_patch_from: the point project_to_patch gives, whatever the hint (a nearby earlier projection, as the
+// optimiser passes, or a far point of the patch), on a part with many curved patches.
+TEST(SurfaceDomain, ProjectionFromAHintIsTheProjection) {
+  const std::string path = HOT_SOURCE_DIR "/data/external/data/meshes/anchor.off";
+  if (!fs::exists(path)) GTEST_SKIP() << path << " not available";
+  const auto d = hot::make_domain(path);
+  ASSERT_GT(d->patch_count(), 4);
+  double lo[3], hi[3];
+  d->bounding_box(lo, hi);
+  const double diag = std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const auto pts = hot::sample_domain(*d, 400, 5);
+  int compared = 0;
+  for (size_t i = 0; i < pts.size(); i += 3) {
+    const int patch = int(i / 3) % d->patch_count();
+    double x[3], moved[3], near[3], far[3], want[3], got[3];
+    for (int c = 0; c < 3; ++c) x[c] = pts[i + size_t(c)], moved[c] = x[c] + 0.01 * diag * u(rng);
+    d->project_to_patch(patch, moved, near);  // an earlier projection of a vertex that moved
+    d->project_to_patch(patch, lo, far);      // a point of the patch far away
+    d->project_to_patch(patch, x, want);
+    for (const double* hint : std::array<const double*, 3>{near, far, want}) {
+      d->project_to_patch_from(patch, x, hint, got);
+      const double dw = std::hypot(x[0] - want[0], x[1] - want[1], x[2] - want[2]);
+      const double dg = std::hypot(x[0] - got[0], x[1] - got[1], x[2] - got[2]);
+      EXPECT_NEAR(dg, dw, 1e-12 * diag) << "patch " << patch;
+      EXPECT_NEAR(std::hypot(got[0] - want[0], got[1] - want[1], got[2] - want[2]), 0, 1e-9 * diag);
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 1200);
+}
+
+}  // namespace

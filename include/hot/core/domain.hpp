@@ -131,6 +131,12 @@ class Domain {
     (void)patch;
     project_to_boundary(x, out);
   }
+  // The same point, given `near`, a point of the patch close to the answer (an earlier projection of a vertex that
+  // moved a little): surface domains start their search from it.
+  virtual void project_to_patch_from(int patch, const double* x, const double* near, double* out) const {
+    (void)near;
+    project_to_patch(patch, x, out);
+  }
 };
 
 // Feature curves (polylines in R^dim) with closest-point queries: the curve stratum of the optimiser.
