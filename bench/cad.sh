@@ -11,6 +11,8 @@
 #          convergence, features kept), run twice in the same folder (the second run must succeed too: 'rerun'
 #          says ok, 'ok*' if its mesh differs from the first's, or FAIL), and a short run (--iterations 1
 #          --init-iterations 1 --no-refine) on each other form of the part to see whether hot accepts it
+# where hot's mesh has more than 3% more or fewer vertices than CGAL's (the automatic sizing's vertices), CGAL
+# again at hot's count (OUT_DIR/cgal-at-hot), against which the outcentred ratio is then taken (marked ^);
 # and prints a markdown table: vertices, CPU seconds (user + system, /usr/bin/time: the whole process, reading
 # and writing included; hot is multithreaded, Mesh_3 is not) and outcentred tetrahedra of both with hot/CGAL
 # ratios, tetrahedra, hot's hidden vertices, missing feature chain edges, longest edge / target size, the
@@ -123,6 +125,22 @@ for p in "${geo_parts[@]}" "${demo_parts[@]}"; do
   done
 done
 
+rm -f "$out/cgal-at-hot.txt"
+# Where hot's mesh has more than 3% more or fewer vertices than CGAL's (the automatic sizing adds the vertices
+# a wall thinner than h needs: the bent pipe, the pillow block), CGAL again at hot's vertex count (cached), so
+# that the outcentred tetrahedra are compared at the same vertex count, as the issue asks.
+for p in "${geo_parts[@]}" "${demo_parts[@]}"; do
+  rep=$out/hot/$p-s${seeds%% *}-run1.json cgal=$out/cgal/$p-cgal.json
+  [ -f "$rep" ] && [ -f "$cgal" ] || continue
+  hv=$("$py" -c "import json,sys; r=json.load(open(sys.argv[1])); c=json.load(open(sys.argv[2]))
+h, v = r['final']['vertices'], c['vertices']; print(h if abs(h - v) > 0.03 * v else '')" "$rep" "$cgal")
+  [ -n "$hv" ] || continue
+  src=$out/parts/$p.off; [ -f "$out/parts/$p.complex" ] && src=$out/parts/$p.complex; [ -f "$src" ] || src=$data/$p.off
+  MESH3="$mesh3" OUT_DIR="$out/cgal-at-hot" bash "$here/cad/cgal_baseline.sh" "$build" "$hv" "$src" >>"$out/cgal-at-hot.txt" ||
+    echo "cad.sh: the CGAL baseline at hot's vertex count failed on $p" >&2
+  [ -f "$out/cgal-at-hot/$p-cgal.json" ] && stats_of "$out/cgal-at-hot/$p-cgal" "$out/cgal-at-hot/$p-cgal.stats"
+done
+
 "$py" - "$out" "$n" "${rows[@]}" <<'PY'
 import json, os, sys
 out, n, rows = sys.argv[1], int(sys.argv[2]), sys.argv[3:]
@@ -175,7 +193,7 @@ def cell(s):
 
 forms = ['binary.stl', 'binary-solids.stl', 'msh', 'off']
 head = ['part', 'vertices hot / CGAL', 'CPU s CGAL', 'CPU s hot', 'ratio', 'outc. CGAL', 'outc. hot', 'ratio',
-        'tets hot / CGAL', 'hidden', 'missing chain edges', 'longest / h', 'min dihedral CGAL / hot',
+        'CGAL at hot\'s vertex count: vertices, outc.', 'tets hot / CGAL', 'hidden', 'missing chain edges', 'longest / h', 'min dihedral CGAL / hot',
         'patches hot / CGAL', 'subdomains hot / CGAL', 'accepts stl bin bin* msh off', 'rerun', 'hot error']
 print('| ' + ' | '.join(head) + ' |')
 print('|' + '---|' * len(head))
@@ -203,8 +221,15 @@ for row in rows:
     c_out, h_out = key(cs, 'outcentered', 'outcentred'), key(hs, 'outcentered', 'outcentred')
     if h_out is None:
         h_out = key(fin, 'outcentered')
+    # CGAL at hot's vertex count, where hot's differs by more than 3% (the outcentred ratio is taken against it)
+    cm = load('%s/cgal-at-hot/%s-cgal.json' % (out, part))
+    cms = load('%s/cgal-at-hot/%s-cgal.stats.json' % (out, part))
+    h_v = key(hs, 'vertices') or key(fin, 'vertices')
+    if not (cm and cms and h_v is not None and cm.get('n_target') == h_v):
+        cm = cms = None
+    c_out_ref = key(cms, 'outcentered', 'outcentred') if cms else c_out
     r_cpu = h_cpu / c_cpu if h_cpu is not None and c_cpu else None
-    r_out = h_out / max(1, c_out) if h_out is not None and c_out is not None else None
+    r_out = h_out / max(1, c_out_ref) if h_out is not None and c_out_ref is not None else None
     if r_cpu is not None: cpu_ratios.append(r_cpu)
     if r_out is not None: outc_ratios.append(r_out)
     # the forms hot accepts: the main run's .stl, then the short runs on the others
@@ -227,12 +252,12 @@ for row in rows:
     else:
         cmpres = text('%s/hot/%s.rerun.cmp' % (out, tag))
         rerun = {'same': 'ok', 'differs': 'ok*'}.get(cmpres, 'ok' if not err else '-')
-    h_v = key(hs, 'vertices') or key(fin, 'vertices')
     h_t = key(hs, 'simplices') or key(fin, 'simplices')
     print('| ' + ' | '.join([
         part if len([r for r in rows if r.startswith(part + ':')]) == 1 else '%s s%s' % (part, seed),
         pair(h_v, key(c, 'vertices')) + ('' if not c or c.get('within_3pct', True) else '*'), f(c_cpu, '%.1f'), f(h_cpu, '%.1f'), f(r_cpu, '%.2f'),
-        f(c_out, '%d') + mark(cs), f(h_out, '%d') + mark(hs), f(r_out, '%.2f'),
+        f(c_out, '%d') + mark(cs), f(h_out, '%d') + mark(hs), f(r_out, '%.2f') + ('^' if cms else ''),
+        '%s, %s' % (f(key(cm, 'vertices'), '%d'), f(key(cms, 'outcentered'), '%d') + mark(cms)) if cms else '-',
         pair(h_t, key(c, 'tetrahedra')), f(key(hs, 'hidden_vertices') if hs else key(fin, 'hidden_vertices'), '%d'),
         f(key(feat, 'missing_chain_edges'), '%d') + ('/%d' % feat['chain_edges'] if feat.get('chain_edges') is not None else ''),
         f(key(feat, 'longest_edge_over_target'), '%.2f'),
@@ -246,7 +271,9 @@ def stats(x):
     return 'mean %.2f, max %.2f over %d' % (sum(x) / len(x), max(x), len(x)) if x else '-'
 print()
 print('CPU ratio hot / CGAL: %s; outcentred ratio hot / CGAL: %s (at N = %d; CGAL within 3%%, except *: as few '
-      'vertices as CGAL\'s protecting balls allow)' % (stats(cpu_ratios), stats(outc_ratios), n))
+      'vertices as CGAL\'s protecting balls allow; ^: against CGAL at hot\'s vertex count, where the automatic '
+      'sizing made hot\'s more than 3%% off N; the CPU ratio is always against CGAL at N)'
+      % (stats(cpu_ratios), stats(outc_ratios), n))
 if errors:
     print('\nhot errors, verbatim:')
     for e in errors:
