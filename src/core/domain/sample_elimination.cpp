@@ -3,6 +3,8 @@
 #include <cmath>
 #include <queue>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "sampling.hpp"
 
@@ -26,19 +28,30 @@ std::vector<int> eliminate_samples(const std::vector<double>& candidates, const 
   auto key = [&](long long x, long long y, long long z) {
     return ((x & 0x1FFFFF) << 42) | ((y & 0x1FFFFF) << 21) | (z & 0x1FFFFF);
   };
-  std::unordered_map<long long, std::vector<int>> grid;
-  grid.reserve(size_t(m + nf));
+  // the points by grid cell of side R (each cell's in increasing index: the sums below add in that order),
+  // a cell's range found by its key
+  std::vector<std::pair<long long, int>> keyed(size_t(m + nf));
   for (int k = 0; k < m + nf; ++k) {
     const double* p = point(k);
-    grid[key(cell(p, 0), cell(p, 1), dim == 3 ? cell(p, 2) : 0)].push_back(k);
+    keyed[size_t(k)] = {key(cell(p, 0), cell(p, 1), dim == 3 ? cell(p, 2) : 0), k};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::unordered_map<long long, std::pair<int, int>> cells;
+  cells.reserve(keyed.size());
+  for (int a = 0, b = 0; a < int(keyed.size()); a = b) {
+    for (b = a + 1; b < int(keyed.size()) && keyed[size_t(b)].first == keyed[size_t(a)].first;) ++b;
+    cells.emplace(keyed[size_t(a)].first, std::make_pair(a, b));
   }
   auto crowding = [&](double dist) {
     const double t = 1 - std::max(dist, 2 * r_min) / R;
     const double t2 = t * t, t4 = t2 * t2;
     return t4 * t4;
   };
-  // neighbours of every candidate within R (candidates only: the fixed points' share is constant)
-  std::vector<std::vector<std::pair<int, double>>> near(static_cast<size_t>(m));
+  // neighbours of every candidate within R (candidates only: the fixed points' share is constant), candidate i's
+  // from near_start[i] in one array
+  std::vector<std::pair<int, double>> near;
+  std::vector<size_t> near_start(size_t(m) + 1, 0);
+  near.reserve(size_t(m) * 32);
   std::vector<double> weight(size_t(m), 0.0);
   for (int i = 0; i < m; ++i) {
     const double* p = point(i);
@@ -46,9 +59,10 @@ std::vector<int> eliminate_samples(const std::vector<double>& candidates, const 
     for (long long x = cx - 1; x <= cx + 1; ++x)
       for (long long y = cy - 1; y <= cy + 1; ++y)
         for (long long z = cz - (dim == 3); z <= cz + (dim == 3); ++z) {
-          const auto found = grid.find(key(x, y, z));
-          if (found == grid.end()) continue;
-          for (int j : found->second) {
+          const auto found = cells.find(key(x, y, z));
+          if (found == cells.end()) continue;
+          for (int e = found->second.first; e < found->second.second; ++e) {
+            const int j = keyed[size_t(e)].second;
             if (j == i) continue;
             const double* q = point(j);
             double d2 = 0;
@@ -56,9 +70,10 @@ std::vector<int> eliminate_samples(const std::vector<double>& candidates, const 
             if (d2 >= R * R) continue;
             const double dist = std::sqrt(d2);
             weight[size_t(i)] += crowding(dist);
-            if (j < m) near[size_t(i)].push_back({j, dist});
+            if (j < m) near.emplace_back(j, dist);
           }
         }
+    near_start[size_t(i) + 1] = near.size();
   }
   // a max-heap with lazy deletion: an entry is current when its weight is the candidate's weight now
   using Entry = std::pair<double, int>;
@@ -75,7 +90,8 @@ std::vector<int> eliminate_samples(const std::vector<double>& candidates, const 
     if (removed[size_t(i)] || w != weight[size_t(i)]) continue;
     removed[size_t(i)] = 1;
     --left;
-    for (const auto& [j, dist] : near[size_t(i)]) {
+    for (size_t e = near_start[size_t(i)]; e < near_start[size_t(i) + 1]; ++e) {
+      const auto [j, dist] = near[e];
       if (removed[size_t(j)]) continue;
       weight[size_t(j)] -= crowding(dist);
       heap.push(Entry{weight[size_t(j)], j});
