@@ -301,3 +301,30 @@ TEST(MeshingJob, TheOutputCheckFindsWhatIsWrong) {
     }
   }
 }
+
+// A domain narrower somewhere than the mesh can resolve (a hole 1e-14 from the outer boundary, issue 28; a
+// spike 1e-3 from an edge meshed with 30 vertices) fails the output check naming the gap and what would resolve
+// it, not as "a bug".
+TEST(MeshingJob, AGapTooNarrowToMeshIsNamed) {
+  const std::vector<std::vector<double>> hole = {{0, 0, 1, 0, 1, 1, 0, 1},
+                                                 {0.25, 1e-14, 0.75, 1e-14, 0.75, 0.5, 0.25, 0.5}};
+  const std::vector<std::vector<double>> spike = {{0, 0, 1, 0, 1, 1, 0.5, 1e-3, 0, 1}};
+  for (const auto& [loops, vertices] : {std::pair{hole, 1000}, std::pair{spike, 30}}) {
+    hot::JobOptions o;
+    o.domain = hot::make_polygon_domain(loops, "narrow");
+    o.vertices = vertices;
+    try {
+      (void)hot::mesh_domain(o);
+      ADD_FAILURE() << "meshed";
+    } catch (const hot::GeometryError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("The domain narrows to"), std::string::npos) << what;
+      EXPECT_EQ(what.find("a bug"), std::string::npos) << what;
+    }
+  }
+  // wide enough: meshed
+  hot::JobOptions o;
+  o.domain = hot::make_polygon_domain({{0, 0, 1, 0, 1, 1, 0.5, 0.1, 0, 1}}, "notch");
+  o.vertices = 300;
+  EXPECT_NO_THROW((void)hot::mesh_domain(o));
+}

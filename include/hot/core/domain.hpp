@@ -120,6 +120,13 @@ class Domain {
     (void)h;
     return {};
   }
+  // The narrowest gap of the domain below `below`: the distance between two pieces of its boundary that do not
+  // meet (2D polygon domains: non-adjacent segments, a hole near the outer loop, a spike near an edge), and which
+  // pieces (for people) in `between`; +infinity when there is none that narrow, or the domain does not know.
+  virtual double narrowest_gap(double below, std::string* between) const {
+    (void)below, (void)between;
+    return std::numeric_limits<double>::infinity();
+  }
   virtual int patch_count() const { return 1; }
   // The closest point of the boundary to x, and the patch it is on.
   virtual int project_to_boundary_patch(const double* x, double* out) const {

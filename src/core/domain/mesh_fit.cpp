@@ -17,6 +17,9 @@ namespace hot {
 
 namespace {
 
+// A gap of the domain below this fraction of the median edge length is one the mesh cannot resolve.
+constexpr double kResolvedGap = 0.25;
+
 std::string format(const char* pattern, double a, double b = 0, double c = 0) {
   char text[300];
   std::snprintf(text, sizeof text, pattern, a, b, c);
@@ -113,9 +116,28 @@ std::string mesh_misfit(const Domain& domain, const Mesh& mesh, bool no_hidden) 
 }
 
 void check_mesh_fits(const Domain& domain, const Mesh& mesh, bool no_hidden) {
-  if (const std::string why = mesh_misfit(domain, mesh, no_hidden); !why.empty())
-    throw Error("the mesh made of " + domain.name() + " failed its check: " + why +
-                " (a bug: please report it with the command)");
+  const std::string why = mesh_misfit(domain, mesh, no_hidden);
+  if (why.empty()) return;
+  // A gap of the domain much narrower than the mesh's edges (a hole or a spike nearly touching the boundary)
+  // is what the mesh could not resolve: said so, with what would resolve it.
+  std::vector<double> lengths;
+  for (const auto& [i, j] : mesh_edges(mesh))
+    lengths.push_back(std::sqrt(squared_distance(mesh.point(i), mesh.point(j), mesh.ambient_dim)));
+  std::string between;
+  if (!lengths.empty()) {
+    std::nth_element(lengths.begin(), lengths.begin() + long(lengths.size() / 2), lengths.end());
+    const double h = lengths[lengths.size() / 2];
+    const double gap = domain.narrowest_gap(kResolvedGap * h, &between);
+    if (gap < kResolvedGap * h)
+      throw GeometryError(
+          "the mesh made of " + domain.name() + " failed its check: " + why + ". The domain narrows to " +
+          format("%.3g", gap) + " between " + between + ", " + format("%.2g", gap / h) +
+          " of the mesh's median edge length " + format("%.3g", h) +
+          ": too narrow to mesh at this vertex count (more vertices, or a --size field finer there, would "
+          "resolve it; a gap below about 1e-8 of the domain's size cannot be meshed in double precision)");
+  }
+  throw Error("the mesh made of " + domain.name() + " failed its check: " + why +
+              " (a bug: please report it with the command)");
 }
 
 }  // namespace hot

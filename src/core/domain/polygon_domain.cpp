@@ -147,6 +147,43 @@ class PolygonDomain final : public Domain {
     const P q = nearest({x[0], x[1]}, patch);
     out[0] = q.x, out[1] = q.y;
   }
+  // The loops' segments by x-range, inflated by `below`: each pair that does not share a vertex, at its distance
+  // (the smallest of its ends' distances to the other segment: the loops do not cross).
+  double narrowest_gap(double below, std::string* between) const override {
+    struct Seg {
+      P a, b;
+      int loop, index;
+      double xmin, xmax;
+    };
+    std::vector<Seg> segs;
+    for (size_t l = 0; l < loops_.size(); ++l)
+      for (size_t i = 0; i < loops_[l].size(); ++i) {
+        const P& a = loops_[l][i];
+        const P& b = loops_[l][(i + 1) % loops_[l].size()];
+        segs.push_back({a, b, int(l), int(i), std::min(a.x, b.x) - below, std::max(a.x, b.x) + below});
+      }
+    std::sort(segs.begin(), segs.end(), [](const Seg& u, const Seg& v) { return u.xmin < v.xmin; });
+    const auto to_segment = [](const P& p, const P& a, const P& b) {
+      const double ex = b.x - a.x, ey = b.y - a.y, l2 = ex * ex + ey * ey;
+      const double t = l2 > 0 ? std::clamp(((p.x - a.x) * ex + (p.y - a.y) * ey) / l2, 0.0, 1.0) : 0.0;
+      return std::hypot(p.x - (a.x + t * ex), p.y - (a.y + t * ey));
+    };
+    double best = std::numeric_limits<double>::infinity();
+    const Seg *bs = nullptr, *bt = nullptr;
+    for (size_t u = 0; u < segs.size(); ++u)
+      for (size_t v = u + 1; v < segs.size() && segs[v].xmin <= segs[u].xmax; ++v) {
+        const Seg &s = segs[u], &t = segs[v];
+        const int n = int(loops_[size_t(s.loop)].size());
+        if (s.loop == t.loop && ((s.index + 1) % n == t.index || (t.index + 1) % n == s.index)) continue;
+        const double g = std::min({to_segment(s.a, t.a, t.b), to_segment(s.b, t.a, t.b), to_segment(t.a, s.a, s.b),
+                                   to_segment(t.b, s.a, s.b)});
+        if (g < best && g < below) best = g, bs = &s, bt = &t;
+      }
+    if (bs && between)
+      *between = "the segment " + point_text(bs->a) + "-" + point_text(bs->b) + " and the segment " +
+                 point_text(bt->a) + "-" + point_text(bt->b);
+    return best;
+  }
 
   double volume() const override { return area_; }
   double boundary_measure() const override { return perimeter_; }

@@ -10,17 +10,19 @@
 
 namespace hot::detail {
 
-std::vector<int> eliminate_samples(const std::vector<double>& candidates, const std::vector<double>& fixed, int dim,
-                                   int keep, double r_max) {
+namespace {
+
+// The candidates' crowding weights (Yuksel's, alpha 8, from every candidate and fixed point within R = 2 r_max)
+// and each candidate's neighbours among the candidates (candidate i's from near_start[i] in `near`).
+struct Crowding {
+  std::vector<double> weight;
+  std::vector<std::pair<int, double>> near;
+  std::vector<size_t> near_start;
+};
+template <class CrowdingOf>
+Crowding crowding_weights(const std::vector<double>& candidates, const std::vector<double>& fixed, int dim, double R,
+                          const CrowdingOf& crowding) {
   const int m = int(candidates.size() / size_t(dim)), nf = int(fixed.size() / size_t(dim));
-  std::vector<int> out;
-  if (keep >= m || !(r_max > 0)) {
-    for (int i = 0; i < m; ++i) out.push_back(i);
-    return out;
-  }
-  if (keep <= 0) return out;
-  // Yuksel's parameters: alpha = 8, r_min = r_max (1 - (keep / m)^1.5) 0.65
-  const double R = 2 * r_max, r_min = r_max * (1 - std::pow(double(keep) / m, 1.5)) * 0.65;
   auto point = [&](int k) {
     return k < m ? candidates.data() + size_t(k) * size_t(dim) : fixed.data() + size_t(k - m) * size_t(dim);
   };
@@ -42,17 +44,15 @@ std::vector<int> eliminate_samples(const std::vector<double>& candidates, const 
     for (b = a + 1; b < int(keyed.size()) && keyed[size_t(b)].first == keyed[size_t(a)].first;) ++b;
     cells.emplace(keyed[size_t(a)].first, std::make_pair(a, b));
   }
-  auto crowding = [&](double dist) {
-    const double t = 1 - std::max(dist, 2 * r_min) / R;
-    const double t2 = t * t, t4 = t2 * t2;
-    return t4 * t4;
-  };
   // neighbours of every candidate within R (candidates only: the fixed points' share is constant), candidate i's
   // from near_start[i] in one array
-  std::vector<std::pair<int, double>> near;
-  std::vector<size_t> near_start(size_t(m) + 1, 0);
+  Crowding out;
+  std::vector<std::pair<int, double>>& near = out.near;
+  std::vector<size_t>& near_start = out.near_start;
+  std::vector<double>& weight = out.weight;
+  near_start.assign(size_t(m) + 1, 0);
   near.reserve(size_t(m) * 32);
-  std::vector<double> weight(size_t(m), 0.0);
+  weight.assign(size_t(m), 0.0);
   for (int i = 0; i < m; ++i) {
     const double* p = point(i);
     const long long cx = cell(p, 0), cy = cell(p, 1), cz = dim == 3 ? cell(p, 2) : 0;
@@ -75,6 +75,31 @@ std::vector<int> eliminate_samples(const std::vector<double>& candidates, const 
         }
     near_start[size_t(i) + 1] = near.size();
   }
+  return out;
+}
+
+}  // namespace
+
+std::vector<int> eliminate_samples(const std::vector<double>& candidates, const std::vector<double>& fixed, int dim,
+                                   int keep, double r_max) {
+  const int m = int(candidates.size() / size_t(dim));
+  std::vector<int> out;
+  if (keep >= m || !(r_max > 0)) {
+    for (int i = 0; i < m; ++i) out.push_back(i);
+    return out;
+  }
+  if (keep <= 0) return out;
+  // Yuksel's parameters: alpha = 8, r_min = r_max (1 - (keep / m)^1.5) 0.65
+  const double R = 2 * r_max, r_min = r_max * (1 - std::pow(double(keep) / m, 1.5)) * 0.65;
+  auto crowding = [&](double dist) {
+    const double t = 1 - std::max(dist, 2 * r_min) / R;
+    const double t2 = t * t, t4 = t2 * t2;
+    return t4 * t4;
+  };
+  Crowding c = crowding_weights(candidates, fixed, dim, R, crowding);
+  std::vector<double>& weight = c.weight;
+  const std::vector<std::pair<int, double>>& near = c.near;
+  const std::vector<size_t>& near_start = c.near_start;
   // a max-heap with lazy deletion: an entry is current when its weight is the candidate's weight now
   using Entry = std::pair<double, int>;
   auto lower = [](const Entry& a, const Entry& b) {
