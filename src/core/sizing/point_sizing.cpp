@@ -27,9 +27,10 @@ class GridSizing final : public SizingField {
   int dim() const override { return dim_; }
   double size(const double* x) const override {
     double g[3];
-    return size_and_gradient(x, g);
+    return dim_ == 3 ? trilinear(x, nullptr) : size_and_gradient(x, g);
   }
   double size_and_gradient(const double* x, double* gradient) const override {
+    if (dim_ == 3) return trilinear(x, gradient);
     long i[3] = {0, 0, 0};
     double t[3] = {0, 0, 0};
     for (int c = 0; c < dim_; ++c) {
@@ -61,6 +62,36 @@ class GridSizing final : public SizingField {
   std::string description() const override { return what_; }
 
  private:
+  // size_and_gradient in 3D, the same products in the same order (the same values), without its loops over
+  // the dimension: the size field is evaluated at every tetrahedron of every energy evaluation (12% of the pillow
+  // block's run). gradient: nullptr for the size alone.
+  double trilinear(const double* x, double* gradient) const {
+    long i[3];
+    double f[3][2];
+    for (int c = 0; c < 3; ++c) {
+      const double u = (x[c] - lo_[c]) / cell_;
+      i[c] = std::clamp(long(std::floor(u)), 0L, std::max(0L, n_[c] - 2));
+      const double t = n_[c] > 1 ? std::clamp(u - double(i[c]), 0.0, 1.0) : 0.0;
+      f[c][0] = 1 - t, f[c][1] = t;
+    }
+    const double g[2] = {-1.0 / cell_, 1.0 / cell_};
+    double value = 0, grad[3] = {0, 0, 0};
+    for (int k = 0; k < 8; ++k) {
+      const int b0 = k & 1, b1 = (k >> 1) & 1, b2 = (k >> 2) & 1;
+      const long i0 = std::min(i[0] + b0, n_[0] - 1), i1 = std::min(i[1] + b1, n_[1] - 1),
+                 i2 = std::min(i[2] + b2, n_[2] - 1);
+      const double hv = h_[size_t((i2 * n_[1] + i1) * n_[0] + i0)];
+      value += f[0][b0] * f[1][b1] * f[2][b2] * hv;
+      if (gradient) {
+        grad[0] += g[b0] * f[1][b1] * f[2][b2] * hv;
+        grad[1] += f[0][b0] * g[b1] * f[2][b2] * hv;
+        grad[2] += f[0][b0] * f[1][b1] * g[b2] * hv;
+      }
+    }
+    if (gradient) std::copy_n(grad, 3, gradient);
+    return value;
+  }
+
   int dim_;
   double lo_[3] = {0, 0, 0}, cell_;
   long n_[3] = {1, 1, 1};
