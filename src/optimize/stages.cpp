@@ -336,11 +336,17 @@ int keep_vertices_in_own_cells(std::span<const std::pair<int, int>> edges, int d
   std::vector<char> raised(w.size(), 0);
   for (size_t i = 0; i < lower.size(); ++i)
     if (w[i] < lower[i]) w[i] = lower[i], raised[i] = 1;
+  std::vector<double> bounds(edges.size());  // each edge's bound, for every pass
+  for (size_t e = 0; e < edges.size(); ++e) {
+    const auto [i, j] = edges[e];
+    bounds[e] =
+        (1.0 - margin) * squared_distance(x.data() + size_t(i) * size_t(d), x.data() + size_t(j) * size_t(d), d);
+  }
   for (int pass = 0; pass < 100; ++pass) {
     bool any = false;
-    for (const auto& [i, j] : edges) {
-      const double bound =
-          (1.0 - margin) * squared_distance(x.data() + size_t(i) * size_t(d), x.data() + size_t(j) * size_t(d), d);
+    for (size_t e = 0; e < edges.size(); ++e) {
+      const auto [i, j] = edges[e];
+      const double bound = bounds[e];
       if (w[size_t(j)] - w[size_t(i)] > bound) w[size_t(i)] = w[size_t(j)] - bound, raised[size_t(i)] = 1, any = true;
       if (w[size_t(i)] - w[size_t(j)] > bound) w[size_t(j)] = w[size_t(i)] - bound, raised[size_t(j)] = 1, any = true;
     }
