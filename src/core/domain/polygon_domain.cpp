@@ -37,6 +37,33 @@ bool turns(const P& a, const P& b, const P& c) {
   return cosang < 0.996;
 }
 
+// A loop segment (from vertex `index` to the next) and its bounding box, grown by a slack.
+struct SegmentBox {
+  int loop, index;
+  double xmin, xmax, ymin, ymax;
+};
+// Every pair of the loops' segments whose boxes, grown by `slack`, overlap: visit(s, t) (a sweep over the sorted
+// x-minima).
+template <class Visit>
+void for_overlapping_segments(const std::vector<std::vector<P>>& loops, double slack, const Visit& visit) {
+  std::vector<SegmentBox> segs;
+  for (size_t l = 0; l < loops.size(); ++l)
+    for (size_t i = 0; i < loops[l].size(); ++i) {
+      const P& a = loops[l][i];
+      const P& b = loops[l][(i + 1) % loops[l].size()];
+      segs.push_back({int(l), int(i), std::min(a.x, b.x) - slack, std::max(a.x, b.x) + slack,
+                      std::min(a.y, b.y) - slack, std::max(a.y, b.y) + slack});
+    }
+  std::sort(segs.begin(), segs.end(), [](const SegmentBox& a, const SegmentBox& b) { return a.xmin < b.xmin; });
+  for (size_t u = 0; u < segs.size(); ++u)
+    for (size_t v = u + 1; v < segs.size() && segs[v].xmin <= segs[u].xmax; ++v) {
+      const SegmentBox& s = segs[u];
+      const SegmentBox& t = segs[v];
+      if (s.ymax < t.ymin || t.ymax < s.ymin) continue;
+      visit(s, t);
+    }
+}
+
 class PolygonDomain final : public Domain {
  public:
   // curves: the constraints inside (split at their corners); points: corners besides the loops' own (the
@@ -147,41 +174,32 @@ class PolygonDomain final : public Domain {
     const P q = nearest({x[0], x[1]}, patch);
     out[0] = q.x, out[1] = q.y;
   }
-  // The loops' segments by x-range, inflated by `below`: each pair that does not share a vertex, at its distance
-  // (the smallest of its ends' distances to the other segment: the loops do not cross).
+  // Each pair of the loops' segments that do not share a vertex and whose boxes grown by `below` overlap, at its
+  // distance (the smallest of its ends' distances to the other segment: the loops do not cross).
   double narrowest_gap(double below, std::string* between) const override {
-    struct Seg {
-      P a, b;
-      int loop, index;
-      double xmin, xmax;
-    };
-    std::vector<Seg> segs;
-    for (size_t l = 0; l < loops_.size(); ++l)
-      for (size_t i = 0; i < loops_[l].size(); ++i) {
-        const P& a = loops_[l][i];
-        const P& b = loops_[l][(i + 1) % loops_[l].size()];
-        segs.push_back({a, b, int(l), int(i), std::min(a.x, b.x) - below, std::max(a.x, b.x) + below});
-      }
-    std::sort(segs.begin(), segs.end(), [](const Seg& u, const Seg& v) { return u.xmin < v.xmin; });
     const auto to_segment = [](const P& p, const P& a, const P& b) {
       const double ex = b.x - a.x, ey = b.y - a.y, l2 = ex * ex + ey * ey;
       const double t = l2 > 0 ? std::clamp(((p.x - a.x) * ex + (p.y - a.y) * ey) / l2, 0.0, 1.0) : 0.0;
       return std::hypot(p.x - (a.x + t * ex), p.y - (a.y + t * ey));
     };
+    const auto ends = [&](const SegmentBox& s) {
+      const auto& loop = loops_[size_t(s.loop)];
+      return std::pair<const P&, const P&>{loop[size_t(s.index)], loop[(size_t(s.index) + 1) % loop.size()]};
+    };
     double best = std::numeric_limits<double>::infinity();
-    const Seg *bs = nullptr, *bt = nullptr;
-    for (size_t u = 0; u < segs.size(); ++u)
-      for (size_t v = u + 1; v < segs.size() && segs[v].xmin <= segs[u].xmax; ++v) {
-        const Seg &s = segs[u], &t = segs[v];
-        const int n = int(loops_[size_t(s.loop)].size());
-        if (s.loop == t.loop && ((s.index + 1) % n == t.index || (t.index + 1) % n == s.index)) continue;
-        const double g = std::min({to_segment(s.a, t.a, t.b), to_segment(s.b, t.a, t.b), to_segment(t.a, s.a, s.b),
-                                   to_segment(t.b, s.a, s.b)});
-        if (g < best && g < below) best = g, bs = &s, bt = &t;
-      }
-    if (bs && between)
-      *between = "the segment " + point_text(bs->a) + "-" + point_text(bs->b) + " and the segment " +
-                 point_text(bt->a) + "-" + point_text(bt->b);
+    P best_ends[4];
+    for_overlapping_segments(loops_, below, [&](const SegmentBox& s, const SegmentBox& t) {
+      const int n = int(loops_[size_t(s.loop)].size());
+      if (s.loop == t.loop && ((s.index + 1) % n == t.index || (t.index + 1) % n == s.index)) return;
+      const auto [sa, sb] = ends(s);
+      const auto [ta, tb] = ends(t);
+      const double g =
+          std::min({to_segment(sa, ta, tb), to_segment(sb, ta, tb), to_segment(ta, sa, sb), to_segment(tb, sa, sb)});
+      if (g < best && g < below) best = g, best_ends[0] = sa, best_ends[1] = sb, best_ends[2] = ta, best_ends[3] = tb;
+    });
+    if (best < below && between)
+      *between = "the segment " + point_text(best_ends[0]) + "-" + point_text(best_ends[1]) + " and the segment " +
+                 point_text(best_ends[2]) + "-" + point_text(best_ends[3]);
     return best;
   }
 
@@ -692,39 +710,23 @@ std::vector<double> loop_areas(const std::vector<std::vector<P>>& loops, const L
   return areas;
 }
 
-// Self-intersection: every pair of loop segments whose x-ranges overlap (sweep over sorted x-minima).
+// Self-intersection: every pair of loop segments whose boxes overlap (for_overlapping_segments).
 class LoopSweep {
  public:
   LoopSweep(const std::vector<std::vector<P>>& loops, const LoopNames& names, const Fail& fail)
       : loops_(loops), names_(names), fail_(fail) {}
 
   void run() {
-    std::vector<S> segs;
-    for (size_t l = 0; l < loops_.size(); ++l)
-      for (size_t i = 0; i < loops_[l].size(); ++i) {
-        const P& a = loops_[l][i];
-        const P& b = loops_[l][(i + 1) % loops_[l].size()];
-        segs.push_back(
-            {int(l), int(i), std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y), std::max(a.y, b.y)});
-      }
-    std::sort(segs.begin(), segs.end(), [](const S& a, const S& b) { return a.xmin < b.xmin; });
-    for (size_t u = 0; u < segs.size(); ++u)
-      for (size_t v = u + 1; v < segs.size() && segs[v].xmin <= segs[u].xmax; ++v) {
-        const S& s = segs[u];
-        const S& t = segs[v];
-        if (s.ymax < t.ymin || t.ymax < s.ymin) continue;
-        if (s.loop == t.loop)
-          same_loop(s, t);
-        else
-          other_loops(s, t);
-      }
+    for_overlapping_segments(loops_, 0.0, [this](const S& s, const S& t) {
+      if (s.loop == t.loop)
+        same_loop(s, t);
+      else
+        other_loops(s, t);
+    });
   }
 
  private:
-  struct S {
-    int loop, index;
-    double xmin, xmax, ymin, ymax;
-  };
+  using S = SegmentBox;
   const P& vtx(int l, int i) const {
     const auto& loop = loops_[size_t(l)];
     return loop[size_t(i) % loop.size()];
