@@ -1,5 +1,6 @@
-// A hinge bracket (written in review, not tuned on; hot refuses it today, see the issue-23 note): a base plate with a slot, an upright with a bore and a
-// filleted inner edge, a thin stiffening web, placed 500 mm from the origin and turned about an oblique axis.
+// A hinge bracket (written in review, not tuned on; hot refuses it today, see the issue-23 note): a base plate
+// with a slot, an upright with a bore, a thin stiffening web whose slanted face meets the plate at 40 degrees,
+// placed 500 mm from the origin and turned about an oblique axis.
 SetFactory("OpenCASCADE");
 Box(1) = {0, 0, 0, 60, 40, 5};
 Box(2) = {0, 0, 0, 6, 40, 35};
