@@ -56,6 +56,28 @@ TEST(FeatureCurves, ProjectionArcParameterAndSamplingAlongAPolyline) {
   EXPECT_LE(sample_feature_curves(curves, 0.5, 3, {}).size(), 9u);
 }
 
+// Graded: a straight curve of length 10 (a polyline of 7 uneven segments) at the spacing 0.1 + 0.1 x has
+// integral dx / spacing = 10 ln 11 = 23.98 spacings: 24 pieces, 23 inner points, each gap within 10% of the
+// local spacing at its middle (it fails with the uniform pattern's gaps, or with the segments' own lengths).
+TEST(FeatureCurves, GradedSamplingFollowsTheLocalSpacing) {
+  const FeatureCurves curves(3, {{0, 0, 0, 0.5, 0, 0, 1.7, 0, 0, 2, 0, 0, 4.5, 0, 0, 6, 0, 0, 9.9, 0, 0, 10, 0, 0}});
+  const auto spacing = [](const double* x) { return 0.1 + 0.1 * x[0]; };
+  const std::vector<double> pts = sample_feature_curves(curves, spacing, {});
+  ASSERT_EQ(pts.size(), 3u * 23u);
+  double previous = 0;
+  for (size_t k = 0; k <= pts.size(); k += 3) {
+    const double x = k < pts.size() ? pts[k] : 10.0;
+    if (k < pts.size()) EXPECT_EQ(pts[k + 1], 0.0);
+    const double mid[3] = {(x + previous) / 2, 0, 0};
+    EXPECT_NEAR((x - previous) / spacing(mid), 23.98 / 24, 0.1) << "gap ending at x = " << x;
+    previous = x;
+  }
+  // a point on a corner is left out (the first point of a closed loop through it)
+  const FeatureCurves loop(2, {{0, 0, 1, 0, 1, 1, 0, 1, 0, 0}});
+  const std::vector<double> around = sample_feature_curves(loop, [](const double*) { return 0.5; }, {0, 0});
+  EXPECT_EQ(around.size(), 2u * 7u);
+}
+
 TEST(FeatureCurves, PolylineBendsAreWhereDouglasPeuckerKeepsVertices) {
   // an L (one bend), a straight line with collinear inner points (none), a half circle (all of them)
   EXPECT_EQ(polyline_bends({0, 0, 0, 1, 0, 0, 1, 2, 0}, 3, 1e-9), (std::vector<int>{1}));

@@ -234,6 +234,12 @@ void check_mesh_fits(const Domain& domain, const Mesh& mesh, bool no_hidden);
 // per point.
 std::vector<double> sample_feature_curves(const FeatureCurves& curves, double h, long budget,
                                           const std::vector<double>& corners);
+// Graded: points along the curves at the local spacing spacing(x) > 0 (each curve cut into round(N) pieces of
+// equal N, N = the integral of 1 / spacing along it; closed loops at least 3), corners and curve ends excluded
+// as above.
+std::vector<double> sample_feature_curves(const FeatureCurves& curves,
+                                          const std::function<double(const double*)>& spacing,
+                                          const std::vector<double>& corners);
 
 // The analytic domains "disk", "square", "ball", "box"; nullptr for any other name. (Every kind of domain,
 // surfaces included, through make_domain in hot/cgal/domain.hpp.)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -237,6 +238,37 @@ std::vector<int> polyline_bends(const std::vector<double>& polyline, int dim, do
   return kept;
 }
 
+namespace {
+
+// The points of curve c at the arc lengths `arcs` into out, those on one of `corners` (within 1e-9 of the
+// local spacing, the first point of a closed loop through a corner) left out.
+void emit_curve_points(const FeatureCurves& curves, int c, const std::vector<double>& arcs,
+                       const std::function<double(const double*)>& spacing, const std::vector<double>& corners,
+                       std::vector<double>& out) {
+  double q[3];
+  for (double arc : arcs) {
+    curves.point_at(c, arc, q);
+    const double h = spacing(q);
+    bool at_corner = false;
+    for (size_t k = 0; k + size_t(curves.dim()) <= corners.size() && !at_corner; k += size_t(curves.dim())) {
+      double s = 0;
+      for (int i = 0; i < curves.dim(); ++i) s += (q[i] - corners[k + size_t(i)]) * (q[i] - corners[k + size_t(i)]);
+      at_corner = s <= 1e-18 * h * h;
+    }
+    if (!at_corner) out.insert(out.end(), q, q + curves.dim());
+  }
+}
+
+// The arc lengths of n pieces of curve c (its inner points; a closed loop's first point too).
+std::vector<double> even_arcs(const FeatureCurves& curves, int c, long pieces) {
+  std::vector<double> arcs;
+  for (long j = curves.closed(c) ? 0 : 1; j < pieces; ++j)
+    arcs.push_back(curves.length(c) * double(j) / double(pieces));
+  return arcs;
+}
+
+}  // namespace
+
 std::vector<double> sample_feature_curves(const FeatureCurves& curves, double h, long budget,
                                           const std::vector<double>& corners) {
   std::vector<double> out;
@@ -244,31 +276,52 @@ std::vector<double> sample_feature_curves(const FeatureCurves& curves, double h,
   double total = 0;
   for (int c = 0; c < curves.size(); ++c) total += curves.length(c);
   // every curve gets round(L / h) pieces (closed loops at least 3 points); coarser when over budget
+  auto pieces_at = [&](int c, double spacing) {
+    return std::max<long>(curves.closed(c) ? 3 : 1, std::lround(curves.length(c) / spacing));
+  };
   auto count = [&](double spacing) {
     long n = 0;
-    for (int c = 0; c < curves.size(); ++c) {
-      const long pieces = std::max<long>(curves.closed(c) ? 3 : 1, std::lround(curves.length(c) / spacing));
-      n += curves.closed(c) ? pieces : pieces - 1;
-    }
+    for (int c = 0; c < curves.size(); ++c) n += curves.closed(c) ? pieces_at(c, spacing) : pieces_at(c, spacing) - 1;
     return n;
   };
   double spacing = h;
   while (count(spacing) > budget && spacing < 4 * total) spacing *= 1.1;
   if (count(spacing) > budget) return out;
-  double q[3];
+  const auto uniform = [spacing](const double*) { return spacing; };
+  for (int c = 0; c < curves.size(); ++c)
+    emit_curve_points(curves, c, even_arcs(curves, c, pieces_at(c, spacing)), uniform, corners, out);
+  return out;
+}
+
+std::vector<double> sample_feature_curves(const FeatureCurves& curves,
+                                          const std::function<double(const double*)>& spacing,
+                                          const std::vector<double>& corners) {
+  std::vector<double> out;
   for (int c = 0; c < curves.size(); ++c) {
-    const bool closed = curves.closed(c);
-    const long pieces = std::max<long>(closed ? 3 : 1, std::lround(curves.length(c) / spacing));
-    for (long j = closed ? 0 : 1; j < pieces; ++j) {
-      curves.point_at(c, curves.length(c) * double(j) / double(pieces), q);
-      bool at_corner = false;  // the first point of a closed loop through a corner
-      for (size_t k = 0; k + size_t(curves.dim()) <= corners.size() && !at_corner; k += size_t(curves.dim())) {
-        double s = 0;
-        for (int i = 0; i < curves.dim(); ++i) s += (q[i] - corners[k + size_t(i)]) * (q[i] - corners[k + size_t(i)]);
-        at_corner = s <= 1e-18 * spacing * spacing;
-      }
-      if (!at_corner) out.insert(out.end(), q, q + curves.dim());
+    // the number of spacings along the curve, N(s) = integral of 1 / spacing, in steps of an eighth of the
+    // spacing (midpoint rule): arcs[k], at[k]
+    const double length = curves.length(c);
+    std::vector<double> arcs{0.0}, at{0.0};
+    double x[3], mid[3];
+    while (arcs.back() < length) {
+      curves.point_at(c, arcs.back(), x);
+      const double step = std::min(length - arcs.back(), std::max(spacing(x) / 8, 1e-9 * length));
+      curves.point_at(c, arcs.back() + step / 2, mid);
+      at.push_back(at.back() + step / spacing(mid));
+      arcs.push_back(arcs.back() + step);
+      if (!(std::isfinite(at.back()) && at.back() < 1e9)) throw Error("sample_feature_curves: spacing not positive");
     }
+    // pieces of one spacing each: round(N) of them (closed loops at least 3), the k-th where N = k N_total / n
+    const long pieces = std::max<long>(curves.closed(c) ? 3 : 1, std::lround(at.back()));
+    std::vector<double> cut;
+    size_t k = 1;
+    for (long j = curves.closed(c) ? 0 : 1; j < pieces; ++j) {
+      const double level = at.back() * double(j) / double(pieces);
+      while (k + 1 < at.size() && at[k] < level) ++k;
+      const double t = at[k] > at[k - 1] ? std::clamp((level - at[k - 1]) / (at[k] - at[k - 1]), 0.0, 1.0) : 0.0;
+      cut.push_back(arcs[k - 1] + t * (arcs[k] - arcs[k - 1]));
+    }
+    emit_curve_points(curves, c, cut, spacing, corners, out);
   }
   return out;
 }

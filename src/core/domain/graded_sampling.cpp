@@ -9,6 +9,7 @@
 #include "hot/core/domain.hpp"
 #include "hot/core/error.hpp"
 #include "hot/core/mesh.hpp"
+#include "hot/core/predicates.hpp"
 #include "sampling.hpp"
 
 namespace hot {
@@ -116,10 +117,21 @@ std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t
   if (scale) *scale = t;
   const long boundary_target = std::clamp(std::lround(std::pow(t, -(d - 1)) * Ab), long(d + 1), long(count / 2));
 
-  // boundary: the corners, then an even pattern at the finest boundary spacing, thinned with probability
-  // (h_min / h)^(d-1)
+  // boundary: the corners; in 3D the feature curves at the local spacing t h(x); then an even pattern at the
+  // finest boundary spacing, thinned with probability (h_min / h)^(d-1). (The pattern's own points on the
+  // curves, thinned as a surface's, would leave the curves (h / h_min)^(d-2) times too sparse: on a blade
+  // sized down to 0.2 h, 109 curve vertices where 291 were due.)
   const std::vector<double> corners = domain.corners();
   std::vector<double> pts = corners;
+  const FeatureCurves curves(d, d == 3 ? domain.feature_curves() : std::vector<std::vector<double>>{});
+  double box_lo[3], box_hi[3];
+  domain.bounding_box(box_lo, box_hi);
+  const double on_curve2 = coincidence_bound2(box_lo, box_hi, d);  // a pattern point on a curve
+  if (curves.size() > 0) {
+    const std::vector<double> along = sample_feature_curves(
+        curves, [&](const double* x) { return t * sizing.size(x); }, corners);
+    pts.insert(pts.end(), along.begin(), along.end());
+  }
   // thinning keeps a fraction mean((h_min / h)^(d-1)) = h_min^(d-1) Ib / S of the even pattern
   const double fine_factor =
       I.boundary / (detail::sampled_boundary_measure(domain) * std::pow(I.h_min_boundary, -(d - 1)));
@@ -135,6 +147,8 @@ std::vector<double> sample_domain(const Domain& domain, int count, std::uint64_t
       is_corner = s <= 1e-24;
     }
     if (is_corner) continue;
+    double q[3], s2;
+    if (curves.size() > 0 && curves.nearest(&even[k], q, &s2, on_curve2) >= 0) continue;
     const double p = std::pow(I.h_min_boundary / sizing.size(&even[k]), d - 1);
     if (u(rng) < p) pts.insert(pts.end(), even.begin() + long(k), even.begin() + long(k) + d);
   }
