@@ -62,9 +62,10 @@ void add_options(CLI::App* cmd, JobOptions& job, Outputs& out, int& vertices) {
                 "Give the feature curves' vertices protecting weights (CGAL's protecting balls) through the HOT\n"
                 "phase: their chains of mesh edges cannot break, at a cost in outcentred tetrahedra");
   cmd->add_flag("!--no-thin-features", job.thin_features,
-                "Surface domains: no automatic sizing of walls and plates thinner than the target edge (by default\n"
-                "they get their thickness as the size there, down to 0.2 x the target, and the vertex count grows by\n"
-                "what they need: the report's thin_features)");
+                "Surface domains: no automatic sizing of walls and plates thinner than the target edge, nor of\n"
+                "blades (convex edges whose faces meet at under 60 degrees). By default they get their thickness as\n"
+                "the size there, down to 0.2 x the target, and the vertex count grows by what they need (the\n"
+                "report's thin_features)");
   cmd->add_flag(
       "!--no-refine", job.refine,
       "Keep exactly --vertices vertices. By default (method hot, sampled domains) a vertex is inserted at the\n"

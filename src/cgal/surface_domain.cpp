@@ -561,6 +561,7 @@ class SurfaceDomain final : public Domain {
     std::vector<double> out;
     if (!(h > 0)) return out;
     wall_thicknesses(h, out);
+    acute_edges(h, out);
     return out;
   }
 
@@ -592,13 +593,15 @@ class SurfaceDomain final : public Domain {
     // (measured on fandisk, 2,000 vertices: boundary edges of 6.4 target sizes along its fillets).
     constexpr size_t kCandidates = 6;
     std::vector<char> candidate_on_interface;
-    const std::vector<double> candidates = area_weighted_points(kCandidates * nfree, rng, &candidate_on_interface);
+    std::vector<double> normals;  // the two faces of a thin wall sampled each at the full density
+    const std::vector<double> candidates =
+        area_weighted_points(kCandidates * nfree, rng, &candidate_on_interface, &normals);
     std::vector<double> fixed_flat;
     for (const Point& p : fixed) fixed_flat.insert(fixed_flat.end(), {p.x(), p.y(), p.z()});
     const double r_max = std::sqrt((area_ + interface_area_) / (2 * std::sqrt(3.0) * count));
     std::vector<Point> pts = fixed, inside;  // inside: the points on interfaces
     pts.reserve(fixed.size() + nfree);
-    for (int i : detail::eliminate_samples(candidates, fixed_flat, 3, int(nfree), r_max)) {
+    for (int i : detail::eliminate_samples(candidates, fixed_flat, 3, int(nfree), r_max, normals)) {
       const Point p(candidates[size_t(3 * i)], candidates[size_t(3 * i + 1)], candidates[size_t(3 * i + 2)]);
       (size_t(i) < candidate_on_interface.size() && candidate_on_interface[size_t(i)] ? inside : pts).push_back(p);
     }
@@ -612,8 +615,10 @@ class SurfaceDomain final : public Domain {
 
  private:
   // `count` area-weighted random points (3 coordinates each) on the boundary's triangles, then the interfaces';
-  // on_interface (when given): whether each is on an interface.
-  std::vector<double> area_weighted_points(size_t count, std::mt19937_64& rng, std::vector<char>* on_interface) const {
+  // on_interface (when given): whether each is on an interface; normals (when given): each one's outward unit
+  // normal (zero on an interface, which has no outside).
+  std::vector<double> area_weighted_points(size_t count, std::mt19937_64& rng, std::vector<char>* on_interface,
+                                           std::vector<double>* normals = nullptr) const {
     const std::vector<Tri>& sampled = interfaces_.empty() ? tris_ : boundary_and_interfaces_;
     std::vector<double> cumulative(sampled.size());
     double acc = 0;
@@ -636,6 +641,10 @@ class SurfaceDomain final : public Domain {
           CGAL::ORIGIN + ((1 - s) * (a - CGAL::ORIGIN) + s * (1 - r) * (b - CGAL::ORIGIN) + s * r * (c - CGAL::ORIGIN));
       out.insert(out.end(), {p.x(), p.y(), p.z()});
       if (on_interface && !interfaces_.empty()) on_interface->push_back(t >= tris_.size());
+      if (normals) {
+        const Vec n = t < tris_.size() ? unit_normal(int(t)) : Vec(0, 0, 0);
+        normals->insert(normals->end(), {n.x(), n.y(), n.z()});
+      }
     }
     return out;
   }
@@ -1112,6 +1121,44 @@ class SurfaceDomain final : public Domain {
           samples.push_back({p.x(), p.y(), p.z(), n.x(), n.y(), n.z()});
         }
     }
+  }
+  // Convex feature edges whose faces meet at under 60 degrees (a blade, a knife edge: outward normals more than
+  // 120 degrees apart), where the wall samples find no partner within h / 3 of the edge (their 30-degree cones hold
+  // no sample of the other face there): points along them every h / 10, each with the thickness h / 10 inside.
+  // (A 4.6-degree blade was sized to its thickness only in patches, its edge left at the full size in between.)
+  void acute_edges(double h, std::vector<double>& out) const {
+    std::map<std::pair<int, int>, std::vector<int>> edge_tris;
+    for (size_t t = 0; t < tris_.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const std::pair<int, int> e = std::minmax(tris_[t][size_t(k)], tris_[t][size_t((k + 1) % 3)]);
+        if (feature_edges_.count(e)) edge_tris[e].push_back(int(t));
+      }
+    const double step = h / 10;
+    for (const auto& [e, ts] : edge_tris) {
+      if (ts.size() != 2) continue;
+      const Vec n0 = unit_normal(ts[0]), n1 = unit_normal(ts[1]);
+      const double cos_normals = n0 * n1;
+      if (cos_normals > -0.5) continue;
+      // convex: the third vertex of the second triangle behind the first's plane
+      int third = -1;
+      for (int v : tris_[size_t(ts[1])])
+        if (v != e.first && v != e.second) third = v;
+      if (!((points_[size_t(third)] - points_[size_t(e.first)]) * n0 < 0)) continue;
+      const double material = std::acos(-std::clamp(cos_normals, -1.0, 1.0));  // the angle between the faces
+      const double thickness = 2 * step * std::tan(material / 2);
+      const Point &a = points_[size_t(e.first)], &b = points_[size_t(e.second)];
+      const int pieces = std::max(1, int(std::ceil(std::sqrt(CGAL::squared_distance(a, b)) / step)));
+      for (int i = 0; i <= pieces; ++i) {
+        const Point p = a + (b - a) * (double(i) / pieces);
+        out.insert(out.end(), {p.x(), p.y(), p.z(), thickness});
+      }
+    }
+  }
+  Vec unit_normal(int t) const {
+    const Tri& f = tris_[size_t(t)];
+    const Vec n = CGAL::cross_product(points_[size_t(f[1])] - points_[size_t(f[0])],
+                                      points_[size_t(f[2])] - points_[size_t(f[0])]);
+    return n / std::sqrt(n.squared_length());
   }
   // Walls and plates thinner than h: at each surface sample, the nearest other sample whose direction from it is
   // within 30 degrees of its inward normal and of the other's outward normal (the opposite face; never a face

@@ -548,6 +548,53 @@ TEST(SampleElimination, ExactCountNoGapsAndRoomForTheFixedPoints) {
   EXPECT_TRUE(hot::detail::eliminate_samples(candidates, {}, 2, 0, r_max).empty());
 }
 
+// A blade's edge is a thin feature along its whole length: the prism over the triangle (0, 0), (10, 0), (0, 0.8),
+// 4 high, its faces meeting at 4.6 degrees along x = 10. At h = 1 every point of that edge has a thin-feature
+// sample within h / 10 whose size is the blade's thickness there (below 0.02); the walls' samples alone, whose
+// 30-degree cones find no partner that near the edge, leave it at the full size.
+TEST(SurfaceDomain, ABladesEdgeIsAThinFeature) {
+  hot::Mesh prism;
+  prism.dim = 2, prism.ambient_dim = 3;
+  for (int z = 0; z < 2; ++z)
+    prism.positions.insert(prism.positions.end(), {0, 0, 4.0 * z, 10, 0, 4.0 * z, 0, 0.8, 4.0 * z});
+  prism.simplices = {0, 2, 1, 3, 4, 5, 0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4, 2, 0, 3, 2, 3, 5};
+  const auto blade = hot::make_surface_domain(prism, "blade");
+  const std::vector<double> thin = blade->thin_feature_sizes(1.0);
+  for (double z = 0.25; z < 4; z += 0.5) {
+    double nearest = 1e300, size = 0;
+    for (size_t k = 0; k + 4 <= thin.size(); k += 4) {
+      const double d = std::hypot(thin[k] - 10, thin[k + 1], thin[k + 2] - z);
+      if (d < nearest) nearest = d, size = thin[k + 3];
+    }
+    EXPECT_LT(nearest, 0.1) << "z = " << z;
+    EXPECT_LT(size, 0.02) << "z = " << z;
+  }
+}
+
+// The two faces of a wall thinner than the spacing, given their normals, are each sampled as if alone: face A
+// the unit square at z = 0 (normal -z), face B its half x < 1/2 at z = 0.01 (normal +z). B holds a third of the
+// area and gets a third of the points with the normals; without them, where the faces overlap they crowd each
+// other and share one density (B then gets about a quarter).
+TEST(SampleElimination, OppositeFacesOfAThinWallDoNotCrowdEachOther) {
+  const int keep = 600, per_face = 6 * keep;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> candidates, normals;
+  for (int i = 0; i < 2 * per_face; ++i) {
+    const bool b = i % 3 == 2;  // a third of the candidates on B, as its area
+    candidates.insert(candidates.end(), {b ? 0.5 * u(rng) : u(rng), u(rng), b ? 0.01 : 0.0});
+    normals.insert(normals.end(), {0, 0, b ? 1.0 : -1.0});
+  }
+  const double r_max = std::sqrt(1.5 / (2 * std::sqrt(3.0) * keep));
+  auto on_b = [&](const std::vector<int>& kept) {
+    int n = 0;
+    for (int i : kept) n += candidates[size_t(3 * i + 2)] > 0;
+    return double(n) / double(kept.size());
+  };
+  EXPECT_NEAR(on_b(hot::detail::eliminate_samples(candidates, {}, 3, keep, r_max, normals)), 1.0 / 3, 0.02);
+  EXPECT_LT(on_b(hot::detail::eliminate_samples(candidates, {}, 3, keep, r_max)), 0.3) << "the test tests nothing";
+}
+
 // A soup with triangles facing either way is oriented by the regions it bounds, and says so.
 TEST(SurfaceDomain, MixedOrientationsAreTurnedOutward) {
   Soup flipped = cube();
