@@ -19,6 +19,7 @@ namespace {
 
 constexpr double kCapDihedral = 10.0;  // degrees
 constexpr double kCapDepth = 0.1;      // of the cap's longest edge
+constexpr double kAcross = 4;          // a cap's depth beyond it: in the domain unless the cap spans a thin part
 
 // The vertices of the full triangulation's hull facets (they depend on its connectivity only).
 void mark_hull(int d, RestrictedTriangulation& out) {
@@ -121,6 +122,16 @@ bool flat_against_boundary(const Domain& domain, const double* pts, const Simple
     domain.project_to_boundary(centroid, q);
     for (int c = 0; c < d; ++c) dist2 += (centroid[c] - q[c]) * (centroid[c] - q[c]);
     all_on_boundary = dist2 <= kCapDepth * kCapDepth * longest * longest;
+    // Nor is a flat tetrahedron across a part thinner than its edges (a blade, a plate, a knife edge between
+    // faces a few degrees apart: its vertices on both faces put its centroid at least a quarter of the
+    // thickness from either, and a point kAcross times that further from the nearest face is past the other).
+    // A cap has the domain behind it. (A 4.6-degree blade lost every tetrahedron at its tip, its vertices
+    // left in none.)
+    if (all_on_boundary && dist2 > 0) {
+      double behind[3];
+      for (int c = 0; c < d; ++c) behind[c] = centroid[c] + kAcross * (centroid[c] - q[c]);
+      all_on_boundary = domain.contains(behind);
+    }
   }
   return all_on_boundary;
 }
