@@ -1,6 +1,7 @@
 // The meshing job (hot/optimize/meshing_job.hpp): a user's request parsed, checked and run, and its report.
 #include "hot/optimize/meshing_job.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -147,6 +148,31 @@ Mesh read_start_mesh(const JobOptions& o, int dim) {
   return start;
 }
 
+// Samples that the start's restriction leaves in no simplex, corners excepted, are dropped: a vertex on a blade's
+// edge whose faces the sampling left too sparse there, every tetrahedron at it crossing the outside, or on the side
+// of a hole 1e-14 from the outer boundary (the optimisation keeps vertices in their simplices, but cannot bring
+// one back). Returns how many.
+int drop_samples_in_no_simplex(const Domain& domain, std::vector<double>& x) {
+  const int d = domain.dim();
+  const std::vector<double> w(x.size() / size_t(d), 0.0), corners = domain.corners();
+  const RestrictedTriangulation rt = restricted_regular_triangulation(domain, x, w);
+  std::vector<char> drop(w.size(), 0);
+  int dropped = 0;
+  for (int v : rt.hidden) {
+    bool corner = false;
+    for (size_t c = 0; c + size_t(d) <= corners.size() && !corner; c += size_t(d))
+      corner = std::equal(corners.begin() + long(c), corners.begin() + long(c) + d, x.begin() + long(v) * d);
+    if (!corner) drop[size_t(v)] = 1, ++dropped;
+  }
+  if (dropped == 0) return 0;
+  std::vector<double> kept;
+  kept.reserve(x.size());
+  for (size_t v = 0; v < drop.size(); ++v)
+    if (!drop[v]) kept.insert(kept.end(), x.begin() + long(v) * d, x.begin() + long(v + 1) * d);
+  x = std::move(kept);
+  return dropped;
+}
+
 // The vertices to start from: the start mesh's, the given points, or samples of the domain (a graded field
 // has no lattice: its points are sampled at the density h^-d; field_scale: the field's factor to the count).
 void start_vertices(const JobOptions& o, const Domain& domain, const SizingField* graded, const Mesh* start,
@@ -166,6 +192,12 @@ void start_vertices(const JobOptions& o, const Domain& domain, const SizingField
     x = graded                       ? sample_domain(domain, vertices, o.seed, *graded, &field_scale)
         : parse_sampling(o.sampling) ? lattice_sample_domain(domain, vertices, o.seed)
                                      : sample_domain(domain, vertices, o.seed);
+    if (const int dropped = drop_samples_in_no_simplex(domain, x); dropped > 0) {
+      vertices -= dropped;
+      note(o, std::to_string(dropped) + (dropped == 1 ? " sample" : " samples") +
+                  " in no simplex of the start left out (the domain is thinner there than the sampling "
+                  "resolves: a blade's edge, a gap)");
+    }
   }
   if (w.empty()) w.assign(size_t(vertices), 0.0);
 }

@@ -323,6 +323,8 @@ class Pipeline {
       const Mesh& mesh = s_.mesh.rt.mesh;
       const std::vector<double> targets = kind == Method::cvt ? stages::lloyd_targets(mesh, options_.sizing)
                                                               : stages::odt_targets(mesh, options_.sizing);
+      const std::vector<double> x_before = x;
+      const std::vector<int> hidden_before = s_.mesh.rt.hidden, simplices_before = mesh.simplices;
       const stages::FixedPointMoves moves =
           stages::apply_fixed_point_moves(s_.domain, s_.mesh.info, targets, x, s_.vertices.frozen,
                                           count >= 0 ? 0.0 : options_.freeze_ratio, &s_.strata);
@@ -332,6 +334,7 @@ class Pipeline {
       step.reprojected = stages::reproject(s_.domain, s_.mesh.rt, s_.mesh.info, x, s_.vertices.frozen, &s_.strata);
       step.moved = moves.moved;
       s_.mesh.update(s_.domain, x, s_.vertices.w);
+      undo_moves_that_hide(x_before, hidden_before, simplices_before);
       s_.reevaluate();
       record(phase, step).move_ratio = moves.largest_moves;
       report(phase, it, "largest moves", moves.largest_moves, options_.convergence_ratio);
@@ -369,6 +372,35 @@ class Pipeline {
       stop(StopReason::stalled, "the largest moves stopped decreasing");
     else
       stop(StopReason::iteration_limit, count >= 0 ? "iteration count" : "iteration cap");
+  }
+
+  // A fixed-point move that leaves a vertex in no simplex of the restriction (a vertex at the tip of a blade a few
+  // degrees thin, whose neighbours moved off: every tetrahedron left at it crosses the outside) is undone: that
+  // vertex and its neighbours before the move go back (up to three times, for the vertices hidden next), and
+  // failing that the whole iteration. (The HOT phase refuses such steps, BlockStepper::accept; ODT on a
+  // 4.6-degree blade lost the corner at its tip, and the mesh failed its check.)
+  void undo_moves_that_hide(const std::vector<double>& x_before, const std::vector<int>& hidden_before,
+                            const std::vector<int>& simplices_before) {
+    std::vector<double>& x = s_.vertices.x;
+    const int d = s_.dim(), s = d + 1;
+    for (int round = 0; round < 4 && s_.mesh.rt.hidden.size() > hidden_before.size(); ++round) {
+      if (round == 3) {
+        x = x_before;
+      } else {
+        std::vector<char> back(x.size() / size_t(d), 0);
+        for (int v : s_.mesh.rt.hidden)
+          if (!std::binary_search(hidden_before.begin(), hidden_before.end(), v)) back[size_t(v)] = 1;
+        for (size_t t = 0; t + size_t(s) <= simplices_before.size(); t += size_t(s)) {
+          bool at = false;
+          for (int a = 0; a < s; ++a) at = at || (back[size_t(simplices_before[t + size_t(a)])] & 1) != 0;
+          if (at)
+            for (int a = 0; a < s; ++a) back[size_t(simplices_before[t + size_t(a)])] |= 2;
+        }
+        for (size_t v = 0; v < back.size(); ++v)
+          if (back[v]) std::copy_n(x_before.begin() + long(v) * d, d, x.begin() + long(v) * d);
+      }
+      s_.mesh.update(s_.domain, x, s_.vertices.w);
+    }
   }
 
   // ---- the HOT phase ----

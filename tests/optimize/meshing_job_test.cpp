@@ -302,28 +302,35 @@ TEST(MeshingJob, TheOutputCheckFindsWhatIsWrong) {
   }
 }
 
-// A domain narrower somewhere than the mesh can resolve (a hole 1e-14 from the outer boundary, issue 28; a
-// spike 1e-3 from an edge meshed with 30 vertices) fails the output check naming the gap and what would resolve
-// it, not as "a bug".
+// A domain narrower somewhere than the mesh can resolve (a hole 1e-8 from the outer boundary at 30 vertices, issue
+// 28: the mesh leaves out more of the domain than its boundary's chords could) fails the output check naming the
+// gap and what would resolve it, not as "a bug". A hole 1e-14 from it at 1,000 vertices is meshed since the start
+// leaves out the samples in no simplex (the strip under the hole is 5e-15 of the area); a spike 1e-3 or 1e-14
+// from an edge at 30 vertices since the CVT undoes the moves that would leave its tip in no triangle (both failed
+// the check before), as a notch 0.1 wide.
 TEST(MeshingJob, AGapTooNarrowToMeshIsNamed) {
-  const std::vector<std::vector<double>> hole = {{0, 0, 1, 0, 1, 1, 0, 1},
-                                                 {0.25, 1e-14, 0.75, 1e-14, 0.75, 0.5, 0.25, 0.5}};
-  const std::vector<std::vector<double>> spike = {{0, 0, 1, 0, 1, 1, 0.5, 1e-3, 0, 1}};
-  for (const auto& [loops, vertices] : {std::pair{hole, 1000}, std::pair{spike, 30}}) {
-    hot::JobOptions o;
-    o.domain = hot::make_polygon_domain(loops, "narrow");
-    o.vertices = vertices;
-    try {
-      (void)hot::mesh_domain(o);
-      ADD_FAILURE() << "meshed";
-    } catch (const hot::GeometryError& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find("The domain narrows to"), std::string::npos) << what;
-      EXPECT_EQ(what.find("a bug"), std::string::npos) << what;
-    }
-  }
-  // wide enough: meshed
+  auto hole = [](double gap) {
+    return std::vector<std::vector<double>>{{0, 0, 1, 0, 1, 1, 0, 1}, {0.25, gap, 0.75, gap, 0.75, 0.5, 0.25, 0.5}};
+  };
   hot::JobOptions o;
+  o.domain = hot::make_polygon_domain(hole(1e-8), "narrow");
+  o.vertices = 30;
+  try {
+    (void)hot::mesh_domain(o);
+    ADD_FAILURE() << "meshed";
+  } catch (const hot::GeometryError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("The domain narrows to"), std::string::npos) << what;
+    EXPECT_EQ(what.find("a bug"), std::string::npos) << what;
+  }
+  o.domain = hot::make_polygon_domain(hole(1e-14), "narrow");
+  o.vertices = 1000;
+  EXPECT_NO_THROW((void)hot::mesh_domain(o));
+  for (const double gap : {0.1, 1e-3, 1e-14}) {
+    o.domain = hot::make_polygon_domain({{0, 0, 1, 0, 1, 1, 0.5, gap, 0, 1}}, "spike");
+    o.vertices = 30;
+    EXPECT_NO_THROW((void)hot::mesh_domain(o)) << gap;
+  }
   o.domain = hot::make_polygon_domain({{0, 0, 1, 0, 1, 1, 0.5, 0.1, 0, 1}}, "notch");
   o.vertices = 300;
   EXPECT_NO_THROW((void)hot::mesh_domain(o));
