@@ -1,6 +1,8 @@
-// A hinge bracket (written in review, not tuned on; hot refuses it today, see the issue-23 note): a base plate
-// with a slot, an upright with a bore, a thin stiffening web whose slanted face meets the plate at 40 degrees,
-// placed 500 mm from the origin and turned about an oblique axis.
+// A hinge bracket (written in review, not tuned on): a base plate with a slot, an upright with a bore, and a
+// stiffening wedge -- which Gmsh's Wedge tapers along y, not z: a blade 2.4 thick at the upright, its two faces
+// meeting at 4.6 degrees in a 25-long knife edge at x = 36 that hangs over the slot -- placed 500 mm from the
+// origin and turned about an oblique axis. (hot refused it until session 16: the blade's edge went unsampled and
+// its tip lost every tetrahedron.)
 SetFactory("OpenCASCADE");
 Box(1) = {0, 0, 0, 60, 40, 5};
 Box(2) = {0, 0, 0, 6, 40, 35};
