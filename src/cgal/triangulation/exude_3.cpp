@@ -545,24 +545,49 @@ ExudeResult exude_slivers(std::vector<double>& positions, std::vector<double>& w
   out.slivers_before = int(left.size());
   out.min_dihedral_before = left.empty() ? sliver_degrees : left.front().first;
   std::set<int> reweighted, moved;
-  // passes over the slivers left, while some vertex changed: weights, then (with free vertices) moves and weights
+  // passes over the slivers left, while some vertex changed: weights, then (with free vertices) moves and weights.
+  // A sliver is tried again only near what the pass before changed (a vertex of it within two rings of a changed
+  // vertex): elsewhere nothing around it moved, and it would fail again (the hinge bracket's 100 slivers in its
+  // 4.6-degree blade, none of which any weight or move lifts, were tried in every pass).
   constexpr int kPasses = 3;
+  std::vector<int> near;  // sorted; `everywhere` before the first pass of each kind
+  bool everywhere = true;
+  auto tried = [&](const Key& key) {
+    if (!ex.has_cell(key)) return false;
+    if (everywhere) return true;
+    for (int v : key)
+      if (std::binary_search(near.begin(), near.end(), v)) return true;
+    return false;
+  };
+  auto near_to = [&](const std::set<int>& changed) {
+    std::vector<int> one, two;
+    for (int v : changed) ex.ring(v, one);
+    for (int v : one) ex.ring(v, two);
+    near = std::move(two);
+    everywhere = false;
+  };
   auto weight_passes = [&] {
     for (int pass = 0; pass < kPasses && !left.empty(); ++pass) {
-      int changed = 0;
+      std::set<int> changed;
       for (const auto& [angle, key] : left)
-        if (ex.has_cell(key)) changed += reweigh(ex, key, weights, movable, hard_degrees, reweighted);
+        if (tried(key)) reweigh(ex, key, weights, movable, hard_degrees, changed);
       left = ex.slivers(sliver_degrees);
-      if (changed == 0) break;
+      reweighted.insert(changed.begin(), changed.end());
+      if (changed.empty()) break;
+      near_to(changed);
     }
   };
   weight_passes();
   if (!free.empty() && !left.empty()) {
-    int changed = 0;
+    std::set<int> changed;
     for (const auto& [angle, key] : left)
-      if (ex.has_cell(key)) changed += perturb(ex, key, free, c.onto, hard_degrees, moved);
+      if (ex.has_cell(key)) perturb(ex, key, free, c.onto, hard_degrees, changed);
     left = ex.slivers(sliver_degrees);
-    if (changed > 0) weight_passes();
+    moved.insert(changed.begin(), changed.end());
+    if (!changed.empty()) {
+      near_to(changed);
+      weight_passes();
+    }
   }
   out.pumped = int(reweighted.size());
   out.moved = int(moved.size());
