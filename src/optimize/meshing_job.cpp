@@ -192,7 +192,10 @@ void start_vertices(const JobOptions& o, const Domain& domain, const SizingField
     x = graded                       ? sample_domain(domain, vertices, o.seed, *graded, &field_scale)
         : parse_sampling(o.sampling) ? lattice_sample_domain(domain, vertices, o.seed)
                                      : sample_domain(domain, vertices, o.seed);
-    if (const int dropped = drop_samples_in_no_simplex(domain, x); dropped > 0) {
+    // (not in a convex domain, where no blade or gap can leave a sample out and the check would only cost the
+    // start's triangulation again: 0.2 s of the ball's 20,000 vertices)
+    const int dropped = domain.is_convex() ? 0 : drop_samples_in_no_simplex(domain, x);
+    if (dropped > 0) {
       vertices -= dropped;
       note(o, std::to_string(dropped) + (dropped == 1 ? " sample" : " samples") +
                   " in no simplex of the start left out (the domain is thinner there than the sampling "
