@@ -593,15 +593,13 @@ class SurfaceDomain final : public Domain {
     // (measured on fandisk, 2,000 vertices: boundary edges of 6.4 target sizes along its fillets).
     constexpr size_t kCandidates = 6;
     std::vector<char> candidate_on_interface;
-    std::vector<double> normals;  // the two faces of a thin wall sampled each at the full density
-    const std::vector<double> candidates =
-        area_weighted_points(kCandidates * nfree, rng, &candidate_on_interface, &normals);
+    const std::vector<double> candidates = area_weighted_points(kCandidates * nfree, rng, &candidate_on_interface);
     std::vector<double> fixed_flat;
     for (const Point& p : fixed) fixed_flat.insert(fixed_flat.end(), {p.x(), p.y(), p.z()});
     const double r_max = std::sqrt((area_ + interface_area_) / (2 * std::sqrt(3.0) * count));
     std::vector<Point> pts = fixed, inside;  // inside: the points on interfaces
     pts.reserve(fixed.size() + nfree);
-    for (int i : detail::eliminate_samples(candidates, fixed_flat, 3, int(nfree), r_max, normals)) {
+    for (int i : detail::eliminate_samples(candidates, fixed_flat, 3, int(nfree), r_max)) {
       const Point p(candidates[size_t(3 * i)], candidates[size_t(3 * i + 1)], candidates[size_t(3 * i + 2)]);
       (size_t(i) < candidate_on_interface.size() && candidate_on_interface[size_t(i)] ? inside : pts).push_back(p);
     }
@@ -615,10 +613,8 @@ class SurfaceDomain final : public Domain {
 
  private:
   // `count` area-weighted random points (3 coordinates each) on the boundary's triangles, then the interfaces';
-  // on_interface (when given): whether each is on an interface; normals (when given): each one's outward unit
-  // normal (zero on an interface, which has no outside).
-  std::vector<double> area_weighted_points(size_t count, std::mt19937_64& rng, std::vector<char>* on_interface,
-                                           std::vector<double>* normals = nullptr) const {
+  // on_interface (when given): whether each is on an interface.
+  std::vector<double> area_weighted_points(size_t count, std::mt19937_64& rng, std::vector<char>* on_interface) const {
     const std::vector<Tri>& sampled = interfaces_.empty() ? tris_ : boundary_and_interfaces_;
     std::vector<double> cumulative(sampled.size());
     double acc = 0;
@@ -641,10 +637,6 @@ class SurfaceDomain final : public Domain {
           CGAL::ORIGIN + ((1 - s) * (a - CGAL::ORIGIN) + s * (1 - r) * (b - CGAL::ORIGIN) + s * r * (c - CGAL::ORIGIN));
       out.insert(out.end(), {p.x(), p.y(), p.z()});
       if (on_interface && !interfaces_.empty()) on_interface->push_back(t >= tris_.size());
-      if (normals) {
-        const Vec n = t < tris_.size() ? unit_normal(int(t)) : Vec(0, 0, 0);
-        normals->insert(normals->end(), {n.x(), n.y(), n.z()});
-      }
     }
     return out;
   }

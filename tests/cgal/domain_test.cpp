@@ -571,30 +571,6 @@ TEST(SurfaceDomain, ABladesEdgeIsAThinFeature) {
   }
 }
 
-// The two faces of a wall thinner than the spacing, given their normals, are each sampled as if alone: face A
-// the unit square at z = 0 (normal -z), face B its half x < 1/2 at z = 0.01 (normal +z). B holds a third of the
-// area and gets a third of the points with the normals; without them, where the faces overlap they crowd each
-// other and share one density (B then gets about a quarter).
-TEST(SampleElimination, OppositeFacesOfAThinWallDoNotCrowdEachOther) {
-  const int keep = 600, per_face = 6 * keep;
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<double> candidates, normals;
-  for (int i = 0; i < 2 * per_face; ++i) {
-    const bool b = i % 3 == 2;  // a third of the candidates on B, as its area
-    candidates.insert(candidates.end(), {b ? 0.5 * u(rng) : u(rng), u(rng), b ? 0.01 : 0.0});
-    normals.insert(normals.end(), {0, 0, b ? 1.0 : -1.0});
-  }
-  const double r_max = std::sqrt(1.5 / (2 * std::sqrt(3.0) * keep));
-  auto on_b = [&](const std::vector<int>& kept) {
-    int n = 0;
-    for (int i : kept) n += candidates[size_t(3 * i + 2)] > 0;
-    return double(n) / double(kept.size());
-  };
-  EXPECT_NEAR(on_b(hot::detail::eliminate_samples(candidates, {}, 3, keep, r_max, normals)), 1.0 / 3, 0.02);
-  EXPECT_LT(on_b(hot::detail::eliminate_samples(candidates, {}, 3, keep, r_max)), 0.3) << "the test tests nothing";
-}
-
 // A soup with triangles facing either way is oriented by the regions it bounds, and says so.
 TEST(SurfaceDomain, MixedOrientationsAreTurnedOutward) {
   Soup flipped = cube();

@@ -19,17 +19,9 @@ struct Crowding {
   std::vector<std::pair<int, double>> near;
   std::vector<size_t> near_start;
 };
-// Whether candidates i and j are on opposite faces of a thin part: their normals more than 120 degrees apart (the
-// faces of a wall, or of a blade sharper than 60 degrees; not two faces across a right-angled or obtuse edge).
-bool facing_away(const std::vector<double>& normals, int dim, int i, int j) {
-  double dot = 0;
-  for (int c = 0; c < dim; ++c) dot += normals[size_t(i * dim + c)] * normals[size_t(j * dim + c)];
-  return dot < -0.5;
-}
-
 template <class CrowdingOf>
 Crowding crowding_weights(const std::vector<double>& candidates, const std::vector<double>& fixed, int dim, double R,
-                          const std::vector<double>& normals, const CrowdingOf& crowding) {
+                          const CrowdingOf& crowding) {
   const int m = int(candidates.size() / size_t(dim)), nf = int(fixed.size() / size_t(dim));
   auto point = [&](int k) {
     return k < m ? candidates.data() + size_t(k) * size_t(dim) : fixed.data() + size_t(k - m) * size_t(dim);
@@ -76,7 +68,6 @@ Crowding crowding_weights(const std::vector<double>& candidates, const std::vect
             double d2 = 0;
             for (int c = 0; c < dim; ++c) d2 += (p[c] - q[c]) * (p[c] - q[c]);
             if (d2 >= R * R) continue;
-            if (j < m && !normals.empty() && facing_away(normals, dim, i, j)) continue;
             const double dist = std::sqrt(d2);
             weight[size_t(i)] += crowding(dist);
             if (j < m) near.emplace_back(j, dist);
@@ -90,7 +81,7 @@ Crowding crowding_weights(const std::vector<double>& candidates, const std::vect
 }  // namespace
 
 std::vector<int> eliminate_samples(const std::vector<double>& candidates, const std::vector<double>& fixed, int dim,
-                                   int keep, double r_max, const std::vector<double>& normals) {
+                                   int keep, double r_max) {
   const int m = int(candidates.size() / size_t(dim));
   std::vector<int> out;
   if (keep >= m || !(r_max > 0)) {
@@ -105,7 +96,7 @@ std::vector<int> eliminate_samples(const std::vector<double>& candidates, const 
     const double t2 = t * t, t4 = t2 * t2;
     return t4 * t4;
   };
-  Crowding c = crowding_weights(candidates, fixed, dim, R, normals, crowding);
+  Crowding c = crowding_weights(candidates, fixed, dim, R, crowding);
   std::vector<double>& weight = c.weight;
   const std::vector<std::pair<int, double>>& near = c.near;
   const std::vector<size_t>& near_start = c.near_start;

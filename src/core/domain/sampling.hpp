@@ -60,10 +60,8 @@ std::vector<double> boundary_samples(const Domain& domain, int count, int bounda
 // dart throwing it returns exactly `keep` points, and unlike random points relaxed afterwards it leaves no
 // gaps: every region keeps points in proportion to its measure. r_max: the Poisson-disk radius of the
 // candidates' support for the final count (surface of area A, n points in all: sqrt(A / (2 sqrt(3) n))).
-// Deterministic (ties by index); returned in increasing order. normals (optional: dim per candidate, zero where
-// none): two candidates whose normals are more than 120 degrees apart do not crowd each other (the two faces of a
-// wall or blade thinner than the spacing, each sampled as if alone; the fixed points crowd every candidate).
+// Deterministic (ties by index); returned in increasing order.
 std::vector<int> eliminate_samples(const std::vector<double>& candidates, const std::vector<double>& fixed, int dim,
-                                   int keep, double r_max, const std::vector<double>& normals = {});
+                                   int keep, double r_max);
 
 }  // namespace hot::detail
