@@ -793,4 +793,14 @@ inline hot::Mesh bumpy_surface(int nx, int ny, double jitter, double weight_amp,
   return m;
 }
 
+// A blade: the closed surface of the prism over the triangle (0, 0), (10, 0), (0, 0.8), 4 high (z from 0 to 4),
+// outward; its faces y = 0 and y = 0.08 (10 - x) meet at 4.6 degrees along the knife edge x = 10, y = 0.
+inline hot::Mesh blade_prism() {
+  hot::Mesh m;
+  m.dim = 2, m.ambient_dim = 3;
+  for (int z = 0; z < 2; ++z) m.positions.insert(m.positions.end(), {0, 0, 4.0 * z, 10, 0, 4.0 * z, 0, 0.8, 4.0 * z});
+  m.simplices = {0, 2, 1, 3, 4, 5, 0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4, 2, 0, 3, 2, 3, 5};
+  return m;
+}
+
 }  // namespace hot_test

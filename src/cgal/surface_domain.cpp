@@ -652,12 +652,6 @@ class SurfaceDomain final : public Domain {
         const int a = tris_[t][size_t(k)], b = tris_[t][size_t((k + 1) % 3)];
         edge_tris[std::minmax(a, b)].push_back(int(t));
       }
-    auto normal = [&](int t) {
-      const Tri& f = tris_[size_t(t)];
-      const Vec nrm = CGAL::cross_product(points_[size_t(f[1])] - points_[size_t(f[0])],
-                                          points_[size_t(f[2])] - points_[size_t(f[0])]);
-      return nrm / std::sqrt(nrm.squared_length());
-    };
     std::map<int, std::vector<int>> adj;  // feature graph
     // sharp edges, the edges between patches of different input refs (CAD faces, physical surfaces), and those
     // where an interface between two volumes meets the boundary
@@ -667,7 +661,8 @@ class SurfaceDomain final : public Domain {
       for (int k = 0; k < 3; ++k) interface_edges.insert(std::minmax(f[size_t(k)], f[size_t((k + 1) % 3)]));
     for (const auto& [e, ts] : edge_tris) {
       if (ts.size() != 2) continue;
-      if (different_refs(ts[0], ts[1]) || interface_edges.count(e) || normal(ts[0]) * normal(ts[1]) < cos_bound) {
+      if (different_refs(ts[0], ts[1]) || interface_edges.count(e) ||
+          unit_normal(ts[0]) * unit_normal(ts[1]) < cos_bound) {
         feature_edges_.insert(e);
         adj[e.first].push_back(e.second);
         adj[e.second].push_back(e.first);
@@ -1093,11 +1088,7 @@ class SurfaceDomain final : public Domain {
     const double s = h / 3;
     std::vector<Vec> normals;
     normals.reserve(tris_.size());
-    for (const Tri& t : tris_) {
-      const Point &a = points_[size_t(t[0])], &b = points_[size_t(t[1])], &c = points_[size_t(t[2])];
-      const Vec n = CGAL::cross_product(b - a, c - a);
-      normals.push_back(n / std::sqrt(n.squared_length()));
-    }
+    for (size_t t = 0; t < tris_.size(); ++t) normals.push_back(unit_normal(int(t)));
     const std::vector<char> facing = facing_within(h, normals);
     for (size_t k = 0; k < tris_.size(); ++k) {
       if (!facing[k]) continue;
@@ -1146,6 +1137,7 @@ class SurfaceDomain final : public Domain {
       }
     }
   }
+  // The unit normal of boundary triangle t (outward: the surface is oriented so).
   Vec unit_normal(int t) const {
     const Tri& f = tris_[size_t(t)];
     const Vec n = CGAL::cross_product(points_[size_t(f[1])] - points_[size_t(f[0])],

@@ -22,6 +22,7 @@
 #include "../../src/core/domain/sampling.hpp"
 #include "hot/core/domain.hpp"
 #include "hot/core/error.hpp"
+#include "test_meshes.hpp"
 #include "test_support.hpp"
 #include "hot/core/mesh.hpp"
 
@@ -553,12 +554,7 @@ TEST(SampleElimination, ExactCountNoGapsAndRoomForTheFixedPoints) {
 // sample within h / 10 whose size is the blade's thickness there (below 0.02); the walls' samples alone, whose
 // 30-degree cones find no partner that near the edge, leave it at the full size.
 TEST(SurfaceDomain, ABladesEdgeIsAThinFeature) {
-  hot::Mesh prism;
-  prism.dim = 2, prism.ambient_dim = 3;
-  for (int z = 0; z < 2; ++z)
-    prism.positions.insert(prism.positions.end(), {0, 0, 4.0 * z, 10, 0, 4.0 * z, 0, 0.8, 4.0 * z});
-  prism.simplices = {0, 2, 1, 3, 4, 5, 0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4, 2, 0, 3, 2, 3, 5};
-  const auto blade = hot::make_surface_domain(prism, "blade");
+  const auto blade = hot::make_surface_domain(hot_test::blade_prism(), "blade");
   const std::vector<double> thin = blade->thin_feature_sizes(1.0);
   for (double z = 0.25; z < 4; z += 0.5) {
     double nearest = 1e300, size = 0;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "simplex_set.hpp"
+#include "test_meshes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -458,17 +459,12 @@ TEST(ConnectivityStage, NearlyFlatBoundaryCapsAreNotPartOfTheMesh) {
   EXPECT_EQ(rt.hidden.size(), 0u);
 }
 
-TEST(ConnectivityStage, FlatTetrahedronAcrossThePartIsKept) {
-  // Four boundary points of the box [-1,1]^3 on two opposite faces, nearly in the plane y = 0: a flat
-  // tetrahedron (dihedral angles below the caps' 10 degrees) whose centroid is the box's centre, deep inside.
-  // Lifted by a common weight it is a simplex of the regular triangulation. It is not a cap against the
-  // boundary but a sliver across the part: the restriction keeps it (dropping it would open a crack).
-  const auto box = make_domain("box");
-  std::vector<double> x = {-1, -0.05, -0.6, -1, 0.05, 0.6, 1, 0.05, -0.6, 1, -0.05, 0.6};
-  for (int c = 0; c < 8; ++c) x.insert(x.end(), {c & 1 ? 1.0 : -1.0, c & 2 ? 1.0 : -1.0, c & 4 ? 1.0 : -1.0});
+// Four boundary points (the first four of x) lifted by a common weight make one flat tetrahedron of the regular
+// triangulation (dihedral angles below the caps' 10 degrees), and the restriction keeps it.
+void expect_lifted_flat_tetrahedron_kept(const Domain& domain, const std::vector<double>& x) {
   std::vector<double> w(x.size() / 3, 0.0);
   for (int k = 0; k < 4; ++k) w[size_t(k)] = 2.5;
-  const RestrictedTriangulation rt = restricted_regular_triangulation(*box, x, w);
+  const RestrictedTriangulation rt = restricted_regular_triangulation(domain, x, w);
   auto is_sliver = [](const int* v) {
     int mine = 0;
     for (int a = 0; a < 4; ++a) mine += v[a] < 4;
@@ -485,37 +481,28 @@ TEST(ConnectivityStage, FlatTetrahedronAcrossThePartIsKept) {
   EXPECT_EQ(kept, 1);
 }
 
+TEST(ConnectivityStage, FlatTetrahedronAcrossThePartIsKept) {
+  // Four boundary points of the box [-1,1]^3 on two opposite faces, nearly in the plane y = 0: a flat
+  // tetrahedron (dihedral angles below the caps' 10 degrees) whose centroid is the box's centre, deep inside.
+  // Lifted by a common weight it is a simplex of the regular triangulation. It is not a cap against the
+  // boundary but a sliver across the part: the restriction keeps it (dropping it would open a crack).
+  const auto box = make_domain("box");
+  std::vector<double> x = {-1, -0.05, -0.6, -1, 0.05, 0.6, 1, 0.05, -0.6, 1, -0.05, 0.6};
+  for (int c = 0; c < 8; ++c) x.insert(x.end(), {c & 1 ? 1.0 : -1.0, c & 2 ? 1.0 : -1.0, c & 4 ? 1.0 : -1.0});
+  expect_lifted_flat_tetrahedron_kept(*box, x);
+}
+
 TEST(ConnectivityStage, FlatTetrahedronAcrossABladeIsKept) {
   // A blade: the prism over the triangle (0, 0), (10, 0), (0, 0.8) (its faces y = 0 and y = 0.08 (10 - x) meet
   // at 4.6 degrees along x = 10), 4 high. Three boundary points on y = 0 and one on the slanted face near the
   // edge make a flat tetrahedron whose centroid is a quarter of the blade's thickness (0.027) from the face,
   // well within the caps' depth (0.1 of its longest edge): the old rule dropped it as a cap, and the vertices
   // at a blade's tip ended in no tetrahedron. It spans the blade (past 4 times that depth is the outside): kept.
-  Mesh prism;
-  prism.dim = 2, prism.ambient_dim = 3;
-  for (int z = 0; z < 2; ++z)
-    prism.positions.insert(prism.positions.end(), {0, 0, 4.0 * z, 10, 0, 4.0 * z, 0, 0.8, 4.0 * z});
-  prism.simplices = {0, 2, 1, 3, 4, 5, 0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4, 2, 0, 3, 2, 3, 5};
+  const Mesh prism = hot_test::blade_prism();
   const auto blade = make_surface_domain(prism, "blade");
   std::vector<double> x = {8.0, 0, 0.5, 9.9, 0, 2.0, 8.0, 0, 3.5, 26.0 / 3, 0.08 * (10 - 26.0 / 3), 2.0};
   x.insert(x.end(), prism.positions.begin(), prism.positions.end());
-  std::vector<double> w(x.size() / 3, 0.0);
-  for (int k = 0; k < 4; ++k) w[size_t(k)] = 2.5;
-  const RestrictedTriangulation rt = restricted_regular_triangulation(*blade, x, w);
-  auto is_sliver = [](const int* v) {
-    int mine = 0;
-    for (int a = 0; a < 4; ++a) mine += v[a] < 4;
-    return mine == 4;
-  };
-  int full = 0, kept = 0;
-  for (size_t t = 0; t < rt.full_simplices.size() / 4; ++t) full += is_sliver(rt.full_simplices.data() + 4 * t);
-  for (int t = 0; t < rt.mesh.num_simplices(); ++t) kept += is_sliver(rt.mesh.simplex(t));
-  ASSERT_EQ(full, 1) << "the four points make no simplex: the test would not test anything";
-  double pts[12];
-  std::copy_n(x.data(), 12, pts);
-  const auto angles = tet_dihedral_angles(pts);
-  ASSERT_LT(*std::min_element(angles.begin(), angles.end()), 10 * M_PI / 180) << "not flat enough to be a cap";
-  EXPECT_EQ(kept, 1);
+  expect_lifted_flat_tetrahedron_kept(*blade, x);
 }
 
 }  // namespace
