@@ -82,7 +82,7 @@ endif()
 add_library(hot_core STATIC
   src/core/mesh/mesh.cpp src/core/mesh/mesh_defects.cpp src/core/mesh/transfer_references.cpp
   src/core/geometry/simplex.cpp src/core/geometry/complex.cpp src/core/geometry/primal_dual.cpp
-  src/core/geometry/regularity.cpp src/core/geometry/dihedral.cpp src/core/geometry/mesh_geometry.cpp
+  src/core/geometry/regularity.cpp src/core/geometry/flips.cpp src/core/geometry/dihedral.cpp src/core/geometry/mesh_geometry.cpp
   src/core/energy/hot22.cpp src/core/energy/hot11.cpp src/core/energy/hot11_transport.cpp
   src/core/energy/hot_energy.cpp src/core/energy/stard_weights.cpp src/core/energy/isa/dispatch.cpp
   src/core/dec/exterior_derivative.cpp src/core/dec/laplacian.cpp src/core/dec/factorization.cpp

@@ -112,8 +112,8 @@ int BlockStepper::accept(PipelineState& s, const Vector& dir, double step, doubl
   const int nv = size(s);
   Connectivity next;
   Evaluation after;
-  const int base_rebuilds = s.mesh.rebuilds, base_kept = s.mesh.kept;
-  int attempt_rebuilds = 0, attempt_kept = 0;  // over every attempt (each starts from a copy of the mesh)
+  const int base_rebuilds = s.mesh.rebuilds, base_kept = s.mesh.kept, base_flipped = s.mesh.flipped;
+  int attempt_rebuilds = 0, attempt_kept = 0, attempt_flipped = 0;  // over every attempt (each from a copy)
   int attempt = 0;
   for (; attempt < kAttempts; ++attempt) {
     const double t = t0 * std::pow(0.5, attempt);
@@ -131,6 +131,7 @@ int BlockStepper::accept(PipelineState& s, const Vector& dir, double step, doubl
     const bool changed = next.update(s.domain, xa, wa);
     attempt_rebuilds += next.rebuilds - base_rebuilds;
     attempt_kept += next.kept - base_kept;
+    attempt_flipped += next.flipped - base_flipped;
     if (next.rt.hidden.size() > s.mesh.rt.hidden.size()) {  // a vertex would be hidden all the same: not a step
       after = Evaluation{};
       continue;
@@ -152,6 +153,7 @@ int BlockStepper::accept(PipelineState& s, const Vector& dir, double step, doubl
   }
   s.mesh.rebuilds = base_rebuilds + attempt_rebuilds;
   s.mesh.kept = base_kept + attempt_kept;
+  s.mesh.flipped = base_flipped + attempt_flipped;
   return accepted ? attempt : -1;
 }
 

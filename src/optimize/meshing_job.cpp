@@ -375,6 +375,7 @@ nlohmann::json job_report(const JobOptions& o, const JobResult& r, const JobSumm
           {"stop", to_string(run.stop)},
           {"signal", ""},
           {"rebuilds", run.rebuilds},
+          {"rebuilds_by_flips", run.rebuilds_by_flips},
           {"kept_connectivity", run.kept},
           {"evaluations", run.evaluations},
           {"refined_vertices", run.refined_vertices},

@@ -75,6 +75,7 @@ bool Connectivity::update(const Domain& domain, const std::vector<double>& x, co
   if (x == rt.mesh.positions && w == rt.mesh.weights) return false;
   const ConnectivityUpdate u = update_restricted_triangulation(domain, rt, x, w);
   ++(u.rebuilt ? rebuilds : kept);
+  flipped += u.flipped;
   info = stages::vertex_info(rt);
   return u.changed;
 }
@@ -264,6 +265,7 @@ class Pipeline {
     }
     result_.final_energy = s_.current.energy;
     result_.rebuilds = s_.mesh.rebuilds;
+    result_.rebuilds_by_flips = s_.mesh.flipped;
     result_.kept = s_.mesh.kept;
     result_.evaluations = s_.evaluations;
     result_.mesh = std::move(s_.mesh.rt.mesh);

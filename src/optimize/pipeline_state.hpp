@@ -28,12 +28,12 @@ struct VertexState {
   void restore(Snapshot s) { x = std::move(s.x), w = std::move(s.w), frozen = std::move(s.frozen); }
 };
 
-// The current mesh: connectivity and the per-vertex facts derived from it, with the counts of CGAL rebuilds and
-// of connectivities certified still regular (kept).
+// The current mesh: connectivity and the per-vertex facts derived from it, with the counts of rebuilds (by CGAL
+// or by flips; `flipped` of them by flips) and of connectivities certified still regular (kept).
 struct Connectivity {
   RestrictedTriangulation rt;
   stages::VertexInfo info;
-  int rebuilds = 0, kept = 0;
+  int rebuilds = 0, kept = 0, flipped = 0;
   // The edges of rt's full triangulation (stages::regular_edges), for the own-cell bound: valid while
   // edges_of == rebuilds + kept (every update counts as one of the two).
   std::vector<std::pair<int, int>> edges;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "hot/core/dihedral.hpp"
 #include "hot/core/geometry.hpp"
@@ -292,12 +293,22 @@ void transfer_verdicts(int d, const RestrictedTriangulation& from, RestrictedTri
   }
 }
 
-// The full triangulation of CGAL and its restriction; on_boundary: the vertices' boundary statuses when known;
-// answers: a restriction at the same positions whose verdicts hold (or null).
+// Flips tried before CGAL rebuilds: as many as a tenth of the simplices (a rebuild then costs less).
+int max_flips_for(size_t simplex_entries) { return int(simplex_entries / 40) + 64; }
+
+// The full regular triangulation and its restriction; on_boundary: the vertices' boundary statuses when known;
+// answers: a restriction at the same positions whose verdicts hold (or null), whose full triangulation (of the
+// same vertices before they moved) the flips start from -- CGAL computes it when they stop short.
 RestrictedTriangulation rebuild(const Domain& domain, std::span<const double> positions,
                                 std::span<const double> weights, std::vector<signed char> on_boundary,
-                                const RestrictedTriangulation* answers = nullptr) {
-  RegularTriangulation rt = regular_triangulation(domain.dim(), positions, weights, /*spatial_sort=*/false);
+                                const RestrictedTriangulation* answers = nullptr, bool* flipped = nullptr) {
+  std::optional<RegularTriangulation> by_flips;
+  if (answers && !answers->full_simplices.empty())
+    by_flips = regular_triangulation_by_flips(domain.dim(), positions, weights, answers->full_simplices,
+                                              answers->full_neighbors, max_flips_for(answers->full_simplices.size()));
+  if (flipped) *flipped = by_flips.has_value();
+  RegularTriangulation rt =
+      by_flips ? std::move(*by_flips) : regular_triangulation(domain.dim(), positions, weights, /*spatial_sort=*/false);
   RestrictedTriangulation out;
   out.on_boundary = std::move(on_boundary);
   out.mesh.positions = std::move(rt.mesh.positions);
@@ -383,7 +394,7 @@ ConnectivityUpdate update_restricted_triangulation(const Domain& domain, Restric
     on_boundary = moved.on_boundary;
   }
   const RestrictedTriangulation old = std::move(rt);
-  rt = rebuild(domain, positions, weights, std::move(on_boundary), domain.is_convex() ? &old : &moved);
+  rt = rebuild(domain, positions, weights, std::move(on_boundary), domain.is_convex() ? &old : &moved, &out.flipped);
   out.rebuilt = true;
   out.changed = rt.mesh.simplices != old.mesh.simplices || rt.neighbors != old.neighbors;
   return out;

@@ -3,10 +3,12 @@
 // Regular_triangulation_2/3 on Epick (exact predicates). CGAL stays inside src/triangulation/*.cpp;
 // this interface is plain arrays.
 #include <functional>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "hot/core/mesh.hpp"
+#include "hot/core/regularity.hpp"
 
 namespace hot {
 
@@ -31,6 +33,19 @@ struct RegularTriangulation {
 // collinear (2D) / coplanar (3D) so that no top simplex exists.
 RegularTriangulation regular_triangulation(int dim, std::span<const double> positions, std::span<const double> weights,
                                            bool spatial_sort = true);
+
+// The regular triangulation of positions / weights reached by bistellar flips (flip_to_regular, with CGAL's exact
+// predicates where the floating-point tests cannot decide) from `simplices` / `neighbors`, a triangulation of the
+// same points (typically the regular one before they moved or their weights changed), with no renumbering:
+// exactly what regular_triangulation(dim, positions, weights, false) returns, the same simplices in the same
+// order. std::nullopt when the flips stop short (a vertex must be hidden or come back, an inverted simplex
+// inside, a tie, coplanar hull facets): then call regular_triangulation. result (optional): how the flips ended
+// and how many there were.
+std::optional<RegularTriangulation> regular_triangulation_by_flips(int dim, std::span<const double> positions,
+                                                                   std::span<const double> weights,
+                                                                   std::span<const int> simplices,
+                                                                   std::span<const int> neighbors, int max_flips,
+                                                                   FlipResult* result = nullptr);
 
 // A permutation of 0..n-1 that sorts the points along a Hilbert curve (CGAL::hilbert_sort);
 // order[new] = old. dim is 2 or 3.

@@ -164,6 +164,7 @@ struct OptimizeResult {
   StopReason stop = StopReason::converged;
   std::string stop_detail;  // e.g. "relative decrease", "gradient", "no descent direction", "moves below 0.02"
   int rebuilds = 0, kept = 0, evaluations = 0;  // totals over the run
+  int rebuilds_by_flips = 0;                    // of the rebuilds, those done by flips (the rest by CGAL)
   int refined_vertices = 0;  // vertices inserted by the refinement (the last ones of mesh; original_index -1)
   int refine_rounds = 0;     // refinement rounds that inserted vertices and were kept
   int refine_rejected = 0;   // a round that made the mesh worse (hidden vertices, missing chain edges, a longer
@@ -237,7 +238,8 @@ class SimplexJudge {
 // (check_locally_regular), those that stopped being part of the domain's mesh dropped, and rt.exact is false:
 // the caller rebuilds (restricted_regular_triangulation) before it hands the mesh out.
 struct ConnectivityUpdate {
-  bool rebuilt = false;  // CGAL rebuilt it (else: kept, or nothing to do for unchanged points)
+  bool rebuilt = false;  // rebuilt, by CGAL or by flips (else: kept, or nothing to do for unchanged points)
+  bool flipped = false;  // rebuilt by flips from the connectivity before (regular_triangulation_by_flips)
   bool changed = false;  // the restricted simplices or their neighbours differ from before
 };
 ConnectivityUpdate update_restricted_triangulation(const Domain& domain, RestrictedTriangulation& rt,

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "hot/core/error.hpp"
+#include "hot/core/regularity.hpp"
 #include "hot/cgal/triangulation.hpp"
 #include "regular_triangulation_internal.hpp"
 
@@ -204,6 +205,43 @@ RegularTriangulation regular_triangulation(int dim, std::span<const double> posi
   for (int v : mesh.simplices) referenced[std::size_t(v)] = 1;
   for (std::size_t i = 0; i < n; ++i)
     if (!referenced[i]) rt.hidden.push_back(int(i));
+  return rt;
+}
+
+std::optional<RegularTriangulation> regular_triangulation_by_flips(int dim, std::span<const double> positions,
+                                                                   std::span<const double> weights,
+                                                                   std::span<const int> simplices,
+                                                                   std::span<const int> neighbors, int max_flips,
+                                                                   FlipResult* result) {
+  FlipResult ignored;
+  FlipResult& flips = result ? *result : ignored;
+  flips = FlipResult{};
+  if ((dim != 2 && dim != 3) || positions.size() % std::size_t(dim) != 0) return std::nullopt;
+  const std::size_t n = positions.size() / std::size_t(dim);
+  if (!weights.empty() && weights.size() != n) return std::nullopt;
+  RegularTriangulation rt;
+  rt.mesh.simplices.assign(simplices.begin(), simplices.end());
+  rt.neighbors.assign(neighbors.begin(), neighbors.end());
+  static constexpr ExactTests exact{[](int d, const double* const* p) {
+                                      return d == 2 ? detail::exact_orientation_2(p) : detail::exact_orientation_3(p);
+                                    },
+                                    [](int d, const double* const* p, const double* w, const double* q, double wq) {
+                                      return d == 2 ? detail::exact_power_side_2(p, w, q, wq)
+                                                    : detail::exact_power_side_3(p, w, q, wq);
+                                    }};
+  flips = flip_to_regular(dim, positions, weights, rt.mesh.simplices, rt.neighbors, max_flips, &exact);
+  if (flips.stop != FlipResult::Stop::done) return std::nullopt;
+  canonicalize(dim, rt.mesh.simplices, rt.neighbors);
+  sort_simplices(dim, int(n), rt.mesh.simplices, rt.neighbors);
+  rt.mesh.dim = rt.mesh.ambient_dim = dim;
+  rt.mesh.positions.assign(positions.begin(), positions.end());
+  if (weights.empty())
+    rt.mesh.weights.assign(n, 0.0);
+  else
+    rt.mesh.weights.assign(weights.begin(), weights.end());
+  rt.original_index.resize(n);
+  std::iota(rt.original_index.begin(), rt.original_index.end(), 0);
+  rt.new_index = rt.original_index;
   return rt;
 }
 

@@ -90,4 +90,16 @@ RawTriangulation cgal_regular_triangulation_2(std::span<const double> positions,
   return out;
 }
 
+int exact_orientation_2(const double* const* p) {
+  const auto point = [&](int a) { return Point(p[a][0], p[a][1]); };
+  return int(K().orientation_2_object()(point(0), point(1), point(2)));
+}
+
+int exact_power_side_2(const double* const* p, const double* w, const double* q, double q_weight) {
+  const auto point = [&](int a) { return Weighted_point(Point(p[a][0], p[a][1]), w[a]); };
+  const CGAL::Oriented_side side = K().power_side_of_oriented_power_circle_2_object()(
+      point(0), point(1), point(2), Weighted_point(Point(q[0], q[1]), q_weight));
+  return side == CGAL::ON_NEGATIVE_SIDE ? 1 : side == CGAL::ON_POSITIVE_SIDE ? -1 : 0;
+}
+
 }  // namespace hot::detail

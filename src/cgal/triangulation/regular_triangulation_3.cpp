@@ -94,4 +94,16 @@ RawTriangulation cgal_regular_triangulation_3(std::span<const double> positions,
   return out;
 }
 
+int exact_orientation_3(const double* const* p) {
+  const auto point = [&](int a) { return Point(p[a][0], p[a][1], p[a][2]); };
+  return int(K().orientation_3_object()(point(0), point(1), point(2), point(3)));
+}
+
+int exact_power_side_3(const double* const* p, const double* w, const double* q, double q_weight) {
+  const auto point = [&](int a) { return Weighted_point(Point(p[a][0], p[a][1], p[a][2]), w[a]); };
+  const CGAL::Oriented_side side = K().power_side_of_oriented_power_sphere_3_object()(
+      point(0), point(1), point(2), point(3), Weighted_point(Point(q[0], q[1], q[2]), q_weight));
+  return side == CGAL::ON_NEGATIVE_SIDE ? 1 : side == CGAL::ON_POSITIVE_SIDE ? -1 : 0;
+}
+
 }  // namespace hot::detail

@@ -20,4 +20,11 @@ struct RawTriangulation {
 RawTriangulation cgal_regular_triangulation_2(std::span<const double> positions, std::span<const double> weights);
 RawTriangulation cgal_regular_triangulation_3(std::span<const double> positions, std::span<const double> weights);
 
+// CGAL's exact (filtered) predicates on Epick: orientation of dim + 1 points (1, -1, 0) and the side of q of the
+// power sphere (circle) of a positively oriented simplex with weights w (1 outside, -1 inside, 0 on it).
+int exact_orientation_2(const double* const* p);
+int exact_orientation_3(const double* const* p);
+int exact_power_side_2(const double* const* p, const double* w, const double* q, double q_weight);
+int exact_power_side_3(const double* const* p, const double* w, const double* q, double q_weight);
+
 }  // namespace hot::detail
