@@ -57,7 +57,7 @@ struct JobOptions {
   bool refine = true;  // sampled domains only: a given start keeps its vertices
   // 3D, method hot: tetrahedra with a dihedral angle below this many degrees are exuded by weights after the
   // optimisation (OptimizeOptions::sliver_degrees); 0: off.
-  double exude_degrees = 10;
+  double exude_degrees = 16;
   // Sampled surface domains: walls and plates thinner than the target edge get their local thickness as
   // the size there (Domain::thin_feature_sizes; down to a fifth of the target, growing away from them by
   // kThinGradation), on top of `size`, when they need at least kThinMinGain more vertices; the vertex count grows by

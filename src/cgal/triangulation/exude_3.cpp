@@ -15,6 +15,7 @@
 #include <map>
 #include <numbers>
 #include <set>
+#include <span>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -566,10 +567,15 @@ ExudeResult exude_slivers(std::vector<double>& positions, std::vector<double>& w
     near = std::move(two);
     everywhere = false;
   };
+  // At most the thinnest max(32, n / 100) slivers are tried in a pass: each try is a few dozen insertions and
+  // removals in CGAL's triangulation (~18 ms), and past the first few dozen the slivers left are the ones that
+  // resist (fandisk at 2,918 vertices, below 16 degrees: 213 slivers, 100 left after 3.9 s).
+  const size_t per_pass = std::max<size_t>(32, n / 100);
+  const auto thinnest = [&] { return std::span(left).first(std::min(left.size(), per_pass)); };
   auto weight_passes = [&] {
     for (int pass = 0; pass < kPasses && !left.empty(); ++pass) {
       std::set<int> changed;
-      for (const auto& [angle, key] : left)
+      for (const auto& [angle, key] : thinnest())
         if (tried(key)) reweigh(ex, key, weights, movable, hard_degrees, changed);
       left = ex.slivers(sliver_degrees);
       reweighted.insert(changed.begin(), changed.end());
@@ -580,7 +586,7 @@ ExudeResult exude_slivers(std::vector<double>& positions, std::vector<double>& w
   weight_passes();
   if (!free.empty() && !left.empty()) {
     std::set<int> changed;
-    for (const auto& [angle, key] : left)
+    for (const auto& [angle, key] : thinnest())
       if (ex.has_cell(key)) perturb(ex, key, free, c.onto, hard_degrees, changed);
     left = ex.slivers(sliver_degrees);
     moved.insert(changed.begin(), changed.end());

@@ -294,7 +294,8 @@ class Flipper {
           N_[size_t(id[k]) * S + size_t(a)] = across;
           if (across >= 0) {
             for (int b = 0; b < S; ++b)
-              if (std::find(f.begin(), f.end(), simplex(across)[b]) == f.end()) N_[size_t(across) * S + size_t(b)] = id[k];
+              if (std::find(f.begin(), f.end(), simplex(across)[b]) == f.end())
+                N_[size_t(across) * S + size_t(b)] = id[k];
             push(across);
           }
           continue;
