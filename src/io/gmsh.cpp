@@ -12,11 +12,12 @@
 // skipped. Errors name the file and the line (in a binary file: the line the faulty bytes are on).
 //
 // Write: nodes tagged 1..n in one block of the top-dimensional entity 1; the boundary faces, then the
-// simplices, tagged consecutively from 1, in the mesh's order; one entity per distinct ref and dimension (in
-// order of first use), whose physical tag is the ref (no physical tag for ref 0); $NodeData "weight" always,
-// "ref" when some vertex ref is not 0; $PhysicalNames for the names of the refs written (Mesh::ref_names), read
-// back too. ASCII doubles are written in the shortest form that reads back as the
-// same value (std::to_chars), so a write -> read -> write cycle gives the same bytes in every variant.
+// simplices, tagged consecutively from 1, in the mesh's order; one entity per distinct ref and elementary entity
+// read (Mesh::simplex_entities, boundary_face_entities: a physical group of several CAD faces stays several
+// entities) and dimension, in order of first use, whose physical tag is the ref (no physical tag for ref 0); $NodeData
+// "weight" always, "ref" when some vertex ref is not 0; $PhysicalNames for the names of the refs written
+// (Mesh::ref_names), read back too. ASCII doubles are written in the shortest form that reads back as the same value
+// (std::to_chars), so a write -> read -> write cycle gives the same bytes in every variant.
 #include <algorithm>
 #include <bit>
 #include <charconv>
@@ -235,6 +236,7 @@ struct ElementsOfDim {
   int type = 0;  // the (only) element type kept for this dimension
   std::vector<long long> tags;
   std::vector<int> refs;
+  std::vector<int> entities;      // the elementary entity of each element (0: none given)
   std::vector<size_t> positions;  // byte offset of each element (its line is computed on an error)
 };
 
@@ -420,7 +422,9 @@ struct MshReader {
         cur.fail("physical tag " + std::to_string(first_tag_or_ref) + " out of range");
       ref = int(first_tag_or_ref);
     }
+    if (entity < INT_MIN || entity > INT_MAX) cur.fail("entity tag " + std::to_string(entity) + " out of range");
     e.refs.push_back(ref);
+    e.entities.push_back(int(entity));
     e.positions.push_back(pos);
   }
 
@@ -480,13 +484,14 @@ struct MshReader {
         for (long long i = 0; i < count; ++i) {
           cur.binary<std::int32_t>("an element tag");
           const size_t pos = cur.mark();
-          long long physical = 0;
+          long long physical = 0, elementary = 0;
           for (long long t = 0; t < ntags; ++t) {
             const long long v = cur.binary<std::int32_t>("an element tag");
             if (t == 0) physical = v;
+            if (t == 1) elementary = v;
           }
           for (int a = 0; a < et.nodes; ++a) nodes[a] = cur.binary<std::int32_t>("a node tag");
-          add_element(type, et, physical, false, 0, pos, nodes);
+          add_element(type, et, physical, false, elementary, pos, nodes);
         }
         done += count;
       }
@@ -499,13 +504,14 @@ struct MshReader {
         if (!element_type(type, et)) cur.fail("unknown element type " + std::to_string(type));
         const long long ntags = cur.integer("the tag count");
         if (ntags < 0 || ntags > 1000) cur.fail("tag count " + std::to_string(ntags) + " (expected 0..1000)");
-        long long physical = 0;
+        long long physical = 0, elementary = 0;
         for (long long t = 0; t < ntags; ++t) {
           const long long v = cur.integer("an element tag");
           if (t == 0) physical = v;
+          if (t == 1) elementary = v;
         }
         for (int a = 0; a < et.nodes; ++a) nodes[a] = cur.integer("a node tag");
-        add_element(type, et, physical, false, 0, pos, nodes);
+        add_element(type, et, physical, false, elementary, pos, nodes);
       }
     }
     cur.expect_end("Elements");
@@ -693,9 +699,11 @@ struct MshReader {
     Mesh& mesh = result.mesh;
     if (top >= 2) {
       mesh.simplex_refs = std::move(by_dim[top].refs);
+      mesh.simplex_entities = std::move(by_dim[top].entities);
       if (mesh.dim == top) {
         mesh.boundary_faces = std::move(faces);
         mesh.boundary_face_refs = std::move(by_dim[top - 1].refs);
+        mesh.boundary_face_entities = std::move(by_dim[top - 1].entities);
       }
     }
     node_data_values(mesh, index_of, result);
@@ -748,18 +756,20 @@ class MshOut {
   bool binary_;
 };
 
-// Distinct refs in order of first use: refs[i] -> entity tag (1-based); entity_refs[e-1] = its ref.
+// The entities written: one per distinct (elementary entity read, ref) in order of first use, tagged from 1;
+// entity_of[element] = its tag, refs[tag - 1] = the ref (physical tag) of that entity.
 struct Entities {
   std::vector<int> entity_of;  // per element
   std::vector<int> refs;       // per entity
 };
-Entities group_by_ref(const std::vector<int>& refs, int count) {
+Entities group_by_entity_and_ref(const std::vector<int>& refs, const std::vector<int>& entities, int count) {
   Entities e;
   e.entity_of.resize(size_t(count));
-  std::unordered_map<int, int> index;
+  std::map<std::pair<int, int>, int> index;
   for (int i = 0; i < count; ++i) {
     const int r = refs.empty() ? 0 : refs[size_t(i)];
-    auto [it, inserted] = index.emplace(r, int(e.refs.size()) + 1);
+    const int entity = entities.empty() ? 0 : entities[size_t(i)];
+    auto [it, inserted] = index.emplace(std::make_pair(entity, r), int(e.refs.size()) + 1);
     if (inserted) e.refs.push_back(r);
     e.entity_of[size_t(i)] = it->second;
   }
@@ -1020,8 +1030,8 @@ std::string format_msh(const std::string& path, const Mesh& mesh, const std::str
                mesh.simplex_size(),
                d == 3 ? 4 : 2,
                d == 3 ? 2 : 1,
-               group_by_ref(mesh.simplex_refs, m),
-               group_by_ref(mesh.boundary_face_refs, k),
+               group_by_entity_and_ref(mesh.simplex_refs, mesh.simplex_entities, m),
+               group_by_entity_and_ref(mesh.boundary_face_refs, mesh.boundary_face_entities, k),
                {}};
   w.top_refs = w.top.refs;
   if (w.top_refs.empty()) w.top_refs.push_back(0);  // entity 1 of the top dimension holds the nodes

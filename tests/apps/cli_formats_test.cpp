@@ -222,3 +222,68 @@ TEST(CliFormats, TetMeshWithAnIsolatedVertexKeepsItEverywhere) {
 }
 
 }  // namespace
+
+namespace {
+
+// /usr/bin/python3 (Debian's, with python3-gmsh), else python3; empty without gmsh.
+std::string python_with_gmsh() {
+  for (const char* p : {"/usr/bin/python3", "python3"})
+    if (std::system((std::string(p) + " -c 'import gmsh' >/dev/null 2>&1").c_str()) == 0) return p;
+  return "";
+}
+
+// Gmsh's own reading of a .msh: "dim tag: physical tags" per entity of dimension 2 and 3, and the physical
+// names, one per line, sorted.
+std::string gmsh_entities(const std::string& py, const fs::path& msh) {
+  const fs::path script = write("entities.py", R"(
+import sys, gmsh
+gmsh.initialize(); gmsh.option.setNumber("General.Terminal", 0)
+gmsh.open(sys.argv[1])
+lines = []
+for dim in (2, 3):
+    for _, tag in gmsh.model.getEntities(dim):
+        lines.append("entity %d: %s" % (dim, sorted(gmsh.model.getPhysicalGroupsForEntity(dim, tag))))
+for dim, tag in gmsh.model.getPhysicalGroups():
+    lines.append("group %d %d %s %d" % (dim, tag, gmsh.model.getPhysicalName(dim, tag),
+                                        len(gmsh.model.getEntitiesForPhysicalGroup(dim, tag))))
+print("\n".join(sorted(lines)))
+gmsh.finalize()
+)");
+  const fs::path out = scratch() / "entities.txt";
+  EXPECT_EQ(std::system((py + " " + script.string() + " " + msh.string() + " > " + out.string() + " 2>&1").c_str()), 0)
+      << slurp(out);
+  return slurp(out);
+}
+
+// A box meshed by Gmsh: its six faces (six entities) in two named physical groups. Through hot convert, hot
+// weights and hot optimize --init-mesh (4.1 and 2.2), Gmsh reads back the same entities in the same groups
+// with the same names: a group of several CAD faces is not merged into one entity.
+TEST(CliFormats, GmshEntitiesAndPhysicalNamesSurviveConvertWeightsAndOptimize) {
+  const std::string py = python_with_gmsh();
+  if (py.empty() || std::system("gmsh --version >/dev/null 2>&1") != 0) GTEST_SKIP() << "gmsh not installed";
+  const fs::path geo = write("ent.geo",
+                             "SetFactory(\"OpenCASCADE\");\nBox(1) = {0, 0, 0, 1, 1, 1};\n"
+                             "Physical Volume(\"solid\", 7) = {1};\n"
+                             "Physical Surface(\"bottom_top\", 3) = {5, 6};\n"
+                             "Physical Surface(\"sides\", 4) = {1, 2, 3, 4};\nMesh.MeshSizeMax = 0.4;\n");
+  const fs::path msh = scratch() / "ent.msh";
+  ASSERT_EQ(std::system(("gmsh -3 " + geo.string() + " -format msh41 -o " + msh.string() + " >/dev/null 2>&1").c_str()),
+            0);
+  const std::string original = gmsh_entities(py, msh);
+  ASSERT_NE(original.find("group 2 4 sides 4"), std::string::npos) << original;
+  const std::string s = scratch().string() + "/";
+  for (const std::string version : {"4.1", "2.2"}) {
+    SCOPED_TRACE(version);
+    const std::string v = " --msh-version " + version;
+    ASSERT_EQ(run_hot("convert " + msh.string() + " " + s + "c.msh" + v).exit_code, 0);
+    EXPECT_EQ(gmsh_entities(py, s + "c.msh"), original);
+    const Result w = run_hot("weights " + msh.string() + " -o " + s + "w.msh" + v);
+    ASSERT_EQ(w.exit_code, 0) << w.err;
+    EXPECT_EQ(gmsh_entities(py, s + "w.msh"), original);
+    const Result o = run_hot("optimize --domain box --init-mesh " + msh.string() + " -o " + s + "o.msh" + v);
+    ASSERT_EQ(o.exit_code, 0) << o.err;
+    EXPECT_EQ(gmsh_entities(py, s + "o.msh"), original);
+  }
+}
+
+}  // namespace

@@ -37,6 +37,11 @@ struct Mesh {
   std::vector<int> simplex_refs;        // m or empty
   std::vector<int> boundary_faces;      // k * dim indices
   std::vector<int> boundary_face_refs;  // k or empty
+  // Gmsh's elementary entities (the CAD volume or face an element meshes) of the top simplices and boundary
+  // faces, where the file had them: m / k or empty (0: none). Several entities may share a physical group
+  // (ref); a .msh write keeps them apart.
+  std::vector<int> simplex_entities;
+  std::vector<int> boundary_face_entities;
   // Names of refs, where the format has them (Gmsh's $PhysicalNames): (dimension of the elements, ref) -> name.
   std::map<std::pair<int, int>, std::string> ref_names;
   // A Gmsh surface mesh of volumes ($Entities): the physical volumes each physical surface bounds (so that the
@@ -93,7 +98,9 @@ Mesh permute_vertices(const Mesh& mesh, const std::vector<int>& order);
 //                       dimensional meshes; the nearest centroid of `from` when none contains it, or on surfaces);
 //   boundary faces    : when `from` has any, `to` gets its own boundary facets (facets of one simplex,
 //                       oriented outward for positive simplices), each with the ref of the nearest (by centroid)
-//                       boundary face of `from`.
+//                       boundary face of `from`;
+//   entities          : Gmsh's elementary entities, from the same simplex / face as the ref;
+//   ref_names         : the names of `from`'s refs, added to `to`'s.
 // A field `from` lacks is left as it is in `to`.
 void transfer_references(const Mesh& from, Mesh& to, const std::vector<int>& vertex_origin);
 

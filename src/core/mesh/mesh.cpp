@@ -21,11 +21,20 @@ std::string optional_fields_problem(const Mesh& mesh) {
     msg << "mesh has " << m << " simplices but " << mesh.simplex_refs.size() << " simplex refs";
     return msg.str();
   }
+  if (!mesh.simplex_entities.empty() && mesh.simplex_entities.size() != size_t(m)) {
+    msg << "mesh has " << m << " simplices but " << mesh.simplex_entities.size() << " simplex entities";
+    return msg.str();
+  }
   if (mesh.boundary_faces.size() % size_t(mesh.dim) != 0)
     return "boundary face array size is not a multiple of the face size";
   const int k = mesh.num_boundary_faces();
   if (!mesh.boundary_face_refs.empty() && mesh.boundary_face_refs.size() != size_t(k)) {
     msg << "mesh has " << k << " boundary faces but " << mesh.boundary_face_refs.size() << " boundary face refs";
+    return msg.str();
+  }
+  if (!mesh.boundary_face_entities.empty() && mesh.boundary_face_entities.size() != size_t(k)) {
+    msg << "mesh has " << k << " boundary faces but " << mesh.boundary_face_entities.size()
+        << " boundary face entities";
     return msg.str();
   }
   for (size_t i = 0; i < mesh.boundary_faces.size(); ++i)

@@ -229,6 +229,7 @@ void transfer_references(const Mesh& from, Mesh& to, const std::vector<int>& ver
     const int m = to.num_simplices();
     const std::vector<double> c1 = centroids(to, to.simplices.data(), to.simplex_size(), m);
     to.simplex_refs.assign(size_t(m), 0);
+    if (!from.simplex_entities.empty()) to.simplex_entities.assign(size_t(m), 0);
     const bool full = from.dim == from.ambient_dim;
     for (int t = 0; t < m; ++t) {
       const double* p = &c1[size_t(t) * size_t(a)];
@@ -238,6 +239,8 @@ void transfer_references(const Mesh& from, Mesh& to, const std::vector<int>& ver
           if (contains(from, from.simplex(s), p) && (found < 0 || s < found)) found = s;
       if (found < 0) found = nearest(centroid_grid, a, c0, p);
       to.simplex_refs[size_t(t)] = found >= 0 ? from.simplex_refs[size_t(found)] : 0;
+      if (found >= 0 && !from.simplex_entities.empty())
+        to.simplex_entities[size_t(t)] = from.simplex_entities[size_t(found)];
     }
   }
   const int k0 = from.num_boundary_faces();
@@ -249,13 +252,17 @@ void transfer_references(const Mesh& from, Mesh& to, const std::vector<int>& ver
     const int k = to.num_boundary_faces();
     const std::vector<double> c1 = centroids(to, to.boundary_faces.data(), to.dim, k);
     to.boundary_face_refs.assign(size_t(k), 0);
+    to.boundary_face_entities.assign(from.boundary_face_entities.empty() ? 0 : size_t(k), 0);
     for (int f = 0; f < k; ++f) {
       const int near = nearest(grid, a, c0, &c1[size_t(f) * size_t(a)]);
       if (near >= 0 && !from.boundary_face_refs.empty())
         to.boundary_face_refs[size_t(f)] = from.boundary_face_refs[size_t(near)];
+      if (near >= 0 && !from.boundary_face_entities.empty())
+        to.boundary_face_entities[size_t(f)] = from.boundary_face_entities[size_t(near)];
     }
     if (from.boundary_face_refs.empty()) to.boundary_face_refs.clear();
   }
+  to.ref_names.insert(from.ref_names.begin(), from.ref_names.end());  // the names of the refs handed over
 }
 
 }  // namespace hot
