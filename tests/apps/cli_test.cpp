@@ -383,6 +383,10 @@ TEST(CliSignals, AnInheritedIgnoredSignalStaysIgnored) {
 // More vertices than the address-space limit allows (ulimit -v) are refused up front, with the estimate and the
 // limit, exit 1.
 TEST(CliMemory, TheAddressSpaceLimitIsPartOfTheEstimate) {
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer reserves terabytes of shadow memory at start-up: under ulimit -v the binary cannot start
+  GTEST_SKIP() << "not under AddressSanitizer (make sanitize): its shadow memory exceeds any ulimit -v";
+#endif
   const fs::path mesh = scratch() / "too_many.mesh";
   const Result r = hot_with_limit("triangulate --domain ball --vertices 1000000 --seed 1 -o " + mesh.string(), 1500000);
   EXPECT_EQ(r.exit_code, 1) << r.err;
