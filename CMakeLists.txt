@@ -325,6 +325,10 @@ if(HOT_BUILD_TESTS)
              COMMAND ${HOT_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/tests/scripts/dual_readers.py $<TARGET_FILE:hot>
                      ${CMAKE_BINARY_DIR}/test-dual-readers)
     set_tests_properties(DualFiles.ReadByVtkAndScipy PROPERTIES SKIP_RETURN_CODE 77)
+    add_test(NAME DualFiles.MpasTriskReconstructionAtTheWall
+             COMMAND ${HOT_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/tests/scripts/mpas_trisk.py $<TARGET_FILE:hot>
+                     ${CMAKE_BINARY_DIR}/test-mpas-trisk)
+    set_tests_properties(DualFiles.MpasTriskReconstructionAtTheWall PROPERTIES SKIP_RETURN_CODE 77)
   endif()
   if(HOT_BUILD_PYTHON)
     # tests/python: the module against the `hot` binary's JSON, DEC identities, meshio round trips, errors,

@@ -1025,11 +1025,12 @@ Ctrl-C stops the run after the current step: KeyboardInterrupt is raised with th
 void register_dual_files(py::module_& m) {
   m.def(
       "write_dual",
-      [](const hot::Mesh& mesh, const std::string& out, const std::optional<std::vector<std::string>>& only,
-         bool ascii) {
+      [](const hot::Mesh& mesh, const std::string& out, const std::optional<std::vector<std::string>>& only, bool ascii,
+         const std::string& mpas_boundary) {
         std::string parts;
         for (const std::string& p : only.value_or(std::vector<std::string>{})) parts += (parts.empty() ? "" : ",") + p;
-        const hot::DualExportOptions o = hot::parse_dual_parts(parts, ascii);
+        hot::DualExportOptions o = hot::parse_dual_parts(parts, ascii);
+        o.mpas_boundary = hot::parse_mpas_boundary(mpas_boundary);
         hot::DualExportSummary s;
         {
           py::gil_scoped_release release;
@@ -1039,19 +1040,23 @@ void register_dual_files(py::module_& m) {
         for (int k = 0; k < mesh.dim; ++k) negative.append(s.negative_dual_volumes[k]);
         return py::dict("files"_a = s.files, "negative_dual_volumes"_a = negative, "mpas_skipped"_a = s.mpas_skipped);
       },
-      "mesh"_a, "out"_a, "only"_a = py::none(), "ascii"_a = false,
+      "mesh"_a, "out"_a, "only"_a = py::none(), "ascii"_a = false, "mpas_boundary"_a = "culled",
       "Writes the weighted dual's files as `hot dual MESH -o OUT` does (OUT.cells.vtu, OUT.edges.vtu, OUT.faces.vtu, "
       "OUT.primal.vtu, OUT.dual.json, OUT.starK.mtx / OUT.dK.mtx, the power diagram OUT.v.*, OUT.mpas.nc; `only`: "
-      "a list of 'vtu', 'json', 'mtx', 'voronoi', 'mpas'), atomically as one unit. Returns {'files', "
+      "a list of 'vtu', 'json', 'mtx', 'voronoi', 'mpas'; `mpas_boundary`: 'culled' (MPAS-Tools' convention) or "
+      "'closed', as hot dual --mpas-boundary), atomically as one unit. Returns {'files', "
       "'negative_dual_volumes' (per k < dim), 'mpas_skipped' (why no MPAS file, or '')}.");
   m.def(
       "write_mpas",
-      [](const hot::Mesh& mesh, const std::string& path) {
+      [](const hot::Mesh& mesh, const std::string& path, const std::string& boundary) {
+        const hot::MpasBoundary b = hot::parse_mpas_boundary(boundary);
         py::gil_scoped_release release;
-        hot::write_mpas(path, mesh);
+        hot::write_mpas(path, mesh, b);
       },
-      "mesh"_a, "path"_a,
-      "Writes the MPAS mesh file (netCDF) of a planar triangle mesh's weighted dual at `path` (docs/dual.md).");
+      "mesh"_a, "path"_a, "boundary"_a = "culled",
+      "Writes the MPAS mesh file (netCDF) of a planar triangle mesh's weighted dual at `path` (docs/dual.md); "
+      "`boundary`: 'culled' (the complete cells of the interior vertices, the wall along their dual edges, as "
+      "MPAS-Tools' cell culler leaves a mesh) or 'closed' (every vertex a cell, DEC-closed at the boundary).");
 }
 
 void register_files(py::module_& m) {

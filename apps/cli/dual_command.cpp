@@ -38,7 +38,7 @@ void add_dual_command(CLI::App& app) {
       "Files: OUT.cells.vtu OUT.edges.vtu [OUT.faces.vtu] OUT.primal.vtu OUT.dual.json OUT.starK.mtx\n"
       "OUT.dK.mtx OUT.v.node OUT.v.edge [OUT.v.face OUT.v.cell] [OUT.mpas.nc] (docs/dual.md).");
   struct Options {
-    std::string input, output, weights, only;
+    std::string input, output, weights, only, mpas_boundary = "culled";
     bool ascii = false;
   };
   auto opt = std::make_shared<Options>();
@@ -48,8 +48,15 @@ void add_dual_command(CLI::App& app) {
   cmd->add_option("--weights", opt->weights, "Weights file (.sol), overriding the mesh's sibling .sol");
   cmd->add_option("--only", opt->only, "Comma-separated parts to write: vtu,json,mtx,voronoi,mpas (default: all)");
   cmd->add_flag("--ascii", opt->ascii, "ASCII VTU data (default: zlib-compressed binary)");
+  cmd->add_option("--mpas-boundary", opt->mpas_boundary,
+                  "The MPAS mesh's boundary: culled (MPAS-Tools' convention: the complete cells of the interior\n"
+                  "vertices, the wall along their dual edges) | closed (every vertex a cell, a boundary vertex's cell\n"
+                  "DEC-closed through it: areaCell sums to |M|; TRiSK's tangential reconstruction is not consistent\n"
+                  "there, docs/dual.md)")
+      ->capture_default_str();
   cmd->callback([opt] {
-    const DualExportOptions o = parse_dual_only(opt->only, opt->ascii);
+    DualExportOptions o = parse_dual_only(opt->only, opt->ascii);
+    o.mpas_boundary = parse_mpas_boundary(opt->mpas_boundary);
     make_parent_directory(opt->output);
     ReadOptions ro;
     ro.weights_file = opt->weights;

@@ -306,8 +306,13 @@ DualExport make_dual_export(const std::string& out_name, const Mesh& input, cons
       summary.mpas_skipped = "the MPAS mesh is for planar triangle meshes";
     else if (!has_mpas_export())
       summary.mpas_skipped = "hot was built without netCDF (libnetcdf-dev)";
-    else
-      add(base + ".mpas.nc", dual_detail::mpas_file(mesh, cx, geom, cells));
+    else {
+      try {
+        add(base + ".mpas.nc", dual_detail::mpas_file(mesh, cx, geom, cells, options.mpas_boundary));
+      } catch (const GeometryError& e) {  // e.g. no interior vertex to make a culled mesh of: the other files
+        summary.mpas_skipped = e.what();
+      }
+    }
   }
 
   summary.files = std::move(names);
@@ -352,7 +357,13 @@ DualExportOptions parse_dual_parts(const std::string& only, bool ascii) {
   return o;
 }
 
-void write_mpas(const std::string& path, const Mesh& input) {
+MpasBoundary parse_mpas_boundary(const std::string& name) {
+  if (name == "culled") return MpasBoundary::culled;
+  if (name == "closed") return MpasBoundary::closed;
+  throw OptionError("unknown MPAS boundary '" + name + "' (expected culled or closed)");
+}
+
+void write_mpas(const std::string& path, const Mesh& input, MpasBoundary boundary) {
   validate_mesh(input, "mpas");
   if (input.dim != 2 || input.ambient_dim != 2) throw GeometryError("the MPAS mesh is for planar triangle meshes");
   if (!has_mpas_export()) throw Error("hot was built without netCDF (libnetcdf-dev): no MPAS export");
@@ -361,7 +372,7 @@ void write_mpas(const std::string& path, const Mesh& input) {
   const Complex cx = build_complex(mesh);
   const PrimalDual geom = primal_dual_geometry(mesh, cx);
   const DualCells cells = dual_cells(mesh, cx);
-  write_file_atomically(path, dual_detail::mpas_file(mesh, cx, geom, cells));
+  write_file_atomically(path, dual_detail::mpas_file(mesh, cx, geom, cells, boundary));
 }
 
 }  // namespace hot

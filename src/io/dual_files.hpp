@@ -6,6 +6,7 @@
 
 #include "hot/core/dual.hpp"
 #include "hot/core/geometry.hpp"
+#include "hot/io/dual.hpp"
 
 namespace hot::dual_detail {
 
@@ -16,6 +17,7 @@ std::vector<std::pair<std::string, std::string>> voronoi_files(const Mesh& mesh,
                                                                const PrimalDual& geom, const DualCells& cells);
 
 // The MPAS-style netCDF mesh of a planar triangle mesh (mpas_export.cpp), as the bytes of the file.
-std::string mpas_file(const Mesh& mesh, const Complex& cx, const PrimalDual& geom, const DualCells& cells);
+std::string mpas_file(const Mesh& mesh, const Complex& cx, const PrimalDual& geom, const DualCells& cells,
+                      MpasBoundary boundary);
 
 }  // namespace hot::dual_detail

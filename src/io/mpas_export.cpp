@@ -42,7 +42,7 @@ bool has_mpas_export() {
 namespace dual_detail {
 
 #ifndef HOT_HAVE_NETCDF
-std::string mpas_file(const Mesh&, const Complex&, const PrimalDual&, const DualCells&) {
+std::string mpas_file(const Mesh&, const Complex&, const PrimalDual&, const DualCells&, MpasBoundary) {
   throw Error("MPAS export: hot was built without netCDF (libnetcdf-dev)");
 }
 #else
@@ -84,9 +84,13 @@ struct TriangleEdges {
 };
 
 // The MPAS mesh: connectivity (1-based, 0 = none) and metrics, per MPAS edge, vertex (our triangles) and cell
-// (our vertices).
+// (our vertices); cell_of / edge_of / vertex_of: the vertex, edge and triangle of the mesh each one is (0-based).
 struct MpasMesh {
   int n = 0, ne = 0, m = 0, max_edges = 0;
+  bool culled = false;    // the boundary vertices' cells left out (cull_boundary_cells)
+  int mesh_vertices = 0;  // the mesh's
+  std::vector<int> cell_of, edge_of, vertex_of;
+  std::vector<double> area_cell, area_triangle;
   std::vector<double> edge_center;
   std::vector<int> cells_on_edge, vertices_on_edge;
   std::vector<double> dc, dv, angle;
@@ -183,8 +187,9 @@ void mpas_cell(int v, const Complex& cx, const DualCells& cells, const TriangleE
   out.max_edges = std::max(out.max_edges, int(E.size()));
 }
 
-// TRiSK: edgesOnEdge, weightsOnEdge.
-void trisk(const PrimalDual& geom, MpasMesh& out) {
+// TRiSK: edgesOnEdge, weightsOnEdge, from cell areas `area` (0-based cells); an edge with one cell (a wall of a
+// culled mesh) gets the weights of that cell's side alone, as MPAS-Tools' converter gives them.
+void trisk(const std::vector<double>& area, MpasMesh& out) {
   const int ne = out.ne, max_edges2 = 2 * out.max_edges;
   out.n_edges_on_edge.assign(size_t(ne), 0);
   out.edges_on_edge.assign(size_t(ne) * size_t(max_edges2), 0);
@@ -199,6 +204,7 @@ void trisk(const PrimalDual& geom, MpasMesh& out) {
     int count = 0;
     for (int side = 0; side < 2; ++side) {
       const int c = out.cells_on_edge[2 * size_t(e) + size_t(side)] - 1;
+      if (c < 0) continue;
       const auto& E = out.edges_on_cell[size_t(c)];
       const auto& V = out.vertices_on_cell[size_t(c)];
       const int q = int(E.size());
@@ -207,7 +213,7 @@ void trisk(const PrimalDual& geom, MpasMesh& out) {
       for (int s = 1; s < q; ++s) {
         const int idx = (i0 + s) % q, e2 = E[size_t(idx)];
         const int shared_vertex = V[size_t((idx + q - 1) % q)];
-        if (shared_vertex > 0) R += kite_of(shared_vertex, c) / geom.dual_volume[0][size_t(c)];
+        if (shared_vertex > 0) R += kite_of(shared_vertex, c) / area[size_t(c)];
         const bool first = out.cells_on_edge[2 * size_t(e2)] == c + 1;
         const double sign = side == 0 ? (first ? 1.0 : -1.0) : (first ? -1.0 : 1.0);
         out.edges_on_edge[size_t(e) * size_t(max_edges2) + size_t(count)] = e2 + 1;
@@ -231,7 +237,98 @@ MpasMesh mpas_mesh(const Mesh& mesh, const Complex& cx, const PrimalDual& geom, 
       out.cells_on_cell.resize(size_t(out.n));
   for (int v = 0; v < out.n; ++v) mpas_cell(v, cx, cells, te, out);
   if (out.max_edges == 0) throw GeometryError("MPAS export: the mesh has no edges");
-  trisk(geom, out);
+  for (auto* of : {&out.cell_of, &out.edge_of, &out.vertex_of}) of->clear();
+  out.mesh_vertices = out.n;
+  for (int i = 0; i < out.n; ++i) out.cell_of.push_back(i);
+  for (int i = 0; i < out.ne; ++i) out.edge_of.push_back(i);
+  for (int i = 0; i < out.m; ++i) out.vertex_of.push_back(i);
+  out.area_cell = geom.dual_volume[0], out.area_triangle = geom.primal_volume[2];
+  trisk(out.area_cell, out);
+  return out;
+}
+
+// An edge of the culled mesh from edge e of the full one (cells and vertices renumbered, 0 where left out),
+// turned so that its cell 1 is kept (its normal, and so its tangent and vertices, reversed then).
+void culled_edge(const MpasMesh& f, int e, const std::vector<int>& cell_new, const std::vector<int>& vertex_new,
+                 MpasMesh& out) {
+  int c[2], v[2];
+  for (int k = 0; k < 2; ++k) {
+    c[k] = cell_new[size_t(f.cells_on_edge[2 * size_t(e) + size_t(k)] - 1)];
+    v[k] = vertex_new[size_t(f.vertices_on_edge[2 * size_t(e) + size_t(k)] - 1)];
+  }
+  double angle = f.angle[size_t(e)];
+  if (c[0] == 0) {
+    std::swap(c[0], c[1]), std::swap(v[0], v[1]);
+    angle = angle > 0 ? angle - M_PI : angle + M_PI;
+  }
+  out.cells_on_edge.insert(out.cells_on_edge.end(), {c[0], c[1]});
+  out.vertices_on_edge.insert(out.vertices_on_edge.end(), {v[0], v[1]});
+  out.angle.push_back(angle);
+  out.dc.push_back(f.dc[size_t(e)]), out.dv.push_back(f.dv[size_t(e)]);
+  out.edge_center.insert(out.edge_center.end(), f.edge_center.begin() + 2 * e, f.edge_center.begin() + 2 * e + 2);
+  out.edge_of.push_back(f.edge_of[size_t(e)]);
+}
+
+// The mesh as MPAS-Tools' cell culler leaves it when the boundary vertices' cells (not closed polygons: their
+// DEC closure runs through the vertex, along the wall) are culled: the complete cells alone, the wall along
+// their dual edges (edges with one cell, cellsOnEdge(2) = 0, both vertices kept), 0 in cellsOnVertex for a
+// culled cell, its kite 0 and areaTriangle the sum of the kites kept, TRiSK weights from the kept cells.
+MpasMesh cull_boundary_cells(const MpasMesh& f) {
+  MpasMesh out;
+  out.culled = true;
+  out.mesh_vertices = f.mesh_vertices;
+  std::vector<int> cell_new(size_t(f.n), 0), vertex_new(size_t(f.m), 0);
+  for (int c = 0; c < f.n; ++c) {
+    const auto& V = f.vertices_on_cell[size_t(c)];
+    if (V.empty() || std::find(V.begin(), V.end(), 0) != V.end()) continue;
+    cell_new[size_t(c)] = ++out.n;
+    out.cell_of.push_back(f.cell_of[size_t(c)]);
+  }
+  if (out.n == 0)
+    throw GeometryError(
+        "MPAS export: every vertex is on the boundary, and MPAS's culled form keeps only the complete cells of "
+        "interior vertices (write the closed form: --mpas-boundary closed)");
+  for (int t = 0; t < f.m; ++t) {
+    bool kept = false;
+    for (int j = 0; j < 3; ++j) kept = kept || cell_new[size_t(f.cells_on_vertex[3 * size_t(t) + size_t(j)] - 1)] > 0;
+    if (kept) vertex_new[size_t(t)] = ++out.m, out.vertex_of.push_back(f.vertex_of[size_t(t)]);
+  }
+  std::vector<int> edge_new(size_t(f.ne), 0);
+  for (int e = 0; e < f.ne; ++e) {
+    const int c0 = f.cells_on_edge[2 * size_t(e)] - 1, c1 = f.cells_on_edge[2 * size_t(e) + 1] - 1;
+    if (cell_new[size_t(c0)] == 0 && cell_new[size_t(c1)] == 0) continue;
+    if (f.vertices_on_edge[2 * size_t(e)] == 0 || f.vertices_on_edge[2 * size_t(e) + 1] == 0)
+      throw GeometryError("MPAS export: an edge of the complete cell of vertex " + std::to_string(c0) +
+                          " has one triangle: the mesh is not a manifold there");
+    edge_new[size_t(e)] = ++out.ne;
+    culled_edge(f, e, cell_new, vertex_new, out);
+  }
+  for (int t = 0; t < f.m; ++t) {
+    if (vertex_new[size_t(t)] == 0) continue;
+    double area = 0;
+    for (int j = 0; j < 3; ++j) {
+      const size_t k = 3 * size_t(t) + size_t(j);
+      const int c = cell_new[size_t(f.cells_on_vertex[k] - 1)];
+      const double kite = c > 0 ? f.kites[k] : 0.0;
+      out.cells_on_vertex.push_back(c);
+      out.edges_on_vertex.push_back(edge_new[size_t(f.edges_on_vertex[k] - 1)]);
+      out.kites.push_back(kite);
+      area += kite;
+    }
+    out.area_triangle.push_back(area);
+  }
+  for (int c = 0; c < f.n; ++c) {
+    if (cell_new[size_t(c)] == 0) continue;
+    std::vector<int> E, V, C;
+    for (int e : f.edges_on_cell[size_t(c)]) E.push_back(edge_new[size_t(e)] - 1);
+    for (int t : f.vertices_on_cell[size_t(c)]) V.push_back(vertex_new[size_t(t - 1)]);
+    for (int o : f.cells_on_cell[size_t(c)]) C.push_back(cell_new[size_t(o - 1)]);
+    out.max_edges = std::max(out.max_edges, int(E.size()));
+    out.edges_on_cell.push_back(std::move(E)), out.vertices_on_cell.push_back(std::move(V));
+    out.cells_on_cell.push_back(std::move(C));
+    out.area_cell.push_back(f.area_cell[size_t(c)]);
+  }
+  trisk(out.area_cell, out);
   return out;
 }
 
@@ -329,11 +426,16 @@ MpasArrays mpas_arrays(const Mesh& mesh, const PrimalDual& geom, const MpasMesh&
   a.xc.resize(size_t(n)), a.yc.resize(size_t(n)), a.zc.assign(size_t(n), 0.0);
   a.xe.resize(size_t(ne)), a.ye.resize(size_t(ne)), a.ze.assign(size_t(ne), 0.0);
   a.xv.resize(size_t(m)), a.yv.resize(size_t(m)), a.zv.assign(size_t(m), 0.0);
-  for (int v = 0; v < n; ++v) a.xc[size_t(v)] = mesh.point(v)[0], a.yc[size_t(v)] = mesh.point(v)[1];
+  for (int v = 0; v < n; ++v) {
+    const double* p = mesh.point(mp.cell_of[size_t(v)]);
+    a.xc[size_t(v)] = p[0], a.yc[size_t(v)] = p[1];
+  }
   for (int e = 0; e < ne; ++e)
     a.xe[size_t(e)] = mp.edge_center[2 * size_t(e)], a.ye[size_t(e)] = mp.edge_center[2 * size_t(e) + 1];
-  for (int t = 0; t < m; ++t)
-    a.xv[size_t(t)] = geom.circumcenters[2 * size_t(t)], a.yv[size_t(t)] = geom.circumcenters[2 * size_t(t) + 1];
+  for (int t = 0; t < m; ++t) {
+    const size_t o = 2 * size_t(mp.vertex_of[size_t(t)]);
+    a.xv[size_t(t)] = geom.circumcenters[o], a.yv[size_t(t)] = geom.circumcenters[o + 1];
+  }
   a.id_cell.resize(size_t(n)), a.id_edge.resize(size_t(ne)), a.id_vertex.resize(size_t(m));
   for (int i = 0; i < n; ++i) a.id_cell[size_t(i)] = i + 1;
   for (int i = 0; i < ne; ++i) a.id_edge[size_t(i)] = i + 1;
@@ -349,9 +451,10 @@ MpasArrays mpas_arrays(const Mesh& mesh, const PrimalDual& geom, const MpasMesh&
       a.coc[size_t(v) * me + j] = mp.cells_on_cell[size_t(v)][j];
     }
   }
-  a.area_cell = geom.dual_volume[0], a.area_triangle = geom.primal_volume[2];
+  a.area_cell = mp.area_cell, a.area_triangle = mp.area_triangle;
   a.density = mesh_density(mp), a.weight.assign(size_t(n), 0.0);
-  if (!mesh.weights.empty()) a.weight = mesh.weights;
+  if (!mesh.weights.empty())
+    for (int v = 0; v < n; ++v) a.weight[size_t(v)] = mesh.weights[size_t(mp.cell_of[size_t(v)])];
   return a;
 }
 
@@ -371,12 +474,7 @@ std::string file_id(const MpasMesh& mp, const MpasArrays& a) {
   return id;
 }
 
-std::string netcdf_bytes(const MpasMesh& mp, const MpasArrays& a) {
-  NetcdfMemoryFile nc;
-  const int dCells = nc.dim("nCells", size_t(mp.n)), dEdges = nc.dim("nEdges", size_t(mp.ne)),
-            dVertices = nc.dim("nVertices", size_t(mp.m)), dMax = nc.dim("maxEdges", size_t(mp.max_edges)),
-            dMax2 = nc.dim("maxEdges2", size_t(2 * mp.max_edges)), dTwo = nc.dim("TWO", 2),
-            dDeg = nc.dim("vertexDegree", 3);
+void global_attributes(NetcdfMemoryFile& nc, const MpasMesh& mp, const MpasArrays& a) {
   nc.text("on_a_sphere", "NO");
   nc.real_att("sphere_radius", 0.0);
   nc.text("is_periodic", "NO");
@@ -384,10 +482,24 @@ std::string netcdf_bytes(const MpasMesh& mp, const MpasArrays& a) {
   nc.real_att("y_period", 0.0);
   nc.text("mesh_spec", "1.0");
   nc.text("Conventions", "MPAS");
-  nc.text("source", "hot: the weighted dual (power diagram of the vertex weights), DEC-closed at the boundary");
+  nc.text("source", mp.culled ? "hot: the weighted dual (power diagram of the vertex weights), the boundary "
+                                "vertices' cells culled: the wall runs along the dual edges of the first row"
+                              : "hot: the weighted dual (power diagram of the vertex weights), DEC-closed at the "
+                                "boundary");
   nc.text("file_id", file_id(mp, a));
-  nc.text("history",
-          "hot " HOT_VERSION " dual: the weighted dual of a " + std::to_string(mp.n) + "-vertex triangulation");
+  nc.text(
+      "history",
+      "hot " HOT_VERSION " dual: the weighted dual of a " + std::to_string(mp.mesh_vertices) + "-vertex triangulation" +
+          (mp.culled ? ", its " + std::to_string(mp.mesh_vertices - mp.n) + " boundary cells culled" : std::string()));
+}
+
+std::string netcdf_bytes(const MpasMesh& mp, const MpasArrays& a) {
+  NetcdfMemoryFile nc;
+  const int dCells = nc.dim("nCells", size_t(mp.n)), dEdges = nc.dim("nEdges", size_t(mp.ne)),
+            dVertices = nc.dim("nVertices", size_t(mp.m)), dMax = nc.dim("maxEdges", size_t(mp.max_edges)),
+            dMax2 = nc.dim("maxEdges2", size_t(2 * mp.max_edges)), dTwo = nc.dim("TWO", 2),
+            dDeg = nc.dim("vertexDegree", 3);
+  global_attributes(nc, mp, a);
   // lengths in the mesh's own unit, taken as metres (MPAS's planar convention)
   const auto cell = [&](const char* name, const double* data, const char* long_name, const char* units) {
     nc.def(name, {dCells}, data), nc.describe(long_name, units);
@@ -451,8 +563,10 @@ std::string netcdf_bytes(const MpasMesh& mp, const MpasArrays& a) {
 
 }  // namespace
 
-std::string mpas_file(const Mesh& mesh, const Complex& cx, const PrimalDual& geom, const DualCells& cells) {
-  const MpasMesh mp = mpas_mesh(mesh, cx, geom, cells);
+std::string mpas_file(const Mesh& mesh, const Complex& cx, const PrimalDual& geom, const DualCells& cells,
+                      MpasBoundary boundary) {
+  MpasMesh mp = mpas_mesh(mesh, cx, geom, cells);
+  if (boundary == MpasBoundary::culled) mp = cull_boundary_cells(mp);
   return netcdf_bytes(mp, mpas_arrays(mesh, geom, mp));
 }
 #endif

@@ -620,7 +620,8 @@ class Pipeline {
     for (const pipeline::RefineAction& act : actions) changed = pipeline::apply(act, s_.vertices) || changed;
     if (!changed) return false;
     rebuild_after(n0);
-    if (!(s_.current.energy <= kRefineEnergyJump * e0) && !refine_one_at_a_time(actions, n0, e0)) return false;
+    const int hidden0 = round_start_.quality.hidden;
+    if (!acceptable_change(e0, hidden0) && !refine_one_at_a_time(actions, n0, e0, hidden0)) return false;
     result_.refined_vertices += s_.count() - n0;
     return true;
   }
@@ -652,7 +653,13 @@ class Pipeline {
   }
   // The round's actions from its start, each kept only while the energy stays under the jump bound (an insertion
   // tried a third of the way along its edge too); false when none was.
-  bool refine_one_at_a_time(const std::vector<pipeline::RefineAction>& actions, int n0, double e0) {
+  // A round's state after its changes is taken as it is when the energy stays under the jump bound and no vertex
+  // more is hidden (the HOT phase does not bring a hidden vertex back: the hinge at 4,293 vertices, 3 vertices
+  // hidden by the round's 140 insertions, ran 500 HOT iterations, 2/3 of its time, before the round was undone).
+  bool acceptable_change(double e0, int hidden0) const {
+    return s_.current.energy <= kRefineEnergyJump * e0 && int(s_.mesh.rt.hidden.size()) <= hidden0;
+  }
+  bool refine_one_at_a_time(const std::vector<pipeline::RefineAction>& actions, int n0, double e0, int hidden0) {
     s_.vertices.restore(pipeline::VertexState::Snapshot(round_start_.vertices));
     bool changed = false;
     for (const pipeline::RefineAction& given : actions)
@@ -662,7 +669,7 @@ class Pipeline {
         pipeline::VertexState::Snapshot before = s_.vertices.snapshot();
         if (!pipeline::apply(act, s_.vertices)) break;
         rebuild_after(n0);
-        if (s_.current.energy <= kRefineEnergyJump * e0) {
+        if (acceptable_change(e0, hidden0)) {
           changed = true;
           break;
         }

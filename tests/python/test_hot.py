@@ -705,6 +705,14 @@ def test_write_dual_and_write_mpas_write_what_hot_dual_writes(tmp_path):
     if not s["mpas_skipped"]:
         hot.write_mpas(mesh, str(tmp_path / "grid.nc"))
         assert (tmp_path / "grid.nc").read_bytes() == (tmp_path / "py.mpas.nc").read_bytes()
+        # the closed form (every vertex a cell), as hot dual --mpas-boundary closed writes it
+        hot.write_mpas(mesh, str(tmp_path / "closed.nc"), boundary="closed")
+        subprocess.run([os.environ["HOT_BINARY"], "dual", str(tmp_path / "d.mesh"), "-o", str(tmp_path / "cc"), "-q",
+                        "--only", "mpas", "--mpas-boundary", "closed"], check=True)
+        assert (tmp_path / "closed.nc").read_bytes() == (tmp_path / "cc.mpas.nc").read_bytes()
+        assert (tmp_path / "closed.nc").read_bytes() != (tmp_path / "grid.nc").read_bytes()
+        with pytest.raises(ValueError, match="culled or closed"):
+            hot.write_mpas(mesh, str(tmp_path / "open.nc"), boundary="open")
         ball = hot.optimize("ball", vertices=100, seed=1, iterations=1, init_iterations=1).mesh
         with pytest.raises(ValueError, match="planar"):
             hot.write_mpas(ball, str(tmp_path / "ball.nc"))

@@ -51,6 +51,32 @@ def check(cond, what):
         print("FAIL:", what)
 
 
+def check_culled_mpas(path, simplices):
+    """MPAS-Tools' culled form: the complete cells of the interior vertices, in their order; every edge with two
+    vertices and its cell 1; the wall edges (cell 2 = 0) are the edges from a kept cell to a boundary vertex."""
+    with netcdf_file(path, "r", mmap=False) as nc:
+        v = {k: nc.variables[k][:].copy() for k in nc.variables}
+        check(b"culled" in nc.history, "MPAS culled: history says so")
+    boundary = np.array(simplices[0]["boundary"]) != 0
+    in_edge = np.zeros(len(boundary), bool)  # a hidden vertex has no cell to keep
+    in_edge[np.array(simplices[1]["vertices"]).ravel()] = True
+    kept = np.nonzero(~boundary & in_edge)[0]
+    check(len(v["areaCell"]) == len(kept), f"MPAS culled: one cell per interior vertex ({len(v['areaCell'])} of {len(kept)})")
+    check(np.array_equal(v["areaCell"], np.array(simplices[0]["dual_volume"])[kept]), "MPAS culled: areaCell = *0 of the interior vertices")
+    check(np.all(v["verticesOnEdge"] > 0), "MPAS culled: every edge has two vertices (the cell culler keeps no other)")
+    check(np.all(v["cellsOnEdge"][:, 0] > 0), "MPAS culled: every edge has its cell 1")
+    wall = v["cellsOnEdge"][:, 1] == 0
+    check(wall.any(), "MPAS culled: wall edges (cellsOnEdge(2) = 0)")
+    check(np.allclose(v["kiteAreasOnVertex"].sum(axis=1), v["areaTriangle"], rtol=1e-12, atol=1e-15), "MPAS culled: kites sum to areaTriangle")
+    area = np.zeros(len(v["areaCell"]))
+    for t in range(len(v["areaTriangle"])):
+        for j in range(3):
+            c = v["cellsOnVertex"][t, j]
+            if c > 0:
+                area[c - 1] += v["kiteAreasOnVertex"][t, j]
+    check(np.allclose(area, v["areaCell"], rtol=1e-12, atol=1e-15), "MPAS culled: the kites of every cell sum to its areaCell")
+
+
 for dim, domain in ((2, "disk"), (3, "ball")):
     mesh = os.path.join(work, f"{domain}.mesh")
     run("triangulate", "--domain", domain, "--vertices", "150", "--seed", "3", "--weight-noise", "0.3", "-o", mesh)
@@ -97,9 +123,13 @@ for dim, domain in ((2, "disk"), (3, "ball")):
         p = read_vtu(out + ".primal.vtu")
         cc = cell_array(p, "circumcenter")[:, :dim].ravel()
         check(np.array_equal(cc, np.array(simplices[dim]["circumcenters"])), f"{domain} {enc}: circumcentres")
-    # MPAS (2D planar)
+    # MPAS (2D planar): the culled form (the default) and the closed one
     if dim == 2:
-        nc_path = os.path.join(work, f"{domain}_binary.mpas.nc")
+        culled_path = os.path.join(work, f"{domain}_binary.mpas.nc")
+        if os.path.exists(culled_path):
+            check_culled_mpas(culled_path, simplices)
+            run("dual", mesh, "-o", os.path.join(work, f"{domain}_closed"), "--only", "mpas", "--mpas-boundary", "closed")
+        nc_path = os.path.join(work, f"{domain}_closed.mpas.nc")
         if os.path.exists(nc_path):
             with netcdf_file(nc_path, "r", mmap=False) as nc:
                 v = {k: nc.variables[k][:].copy() for k in nc.variables}

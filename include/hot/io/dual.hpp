@@ -21,9 +21,16 @@ namespace hot {
 //                   (Matrix Market, rows/columns in the order of the JSON's simplices)
 //   OUT.v.node, OUT.v.edge (+ OUT.v.face, OUT.v.cell in 3D): the power diagram in TetGen's `-v` (Triangle's
 //                   `-v` in 2D) layout, with rays on the boundary
-//   OUT.mpas.nc     2D planar meshes, when built with netCDF: an MPAS-style mesh with the weighted dual
+//   OUT.mpas.nc     2D planar meshes, when built with netCDF: an MPAS mesh with the weighted dual
+// The boundary of an MPAS mesh (docs/dual.md): `culled`, as MPAS-Tools' cell culler leaves a mesh, the complete
+// cells of the interior vertices alone, the wall along their dual edges (edges with one cell, normal velocity 0
+// in MPAS); `closed`, every vertex a cell, a boundary vertex's cell DEC-closed through the vertex along the wall
+// (areaCell sums to |M|, but TRiSK's tangential reconstruction has no wall edges to close those cells with).
+enum class MpasBoundary { culled, closed };
+MpasBoundary parse_mpas_boundary(const std::string& name);  // "culled" | "closed", else OptionError
 struct DualExportOptions {
   bool vtu = true, json = true, matrix_market = true, voronoi = true, mpas = true;
+  MpasBoundary mpas_boundary = MpasBoundary::culled;
   bool binary_vtu = true;  // zlib-compressed binary VTU data (false: ASCII)
 };
 struct DualExportSummary {
@@ -48,7 +55,7 @@ DualExportOptions parse_dual_parts(const std::string& only, bool ascii = false);
 
 // The MPAS mesh file alone, at `path` (atomic): a planar triangle mesh's weighted dual (what OUT.mpas.nc holds).
 // GeometryError for any other mesh; Error when hot was built without netCDF.
-void write_mpas(const std::string& path, const Mesh& mesh);
+void write_mpas(const std::string& path, const Mesh& mesh, MpasBoundary boundary = MpasBoundary::culled);
 
 // Whether the library was built with netCDF (the MPAS export).
 bool has_mpas_export();

@@ -68,7 +68,10 @@ double energy_density(const SizingField& field, const double* x, double* gradien
   const int d = field.dim();
   double gh[3] = {0, 0, 0};
   const double h = gradient ? field.size_and_gradient(x, gh) : field.size(x);
-  const double rho = std::pow(h, -double(d + 2));
+  // h^-(d+2) by products (std::pow was 3.5% of a CAD part's run: the density is taken at every tetrahedron of
+  // every energy evaluation)
+  const double h2 = h * h;
+  const double rho = d == 3 ? 1.0 / (h2 * h2 * h) : d == 2 ? 1.0 / (h2 * h2) : std::pow(h, -double(d + 2));
   if (!std::isfinite(rho) || !(rho > 0))
     throw Error("sizing field " + field.description() + ": size " + std::to_string(h) + " at " +
                 detail::format_point(x, d) + " gives no finite energy density h^-" + std::to_string(d + 2));
