@@ -381,6 +381,7 @@ nlohmann::json job_report(const JobOptions& o, const JobResult& r, const JobSumm
           {"refined_vertices", run.refined_vertices},
           {"refine_rounds", run.refine_rounds},
           {"refine_rejected", run.refine_rejected},
+          {"exact_fallbacks", run.exact_fallbacks},
           {"exudation",
            {{"below_degrees", r.options.sliver_degrees},
             {"slivers_before", run.exude.slivers_before},

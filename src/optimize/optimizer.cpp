@@ -73,7 +73,7 @@ void Connectivity::build(const Domain& domain, const std::vector<double>& x, con
 
 bool Connectivity::update(const Domain& domain, const std::vector<double>& x, const std::vector<double>& w) {
   if (x == rt.mesh.positions && w == rt.mesh.weights) return false;
-  const ConnectivityUpdate u = update_restricted_triangulation(domain, rt, x, w);
+  const ConnectivityUpdate u = update_restricted_triangulation(domain, rt, x, w, keep_locally);
   ++(u.rebuilt ? rebuilds : kept);
   flipped += u.flipped;
   info = stages::vertex_info(rt);
@@ -263,6 +263,7 @@ class Pipeline {
       s_.mesh.build(s_.domain, s_.vertices.x, s_.vertices.w);
       s_.reevaluate();
     }
+    back_to_last_exact_if_hidden();
     result_.final_energy = s_.current.energy;
     result_.rebuilds = s_.mesh.rebuilds;
     result_.rebuilds_by_flips = s_.mesh.flipped;
@@ -293,6 +294,8 @@ class Pipeline {
     if (!options_.progress(p)) interrupted_ = true;
   }
   IterationRecord& record(Phase phase, const StepOutcome& step) {
+    if (s_.mesh.rt.exact && (!last_exact_.valid || s_.mesh.rt.hidden.size() <= last_exact_.hidden))
+      last_exact_ = {s_.vertices.snapshot(), result_.refined_vertices, s_.mesh.rt.hidden.size(), true};
     IterationRecord r = iteration_record(s_, phase, step);
     r.iteration = ++iteration_;
     r.rebuilds = s_.mesh.rebuilds - rebuilds_mark_;
@@ -303,6 +306,31 @@ class Pipeline {
     evaluations_mark_ = s_.evaluations;
     result_.history.push_back(r);
     return result_.history.back();
+  }
+  // The last state after a step whose mesh was an exact rebuild (CGAL's or the flips') with no more vertices in
+  // no simplex than the one before. On a non-convex domain a step may keep a restriction that is locally regular
+  // but not the regular one (docs/design.md), and a later exact rebuild can then leave a vertex in no simplex
+  // that the kept one had, which no undo of the step after it mends (the hinge at 735 vertices: from ODT
+  // iteration 36 on, and the mesh refused by its check at the end): the ODT and CVT phases go back to that state
+  // and update without local keeps for the rest of the phase (undo_moves_that_hide), and the end of the run
+  // goes back to it (back_to_last_exact_if_hidden).
+  struct ExactState {
+    pipeline::VertexState::Snapshot vertices;
+    int refined = 0;
+    size_t hidden = 0;
+    bool valid = false;
+  };
+  ExactState last_exact_;
+  void back_to_last_exact_if_hidden() {
+    if (!last_exact_.valid || s_.mesh.rt.hidden.size() <= last_exact_.hidden) return;
+    s_.vertices.restore(std::move(last_exact_.vertices));
+    last_exact_.valid = false;
+    result_.refined_vertices = last_exact_.refined;
+    ++result_.exact_fallbacks;
+    s_.mesh.build(s_.domain, s_.vertices.x, s_.vertices.w);
+    s_.mesh.edges_of = -1;
+    s_.classify();
+    s_.reevaluate();
   }
   void stop(StopReason reason, const char* detail) {
     result_.stop = reason;
@@ -365,6 +393,7 @@ class Pipeline {
         break;
       }
     }
+    s_.mesh.keep_locally = true;
     if (!final_phase) return;
     if (converged)
       stop(StopReason::converged, "largest moves below the convergence ratio");
@@ -403,6 +432,13 @@ class Pipeline {
       }
       s_.mesh.update(s_.domain, x, s_.vertices.w);
     }
+    if (s_.mesh.rt.hidden.size() <= hidden_before.size() || !s_.mesh.rt.exact || !last_exact_.valid ||
+        last_exact_.hidden > hidden_before.size())
+      return;
+    s_.vertices.restore(pipeline::VertexState::Snapshot(last_exact_.vertices));
+    s_.mesh.keep_locally = false;
+    s_.mesh.build(s_.domain, x, s_.vertices.w);
+    ++result_.exact_fallbacks;
   }
 
   // ---- the HOT phase ----

@@ -38,6 +38,7 @@ struct Connectivity {
   // edges_of == rebuilds + kept (every update counts as one of the two).
   std::vector<std::pair<int, int>> edges;
   int edges_of = -1;
+  bool keep_locally = true;  // false: every update certified or rebuilt (update_restricted_triangulation)
 
   void build(const Domain& domain, const std::vector<double>& x, const std::vector<double>& w);
   // Connectivity update (kept when certified, else rebuilt); returns whether the restricted connectivity changed.

@@ -363,7 +363,8 @@ RestrictedTriangulation restricted_regular_triangulation(const Domain& domain, s
 }
 
 ConnectivityUpdate update_restricted_triangulation(const Domain& domain, RestrictedTriangulation& rt,
-                                                   std::span<const double> positions, std::span<const double> weights) {
+                                                   std::span<const double> positions, std::span<const double> weights,
+                                                   bool keep_locally) {
   ConnectivityUpdate out;
   if (std::ranges::equal(positions, rt.mesh.positions) && std::ranges::equal(weights, rt.mesh.weights)) return out;
   keep_answers_at_unmoved(domain.dim(), rt, positions);
@@ -385,7 +386,7 @@ ConnectivityUpdate update_restricted_triangulation(const Domain& domain, Restric
     moved.mesh.positions.assign(positions.begin(), positions.end());
     moved.mesh.weights.assign(weights.begin(), weights.end());
     restrict_to_domain(domain, moved);
-    if (locally_regular_inside(rt, moved)) {
+    if (keep_locally && locally_regular_inside(rt, moved)) {
       out.changed = moved.kept != rt.kept;
       rt = std::move(moved);
       rt.exact = false;

@@ -169,6 +169,8 @@ struct OptimizeResult {
   int refine_rounds = 0;     // refinement rounds that inserted vertices and were kept
   int refine_rejected = 0;   // a round that made the mesh worse (hidden vertices, missing chain edges, a longer
                              // longest edge) and was undone: 0 or 1 (the refinement stops there)
+  int exact_fallbacks = 0;   // times an exact rebuild left a vertex in no simplex that a kept (locally regular)
+                             // restriction before it had, and the run went back to its last exact state
   ExudeResult exude;         // the sliver exudation (OptimizeOptions::sliver_degrees; zeros when off)
   // The run's stages and their times: "start" (the triangulation of the given vertices), the baseline or
   // initialisation ("cvt" / "odt"), "hot" (the HOT phase), "refinement" (its rounds, their HOT phases included).
@@ -242,8 +244,10 @@ struct ConnectivityUpdate {
   bool flipped = false;  // rebuilt by flips from the connectivity before (regular_triangulation_by_flips)
   bool changed = false;  // the restricted simplices or their neighbours differ from before
 };
+// keep_locally = false: no local keep on a non-convex domain (certified, or rebuilt).
 ConnectivityUpdate update_restricted_triangulation(const Domain& domain, RestrictedTriangulation& rt,
-                                                   std::span<const double> positions, std::span<const double> weights);
+                                                   std::span<const double> positions, std::span<const double> weights,
+                                                   bool keep_locally = true);
 
 // Weights only, on a FIXED mesh (positions and connectivity kept exactly): minimises the star
 // combination's HOT_{2,2} energy (plain sums) over the weights with LBFGSpp's L-BFGS (memory 7, strong Wolfe
