@@ -738,3 +738,25 @@ TEST(CliSizing, GradedDiskFollowsTheFieldAndTheFieldSetsTheCount) {
                        {"column"});
   expect_clean_failure(hot("optimize --domain disk --size -1 -o " + (scratch() / "x.mesh").string()), {"size"});
 }
+
+// The hinge bracket (bench/cad/hinge.geo, its surface made as bench/cad/make-parts.sh makes it) at 300 requested
+// vertices (735 with the thin-feature sizing): the ODT kept a locally regular restriction at iteration 35 that
+// was not the regular one, the rebuild after it left a vertex in no simplex that no undo of a later move could
+// bring back, and the output check refused the mesh ("vertex 511 is in no simplex (hidden)", exit 1). The phase
+// now goes back to its last exact state.
+TEST(CliFeatures, ABladeThinnerThanTheSamplingKeepsEveryVertexInASimplex) {
+  if (std::system("command -v gmsh > /dev/null 2>&1") != 0) GTEST_SKIP() << "gmsh is not installed";
+  const fs::path stl = scratch() / "hinge.stl", mesh = scratch() / "hinge.mesh", report = scratch() / "hinge.json";
+  const std::string gmsh = "gmsh " + std::string(HOT_SOURCE_DIR) +
+                           "/bench/cad/hinge.geo -2 -clcurv 24 -clmax 2.86 -v 0 -format stl "
+                           "-string 'Mesh.StlOneSolidPerSurface=1;' -o " +
+                           stl.string() + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(gmsh.c_str()), 0);
+  const Result r =
+      hot("optimize --domain " + stl.string() + " --vertices 300 --iterations 0 --no-refine --exude 0 -o " +
+          mesh.string() + " --report " + report.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(slurp(report));
+  EXPECT_GE(j["exact_fallbacks"].get<int>(), 1) << "the run no longer needs the fallback: the test tests nothing";
+  EXPECT_EQ(j["final"]["hidden_vertices"].get<int>(), 0);
+}
