@@ -30,6 +30,8 @@
 #        OUT_DIR  default BUILD_DIR/cad (parts in OUT_DIR/parts, cached; CGAL meshes in OUT_DIR/cgal, cached for
 #                 the same N; hot's in OUT_DIR/hot)
 #        HOT_TIMEOUT  seconds one hot run may take (default 1800)
+#        FORMS=0 / RERUN=0  skip the short runs on the other forms / the second run (at 20,000 vertices they are
+#                 four short runs and a whole run more per part; the 3,000-vertex table checks both)
 # hot failing on a part is a row with its error, not a stop; the exit code is 0 unless a tool is missing.
 set -euo pipefail
 build=${1:-build}
@@ -41,6 +43,8 @@ data=${DATA:-data/external/data/meshes}
 out=${OUT_DIR:-$build/cad}
 seeds=${SEEDS:-1}
 timeout_s=${HOT_TIMEOUT:-1800}
+forms=${FORMS:-1}    # 0: no short runs on the other forms (the 'accepts' columns say '-')
+rerun=${RERUN:-1}    # 0: no second run in the same folder (the 'rerun' column says '-')
 py=python3
 [ -x /usr/bin/python3 ] && py=/usr/bin/python3
 [ -x "$hot" ] || { echo "cad.sh: no hot binary at $hot (set HOT=...)" >&2; exit 1; }
@@ -98,7 +102,7 @@ for p in "${geo_parts[@]}" "${demo_parts[@]}"; do
     stats_of "$out/cgal/$p-cgal" "$out/cgal/$p-cgal.stats"
   fi
   # the other forms of the part: does hot accept them? (a short run: reading, features, sampling, one step)
-  if [ -f "$here/cad/$p.geo" ]; then
+  if [ -f "$here/cad/$p.geo" ] && [ "$forms" = 1 ]; then
     for form in binary.stl binary-solids.stl msh off; do
       case $form in binary*) f=$out/parts/$p-$form ;; *) f=$out/parts/$p.$form ;; esac
       run_hot "$p.form-$form" optimize --domain "$f" --vertices "$nv" --iterations 1 --init-iterations 1 --no-refine \
@@ -115,9 +119,9 @@ for p in "${geo_parts[@]}" "${demo_parts[@]}"; do
       for f in mesh sol json; do [ -f "$out/hot/$tag-hot.$f" ] && cp "$out/hot/$tag-hot.$f" "$out/hot/$tag-run1.$f"; done
     fi
     # the same command again, in the same folder, over the first run's outputs
-    run_hot "$tag.rerun" optimize --domain "$dom" --vertices "$nv" --seed "$seed" -o "$out/hot/$tag-hot.mesh" \
+    [ "$rerun" = 1 ] && run_hot "$tag.rerun" optimize --domain "$dom" --vertices "$nv" --seed "$seed" -o "$out/hot/$tag-hot.mesh" \
       --report "$out/hot/$tag-hot.json" -q
-    if [ "$(cat "$out/hot/$tag.rerun.rc")" = 0 ] && [ -f "$out/hot/$tag-run1.mesh" ]; then
+    if [ "$rerun" = 1 ] && [ "$(cat "$out/hot/$tag.rerun.rc")" = 0 ] && [ -f "$out/hot/$tag-run1.mesh" ]; then
       if cmp -s "$out/hot/$tag-run1.mesh" "$out/hot/$tag-hot.mesh"; then echo same >"$out/hot/$tag.rerun.cmp"
       else echo differs >"$out/hot/$tag.rerun.cmp"; fi
     fi
@@ -241,10 +245,14 @@ for row in rows:
             acc.append('n' if e else 'y')
             if e:
                 errors.append('%s (short run on %s): %s' % (part, form, e))
+    elif os.path.exists('%s/parts/%s.stl' % (out, part)):
+        acc = ['n' if err else 'y', '-', '-', '-', '-']   # FORMS=0: the main run's .stl only
     else:
         acc = ['-', '-', '-', '-', 'n' if err else 'y']   # a demo surface: the .off only
     rerun_err = error_of(tag + '.rerun')
-    if rerun_err and err and rerun_err == err:
+    if not os.path.exists('%s/hot/%s.rerun.rc' % (out, tag)):
+        rerun = '-'   # RERUN=0
+    elif rerun_err and err and rerun_err == err:
         rerun = '-'   # failed as the first run did
     elif rerun_err:
         rerun = 'FAIL'
