@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -187,9 +188,9 @@ void mpas_cell(int v, const Complex& cx, const DualCells& cells, const TriangleE
   out.max_edges = std::max(out.max_edges, int(E.size()));
 }
 
-// TRiSK: edgesOnEdge, weightsOnEdge, from cell areas `area` (0-based cells); an edge with one cell (a wall of a
-// culled mesh) gets the weights of that cell's side alone, as MPAS-Tools' converter gives them.
-void trisk(const std::vector<double>& area, MpasMesh& out) {
+// TRiSK: edgesOnEdge, weightsOnEdge, from the cells' areas (area_cell); an edge with one cell (a wall of a culled
+// mesh) gets the weights of that cell's side alone, as MPAS-Tools' converter gives them.
+void trisk(MpasMesh& out) {
   const int ne = out.ne, max_edges2 = 2 * out.max_edges;
   out.n_edges_on_edge.assign(size_t(ne), 0);
   out.edges_on_edge.assign(size_t(ne) * size_t(max_edges2), 0);
@@ -213,7 +214,7 @@ void trisk(const std::vector<double>& area, MpasMesh& out) {
       for (int s = 1; s < q; ++s) {
         const int idx = (i0 + s) % q, e2 = E[size_t(idx)];
         const int shared_vertex = V[size_t((idx + q - 1) % q)];
-        if (shared_vertex > 0) R += kite_of(shared_vertex, c) / area[size_t(c)];
+        if (shared_vertex > 0) R += kite_of(shared_vertex, c) / out.area_cell[size_t(c)];
         const bool first = out.cells_on_edge[2 * size_t(e2)] == c + 1;
         const double sign = side == 0 ? (first ? 1.0 : -1.0) : (first ? -1.0 : 1.0);
         out.edges_on_edge[size_t(e) * size_t(max_edges2) + size_t(count)] = e2 + 1;
@@ -237,13 +238,13 @@ MpasMesh mpas_mesh(const Mesh& mesh, const Complex& cx, const PrimalDual& geom, 
       out.cells_on_cell.resize(size_t(out.n));
   for (int v = 0; v < out.n; ++v) mpas_cell(v, cx, cells, te, out);
   if (out.max_edges == 0) throw GeometryError("MPAS export: the mesh has no edges");
-  for (auto* of : {&out.cell_of, &out.edge_of, &out.vertex_of}) of->clear();
   out.mesh_vertices = out.n;
-  for (int i = 0; i < out.n; ++i) out.cell_of.push_back(i);
-  for (int i = 0; i < out.ne; ++i) out.edge_of.push_back(i);
-  for (int i = 0; i < out.m; ++i) out.vertex_of.push_back(i);
+  out.cell_of.resize(size_t(out.n)), out.edge_of.resize(size_t(out.ne)), out.vertex_of.resize(size_t(out.m));
+  std::iota(out.cell_of.begin(), out.cell_of.end(), 0);
+  std::iota(out.edge_of.begin(), out.edge_of.end(), 0);
+  std::iota(out.vertex_of.begin(), out.vertex_of.end(), 0);
   out.area_cell = geom.dual_volume[0], out.area_triangle = geom.primal_volume[2];
-  trisk(out.area_cell, out);
+  trisk(out);
   return out;
 }
 
@@ -298,7 +299,8 @@ MpasMesh cull_boundary_cells(const MpasMesh& f) {
     const int c0 = f.cells_on_edge[2 * size_t(e)] - 1, c1 = f.cells_on_edge[2 * size_t(e) + 1] - 1;
     if (cell_new[size_t(c0)] == 0 && cell_new[size_t(c1)] == 0) continue;
     if (f.vertices_on_edge[2 * size_t(e)] == 0 || f.vertices_on_edge[2 * size_t(e) + 1] == 0)
-      throw GeometryError("MPAS export: an edge of the complete cell of vertex " + std::to_string(c0) +
+      throw GeometryError("MPAS export: an edge of the complete cell of vertex " +
+                          std::to_string(cell_new[size_t(c0)] > 0 ? c0 : c1) +
                           " has one triangle: the mesh is not a manifold there");
     edge_new[size_t(e)] = ++out.ne;
     culled_edge(f, e, cell_new, vertex_new, out);
@@ -328,7 +330,7 @@ MpasMesh cull_boundary_cells(const MpasMesh& f) {
     out.cells_on_cell.push_back(std::move(C));
     out.area_cell.push_back(f.area_cell[size_t(c)]);
   }
-  trisk(out.area_cell, out);
+  trisk(out);
   return out;
 }
 

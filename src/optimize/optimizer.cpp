@@ -323,10 +323,15 @@ class Pipeline {
   ExactState last_exact_;
   void back_to_last_exact_if_hidden() {
     if (!last_exact_.valid || s_.mesh.rt.hidden.size() <= last_exact_.hidden) return;
-    s_.vertices.restore(std::move(last_exact_.vertices));
     last_exact_.valid = false;
-    result_.refined_vertices = last_exact_.refined;
     ++result_.exact_fallbacks;
+    restore_state(std::move(last_exact_.vertices), last_exact_.refined);
+  }
+  // The vertices of an earlier state (with the count of refined vertices then), and all that follows from them:
+  // triangulation, strata, energy.
+  void restore_state(pipeline::VertexState::Snapshot vertices, int refined) {
+    s_.vertices.restore(std::move(vertices));
+    result_.refined_vertices = refined;
     s_.mesh.build(s_.domain, s_.vertices.x, s_.vertices.w);
     s_.mesh.edges_of = -1;
     s_.classify();
@@ -618,13 +623,8 @@ class Pipeline {
   };
   RoundStart round_start_;
   void undo_round() {
-    s_.vertices.restore(std::move(round_start_.vertices));
-    result_.refined_vertices = round_start_.refined;
     ++result_.refine_rejected;
-    s_.mesh.build(s_.domain, s_.vertices.x, s_.vertices.w);
-    s_.mesh.edges_of = -1;
-    s_.classify();
-    s_.reevaluate();
+    restore_state(std::move(round_start_.vertices), round_start_.refined);
   }
   // The state after a round's changes: triangulation, own cells, strata, energy (new vertices from n0 on).
   void rebuild_after(int n0) {
@@ -687,14 +687,14 @@ class Pipeline {
     std::copy_n(q, d, out.p.data());
     return out;
   }
-  // The round's actions from its start, each kept only while the energy stays under the jump bound (an insertion
-  // tried a third of the way along its edge too); false when none was.
   // A round's state after its changes is taken as it is when the energy stays under the jump bound and no vertex
   // more is hidden (the HOT phase does not bring a hidden vertex back: the hinge at 4,293 vertices, 3 vertices
   // hidden by the round's 140 insertions, ran 500 HOT iterations, 2/3 of its time, before the round was undone).
   bool acceptable_change(double e0, int hidden0) const {
     return s_.current.energy <= kRefineEnergyJump * e0 && int(s_.mesh.rt.hidden.size()) <= hidden0;
   }
+  // The round's actions from its start, each kept only while the change is acceptable (an insertion tried a third
+  // of the way along its edge too); false when none was.
   bool refine_one_at_a_time(const std::vector<pipeline::RefineAction>& actions, int n0, double e0, int hidden0) {
     s_.vertices.restore(pipeline::VertexState::Snapshot(round_start_.vertices));
     bool changed = false;

@@ -7,7 +7,6 @@ usage: dual_readers.py HOT_BINARY WORK_DIR      (exit 77 = skipped: a Python mod
 """
 import json
 import os
-import subprocess
 import sys
 
 try:
@@ -19,12 +18,7 @@ except ImportError as e:  # pragma: no cover
     print(f"SKIP: {e}")
     sys.exit(77)
 
-hot, work = sys.argv[1], sys.argv[2]
-os.makedirs(work, exist_ok=True)
-
-
-def run(*args):
-    subprocess.run([hot, *args], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+from hot_cli import run, work  # noqa: E402  (after the import check)
 
 
 def read_vtu(path):

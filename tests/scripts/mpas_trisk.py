@@ -11,7 +11,6 @@ velocities on every edge (walls included) against the exact one.
 usage: mpas_trisk.py HOT_BINARY WORK_DIR      (exit 77 = skipped: numpy/scipy missing or no netCDF build)
 """
 import os
-import subprocess
 import sys
 
 try:
@@ -21,13 +20,7 @@ except ImportError as e:  # pragma: no cover
     print(f"SKIP: {e}")
     sys.exit(77)
 
-hot, work = sys.argv[1], sys.argv[2]
-os.makedirs(work, exist_ok=True)
-
-
-def run(*args):
-    subprocess.run([hot, *args], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-
+from hot_cli import run, work  # noqa: E402  (after the import check)
 
 mesh = os.path.join(work, "square.mesh")
 run("optimize", "--domain", "square", "--vertices", "1000", "--seed", "1", "-o", mesh)
